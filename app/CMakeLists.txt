@@ -1,0 +1,12 @@
+# Executables: command lines, wiring of threads and signals, settings. No algorithms here.
+add_library(coopdyna_cli_commands STATIC
+  cli/CliSupport.cpp
+  cli/ExperimentCommand.cpp
+)
+target_include_directories(coopdyna_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(coopdyna_cli_commands PUBLIC coopdyna_devices Qt6::Core)
+
+add_executable(coopdyna-cli cli/main.cpp)
+target_compile_definitions(coopdyna-cli PRIVATE COOPDYNA_VERSION="${PROJECT_VERSION}")
+target_link_libraries(coopdyna-cli PRIVATE coopdyna_cli_commands)
+install(TARGETS coopdyna-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

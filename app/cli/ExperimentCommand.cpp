@@ -1,0 +1,183 @@
+#include "cli/ExperimentCommand.h"
+
+#include "cli/CliSupport.h"
+#include "experiment/GridExecutor.h"
+#include "experiment/TrialStatistics.h"
+#include "files/MazeFile.h"
+
+#include <QFile>
+
+#include <cstdio>
+#include <memory>
+
+namespace coopdyna::cli {
+
+namespace {
+
+// A CSV file written row by row; each row is flushed so that a crash loses no finished leg.
+class CsvWriter {
+public:
+    CsvWriter(const QString& path, const char* header, bool flushRows)
+        : file_(path), flushRows_(flushRows) {
+        if (!file_.open(QIODevice::WriteOnly | QIODevice::Truncate | QIODevice::Text))
+            throw BadInput(path.toStdString() + ": cannot write: " + file_.errorString().toStdString());
+        row(header);
+    }
+    void row(const std::string& line) {
+        file_.write(line.data(), static_cast<qint64>(line.size()));
+        file_.write("\n", 1);
+        if (flushRows_) file_.flush();
+    }
+
+private:
+    QFile file_;
+    bool flushRows_;
+};
+
+std::string formatFixed(double v, int decimals) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    return buf;
+}
+
+} // namespace
+
+int runExperimentCommand(const QStringList& args) {
+    QCommandLineParser p;
+    p.setApplicationDescription("Runs Dyna-PI experiments in the grid world.");
+    p.addHelpOption();
+    const ExperimentConfig d;
+    p.addOptions({
+        {"maze", "The .maze file.", "FILE"},
+        {"mode", "dyna, symmetric or cooperative (default cooperative).", "MODE",
+         modeName(d.mode)},
+        {"robots", "Number of robots (cooperative mode; default 2).", "N", "2"},
+        {"trials", "Trials per robot (default 5).", "T", "5"},
+        {"planning-steps", "Hypothetical steps K per real step (default 100).", "K", "100"},
+        {"alpha", "Policy step size (default 4).", "A", "4"},
+        {"beta", "Evaluation step size (default 0.1).", "B", "0.1"},
+        {"gamma", "Discount (default 0.9).", "G", "0.9"},
+        {"runs", "Independent runs (default 1).", "R", "1"},
+        {"seed", "Seed of run 1; run i uses a seed derived from it (default 1).", "S", "1"},
+        {"loss", "Probability that a message is lost (default 0).", "P", "0"},
+        {"noise", "Std. deviation of the noise on shared policy values (default 0).", "SIGMA", "0"},
+        {"step-cost", "Cost of a step that does not reach the target (default 0.01).", "C", "0.01"},
+        {"policy-limit", "Bound on |w[x][a]| (default 8).", "W", "8"},
+        {"revisit-scale",
+         "Revisit rule: n-th decision in a cell uses temperature max(1, n/SCALE); 0 is off (default 4).",
+         "SCALE", "4"},
+        {"deadlock", "Deadlock rule: yield or random (default yield).", "RULE", "yield"},
+        {"max-steps", "Steps after which a leg ends the robot's run (default 100000).", "M",
+         "100000"},
+        {"csv", "Write one row per leg to FILE.", "FILE"},
+        {"trace", "Write one row per robot per tick to FILE.", "FILE"},
+    });
+    parseOrThrow(p, args);
+    if (p.isSet("help")) {
+        std::fputs(qPrintable(p.helpText()), stdout);
+        return kExitOk;
+    }
+    if (!p.isSet("maze")) throw BadInput("--maze FILE is required");
+
+    ExperimentConfig config;
+    const auto mode = modeFromName(p.value("mode").toStdString());
+    if (!mode) throw BadInput("--mode: '" + p.value("mode").toStdString() + "' is not dyna, symmetric or cooperative");
+    config.mode = *mode;
+    config.robots = static_cast<int>(integerOption(p, "robots", 1, kMaxRobots));
+    if (config.mode != ExperimentMode::Cooperative && !p.isSet("robots")) config.robots = 1;
+    config.trials = static_cast<int>(integerOption(p, "trials", 1, 1000000));
+    config.params.planningSteps = static_cast<int>(integerOption(p, "planning-steps", 0, 1000000));
+    config.params.alpha = doubleOption(p, "alpha");
+    config.params.beta = doubleOption(p, "beta");
+    config.params.gamma = doubleOption(p, "gamma");
+    config.params.stepCost = doubleOption(p, "step-cost");
+    config.params.policyLimit = doubleOption(p, "policy-limit");
+    config.params.revisitScale = doubleOption(p, "revisit-scale");
+    config.runs = static_cast<int>(integerOption(p, "runs", 1, 1000000));
+    config.seed = unsignedOption(p, "seed");
+    config.loss = doubleOption(p, "loss");
+    config.noise = doubleOption(p, "noise");
+    const auto rule = deadlockRuleFromName(p.value("deadlock").toStdString());
+    if (!rule) throw BadInput("--deadlock: '" + p.value("deadlock").toStdString() + "' is not yield or random");
+    config.deadlock = *rule;
+    config.maxSteps = static_cast<int>(integerOption(p, "max-steps", 1, 1000000000));
+    if (auto problem = validate(config)) throw BadInput(*problem);
+
+    const MazeLoad load = loadMazeFile(p.value("maze"));
+    if (!load.maze) throw BadInput(load.error);
+    const Maze& maze = *load.maze;
+    const std::vector<Cell> homes = robotHomes(maze, config.robots);
+    if (static_cast<int>(homes.size()) != config.robots)
+        throw BadInput(p.value("maze").toStdString() + ": no room for " +
+                       std::to_string(config.robots) + " robots");
+
+    std::unique_ptr<CsvWriter> csv;
+    if (p.isSet("csv"))
+        csv = std::make_unique<CsvWriter>(p.value("csv"), "run,robot,trial,leg,steps,deadlocks", true);
+    std::unique_ptr<CsvWriter> trace;
+    if (p.isSet("trace"))
+        trace = std::make_unique<CsvWriter>(p.value("trace"),
+                                            "run,tick,robot,row,col,action,next_row,next_col,kind", false);
+
+    TrialStatistics stats;
+    ProgressBar progress("experiment");
+    int cappedLegs = 0;
+    for (int run = 1; run <= config.runs; ++run) {
+        GridExecutor executor(maze, config, run);
+        executor.onLegEnded = [&](const LegRecord& leg) {
+            stats.add(leg);
+            if (csv)
+                csv->row(std::to_string(leg.run) + "," + std::to_string(leg.robot) + "," +
+                         std::to_string(leg.trial) + "," + legName(leg.leg) + "," +
+                         std::to_string(leg.steps) + "," + std::to_string(leg.deadlocks));
+            if (leg.capped) {
+                ++cappedLegs;
+                std::fprintf(stderr,
+                             "run %d robot %d trial %d %s leg: reached --max-steps %d; the robot's "
+                             "run ends here\n",
+                             leg.run, leg.robot, leg.trial, legName(leg.leg), config.maxSteps);
+            }
+            double done = 0;
+            for (const RobotRun& r : executor.robots())
+                done += std::min(1.0, (r.trial - 1.0) / config.trials);
+            progress.update((run - 1 + done / config.robots) / config.runs);
+        };
+        if (trace)
+            executor.onTrace = [&](const TraceRecord& t) {
+                trace->row(std::to_string(t.run) + "," + std::to_string(t.tick) + "," +
+                           std::to_string(t.robot) + "," + std::to_string(t.from.row) + "," +
+                           std::to_string(t.from.col) + "," +
+                           std::string(t.action ? actionName(*t.action) : "wait") + "," +
+                           std::to_string(t.to.row) + "," + std::to_string(t.to.col) + "," +
+                           (t.deadlock ? "deadlock" : "policy"));
+            };
+        executor.runToEnd();
+    }
+    progress.update(1.0);
+
+    std::printf("maze %s (%dx%d), mode %s, %d robot%s, %d trials, %d run%s, seed %llu\n",
+                qPrintable(p.value("maze")), maze.rows(), maze.cols(), modeName(config.mode),
+                config.robots, config.robots == 1 ? "" : "s", config.trials, config.runs,
+                config.runs == 1 ? "" : "s", static_cast<unsigned long long>(config.seed));
+    std::printf("shortest path:");
+    for (int r = 0; r < config.robots; ++r)
+        std::printf(" robot %d %d", r + 1, shortestPathLength(maze, homes[r], maze.goal()).value_or(-1));
+    std::printf("\nmean steps per trial%s and deadlocks per trial, over runs\n",
+                config.symmetric() ? " (mean of the forward and back legs)" : "");
+    std::string header = "trial";
+    for (int r = 1; r <= config.robots; ++r)
+        header += "\trobot" + std::to_string(r) + "_steps\trobot" + std::to_string(r) + "_deadlocks";
+    std::printf("%s\n", header.c_str());
+    for (int t = 1; t <= config.trials; ++t) {
+        std::string line = std::to_string(t);
+        for (int r = 1; r <= config.robots; ++r) {
+            const TrialSummary s = stats.summary(r, t);
+            line += s.runs ? "\t" + formatFixed(s.meanSteps, 1) + "\t" + formatFixed(s.meanDeadlocks, 1)
+                           : "\t-\t-";
+        }
+        std::printf("%s\n", line.c_str());
+    }
+    return kExitOk;
+}
+
+} // namespace coopdyna::cli

@@ -1,0 +1,57 @@
+// coopdyna-cli: the headless front end (experiments and, as they land, the rig's tools).
+#include "cli/CliSupport.h"
+#include "cli/ExperimentCommand.h"
+
+#include <QCoreApplication>
+
+#include <cstdio>
+#include <functional>
+#include <map>
+
+namespace {
+
+using Command = std::function<int(const QStringList&)>;
+
+const std::map<QString, std::pair<Command, const char*>>& commands() {
+    static const std::map<QString, std::pair<Command, const char*>> table{
+        {"experiment", {coopdyna::cli::runExperimentCommand, "run Dyna-PI experiments in the grid world"}},
+    };
+    return table;
+}
+
+void usage(std::FILE* to) {
+    std::fputs("usage: coopdyna-cli COMMAND [OPTIONS]   (coopdyna-cli COMMAND --help for its options)\n"
+               "commands:\n", to);
+    for (const auto& [name, entry] : commands())
+        std::fprintf(to, "  %-12s %s\n", qPrintable(name), entry.second);
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    QCoreApplication app(argc, argv);
+    QCoreApplication::setApplicationName("coopdyna-cli");
+    QCoreApplication::setApplicationVersion(COOPDYNA_VERSION);
+    QStringList args = QCoreApplication::arguments();
+    if (args.size() < 2 || args[1] == "--help" || args[1] == "-h") {
+        usage(args.size() < 2 ? stderr : stdout);
+        return args.size() < 2 ? coopdyna::cli::kExitBadInput : coopdyna::cli::kExitOk;
+    }
+    const QString name = args[1];
+    const auto it = commands().find(name);
+    if (it == commands().end()) {
+        std::fprintf(stderr, "coopdyna-cli: unknown command '%s'\n", qPrintable(name));
+        usage(stderr);
+        return coopdyna::cli::kExitBadInput;
+    }
+    args.removeAt(0); // the subcommand's parser sees its own name first
+    try {
+        return it->second.first(args);
+    } catch (const coopdyna::cli::BadInput& e) {
+        std::fprintf(stderr, "coopdyna-cli %s: %s\n", qPrintable(name), e.what());
+        return coopdyna::cli::kExitBadInput;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "coopdyna-cli %s: error: %s\n", qPrintable(name), e.what());
+        return coopdyna::cli::kExitFailure;
+    }
+}

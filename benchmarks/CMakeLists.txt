@@ -1,0 +1,3 @@
+# Speed targets live here, never in unit tests (docs/performance.md).
+add_executable(engine_benchmarks EngineBenchmarks.cpp)
+target_link_libraries(engine_benchmarks PRIVATE coopdyna_engine benchmark::benchmark)

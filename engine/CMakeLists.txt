@@ -1,0 +1,16 @@
+# The learning core: plain C++20 and Eigen, no Qt and no I/O.
+add_library(coopdyna_engine STATIC
+  grid/GridTypes.cpp
+  grid/Maze.cpp
+  grid/MazeFormat.cpp
+  learning/WorldModel.cpp
+  learning/SymmetricTransform.cpp
+  learning/DynaAgent.cpp
+  team/TeamChannel.cpp
+  experiment/ExperimentConfig.cpp
+  experiment/GridExecutor.cpp
+  experiment/TrialStatistics.cpp
+)
+target_include_directories(coopdyna_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(coopdyna_engine PUBLIC Eigen3::Eigen)
+set_target_properties(coopdyna_engine PROPERTIES AUTOMOC OFF)

@@ -1,0 +1,65 @@
+#include "experiment/ExperimentConfig.h"
+
+#include "grid/Maze.h"
+#include "random/Random.h"
+
+#include <cmath>
+
+namespace coopdyna {
+
+const char* modeName(ExperimentMode mode) {
+    switch (mode) {
+    case ExperimentMode::Dyna: return "dyna";
+    case ExperimentMode::Symmetric: return "symmetric";
+    case ExperimentMode::Cooperative: return "cooperative";
+    }
+    return "?";
+}
+
+std::optional<ExperimentMode> modeFromName(const std::string& name) {
+    for (auto m : {ExperimentMode::Dyna, ExperimentMode::Symmetric, ExperimentMode::Cooperative})
+        if (name == modeName(m)) return m;
+    return std::nullopt;
+}
+
+const char* deadlockRuleName(DeadlockRule rule) {
+    return rule == DeadlockRule::Yield ? "yield" : "random";
+}
+
+std::optional<DeadlockRule> deadlockRuleFromName(const std::string& name) {
+    if (name == "yield") return DeadlockRule::Yield;
+    if (name == "random") return DeadlockRule::Random;
+    return std::nullopt;
+}
+
+std::optional<std::string> validate(const ExperimentConfig& c) {
+    auto finite = [](double v) { return std::isfinite(v); };
+    if (c.robots < 1 || c.robots > kMaxRobots) return "robots must be 1..64";
+    if (c.mode != ExperimentMode::Cooperative && c.robots != 1)
+        return std::string("mode ") + modeName(c.mode) + " runs one robot; use --mode cooperative for a team";
+    if (c.trials < 1 || c.trials > 1000000) return "trials must be 1..1000000";
+    if (c.runs < 1 || c.runs > 1000000) return "runs must be 1..1000000";
+    if (c.params.planningSteps < 0 || c.params.planningSteps > 1000000)
+        return "planning steps must be 0..1000000";
+    if (!finite(c.params.alpha) || c.params.alpha <= 0) return "alpha must be a positive number";
+    if (!finite(c.params.beta) || c.params.beta <= 0 || c.params.beta > 1)
+        return "beta must be in (0, 1]";
+    if (!finite(c.params.gamma) || c.params.gamma < 0 || c.params.gamma > 1)
+        return "gamma must be in [0, 1]";
+    if (!finite(c.params.stepCost) || c.params.stepCost < 0 || c.params.stepCost >= 1)
+        return "step cost must be in [0, 1)";
+    if (!finite(c.params.policyLimit) || c.params.policyLimit <= 0 || c.params.policyLimit > 80)
+        return "policy limit must be in (0, 80]";
+    if (!finite(c.params.revisitScale) || c.params.revisitScale < 0)
+        return "revisit scale must be 0 (off) or positive";
+    if (!finite(c.loss) || c.loss < 0 || c.loss > 1) return "loss must be a probability in [0, 1]";
+    if (!finite(c.noise) || c.noise < 0) return "noise must be a non-negative standard deviation";
+    if (c.maxSteps < 1) return "max steps must be at least 1";
+    return std::nullopt;
+}
+
+std::uint64_t runSeed(std::uint64_t seed, int run) {
+    return mixSeed(seed, static_cast<std::uint64_t>(run));
+}
+
+} // namespace coopdyna

@@ -1,0 +1,84 @@
+// Runs one run of an experiment in the grid world: robots move cell to cell in synchronous ticks.
+#pragma once
+
+#include "experiment/ExperimentConfig.h"
+#include "grid/Maze.h"
+#include "learning/DynaAgent.h"
+#include "random/Random.h"
+#include "team/TeamChannel.h"
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace coopdyna {
+
+struct LegRecord {
+    int run = 1;   // 1-based
+    int robot = 1; // 1-based
+    int trial = 1; // 1-based
+    Leg leg = Leg::Forward;
+    int steps = 0;
+    int deadlocks = 0;
+    bool capped = false; // the leg reached --max-steps and ended the robot's run
+};
+
+struct TraceRecord {
+    int run = 1;
+    long tick = 0;
+    int robot = 1;
+    Cell from;
+    std::optional<Action> action; // nullopt: the robot waited
+    Cell to;
+    bool deadlock = false; // the move came from a deadlock rule, not from the policy
+};
+
+struct RobotRun {
+    DynaAgent agent;
+    Random rng;
+    int trial = 1;
+    int legSteps = 0;
+    int legDeadlocks = 0;
+    bool finished = false;
+};
+
+class GridExecutor {
+public:
+    GridExecutor(const Maze& maze, const ExperimentConfig& config, int run);
+
+    bool finished() const;
+    // One synchronous tick: every robot that has not finished makes one real decision.
+    void tick();
+    void runToEnd();
+    long ticks() const { return ticks_; }
+
+    const Maze& maze() const { return maze_; }
+    const std::vector<RobotRun>& robots() const { return robots_; }
+
+    std::function<void(const LegRecord&)> onLegEnded;
+    std::function<void(const TraceRecord&)> onTrace;
+
+private:
+    struct Decision {
+        std::optional<Action> action; // what the robot attempts this tick (nullopt: wait)
+        StepOutcome outcome = StepOutcome::Stayed;
+        bool deadlock = false; // part of a deadlock this tick
+        bool forced = false;   // the action came from the deadlock rule
+    };
+    void resolve(std::vector<Decision>& decisions);
+    void resolveRandom(std::vector<Decision>& decisions, const std::vector<int>& involved);
+    bool occupiedAfter(Cell c, int self, const std::vector<Decision>& decisions) const;
+    void apply(int r, const Decision& d);
+    void endLeg(int r, Leg leg, bool capped);
+
+    Maze maze_;
+    ExperimentConfig config_;
+    int run_;
+    std::vector<RobotRun> robots_;
+    std::unique_ptr<TeamChannel> channel_;
+    Random worldRng_;
+    long ticks_ = 0;
+};
+
+} // namespace coopdyna

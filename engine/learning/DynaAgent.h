@@ -1,0 +1,115 @@
+// One robot's learner: Dyna-PI (Sutton 1990; paper, section 2.1) with the symmetric extension
+// (section 2.2) and the receiving side of cooperation (section 2.3).
+#pragma once
+
+#include "grid/GridTypes.h"
+#include "learning/DynaParameters.h"
+#include "learning/PolicyTable.h"
+#include "learning/SymmetricTransform.h"
+#include "learning/WorldModel.h"
+#include "random/Random.h"
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace coopdyna {
+
+// What happened to a real decision in the world.
+enum class StepOutcome {
+    Moved,             // the robot entered the cell ahead
+    BlockedByObstacle, // it sensed an obstacle (or the arena's edge) ahead and stayed
+    Stayed,            // it stayed for another reason (another robot ahead, or it waited)
+};
+
+// A policy value another robot can use: always goal-directed (docs/learning-rules.md).
+struct SharedPolicyValue {
+    PolicyEntry entry;
+    float value;
+};
+
+struct RealStepReport {
+    Leg leg;                 // the leg the step belonged to
+    bool legEnded = false;   // the step entered the leg's target
+    std::optional<Cell> discoveredObstacle;
+    std::optional<Cell> discoveredGoal;
+    std::optional<SharedPolicyValue> shared; // set when the step updated the policy
+};
+
+class DynaAgent {
+public:
+    // `symmetric`: after the goal the robot learns its way home with the transformed policy
+    // (section 2.2); otherwise it is put back home after each trip (classic Dyna; simulation only).
+    DynaAgent(GridShape shape, Cell home, DynaParameters params, bool symmetric);
+
+    const DynaParameters& parameters() const { return params_; }
+    bool symmetric() const { return symmetric_; }
+    Cell position() const { return position_; }
+    Cell home() const { return model_.home(); }
+    Leg leg() const { return leg_; }
+    // The cell this leg must reach: the goal (once known) on a forward leg, home on a back leg.
+    std::optional<Cell> target() const;
+
+    const PolicyTable& policy() const { return policy_; }
+    const WorldModel& model() const { return model_; }
+    const std::vector<float>& evaluation(Leg leg) const { return values_[static_cast<int>(leg)]; }
+
+    // A draw from eq. (1) at the current position (at a raised temperature where the robot keeps
+    // coming back to this cell in the current leg: the revisit rule).
+    Action chooseAction(Random& rng) const {
+        return policy_.choose(index(position_), rng, decisionTemperature());
+    }
+    float decisionTemperature() const;
+    // Real decisions taken at `c` so far in the current leg.
+    int decisionsHere(Cell c) const;
+
+    // Applies the outcome of a real decision, then runs the K hypothetical steps. `learn` is false for
+    // a move the robot did not choose from its policy (deadlock rules): it then updates neither its
+    // policy nor its evaluation for that transition (section 2.4), but its map still learns.
+    // `enteredGoal` tells the robot that the cell it moved into is the goal (it recognises the goal
+    // by entering it).
+    RealStepReport realStep(Action action, StepOutcome outcome, bool enteredGoal, bool learn,
+                            Random& rng);
+
+    // `steps` hypothetical Dyna-PI steps over the model (the planner's inner loop).
+    void plan(Random& rng, int steps);
+
+    // Cooperation, receiving side (section 2.3).
+    void receiveObstacle(Cell c) { model_.markObstacle(c); }
+    void receiveGoal(Cell c) { model_.markGoal(c); }
+    // w = (w + value) / 2 for a goal-directed value: at once on a forward leg, on a back leg right
+    // after the robot turns round at home.
+    void receivePolicyValue(const SharedPolicyValue& value);
+    std::size_t pendingPolicyValues() const { return pending_.size(); }
+
+    // For restoring a checkpoint and for tests: the learner's whole state is plain data.
+    PolicyTable& mutablePolicy() { return policy_; }
+    std::vector<float>& mutableEvaluation(Leg leg) { return values_[static_cast<int>(leg)]; }
+    WorldModel& mutableModel() { return model_; }
+    void setPosition(Cell c) { position_ = c; }
+    void setLeg(Leg leg) { leg_ = leg; }
+
+private:
+    int index(Cell c) const { return shape_.indexOf(c); }
+    int targetIndex() const;
+    void update(int x, Action a, int y, int target);
+    void turnRound();
+    void average(const SharedPolicyValue& value);
+
+    GridShape shape_;
+    DynaParameters params_;
+    bool symmetric_;
+    std::shared_ptr<const std::vector<std::array<int, kActionCount>>> neighbours_;
+    WorldModel model_;
+    PolicyTable policy_;
+    std::array<std::vector<float>, 2> values_; // V for the forward and the back leg
+    Cell position_;
+    Leg leg_ = Leg::Forward;
+    std::vector<SharedPolicyValue> pending_;
+    std::vector<std::uint32_t> decisionLeg_;   // which leg the count below belongs to
+    std::vector<std::uint16_t> decisionCount_; // real decisions per cell in that leg
+    std::uint32_t legSerial_ = 1;
+};
+
+} // namespace coopdyna

@@ -1,0 +1,34 @@
+#include "learning/WorldModel.h"
+
+namespace coopdyna {
+
+WorldModel::WorldModel(GridShape shape, Cell home)
+    : shape_(shape), home_(home), cells_(shape.cellCount(), CellKnowledge::Unknown) {
+    markFree(home);
+}
+
+bool WorldModel::markFree(Cell c) {
+    if (!shape_.contains(c)) return false;
+    const int i = shape_.indexOf(c);
+    if (cells_[i] == CellKnowledge::Free) return false;
+    cells_[i] = CellKnowledge::Free;
+    knownFree_.push_back(i);
+    return true;
+}
+
+bool WorldModel::markObstacle(Cell c) {
+    if (!shape_.contains(c)) return false;
+    const int i = shape_.indexOf(c);
+    if (cells_[i] != CellKnowledge::Unknown) return false;
+    cells_[i] = CellKnowledge::Obstacle;
+    return true;
+}
+
+bool WorldModel::markGoal(Cell c) {
+    if (!shape_.contains(c) || goal_ == c) return false;
+    goal_ = c;
+    markFree(c);
+    return true;
+}
+
+} // namespace coopdyna

@@ -1,0 +1,51 @@
+// A robot's own map of the arena (paper, section 3.2): learned from its steps, its sensing and
+// what other robots tell it; the Dyna planner's model of the world.
+#pragma once
+
+#include "grid/GridTypes.h"
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace coopdyna {
+
+enum class CellKnowledge : std::uint8_t { Unknown = 0, Free = 1, Obstacle = 2 };
+
+class WorldModel {
+public:
+    WorldModel() = default;
+    WorldModel(GridShape shape, Cell home);
+
+    const GridShape& shape() const { return shape_; }
+    CellKnowledge knowledge(Cell c) const { return cells_[shape_.indexOf(c)]; }
+    CellKnowledge knowledge(int cellIndex) const { return cells_[cellIndex]; }
+    bool knownObstacle(int cellIndex) const { return cells_[cellIndex] == CellKnowledge::Obstacle; }
+    // Outside the grid or a known obstacle: the model predicts that a move there stays put.
+    bool blocks(Cell c) const {
+        return !shape_.contains(c) || cells_[shape_.indexOf(c)] == CellKnowledge::Obstacle;
+    }
+
+    // Returns true if this is news (the cell was not known free before).
+    bool markFree(Cell c);
+    // Returns true if this is news. A cell once known free stays free (obstacles do not move).
+    bool markObstacle(Cell c);
+    bool markGoal(Cell c);
+
+    std::optional<Cell> goal() const { return goal_; }
+    Cell home() const { return home_; }
+
+    // Cells known to be free (visited or reported), in the order they became known: the states
+    // that hypothetical steps start from.
+    const std::vector<int>& knownFree() const { return knownFree_; }
+    bool operator==(const WorldModel&) const = default;
+
+private:
+    GridShape shape_;
+    Cell home_;
+    std::vector<CellKnowledge> cells_;
+    std::vector<int> knownFree_;
+    std::optional<Cell> goal_;
+};
+
+} // namespace coopdyna

@@ -1,0 +1,43 @@
+// Seeded pseudo-random source: the only randomness in the engine, so a seed fixes a whole run.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+
+namespace coopdyna {
+
+// SplitMix64 finaliser: derives independent seeds (run i of seed S, robot r of run i).
+constexpr std::uint64_t mixSeed(std::uint64_t seed, std::uint64_t stream) {
+    std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+class Random {
+public:
+    explicit Random(std::uint64_t seed = 1) : engine_(seed) {}
+
+    // Uniform in [0, 1), 53 random bits: identical on every platform (std::mt19937_64 is exact).
+    double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+
+    // Uniform integer in [0, n) for n > 0 (Lemire's multiply-shift; bias below 2^-32 for our n).
+    std::uint32_t below(std::uint32_t n) {
+        return static_cast<std::uint32_t>(((engine_() >> 32) * static_cast<std::uint64_t>(n)) >> 32);
+    }
+
+    bool chance(double p) { return uniform() < p; }
+
+    // Standard normal deviate (Box-Muller), written out so the sequence is the same everywhere.
+    double normal() {
+        const double u1 = 1.0 - uniform(); // (0, 1]
+        const double u2 = uniform();
+        return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+    }
+
+private:
+    std::mt19937_64 engine_;
+};
+
+} // namespace coopdyna

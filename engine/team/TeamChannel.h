@@ -1,0 +1,59 @@
+// The robots' shared channel (paper, section 2.3): what one robot broadcasts and the others receive.
+#pragma once
+
+#include "grid/GridTypes.h"
+#include "learning/DynaAgent.h"
+#include "random/Random.h"
+
+#include <variant>
+#include <vector>
+
+namespace coopdyna {
+
+struct ObstacleMessage {
+    Cell cell;
+};
+struct GoalMessage {
+    Cell cell;
+};
+using TeamPayload = std::variant<ObstacleMessage, GoalMessage, SharedPolicyValue>;
+
+struct TeamMessage {
+    int sender = 0; // robot index, 0-based
+    TeamPayload payload;
+};
+
+// Messages in, messages out: the executor broadcasts, each receiver takes what reaches it. A network
+// transport (robots learning on board) implements the same interface.
+class TeamChannel {
+public:
+    virtual ~TeamChannel() = default;
+    // Delivers `message` to every robot but the sender, as the channel lets it through.
+    virtual void broadcast(const TeamMessage& message) = 0;
+    // What has reached robot `receiver` since the last call, in order of sending.
+    virtual std::vector<TeamPayload> take(int receiver) = 0;
+};
+
+// The simulated radio channel: each delivery is lost with probability `loss`, and policy values
+// reach each receiver with Gaussian noise of standard deviation `noise`. Seeded.
+class LossyTeamChannel final : public TeamChannel {
+public:
+    LossyTeamChannel(int robots, double loss, double noise, std::uint64_t seed);
+    void broadcast(const TeamMessage& message) override;
+    std::vector<TeamPayload> take(int receiver) override;
+    long delivered() const { return delivered_; }
+    long lost() const { return lost_; }
+
+private:
+    double loss_;
+    double noise_;
+    Random rng_;
+    std::vector<std::vector<TeamPayload>> inboxes_;
+    long delivered_ = 0;
+    long lost_ = 0;
+};
+
+// Applies what a robot received to its learner.
+void receive(DynaAgent& agent, const TeamPayload& payload);
+
+} // namespace coopdyna

@@ -1,0 +1,12 @@
+# Unit tests of the learning core (no Qt).
+add_executable(engine_tests
+  GridTypesTest.cpp
+  MazeFormatTest.cpp
+  BoltzmannTest.cpp
+  DynaAgentTest.cpp
+  SymmetricTransformTest.cpp
+  GridExecutorTest.cpp
+)
+target_link_libraries(engine_tests PRIVATE coopdyna_engine GTest::gtest_main)
+target_compile_definitions(engine_tests PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
+gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
