@@ -1,2 +1,7 @@
 include(GoogleTest)
-add_subdirectory(engine)
+# One folder per layer; each adds its own test executables.
+foreach(layer engine devices app widgets integration)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
+    add_subdirectory(${layer})
+  endif()
+endforeach()
