@@ -56,8 +56,8 @@ void DynaAgent::update(int x, Action a, int y, int target) {
     const float delta = reward + static_cast<float>(params_.gamma) * next - v[x];
     v[x] += static_cast<float>(params_.beta) * delta;
     const float limit = static_cast<float>(params_.policyLimit);
-    float& w = policy_.row(x)[coopdyna::index(a)];
-    w = std::clamp(w + static_cast<float>(params_.alpha) * delta, -limit, limit);
+    policy_.set(x, a, std::clamp(policy_.value(x, a) + static_cast<float>(params_.alpha) * delta,
+                                 -limit, limit));
 }
 
 void DynaAgent::plan(Random& rng, int steps) {
@@ -66,9 +66,11 @@ void DynaAgent::plan(Random& rng, int steps) {
     const auto& next = *neighbours_;
     const int target = targetIndex();
     for (int k = 0; k < steps; ++k) {
-        const int x = known[rng.below(n)];
+        // One 64-bit draw: the high half picks the state, the low half the action (eq. (1)).
+        const std::uint64_t bits = rng.bits();
+        const int x = known[((bits >> 32) * n) >> 32];
         if (x == target) continue; // the target is terminal: nothing to learn from it
-        const Action a = policy_.choose(x, rng);
+        const Action a = policy_.choose(x, static_cast<float>(bits & 0xFFFFFFFFu) * 0x1.0p-32f);
         int y = next[x][coopdyna::index(a)];
         if (y < 0 || model_.knownObstacle(y)) y = x; // the model predicts: blocked, stay
         update(x, a, y, target);

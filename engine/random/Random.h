@@ -27,6 +27,9 @@ public:
         return static_cast<std::uint32_t>(((engine_() >> 32) * static_cast<std::uint64_t>(n)) >> 32);
     }
 
+    // 64 raw random bits, for callers that split one draw into two (the planner's inner loop).
+    std::uint64_t bits() { return engine_(); }
+
     bool chance(double p) { return uniform() < p; }
 
     // Standard normal deviate (Box-Muller), written out so the sequence is the same everywhere.

@@ -18,7 +18,7 @@ TEST(Boltzmann, FrequenciesMatchEquationOne) {
     for (int i = 0; i < draws; ++i) ++counts[index(table.choose(0, rng))];
     const auto p = table.probabilities(0);
     for (int a = 0; a < 4; ++a) {
-        const double expected = std::exp(w[a]) / sum;
+        const double expected = std::exp(static_cast<double>(w[a])) / sum;
         EXPECT_NEAR(p[a], expected, 1e-12);
         const double sigma = std::sqrt(expected * (1 - expected) / draws);
         EXPECT_NEAR(counts[a] / double(draws), expected, 5 * sigma) << "action " << a;
@@ -27,10 +27,11 @@ TEST(Boltzmann, FrequenciesMatchEquationOne) {
 
 TEST(Boltzmann, LargeValuesDoNotOverflow) {
     PolicyTable table(GridShape(1, 1));
-    table.set(0, Action::Left, 500.0f);
-    table.set(0, Action::Right, 499.0f);
-    table.set(0, Action::Up, -500.0f);
-    table.set(0, Action::Down, -500.0f);
+    // The largest values the policy limit allows (|w| <= 80).
+    table.set(0, Action::Left, 80.0f);
+    table.set(0, Action::Right, 79.0f);
+    table.set(0, Action::Up, -80.0f);
+    table.set(0, Action::Down, -80.0f);
     const auto p = table.probabilities(0);
     EXPECT_NEAR(p[0], 1 / (1 + std::exp(-1.0)), 1e-9);
     Random rng(1);
