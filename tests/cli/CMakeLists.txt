@@ -1,0 +1,8 @@
+# Tests of coopdyna-cli's experiment command as a user runs it: a real process, real files.
+add_executable(cli_experiment_tests ExperimentCommandTest.cpp)
+target_link_libraries(cli_experiment_tests PRIVATE Qt6::Core GTest::gtest_main)
+target_compile_definitions(cli_experiment_tests PRIVATE
+  COOPDYNA_CLI="$<TARGET_FILE:coopdyna-cli>"
+  COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
+add_dependencies(cli_experiment_tests coopdyna-cli)
+gtest_discover_tests(cli_experiment_tests DISCOVERY_TIMEOUT 60)
