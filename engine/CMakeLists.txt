@@ -3,6 +3,7 @@ add_library(coopdyna_engine STATIC
   grid/GridTypes.cpp
   grid/Maze.cpp
   grid/MazeFormat.cpp
+  grid/MazeGenerator.cpp
   learning/WorldModel.cpp
   learning/SymmetricTransform.cpp
   learning/DynaAgent.cpp

@@ -1,6 +1,7 @@
 // coopdyna-cli: the headless front end (experiments and, as they land, the rig's tools).
 #include "cli/CliSupport.h"
 #include "cli/ExperimentCommand.h"
+#include "cli/MazeCommand.h"
 
 #include <QCoreApplication>
 
@@ -15,6 +16,7 @@ using Command = std::function<int(const QStringList&)>;
 const std::map<QString, std::pair<Command, const char*>>& commands() {
     static const std::map<QString, std::pair<Command, const char*>> table{
         {"experiment", {coopdyna::cli::runExperimentCommand, "run Dyna-PI experiments in the grid world"}},
+        {"maze", {coopdyna::cli::runMazeCommand, "maze generate: write a seeded maze"}},
     };
     return table;
 }

@@ -7,6 +7,7 @@ add_executable(engine_tests
   SymmetricTransformTest.cpp
   GridExecutorTest.cpp
   TrapTest.cpp
+  MazeGeneratorTest.cpp
 )
 target_link_libraries(engine_tests PRIVATE coopdyna_engine GTest::gtest_main)
 target_compile_definitions(engine_tests PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
