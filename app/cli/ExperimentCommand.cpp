@@ -51,6 +51,9 @@ int runExperimentCommand(const QStringList& args) {
         {"maze", "The .maze file.", "FILE"},
         {"mode", "dyna, symmetric or cooperative (default cooperative).", "MODE",
          modeName(d.mode)},
+        {"planner", "dyna-pi (the paper), dyna-q (Sutton & Barto 8.1) or prioritized (default dyna-pi).",
+         "PLANNER", "dyna-pi"},
+        {"epsilon", "dyna-q: exploration rate (default 0.1).", "E", "0.1"},
         {"robots", "Number of robots (cooperative mode; default 2).", "N", "2"},
         {"trials", "Trials per robot (default 5).", "T", "5"},
         {"planning-steps", "Hypothetical steps K per real step (default 100).", "K", "100"},
@@ -87,10 +90,22 @@ int runExperimentCommand(const QStringList& args) {
     if (config.mode != ExperimentMode::Cooperative && !p.isSet("robots")) config.robots = 1;
     config.trials = static_cast<int>(integerOption(p, "trials", 1, 1000000));
     config.params.planningSteps = static_cast<int>(integerOption(p, "planning-steps", 0, 1000000));
+    const auto planner = plannerFromName(p.value("planner").toStdString());
+    if (!planner)
+        throw BadInput("--planner: '" + p.value("planner").toStdString() +
+                       "' is not dyna-pi, dyna-q or prioritized");
+    config.params.planner = *planner;
+    config.params.epsilon = doubleOption(p, "epsilon");
     config.params.alpha = doubleOption(p, "alpha");
     config.params.beta = doubleOption(p, "beta");
     config.params.gamma = doubleOption(p, "gamma");
     config.params.stepCost = doubleOption(p, "step-cost");
+    if (*planner == PlannerKind::DynaQ) {
+        // The textbook's settings unless given: alpha 0.1, gamma 0.95, reward only at the goal.
+        if (!p.isSet("alpha")) config.params.alpha = 0.1;
+        if (!p.isSet("gamma")) config.params.gamma = 0.95;
+        if (!p.isSet("step-cost")) config.params.stepCost = 0.0;
+    }
     config.params.policyLimit = doubleOption(p, "policy-limit");
     config.params.revisitScale = doubleOption(p, "revisit-scale");
     config.runs = static_cast<int>(integerOption(p, "runs", 1, 1000000));
@@ -155,8 +170,9 @@ int runExperimentCommand(const QStringList& args) {
     }
     progress.update(1.0);
 
-    std::printf("maze %s (%dx%d), mode %s, %d robot%s, %d trials, %d run%s, seed %llu\n",
+    std::printf("maze %s (%dx%d), mode %s, planner %s, %d robot%s, %d trials, %d run%s, seed %llu\n",
                 qPrintable(p.value("maze")), maze.rows(), maze.cols(), modeName(config.mode),
+                plannerName(config.params.planner),
                 config.robots, config.robots == 1 ? "" : "s", config.trials, config.runs,
                 config.runs == 1 ? "" : "s", static_cast<unsigned long long>(config.seed));
     std::printf("shortest path:");

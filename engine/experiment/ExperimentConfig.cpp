@@ -52,6 +52,8 @@ std::optional<std::string> validate(const ExperimentConfig& c) {
         return "policy limit must be in (0, 80]";
     if (!finite(c.params.revisitScale) || c.params.revisitScale < 0)
         return "revisit scale must be 0 (off) or positive";
+    if (!finite(c.params.epsilon) || c.params.epsilon < 0 || c.params.epsilon > 1)
+        return "epsilon must be in [0, 1]";
     if (!finite(c.loss) || c.loss < 0 || c.loss > 1) return "loss must be a probability in [0, 1]";
     if (!finite(c.noise) || c.noise < 0) return "noise must be a non-negative standard deviation";
     if (c.maxSteps < 1) return "max steps must be at least 1";

@@ -4,6 +4,21 @@
 
 namespace coopdyna {
 
+const char* plannerName(PlannerKind kind) {
+    switch (kind) {
+    case PlannerKind::DynaPi: return "dyna-pi";
+    case PlannerKind::DynaQ: return "dyna-q";
+    case PlannerKind::Prioritized: return "prioritized";
+    }
+    return "?";
+}
+
+std::optional<PlannerKind> plannerFromName(const std::string& name) {
+    for (auto k : {PlannerKind::DynaPi, PlannerKind::DynaQ, PlannerKind::Prioritized})
+        if (name == plannerName(k)) return k;
+    return std::nullopt;
+}
+
 namespace {
 
 // Dense neighbour indices (-1 outside the grid), shared by every agent on grids of one shape.
@@ -23,7 +38,22 @@ DynaAgent::DynaAgent(GridShape shape, Cell home, DynaParameters params, bool sym
     : shape_(shape), params_(params), symmetric_(symmetric), neighbours_(neighbourTable(shape)),
       model_(shape, home), policy_(shape),
       values_{std::vector<float>(shape.cellCount(), 0.0f), std::vector<float>(shape.cellCount(), 0.0f)},
-      position_(home), decisionLeg_(shape.cellCount(), 0), decisionCount_(shape.cellCount(), 0) {}
+      position_(home), decisionLeg_(shape.cellCount(), 0), decisionCount_(shape.cellCount(), 0) {
+    if (params_.planner == PlannerKind::Prioritized) sweep_ = SweepQueue(shape.cellCount());
+}
+
+Action DynaAgent::chooseAction(Random& rng) const {
+    const int x = index(position_);
+    if (params_.planner != PlannerKind::DynaQ) return policy_.choose(x, rng, decisionTemperature());
+    if (rng.uniform() < params_.epsilon) return kAllActions[rng.below(kActionCount)];
+    const auto& q = policy_.row(x);
+    const float best = *std::max_element(q.begin(), q.end());
+    std::array<Action, kActionCount> ties{};
+    int count = 0;
+    for (Action a : kAllActions)
+        if (q[coopdyna::index(a)] == best) ties[count++] = a;
+    return ties[rng.below(static_cast<std::uint32_t>(count))];
+}
 
 int DynaAgent::decisionsHere(Cell c) const {
     const int i = index(c);
@@ -47,20 +77,52 @@ int DynaAgent::targetIndex() const {
 
 // One TD update for the transition (x, a) -> y: delta = r + gamma V(y) - V(x); V(x) += beta delta;
 // w[x][a] += alpha delta. Entering the target gives r = 1 and its value counts as 0; every other step
-// costs the step cost.
-void DynaAgent::update(int x, Action a, int y, int target) {
-    std::vector<float>& v = values_[static_cast<int>(leg_)];
+// costs the step cost. Dyna-Q instead: Q(x,a) += alpha (r + gamma max_b Q(y,b) - Q(x,a)).
+float DynaAgent::update(int x, Action a, int y, int target) {
     const bool reached = y == target;
     const float reward = reached ? 1.0f : -static_cast<float>(params_.stepCost);
-    const float next = reached ? 0.0f : v[y];
-    const float delta = reward + static_cast<float>(params_.gamma) * next - v[x];
-    v[x] += static_cast<float>(params_.beta) * delta;
+    const float gamma = static_cast<float>(params_.gamma);
+    const float alpha = static_cast<float>(params_.alpha);
     const float limit = static_cast<float>(params_.policyLimit);
-    policy_.set(x, a, std::clamp(policy_.value(x, a) + static_cast<float>(params_.alpha) * delta,
-                                 -limit, limit));
+    if (params_.planner == PlannerKind::DynaQ) {
+        const auto& qy = policy_.row(y);
+        const float next = reached ? 0.0f : *std::max_element(qy.begin(), qy.end());
+        const float delta = reward + gamma * next - policy_.value(x, a);
+        policy_.set(x, a, std::clamp(policy_.value(x, a) + alpha * delta, -limit, limit));
+        return delta;
+    }
+    std::vector<float>& v = values_[static_cast<int>(leg_)];
+    const float next = reached ? 0.0f : v[y];
+    const float delta = reward + gamma * next - v[x];
+    v[x] += static_cast<float>(params_.beta) * delta;
+    policy_.set(x, a, std::clamp(policy_.value(x, a) + alpha * delta, -limit, limit));
+    return delta;
+}
+
+// The map's prediction for (x, a): blocked by a known obstacle or the edge means staying.
+int DynaAgent::predict(int x, Action a) const {
+    const int y = (*neighbours_)[x][coopdyna::index(a)];
+    return (y < 0 || model_.knownObstacle(y)) ? x : y;
+}
+
+// The TD error an update of (x, a) would have now (Dyna-PI's delta).
+float DynaAgent::tdError(int x, Action a, int target) const {
+    const std::vector<float>& v = values_[static_cast<int>(leg_)];
+    const int y = predict(x, a);
+    const bool reached = y == target;
+    const float reward = reached ? 1.0f : -static_cast<float>(params_.stepCost);
+    return reward + static_cast<float>(params_.gamma) * (reached ? 0.0f : v[y]) - v[x];
 }
 
 void DynaAgent::plan(Random& rng, int steps) {
+    switch (params_.planner) {
+    case PlannerKind::DynaPi: planUniform(rng, steps); break;
+    case PlannerKind::DynaQ: planQ(rng, steps); break;
+    case PlannerKind::Prioritized: planPrioritized(rng, steps); break;
+    }
+}
+
+void DynaAgent::planUniform(Random& rng, int steps) {
     const std::vector<int>& known = model_.knownFree();
     const auto n = static_cast<std::uint32_t>(known.size());
     const auto& next = *neighbours_;
@@ -75,6 +137,52 @@ void DynaAgent::plan(Random& rng, int steps) {
         if (y < 0 || model_.knownObstacle(y)) y = x; // the model predicts: blocked, stay
         update(x, a, y, target);
     }
+}
+
+// Dyna-Q's planning (Sutton & Barto, Example 8.1): a known state and any action, the map's
+// prediction, one Q-learning update.
+void DynaAgent::planQ(Random& rng, int steps) {
+    const std::vector<int>& known = model_.knownFree();
+    const auto n = static_cast<std::uint32_t>(known.size());
+    const int target = targetIndex();
+    for (int k = 0; k < steps; ++k) {
+        const std::uint64_t bits = rng.bits();
+        const int x = known[((bits >> 32) * n) >> 32];
+        if (x == target) continue;
+        const Action a = kAllActions[bits & 3u];
+        update(x, a, predict(x, a), target);
+    }
+}
+
+// Queues the states whose TD error the last change of V(x) has moved: every m from which the map
+// says an action leads into x, with the expected size of its next update, p{into|m} |delta|.
+void DynaAgent::queuePredecessors(int x, int target) {
+    const float threshold = static_cast<float>(params_.priorityThreshold);
+    for (Action b : kAllActions) {
+        const int m = (*neighbours_)[x][coopdyna::index(b)];
+        if (m < 0 || m == target || model_.knowledge(m) != CellKnowledge::Free) continue;
+        const Action into = opposite(b);
+        const auto pi = policy_.probabilities(m);
+        const float p = static_cast<float>(pi[coopdyna::index(into)]) * std::abs(tdError(m, into, target));
+        if (p > threshold) sweep_.push(m, p);
+    }
+}
+
+// Prioritized sweeping applied to Dyna-PI: the K hypothetical steps start from the states whose
+// evaluation is most out of date (the action still comes from eq. (1), so V stays the policy's
+// evaluation); what the queue does not use goes to uniform Dyna-PI steps, so the budget is K.
+void DynaAgent::planPrioritized(Random& rng, int steps) {
+    const int target = targetIndex();
+    int k = 0;
+    for (; k < steps; ++k) {
+        int x = 0;
+        if (!sweep_.pop(x)) break;
+        if (x == target) continue;
+        const Action a = policy_.choose(x, rng);
+        update(x, a, predict(x, a), target);
+        queuePredecessors(x, target);
+    }
+    if (k < steps) planUniform(rng, steps - k);
 }
 
 RealStepReport DynaAgent::realStep(Action action, StepOutcome outcome, bool enteredGoal, bool learn,
@@ -100,6 +208,10 @@ RealStepReport DynaAgent::realStep(Action action, StepOutcome outcome, bool ente
     const int target = targetIndex();
     if (learn && outcome != StepOutcome::Stayed) {
         update(x, action, y, target);
+        if (params_.planner == PlannerKind::Prioritized) {
+            queuePredecessors(x, target);
+            if (x != target) sweep_.push(x, std::abs(tdError(x, action, target)));
+        }
         report.shared = SharedPolicyValue{{shape_.cellAt(x), action}, policy_.value(x, action)};
         // Only goal-directed values mean the same to every robot: a back-leg value travels as the
         // entry the transformation pairs it with (docs/learning-rules.md, "orientation").
@@ -123,6 +235,7 @@ RealStepReport DynaAgent::realStep(Action action, StepOutcome outcome, bool ente
 // Section 2.2: transform the policy, move the reward to the other end, switch evaluations.
 void DynaAgent::turnRound() {
     transformPolicy(policy_, model_);
+    sweep_.clear(); // its priorities belonged to the other evaluation
     leg_ = leg_ == Leg::Forward ? Leg::Back : Leg::Forward;
     if (leg_ == Leg::Forward) {
         for (const SharedPolicyValue& v : pending_) average(v);

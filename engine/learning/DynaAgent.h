@@ -5,6 +5,7 @@
 #include "grid/GridTypes.h"
 #include "learning/DynaParameters.h"
 #include "learning/PolicyTable.h"
+#include "learning/PriorityQueue.h"
 #include "learning/SymmetricTransform.h"
 #include "learning/WorldModel.h"
 #include "random/Random.h"
@@ -57,9 +58,8 @@ public:
 
     // A draw from eq. (1) at the current position (at a raised temperature where the robot keeps
     // coming back to this cell in the current leg: the revisit rule).
-    Action chooseAction(Random& rng) const {
-        return policy_.choose(index(position_), rng, decisionTemperature());
-    }
+    // Dyna-Q: epsilon-greedy over Q (ties at random).
+    Action chooseAction(Random& rng) const;
     float decisionTemperature() const;
     // Real decisions taken at `c` so far in the current leg.
     int decisionsHere(Cell c) const;
@@ -93,7 +93,13 @@ public:
 private:
     int index(Cell c) const { return shape_.indexOf(c); }
     int targetIndex() const;
-    void update(int x, Action a, int y, int target);
+    float update(int x, Action a, int y, int target); // returns the TD error
+    int predict(int x, Action a) const;
+    float tdError(int x, Action a, int target) const;
+    void queuePredecessors(int x, int target);
+    void planUniform(Random& rng, int steps);
+    void planQ(Random& rng, int steps);
+    void planPrioritized(Random& rng, int steps);
     void turnRound();
     void average(const SharedPolicyValue& value);
 
@@ -107,6 +113,7 @@ private:
     Cell position_;
     Leg leg_ = Leg::Forward;
     std::vector<SharedPolicyValue> pending_;
+    SweepQueue sweep_; // prioritized planner only
     std::vector<std::uint32_t> decisionLeg_;   // which leg the count below belongs to
     std::vector<std::uint16_t> decisionCount_; // real decisions per cell in that leg
     std::uint32_t legSerial_ = 1;

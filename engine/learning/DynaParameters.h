@@ -1,9 +1,25 @@
 // The learning parameters of one robot's Dyna-PI agent (paper, section 4, and the README).
 #pragma once
 
+#include <optional>
+#include <string>
+
 namespace coopdyna {
 
+// How a robot learns and spends its K hypothetical steps (docs/planners.md).
+enum class PlannerKind {
+    DynaPi,      // the paper: policy w and evaluation V (TD), Boltzmann choice, uniform planning
+    DynaQ,       // Sutton & Barto, Example 8.1: Q-learning, epsilon-greedy, uniform planning
+    Prioritized, // Dyna-PI with prioritized sweeping (Moore & Atkeson 1993) for the K updates
+};
+
+const char* plannerName(PlannerKind kind);
+std::optional<PlannerKind> plannerFromName(const std::string& name);
+
 struct DynaParameters {
+    PlannerKind planner = PlannerKind::DynaPi;
+    double epsilon = 0.1;              // dyna-q: exploration rate
+    double priorityThreshold = 1e-4;   // prioritized: smallest |TD error| worth queueing
     double alpha = 4.0;       // policy step size: w[x][a] += alpha * delta
     double beta = 0.1;        // evaluation step size: V(x) += beta * delta
     double gamma = 0.9;       // discount
