@@ -3,6 +3,8 @@ add_library(coopdyna_cli_commands STATIC
   cli/CliSupport.cpp
   cli/ExperimentCommand.cpp
   cli/MazeCommand.cpp
+  cli/SweepPlan.cpp
+  cli/SweepCommand.cpp
 )
 target_include_directories(coopdyna_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_cli_commands PUBLIC coopdyna_devices Qt6::Core)

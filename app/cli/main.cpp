@@ -2,6 +2,7 @@
 #include "cli/CliSupport.h"
 #include "cli/ExperimentCommand.h"
 #include "cli/MazeCommand.h"
+#include "cli/SweepCommand.h"
 
 #include <QCoreApplication>
 
@@ -17,6 +18,7 @@ const std::map<QString, std::pair<Command, const char*>>& commands() {
     static const std::map<QString, std::pair<Command, const char*>> table{
         {"experiment", {coopdyna::cli::runExperimentCommand, "run Dyna-PI experiments in the grid world"}},
         {"maze", {coopdyna::cli::runMazeCommand, "maze generate: write a seeded maze"}},
+        {"sweep", {coopdyna::cli::runSweepCommand, "run a parameter sweep on all cores into one CSV"}},
     };
     return table;
 }

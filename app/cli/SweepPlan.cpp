@@ -1,0 +1,226 @@
+#include "cli/SweepPlan.h"
+
+#include "cli/CliSupport.h"
+#include "files/MazeFile.h"
+#include "files/TextFileReader.h"
+#include "grid/MazeGenerator.h"
+
+#include <QCryptographicHash>
+#include <QFileInfo>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+
+#include <functional>
+
+namespace coopdyna::cli {
+
+namespace {
+
+[[noreturn]] void fail(const QString& file, const std::string& what) {
+    throw BadInput(file.toStdString() + ": " + what);
+}
+
+// A value or a list of values, as a list.
+QJsonArray listOf(const QJsonValue& v) {
+    if (v.isArray()) return v.toArray();
+    QJsonArray a;
+    a.append(v);
+    return a;
+}
+
+std::vector<double> numbers(const QString& file, const QJsonObject& o, const QString& key,
+                            std::vector<double> fallback) {
+    if (!o.contains(key)) return fallback;
+    std::vector<double> out;
+    const QJsonArray a = listOf(o.value(key));
+    for (int i = 0; i < a.size(); ++i) {
+        if (!a[i].isDouble())
+            fail(file, key.toStdString() + "[" + std::to_string(i) + "]: not a number");
+        out.push_back(a[i].toDouble());
+    }
+    if (out.empty()) fail(file, key.toStdString() + ": empty list");
+    return out;
+}
+
+std::vector<std::string> strings(const QString& file, const QJsonObject& o, const QString& key,
+                                 std::vector<std::string> fallback) {
+    if (!o.contains(key)) return fallback;
+    std::vector<std::string> out;
+    const QJsonArray a = listOf(o.value(key));
+    for (int i = 0; i < a.size(); ++i) {
+        if (!a[i].isString())
+            fail(file, key.toStdString() + "[" + std::to_string(i) + "]: not a string");
+        out.push_back(a[i].toString().toStdString());
+    }
+    if (out.empty()) fail(file, key.toStdString() + ": empty list");
+    return out;
+}
+
+int wholeNumber(const QString& file, const std::string& what, double v, int min, int max) {
+    if (v != static_cast<int>(v) || v < min || v > max)
+        fail(file, what + ": must be a whole number in " + std::to_string(min) + ".." + std::to_string(max));
+    return static_cast<int>(v);
+}
+
+// 1-based line and column of a byte offset, for JSON syntax errors.
+std::string location(const QByteArray& text, int offset) {
+    int line = 1, column = 1;
+    for (int i = 0; i < offset && i < text.size(); ++i) {
+        if (text[i] == '\n') {
+            ++line;
+            column = 1;
+        } else {
+            ++column;
+        }
+    }
+    return std::to_string(line) + ":" + std::to_string(column);
+}
+
+} // namespace
+
+SweepPlan loadSweepPlan(const QString& path) {
+    const TextFile file = readTextFile(path);
+    if (!file.error.empty()) throw BadInput(file.error);
+    const QByteArray bytes = QByteArray::fromStdString(file.text);
+    QJsonParseError error{};
+    const QJsonDocument doc = QJsonDocument::fromJson(bytes, &error);
+    if (error.error != QJsonParseError::NoError)
+        throw BadInput(path.toStdString() + ":" + location(bytes, error.offset) + ": " +
+                       error.errorString().toStdString());
+    if (!doc.isObject()) fail(path, "the top level must be a JSON object");
+    const QJsonObject o = doc.object();
+    static const QStringList known{"mazes", "modes", "robots", "planners", "trials", "runs", "seed",
+                                   "planning-steps", "alpha", "beta", "gamma", "step-cost", "loss",
+                                   "noise", "deadlock", "max-steps"};
+    for (const QString& key : o.keys())
+        if (!known.contains(key)) fail(path, "unknown key '" + key.toStdString() + "'");
+
+    SweepPlan plan;
+    const QString base = QFileInfo(path).absolutePath();
+    if (!o.contains("mazes")) fail(path, "'mazes' is required");
+    const QJsonArray mazes = listOf(o.value("mazes"));
+    for (int i = 0; i < mazes.size(); ++i) {
+        const std::string where = "mazes[" + std::to_string(i) + "]";
+        if (mazes[i].isString()) {
+            QString file = mazes[i].toString();
+            if (QFileInfo(file).isRelative() && !QFileInfo::exists(file)) file = base + "/" + file;
+            const MazeLoad load = loadMazeFile(file);
+            if (!load.maze) fail(path, where + ": " + load.error);
+            plan.mazes.push_back({mazes[i].toString().toStdString(), *load.maze});
+        } else if (mazes[i].isObject()) {
+            const QJsonObject g = mazes[i].toObject();
+            MazeGeneratorSettings s;
+            const auto kind = mazeKindFromName(g.value("kind").toString("random").toStdString());
+            if (!kind) fail(path, where + ".kind: not random, perfect or rooms");
+            s.kind = *kind;
+            s.rows = wholeNumber(path, where + ".rows", g.value("rows").toDouble(-1), 2, kMaxMazeSide);
+            s.cols = wholeNumber(path, where + ".cols", g.value("cols").toDouble(s.rows), 2, kMaxMazeSide);
+            s.density = g.value("density").toDouble(0.25);
+            s.seed = static_cast<std::uint64_t>(wholeNumber(path, where + ".seed", g.value("seed").toDouble(1), 0, 1 << 30));
+            s.robots = 16;
+            if (auto problem = validate(s)) fail(path, where + ": " + *problem);
+            try {
+                Maze m = generateMaze(s);
+                plan.mazes.push_back({m.name(), std::move(m)});
+            } catch (const std::invalid_argument& e) {
+                fail(path, where + ": " + e.what());
+            }
+        } else {
+            fail(path, where + ": a .maze path or a generator object");
+        }
+    }
+    if (plan.mazes.empty()) fail(path, "'mazes' is empty");
+
+    const auto modes = strings(path, o, "modes", {"cooperative"});
+    const auto robots = numbers(path, o, "robots", {2});
+    const auto planners = strings(path, o, "planners", {"dyna-pi"});
+    const auto rules = strings(path, o, "deadlock", {"yield"});
+    const auto ks = numbers(path, o, "planning-steps", {100});
+    const auto alphas = numbers(path, o, "alpha", {4});
+    const auto betas = numbers(path, o, "beta", {0.1});
+    const auto gammas = numbers(path, o, "gamma", {0.9});
+    const auto costs = numbers(path, o, "step-cost", {0.01});
+    const auto losses = numbers(path, o, "loss", {0});
+    const auto noises = numbers(path, o, "noise", {0});
+    const int trials = wholeNumber(path, "trials", o.value("trials").toDouble(5), 1, 100000);
+    const int runs = wholeNumber(path, "runs", o.value("runs").toDouble(1), 1, 100000);
+    const int seed = wholeNumber(path, "seed", o.value("seed").toDouble(1), 0, 1 << 30);
+    const int maxSteps = wholeNumber(path, "max-steps", o.value("max-steps").toDouble(100000), 1, 1000000000);
+
+    QCryptographicHash hash(QCryptographicHash::Sha256);
+    for (int m = 0; m < static_cast<int>(plan.mazes.size()); ++m)
+        for (const auto& modeText : modes)
+            for (double r : robots)
+                for (const auto& plannerText : planners)
+                    for (const auto& ruleText : rules)
+                        for (double k : ks)
+                            for (double a : alphas)
+                                for (double b : betas)
+                                    for (double g : gammas)
+                                        for (double c : costs)
+                                            for (double l : losses)
+                                                for (double n : noises) {
+                    ExperimentConfig cfg;
+                    const auto mode = modeFromName(modeText);
+                    if (!mode) fail(path, "modes: '" + modeText + "' is not dyna, symmetric or cooperative");
+                    const auto planner = plannerFromName(plannerText);
+                    if (!planner) fail(path, "planners: '" + plannerText + "' is not dyna-pi, dyna-q or prioritized");
+                    const auto rule = deadlockRuleFromName(ruleText);
+                    if (!rule) fail(path, "deadlock: '" + ruleText + "' is not yield or random");
+                    cfg.mode = *mode;
+                    cfg.robots = wholeNumber(path, "robots", r, 1, kMaxRobots);
+                    // One robot is what the single-robot modes mean; skip their team sizes.
+                    if (cfg.mode != ExperimentMode::Cooperative && cfg.robots != 1) continue;
+                    cfg.params.planner = *planner;
+                    cfg.deadlock = *rule;
+                    cfg.params.planningSteps = wholeNumber(path, "planning-steps", k, 0, 1000000);
+                    cfg.params.alpha = a;
+                    cfg.params.beta = b;
+                    cfg.params.gamma = g;
+                    cfg.params.stepCost = c;
+                    cfg.loss = l;
+                    cfg.noise = n;
+                    cfg.trials = trials;
+                    cfg.seed = static_cast<std::uint64_t>(seed);
+                    cfg.maxSteps = maxSteps;
+                    if (auto problem = validate(cfg)) fail(path, *problem);
+                    if (static_cast<int>(robotHomes(plan.mazes[m].maze, cfg.robots).size()) != cfg.robots)
+                        fail(path, plan.mazes[m].label + ": no room for " + std::to_string(cfg.robots) + " robots");
+                    for (int run = 1; run <= runs; ++run) {
+                        SweepJob job{static_cast<int>(plan.jobs.size()), m, cfg, run};
+                        plan.jobs.push_back(job);
+                        hash.addData(QByteArray::fromStdString(sweepRowPrefix(plan, job)));
+                    }
+                }
+    if (plan.jobs.empty()) fail(path, "the sweep has no valid combination");
+    plan.fingerprint = hash.result().toHex();
+    return plan;
+}
+
+std::string sweepCsvHeader() {
+    return "job,maze,rows,cols,mode,planner,robots,trials,planning_steps,alpha,beta,gamma,step_cost,"
+           "loss,noise,deadlock,seed,run,robot,trial,leg,steps,deadlocks";
+}
+
+std::string sweepRowPrefix(const SweepPlan& plan, const SweepJob& job) {
+    const Maze& maze = plan.mazes[job.mazeIndex].maze;
+    const ExperimentConfig& c = job.config;
+    auto num = [](double v) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%g", v);
+        return std::string(buf);
+    };
+    std::string label = plan.mazes[job.mazeIndex].label;
+    for (char& ch : label)
+        if (ch == ',' || ch == '"') ch = ' ';
+    return std::to_string(job.id) + "," + label + "," + std::to_string(maze.rows()) + "," +
+           std::to_string(maze.cols()) + "," + modeName(c.mode) + "," + plannerName(c.params.planner) +
+           "," + std::to_string(c.robots) + "," + std::to_string(c.trials) + "," +
+           std::to_string(c.params.planningSteps) + "," + num(c.params.alpha) + "," +
+           num(c.params.beta) + "," + num(c.params.gamma) + "," + num(c.params.stepCost) + "," +
+           num(c.loss) + "," + num(c.noise) + "," + deadlockRuleName(c.deadlock) + "," +
+           std::to_string(c.seed) + "," + std::to_string(job.run);
+}
+
+} // namespace coopdyna::cli
