@@ -14,6 +14,8 @@ struct TrialSummary {
     int runs = 0;             // how many runs completed at least one leg of this trial
 };
 
+// Memory stays bounded by robots x trials however many runs are added: each run's legs are folded
+// into running sums once a leg of another run arrives (runs are added one after the other).
 class TrialStatistics {
 public:
     void add(const LegRecord& leg);
@@ -28,8 +30,17 @@ private:
         int legs = 0;
         long deadlocks = 0;
     };
-    // (robot, trial) -> run -> legs of that trial
-    std::map<std::pair<int, int>, std::map<int, TrialOfRun>> trials_;
+    struct Sums {
+        double steps = 0;
+        double deadlocks = 0;
+        int runs = 0;
+    };
+    using Key = std::pair<int, int>; // (robot, trial)
+    static void fold(std::map<Key, Sums>& sums, const std::map<Key, TrialOfRun>& run);
+
+    std::map<Key, Sums> folded_;
+    std::map<Key, TrialOfRun> current_;
+    int currentRun_ = 0;
 };
 
 } // namespace coopdyna

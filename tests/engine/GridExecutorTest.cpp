@@ -110,3 +110,22 @@ TEST(GridExecutor, TwoRobotsNeverShareACellOrSwap) {
         }
     }
 }
+
+TEST(TrialStatistics, MeanOfLegsPerTrialThenMeanOverRuns) {
+    TrialStatistics s;
+    s.add({1, 1, 1, Leg::Forward, 100, 2, false});
+    s.add({1, 1, 1, Leg::Back, 50, 1, false});
+    s.add({1, 1, 2, Leg::Forward, 20, 0, false});
+    s.add({2, 1, 1, Leg::Forward, 300, 0, false});
+    s.add({2, 1, 1, Leg::Back, 100, 4, false});
+    const TrialSummary t1 = s.summary(1, 1);
+    EXPECT_EQ(t1.runs, 2);
+    EXPECT_DOUBLE_EQ(t1.meanSteps, (75.0 + 200.0) / 2);
+    EXPECT_DOUBLE_EQ(t1.meanDeadlocks, (3.0 + 4.0) / 2);
+    const TrialSummary t2 = s.summary(1, 2);
+    EXPECT_EQ(t2.runs, 1);
+    EXPECT_DOUBLE_EQ(t2.meanSteps, 20.0);
+    EXPECT_EQ(s.summary(2, 1).runs, 0);
+    EXPECT_EQ(s.trials(), 2);
+    EXPECT_EQ(s.robots(), 1);
+}
