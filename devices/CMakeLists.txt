@@ -5,3 +5,16 @@ add_library(coopdyna_devices STATIC
 )
 target_include_directories(coopdyna_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_devices PUBLIC coopdyna_engine Qt6::Core)
+
+# Vision: calibration (eq. 2), capture, the simulated camera and colour-marker tracking.
+add_library(coopdyna_vision STATIC
+  vision/HomographyCalibration.cpp
+  vision/CalibrationPointsFormat.cpp
+  vision/CalibrationFile.cpp
+  vision/RobotMarkerConfig.cpp
+  vision/SimulatedCamera.cpp
+  vision/MarkerTracker.cpp
+)
+target_include_directories(coopdyna_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(coopdyna_vision PUBLIC coopdyna_devices coopdyna_engine Qt6::Core
+  opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d)

@@ -1,0 +1,163 @@
+#include "vision/RobotMarkerConfig.h"
+
+#include "files/TextFileReader.h"
+
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+namespace coopdyna {
+
+namespace {
+
+class JsonProblem : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+double positive(const QJsonObject& o, const char* key, const std::string& where) {
+    const QJsonValue v = o[key];
+    if (!v.isDouble()) throw JsonProblem(where + "." + key + " must be a number (metres)");
+    const double d = v.toDouble();
+    if (!std::isfinite(d) || d <= 0 || d > 10) throw JsonProblem(where + "." + key + " must be in (0, 10] metres");
+    return d;
+}
+
+Rgb rgb(const QJsonValue& v, const std::string& where) {
+    if (!v.isArray() || v.toArray().size() != 3) throw JsonProblem(where + " must be [r, g, b]");
+    Rgb out{};
+    for (int i = 0; i < 3; ++i) {
+        const QJsonValue c = v.toArray()[i];
+        const double d = c.toDouble(-1);
+        if (!c.isDouble() || d < 0 || d > 255 || d != std::floor(d))
+            throw JsonProblem(where + "[" + std::to_string(i) + "] must be a whole number 0..255");
+        out[i] = static_cast<int>(d);
+    }
+    return out;
+}
+
+std::string rgbText(const Rgb& c) {
+    return "[" + std::to_string(c[0]) + ", " + std::to_string(c[1]) + ", " + std::to_string(c[2]) + "]";
+}
+
+void validate(const RobotMarkerConfig& config) {
+    const MarkerGeometry& m = config.marker;
+    if (m.frontOffset + m.frontDiameter / 2 >= m.bodyDiameter / 2)
+        throw JsonProblem("marker: the front dot (offset + diameter/2) must lie inside the body disc");
+    if (config.robots.empty()) throw JsonProblem("robots: at least one robot is needed");
+    std::set<int> ids;
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < config.robots.size(); ++i) {
+        const RobotMarker& r = config.robots[i];
+        const std::string where = "robots[" + std::to_string(i) + "]";
+        if (!ids.insert(r.id).second) throw JsonProblem(where + ": duplicate id " + std::to_string(r.id));
+        if (!names.insert(r.name).second) throw JsonProblem(where + ": duplicate name '" + r.name + "'");
+        for (const auto& [colour, label] : {std::pair{r.bodyRgb, "body_rgb"}, std::pair{r.frontRgb, "front_rgb"}}) {
+            const Hsv hsv = rgbToHsv(colour);
+            if (hsv.saturation < kMinMarkerSaturation || hsv.value < 0.45)
+                throw JsonProblem(where + "." + label + " " + rgbText(colour) +
+                                  " is too grey or dark to segment by colour");
+        }
+    }
+}
+
+} // namespace
+
+Hsv rgbToHsv(const Rgb& c) {
+    const double r = c[0] / 255.0, g = c[1] / 255.0, b = c[2] / 255.0;
+    const double mx = std::max({r, g, b}), mn = std::min({r, g, b}), d = mx - mn;
+    Hsv out;
+    out.value = mx;
+    out.saturation = mx > 0 ? d / mx : 0;
+    if (d > 0) {
+        double h = 0;
+        if (mx == r) h = std::fmod((g - b) / d, 6.0);
+        else if (mx == g) h = (b - r) / d + 2;
+        else h = (r - g) / d + 4;
+        h *= 60;
+        out.hueDeg = h < 0 ? h + 360 : h;
+    }
+    return out;
+}
+
+double hueDistanceDeg(double a, double b) {
+    const double d = std::fmod(std::abs(a - b), 360.0);
+    return std::min(d, 360.0 - d);
+}
+
+RobotConfigLoad robotMarkerConfigFromJson(const QByteArray& json, const std::string& source) {
+    RobotConfigLoad out;
+    QJsonParseError parseError;
+    const QJsonDocument doc = QJsonDocument::fromJson(json, &parseError);
+    if (parseError.error != QJsonParseError::NoError) {
+        out.error = source + ": not valid JSON at offset " + std::to_string(parseError.offset) + ": " +
+                    parseError.errorString().toStdString();
+        return out;
+    }
+    try {
+        if (!doc.isObject()) throw JsonProblem("the top level must be an object");
+        const QJsonObject root = doc.object();
+        RobotMarkerConfig c;
+        if (!root["marker"].isObject()) throw JsonProblem("marker must be an object");
+        const QJsonObject m = root["marker"].toObject();
+        c.marker.bodyDiameter = positive(m, "body_diameter_m", "marker");
+        c.marker.frontDiameter = positive(m, "front_diameter_m", "marker");
+        c.marker.frontOffset = positive(m, "front_offset_m", "marker");
+        if (!root["robots"].isArray()) throw JsonProblem("robots must be an array");
+        const QJsonArray robots = root["robots"].toArray();
+        for (qsizetype i = 0; i < robots.size(); ++i) {
+            const std::string where = "robots[" + std::to_string(i) + "]";
+            if (!robots[i].isObject()) throw JsonProblem(where + " must be an object");
+            const QJsonObject r = robots[i].toObject();
+            RobotMarker robot;
+            const double id = r["id"].toDouble(-1);
+            if (!r["id"].isDouble() || id < 1 || id > 1000 || id != std::floor(id))
+                throw JsonProblem(where + ".id must be a whole number 1..1000");
+            robot.id = static_cast<int>(id);
+            if (!r["name"].isString() || r["name"].toString().isEmpty())
+                throw JsonProblem(where + ".name must be a non-empty string");
+            robot.name = r["name"].toString().toStdString();
+            robot.bodyRgb = rgb(r["body_rgb"], where + ".body_rgb");
+            robot.frontRgb = rgb(r["front_rgb"], where + ".front_rgb");
+            c.robots.push_back(std::move(robot));
+        }
+        validate(c);
+        out.config = std::move(c);
+    } catch (const JsonProblem& e) {
+        out.error = source + ": " + e.what();
+    }
+    return out;
+}
+
+RobotConfigLoad loadRobotMarkerConfig(const QString& path) {
+    const TextFile file = readTextFile(path);
+    if (!file.error.empty()) return {std::nullopt, file.error};
+    return robotMarkerConfigFromJson(QByteArray::fromStdString(file.text), path.toStdString());
+}
+
+QByteArray robotMarkerConfigToJson(const RobotMarkerConfig& c) {
+    const auto arr = [](const Rgb& x) { return QJsonArray{x[0], x[1], x[2]}; };
+    QJsonArray robots;
+    for (const auto& r : c.robots)
+        robots.append(QJsonObject{{"id", r.id},
+                                  {"name", QString::fromStdString(r.name)},
+                                  {"body_rgb", arr(r.bodyRgb)},
+                                  {"front_rgb", arr(r.frontRgb)}});
+    const QJsonObject marker{{"body_diameter_m", c.marker.bodyDiameter},
+                             {"front_diameter_m", c.marker.frontDiameter},
+                             {"front_offset_m", c.marker.frontOffset}};
+    return QJsonDocument(QJsonObject{{"marker", marker}, {"robots", robots}}).toJson(QJsonDocument::Indented);
+}
+
+RobotMarkerConfig defaultRobotMarkerConfig() {
+    RobotMarkerConfig c;
+    c.robots = {{1, "blue", {40, 80, 220}, {240, 220, 30}}, {2, "red", {210, 40, 40}, {240, 220, 30}}};
+    return c;
+}
+
+} // namespace coopdyna

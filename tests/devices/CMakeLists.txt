@@ -1,0 +1,12 @@
+# Tests of the devices layer; each area has its own executable.
+# Vision: calibration on real photos, capture of a real video file, tracking on simulated frames.
+add_executable(vision_tests
+  vision/VisionTestMain.cpp
+  vision/CalibrationTest.cpp
+  vision/TrackerTest.cpp
+)
+target_link_libraries(vision_tests PRIVATE coopdyna_vision Qt6::Test GTest::gtest)
+target_compile_definitions(vision_tests PRIVATE
+  COOPDYNA_OPENCV_DATA="/usr/share/doc/opencv-doc/examples/data"
+  COOPDYNA_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
+gtest_discover_tests(vision_tests DISCOVERY_TIMEOUT 60)
