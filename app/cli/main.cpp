@@ -1,6 +1,8 @@
 // coopdyna-cli: the headless front end (experiments and, as they land, the rig's tools).
+#include "cli/CalibrateCommand.h"
 #include "cli/CliSupport.h"
 #include "cli/ExperimentCommand.h"
+#include "cli/TrackCommand.h"
 
 #include <QCoreApplication>
 
@@ -15,6 +17,8 @@ using Command = std::function<int(const QStringList&)>;
 const std::map<QString, std::pair<Command, const char*>>& commands() {
     static const std::map<QString, std::pair<Command, const char*>> table{
         {"experiment", {coopdyna::cli::runExperimentCommand, "run Dyna-PI experiments in the grid world"}},
+        {"calibrate", {coopdyna::cli::runCalibrateCommand, "fit the image -> ground homography from point pairs"}},
+        {"track", {coopdyna::cli::runTrackCommand, "track the robots' colour markers in a video"}},
     };
     return table;
 }

@@ -4,9 +4,12 @@ add_executable(vision_tests
   vision/VisionTestMain.cpp
   vision/CalibrationTest.cpp
   vision/TrackerTest.cpp
+  vision/VisionCliTest.cpp
 )
 target_link_libraries(vision_tests PRIVATE coopdyna_vision Qt6::Test GTest::gtest)
 target_compile_definitions(vision_tests PRIVATE
   COOPDYNA_OPENCV_DATA="/usr/share/doc/opencv-doc/examples/data"
-  COOPDYNA_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
+  COOPDYNA_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources"
+  COOPDYNA_CLI="$<TARGET_FILE:coopdyna-cli>")
+add_dependencies(vision_tests coopdyna-cli)
 gtest_discover_tests(vision_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,37 @@
+#include "vision/VideoSource.h"
+
+#include <QRegularExpression>
+
+namespace coopdyna {
+
+std::string VideoSourceSpec::describe() const {
+    switch (kind) {
+    case Kind::Device: return "camera " + std::to_string(device);
+    case Kind::Url: return location;
+    case Kind::File: break;
+    }
+    return location;
+}
+
+VideoSourceSpec parseVideoSource(const QString& text) {
+    VideoSourceSpec spec;
+    static const QRegularExpression index(QStringLiteral("^(?:/dev/video)?([0-9]{1,2})$"));
+    static const QRegularExpression url(QStringLiteral("^[A-Za-z][A-Za-z0-9+.-]*://"));
+    if (const auto m = index.match(text); m.hasMatch()) {
+        spec.kind = VideoSourceSpec::Kind::Device;
+        spec.device = m.captured(1).toInt();
+    } else if (url.match(text).hasMatch()) {
+        spec.kind = VideoSourceSpec::Kind::Url;
+        spec.location = text.toStdString();
+    } else {
+        spec.location = text.toStdString();
+    }
+    return spec;
+}
+
+bool openVideoSource(const VideoSourceSpec& spec, cv::VideoCapture& capture) {
+    if (spec.kind == VideoSourceSpec::Kind::Device) return capture.open(spec.device, cv::CAP_ANY);
+    return capture.open(spec.location, cv::CAP_ANY);
+}
+
+} // namespace coopdyna
