@@ -15,6 +15,10 @@ add_library(coopdyna_vision STATIC
   vision/SimulatedCamera.cpp
   vision/MarkerTracker.cpp
   vision/VideoSource.cpp
+  vision/FrameSource.h
+  vision/FrameWorker.cpp
+  vision/VideoCaptureSource.cpp
+  vision/SimulatedCameraSource.cpp
 )
 target_include_directories(coopdyna_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_vision PUBLIC coopdyna_devices coopdyna_engine Qt6::Core

@@ -5,6 +5,7 @@ add_executable(vision_tests
   vision/CalibrationTest.cpp
   vision/TrackerTest.cpp
   vision/VisionCliTest.cpp
+  vision/CaptureTest.cpp
 )
 target_link_libraries(vision_tests PRIVATE coopdyna_vision Qt6::Test GTest::gtest)
 target_compile_definitions(vision_tests PRIVATE
