@@ -1,3 +1,6 @@
 # Speed targets live here, never in unit tests (docs/performance.md).
 add_executable(engine_benchmarks EngineBenchmarks.cpp)
 target_link_libraries(engine_benchmarks PRIVATE coopdyna_engine benchmark::benchmark)
+
+add_executable(vision_benchmarks VisionBenchmarks.cpp)
+target_link_libraries(vision_benchmarks PRIVATE coopdyna_vision benchmark::benchmark)
