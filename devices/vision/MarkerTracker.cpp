@@ -181,6 +181,7 @@ std::vector<RobotObservation> MarkerTracker::track(const cv::Mat& bgr, double t)
                 }
             }
         }
+        const bool foundLocally = d.has_value();
         if (!d) {
             if (fullHsv.empty()) cv::cvtColor(bgr, fullHsv, cv::COLOR_BGR2HSV);
             d = detect(fullHsv, {0, 0}, bgr.size(), i, predicted);
@@ -203,7 +204,10 @@ std::vector<RobotObservation> MarkerTracker::track(const cv::Mat& bgr, double t)
             const Eigen::Vector2d dir = *groundFront - *groundBody;
             obs.pose = {groundBody->x(), groundBody->y(), std::atan2(dir.y(), dir.x())};
             const double dt = t - track.time;
-            track.velocity = track.found && dt > 0 ? Eigen::Vector2d((d->body - track.pixel) / dt) : Eigen::Vector2d::Zero();
+            // A robot found again by the whole-frame search jumped (or was lost): its velocity
+            // would extrapolate the jump, so the prediction starts from rest.
+            track.velocity = foundLocally && dt > 0 ? Eigen::Vector2d((d->body - track.pixel) / dt)
+                                                    : Eigen::Vector2d::Zero();
             track.pixel = d->body;
             track.time = t;
             track.found = true;

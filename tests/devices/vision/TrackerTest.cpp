@@ -6,6 +6,7 @@
 #include "vision/SimulatedCamera.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include <cmath>
 
@@ -178,6 +179,41 @@ TEST(MarkerTracker, FallsBackToTheWholeFrameWhenTheRobotJumps) {
     ASSERT_TRUE(seen[0].found);
     EXPECT_LT(std::hypot(seen[0].pose.x - 1.7, seen[0].pose.y - 0.3), 0.008);
     EXPECT_EQ(tracker.wholeFrameSearches(), before + 1);
+}
+
+TEST(MarkerTracker, MeasuresHeadingOnTheFloorUnderStrongPerspectiveAndARotatedCamera) {
+    const Maze maze = paperMaze();
+    // The camera looks at the arena upside down (row 0 at the bottom of the image) and steeply:
+    // the near edge is twice as wide as the far one, so image angles differ from floor angles.
+    const std::vector<cv::Point2f> ground{{0, 0}, {2.0f, 0}, {2.0f, 1.5f}, {0, 1.5f}};
+    const std::vector<cv::Point2f> image{{1100, 680}, {180, 680}, {420, 120}, {860, 120}};
+    const cv::Mat m = cv::getPerspectiveTransform(ground, image);
+    SimulatedCameraOptions o = noisyOptions();
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) o.groundToImage(r, c) = m.at<double>(r, c);
+    const SimulatedCamera camera(maze, defaultRobotMarkerConfig(), o);
+    MarkerTracker tracker(camera.markers(), camera.homography());
+    double sumHeading = 0, worstPixelAngle = 0;
+    int n = 0;
+    for (int k = 0; k < 24; ++k) {
+        const double t = k / 30.0;
+        const double heading = wrapAngle(k * M_PI / 12);
+        const std::vector<GroundPose> truth{{0.6, 0.5, heading}, {1.4, 1.1, wrapAngle(heading + 1)}};
+        const auto seen = tracker.track(camera.render(truth, t), t);
+        for (std::size_t i = 0; i < 2; ++i) {
+            ASSERT_TRUE(seen[i].found) << "robot " << i << " frame " << k;
+            const double e = headingError(seen[i].pose.heading, truth[i].heading);
+            sumHeading += e * e;
+            ++n;
+            EXPECT_LT(std::hypot(seen[i].pose.x - truth[i].x, seen[i].pose.y - truth[i].y), 0.006);
+            // How wrong a heading measured in pixels would be (rotation removed): the test only
+            // means something if that error is large.
+            const Eigen::Vector2d d = seen[i].imageFront - seen[i].imageBody;
+            worstPixelAngle = std::max(worstPixelAngle, headingError(std::atan2(d.y(), d.x()) + M_PI, truth[i].heading));
+        }
+    }
+    EXPECT_LT(std::sqrt(sumHeading / n), 2.0 * M_PI / 180);
+    EXPECT_GT(worstPixelAngle, 5.0 * M_PI / 180);
 }
 
 TEST(SimulatedCamera, IsDeterministicAndSeedDependent) {
