@@ -145,9 +145,46 @@ std::optional<MarkerTracker::Detection> MarkerTracker::detect(const cv::Mat& hsv
             continue;
         // The whole disc's centroid: the body ring's pixels plus the front dot's, which fill its hole.
         const Eigen::Vector2d body = (cand.centroid * cand.area + bestCentroid * fArea) / total;
-        return Detection{body, bestCentroid};
+        return Detection{body, bestCentroid, cand.rank};
     }
     return std::nullopt;
+}
+
+std::vector<cv::Rect> MarkerTracker::colourfulRegions(const cv::Mat& hsv) const {
+    // Every marker is saturated and bright whatever its hue: one mask and one labelling of the
+    // whole frame find all places where any marker can be, and each lost robot is then looked for
+    // only there (one full-frame pass instead of one per lost robot).
+    cv::Mat colourful;
+    cv::inRange(hsv, cv::Scalar(0, std::round(options_.minSaturation * 255), std::round(options_.minValue * 255)),
+                cv::Scalar(180, 255, 255), colourful);
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(colourful, labels, stats, centroids, 8, CV_32S);
+    const MarkerGeometry& geometry = config_.marker;
+    const double bodyArea = M_PI * geometry.bodyDiameter * geometry.bodyDiameter / 4;
+    std::vector<cv::Rect> out;
+    for (int l = 1; l < n; ++l) {
+        const int area = stats.at<int>(l, cv::CC_STAT_AREA);
+        if (area < kSpeckleArea) continue;
+        const double perPixel = groundAreaPerPixel({centroids.at<double>(l, 0), centroids.at<double>(l, 1)});
+        // Only a lower bound: touching robots make one region.
+        if (!(perPixel > 0) || area < options_.minAreaFraction * bodyArea / perPixel) continue;
+        const cv::Rect box(stats.at<int>(l, cv::CC_STAT_LEFT) - 2, stats.at<int>(l, cv::CC_STAT_TOP) - 2,
+                           stats.at<int>(l, cv::CC_STAT_WIDTH) + 4, stats.at<int>(l, cv::CC_STAT_HEIGHT) + 4);
+        out.push_back(box & cv::Rect(0, 0, hsv.cols, hsv.rows));
+    }
+    return out;
+}
+
+std::optional<MarkerTracker::Detection> MarkerTracker::searchWholeFrame(const cv::Mat& hsv,
+                                                                        const std::vector<cv::Rect>& regions,
+                                                                        std::size_t robot,
+                                                                        const std::optional<Eigen::Vector2d>& near) const {
+    std::optional<Detection> best;
+    for (const cv::Rect& r : regions) {
+        auto d = detect(hsv(r), r.tl(), hsv.size(), robot, near);
+        if (d && (!best || d->rank < best->rank)) best = d;
+    }
+    return best;
 }
 
 std::vector<RobotObservation> MarkerTracker::track(const cv::Mat& bgr, double t) {
@@ -156,6 +193,7 @@ std::vector<RobotObservation> MarkerTracker::track(const cv::Mat& bgr, double t)
     const MarkerGeometry& geometry = config_.marker;
     const double bodyArea = M_PI * geometry.bodyDiameter * geometry.bodyDiameter / 4;
     cv::Mat fullHsv; // converted once per frame, only if someone needs the whole-frame search
+    std::vector<cv::Rect> regions;
     std::vector<RobotObservation> out;
     out.reserve(config_.robots.size());
     for (std::size_t i = 0; i < config_.robots.size(); ++i) {
@@ -183,8 +221,11 @@ std::vector<RobotObservation> MarkerTracker::track(const cv::Mat& bgr, double t)
         }
         const bool foundLocally = d.has_value();
         if (!d) {
-            if (fullHsv.empty()) cv::cvtColor(bgr, fullHsv, cv::COLOR_BGR2HSV);
-            d = detect(fullHsv, {0, 0}, bgr.size(), i, predicted);
+            if (fullHsv.empty()) {
+                cv::cvtColor(bgr, fullHsv, cv::COLOR_BGR2HSV);
+                regions = colourfulRegions(fullHsv);
+            }
+            d = searchWholeFrame(fullHsv, regions, i, predicted);
             ++wholeFrameSearches_;
         }
 

@@ -62,6 +62,7 @@ private:
     struct Detection {
         Eigen::Vector2d body;
         Eigen::Vector2d front;
+        double rank = 0; // lower is better: distance to the prediction, or minus the area
     };
     struct ColourBand {
         int hueLo = 0, hueHi = 0; // OpenCV hue units (0..179); lo > hi wraps through red
@@ -69,6 +70,9 @@ private:
 
     std::optional<Detection> detect(const cv::Mat& hsv, const cv::Point& offset, const cv::Size& frameSize,
                                     std::size_t robot, const std::optional<Eigen::Vector2d>& near) const;
+    std::optional<Detection> searchWholeFrame(const cv::Mat& hsv, const std::vector<cv::Rect>& regions,
+                                              std::size_t robot, const std::optional<Eigen::Vector2d>& near) const;
+    std::vector<cv::Rect> colourfulRegions(const cv::Mat& hsv) const;
     cv::Mat mask(const cv::Mat& hsv, const ColourBand& band) const;
     double groundAreaPerPixel(const Eigen::Vector2d& pixel) const;
 
