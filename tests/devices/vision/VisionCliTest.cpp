@@ -70,6 +70,22 @@ TEST(CalibrateCommand, PrintsTheMatrixAndEndsWithTheRms) {
     EXPECT_NEAR(load.calibration->rmsPx, rms, 1e-5);
 }
 
+TEST(CalibrateCommand, RansacMarksAMisClickAsOutlier) {
+    QTemporaryDir dir;
+    // 2 mm per pixel exactly, except point 5, clicked 40 px off.
+    const QString points = write(dir, "p.txt",
+                                 "100 50 0 0\n1100 50 2 0\n1100 800 2 1.5\n100 800 0 1.5\n"
+                                 "640 425 1.0 0.75\n350 237.5 0.5 0.375\n850 612.5 1.5 1.125\n");
+    const CliRun plain = runCli({"calibrate", "--points", points});
+    const CliRun robust = runCli({"calibrate", "--points", points, "--ransac", "--ransac-threshold", "2"});
+    ASSERT_EQ(plain.exitCode, 0) << plain.err.toStdString();
+    ASSERT_EQ(robust.exitCode, 0) << robust.err.toStdString();
+    EXPECT_TRUE(robust.out.contains("5: 40.0000 (outlier)")) << robust.out.toStdString();
+    EXPECT_FALSE(plain.out.contains("outlier"));
+    EXPECT_LT(lastLine(robust.out).mid(8).toDouble(), 1e-3);
+    EXPECT_GT(lastLine(plain.out).mid(8).toDouble(), 5.0);
+}
+
 TEST(CalibrateCommand, BadInputExitsWithTwoAndNamesTheProblem) {
     QTemporaryDir dir;
     const QString bad = write(dir, "bad.txt", "1 2 3 4\n5 6 seven 8\n");
