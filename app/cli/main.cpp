@@ -1,8 +1,10 @@
 // coopdyna-cli: the headless front end (experiments and, as they land, the rig's tools).
+#include "cli/CalibrateCommand.h"
 #include "cli/CliSupport.h"
 #include "cli/ExperimentCommand.h"
 #include "cli/MazeCommand.h"
 #include "cli/SweepCommand.h"
+#include "cli/TrackCommand.h"
 
 #include <QCoreApplication>
 
@@ -19,6 +21,8 @@ const std::map<QString, std::pair<Command, const char*>>& commands() {
         {"experiment", {coopdyna::cli::runExperimentCommand, "run Dyna-PI experiments in the grid world"}},
         {"maze", {coopdyna::cli::runMazeCommand, "maze generate: write a seeded maze"}},
         {"sweep", {coopdyna::cli::runSweepCommand, "run a parameter sweep on all cores into one CSV"}},
+        {"calibrate", {coopdyna::cli::runCalibrateCommand, "fit the image -> ground homography from point pairs"}},
+        {"track", {coopdyna::cli::runTrackCommand, "track the robots' colour markers in a video"}},
     };
     return table;
 }
