@@ -7,6 +7,9 @@ add_library(coopdyna_engine STATIC
   learning/SymmetricTransform.cpp
   learning/DynaAgent.cpp
   team/TeamChannel.cpp
+  team/DeadlockResolver.cpp
+  team/YieldDeadlockRule.cpp
+  team/JointPathSearch.cpp
   experiment/ExperimentConfig.cpp
   experiment/GridExecutor.cpp
   experiment/TrialStatistics.cpp

@@ -5,6 +5,7 @@
 #include "grid/Maze.h"
 #include "learning/DynaAgent.h"
 #include "random/Random.h"
+#include "team/DeadlockResolver.h"
 #include "team/TeamChannel.h"
 
 #include <functional>
@@ -60,16 +61,7 @@ public:
     std::function<void(const TraceRecord&)> onTrace;
 
 private:
-    struct Decision {
-        std::optional<Action> action; // what the robot attempts this tick (nullopt: wait)
-        StepOutcome outcome = StepOutcome::Stayed;
-        bool deadlock = false; // part of a deadlock this tick
-        bool forced = false;   // the action came from the deadlock rule
-    };
-    void resolve(std::vector<Decision>& decisions);
-    void resolveRandom(std::vector<Decision>& decisions, const std::vector<int>& involved);
-    bool occupiedAfter(Cell c, int self, const std::vector<Decision>& decisions) const;
-    void apply(int r, const Decision& d);
+    void apply(int r, const TeamMove& move);
     void endLeg(int r, Leg leg, bool capped);
 
     Maze maze_;
@@ -77,7 +69,7 @@ private:
     int run_;
     std::vector<RobotRun> robots_;
     std::unique_ptr<TeamChannel> channel_;
-    Random worldRng_;
+    std::unique_ptr<DeadlockResolver> resolver_;
     long ticks_ = 0;
 };
 

@@ -1,0 +1,332 @@
+#include "team/YieldDeadlockRule.h"
+
+#include "team/JointPathSearch.h"
+
+#include <algorithm>
+#include <bit>
+#include <cstdlib>
+#include <deque>
+#include <numeric>
+#include <unordered_map>
+
+namespace coopdyna {
+
+namespace {
+
+// One step of PIBT (Okumura et al., IJCAI 2019): robots decide in priority order; a robot that
+// takes a cell another robot stands on passes its priority to it, and the occupant must move
+// elsewhere or the first robot backtracks to its next candidate.
+class PriorityInheritance {
+public:
+    PriorityInheritance(const std::vector<RobotSituation>& robots, const Maze& arena)
+        : robots_(robots), arena_(arena), shape_(arena.shape()), to_(robots.size(), -1) {
+        for (std::size_t r = 0; r < robots.size(); ++r)
+            if (robots[r].present) occupant_[cell(r)] = static_cast<int>(r);
+    }
+
+    int cell(std::size_t r) const { return shape_.indexOf(robots_[r].position); }
+    int decided(int r) const { return to_[r]; }
+
+    // Fixes robot r's next cell without asking it (a plan being played, or a wait).
+    void fix(int r, int next) {
+        to_[r] = next;
+        reserved_[next] = r;
+    }
+
+    // The robot standing on `next` now, if it has not decided yet, must leave it for `r`.
+    bool clear(int r, int next) {
+        const auto occ = occupant_.find(next);
+        if (occ == occupant_.end() || occ->second == r || to_[occ->second] >= 0) return true;
+        return decide(occ->second, r);
+    }
+
+    // PIBT(r, parent): true if r found a cell; false if it must stay where it is.
+    bool decide(int r, int parent) {
+        for (const int c : candidates(r)) {
+            if (reserved_.contains(c)) continue;
+            if (parent >= 0 && c == cell(parent)) continue; // would swap with the robot pushing it
+            const auto occ = occupant_.find(c);
+            const int q = occ == occupant_.end() ? -1 : occ->second;
+            if (q >= 0 && q != r && to_[q] == cell(r)) continue; // would swap with q
+            if (closesCycle(r, c)) continue;
+            fix(r, c);
+            if (q >= 0 && q != r && to_[q] < 0 && !decide(q, r)) { // q stays on c: backtrack
+                to_[r] = -1;
+                continue;
+            }
+            return true;
+        }
+        fix(r, cell(r));
+        return false;
+    }
+
+private:
+    // Would r moving into c close a ring of robots each stepping into the next one's cell? Such a
+    // ring cannot start moving: each robot senses the one ahead, which has not left yet.
+    bool closesCycle(int r, int c) const {
+        auto at = occupant_.find(c);
+        for (std::size_t hops = 0; at != occupant_.end() && hops <= robots_.size(); ++hops) {
+            const int x = at->second;
+            if (x == r) return true;
+            if (to_[x] < 0 || to_[x] == cell(x)) return false;
+            at = occupant_.find(to_[x]);
+        }
+        return false;
+    }
+
+    // The robot's moves in order: its draw from eq. (1) first, then the others by policy value,
+    // then waiting. A draw into an obstacle means staying (the robot senses it and stays).
+    std::vector<int> candidates(int r) const {
+        const RobotSituation& s = robots_[r];
+        const int own = cell(r);
+        std::vector<int> out;
+        const Cell drawn = neighbour(s.position, s.choice);
+        out.push_back(arena_.isObstacle(drawn) ? own : shape_.indexOf(drawn));
+        std::vector<Action> others;
+        for (Action a : kAllActions)
+            if (a != s.choice && !s.model->blocks(neighbour(s.position, a)) &&
+                !arena_.isObstacle(neighbour(s.position, a)))
+                others.push_back(a);
+        std::stable_sort(others.begin(), others.end(), [&](Action a, Action b) {
+            return s.policy->value(own, a) > s.policy->value(own, b);
+        });
+        for (Action a : others) out.push_back(shape_.indexOf(neighbour(s.position, a)));
+        if (out.front() != own) out.push_back(own);
+        return out;
+    }
+
+    const std::vector<RobotSituation>& robots_;
+    const Maze& arena_;
+    GridShape shape_;
+    std::vector<int> to_;
+    std::unordered_map<int, int> occupant_; // cell -> robot standing there
+    std::unordered_map<int, int> reserved_; // cell -> robot that will be there after the step
+};
+
+// Steps from every cell to `target` over the arena's free cells (-1: unreachable).
+std::vector<int> distancesTo(const Maze& arena, Cell target) {
+    const GridShape shape = arena.shape();
+    std::vector<int> d(shape.cellCount(), -1);
+    if (arena.isObstacle(target)) return d;
+    std::deque<Cell> open{target};
+    d[shape.indexOf(target)] = 0;
+    while (!open.empty()) {
+        const Cell c = open.front();
+        open.pop_front();
+        for (Action a : kAllActions) {
+            const Cell n = neighbour(c, a);
+            if (arena.isObstacle(n) || d[shape.indexOf(n)] >= 0) continue;
+            d[shape.indexOf(n)] = d[shape.indexOf(c)] + 1;
+            open.push_back(n);
+        }
+    }
+    return d;
+}
+
+} // namespace
+
+std::vector<bool> YieldDeadlockRule::updateHistory(const std::vector<RobotSituation>& robots) {
+    keptHistory_.resize(robots.size(), 0);
+    lastSinceTarget_.resize(robots.size(), 0);
+    std::vector<bool> restarted(robots.size(), false);
+    for (std::size_t r = 0; r < robots.size(); ++r) {
+        // A robot that reached its target (or left) starts afresh.
+        if (!robots[r].present || robots[r].sinceTarget < lastSinceTarget_[r]) {
+            keptHistory_[r] = 0;
+            restarted[r] = true;
+        }
+        lastSinceTarget_[r] = robots[r].sinceTarget;
+    }
+    return restarted;
+}
+
+void YieldDeadlockRule::validatePlan(const std::vector<RobotSituation>& robots,
+                                     const std::vector<bool>& restarted) {
+    if (!plan_) return;
+    const Plan& p = *plan_;
+    for (std::size_t i = 0; i < p.robots.size(); ++i) {
+        const int r = p.robots[i];
+        const Cell expected = p.next == 0 ? p.start[i] : p.steps[p.next - 1][i];
+        // Gone, turned round at a target, or not where the plan left it: the plan no longer holds.
+        if (r >= static_cast<int>(robots.size()) || !robots[r].present || restarted[r] ||
+            robots[r].position != expected) {
+            plan_.reset();
+            return;
+        }
+    }
+}
+
+std::optional<YieldDeadlockRule::Plan>
+YieldDeadlockRule::findPlan(int stuck, const std::vector<RobotSituation>& robots,
+                            const Maze& arena) const {
+    const int n = static_cast<int>(robots.size());
+    const Cell at = robots[stuck].position;
+    auto manhattan = [](Cell a, Cell b) { return std::abs(a.row - b.row) + std::abs(a.col - b.col); };
+    std::vector<int> others;
+    for (int r = 0; r < n; ++r)
+        if (r != stuck && robots[r].present && manhattan(robots[r].position, at) <= settings_.groupRadius)
+            others.push_back(r);
+    if (others.empty()) return std::nullopt;
+    std::stable_sort(others.begin(), others.end(), [&](int a, int b) {
+        return manhattan(robots[a].position, at) < manhattan(robots[b].position, at);
+    });
+    if (others.size() > 2) others.resize(2);
+    std::vector<int> group{stuck};
+    group.insert(group.end(), others.begin(), others.end());
+
+    const GridShape shape = arena.shape();
+    JointSearchProblem problem;
+    problem.shape = shape;
+    problem.nodeLimit = group.size() == 2 ? settings_.nodeLimitPair : settings_.nodeLimitTriple;
+    for (int r = 0; r < n; ++r)
+        if (robots[r].present && std::find(group.begin(), group.end(), r) == group.end())
+            problem.fixed.push_back(robots[r].position);
+    // What each robot of the group must achieve: a cell nearer its target than where it stands
+    // (past the others); a robot that does not know its target yet: the stuck one its drawn cell,
+    // the others anything.
+    std::vector<std::vector<std::uint8_t>> accepts;
+    for (const int r : group) {
+        const RobotSituation& s = robots[r];
+        std::vector<std::uint8_t> accept;
+        if (s.target) {
+            const std::vector<int> d = distancesTo(arena, *s.target);
+            const int from = d[shape.indexOf(s.position)];
+            if (from > 0) {
+                accept.assign(shape.cellCount(), 0);
+                for (int c = 0; c < shape.cellCount(); ++c) accept[c] = d[c] >= 0 && d[c] < from;
+            }
+        } else if (r == stuck && !arena.isObstacle(neighbour(s.position, s.choice))) {
+            accept.assign(shape.cellCount(), 0);
+            accept[shape.indexOf(neighbour(s.position, s.choice))] = 1;
+        }
+        accepts.push_back(std::move(accept));
+    }
+    if (accepts.front().empty()) return std::nullopt;
+
+    // First over the cells each robot knows to be free (its own map), then over every free cell
+    // of the arena; last, only the stuck robot's goal counts.
+    for (int attempt = 0; attempt < 3; ++attempt) {
+        problem.robots.clear();
+        for (std::size_t i = 0; i < group.size(); ++i) {
+            const RobotSituation& s = robots[group[i]];
+            JointSearchRobot jr;
+            jr.start = s.position;
+            jr.passable.assign(shape.cellCount(), 0);
+            for (int c = 0; c < shape.cellCount(); ++c) {
+                const Cell cc = shape.cellAt(c);
+                const bool free = !arena.isObstacle(cc) && !s.model->blocks(cc);
+                jr.passable[c] = free && (attempt > 0 || s.model->knowledge(c) == CellKnowledge::Free);
+            }
+            jr.passable[shape.indexOf(s.position)] = 1;
+            if (attempt < 2 || i == 0) jr.accept = accepts[i];
+            problem.robots.push_back(std::move(jr));
+        }
+        std::vector<std::vector<Cell>> steps = findJointPath(problem);
+        if (steps.empty()) continue;
+        Plan plan;
+        plan.robots = group;
+        for (const int r : group) plan.start.push_back(robots[r].position);
+        plan.steps = std::move(steps);
+        return plan;
+    }
+    return std::nullopt;
+}
+
+std::vector<TeamMove> YieldDeadlockRule::resolve(const std::vector<RobotSituation>& robots,
+                                                 const Maze& arena) {
+    const int n = static_cast<int>(robots.size());
+    validatePlan(robots, updateHistory(robots));
+    const std::uint32_t window = settings_.stuckWindow >= 32 ? ~0u : (1u << settings_.stuckWindow) - 1;
+    if (!plan_) {
+        // The robot kept from its choices most often lately, if it is stuck, gets an exact plan.
+        int stuck = -1;
+        int worst = settings_.stuckSteps - 1;
+        for (int r = 0; r < n; ++r) {
+            const int kept = std::popcount(keptHistory_[r] & window);
+            if (robots[r].present && kept > worst) {
+                worst = kept;
+                stuck = r;
+            }
+        }
+        if (stuck >= 0) {
+            plan_ = findPlan(stuck, robots, arena);
+            if (plan_) {
+                ++plansStarted_;
+                for (const int r : plan_->robots) keptHistory_[r] = 0;
+            } else {
+                keptHistory_[stuck] = 0; // try again only once it has been stuck anew
+            }
+        }
+    }
+
+    const std::vector<bool> flagged = findDeadlocks(robots, arena);
+    std::vector<TeamMove> moves = chosenMoves(robots, arena);
+    const bool anyFlagged = std::find(flagged.begin(), flagged.end(), true) != flagged.end();
+    if (!plan_ && !anyFlagged) {
+        for (int r = 0; r < n; ++r) keptHistory_[r] <<= 1;
+        return moves;
+    }
+
+    const GridShape shape = arena.shape();
+    std::vector<int> order;
+    for (int r = 0; r < n; ++r)
+        if (robots[r].present) order.push_back(r);
+    // Priority grows with the time since a robot last reached its target; ties: lower index.
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return robots[a].sinceTarget > robots[b].sinceTarget; });
+
+    auto run = [&](bool playPlan) {
+        PriorityInheritance pibt(robots, arena);
+        bool planOk = true;
+        if (plan_) {
+            const Plan& p = *plan_;
+            for (std::size_t i = 0; i < p.robots.size(); ++i)
+                pibt.fix(p.robots[i], playPlan ? shape.indexOf(p.steps[p.next][i])
+                                               : pibt.cell(p.robots[i]));
+            if (playPlan)
+                for (std::size_t i = 0; i < p.robots.size() && planOk; ++i)
+                    planOk = pibt.clear(p.robots[i], shape.indexOf(p.steps[p.next][i]));
+        }
+        for (const int r : order)
+            if (pibt.decided(r) < 0) pibt.decide(r, -1);
+        std::vector<int> next(n, -1);
+        for (const int r : order) next[r] = pibt.decided(r);
+        return std::pair{planOk, next};
+    };
+    const std::vector<int> planRobots = plan_ ? plan_->robots : std::vector<int>{};
+    auto [planOk, next] = run(true);
+    if (plan_) {
+        if (planOk) {
+            if (++plan_->next == plan_->steps.size()) {
+                ++plansCompleted_;
+                plan_.reset();
+            }
+        } else {
+            next = run(false).second; // another robot would not make way: the group waits
+            if (++plan_->waits > settings_.maxPlanWaits) plan_.reset();
+        }
+    }
+
+    std::vector<bool> inPlan(n, false);
+    for (const int r : planRobots) inPlan[r] = true;
+    for (int r : order) {
+        const RobotSituation& s = robots[r];
+        const int own = shape.indexOf(s.position);
+        const Cell drawn = neighbour(s.position, s.choice);
+        const bool drawBlocked = arena.isObstacle(drawn);
+        TeamMove& m = moves[r];
+        if (next[r] == own && drawBlocked) {
+            m = TeamMove{s.choice, StepOutcome::BlockedByObstacle, false, flagged[r] || inPlan[r]};
+        } else if (!drawBlocked && next[r] == shape.indexOf(drawn)) {
+            m = TeamMove{s.choice, StepOutcome::Moved, false, flagged[r] || inPlan[r]};
+        } else if (next[r] == own) {
+            m = TeamMove{std::nullopt, StepOutcome::Stayed, true, true};
+        } else {
+            m = TeamMove{actionBetween(s.position, shape.cellAt(next[r])), StepOutcome::Moved, true, true};
+        }
+        keptHistory_[r] = (keptHistory_[r] << 1) | (m.forced ? 1u : 0u);
+    }
+    return moves;
+}
+
+} // namespace coopdyna

@@ -1,0 +1,57 @@
+// The default deadlock rule: priority inheritance with backtracking (PIBT) plus an exact local
+// search for robots that stay stuck, so that robots pass each other in one-cell corridors
+// (docs/team-rules.md).
+#pragma once
+
+#include "team/DeadlockResolver.h"
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace coopdyna {
+
+struct YieldSettings {
+    int stuckWindow = 8;     // the last this many steps...
+    int stuckSteps = 4;      // ...of which this many kept a robot from its choice: it is stuck
+    int groupRadius = 2;     // robots this close (Manhattan) to a stuck robot join its search
+    int nodeLimitPair = 100000;
+    int nodeLimitTriple = 30000;
+    int maxPlanWaits = 3;    // a plan blocked by another robot this often is dropped
+};
+
+class YieldDeadlockRule final : public DeadlockResolver {
+public:
+    explicit YieldDeadlockRule(YieldSettings settings = {}) : settings_(settings) {}
+
+    std::vector<TeamMove> resolve(const std::vector<RobotSituation>& robots,
+                                  const Maze& arena) override;
+
+    // What the rule has done so far (for tests and the docs).
+    long plansStarted() const { return plansStarted_; }
+    long plansCompleted() const { return plansCompleted_; }
+    bool playingPlan() const { return plan_.has_value(); }
+
+private:
+    struct Plan {
+        std::vector<int> robots;               // the robots that play it
+        std::vector<Cell> start;               // their positions when it was found
+        std::vector<std::vector<Cell>> steps;  // their joint positions after each step
+        std::size_t next = 0;                  // the step to play now
+        int waits = 0;
+    };
+    // Returns, per robot, whether it reached a target (or left) since the last step.
+    std::vector<bool> updateHistory(const std::vector<RobotSituation>& robots);
+    void validatePlan(const std::vector<RobotSituation>& robots, const std::vector<bool>& restarted);
+    std::optional<Plan> findPlan(int stuck, const std::vector<RobotSituation>& robots,
+                                 const Maze& arena) const;
+
+    YieldSettings settings_;
+    std::optional<Plan> plan_;
+    std::vector<std::uint32_t> keptHistory_; // bit i: kept from its choice i steps ago
+    std::vector<long> lastSinceTarget_;
+    long plansStarted_ = 0;
+    long plansCompleted_ = 0;
+};
+
+} // namespace coopdyna
