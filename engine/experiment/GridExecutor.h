@@ -56,6 +56,7 @@ public:
 
     const Maze& maze() const { return maze_; }
     const std::vector<RobotRun>& robots() const { return robots_; }
+    const DeadlockResolver& deadlockResolver() const { return *resolver_; }
 
     std::function<void(const LegRecord&)> onLegEnded;
     std::function<void(const TraceRecord&)> onTrace;

@@ -21,10 +21,12 @@ struct JointSearchProblem {
     std::vector<JointSearchRobot> robots; // 1 to 3
     std::vector<Cell> fixed;              // other robots: they stand still during the search
     int nodeLimit = 100000;               // joint states expanded at most
+    int maxCells = 300;                   // the search keeps to this many cells nearest the robots
 };
 
 // The joint positions after each step (the start excluded), or empty if no sequence was found
-// within the node limit (or the start already satisfies every robot).
+// within the limits (or the start already satisfies every robot). The joint state table is dense:
+// keep maxCells^robots small (300^2, 40^3).
 std::vector<std::vector<Cell>> findJointPath(const JointSearchProblem& problem);
 
 } // namespace coopdyna

@@ -128,6 +128,8 @@ std::vector<int> distancesTo(const Maze& arena, Cell target) {
 std::vector<bool> YieldDeadlockRule::updateHistory(const std::vector<RobotSituation>& robots) {
     keptHistory_.resize(robots.size(), 0);
     lastSinceTarget_.resize(robots.size(), 0);
+    searchCooldown_.resize(robots.size(), 0);
+    for (int& c : searchCooldown_) c = std::max(0, c - 1);
     std::vector<bool> restarted(robots.size(), false);
     for (std::size_t r = 0; r < robots.size(); ++r) {
         // A robot that reached its target (or left) starts afresh.
@@ -178,6 +180,7 @@ YieldDeadlockRule::findPlan(int stuck, const std::vector<RobotSituation>& robots
     JointSearchProblem problem;
     problem.shape = shape;
     problem.nodeLimit = group.size() == 2 ? settings_.nodeLimitPair : settings_.nodeLimitTriple;
+    problem.maxCells = group.size() == 2 ? settings_.maxCellsPair : settings_.maxCellsTriple;
     for (int r = 0; r < n; ++r)
         if (robots[r].present && std::find(group.begin(), group.end(), r) == group.end())
             problem.fixed.push_back(robots[r].position);
@@ -243,7 +246,7 @@ std::vector<TeamMove> YieldDeadlockRule::resolve(const std::vector<RobotSituatio
         int worst = settings_.stuckSteps - 1;
         for (int r = 0; r < n; ++r) {
             const int kept = std::popcount(keptHistory_[r] & window);
-            if (robots[r].present && kept > worst) {
+            if (robots[r].present && kept > worst && searchCooldown_[r] == 0) {
                 worst = kept;
                 stuck = r;
             }
@@ -254,7 +257,7 @@ std::vector<TeamMove> YieldDeadlockRule::resolve(const std::vector<RobotSituatio
                 ++plansStarted_;
                 for (const int r : plan_->robots) keptHistory_[r] = 0;
             } else {
-                keptHistory_[stuck] = 0; // try again only once it has been stuck anew
+                searchCooldown_[stuck] = settings_.retryAfter; // no way found: try again later
             }
         }
     }

@@ -10,3 +10,14 @@ add_executable(engine_tests
 target_link_libraries(engine_tests PRIVATE coopdyna_engine GTest::gtest_main)
 target_compile_definitions(engine_tests PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
+
+# The team: cooperation over the lossy channel and the deadlock rules (issue 3).
+add_executable(team_tests
+  TeamChannelTest.cpp
+  CooperationOrientationTest.cpp
+  CooperationSpeedupTest.cpp
+  DeadlockResolverTest.cpp
+)
+target_link_libraries(team_tests PRIVATE coopdyna_engine GTest::gtest_main)
+target_compile_definitions(team_tests PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
+gtest_discover_tests(team_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,310 @@
+// Deadlocks (paper, section 2.4): the invariants of both rules, PIBT's priorities, the exact joint
+// search, and the one-cell corridors where the paper's random rule fails.
+#include "TeamTestSupport.h"
+
+#include "team/JointPathSearch.h"
+#include "team/YieldDeadlockRule.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+using namespace coopdyna;
+using namespace coopdyna::testing;
+
+namespace {
+
+// Every tick: the robots that were in the arena at its start end it in distinct cells, and no two
+// of them swapped. Returns the number of ticks checked.
+long checkInvariants(GridExecutor& ex) {
+    long ticks = 0;
+    while (!ex.finished()) {
+        std::vector<Cell> before;
+        std::vector<bool> present;
+        for (const RobotRun& r : ex.robots()) {
+            before.push_back(r.agent.position());
+            present.push_back(!r.finished);
+        }
+        ex.tick();
+        ++ticks;
+        const auto& rs = ex.robots();
+        for (std::size_t i = 0; i < rs.size(); ++i) {
+            if (!present[i]) continue;
+            for (std::size_t j = i + 1; j < rs.size(); ++j) {
+                if (!present[j]) continue;
+                const Cell ai = rs[i].agent.position(), aj = rs[j].agent.position();
+                EXPECT_NE(ai, aj) << "robots " << i + 1 << " and " << j + 1 << " share a cell at tick "
+                                  << ex.ticks();
+                EXPECT_FALSE(ai == before[j] && aj == before[i] && ai != aj)
+                    << "robots " << i + 1 << " and " << j + 1 << " swapped at tick " << ex.ticks();
+            }
+        }
+        if (::testing::Test::HasFailure()) break;
+    }
+    return ticks;
+}
+
+struct CorridorResult {
+    int capped = 0;
+    double meanLegSteps = 0;
+    long plans = 0;
+};
+
+CorridorResult corridorRuns(const std::string& maze, int robots, DeadlockRule rule, int runs,
+                            int maxSteps) {
+    const Maze m = mazeFile(maze);
+    ExperimentConfig c;
+    c.robots = robots;
+    c.deadlock = rule;
+    c.maxSteps = maxSteps;
+    CorridorResult result;
+    long legs = 0, steps = 0;
+    for (int run = 1; run <= runs; ++run) {
+        GridExecutor ex(m, c, run);
+        ex.onLegEnded = [&](const LegRecord& l) {
+            ++legs;
+            steps += l.steps;
+            result.capped += l.capped;
+        };
+        ex.runToEnd();
+        if (const auto* y = dynamic_cast<const YieldDeadlockRule*>(&ex.deadlockResolver()))
+            result.plans += y->plansStarted();
+    }
+    result.meanLegSteps = static_cast<double>(steps) / static_cast<double>(legs);
+    return result;
+}
+
+// A joint path is legal if each step moves each robot by at most one cell into a passable cell,
+// never two robots in one cell, never a swap.
+void expectLegal(const JointSearchProblem& p, const std::vector<std::vector<Cell>>& path) {
+    std::vector<Cell> at;
+    for (const JointSearchRobot& r : p.robots) at.push_back(r.start);
+    for (const std::vector<Cell>& next : path) {
+        ASSERT_EQ(next.size(), at.size());
+        for (std::size_t i = 0; i < at.size(); ++i) {
+            const int d = std::abs(next[i].row - at[i].row) + std::abs(next[i].col - at[i].col);
+            EXPECT_LE(d, 1);
+            EXPECT_TRUE(p.robots[i].passable[p.shape.indexOf(next[i])]);
+            for (std::size_t j = i + 1; j < at.size(); ++j) {
+                EXPECT_NE(next[i], next[j]);
+                EXPECT_FALSE(next[i] == at[j] && next[j] == at[i]);
+            }
+        }
+        at = next;
+    }
+}
+
+JointSearchRobot corridorRobot(const Maze& m, Cell start, int minCol, int maxCol) {
+    JointSearchRobot r;
+    r.start = start;
+    r.passable.assign(m.shape().cellCount(), 0);
+    r.accept.assign(m.shape().cellCount(), 0);
+    for (int i = 0; i < m.shape().cellCount(); ++i) {
+        const Cell c = m.shape().cellAt(i);
+        r.passable[i] = m.isFree(c);
+        r.accept[i] = m.isFree(c) && c.row == 1 && c.col >= minCol && c.col <= maxCol;
+    }
+    return r;
+}
+
+RobotSituation standing(const DynaAgent& agent, Cell at, Action choice, long since) {
+    RobotSituation s;
+    s.position = at;
+    s.choice = choice;
+    s.model = &agent.model();
+    s.policy = &agent.policy();
+    s.sinceTarget = since;
+    return s;
+}
+
+} // namespace
+
+TEST(JointPathSearch, HeadOnInACorridorUsesThePocket) {
+    // Row 1 is a corridor, (0,3) a pocket. A at col 2 must get to col >= 4, B at col 4 to col <= 2:
+    // one of them steps into the pocket while the other follows it through: 4 steps.
+    const Maze m = mazeText("S##.###\n......G\n");
+    JointSearchProblem p;
+    p.shape = m.shape();
+    p.robots = {corridorRobot(m, Cell{1, 2}, 4, 6), corridorRobot(m, Cell{1, 4}, 0, 2)};
+    const auto path = findJointPath(p);
+    ASSERT_EQ(path.size(), 4u);
+    expectLegal(p, path);
+    EXPECT_GE(path.back()[0].col, 4);
+    EXPECT_LE(path.back()[1].col, 2);
+}
+
+TEST(JointPathSearch, NoWayPastEachOtherWithoutAPocket) {
+    const Maze m = mazeText("S######\n......G\n");
+    JointSearchProblem p;
+    p.shape = m.shape();
+    JointSearchRobot a = corridorRobot(m, Cell{1, 2}, 4, 6), b = corridorRobot(m, Cell{1, 4}, 0, 2);
+    a.passable[m.shape().indexOf(Cell{0, 0})] = 0; // (0,0) would be a pocket
+    b.passable[m.shape().indexOf(Cell{0, 0})] = 0;
+    p.robots = {a, b};
+    EXPECT_TRUE(findJointPath(p).empty());
+}
+
+TEST(JointPathSearch, ThreeRobotsAndAStandingRobot) {
+    // Three robots in a corridor with a pocket, a fourth stands still at the right end.
+    const Maze m = mazeText("S##.####\n.......G\n");
+    JointSearchProblem p;
+    p.shape = m.shape();
+    p.robots = {corridorRobot(m, Cell{1, 1}, 5, 6), corridorRobot(m, Cell{1, 4}, 0, 2),
+                corridorRobot(m, Cell{1, 5}, 0, 2)};
+    p.fixed = {Cell{1, 7}};
+    const auto path = findJointPath(p);
+    ASSERT_FALSE(path.empty());
+    expectLegal(p, path);
+    for (const auto& step : path)
+        for (const Cell c : step) EXPECT_NE(c, (Cell{1, 7}));
+}
+
+TEST(YieldRule, HigherPriorityTakesTheContestedCell) {
+    const Maze m = mazeText("S.G\n...\n");
+    DynaAgent a(m.shape(), Cell{0, 0}, DynaParameters{}, true);
+    DynaAgent b(m.shape(), Cell{0, 2}, DynaParameters{}, true);
+    for (long older : {0L, 1L}) {
+        YieldDeadlockRule rule;
+        // Both want (0,1); the one longer without reaching its target gets it.
+        const std::vector<RobotSituation> s{standing(a, Cell{0, 0}, Action::Right, older ? 50 : 10),
+                                            standing(b, Cell{0, 2}, Action::Left, older ? 10 : 50)};
+        const std::vector<TeamMove> moves = rule.resolve(s, m);
+        const int winner = older ? 0 : 1, loser = 1 - winner;
+        EXPECT_EQ(moves[winner].outcome, StepOutcome::Moved);
+        EXPECT_FALSE(moves[winner].forced); // its own choice: it learns from it
+        EXPECT_TRUE(moves[winner].deadlock);
+        EXPECT_TRUE(moves[loser].forced);
+        EXPECT_TRUE(moves[loser].deadlock);
+        const Cell loserTo = moves[loser].outcome == StepOutcome::Moved
+                                 ? neighbour(s[loser].position, *moves[loser].action)
+                                 : s[loser].position;
+        EXPECT_NE(loserTo, (Cell{0, 1}));
+    }
+}
+
+TEST(YieldRule, NoConflictMeansEveryoneTakesItsChoice) {
+    const Maze m = mazeText("S#.G\n....\n");
+    DynaAgent a(m.shape(), Cell{0, 0}, DynaParameters{}, true);
+    DynaAgent b(m.shape(), Cell{1, 3}, DynaParameters{}, true);
+    YieldDeadlockRule rule;
+    const std::vector<RobotSituation> s{standing(a, Cell{0, 0}, Action::Right, 3),
+                                        standing(b, Cell{1, 3}, Action::Left, 3)};
+    const std::vector<TeamMove> moves = rule.resolve(s, m);
+    EXPECT_EQ(moves[0].outcome, StepOutcome::BlockedByObstacle); // it senses the wall
+    EXPECT_EQ(moves[1].outcome, StepOutcome::Moved);
+    for (const TeamMove& mv : moves) {
+        EXPECT_FALSE(mv.forced);
+        EXPECT_FALSE(mv.deadlock);
+    }
+}
+
+TEST(YieldRule, ARobotThatLeftTheArenaBlocksNoOne) {
+    const Maze m = mazeText("S.G\n");
+    DynaAgent a(m.shape(), Cell{0, 0}, DynaParameters{}, true);
+    DynaAgent gone(m.shape(), Cell{0, 1}, DynaParameters{}, true);
+    std::vector<RobotSituation> s{standing(a, Cell{0, 0}, Action::Right, 3),
+                                  standing(gone, Cell{0, 1}, Action::Left, 3)};
+    s[1].present = false;
+    for (auto rule : {DeadlockRule::Yield, DeadlockRule::Random}) {
+        const std::vector<TeamMove> moves = makeDeadlockResolver(rule)->resolve(s, m);
+        EXPECT_EQ(moves[0].outcome, StepOutcome::Moved);
+        EXPECT_FALSE(moves[0].forced);
+    }
+}
+
+TEST(DeadlockInvariants, NeverTwoInOneCellNeverASwap) {
+    // Many seeded runs, 2 to 16 robots, both rules, open and walled mazes.
+    const std::vector<std::string> mazes{"open-12x12.maze", "dyna-maze.maze", "paper-two-robots.maze",
+                                         "corridors.maze"};
+    long ticks = 0;
+    int runs = 0;
+    for (const std::string& name : mazes) {
+        const Maze maze = mazeFile(name);
+        for (int robots : {2, 3, 5, 8, 16}) {
+            if (robotHomes(maze, robots).size() != static_cast<std::size_t>(robots)) continue;
+            for (auto rule : {DeadlockRule::Yield, DeadlockRule::Random}) {
+                ExperimentConfig c;
+                c.robots = robots;
+                c.deadlock = rule;
+                c.trials = 2;
+                c.params.planningSteps = 10;
+                // Crowded arenas can jam (docs/team-rules.md); the invariants must hold all the same.
+                c.maxSteps = robots > 5 ? 400 : 1500;
+                c.seed = 1000 + runs;
+                GridExecutor ex(maze, c, 1);
+                ticks += checkInvariants(ex);
+                ++runs;
+                ASSERT_FALSE(HasFailure()) << name << ", " << robots << " robots, "
+                                           << deadlockRuleName(rule);
+            }
+        }
+    }
+    EXPECT_GE(runs, 30);
+    EXPECT_GT(ticks, 10000);
+}
+
+TEST(DeadlockInvariants, ForcedMovesTeachNothing) {
+    // Planning off and every message lost: a robot's tables change only through its own real
+    // steps, so a forced move must leave them as they were, and a chosen one must not.
+    const Maze maze = mazeFile("corridor-goal.maze");
+    for (auto rule : {DeadlockRule::Yield, DeadlockRule::Random}) {
+        ExperimentConfig c;
+        c.robots = 3;
+        c.deadlock = rule;
+        c.loss = 1.0;
+        c.params.planningSteps = 0;
+        c.trials = 2;
+        GridExecutor ex(maze, c, 1);
+        std::vector<TraceRecord> tick;
+        ex.onTrace = [&](const TraceRecord& t) { tick.push_back(t); };
+        int forced = 0, learned = 0;
+        while (!ex.finished()) {
+            std::vector<PolicyTable> policies;
+            std::vector<std::vector<float>> values;
+            std::vector<Leg> legs;
+            for (const RobotRun& r : ex.robots()) {
+                policies.push_back(r.agent.policy());
+                values.push_back(r.agent.evaluation(r.agent.leg()));
+                legs.push_back(r.agent.leg());
+            }
+            tick.clear();
+            ex.tick();
+            for (const TraceRecord& t : tick) {
+                const RobotRun& r = ex.robots()[t.robot - 1];
+                if (r.agent.leg() != legs[t.robot - 1]) continue; // turned round: table transformed
+                if (t.deadlock) {
+                    EXPECT_EQ(r.agent.policy(), policies[t.robot - 1]);
+                    EXPECT_EQ(r.agent.evaluation(r.agent.leg()), values[t.robot - 1]);
+                    ++forced;
+                } else if (t.action) {
+                    learned += r.agent.policy() != policies[t.robot - 1];
+                }
+            }
+        }
+        EXPECT_GT(forced, 10) << deadlockRuleName(rule);
+        EXPECT_GT(learned, 10) << deadlockRuleName(rule);
+    }
+}
+
+TEST(Corridors, HeadOnWithOneSidePocket) {
+    const CorridorResult yield = corridorRuns("corridor-pocket.maze", 2, DeadlockRule::Yield, 10, 5000);
+    EXPECT_EQ(yield.capped, 0);
+    const CorridorResult random = corridorRuns("corridor-pocket.maze", 2, DeadlockRule::Random, 10, 5000);
+    // The paper's rule gets there too, two robots in a short corridor, but much more slowly.
+    EXPECT_GT(random.meanLegSteps, 2 * yield.meanLegSteps);
+}
+
+TEST(Corridors, MeetingAtAGoalAtTheEndOfACorridor) {
+    for (int robots : {2, 3}) {
+        const CorridorResult r = corridorRuns("corridor-goal.maze", robots, DeadlockRule::Yield, 10, 5000);
+        EXPECT_EQ(r.capped, 0) << robots << " robots";
+        EXPECT_LT(r.meanLegSteps, 100) << robots << " robots"; // the corridor is 11 cells long
+    }
+}
+
+TEST(Corridors, ThreeRobotsOnAMazeOfCorridorsFinishEveryTrial) {
+    const CorridorResult r = corridorRuns("corridors.maze", 3, DeadlockRule::Yield, 10, 20000);
+    EXPECT_EQ(r.capped, 0);
+    // The exact local step is what gets them past each other in the dead ends.
+    EXPECT_GT(r.plans, 0);
+}
