@@ -1,0 +1,130 @@
+// `coopdyna-cli experiment` in its default cooperative mode: the CSV and the trace of a team run.
+#include <QFile>
+#include <QMap>
+#include <QProcess>
+#include <QSet>
+#include <QTemporaryDir>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+struct Result {
+    int exitCode = -1;
+    QString out;
+    QString err;
+};
+
+Result cli(const QStringList& args) {
+    QProcess p;
+    p.start(COOPDYNA_CLI, args);
+    p.waitForFinished(120000);
+    return {p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()),
+            QString::fromUtf8(p.readAllStandardError())};
+}
+
+QString maze(const char* name) { return QString(COOPDYNA_MAZE_DIR "/") + name; }
+
+QStringList lines(const QString& path) {
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly)) return {};
+    return QString::fromUtf8(f.readAll()).split('\n', Qt::SkipEmptyParts);
+}
+
+struct TraceRow {
+    int run, tick, robot, row, col, nextRow, nextCol;
+    QString action, kind;
+};
+
+TraceRow parse(const QString& line) {
+    const QStringList f = line.split(',');
+    EXPECT_EQ(f.size(), 9) << line.toStdString();
+    if (f.size() != 9) return {};
+    return {f[0].toInt(), f[1].toInt(), f[2].toInt(), f[3].toInt(), f[4].toInt(), f[6].toInt(),
+            f[7].toInt(), f[5], f[8]};
+}
+
+} // namespace
+
+TEST(CooperativeCli, CsvHasEveryRobotsLegsInOrder) {
+    QTemporaryDir dir;
+    const QString csv = dir.filePath("legs.csv");
+    // No --mode: cooperative with 2 robots is the default.
+    const Result r = cli({"experiment", "--maze", maze("corridor-goal.maze"), "--trials", "3",
+                          "--runs", "2", "--csv", csv});
+    ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
+    const QStringList rows = lines(csv);
+    ASSERT_EQ(rows.size(), 1 + 2 * 2 * 3 * 2); // runs x robots x trials x legs
+    EXPECT_EQ(rows[0], "run,robot,trial,leg,steps,deadlocks");
+    QMap<QString, QStringList> perRobot; // "run,robot" -> "trial,leg" in the order written
+    long deadlocks = 0;
+    for (int i = 1; i < rows.size(); ++i) {
+        const QStringList f = rows[i].split(',');
+        ASSERT_EQ(f.size(), 6);
+        perRobot[f[0] + "," + f[1]].append(f[2] + "," + f[3]);
+        const int steps = f[4].toInt(), dl = f[5].toInt();
+        EXPECT_GE(steps, 12); // the shortest path
+        EXPECT_LE(dl, steps);
+        deadlocks += dl;
+    }
+    ASSERT_EQ(perRobot.size(), 4);
+    const QStringList expected{"1,forward", "1,back", "2,forward", "2,back", "3,forward", "3,back"};
+    for (const QStringList& legs : perRobot) EXPECT_EQ(legs, expected);
+    EXPECT_GT(deadlocks, 0); // they meet in the corridor
+    EXPECT_TRUE(r.out.contains("robot2_steps\trobot2_deadlocks"));
+    EXPECT_TRUE(r.out.contains("mode cooperative,")) << r.out.toStdString();
+    EXPECT_TRUE(r.out.contains(" 2 robots,")) << r.out.toStdString();
+}
+
+TEST(CooperativeCli, TraceShowsLegalMovesAndTheDeadlockSteps) {
+    QTemporaryDir dir;
+    const QString trace = dir.filePath("trace.csv");
+    for (const char* rule : {"yield", "random"}) {
+        const Result r = cli({"experiment", "--maze", maze("corridor-goal.maze"), "--robots", "3",
+                              "--trials", "2", "--deadlock", rule, "--trace", trace});
+        ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
+        const QStringList rows = lines(trace);
+        ASSERT_GT(rows.size(), 1);
+        EXPECT_EQ(rows[0], "run,tick,robot,row,col,action,next_row,next_col,kind");
+        QMap<int, QPair<int, int>> last;             // robot -> where its last row left it
+        QMap<int, QList<TraceRow>> ticks;            // tick -> its rows
+        int deadlockRows = 0;
+        for (int i = 1; i < rows.size(); ++i) {
+            const TraceRow t = parse(rows[i]);
+            ticks[t.tick].append(t);
+            EXPECT_TRUE(t.kind == "policy" || t.kind == "deadlock") << rows[i].toStdString();
+            deadlockRows += t.kind == "deadlock";
+            const int d = std::abs(t.nextRow - t.row) + std::abs(t.nextCol - t.col);
+            if (t.action == "wait") {
+                EXPECT_EQ(d, 0) << rows[i].toStdString();
+            }
+            EXPECT_LE(d, 1) << rows[i].toStdString();
+            if (last.contains(t.robot)) {
+                EXPECT_EQ(last[t.robot], qMakePair(t.row, t.col)) << rows[i].toStdString();
+            }
+            last[t.robot] = qMakePair(t.nextRow, t.nextCol);
+        }
+        EXPECT_GT(deadlockRows, 0) << rule;
+        int previous = 0;
+        for (auto it = ticks.begin(); it != ticks.end(); ++it) {
+            EXPECT_EQ(it.key(), previous + 1); // every tick has rows until all robots finish
+            previous = it.key();
+            QSet<QPair<int, int>> cells;
+            for (const TraceRow& t : it.value()) {
+                EXPECT_FALSE(cells.contains(qMakePair(t.nextRow, t.nextCol)))
+                    << rule << ": two robots in one cell at tick " << it.key();
+                cells.insert(qMakePair(t.nextRow, t.nextCol));
+                for (const TraceRow& u : it.value())
+                    EXPECT_FALSE(u.robot != t.robot && u.nextRow == t.row && u.nextCol == t.col &&
+                                 t.nextRow == u.row && t.nextCol == u.col)
+                        << rule << ": swap at tick " << it.key();
+            }
+        }
+    }
+}
+
+TEST(CooperativeCli, UnknownDeadlockRuleExitsTwo) {
+    const Result r = cli({"experiment", "--maze", maze("corridor-goal.maze"), "--deadlock", "push"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_TRUE(r.err.contains("--deadlock")) << r.err.toStdString();
+}
