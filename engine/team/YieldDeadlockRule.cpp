@@ -129,6 +129,7 @@ std::vector<bool> YieldDeadlockRule::updateHistory(const std::vector<RobotSituat
     keptHistory_.resize(robots.size(), 0);
     lastSinceTarget_.resize(robots.size(), 0);
     searchCooldown_.resize(robots.size(), 0);
+    searchBackoff_.resize(robots.size(), settings_.retryAfter);
     for (int& c : searchCooldown_) c = std::max(0, c - 1);
     std::vector<bool> restarted(robots.size(), false);
     for (std::size_t r = 0; r < robots.size(); ++r) {
@@ -136,6 +137,8 @@ std::vector<bool> YieldDeadlockRule::updateHistory(const std::vector<RobotSituat
         if (!robots[r].present || robots[r].sinceTarget < lastSinceTarget_[r]) {
             keptHistory_[r] = 0;
             restarted[r] = true;
+            searchCooldown_[r] = 0;
+            searchBackoff_[r] = settings_.retryAfter;
         }
         lastSinceTarget_[r] = robots[r].sinceTarget;
     }
@@ -208,7 +211,10 @@ YieldDeadlockRule::findPlan(int stuck, const std::vector<RobotSituation>& robots
 
     // First over the cells each robot knows to be free (its own map), then over every free cell
     // of the arena; last, only the stuck robot's goal counts.
+    std::vector<std::vector<std::uint8_t>> previous;
     for (int attempt = 0; attempt < 3; ++attempt) {
+        previous.clear();
+        for (const JointSearchRobot& jr : problem.robots) previous.push_back(jr.passable);
         problem.robots.clear();
         for (std::size_t i = 0; i < group.size(); ++i) {
             const RobotSituation& s = robots[group[i]];
@@ -223,6 +229,13 @@ YieldDeadlockRule::findPlan(int stuck, const std::vector<RobotSituation>& robots
             jr.passable[shape.indexOf(s.position)] = 1;
             if (attempt < 2 || i == 0) jr.accept = accepts[i];
             problem.robots.push_back(std::move(jr));
+        }
+        // The robots already know every free cell around: the wider search would be the same.
+        if (attempt == 1) {
+            bool same = true;
+            for (std::size_t i = 0; i < problem.robots.size() && same; ++i)
+                same = problem.robots[i].passable == previous[i];
+            if (same) continue;
         }
         std::vector<std::vector<Cell>> steps = findJointPath(problem);
         if (steps.empty()) continue;
@@ -256,9 +269,12 @@ std::vector<TeamMove> YieldDeadlockRule::resolve(const std::vector<RobotSituatio
             if (plan_) {
                 ++plansStarted_;
                 for (const int r : plan_->robots) keptHistory_[r] = 0;
-            } else {
-                searchCooldown_[stuck] = settings_.retryAfter; // no way found: try again later
             }
+            // Until a plan of its own completes (or it reaches a target) a robot searches again
+            // only later, and later still after each search, so that a jam (no way, or plans that
+            // others keep blocking) does not cost a search every step.
+            searchCooldown_[stuck] = searchBackoff_[stuck];
+            searchBackoff_[stuck] = std::min(2 * searchBackoff_[stuck], settings_.maxRetryAfter);
         }
     }
 
@@ -302,6 +318,7 @@ std::vector<TeamMove> YieldDeadlockRule::resolve(const std::vector<RobotSituatio
         if (planOk) {
             if (++plan_->next == plan_->steps.size()) {
                 ++plansCompleted_;
+                for (const int r : plan_->robots) searchBackoff_[r] = settings_.retryAfter;
                 plan_.reset();
             }
         } else {
