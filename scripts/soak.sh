@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-3600}
 out=${2:-build/soak}
-cli=build/app/coopdyna-cli
+cli=${COOPDYNA_CLI:-build/app/coopdyna-cli}
 [ -x "$cli" ] || { echo "soak: build first (scripts/test.sh)"; exit 1; }
 mkdir -p "$(dirname "$out")"
 "$cli" maze generate --kind random --rows 64 --cols 64 --density 0.2 --robots 16 --seed 7 --out "$out.maze"
