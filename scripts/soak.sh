@@ -21,7 +21,7 @@ start=$(date +%s)
 while kill -0 "$pid" 2>/dev/null; do
   now=$(( $(date +%s) - start ))
   rss=$(awk '/VmRSS/ {print $2}' /proc/$pid/status 2>/dev/null || echo 0)
-  legs=$(( $(wc -l <"$out.legs.csv") - 1 ))
+  legs=$(( $(cat "$out.legs.csv" 2>/dev/null | wc -l) - 1 ))
   echo "$now,$rss,$legs" >>"$out.csv"
   [ "$now" -ge "$seconds" ] && break
   sleep 30
