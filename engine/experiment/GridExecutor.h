@@ -11,6 +11,8 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 namespace coopdyna {
@@ -62,6 +64,8 @@ public:
     std::function<void(const TraceRecord&)> onTrace;
 
 private:
+    friend void restoreCheckpoint(GridExecutor&, std::string_view, const std::string&);
+    friend std::string writeCheckpoint(const GridExecutor&);
     void apply(int r, const TeamMove& move);
     void endLeg(int r, Leg leg, bool capped);
 

@@ -60,6 +60,22 @@ int DynaAgent::decisionsHere(Cell c) const {
     return decisionLeg_[i] == legSerial_ ? decisionCount_[i] : 0;
 }
 
+std::vector<std::pair<int, int>> DynaAgent::decisionCounts() const {
+    std::vector<std::pair<int, int>> out;
+    for (int i = 0; i < shape_.cellCount(); ++i)
+        if (decisionLeg_[i] == legSerial_ && decisionCount_[i] > 0) out.emplace_back(i, decisionCount_[i]);
+    return out;
+}
+
+void DynaAgent::setDecisionCounts(const std::vector<std::pair<int, int>>& counts) {
+    ++legSerial_; // forgets every count of the leg before
+    for (const auto& [cell, count] : counts) {
+        if (cell < 0 || cell >= shape_.cellCount()) continue;
+        decisionLeg_[cell] = legSerial_;
+        decisionCount_[cell] = static_cast<std::uint16_t>(std::clamp(count, 0, 65535));
+    }
+}
+
 float DynaAgent::decisionTemperature() const {
     if (params_.revisitScale <= 0) return 1.0f;
     return std::max(1.0f, static_cast<float>(decisionsHere(position_) / params_.revisitScale));

@@ -89,6 +89,11 @@ public:
     WorldModel& mutableModel() { return model_; }
     void setPosition(Cell c) { position_ = c; }
     void setLeg(Leg leg) { leg_ = leg; }
+    const std::vector<SharedPolicyValue>& pendingValues() const { return pending_; }
+    void setPendingValues(std::vector<SharedPolicyValue> values) { pending_ = std::move(values); }
+    // (cell index, decisions) for the cells decided in during the current leg.
+    std::vector<std::pair<int, int>> decisionCounts() const;
+    void setDecisionCounts(const std::vector<std::pair<int, int>>& counts);
 
 private:
     int index(Cell c) const { return shape_.indexOf(c); }

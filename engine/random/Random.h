@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <sstream>
+#include <string>
 
 namespace coopdyna {
 
@@ -37,6 +39,22 @@ public:
         const double u1 = 1.0 - uniform(); // (0, 1]
         const double u2 = uniform();
         return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+    }
+
+    // The engine's full state as text (std::mt19937_64's own format), for checkpoints.
+    std::string state() const {
+        std::ostringstream out;
+        out << engine_;
+        return out.str();
+    }
+    // Restores a state written by state(); false (and unchanged) if `text` is not one.
+    bool setState(const std::string& text) {
+        std::istringstream in(text);
+        std::mt19937_64 e;
+        in >> e;
+        if (in.fail()) return false;
+        engine_ = e;
+        return true;
     }
 
 private:

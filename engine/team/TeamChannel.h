@@ -5,6 +5,7 @@
 #include "learning/DynaAgent.h"
 #include "random/Random.h"
 
+#include <string>
 #include <variant>
 #include <vector>
 
@@ -32,6 +33,10 @@ public:
     virtual void broadcast(const TeamMessage& message) = 0;
     // What has reached robot `receiver` since the last call, in order of sending.
     virtual std::vector<TeamPayload> take(int receiver) = 0;
+    // The channel's own state between steps (its random stream), for checkpoints; a channel with
+    // none returns "" and accepts "".
+    virtual std::string state() const { return {}; }
+    virtual bool setState(const std::string& text) { return text.empty(); }
 };
 
 // The simulated radio channel: each delivery is lost with probability `loss`, and policy values
@@ -41,6 +46,8 @@ public:
     LossyTeamChannel(int robots, double loss, double noise, std::uint64_t seed);
     void broadcast(const TeamMessage& message) override;
     std::vector<TeamPayload> take(int receiver) override;
+    std::string state() const override { return rng_.state(); }
+    bool setState(const std::string& text) override { return rng_.setState(text); }
     long delivered() const { return delivered_; }
     long lost() const { return lost_; }
 

@@ -8,3 +8,4 @@ function(coopdyna_fuzzer name source)
 endfunction()
 
 coopdyna_fuzzer(fuzz_maze_parser FuzzMazeParser.cpp coopdyna_engine)
+coopdyna_fuzzer(fuzz_checkpoint FuzzCheckpoint.cpp coopdyna_engine)
