@@ -5,7 +5,9 @@
 #include "vision/VideoCaptureSource.h"
 
 #include <QSignalSpy>
+#include <QEventLoop>
 #include <QTest>
+#include <QTimer>
 #include <QThread>
 
 #include <gtest/gtest.h>
@@ -52,6 +54,47 @@ TEST(VideoCaptureSource, ReadsEveryFrameOfAFileOnItsThreadAndReportsFps) {
     for (const auto& args : fps) EXPECT_GT(args.at(0).toDouble(), 0.0);
     EXPECT_EQ(errors.count(), 0);
     EXPECT_EQ(ends.count(), 1);
+}
+
+TEST(VideoCaptureSource, RealTimePlaybackRunsAtTheFilesRateAndMeasuresIt) {
+    cv::VideoCapture reference(kVtest);
+    const double fileFps = reference.get(cv::CAP_PROP_FPS);
+    ASSERT_GT(fileFps, 0);
+    CaptureSettings settings;
+    settings.source = parseVideoSource(QString::fromStdString(kVtest));
+    settings.realTimeFiles = true;
+    VideoCaptureSource source(settings);
+    QSignalSpy fps(&source, &FrameSource::fpsMeasured);
+    QSignalSpy frames(&source, &FrameSource::frameReady);
+    source.start();
+    ASSERT_TRUE(fps.wait(5000));
+    source.stop();
+    // About one second of playback: the measured rate is the file's, not the disk's.
+    EXPECT_NEAR(fps.at(0).at(0).toDouble(), fileFps, 0.25 * fileFps);
+    EXPECT_NEAR(static_cast<double>(frames.count()), fileFps, 0.5 * fileFps);
+}
+
+TEST(VideoCaptureSource, LoopingAFileNeverEndsTheStream) {
+    CaptureSettings settings;
+    settings.source = parseVideoSource(QString::fromStdString(kVtest));
+    settings.loop = true;
+    VideoCaptureSource source(settings);
+    QSignalSpy ends(&source, &FrameSource::endOfStream);
+    qint64 last = -1;
+    bool increasing = true;
+    QEventLoop loop; // not QTest::qWait: it sleeps 10 ms per round and would pace the file
+    QObject::connect(&source, &FrameSource::frameReady, &source, [&](const VideoFrame& f) {
+        increasing = increasing && f.index == last + 1;
+        last = f.index;
+        if (last > 1000) loop.quit();
+    });
+    QTimer::singleShot(30000, &loop, &QEventLoop::quit);
+    source.start();
+    loop.exec();
+    source.stop();
+    EXPECT_GT(last, 1000); // past the 795 frames of one pass
+    EXPECT_TRUE(increasing);
+    EXPECT_EQ(ends.count(), 0);
 }
 
 TEST(VideoCaptureSource, AMissingFileIsReportedOnce) {
