@@ -75,6 +75,8 @@ TEST(VideoCaptureSource, RealTimePlaybackRunsAtTheFilesRateAndMeasuresIt) {
 }
 
 TEST(VideoCaptureSource, LoopingAFileNeverEndsTheStream) {
+    cv::VideoCapture reference(kVtest);
+    const auto onePass = static_cast<qint64>(reference.get(cv::CAP_PROP_FRAME_COUNT));
     CaptureSettings settings;
     settings.source = parseVideoSource(QString::fromStdString(kVtest));
     settings.loop = true;
@@ -86,13 +88,13 @@ TEST(VideoCaptureSource, LoopingAFileNeverEndsTheStream) {
     QObject::connect(&source, &FrameSource::frameReady, &source, [&](const VideoFrame& f) {
         increasing = increasing && f.index == last + 1;
         last = f.index;
-        if (last > 1000) loop.quit();
+        if (last > onePass + 20) loop.quit();
     });
-    QTimer::singleShot(30000, &loop, &QEventLoop::quit);
+    QTimer::singleShot(180000, &loop, &QEventLoop::quit); // generous for sanitizer builds
     source.start();
     loop.exec();
     source.stop();
-    EXPECT_GT(last, 1000); // past the 795 frames of one pass
+    EXPECT_GT(last, onePass + 20); // into the second pass
     EXPECT_TRUE(increasing);
     EXPECT_EQ(ends.count(), 0);
 }
@@ -120,7 +122,7 @@ TEST(VideoCaptureSource, ADeadLiveSourceIsRetriedWithBackoffAndReportedOnce) {
     QSignalSpy errors(&source, &FrameSource::error);
     QSignalSpy reopen(&source, &VideoCaptureSource::reopenScheduled);
     source.start();
-    for (int i = 0; i < 100 && reopen.count() < 4; ++i) reopen.wait(200);
+    for (int i = 0; i < 300 && reopen.count() < 4; ++i) reopen.wait(200); // a sanitizer build opens slowly
     ASSERT_GE(reopen.count(), 4);
     EXPECT_EQ(errors.count(), 1); // one report for the whole outage
     EXPECT_EQ(reopen.at(0).at(0).toInt(), 50);
