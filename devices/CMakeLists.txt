@@ -16,7 +16,9 @@ add_library(coopdyna_vision STATIC
   vision/MarkerTracker.cpp
   vision/VideoSource.cpp
   vision/FrameSource.h
+  vision/LatestFrameSlot.h
   vision/FrameWorker.cpp
+  vision/ThreadedFrameSource.cpp
   vision/VideoCaptureSource.cpp
   vision/SimulatedCameraSource.cpp
 )

@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 #include <opencv2/core.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 

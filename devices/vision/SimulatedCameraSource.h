@@ -2,6 +2,7 @@
 #pragma once
 
 #include "vision/FrameWorker.h"
+#include "vision/ThreadedFrameSource.h"
 #include "vision/SimulatedCamera.h"
 
 #include <QTimer>

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "vision/FrameWorker.h"
+#include "vision/ThreadedFrameSource.h"
 #include "vision/VideoSource.h"
 
 #include <QTimer>
