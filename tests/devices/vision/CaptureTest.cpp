@@ -1,6 +1,7 @@
 // Capture on real threads: a real video file through cv::VideoCapture, the simulated camera as a live
 // source with a slow consumer (stale frames dropped), and failing sources reported once.
 #include "files/MazeFile.h"
+#include "vision/MarkerTracker.h"
 #include "vision/SimulatedCameraSource.h"
 #include "vision/VideoCaptureSource.h"
 
@@ -159,6 +160,44 @@ TEST(SimulatedCameraSource, DeliversOnlyTheNewestFrameToASlowConsumer) {
     EXPECT_GT(source.droppedFrames(), 0);
     ASSERT_GE(fps.count(), 1);
     EXPECT_GT(fps.at(0).at(0).toDouble(), 30.0);
+}
+
+// The tracker behind the frame-source interface: the simulated camera shows the poses it is given,
+// and new poses show up in later frames.
+TEST(SimulatedCameraSource, FeedsTheTrackerThePosesItIsGiven) {
+    const MazeLoad maze = loadMazeFile(QString(COOPDYNA_RESOURCE_DIR) + "/mazes/paper-two-robots.maze");
+    ASSERT_TRUE(maze.maze);
+    SimulatedCameraOptions options;
+    options.frameRate = 30;
+    SimulatedCamera camera(*maze.maze, defaultRobotMarkerConfig(), options);
+    MarkerTracker tracker(camera.markers(), camera.homography());
+    SimulatedCameraSource source(std::move(camera));
+    const std::vector<GroundPose> first{{0.6, 0.4, 0.0}, {1.4, 1.1, M_PI / 2}};
+    const std::vector<GroundPose> second{{0.9, 0.6, -1.0}, {1.1, 1.3, 2.0}};
+    source.setPoses(first);
+    int seenFirst = 0, seenSecond = 0, other = 0;
+    QEventLoop loop;
+    const auto near = [](const RobotObservation& o, const GroundPose& p) {
+        return o.found && std::hypot(o.pose.x - p.x, o.pose.y - p.y) < 0.005 &&
+               std::abs(wrapAngle(o.pose.heading - p.heading)) < 0.05;
+    };
+    QObject::connect(&source, &FrameSource::frameReady, &source, [&](const VideoFrame& f) {
+        const auto seen = tracker.track(f.image, f.timeS);
+        if (near(seen[0], first[0]) && near(seen[1], first[1])) {
+            if (++seenFirst == 3) source.setPoses(second);
+        } else if (near(seen[0], second[0]) && near(seen[1], second[1])) {
+            if (++seenSecond == 3) loop.quit();
+        } else {
+            ++other;
+        }
+    });
+    QTimer::singleShot(60000, &loop, &QEventLoop::quit);
+    source.start();
+    loop.exec();
+    source.stop();
+    EXPECT_GE(seenFirst, 3);
+    EXPECT_EQ(seenSecond, 3);
+    EXPECT_LE(other, 2); // at most a frame or two rendered while the new poses were on their way
 }
 
 } // namespace
