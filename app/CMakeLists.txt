@@ -10,3 +10,23 @@ add_executable(coopdyna-cli cli/main.cpp)
 target_compile_definitions(coopdyna-cli PRIVATE COOPDYNA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(coopdyna-cli PRIVATE coopdyna_cli_commands)
 install(TARGETS coopdyna-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The operator GUI: the engine worker and its thread, the session recorder, the main window.
+if(COOPDYNA_BUILD_GUI)
+  add_library(coopdyna_gui STATIC
+    gui/EngineWorker.cpp
+    gui/TrialEngine.cpp
+    gui/SessionRecorder.cpp
+    gui/GuiOptions.cpp
+    gui/MainWindow.cpp
+  )
+  target_include_directories(coopdyna_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gui)
+  target_link_libraries(coopdyna_gui PUBLIC coopdyna_widgets coopdyna_devices Qt6::Widgets)
+
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/resources/coopdyna.qrc PROPERTIES SKIP_AUTORCC OFF)
+  add_executable(coopdyna gui/main.cpp ${PROJECT_SOURCE_DIR}/resources/coopdyna.qrc)
+  set_target_properties(coopdyna PROPERTIES AUTORCC ON)
+  target_compile_definitions(coopdyna PRIVATE COOPDYNA_VERSION="${PROJECT_VERSION}")
+  target_link_libraries(coopdyna PRIVATE coopdyna_gui)
+  install(TARGETS coopdyna RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -1,0 +1,18 @@
+# Qt Widgets views over engine snapshots: arena, maze editing, world models, controls, charts, table.
+# They read immutable snapshots and never block on the engine.
+add_library(coopdyna_widgets STATIC
+  TeamSnapshot.cpp
+  RobotColours.cpp
+  ArenaPainter.cpp
+  ArenaView.cpp
+  MazeDocument.cpp
+  MazeEditCommand.cpp
+  WorldModelView.cpp
+  WorldModelsPanel.cpp
+  TrialControlsPanel.cpp
+  LearningCurvesView.cpp
+  RobotsTableModel.cpp
+  NoticeBanner.cpp
+)
+target_include_directories(coopdyna_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(coopdyna_widgets PUBLIC coopdyna_engine Qt6::Widgets Qt6::Charts)

@@ -1,0 +1,260 @@
+#include "EngineWorker.h"
+
+#include "learning/WorldModel.h"
+
+#include <QLoggingCategory>
+#include <QTimer>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+Q_LOGGING_CATEGORY(lcEngine, "coopdyna.gui.engine")
+
+namespace coopdyna {
+
+namespace {
+
+double headingOf(Action a) {
+    switch (a) {
+    case Action::Right: return 0.0;
+    case Action::Down: return M_PI / 2; // +y is down the rows
+    case Action::Left: return M_PI;
+    case Action::Up: return -M_PI / 2;
+    }
+    return 0.0;
+}
+
+} // namespace
+
+QString checkTrialSetup(const Maze& maze, const ExperimentConfig& config) {
+    if (const auto e = validate(config)) return QString::fromStdString(*e);
+    if (maze.rows() < 1 || maze.cols() < 1) return QStringLiteral("the maze is empty");
+    if (maze.isObstacle(maze.goal())) return QStringLiteral("the goal is on an obstacle");
+    const std::vector<Cell> homes = robotHomes(maze, config.robots);
+    if (static_cast<int>(homes.size()) != config.robots)
+        return QStringLiteral("the maze has no room for %1 robots").arg(config.robots);
+    for (std::size_t r = 0; r < homes.size(); ++r)
+        if (!shortestPathLength(maze, homes[r], maze.goal()))
+            return QStringLiteral("robot %1 cannot reach the goal from its home (%2, %3)")
+                .arg(r + 1)
+                .arg(homes[r].row)
+                .arg(homes[r].col);
+    return {};
+}
+
+EngineWorker::EngineWorker(std::shared_ptr<std::atomic<bool>> abort, QObject* parent)
+    : QObject(parent), abort_(std::move(abort)), timer_(new QTimer(this)) {
+    timer_->setTimerType(Qt::PreciseTimer);
+    connect(timer_, &QTimer::timeout, this, &EngineWorker::onTimer);
+}
+
+EngineWorker::~EngineWorker() = default;
+
+void EngineWorker::setSetup(const TrialSetup& setup) { setup_ = setup; }
+
+void EngineWorker::setState(EngineState state) {
+    if (state == state_) return;
+    state_ = state;
+    qCInfo(lcEngine) << "state" << engineStateName(state);
+    emit stateChanged(state);
+}
+
+void EngineWorker::record(const QString& event) {
+    if (!recorder_) return;
+    reportRecordingError(recorder_->recordEvent(event));
+}
+
+void EngineWorker::reportRecordingError(const QString& error) {
+    if (!error.isEmpty()) emit errorOccurred(QStringLiteral("recording"), tr("Recording failed: %1").arg(error));
+}
+
+void EngineWorker::restartClock() {
+    clock_.start();
+    ticksSinceClock_ = 0;
+}
+
+void EngineWorker::setTicksPerSecond(double ticksPerSecond) {
+    ticksPerSecond_ = ticksPerSecond > 0 ? ticksPerSecond : 0;
+    restartClock();
+    if (state_ == EngineState::Running)
+        timer_->start(ticksPerSecond_ > 0 ? std::clamp(static_cast<int>(1000 / ticksPerSecond_), 1, 50) : 0);
+}
+
+bool EngineWorker::beginRun() {
+    if (!setup_) {
+        emit errorOccurred(QStringLiteral("setup"), tr("Nothing to run: no maze and parameters were given"));
+        return false;
+    }
+    if (const QString problem = checkTrialSetup(setup_->maze, setup_->config); !problem.isEmpty()) {
+        emit errorOccurred(QStringLiteral("setup"), tr("Cannot start: %1").arg(problem));
+        return false;
+    }
+    try {
+        auto executor = std::make_unique<GridExecutor>(setup_->maze, setup_->config, run_ + 1);
+        executor_ = std::move(executor);
+    } catch (const std::exception& e) {
+        emit errorOccurred(QStringLiteral("setup"), tr("Cannot start: %1").arg(QString::fromUtf8(e.what())));
+        return false;
+    }
+    ++run_;
+    headings_.assign(static_cast<std::size_t>(setup_->config.robots), 0.0);
+    executor_->onLegEnded = [this](const LegRecord& leg) {
+        if (recorder_) reportRecordingError(recorder_->recordLeg(leg));
+        emit legEnded(leg);
+    };
+    executor_->onTrace = [this](const TraceRecord& t) {
+        if (t.action) headings_[static_cast<std::size_t>(t.robot - 1)] = headingOf(*t.action);
+    };
+    if (setup_->recordDirectory.isEmpty()) {
+        recorder_.reset();
+    } else if (!recorder_ || recorderDirectory_ != setup_->recordDirectory) {
+        recorder_ = std::make_unique<SessionRecorder>(setup_->recordDirectory);
+        recorderDirectory_ = setup_->recordDirectory;
+    }
+    if (recorder_) reportRecordingError(recorder_->beginRun(run_, setup_->maze, setup_->config));
+    windowTicks_ = 0;
+    windowPlanningSteps_ = 0;
+    publishClock_.start();
+    emit runStarted(run_, recorder_ ? recorder_->directory() : QString());
+    return true;
+}
+
+void EngineWorker::start() {
+    if (state_ == EngineState::Running) return;
+    if (state_ == EngineState::Paused) {
+        record(tr("resumed"));
+    } else if (!beginRun()) {
+        return;
+    }
+    abort_->store(false);
+    restartClock();
+    setState(EngineState::Running);
+    setTicksPerSecond(ticksPerSecond_); // starts the timer at the rate's interval
+    publish();
+}
+
+void EngineWorker::pause() {
+    if (state_ != EngineState::Running) return;
+    timer_->stop();
+    record(tr("paused at tick %1").arg(executor_->ticks()));
+    setState(EngineState::Paused);
+    publish();
+}
+
+void EngineWorker::step() {
+    if (state_ == EngineState::Running) return;
+    if (state_ != EngineState::Paused) {
+        if (!beginRun()) return;
+        setState(EngineState::Paused);
+    }
+    tickOnce();
+    if (executor_->finished()) {
+        record(tr("run %1 finished after %2 ticks").arg(run_).arg(executor_->ticks()));
+        setState(EngineState::Finished);
+    }
+    publish();
+}
+
+void EngineWorker::stop() {
+    if (!active()) return;
+    timer_->stop();
+    record(tr("stopped at tick %1").arg(executor_->ticks()));
+    setState(EngineState::Stopped);
+    publish();
+}
+
+void EngineWorker::emergencyStop() {
+    timer_->stop();
+    abort_->store(false);
+    qCWarning(lcEngine) << "E-STOP";
+    record(executor_ ? tr("E-STOP at tick %1").arg(executor_->ticks()) : tr("E-STOP"));
+    setState(EngineState::EmergencyStopped);
+    emit emergencyStopped();
+    if (executor_) publish();
+}
+
+void EngineWorker::tickOnce() {
+    int active = 0;
+    for (const RobotRun& r : executor_->robots()) active += r.finished ? 0 : 1;
+    executor_->tick();
+    ++ticksSinceClock_;
+    ++windowTicks_;
+    windowPlanningSteps_ += static_cast<double>(active) * executor_->robots().front().agent.parameters().planningSteps;
+}
+
+void EngineWorker::onTimer() {
+    if (state_ != EngineState::Running || abort_->load()) return;
+    // Work in slices of at most ~12 ms so that queued commands (pause, E-STOP) are served promptly.
+    QElapsedTimer slice;
+    slice.start();
+    const long due = ticksPerSecond_ > 0
+                         ? static_cast<long>(std::floor(clock_.elapsed() / 1000.0 * ticksPerSecond_)) + 1
+                         : std::numeric_limits<long>::max();
+    while (ticksSinceClock_ < due && !executor_->finished() && !abort_->load() && slice.elapsed() < 12)
+        tickOnce();
+    if (abort_->load()) return; // the E-STOP slot is queued right behind us
+    if (executor_->finished()) {
+        timer_->stop();
+        record(tr("run %1 finished after %2 ticks").arg(run_).arg(executor_->ticks()));
+        setState(EngineState::Finished);
+        publish();
+        return;
+    }
+    if (publishClock_.elapsed() >= kPublishIntervalMs) publish();
+}
+
+void EngineWorker::publish() {
+    if (!executor_) return;
+    const double seconds = publishClock_.isValid() ? publishClock_.elapsed() / 1000.0 : 0.0;
+    if (seconds > 0.2 || (seconds > 0 && state_ == EngineState::Running)) {
+        ticksPerSecondMeasured_ = windowTicks_ / seconds;
+        planningPerSecondMeasured_ = windowPlanningSteps_ / seconds;
+    }
+    if (state_ != EngineState::Running) ticksPerSecondMeasured_ = planningPerSecondMeasured_ = 0;
+    windowTicks_ = 0;
+    windowPlanningSteps_ = 0;
+    publishClock_.start();
+
+    // Copy-on-publish: the UI gets its own immutable copy and never touches the executor's tables.
+    auto snap = std::make_shared<TeamSnapshot>();
+    snap->maze = executor_->maze();
+    snap->mode = setup_ ? setup_->config.mode : ExperimentMode::Cooperative;
+    snap->state = state_;
+    snap->run = run_;
+    snap->tick = executor_->ticks();
+    snap->ticksPerSecond = ticksPerSecondMeasured_;
+    snap->planningStepsPerSecond = planningPerSecondMeasured_;
+    const int cells = snap->maze.shape().cellCount();
+    int id = 0;
+    for (const RobotRun& run : executor_->robots()) {
+        const DynaAgent& agent = run.agent;
+        RobotSnapshot r;
+        r.id = ++id;
+        r.position = agent.position();
+        r.home = agent.home();
+        r.heading = headings_[static_cast<std::size_t>(id - 1)];
+        r.leg = agent.leg();
+        r.target = agent.target();
+        r.trial = run.trial;
+        r.legSteps = run.legSteps;
+        r.legDeadlocks = run.legDeadlocks;
+        r.finished = run.finished;
+        r.stepsPerSecond = run.finished ? 0.0 : ticksPerSecondMeasured_;
+        r.arrows.resize(static_cast<std::size_t>(cells));
+        r.knowledge.resize(static_cast<std::size_t>(cells));
+        for (int i = 0; i < cells; ++i) {
+            const std::optional<Action> a = agent.policy().arrow(i);
+            r.arrows[static_cast<std::size_t>(i)] = a ? static_cast<std::int8_t>(index(*a)) : kNoArrow;
+            r.knowledge[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(agent.model().knowledge(i));
+        }
+        r.knownGoal = agent.model().goal();
+        r.evaluation[0] = agent.evaluation(Leg::Forward);
+        r.evaluation[1] = agent.evaluation(Leg::Back);
+        snap->robots.push_back(std::move(r));
+    }
+    emit snapshotReady(std::move(snap));
+}
+
+} // namespace coopdyna

@@ -1,0 +1,80 @@
+// Runs the grid executor on the engine thread: start / pause / step / stop / E-STOP, a tick rate,
+// immutable snapshots for the UI at most 30 times a second, and the session recording.
+#pragma once
+
+#include "SessionRecorder.h"
+#include "TeamSnapshot.h"
+#include "TrialSetup.h"
+
+#include <QElapsedTimer>
+#include <QObject>
+
+#include <atomic>
+#include <memory>
+#include <optional>
+
+class QTimer;
+
+namespace coopdyna {
+
+class EngineWorker : public QObject {
+    Q_OBJECT
+public:
+    // `abort` is set by the UI thread on E-STOP so that a batch of ticks ends at once (the only
+    // state shared between the threads; everything else goes through queued signals).
+    explicit EngineWorker(std::shared_ptr<std::atomic<bool>> abort, QObject* parent = nullptr);
+    ~EngineWorker() override;
+
+    static constexpr int kPublishIntervalMs = 33; // at most 30 snapshots per second
+
+public slots:
+    void setSetup(const coopdyna::TrialSetup& setup);
+    void start();
+    void pause();
+    void step();
+    void stop();
+    void emergencyStop();
+    // Ticks per second; <= 0: as fast as possible.
+    void setTicksPerSecond(double ticksPerSecond);
+
+signals:
+    void stateChanged(coopdyna::EngineState state);
+    void snapshotReady(coopdyna::TeamSnapshotPtr snapshot);
+    void legEnded(coopdyna::LegRecord leg);
+    void runStarted(int run, QString sessionDirectory);
+    void emergencyStopped();
+    // `cause` groups repeats so the UI reports each cause once.
+    void errorOccurred(QString cause, QString message);
+
+private:
+    bool beginRun();
+    void onTimer();
+    void tickOnce();
+    void setState(EngineState state);
+    void publish();
+    void restartClock();
+    void record(const QString& event);
+    void reportRecordingError(const QString& error);
+    bool active() const { return state_ == EngineState::Running || state_ == EngineState::Paused; }
+
+    std::shared_ptr<std::atomic<bool>> abort_;
+    QTimer* timer_; // a child: it moves to the engine thread with the worker
+    std::optional<TrialSetup> setup_;
+    std::unique_ptr<GridExecutor> executor_;
+    std::unique_ptr<SessionRecorder> recorder_;
+    QString recorderDirectory_;
+    std::vector<double> headings_;
+    EngineState state_ = EngineState::Idle;
+    int run_ = 0;
+    double ticksPerSecond_ = 20;
+
+    QElapsedTimer clock_;     // since the last start / resume / speed change
+    long ticksSinceClock_ = 0;
+    QElapsedTimer publishClock_;
+    long windowTicks_ = 0;
+    double windowPlanningSteps_ = 0;
+    double ticksPerSecondMeasured_ = 0;
+    double planningPerSecondMeasured_ = 0;
+};
+
+} // namespace coopdyna

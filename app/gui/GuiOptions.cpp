@@ -1,0 +1,116 @@
+#include "GuiOptions.h"
+
+#include <QCommandLineParser>
+#include <QFileInfo>
+#include <QUrl>
+
+namespace coopdyna {
+
+namespace {
+
+QString checkReadableFile(const QString& option, const QString& path) {
+    const QFileInfo info(path);
+    if (!info.exists()) return QStringLiteral("--%1 %2: no such file").arg(option, path);
+    if (!info.isFile() || !info.isReadable()) return QStringLiteral("--%1 %2: not a readable file").arg(option, path);
+    return {};
+}
+
+} // namespace
+
+GuiOptionsParse parseGuiOptions(const QStringList& arguments) {
+    QCommandLineParser p;
+    p.setApplicationDescription(QStringLiteral(
+        "coopdyna: operator station for cooperative multi-robot Dyna learning.\n"
+        "With no options it opens on the paper's two-robot setup in the grid executor."));
+    const QCommandLineOption help = p.addHelpOption();
+    const QCommandLineOption version = p.addVersionOption();
+    p.addOptions({
+        {"maze", "Open this .maze file.", "FILE"},
+        {"rig", "sim (default) or hardware.", "RIG", "sim"},
+        {"camera", "Camera source: a device index, a video file or a URL (hardware rig).", "SRC"},
+        {"serial", "Serial port of the robots' radio (hardware rig).", "PORT"},
+        {"calibration", "Calibration JSON (image -> ground homography).", "FILE"},
+        {"robots-config", "Robot markers JSON (robots.json).", "FILE"},
+        {"record-dir", "Record the session into DIR (created if needed).", "DIR"},
+        {"autostart", "Start a run as soon as the window is up."},
+        {"speed", "Ticks per second of the grid executor, or 'max'.", "TPS"},
+        {"screenshot", "Save a PNG of the main window after a while, then quit.", "FILE"},
+        {"screenshot-after", "Milliseconds before the screenshot (default 3000).", "MS", "3000"},
+    });
+    GuiOptionsParse out;
+    if (!p.parse(arguments)) {
+        out.error = p.errorText();
+        return out;
+    }
+    if (p.isSet(help)) {
+        out.output = p.helpText();
+        return out;
+    }
+    if (p.isSet(version)) {
+        out.output = QStringLiteral("coopdyna %1\n").arg(QCoreApplication::applicationVersion());
+        return out;
+    }
+    if (!p.positionalArguments().isEmpty()) {
+        out.error = QStringLiteral("unexpected argument: %1").arg(p.positionalArguments().front());
+        return out;
+    }
+    GuiOptions o;
+    o.maze = p.value("maze");
+    o.rig = p.value("rig");
+    if (o.rig != QLatin1String("sim") && o.rig != QLatin1String("hardware")) {
+        out.error = QStringLiteral("--rig %1: must be sim or hardware").arg(o.rig);
+        return out;
+    }
+    if (p.isSet("maze"))
+        if (QString e = checkReadableFile("maze", o.maze); !e.isEmpty()) return {std::nullopt, e, {}};
+    o.camera = p.value("camera");
+    if (p.isSet("camera")) {
+        // A device index or a URL cannot be checked before opening; a file can.
+        bool isIndex = false;
+        o.camera.toInt(&isIndex);
+        const bool isUrl = QUrl(o.camera).scheme().size() > 1;
+        if (o.camera.isEmpty()) return {std::nullopt, QStringLiteral("--camera: empty source"), {}};
+        if (!isIndex && !isUrl && !o.camera.startsWith(QLatin1String("/dev/")))
+            if (QString e = checkReadableFile("camera", o.camera); !e.isEmpty()) return {std::nullopt, e, {}};
+    }
+    o.serial = p.value("serial");
+    if (p.isSet("serial") && o.serial.isEmpty()) return {std::nullopt, QStringLiteral("--serial: empty port name"), {}};
+    o.calibration = p.value("calibration");
+    if (p.isSet("calibration"))
+        if (QString e = checkReadableFile("calibration", o.calibration); !e.isEmpty()) return {std::nullopt, e, {}};
+    o.robotsConfig = p.value("robots-config");
+    if (p.isSet("robots-config"))
+        if (QString e = checkReadableFile("robots-config", o.robotsConfig); !e.isEmpty())
+            return {std::nullopt, e, {}};
+    o.recordDir = p.value("record-dir");
+    if (p.isSet("record-dir") && o.recordDir.isEmpty())
+        return {std::nullopt, QStringLiteral("--record-dir: empty path"), {}};
+    if (p.isSet("record-dir") && QFileInfo(o.recordDir).exists() && !QFileInfo(o.recordDir).isDir())
+        return {std::nullopt, QStringLiteral("--record-dir %1: not a directory").arg(o.recordDir), {}};
+    o.autostart = p.isSet("autostart");
+    if (p.isSet("speed")) {
+        const QString s = p.value("speed");
+        bool ok = false;
+        const double v = s == QLatin1String("max") ? 0.0 : s.toDouble(&ok);
+        if (s != QLatin1String("max") && (!ok || !(v > 0) || v > 1e6))
+            return {std::nullopt, QStringLiteral("--speed %1: must be a positive number of ticks per second or 'max'").arg(s), {}};
+        o.speed = v;
+    }
+    o.screenshot = p.value("screenshot");
+    if (p.isSet("screenshot")) {
+        if (o.screenshot.isEmpty()) return {std::nullopt, QStringLiteral("--screenshot: empty file name"), {}};
+        const QFileInfo dir(QFileInfo(o.screenshot).absolutePath());
+        if (!dir.isDir() || !dir.isWritable())
+            return {std::nullopt, QStringLiteral("--screenshot %1: cannot write in %2").arg(o.screenshot, dir.filePath()), {}};
+    }
+    bool ok = false;
+    o.screenshotAfterMs = p.value("screenshot-after").toInt(&ok);
+    if (!ok || o.screenshotAfterMs < 0 || o.screenshotAfterMs > 3600000)
+        return {std::nullopt,
+                QStringLiteral("--screenshot-after %1: must be 0..3600000 milliseconds").arg(p.value("screenshot-after")),
+                {}};
+    out.options = o;
+    return out;
+}
+
+} // namespace coopdyna

@@ -1,0 +1,34 @@
+// The operator GUI's command line: parsed and checked before any window opens.
+#pragma once
+
+#include <QString>
+#include <QStringList>
+
+#include <optional>
+
+namespace coopdyna {
+
+struct GuiOptions {
+    QString maze;           // empty: the paper's two-robot setup (built in)
+    QString rig = QStringLiteral("sim");
+    QString camera;
+    QString serial;
+    QString calibration;
+    QString robotsConfig;
+    QString recordDir;      // the session folder; empty: a new one under the app's data location
+    bool autostart = false;
+    QString screenshot;     // save a PNG of the window after `screenshotAfterMs` and quit
+    int screenshotAfterMs = 3000;
+    std::optional<double> speed; // ticks per second; 0: as fast as possible
+};
+
+struct GuiOptionsParse {
+    std::optional<GuiOptions> options;
+    QString error;   // for exit code 2
+    QString output;  // --help / --version text, for exit code 0
+};
+
+// `arguments` includes the program name, as QCoreApplication::arguments().
+GuiOptionsParse parseGuiOptions(const QStringList& arguments);
+
+} // namespace coopdyna

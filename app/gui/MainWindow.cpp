@@ -1,0 +1,542 @@
+#include "MainWindow.h"
+
+#include "ArenaView.h"
+#include "LearningCurvesView.h"
+#include "NoticeBanner.h"
+#include "RobotColours.h"
+#include "RobotsTableModel.h"
+#include "SessionRecorder.h"
+#include "TrialControlsPanel.h"
+#include "WorldModelsPanel.h"
+#include "files/MazeFile.h"
+#include "grid/MazeFormat.h"
+
+#include <QAction>
+#include <QActionGroup>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QHeaderView>
+#include <QJsonDocument>
+#include <QLabel>
+#include <QLoggingCategory>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QSettings>
+#include <QShortcut>
+#include <QSpinBox>
+#include <QStatusBar>
+#include <QTableView>
+#include <QToolBar>
+#include <QUndoStack>
+#include <QVBoxLayout>
+
+Q_LOGGING_CATEGORY(lcGui, "coopdyna.gui")
+
+namespace coopdyna {
+
+namespace {
+
+QString humanRate(double perSecond) {
+    if (perSecond >= 1e6) return QStringLiteral("%1 M").arg(perSecond / 1e6, 0, 'f', 2);
+    if (perSecond >= 1e3) return QStringLiteral("%1 k").arg(perSecond / 1e3, 0, 'f', 1);
+    return QString::number(perSecond, 'f', 0) + ' ';
+}
+
+QLabel* statusField(const QString& text, const QString& tip) {
+    auto* l = new QLabel(text);
+    l->setToolTip(tip);
+    l->setContentsMargins(6, 0, 6, 0);
+    return l;
+}
+
+} // namespace
+
+MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QString& mazePath, QWidget* parent)
+    : QMainWindow(parent), options_(options) {
+    setWindowIcon(QIcon(QStringLiteral(":/coopdyna/icons/coopdyna.svg")));
+    document_.reset(maze, mazePath);
+    sessionDirectory_ = options_.recordDir.isEmpty() ? SessionRecorder::defaultDirectory() : options_.recordDir;
+
+    auto* central = new QWidget;
+    auto* layout = new QVBoxLayout(central);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->setSpacing(0);
+    banner_ = new NoticeBanner;
+    arena_ = new ArenaView;
+    layout->addWidget(banner_);
+    layout->addWidget(arena_, 1);
+    setCentralWidget(central);
+
+    controls_ = new TrialControlsPanel;
+    models_ = new WorldModelsPanel;
+    curves_ = new LearningCurvesView;
+    robotsModel_ = new RobotsTableModel(this);
+
+    buildActions();
+    buildDocks();
+    buildToolBars();
+    buildStatusBar();
+
+    connect(&document_, &MazeDocument::mazeChanged, this, &MainWindow::onMazeChanged);
+    connect(&document_, &MazeDocument::pathChanged, this, &MainWindow::updateTitle);
+    connect(document_.undoStack(), &QUndoStack::cleanChanged, this, &MainWindow::updateTitle);
+    connect(arena_, &ArenaView::strokeStarted, &document_, &MazeDocument::beginStroke);
+    connect(arena_, &ArenaView::cellPainted, &document_, &MazeDocument::paintCell);
+    connect(arena_, &ArenaView::strokeFinished, &document_, &MazeDocument::endStroke);
+    connect(arena_, &ArenaView::goalPicked, &document_, &MazeDocument::setGoal);
+    connect(arena_, &ArenaView::homePicked, &document_, &MazeDocument::setHome);
+    connect(arena_, &ArenaView::hoveredCell, this, [this](std::optional<Cell> c) {
+        cellLabel_->setText(c ? tr("cell (%1, %2)").arg(c->row).arg(c->col) : QString());
+    });
+
+    connect(controls_, &TrialControlsPanel::startClicked, this, &MainWindow::startOrResume);
+    connect(controls_, &TrialControlsPanel::pauseClicked, &engine_, &TrialEngine::pause);
+    connect(controls_, &TrialControlsPanel::stopClicked, &engine_, &TrialEngine::stop);
+    connect(controls_, &TrialControlsPanel::emergencyStopClicked, this, &MainWindow::emergencyStop);
+    connect(controls_, &TrialControlsPanel::stepClicked, this, [this] {
+        if (state_ != EngineState::Paused) {
+            const TrialSetup setup{document_.maze(), controls_->config(), sessionDirectory_};
+            engine_.setSetup(setup);
+        }
+        engine_.step();
+    });
+    connect(controls_, &TrialControlsPanel::speedChanged, &engine_, &TrialEngine::setTicksPerSecond);
+    connect(controls_, &TrialControlsPanel::robotsChanged, this, [this](int n) {
+        updateFocusChoices(n);
+        onMazeChanged();
+    });
+
+    connect(&engine_, &TrialEngine::stateChanged, this, &MainWindow::onStateChanged);
+    connect(&engine_, &TrialEngine::snapshotReady, this, &MainWindow::onSnapshot);
+    connect(&engine_, &TrialEngine::legEnded, curves_, &LearningCurvesView::addLeg);
+    connect(&engine_, &TrialEngine::errorOccurred, this, &MainWindow::reportError);
+    connect(&engine_, &TrialEngine::runStarted, this, [this](int run, const QString& dir) {
+        banner_->clearCause(QStringLiteral("setup"));
+        statusBar()->showMessage(dir.isEmpty() ? tr("Run %1 started").arg(run)
+                                               : tr("Run %1 started; recording into %2").arg(run).arg(dir),
+                                 8000);
+    });
+
+    // E-STOP: Esc anywhere in the application, and the button.
+    auto* esc = new QShortcut(QKeySequence(Qt::Key_Escape), this);
+    esc->setContext(Qt::ApplicationShortcut);
+    connect(esc, &QShortcut::activated, this, &MainWindow::emergencyStop);
+
+    restoreSettings();
+    if (options_.speed) controls_->setTicksPerSecond(*options_.speed);
+    engine_.setTicksPerSecond(controls_->ticksPerSecond());
+    updateFocusChoices(controls_->config().robots);
+    onMazeChanged();
+    updateTitle();
+
+    if (options_.rig == QLatin1String("hardware"))
+        reportError(QStringLiteral("rig"),
+                    tr("The hardware rig (camera %1, radio %2) arrives with the rig and vision work; this "
+                       "build runs the grid executor.")
+                        .arg(options_.camera.isEmpty() ? tr("not set") : options_.camera,
+                             options_.serial.isEmpty() ? tr("not set") : options_.serial));
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::buildActions() {
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    QAction* open = file->addAction(QIcon::fromTheme("document-open"), tr("&Open maze…"), this, &MainWindow::openMaze);
+    open->setShortcut(QKeySequence::Open);
+    QAction* save = file->addAction(QIcon::fromTheme("document-save"), tr("&Save maze"), this, [this] { saveMaze(false); });
+    save->setShortcut(QKeySequence::Save);
+    QAction* saveAs = file->addAction(tr("Save maze &as…"), this, [this] { saveMaze(true); });
+    saveAs->setShortcut(QKeySequence::SaveAs);
+    QAction* builtIn = file->addAction(tr("Open the paper's two-robot setup"), this, [this] {
+        if (!confirmDiscard()) return;
+        const MazeLoad load = loadMazeFile(QStringLiteral(":/coopdyna/mazes/paper-two-robots.maze"));
+        if (load.maze) document_.reset(*load.maze, QString());
+    });
+    editActions_ << open << builtIn;
+    file->addSeparator();
+    file->addAction(tr("Export learning curves as &CSV…"), this, [this] { exportCurves(false); });
+    file->addAction(tr("Export learning curves as &PNG…"), this, [this] { exportCurves(true); });
+    file->addSeparator();
+    QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
+    quit->setShortcut(QKeySequence::Quit);
+
+    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+    QAction* undo = document_.undoStack()->createUndoAction(this, tr("&Undo"));
+    undo->setShortcut(QKeySequence::Undo);
+    undo->setIcon(QIcon::fromTheme("edit-undo"));
+    QAction* redo = document_.undoStack()->createRedoAction(this, tr("&Redo"));
+    redo->setShortcut(QKeySequence::Redo);
+    redo->setIcon(QIcon::fromTheme("edit-redo"));
+    edit->addAction(undo);
+    edit->addAction(redo);
+    edit->addSeparator();
+    editActions_ << undo << redo;
+
+    tools_ = new QActionGroup(this);
+    const struct {
+        MazeTool tool;
+        QString text;
+        QString tip;
+    } tools[] = {
+        {MazeTool::Obstacle, tr("Obstacles"), tr("Paint obstacle cells (drag); right button erases")},
+        {MazeTool::Erase, tr("Erase"), tr("Erase obstacle cells (drag)")},
+        {MazeTool::Goal, tr("Goal"), tr("Click the goal cell")},
+        {MazeTool::Home, tr("Home"), tr("Click the home of the robot chosen beside")},
+        {MazeTool::None, tr("Look"), tr("No editing: clicks do nothing (middle button or Ctrl+drag pans)")},
+    };
+    for (const auto& t : tools) {
+        QAction* a = edit->addAction(t.text);
+        a->setToolTip(t.tip);
+        a->setCheckable(true);
+        a->setData(static_cast<int>(t.tool));
+        tools_->addAction(a);
+        if (t.tool == MazeTool::Obstacle) a->setChecked(true);
+        if (t.tool != MazeTool::None) editActions_ << a;
+    }
+    connect(tools_, &QActionGroup::triggered, this, [this](QAction* a) {
+        arena_->setTool(static_cast<MazeTool>(a->data().toInt()));
+        arena_->setEditingEnabled(arena_->editingEnabled());
+    });
+
+    QMenu* run = menuBar()->addMenu(tr("&Run"));
+    QAction* start = run->addAction(tr("&Start / resume"), this, &MainWindow::startOrResume);
+    start->setShortcut(Qt::Key_F5);
+    run->addAction(tr("&Pause"), &engine_, &TrialEngine::pause)->setShortcut(Qt::Key_F6);
+    QAction* step = run->addAction(tr("S&tep"), controls_, &TrialControlsPanel::stepClicked);
+    step->setShortcut(Qt::Key_F7);
+    run->addAction(tr("St&op"), &engine_, &TrialEngine::stop)->setShortcut(Qt::Key_F8);
+    run->addSeparator();
+    run->addAction(tr("&E-STOP (Esc)"), this, &MainWindow::emergencyStop);
+
+    viewMenu_ = menuBar()->addMenu(tr("&View"));
+    const struct {
+        ArenaLayer layer;
+        QString text;
+    } layers[] = {
+        {ArenaLayer::Grid, tr("Grid")},
+        {ArenaLayer::Obstacles, tr("Obstacles")},
+        {ArenaLayer::GoalAndHomes, tr("Goal and homes")},
+        {ArenaLayer::Robots, tr("Robots")},
+        {ArenaLayer::Targets, tr("Targets")},
+        {ArenaLayer::PolicyArrows, tr("Policy arrows")},
+        {ArenaLayer::EvaluationHeatMap, tr("Evaluation heat map")},
+    };
+    for (const auto& l : layers) {
+        QAction* a = viewMenu_->addAction(l.text);
+        a->setCheckable(true);
+        a->setChecked(arena_->layers().testFlag(l.layer));
+        a->setObjectName(QStringLiteral("layer-%1").arg(static_cast<unsigned>(l.layer)));
+        const ArenaLayer layer = l.layer;
+        connect(a, &QAction::toggled, this, [this, layer](bool on) { arena_->setLayerVisible(layer, on); });
+    }
+    viewMenu_->addSeparator();
+    viewMenu_->addAction(tr("Reset zoom"), arena_, &ArenaView::resetZoom)->setShortcut(QKeySequence(QStringLiteral("Ctrl+0")));
+    viewMenu_->addSeparator();
+}
+
+void MainWindow::buildDocks() {
+    setDockOptions(AnimatedDocks | AllowTabbedDocks | AllowNestedDocks);
+    auto dock = [this](QWidget* w, const QString& title, const QString& name, Qt::DockWidgetArea area) {
+        auto* d = new QDockWidget(title, this);
+        d->setObjectName(name);
+        d->setWidget(w);
+        addDockWidget(area, d);
+        viewMenu_->addAction(d->toggleViewAction());
+        return d;
+    };
+    dock(controls_, tr("Trial"), QStringLiteral("dock-trial"), Qt::LeftDockWidgetArea);
+    QDockWidget* models = dock(models_, tr("World models"), QStringLiteral("dock-models"), Qt::RightDockWidgetArea);
+    QDockWidget* curves = dock(curves_, tr("Learning curves"), QStringLiteral("dock-curves"), Qt::BottomDockWidgetArea);
+    auto* table = new QTableView;
+    table->setModel(robotsModel_);
+    table->verticalHeader()->hide();
+    table->setSelectionBehavior(QAbstractItemView::SelectRows);
+    table->horizontalHeader()->setStretchLastSection(true);
+    table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    table->setAlternatingRowColors(true);
+    QDockWidget* robots = dock(table, tr("Robots"), QStringLiteral("dock-robots"), Qt::BottomDockWidgetArea);
+    splitDockWidget(curves, robots, Qt::Horizontal);
+    resizeDocks({models}, {300}, Qt::Horizontal);
+    resizeDocks({curves}, {250}, Qt::Vertical);
+    resizeDocks({curves, robots}, {620, 520}, Qt::Horizontal);
+}
+
+void MainWindow::buildToolBars() {
+    QToolBar* run = addToolBar(tr("Run"));
+    run->setObjectName(QStringLiteral("toolbar-run"));
+    auto* estop = new QAction(tr("E-STOP"), this);
+    estop->setToolTip(tr("Emergency stop (Esc)"));
+    connect(estop, &QAction::triggered, this, &MainWindow::emergencyStop);
+    run->addAction(estop);
+    if (QWidget* w = run->widgetForAction(estop))
+        w->setStyleSheet(QStringLiteral("background:#c62828;color:white;font-weight:bold;padding:3px 10px;border-radius:4px;"));
+
+    QToolBar* edit = addToolBar(tr("Maze"));
+    edit->setObjectName(QStringLiteral("toolbar-maze"));
+    for (QAction* a : tools_->actions()) edit->addAction(a);
+    homeRobot_ = new QSpinBox;
+    homeRobot_->setRange(1, kMaxMarkedHome);
+    homeRobot_->setPrefix(tr("robot "));
+    homeRobot_->setToolTip(tr("Whose home the Home tool sets"));
+    connect(homeRobot_, &QSpinBox::valueChanged, arena_, &ArenaView::setHomeRobot);
+    edit->addWidget(homeRobot_);
+    edit->addSeparator();
+    rows_ = new QSpinBox;
+    rows_->setRange(1, kMaxMazeSide);
+    rows_->setPrefix(tr("rows "));
+    cols_ = new QSpinBox;
+    cols_->setRange(1, kMaxMazeSide);
+    cols_->setPrefix(tr("cols "));
+    cellSide_ = new QDoubleSpinBox;
+    cellSide_->setRange(0.01, 10);
+    cellSide_->setDecimals(3);
+    cellSide_->setSingleStep(0.05);
+    cellSide_->setSuffix(tr(" m/cell"));
+    for (QAbstractSpinBox* box : {static_cast<QAbstractSpinBox*>(rows_), static_cast<QAbstractSpinBox*>(cols_),
+                                  static_cast<QAbstractSpinBox*>(cellSide_)}) {
+        box->setKeyboardTracking(false);
+        edit->addWidget(box);
+    }
+    connect(rows_, &QSpinBox::valueChanged, this, [this](int r) { document_.resize(r, document_.maze().cols()); });
+    connect(cols_, &QSpinBox::valueChanged, this, [this](int c) { document_.resize(document_.maze().rows(), c); });
+    connect(cellSide_, &QDoubleSpinBox::valueChanged, &document_, &MazeDocument::setCellSide);
+    editWidgets_ << homeRobot_ << rows_ << cols_ << cellSide_;
+
+    QToolBar* view = addToolBar(tr("View"));
+    view->setObjectName(QStringLiteral("toolbar-view"));
+    view->addWidget(new QLabel(tr(" Arrows of ")));
+    focus_ = new QComboBox;
+    focus_->setToolTip(tr("Whose policy arrows (and heat map) the arena shows"));
+    view->addWidget(focus_);
+    view->addWidget(new QLabel(tr(" heat map ")));
+    heatLeg_ = new QComboBox;
+    heatLeg_->addItem(tr("forward V"));
+    heatLeg_->addItem(tr("back V"));
+    view->addWidget(heatLeg_);
+    connect(focus_, &QComboBox::currentIndexChanged, this, &MainWindow::applyFocus);
+    connect(heatLeg_, &QComboBox::currentIndexChanged, this,
+            [this](int i) { arena_->setHeatMapLeg(i == 0 ? Leg::Forward : Leg::Back); });
+}
+
+void MainWindow::buildStatusBar() {
+    stateLabel_ = statusField(tr("ready"), tr("Engine state"));
+    tickLabel_ = statusField(QString(), tr("Run and tick"));
+    rateLabel_ = statusField(tr("0 ticks/s"), tr("Real decisions of the team per second"));
+    planningLabel_ = statusField(tr("0 planning steps/s"), tr("Hypothetical Dyna steps per second, all robots"));
+    cameraLabel_ = statusField(tr("camera: n/a"), tr("Camera frame rate (rig only)"));
+    trackingLabel_ = statusField(tr("tracking: n/a"), tr("Tracking time per frame (rig only)"));
+    controlLabel_ = statusField(tr("control: n/a"), tr("Radio control rate per robot (rig only)"));
+    rigLabel_ = statusField(tr("grid executor"), tr("What runs the trials"));
+    cellLabel_ = statusField(QString(), tr("Cell under the mouse"));
+    statusBar()->addWidget(cellLabel_);
+    for (QLabel* l : {stateLabel_, tickLabel_, rateLabel_, planningLabel_, cameraLabel_, trackingLabel_,
+                      controlLabel_, rigLabel_})
+        statusBar()->addPermanentWidget(l);
+}
+
+void MainWindow::updateFocusChoices(int robots) {
+    const int keep = focus_->currentIndex();
+    const QSignalBlocker block(focus_);
+    focus_->clear();
+    for (int r = 1; r <= robots; ++r) focus_->addItem(tr("robot %1 (%2)").arg(r).arg(robotColourName(r)), r);
+    if (robots > 1) focus_->addItem(tr("all robots"), 0);
+    focus_->addItem(tr("nobody"), -1);
+    focus_->setCurrentIndex(keep >= 0 && keep < robots ? keep : 0);
+    applyFocus();
+}
+
+void MainWindow::applyFocus() {
+    const int who = focus_->currentData().toInt();
+    std::vector<int> robots;
+    if (who > 0) robots.push_back(who);
+    const int n = arena_->team() ? static_cast<int>(arena_->team()->robots.size()) : controls_->config().robots;
+    if (who == 0)
+        for (int r = 1; r <= n; ++r) robots.push_back(r);
+    arena_->setFocusRobots(std::move(robots));
+}
+
+void MainWindow::onMazeChanged() {
+    const Maze& m = document_.maze();
+    arena_->setMaze(m);
+    if (state_ != EngineState::Running && state_ != EngineState::Paused) {
+        // An edited maze makes the last run's picture stale: show where the robots will start.
+        if (arena_->team() && !(arena_->team()->maze == m && static_cast<int>(arena_->team()->robots.size()) ==
+                                                                 controls_->config().robots)) {
+            arena_->setTeam(nullptr);
+            robotsModel_->setTeam(nullptr);
+        }
+        arena_->setPlannedHomes(robotHomes(m, controls_->config().robots));
+    }
+    for (QSpinBox* box : {rows_, cols_}) {
+        const QSignalBlocker block(box);
+        box->setValue(box == rows_ ? m.rows() : m.cols());
+    }
+    const QSignalBlocker block(cellSide_);
+    cellSide_->setValue(m.cellSide());
+    const QString problem = checkTrialSetup(m, controls_->config());
+    if (problem.isEmpty()) banner_->clearCause(QStringLiteral("setup"));
+    updateTitle();
+}
+
+void MainWindow::updateTitle() {
+    const QString name = document_.path().isEmpty()
+                             ? (document_.maze().name().empty() ? tr("untitled") : QString::fromStdString(document_.maze().name()))
+                             : QFileInfo(document_.path()).fileName();
+    setWindowTitle(tr("%1%2 — coopdyna").arg(name, document_.modified() ? QStringLiteral(" *") : QString()));
+}
+
+void MainWindow::startOrResume() {
+    if (state_ == EngineState::Running) return;
+    if (state_ != EngineState::Paused) {
+        const TrialSetup setup{document_.maze(), controls_->config(), sessionDirectory_};
+        if (const QString problem = checkTrialSetup(setup.maze, setup.config); !problem.isEmpty()) {
+            reportError(QStringLiteral("setup"), tr("Cannot start: %1").arg(problem));
+            return;
+        }
+        // Curves average runs of one experiment: a different maze or setting starts them afresh.
+        QJsonObject signature = experimentConfigJson(setup.config);
+        signature.remove("seed");
+        const QString key = QString::fromUtf8(QJsonDocument(signature).toJson(QJsonDocument::Compact)) +
+                            QString::fromStdString(formatMaze(setup.maze));
+        if (key != lastRunSignature_) curves_->clear();
+        lastRunSignature_ = key;
+        engine_.setSetup(setup);
+    }
+    engine_.start();
+}
+
+void MainWindow::emergencyStop() {
+    engine_.emergencyStop();
+    statusBar()->showMessage(tr("E-STOP: all robots stopped"), 10000);
+}
+
+void MainWindow::reportError(const QString& cause, const QString& message) {
+    qCWarning(lcGui).noquote() << cause << message;
+    if (!banner_->report(cause, message)) statusBar()->showMessage(message, 6000);
+}
+
+void MainWindow::onStateChanged(EngineState state) {
+    state_ = state;
+    const bool active = state == EngineState::Running || state == EngineState::Paused;
+    document_.setLocked(active);
+    arena_->setEditingEnabled(!active);
+    for (QAction* a : editActions_) a->setEnabled(!active);
+    if (!active) {
+        // The undo actions know best when they apply.
+        document_.undoStack()->setActive(true);
+        for (QAction* a : editActions_)
+            if (a->text().startsWith(tr("&Undo")) || a->text().startsWith(tr("&Redo")))
+                a->setEnabled(a->text().startsWith(tr("&Undo")) ? document_.undoStack()->canUndo()
+                                                                : document_.undoStack()->canRedo());
+    }
+    for (QWidget* w : editWidgets_) w->setEnabled(!active);
+    controls_->setEngineState(state);
+    stateLabel_->setText(QString::fromLatin1(engineStateName(state)));
+    stateLabel_->setStyleSheet(state == EngineState::EmergencyStopped
+                                   ? QStringLiteral("color:white;background:#c62828;font-weight:bold;")
+                               : state == EngineState::Running ? QStringLiteral("color:#1b5e20;font-weight:bold;")
+                                                               : QString());
+    if (!active) onMazeChanged();
+}
+
+void MainWindow::onSnapshot(TeamSnapshotPtr snapshot) {
+    if (!snapshot) return;
+    tickLabel_->setText(tr("run %1 · tick %2").arg(snapshot->run).arg(snapshot->tick));
+    rateLabel_->setText(tr("%1ticks/s").arg(humanRate(snapshot->ticksPerSecond)));
+    planningLabel_->setText(tr("%1planning steps/s").arg(humanRate(snapshot->planningStepsPerSecond)));
+    const bool n = !arena_->team() || arena_->team()->robots.size() != snapshot->robots.size();
+    arena_->setTeam(snapshot);
+    if (n) applyFocus();
+    models_->setTeam(snapshot);
+    robotsModel_->setTeam(snapshot);
+}
+
+void MainWindow::openMaze() {
+    if (!confirmDiscard()) return;
+    QSettings settings;
+    const QString start = settings.value(QStringLiteral("maze/last")).toString();
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open maze"), start, tr("Mazes (*.maze);;All files (*)"));
+    if (path.isEmpty()) return;
+    const MazeLoad load = loadMazeFile(path);
+    if (!load.maze) {
+        reportError(QStringLiteral("maze-file"), QString::fromStdString(load.error));
+        return;
+    }
+    banner_->clearCause(QStringLiteral("maze-file"));
+    document_.reset(*load.maze, path);
+    settings.setValue(QStringLiteral("maze/last"), path);
+}
+
+bool MainWindow::saveMaze(bool askPath) {
+    QString path = document_.path();
+    if (askPath || path.isEmpty() || path.startsWith(':')) {
+        QSettings settings;
+        path = QFileDialog::getSaveFileName(this, tr("Save maze"), settings.value(QStringLiteral("maze/last")).toString(),
+                                            tr("Mazes (*.maze)"));
+        if (path.isEmpty()) return false;
+        if (!path.endsWith(QLatin1String(".maze"))) path += QStringLiteral(".maze");
+    }
+    if (const std::string e = saveMazeFile(document_.maze(), path); !e.empty()) {
+        reportError(QStringLiteral("maze-save"), QString::fromStdString(e));
+        return false;
+    }
+    banner_->clearCause(QStringLiteral("maze-save"));
+    document_.setPath(path);
+    document_.markSaved();
+    QSettings().setValue(QStringLiteral("maze/last"), path);
+    statusBar()->showMessage(tr("Saved %1").arg(path), 5000);
+    return true;
+}
+
+bool MainWindow::confirmDiscard() {
+    if (!document_.modified()) return true;
+    const auto answer = QMessageBox::question(this, tr("Unsaved maze"), tr("The maze has unsaved edits. Save them?"),
+                                              QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+    if (answer == QMessageBox::Cancel) return false;
+    if (answer == QMessageBox::Save) return saveMaze(false);
+    return true;
+}
+
+void MainWindow::exportCurves(bool png) {
+    const QString path = QFileDialog::getSaveFileName(this, png ? tr("Export curves as PNG") : tr("Export curves as CSV"),
+                                                      QString(), png ? tr("PNG images (*.png)") : tr("CSV (*.csv)"));
+    if (path.isEmpty()) return;
+    const QString e = png ? curves_->exportPng(path) : curves_->exportCsv(path);
+    if (!e.isEmpty())
+        reportError(QStringLiteral("export"), e);
+    else
+        statusBar()->showMessage(tr("Exported %1").arg(path), 5000);
+}
+
+void MainWindow::restoreSettings() {
+    QSettings s;
+    if (!restoreGeometry(s.value(QStringLiteral("window/geometry")).toByteArray())) resize(1440, 900);
+    restoreState(s.value(QStringLiteral("window/state")).toByteArray());
+    if (s.contains(QStringLiteral("trial/speed"))) controls_->setTicksPerSecond(s.value(QStringLiteral("trial/speed")).toDouble());
+}
+
+void MainWindow::saveSettings() {
+    QSettings s;
+    s.setValue(QStringLiteral("window/geometry"), saveGeometry());
+    s.setValue(QStringLiteral("window/state"), saveState());
+    s.setValue(QStringLiteral("trial/speed"), controls_->ticksPerSecond());
+    if (!document_.path().isEmpty() && !document_.path().startsWith(':'))
+        s.setValue(QStringLiteral("maze/last"), document_.path());
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+    if (options_.screenshot.isEmpty() && !confirmDiscard()) {
+        event->ignore();
+        return;
+    }
+    engine_.stop();
+    if (options_.screenshot.isEmpty()) saveSettings();
+    event->accept();
+}
+
+} // namespace coopdyna

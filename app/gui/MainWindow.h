@@ -1,0 +1,105 @@
+// The operator's main window: arena view in the middle, docks for trial controls, world models,
+// learning curves and robots; maze editing; the engine on its own thread; settings; the session.
+#pragma once
+
+#include "GuiOptions.h"
+#include "MazeDocument.h"
+#include "TeamSnapshot.h"
+#include "TrialEngine.h"
+
+#include <QMainWindow>
+
+class QAction;
+class QActionGroup;
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QSpinBox;
+
+namespace coopdyna {
+
+class ArenaView;
+class LearningCurvesView;
+class NoticeBanner;
+class RobotsTableModel;
+class TrialControlsPanel;
+class WorldModelsPanel;
+
+class MainWindow : public QMainWindow {
+    Q_OBJECT
+public:
+    MainWindow(const GuiOptions& options, const Maze& maze, const QString& mazePath,
+               QWidget* parent = nullptr);
+    ~MainWindow() override;
+
+    // For tests and the screenshot: the parts the operator sees.
+    TrialEngine& engine() { return engine_; }
+    MazeDocument& document() { return document_; }
+    ArenaView* arenaView() const { return arena_; }
+    TrialControlsPanel* controls() const { return controls_; }
+    NoticeBanner* banner() const { return banner_; }
+    const QString& sessionDirectory() const { return sessionDirectory_; }
+
+public slots:
+    void startOrResume();
+    void emergencyStop();
+    void reportError(const QString& cause, const QString& message);
+
+protected:
+    void closeEvent(QCloseEvent* event) override;
+
+private:
+    void buildActions();
+    void buildDocks();
+    void buildToolBars();
+    void buildStatusBar();
+    void onStateChanged(EngineState state);
+    void onSnapshot(TeamSnapshotPtr snapshot);
+    void onMazeChanged();
+    void updateTitle();
+    void updateFocusChoices(int robots);
+    void applyFocus();
+    void openMaze();
+    bool saveMaze(bool askPath);
+    bool confirmDiscard();
+    void exportCurves(bool png);
+    void restoreSettings();
+    void saveSettings();
+
+    GuiOptions options_;
+    MazeDocument document_;
+    TrialEngine engine_;
+    QString sessionDirectory_;
+    EngineState state_ = EngineState::Idle;
+    QString lastRunSignature_;
+
+    ArenaView* arena_ = nullptr;
+    NoticeBanner* banner_ = nullptr;
+    TrialControlsPanel* controls_ = nullptr;
+    WorldModelsPanel* models_ = nullptr;
+    LearningCurvesView* curves_ = nullptr;
+    RobotsTableModel* robotsModel_ = nullptr;
+
+    QComboBox* focus_ = nullptr;
+    QComboBox* heatLeg_ = nullptr;
+    QSpinBox* rows_ = nullptr;
+    QSpinBox* cols_ = nullptr;
+    QDoubleSpinBox* cellSide_ = nullptr;
+    QSpinBox* homeRobot_ = nullptr;
+    QActionGroup* tools_ = nullptr;
+    QList<QAction*> editActions_;
+    QList<QWidget*> editWidgets_;
+    QMenu* viewMenu_ = nullptr;
+
+    QLabel* stateLabel_ = nullptr;
+    QLabel* tickLabel_ = nullptr;
+    QLabel* rateLabel_ = nullptr;
+    QLabel* planningLabel_ = nullptr;
+    QLabel* cameraLabel_ = nullptr;
+    QLabel* trackingLabel_ = nullptr;
+    QLabel* controlLabel_ = nullptr;
+    QLabel* rigLabel_ = nullptr;
+    QLabel* cellLabel_ = nullptr;
+};
+
+} // namespace coopdyna

@@ -1,0 +1,109 @@
+#include "SessionRecorder.h"
+
+#include "files/MazeFile.h"
+
+#include <QDateTime>
+#include <QDir>
+#include <QJsonDocument>
+#include <QSaveFile>
+#include <QStandardPaths>
+
+namespace coopdyna {
+
+QJsonObject experimentConfigJson(const ExperimentConfig& c) {
+    return QJsonObject{
+        {"mode", QString::fromLatin1(modeName(c.mode))},
+        {"robots", c.robots},
+        {"trials", c.trials},
+        {"alpha", c.params.alpha},
+        {"beta", c.params.beta},
+        {"gamma", c.params.gamma},
+        {"planning_steps", c.params.planningSteps},
+        {"step_cost", c.params.stepCost},
+        {"policy_limit", c.params.policyLimit},
+        {"revisit_scale", c.params.revisitScale},
+        {"seed", QString::number(c.seed)}, // a string: JSON numbers lose 64-bit seeds
+        {"loss", c.loss},
+        {"noise", c.noise},
+        {"deadlock", QString::fromLatin1(deadlockRuleName(c.deadlock))},
+        {"max_steps", c.maxSteps},
+    };
+}
+
+SessionRecorder::SessionRecorder(QString directory) : directory_(std::move(directory)) {}
+
+QString SessionRecorder::defaultDirectory() {
+    const QString base =
+        QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + QStringLiteral("/sessions/");
+    const QString stamp = QDateTime::currentDateTimeUtc().toString(QStringLiteral("yyyyMMdd-HHmmss"));
+    QString dir = base + stamp;
+    for (int i = 2; QFileInfo::exists(dir); ++i) dir = base + stamp + QStringLiteral("-%1").arg(i);
+    return dir;
+}
+
+QString SessionRecorder::open() {
+    if (legs_ && events_) return {};
+    if (!QDir().mkpath(directory_)) return QStringLiteral("%1: cannot create the session folder").arg(directory_);
+    const QDir dir(directory_);
+    auto legs = std::make_unique<QFile>(dir.filePath(QStringLiteral("legs.csv")));
+    const bool fresh = !legs->exists() || legs->size() == 0;
+    if (!legs->open(QIODevice::WriteOnly | QIODevice::Append | QIODevice::Text))
+        return QStringLiteral("%1: cannot write: %2").arg(legs->fileName(), legs->errorString());
+    if (fresh) {
+        legs->write(kLegsHeader);
+        legs->write("\n");
+        legs->flush();
+    }
+    auto events = std::make_unique<QFile>(dir.filePath(QStringLiteral("events.log")));
+    if (!events->open(QIODevice::WriteOnly | QIODevice::Append | QIODevice::Text))
+        return QStringLiteral("%1: cannot write: %2").arg(events->fileName(), events->errorString());
+    legs_ = std::move(legs);
+    events_ = std::move(events);
+    return {};
+}
+
+QString SessionRecorder::beginRun(int run, const Maze& maze, const ExperimentConfig& config) {
+    if (QString e = open(); !e.isEmpty()) return e;
+    const QDir dir(directory_);
+    const QString mazePath = dir.filePath(QStringLiteral("run-%1.maze").arg(run));
+    if (const std::string e = saveMazeFile(maze, mazePath); !e.empty()) return QString::fromStdString(e);
+    QJsonObject json = experimentConfigJson(config);
+    json.insert("run", run);
+    json.insert("maze", QStringLiteral("run-%1.maze").arg(run));
+    json.insert("started_utc", QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs));
+    QSaveFile file(dir.filePath(QStringLiteral("run-%1-parameters.json").arg(run)));
+    if (!file.open(QIODevice::WriteOnly)) return QStringLiteral("%1: cannot write").arg(file.fileName());
+    file.write(QJsonDocument(json).toJson());
+    if (!file.commit()) return QStringLiteral("%1: cannot write: %2").arg(file.fileName(), file.errorString());
+    return recordEvent(QStringLiteral("run %1 started (%2, %3 robot(s), seed %4)")
+                           .arg(run)
+                           .arg(QString::fromLatin1(modeName(config.mode)))
+                           .arg(config.robots)
+                           .arg(config.seed));
+}
+
+QString SessionRecorder::recordLeg(const LegRecord& leg) {
+    if (QString e = open(); !e.isEmpty()) return e;
+    const QByteArray row = QStringLiteral("%1,%2,%3,%4,%5,%6\n")
+                               .arg(leg.run)
+                               .arg(leg.robot)
+                               .arg(leg.trial)
+                               .arg(QString::fromLatin1(legName(leg.leg)))
+                               .arg(leg.steps)
+                               .arg(leg.deadlocks)
+                               .toUtf8();
+    if (legs_->write(row) != row.size() || !legs_->flush())
+        return QStringLiteral("%1: cannot write: %2").arg(legs_->fileName(), legs_->errorString());
+    return {};
+}
+
+QString SessionRecorder::recordEvent(const QString& text) {
+    if (QString e = open(); !e.isEmpty()) return e;
+    const QByteArray line =
+        (QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs) + ' ' + text + '\n').toUtf8();
+    if (events_->write(line) != line.size() || !events_->flush())
+        return QStringLiteral("%1: cannot write: %2").arg(events_->fileName(), events_->errorString());
+    return {};
+}
+
+} // namespace coopdyna

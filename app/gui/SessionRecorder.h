@@ -1,0 +1,44 @@
+// Records a session as it runs into one folder: each run's maze and parameters, one CSV row per leg
+// as it ends (flushed, so that a crash loses nothing recorded) and an event log.
+#pragma once
+
+#include "experiment/ExperimentConfig.h"
+#include "experiment/GridExecutor.h"
+#include "grid/Maze.h"
+
+#include <QFile>
+#include <QJsonObject>
+#include <QString>
+
+#include <memory>
+
+namespace coopdyna {
+
+// The parameters of a run as JSON (the session's `run-N-parameters.json`).
+QJsonObject experimentConfigJson(const ExperimentConfig& config);
+
+class SessionRecorder {
+public:
+    // `directory` is the session folder itself; it is created on first use.
+    explicit SessionRecorder(QString directory);
+
+    // <AppDataLocation>/sessions/<yyyyMMdd-HHmmss>, with a suffix if that folder exists already.
+    static QString defaultDirectory();
+
+    const QString& directory() const { return directory_; }
+    static constexpr const char* kLegsHeader = "run,robot,trial,leg,steps,deadlocks";
+
+    // Each returns an empty string on success, else what went wrong (naming the file).
+    QString beginRun(int run, const Maze& maze, const ExperimentConfig& config);
+    QString recordLeg(const LegRecord& leg);
+    QString recordEvent(const QString& text);
+
+private:
+    QString open();
+
+    QString directory_;
+    std::unique_ptr<QFile> legs_;
+    std::unique_ptr<QFile> events_;
+};
+
+} // namespace coopdyna

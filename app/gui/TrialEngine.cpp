@@ -1,0 +1,54 @@
+#include "TrialEngine.h"
+
+namespace coopdyna {
+
+TrialEngine::TrialEngine(QObject* parent) : QObject(parent), worker_(std::make_unique<EngineWorker>(abort_)) {
+    qRegisterMetaType<TrialSetup>();
+    qRegisterMetaType<LegRecord>();
+    qRegisterMetaType<EngineState>();
+    qRegisterMetaType<TeamSnapshotPtr>();
+    thread_.setObjectName(QStringLiteral("engine"));
+    worker_->moveToThread(&thread_);
+    EngineWorker* w = worker_.get();
+    constexpr auto queued = Qt::QueuedConnection;
+    connect(this, &TrialEngine::setupRequested, w, &EngineWorker::setSetup, queued);
+    connect(this, &TrialEngine::startRequested, w, &EngineWorker::start, queued);
+    connect(this, &TrialEngine::pauseRequested, w, &EngineWorker::pause, queued);
+    connect(this, &TrialEngine::stepRequested, w, &EngineWorker::step, queued);
+    connect(this, &TrialEngine::stopRequested, w, &EngineWorker::stop, queued);
+    connect(this, &TrialEngine::speedRequested, w, &EngineWorker::setTicksPerSecond, queued);
+    connect(this, &TrialEngine::workerEmergencyStopRequested, w, &EngineWorker::emergencyStop, queued);
+    connect(w, &EngineWorker::stateChanged, this, [this](EngineState s) {
+        state_ = s;
+        emit stateChanged(s);
+    }, queued);
+    connect(w, &EngineWorker::snapshotReady, this, &TrialEngine::snapshotReady, queued);
+    connect(w, &EngineWorker::legEnded, this, &TrialEngine::legEnded, queued);
+    connect(w, &EngineWorker::runStarted, this, &TrialEngine::runStarted, queued);
+    connect(w, &EngineWorker::errorOccurred, this, &TrialEngine::errorOccurred, queued);
+    thread_.start();
+}
+
+TrialEngine::~TrialEngine() {
+    abort_->store(true);
+    emit workerEmergencyStopRequested();
+    thread_.quit();
+    thread_.wait();
+    // The thread has ended: deleting the worker (and its timer) from here is safe.
+    worker_.reset();
+}
+
+void TrialEngine::setSetup(const TrialSetup& setup) { emit setupRequested(setup); }
+void TrialEngine::start() { emit startRequested(); }
+void TrialEngine::pause() { emit pauseRequested(); }
+void TrialEngine::step() { emit stepRequested(); }
+void TrialEngine::stop() { emit stopRequested(); }
+void TrialEngine::setTicksPerSecond(double ticksPerSecond) { emit speedRequested(ticksPerSecond); }
+
+void TrialEngine::emergencyStop() {
+    abort_->store(true);
+    emit emergencyStopRequested();
+    emit workerEmergencyStopRequested();
+}
+
+} // namespace coopdyna

@@ -1,0 +1,58 @@
+// The UI thread's handle on the engine: owns the engine thread and its worker, forwards commands
+// queued, and routes E-STOP at once to everything connected to `emergencyStopRequested` (the radio).
+#pragma once
+
+#include "EngineWorker.h"
+
+#include <QObject>
+#include <QThread>
+
+#include <atomic>
+#include <memory>
+
+namespace coopdyna {
+
+class TrialEngine : public QObject {
+    Q_OBJECT
+public:
+    explicit TrialEngine(QObject* parent = nullptr);
+    ~TrialEngine() override; // stops the run and waits for the thread; never terminate()
+
+    EngineState state() const { return state_; }
+
+public slots:
+    void setSetup(const coopdyna::TrialSetup& setup);
+    void start();
+    void pause();
+    void step();
+    void stop();
+    void setTicksPerSecond(double ticksPerSecond);
+    // Emits emergencyStopRequested() synchronously (a radio facade connected to it sends its stop
+    // frames without waiting for the engine), aborts the current batch of ticks and stops the run.
+    void emergencyStop();
+
+signals:
+    void emergencyStopRequested();
+    void stateChanged(coopdyna::EngineState state);
+    void snapshotReady(coopdyna::TeamSnapshotPtr snapshot);
+    void legEnded(coopdyna::LegRecord leg);
+    void runStarted(int run, QString sessionDirectory);
+    void errorOccurred(QString cause, QString message);
+
+    // To the worker (queued).
+    void setupRequested(coopdyna::TrialSetup setup);
+    void startRequested();
+    void pauseRequested();
+    void stepRequested();
+    void stopRequested();
+    void speedRequested(double ticksPerSecond);
+    void workerEmergencyStopRequested();
+
+private:
+    std::shared_ptr<std::atomic<bool>> abort_ = std::make_shared<std::atomic<bool>>(false);
+    QThread thread_;
+    std::unique_ptr<EngineWorker> worker_;
+    EngineState state_ = EngineState::Idle;
+};
+
+} // namespace coopdyna

@@ -1,0 +1,50 @@
+// coopdyna: the operator GUI. Parses the command line, opens the maze and the main window.
+#include "GuiOptions.h"
+#include "MainWindow.h"
+#include "files/MazeFile.h"
+
+#include <QApplication>
+#include <QTimer>
+
+#include <cstdio>
+
+int main(int argc, char** argv) {
+    QApplication app(argc, argv);
+    QApplication::setOrganizationName(QStringLiteral("coopdyna"));
+    QApplication::setApplicationName(QStringLiteral("coopdyna"));
+    QApplication::setApplicationDisplayName(QStringLiteral("coopdyna"));
+    QApplication::setApplicationVersion(QStringLiteral(COOPDYNA_VERSION));
+    QApplication::setDesktopFileName(QStringLiteral("coopdyna"));
+
+    const coopdyna::GuiOptionsParse parse = coopdyna::parseGuiOptions(QApplication::arguments());
+    if (!parse.output.isEmpty()) {
+        std::fputs(qPrintable(parse.output), stdout);
+        return 0;
+    }
+    if (!parse.options) {
+        std::fprintf(stderr, "coopdyna: %s\n", qPrintable(parse.error));
+        return 2;
+    }
+    const coopdyna::GuiOptions& options = *parse.options;
+    const QString mazePath =
+        options.maze.isEmpty() ? QStringLiteral(":/coopdyna/mazes/paper-two-robots.maze") : options.maze;
+    const coopdyna::MazeLoad load = coopdyna::loadMazeFile(mazePath);
+    if (!load.maze) {
+        std::fprintf(stderr, "coopdyna: %s\n", load.error.c_str());
+        return 2;
+    }
+
+    coopdyna::MainWindow window(options, *load.maze, options.maze);
+    window.show();
+    if (options.autostart)
+        QTimer::singleShot(0, &window, &coopdyna::MainWindow::startOrResume);
+    if (!options.screenshot.isEmpty()) {
+        QTimer::singleShot(options.screenshotAfterMs, &window, [&window, &options] {
+            const bool saved = window.grab().save(options.screenshot, "PNG");
+            if (!saved) std::fprintf(stderr, "coopdyna: %s: cannot write the screenshot\n", qPrintable(options.screenshot));
+            window.close();
+            QApplication::exit(saved ? 0 : 1);
+        });
+    }
+    return QApplication::exec();
+}

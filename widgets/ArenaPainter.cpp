@@ -1,0 +1,310 @@
+#include "ArenaPainter.h"
+
+#include "RobotColours.h"
+#include "learning/WorldModel.h"
+
+#include <QImage>
+#include <QLineF>
+#include <QPainter>
+#include <QPainterPath>
+
+#include <algorithm>
+#include <cmath>
+
+namespace coopdyna {
+
+namespace {
+
+QPointF centre(Cell c, double side) { return {(c.col + 0.5) * side, (c.row + 0.5) * side}; }
+
+QRectF cellRect(Cell c, double side) { return {c.col * side, c.row * side, side, side}; }
+
+const RobotSnapshot* robotById(const TeamSnapshot* team, int id) {
+    if (!team) return nullptr;
+    for (const RobotSnapshot& r : team->robots)
+        if (r.id == id) return &r;
+    return nullptr;
+}
+
+// Device pixels per metre around ground point p (the mapping may be projective).
+double pixelsPerMetre(const QTransform& t, QPointF p, double side) {
+    const QPointF a = t.map(p);
+    const QPointF b = t.map(p + QPointF(side, 0));
+    const QPointF c = t.map(p + QPointF(0, side));
+    return std::sqrt(std::max(QLineF(a, b).length() * QLineF(a, c).length(), 1e-9)) / side;
+}
+
+// Evaluation values as colours: warm for positive, cool for negative, scaled by the largest |V|.
+QImage heatMapImage(const Maze& maze, const std::vector<float>& values, bool overCamera) {
+    QImage image(maze.cols(), maze.rows(), QImage::Format_ARGB32_Premultiplied);
+    image.fill(Qt::transparent);
+    if (static_cast<int>(values.size()) != maze.shape().cellCount()) return image;
+    float top = 1e-6f;
+    for (float v : values) top = std::max(top, std::abs(v));
+    const int alpha = overCamera ? 150 : 235;
+    for (int i = 0; i < maze.shape().cellCount(); ++i) {
+        const float v = values[static_cast<std::size_t>(i)] / top;
+        if (v == 0) continue;
+        const double t = std::sqrt(std::min(1.0f, std::abs(v)));
+        QColor c = v > 0 ? QColor::fromHsvF(0.13 - 0.13 * t, 0.15 + 0.75 * t, 1.0)
+                         : QColor::fromHsvF(0.58, 0.15 + 0.6 * t, 1.0);
+        c.setAlpha(alpha);
+        const Cell cell = maze.shape().cellAt(i);
+        image.setPixel(cell.col, cell.row, qPremultiply(c.rgba()));
+    }
+    return image;
+}
+
+QImage obstacleImage(const Maze& maze, bool overCamera) {
+    QImage image(maze.cols(), maze.rows(), QImage::Format_ARGB32_Premultiplied);
+    image.fill(Qt::transparent);
+    const QRgb black = qPremultiply(qRgba(28, 30, 36, overCamera ? 170 : 255));
+    for (int r = 0; r < maze.rows(); ++r) {
+        auto* line = reinterpret_cast<QRgb*>(image.scanLine(r));
+        for (int c = 0; c < maze.cols(); ++c)
+            if (maze.isObstacle({r, c})) line[c] = black;
+    }
+    return image;
+}
+
+QImage knowledgeImage(const Maze& maze, const RobotSnapshot& robot) {
+    QImage image(maze.cols(), maze.rows(), QImage::Format_ARGB32_Premultiplied);
+    image.fill(Qt::transparent);
+    if (static_cast<int>(robot.knowledge.size()) != maze.shape().cellCount()) return image;
+    const QRgb unknown = qPremultiply(qRgba(196, 200, 208, 255));
+    const QRgb obstacle = qPremultiply(qRgba(28, 30, 36, 255));
+    for (int i = 0; i < maze.shape().cellCount(); ++i) {
+        const auto k = static_cast<CellKnowledge>(robot.knowledge[static_cast<std::size_t>(i)]);
+        const Cell cell = maze.shape().cellAt(i);
+        if (k == CellKnowledge::Unknown) image.setPixel(cell.col, cell.row, unknown);
+        if (k == CellKnowledge::Obstacle) image.setPixel(cell.col, cell.row, obstacle);
+    }
+    return image;
+}
+
+void drawCellImage(QPainter& p, const Maze& maze, const QImage& image) {
+    const double s = maze.cellSide();
+    p.drawImage(QRectF(0, 0, maze.cols() * s, maze.rows() * s), image);
+}
+
+// A label centred on a ground point, drawn in device space so that it stays upright and legible.
+void drawLabel(QPainter& p, const QTransform& t, QPointF ground, double cellPx, const QString& text,
+               const QColor& colour, bool bold) {
+    if (cellPx < 11) return;
+    QFont font = p.font();
+    font.setPixelSize(std::clamp(static_cast<int>(cellPx * 0.42), 7, 28));
+    font.setBold(bold);
+    p.setFont(font);
+    p.setPen(colour);
+    const QPointF at = t.map(ground);
+    p.drawText(QRectF(at.x() - cellPx, at.y() - cellPx, 2 * cellPx, 2 * cellPx), Qt::AlignCenter, text);
+}
+
+void appendArrow(QVector<QLineF>& lines, QPointF c, Action a, double side, QPointF offset) {
+    QPointF d;
+    switch (a) {
+    case Action::Left: d = {-1, 0}; break;
+    case Action::Right: d = {1, 0}; break;
+    case Action::Up: d = {0, -1}; break;
+    case Action::Down: d = {0, 1}; break;
+    }
+    const QPointF n(-d.y(), d.x());
+    const QPointF from = c + offset - d * (0.28 * side);
+    const QPointF tip = c + offset + d * (0.30 * side);
+    lines.append(QLineF(from, tip));
+    lines.append(QLineF(tip, tip - d * (0.14 * side) + n * (0.11 * side)));
+    lines.append(QLineF(tip, tip - d * (0.14 * side) - n * (0.11 * side)));
+}
+
+QString homeLabel(int robot) { return robot == 1 ? QStringLiteral("S") : QString::number(robot); }
+
+} // namespace
+
+QTransform ArenaPainter::fitTopDown(const Maze& maze, const QRectF& rect, double marginPx) {
+    const double w = std::max(1e-9, maze.cols() * maze.cellSide());
+    const double h = std::max(1e-9, maze.rows() * maze.cellSide());
+    const double scale =
+        std::max(1e-6, std::min((rect.width() - 2 * marginPx) / w, (rect.height() - 2 * marginPx) / h));
+    QTransform t;
+    t.translate(rect.center().x() - scale * w / 2, rect.center().y() - scale * h / 2);
+    t.scale(scale, scale);
+    return t;
+}
+
+void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& scene) {
+    if (!scene.maze || scene.maze->rows() <= 0 || scene.maze->cols() <= 0) return;
+    const Maze& maze = *scene.maze;
+    const double s = maze.cellSide();
+    const ArenaLayers layers = scene.layers;
+    const QRectF arena(0, 0, maze.cols() * s, maze.rows() * s);
+    const double cellPx = pixelsPerMetre(t, arena.center(), s) * s;
+    const RobotSnapshot* focus =
+        scene.focusRobots.empty() ? nullptr : robotById(scene.team, scene.focusRobots.front());
+
+    p.save();
+    p.setRenderHint(QPainter::Antialiasing, false);
+    p.setRenderHint(QPainter::SmoothPixmapTransform, false);
+    p.setTransform(t, true);
+    const QTransform device = p.transform(); // ground -> device, including the painter's own
+
+    if (!scene.overCamera) p.fillRect(arena, QColor(252, 252, 250));
+    if (layers & ArenaLayer::EvaluationHeatMap && focus)
+        drawCellImage(p, maze,
+                      heatMapImage(maze, focus->evaluation[static_cast<int>(scene.heatMapLeg)],
+                                   scene.overCamera));
+    if (layers & ArenaLayer::Knowledge && focus) drawCellImage(p, maze, knowledgeImage(maze, *focus));
+    if (layers & ArenaLayer::Obstacles) drawCellImage(p, maze, obstacleImage(maze, scene.overCamera));
+
+    if (layers & ArenaLayer::Grid && cellPx >= 4) {
+        QVector<QLineF> lines;
+        lines.reserve(maze.rows() + maze.cols() + 2);
+        for (int r = 0; r <= maze.rows(); ++r) lines.append(QLineF(0, r * s, arena.width(), r * s));
+        for (int c = 0; c <= maze.cols(); ++c) lines.append(QLineF(c * s, 0, c * s, arena.height()));
+        QPen pen(scene.overCamera ? QColor(255, 255, 255, 150) : QColor(160, 166, 176));
+        pen.setCosmetic(true);
+        pen.setWidthF(cellPx >= 24 ? 1.0 : 0.6);
+        p.setPen(pen);
+        p.drawLines(lines);
+        QPen frame(scene.overCamera ? QColor(255, 255, 255, 220) : QColor(60, 64, 72));
+        frame.setCosmetic(true);
+        frame.setWidthF(2.0);
+        p.setPen(frame);
+        p.setBrush(Qt::NoBrush);
+        p.drawRect(arena);
+    }
+
+    // The goal: the true one on the arena, the known one (if any) in a world model.
+    std::optional<Cell> goal;
+    if (layers & ArenaLayer::GoalAndHomes) {
+        if (layers & ArenaLayer::Knowledge)
+            goal = focus ? focus->knownGoal : std::nullopt;
+        else
+            goal = maze.goal();
+    }
+    if (goal && maze.contains(*goal)) {
+        p.fillRect(cellRect(*goal, s), QColor(34, 160, 90, scene.overCamera ? 150 : 220));
+    }
+
+    // Homes: of the running team, else where the robots will start.
+    std::vector<std::pair<int, Cell>> homes;
+    if (scene.team && !scene.team->robots.empty()) {
+        for (const RobotSnapshot& r : scene.team->robots)
+            if (!(layers & ArenaLayer::Knowledge) || (focus && r.id == focus->id)) homes.push_back({r.id, r.home});
+    } else {
+        for (std::size_t i = 0; i < scene.plannedHomes.size(); ++i)
+            homes.push_back({static_cast<int>(i) + 1, scene.plannedHomes[i]});
+    }
+    if (layers & ArenaLayer::GoalAndHomes) {
+        for (const auto& [id, home] : homes) {
+            if (!maze.contains(home)) continue;
+            QColor fill = robotColour(id);
+            fill.setAlpha(40);
+            p.fillRect(cellRect(home, s), fill);
+            QPen pen(robotColour(id));
+            pen.setCosmetic(true);
+            pen.setWidthF(2.0);
+            pen.setStyle(Qt::DashLine);
+            p.setPen(pen);
+            p.setBrush(Qt::NoBrush);
+            const double inset = 0.08 * s;
+            p.drawRect(cellRect(home, s).adjusted(inset, inset, -inset, -inset));
+        }
+    }
+
+    if (layers & ArenaLayer::PolicyArrows && scene.team) {
+        const int n = static_cast<int>(scene.focusRobots.size());
+        for (int k = 0; k < n; ++k) {
+            const RobotSnapshot* r = robotById(scene.team, scene.focusRobots[static_cast<std::size_t>(k)]);
+            if (!r || static_cast<int>(r->arrows.size()) != maze.shape().cellCount()) continue;
+            // Several robots' arrows side by side: a small offset each, so that they do not hide each other.
+            const double spread = n > 1 ? 0.22 * s : 0.0;
+            const QPointF offset =
+                n > 1 ? QPointF(0, -spread / 2 + spread * k / std::max(1, n - 1)) : QPointF(0, 0);
+            QVector<QLineF> lines;
+            lines.reserve(3 * static_cast<int>(r->arrows.size()));
+            for (int i = 0; i < maze.shape().cellCount(); ++i) {
+                const std::int8_t a = r->arrows[static_cast<std::size_t>(i)];
+                if (a == kNoArrow) continue;
+                appendArrow(lines, centre(maze.shape().cellAt(i), s), static_cast<Action>(a), s, offset);
+            }
+            QPen pen(n > 1 ? robotColour(r->id).darker(120) : QColor(30, 34, 44));
+            if (scene.overCamera) pen.setColor(QColor(255, 255, 255));
+            pen.setCosmetic(true);
+            pen.setWidthF(cellPx >= 20 ? 1.6 : 1.0);
+            p.setPen(pen);
+            p.drawLines(lines);
+        }
+    }
+
+    if (layers & ArenaLayer::Targets && scene.team) {
+        for (const RobotSnapshot& r : scene.team->robots) {
+            if (!r.target || r.finished || !maze.contains(*r.target)) continue;
+            if (layers & ArenaLayer::Knowledge && focus && r.id != focus->id) continue;
+            QPen pen(robotColour(r.id));
+            pen.setCosmetic(true);
+            pen.setWidthF(2.5);
+            p.setPen(pen);
+            p.setBrush(Qt::NoBrush);
+            const QPointF c = centre(*r.target, s);
+            const double radius = (0.22 + 0.05 * ((r.id - 1) % 3)) * s;
+            p.drawEllipse(c, radius, radius);
+        }
+    }
+
+    p.restore();
+
+    // Labels and robots in device space: upright, round and of a legible size whatever the mapping.
+    p.save();
+    p.setRenderHint(QPainter::Antialiasing, true);
+    if (goal && maze.contains(*goal))
+        drawLabel(p, device, centre(*goal, s), cellPx, QStringLiteral("G"), Qt::white, true);
+    if (layers & ArenaLayer::GoalAndHomes) {
+        for (const auto& [id, home] : homes)
+            if (maze.contains(home))
+                drawLabel(p, device, centre(home, s) + QPointF(0.3 * s, 0.3 * s), cellPx * 0.55,
+                          homeLabel(id), robotColour(id).darker(130), true);
+    }
+    if (layers & ArenaLayer::Robots && scene.team) {
+        for (const RobotSnapshot& r : scene.team->robots) {
+            if (!maze.contains(r.position)) continue;
+            if (layers & ArenaLayer::Knowledge && focus && r.id != focus->id) continue;
+            const QPointF g = centre(r.position, s);
+            const QPointF at = device.map(g);
+            const double radius = std::max(3.0, 0.34 * pixelsPerMetre(device, g, s) * s);
+            const QColor colour = robotColour(r.id);
+            p.setPen(QPen(Qt::white, std::max(1.0, radius * 0.12)));
+            p.setBrush(r.finished ? colour.lighter(150) : colour);
+            p.drawEllipse(at, radius, radius);
+            // Heading: a wedge towards the direction of the last move, measured on the ground.
+            const QPointF ahead = device.map(g + QPointF(std::cos(r.heading), std::sin(r.heading)) * (0.3 * s));
+            QLineF dir(at, ahead);
+            if (dir.length() > 1e-6) {
+                dir.setLength(radius);
+                const QPointF tip = dir.p2();
+                QLineF side = dir;
+                side.setAngle(dir.angle() + 90);
+                side.setLength(radius * 0.45);
+                QLineF other = dir;
+                other.setAngle(dir.angle() - 90);
+                other.setLength(radius * 0.45);
+                const QPointF base = at + (tip - at) * 0.35;
+                QPolygonF wedge{tip, base + (side.p2() - at), base + (other.p2() - at)};
+                p.setPen(Qt::NoPen);
+                p.setBrush(QColor(255, 220, 40));
+                p.drawPolygon(wedge);
+            }
+            if (radius >= 7) {
+                QFont font = p.font();
+                font.setPixelSize(std::clamp(static_cast<int>(radius * 0.9), 7, 24));
+                font.setBold(true);
+                p.setFont(font);
+                p.setPen(Qt::white);
+                p.drawText(QRectF(at.x() - radius, at.y() - radius, 2 * radius, 2 * radius),
+                           Qt::AlignCenter, QString::number(r.id));
+            }
+        }
+    }
+    p.restore();
+}
+
+} // namespace coopdyna

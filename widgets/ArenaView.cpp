@@ -1,0 +1,222 @@
+#include "ArenaView.h"
+
+#include <QMouseEvent>
+#include <QPainter>
+#include <QWheelEvent>
+
+#include <algorithm>
+#include <cmath>
+
+namespace coopdyna {
+
+namespace {
+
+// QTransform uses row vectors (p' = p * M); Eigen's homography column vectors (p' = H * p).
+QTransform toQTransform(const Eigen::Matrix3d& h) {
+    return QTransform(h(0, 0), h(1, 0), h(2, 0), h(0, 1), h(1, 1), h(2, 1), h(0, 2), h(1, 2), h(2, 2));
+}
+
+} // namespace
+
+ArenaView::ArenaView(QWidget* parent) : QWidget(parent) {
+    setMouseTracking(true);
+    setAttribute(Qt::WA_OpaquePaintEvent);
+    setFocusPolicy(Qt::StrongFocus);
+    setMinimumSize(240, 200);
+}
+
+void ArenaView::setMaze(const Maze& maze) {
+    const bool resized = maze.shape() != maze_.shape() || maze.cellSide() != maze_.cellSide();
+    maze_ = maze;
+    if (resized && !cameraMode()) resetZoom();
+    update();
+}
+
+void ArenaView::setTeam(TeamSnapshotPtr team) {
+    team_ = std::move(team);
+    update();
+}
+
+void ArenaView::setPlannedHomes(std::vector<Cell> homes) {
+    plannedHomes_ = std::move(homes);
+    update();
+}
+
+void ArenaView::setFocusRobots(std::vector<int> robots) {
+    focusRobots_ = std::move(robots);
+    update();
+}
+
+void ArenaView::setHeatMapLeg(Leg leg) {
+    heatMapLeg_ = leg;
+    update();
+}
+
+void ArenaView::setLayers(ArenaLayers layers) {
+    layers_ = layers;
+    update();
+}
+
+void ArenaView::setLayerVisible(ArenaLayer layer, bool visible) { setLayers(layers_.setFlag(layer, visible)); }
+
+void ArenaView::setEditingEnabled(bool enabled) {
+    editingEnabled_ = enabled;
+    if (!enabled && stroking_) {
+        stroking_ = false;
+        emit strokeFinished();
+    }
+    setCursor(enabled && tool_ != MazeTool::None ? Qt::CrossCursor : Qt::ArrowCursor);
+}
+
+void ArenaView::setCameraFrame(const QImage& frame) {
+    frame_ = frame;
+    update();
+}
+
+void ArenaView::setHomography(const PlaneHomography& imageToGround) {
+    homography_ = imageToGround;
+    update();
+}
+
+void ArenaView::clearHomography() {
+    homography_.reset();
+    update();
+}
+
+void ArenaView::resetZoom() {
+    zoom_ = 1.0;
+    pan_ = {};
+    update();
+}
+
+QTransform ArenaView::baseTransform() const {
+    if (cameraMode()) {
+        // Fit the camera image, then map ground -> image through the inverse of H (eq. 2).
+        const double scale = std::min(width() / double(frame_.width()), height() / double(frame_.height()));
+        QTransform imageToWidget;
+        imageToWidget.translate((width() - scale * frame_.width()) / 2, (height() - scale * frame_.height()) / 2);
+        imageToWidget.scale(scale, scale);
+        return toQTransform(homography_->groundToImage()) * imageToWidget;
+    }
+    return ArenaPainter::fitTopDown(maze_, QRectF(rect()));
+}
+
+QTransform ArenaView::groundToWidget() const {
+    QTransform user;
+    user.translate(pan_.x(), pan_.y());
+    user.translate(width() / 2.0, height() / 2.0);
+    user.scale(zoom_, zoom_);
+    user.translate(-width() / 2.0, -height() / 2.0);
+    return baseTransform() * user;
+}
+
+std::optional<Cell> ArenaView::cellAt(QPointF widgetPos) const {
+    bool invertible = false;
+    const QTransform inverse = groundToWidget().inverted(&invertible);
+    if (!invertible || maze_.cellSide() <= 0) return std::nullopt;
+    const QPointF g = inverse.map(widgetPos);
+    const Cell c{static_cast<int>(std::floor(g.y() / maze_.cellSide())),
+                 static_cast<int>(std::floor(g.x() / maze_.cellSide()))};
+    if (!maze_.contains(c)) return std::nullopt;
+    return c;
+}
+
+void ArenaView::paintEvent(QPaintEvent*) {
+    QPainter p(this);
+    p.fillRect(rect(), QColor(228, 231, 236));
+    QTransform user;
+    user.translate(pan_.x(), pan_.y());
+    user.translate(width() / 2.0, height() / 2.0);
+    user.scale(zoom_, zoom_);
+    user.translate(-width() / 2.0, -height() / 2.0);
+    if (cameraMode()) {
+        const double scale = std::min(width() / double(frame_.width()), height() / double(frame_.height()));
+        QTransform imageToWidget;
+        imageToWidget.translate((width() - scale * frame_.width()) / 2, (height() - scale * frame_.height()) / 2);
+        imageToWidget.scale(scale, scale);
+        p.save();
+        p.setTransform(imageToWidget * user);
+        p.drawImage(QPointF(0, 0), frame_);
+        p.restore();
+    }
+    ArenaScene scene;
+    scene.maze = &maze_;
+    scene.team = team_.get();
+    scene.plannedHomes = plannedHomes_;
+    scene.focusRobots = focusRobots_;
+    scene.heatMapLeg = heatMapLeg_;
+    scene.layers = layers_;
+    scene.overCamera = cameraMode();
+    ArenaPainter::paint(p, groundToWidget(), scene);
+}
+
+void ArenaView::paintAt(QPointF pos) {
+    const std::optional<Cell> c = cellAt(pos);
+    if (!c || (lastPainted_ && *lastPainted_ == *c)) return;
+    lastPainted_ = c;
+    emit cellPainted(*c, strokeObstacle_);
+}
+
+void ArenaView::mousePressEvent(QMouseEvent* event) {
+    if (event->button() == Qt::MiddleButton ||
+        (event->button() == Qt::LeftButton && event->modifiers() & Qt::ControlModifier)) {
+        panFrom_ = event->position();
+        setCursor(Qt::ClosedHandCursor);
+        return;
+    }
+    if (!editingEnabled_ || tool_ == MazeTool::None) return;
+    const std::optional<Cell> c = cellAt(event->position());
+    if (!c) return;
+    if (tool_ == MazeTool::Goal && event->button() == Qt::LeftButton) {
+        emit goalPicked(*c);
+    } else if (tool_ == MazeTool::Home && event->button() == Qt::LeftButton) {
+        emit homePicked(homeRobot_, *c);
+    } else if (tool_ == MazeTool::Obstacle || tool_ == MazeTool::Erase) {
+        // Left paints with the tool; right always erases.
+        strokeObstacle_ = tool_ == MazeTool::Obstacle && event->button() == Qt::LeftButton;
+        stroking_ = true;
+        lastPainted_.reset();
+        emit strokeStarted();
+        paintAt(event->position());
+    }
+}
+
+void ArenaView::mouseMoveEvent(QMouseEvent* event) {
+    if (panFrom_) {
+        pan_ += event->position() - *panFrom_;
+        panFrom_ = event->position();
+        update();
+        return;
+    }
+    if (stroking_) paintAt(event->position());
+    emit hoveredCell(cellAt(event->position()));
+}
+
+void ArenaView::mouseReleaseEvent(QMouseEvent*) {
+    if (panFrom_) {
+        panFrom_.reset();
+        setCursor(editingEnabled_ && tool_ != MazeTool::None ? Qt::CrossCursor : Qt::ArrowCursor);
+        return;
+    }
+    if (stroking_) {
+        stroking_ = false;
+        emit strokeFinished();
+    }
+}
+
+void ArenaView::wheelEvent(QWheelEvent* event) {
+    // Zoom about the cursor: the ground point under it stays put.
+    const double factor = std::pow(1.0015, event->angleDelta().y());
+    const double newZoom = std::clamp(zoom_ * factor, 0.25, 40.0);
+    const QPointF c(width() / 2.0, height() / 2.0);
+    const QPointF cursor = event->position();
+    // widget = c + pan + zoom * (base - c): keep `cursor` fixed.
+    const QPointF base = (cursor - c - pan_) / zoom_ + c;
+    zoom_ = newZoom;
+    pan_ = cursor - c - zoom_ * (base - c);
+    update();
+}
+
+void ArenaView::leaveEvent(QEvent*) { emit hoveredCell(std::nullopt); }
+
+} // namespace coopdyna

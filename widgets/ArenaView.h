@@ -1,0 +1,94 @@
+// The arena view: the maze and the team top-down, or over a camera image through the ground->image
+// homography; zoom, pan, toggleable layers and maze painting with the mouse.
+#pragma once
+
+#include "ArenaPainter.h"
+#include "geometry/PlaneHomography.h"
+
+#include <QImage>
+#include <QWidget>
+
+#include <optional>
+
+namespace coopdyna {
+
+enum class MazeTool { None, Obstacle, Erase, Goal, Home };
+
+class ArenaView : public QWidget {
+    Q_OBJECT
+public:
+    explicit ArenaView(QWidget* parent = nullptr);
+
+    void setMaze(const Maze& maze);
+    const Maze& maze() const { return maze_; }
+    void setTeam(TeamSnapshotPtr team);
+    const TeamSnapshotPtr& team() const { return team_; }
+    void setPlannedHomes(std::vector<Cell> homes);
+    void setFocusRobots(std::vector<int> robots);
+    void setHeatMapLeg(Leg leg);
+    void setLayers(ArenaLayers layers);
+    void setLayerVisible(ArenaLayer layer, bool visible);
+    ArenaLayers layers() const { return layers_; }
+
+    void setTool(MazeTool tool) { tool_ = tool; }
+    void setHomeRobot(int robot) { homeRobot_ = robot; }
+    void setEditingEnabled(bool enabled);
+    bool editingEnabled() const { return editingEnabled_; }
+
+    // Ground metres -> widget pixels as currently drawn (the camera image's mapping in camera mode).
+    QTransform groundToWidget() const;
+    std::optional<Cell> cellAt(QPointF widgetPos) const;
+    bool cameraMode() const { return !frame_.isNull() && homography_.has_value(); }
+
+    QSize sizeHint() const override { return {720, 560}; }
+
+public slots:
+    // Camera mode starts once both a frame and a homography are set; an empty image returns to top-down.
+    void setCameraFrame(const QImage& frame);
+    void setHomography(const coopdyna::PlaneHomography& imageToGround);
+    void clearHomography();
+    void resetZoom();
+
+signals:
+    // A paint stroke (press, drag, release) is one edit: the document turns it into one undo step.
+    void strokeStarted();
+    void cellPainted(coopdyna::Cell cell, bool obstacle);
+    void strokeFinished();
+    void goalPicked(coopdyna::Cell cell);
+    void homePicked(int robot, coopdyna::Cell cell);
+    void hoveredCell(std::optional<coopdyna::Cell> cell);
+
+protected:
+    void paintEvent(QPaintEvent* event) override;
+    void mousePressEvent(QMouseEvent* event) override;
+    void mouseMoveEvent(QMouseEvent* event) override;
+    void mouseReleaseEvent(QMouseEvent* event) override;
+    void wheelEvent(QWheelEvent* event) override;
+    void leaveEvent(QEvent* event) override;
+
+private:
+    QTransform baseTransform() const; // before the user's zoom and pan
+    void paintAt(QPointF pos);
+
+    Maze maze_;
+    TeamSnapshotPtr team_;
+    std::vector<Cell> plannedHomes_;
+    std::vector<int> focusRobots_{1};
+    Leg heatMapLeg_ = Leg::Forward;
+    ArenaLayers layers_ = kAllArenaLayers & ~ArenaLayers(ArenaLayer::EvaluationHeatMap);
+    QImage frame_;
+    std::optional<PlaneHomography> homography_;
+
+    double zoom_ = 1.0;
+    QPointF pan_;
+    std::optional<QPointF> panFrom_;
+
+    MazeTool tool_ = MazeTool::Obstacle;
+    int homeRobot_ = 1;
+    bool editingEnabled_ = true;
+    bool stroking_ = false;
+    bool strokeObstacle_ = true;
+    std::optional<Cell> lastPainted_;
+};
+
+} // namespace coopdyna

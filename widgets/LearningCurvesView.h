@@ -1,0 +1,42 @@
+// Live learning curves: steps per trial and deadlocks per trial per robot, averaged over the
+// session's runs (the paper's Figure 4 as it happens), with CSV and PNG export.
+#pragma once
+
+#include "experiment/GridExecutor.h"
+#include "experiment/TrialStatistics.h"
+
+#include <QWidget>
+
+#include <vector>
+
+class QChart;
+class QChartView;
+class QLineSeries;
+class QValueAxis;
+
+namespace coopdyna {
+
+class LearningCurvesView : public QWidget {
+    Q_OBJECT
+public:
+    explicit LearningCurvesView(QWidget* parent = nullptr);
+
+    void addLeg(const LegRecord& leg);
+    void clear();
+    const TrialStatistics& statistics() const { return stats_; }
+
+    // The curves as a table: `trial,robot1_steps,robot1_deadlocks,...`. Returns an error or "".
+    QString exportCsv(const QString& path) const;
+    QString exportPng(const QString& path);
+
+private:
+    void rebuild();
+
+    TrialStatistics stats_;
+    QChart* steps_;
+    QChart* deadlocks_;
+    QChartView* stepsView_;
+    QChartView* deadlocksView_;
+};
+
+} // namespace coopdyna

@@ -1,0 +1,74 @@
+#include "RobotsTableModel.h"
+
+#include "RobotColours.h"
+
+namespace coopdyna {
+
+namespace {
+QString cellText(Cell c) { return QStringLiteral("(%1, %2)").arg(c.row).arg(c.col); }
+} // namespace
+
+RobotsTableModel::RobotsTableModel(QObject* parent) : QAbstractTableModel(parent) {}
+
+void RobotsTableModel::setTeam(TeamSnapshotPtr team) {
+    const int before = rowCount();
+    const int after = team ? static_cast<int>(team->robots.size()) : 0;
+    if (before != after) {
+        beginResetModel();
+        team_ = std::move(team);
+        endResetModel();
+        return;
+    }
+    team_ = std::move(team);
+    if (after > 0) emit dataChanged(index(0, 0), index(after - 1, ColumnCount - 1));
+}
+
+int RobotsTableModel::rowCount(const QModelIndex& parent) const {
+    return parent.isValid() || !team_ ? 0 : static_cast<int>(team_->robots.size());
+}
+
+int RobotsTableModel::columnCount(const QModelIndex& parent) const {
+    return parent.isValid() ? 0 : ColumnCount;
+}
+
+QVariant RobotsTableModel::data(const QModelIndex& index, int role) const {
+    if (!team_ || !index.isValid() || index.row() >= rowCount()) return {};
+    const RobotSnapshot& r = team_->robots[static_cast<std::size_t>(index.row())];
+    if (role == Qt::DecorationRole && index.column() == Colour) return robotColour(r.id);
+    if (role == Qt::TextAlignmentRole && (index.column() == Rate || index.column() == Trial))
+        return int(Qt::AlignRight | Qt::AlignVCenter);
+    if (role != Qt::DisplayRole) return {};
+    switch (index.column()) {
+    case Id: return r.id;
+    case Colour: return robotColourName(r.id);
+    case Leg:
+        return r.finished ? tr("done")
+                          : (r.leg == coopdyna::Leg::Forward ? tr("forward (to goal)") : tr("back (home)"));
+    case Trial: return r.trial;
+    case Position: return cellText(r.position);
+    case Target: return r.target ? cellText(*r.target) : tr("goal unknown");
+    // The grid executor has neither a camera nor a radio: the rig fills these in.
+    case Tracking: return tr("n/a (grid)");
+    case Link: return tr("n/a (grid)");
+    case Rate: return tr("%1 steps/s").arg(r.stepsPerSecond, 0, 'f', r.stepsPerSecond < 10 ? 1 : 0);
+    }
+    return {};
+}
+
+QVariant RobotsTableModel::headerData(int section, Qt::Orientation orientation, int role) const {
+    if (orientation != Qt::Horizontal || role != Qt::DisplayRole) return {};
+    switch (section) {
+    case Id: return tr("Robot");
+    case Colour: return tr("Colour");
+    case Leg: return tr("Leg");
+    case Trial: return tr("Trial");
+    case Position: return tr("Cell");
+    case Target: return tr("Target");
+    case Tracking: return tr("Tracking");
+    case Link: return tr("Link");
+    case Rate: return tr("Rate");
+    }
+    return {};
+}
+
+} // namespace coopdyna

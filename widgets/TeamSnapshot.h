@@ -1,0 +1,60 @@
+// An immutable picture of a running team, published by the engine thread for the views (copy-on-publish).
+#pragma once
+
+#include "experiment/ExperimentConfig.h"
+#include "grid/Maze.h"
+#include "learning/DynaParameters.h"
+
+#include <QMetaType>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace coopdyna {
+
+// What the engine worker is doing.
+enum class EngineState { Idle, Running, Paused, Finished, Stopped, EmergencyStopped };
+
+const char* engineStateName(EngineState state);
+
+// No arrow in a cell: all four policy values are <= 0 (paper, Figure 1).
+inline constexpr std::int8_t kNoArrow = -1;
+
+// One robot's state and learned tables, copied out of its DynaAgent.
+struct RobotSnapshot {
+    int id = 1; // 1-based
+    Cell position;
+    Cell home;
+    double heading = 0; // radians, from +x towards +y; the direction of its last move
+    Leg leg = Leg::Forward;
+    std::optional<Cell> target; // the cell the current leg must reach, once known
+    int trial = 1;
+    int legSteps = 0;
+    int legDeadlocks = 0;
+    bool finished = false;
+    double stepsPerSecond = 0;
+    std::vector<std::int8_t> arrows;         // per cell: the Action of PolicyTable::arrow, or kNoArrow
+    std::vector<std::uint8_t> knowledge;     // per cell: CellKnowledge of its world model
+    std::optional<Cell> knownGoal;           // the goal, once its model knows it
+    std::vector<float> evaluation[2];        // V for the forward and the back leg
+};
+
+struct TeamSnapshot {
+    Maze maze;
+    ExperimentMode mode = ExperimentMode::Cooperative;
+    EngineState state = EngineState::Idle;
+    int run = 0;
+    long tick = 0;
+    double ticksPerSecond = 0;
+    double planningStepsPerSecond = 0;
+    std::vector<RobotSnapshot> robots;
+};
+
+using TeamSnapshotPtr = std::shared_ptr<const TeamSnapshot>;
+
+} // namespace coopdyna
+
+Q_DECLARE_METATYPE(coopdyna::EngineState)
+Q_DECLARE_METATYPE(coopdyna::TeamSnapshotPtr)

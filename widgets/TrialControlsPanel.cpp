@@ -1,0 +1,196 @@
+#include "TrialControlsPanel.h"
+
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QStyle>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace coopdyna {
+
+namespace {
+
+QDoubleSpinBox* doubleBox(double lo, double hi, double step, int decimals, const QString& tip) {
+    auto* box = new QDoubleSpinBox;
+    box->setRange(lo, hi);
+    box->setSingleStep(step);
+    box->setDecimals(decimals);
+    box->setToolTip(tip);
+    return box;
+}
+
+QSpinBox* intBox(int lo, int hi, const QString& tip) {
+    auto* box = new QSpinBox;
+    box->setRange(lo, hi);
+    box->setToolTip(tip);
+    return box;
+}
+
+constexpr std::array<double, 10> kSpeeds{1, 2, 5, 10, 20, 50, 100, 500, 2000, 0};
+
+} // namespace
+
+TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(6, 6, 6, 6);
+
+    parameters_ = new QGroupBox(tr("Experiment"));
+    auto* form = new QFormLayout(parameters_);
+    form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+    mode_ = new QComboBox;
+    mode_->addItem(tr("Dyna (classic)"), int(ExperimentMode::Dyna));
+    mode_->addItem(tr("Symmetric"), int(ExperimentMode::Symmetric));
+    mode_->addItem(tr("Cooperative symmetric"), int(ExperimentMode::Cooperative));
+    mode_->setToolTip(tr("Section 2.1 (classic Dyna), 2.2 (symmetric) or 2.3 (cooperative)"));
+    robots_ = intBox(1, 16, tr("Robots in the team (more than one: cooperative mode)"));
+    trials_ = intBox(1, 1000, tr("Trials per robot; a trial is one trip to the goal and one back"));
+    alpha_ = doubleBox(0.01, 100, 0.5, 2, tr("Policy step size"));
+    beta_ = doubleBox(0.001, 1, 0.05, 3, tr("Evaluation step size"));
+    gamma_ = doubleBox(0.0, 1.0, 0.05, 3, tr("Discount"));
+    planning_ = intBox(0, 100000, tr("Hypothetical steps K per real step"));
+    stepCost_ = doubleBox(0, 0.99, 0.01, 3, tr("Reward -cost for each step that does not reach the target"));
+    loss_ = doubleBox(0, 1, 0.05, 2, tr("Probability that a team message is lost"));
+    noise_ = doubleBox(0, 10, 0.1, 2, tr("Standard deviation of the noise added to shared policy values"));
+    deadlock_ = new QComboBox;
+    deadlock_->addItem(tr("Random action (paper, 2.4)"), int(DeadlockRule::Random));
+    deadlock_->addItem(tr("Yield"), int(DeadlockRule::Yield));
+    seed_ = intBox(0, 2147483647, tr("Seed: the same seed gives the same run"));
+    maxSteps_ = intBox(1, 100000000, tr("A leg that reaches this many steps ends the robot's run"));
+    form->addRow(tr("Mode"), mode_);
+    form->addRow(tr("Robots"), robots_);
+    form->addRow(tr("Trials"), trials_);
+    form->addRow(tr("α (policy)"), alpha_);
+    form->addRow(tr("β (evaluation)"), beta_);
+    form->addRow(tr("γ (discount)"), gamma_);
+    form->addRow(tr("K (planning)"), planning_);
+    form->addRow(tr("Step cost"), stepCost_);
+    form->addRow(tr("Message loss"), loss_);
+    form->addRow(tr("Value noise"), noise_);
+    form->addRow(tr("Deadlock rule"), deadlock_);
+    form->addRow(tr("Seed"), seed_);
+    form->addRow(tr("Max steps / leg"), maxSteps_);
+    layout->addWidget(parameters_);
+
+    auto* run = new QGroupBox(tr("Run"));
+    auto* grid = new QGridLayout(run);
+    speed_ = new QComboBox;
+    for (double s : kSpeeds)
+        speed_->addItem(s > 0 ? tr("%1 ticks/s").arg(s) : tr("As fast as possible"), s);
+    speed_->setCurrentIndex(4);
+    start_ = new QPushButton(style()->standardIcon(QStyle::SP_MediaPlay), tr("Start"));
+    pause_ = new QPushButton(style()->standardIcon(QStyle::SP_MediaPause), tr("Pause"));
+    step_ = new QPushButton(style()->standardIcon(QStyle::SP_MediaSkipForward), tr("Step"));
+    stop_ = new QPushButton(style()->standardIcon(QStyle::SP_MediaStop), tr("Stop"));
+    start_->setToolTip(tr("Start a new run, or resume a paused one (F5)"));
+    pause_->setToolTip(tr("Pause the run (F6)"));
+    step_->setToolTip(tr("One tick: every robot makes one real step (F7)"));
+    stop_->setToolTip(tr("End the run (F8)"));
+    estop_ = new QPushButton(tr("E-STOP"));
+    estop_->setToolTip(tr("Emergency stop: stops every robot at once (Esc)"));
+    estop_->setMinimumHeight(46);
+    estop_->setStyleSheet(QStringLiteral(
+        "QPushButton { background: #c62828; color: white; font-weight: bold; font-size: 16px;"
+        " border: 2px solid #8e0000; border-radius: 6px; }"
+        "QPushButton:pressed { background: #8e0000; }"));
+    grid->addWidget(speed_, 0, 0, 1, 2);
+    grid->addWidget(start_, 1, 0);
+    grid->addWidget(pause_, 1, 1);
+    grid->addWidget(step_, 2, 0);
+    grid->addWidget(stop_, 2, 1);
+    grid->addWidget(estop_, 3, 0, 1, 2);
+    layout->addWidget(run);
+    layout->addStretch(1);
+
+    connect(start_, &QPushButton::clicked, this, &TrialControlsPanel::startClicked);
+    connect(pause_, &QPushButton::clicked, this, &TrialControlsPanel::pauseClicked);
+    connect(step_, &QPushButton::clicked, this, &TrialControlsPanel::stepClicked);
+    connect(stop_, &QPushButton::clicked, this, &TrialControlsPanel::stopClicked);
+    connect(estop_, &QPushButton::clicked, this, &TrialControlsPanel::emergencyStopClicked);
+    connect(speed_, &QComboBox::currentIndexChanged, this,
+            [this] { emit speedChanged(ticksPerSecond()); });
+    connect(mode_, &QComboBox::currentIndexChanged, this, &TrialControlsPanel::updateModeDependents);
+    connect(robots_, &QSpinBox::valueChanged, this, [this](int n) {
+        updateModeDependents();
+        emit robotsChanged(n);
+    });
+
+    setConfig(ExperimentConfig{});
+    setEngineState(EngineState::Idle);
+}
+
+void TrialControlsPanel::updateModeDependents() {
+    // Only the cooperative mode has a team channel; classic and symmetric Dyna run one robot.
+    const bool cooperative = mode_->currentData().toInt() == int(ExperimentMode::Cooperative);
+    if (!cooperative && robots_->value() != 1) robots_->setValue(1);
+    loss_->setEnabled(cooperative && parameters_->isEnabled());
+    noise_->setEnabled(cooperative && parameters_->isEnabled());
+    deadlock_->setEnabled(cooperative);
+}
+
+ExperimentConfig TrialControlsPanel::config() const {
+    ExperimentConfig c;
+    c.mode = static_cast<ExperimentMode>(mode_->currentData().toInt());
+    c.robots = robots_->value();
+    c.trials = trials_->value();
+    c.params.alpha = alpha_->value();
+    c.params.beta = beta_->value();
+    c.params.gamma = gamma_->value();
+    c.params.planningSteps = planning_->value();
+    c.params.stepCost = stepCost_->value();
+    c.loss = loss_->value();
+    c.noise = noise_->value();
+    c.deadlock = static_cast<DeadlockRule>(deadlock_->currentData().toInt());
+    c.seed = static_cast<std::uint64_t>(seed_->value());
+    c.maxSteps = maxSteps_->value();
+    return c;
+}
+
+void TrialControlsPanel::setConfig(const ExperimentConfig& c) {
+    mode_->setCurrentIndex(mode_->findData(int(c.mode)));
+    robots_->setValue(c.robots);
+    trials_->setValue(c.trials);
+    alpha_->setValue(c.params.alpha);
+    beta_->setValue(c.params.beta);
+    gamma_->setValue(c.params.gamma);
+    planning_->setValue(c.params.planningSteps);
+    stepCost_->setValue(c.params.stepCost);
+    loss_->setValue(c.loss);
+    noise_->setValue(c.noise);
+    deadlock_->setCurrentIndex(deadlock_->findData(int(c.deadlock)));
+    seed_->setValue(static_cast<int>(std::min<std::uint64_t>(c.seed, 2147483647)));
+    maxSteps_->setValue(c.maxSteps);
+    updateModeDependents();
+}
+
+double TrialControlsPanel::ticksPerSecond() const { return speed_->currentData().toDouble(); }
+
+void TrialControlsPanel::setTicksPerSecond(double tps) {
+    int best = 0;
+    for (int i = 0; i < speed_->count(); ++i) {
+        const double s = speed_->itemData(i).toDouble();
+        if ((tps <= 0 && s <= 0) || (tps > 0 && s > 0 && std::abs(s - tps) < std::abs(speed_->itemData(best).toDouble() - tps)))
+            best = i;
+    }
+    speed_->setCurrentIndex(best);
+}
+
+void TrialControlsPanel::setEngineState(EngineState state) {
+    const bool active = state == EngineState::Running || state == EngineState::Paused;
+    parameters_->setEnabled(!active);
+    start_->setEnabled(state != EngineState::Running);
+    start_->setText(state == EngineState::Paused ? tr("Resume") : tr("Start"));
+    pause_->setEnabled(state == EngineState::Running);
+    step_->setEnabled(state != EngineState::Running);
+    stop_->setEnabled(active);
+    updateModeDependents();
+}
+
+} // namespace coopdyna

@@ -1,0 +1,61 @@
+#include "WorldModelsPanel.h"
+
+#include "WorldModelView.h"
+
+#include <QComboBox>
+#include <QGridLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QScrollArea>
+#include <QVBoxLayout>
+
+namespace coopdyna {
+
+WorldModelsPanel::WorldModelsPanel(QWidget* parent) : QWidget(parent) {
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(4, 4, 4, 4);
+    auto* bar = new QHBoxLayout;
+    bar->addWidget(new QLabel(tr("Heat map:")));
+    heatMap_ = new QComboBox;
+    heatMap_->addItem(tr("Evaluation, forward leg (to the goal)"));
+    heatMap_->addItem(tr("Evaluation, back leg (home)"));
+    heatMap_->addItem(tr("None"));
+    bar->addWidget(heatMap_, 1);
+    layout->addLayout(bar);
+    auto* scroll = new QScrollArea;
+    scroll->setWidgetResizable(true);
+    scroll->setFrameShape(QFrame::NoFrame);
+    auto* inner = new QWidget;
+    grid_ = new QGridLayout(inner);
+    grid_->setContentsMargins(0, 0, 0, 0);
+    scroll->setWidget(inner);
+    layout->addWidget(scroll, 1);
+    connect(heatMap_, &QComboBox::currentIndexChanged, this, &WorldModelsPanel::applyHeatMap);
+}
+
+void WorldModelsPanel::applyHeatMap() {
+    const int i = heatMap_->currentIndex();
+    const std::optional<Leg> leg = i == 0 ? std::optional(Leg::Forward)
+                                   : i == 1 ? std::optional(Leg::Back)
+                                            : std::nullopt;
+    for (WorldModelView* v : views_) v->setHeatMap(leg);
+}
+
+void WorldModelsPanel::setTeam(TeamSnapshotPtr team) {
+    const int n = team ? static_cast<int>(team->robots.size()) : 0;
+    if (n != viewCount()) {
+        for (WorldModelView* v : views_) delete v;
+        views_.clear();
+        const int columns = n <= 2 ? 1 : 2;
+        for (int r = 0; r < n; ++r) {
+            auto* v = new WorldModelView(r + 1);
+            grid_->addWidget(v, r / columns, r % columns);
+            views_.push_back(v);
+        }
+        grid_->setRowStretch(n, 1);
+        applyHeatMap();
+    }
+    for (WorldModelView* v : views_) v->setTeam(team);
+}
+
+} // namespace coopdyna
