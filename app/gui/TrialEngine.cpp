@@ -30,8 +30,10 @@ TrialEngine::TrialEngine(QObject* parent) : QObject(parent), worker_(std::make_u
 }
 
 TrialEngine::~TrialEngine() {
+    // Shutdown only: the batch of ticks ends at once (abort), then the worker records the stop
+    // before its thread ends, so the session log is complete.
     abort_->store(true);
-    emit workerEmergencyStopRequested();
+    QMetaObject::invokeMethod(worker_.get(), &EngineWorker::stop, Qt::BlockingQueuedConnection);
     thread_.quit();
     thread_.wait();
     // The thread has ended: deleting the worker (and its timer) from here is safe.

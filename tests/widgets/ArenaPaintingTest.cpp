@@ -1,0 +1,134 @@
+// What the arena painter draws: policy arrows exactly where the tables have one, and the overlay
+// through a camera homography.
+#include "ArenaPainter.h"
+#include "ArenaView.h"
+#include "RobotColours.h"
+
+#include <QPainter>
+#include <QTest>
+
+using namespace coopdyna;
+
+namespace {
+
+constexpr int kPx = 80; // pixels per cell in the test renders
+
+bool dark(QRgb p) { return qRed(p) < 110 && qGreen(p) < 110 && qBlue(p) < 110; }
+
+// Dark pixels inside the rectangle [x0, x1) x [y0, y1), in cell-relative units (0..1) of cell c.
+int darkPixels(const QImage& image, QTransform t, double side, Cell c, double x0, double y0, double x1, double y1) {
+    const QPointF a = t.map(QPointF((c.col + x0) * side, (c.row + y0) * side));
+    const QPointF b = t.map(QPointF((c.col + x1) * side, (c.row + y1) * side));
+    int n = 0;
+    for (int y = int(a.y()); y < int(b.y()); ++y)
+        for (int x = int(a.x()); x < int(b.x()); ++x) n += dark(image.pixel(x, y)) ? 1 : 0;
+    return n;
+}
+
+std::shared_ptr<TeamSnapshot> teamWithArrows(const Maze& maze) {
+    auto team = std::make_shared<TeamSnapshot>();
+    team->maze = maze;
+    RobotSnapshot r;
+    r.id = 1;
+    r.position = {3, 0};
+    r.home = {3, 0};
+    r.arrows.assign(static_cast<std::size_t>(maze.shape().cellCount()), kNoArrow);
+    r.arrows[static_cast<std::size_t>(maze.shape().indexOf({1, 2}))] = static_cast<std::int8_t>(Action::Right);
+    r.arrows[static_cast<std::size_t>(maze.shape().indexOf({2, 1}))] = static_cast<std::int8_t>(Action::Up);
+    team->robots.push_back(r);
+    return team;
+}
+
+} // namespace
+
+class ArenaPaintingTest : public QObject {
+    Q_OBJECT
+
+private slots:
+    void policyArrowsAreDrawnWhereTheTablesSay() {
+        Maze maze(4, 4, 0.25);
+        maze.setGoal({3, 3});
+        const auto team = teamWithArrows(maze);
+        QImage image(4 * kPx, 4 * kPx, QImage::Format_RGB32);
+        image.fill(Qt::white);
+        const QTransform t = QTransform::fromScale(kPx / 0.25, kPx / 0.25);
+        {
+            QPainter p(&image);
+            ArenaScene scene;
+            scene.maze = &maze;
+            scene.team = team.get();
+            scene.focusRobots = {1};
+            scene.layers = ArenaLayer::PolicyArrows;
+            ArenaPainter::paint(p, t, scene);
+        }
+        const double s = maze.cellSide();
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c) {
+                const bool expected = (r == 1 && c == 2) || (r == 2 && c == 1);
+                const int n = darkPixels(image, t, s, {r, c}, 0.1, 0.1, 0.9, 0.9);
+                if (expected)
+                    QVERIFY2(n > 20, qPrintable(QStringLiteral("no arrow in (%1,%2)").arg(r).arg(c)));
+                else
+                    QVERIFY2(n == 0, qPrintable(QStringLiteral("an arrow in (%1,%2)").arg(r).arg(c)));
+            }
+        // Direction: the right arrow's head is on the right; the up arrow's head at the top.
+        QVERIFY(darkPixels(image, t, s, {1, 2}, 0.62, 0.30, 0.82, 0.45) > 0);
+        QCOMPARE(darkPixels(image, t, s, {1, 2}, 0.18, 0.30, 0.38, 0.45), 0);
+        QVERIFY(darkPixels(image, t, s, {2, 1}, 0.30, 0.18, 0.45, 0.38) > 0);
+        QCOMPARE(darkPixels(image, t, s, {2, 1}, 0.30, 0.62, 0.45, 0.82), 0);
+    }
+
+    void noArrowsWhenTheLayerIsOff() {
+        Maze maze(4, 4, 0.25);
+        maze.setGoal({3, 3});
+        const auto team = teamWithArrows(maze);
+        QImage image(4 * kPx, 4 * kPx, QImage::Format_RGB32);
+        image.fill(Qt::white);
+        const QTransform t = QTransform::fromScale(kPx / 0.25, kPx / 0.25);
+        {
+            QPainter p(&image);
+            ArenaScene scene;
+            scene.maze = &maze;
+            scene.team = team.get();
+            scene.focusRobots = {1};
+            scene.layers = ArenaLayer::Grid;
+            ArenaPainter::paint(p, t, scene);
+        }
+        QCOMPARE(darkPixels(image, t, maze.cellSide(), {1, 2}, 0.1, 0.1, 0.9, 0.9), 0);
+    }
+
+    void cameraModeProjectsTheOverlayThroughTheHomography() {
+        // A camera image 640x480 whose ground->image map is a scale of 400 px/m plus an offset:
+        // the robot in cell (1, 2) (centre x=0.625 m, y=0.375 m) appears at (100+250, 50+150).
+        Maze maze(4, 4, 0.25);
+        maze.setGoal({3, 3});
+        auto team = std::make_shared<TeamSnapshot>();
+        team->maze = maze;
+        RobotSnapshot r;
+        r.id = 2;
+        r.position = {1, 2};
+        r.home = {0, 0};
+        team->robots.push_back(r);
+        Eigen::Matrix3d groundToImage;
+        groundToImage << 400, 0, 100, 0, 400, 50, 0, 0, 1;
+        ArenaView view;
+        view.resize(640, 480);
+        view.setMaze(maze);
+        view.setTeam(team);
+        QImage frame(640, 480, QImage::Format_RGB32);
+        frame.fill(QColor(90, 120, 90));
+        view.setCameraFrame(frame);
+        view.setHomography(PlaneHomography(groundToImage.inverse()));
+        QVERIFY(view.cameraMode());
+        const QImage shot = view.grab().toImage();
+        QCOMPARE(shot.pixelColor(328, 200).rgb(), robotColour(2).rgb()); // left of its number
+        // Outside the maze the camera image shows through.
+        QCOMPARE(shot.pixelColor(20, 460).rgb(), QColor(90, 120, 90).rgb());
+        const std::optional<Cell> c = view.cellAt(QPointF(350, 200));
+        QVERIFY(c.has_value());
+        QCOMPARE(*c, (Cell{1, 2}));
+    }
+};
+
+QTEST_MAIN(ArenaPaintingTest)
+#include "ArenaPaintingTest.moc"

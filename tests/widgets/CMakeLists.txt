@@ -1,0 +1,8 @@
+# GUI tests (QtTest), run offscreen.
+foreach(test MazeEditingTest ArenaPaintingTest EngineWorkerTest GuiOptionsTest)
+  add_executable(${test} ${test}.cpp)
+  target_link_libraries(${test} PRIVATE coopdyna_gui Qt6::Test)
+  target_compile_definitions(${test} PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
+  add_test(NAME widgets.${test} COMMAND ${test})
+  set_tests_properties(widgets.${test} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120)
+endforeach()

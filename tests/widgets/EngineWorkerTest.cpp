@@ -1,0 +1,202 @@
+// The engine on its own thread: commands reach it, snapshots come back, E-STOP reaches the path a
+// radio connects to, and a finished trial is in the session folder.
+#include "SessionRecorder.h"
+#include "TrialEngine.h"
+#include "files/MazeFile.h"
+#include "grid/MazeFormat.h"
+
+#include <QDir>
+#include <QFile>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QTest>
+
+using namespace coopdyna;
+
+namespace {
+
+Maze loadMaze(const char* name) {
+    const MazeLoad load = loadMazeFile(QStringLiteral(COOPDYNA_MAZE_DIR "/") + QString::fromLatin1(name));
+    if (!load.maze) qFatal("%s", load.error.c_str());
+    return *load.maze;
+}
+
+TrialSetup paperSetup(const QString& recordDir = {}) {
+    TrialSetup s;
+    s.maze = loadMaze("paper-two-robots.maze");
+    s.config.mode = ExperimentMode::Cooperative;
+    s.config.robots = 2;
+    s.config.trials = 3;
+    s.config.params.planningSteps = 20;
+    s.config.seed = 7;
+    s.recordDirectory = recordDir;
+    return s;
+}
+
+// Waits until the spy's last state is `state`.
+bool waitForState(QSignalSpy& spy, EngineState state, int timeoutMs = 10000) {
+    auto last = [&] { return !spy.isEmpty() && spy.last().at(0).value<EngineState>() == state; };
+    return last() || QTest::qWaitFor(last, timeoutMs);
+}
+
+// Stands in for the radio facade of the rig: it counts the stop requests it receives.
+class RadioStopProbe : public QObject {
+public:
+    int stops = 0;
+    void stopAll() { ++stops; }
+};
+
+} // namespace
+
+class EngineWorkerTest : public QObject {
+    Q_OBJECT
+
+private slots:
+    void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+    void startPauseStepStopReachTheEngine() {
+        TrialEngine engine;
+        QSignalSpy states(&engine, &TrialEngine::stateChanged);
+        QSignalSpy snapshots(&engine, &TrialEngine::snapshotReady);
+        engine.setTicksPerSecond(200);
+        engine.setSetup(paperSetup());
+        engine.start();
+        QVERIFY(waitForState(states, EngineState::Running));
+        QVERIFY(QTest::qWaitFor([&] { return snapshots.count() >= 2; }, 5000));
+        engine.pause();
+        QVERIFY(waitForState(states, EngineState::Paused));
+        QTest::qWait(30);
+        snapshots.clear();
+        engine.step();
+        QVERIFY(snapshots.wait(5000));
+        const long after = snapshots.last().at(0).value<TeamSnapshotPtr>()->tick;
+        snapshots.clear();
+        engine.step();
+        QVERIFY(snapshots.wait(5000));
+        const TeamSnapshotPtr snap = snapshots.last().at(0).value<TeamSnapshotPtr>();
+        QCOMPARE(snap->tick, after + 1); // a step is exactly one tick
+        QCOMPARE(snap->state, EngineState::Paused);
+        QCOMPARE(snap->robots.size(), std::size_t(2));
+        QCOMPARE(snap->robots[0].arrows.size(), std::size_t(snap->maze.shape().cellCount()));
+        engine.start(); // resumes the same run
+        QVERIFY(waitForState(states, EngineState::Running));
+        engine.stop();
+        QVERIFY(waitForState(states, EngineState::Stopped));
+        QCOMPARE(engine.state(), EngineState::Stopped);
+    }
+
+    void emergencyStopReachesTheRadioPathAndStopsTheRun() {
+        TrialEngine engine;
+        RadioStopProbe radio;
+        connect(&engine, &TrialEngine::emergencyStopRequested, &radio, &RadioStopProbe::stopAll);
+        QSignalSpy states(&engine, &TrialEngine::stateChanged);
+        QSignalSpy snapshots(&engine, &TrialEngine::snapshotReady);
+        engine.setTicksPerSecond(0); // as fast as possible: the worker is busy when E-STOP comes
+        TrialSetup setup = paperSetup();
+        setup.config.trials = 1000;
+        engine.setSetup(setup);
+        engine.start();
+        QVERIFY(waitForState(states, EngineState::Running));
+        QVERIFY(snapshots.wait(5000));
+        engine.emergencyStop();
+        QCOMPARE(radio.stops, 1); // synchronous: the radio does not wait for the engine
+        QVERIFY(waitForState(states, EngineState::EmergencyStopped, 2000));
+        // Nothing runs after the E-STOP: the tick count stays put.
+        QTest::qWait(50);
+        const long tick = snapshots.last().at(0).value<TeamSnapshotPtr>()->tick;
+        QTest::qWait(200);
+        QCOMPARE(snapshots.last().at(0).value<TeamSnapshotPtr>()->tick, tick);
+        QCOMPARE(snapshots.last().at(0).value<TeamSnapshotPtr>()->state, EngineState::EmergencyStopped);
+    }
+
+    void snapshotsComeAtMostThirtyTimesASecond() {
+        TrialEngine engine;
+        QSignalSpy states(&engine, &TrialEngine::stateChanged);
+        QSignalSpy snapshots(&engine, &TrialEngine::snapshotReady);
+        engine.setTicksPerSecond(0);
+        TrialSetup setup = paperSetup();
+        setup.config.trials = 1000000;
+        engine.setSetup(setup);
+        engine.start();
+        QVERIFY(waitForState(states, EngineState::Running));
+        QTest::qWait(1000);
+        engine.stop();
+        QVERIFY(waitForState(states, EngineState::Stopped));
+        // 30 per second while running, plus one for each state change.
+        QVERIFY2(snapshots.count() <= 34, qPrintable(QString::number(snapshots.count())));
+        QVERIFY(snapshots.count() >= 5);
+    }
+
+    void aSetupThatCannotRunIsRefusedWithItsReason() {
+        TrialEngine engine;
+        QSignalSpy states(&engine, &TrialEngine::stateChanged);
+        QSignalSpy errors(&engine, &TrialEngine::errorOccurred);
+        TrialSetup setup = paperSetup();
+        // Wall the goal in.
+        const Cell g = setup.maze.goal();
+        for (Action a : kAllActions)
+            if (setup.maze.contains(neighbour(g, a))) setup.maze.setObstacle(neighbour(g, a), true);
+        engine.setSetup(setup);
+        engine.start();
+        QVERIFY(errors.wait(5000));
+        QCOMPARE(errors.last().at(0).toString(), QStringLiteral("setup"));
+        QVERIFY(errors.last().at(1).toString().contains(QStringLiteral("cannot reach the goal")));
+        QTest::qWait(50);
+        QVERIFY(states.isEmpty());
+        QCOMPARE(engine.state(), EngineState::Idle);
+    }
+
+    void aSessionFolderHoldsTheRowsOfAFinishedTrial() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const QString dir = tmp.filePath(QStringLiteral("session"));
+        TrialEngine engine;
+        QSignalSpy states(&engine, &TrialEngine::stateChanged);
+        QSignalSpy legs(&engine, &TrialEngine::legEnded);
+        engine.setTicksPerSecond(0);
+        TrialSetup setup = paperSetup(dir);
+        setup.config.trials = 2;
+        engine.setSetup(setup);
+        engine.start();
+        QVERIFY(waitForState(states, EngineState::Finished, 20000));
+        QTRY_COMPARE(legs.count(), 2 * 2 * 2); // robots x trials x (forward, back)
+
+        QFile csv(QDir(dir).filePath(QStringLiteral("legs.csv")));
+        QVERIFY(csv.open(QIODevice::ReadOnly | QIODevice::Text));
+        const QStringList lines = QString::fromUtf8(csv.readAll()).split('\n', Qt::SkipEmptyParts);
+        QCOMPARE(lines.front(), QString::fromLatin1(SessionRecorder::kLegsHeader));
+        QCOMPARE(lines.size(), 1 + legs.count());
+        for (int i = 0; i < legs.count(); ++i) {
+            const LegRecord leg = legs.at(i).at(0).value<LegRecord>();
+            const QString expected = QStringLiteral("%1,%2,%3,%4,%5,%6")
+                                         .arg(leg.run)
+                                         .arg(leg.robot)
+                                         .arg(leg.trial)
+                                         .arg(QString::fromLatin1(legName(leg.leg)))
+                                         .arg(leg.steps)
+                                         .arg(leg.deadlocks);
+            QCOMPARE(lines.at(i + 1), expected);
+            QVERIFY(leg.steps > 0);
+        }
+        const MazeLoad maze = loadMazeFile(QDir(dir).filePath(QStringLiteral("run-1.maze")));
+        QVERIFY(maze.maze.has_value());
+        QCOMPARE(formatMaze(*maze.maze), formatMaze(setup.maze));
+        QFile params(QDir(dir).filePath(QStringLiteral("run-1-parameters.json")));
+        QVERIFY(params.open(QIODevice::ReadOnly));
+        const QJsonObject json = QJsonDocument::fromJson(params.readAll()).object();
+        QCOMPARE(json.value("robots").toInt(), 2);
+        QCOMPARE(json.value("seed").toString(), QStringLiteral("7"));
+        QCOMPARE(json.value("planning_steps").toInt(), 20);
+        QFile events(QDir(dir).filePath(QStringLiteral("events.log")));
+        QVERIFY(events.open(QIODevice::ReadOnly));
+        const QString log = QString::fromUtf8(events.readAll());
+        QVERIFY(log.contains(QStringLiteral("run 1 started")));
+        QVERIFY(log.contains(QStringLiteral("run 1 finished")));
+    }
+};
+
+QTEST_MAIN(EngineWorkerTest)
+#include "EngineWorkerTest.moc"

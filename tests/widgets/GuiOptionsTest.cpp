@@ -1,0 +1,77 @@
+// The GUI's command line: good options pass, bad ones are refused with a message naming them.
+#include "GuiOptions.h"
+#include "NoticeBanner.h"
+
+#include <QTemporaryDir>
+#include <QTest>
+
+using namespace coopdyna;
+
+class GuiOptionsTest : public QObject {
+    Q_OBJECT
+
+private slots:
+    void defaultsOpenTheSimulatedRig() {
+        const GuiOptionsParse p = parseGuiOptions({"coopdyna"});
+        QVERIFY(p.options.has_value());
+        QCOMPARE(p.options->rig, QStringLiteral("sim"));
+        QVERIFY(p.options->maze.isEmpty());
+        QVERIFY(!p.options->autostart);
+    }
+
+    void acceptsTheFullCommandLine() {
+        QTemporaryDir tmp;
+        const QString cal = tmp.filePath("cal.json");
+        const QString robots = tmp.filePath("robots.json");
+        for (const QString& f : {cal, robots}) {
+            QFile file(f);
+            QVERIFY(file.open(QIODevice::WriteOnly));
+            file.write("{}");
+        }
+        const GuiOptionsParse p = parseGuiOptions({"coopdyna", "--rig", "hardware", "--camera", "0", "--serial",
+                                                   "/dev/ttyUSB0", "--calibration", cal, "--robots-config", robots,
+                                                   "--record-dir", tmp.filePath("s"), "--autostart", "--speed", "max",
+                                                   "--screenshot", tmp.filePath("shot.png")});
+        QVERIFY2(p.options.has_value(), qPrintable(p.error));
+        QCOMPARE(p.options->rig, QStringLiteral("hardware"));
+        QCOMPARE(p.options->camera, QStringLiteral("0"));
+        QCOMPARE(*p.options->speed, 0.0);
+        QVERIFY(p.options->autostart);
+    }
+
+    void refusesBadOptionsNamingThem_data() {
+        QTest::addColumn<QStringList>("args");
+        QTest::addColumn<QString>("mentions");
+        QTest::newRow("rig") << QStringList{"coopdyna", "--rig", "robots"} << "--rig robots";
+        QTest::newRow("calibration") << QStringList{"coopdyna", "--calibration", "/nonexistent/cal.json"}
+                                     << "/nonexistent/cal.json";
+        QTest::newRow("maze") << QStringList{"coopdyna", "--maze", "/nonexistent.maze"} << "--maze";
+        QTest::newRow("camera file") << QStringList{"coopdyna", "--camera", "/nonexistent/video.avi"} << "--camera";
+        QTest::newRow("speed") << QStringList{"coopdyna", "--speed", "-3"} << "--speed";
+        QTest::newRow("unknown") << QStringList{"coopdyna", "--frobnicate"} << "frobnicate";
+        QTest::newRow("screenshot dir") << QStringList{"coopdyna", "--screenshot", "/nonexistent/dir/a.png"}
+                                        << "--screenshot";
+    }
+
+    void refusesBadOptionsNamingThem() {
+        QFETCH(QStringList, args);
+        QFETCH(QString, mentions);
+        const GuiOptionsParse p = parseGuiOptions(args);
+        QVERIFY(!p.options.has_value());
+        QVERIFY2(p.error.contains(mentions), qPrintable(p.error));
+    }
+
+    void theBannerReportsEachCauseOnce() {
+        NoticeBanner banner;
+        QVERIFY(banner.report("serial", "port gone"));
+        QVERIFY(!banner.report("serial", "port gone again"));
+        QVERIFY(banner.report("camera", "camera gone"));
+        QCOMPARE(banner.reportCount(), 2);
+        banner.clearCause("serial");
+        QVERIFY(banner.report("serial", "port gone a second time"));
+        QCOMPARE(banner.text(), QStringLiteral("port gone a second time"));
+    }
+};
+
+QTEST_MAIN(GuiOptionsTest)
+#include "GuiOptionsTest.moc"
