@@ -41,12 +41,12 @@ QImage heatMapImage(const Maze& maze, const std::vector<float>& values, bool ove
     if (static_cast<int>(values.size()) != maze.shape().cellCount()) return image;
     float top = 1e-6f;
     for (float v : values) top = std::max(top, std::abs(v));
-    const int alpha = overCamera ? 150 : 235;
+    const int alpha = overCamera ? 150 : 200;
     for (int i = 0; i < maze.shape().cellCount(); ++i) {
         const float v = values[static_cast<std::size_t>(i)] / top;
         if (v == 0) continue;
         const double t = std::sqrt(std::min(1.0f, std::abs(v)));
-        QColor c = v > 0 ? QColor::fromHsvF(0.13 - 0.13 * t, 0.15 + 0.75 * t, 1.0)
+        QColor c = v > 0 ? QColor::fromHsvF(0.13 - 0.11 * t, 0.10 + 0.62 * t, 1.0)
                          : QColor::fromHsvF(0.58, 0.15 + 0.6 * t, 1.0);
         c.setAlpha(alpha);
         const Cell cell = maze.shape().cellAt(i);
@@ -225,6 +225,13 @@ void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& sce
             for (int i = 0; i < maze.shape().cellCount(); ++i) {
                 const std::int8_t a = r->arrows[static_cast<std::size_t>(i)];
                 if (a == kNoArrow) continue;
+                // No robot can stand in an obstacle cell: an arrow there would only hide the black.
+                const bool blocked = layers & ArenaLayer::Knowledge
+                                         ? r->knowledge.size() == r->arrows.size() &&
+                                               static_cast<CellKnowledge>(r->knowledge[static_cast<std::size_t>(i)]) ==
+                                                   CellKnowledge::Obstacle
+                                         : (layers & ArenaLayer::Obstacles) && maze.isObstacle(maze.shape().cellAt(i));
+                if (blocked) continue;
                 appendArrow(lines, centre(maze.shape().cellAt(i), s), static_cast<Action>(a), s, offset);
             }
             QPen pen(n > 1 ? robotColour(r->id).darker(120) : QColor(30, 34, 44));

@@ -26,12 +26,14 @@ QChart* makeChart(const QString& title, const QString& yTitle) {
     chart->legend()->setAlignment(Qt::AlignBottom);
     chart->setMargins(QMargins(4, 4, 4, 4));
     chart->setBackgroundRoundness(0);
+    QFont titleFont = chart->titleFont();
+    titleFont.setBold(true);
+    chart->setTitleFont(titleFont);
+    chart->setToolTip(yTitle);
     auto* x = new QValueAxis;
-    x->setTitleText(QObject::tr("trial"));
-    x->setLabelFormat(QStringLiteral("%d"));
+    x->setLabelFormat(QStringLiteral("%i"));
     auto* y = new QValueAxis;
-    y->setTitleText(yTitle);
-    y->setLabelFormat(QStringLiteral("%.0f"));
+    y->setLabelFormat(QStringLiteral("%i"));
     chart->addAxis(x, Qt::AlignBottom);
     chart->addAxis(y, Qt::AlignLeft);
     return chart;
@@ -73,8 +75,8 @@ void fill(QChart* chart, const TrialStatistics& stats, bool deadlocks) {
 LearningCurvesView::LearningCurvesView(QWidget* parent) : QWidget(parent) {
     auto* layout = new QHBoxLayout(this);
     layout->setContentsMargins(2, 2, 2, 2);
-    steps_ = makeChart(tr("Steps per trial"), tr("steps (mean of the two legs)"));
-    deadlocks_ = makeChart(tr("Deadlocks per trial"), tr("deadlocks"));
+    steps_ = makeChart(tr("Steps per trial (mean of its legs)"), tr("steps per trial: the mean of the trial's legs (paper, section 4), averaged over runs"));
+    deadlocks_ = makeChart(tr("Deadlocks per trial"), tr("deadlocks in the trial's legs, averaged over runs"));
     stepsView_ = new QChartView(steps_); // the view owns its chart
     deadlocksView_ = new QChartView(deadlocks_);
     for (QChartView* v : {stepsView_, deadlocksView_}) {

@@ -46,7 +46,7 @@ QVariant RobotsTableModel::data(const QModelIndex& index, int role) const {
                           : (r.leg == coopdyna::Leg::Forward ? tr("forward (to goal)") : tr("back (home)"));
     case Trial: return r.trial;
     case Position: return cellText(r.position);
-    case Target: return r.target ? cellText(*r.target) : tr("goal unknown");
+    case Target: return r.finished ? tr("—") : r.target ? cellText(*r.target) : tr("goal unknown");
     // The grid executor has neither a camera nor a radio: the rig fills these in.
     case Tracking: return tr("n/a (grid)");
     case Link: return tr("n/a (grid)");

@@ -236,8 +236,9 @@ void EngineWorker::publish() {
         r.home = agent.home();
         r.heading = headings_[static_cast<std::size_t>(id - 1)];
         r.leg = agent.leg();
-        r.target = agent.target();
-        r.trial = run.trial;
+        // A robot that has finished shows its last trial and no target.
+        r.target = run.finished ? std::nullopt : agent.target();
+        r.trial = std::min(run.trial, setup_ ? setup_->config.trials : run.trial);
         r.legSteps = run.legSteps;
         r.legDeadlocks = run.legDeadlocks;
         r.finished = run.finished;

@@ -1,0 +1,112 @@
+// Speed of the arena view's painting (docs/performance-gui.md): 16 robots on a 64x64 maze, all
+// layers, 1280x720, into a QImage, offscreen.
+#include "ArenaPainter.h"
+#include "RobotColours.h"
+#include "random/Random.h"
+
+#include <QGuiApplication>
+#include <QImage>
+#include <QPainter>
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+
+using namespace coopdyna;
+
+namespace {
+
+// A deterministic 64x64 maze with ~25 % obstacles and a team whose tables are full: every free cell
+// has an arrow and a value, as late in a long run.
+std::shared_ptr<TeamSnapshot> bigTeam(int side, int robots) {
+    auto team = std::make_shared<TeamSnapshot>();
+    Maze maze(side, side, 0.25);
+    Random rng(42);
+    for (int r = 0; r < side; ++r)
+        for (int c = 0; c < side; ++c)
+            if (rng.chance(0.25)) maze.setObstacle({r, c}, true);
+    maze.setObstacle({side - 1, side - 1}, false);
+    maze.setGoal({side - 1, side - 1});
+    team->maze = maze;
+    const int cells = maze.shape().cellCount();
+    for (int k = 1; k <= robots; ++k) {
+        RobotSnapshot r;
+        r.id = k;
+        r.position = {k * 3 % side, k * 7 % side};
+        r.home = {0, k - 1};
+        r.target = maze.goal();
+        r.heading = k * 0.4;
+        r.arrows.resize(static_cast<std::size_t>(cells));
+        r.knowledge.resize(static_cast<std::size_t>(cells));
+        r.evaluation[0].resize(static_cast<std::size_t>(cells));
+        r.evaluation[1].resize(static_cast<std::size_t>(cells));
+        for (int i = 0; i < cells; ++i) {
+            r.arrows[static_cast<std::size_t>(i)] = static_cast<std::int8_t>(rng.below(4));
+            r.knowledge[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(rng.below(3));
+            r.evaluation[0][static_cast<std::size_t>(i)] = static_cast<float>(rng.uniform());
+            r.evaluation[1][static_cast<std::size_t>(i)] = static_cast<float>(rng.uniform() - 0.2);
+        }
+        team->robots.push_back(std::move(r));
+    }
+    return team;
+}
+
+void paintArena(benchmark::State& state, bool allRobotsArrows) {
+    const auto team = bigTeam(64, 16);
+    QImage image(1280, 720, QImage::Format_ARGB32_Premultiplied);
+    ArenaScene scene;
+    scene.maze = &team->maze;
+    scene.team = team.get();
+    scene.layers = kAllArenaLayers;
+    scene.focusRobots = {1};
+    if (allRobotsArrows)
+        for (int r = 2; r <= 16; ++r) scene.focusRobots.push_back(r);
+    const QTransform t = ArenaPainter::fitTopDown(team->maze, QRectF(0, 0, 1280, 720));
+    for (auto _ : state) {
+        image.fill(QColor(228, 231, 236));
+        QPainter p(&image);
+        ArenaPainter::paint(p, t, scene);
+        p.end();
+        benchmark::DoNotOptimize(image.constBits());
+    }
+    state.SetLabel(allRobotsArrows ? "16 robots, arrows of all 16" : "16 robots, arrows of one");
+}
+
+void BM_ArenaPaint64x64_16Robots_1280x720(benchmark::State& state) { paintArena(state, false); }
+void BM_ArenaPaint64x64_16Robots_AllArrows_1280x720(benchmark::State& state) { paintArena(state, true); }
+
+// The same scene through a projective ground->image map (the camera overlay).
+void BM_ArenaPaintProjective64x64_16Robots_1280x720(benchmark::State& state) {
+    const auto team = bigTeam(64, 16);
+    QImage image(1280, 720, QImage::Format_ARGB32_Premultiplied);
+    ArenaScene scene;
+    scene.maze = &team->maze;
+    scene.team = team.get();
+    scene.layers = kAllArenaLayers;
+    scene.focusRobots = {1};
+    scene.overCamera = true;
+    // Ground (16 m x 16 m) -> image: a mild perspective.
+    const QTransform t(40, 0, 0.0004, -4, 38, 0.002, 300, 60, 1);
+    for (auto _ : state) {
+        image.fill(QColor(90, 110, 90));
+        QPainter p(&image);
+        ArenaPainter::paint(p, t, scene);
+        p.end();
+        benchmark::DoNotOptimize(image.constBits());
+    }
+}
+
+} // namespace
+
+BENCHMARK(BM_ArenaPaint64x64_16Robots_1280x720)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ArenaPaint64x64_16Robots_AllArrows_1280x720)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ArenaPaintProjective64x64_16Robots_1280x720)->Unit(benchmark::kMillisecond);
+
+int main(int argc, char** argv) {
+    // Fonts and the raster engine need a QGuiApplication; no display is needed.
+    setenv("QT_QPA_PLATFORM", "offscreen", 0);
+    QGuiApplication app(argc, argv);
+    benchmark::Initialize(&argc, argv);
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
