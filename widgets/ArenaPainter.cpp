@@ -34,57 +34,77 @@ double pixelsPerMetre(const QTransform& t, QPointF p, double side) {
     return std::sqrt(std::max(QLineF(a, b).length() * QLineF(a, c).length(), 1e-9)) / side;
 }
 
-// Evaluation values as colours: warm for positive, cool for negative, scaled by the largest |V|.
-QImage heatMapImage(const Maze& maze, const std::vector<float>& values, bool overCamera) {
+// The cell layers (heat map, knowledge, obstacles) composed into one image of one pixel per cell,
+// so that a projective mapping textures a single image instead of three.
+QImage cellLayersImage(const Maze& maze, const RobotSnapshot* focus, const ArenaScene& scene) {
+    const ArenaLayers layers = scene.layers;
+    const int cells = maze.shape().cellCount();
     QImage image(maze.cols(), maze.rows(), QImage::Format_ARGB32_Premultiplied);
-    image.fill(Qt::transparent);
-    if (static_cast<int>(values.size()) != maze.shape().cellCount()) return image;
-    float top = 1e-6f;
-    for (float v : values) top = std::max(top, std::abs(v));
-    const int alpha = overCamera ? 150 : 200;
-    for (int i = 0; i < maze.shape().cellCount(); ++i) {
-        const float v = values[static_cast<std::size_t>(i)] / top;
-        if (v == 0) continue;
-        const double t = std::sqrt(std::min(1.0f, std::abs(v)));
-        QColor c = v > 0 ? QColor::fromHsvF(0.13 - 0.11 * t, 0.10 + 0.62 * t, 1.0)
-                         : QColor::fromHsvF(0.58, 0.15 + 0.6 * t, 1.0);
-        c.setAlpha(alpha);
-        const Cell cell = maze.shape().cellAt(i);
-        image.setPixel(cell.col, cell.row, qPremultiply(c.rgba()));
+    image.fill(scene.overCamera ? QColor(Qt::transparent) : QColor(252, 252, 250));
+    auto* px = reinterpret_cast<QRgb*>(image.bits());
+    const int stride = image.bytesPerLine() / 4;
+    auto at = [&](int i) -> QRgb& {
+        const Cell c = maze.shape().cellAt(i);
+        return px[c.row * stride + c.col];
+    };
+    auto over = [](QRgb top, QRgb bottom) { // premultiplied source-over
+        const int a = qAlpha(top);
+        auto mix = [&](int t, int b) { return t + b * (255 - a) / 255; };
+        return qRgba(mix(qRed(top), qRed(bottom)), mix(qGreen(top), qGreen(bottom)), mix(qBlue(top), qBlue(bottom)),
+                     mix(a, qAlpha(bottom)));
+    };
+    // Evaluation values as colours: warm for positive, cool for negative, scaled by the largest |V|.
+    if (layers & ArenaLayer::EvaluationHeatMap && focus) {
+        const std::vector<float>& values = focus->evaluation[static_cast<int>(scene.heatMapLeg)];
+        if (static_cast<int>(values.size()) == cells) {
+            float top = 1e-6f;
+            for (float v : values) top = std::max(top, std::abs(v));
+            const int alpha = scene.overCamera ? 150 : 200;
+            for (int i = 0; i < cells; ++i) {
+                const float v = values[static_cast<std::size_t>(i)] / top;
+                if (v == 0) continue;
+                const double t = std::sqrt(std::min(1.0f, std::abs(v)));
+                QColor c = v > 0 ? QColor::fromHsvF(0.13 - 0.11 * t, 0.10 + 0.62 * t, 1.0)
+                                 : QColor::fromHsvF(0.58, 0.15 + 0.6 * t, 1.0);
+                c.setAlpha(alpha);
+                at(i) = over(qPremultiply(c.rgba()), at(i));
+            }
+        }
     }
+    const QRgb black = qPremultiply(qRgba(28, 30, 36, scene.overCamera ? 170 : 255));
+    if (layers & ArenaLayer::Knowledge && focus && static_cast<int>(focus->knowledge.size()) == cells) {
+        const QRgb unknown = qPremultiply(qRgba(196, 200, 208, 255));
+        for (int i = 0; i < cells; ++i) {
+            const auto k = static_cast<CellKnowledge>(focus->knowledge[static_cast<std::size_t>(i)]);
+            if (k == CellKnowledge::Unknown) at(i) = unknown;
+            if (k == CellKnowledge::Obstacle) at(i) = black;
+        }
+    }
+    if (layers & ArenaLayer::Obstacles)
+        for (int i = 0; i < cells; ++i)
+            if (maze.isObstacle(maze.shape().cellAt(i))) at(i) = black;
     return image;
 }
 
-QImage obstacleImage(const Maze& maze, bool overCamera) {
-    QImage image(maze.cols(), maze.rows(), QImage::Format_ARGB32_Premultiplied);
-    image.fill(Qt::transparent);
-    const QRgb black = qPremultiply(qRgba(28, 30, 36, overCamera ? 170 : 255));
-    for (int r = 0; r < maze.rows(); ++r) {
-        auto* line = reinterpret_cast<QRgb*>(image.scanLine(r));
-        for (int c = 0; c < maze.cols(); ++c)
-            if (maze.isObstacle({r, c})) line[c] = black;
-    }
-    return image;
-}
-
-QImage knowledgeImage(const Maze& maze, const RobotSnapshot& robot) {
-    QImage image(maze.cols(), maze.rows(), QImage::Format_ARGB32_Premultiplied);
-    image.fill(Qt::transparent);
-    if (static_cast<int>(robot.knowledge.size()) != maze.shape().cellCount()) return image;
-    const QRgb unknown = qPremultiply(qRgba(196, 200, 208, 255));
-    const QRgb obstacle = qPremultiply(qRgba(28, 30, 36, 255));
-    for (int i = 0; i < maze.shape().cellCount(); ++i) {
-        const auto k = static_cast<CellKnowledge>(robot.knowledge[static_cast<std::size_t>(i)]);
-        const Cell cell = maze.shape().cellAt(i);
-        if (k == CellKnowledge::Unknown) image.setPixel(cell.col, cell.row, unknown);
-        if (k == CellKnowledge::Obstacle) image.setPixel(cell.col, cell.row, obstacle);
-    }
-    return image;
-}
-
+// One pixel per cell, stretched over the arena (textured through the mapping, projective or not).
 void drawCellImage(QPainter& p, const Maze& maze, const QImage& image) {
     const double s = maze.cellSide();
     p.drawImage(QRectF(0, 0, maze.cols() * s, maze.rows() * s), image);
+}
+
+// Straight lines stay straight under a homography: map the end points and draw in device space,
+// which spares the painter its projective path handling for thousands of short lines.
+void drawGroundLines(QPainter& p, QVector<QLineF>& lines) {
+    const QTransform t = p.transform();
+    if (t.type() != QTransform::TxProject) {
+        p.drawLines(lines);
+        return;
+    }
+    for (QLineF& l : lines) l = QLineF(t.map(l.p1()), t.map(l.p2()));
+    p.save();
+    p.resetTransform();
+    p.drawLines(lines);
+    p.restore();
 }
 
 // A label centred on a ground point, drawn in device space so that it stays upright and legible.
@@ -147,13 +167,7 @@ void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& sce
     p.setTransform(t, true);
     const QTransform device = p.transform(); // ground -> device, including the painter's own
 
-    if (!scene.overCamera) p.fillRect(arena, QColor(252, 252, 250));
-    if (layers & ArenaLayer::EvaluationHeatMap && focus)
-        drawCellImage(p, maze,
-                      heatMapImage(maze, focus->evaluation[static_cast<int>(scene.heatMapLeg)],
-                                   scene.overCamera));
-    if (layers & ArenaLayer::Knowledge && focus) drawCellImage(p, maze, knowledgeImage(maze, *focus));
-    if (layers & ArenaLayer::Obstacles) drawCellImage(p, maze, obstacleImage(maze, scene.overCamera));
+    drawCellImage(p, maze, cellLayersImage(maze, focus, scene));
 
     if (layers & ArenaLayer::Grid && cellPx >= 4) {
         QVector<QLineF> lines;
@@ -164,7 +178,7 @@ void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& sce
         pen.setCosmetic(true);
         pen.setWidthF(cellPx >= 24 ? 1.0 : 0.6);
         p.setPen(pen);
-        p.drawLines(lines);
+        drawGroundLines(p, lines);
         QPen frame(scene.overCamera ? QColor(255, 255, 255, 220) : QColor(60, 64, 72));
         frame.setCosmetic(true);
         frame.setWidthF(2.0);
@@ -239,7 +253,7 @@ void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& sce
             pen.setCosmetic(true);
             pen.setWidthF(cellPx >= 20 ? 1.6 : 1.0);
             p.setPen(pen);
-            p.drawLines(lines);
+            drawGroundLines(p, lines);
         }
     }
 
