@@ -67,7 +67,11 @@ void fill(QChart* chart, const TrialStatistics& stats, bool deadlocks) {
         x->setRange(1, std::max(2, trials));
         x->setTickCount(std::min(std::max(2, trials), 11));
     }
-    if (!ys.isEmpty()) static_cast<QValueAxis*>(ys.front())->setRange(0, std::ceil(top * 1.1));
+    if (!ys.isEmpty()) {
+        auto* y = static_cast<QValueAxis*>(ys.front());
+        y->setRange(0, std::max(4.0, std::ceil(top * 1.1)));
+        y->applyNiceNumbers(); // whole, evenly spaced labels
+    }
 }
 
 } // namespace

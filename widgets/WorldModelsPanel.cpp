@@ -29,6 +29,12 @@ WorldModelsPanel::WorldModelsPanel(QWidget* parent) : QWidget(parent) {
     grid_ = new QGridLayout(inner);
     grid_->setContentsMargins(0, 0, 0, 0);
     scroll->setWidget(inner);
+    empty_ = new QLabel(tr("Each robot's world model appears here when a run starts: what it knows of "
+                           "the maze, its policy arrows and an evaluation function."));
+    empty_->setWordWrap(true);
+    empty_->setAlignment(Qt::AlignCenter);
+    empty_->setEnabled(false);
+    layout->addWidget(empty_);
     layout->addWidget(scroll, 1);
     connect(heatMap_, &QComboBox::currentIndexChanged, this, &WorldModelsPanel::applyHeatMap);
 }
@@ -55,6 +61,7 @@ void WorldModelsPanel::setTeam(TeamSnapshotPtr team) {
         grid_->setRowStretch(n, 1);
         applyHeatMap();
     }
+    empty_->setVisible(views_.empty());
     for (WorldModelView* v : views_) v->setTeam(team);
 }
 

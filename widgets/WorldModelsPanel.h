@@ -9,6 +9,7 @@
 
 class QComboBox;
 class QGridLayout;
+class QLabel;
 
 namespace coopdyna {
 
@@ -26,6 +27,7 @@ private:
 
     QComboBox* heatMap_;
     QGridLayout* grid_;
+    QLabel* empty_;
     std::vector<WorldModelView*> views_; // owned by the Qt parent
 };
 

@@ -17,7 +17,7 @@ QString checkReadableFile(const QString& option, const QString& path) {
 
 } // namespace
 
-GuiOptionsParse parseGuiOptions(const QStringList& arguments) {
+GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& versionText) {
     QCommandLineParser p;
     p.setApplicationDescription(QStringLiteral(
         "coopdyna: operator station for cooperative multi-robot Dyna learning.\n"
@@ -43,11 +43,11 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments) {
         return out;
     }
     if (p.isSet(help)) {
-        out.output = p.helpText();
+        out.output = p.helpText().replace(QStringLiteral("<executable_name>"), QStringLiteral("coopdyna"));
         return out;
     }
     if (p.isSet(version)) {
-        out.output = QStringLiteral("coopdyna %1\n").arg(QCoreApplication::applicationVersion());
+        out.output = QStringLiteral("coopdyna %1\n").arg(versionText);
         return out;
     }
     if (!p.positionalArguments().isEmpty()) {

@@ -29,6 +29,6 @@ struct GuiOptionsParse {
 };
 
 // `arguments` includes the program name, as QCoreApplication::arguments().
-GuiOptionsParse parseGuiOptions(const QStringList& arguments);
+GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& version = QString());
 
 } // namespace coopdyna

@@ -134,12 +134,15 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     onMazeChanged();
     updateTitle();
 
-    if (options_.rig == QLatin1String("hardware"))
+    models_->setTeam(nullptr);
+    if (options_.rig == QLatin1String("hardware")) {
+        rigLabel_->setText(tr("grid executor (hardware rig requested)"));
         reportError(QStringLiteral("rig"),
                     tr("The hardware rig (camera %1, radio %2) arrives with the rig and vision work; this "
                        "build runs the grid executor.")
                         .arg(options_.camera.isEmpty() ? tr("not set") : options_.camera,
                              options_.serial.isEmpty() ? tr("not set") : options_.serial));
+    }
 }
 
 MainWindow::~MainWindow() = default;

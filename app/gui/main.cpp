@@ -9,14 +9,11 @@
 #include <cstdio>
 
 int main(int argc, char** argv) {
-    QApplication app(argc, argv);
-    QApplication::setOrganizationName(QStringLiteral("coopdyna"));
-    QApplication::setApplicationName(QStringLiteral("coopdyna"));
-    QApplication::setApplicationDisplayName(QStringLiteral("coopdyna"));
-    QApplication::setApplicationVersion(QStringLiteral(COOPDYNA_VERSION));
-    QApplication::setDesktopFileName(QStringLiteral("coopdyna"));
-
-    const coopdyna::GuiOptionsParse parse = coopdyna::parseGuiOptions(QApplication::arguments());
+    // The command line and the maze are checked before the window system is touched, so that bad
+    // input gets its message and exit code 2 even without a display.
+    QStringList arguments;
+    for (int i = 0; i < argc; ++i) arguments << QString::fromLocal8Bit(argv[i]);
+    const coopdyna::GuiOptionsParse parse = coopdyna::parseGuiOptions(arguments, QStringLiteral(COOPDYNA_VERSION));
     if (!parse.output.isEmpty()) {
         std::fputs(qPrintable(parse.output), stdout);
         return 0;
@@ -33,6 +30,13 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "coopdyna: %s\n", load.error.c_str());
         return 2;
     }
+
+    QApplication app(argc, argv);
+    QApplication::setOrganizationName(QStringLiteral("coopdyna"));
+    QApplication::setApplicationName(QStringLiteral("coopdyna"));
+    QApplication::setApplicationDisplayName(QStringLiteral("coopdyna"));
+    QApplication::setApplicationVersion(QStringLiteral(COOPDYNA_VERSION));
+    QApplication::setDesktopFileName(QStringLiteral("coopdyna"));
 
     coopdyna::MainWindow window(options, *load.maze, options.maze);
     window.show();
