@@ -1,8 +1,11 @@
 # GUI tests (QtTest), run offscreen.
-foreach(test MazeEditingTest ArenaPaintingTest EngineWorkerTest GuiOptionsTest)
+foreach(test MazeEditingTest ArenaPaintingTest EngineWorkerTest GuiOptionsTest MainWindowTest ScreenshotTest)
   add_executable(${test} ${test}.cpp)
   target_link_libraries(${test} PRIVATE coopdyna_gui Qt6::Test)
   target_compile_definitions(${test} PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
   add_test(NAME widgets.${test} COMMAND ${test})
   set_tests_properties(widgets.${test} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120)
 endforeach()
+# The screenshot test runs the real application binary.
+add_dependencies(ScreenshotTest coopdyna)
+target_compile_definitions(ScreenshotTest PRIVATE COOPDYNA_GUI_BINARY="$<TARGET_FILE:coopdyna>")

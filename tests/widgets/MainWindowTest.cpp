@@ -1,0 +1,111 @@
+// The main window as the operator uses it: E-STOP by button and by Esc, editing locked while a run
+// goes, a refused setup reported once in the banner.
+#include "ArenaView.h"
+#include "MainWindow.h"
+#include "NoticeBanner.h"
+#include "TrialControlsPanel.h"
+#include "files/MazeFile.h"
+
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QTest>
+
+using namespace coopdyna;
+
+namespace {
+
+Maze paperMaze() {
+    const MazeLoad load = loadMazeFile(QStringLiteral(COOPDYNA_MAZE_DIR "/paper-two-robots.maze"));
+    if (!load.maze) qFatal("%s", load.error.c_str());
+    return *load.maze;
+}
+
+bool waitForState(QSignalSpy& spy, EngineState state) {
+    auto last = [&] { return !spy.isEmpty() && spy.last().at(0).value<EngineState>() == state; };
+    return last() || QTest::qWaitFor(last, 10000);
+}
+
+} // namespace
+
+class MainWindowTest : public QObject {
+    Q_OBJECT
+
+    QTemporaryDir tmp_;
+
+    GuiOptions options() const {
+        GuiOptions o;
+        o.recordDir = tmp_.filePath(QStringLiteral("session"));
+        o.screenshot = tmp_.filePath(QStringLiteral("unused.png")); // no settings written, no dialogs
+        return o;
+    }
+
+private slots:
+    void initTestCase() {
+        QStandardPaths::setTestModeEnabled(true);
+        QCoreApplication::setOrganizationName(QStringLiteral("coopdyna-tests"));
+        QVERIFY(tmp_.isValid());
+    }
+
+    void emergencyStopButtonAndEscReachTheStopPath() {
+        MainWindow window(options(), paperMaze(), QString());
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QSignalSpy radio(&window.engine(), &TrialEngine::emergencyStopRequested);
+        QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
+        window.startOrResume();
+        QVERIFY(waitForState(states, EngineState::Running));
+        QTest::mouseClick(window.controls()->emergencyStopButton(), Qt::LeftButton);
+        QCOMPARE(radio.count(), 1);
+        QVERIFY(waitForState(states, EngineState::EmergencyStopped));
+
+        window.startOrResume();
+        QVERIFY(waitForState(states, EngineState::Running));
+        window.activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(&window));
+        QTest::keyClick(window.arenaView(), Qt::Key_Escape);
+        QCOMPARE(radio.count(), 2);
+        QVERIFY(waitForState(states, EngineState::EmergencyStopped));
+    }
+
+    void editingIsLockedWhileARunGoes() {
+        MainWindow window(options(), paperMaze(), QString());
+        window.show();
+        QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
+        window.startOrResume();
+        QVERIFY(waitForState(states, EngineState::Running));
+        QVERIFY(!window.arenaView()->editingEnabled());
+        const Maze before = window.document().maze();
+        window.document().beginStroke();
+        window.document().paintCell({1, 0}, true);
+        window.document().endStroke();
+        window.document().resize(3, 3);
+        QVERIFY(window.document().maze() == before);
+        window.engine().stop();
+        QVERIFY(waitForState(states, EngineState::Stopped));
+        QVERIFY(window.arenaView()->editingEnabled());
+        window.document().resize(3, 3);
+        QCOMPARE(window.document().maze().rows(), 3);
+    }
+
+    void aSetupThatCannotRunIsReportedOnceAndChangesNothing() {
+        Maze maze = paperMaze();
+        const Cell g = maze.goal();
+        for (Action a : kAllActions)
+            if (maze.contains(neighbour(g, a))) maze.setObstacle(neighbour(g, a), true);
+        MainWindow window(options(), maze, QString());
+        window.show();
+        QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
+        window.startOrResume();
+        window.startOrResume();
+        QTest::qWait(100);
+        QVERIFY(states.isEmpty());
+        QCOMPARE(window.banner()->reportCount(), 1);
+        QVERIFY(window.banner()->text().contains(QStringLiteral("cannot reach the goal")));
+        QVERIFY(window.banner()->isVisible());
+    }
+};
+
+QTEST_MAIN(MainWindowTest)
+#include "MainWindowTest.moc"
