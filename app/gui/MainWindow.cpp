@@ -22,6 +22,7 @@
 #include <QFileInfo>
 #include <QHeaderView>
 #include <QJsonDocument>
+#include <QJsonObject>
 #include <QLabel>
 #include <QLoggingCategory>
 #include <QMenuBar>
@@ -52,6 +53,27 @@ QLabel* statusField(const QString& text, const QString& tip) {
     l->setToolTip(tip);
     l->setContentsMargins(6, 0, 6, 0);
     return l;
+}
+
+// The trial settings saved by saveSettings(); what is missing or out of range keeps its default.
+ExperimentConfig configFromJson(const QJsonObject& json) {
+    ExperimentConfig c;
+    if (const auto mode = modeFromName(json.value("mode").toString().toStdString())) c.mode = *mode;
+    if (const auto rule = deadlockRuleFromName(json.value("deadlock").toString().toStdString())) c.deadlock = *rule;
+    c.robots = json.value("robots").toInt(c.robots);
+    c.trials = json.value("trials").toInt(c.trials);
+    c.params.alpha = json.value("alpha").toDouble(c.params.alpha);
+    c.params.beta = json.value("beta").toDouble(c.params.beta);
+    c.params.gamma = json.value("gamma").toDouble(c.params.gamma);
+    c.params.planningSteps = json.value("planning_steps").toInt(c.params.planningSteps);
+    c.params.stepCost = json.value("step_cost").toDouble(c.params.stepCost);
+    c.loss = json.value("loss").toDouble(c.loss);
+    c.noise = json.value("noise").toDouble(c.noise);
+    c.seed = json.value("seed").toString().toULongLong(nullptr);
+    if (c.seed == 0 && json.value("seed").toString() != QLatin1String("0")) c.seed = ExperimentConfig{}.seed;
+    c.maxSteps = json.value("max_steps").toInt(c.maxSteps);
+    if (validate(c)) return ExperimentConfig{};
+    return c;
 }
 
 } // namespace
@@ -521,6 +543,9 @@ void MainWindow::restoreSettings() {
     if (!restoreGeometry(s.value(QStringLiteral("window/geometry")).toByteArray())) resize(1440, 900);
     restoreState(s.value(QStringLiteral("window/state")).toByteArray());
     if (s.contains(QStringLiteral("trial/speed"))) controls_->setTicksPerSecond(s.value(QStringLiteral("trial/speed")).toDouble());
+    if (s.contains(QStringLiteral("trial/config")))
+        controls_->setConfig(configFromJson(
+            QJsonDocument::fromJson(s.value(QStringLiteral("trial/config")).toByteArray()).object()));
 }
 
 void MainWindow::saveSettings() {
@@ -528,6 +553,8 @@ void MainWindow::saveSettings() {
     s.setValue(QStringLiteral("window/geometry"), saveGeometry());
     s.setValue(QStringLiteral("window/state"), saveState());
     s.setValue(QStringLiteral("trial/speed"), controls_->ticksPerSecond());
+    s.setValue(QStringLiteral("trial/config"),
+               QJsonDocument(experimentConfigJson(controls_->config())).toJson(QJsonDocument::Compact));
     if (!document_.path().isEmpty() && !document_.path().startsWith(':'))
         s.setValue(QStringLiteral("maze/last"), document_.path());
 }

@@ -7,6 +7,7 @@
 #include "files/MazeFile.h"
 
 #include <QPushButton>
+#include <QSettings>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTemporaryDir>
@@ -43,9 +44,12 @@ class MainWindowTest : public QObject {
 
 private slots:
     void initTestCase() {
+        QVERIFY(tmp_.isValid());
+        // Test mode: settings and data go to the test locations, never to the user's.
         QStandardPaths::setTestModeEnabled(true);
         QCoreApplication::setOrganizationName(QStringLiteral("coopdyna-tests"));
-        QVERIFY(tmp_.isValid());
+        QCoreApplication::setApplicationName(QStringLiteral("coopdyna-tests"));
+        QSettings().clear();
     }
 
     void emergencyStopButtonAndEscReachTheStopPath() {
@@ -105,6 +109,27 @@ private slots:
         QVERIFY(window.banner()->text().contains(QStringLiteral("cannot reach the goal")));
         QVERIFY(window.banner()->isVisible());
     }
+
+    void trialSettingsAndWindowLayoutPersist() {
+        GuiOptions o = options();
+        o.screenshot.clear(); // a normal session: closing saves the settings
+        {
+            MainWindow window(o, paperMaze(), QString());
+            window.show();
+            ExperimentConfig c = window.controls()->config();
+            c.seed = 4242;
+            c.params.planningSteps = 37;
+            window.controls()->setConfig(c);
+            window.resize(1301, 951); // above the docks' minimum size
+            QVERIFY(window.close());
+        }
+        MainWindow again(o, paperMaze(), QString());
+        QCOMPARE(again.controls()->config().seed, std::uint64_t(4242));
+        QCOMPARE(again.controls()->config().params.planningSteps, 37);
+        QCOMPARE(again.size(), QSize(1301, 951));
+    }
+
+    void cleanupTestCase() { QSettings().clear(); }
 };
 
 QTEST_MAIN(MainWindowTest)
