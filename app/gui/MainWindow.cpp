@@ -16,6 +16,7 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QComboBox>
+#include <QDesktopServices>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
@@ -34,6 +35,7 @@
 #include <QTableView>
 #include <QToolBar>
 #include <QUndoStack>
+#include <QUrl>
 #include <QVBoxLayout>
 
 Q_LOGGING_CATEGORY(lcGui, "coopdyna.gui")
@@ -184,6 +186,14 @@ void MainWindow::buildActions() {
     });
     editActions_ << open << builtIn;
     file->addSeparator();
+    file->addAction(tr("Open the session &folder"), this, [this] {
+        if (!QFileInfo(sessionDirectory_).isDir()) {
+            statusBar()->showMessage(tr("Nothing recorded yet: the session folder %1 is made when a run starts")
+                                         .arg(sessionDirectory_), 6000);
+            return;
+        }
+        QDesktopServices::openUrl(QUrl::fromLocalFile(sessionDirectory_));
+    });
     file->addAction(tr("Export learning curves as &CSV…"), this, [this] { exportCurves(false); });
     file->addAction(tr("Export learning curves as &PNG…"), this, [this] { exportCurves(true); });
     file->addSeparator();
@@ -200,7 +210,8 @@ void MainWindow::buildActions() {
     edit->addAction(undo);
     edit->addAction(redo);
     edit->addSeparator();
-    editActions_ << undo << redo;
+    undoAction_ = undo;
+    redoAction_ = redo;
 
     tools_ = new QActionGroup(this);
     const struct {
@@ -451,14 +462,10 @@ void MainWindow::onStateChanged(EngineState state) {
     document_.setLocked(active);
     arena_->setEditingEnabled(!active);
     for (QAction* a : editActions_) a->setEnabled(!active);
-    if (!active) {
-        // The undo actions know best when they apply.
-        document_.undoStack()->setActive(true);
-        for (QAction* a : editActions_)
-            if (a->text().startsWith(tr("&Undo")) || a->text().startsWith(tr("&Redo")))
-                a->setEnabled(a->text().startsWith(tr("&Undo")) ? document_.undoStack()->canUndo()
-                                                                : document_.undoStack()->canRedo());
-    }
+    // Undo and redo are edits too. While locked the stack cannot change, so its own enabling of
+    // these actions cannot undo this.
+    undoAction_->setEnabled(!active && document_.undoStack()->canUndo());
+    redoAction_->setEnabled(!active && document_.undoStack()->canRedo());
     for (QWidget* w : editWidgets_) w->setEnabled(!active);
     controls_->setEngineState(state);
     stateLabel_->setText(QString::fromLatin1(engineStateName(state)));

@@ -88,6 +88,8 @@ private:
     QSpinBox* homeRobot_ = nullptr;
     QActionGroup* tools_ = nullptr;
     QList<QAction*> editActions_;
+    QAction* undoAction_ = nullptr;
+    QAction* redoAction_ = nullptr;
     QList<QWidget*> editWidgets_;
     QMenu* viewMenu_ = nullptr;
 

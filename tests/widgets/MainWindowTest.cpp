@@ -88,6 +88,20 @@ private slots:
         QVERIFY(window.document().maze() == before);
         window.engine().stop();
         QVERIFY(waitForState(states, EngineState::Stopped));
+        // An edit made before the next run cannot be undone while that run goes.
+        window.document().setGoal({0, 7});
+        QCOMPARE(window.document().undoStack()->count(), 1);
+        window.startOrResume();
+        QVERIFY(waitForState(states, EngineState::Running));
+        window.activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(&window));
+        QTest::keyClick(window.arenaView(), Qt::Key_Z, Qt::ControlModifier);
+        QCOMPARE(window.document().maze().goal(), (Cell{0, 7}));
+        window.engine().stop();
+        QVERIFY(waitForState(states, EngineState::Stopped));
+        QTest::keyClick(window.arenaView(), Qt::Key_Z, Qt::ControlModifier); // now it undoes
+        QVERIFY(window.document().maze().goal() != (Cell{0, 7}));
+        QVERIFY(waitForState(states, EngineState::Stopped));
         QVERIFY(window.arenaView()->editingEnabled());
         window.document().resize(3, 3);
         QCOMPARE(window.document().maze().rows(), 3);
