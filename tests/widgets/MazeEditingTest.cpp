@@ -2,7 +2,9 @@
 #include "ArenaView.h"
 #include "MazeDocument.h"
 
+#include <QApplication>
 #include <QSignalSpy>
+#include <QWheelEvent>
 #include <QTest>
 
 using namespace coopdyna;
@@ -104,6 +106,24 @@ private slots:
         QCOMPARE(document_.maze().rows(), 5);
         QVERIFY(document_.maze().isObstacle({3, 4}));
         QCOMPARE(document_.maze().goal(), (Cell{4, 5}));
+    }
+
+    void wheelZoomsAboutTheCursorAndMiddleDragPans() {
+        const QPoint cursor = centreOf(*view_, {1, 4});
+        const QPoint elsewhere = centreOf(*view_, {4, 0});
+        QWheelEvent zoomIn(QPointF(cursor), QPointF(view_->mapToGlobal(cursor)), QPoint(), QPoint(0, 480),
+                           Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+        QApplication::sendEvent(view_.get(), &zoomIn);
+        QCOMPARE(*view_->cellAt(QPointF(cursor)), (Cell{1, 4})); // the cell under the cursor stays put
+        QVERIFY(view_->cellAt(QPointF(elsewhere)) != std::optional<Cell>(Cell{4, 0})); // the rest grew
+        const std::optional<Cell> before = view_->cellAt(QPointF(300, 250));
+        QTest::mousePress(view_.get(), Qt::MiddleButton, {}, QPoint(300, 250));
+        QTest::mouseMove(view_.get(), QPoint(300 + 2 * 200, 250));
+        QTest::mouseRelease(view_.get(), Qt::MiddleButton, {}, QPoint(300 + 2 * 200, 250));
+        QVERIFY(view_->cellAt(QPointF(300, 250)) != before);
+        view_->resetZoom();
+        QCOMPARE(*view_->cellAt(QPointF(elsewhere)), (Cell{4, 0}));
+        QVERIFY(document_.undoStack()->count() == 0); // looking is not editing
     }
 };
 
