@@ -7,6 +7,7 @@
 #include <QPainter>
 #include <QPixmap>
 #include <QSaveFile>
+#include <QTimer>
 #include <QtCharts/QChart>
 #include <QtCharts/QChartView>
 #include <QtCharts/QLineSeries>
@@ -88,12 +89,20 @@ LearningCurvesView::LearningCurvesView(QWidget* parent) : QWidget(parent) {
         v->setMinimumHeight(160);
         layout->addWidget(v);
     }
+    rebuildTimer_ = new QTimer(this);
+    rebuildTimer_->setSingleShot(true);
+    rebuildTimer_->setInterval(200);
+    connect(rebuildTimer_, &QTimer::timeout, this, &LearningCurvesView::rebuild);
     rebuild();
+}
+
+void LearningCurvesView::scheduleRebuild() {
+    if (!rebuildTimer_->isActive()) rebuildTimer_->start();
 }
 
 void LearningCurvesView::addLeg(const LegRecord& leg) {
     stats_.add(leg);
-    rebuild();
+    scheduleRebuild();
 }
 
 void LearningCurvesView::clear() {
@@ -131,6 +140,7 @@ QString LearningCurvesView::exportCsv(const QString& path) const {
 }
 
 QString LearningCurvesView::exportPng(const QString& path) {
+    rebuild(); // the picture shows every leg so far
     const QPixmap pixmap = grab();
     if (!pixmap.save(path, "PNG")) return tr("%1: cannot write the PNG").arg(path);
     return {};

@@ -13,6 +13,7 @@ class QChart;
 class QChartView;
 class QLineSeries;
 class QValueAxis;
+class QTimer;
 
 namespace coopdyna {
 
@@ -31,12 +32,14 @@ public:
 
 private:
     void rebuild();
+    void scheduleRebuild();
 
     TrialStatistics stats_;
     QChart* steps_;
     QChart* deadlocks_;
     QChartView* stepsView_;
     QChartView* deadlocksView_;
+    QTimer* rebuildTimer_; // legs can end thousands of times a second: redraw at most 5 times
 };
 
 } // namespace coopdyna

@@ -1,5 +1,6 @@
 # GUI tests (QtTest), run offscreen.
-foreach(test MazeEditingTest ArenaPaintingTest EngineWorkerTest GuiOptionsTest MainWindowTest ScreenshotTest)
+foreach(test MazeEditingTest ArenaPaintingTest EngineWorkerTest GuiOptionsTest MainWindowTest LearningCurvesTest
+             ScreenshotTest)
   add_executable(${test} ${test}.cpp)
   target_link_libraries(${test} PRIVATE coopdyna_gui Qt6::Test)
   target_compile_definitions(${test} PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
