@@ -31,6 +31,11 @@ int WorldModelView::heightForWidth(int w) const {
     return w * team_->maze.rows() / team_->maze.cols() + kTitleHeight + 8;
 }
 
+QTransform WorldModelView::groundToWidget() const {
+    if (!team_) return {};
+    return ArenaPainter::fitTopDown(team_->maze, QRectF(rect()).adjusted(0, kTitleHeight, 0, 0), 6);
+}
+
 void WorldModelView::paintEvent(QPaintEvent*) {
     QPainter p(this);
     p.fillRect(rect(), palette().window());
@@ -66,8 +71,7 @@ void WorldModelView::paintEvent(QPaintEvent*) {
         scene.layers |= ArenaLayer::EvaluationHeatMap;
         scene.heatMapLeg = *heatMap_;
     }
-    const QRectF area = QRectF(rect()).adjusted(0, kTitleHeight, 0, 0);
-    ArenaPainter::paint(p, ArenaPainter::fitTopDown(team_->maze, area, 6), scene);
+    ArenaPainter::paint(p, groundToWidget(), scene);
 }
 
 } // namespace coopdyna

@@ -4,6 +4,7 @@
 
 #include "TeamSnapshot.h"
 
+#include <QTransform>
 #include <QWidget>
 
 #include <optional>
@@ -19,6 +20,9 @@ public:
     void setTeam(TeamSnapshotPtr team);
     // nullopt: no heat map.
     void setHeatMap(std::optional<Leg> leg);
+
+    // Ground metres -> widget pixels as drawn (for picking and tests).
+    QTransform groundToWidget() const;
 
     QSize sizeHint() const override { return {260, 210}; }
     bool hasHeightForWidth() const override { return true; }

@@ -66,8 +66,12 @@ void EngineWorker::record(const QString& event) {
     reportRecordingError(recorder_->recordEvent(event));
 }
 
+// Once per run: a full disk would otherwise fail every leg and flood the UI's queue.
 void EngineWorker::reportRecordingError(const QString& error) {
-    if (!error.isEmpty()) emit errorOccurred(QStringLiteral("recording"), tr("Recording failed: %1").arg(error));
+    if (error.isEmpty() || recordingFailed_) return;
+    recordingFailed_ = true;
+    qCWarning(lcEngine).noquote() << "recording:" << error;
+    emit errorOccurred(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(error));
 }
 
 void EngineWorker::restartClock() {
@@ -113,6 +117,7 @@ bool EngineWorker::beginRun() {
         recorder_ = std::make_unique<SessionRecorder>(setup_->recordDirectory);
         recorderDirectory_ = setup_->recordDirectory;
     }
+    recordingFailed_ = false;
     if (recorder_) reportRecordingError(recorder_->beginRun(run_, setup_->maze, setup_->config));
     windowTicks_ = 0;
     windowPlanningSteps_ = 0;

@@ -63,6 +63,7 @@ private:
     std::unique_ptr<GridExecutor> executor_;
     std::unique_ptr<SessionRecorder> recorder_;
     QString recorderDirectory_;
+    bool recordingFailed_ = false;
     std::vector<double> headings_;
     EngineState state_ = EngineState::Idle;
     int run_ = 0;

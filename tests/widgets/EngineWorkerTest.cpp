@@ -196,6 +196,28 @@ private slots:
         QVERIFY(log.contains(QStringLiteral("run 1 started")));
         QVERIFY(log.contains(QStringLiteral("run 1 finished")));
     }
+
+    void aRecordingFailureIsReportedOnceAndTheRunGoesOn() {
+        QTemporaryDir tmp;
+        const QString blocker = tmp.filePath(QStringLiteral("a-file"));
+        QFile file(blocker);
+        QVERIFY(file.open(QIODevice::WriteOnly));
+        file.close();
+        TrialEngine engine;
+        QSignalSpy states(&engine, &TrialEngine::stateChanged);
+        QSignalSpy errors(&engine, &TrialEngine::errorOccurred);
+        QSignalSpy legs(&engine, &TrialEngine::legEnded);
+        engine.setTicksPerSecond(0);
+        TrialSetup setup = paperSetup(blocker + QStringLiteral("/session")); // a folder inside a file
+        setup.config.trials = 2;
+        engine.setSetup(setup);
+        engine.start();
+        QVERIFY(waitForState(states, EngineState::Finished, 20000));
+        QTRY_COMPARE(legs.count(), 8);
+        QCOMPARE(errors.count(), 1);
+        QCOMPARE(errors.at(0).at(0).toString(), QStringLiteral("recording"));
+        QVERIFY(errors.at(0).at(1).toString().contains(blocker));
+    }
 };
 
 QTEST_MAIN(EngineWorkerTest)
