@@ -118,6 +118,9 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
             [this] { emit speedChanged(ticksPerSecond()); });
     connect(mode_, &QComboBox::currentIndexChanged, this, &TrialControlsPanel::updateModeDependents);
     connect(robots_, &QSpinBox::valueChanged, this, [this](int n) {
+        // A team is cooperative (section 2.3): asking for more robots picks that mode.
+        if (n > 1 && mode_->currentData().toInt() != int(ExperimentMode::Cooperative))
+            mode_->setCurrentIndex(mode_->findData(int(ExperimentMode::Cooperative)));
         updateModeDependents();
         emit robotsChanged(n);
     });

@@ -1,6 +1,6 @@
 # GUI tests (QtTest), run offscreen.
 foreach(test MazeEditingTest ArenaPaintingTest EngineWorkerTest GuiOptionsTest MainWindowTest LearningCurvesTest
-             WorldModelViewTest
+             WorldModelViewTest TrialControlsTest
              ScreenshotTest)
   add_executable(${test} ${test}.cpp)
   target_link_libraries(${test} PRIVATE coopdyna_gui Qt6::Test)

@@ -1,0 +1,91 @@
+// The trial controls: settings round-trip, mode and team size stay consistent, buttons follow the state.
+#include "TrialControlsPanel.h"
+
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QSpinBox>
+#include <QTest>
+
+using namespace coopdyna;
+
+class TrialControlsTest : public QObject {
+    Q_OBJECT
+
+private slots:
+    void settingsRoundTrip() {
+        TrialControlsPanel panel;
+        ExperimentConfig c;
+        c.mode = ExperimentMode::Cooperative;
+        c.robots = 5;
+        c.trials = 12;
+        c.params.alpha = 2.5;
+        c.params.beta = 0.2;
+        c.params.gamma = 0.8;
+        c.params.planningSteps = 40;
+        c.params.stepCost = 0.05;
+        c.loss = 0.3;
+        c.noise = 0.5;
+        c.deadlock = DeadlockRule::Random;
+        c.seed = 99;
+        c.maxSteps = 5000;
+        panel.setConfig(c);
+        const ExperimentConfig back = panel.config();
+        QCOMPARE(back.robots, 5);
+        QCOMPARE(back.trials, 12);
+        QCOMPARE(back.params.alpha, 2.5);
+        QCOMPARE(back.params.planningSteps, 40);
+        QCOMPARE(back.loss, 0.3);
+        QCOMPARE(back.deadlock, DeadlockRule::Random);
+        QCOMPARE(back.seed, std::uint64_t(99));
+        QCOMPARE(back.maxSteps, 5000);
+        QVERIFY(!validate(back).has_value());
+    }
+
+    void aSingleRobotModeRunsOneRobotAndATeamIsCooperative() {
+        TrialControlsPanel panel;
+        ExperimentConfig c;
+        c.mode = ExperimentMode::Symmetric;
+        c.robots = 1;
+        panel.setConfig(c);
+        QCOMPARE(panel.config().robots, 1);
+        // The operator asks for a team in a single-robot mode: the team wins, as cooperative.
+        auto* robots = panel.findChildren<QSpinBox*>().front();
+        robots->setValue(3);
+        QCOMPARE(panel.config().robots, 3);
+        QCOMPARE(panel.config().mode, ExperimentMode::Cooperative);
+        QVERIFY(!validate(panel.config()).has_value());
+        // And back to a single-robot mode: one robot.
+        c.mode = ExperimentMode::Dyna;
+        c.robots = 1;
+        panel.setConfig(c);
+        QCOMPARE(panel.config().robots, 1);
+        QCOMPARE(panel.config().mode, ExperimentMode::Dyna);
+    }
+
+    void buttonsFollowTheEngineState() {
+        TrialControlsPanel panel;
+        QSignalSpy estop(&panel, &TrialControlsPanel::emergencyStopClicked);
+        panel.setEngineState(EngineState::Running);
+        QVERIFY(panel.emergencyStopButton()->isEnabled());
+        QTest::mouseClick(panel.emergencyStopButton(), Qt::LeftButton);
+        QCOMPARE(estop.count(), 1);
+        const auto buttons = panel.findChildren<QPushButton*>();
+        auto byText = [&](const QString& t) -> QPushButton* {
+            for (QPushButton* b : buttons)
+                if (b->text() == t) return b;
+            return nullptr;
+        };
+        QVERIFY(byText("Pause") && byText("Pause")->isEnabled());
+        QVERIFY(byText("Start") && !byText("Start")->isEnabled());
+        panel.setEngineState(EngineState::Paused);
+        QVERIFY(byText("Resume") && byText("Resume")->isEnabled());
+        QVERIFY(!byText("Pause")->isEnabled());
+        panel.setEngineState(EngineState::Stopped);
+        QVERIFY(byText("Start")->isEnabled());
+        QVERIFY(!byText("Stop")->isEnabled());
+        QVERIFY(panel.emergencyStopButton()->isEnabled()); // E-STOP is never disabled
+    }
+};
+
+QTEST_MAIN(TrialControlsTest)
+#include "TrialControlsTest.moc"
