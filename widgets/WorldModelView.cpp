@@ -12,7 +12,7 @@ constexpr int kTitleHeight = 22;
 }
 
 WorldModelView::WorldModelView(int robot, QWidget* parent) : QWidget(parent), robot_(robot) {
-    setMinimumSize(160, 130);
+    setMinimumSize(110, 100);
     setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Preferred);
 }
 
@@ -49,13 +49,17 @@ void WorldModelView::paintEvent(QPaintEvent*) {
     if (team_)
         for (const RobotSnapshot& r : team_->robots)
             if (r.id == robot_) robot = &r;
-    QString title = tr("Robot %1 (%2)").arg(robot_).arg(robotColourName(robot_));
+    QString title = width() < 240 ? tr("Robot %1").arg(robot_)
+                                  : tr("Robot %1 (%2)").arg(robot_).arg(robotColourName(robot_));
     if (robot)
         title += tr("  ·  trial %1, %2 leg%3")
                      .arg(robot->trial)
                      .arg(QString::fromLatin1(legName(robot->leg)))
                      .arg(robot->finished ? tr(", done") : QString());
-    p.drawText(QRect(10, 0, width() - 10, kTitleHeight), Qt::AlignVCenter | Qt::AlignLeft, title);
+    const QRect titleRect(10, 0, width() - 12, kTitleHeight);
+    p.drawText(titleRect, Qt::AlignVCenter | Qt::AlignLeft,
+               p.fontMetrics().elidedText(title, Qt::ElideRight, titleRect.width()));
+    setToolTip(title);
     if (!team_ || !robot) {
         p.setFont(font());
         p.drawText(rect().adjusted(0, kTitleHeight, 0, 0), Qt::AlignCenter, tr("no run yet"));
