@@ -427,8 +427,9 @@ void MainWindow::updateTitle() {
 }
 
 void MainWindow::startOrResume() {
-    if (state_ == EngineState::Running) return;
-    if (state_ != EngineState::Paused) {
+    // state_ may lag the worker by a queued signal; the worker itself ignores a start while running
+    // and resumes a paused run whatever setup comes with the request (a setup is for new runs).
+    if (state_ != EngineState::Paused && state_ != EngineState::Running) {
         const TrialSetup setup{document_.maze(), controls_->config(), sessionDirectory_};
         if (const QString problem = checkTrialSetup(setup.maze, setup.config); !problem.isEmpty()) {
             reportError(QStringLiteral("setup"), tr("Cannot start: %1").arg(problem));
