@@ -270,9 +270,9 @@ std::vector<TeamMove> YieldDeadlockRule::resolve(const std::vector<RobotSituatio
                 ++plansStarted_;
                 for (const int r : plan_->robots) keptHistory_[r] = 0;
             }
-            // Until a plan of its own completes (or it reaches a target) a robot searches again
-            // only later, and later still after each search, so that a jam (no way, or plans that
-            // others keep blocking) does not cost a search every step.
+            // Until it reaches a target, a robot searches again only later, and later still after
+            // each search, so that a jam (no way, or plans that others keep blocking) does not
+            // cost a search every step.
             searchCooldown_[stuck] = searchBackoff_[stuck];
             searchBackoff_[stuck] = std::min(2 * searchBackoff_[stuck], settings_.maxRetryAfter);
         }
@@ -318,7 +318,6 @@ std::vector<TeamMove> YieldDeadlockRule::resolve(const std::vector<RobotSituatio
         if (planOk) {
             if (++plan_->next == plan_->steps.size()) {
                 ++plansCompleted_;
-                for (const int r : plan_->robots) searchBackoff_[r] = settings_.retryAfter;
                 plan_.reset();
             }
         } else {

@@ -15,12 +15,12 @@ struct YieldSettings {
     int stuckWindow = 8;     // the last this many steps...
     int stuckSteps = 4;      // ...of which this many kept a robot from its choice: it is stuck
     int groupRadius = 2;     // robots this close (Manhattan) to a stuck robot join its search
-    int nodeLimitPair = 20000;   // joint states a search of two robots expands at most
-    int nodeLimitTriple = 4000;
+    int nodeLimitPair = 100000;   // joint states a search of two robots expands at most
+    int nodeLimitTriple = 30000;
     int maxCellsPair = 300;      // the search area: the cells nearest the robots
     int maxCellsTriple = 40;
-    int retryAfter = 16;         // steps before a robot whose search failed may search again,
-    int maxRetryAfter = 512;     // doubled after each failure in a row, up to this
+    int retryAfter = 16;         // steps before a robot that searched may search again, doubled
+    int maxRetryAfter = 512;     // after each search up to this, reset when it reaches a target
     int maxPlanWaits = 3;    // a plan blocked by another robot this often is dropped
 };
 
@@ -55,7 +55,7 @@ private:
     std::vector<std::uint32_t> keptHistory_; // bit i: kept from its choice i steps ago
     std::vector<long> lastSinceTarget_;
     std::vector<int> searchCooldown_; // steps until the robot may search again
-    std::vector<int> searchBackoff_;  // the cooldown after its next failure
+    std::vector<int> searchBackoff_;  // the cooldown after its next search
     long plansStarted_ = 0;
     long plansCompleted_ = 0;
 };
