@@ -6,7 +6,6 @@
 #include <bit>
 #include <cstdlib>
 #include <deque>
-#include <numeric>
 #include <unordered_map>
 
 namespace coopdyna {
@@ -36,7 +35,8 @@ public:
     // The robot standing on `next` now, if it has not decided yet, must leave it for `r`.
     bool clear(int r, int next) {
         const auto occ = occupant_.find(next);
-        if (occ == occupant_.end() || occ->second == r || to_[occ->second] >= 0) return true;
+        if (occ == occupant_.end() || occ->second == r) return true;
+        if (to_[occ->second] >= 0) return to_[occ->second] != next; // decided: gone, or staying
         return decide(occ->second, r);
     }
 

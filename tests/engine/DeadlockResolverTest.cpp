@@ -215,7 +215,7 @@ TEST(YieldRule, ARobotThatLeftTheArenaBlocksNoOne) {
 TEST(DeadlockInvariants, NeverTwoInOneCellNeverASwap) {
     // Many seeded runs, 2 to 16 robots, both rules, open and walled mazes.
     const std::vector<std::string> mazes{"open-12x12.maze", "dyna-maze.maze", "paper-two-robots.maze",
-                                         "corridors.maze"};
+                                         "corridors.maze", "corridor-goal.maze", "corridor-pocket.maze"};
     long ticks = 0;
     int runs = 0;
     for (const std::string& name : mazes) {
