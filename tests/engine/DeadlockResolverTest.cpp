@@ -308,3 +308,115 @@ TEST(Corridors, ThreeRobotsOnAMazeOfCorridorsFinishEveryTrial) {
     // The exact local step is what gets them past each other in the dead ends.
     EXPECT_GT(r.plans, 0);
 }
+
+namespace {
+
+// Robots whose every draw is the first step of their shortest path to their target (a converged
+// policy that pulls them at each other), stepped by the yield rule alone. Returns the steps until
+// every robot is past the column `pastCol` in its direction (`want`), or -1 if that did not happen
+// within `limit` steps.
+struct Stubborn {
+    Cell start;
+    Action want; // the direction it travels in along the corridor
+    Cell target;
+    int pastCol; // done when the robot's column is beyond this, in its direction
+};
+
+Action towards(const Maze& m, Cell from, Cell target) {
+    std::vector<int> d(m.shape().cellCount(), -1);
+    std::vector<Cell> open{target};
+    d[m.shape().indexOf(target)] = 0;
+    for (std::size_t i = 0; i < open.size(); ++i)
+        for (Action a : kAllActions) {
+            const Cell n = neighbour(open[i], a);
+            if (m.isObstacle(n) || d[m.shape().indexOf(n)] >= 0) continue;
+            d[m.shape().indexOf(n)] = d[m.shape().indexOf(open[i])] + 1;
+            open.push_back(n);
+        }
+    Action best = Action::Left;
+    int bestD = 1 << 30;
+    for (Action a : kAllActions) {
+        const Cell n = neighbour(from, a);
+        if (m.isObstacle(n)) continue;
+        if (d[m.shape().indexOf(n)] < bestD) {
+            bestD = d[m.shape().indexOf(n)];
+            best = a;
+        }
+    }
+    return best;
+}
+
+int playStubborn(const Maze& m, const std::vector<Stubborn>& robots, YieldDeadlockRule& rule,
+                 int limit) {
+    std::vector<DynaAgent> agents;
+    for (const Stubborn& s : robots) agents.emplace_back(m.shape(), s.start, DynaParameters{}, true);
+    std::vector<Cell> at;
+    for (const Stubborn& s : robots) at.push_back(s.start);
+    for (int step = 1; step <= limit; ++step) {
+        std::vector<RobotSituation> situations;
+        for (std::size_t i = 0; i < robots.size(); ++i) {
+            RobotSituation s = standing(agents[i], at[i], towards(m, at[i], robots[i].target), step);
+            s.target = robots[i].target;
+            situations.push_back(s);
+        }
+        const std::vector<TeamMove> moves = rule.resolve(situations, m);
+        std::vector<Cell> next = at;
+        for (std::size_t i = 0; i < robots.size(); ++i)
+            if (moves[i].outcome == StepOutcome::Moved) {
+                next[i] = neighbour(at[i], *moves[i].action);
+                EXPECT_TRUE(m.isFree(next[i]));
+            }
+        for (std::size_t i = 0; i < at.size(); ++i)
+            for (std::size_t j = i + 1; j < at.size(); ++j) {
+                EXPECT_NE(next[i], next[j]);
+                EXPECT_FALSE(next[i] == at[j] && next[j] == at[i]);
+            }
+        at = next;
+        bool past = true;
+        for (std::size_t i = 0; i < robots.size(); ++i)
+            past = past && (robots[i].want == Action::Right ? at[i].col > robots[i].pastCol
+                                                              : at[i].col < robots[i].pastCol);
+        if (past) return step;
+    }
+    return -1;
+}
+
+} // namespace
+
+TEST(YieldRule, StubbornRobotsHeadOnPassThroughThePocket) {
+    // Both policies pull the robots at each other; PIBT alone pushes one back and forth, the exact
+    // local step gets them past each other through the pocket at (0,4).
+    const Maze m = mazeText("S###.####\n........G\n");
+    YieldDeadlockRule rule;
+    const int steps = playStubborn(m,
+                                   {{Cell{1, 3}, Action::Right, Cell{1, 8}, 5},
+                                    {Cell{1, 5}, Action::Left, Cell{1, 0}, 3}},
+                                   rule, 60);
+    EXPECT_GT(steps, 0);
+    EXPECT_GE(rule.plansStarted(), 1);
+}
+
+TEST(YieldRule, ThreeStubbornRobotsPassInACorridor) {
+    // Two going right, one going left, one pocket: the left-goer must wait in the pocket for both.
+    const Maze m = mazeText("S####.#####\n..........G\n");
+    YieldDeadlockRule rule;
+    const int steps = playStubborn(m,
+                                   {{Cell{1, 2}, Action::Right, Cell{1, 10}, 6},
+                                    {Cell{1, 3}, Action::Right, Cell{1, 10}, 6},
+                                    {Cell{1, 7}, Action::Left, Cell{1, 0}, 2}},
+                                   rule, 120);
+    EXPECT_GT(steps, 0);
+    EXPECT_GE(rule.plansStarted(), 1);
+}
+
+TEST(YieldRule, LeavingADeadEndGoalPastAQueue) {
+    // The robot at the dead-end goal (just turned round: lowest priority) must get out past a robot
+    // that wants in; the corridor opens into a room at the left.
+    const Maze m = mazeText("S2.######\n........G\n...######\n");
+    YieldDeadlockRule rule;
+    const int steps = playStubborn(m,
+                                   {{Cell{1, 8}, Action::Left, Cell{0, 0}, 2},
+                                    {Cell{1, 7}, Action::Right, Cell{1, 8}, 7}},
+                                   rule, 80);
+    EXPECT_GT(steps, 0);
+}
