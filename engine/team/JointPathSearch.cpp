@@ -9,7 +9,7 @@ namespace coopdyna {
 
 namespace {
 
-constexpr int kMaxRobots = 3;
+constexpr int kMaxRobots = 4;
 using JointState = std::array<int, kMaxRobots>; // cell indices; -1 for unused slots
 
 } // namespace
@@ -84,14 +84,14 @@ std::vector<std::vector<Cell>> findJointPath(const JointSearchProblem& problem) 
         return v;
     };
     auto decode = [&](std::size_t v) {
-        JointState s{-1, -1, -1};
+        JointState s{-1, -1, -1, -1};
         for (int i = 0; i < k; ++i) {
             s[i] = static_cast<int>(v % static_cast<std::size_t>(m));
             v /= static_cast<std::size_t>(m);
         }
         return s;
     };
-    JointState start{-1, -1, -1};
+    JointState start{-1, -1, -1, -1};
     for (int i = 0; i < k; ++i) start[i] = localIndex.at(shape.indexOf(problem.robots[i].start));
     auto done = [&](const JointState& s) {
         for (int i = 0; i < k; ++i)
@@ -112,11 +112,11 @@ std::vector<std::vector<Cell>> findJointPath(const JointSearchProblem& problem) 
         open.pop_front();
         ++expanded;
         const JointState s = decode(key);
-        std::array<int, kMaxRobots> count{1, 1, 1};
+        std::array<int, kMaxRobots> count{1, 1, 1, 1};
         for (int i = 0; i < k; ++i) count[i] = moveCount[i][s[i]];
-        std::array<int, kMaxRobots> pick{0, 0, 0};
-        for (;;) { // odometer over the joint options (at most 5^3)
-            JointState next{-1, -1, -1};
+        std::array<int, kMaxRobots> pick{0, 0, 0, 0};
+        for (;;) { // odometer over the joint options (at most 5^4)
+            JointState next{-1, -1, -1, -1};
             for (int i = 0; i < k; ++i) next[i] = moves[i][s[i]][pick[i]];
             bool valid = next != s;
             for (int i = 0; i < k && valid; ++i)

@@ -1,4 +1,4 @@
-// Breadth-first search over the joint positions of two or three robots: the shortest sequence of
+// Breadth-first search over the joint positions of two to four robots: the shortest sequence of
 // synchronous steps (each robot moves or waits) that brings every robot into its accepted cells,
 // never two in one cell, never a swap. The exact local step of the yield rule (docs/team-rules.md).
 #pragma once
@@ -18,7 +18,7 @@ struct JointSearchRobot {
 
 struct JointSearchProblem {
     GridShape shape;
-    std::vector<JointSearchRobot> robots; // 1 to 3
+    std::vector<JointSearchRobot> robots; // 1 to 4
     std::vector<Cell> fixed;              // other robots: they stand still during the search
     int nodeLimit = 100000;               // joint states expanded at most
     int maxCells = 300;                   // the search keeps to this many cells nearest the robots
@@ -26,7 +26,7 @@ struct JointSearchProblem {
 
 // The joint positions after each step (the start excluded), or empty if no sequence was found
 // within the limits (or the start already satisfies every robot). The joint state table is dense:
-// keep maxCells^robots small (300^2, 40^3).
+// keep maxCells^robots small (300^2, 40^3, 16^4).
 std::vector<std::vector<Cell>> findJointPath(const JointSearchProblem& problem);
 
 } // namespace coopdyna

@@ -165,25 +165,33 @@ std::optional<YieldDeadlockRule::Plan>
 YieldDeadlockRule::findPlan(int stuck, const std::vector<RobotSituation>& robots,
                             const Maze& arena) const {
     const int n = static_cast<int>(robots.size());
-    const Cell at = robots[stuck].position;
     auto manhattan = [](Cell a, Cell b) { return std::abs(a.row - b.row) + std::abs(a.col - b.col); };
-    std::vector<int> others;
-    for (int r = 0; r < n; ++r)
-        if (r != stuck && robots[r].present && manhattan(robots[r].position, at) <= settings_.groupRadius)
-            others.push_back(r);
-    if (others.empty()) return std::nullopt;
-    std::stable_sort(others.begin(), others.end(), [&](int a, int b) {
-        return manhattan(robots[a].position, at) < manhattan(robots[b].position, at);
-    });
-    if (others.size() > 2) others.resize(2);
+    // The group: the stuck robot, then again and again the robot nearest to the group (within the
+    // radius), so that a queue in a corridor joins robot by robot.
     std::vector<int> group{stuck};
-    group.insert(group.end(), others.begin(), others.end());
+    while (static_cast<int>(group.size()) < settings_.maxGroup) {
+        int best = -1, bestDistance = settings_.groupRadius + 1;
+        for (int r = 0; r < n; ++r) {
+            if (!robots[r].present || std::find(group.begin(), group.end(), r) != group.end()) continue;
+            for (const int g : group) {
+                const int d = manhattan(robots[r].position, robots[g].position);
+                if (d < bestDistance) {
+                    bestDistance = d;
+                    best = r;
+                }
+            }
+        }
+        if (best < 0) break;
+        group.push_back(best);
+    }
+    if (group.size() < 2) return std::nullopt;
 
     const GridShape shape = arena.shape();
     JointSearchProblem problem;
     problem.shape = shape;
-    problem.nodeLimit = group.size() == 2 ? settings_.nodeLimitPair : settings_.nodeLimitTriple;
-    problem.maxCells = group.size() == 2 ? settings_.maxCellsPair : settings_.maxCellsTriple;
+    const std::size_t k = group.size();
+    problem.nodeLimit = k == 2 ? settings_.nodeLimitPair : k == 3 ? settings_.nodeLimitTriple : settings_.nodeLimitQuad;
+    problem.maxCells = k == 2 ? settings_.maxCellsPair : k == 3 ? settings_.maxCellsTriple : settings_.maxCellsQuad;
     for (int r = 0; r < n; ++r)
         if (robots[r].present && std::find(group.begin(), group.end(), r) == group.end())
             problem.fixed.push_back(robots[r].position);
