@@ -18,7 +18,7 @@ namespace coopdyna {
 enum class DeadlockRule; // experiment/ExperimentConfig.h
 
 // What one robot brings to a step: where it is, what it chose, and what it knows. Pointers are
-// non-owning and only read during resolve().
+// non-owning, must be set for a present robot, and are only read during resolve().
 struct RobotSituation {
     bool present = true;               // false: the robot has left the arena (it blocks no one)
     Cell position;
