@@ -13,18 +13,21 @@ GridExecutor::GridExecutor(const Maze& maze, const ExperimentConfig& config, int
                                     " robots");
     const std::uint64_t seed = runSeed(config_.seed, run);
     for (int r = 0; r < config_.robots; ++r)
-        robots_.push_back(RobotRun{DynaAgent(maze_.shape(), homes[r], config_.params, config_.symmetric()),
-                                   Random(mixSeed(seed, 100 + r))});
+        robots_.push_back(
+            RobotRun{DynaAgent(maze_.shape(), homes[r], config_.params, config_.symmetric()),
+                     Random(mixSeed(seed, 100 + r))});
     channel_ = std::make_unique<LossyTeamChannel>(config_.robots, config_.loss, config_.noise,
                                                   mixSeed(seed, 1));
 }
 
 bool GridExecutor::finished() const {
-    return std::all_of(robots_.begin(), robots_.end(), [](const RobotRun& r) { return r.finished; });
+    return std::all_of(robots_.begin(), robots_.end(),
+                       [](const RobotRun& r) { return r.finished; });
 }
 
 void GridExecutor::runToEnd() {
-    while (!finished()) tick();
+    while (!finished())
+        tick();
 }
 
 void GridExecutor::tick() {
@@ -65,11 +68,13 @@ void GridExecutor::apply(int r, const TeamMove& d) {
         onTrace(TraceRecord{run_, ticks_, r + 1, from, d.action, to, d.forced});
     }
     if (config_.mode == ExperimentMode::Cooperative) {
-        if (report.discoveredObstacle) channel_->broadcast({r, ObstacleMessage{*report.discoveredObstacle}});
+        if (report.discoveredObstacle)
+            channel_->broadcast({r, ObstacleMessage{*report.discoveredObstacle}});
         if (report.discoveredGoal) channel_->broadcast({r, GoalMessage{*report.discoveredGoal}});
         if (report.shared) channel_->broadcast({r, *report.shared});
         for (int other = 0; other < static_cast<int>(robots_.size()); ++other)
-            for (const TeamPayload& p : channel_->take(other)) receive(robots_[other].agent, p);
+            for (const TeamPayload& p : channel_->take(other))
+                receive(robots_[other].agent, p);
     }
     if (report.legEnded)
         endLeg(r, leg, false);
@@ -80,7 +85,8 @@ void GridExecutor::apply(int r, const TeamMove& d) {
 void GridExecutor::endLeg(int r, Leg leg, bool capped) {
     RobotRun& robot = robots_[r];
     if (onLegEnded)
-        onLegEnded(LegRecord{run_, r + 1, robot.trial, leg, robot.legSteps, robot.legDeadlocks, capped});
+        onLegEnded(
+            LegRecord{run_, r + 1, robot.trial, leg, robot.legSteps, robot.legDeadlocks, capped});
     robot.legSteps = 0;
     robot.legDeadlocks = 0;
     const bool trialDone = !config_.symmetric() || leg == Leg::Back;

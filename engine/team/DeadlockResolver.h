@@ -20,20 +20,20 @@ enum class DeadlockRule; // experiment/ExperimentConfig.h
 // What one robot brings to a step: where it is, what it chose, and what it knows. Pointers are
 // non-owning, must be set for a present robot, and are only read during resolve().
 struct RobotSituation {
-    bool present = true;               // false: the robot has left the arena (it blocks no one)
+    bool present = true; // false: the robot has left the arena (it blocks no one)
     Cell position;
     Action choice = Action::Left;      // its draw from eq. (1) for this step
     const WorldModel* model = nullptr; // its own map
     const PolicyTable* policy = nullptr;
-    std::optional<Cell> target;        // its leg's target, if it knows it
-    long sinceTarget = 0;              // real steps since it last reached a target: its priority
-    Random* rng = nullptr;             // its own random stream (the random rule draws from it)
+    std::optional<Cell> target; // its leg's target, if it knows it
+    long sinceTarget = 0;       // real steps since it last reached a target: its priority
+    Random* rng = nullptr;      // its own random stream (the random rule draws from it)
 };
 
 // The move a robot makes in the step.
 struct TeamMove {
-    std::optional<Action> action;               // the action attempted; nullopt: the robot waits
-    StepOutcome outcome = StepOutcome::Stayed;  // what the attempt does in the world
+    std::optional<Action> action;              // the action attempted; nullopt: the robot waits
+    StepOutcome outcome = StepOutcome::Stayed; // what the attempt does in the world
     bool forced = false;   // not the robot's own choice: it learns nothing from it (section 2.4)
     bool deadlock = false; // the robot was part of a deadlock in this step (counted per leg)
 };

@@ -67,7 +67,8 @@ std::vector<std::vector<Cell>> findJointPath(const JointSearchProblem& problem) 
                 const Cell n = neighbour(c, a);
                 if (!shape.contains(n)) continue;
                 const auto it = localIndex.find(shape.indexOf(n));
-                if (it == localIndex.end() || !problem.robots[i].passable[local[it->second]]) continue;
+                if (it == localIndex.end() || !problem.robots[i].passable[local[it->second]])
+                    continue;
                 moves[i][l][moveCount[i][l]++] = it->second;
             }
         }
@@ -77,10 +78,12 @@ std::vector<std::vector<Cell>> findJointPath(const JointSearchProblem& problem) 
     };
 
     std::size_t states = 1;
-    for (int i = 0; i < k; ++i) states *= static_cast<std::size_t>(m);
+    for (int i = 0; i < k; ++i)
+        states *= static_cast<std::size_t>(m);
     auto encode = [&](const JointState& s) {
         std::size_t v = 0;
-        for (int i = k - 1; i >= 0; --i) v = v * static_cast<std::size_t>(m) + static_cast<std::size_t>(s[i]);
+        for (int i = k - 1; i >= 0; --i)
+            v = v * static_cast<std::size_t>(m) + static_cast<std::size_t>(s[i]);
         return v;
     };
     auto decode = [&](std::size_t v) {
@@ -92,7 +95,8 @@ std::vector<std::vector<Cell>> findJointPath(const JointSearchProblem& problem) 
         return s;
     };
     JointState start{-1, -1, -1, -1};
-    for (int i = 0; i < k; ++i) start[i] = localIndex.at(shape.indexOf(problem.robots[i].start));
+    for (int i = 0; i < k; ++i)
+        start[i] = localIndex.at(shape.indexOf(problem.robots[i].start));
     auto done = [&](const JointState& s) {
         for (int i = 0; i < k; ++i)
             if (!accepted(i, s[i])) return false;
@@ -113,11 +117,13 @@ std::vector<std::vector<Cell>> findJointPath(const JointSearchProblem& problem) 
         ++expanded;
         const JointState s = decode(key);
         std::array<int, kMaxRobots> count{1, 1, 1, 1};
-        for (int i = 0; i < k; ++i) count[i] = moveCount[i][s[i]];
+        for (int i = 0; i < k; ++i)
+            count[i] = moveCount[i][s[i]];
         std::array<int, kMaxRobots> pick{0, 0, 0, 0};
         for (;;) { // odometer over the joint options (at most 5^4)
             JointState next{-1, -1, -1, -1};
-            for (int i = 0; i < k; ++i) next[i] = moves[i][s[i]][pick[i]];
+            for (int i = 0; i < k; ++i)
+                next[i] = moves[i][s[i]][pick[i]];
             bool valid = next != s;
             for (int i = 0; i < k && valid; ++i)
                 for (int j = i + 1; j < k && valid; ++j)
@@ -131,7 +137,8 @@ std::vector<std::vector<Cell>> findJointPath(const JointSearchProblem& problem) 
                         for (std::size_t at = nk; at != startKey; at = parent[at]) {
                             const JointState js = decode(at);
                             std::vector<Cell> joint(k);
-                            for (int i = 0; i < k; ++i) joint[i] = shape.cellAt(local[js[i]]);
+                            for (int i = 0; i < k; ++i)
+                                joint[i] = shape.cellAt(local[js[i]]);
                             path.push_back(std::move(joint));
                         }
                         std::reverse(path.begin(), path.end());
@@ -141,7 +148,8 @@ std::vector<std::vector<Cell>> findJointPath(const JointSearchProblem& problem) 
                 }
             }
             int i = 0;
-            while (i < k && ++pick[i] == count[i]) pick[i++] = 0;
+            while (i < k && ++pick[i] == count[i])
+                pick[i++] = 0;
             if (i == k) break;
         }
     }

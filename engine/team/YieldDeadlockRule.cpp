@@ -90,7 +90,8 @@ private:
         std::stable_sort(others.begin(), others.end(), [&](Action a, Action b) {
             return s.policy->value(own, a) > s.policy->value(own, b);
         });
-        for (Action a : others) out.push_back(shape_.indexOf(neighbour(s.position, a)));
+        for (Action a : others)
+            out.push_back(shape_.indexOf(neighbour(s.position, a)));
         if (out.front() != own) out.push_back(own);
         return out;
     }
@@ -130,7 +131,8 @@ std::vector<bool> YieldDeadlockRule::updateHistory(const std::vector<RobotSituat
     lastSinceTarget_.resize(robots.size(), 0);
     searchCooldown_.resize(robots.size(), 0);
     searchBackoff_.resize(robots.size(), settings_.retryAfter);
-    for (int& c : searchCooldown_) c = std::max(0, c - 1);
+    for (int& c : searchCooldown_)
+        c = std::max(0, c - 1);
     std::vector<bool> restarted(robots.size(), false);
     for (std::size_t r = 0; r < robots.size(); ++r) {
         // A robot that reached its target (or left) starts afresh.
@@ -165,14 +167,17 @@ std::optional<YieldDeadlockRule::Plan>
 YieldDeadlockRule::findPlan(int stuck, const std::vector<RobotSituation>& robots,
                             const Maze& arena) const {
     const int n = static_cast<int>(robots.size());
-    auto manhattan = [](Cell a, Cell b) { return std::abs(a.row - b.row) + std::abs(a.col - b.col); };
+    auto manhattan = [](Cell a, Cell b) {
+        return std::abs(a.row - b.row) + std::abs(a.col - b.col);
+    };
     // The group: the stuck robot, then again and again the robot nearest to the group (within the
     // radius), so that a queue in a corridor joins robot by robot.
     std::vector<int> group{stuck};
     while (static_cast<int>(group.size()) < settings_.maxGroup) {
         int best = -1, bestDistance = settings_.groupRadius + 1;
         for (int r = 0; r < n; ++r) {
-            if (!robots[r].present || std::find(group.begin(), group.end(), r) != group.end()) continue;
+            if (!robots[r].present || std::find(group.begin(), group.end(), r) != group.end())
+                continue;
             for (const int g : group) {
                 const int d = manhattan(robots[r].position, robots[g].position);
                 if (d < bestDistance) {
@@ -190,8 +195,12 @@ YieldDeadlockRule::findPlan(int stuck, const std::vector<RobotSituation>& robots
     JointSearchProblem problem;
     problem.shape = shape;
     const std::size_t k = group.size();
-    problem.nodeLimit = k == 2 ? settings_.nodeLimitPair : k == 3 ? settings_.nodeLimitTriple : settings_.nodeLimitQuad;
-    problem.maxCells = k == 2 ? settings_.maxCellsPair : k == 3 ? settings_.maxCellsTriple : settings_.maxCellsQuad;
+    problem.nodeLimit = k == 2   ? settings_.nodeLimitPair
+                        : k == 3 ? settings_.nodeLimitTriple
+                                 : settings_.nodeLimitQuad;
+    problem.maxCells = k == 2   ? settings_.maxCellsPair
+                       : k == 3 ? settings_.maxCellsTriple
+                                : settings_.maxCellsQuad;
     for (int r = 0; r < n; ++r)
         if (robots[r].present && std::find(group.begin(), group.end(), r) == group.end())
             problem.fixed.push_back(robots[r].position);
@@ -207,7 +216,8 @@ YieldDeadlockRule::findPlan(int stuck, const std::vector<RobotSituation>& robots
             const int from = d[shape.indexOf(s.position)];
             if (from > 0) {
                 accept.assign(shape.cellCount(), 0);
-                for (int c = 0; c < shape.cellCount(); ++c) accept[c] = d[c] >= 0 && d[c] < from;
+                for (int c = 0; c < shape.cellCount(); ++c)
+                    accept[c] = d[c] >= 0 && d[c] < from;
             }
         } else if (r == stuck && !arena.isObstacle(neighbour(s.position, s.choice))) {
             accept.assign(shape.cellCount(), 0);
@@ -222,7 +232,8 @@ YieldDeadlockRule::findPlan(int stuck, const std::vector<RobotSituation>& robots
     std::vector<std::vector<std::uint8_t>> previous;
     for (int attempt = 0; attempt < 3; ++attempt) {
         previous.clear();
-        for (const JointSearchRobot& jr : problem.robots) previous.push_back(jr.passable);
+        for (const JointSearchRobot& jr : problem.robots)
+            previous.push_back(jr.passable);
         problem.robots.clear();
         for (std::size_t i = 0; i < group.size(); ++i) {
             const RobotSituation& s = robots[group[i]];
@@ -232,7 +243,8 @@ YieldDeadlockRule::findPlan(int stuck, const std::vector<RobotSituation>& robots
             for (int c = 0; c < shape.cellCount(); ++c) {
                 const Cell cc = shape.cellAt(c);
                 const bool free = !arena.isObstacle(cc) && !s.model->blocks(cc);
-                jr.passable[c] = free && (attempt > 0 || s.model->knowledge(c) == CellKnowledge::Free);
+                jr.passable[c] =
+                    free && (attempt > 0 || s.model->knowledge(c) == CellKnowledge::Free);
             }
             jr.passable[shape.indexOf(s.position)] = 1;
             if (attempt < 2 || i == 0) jr.accept = accepts[i];
@@ -249,7 +261,8 @@ YieldDeadlockRule::findPlan(int stuck, const std::vector<RobotSituation>& robots
         if (steps.empty()) continue;
         Plan plan;
         plan.robots = group;
-        for (const int r : group) plan.start.push_back(robots[r].position);
+        for (const int r : group)
+            plan.start.push_back(robots[r].position);
         plan.steps = std::move(steps);
         return plan;
     }
@@ -260,7 +273,8 @@ std::vector<TeamMove> YieldDeadlockRule::resolve(const std::vector<RobotSituatio
                                                  const Maze& arena) {
     const int n = static_cast<int>(robots.size());
     validatePlan(robots, updateHistory(robots));
-    const std::uint32_t window = settings_.stuckWindow >= 32 ? ~0u : (1u << settings_.stuckWindow) - 1;
+    const std::uint32_t window =
+        settings_.stuckWindow >= 32 ? ~0u : (1u << settings_.stuckWindow) - 1;
     if (!plan_) {
         // The robot kept from its choices most often lately, if it is stuck, gets an exact plan.
         int stuck = -1;
@@ -276,7 +290,8 @@ std::vector<TeamMove> YieldDeadlockRule::resolve(const std::vector<RobotSituatio
             plan_ = findPlan(stuck, robots, arena);
             if (plan_) {
                 ++plansStarted_;
-                for (const int r : plan_->robots) keptHistory_[r] = 0;
+                for (const int r : plan_->robots)
+                    keptHistory_[r] = 0;
             }
             // Until it reaches a target, a robot searches again only later, and later still after
             // each search, so that a jam (no way, or plans that others keep blocking) does not
@@ -290,7 +305,8 @@ std::vector<TeamMove> YieldDeadlockRule::resolve(const std::vector<RobotSituatio
     std::vector<TeamMove> moves = chosenMoves(robots, arena);
     const bool anyFlagged = std::find(flagged.begin(), flagged.end(), true) != flagged.end();
     if (!plan_ && !anyFlagged) {
-        for (int r = 0; r < n; ++r) keptHistory_[r] <<= 1;
+        for (int r = 0; r < n; ++r)
+            keptHistory_[r] <<= 1;
         return moves;
     }
 
@@ -308,8 +324,8 @@ std::vector<TeamMove> YieldDeadlockRule::resolve(const std::vector<RobotSituatio
         if (plan_) {
             const Plan& p = *plan_;
             for (std::size_t i = 0; i < p.robots.size(); ++i)
-                pibt.fix(p.robots[i], playPlan ? shape.indexOf(p.steps[p.next][i])
-                                               : pibt.cell(p.robots[i]));
+                pibt.fix(p.robots[i],
+                         playPlan ? shape.indexOf(p.steps[p.next][i]) : pibt.cell(p.robots[i]));
             if (playPlan)
                 for (std::size_t i = 0; i < p.robots.size() && planOk; ++i)
                     planOk = pibt.clear(p.robots[i], shape.indexOf(p.steps[p.next][i]));
@@ -317,7 +333,8 @@ std::vector<TeamMove> YieldDeadlockRule::resolve(const std::vector<RobotSituatio
         for (const int r : order)
             if (pibt.decided(r) < 0) pibt.decide(r, -1);
         std::vector<int> next(n, -1);
-        for (const int r : order) next[r] = pibt.decided(r);
+        for (const int r : order)
+            next[r] = pibt.decided(r);
         return std::pair{planOk, next};
     };
     const std::vector<int> planRobots = plan_ ? plan_->robots : std::vector<int>{};
@@ -335,7 +352,8 @@ std::vector<TeamMove> YieldDeadlockRule::resolve(const std::vector<RobotSituatio
     }
 
     std::vector<bool> inPlan(n, false);
-    for (const int r : planRobots) inPlan[r] = true;
+    for (const int r : planRobots)
+        inPlan[r] = true;
     for (int r : order) {
         const RobotSituation& s = robots[r];
         const int own = shape.indexOf(s.position);
@@ -349,7 +367,8 @@ std::vector<TeamMove> YieldDeadlockRule::resolve(const std::vector<RobotSituatio
         } else if (next[r] == own) {
             m = TeamMove{std::nullopt, StepOutcome::Stayed, true, true};
         } else {
-            m = TeamMove{actionBetween(s.position, shape.cellAt(next[r])), StepOutcome::Moved, true, true};
+            m = TeamMove{actionBetween(s.position, shape.cellAt(next[r])), StepOutcome::Moved, true,
+                         true};
         }
         keptHistory_[r] = (keptHistory_[r] << 1) | (m.forced ? 1u : 0u);
     }

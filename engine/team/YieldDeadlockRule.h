@@ -12,18 +12,18 @@
 namespace coopdyna {
 
 struct YieldSettings {
-    int stuckWindow = 8;     // the last this many steps...
-    int stuckSteps = 4;      // ...of which this many kept a robot from its choice: it is stuck
-    int groupRadius = 2;     // robots this close (Manhattan) to a stuck robot's group join it...
-    int maxGroup = 4;        // ...up to this many robots in all
-    int nodeLimitPair = 100000;   // joint states a search of two robots expands at most
+    int stuckWindow = 8;        // the last this many steps...
+    int stuckSteps = 4;         // ...of which this many kept a robot from its choice: it is stuck
+    int groupRadius = 2;        // robots this close (Manhattan) to a stuck robot's group join it...
+    int maxGroup = 4;           // ...up to this many robots in all
+    int nodeLimitPair = 100000; // joint states a search of two robots expands at most
     int nodeLimitTriple = 30000;
     int nodeLimitQuad = 20000;
-    int maxCellsPair = 300;      // the search area: the cells nearest the robots
+    int maxCellsPair = 300; // the search area: the cells nearest the robots
     int maxCellsTriple = 40;
     int maxCellsQuad = 16;
-    int retryAfter = 16;         // steps before a robot that searched may search again, doubled
-    int maxRetryAfter = 512;     // after each search up to this, reset when it reaches a target
+    int retryAfter = 16;     // steps before a robot that searched may search again, doubled
+    int maxRetryAfter = 512; // after each search up to this, reset when it reaches a target
     int maxPlanWaits = 3;    // a plan blocked by another robot this often is dropped
 };
 
@@ -41,15 +41,16 @@ public:
 
 private:
     struct Plan {
-        std::vector<int> robots;               // the robots that play it
-        std::vector<Cell> start;               // their positions when it was found
-        std::vector<std::vector<Cell>> steps;  // their joint positions after each step
-        std::size_t next = 0;                  // the step to play now
+        std::vector<int> robots;              // the robots that play it
+        std::vector<Cell> start;              // their positions when it was found
+        std::vector<std::vector<Cell>> steps; // their joint positions after each step
+        std::size_t next = 0;                 // the step to play now
         int waits = 0;
     };
     // Returns, per robot, whether it reached a target (or left) since the last step.
     std::vector<bool> updateHistory(const std::vector<RobotSituation>& robots);
-    void validatePlan(const std::vector<RobotSituation>& robots, const std::vector<bool>& restarted);
+    void validatePlan(const std::vector<RobotSituation>& robots,
+                      const std::vector<bool>& restarted);
     std::optional<Plan> findPlan(int stuck, const std::vector<RobotSituation>& robots,
                                  const Maze& arena) const;
 

@@ -4,7 +4,6 @@
 #include <QProcess>
 #include <QSet>
 #include <QTemporaryDir>
-
 #include <gtest/gtest.h>
 
 namespace {
@@ -23,7 +22,9 @@ Result cli(const QStringList& args) {
             QString::fromUtf8(p.readAllStandardError())};
 }
 
-QString maze(const char* name) { return QString(COOPDYNA_MAZE_DIR "/") + name; }
+QString maze(const char* name) {
+    return QString(COOPDYNA_MAZE_DIR "/") + name;
+}
 
 QStringList lines(const QString& path) {
     QFile f(path);
@@ -40,8 +41,8 @@ TraceRow parse(const QString& line) {
     const QStringList f = line.split(',');
     EXPECT_EQ(f.size(), 9) << line.toStdString();
     if (f.size() != 9) return {};
-    return {f[0].toInt(), f[1].toInt(), f[2].toInt(), f[3].toInt(), f[4].toInt(), f[6].toInt(),
-            f[7].toInt(), f[5], f[8]};
+    return {f[0].toInt(), f[1].toInt(), f[2].toInt(), f[3].toInt(), f[4].toInt(),
+            f[6].toInt(), f[7].toInt(), f[5],         f[8]};
 }
 
 } // namespace
@@ -69,7 +70,8 @@ TEST(CooperativeCli, CsvHasEveryRobotsLegsInOrder) {
     }
     ASSERT_EQ(perRobot.size(), 4);
     const QStringList expected{"1,forward", "1,back", "2,forward", "2,back", "3,forward", "3,back"};
-    for (const QStringList& legs : perRobot) EXPECT_EQ(legs, expected);
+    for (const QStringList& legs : perRobot)
+        EXPECT_EQ(legs, expected);
     EXPECT_GT(deadlocks, 0); // they meet in the corridor
     EXPECT_TRUE(r.out.contains("robot2_steps\trobot2_deadlocks"));
     EXPECT_TRUE(r.out.contains("mode cooperative,")) << r.out.toStdString();
@@ -86,8 +88,8 @@ TEST(CooperativeCli, TraceShowsLegalMovesAndTheDeadlockSteps) {
         const QStringList rows = lines(trace);
         ASSERT_GT(rows.size(), 1);
         EXPECT_EQ(rows[0], "run,tick,robot,row,col,action,next_row,next_col,kind");
-        QMap<int, QPair<int, int>> last;             // robot -> where its last row left it
-        QMap<int, QList<TraceRow>> ticks;            // tick -> its rows
+        QMap<int, QPair<int, int>> last;  // robot -> where its last row left it
+        QMap<int, QList<TraceRow>> ticks; // tick -> its rows
         int deadlockRows = 0;
         for (int i = 1; i < rows.size(); ++i) {
             const TraceRow t = parse(rows[i]);
@@ -124,7 +126,8 @@ TEST(CooperativeCli, TraceShowsLegalMovesAndTheDeadlockSteps) {
 }
 
 TEST(CooperativeCli, UnknownDeadlockRuleExitsTwo) {
-    const Result r = cli({"experiment", "--maze", maze("corridor-goal.maze"), "--deadlock", "push"});
+    const Result r =
+        cli({"experiment", "--maze", maze("corridor-goal.maze"), "--deadlock", "push"});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_TRUE(r.err.contains("--deadlock")) << r.err.toStdString();
 }

@@ -1,7 +1,6 @@
 // The orientation rule of cooperation (docs/team-rules.md): only goal-directed values are shared,
 // and a back-leg receiver keeps them until it turns round. Here is the two-cell loop it prevents.
 #include "TeamTestSupport.h"
-
 #include "team/TeamChannel.h"
 
 #include <gtest/gtest.h>
@@ -66,8 +65,9 @@ Walk walkHome(DynaAgent& robot, const Maze& maze, int maxSteps, std::uint64_t se
         const StepOutcome outcome =
             maze.isObstacle(ahead) ? StepOutcome::BlockedByObstacle : StepOutcome::Moved;
         ++w.steps;
-        w.home = robot.realStep(a, outcome, outcome == StepOutcome::Moved && ahead == maze.goal(),
-                                true, rng)
+        w.home = robot
+                     .realStep(a, outcome, outcome == StepOutcome::Moved && ahead == maze.goal(),
+                               true, rng)
                      .legEnded;
         if (robot.position() == kJunction || robot.position() == kPocket) ++w.inLoop;
     }
@@ -121,7 +121,8 @@ TEST(TeamOrientation, TheRuleKeepsTheReceiverOnItsWayHome) {
     const RealStepReport sent = senderEntersItsHome(maze);
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
         DynaAgent robot = receiverOnItsWayHome(maze);
-        for (int legs = 0; legs < 8; ++legs) receive(robot, *sent.shared); // the rule: kept
+        for (int legs = 0; legs < 8; ++legs)
+            receive(robot, *sent.shared); // the rule: kept
         EXPECT_EQ(robot.pendingPolicyValues(), 8u);
         const Walk w = walkHome(robot, maze, 400, seed);
         EXPECT_TRUE(w.home) << "seed " << seed;

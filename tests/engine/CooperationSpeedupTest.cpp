@@ -15,7 +15,8 @@ double firstTrip(const Maze& maze, ExperimentMode mode, int runs) {
     c.robots = mode == ExperimentMode::Cooperative ? 2 : 1;
     c.trials = 1;
     double sum = 0;
-    for (int run = 1; run <= runs; ++run) sum += runLegs(maze, c, run).front().steps;
+    for (int run = 1; run <= runs; ++run)
+        sum += runLegs(maze, c, run).front().steps;
     return sum / runs;
 }
 

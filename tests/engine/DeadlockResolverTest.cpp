@@ -1,12 +1,10 @@
 // Deadlocks (paper, section 2.4): the invariants of both rules, PIBT's priorities, the exact joint
 // search, and the one-cell corridors where the paper's random rule fails.
 #include "TeamTestSupport.h"
-
 #include "team/JointPathSearch.h"
 #include "team/YieldDeadlockRule.h"
 
 #include <gtest/gtest.h>
-
 #include <set>
 
 using namespace coopdyna;
@@ -33,8 +31,8 @@ long checkInvariants(GridExecutor& ex) {
             for (std::size_t j = i + 1; j < rs.size(); ++j) {
                 if (!present[j]) continue;
                 const Cell ai = rs[i].agent.position(), aj = rs[j].agent.position();
-                EXPECT_NE(ai, aj) << "robots " << i + 1 << " and " << j + 1 << " share a cell at tick "
-                                  << ex.ticks();
+                EXPECT_NE(ai, aj) << "robots " << i + 1 << " and " << j + 1
+                                  << " share a cell at tick " << ex.ticks();
                 EXPECT_FALSE(ai == before[j] && aj == before[i] && ai != aj)
                     << "robots " << i + 1 << " and " << j + 1 << " swapped at tick " << ex.ticks();
             }
@@ -78,7 +76,8 @@ CorridorResult corridorRuns(const std::string& maze, int robots, DeadlockRule ru
 // never two robots in one cell, never a swap.
 void expectLegal(const JointSearchProblem& p, const std::vector<std::vector<Cell>>& path) {
     std::vector<Cell> at;
-    for (const JointSearchRobot& r : p.robots) at.push_back(r.start);
+    for (const JointSearchRobot& r : p.robots)
+        at.push_back(r.start);
     for (const std::vector<Cell>& next : path) {
         ASSERT_EQ(next.size(), at.size());
         for (std::size_t i = 0; i < at.size(); ++i) {
@@ -156,7 +155,8 @@ TEST(JointPathSearch, ThreeRobotsAndAStandingRobot) {
     ASSERT_FALSE(path.empty());
     expectLegal(p, path);
     for (const auto& step : path)
-        for (const Cell c : step) EXPECT_NE(c, (Cell{1, 7}));
+        for (const Cell c : step)
+            EXPECT_NE(c, (Cell{1, 7}));
 }
 
 TEST(YieldRule, HigherPriorityTakesTheContestedCell) {
@@ -214,8 +214,9 @@ TEST(YieldRule, ARobotThatLeftTheArenaBlocksNoOne) {
 
 TEST(DeadlockInvariants, NeverTwoInOneCellNeverASwap) {
     // Many seeded runs, 2 to 16 robots, both rules, open and walled mazes.
-    const std::vector<std::string> mazes{"open-12x12.maze", "dyna-maze.maze", "paper-two-robots.maze",
-                                         "corridors.maze", "corridor-goal.maze", "corridor-pocket.maze"};
+    const std::vector<std::string> mazes{"open-12x12.maze",       "dyna-maze.maze",
+                                         "paper-two-robots.maze", "corridors.maze",
+                                         "corridor-goal.maze",    "corridor-pocket.maze"};
     long ticks = 0;
     int runs = 0;
     for (const std::string& name : mazes) {
@@ -228,14 +229,15 @@ TEST(DeadlockInvariants, NeverTwoInOneCellNeverASwap) {
                 c.deadlock = rule;
                 c.trials = 2;
                 c.params.planningSteps = 10;
-                // Crowded arenas can jam (docs/team-rules.md); the invariants must hold all the same.
+                // Crowded arenas can jam (docs/team-rules.md); the invariants must hold all the
+                // same.
                 c.maxSteps = robots > 5 ? 400 : 1500;
                 c.seed = 1000 + runs;
                 GridExecutor ex(maze, c, 1);
                 ticks += checkInvariants(ex);
                 ++runs;
-                ASSERT_FALSE(HasFailure()) << name << ", " << robots << " robots, "
-                                           << deadlockRuleName(rule);
+                ASSERT_FALSE(HasFailure())
+                    << name << ", " << robots << " robots, " << deadlockRuleName(rule);
             }
         }
     }
@@ -287,16 +289,19 @@ TEST(DeadlockInvariants, ForcedMovesTeachNothing) {
 }
 
 TEST(Corridors, HeadOnWithOneSidePocket) {
-    const CorridorResult yield = corridorRuns("corridor-pocket.maze", 2, DeadlockRule::Yield, 10, 5000);
+    const CorridorResult yield =
+        corridorRuns("corridor-pocket.maze", 2, DeadlockRule::Yield, 10, 5000);
     EXPECT_EQ(yield.capped, 0);
-    const CorridorResult random = corridorRuns("corridor-pocket.maze", 2, DeadlockRule::Random, 10, 5000);
+    const CorridorResult random =
+        corridorRuns("corridor-pocket.maze", 2, DeadlockRule::Random, 10, 5000);
     // The paper's rule gets there too, two robots in a short corridor, but much more slowly.
     EXPECT_GT(random.meanLegSteps, 2 * yield.meanLegSteps);
 }
 
 TEST(Corridors, MeetingAtAGoalAtTheEndOfACorridor) {
     for (int robots : {2, 3}) {
-        const CorridorResult r = corridorRuns("corridor-goal.maze", robots, DeadlockRule::Yield, 10, 5000);
+        const CorridorResult r =
+            corridorRuns("corridor-goal.maze", robots, DeadlockRule::Yield, 10, 5000);
         EXPECT_EQ(r.capped, 0) << robots << " robots";
         EXPECT_LT(r.meanLegSteps, 100) << robots << " robots"; // the corridor is 11 cells long
     }
@@ -349,13 +354,16 @@ Action towards(const Maze& m, Cell from, Cell target) {
 int playStubborn(const Maze& m, const std::vector<Stubborn>& robots, YieldDeadlockRule& rule,
                  int limit) {
     std::vector<DynaAgent> agents;
-    for (const Stubborn& s : robots) agents.emplace_back(m.shape(), s.start, DynaParameters{}, true);
+    for (const Stubborn& s : robots)
+        agents.emplace_back(m.shape(), s.start, DynaParameters{}, true);
     std::vector<Cell> at;
-    for (const Stubborn& s : robots) at.push_back(s.start);
+    for (const Stubborn& s : robots)
+        at.push_back(s.start);
     for (int step = 1; step <= limit; ++step) {
         std::vector<RobotSituation> situations;
         for (std::size_t i = 0; i < robots.size(); ++i) {
-            RobotSituation s = standing(agents[i], at[i], towards(m, at[i], robots[i].target), step);
+            RobotSituation s =
+                standing(agents[i], at[i], towards(m, at[i], robots[i].target), step);
             s.target = robots[i].target;
             situations.push_back(s);
         }
@@ -375,7 +383,7 @@ int playStubborn(const Maze& m, const std::vector<Stubborn>& robots, YieldDeadlo
         bool past = true;
         for (std::size_t i = 0; i < robots.size(); ++i)
             past = past && (robots[i].want == Action::Right ? at[i].col > robots[i].pastCol
-                                                              : at[i].col < robots[i].pastCol);
+                                                            : at[i].col < robots[i].pastCol);
         if (past) return step;
     }
     return -1;
@@ -388,10 +396,9 @@ TEST(YieldRule, StubbornRobotsHeadOnPassThroughThePocket) {
     // local step gets them past each other through the pocket at (0,4).
     const Maze m = mazeText("S###.####\n........G\n");
     YieldDeadlockRule rule;
-    const int steps = playStubborn(m,
-                                   {{Cell{1, 3}, Action::Right, Cell{1, 8}, 5},
-                                    {Cell{1, 5}, Action::Left, Cell{1, 0}, 3}},
-                                   rule, 60);
+    const int steps = playStubborn(
+        m, {{Cell{1, 3}, Action::Right, Cell{1, 8}, 5}, {Cell{1, 5}, Action::Left, Cell{1, 0}, 3}},
+        rule, 60);
     EXPECT_GT(steps, 0);
     EXPECT_GE(rule.plansStarted(), 1);
 }
@@ -414,9 +421,8 @@ TEST(YieldRule, LeavingADeadEndGoalPastAQueue) {
     // that wants in; the corridor opens into a room at the left.
     const Maze m = mazeText("S2.######\n........G\n...######\n");
     YieldDeadlockRule rule;
-    const int steps = playStubborn(m,
-                                   {{Cell{1, 8}, Action::Left, Cell{0, 0}, 2},
-                                    {Cell{1, 7}, Action::Right, Cell{1, 8}, 7}},
-                                   rule, 80);
+    const int steps = playStubborn(
+        m, {{Cell{1, 8}, Action::Left, Cell{0, 0}, 2}, {Cell{1, 7}, Action::Right, Cell{1, 8}, 7}},
+        rule, 80);
     EXPECT_GT(steps, 0);
 }

@@ -1,12 +1,11 @@
 // Cooperation (paper, section 2.3): sharing, averaging, the lossy and noisy channel.
-#include "TeamTestSupport.h"
-
-#include "learning/SymmetricTransform.h"
 #include "team/TeamChannel.h"
 
-#include <gtest/gtest.h>
+#include "TeamTestSupport.h"
+#include "learning/SymmetricTransform.h"
 
 #include <cmath>
+#include <gtest/gtest.h>
 
 using namespace coopdyna;
 using namespace coopdyna::testing;
@@ -24,7 +23,8 @@ std::vector<float> sharedValues(std::uint64_t seed, double noise, int count) {
     for (int i = 0; i < count; ++i)
         channel.broadcast({0, SharedPolicyValue{{Cell{0, i}, Action::Right}, 1.0f}});
     std::vector<float> out;
-    for (const TeamPayload& p : channel.take(1)) out.push_back(std::get<SharedPolicyValue>(p).value);
+    for (const TeamPayload& p : channel.take(1))
+        out.push_back(std::get<SharedPolicyValue>(p).value);
     return out;
 }
 
@@ -90,7 +90,8 @@ TEST(TeamSharing, BackLegStepIsSentAsItsTransformationPartner) {
     EXPECT_EQ(b.shared->entry, (PolicyEntry{Cell{0, 1}, Action::Right}));
     EXPECT_FLOAT_EQ(b.shared->value, agent.policy().value(Cell{0, 2}, Action::Left));
     // A forced move shares nothing (it taught the robot nothing).
-    const RealStepReport forced = agent.realStep(Action::Right, StepOutcome::Moved, false, false, rng);
+    const RealStepReport forced =
+        agent.realStep(Action::Right, StepOutcome::Moved, false, false, rng);
     EXPECT_FALSE(forced.shared);
 }
 
@@ -127,7 +128,8 @@ TEST(TeamChannel, NoiseIsSeededGaussian) {
     const std::vector<float> b = sharedValues(12, 0.5, 3000);
     ASSERT_EQ(b.size(), a.size());
     int differ = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) differ += a[i] != b[i];
+    for (std::size_t i = 0; i < a.size(); ++i)
+        differ += a[i] != b[i];
     EXPECT_EQ(differ, static_cast<int>(a.size())); // another seed, other values
     double sum = 0, squares = 0;
     for (float v : a) {
@@ -160,8 +162,8 @@ TEST(TeamCooperation, GoalFoundByOneRobotIsKnownToTheOthersAtOnce) {
             checked = true;
             const int other = l.robot == 1 ? 1 : 0;
             const bool otherKnows = ex.robots()[other].agent.model().goal().has_value();
-            const bool otherWasThere = ex.robots()[other].agent.leg() == Leg::Back ||
-                                       ex.robots()[other].trial > 1;
+            const bool otherWasThere =
+                ex.robots()[other].agent.leg() == Leg::Back || ex.robots()[other].trial > 1;
             if (loss == 0.0)
                 EXPECT_TRUE(otherKnows);
             else
@@ -233,7 +235,9 @@ TEST(TeamCooperation, LossOneIsIndependentLearning) {
         EXPECT_TRUE(i == mine.size() || mine[i].deadlock);
         const std::vector<TraceRecord> shared = trace(sharing, run);
         std::size_t j = 0;
-        while (j < std::min(ref.size(), shared.size()) && !shared[j].deadlock && same(shared[j], ref[j])) ++j;
+        while (j < std::min(ref.size(), shared.size()) && !shared[j].deadlock &&
+               same(shared[j], ref[j]))
+            ++j;
         differingWithSharing += j < shared.size() && !shared[j].deadlock;
     }
     EXPECT_GE(compared, 300);
@@ -249,7 +253,8 @@ TEST(TeamCooperation, NoisyRunIsReproducible) {
         ExperimentConfig s = c;
         s.seed = seed;
         std::vector<int> out;
-        for (const LegRecord& l : runLegs(maze, s)) out.push_back(l.steps);
+        for (const LegRecord& l : runLegs(maze, s))
+            out.push_back(l.steps);
         return out;
     };
     EXPECT_EQ(steps(7), steps(7));

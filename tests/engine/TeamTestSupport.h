@@ -18,9 +18,12 @@ inline Maze mazeFile(const std::string& name) {
     return parseMaze(s.str(), name);
 }
 
-inline Maze mazeText(const std::string& text) { return parseMaze(text, "test.maze"); }
+inline Maze mazeText(const std::string& text) {
+    return parseMaze(text, "test.maze");
+}
 
-inline std::vector<LegRecord> runLegs(const Maze& maze, const ExperimentConfig& config, int run = 1) {
+inline std::vector<LegRecord> runLegs(const Maze& maze, const ExperimentConfig& config,
+                                      int run = 1) {
     GridExecutor ex(maze, config, run);
     std::vector<LegRecord> legs;
     ex.onLegEnded = [&](const LegRecord& l) { legs.push_back(l); };
