@@ -69,6 +69,8 @@ int runExperimentCommand(const QStringList& args) {
         {"revisit-scale",
          "Revisit rule: n-th decision in a cell uses temperature max(1, n/SCALE); 0 is off (default 4).",
          "SCALE", "4"},
+        {"transform-dead-ends",
+         "Apply the paper's transformation inside known dead ends too (default: leave them as they are)."},
         {"deadlock", "Deadlock rule: yield or random (default yield).", "RULE", "yield"},
         {"max-steps", "Steps after which a leg ends the robot's run (default 100000).", "M",
          "100000"},
@@ -108,6 +110,7 @@ int runExperimentCommand(const QStringList& args) {
     }
     config.params.policyLimit = doubleOption(p, "policy-limit");
     config.params.revisitScale = doubleOption(p, "revisit-scale");
+    config.params.keepDeadEnds = !p.isSet("transform-dead-ends");
     config.runs = static_cast<int>(integerOption(p, "runs", 1, 1000000));
     config.seed = unsignedOption(p, "seed");
     config.loss = doubleOption(p, "loss");

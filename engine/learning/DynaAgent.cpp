@@ -232,7 +232,7 @@ RealStepReport DynaAgent::realStep(Action action, StepOutcome outcome, bool ente
         // Only goal-directed values mean the same to every robot: a back-leg value travels as the
         // entry the transformation pairs it with (docs/learning-rules.md, "orientation").
         if (leg_ == Leg::Back)
-            if (auto partner = transformPartner(model_, report.shared->entry))
+            if (auto partner = transformPartner(model_, report.shared->entry, deadEnds()))
                 report.shared->entry = *partner;
     }
     report.legEnded = y == target && target >= 0 && outcome == StepOutcome::Moved;
@@ -250,13 +250,28 @@ RealStepReport DynaAgent::realStep(Action action, StepOutcome outcome, bool ente
 
 // Section 2.2: transform the policy, move the reward to the other end, switch evaluations.
 void DynaAgent::turnRound() {
-    transformPolicy(policy_, model_);
+    transformPolicy(policy_, model_, deadEnds());
     sweep_.clear(); // its priorities belonged to the other evaluation
     leg_ = leg_ == Leg::Forward ? Leg::Back : Leg::Forward;
     if (leg_ == Leg::Forward) {
         for (const SharedPolicyValue& v : pending_) average(v);
         pending_.clear();
     }
+}
+
+const std::vector<char>& DynaAgent::deadEnds() {
+    if (!params_.keepDeadEnds) {
+        deadEnds_.clear(); // the paper's scheme everywhere
+        return deadEnds_;
+    }
+    if (deadEndsRevision_ != model_.revision()) {
+        if (model_.goal())
+            deadEnds_ = knownDeadEnds(model_, model_.home(), *model_.goal());
+        else
+            deadEnds_.clear(); // without the goal nothing is known to be off the way
+        deadEndsRevision_ = model_.revision();
+    }
+    return deadEnds_;
 }
 
 void DynaAgent::average(const SharedPolicyValue& shared) {

@@ -86,7 +86,10 @@ public:
     // For restoring a checkpoint and for tests: the learner's whole state is plain data.
     PolicyTable& mutablePolicy() { return policy_; }
     std::vector<float>& mutableEvaluation(Leg leg) { return values_[static_cast<int>(leg)]; }
-    WorldModel& mutableModel() { return model_; }
+    WorldModel& mutableModel() {
+        deadEndsRevision_ = ~0ull; // the caller may replace the whole map
+        return model_;
+    }
     void setPosition(Cell c) { position_ = c; }
     void setLeg(Leg leg) { leg_ = leg; }
     const std::vector<SharedPolicyValue>& pendingValues() const { return pending_; }
@@ -107,6 +110,7 @@ private:
     void planPrioritized(Random& rng, int steps);
     void turnRound();
     void average(const SharedPolicyValue& value);
+    const std::vector<char>& deadEnds();
 
     GridShape shape_;
     DynaParameters params_;
@@ -119,6 +123,8 @@ private:
     Leg leg_ = Leg::Forward;
     std::vector<SharedPolicyValue> pending_;
     SweepQueue sweep_; // prioritized planner only
+    std::vector<char> deadEnds_; // knownDeadEnds() of the map at revision deadEndsRevision_
+    std::uint64_t deadEndsRevision_ = ~0ull;
     std::vector<std::uint32_t> decisionLeg_;   // which leg the count below belongs to
     std::vector<std::uint16_t> decisionCount_; // real decisions per cell in that leg
     std::uint32_t legSerial_ = 1;

@@ -29,6 +29,9 @@ struct DynaParameters {
     // Real decisions in a cell already decided in n times this leg use eq. (1) at temperature
     // max(1, n / revisitScale); 0 turns the rule off (docs/learning-rules.md, "traps").
     double revisitScale = 4.0;
+    // The transformation leaves the dead-end branches the map knows completely as they are (a way
+    // out of a dead end is right in both directions); false: the paper's scheme everywhere.
+    bool keepDeadEnds = true;
 };
 
 // The two directions of the symmetric algorithm (section 2.2): each has its own evaluation.

@@ -13,6 +13,7 @@ bool WorldModel::markFree(Cell c) {
     if (cells_[i] == CellKnowledge::Free) return false;
     cells_[i] = CellKnowledge::Free;
     knownFree_.push_back(i);
+    ++revision_;
     return true;
 }
 
@@ -21,12 +22,14 @@ bool WorldModel::markObstacle(Cell c) {
     const int i = shape_.indexOf(c);
     if (cells_[i] != CellKnowledge::Unknown) return false;
     cells_[i] = CellKnowledge::Obstacle;
+    ++revision_;
     return true;
 }
 
 bool WorldModel::markGoal(Cell c) {
     if (!shape_.contains(c) || goal_ == c) return false;
     goal_ = c;
+    ++revision_;
     markFree(c);
     return true;
 }

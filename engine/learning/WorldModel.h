@@ -38,7 +38,12 @@ public:
     // Cells known to be free (visited or reported), in the order they became known: the states
     // that hypothetical steps start from.
     const std::vector<int>& knownFree() const { return knownFree_; }
-    bool operator==(const WorldModel&) const = default;
+    // Grows with every change of the map (for caches of what is derived from it).
+    std::uint64_t revision() const { return revision_; }
+    bool operator==(const WorldModel& o) const {
+        return shape_ == o.shape_ && home_ == o.home_ && cells_ == o.cells_ &&
+               knownFree_ == o.knownFree_ && goal_ == o.goal_;
+    }
 
 private:
     GridShape shape_;
@@ -46,6 +51,7 @@ private:
     std::vector<CellKnowledge> cells_;
     std::vector<int> knownFree_;
     std::optional<Cell> goal_;
+    std::uint64_t revision_ = 0;
 };
 
 } // namespace coopdyna

@@ -72,3 +72,80 @@ TEST(SymmetricTransform, ReproducesFigureOne) {
     EXPECT_FALSE(w.arrow(shape.indexOf({0, 0}))); // home: nothing points out of it any more
     EXPECT_FALSE(w.arrow(shape.indexOf({2, 1})));
 }
+
+namespace {
+
+// A map that knows every cell of `text` ('#' obstacle, '?' unknown, anything else free).
+WorldModel knownMap(const std::vector<std::string>& text, Cell home) {
+    const GridShape shape(static_cast<int>(text.size()), static_cast<int>(text[0].size()));
+    WorldModel m(shape, home);
+    for (int r = 0; r < shape.rows(); ++r)
+        for (int c = 0; c < shape.cols(); ++c) {
+            if (text[r][c] == '#') m.markObstacle({r, c});
+            else if (text[r][c] != '?') m.markFree({r, c});
+        }
+    return m;
+}
+
+std::string flags(const std::vector<char>& f, GridShape shape) {
+    std::string out;
+    for (int i = 0; i < shape.cellCount(); ++i) {
+        out += f[i] ? 'D' : '.';
+        if (i % shape.cols() == shape.cols() - 1) out += '/';
+    }
+    return out;
+}
+
+} // namespace
+
+TEST(DeadEnds, PocketsAndRegionsHangingOffTheWayAtOneCell) {
+    // Home (0,0), goal (0,6). A pocket below (0,2); a loop hanging off (0,4) below it.
+    const std::vector<std::string> text{
+        "S.....G",
+        "##.#.##",
+        "##.#...",
+        "####.#.",
+        "####...",
+    };
+    const WorldModel m = knownMap(text, {0, 0});
+    EXPECT_EQ(flags(knownDeadEnds(m, {0, 0}, {0, 6}), m.shape()),
+              "......./"
+              "..D.D../"
+              "..D.DDD/"
+              "....D.D/"
+              "....DDD/");
+}
+
+TEST(DeadEnds, AWayRoundIsNoDeadEndAndUnknownCellsKeepARegionOpen) {
+    // Two ways from home to goal: nothing is a dead end.
+    const WorldModel ring = knownMap({"S..G", ".##.", "...."}, {0, 0});
+    for (char f : knownDeadEnds(ring, {0, 0}, {0, 3})) EXPECT_EQ(f, 0);
+    // A branch that may lead round through a cell the robot has not seen: not a dead end; once
+    // that cell is known to be an obstacle, the whole branch is one.
+    const WorldModel open = knownMap({"S..G", "#.#?", "#..."}, {0, 0});
+    const auto f = knownDeadEnds(open, {0, 0}, {0, 3});
+    for (Cell c : {Cell{1, 1}, Cell{2, 2}, Cell{2, 3}}) EXPECT_EQ(f[open.shape().indexOf(c)], 0);
+    const WorldModel closed = knownMap({"S..G", "#.##", "#..."}, {0, 0});
+    const auto g = knownDeadEnds(closed, {0, 0}, {0, 3});
+    for (Cell c : {Cell{1, 1}, Cell{2, 2}, Cell{2, 3}}) EXPECT_EQ(g[closed.shape().indexOf(c)], 1);
+}
+
+TEST(DeadEnds, TheTransformLeavesThemAsTheyAre) {
+    const WorldModel m = knownMap({"S..G", "#.##", "####"}, {0, 0});
+    const auto dead = knownDeadEnds(m, {0, 0}, {0, 3});
+    PolicyTable w(m.shape());
+    w.set(Cell{1, 1}, Action::Up, 5.0f);   // the way out of the pocket, learned going forward
+    w.set(Cell{0, 1}, Action::Down, -2.0f); // going in was a mistake
+    w.set(Cell{0, 1}, Action::Right, 3.0f);
+    PolicyTable literal = w, kept = w;
+    transformPolicy(literal, m);
+    transformPolicy(kept, m, dead);
+    // The paper's scheme sends the robot into the pocket on its way back ...
+    EXPECT_EQ(literal.value(Cell{0, 1}, Action::Down), 5.0f);
+    // ... leaving the pocket alone keeps "out" and "don't go in" in both directions.
+    EXPECT_EQ(kept.value(Cell{0, 1}, Action::Down), -2.0f);
+    EXPECT_EQ(kept.value(Cell{1, 1}, Action::Up), 5.0f);
+    // Elsewhere it is the paper's scheme.
+    EXPECT_EQ(kept.value(Cell{0, 2}, Action::Left), 3.0f);
+    EXPECT_EQ(kept.value(Cell{0, 2}, Action::Left), literal.value(Cell{0, 2}, Action::Left));
+}

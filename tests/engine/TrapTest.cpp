@@ -55,3 +55,42 @@ TEST(Traps, WithoutTheRevisitRuleTheLoopHoldsFarLonger) {
     literal.planningSteps = 0;
     EXPECT_EQ(stepsToLeaveLoop(literal, 1, 5000), 5000);
 }
+
+#include "experiment/GridExecutor.h"
+#include "experiment/TrialStatistics.h"
+#include "grid/MazeGenerator.h"
+
+namespace {
+
+double lastTrialSteps(const Maze& maze, bool keepDeadEnds, int runs) {
+    ExperimentConfig c;
+    c.mode = ExperimentMode::Symmetric;
+    c.robots = 1;
+    c.maxSteps = 20000;
+    c.params.keepDeadEnds = keepDeadEnds;
+    TrialStatistics stats;
+    for (int run = 1; run <= runs; ++run) {
+        GridExecutor ex(maze, c, run);
+        ex.onLegEnded = [&](const LegRecord& l) { stats.add(l); };
+        ex.runToEnd();
+    }
+    return stats.summary(1, c.trials).meanSteps;
+}
+
+} // namespace
+
+TEST(Traps, DeadEndsDoNotTrapTheWayBackInAPerfectMaze) {
+    // In a tree every side branch is a dead end; the paper's transformation turns each "leave the
+    // branch" into "enter it" for the way back.
+    MazeGeneratorSettings s;
+    s.kind = MazeKind::Perfect;
+    s.rows = 11;
+    s.cols = 11;
+    s.seed = 4;
+    const Maze maze = generateMaze(s);
+    const int shortest = *shortestPathLength(maze, *maze.markedHome(1), maze.goal());
+    const double kept = lastTrialSteps(maze, true, 10);
+    const double literal = lastTrialSteps(maze, false, 10);
+    EXPECT_LT(kept, 2.0 * shortest) << "shortest " << shortest;
+    EXPECT_GT(literal, 5 * kept);
+}
