@@ -5,3 +5,20 @@ add_library(coopdyna_devices STATIC
 )
 target_include_directories(coopdyna_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_devices PUBLIC coopdyna_engine Qt6::Core)
+
+# The robots' radio: the frame codec and scheduler (plain C++) and the paced QSerialPort worker.
+add_library(coopdyna_radio STATIC
+  radio/RadioFrameCodec.cpp
+  radio/RadioCommandScheduler.cpp
+)
+target_include_directories(coopdyna_radio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(coopdyna_radio PUBLIC coopdyna_engine Qt6::Core Qt6::SerialPort)
+
+# The simulated robots and the rig: arena physics, simulated link, trial supervisor.
+add_library(coopdyna_rig STATIC
+  simulation/DifferentialDriveRobot.cpp
+  simulation/SimulatedArena.cpp
+  simulation/SimulatedRadioLink.cpp
+)
+target_include_directories(coopdyna_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(coopdyna_rig PUBLIC coopdyna_radio coopdyna_devices)

@@ -10,6 +10,7 @@ add_library(coopdyna_engine STATIC
   experiment/ExperimentConfig.cpp
   experiment/GridExecutor.cpp
   experiment/TrialStatistics.cpp
+  control/PositionHeadingController.cpp
 )
 target_include_directories(coopdyna_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_engine PUBLIC Eigen3::Eigen)

@@ -1,0 +1,82 @@
+// The robots' broadcast radio frame (docs/radio-protocol.md): encoder on the station, decoder on a robot.
+#pragma once
+
+#include "control/DriveCommand.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
+#include <vector>
+
+namespace coopdyna::radio {
+
+// Robots per frame; a team of more robots is sent as several frames (groups), one after the other.
+inline constexpr int kRobotsPerFrame = 16;
+inline constexpr int kMaxGroups = 4; // sync bytes 0xC_, 0xD_, 0xE_, 0xF_: up to 64 robots
+inline constexpr int kMaxRobots = kRobotsPerFrame * kMaxGroups;
+inline constexpr int kDifferentialSteps = 47; // the differential is sent as -47..47
+inline constexpr std::uint8_t kFirstSyncByte = 0xC0; // 0xC0..0xFF: never a command byte
+
+// CRC-8, polynomial x^8 + x^2 + x + 1 (0x07), initial value 0, no reflection (CRC-8/SMBUS).
+std::uint8_t crc8(std::span<const std::uint8_t> bytes);
+
+// One robot's command byte: (drive ? 96 : 0) + 47 + q for the differential q/47, q in -47..47, so
+// 0..94 and 96..190. Values 95, 191 and the sync range 0xC0..0xFF are never commands.
+std::uint8_t encodeCommand(const DriveCommand& command);
+bool isCommandByte(std::uint8_t byte);
+// The command a command byte holds (a stop for a byte that is no command byte).
+DriveCommand decodeCommand(std::uint8_t byte);
+
+// Frame size in bytes for `robots` robots in one group (1..16): sync + one byte each + CRC.
+constexpr int frameSize(int robots) { return robots + 2; }
+
+// The frame carrying robots [16*group, 16*group + commands.size()) (1..16 commands).
+std::vector<std::uint8_t> encodeFrame(int group, std::span<const DriveCommand> commands);
+
+// All the frames that carry one command for each robot of the team (1..64), in group order.
+std::vector<std::vector<std::uint8_t>> encodeTeam(std::span<const DriveCommand> commands);
+
+// A decoded frame: the group and its commands.
+struct RadioFrame {
+    int group = 0;
+    std::vector<DriveCommand> commands;
+};
+
+// The robot side: a byte-stream parser. A frame is accepted only when its CRC matches; on a
+// mismatch the parser drops one byte and searches for the next sync byte, so a corrupted or partial
+// frame costs at most that frame and the stream resynchronises by itself.
+class RadioFrameDecoder {
+public:
+    // Feeds bytes; returns the frames completed by them, in order.
+    std::vector<RadioFrame> feed(std::span<const std::uint8_t> bytes);
+    void feed(std::uint8_t byte, const std::function<void(const RadioFrame&)>& onFrame);
+
+    long framesAccepted() const { return accepted_; }
+    long bytesDiscarded() const { return discarded_; }
+
+private:
+    void scan(const std::function<void(const RadioFrame&)>& onFrame);
+    std::vector<std::uint8_t> buffer_;
+    long accepted_ = 0;
+    long discarded_ = 0;
+};
+
+// One robot's receiver: the decoder plus the pick of its own command (robot index 0-based).
+class RobotRadioReceiver {
+public:
+    explicit RobotRadioReceiver(int robot) : robot_(robot) {}
+    // The robot's command from the bytes, if a valid frame that addresses it completed in them
+    // (the last such command when several did).
+    std::optional<DriveCommand> feed(std::span<const std::uint8_t> bytes);
+    long commandsReceived() const { return received_; }
+    int robot() const { return robot_; }
+
+private:
+    int robot_;
+    RadioFrameDecoder decoder_;
+    long received_ = 0;
+};
+
+} // namespace coopdyna::radio

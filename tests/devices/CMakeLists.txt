@@ -1,0 +1,2 @@
+add_subdirectory(radio)
+add_subdirectory(rig)
