@@ -10,6 +10,8 @@ target_link_libraries(coopdyna_devices PUBLIC coopdyna_engine Qt6::Core)
 add_library(coopdyna_radio STATIC
   radio/RadioFrameCodec.cpp
   radio/RadioCommandScheduler.cpp
+  radio/RadioWorker.cpp
+  radio/RadioLink.cpp
 )
 target_include_directories(coopdyna_radio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_radio PUBLIC coopdyna_engine Qt6::Core Qt6::SerialPort)

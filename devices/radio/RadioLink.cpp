@@ -1,0 +1,45 @@
+#include "radio/RadioLink.h"
+
+#include "radio/RadioWorker.h"
+
+namespace coopdyna::radio {
+
+RadioLink::RadioLink(RadioLinkSettings settings, QObject* parent)
+    : QObject(parent), settings_(std::move(settings)), worker_(new RadioWorker(settings_)) {
+    worker_->moveToThread(&thread_);
+    connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
+    connect(worker_, &RadioWorker::connected, this, &RadioLink::connected, Qt::QueuedConnection);
+    connect(worker_, &RadioWorker::disconnected, this, &RadioLink::disconnected, Qt::QueuedConnection);
+    connect(worker_, &RadioWorker::errorOccurred, this, &RadioLink::errorOccurred, Qt::QueuedConnection);
+    thread_.setObjectName(QStringLiteral("radio"));
+    thread_.start();
+}
+
+RadioLink::~RadioLink() {
+    QMetaObject::invokeMethod(worker_, &RadioWorker::shutdown, Qt::BlockingQueuedConnection);
+    thread_.quit();
+    thread_.wait();
+}
+
+bool RadioLink::isConnected() const { return worker_->isConnected(); }
+long long RadioLink::bytesWritten() const { return worker_->bytesWritten(); }
+
+void RadioLink::connectToPort() {
+    QMetaObject::invokeMethod(worker_, &RadioWorker::connectToPort, Qt::QueuedConnection);
+}
+
+void RadioLink::disconnectFromPort() {
+    QMetaObject::invokeMethod(worker_, &RadioWorker::disconnectFromPort, Qt::QueuedConnection);
+}
+
+void RadioLink::setCommands(const std::vector<DriveCommand>& commands) {
+    QMetaObject::invokeMethod(worker_, [w = worker_, commands] { w->setCommands(commands); },
+                              Qt::QueuedConnection);
+}
+
+void RadioLink::setEmergencyStop(bool engaged) {
+    QMetaObject::invokeMethod(worker_, [w = worker_, engaged] { w->setEmergencyStop(engaged); },
+                              Qt::QueuedConnection);
+}
+
+} // namespace coopdyna::radio

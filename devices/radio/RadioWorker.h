@@ -1,0 +1,65 @@
+// The radio's serial worker: lives on its own thread, owns the QSerialPort, paces frames to the airtime.
+#pragma once
+
+#include "control/DriveCommand.h"
+#include "radio/RadioCommandScheduler.h"
+#include "radio/RadioLinkSettings.h"
+
+#include <QElapsedTimer>
+#include <QObject>
+#include <QSerialPort>
+#include <QTimer>
+
+#include <atomic>
+#include <memory>
+#include <vector>
+
+namespace coopdyna::radio {
+
+class RadioWorker : public QObject {
+    Q_OBJECT
+public:
+    explicit RadioWorker(RadioLinkSettings settings);
+    ~RadioWorker() override;
+
+    // Set only once the port is open and configured, so it never runs ahead of connected().
+    bool isConnected() const { return connected_.load(); }
+    long long bytesWritten() const { return bytesWritten_.load(); }
+
+    // Slots; call them on the worker's thread (the facade queues them).
+    void connectToPort();
+    void disconnectFromPort(); // stops all robots first
+    void setCommands(const std::vector<DriveCommand>& commands);
+    void setEmergencyStop(bool engaged); // engaged: every robot gets stop until released
+    void shutdown();                     // stops all robots, closes the port, stops the timers
+
+signals:
+    void connected();
+    void disconnected();
+    void errorOccurred(const QString& message); // once per connection (or per failed attempt series)
+
+private:
+    void pace();
+    void onPortError(QSerialPort::SerialPortError error);
+    void lose(const QString& why);
+    void scheduleReconnect();
+    void report(const QString& message);
+    void writeStopRound();
+    void closePort();
+
+    RadioLinkSettings settings_;
+    RadioCommandScheduler scheduler_;
+    std::unique_ptr<QSerialPort> port_;
+    std::unique_ptr<QTimer> pacer_;
+    std::unique_ptr<QTimer> reconnect_;
+    QElapsedTimer clock_;
+    int backoffMs_;
+    bool wanted_ = false;        // the operator wants the link up (reconnect when it drops)
+    bool errorReported_ = false; // reset on every successful connect
+    bool emergencyStop_ = false;
+    std::vector<DriveCommand> latest_;
+    std::atomic<bool> connected_{false};
+    std::atomic<long long> bytesWritten_{0};
+};
+
+} // namespace coopdyna::radio
