@@ -21,6 +21,8 @@ add_library(coopdyna_rig STATIC
   simulation/DifferentialDriveRobot.cpp
   simulation/SimulatedArena.cpp
   simulation/SimulatedRadioLink.cpp
+  rig/RigTrialSupervisor.cpp
+  rig/SimulatedRig.cpp
 )
 target_include_directories(coopdyna_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_rig PUBLIC coopdyna_radio coopdyna_devices)

@@ -1,0 +1,290 @@
+#include "rig/RigTrialSupervisor.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace coopdyna::rig {
+
+const char* pauseCauseName(PauseCause cause) {
+    switch (cause) {
+    case PauseCause::None: return "running";
+    case PauseCause::LinkLost: return "radio link lost";
+    case PauseCause::TrackingLost: return "tracking lost";
+    }
+    return "?";
+}
+
+RigTrialSupervisor::RigTrialSupervisor(const Maze& maze, const ExperimentConfig& config,
+                                       ControllerParameters control, int run)
+    : maze_(maze), config_(config), run_(run) {
+    if (!config_.symmetric())
+        throw std::invalid_argument("the rig runs the symmetric or cooperative mode: classic Dyna "
+                                    "puts the robot back home after each trip");
+    if (auto problem = validate(config_)) throw std::invalid_argument(*problem);
+    if (auto problem = validate(control)) throw std::invalid_argument(*problem);
+    homes_ = robotHomes(maze_, config_.robots);
+    if (static_cast<int>(homes_.size()) != config_.robots)
+        throw std::invalid_argument("the maze has no room for " + std::to_string(config_.robots) +
+                                    " robots");
+    // The same seeds as GridExecutor, so a rig run and a grid run of one seed start alike.
+    const std::uint64_t seed = runSeed(config_.seed, run);
+    for (int r = 0; r < config_.robots; ++r)
+        robots_.push_back(RobotRun{DynaAgent(maze_.shape(), homes_[static_cast<std::size_t>(r)],
+                                             config_.params, true),
+                                   Random(mixSeed(seed, 100 + r))});
+    channel_ = std::make_unique<LossyTeamChannel>(config_.robots, config_.loss, config_.noise,
+                                                  mixSeed(seed, 1));
+    controllers_.assign(static_cast<std::size_t>(config_.robots), PositionHeadingController(control));
+    drives_.resize(static_cast<std::size_t>(config_.robots));
+}
+
+bool RigTrialSupervisor::finished() const {
+    return std::all_of(robots_.begin(), robots_.end(), [](const RobotRun& r) { return r.finished; });
+}
+
+void RigTrialSupervisor::setPause(PauseCause cause) {
+    if (cause == pause_) return;
+    pause_ = cause;
+    for (auto& c : controllers_) c.reset();
+    if (onPauseChanged) onPauseChanged(cause);
+}
+
+std::vector<DriveCommand> RigTrialSupervisor::update(double now,
+                                                     const std::vector<std::optional<GroundPose>>& poses,
+                                                     bool linkUp) {
+    const int n = static_cast<int>(robots_.size());
+    std::vector<DriveCommand> commands(static_cast<std::size_t>(n), DriveCommand::stop());
+    const double dt = lastUpdate_ < 0 ? 0.0 : now - lastUpdate_;
+    lastUpdate_ = now;
+    // Every robot must be seen, parked ones too: an unseen robot may be anywhere.
+    bool tracked = static_cast<int>(poses.size()) == n;
+    for (int r = 0; tracked && r < n; ++r) tracked = poses[static_cast<std::size_t>(r)].has_value();
+    setPause(!linkUp ? PauseCause::LinkLost : !tracked ? PauseCause::TrackingLost : PauseCause::None);
+    if (pause_ != PauseCause::None || finished()) return commands;
+
+    const double side = maze_.cellSide();
+    std::vector<Cell> cells(static_cast<std::size_t>(n));
+    for (int r = 0; r < n; ++r) {
+        const GroundPose& p = *poses[static_cast<std::size_t>(r)];
+        cells[static_cast<std::size_t>(r)] = cellAtGround(p.x, p.y, side);
+    }
+
+    const bool driving = std::any_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.active; });
+    if (!driving) decide(cells);
+
+    for (int r = 0; r < n; ++r) {
+        Drive& drive = drives_[static_cast<std::size_t>(r)];
+        if (!drive.active) continue;
+        const GroundPose& pose = *poses[static_cast<std::size_t>(r)];
+        PositionHeadingController& controller = controllers_[static_cast<std::size_t>(r)];
+        const GroundPose target = cellCentre(drive.target, side);
+        if (controller.arrived(pose, target)) {
+            // Arrival within the radius is the end of the real step (section 3.4).
+            drive.active = false;
+            controller.reset();
+            apply(r, drive.decision);
+            continue;
+        }
+        // The cell must be clear first: a robot that moved on in the same tick may still be in it.
+        bool clear = true;
+        for (int o = 0; o < n; ++o)
+            if (o != r && cells[static_cast<std::size_t>(o)] == drive.target) clear = false;
+        if (clear) commands[static_cast<std::size_t>(r)] = controller.update(pose, target, dt);
+        else controller.reset();
+    }
+    return commands;
+}
+
+// One synchronous decision for every robot still learning, as in GridExecutor::tick(): each looks
+// only at the cell ahead (section 3.2), the conflict rule settles clashes, robots that do not move
+// finish their step at once and the others start a drive.
+void RigTrialSupervisor::decide(const std::vector<Cell>& cells) {
+    ++ticks_;
+    const int n = static_cast<int>(robots_.size());
+    std::vector<Decision> decisions(static_cast<std::size_t>(n));
+    for (int r = 0; r < n; ++r) {
+        RobotRun& robot = robots_[static_cast<std::size_t>(r)];
+        if (robot.finished) continue;
+        Decision& d = decisions[static_cast<std::size_t>(r)];
+        const Action a = robot.agent.chooseAction(robot.rng);
+        const Cell ahead = neighbour(robot.agent.position(), a);
+        d.action = a;
+        d.outcome = maze_.isObstacle(ahead) ? StepOutcome::BlockedByObstacle : StepOutcome::Moved;
+        // A parked robot never moves again in this run: for the others it is an obstacle from now
+        // on, and they learn it as one (docs/rig.md, "parking").
+        for (int o = 0; o < n; ++o)
+            if (o != r && robots_[static_cast<std::size_t>(o)].finished &&
+                robots_[static_cast<std::size_t>(o)].agent.position() == ahead)
+                d.outcome = StepOutcome::BlockedByObstacle;
+    }
+    resolveConflicts(decisions, cells);
+    for (int r = 0; r < n; ++r) {
+        if (robots_[static_cast<std::size_t>(r)].finished) continue;
+        const Decision& d = decisions[static_cast<std::size_t>(r)];
+        if (d.outcome == StepOutcome::Moved && d.action) {
+            drives_[static_cast<std::size_t>(r)] = {true, d, neighbour(robots_[static_cast<std::size_t>(r)].agent.position(), *d.action)};
+            controllers_[static_cast<std::size_t>(r)].reset();
+        } else {
+            apply(r, d);
+        }
+    }
+}
+
+void RigTrialSupervisor::resolveConflicts(std::vector<Decision>& d, const std::vector<Cell>& cells) {
+    const int n = static_cast<int>(robots_.size());
+    auto pos = [&](int r) { return robots_[static_cast<std::size_t>(r)].agent.position(); };
+    auto moving = [&](int r) {
+        return !robots_[static_cast<std::size_t>(r)].finished &&
+               d[static_cast<std::size_t>(r)].outcome == StepOutcome::Moved && !d[static_cast<std::size_t>(r)].deadlock;
+    };
+    auto dest = [&](int r) { return neighbour(pos(r), *d[static_cast<std::size_t>(r)].action); };
+    bool changed = true;
+    while (changed) {
+        changed = false;
+        for (int i = 0; i < n; ++i) {
+            if (!moving(i)) continue;
+            for (int j = 0; j < n; ++j) {
+                if (j == i) continue;
+                // A parked robot stays in the arena (it cannot leave a real one): stepping into it
+                // is stepping into a robot that stays, a deadlock as in the grid executor.
+                if (robots_[static_cast<std::size_t>(j)].finished) {
+                    if (dest(i) == pos(j)) {
+                        d[static_cast<std::size_t>(i)].deadlock = true;
+                        changed = true;
+                        break;
+                    }
+                    continue;
+                }
+                const bool sameTarget = moving(j) && dest(j) == dest(i);
+                const bool swap = moving(j) && dest(i) == pos(j) && dest(j) == pos(i);
+                const bool intoStayer = !moving(j) && dest(i) == pos(j);
+                if (sameTarget || swap || intoStayer) {
+                    d[static_cast<std::size_t>(i)].deadlock = true;
+                    if (sameTarget || swap) d[static_cast<std::size_t>(j)].deadlock = true;
+                    changed = true;
+                    break;
+                }
+            }
+        }
+        // A closed chain of robots each stepping into the next one's cell cannot start moving.
+        for (int i = 0; i < n && !changed; ++i) {
+            if (!moving(i)) continue;
+            int k = i;
+            for (int hops = 0; hops < n; ++hops) {
+                int next = -1;
+                for (int j = 0; j < n; ++j)
+                    if (j != k && moving(j) && pos(j) == dest(k)) next = j;
+                if (next < 0) break;
+                if (next == i) {
+                    for (int m = i;;) {
+                        d[static_cast<std::size_t>(m)].deadlock = true;
+                        int following = -1;
+                        for (int j = 0; j < n; ++j)
+                            if (j != m && pos(j) == dest(m)) following = j;
+                        m = following;
+                        if (m == i || m < 0) break;
+                    }
+                    changed = true;
+                    break;
+                }
+                k = next;
+            }
+        }
+    }
+    std::vector<int> involved;
+    for (int r = 0; r < n; ++r)
+        if (d[static_cast<std::size_t>(r)].deadlock) involved.push_back(r);
+    if (!involved.empty())
+        resolveRandom(d, involved, cells);
+}
+
+// Section 2.4's rule, as in the grid executor: a uniformly drawn action the robot's map allows,
+// taken if executable (free in the scene and not claimed), without learning from it.
+void RigTrialSupervisor::resolveRandom(std::vector<Decision>& d, const std::vector<int>& involved,
+                                       const std::vector<Cell>& cells) {
+    const int n = static_cast<int>(robots_.size());
+    for (int r : involved) {
+        Decision& dr = d[static_cast<std::size_t>(r)];
+        dr.outcome = StepOutcome::Stayed;
+        dr.forced = true;
+        dr.action.reset();
+    }
+    auto occupiedAfter = [&](Cell c, int self) {
+        for (int o = 0; o < n; ++o) {
+            if (o == self) continue;
+            const RobotRun& other = robots_[static_cast<std::size_t>(o)];
+            if (other.finished) {
+                if (cells[static_cast<std::size_t>(o)] == c) return true;
+                continue;
+            }
+            const Decision& od = d[static_cast<std::size_t>(o)];
+            const Cell at = other.agent.position();
+            const bool moves = od.outcome == StepOutcome::Moved && od.action;
+            if ((moves ? neighbour(at, *od.action) : at) == c) return true;
+        }
+        return false;
+    };
+    for (int r : involved) {
+        RobotRun& robot = robots_[static_cast<std::size_t>(r)];
+        std::vector<Action> available;
+        for (Action a : kAllActions)
+            if (!robot.agent.model().blocks(neighbour(robot.agent.position(), a))) available.push_back(a);
+        if (available.empty()) continue;
+        const Action a = available[robot.rng.below(static_cast<std::uint32_t>(available.size()))];
+        const Cell to = neighbour(robot.agent.position(), a);
+        Decision& dr = d[static_cast<std::size_t>(r)];
+        dr.action = a;
+        if (maze_.isObstacle(to))
+            dr.outcome = StepOutcome::BlockedByObstacle;
+        else if (!occupiedAfter(to, r))
+            dr.outcome = StepOutcome::Moved;
+    }
+}
+
+// The end of a real step: the same book-keeping as GridExecutor::apply().
+void RigTrialSupervisor::apply(int r, const Decision& d) {
+    RobotRun& robot = robots_[static_cast<std::size_t>(r)];
+    const Cell from = robot.agent.position();
+    const Leg leg = robot.agent.leg();
+    ++robot.legSteps;
+    if (d.deadlock) ++robot.legDeadlocks;
+    RealStepReport report;
+    if (d.action) {
+        const Cell to = neighbour(from, *d.action);
+        const bool enteredGoal = d.outcome == StepOutcome::Moved && to == maze_.goal();
+        report = robot.agent.realStep(*d.action, d.outcome, enteredGoal, !d.forced, robot.rng);
+    } else {
+        robot.agent.plan(robot.rng, config_.params.planningSteps);
+        report.leg = leg;
+    }
+    if (onTrace) {
+        const Cell to = d.outcome == StepOutcome::Moved ? neighbour(from, *d.action) : from;
+        onTrace(TraceRecord{run_, ticks_, r + 1, from, d.action, to, d.forced});
+    }
+    if (config_.mode == ExperimentMode::Cooperative) {
+        if (report.discoveredObstacle) channel_->broadcast({r, ObstacleMessage{*report.discoveredObstacle}});
+        if (report.discoveredGoal) channel_->broadcast({r, GoalMessage{*report.discoveredGoal}});
+        if (report.shared) channel_->broadcast({r, *report.shared});
+        for (int other = 0; other < static_cast<int>(robots_.size()); ++other)
+            for (const TeamPayload& p : channel_->take(other))
+                receive(robots_[static_cast<std::size_t>(other)].agent, p);
+    }
+    if (report.legEnded)
+        endLeg(r, leg, false);
+    else if (robot.legSteps >= config_.maxSteps)
+        endLeg(r, leg, true);
+}
+
+void RigTrialSupervisor::endLeg(int r, Leg leg, bool capped) {
+    RobotRun& robot = robots_[static_cast<std::size_t>(r)];
+    if (onLegEnded)
+        onLegEnded(LegRecord{run_, r + 1, robot.trial, leg, robot.legSteps, robot.legDeadlocks, capped});
+    robot.legSteps = 0;
+    robot.legDeadlocks = 0;
+    if (leg == Leg::Back) ++robot.trial;
+    // Symmetric legs end at home, so a robot whose trials are done is already parked there; a
+    // capped robot stays where it is, stopped, and the others see it as a robot ahead.
+    if (capped || robot.trial > config_.trials) robot.finished = true;
+}
+
+} // namespace coopdyna::rig

@@ -1,0 +1,81 @@
+// Trials on the rig (paper, sections 3.2 and 3.4): the grid executor's agents, with each real step a drive.
+#pragma once
+
+#include "control/PositionHeadingController.h"
+#include "experiment/ExperimentConfig.h"
+#include "experiment/GridExecutor.h"
+#include "grid/Maze.h"
+#include "team/TeamChannel.h"
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace coopdyna::rig {
+
+// Why the robots are stopped and the trial waits.
+enum class PauseCause { None, LinkLost, TrackingLost };
+const char* pauseCauseName(PauseCause cause);
+
+class RigTrialSupervisor {
+public:
+    // Throws std::invalid_argument for a configuration the rig cannot run (classic Dyna puts a robot
+    // back home after each trip, which a real arena cannot do).
+    RigTrialSupervisor(const Maze& maze, const ExperimentConfig& config, ControllerParameters control,
+                       int run);
+
+    const Maze& maze() const { return maze_; }
+    const std::vector<Cell>& homes() const { return homes_; }
+    const std::vector<RobotRun>& robots() const { return robots_; }
+    bool finished() const;
+    PauseCause pause() const { return pause_; }
+    long ticks() const { return ticks_; }
+
+    // One control cycle at time `now` (s) from the tracked poses (one per robot) and the link's
+    // state: the commands to send now, one per robot.
+    std::vector<DriveCommand> update(double now, const std::vector<std::optional<GroundPose>>& poses,
+                                     bool linkUp);
+
+    std::function<void(const LegRecord&)> onLegEnded;
+    std::function<void(const TraceRecord&)> onTrace;
+    std::function<void(PauseCause)> onPauseChanged;
+
+private:
+    struct Decision {
+        std::optional<Action> action;
+        StepOutcome outcome = StepOutcome::Stayed;
+        bool deadlock = false;
+        bool forced = false;
+    };
+    struct Drive {
+        bool active = false;
+        Decision decision;
+        Cell target;
+    };
+
+    void decide(const std::vector<Cell>& cells);
+    // The decision step: the grid executor's conflict rule (section 2.4). One place, so the team's
+    // deadlock resolver can replace it.
+    void resolveConflicts(std::vector<Decision>& decisions, const std::vector<Cell>& cells);
+    void resolveRandom(std::vector<Decision>& decisions, const std::vector<int>& involved,
+                       const std::vector<Cell>& cells);
+    void apply(int r, const Decision& d);
+    void endLeg(int r, Leg leg, bool capped);
+    void setPause(PauseCause cause);
+
+    Maze maze_;
+    ExperimentConfig config_;
+    int run_;
+    std::vector<Cell> homes_;
+    std::vector<RobotRun> robots_;
+    std::unique_ptr<TeamChannel> channel_;
+    std::vector<PositionHeadingController> controllers_;
+    std::vector<Drive> drives_;
+    PauseCause pause_ = PauseCause::None;
+    double lastUpdate_ = -1.0;
+    long ticks_ = 0;
+};
+
+} // namespace coopdyna::rig

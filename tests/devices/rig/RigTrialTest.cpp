@@ -1,0 +1,102 @@
+#include "files/MazeFile.h"
+#include "rig/RigTrialSupervisor.h"
+#include "rig/SimulatedRig.h"
+
+#include <gtest/gtest.h>
+
+using namespace coopdyna;
+using namespace coopdyna::rig;
+
+namespace {
+
+Maze loadMaze(const char* name) {
+    const MazeLoad load = loadMazeFile(QString(COOPDYNA_MAZE_DIR) + "/" + name);
+    if (!load.maze) throw std::runtime_error(load.error);
+    return *load.maze;
+}
+
+ExperimentConfig cooperative(int robots, int trials) {
+    ExperimentConfig c;
+    c.mode = robots > 1 ? ExperimentMode::Cooperative : ExperimentMode::Symmetric;
+    c.robots = robots;
+    c.trials = trials;
+    c.params.planningSteps = 30;
+    c.seed = 3;
+    return c;
+}
+
+} // namespace
+
+TEST(RigTrialSupervisor, OneRobotCompletesASymmetricTrialByDriving) {
+    const Maze maze = loadMaze("figure1-4x4.maze");
+    RigTrialSupervisor supervisor(maze, cooperative(1, 1), {}, 1);
+    SimulatedRig rig(maze, supervisor.homes(), {});
+    std::vector<LegRecord> legs;
+    supervisor.onLegEnded = [&](const LegRecord& l) { legs.push_back(l); };
+    int moves = 0;
+    supervisor.onTrace = [&](const TraceRecord& t) {
+        if (t.to != t.from) {
+            ++moves;
+            // The robot really is in the cell the step ended in.
+            const GroundPose p = rig.arena().robot(0).pose();
+            EXPECT_EQ(cellAtGround(p.x, p.y, maze.cellSide()), t.to);
+        }
+    };
+    ASSERT_TRUE(runOnSimulatedRig(rig, supervisor, 0, 3600));
+    ASSERT_EQ(legs.size(), 2u);
+    EXPECT_EQ(legs[0].leg, Leg::Forward);
+    EXPECT_EQ(legs[1].leg, Leg::Back);
+    EXPECT_GE(legs[0].steps, 6); // at least the shortest path
+    EXPECT_GT(moves, 12);
+    EXPECT_TRUE(rig.arena().contacts().empty());
+    // Parked at home.
+    const GroundPose p = rig.arena().robot(0).pose();
+    EXPECT_EQ(cellAtGround(p.x, p.y, maze.cellSide()), supervisor.homes()[0]);
+}
+
+TEST(RigTrialSupervisor, LostTrackingOrLinkStopsTheRobotsAndPausesUntilBothAreBack) {
+    const Maze maze = loadMaze("figure1-4x4.maze");
+    RigTrialSupervisor supervisor(maze, cooperative(1, 1), {}, 1);
+    SimulatedRig rig(maze, supervisor.homes(), {});
+    std::vector<PauseCause> pauses;
+    supervisor.onPauseChanged = [&](PauseCause c) { pauses.push_back(c); };
+    // Run until the robot is driving, then hide it from the tracker.
+    runOnSimulatedRig(rig, supervisor, 0, 2.0);
+    rig.groundTruth()->setHidden(0, true);
+    runOnSimulatedRig(rig, supervisor, 0, 3.0);
+    EXPECT_EQ(supervisor.pause(), PauseCause::TrackingLost);
+    const GroundPose held = rig.arena().robot(0).pose();
+    runOnSimulatedRig(rig, supervisor, 0, 5.0);
+    EXPECT_NEAR(rig.arena().robot(0).pose().x, held.x, 1e-3); // stopped by the stop commands
+    EXPECT_NEAR(rig.arena().robot(0).pose().y, held.y, 1e-3);
+    rig.groundTruth()->setHidden(0, false);
+    rig.setLinkCut(true);
+    runOnSimulatedRig(rig, supervisor, 0, 6.0);
+    EXPECT_EQ(supervisor.pause(), PauseCause::LinkLost);
+    rig.setLinkCut(false);
+    ASSERT_TRUE(runOnSimulatedRig(rig, supervisor, 0, 3600));
+    EXPECT_EQ(pauses, (std::vector<PauseCause>{PauseCause::TrackingLost, PauseCause::LinkLost,
+                                               PauseCause::None}));
+}
+
+TEST(RigTrialSupervisor, TwoRobotsShareTheArenaWithoutEverSharingACell) {
+    const Maze maze = loadMaze("paper-two-robots.maze");
+    RigTrialSupervisor supervisor(maze, cooperative(2, 1), {}, 1);
+    SimulatedRig rig(maze, supervisor.homes(), {});
+    int legs = 0;
+    supervisor.onLegEnded = [&](const LegRecord&) { ++legs; };
+    long shared = 0;
+    ASSERT_TRUE(runOnSimulatedRig(rig, supervisor, 0, 7200, [&](const SimulatedRig& r) {
+        const GroundPose a = r.arena().robot(0).pose(), b = r.arena().robot(1).pose();
+        shared += cellAtGround(a.x, a.y, 0.25) == cellAtGround(b.x, b.y, 0.25);
+    }));
+    EXPECT_EQ(legs, 2 * 2);
+    EXPECT_EQ(shared, 0);
+    for (const auto& c : rig.arena().contacts()) EXPECT_NE(c.kind, sim::ContactKind::Robot);
+}
+
+TEST(RigTrialSupervisor, ClassicDynaIsRefusedOnTheRig) {
+    ExperimentConfig c = cooperative(1, 1);
+    c.mode = ExperimentMode::Dyna;
+    EXPECT_THROW(RigTrialSupervisor(loadMaze("figure1-4x4.maze"), c, {}, 1), std::invalid_argument);
+}
