@@ -2,9 +2,12 @@
 add_library(coopdyna_cli_commands STATIC
   cli/CliSupport.cpp
   cli/ExperimentCommand.cpp
+  cli/RunCommand.cpp
+  cli/BenchCommand.cpp
 )
 target_include_directories(coopdyna_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_cli_commands PUBLIC coopdyna_devices Qt6::Core)
+target_link_libraries(coopdyna_cli_commands PUBLIC coopdyna_rig)
 
 add_executable(coopdyna-cli cli/main.cpp)
 target_compile_definitions(coopdyna-cli PRIVATE COOPDYNA_VERSION="${PROJECT_VERSION}")

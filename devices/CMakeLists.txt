@@ -12,6 +12,7 @@ add_library(coopdyna_radio STATIC
   radio/RadioCommandScheduler.cpp
   radio/RadioWorker.cpp
   radio/RadioLink.cpp
+  radio/PseudoTerminal.cpp
 )
 target_include_directories(coopdyna_radio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_radio PUBLIC coopdyna_engine Qt6::Core Qt6::SerialPort)
@@ -23,6 +24,7 @@ add_library(coopdyna_rig STATIC
   simulation/SimulatedRadioLink.cpp
   rig/RigTrialSupervisor.cpp
   rig/SimulatedRig.cpp
+  rig/RigConfigFile.cpp
 )
 target_include_directories(coopdyna_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_rig PUBLIC coopdyna_radio coopdyna_devices)

@@ -1,6 +1,8 @@
 // coopdyna-cli: the headless front end (experiments and, as they land, the rig's tools).
 #include "cli/CliSupport.h"
 #include "cli/ExperimentCommand.h"
+#include "cli/RunCommand.h"
+#include "cli/BenchCommand.h"
 
 #include <QCoreApplication>
 
@@ -15,6 +17,8 @@ using Command = std::function<int(const QStringList&)>;
 const std::map<QString, std::pair<Command, const char*>>& commands() {
     static const std::map<QString, std::pair<Command, const char*>> table{
         {"experiment", {coopdyna::cli::runExperimentCommand, "run Dyna-PI experiments in the grid world"}},
+        {"run", {coopdyna::cli::runRigCommand, "run trials on the closed-loop rig (simulated or hardware)"}},
+        {"bench", {coopdyna::cli::runBenchCommand, "measure the rig's parts (bench radio)"}},
     };
     return table;
 }

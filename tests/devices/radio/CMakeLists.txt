@@ -3,7 +3,6 @@ add_executable(radio_tests
   RadioFrameCodecTest.cpp
   RadioPacingTest.cpp
   RadioWorkerPtyTest.cpp
-  PtyPair.cpp
   QtTestMain.cpp
 )
 target_link_libraries(radio_tests PRIVATE coopdyna_rig Qt6::Test GTest::gtest)

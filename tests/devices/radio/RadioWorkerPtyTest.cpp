@@ -1,4 +1,4 @@
-#include "PtyPair.h"
+#include "radio/PseudoTerminal.h"
 #include "radio/RadioFrameCodec.h"
 #include "radio/RadioLink.h"
 
@@ -15,7 +15,6 @@
 
 using namespace coopdyna;
 using namespace coopdyna::radio;
-using coopdyna::testing::PtyPair;
 
 namespace {
 
@@ -31,7 +30,7 @@ RadioLinkSettings settingsFor(const QString& port, int robots, int baud = 1200) 
 
 // Decodes what the pty master has received until `done` holds or `ms` pass.
 template <typename Done>
-std::vector<RadioFrame> collect(PtyPair& pty, RadioFrameDecoder& decoder, int ms, Done done) {
+std::vector<RadioFrame> collect(PseudoTerminal& pty, RadioFrameDecoder& decoder, int ms, Done done) {
     std::vector<RadioFrame> frames;
     static_cast<void>(QTest::qWaitFor(
         [&] {
@@ -45,7 +44,7 @@ std::vector<RadioFrame> collect(PtyPair& pty, RadioFrameDecoder& decoder, int ms
 } // namespace
 
 TEST(RadioWorkerPty, CommandsArriveOnTheRealTty) {
-    PtyPair pty;
+    PseudoTerminal pty;
     RadioLink link(settingsFor(QString::fromStdString(pty.slavePath()), 3));
     QSignalSpy connected(&link, &RadioLink::connected);
     link.connectToPort();
@@ -63,7 +62,7 @@ TEST(RadioWorkerPty, CommandsArriveOnTheRealTty) {
 }
 
 TEST(RadioWorkerPty, PacesTheLinkToBaudOverTen) {
-    PtyPair pty;
+    PseudoTerminal pty;
     const int baud = 1200;
     RadioLink link(settingsFor(QString::fromStdString(pty.slavePath()), 16, baud));
     QSignalSpy connected(&link, &RadioLink::connected);
@@ -81,7 +80,7 @@ TEST(RadioWorkerPty, PacesTheLinkToBaudOverTen) {
 }
 
 TEST(RadioWorkerPty, EmergencyStopSendsStopsToEveryRobot) {
-    PtyPair pty;
+    PseudoTerminal pty;
     RadioLink link(settingsFor(QString::fromStdString(pty.slavePath()), 2));
     QSignalSpy connected(&link, &RadioLink::connected);
     link.connectToPort();
@@ -100,7 +99,7 @@ TEST(RadioWorkerPty, EmergencyStopSendsStopsToEveryRobot) {
 }
 
 TEST(RadioWorkerPty, StopsAreWrittenOnShutdown) {
-    PtyPair pty;
+    PseudoTerminal pty;
     RadioFrameDecoder decoder;
     {
         RadioLink link(settingsFor(QString::fromStdString(pty.slavePath()), 20));
@@ -125,7 +124,7 @@ TEST(RadioWorkerPty, ALostPortIsReportedOnceAndTheLinkReconnects) {
     QTemporaryDir dir;
     ASSERT_TRUE(dir.isValid());
     const QString alias = dir.filePath("radio"); // a stable name, like a udev symlink
-    auto pty = std::make_unique<PtyPair>();
+    auto pty = std::make_unique<PseudoTerminal>();
     ASSERT_TRUE(QFile::link(QString::fromStdString(pty->slavePath()), alias));
     RadioLink link(settingsFor(alias, 1));
     QSignalSpy connected(&link, &RadioLink::connected);
@@ -140,7 +139,7 @@ TEST(RadioWorkerPty, ALostPortIsReportedOnceAndTheLinkReconnects) {
     QTest::qWait(600);
     EXPECT_EQ(errors.count(), 1);
     // Plugged back in under the same name.
-    auto again = std::make_unique<PtyPair>();
+    auto again = std::make_unique<PseudoTerminal>();
     ASSERT_TRUE(QFile::remove(alias));
     ASSERT_TRUE(QFile::link(QString::fromStdString(again->slavePath()), alias));
     ASSERT_TRUE(QTest::qWaitFor([&] { return connected.count() == 2; }, 3000));

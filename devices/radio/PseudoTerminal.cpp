@@ -1,4 +1,4 @@
-#include "PtyPair.h"
+#include "radio/PseudoTerminal.h"
 
 #include <cerrno>
 #include <cstring>
@@ -8,9 +8,9 @@
 #include <termios.h>
 #include <unistd.h>
 
-namespace coopdyna::testing {
+namespace coopdyna::radio {
 
-PtyPair::PtyPair() {
+PseudoTerminal::PseudoTerminal() {
     master_ = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK);
     if (master_ < 0) throw std::runtime_error(std::string("posix_openpt: ") + std::strerror(errno));
     if (grantpt(master_) != 0 || unlockpt(master_) != 0) {
@@ -31,9 +31,9 @@ PtyPair::PtyPair() {
     }
 }
 
-PtyPair::~PtyPair() { close(); }
+PseudoTerminal::~PseudoTerminal() { close(); }
 
-std::vector<std::uint8_t> PtyPair::readAvailable() {
+std::vector<std::uint8_t> PseudoTerminal::readAvailable() {
     std::vector<std::uint8_t> out;
     if (master_ < 0) return out;
     std::uint8_t buf[4096];
@@ -45,9 +45,9 @@ std::vector<std::uint8_t> PtyPair::readAvailable() {
     return out;
 }
 
-void PtyPair::close() {
+void PseudoTerminal::close() {
     if (master_ >= 0) ::close(master_);
     master_ = -1;
 }
 
-} // namespace coopdyna::testing
+} // namespace coopdyna::radio

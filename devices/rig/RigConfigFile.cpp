@@ -1,0 +1,80 @@
+#include "rig/RigConfigFile.h"
+
+#include "files/TextFileReader.h"
+
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QJsonParseError>
+
+#include <map>
+
+namespace coopdyna::rig {
+
+namespace {
+
+struct Bad {
+    QString message;
+};
+
+void readSection(const QJsonObject& root, const QString& section, const std::map<QString, double*>& fields) {
+    if (!root.contains(section)) return;
+    if (!root.value(section).isObject()) throw Bad{QStringLiteral("\"%1\" must be an object").arg(section)};
+    const QJsonObject o = root.value(section).toObject();
+    for (auto it = o.begin(); it != o.end(); ++it) {
+        const auto f = fields.find(it.key());
+        if (f == fields.end()) throw Bad{QStringLiteral("unknown key \"%1.%2\"").arg(section, it.key())};
+        if (!it.value().isDouble()) throw Bad{QStringLiteral("\"%1.%2\" must be a number").arg(section, it.key())};
+        *f->second = it.value().toDouble();
+    }
+}
+
+} // namespace
+
+RobotsConfigLoad parseRobotsConfig(const QByteArray& json, const QString& name) {
+    QJsonParseError error{};
+    const QJsonDocument doc = QJsonDocument::fromJson(json, &error);
+    if (error.error != QJsonParseError::NoError) {
+        // Line and column of the offset, for the operator's editor.
+        int line = 1, col = 1;
+        for (int i = 0; i < error.offset && i < json.size(); ++i) {
+            if (json[i] == '\n') {
+                ++line;
+                col = 1;
+            } else {
+                ++col;
+            }
+        }
+        return {std::nullopt, QStringLiteral("%1:%2:%3: %4").arg(name).arg(line).arg(col).arg(error.errorString())};
+    }
+    if (!doc.isObject()) return {std::nullopt, name + QStringLiteral(": the top level must be an object")};
+    const QJsonObject root = doc.object();
+    RobotsConfig c;
+    try {
+        for (auto it = root.begin(); it != root.end(); ++it)
+            if (it.key() != "physics" && it.key() != "controller")
+                throw Bad{QStringLiteral("unknown key \"%1\" (physics or controller)").arg(it.key())};
+        sim::RobotPhysics& p = c.physics;
+        readSection(root, "physics", {{"wheelBase", &p.wheelBase}, {"topSpeed", &p.topSpeed},
+                                      {"motorTau", &p.motorTau}, {"cruise", &p.cruise},
+                                      {"bodyRadius", &p.bodyRadius}, {"speedNoise", &p.speedNoise},
+                                      {"watchdog", &p.watchdog}});
+        ControllerParameters& k = c.controller;
+        readSection(root, "controller", {{"arrivalRadius", &k.arrivalRadius}, {"kp", &k.kp}, {"ki", &k.ki},
+                                         {"kd", &k.kd}, {"integralLimit", &k.integralLimit},
+                                         {"maxDifferential", &k.maxDifferential},
+                                         {"turnInPlaceAngle", &k.turnInPlaceAngle}});
+        if (auto problem = sim::validate(p)) throw Bad{QString::fromStdString("physics: " + *problem)};
+        if (auto problem = validate(k)) throw Bad{QString::fromStdString("controller: " + *problem)};
+    } catch (const Bad& bad) {
+        return {std::nullopt, name + ": " + bad.message};
+    }
+    return {c, {}};
+}
+
+RobotsConfigLoad loadRobotsConfig(const QString& path) {
+    const TextFile file = readTextFile(path);
+    if (!file.error.empty()) return {std::nullopt, QString::fromStdString(file.error)};
+    return parseRobotsConfig(QByteArray::fromStdString(file.text), path);
+}
+
+} // namespace coopdyna::rig

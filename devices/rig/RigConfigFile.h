@@ -1,0 +1,30 @@
+// Robot physics and controller settings read from a JSON file (`--robots-config`), with named errors.
+#pragma once
+
+#include "control/ControllerParameters.h"
+#include "simulation/DifferentialDriveRobot.h"
+
+#include <QString>
+
+#include <optional>
+
+namespace coopdyna::rig {
+
+struct RobotsConfig {
+    sim::RobotPhysics physics;
+    ControllerParameters controller;
+};
+
+struct RobotsConfigLoad {
+    std::optional<RobotsConfig> config;
+    QString error; // "FILE: what is wrong" when config is empty
+};
+
+// {"physics": {"wheelBase": m, "topSpeed": m/s, "motorTau": s, "cruise": 0..1, "bodyRadius": m,
+//  "speedNoise": relative, "watchdog": s},
+//  "controller": {"arrivalRadius": m, "kp": .., "ki": .., "kd": .., "integralLimit": ..,
+//  "maxDifferential": 0..1, "turnInPlaceAngle": rad}}; every key optional, unknown keys refused.
+RobotsConfigLoad loadRobotsConfig(const QString& path);
+RobotsConfigLoad parseRobotsConfig(const QByteArray& json, const QString& nameForErrors);
+
+} // namespace coopdyna::rig

@@ -1,0 +1,105 @@
+#include "files/MazeFile.h"
+#include "rig/RigTrialSupervisor.h"
+#include "rig/SimulatedRig.h"
+
+#include <QFile>
+#include <QProcess>
+#include <QTemporaryDir>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+using namespace coopdyna;
+using namespace coopdyna::rig;
+
+namespace {
+
+const QString kMaze = QString(COOPDYNA_MAZE_DIR) + "/paper-two-robots.maze";
+
+Maze loadMaze() {
+    const MazeLoad load = loadMazeFile(kMaze);
+    if (!load.maze) throw std::runtime_error(load.error);
+    return *load.maze;
+}
+
+} // namespace
+
+TEST(SimulatedRigTrial, TwoRobotsCompleteACooperativeTrialNeverSharingACell) {
+    const Maze maze = loadMaze();
+    ExperimentConfig config;
+    config.mode = ExperimentMode::Cooperative;
+    config.robots = 2;
+    config.trials = 1;
+    config.params.planningSteps = 30;
+    config.seed = 11;
+    RigTrialSupervisor supervisor(maze, config, {}, 1);
+    SimulatedRigSettings settings;
+    settings.seed = 11;
+    SimulatedRig rig(maze, supervisor.homes(), settings);
+    std::vector<LegRecord> legs;
+    supervisor.onLegEnded = [&](const LegRecord& l) { legs.push_back(l); };
+    long sharedSteps = 0;
+    const auto wall = std::chrono::steady_clock::now();
+    // A high time scale: rig time runs 5000 times faster than the wall clock.
+    ASSERT_TRUE(runOnSimulatedRig(rig, supervisor, 5000.0, 7200.0, [&](const SimulatedRig& r) {
+        const GroundPose a = r.arena().robot(0).pose(), b = r.arena().robot(1).pose();
+        sharedSteps += cellAtGround(a.x, a.y, maze.cellSide()) == cellAtGround(b.x, b.y, maze.cellSide());
+    }));
+    const double wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
+    EXPECT_EQ(sharedSteps, 0);
+    // The time scale is honoured: the rig did not run faster than asked.
+    EXPECT_GE(wallSeconds, rig.time() / 5000.0 * 0.9);
+    ASSERT_EQ(legs.size(), 4u);
+    for (int robot : {1, 2}) {
+        int forward = 0, back = 0;
+        for (const LegRecord& l : legs)
+            if (l.robot == robot) {
+                (l.leg == Leg::Forward ? forward : back) += 1;
+                const Cell home = supervisor.homes()[static_cast<std::size_t>(robot - 1)];
+                EXPECT_GE(l.steps, *shortestPathLength(maze, home, maze.goal()));
+                EXPECT_FALSE(l.capped);
+            }
+        EXPECT_EQ(forward, 1);
+        EXPECT_EQ(back, 1);
+    }
+    for (const auto& c : rig.arena().contacts()) EXPECT_NE(c.kind, sim::ContactKind::Robot);
+}
+
+TEST(SimulatedRigTrial, CliRunWritesTheExperimentCsv) {
+    QTemporaryDir dir;
+    ASSERT_TRUE(dir.isValid());
+    const QString csv = dir.filePath("legs.csv");
+    QProcess cli;
+    cli.start(COOPDYNA_CLI, {"run", "--rig", "sim", "--maze", kMaze, "--robots", "2", "--trials", "1",
+                             "--planning-steps", "30", "--time-scale", "0", "--seed", "5", "--csv", csv});
+    ASSERT_TRUE(cli.waitForFinished(60000));
+    ASSERT_EQ(cli.exitCode(), 0) << cli.readAllStandardError().toStdString();
+    QFile file(csv);
+    ASSERT_TRUE(file.open(QIODevice::ReadOnly | QIODevice::Text));
+    const QStringList lines = QString::fromUtf8(file.readAll()).split('\n', Qt::SkipEmptyParts);
+    ASSERT_EQ(lines.size(), 5);
+    EXPECT_EQ(lines[0], "run,robot,trial,leg,steps,deadlocks");
+    int forward = 0, back = 0;
+    for (int i = 1; i < lines.size(); ++i) {
+        const QStringList f = lines[i].split(',');
+        ASSERT_EQ(f.size(), 6) << lines[i].toStdString();
+        EXPECT_EQ(f[0], "1");
+        EXPECT_TRUE(f[1] == "1" || f[1] == "2");
+        EXPECT_EQ(f[2], "1");
+        forward += f[3] == "forward";
+        back += f[3] == "back";
+        EXPECT_GE(f[4].toInt(), 7); // paper-two-robots: the goal is at least 7 steps from a home
+        EXPECT_GE(f[5].toInt(), 0);
+    }
+    EXPECT_EQ(forward, 2);
+    EXPECT_EQ(back, 2);
+}
+
+TEST(SimulatedRigTrial, CliRefusesClassicDynaAndBadRigs) {
+    QProcess cli;
+    cli.start(COOPDYNA_CLI, {"run", "--maze", kMaze, "--mode", "dyna", "--time-scale", "0"});
+    ASSERT_TRUE(cli.waitForFinished(20000));
+    EXPECT_EQ(cli.exitCode(), 2);
+    EXPECT_TRUE(cli.readAllStandardError().contains("--mode"));
+}
