@@ -51,8 +51,11 @@ RobotsConfigLoad parseRobotsConfig(const QByteArray& json, const QString& name) 
     RobotsConfig c;
     try {
         for (auto it = root.begin(); it != root.end(); ++it)
-            if (it.key() != "physics" && it.key() != "controller")
-                throw Bad{QStringLiteral("unknown key \"%1\" (physics or controller)").arg(it.key())};
+            // "marker" and "robots" are the tracker's part of the same robots.json (vision).
+            if (it.key() != "physics" && it.key() != "controller" && it.key() != "marker" &&
+                it.key() != "robots")
+                throw Bad{QStringLiteral("unknown key \"%1\" (physics, controller, marker or robots)")
+                              .arg(it.key())};
         sim::RobotPhysics& p = c.physics;
         readSection(root, "physics", {{"wheelBase", &p.wheelBase}, {"topSpeed", &p.topSpeed},
                                       {"motorTau", &p.motorTau}, {"cruise", &p.cruise},

@@ -24,6 +24,8 @@ struct RobotsConfigLoad {
 //  "speedNoise": relative, "watchdog": s},
 //  "controller": {"arrivalRadius": m, "kp": .., "ki": .., "kd": .., "integralLimit": ..,
 //  "maxDifferential": 0..1, "turnInPlaceAngle": rad}}; every key optional, unknown keys refused.
+// The same robots.json may hold the tracker's "marker" and "robots" sections (vision); they are
+// left to the marker configuration's reader.
 RobotsConfigLoad loadRobotsConfig(const QString& path);
 RobotsConfigLoad parseRobotsConfig(const QByteArray& json, const QString& nameForErrors);
 

@@ -26,6 +26,7 @@ TEST(RigConfigFile, NamesWhatIsWrong) {
     EXPECT_EQ(parseRobotsConfig(R"({"controller": {"maxDifferential": 3}})", "r.json").error,
               "r.json: controller: max differential must be in (0, 1]");
     EXPECT_EQ(parseRobotsConfig(R"({"motors": {}})", "r.json").error,
-              "r.json: unknown key \"motors\" (physics or controller)");
+              "r.json: unknown key \"motors\" (physics, controller, marker or robots)");
+    EXPECT_TRUE(parseRobotsConfig(R"({"marker": {}, "robots": [], "physics": {}})", "r.json").config);
     EXPECT_FALSE(loadRobotsConfig("/nonexistent/robots.json").config);
 }

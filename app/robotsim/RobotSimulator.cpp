@@ -1,0 +1,69 @@
+#include "robotsim/RobotSimulator.h"
+
+#include <QLoggingCategory>
+
+#include <cstdio>
+
+Q_LOGGING_CATEGORY(lcRobotSim, "coopdyna.robotsim")
+
+namespace coopdyna::robotsim {
+
+namespace {
+
+std::vector<GroundPose> starts(const Maze& maze, const std::vector<Cell>& homes, std::uint64_t seed) {
+    Random rng(mixSeed(seed, 7));
+    std::vector<GroundPose> out;
+    for (Cell c : homes) {
+        GroundPose p = cellCentre(c, maze.cellSide());
+        p.heading = wrapAngle(2 * M_PI * rng.uniform());
+        out.push_back(p);
+    }
+    return out;
+}
+
+} // namespace
+
+RobotSimulator::RobotSimulator(const Maze& maze, const std::vector<Cell>& homes,
+                               const sim::RobotPhysics& physics, RobotSimulatorSettings settings,
+                               std::uint64_t seed)
+    : settings_(settings),
+      arena_(std::make_unique<sim::SimulatedArena>(maze, physics, starts(maze, homes, seed), mixSeed(seed, 3))),
+      link_(settings.baud, 0.0, mixSeed(seed, 5)) {
+    timer_.setTimerType(Qt::PreciseTimer);
+    timer_.setInterval(settings_.tickMs);
+    connect(&timer_, &QTimer::timeout, this, &RobotSimulator::tick);
+}
+
+void RobotSimulator::start() {
+    wall_.start();
+    timer_.start();
+}
+
+// The pty hands over the station's bytes at once; the simulated link gives them to the robots no
+// faster than the baud rate, as the real radio would.
+void RobotSimulator::tick() {
+    const std::vector<std::uint8_t> bytes = pty_.readAvailable();
+    if (!bytes.empty()) link_.write(bytes);
+    const double target = wall_.elapsed() / 1000.0 * settings_.timeScale;
+    while (arena_->time() + settings_.physicsStep <= target) {
+        arena_->receive(link_.deliver(arena_->time()));
+        arena_->step(settings_.physicsStep);
+        if (settings_.posePrintPeriod > 0 && arena_->time() >= nextPosePrint_) {
+            nextPosePrint_ += settings_.posePrintPeriod;
+            for (int r = 0; r < arena_->robotCount(); ++r) {
+                const GroundPose& p = arena_->robot(r).pose();
+                std::printf("pose %.3f %d %.4f %.4f %.4f\n", arena_->time(), r + 1, p.x, p.y, p.heading);
+            }
+            std::fflush(stdout);
+        }
+    }
+    const auto& contacts = arena_->contacts();
+    for (; contactsShown_ < contacts.size(); ++contactsShown_) {
+        const auto& c = contacts[contactsShown_];
+        qCWarning(lcRobotSim) << "robot" << c.robot + 1 << "touched" << sim::contactKindName(c.kind)
+                              << "at t =" << c.time;
+    }
+    emit stepped(arena_->time());
+}
+
+} // namespace coopdyna::robotsim

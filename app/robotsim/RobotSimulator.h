@@ -1,0 +1,51 @@
+// The simulated rig as a separate process: robots on the far side of a pty, stepped in (scaled) real time.
+#pragma once
+
+#include "radio/PseudoTerminal.h"
+#include "simulation/SimulatedArena.h"
+#include "simulation/SimulatedRadioLink.h"
+
+#include <QElapsedTimer>
+#include <QObject>
+#include <QTimer>
+
+#include <memory>
+
+namespace coopdyna::robotsim {
+
+struct RobotSimulatorSettings {
+    int baud = 1200;
+    double timeScale = 1.0;     // rig seconds per wall second
+    double physicsStep = 0.002; // s of rig time
+    int tickMs = 5;             // wall-clock period of the stepping timer
+    double posePrintPeriod = 0; // rig seconds between pose lines on stdout (0: none)
+};
+
+class RobotSimulator : public QObject {
+    Q_OBJECT
+public:
+    // The robots start at the centres of `homes` (the rig's supervisor expects them there).
+    RobotSimulator(const Maze& maze, const std::vector<Cell>& homes, const sim::RobotPhysics& physics,
+                   RobotSimulatorSettings settings, std::uint64_t seed);
+
+    const std::string& serialPath() const { return pty_.slavePath(); }
+    const sim::SimulatedArena& arena() const { return *arena_; }
+    void start();
+
+signals:
+    void stepped(double rigTime);
+
+private:
+    void tick();
+
+    RobotSimulatorSettings settings_;
+    radio::PseudoTerminal pty_;
+    std::unique_ptr<sim::SimulatedArena> arena_;
+    sim::SimulatedRadioLink link_;
+    QTimer timer_;
+    QElapsedTimer wall_;
+    double nextPosePrint_ = 0;
+    std::size_t contactsShown_ = 0;
+};
+
+} // namespace coopdyna::robotsim

@@ -1,0 +1,78 @@
+// coopdyna-robotsim: the simulated rig as a separate process, reached through a pty like a real radio.
+#include "files/MazeFile.h"
+#include "rig/RigConfigFile.h"
+#include "robotsim/RobotSimulator.h"
+
+#include <QCommandLineParser>
+#include <QCoreApplication>
+
+#include <cstdio>
+
+namespace {
+
+int fail(const QString& message) {
+    std::fprintf(stderr, "coopdyna-robotsim: %s\n", qPrintable(message));
+    return 2;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    using namespace coopdyna;
+    QCoreApplication app(argc, argv);
+    QCoreApplication::setApplicationName("coopdyna-robotsim");
+    QCommandLineParser p;
+    p.setApplicationDescription("Simulated robots behind a pseudo-terminal: point the rig's --serial at "
+                                "the printed path. The robots start at their homes.");
+    p.addHelpOption();
+    p.addOptions({
+        {"maze", "The .maze file.", "FILE"},
+        {"robots", "Number of robots (default 1).", "N", "1"},
+        {"baud", "Radio link speed, 8N1 (default 1200).", "B", "1200"},
+        {"time-scale", "Rig seconds per wall second (default 1).", "X", "1"},
+        {"seed", "Seed of the robots' noise and start headings (default 1).", "S", "1"},
+        {"robots-config", "JSON file with robot physics (and controller) settings.", "FILE"},
+        {"print-poses", "Print the true poses every SECONDS of rig time on stdout.", "SECONDS", "0"},
+    });
+    if (!p.parse(QCoreApplication::arguments())) return fail(p.errorText());
+    if (p.isSet("help")) {
+        std::fputs(qPrintable(p.helpText()), stdout);
+        return 0;
+    }
+    if (!p.positionalArguments().isEmpty()) return fail("unexpected argument '" + p.positionalArguments().front() + "'");
+    if (!p.isSet("maze")) return fail("--maze FILE is required");
+    bool ok = false;
+    const int robots = p.value("robots").toInt(&ok);
+    if (!ok || robots < 1 || robots > 64) return fail("--robots: '" + p.value("robots") + "' is not 1..64");
+    robotsim::RobotSimulatorSettings settings;
+    settings.baud = p.value("baud").toInt(&ok);
+    if (!ok || settings.baud < 50) return fail("--baud: '" + p.value("baud") + "' is not a baud rate");
+    settings.timeScale = p.value("time-scale").toDouble(&ok);
+    if (!ok || !(settings.timeScale > 0) || settings.timeScale > 1000)
+        return fail("--time-scale: '" + p.value("time-scale") + "' is not in (0, 1000]");
+    settings.posePrintPeriod = p.value("print-poses").toDouble(&ok);
+    if (!ok || settings.posePrintPeriod < 0) return fail("--print-poses: '" + p.value("print-poses") + "' is not a period");
+    const qulonglong seed = p.value("seed").toULongLong(&ok);
+    if (!ok) return fail("--seed: '" + p.value("seed") + "' is not a non-negative whole number");
+    rig::RobotsConfig robotsConfig;
+    if (p.isSet("robots-config")) {
+        const rig::RobotsConfigLoad load = rig::loadRobotsConfig(p.value("robots-config"));
+        if (!load.config) return fail(load.error);
+        robotsConfig = *load.config;
+    }
+    const MazeLoad load = loadMazeFile(p.value("maze"));
+    if (!load.maze) return fail(QString::fromStdString(load.error));
+    const std::vector<Cell> homes = robotHomes(*load.maze, robots);
+    if (static_cast<int>(homes.size()) != robots) return fail(p.value("maze") + ": no room for the robots");
+
+    try {
+        robotsim::RobotSimulator simulator(*load.maze, homes, robotsConfig.physics, settings, seed);
+        std::printf("serial: %s\n", simulator.serialPath().c_str());
+        std::fflush(stdout);
+        simulator.start();
+        return QCoreApplication::exec();
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "coopdyna-robotsim: error: %s\n", e.what());
+        return 1;
+    }
+}
