@@ -25,6 +25,9 @@ add_library(coopdyna_rig STATIC
   rig/RigTrialSupervisor.cpp
   rig/SimulatedRig.cpp
   rig/RigConfigFile.cpp
+  rig/LatestPoses.cpp
+  rig/RigTrialRunner.cpp
+  rig/PtyRobotSimulator.cpp
 )
 target_include_directories(coopdyna_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_rig PUBLIC coopdyna_radio coopdyna_devices)

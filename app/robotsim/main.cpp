@@ -1,7 +1,7 @@
 // coopdyna-robotsim: the simulated rig as a separate process, reached through a pty like a real radio.
 #include "files/MazeFile.h"
 #include "rig/RigConfigFile.h"
-#include "robotsim/RobotSimulator.h"
+#include "rig/PtyRobotSimulator.h"
 
 #include <QCommandLineParser>
 #include <QCoreApplication>
@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
     bool ok = false;
     const int robots = p.value("robots").toInt(&ok);
     if (!ok || robots < 1 || robots > 64) return fail("--robots: '" + p.value("robots") + "' is not 1..64");
-    robotsim::RobotSimulatorSettings settings;
+    rig::PtyRobotSimulatorSettings settings;
     settings.baud = p.value("baud").toInt(&ok);
     if (!ok || settings.baud < 50) return fail("--baud: '" + p.value("baud") + "' is not a baud rate");
     settings.timeScale = p.value("time-scale").toDouble(&ok);
@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     if (static_cast<int>(homes.size()) != robots) return fail(p.value("maze") + ": no room for the robots");
 
     try {
-        robotsim::RobotSimulator simulator(*load.maze, homes, robotsConfig.physics, settings, seed);
+        rig::PtyRobotSimulator simulator(*load.maze, homes, robotsConfig.physics, settings, seed);
         std::printf("serial: %s\n", simulator.serialPath().c_str());
         std::fflush(stdout);
         simulator.start();

@@ -1,4 +1,4 @@
-#include "robotsim/RobotSimulator.h"
+#include "rig/PtyRobotSimulator.h"
 
 #include <QLoggingCategory>
 
@@ -6,7 +6,7 @@
 
 Q_LOGGING_CATEGORY(lcRobotSim, "coopdyna.robotsim")
 
-namespace coopdyna::robotsim {
+namespace coopdyna::rig {
 
 namespace {
 
@@ -23,25 +23,32 @@ std::vector<GroundPose> starts(const Maze& maze, const std::vector<Cell>& homes,
 
 } // namespace
 
-RobotSimulator::RobotSimulator(const Maze& maze, const std::vector<Cell>& homes,
-                               const sim::RobotPhysics& physics, RobotSimulatorSettings settings,
+PtyRobotSimulator::PtyRobotSimulator(const Maze& maze, const std::vector<Cell>& homes,
+                               const sim::RobotPhysics& physics, PtyRobotSimulatorSettings settings,
                                std::uint64_t seed)
     : settings_(settings),
       arena_(std::make_unique<sim::SimulatedArena>(maze, physics, starts(maze, homes, seed), mixSeed(seed, 3))),
-      link_(settings.baud, 0.0, mixSeed(seed, 5)) {
+      // The station paces to the baud rate in wall time; in rig time the link is time-scale faster.
+      link_(static_cast<int>(settings.baud * settings.timeScale), 0.0, mixSeed(seed, 5)) {
     timer_.setTimerType(Qt::PreciseTimer);
     timer_.setInterval(settings_.tickMs);
-    connect(&timer_, &QTimer::timeout, this, &RobotSimulator::tick);
+    connect(&timer_, &QTimer::timeout, this, &PtyRobotSimulator::tick);
 }
 
-void RobotSimulator::start() {
+std::vector<std::optional<GroundPose>> PtyRobotSimulator::truePoses() const {
+    std::vector<std::optional<GroundPose>> out;
+    for (int r = 0; r < arena_->robotCount(); ++r) out.emplace_back(arena_->robot(r).pose());
+    return out;
+}
+
+void PtyRobotSimulator::start() {
     wall_.start();
     timer_.start();
 }
 
 // The pty hands over the station's bytes at once; the simulated link gives them to the robots no
 // faster than the baud rate, as the real radio would.
-void RobotSimulator::tick() {
+void PtyRobotSimulator::tick() {
     const std::vector<std::uint8_t> bytes = pty_.readAvailable();
     if (!bytes.empty()) link_.write(bytes);
     const double target = wall_.elapsed() / 1000.0 * settings_.timeScale;
@@ -66,4 +73,4 @@ void RobotSimulator::tick() {
     emit stepped(arena_->time());
 }
 
-} // namespace coopdyna::robotsim
+} // namespace coopdyna::rig

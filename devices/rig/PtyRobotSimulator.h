@@ -1,4 +1,4 @@
-// The simulated rig as a separate process: robots on the far side of a pty, stepped in (scaled) real time.
+// Simulated robots on the far side of a pty, stepped in (scaled) real time: coopdyna-robotsim's core.
 #pragma once
 
 #include "radio/PseudoTerminal.h"
@@ -11,9 +11,9 @@
 
 #include <memory>
 
-namespace coopdyna::robotsim {
+namespace coopdyna::rig {
 
-struct RobotSimulatorSettings {
+struct PtyRobotSimulatorSettings {
     int baud = 1200;
     double timeScale = 1.0;     // rig seconds per wall second
     double physicsStep = 0.002; // s of rig time
@@ -21,15 +21,17 @@ struct RobotSimulatorSettings {
     double posePrintPeriod = 0; // rig seconds between pose lines on stdout (0: none)
 };
 
-class RobotSimulator : public QObject {
+class PtyRobotSimulator : public QObject {
     Q_OBJECT
 public:
     // The robots start at the centres of `homes` (the rig's supervisor expects them there).
-    RobotSimulator(const Maze& maze, const std::vector<Cell>& homes, const sim::RobotPhysics& physics,
-                   RobotSimulatorSettings settings, std::uint64_t seed);
+    PtyRobotSimulator(const Maze& maze, const std::vector<Cell>& homes, const sim::RobotPhysics& physics,
+                   PtyRobotSimulatorSettings settings, std::uint64_t seed);
 
     const std::string& serialPath() const { return pty_.slavePath(); }
     const sim::SimulatedArena& arena() const { return *arena_; }
+    // The true poses (for a pose source standing in for the camera).
+    std::vector<std::optional<GroundPose>> truePoses() const;
     void start();
 
 signals:
@@ -38,7 +40,7 @@ signals:
 private:
     void tick();
 
-    RobotSimulatorSettings settings_;
+    PtyRobotSimulatorSettings settings_;
     radio::PseudoTerminal pty_;
     std::unique_ptr<sim::SimulatedArena> arena_;
     sim::SimulatedRadioLink link_;
@@ -48,4 +50,4 @@ private:
     std::size_t contactsShown_ = 0;
 };
 
-} // namespace coopdyna::robotsim
+} // namespace coopdyna::rig

@@ -1,0 +1,70 @@
+#include "rig/RigTrialRunner.h"
+
+#include "radio/RadioLink.h"
+#include "rig/PoseSource.h"
+
+#include <QLoggingCategory>
+
+Q_LOGGING_CATEGORY(lcRig, "coopdyna.rig")
+
+namespace coopdyna::rig {
+
+RigTrialWorker::RigTrialWorker(std::unique_ptr<RigTrialSupervisor> supervisor, PoseSource& poses,
+                               radio::RadioLink& link, RigTrialRunnerSettings settings)
+    : supervisor_(std::move(supervisor)), poses_(poses), link_(link), settings_(settings) {
+    supervisor_->onLegEnded = [this](const LegRecord& leg) { emit legEnded(leg); };
+    supervisor_->onPauseChanged = [this](PauseCause cause) {
+        qCInfo(lcRig) << "trial" << pauseCauseName(cause);
+        emit pauseChanged(cause);
+    };
+}
+
+RigTrialWorker::~RigTrialWorker() = default;
+
+void RigTrialWorker::start() {
+    clock_.start();
+    timer_ = std::make_unique<QTimer>();
+    timer_->setTimerType(Qt::PreciseTimer);
+    timer_->setInterval(static_cast<int>(1000.0 / settings_.controlRate));
+    connect(timer_.get(), &QTimer::timeout, this, &RigTrialWorker::cycle);
+    timer_->start();
+}
+
+void RigTrialWorker::cycle() {
+    const double now = clock_.elapsed() / 1000.0;
+    const auto commands = supervisor_->update(now, poses_.poses(now), link_.isConnected());
+    link_.setCommands(commands);
+    if (supervisor_->finished()) {
+        stop();
+        emit finished();
+    }
+}
+
+void RigTrialWorker::stop() {
+    timer_.reset();
+    link_.setCommands(std::vector<DriveCommand>(supervisor_->robots().size(), DriveCommand::stop()));
+}
+
+RigTrialRunner::RigTrialRunner(std::unique_ptr<RigTrialSupervisor> supervisor, PoseSource& poses,
+                               radio::RadioLink& link, RigTrialRunnerSettings settings, QObject* parent)
+    : QObject(parent), worker_(new RigTrialWorker(std::move(supervisor), poses, link, settings)) {
+    worker_->moveToThread(&thread_);
+    connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
+    connect(worker_, &RigTrialWorker::legEnded, this, &RigTrialRunner::legEnded, Qt::QueuedConnection);
+    connect(worker_, &RigTrialWorker::pauseChanged, this, &RigTrialRunner::pauseChanged, Qt::QueuedConnection);
+    connect(worker_, &RigTrialWorker::finished, this, &RigTrialRunner::finished, Qt::QueuedConnection);
+    thread_.setObjectName(QStringLiteral("engine"));
+    thread_.start();
+}
+
+RigTrialRunner::~RigTrialRunner() {
+    QMetaObject::invokeMethod(worker_, &RigTrialWorker::stop, Qt::BlockingQueuedConnection);
+    thread_.quit();
+    thread_.wait();
+}
+
+void RigTrialRunner::start() {
+    QMetaObject::invokeMethod(worker_, &RigTrialWorker::start, Qt::QueuedConnection);
+}
+
+} // namespace coopdyna::rig

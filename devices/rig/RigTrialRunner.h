@@ -1,0 +1,74 @@
+// Trials on a real (or pty-simulated) rig: the supervisor on the engine thread, poses in, radio out.
+#pragma once
+
+#include "experiment/GridExecutor.h"
+#include "rig/RigTrialSupervisor.h"
+
+#include <QElapsedTimer>
+#include <QObject>
+#include <QThread>
+#include <QTimer>
+
+#include <memory>
+
+namespace coopdyna::radio {
+class RadioLink;
+}
+
+namespace coopdyna::rig {
+
+class PoseSource;
+
+struct RigTrialRunnerSettings {
+    double controlRate = 20.0; // control cycles per wall second
+};
+
+// Lives on the engine thread: a timer runs a control cycle, reading poses (thread-safe source) and
+// queueing the commands to the radio link (its calls are queued to the radio thread).
+class RigTrialWorker : public QObject {
+    Q_OBJECT
+public:
+    RigTrialWorker(std::unique_ptr<RigTrialSupervisor> supervisor, PoseSource& poses,
+                   radio::RadioLink& link, RigTrialRunnerSettings settings);
+    ~RigTrialWorker() override;
+    void start();
+    void stop(); // stops all robots and the timer
+
+signals:
+    void legEnded(const coopdyna::LegRecord& leg);
+    void pauseChanged(coopdyna::rig::PauseCause cause);
+    void finished();
+
+private:
+    void cycle();
+
+    std::unique_ptr<RigTrialSupervisor> supervisor_;
+    PoseSource& poses_;
+    radio::RadioLink& link_;
+    RigTrialRunnerSettings settings_;
+    std::unique_ptr<QTimer> timer_;
+    QElapsedTimer clock_;
+};
+
+// The facade: owns the engine thread and the worker; every signal arrives queued on the owner's thread.
+class RigTrialRunner : public QObject {
+    Q_OBJECT
+public:
+    // `poses` and `link` must outlive the runner.
+    RigTrialRunner(std::unique_ptr<RigTrialSupervisor> supervisor, PoseSource& poses, radio::RadioLink& link,
+                   RigTrialRunnerSettings settings = {}, QObject* parent = nullptr);
+    ~RigTrialRunner() override; // stops the robots and waits for the engine thread
+
+    void start();
+
+signals:
+    void legEnded(const coopdyna::LegRecord& leg);
+    void pauseChanged(coopdyna::rig::PauseCause cause);
+    void finished();
+
+private:
+    QThread thread_;
+    RigTrialWorker* worker_; // deleted on its thread when the thread finishes
+};
+
+} // namespace coopdyna::rig
