@@ -28,6 +28,7 @@ add_library(coopdyna_rig STATIC
   rig/LatestPoses.cpp
   rig/RigTrialRunner.cpp
   rig/PtyRobotSimulator.cpp
+  rig/SimulatedRigRunner.cpp
 )
 target_include_directories(coopdyna_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_rig PUBLIC coopdyna_radio coopdyna_devices)

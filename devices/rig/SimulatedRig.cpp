@@ -88,23 +88,33 @@ void SimulatedRig::step() {
     arena_->step(settings_.physicsStep);
 }
 
+bool SimulatedRigLoop::runUntil(double until, const std::function<void(const SimulatedRig&)>& afterStep) {
+    const double period = 1.0 / rig_.settings().trackingRate;
+    while (!supervisor_.finished() && rig_.time() < until) {
+        if (rig_.time() + 1e-9 >= nextControl_) {
+            nextControl_ += period;
+            commands_ = supervisor_.update(rig_.time(), rig_.poseSource().poses(rig_.time()), rig_.linkUp());
+            rig_.setCommands(commands_);
+        }
+        rig_.step();
+        if (afterStep) afterStep(rig_);
+    }
+    if (supervisor_.finished()) rig_.stopAll();
+    return supervisor_.finished();
+}
+
 bool runOnSimulatedRig(SimulatedRig& rig, RigTrialSupervisor& supervisor, double timeScale,
                        double maxSeconds, const std::function<void(const SimulatedRig&)>& afterStep) {
+    SimulatedRigLoop loop(rig, supervisor);
     const double period = 1.0 / rig.settings().trackingRate;
-    double nextControl = 0.0;
     const auto wallStart = std::chrono::steady_clock::now();
-    while (!supervisor.finished() && rig.time() < maxSeconds) {
-        if (rig.time() + 1e-9 >= nextControl) {
-            nextControl += period;
-            rig.setCommands(supervisor.update(rig.time(), rig.poseSource().poses(rig.time()), rig.linkUp()));
-            if (timeScale > 0) {
-                const auto due = wallStart + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                 std::chrono::duration<double>(rig.time() / timeScale));
-                std::this_thread::sleep_until(due);
-            }
+    const double rigStart = rig.time();
+    while (!loop.runUntil(std::min(maxSeconds, rig.time() + period), afterStep) && rig.time() < maxSeconds) {
+        if (timeScale > 0) {
+            const auto due = wallStart + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                             std::chrono::duration<double>((rig.time() - rigStart) / timeScale));
+            std::this_thread::sleep_until(due);
         }
-        rig.step();
-        if (afterStep) afterStep(rig);
     }
     rig.stopAll();
     return supervisor.finished();

@@ -78,6 +78,23 @@ private:
 
 class RigTrialSupervisor;
 
+// The closed loop on the simulated rig, advanced in pieces of rig time: a control cycle at every
+// pose update (trackingRate), a physics step in between.
+class SimulatedRigLoop {
+public:
+    SimulatedRigLoop(SimulatedRig& rig, RigTrialSupervisor& supervisor)
+        : rig_(rig), supervisor_(supervisor), nextControl_(rig.time()) {}
+    // Runs until rig time `until` or until the supervisor has finished; true if it has finished.
+    bool runUntil(double until, const std::function<void(const SimulatedRig&)>& afterStep = {});
+    const std::vector<DriveCommand>& lastCommands() const { return commands_; }
+
+private:
+    SimulatedRig& rig_;
+    RigTrialSupervisor& supervisor_;
+    double nextControl_;
+    std::vector<DriveCommand> commands_;
+};
+
 // Runs `supervisor` on `rig` until it has finished or `maxSeconds` of rig time have passed: a control
 // cycle at every pose update. With `timeScale` > 0 the rig runs that many times faster than real
 // time (it waits on the calling thread, which must not be a UI thread); 0 runs as fast as it can.

@@ -2,11 +2,14 @@
 #include "rig/LatestPoses.h"
 #include "rig/PtyRobotSimulator.h"
 #include "rig/RigTrialRunner.h"
+#include "rig/SimulatedRigRunner.h"
 
 #include <QSignalSpy>
 #include <QTest>
 
 #include <gtest/gtest.h>
+
+#include <chrono>
 
 using namespace coopdyna;
 using namespace coopdyna::rig;
@@ -83,4 +86,31 @@ TEST(PtyRigTrial, LatestPosesGoStale) {
     EXPECT_DOUBLE_EQ(now[0]->y, 2);
     QTest::qWait(100);
     EXPECT_FALSE(poses.poses(0)[0]);
+}
+
+TEST(SimulatedRigRunner, RunsATrialOnTheEngineThreadAndPublishesSnapshots) {
+    const Maze maze = corridor();
+    ExperimentConfig config;
+    config.mode = ExperimentMode::Symmetric;
+    config.robots = 1;
+    config.trials = 2;
+    config.params.planningSteps = 30;
+    auto supervisor = std::make_unique<RigTrialSupervisor>(maze, config, ControllerParameters{}, 1);
+    SimulatedRigRunner runner(std::move(supervisor), {}, 500.0, 30.0);
+    QSignalSpy legs(&runner, &SimulatedRigRunner::legEnded);
+    QSignalSpy snapshots(&runner, &SimulatedRigRunner::snapshot);
+    QSignalSpy finished(&runner, &SimulatedRigRunner::finished);
+    const auto wall = std::chrono::steady_clock::now();
+    runner.start();
+    ASSERT_TRUE(finished.wait(30000));
+    const double wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
+    EXPECT_EQ(legs.count(), 4);
+    ASSERT_GE(snapshots.count(), 1);
+    const auto last = snapshots.last().at(0).value<RigSnapshot>();
+    ASSERT_EQ(last.truePoses.size(), 1u);
+    EXPECT_EQ(cellAtGround(last.truePoses[0].x, last.truePoses[0].y, 0.25), (Cell{0, 0}));
+    // At most ~30 snapshots per wall second (plus the final one).
+    EXPECT_LE(snapshots.count(), static_cast<int>(wallSeconds * 30 * 1.5) + 2);
+    // Rig time ran no faster than 500 x wall time.
+    EXPECT_LE(last.time, wallSeconds * 500 * 1.05 + 1);
 }
