@@ -29,6 +29,8 @@ add_library(coopdyna_rig STATIC
   rig/RigTrialRunner.cpp
   rig/PtyRobotSimulator.cpp
   rig/SimulatedRigRunner.cpp
+  rig/MjpegServer.cpp
 )
 target_include_directories(coopdyna_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(coopdyna_rig PUBLIC coopdyna_radio coopdyna_devices)
+target_link_libraries(coopdyna_rig PUBLIC coopdyna_radio coopdyna_devices Qt6::Network
+  opencv_core opencv_imgcodecs opencv_videoio)

@@ -4,6 +4,7 @@ add_executable(integration_tests
   SimulatedRigTrialTest.cpp
   RobotSimProcessTest.cpp
   PtyRigTrialTest.cpp
+  MjpegServerTest.cpp
   ${PROJECT_SOURCE_DIR}/tests/devices/radio/QtTestMain.cpp
 )
 target_link_libraries(integration_tests PRIVATE coopdyna_rig Qt6::Test GTest::gtest)
