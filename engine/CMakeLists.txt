@@ -3,10 +3,14 @@ add_library(coopdyna_engine STATIC
   grid/GridTypes.cpp
   grid/Maze.cpp
   grid/MazeFormat.cpp
+  grid/MazeGenerator.cpp
   learning/WorldModel.cpp
   learning/SymmetricTransform.cpp
   learning/DynaAgent.cpp
   team/TeamChannel.cpp
+  team/DeadlockResolver.cpp
+  team/YieldDeadlockRule.cpp
+  team/JointPathSearch.cpp
   experiment/ExperimentConfig.cpp
   experiment/GridExecutor.cpp
   experiment/TrialStatistics.cpp

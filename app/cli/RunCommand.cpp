@@ -54,6 +54,7 @@ int runRigCommand(const QStringList& args) {
         {"planning-steps", "Hypothetical steps K per real step (default 100).", "K", "100"},
         {"seed", "Seed of the learners and of the simulated rig (default 1).", "S", "1"},
         {"max-steps", "Steps after which a leg ends the robot's run (default 100000).", "M", "100000"},
+        {"deadlock", "Deadlock rule: yield or random (default yield).", "RULE", "yield"},
         {"camera", "hardware: the camera (device number, file or URL).", "SRC"},
         {"calibration", "hardware: the camera calibration file.", "FILE"},
         {"robots-config", "JSON file with robot physics and controller settings.", "FILE"},
@@ -86,6 +87,9 @@ int runRigCommand(const QStringList& args) {
     config.params.planningSteps = static_cast<int>(integerOption(p, "planning-steps", 0, 1000000));
     config.seed = unsignedOption(p, "seed");
     config.maxSteps = static_cast<int>(integerOption(p, "max-steps", 1, 1000000000));
+    const auto rule = deadlockRuleFromName(p.value("deadlock").toStdString());
+    if (!rule) throw BadInput("--deadlock: '" + p.value("deadlock").toStdString() + "' is not yield or random");
+    config.deadlock = *rule;
     if (auto problem = validate(config)) throw BadInput(*problem);
     const int baud = static_cast<int>(integerOption(p, "baud", 50, 4000000));
     const double timeScale = doubleOption(p, "time-scale");

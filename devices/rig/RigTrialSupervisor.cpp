@@ -16,7 +16,7 @@ const char* pauseCauseName(PauseCause cause) {
 
 RigTrialSupervisor::RigTrialSupervisor(const Maze& maze, const ExperimentConfig& config,
                                        ControllerParameters control, int run)
-    : maze_(maze), config_(config), run_(run) {
+    : maze_(maze), config_(config), run_(run), resolver_(makeDeadlockResolver(config.deadlock)) {
     if (!config_.symmetric())
         throw std::invalid_argument("the rig runs the symmetric or cooperative mode: classic Dyna "
                                     "puts the robot back home after each trip");
@@ -70,7 +70,7 @@ std::vector<DriveCommand> RigTrialSupervisor::update(double now,
     }
 
     const bool driving = std::any_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.active; });
-    if (!driving) decide(cells);
+    if (!driving) decide();
 
     for (int r = 0; r < n; ++r) {
         Drive& drive = drives_[static_cast<std::size_t>(r)];
@@ -82,7 +82,7 @@ std::vector<DriveCommand> RigTrialSupervisor::update(double now,
             // Arrival within the radius is the end of the real step (section 3.4).
             drive.active = false;
             controller.reset();
-            apply(r, drive.decision);
+            apply(r, drive.move);
             continue;
         }
         // The cell must be clear first: a robot that moved on in the same tick may still be in it.
@@ -95,154 +95,42 @@ std::vector<DriveCommand> RigTrialSupervisor::update(double now,
     return commands;
 }
 
-// One synchronous decision for every robot still learning, as in GridExecutor::tick(): each looks
-// only at the cell ahead (section 3.2), the conflict rule settles clashes, robots that do not move
-// finish their step at once and the others start a drive.
-void RigTrialSupervisor::decide(const std::vector<Cell>& cells) {
+// One synchronous decision for every robot still learning, as in GridExecutor::tick(): each draws
+// from eq. (1) and looks only at the cell ahead (section 3.2); the team's deadlock resolver settles
+// clashes. A parked robot is part of the scene: its cell counts as an obstacle (docs/rig.md,
+// "parking"). Robots that do not move finish their step at once, the others start a drive.
+void RigTrialSupervisor::decide() {
     ++ticks_;
     const int n = static_cast<int>(robots_.size());
-    std::vector<Decision> decisions(static_cast<std::size_t>(n));
+    Maze scene = maze_;
+    for (const RobotRun& robot : robots_)
+        if (robot.finished) scene.setObstacle(robot.agent.position(), true);
+    std::vector<RobotSituation> situations(static_cast<std::size_t>(n));
+    for (int r = 0; r < n; ++r) {
+        RobotRun& robot = robots_[static_cast<std::size_t>(r)];
+        if (robot.finished) {
+            situations[static_cast<std::size_t>(r)].present = false; // in the scene as an obstacle
+            continue;
+        }
+        const Action choice = robot.agent.chooseAction(robot.rng);
+        situations[static_cast<std::size_t>(r)] = situationOf(robot.agent, choice, robot.legSteps, robot.rng);
+    }
+    const std::vector<TeamMove> moves = resolver_->resolve(situations, scene);
     for (int r = 0; r < n; ++r) {
         RobotRun& robot = robots_[static_cast<std::size_t>(r)];
         if (robot.finished) continue;
-        Decision& d = decisions[static_cast<std::size_t>(r)];
-        const Action a = robot.agent.chooseAction(robot.rng);
-        const Cell ahead = neighbour(robot.agent.position(), a);
-        d.action = a;
-        d.outcome = maze_.isObstacle(ahead) ? StepOutcome::BlockedByObstacle : StepOutcome::Moved;
-        // A parked robot never moves again in this run: for the others it is an obstacle from now
-        // on, and they learn it as one (docs/rig.md, "parking").
-        for (int o = 0; o < n; ++o)
-            if (o != r && robots_[static_cast<std::size_t>(o)].finished &&
-                robots_[static_cast<std::size_t>(o)].agent.position() == ahead)
-                d.outcome = StepOutcome::BlockedByObstacle;
-    }
-    resolveConflicts(decisions, cells);
-    for (int r = 0; r < n; ++r) {
-        if (robots_[static_cast<std::size_t>(r)].finished) continue;
-        const Decision& d = decisions[static_cast<std::size_t>(r)];
-        if (d.outcome == StepOutcome::Moved && d.action) {
-            drives_[static_cast<std::size_t>(r)] = {true, d, neighbour(robots_[static_cast<std::size_t>(r)].agent.position(), *d.action)};
+        const TeamMove& m = moves[static_cast<std::size_t>(r)];
+        if (m.outcome == StepOutcome::Moved && m.action) {
+            drives_[static_cast<std::size_t>(r)] = {true, m, neighbour(robot.agent.position(), *m.action)};
             controllers_[static_cast<std::size_t>(r)].reset();
         } else {
-            apply(r, d);
+            apply(r, m);
         }
-    }
-}
-
-void RigTrialSupervisor::resolveConflicts(std::vector<Decision>& d, const std::vector<Cell>& cells) {
-    const int n = static_cast<int>(robots_.size());
-    auto pos = [&](int r) { return robots_[static_cast<std::size_t>(r)].agent.position(); };
-    auto moving = [&](int r) {
-        return !robots_[static_cast<std::size_t>(r)].finished &&
-               d[static_cast<std::size_t>(r)].outcome == StepOutcome::Moved && !d[static_cast<std::size_t>(r)].deadlock;
-    };
-    auto dest = [&](int r) { return neighbour(pos(r), *d[static_cast<std::size_t>(r)].action); };
-    bool changed = true;
-    while (changed) {
-        changed = false;
-        for (int i = 0; i < n; ++i) {
-            if (!moving(i)) continue;
-            for (int j = 0; j < n; ++j) {
-                if (j == i) continue;
-                // A parked robot stays in the arena (it cannot leave a real one): stepping into it
-                // is stepping into a robot that stays, a deadlock as in the grid executor.
-                if (robots_[static_cast<std::size_t>(j)].finished) {
-                    if (dest(i) == pos(j)) {
-                        d[static_cast<std::size_t>(i)].deadlock = true;
-                        changed = true;
-                        break;
-                    }
-                    continue;
-                }
-                const bool sameTarget = moving(j) && dest(j) == dest(i);
-                const bool swap = moving(j) && dest(i) == pos(j) && dest(j) == pos(i);
-                const bool intoStayer = !moving(j) && dest(i) == pos(j);
-                if (sameTarget || swap || intoStayer) {
-                    d[static_cast<std::size_t>(i)].deadlock = true;
-                    if (sameTarget || swap) d[static_cast<std::size_t>(j)].deadlock = true;
-                    changed = true;
-                    break;
-                }
-            }
-        }
-        // A closed chain of robots each stepping into the next one's cell cannot start moving.
-        for (int i = 0; i < n && !changed; ++i) {
-            if (!moving(i)) continue;
-            int k = i;
-            for (int hops = 0; hops < n; ++hops) {
-                int next = -1;
-                for (int j = 0; j < n; ++j)
-                    if (j != k && moving(j) && pos(j) == dest(k)) next = j;
-                if (next < 0) break;
-                if (next == i) {
-                    for (int m = i;;) {
-                        d[static_cast<std::size_t>(m)].deadlock = true;
-                        int following = -1;
-                        for (int j = 0; j < n; ++j)
-                            if (j != m && pos(j) == dest(m)) following = j;
-                        m = following;
-                        if (m == i || m < 0) break;
-                    }
-                    changed = true;
-                    break;
-                }
-                k = next;
-            }
-        }
-    }
-    std::vector<int> involved;
-    for (int r = 0; r < n; ++r)
-        if (d[static_cast<std::size_t>(r)].deadlock) involved.push_back(r);
-    if (!involved.empty())
-        resolveRandom(d, involved, cells);
-}
-
-// Section 2.4's rule, as in the grid executor: a uniformly drawn action the robot's map allows,
-// taken if executable (free in the scene and not claimed), without learning from it.
-void RigTrialSupervisor::resolveRandom(std::vector<Decision>& d, const std::vector<int>& involved,
-                                       const std::vector<Cell>& cells) {
-    const int n = static_cast<int>(robots_.size());
-    for (int r : involved) {
-        Decision& dr = d[static_cast<std::size_t>(r)];
-        dr.outcome = StepOutcome::Stayed;
-        dr.forced = true;
-        dr.action.reset();
-    }
-    auto occupiedAfter = [&](Cell c, int self) {
-        for (int o = 0; o < n; ++o) {
-            if (o == self) continue;
-            const RobotRun& other = robots_[static_cast<std::size_t>(o)];
-            if (other.finished) {
-                if (cells[static_cast<std::size_t>(o)] == c) return true;
-                continue;
-            }
-            const Decision& od = d[static_cast<std::size_t>(o)];
-            const Cell at = other.agent.position();
-            const bool moves = od.outcome == StepOutcome::Moved && od.action;
-            if ((moves ? neighbour(at, *od.action) : at) == c) return true;
-        }
-        return false;
-    };
-    for (int r : involved) {
-        RobotRun& robot = robots_[static_cast<std::size_t>(r)];
-        std::vector<Action> available;
-        for (Action a : kAllActions)
-            if (!robot.agent.model().blocks(neighbour(robot.agent.position(), a))) available.push_back(a);
-        if (available.empty()) continue;
-        const Action a = available[robot.rng.below(static_cast<std::uint32_t>(available.size()))];
-        const Cell to = neighbour(robot.agent.position(), a);
-        Decision& dr = d[static_cast<std::size_t>(r)];
-        dr.action = a;
-        if (maze_.isObstacle(to))
-            dr.outcome = StepOutcome::BlockedByObstacle;
-        else if (!occupiedAfter(to, r))
-            dr.outcome = StepOutcome::Moved;
     }
 }
 
 // The end of a real step: the same book-keeping as GridExecutor::apply().
-void RigTrialSupervisor::apply(int r, const Decision& d) {
+void RigTrialSupervisor::apply(int r, const TeamMove& d) {
     RobotRun& robot = robots_[static_cast<std::size_t>(r)];
     const Cell from = robot.agent.position();
     const Leg leg = robot.agent.leg();

@@ -5,6 +5,7 @@
 #include "experiment/ExperimentConfig.h"
 #include "experiment/GridExecutor.h"
 #include "grid/Maze.h"
+#include "team/DeadlockResolver.h"
 #include "team/TeamChannel.h"
 
 #include <functional>
@@ -43,25 +44,15 @@ public:
     std::function<void(PauseCause)> onPauseChanged;
 
 private:
-    struct Decision {
-        std::optional<Action> action;
-        StepOutcome outcome = StepOutcome::Stayed;
-        bool deadlock = false;
-        bool forced = false;
-    };
     struct Drive {
         bool active = false;
-        Decision decision;
+        TeamMove move;
         Cell target;
     };
 
-    void decide(const std::vector<Cell>& cells);
-    // The decision step: the grid executor's conflict rule (section 2.4). One place, so the team's
-    // deadlock resolver can replace it.
-    void resolveConflicts(std::vector<Decision>& decisions, const std::vector<Cell>& cells);
-    void resolveRandom(std::vector<Decision>& decisions, const std::vector<int>& involved,
-                       const std::vector<Cell>& cells);
-    void apply(int r, const Decision& d);
+    // The decision step: every robot's move from the team's deadlock resolver (section 2.4).
+    void decide();
+    void apply(int r, const TeamMove& d);
     void endLeg(int r, Leg leg, bool capped);
     void setPause(PauseCause cause);
 
@@ -71,6 +62,7 @@ private:
     std::vector<Cell> homes_;
     std::vector<RobotRun> robots_;
     std::unique_ptr<TeamChannel> channel_;
+    std::unique_ptr<DeadlockResolver> resolver_;
     std::vector<PositionHeadingController> controllers_;
     std::vector<Drive> drives_;
     PauseCause pause_ = PauseCause::None;
