@@ -30,9 +30,10 @@ add_library(coopdyna_rig STATIC
   rig/PtyRobotSimulator.cpp
   rig/SimulatedRigRunner.cpp
   rig/MjpegServer.cpp
+  rig/CameraPoseSource.cpp
 )
 target_include_directories(coopdyna_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(coopdyna_rig PUBLIC coopdyna_radio coopdyna_devices Qt6::Network
+target_link_libraries(coopdyna_rig PUBLIC coopdyna_radio coopdyna_devices coopdyna_vision Qt6::Network
   opencv_core opencv_imgcodecs opencv_videoio)
 
 # Vision: calibration (eq. 2), capture, the simulated camera and colour-marker tracking.

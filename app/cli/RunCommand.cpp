@@ -3,11 +3,15 @@
 #include "cli/CliSupport.h"
 #include "experiment/TrialStatistics.h"
 #include "files/MazeFile.h"
+#include "rig/CameraPoseSource.h"
 #include "rig/RigConfigFile.h"
+#include "vision/RobotMarkerConfig.h"
 #include "rig/RigTrialSupervisor.h"
 #include "rig/SimulatedRig.h"
 
 #include <QFile>
+#include <QJsonDocument>
+#include <QJsonObject>
 
 #include <cstdio>
 #include <memory>
@@ -60,6 +64,8 @@ int runRigCommand(const QStringList& args) {
         {"robots-config", "JSON file with robot physics and controller settings.", "FILE"},
         {"serial", "hardware: the radio's serial port.", "PORT"},
         {"baud", "Radio link speed, 8N1 (default 1200).", "B", "1200"},
+        {"poses", "sim: camera (the simulated camera and the colour tracker, default) or truth "
+                  "(true poses plus small noise).", "SOURCE", "camera"},
         {"time-scale", "sim: rig seconds per wall second; 0 runs as fast as possible (default 1).", "X", "1"},
         {"max-seconds", "sim: give up after this much rig time (default 36000).", "SECONDS", "36000"},
         {"csv", "Write one row per leg to FILE (the columns of `experiment`).", "FILE"},
@@ -97,12 +103,28 @@ int runRigCommand(const QStringList& args) {
     const double maxSeconds = doubleOption(p, "max-seconds");
     if (maxSeconds <= 0) throw BadInput("--max-seconds: must be positive");
 
+    const QString poseSource = p.value("poses");
+    if (poseSource != "camera" && poseSource != "truth")
+        throw BadInput("--poses: '" + poseSource.toStdString() + "' is not camera or truth");
     rig::RobotsConfig robotsConfig;
+    RobotMarkerConfig markers = defaultRobotMarkerConfig();
     if (p.isSet("robots-config")) {
         const rig::RobotsConfigLoad load = rig::loadRobotsConfig(p.value("robots-config"));
         if (!load.config) throw BadInput(load.error.toStdString());
         robotsConfig = *load.config;
+        // The same robots.json may carry the markers (the vision helper's format).
+        QFile file(p.value("robots-config"));
+        if (file.open(QIODevice::ReadOnly) && QJsonDocument::fromJson(file.readAll()).object().contains("robots")) {
+            const RobotConfigLoad m = loadRobotMarkerConfig(p.value("robots-config"));
+            if (!m.config) throw BadInput(m.error);
+            markers = *m.config;
+        }
     }
+    if (rigName == "sim" && poseSource == "camera" && static_cast<int>(markers.robots.size()) < config.robots)
+        throw BadInput("--robots " + std::to_string(config.robots) + ": the markers (" +
+                       (p.isSet("robots-config") ? p.value("robots-config").toStdString() : std::string("defaults")) +
+                       ") describe only " + std::to_string(markers.robots.size()) +
+                       " robots; add markers or use --poses truth");
     const MazeLoad load = loadMazeFile(p.value("maze"));
     if (!load.maze) throw BadInput(load.error);
     const Maze& maze = *load.maze;
@@ -126,7 +148,15 @@ int runRigCommand(const QStringList& args) {
     settings.physics = robotsConfig.physics;
     settings.baud = baud;
     settings.seed = config.seed;
+    if (poseSource == "camera") settings.trackingRate = 10; // the paper's tracker ran at about 5 Hz
     rig::SimulatedRig rig(maze, supervisor.homes(), settings);
+    if (poseSource == "camera") {
+        SimulatedCameraOptions camera;
+        camera.width = 640;
+        camera.height = 480;
+        camera.seed = config.seed;
+        rig.setPoseSource(std::make_unique<rig::SimulatedCameraPoseSource>(rig.arena(), markers, camera));
+    }
 
     TrialStatistics stats;
     supervisor.onLegEnded = [&](const LegRecord& leg) {
@@ -150,8 +180,8 @@ int runRigCommand(const QStringList& args) {
         }
     });
 
-    std::printf("rig sim, maze %s (%dx%d), mode %s, %d robot%s, %d trial%s, seed %llu, %d baud\n",
-                qPrintable(p.value("maze")), maze.rows(), maze.cols(), modeName(config.mode), config.robots,
+    std::printf("rig sim (poses: %s), maze %s (%dx%d), mode %s, %d robot%s, %d trial%s, seed %llu, %d baud\n",
+                qPrintable(poseSource), qPrintable(p.value("maze")), maze.rows(), maze.cols(), modeName(config.mode), config.robots,
                 config.robots == 1 ? "" : "s", config.trials, config.trials == 1 ? "" : "s",
                 static_cast<unsigned long long>(config.seed), baud);
     std::printf("rig time %.1f s, %ld decisions, %zu contacts\n", rig.time(), supervisor.ticks(),

@@ -72,7 +72,8 @@ TEST(SimulatedRigTrial, CliRunWritesTheExperimentCsv) {
     const QString csv = dir.filePath("legs.csv");
     QProcess cli;
     cli.start(COOPDYNA_CLI, {"run", "--rig", "sim", "--maze", kMaze, "--robots", "2", "--trials", "1",
-                             "--planning-steps", "30", "--time-scale", "0", "--seed", "5", "--csv", csv});
+                             "--planning-steps", "30", "--time-scale", "0", "--seed", "5", "--poses", "truth",
+                             "--csv", csv});
     ASSERT_TRUE(cli.waitForFinished(60000));
     ASSERT_EQ(cli.exitCode(), 0) << cli.readAllStandardError().toStdString();
     QFile file(csv);
@@ -94,6 +95,21 @@ TEST(SimulatedRigTrial, CliRunWritesTheExperimentCsv) {
     }
     EXPECT_EQ(forward, 2);
     EXPECT_EQ(back, 2);
+}
+
+TEST(SimulatedRigTrial, CliRunsOneRobotOnCameraPoses) {
+    QTemporaryDir dir;
+    const QString csv = dir.filePath("legs.csv");
+    QProcess cli;
+    cli.start(COOPDYNA_CLI, {"run", "--maze", QString(COOPDYNA_MAZE_DIR) + "/figure1-4x4.maze", "--mode",
+                             "symmetric", "--trials", "1", "--planning-steps", "30", "--time-scale", "0",
+                             "--csv", csv});
+    ASSERT_TRUE(cli.waitForFinished(60000));
+    ASSERT_EQ(cli.exitCode(), 0) << cli.readAllStandardError().toStdString();
+    EXPECT_TRUE(cli.readAllStandardOutput().contains("poses: camera"));
+    QFile file(csv);
+    ASSERT_TRUE(file.open(QIODevice::ReadOnly | QIODevice::Text));
+    EXPECT_EQ(QString::fromUtf8(file.readAll()).split('\n', Qt::SkipEmptyParts).size(), 3);
 }
 
 TEST(SimulatedRigTrial, CliRefusesClassicDynaAndBadRigs) {

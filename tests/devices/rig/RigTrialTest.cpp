@@ -1,5 +1,6 @@
 #include "files/MazeFile.h"
 #include "rig/RigTrialSupervisor.h"
+#include "rig/CameraPoseSource.h"
 #include "rig/SimulatedRig.h"
 
 #include <gtest/gtest.h>
@@ -99,4 +100,43 @@ TEST(RigTrialSupervisor, ClassicDynaIsRefusedOnTheRig) {
     ExperimentConfig c = cooperative(1, 1);
     c.mode = ExperimentMode::Dyna;
     EXPECT_THROW(RigTrialSupervisor(loadMaze("figure1-4x4.maze"), c, {}, 1), std::invalid_argument);
+}
+
+TEST(SimulatedCameraPoseSource, TracksTheSimulatedRobotsThroughTheCamera) {
+    const Maze maze = loadMaze("paper-two-robots.maze");
+    SimulatedRig rig(maze, robotHomes(maze, 2), {});
+    SimulatedCameraOptions camera;
+    camera.width = 640;
+    camera.height = 480;
+    auto source = std::make_unique<SimulatedCameraPoseSource>(rig.arena(), defaultRobotMarkerConfig(), camera);
+    const auto poses = source->poses(0.0);
+    ASSERT_EQ(poses.size(), 2u);
+    for (int r = 0; r < 2; ++r) {
+        ASSERT_TRUE(poses[static_cast<std::size_t>(r)]) << r;
+        const GroundPose truth = rig.arena().robot(r).pose();
+        EXPECT_NEAR(poses[static_cast<std::size_t>(r)]->x, truth.x, 0.01);
+        EXPECT_NEAR(poses[static_cast<std::size_t>(r)]->y, truth.y, 0.01);
+        EXPECT_NEAR(wrapAngle(poses[static_cast<std::size_t>(r)]->heading - truth.heading), 0.0, 0.15);
+    }
+    EXPECT_THROW(SimulatedCameraPoseSource(SimulatedRig(maze, robotHomes(maze, 3), {}).arena(),
+                                           defaultRobotMarkerConfig(), camera),
+                 std::invalid_argument);
+}
+
+TEST(RigTrialSupervisor, OneRobotCompletesATrialWithPosesFromTheSimulatedCamera) {
+    const Maze maze = loadMaze("figure1-4x4.maze");
+    RigTrialSupervisor supervisor(maze, cooperative(1, 1), {}, 1);
+    SimulatedRigSettings settings;
+    settings.trackingRate = 10; // the paper tracked at about 5 Hz
+    SimulatedRig rig(maze, supervisor.homes(), settings);
+    SimulatedCameraOptions camera;
+    camera.width = 640;
+    camera.height = 480;
+    rig.setPoseSource(std::make_unique<SimulatedCameraPoseSource>(rig.arena(), defaultRobotMarkerConfig(), camera));
+    int legs = 0;
+    supervisor.onLegEnded = [&](const LegRecord&) { ++legs; };
+    ASSERT_TRUE(runOnSimulatedRig(rig, supervisor, 0, 3600));
+    EXPECT_EQ(legs, 2);
+    EXPECT_TRUE(rig.arena().contacts().empty());
+    EXPECT_EQ(supervisor.pause(), PauseCause::None);
 }
