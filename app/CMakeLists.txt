@@ -23,5 +23,5 @@ install(TARGETS coopdyna-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # coopdyna-robotsim: the simulated rig behind a pty (and, with the vision code, an MJPEG camera).
 add_executable(coopdyna-robotsim robotsim/main.cpp)
 target_include_directories(coopdyna-robotsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(coopdyna-robotsim PRIVATE coopdyna_rig Qt6::Core)
+target_link_libraries(coopdyna-robotsim PRIVATE coopdyna_rig coopdyna_vision Qt6::Core)
 install(TARGETS coopdyna-robotsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

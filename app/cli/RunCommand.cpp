@@ -3,17 +3,26 @@
 #include "cli/CliSupport.h"
 #include "experiment/TrialStatistics.h"
 #include "files/MazeFile.h"
+#include "radio/RadioLink.h"
 #include "rig/CameraPoseSource.h"
+#include "rig/LatestPoses.h"
+#include "rig/RigTrialRunner.h"
+#include "vision/CalibrationFile.h"
+#include "vision/MarkerTracker.h"
+#include "vision/VideoCaptureSource.h"
 #include "rig/RigConfigFile.h"
 #include "vision/RobotMarkerConfig.h"
 #include "rig/RigTrialSupervisor.h"
 #include "rig/SimulatedRig.h"
 
+#include <QEventLoop>
 #include <QFile>
+#include <QTimer>
 #include <QJsonDocument>
 #include <QJsonObject>
 
 #include <cstdio>
+#include <functional>
 #include <memory>
 
 namespace coopdyna::cli {
@@ -42,6 +51,86 @@ private:
     QFile file_;
 };
 
+void printTable(const TrialStatistics& stats, int robots, int trials) {
+    std::printf("trial");
+    for (int r = 1; r <= robots; ++r) std::printf("\trobot%d_steps\trobot%d_deadlocks", r, r);
+    std::printf("\n");
+    for (int t = 1; t <= trials; ++t) {
+        std::printf("%d", t);
+        for (int r = 1; r <= robots; ++r) {
+            const TrialSummary s = stats.summary(r, t);
+            if (s.runs) std::printf("\t%.1f\t%.1f", s.meanSteps, s.meanDeadlocks);
+            else std::printf("\t-\t-");
+        }
+        std::printf("\n");
+    }
+}
+
+// The hardware rig: a real camera (or coopdyna-robotsim's MJPEG) tracked on this thread, the
+// supervisor on the engine thread, the radio worker on its own thread.
+bool runHardware(const QCommandLineParser& p, const Maze& maze, const ExperimentConfig& config,
+                 const rig::RobotsConfig& robotsConfig, const RobotMarkerConfig& markers, int baud,
+                 double maxSeconds, const std::function<void(const LegRecord&)>& onLeg) {
+    const CalibrationLoad calibration = loadCalibrationFile(p.value("calibration"));
+    if (!calibration.calibration) throw BadInput(calibration.error);
+    if (static_cast<int>(markers.robots.size()) < config.robots)
+        throw BadInput("--robots " + std::to_string(config.robots) + ": the markers describe only " +
+                       std::to_string(markers.robots.size()) + " robots");
+    RobotMarkerConfig used = markers;
+    used.robots.resize(static_cast<std::size_t>(config.robots));
+    std::unique_ptr<MarkerTracker> tracker;
+    try {
+        tracker = std::make_unique<MarkerTracker>(used, calibration.calibration->homography);
+    } catch (const std::invalid_argument& e) {
+        throw BadInput(std::string("markers: ") + e.what());
+    }
+    auto supervisor = std::make_unique<rig::RigTrialSupervisor>(maze, config, robotsConfig.controller, 1);
+
+    // A pose older than half a second is lost: the trial pauses (section 3.3 ran at about 5 Hz).
+    rig::LatestPoses poses(config.robots, 0.5);
+    CaptureSettings capture;
+    capture.source = parseVideoSource(p.value("camera"));
+    capture.realTimeFiles = true;
+    VideoCaptureSource camera(capture);
+    QObject::connect(&camera, &FrameSource::frameReady, &camera, [&](const VideoFrame& frame) {
+        std::vector<std::optional<GroundPose>> seen;
+        for (const RobotObservation& o : tracker->track(frame.image, frame.timeS))
+            seen.push_back(o.found ? std::optional<GroundPose>(o.pose) : std::nullopt);
+        poses.publish(seen);
+    });
+    QObject::connect(&camera, &FrameSource::error, &camera, [](const QString& message) {
+        std::fprintf(stderr, "rig: camera: %s\n", qPrintable(message));
+    });
+
+    radio::RadioLinkSettings radio;
+    radio.portName = p.value("serial");
+    radio.baud = baud;
+    radio.robots = config.robots;
+    radio::RadioLink link(radio);
+    QObject::connect(&link, &radio::RadioLink::errorOccurred, &link, [](const QString& message) {
+        std::fprintf(stderr, "rig: %s\n", qPrintable(message));
+    });
+
+    QEventLoop loop;
+    bool finished = false;
+    rig::RigTrialRunner runner(std::move(supervisor), poses, link);
+    QObject::connect(&runner, &rig::RigTrialRunner::legEnded, &loop, [&](const LegRecord& leg) { onLeg(leg); });
+    QObject::connect(&runner, &rig::RigTrialRunner::pauseChanged, &loop, [](rig::PauseCause cause) {
+        std::fprintf(stderr, "rig: %s\n", cause == rig::PauseCause::None ? "resumed" : rig::pauseCauseName(cause));
+    });
+    QObject::connect(&runner, &rig::RigTrialRunner::finished, &loop, [&] {
+        finished = true;
+        loop.quit();
+    });
+    QTimer::singleShot(static_cast<int>(std::min(maxSeconds * 1000.0, 2.0e9)), &loop, &QEventLoop::quit);
+    link.connectToPort();
+    camera.start();
+    runner.start();
+    loop.exec();
+    camera.stop();
+    return finished;
+}
+
 } // namespace
 
 int runRigCommand(const QStringList& args) {
@@ -67,7 +156,7 @@ int runRigCommand(const QStringList& args) {
         {"poses", "sim: camera (the simulated camera and the colour tracker, default) or truth "
                   "(true poses plus small noise).", "SOURCE", "camera"},
         {"time-scale", "sim: rig seconds per wall second; 0 runs as fast as possible (default 1).", "X", "1"},
-        {"max-seconds", "sim: give up after this much rig time (default 36000).", "SECONDS", "36000"},
+        {"max-seconds", "Give up after this much rig time (hardware: wall time; default 36000).", "SECONDS", "36000"},
         {"csv", "Write one row per leg to FILE (the columns of `experiment`).", "FILE"},
     });
     parseOrThrow(p, args);
@@ -132,16 +221,32 @@ int runRigCommand(const QStringList& args) {
         throw BadInput(p.value("maze").toStdString() + ": no room for " + std::to_string(config.robots) +
                        " robots");
 
+    std::unique_ptr<LegCsv> csv;
+    if (p.isSet("csv")) csv = std::make_unique<LegCsv>(p.value("csv"));
+    TrialStatistics stats;
+    auto onLeg = [&](const LegRecord& leg) {
+        stats.add(leg);
+        if (csv) csv->add(leg);
+        if (leg.capped)
+            std::fprintf(stderr, "robot %d trial %d %s leg: reached --max-steps %d; the robot parks\n",
+                         leg.robot, leg.trial, legName(leg.leg), config.maxSteps);
+    };
+
     if (rigName == "hardware") {
         for (const char* needed : {"camera", "calibration", "serial"})
             if (!p.isSet(needed)) throw BadInput(std::string("--rig hardware needs --") + needed);
-        // The radio side exists (radio::RadioLink); the pose source needs the colour tracker.
-        throw std::runtime_error("--rig hardware: this build has no camera tracker to feed the rig "
-                                 "(issue 4); use --rig sim");
+        const bool done = runHardware(p, maze, config, robotsConfig, markers, baud, maxSeconds, onLeg);
+        std::printf("rig hardware, camera %s, radio %s at %d baud, maze %s, mode %s, %d robot%s, %d trial%s\n",
+                    qPrintable(p.value("camera")), qPrintable(p.value("serial")), baud, qPrintable(p.value("maze")),
+                    modeName(config.mode), config.robots, config.robots == 1 ? "" : "s", config.trials,
+                    config.trials == 1 ? "" : "s");
+        printTable(stats, config.robots, config.trials);
+        if (!done) {
+            std::fprintf(stderr, "rig: the trials did not finish within --max-seconds %.0f\n", maxSeconds);
+            return kExitFailure;
+        }
+        return kExitOk;
     }
-
-    std::unique_ptr<LegCsv> csv;
-    if (p.isSet("csv")) csv = std::make_unique<LegCsv>(p.value("csv"));
 
     rig::RigTrialSupervisor supervisor(maze, config, robotsConfig.controller, 1);
     rig::SimulatedRigSettings settings;
@@ -158,14 +263,7 @@ int runRigCommand(const QStringList& args) {
         rig.setPoseSource(std::make_unique<rig::SimulatedCameraPoseSource>(rig.arena(), markers, camera));
     }
 
-    TrialStatistics stats;
-    supervisor.onLegEnded = [&](const LegRecord& leg) {
-        stats.add(leg);
-        if (csv) csv->add(leg);
-        if (leg.capped)
-            std::fprintf(stderr, "robot %d trial %d %s leg: reached --max-steps %d; the robot parks\n",
-                         leg.robot, leg.trial, legName(leg.leg), config.maxSteps);
-    };
+    supervisor.onLegEnded = onLeg;
     supervisor.onPauseChanged = [&](rig::PauseCause cause) {
         std::fprintf(stderr, "rig: %s at t=%.1f s\n",
                      cause == rig::PauseCause::None ? "resumed" : rig::pauseCauseName(cause), rig.time());
@@ -186,18 +284,7 @@ int runRigCommand(const QStringList& args) {
                 static_cast<unsigned long long>(config.seed), baud);
     std::printf("rig time %.1f s, %ld decisions, %zu contacts\n", rig.time(), supervisor.ticks(),
                 rig.arena().contacts().size());
-    std::printf("trial");
-    for (int r = 1; r <= config.robots; ++r) std::printf("\trobot%d_steps\trobot%d_deadlocks", r, r);
-    std::printf("\n");
-    for (int t = 1; t <= config.trials; ++t) {
-        std::printf("%d", t);
-        for (int r = 1; r <= config.robots; ++r) {
-            const TrialSummary s = stats.summary(r, t);
-            if (s.runs) std::printf("\t%.1f\t%.1f", s.meanSteps, s.meanDeadlocks);
-            else std::printf("\t-\t-");
-        }
-        std::printf("\n");
-    }
+    printTable(stats, config.robots, config.trials);
     if (!done) {
         std::fprintf(stderr, "rig: the trials did not finish within --max-seconds %.0f\n", maxSeconds);
         return kExitFailure;

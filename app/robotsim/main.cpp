@@ -2,6 +2,9 @@
 #include "files/MazeFile.h"
 #include "rig/RigConfigFile.h"
 #include "rig/PtyRobotSimulator.h"
+#include "vision/CalibrationFile.h"
+#include "vision/HomographyCalibration.h"
+#include "vision/RobotMarkerConfig.h"
 
 #include <QCommandLineParser>
 #include <QCoreApplication>
@@ -33,6 +36,11 @@ int main(int argc, char** argv) {
         {"seed", "Seed of the robots' noise and start headings (default 1).", "S", "1"},
         {"robots-config", "JSON file with robot physics (and controller) settings.", "FILE"},
         {"print-poses", "Print the true poses every SECONDS of rig time on stdout.", "SECONDS", "0"},
+        {"http-port", "Serve the simulated camera as MJPEG on 127.0.0.1:PORT (0: a free port; "
+                      "default 8090).", "PORT", "8090"},
+        {"no-camera", "Do not serve a camera."},
+        {"camera-size", "The camera image WIDTHxHEIGHT (default 640x480).", "WxH", "640x480"},
+        {"write-calibration", "Write the camera's calibration (calibrate's JSON) to FILE.", "FILE"},
     });
     if (!p.parse(QCoreApplication::arguments())) return fail(p.errorText());
     if (p.isSet("help")) {
@@ -65,9 +73,44 @@ int main(int argc, char** argv) {
     const std::vector<Cell> homes = robotHomes(*load.maze, robots);
     if (static_cast<int>(homes.size()) != robots) return fail(p.value("maze") + ": no room for the robots");
 
+    const int port = p.value("http-port").toInt(&ok);
+    if (!ok || port < 0 || port > 65535) return fail("--http-port: '" + p.value("http-port") + "' is not a port");
+    const QStringList size = p.value("camera-size").split('x');
+    const int width = size.size() == 2 ? size[0].toInt() : 0, height = size.size() == 2 ? size[1].toInt() : 0;
+    if (width < 64 || height < 64 || width > 4096 || height > 4096)
+        return fail("--camera-size: '" + p.value("camera-size") + "' is not WIDTHxHEIGHT in 64..4096");
+    RobotMarkerConfig markers = defaultRobotMarkerConfig();
+    if (p.isSet("robots-config")) {
+        const RobotConfigLoad m = loadRobotMarkerConfig(p.value("robots-config"));
+        if (m.config) markers = *m.config; // a physics-only file keeps the default markers
+    }
+    const bool withCamera = !p.isSet("no-camera");
+    if (withCamera && static_cast<int>(markers.robots.size()) < robots)
+        return fail(QStringLiteral("--robots %1: the markers describe only %2 robots").arg(robots).arg(markers.robots.size()));
+    markers.robots.resize(std::min(markers.robots.size(), static_cast<std::size_t>(robots)));
+
     try {
         rig::PtyRobotSimulator simulator(*load.maze, homes, robotsConfig.physics, settings, seed);
         std::printf("serial: %s\n", simulator.serialPath().c_str());
+        if (withCamera) {
+            SimulatedCameraOptions options;
+            options.width = width;
+            options.height = height;
+            options.seed = seed;
+            auto camera = std::make_unique<SimulatedCamera>(*load.maze, markers, options);
+            if (p.isSet("write-calibration")) {
+                // The four outer corners of the maze through the camera's own map: a perfect click.
+                std::vector<PointPair> pairs;
+                for (const Eigen::Vector2d& g : mazeOuterCornersGround(*load.maze))
+                    pairs.push_back({*camera->homography().toImage(g), g});
+                const std::string error =
+                    saveCalibrationFile(fitCalibration(pairs, {}, width, height), p.value("write-calibration"));
+                if (!error.empty()) return fail(QString::fromStdString(error));
+            }
+            QString error;
+            if (!simulator.attachCamera(std::move(camera), static_cast<quint16>(port), error)) return fail(error);
+            std::printf("camera: http://127.0.0.1:%u/stream.mjpg\n", simulator.cameraPort());
+        }
         std::fflush(stdout);
         simulator.start();
         return QCoreApplication::exec();

@@ -44,6 +44,28 @@ std::vector<std::optional<GroundPose>> PtyRobotSimulator::truePoses() const {
 void PtyRobotSimulator::start() {
     wall_.start();
     timer_.start();
+    if (camera_) cameraTimer_.start();
+}
+
+bool PtyRobotSimulator::attachCamera(std::unique_ptr<SimulatedCamera> camera, quint16 port, QString& error) {
+    auto server = std::make_unique<MjpegServer>();
+    if (!server->listen(port)) {
+        error = QStringLiteral("cannot serve the camera on 127.0.0.1:%1: %2").arg(port).arg(server->errorString());
+        return false;
+    }
+    camera_ = std::move(camera);
+    mjpeg_ = std::move(server);
+    cameraTimer_.setInterval(static_cast<int>(1000.0 / settings_.cameraRate));
+    connect(&cameraTimer_, &QTimer::timeout, this, &PtyRobotSimulator::publishFrame);
+    return true;
+}
+
+// Frames are rendered only while someone watches: the rendering is the expensive part.
+void PtyRobotSimulator::publishFrame() {
+    if (!camera_ || !mjpeg_ || mjpeg_->clients() == 0) return;
+    std::vector<GroundPose> poses;
+    for (int r = 0; r < arena_->robotCount(); ++r) poses.push_back(arena_->robot(r).pose());
+    mjpeg_->publish(camera_->render(poses, arena_->time()));
 }
 
 // The pty hands over the station's bytes at once; the simulated link gives them to the robots no

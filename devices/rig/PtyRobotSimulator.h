@@ -2,6 +2,8 @@
 #pragma once
 
 #include "radio/PseudoTerminal.h"
+#include "rig/MjpegServer.h"
+#include "vision/SimulatedCamera.h"
 #include "simulation/SimulatedArena.h"
 #include "simulation/SimulatedRadioLink.h"
 
@@ -19,6 +21,7 @@ struct PtyRobotSimulatorSettings {
     double physicsStep = 0.002; // s of rig time
     int tickMs = 5;             // wall-clock period of the stepping timer
     double posePrintPeriod = 0; // rig seconds between pose lines on stdout (0: none)
+    double cameraRate = 15.0;   // MJPEG frames per wall second, when a camera is attached
 };
 
 class PtyRobotSimulator : public QObject {
@@ -34,11 +37,18 @@ public:
     std::vector<std::optional<GroundPose>> truePoses() const;
     void start();
 
+    // Renders the robots with `camera` and serves the frames as MJPEG on 127.0.0.1:`port` (0: any
+    // free port). Returns false (with `error`) if the port cannot be opened.
+    bool attachCamera(std::unique_ptr<SimulatedCamera> camera, quint16 port, QString& error);
+    quint16 cameraPort() const { return mjpeg_ ? mjpeg_->port() : 0; }
+    const SimulatedCamera* camera() const { return camera_.get(); }
+
 signals:
     void stepped(double rigTime);
 
 private:
     void tick();
+    void publishFrame();
 
     PtyRobotSimulatorSettings settings_;
     radio::PseudoTerminal pty_;
@@ -48,6 +58,9 @@ private:
     QElapsedTimer wall_;
     double nextPosePrint_ = 0;
     std::size_t contactsShown_ = 0;
+    std::unique_ptr<SimulatedCamera> camera_;
+    std::unique_ptr<MjpegServer> mjpeg_;
+    QTimer cameraTimer_;
 };
 
 } // namespace coopdyna::rig
