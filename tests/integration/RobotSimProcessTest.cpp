@@ -1,6 +1,8 @@
 #include "radio/RadioLink.h"
 
+#include <QFile>
 #include <QProcess>
+#include <QTemporaryDir>
 #include <QSignalSpy>
 #include <QTest>
 
@@ -55,7 +57,7 @@ private:
 } // namespace
 
 TEST(RobotSimProcess, TheRobotDrivesOnCommandsThroughThePtyAndStopsWhenTheLinkCloses) {
-    RobotSim sim({"--robots", "1", "--time-scale", "4", "--print-poses", "0.05"});
+    RobotSim sim({"--robots", "1", "--time-scale", "4", "--print-poses", "0.05", "--no-camera"});
     const auto first = sim.nextLine(5000);
     ASSERT_TRUE(first) << sim.process().readAllStandardError().toStdString();
     ASSERT_TRUE(first->startsWith("serial: ")) << first->toStdString();
@@ -95,4 +97,52 @@ TEST(RobotSimProcess, BadArgumentsAreNamed) {
     ASSERT_TRUE(p.waitForFinished(5000));
     EXPECT_EQ(p.exitCode(), 2);
     EXPECT_TRUE(p.readAllStandardError().contains("--robots"));
+}
+
+// The app's real serial and capture code against coopdyna-robotsim: pty + MJPEG, no hardware.
+TEST(RobotSimProcess, OneRobotCompletesATrialThroughRobotsimWithTheHardwareRig) {
+    QTemporaryDir dir;
+    ASSERT_TRUE(dir.isValid());
+    const QString maze = dir.filePath("corridor.maze");
+    {
+        QFile f(maze);
+        ASSERT_TRUE(f.open(QIODevice::WriteOnly | QIODevice::Text));
+        f.write("; name: corridor\n; cell: 0.25\nS..G\n");
+    }
+    const QString calibration = dir.filePath("calibration.json");
+    QProcess sim;
+    sim.start(COOPDYNA_ROBOTSIM, {"--maze", maze, "--robots", "1", "--time-scale", "5", "--http-port", "0",
+                                  "--write-calibration", calibration});
+    ASSERT_TRUE(sim.waitForReadyRead(5000));
+    QString serial, camera;
+    ASSERT_TRUE(QTest::qWaitFor([&] {
+        while (sim.canReadLine()) {
+            const QString line = QString::fromUtf8(sim.readLine()).trimmed();
+            if (line.startsWith("serial: ")) serial = line.mid(8);
+            if (line.startsWith("camera: ")) camera = line.mid(8);
+        }
+        if (serial.isEmpty() || camera.isEmpty()) sim.waitForReadyRead(20);
+        return !serial.isEmpty() && !camera.isEmpty();
+    }, 5000));
+
+    const QString csv = dir.filePath("legs.csv");
+    QProcess cli;
+    cli.start(COOPDYNA_CLI, {"run", "--rig", "hardware", "--maze", maze, "--robots", "1", "--mode", "symmetric",
+                             "--trials", "1", "--planning-steps", "30", "--camera", camera, "--calibration",
+                             calibration, "--serial", serial, "--csv", csv, "--max-seconds", "60"});
+    const bool done = QTest::qWaitFor([&] { return cli.waitForFinished(50); }, 70000);
+    sim.terminate();
+    sim.waitForFinished(3000);
+    ASSERT_TRUE(done);
+    ASSERT_EQ(cli.exitCode(), 0) << cli.readAllStandardError().toStdString();
+    QFile file(csv);
+    ASSERT_TRUE(file.open(QIODevice::ReadOnly | QIODevice::Text));
+    const QStringList lines = QString::fromUtf8(file.readAll()).split('\n', Qt::SkipEmptyParts);
+    ASSERT_EQ(lines.size(), 3);
+    EXPECT_TRUE(lines[1].startsWith("1,1,1,forward,"));
+    EXPECT_TRUE(lines[2].startsWith("1,1,1,back,"));
+    EXPECT_GE(lines[1].split(',')[4].toInt(), 3);
+    EXPECT_GE(lines[2].split(',')[4].toInt(), 3);
+    // The simulated robot never touched a wall on the way.
+    EXPECT_FALSE(sim.readAllStandardError().contains("touched"));
 }
