@@ -40,6 +40,11 @@ void RigTrialWorker::cycle() {
     }
 }
 
+void RigTrialWorker::setEmergencyStop(bool engaged) {
+    supervisor_->setEmergencyStop(engaged);
+    link_.setEmergencyStop(engaged);
+}
+
 void RigTrialWorker::stop() {
     timer_.reset();
     link_.setCommands(std::vector<DriveCommand>(supervisor_->robots().size(), DriveCommand::stop()));
@@ -61,6 +66,11 @@ RigTrialRunner::~RigTrialRunner() {
     QMetaObject::invokeMethod(worker_, &RigTrialWorker::stop, Qt::BlockingQueuedConnection);
     thread_.quit();
     thread_.wait();
+}
+
+void RigTrialRunner::setEmergencyStop(bool engaged) {
+    QMetaObject::invokeMethod(worker_, [w = worker_, engaged] { w->setEmergencyStop(engaged); },
+                              Qt::QueuedConnection);
 }
 
 void RigTrialRunner::start() {

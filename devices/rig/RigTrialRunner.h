@@ -33,6 +33,7 @@ public:
     ~RigTrialWorker() override;
     void start();
     void stop(); // stops all robots and the timer
+    void setEmergencyStop(bool engaged);
 
 signals:
     void legEnded(const coopdyna::LegRecord& leg);
@@ -60,6 +61,8 @@ public:
     ~RigTrialRunner() override; // stops the robots and waits for the engine thread
 
     void start();
+    // Stops every robot at once on the radio (stop frames) and pauses the trial until released.
+    void setEmergencyStop(bool engaged);
 
 signals:
     void legEnded(const coopdyna::LegRecord& leg);

@@ -8,6 +8,7 @@ namespace coopdyna::rig {
 const char* pauseCauseName(PauseCause cause) {
     switch (cause) {
     case PauseCause::None: return "running";
+    case PauseCause::EmergencyStop: return "emergency stop";
     case PauseCause::LinkLost: return "radio link lost";
     case PauseCause::TrackingLost: return "tracking lost";
     }
@@ -59,7 +60,10 @@ std::vector<DriveCommand> RigTrialSupervisor::update(double now,
     // Every robot must be seen, parked ones too: an unseen robot may be anywhere.
     bool tracked = static_cast<int>(poses.size()) == n;
     for (int r = 0; tracked && r < n; ++r) tracked = poses[static_cast<std::size_t>(r)].has_value();
-    setPause(!linkUp ? PauseCause::LinkLost : !tracked ? PauseCause::TrackingLost : PauseCause::None);
+    setPause(emergencyStop_ ? PauseCause::EmergencyStop
+             : !linkUp      ? PauseCause::LinkLost
+             : !tracked     ? PauseCause::TrackingLost
+                            : PauseCause::None);
     if (pause_ != PauseCause::None || finished()) return commands;
 
     const double side = maze_.cellSide();

@@ -17,7 +17,7 @@
 namespace coopdyna::rig {
 
 // Why the robots are stopped and the trial waits.
-enum class PauseCause { None, LinkLost, TrackingLost };
+enum class PauseCause { None, EmergencyStop, LinkLost, TrackingLost };
 const char* pauseCauseName(PauseCause cause);
 
 class RigTrialSupervisor {
@@ -38,6 +38,10 @@ public:
     // state: the commands to send now, one per robot.
     std::vector<DriveCommand> update(double now, const std::vector<std::optional<GroundPose>>& poses,
                                      bool linkUp);
+
+    // The operator's emergency stop: every robot gets stop and the trial waits until it is released.
+    void setEmergencyStop(bool engaged) { emergencyStop_ = engaged; }
+    bool emergencyStop() const { return emergencyStop_; }
 
     std::function<void(const LegRecord&)> onLegEnded;
     std::function<void(const TraceRecord&)> onTrace;
@@ -66,6 +70,7 @@ private:
     std::vector<PositionHeadingController> controllers_;
     std::vector<Drive> drives_;
     PauseCause pause_ = PauseCause::None;
+    bool emergencyStop_ = false;
     double lastUpdate_ = -1.0;
     long ticks_ = 0;
 };

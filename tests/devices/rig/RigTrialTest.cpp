@@ -96,6 +96,27 @@ TEST(RigTrialSupervisor, TwoRobotsShareTheArenaWithoutEverSharingACell) {
     for (const auto& c : rig.arena().contacts()) EXPECT_NE(c.kind, sim::ContactKind::Robot);
 }
 
+TEST(RigTrialSupervisor, EmergencyStopHoldsEveryRobotUntilReleased) {
+    const Maze maze = loadMaze("figure1-4x4.maze");
+    RigTrialSupervisor supervisor(maze, cooperative(1, 1), {}, 1);
+    SimulatedRig rig(maze, supervisor.homes(), {});
+    std::vector<PauseCause> pauses;
+    supervisor.onPauseChanged = [&](PauseCause c) { pauses.push_back(c); };
+    runOnSimulatedRig(rig, supervisor, 0, 2.0);
+    supervisor.setEmergencyStop(true);
+    rig.groundTruth()->setHidden(0, true); // a second cause meanwhile: the stop still wins
+    runOnSimulatedRig(rig, supervisor, 0, 3.0);
+    const GroundPose held = rig.arena().robot(0).pose();
+    runOnSimulatedRig(rig, supervisor, 0, 6.0);
+    EXPECT_EQ(supervisor.pause(), PauseCause::EmergencyStop);
+    EXPECT_NEAR(rig.arena().robot(0).pose().x, held.x, 1e-3);
+    EXPECT_NEAR(rig.arena().robot(0).pose().y, held.y, 1e-3);
+    rig.groundTruth()->setHidden(0, false);
+    supervisor.setEmergencyStop(false);
+    ASSERT_TRUE(runOnSimulatedRig(rig, supervisor, 0, 3600));
+    EXPECT_EQ(pauses, (std::vector<PauseCause>{PauseCause::EmergencyStop, PauseCause::None}));
+}
+
 TEST(RigTrialSupervisor, ClassicDynaIsRefusedOnTheRig) {
     ExperimentConfig c = cooperative(1, 1);
     c.mode = ExperimentMode::Dyna;
