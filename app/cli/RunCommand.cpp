@@ -150,7 +150,8 @@ int runRigCommand(const QStringList& args) {
         {"deadlock", "Deadlock rule: yield or random (default yield).", "RULE", "yield"},
         {"camera", "hardware: the camera (device number, file or URL).", "SRC"},
         {"calibration", "hardware: the camera calibration file.", "FILE"},
-        {"robots-config", "JSON file with robot physics and controller settings.", "FILE"},
+        {"robots-config", "robots.json: markers (the tracker's format), robot physics and controller "
+                          "settings.", "FILE"},
         {"serial", "hardware: the radio's serial port.", "PORT"},
         {"baud", "Radio link speed, 8N1 (default 1200).", "B", "1200"},
         {"poses", "sim: camera (the simulated camera and the colour tracker, default) or truth "
