@@ -2,6 +2,8 @@
 add_library(coopdyna_cli_commands STATIC
   cli/CliSupport.cpp
   cli/ExperimentCommand.cpp
+  cli/RunCommand.cpp
+  cli/BenchCommand.cpp
   cli/MazeCommand.cpp
   cli/SweepPlan.cpp
   cli/SweepCommand.cpp
@@ -11,11 +13,18 @@ add_library(coopdyna_cli_commands STATIC
 target_include_directories(coopdyna_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_cli_commands PUBLIC coopdyna_devices Qt6::Core)
 target_link_libraries(coopdyna_cli_commands PUBLIC coopdyna_vision)
+target_link_libraries(coopdyna_cli_commands PUBLIC coopdyna_rig)
 
 add_executable(coopdyna-cli cli/main.cpp)
 target_compile_definitions(coopdyna-cli PRIVATE COOPDYNA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(coopdyna-cli PRIVATE coopdyna_cli_commands)
 install(TARGETS coopdyna-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# coopdyna-robotsim: the simulated rig behind a pty (and, with the vision code, an MJPEG camera).
+add_executable(coopdyna-robotsim robotsim/main.cpp)
+target_include_directories(coopdyna-robotsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(coopdyna-robotsim PRIVATE coopdyna_rig coopdyna_vision Qt6::Core)
+install(TARGETS coopdyna-robotsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The operator GUI: the engine worker and its thread, the session recorder, the main window.
 if(COOPDYNA_BUILD_GUI)

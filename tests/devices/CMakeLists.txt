@@ -14,3 +14,5 @@ target_compile_definitions(vision_tests PRIVATE
   COOPDYNA_CLI="$<TARGET_FILE:coopdyna-cli>")
 add_dependencies(vision_tests coopdyna-cli)
 gtest_discover_tests(vision_tests DISCOVERY_TIMEOUT 60)
+add_subdirectory(radio)
+add_subdirectory(rig)

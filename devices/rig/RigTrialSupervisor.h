@@ -1,0 +1,78 @@
+// Trials on the rig (paper, sections 3.2 and 3.4): the grid executor's agents, with each real step a drive.
+#pragma once
+
+#include "control/PositionHeadingController.h"
+#include "experiment/ExperimentConfig.h"
+#include "experiment/GridExecutor.h"
+#include "grid/Maze.h"
+#include "team/DeadlockResolver.h"
+#include "team/TeamChannel.h"
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace coopdyna::rig {
+
+// Why the robots are stopped and the trial waits.
+enum class PauseCause { None, EmergencyStop, LinkLost, TrackingLost };
+const char* pauseCauseName(PauseCause cause);
+
+class RigTrialSupervisor {
+public:
+    // Throws std::invalid_argument for a configuration the rig cannot run (classic Dyna puts a robot
+    // back home after each trip, which a real arena cannot do).
+    RigTrialSupervisor(const Maze& maze, const ExperimentConfig& config, ControllerParameters control,
+                       int run);
+
+    const Maze& maze() const { return maze_; }
+    const std::vector<Cell>& homes() const { return homes_; }
+    const std::vector<RobotRun>& robots() const { return robots_; }
+    bool finished() const;
+    PauseCause pause() const { return pause_; }
+    long ticks() const { return ticks_; }
+
+    // One control cycle at time `now` (s) from the tracked poses (one per robot) and the link's
+    // state: the commands to send now, one per robot.
+    std::vector<DriveCommand> update(double now, const std::vector<std::optional<GroundPose>>& poses,
+                                     bool linkUp);
+
+    // The operator's emergency stop: every robot gets stop and the trial waits until it is released.
+    void setEmergencyStop(bool engaged) { emergencyStop_ = engaged; }
+    bool emergencyStop() const { return emergencyStop_; }
+
+    std::function<void(const LegRecord&)> onLegEnded;
+    std::function<void(const TraceRecord&)> onTrace;
+    std::function<void(PauseCause)> onPauseChanged;
+
+private:
+    struct Drive {
+        bool active = false;
+        TeamMove move;
+        Cell target;
+    };
+
+    // The decision step: every robot's move from the team's deadlock resolver (section 2.4).
+    void decide();
+    void apply(int r, const TeamMove& d);
+    void endLeg(int r, Leg leg, bool capped);
+    void setPause(PauseCause cause);
+
+    Maze maze_;
+    ExperimentConfig config_;
+    int run_;
+    std::vector<Cell> homes_;
+    std::vector<RobotRun> robots_;
+    std::unique_ptr<TeamChannel> channel_;
+    std::unique_ptr<DeadlockResolver> resolver_;
+    std::vector<PositionHeadingController> controllers_;
+    std::vector<Drive> drives_;
+    PauseCause pause_ = PauseCause::None;
+    bool emergencyStop_ = false;
+    double lastUpdate_ = -1.0;
+    long ticks_ = 0;
+};
+
+} // namespace coopdyna::rig
