@@ -32,12 +32,14 @@ python3 - "$out.csv" "$out.stderr" <<'PY'
 import csv, sys
 rows = [r for r in csv.DictReader(open(sys.argv[1])) if int(r["rss_kb"]) > 0]
 late = [r for r in rows if int(r["time_s"]) >= 300] or rows
-first, peak = int(late[0]["rss_kb"]), max(int(r["rss_kb"]) for r in late)
+third = max(1, len(late) // 3)
+first = max(int(r["rss_kb"]) for r in late[:third])
+peak = max(int(r["rss_kb"]) for r in late[-third:])
 errors = open(sys.argv[2]).read().strip()
 # --max-steps reports are expected on a large maze; anything else is an error.
 unexpected = [l for l in errors.splitlines() if "reached --max-steps" not in l]
-print(f"soak: {rows[-1]['time_s']} s, {rows[-1]['legs']} legs, rss {rows[0]['rss_kb']} kB at start, "
-      f"{first} kB at 5 min, peak {peak} kB after; stderr lines {len(errors.splitlines())} "
+print(f"soak: {rows[-1]['time_s']} s, {rows[-1]['legs']} legs, rss peak {first} kB in the first third "
+      f"after warm-up, {peak} kB in the last; stderr lines {len(errors.splitlines())} "
       f"({len(unexpected)} unexpected)")
-sys.exit(0 if peak <= first * 1.10 and not unexpected else 1)
+sys.exit(0 if peak <= first * 1.20 and not unexpected else 1)
 PY

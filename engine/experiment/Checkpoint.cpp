@@ -66,9 +66,12 @@ public:
         return v;
     }
 
-    float number(const std::string& what) {
+    float number(const std::string& what) { return parse<float>(what); }
+    double real(const std::string& what) { return parse<double>(what); }
+
+    template <typename T> T parse(const std::string& what) {
         const std::string_view t = token(what);
-        float v = 0;
+        T v = 0;
         const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
         if (ec != std::errc() || p != t.data() + t.size() || !std::isfinite(v))
             fail(what + ": '" + std::string(t) + "' is not a finite number");
@@ -144,10 +147,11 @@ std::string writeCheckpoint(const GridExecutor& ex) {
         const auto goal = a.model().goal();
         out += goal ? "\ngoal " + std::to_string(goal->row) + " " + std::to_string(goal->col) : "\ngoal none";
         out += "\npending " + std::to_string(a.pendingValues().size());
-        for (const SharedPolicyValue& v : a.pendingValues()) {
-            out += " " + std::to_string(v.entry.cell.row) + " " + std::to_string(v.entry.cell.col) + " " +
-                   std::string(actionName(v.entry.action));
-            putFloat(out, v.value);
+        for (const auto& [slot, p] : a.pendingValues()) {
+            char offset[40];
+            const auto end = std::to_chars(offset, offset + sizeof offset, p.offset).ptr;
+            out += " " + std::to_string(slot) + " " + std::to_string(p.count) + " " +
+                   std::string(offset, end);
         }
         const auto counts = a.decisionCounts();
         out += "\ndecisions " + std::to_string(counts.size());
@@ -251,14 +255,15 @@ void restoreCheckpoint(GridExecutor& ex, std::string_view text, const std::strin
         if (model.knowledge(at) != CellKnowledge::Free) in.fail("the robot stands on a cell its map does not know");
         a.mutableModel() = model;
         in.line("pending");
-        const long pendingCount = in.integer("count", 0, 1L << 24);
-        std::vector<SharedPolicyValue> pending;
+        const long pendingCount = in.integer("count", 0, static_cast<long>(shape.cellCount()) * kActionCount);
+        DynaAgent::PendingAverages pending;
         for (long k = 0; k < pendingCount; ++k) {
-            const Cell c{static_cast<int>(in.integer("row", 0, shape.rows() - 1)),
-                         static_cast<int>(in.integer("column", 0, shape.cols() - 1))};
-            const auto act = actionFromName(in.token("action"));
-            if (!act) in.fail("not an action");
-            pending.push_back({{c, *act}, in.number("value")});
+            const int slot = static_cast<int>(in.integer("entry", 0, static_cast<long>(shape.cellCount()) * kActionCount - 1));
+            if (pending.count(slot)) in.fail("entry " + std::to_string(slot) + " twice");
+            DynaAgent::PendingAverage p;
+            p.count = static_cast<int>(in.integer("count", 1, 1L << 30));
+            p.offset = in.real("offset");
+            pending[slot] = p;
         }
         in.endOfLine();
         a.setPendingValues(std::move(pending));

@@ -254,7 +254,13 @@ void DynaAgent::turnRound() {
     sweep_.clear(); // its priorities belonged to the other evaluation
     leg_ = leg_ == Leg::Forward ? Leg::Back : Leg::Forward;
     if (leg_ == Leg::Forward) {
-        for (const SharedPolicyValue& v : pending_) average(v);
+        const float limit = static_cast<float>(params_.policyLimit);
+        for (const auto& [slot, p] : pending_) {
+            const Action a = static_cast<Action>(slot % kActionCount);
+            const int x = slot / kActionCount;
+            const double w = std::ldexp(static_cast<double>(policy_.value(x, a)), -std::min(p.count, 1000));
+            policy_.set(x, a, std::clamp(static_cast<float>(w + p.offset), -limit, limit));
+        }
         pending_.clear();
     }
 }
@@ -274,6 +280,12 @@ const std::vector<char>& DynaAgent::deadEnds() {
     return deadEnds_;
 }
 
+std::size_t DynaAgent::pendingPolicyValues() const {
+    std::size_t n = 0;
+    for (const auto& [slot, p] : pending_) n += static_cast<std::size_t>(p.count);
+    return n;
+}
+
 void DynaAgent::average(const SharedPolicyValue& shared) {
     const float limit = static_cast<float>(params_.policyLimit);
     const float w = policy_.value(shared.entry.cell, shared.entry.action);
@@ -288,7 +300,12 @@ void DynaAgent::receivePolicyValue(const SharedPolicyValue& shared) {
     if (!symmetric_ || leg_ == Leg::Forward)
         average(shared);
     else
-        pending_.push_back(shared);
+    {
+        PendingAverage& p = pending_[shape_.indexOf(shared.entry.cell) * kActionCount +
+                                    coopdyna::index(shared.entry.action)];
+        p.offset = p.offset / 2 + shared.value / 2.0;
+        ++p.count;
+    }
 }
 
 } // namespace coopdyna

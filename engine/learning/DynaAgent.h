@@ -11,6 +11,7 @@
 #include "random/Random.h"
 
 #include <array>
+#include <map>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -81,7 +82,8 @@ public:
     // w = (w + value) / 2 for a goal-directed value: at once on a forward leg, on a back leg right
     // after the robot turns round at home.
     void receivePolicyValue(const SharedPolicyValue& value);
-    std::size_t pendingPolicyValues() const { return pending_.size(); }
+    // How many received values wait for the turn at home.
+    std::size_t pendingPolicyValues() const;
 
     // For restoring a checkpoint and for tests: the learner's whole state is plain data.
     PolicyTable& mutablePolicy() { return policy_; }
@@ -92,8 +94,16 @@ public:
     }
     void setPosition(Cell c) { position_ = c; }
     void setLeg(Leg leg) { leg_ = leg; }
-    const std::vector<SharedPolicyValue>& pendingValues() const { return pending_; }
-    void setPendingValues(std::vector<SharedPolicyValue> values) { pending_ = std::move(values); }
+    // Values received on a back leg, folded per entry: k averagings w = (w + v_i) / 2 in a row are
+    // w / 2^k + offset, so memory stays bounded by the table however long the leg.
+    struct PendingAverage {
+        int count = 0;
+        double offset = 0;
+        bool operator==(const PendingAverage&) const = default;
+    };
+    using PendingAverages = std::map<int, PendingAverage>; // key: cell index * 4 + action
+    const PendingAverages& pendingValues() const { return pending_; }
+    void setPendingValues(PendingAverages values) { pending_ = std::move(values); }
     // (cell index, decisions) for the cells decided in during the current leg.
     std::vector<std::pair<int, int>> decisionCounts() const;
     void setDecisionCounts(const std::vector<std::pair<int, int>>& counts);
@@ -121,7 +131,7 @@ private:
     std::array<std::vector<float>, 2> values_; // V for the forward and the back leg
     Cell position_;
     Leg leg_ = Leg::Forward;
-    std::vector<SharedPolicyValue> pending_;
+    PendingAverages pending_;
     SweepQueue sweep_; // prioritized planner only
     std::vector<char> deadEnds_; // knownDeadEnds() of the map at revision deadEndsRevision_
     std::uint64_t deadEndsRevision_ = ~0ull;

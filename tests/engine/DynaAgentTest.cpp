@@ -111,3 +111,25 @@ TEST(DynaAgent, RevisitRuleRaisesTheTemperatureOnlyAfterRepeatedDecisions) {
     EXPECT_EQ(agent.decisionsHere({0, 0}), 12);
     EXPECT_FLOAT_EQ(agent.decisionTemperature(), 3.0f); // 12 / revisitScale 4
 }
+
+TEST(DynaAgent, ValuesReceivedOnABackLegAreFoldedExactly) {
+    // Three values for one entry while on the back leg: at the turn they must have the effect of
+    // three averagings in a row, however they are stored.
+    DynaAgent agent(GridShape(1, 3), {0, 0}, noPlanning(), true);
+    agent.receiveGoal({0, 2});
+    agent.setLeg(Leg::Back);
+    agent.setPosition({0, 1});
+    const float v[3] = {6.0f, -2.0f, 3.5f};
+    for (float value : v) agent.receivePolicyValue({{Cell{0, 2}, Action::Left}, value});
+    agent.receivePolicyValue({{Cell{0, 1}, Action::Right}, 1.0f});
+    EXPECT_EQ(agent.pendingPolicyValues(), 4u);
+    EXPECT_EQ(agent.pendingValues().size(), 2u); // bounded by the entries, not the messages
+    Random rng(1);
+    agent.realStep(Action::Left, StepOutcome::Moved, false, true, rng); // home: turn round
+    ASSERT_EQ(agent.leg(), Leg::Forward);
+    // The transformed value of (0,2) left before the averagings was w[(0,1)][right] = 0.
+    float expected = 0.0f;
+    for (float value : v) expected = (expected + value) / 2;
+    EXPECT_FLOAT_EQ(agent.policy().value(Cell{0, 2}, Action::Left), expected);
+    EXPECT_EQ(agent.pendingPolicyValues(), 0u);
+}
