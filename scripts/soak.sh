@@ -21,7 +21,8 @@ start=$(date +%s)
 while kill -0 "$pid" 2>/dev/null; do
   now=$(( $(date +%s) - start ))
   rss=$(awk '/VmRSS/ {print $2}' /proc/$pid/status 2>/dev/null || echo 0)
-  legs=$(( $(cat "$out.legs.csv" 2>/dev/null | wc -l) - 1 ))
+  legs=0
+  [ -f "$out.legs.csv" ] && legs=$(( $(wc -l <"$out.legs.csv") - 1 ))
   echo "$now,$rss,$legs" >>"$out.csv"
   [ "$now" -ge "$seconds" ] && break
   sleep 30
