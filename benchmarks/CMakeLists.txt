@@ -5,3 +5,6 @@ if(COOPDYNA_BUILD_GUI)
   add_executable(widgets_benchmarks WidgetsBenchmarks.cpp)
   target_link_libraries(widgets_benchmarks PRIVATE coopdyna_widgets benchmark::benchmark)
 endif()
+
+add_executable(vision_benchmarks VisionBenchmarks.cpp)
+target_link_libraries(vision_benchmarks PRIVATE coopdyna_vision benchmark::benchmark)

@@ -3,13 +3,18 @@ add_library(coopdyna_engine STATIC
   grid/GridTypes.cpp
   grid/Maze.cpp
   grid/MazeFormat.cpp
+  grid/MazeGenerator.cpp
   learning/WorldModel.cpp
   learning/SymmetricTransform.cpp
   learning/DynaAgent.cpp
   team/TeamChannel.cpp
+  team/DeadlockResolver.cpp
+  team/YieldDeadlockRule.cpp
+  team/JointPathSearch.cpp
   experiment/ExperimentConfig.cpp
   experiment/GridExecutor.cpp
   experiment/TrialStatistics.cpp
+  experiment/Checkpoint.cpp
 )
 target_include_directories(coopdyna_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_engine PUBLIC Eigen3::Eigen)
