@@ -17,6 +17,22 @@ target_compile_definitions(coopdyna-cli PRIVATE COOPDYNA_VERSION="${PROJECT_VERS
 target_link_libraries(coopdyna-cli PRIVATE coopdyna_cli_commands)
 install(TARGETS coopdyna-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# `coopdyna-cli figure`: the paper's figures and the study's charts, painted offscreen with the
+# widgets and Qt Charts (a QApplication is made only when that subcommand runs).
+if(COOPDYNA_BUILD_GUI)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/resources/coopdyna.qrc PROPERTIES SKIP_AUTORCC OFF)
+  add_library(coopdyna_figure_commands STATIC
+    cli/FigureCommand.cpp
+    cli/PlotCharts.cpp
+    cli/StudyFigures.cpp
+    ${PROJECT_SOURCE_DIR}/resources/coopdyna.qrc
+  )
+  set_target_properties(coopdyna_figure_commands PROPERTIES AUTORCC ON)
+  target_link_libraries(coopdyna_figure_commands PUBLIC coopdyna_cli_commands coopdyna_widgets Qt6::Widgets Qt6::Charts)
+  target_link_libraries(coopdyna-cli PRIVATE coopdyna_figure_commands)
+  target_compile_definitions(coopdyna-cli PRIVATE COOPDYNA_WITH_FIGURES)
+endif()
+
 # The operator GUI: the engine worker and its thread, the session recorder, the main window.
 if(COOPDYNA_BUILD_GUI)
   add_library(coopdyna_gui STATIC

@@ -2,6 +2,9 @@
 #include "cli/CalibrateCommand.h"
 #include "cli/CliSupport.h"
 #include "cli/ExperimentCommand.h"
+#ifdef COOPDYNA_WITH_FIGURES
+#include "cli/FigureCommand.h"
+#endif
 #include "cli/MazeCommand.h"
 #include "cli/SweepCommand.h"
 #include "cli/TrackCommand.h"
@@ -11,6 +14,8 @@
 #include <cstdio>
 #include <functional>
 #include <map>
+#include <memory>
+#include <string_view>
 
 namespace {
 
@@ -23,6 +28,9 @@ const std::map<QString, std::pair<Command, const char*>>& commands() {
         {"sweep", {coopdyna::cli::runSweepCommand, "run a parameter sweep on all cores into one CSV"}},
         {"calibrate", {coopdyna::cli::runCalibrateCommand, "fit the image -> ground homography from point pairs"}},
         {"track", {coopdyna::cli::runTrackCommand, "track the robots' colour markers in a video"}},
+#ifdef COOPDYNA_WITH_FIGURES
+        {"figure", {coopdyna::cli::runFigureCommand, "render the paper's figures 1, 4, 5 (or the study's) as PNG"}},
+#endif
     };
     return table;
 }
@@ -37,7 +45,12 @@ void usage(std::FILE* to) {
 } // namespace
 
 int main(int argc, char** argv) {
-    QCoreApplication app(argc, argv);
+    // Only `figure` paints (Qt Charts needs a QApplication); every other command stays headless.
+    std::unique_ptr<QCoreApplication> app;
+#ifdef COOPDYNA_WITH_FIGURES
+    if (argc >= 2 && std::string_view(argv[1]) == "figure") app = coopdyna::cli::makeFigureApplication(argc, argv);
+#endif
+    if (!app) app = std::make_unique<QCoreApplication>(argc, argv);
     QCoreApplication::setApplicationName("coopdyna-cli");
     QCoreApplication::setApplicationVersion(COOPDYNA_VERSION);
     QStringList args = QCoreApplication::arguments();

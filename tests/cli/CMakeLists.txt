@@ -6,3 +6,15 @@ target_compile_definitions(cli_experiment_tests PRIVATE
   COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
 add_dependencies(cli_experiment_tests coopdyna-cli)
 gtest_discover_tests(cli_experiment_tests DISCOVERY_TIMEOUT 60)
+
+# Tests of `coopdyna-cli figure` (the paper's figures and the study's charts): offscreen Qt.
+if(COOPDYNA_BUILD_GUI)
+  add_executable(cli_figure_tests FigureCommandTest.cpp)
+  target_link_libraries(cli_figure_tests PRIVATE coopdyna_figure_commands GTest::gtest)
+  target_compile_definitions(cli_figure_tests PRIVATE
+    COOPDYNA_CLI="$<TARGET_FILE:coopdyna-cli>"
+    COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
+  add_dependencies(cli_figure_tests coopdyna-cli)
+  gtest_discover_tests(cli_figure_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+endif()
