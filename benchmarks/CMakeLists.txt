@@ -1,6 +1,8 @@
 # Speed targets live here, never in unit tests (docs/performance.md).
 add_executable(engine_benchmarks EngineBenchmarks.cpp)
 target_link_libraries(engine_benchmarks PRIVATE coopdyna_engine benchmark::benchmark)
+add_executable(scale_benchmarks ScaleBenchmarks.cpp)
+target_link_libraries(scale_benchmarks PRIVATE coopdyna_engine benchmark::benchmark)
 if(COOPDYNA_BUILD_GUI)
   add_executable(widgets_benchmarks WidgetsBenchmarks.cpp)
   target_link_libraries(widgets_benchmarks PRIVATE coopdyna_widgets benchmark::benchmark)
