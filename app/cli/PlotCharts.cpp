@@ -25,10 +25,10 @@ QAbstractAxis* makeAxis(bool log, double lo, double hi, const QString& label, bo
     if (log) {
         auto* axis = new QLogValueAxis;
         axis->setBase(xAxis ? 2.0 : 10.0);
-        axis->setLabelFormat(xAxis ? "%.0f" : "%g");
+        axis->setLabelFormat("%.0f");
         const double base = axis->base();
         axis->setRange(std::pow(base, std::floor(std::log(lo) / std::log(base))),
-                       std::pow(base, std::ceil(std::log(hi) / std::log(base) + 1e-9)));
+                       std::pow(base, std::ceil(std::log(hi) / std::log(base) - 1e-9)));
         axis->setMinorTickCount(xAxis ? 0 : 8);
         axis->setTitleText(label);
         return axis;
@@ -36,7 +36,7 @@ QAbstractAxis* makeAxis(bool log, double lo, double hi, const QString& label, bo
     auto* axis = new QValueAxis;
     axis->setRange(lo, hi);
     axis->setTitleText(label);
-    if (xAxis && hi - lo <= 12 && std::floor(lo) == lo && std::floor(hi) == hi) {
+    if (xAxis && hi - lo >= 2 && hi - lo <= 12 && std::floor(lo) == lo && std::floor(hi) == hi) {
         axis->setTickCount(static_cast<int>(hi - lo) + 1); // one tick per trial
         axis->setLabelFormat("%.0f");
     } else {

@@ -196,6 +196,12 @@ QStringList renderStudyFigures(const QStringList& csvFiles, const QString& outDi
         return QString::fromStdString(maze);
     };
 
+    auto sizeOf = [&](const std::string& maze) {
+        for (const StudyGroup& g : groups)
+            if (g.maze == maze) return sizeLabel(g);
+        return QString::fromStdString(maze);
+    };
+
     QStringList written;
     auto save = [&](const QImage& image, const QString& name) {
         const QString path = QDir(outDir).filePath(prefix + name);
@@ -206,13 +212,14 @@ QStringList renderStudyFigures(const QStringList& csvFiles, const QString& outDi
     // Steps per trial against trial, one chart per maze, one line per robot count.
     std::vector<PlotSpec> stepPlots;
     for (const auto& [maze, loss] : mazes) {
-        PlotSpec spec{QStringLiteral("Steps per trial, ") + labelOf(maze),
-                      QStringLiteral("trial"),
-                      QStringLiteral("steps per trial (mean over runs and robots)"),
-                      {},
-                      false,
-                      true,
-                      std::nullopt};
+        PlotSpec spec{
+            QStringLiteral("Steps per trial, %1, mean over runs and robots").arg(labelOf(maze)),
+            QStringLiteral("trial"),
+            QStringLiteral("steps per trial"),
+            {},
+            false,
+            true,
+            std::nullopt};
         int i = 0;
         for (const auto& [robots, g] : byRobots(groups, maze, loss)) {
             PlotSeries s{QStringLiteral("%1 robot%2").arg(robots).arg(robots == 1 ? "" : "s"),
@@ -228,14 +235,21 @@ QStringList renderStudyFigures(const QStringList& csvFiles, const QString& outDi
     const int columns = stepPlots.size() >= 4 ? 2 : static_cast<int>(stepPlots.size());
     save(renderPlots(stepPlots, columns, QSize(600, 420)), "steps.png");
 
-    // Speed-up of the first trip and deadlocks against robot count, one line per maze.
-    PlotSpec speed{QStringLiteral("Cooperation speed-up of the first trip"),
+    // Speed-up of the first trip (mean robot; first robot in) and deadlocks against robot count.
+    PlotSpec speed{QStringLiteral("First-trip speed-up, mean robot"),
                    QStringLiteral("robots"),
-                   QStringLiteral("first trip of 1 robot / first trip with N"),
+                   QStringLiteral("first trip of 1 robot / of N robots"),
                    {},
                    true,
                    false,
                    std::nullopt};
+    PlotSpec teamSpeed{QStringLiteral("First-trip speed-up, first robot in"),
+                       QStringLiteral("robots"),
+                       QStringLiteral("first trip of 1 robot / fastest of N"),
+                       {},
+                       true,
+                       false,
+                       std::nullopt};
     PlotSpec dead{QStringLiteral("Deadlocks per trial"),
                   QStringLiteral("robots"),
                   QStringLiteral("deadlocks per robot per trial (mean over trials)"),
@@ -246,10 +260,8 @@ QStringList renderStudyFigures(const QStringList& csvFiles, const QString& outDi
     int i = 0;
     for (const auto& [maze, loss] : mazes) {
         const StudyGroup* base = baseline(groups, maze);
-        PlotSeries mean{
-            labelOf(maze) + QStringLiteral(": mean robot"), {}, seriesColour(i), Qt::SolidLine};
-        PlotSeries team{
-            labelOf(maze) + QStringLiteral(": first robot in"), {}, seriesColour(i), Qt::DashLine};
+        PlotSeries mean{labelOf(maze), {}, seriesColour(i), Qt::SolidLine};
+        PlotSeries team{labelOf(maze), {}, seriesColour(i), Qt::SolidLine};
         PlotSeries d{labelOf(maze), {}, seriesColour(i), Qt::SolidLine};
         for (const auto& [robots, g] : byRobots(groups, maze, loss)) {
             if (base && g->firstTrip > 0)
@@ -264,17 +276,17 @@ QStringList renderStudyFigures(const QStringList& csvFiles, const QString& outDi
                                       sum / static_cast<double>(g->deadlocksPerTrial.size()));
         }
         speed.series.push_back(std::move(mean));
-        speed.series.push_back(std::move(team));
+        teamSpeed.series.push_back(std::move(team));
         dead.series.push_back(std::move(d));
         ++i;
     }
-    save(renderPlots({speed}, 1, QSize(760, 520)), "speedup.png");
+    save(renderPlots({speed, teamSpeed}, 2, QSize(640, 480)), "speedup.png");
     save(renderPlots({dead}, 1, QSize(760, 520)), "deadlocks.png");
 
     // Channel loss against speed-up, for every maze and team whose data vary the loss.
     PlotSpec lossPlot{QStringLiteral("Channel loss against the first trip's speed-up"),
                       QStringLiteral("probability that a message is lost"),
-                      QStringLiteral("first trip of 1 robot / first trip with N (mean robot)"),
+                      QStringLiteral("first trip of 1 robot / of N robots"),
                       {},
                       false,
                       false,
@@ -282,20 +294,33 @@ QStringList renderStudyFigures(const QStringList& csvFiles, const QString& outDi
     i = 0;
     for (const auto& [maze, unused] : mazes) {
         const StudyGroup* base = baseline(groups, maze);
-        std::map<int, PlotSeries> lines;
+        std::map<int, std::pair<PlotSeries, PlotSeries>>
+            lines; // robots -> (mean robot, first robot in)
         for (const StudyGroup& g : groups)
-            if (g.maze == maze && g.robots > 1 && base && g.firstTrip > 0)
-                lines[g.robots].points.emplace_back(g.loss, base->firstTrip / g.firstTrip);
-        for (auto& [robots, s] : lines) {
-            if (s.points.size() < 2) continue;
-            s.name = labelOf(maze) + QStringLiteral(", %1 robots").arg(robots);
-            s.colour = seriesColour(i++);
-            std::sort(s.points.begin(), s.points.end(),
-                      [](QPointF a, QPointF b) { return a.x() < b.x(); });
-            lossPlot.series.push_back(std::move(s));
+            if (g.maze == maze && g.robots > 1 && base && g.firstTrip > 0 && g.teamFirstTrip > 0) {
+                lines[g.robots].first.points.emplace_back(g.loss, base->firstTrip / g.firstTrip);
+                lines[g.robots].second.points.emplace_back(g.loss,
+                                                           base->firstTrip / g.teamFirstTrip);
+            }
+        for (auto& [robots, pair] : lines) {
+            if (pair.first.points.size() < 2) continue;
+            const QColor colour = seriesColour(i++);
+            for (PlotSeries* s : {&pair.first, &pair.second}) {
+                const bool meanRobot = s == &pair.first;
+                s->name =
+                    QStringLiteral("%1, %2 robots, %3")
+                        .arg(sizeOf(maze))
+                        .arg(robots)
+                        .arg(meanRobot ? QStringLiteral("mean robot") : QStringLiteral("first in"));
+                s->colour = colour;
+                s->style = meanRobot ? Qt::SolidLine : Qt::DashLine;
+                std::sort(s->points.begin(), s->points.end(),
+                          [](QPointF a, QPointF b) { return a.x() < b.x(); });
+                lossPlot.series.push_back(std::move(*s));
+            }
         }
     }
-    if (!lossPlot.series.empty()) save(renderPlots({lossPlot}, 1, QSize(760, 520)), "loss.png");
+    if (!lossPlot.series.empty()) save(renderPlots({lossPlot}, 1, QSize(900, 560)), "loss.png");
     return written;
 }
 

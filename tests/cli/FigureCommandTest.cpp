@@ -202,7 +202,7 @@ TEST(StudyData, MeansOverRunsRobotsAndLegsAndFirstTrips) {
     EXPECT_TRUE(written.contains(dir.filePath("out/s-speedup.png")));
     EXPECT_FALSE(written.contains(dir.filePath("out/s-loss.png"))); // the data do not vary the loss
     const QImage speed(dir.filePath("out/s-speedup.png"));
-    EXPECT_EQ(speed.size(), QSize(760, 520));
+    EXPECT_EQ(speed.size(), QSize(1280, 480));
     EXPECT_TRUE(hasColourNear(speed, cli::seriesColour(0)));
 }
 
