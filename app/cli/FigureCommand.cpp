@@ -116,19 +116,14 @@ Maze loadMaze(const QString& path) {
 }
 
 QImage figure1(const Maze& maze, std::uint64_t seed) {
-    const ExperimentConfig config = figure1Config(seed);
-    const FirstGoalEntry entry = firstGoalEntry(maze, config, 1);
-    const Cell home = entry.agent.home();
-    const QSize panel(440, 440);
-    const TeamSnapshot before =
-        snapshotOf(maze, home, entry.agent.position(), entry.goalDirected, nullptr);
-    const TeamSnapshot after =
-        snapshotOf(maze, home, entry.agent.position(), entry.agent.policy(), nullptr);
+    const FirstGoalEntry entry = firstGoalEntry(maze, figure1Config(seed), 1);
     qCInfo(lcFigure) << "figure 1: the robot entered the goal after" << entry.ticks << "steps";
+    // The panels are drawn by renderPolicyPanel, which the tests check pixel by pixel.
+    const QSize panel(440, 440);
     return sideBySide({{QStringLiteral("before the transformation (to the goal)"),
-                        paintScene(maze, before, kPolicyLayers, panel, nullptr)},
+                        renderPolicyPanel(maze, entry.goalDirected, panel)},
                        {QStringLiteral("after it (to home)"),
-                        paintScene(maze, after, kPolicyLayers, panel, nullptr)}});
+                        renderPolicyPanel(maze, entry.agent.policy(), panel)}});
 }
 
 ExperimentConfig figure4Config(ExperimentMode mode, bool paperLiteral, int runs,
@@ -269,7 +264,8 @@ TrialStatistics runTrials(const Maze& maze, const ExperimentConfig& config) {
 
 QImage renderPolicyPanel(const Maze& maze, const PolicyTable& policy, QSize size,
                          QTransform* mapping) {
-    const Cell home = robotHomes(maze, 1).empty() ? Cell{0, 0} : robotHomes(maze, 1).front();
+    const std::vector<Cell> homes = robotHomes(maze, 1);
+    const Cell home = homes.empty() ? Cell{0, 0} : homes.front();
     return paintScene(maze, snapshotOf(maze, home, home, policy, nullptr), kPolicyLayers, size,
                       mapping);
 }
