@@ -252,14 +252,23 @@ QStringList renderStudyFigures(const QStringList& csvFiles, const QString& outDi
                        std::nullopt};
     PlotSpec dead{QStringLiteral("Deadlocks per trial"),
                   QStringLiteral("robots"),
-                  QStringLiteral("deadlocks per robot per trial (mean over trials)"),
+                  QStringLiteral("deadlocks per robot per trial"),
                   {},
                   true,
                   false,
                   std::nullopt};
+    // Per 100 steps as well: larger mazes have longer trials, hence more deadlocks per trial.
+    PlotSpec deadRate{QStringLiteral("Deadlocks per 100 steps"),
+                      QStringLiteral("robots"),
+                      QStringLiteral("deadlocks per 100 steps of a robot"),
+                      {},
+                      true,
+                      false,
+                      std::nullopt};
     int i = 0;
     for (const auto& [maze, loss] : mazes) {
         const StudyGroup* base = baseline(groups, maze);
+        PlotSeries rate{labelOf(maze), {}, seriesColour(i), Qt::SolidLine};
         PlotSeries mean{labelOf(maze), {}, seriesColour(i), Qt::SolidLine};
         PlotSeries team{labelOf(maze), {}, seriesColour(i), Qt::SolidLine};
         PlotSeries d{labelOf(maze), {}, seriesColour(i), Qt::SolidLine};
@@ -274,14 +283,20 @@ QStringList renderStudyFigures(const QStringList& csvFiles, const QString& outDi
             if (!g->deadlocksPerTrial.empty())
                 d.points.emplace_back(robots,
                                       sum / static_cast<double>(g->deadlocksPerTrial.size()));
+            // stepsPerTrial is a mean over the legs: a trial has two of them.
+            double steps = 0;
+            for (double v : g->stepsPerTrial)
+                steps += 2 * v;
+            if (steps > 0) rate.points.emplace_back(robots, 100 * sum / steps);
         }
         speed.series.push_back(std::move(mean));
         teamSpeed.series.push_back(std::move(team));
         dead.series.push_back(std::move(d));
+        deadRate.series.push_back(std::move(rate));
         ++i;
     }
     save(renderPlots({speed, teamSpeed}, 2, QSize(640, 480)), "speedup.png");
-    save(renderPlots({dead}, 1, QSize(760, 520)), "deadlocks.png");
+    save(renderPlots({dead, deadRate}, 2, QSize(640, 480)), "deadlocks.png");
 
     // Channel loss against speed-up, for every maze and team whose data vary the loss.
     PlotSpec lossPlot{QStringLiteral("Channel loss against the first trip's speed-up"),
