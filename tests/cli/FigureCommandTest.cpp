@@ -280,6 +280,50 @@ TEST(FigureCli, UnknownFigureIsBadInputAndWritesNothing) {
     EXPECT_TRUE(s.err.contains("--csv")) << s.err.toStdString();
 }
 
+TEST(FigureCli, StudyFromARealSweepWritesItsCharts) {
+    QTemporaryDir dir;
+    const QString config = dir.filePath("tiny.json");
+    QFile f(config);
+    ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+    f.write(QByteArray("{\"mazes\": [\"") + COOPDYNA_MAZE_DIR "/dyna-maze.maze" +
+            "\"], \"modes\": [\"cooperative\"], \"robots\": [1, 2], \"loss\": [0, 1], "
+            "\"trials\": 2, \"runs\": 2}");
+    f.close();
+    const QString csv = dir.filePath("tiny.csv");
+    const Result sweep = runCli({"sweep", "--config", config, "--out", csv, "--jobs", "1"});
+    ASSERT_EQ(sweep.exitCode, 0) << sweep.err.toStdString();
+    const Result r = runCli({"figure", "study", "--csv", csv, "--out-dir", dir.filePath("png")});
+    ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
+    for (const char* name :
+         {"study-steps.png", "study-speedup.png", "study-deadlocks.png", "study-loss.png"}) {
+        const QImage image(dir.filePath("png/") + name);
+        EXPECT_FALSE(image.isNull()) << name;
+        EXPECT_GT(colours(image), 4) << name;
+    }
+    EXPECT_EQ(QImage(dir.filePath("png/study-speedup.png")).size(), QSize(1280, 480));
+    // The table: one row per team setting (robots 1, 2 x loss 0, 1); a robot alone is its own
+    // baseline.
+    int rows = 0;
+    for (const QString& line : r.out.split('\n')) {
+        const QStringList f = line.split('\t');
+        if (f.size() != 12 || f[0] == "maze") continue;
+        ++rows;
+        EXPECT_EQ(f[5], "2") << line.toStdString(); // runs
+        if (f[4] == "1") {
+            EXPECT_EQ(f[8], "1.00") << line.toStdString();
+        }
+    }
+    EXPECT_EQ(rows, 4) << r.out.toStdString();
+}
+
+TEST(FigureCli, StudyWithAMissingCsvIsBadInput) {
+    QTemporaryDir dir;
+    const Result r =
+        runCli({"figure", "study", "--csv", dir.filePath("none.csv"), "--out-dir", dir.path()});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_TRUE(r.err.contains("none.csv: cannot read")) << r.err.toStdString();
+}
+
 int main(int argc, char** argv) {
     if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
     QApplication app(argc, argv);
