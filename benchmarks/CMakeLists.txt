@@ -3,10 +3,10 @@ add_executable(engine_benchmarks EngineBenchmarks.cpp)
 target_link_libraries(engine_benchmarks PRIVATE coopdyna_engine benchmark::benchmark)
 add_executable(scale_benchmarks ScaleBenchmarks.cpp)
 target_link_libraries(scale_benchmarks PRIVATE coopdyna_engine benchmark::benchmark)
+
+add_executable(vision_benchmarks VisionBenchmarks.cpp)
+target_link_libraries(vision_benchmarks PRIVATE coopdyna_vision benchmark::benchmark)
 if(COOPDYNA_BUILD_GUI)
   add_executable(widgets_benchmarks WidgetsBenchmarks.cpp)
   target_link_libraries(widgets_benchmarks PRIVATE coopdyna_widgets benchmark::benchmark)
 endif()
-
-add_executable(vision_benchmarks VisionBenchmarks.cpp)
-target_link_libraries(vision_benchmarks PRIVATE coopdyna_vision benchmark::benchmark)

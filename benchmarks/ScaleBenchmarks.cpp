@@ -38,18 +38,19 @@ ExperimentConfig scaleConfig() {
 // Bytes one learner holds per state: every per-cell table of DynaAgent. Vectors the agent exposes
 // count with their capacity; the private ones are built at their final size, so size is capacity:
 // policy w and its Boltzmann weights e^w (2 x 4 floats), the dense neighbour table each agent
-// builds (4 ints), and the per-cell decision counts of the revisit rule (uint32 leg + uint16
-// count).
+// builds (4 ints), its dead-end flags (1 byte, counted always: the worst case), and the per-cell
+// decision counts of the revisit rule (uint32 leg + uint16 count).
 double learnerBytesPerState(const DynaAgent& agent) {
     const double cells = agent.model().shape().cellCount();
     double bytes = 0;
-    bytes += 2 * cells * sizeof(std::array<float, kActionCount>);          // w, e^w
-    bytes += agent.evaluation(Leg::Forward).capacity() * sizeof(float);    // V forward
-    bytes += agent.evaluation(Leg::Back).capacity() * sizeof(float);       // V back
-    bytes += cells * sizeof(CellKnowledge);                                // map
-    bytes += agent.model().knownFree().capacity() * sizeof(int);           // known-free list
-    bytes += cells * (sizeof(std::uint32_t) + sizeof(std::uint16_t));      // decision counts
-    bytes += cells * sizeof(std::array<int, kActionCount>);                // neighbour table
+    bytes += 2 * cells * sizeof(std::array<float, kActionCount>);       // w, e^w
+    bytes += agent.evaluation(Leg::Forward).capacity() * sizeof(float); // V forward
+    bytes += agent.evaluation(Leg::Back).capacity() * sizeof(float);    // V back
+    bytes += cells * sizeof(CellKnowledge);                             // map
+    bytes += agent.model().knownFree().capacity() * sizeof(int);        // known-free list
+    bytes += cells * (sizeof(std::uint32_t) + sizeof(std::uint16_t));   // decision counts
+    bytes += cells * sizeof(std::array<int, kActionCount>);             // neighbour table
+    bytes += cells * sizeof(char); // dead-end flags of the transformation, once the goal is known
     bytes += agent.pendingValues().capacity() * sizeof(SharedPolicyValue); // pending values
     return bytes / cells;
 }

@@ -222,6 +222,12 @@ std::unique_ptr<QCoreApplication> makeFigureApplication(int& argc, char** argv) 
     return std::make_unique<QApplication>(argc, argv);
 }
 
+std::vector<char> transformDeadEnds(const DynaAgent& agent) {
+    const WorldModel& model = agent.model();
+    if (!agent.parameters().keepDeadEnds || !model.goal()) return {};
+    return knownDeadEnds(model, model.home(), *model.goal());
+}
+
 ExperimentConfig figure1Config(std::uint64_t seed) {
     ExperimentConfig c;
     c.mode = ExperimentMode::Symmetric;
@@ -242,8 +248,10 @@ FirstGoalEntry firstGoalEntry(const Maze& maze, const ExperimentConfig& config, 
         PolicyTable goalDirected = agent.policy();
         // Section 2.2: entering the goal transformed the table; the transformation is its own
         // inverse for a fixed map, so applying it again gives the table just before it.
-        if (agent.symmetric()) transformPolicy(goalDirected, agent.model());
-        entry = FirstGoalEntry{agent, std::move(goalDirected), executor.ticks()};
+        std::vector<char> deadEnds = transformDeadEnds(agent);
+        if (agent.symmetric()) transformPolicy(goalDirected, agent.model(), deadEnds);
+        entry =
+            FirstGoalEntry{agent, std::move(goalDirected), std::move(deadEnds), executor.ticks()};
     };
     while (!entry && !executor.finished())
         executor.tick();

@@ -14,6 +14,7 @@
 #include <QTransform>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 class QCoreApplication;
 
@@ -28,14 +29,20 @@ std::unique_ptr<QCoreApplication> makeFigureApplication(int& argc, char** argv);
 // A robot's learner at the moment it first entered the goal, with its goal-directed policy.
 struct FirstGoalEntry {
     DynaAgent agent; // its state right after that step (policy already transformed, §2.2)
-    PolicyTable
-        goalDirected; // the policy just before the transformation: agent's table transformed back
-    long ticks = 0;   // ticks the executor ran until then
+    // The policy just before the transformation: the agent's table transformed back.
+    PolicyTable goalDirected;
+    // The cells the agent's transformation left as they are (DynaParameters::keepDeadEnds).
+    std::vector<char> deadEnds;
+    long ticks = 0; // ticks the executor ran until then
 };
 
 // Runs `config` (run 1) on `maze` until robot `robot` (1-based) first ends a forward leg; throws
 // std::runtime_error if it never does within config.maxSteps.
 FirstGoalEntry firstGoalEntry(const Maze& maze, const ExperimentConfig& config, int robot);
+
+// The dead ends the agent's transformation treats like obstacles (docs/learning-rules.md):
+// transforming with them again undoes the agent's transformation.
+std::vector<char> transformDeadEnds(const DynaAgent& agent);
 
 // Figure 1's setting: one symmetric robot with the paper's parameters (section 4).
 ExperimentConfig figure1Config(std::uint64_t seed);

@@ -2,6 +2,8 @@
 #include "cli/CalibrateCommand.h"
 #include "cli/CliSupport.h"
 #include "cli/ExperimentCommand.h"
+#include "cli/RunCommand.h"
+#include "cli/BenchCommand.h"
 #ifdef COOPDYNA_WITH_FIGURES
 #include "cli/FigureCommand.h"
 #endif
@@ -24,6 +26,8 @@ using Command = std::function<int(const QStringList&)>;
 const std::map<QString, std::pair<Command, const char*>>& commands() {
     static const std::map<QString, std::pair<Command, const char*>> table{
         {"experiment", {coopdyna::cli::runExperimentCommand, "run Dyna-PI experiments in the grid world"}},
+        {"run", {coopdyna::cli::runRigCommand, "run trials on the closed-loop rig (simulated or hardware)"}},
+        {"bench", {coopdyna::cli::runBenchCommand, "measure the rig's parts (bench radio)"}},
         {"maze", {coopdyna::cli::runMazeCommand, "maze generate: write a seeded maze"}},
         {"sweep", {coopdyna::cli::runSweepCommand, "run a parameter sweep on all cores into one CSV"}},
         {"calibrate", {coopdyna::cli::runCalibrateCommand, "fit the image -> ground homography from point pairs"}},

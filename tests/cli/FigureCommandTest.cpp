@@ -130,9 +130,9 @@ TEST(FigureOneData, BeforeIsTheAgentsTableTransformedBackAndTheTransformIsAnInvo
     EXPECT_EQ(entry.agent.position(), maze.goal());
     EXPECT_EQ(entry.agent.leg(), Leg::Back); // it has turned round
     PolicyTable again = entry.goalDirected;
-    transformPolicy(again, entry.agent.model());
+    transformPolicy(again, entry.agent.model(), entry.deadEnds);
     EXPECT_EQ(again, entry.agent.policy()); // transforming "before" gives "after"
-    transformPolicy(again, entry.agent.model());
+    transformPolicy(again, entry.agent.model(), entry.deadEnds);
     EXPECT_EQ(again, entry.goalDirected); // and once more gives "before" back
     EXPECT_FALSE(entry.goalDirected == entry.agent.policy());
 }

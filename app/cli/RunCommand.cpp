@@ -1,0 +1,296 @@
+#include "cli/RunCommand.h"
+
+#include "cli/CliSupport.h"
+#include "experiment/TrialStatistics.h"
+#include "files/MazeFile.h"
+#include "radio/RadioLink.h"
+#include "rig/CameraPoseSource.h"
+#include "rig/LatestPoses.h"
+#include "rig/RigTrialRunner.h"
+#include "vision/CalibrationFile.h"
+#include "vision/MarkerTracker.h"
+#include "vision/VideoCaptureSource.h"
+#include "rig/RigConfigFile.h"
+#include "vision/RobotMarkerConfig.h"
+#include "rig/RigTrialSupervisor.h"
+#include "rig/SimulatedRig.h"
+
+#include <QEventLoop>
+#include <QFile>
+#include <QTimer>
+#include <QJsonDocument>
+#include <QJsonObject>
+
+#include <cstdio>
+#include <functional>
+#include <memory>
+
+namespace coopdyna::cli {
+
+namespace {
+
+// One row per finished leg, flushed at once so that a stopped rig loses no finished leg.
+class LegCsv {
+public:
+    explicit LegCsv(const QString& path) : file_(path) {
+        if (!file_.open(QIODevice::WriteOnly | QIODevice::Truncate | QIODevice::Text))
+            throw BadInput(path.toStdString() + ": cannot write: " + file_.errorString().toStdString());
+        write("run,robot,trial,leg,steps,deadlocks");
+    }
+    void add(const LegRecord& l) {
+        write(std::to_string(l.run) + "," + std::to_string(l.robot) + "," + std::to_string(l.trial) + "," +
+              legName(l.leg) + "," + std::to_string(l.steps) + "," + std::to_string(l.deadlocks));
+    }
+
+private:
+    void write(const std::string& line) {
+        file_.write(line.data(), static_cast<qint64>(line.size()));
+        file_.write("\n", 1);
+        file_.flush();
+    }
+    QFile file_;
+};
+
+void printTable(const TrialStatistics& stats, int robots, int trials) {
+    std::printf("trial");
+    for (int r = 1; r <= robots; ++r) std::printf("\trobot%d_steps\trobot%d_deadlocks", r, r);
+    std::printf("\n");
+    for (int t = 1; t <= trials; ++t) {
+        std::printf("%d", t);
+        for (int r = 1; r <= robots; ++r) {
+            const TrialSummary s = stats.summary(r, t);
+            if (s.runs) std::printf("\t%.1f\t%.1f", s.meanSteps, s.meanDeadlocks);
+            else std::printf("\t-\t-");
+        }
+        std::printf("\n");
+    }
+}
+
+// The hardware rig: a real camera (or coopdyna-robotsim's MJPEG) tracked on this thread, the
+// supervisor on the engine thread, the radio worker on its own thread.
+bool runHardware(const QCommandLineParser& p, const Maze& maze, const ExperimentConfig& config,
+                 const rig::RobotsConfig& robotsConfig, const RobotMarkerConfig& markers, int baud,
+                 double maxSeconds, const std::function<void(const LegRecord&)>& onLeg) {
+    const CalibrationLoad calibration = loadCalibrationFile(p.value("calibration"));
+    if (!calibration.calibration) throw BadInput(calibration.error);
+    if (static_cast<int>(markers.robots.size()) < config.robots)
+        throw BadInput("--robots " + std::to_string(config.robots) + ": the markers describe only " +
+                       std::to_string(markers.robots.size()) + " robots");
+    RobotMarkerConfig used = markers;
+    used.robots.resize(static_cast<std::size_t>(config.robots));
+    std::unique_ptr<MarkerTracker> tracker;
+    try {
+        tracker = std::make_unique<MarkerTracker>(used, calibration.calibration->homography);
+    } catch (const std::invalid_argument& e) {
+        throw BadInput(std::string("markers: ") + e.what());
+    }
+    auto supervisor = std::make_unique<rig::RigTrialSupervisor>(maze, config, robotsConfig.controller, 1);
+
+    // A pose older than half a second is lost: the trial pauses (section 3.3 ran at about 5 Hz).
+    rig::LatestPoses poses(config.robots, 0.5);
+    CaptureSettings capture;
+    capture.source = parseVideoSource(p.value("camera"));
+    capture.realTimeFiles = true;
+    VideoCaptureSource camera(capture);
+    QObject::connect(&camera, &FrameSource::frameReady, &camera, [&](const VideoFrame& frame) {
+        std::vector<std::optional<GroundPose>> seen;
+        for (const RobotObservation& o : tracker->track(frame.image, frame.timeS))
+            seen.push_back(o.found ? std::optional<GroundPose>(o.pose) : std::nullopt);
+        poses.publish(seen);
+    });
+    QObject::connect(&camera, &FrameSource::error, &camera, [](const QString& message) {
+        std::fprintf(stderr, "rig: camera: %s\n", qPrintable(message));
+    });
+
+    radio::RadioLinkSettings radio;
+    radio.portName = p.value("serial");
+    radio.baud = baud;
+    radio.robots = config.robots;
+    radio::RadioLink link(radio);
+    QObject::connect(&link, &radio::RadioLink::errorOccurred, &link, [](const QString& message) {
+        std::fprintf(stderr, "rig: %s\n", qPrintable(message));
+    });
+
+    QEventLoop loop;
+    bool finished = false;
+    rig::RigTrialRunner runner(std::move(supervisor), poses, link);
+    QObject::connect(&runner, &rig::RigTrialRunner::legEnded, &loop, [&](const LegRecord& leg) { onLeg(leg); });
+    QObject::connect(&runner, &rig::RigTrialRunner::pauseChanged, &loop, [](rig::PauseCause cause) {
+        std::fprintf(stderr, "rig: %s\n", cause == rig::PauseCause::None ? "resumed" : rig::pauseCauseName(cause));
+    });
+    QObject::connect(&runner, &rig::RigTrialRunner::finished, &loop, [&] {
+        finished = true;
+        loop.quit();
+    });
+    QTimer::singleShot(static_cast<int>(std::min(maxSeconds * 1000.0, 2.0e9)), &loop, &QEventLoop::quit);
+    link.connectToPort();
+    camera.start();
+    runner.start();
+    loop.exec();
+    camera.stop();
+    return finished;
+}
+
+} // namespace
+
+int runRigCommand(const QStringList& args) {
+    QCommandLineParser p;
+    p.setApplicationDescription("Runs trials on the closed-loop rig: each real step is a drive to the "
+                                "chosen cell (paper, sections 3.2 and 3.4).");
+    p.addHelpOption();
+    p.addOptions({
+        {"rig", "sim (in-process simulated rig, default) or hardware.", "RIG", "sim"},
+        {"maze", "The .maze file.", "FILE"},
+        {"mode", "symmetric or cooperative (default cooperative).", "MODE", "cooperative"},
+        {"robots", "Number of robots (cooperative mode; default 2).", "N", "2"},
+        {"trials", "Trials per robot (default 1).", "T", "1"},
+        {"planning-steps", "Hypothetical steps K per real step (default 100).", "K", "100"},
+        {"seed", "Seed of the learners and of the simulated rig (default 1).", "S", "1"},
+        {"max-steps", "Steps after which a leg ends the robot's run (default 100000).", "M", "100000"},
+        {"deadlock", "Deadlock rule: yield or random (default yield).", "RULE", "yield"},
+        {"camera", "hardware: the camera (device number, file or URL).", "SRC"},
+        {"calibration", "hardware: the camera calibration file.", "FILE"},
+        {"robots-config", "robots.json: markers (the tracker's format), robot physics and controller "
+                          "settings.", "FILE"},
+        {"serial", "hardware: the radio's serial port.", "PORT"},
+        {"baud", "Radio link speed, 8N1 (default 1200).", "B", "1200"},
+        {"poses", "sim: camera (the simulated camera and the colour tracker, default) or truth "
+                  "(true poses plus small noise).", "SOURCE", "camera"},
+        {"time-scale", "sim: rig seconds per wall second; 0 runs as fast as possible (default 1).", "X", "1"},
+        {"max-seconds", "Give up after this much rig time (hardware: wall time; default 36000).", "SECONDS", "36000"},
+        {"csv", "Write one row per leg to FILE (the columns of `experiment`).", "FILE"},
+    });
+    parseOrThrow(p, args);
+    if (p.isSet("help")) {
+        std::fputs(qPrintable(p.helpText()), stdout);
+        return kExitOk;
+    }
+    const QString rigName = p.value("rig");
+    if (rigName != "sim" && rigName != "hardware")
+        throw BadInput("--rig: '" + rigName.toStdString() + "' is not sim or hardware");
+    if (!p.isSet("maze")) throw BadInput("--maze FILE is required");
+
+    ExperimentConfig config;
+    const auto mode = modeFromName(p.value("mode").toStdString());
+    if (!mode || *mode == ExperimentMode::Dyna)
+        throw BadInput("--mode: '" + p.value("mode").toStdString() +
+                       "' is not symmetric or cooperative (classic Dyna puts the robot back home, "
+                       "which a real arena cannot)");
+    config.mode = *mode;
+    config.robots = static_cast<int>(integerOption(p, "robots", 1, 64));
+    if (config.mode != ExperimentMode::Cooperative && !p.isSet("robots")) config.robots = 1;
+    config.trials = static_cast<int>(integerOption(p, "trials", 1, 1000000));
+    config.params.planningSteps = static_cast<int>(integerOption(p, "planning-steps", 0, 1000000));
+    config.seed = unsignedOption(p, "seed");
+    config.maxSteps = static_cast<int>(integerOption(p, "max-steps", 1, 1000000000));
+    const auto rule = deadlockRuleFromName(p.value("deadlock").toStdString());
+    if (!rule) throw BadInput("--deadlock: '" + p.value("deadlock").toStdString() + "' is not yield or random");
+    config.deadlock = *rule;
+    if (auto problem = validate(config)) throw BadInput(*problem);
+    const int baud = static_cast<int>(integerOption(p, "baud", 50, 4000000));
+    const double timeScale = doubleOption(p, "time-scale");
+    if (timeScale < 0) throw BadInput("--time-scale: must be 0 (as fast as possible) or positive");
+    const double maxSeconds = doubleOption(p, "max-seconds");
+    if (maxSeconds <= 0) throw BadInput("--max-seconds: must be positive");
+
+    const QString poseSource = p.value("poses");
+    if (poseSource != "camera" && poseSource != "truth")
+        throw BadInput("--poses: '" + poseSource.toStdString() + "' is not camera or truth");
+    rig::RobotsConfig robotsConfig;
+    RobotMarkerConfig markers = defaultRobotMarkerConfig();
+    if (p.isSet("robots-config")) {
+        const rig::RobotsConfigLoad load = rig::loadRobotsConfig(p.value("robots-config"));
+        if (!load.config) throw BadInput(load.error.toStdString());
+        robotsConfig = *load.config;
+        // The same robots.json may carry the markers (the vision helper's format).
+        QFile file(p.value("robots-config"));
+        if (file.open(QIODevice::ReadOnly) && QJsonDocument::fromJson(file.readAll()).object().contains("robots")) {
+            const RobotConfigLoad m = loadRobotMarkerConfig(p.value("robots-config"));
+            if (!m.config) throw BadInput(m.error);
+            markers = *m.config;
+        }
+    }
+    if (rigName == "sim" && poseSource == "camera" && static_cast<int>(markers.robots.size()) < config.robots)
+        throw BadInput("--robots " + std::to_string(config.robots) + ": the markers (" +
+                       (p.isSet("robots-config") ? p.value("robots-config").toStdString() : std::string("defaults")) +
+                       ") describe only " + std::to_string(markers.robots.size()) +
+                       " robots; add markers or use --poses truth");
+    const MazeLoad load = loadMazeFile(p.value("maze"));
+    if (!load.maze) throw BadInput(load.error);
+    const Maze& maze = *load.maze;
+    if (static_cast<int>(robotHomes(maze, config.robots).size()) != config.robots)
+        throw BadInput(p.value("maze").toStdString() + ": no room for " + std::to_string(config.robots) +
+                       " robots");
+
+    std::unique_ptr<LegCsv> csv;
+    if (p.isSet("csv")) csv = std::make_unique<LegCsv>(p.value("csv"));
+    TrialStatistics stats;
+    auto onLeg = [&](const LegRecord& leg) {
+        stats.add(leg);
+        if (csv) csv->add(leg);
+        if (leg.capped)
+            std::fprintf(stderr, "robot %d trial %d %s leg: reached --max-steps %d; the robot parks\n",
+                         leg.robot, leg.trial, legName(leg.leg), config.maxSteps);
+    };
+
+    if (rigName == "hardware") {
+        for (const char* needed : {"camera", "calibration", "serial"})
+            if (!p.isSet(needed)) throw BadInput(std::string("--rig hardware needs --") + needed);
+        const bool done = runHardware(p, maze, config, robotsConfig, markers, baud, maxSeconds, onLeg);
+        std::printf("rig hardware, camera %s, radio %s at %d baud, maze %s, mode %s, %d robot%s, %d trial%s\n",
+                    qPrintable(p.value("camera")), qPrintable(p.value("serial")), baud, qPrintable(p.value("maze")),
+                    modeName(config.mode), config.robots, config.robots == 1 ? "" : "s", config.trials,
+                    config.trials == 1 ? "" : "s");
+        printTable(stats, config.robots, config.trials);
+        if (!done) {
+            std::fprintf(stderr, "rig: the trials did not finish within --max-seconds %.0f\n", maxSeconds);
+            return kExitFailure;
+        }
+        return kExitOk;
+    }
+
+    rig::RigTrialSupervisor supervisor(maze, config, robotsConfig.controller, 1);
+    rig::SimulatedRigSettings settings;
+    settings.physics = robotsConfig.physics;
+    settings.baud = baud;
+    settings.seed = config.seed;
+    if (poseSource == "camera") settings.trackingRate = 10; // the paper's tracker ran at about 5 Hz
+    rig::SimulatedRig rig(maze, supervisor.homes(), settings);
+    if (poseSource == "camera") {
+        SimulatedCameraOptions camera;
+        camera.width = 640;
+        camera.height = 480;
+        camera.seed = config.seed;
+        rig.setPoseSource(std::make_unique<rig::SimulatedCameraPoseSource>(rig.arena(), markers, camera));
+    }
+
+    supervisor.onLegEnded = onLeg;
+    supervisor.onPauseChanged = [&](rig::PauseCause cause) {
+        std::fprintf(stderr, "rig: %s at t=%.1f s\n",
+                     cause == rig::PauseCause::None ? "resumed" : rig::pauseCauseName(cause), rig.time());
+    };
+    std::size_t contactsShown = 0;
+    const bool done = rig::runOnSimulatedRig(rig, supervisor, timeScale, maxSeconds, [&](const rig::SimulatedRig& r) {
+        const auto& contacts = r.arena().contacts();
+        for (; contactsShown < contacts.size(); ++contactsShown) {
+            const auto& c = contacts[contactsShown];
+            std::fprintf(stderr, "rig: robot %d touched %s at t=%.1f s\n", c.robot + 1,
+                         sim::contactKindName(c.kind), c.time);
+        }
+    });
+
+    std::printf("rig sim (poses: %s), maze %s (%dx%d), mode %s, %d robot%s, %d trial%s, seed %llu, %d baud\n",
+                qPrintable(poseSource), qPrintable(p.value("maze")), maze.rows(), maze.cols(), modeName(config.mode), config.robots,
+                config.robots == 1 ? "" : "s", config.trials, config.trials == 1 ? "" : "s",
+                static_cast<unsigned long long>(config.seed), baud);
+    std::printf("rig time %.1f s, %ld decisions, %zu contacts\n", rig.time(), supervisor.ticks(),
+                rig.arena().contacts().size());
+    printTable(stats, config.robots, config.trials);
+    if (!done) {
+        std::fprintf(stderr, "rig: the trials did not finish within --max-seconds %.0f\n", maxSeconds);
+        return kExitFailure;
+    }
+    return kExitOk;
+}
+
+} // namespace coopdyna::cli
