@@ -34,9 +34,12 @@ if(COOPDYNA_BUILD_GUI)
     gui/SessionRecorder.cpp
     gui/GuiOptions.cpp
     gui/MainWindow.cpp
+    gui/StationCameraPoseSource.cpp
+    gui/RigEngine.cpp
   )
   target_include_directories(coopdyna_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gui)
   target_link_libraries(coopdyna_gui PUBLIC coopdyna_widgets coopdyna_devices Qt6::Widgets)
+  target_link_libraries(coopdyna_gui PUBLIC coopdyna_rig coopdyna_vision)
 
   set_source_files_properties(${PROJECT_SOURCE_DIR}/resources/coopdyna.qrc PROPERTIES SKIP_AUTORCC OFF)
   add_executable(coopdyna gui/main.cpp ${PROJECT_SOURCE_DIR}/resources/coopdyna.qrc)

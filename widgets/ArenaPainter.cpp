@@ -289,15 +289,23 @@ void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& sce
         for (const RobotSnapshot& r : scene.team->robots) {
             if (!maze.contains(r.position)) continue;
             if (layers & ArenaLayer::Knowledge && focus && r.id != focus->id) continue;
-            const QPointF g = centre(r.position, s);
+            // On the rig, the tracked pose (continuous, on the floor); on the grid, the cell's centre.
+            const QPointF g = r.groundPose ? QPointF(r.groundPose->x, r.groundPose->y) : centre(r.position, s);
+            const double heading = r.groundPose ? r.groundPose->heading : r.heading;
             const QPointF at = device.map(g);
             const double radius = std::max(3.0, 0.34 * pixelsPerMetre(device, g, s) * s);
             const QColor colour = robotColour(r.id);
             p.setPen(QPen(Qt::white, std::max(1.0, radius * 0.12)));
             p.setBrush(r.finished ? colour.lighter(150) : colour);
             p.drawEllipse(at, radius, radius);
+            if (r.tracked && !*r.tracked) {
+                // The tracker lost this robot: its last pose, crossed out.
+                p.setPen(QPen(QColor(255, 60, 60), std::max(2.0, radius * 0.2)));
+                p.drawLine(at + QPointF(-radius, -radius), at + QPointF(radius, radius));
+                p.drawLine(at + QPointF(-radius, radius), at + QPointF(radius, -radius));
+            }
             // Heading: a wedge towards the direction of the last move, measured on the ground.
-            const QPointF ahead = device.map(g + QPointF(std::cos(r.heading), std::sin(r.heading)) * (0.3 * s));
+            const QPointF ahead = device.map(g + QPointF(std::cos(heading), std::sin(heading)) * (0.3 * s));
             QLineF dir(at, ahead);
             if (dir.length() > 1e-6) {
                 dir.setLength(radius);

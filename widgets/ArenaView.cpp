@@ -1,5 +1,6 @@
 #include "ArenaView.h"
 
+#include <QFontMetrics>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QWheelEvent>
@@ -89,25 +90,92 @@ void ArenaView::resetZoom() {
     update();
 }
 
-QTransform ArenaView::baseTransform() const {
-    if (cameraMode()) {
-        // Fit the camera image, then map ground -> image through the inverse of H (eq. 2).
-        const double scale = std::min(width() / double(frame_.width()), height() / double(frame_.height()));
-        QTransform imageToWidget;
-        imageToWidget.translate((width() - scale * frame_.width()) / 2, (height() - scale * frame_.height()) / 2);
-        imageToWidget.scale(scale, scale);
-        return toQTransform(homography_->groundToImage()) * imageToWidget;
-    }
-    return ArenaPainter::fitTopDown(maze_, QRectF(rect()));
+QTransform ArenaView::frameFit() const {
+    QTransform fit;
+    if (frame_.isNull()) return fit;
+    const double scale = std::min(width() / double(frame_.width()), height() / double(frame_.height()));
+    fit.translate((width() - scale * frame_.width()) / 2, (height() - scale * frame_.height()) / 2);
+    fit.scale(scale, scale);
+    return fit;
 }
 
-QTransform ArenaView::groundToWidget() const {
+QTransform ArenaView::userTransform() const {
     QTransform user;
     user.translate(pan_.x(), pan_.y());
     user.translate(width() / 2.0, height() / 2.0);
     user.scale(zoom_, zoom_);
     user.translate(-width() / 2.0, -height() / 2.0);
-    return baseTransform() * user;
+    return user;
+}
+
+QTransform ArenaView::imageToWidget() const { return frameFit() * userTransform(); }
+
+QTransform ArenaView::baseTransform() const {
+    if (cameraMode()) {
+        // Fit the camera image, then map ground -> image through the inverse of H (eq. 2).
+        return toQTransform(homography_->groundToImage()) * frameFit();
+    }
+    return ArenaPainter::fitTopDown(maze_, QRectF(rect()));
+}
+
+QTransform ArenaView::groundToWidget() const { return baseTransform() * userTransform(); }
+
+void ArenaView::setCalibrationOverlay(std::optional<CalibrationOverlay> overlay) {
+    calibration_ = std::move(overlay);
+    setCursor(calibration_ ? Qt::CrossCursor : (editingEnabled_ && tool_ != MazeTool::None ? Qt::CrossCursor : Qt::ArrowCursor));
+    update();
+}
+
+void ArenaView::paintCalibration(QPainter& p) {
+    const CalibrationOverlay& c = *calibration_;
+    const QTransform toWidget = imageToWidget();
+    if (c.candidate) {
+        // The reprojected grid through the candidate fit: where the maze would be drawn if accepted.
+        ArenaScene scene;
+        scene.maze = &maze_;
+        scene.layers = ArenaLayers(ArenaLayer::Grid);
+        scene.overCamera = true;
+        ArenaPainter::paint(p, toQTransform(c.candidate->groundToImage()) * toWidget, scene);
+    }
+    p.save();
+    p.setRenderHint(QPainter::Antialiasing);
+    QFont font = p.font();
+    font.setPixelSize(13);
+    font.setBold(true);
+    p.setFont(font);
+    for (std::size_t i = 0; i < c.points.size(); ++i) {
+        const QPointF at = toWidget.map(c.points[i]);
+        p.setPen(QPen(QColor(255, 235, 59), 2));
+        p.setBrush(Qt::NoBrush);
+        p.drawEllipse(at, 7, 7);
+        p.drawLine(at - QPointF(11, 0), at + QPointF(11, 0));
+        p.drawLine(at - QPointF(0, 11), at + QPointF(0, 11));
+        QString label = QString::number(i + 1);
+        if (i < c.residualsPx.size()) label += QStringLiteral("  %1 px").arg(c.residualsPx[i], 0, 'f', 2);
+        const QRectF box(at + QPointF(10, -24), QSizeF(p.fontMetrics().horizontalAdvance(label) + 10, 18));
+        p.setPen(Qt::NoPen);
+        p.setBrush(QColor(0, 0, 0, 170));
+        p.drawRoundedRect(box, 3, 3);
+        p.setPen(QColor(255, 235, 59));
+        p.drawText(box, Qt::AlignCenter, label);
+    }
+    if (c.nextHint) {
+        const QPointF at = toWidget.map(*c.nextHint);
+        p.setPen(QPen(QColor(0, 229, 255), 2, Qt::DashLine));
+        p.setBrush(Qt::NoBrush);
+        p.drawEllipse(at, 16, 16);
+    }
+    if (!c.prompt.isEmpty()) {
+        font.setPixelSize(16);
+        p.setFont(font);
+        const QRectF box(10, 10, std::min(width() - 20.0, p.fontMetrics().horizontalAdvance(c.prompt) + 24.0), 30);
+        p.setPen(Qt::NoPen);
+        p.setBrush(QColor(13, 71, 161, 220));
+        p.drawRoundedRect(box, 5, 5);
+        p.setPen(Qt::white);
+        p.drawText(box, Qt::AlignCenter, c.prompt);
+    }
+    p.restore();
 }
 
 std::optional<Cell> ArenaView::cellAt(QPointF widgetPos) const {
@@ -124,20 +192,16 @@ std::optional<Cell> ArenaView::cellAt(QPointF widgetPos) const {
 void ArenaView::paintEvent(QPaintEvent*) {
     QPainter p(this);
     p.fillRect(rect(), QColor(228, 231, 236));
-    QTransform user;
-    user.translate(pan_.x(), pan_.y());
-    user.translate(width() / 2.0, height() / 2.0);
-    user.scale(zoom_, zoom_);
-    user.translate(-width() / 2.0, -height() / 2.0);
-    if (cameraMode()) {
-        const double scale = std::min(width() / double(frame_.width()), height() / double(frame_.height()));
-        QTransform imageToWidget;
-        imageToWidget.translate((width() - scale * frame_.width()) / 2, (height() - scale * frame_.height()) / 2);
-        imageToWidget.scale(scale, scale);
+    if (cameraMode() || (calibration_ && !frame_.isNull())) {
         p.save();
-        p.setTransform(imageToWidget * user);
+        p.setRenderHint(QPainter::SmoothPixmapTransform);
+        p.setTransform(imageToWidget());
         p.drawImage(QPointF(0, 0), frame_);
         p.restore();
+    }
+    if (calibration_) {
+        paintCalibration(p);
+        return;
     }
     ArenaScene scene;
     scene.maze = &maze_;
@@ -162,6 +226,15 @@ void ArenaView::mousePressEvent(QMouseEvent* event) {
         (event->button() == Qt::LeftButton && event->modifiers() & Qt::ControlModifier)) {
         panFrom_ = event->position();
         setCursor(Qt::ClosedHandCursor);
+        return;
+    }
+    if (calibration_) {
+        if (event->button() == Qt::LeftButton && !frame_.isNull()) {
+            bool invertible = false;
+            const QTransform toImage = imageToWidget().inverted(&invertible);
+            const QPointF img = toImage.map(event->position());
+            if (invertible && QRectF(0, 0, frame_.width(), frame_.height()).contains(img)) emit imagePointClicked(img);
+        }
         return;
     }
     if (!editingEnabled_ || tool_ == MazeTool::None) return;

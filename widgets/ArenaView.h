@@ -14,6 +14,16 @@ namespace coopdyna {
 
 enum class MazeTool { None, Obstacle, Erase, Goal, Home };
 
+// What click-to-calibrate draws over the camera image: the points so far (image pixels), their
+// reprojection residuals, the prompt for the next click and the candidate fit (image -> ground).
+struct CalibrationOverlay {
+    std::vector<QPointF> points;
+    std::vector<double> residualsPx; // empty until a fit exists
+    QString prompt;
+    std::optional<QPointF> nextHint; // where the next corner should be (image px), if known
+    std::optional<PlaneHomography> candidate;
+};
+
 class ArenaView : public QWidget {
     Q_OBJECT
 public:
@@ -39,6 +49,14 @@ public:
     QTransform groundToWidget() const;
     std::optional<Cell> cellAt(QPointF widgetPos) const;
     bool cameraMode() const { return !frame_.isNull() && homography_.has_value(); }
+    // Camera image pixels -> widget pixels (fit and the user's zoom and pan); identity without a frame.
+    QTransform imageToWidget() const;
+    const QImage& cameraFrame() const { return frame_; }
+
+    // Click-to-calibrate: while set, left clicks on the camera image emit imagePointClicked and the
+    // overlay (points, residuals, reprojected grid, prompt) replaces the maze overlay.
+    void setCalibrationOverlay(std::optional<CalibrationOverlay> overlay);
+    bool calibrating() const { return calibration_.has_value(); }
 
     QSize sizeHint() const override { return {720, 560}; }
 
@@ -57,6 +75,7 @@ signals:
     void goalPicked(coopdyna::Cell cell);
     void homePicked(int robot, coopdyna::Cell cell);
     void hoveredCell(std::optional<coopdyna::Cell> cell);
+    void imagePointClicked(QPointF imagePixel);
 
 protected:
     void paintEvent(QPaintEvent* event) override;
@@ -68,6 +87,9 @@ protected:
 
 private:
     QTransform baseTransform() const; // before the user's zoom and pan
+    QTransform userTransform() const;
+    QTransform frameFit() const;
+    void paintCalibration(QPainter& p);
     void paintAt(QPointF pos);
 
     Maze maze_;
@@ -78,6 +100,7 @@ private:
     ArenaLayers layers_ = kAllArenaLayers & ~ArenaLayers(ArenaLayer::EvaluationHeatMap);
     QImage frame_;
     std::optional<PlaneHomography> homography_;
+    std::optional<CalibrationOverlay> calibration_;
 
     double zoom_ = 1.0;
     QPointF pan_;

@@ -2,6 +2,8 @@
 
 #include "RobotColours.h"
 
+#include <QColor>
+
 namespace coopdyna {
 
 namespace {
@@ -35,6 +37,9 @@ QVariant RobotsTableModel::data(const QModelIndex& index, int role) const {
     if (!team_ || !index.isValid() || index.row() >= rowCount()) return {};
     const RobotSnapshot& r = team_->robots[static_cast<std::size_t>(index.row())];
     if (role == Qt::DecorationRole && index.column() == Colour) return robotColour(r.id);
+    if (role == Qt::ForegroundRole && ((index.column() == Tracking && r.tracked && !*r.tracked) ||
+                                       (index.column() == Link && r.linkUp && !*r.linkUp)))
+        return QColor(198, 40, 40);
     if (role == Qt::TextAlignmentRole && (index.column() == Rate || index.column() == Trial))
         return int(Qt::AlignRight | Qt::AlignVCenter);
     if (role != Qt::DisplayRole) return {};
@@ -48,9 +53,12 @@ QVariant RobotsTableModel::data(const QModelIndex& index, int role) const {
     case Position: return cellText(r.position);
     case Target: return r.finished ? tr("—") : r.target ? cellText(*r.target) : tr("goal unknown");
     // The grid executor has neither a camera nor a radio: the rig fills these in.
-    case Tracking: return tr("n/a (grid)");
-    case Link: return tr("n/a (grid)");
-    case Rate: return tr("%1 steps/s").arg(r.stepsPerSecond, 0, 'f', r.stepsPerSecond < 10 ? 1 : 0);
+    case Tracking: return !r.tracked ? tr("n/a (grid)") : *r.tracked ? tr("tracked") : tr("LOST");
+    case Link: return !r.linkUp ? tr("n/a (grid)") : *r.linkUp ? tr("up") : tr("DOWN");
+    case Command: return r.lastCommand.empty() ? tr("—") : QString::fromStdString(r.lastCommand);
+    case Rate:
+        return team_->rig ? tr("%1 cmd/s").arg(team_->controlRate, 0, 'f', 1)
+                          : tr("%1 steps/s").arg(r.stepsPerSecond, 0, 'f', r.stepsPerSecond < 10 ? 1 : 0);
     }
     return {};
 }
@@ -66,6 +74,7 @@ QVariant RobotsTableModel::headerData(int section, Qt::Orientation orientation, 
     case Target: return tr("Target");
     case Tracking: return tr("Tracking");
     case Link: return tr("Link");
+    case Command: return tr("Last command");
     case Rate: return tr("Rate");
     }
     return {};

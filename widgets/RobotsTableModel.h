@@ -10,7 +10,7 @@ namespace coopdyna {
 class RobotsTableModel : public QAbstractTableModel {
     Q_OBJECT
 public:
-    enum Column { Id, Colour, Leg, Trial, Position, Target, Tracking, Link, Rate, ColumnCount };
+    enum Column { Id, Colour, Leg, Trial, Position, Target, Tracking, Link, Command, Rate, ColumnCount };
 
     explicit RobotsTableModel(QObject* parent = nullptr);
     void setTeam(TeamSnapshotPtr team);

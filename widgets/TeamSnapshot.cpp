@@ -1,5 +1,8 @@
 #include "TeamSnapshot.h"
 
+#include "learning/DynaAgent.h"
+#include "learning/WorldModel.h"
+
 namespace coopdyna {
 
 const char* engineStateName(EngineState state) {
@@ -12,6 +15,24 @@ const char* engineStateName(EngineState state) {
     case EngineState::EmergencyStopped: return "E-STOP";
     }
     return "?";
+}
+
+void copyAgentTables(RobotSnapshot& r, const DynaAgent& agent) {
+    r.position = agent.position();
+    r.home = agent.home();
+    r.leg = agent.leg();
+    r.target = agent.target();
+    const int cells = static_cast<int>(agent.model().shape().cellCount());
+    r.arrows.resize(static_cast<std::size_t>(cells));
+    r.knowledge.resize(static_cast<std::size_t>(cells));
+    for (int i = 0; i < cells; ++i) {
+        const std::optional<Action> a = agent.policy().arrow(i);
+        r.arrows[static_cast<std::size_t>(i)] = a ? static_cast<std::int8_t>(index(*a)) : kNoArrow;
+        r.knowledge[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(agent.model().knowledge(i));
+    }
+    r.knownGoal = agent.model().goal();
+    r.evaluation[0] = agent.evaluation(Leg::Forward);
+    r.evaluation[1] = agent.evaluation(Leg::Back);
 }
 
 } // namespace coopdyna

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "experiment/ExperimentConfig.h"
+#include "geometry/GroundPose.h"
 #include "grid/Maze.h"
 #include "learning/DynaParameters.h"
 
@@ -10,6 +11,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace coopdyna {
@@ -39,7 +41,18 @@ struct RobotSnapshot {
     std::vector<std::uint8_t> knowledge;     // per cell: CellKnowledge of its world model
     std::optional<Cell> knownGoal;           // the goal, once its model knows it
     std::vector<float> evaluation[2];        // V for the forward and the back leg
+
+    // On the rig (all empty on the grid executor): the tracked pose on the floor, whether the tracker
+    // sees the robot now, whether its radio link is up, and the last command sent to it.
+    std::optional<GroundPose> groundPose;
+    std::optional<bool> tracked;
+    std::optional<bool> linkUp;
+    std::string lastCommand;
 };
+
+class DynaAgent;
+// Copies an agent's position, leg, target, arrows, world-model knowledge and both evaluations.
+void copyAgentTables(RobotSnapshot& r, const DynaAgent& agent);
 
 struct TeamSnapshot {
     Maze maze;
@@ -50,6 +63,14 @@ struct TeamSnapshot {
     double ticksPerSecond = 0;
     double planningStepsPerSecond = 0;
     std::vector<RobotSnapshot> robots;
+
+    // The rig's rates (rig only): camera frames per second, tracking milliseconds per frame,
+    // control cycles per second; and why the trial is paused, if it is (empty otherwise).
+    bool rig = false;
+    double cameraFps = 0;
+    double trackingMsPerFrame = 0;
+    double controlRate = 0;
+    std::string pauseCause;
 };
 
 using TeamSnapshotPtr = std::shared_ptr<const TeamSnapshot>;

@@ -59,12 +59,18 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     stepCost_ = doubleBox(0, 0.99, 0.01, 3, tr("Reward -cost for each step that does not reach the target"));
     loss_ = doubleBox(0, 1, 0.05, 2, tr("Probability that a team message is lost"));
     noise_ = doubleBox(0, 10, 0.1, 2, tr("Standard deviation of the noise added to shared policy values"));
+    planner_ = new QComboBox;
+    planner_->addItem(tr("Dyna-PI (paper)"), int(PlannerKind::DynaPi));
+    planner_->addItem(tr("Dyna-Q"), int(PlannerKind::DynaQ));
+    planner_->addItem(tr("Prioritized sweeping"), int(PlannerKind::Prioritized));
+    planner_->setToolTip(tr("How each robot learns and spends its K hypothetical steps (docs/planners.md)"));
     deadlock_ = new QComboBox;
     deadlock_->addItem(tr("Random action (paper, 2.4)"), int(DeadlockRule::Random));
     deadlock_->addItem(tr("Yield"), int(DeadlockRule::Yield));
     seed_ = intBox(0, 2147483647, tr("Seed: the same seed gives the same run"));
     maxSteps_ = intBox(1, 100000000, tr("A leg that reaches this many steps ends the robot's run"));
     form->addRow(tr("Mode"), mode_);
+    form->addRow(tr("Planner"), planner_);
     form->addRow(tr("Robots"), robots_);
     form->addRow(tr("Trials"), trials_);
     form->addRow(tr("α (policy)"), alpha_);
@@ -85,6 +91,15 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     for (double s : kSpeeds)
         speed_->addItem(s > 0 ? tr("%1 ticks/s").arg(s) : tr("As fast as possible"), s);
     speed_->setCurrentIndex(4);
+    speed_->setToolTip(tr("Ticks per second of the grid executor"));
+    runner_ = new QComboBox;
+    runner_->addItem(tr("rig (simulated)"), int(Runner::Rig));
+    runner_->addItem(tr("fast (grid)"), int(Runner::Grid));
+    runner_->setToolTip(tr("Where the trial runs: the closed-loop rig (camera, radio, robots) or the "
+                           "grid executor (synchronous ticks, no robots)"));
+    timeScale_ = doubleBox(0.1, 50, 1, 1, tr("Simulated rig: rig seconds per wall second"));
+    timeScale_->setSuffix(tr(" × real time"));
+    timeScale_->setValue(1.0);
     start_ = new QPushButton(style()->standardIcon(QStyle::SP_MediaPlay), tr("Start"));
     pause_ = new QPushButton(style()->standardIcon(QStyle::SP_MediaPause), tr("Pause"));
     step_ = new QPushButton(style()->standardIcon(QStyle::SP_MediaSkipForward), tr("Step"));
@@ -100,12 +115,14 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
         "QPushButton { background: #c62828; color: white; font-weight: bold; font-size: 16px;"
         " border: 2px solid #8e0000; border-radius: 6px; }"
         "QPushButton:pressed { background: #8e0000; }"));
-    grid->addWidget(speed_, 0, 0, 1, 2);
-    grid->addWidget(start_, 1, 0);
-    grid->addWidget(pause_, 1, 1);
-    grid->addWidget(step_, 2, 0);
-    grid->addWidget(stop_, 2, 1);
-    grid->addWidget(estop_, 3, 0, 1, 2);
+    grid->addWidget(runner_, 0, 0, 1, 2);
+    grid->addWidget(timeScale_, 1, 0, 1, 2);
+    grid->addWidget(speed_, 2, 0, 1, 2);
+    grid->addWidget(start_, 3, 0);
+    grid->addWidget(pause_, 3, 1);
+    grid->addWidget(step_, 4, 0);
+    grid->addWidget(stop_, 4, 1);
+    grid->addWidget(estop_, 5, 0, 1, 2);
     layout->addWidget(run);
     layout->addStretch(1);
 
@@ -117,6 +134,11 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     connect(speed_, &QComboBox::currentIndexChanged, this,
             [this] { emit speedChanged(ticksPerSecond()); });
     connect(mode_, &QComboBox::currentIndexChanged, this, &TrialControlsPanel::updateModeDependents);
+    connect(runner_, &QComboBox::currentIndexChanged, this, [this] {
+        updateModeDependents();
+        emit runnerChanged(runner());
+    });
+    connect(timeScale_, &QDoubleSpinBox::valueChanged, this, &TrialControlsPanel::rigTimeScaleChanged);
     connect(robots_, &QSpinBox::valueChanged, this, [this](int n) {
         // A team is cooperative (section 2.3): asking for more robots picks that mode.
         if (n > 1 && mode_->currentData().toInt() != int(ExperimentMode::Cooperative))
@@ -136,13 +158,31 @@ void TrialControlsPanel::updateModeDependents() {
     loss_->setEnabled(cooperative && parameters_->isEnabled());
     noise_->setEnabled(cooperative && parameters_->isEnabled());
     deadlock_->setEnabled(cooperative);
+    // The rig has no Step (a real step is a drive) and runs at its own clock.
+    const bool rig = runner() == Runner::Rig;
+    speed_->setVisible(!rig);
+    timeScale_->setVisible(rig);
+    step_->setVisible(!rig);
 }
+
+TrialControlsPanel::Runner TrialControlsPanel::runner() const {
+    return static_cast<Runner>(runner_->currentData().toInt());
+}
+
+void TrialControlsPanel::setRunner(Runner runner) { runner_->setCurrentIndex(runner_->findData(int(runner))); }
+
+void TrialControlsPanel::setRigLabel(const QString& label) { runner_->setItemText(runner_->findData(int(Runner::Rig)), label); }
+
+double TrialControlsPanel::rigTimeScale() const { return timeScale_->value(); }
+
+void TrialControlsPanel::setRigTimeScale(double scale) { timeScale_->setValue(scale); }
 
 ExperimentConfig TrialControlsPanel::config() const {
     ExperimentConfig c;
     c.mode = static_cast<ExperimentMode>(mode_->currentData().toInt());
     c.robots = robots_->value();
     c.trials = trials_->value();
+    c.params.planner = static_cast<PlannerKind>(planner_->currentData().toInt());
     c.params.alpha = alpha_->value();
     c.params.beta = beta_->value();
     c.params.gamma = gamma_->value();
@@ -160,6 +200,7 @@ void TrialControlsPanel::setConfig(const ExperimentConfig& c) {
     mode_->setCurrentIndex(mode_->findData(int(c.mode)));
     robots_->setValue(c.robots);
     trials_->setValue(c.trials);
+    planner_->setCurrentIndex(planner_->findData(int(c.params.planner)));
     alpha_->setValue(c.params.alpha);
     beta_->setValue(c.params.beta);
     gamma_->setValue(c.params.gamma);
@@ -188,6 +229,7 @@ void TrialControlsPanel::setTicksPerSecond(double tps) {
 void TrialControlsPanel::setEngineState(EngineState state) {
     const bool active = state == EngineState::Running || state == EngineState::Paused;
     parameters_->setEnabled(!active);
+    runner_->setEnabled(!active);
     start_->setEnabled(state != EngineState::Running);
     start_->setText(state == EngineState::Paused ? tr("Resume") : tr("Start"));
     pause_->setEnabled(state == EngineState::Running);

@@ -29,6 +29,16 @@ public:
 
     QPushButton* emergencyStopButton() const { return estop_; }
 
+    // What runs the trial: the closed-loop rig (simulated or hardware) or the fast grid executor.
+    enum class Runner { Rig, Grid };
+    Runner runner() const;
+    void setRunner(Runner runner);
+    // The label of the rig choice ("rig (simulated)" or "rig (hardware)").
+    void setRigLabel(const QString& label);
+    // Rig seconds per wall second on the simulated rig.
+    double rigTimeScale() const;
+    void setRigTimeScale(double scale);
+
 signals:
     void startClicked();
     void pauseClicked();
@@ -37,6 +47,8 @@ signals:
     void emergencyStopClicked();
     void speedChanged(double ticksPerSecond);
     void robotsChanged(int robots);
+    void runnerChanged(coopdyna::TrialControlsPanel::Runner runner);
+    void rigTimeScaleChanged(double scale);
 
 private:
     void updateModeDependents();
@@ -56,6 +68,9 @@ private:
     QSpinBox* seed_;
     QSpinBox* maxSteps_;
     QComboBox* speed_;
+    QComboBox* planner_;
+    QComboBox* runner_;
+    QDoubleSpinBox* timeScale_;
     QPushButton* start_;
     QPushButton* pause_;
     QPushButton* step_;

@@ -34,6 +34,11 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
         {"record-dir", "Record the session into DIR (created if needed).", "DIR"},
         {"autostart", "Start a run as soon as the window is up."},
         {"speed", "Ticks per second of the grid executor, or 'max'.", "TPS"},
+        {"time-scale", "Simulated rig: rig seconds per wall second (0.1..50, default 1).", "X"},
+        {"grid", "Run trials on the fast grid executor instead of the rig."},
+        {"calibrate", "Open in click-to-calibrate mode once the camera shows a frame."},
+        {"calibrate-demo", "With --calibrate on the simulated rig: click the first N (0..4) corners where "
+                           "the simulated camera shows them (screenshots, demos).", "N"},
         {"screenshot", "Save a PNG of the main window after a while, then quit.", "FILE"},
         {"screenshot-after", "Milliseconds before the screenshot (default 3000).", "MS", "3000"},
     });
@@ -96,6 +101,23 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
             return {std::nullopt, QStringLiteral("--speed %1: must be a positive number of ticks per second or 'max'").arg(s), {}};
         o.speed = v;
     }
+    if (p.isSet("time-scale")) {
+        bool okScale = false;
+        const double v = p.value("time-scale").toDouble(&okScale);
+        if (!okScale || !(v >= 0.1) || v > 50)
+            return {std::nullopt, QStringLiteral("--time-scale %1: must be 0.1..50").arg(p.value("time-scale")), {}};
+        o.timeScale = v;
+    }
+    o.grid = p.isSet("grid");
+    o.calibrate = p.isSet("calibrate");
+    if (p.isSet("calibrate-demo")) {
+        bool okN = false;
+        o.calibrateDemoClicks = p.value("calibrate-demo").toInt(&okN);
+        if (!okN || o.calibrateDemoClicks < 0 || o.calibrateDemoClicks > 4 || !o.calibrate || o.rig != QLatin1String("sim"))
+            return {std::nullopt, QStringLiteral("--calibrate-demo %1: must be 0..4, with --calibrate on the simulated rig").arg(p.value("calibrate-demo")), {}};
+    }
+    if (o.rig == QLatin1String("hardware") && (o.camera.isEmpty() || o.serial.isEmpty()))
+        return {std::nullopt, QStringLiteral("--rig hardware needs --camera SRC and --serial PORT"), {}};
     o.screenshot = p.value("screenshot");
     if (p.isSet("screenshot")) {
         if (o.screenshot.isEmpty()) return {std::nullopt, QStringLiteral("--screenshot: empty file name"), {}};

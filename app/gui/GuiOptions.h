@@ -20,6 +20,10 @@ struct GuiOptions {
     QString screenshot;     // save a PNG of the window after `screenshotAfterMs` and quit
     int screenshotAfterMs = 3000;
     std::optional<double> speed; // ticks per second; 0: as fast as possible
+    std::optional<double> timeScale; // simulated rig: rig seconds per wall second
+    bool grid = false;      // start with the grid executor chosen instead of the rig
+    bool calibrate = false; // open in click-to-calibrate mode
+    int calibrateDemoClicks = 0; // sim: corners clicked for the operator (screenshots)
 };
 
 struct GuiOptionsParse {

@@ -10,6 +10,15 @@
 #include "WorldModelsPanel.h"
 #include "files/MazeFile.h"
 #include "grid/MazeFormat.h"
+#include "StationCameraPoseSource.h"
+#include "vision/CalibrationFile.h"
+#include "rig/RigConfigFile.h"
+#include "vision/RobotMarkerConfig.h"
+
+#include <QDir>
+#include <QFile>
+#include <QHBoxLayout>
+#include <QPushButton>
 
 #include <QAction>
 #include <QActionGroup>
@@ -33,6 +42,7 @@
 #include <QSpinBox>
 #include <QStatusBar>
 #include <QTableView>
+#include <QTimer>
 #include <QToolBar>
 #include <QUndoStack>
 #include <QUrl>
@@ -64,6 +74,7 @@ ExperimentConfig configFromJson(const QJsonObject& json) {
     if (const auto rule = deadlockRuleFromName(json.value("deadlock").toString().toStdString())) c.deadlock = *rule;
     c.robots = json.value("robots").toInt(c.robots);
     c.trials = json.value("trials").toInt(c.trials);
+    if (const auto planner = plannerFromName(json.value("planner").toString().toStdString())) c.params.planner = *planner;
     c.params.alpha = json.value("alpha").toDouble(c.params.alpha);
     c.params.beta = json.value("beta").toDouble(c.params.beta);
     c.params.gamma = json.value("gamma").toDouble(c.params.gamma);
@@ -86,6 +97,26 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     document_.reset(maze, mazePath);
     sessionDirectory_ = options_.recordDir.isEmpty() ? SessionRecorder::defaultDirectory() : options_.recordDir;
 
+    // The rig: simulated by default, the camera and the serial radio with --rig hardware.
+    QStringList setupProblems;
+    RigEngineSettings rigSettings;
+    rigSettings.hardware = options_.rig == QLatin1String("hardware");
+    rigSettings.camera = options_.camera;
+    rigSettings.serial = options_.serial;
+    if (options_.timeScale) rigSettings.timeScale = *options_.timeScale;
+    if (!options_.robotsConfig.isEmpty()) {
+        const rig::RobotsConfigLoad load = rig::loadRobotsConfig(options_.robotsConfig);
+        if (load.config) rigSettings.robots = *load.config;
+        else setupProblems << load.error;
+        QFile file(options_.robotsConfig);
+        if (file.open(QIODevice::ReadOnly) && QJsonDocument::fromJson(file.readAll()).object().contains("robots")) {
+            const RobotConfigLoad m = loadRobotMarkerConfig(options_.robotsConfig);
+            if (m.config) rigSettings.markers = *m.config;
+            else setupProblems << QString::fromStdString(m.error);
+        }
+    }
+    rig_ = std::make_unique<RigEngine>(rigSettings);
+
     auto* central = new QWidget;
     auto* layout = new QVBoxLayout(central);
     layout->setContentsMargins(0, 0, 0, 0);
@@ -93,6 +124,35 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     banner_ = new NoticeBanner;
     arena_ = new ArenaView;
     layout->addWidget(banner_);
+    calibrationBar_ = new QWidget;
+    calibrationBar_->setObjectName(QStringLiteral("calibration-bar"));
+    calibrationBar_->setStyleSheet(QStringLiteral("#calibration-bar { background: #e3f2fd; }"));
+    {
+        auto* bar = new QHBoxLayout(calibrationBar_);
+        bar->setContentsMargins(8, 4, 8, 4);
+        calibrationInfo_ = new QLabel;
+        calibrationInfo_->setWordWrap(true);
+        auto* undoPoint = new QPushButton(tr("Undo point"));
+        auto* redo = new QPushButton(tr("Redo"));
+        auto* accept = new QPushButton(tr("Accept"));
+        auto* cancel = new QPushButton(tr("Cancel"));
+        accept->setObjectName(QStringLiteral("calibration-accept"));
+        redo->setToolTip(tr("Forget the points and click the four corners again"));
+        bar->addWidget(calibrationInfo_, 1);
+        for (QPushButton* b : {undoPoint, redo, accept, cancel}) bar->addWidget(b);
+        connect(undoPoint, &QPushButton::clicked, this, [this] {
+            if (calibrating_) calibrating_->undoLast();
+            updateCalibrationOverlay();
+        });
+        connect(redo, &QPushButton::clicked, this, [this] {
+            if (calibrating_) calibrating_->restart();
+            updateCalibrationOverlay();
+        });
+        connect(accept, &QPushButton::clicked, this, &MainWindow::acceptCalibration);
+        connect(cancel, &QPushButton::clicked, this, &MainWindow::cancelCalibration);
+    }
+    calibrationBar_->hide();
+    layout->addWidget(calibrationBar_);
     layout->addWidget(arena_, 1);
     setCentralWidget(central);
 
@@ -119,8 +179,8 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     });
 
     connect(controls_, &TrialControlsPanel::startClicked, this, &MainWindow::startOrResume);
-    connect(controls_, &TrialControlsPanel::pauseClicked, &engine_, &TrialEngine::pause);
-    connect(controls_, &TrialControlsPanel::stopClicked, &engine_, &TrialEngine::stop);
+    connect(controls_, &TrialControlsPanel::pauseClicked, this, &MainWindow::pause);
+    connect(controls_, &TrialControlsPanel::stopClicked, this, &MainWindow::stop);
     connect(controls_, &TrialControlsPanel::emergencyStopClicked, this, &MainWindow::emergencyStop);
     connect(controls_, &TrialControlsPanel::stepClicked, this, [this] {
         if (state_ != EngineState::Paused) {
@@ -135,15 +195,44 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
         onMazeChanged();
     });
 
-    connect(&engine_, &TrialEngine::stateChanged, this, &MainWindow::onStateChanged);
-    connect(&engine_, &TrialEngine::snapshotReady, this, &MainWindow::onSnapshot);
-    connect(&engine_, &TrialEngine::legEnded, curves_, &LearningCurvesView::addLeg);
+    connect(&engine_, &TrialEngine::stateChanged, this, [this](EngineState s) { dispatchState(s, false); });
+    connect(&engine_, &TrialEngine::snapshotReady, this, [this](TeamSnapshotPtr s) {
+        if (!onRig()) onSnapshot(std::move(s));
+    });
+    connect(&engine_, &TrialEngine::legEnded, this, [this](const LegRecord& leg) {
+        if (!onRig()) curves_->addLeg(leg);
+    });
     connect(&engine_, &TrialEngine::errorOccurred, this, &MainWindow::reportError);
-    connect(&engine_, &TrialEngine::runStarted, this, [this](int run, const QString& dir) {
+    auto started = [this](int run, const QString& dir) {
         banner_->clearCause(QStringLiteral("setup"));
         statusBar()->showMessage(dir.isEmpty() ? tr("Run %1 started").arg(run)
                                                : tr("Run %1 started; recording into %2").arg(run).arg(dir),
                                  8000);
+    };
+    connect(&engine_, &TrialEngine::runStarted, this, started);
+
+    RigEngine* rig = rig_.get();
+    connect(rig, &RigEngine::stateChanged, this, [this](EngineState s) { dispatchState(s, true); });
+    connect(rig, &RigEngine::snapshotReady, this, [this](TeamSnapshotPtr s) {
+        if (onRig()) onSnapshot(std::move(s));
+    });
+    connect(rig, &RigEngine::frameReady, this, [this](const QImage& frame) {
+        lastFrame_ = frame;
+        if (onRig() || calibrating_) arena_->setCameraFrame(frame);
+    });
+    connect(rig, &RigEngine::legEnded, this, [this](const LegRecord& leg) {
+        if (onRig()) curves_->addLeg(leg);
+    });
+    connect(rig, &RigEngine::errorOccurred, this, &MainWindow::reportError);
+    connect(rig, &RigEngine::causeCleared, banner_, &NoticeBanner::clearCause);
+    connect(rig, &RigEngine::runStarted, this, started);
+    connect(arena_, &ArenaView::imagePointClicked, this, &MainWindow::onCalibrationClick);
+    connect(controls_, &TrialControlsPanel::rigTimeScaleChanged, rig, &RigEngine::setTimeScale);
+    connect(controls_, &TrialControlsPanel::runnerChanged, this, [this] {
+        arena_->setCameraFrame(onRig() ? lastFrame_ : QImage());
+        arena_->setTeam(nullptr);
+        robotsModel_->setTeam(nullptr);
+        dispatchState(onRig() ? rig_->state() : engine_.state(), onRig());
     });
 
     // E-STOP: Esc anywhere in the application, and the button.
@@ -152,6 +241,11 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     connect(esc, &QShortcut::activated, this, &MainWindow::emergencyStop);
 
     restoreSettings();
+    controls_->setRigLabel(rig_->hardware() ? tr("rig (hardware)") : tr("rig (simulated)"));
+    controls_->setRunner(options_.grid ? TrialControlsPanel::Runner::Grid : TrialControlsPanel::Runner::Rig);
+    if (options_.timeScale) controls_->setRigTimeScale(*options_.timeScale);
+    rig_->setTimeScale(controls_->rigTimeScale());
+    if (!options_.calibration.isEmpty()) loadCalibration(options_.calibration);
     if (options_.speed) controls_->setTicksPerSecond(*options_.speed);
     engine_.setTicksPerSecond(controls_->ticksPerSecond());
     updateFocusChoices(controls_->config().robots);
@@ -159,14 +253,161 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     updateTitle();
 
     models_->setTeam(nullptr);
-    if (options_.rig == QLatin1String("hardware")) {
-        rigLabel_->setText(tr("grid executor (hardware rig requested)"));
-        reportError(QStringLiteral("rig"),
-                    tr("The hardware rig (camera %1, radio %2) arrives with the rig and vision work; this "
-                       "build runs the grid executor.")
-                        .arg(options_.camera.isEmpty() ? tr("not set") : options_.camera,
-                             options_.serial.isEmpty() ? tr("not set") : options_.serial));
+    rigLabel_->setText(rig_->hardware() ? tr("hardware rig: camera %1, radio %2").arg(options_.camera, options_.serial)
+                                        : tr("simulated rig"));
+    for (const QString& problem : setupProblems) reportError(QStringLiteral("robots-config"), problem);
+    applyCalibration();
+    prepareRig();
+    if (options_.calibrate) {
+        // Waits for the first camera frame, then opens the mode (and clicks the demo corners).
+        auto* wait = new QTimer(this);
+        wait->setInterval(100);
+        connect(wait, &QTimer::timeout, this, [this, wait] {
+            if (lastFrame_.isNull()) return;
+            wait->deleteLater();
+            beginCalibration();
+            if (!calibrating_) return;
+            const PlaneHomography truth = stationCameraHomography(document_.maze());
+            const auto corners = mazeOuterCornersGround(document_.maze());
+            for (int i = 0; i < options_.calibrateDemoClicks; ++i)
+                if (const auto px = truth.toImage(corners[static_cast<std::size_t>(i)])) onCalibrationClick(QPointF(px->x(), px->y()));
+        });
+        wait->start();
     }
+}
+
+bool MainWindow::onRig() const { return controls_->runner() == TrialControlsPanel::Runner::Rig; }
+
+void MainWindow::dispatchState(EngineState state, bool fromRig) {
+    if (fromRig == onRig()) onStateChanged(state);
+}
+
+void MainWindow::pause() {
+    if (onRig()) rig_->pause();
+    else engine_.pause();
+}
+
+void MainWindow::stop() {
+    if (onRig()) rig_->stop();
+    else engine_.stop();
+}
+
+// The camera shows the arena before a run: the robots stand at the homes of the maze being edited.
+void MainWindow::prepareRig() {
+    if (!rig_ || rig_->state() == EngineState::Running || rig_->state() == EngineState::Paused) return;
+    ExperimentConfig config = controls_->config();
+    if (config.mode == ExperimentMode::Dyna) config.mode = ExperimentMode::Symmetric; // preview only
+    if (!checkTrialSetup(document_.maze(), config).isEmpty()) return;
+    RigSetup setup{TrialSetup{document_.maze(), config, sessionDirectory_},
+                   calibration_ ? std::optional<PlaneHomography>(calibration_->homography) : std::nullopt, {}};
+    rig_->prepare(setup);
+}
+
+PlaneHomography MainWindow::overlayHomography() const {
+    if (calibration_) return calibration_->homography;
+    return stationCameraHomography(document_.maze());
+}
+
+void MainWindow::applyCalibration() {
+    if (calibration_ || !rig_->hardware()) arena_->setHomography(overlayHomography());
+    else arena_->clearHomography();
+    if (calibration_) rig_->setCalibration(calibration_->homography);
+    cameraLabel_->setToolTip(calibration_ ? tr("Camera frame rate; calibration RMS %1 px").arg(calibration_->rmsPx, 0, 'f', 2)
+                                          : tr("Camera frame rate; calibration: the simulated camera's own"));
+}
+
+void MainWindow::loadCalibration(const QString& path) {
+    const CalibrationLoad load = loadCalibrationFile(path);
+    if (!load.calibration) {
+        reportError(QStringLiteral("calibration-file"), QString::fromStdString(load.error));
+        return;
+    }
+    banner_->clearCause(QStringLiteral("calibration-file"));
+    calibration_ = *load.calibration;
+    applyCalibration();
+}
+
+void MainWindow::beginCalibration() {
+    if (lastFrame_.isNull()) {
+        reportError(QStringLiteral("calibration"), tr("Cannot calibrate: no camera image yet"));
+        return;
+    }
+    const EngineState s = rig_->state();
+    if (s == EngineState::Running || s == EngineState::Paused) {
+        reportError(QStringLiteral("calibration"), tr("Cannot calibrate while a trial runs on the rig: stop it first"));
+        return;
+    }
+    banner_->clearCause(QStringLiteral("calibration"));
+    std::optional<PlaneHomography> previous;
+    if (calibration_ || !rig_->hardware()) previous = overlayHomography();
+    calibrating_ = std::make_unique<CalibrationSession>(document_.maze(), lastFrame_.width(), lastFrame_.height(), previous);
+    arena_->setCameraFrame(lastFrame_);
+    calibrationBar_->show();
+    updateCalibrationOverlay();
+}
+
+void MainWindow::updateCalibrationOverlay() {
+    if (!calibrating_) return;
+    CalibrationOverlay o;
+    for (const PointPair& pp : calibrating_->pairs()) o.points.emplace_back(pp.image.x(), pp.image.y());
+    if (const auto& fit = calibrating_->fit()) {
+        o.residualsPx = fit->residualsPx;
+        o.candidate = fit->homography;
+    }
+    o.prompt = calibrating_->prompt();
+    o.nextHint = calibrating_->nextHint();
+    arena_->setCalibrationOverlay(o);
+    QString info = o.prompt;
+    if (!o.residualsPx.empty()) {
+        QStringList r;
+        for (std::size_t i = 0; i < o.residualsPx.size(); ++i) r << QStringLiteral("%1: %2").arg(i + 1).arg(o.residualsPx[i], 0, 'f', 2);
+        info += QStringLiteral("\n") + tr("Residuals (px): %1").arg(r.join(QStringLiteral(", ")));
+    }
+    calibrationInfo_->setText(info);
+    if (auto* accept = calibrationBar_->findChild<QPushButton*>(QStringLiteral("calibration-accept")))
+        accept->setEnabled(calibrating_->fit().has_value());
+}
+
+void MainWindow::onCalibrationClick(QPointF image) {
+    if (!calibrating_) return;
+    if (!calibrating_->addClick(image)) statusBar()->showMessage(tr("That point cannot be used"), 4000);
+    updateCalibrationOverlay();
+}
+
+bool MainWindow::acceptCalibration() {
+    if (!calibrating_ || !calibrating_->fit()) return false;
+    calibration_ = *calibrating_->fit();
+    cancelCalibration();
+    applyCalibration();
+    // Saved with the session (the folder is made now), and with every run that starts.
+    QDir().mkpath(sessionDirectory_);
+    const QString path = QDir(sessionDirectory_).filePath(QStringLiteral("calibration.json"));
+    if (const std::string e = saveCalibrationFile(*calibration_, path); !e.empty())
+        reportError(QStringLiteral("calibration-save"), QString::fromStdString(e));
+    else
+        statusBar()->showMessage(tr("Calibration accepted (RMS %1 px), saved as %2").arg(calibration_->rmsPx, 0, 'f', 2).arg(path), 8000);
+    prepareRig();
+    return true;
+}
+
+void MainWindow::cancelCalibration() {
+    calibrating_.reset();
+    arena_->setCalibrationOverlay(std::nullopt);
+    calibrationBar_->hide();
+    if (!onRig()) arena_->setCameraFrame(QImage());
+}
+
+void MainWindow::saveCalibrationAs() {
+    if (!calibration_) {
+        reportError(QStringLiteral("calibration-save"), tr("No calibration to save: calibrate or load one first"));
+        return;
+    }
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save calibration"), QString(), tr("Calibration (*.json)"));
+    if (path.isEmpty()) return;
+    if (const std::string e = saveCalibrationFile(*calibration_, path); !e.empty())
+        reportError(QStringLiteral("calibration-save"), QString::fromStdString(e));
+    else
+        statusBar()->showMessage(tr("Saved %1").arg(path), 5000);
 }
 
 MainWindow::~MainWindow() = default;
@@ -242,12 +483,20 @@ void MainWindow::buildActions() {
     QMenu* run = menuBar()->addMenu(tr("&Run"));
     QAction* start = run->addAction(tr("&Start / resume"), this, &MainWindow::startOrResume);
     start->setShortcut(Qt::Key_F5);
-    run->addAction(tr("&Pause"), &engine_, &TrialEngine::pause)->setShortcut(Qt::Key_F6);
+    run->addAction(tr("&Pause"), this, &MainWindow::pause)->setShortcut(Qt::Key_F6);
     QAction* step = run->addAction(tr("S&tep"), controls_, &TrialControlsPanel::stepClicked);
     step->setShortcut(Qt::Key_F7);
-    run->addAction(tr("St&op"), &engine_, &TrialEngine::stop)->setShortcut(Qt::Key_F8);
+    run->addAction(tr("St&op"), this, &MainWindow::stop)->setShortcut(Qt::Key_F8);
     run->addSeparator();
     run->addAction(tr("&E-STOP (Esc)"), this, &MainWindow::emergencyStop);
+
+    QMenu* camera = menuBar()->addMenu(tr("&Camera"));
+    camera->addAction(tr("&Calibrate: click the maze corners"), this, &MainWindow::beginCalibration);
+    camera->addAction(tr("&Load calibration…"), this, [this] {
+        const QString path = QFileDialog::getOpenFileName(this, tr("Load calibration"), QString(), tr("Calibration (*.json)"));
+        if (!path.isEmpty()) loadCalibration(path);
+    });
+    camera->addAction(tr("&Save calibration as…"), this, &MainWindow::saveCalibrationAs);
 
     viewMenu_ = menuBar()->addMenu(tr("&View"));
     const struct {
@@ -416,6 +665,8 @@ void MainWindow::onMazeChanged() {
     cellSide_->setValue(m.cellSide());
     const QString problem = checkTrialSetup(m, controls_->config());
     if (problem.isEmpty()) banner_->clearCause(QStringLiteral("setup"));
+    if (rig_ && !calibration_ && !rig_->hardware()) arena_->setHomography(overlayHomography());
+    prepareRig();
     updateTitle();
 }
 
@@ -442,12 +693,22 @@ void MainWindow::startOrResume() {
                             QString::fromStdString(formatMaze(setup.maze));
         if (key != lastRunSignature_) curves_->clear();
         lastRunSignature_ = key;
-        engine_.setSetup(setup);
+        if (onRig()) {
+            if (calibrating_) cancelCalibration();
+            rig_->prepare(RigSetup{setup,
+                                   calibration_ ? std::optional<PlaneHomography>(calibration_->homography) : std::nullopt,
+                                   calibration_ ? calibrationToJson(*calibration_) : QByteArray()});
+        } else {
+            engine_.setSetup(setup);
+        }
     }
-    engine_.start();
+    if (onRig()) rig_->start();
+    else engine_.start();
 }
 
 void MainWindow::emergencyStop() {
+    // Both: the rig's radio and supervisor at once, and the grid executor.
+    rig_->emergencyStop();
     engine_.emergencyStop();
     statusBar()->showMessage(tr("E-STOP: all robots stopped"), 10000);
 }
@@ -482,6 +743,16 @@ void MainWindow::onSnapshot(TeamSnapshotPtr snapshot) {
     tickLabel_->setText(tr("run %1 · tick %2").arg(snapshot->run).arg(snapshot->tick));
     rateLabel_->setText(tr("%1ticks/s").arg(humanRate(snapshot->ticksPerSecond)));
     planningLabel_->setText(tr("%1planning steps/s").arg(humanRate(snapshot->planningStepsPerSecond)));
+    if (snapshot->rig) {
+        rateLabel_->setText(tr("%1decisions/s").arg(humanRate(snapshot->ticksPerSecond)));
+        cameraLabel_->setText(tr("camera %1 fps").arg(snapshot->cameraFps, 0, 'f', 1));
+        trackingLabel_->setText(tr("tracking %1 ms/frame").arg(snapshot->trackingMsPerFrame, 0, 'f', 1));
+        controlLabel_->setText(tr("control %1 Hz").arg(snapshot->controlRate, 0, 'f', 1));
+    } else {
+        cameraLabel_->setText(tr("camera: n/a"));
+        trackingLabel_->setText(tr("tracking: n/a"));
+        controlLabel_->setText(tr("control: n/a"));
+    }
     const bool n = !arena_->team() || arena_->team()->robots.size() != snapshot->robots.size();
     arena_->setTeam(snapshot);
     if (n) applyFocus();
@@ -573,6 +844,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
         return;
     }
     engine_.stop();
+    rig_->stop();
     if (options_.screenshot.isEmpty()) saveSettings();
     event->accept();
 }

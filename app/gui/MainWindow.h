@@ -6,6 +6,9 @@
 #include "MazeDocument.h"
 #include "TeamSnapshot.h"
 #include "TrialEngine.h"
+#include "RigEngine.h"
+#include "CalibrationSession.h"
+#include "vision/HomographyCalibration.h"
 
 #include <QMainWindow>
 
@@ -34,6 +37,12 @@ public:
 
     // For tests and the screenshot: the parts the operator sees.
     TrialEngine& engine() { return engine_; }
+    RigEngine& rig() { return *rig_; }
+    // True when trials run on the rig (the default), false on the fast grid executor.
+    bool onRig() const;
+    // The calibration in use (image -> ground): the operator's, the file's, or none.
+    const std::optional<Calibration>& calibration() const { return calibration_; }
+    CalibrationSession* calibrationSession() const { return calibrating_.get(); }
     MazeDocument& document() { return document_; }
     ArenaView* arenaView() const { return arena_; }
     TrialControlsPanel* controls() const { return controls_; }
@@ -44,6 +53,12 @@ public slots:
     void startOrResume();
     void emergencyStop();
     void reportError(const QString& cause, const QString& message);
+    // Click-to-calibrate: begin (needs a camera frame), accept the fit, or cancel.
+    void beginCalibration();
+    bool acceptCalibration();
+    void cancelCalibration();
+    void pause();
+    void stop();
 
 protected:
     void closeEvent(QCloseEvent* event) override;
@@ -65,10 +80,24 @@ private:
     void exportCurves(bool png);
     void restoreSettings();
     void saveSettings();
+    void dispatchState(EngineState state, bool fromRig);
+    void prepareRig();
+    void applyCalibration();
+    void updateCalibrationOverlay();
+    void onCalibrationClick(QPointF image);
+    void saveCalibrationAs();
+    void loadCalibration(const QString& path);
+    PlaneHomography overlayHomography() const;
 
     GuiOptions options_;
     MazeDocument document_;
     TrialEngine engine_;
+    std::unique_ptr<RigEngine> rig_;
+    std::optional<Calibration> calibration_;
+    std::unique_ptr<CalibrationSession> calibrating_;
+    QWidget* calibrationBar_ = nullptr;
+    QLabel* calibrationInfo_ = nullptr;
+    QImage lastFrame_;
     QString sessionDirectory_;
     EngineState state_ = EngineState::Idle;
     QString lastRunSignature_;

@@ -15,6 +15,7 @@ QJsonObject experimentConfigJson(const ExperimentConfig& c) {
         {"mode", QString::fromLatin1(modeName(c.mode))},
         {"robots", c.robots},
         {"trials", c.trials},
+        {"planner", QString::fromLatin1(plannerName(c.params.planner))},
         {"alpha", c.params.alpha},
         {"beta", c.params.beta},
         {"gamma", c.params.gamma},

@@ -32,8 +32,10 @@ void RigTrialWorker::start() {
 
 void RigTrialWorker::cycle() {
     const double now = clock_.elapsed() / 1000.0;
-    const auto commands = supervisor_->update(now, poses_.poses(now), link_.isConnected());
+    const auto seen = poses_.poses(now);
+    const auto commands = supervisor_->update(now, seen, link_.isConnected());
     link_.setCommands(commands);
+    if (settings_.onCycle) settings_.onCycle(*supervisor_, seen, commands);
     if (supervisor_->finished()) {
         stop();
         emit finished();

@@ -9,6 +9,7 @@
 #include <QThread>
 #include <QTimer>
 
+#include <functional>
 #include <memory>
 
 namespace coopdyna::radio {
@@ -21,6 +22,11 @@ class PoseSource;
 
 struct RigTrialRunnerSettings {
     double controlRate = 20.0; // control cycles per wall second
+    // Optional: called on the engine thread after every control cycle with the supervisor, the poses
+    // it used and the commands it sent (e.g. for the app's snapshots; must not block).
+    std::function<void(const RigTrialSupervisor&, const std::vector<std::optional<GroundPose>>&,
+                       const std::vector<DriveCommand>&)>
+        onCycle;
 };
 
 // Lives on the engine thread: a timer runs a control cycle, reading poses (thread-safe source) and

@@ -1,5 +1,5 @@
 # GUI tests (QtTest), run offscreen.
-foreach(test MazeEditingTest ArenaPaintingTest EngineWorkerTest GuiOptionsTest MainWindowTest LearningCurvesTest
+foreach(test MazeEditingTest ArenaPaintingTest EngineWorkerTest GuiOptionsTest MainWindowTest LearningCurvesTest RigStationTest
              WorldModelViewTest TrialControlsTest
              ScreenshotTest)
   add_executable(${test} ${test}.cpp)
@@ -11,3 +11,11 @@ endforeach()
 # The screenshot test runs the real application binary.
 add_dependencies(ScreenshotTest coopdyna)
 target_compile_definitions(ScreenshotTest PRIVATE COOPDYNA_GUI_BINARY="$<TARGET_FILE:coopdyna>")
+# The hardware path against coopdyna-robotsim (pty radio + MJPEG camera).
+add_executable(HardwareStationTest HardwareStationTest.cpp)
+target_link_libraries(HardwareStationTest PRIVATE coopdyna_gui Qt6::Test)
+target_compile_definitions(HardwareStationTest PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes"
+  COOPDYNA_ROBOTSIM="$<TARGET_FILE:coopdyna-robotsim>")
+add_dependencies(HardwareStationTest coopdyna-robotsim)
+add_test(NAME widgets.HardwareStationTest COMMAND HardwareStationTest)
+set_tests_properties(widgets.HardwareStationTest PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120)

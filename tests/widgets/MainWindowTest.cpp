@@ -39,6 +39,7 @@ class MainWindowTest : public QObject {
         GuiOptions o;
         o.recordDir = tmp_.filePath(QStringLiteral("session"));
         o.screenshot = tmp_.filePath(QStringLiteral("unused.png")); // no settings written, no dialogs
+        o.grid = true; // these tests drive the grid executor; RigStationTest drives the rig
         return o;
     }
 

@@ -1,0 +1,718 @@
+#include "RigEngine.h"
+
+#include "SessionRecorder.h"
+#include "StationCameraPoseSource.h"
+#include "radio/RadioLink.h"
+#include "rig/LatestPoses.h"
+#include "rig/RigTrialRunner.h"
+#include "rig/SimulatedRig.h"
+#include "vision/MarkerTracker.h"
+#include "vision/VideoCaptureSource.h"
+
+#include <QDir>
+#include <QLoggingCategory>
+#include <QSaveFile>
+#include <QTimer>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+Q_LOGGING_CATEGORY(lcRigGui, "coopdyna.gui.rig")
+
+namespace coopdyna {
+
+namespace {
+
+constexpr qint64 kPublishIntervalMs = 33; // at most 30 snapshots and frames per second
+constexpr qint64 kPreviewIntervalMs = 66; // the idle camera preview
+
+QImage toImage(const cv::Mat& bgr) {
+    if (bgr.empty() || bgr.type() != CV_8UC3) return {};
+    return QImage(bgr.data, bgr.cols, bgr.rows, static_cast<qsizetype>(bgr.step), QImage::Format_BGR888).copy();
+}
+
+std::string commandText(const DriveCommand& c) {
+    if (!c.drive && std::abs(c.differential) < 1e-9) return "stop";
+    char text[48];
+    std::snprintf(text, sizeof text, "%s, turn %+.2f", c.drive ? "drive" : "turn", c.differential);
+    return text;
+}
+
+QString pauseMessage(rig::PauseCause cause) {
+    switch (cause) {
+    case rig::PauseCause::EmergencyStop: return QObject::tr("E-STOP: every robot is stopped");
+    case rig::PauseCause::LinkLost: return QObject::tr("Radio link lost: the robots are stopped and the trial is paused");
+    case rig::PauseCause::TrackingLost:
+        return QObject::tr("Tracking lost: a robot is not seen by the camera; the robots are stopped and the trial is paused");
+    case rig::PauseCause::None: break;
+    }
+    return {};
+}
+
+// A picture of the rig's team for the views (copy-on-publish, as the grid engine's).
+std::shared_ptr<TeamSnapshot> rigSnapshot(const RigSetup& setup, const rig::RigTrialSupervisor& s, EngineState state,
+                                          int run, const std::vector<std::optional<GroundPose>>& lastSeen,
+                                          const std::vector<std::optional<GroundPose>>& seenNow,
+                                          const std::vector<DriveCommand>& commands, bool linkUp) {
+    auto snap = std::make_shared<TeamSnapshot>();
+    snap->maze = s.maze();
+    snap->mode = setup.trial.config.mode;
+    snap->state = state;
+    snap->run = run;
+    snap->tick = s.ticks();
+    snap->rig = true;
+    snap->pauseCause = s.pause() == rig::PauseCause::None ? std::string() : rig::pauseCauseName(s.pause());
+    int id = 0;
+    for (const RobotRun& robot : s.robots()) {
+        RobotSnapshot r;
+        const std::size_t i = static_cast<std::size_t>(id);
+        r.id = ++id;
+        copyAgentTables(r, robot.agent);
+        if (robot.finished) r.target.reset();
+        r.trial = std::min(robot.trial, setup.trial.config.trials);
+        r.legSteps = robot.legSteps;
+        r.legDeadlocks = robot.legDeadlocks;
+        r.finished = robot.finished;
+        if (i < lastSeen.size() && lastSeen[i]) {
+            r.groundPose = lastSeen[i];
+            r.heading = lastSeen[i]->heading;
+        }
+        r.tracked = i < seenNow.size() && seenNow[i].has_value();
+        r.linkUp = linkUp;
+        r.lastCommand = i < commands.size() ? commandText(commands[i]) : std::string("stop");
+        snap->robots.push_back(std::move(r));
+    }
+    return snap;
+}
+
+QString writeCalibration(const QString& dir, int run, const QByteArray& json) {
+    if (json.isEmpty() || dir.isEmpty()) return {};
+    QSaveFile f(QDir(dir).filePath(QStringLiteral("run-%1-calibration.json").arg(run)));
+    if (!f.open(QIODevice::WriteOnly) || f.write(json) != json.size() || !f.commit())
+        return QObject::tr("%1: cannot write: %2").arg(f.fileName(), f.errorString());
+    return {};
+}
+
+} // namespace
+
+// Tracks the hardware camera's frames on its own thread: poses to the supervisor's LatestPoses,
+// the newest frame (at most 30 per second, one in flight) to the UI.
+class HardwareTracker : public QObject {
+    Q_OBJECT
+public:
+    HardwareTracker(std::shared_ptr<std::atomic<bool>> framePending) : framePending_(std::move(framePending)) {
+        clock_.start();
+    }
+    void configure(const RobotMarkerConfig& markers, const PlaneHomography& h, rig::LatestPoses* poses) {
+        markers_ = markers;
+        tracker_ = std::make_unique<MarkerTracker>(markers, h);
+        poses_ = poses;
+    }
+    void detach() {
+        tracker_.reset();
+        poses_ = nullptr;
+    }
+    void setCalibration(const PlaneHomography& h) {
+        if (tracker_) tracker_ = std::make_unique<MarkerTracker>(markers_, h);
+    }
+    void track(const VideoFrame& frame) {
+        if (tracker_ && poses_) {
+            const auto t0 = std::chrono::steady_clock::now();
+            std::vector<std::optional<GroundPose>> seen;
+            for (const RobotObservation& o : tracker_->track(frame.image, frame.timeS))
+                seen.push_back(o.found ? std::optional<GroundPose>(o.pose) : std::nullopt);
+            trackingMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+            poses_->publish(seen);
+        }
+        if (clock_.elapsed() - lastFrameMs_ >= kPublishIntervalMs && !framePending_->exchange(true)) {
+            lastFrameMs_ = clock_.elapsed();
+            emit frameImage(toImage(frame.image), trackingMs_);
+        }
+    }
+
+signals:
+    void frameImage(const QImage& image, double trackingMs);
+
+private:
+    std::shared_ptr<std::atomic<bool>> framePending_;
+    std::unique_ptr<MarkerTracker> tracker_;
+    RobotMarkerConfig markers_;
+    rig::LatestPoses* poses_ = nullptr;
+    QElapsedTimer clock_;
+    qint64 lastFrameMs_ = -1000;
+    double trackingMs_ = 0;
+};
+
+// ---------------------------------------------------------------------------------------------
+// RigWorker: the simulated rig.
+
+RigWorker::RigWorker(RigEngineSettings settings, std::shared_ptr<std::atomic<bool>> framePending)
+    : settings_(std::move(settings)), framePending_(std::move(framePending)) {}
+
+RigWorker::~RigWorker() = default;
+
+void RigWorker::reportOnce(const QString& cause, const QString& message) {
+    if (reported_.contains(cause)) return;
+    reported_ << cause;
+    qCWarning(lcRigGui).noquote() << cause << message;
+    emit errorOccurred(cause, message);
+}
+
+void RigWorker::record(const QString& event) {
+    if (!recorder_) return;
+    const QString e = recorder_->recordEvent(event);
+    if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
+}
+
+void RigWorker::setState(EngineState state) {
+    if (state == state_) return;
+    state_ = state;
+    qCInfo(lcRigGui) << "state" << engineStateName(state);
+    emit stateChanged(state);
+}
+
+// A fresh supervisor, simulated robots at their homes and the camera; throws nothing.
+bool RigWorker::buildRig(bool forRun) {
+    if (!setup_) return false;
+    const TrialSetup& t = setup_->trial;
+    try {
+        auto supervisor = std::make_unique<rig::RigTrialSupervisor>(t.maze, t.config, settings_.robots.controller,
+                                                                   forRun ? run_ + 1 : std::max(run_, 1));
+        rig::SimulatedRigSettings s;
+        s.physics = settings_.robots.physics;
+        s.baud = settings_.baud;
+        s.seed = t.config.seed;
+        s.trackingRate = settings_.trackingRate;
+        auto rig = std::make_unique<rig::SimulatedRig>(t.maze, supervisor->homes(), s);
+        const PlaneHomography h = setup_->calibration ? *setup_->calibration : stationCameraHomography(t.maze);
+        auto camera = std::make_unique<StationCameraPoseSource>(rig->arena(), settings_.markers,
+                                                                stationCameraOptions(t.maze, t.config.seed), h);
+        camera->setCameraGone(cameraGone_);
+        camera_ = camera.get();
+        rig->setPoseSource(std::move(camera));
+        rig->setLinkCut(linkCut_);
+        supervisor->onLegEnded = [this](const LegRecord& leg) {
+            if (recorder_) {
+                const QString e = recorder_->recordLeg(leg);
+                if (!e.isEmpty())
+                    reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
+            }
+            emit legEnded(leg);
+        };
+        supervisor->onPauseChanged = [this](rig::PauseCause cause) { onPauseCause(cause); };
+        loop_.reset();
+        rig_ = std::move(rig);
+        supervisor_ = std::move(supervisor);
+        loop_ = std::make_unique<rig::SimulatedRigLoop>(*rig_, *supervisor_);
+        lastSeen_.assign(static_cast<std::size_t>(t.config.robots), std::nullopt);
+        // The robots stand at their homes: show them there until the tracker says otherwise.
+        for (int r = 0; r < rig_->arena().robotCount(); ++r) lastSeen_[static_cast<std::size_t>(r)] = rig_->arena().robot(r).pose();
+        lastFrameIndex_ = -1;
+        return true;
+    } catch (const std::exception& e) {
+        emit errorOccurred(QStringLiteral("setup"), tr("Cannot run on the rig: %1").arg(QString::fromUtf8(e.what())));
+        supervisor_.reset();
+        loop_.reset();
+        rig_.reset();
+        camera_ = nullptr;
+        return false;
+    }
+}
+
+void RigWorker::onPauseCause(rig::PauseCause cause) {
+    record(cause == rig::PauseCause::None ? tr("rig resumed") : tr("rig paused: %1").arg(rig::pauseCauseName(cause)));
+    if (cause == rig::PauseCause::None) {
+        for (const QString& c : {QStringLiteral("rig-LinkLost"), QStringLiteral("rig-TrackingLost")}) {
+            reported_.removeAll(c);
+            emit causeCleared(c);
+        }
+        return;
+    }
+    if (cause == rig::PauseCause::EmergencyStop) return; // shown by the window itself
+    const QString key = cause == rig::PauseCause::LinkLost ? QStringLiteral("rig-LinkLost") : QStringLiteral("rig-TrackingLost");
+    QString message = pauseMessage(cause);
+    if (cause == rig::PauseCause::TrackingLost && cameraGone_) message = tr("Camera gone: no frames; the robots are stopped and the trial is paused");
+    reportOnce(key, message);
+}
+
+void RigWorker::prepare(const RigSetup& setup) {
+    if (state_ == EngineState::Running || state_ == EngineState::Paused) return;
+    // After a run the robots stay where they stopped until the arena or the team changes.
+    const bool same = setup_ && rig_ && setup_->trial.maze == setup.trial.maze &&
+                      setup_->trial.config.robots == setup.trial.config.robots;
+    setup_ = setup;
+    if (same && state_ != EngineState::Idle) return;
+    if (!buildRig(false)) return;
+    ensureTimer();
+    lastPreviewMs_ = -1000;
+    publish(true);
+}
+
+void RigWorker::ensureTimer() {
+    if (timer_) return;
+    wall_.start();
+    window_.start();
+    timer_ = std::make_unique<QTimer>();
+    timer_->setTimerType(Qt::PreciseTimer);
+    timer_->setInterval(10);
+    connect(timer_.get(), &QTimer::timeout, this, &RigWorker::tick);
+    timer_->start();
+}
+
+void RigWorker::start() {
+    if (state_ == EngineState::Running) return;
+    if (state_ == EngineState::Paused) {
+        record(tr("resumed"));
+        lastTickMs_ = wall_.elapsed();
+        setState(EngineState::Running);
+        return;
+    }
+    if (!setup_) {
+        emit errorOccurred(QStringLiteral("setup"), tr("Nothing to run: no maze and parameters were given"));
+        return;
+    }
+    if (const QString problem = checkTrialSetup(setup_->trial.maze, setup_->trial.config); !problem.isEmpty()) {
+        emit errorOccurred(QStringLiteral("setup"), tr("Cannot start: %1").arg(problem));
+        return;
+    }
+    if (!buildRig(true)) return;
+    ensureTimer();
+    ++run_;
+    const TrialSetup& t = setup_->trial;
+    if (t.recordDirectory.isEmpty()) {
+        recorder_.reset();
+    } else if (!recorder_ || recorderDirectory_ != t.recordDirectory) {
+        recorder_ = std::make_unique<SessionRecorder>(t.recordDirectory);
+        recorderDirectory_ = t.recordDirectory;
+    }
+    reported_.clear();
+    if (recorder_) {
+        QString e = recorder_->beginRun(run_, t.maze, t.config);
+        if (e.isEmpty()) e = writeCalibration(recorder_->directory(), run_, setup_->calibrationJson);
+        if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
+        record(tr("rig: simulated, time scale %1").arg(settings_.timeScale));
+    }
+    lastTickMs_ = wall_.elapsed();
+    setState(EngineState::Running);
+    emit runStarted(run_, recorder_ ? recorder_->directory() : QString());
+    publish(true);
+}
+
+void RigWorker::pause() {
+    if (state_ != EngineState::Running) return;
+    // The simulated world waits with the trial; the robots get stop first when it resumes.
+    if (rig_) rig_->stopAll();
+    record(tr("paused at decision %1").arg(supervisor_ ? supervisor_->ticks() : 0));
+    setState(EngineState::Paused);
+    publish(true);
+}
+
+void RigWorker::stop() {
+    if (state_ != EngineState::Running && state_ != EngineState::Paused) return;
+    if (rig_) rig_->stopAll();
+    record(tr("stopped at decision %1").arg(supervisor_ ? supervisor_->ticks() : 0));
+    setState(EngineState::Stopped);
+    publish(true);
+}
+
+void RigWorker::emergencyStop() {
+    // The robots stop and coast to rest in the simulation, which goes on so that the camera shows it.
+    if (supervisor_) supervisor_->setEmergencyStop(true);
+    if (rig_) rig_->stopAll();
+    qCWarning(lcRigGui) << "E-STOP";
+    record(tr("E-STOP at decision %1").arg(supervisor_ ? supervisor_->ticks() : 0));
+    const bool wasActive = state_ == EngineState::Running || state_ == EngineState::Paused;
+    setState(EngineState::EmergencyStopped);
+    if (wasActive) lastTickMs_ = wall_.elapsed();
+    publish(true);
+}
+
+void RigWorker::setTimeScale(double timeScale) { settings_.timeScale = std::clamp(timeScale, 0.01, 100.0); }
+
+void RigWorker::setCalibration(const PlaneHomography& h) {
+    if (setup_) setup_->calibration = h;
+    if (camera_) camera_->setCalibration(h);
+}
+
+void RigWorker::setCameraGone(bool gone) {
+    cameraGone_ = gone;
+    if (camera_) camera_->setCameraGone(gone);
+    if (gone) reportOnce(QStringLiteral("camera"), tr("Camera gone: the simulated camera delivers no frames"));
+    else {
+        reported_.removeAll(QStringLiteral("camera"));
+        emit causeCleared(QStringLiteral("camera"));
+    }
+}
+
+void RigWorker::setLinkCut(bool cut) {
+    linkCut_ = cut;
+    if (rig_) rig_->setLinkCut(cut);
+}
+
+void RigWorker::shutdown() {
+    if (state_ == EngineState::Running || state_ == EngineState::Paused) stop();
+    timer_.reset();
+    if (rig_) rig_->stopAll();
+}
+
+// Rig time follows the wall clock times the scale, at most 50 ms of wall time per tick, so a slow
+// machine falls behind instead of freezing the thread. Stopped or E-stopped, the world still moves
+// (robots coast to rest), the decisions do not.
+void RigWorker::tick() {
+    if (!rig_ || !supervisor_ || !loop_) return;
+    const qint64 nowMs = wall_.elapsed();
+    const double wallDelta = std::clamp((nowMs - lastTickMs_) / 1000.0, 0.0, 0.05);
+    lastTickMs_ = nowMs;
+    if (state_ == EngineState::Running) {
+        const bool done = loop_->runUntil(rig_->time() + wallDelta * settings_.timeScale);
+        if (done) {
+            rig_->stopAll();
+            record(tr("run %1 finished after %2 decisions").arg(run_).arg(supervisor_->ticks()));
+            setState(EngineState::Finished);
+            publish(true);
+            return;
+        }
+    } else if (state_ == EngineState::EmergencyStopped || state_ == EngineState::Stopped ||
+               state_ == EngineState::Finished) {
+        // Let the robots come to rest on stop commands; no decisions.
+        const double until = rig_->time() + wallDelta * settings_.timeScale;
+        while (rig_->time() < until) rig_->step();
+        if (nowMs - lastPreviewMs_ >= kPreviewIntervalMs) {
+            lastPreviewMs_ = nowMs;
+            camera_->poses(rig_->time());
+        }
+    } else if (state_ == EngineState::Idle && nowMs - lastPreviewMs_ >= kPreviewIntervalMs) {
+        lastPreviewMs_ = nowMs;
+        camera_->poses(rig_->time());
+    }
+    if (nowMs - lastPublishMs_ >= kPublishIntervalMs) publish(false);
+}
+
+void RigWorker::publish(bool force) {
+    if (!rig_ || !supervisor_ || !camera_) return;
+    const qint64 nowMs = wall_.elapsed();
+    lastPublishMs_ = nowMs;
+    const auto& seen = camera_->lastPoses();
+    for (std::size_t i = 0; i < seen.size() && i < lastSeen_.size(); ++i)
+        if (seen[i]) lastSeen_[i] = seen[i];
+    // Rates over windows of at least half a second.
+    const qint64 windowMs = window_.elapsed();
+    if (windowMs >= 500) {
+        const double s = windowMs / 1000.0;
+        cameraFps_ = (camera_->frameCount() - windowFrames_) / s;
+        decisionsPerSecond_ = (supervisor_->ticks() - windowTicks0_) / s;
+        controlRate_ = state_ == EngineState::Running ? cameraFps_ : 0.0; // a control cycle per tracked frame
+        windowFrames_ = camera_->frameCount();
+        windowTicks0_ = supervisor_->ticks();
+        window_.start();
+    }
+    auto snap = rigSnapshot(*setup_, *supervisor_, state_, run_, lastSeen_, seen, loop_->lastCommands(), rig_->linkUp());
+    snap->cameraFps = cameraGone_ ? 0.0 : cameraFps_;
+    snap->trackingMsPerFrame = camera_->lastTrackingMs();
+    snap->controlRate = controlRate_;
+    snap->ticksPerSecond = state_ == EngineState::Running ? decisionsPerSecond_ : 0.0;
+    int active = 0;
+    for (const RobotRun& r : supervisor_->robots()) active += r.finished ? 0 : 1;
+    snap->planningStepsPerSecond = snap->ticksPerSecond * active * setup_->trial.config.params.planningSteps;
+    for (RobotSnapshot& r : snap->robots) r.stepsPerSecond = controlRate_;
+    emit snapshotReady(std::move(snap));
+    // The newest frame only, and only when the UI has taken the previous one.
+    const long index = camera_->frameCount();
+    if (!cameraGone_ && index != lastFrameIndex_ && (force || !framePending_->load()) && !camera_->lastFrame().empty()) {
+        lastFrameIndex_ = index;
+        framePending_->store(true);
+        emit frameReady(toImage(camera_->lastFrame()));
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// RigEngine: the facade.
+
+RigEngine::RigEngine(RigEngineSettings settings, QObject* parent) : QObject(parent), settings_(std::move(settings)) {
+    qRegisterMetaType<RigSetup>();
+    qRegisterMetaType<EngineState>();
+    qRegisterMetaType<TeamSnapshotPtr>();
+    qRegisterMetaType<LegRecord>();
+    qRegisterMetaType<VideoFrame>();
+    constexpr auto queued = Qt::QueuedConnection;
+    worker_ = new RigWorker(settings_, framePending_);
+    worker_->moveToThread(&thread_);
+    connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
+    connect(worker_, &RigWorker::stateChanged, this, &RigEngine::setState, queued);
+    connect(worker_, &RigWorker::snapshotReady, this, &RigEngine::snapshotReady, queued);
+    connect(worker_, &RigWorker::frameReady, this, [this](const QImage& image) {
+        framePending_->store(false);
+        emit frameReady(image);
+    }, queued);
+    connect(worker_, &RigWorker::legEnded, this, &RigEngine::legEnded, queued);
+    connect(worker_, &RigWorker::runStarted, this, &RigEngine::runStarted, queued);
+    connect(worker_, &RigWorker::errorOccurred, this, &RigEngine::errorOccurred, queued);
+    connect(worker_, &RigWorker::causeCleared, this, &RigEngine::causeCleared, queued);
+    thread_.setObjectName(QStringLiteral("rig"));
+    thread_.start();
+
+    if (settings_.hardware) {
+        tracker_ = new HardwareTracker(framePending_);
+        tracker_->moveToThread(&trackingThread_);
+        connect(&trackingThread_, &QThread::finished, tracker_, &QObject::deleteLater);
+        connect(tracker_, &HardwareTracker::frameImage, this, [this](const QImage& image, double) {
+            framePending_->store(false);
+            emit frameReady(image);
+        }, queued);
+        trackingThread_.setObjectName(QStringLiteral("tracking"));
+        trackingThread_.start();
+        // The camera runs from the start: the operator sees it (and can calibrate) before a trial.
+        CaptureSettings capture;
+        capture.source = parseVideoSource(settings_.camera);
+        capture.realTimeFiles = true;
+        capture_ = std::make_unique<VideoCaptureSource>(capture);
+        connect(capture_.get(), &FrameSource::frameReady, tracker_, &HardwareTracker::track, queued);
+        connect(capture_.get(), &FrameSource::error, this, [this](const QString& message) {
+            emit errorOccurred(QStringLiteral("camera"), tr("Camera: %1").arg(message));
+        });
+        connect(capture_.get(), &FrameSource::endOfStream, this, [this] {
+            emit errorOccurred(QStringLiteral("camera"), tr("Camera gone: the stream %1 ended").arg(settings_.camera));
+        });
+        capture_->start();
+    }
+}
+
+RigEngine::~RigEngine() {
+    stopHardware();
+    if (capture_) capture_->stop();
+    capture_.reset();
+    QMetaObject::invokeMethod(worker_, &RigWorker::shutdown, Qt::BlockingQueuedConnection);
+    thread_.quit();
+    thread_.wait();
+    trackingThread_.quit();
+    trackingThread_.wait();
+}
+
+void RigEngine::setState(EngineState state) {
+    if (state == state_) return;
+    state_ = state;
+    emit stateChanged(state);
+}
+
+void RigEngine::reportOnce(const QString& cause, const QString& message) {
+    if (reported_.contains(cause)) return;
+    reported_ << cause;
+    emit errorOccurred(cause, message);
+}
+
+void RigEngine::prepare(const RigSetup& setup) {
+    if (settings_.hardware) {
+        setup_ = setup;
+        return;
+    }
+    QMetaObject::invokeMethod(worker_, [w = worker_, setup] { w->prepare(setup); }, Qt::QueuedConnection);
+}
+
+void RigEngine::start() {
+    if (settings_.hardware) {
+        startHardware();
+        return;
+    }
+    QMetaObject::invokeMethod(worker_, &RigWorker::start, Qt::QueuedConnection);
+}
+
+void RigEngine::pause() {
+    if (settings_.hardware) {
+        // A real robot cannot be frozen mid-drive: pausing the hardware rig stops the run.
+        if (state_ == EngineState::Running) stop();
+        return;
+    }
+    QMetaObject::invokeMethod(worker_, &RigWorker::pause, Qt::QueuedConnection);
+}
+
+void RigEngine::stop() {
+    if (settings_.hardware) {
+        if (state_ == EngineState::Running) {
+            stopHardware();
+            setState(EngineState::Stopped);
+        }
+        return;
+    }
+    QMetaObject::invokeMethod(worker_, &RigWorker::stop, Qt::QueuedConnection);
+}
+
+void RigEngine::emergencyStop() {
+    emit emergencyStopRequested();
+    if (settings_.hardware) {
+        // Straight to the radio (stop frames to all robots) and to the supervisor.
+        if (link_) link_->setEmergencyStop(true);
+        if (runner_) runner_->setEmergencyStop(true);
+        if (recorder_) recorder_->recordEvent(tr("E-STOP"));
+        setState(EngineState::EmergencyStopped);
+        return;
+    }
+    QMetaObject::invokeMethod(worker_, &RigWorker::emergencyStop, Qt::QueuedConnection);
+}
+
+void RigEngine::setTimeScale(double timeScale) {
+    QMetaObject::invokeMethod(worker_, [w = worker_, timeScale] { w->setTimeScale(timeScale); }, Qt::QueuedConnection);
+}
+
+void RigEngine::setCalibration(const PlaneHomography& h) {
+    if (setup_) setup_->calibration = h;
+    if (tracker_) QMetaObject::invokeMethod(tracker_, [t = tracker_, h] { t->setCalibration(h); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(worker_, [w = worker_, h] { w->setCalibration(h); }, Qt::QueuedConnection);
+}
+
+void RigEngine::setCameraGone(bool gone) {
+    QMetaObject::invokeMethod(worker_, [w = worker_, gone] { w->setCameraGone(gone); }, Qt::QueuedConnection);
+}
+
+void RigEngine::setLinkCut(bool cut) {
+    QMetaObject::invokeMethod(worker_, [w = worker_, cut] { w->setLinkCut(cut); }, Qt::QueuedConnection);
+}
+
+// The hardware rig: the camera (already running) tracked on its thread into LatestPoses, the serial
+// radio on its thread, the supervisor on the engine thread (rig::RigTrialRunner, as `run --rig
+// hardware`); the runner's cycle observer publishes snapshots at most 30 times a second.
+void RigEngine::startHardware() {
+    if (state_ == EngineState::Running) return;
+    if (!setup_) {
+        emit errorOccurred(QStringLiteral("setup"), tr("Nothing to run: no maze and parameters were given"));
+        return;
+    }
+    const TrialSetup& t = setup_->trial;
+    if (const QString problem = checkTrialSetup(t.maze, t.config); !problem.isEmpty()) {
+        emit errorOccurred(QStringLiteral("setup"), tr("Cannot start: %1").arg(problem));
+        return;
+    }
+    if (!setup_->calibration) {
+        emit errorOccurred(QStringLiteral("setup"),
+                           tr("Cannot start on the hardware rig: no calibration (give --calibration FILE or calibrate)"));
+        return;
+    }
+    if (static_cast<int>(settings_.markers.robots.size()) < t.config.robots) {
+        emit errorOccurred(QStringLiteral("setup"), tr("Cannot start: the markers describe only %1 robots")
+                                                        .arg(settings_.markers.robots.size()));
+        return;
+    }
+    stopHardware();
+    std::unique_ptr<rig::RigTrialSupervisor> supervisor;
+    try {
+        supervisor = std::make_unique<rig::RigTrialSupervisor>(t.maze, t.config, settings_.robots.controller, run_ + 1);
+    } catch (const std::exception& e) {
+        emit errorOccurred(QStringLiteral("setup"), tr("Cannot run on the rig: %1").arg(QString::fromUtf8(e.what())));
+        return;
+    }
+    ++run_;
+    reported_.clear();
+    RobotMarkerConfig used = settings_.markers;
+    used.robots.resize(static_cast<std::size_t>(t.config.robots));
+    // A pose older than half a second is lost: the trial pauses.
+    poses_ = std::make_unique<rig::LatestPoses>(t.config.robots, 0.5);
+    QMetaObject::invokeMethod(tracker_, [trk = tracker_, used, h = *setup_->calibration, p = poses_.get()] {
+        trk->configure(used, h, p);
+    }, Qt::BlockingQueuedConnection);
+
+    radio::RadioLinkSettings radio;
+    radio.portName = settings_.serial;
+    radio.baud = settings_.baud;
+    radio.robots = t.config.robots;
+    link_ = std::make_unique<radio::RadioLink>(radio);
+    connect(link_.get(), &radio::RadioLink::errorOccurred, this, [this](const QString& message) {
+        emit errorOccurred(QStringLiteral("radio"), tr("Radio: %1").arg(message));
+    });
+    connect(link_.get(), &radio::RadioLink::connected, this, [this] { emit causeCleared(QStringLiteral("radio")); });
+
+    if (t.recordDirectory.isEmpty()) recorder_.reset();
+    else if (!recorder_ || recorder_->directory() != t.recordDirectory) recorder_ = std::make_unique<SessionRecorder>(t.recordDirectory);
+    if (recorder_) {
+        QString e = recorder_->beginRun(run_, t.maze, t.config);
+        if (e.isEmpty()) e = writeCalibration(recorder_->directory(), run_, setup_->calibrationJson);
+        if (e.isEmpty()) e = recorder_->recordEvent(tr("rig: hardware, camera %1, radio %2").arg(settings_.camera, settings_.serial));
+        if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
+    }
+
+    rig::RigTrialRunnerSettings runnerSettings;
+    // Snapshots from the engine thread: the cycle observer copies at most 30 times a second.
+    struct Gate {
+        QElapsedTimer clock;
+        qint64 last = -1000;
+        std::vector<std::optional<GroundPose>> lastSeen;
+        qint64 windowStart = 0;
+        long cycles = 0, ticks0 = 0;
+        double rate = 0, decisions = 0;
+    };
+    auto gate = std::make_shared<Gate>();
+    gate->clock.start();
+    const RigSetup setup = *setup_;
+    const int run = run_;
+    radio::RadioLink* link = link_.get();
+    runnerSettings.onCycle = [this, gate, setup, run, link](const rig::RigTrialSupervisor& s,
+                                                            const std::vector<std::optional<GroundPose>>& seen,
+                                                            const std::vector<DriveCommand>& commands) {
+        ++gate->cycles;
+        gate->lastSeen.resize(seen.size());
+        for (std::size_t i = 0; i < seen.size(); ++i)
+            if (seen[i]) gate->lastSeen[i] = seen[i];
+        const qint64 now = gate->clock.elapsed();
+        if (now - gate->windowStart >= 500) {
+            const double sec = (now - gate->windowStart) / 1000.0;
+            gate->rate = gate->cycles / sec;
+            gate->decisions = (s.ticks() - gate->ticks0) / sec;
+            gate->cycles = 0;
+            gate->ticks0 = s.ticks();
+            gate->windowStart = now;
+        }
+        if (now - gate->last < kPublishIntervalMs && !s.finished()) return;
+        gate->last = now;
+        auto snap = rigSnapshot(setup, s, s.emergencyStop() ? EngineState::EmergencyStopped : EngineState::Running,
+                                run, gate->lastSeen, seen, commands, link->isConnected());
+        snap->controlRate = gate->rate;
+        snap->ticksPerSecond = gate->decisions;
+        snap->planningStepsPerSecond = gate->decisions * static_cast<double>(s.robots().size()) *
+                                       setup.trial.config.params.planningSteps;
+        for (RobotSnapshot& r : snap->robots) r.stepsPerSecond = gate->rate;
+        TeamSnapshotPtr out = std::move(snap);
+        QMetaObject::invokeMethod(this, [this, out] { emit snapshotReady(out); }, Qt::QueuedConnection);
+    };
+    runner_ = std::make_unique<rig::RigTrialRunner>(std::move(supervisor), *poses_, *link_, runnerSettings);
+    connect(runner_.get(), &rig::RigTrialRunner::legEnded, this, [this](const LegRecord& leg) {
+        if (recorder_) {
+            const QString e = recorder_->recordLeg(leg);
+            if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
+        }
+        emit legEnded(leg);
+    });
+    connect(runner_.get(), &rig::RigTrialRunner::pauseChanged, this, [this](rig::PauseCause cause) {
+        if (recorder_) recorder_->recordEvent(cause == rig::PauseCause::None ? tr("rig resumed") : tr("rig paused: %1").arg(rig::pauseCauseName(cause)));
+        if (cause == rig::PauseCause::None) {
+            for (const QString& c : {QStringLiteral("rig-LinkLost"), QStringLiteral("rig-TrackingLost")}) {
+                reported_.removeAll(c);
+                emit causeCleared(c);
+            }
+        } else if (cause != rig::PauseCause::EmergencyStop) {
+            reportOnce(cause == rig::PauseCause::LinkLost ? QStringLiteral("rig-LinkLost") : QStringLiteral("rig-TrackingLost"),
+                       pauseMessage(cause));
+        }
+    });
+    connect(runner_.get(), &rig::RigTrialRunner::finished, this, [this] {
+        if (recorder_) recorder_->recordEvent(tr("run %1 finished").arg(run_));
+        setState(EngineState::Finished);
+    });
+    link_->connectToPort();
+    runner_->start();
+    setState(EngineState::Running);
+    emit runStarted(run_, recorder_ ? recorder_->directory() : QString());
+}
+
+void RigEngine::stopHardware() {
+    // The runner sends stop to every robot and waits for its thread; then the radio closes.
+    runner_.reset();
+    link_.reset();
+    if (tracker_ && poses_)
+        QMetaObject::invokeMethod(tracker_, [t = tracker_] { t->detach(); },
+                                  Qt::BlockingQueuedConnection);
+    poses_.reset();
+}
+
+} // namespace coopdyna
+
+#include "RigEngine.moc"

@@ -1,0 +1,185 @@
+// The UI thread's handle on the closed-loop rig (paper, sections 3.2-3.4): the in-process simulated
+// rig on its own thread (the default), or the hardware rig (camera, tracker, serial radio) by options.
+#pragma once
+
+#include "TeamSnapshot.h"
+#include "TrialSetup.h"
+#include "geometry/PlaneHomography.h"
+#include "rig/RigConfigFile.h"
+#include "rig/RigTrialSupervisor.h"
+#include "vision/RobotMarkerConfig.h"
+
+#include <QElapsedTimer>
+#include <QImage>
+#include <QObject>
+#include <QThread>
+
+#include <atomic>
+#include <memory>
+#include <optional>
+
+class QTimer;
+
+namespace coopdyna {
+
+namespace rig {
+class SimulatedRig;
+class SimulatedRigLoop;
+class LatestPoses;
+class RigTrialRunner;
+} // namespace rig
+namespace radio {
+class RadioLink;
+}
+class SessionRecorder;
+class StationCameraPoseSource;
+class VideoCaptureSource;
+class HardwareTracker;
+
+struct RigEngineSettings {
+    bool hardware = false;
+    QString camera;            // hardware: device number, /dev/video*, file or URL
+    QString serial;            // hardware: the radio's serial port
+    int baud = 1200;
+    rig::RobotsConfig robots;  // physics (sim) and controller
+    RobotMarkerConfig markers = defaultRobotMarkerConfig();
+    double timeScale = 1.0;    // sim: rig seconds per wall second
+    double trackingRate = 15;  // sim: camera frames (and control cycles) per rig second
+};
+
+// What the rig runs: the trial's maze and parameters plus the calibration in use (image -> ground).
+struct RigSetup {
+    TrialSetup trial;
+    std::optional<PlaneHomography> calibration; // sim: nullopt = the simulated camera's own
+    QByteArray calibrationJson;                 // written to the session folder when a run starts
+};
+
+// Lives on the "rig" thread. The simulated rig is stepped from a 10 ms timer at the time scale; while
+// no trial runs, the camera still shows the arena (preview) so that the operator can calibrate.
+class RigWorker : public QObject {
+    Q_OBJECT
+public:
+    RigWorker(RigEngineSettings settings, std::shared_ptr<std::atomic<bool>> framePending);
+    ~RigWorker() override;
+
+    void prepare(const coopdyna::RigSetup& setup); // robots at their homes, camera preview
+    void start();
+    void pause();
+    void stop();
+    void emergencyStop();
+    void setTimeScale(double timeScale);
+    void setCalibration(const coopdyna::PlaneHomography& imageToGround);
+    void shutdown();
+    // Fault drills (tests, docs): the camera delivers nothing / the radio goes silent.
+    void setCameraGone(bool gone);
+    void setLinkCut(bool cut);
+
+signals:
+    void stateChanged(coopdyna::EngineState state);
+    void snapshotReady(coopdyna::TeamSnapshotPtr snapshot);
+    void frameReady(const QImage& frame);
+    void legEnded(coopdyna::LegRecord leg);
+    void runStarted(int run, QString sessionDirectory);
+    void errorOccurred(QString cause, QString message);
+    void causeCleared(QString cause);
+
+private:
+    void tick();
+    void ensureTimer();
+    bool buildRig(bool forRun);
+    void setState(EngineState state);
+    void publish(bool force);
+    void onPauseCause(rig::PauseCause cause);
+    void record(const QString& event);
+    void reportOnce(const QString& cause, const QString& message);
+
+    RigEngineSettings settings_;
+    std::shared_ptr<std::atomic<bool>> framePending_;
+    std::optional<RigSetup> setup_;
+    std::unique_ptr<rig::RigTrialSupervisor> supervisor_;
+    std::unique_ptr<rig::SimulatedRig> rig_;
+    StationCameraPoseSource* camera_ = nullptr; // owned by rig_
+    std::unique_ptr<rig::SimulatedRigLoop> loop_;
+    std::unique_ptr<QTimer> timer_;
+    std::unique_ptr<SessionRecorder> recorder_;
+    QString recorderDirectory_;
+    EngineState state_ = EngineState::Idle;
+    int run_ = 0;
+    bool cameraGone_ = false;
+    bool linkCut_ = false;
+    QElapsedTimer wall_;
+    qint64 lastTickMs_ = 0;
+    qint64 lastPublishMs_ = -1000;
+    qint64 lastPreviewMs_ = -1000;
+    long framesPublished_ = 0;
+    long lastFrameIndex_ = -1;
+    std::vector<std::optional<GroundPose>> lastSeen_;
+    // Rates over the last publish window.
+    QElapsedTimer window_;
+    long windowFrames_ = 0;
+    long windowTicks0_ = 0;
+    long windowControls0_ = 0;
+    double cameraFps_ = 0, controlRate_ = 0, decisionsPerSecond_ = 0;
+    QStringList reported_;
+};
+
+// The facade the main window holds. Commands are queued to the rig thread; E-STOP also goes straight
+// to the radio (hardware) from the UI thread. Hardware runs reuse rig::RigTrialRunner.
+class RigEngine : public QObject {
+    Q_OBJECT
+public:
+    explicit RigEngine(RigEngineSettings settings, QObject* parent = nullptr);
+    ~RigEngine() override; // stops the robots and waits for the threads; never terminate()
+
+    const RigEngineSettings& settings() const { return settings_; }
+    bool hardware() const { return settings_.hardware; }
+    EngineState state() const { return state_; }
+
+    void prepare(const RigSetup& setup);
+    void start();
+    void pause();
+    void stop();
+    void emergencyStop();
+    void setTimeScale(double timeScale);
+    void setCalibration(const PlaneHomography& imageToGround);
+    void setCameraGone(bool gone);
+    void setLinkCut(bool cut);
+
+signals:
+    void emergencyStopRequested(); // synchronous, on the UI thread
+    void stateChanged(coopdyna::EngineState state);
+    void snapshotReady(coopdyna::TeamSnapshotPtr snapshot);
+    void frameReady(const QImage& frame);
+    void legEnded(coopdyna::LegRecord leg);
+    void runStarted(int run, QString sessionDirectory);
+    void errorOccurred(QString cause, QString message);
+    void causeCleared(QString cause);
+
+private:
+    void startHardware();
+    void stopHardware();
+    void setState(EngineState state);
+    void reportOnce(const QString& cause, const QString& message);
+
+    RigEngineSettings settings_;
+    EngineState state_ = EngineState::Idle;
+    std::shared_ptr<std::atomic<bool>> framePending_ = std::make_shared<std::atomic<bool>>(false);
+    // Simulated rig.
+    QThread thread_;
+    RigWorker* worker_ = nullptr; // deleted on its thread when the thread finishes
+    // Hardware rig.
+    std::optional<RigSetup> setup_;
+    std::unique_ptr<rig::LatestPoses> poses_;
+    std::unique_ptr<VideoCaptureSource> capture_;
+    QThread trackingThread_;
+    HardwareTracker* tracker_ = nullptr; // deleted on its thread
+    std::unique_ptr<radio::RadioLink> link_;
+    std::unique_ptr<rig::RigTrialRunner> runner_;
+    std::unique_ptr<SessionRecorder> recorder_;
+    int run_ = 0;
+    QStringList reported_;
+};
+
+} // namespace coopdyna
+
+Q_DECLARE_METATYPE(coopdyna::RigSetup)

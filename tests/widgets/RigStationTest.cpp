@@ -1,0 +1,271 @@
+// The operator station on the simulated rig: camera mode with the overlay, click-to-calibrate, E-STOP
+// to the rig, faults in the banner, and an event-loop latency probe on the UI thread throughout.
+#include "ArenaView.h"
+#include "MainWindow.h"
+#include "NoticeBanner.h"
+#include "StationCameraPoseSource.h"
+#include "TrialControlsPanel.h"
+#include "files/MazeFile.h"
+#include "vision/CalibrationFile.h"
+
+#include <QDir>
+#include <QElapsedTimer>
+#include <QSettings>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QTimer>
+
+#include <algorithm>
+
+using namespace coopdyna;
+
+namespace {
+
+Maze paperMaze() {
+    const MazeLoad load = loadMazeFile(QStringLiteral(COOPDYNA_MAZE_DIR "/paper-two-robots.maze"));
+    if (!load.maze) qFatal("%s", load.error.c_str());
+    return *load.maze;
+}
+
+// Measures how late a 5 ms timer fires on the UI thread: the longest time the event loop was blocked.
+class LatencyProbe : public QObject {
+public:
+    LatencyProbe() {
+        timer_.setTimerType(Qt::PreciseTimer);
+        timer_.setInterval(kPeriodMs);
+        connect(&timer_, &QTimer::timeout, this, [this] {
+            const qint64 now = clock_.elapsed();
+            worst_ = std::max(worst_, now - last_ - kPeriodMs);
+            last_ = now;
+        });
+        clock_.start();
+        timer_.start();
+    }
+    qint64 worstLatenessMs() const { return worst_; }
+    void reset() {
+        worst_ = 0;
+        last_ = clock_.elapsed();
+    }
+
+private:
+    static constexpr qint64 kPeriodMs = 5;
+    QTimer timer_;
+    QElapsedTimer clock_;
+    qint64 last_ = 0;
+    qint64 worst_ = 0;
+};
+
+bool waitForState(RigEngine& rig, EngineState state, int timeoutMs = 10000) {
+    return rig.state() == state || QTest::qWaitFor([&] { return rig.state() == state; }, timeoutMs);
+}
+
+} // namespace
+
+class RigStationTest : public QObject {
+    Q_OBJECT
+
+    QTemporaryDir tmp_;
+    int session_ = 0;
+
+    GuiOptions options() {
+        GuiOptions o;
+        o.recordDir = tmp_.filePath(QStringLiteral("session-%1").arg(++session_));
+        o.screenshot = tmp_.filePath(QStringLiteral("unused.png")); // no settings written, no dialogs
+        o.timeScale = 4.0;
+        return o;
+    }
+
+private slots:
+    void initTestCase() {
+        QVERIFY(tmp_.isValid());
+        QStandardPaths::setTestModeEnabled(true);
+        QCoreApplication::setOrganizationName(QStringLiteral("coopdyna-tests"));
+        QCoreApplication::setApplicationName(QStringLiteral("coopdyna-tests"));
+        QSettings().clear();
+    }
+
+    void opensOnTheSimulatedRigInCameraMode() {
+        MainWindow window(options(), paperMaze(), QString());
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QVERIFY(window.onRig());
+        // The camera shows the arena before a run, with the overlay through the camera's calibration.
+        QTRY_VERIFY_WITH_TIMEOUT(!window.arenaView()->cameraFrame().isNull(), 10000);
+        QVERIFY(window.arenaView()->cameraMode());
+        QCOMPARE(window.arenaView()->cameraFrame().width(), kStationCameraWidth);
+
+        window.startOrResume();
+        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        // Tracked poses arrive: every robot is seen, on the floor near its home cell's centre at first.
+        QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team() && window.arenaView()->team()->rig &&
+                                     window.arenaView()->team()->robots.size() == 2 &&
+                                     std::all_of(window.arenaView()->team()->robots.begin(),
+                                                 window.arenaView()->team()->robots.end(),
+                                                 [](const RobotSnapshot& r) { return r.tracked && *r.tracked; }),
+                                 10000);
+        const TeamSnapshotPtr team = window.arenaView()->team();
+        for (const RobotSnapshot& r : team->robots) {
+            QVERIFY(r.groundPose.has_value());
+            QVERIFY(r.linkUp && *r.linkUp);
+            const double s = team->maze.cellSide();
+            QVERIFY(r.groundPose->x > 0 && r.groundPose->x < team->maze.cols() * s);
+            QVERIFY(r.groundPose->y > 0 && r.groundPose->y < team->maze.rows() * s);
+        }
+        // Robots move: some command other than stop is sent within a few seconds.
+        QTRY_VERIFY_WITH_TIMEOUT(std::any_of(window.arenaView()->team()->robots.begin(),
+                                             window.arenaView()->team()->robots.end(),
+                                             [](const RobotSnapshot& r) { return r.lastCommand != "stop"; }),
+                                 10000);
+        QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->cameraFps > 1.0, 5000);
+    }
+
+    void fourClicksAtTheProjectedCornersGiveTheCamerasHomography() {
+        MainWindow window(options(), paperMaze(), QString());
+        window.resize(1280, 860);
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        ArenaView* arena = window.arenaView();
+        QTRY_VERIFY_WITH_TIMEOUT(!arena->cameraFrame().isNull(), 10000);
+        window.beginCalibration();
+        QVERIFY(window.calibrationSession());
+        QVERIFY(arena->calibrating());
+        const Maze maze = paperMaze();
+        const PlaneHomography truth = stationCameraHomography(maze);
+        const auto corners = mazeOuterCornersGround(maze);
+        for (int i = 0; i < 4; ++i) {
+            QCOMPARE(window.calibrationSession()->cornersClicked(), i);
+            QVERIFY(window.calibrationSession()->prompt().contains(QStringLiteral("corner %1 of 4").arg(i + 1)));
+            const auto image = truth.toImage(corners[static_cast<std::size_t>(i)]);
+            QVERIFY(image);
+            const QPointF widget = arena->imageToWidget().map(QPointF(image->x(), image->y()));
+            QTest::mouseClick(arena, Qt::LeftButton, Qt::NoModifier, widget.toPoint());
+        }
+        QCOMPARE(window.calibrationSession()->cornersClicked(), 4);
+        const auto& fit = window.calibrationSession()->fit();
+        QVERIFY2(fit.has_value(), qPrintable(window.calibrationSession()->fitError()));
+        // Clicks land on whole widget pixels: the fit agrees with the camera's true map to within a
+        // few millimetres everywhere on the maze.
+        const double side = maze.cellSide();
+        for (int r = 0; r <= maze.rows(); ++r) {
+            for (int c = 0; c <= maze.cols(); ++c) {
+                const Eigen::Vector2d ground(c * side, r * side);
+                const auto px = truth.toImage(ground);
+                const auto back = fit->homography.toGround(*px);
+                QVERIFY(back);
+                QVERIFY2((*back - ground).norm() < 0.006,
+                         qPrintable(QStringLiteral("corner (%1,%2) off by %3 m").arg(r).arg(c).arg((*back - ground).norm())));
+            }
+        }
+        // An extra click snaps to the nearest grid corner and keeps the fit.
+        const auto extra = truth.toImage(Eigen::Vector2d(2 * side, 3 * side));
+        QTest::mouseClick(arena, Qt::LeftButton, Qt::NoModifier,
+                          arena->imageToWidget().map(QPointF(extra->x(), extra->y())).toPoint());
+        QCOMPARE(window.calibrationSession()->pairs().size(), std::size_t(5));
+        QVERIFY((window.calibrationSession()->pairs().back().ground - Eigen::Vector2d(2 * side, 3 * side)).norm() < 1e-9);
+        QVERIFY(window.calibrationSession()->fit()->rmsPx < 2.0);
+
+        QVERIFY(window.acceptCalibration());
+        QVERIFY(!arena->calibrating());
+        QVERIFY(window.calibration().has_value());
+        // Saved with the session, and the saved file gives the same map.
+        const CalibrationLoad saved =
+            loadCalibrationFile(QDir(tmp_.filePath(QStringLiteral("session-%1").arg(session_))).filePath("calibration.json"));
+        QVERIFY2(saved.calibration.has_value(), saved.error.c_str());
+        QVERIFY((saved.calibration->homography.imageToGround() - window.calibration()->homography.imageToGround()).norm() < 1e-9);
+        QVERIFY(arena->cameraMode());
+    }
+
+    void redoForgetsThePoints() {
+        MainWindow window(options(), paperMaze(), QString());
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QTRY_VERIFY_WITH_TIMEOUT(!window.arenaView()->cameraFrame().isNull(), 10000);
+        window.beginCalibration();
+        const QPointF centre(window.arenaView()->width() / 2.0, window.arenaView()->height() / 2.0);
+        QTest::mouseClick(window.arenaView(), Qt::LeftButton, Qt::NoModifier, centre.toPoint());
+        QCOMPARE(window.calibrationSession()->cornersClicked(), 1);
+        QVERIFY(window.calibrationSession()->prompt().contains(QStringLiteral("corner 2 of 4")));
+        window.calibrationSession()->restart();
+        QCOMPARE(window.calibrationSession()->cornersClicked(), 0);
+        QVERIFY(!window.acceptCalibration()); // no fit: nothing accepted
+        window.cancelCalibration();
+        QVERIFY(!window.calibration().has_value());
+    }
+
+    void emergencyStopStopsTheRigAndTheUiStaysResponsive() {
+        MainWindow window(options(), paperMaze(), QString());
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        LatencyProbe probe;
+        QSignalSpy estop(&window.rig(), &RigEngine::emergencyStopRequested);
+
+        // 1. The sim rig runs.
+        window.startOrResume();
+        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        probe.reset();
+        QTest::qWait(1500);
+        const qint64 running = probe.worstLatenessMs();
+
+        // 2. The camera dies: the banner names it and the trial pauses (tracking lost).
+        probe.reset();
+        window.rig().setCameraGone(true);
+        QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("Camera gone")), 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team() && window.arenaView()->team()->pauseCause == "tracking lost" &&
+                                     !*window.arenaView()->team()->robots.front().tracked,
+                                 5000);
+        const qint64 cameraGone = probe.worstLatenessMs();
+        window.rig().setCameraGone(false);
+        QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->pauseCause.empty(), 5000);
+
+        // 3. E-STOP (Esc): the rig stops every robot at once.
+        probe.reset();
+        QTest::keyClick(&window, Qt::Key_Escape);
+        QCOMPARE(estop.count(), 1); // synchronous, on the UI thread
+        QVERIFY(waitForState(window.rig(), EngineState::EmergencyStopped));
+        QTRY_VERIFY_WITH_TIMEOUT(std::all_of(window.arenaView()->team()->robots.begin(),
+                                             window.arenaView()->team()->robots.end(),
+                                             [](const RobotSnapshot& r) { return r.lastCommand == "stop"; }),
+                                 5000);
+        QTest::qWait(300);
+        const qint64 emergency = probe.worstLatenessMs();
+
+        qInfo("UI event loop, worst lateness: running %lld ms, camera gone %lld ms, E-STOP %lld ms", running,
+              cameraGone, emergency);
+        QVERIFY2(running < 50, qPrintable(QString::number(running)));
+        QVERIFY2(cameraGone < 50, qPrintable(QString::number(cameraGone)));
+        QVERIFY2(emergency < 50, qPrintable(QString::number(emergency)));
+    }
+
+    void lostLinkIsShownAndPausesTheTrial() {
+        MainWindow window(options(), paperMaze(), QString());
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        window.startOrResume();
+        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        window.rig().setLinkCut(true);
+        QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("Radio link lost")), 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team() && window.arenaView()->team()->robots.front().linkUp &&
+                                     !*window.arenaView()->team()->robots.front().linkUp,
+                                 5000);
+        QCOMPARE(window.arenaView()->team()->pauseCause, std::string("radio link lost"));
+    }
+
+    void plannerChoiceReachesTheRun() {
+        MainWindow window(options(), paperMaze(), QString());
+        ExperimentConfig c = window.controls()->config();
+        c.params.planner = PlannerKind::Prioritized;
+        window.controls()->setConfig(c);
+        QCOMPARE(window.controls()->config().params.planner, PlannerKind::Prioritized);
+        window.startOrResume();
+        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QFile params(QDir(tmp_.filePath(QStringLiteral("session-%1").arg(session_))).filePath("run-1-parameters.json"));
+        QTRY_VERIFY_WITH_TIMEOUT(params.exists(), 5000);
+        QVERIFY(params.open(QIODevice::ReadOnly));
+        QVERIFY(params.readAll().contains("\"planner\": \"prioritized\""));
+    }
+};
+
+QTEST_MAIN(RigStationTest)
+#include "RigStationTest.moc"
