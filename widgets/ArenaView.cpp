@@ -129,13 +129,19 @@ void ArenaView::setCalibrationOverlay(std::optional<CalibrationOverlay> overlay)
 void ArenaView::paintCalibration(QPainter& p) {
     const CalibrationOverlay& c = *calibration_;
     const QTransform toWidget = imageToWidget();
-    if (c.candidate) {
-        // The reprojected grid through the candidate fit: where the maze would be drawn if accepted.
-        ArenaScene scene;
-        scene.maze = &maze_;
-        scene.layers = ArenaLayers(ArenaLayer::Grid);
-        scene.overCamera = true;
-        ArenaPainter::paint(p, toQTransform(c.candidate->groundToImage()) * toWidget, scene);
+    if (c.candidate && maze_.cellSide() > 0) {
+        // The reprojected grid through the candidate fit, in cyan: where the maze would be drawn if
+        // accepted. A projective map keeps lines straight, so mapping the end points is exact.
+        const QTransform g = toQTransform(c.candidate->groundToImage()) * toWidget;
+        const double side = maze_.cellSide();
+        p.save();
+        p.setRenderHint(QPainter::Antialiasing);
+        p.setPen(QPen(QColor(0, 229, 255, 220), 1.5));
+        for (int r = 0; r <= maze_.rows(); ++r)
+            p.drawLine(g.map(QPointF(0, r * side)), g.map(QPointF(maze_.cols() * side, r * side)));
+        for (int col = 0; col <= maze_.cols(); ++col)
+            p.drawLine(g.map(QPointF(col * side, 0)), g.map(QPointF(col * side, maze_.rows() * side)));
+        p.restore();
     }
     p.save();
     p.setRenderHint(QPainter::Antialiasing);

@@ -27,13 +27,21 @@ NoticeBanner::NoticeBanner(QWidget* parent) : QWidget(parent) {
 bool NoticeBanner::report(const QString& cause, const QString& message) {
     if (reported_.contains(cause)) return false;
     reported_.insert(cause);
+    shownCause_ = cause;
     ++reports_;
     label_->setText(message);
     show();
     return true;
 }
 
-void NoticeBanner::clearCause(const QString& cause) { reported_.remove(cause); }
+void NoticeBanner::clearCause(const QString& cause) {
+    reported_.remove(cause);
+    // The message on show is resolved: the banner goes (its text stays readable for tests and logs).
+    if (cause == shownCause_) {
+        shownCause_.clear();
+        hide();
+    }
+}
 
 QString NoticeBanner::text() const { return label_->text(); }
 

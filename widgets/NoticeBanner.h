@@ -24,6 +24,7 @@ private:
     QLabel* label_;
     QSet<QString> reported_;
     int reports_ = 0;
+    QString shownCause_;
 };
 
 } // namespace coopdyna

@@ -36,7 +36,8 @@ QImage toImage(const cv::Mat& bgr) {
 std::string commandText(const DriveCommand& c) {
     if (!c.drive && std::abs(c.differential) < 1e-9) return "stop";
     char text[48];
-    std::snprintf(text, sizeof text, "%s, turn %+.2f", c.drive ? "drive" : "turn", c.differential);
+    if (c.drive) std::snprintf(text, sizeof text, "drive, turn %+.2f", c.differential);
+    else std::snprintf(text, sizeof text, "turn %+.2f", c.differential);
     return text;
 }
 
@@ -457,8 +458,9 @@ RigEngine::RigEngine(RigEngineSettings settings, QObject* parent) : QObject(pare
         tracker_ = new HardwareTracker(framePending_);
         tracker_->moveToThread(&trackingThread_);
         connect(&trackingThread_, &QThread::finished, tracker_, &QObject::deleteLater);
-        connect(tracker_, &HardwareTracker::frameImage, this, [this](const QImage& image, double) {
+        connect(tracker_, &HardwareTracker::frameImage, this, [this](const QImage& image, double trackingMs) {
             framePending_->store(false);
+            trackingMs_ = trackingMs;
             emit frameReady(image);
         }, queued);
         trackingThread_.setObjectName(QStringLiteral("tracking"));
@@ -469,6 +471,7 @@ RigEngine::RigEngine(RigEngineSettings settings, QObject* parent) : QObject(pare
         capture.realTimeFiles = true;
         capture_ = std::make_unique<VideoCaptureSource>(capture);
         connect(capture_.get(), &FrameSource::frameReady, tracker_, &HardwareTracker::track, queued);
+        connect(capture_.get(), &FrameSource::fpsMeasured, this, [this](double fps) { cameraFps_ = fps; });
         connect(capture_.get(), &FrameSource::error, this, [this](const QString& message) {
             emit errorOccurred(QStringLiteral("camera"), tr("Camera: %1").arg(message));
         });
@@ -670,8 +673,12 @@ void RigEngine::startHardware() {
         snap->planningStepsPerSecond = gate->decisions * static_cast<double>(s.robots().size()) *
                                        setup.trial.config.params.planningSteps;
         for (RobotSnapshot& r : snap->robots) r.stepsPerSecond = gate->rate;
-        TeamSnapshotPtr out = std::move(snap);
-        QMetaObject::invokeMethod(this, [this, out] { emit snapshotReady(out); }, Qt::QueuedConnection);
+        QMetaObject::invokeMethod(this, [this, snap] {
+            // The camera's rates are known on this (the UI) thread.
+            snap->cameraFps = cameraFps_;
+            snap->trackingMsPerFrame = trackingMs_;
+            emit snapshotReady(TeamSnapshotPtr(snap));
+        }, Qt::QueuedConnection);
     };
     runner_ = std::make_unique<rig::RigTrialRunner>(std::move(supervisor), *poses_, *link_, runnerSettings);
     connect(runner_.get(), &rig::RigTrialRunner::legEnded, this, [this](const LegRecord& leg) {

@@ -178,6 +178,8 @@ private:
     std::unique_ptr<SessionRecorder> recorder_;
     int run_ = 0;
     QStringList reported_;
+    double cameraFps_ = 0;  // hardware: as the capture worker measures it
+    double trackingMs_ = 0; // hardware: the tracker's time for the newest frame
 };
 
 } // namespace coopdyna

@@ -3,6 +3,7 @@
 #include "ArenaView.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
+#include "TrialControlsPanel.h"
 #include "files/MazeFile.h"
 
 #include <QProcess>
