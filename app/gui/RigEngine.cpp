@@ -409,7 +409,11 @@ void RigWorker::publish(bool force) {
         windowTicks0_ = supervisor_->ticks();
         window_.start();
     }
-    auto snap = rigSnapshot(*setup_, *supervisor_, state_, run_, lastSeen_, seen, loop_->lastCommands(), rig_->linkUp());
+    // Outside a running trial every robot has been sent stop (stopAll), whatever the loop decided last.
+    const std::vector<DriveCommand> commands =
+        state_ == EngineState::Running ? loop_->lastCommands()
+                                       : std::vector<DriveCommand>(supervisor_->robots().size(), DriveCommand::stop());
+    auto snap = rigSnapshot(*setup_, *supervisor_, state_, run_, lastSeen_, seen, commands, rig_->linkUp());
     snap->cameraFps = cameraGone_ ? 0.0 : cameraFps_;
     snap->trackingMsPerFrame = camera_->lastTrackingMs();
     snap->controlRate = controlRate_;
