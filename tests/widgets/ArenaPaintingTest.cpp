@@ -5,6 +5,8 @@
 #include "RobotColours.h"
 
 #include <QPainter>
+
+#include <cmath>
 #include <QTest>
 
 using namespace coopdyna;
@@ -95,6 +97,40 @@ private slots:
             ArenaPainter::paint(p, t, scene);
         }
         QCOMPARE(darkPixels(image, t, maze.cellSide(), {1, 2}, 0.1, 0.1, 0.9, 0.9), 0);
+    }
+
+    void rigRobotsAreDrawnAtTheirTrackedPose() {
+        Maze maze(4, 4, 0.25);
+        maze.setGoal({3, 3});
+        auto team = std::make_shared<TeamSnapshot>();
+        team->maze = maze;
+        team->rig = true;
+        RobotSnapshot r;
+        r.id = 2;
+        r.position = {0, 0};                              // the decision cell ...
+        r.groundPose = GroundPose{0.60, 0.40, M_PI / 2}; // ... but tracked in cell (1, 2), off its centre
+        r.tracked = true;
+        team->robots.push_back(r);
+        QImage image(4 * kPx, 4 * kPx, QImage::Format_RGB32);
+        image.fill(Qt::white);
+        const QTransform t = QTransform::fromScale(kPx / 0.25, kPx / 0.25);
+        {
+            QPainter p(&image);
+            ArenaScene scene;
+            scene.maze = &maze;
+            scene.team = team.get();
+            scene.layers = ArenaLayer::Robots;
+            ArenaPainter::paint(p, t, scene);
+        }
+        // The disc's colour a little off the pose (the label sits on the centre), none at cell (0, 0).
+        const QPoint at = t.map(QPointF(0.60 - 0.05, 0.40)).toPoint();
+        QCOMPARE(image.pixelColor(at).rgb(), robotColour(2).rgb());
+        QVERIFY(image.pixelColor(t.map(QPointF(0.125, 0.125)).toPoint()).rgb() != robotColour(2).rgb());
+        // Heading +y (down the rows): the yellow wedge is below the centre, not above.
+        const QColor below = image.pixelColor(t.map(QPointF(0.60, 0.40 + 0.055)).toPoint());
+        const QColor above = image.pixelColor(t.map(QPointF(0.60, 0.40 - 0.055)).toPoint());
+        QVERIFY2(below.red() > 200 && below.green() > 180 && below.blue() < 120, qPrintable(below.name()));
+        QCOMPARE(above.rgb(), robotColour(2).rgb());
     }
 
     void cameraModeProjectsTheOverlayThroughTheHomography() {
