@@ -324,6 +324,8 @@ void MainWindow::loadCalibration(const QString& path) {
     }
     banner_->clearCause(QStringLiteral("calibration-file"));
     calibration_ = *load.calibration;
+    calibratedShape_ = document_.maze().shape();
+    calibratedCellSide_ = document_.maze().cellSide();
     applyCalibration();
 }
 
@@ -377,6 +379,8 @@ void MainWindow::onCalibrationClick(QPointF image) {
 bool MainWindow::acceptCalibration() {
     if (!calibrating_ || !calibrating_->fit()) return false;
     calibration_ = *calibrating_->fit();
+    calibratedShape_ = document_.maze().shape();
+    calibratedCellSide_ = document_.maze().cellSide();
     cancelCalibration();
     applyCalibration();
     // Saved with the session (the folder is made now), and with every run that starts.
@@ -665,7 +669,15 @@ void MainWindow::onMazeChanged() {
     cellSide_->setValue(m.cellSide());
     const QString problem = checkTrialSetup(m, controls_->config());
     if (problem.isEmpty()) banner_->clearCause(QStringLiteral("setup"));
-    if (rig_ && !calibration_ && !rig_->hardware()) arena_->setHomography(overlayHomography());
+    // The simulated camera frames the maze it is given: a new shape or cell side moves the picture,
+    // so an operator's calibration of the old one no longer holds there (a real camera stays put).
+    if (rig_ && !rig_->hardware()) {
+        if (calibration_ && (m.shape() != calibratedShape_ || m.cellSide() != calibratedCellSide_)) {
+            calibration_.reset();
+            statusBar()->showMessage(tr("The simulated camera reframed the new maze: back to its own calibration"), 6000);
+        }
+        if (!calibration_) arena_->setHomography(overlayHomography());
+    }
     prepareRig();
     updateTitle();
 }

@@ -94,6 +94,8 @@ private:
     TrialEngine engine_;
     std::unique_ptr<RigEngine> rig_;
     std::optional<Calibration> calibration_;
+    GridShape calibratedShape_{0, 0}; // the maze the calibration was made for
+    double calibratedCellSide_ = 0;
     std::unique_ptr<CalibrationSession> calibrating_;
     QWidget* calibrationBar_ = nullptr;
     QLabel* calibrationInfo_ = nullptr;
