@@ -40,7 +40,7 @@ ExperimentConfig scaleConfig() {
 // policy w and its Boltzmann weights e^w (2 x 4 floats), the dense neighbour table each agent
 // builds (4 ints), its dead-end flags (1 byte, counted always: the worst case), and the per-cell
 // decision counts of the revisit rule (uint32 leg + uint16 count).
-double learnerBytesPerState(const DynaAgent& agent) {
+double learnerBytesPerState(const DynaAgent& agent, int teamSize) {
     const double cells = agent.model().shape().cellCount();
     double bytes = 0;
     bytes += 2 * cells * sizeof(std::array<float, kActionCount>);       // w, e^w
@@ -49,9 +49,10 @@ double learnerBytesPerState(const DynaAgent& agent) {
     bytes += cells * sizeof(CellKnowledge);                             // map
     bytes += agent.model().knownFree().capacity() * sizeof(int);        // known-free list
     bytes += cells * (sizeof(std::uint32_t) + sizeof(std::uint16_t));   // decision counts
-    bytes += cells * sizeof(std::array<int, kActionCount>);             // neighbour table
+    bytes += cells * sizeof(std::array<int, kActionCount>) / teamSize;  // neighbour table, shared
     bytes += cells * sizeof(char); // dead-end flags of the transformation, once the goal is known
-    bytes += agent.pendingValues().capacity() * sizeof(SharedPolicyValue); // pending values
+    // Values waiting for the turn at home, one map node per entry (about 48 bytes with the node).
+    bytes += agent.pendingValues().size() * (sizeof(DynaAgent::PendingAverages::value_type) + 32);
     return bytes / cells;
 }
 
@@ -79,7 +80,7 @@ static void BM_GridExecutor300x300Robots16K100(benchmark::State& state) {
     const double cells = maze.shape().cellCount();
     double worst = 0;
     for (const RobotRun& r : executor.robots())
-        worst = std::max(worst, learnerBytesPerState(r.agent));
+        worst = std::max(worst, learnerBytesPerState(r.agent, kRobots));
     // The worst case: a robot that knows every free cell (its known-free list at full length).
     DynaAgent explored = executor.robots().front().agent;
     for (int i = 0; i < maze.shape().cellCount(); ++i)
@@ -90,7 +91,7 @@ static void BM_GridExecutor300x300Robots16K100(benchmark::State& state) {
         static_cast<double>(state.iterations()) * batch, benchmark::Counter::kIsRate);
     state.counters["learner_bytes_per_state"] =
         worst; // the largest of the 16 robots, after the run
-    state.counters["learner_bytes_per_state_all_known"] = learnerBytesPerState(explored);
+    state.counters["learner_bytes_per_state_all_known"] = learnerBytesPerState(explored, kRobots);
     state.counters["heap_bytes_per_state_per_robot_at_start"] = constructed / (cells * kRobots);
     state.counters["ticks_total"] = static_cast<double>(executor.ticks());
 }

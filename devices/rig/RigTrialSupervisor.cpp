@@ -29,9 +29,10 @@ RigTrialSupervisor::RigTrialSupervisor(const Maze& maze, const ExperimentConfig&
                                     " robots");
     // The same seeds as GridExecutor, so a rig run and a grid run of one seed start alike.
     const std::uint64_t seed = runSeed(config_.seed, run);
+    const auto neighbours = DynaAgent::neighbourTable(maze_.shape()); // one table for the team
     for (int r = 0; r < config_.robots; ++r)
         robots_.push_back(RobotRun{DynaAgent(maze_.shape(), homes_[static_cast<std::size_t>(r)],
-                                             config_.params, true),
+                                             config_.params, true, neighbours),
                                    Random(mixSeed(seed, 100 + r))});
     channel_ = std::make_unique<LossyTeamChannel>(config_.robots, config_.loss, config_.noise,
                                                   mixSeed(seed, 1));

@@ -12,9 +12,10 @@ GridExecutor::GridExecutor(const Maze& maze, const ExperimentConfig& config, int
         throw std::invalid_argument("the maze has no room for " + std::to_string(config_.robots) +
                                     " robots");
     const std::uint64_t seed = runSeed(config_.seed, run);
+    const auto neighbours = DynaAgent::neighbourTable(maze_.shape()); // one table for the team
     for (int r = 0; r < config_.robots; ++r)
         robots_.push_back(
-            RobotRun{DynaAgent(maze_.shape(), homes[r], config_.params, config_.symmetric()),
+            RobotRun{DynaAgent(maze_.shape(), homes[r], config_.params, config_.symmetric(), neighbours),
                      Random(mixSeed(seed, 100 + r))});
     channel_ = std::make_unique<LossyTeamChannel>(config_.robots, config_.loss, config_.noise,
                                                   mixSeed(seed, 1));

@@ -19,11 +19,8 @@ std::optional<PlannerKind> plannerFromName(const std::string& name) {
     return std::nullopt;
 }
 
-namespace {
-
-// Dense neighbour indices (-1 outside the grid), shared by every agent on grids of one shape.
-std::shared_ptr<const std::vector<std::array<int, kActionCount>>> neighbourTable(GridShape shape) {
-    auto table = std::make_shared<std::vector<std::array<int, kActionCount>>>(shape.cellCount());
+std::shared_ptr<const DynaAgent::NeighbourTable> DynaAgent::neighbourTable(GridShape shape) {
+    auto table = std::make_shared<NeighbourTable>(shape.cellCount());
     for (int i = 0; i < shape.cellCount(); ++i)
         for (Action a : kAllActions) {
             const Cell n = neighbour(shape.cellAt(i), a);
@@ -32,10 +29,12 @@ std::shared_ptr<const std::vector<std::array<int, kActionCount>>> neighbourTable
     return table;
 }
 
-} // namespace
-
-DynaAgent::DynaAgent(GridShape shape, Cell home, DynaParameters params, bool symmetric)
-    : shape_(shape), params_(params), symmetric_(symmetric), neighbours_(neighbourTable(shape)),
+DynaAgent::DynaAgent(GridShape shape, Cell home, DynaParameters params, bool symmetric,
+                     std::shared_ptr<const NeighbourTable> neighbours)
+    : shape_(shape), params_(params), symmetric_(symmetric),
+      neighbours_(neighbours && static_cast<int>(neighbours->size()) == shape.cellCount()
+                      ? std::move(neighbours)
+                      : neighbourTable(shape)),
       model_(shape, home), policy_(shape),
       values_{std::vector<float>(shape.cellCount(), 0.0f), std::vector<float>(shape.cellCount(), 0.0f)},
       position_(home), decisionLeg_(shape.cellCount(), 0), decisionCount_(shape.cellCount(), 0) {

@@ -43,7 +43,13 @@ class DynaAgent {
 public:
     // `symmetric`: after the goal the robot learns its way home with the transformed policy
     // (section 2.2); otherwise it is put back home after each trip (classic Dyna; simulation only).
-    DynaAgent(GridShape shape, Cell home, DynaParameters params, bool symmetric);
+    // Dense neighbour indices of a grid (-1 outside): one table can serve every robot of a team.
+    using NeighbourTable = std::vector<std::array<int, kActionCount>>;
+    static std::shared_ptr<const NeighbourTable> neighbourTable(GridShape shape);
+
+    // `neighbours`: a table from neighbourTable(shape) to share (built here if null).
+    DynaAgent(GridShape shape, Cell home, DynaParameters params, bool symmetric,
+              std::shared_ptr<const NeighbourTable> neighbours = nullptr);
 
     const DynaParameters& parameters() const { return params_; }
     bool symmetric() const { return symmetric_; }
@@ -125,7 +131,7 @@ private:
     GridShape shape_;
     DynaParameters params_;
     bool symmetric_;
-    std::shared_ptr<const std::vector<std::array<int, kActionCount>>> neighbours_;
+    std::shared_ptr<const NeighbourTable> neighbours_;
     WorldModel model_;
     PolicyTable policy_;
     std::array<std::vector<float>, 2> values_; // V for the forward and the back leg
