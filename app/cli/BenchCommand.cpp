@@ -11,7 +11,6 @@
 #include <QElapsedTimer>
 #include <QEventLoop>
 #include <QTimer>
-
 #include <algorithm>
 #include <cstdio>
 
@@ -23,7 +22,8 @@ namespace {
 std::vector<DriveCommand> teamCommands(int robots, long cycle) {
     std::vector<DriveCommand> team;
     for (int r = 0; r < robots; ++r)
-        team.push_back({(cycle + r) % 3 != 0, static_cast<double>((cycle * 7 + r * 13) % 95 - 47) / 47.0});
+        team.push_back(
+            {(cycle + r) % 3 != 0, static_cast<double>((cycle * 7 + r * 13) % 95 - 47) / 47.0});
     return team;
 }
 
@@ -37,7 +37,8 @@ struct RateResult {
 RateResult benchSimulated(int robots, int baud, double seconds, double bitErrorRate) {
     Maze maze(8, 8, 0.25);
     std::vector<GroundPose> starts;
-    for (int r = 0; r < robots; ++r) starts.push_back(cellCentre({r / 8, r % 8}, 0.25));
+    for (int r = 0; r < robots; ++r)
+        starts.push_back(cellCentre({r / 8, r % 8}, 0.25));
     sim::SimulatedArena arena(maze, {}, starts, 1);
     radio::RadioCommandScheduler scheduler(robots, baud);
     sim::SimulatedRadioLink link(baud, bitErrorRate, 2);
@@ -53,7 +54,8 @@ RateResult benchSimulated(int robots, int baud, double seconds, double bitErrorR
     }
     RateResult result;
     result.seconds = seconds;
-    for (int r = 0; r < robots; ++r) result.decoded.push_back(arena.commandsDecoded(r));
+    for (int r = 0; r < robots; ++r)
+        result.decoded.push_back(arena.commandsDecoded(r));
     return result;
 }
 
@@ -66,7 +68,8 @@ RateResult benchPty(int robots, int baud, double seconds) {
     settings.robots = robots;
     radio::RadioLink link(settings);
     std::vector<radio::RobotRadioReceiver> receivers;
-    for (int r = 0; r < robots; ++r) receivers.emplace_back(r);
+    for (int r = 0; r < robots; ++r)
+        receivers.emplace_back(r);
     QEventLoop loop;
     QObject::connect(&link, &radio::RadioLink::errorOccurred, &loop, [&](const QString& message) {
         std::fprintf(stderr, "bench radio: %s\n", qPrintable(message));
@@ -84,7 +87,8 @@ RateResult benchPty(int robots, int baud, double seconds) {
             return;
         }
         link.setCommands(teamCommands(robots, cycle++));
-        for (auto& receiver : receivers) receiver.feed(bytes);
+        for (auto& receiver : receivers)
+            receiver.feed(bytes);
         if (clock.elapsed() >= seconds * 1000) loop.quit();
     });
     link.connectToPort();
@@ -92,7 +96,8 @@ RateResult benchPty(int robots, int baud, double seconds) {
     loop.exec();
     RateResult result;
     result.seconds = clock.isValid() ? clock.elapsed() / 1000.0 : 0.0;
-    for (const auto& receiver : receivers) result.decoded.push_back(receiver.commandsReceived());
+    for (const auto& receiver : receivers)
+        result.decoded.push_back(receiver.commandsReceived());
     return result;
 }
 
@@ -100,8 +105,9 @@ RateResult benchPty(int robots, int baud, double seconds) {
 
 int runBenchCommand(const QStringList& args) {
     QCommandLineParser p;
-    p.setApplicationDescription("Measures parts of the rig. bench radio: the command rate each simulated "
-                                "robot decodes through the frame codec and the paced link.");
+    p.setApplicationDescription(
+        "Measures parts of the rig. bench radio: the command rate each simulated "
+        "robot decodes through the frame codec and the paced link.");
     p.addHelpOption();
     p.addPositionalArgument("what", "radio");
     p.addOptions({
@@ -109,7 +115,8 @@ int runBenchCommand(const QStringList& args) {
         {"baud", "Link speed, 8N1 (default 1200).", "B", "1200"},
         {"seconds", "How long to measure (default 10; rig time, wall time with --pty).", "S", "10"},
         {"bit-error-rate", "Simulated link: probability that a bit flips (default 0).", "P", "0"},
-        {"pty", "Measure the real serial worker writing to a pty pair instead of the simulated link."},
+        {"pty",
+         "Measure the real serial worker writing to a pty pair instead of the simulated link."},
     });
     if (!p.parse(args)) throw BadInput(p.errorText().toStdString());
     if (p.isSet("help")) {
@@ -125,24 +132,28 @@ int runBenchCommand(const QStringList& args) {
     if (seconds <= 0 || seconds > 86400) throw BadInput("--seconds: must be in (0, 86400]");
     const double ber = doubleOption(p, "bit-error-rate");
     if (ber < 0 || ber > 0.5) throw BadInput("--bit-error-rate: must be in [0, 0.5]");
-    if (p.isSet("pty") && ber > 0) throw BadInput("--bit-error-rate applies to the simulated link only");
+    if (p.isSet("pty") && ber > 0)
+        throw BadInput("--bit-error-rate applies to the simulated link only");
 
     const RateResult r = p.isSet("pty") ? benchPty(robots, baud, seconds)
                                         : benchSimulated(robots, baud, seconds, ber);
     if (r.seconds <= 0) throw std::runtime_error("the link never came up");
     const long least = *std::min_element(r.decoded.begin(), r.decoded.end());
     long total = 0;
-    for (long d : r.decoded) total += d;
+    for (long d : r.decoded)
+        total += d;
     const int groups = (robots + radio::kRobotsPerFrame - 1) / radio::kRobotsPerFrame;
     std::size_t round = 0; // bytes of one round of frames (one command per robot)
     for (int g = 0; g < groups; ++g)
-        round += static_cast<std::size_t>(radio::frameSize(std::min(radio::kRobotsPerFrame, robots - g * radio::kRobotsPerFrame)));
+        round += static_cast<std::size_t>(radio::frameSize(
+            std::min(radio::kRobotsPerFrame, robots - g * radio::kRobotsPerFrame)));
     std::printf("link: %s, %d baud 8N1 (%.0f bytes/s), %d robot%s, %zu bytes per round of frames\n",
                 p.isSet("pty") ? "serial worker on a pty" : "simulated", baud, baud / 10.0, robots,
                 robots == 1 ? "" : "s", round);
-    std::printf("measured %.2f s: commands decoded per robot: min %ld, mean %.1f\n", r.seconds, least,
-                static_cast<double>(total) / robots);
-    std::printf("airtime limit: %.2f commands/s per robot\n", baud / 10.0 / static_cast<double>(round));
+    std::printf("measured %.2f s: commands decoded per robot: min %ld, mean %.1f\n", r.seconds,
+                least, static_cast<double>(total) / robots);
+    std::printf("airtime limit: %.2f commands/s per robot\n",
+                baud / 10.0 / static_cast<double>(round));
     std::printf("control_rate_hz: %.2f\n", least / r.seconds);
     return kExitOk;
 }

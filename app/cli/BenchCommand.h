@@ -1,4 +1,5 @@
-// `coopdyna-cli bench`: measurements of the rig's parts (`bench radio`: commands per second per robot).
+// `coopdyna-cli bench`: measurements of the rig's parts (`bench radio`: commands per second per
+// robot).
 #pragma once
 
 #include <QStringList>

@@ -6,21 +6,20 @@
 #include "radio/RadioLink.h"
 #include "rig/CameraPoseSource.h"
 #include "rig/LatestPoses.h"
-#include "rig/RigTrialRunner.h"
-#include "vision/CalibrationFile.h"
-#include "vision/MarkerTracker.h"
-#include "vision/VideoCaptureSource.h"
 #include "rig/RigConfigFile.h"
-#include "vision/RobotMarkerConfig.h"
+#include "rig/RigTrialRunner.h"
 #include "rig/RigTrialSupervisor.h"
 #include "rig/SimulatedRig.h"
+#include "vision/CalibrationFile.h"
+#include "vision/MarkerTracker.h"
+#include "vision/RobotMarkerConfig.h"
+#include "vision/VideoCaptureSource.h"
 
 #include <QEventLoop>
 #include <QFile>
-#include <QTimer>
 #include <QJsonDocument>
 #include <QJsonObject>
-
+#include <QTimer>
 #include <cstdio>
 #include <functional>
 #include <memory>
@@ -34,12 +33,14 @@ class LegCsv {
 public:
     explicit LegCsv(const QString& path) : file_(path) {
         if (!file_.open(QIODevice::WriteOnly | QIODevice::Truncate | QIODevice::Text))
-            throw BadInput(path.toStdString() + ": cannot write: " + file_.errorString().toStdString());
+            throw BadInput(path.toStdString() +
+                           ": cannot write: " + file_.errorString().toStdString());
         write("run,robot,trial,leg,steps,deadlocks");
     }
     void add(const LegRecord& l) {
-        write(std::to_string(l.run) + "," + std::to_string(l.robot) + "," + std::to_string(l.trial) + "," +
-              legName(l.leg) + "," + std::to_string(l.steps) + "," + std::to_string(l.deadlocks));
+        write(std::to_string(l.run) + "," + std::to_string(l.robot) + "," +
+              std::to_string(l.trial) + "," + legName(l.leg) + "," + std::to_string(l.steps) + "," +
+              std::to_string(l.deadlocks));
     }
 
 private:
@@ -53,14 +54,17 @@ private:
 
 void printTable(const TrialStatistics& stats, int robots, int trials) {
     std::printf("trial");
-    for (int r = 1; r <= robots; ++r) std::printf("\trobot%d_steps\trobot%d_deadlocks", r, r);
+    for (int r = 1; r <= robots; ++r)
+        std::printf("\trobot%d_steps\trobot%d_deadlocks", r, r);
     std::printf("\n");
     for (int t = 1; t <= trials; ++t) {
         std::printf("%d", t);
         for (int r = 1; r <= robots; ++r) {
             const TrialSummary s = stats.summary(r, t);
-            if (s.runs) std::printf("\t%.1f\t%.1f", s.meanSteps, s.meanDeadlocks);
-            else std::printf("\t-\t-");
+            if (s.runs)
+                std::printf("\t%.1f\t%.1f", s.meanSteps, s.meanDeadlocks);
+            else
+                std::printf("\t-\t-");
         }
         std::printf("\n");
     }
@@ -74,8 +78,9 @@ bool runHardware(const QCommandLineParser& p, const Maze& maze, const Experiment
     const CalibrationLoad calibration = loadCalibrationFile(p.value("calibration"));
     if (!calibration.calibration) throw BadInput(calibration.error);
     if (static_cast<int>(markers.robots.size()) < config.robots)
-        throw BadInput("--robots " + std::to_string(config.robots) + ": the markers describe only " +
-                       std::to_string(markers.robots.size()) + " robots");
+        throw BadInput("--robots " + std::to_string(config.robots) +
+                       ": the markers describe only " + std::to_string(markers.robots.size()) +
+                       " robots");
     RobotMarkerConfig used = markers;
     used.robots.resize(static_cast<std::size_t>(config.robots));
     std::unique_ptr<MarkerTracker> tracker;
@@ -84,7 +89,8 @@ bool runHardware(const QCommandLineParser& p, const Maze& maze, const Experiment
     } catch (const std::invalid_argument& e) {
         throw BadInput(std::string("markers: ") + e.what());
     }
-    auto supervisor = std::make_unique<rig::RigTrialSupervisor>(maze, config, robotsConfig.controller, 1);
+    auto supervisor =
+        std::make_unique<rig::RigTrialSupervisor>(maze, config, robotsConfig.controller, 1);
 
     // A pose older than half a second is lost: the trial pauses (section 3.3 ran at about 5 Hz).
     rig::LatestPoses poses(config.robots, 0.5);
@@ -114,15 +120,18 @@ bool runHardware(const QCommandLineParser& p, const Maze& maze, const Experiment
     QEventLoop loop;
     bool finished = false;
     rig::RigTrialRunner runner(std::move(supervisor), poses, link);
-    QObject::connect(&runner, &rig::RigTrialRunner::legEnded, &loop, [&](const LegRecord& leg) { onLeg(leg); });
+    QObject::connect(&runner, &rig::RigTrialRunner::legEnded, &loop,
+                     [&](const LegRecord& leg) { onLeg(leg); });
     QObject::connect(&runner, &rig::RigTrialRunner::pauseChanged, &loop, [](rig::PauseCause cause) {
-        std::fprintf(stderr, "rig: %s\n", cause == rig::PauseCause::None ? "resumed" : rig::pauseCauseName(cause));
+        std::fprintf(stderr, "rig: %s\n",
+                     cause == rig::PauseCause::None ? "resumed" : rig::pauseCauseName(cause));
     });
     QObject::connect(&runner, &rig::RigTrialRunner::finished, &loop, [&] {
         finished = true;
         loop.quit();
     });
-    QTimer::singleShot(static_cast<int>(std::min(maxSeconds * 1000.0, 2.0e9)), &loop, &QEventLoop::quit);
+    QTimer::singleShot(static_cast<int>(std::min(maxSeconds * 1000.0, 2.0e9)), &loop,
+                       &QEventLoop::quit);
     link.connectToPort();
     camera.start();
     runner.start();
@@ -135,8 +144,9 @@ bool runHardware(const QCommandLineParser& p, const Maze& maze, const Experiment
 
 int runRigCommand(const QStringList& args) {
     QCommandLineParser p;
-    p.setApplicationDescription("Runs trials on the closed-loop rig: each real step is a drive to the "
-                                "chosen cell (paper, sections 3.2 and 3.4).");
+    p.setApplicationDescription(
+        "Runs trials on the closed-loop rig: each real step is a drive to the "
+        "chosen cell (paper, sections 3.2 and 3.4).");
     p.addHelpOption();
     p.addOptions({
         {"rig", "sim (in-process simulated rig, default) or hardware.", "RIG", "sim"},
@@ -146,18 +156,25 @@ int runRigCommand(const QStringList& args) {
         {"trials", "Trials per robot (default 1).", "T", "1"},
         {"planning-steps", "Hypothetical steps K per real step (default 100).", "K", "100"},
         {"seed", "Seed of the learners and of the simulated rig (default 1).", "S", "1"},
-        {"max-steps", "Steps after which a leg ends the robot's run (default 100000).", "M", "100000"},
+        {"max-steps", "Steps after which a leg ends the robot's run (default 100000).", "M",
+         "100000"},
         {"deadlock", "Deadlock rule: yield or random (default yield).", "RULE", "yield"},
         {"camera", "hardware: the camera (device number, file or URL).", "SRC"},
         {"calibration", "hardware: the camera calibration file.", "FILE"},
-        {"robots-config", "robots.json: markers (the tracker's format), robot physics and controller "
-                          "settings.", "FILE"},
+        {"robots-config",
+         "robots.json: markers (the tracker's format), robot physics and controller "
+         "settings.",
+         "FILE"},
         {"serial", "hardware: the radio's serial port.", "PORT"},
         {"baud", "Radio link speed, 8N1 (default 1200).", "B", "1200"},
-        {"poses", "sim: camera (the simulated camera and the colour tracker, default) or truth "
-                  "(true poses plus small noise).", "SOURCE", "camera"},
-        {"time-scale", "sim: rig seconds per wall second; 0 runs as fast as possible (default 1).", "X", "1"},
-        {"max-seconds", "Give up after this much rig time (hardware: wall time; default 36000).", "SECONDS", "36000"},
+        {"poses",
+         "sim: camera (the simulated camera and the colour tracker, default) or truth "
+         "(true poses plus small noise).",
+         "SOURCE", "camera"},
+        {"time-scale", "sim: rig seconds per wall second; 0 runs as fast as possible (default 1).",
+         "X", "1"},
+        {"max-seconds", "Give up after this much rig time (hardware: wall time; default 36000).",
+         "SECONDS", "36000"},
         {"csv", "Write one row per leg to FILE (the columns of `experiment`).", "FILE"},
     });
     parseOrThrow(p, args);
@@ -184,7 +201,9 @@ int runRigCommand(const QStringList& args) {
     config.seed = unsignedOption(p, "seed");
     config.maxSteps = static_cast<int>(integerOption(p, "max-steps", 1, 1000000000));
     const auto rule = deadlockRuleFromName(p.value("deadlock").toStdString());
-    if (!rule) throw BadInput("--deadlock: '" + p.value("deadlock").toStdString() + "' is not yield or random");
+    if (!rule)
+        throw BadInput("--deadlock: '" + p.value("deadlock").toStdString() +
+                       "' is not yield or random");
     config.deadlock = *rule;
     if (auto problem = validate(config)) throw BadInput(*problem);
     const int baud = static_cast<int>(integerOption(p, "baud", 50, 4000000));
@@ -204,23 +223,26 @@ int runRigCommand(const QStringList& args) {
         robotsConfig = *load.config;
         // The same robots.json may carry the markers (the vision helper's format).
         QFile file(p.value("robots-config"));
-        if (file.open(QIODevice::ReadOnly) && QJsonDocument::fromJson(file.readAll()).object().contains("robots")) {
+        if (file.open(QIODevice::ReadOnly) &&
+            QJsonDocument::fromJson(file.readAll()).object().contains("robots")) {
             const RobotConfigLoad m = loadRobotMarkerConfig(p.value("robots-config"));
             if (!m.config) throw BadInput(m.error);
             markers = *m.config;
         }
     }
-    if (rigName == "sim" && poseSource == "camera" && static_cast<int>(markers.robots.size()) < config.robots)
+    if (rigName == "sim" && poseSource == "camera" &&
+        static_cast<int>(markers.robots.size()) < config.robots)
         throw BadInput("--robots " + std::to_string(config.robots) + ": the markers (" +
-                       (p.isSet("robots-config") ? p.value("robots-config").toStdString() : std::string("defaults")) +
+                       (p.isSet("robots-config") ? p.value("robots-config").toStdString()
+                                                 : std::string("defaults")) +
                        ") describe only " + std::to_string(markers.robots.size()) +
                        " robots; add markers or use --poses truth");
     const MazeLoad load = loadMazeFile(p.value("maze"));
     if (!load.maze) throw BadInput(load.error);
     const Maze& maze = *load.maze;
     if (static_cast<int>(robotHomes(maze, config.robots).size()) != config.robots)
-        throw BadInput(p.value("maze").toStdString() + ": no room for " + std::to_string(config.robots) +
-                       " robots");
+        throw BadInput(p.value("maze").toStdString() + ": no room for " +
+                       std::to_string(config.robots) + " robots");
 
     std::unique_ptr<LegCsv> csv;
     if (p.isSet("csv")) csv = std::make_unique<LegCsv>(p.value("csv"));
@@ -229,21 +251,25 @@ int runRigCommand(const QStringList& args) {
         stats.add(leg);
         if (csv) csv->add(leg);
         if (leg.capped)
-            std::fprintf(stderr, "robot %d trial %d %s leg: reached --max-steps %d; the robot parks\n",
+            std::fprintf(stderr,
+                         "robot %d trial %d %s leg: reached --max-steps %d; the robot parks\n",
                          leg.robot, leg.trial, legName(leg.leg), config.maxSteps);
     };
 
     if (rigName == "hardware") {
         for (const char* needed : {"camera", "calibration", "serial"})
             if (!p.isSet(needed)) throw BadInput(std::string("--rig hardware needs --") + needed);
-        const bool done = runHardware(p, maze, config, robotsConfig, markers, baud, maxSeconds, onLeg);
-        std::printf("rig hardware, camera %s, radio %s at %d baud, maze %s, mode %s, %d robot%s, %d trial%s\n",
-                    qPrintable(p.value("camera")), qPrintable(p.value("serial")), baud, qPrintable(p.value("maze")),
-                    modeName(config.mode), config.robots, config.robots == 1 ? "" : "s", config.trials,
-                    config.trials == 1 ? "" : "s");
+        const bool done =
+            runHardware(p, maze, config, robotsConfig, markers, baud, maxSeconds, onLeg);
+        std::printf("rig hardware, camera %s, radio %s at %d baud, maze %s, mode %s, %d robot%s, "
+                    "%d trial%s\n",
+                    qPrintable(p.value("camera")), qPrintable(p.value("serial")), baud,
+                    qPrintable(p.value("maze")), modeName(config.mode), config.robots,
+                    config.robots == 1 ? "" : "s", config.trials, config.trials == 1 ? "" : "s");
         printTable(stats, config.robots, config.trials);
         if (!done) {
-            std::fprintf(stderr, "rig: the trials did not finish within --max-seconds %.0f\n", maxSeconds);
+            std::fprintf(stderr, "rig: the trials did not finish within --max-seconds %.0f\n",
+                         maxSeconds);
             return kExitFailure;
         }
         return kExitOk;
@@ -261,33 +287,38 @@ int runRigCommand(const QStringList& args) {
         camera.width = 640;
         camera.height = 480;
         camera.seed = config.seed;
-        rig.setPoseSource(std::make_unique<rig::SimulatedCameraPoseSource>(rig.arena(), markers, camera));
+        rig.setPoseSource(
+            std::make_unique<rig::SimulatedCameraPoseSource>(rig.arena(), markers, camera));
     }
 
     supervisor.onLegEnded = onLeg;
     supervisor.onPauseChanged = [&](rig::PauseCause cause) {
         std::fprintf(stderr, "rig: %s at t=%.1f s\n",
-                     cause == rig::PauseCause::None ? "resumed" : rig::pauseCauseName(cause), rig.time());
+                     cause == rig::PauseCause::None ? "resumed" : rig::pauseCauseName(cause),
+                     rig.time());
     };
     std::size_t contactsShown = 0;
-    const bool done = rig::runOnSimulatedRig(rig, supervisor, timeScale, maxSeconds, [&](const rig::SimulatedRig& r) {
-        const auto& contacts = r.arena().contacts();
-        for (; contactsShown < contacts.size(); ++contactsShown) {
-            const auto& c = contacts[contactsShown];
-            std::fprintf(stderr, "rig: robot %d touched %s at t=%.1f s\n", c.robot + 1,
-                         sim::contactKindName(c.kind), c.time);
-        }
-    });
+    const bool done = rig::runOnSimulatedRig(
+        rig, supervisor, timeScale, maxSeconds, [&](const rig::SimulatedRig& r) {
+            const auto& contacts = r.arena().contacts();
+            for (; contactsShown < contacts.size(); ++contactsShown) {
+                const auto& c = contacts[contactsShown];
+                std::fprintf(stderr, "rig: robot %d touched %s at t=%.1f s\n", c.robot + 1,
+                             sim::contactKindName(c.kind), c.time);
+            }
+        });
 
-    std::printf("rig sim (poses: %s), maze %s (%dx%d), mode %s, %d robot%s, %d trial%s, seed %llu, %d baud\n",
-                qPrintable(poseSource), qPrintable(p.value("maze")), maze.rows(), maze.cols(), modeName(config.mode), config.robots,
-                config.robots == 1 ? "" : "s", config.trials, config.trials == 1 ? "" : "s",
-                static_cast<unsigned long long>(config.seed), baud);
+    std::printf("rig sim (poses: %s), maze %s (%dx%d), mode %s, %d robot%s, %d trial%s, seed %llu, "
+                "%d baud\n",
+                qPrintable(poseSource), qPrintable(p.value("maze")), maze.rows(), maze.cols(),
+                modeName(config.mode), config.robots, config.robots == 1 ? "" : "s", config.trials,
+                config.trials == 1 ? "" : "s", static_cast<unsigned long long>(config.seed), baud);
     std::printf("rig time %.1f s, %ld decisions, %zu contacts\n", rig.time(), supervisor.ticks(),
                 rig.arena().contacts().size());
     printTable(stats, config.robots, config.trials);
     if (!done) {
-        std::fprintf(stderr, "rig: the trials did not finish within --max-seconds %.0f\n", maxSeconds);
+        std::fprintf(stderr, "rig: the trials did not finish within --max-seconds %.0f\n",
+                     maxSeconds);
         return kExitFailure;
     }
     return kExitOk;

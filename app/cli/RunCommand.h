@@ -1,4 +1,5 @@
-// `coopdyna-cli run`: trials on the closed-loop rig (simulated in-process, or hardware), CSV as `experiment`.
+// `coopdyna-cli run`: trials on the closed-loop rig (simulated in-process, or hardware), CSV as
+// `experiment`.
 #pragma once
 
 #include <QStringList>

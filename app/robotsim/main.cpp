@@ -1,14 +1,14 @@
-// coopdyna-robotsim: the simulated rig as a separate process, reached through a pty like a real radio.
+// coopdyna-robotsim: the simulated rig as a separate process, reached through a pty like a real
+// radio.
 #include "files/MazeFile.h"
-#include "rig/RigConfigFile.h"
 #include "rig/PtyRobotSimulator.h"
+#include "rig/RigConfigFile.h"
 #include "vision/CalibrationFile.h"
 #include "vision/HomographyCalibration.h"
 #include "vision/RobotMarkerConfig.h"
 
 #include <QCommandLineParser>
 #include <QCoreApplication>
-
 #include <cstdio>
 
 namespace {
@@ -25,8 +25,9 @@ int main(int argc, char** argv) {
     QCoreApplication app(argc, argv);
     QCoreApplication::setApplicationName("coopdyna-robotsim");
     QCommandLineParser p;
-    p.setApplicationDescription("Simulated robots behind a pseudo-terminal: point the rig's --serial at "
-                                "the printed path. The robots start at their homes.");
+    p.setApplicationDescription(
+        "Simulated robots behind a pseudo-terminal: point the rig's --serial at "
+        "the printed path. The robots start at their homes.");
     p.addHelpOption();
     p.addOptions({
         {"maze", "The .maze file.", "FILE"},
@@ -35,9 +36,12 @@ int main(int argc, char** argv) {
         {"time-scale", "Rig seconds per wall second (default 1).", "X", "1"},
         {"seed", "Seed of the robots' noise and start headings (default 1).", "S", "1"},
         {"robots-config", "JSON file with robot physics (and controller) settings.", "FILE"},
-        {"print-poses", "Print the true poses every SECONDS of rig time on stdout.", "SECONDS", "0"},
-        {"http-port", "Serve the simulated camera as MJPEG on 127.0.0.1:PORT (0: a free port; "
-                      "default 8090).", "PORT", "8090"},
+        {"print-poses", "Print the true poses every SECONDS of rig time on stdout.", "SECONDS",
+         "0"},
+        {"http-port",
+         "Serve the simulated camera as MJPEG on 127.0.0.1:PORT (0: a free port; "
+         "default 8090).",
+         "PORT", "8090"},
         {"no-camera", "Do not serve a camera."},
         {"camera-size", "The camera image WIDTHxHEIGHT (default 640x480).", "WxH", "640x480"},
         {"write-calibration", "Write the camera's calibration (calibrate's JSON) to FILE.", "FILE"},
@@ -47,19 +51,23 @@ int main(int argc, char** argv) {
         std::fputs(qPrintable(p.helpText()), stdout);
         return 0;
     }
-    if (!p.positionalArguments().isEmpty()) return fail("unexpected argument '" + p.positionalArguments().front() + "'");
+    if (!p.positionalArguments().isEmpty())
+        return fail("unexpected argument '" + p.positionalArguments().front() + "'");
     if (!p.isSet("maze")) return fail("--maze FILE is required");
     bool ok = false;
     const int robots = p.value("robots").toInt(&ok);
-    if (!ok || robots < 1 || robots > 64) return fail("--robots: '" + p.value("robots") + "' is not 1..64");
+    if (!ok || robots < 1 || robots > 64)
+        return fail("--robots: '" + p.value("robots") + "' is not 1..64");
     rig::PtyRobotSimulatorSettings settings;
     settings.baud = p.value("baud").toInt(&ok);
-    if (!ok || settings.baud < 50) return fail("--baud: '" + p.value("baud") + "' is not a baud rate");
+    if (!ok || settings.baud < 50)
+        return fail("--baud: '" + p.value("baud") + "' is not a baud rate");
     settings.timeScale = p.value("time-scale").toDouble(&ok);
     if (!ok || !(settings.timeScale > 0) || settings.timeScale > 1000)
         return fail("--time-scale: '" + p.value("time-scale") + "' is not in (0, 1000]");
     settings.posePrintPeriod = p.value("print-poses").toDouble(&ok);
-    if (!ok || settings.posePrintPeriod < 0) return fail("--print-poses: '" + p.value("print-poses") + "' is not a period");
+    if (!ok || settings.posePrintPeriod < 0)
+        return fail("--print-poses: '" + p.value("print-poses") + "' is not a period");
     const qulonglong seed = p.value("seed").toULongLong(&ok);
     if (!ok) return fail("--seed: '" + p.value("seed") + "' is not a non-negative whole number");
     rig::RobotsConfig robotsConfig;
@@ -71,14 +79,18 @@ int main(int argc, char** argv) {
     const MazeLoad load = loadMazeFile(p.value("maze"));
     if (!load.maze) return fail(QString::fromStdString(load.error));
     const std::vector<Cell> homes = robotHomes(*load.maze, robots);
-    if (static_cast<int>(homes.size()) != robots) return fail(p.value("maze") + ": no room for the robots");
+    if (static_cast<int>(homes.size()) != robots)
+        return fail(p.value("maze") + ": no room for the robots");
 
     const int port = p.value("http-port").toInt(&ok);
-    if (!ok || port < 0 || port > 65535) return fail("--http-port: '" + p.value("http-port") + "' is not a port");
+    if (!ok || port < 0 || port > 65535)
+        return fail("--http-port: '" + p.value("http-port") + "' is not a port");
     const QStringList size = p.value("camera-size").split('x');
-    const int width = size.size() == 2 ? size[0].toInt() : 0, height = size.size() == 2 ? size[1].toInt() : 0;
+    const int width = size.size() == 2 ? size[0].toInt() : 0,
+              height = size.size() == 2 ? size[1].toInt() : 0;
     if (width < 64 || height < 64 || width > 4096 || height > 4096)
-        return fail("--camera-size: '" + p.value("camera-size") + "' is not WIDTHxHEIGHT in 64..4096");
+        return fail("--camera-size: '" + p.value("camera-size") +
+                    "' is not WIDTHxHEIGHT in 64..4096");
     RobotMarkerConfig markers = defaultRobotMarkerConfig();
     if (p.isSet("robots-config")) {
         const RobotConfigLoad m = loadRobotMarkerConfig(p.value("robots-config"));
@@ -86,7 +98,9 @@ int main(int argc, char** argv) {
     }
     const bool withCamera = !p.isSet("no-camera");
     if (withCamera && static_cast<int>(markers.robots.size()) < robots)
-        return fail(QStringLiteral("--robots %1: the markers describe only %2 robots").arg(robots).arg(markers.robots.size()));
+        return fail(QStringLiteral("--robots %1: the markers describe only %2 robots")
+                        .arg(robots)
+                        .arg(markers.robots.size()));
     markers.robots.resize(std::min(markers.robots.size(), static_cast<std::size_t>(robots)));
 
     try {
@@ -103,12 +117,13 @@ int main(int argc, char** argv) {
                 std::vector<PointPair> pairs;
                 for (const Eigen::Vector2d& g : mazeOuterCornersGround(*load.maze))
                     pairs.push_back({*camera->homography().toImage(g), g});
-                const std::string error =
-                    saveCalibrationFile(fitCalibration(pairs, {}, width, height), p.value("write-calibration"));
+                const std::string error = saveCalibrationFile(
+                    fitCalibration(pairs, {}, width, height), p.value("write-calibration"));
                 if (!error.empty()) return fail(QString::fromStdString(error));
             }
             QString error;
-            if (!simulator.attachCamera(std::move(camera), static_cast<quint16>(port), error)) return fail(error);
+            if (!simulator.attachCamera(std::move(camera), static_cast<quint16>(port), error))
+                return fail(error);
             std::printf("camera: http://127.0.0.1:%u/stream.mjpg\n", simulator.cameraPort());
         }
         std::fflush(stdout);

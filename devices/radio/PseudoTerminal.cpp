@@ -31,7 +31,9 @@ PseudoTerminal::PseudoTerminal() {
     }
 }
 
-PseudoTerminal::~PseudoTerminal() { close(); }
+PseudoTerminal::~PseudoTerminal() {
+    close();
+}
 
 std::vector<std::uint8_t> PseudoTerminal::readAvailable() {
     std::vector<std::uint8_t> out;

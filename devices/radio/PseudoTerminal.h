@@ -1,4 +1,5 @@
-// A real pseudo-terminal pair: a QSerialPort opens the slave path, the simulated robots (or a test) the master.
+// A real pseudo-terminal pair: a QSerialPort opens the slave path, the simulated robots (or a test)
+// the master.
 #pragma once
 
 #include <cstdint>
@@ -9,7 +10,7 @@ namespace coopdyna::radio {
 
 class PseudoTerminal {
 public:
-    PseudoTerminal();  // throws std::runtime_error if the system has no ptys
+    PseudoTerminal(); // throws std::runtime_error if the system has no ptys
     ~PseudoTerminal();
     PseudoTerminal(const PseudoTerminal&) = delete;
     PseudoTerminal& operator=(const PseudoTerminal&) = delete;

@@ -9,7 +9,8 @@
 namespace coopdyna::radio {
 
 RadioCommandScheduler::RadioCommandScheduler(int robots, int baud) : baud_(baud) {
-    if (robots < 1 || robots > kMaxRobots) throw std::invalid_argument("the radio serves 1..64 robots");
+    if (robots < 1 || robots > kMaxRobots)
+        throw std::invalid_argument("the radio serves 1..64 robots");
     if (baud <= 0) throw std::invalid_argument("baud must be positive");
     latest_.resize(static_cast<std::size_t>(robots));
 }
@@ -20,7 +21,8 @@ void RadioCommandScheduler::setCommand(int robot, const DriveCommand& command) {
 }
 
 void RadioCommandScheduler::setCommands(const std::vector<DriveCommand>& commands) {
-    for (std::size_t r = 0; r < commands.size() && r < latest_.size(); ++r) latest_[r] = commands[r];
+    for (std::size_t r = 0; r < commands.size() && r < latest_.size(); ++r)
+        latest_[r] = commands[r];
 }
 
 void RadioCommandScheduler::stopAll() {
@@ -35,8 +37,8 @@ std::vector<std::uint8_t> RadioCommandScheduler::takeFrame(double now) {
     const int first = group * kRobotsPerFrame;
     const int count = std::min(kRobotsPerFrame, robots() - first);
     std::vector<std::uint8_t> frame =
-        encodeFrame(group, std::span<const DriveCommand>(latest_).subspan(static_cast<std::size_t>(first),
-                                                                          static_cast<std::size_t>(count)));
+        encodeFrame(group, std::span<const DriveCommand>(latest_).subspan(
+                               static_cast<std::size_t>(first), static_cast<std::size_t>(count)));
     // Back to back frames when the link was busy; from now on when it had been idle.
     busyUntil_ = std::max(busyUntil_, now) + airtime(frame.size(), baud_);
     return frame;

@@ -1,4 +1,5 @@
-// Which frame the station sends next and when: latest command per robot, paced to the link's airtime.
+// Which frame the station sends next and when: latest command per robot, paced to the link's
+// airtime.
 #pragma once
 
 #include "control/DriveCommand.h"
@@ -9,7 +10,9 @@
 namespace coopdyna::radio {
 
 // Seconds an 8N1 link needs for `bytes` bytes at `baud` (10 bits per byte: start, 8 data, stop).
-constexpr double airtime(std::size_t bytes, int baud) { return static_cast<double>(bytes) * 10.0 / baud; }
+constexpr double airtime(std::size_t bytes, int baud) {
+    return static_cast<double>(bytes) * 10.0 / baud;
+}
 
 class RadioCommandScheduler {
 public:
@@ -22,7 +25,9 @@ public:
     void setCommand(int robot, const DriveCommand& command);
     void setCommands(const std::vector<DriveCommand>& commands);
     void stopAll();
-    const DriveCommand& command(int robot) const { return latest_[static_cast<std::size_t>(robot)]; }
+    const DriveCommand& command(int robot) const {
+        return latest_[static_cast<std::size_t>(robot)];
+    }
 
     // The next frame to write if the previous one has left the link by time `now` (s), else empty.
     // Frames go round the robot groups (16 robots per frame), so every robot is served in turn.

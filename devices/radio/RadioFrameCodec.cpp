@@ -31,7 +31,9 @@ std::uint8_t encodeCommand(const DriveCommand& c) {
     return static_cast<std::uint8_t>((c.drive ? 96 : 0) + kDifferentialSteps + q);
 }
 
-bool isCommandByte(std::uint8_t byte) { return byte < kFirstSyncByte && byte % 96 != 95; }
+bool isCommandByte(std::uint8_t byte) {
+    return byte < kFirstSyncByte && byte % 96 != 95;
+}
 
 DriveCommand decodeCommand(std::uint8_t byte) {
     if (!isCommandByte(byte)) return DriveCommand::stop();
@@ -41,33 +43,40 @@ DriveCommand decodeCommand(std::uint8_t byte) {
 
 std::vector<std::uint8_t> encodeFrame(int group, std::span<const DriveCommand> commands) {
     const int n = static_cast<int>(commands.size());
-    if (group < 0 || group >= kMaxGroups) throw std::invalid_argument("radio frame group out of range");
-    if (n < 1 || n > kRobotsPerFrame) throw std::invalid_argument("a radio frame carries 1..16 commands");
+    if (group < 0 || group >= kMaxGroups)
+        throw std::invalid_argument("radio frame group out of range");
+    if (n < 1 || n > kRobotsPerFrame)
+        throw std::invalid_argument("a radio frame carries 1..16 commands");
     std::vector<std::uint8_t> frame;
     frame.reserve(static_cast<std::size_t>(frameSize(n)));
     frame.push_back(static_cast<std::uint8_t>(kFirstSyncByte + (group << 4) + (n - 1)));
-    for (const DriveCommand& c : commands) frame.push_back(encodeCommand(c));
+    for (const DriveCommand& c : commands)
+        frame.push_back(encodeCommand(c));
     frame.push_back(crc8(frame));
     return frame;
 }
 
 std::vector<std::vector<std::uint8_t>> encodeTeam(std::span<const DriveCommand> commands) {
     const int n = static_cast<int>(commands.size());
-    if (n < 1 || n > kMaxRobots) throw std::invalid_argument("a team has 1..64 robots on the radio");
+    if (n < 1 || n > kMaxRobots)
+        throw std::invalid_argument("a team has 1..64 robots on the radio");
     std::vector<std::vector<std::uint8_t>> frames;
     for (int first = 0; first < n; first += kRobotsPerFrame)
-        frames.push_back(encodeFrame(first / kRobotsPerFrame,
-                                     commands.subspan(first, std::min(kRobotsPerFrame, n - first))));
+        frames.push_back(
+            encodeFrame(first / kRobotsPerFrame,
+                        commands.subspan(first, std::min(kRobotsPerFrame, n - first))));
     return frames;
 }
 
 std::vector<RadioFrame> RadioFrameDecoder::feed(std::span<const std::uint8_t> bytes) {
     std::vector<RadioFrame> out;
-    for (std::uint8_t b : bytes) feed(b, [&](const RadioFrame& f) { out.push_back(f); });
+    for (std::uint8_t b : bytes)
+        feed(b, [&](const RadioFrame& f) { out.push_back(f); });
     return out;
 }
 
-void RadioFrameDecoder::feed(std::uint8_t byte, const std::function<void(const RadioFrame&)>& onFrame) {
+void RadioFrameDecoder::feed(std::uint8_t byte,
+                             const std::function<void(const RadioFrame&)>& onFrame) {
     buffer_.push_back(byte);
     scan(onFrame);
 }
@@ -93,7 +102,8 @@ void RadioFrameDecoder::scan(const std::function<void(const RadioFrame&)>& onFra
         }
         RadioFrame frame{group, {}};
         frame.commands.reserve(static_cast<std::size_t>(n));
-        for (int i = 0; i < n; ++i) frame.commands.push_back(decodeCommand(body[1 + i]));
+        for (int i = 0; i < n; ++i)
+            frame.commands.push_back(decodeCommand(body[1 + i]));
         ++accepted_;
         start += size;
         onFrame(frame);

@@ -1,4 +1,5 @@
-// The robots' broadcast radio frame (docs/radio-protocol.md): encoder on the station, decoder on a robot.
+// The robots' broadcast radio frame (docs/radio-protocol.md): encoder on the station, decoder on a
+// robot.
 #pragma once
 
 #include "control/DriveCommand.h"
@@ -16,7 +17,7 @@ namespace coopdyna::radio {
 inline constexpr int kRobotsPerFrame = 16;
 inline constexpr int kMaxGroups = 4; // sync bytes 0xC_, 0xD_, 0xE_, 0xF_: up to 64 robots
 inline constexpr int kMaxRobots = kRobotsPerFrame * kMaxGroups;
-inline constexpr int kDifferentialSteps = 47; // the differential is sent as -47..47
+inline constexpr int kDifferentialSteps = 47;        // the differential is sent as -47..47
 inline constexpr std::uint8_t kFirstSyncByte = 0xC0; // 0xC0..0xFF: never a command byte
 
 // CRC-8, polynomial x^8 + x^2 + x + 1 (0x07), initial value 0, no reflection (CRC-8/SMBUS).
@@ -30,7 +31,9 @@ bool isCommandByte(std::uint8_t byte);
 DriveCommand decodeCommand(std::uint8_t byte);
 
 // Frame size in bytes for `robots` robots in one group (1..16): sync + one byte each + CRC.
-constexpr int frameSize(int robots) { return robots + 2; }
+constexpr int frameSize(int robots) {
+    return robots + 2;
+}
 
 // The frame carrying robots [16*group, 16*group + commands.size()) (1..16 commands).
 std::vector<std::uint8_t> encodeFrame(int group, std::span<const DriveCommand> commands);

@@ -9,8 +9,10 @@ RadioLink::RadioLink(RadioLinkSettings settings, QObject* parent)
     worker_->moveToThread(&thread_);
     connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
     connect(worker_, &RadioWorker::connected, this, &RadioLink::connected, Qt::QueuedConnection);
-    connect(worker_, &RadioWorker::disconnected, this, &RadioLink::disconnected, Qt::QueuedConnection);
-    connect(worker_, &RadioWorker::errorOccurred, this, &RadioLink::errorOccurred, Qt::QueuedConnection);
+    connect(worker_, &RadioWorker::disconnected, this, &RadioLink::disconnected,
+            Qt::QueuedConnection);
+    connect(worker_, &RadioWorker::errorOccurred, this, &RadioLink::errorOccurred,
+            Qt::QueuedConnection);
     thread_.setObjectName(QStringLiteral("radio"));
     thread_.start();
 }
@@ -21,8 +23,12 @@ RadioLink::~RadioLink() {
     thread_.wait();
 }
 
-bool RadioLink::isConnected() const { return worker_->isConnected(); }
-long long RadioLink::bytesWritten() const { return worker_->bytesWritten(); }
+bool RadioLink::isConnected() const {
+    return worker_->isConnected();
+}
+long long RadioLink::bytesWritten() const {
+    return worker_->bytesWritten();
+}
 
 void RadioLink::connectToPort() {
     QMetaObject::invokeMethod(worker_, &RadioWorker::connectToPort, Qt::QueuedConnection);
@@ -33,13 +39,13 @@ void RadioLink::disconnectFromPort() {
 }
 
 void RadioLink::setCommands(const std::vector<DriveCommand>& commands) {
-    QMetaObject::invokeMethod(worker_, [w = worker_, commands] { w->setCommands(commands); },
-                              Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        worker_, [w = worker_, commands] { w->setCommands(commands); }, Qt::QueuedConnection);
 }
 
 void RadioLink::setEmergencyStop(bool engaged) {
-    QMetaObject::invokeMethod(worker_, [w = worker_, engaged] { w->setEmergencyStop(engaged); },
-                              Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        worker_, [w = worker_, engaged] { w->setEmergencyStop(engaged); }, Qt::QueuedConnection);
 }
 
 } // namespace coopdyna::radio

@@ -1,4 +1,5 @@
-// The radio link as the rest of the program sees it: owns the worker and its thread, queues every call.
+// The radio link as the rest of the program sees it: owns the worker and its thread, queues every
+// call.
 #pragma once
 
 #include "control/DriveCommand.h"
@@ -6,7 +7,6 @@
 
 #include <QObject>
 #include <QThread>
-
 #include <vector>
 
 namespace coopdyna::radio {

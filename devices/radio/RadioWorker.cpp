@@ -3,7 +3,6 @@
 #include "radio/RadioFrameCodec.h"
 
 #include <QLoggingCategory>
-
 #include <algorithm>
 
 Q_LOGGING_CATEGORY(lcRadio, "coopdyna.radio")
@@ -12,8 +11,7 @@ namespace coopdyna::radio {
 
 RadioWorker::RadioWorker(RadioLinkSettings settings)
     : settings_(std::move(settings)), scheduler_(settings_.robots, settings_.baud),
-      backoffMs_(settings_.reconnectMinMs),
-      latest_(static_cast<std::size_t>(settings_.robots)) {}
+      backoffMs_(settings_.reconnectMinMs), latest_(static_cast<std::size_t>(settings_.robots)) {}
 
 RadioWorker::~RadioWorker() = default;
 
@@ -33,14 +31,15 @@ void RadioWorker::connectToPort() {
     auto port = std::make_unique<QSerialPort>();
     port->setPortName(settings_.portName);
     if (!port->open(QIODevice::ReadWrite)) {
-        report(QStringLiteral("radio: cannot open %1: %2").arg(settings_.portName, port->errorString()));
+        report(QStringLiteral("radio: cannot open %1: %2")
+                   .arg(settings_.portName, port->errorString()));
         scheduleReconnect();
         return;
     }
-    const bool configured = port->setBaudRate(settings_.baud) && port->setDataBits(QSerialPort::Data8) &&
-                            port->setParity(QSerialPort::NoParity) &&
-                            port->setStopBits(QSerialPort::OneStop) &&
-                            port->setFlowControl(QSerialPort::NoFlowControl);
+    const bool configured =
+        port->setBaudRate(settings_.baud) && port->setDataBits(QSerialPort::Data8) &&
+        port->setParity(QSerialPort::NoParity) && port->setStopBits(QSerialPort::OneStop) &&
+        port->setFlowControl(QSerialPort::NoFlowControl);
     if (!configured) {
         report(QStringLiteral("radio: cannot configure %1 for %2 8N1: %3")
                    .arg(settings_.portName)
@@ -89,7 +88,8 @@ void RadioWorker::pace() {
     const qint64 n = port_->write(reinterpret_cast<const char*>(frame.data()),
                                   static_cast<qint64>(frame.size()));
     if (n != static_cast<qint64>(frame.size())) {
-        lose(QStringLiteral("radio: write to %1 failed: %2").arg(settings_.portName, port_->errorString()));
+        lose(QStringLiteral("radio: write to %1 failed: %2")
+                 .arg(settings_.portName, port_->errorString()));
         return;
     }
     bytesWritten_ += n;
@@ -98,11 +98,15 @@ void RadioWorker::pace() {
 void RadioWorker::onPortError(QSerialPort::SerialPortError error) {
     if (error == QSerialPort::NoError || error == QSerialPort::TimeoutError) return;
     if (!port_) return;
-    const QString why = QStringLiteral("radio: %1: %2").arg(settings_.portName, port_->errorString());
+    const QString why =
+        QStringLiteral("radio: %1: %2").arg(settings_.portName, port_->errorString());
     // Not from inside the port's own signal: closing it there pulls its notifiers from under it.
-    QMetaObject::invokeMethod(this, [this, why, port = port_.get()] {
-        if (port_.get() == port) lose(why);
-    }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this,
+        [this, why, port = port_.get()] {
+            if (port_.get() == port) lose(why);
+        },
+        Qt::QueuedConnection);
 }
 
 // The port went away (unplugged, pty closed): close quietly, report once, retry with backoff.
@@ -150,8 +154,11 @@ void RadioWorker::writeStopRound() {
         bytesWritten_ += port_->write(reinterpret_cast<const char*>(frame.data()),
                                       static_cast<qint64>(frame.size()));
     }
-    const int airtimeMs = static_cast<int>(airtime(static_cast<std::size_t>(settings_.robots + 2 * groups),
-                                                   settings_.baud) * 1000) + 100;
+    const int airtimeMs =
+        static_cast<int>(
+            airtime(static_cast<std::size_t>(settings_.robots + 2 * groups), settings_.baud) *
+            1000) +
+        100;
     while (port_->bytesToWrite() > 0 && port_->waitForBytesWritten(airtimeMs)) {
     }
     port_->flush();

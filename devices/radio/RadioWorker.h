@@ -1,4 +1,5 @@
-// The radio's serial worker: lives on its own thread, owns the QSerialPort, paces frames to the airtime.
+// The radio's serial worker: lives on its own thread, owns the QSerialPort, paces frames to the
+// airtime.
 #pragma once
 
 #include "control/DriveCommand.h"
@@ -9,7 +10,6 @@
 #include <QObject>
 #include <QSerialPort>
 #include <QTimer>
-
 #include <atomic>
 #include <memory>
 #include <vector>
@@ -36,7 +36,8 @@ public:
 signals:
     void connected();
     void disconnected();
-    void errorOccurred(const QString& message); // once per connection (or per failed attempt series)
+    void
+    errorOccurred(const QString& message); // once per connection (or per failed attempt series)
 
 private:
     void pace();

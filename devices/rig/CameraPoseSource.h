@@ -1,4 +1,5 @@
-// Poses through the vision pipeline on the simulated rig: render the scene, track the colour markers.
+// Poses through the vision pipeline on the simulated rig: render the scene, track the colour
+// markers.
 #pragma once
 
 #include "rig/PoseSource.h"

@@ -1,4 +1,5 @@
-// A thread-safe pose source: the tracker publishes, the supervisor reads; stale poses count as lost.
+// A thread-safe pose source: the tracker publishes, the supervisor reads; stale poses count as
+// lost.
 #pragma once
 
 #include "rig/PoseSource.h"

@@ -2,10 +2,8 @@
 
 #include <QLoggingCategory>
 #include <QTcpSocket>
-
-#include <opencv2/imgcodecs.hpp>
-
 #include <algorithm>
+#include <opencv2/imgcodecs.hpp>
 
 Q_LOGGING_CATEGORY(lcMjpeg, "coopdyna.mjpeg")
 
@@ -21,9 +19,13 @@ MjpegServer::MjpegServer(QObject* parent) : QObject(parent) {
 
 MjpegServer::~MjpegServer() = default;
 
-bool MjpegServer::listen(quint16 port) { return server_.listen(QHostAddress::LocalHost, port); }
+bool MjpegServer::listen(quint16 port) {
+    return server_.listen(QHostAddress::LocalHost, port);
+}
 
-quint16 MjpegServer::port() const { return server_.serverPort(); }
+quint16 MjpegServer::port() const {
+    return server_.serverPort();
+}
 
 void MjpegServer::onNewConnection() {
     while (QTcpSocket* socket = server_.nextPendingConnection()) {
@@ -53,8 +55,9 @@ void MjpegServer::onReadyRead(QTcpSocket* socket) {
         return;
     }
     waiting_.erase(it);
-    socket->write(QByteArray("HTTP/1.0 200 OK\r\nContent-Type: multipart/x-mixed-replace; boundary=") +
-                  kBoundary + "\r\nCache-Control: no-cache\r\nConnection: close\r\n\r\n");
+    socket->write(
+        QByteArray("HTTP/1.0 200 OK\r\nContent-Type: multipart/x-mixed-replace; boundary=") +
+        kBoundary + "\r\nCache-Control: no-cache\r\nConnection: close\r\n\r\n");
     streaming_.push_back(socket);
     qCInfo(lcMjpeg) << "client connected," << streaming_.size() << "streaming";
 }
@@ -74,7 +77,8 @@ void MjpegServer::publish(const cv::Mat& bgr, int jpegQuality) {
     if (streaming_.empty() || bgr.empty()) return;
     std::vector<uchar> jpeg;
     if (!cv::imencode(".jpg", bgr, jpeg, {cv::IMWRITE_JPEG_QUALITY, jpegQuality})) return;
-    QByteArray part = QByteArray("--") + kBoundary + "\r\nContent-Type: image/jpeg\r\nContent-Length: " +
+    QByteArray part = QByteArray("--") + kBoundary +
+                      "\r\nContent-Type: image/jpeg\r\nContent-Length: " +
                       QByteArray::number(static_cast<qint64>(jpeg.size())) + "\r\n\r\n";
     part.append(reinterpret_cast<const char*>(jpeg.data()), static_cast<qsizetype>(jpeg.size()));
     part.append("\r\n");

@@ -1,12 +1,11 @@
-// Serves camera frames as an MJPEG stream over HTTP on 127.0.0.1, for cv::VideoCapture("http://...").
+// Serves camera frames as an MJPEG stream over HTTP on 127.0.0.1, for
+// cv::VideoCapture("http://...").
 #pragma once
 
 #include <QByteArray>
 #include <QObject>
 #include <QTcpServer>
-
 #include <opencv2/core.hpp>
-
 #include <vector>
 
 class QTcpSocket;

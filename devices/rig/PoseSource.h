@@ -1,4 +1,5 @@
-// Where the rig's supervisor gets robot poses from: the tracker on real hardware, the simulation here.
+// Where the rig's supervisor gets robot poses from: the tracker on real hardware, the simulation
+// here.
 #pragma once
 
 #include "geometry/GroundPose.h"

@@ -1,7 +1,6 @@
 #include "rig/PtyRobotSimulator.h"
 
 #include <QLoggingCategory>
-
 #include <cstdio>
 
 Q_LOGGING_CATEGORY(lcRobotSim, "coopdyna.robotsim")
@@ -10,7 +9,8 @@ namespace coopdyna::rig {
 
 namespace {
 
-std::vector<GroundPose> starts(const Maze& maze, const std::vector<Cell>& homes, std::uint64_t seed) {
+std::vector<GroundPose> starts(const Maze& maze, const std::vector<Cell>& homes,
+                               std::uint64_t seed) {
     Random rng(mixSeed(seed, 7));
     std::vector<GroundPose> out;
     for (Cell c : homes) {
@@ -24,10 +24,10 @@ std::vector<GroundPose> starts(const Maze& maze, const std::vector<Cell>& homes,
 } // namespace
 
 PtyRobotSimulator::PtyRobotSimulator(const Maze& maze, const std::vector<Cell>& homes,
-                               const sim::RobotPhysics& physics, PtyRobotSimulatorSettings settings,
-                               std::uint64_t seed)
-    : settings_(settings),
-      arena_(std::make_unique<sim::SimulatedArena>(maze, physics, starts(maze, homes, seed), mixSeed(seed, 3))),
+                                     const sim::RobotPhysics& physics,
+                                     PtyRobotSimulatorSettings settings, std::uint64_t seed)
+    : settings_(settings), arena_(std::make_unique<sim::SimulatedArena>(
+                               maze, physics, starts(maze, homes, seed), mixSeed(seed, 3))),
       // The station paces to the baud rate in wall time; in rig time the link is time-scale faster.
       link_(static_cast<int>(settings.baud * settings.timeScale), 0.0, mixSeed(seed, 5)) {
     timer_.setTimerType(Qt::PreciseTimer);
@@ -37,7 +37,8 @@ PtyRobotSimulator::PtyRobotSimulator(const Maze& maze, const std::vector<Cell>& 
 
 std::vector<std::optional<GroundPose>> PtyRobotSimulator::truePoses() const {
     std::vector<std::optional<GroundPose>> out;
-    for (int r = 0; r < arena_->robotCount(); ++r) out.emplace_back(arena_->robot(r).pose());
+    for (int r = 0; r < arena_->robotCount(); ++r)
+        out.emplace_back(arena_->robot(r).pose());
     return out;
 }
 
@@ -47,10 +48,13 @@ void PtyRobotSimulator::start() {
     if (camera_) cameraTimer_.start();
 }
 
-bool PtyRobotSimulator::attachCamera(std::unique_ptr<SimulatedCamera> camera, quint16 port, QString& error) {
+bool PtyRobotSimulator::attachCamera(std::unique_ptr<SimulatedCamera> camera, quint16 port,
+                                     QString& error) {
     auto server = std::make_unique<MjpegServer>();
     if (!server->listen(port)) {
-        error = QStringLiteral("cannot serve the camera on 127.0.0.1:%1: %2").arg(port).arg(server->errorString());
+        error = QStringLiteral("cannot serve the camera on 127.0.0.1:%1: %2")
+                    .arg(port)
+                    .arg(server->errorString());
         return false;
     }
     camera_ = std::move(camera);
@@ -64,7 +68,8 @@ bool PtyRobotSimulator::attachCamera(std::unique_ptr<SimulatedCamera> camera, qu
 void PtyRobotSimulator::publishFrame() {
     if (!camera_ || !mjpeg_ || mjpeg_->clients() == 0) return;
     std::vector<GroundPose> poses;
-    for (int r = 0; r < arena_->robotCount(); ++r) poses.push_back(arena_->robot(r).pose());
+    for (int r = 0; r < arena_->robotCount(); ++r)
+        poses.push_back(arena_->robot(r).pose());
     mjpeg_->publish(camera_->render(poses, arena_->time()));
 }
 
@@ -81,7 +86,8 @@ void PtyRobotSimulator::tick() {
             nextPosePrint_ += settings_.posePrintPeriod;
             for (int r = 0; r < arena_->robotCount(); ++r) {
                 const GroundPose& p = arena_->robot(r).pose();
-                std::printf("pose %.3f %d %.4f %.4f %.4f\n", arena_->time(), r + 1, p.x, p.y, p.heading);
+                std::printf("pose %.3f %d %.4f %.4f %.4f\n", arena_->time(), r + 1, p.x, p.y,
+                            p.heading);
             }
             std::fflush(stdout);
         }

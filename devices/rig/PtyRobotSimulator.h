@@ -1,16 +1,16 @@
-// Simulated robots on the far side of a pty, stepped in (scaled) real time: coopdyna-robotsim's core.
+// Simulated robots on the far side of a pty, stepped in (scaled) real time: coopdyna-robotsim's
+// core.
 #pragma once
 
 #include "radio/PseudoTerminal.h"
 #include "rig/MjpegServer.h"
-#include "vision/SimulatedCamera.h"
 #include "simulation/SimulatedArena.h"
 #include "simulation/SimulatedRadioLink.h"
+#include "vision/SimulatedCamera.h"
 
 #include <QElapsedTimer>
 #include <QObject>
 #include <QTimer>
-
 #include <memory>
 
 namespace coopdyna::rig {
@@ -28,8 +28,9 @@ class PtyRobotSimulator : public QObject {
     Q_OBJECT
 public:
     // The robots start at the centres of `homes` (the rig's supervisor expects them there).
-    PtyRobotSimulator(const Maze& maze, const std::vector<Cell>& homes, const sim::RobotPhysics& physics,
-                   PtyRobotSimulatorSettings settings, std::uint64_t seed);
+    PtyRobotSimulator(const Maze& maze, const std::vector<Cell>& homes,
+                      const sim::RobotPhysics& physics, PtyRobotSimulatorSettings settings,
+                      std::uint64_t seed);
 
     const std::string& serialPath() const { return pty_.slavePath(); }
     const sim::SimulatedArena& arena() const { return *arena_; }

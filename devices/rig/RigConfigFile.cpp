@@ -5,7 +5,6 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QJsonParseError>
-
 #include <map>
 
 namespace coopdyna::rig {
@@ -16,14 +15,18 @@ struct Bad {
     QString message;
 };
 
-void readSection(const QJsonObject& root, const QString& section, const std::map<QString, double*>& fields) {
+void readSection(const QJsonObject& root, const QString& section,
+                 const std::map<QString, double*>& fields) {
     if (!root.contains(section)) return;
-    if (!root.value(section).isObject()) throw Bad{QStringLiteral("\"%1\" must be an object").arg(section)};
+    if (!root.value(section).isObject())
+        throw Bad{QStringLiteral("\"%1\" must be an object").arg(section)};
     const QJsonObject o = root.value(section).toObject();
     for (auto it = o.begin(); it != o.end(); ++it) {
         const auto f = fields.find(it.key());
-        if (f == fields.end()) throw Bad{QStringLiteral("unknown key \"%1.%2\"").arg(section, it.key())};
-        if (!it.value().isDouble()) throw Bad{QStringLiteral("\"%1.%2\" must be a number").arg(section, it.key())};
+        if (f == fields.end())
+            throw Bad{QStringLiteral("unknown key \"%1.%2\"").arg(section, it.key())};
+        if (!it.value().isDouble())
+            throw Bad{QStringLiteral("\"%1.%2\" must be a number").arg(section, it.key())};
         *f->second = it.value().toDouble();
     }
 }
@@ -44,9 +47,12 @@ RobotsConfigLoad parseRobotsConfig(const QByteArray& json, const QString& name) 
                 ++col;
             }
         }
-        return {std::nullopt, QStringLiteral("%1:%2:%3: %4").arg(name).arg(line).arg(col).arg(error.errorString())};
+        return {
+            std::nullopt,
+            QStringLiteral("%1:%2:%3: %4").arg(name).arg(line).arg(col).arg(error.errorString())};
     }
-    if (!doc.isObject()) return {std::nullopt, name + QStringLiteral(": the top level must be an object")};
+    if (!doc.isObject())
+        return {std::nullopt, name + QStringLiteral(": the top level must be an object")};
     const QJsonObject root = doc.object();
     RobotsConfig c;
     try {
@@ -54,20 +60,31 @@ RobotsConfigLoad parseRobotsConfig(const QByteArray& json, const QString& name) 
             // "marker" and "robots" are the tracker's part of the same robots.json (vision).
             if (it.key() != "physics" && it.key() != "controller" && it.key() != "marker" &&
                 it.key() != "robots")
-                throw Bad{QStringLiteral("unknown key \"%1\" (physics, controller, marker or robots)")
-                              .arg(it.key())};
+                throw Bad{
+                    QStringLiteral("unknown key \"%1\" (physics, controller, marker or robots)")
+                        .arg(it.key())};
         sim::RobotPhysics& p = c.physics;
-        readSection(root, "physics", {{"wheelBase", &p.wheelBase}, {"topSpeed", &p.topSpeed},
-                                      {"motorTau", &p.motorTau}, {"cruise", &p.cruise},
-                                      {"bodyRadius", &p.bodyRadius}, {"speedNoise", &p.speedNoise},
-                                      {"watchdog", &p.watchdog}});
+        readSection(root, "physics",
+                    {{"wheelBase", &p.wheelBase},
+                     {"topSpeed", &p.topSpeed},
+                     {"motorTau", &p.motorTau},
+                     {"cruise", &p.cruise},
+                     {"bodyRadius", &p.bodyRadius},
+                     {"speedNoise", &p.speedNoise},
+                     {"watchdog", &p.watchdog}});
         ControllerParameters& k = c.controller;
-        readSection(root, "controller", {{"arrivalRadius", &k.arrivalRadius}, {"kp", &k.kp}, {"ki", &k.ki},
-                                         {"kd", &k.kd}, {"integralLimit", &k.integralLimit},
-                                         {"maxDifferential", &k.maxDifferential},
-                                         {"turnInPlaceAngle", &k.turnInPlaceAngle}});
-        if (auto problem = sim::validate(p)) throw Bad{QString::fromStdString("physics: " + *problem)};
-        if (auto problem = validate(k)) throw Bad{QString::fromStdString("controller: " + *problem)};
+        readSection(root, "controller",
+                    {{"arrivalRadius", &k.arrivalRadius},
+                     {"kp", &k.kp},
+                     {"ki", &k.ki},
+                     {"kd", &k.kd},
+                     {"integralLimit", &k.integralLimit},
+                     {"maxDifferential", &k.maxDifferential},
+                     {"turnInPlaceAngle", &k.turnInPlaceAngle}});
+        if (auto problem = sim::validate(p))
+            throw Bad{QString::fromStdString("physics: " + *problem)};
+        if (auto problem = validate(k))
+            throw Bad{QString::fromStdString("controller: " + *problem)};
     } catch (const Bad& bad) {
         return {std::nullopt, name + ": " + bad.message};
     }

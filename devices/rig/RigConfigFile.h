@@ -1,11 +1,11 @@
-// Robot physics and controller settings read from a JSON file (`--robots-config`), with named errors.
+// Robot physics and controller settings read from a JSON file (`--robots-config`), with named
+// errors.
 #pragma once
 
 #include "control/ControllerParameters.h"
 #include "simulation/DifferentialDriveRobot.h"
 
 #include <QString>
-
 #include <optional>
 
 namespace coopdyna::rig {

@@ -47,17 +47,22 @@ void RigTrialWorker::setEmergencyStop(bool engaged) {
 
 void RigTrialWorker::stop() {
     timer_.reset();
-    link_.setCommands(std::vector<DriveCommand>(supervisor_->robots().size(), DriveCommand::stop()));
+    link_.setCommands(
+        std::vector<DriveCommand>(supervisor_->robots().size(), DriveCommand::stop()));
 }
 
 RigTrialRunner::RigTrialRunner(std::unique_ptr<RigTrialSupervisor> supervisor, PoseSource& poses,
-                               radio::RadioLink& link, RigTrialRunnerSettings settings, QObject* parent)
+                               radio::RadioLink& link, RigTrialRunnerSettings settings,
+                               QObject* parent)
     : QObject(parent), worker_(new RigTrialWorker(std::move(supervisor), poses, link, settings)) {
     worker_->moveToThread(&thread_);
     connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
-    connect(worker_, &RigTrialWorker::legEnded, this, &RigTrialRunner::legEnded, Qt::QueuedConnection);
-    connect(worker_, &RigTrialWorker::pauseChanged, this, &RigTrialRunner::pauseChanged, Qt::QueuedConnection);
-    connect(worker_, &RigTrialWorker::finished, this, &RigTrialRunner::finished, Qt::QueuedConnection);
+    connect(worker_, &RigTrialWorker::legEnded, this, &RigTrialRunner::legEnded,
+            Qt::QueuedConnection);
+    connect(worker_, &RigTrialWorker::pauseChanged, this, &RigTrialRunner::pauseChanged,
+            Qt::QueuedConnection);
+    connect(worker_, &RigTrialWorker::finished, this, &RigTrialRunner::finished,
+            Qt::QueuedConnection);
     thread_.setObjectName(QStringLiteral("engine"));
     thread_.start();
 }
@@ -69,8 +74,8 @@ RigTrialRunner::~RigTrialRunner() {
 }
 
 void RigTrialRunner::setEmergencyStop(bool engaged) {
-    QMetaObject::invokeMethod(worker_, [w = worker_, engaged] { w->setEmergencyStop(engaged); },
-                              Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        worker_, [w = worker_, engaged] { w->setEmergencyStop(engaged); }, Qt::QueuedConnection);
 }
 
 void RigTrialRunner::start() {

@@ -1,4 +1,5 @@
-// Trials on a real (or pty-simulated) rig: the supervisor on the engine thread, poses in, radio out.
+// Trials on a real (or pty-simulated) rig: the supervisor on the engine thread, poses in, radio
+// out.
 #pragma once
 
 #include "experiment/GridExecutor.h"
@@ -8,7 +9,6 @@
 #include <QObject>
 #include <QThread>
 #include <QTimer>
-
 #include <memory>
 
 namespace coopdyna::radio {
@@ -51,13 +51,15 @@ private:
     QElapsedTimer clock_;
 };
 
-// The facade: owns the engine thread and the worker; every signal arrives queued on the owner's thread.
+// The facade: owns the engine thread and the worker; every signal arrives queued on the owner's
+// thread.
 class RigTrialRunner : public QObject {
     Q_OBJECT
 public:
     // `poses` and `link` must outlive the runner.
-    RigTrialRunner(std::unique_ptr<RigTrialSupervisor> supervisor, PoseSource& poses, radio::RadioLink& link,
-                   RigTrialRunnerSettings settings = {}, QObject* parent = nullptr);
+    RigTrialRunner(std::unique_ptr<RigTrialSupervisor> supervisor, PoseSource& poses,
+                   radio::RadioLink& link, RigTrialRunnerSettings settings = {},
+                   QObject* parent = nullptr);
     ~RigTrialRunner() override; // stops the robots and waits for the engine thread
 
     void start();

@@ -7,10 +7,14 @@ namespace coopdyna::rig {
 
 const char* pauseCauseName(PauseCause cause) {
     switch (cause) {
-    case PauseCause::None: return "running";
-    case PauseCause::EmergencyStop: return "emergency stop";
-    case PauseCause::LinkLost: return "radio link lost";
-    case PauseCause::TrackingLost: return "tracking lost";
+    case PauseCause::None:
+        return "running";
+    case PauseCause::EmergencyStop:
+        return "emergency stop";
+    case PauseCause::LinkLost:
+        return "radio link lost";
+    case PauseCause::TrackingLost:
+        return "tracking lost";
     }
     return "?";
 }
@@ -30,36 +34,40 @@ RigTrialSupervisor::RigTrialSupervisor(const Maze& maze, const ExperimentConfig&
     // The same seeds as GridExecutor, so a rig run and a grid run of one seed start alike.
     const std::uint64_t seed = runSeed(config_.seed, run);
     for (int r = 0; r < config_.robots; ++r)
-        robots_.push_back(RobotRun{DynaAgent(maze_.shape(), homes_[static_cast<std::size_t>(r)],
-                                             config_.params, true),
-                                   Random(mixSeed(seed, 100 + r))});
+        robots_.push_back(RobotRun{
+            DynaAgent(maze_.shape(), homes_[static_cast<std::size_t>(r)], config_.params, true),
+            Random(mixSeed(seed, 100 + r))});
     channel_ = std::make_unique<LossyTeamChannel>(config_.robots, config_.loss, config_.noise,
                                                   mixSeed(seed, 1));
-    controllers_.assign(static_cast<std::size_t>(config_.robots), PositionHeadingController(control));
+    controllers_.assign(static_cast<std::size_t>(config_.robots),
+                        PositionHeadingController(control));
     drives_.resize(static_cast<std::size_t>(config_.robots));
 }
 
 bool RigTrialSupervisor::finished() const {
-    return std::all_of(robots_.begin(), robots_.end(), [](const RobotRun& r) { return r.finished; });
+    return std::all_of(robots_.begin(), robots_.end(),
+                       [](const RobotRun& r) { return r.finished; });
 }
 
 void RigTrialSupervisor::setPause(PauseCause cause) {
     if (cause == pause_) return;
     pause_ = cause;
-    for (auto& c : controllers_) c.reset();
+    for (auto& c : controllers_)
+        c.reset();
     if (onPauseChanged) onPauseChanged(cause);
 }
 
-std::vector<DriveCommand> RigTrialSupervisor::update(double now,
-                                                     const std::vector<std::optional<GroundPose>>& poses,
-                                                     bool linkUp) {
+std::vector<DriveCommand>
+RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPose>>& poses,
+                           bool linkUp) {
     const int n = static_cast<int>(robots_.size());
     std::vector<DriveCommand> commands(static_cast<std::size_t>(n), DriveCommand::stop());
     const double dt = lastUpdate_ < 0 ? 0.0 : now - lastUpdate_;
     lastUpdate_ = now;
     // Every robot must be seen, parked ones too: an unseen robot may be anywhere.
     bool tracked = static_cast<int>(poses.size()) == n;
-    for (int r = 0; tracked && r < n; ++r) tracked = poses[static_cast<std::size_t>(r)].has_value();
+    for (int r = 0; tracked && r < n; ++r)
+        tracked = poses[static_cast<std::size_t>(r)].has_value();
     setPause(emergencyStop_ ? PauseCause::EmergencyStop
              : !linkUp      ? PauseCause::LinkLost
              : !tracked     ? PauseCause::TrackingLost
@@ -73,7 +81,8 @@ std::vector<DriveCommand> RigTrialSupervisor::update(double now,
         cells[static_cast<std::size_t>(r)] = cellAtGround(p.x, p.y, side);
     }
 
-    const bool driving = std::any_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.active; });
+    const bool driving =
+        std::any_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.active; });
     if (!driving) decide();
 
     for (int r = 0; r < n; ++r) {
@@ -93,8 +102,10 @@ std::vector<DriveCommand> RigTrialSupervisor::update(double now,
         bool clear = true;
         for (int o = 0; o < n; ++o)
             if (o != r && cells[static_cast<std::size_t>(o)] == drive.target) clear = false;
-        if (clear) commands[static_cast<std::size_t>(r)] = controller.update(pose, target, dt);
-        else controller.reset();
+        if (clear)
+            commands[static_cast<std::size_t>(r)] = controller.update(pose, target, dt);
+        else
+            controller.reset();
     }
     return commands;
 }
@@ -117,7 +128,8 @@ void RigTrialSupervisor::decide() {
             continue;
         }
         const Action choice = robot.agent.chooseAction(robot.rng);
-        situations[static_cast<std::size_t>(r)] = situationOf(robot.agent, choice, robot.legSteps, robot.rng);
+        situations[static_cast<std::size_t>(r)] =
+            situationOf(robot.agent, choice, robot.legSteps, robot.rng);
     }
     const std::vector<TeamMove> moves = resolver_->resolve(situations, scene);
     for (int r = 0; r < n; ++r) {
@@ -125,7 +137,8 @@ void RigTrialSupervisor::decide() {
         if (robot.finished) continue;
         const TeamMove& m = moves[static_cast<std::size_t>(r)];
         if (m.outcome == StepOutcome::Moved && m.action) {
-            drives_[static_cast<std::size_t>(r)] = {true, m, neighbour(robot.agent.position(), *m.action)};
+            drives_[static_cast<std::size_t>(r)] = {true, m,
+                                                    neighbour(robot.agent.position(), *m.action)};
             controllers_[static_cast<std::size_t>(r)].reset();
         } else {
             apply(r, m);
@@ -154,7 +167,8 @@ void RigTrialSupervisor::apply(int r, const TeamMove& d) {
         onTrace(TraceRecord{run_, ticks_, r + 1, from, d.action, to, d.forced});
     }
     if (config_.mode == ExperimentMode::Cooperative) {
-        if (report.discoveredObstacle) channel_->broadcast({r, ObstacleMessage{*report.discoveredObstacle}});
+        if (report.discoveredObstacle)
+            channel_->broadcast({r, ObstacleMessage{*report.discoveredObstacle}});
         if (report.discoveredGoal) channel_->broadcast({r, GoalMessage{*report.discoveredGoal}});
         if (report.shared) channel_->broadcast({r, *report.shared});
         for (int other = 0; other < static_cast<int>(robots_.size()); ++other)
@@ -170,7 +184,8 @@ void RigTrialSupervisor::apply(int r, const TeamMove& d) {
 void RigTrialSupervisor::endLeg(int r, Leg leg, bool capped) {
     RobotRun& robot = robots_[static_cast<std::size_t>(r)];
     if (onLegEnded)
-        onLegEnded(LegRecord{run_, r + 1, robot.trial, leg, robot.legSteps, robot.legDeadlocks, capped});
+        onLegEnded(
+            LegRecord{run_, r + 1, robot.trial, leg, robot.legSteps, robot.legDeadlocks, capped});
     robot.legSteps = 0;
     robot.legDeadlocks = 0;
     if (leg == Leg::Back) ++robot.trial;

@@ -1,4 +1,5 @@
-// Trials on the rig (paper, sections 3.2 and 3.4): the grid executor's agents, with each real step a drive.
+// Trials on the rig (paper, sections 3.2 and 3.4): the grid executor's agents, with each real step
+// a drive.
 #pragma once
 
 #include "control/PositionHeadingController.h"
@@ -22,10 +23,10 @@ const char* pauseCauseName(PauseCause cause);
 
 class RigTrialSupervisor {
 public:
-    // Throws std::invalid_argument for a configuration the rig cannot run (classic Dyna puts a robot
-    // back home after each trip, which a real arena cannot do).
-    RigTrialSupervisor(const Maze& maze, const ExperimentConfig& config, ControllerParameters control,
-                       int run);
+    // Throws std::invalid_argument for a configuration the rig cannot run (classic Dyna puts a
+    // robot back home after each trip, which a real arena cannot do).
+    RigTrialSupervisor(const Maze& maze, const ExperimentConfig& config,
+                       ControllerParameters control, int run);
 
     const Maze& maze() const { return maze_; }
     const std::vector<Cell>& homes() const { return homes_; }
@@ -36,10 +37,11 @@ public:
 
     // One control cycle at time `now` (s) from the tracked poses (one per robot) and the link's
     // state: the commands to send now, one per robot.
-    std::vector<DriveCommand> update(double now, const std::vector<std::optional<GroundPose>>& poses,
-                                     bool linkUp);
+    std::vector<DriveCommand>
+    update(double now, const std::vector<std::optional<GroundPose>>& poses, bool linkUp);
 
-    // The operator's emergency stop: every robot gets stop and the trial waits until it is released.
+    // The operator's emergency stop: every robot gets stop and the trial waits until it is
+    // released.
     void setEmergencyStop(bool engaged) { emergencyStop_ = engaged; }
     bool emergencyStop() const { return emergencyStop_; }
 

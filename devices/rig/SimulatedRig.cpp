@@ -16,9 +16,11 @@ std::optional<std::string> validate(const SimulatedRigSettings& s) {
         return "bit error rate must be in [0, 0.5]";
     if (!std::isfinite(s.physicsStep) || s.physicsStep <= 0 || s.physicsStep > 0.02)
         return "physics step must be in (0, 0.02] s";
-    if (!std::isfinite(s.trackingRate) || s.trackingRate <= 0 || s.trackingRate > 1.0 / s.physicsStep)
+    if (!std::isfinite(s.trackingRate) || s.trackingRate <= 0 ||
+        s.trackingRate > 1.0 / s.physicsStep)
         return "tracking rate must be positive and at most one update per physics step";
-    if (!std::isfinite(s.poseNoise) || s.poseNoise < 0 || !std::isfinite(s.headingNoise) || s.headingNoise < 0)
+    if (!std::isfinite(s.poseNoise) || s.poseNoise < 0 || !std::isfinite(s.headingNoise) ||
+        s.headingNoise < 0)
         return "pose noise must be non-negative";
     return std::nullopt;
 }
@@ -50,7 +52,8 @@ void GroundTruthPoseSource::setHidden(int robot, bool hidden) {
 
 namespace {
 
-std::vector<GroundPose> startPoses(const Maze& maze, const std::vector<Cell>& homes, std::uint64_t seed) {
+std::vector<GroundPose> startPoses(const Maze& maze, const std::vector<Cell>& homes,
+                                   std::uint64_t seed) {
     Random rng(mixSeed(seed, 7));
     std::vector<GroundPose> starts;
     for (Cell c : homes) {
@@ -63,7 +66,8 @@ std::vector<GroundPose> startPoses(const Maze& maze, const std::vector<Cell>& ho
 
 } // namespace
 
-SimulatedRig::SimulatedRig(const Maze& maze, const std::vector<Cell>& homes, SimulatedRigSettings settings)
+SimulatedRig::SimulatedRig(const Maze& maze, const std::vector<Cell>& homes,
+                           SimulatedRigSettings settings)
     : settings_(settings),
       arena_(std::make_unique<sim::SimulatedArena>(maze, settings.physics,
                                                    startPoses(maze, homes, settings.seed),
@@ -71,8 +75,8 @@ SimulatedRig::SimulatedRig(const Maze& maze, const std::vector<Cell>& homes, Sim
       scheduler_(static_cast<int>(homes.size()), settings.baud),
       link_(settings.baud, settings.bitErrorRate, mixSeed(settings.seed, 5)) {
     if (auto problem = validate(settings_)) throw std::invalid_argument(*problem);
-    auto truth = std::make_unique<GroundTruthPoseSource>(*arena_, settings_.poseNoise,
-                                                         settings_.headingNoise, mixSeed(settings_.seed, 9));
+    auto truth = std::make_unique<GroundTruthPoseSource>(
+        *arena_, settings_.poseNoise, settings_.headingNoise, mixSeed(settings_.seed, 9));
     groundTruth_ = truth.get();
     poseSource_ = std::move(truth);
 }
@@ -88,12 +92,14 @@ void SimulatedRig::step() {
     arena_->step(settings_.physicsStep);
 }
 
-bool SimulatedRigLoop::runUntil(double until, const std::function<void(const SimulatedRig&)>& afterStep) {
+bool SimulatedRigLoop::runUntil(double until,
+                                const std::function<void(const SimulatedRig&)>& afterStep) {
     const double period = 1.0 / rig_.settings().trackingRate;
     while (!supervisor_.finished() && rig_.time() < until) {
         if (rig_.time() + 1e-9 >= nextControl_) {
             nextControl_ += period;
-            commands_ = supervisor_.update(rig_.time(), rig_.poseSource().poses(rig_.time()), rig_.linkUp());
+            commands_ = supervisor_.update(rig_.time(), rig_.poseSource().poses(rig_.time()),
+                                           rig_.linkUp());
             rig_.setCommands(commands_);
         }
         rig_.step();
@@ -104,15 +110,18 @@ bool SimulatedRigLoop::runUntil(double until, const std::function<void(const Sim
 }
 
 bool runOnSimulatedRig(SimulatedRig& rig, RigTrialSupervisor& supervisor, double timeScale,
-                       double maxSeconds, const std::function<void(const SimulatedRig&)>& afterStep) {
+                       double maxSeconds,
+                       const std::function<void(const SimulatedRig&)>& afterStep) {
     SimulatedRigLoop loop(rig, supervisor);
     const double period = 1.0 / rig.settings().trackingRate;
     const auto wallStart = std::chrono::steady_clock::now();
     const double rigStart = rig.time();
-    while (!loop.runUntil(std::min(maxSeconds, rig.time() + period), afterStep) && rig.time() < maxSeconds) {
+    while (!loop.runUntil(std::min(maxSeconds, rig.time() + period), afterStep) &&
+           rig.time() < maxSeconds) {
         if (timeScale > 0) {
-            const auto due = wallStart + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                             std::chrono::duration<double>((rig.time() - rigStart) / timeScale));
+            const auto due =
+                wallStart + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                std::chrono::duration<double>((rig.time() - rigStart) / timeScale));
             std::this_thread::sleep_until(due);
         }
     }

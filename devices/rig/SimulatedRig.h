@@ -29,8 +29,8 @@ std::optional<std::string> validate(const SimulatedRigSettings& s);
 // simulated camera and colour tracker of the vision issue).
 class GroundTruthPoseSource final : public PoseSource {
 public:
-    GroundTruthPoseSource(const sim::SimulatedArena& arena, double positionNoise, double headingNoise,
-                          std::uint64_t seed);
+    GroundTruthPoseSource(const sim::SimulatedArena& arena, double positionNoise,
+                          double headingNoise, std::uint64_t seed);
     std::vector<std::optional<GroundPose>> poses(double now) override;
     // Tests: robot r disappears from the view while hidden.
     void setHidden(int robot, bool hidden);
@@ -57,7 +57,9 @@ public:
     GroundTruthPoseSource* groundTruth() { return groundTruth_; }
 
     // The station side: the newest commands replace the old ones; the pacer sends them.
-    void setCommands(const std::vector<DriveCommand>& commands) { scheduler_.setCommands(commands); }
+    void setCommands(const std::vector<DriveCommand>& commands) {
+        scheduler_.setCommands(commands);
+    }
     void stopAll() { scheduler_.stopAll(); }
     // Tests: the radio goes silent (nothing reaches the robots) while the link is cut.
     void setLinkCut(bool cut) { linkCut_ = cut; }
@@ -95,11 +97,13 @@ private:
     std::vector<DriveCommand> commands_;
 };
 
-// Runs `supervisor` on `rig` until it has finished or `maxSeconds` of rig time have passed: a control
-// cycle at every pose update. With `timeScale` > 0 the rig runs that many times faster than real
-// time (it waits on the calling thread, which must not be a UI thread); 0 runs as fast as it can.
-// `afterStep` (optional) sees the rig after every physics step. Returns true if the trial finished.
+// Runs `supervisor` on `rig` until it has finished or `maxSeconds` of rig time have passed: a
+// control cycle at every pose update. With `timeScale` > 0 the rig runs that many times faster than
+// real time (it waits on the calling thread, which must not be a UI thread); 0 runs as fast as it
+// can. `afterStep` (optional) sees the rig after every physics step. Returns true if the trial
+// finished.
 bool runOnSimulatedRig(SimulatedRig& rig, RigTrialSupervisor& supervisor, double timeScale,
-                       double maxSeconds, const std::function<void(const SimulatedRig&)>& afterStep = {});
+                       double maxSeconds,
+                       const std::function<void(const SimulatedRig&)>& afterStep = {});
 
 } // namespace coopdyna::rig

@@ -5,7 +5,8 @@
 namespace coopdyna::rig {
 
 SimulatedRigWorker::SimulatedRigWorker(std::unique_ptr<RigTrialSupervisor> supervisor,
-                                       SimulatedRigSettings settings, double timeScale, double snapshotRate)
+                                       SimulatedRigSettings settings, double timeScale,
+                                       double snapshotRate)
     : supervisor_(std::move(supervisor)),
       rig_(std::make_unique<SimulatedRig>(supervisor_->maze(), supervisor_->homes(), settings)),
       loop_(std::make_unique<SimulatedRigLoop>(*rig_, *supervisor_)), timeScale_(timeScale),
@@ -29,7 +30,9 @@ void SimulatedRigWorker::stop() {
     rig_->stopAll();
 }
 
-void SimulatedRigWorker::setTimeScale(double timeScale) { timeScale_ = std::max(0.0, timeScale); }
+void SimulatedRigWorker::setTimeScale(double timeScale) {
+    timeScale_ = std::max(0.0, timeScale);
+}
 
 // Rig time follows the wall clock times the scale; a tick never runs more than 50 ms of wall time's
 // worth, so a slow machine falls behind instead of freezing the thread.
@@ -42,7 +45,8 @@ void SimulatedRigWorker::tick() {
         lastSnapshotMs_ = nowMs;
         RigSnapshot s;
         s.time = rig_->time();
-        for (int r = 0; r < rig_->arena().robotCount(); ++r) s.truePoses.push_back(rig_->arena().robot(r).pose());
+        for (int r = 0; r < rig_->arena().robotCount(); ++r)
+            s.truePoses.push_back(rig_->arena().robot(r).pose());
         s.commands = loop_->lastCommands();
         s.contacts = rig_->arena().contacts().size();
         s.pause = supervisor_->pause();
@@ -55,15 +59,20 @@ void SimulatedRigWorker::tick() {
 }
 
 SimulatedRigRunner::SimulatedRigRunner(std::unique_ptr<RigTrialSupervisor> supervisor,
-                                       SimulatedRigSettings settings, double timeScale, double snapshotRate,
-                                       QObject* parent)
-    : QObject(parent), worker_(new SimulatedRigWorker(std::move(supervisor), settings, timeScale, snapshotRate)) {
+                                       SimulatedRigSettings settings, double timeScale,
+                                       double snapshotRate, QObject* parent)
+    : QObject(parent),
+      worker_(new SimulatedRigWorker(std::move(supervisor), settings, timeScale, snapshotRate)) {
     worker_->moveToThread(&thread_);
     connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
-    connect(worker_, &SimulatedRigWorker::legEnded, this, &SimulatedRigRunner::legEnded, Qt::QueuedConnection);
-    connect(worker_, &SimulatedRigWorker::pauseChanged, this, &SimulatedRigRunner::pauseChanged, Qt::QueuedConnection);
-    connect(worker_, &SimulatedRigWorker::snapshot, this, &SimulatedRigRunner::snapshot, Qt::QueuedConnection);
-    connect(worker_, &SimulatedRigWorker::finished, this, &SimulatedRigRunner::finished, Qt::QueuedConnection);
+    connect(worker_, &SimulatedRigWorker::legEnded, this, &SimulatedRigRunner::legEnded,
+            Qt::QueuedConnection);
+    connect(worker_, &SimulatedRigWorker::pauseChanged, this, &SimulatedRigRunner::pauseChanged,
+            Qt::QueuedConnection);
+    connect(worker_, &SimulatedRigWorker::snapshot, this, &SimulatedRigRunner::snapshot,
+            Qt::QueuedConnection);
+    connect(worker_, &SimulatedRigWorker::finished, this, &SimulatedRigRunner::finished,
+            Qt::QueuedConnection);
     thread_.setObjectName(QStringLiteral("engine"));
     thread_.start();
 }
@@ -79,8 +88,8 @@ void SimulatedRigRunner::start() {
 }
 
 void SimulatedRigRunner::setTimeScale(double timeScale) {
-    QMetaObject::invokeMethod(worker_, [w = worker_, timeScale] { w->setTimeScale(timeScale); },
-                              Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        worker_, [w = worker_, timeScale] { w->setTimeScale(timeScale); }, Qt::QueuedConnection);
 }
 
 } // namespace coopdyna::rig

@@ -1,4 +1,5 @@
-// Trials on the in-process simulated rig for the app: the loop on the engine thread at a time scale.
+// Trials on the in-process simulated rig for the app: the loop on the engine thread at a time
+// scale.
 #pragma once
 
 #include "experiment/GridExecutor.h"
@@ -9,7 +10,6 @@
 #include <QObject>
 #include <QThread>
 #include <QTimer>
-
 #include <memory>
 
 namespace coopdyna::rig {
@@ -26,8 +26,8 @@ struct RigSnapshot {
 class SimulatedRigWorker : public QObject {
     Q_OBJECT
 public:
-    SimulatedRigWorker(std::unique_ptr<RigTrialSupervisor> supervisor, SimulatedRigSettings settings,
-                       double timeScale, double snapshotRate);
+    SimulatedRigWorker(std::unique_ptr<RigTrialSupervisor> supervisor,
+                       SimulatedRigSettings settings, double timeScale, double snapshotRate);
     ~SimulatedRigWorker() override;
     void start();
     void stop();
@@ -58,8 +58,9 @@ private:
 class SimulatedRigRunner : public QObject {
     Q_OBJECT
 public:
-    SimulatedRigRunner(std::unique_ptr<RigTrialSupervisor> supervisor, SimulatedRigSettings settings,
-                       double timeScale, double snapshotRate = 30.0, QObject* parent = nullptr);
+    SimulatedRigRunner(std::unique_ptr<RigTrialSupervisor> supervisor,
+                       SimulatedRigSettings settings, double timeScale, double snapshotRate = 30.0,
+                       QObject* parent = nullptr);
     ~SimulatedRigRunner() override;
     void start();
     void setTimeScale(double timeScale);

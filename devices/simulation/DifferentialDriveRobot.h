@@ -1,4 +1,5 @@
-// Physics of one simulated differential-drive robot: voltages -> wheel speeds (first-order lag) -> pose.
+// Physics of one simulated differential-drive robot: voltages -> wheel speeds (first-order lag) ->
+// pose.
 #pragma once
 
 #include "control/DriveCommand.h"
@@ -11,13 +12,13 @@
 namespace coopdyna::sim {
 
 struct RobotPhysics {
-    double wheelBase = 0.08;    // m between the wheels
-    double topSpeed = 0.20;     // wheel speed at full voltage, m/s
-    double motorTau = 0.05;     // first-order motor time constant, s
-    double cruise = 0.5;        // common-mode voltage of the on/off drive (fraction of full)
-    double bodyRadius = 0.035;  // m, for contacts
-    double speedNoise = 0.02;   // relative std. deviation of each wheel's speed per step
-    double watchdog = 0.5;      // s without a valid frame after which the firmware stops the motors
+    double wheelBase = 0.08;   // m between the wheels
+    double topSpeed = 0.20;    // wheel speed at full voltage, m/s
+    double motorTau = 0.05;    // first-order motor time constant, s
+    double cruise = 0.5;       // common-mode voltage of the on/off drive (fraction of full)
+    double bodyRadius = 0.035; // m, for contacts
+    double speedNoise = 0.02;  // relative std. deviation of each wheel's speed per step
+    double watchdog = 0.5;     // s without a valid frame after which the firmware stops the motors
 };
 
 std::optional<std::string> validate(const RobotPhysics& p);

@@ -8,15 +8,18 @@ namespace coopdyna::sim {
 
 const char* contactKindName(ContactKind kind) {
     switch (kind) {
-    case ContactKind::Wall: return "wall";
-    case ContactKind::Obstacle: return "obstacle";
-    case ContactKind::Robot: return "robot";
+    case ContactKind::Wall:
+        return "wall";
+    case ContactKind::Obstacle:
+        return "obstacle";
+    case ContactKind::Robot:
+        return "robot";
     }
     return "?";
 }
 
-SimulatedArena::SimulatedArena(Maze maze, RobotPhysics physics, const std::vector<GroundPose>& starts,
-                               std::uint64_t seed)
+SimulatedArena::SimulatedArena(Maze maze, RobotPhysics physics,
+                               const std::vector<GroundPose>& starts, std::uint64_t seed)
     : maze_(std::move(maze)) {
     if (auto problem = validate(physics)) throw std::invalid_argument(*problem);
     if (starts.empty() || static_cast<int>(starts.size()) > radio::kMaxRobots)
@@ -48,13 +51,15 @@ std::optional<ContactEvent> SimulatedArena::contactAt(int r, const GroundPose& p
             // Distance from the disc's centre to the cell's square.
             const double dx = std::max({col * side - p.x, 0.0, p.x - (col + 1) * side});
             const double dy = std::max({row * side - p.y, 0.0, p.y - (row + 1) * side});
-            if (dx * dx + dy * dy < radius * radius) return ContactEvent{time_, r, ContactKind::Obstacle, -1};
+            if (dx * dx + dy * dy < radius * radius)
+                return ContactEvent{time_, r, ContactKind::Obstacle, -1};
         }
     for (int o = 0; o < robotCount(); ++o) {
         if (o == r) continue;
         const GroundPose& q = robots_[static_cast<std::size_t>(o)].pose();
         const double reach = radius + robots_[static_cast<std::size_t>(o)].physics().bodyRadius;
-        if (std::hypot(q.x - p.x, q.y - p.y) < reach) return ContactEvent{time_, r, ContactKind::Robot, o};
+        if (std::hypot(q.x - p.x, q.y - p.y) < reach)
+            return ContactEvent{time_, r, ContactKind::Robot, o};
     }
     return std::nullopt;
 }
@@ -71,7 +76,8 @@ void SimulatedArena::step(double dt) {
             const bool away = [&] {
                 if (contact->kind != ContactKind::Robot) return false;
                 const GroundPose& q = robots_[static_cast<std::size_t>(contact->other)].pose();
-                return std::hypot(q.x - next.x, q.y - next.y) > std::hypot(q.x - before.x, q.y - before.y);
+                return std::hypot(q.x - next.x, q.y - next.y) >
+                       std::hypot(q.x - before.x, q.y - before.y);
             }();
             if (away) contact.reset();
         }

@@ -31,7 +31,9 @@ public:
 
     const Maze& maze() const { return maze_; }
     int robotCount() const { return static_cast<int>(robots_.size()); }
-    const DifferentialDriveRobot& robot(int r) const { return robots_[static_cast<std::size_t>(r)]; }
+    const DifferentialDriveRobot& robot(int r) const {
+        return robots_[static_cast<std::size_t>(r)];
+    }
     double time() const { return time_; }
 
     // Radio bytes reaching every robot now (a broadcast): each decodes them with its own receiver.
@@ -41,7 +43,9 @@ public:
     void step(double dt);
 
     const std::vector<ContactEvent>& contacts() const { return contacts_; }
-    long commandsDecoded(int r) const { return receivers_[static_cast<std::size_t>(r)].commandsReceived(); }
+    long commandsDecoded(int r) const {
+        return receivers_[static_cast<std::size_t>(r)].commandsReceived();
+    }
 
 private:
     std::optional<ContactEvent> contactAt(int r, const GroundPose& p) const;

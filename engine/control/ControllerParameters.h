@@ -11,8 +11,8 @@ struct ControllerParameters {
     double arrivalRadius = 0.03;
     // PID heading control: differential (fraction of full voltage) per radian of heading error.
     double kp = 0.6;
-    double ki = 0.15;  // per radian-second
-    double kd = 0.03;  // per radian per second
+    double ki = 0.15; // per radian-second
+    double kd = 0.03; // per radian per second
     // Anti-windup: the integral term alone never exceeds this differential.
     double integralLimit = 0.2;
     double maxDifferential = 0.5;

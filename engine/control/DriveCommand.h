@@ -1,4 +1,5 @@
-// What the controller sends one robot (paper, section 3.4): on/off common-mode drive plus a differential.
+// What the controller sends one robot (paper, section 3.4): on/off common-mode drive plus a
+// differential.
 #pragma once
 
 #include <algorithm>

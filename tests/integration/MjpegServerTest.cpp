@@ -2,13 +2,10 @@
 
 #include <QTest>
 #include <QTimer>
-
+#include <atomic>
 #include <gtest/gtest.h>
-
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
-
-#include <atomic>
 #include <thread>
 
 using namespace coopdyna::rig;
@@ -33,8 +30,8 @@ TEST(MjpegServer, VideoCaptureReadsTheNewestFrames) {
     cv::Size size;
     cv::Scalar corner;
     std::thread reader([&] {
-        cv::VideoCapture capture("http://127.0.0.1:" + std::to_string(server.port()) + "/stream.mjpg",
-                                 cv::CAP_FFMPEG);
+        cv::VideoCapture capture(
+            "http://127.0.0.1:" + std::to_string(server.port()) + "/stream.mjpg", cv::CAP_FFMPEG);
         cv::Mat frame;
         for (int i = 0; capture.isOpened() && i < 5 && capture.read(frame); ++i) {
             size = frame.size();
@@ -53,6 +50,6 @@ TEST(MjpegServer, VideoCaptureReadsTheNewestFrames) {
     ASSERT_TRUE(finished);
     ASSERT_EQ(read.load(), 5);
     EXPECT_EQ(size, cv::Size(320, 240));
-    EXPECT_NEAR(corner[0], 20, 8); // blue
+    EXPECT_NEAR(corner[0], 20, 8);  // blue
     EXPECT_NEAR(corner[2], 200, 8); // red
 }

@@ -6,10 +6,8 @@
 
 #include <QSignalSpy>
 #include <QTest>
-
-#include <gtest/gtest.h>
-
 #include <chrono>
+#include <gtest/gtest.h>
 
 using namespace coopdyna;
 using namespace coopdyna::rig;
@@ -26,8 +24,8 @@ Maze corridor() {
 
 } // namespace
 
-// The whole hardware path but the camera: supervisor on the engine thread, the real serial worker on
-// the radio thread writing to a pty, simulated robots on the far side decoding the bytes.
+// The whole hardware path but the camera: supervisor on the engine thread, the real serial worker
+// on the radio thread writing to a pty, simulated robots on the far side decoding the bytes.
 TEST(PtyRigTrial, ARobotCompletesATrialThroughTheSerialWorkerAndAPty) {
     const Maze maze = corridor();
     ExperimentConfig config;
@@ -45,7 +43,8 @@ TEST(PtyRigTrial, ARobotCompletesATrialThroughTheSerialWorkerAndAPty) {
     PtyRobotSimulator robots(maze, homes, {}, simSettings, 4);
     LatestPoses poses(1, 0.25);
     // The stand-in for the camera: the simulator's true poses, published as it steps.
-    QObject::connect(&robots, &PtyRobotSimulator::stepped, &robots, [&] { poses.publish(robots.truePoses()); });
+    QObject::connect(&robots, &PtyRobotSimulator::stepped, &robots,
+                     [&] { poses.publish(robots.truePoses()); });
     robots.start();
 
     radio::RadioLinkSettings linkSettings;
@@ -103,7 +102,8 @@ TEST(SimulatedRigRunner, RunsATrialOnTheEngineThreadAndPublishesSnapshots) {
     const auto wall = std::chrono::steady_clock::now();
     runner.start();
     ASSERT_TRUE(finished.wait(30000));
-    const double wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
+    const double wallSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
     EXPECT_EQ(legs.count(), 4);
     ASSERT_GE(snapshots.count(), 1);
     const auto last = snapshots.last().at(0).value<RigSnapshot>();

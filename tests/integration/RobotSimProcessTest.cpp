@@ -2,12 +2,10 @@
 
 #include <QFile>
 #include <QProcess>
-#include <QTemporaryDir>
 #include <QSignalSpy>
+#include <QTemporaryDir>
 #include <QTest>
-
 #include <gtest/gtest.h>
-
 #include <optional>
 
 using namespace coopdyna;
@@ -34,17 +32,21 @@ public:
         process_.waitForFinished(3000);
     }
     std::optional<QString> nextLine(int ms) {
-        if (!QTest::qWaitFor([&] { return process_.canReadLine() || process_.waitForReadyRead(10); }, ms))
+        if (!QTest::qWaitFor(
+                [&] { return process_.canReadLine() || process_.waitForReadyRead(10); }, ms))
             return std::nullopt;
         return QString::fromUtf8(process_.readLine()).trimmed();
     }
     std::optional<PoseLine> latestPose(int robot, int ms) {
         std::optional<PoseLine> last;
-        static_cast<void>(QTest::qWaitFor([&] { return process_.waitForReadyRead(10) || process_.canReadLine(); }, ms));
+        static_cast<void>(QTest::qWaitFor(
+            [&] { return process_.waitForReadyRead(10) || process_.canReadLine(); }, ms));
         while (process_.canReadLine()) {
-            const QStringList f = QString::fromUtf8(process_.readLine()).split(' ', Qt::SkipEmptyParts);
+            const QStringList f =
+                QString::fromUtf8(process_.readLine()).split(' ', Qt::SkipEmptyParts);
             if (f.size() == 6 && f[0] == "pose" && f[2].toInt() == robot)
-                last = PoseLine{f[1].toDouble(), robot, f[3].toDouble(), f[4].toDouble(), f[5].toDouble()};
+                last = PoseLine{f[1].toDouble(), robot, f[3].toDouble(), f[4].toDouble(),
+                                f[5].toDouble()};
         }
         return last;
     }
@@ -75,10 +77,12 @@ TEST(RobotSimProcess, TheRobotDrivesOnCommandsThroughThePtyAndStopsWhenTheLinkCl
         ASSERT_TRUE(connected.wait(3000));
         link.setCommands({{true, 0.0}}); // straight on at cruise speed
         std::optional<PoseLine> now;
-        ASSERT_TRUE(QTest::qWaitFor([&] {
-            if (auto p = sim.latestPose(1, 50)) now = p;
-            return now && std::hypot(now->x - start->x, now->y - start->y) > 0.03;
-        }, 8000));
+        ASSERT_TRUE(QTest::qWaitFor(
+            [&] {
+                if (auto p = sim.latestPose(1, 50)) now = p;
+                return now && std::hypot(now->x - start->x, now->y - start->y) > 0.03;
+            },
+            8000));
     } // the link's destructor sends stop frames
     // Let the motors spin down, then the robot must hold still.
     QTest::qWait(300);
@@ -111,25 +115,29 @@ TEST(RobotSimProcess, OneRobotCompletesATrialThroughRobotsimWithTheHardwareRig) 
     }
     const QString calibration = dir.filePath("calibration.json");
     QProcess sim;
-    sim.start(COOPDYNA_ROBOTSIM, {"--maze", maze, "--robots", "1", "--time-scale", "5", "--http-port", "0",
-                                  "--write-calibration", calibration});
+    sim.start(COOPDYNA_ROBOTSIM, {"--maze", maze, "--robots", "1", "--time-scale", "5",
+                                  "--http-port", "0", "--write-calibration", calibration});
     ASSERT_TRUE(sim.waitForReadyRead(5000));
     QString serial, camera;
-    ASSERT_TRUE(QTest::qWaitFor([&] {
-        while (sim.canReadLine()) {
-            const QString line = QString::fromUtf8(sim.readLine()).trimmed();
-            if (line.startsWith("serial: ")) serial = line.mid(8);
-            if (line.startsWith("camera: ")) camera = line.mid(8);
-        }
-        if (serial.isEmpty() || camera.isEmpty()) sim.waitForReadyRead(20);
-        return !serial.isEmpty() && !camera.isEmpty();
-    }, 5000));
+    ASSERT_TRUE(QTest::qWaitFor(
+        [&] {
+            while (sim.canReadLine()) {
+                const QString line = QString::fromUtf8(sim.readLine()).trimmed();
+                if (line.startsWith("serial: ")) serial = line.mid(8);
+                if (line.startsWith("camera: ")) camera = line.mid(8);
+            }
+            if (serial.isEmpty() || camera.isEmpty()) sim.waitForReadyRead(20);
+            return !serial.isEmpty() && !camera.isEmpty();
+        },
+        5000));
 
     const QString csv = dir.filePath("legs.csv");
     QProcess cli;
-    cli.start(COOPDYNA_CLI, {"run", "--rig", "hardware", "--maze", maze, "--robots", "1", "--mode", "symmetric",
-                             "--trials", "1", "--planning-steps", "30", "--camera", camera, "--calibration",
-                             calibration, "--serial", serial, "--csv", csv, "--max-seconds", "60"});
+    cli.start(COOPDYNA_CLI,
+              {"run",  "--rig",    "hardware",  "--maze",        maze,        "--robots",
+               "1",    "--mode",   "symmetric", "--trials",      "1",         "--planning-steps",
+               "30",   "--camera", camera,      "--calibration", calibration, "--serial",
+               serial, "--csv",    csv,         "--max-seconds", "60"});
     const bool done = QTest::qWaitFor([&] { return cli.waitForFinished(50); }, 70000);
     sim.terminate();
     sim.waitForFinished(3000);

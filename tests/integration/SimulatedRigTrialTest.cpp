@@ -5,10 +5,8 @@
 #include <QFile>
 #include <QProcess>
 #include <QTemporaryDir>
-
-#include <gtest/gtest.h>
-
 #include <chrono>
+#include <gtest/gtest.h>
 
 using namespace coopdyna;
 using namespace coopdyna::rig;
@@ -44,9 +42,11 @@ TEST(SimulatedRigTrial, TwoRobotsCompleteACooperativeTrialNeverSharingACell) {
     // A high time scale: rig time runs 5000 times faster than the wall clock.
     ASSERT_TRUE(runOnSimulatedRig(rig, supervisor, 5000.0, 7200.0, [&](const SimulatedRig& r) {
         const GroundPose a = r.arena().robot(0).pose(), b = r.arena().robot(1).pose();
-        sharedSteps += cellAtGround(a.x, a.y, maze.cellSide()) == cellAtGround(b.x, b.y, maze.cellSide());
+        sharedSteps +=
+            cellAtGround(a.x, a.y, maze.cellSide()) == cellAtGround(b.x, b.y, maze.cellSide());
     }));
-    const double wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
+    const double wallSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
     EXPECT_EQ(sharedSteps, 0);
     // The time scale is honoured: the rig did not run faster than asked.
     EXPECT_GE(wallSeconds, rig.time() / 5000.0 * 0.9);
@@ -63,7 +63,8 @@ TEST(SimulatedRigTrial, TwoRobotsCompleteACooperativeTrialNeverSharingACell) {
         EXPECT_EQ(forward, 1);
         EXPECT_EQ(back, 1);
     }
-    for (const auto& c : rig.arena().contacts()) EXPECT_NE(c.kind, sim::ContactKind::Robot);
+    for (const auto& c : rig.arena().contacts())
+        EXPECT_NE(c.kind, sim::ContactKind::Robot);
 }
 
 TEST(SimulatedRigTrial, CliRunWritesTheExperimentCsv) {
@@ -71,9 +72,9 @@ TEST(SimulatedRigTrial, CliRunWritesTheExperimentCsv) {
     ASSERT_TRUE(dir.isValid());
     const QString csv = dir.filePath("legs.csv");
     QProcess cli;
-    cli.start(COOPDYNA_CLI, {"run", "--rig", "sim", "--maze", kMaze, "--robots", "2", "--trials", "1",
-                             "--planning-steps", "30", "--time-scale", "0", "--seed", "5", "--poses", "truth",
-                             "--csv", csv});
+    cli.start(COOPDYNA_CLI, {"run", "--rig", "sim", "--maze", kMaze, "--robots", "2", "--trials",
+                             "1", "--planning-steps", "30", "--time-scale", "0", "--seed", "5",
+                             "--poses", "truth", "--csv", csv});
     ASSERT_TRUE(cli.waitForFinished(60000));
     ASSERT_EQ(cli.exitCode(), 0) << cli.readAllStandardError().toStdString();
     QFile file(csv);
@@ -101,9 +102,9 @@ TEST(SimulatedRigTrial, CliRunsOneRobotOnCameraPoses) {
     QTemporaryDir dir;
     const QString csv = dir.filePath("legs.csv");
     QProcess cli;
-    cli.start(COOPDYNA_CLI, {"run", "--maze", QString(COOPDYNA_MAZE_DIR) + "/figure1-4x4.maze", "--mode",
-                             "symmetric", "--trials", "1", "--planning-steps", "30", "--time-scale", "0",
-                             "--csv", csv});
+    cli.start(COOPDYNA_CLI, {"run", "--maze", QString(COOPDYNA_MAZE_DIR) + "/figure1-4x4.maze",
+                             "--mode", "symmetric", "--trials", "1", "--planning-steps", "30",
+                             "--time-scale", "0", "--csv", csv});
     ASSERT_TRUE(cli.waitForFinished(60000));
     ASSERT_EQ(cli.exitCode(), 0) << cli.readAllStandardError().toStdString();
     EXPECT_TRUE(cli.readAllStandardOutput().contains("poses: camera"));

@@ -1,6 +1,5 @@
 // GoogleTest main with a QCoreApplication, so tests can run event loops (QSignalSpy, qWaitFor).
 #include <QCoreApplication>
-
 #include <gtest/gtest.h>
 
 int main(int argc, char** argv) {

@@ -19,7 +19,8 @@ std::vector<DriveCommand> sampleTeam(int n, std::uint64_t seed) {
 
 std::vector<std::uint8_t> concat(const std::vector<std::vector<std::uint8_t>>& frames) {
     std::vector<std::uint8_t> out;
-    for (const auto& f : frames) out.insert(out.end(), f.begin(), f.end());
+    for (const auto& f : frames)
+        out.insert(out.end(), f.begin(), f.end());
     return out;
 }
 
@@ -102,23 +103,27 @@ TEST(RadioFrameCodec, ByteAtATimeFeedingGivesTheSameFrames) {
     const auto bytes = concat(encodeTeam(sampleTeam(33, 5)));
     RadioFrameDecoder decoder;
     std::size_t frames = 0;
-    for (std::uint8_t b : bytes) frames += decoder.feed(std::span<const std::uint8_t>(&b, 1)).size();
+    for (std::uint8_t b : bytes)
+        frames += decoder.feed(std::span<const std::uint8_t>(&b, 1)).size();
     EXPECT_EQ(frames, 3u);
 }
 
 TEST(RadioFrameCodec, NoiseBeforeTheFrameIsSkipped) {
     Random rng(11);
     std::vector<std::uint8_t> stream;
-    for (int i = 0; i < 200; ++i) stream.push_back(static_cast<std::uint8_t>(rng.below(256)));
+    for (int i = 0; i < 200; ++i)
+        stream.push_back(static_cast<std::uint8_t>(rng.below(256)));
     const auto team = sampleTeam(3, 2);
     const auto frame = encodeFrame(0, team);
-    for (int k = 0; k < 3; ++k) stream.insert(stream.end(), frame.begin(), frame.end());
+    for (int k = 0; k < 3; ++k)
+        stream.insert(stream.end(), frame.begin(), frame.end());
     RadioFrameDecoder decoder;
     const auto frames = decoder.feed(stream);
     // Random noise may, with probability 1/256 per false sync, look like a frame; the real frames
     // after it must all arrive.
     ASSERT_GE(frames.size(), 3u);
-    for (std::size_t i = frames.size() - 3; i < frames.size(); ++i) EXPECT_EQ(frames[i].commands, team);
+    for (std::size_t i = frames.size() - 3; i < frames.size(); ++i)
+        EXPECT_EQ(frames[i].commands, team);
 }
 
 TEST(RadioFrameCodec, RobotReceiverPicksItsOwnSlot) {

@@ -11,7 +11,8 @@ TEST(RadioCommandScheduler, PacesFramesToTheAirtime) {
     RadioCommandScheduler s(16, 1200);
     std::size_t bytes = 0;
     // Poll every millisecond for 10 s: the scheduler may only hand out what the link can carry.
-    for (int ms = 0; ms <= 10000; ++ms) bytes += s.takeFrame(ms / 1000.0).size();
+    for (int ms = 0; ms <= 10000; ++ms)
+        bytes += s.takeFrame(ms / 1000.0).size();
     // 120 bytes/s: at most 10 s worth plus the one frame started at t = 0.
     EXPECT_LE(bytes, 1200u + 18u);
     EXPECT_GE(bytes, 1200u - 18u);
@@ -29,7 +30,8 @@ TEST(RadioCommandScheduler, SendsTheLatestCommandOnly) {
     s.stopAll();
     const auto stops = d.feed(s.takeFrame(1.0));
     ASSERT_EQ(stops.size(), 1u);
-    for (const auto& c : stops[0].commands) EXPECT_EQ(c, DriveCommand::stop());
+    for (const auto& c : stops[0].commands)
+        EXPECT_EQ(c, DriveCommand::stop());
 }
 
 TEST(RadioCommandScheduler, ServesEveryGroupInTurn) {
@@ -37,7 +39,8 @@ TEST(RadioCommandScheduler, ServesEveryGroupInTurn) {
     RadioFrameDecoder d;
     std::vector<int> groups;
     for (double t = 0; groups.size() < 6; t += 0.01)
-        for (const auto& f : d.feed(s.takeFrame(t))) groups.push_back(f.group);
+        for (const auto& f : d.feed(s.takeFrame(t)))
+            groups.push_back(f.group);
     EXPECT_EQ(groups, (std::vector<int>{0, 1, 2, 0, 1, 2}));
 }
 
@@ -66,10 +69,10 @@ TEST(SimulatedRadioLink, BitErrorsAreCaughtAndTheStreamRecovers) {
             ++frames;
         }
         for (const auto& fr : d.feed(link.deliver(t)))
-            good += fr.commands == std::vector<DriveCommand>{decodeCommand(encodeCommand({true, 0.5})),
-                                                             {false, 0},
-                                                             {true, -1},
-                                                             {true, 0}};
+            good +=
+                fr.commands ==
+                std::vector<DriveCommand>{
+                    decodeCommand(encodeCommand({true, 0.5})), {false, 0}, {true, -1}, {true, 0}};
     }
     // 48 bits per frame at 1% bit errors: about 62% of the frames arrive intact. An 8-bit check
     // lets a rare corrupted frame through (docs/radio-protocol.md): far fewer than 1 in 100.

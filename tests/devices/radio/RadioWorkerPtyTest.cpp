@@ -7,10 +7,8 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
-
-#include <gtest/gtest.h>
-
 #include <chrono>
+#include <gtest/gtest.h>
 #include <memory>
 
 using namespace coopdyna;
@@ -30,11 +28,13 @@ RadioLinkSettings settingsFor(const QString& port, int robots, int baud = 1200) 
 
 // Decodes what the pty master has received until `done` holds or `ms` pass.
 template <typename Done>
-std::vector<RadioFrame> collect(PseudoTerminal& pty, RadioFrameDecoder& decoder, int ms, Done done) {
+std::vector<RadioFrame> collect(PseudoTerminal& pty, RadioFrameDecoder& decoder, int ms,
+                                Done done) {
     std::vector<RadioFrame> frames;
     static_cast<void>(QTest::qWaitFor(
         [&] {
-            for (auto& f : decoder.feed(pty.readAvailable())) frames.push_back(f);
+            for (auto& f : decoder.feed(pty.readAvailable()))
+                frames.push_back(f);
             return done(frames);
         },
         ms));
@@ -53,7 +53,8 @@ TEST(RadioWorkerPty, CommandsArriveOnTheRealTty) {
     link.setCommands(cmds);
     RadioFrameDecoder decoder;
     std::vector<DriveCommand> expected;
-    for (const auto& c : cmds) expected.push_back(decodeCommand(encodeCommand(c)));
+    for (const auto& c : cmds)
+        expected.push_back(decodeCommand(encodeCommand(c)));
     const auto frames = collect(pty, decoder, 3000, [&](const std::vector<RadioFrame>& f) {
         return !f.empty() && f.back().commands == expected;
     });
@@ -71,7 +72,12 @@ TEST(RadioWorkerPty, PacesTheLinkToBaudOverTen) {
     // The pty drains instantly, so only the pacer can hold the rate down.
     std::size_t bytes = 0;
     const auto start = std::chrono::steady_clock::now();
-    static_cast<void>(QTest::qWaitFor([&] { bytes += pty.readAvailable().size(); return false; }, 2000));
+    static_cast<void>(QTest::qWaitFor(
+        [&] {
+            bytes += pty.readAvailable().size();
+            return false;
+        },
+        2000));
     bytes += pty.readAvailable().size();
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -87,7 +93,9 @@ TEST(RadioWorkerPty, EmergencyStopSendsStopsToEveryRobot) {
     ASSERT_TRUE(connected.wait(2000));
     link.setCommands({{true, 0.2}, {true, 0.3}});
     RadioFrameDecoder decoder;
-    collect(pty, decoder, 2000, [](const std::vector<RadioFrame>& f) { return !f.empty() && f.back().commands[0].drive; });
+    collect(pty, decoder, 2000, [](const std::vector<RadioFrame>& f) {
+        return !f.empty() && f.back().commands[0].drive;
+    });
     link.setEmergencyStop(true);
     link.setCommands({{true, 0.2}, {true, 0.3}}); // ignored while engaged
     const std::vector<DriveCommand> stops(2, DriveCommand::stop());
@@ -108,7 +116,9 @@ TEST(RadioWorkerPty, StopsAreWrittenOnShutdown) {
         ASSERT_TRUE(connected.wait(2000));
         std::vector<DriveCommand> moving(20, DriveCommand{true, 0.1});
         link.setCommands(moving);
-        collect(pty, decoder, 3000, [](const std::vector<RadioFrame>& f) { return f.size() >= 2 && f.back().commands[0].drive; });
+        collect(pty, decoder, 3000, [](const std::vector<RadioFrame>& f) {
+            return f.size() >= 2 && f.back().commands[0].drive;
+        });
     } // the destructor stops every robot
     const auto frames = decoder.feed(pty.readAvailable());
     ASSERT_GE(frames.size(), 2u);
@@ -117,7 +127,8 @@ TEST(RadioWorkerPty, StopsAreWrittenOnShutdown) {
     const RadioFrame& b = frames[frames.size() - 1];
     EXPECT_NE(a.group, b.group);
     for (const auto* f : {&a, &b})
-        for (const auto& c : f->commands) EXPECT_EQ(c, DriveCommand::stop());
+        for (const auto& c : f->commands)
+            EXPECT_EQ(c, DriveCommand::stop());
 }
 
 TEST(RadioWorkerPty, ALostPortIsReportedOnceAndTheLinkReconnects) {

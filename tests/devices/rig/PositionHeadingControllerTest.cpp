@@ -1,9 +1,9 @@
 #include "control/PositionHeadingController.h"
+
 #include "simulation/DifferentialDriveRobot.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 
 using namespace coopdyna;
 
@@ -30,8 +30,10 @@ DriveResult drive(Cell from, Cell to, double heading, double controlHz, std::uin
     const double dt = 0.001;
     const int perControl = static_cast<int>(std::lround(1.0 / controlHz / dt));
     DriveResult result;
-    const double minX = std::min(from.col, to.col) * side, maxX = (std::max(from.col, to.col) + 1) * side;
-    const double minY = std::min(from.row, to.row) * side, maxY = (std::max(from.row, to.row) + 1) * side;
+    const double minX = std::min(from.col, to.col) * side,
+                 maxX = (std::max(from.col, to.col) + 1) * side;
+    const double minY = std::min(from.row, to.row) * side,
+                 maxY = (std::max(from.row, to.row) + 1) * side;
     for (int i = 0; i < 20000; ++i) {
         const double now = i * dt;
         if (i % perControl == 0) {
@@ -105,7 +107,8 @@ TEST(PositionHeadingController, IntegralDoesNotWindUpWhileSaturated) {
     PositionHeadingController c(p);
     const GroundPose target{1, 0, 0};
     // A long time at a large error: saturated, so the integral must stay put.
-    for (int i = 0; i < 500; ++i) c.update({0, 0, -1.5}, target, 0.04);
+    for (int i = 0; i < 500; ++i)
+        c.update({0, 0, -1.5}, target, 0.04);
     // Then the error changes sign: a wound-up integral would keep the output at +max.
     const DriveCommand cmd = c.update({0, 0, 0.2}, target, 0.04);
     EXPECT_LT(cmd.differential, 0);

@@ -18,7 +18,8 @@ TEST(RigConfigFile, ReadsTheKeysItIsGiven) {
 }
 
 TEST(RigConfigFile, NamesWhatIsWrong) {
-    EXPECT_EQ(parseRobotsConfig("{\n  \"physics\": {\"wheelBase\": }\n}", "r.json").error.left(11), "r.json:2:29");
+    EXPECT_EQ(parseRobotsConfig("{\n  \"physics\": {\"wheelBase\": }\n}", "r.json").error.left(11),
+              "r.json:2:29");
     EXPECT_EQ(parseRobotsConfig(R"({"physics": {"wheelbase": 0.1}})", "r.json").error,
               "r.json: unknown key \"physics.wheelbase\"");
     EXPECT_EQ(parseRobotsConfig(R"({"physics": {"topSpeed": "fast"}})", "r.json").error,
@@ -27,6 +28,7 @@ TEST(RigConfigFile, NamesWhatIsWrong) {
               "r.json: controller: max differential must be in (0, 1]");
     EXPECT_EQ(parseRobotsConfig(R"({"motors": {}})", "r.json").error,
               "r.json: unknown key \"motors\" (physics, controller, marker or robots)");
-    EXPECT_TRUE(parseRobotsConfig(R"({"marker": {}, "robots": [], "physics": {}})", "r.json").config);
+    EXPECT_TRUE(
+        parseRobotsConfig(R"({"marker": {}, "robots": [], "physics": {}})", "r.json").config);
     EXPECT_FALSE(loadRobotsConfig("/nonexistent/robots.json").config);
 }

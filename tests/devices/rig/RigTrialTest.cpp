@@ -1,6 +1,6 @@
 #include "files/MazeFile.h"
-#include "rig/RigTrialSupervisor.h"
 #include "rig/CameraPoseSource.h"
+#include "rig/RigTrialSupervisor.h"
 #include "rig/SimulatedRig.h"
 
 #include <gtest/gtest.h>
@@ -93,7 +93,8 @@ TEST(RigTrialSupervisor, TwoRobotsShareTheArenaWithoutEverSharingACell) {
     }));
     EXPECT_EQ(legs, 2 * 2);
     EXPECT_EQ(shared, 0);
-    for (const auto& c : rig.arena().contacts()) EXPECT_NE(c.kind, sim::ContactKind::Robot);
+    for (const auto& c : rig.arena().contacts())
+        EXPECT_NE(c.kind, sim::ContactKind::Robot);
 }
 
 TEST(RigTrialSupervisor, EmergencyStopHoldsEveryRobotUntilReleased) {
@@ -129,7 +130,8 @@ TEST(SimulatedCameraPoseSource, TracksTheSimulatedRobotsThroughTheCamera) {
     SimulatedCameraOptions camera;
     camera.width = 640;
     camera.height = 480;
-    auto source = std::make_unique<SimulatedCameraPoseSource>(rig.arena(), defaultRobotMarkerConfig(), camera);
+    auto source = std::make_unique<SimulatedCameraPoseSource>(rig.arena(),
+                                                              defaultRobotMarkerConfig(), camera);
     const auto poses = source->poses(0.0);
     ASSERT_EQ(poses.size(), 2u);
     for (int r = 0; r < 2; ++r) {
@@ -137,7 +139,8 @@ TEST(SimulatedCameraPoseSource, TracksTheSimulatedRobotsThroughTheCamera) {
         const GroundPose truth = rig.arena().robot(r).pose();
         EXPECT_NEAR(poses[static_cast<std::size_t>(r)]->x, truth.x, 0.01);
         EXPECT_NEAR(poses[static_cast<std::size_t>(r)]->y, truth.y, 0.01);
-        EXPECT_NEAR(wrapAngle(poses[static_cast<std::size_t>(r)]->heading - truth.heading), 0.0, 0.15);
+        EXPECT_NEAR(wrapAngle(poses[static_cast<std::size_t>(r)]->heading - truth.heading), 0.0,
+                    0.15);
     }
     EXPECT_THROW(SimulatedCameraPoseSource(SimulatedRig(maze, robotHomes(maze, 3), {}).arena(),
                                            defaultRobotMarkerConfig(), camera),
@@ -153,7 +156,8 @@ TEST(RigTrialSupervisor, OneRobotCompletesATrialWithPosesFromTheSimulatedCamera)
     SimulatedCameraOptions camera;
     camera.width = 640;
     camera.height = 480;
-    rig.setPoseSource(std::make_unique<SimulatedCameraPoseSource>(rig.arena(), defaultRobotMarkerConfig(), camera));
+    rig.setPoseSource(std::make_unique<SimulatedCameraPoseSource>(
+        rig.arena(), defaultRobotMarkerConfig(), camera));
     int legs = 0;
     supervisor.onLegEnded = [&](const LegRecord&) { ++legs; };
     ASSERT_TRUE(runOnSimulatedRig(rig, supervisor, 0, 3600));

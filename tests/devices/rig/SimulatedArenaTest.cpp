@@ -1,5 +1,6 @@
-#include "radio/RadioFrameCodec.h"
 #include "simulation/SimulatedArena.h"
+
+#include "radio/RadioFrameCodec.h"
 
 #include <gtest/gtest.h>
 
@@ -16,7 +17,8 @@ Maze openMaze() {
 }
 
 void send(SimulatedArena& arena, const std::vector<DriveCommand>& team) {
-    for (const auto& f : radio::encodeTeam(team)) arena.receive(f);
+    for (const auto& f : radio::encodeTeam(team))
+        arena.receive(f);
 }
 
 } // namespace
@@ -29,14 +31,18 @@ TEST(SimulatedArena, RobotDrivesOnlyWhileFramesArriveThenTheWatchdogStopsIt) {
     EXPECT_DOUBLE_EQ(arena.robot(0).pose().x, 0.125); // no frame yet: no motion
     send(arena, {{true, 0.0}});
     EXPECT_EQ(arena.commandsDecoded(0), 1);
-    for (int i = 0; i < 200; ++i) arena.step(0.001); // 0.2 s of drive
+    for (int i = 0; i < 200; ++i)
+        arena.step(0.001); // 0.2 s of drive
     const double moved = arena.robot(0).pose().x - 0.125;
     EXPECT_GT(moved, 0.01);
-    for (int i = 0; i < 400; ++i) arena.step(0.001); // 0.6 s after the frame: watchdog tripped
+    for (int i = 0; i < 400; ++i)
+        arena.step(0.001); // 0.6 s after the frame: watchdog tripped
     EXPECT_TRUE(arena.robot(0).watchdogTripped(arena.time()));
-    for (int i = 0; i < 500; ++i) arena.step(0.001); // the motors spin down (first-order lag)
+    for (int i = 0; i < 500; ++i)
+        arena.step(0.001); // the motors spin down (first-order lag)
     const double x = arena.robot(0).pose().x;
-    for (int i = 0; i < 500; ++i) arena.step(0.001);
+    for (int i = 0; i < 500; ++i)
+        arena.step(0.001);
     EXPECT_NEAR(arena.robot(0).pose().x, x, 1e-6);
     EXPECT_LT(arena.robot(0).pose().x - 0.125, 0.5 * physics.topSpeed * 0.6 + 0.01);
 }
