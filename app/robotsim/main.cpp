@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
          "default 8090).",
          "PORT", "8090"},
         {"no-camera", "Do not serve a camera."},
+        {"camera-rate", "Camera frames per wall second (default 30).", "FPS", "30"},
         {"camera-size", "The camera image WIDTHxHEIGHT (default 640x480).", "WxH", "640x480"},
         {"write-calibration", "Write the camera's calibration (calibrate's JSON) to FILE.", "FILE"},
     });
@@ -82,6 +83,9 @@ int main(int argc, char** argv) {
     if (static_cast<int>(homes.size()) != robots)
         return fail(p.value("maze") + ": no room for the robots");
 
+    settings.cameraRate = p.value("camera-rate").toDouble(&ok);
+    if (!ok || !(settings.cameraRate >= 1) || settings.cameraRate > 120)
+        return fail("--camera-rate: '" + p.value("camera-rate") + "' is not in 1..120");
     const int port = p.value("http-port").toInt(&ok);
     if (!ok || port < 0 || port > 65535)
         return fail("--http-port: '" + p.value("http-port") + "' is not a port");

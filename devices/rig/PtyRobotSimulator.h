@@ -21,7 +21,7 @@ struct PtyRobotSimulatorSettings {
     double physicsStep = 0.002; // s of rig time
     int tickMs = 5;             // wall-clock period of the stepping timer
     double posePrintPeriod = 0; // rig seconds between pose lines on stdout (0: none)
-    double cameraRate = 15.0;   // MJPEG frames per wall second, when a camera is attached
+    double cameraRate = 30.0;   // MJPEG frames per wall second, when a camera is attached
 };
 
 class PtyRobotSimulator : public QObject {
