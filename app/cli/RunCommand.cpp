@@ -258,7 +258,8 @@ int runRigCommand(const QStringList& args) {
 
     if (rigName == "hardware") {
         for (const char* needed : {"camera", "calibration", "serial"})
-            if (!p.isSet(needed)) throw BadInput(std::string("--rig hardware needs --") + needed);
+            if (!p.isSet(needed) || p.value(needed).isEmpty())
+                throw BadInput(std::string("--rig hardware needs --") + needed);
         const bool done =
             runHardware(p, maze, config, robotsConfig, markers, baud, maxSeconds, onLeg);
         std::printf("rig hardware, camera %s, radio %s at %d baud, maze %s, mode %s, %d robot%s, "
