@@ -82,9 +82,13 @@ CalibrationLoad calibrationFromJson(const QByteArray& json, const std::string& s
                 h(r, k) = number(row[k], "H[" + std::to_string(r) + "][" + std::to_string(k) + "]");
         }
         const double det = h.determinant();
-        if (!std::isfinite(det) || std::abs(det) < 1e-15 * std::pow(h.cwiseAbs().maxCoeff(), 3))
+        // An all-zero H passed the relative test (0 < 0 is false), and a tiny-scaled H has a
+        // determinant that underflows: refuse both, and anything whose inverse is not finite.
+        const double scale = h.cwiseAbs().maxCoeff();
+        if (!std::isfinite(det) || scale == 0 || std::abs(det) < 1e-15 * std::pow(scale, 3))
             throw JsonProblem("H is singular");
         c.homography = PlaneHomography(h);
+        if (!c.homography.groundToImage().allFinite()) throw JsonProblem("H is singular or badly scaled");
         const QJsonArray points = array(root["points"], "points");
         for (qsizetype i = 0; i < points.size(); ++i) {
             const std::string where = "points[" + std::to_string(i) + "]";
