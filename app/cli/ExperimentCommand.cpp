@@ -1,14 +1,21 @@
 #include "cli/ExperimentCommand.h"
 
 #include "cli/CliSupport.h"
+#include "experiment/Checkpoint.h"
 #include "experiment/GridExecutor.h"
 #include "experiment/TrialStatistics.h"
 #include "files/MazeFile.h"
+#include "files/TextFileReader.h"
 
 #include <QFile>
+#include <QSaveFile>
+#include <QUrl>
 
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <stdexcept>
+#include <vector>
 
 namespace coopdyna::cli {
 
@@ -17,11 +24,13 @@ namespace {
 // A CSV file written row by row; each row is flushed so that a crash loses no finished leg.
 class CsvWriter {
 public:
-    CsvWriter(const QString& path, const char* header, bool flushRows)
+    // `append`: continue a file kept by --resume (no header).
+    CsvWriter(const QString& path, const char* header, bool flushRows, bool append = false)
         : file_(path), flushRows_(flushRows) {
-        if (!file_.open(QIODevice::WriteOnly | QIODevice::Truncate | QIODevice::Text))
+        const auto mode = append ? QIODevice::WriteOnly | QIODevice::Append : QIODevice::WriteOnly | QIODevice::Truncate;
+        if (!file_.open(mode | QIODevice::Text))
             throw BadInput(path.toStdString() + ": cannot write: " + file_.errorString().toStdString());
-        row(header);
+        if (!append) row(header);
     }
     void row(const std::string& line) {
         file_.write(line.data(), static_cast<qint64>(line.size()));
@@ -33,6 +42,108 @@ private:
     QFile file_;
     bool flushRows_;
 };
+
+// --checkpoint FILE: written atomically (QSaveFile) at the start of each run and after every tick in
+// which a leg ended, so a kill leaves either the previous or the new checkpoint, never half of one.
+// It counts the CSV rows written up to that tick; rows written after it (a kill between the row's
+// flush and the checkpoint's commit, or a torn last line) are cut off on --resume, and the resumed
+// run writes them again: the run is deterministic, so they come out the same (docs/reliability.md).
+constexpr const char* kCheckpointMagic = "coopdyna experiment checkpoint 1";
+
+struct ExperimentCheckpoint {
+    std::string options; // the run's options, percent-encoded: a resume must use the same
+    int run = 1;
+    long csvRows = 0;
+    std::string executor; // writeCheckpoint()
+};
+
+void saveExperimentCheckpoint(const QString& path, const ExperimentCheckpoint& c) {
+    QSaveFile file(path);
+    const std::string text = std::string(kCheckpointMagic) + "\noptions " + c.options + "\nrun " +
+                             std::to_string(c.run) + "\ncsv_rows " + std::to_string(c.csvRows) + "\n" + c.executor;
+    if (!file.open(QIODevice::WriteOnly) || file.write(text.data(), static_cast<qint64>(text.size())) < 0 ||
+        !file.commit())
+        throw std::runtime_error(path.toStdString() + ": cannot write the checkpoint: " +
+                                 file.errorString().toStdString());
+}
+
+ExperimentCheckpoint loadExperimentCheckpoint(const QString& path) {
+    const TextFile file = readTextFile(path);
+    if (!file.error.empty()) throw BadInput(file.error);
+    const std::string& t = file.text;
+    const std::string name = path.toStdString();
+    ExperimentCheckpoint c;
+    std::size_t pos = 0;
+    const auto line = [&](int number, const std::string& key) {
+        const std::size_t end = t.find('\n', pos);
+        if (end == std::string::npos)
+            throw BadInput(name + ":" + std::to_string(number) + ":1: the checkpoint ends early");
+        const std::string l = t.substr(pos, end - pos);
+        pos = end + 1;
+        if (key.empty()) return l;
+        if (l.rfind(key + " ", 0) != 0)
+            throw BadInput(name + ":" + std::to_string(number) + ":1: expected '" + key + " ...'");
+        return l.substr(key.size() + 1);
+    };
+    if (line(1, "") != kCheckpointMagic)
+        throw BadInput(name + ":1:1: not an experiment checkpoint ('" + kCheckpointMagic + "')");
+    c.options = line(2, "options");
+    const auto number = [&](int lineNo, const std::string& key, long lo, long hi) {
+        const std::string v = line(lineNo, key);
+        std::size_t used = 0;
+        long x = -1;
+        try {
+            x = std::stol(v, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used != v.size() || v.empty() || x < lo || x > hi)
+            throw BadInput(name + ":" + std::to_string(lineNo) + ":" + std::to_string(key.size() + 2) + ": " + key +
+                           " must be a whole number " + std::to_string(lo) + ".." + std::to_string(hi));
+        return x;
+    };
+    c.run = static_cast<int>(number(3, "run", 1, 1000000));
+    c.csvRows = number(4, "csv_rows", 0, 1L << 40);
+    c.executor = t.substr(pos);
+    return c;
+}
+
+// --resume: keeps the header and the first `rows` complete rows of the CSV (cutting a torn or
+// later row) and returns their legs, for the summary.
+std::vector<LegRecord> keepCsvRows(const QString& path, long rows) {
+    QFile file(path);
+    const std::string name = path.toStdString();
+    if (!file.open(QIODevice::ReadWrite)) throw BadInput(name + ": cannot open to resume: " + file.errorString().toStdString());
+    const QByteArray text = file.readAll();
+    std::vector<LegRecord> legs;
+    qsizetype pos = text.indexOf('\n'); // the header
+    if (pos < 0) throw BadInput(name + ":1:1: no header; it is not the CSV of this checkpoint");
+    ++pos;
+    for (long r = 0; r < rows; ++r) {
+        const qsizetype end = text.indexOf('\n', pos);
+        if (end < 0)
+            throw BadInput(name + ": has " + std::to_string(r) + " complete rows, the checkpoint counts " +
+                           std::to_string(rows));
+        const QList<QByteArray> f = text.mid(pos, end - pos).split(',');
+        LegRecord leg;
+        bool ok = f.size() == 6;
+        if (ok) {
+            bool a = false, b = false, c = false, d = false, e = false;
+            leg.run = f[0].toInt(&a);
+            leg.robot = f[1].toInt(&b);
+            leg.trial = f[2].toInt(&c);
+            leg.leg = f[3] == "back" ? Leg::Back : Leg::Forward;
+            leg.steps = f[4].toInt(&d);
+            leg.deadlocks = f[5].toInt(&e);
+            ok = a && b && c && d && e && (f[3] == "back" || f[3] == "forward");
+        }
+        if (!ok) throw BadInput(name + ":" + std::to_string(r + 2) + ":1: not a row of this CSV");
+        legs.push_back(leg);
+        pos = end + 1;
+    }
+    if (!file.resize(pos)) throw BadInput(name + ": cannot truncate: " + file.errorString().toStdString());
+    return legs;
+}
 
 std::string formatFixed(double v, int decimals) {
     char buf[64];
@@ -76,6 +187,13 @@ int runExperimentCommand(const QStringList& args) {
          "100000"},
         {"csv", "Write one row per leg to FILE.", "FILE"},
         {"trace", "Write one row per robot per tick to FILE.", "FILE"},
+        {"checkpoint",
+         "Write the run's state to FILE (atomically) after every tick in which a leg ended, for --resume.",
+         "FILE"},
+        {"resume",
+         "Continue the experiment saved in FILE (give the same other options); keeps writing FILE and "
+         "appends to --csv after the rows the checkpoint counts.",
+         "FILE"},
     });
     parseOrThrow(p, args);
     if (p.isSet("help")) {
@@ -129,21 +247,61 @@ int runExperimentCommand(const QStringList& args) {
         throw BadInput(p.value("maze").toStdString() + ": no room for " +
                        std::to_string(config.robots) + " robots");
 
+    // The options that decide the run's output, for checking that a resume continues the same run.
+    std::string options;
+    QStringList names = p.optionNames(); // as given, so sorted and once each: the order does not matter
+    names.sort();
+    names.removeDuplicates();
+    for (const QString& name : names)
+        if (name != "checkpoint" && name != "resume")
+            options += QUrl::toPercentEncoding(name + "=" + p.values(name).join(',')).toStdString() + ";";
+    if (p.isSet("checkpoint") && p.isSet("resume") && p.value("checkpoint") != p.value("resume"))
+        throw BadInput("--resume FILE keeps writing FILE: give --checkpoint the same FILE or leave it out");
+    if (p.isSet("resume") && p.isSet("trace")) throw BadInput("--trace cannot be resumed; leave it out with --resume");
+    const QString checkpointPath = p.isSet("resume") ? p.value("resume") : p.value("checkpoint");
+    std::optional<ExperimentCheckpoint> resumeFrom;
+    std::vector<LegRecord> keptLegs;
+    if (p.isSet("resume")) {
+        resumeFrom = loadExperimentCheckpoint(checkpointPath);
+        if (resumeFrom->options != options)
+            throw BadInput(checkpointPath.toStdString() + ":2:1: the checkpoint was written with other options; "
+                           "resume with the same ones");
+        if (resumeFrom->run > config.runs) throw BadInput(checkpointPath.toStdString() + ":3:5: run out of range");
+        if (p.isSet("csv")) keptLegs = keepCsvRows(p.value("csv"), resumeFrom->csvRows);
+    }
+
     std::unique_ptr<CsvWriter> csv;
     if (p.isSet("csv"))
-        csv = std::make_unique<CsvWriter>(p.value("csv"), "run,robot,trial,leg,steps,deadlocks", true);
+        csv = std::make_unique<CsvWriter>(p.value("csv"), "run,robot,trial,leg,steps,deadlocks", true,
+                                          resumeFrom.has_value());
+    long csvRows = resumeFrom ? resumeFrom->csvRows : 0;
     std::unique_ptr<CsvWriter> trace;
     if (p.isSet("trace"))
         trace = std::make_unique<CsvWriter>(p.value("trace"),
                                             "run,tick,robot,row,col,action,next_row,next_col,kind", false);
 
     TrialStatistics stats;
+    for (const LegRecord& leg : keptLegs) stats.add(leg);
     ProgressBar progress("experiment");
     int cappedLegs = 0;
-    for (int run = 1; run <= config.runs; ++run) {
+    for (int run = resumeFrom ? resumeFrom->run : 1; run <= config.runs; ++run) {
         GridExecutor executor(maze, config, run);
+        if (resumeFrom && run == resumeFrom->run) {
+            try {
+                restoreCheckpoint(executor, resumeFrom->executor, checkpointPath.toStdString() + " (from line 5)");
+            } catch (const CheckpointError& e) {
+                throw BadInput(e.what());
+            }
+        }
+        bool legEnded = false;
+        const auto checkpoint = [&] {
+            if (!checkpointPath.isEmpty())
+                saveExperimentCheckpoint(checkpointPath, {options, run, csvRows, writeCheckpoint(executor)});
+        };
         executor.onLegEnded = [&](const LegRecord& leg) {
             stats.add(leg);
+            legEnded = true;
+            if (csv) ++csvRows;
             if (csv)
                 csv->row(std::to_string(leg.run) + "," + std::to_string(leg.robot) + "," +
                          std::to_string(leg.trial) + "," + legName(leg.leg) + "," +
@@ -169,7 +327,12 @@ int runExperimentCommand(const QStringList& args) {
                            std::to_string(t.to.row) + "," + std::to_string(t.to.col) + "," +
                            (t.deadlock ? "deadlock" : "policy"));
             };
-        executor.runToEnd();
+        checkpoint();
+        while (!executor.finished()) {
+            legEnded = false;
+            executor.tick();
+            if (legEnded) checkpoint(); // whole ticks only: a leg's callback comes mid-tick
+        }
     }
     progress.update(1.0);
 

@@ -73,6 +73,7 @@ void RadioWorker::setEmergencyStop(bool engaged) {
     emergencyStop_ = engaged;
     if (engaged) {
         scheduler_.stopAll();
+        pace(); // now, not at the next poll, if the link is free (on the wire within a frame time)
         qCWarning(lcRadio) << "emergency stop engaged";
     } else {
         scheduler_.setCommands(latest_);
@@ -93,6 +94,7 @@ void RadioWorker::pace() {
         return;
     }
     bytesWritten_ += n;
+    port_->flush(); // to the OS now: QSerialPort would otherwise write at the next event-loop pass
 }
 
 void RadioWorker::onPortError(QSerialPort::SerialPortError error) {

@@ -14,8 +14,10 @@ RigTrialWorker::RigTrialWorker(std::unique_ptr<RigTrialSupervisor> supervisor, P
     : supervisor_(std::move(supervisor)), poses_(poses), link_(link), settings_(settings) {
     supervisor_->onLegEnded = [this](const LegRecord& leg) { emit legEnded(leg); };
     supervisor_->onPauseChanged = [this](PauseCause cause) {
-        qCInfo(lcRig) << "trial" << pauseCauseName(cause);
+        const QString reason = QString::fromStdString(supervisor_->pauseReason());
+        qCInfo(lcRig) << "trial" << reason;
         emit pauseChanged(cause);
+        emit pauseReported(reason);
     };
 }
 
@@ -57,6 +59,7 @@ RigTrialRunner::RigTrialRunner(std::unique_ptr<RigTrialSupervisor> supervisor, P
     connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
     connect(worker_, &RigTrialWorker::legEnded, this, &RigTrialRunner::legEnded, Qt::QueuedConnection);
     connect(worker_, &RigTrialWorker::pauseChanged, this, &RigTrialRunner::pauseChanged, Qt::QueuedConnection);
+    connect(worker_, &RigTrialWorker::pauseReported, this, &RigTrialRunner::pauseReported, Qt::QueuedConnection);
     connect(worker_, &RigTrialWorker::finished, this, &RigTrialRunner::finished, Qt::QueuedConnection);
     thread_.setObjectName(QStringLiteral("engine"));
     thread_.start();

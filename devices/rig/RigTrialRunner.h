@@ -38,6 +38,8 @@ public:
 signals:
     void legEnded(const coopdyna::LegRecord& leg);
     void pauseChanged(coopdyna::rig::PauseCause cause);
+    // With each pause change: the cause for the operator, naming lost robots (1-based).
+    void pauseReported(const QString& reason);
     void finished();
 
 private:
@@ -67,6 +69,8 @@ public:
 signals:
     void legEnded(const coopdyna::LegRecord& leg);
     void pauseChanged(coopdyna::rig::PauseCause cause);
+    // With each pause change: the cause for the operator, naming lost robots (1-based).
+    void pauseReported(const QString& reason);
     void finished();
 
 private:

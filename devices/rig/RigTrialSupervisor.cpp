@@ -43,6 +43,14 @@ bool RigTrialSupervisor::finished() const {
     return std::all_of(robots_.begin(), robots_.end(), [](const RobotRun& r) { return r.finished; });
 }
 
+std::string RigTrialSupervisor::pauseReason() const {
+    std::string reason = pauseCauseName(pause_);
+    if (pause_ != PauseCause::TrackingLost || lost_.empty()) return reason;
+    reason += lost_.size() == 1 ? ": robot " : ": robots ";
+    for (std::size_t i = 0; i < lost_.size(); ++i) reason += (i ? ", " : "") + std::to_string(lost_[i] + 1);
+    return reason;
+}
+
 void RigTrialSupervisor::setPause(PauseCause cause) {
     if (cause == pause_) return;
     pause_ = cause;
@@ -58,8 +66,10 @@ std::vector<DriveCommand> RigTrialSupervisor::update(double now,
     const double dt = lastUpdate_ < 0 ? 0.0 : now - lastUpdate_;
     lastUpdate_ = now;
     // Every robot must be seen, parked ones too: an unseen robot may be anywhere.
-    bool tracked = static_cast<int>(poses.size()) == n;
-    for (int r = 0; tracked && r < n; ++r) tracked = poses[static_cast<std::size_t>(r)].has_value();
+    lost_.clear();
+    for (int r = 0; r < n; ++r)
+        if (static_cast<std::size_t>(r) >= poses.size() || !poses[static_cast<std::size_t>(r)]) lost_.push_back(r);
+    const bool tracked = lost_.empty();
     setPause(emergencyStop_ ? PauseCause::EmergencyStop
              : !linkUp      ? PauseCause::LinkLost
              : !tracked     ? PauseCause::TrackingLost

@@ -42,6 +42,10 @@ public:
     // The operator's emergency stop: every robot gets stop and the trial waits until it is released.
     void setEmergencyStop(bool engaged) { emergencyStop_ = engaged; }
     bool emergencyStop() const { return emergencyStop_; }
+    // The robots (0-based) without a fresh pose at the last update: the ones a TrackingLost names.
+    const std::vector<int>& lostRobots() const { return lost_; }
+    // The pause cause for the operator, naming the lost robots ("tracking lost: robot 2").
+    std::string pauseReason() const;
 
     std::function<void(const LegRecord&)> onLegEnded;
     std::function<void(const TraceRecord&)> onTrace;
@@ -71,6 +75,7 @@ private:
     std::vector<Drive> drives_;
     PauseCause pause_ = PauseCause::None;
     bool emergencyStop_ = false;
+    std::vector<int> lost_;
     double lastUpdate_ = -1.0;
     long ticks_ = 0;
 };
