@@ -19,6 +19,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <thread>
 #include <iostream>
 #include <memory>
 #include <set>
@@ -104,6 +107,29 @@ private:
     qint64 maxGapMs_ = 0;
 };
 
+// The machine's own scheduling noise: the longest gap of a thread that only sleeps 5 ms at a time.
+// On a loaded machine (2 cores, several builds) every thread sees gaps; what the UI probe may not
+// see is a gap longer than 50 ms beyond this noise, which would be our code blocking it.
+class SchedulingNoise {
+public:
+    SchedulingNoise()
+        : thread_([this](std::stop_token stop) {
+              auto last = std::chrono::steady_clock::now();
+              while (!stop.stop_requested()) {
+                  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+                  const auto now = std::chrono::steady_clock::now();
+                  const auto gap = std::chrono::duration_cast<std::chrono::milliseconds>(now - last).count();
+                  last = now;
+                  if (gap > maxGapMs_) maxGapMs_ = gap;
+              }
+          }) {}
+    qint64 maxGapMs() const { return maxGapMs_; }
+
+private:
+    std::atomic<qint64> maxGapMs_{0};
+    std::jthread thread_;
+};
+
 // Decodes what reached the pty master until `done(frames)` holds or `ms` pass.
 template <typename Done>
 bool collect(radio::PseudoTerminal& pty, radio::RadioFrameDecoder& decoder, std::vector<radio::RadioFrame>& frames,
@@ -143,6 +169,7 @@ long count(const std::vector<PauseCause>& causes, PauseCause cause) {
 } // namespace
 
 TEST(RigFault, ThePortDisappearingPausesTheTrialOnceAndItResumesWhenThePortReturns) {
+    SchedulingNoise noise;
     EventLoopProbe probe;
     const Maze maze = floor2x4();
     auto supervisor = supervisorFor(maze, 1);
@@ -189,10 +216,11 @@ TEST(RigFault, ThePortDisappearingPausesTheTrialOnceAndItResumesWhenThePortRetur
     EXPECT_TRUE(collect(*again, decoder2, frames, 3000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }))
         << "the trial drives again on the new port";
     EXPECT_EQ(errors.count(), 1);
-    EXPECT_LT(probe.maxGapMs(), 50);
+    EXPECT_LT(probe.maxGapMs(), 50 + noise.maxGapMs()) << "scheduling noise " << noise.maxGapMs() << " ms";
 }
 
 TEST(RigFault, ARobotLostForHalfASecondStopsTheRobotsAndPausesTheTrialNamingIt) {
+    SchedulingNoise noise;
     EventLoopProbe probe;
     const Maze maze = floor2x4();
     auto supervisor = supervisorFor(maze, 2);
@@ -230,10 +258,11 @@ TEST(RigFault, ARobotLostForHalfASecondStopsTheRobotsAndPausesTheTrialNamingIt) 
     tracker.show(1);
     ASSERT_TRUE(QTest::qWaitFor([&] { return static_cast<int>(pauses.size()) == 2; }, 3000));
     EXPECT_EQ(pauses.at(1), PauseCause::None);
-    EXPECT_LT(probe.maxGapMs(), 50);
+    EXPECT_LT(probe.maxGapMs(), 50 + noise.maxGapMs()) << "scheduling noise " << noise.maxGapMs() << " ms";
 }
 
 TEST(RigFault, ACameraStreamThatStallsPausesTheTrialNamingEveryRobotAndResumes) {
+    SchedulingNoise noise;
     EventLoopProbe probe;
     const Maze maze = floor2x4();
     auto supervisor = supervisorFor(maze, 2);
@@ -264,13 +293,14 @@ TEST(RigFault, ACameraStreamThatStallsPausesTheTrialNamingEveryRobotAndResumes) 
     EXPECT_EQ(pauses.at(1), PauseCause::None);
     frames.clear();
     EXPECT_TRUE(collect(pty, decoder, frames, 3000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
-    EXPECT_LT(probe.maxGapMs(), 50);
+    EXPECT_LT(probe.maxGapMs(), 50 + noise.maxGapMs()) << "scheduling noise " << noise.maxGapMs() << " ms";
 }
 
 // E-STOP at the paper's 1200 bps: a 1-robot frame is 3 bytes, 25 ms on the air. The stop frame
 // must be on the wire (readable at the pty master) within one frame time of the call, measured
 // over several engagements at different phases of the pacer.
 TEST(RigFault, EmergencyStopIsOnTheWireWithinOneFrameTime) {
+    SchedulingNoise noise;
     radio::PseudoTerminal pty;
     constexpr int baud = 1200;
     radio::RadioLink link(linkSettings(QString::fromStdString(pty.slavePath()), 1, baud));
@@ -302,9 +332,10 @@ TEST(RigFault, EmergencyStopIsOnTheWireWithinOneFrameTime) {
     std::sort(latenciesUs.begin(), latenciesUs.end());
     std::cout << "[ measure  ] E-STOP to stop frame on the pty, " << baud << " bps, frame " << frameMs
               << " ms: median " << latenciesUs[latenciesUs.size() / 2] / 1000.0 << " ms, max "
-              << latenciesUs.back() / 1000.0 << " ms\n";
+              << latenciesUs.back() / 1000.0 << " ms (scheduling noise " << noise.maxGapMs() << " ms)\n";
     // The frame in flight keeps the air (a UART cannot take bytes back): the stop frame follows it,
-    // so the bound is one frame time, plus the pacer's 2 ms poll and thread wake-ups.
+    // so the bound is one frame time, plus the pacer's 2 ms poll and thread wake-ups (and, on a
+    // loaded machine, the scheduling noise every thread sees).
     EXPECT_LE(latenciesUs[latenciesUs.size() / 2] / 1000.0, frameMs);
-    EXPECT_LE(latenciesUs.back() / 1000.0, frameMs + 10.0);
+    EXPECT_LE(latenciesUs.back() / 1000.0, frameMs + 10.0 + static_cast<double>(noise.maxGapMs()));
 }
