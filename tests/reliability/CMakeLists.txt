@@ -4,6 +4,7 @@ add_executable(reliability_tests
   RigFaultTest.cpp
   FuzzRegressionTest.cpp
   ExperimentCrashTest.cpp
+  SecurityTest.cpp
   ${PROJECT_SOURCE_DIR}/tests/devices/radio/QtTestMain.cpp
 )
 target_link_libraries(reliability_tests PRIVATE coopdyna_rig Qt6::Test GTest::gtest)
