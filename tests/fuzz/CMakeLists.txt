@@ -11,24 +11,24 @@ coopdyna_fuzzer(fuzz_maze_parser FuzzMazeParser.cpp coopdyna_engine)
 coopdyna_fuzzer(fuzz_checkpoint FuzzCheckpoint.cpp coopdyna_engine)
 
 # Device readers: their sources are compiled into the target itself, so that libFuzzer's coverage
-# instrumentation sees the parser (the coopdyna_* libraries are built without it).
-set(coopdyna_devices_dir ${PROJECT_SOURCE_DIR}/devices)
-function(coopdyna_device_fuzzer name source)
-  coopdyna_fuzzer(${name} ${source} coopdyna_engine Qt6::Core ${ARGN})
-  target_include_directories(${name} PRIVATE ${coopdyna_devices_dir})
-endfunction()
+# instrumentation sees the parser (the coopdyna_* libraries are built without it). Each target is
+# declared with coopdyna_fuzzer() on a line of its own, which scripts/fuzz.sh lists.
+set(devices ${PROJECT_SOURCE_DIR}/devices)
 
-coopdyna_device_fuzzer(fuzz_calibration_points FuzzCalibrationPoints.cpp)
-target_sources(fuzz_calibration_points PRIVATE ${coopdyna_devices_dir}/vision/CalibrationPointsFormat.cpp)
+coopdyna_fuzzer(fuzz_calibration_points FuzzCalibrationPoints.cpp coopdyna_engine Qt6::Core)
+target_sources(fuzz_calibration_points PRIVATE ${devices}/vision/CalibrationPointsFormat.cpp)
 
-coopdyna_device_fuzzer(fuzz_calibration_json FuzzCalibrationJson.cpp opencv_core opencv_calib3d)
-target_sources(fuzz_calibration_json PRIVATE ${coopdyna_devices_dir}/vision/CalibrationFile.cpp
-  ${coopdyna_devices_dir}/vision/HomographyCalibration.cpp ${coopdyna_devices_dir}/files/TextFileReader.cpp)
+coopdyna_fuzzer(fuzz_calibration_json FuzzCalibrationJson.cpp coopdyna_engine Qt6::Core opencv_core opencv_calib3d)
+target_sources(fuzz_calibration_json PRIVATE ${devices}/vision/CalibrationFile.cpp
+  ${devices}/vision/HomographyCalibration.cpp ${devices}/files/TextFileReader.cpp)
 
-coopdyna_device_fuzzer(fuzz_robots_json FuzzRobotsJson.cpp)
-target_sources(fuzz_robots_json PRIVATE ${coopdyna_devices_dir}/vision/RobotMarkerConfig.cpp
-  ${coopdyna_devices_dir}/rig/RigConfigFile.cpp ${coopdyna_devices_dir}/simulation/DifferentialDriveRobot.cpp
-  ${coopdyna_devices_dir}/files/TextFileReader.cpp)
+coopdyna_fuzzer(fuzz_robots_json FuzzRobotsJson.cpp coopdyna_engine Qt6::Core)
+target_sources(fuzz_robots_json PRIVATE ${devices}/vision/RobotMarkerConfig.cpp ${devices}/rig/RigConfigFile.cpp
+  ${devices}/simulation/DifferentialDriveRobot.cpp ${devices}/files/TextFileReader.cpp)
 
-coopdyna_device_fuzzer(fuzz_radio_decoder FuzzRadioDecoder.cpp)
-target_sources(fuzz_radio_decoder PRIVATE ${coopdyna_devices_dir}/radio/RadioFrameCodec.cpp)
+coopdyna_fuzzer(fuzz_radio_decoder FuzzRadioDecoder.cpp coopdyna_engine)
+target_sources(fuzz_radio_decoder PRIVATE ${devices}/radio/RadioFrameCodec.cpp)
+
+foreach(t fuzz_calibration_points fuzz_calibration_json fuzz_robots_json fuzz_radio_decoder)
+  target_include_directories(${t} PRIVATE ${devices})
+endforeach()
