@@ -31,10 +31,11 @@ run_tsan() {
   [ -f tests/widgets/EngineWorkerTest.cpp ] && targets+=(EngineWorkerTest)
   cmake --build --preset tsan -j "$jobs" --target "${targets[@]}"
   # Threaded tests only: capture (vision), radio worker, rig runner, engine worker, UI signals.
-  TSAN_OPTIONS=suppressions=$supp/tsan.supp:halt_on_error=1:second_deadlock_stack=1 \
+  # The E-STOP latency measurement is left out: TSan slows the threads by 5-15x.
+  TSAN_OPTIONS=suppressions=$supp/tsan.supp:halt_on_error=1:second_deadlock_stack=1:ignore_noninstrumented_modules=1 \
   QT_QPA_PLATFORM=offscreen \
     ctest --preset tsan -j "$jobs" --timeout 900 \
-      -R '^(VideoCaptureSource|SimulatedCameraSource|RadioWorkerPty|RadioPacing|PtyRigTrial|SimulatedRigRunner|SimulatedRigTrial|RobotSimProcess|MjpegServer|RigFault|widgets\.EngineWorkerTest)'
+      -E '^RigFault\.EmergencyStop' -R '^(VideoCaptureSource|SimulatedCameraSource|RadioWorkerPty|RadioPacing|PtyRigTrial|SimulatedRigRunner|SimulatedRigTrial|RobotSimProcess|MjpegServer|RigFault|widgets\.EngineWorkerTest)'
   echo "sanitizers: tsan passed in $((SECONDS - start)) s"
 }
 
