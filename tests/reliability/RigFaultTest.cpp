@@ -192,7 +192,7 @@ TEST(RigFault, ThePortDisappearingPausesTheTrialOnceAndItResumesWhenThePortRetur
     link.connectToPort();
     ASSERT_TRUE(connected.wait(3000));
 
-    RigTrialRunner runner(std::move(supervisor), poses, link, RigTrialRunnerSettings{50.0});
+    RigTrialRunner runner(std::move(supervisor), poses, link, RigTrialRunnerSettings{.controlRate = 50.0, .onCycle = {}});
     PauseLog log(runner);
     const std::vector<PauseCause>& pauses = log.causes;
     runner.start();
@@ -236,7 +236,7 @@ TEST(RigFault, ARobotLostForHalfASecondStopsTheRobotsAndPausesTheTrialNamingIt) 
     QSignalSpy connected(&link, &radio::RadioLink::connected);
     link.connectToPort();
     ASSERT_TRUE(connected.wait(3000));
-    RigTrialRunner runner(std::move(supervisor), poses, link, RigTrialRunnerSettings{50.0});
+    RigTrialRunner runner(std::move(supervisor), poses, link, RigTrialRunnerSettings{.controlRate = 50.0, .onCycle = {}});
     PauseLog log(runner);
     const std::vector<PauseCause>& pauses = log.causes;
     runner.start();
@@ -279,7 +279,7 @@ TEST(RigFault, ACameraStreamThatStallsPausesTheTrialNamingEveryRobotAndResumes) 
     QSignalSpy connected(&link, &radio::RadioLink::connected);
     link.connectToPort();
     ASSERT_TRUE(connected.wait(3000));
-    RigTrialRunner runner(std::move(supervisor), poses, link, RigTrialRunnerSettings{50.0});
+    RigTrialRunner runner(std::move(supervisor), poses, link, RigTrialRunnerSettings{.controlRate = 50.0, .onCycle = {}});
     PauseLog log(runner);
     const std::vector<PauseCause>& pauses = log.causes;
     runner.start();
