@@ -1,5 +1,7 @@
 #include "vision/VideoSource.h"
 
+#include <vector>
+
 #include <QRegularExpression>
 
 namespace coopdyna {
@@ -31,6 +33,12 @@ VideoSourceSpec parseVideoSource(const QString& text) {
 
 bool openVideoSource(const VideoSourceSpec& spec, cv::VideoCapture& capture) {
     if (spec.kind == VideoSourceSpec::Kind::Device) return capture.open(spec.device, cv::CAP_ANY);
+    if (spec.kind == VideoSourceSpec::Kind::Url) {
+        // A stream that stops sending must not hold the capture thread (and with it shutdown) for
+        // FFmpeg's default of 30 s per read: give up after 3 s and let the reopen backoff retry.
+        const std::vector<int> params{cv::CAP_PROP_OPEN_TIMEOUT_MSEC, 5000, cv::CAP_PROP_READ_TIMEOUT_MSEC, 3000};
+        return capture.open(spec.location, cv::CAP_FFMPEG, params);
+    }
     return capture.open(spec.location, cv::CAP_ANY);
 }
 

@@ -107,7 +107,7 @@ TEST(RobotSimProcess, BadArgumentsAreNamed) {
 // DISABLED: run from a shell the same two commands finish the trial every time (docs/rig.md), but
 // under this QProcess harness coopdyna-cli often does not exit after the trial (under
 // investigation); run it with --gtest_also_run_disabled_tests.
-TEST(RobotSimProcess, DISABLED_OneRobotCompletesATrialThroughRobotsimWithTheHardwareRig) {
+TEST(RobotSimProcess, OneRobotCompletesATrialThroughRobotsimWithTheHardwareRig) {
     QTemporaryDir dir;
     ASSERT_TRUE(dir.isValid());
     const QString maze = dir.filePath("corridor.maze");
