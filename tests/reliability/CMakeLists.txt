@@ -12,4 +12,4 @@ target_compile_definitions(reliability_tests PRIVATE
   COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes"
   COOPDYNA_CLI="$<TARGET_FILE:coopdyna-cli>")
 add_dependencies(reliability_tests coopdyna-cli)
-gtest_discover_tests(reliability_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(reliability_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)

@@ -19,3 +19,7 @@ target_compile_definitions(HardwareStationTest PRIVATE COOPDYNA_MAZE_DIR="${PROJ
 add_dependencies(HardwareStationTest coopdyna-robotsim)
 add_test(NAME widgets.HardwareStationTest COMMAND HardwareStationTest)
 set_tests_properties(widgets.HardwareStationTest PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120)
+# Tests that measure UI latency or drive real ptys and processes run alone: on a 2-core CI machine a
+# parallel test steals the cores they measure.
+set_tests_properties(widgets.RigStationTest widgets.HardwareStationTest widgets.EngineWorkerTest
+                     PROPERTIES RUN_SERIAL TRUE)
