@@ -68,15 +68,9 @@ void GridExecutor::apply(int r, const TeamMove& d) {
         const Cell to = d.outcome == StepOutcome::Moved ? neighbour(from, *d.action) : from;
         onTrace(TraceRecord{run_, ticks_, r + 1, from, d.action, to, d.forced});
     }
-    if (config_.mode == ExperimentMode::Cooperative) {
-        if (report.discoveredObstacle)
-            channel_->broadcast({r, ObstacleMessage{*report.discoveredObstacle}});
-        if (report.discoveredGoal) channel_->broadcast({r, GoalMessage{*report.discoveredGoal}});
-        if (report.shared) channel_->broadcast({r, *report.shared});
-        for (int other = 0; other < static_cast<int>(robots_.size()); ++other)
-            for (const TeamPayload& p : channel_->take(other))
-                receive(robots_[other].agent, p);
-    }
+    if (config_.mode == ExperimentMode::Cooperative)
+        shareRealStep(*channel_, r, report, static_cast<int>(robots_.size()),
+                      [this](int i) -> DynaAgent& { return robots_[static_cast<std::size_t>(i)].agent; });
     if (report.legEnded)
         endLeg(r, leg, false);
     else if (robot.legSteps >= config_.maxSteps)
