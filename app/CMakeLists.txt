@@ -1,6 +1,7 @@
 # Executables: command lines, wiring of threads and signals, settings. No algorithms here.
 add_library(coopdyna_cli_commands STATIC
   cli/CliSupport.cpp
+  cli/LearnerOptions.cpp
   cli/ExperimentCommand.cpp
   cli/RunCommand.cpp
   cli/BenchCommand.cpp

@@ -1,6 +1,7 @@
 #include "cli/ExperimentCommand.h"
 
 #include "cli/CliSupport.h"
+#include "cli/LearnerOptions.h"
 #include "experiment/Checkpoint.h"
 #include "experiment/GridExecutor.h"
 #include "experiment/TrialStatistics.h"
@@ -162,26 +163,13 @@ int runExperimentCommand(const QStringList& args) {
         {"maze", "The .maze file.", "FILE"},
         {"mode", "dyna, symmetric or cooperative (default cooperative).", "MODE",
          modeName(d.mode)},
-        {"planner", "dyna-pi (the paper), dyna-q (Sutton & Barto 8.1) or prioritized (default dyna-pi).",
-         "PLANNER", "dyna-pi"},
-        {"epsilon", "dyna-q: exploration rate (default 0.1).", "E", "0.1"},
         {"robots", "Number of robots (cooperative mode; default 2).", "N", "2"},
         {"trials", "Trials per robot (default 5).", "T", "5"},
         {"planning-steps", "Hypothetical steps K per real step (default 100).", "K", "100"},
-        {"alpha", "Policy step size (default 4).", "A", "4"},
-        {"beta", "Evaluation step size (default 0.1).", "B", "0.1"},
-        {"gamma", "Discount (default 0.9).", "G", "0.9"},
         {"runs", "Independent runs (default 1).", "R", "1"},
         {"seed", "Seed of run 1; run i uses a seed derived from it (default 1).", "S", "1"},
         {"loss", "Probability that a message is lost (default 0).", "P", "0"},
         {"noise", "Std. deviation of the noise on shared policy values (default 0).", "SIGMA", "0"},
-        {"step-cost", "Cost of a step that does not reach the target (default 0.01).", "C", "0.01"},
-        {"policy-limit", "Bound on |w[x][a]| (default 8).", "W", "8"},
-        {"revisit-scale",
-         "Revisit rule: n-th decision in a cell uses temperature max(1, n/SCALE); 0 is off (default 4).",
-         "SCALE", "4"},
-        {"transform-dead-ends",
-         "Apply the paper's transformation inside known dead ends too (default: leave them as they are)."},
         {"deadlock", "Deadlock rule: yield or random (default yield).", "RULE", "yield"},
         {"max-steps", "Steps after which a leg ends the robot's run (default 100000).", "M",
          "100000"},
@@ -195,6 +183,7 @@ int runExperimentCommand(const QStringList& args) {
          "appends to --csv after the rows the checkpoint counts.",
          "FILE"},
     });
+    p.addOptions(learnerOptions());
     parseOrThrow(p, args);
     if (p.isSet("help")) {
         std::fputs(qPrintable(p.helpText()), stdout);
@@ -210,25 +199,7 @@ int runExperimentCommand(const QStringList& args) {
     if (config.mode != ExperimentMode::Cooperative && !p.isSet("robots")) config.robots = 1;
     config.trials = static_cast<int>(integerOption(p, "trials", 1, 1000000));
     config.params.planningSteps = static_cast<int>(integerOption(p, "planning-steps", 0, 1000000));
-    const auto planner = plannerFromName(p.value("planner").toStdString());
-    if (!planner)
-        throw BadInput("--planner: '" + p.value("planner").toStdString() +
-                       "' is not dyna-pi, dyna-q or prioritized");
-    config.params.planner = *planner;
-    config.params.epsilon = doubleOption(p, "epsilon");
-    config.params.alpha = doubleOption(p, "alpha");
-    config.params.beta = doubleOption(p, "beta");
-    config.params.gamma = doubleOption(p, "gamma");
-    config.params.stepCost = doubleOption(p, "step-cost");
-    if (*planner == PlannerKind::DynaQ) {
-        // The textbook's settings unless given: alpha 0.1, gamma 0.95, reward only at the goal.
-        if (!p.isSet("alpha")) config.params.alpha = 0.1;
-        if (!p.isSet("gamma")) config.params.gamma = 0.95;
-        if (!p.isSet("step-cost")) config.params.stepCost = 0.0;
-    }
-    config.params.policyLimit = doubleOption(p, "policy-limit");
-    config.params.revisitScale = doubleOption(p, "revisit-scale");
-    config.params.keepDeadEnds = !p.isSet("transform-dead-ends");
+    applyLearnerOptions(p, config.params);
     config.runs = static_cast<int>(integerOption(p, "runs", 1, 1000000));
     config.seed = unsignedOption(p, "seed");
     config.loss = doubleOption(p, "loss");

@@ -1,6 +1,7 @@
 #include "cli/RunCommand.h"
 
 #include "cli/CliSupport.h"
+#include "cli/LearnerOptions.h"
 #include "experiment/TrialStatistics.h"
 #include "files/MazeFile.h"
 #include "radio/RadioLink.h"
@@ -177,6 +178,7 @@ int runRigCommand(const QStringList& args) {
          "SECONDS", "36000"},
         {"csv", "Write one row per leg to FILE (the columns of `experiment`).", "FILE"},
     });
+    p.addOptions(learnerOptions());
     parseOrThrow(p, args);
     if (p.isSet("help")) {
         std::fputs(qPrintable(p.helpText()), stdout);
@@ -198,6 +200,7 @@ int runRigCommand(const QStringList& args) {
     if (config.mode != ExperimentMode::Cooperative && !p.isSet("robots")) config.robots = 1;
     config.trials = static_cast<int>(integerOption(p, "trials", 1, 1000000));
     config.params.planningSteps = static_cast<int>(integerOption(p, "planning-steps", 0, 1000000));
+    applyLearnerOptions(p, config.params);
     config.seed = unsignedOption(p, "seed");
     config.maxSteps = static_cast<int>(integerOption(p, "max-steps", 1, 1000000000));
     const auto rule = deadlockRuleFromName(p.value("deadlock").toStdString());
@@ -262,10 +265,11 @@ int runRigCommand(const QStringList& args) {
                 throw BadInput(std::string("--rig hardware needs --") + needed);
         const bool done =
             runHardware(p, maze, config, robotsConfig, markers, baud, maxSeconds, onLeg);
-        std::printf("rig hardware, camera %s, radio %s at %d baud, maze %s, mode %s, %d robot%s, "
+        std::printf("rig hardware, camera %s, radio %s at %d baud, maze %s, mode %s, planner %s, %d robot%s, "
                     "%d trial%s\n",
                     qPrintable(p.value("camera")), qPrintable(p.value("serial")), baud,
-                    qPrintable(p.value("maze")), modeName(config.mode), config.robots,
+                    qPrintable(p.value("maze")), modeName(config.mode),
+                    plannerName(config.params.planner), config.robots,
                     config.robots == 1 ? "" : "s", config.trials, config.trials == 1 ? "" : "s");
         printTable(stats, config.robots, config.trials);
         if (!done) {
@@ -309,10 +313,11 @@ int runRigCommand(const QStringList& args) {
             }
         });
 
-    std::printf("rig sim (poses: %s), maze %s (%dx%d), mode %s, %d robot%s, %d trial%s, seed %llu, "
+    std::printf("rig sim (poses: %s), maze %s (%dx%d), mode %s, planner %s, %d robot%s, %d trial%s, seed %llu, "
                 "%d baud\n",
                 qPrintable(poseSource), qPrintable(p.value("maze")), maze.rows(), maze.cols(),
-                modeName(config.mode), config.robots, config.robots == 1 ? "" : "s", config.trials,
+                modeName(config.mode), plannerName(config.params.planner), config.robots,
+                config.robots == 1 ? "" : "s", config.trials,
                 config.trials == 1 ? "" : "s", static_cast<unsigned long long>(config.seed), baud);
     std::printf("rig time %.1f s, %ld decisions, %zu contacts\n", rig.time(), supervisor.ticks(),
                 rig.arena().contacts().size());

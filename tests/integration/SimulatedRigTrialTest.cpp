@@ -6,6 +6,8 @@
 #include <QProcess>
 #include <QTemporaryDir>
 #include <chrono>
+#include <stdexcept>
+#include <utility>
 #include <gtest/gtest.h>
 
 using namespace coopdyna;
@@ -111,6 +113,48 @@ TEST(SimulatedRigTrial, CliRunsOneRobotOnCameraPoses) {
     QFile file(csv);
     ASSERT_TRUE(file.open(QIODevice::ReadOnly | QIODevice::Text));
     EXPECT_EQ(QString::fromUtf8(file.readAll()).split('\n', Qt::SkipEmptyParts).size(), 3);
+}
+
+namespace {
+
+// Runs `coopdyna-cli run` on the simulated rig (true poses, as fast as possible) and returns its
+// stdout and the CSV it wrote.
+std::pair<QString, QByteArray> runRig(const QString& planner, const QString& seed) {
+    QTemporaryDir dir;
+    const QString csv = dir.filePath("legs.csv");
+    QProcess cli;
+    cli.start(COOPDYNA_CLI, {"run", "--maze", kMaze, "--trials", "1", "--planning-steps", "30",
+                             "--time-scale", "0", "--poses", "truth", "--seed", seed, "--planner",
+                             planner, "--csv", csv});
+    if (!cli.waitForFinished(60000) || cli.exitCode() != 0)
+        throw std::runtime_error("run failed: " + cli.readAllStandardError().toStdString());
+    QFile file(csv);
+    if (!file.open(QIODevice::ReadOnly)) throw std::runtime_error("no CSV");
+    return {QString::fromUtf8(cli.readAllStandardOutput()), file.readAll()};
+}
+
+} // namespace
+
+TEST(SimulatedRigTrial, CliRunTakesThePlanner) {
+    // The same seed gives the same rig run; the planner changes what the robots learn and do.
+    const auto [piOut, piCsv] = runRig("dyna-pi", "5");
+    const auto [qOut, qCsv] = runRig("dyna-q", "5");
+    const auto [qOutAgain, qCsvAgain] = runRig("dyna-q", "5");
+    const auto [psOut, psCsv] = runRig("prioritized", "5");
+    EXPECT_TRUE(piOut.contains("planner dyna-pi")) << piOut.toStdString();
+    EXPECT_TRUE(qOut.contains("planner dyna-q")) << qOut.toStdString();
+    EXPECT_TRUE(psOut.contains("planner prioritized")) << psOut.toStdString();
+    EXPECT_EQ(qCsv, qCsvAgain);
+    EXPECT_NE(piCsv, qCsv);
+    EXPECT_NE(piCsv, psCsv);
+    for (const QByteArray& csv : {piCsv, qCsv, psCsv})
+        EXPECT_EQ(csv.count('\n'), 5) << csv.toStdString(); // header + 2 robots x 2 legs
+
+    QProcess bad;
+    bad.start(COOPDYNA_CLI, {"run", "--maze", kMaze, "--planner", "sarsa", "--time-scale", "0"});
+    ASSERT_TRUE(bad.waitForFinished(20000));
+    EXPECT_EQ(bad.exitCode(), 2);
+    EXPECT_TRUE(bad.readAllStandardError().contains("--planner: 'sarsa'"));
 }
 
 TEST(SimulatedRigTrial, CliRefusesClassicDynaAndBadRigs) {
