@@ -1,9 +1,12 @@
 // coopdyna: the operator GUI. Parses the command line, opens the maze and the main window.
 #include "GuiOptions.h"
 #include "MainWindow.h"
+#include "ArenaView.h"
 #include "files/MazeFile.h"
 
 #include <QApplication>
+#include <QPixmap>
+#include <QScreen>
 #include <QTimer>
 
 #include <cstdio>
@@ -44,8 +47,22 @@ int main(int argc, char** argv) {
         QTimer::singleShot(0, &window, &coopdyna::MainWindow::startOrResume);
     if (!options.screenshot.isEmpty()) {
         QTimer::singleShot(options.screenshotAfterMs, &window, [&window, &options] {
-            const bool saved = window.grab().save(options.screenshot, "PNG");
+            // On a real window system (X11, also under xvfb) the picture is what the display shows;
+            // elsewhere (offscreen) the widgets render themselves.
+            QPixmap shot;
+            if (QGuiApplication::platformName() == QLatin1String("xcb") && window.screen())
+                shot = window.screen()->grabWindow(window.winId());
+            if (shot.isNull()) shot = window.grab();
+            const bool saved = shot.save(options.screenshot, "PNG");
             if (!saved) std::fprintf(stderr, "coopdyna: %s: cannot write the screenshot\n", qPrintable(options.screenshot));
+            // Where the camera view is in the picture, for checks of it (CI, tests/widgets).
+            const QWidget* camera = window.arenaView();
+            const QPoint at = camera->mapTo(&window, QPoint(0, 0));
+            const qreal dpr = shot.devicePixelRatio();
+            std::printf("coopdyna: screenshot %s %dx%d, camera view %d,%d %dx%d\n", qPrintable(options.screenshot),
+                        shot.width(), shot.height(), qRound(at.x() * dpr), qRound(at.y() * dpr),
+                        qRound(camera->width() * dpr), qRound(camera->height() * dpr));
+            std::fflush(stdout);
             window.close();
             QApplication::exit(saved ? 0 : 1);
         });
