@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages that coopdyna builds, tests and runs with (needs root or sudo).
+# Usage: scripts/setup-debian.sh [--checks]   (--checks adds clang's libFuzzer for scripts/fuzz.sh)
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
@@ -7,6 +8,11 @@ packages=(
   libopencv-dev libeigen3-dev libgtest-dev libbenchmark-dev
   opencv-doc xvfb xauth
 )
+case ${1:-} in
+  --checks) packages+=(clang libclang-rt-14-dev) ;;
+  "") ;;
+  *) echo "usage: $0 [--checks]" >&2; exit 2 ;;
+esac
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
