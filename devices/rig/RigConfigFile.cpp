@@ -1,5 +1,6 @@
 #include "rig/RigConfigFile.h"
 
+#include "files/JsonObjectText.h"
 #include "files/TextFileReader.h"
 
 #include <QJsonDocument>
@@ -34,26 +35,9 @@ void readSection(const QJsonObject& root, const QString& section,
 } // namespace
 
 RobotsConfigLoad parseRobotsConfig(const QByteArray& json, const QString& name) {
-    QJsonParseError error{};
-    const QJsonDocument doc = QJsonDocument::fromJson(json, &error);
-    if (error.error != QJsonParseError::NoError) {
-        // Line and column of the offset, for the operator's editor.
-        int line = 1, col = 1;
-        for (int i = 0; i < error.offset && i < json.size(); ++i) {
-            if (json[i] == '\n') {
-                ++line;
-                col = 1;
-            } else {
-                ++col;
-            }
-        }
-        return {
-            std::nullopt,
-            QStringLiteral("%1:%2:%3: %4").arg(name).arg(line).arg(col).arg(error.errorString())};
-    }
-    if (!doc.isObject())
-        return {std::nullopt, name + QStringLiteral(": the top level must be an object")};
-    const QJsonObject root = doc.object();
+    const JsonObjectParse parse = parseJsonObject(json, name.toStdString());
+    if (!parse.object) return {std::nullopt, QString::fromStdString(parse.error)};
+    const QJsonObject& root = *parse.object;
     RobotsConfig c;
     try {
         for (auto it = root.begin(); it != root.end(); ++it)

@@ -1,5 +1,6 @@
 #include "vision/CalibrationFile.h"
 
+#include "files/JsonObjectText.h"
 #include "files/TextFileReader.h"
 
 #include <QFile>
@@ -57,16 +58,13 @@ QByteArray calibrationToJson(const Calibration& c) {
 
 CalibrationLoad calibrationFromJson(const QByteArray& json, const std::string& source) {
     CalibrationLoad out;
-    QJsonParseError parseError;
-    const QJsonDocument doc = QJsonDocument::fromJson(json, &parseError);
-    if (parseError.error != QJsonParseError::NoError) {
-        out.error = source + ": not valid JSON at offset " + std::to_string(parseError.offset) + ": " +
-                    parseError.errorString().toStdString();
+    const JsonObjectParse parse = parseJsonObject(json, source);
+    if (!parse.object) {
+        out.error = parse.error;
         return out;
     }
     try {
-        if (!doc.isObject()) throw JsonProblem("the top level must be an object");
-        const QJsonObject root = doc.object();
+        const QJsonObject& root = *parse.object;
         Calibration c;
         const QJsonArray size = array(root["image_size"], "image_size", 2);
         const double w = number(size[0], "image_size[0]"), hgt = number(size[1], "image_size[1]");

@@ -1,5 +1,6 @@
 #include "vision/RobotMarkerConfig.h"
 
+#include "files/JsonObjectText.h"
 #include "files/TextFileReader.h"
 
 #include <QJsonArray>
@@ -92,16 +93,13 @@ double hueDistanceDeg(double a, double b) {
 
 RobotConfigLoad robotMarkerConfigFromJson(const QByteArray& json, const std::string& source) {
     RobotConfigLoad out;
-    QJsonParseError parseError;
-    const QJsonDocument doc = QJsonDocument::fromJson(json, &parseError);
-    if (parseError.error != QJsonParseError::NoError) {
-        out.error = source + ": not valid JSON at offset " + std::to_string(parseError.offset) + ": " +
-                    parseError.errorString().toStdString();
+    const JsonObjectParse parse = parseJsonObject(json, source);
+    if (!parse.object) {
+        out.error = parse.error;
         return out;
     }
     try {
-        if (!doc.isObject()) throw JsonProblem("the top level must be an object");
-        const QJsonObject root = doc.object();
+        const QJsonObject& root = *parse.object;
         RobotMarkerConfig c;
         if (!root["marker"].isObject()) throw JsonProblem("marker must be an object");
         const QJsonObject m = root["marker"].toObject();

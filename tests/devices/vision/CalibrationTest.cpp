@@ -254,7 +254,8 @@ TEST(CalibrationFile, ErrorsNameTheFileAndTheProblem) {
               "c.json: H[2][1] must be a number");
     EXPECT_EQ(error(R"({"image_size":[1,1],"points":[],"rms_px":0,"H":[[1,0,0],[2,0,0],[0,0,1]]})"),
               "c.json: H is singular");
-    EXPECT_EQ(error("{"), "c.json: not valid JSON at offset 1: unterminated object");
+    EXPECT_EQ(error("{"), "c.json:1:2: unterminated object");
+    EXPECT_EQ(error("{\n  \"image_size\": [640, 480],\n  \"H\": [1, 2,, 3]\n}"), "c.json:3:15: illegal value"); // Qt points just past the bad token
     EXPECT_EQ(loadCalibrationFile("/nonexistent/c.json").error, "/nonexistent/c.json: no such file");
 }
 

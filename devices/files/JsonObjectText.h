@@ -1,0 +1,22 @@
+// Parses the text of a JSON file into its top-level object, naming a syntax error SOURCE:LINE:COL.
+#pragma once
+
+#include <QByteArray>
+#include <QJsonObject>
+
+#include <optional>
+#include <string>
+
+namespace coopdyna {
+
+struct JsonObjectParse {
+    std::optional<QJsonObject> object;
+    std::string error; // "SOURCE:LINE:COL: what" (syntax) or "SOURCE: the top level must be an object"
+};
+
+// The line (from 1) and column (from 1, in bytes) of byte `offset` in `text`.
+std::pair<int, int> lineAndColumn(const QByteArray& text, qsizetype offset);
+
+JsonObjectParse parseJsonObject(const QByteArray& json, const std::string& source);
+
+} // namespace coopdyna
