@@ -4,33 +4,17 @@
 #include <QProcess>
 #include <QSet>
 #include <QTemporaryDir>
+#include "support/CliProcess.h"
 #include <gtest/gtest.h>
 
 namespace {
 
-struct Result {
-    int exitCode = -1;
-    QString out;
-    QString err;
-};
+using Result = coopdyna::testing::CliResult;
+using coopdyna::testing::fileLines;
+using coopdyna::testing::runCli;
 
-Result cli(const QStringList& args) {
-    QProcess p;
-    p.start(COOPDYNA_CLI, args);
-    p.waitForFinished(120000);
-    return {p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()),
-            QString::fromUtf8(p.readAllStandardError())};
-}
-
-QString maze(const char* name) {
-    return QString(COOPDYNA_MAZE_DIR "/") + name;
-}
-
-QStringList lines(const QString& path) {
-    QFile f(path);
-    if (!f.open(QIODevice::ReadOnly)) return {};
-    return QString::fromUtf8(f.readAll()).split('\n', Qt::SkipEmptyParts);
-}
+QString maze(const char* name) { return coopdyna::testing::mazePath(name); }
+QStringList lines(const QString& path) { return fileLines(path); }
 
 struct TraceRow {
     int run, tick, robot, row, col, nextRow, nextCol;
@@ -51,7 +35,7 @@ TEST(CooperativeCli, CsvHasEveryRobotsLegsInOrder) {
     QTemporaryDir dir;
     const QString csv = dir.filePath("legs.csv");
     // No --mode: cooperative with 2 robots is the default.
-    const Result r = cli({"experiment", "--maze", maze("corridor-goal.maze"), "--trials", "3",
+    const Result r = runCli({"experiment", "--maze", maze("corridor-goal.maze"), "--trials", "3",
                           "--runs", "2", "--csv", csv});
     ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
     const QStringList rows = lines(csv);
@@ -82,7 +66,7 @@ TEST(CooperativeCli, TraceShowsLegalMovesAndTheDeadlockSteps) {
     QTemporaryDir dir;
     const QString trace = dir.filePath("trace.csv");
     for (const char* rule : {"yield", "random"}) {
-        const Result r = cli({"experiment", "--maze", maze("corridor-goal.maze"), "--robots", "3",
+        const Result r = runCli({"experiment", "--maze", maze("corridor-goal.maze"), "--robots", "3",
                               "--trials", "2", "--deadlock", rule, "--trace", trace});
         ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
         const QStringList rows = lines(trace);
@@ -127,7 +111,7 @@ TEST(CooperativeCli, TraceShowsLegalMovesAndTheDeadlockSteps) {
 
 TEST(CooperativeCli, UnknownDeadlockRuleExitsTwo) {
     const Result r =
-        cli({"experiment", "--maze", maze("corridor-goal.maze"), "--deadlock", "push"});
+        runCli({"experiment", "--maze", maze("corridor-goal.maze"), "--deadlock", "push"});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_TRUE(r.err.contains("--deadlock")) << r.err.toStdString();
 }

@@ -1,6 +1,6 @@
 # Tests of coopdyna-cli's experiment command as a user runs it: a real process, real files.
 add_executable(cli_experiment_tests ExperimentCommandTest.cpp SweepCommandTest.cpp)
-target_link_libraries(cli_experiment_tests PRIVATE Qt6::Core GTest::gtest_main)
+target_link_libraries(cli_experiment_tests PRIVATE coopdyna_test_support Qt6::Core GTest::gtest_main)
 target_compile_definitions(cli_experiment_tests PRIVATE
   COOPDYNA_CLI="$<TARGET_FILE:coopdyna-cli>"
   COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
@@ -10,7 +10,7 @@ gtest_discover_tests(cli_experiment_tests DISCOVERY_TIMEOUT 60)
 # Tests of `coopdyna-cli figure` (the paper's figures and the study's charts): offscreen Qt.
 if(COOPDYNA_BUILD_GUI)
   add_executable(cli_figure_tests FigureCommandTest.cpp)
-  target_link_libraries(cli_figure_tests PRIVATE coopdyna_figure_commands GTest::gtest)
+  target_link_libraries(cli_figure_tests PRIVATE coopdyna_test_support coopdyna_figure_commands GTest::gtest)
   target_compile_definitions(cli_figure_tests PRIVATE
     COOPDYNA_CLI="$<TARGET_FILE:coopdyna-cli>"
     COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")

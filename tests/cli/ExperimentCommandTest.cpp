@@ -3,38 +3,24 @@
 #include <QProcess>
 #include <QTemporaryDir>
 
+#include "support/CliProcess.h"
 #include <gtest/gtest.h>
 
 namespace {
 
-struct Result {
-    int exitCode = -1;
-    QString out;
-    QString err;
-};
+using Result = coopdyna::testing::CliResult;
+using coopdyna::testing::fileLines;
+using coopdyna::testing::runCli;
 
-Result cli(const QStringList& args) {
-    QProcess p;
-    p.start(COOPDYNA_CLI, args);
-    p.waitForFinished(120000);
-    return {p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()),
-            QString::fromUtf8(p.readAllStandardError())};
-}
-
-QString maze(const char* name) { return QString(COOPDYNA_MAZE_DIR "/") + name; }
-
-QStringList lines(const QString& path) {
-    QFile f(path);
-    if (!f.open(QIODevice::ReadOnly)) return {};
-    return QString::fromUtf8(f.readAll()).split('\n', Qt::SkipEmptyParts);
-}
+QString maze(const char* name) { return coopdyna::testing::mazePath(name); }
+QStringList lines(const QString& path) { return fileLines(path); }
 
 } // namespace
 
 TEST(ExperimentCli, CsvHasOneRowPerLegWithTheExactHeader) {
     QTemporaryDir dir;
     const QString csv = dir.filePath("legs.csv");
-    const Result r = cli({"experiment", "--maze", maze("dyna-maze.maze"), "--mode", "symmetric",
+    const Result r = runCli({"experiment", "--maze", maze("dyna-maze.maze"), "--mode", "symmetric",
                           "--trials", "3", "--runs", "2", "--csv", csv});
     ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
     const QStringList rows = lines(csv);
@@ -51,20 +37,20 @@ TEST(ExperimentCli, SameArgumentsSameOutputByteForByte) {
     QTemporaryDir dir;
     const QStringList base{"experiment", "--maze", maze("paper-two-robots.maze"), "--runs", "3",
                            "--trials", "2"};
-    const Result a = cli(base + QStringList{"--csv", dir.filePath("a.csv"), "--trace", dir.filePath("a.trace")});
-    const Result b = cli(base + QStringList{"--csv", dir.filePath("b.csv"), "--trace", dir.filePath("b.trace")});
+    const Result a = runCli(base + QStringList{"--csv", dir.filePath("a.csv"), "--trace", dir.filePath("a.trace")});
+    const Result b = runCli(base + QStringList{"--csv", dir.filePath("b.csv"), "--trace", dir.filePath("b.trace")});
     ASSERT_EQ(a.exitCode, 0) << a.err.toStdString();
     EXPECT_EQ(a.out, b.out);
     EXPECT_EQ(lines(dir.filePath("a.csv")), lines(dir.filePath("b.csv")));
     EXPECT_EQ(lines(dir.filePath("a.trace")), lines(dir.filePath("b.trace")));
-    const Result c = cli(base + QStringList{"--seed", "2"});
+    const Result c = runCli(base + QStringList{"--seed", "2"});
     EXPECT_NE(a.out, c.out);
 }
 
 TEST(ExperimentCli, TraceHasOneRowPerRobotPerTick) {
     QTemporaryDir dir;
     const QString trace = dir.filePath("t.csv");
-    const Result r = cli({"experiment", "--maze", maze("figure1-4x4.maze"), "--mode", "symmetric",
+    const Result r = runCli({"experiment", "--maze", maze("figure1-4x4.maze"), "--mode", "symmetric",
                           "--trials", "1", "--trace", trace});
     ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
     const QStringList rows = lines(trace);
@@ -92,35 +78,35 @@ TEST(ExperimentCli, BadInputExitsTwoAndNamesTheProblem) {
         ASSERT_TRUE(f.open(QIODevice::WriteOnly));
         f.write("; a maze\nS..\n.?G\n");
     }
-    Result r = cli({"experiment", "--maze", bad});
+    Result r = runCli({"experiment", "--maze", bad});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_TRUE(r.err.contains(bad + ":3:2: unexpected character '?'")) << r.err.toStdString();
 
-    r = cli({"experiment", "--maze", maze("dyna-maze.maze"), "--alpha", "fast"});
+    r = runCli({"experiment", "--maze", maze("dyna-maze.maze"), "--alpha", "fast"});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_TRUE(r.err.contains("--alpha: 'fast' is not a number")) << r.err.toStdString();
-    r = cli({"experiment", "--maze", maze("dyna-maze.maze"), "--loss", "1.5"});
+    r = runCli({"experiment", "--maze", maze("dyna-maze.maze"), "--loss", "1.5"});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_TRUE(r.err.contains("loss")) << r.err.toStdString();
-    r = cli({"experiment", "--maze", maze("dyna-maze.maze"), "--deadlock", "panic"});
+    r = runCli({"experiment", "--maze", maze("dyna-maze.maze"), "--deadlock", "panic"});
     EXPECT_EQ(r.exitCode, 2);
-    r = cli({"experiment", "--maze", dir.filePath("missing.maze")});
+    r = runCli({"experiment", "--maze", dir.filePath("missing.maze")});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_TRUE(r.err.contains("no such file"));
-    r = cli({"experiment"});
+    r = runCli({"experiment"});
     EXPECT_EQ(r.exitCode, 2);
-    r = cli({"no-such-command"});
+    r = runCli({"no-such-command"});
     EXPECT_EQ(r.exitCode, 2);
     // Nothing was written for a refused run.
     const QString csv = dir.filePath("never.csv");
-    r = cli({"experiment", "--maze", bad, "--csv", csv});
+    r = runCli({"experiment", "--maze", bad, "--csv", csv});
     EXPECT_FALSE(QFile::exists(csv));
 }
 
 TEST(ExperimentCli, MaxStepsIsReportedAndTheRunStillEnds) {
     QTemporaryDir dir;
     const QString csv = dir.filePath("capped.csv");
-    const Result r = cli({"experiment", "--maze", maze("dyna-maze.maze"), "--mode", "symmetric",
+    const Result r = runCli({"experiment", "--maze", maze("dyna-maze.maze"), "--mode", "symmetric",
                           "--max-steps", "10", "--csv", csv});
     EXPECT_EQ(r.exitCode, 0);
     EXPECT_TRUE(r.err.contains("reached --max-steps 10")) << r.err.toStdString();

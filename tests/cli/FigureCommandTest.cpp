@@ -13,6 +13,7 @@
 #include <QImage>
 #include <QProcess>
 #include <QTemporaryDir>
+#include "support/CliProcess.h"
 #include <gtest/gtest.h>
 #include <set>
 
@@ -20,19 +21,8 @@ using namespace coopdyna;
 
 namespace {
 
-struct Result {
-    int exitCode = -1;
-    QString out;
-    QString err;
-};
-
-Result runCli(const QStringList& args) {
-    QProcess p;
-    p.start(COOPDYNA_CLI, args);
-    p.waitForFinished(120000);
-    return {p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()),
-            QString::fromUtf8(p.readAllStandardError())};
-}
+using Result = coopdyna::testing::CliResult;
+using coopdyna::testing::runCli;
 
 Maze loadMaze(const char* name) {
     const MazeLoad load = loadMazeFile(QString(COOPDYNA_MAZE_DIR "/") + name);

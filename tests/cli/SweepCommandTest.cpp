@@ -4,6 +4,7 @@
 #include <QTemporaryDir>
 #include <QThread>
 
+#include "support/CliProcess.h"
 #include <gtest/gtest.h>
 
 namespace {
@@ -20,11 +21,9 @@ void write(const QString& path, const QByteArray& text) {
 }
 
 int runCli(const QStringList& args, QString* err = nullptr) {
-    QProcess p;
-    p.start(COOPDYNA_CLI, args);
-    p.waitForFinished(300000);
-    if (err) *err = QString::fromUtf8(p.readAllStandardError());
-    return p.exitCode();
+    const coopdyna::testing::CliResult r = coopdyna::testing::runCli(args, 300000);
+    if (err) *err = r.err;
+    return r.exitCode;
 }
 
 QByteArray config() {

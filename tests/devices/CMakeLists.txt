@@ -7,7 +7,7 @@ add_executable(vision_tests
   vision/VisionCliTest.cpp
   vision/CaptureTest.cpp
 )
-target_link_libraries(vision_tests PRIVATE coopdyna_vision Qt6::Test GTest::gtest)
+target_link_libraries(vision_tests PRIVATE coopdyna_vision coopdyna_test_support Qt6::Test GTest::gtest)
 target_compile_definitions(vision_tests PRIVATE
   COOPDYNA_OPENCV_DATA="/usr/share/doc/opencv-doc/examples/data"
   COOPDYNA_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources"

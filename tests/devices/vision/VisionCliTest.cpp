@@ -7,6 +7,7 @@
 #include <QProcess>
 #include <QTemporaryDir>
 
+#include "support/CliProcess.h"
 #include <gtest/gtest.h>
 #include <opencv2/videoio.hpp>
 
@@ -15,22 +16,8 @@
 namespace coopdyna {
 namespace {
 
-struct CliRun {
-    int exitCode = -1;
-    QString out;
-    QString err;
-};
-
-CliRun runCli(const QStringList& args) {
-    QProcess process;
-    process.start(COOPDYNA_CLI, args);
-    CliRun r;
-    if (!process.waitForFinished(60000)) return r;
-    r.exitCode = process.exitStatus() == QProcess::NormalExit ? process.exitCode() : -1;
-    r.out = QString::fromUtf8(process.readAllStandardOutput());
-    r.err = QString::fromUtf8(process.readAllStandardError());
-    return r;
-}
+using CliRun = coopdyna::testing::CliResult;
+using coopdyna::testing::runCli;
 
 QString write(const QTemporaryDir& dir, const QString& name, const QByteArray& text) {
     const QString path = dir.filePath(name);
