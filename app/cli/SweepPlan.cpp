@@ -2,6 +2,7 @@
 
 #include "cli/CliSupport.h"
 #include "files/MazeFile.h"
+#include "files/JsonObjectText.h"
 #include "files/TextFileReader.h"
 #include "grid/MazeGenerator.h"
 
@@ -63,33 +64,15 @@ int wholeNumber(const QString& file, const std::string& what, double v, int min,
     return static_cast<int>(v);
 }
 
-// 1-based line and column of a byte offset, for JSON syntax errors.
-std::string location(const QByteArray& text, int offset) {
-    int line = 1, column = 1;
-    for (int i = 0; i < offset && i < text.size(); ++i) {
-        if (text[i] == '\n') {
-            ++line;
-            column = 1;
-        } else {
-            ++column;
-        }
-    }
-    return std::to_string(line) + ":" + std::to_string(column);
-}
-
 } // namespace
 
 SweepPlan loadSweepPlan(const QString& path) {
     const TextFile file = readTextFile(path);
     if (!file.error.empty()) throw BadInput(file.error);
     const QByteArray bytes = QByteArray::fromStdString(file.text);
-    QJsonParseError error{};
-    const QJsonDocument doc = QJsonDocument::fromJson(bytes, &error);
-    if (error.error != QJsonParseError::NoError)
-        throw BadInput(path.toStdString() + ":" + location(bytes, error.offset) + ": " +
-                       error.errorString().toStdString());
-    if (!doc.isObject()) fail(path, "the top level must be a JSON object");
-    const QJsonObject o = doc.object();
+    const JsonObjectParse parse = parseJsonObject(bytes, path.toStdString());
+    if (!parse.object) throw BadInput(parse.error);
+    const QJsonObject& o = *parse.object;
     static const QStringList known{"mazes", "modes", "robots", "planners", "trials", "runs", "seed",
                                    "planning-steps", "alpha", "beta", "gamma", "step-cost", "loss",
                                    "noise", "deadlock", "max-steps"};
