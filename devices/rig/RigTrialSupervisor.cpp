@@ -19,35 +19,35 @@ const char* pauseCauseName(PauseCause cause) {
     return "?";
 }
 
-RigTrialSupervisor::RigTrialSupervisor(const Maze& maze, const ExperimentConfig& config,
-                                       ControllerParameters control, int run)
-    : maze_(maze), config_(config), run_(run), resolver_(makeDeadlockResolver(config.deadlock)) {
-    if (!config_.symmetric())
+namespace {
+
+// The configuration checked before the team is built from it.
+const ExperimentConfig& checkedForTheRig(const ExperimentConfig& config, const ControllerParameters& control) {
+    if (!config.symmetric())
         throw std::invalid_argument("the rig runs the symmetric or cooperative mode: classic Dyna "
                                     "puts the robot back home after each trip");
-    if (auto problem = validate(config_)) throw std::invalid_argument(*problem);
+    if (auto problem = validate(config)) throw std::invalid_argument(*problem);
     if (auto problem = validate(control)) throw std::invalid_argument(*problem);
-    homes_ = robotHomes(maze_, config_.robots);
-    if (static_cast<int>(homes_.size()) != config_.robots)
-        throw std::invalid_argument("the maze has no room for " + std::to_string(config_.robots) +
-                                    " robots");
-    // The same seeds as GridExecutor, so a rig run and a grid run of one seed start alike.
-    const std::uint64_t seed = runSeed(config_.seed, run);
-    const auto neighbours = DynaAgent::neighbourTable(maze_.shape()); // one table for the team
-    for (int r = 0; r < config_.robots; ++r)
-        robots_.push_back(RobotRun{DynaAgent(maze_.shape(), homes_[static_cast<std::size_t>(r)],
-                                             config_.params, true, neighbours),
-                                   Random(mixSeed(seed, 100 + r))});
-    channel_ = std::make_unique<LossyTeamChannel>(config_.robots, config_.loss, config_.noise,
-                                                  mixSeed(seed, 1));
-    controllers_.assign(static_cast<std::size_t>(config_.robots),
-                        PositionHeadingController(control));
-    drives_.resize(static_cast<std::size_t>(config_.robots));
+    return config;
 }
 
-bool RigTrialSupervisor::finished() const {
-    return std::all_of(robots_.begin(), robots_.end(),
-                       [](const RobotRun& r) { return r.finished; });
+} // namespace
+
+// The team is the grid executor's (same seeds, so a rig run and a grid run of one seed start
+// alike). Symmetric legs end at home, so a robot whose trials are done is parked there; a capped
+// robot stays where it is, stopped, and the others see it as a robot ahead.
+RigTrialSupervisor::RigTrialSupervisor(const Maze& maze, const ExperimentConfig& config,
+                                       ControllerParameters control, int run)
+    : maze_(maze), homes_(robotHomes(maze, config.robots)),
+      team_(maze, checkedForTheRig(config, control), run) {
+    team_.onLegEnded = [this](const LegRecord& leg) {
+        if (onLegEnded) onLegEnded(leg);
+    };
+    team_.onTrace = [this](const TraceRecord& trace) {
+        if (onTrace) onTrace(trace);
+    };
+    controllers_.assign(static_cast<std::size_t>(config.robots), PositionHeadingController(control));
+    drives_.resize(static_cast<std::size_t>(config.robots));
 }
 
 std::string RigTrialSupervisor::pauseReason() const {
@@ -69,7 +69,7 @@ void RigTrialSupervisor::setPause(PauseCause cause) {
 std::vector<DriveCommand>
 RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPose>>& poses,
                            bool linkUp) {
-    const int n = static_cast<int>(robots_.size());
+    const int n = static_cast<int>(team_.robots().size());
     std::vector<DriveCommand> commands(static_cast<std::size_t>(n), DriveCommand::stop());
     const double dt = lastUpdate_ < 0 ? 0.0 : now - lastUpdate_;
     lastUpdate_ = now;
@@ -105,7 +105,7 @@ RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPos
             // Arrival within the radius is the end of the real step (section 3.4).
             drive.active = false;
             controller.reset();
-            apply(r, drive.move);
+            team_.apply(r, drive.move);
             continue;
         }
         // The cell must be clear first: a robot that moved on in the same tick may still be in it.
@@ -125,77 +125,22 @@ RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPos
 // clashes. A parked robot is part of the scene: its cell counts as an obstacle (docs/rig.md,
 // "parking"). Robots that do not move finish their step at once, the others start a drive.
 void RigTrialSupervisor::decide() {
-    ++ticks_;
-    const int n = static_cast<int>(robots_.size());
+    const std::vector<RobotRun>& robots = team_.robots();
     Maze scene = maze_;
-    for (const RobotRun& robot : robots_)
+    for (const RobotRun& robot : robots)
         if (robot.finished) scene.setObstacle(robot.agent.position(), true);
-    std::vector<RobotSituation> situations(static_cast<std::size_t>(n));
-    for (int r = 0; r < n; ++r) {
-        RobotRun& robot = robots_[static_cast<std::size_t>(r)];
-        if (robot.finished) {
-            situations[static_cast<std::size_t>(r)].present = false; // in the scene as an obstacle
-            continue;
-        }
-        const Action choice = robot.agent.chooseAction(robot.rng);
-        situations[static_cast<std::size_t>(r)] =
-            situationOf(robot.agent, choice, robot.legSteps, robot.rng);
-    }
-    const std::vector<TeamMove> moves = resolver_->resolve(situations, scene);
-    for (int r = 0; r < n; ++r) {
-        RobotRun& robot = robots_[static_cast<std::size_t>(r)];
-        if (robot.finished) continue;
+    const std::vector<TeamMove> moves = team_.decide(scene);
+    for (int r = 0; r < static_cast<int>(robots.size()); ++r) {
+        if (robots[static_cast<std::size_t>(r)].finished) continue;
         const TeamMove& m = moves[static_cast<std::size_t>(r)];
         if (m.outcome == StepOutcome::Moved && m.action) {
-            drives_[static_cast<std::size_t>(r)] = {true, m,
-                                                    neighbour(robot.agent.position(), *m.action)};
+            drives_[static_cast<std::size_t>(r)] = {
+                true, m, neighbour(robots[static_cast<std::size_t>(r)].agent.position(), *m.action)};
             controllers_[static_cast<std::size_t>(r)].reset();
         } else {
-            apply(r, m);
+            team_.apply(r, m); // a robot that does not move finishes its step at once
         }
     }
-}
-
-// The end of a real step: the same book-keeping as GridExecutor::apply().
-void RigTrialSupervisor::apply(int r, const TeamMove& d) {
-    RobotRun& robot = robots_[static_cast<std::size_t>(r)];
-    const Cell from = robot.agent.position();
-    const Leg leg = robot.agent.leg();
-    ++robot.legSteps;
-    if (d.deadlock) ++robot.legDeadlocks;
-    RealStepReport report;
-    if (d.action) {
-        const Cell to = neighbour(from, *d.action);
-        const bool enteredGoal = d.outcome == StepOutcome::Moved && to == maze_.goal();
-        report = robot.agent.realStep(*d.action, d.outcome, enteredGoal, !d.forced, robot.rng);
-    } else {
-        robot.agent.plan(robot.rng, config_.params.planningSteps);
-        report.leg = leg;
-    }
-    if (onTrace) {
-        const Cell to = d.outcome == StepOutcome::Moved ? neighbour(from, *d.action) : from;
-        onTrace(TraceRecord{run_, ticks_, r + 1, from, d.action, to, d.forced});
-    }
-    if (config_.mode == ExperimentMode::Cooperative)
-        shareRealStep(*channel_, r, report, static_cast<int>(robots_.size()),
-                      [this](int i) -> DynaAgent& { return robots_[static_cast<std::size_t>(i)].agent; });
-    if (report.legEnded)
-        endLeg(r, leg, false);
-    else if (robot.legSteps >= config_.maxSteps)
-        endLeg(r, leg, true);
-}
-
-void RigTrialSupervisor::endLeg(int r, Leg leg, bool capped) {
-    RobotRun& robot = robots_[static_cast<std::size_t>(r)];
-    if (onLegEnded)
-        onLegEnded(
-            LegRecord{run_, r + 1, robot.trial, leg, robot.legSteps, robot.legDeadlocks, capped});
-    robot.legSteps = 0;
-    robot.legDeadlocks = 0;
-    if (leg == Leg::Back) ++robot.trial;
-    // Symmetric legs end at home, so a robot whose trials are done is already parked there; a
-    // capped robot stays where it is, stopped, and the others see it as a robot ahead.
-    if (capped || robot.trial > config_.trials) robot.finished = true;
 }
 
 } // namespace coopdyna::rig

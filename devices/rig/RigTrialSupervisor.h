@@ -1,4 +1,4 @@
-// Trials on the rig (paper, sections 3.2 and 3.4): the grid executor's agents, with each real step
+// Trials on the rig (paper, sections 3.2 and 3.4): the grid executor's team, with each real step
 // a drive.
 #pragma once
 
@@ -6,8 +6,6 @@
 #include "experiment/ExperimentConfig.h"
 #include "experiment/GridExecutor.h"
 #include "grid/Maze.h"
-#include "team/DeadlockResolver.h"
-#include "team/TeamChannel.h"
 
 #include <functional>
 #include <memory>
@@ -27,13 +25,19 @@ public:
     // robot back home after each trip, which a real arena cannot do).
     RigTrialSupervisor(const Maze& maze, const ExperimentConfig& config,
                        ControllerParameters control, int run);
+    RigTrialSupervisor(const RigTrialSupervisor&) = delete; // the executor's callbacks hold `this`
+    RigTrialSupervisor& operator=(const RigTrialSupervisor&) = delete;
 
     const Maze& maze() const { return maze_; }
     const std::vector<Cell>& homes() const { return homes_; }
-    const std::vector<RobotRun>& robots() const { return robots_; }
-    bool finished() const;
+    const std::vector<RobotRun>& robots() const { return team_.robots(); }
+    // The team's learning: the same agents, channel and deadlock rule as a grid run, stepped by
+    // the drives (its checkpoints work as for a grid run).
+    const GridExecutor& team() const { return team_; }
+    GridExecutor& team() { return team_; }
+    bool finished() const { return team_.finished(); }
     PauseCause pause() const { return pause_; }
-    long ticks() const { return ticks_; }
+    long ticks() const { return team_.ticks(); }
 
     // One control cycle at time `now` (s) from the tracked poses (one per robot) and the link's
     // state: the commands to send now, one per robot.
@@ -62,24 +66,17 @@ private:
 
     // The decision step: every robot's move from the team's deadlock resolver (section 2.4).
     void decide();
-    void apply(int r, const TeamMove& d);
-    void endLeg(int r, Leg leg, bool capped);
     void setPause(PauseCause cause);
 
     Maze maze_;
-    ExperimentConfig config_;
-    int run_;
     std::vector<Cell> homes_;
-    std::vector<RobotRun> robots_;
-    std::unique_ptr<TeamChannel> channel_;
-    std::unique_ptr<DeadlockResolver> resolver_;
+    GridExecutor team_;
     std::vector<PositionHeadingController> controllers_;
     std::vector<Drive> drives_;
     PauseCause pause_ = PauseCause::None;
     bool emergencyStop_ = false;
     std::vector<int> lost_;
     double lastUpdate_ = -1.0;
-    long ticks_ = 0;
 };
 
 } // namespace coopdyna::rig

@@ -32,21 +32,26 @@ void GridExecutor::runToEnd() {
 }
 
 void GridExecutor::tick() {
+    // A finished robot has left the arena: the scene is the maze itself.
+    const std::vector<TeamMove> moves = decide(maze_);
+    for (int r = 0; r < static_cast<int>(robots_.size()); ++r)
+        if (!robots_[r].finished) apply(r, moves[r]);
+}
+
+std::vector<TeamMove> GridExecutor::decide(const Maze& scene) {
     ++ticks_;
     const int n = static_cast<int>(robots_.size());
     std::vector<RobotSituation> situations(n);
     for (int r = 0; r < n; ++r) {
         RobotRun& robot = robots_[r];
         if (robot.finished) {
-            situations[r].present = false; // it has left the arena
+            situations[r].present = false; // not a robot the rule moves
             continue;
         }
         const Action choice = robot.agent.chooseAction(robot.rng);
         situations[r] = situationOf(robot.agent, choice, robot.legSteps, robot.rng);
     }
-    const std::vector<TeamMove> moves = resolver_->resolve(situations, maze_);
-    for (int r = 0; r < n; ++r)
-        if (!robots_[r].finished) apply(r, moves[r]);
+    return resolver_->resolve(situations, scene);
 }
 
 void GridExecutor::apply(int r, const TeamMove& d) {

@@ -53,6 +53,14 @@ public:
     bool finished() const;
     // One synchronous tick: every robot that has not finished makes one real decision.
     void tick();
+    // The two halves of a tick, for a caller whose real steps take time (the rig supervisor).
+    // decide(): every robot that has not finished draws its action from eq. (1) and the team's
+    // deadlock rule settles clashes in `scene` (the maze, or the maze with parked robots as
+    // obstacles); finished robots get no move. Counts a tick.
+    std::vector<TeamMove> decide(const Maze& scene);
+    // The end of robot r's real step `move`: learning (a forced move learns nothing), sharing
+    // with the team, and the leg's book-keeping.
+    void apply(int r, const TeamMove& move);
     void runToEnd();
     long ticks() const { return ticks_; }
 
@@ -66,7 +74,6 @@ public:
 private:
     friend void restoreCheckpoint(GridExecutor&, std::string_view, const std::string&);
     friend std::string writeCheckpoint(const GridExecutor&);
-    void apply(int r, const TeamMove& move);
     void endLeg(int r, Leg leg, bool capped);
 
     Maze maze_;
