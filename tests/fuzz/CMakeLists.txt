@@ -20,11 +20,13 @@ target_sources(fuzz_calibration_points PRIVATE ${devices}/vision/CalibrationPoin
 
 coopdyna_fuzzer(fuzz_calibration_json FuzzCalibrationJson.cpp coopdyna_engine Qt6::Core opencv_core opencv_calib3d)
 target_sources(fuzz_calibration_json PRIVATE ${devices}/vision/CalibrationFile.cpp
-  ${devices}/vision/HomographyCalibration.cpp ${devices}/files/TextFileReader.cpp)
+  ${devices}/vision/HomographyCalibration.cpp ${devices}/files/TextFileReader.cpp
+  ${devices}/files/JsonObjectText.cpp)
 
 coopdyna_fuzzer(fuzz_robots_json FuzzRobotsJson.cpp coopdyna_engine Qt6::Core)
 target_sources(fuzz_robots_json PRIVATE ${devices}/vision/RobotMarkerConfig.cpp ${devices}/rig/RigConfigFile.cpp
-  ${devices}/simulation/DifferentialDriveRobot.cpp ${devices}/files/TextFileReader.cpp)
+  ${devices}/simulation/DifferentialDriveRobot.cpp ${devices}/files/TextFileReader.cpp
+  ${devices}/files/JsonObjectText.cpp)
 
 coopdyna_fuzzer(fuzz_radio_decoder FuzzRadioDecoder.cpp coopdyna_engine)
 target_sources(fuzz_radio_decoder PRIVATE ${devices}/radio/RadioFrameCodec.cpp)

@@ -1,5 +1,7 @@
 // libFuzzer target: a calibration JSON either loads (and then saves to JSON that loads to the same
-// homography, points and image size) or is refused with an error that starts with the source name.
+// homography, points and image size) or is refused with an error that starts with the source name
+// (`fuzz:LINE:COL:` for a JSON syntax error).
+#include "FuzzRefusal.h"
 #include "vision/CalibrationFile.h"
 
 #include <cstdlib>
@@ -10,7 +12,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const QByteArray json(reinterpret_cast<const char*>(data), static_cast<qsizetype>(size));
     const CalibrationLoad load = calibrationFromJson(json, "fuzz");
     if (!load.calibration) {
-        if (load.error.rfind("fuzz: ", 0) != 0 || load.error.size() <= 6) std::abort();
+        if (!fuzz::namesTheSource(load.error, "fuzz", json)) std::abort();
         return 0;
     }
     if (!load.error.empty()) std::abort();

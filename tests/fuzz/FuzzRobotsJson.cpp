@@ -1,7 +1,8 @@
 // libFuzzer target: robots.json feeds two readers, the tracker's markers (RobotMarkerConfig) and the
 // rig's physics/controller (RigConfigFile). Each either accepts (then what it read, written back as
 // JSON, reads back to the same values, and an accepted rig config is usable) or refuses with an
-// error that starts with the source name (`fuzz:LINE:COL:` for a JSON syntax error of the rig reader).
+// error that starts with the source name (`fuzz:LINE:COL:` for a JSON syntax error).
+#include "FuzzRefusal.h"
 #include "rig/RigConfigFile.h"
 #include "vision/RobotMarkerConfig.h"
 
@@ -17,7 +18,7 @@ namespace {
 void checkMarkers(const QByteArray& json) {
     const RobotConfigLoad load = robotMarkerConfigFromJson(json, "fuzz");
     if (!load.config) {
-        if (load.error.rfind("fuzz: ", 0) != 0 || load.error.size() <= 6) std::abort();
+        if (!fuzz::namesTheSource(load.error, "fuzz", json)) std::abort();
         return;
     }
     const RobotMarkerConfig& c = *load.config;
@@ -59,7 +60,7 @@ bool same(const rig::RobotsConfig& a, const rig::RobotsConfig& b) {
 void checkRig(const QByteArray& json) {
     const rig::RobotsConfigLoad load = rig::parseRobotsConfig(json, QStringLiteral("fuzz"));
     if (!load.config) {
-        if (!load.error.startsWith(QStringLiteral("fuzz:")) || load.error.size() <= 6) std::abort();
+        if (!fuzz::namesTheSource(load.error.toStdString(), "fuzz", json)) std::abort();
         return;
     }
     if (sim::validate(load.config->physics) || validate(load.config->controller)) std::abort();
