@@ -50,49 +50,47 @@ std::shared_ptr<TeamSnapshot> bigTeam(int side, int robots) {
     return team;
 }
 
-void paintArena(benchmark::State& state, bool allRobotsArrows) {
-    const auto team = bigTeam(64, 16);
+// Paints the 64x64 maze with 16 robots and every layer into a 1280x720 image, once per iteration.
+void paintScene(benchmark::State& state, const ArenaScene& scene, const QTransform& t, QColor background) {
     QImage image(1280, 720, QImage::Format_ARGB32_Premultiplied);
-    ArenaScene scene;
-    scene.maze = &team->maze;
-    scene.team = team.get();
-    scene.layers = kAllArenaLayers;
-    scene.focusRobots = {1};
-    if (allRobotsArrows)
-        for (int r = 2; r <= 16; ++r) scene.focusRobots.push_back(r);
-    const QTransform t = ArenaPainter::fitTopDown(team->maze, QRectF(0, 0, 1280, 720));
     for (auto _ : state) {
-        image.fill(QColor(228, 231, 236));
+        image.fill(background);
         QPainter p(&image);
         ArenaPainter::paint(p, t, scene);
         p.end();
         benchmark::DoNotOptimize(image.constBits());
     }
+}
+
+ArenaScene sceneOf(const TeamSnapshot& team) {
+    ArenaScene scene;
+    scene.maze = &team.maze;
+    scene.team = &team;
+    scene.layers = kAllArenaLayers;
+    scene.focusRobots = {1};
+    return scene;
+}
+
+void paintTopDown(benchmark::State& state, bool allRobotsArrows) {
+    const auto team = bigTeam(64, 16);
+    ArenaScene scene = sceneOf(*team);
+    if (allRobotsArrows)
+        for (int r = 2; r <= 16; ++r) scene.focusRobots.push_back(r);
+    paintScene(state, scene, ArenaPainter::fitTopDown(team->maze, QRectF(0, 0, 1280, 720)),
+               QColor(228, 231, 236));
     state.SetLabel(allRobotsArrows ? "16 robots, arrows of all 16" : "16 robots, arrows of one");
 }
 
-void BM_ArenaPaint64x64_16Robots_1280x720(benchmark::State& state) { paintArena(state, false); }
-void BM_ArenaPaint64x64_16Robots_AllArrows_1280x720(benchmark::State& state) { paintArena(state, true); }
+void BM_ArenaPaint64x64_16Robots_1280x720(benchmark::State& state) { paintTopDown(state, false); }
+void BM_ArenaPaint64x64_16Robots_AllArrows_1280x720(benchmark::State& state) { paintTopDown(state, true); }
 
 // The same scene through a projective ground->image map (the camera overlay).
 void BM_ArenaPaintProjective64x64_16Robots_1280x720(benchmark::State& state) {
     const auto team = bigTeam(64, 16);
-    QImage image(1280, 720, QImage::Format_ARGB32_Premultiplied);
-    ArenaScene scene;
-    scene.maze = &team->maze;
-    scene.team = team.get();
-    scene.layers = kAllArenaLayers;
-    scene.focusRobots = {1};
+    ArenaScene scene = sceneOf(*team);
     scene.overCamera = true;
     // Ground (16 m x 16 m) -> image: a mild perspective.
-    const QTransform t(40, 0, 0.0004, -4, 38, 0.002, 300, 60, 1);
-    for (auto _ : state) {
-        image.fill(QColor(90, 110, 90));
-        QPainter p(&image);
-        ArenaPainter::paint(p, t, scene);
-        p.end();
-        benchmark::DoNotOptimize(image.constBits());
-    }
+    paintScene(state, scene, QTransform(40, 0, 0.0004, -4, 38, 0.002, 300, 60, 1), QColor(90, 110, 90));
 }
 
 } // namespace
