@@ -126,6 +126,20 @@ void ArenaView::setCalibrationOverlay(std::optional<CalibrationOverlay> overlay)
     update();
 }
 
+QRectF ArenaView::calibrationLabelRect(QPointF point, QSizeF size, QRectF bounds) {
+    // Up and to the right of the point by default; flipped to the left or below where that side
+    // would leave the view, then clamped so that a label is never cut (a point may sit on the edge).
+    constexpr double gap = 10, margin = 2;
+    QPointF topLeft = point + QPointF(gap, -size.height() - 6);
+    if (topLeft.x() + size.width() > bounds.right() - margin) topLeft.setX(point.x() - gap - size.width());
+    if (topLeft.y() < bounds.top() + margin) topLeft.setY(point.y() + 6);
+    topLeft.setX(std::clamp(topLeft.x(), bounds.left() + margin,
+                            std::max(bounds.left() + margin, bounds.right() - margin - size.width())));
+    topLeft.setY(std::clamp(topLeft.y(), bounds.top() + margin,
+                            std::max(bounds.top() + margin, bounds.bottom() - margin - size.height())));
+    return {topLeft, size};
+}
+
 void ArenaView::paintCalibration(QPainter& p) {
     const CalibrationOverlay& c = *calibration_;
     const QTransform toWidget = imageToWidget();
@@ -158,7 +172,8 @@ void ArenaView::paintCalibration(QPainter& p) {
         p.drawLine(at - QPointF(0, 11), at + QPointF(0, 11));
         QString label = QString::number(i + 1);
         if (i < c.residualsPx.size()) label += QStringLiteral("  %1 px").arg(c.residualsPx[i], 0, 'f', 2);
-        const QRectF box(at + QPointF(10, -24), QSizeF(p.fontMetrics().horizontalAdvance(label) + 10, 18));
+        const QRectF box = calibrationLabelRect(
+            at, QSizeF(p.fontMetrics().horizontalAdvance(label) + 10, 18), QRectF(rect()));
         p.setPen(Qt::NoPen);
         p.setBrush(QColor(0, 0, 0, 170));
         p.drawRoundedRect(box, 3, 3);
@@ -184,6 +199,29 @@ void ArenaView::paintCalibration(QPainter& p) {
     p.restore();
 }
 
+// The camera frame, smoothly scaled once per frame and size (a cached image), not on every repaint:
+// snapshots repaint the view up to 30 times a second, and smooth scaling is the expensive part of
+// a paint (Qt spreads it over its thread pool, which a loaded machine makes the UI thread wait for).
+void ArenaView::paintFrame(QPainter& p) {
+    const QTransform t = imageToWidget(); // the fit and the user's zoom and pan: scale and translation
+    const QSize target(qRound(frame_.width() * t.m11()), qRound(frame_.height() * t.m22()));
+    const bool cacheable = t.type() <= QTransform::TxScale && target.width() > 0 && target.height() > 0 &&
+                           qint64(target.width()) * target.height() <= 4 * qint64(width()) * height();
+    if (!cacheable) {
+        p.save();
+        p.setRenderHint(QPainter::SmoothPixmapTransform);
+        p.setTransform(t);
+        p.drawImage(QPointF(0, 0), frame_);
+        p.restore();
+        return;
+    }
+    if (scaledFrameKey_ != frame_.cacheKey() || scaledFrame_.size() != target) {
+        scaledFrame_ = frame_.scaled(target, Qt::IgnoreAspectRatio, Qt::SmoothTransformation);
+        scaledFrameKey_ = frame_.cacheKey();
+    }
+    p.drawImage(QPointF(t.dx(), t.dy()), scaledFrame_);
+}
+
 std::optional<Cell> ArenaView::cellAt(QPointF widgetPos) const {
     bool invertible = false;
     const QTransform inverse = groundToWidget().inverted(&invertible);
@@ -198,13 +236,7 @@ std::optional<Cell> ArenaView::cellAt(QPointF widgetPos) const {
 void ArenaView::paintEvent(QPaintEvent*) {
     QPainter p(this);
     p.fillRect(rect(), QColor(228, 231, 236));
-    if (cameraMode() || (calibration_ && !frame_.isNull())) {
-        p.save();
-        p.setRenderHint(QPainter::SmoothPixmapTransform);
-        p.setTransform(imageToWidget());
-        p.drawImage(QPointF(0, 0), frame_);
-        p.restore();
-    }
+    if (cameraMode() || (calibration_ && !frame_.isNull())) paintFrame(p);
     if (calibration_) {
         paintCalibration(p);
         return;

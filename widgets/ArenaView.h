@@ -58,6 +58,10 @@ public:
     void setCalibrationOverlay(std::optional<CalibrationOverlay> overlay);
     bool calibrating() const { return calibration_.has_value(); }
 
+    // Where a calibration point's label (number and residual) of `size` goes for a point at widget
+    // position `point`: beside the point, always wholly inside `bounds` (the widget's rect).
+    static QRectF calibrationLabelRect(QPointF point, QSizeF size, QRectF bounds);
+
     QSize sizeHint() const override { return {720, 560}; }
 
 public slots:
@@ -90,6 +94,7 @@ private:
     QTransform userTransform() const;
     QTransform frameFit() const;
     void paintCalibration(QPainter& p);
+    void paintFrame(QPainter& p);
     void paintAt(QPointF pos);
 
     Maze maze_;
@@ -99,6 +104,8 @@ private:
     Leg heatMapLeg_ = Leg::Forward;
     ArenaLayers layers_ = kAllArenaLayers & ~ArenaLayers(ArenaLayer::EvaluationHeatMap);
     QImage frame_;
+    QImage scaledFrame_; // frame_ smoothly scaled to its size on screen
+    qint64 scaledFrameKey_ = 0;
     std::optional<PlaneHomography> homography_;
     std::optional<CalibrationOverlay> calibration_;
 

@@ -57,8 +57,10 @@ QVariant RobotsTableModel::data(const QModelIndex& index, int role) const {
     case Link: return !r.linkUp ? tr("n/a (grid)") : *r.linkUp ? tr("up") : tr("DOWN");
     case Command: return r.lastCommand.empty() ? tr("—") : QString::fromStdString(r.lastCommand);
     case Rate:
-        return team_->rig ? tr("%1 cmd/s").arg(team_->controlRate, 0, 'f', 1)
-                          : tr("%1 steps/s").arg(r.stepsPerSecond, 0, 'f', r.stepsPerSecond < 10 ? 1 : 0);
+        // On the rig: this robot's fresh tracked poses per second (its closed-loop control rate);
+        // on the grid: real steps per second.
+        if (team_->rig) return r.posesPerSecond ? tr("%1 poses/s").arg(*r.posesPerSecond, 0, 'f', 1) : tr("—");
+        return tr("%1 steps/s").arg(r.stepsPerSecond, 0, 'f', r.stepsPerSecond < 10 ? 1 : 0);
     }
     return {};
 }

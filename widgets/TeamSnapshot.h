@@ -48,6 +48,9 @@ struct RobotSnapshot {
     std::optional<bool> tracked;
     std::optional<bool> linkUp;
     std::string lastCommand;
+    // The rate at which the tracker delivers a fresh pose of this robot (per wall second): its
+    // command is recomputed on each, so this is the robot's own closed-loop control rate.
+    std::optional<double> posesPerSecond;
 };
 
 class DynaAgent;

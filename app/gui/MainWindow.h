@@ -47,6 +47,7 @@ public:
     ArenaView* arenaView() const { return arena_; }
     TrialControlsPanel* controls() const { return controls_; }
     NoticeBanner* banner() const { return banner_; }
+    RobotsTableModel* robotsModel() const { return robotsModel_; }
     const QString& sessionDirectory() const { return sessionDirectory_; }
 
 public slots:

@@ -114,6 +114,7 @@ public:
     void detach() {
         tracker_.reset();
         poses_ = nullptr;
+        found_.clear();
     }
     void setCalibration(const PlaneHomography& h) {
         if (tracker_) tracker_ = std::make_unique<MarkerTracker>(markers_, h);
@@ -124,8 +125,18 @@ public:
             std::vector<std::optional<GroundPose>> seen;
             for (const RobotObservation& o : tracker_->track(frame.image, frame.timeS))
                 seen.push_back(o.found ? std::optional<GroundPose>(o.pose) : std::nullopt);
+            found_.resize(seen.size(), 0);
+            for (std::size_t i = 0; i < seen.size(); ++i) found_[i] += seen[i] ? 1 : 0;
             trackingMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
             poses_->publish(seen);
+        }
+        // Each robot's fresh poses per second, over windows of at least half a second.
+        if (const qint64 ms = clock_.elapsed() - windowStartMs_; ms >= 500) {
+            QList<double> rates;
+            for (const long n : found_) rates << n / (ms / 1000.0);
+            found_.assign(found_.size(), 0);
+            windowStartMs_ = clock_.elapsed();
+            emit posesPerSecond(rates);
         }
         if (clock_.elapsed() - lastFrameMs_ >= kPublishIntervalMs && !framePending_->exchange(true)) {
             lastFrameMs_ = clock_.elapsed();
@@ -135,6 +146,7 @@ public:
 
 signals:
     void frameImage(const QImage& image, double trackingMs);
+    void posesPerSecond(const QList<double>& rates);
 
 private:
     std::shared_ptr<std::atomic<bool>> framePending_;
@@ -144,6 +156,8 @@ private:
     QElapsedTimer clock_;
     qint64 lastFrameMs_ = -1000;
     double trackingMs_ = 0;
+    std::vector<long> found_;
+    qint64 windowStartMs_ = 0;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -194,6 +208,11 @@ bool RigWorker::buildRig(bool forRun) {
         camera_ = camera.get();
         rig->setPoseSource(std::move(camera));
         rig->setLinkCut(linkCut_);
+        for (const auto& [robot, keep] : dropouts_) camera_->setTrackingDropout(robot, keep);
+        windowFrames_ = 0; // the new camera counts from zero
+        if (window_.isValid()) window_.start();
+        windowTracked0_.assign(static_cast<std::size_t>(t.config.robots), 0);
+        posesPerSecond_.assign(static_cast<std::size_t>(t.config.robots), 0.0);
         supervisor->onLegEnded = [this](const LegRecord& leg) {
             if (recorder_) {
                 const QString e = recorder_->recordLeg(leg);
@@ -352,6 +371,12 @@ void RigWorker::setLinkCut(bool cut) {
     if (rig_) rig_->setLinkCut(cut);
 }
 
+void RigWorker::setTrackingDropout(int robot, int keepOneIn) {
+    std::erase_if(dropouts_, [robot](const auto& d) { return d.first == robot; });
+    dropouts_.emplace_back(robot, keepOneIn);
+    if (camera_) camera_->setTrackingDropout(robot, keepOneIn);
+}
+
 void RigWorker::shutdown() {
     if (state_ == EngineState::Running || state_ == EngineState::Paused) stop();
     timer_.reset();
@@ -405,6 +430,13 @@ void RigWorker::publish(bool force) {
         cameraFps_ = (camera_->frameCount() - windowFrames_) / s;
         decisionsPerSecond_ = (supervisor_->ticks() - windowTicks0_) / s;
         controlRate_ = state_ == EngineState::Running ? cameraFps_ : 0.0; // a control cycle per tracked frame
+        const std::vector<long>& tracked = camera_->trackedFrames();
+        windowTracked0_.resize(tracked.size(), 0);
+        posesPerSecond_.resize(tracked.size(), 0.0);
+        for (std::size_t i = 0; i < tracked.size(); ++i) {
+            posesPerSecond_[i] = cameraGone_ ? 0.0 : (tracked[i] - windowTracked0_[i]) / s;
+            windowTracked0_[i] = tracked[i];
+        }
         windowFrames_ = camera_->frameCount();
         windowTicks0_ = supervisor_->ticks();
         window_.start();
@@ -421,7 +453,10 @@ void RigWorker::publish(bool force) {
     int active = 0;
     for (const RobotRun& r : supervisor_->robots()) active += r.finished ? 0 : 1;
     snap->planningStepsPerSecond = snap->ticksPerSecond * active * setup_->trial.config.params.planningSteps;
-    for (RobotSnapshot& r : snap->robots) r.stepsPerSecond = controlRate_;
+    for (std::size_t i = 0; i < snap->robots.size(); ++i) {
+        snap->robots[i].stepsPerSecond = controlRate_;
+        snap->robots[i].posesPerSecond = i < posesPerSecond_.size() ? posesPerSecond_[i] : 0.0;
+    }
     emit snapshotReady(std::move(snap));
     // The newest frame only, and only when the UI has taken the previous one.
     const long index = camera_->frameCount();
@@ -465,7 +500,18 @@ RigEngine::RigEngine(RigEngineSettings settings, QObject* parent) : QObject(pare
         connect(tracker_, &HardwareTracker::frameImage, this, [this](const QImage& image, double trackingMs) {
             framePending_->store(false);
             trackingMs_ = trackingMs;
+            lastFrameClock_.start();
+            if (cameraDown_) {
+                // Frames flow again (the capture reconnected): the cause is resolved.
+                cameraDown_ = false;
+                reported_.removeAll(QStringLiteral("camera"));
+                if (recorder_) recorder_->recordEvent(tr("camera: frames again"));
+                emit causeCleared(QStringLiteral("camera"));
+            }
             emit frameReady(image);
+        }, queued);
+        connect(tracker_, &HardwareTracker::posesPerSecond, this, [this](const QList<double>& rates) {
+            posesPerSecond_ = rates;
         }, queued);
         trackingThread_.setObjectName(QStringLiteral("tracking"));
         trackingThread_.start();
@@ -476,11 +522,19 @@ RigEngine::RigEngine(RigEngineSettings settings, QObject* parent) : QObject(pare
         capture_ = std::make_unique<VideoCaptureSource>(capture);
         connect(capture_.get(), &FrameSource::frameReady, tracker_, &HardwareTracker::track, queued);
         connect(capture_.get(), &FrameSource::fpsMeasured, this, [this](double fps) { cameraFps_ = fps; });
+        // One notice per outage: the capture reports a lost stream once per connection and retries
+        // with backoff; while it is down, the supervisor's "tracking lost" pause is the same cause.
         connect(capture_.get(), &FrameSource::error, this, [this](const QString& message) {
-            emit errorOccurred(QStringLiteral("camera"), tr("Camera: %1").arg(message));
+            cameraDown_ = true;
+            if (recorder_) recorder_->recordEvent(tr("camera: %1").arg(message));
+            reportOnce(QStringLiteral("camera"),
+                       runner_ ? tr("Camera gone: %1; the robots are stopped and the trial is paused until frames return")
+                                     .arg(message)
+                               : tr("Camera gone: %1").arg(message));
         });
         connect(capture_.get(), &FrameSource::endOfStream, this, [this] {
-            emit errorOccurred(QStringLiteral("camera"), tr("Camera gone: the stream %1 ended").arg(settings_.camera));
+            cameraDown_ = true;
+            reportOnce(QStringLiteral("camera"), tr("Camera gone: the stream %1 ended").arg(settings_.camera));
         });
         capture_->start();
     }
@@ -570,6 +624,11 @@ void RigEngine::setCalibration(const PlaneHomography& h) {
 
 void RigEngine::setCameraGone(bool gone) {
     QMetaObject::invokeMethod(worker_, [w = worker_, gone] { w->setCameraGone(gone); }, Qt::QueuedConnection);
+}
+
+void RigEngine::setTrackingDropout(int robot, int keepOneIn) {
+    QMetaObject::invokeMethod(worker_, [w = worker_, robot, keepOneIn] { w->setTrackingDropout(robot, keepOneIn); },
+                              Qt::QueuedConnection);
 }
 
 void RigEngine::setLinkCut(bool cut) {
@@ -681,6 +740,9 @@ void RigEngine::startHardware() {
             // The camera's rates are known on this (the UI) thread.
             snap->cameraFps = cameraFps_;
             snap->trackingMsPerFrame = trackingMs_;
+            for (std::size_t i = 0; i < snap->robots.size(); ++i)
+                snap->robots[i].posesPerSecond =
+                    static_cast<qsizetype>(i) < posesPerSecond_.size() ? posesPerSecond_[static_cast<qsizetype>(i)] : 0.0;
             emit snapshotReady(TeamSnapshotPtr(snap));
         }, Qt::QueuedConnection);
     };
@@ -699,6 +761,14 @@ void RigEngine::startHardware() {
                 reported_.removeAll(c);
                 emit causeCleared(c);
             }
+        } else if (cause == rig::PauseCause::TrackingLost &&
+                   (cameraDown_ || !lastFrameClock_.isValid() || lastFrameClock_.elapsed() > 400)) {
+            // No frame for as long as the poses have been stale: the camera is the cause, whichever
+            // of this pause and the capture's own report comes first. One notice for both.
+            cameraDown_ = true;
+            reportOnce(QStringLiteral("camera"),
+                       tr("Camera gone: no frames from %1; the robots are stopped and the trial is paused until "
+                          "frames return").arg(settings_.camera));
         } else if (cause != rig::PauseCause::EmergencyStop) {
             reportOnce(cause == rig::PauseCause::LinkLost ? QStringLiteral("rig-LinkLost") : QStringLiteral("rig-TrackingLost"),
                        pauseMessage(cause));

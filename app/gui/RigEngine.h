@@ -73,6 +73,8 @@ public:
     // Fault drills (tests, docs): the camera delivers nothing / the radio goes silent.
     void setCameraGone(bool gone);
     void setLinkCut(bool cut);
+    // Robot `robot` is found in one of every `keepOneIn` camera frames (StationCameraPoseSource).
+    void setTrackingDropout(int robot, int keepOneIn);
 
 signals:
     void stateChanged(coopdyna::EngineState state);
@@ -119,6 +121,9 @@ private:
     long windowFrames_ = 0;
     long windowTicks0_ = 0;
     long windowControls0_ = 0;
+    std::vector<long> windowTracked0_;
+    std::vector<double> posesPerSecond_; // per robot, over the last window
+    std::vector<std::pair<int, int>> dropouts_; // drills: (robot, keepOneIn)
     double cameraFps_ = 0, controlRate_ = 0, decisionsPerSecond_ = 0;
     QStringList reported_;
 };
@@ -144,6 +149,7 @@ public:
     void setCalibration(const PlaneHomography& imageToGround);
     void setCameraGone(bool gone);
     void setLinkCut(bool cut);
+    void setTrackingDropout(int robot, int keepOneIn); // simulated rig only (drill)
 
 signals:
     void emergencyStopRequested(); // synchronous, on the UI thread
@@ -180,6 +186,9 @@ private:
     QStringList reported_;
     double cameraFps_ = 0;  // hardware: as the capture worker measures it
     double trackingMs_ = 0; // hardware: the tracker's time for the newest frame
+    QList<double> posesPerSecond_; // hardware: per robot, as the tracker counts them
+    bool cameraDown_ = false;      // hardware: the capture lost its stream and no frame came since
+    QElapsedTimer lastFrameClock_; // hardware: since the tracker's last frame reached the UI
 };
 
 } // namespace coopdyna

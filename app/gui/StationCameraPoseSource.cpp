@@ -1,5 +1,6 @@
 #include "StationCameraPoseSource.h"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
@@ -35,7 +36,12 @@ StationCameraPoseSource::StationCameraPoseSource(const sim::SimulatedArena& aren
                                                  SimulatedCameraOptions options, const PlaneHomography& imageToGround)
     : arena_(arena), camera_(arena.maze(), firstMarkers(markers, arena.robotCount()), options),
       tracker_(std::make_unique<MarkerTracker>(camera_.markers(), imageToGround)),
-      last_(static_cast<std::size_t>(arena.robotCount())) {}
+      last_(static_cast<std::size_t>(arena.robotCount())), tracked_(last_.size(), 0), keepOneIn_(last_.size(), 1) {}
+
+void StationCameraPoseSource::setTrackingDropout(int robot, int keepOneIn) {
+    if (robot >= 1 && robot <= static_cast<int>(keepOneIn_.size()))
+        keepOneIn_[static_cast<std::size_t>(robot - 1)] = std::max(1, keepOneIn);
+}
 
 void StationCameraPoseSource::setCalibration(const PlaneHomography& imageToGround) {
     tracker_ = std::make_unique<MarkerTracker>(camera_.markers(), imageToGround);
@@ -55,7 +61,10 @@ std::vector<std::optional<GroundPose>> StationCameraPoseSource::poses(double now
     const std::vector<RobotObservation> seen = tracker_->track(frame_, now);
     trackingMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     for (std::size_t i = 0; i < seen.size() && i < out.size(); ++i)
-        if (seen[i].found) out[i] = seen[i].pose;
+        if (seen[i].found && frames_ % keepOneIn_[i] == 0) {
+            out[i] = seen[i].pose;
+            ++tracked_[i];
+        }
     last_ = out;
     return out;
 }

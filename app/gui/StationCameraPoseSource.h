@@ -36,11 +36,16 @@ public:
     // Tests and fault drills: the camera delivers nothing (unplugged) until restored.
     void setCameraGone(bool gone) { gone_ = gone; }
     bool cameraGone() const { return gone_; }
+    // Fault drill (tests): robot `robot` (1-based) is found in only one of every `keepOneIn` frames,
+    // as with a partly covered marker; 1 restores it.
+    void setTrackingDropout(int robot, int keepOneIn);
 
     const cv::Mat& lastFrame() const { return frame_; }
     long frameCount() const { return frames_; }
     double lastTrackingMs() const { return trackingMs_; }
     const std::vector<std::optional<GroundPose>>& lastPoses() const { return last_; }
+    // Per robot (0-based): the frames in which the tracker found it, since construction.
+    const std::vector<long>& trackedFrames() const { return tracked_; }
 
 private:
     const sim::SimulatedArena& arena_;
@@ -51,6 +56,8 @@ private:
     double trackingMs_ = 0;
     bool gone_ = false;
     std::vector<std::optional<GroundPose>> last_;
+    std::vector<long> tracked_;
+    std::vector<int> keepOneIn_;
 };
 
 } // namespace coopdyna

@@ -4,6 +4,7 @@
 #include "ArenaView.h"
 #include "RobotColours.h"
 
+#include <QFontMetrics>
 #include <QPainter>
 
 #include <cmath>
@@ -131,6 +132,53 @@ private slots:
         const QColor above = image.pixelColor(t.map(QPointF(0.60, 0.40 - 0.055)).toPoint());
         QVERIFY2(below.red() > 200 && below.green() > 180 && below.blue() < 120, qPrintable(below.name()));
         QCOMPARE(above.rgb(), robotColour(2).rgb());
+    }
+
+    // A calibration point's label (number and residual) is drawn wholly inside the view for points
+    // near every edge and corner: the rendered label box (dark, over a white camera image) has its
+    // full size and touches no edge.
+    void calibrationLabelsStayInsideTheView() {
+        ArenaView view;
+        view.resize(400, 300);
+        view.setMaze(Maze(4, 4, 0.25));
+        QImage frame(400, 300, QImage::Format_RGB32);
+        frame.fill(Qt::white);
+        view.setCameraFrame(frame);
+        QFont font = view.font();
+        font.setPixelSize(13);
+        font.setBold(true);
+        const QString label = QStringLiteral("1  123.45 px");
+        const int expectedWidth = QFontMetrics(font).horizontalAdvance(label) + 10;
+        const QList<QPointF> points{{200, 150}, {2, 2},     {200, 2},  {398, 2},  {2, 150},
+                                    {398, 150}, {2, 298},   {200, 298}, {398, 298}, {385, 20}};
+        for (const QPointF& at : points) {
+            CalibrationOverlay overlay;
+            overlay.points = {at};
+            overlay.residualsPx = {123.45};
+            view.setCalibrationOverlay(overlay);
+            QImage image(view.size(), QImage::Format_RGB32);
+            view.render(&image);
+            int x0 = image.width(), y0 = image.height(), x1 = -1, y1 = -1;
+            for (int y = 0; y < image.height(); ++y)
+                for (int x = 0; x < image.width(); ++x)
+                    if (dark(image.pixel(x, y))) {
+                        x0 = std::min(x0, x);
+                        x1 = std::max(x1, x);
+                        y0 = std::min(y0, y);
+                        y1 = std::max(y1, y);
+                    }
+            const QString where = QStringLiteral("point (%1, %2): label [%3..%4] x [%5..%6]")
+                                      .arg(at.x()).arg(at.y()).arg(x0).arg(x1).arg(y0).arg(y1);
+            QVERIFY2(x1 >= 0, qPrintable(where + " not drawn"));
+            QVERIFY2(x1 - x0 + 1 >= expectedWidth - 1, qPrintable(where + QStringLiteral(" narrower than %1").arg(expectedWidth)));
+            QVERIFY2(y1 - y0 + 1 >= 17, qPrintable(where + " cut vertically"));
+            QVERIFY2(x0 > 0 && y0 > 0 && x1 < image.width() - 1 && y1 < image.height() - 1, qPrintable(where + " touches the edge"));
+            const QRectF placed = ArenaView::calibrationLabelRect(at, QSizeF(expectedWidth, 18), QRectF(view.rect()));
+            QVERIFY2(QRectF(view.rect()).contains(placed), qPrintable(where));
+        }
+        // Away from the edges the label keeps its place up and to the right of the point.
+        QVERIFY(ArenaView::calibrationLabelRect({200, 150}, QSizeF(expectedWidth, 18), QRectF(view.rect())).left() > 200);
+        QVERIFY(ArenaView::calibrationLabelRect({200, 150}, QSizeF(expectedWidth, 18), QRectF(view.rect())).bottom() < 150);
     }
 
     void cameraModeProjectsTheOverlayThroughTheHomography() {

@@ -1,12 +1,22 @@
 // The operator station on the hardware path with no hardware: coopdyna-robotsim's pty (the serial
-// radio) and MJPEG camera, its calibration file; frames, tracked robots and E-STOP to the radio.
+// radio) and MJPEG camera, its calibration file; frames, tracked robots and E-STOP to the radio. And
+// a real MJPEG stream (read by cv::VideoCapture over HTTP) that ends mid-trial and comes back.
 #include "ArenaView.h"
+#include "LatencyProbe.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
 #include "TrialControlsPanel.h"
 #include "files/MazeFile.h"
+#include "rig/MjpegServer.h"
+#include "rig/PtyRobotSimulator.h"
+#include "vision/CalibrationFile.h"
+#include "vision/HomographyCalibration.h"
+#include "vision/SimulatedCamera.h"
 
+#include <QApplication>
+#include <QDialog>
 #include <QProcess>
+#include <QThread>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QStandardPaths>
@@ -14,6 +24,8 @@
 #include <QTest>
 
 #include <algorithm>
+#include <cmath>
+#include <mutex>
 #include <optional>
 
 using namespace coopdyna;
@@ -25,6 +37,99 @@ const QString kMaze = QStringLiteral(COOPDYNA_MAZE_DIR "/paper-two-robots.maze")
 std::optional<QString> nextLine(QProcess& p, int ms) {
     if (!QTest::qWaitFor([&] { return p.canReadLine() || p.waitForReadyRead(10); }, ms)) return std::nullopt;
     return QString::fromUtf8(p.readLine()).trimmed();
+}
+
+// The far side of the hardware path, on its own thread (so that rendering and JPEG encoding do not
+// load the UI thread the probe measures): simulated robots behind a pty (rig::PtyRobotSimulator) and
+// their camera served as MJPEG over HTTP by a rig::MjpegServer that the test closes and reopens on
+// the same port.
+class StreamRig {
+public:
+    explicit StreamRig(const Maze& maze) {
+        host_.moveToThread(&thread_);
+        thread_.start();
+        onThread([this, maze] {
+            const std::vector<Cell> homes = robotHomes(maze, 1);
+            rig::PtyRobotSimulatorSettings settings;
+            sim_ = std::make_unique<rig::PtyRobotSimulator>(maze, homes, sim::RobotPhysics{}, settings, 5);
+            RobotMarkerConfig markers = defaultRobotMarkerConfig();
+            markers.robots.resize(1);
+            SimulatedCameraOptions options;
+            options.width = 640;
+            options.height = 480;
+            options.seed = 5;
+            camera_ = std::make_unique<SimulatedCamera>(maze, markers, options);
+            timer_ = std::make_unique<QTimer>();
+            timer_->setInterval(50); // 20 frames per second
+            QObject::connect(timer_.get(), &QTimer::timeout, [this] {
+                std::vector<GroundPose> poses;
+                for (int r = 0; r < sim_->arena().robotCount(); ++r) poses.push_back(sim_->arena().robot(r).pose());
+                {
+                    const std::lock_guard lock(poseMutex_);
+                    pose_ = poses.front();
+                }
+                if (!server_ || server_->clients() == 0) return;
+                server_->publish(camera_->render(poses, sim_->arena().time()));
+            });
+            server_ = std::make_unique<rig::MjpegServer>();
+            if (server_->listen(0)) port_ = server_->port();
+            timer_->start();
+            sim_->start();
+        });
+    }
+    ~StreamRig() {
+        onThread([this] {
+            timer_.reset();
+            server_.reset();
+            sim_.reset();
+        });
+        thread_.quit();
+        thread_.wait();
+    }
+    QString serialPath() { return QString::fromStdString(sim_->serialPath()); }
+    QString url() const { return QStringLiteral("http://127.0.0.1:%1/stream.mjpg").arg(port_); }
+    quint16 port() const { return port_; }
+    // The perfect calibration of the camera (its four outer maze corners), as coopdyna-robotsim writes it.
+    bool writeCalibration(const QString& path, const Maze& maze) {
+        std::vector<PointPair> pairs;
+        for (const Eigen::Vector2d& g : mazeOuterCornersGround(maze)) pairs.push_back({*camera_->homography().toImage(g), g});
+        return saveCalibrationFile(fitCalibration(pairs, {}, 640, 480), path).empty();
+    }
+    // The stream ends: the server and every client connection close.
+    void closeStream() { onThread([this] { server_.reset(); }); }
+    bool reopenStream() {
+        bool ok = false;
+        onThread([this, &ok] {
+            server_ = std::make_unique<rig::MjpegServer>();
+            ok = server_->listen(port_);
+        });
+        return ok;
+    }
+    // The robot's true pose (the simulation's, not the tracker's), as of the last 50 ms tick; read
+    // without waiting for the rig's thread, so that the test does not block the UI thread it measures.
+    GroundPose truePose() {
+        const std::lock_guard lock(poseMutex_);
+        return pose_;
+    }
+
+private:
+    template <typename F> void onThread(F f) { QMetaObject::invokeMethod(&host_, f, Qt::BlockingQueuedConnection); }
+
+    QThread thread_;
+    QObject host_;
+    std::unique_ptr<rig::PtyRobotSimulator> sim_;
+    std::unique_ptr<SimulatedCamera> camera_;
+    std::unique_ptr<rig::MjpegServer> server_;
+    std::unique_ptr<QTimer> timer_;
+    quint16 port_ = 0;
+    std::mutex poseMutex_;
+    GroundPose pose_;
+};
+
+int visibleDialogs() {
+    int n = 0;
+    for (QWidget* w : QApplication::topLevelWidgets()) n += qobject_cast<QDialog*>(w) && w->isVisible() ? 1 : 0;
+    return n;
 }
 
 } // namespace
@@ -95,6 +200,74 @@ private slots:
         sim.terminate();
         if (!sim.waitForFinished(3000)) sim.kill();
         sim.waitForFinished(3000);
+    }
+
+    // A real camera stream ends mid-trial: the MJPEG server closes (cv::VideoCapture reading it over
+    // HTTP gets end of stream). The operator sees it once in the banner and no dialog; the robot is
+    // stopped and the trial pauses (tracking lost); the UI thread is never blocked 50 ms. When the
+    // stream is back, the capture reconnects (its backoff), the banner clears and the trial resumes.
+    void aRealStreamEndingMidTrialStopsTheRobotsOnceAndRecovers() {
+        const MazeLoad maze = loadMazeFile(kMaze);
+        QVERIFY(maze.maze);
+        StreamRig rig(*maze.maze);
+        QVERIFY(rig.port() != 0);
+        const QString calibration = tmp_.filePath(QStringLiteral("stream-cal.json"));
+        QVERIFY(rig.writeCalibration(calibration, *maze.maze));
+        GuiOptions o;
+        o.rig = QStringLiteral("hardware");
+        o.serial = rig.serialPath();
+        o.camera = rig.url();
+        o.calibration = calibration;
+        o.recordDir = tmp_.filePath(QStringLiteral("stream-session"));
+        o.screenshot = tmp_.filePath(QStringLiteral("unused.png"));
+        MainWindow window(o, *maze.maze, kMaze);
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QTRY_VERIFY_WITH_TIMEOUT(!window.arenaView()->cameraFrame().isNull(), 10000);
+        ExperimentConfig c = window.controls()->config();
+        c.mode = ExperimentMode::Symmetric;
+        c.robots = 1;
+        window.controls()->setConfig(c);
+        window.startOrResume();
+        QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Running, 5000);
+        const auto team = [&window] { return window.arenaView()->team(); };
+        QTRY_VERIFY_WITH_TIMEOUT(team() && team()->rig && team()->robots.size() == 1 && *team()->robots[0].tracked &&
+                                     *team()->robots[0].linkUp && team()->robots[0].lastCommand != "stop",
+                                 15000);
+        const int reportsBefore = window.banner()->reportCount();
+
+        // 1. The stream ends. (The probe starts after the call, which waits for the rig's thread.)
+        rig.closeStream();
+        LatencyProbe probe;
+        QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("Camera gone")), 8000);
+        QTRY_VERIFY_WITH_TIMEOUT(team()->pauseCause == "tracking lost" && team()->robots[0].lastCommand == "stop", 5000);
+        QCOMPARE(window.rig().state(), EngineState::Running); // paused by the supervisor, not stopped
+        // The robot has come to rest: it no longer moves on the floor.
+        QTest::qWait(1000);
+        const GroundPose a = rig.truePose();
+        QTest::qWait(400);
+        const GroundPose b = rig.truePose();
+        QVERIFY2(std::hypot(a.x - b.x, a.y - b.y) < 0.002, qPrintable(QString::number(std::hypot(a.x - b.x, a.y - b.y))));
+        // The capture retries (250 ms, 500 ms, 1 s, ...) while the stream is away: still one notice.
+        QTest::qWait(2000);
+        QCOMPARE(window.banner()->reportCount(), reportsBefore + 1);
+        QVERIFY(window.banner()->isVisible() && window.banner()->text().contains(QStringLiteral("Camera gone")));
+        QCOMPARE(visibleDialogs(), 0);
+        const qint64 outage = probe.worstLatenessMs();
+
+        // 2. The stream is back on the same URL.
+        QVERIFY(rig.reopenStream());
+        probe.reset();
+        QTRY_VERIFY_WITH_TIMEOUT(team()->pauseCause.empty() && *team()->robots[0].tracked, 15000);
+        QTRY_VERIFY_WITH_TIMEOUT(!window.banner()->isVisible(), 5000); // the cause is resolved
+        QTRY_VERIFY_WITH_TIMEOUT(team()->robots[0].lastCommand != "stop", 10000);
+        const qint64 recovery = probe.worstLatenessMs();
+        QCOMPARE(window.banner()->reportCount(), reportsBefore + 1);
+        QCOMPARE(visibleDialogs(), 0);
+        qInfo("UI event loop, worst lateness: stream gone %lld ms, stream back %lld ms", outage, recovery);
+        QVERIFY2(outage < 50, qPrintable(QString::number(outage)));
+        QVERIFY2(recovery < 50, qPrintable(QString::number(recovery)));
+        window.stop();
     }
 };
 

@@ -1,8 +1,10 @@
 // The operator station on the simulated rig: camera mode with the overlay, click-to-calibrate, E-STOP
 // to the rig, faults in the banner, and an event-loop latency probe on the UI thread throughout.
 #include "ArenaView.h"
+#include "LatencyProbe.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
+#include "RobotsTableModel.h"
 #include "StationCameraPoseSource.h"
 #include "TrialControlsPanel.h"
 #include "files/MazeFile.h"
@@ -28,34 +30,6 @@ Maze paperMaze() {
     if (!load.maze) qFatal("%s", load.error.c_str());
     return *load.maze;
 }
-
-// Measures how late a 5 ms timer fires on the UI thread: the longest time the event loop was blocked.
-class LatencyProbe : public QObject {
-public:
-    LatencyProbe() {
-        timer_.setTimerType(Qt::PreciseTimer);
-        timer_.setInterval(kPeriodMs);
-        connect(&timer_, &QTimer::timeout, this, [this] {
-            const qint64 now = clock_.elapsed();
-            worst_ = std::max(worst_, now - last_ - kPeriodMs);
-            last_ = now;
-        });
-        clock_.start();
-        timer_.start();
-    }
-    qint64 worstLatenessMs() const { return worst_; }
-    void reset() {
-        worst_ = 0;
-        last_ = clock_.elapsed();
-    }
-
-private:
-    static constexpr qint64 kPeriodMs = 5;
-    QTimer timer_;
-    QElapsedTimer clock_;
-    qint64 last_ = 0;
-    qint64 worst_ = 0;
-};
 
 bool waitForState(RigEngine& rig, EngineState state, int timeoutMs = 10000) {
     return rig.state() == state || QTest::qWaitFor([&] { return rig.state() == state; }, timeoutMs);
@@ -236,6 +210,35 @@ private slots:
         QVERIFY2(running < 50, qPrintable(QString::number(running)));
         QVERIFY2(cameraGone < 50, qPrintable(QString::number(cameraGone)));
         QVERIFY2(emergency < 50, qPrintable(QString::number(emergency)));
+    }
+
+    // The rate column is each robot's own fresh-pose (closed-loop control) rate: a robot whose marker
+    // is found in only one frame of three shows about a third of the other's rate.
+    void rateColumnShowsEachRobotsOwnRate() {
+        MainWindow window(options(), paperMaze(), QString());
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        window.rig().setTrackingDropout(2, 3);
+        const auto rates = [&window]() -> std::pair<double, double> {
+            const TeamSnapshotPtr t = window.arenaView()->team();
+            if (!t || t->robots.size() != 2 || !t->robots[0].posesPerSecond || !t->robots[1].posesPerSecond) return {0, 0};
+            return {*t->robots[0].posesPerSecond, *t->robots[1].posesPerSecond};
+        };
+        // The idle preview tracks about 15 frames per second.
+        QTRY_VERIFY_WITH_TIMEOUT(rates().first > 8 && rates().second > 0 && rates().second < 0.55 * rates().first, 10000);
+        // The table shows the two rates, as numbers that differ the same way.
+        RobotsTableModel* model = window.robotsModel();
+        QCOMPARE(model->rowCount(), 2);
+        const auto shown = [model](int row) {
+            const QString text = model->index(row, RobotsTableModel::Rate).data().toString();
+            bool ok = false;
+            const double v = text.section(QLatin1Char(' '), 0, 0).toDouble(&ok);
+            return ok && text.endsWith(QStringLiteral("poses/s")) ? v : -1.0;
+        };
+        QTRY_VERIFY_WITH_TIMEOUT(shown(0) > 8 && shown(1) > 0 && shown(1) < 0.55 * shown(0), 3000);
+        // Restored, the rates come together again.
+        window.rig().setTrackingDropout(2, 1);
+        QTRY_VERIFY_WITH_TIMEOUT(rates().first > 8 && std::abs(rates().second - rates().first) < 0.2 * rates().first, 10000);
     }
 
     void lostLinkIsShownAndPausesTheTrial() {
