@@ -48,6 +48,7 @@ if(COOPDYNA_BUILD_GUI)
     gui/EngineWorker.cpp
     gui/TrialEngine.cpp
     gui/SessionRecorder.cpp
+    gui/SessionResume.cpp
     gui/GuiOptions.cpp
     gui/MainWindow.cpp
     gui/StationCameraPoseSource.cpp

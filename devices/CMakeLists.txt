@@ -2,6 +2,7 @@
 add_library(coopdyna_devices STATIC
   files/TextFileReader.cpp
   files/MazeFile.cpp
+  files/ExperimentCheckpointFile.cpp
 )
 target_include_directories(coopdyna_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_devices PUBLIC coopdyna_engine Qt6::Core)

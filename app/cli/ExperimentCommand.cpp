@@ -4,11 +4,11 @@
 #include "experiment/Checkpoint.h"
 #include "experiment/GridExecutor.h"
 #include "experiment/TrialStatistics.h"
+#include "files/ExperimentCheckpointFile.h"
 #include "files/MazeFile.h"
 #include "files/TextFileReader.h"
 
 #include <QFile>
-#include <QSaveFile>
 #include <QUrl>
 
 #include <cstdio>
@@ -48,101 +48,23 @@ private:
 // It counts the CSV rows written up to that tick; rows written after it (a kill between the row's
 // flush and the checkpoint's commit, or a torn last line) are cut off on --resume, and the resumed
 // run writes them again: the run is deterministic, so they come out the same (docs/reliability.md).
-constexpr const char* kCheckpointMagic = "coopdyna experiment checkpoint 1";
-
-struct ExperimentCheckpoint {
-    std::string options; // the run's options, percent-encoded: a resume must use the same
-    int run = 1;
-    long csvRows = 0;
-    std::string executor; // writeCheckpoint()
-};
-
-void saveExperimentCheckpoint(const QString& path, const ExperimentCheckpoint& c) {
-    QSaveFile file(path);
-    const std::string text = std::string(kCheckpointMagic) + "\noptions " + c.options + "\nrun " +
-                             std::to_string(c.run) + "\ncsv_rows " + std::to_string(c.csvRows) + "\n" + c.executor;
-    if (!file.open(QIODevice::WriteOnly) || file.write(text.data(), static_cast<qint64>(text.size())) < 0 ||
-        !file.commit())
-        throw std::runtime_error(path.toStdString() + ": cannot write the checkpoint: " +
-                                 file.errorString().toStdString());
-}
-
-ExperimentCheckpoint loadExperimentCheckpoint(const QString& path) {
-    const TextFile file = readTextFile(path);
-    if (!file.error.empty()) throw BadInput(file.error);
-    const std::string& t = file.text;
-    const std::string name = path.toStdString();
-    ExperimentCheckpoint c;
-    std::size_t pos = 0;
-    const auto line = [&](int number, const std::string& key) {
-        const std::size_t end = t.find('\n', pos);
-        if (end == std::string::npos)
-            throw BadInput(name + ":" + std::to_string(number) + ":1: the checkpoint ends early");
-        const std::string l = t.substr(pos, end - pos);
-        pos = end + 1;
-        if (key.empty()) return l;
-        if (l.rfind(key + " ", 0) != 0)
-            throw BadInput(name + ":" + std::to_string(number) + ":1: expected '" + key + " ...'");
-        return l.substr(key.size() + 1);
-    };
-    if (line(1, "") != kCheckpointMagic)
-        throw BadInput(name + ":1:1: not an experiment checkpoint ('" + kCheckpointMagic + "')");
-    c.options = line(2, "options");
-    const auto number = [&](int lineNo, const std::string& key, long lo, long hi) {
-        const std::string v = line(lineNo, key);
-        std::size_t used = 0;
-        long x = -1;
-        try {
-            x = std::stol(v, &used);
-        } catch (const std::exception&) {
-            used = 0;
-        }
-        if (used != v.size() || v.empty() || x < lo || x > hi)
-            throw BadInput(name + ":" + std::to_string(lineNo) + ":" + std::to_string(key.size() + 2) + ": " + key +
-                           " must be a whole number " + std::to_string(lo) + ".." + std::to_string(hi));
-        return x;
-    };
-    c.run = static_cast<int>(number(3, "run", 1, 1000000));
-    c.csvRows = number(4, "csv_rows", 0, 1L << 40);
-    c.executor = t.substr(pos);
-    return c;
-}
-
-// --resume: keeps the header and the first `rows` complete rows of the CSV (cutting a torn or
-// later row) and returns their legs, for the summary.
-std::vector<LegRecord> keepCsvRows(const QString& path, long rows) {
-    QFile file(path);
-    const std::string name = path.toStdString();
-    if (!file.open(QIODevice::ReadWrite)) throw BadInput(name + ": cannot open to resume: " + file.errorString().toStdString());
-    const QByteArray text = file.readAll();
-    std::vector<LegRecord> legs;
-    qsizetype pos = text.indexOf('\n'); // the header
-    if (pos < 0) throw BadInput(name + ":1:1: no header; it is not the CSV of this checkpoint");
-    ++pos;
-    for (long r = 0; r < rows; ++r) {
-        const qsizetype end = text.indexOf('\n', pos);
-        if (end < 0)
-            throw BadInput(name + ": has " + std::to_string(r) + " complete rows, the checkpoint counts " +
-                           std::to_string(rows));
-        const QList<QByteArray> f = text.mid(pos, end - pos).split(',');
-        LegRecord leg;
-        bool ok = f.size() == 6;
-        if (ok) {
-            bool a = false, b = false, c = false, d = false, e = false;
-            leg.run = f[0].toInt(&a);
-            leg.robot = f[1].toInt(&b);
-            leg.trial = f[2].toInt(&c);
-            leg.leg = f[3] == "back" ? Leg::Back : Leg::Forward;
-            leg.steps = f[4].toInt(&d);
-            leg.deadlocks = f[5].toInt(&e);
-            ok = a && b && c && d && e && (f[3] == "back" || f[3] == "forward");
-        }
-        if (!ok) throw BadInput(name + ":" + std::to_string(r + 2) + ":1: not a row of this CSV");
-        legs.push_back(leg);
-        pos = end + 1;
+//
+// Loads the checkpoint and keeps the CSV's counted rows (files/ExperimentCheckpointFile.h, shared
+// with the GUI's --resume SESSION); bad input is exit code 2.
+ExperimentCheckpoint loadCheckpoint(const QString& path) {
+    try {
+        return loadExperimentCheckpoint(path);
+    } catch (const ExperimentCheckpointError& e) {
+        throw BadInput(e.what());
     }
-    if (!file.resize(pos)) throw BadInput(name + ": cannot truncate: " + file.errorString().toStdString());
-    return legs;
+}
+
+std::vector<LegRecord> keepCsvRows(const QString& path, long rows) {
+    try {
+        return keepLegsCsvRows(path, rows);
+    } catch (const ExperimentCheckpointError& e) {
+        throw BadInput(e.what());
+    }
 }
 
 std::string formatFixed(double v, int decimals) {
@@ -262,7 +184,7 @@ int runExperimentCommand(const QStringList& args) {
     std::optional<ExperimentCheckpoint> resumeFrom;
     std::vector<LegRecord> keptLegs;
     if (p.isSet("resume")) {
-        resumeFrom = loadExperimentCheckpoint(checkpointPath);
+        resumeFrom = loadCheckpoint(checkpointPath);
         if (resumeFrom->options != options)
             throw BadInput(checkpointPath.toStdString() + ":2:1: the checkpoint was written with other options; "
                            "resume with the same ones");

@@ -1,7 +1,10 @@
 #include "EngineWorker.h"
 
+#include "SessionResume.h"
+#include "files/ExperimentCheckpointFile.h"
 #include "learning/WorldModel.h"
 
+#include <QDir>
 #include <QLoggingCategory>
 #include <QTimer>
 
@@ -103,14 +106,7 @@ bool EngineWorker::beginRun() {
         return false;
     }
     ++run_;
-    headings_.assign(static_cast<std::size_t>(setup_->config.robots), 0.0);
-    executor_->onLegEnded = [this](const LegRecord& leg) {
-        if (recorder_) reportRecordingError(recorder_->recordLeg(leg));
-        emit legEnded(leg);
-    };
-    executor_->onTrace = [this](const TraceRecord& t) {
-        if (t.action) headings_[static_cast<std::size_t>(t.robot - 1)] = headingOf(*t.action);
-    };
+    attachExecutor();
     if (setup_->recordDirectory.isEmpty()) {
         recorder_.reset();
     } else if (!recorder_ || recorderDirectory_ != setup_->recordDirectory) {
@@ -119,11 +115,30 @@ bool EngineWorker::beginRun() {
     }
     recordingFailed_ = false;
     if (recorder_) reportRecordingError(recorder_->beginRun(run_, setup_->maze, setup_->config));
+    checkpoint();
     windowTicks_ = 0;
     windowPlanningSteps_ = 0;
     publishClock_.start();
     emit runStarted(run_, recorder_ ? recorder_->directory() : QString());
     return true;
+}
+
+void EngineWorker::attachExecutor() {
+    headings_.assign(static_cast<std::size_t>(setup_->config.robots), 0.0);
+    executor_->onLegEnded = [this](const LegRecord& leg) {
+        if (recorder_) reportRecordingError(recorder_->recordLeg(leg));
+        legEndedInTick_ = true;
+        emit legEnded(leg);
+    };
+    executor_->onTrace = [this](const TraceRecord& t) {
+        if (t.action) headings_[static_cast<std::size_t>(t.robot - 1)] = headingOf(*t.action);
+    };
+}
+
+// As `coopdyna-cli experiment --checkpoint`: at the start of a run and after every whole tick in
+// which a leg ended (a leg's callback comes mid-tick), counting the legs.csv rows written so far.
+void EngineWorker::checkpoint() {
+    if (recorder_ && executor_ && setup_) reportRecordingError(recorder_->writeCheckpoint(run_, setup_->config, *executor_));
 }
 
 void EngineWorker::start() {
@@ -133,11 +148,62 @@ void EngineWorker::start() {
     } else if (!beginRun()) {
         return;
     }
+    beginRunning();
+}
+
+void EngineWorker::beginRunning() {
     abort_->store(false);
     restartClock();
     setState(EngineState::Running);
     setTicksPerSecond(ticksPerSecond_); // starts the timer at the rate's interval
     publish();
+}
+
+void EngineWorker::resumeSession(const QString& sessionDirectory) {
+    if (active()) {
+        emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume %1: a run is going; stop it first").arg(sessionDirectory));
+        return;
+    }
+    // Everything is read and checked first; only then is legs.csv cut and the recording continued.
+    QString error;
+    std::optional<SessionResume> resume = loadSessionResume(sessionDirectory, error);
+    if (!resume) {
+        qCWarning(lcEngine).noquote() << "resume:" << error;
+        emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume: %1").arg(error));
+        return;
+    }
+    const QString legsPath = QDir(sessionDirectory).filePath(QStringLiteral("legs.csv"));
+    try {
+        cutLegsCsv(legsPath, resume->legsBytes);
+    } catch (const std::exception& e) {
+        emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume: %1").arg(QString::fromStdString(e.what())));
+        return;
+    }
+    setup_ = TrialSetup{resume->maze, resume->config, sessionDirectory};
+    executor_ = std::move(resume->executor);
+    run_ = resume->run;
+    attachExecutor();
+    recorder_ = std::make_unique<SessionRecorder>(sessionDirectory);
+    recorderDirectory_ = sessionDirectory;
+    recordingFailed_ = false;
+    record(tr("run %1 resumed from its checkpoint at tick %2 (legs.csv keeps %3 rows)")
+               .arg(run_)
+               .arg(executor_->ticks())
+               .arg(resume->csvRows));
+    windowTicks_ = 0;
+    windowPlanningSteps_ = 0;
+    publishClock_.start();
+    emit sessionResumed(*setup_, run_, executor_->ticks());
+    for (const LegRecord& leg : resume->keptLegs)
+        if (leg.run == run_) emit legEnded(leg); // the learning curves start where the run was
+    emit runStarted(run_, sessionDirectory);
+    if (executor_->finished()) {
+        record(tr("run %1 had finished: nothing to continue").arg(run_));
+        setState(EngineState::Finished);
+        publish();
+        return;
+    }
+    beginRunning();
 }
 
 void EngineWorker::pause() {
@@ -183,7 +249,9 @@ void EngineWorker::emergencyStop() {
 void EngineWorker::tickOnce() {
     int active = 0;
     for (const RobotRun& r : executor_->robots()) active += r.finished ? 0 : 1;
+    legEndedInTick_ = false;
     executor_->tick();
+    if (legEndedInTick_) checkpoint();
     ++ticksSinceClock_;
     ++windowTicks_;
     windowPlanningSteps_ += static_cast<double>(active) * executor_->robots().front().agent.parameters().planningSteps;

@@ -36,6 +36,10 @@ public slots:
     void emergencyStop();
     // Ticks per second; <= 0: as fast as possible.
     void setTicksPerSecond(double ticksPerSecond);
+    // Continues the run recorded in `sessionDirectory` from its checkpoint (SessionResume.h) and
+    // records on into that folder. A bad folder is reported (errorOccurred, cause "resume") and
+    // changes nothing, on disk or here.
+    void resumeSession(const QString& sessionDirectory);
 
 signals:
     void stateChanged(coopdyna::EngineState state);
@@ -43,11 +47,16 @@ signals:
     void legEnded(coopdyna::LegRecord leg);
     void runStarted(int run, QString sessionDirectory);
     void emergencyStopped();
+    // A session was resumed: its maze and settings (the recording folder in `setup`), and the run.
+    void sessionResumed(coopdyna::TrialSetup setup, int run, long tick);
     // `cause` groups repeats so the UI reports each cause once.
     void errorOccurred(QString cause, QString message);
 
 private:
     bool beginRun();
+    void attachExecutor();
+    void checkpoint();
+    void beginRunning();
     void onTimer();
     void tickOnce();
     void setState(EngineState state);
@@ -64,6 +73,7 @@ private:
     std::unique_ptr<SessionRecorder> recorder_;
     QString recorderDirectory_;
     bool recordingFailed_ = false;
+    bool legEndedInTick_ = false; // a checkpoint follows every tick in which a leg ended
     std::vector<double> headings_;
     EngineState state_ = EngineState::Idle;
     int run_ = 0;

@@ -32,6 +32,8 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
         {"calibration", "Calibration JSON (image -> ground homography).", "FILE"},
         {"robots-config", "Robot markers JSON (robots.json).", "FILE"},
         {"record-dir", "Record the session into DIR (created if needed).", "DIR"},
+        {"resume", "Resume the session recorded in DIR from its last checkpoint (grid executor) and record on "
+                   "into it.", "SESSION"},
         {"autostart", "Start a run as soon as the window is up."},
         {"speed", "Ticks per second of the grid executor, or 'max'.", "TPS"},
         {"time-scale", "Simulated rig: rig seconds per wall second (0.1..50, default 1).", "X"},
@@ -92,6 +94,16 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
         return {std::nullopt, QStringLiteral("--record-dir: empty path"), {}};
     if (p.isSet("record-dir") && QFileInfo(o.recordDir).exists() && !QFileInfo(o.recordDir).isDir())
         return {std::nullopt, QStringLiteral("--record-dir %1: not a directory").arg(o.recordDir), {}};
+    o.resume = p.value("resume");
+    if (p.isSet("resume")) {
+        // The folder's contents are checked when the window resumes it (the banner names the file).
+        if (o.resume.isEmpty()) return {std::nullopt, QStringLiteral("--resume: empty path"), {}};
+        if (!QFileInfo(o.resume).isDir())
+            return {std::nullopt, QStringLiteral("--resume %1: not a session folder (no such directory)").arg(o.resume), {}};
+        if (p.isSet("record-dir") && QFileInfo(o.recordDir).absoluteFilePath() != QFileInfo(o.resume).absoluteFilePath())
+            return {std::nullopt, QStringLiteral("--resume SESSION records into SESSION: leave out --record-dir"), {}};
+        o.recordDir = o.resume;
+    }
     o.autostart = p.isSet("autostart");
     if (p.isSet("speed")) {
         const QString s = p.value("speed");

@@ -210,6 +210,19 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
                                  8000);
     };
     connect(&engine_, &TrialEngine::runStarted, this, started);
+    connect(&engine_, &TrialEngine::sessionResumed, this, [this](const TrialSetup& setup, int run, long tick) {
+        // Resumed runs are grid-executor runs (docs/gui.md): the window shows that runner, the
+        // session's maze and settings, and records later runs into the same folder.
+        controls_->setRunner(TrialControlsPanel::Runner::Grid);
+        document_.reset(setup.maze, QString());
+        controls_->setConfig(setup.config);
+        sessionDirectory_ = setup.recordDirectory;
+        curves_->clear();
+        lastRunSignature_ = runSignature(setup);
+        banner_->clearCause(QStringLiteral("resume"));
+        statusBar()->showMessage(tr("Resumed run %1 of %2 at tick %3").arg(run).arg(sessionDirectory_).arg(tick), 8000);
+        updateTitle();
+    });
 
     RigEngine* rig = rig_.get();
     connect(rig, &RigEngine::stateChanged, this, [this](EngineState s) { dispatchState(s, true); });
@@ -258,6 +271,8 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     for (const QString& problem : setupProblems) reportError(QStringLiteral("robots-config"), problem);
     applyCalibration();
     prepareRig();
+    if (!options_.resume.isEmpty())
+        QTimer::singleShot(0, this, [this] { resumeSession(options_.resume); });
     if (options_.calibrate) {
         // Waits for the first camera frame, then opens the mode (and clicks the demo corners).
         auto* wait = new QTimer(this);
@@ -439,6 +454,14 @@ void MainWindow::buildActions() {
         }
         QDesktopServices::openUrl(QUrl::fromLocalFile(sessionDirectory_));
     });
+    QAction* resume = file->addAction(tr("&Resume session…"), this, [this] {
+        if (!confirmDiscard()) return;
+        const QString dir = QFileDialog::getExistingDirectory(this, tr("Resume a recorded session"),
+                                                              QFileInfo(sessionDirectory_).absolutePath());
+        if (!dir.isEmpty()) resumeSession(dir);
+    });
+    resume->setToolTip(tr("Continue a recorded session from its last checkpoint (grid executor)"));
+    editActions_ << resume;
     file->addAction(tr("Export learning curves as &CSV…"), this, [this] { exportCurves(false); });
     file->addAction(tr("Export learning curves as &PNG…"), this, [this] { exportCurves(true); });
     file->addSeparator();
@@ -699,10 +722,7 @@ void MainWindow::startOrResume() {
             return;
         }
         // Curves average runs of one experiment: a different maze or setting starts them afresh.
-        QJsonObject signature = experimentConfigJson(setup.config);
-        signature.remove("seed");
-        const QString key = QString::fromUtf8(QJsonDocument(signature).toJson(QJsonDocument::Compact)) +
-                            QString::fromStdString(formatMaze(setup.maze));
+        const QString key = runSignature(setup);
         if (key != lastRunSignature_) curves_->clear();
         lastRunSignature_ = key;
         if (onRig()) {
@@ -716,6 +736,25 @@ void MainWindow::startOrResume() {
     }
     if (onRig()) rig_->start();
     else engine_.start();
+}
+
+QString MainWindow::runSignature(const TrialSetup& setup) const {
+    QJsonObject signature = experimentConfigJson(setup.config);
+    signature.remove("seed");
+    return QString::fromUtf8(QJsonDocument(signature).toJson(QJsonDocument::Compact)) +
+           QString::fromStdString(formatMaze(setup.maze));
+}
+
+void MainWindow::resumeSession(const QString& directory) {
+    if (rig_->state() == EngineState::Running || rig_->state() == EngineState::Paused ||
+        engine_.state() == EngineState::Running || engine_.state() == EngineState::Paused) {
+        reportError(QStringLiteral("resume"), tr("Cannot resume %1: a run is going; stop it first").arg(directory));
+        return;
+    }
+    if (calibrating_) cancelCalibration();
+    // The worker checks the folder and answers with sessionResumed (then the window takes the
+    // session's maze and settings) or with an error naming the file.
+    engine_.resumeSession(directory);
 }
 
 void MainWindow::emergencyStop() {

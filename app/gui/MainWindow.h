@@ -60,6 +60,10 @@ public slots:
     void cancelCalibration();
     void pause();
     void stop();
+    // Continues the session recorded in `directory` from its last checkpoint, on the grid executor,
+    // recording on into it (`--resume SESSION`, File ▸ Resume session…). A bad folder: the banner
+    // names the file and nothing changes.
+    void resumeSession(const QString& directory);
 
 protected:
     void closeEvent(QCloseEvent* event) override;
@@ -73,6 +77,7 @@ private:
     void onSnapshot(TeamSnapshotPtr snapshot);
     void onMazeChanged();
     void updateTitle();
+    QString runSignature(const TrialSetup& setup) const;
     void updateFocusChoices(int robots);
     void applyFocus();
     void openMaze();

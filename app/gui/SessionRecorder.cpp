@@ -1,5 +1,8 @@
 #include "SessionRecorder.h"
 
+#include "SessionResume.h"
+#include "experiment/Checkpoint.h"
+#include "files/ExperimentCheckpointFile.h"
 #include "files/MazeFile.h"
 
 #include <QDateTime>
@@ -7,6 +10,8 @@
 #include <QJsonDocument>
 #include <QSaveFile>
 #include <QStandardPaths>
+
+#include <algorithm>
 
 namespace coopdyna {
 
@@ -47,7 +52,22 @@ QString SessionRecorder::open() {
     if (!QDir().mkpath(directory_)) return QStringLiteral("%1: cannot create the session folder").arg(directory_);
     const QDir dir(directory_);
     auto legs = std::make_unique<QFile>(dir.filePath(QStringLiteral("legs.csv")));
-    const bool fresh = !legs->exists() || legs->size() == 0;
+    legRows_ = 0;
+    bool fresh = true;
+    if (legs->exists() && legs->size() > 0) {
+        // Appending to an earlier session's file: count its rows (a checkpoint counts all of them).
+        // A torn last line (a crash mid-write) was never counted by a checkpoint: it goes.
+        QFile existing(legs->fileName());
+        if (!existing.open(QIODevice::ReadOnly))
+            return QStringLiteral("%1: cannot read: %2").arg(existing.fileName(), existing.errorString());
+        const QByteArray text = existing.readAll();
+        existing.close();
+        const qsizetype whole = text.lastIndexOf('\n') + 1;
+        if (whole != text.size() && !QFile::resize(legs->fileName(), whole))
+            return QStringLiteral("%1: cannot cut its torn last line").arg(legs->fileName());
+        legRows_ = std::max<long>(0, static_cast<long>(text.left(whole).count('\n')) - 1);
+        fresh = whole == 0;
+    }
     if (!legs->open(QIODevice::WriteOnly | QIODevice::Append | QIODevice::Text))
         return QStringLiteral("%1: cannot write: %2").arg(legs->fileName(), legs->errorString());
     if (fresh) {
@@ -95,6 +115,18 @@ QString SessionRecorder::recordLeg(const LegRecord& leg) {
                                .toUtf8();
     if (legs_->write(row) != row.size() || !legs_->flush())
         return QStringLiteral("%1: cannot write: %2").arg(legs_->fileName(), legs_->errorString());
+    ++legRows_;
+    return {};
+}
+
+QString SessionRecorder::writeCheckpoint(int run, const ExperimentConfig& config, const GridExecutor& executor) {
+    if (QString e = open(); !e.isEmpty()) return e;
+    try {
+        saveExperimentCheckpoint(sessionCheckpointPath(directory_),
+                                 {sessionCheckpointOptions(config), run, legRows_, coopdyna::writeCheckpoint(executor)});
+    } catch (const std::exception& e) {
+        return QString::fromStdString(e.what());
+    }
     return {};
 }
 

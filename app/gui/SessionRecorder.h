@@ -32,11 +32,17 @@ public:
     QString beginRun(int run, const Maze& maze, const ExperimentConfig& config);
     QString recordLeg(const LegRecord& leg);
     QString recordEvent(const QString& text);
+    // <session>/checkpoint.txt (SessionResume.h), atomically: run `run`'s executor and the number of
+    // legs.csv rows written so far, for `coopdyna --resume SESSION`.
+    QString writeCheckpoint(int run, const ExperimentConfig& config, const GridExecutor& executor);
+    // The complete rows of legs.csv (those of earlier app sessions included), once it is open.
+    long legRows() const { return legRows_; }
 
 private:
     QString open();
 
     QString directory_;
+    long legRows_ = 0;
     std::unique_ptr<QFile> legs_;
     std::unique_ptr<QFile> events_;
 };

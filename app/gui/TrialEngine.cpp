@@ -18,6 +18,7 @@ TrialEngine::TrialEngine(QObject* parent) : QObject(parent), worker_(std::make_u
     connect(this, &TrialEngine::stopRequested, w, &EngineWorker::stop, queued);
     connect(this, &TrialEngine::speedRequested, w, &EngineWorker::setTicksPerSecond, queued);
     connect(this, &TrialEngine::workerEmergencyStopRequested, w, &EngineWorker::emergencyStop, queued);
+    connect(this, &TrialEngine::resumeRequested, w, &EngineWorker::resumeSession, queued);
     connect(w, &EngineWorker::stateChanged, this, [this](EngineState s) {
         state_ = s;
         emit stateChanged(s);
@@ -26,6 +27,7 @@ TrialEngine::TrialEngine(QObject* parent) : QObject(parent), worker_(std::make_u
     connect(w, &EngineWorker::legEnded, this, &TrialEngine::legEnded, queued);
     connect(w, &EngineWorker::runStarted, this, &TrialEngine::runStarted, queued);
     connect(w, &EngineWorker::errorOccurred, this, &TrialEngine::errorOccurred, queued);
+    connect(w, &EngineWorker::sessionResumed, this, &TrialEngine::sessionResumed, queued);
     thread_.start();
 }
 
@@ -46,6 +48,7 @@ void TrialEngine::pause() { emit pauseRequested(); }
 void TrialEngine::step() { emit stepRequested(); }
 void TrialEngine::stop() { emit stopRequested(); }
 void TrialEngine::setTicksPerSecond(double ticksPerSecond) { emit speedRequested(ticksPerSecond); }
+void TrialEngine::resumeSession(const QString& sessionDirectory) { emit resumeRequested(sessionDirectory); }
 
 void TrialEngine::emergencyStop() {
     abort_->store(true);

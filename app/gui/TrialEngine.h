@@ -27,6 +27,8 @@ public slots:
     void step();
     void stop();
     void setTicksPerSecond(double ticksPerSecond);
+    // Continues a recorded session from its checkpoint (EngineWorker::resumeSession).
+    void resumeSession(const QString& sessionDirectory);
     // Emits emergencyStopRequested() synchronously (a radio facade connected to it sends its stop
     // frames without waiting for the engine), aborts the current batch of ticks and stops the run.
     void emergencyStop();
@@ -38,6 +40,7 @@ signals:
     void legEnded(coopdyna::LegRecord leg);
     void runStarted(int run, QString sessionDirectory);
     void errorOccurred(QString cause, QString message);
+    void sessionResumed(coopdyna::TrialSetup setup, int run, long tick);
 
     // To the worker (queued).
     void setupRequested(coopdyna::TrialSetup setup);
@@ -47,6 +50,7 @@ signals:
     void stopRequested();
     void speedRequested(double ticksPerSecond);
     void workerEmergencyStopRequested();
+    void resumeRequested(QString sessionDirectory);
 
 private:
     std::shared_ptr<std::atomic<bool>> abort_ = std::make_shared<std::atomic<bool>>(false);

@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
 
     coopdyna::MainWindow window(options, *load.maze, options.maze);
     window.show();
-    if (options.autostart)
+    if (options.autostart && options.resume.isEmpty()) // a resumed run continues by itself
         QTimer::singleShot(0, &window, &coopdyna::MainWindow::startOrResume);
     if (!options.screenshot.isEmpty()) {
         QTimer::singleShot(options.screenshotAfterMs, &window, [&window, &options] {

@@ -49,6 +49,8 @@ private slots:
         QTest::newRow("camera file") << QStringList{"coopdyna", "--camera", "/nonexistent/video.avi"} << "--camera";
         QTest::newRow("speed") << QStringList{"coopdyna", "--speed", "-3"} << "--speed";
         QTest::newRow("unknown") << QStringList{"coopdyna", "--frobnicate"} << "frobnicate";
+        QTest::newRow("resume") << QStringList{"coopdyna", "--resume", "/nonexistent/session"}
+                                << "--resume /nonexistent/session: not a session folder";
         QTest::newRow("screenshot dir") << QStringList{"coopdyna", "--screenshot", "/nonexistent/dir/a.png"}
                                         << "--screenshot";
     }
@@ -59,6 +61,18 @@ private slots:
         const GuiOptionsParse p = parseGuiOptions(args);
         QVERIFY(!p.options.has_value());
         QVERIFY2(p.error.contains(mentions), qPrintable(p.error));
+    }
+
+    // --resume SESSION records into SESSION: another --record-dir is refused.
+    void resumeRecordsIntoTheResumedSession() {
+        QTemporaryDir tmp;
+        const GuiOptionsParse ok = parseGuiOptions({"coopdyna", "--resume", tmp.path()});
+        QVERIFY2(ok.options.has_value(), qPrintable(ok.error));
+        QCOMPARE(ok.options->resume, tmp.path());
+        QCOMPARE(ok.options->recordDir, tmp.path());
+        const GuiOptionsParse other = parseGuiOptions({"coopdyna", "--resume", tmp.path(), "--record-dir", tmp.filePath("x")});
+        QVERIFY(!other.options.has_value());
+        QVERIFY2(other.error.contains("--record-dir"), qPrintable(other.error));
     }
 
     void theBannerReportsEachCauseOnce() {

@@ -1,0 +1,149 @@
+#include "SessionResume.h"
+
+#include "SessionRecorder.h"
+#include "experiment/Checkpoint.h"
+#include "files/ExperimentCheckpointFile.h"
+#include "files/MazeFile.h"
+
+#include <QDir>
+#include <QFileInfo>
+#include <QJsonDocument>
+#include <QUrl>
+
+namespace coopdyna {
+
+namespace {
+constexpr const char* kOptionsPrefix = "gui-session ";
+} // namespace
+
+QString sessionCheckpointPath(const QString& sessionDirectory) {
+    return QDir(sessionDirectory).filePath(QStringLiteral("checkpoint.txt"));
+}
+
+QJsonObject sessionConfigJson(const ExperimentConfig& c) {
+    QJsonObject json = experimentConfigJson(c);
+    json.insert("runs", c.runs);
+    json.insert("epsilon", c.params.epsilon);
+    json.insert("priority_threshold", c.params.priorityThreshold);
+    json.insert("keep_dead_ends", c.params.keepDeadEnds);
+    return json;
+}
+
+std::string sessionCheckpointOptions(const ExperimentConfig& config) {
+    return kOptionsPrefix +
+           QUrl::toPercentEncoding(QString::fromUtf8(QJsonDocument(sessionConfigJson(config)).toJson(QJsonDocument::Compact)))
+               .toStdString();
+}
+
+std::optional<ExperimentConfig> sessionConfigFromJson(const QJsonObject& json, QString& error) {
+    ExperimentConfig c;
+    QString bad;
+    const auto number = [&](const char* key, double& out) {
+        if (!json.value(key).isDouble()) bad = bad.isEmpty() ? QString::fromLatin1(key) : bad;
+        else out = json.value(key).toDouble();
+    };
+    const auto whole = [&](const char* key, int& out) {
+        double v = 0;
+        number(key, v);
+        if (v != static_cast<int>(v)) bad = bad.isEmpty() ? QString::fromLatin1(key) : bad;
+        out = static_cast<int>(v);
+    };
+    const auto name = [&](const char* key) {
+        if (!json.value(key).isString()) bad = bad.isEmpty() ? QString::fromLatin1(key) : bad;
+        return json.value(key).toString().toStdString();
+    };
+    if (const auto mode = modeFromName(name("mode"))) c.mode = *mode;
+    else if (bad.isEmpty()) bad = QStringLiteral("mode");
+    if (const auto planner = plannerFromName(name("planner"))) c.params.planner = *planner;
+    else if (bad.isEmpty()) bad = QStringLiteral("planner");
+    if (const auto rule = deadlockRuleFromName(name("deadlock"))) c.deadlock = *rule;
+    else if (bad.isEmpty()) bad = QStringLiteral("deadlock");
+    whole("robots", c.robots);
+    whole("trials", c.trials);
+    whole("runs", c.runs);
+    number("alpha", c.params.alpha);
+    number("beta", c.params.beta);
+    number("gamma", c.params.gamma);
+    whole("planning_steps", c.params.planningSteps);
+    number("step_cost", c.params.stepCost);
+    number("policy_limit", c.params.policyLimit);
+    number("revisit_scale", c.params.revisitScale);
+    number("epsilon", c.params.epsilon);
+    number("priority_threshold", c.params.priorityThreshold);
+    if (!json.value("keep_dead_ends").isBool() && bad.isEmpty()) bad = QStringLiteral("keep_dead_ends");
+    c.params.keepDeadEnds = json.value("keep_dead_ends").toBool();
+    number("loss", c.loss);
+    number("noise", c.noise);
+    whole("max_steps", c.maxSteps);
+    bool seedOk = false;
+    c.seed = QString::fromStdString(name("seed")).toULongLong(&seedOk);
+    if (!seedOk && bad.isEmpty()) bad = QStringLiteral("seed");
+    if (!bad.isEmpty()) {
+        error = QStringLiteral("'%1' is missing or invalid").arg(bad);
+        return std::nullopt;
+    }
+    if (const auto problem = validate(c)) {
+        error = QString::fromStdString(*problem);
+        return std::nullopt;
+    }
+    return c;
+}
+
+std::optional<SessionResume> loadSessionResume(const QString& directory, QString& error) {
+    const QDir dir(directory);
+    if (!QFileInfo(directory).isDir()) {
+        error = QStringLiteral("%1: not a session folder (no such directory)").arg(directory);
+        return std::nullopt;
+    }
+    const QString checkpointPath = sessionCheckpointPath(directory);
+    if (!QFileInfo::exists(checkpointPath)) {
+        error = QStringLiteral("%1: no checkpoint: the session has no grid-executor run to resume").arg(checkpointPath);
+        return std::nullopt;
+    }
+    try {
+        const ExperimentCheckpoint checkpoint = loadExperimentCheckpoint(checkpointPath);
+        const std::string cp = checkpointPath.toStdString();
+        if (checkpoint.options.rfind(kOptionsPrefix, 0) != 0)
+            throw ExperimentCheckpointError(cp + ":2:9: not the checkpoint of a coopdyna session (a coopdyna-cli "
+                                                 "experiment checkpoint resumes with coopdyna-cli)");
+        const QByteArray settings =
+            QUrl::fromPercentEncoding(QByteArray::fromStdString(checkpoint.options.substr(std::string(kOptionsPrefix).size())))
+                .toUtf8();
+        QJsonParseError parse{};
+        const QJsonDocument doc = QJsonDocument::fromJson(settings, &parse);
+        QString problem = parse.error != QJsonParseError::NoError ? parse.errorString()
+                          : !doc.isObject()                        ? QStringLiteral("not a JSON object")
+                                                                   : QString();
+        std::optional<ExperimentConfig> config;
+        if (problem.isEmpty()) config = sessionConfigFromJson(doc.object(), problem);
+        if (!config)
+            throw ExperimentCheckpointError(cp + ":2:21: the run's settings: " + problem.toStdString());
+
+        const QString mazePath = dir.filePath(QStringLiteral("run-%1.maze").arg(checkpoint.run));
+        const MazeLoad maze = loadMazeFile(mazePath);
+        if (!maze.maze) throw ExperimentCheckpointError(maze.error);
+
+        SessionResume r;
+        r.directory = directory;
+        r.maze = *maze.maze;
+        r.config = *config;
+        r.run = checkpoint.run;
+        r.csvRows = checkpoint.csvRows;
+        r.executor = std::make_unique<GridExecutor>(r.maze, r.config, r.run);
+        try {
+            restoreCheckpoint(*r.executor, checkpoint.executor, cp + " (from line 5)");
+        } catch (const CheckpointError& e) {
+            throw ExperimentCheckpointError(e.what());
+        }
+        LegsCsvPrefix legs = readLegsCsvPrefix(dir.filePath(QStringLiteral("legs.csv")), checkpoint.csvRows);
+        r.legsBytes = legs.bytes;
+        r.keptLegs = std::move(legs.legs);
+        return r;
+    } catch (const std::exception& e) {
+        // ExperimentCheckpointError, and the executor's own refusal of a maze or config.
+        error = QString::fromStdString(e.what());
+        return std::nullopt;
+    }
+}
+
+} // namespace coopdyna

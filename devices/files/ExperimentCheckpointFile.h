@@ -1,0 +1,50 @@
+// The crash-safety files of a grid-executor run, shared by `coopdyna-cli experiment --resume` and the
+// GUI's `--resume SESSION`: the checkpoint file and the legs CSV cut back to the rows it counts.
+#pragma once
+
+#include "experiment/GridExecutor.h"
+
+#include <QString>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace coopdyna {
+
+inline constexpr const char* kExperimentCheckpointMagic = "coopdyna experiment checkpoint 1";
+
+// Bad input in a checkpoint or legs CSV; the message names the file (and FILE:LINE:COL where it can).
+class ExperimentCheckpointError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// Four header lines (magic, `options ...`, `run N`, `csv_rows N`), then writeCheckpoint()'s text.
+struct ExperimentCheckpoint {
+    std::string options; // what decides the run's output (percent-encoded): a resume must match it
+    int run = 1;
+    long csvRows = 0;     // the legs CSV rows written when the checkpoint was taken
+    std::string executor; // writeCheckpoint()
+};
+
+// Written atomically (QSaveFile): a kill leaves the previous checkpoint or the new one, never half.
+// Throws std::runtime_error naming the file if it cannot be written.
+void saveExperimentCheckpoint(const QString& path, const ExperimentCheckpoint& checkpoint);
+// Throws ExperimentCheckpointError (FILE:LINE:COL) for a missing, unreadable or malformed file.
+ExperimentCheckpoint loadExperimentCheckpoint(const QString& path);
+
+// The first `rows` complete rows of a legs CSV (`run,robot,trial,leg,steps,deadlocks`, after its
+// header) and where they end. Reads only: throws ExperimentCheckpointError if the file has fewer
+// complete rows or one that is not a row of this format.
+struct LegsCsvPrefix {
+    std::vector<LegRecord> legs;
+    qint64 bytes = 0; // the header and the kept rows
+};
+LegsCsvPrefix readLegsCsvPrefix(const QString& path, long rows);
+// Cuts the file to `bytes` (a torn last line or rows later than the checkpoint go).
+void cutLegsCsv(const QString& path, qint64 bytes);
+// Both: keeps the header and the first `rows` rows and returns their legs.
+std::vector<LegRecord> keepLegsCsvRows(const QString& path, long rows);
+
+} // namespace coopdyna
