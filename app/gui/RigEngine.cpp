@@ -501,8 +501,10 @@ RigEngine::RigEngine(RigEngineSettings settings, QObject* parent) : QObject(pare
             framePending_->store(false);
             trackingMs_ = trackingMs;
             lastFrameClock_.start();
-            if (cameraDown_) {
-                // Frames flow again (the capture reconnected): the cause is resolved.
+            // Frames flow again (the capture reconnected): the cause is resolved. One frame is not
+            // enough: it may have been in flight when the stream stopped.
+            if (cameraDown_ && !framesAgain_.isValid()) framesAgain_.start();
+            if (cameraDown_ && framesAgain_.elapsed() >= 200) {
                 cameraDown_ = false;
                 reported_.removeAll(QStringLiteral("camera"));
                 if (recorder_) recorder_->recordEvent(tr("camera: frames again"));
@@ -526,6 +528,7 @@ RigEngine::RigEngine(RigEngineSettings settings, QObject* parent) : QObject(pare
         // with backoff; while it is down, the supervisor's "tracking lost" pause is the same cause.
         connect(capture_.get(), &FrameSource::error, this, [this](const QString& message) {
             cameraDown_ = true;
+            framesAgain_.invalidate();
             if (recorder_) recorder_->recordEvent(tr("camera: %1").arg(message));
             reportOnce(QStringLiteral("camera"),
                        runner_ ? tr("Camera gone: %1; the robots are stopped and the trial is paused until frames return")
@@ -534,6 +537,7 @@ RigEngine::RigEngine(RigEngineSettings settings, QObject* parent) : QObject(pare
         });
         connect(capture_.get(), &FrameSource::endOfStream, this, [this] {
             cameraDown_ = true;
+            framesAgain_.invalidate();
             reportOnce(QStringLiteral("camera"), tr("Camera gone: the stream %1 ended").arg(settings_.camera));
         });
         capture_->start();
@@ -766,6 +770,7 @@ void RigEngine::startHardware() {
             // No frame for as long as the poses have been stale: the camera is the cause, whichever
             // of this pause and the capture's own report comes first. One notice for both.
             cameraDown_ = true;
+            framesAgain_.invalidate();
             reportOnce(QStringLiteral("camera"),
                        tr("Camera gone: no frames from %1; the robots are stopped and the trial is paused until "
                           "frames return").arg(settings_.camera));

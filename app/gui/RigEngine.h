@@ -189,6 +189,7 @@ private:
     QList<double> posesPerSecond_; // hardware: per robot, as the tracker counts them
     bool cameraDown_ = false;      // hardware: the capture lost its stream and no frame came since
     QElapsedTimer lastFrameClock_; // hardware: since the tracker's last frame reached the UI
+    QElapsedTimer framesAgain_;    // hardware: since the first frame after the camera went down
 };
 
 } // namespace coopdyna

@@ -60,7 +60,7 @@ public:
             options.seed = 5;
             camera_ = std::make_unique<SimulatedCamera>(maze, markers, options);
             timer_ = std::make_unique<QTimer>();
-            timer_->setInterval(50); // 20 frames per second
+            timer_->setInterval(66); // 15 frames per second, as a cheap webcam
             QObject::connect(timer_.get(), &QTimer::timeout, [this] {
                 std::vector<GroundPose> poses;
                 for (int r = 0; r < sim_->arena().robotCount(); ++r) poses.push_back(sim_->arena().robot(r).pose());
@@ -105,7 +105,7 @@ public:
         });
         return ok;
     }
-    // The robot's true pose (the simulation's, not the tracker's), as of the last 50 ms tick; read
+    // The robot's true pose (the simulation's, not the tracker's), as of the last camera tick; read
     // without waiting for the rig's thread, so that the test does not block the UI thread it measures.
     GroundPose truePose() {
         const std::lock_guard lock(poseMutex_);
