@@ -115,7 +115,7 @@ bool EngineWorker::beginRun() {
     }
     recordingFailed_ = false;
     if (recorder_) reportRecordingError(recorder_->beginRun(run_, setup_->maze, setup_->config));
-    checkpoint();
+    checkpoint(true);
     windowTicks_ = 0;
     windowPlanningSteps_ = 0;
     publishClock_.start();
@@ -135,10 +135,16 @@ void EngineWorker::attachExecutor() {
     };
 }
 
-// As `coopdyna-cli experiment --checkpoint`: at the start of a run and after every whole tick in
-// which a leg ended (a leg's callback comes mid-tick), counting the legs.csv rows written so far.
-void EngineWorker::checkpoint() {
-    if (recorder_ && executor_ && setup_) reportRecordingError(recorder_->writeCheckpoint(run_, setup_->config, *executor_));
+// As `coopdyna-cli experiment --checkpoint`, after whole ticks only (a leg's callback comes
+// mid-tick), counting the legs.csv rows written so far; but after a tick in which a leg ended at most
+// once a second: a big team's checkpoint is megabytes (64x64, 16 robots: 4.3 MB, ~43 ms), and a leg
+// ends every few ticks. Always at the start of a run, on pause, stop, E-STOP and at the end. Rows
+// after the checkpoint are cut on --resume and written again (the run is deterministic).
+void EngineWorker::checkpoint(bool force) {
+    if (!recorder_ || !executor_ || !setup_) return;
+    if (!force && checkpointClock_.isValid() && checkpointClock_.elapsed() < kCheckpointIntervalMs) return;
+    checkpointClock_.start();
+    reportRecordingError(recorder_->writeCheckpoint(run_, setup_->config, *executor_));
 }
 
 void EngineWorker::start() {
@@ -209,6 +215,7 @@ void EngineWorker::resumeSession(const QString& sessionDirectory) {
 void EngineWorker::pause() {
     if (state_ != EngineState::Running) return;
     timer_->stop();
+    checkpoint(true);
     record(tr("paused at tick %1").arg(executor_->ticks()));
     setState(EngineState::Paused);
     publish();
@@ -222,6 +229,7 @@ void EngineWorker::step() {
     }
     tickOnce();
     if (executor_->finished()) {
+        checkpoint(true);
         record(tr("run %1 finished after %2 ticks").arg(run_).arg(executor_->ticks()));
         setState(EngineState::Finished);
     }
@@ -231,6 +239,7 @@ void EngineWorker::step() {
 void EngineWorker::stop() {
     if (!active()) return;
     timer_->stop();
+    checkpoint(true);
     record(tr("stopped at tick %1").arg(executor_->ticks()));
     setState(EngineState::Stopped);
     publish();
@@ -240,9 +249,11 @@ void EngineWorker::emergencyStop() {
     timer_->stop();
     abort_->store(false);
     qCWarning(lcEngine) << "E-STOP";
+    const bool wasActive = active();
     record(executor_ ? tr("E-STOP at tick %1").arg(executor_->ticks()) : tr("E-STOP"));
     setState(EngineState::EmergencyStopped);
     emit emergencyStopped();
+    if (wasActive) checkpoint(true); // after the stop is announced: a big checkpoint takes a while
     if (executor_) publish();
 }
 
@@ -270,6 +281,7 @@ void EngineWorker::onTimer() {
     if (abort_->load()) return; // the E-STOP slot is queued right behind us
     if (executor_->finished()) {
         timer_->stop();
+        checkpoint(true);
         record(tr("run %1 finished after %2 ticks").arg(run_).arg(executor_->ticks()));
         setState(EngineState::Finished);
         publish();

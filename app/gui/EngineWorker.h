@@ -26,6 +26,7 @@ public:
     ~EngineWorker() override;
 
     static constexpr int kPublishIntervalMs = 33; // at most 30 snapshots per second
+    static constexpr int kCheckpointIntervalMs = 1000; // between checkpoints after legs end
 
 public slots:
     void setSetup(const coopdyna::TrialSetup& setup);
@@ -55,7 +56,7 @@ signals:
 private:
     bool beginRun();
     void attachExecutor();
-    void checkpoint();
+    void checkpoint(bool force = false);
     void beginRunning();
     void onTimer();
     void tickOnce();
@@ -73,7 +74,8 @@ private:
     std::unique_ptr<SessionRecorder> recorder_;
     QString recorderDirectory_;
     bool recordingFailed_ = false;
-    bool legEndedInTick_ = false; // a checkpoint follows every tick in which a leg ended
+    bool legEndedInTick_ = false; // a checkpoint may follow a tick in which a leg ended
+    QElapsedTimer checkpointClock_;
     std::vector<double> headings_;
     EngineState state_ = EngineState::Idle;
     int run_ = 0;

@@ -102,7 +102,7 @@ private slots:
         const ExperimentCheckpoint checkpoint = loadExperimentCheckpoint(sessionCheckpointPath(dir));
         QCOMPARE(checkpoint.run, 1);
         QVERIFY(checkpoint.csvRows >= 6);
-        QCOMPARE(long(readAll(legs).count('\n')) - 1, checkpoint.csvRows); // every leg is checkpointed
+        QCOMPARE(long(readAll(legs).count('\n')) - 1, checkpoint.csvRows); // pausing checkpoints
         // What a crash can leave: a row the checkpoint does not count and a torn last line.
         append(legs, "1,2,99,back,5,0\n1,1,99,for");
         const QByteArray keptPrefix = readAll(legs).left(readLegsCsvPrefix(legs, checkpoint.csvRows).bytes);
