@@ -744,9 +744,12 @@ void RigEngine::startHardware() {
             // The camera's rates are known on this (the UI) thread.
             snap->cameraFps = cameraFps_;
             snap->trackingMsPerFrame = trackingMs_;
+            // No frame for a second: the tracker has nothing to count, so no robot has fresh poses.
+            const bool frames = lastFrameClock_.isValid() && lastFrameClock_.elapsed() < 1000;
             for (std::size_t i = 0; i < snap->robots.size(); ++i)
-                snap->robots[i].posesPerSecond =
-                    static_cast<qsizetype>(i) < posesPerSecond_.size() ? posesPerSecond_[static_cast<qsizetype>(i)] : 0.0;
+                snap->robots[i].posesPerSecond = frames && static_cast<qsizetype>(i) < posesPerSecond_.size()
+                                                     ? posesPerSecond_[static_cast<qsizetype>(i)]
+                                                     : 0.0;
             emit snapshotReady(TeamSnapshotPtr(snap));
         }, Qt::QueuedConnection);
     };

@@ -241,6 +241,7 @@ private slots:
         LatencyProbe probe;
         QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("Camera gone")), 8000);
         QTRY_VERIFY_WITH_TIMEOUT(team()->pauseCause == "tracking lost" && team()->robots[0].lastCommand == "stop", 5000);
+        QTRY_COMPARE_WITH_TIMEOUT(*team()->robots[0].posesPerSecond, 0.0, 3000); // no frames, no poses
         QCOMPARE(window.rig().state(), EngineState::Running); // paused by the supervisor, not stopped
         // The robot has come to rest: it no longer moves on the floor.
         QTest::qWait(1000);
@@ -261,6 +262,7 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(team()->pauseCause.empty() && *team()->robots[0].tracked, 15000);
         QTRY_VERIFY_WITH_TIMEOUT(!window.banner()->isVisible(), 5000); // the cause is resolved
         QTRY_VERIFY_WITH_TIMEOUT(team()->robots[0].lastCommand != "stop", 10000);
+        QTRY_VERIFY_WITH_TIMEOUT(*team()->robots[0].posesPerSecond > 3, 5000); // 15 fps camera
         const qint64 recovery = probe.worstLatenessMs();
         QCOMPARE(window.banner()->reportCount(), reportsBefore + 1);
         QCOMPARE(visibleDialogs(), 0);
