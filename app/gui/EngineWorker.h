@@ -26,6 +26,7 @@ public:
     ~EngineWorker() override;
 
     static constexpr int kPublishIntervalMs = 33; // at most 30 snapshots per second
+    static constexpr int kCheckpointIntervalMs = 1000; // between checkpoints after legs end
 
 public slots:
     void setSetup(const coopdyna::TrialSetup& setup);
@@ -36,6 +37,10 @@ public slots:
     void emergencyStop();
     // Ticks per second; <= 0: as fast as possible.
     void setTicksPerSecond(double ticksPerSecond);
+    // Continues the run recorded in `sessionDirectory` from its checkpoint (SessionResume.h) and
+    // records on into that folder. A bad folder is reported (errorOccurred, cause "resume") and
+    // changes nothing, on disk or here.
+    void resumeSession(const QString& sessionDirectory);
 
 signals:
     void stateChanged(coopdyna::EngineState state);
@@ -43,11 +48,16 @@ signals:
     void legEnded(coopdyna::LegRecord leg);
     void runStarted(int run, QString sessionDirectory);
     void emergencyStopped();
+    // A session was resumed: its maze and settings (the recording folder in `setup`), and the run.
+    void sessionResumed(coopdyna::TrialSetup setup, int run, long tick);
     // `cause` groups repeats so the UI reports each cause once.
     void errorOccurred(QString cause, QString message);
 
 private:
     bool beginRun();
+    void attachExecutor();
+    void checkpoint(bool force = false);
+    void beginRunning();
     void onTimer();
     void tickOnce();
     void setState(EngineState state);
@@ -64,6 +74,8 @@ private:
     std::unique_ptr<SessionRecorder> recorder_;
     QString recorderDirectory_;
     bool recordingFailed_ = false;
+    bool legEndedInTick_ = false; // a checkpoint may follow a tick in which a leg ended
+    QElapsedTimer checkpointClock_;
     std::vector<double> headings_;
     EngineState state_ = EngineState::Idle;
     int run_ = 0;
