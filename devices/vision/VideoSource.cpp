@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include <QFileInfo>
 #include <QRegularExpression>
 
 namespace coopdyna {
@@ -32,14 +33,20 @@ VideoSourceSpec parseVideoSource(const QString& text) {
 }
 
 bool openVideoSource(const VideoSourceSpec& spec, cv::VideoCapture& capture) {
-    if (spec.kind == VideoSourceSpec::Kind::Device) return capture.open(spec.device, cv::CAP_ANY);
+    // Each kind goes to the backend made for it first (Debian's OpenCV would try GStreamer first
+    // for everything, slowly and with warnings); CAP_ANY stays the fallback.
+    if (spec.kind == VideoSourceSpec::Kind::Device)
+        return capture.open(spec.device, cv::CAP_V4L2) || capture.open(spec.device, cv::CAP_ANY);
     if (spec.kind == VideoSourceSpec::Kind::Url) {
         // A stream that stops sending must not hold the capture thread (and with it shutdown) for
         // FFmpeg's default of 30 s per read: give up after 3 s and let the reopen backoff retry.
         const std::vector<int> params{cv::CAP_PROP_OPEN_TIMEOUT_MSEC, 5000, cv::CAP_PROP_READ_TIMEOUT_MSEC, 3000};
         return capture.open(spec.location, cv::CAP_FFMPEG, params);
     }
-    return capture.open(spec.location, cv::CAP_ANY);
+    // A file that is not there needs no backend to say so (an image sequence has a % pattern).
+    const QString path = QString::fromStdString(spec.location);
+    if (!path.contains(QLatin1Char('%')) && !QFileInfo::exists(path)) return false;
+    return capture.open(spec.location, cv::CAP_FFMPEG) || capture.open(spec.location, cv::CAP_ANY);
 }
 
 } // namespace coopdyna
