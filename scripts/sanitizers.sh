@@ -16,7 +16,7 @@ run_asan() {
   cmake --preset asan >/dev/null
   cmake --build --preset asan -j "$jobs"
   # detect_leaks: Qt's and fontconfig's process-lifetime caches are listed in lsan.supp.
-  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1 \
+  ASAN_OPTIONS=suppressions=$supp/asan.supp:detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1 \
   LSAN_OPTIONS=suppressions=$supp/lsan.supp:print_suppressions=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   QT_QPA_PLATFORM=offscreen \

@@ -17,7 +17,15 @@ MjpegServer::MjpegServer(QObject* parent) : QObject(parent) {
     connect(&server_, &QTcpServer::newConnection, this, &MjpegServer::onNewConnection);
 }
 
-MjpegServer::~MjpegServer() = default;
+MjpegServer::~MjpegServer() {
+    // The sockets are children of server_, which is destroyed after the client lists: closed then,
+    // they would call drop() on lists that are gone (ASan: heap-use-after-free). Close them now.
+    server_.close();
+    for (QTcpSocket* socket : server_.findChildren<QTcpSocket*>()) {
+        socket->disconnect(this);
+        delete socket;
+    }
+}
 
 bool MjpegServer::listen(quint16 port) {
     return server_.listen(QHostAddress::LocalHost, port);
