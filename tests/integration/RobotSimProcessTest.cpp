@@ -1,12 +1,17 @@
 #include "radio/RadioLink.h"
 
+#include <QElapsedTimer>
 #include <QFile>
 #include <QProcess>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
 #include <gtest/gtest.h>
+#include <iostream>
 #include <optional>
+
+#include <csignal>
+#include <sys/types.h>
 
 using namespace coopdyna;
 
@@ -56,6 +61,50 @@ private:
     QProcess process_;
 };
 
+// Whether `p` has exited, waiting up to 20 ms for it. Not `return p.waitForFinished(50)` in a
+// qWaitFor loop: waitForFinished() returns false when the QProcess already knows that the process
+// has finished ("if this QProcess is already finished", Qt docs), and qWaitFor's event processing
+// between two calls may be what notices the exit; the wait then ran to its timeout although the
+// process had long gone (issue 5: the 70 s "hang", 3 runs in 8 under load, while `ps` showed
+// coopdyna-cli gone after 7 s).
+bool exited(QProcess& p) {
+    if (p.state() != QProcess::NotRunning) p.waitForFinished(20);
+    return p.state() == QProcess::NotRunning;
+}
+
+// The number of complete lines in `path` (0 if it does not exist yet).
+int lineCount(const QString& path) {
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly)) return 0;
+    return static_cast<int>(f.readAll().count('\n'));
+}
+
+// Writes a 1x4 corridor maze into `dir` and starts coopdyna-robotsim on it with its camera and
+// calibration; false if it did not print its serial and camera lines within 5 s.
+bool startRobotsimWithCamera(const QTemporaryDir& dir, QProcess& sim, QString& maze,
+                             QString& calibration, QString& serial, QString& camera) {
+    maze = dir.filePath("corridor.maze");
+    {
+        QFile f(maze);
+        if (!f.open(QIODevice::WriteOnly | QIODevice::Text)) return false;
+        f.write("; name: corridor\n; cell: 0.25\nS..G\n");
+    }
+    calibration = dir.filePath("calibration.json");
+    sim.start(COOPDYNA_ROBOTSIM, {"--maze", maze, "--robots", "1", "--time-scale", "5",
+                                  "--http-port", "0", "--write-calibration", calibration});
+    return QTest::qWaitFor(
+        [&] {
+            while (sim.canReadLine()) {
+                const QString line = QString::fromUtf8(sim.readLine()).trimmed();
+                if (line.startsWith("serial: ")) serial = line.mid(8);
+                if (line.startsWith("camera: ")) camera = line.mid(8);
+            }
+            if (serial.isEmpty() || camera.isEmpty()) sim.waitForReadyRead(20);
+            return !serial.isEmpty() && !camera.isEmpty();
+        },
+        5000);
+}
+
 } // namespace
 
 TEST(RobotSimProcess, TheRobotDrivesOnCommandsThroughThePtyAndStopsWhenTheLinkCloses) {
@@ -104,35 +153,13 @@ TEST(RobotSimProcess, BadArgumentsAreNamed) {
 }
 
 // The app's real serial and capture code against coopdyna-robotsim: pty + MJPEG, no hardware.
-// DISABLED: run from a shell the same two commands finish the trial every time (docs/rig.md), but
-// under this QProcess harness coopdyna-cli often does not exit after the trial (under
-// investigation); run it with --gtest_also_run_disabled_tests.
 TEST(RobotSimProcess, OneRobotCompletesATrialThroughRobotsimWithTheHardwareRig) {
     QTemporaryDir dir;
     ASSERT_TRUE(dir.isValid());
-    const QString maze = dir.filePath("corridor.maze");
-    {
-        QFile f(maze);
-        ASSERT_TRUE(f.open(QIODevice::WriteOnly | QIODevice::Text));
-        f.write("; name: corridor\n; cell: 0.25\nS..G\n");
-    }
-    const QString calibration = dir.filePath("calibration.json");
     QProcess sim;
-    sim.start(COOPDYNA_ROBOTSIM, {"--maze", maze, "--robots", "1", "--time-scale", "5",
-                                  "--http-port", "0", "--write-calibration", calibration});
-    ASSERT_TRUE(sim.waitForReadyRead(5000));
-    QString serial, camera;
-    ASSERT_TRUE(QTest::qWaitFor(
-        [&] {
-            while (sim.canReadLine()) {
-                const QString line = QString::fromUtf8(sim.readLine()).trimmed();
-                if (line.startsWith("serial: ")) serial = line.mid(8);
-                if (line.startsWith("camera: ")) camera = line.mid(8);
-            }
-            if (serial.isEmpty() || camera.isEmpty()) sim.waitForReadyRead(20);
-            return !serial.isEmpty() && !camera.isEmpty();
-        },
-        5000));
+    QString maze, calibration, serial, camera;
+    ASSERT_TRUE(startRobotsimWithCamera(dir, sim, maze, calibration, serial, camera))
+        << sim.readAllStandardError().toStdString();
 
     const QString csv = dir.filePath("legs.csv");
     QProcess cli;
@@ -141,13 +168,26 @@ TEST(RobotSimProcess, OneRobotCompletesATrialThroughRobotsimWithTheHardwareRig) 
                "1",    "--mode",   "symmetric", "--trials",      "1",         "--planning-steps",
                "30",   "--camera", camera,      "--calibration", calibration, "--serial",
                serial, "--csv",    csv,         "--max-seconds", "60"});
-    const bool done = QTest::qWaitFor([&] { return cli.waitForFinished(50); }, 70000);
+    // The CSV gets its last row (the back leg) when the trial ends; from then on the exit must be
+    // bounded: stop frames, the capture thread (its longest blocking call is an FFmpeg read,
+    // 3 s timeout), the radio and engine threads.
+    QElapsedTimer sinceLastRow;
+    const bool done = QTest::qWaitFor(
+        [&] {
+            if (!sinceLastRow.isValid() && lineCount(csv) >= 3) sinceLastRow.start();
+            return exited(cli);
+        },
+        70000);
+    const qint64 exitMs = sinceLastRow.isValid() ? sinceLastRow.elapsed() : -1;
     sim.terminate();
     sim.waitForFinished(3000);
     if (!done) cli.kill();
     ASSERT_TRUE(done) << cli.readAllStandardError().toStdString()
                       << "\nrobotsim: " << sim.readAllStandardError().toStdString();
     ASSERT_EQ(cli.exitCode(), 0) << cli.readAllStandardError().toStdString();
+    std::cout << "[ measure  ] coopdyna-cli exited " << exitMs << " ms after the last CSV row\n";
+    EXPECT_GE(exitMs, 0);
+    EXPECT_LT(exitMs, 5000) << "shutdown after the trial is bounded";
     QFile file(csv);
     ASSERT_TRUE(file.open(QIODevice::ReadOnly | QIODevice::Text));
     const QStringList lines = QString::fromUtf8(file.readAll()).split('\n', Qt::SkipEmptyParts);
@@ -158,4 +198,53 @@ TEST(RobotSimProcess, OneRobotCompletesATrialThroughRobotsimWithTheHardwareRig) 
     EXPECT_GE(lines[2].split(',')[4].toInt(), 3);
     // The simulated robot never touched a wall on the way.
     EXPECT_FALSE(sim.readAllStandardError().contains("touched"));
+}
+
+// Shutdown is bounded whatever the devices do: coopdyna-robotsim is frozen (SIGSTOP) mid-trial, so
+// the MJPEG connection stays open with no frame on it and nobody reads the pty. The CLI pauses
+// the trial, gives up at --max-seconds and must then exit within the longest blocking call of
+// a device thread: the capture's FFmpeg read (3 s timeout) or reopen (5 s open timeout).
+TEST(RobotSimProcess, TheCliExitsInBoundedTimeWhenRobotsimFreezesMidTrial) {
+    QTemporaryDir dir;
+    ASSERT_TRUE(dir.isValid());
+    QProcess sim;
+    QString maze, calibration, serial, camera;
+    ASSERT_TRUE(startRobotsimWithCamera(dir, sim, maze, calibration, serial, camera))
+        << sim.readAllStandardError().toStdString();
+    constexpr int maxSeconds = 2;
+    QProcess cli;
+    QElapsedTimer sinceStart;
+    sinceStart.start();
+    cli.start(COOPDYNA_CLI, {"run", "--rig", "hardware", "--maze", maze, "--robots", "1", "--mode",
+                             "symmetric", "--trials", "1", "--camera", camera, "--calibration",
+                             calibration, "--serial", serial, "--max-seconds",
+                             QString::number(maxSeconds)});
+    QByteArray err;
+    // Running: the camera has opened and the first poses ended the start-up pause.
+    const bool running = QTest::qWaitFor(
+        [&] {
+            cli.waitForReadyRead(10);
+            err += cli.readAllStandardError();
+            return err.contains("rig: resumed") || cli.state() == QProcess::NotRunning;
+        },
+        10000);
+    const auto simPid = static_cast<pid_t>(sim.processId());
+    ASSERT_GT(simPid, 0); // kill(0, ...) would signal the whole process group
+    ASSERT_EQ(::kill(simPid, SIGSTOP), 0);
+    const bool done = QTest::qWaitFor([&] { return exited(cli); }, 30000);
+    const qint64 exitMs = sinceStart.elapsed();
+    ::kill(simPid, SIGCONT);
+    sim.terminate();
+    sim.waitForFinished(3000);
+    if (!done) cli.kill();
+    err += cli.readAllStandardError();
+    ASSERT_TRUE(running) << err.toStdString();
+    ASSERT_TRUE(done) << err.toStdString();
+    std::cout << "[ measure  ] robotsim frozen: coopdyna-cli exited " << exitMs
+              << " ms after its start (--max-seconds " << maxSeconds << ")\n";
+    EXPECT_EQ(cli.exitCode(), 1) << err.toStdString();
+    EXPECT_TRUE(err.contains("did not finish within --max-seconds")) << err.toStdString();
+    EXPECT_TRUE(err.contains("rig: tracking lost")) << err.toStdString();
+    EXPECT_GE(exitMs, maxSeconds * 1000);
+    EXPECT_LT(exitMs, maxSeconds * 1000 + 6000) << err.toStdString();
 }
