@@ -104,8 +104,9 @@ bool runHardware(const QCommandLineParser& p, const Maze& maze, const Experiment
             seen.push_back(o.found ? std::optional<GroundPose>(o.pose) : std::nullopt);
         poses.publish(seen);
     });
-    QObject::connect(&camera, &FrameSource::error, &camera, [](const QString& message) {
+    QObject::connect(&camera, &FrameSource::error, &camera, [&poses](const QString& message) {
         std::fprintf(stderr, "rig: camera: %s\n", qPrintable(message));
+        poses.reportCameraError(message.toStdString()); // named in the pause it causes
     });
 
     radio::RadioLinkSettings radio;
@@ -122,9 +123,10 @@ bool runHardware(const QCommandLineParser& p, const Maze& maze, const Experiment
     rig::RigTrialRunner runner(std::move(supervisor), poses, link);
     QObject::connect(&runner, &rig::RigTrialRunner::legEnded, &loop,
                      [&](const LegRecord& leg) { onLeg(leg); });
-    QObject::connect(&runner, &rig::RigTrialRunner::pauseChanged, &loop, [](rig::PauseCause cause) {
+    QObject::connect(&runner, &rig::RigTrialRunner::pauseReported, &loop, [](const QString& reason) {
+        // "running" when the pause ends; else the cause, naming lost robots or the camera.
         std::fprintf(stderr, "rig: %s\n",
-                     cause == rig::PauseCause::None ? "resumed" : rig::pauseCauseName(cause));
+                     reason == QLatin1String("running") ? "resumed" : qPrintable(reason));
     });
     QObject::connect(&runner, &rig::RigTrialRunner::finished, &loop, [&] {
         finished = true;

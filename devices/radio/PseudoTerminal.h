@@ -20,6 +20,8 @@ public:
     std::vector<std::uint8_t> readAvailable();
     // Closes the master: the slave side hangs up, like an unplugged USB radio.
     void close();
+    // The master's descriptor (-1 once closed), for a reader that polls it on its own thread.
+    int masterFd() const { return master_; }
 
 private:
     int master_ = -1;

@@ -29,6 +29,11 @@ bool RadioLink::isConnected() const {
 long long RadioLink::bytesWritten() const {
     return worker_->bytesWritten();
 }
+std::optional<std::chrono::steady_clock::time_point> RadioLink::emergencyStopWrittenAt() const {
+    const long long ns = worker_->emergencyStopWrittenNs();
+    if (ns == 0) return std::nullopt;
+    return std::chrono::steady_clock::time_point(std::chrono::nanoseconds(ns));
+}
 
 void RadioLink::connectToPort() {
     QMetaObject::invokeMethod(worker_, &RadioWorker::connectToPort, Qt::QueuedConnection);

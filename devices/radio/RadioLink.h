@@ -7,6 +7,8 @@
 
 #include <QObject>
 #include <QThread>
+#include <chrono>
+#include <optional>
 #include <vector>
 
 namespace coopdyna::radio {
@@ -23,6 +25,9 @@ public:
     const RadioLinkSettings& settings() const { return settings_; }
     bool isConnected() const;
     long long bytesWritten() const;
+    // When the first stop frame after the last setEmergencyStop(true) was written to the port
+    // (steady clock), or nullopt while it has not been.
+    std::optional<std::chrono::steady_clock::time_point> emergencyStopWrittenAt() const;
 
     void connectToPort();
     void disconnectFromPort();

@@ -4,6 +4,7 @@
 
 #include <QLoggingCategory>
 #include <algorithm>
+#include <chrono>
 
 Q_LOGGING_CATEGORY(lcRadio, "coopdyna.radio")
 
@@ -71,6 +72,8 @@ void RadioWorker::setCommands(const std::vector<DriveCommand>& commands) {
 void RadioWorker::setEmergencyStop(bool engaged) {
     emergencyStop_ = engaged;
     if (engaged) {
+        stopPending_ = true;
+        stopWrittenNs_ = 0;
         scheduler_.stopAll();
         pace(); // now, not at the next poll, if the link is free (on the wire within a frame time)
         qCWarning(lcRadio) << "emergency stop engaged";
@@ -95,13 +98,25 @@ void RadioWorker::pace() {
     }
     bytesWritten_ += n;
     port_->flush(); // to the OS now: QSerialPort would otherwise write at the next event-loop pass
+    if (stopPending_) {
+        stopPending_ = false;
+        stopWrittenNs_ = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             std::chrono::steady_clock::now().time_since_epoch())
+                             .count();
+    }
 }
 
 void RadioWorker::onPortError(QSerialPort::SerialPortError error) {
     if (error == QSerialPort::NoError || error == QSerialPort::TimeoutError) return;
     if (!port_) return;
+    // A hang-up (adapter unplugged, the pty's other side closed) reaches QSerialPort as a read of
+    // 0 bytes, reported as ReadError with whatever errno an earlier call left behind ("Inappropriate
+    // ioctl for device", "No such file or directory"): say what happened, keep Qt's text after it.
+    const bool gone = error == QSerialPort::ReadError || error == QSerialPort::ResourceError;
     const QString why =
-        QStringLiteral("radio: %1: %2").arg(settings_.portName, port_->errorString());
+        gone ? QStringLiteral("radio: %1: the port went away (%2)")
+                   .arg(settings_.portName, port_->errorString())
+             : QStringLiteral("radio: %1: %2").arg(settings_.portName, port_->errorString());
     // Not from inside the port's own signal: closing it there pulls its notifiers from under it.
     QMetaObject::invokeMethod(
         this,

@@ -25,6 +25,9 @@ public:
     // Set only once the port is open and configured, so it never runs ahead of connected().
     bool isConnected() const { return connected_.load(); }
     long long bytesWritten() const { return bytesWritten_.load(); }
+    // Steady-clock nanoseconds when the first frame after the last E-STOP engagement (all stops)
+    // was handed to the port; 0 until then. For measuring E-STOP latency.
+    long long emergencyStopWrittenNs() const { return stopWrittenNs_.load(); }
 
     // Slots; call them on the worker's thread (the facade queues them).
     void connectToPort();
@@ -61,6 +64,8 @@ private:
     std::vector<DriveCommand> latest_;
     std::atomic<bool> connected_{false};
     std::atomic<long long> bytesWritten_{0};
+    std::atomic<long long> stopWrittenNs_{0};
+    bool stopPending_ = false; // engaged, its first stop frame not written yet
 };
 
 } // namespace coopdyna::radio

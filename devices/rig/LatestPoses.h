@@ -6,6 +6,8 @@
 
 #include <chrono>
 #include <mutex>
+#include <optional>
+#include <string>
 
 namespace coopdyna::rig {
 
@@ -14,17 +16,27 @@ public:
     // A robot whose last pose is older than `staleAfter` wall seconds is lost.
     LatestPoses(int robots, double staleAfter);
 
-    // From the tracker's thread: the poses seen now (nullopt where a robot was not found).
+    // From the tracker's thread, once per camera frame: the poses seen in it (nullopt where a robot
+    // was not found). A frame also clears a reported camera error.
     void publish(const std::vector<std::optional<GroundPose>>& poses);
+    // From the capture side: the camera failed (stream ended, cannot open); kept until a frame
+    // comes again.
+    void reportCameraError(const std::string& message);
     // The poses that are fresh now; `now` (the reader's clock) is not used: both sides share the
     // steady clock.
     std::vector<std::optional<GroundPose>> poses(double now) override;
+    // At the last poses() call: "camera: MESSAGE" after a reported error, "camera: no frame for
+    // more than S s" when frames stopped (stalled stream), "camera: no frame yet"; else empty.
+    std::string fault() const override;
 
 private:
-    std::mutex mutex_;
+    mutable std::mutex mutex_;
     double staleAfter_;
     std::vector<std::optional<GroundPose>> poses_;
     std::vector<std::chrono::steady_clock::time_point> seenAt_;
+    std::optional<std::chrono::steady_clock::time_point> frameAt_;
+    std::string cameraError_;
+    std::string fault_;
 };
 
 } // namespace coopdyna::rig

@@ -5,6 +5,7 @@
 #include "geometry/GroundPose.h"
 
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace coopdyna::rig {
@@ -14,6 +15,9 @@ public:
     virtual ~PoseSource() = default;
     // One pose per robot (0-based) as tracked at time `now` (s); nullopt where tracking lost it.
     virtual std::vector<std::optional<GroundPose>> poses(double now) = 0;
+    // Why the source itself failed at the last poses() call (its camera stalled or gone), for the
+    // operator; empty while it works (then a missing pose means the tracker missed that robot).
+    virtual std::string fault() const { return {}; }
 };
 
 } // namespace coopdyna::rig

@@ -14,7 +14,11 @@ RigTrialWorker::RigTrialWorker(std::unique_ptr<RigTrialSupervisor> supervisor, P
     : supervisor_(std::move(supervisor)), poses_(poses), link_(link), settings_(settings) {
     supervisor_->onLegEnded = [this](const LegRecord& leg) { emit legEnded(leg); };
     supervisor_->onPauseChanged = [this](PauseCause cause) {
-        const QString reason = QString::fromStdString(supervisor_->pauseReason());
+        // A lost robot may be the tracker's miss or the camera's failure: name the camera then.
+        std::string text = supervisor_->pauseReason();
+        if (cause == PauseCause::TrackingLost)
+            if (const std::string fault = poses_.fault(); !fault.empty()) text += " (" + fault + ")";
+        const QString reason = QString::fromStdString(text);
         qCInfo(lcRig) << "trial" << reason;
         emit pauseChanged(cause);
         emit pauseReported(reason);

@@ -244,7 +244,8 @@ TEST(RobotSimProcess, TheCliExitsInBoundedTimeWhenRobotsimFreezesMidTrial) {
               << " ms after its start (--max-seconds " << maxSeconds << ")\n";
     EXPECT_EQ(cli.exitCode(), 1) << err.toStdString();
     EXPECT_TRUE(err.contains("did not finish within --max-seconds")) << err.toStdString();
-    EXPECT_TRUE(err.contains("rig: tracking lost")) << err.toStdString();
+    EXPECT_TRUE(err.contains("rig: tracking lost: robot 1 (camera: no frame for more than 0.5 s)"))
+        << err.toStdString();
     EXPECT_GE(exitMs, maxSeconds * 1000);
     EXPECT_LT(exitMs, maxSeconds * 1000 + 6000) << err.toStdString();
 }

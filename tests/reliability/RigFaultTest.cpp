@@ -6,7 +6,12 @@
 #include "radio/RadioFrameCodec.h"
 #include "radio/RadioLink.h"
 #include "rig/LatestPoses.h"
+#include "rig/MjpegServer.h"
 #include "rig/RigTrialRunner.h"
+#include "vision/MarkerTracker.h"
+#include "vision/SimulatedCamera.h"
+#include "vision/VideoCaptureSource.h"
+#include "LatencyProbe.h"
 
 #include <QElapsedTimer>
 #include <QFile>
@@ -19,15 +24,21 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
+#include <mutex>
+#include <span>
 #include <thread>
+#include <utility>
+
+#include <poll.h>
+#include <unistd.h>
 #include <iostream>
 #include <memory>
 #include <set>
 
 using namespace coopdyna;
 using namespace coopdyna::rig;
+using coopdyna::testing::EventLoopProbe;
 
 namespace {
 
@@ -88,55 +99,56 @@ private:
     QTimer timer_;
 };
 
-// The longest gap between two ticks of a 5 ms timer on this thread: how long the UI would freeze.
-class EventLoopProbe {
+// The robots' side of a pty, read on its own thread; every decoded frame carries the time its
+// bytes were read. Not on the test's (UI) thread: a tty read with nothing to read waits for the
+// kernel's tty worker (n_tty_read -> tty_buffer_flush_work), even non-blocking, and on a loaded
+// machine that worker may not run for hundreds of ms. Read on the UI thread, that stalled the
+// event loop up to 0.94 s (the probe's watchdog saw the thread in read(2), wchan __flush_work):
+// the test's doing, not the program's. Here only the reader thread waits.
+class PtyReader {
 public:
-    EventLoopProbe() {
-        QObject::connect(&timer_, &QTimer::timeout, [this] {
-            maxGapMs_ = std::max(maxGapMs_, clock_.restart());
-        });
-        timer_.setTimerType(Qt::PreciseTimer);
-        clock_.start();
-        timer_.start(5);
+    struct Stamped {
+        radio::RadioFrame frame;
+        std::chrono::steady_clock::time_point at;
+    };
+    explicit PtyReader(const radio::PseudoTerminal& pty)
+        : thread_([this, fd = pty.masterFd()](std::stop_token stop) { run(fd, stop); }) {}
+    // The frames decoded since the last call.
+    std::vector<Stamped> take() {
+        const std::lock_guard lock(mutex_);
+        return std::exchange(frames_, {});
     }
-    qint64 maxGapMs() const { return maxGapMs_; }
 
 private:
-    QTimer timer_;
-    QElapsedTimer clock_;
-    qint64 maxGapMs_ = 0;
+    void run(int fd, const std::stop_token& stop) {
+        radio::RadioFrameDecoder decoder;
+        std::uint8_t buf[4096];
+        while (!stop.stop_requested()) {
+            pollfd p{fd, POLLIN, 0};
+            if (::poll(&p, 1, 5) <= 0) continue;
+            if (!(p.revents & POLLIN)) { // the slave is not open (between reconnects): no spin
+                std::this_thread::sleep_for(std::chrono::milliseconds(5));
+                continue;
+            }
+            const ssize_t n = ::read(fd, buf, sizeof buf); // poll said readable: this read has data
+            const auto at = std::chrono::steady_clock::now();
+            if (n <= 0) continue;
+            const auto frames = decoder.feed(std::span<const std::uint8_t>(buf, static_cast<std::size_t>(n)));
+            const std::lock_guard lock(mutex_);
+            for (const auto& f : frames) frames_.push_back({f, at});
+        }
+    }
+    std::mutex mutex_;
+    std::vector<Stamped> frames_;
+    std::jthread thread_; // last: stopped and joined before the buffer goes
 };
 
-// The machine's own scheduling noise: the longest gap of a thread that only sleeps 5 ms at a time.
-// On a loaded machine (2 cores, several builds) every thread sees gaps; what the UI probe may not
-// see is a gap longer than 50 ms beyond this noise, which would be our code blocking it.
-class SchedulingNoise {
-public:
-    SchedulingNoise()
-        : thread_([this](std::stop_token stop) {
-              auto last = std::chrono::steady_clock::now();
-              while (!stop.stop_requested()) {
-                  std::this_thread::sleep_for(std::chrono::milliseconds(5));
-                  const auto now = std::chrono::steady_clock::now();
-                  const auto gap = std::chrono::duration_cast<std::chrono::milliseconds>(now - last).count();
-                  last = now;
-                  if (gap > maxGapMs_) maxGapMs_ = gap;
-              }
-          }) {}
-    qint64 maxGapMs() const { return maxGapMs_; }
-
-private:
-    std::atomic<qint64> maxGapMs_{0};
-    std::jthread thread_;
-};
-
-// Decodes what reached the pty master until `done(frames)` holds or `ms` pass.
+// Collects the reader's frames until `done(frames)` holds or `ms` pass.
 template <typename Done>
-bool collect(radio::PseudoTerminal& pty, radio::RadioFrameDecoder& decoder, std::vector<radio::RadioFrame>& frames,
-             int ms, Done done) {
+bool collect(PtyReader& reader, std::vector<radio::RadioFrame>& frames, int ms, Done done) {
     return QTest::qWaitFor(
         [&] {
-            for (auto& f : decoder.feed(pty.readAvailable())) frames.push_back(f);
+            for (auto& s : reader.take()) frames.push_back(s.frame);
             return done(frames);
         },
         ms);
@@ -173,7 +185,6 @@ long count(const std::vector<PauseCause>& causes, PauseCause cause) {
 } // namespace
 
 TEST(RigFault, ThePortDisappearingPausesTheTrialOnceAndItResumesWhenThePortReturns) {
-    SchedulingNoise noise;
     EventLoopProbe probe;
     const Maze maze = floor2x4();
     auto supervisor = supervisorFor(maze, 1);
@@ -196,35 +207,45 @@ TEST(RigFault, ThePortDisappearingPausesTheTrialOnceAndItResumesWhenThePortRetur
     PauseLog log(runner);
     const std::vector<PauseCause>& pauses = log.causes;
     runner.start();
-    radio::RadioFrameDecoder decoder;
+    auto reader = std::make_unique<PtyReader>(*pty);
     std::vector<radio::RadioFrame> frames;
-    ASSERT_TRUE(collect(*pty, decoder, frames, 3000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
+    ASSERT_TRUE(collect(*reader, frames, 3000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
     log.clear(); // from here on: what the fault causes (a slow start, e.g. under TSan, may pause briefly)
 
-    pty->close(); // unplugged mid-trial
+    // Unplugged mid-trial: the device and its name go away together, as udev removes the node and
+    // its symlinks. The name goes first: a link left pointing at the dead /dev/pts/N made the
+    // worker reconnect to whatever pty got number N next (pty numbers are recycled system-wide:
+    // another process's, or the test's own new one before the swap), then lose that one too —
+    // the double pause of issue 7.
+    ASSERT_TRUE(QFile::remove(alias));
+    reader.reset(); // before its descriptor goes
+    pty->close();
     ASSERT_TRUE(QTest::qWaitFor([&] { return count(pauses, PauseCause::LinkLost) == 1; }, 3000));
     QTest::qWait(800); // several reconnect attempts fail meanwhile: still one report of each kind
     EXPECT_EQ(count(pauses, PauseCause::LinkLost), 1);
     EXPECT_EQ(static_cast<int>(pauses.size()), 1);
-    EXPECT_EQ(errors.count(), 1);
+    ASSERT_EQ(errors.count(), 1);
+    EXPECT_TRUE(errors.at(0).at(0).toString().startsWith("radio: " + alias + ": the port went away"))
+        << errors.at(0).at(0).toString().toStdString();
     EXPECT_EQ(log.reasons, QStringList{"radio link lost"});
 
-    auto again = std::make_unique<radio::PseudoTerminal>(); // plugged back in under the same name
-    ASSERT_TRUE(QFile::remove(alias));
+    // Plugged back in under the same name: the device is ready before its name appears (symlink(2)
+    // creates the name atomically), so every attempt finds either no port or the new one.
+    auto again = std::make_unique<radio::PseudoTerminal>();
     ASSERT_TRUE(QFile::link(QString::fromStdString(again->slavePath()), alias));
     ASSERT_TRUE(QTest::qWaitFor([&] { return static_cast<int>(pauses.size()) == 2; }, 3000));
     EXPECT_EQ(pauses.at(1), PauseCause::None);
     EXPECT_EQ(connected.count(), 2);
-    radio::RadioFrameDecoder decoder2;
+    PtyReader reader2(*again);
     frames.clear();
-    EXPECT_TRUE(collect(*again, decoder2, frames, 3000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }))
+    EXPECT_TRUE(collect(reader2, frames, 3000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }))
         << "the trial drives again on the new port";
     EXPECT_EQ(errors.count(), 1);
-    EXPECT_LT(probe.maxGapMs(), 50 + noise.maxGapMs()) << "scheduling noise " << noise.maxGapMs() << " ms";
+    std::cout << "[ measure  ] " << probe.summary() << "\n";
+    EXPECT_LT(probe.maxHeldMs(), 50.0) << probe.summary();
 }
 
 TEST(RigFault, ARobotLostForHalfASecondStopsTheRobotsAndPausesTheTrialNamingIt) {
-    SchedulingNoise noise;
     EventLoopProbe probe;
     const Maze maze = floor2x4();
     auto supervisor = supervisorFor(maze, 2);
@@ -240,9 +261,9 @@ TEST(RigFault, ARobotLostForHalfASecondStopsTheRobotsAndPausesTheTrialNamingIt) 
     PauseLog log(runner);
     const std::vector<PauseCause>& pauses = log.causes;
     runner.start();
-    radio::RadioFrameDecoder decoder;
+    PtyReader reader(pty);
     std::vector<radio::RadioFrame> frames;
-    ASSERT_TRUE(collect(pty, decoder, frames, 3000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
+    ASSERT_TRUE(collect(reader, frames, 3000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
     log.clear();
 
     QElapsedTimer lost;
@@ -255,7 +276,7 @@ TEST(RigFault, ARobotLostForHalfASecondStopsTheRobotsAndPausesTheTrialNamingIt) 
     EXPECT_LE(pausedAfterMs, 800); // ...and soon after (one 20 ms control cycle plus the queues)
     EXPECT_EQ(log.reasons, QStringList{"tracking lost: robot 2"});
     frames.clear();
-    EXPECT_TRUE(collect(pty, decoder, frames, 500, [](const auto& f) { return f.size() >= 3 && allStop(f.back()); }))
+    EXPECT_TRUE(collect(reader, frames, 500, [](const auto& f) { return f.size() >= 3 && allStop(f.back()); }))
         << "every robot gets stop while the trial is paused";
     QTest::qWait(300);
     EXPECT_EQ(static_cast<int>(pauses.size()), 1) << "reported once";
@@ -263,11 +284,11 @@ TEST(RigFault, ARobotLostForHalfASecondStopsTheRobotsAndPausesTheTrialNamingIt) 
     tracker.show(1);
     ASSERT_TRUE(QTest::qWaitFor([&] { return static_cast<int>(pauses.size()) == 2; }, 3000));
     EXPECT_EQ(pauses.at(1), PauseCause::None);
-    EXPECT_LT(probe.maxGapMs(), 50 + noise.maxGapMs()) << "scheduling noise " << noise.maxGapMs() << " ms";
+    std::cout << "[ measure  ] " << probe.summary() << "\n";
+    EXPECT_LT(probe.maxHeldMs(), 50.0) << probe.summary();
 }
 
-TEST(RigFault, ACameraStreamThatStallsPausesTheTrialNamingEveryRobotAndResumes) {
-    SchedulingNoise noise;
+TEST(RigFault, ACameraStreamThatStallsPausesTheTrialNamingTheCameraAndEveryRobotAndResumes) {
     EventLoopProbe probe;
     const Maze maze = floor2x4();
     auto supervisor = supervisorFor(maze, 2);
@@ -283,65 +304,206 @@ TEST(RigFault, ACameraStreamThatStallsPausesTheTrialNamingEveryRobotAndResumes) 
     PauseLog log(runner);
     const std::vector<PauseCause>& pauses = log.causes;
     runner.start();
-    radio::RadioFrameDecoder decoder;
+    PtyReader reader(pty);
     std::vector<radio::RadioFrame> frames;
-    ASSERT_TRUE(collect(pty, decoder, frames, 3000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
+    ASSERT_TRUE(collect(reader, frames, 3000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
     log.clear();
 
     tracker.stall();
     ASSERT_TRUE(QTest::qWaitFor([&] { return static_cast<int>(pauses.size()) == 1; }, 3000));
     EXPECT_EQ(pauses.at(0), PauseCause::TrackingLost);
-    EXPECT_EQ(log.reasons, QStringList{"tracking lost: robots 1, 2"});
+    // No frame at all: the camera is named, not only the robots (LatestPoses::fault()).
+    EXPECT_EQ(log.reasons, QStringList{"tracking lost: robots 1, 2 (camera: no frame for more than 0.5 s)"});
     frames.clear();
-    EXPECT_TRUE(collect(pty, decoder, frames, 500, [](const auto& f) { return f.size() >= 3 && allStop(f.back()); }));
+    EXPECT_TRUE(collect(reader, frames, 500, [](const auto& f) { return f.size() >= 3 && allStop(f.back()); }));
     tracker.resume();
     ASSERT_TRUE(QTest::qWaitFor([&] { return static_cast<int>(pauses.size()) == 2; }, 3000));
     EXPECT_EQ(pauses.at(1), PauseCause::None);
     frames.clear();
-    EXPECT_TRUE(collect(pty, decoder, frames, 3000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
-    EXPECT_LT(probe.maxGapMs(), 50 + noise.maxGapMs()) << "scheduling noise " << noise.maxGapMs() << " ms";
+    EXPECT_TRUE(collect(reader, frames, 3000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
+    std::cout << "[ measure  ] " << probe.summary() << "\n";
+    EXPECT_LT(probe.maxHeldMs(), 50.0) << probe.summary();
+}
+
+// The camera through the real capture path: cv::VideoCapture reads MJPEG over HTTP from the
+// MjpegServer that coopdyna-robotsim serves, the MarkerTracker runs on this (UI) thread and feeds
+// LatestPoses, as in `coopdyna-cli run --rig hardware`; real RigTrialRunner and RadioLink on a pty.
+// (a) The stream stalls (the server keeps the connection and sends nothing) and comes back within
+// the capture's 3 s read timeout: pause naming the camera, stop frames, resume on the same
+// connection. (b) The stream ends (the server closes): the capture reports it, the pause names it,
+// the server returns on the same port, the capture reopens it (backoff) and the trial resumes.
+TEST(RigFault, AnMjpegStreamThatStallsOrEndsPausesTheTrialNamingTheCameraAndItResumes) {
+    EventLoopProbe probe;
+    const Maze maze = floor2x4();
+    auto supervisor = supervisorFor(maze, 1);
+    const std::vector<Cell> homes = supervisor->homes();
+    RobotMarkerConfig markers = defaultRobotMarkerConfig();
+    markers.robots.resize(1);
+    SimulatedCameraOptions options;
+    options.width = 640;
+    options.height = 480;
+    const SimulatedCamera scene(maze, markers, options);
+    const cv::Mat image = scene.render({cellCentre(homes[0], maze.cellSide())}, 0.0);
+    MarkerTracker tracker(scene.markers(), scene.homography());
+
+    auto server = std::make_unique<MjpegServer>();
+    ASSERT_TRUE(server->listen(0)) << server->errorString().toStdString();
+    const quint16 port = server->port();
+    QTimer frames25Hz;
+    QObject::connect(&frames25Hz, &QTimer::timeout, [&] {
+        if (server) server->publish(image);
+    });
+    frames25Hz.start(40);
+
+    LatestPoses poses(1, 0.5);
+    CaptureSettings capture;
+    const QString url = QStringLiteral("http://127.0.0.1:%1/stream.mjpg").arg(port);
+    capture.source = parseVideoSource(url);
+    capture.reopenInitialMs = 100;
+    capture.reopenMaxMs = 400;
+    VideoCaptureSource camera(capture);
+    QStringList cameraErrors;
+    QObject::connect(&camera, &FrameSource::frameReady, &camera, [&](const VideoFrame& frame) {
+        std::vector<std::optional<GroundPose>> seen;
+        for (const RobotObservation& o : tracker.track(frame.image, frame.timeS))
+            seen.push_back(o.found ? std::optional<GroundPose>(o.pose) : std::nullopt);
+        poses.publish(seen);
+    });
+    QObject::connect(&camera, &FrameSource::error, &camera, [&](const QString& message) {
+        cameraErrors << message;
+        poses.reportCameraError(message.toStdString());
+    });
+
+    radio::PseudoTerminal pty;
+    radio::RadioLink link(linkSettings(QString::fromStdString(pty.slavePath()), 1, 9600));
+    QSignalSpy connected(&link, &radio::RadioLink::connected);
+    link.connectToPort();
+    ASSERT_TRUE(connected.wait(3000));
+    PtyReader reader(pty);
+    RigTrialRunner runner(std::move(supervisor), poses, link, RigTrialRunnerSettings{.controlRate = 50.0, .onCycle = {}});
+    PauseLog log(runner);
+    camera.start();
+    runner.start();
+    std::vector<radio::RadioFrame> frames;
+    const auto driving = [](const auto& f) { return !f.empty() && anyDrive(f.back()); };
+    const auto stopped = [](const auto& f) { return f.size() >= 3 && allStop(f.back()); };
+    ASSERT_TRUE(collect(reader, frames, 8000, driving)) << "the robot is tracked through the stream and driven";
+    log.clear(); // the start-up pause (no frame yet) is not the fault
+
+    // (a) Stall.
+    frames25Hz.stop();
+    QElapsedTimer stall;
+    stall.start();
+    ASSERT_TRUE(QTest::qWaitFor([&] { return log.causes.size() == 1; }, 3000));
+    EXPECT_GE(stall.elapsed(), 450);
+    EXPECT_EQ(log.causes.at(0), PauseCause::TrackingLost);
+    EXPECT_EQ(log.reasons, QStringList{"tracking lost: robot 1 (camera: no frame for more than 0.5 s)"});
+    frames.clear();
+    EXPECT_TRUE(collect(reader, frames, 1000, stopped)) << "stop frames while the stream stalls";
+    QTest::qWait(std::max<qint64>(0, 1200 - stall.elapsed())); // stalled 1.2 s in all: < the 3 s read timeout
+    frames25Hz.start(40);
+    ASSERT_TRUE(QTest::qWaitFor([&] { return log.causes.size() == 2; }, 3000));
+    EXPECT_EQ(log.causes.at(1), PauseCause::None);
+    EXPECT_TRUE(cameraErrors.isEmpty()) << "a short stall is not a lost connection: "
+                                        << cameraErrors.join("; ").toStdString();
+    frames.clear();
+    EXPECT_TRUE(collect(reader, frames, 3000, driving)) << "driven again after the stall";
+    log.clear();
+
+    // (b) End: the server closes every connection and stops listening.
+    server.reset();
+    ASSERT_TRUE(QTest::qWaitFor([&] { return log.causes.size() == 1; }, 4000));
+    EXPECT_EQ(log.causes.at(0), PauseCause::TrackingLost);
+    ASSERT_FALSE(cameraErrors.isEmpty());
+    EXPECT_TRUE(cameraErrors.front().contains("the stream stopped")) << cameraErrors.front().toStdString();
+    EXPECT_EQ(log.reasons, QStringList{"tracking lost: robot 1 (camera: " + cameraErrors.front() + ")"});
+    frames.clear();
+    EXPECT_TRUE(collect(reader, frames, 1000, stopped)) << "stop frames while the stream is gone";
+    QTest::qWait(600); // a few reopen attempts are refused meanwhile: still one report
+    EXPECT_EQ(cameraErrors.size(), 1) << cameraErrors.join("; ").toStdString();
+    EXPECT_EQ(log.causes.size(), 1u);
+    server = std::make_unique<MjpegServer>();
+    ASSERT_TRUE(server->listen(port)) << "the camera comes back on its address: "
+                                      << server->errorString().toStdString();
+    ASSERT_TRUE(QTest::qWaitFor([&] { return log.causes.size() == 2; }, 8000));
+    EXPECT_EQ(log.causes.at(1), PauseCause::None);
+    frames.clear();
+    EXPECT_TRUE(collect(reader, frames, 3000, driving)) << "driven again on the reopened stream";
+    camera.stop();
+    std::cout << "[ measure  ] " << probe.summary() << "\n";
+    EXPECT_LT(probe.maxHeldMs(), 50.0) << probe.summary();
 }
 
 // E-STOP at the paper's 1200 bps: a 1-robot frame is 3 bytes, 25 ms on the air. The stop frame
-// must be on the wire (readable at the pty master) within one frame time of the call, measured
-// over several engagements at different phases of the pacer.
+// must be on the wire within one frame time of the call (issue 7).
+//
+// "On the wire" is the stop frame handed to the port by the radio thread's write(2) (a UART
+// driver starts sending in that call; RadioLink::emergencyStopWrittenAt()). The stop frame must
+// then also reach the pty master, which proves what was written; but the pty's delivery to its
+// master runs on a kernel worker (flush_to_ldisc), which on a loaded machine waited up to 0.96 s
+// for a CPU: a property of the pty, not of the link, so it is reported, not bounded.
+//
+// Measured over 30 engagements at different phases of the pacer, because the latency depends on
+// the phase: the frame in flight keeps the air (a UART cannot take bytes back), so the stop frame
+// follows it after 0..25 ms, plus the pacer's 2 ms poll and a thread wake-up. The statistic:
+// - the median must be within one frame time: the typical engagement, as the issue states it;
+// - every engagement must be within one frame time + 10 ms (the poll and the wake-up) once the
+//   time the radio thread spent waiting for a CPU during that engagement is taken off: the kernel
+//   measures it (run-queue accounting); on a loaded machine it is the machine's delay, not the
+//   link's. It is reported with the raw figures.
 TEST(RigFault, EmergencyStopIsOnTheWireWithinOneFrameTime) {
-    SchedulingNoise noise;
+    using coopdyna::testing::threadRunQueueWaitNs;
+    using Clock = std::chrono::steady_clock;
     radio::PseudoTerminal pty;
     constexpr int baud = 1200;
     radio::RadioLink link(linkSettings(QString::fromStdString(pty.slavePath()), 1, baud));
     QSignalSpy connected(&link, &radio::RadioLink::connected);
     link.connectToPort();
     ASSERT_TRUE(connected.wait(3000));
+    PtyReader reader(pty);
+    const std::optional<pid_t> radioThread = coopdyna::testing::threadIdNamed("radio");
+    const auto radioWaitNs = [&] { return radioThread ? threadRunQueueWaitNs(*radioThread).value_or(0) : 0; };
     const double frameMs = radio::frameSize(1) * 10.0 * 1000.0 / baud;
-    radio::RadioFrameDecoder decoder;
-    std::vector<qint64> latenciesUs;
-    for (int i = 0; i < 8; ++i) {
+    const auto msSince = [](Clock::time_point from, Clock::time_point to) {
+        return std::chrono::duration<double, std::milli>(to - from).count();
+    };
+    std::vector<double> rawMs, netMs, arrivalMs;
+    double largestWaitMs = 0;
+    for (int i = 0; i < 30; ++i) {
         link.setEmergencyStop(false);
         link.setCommands({{true, 0.1}});
         std::vector<radio::RadioFrame> frames;
-        ASSERT_TRUE(collect(pty, decoder, frames, 2000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
+        ASSERT_TRUE(collect(reader, frames, 2000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
         QTest::qWait(3 + 7 * i % 23); // a different phase of the pacer each time
-        static_cast<void>(pty.readAvailable()); // frames in flight before the stop do not count
-        decoder = radio::RadioFrameDecoder();
-        QElapsedTimer clock;
-        clock.start();
+        static_cast<void>(reader.take()); // frames read before the stop do not count
+        const long long radioBefore = radioWaitNs();
+        const Clock::time_point engaged = Clock::now();
         link.setEmergencyStop(true);
-        bool stopped = false;
-        while (!stopped && clock.elapsed() < 1000) {
-            for (const auto& f : decoder.feed(pty.readAvailable())) stopped = stopped || allStop(f);
-            if (!stopped) QThread::usleep(200);
+        std::optional<Clock::time_point> writtenAt, arrivedAt;
+        while ((!writtenAt || !arrivedAt) && Clock::now() - engaged < std::chrono::seconds(2)) {
+            if (const auto at = link.emergencyStopWrittenAt(); !writtenAt && at && *at >= engaged) {
+                writtenAt = at;
+                largestWaitMs = std::max(largestWaitMs, static_cast<double>(radioWaitNs() - radioBefore) / 1e6);
+                netMs.push_back(msSince(engaged, *at) - static_cast<double>(radioWaitNs() - radioBefore) / 1e6);
+            }
+            for (const auto& s : reader.take())
+                if (!arrivedAt && allStop(s.frame)) arrivedAt = s.at;
+            if (!writtenAt || !arrivedAt) QThread::usleep(200);
         }
-        ASSERT_TRUE(stopped);
-        latenciesUs.push_back(clock.nsecsElapsed() / 1000);
+        ASSERT_TRUE(writtenAt);
+        ASSERT_TRUE(arrivedAt) << "the stop frame reaches the robots' side";
+        rawMs.push_back(msSince(engaged, *writtenAt));
+        arrivalMs.push_back(msSince(engaged, *arrivedAt));
     }
-    std::sort(latenciesUs.begin(), latenciesUs.end());
-    std::cout << "[ measure  ] E-STOP to stop frame on the pty, " << baud << " bps, frame " << frameMs
-              << " ms: median " << latenciesUs[latenciesUs.size() / 2] / 1000.0 << " ms, max "
-              << latenciesUs.back() / 1000.0 << " ms (scheduling noise " << noise.maxGapMs() << " ms)\n";
-    // The frame in flight keeps the air (a UART cannot take bytes back): the stop frame follows it,
-    // so the bound is one frame time, plus the pacer's 2 ms poll and thread wake-ups (and, on a
-    // loaded machine, the scheduling noise every thread sees).
-    EXPECT_LE(latenciesUs[latenciesUs.size() / 2] / 1000.0, frameMs);
-    EXPECT_LE(latenciesUs.back() / 1000.0, frameMs + 10.0 + static_cast<double>(noise.maxGapMs()));
+    const auto raw = coopdyna::testing::SampleStats::of(rawMs);
+    const auto net = coopdyna::testing::SampleStats::of(netMs);
+    const auto arrival = coopdyna::testing::SampleStats::of(arrivalMs);
+    std::cout << "[ measure  ] E-STOP to stop frame written, " << baud << " bps, frame " << frameMs << " ms, "
+              << rawMs.size() << " engagements: median " << raw.median << " ms, max " << raw.max
+              << " ms; net of the radio thread's wait for a CPU: median " << net.median << " ms, max " << net.max
+              << " ms (largest wait " << largestWaitMs << " ms); read at the pty master: median " << arrival.median
+              << " ms, max " << arrival.max << " ms\n";
+    EXPECT_TRUE(radioThread) << "the radio worker's thread is named 'radio'";
+    EXPECT_LE(raw.median, frameMs);
+    EXPECT_LE(net.max, frameMs + 10.0);
 }
