@@ -3,6 +3,7 @@
 #pragma once
 
 #include <QElapsedTimer>
+#include <QEventLoop>
 #include <QTimer>
 
 #include <algorithm>
@@ -12,6 +13,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <set>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -64,16 +67,42 @@ inline std::optional<pid_t> threadIdNamed(const std::string& name) {
     return std::nullopt;
 }
 
-// The longest time the probe's thread (the UI thread of a test) did not run its event loop.
+// Runs this thread's event loop until `done()` holds (checked every millisecond) or `ms` pass.
+// Unlike QTest::qWaitFor, which sleeps 10 ms between passes, the thread only ever waits in the
+// event loop: the probe below can tell that wait (idle) from a blocking call.
+inline bool waitInEventLoop(const std::function<bool()>& done, int ms) {
+    if (done()) return true;
+    QEventLoop loop;
+    QTimer check;
+    QElapsedTimer clock;
+    clock.start();
+    bool ok = false;
+    QObject::connect(&check, &QTimer::timeout, &loop, [&] {
+        if (done()) ok = true;
+        if (ok || clock.elapsed() >= ms) loop.quit();
+    });
+    check.start(1);
+    loop.exec();
+    return ok;
+}
+
+inline void waitMs(int ms) {
+    static_cast<void>(waitInEventLoop([] { return false; }, ms));
+}
+
+// The longest time the probe's thread (the UI thread of a test) was held: kept from its event loop
+// by its own work or a blocking call.
 //
-// A 5 ms precise timer ticks on the thread; every gap between two ticks is split into the time the
-// thread spent waiting for a CPU (the kernel's run-queue accounting, read at each tick) and the
-// rest: the time the thread was held, by its own work or by a blocking call. The limit
-// ("the UI thread is never blocked for more than 50 ms") is on the held time: a loaded machine
-// (2 cores, several builds) delays every thread, which is not the program blocking its UI, and the
-// kernel measures exactly that delay for this very thread. Nothing is estimated and no margin is
-// added; raw gaps are reported alongside. Where the kernel gives no run-queue figure the held time
-// is the raw gap (the old, stricter test).
+// A 5 ms precise timer ticks on the thread. Each gap between two ticks is split with the kernel's
+// accounting of this very thread (/proc/self/task/TID/schedstat): time on a CPU, time runnable but
+// waiting for a CPU, and the rest, asleep. While a gap grows past 20 ms a watchdog thread samples
+// every 5 ms what the thread is in (/proc/self/task/TID/syscall). Asleep time counts as held
+// unless every sample of it saw the thread idle in the event loop's wait (poll/ppoll/epoll):
+// then the tick came late because the thread was not woken in time (a loaded or paused virtual
+// CPU), not because anything held it. So held = on-CPU + asleep in anything but the event loop.
+// The limit ("the UI thread is never blocked for more than 50 ms") is on that; the raw
+// gaps and what they were made of are reported. Where the kernel gives no accounting the held
+// time is the raw gap (the old, stricter test).
 class EventLoopProbe {
 public:
     EventLoopProbe() : tid_(currentThreadId()) {
@@ -82,60 +111,80 @@ public:
         clock_.start();
         last_ = threadSchedule(tid_);
         timer_.start(5);
-        // What the thread is doing when it has not ticked for 40 ms: the kernel's view of its
-        // current system call (/proc/self/task/TID/syscall and wchan), for the report.
-        watchdog_ = std::jthread([this](std::stop_token stop) {
-            while (!stop.stop_requested()) {
-                std::this_thread::sleep_for(std::chrono::milliseconds(10));
-                if (clock_.nsecsElapsed() - lastTickNs_.load() < 40'000'000) continue;
-                std::ifstream sc("/proc/self/task/" + std::to_string(tid_) + "/syscall");
-                std::ifstream wc("/proc/self/task/" + std::to_string(tid_) + "/wchan");
-                std::string a, b;
-                std::getline(sc, a);
-                std::getline(wc, b);
-                const std::lock_guard lock(stuckMutex_);
-                stuck_ = "syscall " + a + ", wchan " + b;
-            }
-        });
-    }
-    std::string stuck() const {
-        const std::lock_guard lock(stuckMutex_);
-        return stuck_;
+        watchdog_ = std::jthread([this](std::stop_token stop) { watch(stop); });
     }
 
     bool kernelAccounting() const { return last_.has_value(); }
     double maxGapMs() const { return maxGapNs_ / 1e6; }   // raw: wall time between two ticks
-    double maxHeldMs() const { return maxHeldNs_ / 1e6; } // net of the run-queue wait in that gap
-    double waitInMaxGapMs() const { return waitInMaxGapNs_ / 1e6; }
-    double onCpuInMaxHeldMs() const { return onCpuInMaxHeldNs_ / 1e6; }
-    double totalWaitMs() const { return totalWaitNs_ / 1e6; }
+    double maxHeldMs() const { return maxHeldNs_ / 1e6; } // on a CPU + asleep outside the event loop
     long ticks() const { return ticks_; }
     std::string summary() const {
         std::ostringstream out;
-        out << "UI probe: " << ticks_ << " ticks, longest held " << maxHeldMs() << " ms, longest raw gap "
-            << maxGapMs() << " ms (of which " << waitInMaxGapMs() << " ms waiting for a CPU), "
-            << totalWaitMs() << " ms waiting for a CPU in all; the longest held gap ran "
-            << onCpuInMaxHeldMs() << " ms on a CPU; last seen stuck in: " << stuck()
-            << (kernelAccounting() ? "" : " (no kernel run-queue accounting: held = raw)");
+        out << "UI probe: " << ticks_ << " ticks, longest held " << maxHeldMs() << " ms (" << heldWhat_
+            << "); longest raw gap " << maxGapMs() << " ms (" << gapWhat_ << "); " << totalWaitNs_ / 1e6
+            << " ms waiting for a CPU in all"
+            << (kernelAccounting() ? "" : " (no kernel accounting: held = raw)");
         return out.str();
     }
 
 private:
+    static bool idleWait(const std::string& syscall) {
+        // x86-64: poll 7, select 23, epoll_wait 232, pselect6 270, ppoll 271, epoll_pwait 281.
+        static const std::set<std::string> idle{"7", "23", "232", "270", "271", "281"};
+        return idle.count(syscall) > 0;
+    }
+
+    void watch(const std::stop_token& stop) {
+        const std::string path = "/proc/self/task/" + std::to_string(tid_) + "/syscall";
+        while (!stop.stop_requested()) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+            const long long since = lastTickNs_.load();
+            if (clock_.nsecsElapsed() - since < 20'000'000) continue;
+            std::ifstream in(path);
+            std::string first;
+            in >> first; // the syscall number, "running", or -1 (blocked outside a syscall)
+            const std::lock_guard lock(samplesMutex_);
+            if (samplesGap_ != since) {
+                samplesGap_ = since;
+                samples_.clear();
+            }
+            samples_.push_back(first);
+        }
+    }
+
     void tick() {
         const long long now = clock_.nsecsElapsed();
         const std::optional<ThreadSchedule> sched = threadSchedule(tid_);
         const long long gap = now - lastNs_;
         const bool both = sched && last_;
         const long long waited = both ? std::max(0LL, sched->waitingNs - last_->waitingNs) : 0;
-        const long long onCpu = both ? std::max(0LL, sched->onCpuNs - last_->onCpuNs) : 0;
-        const long long held = gap - waited;
+        const long long onCpu = both ? std::max(0LL, sched->onCpuNs - last_->onCpuNs) : gap;
+        const long long asleep = std::max(0LL, gap - waited - onCpu);
+        std::vector<std::string> seen;
+        {
+            const std::lock_guard lock(samplesMutex_);
+            if (samplesGap_ == lastNs_) seen = samples_;
+        }
+        long sleeping = 0, idle = 0;
+        for (const std::string& s : seen)
+            if (s != "running") {
+                ++sleeping;
+                if (idleWait(s)) ++idle;
+            }
+        // Idle only if the thread was seen asleep and only ever in the event loop's wait.
+        const bool asleepIdle = both && sleeping > 0 && idle == sleeping;
+        const long long held = both ? onCpu + (asleepIdle ? 0 : asleep) : gap;
+        std::ostringstream what;
+        what << onCpu / 1e6 << " ms on a CPU, " << waited / 1e6 << " ms waiting for one, " << asleep / 1e6
+             << " ms asleep" << (asleepIdle ? " in the event loop" : "") << "; syscalls seen:";
+        for (const std::string& s : seen) what << ' ' << s;
         if (gap > maxGapNs_) {
             maxGapNs_ = gap;
-            waitInMaxGapNs_ = waited;
+            gapWhat_ = what.str();
         }
         if (held > maxHeldNs_) {
             maxHeldNs_ = held;
-            onCpuInMaxHeldNs_ = onCpu;
+            heldWhat_ = what.str();
         }
         totalWaitNs_ += waited;
         lastNs_ = now;
@@ -149,11 +198,13 @@ private:
     QElapsedTimer clock_;
     long long lastNs_ = 0;
     std::optional<ThreadSchedule> last_;
-    long long maxGapNs_ = 0, maxHeldNs_ = 0, waitInMaxGapNs_ = 0, totalWaitNs_ = 0, onCpuInMaxHeldNs_ = 0;
+    long long maxGapNs_ = 0, maxHeldNs_ = 0, totalWaitNs_ = 0;
+    std::string gapWhat_, heldWhat_;
     long ticks_ = 0;
     std::atomic<long long> lastTickNs_{0};
-    mutable std::mutex stuckMutex_;
-    std::string stuck_;
+    std::mutex samplesMutex_;
+    long long samplesGap_ = -1; // the tick time the samples belong to (the gap after it)
+    std::vector<std::string> samples_;
     std::jthread watchdog_; // last member: stopped and joined first
 };
 

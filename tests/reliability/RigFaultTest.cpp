@@ -39,6 +39,8 @@
 using namespace coopdyna;
 using namespace coopdyna::rig;
 using coopdyna::testing::EventLoopProbe;
+using coopdyna::testing::waitInEventLoop;
+using coopdyna::testing::waitMs;
 
 namespace {
 
@@ -146,13 +148,18 @@ private:
 // Collects the reader's frames until `done(frames)` holds or `ms` pass.
 template <typename Done>
 bool collect(PtyReader& reader, std::vector<radio::RadioFrame>& frames, int ms, Done done) {
-    return QTest::qWaitFor(
+    return waitInEventLoop(
         [&] {
             for (auto& s : reader.take()) frames.push_back(s.frame);
             return done(frames);
         },
         ms);
 }
+
+// How long a frame written to a pty may take to be readable at its master: the pty's kernel worker
+// (flush_to_ldisc) waited up to 0.65 s for a CPU under load. What the waits below assert is which
+// frames are sent; how fast the stop goes out is the E-STOP test's (measured at the write).
+constexpr int kDeliveryMs = 3000;
 
 // Driving or turning on the spot: anything but stop.
 bool anyDrive(const radio::RadioFrame& f) {
@@ -170,6 +177,9 @@ struct PauseLog {
         QObject::connect(&runner, &RigTrialRunner::pauseReported, &context, [this](const QString& r) { reasons << r; });
     }
     QObject context; // disconnects when the log goes
+    // n changes, each with its reason: the two signals arrive as two queued events, and a wait
+    // that looks between them must not see half of a change.
+    bool has(std::size_t n) const { return causes.size() == n && static_cast<std::size_t>(reasons.size()) == n; }
     void clear() {
         causes.clear();
         reasons.clear();
@@ -220,20 +230,20 @@ TEST(RigFault, ThePortDisappearingPausesTheTrialOnceAndItResumesWhenThePortRetur
     ASSERT_TRUE(QFile::remove(alias));
     reader.reset(); // before its descriptor goes
     pty->close();
-    ASSERT_TRUE(QTest::qWaitFor([&] { return count(pauses, PauseCause::LinkLost) == 1; }, 3000));
-    QTest::qWait(800); // several reconnect attempts fail meanwhile: still one report of each kind
+    ASSERT_TRUE(waitInEventLoop([&] { return log.has(1); }, 3000));
+    waitMs(800); // several reconnect attempts fail meanwhile: still one report of each kind
     EXPECT_EQ(count(pauses, PauseCause::LinkLost), 1);
     EXPECT_EQ(static_cast<int>(pauses.size()), 1);
     ASSERT_EQ(errors.count(), 1);
     EXPECT_TRUE(errors.at(0).at(0).toString().startsWith("radio: " + alias + ": the port went away"))
         << errors.at(0).at(0).toString().toStdString();
-    EXPECT_EQ(log.reasons, QStringList{"radio link lost"});
+    EXPECT_EQ(log.reasons.join(" | ").toStdString(), QString("radio link lost").toStdString());
 
     // Plugged back in under the same name: the device is ready before its name appears (symlink(2)
     // creates the name atomically), so every attempt finds either no port or the new one.
     auto again = std::make_unique<radio::PseudoTerminal>();
     ASSERT_TRUE(QFile::link(QString::fromStdString(again->slavePath()), alias));
-    ASSERT_TRUE(QTest::qWaitFor([&] { return static_cast<int>(pauses.size()) == 2; }, 3000));
+    ASSERT_TRUE(waitInEventLoop([&] { return log.has(2); }, 3000));
     EXPECT_EQ(pauses.at(1), PauseCause::None);
     EXPECT_EQ(connected.count(), 2);
     PtyReader reader2(*again);
@@ -269,20 +279,20 @@ TEST(RigFault, ARobotLostForHalfASecondStopsTheRobotsAndPausesTheTrialNamingIt) 
     QElapsedTimer lost;
     tracker.hide(1);
     lost.start();
-    ASSERT_TRUE(QTest::qWaitFor([&] { return static_cast<int>(pauses.size()) == 1; }, 3000));
+    ASSERT_TRUE(waitInEventLoop([&] { return log.has(1); }, 3000));
     const qint64 pausedAfterMs = lost.elapsed();
     EXPECT_EQ(pauses.at(0), PauseCause::TrackingLost);
     EXPECT_GE(pausedAfterMs, 450); // not before the 0.5 s of grace...
     EXPECT_LE(pausedAfterMs, 800); // ...and soon after (one 20 ms control cycle plus the queues)
-    EXPECT_EQ(log.reasons, QStringList{"tracking lost: robot 2"});
+    EXPECT_EQ(log.reasons.join(" | ").toStdString(), QString("tracking lost: robot 2").toStdString());
     frames.clear();
-    EXPECT_TRUE(collect(reader, frames, 500, [](const auto& f) { return f.size() >= 3 && allStop(f.back()); }))
+    EXPECT_TRUE(collect(reader, frames, kDeliveryMs, [](const auto& f) { return f.size() >= 3 && allStop(f.back()); }))
         << "every robot gets stop while the trial is paused";
-    QTest::qWait(300);
+    waitMs(300);
     EXPECT_EQ(static_cast<int>(pauses.size()), 1) << "reported once";
 
     tracker.show(1);
-    ASSERT_TRUE(QTest::qWaitFor([&] { return static_cast<int>(pauses.size()) == 2; }, 3000));
+    ASSERT_TRUE(waitInEventLoop([&] { return log.has(2); }, 3000));
     EXPECT_EQ(pauses.at(1), PauseCause::None);
     std::cout << "[ measure  ] " << probe.summary() << "\n";
     EXPECT_LT(probe.maxHeldMs(), 50.0) << probe.summary();
@@ -310,14 +320,14 @@ TEST(RigFault, ACameraStreamThatStallsPausesTheTrialNamingTheCameraAndEveryRobot
     log.clear();
 
     tracker.stall();
-    ASSERT_TRUE(QTest::qWaitFor([&] { return static_cast<int>(pauses.size()) == 1; }, 3000));
+    ASSERT_TRUE(waitInEventLoop([&] { return log.has(1); }, 3000));
     EXPECT_EQ(pauses.at(0), PauseCause::TrackingLost);
     // No frame at all: the camera is named, not only the robots (LatestPoses::fault()).
-    EXPECT_EQ(log.reasons, QStringList{"tracking lost: robots 1, 2 (camera: no frame for more than 0.5 s)"});
+    EXPECT_EQ(log.reasons.join(" | ").toStdString(), QString("tracking lost: robots 1, 2 (camera: no frame for more than 0.5 s)").toStdString());
     frames.clear();
-    EXPECT_TRUE(collect(reader, frames, 500, [](const auto& f) { return f.size() >= 3 && allStop(f.back()); }));
+    EXPECT_TRUE(collect(reader, frames, kDeliveryMs, [](const auto& f) { return f.size() >= 3 && allStop(f.back()); }));
     tracker.resume();
-    ASSERT_TRUE(QTest::qWaitFor([&] { return static_cast<int>(pauses.size()) == 2; }, 3000));
+    ASSERT_TRUE(waitInEventLoop([&] { return log.has(2); }, 3000));
     EXPECT_EQ(pauses.at(1), PauseCause::None);
     frames.clear();
     EXPECT_TRUE(collect(reader, frames, 3000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
@@ -394,15 +404,17 @@ TEST(RigFault, AnMjpegStreamThatStallsOrEndsPausesTheTrialNamingTheCameraAndItRe
     frames25Hz.stop();
     QElapsedTimer stall;
     stall.start();
-    ASSERT_TRUE(QTest::qWaitFor([&] { return log.causes.size() == 1; }, 3000));
+    ASSERT_TRUE(waitInEventLoop([&] { return log.has(1); }, 3000));
     EXPECT_GE(stall.elapsed(), 450);
     EXPECT_EQ(log.causes.at(0), PauseCause::TrackingLost);
-    EXPECT_EQ(log.reasons, QStringList{"tracking lost: robot 1 (camera: no frame for more than 0.5 s)"});
+    EXPECT_EQ(log.reasons.join(" | ").toStdString(), QString("tracking lost: robot 1 (camera: no frame for more than 0.5 s)").toStdString());
     frames.clear();
-    EXPECT_TRUE(collect(reader, frames, 1000, stopped)) << "stop frames while the stream stalls";
-    QTest::qWait(std::max<qint64>(0, 1200 - stall.elapsed())); // stalled 1.2 s in all: < the 3 s read timeout
+    waitMs(static_cast<int>(std::max<qint64>(0, 1200 - stall.elapsed()))); // 1.2 s: < the 3 s read timeout
     frames25Hz.start(40);
-    ASSERT_TRUE(QTest::qWaitFor([&] { return log.causes.size() == 2; }, 3000));
+    EXPECT_TRUE(collect(reader, frames, kDeliveryMs, [](const auto& f) {
+        return std::count_if(f.begin(), f.end(), [](const auto& x) { return allStop(x); }) >= 3;
+    })) << "stop frames while the stream stalled";
+    ASSERT_TRUE(waitInEventLoop([&] { return log.has(2); }, 3000));
     EXPECT_EQ(log.causes.at(1), PauseCause::None);
     EXPECT_TRUE(cameraErrors.isEmpty()) << "a short stall is not a lost connection: "
                                         << cameraErrors.join("; ").toStdString();
@@ -412,20 +424,20 @@ TEST(RigFault, AnMjpegStreamThatStallsOrEndsPausesTheTrialNamingTheCameraAndItRe
 
     // (b) End: the server closes every connection and stops listening.
     server.reset();
-    ASSERT_TRUE(QTest::qWaitFor([&] { return log.causes.size() == 1; }, 4000));
+    ASSERT_TRUE(waitInEventLoop([&] { return log.has(1); }, 4000));
     EXPECT_EQ(log.causes.at(0), PauseCause::TrackingLost);
     ASSERT_FALSE(cameraErrors.isEmpty());
     EXPECT_TRUE(cameraErrors.front().contains("the stream stopped")) << cameraErrors.front().toStdString();
-    EXPECT_EQ(log.reasons, QStringList{"tracking lost: robot 1 (camera: " + cameraErrors.front() + ")"});
+    EXPECT_EQ(log.reasons.join(" | ").toStdString(), QString("tracking lost: robot 1 (camera: " + cameraErrors.front() + ")").toStdString());
     frames.clear();
-    EXPECT_TRUE(collect(reader, frames, 1000, stopped)) << "stop frames while the stream is gone";
-    QTest::qWait(600); // a few reopen attempts are refused meanwhile: still one report
+    EXPECT_TRUE(collect(reader, frames, kDeliveryMs, stopped)) << "stop frames while the stream is gone";
+    waitMs(600); // a few reopen attempts are refused meanwhile: still one report
     EXPECT_EQ(cameraErrors.size(), 1) << cameraErrors.join("; ").toStdString();
     EXPECT_EQ(log.causes.size(), 1u);
     server = std::make_unique<MjpegServer>();
     ASSERT_TRUE(server->listen(port)) << "the camera comes back on its address: "
                                       << server->errorString().toStdString();
-    ASSERT_TRUE(QTest::qWaitFor([&] { return log.causes.size() == 2; }, 8000));
+    ASSERT_TRUE(waitInEventLoop([&] { return log.has(2); }, 8000));
     EXPECT_EQ(log.causes.at(1), PauseCause::None);
     frames.clear();
     EXPECT_TRUE(collect(reader, frames, 3000, driving)) << "driven again on the reopened stream";
@@ -474,7 +486,7 @@ TEST(RigFault, EmergencyStopIsOnTheWireWithinOneFrameTime) {
         link.setCommands({{true, 0.1}});
         std::vector<radio::RadioFrame> frames;
         ASSERT_TRUE(collect(reader, frames, 2000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
-        QTest::qWait(3 + 7 * i % 23); // a different phase of the pacer each time
+        waitMs(3 + 7 * i % 23); // a different phase of the pacer each time
         static_cast<void>(reader.take()); // frames read before the stop do not count
         const long long radioBefore = radioWaitNs();
         const Clock::time_point engaged = Clock::now();
