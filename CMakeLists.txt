@@ -17,6 +17,9 @@ option(COOPDYNA_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" O
 set(COOPDYNA_SANITIZE "" CACHE STRING "Sanitizer build: address (ASan+UBSan), thread, or empty")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(COOPDYNA_SANITIZE)
+  add_compile_definitions(COOPDYNA_SANITIZER_BUILD=1) # tests scale their timing limits
+endif()
 if(COOPDYNA_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

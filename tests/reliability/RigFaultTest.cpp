@@ -11,7 +11,7 @@
 #include "vision/MarkerTracker.h"
 #include "vision/SimulatedCamera.h"
 #include "vision/VideoCaptureSource.h"
-#include "LatencyProbe.h"
+#include "support/EventLoopProbe.h"
 
 #include <QElapsedTimer>
 #include <QFile>
@@ -252,7 +252,7 @@ TEST(RigFault, ThePortDisappearingPausesTheTrialOnceAndItResumesWhenThePortRetur
         << "the trial drives again on the new port";
     EXPECT_EQ(errors.count(), 1);
     std::cout << "[ measure  ] " << probe.summary() << "\n";
-    EXPECT_LT(probe.maxHeldMs(), 50.0) << probe.summary();
+    EXPECT_LT(probe.maxHeldMs(), coopdyna::testing::kUiHeldLimitMs) << probe.summary();
 }
 
 TEST(RigFault, ARobotLostForHalfASecondStopsTheRobotsAndPausesTheTrialNamingIt) {
@@ -295,7 +295,7 @@ TEST(RigFault, ARobotLostForHalfASecondStopsTheRobotsAndPausesTheTrialNamingIt) 
     ASSERT_TRUE(waitInEventLoop([&] { return log.has(2); }, 3000));
     EXPECT_EQ(pauses.at(1), PauseCause::None);
     std::cout << "[ measure  ] " << probe.summary() << "\n";
-    EXPECT_LT(probe.maxHeldMs(), 50.0) << probe.summary();
+    EXPECT_LT(probe.maxHeldMs(), coopdyna::testing::kUiHeldLimitMs) << probe.summary();
 }
 
 TEST(RigFault, ACameraStreamThatStallsPausesTheTrialNamingTheCameraAndEveryRobotAndResumes) {
@@ -332,7 +332,7 @@ TEST(RigFault, ACameraStreamThatStallsPausesTheTrialNamingTheCameraAndEveryRobot
     frames.clear();
     EXPECT_TRUE(collect(reader, frames, 3000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
     std::cout << "[ measure  ] " << probe.summary() << "\n";
-    EXPECT_LT(probe.maxHeldMs(), 50.0) << probe.summary();
+    EXPECT_LT(probe.maxHeldMs(), coopdyna::testing::kUiHeldLimitMs) << probe.summary();
 }
 
 // The camera through the real capture path: cv::VideoCapture reads MJPEG over HTTP from the
@@ -443,7 +443,7 @@ TEST(RigFault, AnMjpegStreamThatStallsOrEndsPausesTheTrialNamingTheCameraAndItRe
     EXPECT_TRUE(collect(reader, frames, 3000, driving)) << "driven again on the reopened stream";
     camera.stop();
     std::cout << "[ measure  ] " << probe.summary() << "\n";
-    EXPECT_LT(probe.maxHeldMs(), 50.0) << probe.summary();
+    EXPECT_LT(probe.maxHeldMs(), coopdyna::testing::kUiHeldLimitMs) << probe.summary();
 }
 
 // E-STOP at the paper's 1200 bps: a 1-robot frame is 3 bytes, 25 ms on the air. The stop frame

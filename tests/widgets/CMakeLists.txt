@@ -3,7 +3,7 @@ foreach(test MazeEditingTest ArenaPaintingTest EngineWorkerTest GuiOptionsTest M
              WorldModelViewTest TrialControlsTest
              ScreenshotTest SessionResumeTest)
   add_executable(${test} ${test}.cpp)
-  target_link_libraries(${test} PRIVATE coopdyna_gui Qt6::Test)
+  target_link_libraries(${test} PRIVATE coopdyna_gui coopdyna_test_support Qt6::Test)
   target_compile_definitions(${test} PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
   add_test(NAME widgets.${test} COMMAND ${test})
   set_tests_properties(widgets.${test} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120)
@@ -13,7 +13,7 @@ add_dependencies(ScreenshotTest coopdyna)
 target_compile_definitions(ScreenshotTest PRIVATE COOPDYNA_GUI_BINARY="$<TARGET_FILE:coopdyna>")
 # The hardware path against coopdyna-robotsim (pty radio + MJPEG camera).
 add_executable(HardwareStationTest HardwareStationTest.cpp)
-target_link_libraries(HardwareStationTest PRIVATE coopdyna_gui Qt6::Test)
+target_link_libraries(HardwareStationTest PRIVATE coopdyna_gui coopdyna_test_support Qt6::Test)
 target_compile_definitions(HardwareStationTest PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes"
   COOPDYNA_ROBOTSIM="$<TARGET_FILE:coopdyna-robotsim>")
 add_dependencies(HardwareStationTest coopdyna-robotsim)

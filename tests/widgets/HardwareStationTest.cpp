@@ -2,7 +2,7 @@
 // radio) and MJPEG camera, its calibration file; frames, tracked robots and E-STOP to the radio. And
 // a real MJPEG stream (read by cv::VideoCapture over HTTP) that ends mid-trial and comes back.
 #include "ArenaView.h"
-#include "LatencyProbe.h"
+#include "support/EventLoopProbe.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
 #include "TrialControlsPanel.h"
@@ -238,23 +238,24 @@ private slots:
 
         // 1. The stream ends. (The probe starts after the call, which waits for the rig's thread.)
         rig.closeStream();
-        LatencyProbe probe;
+        coopdyna::testing::EventLoopProbe probe;
         QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("Camera gone")), 8000);
         QTRY_VERIFY_WITH_TIMEOUT(team()->pauseCause == "tracking lost" && team()->robots[0].lastCommand == "stop", 5000);
         QTRY_COMPARE_WITH_TIMEOUT(*team()->robots[0].posesPerSecond, 0.0, 3000); // no frames, no poses
         QCOMPARE(window.rig().state(), EngineState::Running); // paused by the supervisor, not stopped
         // The robot has come to rest: it no longer moves on the floor.
-        QTest::qWait(1000);
+        coopdyna::testing::waitMs(1000);
         const GroundPose a = rig.truePose();
-        QTest::qWait(400);
+        coopdyna::testing::waitMs(400);
         const GroundPose b = rig.truePose();
         QVERIFY2(std::hypot(a.x - b.x, a.y - b.y) < 0.002, qPrintable(QString::number(std::hypot(a.x - b.x, a.y - b.y))));
         // The capture retries (250 ms, 500 ms, 1 s, ...) while the stream is away: still one notice.
-        QTest::qWait(2000);
+        coopdyna::testing::waitMs(2000);
         QCOMPARE(window.banner()->reportCount(), reportsBefore + 1);
         QVERIFY(window.banner()->isVisible() && window.banner()->text().contains(QStringLiteral("Camera gone")));
         QCOMPARE(visibleDialogs(), 0);
-        const qint64 outage = probe.worstLatenessMs();
+        const double outage = probe.maxHeldMs();
+        const std::string outageWhy = probe.summary();
 
         // 2. The stream is back on the same URL.
         QVERIFY(rig.reopenStream());
@@ -263,12 +264,13 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(!window.banner()->isVisible(), 5000); // the cause is resolved
         QTRY_VERIFY_WITH_TIMEOUT(team()->robots[0].lastCommand != "stop", 10000);
         QTRY_VERIFY_WITH_TIMEOUT(*team()->robots[0].posesPerSecond > 3, 5000); // 15 fps camera
-        const qint64 recovery = probe.worstLatenessMs();
+        const double recovery = probe.maxHeldMs();
+        const std::string recoveryWhy = probe.summary();
         QCOMPARE(window.banner()->reportCount(), reportsBefore + 1);
         QCOMPARE(visibleDialogs(), 0);
-        qInfo("UI event loop, worst lateness: stream gone %lld ms, stream back %lld ms", outage, recovery);
-        QVERIFY2(outage < 50, qPrintable(QString::number(outage)));
-        QVERIFY2(recovery < 50, qPrintable(QString::number(recovery)));
+        qInfo("UI event loop, longest held: stream gone %.1f ms, stream back %.1f ms", outage, recovery);
+        QVERIFY2(outage < coopdyna::testing::kUiHeldLimitMs, outageWhy.c_str());
+        QVERIFY2(recovery < coopdyna::testing::kUiHeldLimitMs, recoveryWhy.c_str());
         window.stop();
     }
 };

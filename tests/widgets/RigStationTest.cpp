@@ -1,7 +1,7 @@
 // The operator station on the simulated rig: camera mode with the overlay, click-to-calibrate, E-STOP
 // to the rig, faults in the banner, and an event-loop latency probe on the UI thread throughout.
 #include "ArenaView.h"
-#include "LatencyProbe.h"
+#include "support/EventLoopProbe.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
 #include "RobotsTableModel.h"
@@ -172,15 +172,16 @@ private slots:
         MainWindow window(options(), paperMaze(), QString());
         window.show();
         QVERIFY(QTest::qWaitForWindowExposed(&window));
-        LatencyProbe probe;
+        coopdyna::testing::EventLoopProbe probe;
         QSignalSpy estop(&window.rig(), &RigEngine::emergencyStopRequested);
 
         // 1. The sim rig runs.
         window.startOrResume();
         QVERIFY(waitForState(window.rig(), EngineState::Running));
         probe.reset();
-        QTest::qWait(1500);
-        const qint64 running = probe.worstLatenessMs();
+        coopdyna::testing::waitMs(1500);
+        const double running = probe.maxHeldMs();
+        const std::string runningWhy = probe.summary();
 
         // 2. The camera dies: the banner names it and the trial pauses (tracking lost).
         probe.reset();
@@ -189,7 +190,8 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team() && window.arenaView()->team()->pauseCause == "tracking lost" &&
                                      !*window.arenaView()->team()->robots.front().tracked,
                                  5000);
-        const qint64 cameraGone = probe.worstLatenessMs();
+        const double cameraGone = probe.maxHeldMs();
+        const std::string cameraGoneWhy = probe.summary();
         window.rig().setCameraGone(false);
         QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->pauseCause.empty(), 5000);
 
@@ -202,14 +204,15 @@ private slots:
                                              window.arenaView()->team()->robots.end(),
                                              [](const RobotSnapshot& r) { return r.lastCommand == "stop"; }),
                                  5000);
-        QTest::qWait(300);
-        const qint64 emergency = probe.worstLatenessMs();
+        coopdyna::testing::waitMs(300);
+        const double emergency = probe.maxHeldMs();
+        const std::string emergencyWhy = probe.summary();
 
-        qInfo("UI event loop, worst lateness: running %lld ms, camera gone %lld ms, E-STOP %lld ms", running,
+        qInfo("UI event loop, longest held: running %.1f ms, camera gone %.1f ms, E-STOP %.1f ms", running,
               cameraGone, emergency);
-        QVERIFY2(running < 50, qPrintable(QString::number(running)));
-        QVERIFY2(cameraGone < 50, qPrintable(QString::number(cameraGone)));
-        QVERIFY2(emergency < 50, qPrintable(QString::number(emergency)));
+        QVERIFY2(running < coopdyna::testing::kUiHeldLimitMs, runningWhy.c_str());
+        QVERIFY2(cameraGone < coopdyna::testing::kUiHeldLimitMs, cameraGoneWhy.c_str());
+        QVERIFY2(emergency < coopdyna::testing::kUiHeldLimitMs, emergencyWhy.c_str());
     }
 
     // The rate column is each robot's own fresh-pose (closed-loop control) rate: a robot whose marker

@@ -1,5 +1,5 @@
-// Latency probes for the fault tests: how long a thread was held by the program, net of the time the
-// kernel kept it waiting for a CPU.
+// Event-loop latency probes for the fault and GUI tests: how long a thread was held by the program,
+// net of the time the kernel kept it waiting for a CPU.
 #pragma once
 
 #include <QElapsedTimer>
@@ -25,6 +25,15 @@
 #include <unistd.h>
 
 namespace coopdyna::testing {
+
+// The limit: the UI thread is never blocked for more than 50 ms. Sanitizer builds
+// (COOPDYNA_SANITIZE) run the UI thread's own work 2-5x slower, so there the limit is 150 ms: they
+// look for memory and thread errors, the default build holds the 50 ms.
+#ifdef COOPDYNA_SANITIZER_BUILD
+inline constexpr double kUiHeldLimitMs = 150.0;
+#else
+inline constexpr double kUiHeldLimitMs = 50.0;
+#endif
 
 // The calling thread's id, for threadRunQueueWaitNs().
 inline pid_t currentThreadId() {
@@ -115,6 +124,12 @@ public:
     }
 
     bool kernelAccounting() const { return last_.has_value(); }
+    // Forgets the maxima (the next phase of a test is measured on its own).
+    void reset() {
+        maxGapNs_ = maxHeldNs_ = 0;
+        gapWhat_.clear();
+        heldWhat_.clear();
+    }
     double maxGapMs() const { return maxGapNs_ / 1e6; }   // raw: wall time between two ticks
     double maxHeldMs() const { return maxHeldNs_ / 1e6; } // on a CPU + asleep outside the event loop
     long ticks() const { return ticks_; }
