@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Soak test (not in CI): 16 robots on a 64x64 maze, grid executor at full speed, for SECONDS
 # (default 3600). Samples the process's memory every 30 s into OUT.csv and fails if it grew by more
-# than 20 % after the first 5 minutes, or if anything was written to stderr.
+# than 20 % after the first 5 minutes, or if stderr has anything but --max-steps reports.
 # Usage: scripts/soak.sh [SECONDS] [OUT_PREFIX]
 set -euo pipefail
 cd "$(dirname "$0")/.."
