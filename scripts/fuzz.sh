@@ -12,19 +12,40 @@ if [ ${#targets[@]} -eq 0 ]; then
   mapfile -t targets < <(sed -n 's/^coopdyna_fuzzer(\([a-z_0-9]*\) .*/\1/p' tests/fuzz/CMakeLists.txt)
 fi
 cmake --build build-fuzz -j "$(nproc)" --target "${targets[@]}"
-for t in "${targets[@]}"; do
-  corpus=tests/fuzz/corpus/${t#fuzz_}
+# One target: runs it on a scratch copy of its corpus and prints its result; exit 1 on a finding.
+fuzz_one() {
+  local t=$1 corpus=tests/fuzz/corpus/${1#fuzz_} work rc=0
   work=$(mktemp -d)
-  echo "fuzz: $t for ${seconds}s (seeds: $corpus)"
-  # New inputs go to the scratch folder; the committed seed corpus is only read.
-  rc=0
-  build-fuzz/tests/fuzz/"$t" -max_total_time="$seconds" -print_final_stats=1 "$work" "$corpus" \
-    >"$work.log" 2>&1 || rc=$?
-  grep -E "^(stat::number_of_executed_units|stat::new_units_added|==[0-9]+==ERROR|SUMMARY)" "$work.log" || true
-  if [ "$rc" -ne 0 ]; then
-    tail -40 "$work.log"
-    echo "fuzz: $t found a problem (exit $rc); the input is in the log above"
-    exit 1
-  fi
+  # New inputs go to the scratch folder; the committed seed corpus is only read. A crashing input
+  # is written into the scratch folder too (-artifact_prefix), and its bytes are in the log.
+  build-fuzz/tests/fuzz/"$t" -max_total_time="$seconds" -print_final_stats=1 -artifact_prefix="$work/" \
+    "$work" "$corpus" >"$work.log" 2>&1 || rc=$?
+  {
+    echo "fuzz: $t for ${seconds}s (seeds: $corpus)"
+    grep -E "^(stat::number_of_executed_units|stat::new_units_added|==[0-9]+==ERROR|SUMMARY)" "$work.log" || true
+    if [ "$rc" -ne 0 ]; then
+      tail -40 "$work.log"
+      echo "fuzz: $t found a problem (exit $rc); the input is in the log above"
+    fi
+  }
   rm -rf "$work" "$work.log"
+  [ "$rc" -eq 0 ]
+}
+
+# As many targets at once as there are cores; any finding fails the run (after all have ended).
+failed=0
+running=0
+for t in "${targets[@]}"; do
+  if [ "$running" -ge "$(nproc)" ]; then
+    wait -n || failed=1
+    running=$((running - 1))
+  fi
+  fuzz_one "$t" >"build-fuzz/$t.result" 2>&1 &
+  running=$((running + 1))
 done
+while [ "$running" -gt 0 ]; do
+  wait -n || failed=1
+  running=$((running - 1))
+done
+for t in "${targets[@]}"; do cat "build-fuzz/$t.result"; done
+exit "$failed"
