@@ -9,7 +9,10 @@
 
 #include <QCommandLineParser>
 #include <QCoreApplication>
+#include <csignal>
 #include <cstdio>
+#include <sys/prctl.h>
+#include <unistd.h>
 
 namespace {
 
@@ -46,6 +49,9 @@ int main(int argc, char** argv) {
         {"camera-rate", "Camera frames per wall second (default 30).", "FPS", "30"},
         {"camera-size", "The camera image WIDTHxHEIGHT (default 640x480).", "WxH", "640x480"},
         {"write-calibration", "Write the camera's calibration (calibrate's JSON) to FILE.", "FILE"},
+        {"exit-with-parent",
+         "Exit when the process that started this one ends (for tests and scripts that may be "
+         "killed: no simulator is left behind)."},
     });
     if (!p.parse(QCoreApplication::arguments())) return fail(p.errorText());
     if (p.isSet("help")) {
@@ -55,6 +61,13 @@ int main(int argc, char** argv) {
     if (!p.positionalArguments().isEmpty())
         return fail("unexpected argument '" + p.positionalArguments().front() + "'");
     if (!p.isSet("maze")) return fail("--maze FILE is required");
+    if (p.isSet("exit-with-parent")) {
+        // The kernel sends SIGTERM when the parent thread ends; a parent already gone is checked
+        // after the request, so there is no window in which the end is missed.
+        const pid_t parent = getppid();
+        if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0) return fail("--exit-with-parent: prctl failed");
+        if (getppid() != parent) return fail("--exit-with-parent: the parent has already ended");
+    }
     bool ok = false;
     const int robots = p.value("robots").toInt(&ok);
     if (!ok || robots < 1 || robots > 64)

@@ -29,7 +29,7 @@ struct PoseLine {
 class RobotSim {
 public:
     explicit RobotSim(const QStringList& extra) {
-        process_.start(COOPDYNA_ROBOTSIM, QStringList{"--maze", kMaze} + extra);
+        process_.start(COOPDYNA_ROBOTSIM, QStringList{"--maze", kMaze, "--exit-with-parent"} + extra);
     }
     ~RobotSim() {
         process_.terminate();
@@ -91,7 +91,8 @@ bool startRobotsimWithCamera(const QTemporaryDir& dir, QProcess& sim, QString& m
     }
     calibration = dir.filePath("calibration.json");
     sim.start(COOPDYNA_ROBOTSIM, {"--maze", maze, "--robots", "1", "--time-scale", "5",
-                                  "--http-port", "0", "--write-calibration", calibration});
+                                  "--http-port", "0", "--write-calibration", calibration,
+                                  "--exit-with-parent"});
     return QTest::qWaitFor(
         [&] {
             while (sim.canReadLine()) {
@@ -248,4 +249,36 @@ TEST(RobotSimProcess, TheCliExitsInBoundedTimeWhenRobotsimFreezesMidTrial) {
         << err.toStdString();
     EXPECT_GE(exitMs, maxSeconds * 1000);
     EXPECT_LT(exitMs, maxSeconds * 1000 + 6000) << err.toStdString();
+}
+
+namespace {
+
+// Whether process `pid` still runs (a zombie, ended but not reaped, does not count).
+bool processRuns(qint64 pid) {
+    QFile stat(QStringLiteral("/proc/%1/stat").arg(pid));
+    if (!stat.open(QIODevice::ReadOnly)) return false;
+    const QByteArray text = stat.readAll();
+    const qsizetype close = text.lastIndexOf(')'); // the state follows the command name
+    return close >= 0 && close + 2 < text.size() && text[close + 2] != 'Z';
+}
+
+} // namespace
+
+TEST(RobotSimProcess, WithExitWithParentItEndsWhenItsParentIsKilled) {
+    // A parent that starts robotsim and prints its pid, then is SIGKILLed (as ctest kills a test
+    // that hangs): robotsim must not stay behind holding its pty and port.
+    QProcess parent;
+    parent.start(QStringLiteral("/bin/sh"),
+                 {"-c", QStringLiteral("\"$0\" --maze \"$1\" --no-camera --exit-with-parent & echo $!; wait"),
+                  QStringLiteral(COOPDYNA_ROBOTSIM), kMaze});
+    ASSERT_TRUE(parent.waitForReadyRead(10000));
+    bool ok = false;
+    const qint64 sim = parent.readLine().trimmed().toLongLong(&ok);
+    ASSERT_TRUE(ok && sim > 0);
+    QTest::qWait(500); // robotsim is up (it has set its parent-death signal first thing)
+    ASSERT_TRUE(processRuns(sim));
+    parent.kill();
+    ASSERT_TRUE(parent.waitForFinished(5000));
+    EXPECT_TRUE(QTest::qWaitFor([&] { return !processRuns(sim); }, 5000)) << "robotsim " << sim << " outlived its parent";
+    if (processRuns(sim)) ::kill(static_cast<pid_t>(sim), SIGKILL);
 }

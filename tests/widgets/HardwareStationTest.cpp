@@ -152,7 +152,8 @@ private slots:
         const QString calibration = tmp_.filePath(QStringLiteral("cal.json"));
         QProcess sim;
         sim.start(QStringLiteral(COOPDYNA_ROBOTSIM),
-                  {"--maze", kMaze, "--robots", "1", "--http-port", "0", "--write-calibration", calibration});
+                  {"--maze", kMaze, "--robots", "1", "--http-port", "0", "--write-calibration", calibration,
+                   "--exit-with-parent"});
         const auto serial = nextLine(sim, 5000);
         QVERIFY2(serial && serial->startsWith("serial: "), qPrintable(sim.readAllStandardError()));
         const auto camera = nextLine(sim, 5000);
