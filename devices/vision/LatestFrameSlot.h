@@ -11,6 +11,16 @@ namespace coopdyna {
 // The producer overwrites an untaken frame; the consumer takes whatever is newest.
 class LatestFrameSlot {
 public:
+    LatestFrameSlot() = default;
+    LatestFrameSlot(const LatestFrameSlot&) = delete;
+    LatestFrameSlot& operator=(const LatestFrameSlot&) = delete;
+    // The last owner may be another thread than the last producer, joined through Qt (whose
+    // thread join ThreadSanitizer cannot see): the frame is released under the lock, so the
+    // producer's last put() visibly happens before it.
+    ~LatestFrameSlot() {
+        const std::lock_guard lock(mutex_);
+        frame_.reset();
+    }
     // Returns true if the slot was empty, i.e. the consumer must be told that a frame is waiting.
     bool put(VideoFrame frame) {
         const std::lock_guard lock(mutex_);
