@@ -13,6 +13,7 @@
 #include "vision/HomographyCalibration.h"
 #include "vision/SimulatedCamera.h"
 
+#include "support/TestSettings.h"
 #include <QApplication>
 #include <QDialog>
 #include <QProcess>
@@ -142,10 +143,7 @@ class HardwareStationTest : public QObject {
 private slots:
     void initTestCase() {
         QVERIFY(tmp_.isValid());
-        QStandardPaths::setTestModeEnabled(true);
-        QCoreApplication::setOrganizationName(QStringLiteral("coopdyna-tests"));
-        QCoreApplication::setApplicationName(QStringLiteral("coopdyna-tests"));
-        QSettings().clear();
+        coopdyna::testing::useTestSettings();
     }
 
     void robotsimCameraAndRadioDriveTheStationAndEstopReachesTheRadio() {

@@ -6,6 +6,7 @@
 #include "TrialControlsPanel.h"
 #include "files/MazeFile.h"
 
+#include "support/TestSettings.h"
 #include <QPushButton>
 #include <QSettings>
 #include <QSignalSpy>
@@ -46,11 +47,7 @@ class MainWindowTest : public QObject {
 private slots:
     void initTestCase() {
         QVERIFY(tmp_.isValid());
-        // Test mode: settings and data go to the test locations, never to the user's.
-        QStandardPaths::setTestModeEnabled(true);
-        QCoreApplication::setOrganizationName(QStringLiteral("coopdyna-tests"));
-        QCoreApplication::setApplicationName(QStringLiteral("coopdyna-tests"));
-        QSettings().clear();
+        coopdyna::testing::useTestSettings();
     }
 
     void emergencyStopButtonAndEscReachTheStopPath() {

@@ -10,6 +10,7 @@
 #include "files/MazeFile.h"
 #include "vision/CalibrationFile.h"
 
+#include "support/TestSettings.h"
 #include <QDir>
 #include <QElapsedTimer>
 #include <QSettings>
@@ -54,10 +55,7 @@ class RigStationTest : public QObject {
 private slots:
     void initTestCase() {
         QVERIFY(tmp_.isValid());
-        QStandardPaths::setTestModeEnabled(true);
-        QCoreApplication::setOrganizationName(QStringLiteral("coopdyna-tests"));
-        QCoreApplication::setApplicationName(QStringLiteral("coopdyna-tests"));
-        QSettings().clear();
+        coopdyna::testing::useTestSettings();
     }
 
     void opensOnTheSimulatedRigInCameraMode() {

@@ -11,6 +11,7 @@
 #include "files/ExperimentCheckpointFile.h"
 #include "files/MazeFile.h"
 
+#include "support/TestSettings.h"
 #include <QDir>
 #include <QFile>
 #include <QSettings>
@@ -79,10 +80,7 @@ class SessionResumeTest : public QObject {
 private slots:
     void initTestCase() {
         QVERIFY(tmp_.isValid());
-        QStandardPaths::setTestModeEnabled(true);
-        QCoreApplication::setOrganizationName(QStringLiteral("coopdyna-tests"));
-        QCoreApplication::setApplicationName(QStringLiteral("coopdyna-tests"));
-        QSettings().clear();
+        coopdyna::testing::useTestSettings();
     }
 
     void aRecordedSessionResumesFromItsCheckpointAndEndsAsAnUninterruptedRun() {
