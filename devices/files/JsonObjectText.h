@@ -5,6 +5,7 @@
 #include <QJsonObject>
 
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 namespace coopdyna {
@@ -18,5 +19,11 @@ struct JsonObjectParse {
 std::pair<int, int> lineAndColumn(const QByteArray& text, qsizetype offset);
 
 JsonObjectParse parseJsonObject(const QByteArray& json, const std::string& source);
+
+// Thrown by a file reader's field checks: the message names the field and what is wrong with it.
+class JsonFieldError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
 
 } // namespace coopdyna

@@ -15,23 +15,18 @@ namespace coopdyna {
 
 namespace {
 
-class JsonProblem : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
-
 double number(const QJsonValue& v, const std::string& where) {
-    if (!v.isDouble()) throw JsonProblem(where + " must be a number");
+    if (!v.isDouble()) throw JsonFieldError(where + " must be a number");
     const double d = v.toDouble();
-    if (!std::isfinite(d)) throw JsonProblem(where + " is not finite");
+    if (!std::isfinite(d)) throw JsonFieldError(where + " is not finite");
     return d;
 }
 
 QJsonArray array(const QJsonValue& v, const std::string& where, qsizetype size = -1) {
-    if (!v.isArray()) throw JsonProblem(where + " must be an array");
+    if (!v.isArray()) throw JsonFieldError(where + " must be an array");
     const QJsonArray a = v.toArray();
     if (size >= 0 && a.size() != size)
-        throw JsonProblem(where + " must have " + std::to_string(size) + " elements, not " +
+        throw JsonFieldError(where + " must have " + std::to_string(size) + " elements, not " +
                           std::to_string(a.size()));
     return a;
 }
@@ -69,7 +64,7 @@ CalibrationLoad calibrationFromJson(const QByteArray& json, const std::string& s
         const QJsonArray size = array(root["image_size"], "image_size", 2);
         const double w = number(size[0], "image_size[0]"), hgt = number(size[1], "image_size[1]");
         if (w < 0 || hgt < 0 || w != std::floor(w) || hgt != std::floor(hgt) || w > 1e6 || hgt > 1e6)
-            throw JsonProblem("image_size must hold two non-negative whole numbers");
+            throw JsonFieldError("image_size must hold two non-negative whole numbers");
         c.imageWidth = static_cast<int>(w);
         c.imageHeight = static_cast<int>(hgt);
         const QJsonArray rows = array(root["H"], "H", 3);
@@ -84,23 +79,23 @@ CalibrationLoad calibrationFromJson(const QByteArray& json, const std::string& s
         // determinant that underflows: refuse both, and anything whose inverse is not finite.
         const double scale = h.cwiseAbs().maxCoeff();
         if (!std::isfinite(det) || scale == 0 || std::abs(det) < 1e-15 * std::pow(scale, 3))
-            throw JsonProblem("H is singular");
+            throw JsonFieldError("H is singular");
         c.homography = PlaneHomography(h);
-        if (!c.homography.groundToImage().allFinite()) throw JsonProblem("H is singular or badly scaled");
+        if (!c.homography.groundToImage().allFinite()) throw JsonFieldError("H is singular or badly scaled");
         const QJsonArray points = array(root["points"], "points");
         for (qsizetype i = 0; i < points.size(); ++i) {
             const std::string where = "points[" + std::to_string(i) + "]";
-            if (!points[i].isObject()) throw JsonProblem(where + " must be an object with u, v, x, y");
+            if (!points[i].isObject()) throw JsonFieldError(where + " must be an object with u, v, x, y");
             const QJsonObject p = points[i].toObject();
             c.pairs.push_back({Eigen::Vector2d(number(p["u"], where + ".u"), number(p["v"], where + ".v")),
                                Eigen::Vector2d(number(p["x"], where + ".x"), number(p["y"], where + ".y"))});
         }
-        if (!root.contains("rms_px")) throw JsonProblem("rms_px is missing");
+        if (!root.contains("rms_px")) throw JsonFieldError("rms_px is missing");
         c.rmsPx = number(root["rms_px"], "rms_px");
         c.residualsPx = reprojectionResidualsPx(c.homography, c.pairs);
         c.inliers.assign(c.pairs.size(), true);
         out.calibration = std::move(c);
-    } catch (const JsonProblem& e) {
+    } catch (const JsonFieldError& e) {
         out.error = source + ": " + e.what();
     }
     return out;

@@ -16,27 +16,22 @@ namespace coopdyna {
 
 namespace {
 
-class JsonProblem : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
-
 double positive(const QJsonObject& o, const char* key, const std::string& where) {
     const QJsonValue v = o[key];
-    if (!v.isDouble()) throw JsonProblem(where + "." + key + " must be a number (metres)");
+    if (!v.isDouble()) throw JsonFieldError(where + "." + key + " must be a number (metres)");
     const double d = v.toDouble();
-    if (!std::isfinite(d) || d <= 0 || d > 10) throw JsonProblem(where + "." + key + " must be in (0, 10] metres");
+    if (!std::isfinite(d) || d <= 0 || d > 10) throw JsonFieldError(where + "." + key + " must be in (0, 10] metres");
     return d;
 }
 
 Rgb rgb(const QJsonValue& v, const std::string& where) {
-    if (!v.isArray() || v.toArray().size() != 3) throw JsonProblem(where + " must be [r, g, b]");
+    if (!v.isArray() || v.toArray().size() != 3) throw JsonFieldError(where + " must be [r, g, b]");
     Rgb out{};
     for (int i = 0; i < 3; ++i) {
         const QJsonValue c = v.toArray()[i];
         const double d = c.toDouble(-1);
         if (!c.isDouble() || d < 0 || d > 255 || d != std::floor(d))
-            throw JsonProblem(where + "[" + std::to_string(i) + "] must be a whole number 0..255");
+            throw JsonFieldError(where + "[" + std::to_string(i) + "] must be a whole number 0..255");
         out[i] = static_cast<int>(d);
     }
     return out;
@@ -49,19 +44,19 @@ std::string rgbText(const Rgb& c) {
 void validate(const RobotMarkerConfig& config) {
     const MarkerGeometry& m = config.marker;
     if (m.frontOffset + m.frontDiameter / 2 >= m.bodyDiameter / 2)
-        throw JsonProblem("marker: the front dot (offset + diameter/2) must lie inside the body disc");
-    if (config.robots.empty()) throw JsonProblem("robots: at least one robot is needed");
+        throw JsonFieldError("marker: the front dot (offset + diameter/2) must lie inside the body disc");
+    if (config.robots.empty()) throw JsonFieldError("robots: at least one robot is needed");
     std::set<int> ids;
     std::set<std::string> names;
     for (std::size_t i = 0; i < config.robots.size(); ++i) {
         const RobotMarker& r = config.robots[i];
         const std::string where = "robots[" + std::to_string(i) + "]";
-        if (!ids.insert(r.id).second) throw JsonProblem(where + ": duplicate id " + std::to_string(r.id));
-        if (!names.insert(r.name).second) throw JsonProblem(where + ": duplicate name '" + r.name + "'");
+        if (!ids.insert(r.id).second) throw JsonFieldError(where + ": duplicate id " + std::to_string(r.id));
+        if (!names.insert(r.name).second) throw JsonFieldError(where + ": duplicate name '" + r.name + "'");
         for (const auto& [colour, label] : {std::pair{r.bodyRgb, "body_rgb"}, std::pair{r.frontRgb, "front_rgb"}}) {
             const Hsv hsv = rgbToHsv(colour);
             if (hsv.saturation < kMinMarkerSaturation || hsv.value < 0.45)
-                throw JsonProblem(where + "." + label + " " + rgbText(colour) +
+                throw JsonFieldError(where + "." + label + " " + rgbText(colour) +
                                   " is too grey or dark to segment by colour");
         }
     }
@@ -101,24 +96,24 @@ RobotConfigLoad robotMarkerConfigFromJson(const QByteArray& json, const std::str
     try {
         const QJsonObject& root = *parse.object;
         RobotMarkerConfig c;
-        if (!root["marker"].isObject()) throw JsonProblem("marker must be an object");
+        if (!root["marker"].isObject()) throw JsonFieldError("marker must be an object");
         const QJsonObject m = root["marker"].toObject();
         c.marker.bodyDiameter = positive(m, "body_diameter_m", "marker");
         c.marker.frontDiameter = positive(m, "front_diameter_m", "marker");
         c.marker.frontOffset = positive(m, "front_offset_m", "marker");
-        if (!root["robots"].isArray()) throw JsonProblem("robots must be an array");
+        if (!root["robots"].isArray()) throw JsonFieldError("robots must be an array");
         const QJsonArray robots = root["robots"].toArray();
         for (qsizetype i = 0; i < robots.size(); ++i) {
             const std::string where = "robots[" + std::to_string(i) + "]";
-            if (!robots[i].isObject()) throw JsonProblem(where + " must be an object");
+            if (!robots[i].isObject()) throw JsonFieldError(where + " must be an object");
             const QJsonObject r = robots[i].toObject();
             RobotMarker robot;
             const double id = r["id"].toDouble(-1);
             if (!r["id"].isDouble() || id < 1 || id > 1000 || id != std::floor(id))
-                throw JsonProblem(where + ".id must be a whole number 1..1000");
+                throw JsonFieldError(where + ".id must be a whole number 1..1000");
             robot.id = static_cast<int>(id);
             if (!r["name"].isString() || r["name"].toString().isEmpty())
-                throw JsonProblem(where + ".name must be a non-empty string");
+                throw JsonFieldError(where + ".name must be a non-empty string");
             robot.name = r["name"].toString().toStdString();
             robot.bodyRgb = rgb(r["body_rgb"], where + ".body_rgb");
             robot.frontRgb = rgb(r["front_rgb"], where + ".front_rgb");
@@ -126,7 +121,7 @@ RobotConfigLoad robotMarkerConfigFromJson(const QByteArray& json, const std::str
         }
         validate(c);
         out.config = std::move(c);
-    } catch (const JsonProblem& e) {
+    } catch (const JsonFieldError& e) {
         out.error = source + ": " + e.what();
     }
     return out;

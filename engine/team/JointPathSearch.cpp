@@ -9,14 +9,14 @@ namespace coopdyna {
 
 namespace {
 
-constexpr int kMaxRobots = 4;
-using JointState = std::array<int, kMaxRobots>; // cell indices; -1 for unused slots
+constexpr int kMaxJointRobots = 4;
+using JointState = std::array<int, kMaxJointRobots>; // cell indices; -1 for unused slots
 
 } // namespace
 
 std::vector<std::vector<Cell>> findJointPath(const JointSearchProblem& problem) {
     const int k = static_cast<int>(problem.robots.size());
-    if (k < 1 || k > kMaxRobots) return {};
+    if (k < 1 || k > kMaxJointRobots) return {};
     const GridShape shape = problem.shape;
     std::unordered_map<int, int> blocked;
     for (Cell c : problem.fixed)
@@ -116,10 +116,10 @@ std::vector<std::vector<Cell>> findJointPath(const JointSearchProblem& problem) 
         open.pop_front();
         ++expanded;
         const JointState s = decode(key);
-        std::array<int, kMaxRobots> count{1, 1, 1, 1};
+        std::array<int, kMaxJointRobots> count{1, 1, 1, 1};
         for (int i = 0; i < k; ++i)
             count[i] = moveCount[i][s[i]];
-        std::array<int, kMaxRobots> pick{0, 0, 0, 0};
+        std::array<int, kMaxJointRobots> pick{0, 0, 0, 0};
         for (;;) { // odometer over the joint options (at most 5^4)
             JointState next{-1, -1, -1, -1};
             for (int i = 0; i < k; ++i)

@@ -20,7 +20,7 @@ void write(const QString& path, const QByteArray& text) {
     f.write(text);
 }
 
-int runCli(const QStringList& args, QString* err = nullptr) {
+int runSweepCli(const QStringList& args, QString* err = nullptr) {
     const coopdyna::testing::CliResult r = coopdyna::testing::runCli(args, 300000);
     if (err) *err = r.err;
     return r.exitCode;
@@ -38,8 +38,8 @@ QByteArray config() {
 TEST(SweepCli, TidyCsvWithEveryParameterSameConfigSameFile) {
     QTemporaryDir dir;
     write(dir.filePath("s.json"), config());
-    ASSERT_EQ(runCli({"sweep", "--config", dir.filePath("s.json"), "--out", dir.filePath("a.csv")}), 0);
-    ASSERT_EQ(runCli({"sweep", "--config", dir.filePath("s.json"), "--out", dir.filePath("b.csv"), "--jobs", "1"}), 0);
+    ASSERT_EQ(runSweepCli({"sweep", "--config", dir.filePath("s.json"), "--out", dir.filePath("a.csv")}), 0);
+    ASSERT_EQ(runSweepCli({"sweep", "--config", dir.filePath("s.json"), "--out", dir.filePath("b.csv"), "--jobs", "1"}), 0);
     const QByteArray a = readAll(dir.filePath("a.csv"));
     EXPECT_EQ(a, readAll(dir.filePath("b.csv"))); // thread count does not change the result
     const QList<QByteArray> rows = a.trimmed().split('\n');
@@ -51,14 +51,14 @@ TEST(SweepCli, TidyCsvWithEveryParameterSameConfigSameFile) {
     EXPECT_FALSE(QFile::exists(dir.filePath("a.csv.progress")));
     // A finished sweep is not silently overwritten.
     QString err;
-    EXPECT_EQ(runCli({"sweep", "--config", dir.filePath("s.json"), "--out", dir.filePath("a.csv")}, &err), 2);
+    EXPECT_EQ(runSweepCli({"sweep", "--config", dir.filePath("s.json"), "--out", dir.filePath("a.csv")}, &err), 2);
     EXPECT_TRUE(err.contains("exists")) << err.toStdString();
 }
 
 TEST(SweepCli, ResumesAfterBeingKilled) {
     QTemporaryDir dir;
     write(dir.filePath("s.json"), config());
-    ASSERT_EQ(runCli({"sweep", "--config", dir.filePath("s.json"), "--out", dir.filePath("full.csv")}), 0);
+    ASSERT_EQ(runSweepCli({"sweep", "--config", dir.filePath("s.json"), "--out", dir.filePath("full.csv")}), 0);
 
     QProcess p;
     p.start(COOPDYNA_CLI, {"sweep", "--config", dir.filePath("s.json"), "--out", dir.filePath("cut.csv"), "--jobs", "1"});
@@ -69,7 +69,7 @@ TEST(SweepCli, ResumesAfterBeingKilled) {
     p.kill();
     p.waitForFinished();
     ASSERT_TRUE(QFile::exists(dir.filePath("cut.csv.progress"))) << "the sweep finished before the kill";
-    ASSERT_EQ(runCli({"sweep", "--config", dir.filePath("s.json"), "--out", dir.filePath("cut.csv")}), 0);
+    ASSERT_EQ(runSweepCli({"sweep", "--config", dir.filePath("s.json"), "--out", dir.filePath("cut.csv")}), 0);
     EXPECT_EQ(readAll(dir.filePath("cut.csv")), readAll(dir.filePath("full.csv")));
 }
 
@@ -77,14 +77,14 @@ TEST(SweepCli, BadConfigsNameTheProblem) {
     QTemporaryDir dir;
     QString err;
     write(dir.filePath("syntax.json"), "{ \"mazes\": [\n  \"x.maze\",, ]\n}");
-    EXPECT_EQ(runCli({"sweep", "--config", dir.filePath("syntax.json"), "--out", dir.filePath("o.csv")}, &err), 2);
+    EXPECT_EQ(runSweepCli({"sweep", "--config", dir.filePath("syntax.json"), "--out", dir.filePath("o.csv")}, &err), 2);
     EXPECT_TRUE(err.contains("syntax.json:2:")) << err.toStdString();
     write(dir.filePath("key.json"), "{ \"mazes\": [], \"robotz\": 2 }");
-    EXPECT_EQ(runCli({"sweep", "--config", dir.filePath("key.json"), "--out", dir.filePath("o.csv")}, &err), 2);
+    EXPECT_EQ(runSweepCli({"sweep", "--config", dir.filePath("key.json"), "--out", dir.filePath("o.csv")}, &err), 2);
     EXPECT_TRUE(err.contains("unknown key 'robotz'")) << err.toStdString();
     write(dir.filePath("planner.json"),
           QByteArray("{ \"mazes\": [\"") + COOPDYNA_MAZE_DIR + "/dyna-maze.maze\"], \"planners\": \"astar\" }");
-    EXPECT_EQ(runCli({"sweep", "--config", dir.filePath("planner.json"), "--out", dir.filePath("o.csv")}, &err), 2);
+    EXPECT_EQ(runSweepCli({"sweep", "--config", dir.filePath("planner.json"), "--out", dir.filePath("o.csv")}, &err), 2);
     EXPECT_TRUE(err.contains("'astar'")) << err.toStdString();
     EXPECT_FALSE(QFile::exists(dir.filePath("o.csv")));
 }

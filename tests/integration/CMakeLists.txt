@@ -7,7 +7,7 @@ add_executable(integration_tests
   MjpegServerTest.cpp
   ${PROJECT_SOURCE_DIR}/tests/devices/radio/QtTestMain.cpp
 )
-target_link_libraries(integration_tests PRIVATE coopdyna_rig Qt6::Test GTest::gtest)
+target_link_libraries(integration_tests PRIVATE coopdyna_rig coopdyna_test_support Qt6::Test GTest::gtest)
 target_compile_definitions(integration_tests PRIVATE
   COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes"
   COOPDYNA_CLI="$<TARGET_FILE:coopdyna-cli>"

@@ -6,6 +6,7 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
+#include "support/CliProcess.h"
 #include <gtest/gtest.h>
 #include <iostream>
 #include <optional>
@@ -17,7 +18,6 @@ using namespace coopdyna;
 
 namespace {
 
-const QString kMaze = QString(COOPDYNA_MAZE_DIR) + "/paper-two-robots.maze";
 
 struct PoseLine {
     double time = 0;
@@ -29,7 +29,7 @@ struct PoseLine {
 class RobotSim {
 public:
     explicit RobotSim(const QStringList& extra) {
-        process_.start(COOPDYNA_ROBOTSIM, QStringList{"--maze", kMaze, "--exit-with-parent"} + extra);
+        process_.start(COOPDYNA_ROBOTSIM, QStringList{"--maze", coopdyna::testing::paperTwoRobotsMaze(), "--exit-with-parent"} + extra);
     }
     ~RobotSim() {
         process_.terminate();
@@ -147,7 +147,7 @@ TEST(RobotSimProcess, TheRobotDrivesOnCommandsThroughThePtyAndStopsWhenTheLinkCl
 
 TEST(RobotSimProcess, BadArgumentsAreNamed) {
     QProcess p;
-    p.start(COOPDYNA_ROBOTSIM, {"--maze", kMaze, "--robots", "0"});
+    p.start(COOPDYNA_ROBOTSIM, {"--maze", coopdyna::testing::paperTwoRobotsMaze(), "--robots", "0"});
     ASSERT_TRUE(p.waitForFinished(5000));
     EXPECT_EQ(p.exitCode(), 2);
     EXPECT_TRUE(p.readAllStandardError().contains("--robots"));
@@ -270,7 +270,7 @@ TEST(RobotSimProcess, WithExitWithParentItEndsWhenItsParentIsKilled) {
     QProcess parent;
     parent.start(QStringLiteral("/bin/sh"),
                  {"-c", QStringLiteral("\"$0\" --maze \"$1\" --no-camera --exit-with-parent & echo $!; wait"),
-                  QStringLiteral(COOPDYNA_ROBOTSIM), kMaze});
+                  QStringLiteral(COOPDYNA_ROBOTSIM), coopdyna::testing::paperTwoRobotsMaze()});
     ASSERT_TRUE(parent.waitForReadyRead(10000));
     bool ok = false;
     const qint64 sim = parent.readLine().trimmed().toLongLong(&ok);

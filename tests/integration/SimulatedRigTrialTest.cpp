@@ -8,6 +8,7 @@
 #include <chrono>
 #include <stdexcept>
 #include <utility>
+#include "support/CliProcess.h"
 #include <gtest/gtest.h>
 
 using namespace coopdyna;
@@ -15,10 +16,9 @@ using namespace coopdyna::rig;
 
 namespace {
 
-const QString kMaze = QString(COOPDYNA_MAZE_DIR) + "/paper-two-robots.maze";
 
 Maze loadMaze() {
-    const MazeLoad load = loadMazeFile(kMaze);
+    const MazeLoad load = loadMazeFile(coopdyna::testing::paperTwoRobotsMaze());
     if (!load.maze) throw std::runtime_error(load.error);
     return *load.maze;
 }
@@ -74,7 +74,7 @@ TEST(SimulatedRigTrial, CliRunWritesTheExperimentCsv) {
     ASSERT_TRUE(dir.isValid());
     const QString csv = dir.filePath("legs.csv");
     QProcess cli;
-    cli.start(COOPDYNA_CLI, {"run", "--rig", "sim", "--maze", kMaze, "--robots", "2", "--trials",
+    cli.start(COOPDYNA_CLI, {"run", "--rig", "sim", "--maze", coopdyna::testing::paperTwoRobotsMaze(), "--robots", "2", "--trials",
                              "1", "--planning-steps", "30", "--time-scale", "0", "--seed", "5",
                              "--poses", "truth", "--csv", csv});
     ASSERT_TRUE(cli.waitForFinished(60000));
@@ -123,7 +123,7 @@ std::pair<QString, QByteArray> runRig(const QString& planner, const QString& see
     QTemporaryDir dir;
     const QString csv = dir.filePath("legs.csv");
     QProcess cli;
-    cli.start(COOPDYNA_CLI, {"run", "--maze", kMaze, "--trials", "1", "--planning-steps", "30",
+    cli.start(COOPDYNA_CLI, {"run", "--maze", coopdyna::testing::paperTwoRobotsMaze(), "--trials", "1", "--planning-steps", "30",
                              "--time-scale", "0", "--poses", "truth", "--seed", seed, "--planner",
                              planner, "--csv", csv});
     if (!cli.waitForFinished(60000) || cli.exitCode() != 0)
@@ -151,7 +151,7 @@ TEST(SimulatedRigTrial, CliRunTakesThePlanner) {
         EXPECT_EQ(csv.count('\n'), 5) << csv.toStdString(); // header + 2 robots x 2 legs
 
     QProcess bad;
-    bad.start(COOPDYNA_CLI, {"run", "--maze", kMaze, "--planner", "sarsa", "--time-scale", "0"});
+    bad.start(COOPDYNA_CLI, {"run", "--maze", coopdyna::testing::paperTwoRobotsMaze(), "--planner", "sarsa", "--time-scale", "0"});
     ASSERT_TRUE(bad.waitForFinished(20000));
     EXPECT_EQ(bad.exitCode(), 2);
     EXPECT_TRUE(bad.readAllStandardError().contains("--planner: 'sarsa'"));
@@ -159,7 +159,7 @@ TEST(SimulatedRigTrial, CliRunTakesThePlanner) {
 
 TEST(SimulatedRigTrial, CliRefusesClassicDynaAndBadRigs) {
     QProcess cli;
-    cli.start(COOPDYNA_CLI, {"run", "--maze", kMaze, "--mode", "dyna", "--time-scale", "0"});
+    cli.start(COOPDYNA_CLI, {"run", "--maze", coopdyna::testing::paperTwoRobotsMaze(), "--mode", "dyna", "--time-scale", "0"});
     ASSERT_TRUE(cli.waitForFinished(20000));
     EXPECT_EQ(cli.exitCode(), 2);
     EXPECT_TRUE(cli.readAllStandardError().contains("--mode"));

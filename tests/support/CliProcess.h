@@ -32,6 +32,8 @@ inline CliResult runCli(const QStringList& args, int timeoutMs = 120000) {
 #ifdef COOPDYNA_MAZE_DIR
 // A maze shipped in resources/mazes.
 inline QString mazePath(const char* name) { return QStringLiteral(COOPDYNA_MAZE_DIR "/") + name; }
+// The two-robot maze of the paper, the arena of the integration tests.
+inline QString paperTwoRobotsMaze() { return mazePath("paper-two-robots.maze"); }
 #endif
 
 // The non-empty lines of a text file (none if it cannot be read).
