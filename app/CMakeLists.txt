@@ -50,6 +50,7 @@ if(COOPDYNA_BUILD_GUI)
     gui/TrialEngine.cpp
     gui/SessionRecorder.cpp
     gui/SessionResume.cpp
+    gui/StatusRateText.cpp
     gui/GuiOptions.cpp
     gui/MainWindow.cpp
     gui/StationCameraPoseSource.cpp

@@ -6,6 +6,7 @@
 #include "RobotColours.h"
 #include "RobotsTableModel.h"
 #include "SessionRecorder.h"
+#include "StatusRateText.h"
 #include "TrialControlsPanel.h"
 #include "WorldModelsPanel.h"
 #include "files/MazeFile.h"
@@ -53,12 +54,6 @@ Q_LOGGING_CATEGORY(lcGui, "coopdyna.gui")
 namespace coopdyna {
 
 namespace {
-
-QString humanRate(double perSecond) {
-    if (perSecond >= 1e6) return QStringLiteral("%1 M").arg(perSecond / 1e6, 0, 'f', 2);
-    if (perSecond >= 1e3) return QStringLiteral("%1 k").arg(perSecond / 1e3, 0, 'f', 1);
-    return QString::number(perSecond, 'f', 0) + ' ';
-}
 
 QLabel* statusField(const QString& text, const QString& tip) {
     auto* l = new QLabel(text);
@@ -792,10 +787,10 @@ void MainWindow::onStateChanged(EngineState state) {
 void MainWindow::onSnapshot(TeamSnapshotPtr snapshot) {
     if (!snapshot) return;
     tickLabel_->setText(tr("run %1 · tick %2").arg(snapshot->run).arg(snapshot->tick));
-    rateLabel_->setText(tr("%1ticks/s").arg(humanRate(snapshot->ticksPerSecond)));
-    planningLabel_->setText(tr("%1planning steps/s").arg(humanRate(snapshot->planningStepsPerSecond)));
+    rateLabel_->setText(tr("%1ticks/s").arg(statusRateText(snapshot->ticksPerSecond)));
+    planningLabel_->setText(tr("%1planning steps/s").arg(statusRateText(snapshot->planningStepsPerSecond)));
     if (snapshot->rig) {
-        rateLabel_->setText(tr("%1decisions/s").arg(humanRate(snapshot->ticksPerSecond)));
+        rateLabel_->setText(tr("%1decisions/s").arg(statusRateText(snapshot->ticksPerSecond)));
         cameraLabel_->setText(tr("camera %1 fps").arg(snapshot->cameraFps, 0, 'f', 1));
         trackingLabel_->setText(tr("tracking %1 ms/frame").arg(snapshot->trackingMsPerFrame, 0, 'f', 1));
         controlLabel_->setText(tr("control %1 Hz").arg(snapshot->controlRate, 0, 'f', 1));

@@ -3,6 +3,7 @@
 #include "ArenaView.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
+#include "StatusRateText.h"
 #include "TrialControlsPanel.h"
 #include "files/MazeFile.h"
 
@@ -13,6 +14,8 @@
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
+
+#include <cmath>
 
 using namespace coopdyna;
 
@@ -139,6 +142,18 @@ private slots:
         QCOMPARE(again.controls()->config().seed, std::uint64_t(4242));
         QCOMPARE(again.controls()->config().params.planningSteps, 37);
         QCOMPARE(again.size(), QSize(1301, 951));
+    }
+
+    void statusRatesBelowOneASecondAreNotShownAsZero() {
+        QCOMPARE(statusRateText(0.4), QStringLiteral("0.40 "));
+        QCOMPARE(statusRateText(0.04), QStringLiteral("0.04 "));
+        QCOMPARE(statusRateText(7.4), QStringLiteral("7.4 "));
+        QCOMPARE(statusRateText(250.2), QStringLiteral("250 "));
+        QCOMPARE(statusRateText(12345), QStringLiteral("12.3 k"));
+        QCOMPARE(statusRateText(2.5e6), QStringLiteral("2.50 M"));
+        QCOMPARE(statusRateText(0), QStringLiteral("0 "));
+        QCOMPARE(statusRateText(-1), QStringLiteral("0 "));
+        QCOMPARE(statusRateText(std::nan("")), QStringLiteral("0 "));
     }
 
     void cleanupTestCase() { QSettings().clear(); }
