@@ -3,6 +3,8 @@
 #include <QFile>
 #include <QFileInfo>
 
+#include <algorithm>
+
 namespace coopdyna {
 
 TextFile readTextFile(const QString& path, qint64 maxBytes) {
@@ -22,7 +24,14 @@ TextFile readTextFile(const QString& path, qint64 maxBytes) {
         out.error = shown.toStdString() + ": cannot open: " + file.errorString().toStdString();
         return out;
     }
-    const QByteArray bytes = file.read(maxBytes + 1);
+    // In chunks up to one byte past the limit: QFile::read(n) allocates n bytes up front, which for
+    // the 16 MiB limit cost a 16 MiB allocation per file read, however small the file.
+    QByteArray bytes;
+    while (bytes.size() <= maxBytes) {
+        const QByteArray chunk = file.read(std::min<qint64>(qint64(1) << 16, maxBytes + 1 - bytes.size()));
+        if (chunk.isEmpty()) break;
+        bytes += chunk;
+    }
     if (bytes.size() > maxBytes) {
         out.error = shown.toStdString() + ": larger than the limit of " +
                     std::to_string(maxBytes / (1024 * 1024)) + " MiB";

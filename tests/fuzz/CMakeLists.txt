@@ -31,6 +31,10 @@ target_sources(fuzz_robots_json PRIVATE ${devices}/vision/RobotMarkerConfig.cpp 
 coopdyna_fuzzer(fuzz_radio_decoder FuzzRadioDecoder.cpp coopdyna_engine)
 target_sources(fuzz_radio_decoder PRIVATE ${devices}/radio/RadioFrameCodec.cpp)
 
-foreach(t fuzz_calibration_points fuzz_calibration_json fuzz_robots_json fuzz_radio_decoder)
+coopdyna_fuzzer(fuzz_session_files FuzzSessionFiles.cpp coopdyna_engine Qt6::Core)
+target_sources(fuzz_session_files PRIVATE ${devices}/files/ExperimentCheckpointFile.cpp
+  ${devices}/files/TextFileReader.cpp)
+
+foreach(t fuzz_calibration_points fuzz_calibration_json fuzz_robots_json fuzz_radio_decoder fuzz_session_files)
   target_include_directories(${t} PRIVATE ${devices})
 endforeach()

@@ -5,6 +5,7 @@ add_executable(reliability_tests
   FuzzRegressionTest.cpp
   ExperimentCrashTest.cpp
   SecurityTest.cpp
+  InputLimitsTest.cpp
   ${PROJECT_SOURCE_DIR}/tests/devices/radio/QtTestMain.cpp
 )
 target_link_libraries(reliability_tests PRIVATE coopdyna_rig coopdyna_test_support Qt6::Test GTest::gtest)
