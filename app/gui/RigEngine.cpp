@@ -47,6 +47,8 @@ QString pauseMessage(rig::PauseCause cause) {
     case rig::PauseCause::LinkLost: return QObject::tr("Radio link lost: the robots are stopped and the trial is paused");
     case rig::PauseCause::TrackingLost:
         return QObject::tr("Tracking lost: a robot is not seen by the camera; the robots are stopped and the trial is paused");
+    case rig::PauseCause::Placement:
+        return QObject::tr("Resumed: waiting until every robot stands in its checkpoint cell");
     case rig::PauseCause::None: break;
     }
     return {};

@@ -42,6 +42,16 @@ void RigTrialWorker::cycle() {
     const auto commands = supervisor_->update(now, seen, link_.isConnected());
     link_.setCommands(commands);
     if (settings_.onCycle) settings_.onCycle(*supervisor_, seen, commands);
+    // While a resumed trial waits for placement the operator follows the robots into their cells:
+    // each change of what is still out of place is reported again.
+    if (supervisor_->pause() == PauseCause::Placement) {
+        if (std::string reason = supervisor_->pauseReason(); reason != lastPlacement_) {
+            lastPlacement_ = std::move(reason);
+            emit pauseReported(QString::fromStdString(lastPlacement_));
+        }
+    } else {
+        lastPlacement_.clear();
+    }
     if (supervisor_->finished()) {
         stop();
         emit finished();

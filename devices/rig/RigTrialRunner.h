@@ -12,6 +12,7 @@
 
 #include <functional>
 #include <memory>
+#include <string>
 
 namespace coopdyna::radio {
 class RadioLink;
@@ -58,6 +59,7 @@ private:
     RigTrialRunnerSettings settings_;
     std::unique_ptr<QTimer> timer_;
     QElapsedTimer clock_;
+    std::string lastPlacement_; // the placement notice last reported
 };
 
 // The facade: owns the engine thread and the worker; every signal arrives queued on the owner's

@@ -1,5 +1,7 @@
 #include "rig/RigTrialSupervisor.h"
 
+#include "experiment/Checkpoint.h"
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -15,6 +17,8 @@ const char* pauseCauseName(PauseCause cause) {
         return "radio link lost";
     case PauseCause::TrackingLost:
         return "tracking lost";
+    case PauseCause::Placement:
+        return "waiting for the robots to be placed";
     }
     return "?";
 }
@@ -52,10 +56,26 @@ RigTrialSupervisor::RigTrialSupervisor(const Maze& maze, const ExperimentConfig&
 
 std::string RigTrialSupervisor::pauseReason() const {
     std::string reason = pauseCauseName(pause_);
+    if (pause_ == PauseCause::Placement) {
+        for (const std::string& line : misplaced_) reason += "; " + line;
+        return reason;
+    }
     if (pause_ != PauseCause::TrackingLost || lost_.empty()) return reason;
     reason += lost_.size() == 1 ? ": robot " : ": robots ";
     for (std::size_t i = 0; i < lost_.size(); ++i) reason += (i ? ", " : "") + std::to_string(lost_[i] + 1);
     return reason;
+}
+
+bool RigTrialSupervisor::betweenSteps() const {
+    return std::none_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.active; });
+}
+
+void RigTrialSupervisor::restore(std::string_view checkpoint, const std::string& source, bool holdUntilPlaced) {
+    restoreCheckpoint(team_, checkpoint, source); // throws before changing anything
+    for (auto& d : drives_) d = Drive{};
+    for (auto& c : controllers_) c.reset();
+    awaitPlacement_ = holdUntilPlaced;
+    misplaced_.clear();
 }
 
 void RigTrialSupervisor::setPause(PauseCause cause) {
@@ -78,18 +98,32 @@ RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPos
     for (int r = 0; r < n; ++r)
         if (static_cast<std::size_t>(r) >= poses.size() || !poses[static_cast<std::size_t>(r)]) lost_.push_back(r);
     const bool tracked = lost_.empty();
-    setPause(emergencyStop_ ? PauseCause::EmergencyStop
-             : !linkUp      ? PauseCause::LinkLost
-             : !tracked     ? PauseCause::TrackingLost
-                            : PauseCause::None);
-    if (pause_ != PauseCause::None || finished()) return commands;
-
     const double side = maze_.cellSide();
     std::vector<Cell> cells(static_cast<std::size_t>(n));
-    for (int r = 0; r < n; ++r) {
-        const GroundPose& p = *poses[static_cast<std::size_t>(r)];
-        cells[static_cast<std::size_t>(r)] = cellAtGround(p.x, p.y, side);
+    for (int r = 0; r < n; ++r)
+        if (const auto& p = poses.size() > static_cast<std::size_t>(r) ? poses[static_cast<std::size_t>(r)] : std::nullopt)
+            cells[static_cast<std::size_t>(r)] = cellAtGround(p->x, p->y, side);
+    // A resumed trial: the learned tables say where each robot stands; a real robot elsewhere
+    // would make every later step wrong, so none drives until all are in place.
+    if (awaitPlacement_) {
+        misplaced_.clear();
+        const auto text = [](Cell c) { return "(" + std::to_string(c.row) + "," + std::to_string(c.col) + ")"; };
+        for (int r = 0; r < n; ++r) {
+            const Cell want = team_.robots()[static_cast<std::size_t>(r)].agent.position();
+            const bool seen = static_cast<std::size_t>(r) < poses.size() && poses[static_cast<std::size_t>(r)];
+            if (seen && cells[static_cast<std::size_t>(r)] == want) continue;
+            misplaced_.push_back("robot " + std::to_string(r + 1) +
+                                 (seen ? " is in " + text(cells[static_cast<std::size_t>(r)]) : std::string(" is not seen")) +
+                                 "; place it in " + text(want));
+        }
+        if (misplaced_.empty()) awaitPlacement_ = false;
     }
+    setPause(emergencyStop_   ? PauseCause::EmergencyStop
+             : !linkUp        ? PauseCause::LinkLost
+             : awaitPlacement_ ? PauseCause::Placement
+             : !tracked       ? PauseCause::TrackingLost
+                              : PauseCause::None);
+    if (pause_ != PauseCause::None || finished()) return commands;
 
     const bool driving =
         std::any_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.active; });

@@ -11,12 +11,15 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace coopdyna::rig {
 
 // Why the robots are stopped and the trial waits.
-enum class PauseCause { None, EmergencyStop, LinkLost, TrackingLost };
+// Placement: a resumed trial waits until every robot stands in its checkpoint cell (docs/rig.md,
+// "Resuming a rig session").
+enum class PauseCause { None, EmergencyStop, LinkLost, TrackingLost, Placement };
 const char* pauseCauseName(PauseCause cause);
 
 class RigTrialSupervisor {
@@ -50,8 +53,22 @@ public:
     bool emergencyStop() const { return emergencyStop_; }
     // The robots (0-based) without a fresh pose at the last update: the ones a TrackingLost names.
     const std::vector<int>& lostRobots() const { return lost_; }
-    // The pause cause for the operator, naming the lost robots ("tracking lost: robot 2").
+    // The pause cause for the operator, naming the lost robots ("tracking lost: robot 2") or the
+    // robots to place ("robot 2 is in (3,4); place it in (5,6)").
     std::string pauseReason() const;
+
+    // No robot is driving: every robot has ended its last real step, so the team's checkpoint
+    // (experiment/Checkpoint.h) is the state of the arena. Checkpoints are written only then.
+    bool betweenSteps() const;
+    // Continues from `checkpoint` (a checkpoint of this run's team, written when betweenSteps()).
+    // Throws CheckpointError naming `source` and changes nothing on a bad text. With
+    // `holdUntilPlaced`, no robot drives until every robot is seen in its checkpoint cell (the
+    // hardware rig: the operator places them; pause cause Placement).
+    void restore(std::string_view checkpoint, const std::string& source, bool holdUntilPlaced);
+    bool awaitingPlacement() const { return awaitPlacement_; }
+    // While awaiting placement, from the last update: one line per robot out of its cell (or
+    // unseen), "robot 2 is in (3,4); place it in (5,6)" with cells as (row,col).
+    const std::vector<std::string>& misplaced() const { return misplaced_; }
 
     std::function<void(const LegRecord&)> onLegEnded;
     std::function<void(const TraceRecord&)> onTrace;
@@ -76,6 +93,8 @@ private:
     PauseCause pause_ = PauseCause::None;
     bool emergencyStop_ = false;
     std::vector<int> lost_;
+    bool awaitPlacement_ = false;
+    std::vector<std::string> misplaced_;
     double lastUpdate_ = -1.0;
 };
 

@@ -3,6 +3,7 @@ add_executable(rig_tests
   PositionHeadingControllerTest.cpp
   SimulatedArenaTest.cpp
   RigTrialTest.cpp
+  RigResumeTest.cpp
   RigConfigFileTest.cpp
 )
 target_link_libraries(rig_tests PRIVATE coopdyna_rig GTest::gtest_main)

@@ -1,0 +1,133 @@
+// Resuming a rig trial from its team's checkpoint: the consistency point (no drive active) and the
+// hardware rule that nothing drives until every robot stands in its checkpoint cell.
+#include "experiment/Checkpoint.h"
+#include "files/MazeFile.h"
+#include "rig/RigTrialSupervisor.h"
+#include "rig/SimulatedRig.h"
+
+#include <gtest/gtest.h>
+
+using namespace coopdyna;
+using namespace coopdyna::rig;
+
+namespace {
+
+Maze resumeTestMaze() {
+    const MazeLoad load = loadMazeFile(QString(COOPDYNA_MAZE_DIR) + "/figure1-4x4.maze");
+    if (!load.maze) throw std::runtime_error(load.error);
+    return *load.maze;
+}
+
+ExperimentConfig resumeTestConfig() {
+    ExperimentConfig c;
+    c.mode = ExperimentMode::Cooperative;
+    c.robots = 2;
+    c.trials = 3;
+    c.params.planningSteps = 10;
+    c.seed = 11;
+    return c;
+}
+
+std::vector<std::optional<GroundPose>> posesIn(const std::vector<Cell>& cells, double side) {
+    std::vector<std::optional<GroundPose>> poses;
+    for (const Cell c : cells) poses.emplace_back(cellCentre(c, side));
+    return poses;
+}
+
+bool anyDrives(const std::vector<DriveCommand>& commands) {
+    for (const DriveCommand& c : commands)
+        if (!(c == DriveCommand::stop())) return true;
+    return false;
+}
+
+// Runs a rig trial on the simulated rig until `legs` legs have ended and no drive is active; the
+// team's checkpoint then.
+std::string checkpointAfterLegs(const Maze& maze, int legs) {
+    RigTrialSupervisor supervisor(maze, resumeTestConfig(), {}, 1);
+    SimulatedRig rig(maze, supervisor.homes(), {});
+    int ended = 0;
+    supervisor.onLegEnded = [&](const LegRecord&) { ++ended; };
+    std::string text;
+    SimulatedRigLoop loop(rig, supervisor);
+    loop.runUntil(3600, [&](const SimulatedRig&) {
+        if (text.empty() && ended >= legs && supervisor.betweenSteps()) text = writeCheckpoint(supervisor.team());
+    });
+    return text;
+}
+
+} // namespace
+
+TEST(RigResume, ACheckpointBetweenStepsRestoresIntoAFreshSupervisorExactly) {
+    const Maze maze = resumeTestMaze();
+    RigTrialSupervisor supervisor(maze, resumeTestConfig(), {}, 1);
+    SimulatedRig rig(maze, supervisor.homes(), {});
+    // Before the first decision the supervisor is between steps; while a robot drives it is not.
+    EXPECT_TRUE(supervisor.betweenSteps());
+    const double side = maze.cellSide();
+    bool drove = false;
+    for (int i = 0; i < 50 && !drove; ++i)
+        drove = anyDrives(supervisor.update(
+            i * 0.05, posesIn({supervisor.robots()[0].agent.position(), supervisor.robots()[1].agent.position()}, side),
+            true));
+    ASSERT_TRUE(drove);
+    EXPECT_FALSE(supervisor.betweenSteps());
+
+    const std::string text = checkpointAfterLegs(maze, 2);
+    ASSERT_FALSE(text.empty());
+    RigTrialSupervisor resumed(maze, resumeTestConfig(), {}, 1);
+    resumed.restore(text, "test", false);
+    EXPECT_EQ(writeCheckpoint(resumed.team()), text);
+    EXPECT_GT(resumed.ticks(), 0);
+    EXPECT_TRUE(resumed.betweenSteps());
+}
+
+TEST(RigResume, ABadCheckpointIsRefusedAndChangesNothing) {
+    const Maze maze = resumeTestMaze();
+    RigTrialSupervisor supervisor(maze, resumeTestConfig(), {}, 1);
+    const std::string before = writeCheckpoint(supervisor.team());
+    EXPECT_THROW(supervisor.restore("not a checkpoint\n", "bad.txt", true), CheckpointError);
+    EXPECT_EQ(writeCheckpoint(supervisor.team()), before);
+    EXPECT_FALSE(supervisor.awaitingPlacement());
+}
+
+TEST(RigResume, HardwareResumeDrivesNoRobotUntilEveryRobotIsInItsCheckpointCell) {
+    const Maze maze = resumeTestMaze();
+    const std::string text = checkpointAfterLegs(maze, 1);
+    ASSERT_FALSE(text.empty());
+    RigTrialSupervisor supervisor(maze, resumeTestConfig(), {}, 1);
+    supervisor.restore(text, "checkpoint.txt", true);
+    ASSERT_TRUE(supervisor.awaitingPlacement());
+    const double side = maze.cellSide();
+    const Cell want0 = supervisor.robots()[0].agent.position();
+    const Cell want1 = supervisor.robots()[1].agent.position();
+    const long ticks = supervisor.ticks();
+
+    // Robot 2 stands one cell off (any free cell other than its own); robot 1 is right.
+    Cell wrong = want1;
+    for (int r = 0; r < maze.rows() && wrong == want1; ++r)
+        for (int c = 0; c < maze.cols() && wrong == want1; ++c)
+            if (Cell{r, c} != want1 && Cell{r, c} != want0 && !maze.isObstacle({r, c})) wrong = {r, c};
+    for (int i = 0; i < 20; ++i) {
+        const auto commands = supervisor.update(i * 0.05, posesIn({want0, wrong}, side), true);
+        EXPECT_FALSE(anyDrives(commands));
+    }
+    EXPECT_EQ(supervisor.pause(), PauseCause::Placement);
+    EXPECT_EQ(supervisor.ticks(), ticks); // no decision either
+    ASSERT_EQ(supervisor.misplaced().size(), 1u);
+    const auto cell = [](Cell c) { return "(" + std::to_string(c.row) + "," + std::to_string(c.col) + ")"; };
+    EXPECT_EQ(supervisor.misplaced()[0], "robot 2 is in " + cell(wrong) + "; place it in " + cell(want1));
+    EXPECT_NE(supervisor.pauseReason().find("robot 2 is in"), std::string::npos);
+
+    // An unseen robot is out of place too.
+    EXPECT_FALSE(anyDrives(supervisor.update(1.1, {cellCentre(want0, side), std::nullopt}, true)));
+    ASSERT_EQ(supervisor.misplaced().size(), 1u);
+    EXPECT_EQ(supervisor.misplaced()[0], "robot 2 is not seen; place it in " + cell(want1));
+
+    // Both in place: the hold ends and the trial goes on.
+    bool drove = false;
+    for (int i = 0; i < 20 && !drove; ++i)
+        drove = anyDrives(supervisor.update(1.2 + i * 0.05, posesIn({want0, want1}, side), true));
+    EXPECT_TRUE(drove);
+    EXPECT_FALSE(supervisor.awaitingPlacement());
+    EXPECT_EQ(supervisor.pause(), PauseCause::None);
+}
