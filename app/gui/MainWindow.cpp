@@ -6,6 +6,7 @@
 #include "RobotColours.h"
 #include "RobotsTableModel.h"
 #include "SessionRecorder.h"
+#include "SessionResume.h"
 #include "TrialControlsPanel.h"
 #include "WorldModelsPanel.h"
 #include "files/MazeFile.h"
@@ -239,6 +240,18 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     connect(rig, &RigEngine::errorOccurred, this, &MainWindow::reportError);
     connect(rig, &RigEngine::causeCleared, banner_, &NoticeBanner::clearCause);
     connect(rig, &RigEngine::runStarted, this, started);
+    connect(rig, &RigEngine::sessionResumed, this, [this](const TrialSetup& setup, int run, long tick) {
+        // A rig session resumes on the rig (docs/rig.md, "Resuming a rig session").
+        controls_->setRunner(TrialControlsPanel::Runner::Rig);
+        document_.reset(setup.maze, QString());
+        controls_->setConfig(setup.config);
+        sessionDirectory_ = setup.recordDirectory;
+        curves_->clear();
+        lastRunSignature_ = runSignature(setup);
+        banner_->clearCause(QStringLiteral("resume"));
+        statusBar()->showMessage(tr("Resumed run %1 of %2 on the rig at decision %3").arg(run).arg(sessionDirectory_).arg(tick), 8000);
+        updateTitle();
+    });
     connect(arena_, &ArenaView::imagePointClicked, this, &MainWindow::onCalibrationClick);
     connect(controls_, &TrialControlsPanel::rigTimeScaleChanged, rig, &RigEngine::setTimeScale);
     connect(controls_, &TrialControlsPanel::runnerChanged, this, [this] {
@@ -753,8 +766,10 @@ void MainWindow::resumeSession(const QString& directory) {
     }
     if (calibrating_) cancelCalibration();
     // The worker checks the folder and answers with sessionResumed (then the window takes the
-    // session's maze and settings) or with an error naming the file.
-    engine_.resumeSession(directory);
+    // session's maze and settings) or with an error naming the file. The checkpoint's options line
+    // says which runner recorded it; an unreadable one goes to the grid worker, which names the problem.
+    if (sessionCheckpointKind(directory) == SessionKind::Rig) rig_->resumeSession(directory);
+    else engine_.resumeSession(directory);
 }
 
 void MainWindow::emergencyStop() {

@@ -1,7 +1,10 @@
 #include "RigEngine.h"
 
 #include "SessionRecorder.h"
+#include "SessionResume.h"
 #include "StationCameraPoseSource.h"
+#include "experiment/Checkpoint.h"
+#include "files/ExperimentCheckpointFile.h"
 #include "radio/RadioLink.h"
 #include "rig/LatestPoses.h"
 #include "rig/RigTrialRunner.h"
@@ -27,6 +30,8 @@ namespace {
 
 constexpr qint64 kPublishIntervalMs = 33; // at most 30 snapshots and frames per second
 constexpr qint64 kPreviewIntervalMs = 66; // the idle camera preview
+// A rig checkpoint after legs end, at most once a second (as the grid session's, EngineWorker).
+constexpr qint64 kRigCheckpointIntervalMs = 1000;
 
 QImage toImage(const cv::Mat& bgr) {
     if (bgr.empty() || bgr.type() != CV_8UC3) return {};
@@ -190,19 +195,26 @@ void RigWorker::setState(EngineState state) {
     emit stateChanged(state);
 }
 
-// A fresh supervisor, simulated robots at their homes and the camera; throws nothing.
-bool RigWorker::buildRig(bool forRun) {
+// A fresh supervisor, simulated robots at their homes and the camera; throws nothing. Resumed: the
+// supervisor of run `resume->run` restored from its checkpoint, each robot at the centre of the
+// cell the checkpoint has it in (a checkpoint is written only when every robot has arrived).
+bool RigWorker::buildRig(bool forRun, const SessionResume* resume) {
     if (!setup_) return false;
     const TrialSetup& t = setup_->trial;
     try {
-        auto supervisor = std::make_unique<rig::RigTrialSupervisor>(t.maze, t.config, settings_.robots.controller,
-                                                                   forRun ? run_ + 1 : std::max(run_, 1));
+        auto supervisor = std::make_unique<rig::RigTrialSupervisor>(
+            t.maze, t.config, settings_.robots.controller, resume ? resume->run : forRun ? run_ + 1 : std::max(run_, 1));
+        std::vector<Cell> starts = supervisor->homes();
+        if (resume) {
+            supervisor->restore(resume->checkpointText, resume->checkpointSource, false);
+            for (std::size_t r = 0; r < starts.size(); ++r) starts[r] = supervisor->robots()[r].agent.position();
+        }
         rig::SimulatedRigSettings s;
         s.physics = settings_.robots.physics;
         s.baud = settings_.baud;
         s.seed = t.config.seed;
         s.trackingRate = settings_.trackingRate;
-        auto rig = std::make_unique<rig::SimulatedRig>(t.maze, supervisor->homes(), s);
+        auto rig = std::make_unique<rig::SimulatedRig>(t.maze, starts, s);
         const PlaneHomography h = setup_->calibration ? *setup_->calibration : stationCameraHomography(t.maze);
         auto camera = std::make_unique<StationCameraPoseSource>(rig->arena(), settings_.markers,
                                                                 stationCameraOptions(t.maze, t.config.seed), h);
@@ -221,6 +233,7 @@ bool RigWorker::buildRig(bool forRun) {
                 if (!e.isEmpty())
                     reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
             }
+            checkpointDue_ = true;
             emit legEnded(leg);
         };
         supervisor->onPauseChanged = [this](rig::PauseCause cause) { onPauseCause(cause); };
@@ -241,6 +254,67 @@ bool RigWorker::buildRig(bool forRun) {
         camera_ = nullptr;
         return false;
     }
+}
+
+void RigWorker::checkpoint(bool force) {
+    if (!recorder_ || !supervisor_ || !setup_ || !supervisor_->betweenSteps()) return;
+    if (!force && checkpointClock_.isValid() && checkpointClock_.elapsed() < kRigCheckpointIntervalMs) return;
+    checkpointClock_.start();
+    checkpointDue_ = false;
+    const QString e = recorder_->writeCheckpoint(run_, setup_->trial.config, supervisor_->team(), SessionKind::Rig);
+    if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
+}
+
+void RigWorker::resumeSession(const QString& directory) {
+    if (state_ == EngineState::Running || state_ == EngineState::Paused) {
+        emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume %1: a run is going; stop it first").arg(directory));
+        return;
+    }
+    // Everything is read and checked first; only then is legs.csv cut and the recording continued.
+    QString error;
+    std::optional<SessionResume> resume = loadSessionResume(directory, error, SessionKind::Rig);
+    if (!resume) {
+        qCWarning(lcRigGui).noquote() << "resume:" << error;
+        emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume: %1").arg(error));
+        return;
+    }
+    const std::optional<RigSetup> previous = setup_;
+    // The simulated camera frames the session's maze itself (an operator's calibration was of another).
+    setup_ = RigSetup{TrialSetup{resume->maze, resume->config, directory}, std::nullopt, {}};
+    if (!buildRig(true, &*resume)) {
+        setup_ = previous;
+        return;
+    }
+    try {
+        cutLegsCsv(QDir(directory).filePath(QStringLiteral("legs.csv")), resume->legsBytes);
+    } catch (const std::exception& e) {
+        emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume: %1").arg(QString::fromStdString(e.what())));
+        return;
+    }
+    run_ = resume->run;
+    ensureTimer();
+    recorder_ = std::make_unique<SessionRecorder>(directory);
+    recorderDirectory_ = directory;
+    checkpointDue_ = false;
+    checkpointClock_.start();
+    reported_.clear();
+    record(tr("run %1 resumed on the simulated rig from its checkpoint at decision %2 (legs.csv keeps %3 rows)")
+               .arg(run_)
+               .arg(supervisor_->ticks())
+               .arg(resume->csvRows));
+    emit sessionResumed(setup_->trial, run_, supervisor_->ticks());
+    for (const LegRecord& leg : resume->keptLegs)
+        if (leg.run == run_) emit legEnded(leg); // the learning curves start where the run was
+    emit runStarted(run_, directory);
+    if (supervisor_->finished()) {
+        record(tr("run %1 had finished: nothing to continue").arg(run_));
+        setState(EngineState::Finished);
+        publish(true);
+        return;
+    }
+    lastTickMs_ = wall_.elapsed();
+    setState(EngineState::Running);
+    publish(true);
 }
 
 void RigWorker::onPauseCause(rig::PauseCause cause) {
@@ -316,6 +390,7 @@ void RigWorker::start() {
         if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
         record(tr("rig: simulated, time scale %1").arg(settings_.timeScale));
     }
+    checkpoint(true);
     lastTickMs_ = wall_.elapsed();
     setState(EngineState::Running);
     emit runStarted(run_, recorder_ ? recorder_->directory() : QString());
@@ -326,6 +401,7 @@ void RigWorker::pause() {
     if (state_ != EngineState::Running) return;
     // The simulated world waits with the trial; the robots get stop first when it resumes.
     if (rig_) rig_->stopAll();
+    checkpoint(true); // only between steps: mid-drive the previous checkpoint stands
     record(tr("paused at decision %1").arg(supervisor_ ? supervisor_->ticks() : 0));
     setState(EngineState::Paused);
     publish(true);
@@ -334,6 +410,7 @@ void RigWorker::pause() {
 void RigWorker::stop() {
     if (state_ != EngineState::Running && state_ != EngineState::Paused) return;
     if (rig_) rig_->stopAll();
+    checkpoint(true);
     record(tr("stopped at decision %1").arg(supervisor_ ? supervisor_->ticks() : 0));
     setState(EngineState::Stopped);
     publish(true);
@@ -347,7 +424,10 @@ void RigWorker::emergencyStop() {
     record(tr("E-STOP at decision %1").arg(supervisor_ ? supervisor_->ticks() : 0));
     const bool wasActive = state_ == EngineState::Running || state_ == EngineState::Paused;
     setState(EngineState::EmergencyStopped);
-    if (wasActive) lastTickMs_ = wall_.elapsed();
+    if (wasActive) {
+        lastTickMs_ = wall_.elapsed();
+        checkpoint(true); // after the stop is announced
+    }
     publish(true);
 }
 
@@ -394,9 +474,14 @@ void RigWorker::tick() {
     const double wallDelta = std::clamp((nowMs - lastTickMs_) / 1000.0, 0.0, 0.05);
     lastTickMs_ = nowMs;
     if (state_ == EngineState::Running) {
-        const bool done = loop_->runUntil(rig_->time() + wallDelta * settings_.timeScale);
+        // The first physics step at which every robot has arrived after a leg ended: the team's
+        // checkpoint is the arena's state then (docs/rig.md, "Resuming a rig session").
+        const bool done = loop_->runUntil(rig_->time() + wallDelta * settings_.timeScale, [this](const rig::SimulatedRig&) {
+            if (checkpointDue_ && supervisor_->betweenSteps()) checkpoint(false);
+        });
         if (done) {
             rig_->stopAll();
+            checkpoint(true);
             record(tr("run %1 finished after %2 decisions").arg(run_).arg(supervisor_->ticks()));
             setState(EngineState::Finished);
             publish(true);
@@ -490,6 +575,7 @@ RigEngine::RigEngine(RigEngineSettings settings, QObject* parent) : QObject(pare
     }, queued);
     connect(worker_, &RigWorker::legEnded, this, &RigEngine::legEnded, queued);
     connect(worker_, &RigWorker::runStarted, this, &RigEngine::runStarted, queued);
+    connect(worker_, &RigWorker::sessionResumed, this, &RigEngine::sessionResumed, queued);
     connect(worker_, &RigWorker::errorOccurred, this, &RigEngine::errorOccurred, queued);
     connect(worker_, &RigWorker::causeCleared, this, &RigEngine::causeCleared, queued);
     thread_.setObjectName(QStringLiteral("rig"));
@@ -628,6 +714,28 @@ void RigEngine::setCalibration(const PlaneHomography& h) {
     QMetaObject::invokeMethod(worker_, [w = worker_, h] { w->setCalibration(h); }, Qt::QueuedConnection);
 }
 
+void RigEngine::resumeSession(const QString& directory) {
+    if (!settings_.hardware) {
+        QMetaObject::invokeMethod(worker_, [w = worker_, directory] { w->resumeSession(directory); }, Qt::QueuedConnection);
+        return;
+    }
+    if (state_ == EngineState::Running) {
+        emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume %1: a run is going; stop it first").arg(directory));
+        return;
+    }
+    // A checkpoint is a few kilobytes to a few megabytes: read here, once, before anything moves.
+    QString error;
+    std::optional<SessionResume> resume = loadSessionResume(directory, error, SessionKind::Rig);
+    if (!resume) {
+        emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume: %1").arg(error));
+        return;
+    }
+    const std::optional<PlaneHomography> calibration = setup_ ? setup_->calibration : std::nullopt;
+    const QByteArray calibrationJson = setup_ ? setup_->calibrationJson : QByteArray();
+    setup_ = RigSetup{TrialSetup{resume->maze, resume->config, directory}, calibration, calibrationJson};
+    startHardware(&*resume);
+}
+
 void RigEngine::setCameraGone(bool gone) {
     QMetaObject::invokeMethod(worker_, [w = worker_, gone] { w->setCameraGone(gone); }, Qt::QueuedConnection);
 }
@@ -644,7 +752,7 @@ void RigEngine::setLinkCut(bool cut) {
 // The hardware rig: the camera (already running) tracked on its thread into LatestPoses, the serial
 // radio on its thread, the supervisor on the engine thread (rig::RigTrialRunner, as `run --rig
 // hardware`); the runner's cycle observer publishes snapshots at most 30 times a second.
-void RigEngine::startHardware() {
+void RigEngine::startHardware(const SessionResume* resume) {
     if (state_ == EngineState::Running) return;
     if (!setup_) {
         emit errorOccurred(QStringLiteral("setup"), tr("Nothing to run: no maze and parameters were given"));
@@ -668,12 +776,27 @@ void RigEngine::startHardware() {
     stopHardware();
     std::unique_ptr<rig::RigTrialSupervisor> supervisor;
     try {
-        supervisor = std::make_unique<rig::RigTrialSupervisor>(t.maze, t.config, settings_.robots.controller, run_ + 1);
+        supervisor = std::make_unique<rig::RigTrialSupervisor>(t.maze, t.config, settings_.robots.controller,
+                                                               resume ? resume->run : run_ + 1);
+        // Resumed: no robot drives until every one stands in its checkpoint cell (docs/rig.md).
+        if (resume) supervisor->restore(resume->checkpointText, resume->checkpointSource, true);
     } catch (const std::exception& e) {
-        emit errorOccurred(QStringLiteral("setup"), tr("Cannot run on the rig: %1").arg(QString::fromUtf8(e.what())));
+        emit errorOccurred(resume ? QStringLiteral("resume") : QStringLiteral("setup"),
+                           tr("Cannot run on the rig: %1").arg(QString::fromUtf8(e.what())));
         return;
     }
-    ++run_;
+    if (resume) {
+        try {
+            cutLegsCsv(QDir(resume->directory).filePath(QStringLiteral("legs.csv")), resume->legsBytes);
+        } catch (const std::exception& e) {
+            emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume: %1").arg(QString::fromStdString(e.what())));
+            return;
+        }
+        run_ = resume->run;
+        recorder_.reset(); // reopened below on the cut legs.csv
+    } else {
+        ++run_;
+    }
     reported_.clear();
     RobotMarkerConfig used = settings_.markers;
     used.robots.resize(static_cast<std::size_t>(t.config.robots));
@@ -695,10 +818,26 @@ void RigEngine::startHardware() {
 
     if (t.recordDirectory.isEmpty()) recorder_.reset();
     else if (!recorder_ || recorder_->directory() != t.recordDirectory) recorder_ = std::make_unique<SessionRecorder>(t.recordDirectory);
-    if (recorder_) {
+    if (recorder_ && resume) {
+        const QString e = recorder_->recordEvent(
+            tr("run %1 resumed on the hardware rig from its checkpoint at decision %2 (legs.csv keeps %3 rows); "
+               "waiting until every robot is in its checkpoint cell")
+                .arg(run_)
+                .arg(supervisor->ticks())
+                .arg(resume->csvRows));
+        if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
+    } else if (recorder_) {
         QString e = recorder_->beginRun(run_, t.maze, t.config);
         if (e.isEmpty()) e = writeCalibration(recorder_->directory(), run_, setup_->calibrationJson);
         if (e.isEmpty()) e = recorder_->recordEvent(tr("rig: hardware, camera %1, radio %2").arg(settings_.camera, settings_.serial));
+        if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
+    }
+    // The start of the run is a consistency point (no drive yet); then, after legs end, the first
+    // control cycle with no drive active, at most once a second (the cycle is on the engine thread;
+    // the recorder is this thread's, so the text comes here queued behind the legs it counts).
+    checkpointDue_->store(false);
+    if (recorder_ && !resume) {
+        const QString e = recorder_->writeCheckpoint(run_, t.config, supervisor->team(), SessionKind::Rig);
         if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
     }
 
@@ -711,16 +850,34 @@ void RigEngine::startHardware() {
         qint64 windowStart = 0;
         long cycles = 0, ticks0 = 0;
         double rate = 0, decisions = 0;
+        qint64 lastCheckpoint = -kRigCheckpointIntervalMs;
+        bool wasStopped = false;
     };
     auto gate = std::make_shared<Gate>();
     gate->clock.start();
+    const bool recording = recorder_ != nullptr;
+    const std::shared_ptr<std::atomic<bool>> due = checkpointDue_;
     const RigSetup setup = *setup_;
     const int run = run_;
     radio::RadioLink* link = link_.get();
-    runnerSettings.onCycle = [this, gate, setup, run, link](const rig::RigTrialSupervisor& s,
+    runnerSettings.onCycle = [this, gate, setup, run, link, recording, due](const rig::RigTrialSupervisor& s,
                                                             const std::vector<std::optional<GroundPose>>& seen,
                                                             const std::vector<DriveCommand>& commands) {
         ++gate->cycles;
+        // An E-STOP (or a finished run) between steps is a consistency point too.
+        const bool stopped = s.emergencyStop() || s.finished();
+        const bool stopping = stopped && !gate->wasStopped;
+        gate->wasStopped = stopped;
+        if (recording && s.betweenSteps() && !s.awaitingPlacement() &&
+            (stopping || (due->load() && gate->clock.elapsed() - gate->lastCheckpoint >= kRigCheckpointIntervalMs))) {
+            gate->lastCheckpoint = gate->clock.elapsed();
+            due->store(false);
+            QMetaObject::invokeMethod(this, [this, run, config = setup.trial.config, text = writeCheckpoint(s.team())] {
+                if (!recorder_ || run != run_) return;
+                const QString e = recorder_->writeCheckpoint(run, config, text, SessionKind::Rig);
+                if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
+            }, Qt::QueuedConnection);
+        }
         gate->lastSeen.resize(seen.size());
         for (std::size_t i = 0; i < seen.size(); ++i)
             if (seen[i]) gate->lastSeen[i] = seen[i];
@@ -761,15 +918,25 @@ void RigEngine::startHardware() {
             const QString e = recorder_->recordLeg(leg);
             if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
         }
+        checkpointDue_->store(true);
         emit legEnded(leg);
+    });
+    // A resumed trial waits for the operator to place the robots: each change of what is still out
+    // of place is shown (the supervisor's reason names each robot and its cell).
+    connect(runner_.get(), &rig::RigTrialRunner::pauseReported, this, [this](const QString& reason) {
+        if (!reason.startsWith(QString::fromLatin1(rig::pauseCauseName(rig::PauseCause::Placement)))) return;
+        reported_.removeAll(QStringLiteral("rig-Placement"));
+        reportOnce(QStringLiteral("rig-Placement"), tr("Resumed: %1").arg(reason));
     });
     connect(runner_.get(), &rig::RigTrialRunner::pauseChanged, this, [this](rig::PauseCause cause) {
         if (recorder_) recorder_->recordEvent(cause == rig::PauseCause::None ? tr("rig resumed") : tr("rig paused: %1").arg(rig::pauseCauseName(cause)));
         if (cause == rig::PauseCause::None) {
-            for (const QString& c : {QStringLiteral("rig-LinkLost"), QStringLiteral("rig-TrackingLost")}) {
+            for (const QString& c : {QStringLiteral("rig-LinkLost"), QStringLiteral("rig-TrackingLost"), QStringLiteral("rig-Placement")}) {
                 reported_.removeAll(c);
                 emit causeCleared(c);
             }
+        } else if (cause == rig::PauseCause::Placement) {
+            // Shown by pauseReported, robot by robot.
         } else if (cause == rig::PauseCause::TrackingLost &&
                    (cameraDown_ || !lastFrameClock_.isValid() || lastFrameClock_.elapsed() > 400)) {
             // No frame for as long as the poses have been stale: the camera is the cause, whichever
@@ -791,6 +958,11 @@ void RigEngine::startHardware() {
     link_->connectToPort();
     runner_->start();
     setState(EngineState::Running);
+    if (resume) {
+        emit sessionResumed(setup_->trial, run_, resume->executor ? resume->executor->ticks() : 0);
+        for (const LegRecord& leg : resume->keptLegs)
+            if (leg.run == run_) emit legEnded(leg);
+    }
     emit runStarted(run_, recorder_ ? recorder_->directory() : QString());
 }
 

@@ -32,6 +32,7 @@ namespace radio {
 class RadioLink;
 }
 class SessionRecorder;
+struct SessionResume;
 class StationCameraPoseSource;
 class VideoCaptureSource;
 class HardwareTracker;
@@ -70,6 +71,10 @@ public:
     void setTimeScale(double timeScale);
     void setCalibration(const coopdyna::PlaneHomography& imageToGround);
     void shutdown();
+    // Continues the rig session recorded in `directory` from its checkpoint (docs/rig.md,
+    // "Resuming a rig session"): every robot placed at the centre of its checkpoint cell, legs.csv
+    // appended to. A bad folder or a grid session: errorOccurred("resume", ...) naming the file.
+    void resumeSession(const QString& directory);
     // Fault drills (tests, docs): the camera delivers nothing / the radio goes silent.
     void setCameraGone(bool gone);
     void setLinkCut(bool cut);
@@ -82,13 +87,17 @@ signals:
     void frameReady(const QImage& frame);
     void legEnded(coopdyna::LegRecord leg);
     void runStarted(int run, QString sessionDirectory);
+    void sessionResumed(coopdyna::TrialSetup setup, int run, long tick);
     void errorOccurred(QString cause, QString message);
     void causeCleared(QString cause);
 
 private:
     void tick();
     void ensureTimer();
-    bool buildRig(bool forRun);
+    // `resume`: the supervisor restored from its checkpoint, the robots in their checkpoint cells.
+    bool buildRig(bool forRun, const SessionResume* resume = nullptr);
+    // <session>/checkpoint.txt when no drive is active; `force` skips the once-a-second limit.
+    void checkpoint(bool force);
     void setState(EngineState state);
     void publish(bool force);
     void onPauseCause(rig::PauseCause cause);
@@ -105,6 +114,8 @@ private:
     std::unique_ptr<QTimer> timer_;
     std::unique_ptr<SessionRecorder> recorder_;
     QString recorderDirectory_;
+    bool checkpointDue_ = false; // a leg ended since the last checkpoint
+    QElapsedTimer checkpointClock_;
     EngineState state_ = EngineState::Idle;
     int run_ = 0;
     bool cameraGone_ = false;
@@ -150,6 +161,9 @@ public:
     void setCameraGone(bool gone);
     void setLinkCut(bool cut);
     void setTrackingDropout(int robot, int keepOneIn); // simulated rig only (drill)
+    // Continues a recorded rig session from its checkpoint (simulated: on the rig thread; hardware:
+    // no robot drives until every one is in its checkpoint cell). sessionResumed, or an error.
+    void resumeSession(const QString& directory);
 
 signals:
     void emergencyStopRequested(); // synchronous, on the UI thread
@@ -158,11 +172,12 @@ signals:
     void frameReady(const QImage& frame);
     void legEnded(coopdyna::LegRecord leg);
     void runStarted(int run, QString sessionDirectory);
+    void sessionResumed(coopdyna::TrialSetup setup, int run, long tick);
     void errorOccurred(QString cause, QString message);
     void causeCleared(QString cause);
 
 private:
-    void startHardware();
+    void startHardware(const SessionResume* resume = nullptr);
     void stopHardware();
     void setState(EngineState state);
     void reportOnce(const QString& cause, const QString& message);
@@ -182,6 +197,8 @@ private:
     std::unique_ptr<radio::RadioLink> link_;
     std::unique_ptr<rig::RigTrialRunner> runner_;
     std::unique_ptr<SessionRecorder> recorder_;
+    // Set on this thread when a leg ended; the engine thread's cycle then checkpoints between steps.
+    std::shared_ptr<std::atomic<bool>> checkpointDue_ = std::make_shared<std::atomic<bool>>(false);
     int run_ = 0;
     QStringList reported_;
     double cameraFps_ = 0;  // hardware: as the capture worker measures it

@@ -119,11 +119,17 @@ QString SessionRecorder::recordLeg(const LegRecord& leg) {
     return {};
 }
 
-QString SessionRecorder::writeCheckpoint(int run, const ExperimentConfig& config, const GridExecutor& executor) {
+QString SessionRecorder::writeCheckpoint(int run, const ExperimentConfig& config, const GridExecutor& executor,
+                                         SessionKind kind) {
+    return writeCheckpoint(run, config, coopdyna::writeCheckpoint(executor), kind);
+}
+
+QString SessionRecorder::writeCheckpoint(int run, const ExperimentConfig& config, const std::string& executorText,
+                                         SessionKind kind) {
     if (QString e = open(); !e.isEmpty()) return e;
     try {
         saveExperimentCheckpoint(sessionCheckpointPath(directory_),
-                                 {sessionCheckpointOptions(config), run, legRows_, coopdyna::writeCheckpoint(executor)});
+                                 {sessionCheckpointOptions(config, kind), run, legRows_, executorText});
     } catch (const std::exception& e) {
         return QString::fromStdString(e.what());
     }

@@ -14,6 +14,10 @@
 
 namespace coopdyna {
 
+// What ran a recorded session's run, as its checkpoint's options line says (SessionResume.h): the
+// grid executor or the rig; one never resumes as the other.
+enum class SessionKind { Grid, Rig };
+
 // The parameters of a run as JSON (the session's `run-N-parameters.json`).
 QJsonObject experimentConfigJson(const ExperimentConfig& config);
 
@@ -34,7 +38,11 @@ public:
     QString recordEvent(const QString& text);
     // <session>/checkpoint.txt (SessionResume.h), atomically: run `run`'s executor and the number of
     // legs.csv rows written so far, for `coopdyna --resume SESSION`.
-    QString writeCheckpoint(int run, const ExperimentConfig& config, const GridExecutor& executor);
+    // A rig run's team is checkpointed only between two decision steps (RigTrialSupervisor::betweenSteps).
+    QString writeCheckpoint(int run, const ExperimentConfig& config, const GridExecutor& executor,
+                            SessionKind kind = SessionKind::Grid);
+    // The same with the executor's checkpoint text already written (on another thread).
+    QString writeCheckpoint(int run, const ExperimentConfig& config, const std::string& executorText, SessionKind kind);
     // The complete rows of legs.csv (those of earlier app sessions included), once it is open.
     long legRows() const { return legRows_; }
 

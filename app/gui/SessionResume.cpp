@@ -6,6 +6,7 @@
 #include "files/MazeFile.h"
 
 #include <QDir>
+#include <QFile>
 #include <QFileInfo>
 #include <QJsonDocument>
 #include <QUrl>
@@ -14,6 +15,13 @@ namespace coopdyna {
 
 namespace {
 constexpr const char* kOptionsPrefix = "gui-session ";
+constexpr const char* kRigOptionsPrefix = "rig-session ";
+
+std::optional<SessionKind> kindOfOptions(const std::string& options) {
+    if (options.rfind(kOptionsPrefix, 0) == 0) return SessionKind::Grid;
+    if (options.rfind(kRigOptionsPrefix, 0) == 0) return SessionKind::Rig;
+    return std::nullopt;
+}
 } // namespace
 
 QString sessionCheckpointPath(const QString& sessionDirectory) {
@@ -29,8 +37,8 @@ QJsonObject sessionConfigJson(const ExperimentConfig& c) {
     return json;
 }
 
-std::string sessionCheckpointOptions(const ExperimentConfig& config) {
-    return kOptionsPrefix +
+std::string sessionCheckpointOptions(const ExperimentConfig& config, SessionKind kind) {
+    return (kind == SessionKind::Rig ? kRigOptionsPrefix : kOptionsPrefix) +
            QUrl::toPercentEncoding(QString::fromUtf8(QJsonDocument(sessionConfigJson(config)).toJson(QJsonDocument::Compact)))
                .toStdString();
 }
@@ -89,7 +97,17 @@ std::optional<ExperimentConfig> sessionConfigFromJson(const QJsonObject& json, Q
     return c;
 }
 
-std::optional<SessionResume> loadSessionResume(const QString& directory, QString& error) {
+// Only the first two lines: the window asks on its own thread, and a big team's checkpoint is megabytes.
+std::optional<SessionKind> sessionCheckpointKind(const QString& sessionDirectory) {
+    QFile file(sessionCheckpointPath(sessionDirectory));
+    if (!file.open(QIODevice::ReadOnly)) return std::nullopt;
+    file.readLine(256); // the magic line
+    const QByteArray options = file.readLine(64);
+    if (!options.startsWith("options ")) return std::nullopt;
+    return kindOfOptions(options.mid(8).toStdString());
+}
+
+std::optional<SessionResume> loadSessionResume(const QString& directory, QString& error, SessionKind expected) {
     const QDir dir(directory);
     if (!QFileInfo(directory).isDir()) {
         error = QStringLiteral("%1: not a session folder (no such directory)").arg(directory);
@@ -103,12 +121,18 @@ std::optional<SessionResume> loadSessionResume(const QString& directory, QString
     try {
         const ExperimentCheckpoint checkpoint = loadExperimentCheckpoint(checkpointPath);
         const std::string cp = checkpointPath.toStdString();
-        if (checkpoint.options.rfind(kOptionsPrefix, 0) != 0)
+        const std::optional<SessionKind> kind = kindOfOptions(checkpoint.options);
+        if (!kind)
             throw ExperimentCheckpointError(cp + ":2:9: not the checkpoint of a coopdyna session (a coopdyna-cli "
                                                  "experiment checkpoint resumes with coopdyna-cli)");
+        if (*kind != expected)
+            throw ExperimentCheckpointError(
+                cp + (*kind == SessionKind::Rig
+                          ? ":2:9: the checkpoint of a rig session: it resumes on the rig, not on the grid executor"
+                          : ":2:9: the checkpoint of a grid-executor session: it resumes on the grid executor, not on the rig"));
+        const std::size_t prefix = std::string(*kind == SessionKind::Rig ? kRigOptionsPrefix : kOptionsPrefix).size();
         const QByteArray settings =
-            QUrl::fromPercentEncoding(QByteArray::fromStdString(checkpoint.options.substr(std::string(kOptionsPrefix).size())))
-                .toUtf8();
+            QUrl::fromPercentEncoding(QByteArray::fromStdString(checkpoint.options.substr(prefix))).toUtf8();
         QJsonParseError parse{};
         const QJsonDocument doc = QJsonDocument::fromJson(settings, &parse);
         QString problem = parse.error != QJsonParseError::NoError ? parse.errorString()
@@ -129,15 +153,18 @@ std::optional<SessionResume> loadSessionResume(const QString& directory, QString
         r.config = *config;
         r.run = checkpoint.run;
         r.csvRows = checkpoint.csvRows;
+        r.kind = *kind;
+        r.checkpointSource = cp + " (from line 5)";
         r.executor = std::make_unique<GridExecutor>(r.maze, r.config, r.run);
         try {
-            restoreCheckpoint(*r.executor, checkpoint.executor, cp + " (from line 5)");
+            restoreCheckpoint(*r.executor, checkpoint.executor, r.checkpointSource);
         } catch (const CheckpointError& e) {
             throw ExperimentCheckpointError(e.what());
         }
         LegsCsvPrefix legs = readLegsCsvPrefix(dir.filePath(QStringLiteral("legs.csv")), checkpoint.csvRows);
         r.legsBytes = legs.bytes;
         r.keptLegs = std::move(legs.legs);
+        r.checkpointText = checkpoint.executor;
         return r;
     } catch (const std::exception& e) {
         // ExperimentCheckpointError, and the executor's own refusal of a maze or config.
