@@ -23,3 +23,12 @@ set_tests_properties(widgets.HardwareStationTest PROPERTIES ENVIRONMENT "QT_QPA_
 # parallel test steals the cores they measure.
 set_tests_properties(widgets.RigStationTest widgets.HardwareStationTest widgets.EngineWorkerTest
                      PROPERTIES RUN_SERIAL TRUE)
+# Rig sessions killed with SIGKILL and resumed: runs the real application binary, then a window.
+add_executable(RigSessionResumeTest RigSessionResumeTest.cpp)
+target_link_libraries(RigSessionResumeTest PRIVATE coopdyna_gui coopdyna_test_support Qt6::Test)
+target_compile_definitions(RigSessionResumeTest PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes"
+  COOPDYNA_GUI_BINARY="$<TARGET_FILE:coopdyna>")
+add_dependencies(RigSessionResumeTest coopdyna)
+add_test(NAME widgets.RigSessionResumeTest COMMAND RigSessionResumeTest)
+set_tests_properties(widgets.RigSessionResumeTest PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120
+                     RUN_SERIAL TRUE)
