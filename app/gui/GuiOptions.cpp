@@ -32,7 +32,7 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
         {"calibration", "Calibration JSON (image -> ground homography).", "FILE"},
         {"robots-config", "Robot markers JSON (robots.json).", "FILE"},
         {"record-dir", "Record the session into DIR (created if needed).", "DIR"},
-        {"resume", "Resume the session recorded in DIR from its last checkpoint (grid executor) and record on "
+        {"resume", "Resume the session recorded in DIR from its last checkpoint (grid executor or rig) and record on "
                    "into it.", "SESSION"},
         {"autostart", "Start a run as soon as the window is up."},
         {"speed", "Ticks per second of the grid executor, or 'max'.", "TPS"},

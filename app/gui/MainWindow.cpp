@@ -473,7 +473,7 @@ void MainWindow::buildActions() {
                                                               QFileInfo(sessionDirectory_).absolutePath());
         if (!dir.isEmpty()) resumeSession(dir);
     });
-    resume->setToolTip(tr("Continue a recorded session from its last checkpoint (grid executor)"));
+    resume->setToolTip(tr("Continue a recorded session from its last checkpoint (grid executor or rig)"));
     editActions_ << resume;
     file->addAction(tr("Export learning curves as &CSV…"), this, [this] { exportCurves(false); });
     file->addAction(tr("Export learning curves as &PNG…"), this, [this] { exportCurves(true); });

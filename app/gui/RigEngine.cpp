@@ -857,10 +857,12 @@ void RigEngine::startHardware(const SessionResume* resume) {
     gate->clock.start();
     const bool recording = recorder_ != nullptr;
     const std::shared_ptr<std::atomic<bool>> due = checkpointDue_;
+    checkpointSink_ = std::make_unique<QObject>();
+    QObject* sink = checkpointSink_.get();
     const RigSetup setup = *setup_;
     const int run = run_;
     radio::RadioLink* link = link_.get();
-    runnerSettings.onCycle = [this, gate, setup, run, link, recording, due](const rig::RigTrialSupervisor& s,
+    runnerSettings.onCycle = [this, gate, setup, run, link, recording, due, sink](const rig::RigTrialSupervisor& s,
                                                             const std::vector<std::optional<GroundPose>>& seen,
                                                             const std::vector<DriveCommand>& commands) {
         ++gate->cycles;
@@ -872,7 +874,7 @@ void RigEngine::startHardware(const SessionResume* resume) {
             (stopping || (due->load() && gate->clock.elapsed() - gate->lastCheckpoint >= kRigCheckpointIntervalMs))) {
             gate->lastCheckpoint = gate->clock.elapsed();
             due->store(false);
-            QMetaObject::invokeMethod(this, [this, run, config = setup.trial.config, text = writeCheckpoint(s.team())] {
+            QMetaObject::invokeMethod(sink, [this, run, config = setup.trial.config, text = writeCheckpoint(s.team())] {
                 if (!recorder_ || run != run_) return;
                 const QString e = recorder_->writeCheckpoint(run, config, text, SessionKind::Rig);
                 if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
@@ -967,8 +969,10 @@ void RigEngine::startHardware(const SessionResume* resume) {
 }
 
 void RigEngine::stopHardware() {
-    // The runner sends stop to every robot and waits for its thread; then the radio closes.
+    // The runner sends stop to every robot and waits for its thread; then the radio closes. Queued
+    // leg rows die with the runner, so queued checkpoints die with them (the sink).
     runner_.reset();
+    checkpointSink_.reset();
     link_.reset();
     if (tracker_ && poses_)
         QMetaObject::invokeMethod(tracker_, [t = tracker_] { t->detach(); },

@@ -199,6 +199,9 @@ private:
     std::unique_ptr<SessionRecorder> recorder_;
     // Set on this thread when a leg ended; the engine thread's cycle then checkpoints between steps.
     std::shared_ptr<std::atomic<bool>> checkpointDue_ = std::make_shared<std::atomic<bool>>(false);
+    // The context of the queued checkpoint saves: deleted with the runner, so that a checkpoint still
+    // queued goes with the leg rows queued before it (a checkpoint never counts a row not written).
+    std::unique_ptr<QObject> checkpointSink_;
     int run_ = 0;
     QStringList reported_;
     double cameraFps_ = 0;  // hardware: as the capture worker measures it
