@@ -7,6 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <tuple>
+
 using namespace coopdyna;
 using namespace coopdyna::rig;
 
@@ -130,4 +133,46 @@ TEST(RigResume, HardwareResumeDrivesNoRobotUntilEveryRobotIsInItsCheckpointCell)
     EXPECT_TRUE(drove);
     EXPECT_FALSE(supervisor.awaitingPlacement());
     EXPECT_EQ(supervisor.pause(), PauseCause::None);
+}
+
+// The point of checkpointing only between steps: a trial resumed from such a checkpoint, its robots
+// put at the centres of their checkpoint cells, ends each later leg as the uninterrupted trial does.
+TEST(RigResume, ATrialResumedFromACheckpointEndsItsLegsAsTheUninterruptedTrial) {
+    const Maze maze = resumeTestMaze();
+    const auto key = [](const LegRecord& l) { return std::make_tuple(l.robot, l.trial, int(l.leg), l.steps, l.deadlocks); };
+    std::vector<std::tuple<int, int, int, int, int>> whole, resumed;
+    {
+        RigTrialSupervisor supervisor(maze, resumeTestConfig(), {}, 1);
+        SimulatedRig rig(maze, supervisor.homes(), {});
+        supervisor.onLegEnded = [&](const LegRecord& l) { whole.push_back(key(l)); };
+        ASSERT_TRUE(runOnSimulatedRig(rig, supervisor, 0, 3600));
+    }
+    // Interrupted after 3 legs, at the first moment no robot drives.
+    std::string text;
+    {
+        RigTrialSupervisor supervisor(maze, resumeTestConfig(), {}, 1);
+        SimulatedRig rig(maze, supervisor.homes(), {});
+        supervisor.onLegEnded = [&](const LegRecord& l) {
+            if (text.empty()) resumed.push_back(key(l));
+        };
+        SimulatedRigLoop loop(rig, supervisor);
+        loop.runUntil(3600, [&](const SimulatedRig&) {
+            if (text.empty() && resumed.size() >= 3 && supervisor.betweenSteps()) text = writeCheckpoint(supervisor.team());
+        });
+    }
+    ASSERT_FALSE(text.empty());
+    const std::size_t before = resumed.size();
+    RigTrialSupervisor supervisor(maze, resumeTestConfig(), {}, 1);
+    supervisor.restore(text, "checkpoint", false);
+    std::vector<Cell> cells;
+    for (const RobotRun& r : supervisor.robots()) cells.push_back(r.agent.position());
+    SimulatedRigSettings other;
+    other.seed = 99; // other headings: the arrivals come in another order
+    SimulatedRig rig(maze, cells, other);
+    supervisor.onLegEnded = [&](const LegRecord& l) { resumed.push_back(key(l)); };
+    ASSERT_TRUE(runOnSimulatedRig(rig, supervisor, 0, 3600));
+    EXPECT_GT(resumed.size(), before);
+    std::sort(whole.begin(), whole.end());
+    std::sort(resumed.begin(), resumed.end());
+    EXPECT_EQ(resumed, whole);
 }
