@@ -927,7 +927,9 @@ void RigEngine::startHardware(const SessionResume* resume) {
     // of place is shown (the supervisor's reason names each robot and its cell).
     connect(runner_.get(), &rig::RigTrialRunner::pauseReported, this, [this](const QString& reason) {
         if (!reason.startsWith(QString::fromLatin1(rig::pauseCauseName(rig::PauseCause::Placement)))) return;
+        // The banner shows one message per cause: clear it so that the new one replaces it.
         reported_.removeAll(QStringLiteral("rig-Placement"));
+        emit causeCleared(QStringLiteral("rig-Placement"));
         reportOnce(QStringLiteral("rig-Placement"), tr("Resumed: %1").arg(reason));
     });
     connect(runner_.get(), &rig::RigTrialRunner::pauseChanged, this, [this](rig::PauseCause cause) {

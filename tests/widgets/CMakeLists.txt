@@ -27,8 +27,8 @@ set_tests_properties(widgets.RigStationTest widgets.HardwareStationTest widgets.
 add_executable(RigSessionResumeTest RigSessionResumeTest.cpp)
 target_link_libraries(RigSessionResumeTest PRIVATE coopdyna_gui coopdyna_test_support Qt6::Test)
 target_compile_definitions(RigSessionResumeTest PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes"
-  COOPDYNA_GUI_BINARY="$<TARGET_FILE:coopdyna>")
-add_dependencies(RigSessionResumeTest coopdyna)
+  COOPDYNA_GUI_BINARY="$<TARGET_FILE:coopdyna>" COOPDYNA_ROBOTSIM="$<TARGET_FILE:coopdyna-robotsim>")
+add_dependencies(RigSessionResumeTest coopdyna coopdyna-robotsim)
 add_test(NAME widgets.RigSessionResumeTest COMMAND RigSessionResumeTest)
 set_tests_properties(widgets.RigSessionResumeTest PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120
                      RUN_SERIAL TRUE)

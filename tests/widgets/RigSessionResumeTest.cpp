@@ -3,8 +3,11 @@
 // resumes it from checkpoint.txt (`--resume SESSION`): the learned tables are the checkpoint's, the
 // kept legs.csv rows stay byte for byte, the cut tail goes and the trial runs to its end. A grid
 // session offered to the rig's resume and a rig session offered to the grid's are refused, naming
-// the file.
+// the file. On the hardware path (coopdyna-robotsim), a resumed session drives no robot that is not
+// in its checkpoint cell, and says where it must go.
+#include "ArenaView.h"
 #include "MainWindow.h"
+#include "NoticeBanner.h"
 #include "SessionResume.h"
 #include "TrialControlsPanel.h"
 #include "experiment/Checkpoint.h"
@@ -53,6 +56,11 @@ QByteArray fileBytes(const QString& path) {
 }
 
 long csvRowsIn(const QByteArray& text) { return text.count('\n') - 1; }
+
+std::optional<QString> robotsimLine(QProcess& p, int ms) {
+    if (!QTest::qWaitFor([&] { return p.canReadLine() || p.waitForReadyRead(10); }, ms)) return std::nullopt;
+    return QString::fromUtf8(p.readLine()).trimmed();
+}
 
 } // namespace
 
@@ -266,6 +274,81 @@ private slots:
         QTRY_COMPARE_WITH_TIMEOUT(resumedOnRig.count(), 1, 5000);
         QVERIFY(window.onRig());
         window.stop();
+    }
+
+    // The hardware path (coopdyna-robotsim's pty radio and MJPEG camera): a robot that is not in its
+    // checkpoint cell when a session resumes is never driven; the banner says where it must go.
+    void aHardwareResumeHoldsTheRobotsUntilTheyStandInTheirCheckpointCells() {
+        const QString maze = QStringLiteral(COOPDYNA_MAZE_DIR "/paper-two-robots.maze");
+        const QString calibration = tmp_.filePath(QStringLiteral("hw-cal.json"));
+        const QString dir = tmp_.filePath(QStringLiteral("hardware-session"));
+        QProcess sim;
+        sim.start(QStringLiteral(COOPDYNA_ROBOTSIM), {"--maze", maze, "--robots", "1", "--http-port", "0",
+                                                      "--write-calibration", calibration, "--exit-with-parent"});
+        const auto serial = robotsimLine(sim, 5000);
+        QVERIFY2(serial && serial->startsWith("serial: "), qPrintable(sim.readAllStandardError()));
+        const auto camera = robotsimLine(sim, 5000);
+        QVERIFY2(camera && camera->startsWith("camera: "), qPrintable(sim.readAllStandardError()));
+        QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(calibration), 5000);
+        GuiOptions o = windowOptions(dir);
+        o.rig = QStringLiteral("hardware");
+        o.serial = serial->mid(8);
+        o.camera = camera->mid(8);
+        o.calibration = calibration;
+        const MazeLoad load = loadMazeFile(maze);
+        QVERIFY(load.maze);
+        const double side = load.maze->cellSide();
+        const auto trackedCell = [](MainWindow& w, double cellSide) -> std::optional<Cell> {
+            const TeamSnapshotPtr t = w.arenaView()->team();
+            if (!t || !t->rig || t->robots.size() != 1 || !t->robots[0].groundPose) return std::nullopt;
+            return cellAtGround(t->robots[0].groundPose->x, t->robots[0].groundPose->y, cellSide);
+        };
+        Cell home;
+        {
+            MainWindow window(o, *load.maze, maze);
+            ExperimentConfig c = window.controls()->config();
+            c.mode = ExperimentMode::Symmetric;
+            c.robots = 1;
+            window.controls()->setConfig(c);
+            window.startOrResume();
+            QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Running, 5000);
+            // The run's first checkpoint has the robot at home; stopped once it has driven out of it.
+            QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(sessionCheckpointPath(dir)), 5000);
+            home = GridExecutor(*load.maze, c, 1).robots()[0].agent.position();
+            QTRY_VERIFY_WITH_TIMEOUT(trackedCell(window, side) && *trackedCell(window, side) != home, 30000);
+            window.emergencyStop();
+        }
+        const ExperimentCheckpoint checkpoint = loadExperimentCheckpoint(sessionCheckpointPath(dir));
+        QCOMPARE(checkpoint.csvRows, 0L); // the start's: no leg ended yet, the robot at home
+        QCOMPARE(sessionCheckpointKind(dir), std::optional<SessionKind>(SessionKind::Rig));
+        const QByteArray checkpointBytes = fileBytes(sessionCheckpointPath(dir));
+
+        o.resume = dir;
+        MainWindow window(o, *load.maze, maze);
+        QSignalSpy resumed(&window.rig(), &RigEngine::sessionResumed);
+        QTRY_COMPARE_WITH_TIMEOUT(resumed.count(), 1, 10000);
+        QCOMPARE(window.rig().state(), EngineState::Running);
+        QVERIFY(window.onRig());
+        QTRY_VERIFY_WITH_TIMEOUT(trackedCell(window, side).has_value(), 15000);
+        const Cell where = *trackedCell(window, side);
+        QVERIFY(where != home);
+        const QString expected = QStringLiteral("robot 1 is in (%1,%2); place it in (%3,%4)")
+                                     .arg(where.row).arg(where.col).arg(home.row).arg(home.col);
+        QTRY_VERIFY2_WITH_TIMEOUT(window.banner()->text().contains(expected), qPrintable(window.banner()->text()), 10000);
+        // Held: a second of control cycles, only stop; no decision; the checkpoint stands.
+        for (int i = 0; i < 10; ++i) {
+            QTest::qWait(100);
+            const TeamSnapshotPtr t = window.arenaView()->team();
+            QVERIFY(t && t->robots.size() == 1);
+            QCOMPARE(t->robots[0].lastCommand, std::string("stop"));
+            QCOMPARE(t->pauseCause, std::string("waiting for the robots to be placed"));
+            QCOMPARE(t->tick, 0L);
+        }
+        QCOMPARE(fileBytes(sessionCheckpointPath(dir)), checkpointBytes);
+        window.stop();
+        sim.terminate();
+        if (!sim.waitForFinished(3000)) sim.kill();
+        sim.waitForFinished(3000);
     }
 };
 
