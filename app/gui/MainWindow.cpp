@@ -211,18 +211,22 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
                                  8000);
     };
     connect(&engine_, &TrialEngine::runStarted, this, started);
-    connect(&engine_, &TrialEngine::sessionResumed, this, [this](const TrialSetup& setup, int run, long tick) {
-        // Resumed runs are grid-executor runs (docs/gui.md): the window shows that runner, the
-        // session's maze and settings, and records later runs into the same folder.
-        controls_->setRunner(TrialControlsPanel::Runner::Grid);
+    // A resumed run (docs/gui.md): the window shows the runner that recorded it, the session's maze
+    // and settings, and records later runs into the same folder.
+    auto adoptResumed = [this](const TrialSetup& setup, TrialControlsPanel::Runner runner, const QString& message) {
+        controls_->setRunner(runner);
         document_.reset(setup.maze, QString());
         controls_->setConfig(setup.config);
         sessionDirectory_ = setup.recordDirectory;
         curves_->clear();
         lastRunSignature_ = runSignature(setup);
         banner_->clearCause(QStringLiteral("resume"));
-        statusBar()->showMessage(tr("Resumed run %1 of %2 at tick %3").arg(run).arg(sessionDirectory_).arg(tick), 8000);
+        statusBar()->showMessage(message, 8000);
         updateTitle();
+    };
+    connect(&engine_, &TrialEngine::sessionResumed, this, [this, adoptResumed](const TrialSetup& setup, int run, long tick) {
+        adoptResumed(setup, TrialControlsPanel::Runner::Grid,
+                     tr("Resumed run %1 of %2 at tick %3").arg(run).arg(setup.recordDirectory).arg(tick));
     });
 
     RigEngine* rig = rig_.get();
@@ -240,17 +244,10 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     connect(rig, &RigEngine::errorOccurred, this, &MainWindow::reportError);
     connect(rig, &RigEngine::causeCleared, banner_, &NoticeBanner::clearCause);
     connect(rig, &RigEngine::runStarted, this, started);
-    connect(rig, &RigEngine::sessionResumed, this, [this](const TrialSetup& setup, int run, long tick) {
-        // A rig session resumes on the rig (docs/rig.md, "Resuming a rig session").
-        controls_->setRunner(TrialControlsPanel::Runner::Rig);
-        document_.reset(setup.maze, QString());
-        controls_->setConfig(setup.config);
-        sessionDirectory_ = setup.recordDirectory;
-        curves_->clear();
-        lastRunSignature_ = runSignature(setup);
-        banner_->clearCause(QStringLiteral("resume"));
-        statusBar()->showMessage(tr("Resumed run %1 of %2 on the rig at decision %3").arg(run).arg(sessionDirectory_).arg(tick), 8000);
-        updateTitle();
+    // A rig session resumes on the rig (docs/rig.md, "Resuming a rig session").
+    connect(rig, &RigEngine::sessionResumed, this, [this, adoptResumed](const TrialSetup& setup, int run, long tick) {
+        adoptResumed(setup, TrialControlsPanel::Runner::Rig,
+                     tr("Resumed run %1 of %2 on the rig at decision %3").arg(run).arg(setup.recordDirectory).arg(tick));
     });
     connect(arena_, &ArenaView::imagePointClicked, this, &MainWindow::onCalibrationClick);
     connect(controls_, &TrialControlsPanel::rigTimeScaleChanged, rig, &RigEngine::setTimeScale);
