@@ -6,6 +6,7 @@
 #include "RobotColours.h"
 #include "RobotsTableModel.h"
 #include "SessionRecorder.h"
+#include "SessionResume.h"
 #include "StatusRateText.h"
 #include "TrialControlsPanel.h"
 #include "WorldModelsPanel.h"
@@ -205,18 +206,22 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
                                  8000);
     };
     connect(&engine_, &TrialEngine::runStarted, this, started);
-    connect(&engine_, &TrialEngine::sessionResumed, this, [this](const TrialSetup& setup, int run, long tick) {
-        // Resumed runs are grid-executor runs (docs/gui.md): the window shows that runner, the
-        // session's maze and settings, and records later runs into the same folder.
-        controls_->setRunner(TrialControlsPanel::Runner::Grid);
+    // A resumed run (docs/gui.md): the window shows the runner that recorded it, the session's maze
+    // and settings, and records later runs into the same folder.
+    auto adoptResumed = [this](const TrialSetup& setup, TrialControlsPanel::Runner runner, const QString& message) {
+        controls_->setRunner(runner);
         document_.reset(setup.maze, QString());
         controls_->setConfig(setup.config);
         sessionDirectory_ = setup.recordDirectory;
         curves_->clear();
         lastRunSignature_ = runSignature(setup);
         banner_->clearCause(QStringLiteral("resume"));
-        statusBar()->showMessage(tr("Resumed run %1 of %2 at tick %3").arg(run).arg(sessionDirectory_).arg(tick), 8000);
+        statusBar()->showMessage(message, 8000);
         updateTitle();
+    };
+    connect(&engine_, &TrialEngine::sessionResumed, this, [this, adoptResumed](const TrialSetup& setup, int run, long tick) {
+        adoptResumed(setup, TrialControlsPanel::Runner::Grid,
+                     tr("Resumed run %1 of %2 at tick %3").arg(run).arg(setup.recordDirectory).arg(tick));
     });
 
     RigEngine* rig = rig_.get();
@@ -234,6 +239,11 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     connect(rig, &RigEngine::errorOccurred, this, &MainWindow::reportError);
     connect(rig, &RigEngine::causeCleared, banner_, &NoticeBanner::clearCause);
     connect(rig, &RigEngine::runStarted, this, started);
+    // A rig session resumes on the rig (docs/rig.md, "Resuming a rig session").
+    connect(rig, &RigEngine::sessionResumed, this, [this, adoptResumed](const TrialSetup& setup, int run, long tick) {
+        adoptResumed(setup, TrialControlsPanel::Runner::Rig,
+                     tr("Resumed run %1 of %2 on the rig at decision %3").arg(run).arg(setup.recordDirectory).arg(tick));
+    });
     connect(arena_, &ArenaView::imagePointClicked, this, &MainWindow::onCalibrationClick);
     connect(controls_, &TrialControlsPanel::rigTimeScaleChanged, rig, &RigEngine::setTimeScale);
     connect(controls_, &TrialControlsPanel::runnerChanged, this, [this] {
@@ -455,7 +465,7 @@ void MainWindow::buildActions() {
                                                               QFileInfo(sessionDirectory_).absolutePath());
         if (!dir.isEmpty()) resumeSession(dir);
     });
-    resume->setToolTip(tr("Continue a recorded session from its last checkpoint (grid executor)"));
+    resume->setToolTip(tr("Continue a recorded session from its last checkpoint (grid executor or rig)"));
     editActions_ << resume;
     file->addAction(tr("Export learning curves as &CSV…"), this, [this] { exportCurves(false); });
     file->addAction(tr("Export learning curves as &PNG…"), this, [this] { exportCurves(true); });
@@ -748,8 +758,10 @@ void MainWindow::resumeSession(const QString& directory) {
     }
     if (calibrating_) cancelCalibration();
     // The worker checks the folder and answers with sessionResumed (then the window takes the
-    // session's maze and settings) or with an error naming the file.
-    engine_.resumeSession(directory);
+    // session's maze and settings) or with an error naming the file. The checkpoint's options line
+    // says which runner recorded it; an unreadable one goes to the grid worker, which names the problem.
+    if (sessionCheckpointKind(directory) == SessionKind::Rig) rig_->resumeSession(directory);
+    else engine_.resumeSession(directory);
 }
 
 void MainWindow::emergencyStop() {
