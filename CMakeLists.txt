@@ -28,6 +28,13 @@ elseif(COOPDYNA_SANITIZE STREQUAL "thread")
   add_link_options(-fsanitize=thread)
 endif()
 
+if(COOPDYNA_FUZZ)
+  # The libraries the fuzz targets link (the engine's maze and checkpoint parsers) are instrumented
+  # too, so that libFuzzer's coverage sees into them and ASan/UBSan check them.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets SerialPort Network Charts Test)

@@ -3,6 +3,8 @@
 
 #include <QPushButton>
 #include <QSignalSpy>
+#include <QDoubleSpinBox>
+#include <QLineEdit>
 #include <QSpinBox>
 #include <QTest>
 
@@ -39,6 +41,35 @@ private slots:
         QCOMPARE(back.seed, std::uint64_t(99));
         QCOMPARE(back.maxSteps, 5000);
         QVERIFY(!validate(back).has_value());
+    }
+
+    // Every number field refuses what is out of its range or not a number as it is typed: whatever
+    // the operator types, the settings the panel gives are valid (validate() finds nothing).
+    void typedOutOfRangeOrGarbageValuesNeverMakeInvalidSettings() {
+        TrialControlsPanel panel;
+        panel.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&panel));
+        ExperimentConfig team;
+        team.mode = ExperimentMode::Cooperative;
+        team.robots = 4;
+        panel.setConfig(team);
+        const QList<QAbstractSpinBox*> fields = panel.findChildren<QAbstractSpinBox*>();
+        QVERIFY(fields.size() >= 8);
+        for (const char* typed : {"99999999999", "-5", "abc", "1e400", "65", "0"}) {
+            for (QAbstractSpinBox* field : fields) {
+                if (!field->isEnabled()) continue;
+                field->setFocus();
+                field->selectAll();
+                QTest::keyClicks(field, QString::fromLatin1(typed));
+                QTest::keyClick(field, Qt::Key_Return);
+                field->clearFocus(); // editingFinished: the field settles on a value in its range
+            }
+            const ExperimentConfig c = panel.config();
+            const auto problem = validate(c);
+            QVERIFY2(!problem.has_value(), (std::string("after typing ") + typed + ": " + problem.value_or("")).c_str());
+            QVERIFY(c.robots >= 1 && c.robots <= 64);
+            if (QByteArray(typed) == "65") QCOMPARE(c.seed, std::uint64_t(65)); // the keys did arrive
+        }
     }
 
     void aSingleRobotModeRunsOneRobotAndATeamIsCooperative() {
