@@ -84,6 +84,12 @@ private slots:
     }
 
     void aRigSessionKilledMidTrialResumesFromItsCheckpointAndFinishes() {
+#ifdef COOPDYNA_SANITIZER_BUILD
+        // The child is the sanitizer-built GUI running a real-time simulated trial; under ASan its
+        // simulated camera renders too slowly for the trial to reach 4 legs in the test's time (the
+        // first CI run with this test: none in 30 s). The in-process cases below run under ASan.
+        QSKIP("a real-time trial in a sanitizer-built child process (docs/reliability.md, Sanitizers)");
+#endif
         const QString dir = tmp_.filePath(QStringLiteral("killed"));
         const QString legs = QDir(dir).filePath(QStringLiteral("legs.csv"));
         const QString checkpointPath = sessionCheckpointPath(dir);
