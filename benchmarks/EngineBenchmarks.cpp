@@ -20,10 +20,11 @@ static void BM_DynaPiPlanningSteps(benchmark::State& state) {
     agent.receiveGoal({99, 99});
     Random rng(1);
     const int batch = 10000;
-    for (auto _ : state) agent.plan(rng, batch);
+    for (auto _ : state)
+        agent.plan(rng, batch);
     state.SetItemsProcessed(state.iterations() * batch);
-    state.counters["steps_per_second"] =
-        benchmark::Counter(static_cast<double>(state.iterations()) * batch, benchmark::Counter::kIsRate);
+    state.counters["steps_per_second"] = benchmark::Counter(
+        static_cast<double>(state.iterations()) * batch, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_DynaPiPlanningSteps)->Unit(benchmark::kMillisecond);
 

@@ -1,14 +1,14 @@
-// Accuracy and speed of the colour-marker tracker on simulated 1280x720 frames (docs/performance-vision.md).
+// Accuracy and speed of the colour-marker tracker on simulated 1280x720 frames
+// (docs/performance-vision.md).
 #include "grid/Maze.h"
 #include "random/Random.h"
 #include "vision/MarkerTracker.h"
 #include "vision/SimulatedCamera.h"
 
 #include <benchmark/benchmark.h>
+#include <cmath>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
-
-#include <cmath>
 
 using namespace coopdyna;
 
@@ -17,12 +17,14 @@ namespace {
 // The dyna maze's 6x9 grid of 0.25 m cells: 2.25 x 1.5 m of floor in the image.
 Maze arena() {
     Maze m(6, 9, 0.25);
-    for (const Cell c : {Cell{1, 2}, Cell{2, 2}, Cell{3, 2}, Cell{4, 5}, Cell{0, 7}, Cell{1, 7}, Cell{2, 7}})
+    for (const Cell c :
+         {Cell{1, 2}, Cell{2, 2}, Cell{3, 2}, Cell{4, 5}, Cell{0, 7}, Cell{1, 7}, Cell{2, 7}})
         m.setObstacle(c, true);
     return m;
 }
 
-// A strongly tilted camera (the far edge 30 % narrower), sensor noise and the full +-20 % light swing.
+// A strongly tilted camera (the far edge 30 % narrower), sensor noise and the full +-20 % light
+// swing.
 SimulatedCameraOptions hardConditions(std::uint64_t seed) {
     SimulatedCameraOptions o;
     o.noiseSigma = 6;
@@ -35,18 +37,22 @@ SimulatedCameraOptions hardConditions(std::uint64_t seed) {
 }
 
 Rgb rgbFromHue(double hueDeg, double s, double v) {
-    cv::Mat3f hsv(1, 1, cv::Vec3f(static_cast<float>(hueDeg), static_cast<float>(s), static_cast<float>(v)));
+    cv::Mat3f hsv(
+        1, 1, cv::Vec3f(static_cast<float>(hueDeg), static_cast<float>(s), static_cast<float>(v)));
     cv::Mat3f rgb;
     cv::cvtColor(hsv, rgb, cv::COLOR_HSV2RGB);
     const cv::Vec3f c = rgb(0, 0);
-    return {int(std::lround(c[0] * 255)), int(std::lround(c[1] * 255)), int(std::lround(c[2] * 255))};
+    return {int(std::lround(c[0] * 255)), int(std::lround(c[1] * 255)),
+            int(std::lround(c[2] * 255))};
 }
 
 // 16 robots: body hues 20 degrees apart, all away from the common yellow front dot.
 RobotMarkerConfig sixteenRobots() {
     RobotMarkerConfig c;
     for (int i = 0; i < 16; ++i)
-        c.robots.push_back({i + 1, "r" + std::to_string(i + 1), rgbFromHue(std::fmod(78.0 + 20.0 * i, 360.0), 0.85, 0.85),
+        c.robots.push_back({i + 1,
+                            "r" + std::to_string(i + 1),
+                            rgbFromHue(std::fmod(78.0 + 20.0 * i, 360.0), 0.85, 0.85),
                             {240, 220, 30}});
     return c;
 }
@@ -71,7 +77,8 @@ void runAccuracy(benchmark::State& state, const RobotMarkerConfig& robots, Track
         state.PauseTiming();
         const double t = static_cast<double>(frame++) / 30.0;
         std::vector<GroundPose> truth;
-        for (int i = 0; i < n; ++i) truth.push_back(circlePose(i, n, t));
+        for (int i = 0; i < n; ++i)
+            truth.push_back(circlePose(i, n, t));
         const cv::Mat image = camera.render(truth, t);
         state.ResumeTiming();
         const auto seen = tracker.track(image, t);
@@ -94,7 +101,8 @@ void runAccuracy(benchmark::State& state, const RobotMarkerConfig& robots, Track
 
 } // namespace
 
-// Accuracy target: position RMS <= 5 mm, heading RMS <= 2 deg, found in >= 99 % (the default two robots).
+// Accuracy target: position RMS <= 5 mm, heading RMS <= 2 deg, found in >= 99 % (the default two
+// robots).
 static void BM_TrackAccuracyTwoRobots(benchmark::State& state) {
     runAccuracy(state, defaultRobotMarkerConfig(), {});
 }
@@ -120,7 +128,8 @@ static void BM_TrackSixteenRobotsOnceFound(benchmark::State& state) {
     std::vector<cv::Mat> frames;
     for (int k = 0; k < clip; ++k) {
         std::vector<GroundPose> poses;
-        for (int i = 0; i < 16; ++i) poses.push_back(circlePose(i, 16, k / 30.0));
+        for (int i = 0; i < 16; ++i)
+            poses.push_back(circlePose(i, 16, k / 30.0));
         frames.push_back(camera.render(poses, k / 30.0));
     }
     for (const auto& o : tracker.track(frames[0], 0))
@@ -131,10 +140,13 @@ static void BM_TrackSixteenRobotsOnceFound(benchmark::State& state) {
         const long long step = k % (2 * clip - 2);
         const long long index = step < clip ? step : 2 * clip - 2 - step;
         const double t = static_cast<double>(k++) / 30.0;
-        for (const auto& o : tracker.track(frames[static_cast<std::size_t>(index)], t)) found += o.found;
+        for (const auto& o : tracker.track(frames[static_cast<std::size_t>(index)], t))
+            found += o.found;
     }
-    state.counters["found_pct"] = 100.0 * static_cast<double>(found) / (16.0 * static_cast<double>(k));
-    state.counters["whole_frame_searches"] = static_cast<double>(tracker.wholeFrameSearches() - wholeBefore);
+    state.counters["found_pct"] =
+        100.0 * static_cast<double>(found) / (16.0 * static_cast<double>(k));
+    state.counters["whole_frame_searches"] =
+        static_cast<double>(tracker.wholeFrameSearches() - wholeBefore);
     state.SetItemsProcessed(state.iterations() * 16);
 }
 BENCHMARK(BM_TrackSixteenRobotsOnceFound)->Unit(benchmark::kMillisecond);
@@ -148,7 +160,8 @@ static void BM_FindSixteenRobotsWholeFrame(benchmark::State& state) {
     narrow.hueToleranceDeg = 8;
     MarkerTracker tracker(robots, camera.homography(), narrow);
     std::vector<GroundPose> poses;
-    for (int i = 0; i < 16; ++i) poses.push_back(circlePose(i, 16, 0));
+    for (int i = 0; i < 16; ++i)
+        poses.push_back(circlePose(i, 16, 0));
     const cv::Mat frame = camera.render(poses, 0);
     for (auto _ : state) {
         tracker.reset();

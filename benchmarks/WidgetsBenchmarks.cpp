@@ -8,7 +8,6 @@
 #include <QImage>
 #include <QPainter>
 #include <benchmark/benchmark.h>
-
 #include <cstdlib>
 
 using namespace coopdyna;
@@ -51,7 +50,8 @@ std::shared_ptr<TeamSnapshot> bigTeam(int side, int robots) {
 }
 
 // Paints the 64x64 maze with 16 robots and every layer into a 1280x720 image, once per iteration.
-void paintScene(benchmark::State& state, const ArenaScene& scene, const QTransform& t, QColor background) {
+void paintScene(benchmark::State& state, const ArenaScene& scene, const QTransform& t,
+                QColor background) {
     QImage image(1280, 720, QImage::Format_ARGB32_Premultiplied);
     for (auto _ : state) {
         image.fill(background);
@@ -75,14 +75,19 @@ void paintTopDown(benchmark::State& state, bool allRobotsArrows) {
     const auto team = bigTeam(64, 16);
     ArenaScene scene = sceneOf(*team);
     if (allRobotsArrows)
-        for (int r = 2; r <= 16; ++r) scene.focusRobots.push_back(r);
+        for (int r = 2; r <= 16; ++r)
+            scene.focusRobots.push_back(r);
     paintScene(state, scene, ArenaPainter::fitTopDown(team->maze, QRectF(0, 0, 1280, 720)),
                QColor(228, 231, 236));
     state.SetLabel(allRobotsArrows ? "16 robots, arrows of all 16" : "16 robots, arrows of one");
 }
 
-void BM_ArenaPaint64x64_16Robots_1280x720(benchmark::State& state) { paintTopDown(state, false); }
-void BM_ArenaPaint64x64_16Robots_AllArrows_1280x720(benchmark::State& state) { paintTopDown(state, true); }
+void BM_ArenaPaint64x64_16Robots_1280x720(benchmark::State& state) {
+    paintTopDown(state, false);
+}
+void BM_ArenaPaint64x64_16Robots_AllArrows_1280x720(benchmark::State& state) {
+    paintTopDown(state, true);
+}
 
 // The same scene through a projective ground->image map (the camera overlay).
 void BM_ArenaPaintProjective64x64_16Robots_1280x720(benchmark::State& state) {
@@ -90,7 +95,8 @@ void BM_ArenaPaintProjective64x64_16Robots_1280x720(benchmark::State& state) {
     ArenaScene scene = sceneOf(*team);
     scene.overCamera = true;
     // Ground (16 m x 16 m) -> image: a mild perspective.
-    paintScene(state, scene, QTransform(40, 0, 0.0004, -4, 38, 0.002, 300, 60, 1), QColor(90, 110, 90));
+    paintScene(state, scene, QTransform(40, 0, 0.0004, -4, 38, 0.002, 300, 60, 1),
+               QColor(90, 110, 90));
 }
 
 } // namespace

@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-30}
 shift || true
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DCOOPDYNA_FUZZ=ON -DCOOPDYNA_BUILD_TESTS=OFF -DCOOPDYNA_BUILD_BENCHMARKS=OFF -DCOOPDYNA_BUILD_GUI=OFF >/dev/null
+  -DCOOPDYNA_FUZZ=ON -DCMAKE_COMPILE_WARNING_AS_ERROR=ON -DCOOPDYNA_BUILD_TESTS=OFF -DCOOPDYNA_BUILD_BENCHMARKS=OFF -DCOOPDYNA_BUILD_GUI=OFF >/dev/null
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
   mapfile -t targets < <(sed -n 's/^coopdyna_fuzzer(\([a-z_0-9]*\) .*/\1/p' tests/fuzz/CMakeLists.txt)

@@ -20,7 +20,7 @@ run_asan() {
   LSAN_OPTIONS=suppressions=$supp/lsan.supp:print_suppressions=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   QT_QPA_PLATFORM=offscreen \
-    ctest --preset asan -j "$jobs" --timeout 900 --repeat until-pass:2
+    ctest --preset asan -j "$jobs" --timeout 900
   echo "sanitizers: asan passed in $((SECONDS - start)) s"
 }
 

@@ -9,7 +9,7 @@ packages=(
   opencv-doc xvfb xauth
 )
 case ${1:-} in
-  --checks) packages+=(clang libclang-rt-14-dev) ;;
+  --checks) packages+=(clang libclang-rt-14-dev clang-format-14) ;;
   "") ;;
   *) echo "usage: $0 [--checks]" >&2; exit 2 ;;
 esac

@@ -7,7 +7,6 @@
 #include <QLineF>
 #include <QPainter>
 #include <QPainterPath>
-
 #include <algorithm>
 #include <cmath>
 
@@ -15,9 +14,13 @@ namespace coopdyna {
 
 namespace {
 
-QPointF centre(Cell c, double side) { return {(c.col + 0.5) * side, (c.row + 0.5) * side}; }
+QPointF centre(Cell c, double side) {
+    return {(c.col + 0.5) * side, (c.row + 0.5) * side};
+}
 
-QRectF cellRect(Cell c, double side) { return {c.col * side, c.row * side, side, side}; }
+QRectF cellRect(Cell c, double side) {
+    return {c.col * side, c.row * side, side, side};
+}
 
 const RobotSnapshot* robotById(const TeamSnapshot* team, int id) {
     if (!team) return nullptr;
@@ -50,15 +53,17 @@ QImage cellLayersImage(const Maze& maze, const RobotSnapshot* focus, const Arena
     auto over = [](QRgb top, QRgb bottom) { // premultiplied source-over
         const int a = qAlpha(top);
         auto mix = [&](int t, int b) { return t + b * (255 - a) / 255; };
-        return qRgba(mix(qRed(top), qRed(bottom)), mix(qGreen(top), qGreen(bottom)), mix(qBlue(top), qBlue(bottom)),
-                     mix(a, qAlpha(bottom)));
+        return qRgba(mix(qRed(top), qRed(bottom)), mix(qGreen(top), qGreen(bottom)),
+                     mix(qBlue(top), qBlue(bottom)), mix(a, qAlpha(bottom)));
     };
-    // Evaluation values as colours: warm for positive, cool for negative, scaled by the largest |V|.
+    // Evaluation values as colours: warm for positive, cool for negative, scaled by the largest
+    // |V|.
     if (layers & ArenaLayer::EvaluationHeatMap && focus) {
         const std::vector<float>& values = focus->evaluation[static_cast<int>(scene.heatMapLeg)];
         if (static_cast<int>(values.size()) == cells) {
             float top = 1e-6f;
-            for (float v : values) top = std::max(top, std::abs(v));
+            for (float v : values)
+                top = std::max(top, std::abs(v));
             const int alpha = scene.overCamera ? 150 : 200;
             for (int i = 0; i < cells; ++i) {
                 const float v = values[static_cast<std::size_t>(i)] / top;
@@ -72,10 +77,12 @@ QImage cellLayersImage(const Maze& maze, const RobotSnapshot* focus, const Arena
         }
     }
     const QRgb black = qPremultiply(qRgba(28, 30, 36, scene.overCamera ? 170 : 255));
-    if (layers & ArenaLayer::Knowledge && focus && static_cast<int>(focus->knowledge.size()) == cells) {
+    if (layers & ArenaLayer::Knowledge && focus &&
+        static_cast<int>(focus->knowledge.size()) == cells) {
         const QRgb unknown = qPremultiply(qRgba(196, 200, 208, 255));
         for (int i = 0; i < cells; ++i) {
-            const auto k = static_cast<CellKnowledge>(focus->knowledge[static_cast<std::size_t>(i)]);
+            const auto k =
+                static_cast<CellKnowledge>(focus->knowledge[static_cast<std::size_t>(i)]);
             if (k == CellKnowledge::Unknown) at(i) = unknown;
             if (k == CellKnowledge::Obstacle) at(i) = black;
         }
@@ -100,7 +107,8 @@ void drawGroundLines(QPainter& p, QVector<QLineF>& lines) {
         p.drawLines(lines);
         return;
     }
-    for (QLineF& l : lines) l = QLineF(t.map(l.p1()), t.map(l.p2()));
+    for (QLineF& l : lines)
+        l = QLineF(t.map(l.p1()), t.map(l.p2()));
     p.save();
     p.resetTransform();
     p.drawLines(lines);
@@ -117,16 +125,25 @@ void drawLabel(QPainter& p, const QTransform& t, QPointF ground, double cellPx, 
     p.setFont(font);
     p.setPen(colour);
     const QPointF at = t.map(ground);
-    p.drawText(QRectF(at.x() - cellPx, at.y() - cellPx, 2 * cellPx, 2 * cellPx), Qt::AlignCenter, text);
+    p.drawText(QRectF(at.x() - cellPx, at.y() - cellPx, 2 * cellPx, 2 * cellPx), Qt::AlignCenter,
+               text);
 }
 
 void appendArrow(QVector<QLineF>& lines, QPointF c, Action a, double side, QPointF offset) {
     QPointF d;
     switch (a) {
-    case Action::Left: d = {-1, 0}; break;
-    case Action::Right: d = {1, 0}; break;
-    case Action::Up: d = {0, -1}; break;
-    case Action::Down: d = {0, 1}; break;
+    case Action::Left:
+        d = {-1, 0};
+        break;
+    case Action::Right:
+        d = {1, 0};
+        break;
+    case Action::Up:
+        d = {0, -1};
+        break;
+    case Action::Down:
+        d = {0, 1};
+        break;
     }
     const QPointF n(-d.y(), d.x());
     const QPointF from = c + offset - d * (0.28 * side);
@@ -136,15 +153,17 @@ void appendArrow(QVector<QLineF>& lines, QPointF c, Action a, double side, QPoin
     lines.append(QLineF(tip, tip - d * (0.14 * side) - n * (0.11 * side)));
 }
 
-QString homeLabel(int robot) { return robot == 1 ? QStringLiteral("S") : QString::number(robot); }
+QString homeLabel(int robot) {
+    return robot == 1 ? QStringLiteral("S") : QString::number(robot);
+}
 
 } // namespace
 
 QTransform ArenaPainter::fitTopDown(const Maze& maze, const QRectF& rect, double marginPx) {
     const double w = std::max(1e-9, maze.cols() * maze.cellSide());
     const double h = std::max(1e-9, maze.rows() * maze.cellSide());
-    const double scale =
-        std::max(1e-6, std::min((rect.width() - 2 * marginPx) / w, (rect.height() - 2 * marginPx) / h));
+    const double scale = std::max(
+        1e-6, std::min((rect.width() - 2 * marginPx) / w, (rect.height() - 2 * marginPx) / h));
     QTransform t;
     t.translate(rect.center().x() - scale * w / 2, rect.center().y() - scale * h / 2);
     t.scale(scale, scale);
@@ -172,8 +191,10 @@ void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& sce
     if (layers & ArenaLayer::Grid && cellPx >= 4) {
         QVector<QLineF> lines;
         lines.reserve(maze.rows() + maze.cols() + 2);
-        for (int r = 0; r <= maze.rows(); ++r) lines.append(QLineF(0, r * s, arena.width(), r * s));
-        for (int c = 0; c <= maze.cols(); ++c) lines.append(QLineF(c * s, 0, c * s, arena.height()));
+        for (int r = 0; r <= maze.rows(); ++r)
+            lines.append(QLineF(0, r * s, arena.width(), r * s));
+        for (int c = 0; c <= maze.cols(); ++c)
+            lines.append(QLineF(c * s, 0, c * s, arena.height()));
         QPen pen(scene.overCamera ? QColor(255, 255, 255, 150) : QColor(160, 166, 176));
         pen.setCosmetic(true);
         pen.setWidthF(cellPx >= 24 ? 1.0 : 0.6);
@@ -203,7 +224,8 @@ void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& sce
     std::vector<std::pair<int, Cell>> homes;
     if (scene.team && !scene.team->robots.empty()) {
         for (const RobotSnapshot& r : scene.team->robots)
-            if (!(layers & ArenaLayer::Knowledge) || (focus && r.id == focus->id)) homes.push_back({r.id, r.home});
+            if (!(layers & ArenaLayer::Knowledge) || (focus && r.id == focus->id))
+                homes.push_back({r.id, r.home});
     } else {
         for (std::size_t i = 0; i < scene.plannedHomes.size(); ++i)
             homes.push_back({static_cast<int>(i) + 1, scene.plannedHomes[i]});
@@ -228,9 +250,11 @@ void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& sce
     if (layers & ArenaLayer::PolicyArrows && scene.team) {
         const int n = static_cast<int>(scene.focusRobots.size());
         for (int k = 0; k < n; ++k) {
-            const RobotSnapshot* r = robotById(scene.team, scene.focusRobots[static_cast<std::size_t>(k)]);
+            const RobotSnapshot* r =
+                robotById(scene.team, scene.focusRobots[static_cast<std::size_t>(k)]);
             if (!r || static_cast<int>(r->arrows.size()) != maze.shape().cellCount()) continue;
-            // Several robots' arrows side by side: a small offset each, so that they do not hide each other.
+            // Several robots' arrows side by side: a small offset each, so that they do not hide
+            // each other.
             const double spread = n > 1 ? 0.22 * s : 0.0;
             const QPointF offset =
                 n > 1 ? QPointF(0, -spread / 2 + spread * k / std::max(1, n - 1)) : QPointF(0, 0);
@@ -242,11 +266,14 @@ void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& sce
                 // No robot can stand in an obstacle cell: an arrow there would only hide the black.
                 const bool blocked = layers & ArenaLayer::Knowledge
                                          ? r->knowledge.size() == r->arrows.size() &&
-                                               static_cast<CellKnowledge>(r->knowledge[static_cast<std::size_t>(i)]) ==
+                                               static_cast<CellKnowledge>(
+                                                   r->knowledge[static_cast<std::size_t>(i)]) ==
                                                    CellKnowledge::Obstacle
-                                         : (layers & ArenaLayer::Obstacles) && maze.isObstacle(maze.shape().cellAt(i));
+                                         : (layers & ArenaLayer::Obstacles) &&
+                                               maze.isObstacle(maze.shape().cellAt(i));
                 if (blocked) continue;
-                appendArrow(lines, centre(maze.shape().cellAt(i), s), static_cast<Action>(a), s, offset);
+                appendArrow(lines, centre(maze.shape().cellAt(i), s), static_cast<Action>(a), s,
+                            offset);
             }
             QPen pen(n > 1 ? robotColour(r->id).darker(120) : QColor(30, 34, 44));
             if (scene.overCamera) pen.setColor(QColor(255, 255, 255));
@@ -289,8 +316,10 @@ void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& sce
         for (const RobotSnapshot& r : scene.team->robots) {
             if (!maze.contains(r.position)) continue;
             if (layers & ArenaLayer::Knowledge && focus && r.id != focus->id) continue;
-            // On the rig, the tracked pose (continuous, on the floor); on the grid, the cell's centre.
-            const QPointF g = r.groundPose ? QPointF(r.groundPose->x, r.groundPose->y) : centre(r.position, s);
+            // On the rig, the tracked pose (continuous, on the floor); on the grid, the cell's
+            // centre.
+            const QPointF g =
+                r.groundPose ? QPointF(r.groundPose->x, r.groundPose->y) : centre(r.position, s);
             const double heading = r.groundPose ? r.groundPose->heading : r.heading;
             const QPointF at = device.map(g);
             const double radius = std::max(3.0, 0.34 * pixelsPerMetre(device, g, s) * s);
@@ -305,7 +334,8 @@ void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& sce
                 p.drawLine(at + QPointF(-radius, radius), at + QPointF(radius, -radius));
             }
             // Heading: a wedge towards the direction of the last move, measured on the ground.
-            const QPointF ahead = device.map(g + QPointF(std::cos(heading), std::sin(heading)) * (0.3 * s));
+            const QPointF ahead =
+                device.map(g + QPointF(std::cos(heading), std::sin(heading)) * (0.3 * s));
             QLineF dir(at, ahead);
             if (dir.length() > 1e-6) {
                 dir.setLength(radius);

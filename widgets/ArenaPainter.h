@@ -6,7 +6,6 @@
 
 #include <QFlags>
 #include <QTransform>
-
 #include <vector>
 
 class QPainter;
@@ -15,8 +14,8 @@ namespace coopdyna {
 
 enum class ArenaLayer : unsigned {
     Grid = 1u << 0,
-    Obstacles = 1u << 1,      // the true maze
-    Knowledge = 1u << 2,      // the focus robot's world model: unknown cells shaded, known obstacles
+    Obstacles = 1u << 1, // the true maze
+    Knowledge = 1u << 2, // the focus robot's world model: unknown cells shaded, known obstacles
     GoalAndHomes = 1u << 3,
     Robots = 1u << 4,
     Targets = 1u << 5,

@@ -4,7 +4,6 @@
 #include <QMouseEvent>
 #include <QPainter>
 #include <QWheelEvent>
-
 #include <algorithm>
 #include <cmath>
 
@@ -14,7 +13,8 @@ namespace {
 
 // QTransform uses row vectors (p' = p * M); Eigen's homography column vectors (p' = H * p).
 QTransform toQTransform(const Eigen::Matrix3d& h) {
-    return QTransform(h(0, 0), h(1, 0), h(2, 0), h(0, 1), h(1, 1), h(2, 1), h(0, 2), h(1, 2), h(2, 2));
+    return QTransform(h(0, 0), h(1, 0), h(2, 0), h(0, 1), h(1, 1), h(2, 1), h(0, 2), h(1, 2),
+                      h(2, 2));
 }
 
 } // namespace
@@ -58,7 +58,9 @@ void ArenaView::setLayers(ArenaLayers layers) {
     update();
 }
 
-void ArenaView::setLayerVisible(ArenaLayer layer, bool visible) { setLayers(layers_.setFlag(layer, visible)); }
+void ArenaView::setLayerVisible(ArenaLayer layer, bool visible) {
+    setLayers(layers_.setFlag(layer, visible));
+}
 
 void ArenaView::setEditingEnabled(bool enabled) {
     editingEnabled_ = enabled;
@@ -93,7 +95,8 @@ void ArenaView::resetZoom() {
 QTransform ArenaView::frameFit() const {
     QTransform fit;
     if (frame_.isNull()) return fit;
-    const double scale = std::min(width() / double(frame_.width()), height() / double(frame_.height()));
+    const double scale =
+        std::min(width() / double(frame_.width()), height() / double(frame_.height()));
     fit.translate((width() - scale * frame_.width()) / 2, (height() - scale * frame_.height()) / 2);
     fit.scale(scale, scale);
     return fit;
@@ -108,7 +111,9 @@ QTransform ArenaView::userTransform() const {
     return user;
 }
 
-QTransform ArenaView::imageToWidget() const { return frameFit() * userTransform(); }
+QTransform ArenaView::imageToWidget() const {
+    return frameFit() * userTransform();
+}
 
 QTransform ArenaView::baseTransform() const {
     if (cameraMode()) {
@@ -118,25 +123,33 @@ QTransform ArenaView::baseTransform() const {
     return ArenaPainter::fitTopDown(maze_, QRectF(rect()));
 }
 
-QTransform ArenaView::groundToWidget() const { return baseTransform() * userTransform(); }
+QTransform ArenaView::groundToWidget() const {
+    return baseTransform() * userTransform();
+}
 
 void ArenaView::setCalibrationOverlay(std::optional<CalibrationOverlay> overlay) {
     calibration_ = std::move(overlay);
-    setCursor(calibration_ ? Qt::CrossCursor : (editingEnabled_ && tool_ != MazeTool::None ? Qt::CrossCursor : Qt::ArrowCursor));
+    setCursor(calibration_ ? Qt::CrossCursor
+                           : (editingEnabled_ && tool_ != MazeTool::None ? Qt::CrossCursor
+                                                                         : Qt::ArrowCursor));
     update();
 }
 
 QRectF ArenaView::calibrationLabelRect(QPointF point, QSizeF size, QRectF bounds) {
     // Up and to the right of the point by default; flipped to the left or below where that side
-    // would leave the view, then clamped so that a label is never cut (a point may sit on the edge).
+    // would leave the view, then clamped so that a label is never cut (a point may sit on the
+    // edge).
     constexpr double gap = 10, margin = 2;
     QPointF topLeft = point + QPointF(gap, -size.height() - 6);
-    if (topLeft.x() + size.width() > bounds.right() - margin) topLeft.setX(point.x() - gap - size.width());
+    if (topLeft.x() + size.width() > bounds.right() - margin)
+        topLeft.setX(point.x() - gap - size.width());
     if (topLeft.y() < bounds.top() + margin) topLeft.setY(point.y() + 6);
-    topLeft.setX(std::clamp(topLeft.x(), bounds.left() + margin,
-                            std::max(bounds.left() + margin, bounds.right() - margin - size.width())));
-    topLeft.setY(std::clamp(topLeft.y(), bounds.top() + margin,
-                            std::max(bounds.top() + margin, bounds.bottom() - margin - size.height())));
+    topLeft.setX(
+        std::clamp(topLeft.x(), bounds.left() + margin,
+                   std::max(bounds.left() + margin, bounds.right() - margin - size.width())));
+    topLeft.setY(
+        std::clamp(topLeft.y(), bounds.top() + margin,
+                   std::max(bounds.top() + margin, bounds.bottom() - margin - size.height())));
     return {topLeft, size};
 }
 
@@ -154,7 +167,8 @@ void ArenaView::paintCalibration(QPainter& p) {
         for (int r = 0; r <= maze_.rows(); ++r)
             p.drawLine(g.map(QPointF(0, r * side)), g.map(QPointF(maze_.cols() * side, r * side)));
         for (int col = 0; col <= maze_.cols(); ++col)
-            p.drawLine(g.map(QPointF(col * side, 0)), g.map(QPointF(col * side, maze_.rows() * side)));
+            p.drawLine(g.map(QPointF(col * side, 0)),
+                       g.map(QPointF(col * side, maze_.rows() * side)));
         p.restore();
     }
     p.save();
@@ -171,7 +185,8 @@ void ArenaView::paintCalibration(QPainter& p) {
         p.drawLine(at - QPointF(11, 0), at + QPointF(11, 0));
         p.drawLine(at - QPointF(0, 11), at + QPointF(0, 11));
         QString label = QString::number(i + 1);
-        if (i < c.residualsPx.size()) label += QStringLiteral("  %1 px").arg(c.residualsPx[i], 0, 'f', 2);
+        if (i < c.residualsPx.size())
+            label += QStringLiteral("  %1 px").arg(c.residualsPx[i], 0, 'f', 2);
         const QRectF box = calibrationLabelRect(
             at, QSizeF(p.fontMetrics().horizontalAdvance(label) + 10, 18), QRectF(rect()));
         p.setPen(Qt::NoPen);
@@ -189,7 +204,9 @@ void ArenaView::paintCalibration(QPainter& p) {
     if (!c.prompt.isEmpty()) {
         font.setPixelSize(16);
         p.setFont(font);
-        const QRectF box(10, 10, std::min(width() - 20.0, p.fontMetrics().horizontalAdvance(c.prompt) + 24.0), 30);
+        const QRectF box(
+            10, 10, std::min(width() - 20.0, p.fontMetrics().horizontalAdvance(c.prompt) + 24.0),
+            30);
         p.setPen(Qt::NoPen);
         p.setBrush(QColor(13, 71, 161, 220));
         p.drawRoundedRect(box, 5, 5);
@@ -201,12 +218,15 @@ void ArenaView::paintCalibration(QPainter& p) {
 
 // The camera frame, smoothly scaled once per frame and size (a cached image), not on every repaint:
 // snapshots repaint the view up to 30 times a second, and smooth scaling is the expensive part of
-// a paint (Qt spreads it over its thread pool, which a loaded machine makes the UI thread wait for).
+// a paint (Qt spreads it over its thread pool, which a loaded machine makes the UI thread wait
+// for).
 void ArenaView::paintFrame(QPainter& p) {
-    const QTransform t = imageToWidget(); // the fit and the user's zoom and pan: scale and translation
+    const QTransform t =
+        imageToWidget(); // the fit and the user's zoom and pan: scale and translation
     const QSize target(qRound(frame_.width() * t.m11()), qRound(frame_.height() * t.m22()));
-    const bool cacheable = t.type() <= QTransform::TxScale && target.width() > 0 && target.height() > 0 &&
-                           qint64(target.width()) * target.height() <= 4 * qint64(width()) * height();
+    const bool cacheable =
+        t.type() <= QTransform::TxScale && target.width() > 0 && target.height() > 0 &&
+        qint64(target.width()) * target.height() <= 4 * qint64(width()) * height();
     if (!cacheable) {
         p.save();
         p.setRenderHint(QPainter::SmoothPixmapTransform);
@@ -271,7 +291,8 @@ void ArenaView::mousePressEvent(QMouseEvent* event) {
             bool invertible = false;
             const QTransform toImage = imageToWidget().inverted(&invertible);
             const QPointF img = toImage.map(event->position());
-            if (invertible && QRectF(0, 0, frame_.width(), frame_.height()).contains(img)) emit imagePointClicked(img);
+            if (invertible && QRectF(0, 0, frame_.width(), frame_.height()).contains(img))
+                emit imagePointClicked(img);
         }
         return;
     }
@@ -328,6 +349,8 @@ void ArenaView::wheelEvent(QWheelEvent* event) {
     update();
 }
 
-void ArenaView::leaveEvent(QEvent*) { emit hoveredCell(std::nullopt); }
+void ArenaView::leaveEvent(QEvent*) {
+    emit hoveredCell(std::nullopt);
+}
 
 } // namespace coopdyna

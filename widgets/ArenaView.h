@@ -7,7 +7,6 @@
 
 #include <QImage>
 #include <QWidget>
-
 #include <optional>
 
 namespace coopdyna {
@@ -45,11 +44,13 @@ public:
     void setEditingEnabled(bool enabled);
     bool editingEnabled() const { return editingEnabled_; }
 
-    // Ground metres -> widget pixels as currently drawn (the camera image's mapping in camera mode).
+    // Ground metres -> widget pixels as currently drawn (the camera image's mapping in camera
+    // mode).
     QTransform groundToWidget() const;
     std::optional<Cell> cellAt(QPointF widgetPos) const;
     bool cameraMode() const { return !frame_.isNull() && homography_.has_value(); }
-    // Camera image pixels -> widget pixels (fit and the user's zoom and pan); identity without a frame.
+    // Camera image pixels -> widget pixels (fit and the user's zoom and pan); identity without a
+    // frame.
     QTransform imageToWidget() const;
     const QImage& cameraFrame() const { return frame_; }
 
@@ -65,7 +66,8 @@ public:
     QSize sizeHint() const override { return {720, 560}; }
 
 public slots:
-    // Camera mode starts once both a frame and a homography are set; an empty image returns to top-down.
+    // Camera mode starts once both a frame and a homography are set; an empty image returns to
+    // top-down.
     void setCameraFrame(const QImage& frame);
     void setHomography(const coopdyna::PlaneHomography& imageToGround);
     void clearHomography();

@@ -1,7 +1,6 @@
 #include "CalibrationSession.h"
 
 #include <QObject>
-
 #include <cmath>
 
 namespace coopdyna {
@@ -12,10 +11,14 @@ CalibrationSession::CalibrationSession(const Maze& maze, int imageWidth, int ima
 
 QString CalibrationSession::cornerName(int index) {
     switch (index) {
-    case 0: return QObject::tr("top left, the outer corner of cell (0, 0)");
-    case 1: return QObject::tr("top right, the far end of row 0");
-    case 2: return QObject::tr("bottom right, the far corner");
-    case 3: return QObject::tr("bottom left, the far end of column 0");
+    case 0:
+        return QObject::tr("top left, the outer corner of cell (0, 0)");
+    case 1:
+        return QObject::tr("top right, the far end of row 0");
+    case 2:
+        return QObject::tr("bottom right, the far corner");
+    case 3:
+        return QObject::tr("bottom left, the far end of column 0");
     }
     return {};
 }
@@ -48,8 +51,9 @@ bool CalibrationSession::addClick(QPointF imagePixel) {
         const auto g = fit_->homography.toGround(image);
         if (!g) return false;
         const double s = maze_.cellSide();
-        const Eigen::Vector2d snapped(std::clamp(std::round(g->x() / s), 0.0, double(maze_.cols())) * s,
-                                      std::clamp(std::round(g->y() / s), 0.0, double(maze_.rows())) * s);
+        const Eigen::Vector2d snapped(
+            std::clamp(std::round(g->x() / s), 0.0, double(maze_.cols())) * s,
+            std::clamp(std::round(g->y() / s), 0.0, double(maze_.rows())) * s);
         pairs_.push_back({image, snapped});
     }
     refit();

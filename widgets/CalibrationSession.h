@@ -7,9 +7,7 @@
 
 #include <QPointF>
 #include <QString>
-
 #include <algorithm>
-
 #include <optional>
 #include <vector>
 
@@ -30,8 +28,8 @@ public:
 
     // One click at `imagePixel`. The first four are the outer corners in mazeOuterCornersGround()
     // order; each later click is the grid intersection (cell corner) nearest to where the current
-    // fit puts it on the floor. Returns false (and changes nothing) for a click that cannot be used:
-    // an extra point before a fit exists, or one the fit maps to infinity.
+    // fit puts it on the floor. Returns false (and changes nothing) for a click that cannot be
+    // used: an extra point before a fit exists, or one the fit maps to infinity.
     bool addClick(QPointF imagePixel);
     void undoLast();
     void restart();

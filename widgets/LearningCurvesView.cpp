@@ -13,7 +13,6 @@
 #include <QtCharts/QLineSeries>
 #include <QtCharts/QScatterSeries>
 #include <QtCharts/QValueAxis>
-
 #include <algorithm>
 #include <cmath>
 
@@ -59,7 +58,8 @@ void fill(QChart* chart, const TrialStatistics& stats, bool deadlocks) {
             top = std::max(top, v);
         }
         chart->addSeries(line);
-        for (QAbstractAxis* axis : chart->axes()) line->attachAxis(axis);
+        for (QAbstractAxis* axis : chart->axes())
+            line->attachAxis(axis);
     }
     const auto xs = chart->axes(Qt::Horizontal);
     const auto ys = chart->axes(Qt::Vertical);
@@ -80,8 +80,11 @@ void fill(QChart* chart, const TrialStatistics& stats, bool deadlocks) {
 LearningCurvesView::LearningCurvesView(QWidget* parent) : QWidget(parent) {
     auto* layout = new QHBoxLayout(this);
     layout->setContentsMargins(2, 2, 2, 2);
-    steps_ = makeChart(tr("Steps per trial (mean of its legs)"), tr("steps per trial: the mean of the trial's legs (paper, section 4), averaged over runs"));
-    deadlocks_ = makeChart(tr("Deadlocks per trial"), tr("deadlocks in the trial's legs, averaged over runs"));
+    steps_ = makeChart(
+        tr("Steps per trial (mean of its legs)"),
+        tr("steps per trial: the mean of the trial's legs (paper, section 4), averaged over runs"));
+    deadlocks_ = makeChart(tr("Deadlocks per trial"),
+                           tr("deadlocks in the trial's legs, averaged over runs"));
     stepsView_ = new QChartView(steps_); // the view owns its chart
     deadlocksView_ = new QChartView(deadlocks_);
     for (QChartView* v : {stepsView_, deadlocksView_}) {
@@ -130,7 +133,9 @@ QString LearningCurvesView::exportCsv(const QString& path) const {
             if (s.runs == 0)
                 text += QStringLiteral(",,");
             else
-                text += QStringLiteral(",%1,%2").arg(s.meanSteps, 0, 'f', 2).arg(s.meanDeadlocks, 0, 'f', 2);
+                text += QStringLiteral(",%1,%2")
+                            .arg(s.meanSteps, 0, 'f', 2)
+                            .arg(s.meanDeadlocks, 0, 'f', 2);
         }
         text += '\n';
     }

@@ -6,7 +6,6 @@
 #include "experiment/TrialStatistics.h"
 
 #include <QWidget>
-
 #include <vector>
 
 class QChart;

@@ -44,7 +44,8 @@ void MazeDocument::setGoal(Cell cell) {
 }
 
 void MazeDocument::setHome(int robot, Cell cell) {
-    if (!maze_.contains(cell) || robot < 1 || robot > kMaxMarkedHome || cell == maze_.goal()) return;
+    if (!maze_.contains(cell) || robot < 1 || robot > kMaxMarkedHome || cell == maze_.goal())
+        return;
     Maze m = maze_;
     m.setObstacle(cell, false);
     for (int r = 1; r <= kMaxMarkedHome; ++r)
@@ -61,8 +62,11 @@ void MazeDocument::resize(int rows, int cols) {
     Maze m(rows, cols, maze_.cellSide());
     m.setName(maze_.name());
     for (int r = 0; r < std::min(rows, maze_.rows()); ++r)
-        for (int c = 0; c < std::min(cols, maze_.cols()); ++c) m.setObstacle({r, c}, maze_.isObstacle({r, c}));
-    auto clampCell = [&](Cell c) { return Cell{std::min(c.row, rows - 1), std::min(c.col, cols - 1)}; };
+        for (int c = 0; c < std::min(cols, maze_.cols()); ++c)
+            m.setObstacle({r, c}, maze_.isObstacle({r, c}));
+    auto clampCell = [&](Cell c) {
+        return Cell{std::min(c.row, rows - 1), std::min(c.col, cols - 1)};
+    };
     const Cell goal = clampCell(maze_.goal());
     m.setObstacle(goal, false);
     m.setGoal(goal);
@@ -71,7 +75,8 @@ void MazeDocument::resize(int rows, int cols) {
         if (!h) continue;
         const Cell home = clampCell(*h);
         bool taken = home == goal;
-        for (int q = 1; q < r; ++q) taken = taken || m.markedHome(q) == home;
+        for (int q = 1; q < r; ++q)
+            taken = taken || m.markedHome(q) == home;
         if (taken) continue;
         m.setObstacle(home, false);
         m.setMarkedHome(r, home);

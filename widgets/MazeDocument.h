@@ -6,7 +6,6 @@
 #include <QObject>
 #include <QString>
 #include <QUndoStack>
-
 #include <optional>
 
 namespace coopdyna {
@@ -33,7 +32,8 @@ public:
     void setCellSide(double metres);
     void setName(const QString& name);
 
-    // A paint stroke: cells change at once for feedback; the stroke becomes one undo step at its end.
+    // A paint stroke: cells change at once for feedback; the stroke becomes one undo step at its
+    // end.
     void beginStroke();
     void paintCell(Cell cell, bool obstacle);
     void endStroke();

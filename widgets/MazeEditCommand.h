@@ -1,4 +1,5 @@
-// One undoable maze edit: the maze before and after (a maze is small; whole copies keep undo exact).
+// One undoable maze edit: the maze before and after (a maze is small; whole copies keep undo
+// exact).
 #pragma once
 
 #include "grid/Maze.h"

@@ -8,7 +8,8 @@ namespace coopdyna {
 
 NoticeBanner::NoticeBanner(QWidget* parent) : QWidget(parent) {
     setAttribute(Qt::WA_StyledBackground);
-    setStyleSheet(QStringLiteral("coopdyna--NoticeBanner { background: #fff4ce; border-bottom: 1px solid #e0c060; }"));
+    setStyleSheet(QStringLiteral(
+        "coopdyna--NoticeBanner { background: #fff4ce; border-bottom: 1px solid #e0c060; }"));
     auto* layout = new QHBoxLayout(this);
     layout->setContentsMargins(10, 4, 4, 4);
     label_ = new QLabel;
@@ -36,13 +37,16 @@ bool NoticeBanner::report(const QString& cause, const QString& message) {
 
 void NoticeBanner::clearCause(const QString& cause) {
     reported_.remove(cause);
-    // The message on show is resolved: the banner goes (its text stays readable for tests and logs).
+    // The message on show is resolved: the banner goes (its text stays readable for tests and
+    // logs).
     if (cause == shownCause_) {
         shownCause_.clear();
         hide();
     }
 }
 
-QString NoticeBanner::text() const { return label_->text(); }
+QString NoticeBanner::text() const {
+    return label_->text();
+}
 
 } // namespace coopdyna

@@ -13,7 +13,8 @@ class NoticeBanner : public QWidget {
 public:
     explicit NoticeBanner(QWidget* parent = nullptr);
 
-    // Shows `message` unless `cause` was reported before and not cleared since. Returns true if shown.
+    // Shows `message` unless `cause` was reported before and not cleared since. Returns true if
+    // shown.
     bool report(const QString& cause, const QString& message);
     // The cause is resolved: a new occurrence is reported again.
     void clearCause(const QString& cause);

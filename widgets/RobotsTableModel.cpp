@@ -7,7 +7,9 @@
 namespace coopdyna {
 
 namespace {
-QString cellText(Cell c) { return QStringLiteral("(%1, %2)").arg(c.row).arg(c.col); }
+QString cellText(Cell c) {
+    return QStringLiteral("(%1, %2)").arg(c.row).arg(c.col);
+}
 } // namespace
 
 RobotsTableModel::RobotsTableModel(QObject* parent) : QAbstractTableModel(parent) {}
@@ -44,22 +46,32 @@ QVariant RobotsTableModel::data(const QModelIndex& index, int role) const {
         return int(Qt::AlignRight | Qt::AlignVCenter);
     if (role != Qt::DisplayRole) return {};
     switch (index.column()) {
-    case Id: return r.id;
-    case Colour: return robotColourName(r.id);
+    case Id:
+        return r.id;
+    case Colour:
+        return robotColourName(r.id);
     case Leg:
         return r.finished ? tr("done")
-                          : (r.leg == coopdyna::Leg::Forward ? tr("forward (to goal)") : tr("back (home)"));
-    case Trial: return r.trial;
-    case Position: return cellText(r.position);
-    case Target: return r.finished ? tr("—") : r.target ? cellText(*r.target) : tr("goal unknown");
+                          : (r.leg == coopdyna::Leg::Forward ? tr("forward (to goal)")
+                                                             : tr("back (home)"));
+    case Trial:
+        return r.trial;
+    case Position:
+        return cellText(r.position);
+    case Target:
+        return r.finished ? tr("—") : r.target ? cellText(*r.target) : tr("goal unknown");
     // The grid executor has neither a camera nor a radio: the rig fills these in.
-    case Tracking: return !r.tracked ? tr("n/a (grid)") : *r.tracked ? tr("tracked") : tr("LOST");
-    case Link: return !r.linkUp ? tr("n/a (grid)") : *r.linkUp ? tr("up") : tr("DOWN");
-    case Command: return r.lastCommand.empty() ? tr("—") : QString::fromStdString(r.lastCommand);
+    case Tracking:
+        return !r.tracked ? tr("n/a (grid)") : *r.tracked ? tr("tracked") : tr("LOST");
+    case Link:
+        return !r.linkUp ? tr("n/a (grid)") : *r.linkUp ? tr("up") : tr("DOWN");
+    case Command:
+        return r.lastCommand.empty() ? tr("—") : QString::fromStdString(r.lastCommand);
     case Rate:
         // On the rig: this robot's fresh tracked poses per second (its closed-loop control rate);
         // on the grid: real steps per second.
-        if (team_->rig) return r.posesPerSecond ? tr("%1 poses/s").arg(*r.posesPerSecond, 0, 'f', 1) : tr("—");
+        if (team_->rig)
+            return r.posesPerSecond ? tr("%1 poses/s").arg(*r.posesPerSecond, 0, 'f', 1) : tr("—");
         return tr("%1 steps/s").arg(r.stepsPerSecond, 0, 'f', r.stepsPerSecond < 10 ? 1 : 0);
     }
     return {};
@@ -68,16 +80,26 @@ QVariant RobotsTableModel::data(const QModelIndex& index, int role) const {
 QVariant RobotsTableModel::headerData(int section, Qt::Orientation orientation, int role) const {
     if (orientation != Qt::Horizontal || role != Qt::DisplayRole) return {};
     switch (section) {
-    case Id: return tr("Robot");
-    case Colour: return tr("Colour");
-    case Leg: return tr("Leg");
-    case Trial: return tr("Trial");
-    case Position: return tr("Cell");
-    case Target: return tr("Target");
-    case Tracking: return tr("Tracking");
-    case Link: return tr("Link");
-    case Command: return tr("Last command");
-    case Rate: return tr("Rate");
+    case Id:
+        return tr("Robot");
+    case Colour:
+        return tr("Colour");
+    case Leg:
+        return tr("Leg");
+    case Trial:
+        return tr("Trial");
+    case Position:
+        return tr("Cell");
+    case Target:
+        return tr("Target");
+    case Tracking:
+        return tr("Tracking");
+    case Link:
+        return tr("Link");
+    case Command:
+        return tr("Last command");
+    case Rate:
+        return tr("Rate");
     }
     return {};
 }

@@ -1,4 +1,5 @@
-// The robots table: one row per robot with its colour, leg, target, tracking and link state, and rate.
+// The robots table: one row per robot with its colour, leg, target, tracking and link state, and
+// rate.
 #pragma once
 
 #include "TeamSnapshot.h"
@@ -10,7 +11,19 @@ namespace coopdyna {
 class RobotsTableModel : public QAbstractTableModel {
     Q_OBJECT
 public:
-    enum Column { Id, Colour, Leg, Trial, Position, Target, Tracking, Link, Command, Rate, ColumnCount };
+    enum Column {
+        Id,
+        Colour,
+        Leg,
+        Trial,
+        Position,
+        Target,
+        Tracking,
+        Link,
+        Command,
+        Rate,
+        ColumnCount
+    };
 
     explicit RobotsTableModel(QObject* parent = nullptr);
     void setTeam(TeamSnapshotPtr team);
@@ -18,7 +31,8 @@ public:
     int rowCount(const QModelIndex& parent = {}) const override;
     int columnCount(const QModelIndex& parent = {}) const override;
     QVariant data(const QModelIndex& index, int role = Qt::DisplayRole) const override;
-    QVariant headerData(int section, Qt::Orientation orientation, int role = Qt::DisplayRole) const override;
+    QVariant headerData(int section, Qt::Orientation orientation,
+                        int role = Qt::DisplayRole) const override;
 
 private:
     TeamSnapshotPtr team_;

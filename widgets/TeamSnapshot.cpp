@@ -7,12 +7,18 @@ namespace coopdyna {
 
 const char* engineStateName(EngineState state) {
     switch (state) {
-    case EngineState::Idle: return "ready";
-    case EngineState::Running: return "running";
-    case EngineState::Paused: return "paused";
-    case EngineState::Finished: return "finished";
-    case EngineState::Stopped: return "stopped";
-    case EngineState::EmergencyStopped: return "E-STOP";
+    case EngineState::Idle:
+        return "ready";
+    case EngineState::Running:
+        return "running";
+    case EngineState::Paused:
+        return "paused";
+    case EngineState::Finished:
+        return "finished";
+    case EngineState::Stopped:
+        return "stopped";
+    case EngineState::EmergencyStopped:
+        return "E-STOP";
     }
     return "?";
 }
@@ -28,7 +34,8 @@ void copyAgentTables(RobotSnapshot& r, const DynaAgent& agent) {
     for (int i = 0; i < cells; ++i) {
         const std::optional<Action> a = agent.policy().arrow(i);
         r.arrows[static_cast<std::size_t>(i)] = a ? static_cast<std::int8_t>(index(*a)) : kNoArrow;
-        r.knowledge[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(agent.model().knowledge(i));
+        r.knowledge[static_cast<std::size_t>(i)] =
+            static_cast<std::uint8_t>(agent.model().knowledge(i));
     }
     r.knownGoal = agent.model().goal();
     r.evaluation[0] = agent.evaluation(Leg::Forward);

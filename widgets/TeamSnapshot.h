@@ -1,4 +1,5 @@
-// An immutable picture of a running team, published by the engine thread for the views (copy-on-publish).
+// An immutable picture of a running team, published by the engine thread for the views
+// (copy-on-publish).
 #pragma once
 
 #include "experiment/ExperimentConfig.h"
@@ -7,7 +8,6 @@
 #include "learning/DynaParameters.h"
 
 #include <QMetaType>
-
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -37,13 +37,13 @@ struct RobotSnapshot {
     int legDeadlocks = 0;
     bool finished = false;
     double stepsPerSecond = 0;
-    std::vector<std::int8_t> arrows;         // per cell: the Action of PolicyTable::arrow, or kNoArrow
-    std::vector<std::uint8_t> knowledge;     // per cell: CellKnowledge of its world model
-    std::optional<Cell> knownGoal;           // the goal, once its model knows it
-    std::vector<float> evaluation[2];        // V for the forward and the back leg
+    std::vector<std::int8_t> arrows;     // per cell: the Action of PolicyTable::arrow, or kNoArrow
+    std::vector<std::uint8_t> knowledge; // per cell: CellKnowledge of its world model
+    std::optional<Cell> knownGoal;       // the goal, once its model knows it
+    std::vector<float> evaluation[2];    // V for the forward and the back leg
 
-    // On the rig (all empty on the grid executor): the tracked pose on the floor, whether the tracker
-    // sees the robot now, whether its radio link is up, and the last command sent to it.
+    // On the rig (all empty on the grid executor): the tracked pose on the floor, whether the
+    // tracker sees the robot now, whether its radio link is up, and the last command sent to it.
     std::optional<GroundPose> groundPose;
     std::optional<bool> tracked;
     std::optional<bool> linkUp;

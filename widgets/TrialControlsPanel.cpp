@@ -9,7 +9,6 @@
 #include <QSpinBox>
 #include <QStyle>
 #include <QVBoxLayout>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -56,14 +55,17 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     beta_ = doubleBox(0.001, 1, 0.05, 3, tr("Evaluation step size"));
     gamma_ = doubleBox(0.0, 1.0, 0.05, 3, tr("Discount"));
     planning_ = intBox(0, 100000, tr("Hypothetical steps K per real step"));
-    stepCost_ = doubleBox(0, 0.99, 0.01, 3, tr("Reward -cost for each step that does not reach the target"));
+    stepCost_ = doubleBox(0, 0.99, 0.01, 3,
+                          tr("Reward -cost for each step that does not reach the target"));
     loss_ = doubleBox(0, 1, 0.05, 2, tr("Probability that a team message is lost"));
-    noise_ = doubleBox(0, 10, 0.1, 2, tr("Standard deviation of the noise added to shared policy values"));
+    noise_ = doubleBox(0, 10, 0.1, 2,
+                       tr("Standard deviation of the noise added to shared policy values"));
     planner_ = new QComboBox;
     planner_->addItem(tr("Dyna-PI (paper)"), int(PlannerKind::DynaPi));
     planner_->addItem(tr("Dyna-Q"), int(PlannerKind::DynaQ));
     planner_->addItem(tr("Prioritized sweeping"), int(PlannerKind::Prioritized));
-    planner_->setToolTip(tr("How each robot learns and spends its K hypothetical steps (docs/planners.md)"));
+    planner_->setToolTip(
+        tr("How each robot learns and spends its K hypothetical steps (docs/planners.md)"));
     deadlock_ = new QComboBox;
     deadlock_->addItem(tr("Random action (paper, 2.4)"), int(DeadlockRule::Random));
     deadlock_->addItem(tr("Yield"), int(DeadlockRule::Yield));
@@ -95,8 +97,9 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     runner_ = new QComboBox;
     runner_->addItem(tr("rig (simulated)"), int(Runner::Rig));
     runner_->addItem(tr("fast (grid)"), int(Runner::Grid));
-    runner_->setToolTip(tr("Where the trial runs: the closed-loop rig (camera, radio, robots) or the "
-                           "grid executor (synchronous ticks, no robots)"));
+    runner_->setToolTip(
+        tr("Where the trial runs: the closed-loop rig (camera, radio, robots) or the "
+           "grid executor (synchronous ticks, no robots)"));
     timeScale_ = doubleBox(0.1, 50, 1, 1, tr("Simulated rig: rig seconds per wall second"));
     timeScale_->setSuffix(tr(" × real time"));
     timeScale_->setValue(1.0);
@@ -133,12 +136,14 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     connect(estop_, &QPushButton::clicked, this, &TrialControlsPanel::emergencyStopClicked);
     connect(speed_, &QComboBox::currentIndexChanged, this,
             [this] { emit speedChanged(ticksPerSecond()); });
-    connect(mode_, &QComboBox::currentIndexChanged, this, &TrialControlsPanel::updateModeDependents);
+    connect(mode_, &QComboBox::currentIndexChanged, this,
+            &TrialControlsPanel::updateModeDependents);
     connect(runner_, &QComboBox::currentIndexChanged, this, [this] {
         updateModeDependents();
         emit runnerChanged(runner());
     });
-    connect(timeScale_, &QDoubleSpinBox::valueChanged, this, &TrialControlsPanel::rigTimeScaleChanged);
+    connect(timeScale_, &QDoubleSpinBox::valueChanged, this,
+            &TrialControlsPanel::rigTimeScaleChanged);
     connect(robots_, &QSpinBox::valueChanged, this, [this](int n) {
         // A team is cooperative (section 2.3): asking for more robots picks that mode.
         if (n > 1 && mode_->currentData().toInt() != int(ExperimentMode::Cooperative))
@@ -169,13 +174,21 @@ TrialControlsPanel::Runner TrialControlsPanel::runner() const {
     return static_cast<Runner>(runner_->currentData().toInt());
 }
 
-void TrialControlsPanel::setRunner(Runner runner) { runner_->setCurrentIndex(runner_->findData(int(runner))); }
+void TrialControlsPanel::setRunner(Runner runner) {
+    runner_->setCurrentIndex(runner_->findData(int(runner)));
+}
 
-void TrialControlsPanel::setRigLabel(const QString& label) { runner_->setItemText(runner_->findData(int(Runner::Rig)), label); }
+void TrialControlsPanel::setRigLabel(const QString& label) {
+    runner_->setItemText(runner_->findData(int(Runner::Rig)), label);
+}
 
-double TrialControlsPanel::rigTimeScale() const { return timeScale_->value(); }
+double TrialControlsPanel::rigTimeScale() const {
+    return timeScale_->value();
+}
 
-void TrialControlsPanel::setRigTimeScale(double scale) { timeScale_->setValue(scale); }
+void TrialControlsPanel::setRigTimeScale(double scale) {
+    timeScale_->setValue(scale);
+}
 
 ExperimentConfig TrialControlsPanel::config() const {
     ExperimentConfig c;
@@ -214,13 +227,17 @@ void TrialControlsPanel::setConfig(const ExperimentConfig& c) {
     updateModeDependents();
 }
 
-double TrialControlsPanel::ticksPerSecond() const { return speed_->currentData().toDouble(); }
+double TrialControlsPanel::ticksPerSecond() const {
+    return speed_->currentData().toDouble();
+}
 
 void TrialControlsPanel::setTicksPerSecond(double tps) {
     int best = 0;
     for (int i = 0; i < speed_->count(); ++i) {
         const double s = speed_->itemData(i).toDouble();
-        if ((tps <= 0 && s <= 0) || (tps > 0 && s > 0 && std::abs(s - tps) < std::abs(speed_->itemData(best).toDouble() - tps)))
+        if ((tps <= 0 && s <= 0) ||
+            (tps > 0 && s > 0 &&
+             std::abs(s - tps) < std::abs(speed_->itemData(best).toDouble() - tps)))
             best = i;
     }
     speed_->setCurrentIndex(best);

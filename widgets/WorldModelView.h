@@ -1,12 +1,11 @@
-// One robot's world model top-down (paper, Figure 5): what it knows, its policy arrows, its goal once
-// known, and optionally one evaluation function as a heat map.
+// One robot's world model top-down (paper, Figure 5): what it knows, its policy arrows, its goal
+// once known, and optionally one evaluation function as a heat map.
 #pragma once
 
 #include "TeamSnapshot.h"
 
 #include <QTransform>
 #include <QWidget>
-
 #include <optional>
 
 namespace coopdyna {

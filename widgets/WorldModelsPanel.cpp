@@ -29,8 +29,9 @@ WorldModelsPanel::WorldModelsPanel(QWidget* parent) : QWidget(parent) {
     grid_ = new QGridLayout(inner);
     grid_->setContentsMargins(0, 0, 0, 0);
     scroll->setWidget(inner);
-    empty_ = new QLabel(tr("Each robot's world model appears here when a run starts: what it knows of "
-                           "the maze, its policy arrows and an evaluation function."));
+    empty_ =
+        new QLabel(tr("Each robot's world model appears here when a run starts: what it knows of "
+                      "the maze, its policy arrows and an evaluation function."));
     empty_->setWordWrap(true);
     empty_->setAlignment(Qt::AlignCenter);
     empty_->setEnabled(false);
@@ -41,16 +42,18 @@ WorldModelsPanel::WorldModelsPanel(QWidget* parent) : QWidget(parent) {
 
 void WorldModelsPanel::applyHeatMap() {
     const int i = heatMap_->currentIndex();
-    const std::optional<Leg> leg = i == 0 ? std::optional(Leg::Forward)
+    const std::optional<Leg> leg = i == 0   ? std::optional(Leg::Forward)
                                    : i == 1 ? std::optional(Leg::Back)
                                             : std::nullopt;
-    for (WorldModelView* v : views_) v->setHeatMap(leg);
+    for (WorldModelView* v : views_)
+        v->setHeatMap(leg);
 }
 
 void WorldModelsPanel::setTeam(TeamSnapshotPtr team) {
     const int n = team ? static_cast<int>(team->robots.size()) : 0;
     if (n != viewCount()) {
-        for (WorldModelView* v : views_) delete v;
+        for (WorldModelView* v : views_)
+            delete v;
         views_.clear();
         const int columns = n <= 2 ? 1 : 2;
         for (int r = 0; r < n; ++r) {
@@ -62,7 +65,8 @@ void WorldModelsPanel::setTeam(TeamSnapshotPtr team) {
         applyHeatMap();
     }
     empty_->setVisible(views_.empty());
-    for (WorldModelView* v : views_) v->setTeam(team);
+    for (WorldModelView* v : views_)
+        v->setTeam(team);
 }
 
 } // namespace coopdyna

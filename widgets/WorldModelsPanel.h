@@ -4,7 +4,6 @@
 #include "TeamSnapshot.h"
 
 #include <QWidget>
-
 #include <vector>
 
 class QComboBox;

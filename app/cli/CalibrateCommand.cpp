@@ -6,15 +6,15 @@
 #include "vision/CalibrationPointsFormat.h"
 
 #include <QRegularExpression>
-
 #include <cstdio>
 
 namespace coopdyna::cli {
 
 int runCalibrateCommand(const QStringList& args) {
     QCommandLineParser p;
-    p.setApplicationDescription("Fits the image -> ground homography (paper, eq. 2) from point pairs.\n"
-                                "FILE has one `u v x y` per line (pixels, metres); `#` starts a comment.");
+    p.setApplicationDescription(
+        "Fits the image -> ground homography (paper, eq. 2) from point pairs.\n"
+        "FILE has one `u v x y` per line (pixels, metres); `#` starts a comment.");
     p.addHelpOption();
     p.addOptions({
         {"points", "The correspondences, one `u v x y` per line.", "FILE"},
@@ -38,7 +38,8 @@ int runCalibrateCommand(const QStringList& args) {
         static const QRegularExpression size(QStringLiteral("^([0-9]{1,5})x([0-9]{1,5})$"));
         const auto m = size.match(p.value("image-size"));
         if (!m.hasMatch())
-            throw BadInput("--image-size: '" + p.value("image-size").toStdString() + "' is not WIDTHxHEIGHT");
+            throw BadInput("--image-size: '" + p.value("image-size").toStdString() +
+                           "' is not WIDTHxHEIGHT");
         width = m.captured(1).toInt();
         height = m.captured(2).toInt();
     }
@@ -58,10 +59,12 @@ int runCalibrateCommand(const QStringList& args) {
 
     const Eigen::Matrix3d& h = calibration.homography.imageToGround();
     std::puts("H (image -> ground):");
-    for (int r = 0; r < 3; ++r) std::printf("  % .12g % .12g % .12g\n", h(r, 0), h(r, 1), h(r, 2));
+    for (int r = 0; r < 3; ++r)
+        std::printf("  % .12g % .12g % .12g\n", h(r, 0), h(r, 1), h(r, 2));
     std::puts("residuals_px:");
     for (std::size_t i = 0; i < calibration.pairs.size(); ++i)
-        std::printf("  %zu: %.4f%s\n", i + 1, calibration.residualsPx[i], calibration.inliers[i] ? "" : " (outlier)");
+        std::printf("  %zu: %.4f%s\n", i + 1, calibration.residualsPx[i],
+                    calibration.inliers[i] ? "" : " (outlier)");
     if (p.isSet("out")) {
         const std::string error = saveCalibrationFile(calibration, p.value("out"));
         if (!error.empty()) throw std::runtime_error(error);

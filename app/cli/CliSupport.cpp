@@ -9,8 +9,8 @@ namespace coopdyna::cli {
 void parseOrThrow(QCommandLineParser& parser, const QStringList& args) {
     if (!parser.parse(args)) throw BadInput(parser.errorText().toStdString());
     if (!parser.positionalArguments().isEmpty())
-        throw BadInput("unexpected argument '" + parser.positionalArguments().front().toStdString() +
-                       "'");
+        throw BadInput("unexpected argument '" +
+                       parser.positionalArguments().front().toStdString() + "'");
 }
 
 double doubleOption(const QCommandLineParser& parser, const QString& name) {
@@ -18,7 +18,8 @@ double doubleOption(const QCommandLineParser& parser, const QString& name) {
     const QString text = parser.value(name);
     const double v = text.toDouble(&ok);
     if (!ok || !std::isfinite(v))
-        throw BadInput("--" + name.toStdString() + ": '" + text.toStdString() + "' is not a number");
+        throw BadInput("--" + name.toStdString() + ": '" + text.toStdString() +
+                       "' is not a number");
     return v;
 }
 
@@ -27,7 +28,9 @@ long long integerOption(const QCommandLineParser& parser, const QString& name, l
     bool ok = false;
     const QString text = parser.value(name);
     const long long v = text.toLongLong(&ok);
-    if (!ok) throw BadInput("--" + name.toStdString() + ": '" + text.toStdString() + "' is not a whole number");
+    if (!ok)
+        throw BadInput("--" + name.toStdString() + ": '" + text.toStdString() +
+                       "' is not a whole number");
     if (v < min || v > max)
         throw BadInput("--" + name.toStdString() + ": " + std::to_string(v) + " is outside " +
                        std::to_string(min) + ".." + std::to_string(max));
@@ -44,7 +47,8 @@ std::uint64_t unsignedOption(const QCommandLineParser& parser, const QString& na
     return v;
 }
 
-ProgressBar::ProgressBar(QString label) : label_(std::move(label)), enabled_(isatty(fileno(stderr))) {}
+ProgressBar::ProgressBar(QString label)
+    : label_(std::move(label)), enabled_(isatty(fileno(stderr))) {}
 
 ProgressBar::~ProgressBar() {
     if (enabled_ && shown_ >= 0) std::fputs("\n", stderr);

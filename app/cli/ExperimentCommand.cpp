@@ -11,7 +11,6 @@
 
 #include <QFile>
 #include <QUrl>
-
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -28,9 +27,11 @@ public:
     // `append`: continue a file kept by --resume (no header).
     CsvWriter(const QString& path, const char* header, bool flushRows, bool append = false)
         : file_(path), flushRows_(flushRows) {
-        const auto mode = append ? QIODevice::WriteOnly | QIODevice::Append : QIODevice::WriteOnly | QIODevice::Truncate;
+        const auto mode = append ? QIODevice::WriteOnly | QIODevice::Append
+                                 : QIODevice::WriteOnly | QIODevice::Truncate;
         if (!file_.open(mode | QIODevice::Text))
-            throw BadInput(path.toStdString() + ": cannot write: " + file_.errorString().toStdString());
+            throw BadInput(path.toStdString() +
+                           ": cannot write: " + file_.errorString().toStdString());
         if (!append) row(header);
     }
     void row(const std::string& line) {
@@ -44,11 +45,12 @@ private:
     bool flushRows_;
 };
 
-// --checkpoint FILE: written atomically (QSaveFile) at the start of each run and after every tick in
-// which a leg ended, so a kill leaves either the previous or the new checkpoint, never half of one.
-// It counts the CSV rows written up to that tick; rows written after it (a kill between the row's
-// flush and the checkpoint's commit, or a torn last line) are cut off on --resume, and the resumed
-// run writes them again: the run is deterministic, so they come out the same (docs/reliability.md).
+// --checkpoint FILE: written atomically (QSaveFile) at the start of each run and after every tick
+// in which a leg ended, so a kill leaves either the previous or the new checkpoint, never half of
+// one. It counts the CSV rows written up to that tick; rows written after it (a kill between the
+// row's flush and the checkpoint's commit, or a torn last line) are cut off on --resume, and the
+// resumed run writes them again: the run is deterministic, so they come out the same
+// (docs/reliability.md).
 //
 // Loads the checkpoint and keeps the CSV's counted rows (files/ExperimentCheckpointFile.h, shared
 // with the GUI's --resume SESSION); bad input is exit code 2.
@@ -83,8 +85,7 @@ int runExperimentCommand(const QStringList& args) {
     const ExperimentConfig d;
     p.addOptions({
         {"maze", "The .maze file.", "FILE"},
-        {"mode", "dyna, symmetric or cooperative (default cooperative).", "MODE",
-         modeName(d.mode)},
+        {"mode", "dyna, symmetric or cooperative (default cooperative).", "MODE", modeName(d.mode)},
         {"robots", "Number of robots (cooperative mode; default 2).", "N", "2"},
         {"trials", "Trials per robot (default 5).", "T", "5"},
         {"planning-steps", "Hypothetical steps K per real step (default 100).", "K", "100"},
@@ -98,10 +99,12 @@ int runExperimentCommand(const QStringList& args) {
         {"csv", "Write one row per leg to FILE.", "FILE"},
         {"trace", "Write one row per robot per tick to FILE.", "FILE"},
         {"checkpoint",
-         "Write the run's state to FILE (atomically) after every tick in which a leg ended, for --resume.",
+         "Write the run's state to FILE (atomically) after every tick in which a leg ended, for "
+         "--resume.",
          "FILE"},
         {"resume",
-         "Continue the experiment saved in FILE (give the same other options); keeps writing FILE and "
+         "Continue the experiment saved in FILE (give the same other options); keeps writing FILE "
+         "and "
          "appends to --csv after the rows the checkpoint counts.",
          "FILE"},
     });
@@ -115,7 +118,9 @@ int runExperimentCommand(const QStringList& args) {
 
     ExperimentConfig config;
     const auto mode = modeFromName(p.value("mode").toStdString());
-    if (!mode) throw BadInput("--mode: '" + p.value("mode").toStdString() + "' is not dyna, symmetric or cooperative");
+    if (!mode)
+        throw BadInput("--mode: '" + p.value("mode").toStdString() +
+                       "' is not dyna, symmetric or cooperative");
     config.mode = *mode;
     config.robots = static_cast<int>(integerOption(p, "robots", 1, kMaxRobots));
     if (config.mode != ExperimentMode::Cooperative && !p.isSet("robots")) config.robots = 1;
@@ -127,7 +132,9 @@ int runExperimentCommand(const QStringList& args) {
     config.loss = doubleOption(p, "loss");
     config.noise = doubleOption(p, "noise");
     const auto rule = deadlockRuleFromName(p.value("deadlock").toStdString());
-    if (!rule) throw BadInput("--deadlock: '" + p.value("deadlock").toStdString() + "' is not yield or random");
+    if (!rule)
+        throw BadInput("--deadlock: '" + p.value("deadlock").toStdString() +
+                       "' is not yield or random");
     config.deadlock = *rule;
     config.maxSteps = static_cast<int>(integerOption(p, "max-steps", 1, 1000000000));
     if (auto problem = validate(config)) throw BadInput(*problem);
@@ -142,46 +149,54 @@ int runExperimentCommand(const QStringList& args) {
 
     // The options that decide the run's output, for checking that a resume continues the same run.
     std::string options;
-    QStringList names = p.optionNames(); // as given, so sorted and once each: the order does not matter
+    QStringList names =
+        p.optionNames(); // as given, so sorted and once each: the order does not matter
     names.sort();
     names.removeDuplicates();
     for (const QString& name : names)
         if (name != "checkpoint" && name != "resume")
-            options += QUrl::toPercentEncoding(name + "=" + p.values(name).join(',')).toStdString() + ";";
+            options +=
+                QUrl::toPercentEncoding(name + "=" + p.values(name).join(',')).toStdString() + ";";
     if (p.isSet("checkpoint") && p.isSet("resume") && p.value("checkpoint") != p.value("resume"))
-        throw BadInput("--resume FILE keeps writing FILE: give --checkpoint the same FILE or leave it out");
-    if (p.isSet("resume") && p.isSet("trace")) throw BadInput("--trace cannot be resumed; leave it out with --resume");
+        throw BadInput(
+            "--resume FILE keeps writing FILE: give --checkpoint the same FILE or leave it out");
+    if (p.isSet("resume") && p.isSet("trace"))
+        throw BadInput("--trace cannot be resumed; leave it out with --resume");
     const QString checkpointPath = p.isSet("resume") ? p.value("resume") : p.value("checkpoint");
     std::optional<ExperimentCheckpoint> resumeFrom;
     std::vector<LegRecord> keptLegs;
     if (p.isSet("resume")) {
         resumeFrom = loadCheckpoint(checkpointPath);
         if (resumeFrom->options != options)
-            throw BadInput(checkpointPath.toStdString() + ":2:1: the checkpoint was written with other options; "
+            throw BadInput(checkpointPath.toStdString() +
+                           ":2:1: the checkpoint was written with other options; "
                            "resume with the same ones");
-        if (resumeFrom->run > config.runs) throw BadInput(checkpointPath.toStdString() + ":3:5: run out of range");
+        if (resumeFrom->run > config.runs)
+            throw BadInput(checkpointPath.toStdString() + ":3:5: run out of range");
         if (p.isSet("csv")) keptLegs = keepCsvRows(p.value("csv"), resumeFrom->csvRows);
     }
 
     std::unique_ptr<CsvWriter> csv;
     if (p.isSet("csv"))
-        csv = std::make_unique<CsvWriter>(p.value("csv"), "run,robot,trial,leg,steps,deadlocks", true,
-                                          resumeFrom.has_value());
+        csv = std::make_unique<CsvWriter>(p.value("csv"), "run,robot,trial,leg,steps,deadlocks",
+                                          true, resumeFrom.has_value());
     long csvRows = resumeFrom ? resumeFrom->csvRows : 0;
     std::unique_ptr<CsvWriter> trace;
     if (p.isSet("trace"))
-        trace = std::make_unique<CsvWriter>(p.value("trace"),
-                                            "run,tick,robot,row,col,action,next_row,next_col,kind", false);
+        trace = std::make_unique<CsvWriter>(
+            p.value("trace"), "run,tick,robot,row,col,action,next_row,next_col,kind", false);
 
     TrialStatistics stats;
-    for (const LegRecord& leg : keptLegs) stats.add(leg);
+    for (const LegRecord& leg : keptLegs)
+        stats.add(leg);
     ProgressBar progress("experiment");
     int cappedLegs = 0;
     for (int run = resumeFrom ? resumeFrom->run : 1; run <= config.runs; ++run) {
         GridExecutor executor(maze, config, run);
         if (resumeFrom && run == resumeFrom->run) {
             try {
-                restoreCheckpoint(executor, resumeFrom->executor, checkpointPath.toStdString() + " (from line 5)");
+                restoreCheckpoint(executor, resumeFrom->executor,
+                                  checkpointPath.toStdString() + " (from line 5)");
             } catch (const CheckpointError& e) {
                 throw BadInput(e.what());
             }
@@ -189,7 +204,8 @@ int runExperimentCommand(const QStringList& args) {
         bool legEnded = false;
         const auto checkpoint = [&] {
             if (!checkpointPath.isEmpty())
-                saveExperimentCheckpoint(checkpointPath, {options, run, csvRows, writeCheckpoint(executor)});
+                saveExperimentCheckpoint(checkpointPath,
+                                         {options, run, csvRows, writeCheckpoint(executor)});
         };
         executor.onLegEnded = [&](const LegRecord& leg) {
             stats.add(leg);
@@ -229,26 +245,30 @@ int runExperimentCommand(const QStringList& args) {
     }
     progress.update(1.0);
 
-    std::printf("maze %s (%dx%d), mode %s, planner %s, %d robot%s, %d trials, %d run%s, seed %llu\n",
-                qPrintable(p.value("maze")), maze.rows(), maze.cols(), modeName(config.mode),
-                plannerName(config.params.planner),
-                config.robots, config.robots == 1 ? "" : "s", config.trials, config.runs,
-                config.runs == 1 ? "" : "s", static_cast<unsigned long long>(config.seed));
+    std::printf(
+        "maze %s (%dx%d), mode %s, planner %s, %d robot%s, %d trials, %d run%s, seed %llu\n",
+        qPrintable(p.value("maze")), maze.rows(), maze.cols(), modeName(config.mode),
+        plannerName(config.params.planner), config.robots, config.robots == 1 ? "" : "s",
+        config.trials, config.runs, config.runs == 1 ? "" : "s",
+        static_cast<unsigned long long>(config.seed));
     std::printf("shortest path:");
     for (int r = 0; r < config.robots; ++r)
-        std::printf(" robot %d %d", r + 1, shortestPathLength(maze, homes[r], maze.goal()).value_or(-1));
+        std::printf(" robot %d %d", r + 1,
+                    shortestPathLength(maze, homes[r], maze.goal()).value_or(-1));
     std::printf("\nmean steps per trial%s and deadlocks per trial, over runs\n",
                 config.symmetric() ? " (mean of the forward and back legs)" : "");
     std::string header = "trial";
     for (int r = 1; r <= config.robots; ++r)
-        header += "\trobot" + std::to_string(r) + "_steps\trobot" + std::to_string(r) + "_deadlocks";
+        header +=
+            "\trobot" + std::to_string(r) + "_steps\trobot" + std::to_string(r) + "_deadlocks";
     std::printf("%s\n", header.c_str());
     for (int t = 1; t <= config.trials; ++t) {
         std::string line = std::to_string(t);
         for (int r = 1; r <= config.robots; ++r) {
             const TrialSummary s = stats.summary(r, t);
-            line += s.runs ? "\t" + formatFixed(s.meanSteps, 1) + "\t" + formatFixed(s.meanDeadlocks, 1)
-                           : "\t-\t-";
+            line +=
+                s.runs ? "\t" + formatFixed(s.meanSteps, 1) + "\t" + formatFixed(s.meanDeadlocks, 1)
+                       : "\t-\t-";
         }
         std::printf("%s\n", line.c_str());
     }

@@ -1,4 +1,5 @@
-// `coopdyna-cli experiment`: headless runs of the grid executor, with CSV, trace and a summary table.
+// `coopdyna-cli experiment`: headless runs of the grid executor, with CSV, trace and a summary
+// table.
 #pragma once
 
 #include <QStringList>

@@ -6,20 +6,22 @@ namespace coopdyna::cli {
 
 QList<QCommandLineOption> learnerOptions() {
     return {
-        {"planner", "dyna-pi (the paper), dyna-q (Sutton & Barto 8.1) or prioritized (default dyna-pi).",
+        {"planner",
+         "dyna-pi (the paper), dyna-q (Sutton & Barto 8.1) or prioritized (default dyna-pi).",
          "PLANNER", "dyna-pi"},
         {"epsilon", "dyna-q: exploration rate (default 0.1).", "E", "0.1"},
         {"alpha", "Policy step size (default 4; dyna-q 0.1).", "A", "4"},
         {"beta", "Evaluation step size (default 0.1).", "B", "0.1"},
         {"gamma", "Discount (default 0.9; dyna-q 0.95).", "G", "0.9"},
-        {"step-cost", "Cost of a step that does not reach the target (default 0.01; dyna-q 0).", "C",
-         "0.01"},
+        {"step-cost", "Cost of a step that does not reach the target (default 0.01; dyna-q 0).",
+         "C", "0.01"},
         {"policy-limit", "Bound on |w[x][a]| (default 8).", "W", "8"},
         {"revisit-scale",
-         "Revisit rule: n-th decision in a cell uses temperature max(1, n/SCALE); 0 is off (default 4).",
+         "Revisit rule: n-th decision in a cell uses temperature max(1, n/SCALE); 0 is off "
+         "(default 4).",
          "SCALE", "4"},
-        {"transform-dead-ends",
-         "Apply the paper's transformation inside known dead ends too (default: leave them as they are)."},
+        {"transform-dead-ends", "Apply the paper's transformation inside known dead ends too "
+                                "(default: leave them as they are)."},
     };
 }
 

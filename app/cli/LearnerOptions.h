@@ -1,4 +1,5 @@
-// The learner's command-line options shared by `experiment` and `run`: planner and Dyna-PI parameters.
+// The learner's command-line options shared by `experiment` and `run`: planner and Dyna-PI
+// parameters.
 #pragma once
 
 #include "learning/DynaParameters.h"

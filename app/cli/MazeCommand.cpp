@@ -11,8 +11,9 @@ namespace coopdyna::cli {
 
 int runMazeCommand(const QStringList& args) {
     if (args.size() < 2 || args[1] != "generate")
-        throw BadInput("usage: coopdyna-cli maze generate --kind random|perfect|rooms --rows R --cols C "
-                       "[--density D] [--robots N] --seed S --out FILE");
+        throw BadInput(
+            "usage: coopdyna-cli maze generate --kind random|perfect|rooms --rows R --cols C "
+            "[--density D] [--robots N] --seed S --out FILE");
     QCommandLineParser p;
     p.setApplicationDescription("Writes a seeded maze that satisfies the .maze format's rules.");
     p.addHelpOption();
@@ -36,7 +37,9 @@ int runMazeCommand(const QStringList& args) {
         if (!p.isSet(required)) throw BadInput(std::string("--") + required + " is required");
     MazeGeneratorSettings s;
     const auto kind = mazeKindFromName(p.value("kind").toStdString());
-    if (!kind) throw BadInput("--kind: '" + p.value("kind").toStdString() + "' is not random, perfect or rooms");
+    if (!kind)
+        throw BadInput("--kind: '" + p.value("kind").toStdString() +
+                       "' is not random, perfect or rooms");
     s.kind = *kind;
     s.rows = static_cast<int>(integerOption(p, "rows", 2, kMaxMazeSide));
     s.cols = static_cast<int>(integerOption(p, "cols", 2, kMaxMazeSide));

@@ -124,11 +124,12 @@ bool runHardware(const QCommandLineParser& p, const Maze& maze, const Experiment
     rig::RigTrialRunner runner(std::move(supervisor), poses, link);
     QObject::connect(&runner, &rig::RigTrialRunner::legEnded, &loop,
                      [&](const LegRecord& leg) { onLeg(leg); });
-    QObject::connect(&runner, &rig::RigTrialRunner::pauseReported, &loop, [](const QString& reason) {
-        // "running" when the pause ends; else the cause, naming lost robots or the camera.
-        std::fprintf(stderr, "rig: %s\n",
-                     reason == QLatin1String("running") ? "resumed" : qPrintable(reason));
-    });
+    QObject::connect(
+        &runner, &rig::RigTrialRunner::pauseReported, &loop, [](const QString& reason) {
+            // "running" when the pause ends; else the cause, naming lost robots or the camera.
+            std::fprintf(stderr, "rig: %s\n",
+                         reason == QLatin1String("running") ? "resumed" : qPrintable(reason));
+        });
     QObject::connect(&runner, &rig::RigTrialRunner::finished, &loop, [&] {
         finished = true;
         loop.quit();
@@ -267,7 +268,8 @@ int runRigCommand(const QStringList& args) {
                 throw BadInput(std::string("--rig hardware needs --") + needed);
         const bool done =
             runHardware(p, maze, config, robotsConfig, markers, baud, maxSeconds, onLeg);
-        std::printf("rig hardware, camera %s, radio %s at %d baud, maze %s, mode %s, planner %s, %d robot%s, "
+        std::printf("rig hardware, camera %s, radio %s at %d baud, maze %s, mode %s, planner %s, "
+                    "%d robot%s, "
                     "%d trial%s\n",
                     qPrintable(p.value("camera")), qPrintable(p.value("serial")), baud,
                     qPrintable(p.value("maze")), modeName(config.mode),
@@ -315,12 +317,13 @@ int runRigCommand(const QStringList& args) {
             }
         });
 
-    std::printf("rig sim (poses: %s), maze %s (%dx%d), mode %s, planner %s, %d robot%s, %d trial%s, seed %llu, "
+    std::printf("rig sim (poses: %s), maze %s (%dx%d), mode %s, planner %s, %d robot%s, %d "
+                "trial%s, seed %llu, "
                 "%d baud\n",
                 qPrintable(poseSource), qPrintable(p.value("maze")), maze.rows(), maze.cols(),
                 modeName(config.mode), plannerName(config.params.planner), config.robots,
-                config.robots == 1 ? "" : "s", config.trials,
-                config.trials == 1 ? "" : "s", static_cast<unsigned long long>(config.seed), baud);
+                config.robots == 1 ? "" : "s", config.trials, config.trials == 1 ? "" : "s",
+                static_cast<unsigned long long>(config.seed), baud);
     std::printf("rig time %.1f s, %ld decisions, %zu contacts\n", rig.time(), supervisor.ticks(),
                 rig.arena().contacts().size());
     printTable(stats, config.robots, config.trials);

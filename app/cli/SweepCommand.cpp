@@ -9,7 +9,6 @@
 #include <QSaveFile>
 #include <QSet>
 #include <QThreadPool>
-
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
@@ -49,11 +48,14 @@ void rewrite(const QString& path, const QSet<int>& keep) {
     const QList<QByteArray> lines = readAll(path).split('\n');
     std::multimap<int, QByteArray> rows;
     for (int i = 1; i < lines.size(); ++i)
-        if (const int id = jobOf(lines[i]); id >= 0 && keep.contains(id)) rows.emplace(id, lines[i]);
+        if (const int id = jobOf(lines[i]); id >= 0 && keep.contains(id))
+            rows.emplace(id, lines[i]);
     QSaveFile out(path);
-    if (!out.open(QIODevice::WriteOnly)) throw std::runtime_error(path.toStdString() + ": cannot write");
+    if (!out.open(QIODevice::WriteOnly))
+        throw std::runtime_error(path.toStdString() + ": cannot write");
     out.write(QByteArray::fromStdString(sweepCsvHeader()) + "\n");
-    for (const auto& [id, row] : rows) out.write(row + "\n");
+    for (const auto& [id, row] : rows)
+        out.write(row + "\n");
     if (!out.commit()) throw std::runtime_error(path.toStdString() + ": cannot write");
 }
 
@@ -61,12 +63,14 @@ void rewrite(const QString& path, const QSet<int>& keep) {
 
 int runSweepCommand(const QStringList& args) {
     QCommandLineParser p;
-    p.setApplicationDescription("Runs the cross product of a sweep config on all cores into one CSV.");
+    p.setApplicationDescription(
+        "Runs the cross product of a sweep config on all cores into one CSV.");
     p.addHelpOption();
     p.addOptions({
         {"config", "The sweep's JSON file (docs/sweeps.md).", "FILE"},
         {"out", "The CSV to write (resumed if an unfinished sweep of the same config).", "FILE"},
-        {"jobs", "Worker threads (default: all cores).", "N", QString::number(QThread::idealThreadCount())},
+        {"jobs", "Worker threads (default: all cores).", "N",
+         QString::number(QThread::idealThreadCount())},
     });
     parseOrThrow(p, args);
     if (p.isSet("help")) {
@@ -85,13 +89,17 @@ int runSweepCommand(const QStringList& args) {
     if (QFile::exists(progressPath)) {
         const QList<QByteArray> lines = readAll(progressPath).split('\n');
         if (lines.isEmpty() || lines[0] != "fingerprint " + plan.fingerprint)
-            throw BadInput(progressPath.toStdString() +
-                           ": belongs to a different sweep config; remove it or choose another --out");
+            throw BadInput(
+                progressPath.toStdString() +
+                ": belongs to a different sweep config; remove it or choose another --out");
         for (int i = 1; i < lines.size(); ++i)
-            if (!lines[i].isEmpty() && lines[i].endsWith(';')) done.insert(lines[i].chopped(1).toInt());
+            if (!lines[i].isEmpty() && lines[i].endsWith(';'))
+                done.insert(lines[i].chopped(1).toInt());
         rewrite(out, done); // drops the rows of a job that was cut off
     } else if (QFile::exists(out)) {
-        throw BadInput(out.toStdString() + ": exists and is not an unfinished sweep; remove it or choose another --out");
+        throw BadInput(
+            out.toStdString() +
+            ": exists and is not an unfinished sweep; remove it or choose another --out");
     } else {
         rewrite(out, {});
         QFile progress(progressPath);
@@ -129,11 +137,12 @@ int runSweepCommand(const QStringList& args) {
     csv.close();
     progress.close();
     QSet<int> all;
-    for (const SweepJob& job : plan.jobs) all.insert(job.id);
+    for (const SweepJob& job : plan.jobs)
+        all.insert(job.id);
     rewrite(out, all); // tidy: sorted by job, so the same config gives the same file
     QFile::remove(progressPath);
-    std::printf("sweep: %d jobs (%d run now, %d resumed), %zu mazes, into %s\n", total, total - skipped,
-                skipped, plan.mazes.size(), qPrintable(out));
+    std::printf("sweep: %d jobs (%d run now, %d resumed), %zu mazes, into %s\n", total,
+                total - skipped, skipped, plan.mazes.size(), qPrintable(out));
     return kExitOk;
 }
 

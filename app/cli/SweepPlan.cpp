@@ -1,8 +1,8 @@
 #include "cli/SweepPlan.h"
 
 #include "cli/CliSupport.h"
-#include "files/MazeFile.h"
 #include "files/JsonObjectText.h"
+#include "files/MazeFile.h"
 #include "files/TextFileReader.h"
 #include "grid/MazeGenerator.h"
 
@@ -11,7 +11,6 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
-
 #include <functional>
 
 namespace coopdyna::cli {
@@ -60,7 +59,8 @@ std::vector<std::string> strings(const QString& file, const QJsonObject& o, cons
 
 int wholeNumber(const QString& file, const std::string& what, double v, int min, int max) {
     if (v != static_cast<int>(v) || v < min || v > max)
-        fail(file, what + ": must be a whole number in " + std::to_string(min) + ".." + std::to_string(max));
+        fail(file, what + ": must be a whole number in " + std::to_string(min) + ".." +
+                       std::to_string(max));
     return static_cast<int>(v);
 }
 
@@ -73,9 +73,9 @@ SweepPlan loadSweepPlan(const QString& path) {
     const JsonObjectParse parse = parseJsonObject(bytes, path.toStdString());
     if (!parse.object) throw BadInput(parse.error);
     const QJsonObject& o = *parse.object;
-    static const QStringList known{"mazes", "modes", "robots", "planners", "trials", "runs", "seed",
-                                   "planning-steps", "alpha", "beta", "gamma", "step-cost", "loss",
-                                   "noise", "deadlock", "max-steps"};
+    static const QStringList known{
+        "mazes", "modes", "robots", "planners",  "trials", "runs",  "seed",     "planning-steps",
+        "alpha", "beta",  "gamma",  "step-cost", "loss",   "noise", "deadlock", "max-steps"};
     for (const QString& key : o.keys())
         if (!known.contains(key)) fail(path, "unknown key '" + key.toStdString() + "'");
 
@@ -97,10 +97,13 @@ SweepPlan loadSweepPlan(const QString& path) {
             const auto kind = mazeKindFromName(g.value("kind").toString("random").toStdString());
             if (!kind) fail(path, where + ".kind: not random, perfect or rooms");
             s.kind = *kind;
-            s.rows = wholeNumber(path, where + ".rows", g.value("rows").toDouble(-1), 2, kMaxMazeSide);
-            s.cols = wholeNumber(path, where + ".cols", g.value("cols").toDouble(s.rows), 2, kMaxMazeSide);
+            s.rows =
+                wholeNumber(path, where + ".rows", g.value("rows").toDouble(-1), 2, kMaxMazeSide);
+            s.cols = wholeNumber(path, where + ".cols", g.value("cols").toDouble(s.rows), 2,
+                                 kMaxMazeSide);
             s.density = g.value("density").toDouble(0.25);
-            s.seed = static_cast<std::uint64_t>(wholeNumber(path, where + ".seed", g.value("seed").toDouble(1), 0, 1 << 30));
+            s.seed = static_cast<std::uint64_t>(
+                wholeNumber(path, where + ".seed", g.value("seed").toDouble(1), 0, 1 << 30));
             s.robots = 16;
             if (auto problem = validate(s)) fail(path, where + ": " + *problem);
             try {
@@ -129,7 +132,8 @@ SweepPlan loadSweepPlan(const QString& path) {
     const int trials = wholeNumber(path, "trials", o.value("trials").toDouble(5), 1, 100000);
     const int runs = wholeNumber(path, "runs", o.value("runs").toDouble(1), 1, 100000);
     const int seed = wholeNumber(path, "seed", o.value("seed").toDouble(1), 0, 1 << 30);
-    const int maxSteps = wholeNumber(path, "max-steps", o.value("max-steps").toDouble(100000), 1, 1000000000);
+    const int maxSteps =
+        wholeNumber(path, "max-steps", o.value("max-steps").toDouble(100000), 1, 1000000000);
 
     QCryptographicHash hash(QCryptographicHash::Sha256);
     for (int m = 0; m < static_cast<int>(plan.mazes.size()); ++m)
@@ -144,45 +148,71 @@ SweepPlan loadSweepPlan(const QString& path) {
                                         for (double c : costs)
                                             for (double l : losses)
                                                 for (double n : noises) {
-                    ExperimentConfig cfg;
-                    const auto mode = modeFromName(modeText);
-                    if (!mode) fail(path, "modes: '" + modeText + "' is not dyna, symmetric or cooperative");
-                    const auto planner = plannerFromName(plannerText);
-                    if (!planner) fail(path, "planners: '" + plannerText + "' is not dyna-pi, dyna-q or prioritized");
-                    const auto rule = deadlockRuleFromName(ruleText);
-                    if (!rule) fail(path, "deadlock: '" + ruleText + "' is not yield or random");
-                    cfg.mode = *mode;
-                    cfg.robots = wholeNumber(path, "robots", r, 1, kMaxRobots);
-                    // One robot is what the single-robot modes mean; skip their team sizes.
-                    if (cfg.mode != ExperimentMode::Cooperative && cfg.robots != 1) continue;
-                    cfg.params.planner = *planner;
-                    cfg.deadlock = *rule;
-                    cfg.params.planningSteps = wholeNumber(path, "planning-steps", k, 0, 1000000);
-                    cfg.params.alpha = a;
-                    cfg.params.beta = b;
-                    cfg.params.gamma = g;
-                    cfg.params.stepCost = c;
-                    cfg.loss = l;
-                    cfg.noise = n;
-                    cfg.trials = trials;
-                    cfg.seed = static_cast<std::uint64_t>(seed);
-                    cfg.maxSteps = maxSteps;
-                    if (auto problem = validate(cfg)) fail(path, *problem);
-                    if (static_cast<int>(robotHomes(plan.mazes[m].maze, cfg.robots).size()) != cfg.robots)
-                        fail(path, plan.mazes[m].label + ": no room for " + std::to_string(cfg.robots) + " robots");
-                    for (int run = 1; run <= runs; ++run) {
-                        SweepJob job{static_cast<int>(plan.jobs.size()), m, cfg, run};
-                        plan.jobs.push_back(job);
-                        hash.addData(QByteArray::fromStdString(sweepRowPrefix(plan, job)));
-                    }
-                }
+                                                    ExperimentConfig cfg;
+                                                    const auto mode = modeFromName(modeText);
+                                                    if (!mode)
+                                                        fail(path, "modes: '" + modeText +
+                                                                       "' is not dyna, symmetric "
+                                                                       "or cooperative");
+                                                    const auto planner =
+                                                        plannerFromName(plannerText);
+                                                    if (!planner)
+                                                        fail(path, "planners: '" + plannerText +
+                                                                       "' is not dyna-pi, dyna-q "
+                                                                       "or prioritized");
+                                                    const auto rule =
+                                                        deadlockRuleFromName(ruleText);
+                                                    if (!rule)
+                                                        fail(path, "deadlock: '" + ruleText +
+                                                                       "' is not yield or random");
+                                                    cfg.mode = *mode;
+                                                    cfg.robots = wholeNumber(path, "robots", r, 1,
+                                                                             kMaxRobots);
+                                                    // One robot is what the single-robot modes
+                                                    // mean; skip their team sizes.
+                                                    if (cfg.mode != ExperimentMode::Cooperative &&
+                                                        cfg.robots != 1)
+                                                        continue;
+                                                    cfg.params.planner = *planner;
+                                                    cfg.deadlock = *rule;
+                                                    cfg.params.planningSteps = wholeNumber(
+                                                        path, "planning-steps", k, 0, 1000000);
+                                                    cfg.params.alpha = a;
+                                                    cfg.params.beta = b;
+                                                    cfg.params.gamma = g;
+                                                    cfg.params.stepCost = c;
+                                                    cfg.loss = l;
+                                                    cfg.noise = n;
+                                                    cfg.trials = trials;
+                                                    cfg.seed = static_cast<std::uint64_t>(seed);
+                                                    cfg.maxSteps = maxSteps;
+                                                    if (auto problem = validate(cfg))
+                                                        fail(path, *problem);
+                                                    if (static_cast<int>(
+                                                            robotHomes(plan.mazes[m].maze,
+                                                                       cfg.robots)
+                                                                .size()) != cfg.robots)
+                                                        fail(path, plan.mazes[m].label +
+                                                                       ": no room for " +
+                                                                       std::to_string(cfg.robots) +
+                                                                       " robots");
+                                                    for (int run = 1; run <= runs; ++run) {
+                                                        SweepJob job{
+                                                            static_cast<int>(plan.jobs.size()), m,
+                                                            cfg, run};
+                                                        plan.jobs.push_back(job);
+                                                        hash.addData(QByteArray::fromStdString(
+                                                            sweepRowPrefix(plan, job)));
+                                                    }
+                                                }
     if (plan.jobs.empty()) fail(path, "the sweep has no valid combination");
     plan.fingerprint = hash.result().toHex();
     return plan;
 }
 
 std::string sweepCsvHeader() {
-    return "job,maze,rows,cols,mode,planner,robots,trials,planning_steps,alpha,beta,gamma,step_cost,"
+    return "job,maze,rows,cols,mode,planner,robots,trials,planning_steps,alpha,beta,gamma,step_"
+           "cost,"
            "loss,noise,deadlock,seed,run,robot,trial,leg,steps,deadlocks";
 }
 
@@ -198,12 +228,13 @@ std::string sweepRowPrefix(const SweepPlan& plan, const SweepJob& job) {
     for (char& ch : label)
         if (ch == ',' || ch == '"') ch = ' ';
     return std::to_string(job.id) + "," + label + "," + std::to_string(maze.rows()) + "," +
-           std::to_string(maze.cols()) + "," + modeName(c.mode) + "," + plannerName(c.params.planner) +
-           "," + std::to_string(c.robots) + "," + std::to_string(c.trials) + "," +
-           std::to_string(c.params.planningSteps) + "," + num(c.params.alpha) + "," +
-           num(c.params.beta) + "," + num(c.params.gamma) + "," + num(c.params.stepCost) + "," +
-           num(c.loss) + "," + num(c.noise) + "," + deadlockRuleName(c.deadlock) + "," +
-           std::to_string(c.seed) + "," + std::to_string(job.run);
+           std::to_string(maze.cols()) + "," + modeName(c.mode) + "," +
+           plannerName(c.params.planner) + "," + std::to_string(c.robots) + "," +
+           std::to_string(c.trials) + "," + std::to_string(c.params.planningSteps) + "," +
+           num(c.params.alpha) + "," + num(c.params.beta) + "," + num(c.params.gamma) + "," +
+           num(c.params.stepCost) + "," + num(c.loss) + "," + num(c.noise) + "," +
+           deadlockRuleName(c.deadlock) + "," + std::to_string(c.seed) + "," +
+           std::to_string(job.run);
 }
 
 } // namespace coopdyna::cli

@@ -1,12 +1,11 @@
-// A sweep: the cross product of mazes, modes, robot counts, planners, parameters and runs, read from
-// a JSON file and expanded into independent jobs (`coopdyna-cli sweep`).
+// A sweep: the cross product of mazes, modes, robot counts, planners, parameters and runs, read
+// from a JSON file and expanded into independent jobs (`coopdyna-cli sweep`).
 #pragma once
 
 #include "experiment/ExperimentConfig.h"
 #include "grid/Maze.h"
 
 #include <QString>
-
 #include <string>
 #include <vector>
 

@@ -7,7 +7,6 @@
 #include "vision/VideoSource.h"
 
 #include <QFile>
-
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -25,7 +24,8 @@ public:
         } else {
             file_.setFileName(path);
             if (!file_.open(QIODevice::WriteOnly | QIODevice::Truncate | QIODevice::Text))
-                throw BadInput(path.toStdString() + ": cannot write: " + file_.errorString().toStdString());
+                throw BadInput(path.toStdString() +
+                               ": cannot write: " + file_.errorString().toStdString());
         }
     }
     void line(const QByteArray& text) {
@@ -42,9 +42,10 @@ private:
 
 int runTrackCommand(const QStringList& args) {
     QCommandLineParser p;
-    p.setApplicationDescription("Tracks the robots' two-colour markers in a video (paper, section 3.3)\n"
-                                "and writes one CSV row per robot per frame: "
-                                "frame,time_s,robot,x_m,y_m,heading_rad,found");
+    p.setApplicationDescription(
+        "Tracks the robots' two-colour markers in a video (paper, section 3.3)\n"
+        "and writes one CSV row per robot per frame: "
+        "frame,time_s,robot,x_m,y_m,heading_rad,found");
     p.addHelpOption();
     p.addOptions({
         {"video", "A video file, a URL, or a camera index / /dev/videoN.", "SRC"},
@@ -60,7 +61,8 @@ int runTrackCommand(const QStringList& args) {
     }
     for (const char* required : {"video", "calibration", "robots"})
         if (!p.isSet(required)) throw BadInput(std::string("--") + required + " is required");
-    const long long maxFrames = p.isSet("max-frames") ? integerOption(p, "max-frames", 1, 1LL << 40) : -1;
+    const long long maxFrames =
+        p.isSet("max-frames") ? integerOption(p, "max-frames", 1, 1LL << 40) : -1;
 
     const CalibrationLoad calibration = loadCalibrationFile(p.value("calibration"));
     if (!calibration.calibration) throw BadInput(calibration.error);
@@ -68,14 +70,16 @@ int runTrackCommand(const QStringList& args) {
     if (!robots.config) throw BadInput(robots.error);
     std::unique_ptr<MarkerTracker> tracker;
     try {
-        tracker = std::make_unique<MarkerTracker>(*robots.config, calibration.calibration->homography);
+        tracker =
+            std::make_unique<MarkerTracker>(*robots.config, calibration.calibration->homography);
     } catch (const std::invalid_argument& e) {
         throw BadInput(p.value("robots").toStdString() + ": " + e.what());
     }
 
     const VideoSourceSpec source = parseVideoSource(p.value("video"));
     cv::VideoCapture capture;
-    if (!openVideoSource(source, capture)) throw BadInput("--video: cannot open " + source.describe());
+    if (!openVideoSource(source, capture))
+        throw BadInput("--video: cannot open " + source.describe());
     const double fileFps = capture.get(cv::CAP_PROP_FPS);
 
     CsvSink csv(p.value("out"));
@@ -89,20 +93,24 @@ int runTrackCommand(const QStringList& args) {
         if (!sizeChecked) {
             const Calibration& c = *calibration.calibration;
             if (c.imageWidth > 0 && (c.imageWidth != frame.cols || c.imageHeight != frame.rows))
-                std::fprintf(stderr, "coopdyna-cli track: warning: the calibration is for %dx%d, the video is %dx%d\n",
+                std::fprintf(stderr,
+                             "coopdyna-cli track: warning: the calibration is for %dx%d, the video "
+                             "is %dx%d\n",
                              c.imageWidth, c.imageHeight, frame.cols, frame.rows);
             sizeChecked = true;
         }
         // Files carry their own clock; live sources are stamped on arrival.
-        const double t = !source.isLive() && fileFps > 0
-                             ? static_cast<double>(frames) / fileFps
-                             : std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        if (frame.type() != CV_8UC3) throw std::runtime_error("the video's frames are not 8-bit colour");
+        const double t =
+            !source.isLive() && fileFps > 0
+                ? static_cast<double>(frames) / fileFps
+                : std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (frame.type() != CV_8UC3)
+            throw std::runtime_error("the video's frames are not 8-bit colour");
         for (const RobotObservation& o : tracker->track(frame, t)) {
             char row[256];
             if (o.found)
-                std::snprintf(row, sizeof row, "%lld,%.4f,%d,%.5f,%.5f,%.5f,1", frames, t, o.id, o.pose.x, o.pose.y,
-                              o.pose.heading);
+                std::snprintf(row, sizeof row, "%lld,%.4f,%d,%.5f,%.5f,%.5f,1", frames, t, o.id,
+                              o.pose.x, o.pose.y, o.pose.heading);
             else
                 std::snprintf(row, sizeof row, "%lld,%.4f,%d,,,,0", frames, t, o.id);
             csv.line(row);

@@ -1,4 +1,5 @@
-// `coopdyna-cli track`: tracks the robots' colour markers in a video and writes their ground poses as CSV.
+// `coopdyna-cli track`: tracks the robots' colour markers in a video and writes their ground poses
+// as CSV.
 #pragma once
 
 #include <QStringList>

@@ -1,9 +1,9 @@
 // coopdyna-cli: the headless front end (experiments and, as they land, the rig's tools).
+#include "cli/BenchCommand.h"
 #include "cli/CalibrateCommand.h"
 #include "cli/CliSupport.h"
 #include "cli/ExperimentCommand.h"
 #include "cli/RunCommand.h"
-#include "cli/BenchCommand.h"
 #ifdef COOPDYNA_WITH_FIGURES
 #include "cli/FigureCommand.h"
 #endif
@@ -12,7 +12,6 @@
 #include "cli/TrackCommand.h"
 
 #include <QCoreApplication>
-
 #include <cstdio>
 #include <functional>
 #include <map>
@@ -25,23 +24,33 @@ using Command = std::function<int(const QStringList&)>;
 
 const std::map<QString, std::pair<Command, const char*>>& commands() {
     static const std::map<QString, std::pair<Command, const char*>> table{
-        {"experiment", {coopdyna::cli::runExperimentCommand, "run Dyna-PI experiments in the grid world"}},
-        {"run", {coopdyna::cli::runRigCommand, "run trials on the closed-loop rig (simulated or hardware)"}},
+        {"experiment",
+         {coopdyna::cli::runExperimentCommand, "run Dyna-PI experiments in the grid world"}},
+        {"run",
+         {coopdyna::cli::runRigCommand,
+          "run trials on the closed-loop rig (simulated or hardware)"}},
         {"bench", {coopdyna::cli::runBenchCommand, "measure the rig's parts (bench radio)"}},
         {"maze", {coopdyna::cli::runMazeCommand, "maze generate: write a seeded maze"}},
-        {"sweep", {coopdyna::cli::runSweepCommand, "run a parameter sweep on all cores into one CSV"}},
-        {"calibrate", {coopdyna::cli::runCalibrateCommand, "fit the image -> ground homography from point pairs"}},
+        {"sweep",
+         {coopdyna::cli::runSweepCommand, "run a parameter sweep on all cores into one CSV"}},
+        {"calibrate",
+         {coopdyna::cli::runCalibrateCommand,
+          "fit the image -> ground homography from point pairs"}},
         {"track", {coopdyna::cli::runTrackCommand, "track the robots' colour markers in a video"}},
 #ifdef COOPDYNA_WITH_FIGURES
-        {"figure", {coopdyna::cli::runFigureCommand, "render the paper's figures 1, 4, 5 (or the study's) as PNG"}},
+        {"figure",
+         {coopdyna::cli::runFigureCommand,
+          "render the paper's figures 1, 4, 5 (or the study's) as PNG"}},
 #endif
     };
     return table;
 }
 
 void usage(std::FILE* to) {
-    std::fputs("usage: coopdyna-cli COMMAND [OPTIONS]   (coopdyna-cli COMMAND --help for its options)\n"
-               "commands:\n", to);
+    std::fputs(
+        "usage: coopdyna-cli COMMAND [OPTIONS]   (coopdyna-cli COMMAND --help for its options)\n"
+        "commands:\n",
+        to);
     for (const auto& [name, entry] : commands())
         std::fprintf(to, "  %-12s %s\n", qPrintable(name), entry.second);
 }
@@ -52,7 +61,8 @@ int main(int argc, char** argv) {
     // Only `figure` paints (Qt Charts needs a QApplication); every other command stays headless.
     std::unique_ptr<QCoreApplication> app;
 #ifdef COOPDYNA_WITH_FIGURES
-    if (argc >= 2 && std::string_view(argv[1]) == "figure") app = coopdyna::cli::makeFigureApplication(argc, argv);
+    if (argc >= 2 && std::string_view(argv[1]) == "figure")
+        app = coopdyna::cli::makeFigureApplication(argc, argv);
 #endif
     if (!app) app = std::make_unique<QCoreApplication>(argc, argv);
     QCoreApplication::setApplicationName("coopdyna-cli");

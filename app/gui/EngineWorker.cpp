@@ -7,7 +7,6 @@
 #include <QDir>
 #include <QLoggingCategory>
 #include <QTimer>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -21,10 +20,14 @@ namespace {
 
 double headingOf(Action a) {
     switch (a) {
-    case Action::Right: return 0.0;
-    case Action::Down: return M_PI / 2; // +y is down the rows
-    case Action::Left: return M_PI;
-    case Action::Up: return -M_PI / 2;
+    case Action::Right:
+        return 0.0;
+    case Action::Down:
+        return M_PI / 2; // +y is down the rows
+    case Action::Left:
+        return M_PI;
+    case Action::Up:
+        return -M_PI / 2;
     }
     return 0.0;
 }
@@ -55,7 +58,9 @@ EngineWorker::EngineWorker(std::shared_ptr<std::atomic<bool>> abort, QObject* pa
 
 EngineWorker::~EngineWorker() = default;
 
-void EngineWorker::setSetup(const TrialSetup& setup) { setup_ = setup; }
+void EngineWorker::setSetup(const TrialSetup& setup) {
+    setup_ = setup;
+}
 
 void EngineWorker::setState(EngineState state) {
     if (state == state_) return;
@@ -74,7 +79,8 @@ void EngineWorker::reportRecordingError(const QString& error) {
     if (error.isEmpty() || recordingFailed_) return;
     recordingFailed_ = true;
     qCWarning(lcEngine).noquote() << "recording:" << error;
-    emit errorOccurred(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(error));
+    emit errorOccurred(QStringLiteral("recording"),
+                       tr("Recording failed (the run goes on): %1").arg(error));
 }
 
 void EngineWorker::restartClock() {
@@ -86,12 +92,14 @@ void EngineWorker::setTicksPerSecond(double ticksPerSecond) {
     ticksPerSecond_ = ticksPerSecond > 0 ? ticksPerSecond : 0;
     restartClock();
     if (state_ == EngineState::Running)
-        timer_->start(ticksPerSecond_ > 0 ? std::clamp(static_cast<int>(1000 / ticksPerSecond_), 1, 50) : 0);
+        timer_->start(
+            ticksPerSecond_ > 0 ? std::clamp(static_cast<int>(1000 / ticksPerSecond_), 1, 50) : 0);
 }
 
 bool EngineWorker::beginRun() {
     if (!setup_) {
-        emit errorOccurred(QStringLiteral("setup"), tr("Nothing to run: no maze and parameters were given"));
+        emit errorOccurred(QStringLiteral("setup"),
+                           tr("Nothing to run: no maze and parameters were given"));
         return false;
     }
     if (const QString problem = checkTrialSetup(setup_->maze, setup_->config); !problem.isEmpty()) {
@@ -102,7 +110,8 @@ bool EngineWorker::beginRun() {
         auto executor = std::make_unique<GridExecutor>(setup_->maze, setup_->config, run_ + 1);
         executor_ = std::move(executor);
     } catch (const std::exception& e) {
-        emit errorOccurred(QStringLiteral("setup"), tr("Cannot start: %1").arg(QString::fromUtf8(e.what())));
+        emit errorOccurred(QStringLiteral("setup"),
+                           tr("Cannot start: %1").arg(QString::fromUtf8(e.what())));
         return false;
     }
     ++run_;
@@ -136,13 +145,14 @@ void EngineWorker::attachExecutor() {
 }
 
 // As `coopdyna-cli experiment --checkpoint`, after whole ticks only (a leg's callback comes
-// mid-tick), counting the legs.csv rows written so far; but after a tick in which a leg ended at most
-// once a second: a big team's checkpoint is megabytes (64x64, 16 robots: 4.3 MB, ~43 ms), and a leg
-// ends every few ticks. Always at the start of a run, on pause, stop, E-STOP and at the end. Rows
-// after the checkpoint are cut on --resume and written again (the run is deterministic).
+// mid-tick), counting the legs.csv rows written so far; but after a tick in which a leg ended at
+// most once a second: a big team's checkpoint is megabytes (64x64, 16 robots: 4.3 MB, ~43 ms), and
+// a leg ends every few ticks. Always at the start of a run, on pause, stop, E-STOP and at the end.
+// Rows after the checkpoint are cut on --resume and written again (the run is deterministic).
 void EngineWorker::checkpoint(bool force) {
     if (!recorder_ || !executor_ || !setup_) return;
-    if (!force && checkpointClock_.isValid() && checkpointClock_.elapsed() < kCheckpointIntervalMs) return;
+    if (!force && checkpointClock_.isValid() && checkpointClock_.elapsed() < kCheckpointIntervalMs)
+        return;
     checkpointClock_.start();
     reportRecordingError(recorder_->writeCheckpoint(run_, setup_->config, *executor_));
 }
@@ -167,7 +177,9 @@ void EngineWorker::beginRunning() {
 
 void EngineWorker::resumeSession(const QString& sessionDirectory) {
     if (active()) {
-        emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume %1: a run is going; stop it first").arg(sessionDirectory));
+        emit errorOccurred(
+            QStringLiteral("resume"),
+            tr("Cannot resume %1: a run is going; stop it first").arg(sessionDirectory));
         return;
     }
     // Everything is read and checked first; only then is legs.csv cut and the recording continued.
@@ -182,7 +194,8 @@ void EngineWorker::resumeSession(const QString& sessionDirectory) {
     try {
         cutLegsCsv(legsPath, resume->legsBytes);
     } catch (const std::exception& e) {
-        emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume: %1").arg(QString::fromStdString(e.what())));
+        emit errorOccurred(QStringLiteral("resume"),
+                           tr("Cannot resume: %1").arg(QString::fromStdString(e.what())));
         return;
     }
     setup_ = TrialSetup{resume->maze, resume->config, sessionDirectory};
@@ -259,13 +272,15 @@ void EngineWorker::emergencyStop() {
 
 void EngineWorker::tickOnce() {
     int active = 0;
-    for (const RobotRun& r : executor_->robots()) active += r.finished ? 0 : 1;
+    for (const RobotRun& r : executor_->robots())
+        active += r.finished ? 0 : 1;
     legEndedInTick_ = false;
     executor_->tick();
     if (legEndedInTick_) checkpoint();
     ++ticksSinceClock_;
     ++windowTicks_;
-    windowPlanningSteps_ += static_cast<double>(active) * executor_->robots().front().agent.parameters().planningSteps;
+    windowPlanningSteps_ +=
+        static_cast<double>(active) * executor_->robots().front().agent.parameters().planningSteps;
 }
 
 void EngineWorker::onTimer() {
@@ -273,10 +288,12 @@ void EngineWorker::onTimer() {
     // Work in slices of at most ~12 ms so that queued commands (pause, E-STOP) are served promptly.
     QElapsedTimer slice;
     slice.start();
-    const long due = ticksPerSecond_ > 0
-                         ? static_cast<long>(std::floor(clock_.elapsed() / 1000.0 * ticksPerSecond_)) + 1
-                         : std::numeric_limits<long>::max();
-    while (ticksSinceClock_ < due && !executor_->finished() && !abort_->load() && slice.elapsed() < 12)
+    const long due =
+        ticksPerSecond_ > 0
+            ? static_cast<long>(std::floor(clock_.elapsed() / 1000.0 * ticksPerSecond_)) + 1
+            : std::numeric_limits<long>::max();
+    while (ticksSinceClock_ < due && !executor_->finished() && !abort_->load() &&
+           slice.elapsed() < 12)
         tickOnce();
     if (abort_->load()) return; // the E-STOP slot is queued right behind us
     if (executor_->finished()) {
@@ -332,8 +349,10 @@ void EngineWorker::publish() {
         r.knowledge.resize(static_cast<std::size_t>(cells));
         for (int i = 0; i < cells; ++i) {
             const std::optional<Action> a = agent.policy().arrow(i);
-            r.arrows[static_cast<std::size_t>(i)] = a ? static_cast<std::int8_t>(index(*a)) : kNoArrow;
-            r.knowledge[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(agent.model().knowledge(i));
+            r.arrows[static_cast<std::size_t>(i)] =
+                a ? static_cast<std::int8_t>(index(*a)) : kNoArrow;
+            r.knowledge[static_cast<std::size_t>(i)] =
+                static_cast<std::uint8_t>(agent.model().knowledge(i));
         }
         r.knownGoal = agent.model().goal();
         r.evaluation[0] = agent.evaluation(Leg::Forward);

@@ -8,7 +8,6 @@
 
 #include <QElapsedTimer>
 #include <QObject>
-
 #include <atomic>
 #include <memory>
 #include <optional>
@@ -25,7 +24,7 @@ public:
     explicit EngineWorker(std::shared_ptr<std::atomic<bool>> abort, QObject* parent = nullptr);
     ~EngineWorker() override;
 
-    static constexpr int kPublishIntervalMs = 33; // at most 30 snapshots per second
+    static constexpr int kPublishIntervalMs = 33;      // at most 30 snapshots per second
     static constexpr int kCheckpointIntervalMs = 1000; // between checkpoints after legs end
 
 public slots:
@@ -81,7 +80,7 @@ private:
     int run_ = 0;
     double ticksPerSecond_ = 20;
 
-    QElapsedTimer clock_;     // since the last start / resume / speed change
+    QElapsedTimer clock_; // since the last start / resume / speed change
     long ticksSinceClock_ = 0;
     QElapsedTimer publishClock_;
     long windowTicks_ = 0;

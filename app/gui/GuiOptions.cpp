@@ -11,7 +11,8 @@ namespace {
 QString checkReadableFile(const QString& option, const QString& path) {
     const QFileInfo info(path);
     if (!info.exists()) return QStringLiteral("--%1 %2: no such file").arg(option, path);
-    if (!info.isFile() || !info.isReadable()) return QStringLiteral("--%1 %2: not a readable file").arg(option, path);
+    if (!info.isFile() || !info.isReadable())
+        return QStringLiteral("--%1 %2: not a readable file").arg(option, path);
     return {};
 }
 
@@ -32,15 +33,20 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
         {"calibration", "Calibration JSON (image -> ground homography).", "FILE"},
         {"robots-config", "Robot markers JSON (robots.json).", "FILE"},
         {"record-dir", "Record the session into DIR (created if needed).", "DIR"},
-        {"resume", "Resume the session recorded in DIR from its last checkpoint (grid executor or rig) and record on "
-                   "into it.", "SESSION"},
+        {"resume",
+         "Resume the session recorded in DIR from its last checkpoint (grid executor or rig) and "
+         "record on "
+         "into it.",
+         "SESSION"},
         {"autostart", "Start a run as soon as the window is up."},
         {"speed", "Ticks per second of the grid executor, or 'max'.", "TPS"},
         {"time-scale", "Simulated rig: rig seconds per wall second (0.1..50, default 1).", "X"},
         {"grid", "Run trials on the fast grid executor instead of the rig."},
         {"calibrate", "Open in click-to-calibrate mode once the camera shows a frame."},
-        {"calibrate-demo", "With --calibrate on the simulated rig: click the first N (0..4) corners where "
-                           "the simulated camera shows them (screenshots, demos).", "N"},
+        {"calibrate-demo",
+         "With --calibrate on the simulated rig: click the first N (0..4) corners where "
+         "the simulated camera shows them (screenshots, demos).",
+         "N"},
         {"screenshot", "Save a PNG of the main window after a while, then quit.", "FILE"},
         {"screenshot-after", "Milliseconds before the screenshot (default 3000).", "MS", "3000"},
     });
@@ -50,7 +56,8 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
         return out;
     }
     if (p.isSet(help)) {
-        out.output = p.helpText().replace(QStringLiteral("<executable_name>"), QStringLiteral("coopdyna"));
+        out.output =
+            p.helpText().replace(QStringLiteral("<executable_name>"), QStringLiteral("coopdyna"));
         return out;
     }
     if (p.isSet(version)) {
@@ -69,7 +76,8 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
         return out;
     }
     if (p.isSet("maze"))
-        if (QString e = checkReadableFile("maze", o.maze); !e.isEmpty()) return {std::nullopt, e, {}};
+        if (QString e = checkReadableFile("maze", o.maze); !e.isEmpty())
+            return {std::nullopt, e, {}};
     o.camera = p.value("camera");
     if (p.isSet("camera")) {
         // A device index or a URL cannot be checked before opening; a file can.
@@ -78,13 +86,16 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
         const bool isUrl = QUrl(o.camera).scheme().size() > 1;
         if (o.camera.isEmpty()) return {std::nullopt, QStringLiteral("--camera: empty source"), {}};
         if (!isIndex && !isUrl && !o.camera.startsWith(QLatin1String("/dev/")))
-            if (QString e = checkReadableFile("camera", o.camera); !e.isEmpty()) return {std::nullopt, e, {}};
+            if (QString e = checkReadableFile("camera", o.camera); !e.isEmpty())
+                return {std::nullopt, e, {}};
     }
     o.serial = p.value("serial");
-    if (p.isSet("serial") && o.serial.isEmpty()) return {std::nullopt, QStringLiteral("--serial: empty port name"), {}};
+    if (p.isSet("serial") && o.serial.isEmpty())
+        return {std::nullopt, QStringLiteral("--serial: empty port name"), {}};
     o.calibration = p.value("calibration");
     if (p.isSet("calibration"))
-        if (QString e = checkReadableFile("calibration", o.calibration); !e.isEmpty()) return {std::nullopt, e, {}};
+        if (QString e = checkReadableFile("calibration", o.calibration); !e.isEmpty())
+            return {std::nullopt, e, {}};
     o.robotsConfig = p.value("robots-config");
     if (p.isSet("robots-config"))
         if (QString e = checkReadableFile("robots-config", o.robotsConfig); !e.isEmpty())
@@ -93,15 +104,22 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
     if (p.isSet("record-dir") && o.recordDir.isEmpty())
         return {std::nullopt, QStringLiteral("--record-dir: empty path"), {}};
     if (p.isSet("record-dir") && QFileInfo(o.recordDir).exists() && !QFileInfo(o.recordDir).isDir())
-        return {std::nullopt, QStringLiteral("--record-dir %1: not a directory").arg(o.recordDir), {}};
+        return {
+            std::nullopt, QStringLiteral("--record-dir %1: not a directory").arg(o.recordDir), {}};
     o.resume = p.value("resume");
     if (p.isSet("resume")) {
         // The folder's contents are checked when the window resumes it (the banner names the file).
         if (o.resume.isEmpty()) return {std::nullopt, QStringLiteral("--resume: empty path"), {}};
         if (!QFileInfo(o.resume).isDir())
-            return {std::nullopt, QStringLiteral("--resume %1: not a session folder (no such directory)").arg(o.resume), {}};
-        if (p.isSet("record-dir") && QFileInfo(o.recordDir).absoluteFilePath() != QFileInfo(o.resume).absoluteFilePath())
-            return {std::nullopt, QStringLiteral("--resume SESSION records into SESSION: leave out --record-dir"), {}};
+            return {std::nullopt,
+                    QStringLiteral("--resume %1: not a session folder (no such directory)")
+                        .arg(o.resume),
+                    {}};
+        if (p.isSet("record-dir") &&
+            QFileInfo(o.recordDir).absoluteFilePath() != QFileInfo(o.resume).absoluteFilePath())
+            return {std::nullopt,
+                    QStringLiteral("--resume SESSION records into SESSION: leave out --record-dir"),
+                    {}};
         o.recordDir = o.resume;
     }
     o.autostart = p.isSet("autostart");
@@ -110,14 +128,20 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
         bool ok = false;
         const double v = s == QLatin1String("max") ? 0.0 : s.toDouble(&ok);
         if (s != QLatin1String("max") && (!ok || !(v > 0) || v > 1e6))
-            return {std::nullopt, QStringLiteral("--speed %1: must be a positive number of ticks per second or 'max'").arg(s), {}};
+            return {
+                std::nullopt,
+                QStringLiteral("--speed %1: must be a positive number of ticks per second or 'max'")
+                    .arg(s),
+                {}};
         o.speed = v;
     }
     if (p.isSet("time-scale")) {
         bool okScale = false;
         const double v = p.value("time-scale").toDouble(&okScale);
         if (!okScale || !(v >= 0.1) || v > 50)
-            return {std::nullopt, QStringLiteral("--time-scale %1: must be 0.1..50").arg(p.value("time-scale")), {}};
+            return {std::nullopt,
+                    QStringLiteral("--time-scale %1: must be 0.1..50").arg(p.value("time-scale")),
+                    {}};
         o.timeScale = v;
     }
     o.grid = p.isSet("grid");
@@ -125,23 +149,35 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
     if (p.isSet("calibrate-demo")) {
         bool okN = false;
         o.calibrateDemoClicks = p.value("calibrate-demo").toInt(&okN);
-        if (!okN || o.calibrateDemoClicks < 0 || o.calibrateDemoClicks > 4 || !o.calibrate || o.rig != QLatin1String("sim"))
-            return {std::nullopt, QStringLiteral("--calibrate-demo %1: must be 0..4, with --calibrate on the simulated rig").arg(p.value("calibrate-demo")), {}};
+        if (!okN || o.calibrateDemoClicks < 0 || o.calibrateDemoClicks > 4 || !o.calibrate ||
+            o.rig != QLatin1String("sim"))
+            return {std::nullopt,
+                    QStringLiteral(
+                        "--calibrate-demo %1: must be 0..4, with --calibrate on the simulated rig")
+                        .arg(p.value("calibrate-demo")),
+                    {}};
     }
     if (o.rig == QLatin1String("hardware") && (o.camera.isEmpty() || o.serial.isEmpty()))
-        return {std::nullopt, QStringLiteral("--rig hardware needs --camera SRC and --serial PORT"), {}};
+        return {std::nullopt,
+                QStringLiteral("--rig hardware needs --camera SRC and --serial PORT"),
+                {}};
     o.screenshot = p.value("screenshot");
     if (p.isSet("screenshot")) {
-        if (o.screenshot.isEmpty()) return {std::nullopt, QStringLiteral("--screenshot: empty file name"), {}};
+        if (o.screenshot.isEmpty())
+            return {std::nullopt, QStringLiteral("--screenshot: empty file name"), {}};
         const QFileInfo dir(QFileInfo(o.screenshot).absolutePath());
         if (!dir.isDir() || !dir.isWritable())
-            return {std::nullopt, QStringLiteral("--screenshot %1: cannot write in %2").arg(o.screenshot, dir.filePath()), {}};
+            return {std::nullopt,
+                    QStringLiteral("--screenshot %1: cannot write in %2")
+                        .arg(o.screenshot, dir.filePath()),
+                    {}};
     }
     bool ok = false;
     o.screenshotAfterMs = p.value("screenshot-after").toInt(&ok);
     if (!ok || o.screenshotAfterMs < 0 || o.screenshotAfterMs > 3600000)
         return {std::nullopt,
-                QStringLiteral("--screenshot-after %1: must be 0..3600000 milliseconds").arg(p.value("screenshot-after")),
+                QStringLiteral("--screenshot-after %1: must be 0..3600000 milliseconds")
+                    .arg(p.value("screenshot-after")),
                 {}};
     out.options = o;
     return out;

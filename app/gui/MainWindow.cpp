@@ -7,20 +7,15 @@
 #include "RobotsTableModel.h"
 #include "SessionRecorder.h"
 #include "SessionResume.h"
+#include "StationCameraPoseSource.h"
 #include "StatusRateText.h"
 #include "TrialControlsPanel.h"
 #include "WorldModelsPanel.h"
 #include "files/MazeFile.h"
 #include "grid/MazeFormat.h"
-#include "StationCameraPoseSource.h"
-#include "vision/CalibrationFile.h"
 #include "rig/RigConfigFile.h"
+#include "vision/CalibrationFile.h"
 #include "vision/RobotMarkerConfig.h"
-
-#include <QDir>
-#include <QFile>
-#include <QHBoxLayout>
-#include <QPushButton>
 
 #include <QAction>
 #include <QActionGroup>
@@ -28,10 +23,13 @@
 #include <QCloseEvent>
 #include <QComboBox>
 #include <QDesktopServices>
+#include <QDir>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
+#include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QHBoxLayout>
 #include <QHeaderView>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -39,6 +37,7 @@
 #include <QLoggingCategory>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QPushButton>
 #include <QSettings>
 #include <QShortcut>
 #include <QSpinBox>
@@ -67,10 +66,12 @@ QLabel* statusField(const QString& text, const QString& tip) {
 ExperimentConfig configFromJson(const QJsonObject& json) {
     ExperimentConfig c;
     if (const auto mode = modeFromName(json.value("mode").toString().toStdString())) c.mode = *mode;
-    if (const auto rule = deadlockRuleFromName(json.value("deadlock").toString().toStdString())) c.deadlock = *rule;
+    if (const auto rule = deadlockRuleFromName(json.value("deadlock").toString().toStdString()))
+        c.deadlock = *rule;
     c.robots = json.value("robots").toInt(c.robots);
     c.trials = json.value("trials").toInt(c.trials);
-    if (const auto planner = plannerFromName(json.value("planner").toString().toStdString())) c.params.planner = *planner;
+    if (const auto planner = plannerFromName(json.value("planner").toString().toStdString()))
+        c.params.planner = *planner;
     c.params.alpha = json.value("alpha").toDouble(c.params.alpha);
     c.params.beta = json.value("beta").toDouble(c.params.beta);
     c.params.gamma = json.value("gamma").toDouble(c.params.gamma);
@@ -79,7 +80,8 @@ ExperimentConfig configFromJson(const QJsonObject& json) {
     c.loss = json.value("loss").toDouble(c.loss);
     c.noise = json.value("noise").toDouble(c.noise);
     c.seed = json.value("seed").toString().toULongLong(nullptr);
-    if (c.seed == 0 && json.value("seed").toString() != QLatin1String("0")) c.seed = ExperimentConfig{}.seed;
+    if (c.seed == 0 && json.value("seed").toString() != QLatin1String("0"))
+        c.seed = ExperimentConfig{}.seed;
     c.maxSteps = json.value("max_steps").toInt(c.maxSteps);
     if (validate(c)) return ExperimentConfig{};
     return c;
@@ -87,11 +89,13 @@ ExperimentConfig configFromJson(const QJsonObject& json) {
 
 } // namespace
 
-MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QString& mazePath, QWidget* parent)
+MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QString& mazePath,
+                       QWidget* parent)
     : QMainWindow(parent), options_(options) {
     setWindowIcon(QIcon(QStringLiteral(":/coopdyna/icons/coopdyna.svg")));
     document_.reset(maze, mazePath);
-    sessionDirectory_ = options_.recordDir.isEmpty() ? SessionRecorder::defaultDirectory() : options_.recordDir;
+    sessionDirectory_ =
+        options_.recordDir.isEmpty() ? SessionRecorder::defaultDirectory() : options_.recordDir;
 
     // The rig: simulated by default, the camera and the serial radio with --rig hardware.
     QStringList setupProblems;
@@ -102,13 +106,18 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     if (options_.timeScale) rigSettings.timeScale = *options_.timeScale;
     if (!options_.robotsConfig.isEmpty()) {
         const rig::RobotsConfigLoad load = rig::loadRobotsConfig(options_.robotsConfig);
-        if (load.config) rigSettings.robots = *load.config;
-        else setupProblems << load.error;
+        if (load.config)
+            rigSettings.robots = *load.config;
+        else
+            setupProblems << load.error;
         QFile file(options_.robotsConfig);
-        if (file.open(QIODevice::ReadOnly) && QJsonDocument::fromJson(file.readAll()).object().contains("robots")) {
+        if (file.open(QIODevice::ReadOnly) &&
+            QJsonDocument::fromJson(file.readAll()).object().contains("robots")) {
             const RobotConfigLoad m = loadRobotMarkerConfig(options_.robotsConfig);
-            if (m.config) rigSettings.markers = *m.config;
-            else setupProblems << QString::fromStdString(m.error);
+            if (m.config)
+                rigSettings.markers = *m.config;
+            else
+                setupProblems << QString::fromStdString(m.error);
         }
     }
     rig_ = std::make_unique<RigEngine>(rigSettings);
@@ -135,7 +144,8 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
         accept->setObjectName(QStringLiteral("calibration-accept"));
         redo->setToolTip(tr("Forget the points and click the four corners again"));
         bar->addWidget(calibrationInfo_, 1);
-        for (QPushButton* b : {undoPoint, redo, accept, cancel}) bar->addWidget(b);
+        for (QPushButton* b : {undoPoint, redo, accept, cancel})
+            bar->addWidget(b);
         connect(undoPoint, &QPushButton::clicked, this, [this] {
             if (calibrating_) calibrating_->undoLast();
             updateCalibrationOverlay();
@@ -185,13 +195,15 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
         }
         engine_.step();
     });
-    connect(controls_, &TrialControlsPanel::speedChanged, &engine_, &TrialEngine::setTicksPerSecond);
+    connect(controls_, &TrialControlsPanel::speedChanged, &engine_,
+            &TrialEngine::setTicksPerSecond);
     connect(controls_, &TrialControlsPanel::robotsChanged, this, [this](int n) {
         updateFocusChoices(n);
         onMazeChanged();
     });
 
-    connect(&engine_, &TrialEngine::stateChanged, this, [this](EngineState s) { dispatchState(s, false); });
+    connect(&engine_, &TrialEngine::stateChanged, this,
+            [this](EngineState s) { dispatchState(s, false); });
     connect(&engine_, &TrialEngine::snapshotReady, this, [this](TeamSnapshotPtr s) {
         if (!onRig()) onSnapshot(std::move(s));
     });
@@ -201,14 +213,16 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     connect(&engine_, &TrialEngine::errorOccurred, this, &MainWindow::reportError);
     auto started = [this](int run, const QString& dir) {
         banner_->clearCause(QStringLiteral("setup"));
-        statusBar()->showMessage(dir.isEmpty() ? tr("Run %1 started").arg(run)
-                                               : tr("Run %1 started; recording into %2").arg(run).arg(dir),
+        statusBar()->showMessage(dir.isEmpty()
+                                     ? tr("Run %1 started").arg(run)
+                                     : tr("Run %1 started; recording into %2").arg(run).arg(dir),
                                  8000);
     };
     connect(&engine_, &TrialEngine::runStarted, this, started);
     // A resumed run (docs/gui.md): the window shows the runner that recorded it, the session's maze
     // and settings, and records later runs into the same folder.
-    auto adoptResumed = [this](const TrialSetup& setup, TrialControlsPanel::Runner runner, const QString& message) {
+    auto adoptResumed = [this](const TrialSetup& setup, TrialControlsPanel::Runner runner,
+                               const QString& message) {
         controls_->setRunner(runner);
         document_.reset(setup.maze, QString());
         controls_->setConfig(setup.config);
@@ -219,10 +233,14 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
         statusBar()->showMessage(message, 8000);
         updateTitle();
     };
-    connect(&engine_, &TrialEngine::sessionResumed, this, [this, adoptResumed](const TrialSetup& setup, int run, long tick) {
-        adoptResumed(setup, TrialControlsPanel::Runner::Grid,
-                     tr("Resumed run %1 of %2 at tick %3").arg(run).arg(setup.recordDirectory).arg(tick));
-    });
+    connect(&engine_, &TrialEngine::sessionResumed, this,
+            [this, adoptResumed](const TrialSetup& setup, int run, long tick) {
+                adoptResumed(setup, TrialControlsPanel::Runner::Grid,
+                             tr("Resumed run %1 of %2 at tick %3")
+                                 .arg(run)
+                                 .arg(setup.recordDirectory)
+                                 .arg(tick));
+            });
 
     RigEngine* rig = rig_.get();
     connect(rig, &RigEngine::stateChanged, this, [this](EngineState s) { dispatchState(s, true); });
@@ -240,10 +258,14 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     connect(rig, &RigEngine::causeCleared, banner_, &NoticeBanner::clearCause);
     connect(rig, &RigEngine::runStarted, this, started);
     // A rig session resumes on the rig (docs/rig.md, "Resuming a rig session").
-    connect(rig, &RigEngine::sessionResumed, this, [this, adoptResumed](const TrialSetup& setup, int run, long tick) {
-        adoptResumed(setup, TrialControlsPanel::Runner::Rig,
-                     tr("Resumed run %1 of %2 on the rig at decision %3").arg(run).arg(setup.recordDirectory).arg(tick));
-    });
+    connect(rig, &RigEngine::sessionResumed, this,
+            [this, adoptResumed](const TrialSetup& setup, int run, long tick) {
+                adoptResumed(setup, TrialControlsPanel::Runner::Rig,
+                             tr("Resumed run %1 of %2 on the rig at decision %3")
+                                 .arg(run)
+                                 .arg(setup.recordDirectory)
+                                 .arg(tick));
+            });
     connect(arena_, &ArenaView::imagePointClicked, this, &MainWindow::onCalibrationClick);
     connect(controls_, &TrialControlsPanel::rigTimeScaleChanged, rig, &RigEngine::setTimeScale);
     connect(controls_, &TrialControlsPanel::runnerChanged, this, [this] {
@@ -260,7 +282,8 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
 
     restoreSettings();
     controls_->setRigLabel(rig_->hardware() ? tr("rig (hardware)") : tr("rig (simulated)"));
-    controls_->setRunner(options_.grid ? TrialControlsPanel::Runner::Grid : TrialControlsPanel::Runner::Rig);
+    controls_->setRunner(options_.grid ? TrialControlsPanel::Runner::Grid
+                                       : TrialControlsPanel::Runner::Rig);
     if (options_.timeScale) controls_->setRigTimeScale(*options_.timeScale);
     rig_->setTimeScale(controls_->rigTimeScale());
     if (!options_.calibration.isEmpty()) loadCalibration(options_.calibration);
@@ -271,9 +294,12 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     updateTitle();
 
     models_->setTeam(nullptr);
-    rigLabel_->setText(rig_->hardware() ? tr("hardware rig: camera %1, radio %2").arg(options_.camera, options_.serial)
-                                        : tr("simulated rig"));
-    for (const QString& problem : setupProblems) reportError(QStringLiteral("robots-config"), problem);
+    rigLabel_->setText(
+        rig_->hardware()
+            ? tr("hardware rig: camera %1, radio %2").arg(options_.camera, options_.serial)
+            : tr("simulated rig"));
+    for (const QString& problem : setupProblems)
+        reportError(QStringLiteral("robots-config"), problem);
     applyCalibration();
     prepareRig();
     if (!options_.resume.isEmpty())
@@ -290,36 +316,47 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
             const PlaneHomography truth = stationCameraHomography(document_.maze());
             const auto corners = mazeOuterCornersGround(document_.maze());
             for (int i = 0; i < options_.calibrateDemoClicks; ++i)
-                if (const auto px = truth.toImage(corners[static_cast<std::size_t>(i)])) onCalibrationClick(QPointF(px->x(), px->y()));
+                if (const auto px = truth.toImage(corners[static_cast<std::size_t>(i)]))
+                    onCalibrationClick(QPointF(px->x(), px->y()));
         });
         wait->start();
     }
 }
 
-bool MainWindow::onRig() const { return controls_->runner() == TrialControlsPanel::Runner::Rig; }
+bool MainWindow::onRig() const {
+    return controls_->runner() == TrialControlsPanel::Runner::Rig;
+}
 
 void MainWindow::dispatchState(EngineState state, bool fromRig) {
     if (fromRig == onRig()) onStateChanged(state);
 }
 
 void MainWindow::pause() {
-    if (onRig()) rig_->pause();
-    else engine_.pause();
+    if (onRig())
+        rig_->pause();
+    else
+        engine_.pause();
 }
 
 void MainWindow::stop() {
-    if (onRig()) rig_->stop();
-    else engine_.stop();
+    if (onRig())
+        rig_->stop();
+    else
+        engine_.stop();
 }
 
 // The camera shows the arena before a run: the robots stand at the homes of the maze being edited.
 void MainWindow::prepareRig() {
-    if (!rig_ || rig_->state() == EngineState::Running || rig_->state() == EngineState::Paused) return;
+    if (!rig_ || rig_->state() == EngineState::Running || rig_->state() == EngineState::Paused)
+        return;
     ExperimentConfig config = controls_->config();
-    if (config.mode == ExperimentMode::Dyna) config.mode = ExperimentMode::Symmetric; // preview only
+    if (config.mode == ExperimentMode::Dyna)
+        config.mode = ExperimentMode::Symmetric; // preview only
     if (!checkTrialSetup(document_.maze(), config).isEmpty()) return;
     RigSetup setup{TrialSetup{document_.maze(), config, sessionDirectory_},
-                   calibration_ ? std::optional<PlaneHomography>(calibration_->homography) : std::nullopt, {}};
+                   calibration_ ? std::optional<PlaneHomography>(calibration_->homography)
+                                : std::nullopt,
+                   {}};
     rig_->prepare(setup);
 }
 
@@ -329,11 +366,15 @@ PlaneHomography MainWindow::overlayHomography() const {
 }
 
 void MainWindow::applyCalibration() {
-    if (calibration_ || !rig_->hardware()) arena_->setHomography(overlayHomography());
-    else arena_->clearHomography();
+    if (calibration_ || !rig_->hardware())
+        arena_->setHomography(overlayHomography());
+    else
+        arena_->clearHomography();
     if (calibration_) rig_->setCalibration(calibration_->homography);
-    cameraLabel_->setToolTip(calibration_ ? tr("Camera frame rate; calibration RMS %1 px").arg(calibration_->rmsPx, 0, 'f', 2)
-                                          : tr("Camera frame rate; calibration: the simulated camera's own"));
+    cameraLabel_->setToolTip(
+        calibration_
+            ? tr("Camera frame rate; calibration RMS %1 px").arg(calibration_->rmsPx, 0, 'f', 2)
+            : tr("Camera frame rate; calibration: the simulated camera's own"));
 }
 
 void MainWindow::loadCalibration(const QString& path) {
@@ -356,13 +397,15 @@ void MainWindow::beginCalibration() {
     }
     const EngineState s = rig_->state();
     if (s == EngineState::Running || s == EngineState::Paused) {
-        reportError(QStringLiteral("calibration"), tr("Cannot calibrate while a trial runs on the rig: stop it first"));
+        reportError(QStringLiteral("calibration"),
+                    tr("Cannot calibrate while a trial runs on the rig: stop it first"));
         return;
     }
     banner_->clearCause(QStringLiteral("calibration"));
     std::optional<PlaneHomography> previous;
     if (calibration_ || !rig_->hardware()) previous = overlayHomography();
-    calibrating_ = std::make_unique<CalibrationSession>(document_.maze(), lastFrame_.width(), lastFrame_.height(), previous);
+    calibrating_ = std::make_unique<CalibrationSession>(document_.maze(), lastFrame_.width(),
+                                                        lastFrame_.height(), previous);
     arena_->setCameraFrame(lastFrame_);
     calibrationBar_->show();
     updateCalibrationOverlay();
@@ -371,7 +414,8 @@ void MainWindow::beginCalibration() {
 void MainWindow::updateCalibrationOverlay() {
     if (!calibrating_) return;
     CalibrationOverlay o;
-    for (const PointPair& pp : calibrating_->pairs()) o.points.emplace_back(pp.image.x(), pp.image.y());
+    for (const PointPair& pp : calibrating_->pairs())
+        o.points.emplace_back(pp.image.x(), pp.image.y());
     if (const auto& fit = calibrating_->fit()) {
         o.residualsPx = fit->residualsPx;
         o.candidate = fit->homography;
@@ -382,17 +426,20 @@ void MainWindow::updateCalibrationOverlay() {
     QString info = o.prompt;
     if (!o.residualsPx.empty()) {
         QStringList r;
-        for (std::size_t i = 0; i < o.residualsPx.size(); ++i) r << QStringLiteral("%1: %2").arg(i + 1).arg(o.residualsPx[i], 0, 'f', 2);
+        for (std::size_t i = 0; i < o.residualsPx.size(); ++i)
+            r << QStringLiteral("%1: %2").arg(i + 1).arg(o.residualsPx[i], 0, 'f', 2);
         info += QStringLiteral("\n") + tr("Residuals (px): %1").arg(r.join(QStringLiteral(", ")));
     }
     calibrationInfo_->setText(info);
-    if (auto* accept = calibrationBar_->findChild<QPushButton*>(QStringLiteral("calibration-accept")))
+    if (auto* accept =
+            calibrationBar_->findChild<QPushButton*>(QStringLiteral("calibration-accept")))
         accept->setEnabled(calibrating_->fit().has_value());
 }
 
 void MainWindow::onCalibrationClick(QPointF image) {
     if (!calibrating_) return;
-    if (!calibrating_->addClick(image)) statusBar()->showMessage(tr("That point cannot be used"), 4000);
+    if (!calibrating_->addClick(image))
+        statusBar()->showMessage(tr("That point cannot be used"), 4000);
     updateCalibrationOverlay();
 }
 
@@ -409,7 +456,10 @@ bool MainWindow::acceptCalibration() {
     if (const std::string e = saveCalibrationFile(*calibration_, path); !e.empty())
         reportError(QStringLiteral("calibration-save"), QString::fromStdString(e));
     else
-        statusBar()->showMessage(tr("Calibration accepted (RMS %1 px), saved as %2").arg(calibration_->rmsPx, 0, 'f', 2).arg(path), 8000);
+        statusBar()->showMessage(tr("Calibration accepted (RMS %1 px), saved as %2")
+                                     .arg(calibration_->rmsPx, 0, 'f', 2)
+                                     .arg(path),
+                                 8000);
     prepareRig();
     return true;
 }
@@ -423,10 +473,12 @@ void MainWindow::cancelCalibration() {
 
 void MainWindow::saveCalibrationAs() {
     if (!calibration_) {
-        reportError(QStringLiteral("calibration-save"), tr("No calibration to save: calibrate or load one first"));
+        reportError(QStringLiteral("calibration-save"),
+                    tr("No calibration to save: calibrate or load one first"));
         return;
     }
-    const QString path = QFileDialog::getSaveFileName(this, tr("Save calibration"), QString(), tr("Calibration (*.json)"));
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save calibration"), QString(),
+                                                      tr("Calibration (*.json)"));
     if (path.isEmpty()) return;
     if (const std::string e = saveCalibrationFile(*calibration_, path); !e.empty())
         reportError(QStringLiteral("calibration-save"), QString::fromStdString(e));
@@ -438,34 +490,40 @@ MainWindow::~MainWindow() = default;
 
 void MainWindow::buildActions() {
     QMenu* file = menuBar()->addMenu(tr("&File"));
-    QAction* open = file->addAction(QIcon::fromTheme("document-open"), tr("&Open maze…"), this, &MainWindow::openMaze);
+    QAction* open = file->addAction(QIcon::fromTheme("document-open"), tr("&Open maze…"), this,
+                                    &MainWindow::openMaze);
     open->setShortcut(QKeySequence::Open);
-    QAction* save = file->addAction(QIcon::fromTheme("document-save"), tr("&Save maze"), this, [this] { saveMaze(false); });
+    QAction* save = file->addAction(QIcon::fromTheme("document-save"), tr("&Save maze"), this,
+                                    [this] { saveMaze(false); });
     save->setShortcut(QKeySequence::Save);
     QAction* saveAs = file->addAction(tr("Save maze &as…"), this, [this] { saveMaze(true); });
     saveAs->setShortcut(QKeySequence::SaveAs);
     QAction* builtIn = file->addAction(tr("Open the paper's two-robot setup"), this, [this] {
         if (!confirmDiscard()) return;
-        const MazeLoad load = loadMazeFile(QStringLiteral(":/coopdyna/mazes/paper-two-robots.maze"));
+        const MazeLoad load =
+            loadMazeFile(QStringLiteral(":/coopdyna/mazes/paper-two-robots.maze"));
         if (load.maze) document_.reset(*load.maze, QString());
     });
     editActions_ << open << builtIn;
     file->addSeparator();
     file->addAction(tr("Open the session &folder"), this, [this] {
         if (!QFileInfo(sessionDirectory_).isDir()) {
-            statusBar()->showMessage(tr("Nothing recorded yet: the session folder %1 is made when a run starts")
-                                         .arg(sessionDirectory_), 6000);
+            statusBar()->showMessage(
+                tr("Nothing recorded yet: the session folder %1 is made when a run starts")
+                    .arg(sessionDirectory_),
+                6000);
             return;
         }
         QDesktopServices::openUrl(QUrl::fromLocalFile(sessionDirectory_));
     });
     QAction* resume = file->addAction(tr("&Resume session…"), this, [this] {
         if (!confirmDiscard()) return;
-        const QString dir = QFileDialog::getExistingDirectory(this, tr("Resume a recorded session"),
-                                                              QFileInfo(sessionDirectory_).absolutePath());
+        const QString dir = QFileDialog::getExistingDirectory(
+            this, tr("Resume a recorded session"), QFileInfo(sessionDirectory_).absolutePath());
         if (!dir.isEmpty()) resumeSession(dir);
     });
-    resume->setToolTip(tr("Continue a recorded session from its last checkpoint (grid executor or rig)"));
+    resume->setToolTip(
+        tr("Continue a recorded session from its last checkpoint (grid executor or rig)"));
     editActions_ << resume;
     file->addAction(tr("Export learning curves as &CSV…"), this, [this] { exportCurves(false); });
     file->addAction(tr("Export learning curves as &PNG…"), this, [this] { exportCurves(true); });
@@ -492,11 +550,13 @@ void MainWindow::buildActions() {
         QString text;
         QString tip;
     } tools[] = {
-        {MazeTool::Obstacle, tr("Obstacles"), tr("Paint obstacle cells (drag); right button erases")},
+        {MazeTool::Obstacle, tr("Obstacles"),
+         tr("Paint obstacle cells (drag); right button erases")},
         {MazeTool::Erase, tr("Erase"), tr("Erase obstacle cells (drag)")},
         {MazeTool::Goal, tr("Goal"), tr("Click the goal cell")},
         {MazeTool::Home, tr("Home"), tr("Click the home of the robot chosen beside")},
-        {MazeTool::None, tr("Look"), tr("No editing: clicks do nothing (middle button or Ctrl+drag pans)")},
+        {MazeTool::None, tr("Look"),
+         tr("No editing: clicks do nothing (middle button or Ctrl+drag pans)")},
     };
     for (const auto& t : tools) {
         QAction* a = edit->addAction(t.text);
@@ -523,9 +583,11 @@ void MainWindow::buildActions() {
     run->addAction(tr("&E-STOP (Esc)"), this, &MainWindow::emergencyStop);
 
     QMenu* camera = menuBar()->addMenu(tr("&Camera"));
-    camera->addAction(tr("&Calibrate: click the maze corners"), this, &MainWindow::beginCalibration);
+    camera->addAction(tr("&Calibrate: click the maze corners"), this,
+                      &MainWindow::beginCalibration);
     camera->addAction(tr("&Load calibration…"), this, [this] {
-        const QString path = QFileDialog::getOpenFileName(this, tr("Load calibration"), QString(), tr("Calibration (*.json)"));
+        const QString path = QFileDialog::getOpenFileName(this, tr("Load calibration"), QString(),
+                                                          tr("Calibration (*.json)"));
         if (!path.isEmpty()) loadCalibration(path);
     });
     camera->addAction(tr("&Save calibration as…"), this, &MainWindow::saveCalibrationAs);
@@ -549,16 +611,19 @@ void MainWindow::buildActions() {
         a->setChecked(arena_->layers().testFlag(l.layer));
         a->setObjectName(QStringLiteral("layer-%1").arg(static_cast<unsigned>(l.layer)));
         const ArenaLayer layer = l.layer;
-        connect(a, &QAction::toggled, this, [this, layer](bool on) { arena_->setLayerVisible(layer, on); });
+        connect(a, &QAction::toggled, this,
+                [this, layer](bool on) { arena_->setLayerVisible(layer, on); });
     }
     viewMenu_->addSeparator();
-    viewMenu_->addAction(tr("Reset zoom"), arena_, &ArenaView::resetZoom)->setShortcut(QKeySequence(QStringLiteral("Ctrl+0")));
+    viewMenu_->addAction(tr("Reset zoom"), arena_, &ArenaView::resetZoom)
+        ->setShortcut(QKeySequence(QStringLiteral("Ctrl+0")));
     viewMenu_->addSeparator();
 }
 
 void MainWindow::buildDocks() {
     setDockOptions(AnimatedDocks | AllowTabbedDocks | AllowNestedDocks);
-    auto dock = [this](QWidget* w, const QString& title, const QString& name, Qt::DockWidgetArea area) {
+    auto dock = [this](QWidget* w, const QString& title, const QString& name,
+                       Qt::DockWidgetArea area) {
         auto* d = new QDockWidget(title, this);
         d->setObjectName(name);
         d->setWidget(w);
@@ -567,8 +632,10 @@ void MainWindow::buildDocks() {
         return d;
     };
     dock(controls_, tr("Trial"), QStringLiteral("dock-trial"), Qt::LeftDockWidgetArea);
-    QDockWidget* models = dock(models_, tr("World models"), QStringLiteral("dock-models"), Qt::RightDockWidgetArea);
-    QDockWidget* curves = dock(curves_, tr("Learning curves"), QStringLiteral("dock-curves"), Qt::BottomDockWidgetArea);
+    QDockWidget* models =
+        dock(models_, tr("World models"), QStringLiteral("dock-models"), Qt::RightDockWidgetArea);
+    QDockWidget* curves = dock(curves_, tr("Learning curves"), QStringLiteral("dock-curves"),
+                               Qt::BottomDockWidgetArea);
     auto* table = new QTableView;
     table->setModel(robotsModel_);
     table->verticalHeader()->hide();
@@ -576,7 +643,8 @@ void MainWindow::buildDocks() {
     table->horizontalHeader()->setStretchLastSection(true);
     table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     table->setAlternatingRowColors(true);
-    QDockWidget* robots = dock(table, tr("Robots"), QStringLiteral("dock-robots"), Qt::BottomDockWidgetArea);
+    QDockWidget* robots =
+        dock(table, tr("Robots"), QStringLiteral("dock-robots"), Qt::BottomDockWidgetArea);
     splitDockWidget(curves, robots, Qt::Horizontal);
     resizeDocks({models}, {300}, Qt::Horizontal);
     resizeDocks({curves}, {250}, Qt::Vertical);
@@ -591,11 +659,13 @@ void MainWindow::buildToolBars() {
     connect(estop, &QAction::triggered, this, &MainWindow::emergencyStop);
     run->addAction(estop);
     if (QWidget* w = run->widgetForAction(estop))
-        w->setStyleSheet(QStringLiteral("background:#c62828;color:white;font-weight:bold;padding:3px 10px;border-radius:4px;"));
+        w->setStyleSheet(QStringLiteral(
+            "background:#c62828;color:white;font-weight:bold;padding:3px 10px;border-radius:4px;"));
 
     QToolBar* edit = addToolBar(tr("Maze"));
     edit->setObjectName(QStringLiteral("toolbar-maze"));
-    for (QAction* a : tools_->actions()) edit->addAction(a);
+    for (QAction* a : tools_->actions())
+        edit->addAction(a);
     homeRobot_ = new QSpinBox;
     homeRobot_->setRange(1, kMaxMarkedHome);
     homeRobot_->setPrefix(tr("robot "));
@@ -614,13 +684,16 @@ void MainWindow::buildToolBars() {
     cellSide_->setDecimals(3);
     cellSide_->setSingleStep(0.05);
     cellSide_->setSuffix(tr(" m/cell"));
-    for (QAbstractSpinBox* box : {static_cast<QAbstractSpinBox*>(rows_), static_cast<QAbstractSpinBox*>(cols_),
-                                  static_cast<QAbstractSpinBox*>(cellSide_)}) {
+    for (QAbstractSpinBox* box :
+         {static_cast<QAbstractSpinBox*>(rows_), static_cast<QAbstractSpinBox*>(cols_),
+          static_cast<QAbstractSpinBox*>(cellSide_)}) {
         box->setKeyboardTracking(false);
         edit->addWidget(box);
     }
-    connect(rows_, &QSpinBox::valueChanged, this, [this](int r) { document_.resize(r, document_.maze().cols()); });
-    connect(cols_, &QSpinBox::valueChanged, this, [this](int c) { document_.resize(document_.maze().rows(), c); });
+    connect(rows_, &QSpinBox::valueChanged, this,
+            [this](int r) { document_.resize(r, document_.maze().cols()); });
+    connect(cols_, &QSpinBox::valueChanged, this,
+            [this](int c) { document_.resize(document_.maze().rows(), c); });
     connect(cellSide_, &QDoubleSpinBox::valueChanged, &document_, &MazeDocument::setCellSide);
     editWidgets_ << homeRobot_ << rows_ << cols_ << cellSide_;
 
@@ -644,15 +717,16 @@ void MainWindow::buildStatusBar() {
     stateLabel_ = statusField(tr("ready"), tr("Engine state"));
     tickLabel_ = statusField(QString(), tr("Run and tick"));
     rateLabel_ = statusField(tr("0 ticks/s"), tr("Real decisions of the team per second"));
-    planningLabel_ = statusField(tr("0 planning steps/s"), tr("Hypothetical Dyna steps per second, all robots"));
+    planningLabel_ =
+        statusField(tr("0 planning steps/s"), tr("Hypothetical Dyna steps per second, all robots"));
     cameraLabel_ = statusField(tr("camera: n/a"), tr("Camera frame rate (rig only)"));
     trackingLabel_ = statusField(tr("tracking: n/a"), tr("Tracking time per frame (rig only)"));
     controlLabel_ = statusField(tr("control: n/a"), tr("Radio control rate per robot (rig only)"));
     rigLabel_ = statusField(tr("grid executor"), tr("What runs the trials"));
     cellLabel_ = statusField(QString(), tr("Cell under the mouse"));
     statusBar()->addWidget(cellLabel_);
-    for (QLabel* l : {stateLabel_, tickLabel_, rateLabel_, planningLabel_, cameraLabel_, trackingLabel_,
-                      controlLabel_, rigLabel_})
+    for (QLabel* l : {stateLabel_, tickLabel_, rateLabel_, planningLabel_, cameraLabel_,
+                      trackingLabel_, controlLabel_, rigLabel_})
         statusBar()->addPermanentWidget(l);
 }
 
@@ -660,7 +734,8 @@ void MainWindow::updateFocusChoices(int robots) {
     const int keep = focus_->currentIndex();
     const QSignalBlocker block(focus_);
     focus_->clear();
-    for (int r = 1; r <= robots; ++r) focus_->addItem(tr("robot %1 (%2)").arg(r).arg(robotColourName(r)), r);
+    for (int r = 1; r <= robots; ++r)
+        focus_->addItem(tr("robot %1 (%2)").arg(r).arg(robotColourName(r)), r);
     if (robots > 1) focus_->addItem(tr("all robots"), 0);
     focus_->addItem(tr("nobody"), -1);
     focus_->setCurrentIndex(keep >= 0 && keep < robots ? keep : 0);
@@ -671,9 +746,11 @@ void MainWindow::applyFocus() {
     const int who = focus_->currentData().toInt();
     std::vector<int> robots;
     if (who > 0) robots.push_back(who);
-    const int n = arena_->team() ? static_cast<int>(arena_->team()->robots.size()) : controls_->config().robots;
+    const int n = arena_->team() ? static_cast<int>(arena_->team()->robots.size())
+                                 : controls_->config().robots;
     if (who == 0)
-        for (int r = 1; r <= n; ++r) robots.push_back(r);
+        for (int r = 1; r <= n; ++r)
+            robots.push_back(r);
     arena_->setFocusRobots(std::move(robots));
 }
 
@@ -682,8 +759,9 @@ void MainWindow::onMazeChanged() {
     arena_->setMaze(m);
     if (state_ != EngineState::Running && state_ != EngineState::Paused) {
         // An edited maze makes the last run's picture stale: show where the robots will start.
-        if (arena_->team() && !(arena_->team()->maze == m && static_cast<int>(arena_->team()->robots.size()) ==
-                                                                 controls_->config().robots)) {
+        if (arena_->team() &&
+            !(arena_->team()->maze == m &&
+              static_cast<int>(arena_->team()->robots.size()) == controls_->config().robots)) {
             arena_->setTeam(nullptr);
             robotsModel_->setTeam(nullptr);
         }
@@ -700,9 +778,12 @@ void MainWindow::onMazeChanged() {
     // The simulated camera frames the maze it is given: a new shape or cell side moves the picture,
     // so an operator's calibration of the old one no longer holds there (a real camera stays put).
     if (rig_ && !rig_->hardware()) {
-        if (calibration_ && (m.shape() != calibratedShape_ || m.cellSide() != calibratedCellSide_)) {
+        if (calibration_ &&
+            (m.shape() != calibratedShape_ || m.cellSide() != calibratedCellSide_)) {
             calibration_.reset();
-            statusBar()->showMessage(tr("The simulated camera reframed the new maze: back to its own calibration"), 6000);
+            statusBar()->showMessage(
+                tr("The simulated camera reframed the new maze: back to its own calibration"),
+                6000);
         }
         if (!calibration_) arena_->setHomography(overlayHomography());
     }
@@ -711,10 +792,13 @@ void MainWindow::onMazeChanged() {
 }
 
 void MainWindow::updateTitle() {
-    const QString name = document_.path().isEmpty()
-                             ? (document_.maze().name().empty() ? tr("untitled") : QString::fromStdString(document_.maze().name()))
-                             : QFileInfo(document_.path()).fileName();
-    setWindowTitle(tr("%1%2 — coopdyna").arg(name, document_.modified() ? QStringLiteral(" *") : QString()));
+    const QString name =
+        document_.path().isEmpty()
+            ? (document_.maze().name().empty() ? tr("untitled")
+                                               : QString::fromStdString(document_.maze().name()))
+            : QFileInfo(document_.path()).fileName();
+    setWindowTitle(
+        tr("%1%2 — coopdyna").arg(name, document_.modified() ? QStringLiteral(" *") : QString()));
 }
 
 void MainWindow::startOrResume() {
@@ -733,14 +817,18 @@ void MainWindow::startOrResume() {
         if (onRig()) {
             if (calibrating_) cancelCalibration();
             rig_->prepare(RigSetup{setup,
-                                   calibration_ ? std::optional<PlaneHomography>(calibration_->homography) : std::nullopt,
+                                   calibration_
+                                       ? std::optional<PlaneHomography>(calibration_->homography)
+                                       : std::nullopt,
                                    calibration_ ? calibrationToJson(*calibration_) : QByteArray()});
         } else {
             engine_.setSetup(setup);
         }
     }
-    if (onRig()) rig_->start();
-    else engine_.start();
+    if (onRig())
+        rig_->start();
+    else
+        engine_.start();
 }
 
 QString MainWindow::runSignature(const TrialSetup& setup) const {
@@ -753,15 +841,19 @@ QString MainWindow::runSignature(const TrialSetup& setup) const {
 void MainWindow::resumeSession(const QString& directory) {
     if (rig_->state() == EngineState::Running || rig_->state() == EngineState::Paused ||
         engine_.state() == EngineState::Running || engine_.state() == EngineState::Paused) {
-        reportError(QStringLiteral("resume"), tr("Cannot resume %1: a run is going; stop it first").arg(directory));
+        reportError(QStringLiteral("resume"),
+                    tr("Cannot resume %1: a run is going; stop it first").arg(directory));
         return;
     }
     if (calibrating_) cancelCalibration();
     // The worker checks the folder and answers with sessionResumed (then the window takes the
     // session's maze and settings) or with an error naming the file. The checkpoint's options line
-    // says which runner recorded it; an unreadable one goes to the grid worker, which names the problem.
-    if (sessionCheckpointKind(directory) == SessionKind::Rig) rig_->resumeSession(directory);
-    else engine_.resumeSession(directory);
+    // says which runner recorded it; an unreadable one goes to the grid worker, which names the
+    // problem.
+    if (sessionCheckpointKind(directory) == SessionKind::Rig)
+        rig_->resumeSession(directory);
+    else
+        engine_.resumeSession(directory);
 }
 
 void MainWindow::emergencyStop() {
@@ -781,18 +873,21 @@ void MainWindow::onStateChanged(EngineState state) {
     const bool active = state == EngineState::Running || state == EngineState::Paused;
     document_.setLocked(active);
     arena_->setEditingEnabled(!active);
-    for (QAction* a : editActions_) a->setEnabled(!active);
+    for (QAction* a : editActions_)
+        a->setEnabled(!active);
     // Undo and redo are edits too. While locked the stack cannot change, so its own enabling of
     // these actions cannot undo this.
     undoAction_->setEnabled(!active && document_.undoStack()->canUndo());
     redoAction_->setEnabled(!active && document_.undoStack()->canRedo());
-    for (QWidget* w : editWidgets_) w->setEnabled(!active);
+    for (QWidget* w : editWidgets_)
+        w->setEnabled(!active);
     controls_->setEngineState(state);
     stateLabel_->setText(QString::fromLatin1(engineStateName(state)));
-    stateLabel_->setStyleSheet(state == EngineState::EmergencyStopped
-                                   ? QStringLiteral("color:white;background:#c62828;font-weight:bold;")
-                               : state == EngineState::Running ? QStringLiteral("color:#1b5e20;font-weight:bold;")
-                                                               : QString());
+    stateLabel_->setStyleSheet(
+        state == EngineState::EmergencyStopped
+            ? QStringLiteral("color:white;background:#c62828;font-weight:bold;")
+        : state == EngineState::Running ? QStringLiteral("color:#1b5e20;font-weight:bold;")
+                                        : QString());
     if (!active) onMazeChanged();
 }
 
@@ -800,11 +895,13 @@ void MainWindow::onSnapshot(TeamSnapshotPtr snapshot) {
     if (!snapshot) return;
     tickLabel_->setText(tr("run %1 · tick %2").arg(snapshot->run).arg(snapshot->tick));
     rateLabel_->setText(tr("%1ticks/s").arg(statusRateText(snapshot->ticksPerSecond)));
-    planningLabel_->setText(tr("%1planning steps/s").arg(statusRateText(snapshot->planningStepsPerSecond)));
+    planningLabel_->setText(
+        tr("%1planning steps/s").arg(statusRateText(snapshot->planningStepsPerSecond)));
     if (snapshot->rig) {
         rateLabel_->setText(tr("%1decisions/s").arg(statusRateText(snapshot->ticksPerSecond)));
         cameraLabel_->setText(tr("camera %1 fps").arg(snapshot->cameraFps, 0, 'f', 1));
-        trackingLabel_->setText(tr("tracking %1 ms/frame").arg(snapshot->trackingMsPerFrame, 0, 'f', 1));
+        trackingLabel_->setText(
+            tr("tracking %1 ms/frame").arg(snapshot->trackingMsPerFrame, 0, 'f', 1));
         controlLabel_->setText(tr("control %1 Hz").arg(snapshot->controlRate, 0, 'f', 1));
     } else {
         cameraLabel_->setText(tr("camera: n/a"));
@@ -822,7 +919,8 @@ void MainWindow::openMaze() {
     if (!confirmDiscard()) return;
     QSettings settings;
     const QString start = settings.value(QStringLiteral("maze/last")).toString();
-    const QString path = QFileDialog::getOpenFileName(this, tr("Open maze"), start, tr("Mazes (*.maze);;All files (*)"));
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open maze"), start,
+                                                      tr("Mazes (*.maze);;All files (*)"));
     if (path.isEmpty()) return;
     const MazeLoad load = loadMazeFile(path);
     if (!load.maze) {
@@ -838,7 +936,8 @@ bool MainWindow::saveMaze(bool askPath) {
     QString path = document_.path();
     if (askPath || path.isEmpty() || path.startsWith(':')) {
         QSettings settings;
-        path = QFileDialog::getSaveFileName(this, tr("Save maze"), settings.value(QStringLiteral("maze/last")).toString(),
+        path = QFileDialog::getSaveFileName(this, tr("Save maze"),
+                                            settings.value(QStringLiteral("maze/last")).toString(),
                                             tr("Mazes (*.maze)"));
         if (path.isEmpty()) return false;
         if (!path.endsWith(QLatin1String(".maze"))) path += QStringLiteral(".maze");
@@ -857,16 +956,18 @@ bool MainWindow::saveMaze(bool askPath) {
 
 bool MainWindow::confirmDiscard() {
     if (!document_.modified()) return true;
-    const auto answer = QMessageBox::question(this, tr("Unsaved maze"), tr("The maze has unsaved edits. Save them?"),
-                                              QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+    const auto answer = QMessageBox::question(
+        this, tr("Unsaved maze"), tr("The maze has unsaved edits. Save them?"),
+        QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
     if (answer == QMessageBox::Cancel) return false;
     if (answer == QMessageBox::Save) return saveMaze(false);
     return true;
 }
 
 void MainWindow::exportCurves(bool png) {
-    const QString path = QFileDialog::getSaveFileName(this, png ? tr("Export curves as PNG") : tr("Export curves as CSV"),
-                                                      QString(), png ? tr("PNG images (*.png)") : tr("CSV (*.csv)"));
+    const QString path = QFileDialog::getSaveFileName(
+        this, png ? tr("Export curves as PNG") : tr("Export curves as CSV"), QString(),
+        png ? tr("PNG images (*.png)") : tr("CSV (*.csv)"));
     if (path.isEmpty()) return;
     const QString e = png ? curves_->exportPng(path) : curves_->exportCsv(path);
     if (!e.isEmpty())
@@ -877,12 +978,15 @@ void MainWindow::exportCurves(bool png) {
 
 void MainWindow::restoreSettings() {
     QSettings s;
-    if (!restoreGeometry(s.value(QStringLiteral("window/geometry")).toByteArray())) resize(1440, 900);
+    if (!restoreGeometry(s.value(QStringLiteral("window/geometry")).toByteArray()))
+        resize(1440, 900);
     restoreState(s.value(QStringLiteral("window/state")).toByteArray());
-    if (s.contains(QStringLiteral("trial/speed"))) controls_->setTicksPerSecond(s.value(QStringLiteral("trial/speed")).toDouble());
+    if (s.contains(QStringLiteral("trial/speed")))
+        controls_->setTicksPerSecond(s.value(QStringLiteral("trial/speed")).toDouble());
     if (s.contains(QStringLiteral("trial/config")))
         controls_->setConfig(configFromJson(
-            QJsonDocument::fromJson(s.value(QStringLiteral("trial/config")).toByteArray()).object()));
+            QJsonDocument::fromJson(s.value(QStringLiteral("trial/config")).toByteArray())
+                .object()));
 }
 
 void MainWindow::saveSettings() {
@@ -890,8 +994,9 @@ void MainWindow::saveSettings() {
     s.setValue(QStringLiteral("window/geometry"), saveGeometry());
     s.setValue(QStringLiteral("window/state"), saveState());
     s.setValue(QStringLiteral("trial/speed"), controls_->ticksPerSecond());
-    s.setValue(QStringLiteral("trial/config"),
-               QJsonDocument(experimentConfigJson(controls_->config())).toJson(QJsonDocument::Compact));
+    s.setValue(
+        QStringLiteral("trial/config"),
+        QJsonDocument(experimentConfigJson(controls_->config())).toJson(QJsonDocument::Compact));
     if (!document_.path().isEmpty() && !document_.path().startsWith(':'))
         s.setValue(QStringLiteral("maze/last"), document_.path());
 }

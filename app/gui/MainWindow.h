@@ -2,12 +2,12 @@
 // learning curves and robots; maze editing; the engine on its own thread; settings; the session.
 #pragma once
 
+#include "CalibrationSession.h"
 #include "GuiOptions.h"
 #include "MazeDocument.h"
+#include "RigEngine.h"
 #include "TeamSnapshot.h"
 #include "TrialEngine.h"
-#include "RigEngine.h"
-#include "CalibrationSession.h"
 #include "vision/HomographyCalibration.h"
 
 #include <QMainWindow>

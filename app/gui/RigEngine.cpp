@@ -16,7 +16,6 @@
 #include <QLoggingCategory>
 #include <QSaveFile>
 #include <QTimer>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -35,33 +34,42 @@ constexpr qint64 kRigCheckpointIntervalMs = 1000;
 
 QImage toImage(const cv::Mat& bgr) {
     if (bgr.empty() || bgr.type() != CV_8UC3) return {};
-    return QImage(bgr.data, bgr.cols, bgr.rows, static_cast<qsizetype>(bgr.step), QImage::Format_BGR888).copy();
+    return QImage(bgr.data, bgr.cols, bgr.rows, static_cast<qsizetype>(bgr.step),
+                  QImage::Format_BGR888)
+        .copy();
 }
 
 std::string commandText(const DriveCommand& c) {
     if (!c.drive && std::abs(c.differential) < 1e-9) return "stop";
     char text[48];
-    if (c.drive) std::snprintf(text, sizeof text, "drive, turn %+.2f", c.differential);
-    else std::snprintf(text, sizeof text, "turn %+.2f", c.differential);
+    if (c.drive)
+        std::snprintf(text, sizeof text, "drive, turn %+.2f", c.differential);
+    else
+        std::snprintf(text, sizeof text, "turn %+.2f", c.differential);
     return text;
 }
 
 QString pauseMessage(rig::PauseCause cause) {
     switch (cause) {
-    case rig::PauseCause::EmergencyStop: return QObject::tr("E-STOP: every robot is stopped");
-    case rig::PauseCause::LinkLost: return QObject::tr("Radio link lost: the robots are stopped and the trial is paused");
+    case rig::PauseCause::EmergencyStop:
+        return QObject::tr("E-STOP: every robot is stopped");
+    case rig::PauseCause::LinkLost:
+        return QObject::tr("Radio link lost: the robots are stopped and the trial is paused");
     case rig::PauseCause::TrackingLost:
-        return QObject::tr("Tracking lost: a robot is not seen by the camera; the robots are stopped and the trial is paused");
+        return QObject::tr("Tracking lost: a robot is not seen by the camera; the robots are "
+                           "stopped and the trial is paused");
     case rig::PauseCause::Placement:
         return QObject::tr("Resumed: waiting until every robot stands in its checkpoint cell");
-    case rig::PauseCause::None: break;
+    case rig::PauseCause::None:
+        break;
     }
     return {};
 }
 
 // A picture of the rig's team for the views (copy-on-publish, as the grid engine's).
-std::shared_ptr<TeamSnapshot> rigSnapshot(const RigSetup& setup, const rig::RigTrialSupervisor& s, EngineState state,
-                                          int run, const std::vector<std::optional<GroundPose>>& lastSeen,
+std::shared_ptr<TeamSnapshot> rigSnapshot(const RigSetup& setup, const rig::RigTrialSupervisor& s,
+                                          EngineState state, int run,
+                                          const std::vector<std::optional<GroundPose>>& lastSeen,
                                           const std::vector<std::optional<GroundPose>>& seenNow,
                                           const std::vector<DriveCommand>& commands, bool linkUp) {
     auto snap = std::make_shared<TeamSnapshot>();
@@ -71,7 +79,8 @@ std::shared_ptr<TeamSnapshot> rigSnapshot(const RigSetup& setup, const rig::RigT
     snap->run = run;
     snap->tick = s.ticks();
     snap->rig = true;
-    snap->pauseCause = s.pause() == rig::PauseCause::None ? std::string() : rig::pauseCauseName(s.pause());
+    snap->pauseCause =
+        s.pause() == rig::PauseCause::None ? std::string() : rig::pauseCauseName(s.pause());
     int id = 0;
     for (const RobotRun& robot : s.robots()) {
         RobotSnapshot r;
@@ -110,10 +119,12 @@ QString writeCalibration(const QString& dir, int run, const QByteArray& json) {
 class HardwareTracker : public QObject {
     Q_OBJECT
 public:
-    HardwareTracker(std::shared_ptr<std::atomic<bool>> framePending) : framePending_(std::move(framePending)) {
+    HardwareTracker(std::shared_ptr<std::atomic<bool>> framePending)
+        : framePending_(std::move(framePending)) {
         clock_.start();
     }
-    void configure(const RobotMarkerConfig& markers, const PlaneHomography& h, rig::LatestPoses* poses) {
+    void configure(const RobotMarkerConfig& markers, const PlaneHomography& h,
+                   rig::LatestPoses* poses) {
         markers_ = markers;
         tracker_ = std::make_unique<MarkerTracker>(markers, h);
         poses_ = poses;
@@ -133,19 +144,24 @@ public:
             for (const RobotObservation& o : tracker_->track(frame.image, frame.timeS))
                 seen.push_back(o.found ? std::optional<GroundPose>(o.pose) : std::nullopt);
             found_.resize(seen.size(), 0);
-            for (std::size_t i = 0; i < seen.size(); ++i) found_[i] += seen[i] ? 1 : 0;
-            trackingMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+            for (std::size_t i = 0; i < seen.size(); ++i)
+                found_[i] += seen[i] ? 1 : 0;
+            trackingMs_ =
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                    .count();
             poses_->publish(seen);
         }
         // Each robot's fresh poses per second, over windows of at least half a second.
         if (const qint64 ms = clock_.elapsed() - windowStartMs_; ms >= 500) {
             QList<double> rates;
-            for (const long n : found_) rates << n / (ms / 1000.0);
+            for (const long n : found_)
+                rates << n / (ms / 1000.0);
             found_.assign(found_.size(), 0);
             windowStartMs_ = clock_.elapsed();
             emit posesPerSecond(rates);
         }
-        if (clock_.elapsed() - lastFrameMs_ >= kPublishIntervalMs && !framePending_->exchange(true)) {
+        if (clock_.elapsed() - lastFrameMs_ >= kPublishIntervalMs &&
+            !framePending_->exchange(true)) {
             lastFrameMs_ = clock_.elapsed();
             emit frameImage(toImage(frame.image), trackingMs_);
         }
@@ -185,7 +201,9 @@ void RigWorker::reportOnce(const QString& cause, const QString& message) {
 void RigWorker::record(const QString& event) {
     if (!recorder_) return;
     const QString e = recorder_->recordEvent(event);
-    if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
+    if (!e.isEmpty())
+        reportOnce(QStringLiteral("recording"),
+                   tr("Recording failed (the run goes on): %1").arg(e));
 }
 
 void RigWorker::setState(EngineState state) {
@@ -202,12 +220,16 @@ bool RigWorker::buildRig(bool forRun, const SessionResume* resume) {
     if (!setup_) return false;
     const TrialSetup& t = setup_->trial;
     try {
-        auto supervisor = std::make_unique<rig::RigTrialSupervisor>(
-            t.maze, t.config, settings_.robots.controller, resume ? resume->run : forRun ? run_ + 1 : std::max(run_, 1));
+        auto supervisor =
+            std::make_unique<rig::RigTrialSupervisor>(t.maze, t.config, settings_.robots.controller,
+                                                      resume   ? resume->run
+                                                      : forRun ? run_ + 1
+                                                               : std::max(run_, 1));
         std::vector<Cell> starts = supervisor->homes();
         if (resume) {
             supervisor->restore(resume->checkpointText, resume->checkpointSource, false);
-            for (std::size_t r = 0; r < starts.size(); ++r) starts[r] = supervisor->robots()[r].agent.position();
+            for (std::size_t r = 0; r < starts.size(); ++r)
+                starts[r] = supervisor->robots()[r].agent.position();
         }
         rig::SimulatedRigSettings s;
         s.physics = settings_.robots.physics;
@@ -215,14 +237,16 @@ bool RigWorker::buildRig(bool forRun, const SessionResume* resume) {
         s.seed = t.config.seed;
         s.trackingRate = settings_.trackingRate;
         auto rig = std::make_unique<rig::SimulatedRig>(t.maze, starts, s);
-        const PlaneHomography h = setup_->calibration ? *setup_->calibration : stationCameraHomography(t.maze);
-        auto camera = std::make_unique<StationCameraPoseSource>(rig->arena(), settings_.markers,
-                                                                stationCameraOptions(t.maze, t.config.seed), h);
+        const PlaneHomography h =
+            setup_->calibration ? *setup_->calibration : stationCameraHomography(t.maze);
+        auto camera = std::make_unique<StationCameraPoseSource>(
+            rig->arena(), settings_.markers, stationCameraOptions(t.maze, t.config.seed), h);
         camera->setCameraGone(cameraGone_);
         camera_ = camera.get();
         rig->setPoseSource(std::move(camera));
         rig->setLinkCut(linkCut_);
-        for (const auto& [robot, keep] : dropouts_) camera_->setTrackingDropout(robot, keep);
+        for (const auto& [robot, keep] : dropouts_)
+            camera_->setTrackingDropout(robot, keep);
         windowFrames_ = 0; // the new camera counts from zero
         if (window_.isValid()) window_.start();
         windowTracked0_.assign(static_cast<std::size_t>(t.config.robots), 0);
@@ -231,7 +255,8 @@ bool RigWorker::buildRig(bool forRun, const SessionResume* resume) {
             if (recorder_) {
                 const QString e = recorder_->recordLeg(leg);
                 if (!e.isEmpty())
-                    reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
+                    reportOnce(QStringLiteral("recording"),
+                               tr("Recording failed (the run goes on): %1").arg(e));
             }
             checkpointDue_ = true;
             emit legEnded(leg);
@@ -243,11 +268,13 @@ bool RigWorker::buildRig(bool forRun, const SessionResume* resume) {
         loop_ = std::make_unique<rig::SimulatedRigLoop>(*rig_, *supervisor_);
         lastSeen_.assign(static_cast<std::size_t>(t.config.robots), std::nullopt);
         // The robots stand at their homes: show them there until the tracker says otherwise.
-        for (int r = 0; r < rig_->arena().robotCount(); ++r) lastSeen_[static_cast<std::size_t>(r)] = rig_->arena().robot(r).pose();
+        for (int r = 0; r < rig_->arena().robotCount(); ++r)
+            lastSeen_[static_cast<std::size_t>(r)] = rig_->arena().robot(r).pose();
         lastFrameIndex_ = -1;
         return true;
     } catch (const std::exception& e) {
-        emit errorOccurred(QStringLiteral("setup"), tr("Cannot run on the rig: %1").arg(QString::fromUtf8(e.what())));
+        emit errorOccurred(QStringLiteral("setup"),
+                           tr("Cannot run on the rig: %1").arg(QString::fromUtf8(e.what())));
         supervisor_.reset();
         loop_.reset();
         rig_.reset();
@@ -258,16 +285,22 @@ bool RigWorker::buildRig(bool forRun, const SessionResume* resume) {
 
 void RigWorker::checkpoint(bool force) {
     if (!recorder_ || !supervisor_ || !setup_ || !supervisor_->betweenSteps()) return;
-    if (!force && checkpointClock_.isValid() && checkpointClock_.elapsed() < kRigCheckpointIntervalMs) return;
+    if (!force && checkpointClock_.isValid() &&
+        checkpointClock_.elapsed() < kRigCheckpointIntervalMs)
+        return;
     checkpointClock_.start();
     checkpointDue_ = false;
-    const QString e = recorder_->writeCheckpoint(run_, setup_->trial.config, supervisor_->team(), SessionKind::Rig);
-    if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
+    const QString e = recorder_->writeCheckpoint(run_, setup_->trial.config, supervisor_->team(),
+                                                 SessionKind::Rig);
+    if (!e.isEmpty())
+        reportOnce(QStringLiteral("recording"),
+                   tr("Recording failed (the run goes on): %1").arg(e));
 }
 
 void RigWorker::resumeSession(const QString& directory) {
     if (state_ == EngineState::Running || state_ == EngineState::Paused) {
-        emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume %1: a run is going; stop it first").arg(directory));
+        emit errorOccurred(QStringLiteral("resume"),
+                           tr("Cannot resume %1: a run is going; stop it first").arg(directory));
         return;
     }
     // Everything is read and checked first; only then is legs.csv cut and the recording continued.
@@ -279,7 +312,8 @@ void RigWorker::resumeSession(const QString& directory) {
         return;
     }
     const std::optional<RigSetup> previous = setup_;
-    // The simulated camera frames the session's maze itself (an operator's calibration was of another).
+    // The simulated camera frames the session's maze itself (an operator's calibration was of
+    // another).
     setup_ = RigSetup{TrialSetup{resume->maze, resume->config, directory}, std::nullopt, {}};
     if (!buildRig(true, &*resume)) {
         setup_ = previous;
@@ -288,7 +322,8 @@ void RigWorker::resumeSession(const QString& directory) {
     try {
         cutLegsCsv(QDir(directory).filePath(QStringLiteral("legs.csv")), resume->legsBytes);
     } catch (const std::exception& e) {
-        emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume: %1").arg(QString::fromStdString(e.what())));
+        emit errorOccurred(QStringLiteral("resume"),
+                           tr("Cannot resume: %1").arg(QString::fromStdString(e.what())));
         return;
     }
     run_ = resume->run;
@@ -298,7 +333,8 @@ void RigWorker::resumeSession(const QString& directory) {
     checkpointDue_ = false;
     checkpointClock_.start();
     reported_.clear();
-    record(tr("run %1 resumed on the simulated rig from its checkpoint at decision %2 (legs.csv keeps %3 rows)")
+    record(tr("run %1 resumed on the simulated rig from its checkpoint at decision %2 (legs.csv "
+              "keeps %3 rows)")
                .arg(run_)
                .arg(supervisor_->ticks())
                .arg(resume->csvRows));
@@ -318,18 +354,22 @@ void RigWorker::resumeSession(const QString& directory) {
 }
 
 void RigWorker::onPauseCause(rig::PauseCause cause) {
-    record(cause == rig::PauseCause::None ? tr("rig resumed") : tr("rig paused: %1").arg(rig::pauseCauseName(cause)));
+    record(cause == rig::PauseCause::None ? tr("rig resumed")
+                                          : tr("rig paused: %1").arg(rig::pauseCauseName(cause)));
     if (cause == rig::PauseCause::None) {
-        for (const QString& c : {QStringLiteral("rig-LinkLost"), QStringLiteral("rig-TrackingLost")}) {
+        for (const QString& c :
+             {QStringLiteral("rig-LinkLost"), QStringLiteral("rig-TrackingLost")}) {
             reported_.removeAll(c);
             emit causeCleared(c);
         }
         return;
     }
     if (cause == rig::PauseCause::EmergencyStop) return; // shown by the window itself
-    const QString key = cause == rig::PauseCause::LinkLost ? QStringLiteral("rig-LinkLost") : QStringLiteral("rig-TrackingLost");
+    const QString key = cause == rig::PauseCause::LinkLost ? QStringLiteral("rig-LinkLost")
+                                                           : QStringLiteral("rig-TrackingLost");
     QString message = pauseMessage(cause);
-    if (cause == rig::PauseCause::TrackingLost && cameraGone_) message = tr("Camera gone: no frames; the robots are stopped and the trial is paused");
+    if (cause == rig::PauseCause::TrackingLost && cameraGone_)
+        message = tr("Camera gone: no frames; the robots are stopped and the trial is paused");
     reportOnce(key, message);
 }
 
@@ -366,10 +406,12 @@ void RigWorker::start() {
         return;
     }
     if (!setup_) {
-        emit errorOccurred(QStringLiteral("setup"), tr("Nothing to run: no maze and parameters were given"));
+        emit errorOccurred(QStringLiteral("setup"),
+                           tr("Nothing to run: no maze and parameters were given"));
         return;
     }
-    if (const QString problem = checkTrialSetup(setup_->trial.maze, setup_->trial.config); !problem.isEmpty()) {
+    if (const QString problem = checkTrialSetup(setup_->trial.maze, setup_->trial.config);
+        !problem.isEmpty()) {
         emit errorOccurred(QStringLiteral("setup"), tr("Cannot start: %1").arg(problem));
         return;
     }
@@ -386,8 +428,11 @@ void RigWorker::start() {
     reported_.clear();
     if (recorder_) {
         QString e = recorder_->beginRun(run_, t.maze, t.config);
-        if (e.isEmpty()) e = writeCalibration(recorder_->directory(), run_, setup_->calibrationJson);
-        if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
+        if (e.isEmpty())
+            e = writeCalibration(recorder_->directory(), run_, setup_->calibrationJson);
+        if (!e.isEmpty())
+            reportOnce(QStringLiteral("recording"),
+                       tr("Recording failed (the run goes on): %1").arg(e));
         record(tr("rig: simulated, time scale %1").arg(settings_.timeScale));
     }
     checkpoint(true);
@@ -417,7 +462,8 @@ void RigWorker::stop() {
 }
 
 void RigWorker::emergencyStop() {
-    // The robots stop and coast to rest in the simulation, which goes on so that the camera shows it.
+    // The robots stop and coast to rest in the simulation, which goes on so that the camera shows
+    // it.
     if (supervisor_) supervisor_->setEmergencyStop(true);
     if (rig_) rig_->stopAll();
     qCWarning(lcRigGui) << "E-STOP";
@@ -431,7 +477,9 @@ void RigWorker::emergencyStop() {
     publish(true);
 }
 
-void RigWorker::setTimeScale(double timeScale) { settings_.timeScale = std::clamp(timeScale, 0.01, 100.0); }
+void RigWorker::setTimeScale(double timeScale) {
+    settings_.timeScale = std::clamp(timeScale, 0.01, 100.0);
+}
 
 void RigWorker::setCalibration(const PlaneHomography& h) {
     if (setup_) setup_->calibration = h;
@@ -441,7 +489,9 @@ void RigWorker::setCalibration(const PlaneHomography& h) {
 void RigWorker::setCameraGone(bool gone) {
     cameraGone_ = gone;
     if (camera_) camera_->setCameraGone(gone);
-    if (gone) reportOnce(QStringLiteral("camera"), tr("Camera gone: the simulated camera delivers no frames"));
+    if (gone)
+        reportOnce(QStringLiteral("camera"),
+                   tr("Camera gone: the simulated camera delivers no frames"));
     else {
         reported_.removeAll(QStringLiteral("camera"));
         emit causeCleared(QStringLiteral("camera"));
@@ -476,9 +526,11 @@ void RigWorker::tick() {
     if (state_ == EngineState::Running) {
         // The first physics step at which every robot has arrived after a leg ended: the team's
         // checkpoint is the arena's state then (docs/rig.md, "Resuming a rig session").
-        const bool done = loop_->runUntil(rig_->time() + wallDelta * settings_.timeScale, [this](const rig::SimulatedRig&) {
-            if (checkpointDue_ && supervisor_->betweenSteps()) checkpoint(false);
-        });
+        const bool done = loop_->runUntil(rig_->time() + wallDelta * settings_.timeScale,
+                                          [this](const rig::SimulatedRig&) {
+                                              if (checkpointDue_ && supervisor_->betweenSteps())
+                                                  checkpoint(false);
+                                          });
         if (done) {
             rig_->stopAll();
             checkpoint(true);
@@ -491,7 +543,8 @@ void RigWorker::tick() {
                state_ == EngineState::Finished) {
         // Let the robots come to rest on stop commands; no decisions.
         const double until = rig_->time() + wallDelta * settings_.timeScale;
-        while (rig_->time() < until) rig_->step();
+        while (rig_->time() < until)
+            rig_->step();
         if (nowMs - lastPreviewMs_ >= kPreviewIntervalMs) {
             lastPreviewMs_ = nowMs;
             camera_->poses(rig_->time());
@@ -516,7 +569,8 @@ void RigWorker::publish(bool force) {
         const double s = windowMs / 1000.0;
         cameraFps_ = (camera_->frameCount() - windowFrames_) / s;
         decisionsPerSecond_ = (supervisor_->ticks() - windowTicks0_) / s;
-        controlRate_ = state_ == EngineState::Running ? cameraFps_ : 0.0; // a control cycle per tracked frame
+        controlRate_ =
+            state_ == EngineState::Running ? cameraFps_ : 0.0; // a control cycle per tracked frame
         const std::vector<long>& tracked = camera_->trackedFrames();
         windowTracked0_.resize(tracked.size(), 0);
         posesPerSecond_.resize(tracked.size(), 0.0);
@@ -528,18 +582,23 @@ void RigWorker::publish(bool force) {
         windowTicks0_ = supervisor_->ticks();
         window_.start();
     }
-    // Outside a running trial every robot has been sent stop (stopAll), whatever the loop decided last.
+    // Outside a running trial every robot has been sent stop (stopAll), whatever the loop decided
+    // last.
     const std::vector<DriveCommand> commands =
-        state_ == EngineState::Running ? loop_->lastCommands()
-                                       : std::vector<DriveCommand>(supervisor_->robots().size(), DriveCommand::stop());
-    auto snap = rigSnapshot(*setup_, *supervisor_, state_, run_, lastSeen_, seen, commands, rig_->linkUp());
+        state_ == EngineState::Running
+            ? loop_->lastCommands()
+            : std::vector<DriveCommand>(supervisor_->robots().size(), DriveCommand::stop());
+    auto snap =
+        rigSnapshot(*setup_, *supervisor_, state_, run_, lastSeen_, seen, commands, rig_->linkUp());
     snap->cameraFps = cameraGone_ ? 0.0 : cameraFps_;
     snap->trackingMsPerFrame = camera_->lastTrackingMs();
     snap->controlRate = controlRate_;
     snap->ticksPerSecond = state_ == EngineState::Running ? decisionsPerSecond_ : 0.0;
     int active = 0;
-    for (const RobotRun& r : supervisor_->robots()) active += r.finished ? 0 : 1;
-    snap->planningStepsPerSecond = snap->ticksPerSecond * active * setup_->trial.config.params.planningSteps;
+    for (const RobotRun& r : supervisor_->robots())
+        active += r.finished ? 0 : 1;
+    snap->planningStepsPerSecond =
+        snap->ticksPerSecond * active * setup_->trial.config.params.planningSteps;
     for (std::size_t i = 0; i < snap->robots.size(); ++i) {
         snap->robots[i].stepsPerSecond = controlRate_;
         snap->robots[i].posesPerSecond = i < posesPerSecond_.size() ? posesPerSecond_[i] : 0.0;
@@ -547,7 +606,8 @@ void RigWorker::publish(bool force) {
     emit snapshotReady(std::move(snap));
     // The newest frame only, and only when the UI has taken the previous one.
     const long index = camera_->frameCount();
-    if (!cameraGone_ && index != lastFrameIndex_ && (force || !framePending_->load()) && !camera_->lastFrame().empty()) {
+    if (!cameraGone_ && index != lastFrameIndex_ && (force || !framePending_->load()) &&
+        !camera_->lastFrame().empty()) {
         lastFrameIndex_ = index;
         framePending_->store(true);
         emit frameReady(toImage(camera_->lastFrame()));
@@ -557,7 +617,8 @@ void RigWorker::publish(bool force) {
 // ---------------------------------------------------------------------------------------------
 // RigEngine: the facade.
 
-RigEngine::RigEngine(RigEngineSettings settings, QObject* parent) : QObject(parent), settings_(std::move(settings)) {
+RigEngine::RigEngine(RigEngineSettings settings, QObject* parent)
+    : QObject(parent), settings_(std::move(settings)) {
     qRegisterMetaType<RigSetup>();
     qRegisterMetaType<EngineState>();
     qRegisterMetaType<TeamSnapshotPtr>();
@@ -569,10 +630,13 @@ RigEngine::RigEngine(RigEngineSettings settings, QObject* parent) : QObject(pare
     connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
     connect(worker_, &RigWorker::stateChanged, this, &RigEngine::setState, queued);
     connect(worker_, &RigWorker::snapshotReady, this, &RigEngine::snapshotReady, queued);
-    connect(worker_, &RigWorker::frameReady, this, [this](const QImage& image) {
-        framePending_->store(false);
-        emit frameReady(image);
-    }, queued);
+    connect(
+        worker_, &RigWorker::frameReady, this,
+        [this](const QImage& image) {
+            framePending_->store(false);
+            emit frameReady(image);
+        },
+        queued);
     connect(worker_, &RigWorker::legEnded, this, &RigEngine::legEnded, queued);
     connect(worker_, &RigWorker::runStarted, this, &RigEngine::runStarted, queued);
     connect(worker_, &RigWorker::sessionResumed, this, &RigEngine::sessionResumed, queued);
@@ -585,24 +649,27 @@ RigEngine::RigEngine(RigEngineSettings settings, QObject* parent) : QObject(pare
         tracker_ = new HardwareTracker(framePending_);
         tracker_->moveToThread(&trackingThread_);
         connect(&trackingThread_, &QThread::finished, tracker_, &QObject::deleteLater);
-        connect(tracker_, &HardwareTracker::frameImage, this, [this](const QImage& image, double trackingMs) {
-            framePending_->store(false);
-            trackingMs_ = trackingMs;
-            lastFrameClock_.start();
-            // Frames flow again (the capture reconnected): the cause is resolved. One frame is not
-            // enough: it may have been in flight when the stream stopped.
-            if (cameraDown_ && !framesAgain_.isValid()) framesAgain_.start();
-            if (cameraDown_ && framesAgain_.elapsed() >= 200) {
-                cameraDown_ = false;
-                reported_.removeAll(QStringLiteral("camera"));
-                if (recorder_) recorder_->recordEvent(tr("camera: frames again"));
-                emit causeCleared(QStringLiteral("camera"));
-            }
-            emit frameReady(image);
-        }, queued);
-        connect(tracker_, &HardwareTracker::posesPerSecond, this, [this](const QList<double>& rates) {
-            posesPerSecond_ = rates;
-        }, queued);
+        connect(
+            tracker_, &HardwareTracker::frameImage, this,
+            [this](const QImage& image, double trackingMs) {
+                framePending_->store(false);
+                trackingMs_ = trackingMs;
+                lastFrameClock_.start();
+                // Frames flow again (the capture reconnected): the cause is resolved. One frame is
+                // not enough: it may have been in flight when the stream stopped.
+                if (cameraDown_ && !framesAgain_.isValid()) framesAgain_.start();
+                if (cameraDown_ && framesAgain_.elapsed() >= 200) {
+                    cameraDown_ = false;
+                    reported_.removeAll(QStringLiteral("camera"));
+                    if (recorder_) recorder_->recordEvent(tr("camera: frames again"));
+                    emit causeCleared(QStringLiteral("camera"));
+                }
+                emit frameReady(image);
+            },
+            queued);
+        connect(
+            tracker_, &HardwareTracker::posesPerSecond, this,
+            [this](const QList<double>& rates) { posesPerSecond_ = rates; }, queued);
         trackingThread_.setObjectName(QStringLiteral("tracking"));
         trackingThread_.start();
         // The camera runs from the start: the operator sees it (and can calibrate) before a trial.
@@ -610,8 +677,10 @@ RigEngine::RigEngine(RigEngineSettings settings, QObject* parent) : QObject(pare
         capture.source = parseVideoSource(settings_.camera);
         capture.realTimeFiles = true;
         capture_ = std::make_unique<VideoCaptureSource>(capture);
-        connect(capture_.get(), &FrameSource::frameReady, tracker_, &HardwareTracker::track, queued);
-        connect(capture_.get(), &FrameSource::fpsMeasured, this, [this](double fps) { cameraFps_ = fps; });
+        connect(capture_.get(), &FrameSource::frameReady, tracker_, &HardwareTracker::track,
+                queued);
+        connect(capture_.get(), &FrameSource::fpsMeasured, this,
+                [this](double fps) { cameraFps_ = fps; });
         // One notice per outage: the capture reports a lost stream once per connection and retries
         // with backoff; while it is down, the supervisor's "tracking lost" pause is the same cause.
         connect(capture_.get(), &FrameSource::error, this, [this](const QString& message) {
@@ -619,14 +688,16 @@ RigEngine::RigEngine(RigEngineSettings settings, QObject* parent) : QObject(pare
             framesAgain_.invalidate();
             if (recorder_) recorder_->recordEvent(tr("camera: %1").arg(message));
             reportOnce(QStringLiteral("camera"),
-                       runner_ ? tr("Camera gone: %1; the robots are stopped and the trial is paused until frames return")
+                       runner_ ? tr("Camera gone: %1; the robots are stopped and the trial is "
+                                    "paused until frames return")
                                      .arg(message)
                                : tr("Camera gone: %1").arg(message));
         });
         connect(capture_.get(), &FrameSource::endOfStream, this, [this] {
             cameraDown_ = true;
             framesAgain_.invalidate();
-            reportOnce(QStringLiteral("camera"), tr("Camera gone: the stream %1 ended").arg(settings_.camera));
+            reportOnce(QStringLiteral("camera"),
+                       tr("Camera gone: the stream %1 ended").arg(settings_.camera));
         });
         capture_->start();
     }
@@ -660,7 +731,8 @@ void RigEngine::prepare(const RigSetup& setup) {
         setup_ = setup;
         return;
     }
-    QMetaObject::invokeMethod(worker_, [w = worker_, setup] { w->prepare(setup); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        worker_, [w = worker_, setup] { w->prepare(setup); }, Qt::QueuedConnection);
 }
 
 void RigEngine::start() {
@@ -705,22 +777,29 @@ void RigEngine::emergencyStop() {
 }
 
 void RigEngine::setTimeScale(double timeScale) {
-    QMetaObject::invokeMethod(worker_, [w = worker_, timeScale] { w->setTimeScale(timeScale); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        worker_, [w = worker_, timeScale] { w->setTimeScale(timeScale); }, Qt::QueuedConnection);
 }
 
 void RigEngine::setCalibration(const PlaneHomography& h) {
     if (setup_) setup_->calibration = h;
-    if (tracker_) QMetaObject::invokeMethod(tracker_, [t = tracker_, h] { t->setCalibration(h); }, Qt::QueuedConnection);
-    QMetaObject::invokeMethod(worker_, [w = worker_, h] { w->setCalibration(h); }, Qt::QueuedConnection);
+    if (tracker_)
+        QMetaObject::invokeMethod(
+            tracker_, [t = tracker_, h] { t->setCalibration(h); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        worker_, [w = worker_, h] { w->setCalibration(h); }, Qt::QueuedConnection);
 }
 
 void RigEngine::resumeSession(const QString& directory) {
     if (!settings_.hardware) {
-        QMetaObject::invokeMethod(worker_, [w = worker_, directory] { w->resumeSession(directory); }, Qt::QueuedConnection);
+        QMetaObject::invokeMethod(
+            worker_, [w = worker_, directory] { w->resumeSession(directory); },
+            Qt::QueuedConnection);
         return;
     }
     if (state_ == EngineState::Running) {
-        emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume %1: a run is going; stop it first").arg(directory));
+        emit errorOccurred(QStringLiteral("resume"),
+                           tr("Cannot resume %1: a run is going; stop it first").arg(directory));
         return;
     }
     // A checkpoint is a few kilobytes to a few megabytes: read here, once, before anything moves.
@@ -732,21 +811,25 @@ void RigEngine::resumeSession(const QString& directory) {
     }
     const std::optional<PlaneHomography> calibration = setup_ ? setup_->calibration : std::nullopt;
     const QByteArray calibrationJson = setup_ ? setup_->calibrationJson : QByteArray();
-    setup_ = RigSetup{TrialSetup{resume->maze, resume->config, directory}, calibration, calibrationJson};
+    setup_ =
+        RigSetup{TrialSetup{resume->maze, resume->config, directory}, calibration, calibrationJson};
     startHardware(&*resume);
 }
 
 void RigEngine::setCameraGone(bool gone) {
-    QMetaObject::invokeMethod(worker_, [w = worker_, gone] { w->setCameraGone(gone); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        worker_, [w = worker_, gone] { w->setCameraGone(gone); }, Qt::QueuedConnection);
 }
 
 void RigEngine::setTrackingDropout(int robot, int keepOneIn) {
-    QMetaObject::invokeMethod(worker_, [w = worker_, robot, keepOneIn] { w->setTrackingDropout(robot, keepOneIn); },
-                              Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        worker_, [w = worker_, robot, keepOneIn] { w->setTrackingDropout(robot, keepOneIn); },
+        Qt::QueuedConnection);
 }
 
 void RigEngine::setLinkCut(bool cut) {
-    QMetaObject::invokeMethod(worker_, [w = worker_, cut] { w->setLinkCut(cut); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        worker_, [w = worker_, cut] { w->setLinkCut(cut); }, Qt::QueuedConnection);
 }
 
 // The hardware rig: the camera (already running) tracked on its thread into LatestPoses, the serial
@@ -755,7 +838,8 @@ void RigEngine::setLinkCut(bool cut) {
 void RigEngine::startHardware(const SessionResume* resume) {
     if (state_ == EngineState::Running) return;
     if (!setup_) {
-        emit errorOccurred(QStringLiteral("setup"), tr("Nothing to run: no maze and parameters were given"));
+        emit errorOccurred(QStringLiteral("setup"),
+                           tr("Nothing to run: no maze and parameters were given"));
         return;
     }
     const TrialSetup& t = setup_->trial;
@@ -765,19 +849,21 @@ void RigEngine::startHardware(const SessionResume* resume) {
     }
     if (!setup_->calibration) {
         emit errorOccurred(QStringLiteral("setup"),
-                           tr("Cannot start on the hardware rig: no calibration (give --calibration FILE or calibrate)"));
+                           tr("Cannot start on the hardware rig: no calibration (give "
+                              "--calibration FILE or calibrate)"));
         return;
     }
     if (static_cast<int>(settings_.markers.robots.size()) < t.config.robots) {
-        emit errorOccurred(QStringLiteral("setup"), tr("Cannot start: the markers describe only %1 robots")
-                                                        .arg(settings_.markers.robots.size()));
+        emit errorOccurred(QStringLiteral("setup"),
+                           tr("Cannot start: the markers describe only %1 robots")
+                               .arg(settings_.markers.robots.size()));
         return;
     }
     stopHardware();
     std::unique_ptr<rig::RigTrialSupervisor> supervisor;
     try {
-        supervisor = std::make_unique<rig::RigTrialSupervisor>(t.maze, t.config, settings_.robots.controller,
-                                                               resume ? resume->run : run_ + 1);
+        supervisor = std::make_unique<rig::RigTrialSupervisor>(
+            t.maze, t.config, settings_.robots.controller, resume ? resume->run : run_ + 1);
         // Resumed: no robot drives until every one stands in its checkpoint cell (docs/rig.md).
         if (resume) supervisor->restore(resume->checkpointText, resume->checkpointSource, true);
     } catch (const std::exception& e) {
@@ -787,9 +873,11 @@ void RigEngine::startHardware(const SessionResume* resume) {
     }
     if (resume) {
         try {
-            cutLegsCsv(QDir(resume->directory).filePath(QStringLiteral("legs.csv")), resume->legsBytes);
+            cutLegsCsv(QDir(resume->directory).filePath(QStringLiteral("legs.csv")),
+                       resume->legsBytes);
         } catch (const std::exception& e) {
-            emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume: %1").arg(QString::fromStdString(e.what())));
+            emit errorOccurred(QStringLiteral("resume"),
+                               tr("Cannot resume: %1").arg(QString::fromStdString(e.what())));
             return;
         }
         run_ = resume->run;
@@ -802,9 +890,12 @@ void RigEngine::startHardware(const SessionResume* resume) {
     used.robots.resize(static_cast<std::size_t>(t.config.robots));
     // A pose older than half a second is lost: the trial pauses.
     poses_ = std::make_unique<rig::LatestPoses>(t.config.robots, 0.5);
-    QMetaObject::invokeMethod(tracker_, [trk = tracker_, used, h = *setup_->calibration, p = poses_.get()] {
-        trk->configure(used, h, p);
-    }, Qt::BlockingQueuedConnection);
+    QMetaObject::invokeMethod(
+        tracker_,
+        [trk = tracker_, used, h = *setup_->calibration, p = poses_.get()] {
+            trk->configure(used, h, p);
+        },
+        Qt::BlockingQueuedConnection);
 
     radio::RadioLinkSettings radio;
     radio.portName = settings_.serial;
@@ -814,31 +905,45 @@ void RigEngine::startHardware(const SessionResume* resume) {
     connect(link_.get(), &radio::RadioLink::errorOccurred, this, [this](const QString& message) {
         emit errorOccurred(QStringLiteral("radio"), tr("Radio: %1").arg(message));
     });
-    connect(link_.get(), &radio::RadioLink::connected, this, [this] { emit causeCleared(QStringLiteral("radio")); });
+    connect(link_.get(), &radio::RadioLink::connected, this,
+            [this] { emit causeCleared(QStringLiteral("radio")); });
 
-    if (t.recordDirectory.isEmpty()) recorder_.reset();
-    else if (!recorder_ || recorder_->directory() != t.recordDirectory) recorder_ = std::make_unique<SessionRecorder>(t.recordDirectory);
+    if (t.recordDirectory.isEmpty())
+        recorder_.reset();
+    else if (!recorder_ || recorder_->directory() != t.recordDirectory)
+        recorder_ = std::make_unique<SessionRecorder>(t.recordDirectory);
     if (recorder_ && resume) {
-        const QString e = recorder_->recordEvent(
-            tr("run %1 resumed on the hardware rig from its checkpoint at decision %2 (legs.csv keeps %3 rows); "
-               "waiting until every robot is in its checkpoint cell")
-                .arg(run_)
-                .arg(supervisor->ticks())
-                .arg(resume->csvRows));
-        if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
+        const QString e =
+            recorder_->recordEvent(tr("run %1 resumed on the hardware rig from its checkpoint at "
+                                      "decision %2 (legs.csv keeps %3 rows); "
+                                      "waiting until every robot is in its checkpoint cell")
+                                       .arg(run_)
+                                       .arg(supervisor->ticks())
+                                       .arg(resume->csvRows));
+        if (!e.isEmpty())
+            reportOnce(QStringLiteral("recording"),
+                       tr("Recording failed (the run goes on): %1").arg(e));
     } else if (recorder_) {
         QString e = recorder_->beginRun(run_, t.maze, t.config);
-        if (e.isEmpty()) e = writeCalibration(recorder_->directory(), run_, setup_->calibrationJson);
-        if (e.isEmpty()) e = recorder_->recordEvent(tr("rig: hardware, camera %1, radio %2").arg(settings_.camera, settings_.serial));
-        if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
+        if (e.isEmpty())
+            e = writeCalibration(recorder_->directory(), run_, setup_->calibrationJson);
+        if (e.isEmpty())
+            e = recorder_->recordEvent(
+                tr("rig: hardware, camera %1, radio %2").arg(settings_.camera, settings_.serial));
+        if (!e.isEmpty())
+            reportOnce(QStringLiteral("recording"),
+                       tr("Recording failed (the run goes on): %1").arg(e));
     }
     // The start of the run is a consistency point (no drive yet); then, after legs end, the first
     // control cycle with no drive active, at most once a second (the cycle is on the engine thread;
     // the recorder is this thread's, so the text comes here queued behind the legs it counts).
     checkpointDue_->store(false);
     if (recorder_ && !resume) {
-        const QString e = recorder_->writeCheckpoint(run_, t.config, supervisor->team(), SessionKind::Rig);
-        if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
+        const QString e =
+            recorder_->writeCheckpoint(run_, t.config, supervisor->team(), SessionKind::Rig);
+        if (!e.isEmpty())
+            reportOnce(QStringLiteral("recording"),
+                       tr("Recording failed (the run goes on): %1").arg(e));
     }
 
     rig::RigTrialRunnerSettings runnerSettings;
@@ -862,23 +967,31 @@ void RigEngine::startHardware(const SessionResume* resume) {
     const RigSetup setup = *setup_;
     const int run = run_;
     radio::RadioLink* link = link_.get();
-    runnerSettings.onCycle = [this, gate, setup, run, link, recording, due, sink](const rig::RigTrialSupervisor& s,
-                                                            const std::vector<std::optional<GroundPose>>& seen,
-                                                            const std::vector<DriveCommand>& commands) {
+    runnerSettings.onCycle = [this, gate, setup, run, link, recording, due,
+                              sink](const rig::RigTrialSupervisor& s,
+                                    const std::vector<std::optional<GroundPose>>& seen,
+                                    const std::vector<DriveCommand>& commands) {
         ++gate->cycles;
         // An E-STOP (or a finished run) between steps is a consistency point too.
         const bool stopped = s.emergencyStop() || s.finished();
         const bool stopping = stopped && !gate->wasStopped;
         gate->wasStopped = stopped;
         if (recording && s.betweenSteps() && !s.awaitingPlacement() &&
-            (stopping || (due->load() && gate->clock.elapsed() - gate->lastCheckpoint >= kRigCheckpointIntervalMs))) {
+            (stopping || (due->load() && gate->clock.elapsed() - gate->lastCheckpoint >=
+                                             kRigCheckpointIntervalMs))) {
             gate->lastCheckpoint = gate->clock.elapsed();
             due->store(false);
-            QMetaObject::invokeMethod(sink, [this, run, config = setup.trial.config, text = writeCheckpoint(s.team())] {
-                if (!recorder_ || run != run_) return;
-                const QString e = recorder_->writeCheckpoint(run, config, text, SessionKind::Rig);
-                if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
-            }, Qt::QueuedConnection);
+            QMetaObject::invokeMethod(
+                sink,
+                [this, run, config = setup.trial.config, text = writeCheckpoint(s.team())] {
+                    if (!recorder_ || run != run_) return;
+                    const QString e =
+                        recorder_->writeCheckpoint(run, config, text, SessionKind::Rig);
+                    if (!e.isEmpty())
+                        reportOnce(QStringLiteral("recording"),
+                                   tr("Recording failed (the run goes on): %1").arg(e));
+                },
+                Qt::QueuedConnection);
         }
         gate->lastSeen.resize(seen.size());
         for (std::size_t i = 0; i < seen.size(); ++i)
@@ -894,48 +1007,66 @@ void RigEngine::startHardware(const SessionResume* resume) {
         }
         if (now - gate->last < kPublishIntervalMs && !s.finished()) return;
         gate->last = now;
-        auto snap = rigSnapshot(setup, s, s.emergencyStop() ? EngineState::EmergencyStopped : EngineState::Running,
-                                run, gate->lastSeen, seen, commands, link->isConnected());
+        auto snap = rigSnapshot(
+            setup, s, s.emergencyStop() ? EngineState::EmergencyStopped : EngineState::Running, run,
+            gate->lastSeen, seen, commands, link->isConnected());
         snap->controlRate = gate->rate;
         snap->ticksPerSecond = gate->decisions;
         snap->planningStepsPerSecond = gate->decisions * static_cast<double>(s.robots().size()) *
                                        setup.trial.config.params.planningSteps;
-        for (RobotSnapshot& r : snap->robots) r.stepsPerSecond = gate->rate;
-        QMetaObject::invokeMethod(this, [this, snap] {
-            // The camera's rates are known on this (the UI) thread.
-            snap->cameraFps = cameraFps_;
-            snap->trackingMsPerFrame = trackingMs_;
-            // No frame for a second: the tracker has nothing to count, so no robot has fresh poses.
-            const bool frames = lastFrameClock_.isValid() && lastFrameClock_.elapsed() < 1000;
-            for (std::size_t i = 0; i < snap->robots.size(); ++i)
-                snap->robots[i].posesPerSecond = frames && static_cast<qsizetype>(i) < posesPerSecond_.size()
-                                                     ? posesPerSecond_[static_cast<qsizetype>(i)]
-                                                     : 0.0;
-            emit snapshotReady(TeamSnapshotPtr(snap));
-        }, Qt::QueuedConnection);
+        for (RobotSnapshot& r : snap->robots)
+            r.stepsPerSecond = gate->rate;
+        QMetaObject::invokeMethod(
+            this,
+            [this, snap] {
+                // The camera's rates are known on this (the UI) thread.
+                snap->cameraFps = cameraFps_;
+                snap->trackingMsPerFrame = trackingMs_;
+                // No frame for a second: the tracker has nothing to count, so no robot has fresh
+                // poses.
+                const bool frames = lastFrameClock_.isValid() && lastFrameClock_.elapsed() < 1000;
+                for (std::size_t i = 0; i < snap->robots.size(); ++i)
+                    snap->robots[i].posesPerSecond =
+                        frames && static_cast<qsizetype>(i) < posesPerSecond_.size()
+                            ? posesPerSecond_[static_cast<qsizetype>(i)]
+                            : 0.0;
+                emit snapshotReady(TeamSnapshotPtr(snap));
+            },
+            Qt::QueuedConnection);
     };
-    runner_ = std::make_unique<rig::RigTrialRunner>(std::move(supervisor), *poses_, *link_, runnerSettings);
+    runner_ = std::make_unique<rig::RigTrialRunner>(std::move(supervisor), *poses_, *link_,
+                                                    runnerSettings);
     connect(runner_.get(), &rig::RigTrialRunner::legEnded, this, [this](const LegRecord& leg) {
         if (recorder_) {
             const QString e = recorder_->recordLeg(leg);
-            if (!e.isEmpty()) reportOnce(QStringLiteral("recording"), tr("Recording failed (the run goes on): %1").arg(e));
+            if (!e.isEmpty())
+                reportOnce(QStringLiteral("recording"),
+                           tr("Recording failed (the run goes on): %1").arg(e));
         }
         checkpointDue_->store(true);
         emit legEnded(leg);
     });
     // A resumed trial waits for the operator to place the robots: each change of what is still out
     // of place is shown (the supervisor's reason names each robot and its cell).
-    connect(runner_.get(), &rig::RigTrialRunner::pauseReported, this, [this](const QString& reason) {
-        if (!reason.startsWith(QString::fromLatin1(rig::pauseCauseName(rig::PauseCause::Placement)))) return;
-        // The banner shows one message per cause: clear it so that the new one replaces it.
-        reported_.removeAll(QStringLiteral("rig-Placement"));
-        emit causeCleared(QStringLiteral("rig-Placement"));
-        reportOnce(QStringLiteral("rig-Placement"), tr("Resumed: %1").arg(reason));
-    });
+    connect(runner_.get(), &rig::RigTrialRunner::pauseReported, this,
+            [this](const QString& reason) {
+                if (!reason.startsWith(
+                        QString::fromLatin1(rig::pauseCauseName(rig::PauseCause::Placement))))
+                    return;
+                // The banner shows one message per cause: clear it so that the new one replaces it.
+                reported_.removeAll(QStringLiteral("rig-Placement"));
+                emit causeCleared(QStringLiteral("rig-Placement"));
+                reportOnce(QStringLiteral("rig-Placement"), tr("Resumed: %1").arg(reason));
+            });
     connect(runner_.get(), &rig::RigTrialRunner::pauseChanged, this, [this](rig::PauseCause cause) {
-        if (recorder_) recorder_->recordEvent(cause == rig::PauseCause::None ? tr("rig resumed") : tr("rig paused: %1").arg(rig::pauseCauseName(cause)));
+        if (recorder_)
+            recorder_->recordEvent(cause == rig::PauseCause::None
+                                       ? tr("rig resumed")
+                                       : tr("rig paused: %1").arg(rig::pauseCauseName(cause)));
         if (cause == rig::PauseCause::None) {
-            for (const QString& c : {QStringLiteral("rig-LinkLost"), QStringLiteral("rig-TrackingLost"), QStringLiteral("rig-Placement")}) {
+            for (const QString& c :
+                 {QStringLiteral("rig-LinkLost"), QStringLiteral("rig-TrackingLost"),
+                  QStringLiteral("rig-Placement")}) {
                 reported_.removeAll(c);
                 emit causeCleared(c);
             }
@@ -947,11 +1078,13 @@ void RigEngine::startHardware(const SessionResume* resume) {
             // of this pause and the capture's own report comes first. One notice for both.
             cameraDown_ = true;
             framesAgain_.invalidate();
-            reportOnce(QStringLiteral("camera"),
-                       tr("Camera gone: no frames from %1; the robots are stopped and the trial is paused until "
-                          "frames return").arg(settings_.camera));
+            reportOnce(QStringLiteral("camera"), tr("Camera gone: no frames from %1; the robots "
+                                                    "are stopped and the trial is paused until "
+                                                    "frames return")
+                                                     .arg(settings_.camera));
         } else if (cause != rig::PauseCause::EmergencyStop) {
-            reportOnce(cause == rig::PauseCause::LinkLost ? QStringLiteral("rig-LinkLost") : QStringLiteral("rig-TrackingLost"),
+            reportOnce(cause == rig::PauseCause::LinkLost ? QStringLiteral("rig-LinkLost")
+                                                          : QStringLiteral("rig-TrackingLost"),
                        pauseMessage(cause));
         }
     });
@@ -977,8 +1110,8 @@ void RigEngine::stopHardware() {
     checkpointSink_.reset();
     link_.reset();
     if (tracker_ && poses_)
-        QMetaObject::invokeMethod(tracker_, [t = tracker_] { t->detach(); },
-                                  Qt::BlockingQueuedConnection);
+        QMetaObject::invokeMethod(
+            tracker_, [t = tracker_] { t->detach(); }, Qt::BlockingQueuedConnection);
     poses_.reset();
 }
 

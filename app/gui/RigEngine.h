@@ -1,5 +1,6 @@
 // The UI thread's handle on the closed-loop rig (paper, sections 3.2-3.4): the in-process simulated
-// rig on its own thread (the default), or the hardware rig (camera, tracker, serial radio) by options.
+// rig on its own thread (the default), or the hardware rig (camera, tracker, serial radio) by
+// options.
 #pragma once
 
 #include "TeamSnapshot.h"
@@ -13,7 +14,6 @@
 #include <QImage>
 #include <QObject>
 #include <QThread>
-
 #include <atomic>
 #include <memory>
 #include <optional>
@@ -39,13 +39,13 @@ class HardwareTracker;
 
 struct RigEngineSettings {
     bool hardware = false;
-    QString camera;            // hardware: device number, /dev/video*, file or URL
-    QString serial;            // hardware: the radio's serial port
+    QString camera; // hardware: device number, /dev/video*, file or URL
+    QString serial; // hardware: the radio's serial port
     int baud = 1200;
-    rig::RobotsConfig robots;  // physics (sim) and controller
+    rig::RobotsConfig robots; // physics (sim) and controller
     RobotMarkerConfig markers = defaultRobotMarkerConfig();
-    double timeScale = 1.0;    // sim: rig seconds per wall second
-    double trackingRate = 15;  // sim: camera frames (and control cycles) per rig second
+    double timeScale = 1.0;   // sim: rig seconds per wall second
+    double trackingRate = 15; // sim: camera frames (and control cycles) per rig second
 };
 
 // What the rig runs: the trial's maze and parameters plus the calibration in use (image -> ground).
@@ -55,8 +55,9 @@ struct RigSetup {
     QByteArray calibrationJson;                 // written to the session folder when a run starts
 };
 
-// Lives on the "rig" thread. The simulated rig is stepped from a 10 ms timer at the time scale; while
-// no trial runs, the camera still shows the arena (preview) so that the operator can calibrate.
+// Lives on the "rig" thread. The simulated rig is stepped from a 10 ms timer at the time scale;
+// while no trial runs, the camera still shows the arena (preview) so that the operator can
+// calibrate.
 class RigWorker : public QObject {
     Q_OBJECT
 public:
@@ -133,14 +134,14 @@ private:
     long windowTicks0_ = 0;
     long windowControls0_ = 0;
     std::vector<long> windowTracked0_;
-    std::vector<double> posesPerSecond_; // per robot, over the last window
+    std::vector<double> posesPerSecond_;        // per robot, over the last window
     std::vector<std::pair<int, int>> dropouts_; // drills: (robot, keepOneIn)
     double cameraFps_ = 0, controlRate_ = 0, decisionsPerSecond_ = 0;
     QStringList reported_;
 };
 
-// The facade the main window holds. Commands are queued to the rig thread; E-STOP also goes straight
-// to the radio (hardware) from the UI thread. Hardware runs reuse rig::RigTrialRunner.
+// The facade the main window holds. Commands are queued to the rig thread; E-STOP also goes
+// straight to the radio (hardware) from the UI thread. Hardware runs reuse rig::RigTrialRunner.
 class RigEngine : public QObject {
     Q_OBJECT
 public:
@@ -197,15 +198,17 @@ private:
     std::unique_ptr<radio::RadioLink> link_;
     std::unique_ptr<rig::RigTrialRunner> runner_;
     std::unique_ptr<SessionRecorder> recorder_;
-    // Set on this thread when a leg ended; the engine thread's cycle then checkpoints between steps.
+    // Set on this thread when a leg ended; the engine thread's cycle then checkpoints between
+    // steps.
     std::shared_ptr<std::atomic<bool>> checkpointDue_ = std::make_shared<std::atomic<bool>>(false);
-    // The context of the queued checkpoint saves: deleted with the runner, so that a checkpoint still
-    // queued goes with the leg rows queued before it (a checkpoint never counts a row not written).
+    // The context of the queued checkpoint saves: deleted with the runner, so that a checkpoint
+    // still queued goes with the leg rows queued before it (a checkpoint never counts a row not
+    // written).
     std::unique_ptr<QObject> checkpointSink_;
     int run_ = 0;
     QStringList reported_;
-    double cameraFps_ = 0;  // hardware: as the capture worker measures it
-    double trackingMs_ = 0; // hardware: the tracker's time for the newest frame
+    double cameraFps_ = 0;         // hardware: as the capture worker measures it
+    double trackingMs_ = 0;        // hardware: the tracker's time for the newest frame
     QList<double> posesPerSecond_; // hardware: per robot, as the tracker counts them
     bool cameraDown_ = false;      // hardware: the capture lost its stream and no frame came since
     QElapsedTimer lastFrameClock_; // hardware: since the tracker's last frame reached the UI

@@ -10,7 +10,6 @@
 #include <QJsonDocument>
 #include <QSaveFile>
 #include <QStandardPaths>
-
 #include <algorithm>
 
 namespace coopdyna {
@@ -39,17 +38,20 @@ QJsonObject experimentConfigJson(const ExperimentConfig& c) {
 SessionRecorder::SessionRecorder(QString directory) : directory_(std::move(directory)) {}
 
 QString SessionRecorder::defaultDirectory() {
-    const QString base =
-        QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + QStringLiteral("/sessions/");
-    const QString stamp = QDateTime::currentDateTimeUtc().toString(QStringLiteral("yyyyMMdd-HHmmss"));
+    const QString base = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) +
+                         QStringLiteral("/sessions/");
+    const QString stamp =
+        QDateTime::currentDateTimeUtc().toString(QStringLiteral("yyyyMMdd-HHmmss"));
     QString dir = base + stamp;
-    for (int i = 2; QFileInfo::exists(dir); ++i) dir = base + stamp + QStringLiteral("-%1").arg(i);
+    for (int i = 2; QFileInfo::exists(dir); ++i)
+        dir = base + stamp + QStringLiteral("-%1").arg(i);
     return dir;
 }
 
 QString SessionRecorder::open() {
     if (legs_ && events_) return {};
-    if (!QDir().mkpath(directory_)) return QStringLiteral("%1: cannot create the session folder").arg(directory_);
+    if (!QDir().mkpath(directory_))
+        return QStringLiteral("%1: cannot create the session folder").arg(directory_);
     const QDir dir(directory_);
     auto legs = std::make_unique<QFile>(dir.filePath(QStringLiteral("legs.csv")));
     legRows_ = 0;
@@ -59,7 +61,8 @@ QString SessionRecorder::open() {
         // A torn last line (a crash mid-write) was never counted by a checkpoint: it goes.
         QFile existing(legs->fileName());
         if (!existing.open(QIODevice::ReadOnly))
-            return QStringLiteral("%1: cannot read: %2").arg(existing.fileName(), existing.errorString());
+            return QStringLiteral("%1: cannot read: %2")
+                .arg(existing.fileName(), existing.errorString());
         const QByteArray text = existing.readAll();
         existing.close();
         const qsizetype whole = text.lastIndexOf('\n') + 1;
@@ -77,7 +80,8 @@ QString SessionRecorder::open() {
     }
     auto events = std::make_unique<QFile>(dir.filePath(QStringLiteral("events.log")));
     if (!events->open(QIODevice::WriteOnly | QIODevice::Append | QIODevice::Text))
-        return QStringLiteral("%1: cannot write: %2").arg(events->fileName(), events->errorString());
+        return QStringLiteral("%1: cannot write: %2")
+            .arg(events->fileName(), events->errorString());
     legs_ = std::move(legs);
     events_ = std::move(events);
     return {};
@@ -87,15 +91,18 @@ QString SessionRecorder::beginRun(int run, const Maze& maze, const ExperimentCon
     if (QString e = open(); !e.isEmpty()) return e;
     const QDir dir(directory_);
     const QString mazePath = dir.filePath(QStringLiteral("run-%1.maze").arg(run));
-    if (const std::string e = saveMazeFile(maze, mazePath); !e.empty()) return QString::fromStdString(e);
+    if (const std::string e = saveMazeFile(maze, mazePath); !e.empty())
+        return QString::fromStdString(e);
     QJsonObject json = experimentConfigJson(config);
     json.insert("run", run);
     json.insert("maze", QStringLiteral("run-%1.maze").arg(run));
     json.insert("started_utc", QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs));
     QSaveFile file(dir.filePath(QStringLiteral("run-%1-parameters.json").arg(run)));
-    if (!file.open(QIODevice::WriteOnly)) return QStringLiteral("%1: cannot write").arg(file.fileName());
+    if (!file.open(QIODevice::WriteOnly))
+        return QStringLiteral("%1: cannot write").arg(file.fileName());
     file.write(QJsonDocument(json).toJson());
-    if (!file.commit()) return QStringLiteral("%1: cannot write: %2").arg(file.fileName(), file.errorString());
+    if (!file.commit())
+        return QStringLiteral("%1: cannot write: %2").arg(file.fileName(), file.errorString());
     return recordEvent(QStringLiteral("run %1 started (%2, %3 robot(s), seed %4)")
                            .arg(run)
                            .arg(QString::fromLatin1(modeName(config.mode)))
@@ -119,17 +126,18 @@ QString SessionRecorder::recordLeg(const LegRecord& leg) {
     return {};
 }
 
-QString SessionRecorder::writeCheckpoint(int run, const ExperimentConfig& config, const GridExecutor& executor,
-                                         SessionKind kind) {
+QString SessionRecorder::writeCheckpoint(int run, const ExperimentConfig& config,
+                                         const GridExecutor& executor, SessionKind kind) {
     return writeCheckpoint(run, config, coopdyna::writeCheckpoint(executor), kind);
 }
 
-QString SessionRecorder::writeCheckpoint(int run, const ExperimentConfig& config, const std::string& executorText,
-                                         SessionKind kind) {
+QString SessionRecorder::writeCheckpoint(int run, const ExperimentConfig& config,
+                                         const std::string& executorText, SessionKind kind) {
     if (QString e = open(); !e.isEmpty()) return e;
     try {
-        saveExperimentCheckpoint(sessionCheckpointPath(directory_),
-                                 {sessionCheckpointOptions(config, kind), run, legRows_, executorText});
+        saveExperimentCheckpoint(
+            sessionCheckpointPath(directory_),
+            {sessionCheckpointOptions(config, kind), run, legRows_, executorText});
     } catch (const std::exception& e) {
         return QString::fromStdString(e.what());
     }
@@ -141,7 +149,8 @@ QString SessionRecorder::recordEvent(const QString& text) {
     const QByteArray line =
         (QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs) + ' ' + text + '\n').toUtf8();
     if (events_->write(line) != line.size() || !events_->flush())
-        return QStringLiteral("%1: cannot write: %2").arg(events_->fileName(), events_->errorString());
+        return QStringLiteral("%1: cannot write: %2")
+            .arg(events_->fileName(), events_->errorString());
     return {};
 }
 

@@ -9,7 +9,6 @@
 #include <QFile>
 #include <QJsonObject>
 #include <QString>
-
 #include <memory>
 
 namespace coopdyna {
@@ -36,13 +35,14 @@ public:
     QString beginRun(int run, const Maze& maze, const ExperimentConfig& config);
     QString recordLeg(const LegRecord& leg);
     QString recordEvent(const QString& text);
-    // <session>/checkpoint.txt (SessionResume.h), atomically: run `run`'s executor and the number of
-    // legs.csv rows written so far, for `coopdyna --resume SESSION`.
-    // A rig run's team is checkpointed only between two decision steps (RigTrialSupervisor::betweenSteps).
+    // <session>/checkpoint.txt (SessionResume.h), atomically: run `run`'s executor and the number
+    // of legs.csv rows written so far, for `coopdyna --resume SESSION`. A rig run's team is
+    // checkpointed only between two decision steps (RigTrialSupervisor::betweenSteps).
     QString writeCheckpoint(int run, const ExperimentConfig& config, const GridExecutor& executor,
                             SessionKind kind = SessionKind::Grid);
     // The same with the executor's checkpoint text already written (on another thread).
-    QString writeCheckpoint(int run, const ExperimentConfig& config, const std::string& executorText, SessionKind kind);
+    QString writeCheckpoint(int run, const ExperimentConfig& config,
+                            const std::string& executorText, SessionKind kind);
     // The complete rows of legs.csv (those of earlier app sessions included), once it is open.
     long legRows() const { return legRows_; }
 

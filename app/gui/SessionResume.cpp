@@ -39,7 +39,9 @@ QJsonObject sessionConfigJson(const ExperimentConfig& c) {
 
 std::string sessionCheckpointOptions(const ExperimentConfig& config, SessionKind kind) {
     return (kind == SessionKind::Rig ? kRigOptionsPrefix : kOptionsPrefix) +
-           QUrl::toPercentEncoding(QString::fromUtf8(QJsonDocument(sessionConfigJson(config)).toJson(QJsonDocument::Compact)))
+           QUrl::toPercentEncoding(
+               QString::fromUtf8(
+                   QJsonDocument(sessionConfigJson(config)).toJson(QJsonDocument::Compact)))
                .toStdString();
 }
 
@@ -47,8 +49,10 @@ std::optional<ExperimentConfig> sessionConfigFromJson(const QJsonObject& json, Q
     ExperimentConfig c;
     QString bad;
     const auto number = [&](const char* key, double& out) {
-        if (!json.value(key).isDouble()) bad = bad.isEmpty() ? QString::fromLatin1(key) : bad;
-        else out = json.value(key).toDouble();
+        if (!json.value(key).isDouble())
+            bad = bad.isEmpty() ? QString::fromLatin1(key) : bad;
+        else
+            out = json.value(key).toDouble();
     };
     const auto whole = [&](const char* key, int& out) {
         double v = 0;
@@ -60,12 +64,18 @@ std::optional<ExperimentConfig> sessionConfigFromJson(const QJsonObject& json, Q
         if (!json.value(key).isString()) bad = bad.isEmpty() ? QString::fromLatin1(key) : bad;
         return json.value(key).toString().toStdString();
     };
-    if (const auto mode = modeFromName(name("mode"))) c.mode = *mode;
-    else if (bad.isEmpty()) bad = QStringLiteral("mode");
-    if (const auto planner = plannerFromName(name("planner"))) c.params.planner = *planner;
-    else if (bad.isEmpty()) bad = QStringLiteral("planner");
-    if (const auto rule = deadlockRuleFromName(name("deadlock"))) c.deadlock = *rule;
-    else if (bad.isEmpty()) bad = QStringLiteral("deadlock");
+    if (const auto mode = modeFromName(name("mode")))
+        c.mode = *mode;
+    else if (bad.isEmpty())
+        bad = QStringLiteral("mode");
+    if (const auto planner = plannerFromName(name("planner")))
+        c.params.planner = *planner;
+    else if (bad.isEmpty())
+        bad = QStringLiteral("planner");
+    if (const auto rule = deadlockRuleFromName(name("deadlock")))
+        c.deadlock = *rule;
+    else if (bad.isEmpty())
+        bad = QStringLiteral("deadlock");
     whole("robots", c.robots);
     whole("trials", c.trials);
     whole("runs", c.runs);
@@ -78,7 +88,8 @@ std::optional<ExperimentConfig> sessionConfigFromJson(const QJsonObject& json, Q
     number("revisit_scale", c.params.revisitScale);
     number("epsilon", c.params.epsilon);
     number("priority_threshold", c.params.priorityThreshold);
-    if (!json.value("keep_dead_ends").isBool() && bad.isEmpty()) bad = QStringLiteral("keep_dead_ends");
+    if (!json.value("keep_dead_ends").isBool() && bad.isEmpty())
+        bad = QStringLiteral("keep_dead_ends");
     c.params.keepDeadEnds = json.value("keep_dead_ends").toBool();
     number("loss", c.loss);
     number("noise", c.noise);
@@ -97,7 +108,8 @@ std::optional<ExperimentConfig> sessionConfigFromJson(const QJsonObject& json, Q
     return c;
 }
 
-// Only the first two lines: the window asks on its own thread, and a big team's checkpoint is megabytes.
+// Only the first two lines: the window asks on its own thread, and a big team's checkpoint is
+// megabytes.
 std::optional<SessionKind> sessionCheckpointKind(const QString& sessionDirectory) {
     QFile file(sessionCheckpointPath(sessionDirectory));
     if (!file.open(QIODevice::ReadOnly)) return std::nullopt;
@@ -107,7 +119,8 @@ std::optional<SessionKind> sessionCheckpointKind(const QString& sessionDirectory
     return kindOfOptions(options.mid(8).toStdString());
 }
 
-std::optional<SessionResume> loadSessionResume(const QString& directory, QString& error, SessionKind expected) {
+std::optional<SessionResume> loadSessionResume(const QString& directory, QString& error,
+                                               SessionKind expected) {
     const QDir dir(directory);
     if (!QFileInfo(directory).isDir()) {
         error = QStringLiteral("%1: not a session folder (no such directory)").arg(directory);
@@ -115,7 +128,8 @@ std::optional<SessionResume> loadSessionResume(const QString& directory, QString
     }
     const QString checkpointPath = sessionCheckpointPath(directory);
     if (!QFileInfo::exists(checkpointPath)) {
-        error = QStringLiteral("%1: no checkpoint: the session has no grid-executor run to resume").arg(checkpointPath);
+        error = QStringLiteral("%1: no checkpoint: the session has no grid-executor run to resume")
+                    .arg(checkpointPath);
         return std::nullopt;
     }
     try {
@@ -123,25 +137,31 @@ std::optional<SessionResume> loadSessionResume(const QString& directory, QString
         const std::string cp = checkpointPath.toStdString();
         const std::optional<SessionKind> kind = kindOfOptions(checkpoint.options);
         if (!kind)
-            throw ExperimentCheckpointError(cp + ":2:9: not the checkpoint of a coopdyna session (a coopdyna-cli "
-                                                 "experiment checkpoint resumes with coopdyna-cli)");
+            throw ExperimentCheckpointError(
+                cp + ":2:9: not the checkpoint of a coopdyna session (a coopdyna-cli "
+                     "experiment checkpoint resumes with coopdyna-cli)");
         if (*kind != expected)
             throw ExperimentCheckpointError(
                 cp + (*kind == SessionKind::Rig
-                          ? ":2:9: the checkpoint of a rig session: it resumes on the rig, not on the grid executor"
-                          : ":2:9: the checkpoint of a grid-executor session: it resumes on the grid executor, not on the rig"));
-        const std::size_t prefix = std::string(*kind == SessionKind::Rig ? kRigOptionsPrefix : kOptionsPrefix).size();
+                          ? ":2:9: the checkpoint of a rig session: it resumes on the rig, not on "
+                            "the grid executor"
+                          : ":2:9: the checkpoint of a grid-executor session: it resumes on the "
+                            "grid executor, not on the rig"));
+        const std::size_t prefix =
+            std::string(*kind == SessionKind::Rig ? kRigOptionsPrefix : kOptionsPrefix).size();
         const QByteArray settings =
-            QUrl::fromPercentEncoding(QByteArray::fromStdString(checkpoint.options.substr(prefix))).toUtf8();
+            QUrl::fromPercentEncoding(QByteArray::fromStdString(checkpoint.options.substr(prefix)))
+                .toUtf8();
         QJsonParseError parse{};
         const QJsonDocument doc = QJsonDocument::fromJson(settings, &parse);
         QString problem = parse.error != QJsonParseError::NoError ? parse.errorString()
-                          : !doc.isObject()                        ? QStringLiteral("not a JSON object")
-                                                                   : QString();
+                          : !doc.isObject() ? QStringLiteral("not a JSON object")
+                                            : QString();
         std::optional<ExperimentConfig> config;
         if (problem.isEmpty()) config = sessionConfigFromJson(doc.object(), problem);
         if (!config)
-            throw ExperimentCheckpointError(cp + ":2:21: the run's settings: " + problem.toStdString());
+            throw ExperimentCheckpointError(cp +
+                                            ":2:21: the run's settings: " + problem.toStdString());
 
         const QString mazePath = dir.filePath(QStringLiteral("run-%1.maze").arg(checkpoint.run));
         const MazeLoad maze = loadMazeFile(mazePath);
@@ -161,7 +181,8 @@ std::optional<SessionResume> loadSessionResume(const QString& directory, QString
         } catch (const CheckpointError& e) {
             throw ExperimentCheckpointError(e.what());
         }
-        LegsCsvPrefix legs = readLegsCsvPrefix(dir.filePath(QStringLiteral("legs.csv")), checkpoint.csvRows);
+        LegsCsvPrefix legs =
+            readLegsCsvPrefix(dir.filePath(QStringLiteral("legs.csv")), checkpoint.csvRows);
         r.legsBytes = legs.bytes;
         r.keptLegs = std::move(legs.legs);
         r.checkpointText = checkpoint.executor;

@@ -1,5 +1,6 @@
 // Resuming a recorded GUI session from its checkpoint (`coopdyna --resume SESSION`): the checkpoint
-// file of a session folder, and everything a resume needs, loaded and checked without changing a file.
+// file of a session folder, and everything a resume needs, loaded and checked without changing a
+// file.
 #pragma once
 
 #include "SessionRecorder.h"
@@ -9,7 +10,6 @@
 
 #include <QJsonObject>
 #include <QString>
-
 #include <memory>
 #include <optional>
 #include <vector>
@@ -21,7 +21,8 @@ namespace coopdyna {
 QString sessionCheckpointPath(const QString& sessionDirectory);
 // The options line of a GUI session's checkpoint: "gui-session " (a grid-executor run) or
 // "rig-session " (a rig run) + the percent-encoded settings.
-std::string sessionCheckpointOptions(const ExperimentConfig& config, SessionKind kind = SessionKind::Grid);
+std::string sessionCheckpointOptions(const ExperimentConfig& config,
+                                     SessionKind kind = SessionKind::Grid);
 // Which runner recorded the session's checkpoint (its options line); nullopt when there is no
 // readable coopdyna session checkpoint (loadSessionResume then says what is wrong).
 std::optional<SessionKind> sessionCheckpointKind(const QString& sessionDirectory);
@@ -33,22 +34,24 @@ std::optional<ExperimentConfig> sessionConfigFromJson(const QJsonObject& json, Q
 
 struct SessionResume {
     QString directory;
-    Maze maze;                // run-N.maze
-    ExperimentConfig config;  // from the checkpoint
+    Maze maze;               // run-N.maze
+    ExperimentConfig config; // from the checkpoint
     int run = 1;
-    long csvRows = 0;         // legs.csv keeps its header and this many rows ...
-    qint64 legsBytes = 0;     // ... which end here
+    long csvRows = 0;     // legs.csv keeps its header and this many rows ...
+    qint64 legsBytes = 0; // ... which end here
     std::vector<LegRecord> keptLegs;
     std::unique_ptr<GridExecutor> executor; // restored from the checkpoint
     SessionKind kind = SessionKind::Grid;
-    std::string checkpointText;   // the executor's checkpoint (a rig run restores its supervisor from it)
+    std::string
+        checkpointText; // the executor's checkpoint (a rig run restores its supervisor from it)
     std::string checkpointSource; // how its errors name it
 };
 
 // Loads and checks `<dir>/checkpoint.txt`, `<dir>/run-N.maze` and `<dir>/legs.csv` (which must hold
 // at least the rows the checkpoint counts) and restores the executor. Changes no file. On failure
 // returns nullopt with `error` naming the file (FILE:LINE:COL where it can). A checkpoint of the
-// other kind than `expected` (a rig session offered to the grid executor, or the reverse) is refused.
+// other kind than `expected` (a rig session offered to the grid executor, or the reverse) is
+// refused.
 std::optional<SessionResume> loadSessionResume(const QString& directory, QString& error,
                                                SessionKind expected = SessionKind::Grid);
 

@@ -10,7 +10,8 @@ namespace {
 
 RobotMarkerConfig firstMarkers(const RobotMarkerConfig& markers, int robots) {
     if (static_cast<int>(markers.robots.size()) < robots)
-        throw std::invalid_argument("the marker configuration has " + std::to_string(markers.robots.size()) +
+        throw std::invalid_argument("the marker configuration has " +
+                                    std::to_string(markers.robots.size()) +
                                     " robots; the rig needs " + std::to_string(robots));
     RobotMarkerConfig out = markers;
     out.robots.resize(static_cast<std::size_t>(robots));
@@ -29,14 +30,18 @@ SimulatedCameraOptions stationCameraOptions(const Maze& maze, std::uint64_t seed
 }
 
 PlaneHomography stationCameraHomography(const Maze& maze) {
-    return PlaneHomography(overheadGroundToImage(maze, kStationCameraWidth, kStationCameraHeight).inverse());
+    return PlaneHomography(
+        overheadGroundToImage(maze, kStationCameraWidth, kStationCameraHeight).inverse());
 }
 
-StationCameraPoseSource::StationCameraPoseSource(const sim::SimulatedArena& arena, const RobotMarkerConfig& markers,
-                                                 SimulatedCameraOptions options, const PlaneHomography& imageToGround)
+StationCameraPoseSource::StationCameraPoseSource(const sim::SimulatedArena& arena,
+                                                 const RobotMarkerConfig& markers,
+                                                 SimulatedCameraOptions options,
+                                                 const PlaneHomography& imageToGround)
     : arena_(arena), camera_(arena.maze(), firstMarkers(markers, arena.robotCount()), options),
       tracker_(std::make_unique<MarkerTracker>(camera_.markers(), imageToGround)),
-      last_(static_cast<std::size_t>(arena.robotCount())), tracked_(last_.size(), 0), keepOneIn_(last_.size(), 1) {}
+      last_(static_cast<std::size_t>(arena.robotCount())), tracked_(last_.size(), 0),
+      keepOneIn_(last_.size(), 1) {}
 
 void StationCameraPoseSource::setTrackingDropout(int robot, int keepOneIn) {
     if (robot >= 1 && robot <= static_cast<int>(keepOneIn_.size()))
@@ -54,12 +59,14 @@ std::vector<std::optional<GroundPose>> StationCameraPoseSource::poses(double now
         return out;
     }
     std::vector<GroundPose> truth;
-    for (int r = 0; r < arena_.robotCount(); ++r) truth.push_back(arena_.robot(r).pose());
+    for (int r = 0; r < arena_.robotCount(); ++r)
+        truth.push_back(arena_.robot(r).pose());
     frame_ = camera_.render(truth, now);
     ++frames_;
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<RobotObservation> seen = tracker_->track(frame_, now);
-    trackingMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    trackingMs_ =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     for (std::size_t i = 0; i < seen.size() && i < out.size(); ++i)
         if (seen[i].found && frames_ % keepOneIn_[i] == 0) {
             out[i] = seen[i].pose;

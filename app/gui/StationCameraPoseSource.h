@@ -1,5 +1,6 @@
-// The simulated rig's eyes for the operator station: renders the simulated camera, tracks the markers
-// through the operator's calibration, and keeps the newest frame, tracked poses and tracking time.
+// The simulated rig's eyes for the operator station: renders the simulated camera, tracks the
+// markers through the operator's calibration, and keeps the newest frame, tracked poses and
+// tracking time.
 #pragma once
 
 #include "rig/PoseSource.h"
@@ -7,9 +8,8 @@
 #include "vision/MarkerTracker.h"
 #include "vision/SimulatedCamera.h"
 
-#include <opencv2/core.hpp>
-
 #include <memory>
+#include <opencv2/core.hpp>
 
 namespace coopdyna {
 
@@ -36,8 +36,8 @@ public:
     // Tests and fault drills: the camera delivers nothing (unplugged) until restored.
     void setCameraGone(bool gone) { gone_ = gone; }
     bool cameraGone() const { return gone_; }
-    // Fault drill (tests): robot `robot` (1-based) is found in only one of every `keepOneIn` frames,
-    // as with a partly covered marker; 1 restores it.
+    // Fault drill (tests): robot `robot` (1-based) is found in only one of every `keepOneIn`
+    // frames, as with a partly covered marker; 1 restores it.
     void setTrackingDropout(int robot, int keepOneIn);
 
     const cv::Mat& lastFrame() const { return frame_; }

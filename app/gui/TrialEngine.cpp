@@ -2,7 +2,8 @@
 
 namespace coopdyna {
 
-TrialEngine::TrialEngine(QObject* parent) : QObject(parent), worker_(std::make_unique<EngineWorker>(abort_)) {
+TrialEngine::TrialEngine(QObject* parent)
+    : QObject(parent), worker_(std::make_unique<EngineWorker>(abort_)) {
     qRegisterMetaType<TrialSetup>();
     qRegisterMetaType<LegRecord>();
     qRegisterMetaType<EngineState>();
@@ -17,12 +18,16 @@ TrialEngine::TrialEngine(QObject* parent) : QObject(parent), worker_(std::make_u
     connect(this, &TrialEngine::stepRequested, w, &EngineWorker::step, queued);
     connect(this, &TrialEngine::stopRequested, w, &EngineWorker::stop, queued);
     connect(this, &TrialEngine::speedRequested, w, &EngineWorker::setTicksPerSecond, queued);
-    connect(this, &TrialEngine::workerEmergencyStopRequested, w, &EngineWorker::emergencyStop, queued);
+    connect(this, &TrialEngine::workerEmergencyStopRequested, w, &EngineWorker::emergencyStop,
+            queued);
     connect(this, &TrialEngine::resumeRequested, w, &EngineWorker::resumeSession, queued);
-    connect(w, &EngineWorker::stateChanged, this, [this](EngineState s) {
-        state_ = s;
-        emit stateChanged(s);
-    }, queued);
+    connect(
+        w, &EngineWorker::stateChanged, this,
+        [this](EngineState s) {
+            state_ = s;
+            emit stateChanged(s);
+        },
+        queued);
     connect(w, &EngineWorker::snapshotReady, this, &TrialEngine::snapshotReady, queued);
     connect(w, &EngineWorker::legEnded, this, &TrialEngine::legEnded, queued);
     connect(w, &EngineWorker::runStarted, this, &TrialEngine::runStarted, queued);
@@ -42,13 +47,27 @@ TrialEngine::~TrialEngine() {
     worker_.reset();
 }
 
-void TrialEngine::setSetup(const TrialSetup& setup) { emit setupRequested(setup); }
-void TrialEngine::start() { emit startRequested(); }
-void TrialEngine::pause() { emit pauseRequested(); }
-void TrialEngine::step() { emit stepRequested(); }
-void TrialEngine::stop() { emit stopRequested(); }
-void TrialEngine::setTicksPerSecond(double ticksPerSecond) { emit speedRequested(ticksPerSecond); }
-void TrialEngine::resumeSession(const QString& sessionDirectory) { emit resumeRequested(sessionDirectory); }
+void TrialEngine::setSetup(const TrialSetup& setup) {
+    emit setupRequested(setup);
+}
+void TrialEngine::start() {
+    emit startRequested();
+}
+void TrialEngine::pause() {
+    emit pauseRequested();
+}
+void TrialEngine::step() {
+    emit stepRequested();
+}
+void TrialEngine::stop() {
+    emit stopRequested();
+}
+void TrialEngine::setTicksPerSecond(double ticksPerSecond) {
+    emit speedRequested(ticksPerSecond);
+}
+void TrialEngine::resumeSession(const QString& sessionDirectory) {
+    emit resumeRequested(sessionDirectory);
+}
 
 void TrialEngine::emergencyStop() {
     abort_->store(true);

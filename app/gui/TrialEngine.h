@@ -1,12 +1,12 @@
 // The UI thread's handle on the engine: owns the engine thread and its worker, forwards commands
-// queued, and routes E-STOP at once to everything connected to `emergencyStopRequested` (the radio).
+// queued, and routes E-STOP at once to everything connected to `emergencyStopRequested` (the
+// radio).
 #pragma once
 
 #include "EngineWorker.h"
 
 #include <QObject>
 #include <QThread>
-
 #include <atomic>
 #include <memory>
 

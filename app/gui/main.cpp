@@ -1,22 +1,23 @@
 // coopdyna: the operator GUI. Parses the command line, opens the maze and the main window.
+#include "ArenaView.h"
 #include "GuiOptions.h"
 #include "MainWindow.h"
-#include "ArenaView.h"
 #include "files/MazeFile.h"
 
 #include <QApplication>
 #include <QPixmap>
 #include <QScreen>
 #include <QTimer>
-
 #include <cstdio>
 
 int main(int argc, char** argv) {
     // The command line and the maze are checked before the window system is touched, so that bad
     // input gets its message and exit code 2 even without a display.
     QStringList arguments;
-    for (int i = 0; i < argc; ++i) arguments << QString::fromLocal8Bit(argv[i]);
-    const coopdyna::GuiOptionsParse parse = coopdyna::parseGuiOptions(arguments, QStringLiteral(COOPDYNA_VERSION));
+    for (int i = 0; i < argc; ++i)
+        arguments << QString::fromLocal8Bit(argv[i]);
+    const coopdyna::GuiOptionsParse parse =
+        coopdyna::parseGuiOptions(arguments, QStringLiteral(COOPDYNA_VERSION));
     if (!parse.output.isEmpty()) {
         std::fputs(qPrintable(parse.output), stdout);
         return 0;
@@ -26,8 +27,9 @@ int main(int argc, char** argv) {
         return 2;
     }
     const coopdyna::GuiOptions& options = *parse.options;
-    const QString mazePath =
-        options.maze.isEmpty() ? QStringLiteral(":/coopdyna/mazes/paper-two-robots.maze") : options.maze;
+    const QString mazePath = options.maze.isEmpty()
+                                 ? QStringLiteral(":/coopdyna/mazes/paper-two-robots.maze")
+                                 : options.maze;
     const coopdyna::MazeLoad load = coopdyna::loadMazeFile(mazePath);
     if (!load.maze) {
         std::fprintf(stderr, "coopdyna: %s\n", load.error.c_str());
@@ -54,14 +56,17 @@ int main(int argc, char** argv) {
                 shot = window.screen()->grabWindow(window.winId());
             if (shot.isNull()) shot = window.grab();
             const bool saved = shot.save(options.screenshot, "PNG");
-            if (!saved) std::fprintf(stderr, "coopdyna: %s: cannot write the screenshot\n", qPrintable(options.screenshot));
+            if (!saved)
+                std::fprintf(stderr, "coopdyna: %s: cannot write the screenshot\n",
+                             qPrintable(options.screenshot));
             // Where the camera view is in the picture, for checks of it (CI, tests/widgets).
             const QWidget* camera = window.arenaView();
             const QPoint at = camera->mapTo(&window, QPoint(0, 0));
             const qreal dpr = shot.devicePixelRatio();
-            std::printf("coopdyna: screenshot %s %dx%d, camera view %d,%d %dx%d\n", qPrintable(options.screenshot),
-                        shot.width(), shot.height(), qRound(at.x() * dpr), qRound(at.y() * dpr),
-                        qRound(camera->width() * dpr), qRound(camera->height() * dpr));
+            std::printf("coopdyna: screenshot %s %dx%d, camera view %d,%d %dx%d\n",
+                        qPrintable(options.screenshot), shot.width(), shot.height(),
+                        qRound(at.x() * dpr), qRound(at.y() * dpr), qRound(camera->width() * dpr),
+                        qRound(camera->height() * dpr));
             std::fflush(stdout);
             window.close();
             QApplication::exit(saved ? 0 : 1);

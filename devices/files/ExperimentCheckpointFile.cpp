@@ -9,10 +9,11 @@ namespace coopdyna {
 
 void saveExperimentCheckpoint(const QString& path, const ExperimentCheckpoint& c) {
     QSaveFile file(path);
-    const std::string text = std::string(kExperimentCheckpointMagic) + "\noptions " + c.options + "\nrun " +
-                             std::to_string(c.run) + "\ncsv_rows " + std::to_string(c.csvRows) + "\n" + c.executor;
-    if (!file.open(QIODevice::WriteOnly) || file.write(text.data(), static_cast<qint64>(text.size())) < 0 ||
-        !file.commit())
+    const std::string text = std::string(kExperimentCheckpointMagic) + "\noptions " + c.options +
+                             "\nrun " + std::to_string(c.run) + "\ncsv_rows " +
+                             std::to_string(c.csvRows) + "\n" + c.executor;
+    if (!file.open(QIODevice::WriteOnly) ||
+        file.write(text.data(), static_cast<qint64>(text.size())) < 0 || !file.commit())
         throw std::runtime_error(path.toStdString() + ": cannot write the checkpoint: " +
                                  file.errorString().toStdString());
 }
@@ -27,17 +28,19 @@ ExperimentCheckpoint loadExperimentCheckpoint(const QString& path) {
     const auto line = [&](int number, const std::string& key) {
         const std::size_t end = t.find('\n', pos);
         if (end == std::string::npos)
-            throw ExperimentCheckpointError(name + ":" + std::to_string(number) + ":1: the checkpoint ends early");
+            throw ExperimentCheckpointError(name + ":" + std::to_string(number) +
+                                            ":1: the checkpoint ends early");
         const std::string l = t.substr(pos, end - pos);
         pos = end + 1;
         if (key.empty()) return l;
         if (l.rfind(key + " ", 0) != 0)
-            throw ExperimentCheckpointError(name + ":" + std::to_string(number) + ":1: expected '" + key + " ...'");
+            throw ExperimentCheckpointError(name + ":" + std::to_string(number) + ":1: expected '" +
+                                            key + " ...'");
         return l.substr(key.size() + 1);
     };
     if (line(1, "") != kExperimentCheckpointMagic)
-        throw ExperimentCheckpointError(name + ":1:1: not an experiment checkpoint ('" + kExperimentCheckpointMagic +
-                                        "')");
+        throw ExperimentCheckpointError(name + ":1:1: not an experiment checkpoint ('" +
+                                        kExperimentCheckpointMagic + "')");
     c.options = line(2, "options");
     const auto number = [&](int lineNo, const std::string& key, long lo, long hi) {
         const std::string v = line(lineNo, key);
@@ -49,9 +52,9 @@ ExperimentCheckpoint loadExperimentCheckpoint(const QString& path) {
             used = 0;
         }
         if (used != v.size() || v.empty() || x < lo || x > hi)
-            throw ExperimentCheckpointError(name + ":" + std::to_string(lineNo) + ":" + std::to_string(key.size() + 2) +
-                                            ": " + key + " must be a whole number " + std::to_string(lo) + ".." +
-                                            std::to_string(hi));
+            throw ExperimentCheckpointError(
+                name + ":" + std::to_string(lineNo) + ":" + std::to_string(key.size() + 2) + ": " +
+                key + " must be a whole number " + std::to_string(lo) + ".." + std::to_string(hi));
         return x;
     };
     c.run = static_cast<int>(number(3, "run", 1, 1000000));
@@ -64,18 +67,23 @@ LegsCsvPrefix readLegsCsvPrefix(const QString& path, long rows) {
     QFile file(path);
     const std::string name = path.toStdString();
     if (!file.open(QIODevice::ReadOnly))
-        throw ExperimentCheckpointError(name + ": cannot open to resume: " + file.errorString().toStdString());
+        throw ExperimentCheckpointError(
+            name + ": cannot open to resume: " + file.errorString().toStdString());
     if (file.size() > kMaxInputFileBytes * 64)
-        throw ExperimentCheckpointError(name + ": too large to resume (" + std::to_string(file.size()) + " bytes)");
+        throw ExperimentCheckpointError(name + ": too large to resume (" +
+                                        std::to_string(file.size()) + " bytes)");
     const QByteArray text = file.readAll();
     LegsCsvPrefix out;
     qsizetype pos = text.indexOf('\n'); // the header
-    if (pos < 0) throw ExperimentCheckpointError(name + ":1:1: no header; it is not the CSV of this checkpoint");
+    if (pos < 0)
+        throw ExperimentCheckpointError(name +
+                                        ":1:1: no header; it is not the CSV of this checkpoint");
     ++pos;
     for (long r = 0; r < rows; ++r) {
         const qsizetype end = text.indexOf('\n', pos);
         if (end < 0)
-            throw ExperimentCheckpointError(name + ": has " + std::to_string(r) + " complete rows, the checkpoint counts " +
+            throw ExperimentCheckpointError(name + ": has " + std::to_string(r) +
+                                            " complete rows, the checkpoint counts " +
                                             std::to_string(rows));
         const QList<QByteArray> f = text.mid(pos, end - pos).split(',');
         LegRecord leg;
@@ -90,7 +98,9 @@ LegsCsvPrefix readLegsCsvPrefix(const QString& path, long rows) {
             leg.deadlocks = f[5].toInt(&e);
             ok = a && b && c && d && e && (f[3] == "back" || f[3] == "forward");
         }
-        if (!ok) throw ExperimentCheckpointError(name + ":" + std::to_string(r + 2) + ":1: not a row of this CSV");
+        if (!ok)
+            throw ExperimentCheckpointError(name + ":" + std::to_string(r + 2) +
+                                            ":1: not a row of this CSV");
         out.legs.push_back(leg);
         pos = end + 1;
     }
@@ -101,7 +111,8 @@ LegsCsvPrefix readLegsCsvPrefix(const QString& path, long rows) {
 void cutLegsCsv(const QString& path, qint64 bytes) {
     QFile file(path);
     if (!file.resize(bytes))
-        throw ExperimentCheckpointError(path.toStdString() + ": cannot truncate: " + file.errorString().toStdString());
+        throw ExperimentCheckpointError(path.toStdString() +
+                                        ": cannot truncate: " + file.errorString().toStdString());
 }
 
 std::vector<LegRecord> keepLegsCsvRows(const QString& path, long rows) {

@@ -1,11 +1,11 @@
-// The crash-safety files of a grid-executor run, shared by `coopdyna-cli experiment --resume` and the
-// GUI's `--resume SESSION`: the checkpoint file and the legs CSV cut back to the rows it counts.
+// The crash-safety files of a grid-executor run, shared by `coopdyna-cli experiment --resume` and
+// the GUI's `--resume SESSION`: the checkpoint file and the legs CSV cut back to the rows it
+// counts.
 #pragma once
 
 #include "experiment/GridExecutor.h"
 
 #include <QString>
-
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -14,7 +14,8 @@ namespace coopdyna {
 
 inline constexpr const char* kExperimentCheckpointMagic = "coopdyna experiment checkpoint 1";
 
-// Bad input in a checkpoint or legs CSV; the message names the file (and FILE:LINE:COL where it can).
+// Bad input in a checkpoint or legs CSV; the message names the file (and FILE:LINE:COL where it
+// can).
 class ExperimentCheckpointError : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;

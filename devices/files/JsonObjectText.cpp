@@ -24,8 +24,8 @@ JsonObjectParse parseJsonObject(const QByteArray& json, const std::string& sourc
     if (error.error != QJsonParseError::NoError) {
         // Qt reports a byte offset; an operator's editor wants the line and column.
         const auto [line, col] = lineAndColumn(json, error.offset);
-        return {std::nullopt, source + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " +
-                                  error.errorString().toStdString()};
+        return {std::nullopt, source + ":" + std::to_string(line) + ":" + std::to_string(col) +
+                                  ": " + error.errorString().toStdString()};
     }
     if (!doc.isObject()) return {std::nullopt, source + ": the top level must be an object"};
     return {doc.object(), {}};

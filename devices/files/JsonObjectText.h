@@ -3,7 +3,6 @@
 
 #include <QByteArray>
 #include <QJsonObject>
-
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -12,7 +11,8 @@ namespace coopdyna {
 
 struct JsonObjectParse {
     std::optional<QJsonObject> object;
-    std::string error; // "SOURCE:LINE:COL: what" (syntax) or "SOURCE: the top level must be an object"
+    std::string
+        error; // "SOURCE:LINE:COL: what" (syntax) or "SOURCE: the top level must be an object"
 };
 
 // The line (from 1) and column (from 1, in bytes) of byte `offset` in `text`.

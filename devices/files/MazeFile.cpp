@@ -28,7 +28,8 @@ std::string saveMazeFile(const Maze& maze, const QString& path) {
         return path.toStdString() + ": cannot write: " + file.errorString().toStdString();
     const std::string text = formatMaze(maze);
     file.write(text.data(), static_cast<qint64>(text.size()));
-    if (!file.commit()) return path.toStdString() + ": cannot write: " + file.errorString().toStdString();
+    if (!file.commit())
+        return path.toStdString() + ": cannot write: " + file.errorString().toStdString();
     return {};
 }
 

@@ -4,7 +4,6 @@
 #include "grid/Maze.h"
 
 #include <QString>
-
 #include <optional>
 #include <string>
 

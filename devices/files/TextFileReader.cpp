@@ -2,7 +2,6 @@
 
 #include <QFile>
 #include <QFileInfo>
-
 #include <algorithm>
 
 namespace coopdyna {
@@ -28,7 +27,8 @@ TextFile readTextFile(const QString& path, qint64 maxBytes) {
     // the 16 MiB limit cost a 16 MiB allocation per file read, however small the file.
     QByteArray bytes;
     while (bytes.size() <= maxBytes) {
-        const QByteArray chunk = file.read(std::min<qint64>(qint64(1) << 16, maxBytes + 1 - bytes.size()));
+        const QByteArray chunk =
+            file.read(std::min<qint64>(qint64(1) << 16, maxBytes + 1 - bytes.size()));
         if (chunk.isEmpty()) break;
         bytes += chunk;
     }

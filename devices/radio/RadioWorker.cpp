@@ -110,8 +110,9 @@ void RadioWorker::onPortError(QSerialPort::SerialPortError error) {
     if (error == QSerialPort::NoError || error == QSerialPort::TimeoutError) return;
     if (!port_) return;
     // A hang-up (adapter unplugged, the pty's other side closed) reaches QSerialPort as a read of
-    // 0 bytes, reported as ReadError with whatever errno an earlier call left behind ("Inappropriate
-    // ioctl for device", "No such file or directory"): say what happened, keep Qt's text after it.
+    // 0 bytes, reported as ReadError with whatever errno an earlier call left behind
+    // ("Inappropriate ioctl for device", "No such file or directory"): say what happened, keep Qt's
+    // text after it.
     const bool gone = error == QSerialPort::ReadError || error == QSerialPort::ResourceError;
     const QString why =
         gone ? QStringLiteral("radio: %1: the port went away (%2)")

@@ -17,7 +17,8 @@ RigTrialWorker::RigTrialWorker(std::unique_ptr<RigTrialSupervisor> supervisor, P
         // A lost robot may be the tracker's miss or the camera's failure: name the camera then.
         std::string text = supervisor_->pauseReason();
         if (cause == PauseCause::TrackingLost)
-            if (const std::string fault = poses_.fault(); !fault.empty()) text += " (" + fault + ")";
+            if (const std::string fault = poses_.fault(); !fault.empty())
+                text += " (" + fault + ")";
         const QString reason = QString::fromStdString(text);
         qCInfo(lcRig) << "trial" << reason;
         emit pauseChanged(cause);
@@ -75,10 +76,14 @@ RigTrialRunner::RigTrialRunner(std::unique_ptr<RigTrialSupervisor> supervisor, P
     : QObject(parent), worker_(new RigTrialWorker(std::move(supervisor), poses, link, settings)) {
     worker_->moveToThread(&thread_);
     connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
-    connect(worker_, &RigTrialWorker::legEnded, this, &RigTrialRunner::legEnded, Qt::QueuedConnection);
-    connect(worker_, &RigTrialWorker::pauseChanged, this, &RigTrialRunner::pauseChanged, Qt::QueuedConnection);
-    connect(worker_, &RigTrialWorker::pauseReported, this, &RigTrialRunner::pauseReported, Qt::QueuedConnection);
-    connect(worker_, &RigTrialWorker::finished, this, &RigTrialRunner::finished, Qt::QueuedConnection);
+    connect(worker_, &RigTrialWorker::legEnded, this, &RigTrialRunner::legEnded,
+            Qt::QueuedConnection);
+    connect(worker_, &RigTrialWorker::pauseChanged, this, &RigTrialRunner::pauseChanged,
+            Qt::QueuedConnection);
+    connect(worker_, &RigTrialWorker::pauseReported, this, &RigTrialRunner::pauseReported,
+            Qt::QueuedConnection);
+    connect(worker_, &RigTrialWorker::finished, this, &RigTrialRunner::finished,
+            Qt::QueuedConnection);
     thread_.setObjectName(QStringLiteral("engine"));
     thread_.start();
 }

@@ -9,7 +9,6 @@
 #include <QObject>
 #include <QThread>
 #include <QTimer>
-
 #include <functional>
 #include <memory>
 #include <string>
@@ -24,8 +23,8 @@ class PoseSource;
 
 struct RigTrialRunnerSettings {
     double controlRate = 20.0; // control cycles per wall second
-    // Optional: called on the engine thread after every control cycle with the supervisor, the poses
-    // it used and the commands it sent (e.g. for the app's snapshots; must not block).
+    // Optional: called on the engine thread after every control cycle with the supervisor, the
+    // poses it used and the commands it sent (e.g. for the app's snapshots; must not block).
     std::function<void(const RigTrialSupervisor&, const std::vector<std::optional<GroundPose>>&,
                        const std::vector<DriveCommand>&)>
         onCycle;

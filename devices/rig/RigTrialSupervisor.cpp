@@ -26,7 +26,8 @@ const char* pauseCauseName(PauseCause cause) {
 namespace {
 
 // The configuration checked before the team is built from it.
-const ExperimentConfig& checkedForTheRig(const ExperimentConfig& config, const ControllerParameters& control) {
+const ExperimentConfig& checkedForTheRig(const ExperimentConfig& config,
+                                         const ControllerParameters& control) {
     if (!config.symmetric())
         throw std::invalid_argument("the rig runs the symmetric or cooperative mode: classic Dyna "
                                     "puts the robot back home after each trip");
@@ -50,19 +51,22 @@ RigTrialSupervisor::RigTrialSupervisor(const Maze& maze, const ExperimentConfig&
     team_.onTrace = [this](const TraceRecord& trace) {
         if (onTrace) onTrace(trace);
     };
-    controllers_.assign(static_cast<std::size_t>(config.robots), PositionHeadingController(control));
+    controllers_.assign(static_cast<std::size_t>(config.robots),
+                        PositionHeadingController(control));
     drives_.resize(static_cast<std::size_t>(config.robots));
 }
 
 std::string RigTrialSupervisor::pauseReason() const {
     std::string reason = pauseCauseName(pause_);
     if (pause_ == PauseCause::Placement) {
-        for (const std::string& line : misplaced_) reason += "; " + line;
+        for (const std::string& line : misplaced_)
+            reason += "; " + line;
         return reason;
     }
     if (pause_ != PauseCause::TrackingLost || lost_.empty()) return reason;
     reason += lost_.size() == 1 ? ": robot " : ": robots ";
-    for (std::size_t i = 0; i < lost_.size(); ++i) reason += (i ? ", " : "") + std::to_string(lost_[i] + 1);
+    for (std::size_t i = 0; i < lost_.size(); ++i)
+        reason += (i ? ", " : "") + std::to_string(lost_[i] + 1);
     return reason;
 }
 
@@ -70,10 +74,13 @@ bool RigTrialSupervisor::betweenSteps() const {
     return std::none_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.active; });
 }
 
-void RigTrialSupervisor::restore(std::string_view checkpoint, const std::string& source, bool holdUntilPlaced) {
+void RigTrialSupervisor::restore(std::string_view checkpoint, const std::string& source,
+                                 bool holdUntilPlaced) {
     restoreCheckpoint(team_, checkpoint, source); // throws before changing anything
-    for (auto& d : drives_) d = Drive{};
-    for (auto& c : controllers_) c.reset();
+    for (auto& d : drives_)
+        d = Drive{};
+    for (auto& c : controllers_)
+        c.reset();
     awaitPlacement_ = holdUntilPlaced;
     misplaced_.clear();
 }
@@ -96,33 +103,40 @@ RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPos
     // Every robot must be seen, parked ones too: an unseen robot may be anywhere.
     lost_.clear();
     for (int r = 0; r < n; ++r)
-        if (static_cast<std::size_t>(r) >= poses.size() || !poses[static_cast<std::size_t>(r)]) lost_.push_back(r);
+        if (static_cast<std::size_t>(r) >= poses.size() || !poses[static_cast<std::size_t>(r)])
+            lost_.push_back(r);
     const bool tracked = lost_.empty();
     const double side = maze_.cellSide();
     std::vector<Cell> cells(static_cast<std::size_t>(n));
     for (int r = 0; r < n; ++r)
-        if (const auto& p = poses.size() > static_cast<std::size_t>(r) ? poses[static_cast<std::size_t>(r)] : std::nullopt)
+        if (const auto& p = poses.size() > static_cast<std::size_t>(r)
+                                ? poses[static_cast<std::size_t>(r)]
+                                : std::nullopt)
             cells[static_cast<std::size_t>(r)] = cellAtGround(p->x, p->y, side);
     // A resumed trial: the learned tables say where each robot stands; a real robot elsewhere
     // would make every later step wrong, so none drives until all are in place.
     if (awaitPlacement_) {
         misplaced_.clear();
-        const auto text = [](Cell c) { return "(" + std::to_string(c.row) + "," + std::to_string(c.col) + ")"; };
+        const auto text = [](Cell c) {
+            return "(" + std::to_string(c.row) + "," + std::to_string(c.col) + ")";
+        };
         for (int r = 0; r < n; ++r) {
             const Cell want = team_.robots()[static_cast<std::size_t>(r)].agent.position();
-            const bool seen = static_cast<std::size_t>(r) < poses.size() && poses[static_cast<std::size_t>(r)];
+            const bool seen =
+                static_cast<std::size_t>(r) < poses.size() && poses[static_cast<std::size_t>(r)];
             if (seen && cells[static_cast<std::size_t>(r)] == want) continue;
             misplaced_.push_back("robot " + std::to_string(r + 1) +
-                                 (seen ? " is in " + text(cells[static_cast<std::size_t>(r)]) : std::string(" is not seen")) +
+                                 (seen ? " is in " + text(cells[static_cast<std::size_t>(r)])
+                                       : std::string(" is not seen")) +
                                  "; place it in " + text(want));
         }
         if (misplaced_.empty()) awaitPlacement_ = false;
     }
-    setPause(emergencyStop_   ? PauseCause::EmergencyStop
-             : !linkUp        ? PauseCause::LinkLost
+    setPause(emergencyStop_    ? PauseCause::EmergencyStop
+             : !linkUp         ? PauseCause::LinkLost
              : awaitPlacement_ ? PauseCause::Placement
-             : !tracked       ? PauseCause::TrackingLost
-                              : PauseCause::None);
+             : !tracked        ? PauseCause::TrackingLost
+                               : PauseCause::None);
     if (pause_ != PauseCause::None || finished()) return commands;
 
     const bool driving =
@@ -169,7 +183,8 @@ void RigTrialSupervisor::decide() {
         const TeamMove& m = moves[static_cast<std::size_t>(r)];
         if (m.outcome == StepOutcome::Moved && m.action) {
             drives_[static_cast<std::size_t>(r)] = {
-                true, m, neighbour(robots[static_cast<std::size_t>(r)].agent.position(), *m.action)};
+                true, m,
+                neighbour(robots[static_cast<std::size_t>(r)].agent.position(), *m.action)};
             controllers_[static_cast<std::size_t>(r)].reset();
         } else {
             team_.apply(r, m); // a robot that does not move finishes its step at once

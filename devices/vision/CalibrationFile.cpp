@@ -8,7 +8,6 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QSaveFile>
-
 #include <cmath>
 
 namespace coopdyna {
@@ -27,7 +26,7 @@ QJsonArray array(const QJsonValue& v, const std::string& where, qsizetype size =
     const QJsonArray a = v.toArray();
     if (size >= 0 && a.size() != size)
         throw JsonFieldError(where + " must have " + std::to_string(size) + " elements, not " +
-                          std::to_string(a.size()));
+                             std::to_string(a.size()));
     return a;
 }
 
@@ -38,14 +37,17 @@ QByteArray calibrationToJson(const Calibration& c) {
     root["image_size"] = QJsonArray{c.imageWidth, c.imageHeight};
     QJsonArray points;
     for (const auto& p : c.pairs)
-        points.append(QJsonObject{{"u", p.image.x()}, {"v", p.image.y()}, {"x", p.ground.x()}, {"y", p.ground.y()}});
+        points.append(QJsonObject{
+            {"u", p.image.x()}, {"v", p.image.y()}, {"x", p.ground.x()}, {"y", p.ground.y()}});
     root["points"] = points;
     QJsonArray rows;
     const Eigen::Matrix3d& h = c.homography.imageToGround();
-    for (int r = 0; r < 3; ++r) rows.append(QJsonArray{h(r, 0), h(r, 1), h(r, 2)});
+    for (int r = 0; r < 3; ++r)
+        rows.append(QJsonArray{h(r, 0), h(r, 1), h(r, 2)});
     root["H"] = rows;
     QJsonArray residuals;
-    for (const double r : c.residualsPx) residuals.append(r);
+    for (const double r : c.residualsPx)
+        residuals.append(r);
     root["residuals_px"] = residuals;
     root["rms_px"] = c.rmsPx;
     return QJsonDocument(root).toJson(QJsonDocument::Indented);
@@ -63,7 +65,8 @@ CalibrationLoad calibrationFromJson(const QByteArray& json, const std::string& s
         Calibration c;
         const QJsonArray size = array(root["image_size"], "image_size", 2);
         const double w = number(size[0], "image_size[0]"), hgt = number(size[1], "image_size[1]");
-        if (w < 0 || hgt < 0 || w != std::floor(w) || hgt != std::floor(hgt) || w > 1e6 || hgt > 1e6)
+        if (w < 0 || hgt < 0 || w != std::floor(w) || hgt != std::floor(hgt) || w > 1e6 ||
+            hgt > 1e6)
             throw JsonFieldError("image_size must hold two non-negative whole numbers");
         c.imageWidth = static_cast<int>(w);
         c.imageHeight = static_cast<int>(hgt);
@@ -81,14 +84,17 @@ CalibrationLoad calibrationFromJson(const QByteArray& json, const std::string& s
         if (!std::isfinite(det) || scale == 0 || std::abs(det) < 1e-15 * std::pow(scale, 3))
             throw JsonFieldError("H is singular");
         c.homography = PlaneHomography(h);
-        if (!c.homography.groundToImage().allFinite()) throw JsonFieldError("H is singular or badly scaled");
+        if (!c.homography.groundToImage().allFinite())
+            throw JsonFieldError("H is singular or badly scaled");
         const QJsonArray points = array(root["points"], "points");
         for (qsizetype i = 0; i < points.size(); ++i) {
             const std::string where = "points[" + std::to_string(i) + "]";
-            if (!points[i].isObject()) throw JsonFieldError(where + " must be an object with u, v, x, y");
+            if (!points[i].isObject())
+                throw JsonFieldError(where + " must be an object with u, v, x, y");
             const QJsonObject p = points[i].toObject();
-            c.pairs.push_back({Eigen::Vector2d(number(p["u"], where + ".u"), number(p["v"], where + ".v")),
-                               Eigen::Vector2d(number(p["x"], where + ".x"), number(p["y"], where + ".y"))});
+            c.pairs.push_back(
+                {Eigen::Vector2d(number(p["u"], where + ".u"), number(p["v"], where + ".v")),
+                 Eigen::Vector2d(number(p["x"], where + ".x"), number(p["y"], where + ".y"))});
         }
         if (!root.contains("rms_px")) throw JsonFieldError("rms_px is missing");
         c.rmsPx = number(root["rms_px"], "rms_px");
@@ -112,7 +118,8 @@ std::string saveCalibrationFile(const Calibration& calibration, const QString& p
     if (!file.open(QIODevice::WriteOnly))
         return path.toStdString() + ": cannot write: " + file.errorString().toStdString();
     file.write(calibrationToJson(calibration));
-    if (!file.commit()) return path.toStdString() + ": cannot write: " + file.errorString().toStdString();
+    if (!file.commit())
+        return path.toStdString() + ": cannot write: " + file.errorString().toStdString();
     return {};
 }
 

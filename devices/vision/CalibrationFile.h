@@ -1,11 +1,11 @@
-// Saves and loads a ground-plane calibration as JSON: image size, point pairs, `H` (image -> ground), `rms_px`.
+// Saves and loads a ground-plane calibration as JSON: image size, point pairs, `H` (image ->
+// ground), `rms_px`.
 #pragma once
 
 #include "vision/HomographyCalibration.h"
 
 #include <QByteArray>
 #include <QString>
-
 #include <optional>
 #include <string>
 

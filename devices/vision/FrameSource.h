@@ -1,19 +1,19 @@
-// The camera as the tracker and the UI see it: a QObject that delivers the newest frame, real or simulated.
+// The camera as the tracker and the UI see it: a QObject that delivers the newest frame, real or
+// simulated.
 #pragma once
 
 #include <QMetaType>
 #include <QObject>
 #include <QString>
-
 #include <opencv2/core.hpp>
 
 namespace coopdyna {
 
 // One captured frame and where it sits in its stream.
 struct VideoFrame {
-    cv::Mat image;      // BGR, CV_8UC3; never written again once published (each frame is fresh)
-    double timeS = 0;   // the source's clock: file time, simulated time, or seconds since connect
-    qint64 index = 0;   // frame number since start (gaps mean dropped frames)
+    cv::Mat image;    // BGR, CV_8UC3; never written again once published (each frame is fresh)
+    double timeS = 0; // the source's clock: file time, simulated time, or seconds since connect
+    qint64 index = 0; // frame number since start (gaps mean dropped frames)
 };
 
 class FrameSource : public QObject {

@@ -1,11 +1,11 @@
-// The part of a frame source that lives on the capture thread: produces frames into a LatestFrameSlot.
+// The part of a frame source that lives on the capture thread: produces frames into a
+// LatestFrameSlot.
 #pragma once
 
 #include "vision/LatestFrameSlot.h"
 
 #include <QElapsedTimer>
 #include <QObject>
-
 #include <memory>
 
 namespace coopdyna {
@@ -17,7 +17,8 @@ public:
 
     virtual void start() = 0;
     virtual void stop() = 0;
-    // The consumer took the frame: a source that must not drop (a file read frame by frame) goes on.
+    // The consumer took the frame: a source that must not drop (a file read frame by frame) goes
+    // on.
     virtual void frameTaken() {}
 
 signals:
@@ -31,7 +32,10 @@ protected:
     void publish(VideoFrame frame);
     // Reports the rate over the frames since the last report (at the end of a stream).
     void flushFps();
-    void resetFps() { fpsFrames_ = 0; fpsClock_.invalidate(); }
+    void resetFps() {
+        fpsFrames_ = 0;
+        fpsClock_.invalidate();
+    }
     bool framePending() const { return slot_->pending(); }
 
 private:

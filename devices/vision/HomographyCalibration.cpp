@@ -1,25 +1,26 @@
 #include "vision/HomographyCalibration.h"
 
-#include <opencv2/calib3d.hpp>
-#include <opencv2/core/eigen.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
 
 namespace coopdyna {
 
 namespace {
 
 // Two clicks closer than this (pixels) are the same point; two ground points closer than this
-// (metres) likewise. A point whose distance from a line is below kCollinearFraction of the spread of
-// the points counts as on the line: clicks are accurate to about a pixel, so a nearly flat triangle
-// gives an ill-conditioned fit even when it is not exactly flat.
+// (metres) likewise. A point whose distance from a line is below kCollinearFraction of the spread
+// of the points counts as on the line: clicks are accurate to about a pixel, so a nearly flat
+// triangle gives an ill-conditioned fit even when it is not exactly flat.
 constexpr double kDuplicateImagePx = 0.5;
 constexpr double kDuplicateGroundM = 1e-4;
 constexpr double kCollinearFraction = 0.01;
 
-std::string pairName(std::size_t i) { return "point " + std::to_string(i + 1); }
+std::string pairName(std::size_t i) {
+    return "point " + std::to_string(i + 1);
+}
 
 using Points = std::vector<Eigen::Vector2d>;
 
@@ -56,8 +57,9 @@ void requireGeneralPosition(const Points& p, const char* space) {
                                        lineDistance(p[t[1]], p[t[2]], p[t[0]]),
                                        lineDistance(p[t[2]], p[t[0]], p[t[1]])});
             if (d <= tol)
-                throw CalibrationError(std::string(space) + " points " + std::to_string(t[0] + 1) + ", " +
-                                       std::to_string(t[1] + 1) + " and " + std::to_string(t[2] + 1) +
+                throw CalibrationError(std::string(space) + " points " + std::to_string(t[0] + 1) +
+                                       ", " + std::to_string(t[1] + 1) + " and " +
+                                       std::to_string(t[2] + 1) +
                                        " are collinear: no homography can be fitted");
         }
         return;
@@ -78,20 +80,22 @@ void requireDistinct(const Points& p, double tol, const char* space) {
     for (std::size_t i = 0; i < p.size(); ++i)
         for (std::size_t j = i + 1; j < p.size(); ++j)
             if ((p[i] - p[j]).norm() < tol)
-                throw CalibrationError(pairName(i) + " and " + pairName(j) + " have the same " + space +
-                                       " point");
+                throw CalibrationError(pairName(i) + " and " + pairName(j) + " have the same " +
+                                       space + " point");
 }
 
 std::vector<cv::Point2d> toCv(const Points& p) {
     std::vector<cv::Point2d> out;
     out.reserve(p.size());
-    for (const auto& q : p) out.emplace_back(q.x(), q.y());
+    for (const auto& q : p)
+        out.emplace_back(q.x(), q.y());
     return out;
 }
 
 } // namespace
 
-std::vector<double> reprojectionResidualsPx(const PlaneHomography& h, const std::vector<PointPair>& pairs) {
+std::vector<double> reprojectionResidualsPx(const PlaneHomography& h,
+                                            const std::vector<PointPair>& pairs) {
     std::vector<double> out;
     out.reserve(pairs.size());
     for (const auto& pr : pairs) {
@@ -104,8 +108,7 @@ std::vector<double> reprojectionResidualsPx(const PlaneHomography& h, const std:
 Calibration fitCalibration(const std::vector<PointPair>& pairs, const CalibrationOptions& options,
                            int imageWidth, int imageHeight) {
     const std::size_t n = pairs.size();
-    if (n < 4)
-        throw CalibrationError("need at least 4 point pairs, got " + std::to_string(n));
+    if (n < 4) throw CalibrationError("need at least 4 point pairs, got " + std::to_string(n));
     if (n > static_cast<std::size_t>(kMaxCalibrationPoints))
         throw CalibrationError("too many point pairs (" + std::to_string(n) + "; at most " +
                                std::to_string(kMaxCalibrationPoints) + ")");
@@ -144,9 +147,10 @@ Calibration fitCalibration(const std::vector<PointPair>& pairs, const Calibratio
         (w > 0 ? positive : negative) += 1;
     }
     if (positive > 0 && negative > 0)
-        throw CalibrationError("the homography folds the floor (" + std::to_string(std::min(positive, negative)) +
-                               " of " + std::to_string(n) +
-                               " points lie beyond its horizon): are the points in matching order?");
+        throw CalibrationError(
+            "the homography folds the floor (" + std::to_string(std::min(positive, negative)) +
+            " of " + std::to_string(n) +
+            " points lie beyond its horizon): are the points in matching order?");
 
     Calibration out;
     out.homography = PlaneHomography(h);
@@ -154,7 +158,8 @@ Calibration fitCalibration(const std::vector<PointPair>& pairs, const Calibratio
     out.residualsPx = reprojectionResidualsPx(out.homography, pairs);
     out.inliers.assign(n, true);
     if (ransac && !mask.empty())
-        for (std::size_t i = 0; i < n; ++i) out.inliers[i] = mask.at<uchar>(static_cast<int>(i)) != 0;
+        for (std::size_t i = 0; i < n; ++i)
+            out.inliers[i] = mask.at<uchar>(static_cast<int>(i)) != 0;
     double sum = 0;
     std::size_t count = 0;
     for (std::size_t i = 0; i < n; ++i)
@@ -171,7 +176,8 @@ Calibration fitCalibration(const std::vector<PointPair>& pairs, const Calibratio
 
 std::array<Eigen::Vector2d, 4> mazeOuterCornersGround(int rows, int cols, double cellSide) {
     const double w = cols * cellSide, d = rows * cellSide;
-    return {Eigen::Vector2d(0, 0), Eigen::Vector2d(w, 0), Eigen::Vector2d(w, d), Eigen::Vector2d(0, d)};
+    return {Eigen::Vector2d(0, 0), Eigen::Vector2d(w, 0), Eigen::Vector2d(w, d),
+            Eigen::Vector2d(0, d)};
 }
 
 std::array<Eigen::Vector2d, 4> mazeOuterCornersGround(const Maze& maze) {

@@ -1,11 +1,11 @@
-// Fits the image -> ground homography of eq. (2) from clicked correspondences, refusing degenerate input.
+// Fits the image -> ground homography of eq. (2) from clicked correspondences, refusing degenerate
+// input.
 #pragma once
 
 #include "geometry/PlaneHomography.h"
 #include "grid/Maze.h"
 
 #include <Eigen/Dense>
-
 #include <array>
 #include <stdexcept>
 #include <string>
@@ -35,24 +35,26 @@ struct CalibrationOptions {
 inline constexpr int kMaxCalibrationPoints = 10000;
 
 struct Calibration {
-    PlaneHomography homography;       // image -> ground, normalised so that H(2,2) = 1 where possible
-    std::vector<PointPair> pairs;     // the input, in its order
-    std::vector<double> residualsPx;  // per pair: |H^-1(ground) - image| in pixels
-    std::vector<bool> inliers;        // all true unless RANSAC rejected some
-    double rmsPx = 0;                 // RMS of the inliers' residuals
-    int imageWidth = 0;               // 0 when unknown
+    PlaneHomography homography;   // image -> ground, normalised so that H(2,2) = 1 where possible
+    std::vector<PointPair> pairs; // the input, in its order
+    std::vector<double> residualsPx; // per pair: |H^-1(ground) - image| in pixels
+    std::vector<bool> inliers;       // all true unless RANSAC rejected some
+    double rmsPx = 0;                // RMS of the inliers' residuals
+    int imageWidth = 0;              // 0 when unknown
     int imageHeight = 0;
 };
 
 // Validates `pairs` and fits the homography. Throws CalibrationError for: fewer than 4 pairs, more
 // than kMaxCalibrationPoints, non-finite numbers, duplicate points, three of four collinear (or all
-// but one of more points on one line), a failed fit, or a map that folds the floor (the horizon line
-// w = 0 passes between the points, so part of the floor would be seen from below).
-Calibration fitCalibration(const std::vector<PointPair>& pairs, const CalibrationOptions& options = {},
-                           int imageWidth = 0, int imageHeight = 0);
+// but one of more points on one line), a failed fit, or a map that folds the floor (the horizon
+// line w = 0 passes between the points, so part of the floor would be seen from below).
+Calibration fitCalibration(const std::vector<PointPair>& pairs,
+                           const CalibrationOptions& options = {}, int imageWidth = 0,
+                           int imageHeight = 0);
 
 // Reprojection residuals (pixels) of `pairs` under an image -> ground homography.
-std::vector<double> reprojectionResidualsPx(const PlaneHomography& h, const std::vector<PointPair>& pairs);
+std::vector<double> reprojectionResidualsPx(const PlaneHomography& h,
+                                            const std::vector<PointPair>& pairs);
 
 // The ground coordinates of the maze's four outer corners, in the order the operator clicks them:
 // the outer corner of cell (0,0), then along +x (row 0's far end), the far corner, then along +y.

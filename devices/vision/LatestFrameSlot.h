@@ -1,4 +1,5 @@
-// The newest-frame hand-over between a capture thread and its consumer: stale frames are overwritten, never queued.
+// The newest-frame hand-over between a capture thread and its consumer: stale frames are
+// overwritten, never queued.
 #pragma once
 
 #include "vision/FrameSource.h"

@@ -1,10 +1,9 @@
 #include "vision/MarkerTracker.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 namespace coopdyna {
@@ -18,7 +17,8 @@ constexpr double kFrontMaxArea = 2.5;
 
 } // namespace
 
-MarkerTracker::MarkerTracker(RobotMarkerConfig config, PlaneHomography imageToGround, TrackerOptions options)
+MarkerTracker::MarkerTracker(RobotMarkerConfig config, PlaneHomography imageToGround,
+                             TrackerOptions options)
     : config_(std::move(config)), h_(std::move(imageToGround)), options_(options) {
     if (!(options_.hueToleranceDeg > 0 && options_.hueToleranceDeg < 90))
         throw std::invalid_argument("tracker: hue tolerance must be in (0, 90) degrees");
@@ -39,12 +39,12 @@ MarkerTracker::MarkerTracker(RobotMarkerConfig config, PlaneHomography imageToGr
             const RobotMarker& o = config_.robots[j];
             if (hueDistanceDeg(bodyHue, rgbToHsv(o.frontRgb).hueDeg) < separation)
                 throw std::invalid_argument("robot '" + r.name + "': body hue is within " +
-                                            std::to_string(separation) + " degrees of the front colour of '" +
-                                            o.name + "'");
+                                            std::to_string(separation) +
+                                            " degrees of the front colour of '" + o.name + "'");
             if (j > i && hueDistanceDeg(bodyHue, rgbToHsv(o.bodyRgb).hueDeg) < separation)
-                throw std::invalid_argument("robots '" + r.name + "' and '" + o.name +
-                                            "': body hues closer than " + std::to_string(separation) +
-                                            " degrees cannot be told apart");
+                throw std::invalid_argument(
+                    "robots '" + r.name + "' and '" + o.name + "': body hues closer than " +
+                    std::to_string(separation) + " degrees cannot be told apart");
         }
         bodyBands_.push_back(band(r.bodyRgb));
         frontBands_.push_back(band(r.frontRgb));
@@ -52,10 +52,13 @@ MarkerTracker::MarkerTracker(RobotMarkerConfig config, PlaneHomography imageToGr
     tracks_.resize(config_.robots.size());
 }
 
-void MarkerTracker::reset() { tracks_.assign(config_.robots.size(), Track{}); }
+void MarkerTracker::reset() {
+    tracks_.assign(config_.robots.size(), Track{});
+}
 
 cv::Mat MarkerTracker::mask(const cv::Mat& hsv, const ColourBand& band) const {
-    const double sMin = std::round(options_.minSaturation * 255), vMin = std::round(options_.minValue * 255);
+    const double sMin = std::round(options_.minSaturation * 255),
+                 vMin = std::round(options_.minValue * 255);
     cv::Mat out;
     if (band.hueLo <= band.hueHi) {
         cv::inRange(hsv, cv::Scalar(band.hueLo, sMin, vMin), cv::Scalar(band.hueHi, 255, 255), out);
@@ -69,22 +72,24 @@ cv::Mat MarkerTracker::mask(const cv::Mat& hsv, const ColourBand& band) const {
 }
 
 double MarkerTracker::groundAreaPerPixel(const Eigen::Vector2d& p) const {
-    const auto g0 = h_.toGround(p), gu = h_.toGround(p + Eigen::Vector2d(1, 0)), gv = h_.toGround(p + Eigen::Vector2d(0, 1));
+    const auto g0 = h_.toGround(p), gu = h_.toGround(p + Eigen::Vector2d(1, 0)),
+               gv = h_.toGround(p + Eigen::Vector2d(0, 1));
     if (!g0 || !gu || !gv) return 0;
     const Eigen::Vector2d a = *gu - *g0, b = *gv - *g0;
     return std::abs(a.x() * b.y() - a.y() * b.x());
 }
 
-std::optional<MarkerTracker::Detection> MarkerTracker::detect(const cv::Mat& hsv, const cv::Point& offset,
-                                                              const cv::Size& frame, std::size_t robot,
-                                                              const std::optional<Eigen::Vector2d>& near) const {
+std::optional<MarkerTracker::Detection>
+MarkerTracker::detect(const cv::Mat& hsv, const cv::Point& offset, const cv::Size& frame,
+                      std::size_t robot, const std::optional<Eigen::Vector2d>& near) const {
     const MarkerGeometry& geometry = config_.marker;
     const double bodyArea = M_PI * geometry.bodyDiameter * geometry.bodyDiameter / 4;
     const double frontArea = M_PI * geometry.frontDiameter * geometry.frontDiameter / 4;
     const double bodyOnlyFraction = 1 - frontArea / bodyArea;
 
     cv::Mat labels, stats, centroids;
-    const int n = cv::connectedComponentsWithStats(mask(hsv, bodyBands_[robot]), labels, stats, centroids, 8, CV_32S);
+    const int n = cv::connectedComponentsWithStats(mask(hsv, bodyBands_[robot]), labels, stats,
+                                                   centroids, 8, CV_32S);
     struct Candidate {
         int label;
         int area;
@@ -96,11 +101,13 @@ std::optional<MarkerTracker::Detection> MarkerTracker::detect(const cv::Mat& hsv
     for (int l = 1; l < n; ++l) {
         const int area = stats.at<int>(l, cv::CC_STAT_AREA);
         if (area < kSpeckleArea) continue;
-        const int x = stats.at<int>(l, cv::CC_STAT_LEFT) + offset.x, y = stats.at<int>(l, cv::CC_STAT_TOP) + offset.y;
+        const int x = stats.at<int>(l, cv::CC_STAT_LEFT) + offset.x,
+                  y = stats.at<int>(l, cv::CC_STAT_TOP) + offset.y;
         const int w = stats.at<int>(l, cv::CC_STAT_WIDTH), h = stats.at<int>(l, cv::CC_STAT_HEIGHT);
         // A marker cut by the image border would give a biased centre: such a robot is not seen.
         if (x <= 0 || y <= 0 || x + w >= frame.width || y + h >= frame.height) continue;
-        const Eigen::Vector2d c(centroids.at<double>(l, 0) + offset.x, centroids.at<double>(l, 1) + offset.y);
+        const Eigen::Vector2d c(centroids.at<double>(l, 0) + offset.x,
+                                centroids.at<double>(l, 1) + offset.y);
         const double perPixel = groundAreaPerPixel(c);
         if (!(perPixel > 0)) continue;
         const double expected = bodyArea / perPixel;
@@ -110,25 +117,30 @@ std::optional<MarkerTracker::Detection> MarkerTracker::detect(const cv::Mat& hsv
         const double rank = near ? (c - *near).squaredNorm() : -double(area);
         candidates.push_back({l, area, c, expected, rank});
     }
-    std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.rank < b.rank; });
+    std::sort(candidates.begin(), candidates.end(),
+              [](const Candidate& a, const Candidate& b) { return a.rank < b.rank; });
 
     for (const Candidate& cand : candidates) {
         const double radius = std::sqrt(cand.expectedArea / M_PI);
         const double expectedFront = cand.expectedArea * frontArea / bodyArea;
-        const cv::Rect box(stats.at<int>(cand.label, cv::CC_STAT_LEFT) - 2, stats.at<int>(cand.label, cv::CC_STAT_TOP) - 2,
-                           stats.at<int>(cand.label, cv::CC_STAT_WIDTH) + 4, stats.at<int>(cand.label, cv::CC_STAT_HEIGHT) + 4);
+        const cv::Rect box(stats.at<int>(cand.label, cv::CC_STAT_LEFT) - 2,
+                           stats.at<int>(cand.label, cv::CC_STAT_TOP) - 2,
+                           stats.at<int>(cand.label, cv::CC_STAT_WIDTH) + 4,
+                           stats.at<int>(cand.label, cv::CC_STAT_HEIGHT) + 4);
         const cv::Rect window = box & cv::Rect(0, 0, hsv.cols, hsv.rows);
         cv::Mat fLabels, fStats, fCentroids;
-        const int fn = cv::connectedComponentsWithStats(mask(hsv(window), frontBands_[robot]), fLabels, fStats,
-                                                        fCentroids, 8, CV_32S);
+        const int fn = cv::connectedComponentsWithStats(mask(hsv(window), frontBands_[robot]),
+                                                        fLabels, fStats, fCentroids, 8, CV_32S);
         // The front dot is the one nearest the body's centre and inside the disc: another robot's
-        // dot is at least a body diameter minus the offset away, so it never wins when robots touch.
+        // dot is at least a body diameter minus the offset away, so it never wins when robots
+        // touch.
         int best = -1;
         double bestDistance = radius;
         Eigen::Vector2d bestCentroid;
         for (int l = 1; l < fn; ++l) {
             const int area = fStats.at<int>(l, cv::CC_STAT_AREA);
-            if (area < kFrontMinArea * expectedFront || area > kFrontMaxArea * expectedFront) continue;
+            if (area < kFrontMinArea * expectedFront || area > kFrontMaxArea * expectedFront)
+                continue;
             const Eigen::Vector2d c(fCentroids.at<double>(l, 0) + window.x + offset.x,
                                     fCentroids.at<double>(l, 1) + window.y + offset.y);
             const double d = (c - cand.centroid).norm();
@@ -141,9 +153,11 @@ std::optional<MarkerTracker::Detection> MarkerTracker::detect(const cv::Mat& hsv
         if (best < 0) continue;
         const int fArea = fStats.at<int>(best, cv::CC_STAT_AREA);
         const double total = cand.area + fArea;
-        if (total < options_.minAreaFraction * cand.expectedArea || total > options_.maxAreaFraction * cand.expectedArea)
+        if (total < options_.minAreaFraction * cand.expectedArea ||
+            total > options_.maxAreaFraction * cand.expectedArea)
             continue;
-        // The whole disc's centroid: the body ring's pixels plus the front dot's, which fill its hole.
+        // The whole disc's centroid: the body ring's pixels plus the front dot's, which fill its
+        // hole.
         const Eigen::Vector2d body = (cand.centroid * cand.area + bestCentroid * fArea) / total;
         return Detection{body, bestCentroid, cand.rank};
     }
@@ -155,7 +169,9 @@ std::vector<cv::Rect> MarkerTracker::colourfulRegions(const cv::Mat& hsv) const 
     // whole frame find all places where any marker can be, and each lost robot is then looked for
     // only there (one full-frame pass instead of one per lost robot).
     cv::Mat colourful;
-    cv::inRange(hsv, cv::Scalar(0, std::round(options_.minSaturation * 255), std::round(options_.minValue * 255)),
+    cv::inRange(hsv,
+                cv::Scalar(0, std::round(options_.minSaturation * 255),
+                           std::round(options_.minValue * 255)),
                 cv::Scalar(180, 255, 255), colourful);
     cv::Mat labels, stats, centroids;
     const int n = cv::connectedComponentsWithStats(colourful, labels, stats, centroids, 8, CV_32S);
@@ -165,20 +181,22 @@ std::vector<cv::Rect> MarkerTracker::colourfulRegions(const cv::Mat& hsv) const 
     for (int l = 1; l < n; ++l) {
         const int area = stats.at<int>(l, cv::CC_STAT_AREA);
         if (area < kSpeckleArea) continue;
-        const double perPixel = groundAreaPerPixel({centroids.at<double>(l, 0), centroids.at<double>(l, 1)});
+        const double perPixel =
+            groundAreaPerPixel({centroids.at<double>(l, 0), centroids.at<double>(l, 1)});
         // Only a lower bound: touching robots make one region.
         if (!(perPixel > 0) || area < options_.minAreaFraction * bodyArea / perPixel) continue;
-        const cv::Rect box(stats.at<int>(l, cv::CC_STAT_LEFT) - 2, stats.at<int>(l, cv::CC_STAT_TOP) - 2,
-                           stats.at<int>(l, cv::CC_STAT_WIDTH) + 4, stats.at<int>(l, cv::CC_STAT_HEIGHT) + 4);
+        const cv::Rect box(
+            stats.at<int>(l, cv::CC_STAT_LEFT) - 2, stats.at<int>(l, cv::CC_STAT_TOP) - 2,
+            stats.at<int>(l, cv::CC_STAT_WIDTH) + 4, stats.at<int>(l, cv::CC_STAT_HEIGHT) + 4);
         out.push_back(box & cv::Rect(0, 0, hsv.cols, hsv.rows));
     }
     return out;
 }
 
-std::optional<MarkerTracker::Detection> MarkerTracker::searchWholeFrame(const cv::Mat& hsv,
-                                                                        const std::vector<cv::Rect>& regions,
-                                                                        std::size_t robot,
-                                                                        const std::optional<Eigen::Vector2d>& near) const {
+std::optional<MarkerTracker::Detection>
+MarkerTracker::searchWholeFrame(const cv::Mat& hsv, const std::vector<cv::Rect>& regions,
+                                std::size_t robot,
+                                const std::optional<Eigen::Vector2d>& near) const {
     std::optional<Detection> best;
     for (const cv::Rect& r : regions) {
         auto d = detect(hsv(r), r.tl(), hsv.size(), robot, near);
@@ -188,7 +206,8 @@ std::optional<MarkerTracker::Detection> MarkerTracker::searchWholeFrame(const cv
 }
 
 std::vector<RobotObservation> MarkerTracker::track(const cv::Mat& bgr, double t) {
-    if (bgr.empty() || bgr.type() != CV_8UC3) throw std::invalid_argument("tracker: frames must be 8-bit BGR");
+    if (bgr.empty() || bgr.type() != CV_8UC3)
+        throw std::invalid_argument("tracker: frames must be 8-bit BGR");
     const cv::Rect frameRect(0, 0, bgr.cols, bgr.rows);
     const MarkerGeometry& geometry = config_.marker;
     const double bodyArea = M_PI * geometry.bodyDiameter * geometry.bodyDiameter / 4;
@@ -210,7 +229,8 @@ std::vector<RobotObservation> MarkerTracker::track(const cv::Mat& bgr, double t)
                 const cv::Rect roi = cv::Rect(static_cast<int>(std::floor(predicted->x() - half)),
                                               static_cast<int>(std::floor(predicted->y() - half)),
                                               static_cast<int>(std::ceil(2 * half)) + 1,
-                                              static_cast<int>(std::ceil(2 * half)) + 1) & frameRect;
+                                              static_cast<int>(std::ceil(2 * half)) + 1) &
+                                     frameRect;
                 if (roi.area() > 0) {
                     cv::Mat hsv;
                     cv::cvtColor(bgr(roi), hsv, cv::COLOR_BGR2HSV);

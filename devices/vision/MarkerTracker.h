@@ -1,4 +1,5 @@
-// Finds each robot's two-colour marker in a frame and maps it to a ground pose (paper, section 3.3).
+// Finds each robot's two-colour marker in a frame and maps it to a ground pose (paper,
+// section 3.3).
 #pragma once
 
 #include "geometry/GroundPose.h"
@@ -7,7 +8,6 @@
 
 #include <Eigen/Dense>
 #include <opencv2/core.hpp>
-
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,8 +15,8 @@
 namespace coopdyna {
 
 struct TrackerOptions {
-    // Colour classes in HSV. Brightness changes scale V and barely move H or S, so the hue band and a
-    // saturation floor carry the identity; the value floor only rejects black cells and shadows.
+    // Colour classes in HSV. Brightness changes scale V and barely move H or S, so the hue band and
+    // a saturation floor carry the identity; the value floor only rejects black cells and shadows.
     double hueToleranceDeg = 14;
     double minSaturation = 0.42;
     double minValue = 0.3; // above dark cells plus noise (their hue is random, their S high)
@@ -32,7 +32,7 @@ struct RobotObservation {
     int id = 0;
     std::string name;
     bool found = false;
-    GroundPose pose;              // valid when found
+    GroundPose pose;                  // valid when found
     Eigen::Vector2d imageBody{0, 0};  // pixel centroid of the whole disc (body + front pixels)
     Eigen::Vector2d imageFront{0, 0}; // pixel centroid of the front dot
 };
@@ -41,7 +41,8 @@ class MarkerTracker {
 public:
     // Throws std::invalid_argument when two body hues, or a body and a front hue, are closer than
     // twice the hue tolerance: their colour classes would overlap and identities could swap.
-    MarkerTracker(RobotMarkerConfig config, PlaneHomography imageToGround, TrackerOptions options = {});
+    MarkerTracker(RobotMarkerConfig config, PlaneHomography imageToGround,
+                  TrackerOptions options = {});
 
     // One observation per configured robot, in the configuration's order.
     std::vector<RobotObservation> track(const cv::Mat& bgr, double timeSeconds);
@@ -69,10 +70,13 @@ private:
         int hueLo = 0, hueHi = 0; // OpenCV hue units (0..179); lo > hi wraps through red
     };
 
-    std::optional<Detection> detect(const cv::Mat& hsv, const cv::Point& offset, const cv::Size& frameSize,
-                                    std::size_t robot, const std::optional<Eigen::Vector2d>& near) const;
-    std::optional<Detection> searchWholeFrame(const cv::Mat& hsv, const std::vector<cv::Rect>& regions,
-                                              std::size_t robot, const std::optional<Eigen::Vector2d>& near) const;
+    std::optional<Detection> detect(const cv::Mat& hsv, const cv::Point& offset,
+                                    const cv::Size& frameSize, std::size_t robot,
+                                    const std::optional<Eigen::Vector2d>& near) const;
+    std::optional<Detection> searchWholeFrame(const cv::Mat& hsv,
+                                              const std::vector<cv::Rect>& regions,
+                                              std::size_t robot,
+                                              const std::optional<Eigen::Vector2d>& near) const;
     std::vector<cv::Rect> colourfulRegions(const cv::Mat& hsv) const;
     cv::Mat mask(const cv::Mat& hsv, const ColourBand& band) const;
     double groundAreaPerPixel(const Eigen::Vector2d& pixel) const;

@@ -6,7 +6,6 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
-
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -20,7 +19,8 @@ double positive(const QJsonObject& o, const char* key, const std::string& where)
     const QJsonValue v = o[key];
     if (!v.isDouble()) throw JsonFieldError(where + "." + key + " must be a number (metres)");
     const double d = v.toDouble();
-    if (!std::isfinite(d) || d <= 0 || d > 10) throw JsonFieldError(where + "." + key + " must be in (0, 10] metres");
+    if (!std::isfinite(d) || d <= 0 || d > 10)
+        throw JsonFieldError(where + "." + key + " must be in (0, 10] metres");
     return d;
 }
 
@@ -31,33 +31,39 @@ Rgb rgb(const QJsonValue& v, const std::string& where) {
         const QJsonValue c = v.toArray()[i];
         const double d = c.toDouble(-1);
         if (!c.isDouble() || d < 0 || d > 255 || d != std::floor(d))
-            throw JsonFieldError(where + "[" + std::to_string(i) + "] must be a whole number 0..255");
+            throw JsonFieldError(where + "[" + std::to_string(i) +
+                                 "] must be a whole number 0..255");
         out[i] = static_cast<int>(d);
     }
     return out;
 }
 
 std::string rgbText(const Rgb& c) {
-    return "[" + std::to_string(c[0]) + ", " + std::to_string(c[1]) + ", " + std::to_string(c[2]) + "]";
+    return "[" + std::to_string(c[0]) + ", " + std::to_string(c[1]) + ", " + std::to_string(c[2]) +
+           "]";
 }
 
 void validate(const RobotMarkerConfig& config) {
     const MarkerGeometry& m = config.marker;
     if (m.frontOffset + m.frontDiameter / 2 >= m.bodyDiameter / 2)
-        throw JsonFieldError("marker: the front dot (offset + diameter/2) must lie inside the body disc");
+        throw JsonFieldError(
+            "marker: the front dot (offset + diameter/2) must lie inside the body disc");
     if (config.robots.empty()) throw JsonFieldError("robots: at least one robot is needed");
     std::set<int> ids;
     std::set<std::string> names;
     for (std::size_t i = 0; i < config.robots.size(); ++i) {
         const RobotMarker& r = config.robots[i];
         const std::string where = "robots[" + std::to_string(i) + "]";
-        if (!ids.insert(r.id).second) throw JsonFieldError(where + ": duplicate id " + std::to_string(r.id));
-        if (!names.insert(r.name).second) throw JsonFieldError(where + ": duplicate name '" + r.name + "'");
-        for (const auto& [colour, label] : {std::pair{r.bodyRgb, "body_rgb"}, std::pair{r.frontRgb, "front_rgb"}}) {
+        if (!ids.insert(r.id).second)
+            throw JsonFieldError(where + ": duplicate id " + std::to_string(r.id));
+        if (!names.insert(r.name).second)
+            throw JsonFieldError(where + ": duplicate name '" + r.name + "'");
+        for (const auto& [colour, label] :
+             {std::pair{r.bodyRgb, "body_rgb"}, std::pair{r.frontRgb, "front_rgb"}}) {
             const Hsv hsv = rgbToHsv(colour);
             if (hsv.saturation < kMinMarkerSaturation || hsv.value < 0.45)
                 throw JsonFieldError(where + "." + label + " " + rgbText(colour) +
-                                  " is too grey or dark to segment by colour");
+                                     " is too grey or dark to segment by colour");
         }
     }
 }
@@ -72,9 +78,12 @@ Hsv rgbToHsv(const Rgb& c) {
     out.saturation = mx > 0 ? d / mx : 0;
     if (d > 0) {
         double h = 0;
-        if (mx == r) h = std::fmod((g - b) / d, 6.0);
-        else if (mx == g) h = (b - r) / d + 2;
-        else h = (r - g) / d + 4;
+        if (mx == r)
+            h = std::fmod((g - b) / d, 6.0);
+        else if (mx == g)
+            h = (b - r) / d + 2;
+        else
+            h = (r - g) / d + 4;
         h *= 60;
         out.hueDeg = h < 0 ? h + 360 : h;
     }
@@ -144,12 +153,14 @@ QByteArray robotMarkerConfigToJson(const RobotMarkerConfig& c) {
     const QJsonObject marker{{"body_diameter_m", c.marker.bodyDiameter},
                              {"front_diameter_m", c.marker.frontDiameter},
                              {"front_offset_m", c.marker.frontOffset}};
-    return QJsonDocument(QJsonObject{{"marker", marker}, {"robots", robots}}).toJson(QJsonDocument::Indented);
+    return QJsonDocument(QJsonObject{{"marker", marker}, {"robots", robots}})
+        .toJson(QJsonDocument::Indented);
 }
 
 RobotMarkerConfig defaultRobotMarkerConfig() {
     RobotMarkerConfig c;
-    c.robots = {{1, "blue", {40, 80, 220}, {240, 220, 30}}, {2, "red", {210, 40, 40}, {240, 220, 30}}};
+    c.robots = {{1, "blue", {40, 80, 220}, {240, 220, 30}},
+                {2, "red", {210, 40, 40}, {240, 220, 30}}};
     return c;
 }
 

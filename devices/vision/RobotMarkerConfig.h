@@ -1,9 +1,9 @@
-// The robots' two-colour markers as read from robots.json: marker geometry and each robot's colours.
+// The robots' two-colour markers as read from robots.json: marker geometry and each robot's
+// colours.
 #pragma once
 
 #include <QByteArray>
 #include <QString>
-
 #include <array>
 #include <optional>
 #include <string>
@@ -14,9 +14,9 @@ namespace coopdyna {
 using Rgb = std::array<int, 3>;
 
 struct MarkerGeometry {
-    double bodyDiameter = 0.10;  // metres: the disc in the robot's identity colour
+    double bodyDiameter = 0.10;   // metres: the disc in the robot's identity colour
     double frontDiameter = 0.035; // the smaller dot ahead of the centre
-    double frontOffset = 0.03;    // from the body centre to the front dot's centre, along the heading
+    double frontOffset = 0.03; // from the body centre to the front dot's centre, along the heading
 };
 
 struct RobotMarker {

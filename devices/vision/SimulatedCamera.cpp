@@ -3,9 +3,8 @@
 #include "random/Random.h"
 #include "vision/HomographyCalibration.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 namespace coopdyna {
@@ -24,15 +23,19 @@ const Rgb kObstacle{22, 22, 22};
 const Rgb kGridLine{80, 80, 80};
 constexpr double kGridLineWidthM = 0.004;
 
-cv::Scalar bgr(const Rgb& c) { return cv::Scalar(c[2], c[1], c[0]); }
+cv::Scalar bgr(const Rgb& c) {
+    return cv::Scalar(c[2], c[1], c[0]);
+}
 
 cv::Point subPixel(const Eigen::Vector2d& p) {
-    return {static_cast<int>(std::lround(p.x() * kSubPixel)), static_cast<int>(std::lround(p.y() * kSubPixel))};
+    return {static_cast<int>(std::lround(p.x() * kSubPixel)),
+            static_cast<int>(std::lround(p.y() * kSubPixel))};
 }
 
 } // namespace
 
-Eigen::Matrix3d overheadGroundToImage(const Maze& maze, int width, int height, double tilt, double margin) {
+Eigen::Matrix3d overheadGroundToImage(const Maze& maze, int width, int height, double tilt,
+                                      double margin) {
     const auto corners = mazeOuterCornersGround(maze);
     const double gw = maze.cols() * maze.cellSide(), gh = maze.rows() * maze.cellSide();
     const double availW = width * (1 - 2 * margin), availH = height * (1 - 2 * margin);
@@ -51,19 +54,25 @@ Eigen::Matrix3d overheadGroundToImage(const Maze& maze, int width, int height, d
     const cv::Mat m = cv::getPerspectiveTransform(ground, image);
     Eigen::Matrix3d out;
     for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) out(r, c) = m.at<double>(r, c);
+        for (int c = 0; c < 3; ++c)
+            out(r, c) = m.at<double>(r, c);
     return out;
 }
 
-SimulatedCamera::SimulatedCamera(Maze maze, RobotMarkerConfig markers, SimulatedCameraOptions options)
+SimulatedCamera::SimulatedCamera(Maze maze, RobotMarkerConfig markers,
+                                 SimulatedCameraOptions options)
     : maze_(std::move(maze)), markers_(std::move(markers)), options_(options) {
-    if (options_.width < 16 || options_.height < 16 || options_.width > 8192 || options_.height > 8192)
-        throw std::invalid_argument("simulated camera: image size must be 16..8192 pixels per side");
+    if (options_.width < 16 || options_.height < 16 || options_.width > 8192 ||
+        options_.height > 8192)
+        throw std::invalid_argument(
+            "simulated camera: image size must be 16..8192 pixels per side");
     if (!(options_.frameRate > 0 && options_.frameRate <= 1000))
         throw std::invalid_argument("simulated camera: frame rate must be in (0, 1000]");
-    if (!(options_.noiseSigma >= 0) || !(options_.lightingAmplitude >= 0 && options_.lightingAmplitude < 1) ||
+    if (!(options_.noiseSigma >= 0) ||
+        !(options_.lightingAmplitude >= 0 && options_.lightingAmplitude < 1) ||
         !(options_.lightingPeriodS > 0))
-        throw std::invalid_argument("simulated camera: noise, lighting amplitude (< 1) or period out of range");
+        throw std::invalid_argument(
+            "simulated camera: noise, lighting amplitude (< 1) or period out of range");
     if (options_.groundToImage.isIdentity())
         options_.groundToImage = overheadGroundToImage(maze_, options_.width, options_.height);
     const double det = options_.groundToImage.determinant();
@@ -80,8 +89,8 @@ SimulatedCamera::SimulatedCamera(Maze maze, RobotMarkerConfig markers, Simulated
     background_ = cv::Mat(options_.height, options_.width, CV_8UC3, bgr(kSurround));
     const auto quad = [&](double x0, double y0, double x1, double y1, const Rgb& rgb) {
         std::vector<cv::Point> pts;
-        for (const auto& g : {Eigen::Vector2d(x0, y0), Eigen::Vector2d(x1, y0), Eigen::Vector2d(x1, y1),
-                              Eigen::Vector2d(x0, y1)}) {
+        for (const auto& g : {Eigen::Vector2d(x0, y0), Eigen::Vector2d(x1, y0),
+                              Eigen::Vector2d(x1, y1), Eigen::Vector2d(x0, y1)}) {
             const auto p = PlaneHomography::apply(options_.groundToImage, g);
             if (!p) return;
             pts.push_back(subPixel(*p));
@@ -94,8 +103,10 @@ SimulatedCamera::SimulatedCamera(Maze maze, RobotMarkerConfig markers, Simulated
         for (int c = 0; c < maze_.cols(); ++c)
             if (maze_.isObstacle({r, c})) quad(c * s, r * s, (c + 1) * s, (r + 1) * s, kObstacle);
     const double half = kGridLineWidthM / 2;
-    for (int r = 0; r <= maze_.rows(); ++r) quad(-half, r * s - half, maze_.cols() * s + half, r * s + half, kGridLine);
-    for (int c = 0; c <= maze_.cols(); ++c) quad(c * s - half, -half, c * s + half, maze_.rows() * s + half, kGridLine);
+    for (int r = 0; r <= maze_.rows(); ++r)
+        quad(-half, r * s - half, maze_.cols() * s + half, r * s + half, kGridLine);
+    for (int c = 0; c <= maze_.cols(); ++c)
+        quad(c * s - half, -half, c * s + half, maze_.rows() * s + half, kGridLine);
 }
 
 double SimulatedCamera::lightingGain(double t) const {
@@ -110,8 +121,8 @@ void SimulatedCamera::drawGroundDisc(cv::Mat& image, const Eigen::Vector2d& cent
     pts.reserve(kCirclePoints);
     for (int i = 0; i < kCirclePoints; ++i) {
         const double a = 2 * M_PI * i / kCirclePoints;
-        const auto p = PlaneHomography::apply(options_.groundToImage,
-                                              centre + radius * Eigen::Vector2d(std::cos(a), std::sin(a)));
+        const auto p = PlaneHomography::apply(
+            options_.groundToImage, centre + radius * Eigen::Vector2d(std::cos(a), std::sin(a)));
         if (!p || !p->allFinite() || p->cwiseAbs().maxCoeff() > 1e5) return;
         pts.push_back(subPixel(*p));
     }
@@ -127,8 +138,9 @@ cv::Mat SimulatedCamera::render(const std::vector<GroundPose>& poses, double t) 
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.heading)) continue;
         const Eigen::Vector2d c(p.x, p.y);
         drawGroundDisc(image, c, m.bodyDiameter / 2, markers_.robots[i].bodyRgb);
-        drawGroundDisc(image, c + m.frontOffset * Eigen::Vector2d(std::cos(p.heading), std::sin(p.heading)),
-                       m.frontDiameter / 2, markers_.robots[i].frontRgb);
+        drawGroundDisc(
+            image, c + m.frontOffset * Eigen::Vector2d(std::cos(p.heading), std::sin(p.heading)),
+            m.frontDiameter / 2, markers_.robots[i].frontRgb);
     }
 
     // Lighting: a global gain times a left-right gradient, both drifting slowly with time, applied
@@ -146,13 +158,17 @@ cv::Mat SimulatedCamera::render(const std::vector<GroundPose>& poses, double t) 
     cv::repeat(rowGain, options_.height, 1, gainMap);
     cv::multiply(image, gainMap, image, 1.0 / kGainScale);
     // Sensor noise: a window of the pre-drawn Gaussian pool at an offset drawn from (seed, frame),
-    // so frame k's noise depends on the seed and k alone (and costs one addition, not a fresh draw).
+    // so frame k's noise depends on the seed and k alone (and costs one addition, not a fresh
+    // draw).
     if (!noisePool_.empty()) {
-        const auto frame = static_cast<std::uint64_t>(std::llround(std::max(0.0, t) * options_.frameRate));
+        const auto frame =
+            static_cast<std::uint64_t>(std::llround(std::max(0.0, t) * options_.frameRate));
         const std::size_t frameValues = image.total() * 3;
-        const std::size_t offset = mixSeed(options_.seed, frame) % (noisePool_.total() - frameValues);
+        const std::size_t offset =
+            mixSeed(options_.seed, frame) % (noisePool_.total() - frameValues);
         // A read-only view (cv::Mat has no const-data constructor).
-        const cv::Mat noise(image.rows, image.cols, CV_16SC3, const_cast<short*>(noisePool_.ptr<short>()) + offset);
+        const cv::Mat noise(image.rows, image.cols, CV_16SC3,
+                            const_cast<short*>(noisePool_.ptr<short>()) + offset);
         cv::add(image, noise, image, cv::noArray(), CV_8UC3);
     }
     return image;

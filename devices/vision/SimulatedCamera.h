@@ -1,4 +1,5 @@
-// Renders the arena as an overhead camera sees it: maze floor, robot markers, perspective, noise, lighting.
+// Renders the arena as an overhead camera sees it: maze floor, robot markers, perspective, noise,
+// lighting.
 #pragma once
 
 #include "geometry/GroundPose.h"
@@ -7,9 +8,8 @@
 #include "vision/RobotMarkerConfig.h"
 
 #include <Eigen/Dense>
-#include <opencv2/core.hpp>
-
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <vector>
 
 namespace coopdyna {
@@ -19,12 +19,12 @@ struct SimulatedCameraOptions {
     int height = 720;
     // Ground (metres) -> image (pixels). Identity means "derive with overheadGroundToImage()".
     Eigen::Matrix3d groundToImage = Eigen::Matrix3d::Identity();
-    double noiseSigma = 4.0;         // Gaussian sensor noise, grey levels per channel
-    double lightingAmplitude = 0.2;  // global gain varies in 1 +- amplitude ...
-    double lightingPeriodS = 40.0;   // ... over this period (slow: clouds, lamps warming up)
-    double gradientAmplitude = 0.1;  // a left-right gain difference that drifts with the same period
-    double frameRate = 30.0;         // frames per second of the frame source
-    std::uint64_t seed = 1;          // noise of frame k depends only on (seed, k)
+    double noiseSigma = 4.0;        // Gaussian sensor noise, grey levels per channel
+    double lightingAmplitude = 0.2; // global gain varies in 1 +- amplitude ...
+    double lightingPeriodS = 40.0;  // ... over this period (slow: clouds, lamps warming up)
+    double gradientAmplitude = 0.1; // a left-right gain difference that drifts with the same period
+    double frameRate = 30.0;        // frames per second of the frame source
+    std::uint64_t seed = 1;         // noise of frame k depends only on (seed, k)
 };
 
 // A ground -> image homography that fits the maze into a width x height image with a margin, seen
@@ -51,7 +51,8 @@ public:
     double lightingGain(double timeSeconds) const;
 
 private:
-    void drawGroundDisc(cv::Mat& image, const Eigen::Vector2d& centre, double radius, const Rgb& rgb) const;
+    void drawGroundDisc(cv::Mat& image, const Eigen::Vector2d& centre, double radius,
+                        const Rgb& rgb) const;
 
     Maze maze_;
     RobotMarkerConfig markers_;

@@ -4,10 +4,12 @@
 
 namespace coopdyna {
 
-SimulatedCameraWorker::SimulatedCameraWorker(std::shared_ptr<LatestFrameSlot> slot, SimulatedCamera camera)
+SimulatedCameraWorker::SimulatedCameraWorker(std::shared_ptr<LatestFrameSlot> slot,
+                                             SimulatedCamera camera)
     : FrameWorker(std::move(slot)), camera_(std::move(camera)), timer_(this) {
     timer_.setTimerType(Qt::PreciseTimer);
-    timer_.setInterval(std::max(1, static_cast<int>(std::lround(1000.0 / camera_.options().frameRate))));
+    timer_.setInterval(
+        std::max(1, static_cast<int>(std::lround(1000.0 / camera_.options().frameRate))));
     connect(&timer_, &QTimer::timeout, this, &SimulatedCameraWorker::renderNext);
 }
 
@@ -35,14 +37,15 @@ void SimulatedCameraWorker::renderNext() {
 SimulatedCameraSource::SimulatedCameraSource(SimulatedCamera camera, QObject* parent)
     : SimulatedCameraSource(std::make_shared<LatestFrameSlot>(), std::move(camera), parent) {}
 
-SimulatedCameraSource::SimulatedCameraSource(const std::shared_ptr<LatestFrameSlot>& slot, SimulatedCamera camera,
-                                             QObject* parent)
-    : ThreadedFrameSource(slot, std::make_unique<SimulatedCameraWorker>(slot, std::move(camera)), "simulated-camera",
-                          parent) {}
+SimulatedCameraSource::SimulatedCameraSource(const std::shared_ptr<LatestFrameSlot>& slot,
+                                             SimulatedCamera camera, QObject* parent)
+    : ThreadedFrameSource(slot, std::make_unique<SimulatedCameraWorker>(slot, std::move(camera)),
+                          "simulated-camera", parent) {}
 
 void SimulatedCameraSource::setPoses(const std::vector<GroundPose>& poses) {
     auto* camera = static_cast<SimulatedCameraWorker*>(worker());
-    QMetaObject::invokeMethod(camera, [camera, poses] { camera->setPoses(poses); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        camera, [camera, poses] { camera->setPoses(poses); }, Qt::QueuedConnection);
 }
 
 } // namespace coopdyna

@@ -1,12 +1,12 @@
-// The simulated camera as a frame source: renders the latest robot poses at a set frame rate on its own thread.
+// The simulated camera as a frame source: renders the latest robot poses at a set frame rate on its
+// own thread.
 #pragma once
 
 #include "vision/FrameWorker.h"
-#include "vision/ThreadedFrameSource.h"
 #include "vision/SimulatedCamera.h"
+#include "vision/ThreadedFrameSource.h"
 
 #include <QTimer>
-
 #include <vector>
 
 namespace coopdyna {
@@ -38,7 +38,8 @@ public:
     void setPoses(const std::vector<GroundPose>& poses);
 
 private:
-    SimulatedCameraSource(const std::shared_ptr<LatestFrameSlot>& slot, SimulatedCamera camera, QObject* parent);
+    SimulatedCameraSource(const std::shared_ptr<LatestFrameSlot>& slot, SimulatedCamera camera,
+                          QObject* parent);
 };
 
 } // namespace coopdyna

@@ -2,17 +2,21 @@
 
 namespace coopdyna {
 
-ThreadedFrameSource::ThreadedFrameSource(std::shared_ptr<LatestFrameSlot> slot, std::unique_ptr<FrameWorker> worker,
+ThreadedFrameSource::ThreadedFrameSource(std::shared_ptr<LatestFrameSlot> slot,
+                                         std::unique_ptr<FrameWorker> worker,
                                          const QString& threadName, QObject* parent)
     : FrameSource(parent), slot_(std::move(slot)), worker_(std::move(worker)) {
     qRegisterMetaType<coopdyna::VideoFrame>();
     thread_.setObjectName(threadName);
     worker_->moveToThread(&thread_);
     // All queued: the worker's thread never touches this object, only the slot and these events.
-    connect(worker_.get(), &FrameWorker::frameAvailable, this, &ThreadedFrameSource::deliver, Qt::QueuedConnection);
-    connect(worker_.get(), &FrameWorker::fpsMeasured, this, &FrameSource::fpsMeasured, Qt::QueuedConnection);
+    connect(worker_.get(), &FrameWorker::frameAvailable, this, &ThreadedFrameSource::deliver,
+            Qt::QueuedConnection);
+    connect(worker_.get(), &FrameWorker::fpsMeasured, this, &FrameSource::fpsMeasured,
+            Qt::QueuedConnection);
     connect(worker_.get(), &FrameWorker::error, this, &FrameSource::error, Qt::QueuedConnection);
-    connect(worker_.get(), &FrameWorker::endOfStream, this, &FrameSource::endOfStream, Qt::QueuedConnection);
+    connect(worker_.get(), &FrameWorker::endOfStream, this, &FrameSource::endOfStream,
+            Qt::QueuedConnection);
 }
 
 ThreadedFrameSource::~ThreadedFrameSource() {
@@ -31,7 +35,8 @@ void ThreadedFrameSource::start() {
 }
 
 void ThreadedFrameSource::stop() {
-    if (thread_.isRunning()) QMetaObject::invokeMethod(worker_.get(), &FrameWorker::stop, Qt::QueuedConnection);
+    if (thread_.isRunning())
+        QMetaObject::invokeMethod(worker_.get(), &FrameWorker::stop, Qt::QueuedConnection);
 }
 
 void ThreadedFrameSource::deliver() {

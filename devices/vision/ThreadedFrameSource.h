@@ -6,7 +6,6 @@
 #include "vision/LatestFrameSlot.h"
 
 #include <QThread>
-
 #include <memory>
 
 namespace coopdyna {

@@ -6,9 +6,10 @@ namespace coopdyna {
 
 Q_LOGGING_CATEGORY(lcCapture, "coopdyna.vision.capture")
 
-VideoCaptureWorker::VideoCaptureWorker(std::shared_ptr<LatestFrameSlot> slot, CaptureSettings settings)
-    : FrameWorker(std::move(slot)), settings_(std::move(settings)), readTimer_(this), reopenTimer_(this),
-      backoffMs_(settings_.reopenInitialMs) {
+VideoCaptureWorker::VideoCaptureWorker(std::shared_ptr<LatestFrameSlot> slot,
+                                       CaptureSettings settings)
+    : FrameWorker(std::move(slot)), settings_(std::move(settings)), readTimer_(this),
+      reopenTimer_(this), backoffMs_(settings_.reopenInitialMs) {
     readTimer_.setTimerType(Qt::PreciseTimer);
     reopenTimer_.setSingleShot(true);
     connect(&readTimer_, &QTimer::timeout, this, &VideoCaptureWorker::readNext);
@@ -74,7 +75,8 @@ void VideoCaptureWorker::connectionLost(const std::string& why) {
 }
 
 void VideoCaptureWorker::frameTaken() {
-    if (running_ && capture_.isOpened() && !readTimer_.isActive() && !reopenTimer_.isActive()) readTimer_.start();
+    if (running_ && capture_.isOpened() && !readTimer_.isActive() && !reopenTimer_.isActive())
+        readTimer_.start();
 }
 
 void VideoCaptureWorker::readNext() {
@@ -84,7 +86,8 @@ void VideoCaptureWorker::readNext() {
         readTimer_.stop(); // resumed by frameTaken(): a file is never read ahead of its consumer
         return;
     }
-    VideoFrame frame; // a fresh buffer each time: the previous one may still be in the consumer's hands
+    VideoFrame
+        frame; // a fresh buffer each time: the previous one may still be in the consumer's hands
     const double positionMs = capture_.get(cv::CAP_PROP_POS_MSEC);
     if (!capture_.read(frame.image) || frame.image.empty()) {
         if (settings_.source.isLive()) {
@@ -103,7 +106,8 @@ void VideoCaptureWorker::readNext() {
     if (settings_.source.isLive()) {
         errorReported_ = false; // frames flow: the next failure is news again
         backoffMs_ = settings_.reopenInitialMs;
-        frame.timeS = std::chrono::duration<double>(std::chrono::steady_clock::now() - connectedAt_).count();
+        frame.timeS =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - connectedAt_).count();
     } else {
         frame.timeS = fileFps_ > 0 ? static_cast<double>(index_) / fileFps_ : positionMs / 1000.0;
     }
@@ -115,9 +119,10 @@ void VideoCaptureWorker::readNext() {
 VideoCaptureSource::VideoCaptureSource(CaptureSettings settings, QObject* parent)
     : VideoCaptureSource(std::make_shared<LatestFrameSlot>(), std::move(settings), parent) {}
 
-VideoCaptureSource::VideoCaptureSource(const std::shared_ptr<LatestFrameSlot>& slot, CaptureSettings settings,
-                                       QObject* parent)
-    : ThreadedFrameSource(slot, std::make_unique<VideoCaptureWorker>(slot, std::move(settings)), "capture", parent) {
+VideoCaptureSource::VideoCaptureSource(const std::shared_ptr<LatestFrameSlot>& slot,
+                                       CaptureSettings settings, QObject* parent)
+    : ThreadedFrameSource(slot, std::make_unique<VideoCaptureWorker>(slot, std::move(settings)),
+                          "capture", parent) {
     connect(static_cast<VideoCaptureWorker*>(worker()), &VideoCaptureWorker::reopenScheduled, this,
             &VideoCaptureSource::reopenScheduled, Qt::QueuedConnection);
 }

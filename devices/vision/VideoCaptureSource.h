@@ -6,7 +6,6 @@
 #include "vision/VideoSource.h"
 
 #include <QTimer>
-
 #include <chrono>
 
 namespace coopdyna {
@@ -16,9 +15,9 @@ struct CaptureSettings {
     // Files: deliver every frame as fast as the consumer takes it (analysis), or play at the
     // file's own frame rate dropping what the consumer cannot keep up with (live-like display).
     bool realTimeFiles = false;
-    bool loop = false;             // files: start again at the end instead of ending the stream
-    int reopenInitialMs = 250;     // live sources: first retry after a drop or failed open ...
-    int reopenMaxMs = 8000;        // ... doubling up to this
+    bool loop = false;         // files: start again at the end instead of ending the stream
+    int reopenInitialMs = 250; // live sources: first retry after a drop or failed open ...
+    int reopenMaxMs = 8000;    // ... doubling up to this
 };
 
 class VideoCaptureWorker : public FrameWorker {
@@ -60,7 +59,8 @@ signals:
     void reopenScheduled(int delayMs);
 
 private:
-    VideoCaptureSource(const std::shared_ptr<LatestFrameSlot>& slot, CaptureSettings settings, QObject* parent);
+    VideoCaptureSource(const std::shared_ptr<LatestFrameSlot>& slot, CaptureSettings settings,
+                       QObject* parent);
 };
 
 } // namespace coopdyna

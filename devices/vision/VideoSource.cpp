@@ -1,17 +1,19 @@
 #include "vision/VideoSource.h"
 
-#include <vector>
-
 #include <QFileInfo>
 #include <QRegularExpression>
+#include <vector>
 
 namespace coopdyna {
 
 std::string VideoSourceSpec::describe() const {
     switch (kind) {
-    case Kind::Device: return "camera " + std::to_string(device);
-    case Kind::Url: return location;
-    case Kind::File: break;
+    case Kind::Device:
+        return "camera " + std::to_string(device);
+    case Kind::Url:
+        return location;
+    case Kind::File:
+        break;
     }
     return location;
 }
@@ -40,7 +42,8 @@ bool openVideoSource(const VideoSourceSpec& spec, cv::VideoCapture& capture) {
     if (spec.kind == VideoSourceSpec::Kind::Url) {
         // A stream that stops sending must not hold the capture thread (and with it shutdown) for
         // FFmpeg's default of 30 s per read: give up after 3 s and let the reopen backoff retry.
-        const std::vector<int> params{cv::CAP_PROP_OPEN_TIMEOUT_MSEC, 5000, cv::CAP_PROP_READ_TIMEOUT_MSEC, 3000};
+        const std::vector<int> params{cv::CAP_PROP_OPEN_TIMEOUT_MSEC, 5000,
+                                      cv::CAP_PROP_READ_TIMEOUT_MSEC, 3000};
         return capture.open(spec.location, cv::CAP_FFMPEG, params);
     }
     // A file that is not there needs no backend to say so (an image sequence has a % pattern).

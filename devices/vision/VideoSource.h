@@ -1,10 +1,9 @@
-// Names a video source as the operator types it (device index, /dev/videoN, file, URL) and opens it.
+// Names a video source as the operator types it (device index, /dev/videoN, file, URL) and opens
+// it.
 #pragma once
 
 #include <QString>
-
 #include <opencv2/videoio.hpp>
-
 #include <string>
 
 namespace coopdyna {

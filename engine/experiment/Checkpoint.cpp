@@ -7,8 +7,10 @@
 
 namespace coopdyna {
 
-CheckpointError::CheckpointError(const std::string& source, int line, int column, const std::string& what)
-    : std::runtime_error(source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + what) {}
+CheckpointError::CheckpointError(const std::string& source, int line, int column,
+                                 const std::string& what)
+    : std::runtime_error(source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
+                         what) {}
 
 namespace {
 
@@ -26,7 +28,9 @@ class Reader {
 public:
     Reader(std::string_view text, const std::string& source) : text_(text), source_(source) {}
 
-    [[noreturn]] void fail(const std::string& what) const { throw CheckpointError(source_, line_, column_, what); }
+    [[noreturn]] void fail(const std::string& what) const {
+        throw CheckpointError(source_, line_, column_, what);
+    }
 
     // Moves to the next line, which must start with `keyword`.
     void line(std::string_view keyword) {
@@ -40,15 +44,18 @@ public:
         ++line_;
         at_ = 0;
         const std::string_view k = token("'" + std::string(keyword) + "'");
-        if (k != keyword) fail("expected '" + std::string(keyword) + "', found '" + std::string(k) + "'");
+        if (k != keyword)
+            fail("expected '" + std::string(keyword) + "', found '" + std::string(k) + "'");
     }
 
     std::string_view token(const std::string& what) {
-        while (at_ < current_.size() && current_[at_] == ' ') ++at_;
+        while (at_ < current_.size() && current_[at_] == ' ')
+            ++at_;
         column_ = static_cast<int>(at_) + 1;
         if (at_ >= current_.size()) fail("missing " + what);
         const std::size_t start = at_;
-        while (at_ < current_.size() && current_[at_] != ' ') ++at_;
+        while (at_ < current_.size() && current_[at_] != ' ')
+            ++at_;
         return current_.substr(start, at_ - start);
     }
 
@@ -61,8 +68,11 @@ public:
         const std::string_view t = token(what);
         long v = 0;
         const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-        if (ec != std::errc() || p != t.data() + t.size()) fail(what + ": '" + std::string(t) + "' is not a whole number");
-        if (v < min || v > max) fail(what + ": " + std::to_string(v) + " is outside " + std::to_string(min) + ".." + std::to_string(max));
+        if (ec != std::errc() || p != t.data() + t.size())
+            fail(what + ": '" + std::string(t) + "' is not a whole number");
+        if (v < min || v > max)
+            fail(what + ": " + std::to_string(v) + " is outside " + std::to_string(min) + ".." +
+                 std::to_string(max));
         return v;
     }
 
@@ -80,7 +90,8 @@ public:
 
     // The rest of the line, as it is.
     std::string rest() {
-        while (at_ < current_.size() && current_[at_] == ' ') ++at_;
+        while (at_ < current_.size() && current_[at_] == ' ')
+            ++at_;
         column_ = static_cast<int>(at_) + 1;
         const std::string out(current_.substr(at_));
         at_ = current_.size();
@@ -98,7 +109,8 @@ public:
     }
 
     void endOfLine() {
-        while (at_ < current_.size() && current_[at_] == ' ') ++at_;
+        while (at_ < current_.size() && current_[at_] == ' ')
+            ++at_;
         column_ = static_cast<int>(at_) + 1;
         if (at_ != current_.size()) fail("unexpected '" + std::string(current_.substr(at_)) + "'");
     }
@@ -125,17 +137,20 @@ std::string writeCheckpoint(const GridExecutor& ex) {
     for (std::size_t r = 0; r < ex.robots_.size(); ++r) {
         const RobotRun& robot = ex.robots_[r];
         const DynaAgent& a = robot.agent;
-        out += "\nrobot " + std::to_string(r + 1) + " trial " + std::to_string(robot.trial) + " steps " +
-               std::to_string(robot.legSteps) + " deadlocks " + std::to_string(robot.legDeadlocks) +
-               " finished " + (robot.finished ? "1" : "0") + " leg " + legName(a.leg()) + " at " +
-               std::to_string(a.position().row) + " " + std::to_string(a.position().col);
+        out += "\nrobot " + std::to_string(r + 1) + " trial " + std::to_string(robot.trial) +
+               " steps " + std::to_string(robot.legSteps) + " deadlocks " +
+               std::to_string(robot.legDeadlocks) + " finished " + (robot.finished ? "1" : "0") +
+               " leg " + legName(a.leg()) + " at " + std::to_string(a.position().row) + " " +
+               std::to_string(a.position().col);
         out += "\nrng " + robot.rng.state();
         out += "\npolicy";
         for (int i = 0; i < shape.cellCount(); ++i)
-            for (Action act : kAllActions) putFloat(out, a.policy().value(i, act));
+            for (Action act : kAllActions)
+                putFloat(out, a.policy().value(i, act));
         for (Leg leg : {Leg::Forward, Leg::Back}) {
             out += std::string("\n") + legName(leg);
-            for (float v : a.evaluation(leg)) putFloat(out, v);
+            for (float v : a.evaluation(leg))
+                putFloat(out, v);
         }
         out += "\nmap ";
         for (int i = 0; i < shape.cellCount(); ++i) {
@@ -143,9 +158,11 @@ std::string writeCheckpoint(const GridExecutor& ex) {
             out += k == CellKnowledge::Free ? '.' : k == CellKnowledge::Obstacle ? '#' : '?';
         }
         out += "\nknown " + std::to_string(a.model().knownFree().size());
-        for (int i : a.model().knownFree()) out += " " + std::to_string(i);
+        for (int i : a.model().knownFree())
+            out += " " + std::to_string(i);
         const auto goal = a.model().goal();
-        out += goal ? "\ngoal " + std::to_string(goal->row) + " " + std::to_string(goal->col) : "\ngoal none";
+        out += goal ? "\ngoal " + std::to_string(goal->row) + " " + std::to_string(goal->col)
+                    : "\ngoal none";
         out += "\npending " + std::to_string(a.pendingValues().size());
         for (const auto& [slot, p] : a.pendingValues()) {
             char offset[40];
@@ -155,7 +172,8 @@ std::string writeCheckpoint(const GridExecutor& ex) {
         }
         const auto counts = a.decisionCounts();
         out += "\ndecisions " + std::to_string(counts.size());
-        for (const auto& [cell, n] : counts) out += " " + std::to_string(cell) + " " + std::to_string(n);
+        for (const auto& [cell, n] : counts)
+            out += " " + std::to_string(cell) + " " + std::to_string(n);
     }
     out += "\nend\n";
     return out;
@@ -168,7 +186,8 @@ void restoreCheckpoint(GridExecutor& ex, std::string_view text, const std::strin
     in.endOfLine();
     const GridShape& shape = ex.maze_.shape();
     in.line("maze");
-    if (in.integer("rows", 1, kMaxMazeSide) != shape.rows() || in.integer("columns", 1, kMaxMazeSide) != shape.cols())
+    if (in.integer("rows", 1, kMaxMazeSide) != shape.rows() ||
+        in.integer("columns", 1, kMaxMazeSide) != shape.cols())
         in.fail("the checkpoint is of a maze of another size");
     in.line("run");
     const long run = in.integer("run", 1, 1L << 40);
@@ -189,7 +208,8 @@ void restoreCheckpoint(GridExecutor& ex, std::string_view text, const std::strin
         RobotRun& robot = robots[r];
         DynaAgent& a = robot.agent;
         in.line("robot");
-        if (in.integer("robot", 1, kMaxRobots) != static_cast<long>(r + 1)) in.fail("robots out of order");
+        if (in.integer("robot", 1, kMaxRobots) != static_cast<long>(r + 1))
+            in.fail("robots out of order");
         in.expect("trial");
         robot.trial = static_cast<int>(in.integer("trial", 1, 1L << 30));
         in.expect("steps");
@@ -221,14 +241,17 @@ void restoreCheckpoint(GridExecutor& ex, std::string_view text, const std::strin
         in.endOfLine();
         for (Leg l : {Leg::Forward, Leg::Back}) {
             in.line(legName(l));
-            for (float& v : a.mutableEvaluation(l)) v = in.number("evaluation");
+            for (float& v : a.mutableEvaluation(l))
+                v = in.number("evaluation");
             in.endOfLine();
         }
         in.line("map");
         const std::string map = in.rest();
-        if (static_cast<int>(map.size()) != shape.cellCount()) in.fail("the map has the wrong size");
+        if (static_cast<int>(map.size()) != shape.cellCount())
+            in.fail("the map has the wrong size");
         for (char c : map)
-            if (c != '.' && c != '#' && c != '?') in.fail(std::string("unexpected map cell '") + c + "'");
+            if (c != '.' && c != '#' && c != '?')
+                in.fail(std::string("unexpected map cell '") + c + "'");
         in.line("known");
         const long knownCount = in.integer("count", 1, shape.cellCount());
         WorldModel model(shape, a.home());
@@ -239,10 +262,12 @@ void restoreCheckpoint(GridExecutor& ex, std::string_view text, const std::strin
             order.push_back(i);
         }
         in.endOfLine();
-        for (int i : order) model.markFree(shape.cellAt(i));
+        for (int i : order)
+            model.markFree(shape.cellAt(i));
         for (int i = 0; i < shape.cellCount(); ++i) {
             if (map[i] == '#') model.markObstacle(shape.cellAt(i));
-            if (map[i] == '.' && model.knowledge(i) != CellKnowledge::Free) in.fail("a free cell missing from the known list");
+            if (map[i] == '.' && model.knowledge(i) != CellKnowledge::Free)
+                in.fail("a free cell missing from the known list");
         }
         in.line("goal");
         const std::string goal = in.rest();
@@ -252,13 +277,16 @@ void restoreCheckpoint(GridExecutor& ex, std::string_view text, const std::strin
                 in.fail("goal must be 'none' or a row and column inside the maze");
             model.markGoal({gr, gc});
         }
-        if (model.knowledge(at) != CellKnowledge::Free) in.fail("the robot stands on a cell its map does not know");
+        if (model.knowledge(at) != CellKnowledge::Free)
+            in.fail("the robot stands on a cell its map does not know");
         a.mutableModel() = model;
         in.line("pending");
-        const long pendingCount = in.integer("count", 0, static_cast<long>(shape.cellCount()) * kActionCount);
+        const long pendingCount =
+            in.integer("count", 0, static_cast<long>(shape.cellCount()) * kActionCount);
         DynaAgent::PendingAverages pending;
         for (long k = 0; k < pendingCount; ++k) {
-            const int slot = static_cast<int>(in.integer("entry", 0, static_cast<long>(shape.cellCount()) * kActionCount - 1));
+            const int slot = static_cast<int>(
+                in.integer("entry", 0, static_cast<long>(shape.cellCount()) * kActionCount - 1));
             if (pending.count(slot)) in.fail("entry " + std::to_string(slot) + " twice");
             DynaAgent::PendingAverage p;
             p.count = static_cast<int>(in.integer("count", 1, 1L << 30));

@@ -9,9 +9,12 @@ namespace coopdyna {
 
 const char* modeName(ExperimentMode mode) {
     switch (mode) {
-    case ExperimentMode::Dyna: return "dyna";
-    case ExperimentMode::Symmetric: return "symmetric";
-    case ExperimentMode::Cooperative: return "cooperative";
+    case ExperimentMode::Dyna:
+        return "dyna";
+    case ExperimentMode::Symmetric:
+        return "symmetric";
+    case ExperimentMode::Cooperative:
+        return "cooperative";
     }
     return "?";
 }
@@ -36,7 +39,8 @@ std::optional<std::string> validate(const ExperimentConfig& c) {
     auto finite = [](double v) { return std::isfinite(v); };
     if (c.robots < 1 || c.robots > kMaxRobots) return "robots must be 1..64";
     if (c.mode != ExperimentMode::Cooperative && c.robots != 1)
-        return std::string("mode ") + modeName(c.mode) + " runs one robot; use --mode cooperative for a team";
+        return std::string("mode ") + modeName(c.mode) +
+               " runs one robot; use --mode cooperative for a team";
     if (c.trials < 1 || c.trials > 1000000) return "trials must be 1..1000000";
     if (c.runs < 1 || c.runs > 1000000) return "runs must be 1..1000000";
     if (c.params.planningSteps < 0 || c.params.planningSteps > 1000000)

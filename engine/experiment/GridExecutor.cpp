@@ -14,9 +14,9 @@ GridExecutor::GridExecutor(const Maze& maze, const ExperimentConfig& config, int
     const std::uint64_t seed = runSeed(config_.seed, run);
     const auto neighbours = DynaAgent::neighbourTable(maze_.shape()); // one table for the team
     for (int r = 0; r < config_.robots; ++r)
-        robots_.push_back(
-            RobotRun{DynaAgent(maze_.shape(), homes[r], config_.params, config_.symmetric(), neighbours),
-                     Random(mixSeed(seed, 100 + r))});
+        robots_.push_back(RobotRun{
+            DynaAgent(maze_.shape(), homes[r], config_.params, config_.symmetric(), neighbours),
+            Random(mixSeed(seed, 100 + r))});
     channel_ = std::make_unique<LossyTeamChannel>(config_.robots, config_.loss, config_.noise,
                                                   mixSeed(seed, 1));
 }
@@ -74,8 +74,9 @@ void GridExecutor::apply(int r, const TeamMove& d) {
         onTrace(TraceRecord{run_, ticks_, r + 1, from, d.action, to, d.forced});
     }
     if (config_.mode == ExperimentMode::Cooperative)
-        shareRealStep(*channel_, r, report, static_cast<int>(robots_.size()),
-                      [this](int i) -> DynaAgent& { return robots_[static_cast<std::size_t>(i)].agent; });
+        shareRealStep(
+            *channel_, r, report, static_cast<int>(robots_.size()),
+            [this](int i) -> DynaAgent& { return robots_[static_cast<std::size_t>(i)].agent; });
     if (report.legEnded)
         endLeg(r, leg, false);
     else if (robot.legSteps >= config_.maxSteps)

@@ -41,15 +41,19 @@ TrialSummary TrialStatistics::summary(int robot, int trial) const {
 
 int TrialStatistics::robots() const {
     int n = 0;
-    for (const auto& [key, v] : folded_) n = std::max(n, key.first);
-    for (const auto& [key, v] : current_) n = std::max(n, key.first);
+    for (const auto& [key, v] : folded_)
+        n = std::max(n, key.first);
+    for (const auto& [key, v] : current_)
+        n = std::max(n, key.first);
     return n;
 }
 
 int TrialStatistics::trials() const {
     int n = 0;
-    for (const auto& [key, v] : folded_) n = std::max(n, key.second);
-    for (const auto& [key, v] : current_) n = std::max(n, key.second);
+    for (const auto& [key, v] : folded_)
+        n = std::max(n, key.second);
+    for (const auto& [key, v] : current_)
+        n = std::max(n, key.second);
     return n;
 }
 

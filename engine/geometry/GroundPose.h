@@ -1,4 +1,5 @@
-// A robot's pose on the ground plane (metres, radians): the tracker's output and the controller's input.
+// A robot's pose on the ground plane (metres, radians): the tracker's output and the controller's
+// input.
 #pragma once
 
 #include "grid/GridTypes.h"

@@ -2,7 +2,6 @@
 #pragma once
 
 #include <Eigen/Dense>
-
 #include <optional>
 
 namespace coopdyna {
@@ -25,7 +24,8 @@ public:
         return apply(inverse_, ground);
     }
 
-    static std::optional<Eigen::Vector2d> apply(const Eigen::Matrix3d& m, const Eigen::Vector2d& p) {
+    static std::optional<Eigen::Vector2d> apply(const Eigen::Matrix3d& m,
+                                                const Eigen::Vector2d& p) {
         const Eigen::Vector3d q = m * p.homogeneous();
         if (std::abs(q.z()) < 1e-12) return std::nullopt;
         return q.hnormalized();

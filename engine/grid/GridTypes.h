@@ -15,40 +15,55 @@ struct Cell {
 };
 
 // Our convention: Up is towards row 0 (drawn at the top), Down towards higher rows. The paper's
-// transformation is written here in terms of neighbour() and opposite(), so it does not depend on it.
+// transformation is written here in terms of neighbour() and opposite(), so it does not depend on
+// it.
 enum class Action : std::uint8_t { Left = 0, Right = 1, Up = 2, Down = 3 };
 inline constexpr int kActionCount = 4;
-inline constexpr std::array<Action, kActionCount> kAllActions{Action::Left, Action::Right, Action::Up,
-                                                              Action::Down};
+inline constexpr std::array<Action, kActionCount> kAllActions{Action::Left, Action::Right,
+                                                              Action::Up, Action::Down};
 
-constexpr int index(Action a) { return static_cast<int>(a); }
+constexpr int index(Action a) {
+    return static_cast<int>(a);
+}
 
 constexpr Action opposite(Action a) {
     switch (a) {
-    case Action::Left: return Action::Right;
-    case Action::Right: return Action::Left;
-    case Action::Up: return Action::Down;
-    case Action::Down: return Action::Up;
+    case Action::Left:
+        return Action::Right;
+    case Action::Right:
+        return Action::Left;
+    case Action::Up:
+        return Action::Down;
+    case Action::Down:
+        return Action::Up;
     }
     return a;
 }
 
 constexpr Cell neighbour(Cell c, Action a) {
     switch (a) {
-    case Action::Left: return {c.row, c.col - 1};
-    case Action::Right: return {c.row, c.col + 1};
-    case Action::Up: return {c.row - 1, c.col};
-    case Action::Down: return {c.row + 1, c.col};
+    case Action::Left:
+        return {c.row, c.col - 1};
+    case Action::Right:
+        return {c.row, c.col + 1};
+    case Action::Up:
+        return {c.row - 1, c.col};
+    case Action::Down:
+        return {c.row + 1, c.col};
     }
     return c;
 }
 
 constexpr std::string_view actionName(Action a) {
     switch (a) {
-    case Action::Left: return "left";
-    case Action::Right: return "right";
-    case Action::Up: return "up";
-    case Action::Down: return "down";
+    case Action::Left:
+        return "left";
+    case Action::Right:
+        return "right";
+    case Action::Up:
+        return "up";
+    case Action::Down:
+        return "down";
     }
     return "?";
 }

@@ -7,7 +7,8 @@
 namespace coopdyna {
 
 Maze::Maze(int rows, int cols, double cellSide)
-    : shape_(rows, cols), obstacles_(static_cast<std::size_t>(rows) * cols, 0), cellSide_(cellSide) {
+    : shape_(rows, cols), obstacles_(static_cast<std::size_t>(rows) * cols, 0),
+      cellSide_(cellSide) {
     if (rows < 1 || cols < 1 || rows > kMaxMazeSide || cols > kMaxMazeSide)
         throw std::invalid_argument("maze size must be 1..1000 rows and columns");
 }

@@ -46,7 +46,8 @@ private:
     GridShape shape_;
     std::vector<unsigned char> obstacles_;
     Cell goal_;
-    std::vector<std::optional<Cell>> markedHomes_ = std::vector<std::optional<Cell>>(kMaxMarkedHome);
+    std::vector<std::optional<Cell>> markedHomes_ =
+        std::vector<std::optional<Cell>>(kMaxMarkedHome);
     double cellSide_ = 0.25;
     std::string name_;
 };

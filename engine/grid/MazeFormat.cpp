@@ -16,12 +16,14 @@ MazeFormatError::MazeFormatError(const std::string& source, int line, int column
 namespace {
 
 std::string_view trimRight(std::string_view s) {
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+        s.remove_suffix(1);
     return s;
 }
 
 std::string_view trimLeft(std::string_view s) {
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t'))
+        s.remove_prefix(1);
     return s;
 }
 
@@ -98,8 +100,11 @@ Maze parseMaze(std::string_view text, const std::string& source) {
             const char ch = rows[r][c];
             const Position here{rowLines[r], c + 1};
             switch (ch) {
-            case '.': break;
-            case '#': maze.setObstacle({r, c}, true); break;
+            case '.':
+                break;
+            case '#':
+                maze.setObstacle({r, c}, true);
+                break;
             case 'G':
                 if (goalAt)
                     throw fail(here.line, here.column,
@@ -111,18 +116,18 @@ Maze parseMaze(std::string_view text, const std::string& source) {
             default: {
                 const int robot = ch == 'S' ? 1 : (ch >= '2' && ch <= '9' ? ch - '0' : 0);
                 if (robot == 0) {
-                    std::string shown = (ch >= 32 && ch < 127) ? std::string(1, ch)
-                                                                : "\\x" + std::to_string(
-                                                                              static_cast<unsigned char>(ch));
+                    std::string shown =
+                        (ch >= 32 && ch < 127)
+                            ? std::string(1, ch)
+                            : "\\x" + std::to_string(static_cast<unsigned char>(ch));
                     throw fail(here.line, here.column,
-                               "unexpected character '" + shown +
-                                   "' (cells are . # G S or 2-9)");
+                               "unexpected character '" + shown + "' (cells are . # G S or 2-9)");
                 }
                 if (auto& seen = homeAt[robot - 1])
                     throw fail(here.line, here.column,
-                               "second home of robot " + std::to_string(robot) + " (the first is at " +
-                                   std::to_string(seen->line) + ":" + std::to_string(seen->column) +
-                                   ")");
+                               "second home of robot " + std::to_string(robot) +
+                                   " (the first is at " + std::to_string(seen->line) + ":" +
+                                   std::to_string(seen->column) + ")");
                 homeAt[robot - 1] = here;
                 maze.setMarkedHome(robot, Cell{r, c});
             }
@@ -152,7 +157,8 @@ std::string formatMaze(const Maze& maze) {
             char ch = maze.isObstacle(cell) ? '#' : '.';
             if (cell == maze.goal()) ch = 'G';
             for (int robot = 1; robot <= kMaxMarkedHome; ++robot)
-                if (maze.markedHome(robot) == cell) ch = robot == 1 ? 'S' : static_cast<char>('0' + robot);
+                if (maze.markedHome(robot) == cell)
+                    ch = robot == 1 ? 'S' : static_cast<char>('0' + robot);
             out << ch;
         }
         out << '\n';

@@ -12,9 +12,12 @@ namespace coopdyna {
 
 const char* mazeKindName(MazeKind kind) {
     switch (kind) {
-    case MazeKind::Random: return "random";
-    case MazeKind::Perfect: return "perfect";
-    case MazeKind::Rooms: return "rooms";
+    case MazeKind::Random:
+        return "random";
+    case MazeKind::Perfect:
+        return "perfect";
+    case MazeKind::Rooms:
+        return "rooms";
     }
     return "?";
 }
@@ -28,7 +31,8 @@ std::optional<MazeKind> mazeKindFromName(const std::string& name) {
 std::optional<std::string> validate(const MazeGeneratorSettings& s) {
     if (s.rows < 2 || s.cols < 2 || s.rows > kMaxMazeSide || s.cols > kMaxMazeSide)
         return "rows and columns must be 2..1000";
-    if (!std::isfinite(s.density) || s.density < 0 || s.density > 0.9) return "density must be in [0, 0.9]";
+    if (!std::isfinite(s.density) || s.density < 0 || s.density > 0.9)
+        return "density must be in [0, 0.9]";
     if (s.robots < 1 || s.robots > kMaxRobots) return "robots must be 1..64";
     return std::nullopt;
 }
@@ -69,7 +73,8 @@ void carvePath(Maze& maze, Cell from, Cell to, Random& rng) {
 Maze randomMaze(const MazeGeneratorSettings& s, Random& rng) {
     Maze maze(s.rows, s.cols);
     for (int r = 0; r < s.rows; ++r)
-        for (int c = 0; c < s.cols; ++c) maze.setObstacle({r, c}, rng.chance(s.density));
+        for (int c = 0; c < s.cols; ++c)
+            maze.setObstacle({r, c}, rng.chance(s.density));
     const Cell start{0, 0}, goal{s.rows - 1, s.cols - 1};
     if (!shortestPathLength(maze, start, goal)) carvePath(maze, start, goal, rng);
     maze.setObstacle(start, false);
@@ -84,7 +89,8 @@ Maze randomMaze(const MazeGeneratorSettings& s, Random& rng) {
 Maze perfectMaze(const MazeGeneratorSettings& s, Random& rng) {
     Maze maze(s.rows, s.cols);
     for (int r = 0; r < s.rows; ++r)
-        for (int c = 0; c < s.cols; ++c) maze.setObstacle({r, c}, true);
+        for (int c = 0; c < s.cols; ++c)
+            maze.setObstacle({r, c}, true);
     const int roomRows = (s.rows + 1) / 2, roomCols = (s.cols + 1) / 2;
     std::vector<char> visited(static_cast<std::size_t>(roomRows) * roomCols, 0);
     std::vector<Cell> stack{{0, 0}};
@@ -121,12 +127,16 @@ Maze roomsMaze(const MazeGeneratorSettings& s, Random& rng) {
     Maze maze(s.rows, s.cols);
     const int side = 6;
     std::vector<int> wallRows, wallCols;
-    for (int r = side; r < s.rows - 1; r += side + 1) wallRows.push_back(r);
-    for (int c = side; c < s.cols - 1; c += side + 1) wallCols.push_back(c);
+    for (int r = side; r < s.rows - 1; r += side + 1)
+        wallRows.push_back(r);
+    for (int c = side; c < s.cols - 1; c += side + 1)
+        wallCols.push_back(c);
     for (int r : wallRows)
-        for (int c = 0; c < s.cols; ++c) maze.setObstacle({r, c}, true);
+        for (int c = 0; c < s.cols; ++c)
+            maze.setObstacle({r, c}, true);
     for (int c : wallCols)
-        for (int r = 0; r < s.rows; ++r) maze.setObstacle({r, c}, true);
+        for (int r = 0; r < s.rows; ++r)
+            maze.setObstacle({r, c}, true);
     auto spans = [](const std::vector<int>& walls, int size) {
         std::vector<std::pair<int, int>> out; // [first, last] of each room band
         int first = 0;
@@ -140,9 +150,11 @@ Maze roomsMaze(const MazeGeneratorSettings& s, Random& rng) {
     const auto rowBands = spans(wallRows, s.rows), colBands = spans(wallCols, s.cols);
     auto door = [&](int lo, int hi) { return lo + static_cast<int>(rng.below(hi - lo + 1)); };
     for (int w = 0; w < static_cast<int>(wallRows.size()); ++w)
-        for (const auto& [lo, hi] : colBands) maze.setObstacle({wallRows[w], door(lo, hi)}, false);
+        for (const auto& [lo, hi] : colBands)
+            maze.setObstacle({wallRows[w], door(lo, hi)}, false);
     for (int w = 0; w < static_cast<int>(wallCols.size()); ++w)
-        for (const auto& [lo, hi] : rowBands) maze.setObstacle({door(lo, hi), wallCols[w]}, false);
+        for (const auto& [lo, hi] : rowBands)
+            maze.setObstacle({door(lo, hi), wallCols[w]}, false);
     maze.setMarkedHome(1, Cell{0, 0});
     maze.setGoal({s.rows - 1, s.cols - 1});
     fillUnreachable(maze, {0, 0});
@@ -160,7 +172,8 @@ Maze generateMaze(const MazeGeneratorSettings& s) {
     maze.setName(std::string(mazeKindName(s.kind)) + " " + std::to_string(s.rows) + "x" +
                  std::to_string(s.cols) + ", seed " + std::to_string(s.seed));
     if (static_cast<int>(robotHomes(maze, s.robots).size()) != s.robots)
-        throw std::invalid_argument("the generated maze has no room for " + std::to_string(s.robots) +
+        throw std::invalid_argument("the generated maze has no room for " +
+                                    std::to_string(s.robots) +
                                     " robots; use a larger or emptier maze");
     return maze;
 }

@@ -6,9 +6,12 @@ namespace coopdyna {
 
 const char* plannerName(PlannerKind kind) {
     switch (kind) {
-    case PlannerKind::DynaPi: return "dyna-pi";
-    case PlannerKind::DynaQ: return "dyna-q";
-    case PlannerKind::Prioritized: return "prioritized";
+    case PlannerKind::DynaPi:
+        return "dyna-pi";
+    case PlannerKind::DynaQ:
+        return "dyna-q";
+    case PlannerKind::Prioritized:
+        return "prioritized";
     }
     return "?";
 }
@@ -35,8 +38,8 @@ DynaAgent::DynaAgent(GridShape shape, Cell home, DynaParameters params, bool sym
       neighbours_(neighbours && static_cast<int>(neighbours->size()) == shape.cellCount()
                       ? std::move(neighbours)
                       : neighbourTable(shape)),
-      model_(shape, home), policy_(shape),
-      values_{std::vector<float>(shape.cellCount(), 0.0f), std::vector<float>(shape.cellCount(), 0.0f)},
+      model_(shape, home), policy_(shape), values_{std::vector<float>(shape.cellCount(), 0.0f),
+                                                   std::vector<float>(shape.cellCount(), 0.0f)},
       position_(home), decisionLeg_(shape.cellCount(), 0), decisionCount_(shape.cellCount(), 0) {
     if (params_.planner == PlannerKind::Prioritized) sweep_ = SweepQueue(shape.cellCount());
 }
@@ -62,7 +65,8 @@ int DynaAgent::decisionsHere(Cell c) const {
 std::vector<std::pair<int, int>> DynaAgent::decisionCounts() const {
     std::vector<std::pair<int, int>> out;
     for (int i = 0; i < shape_.cellCount(); ++i)
-        if (decisionLeg_[i] == legSerial_ && decisionCount_[i] > 0) out.emplace_back(i, decisionCount_[i]);
+        if (decisionLeg_[i] == legSerial_ && decisionCount_[i] > 0)
+            out.emplace_back(i, decisionCount_[i]);
     return out;
 }
 
@@ -91,8 +95,8 @@ int DynaAgent::targetIndex() const {
 }
 
 // One TD update for the transition (x, a) -> y: delta = r + gamma V(y) - V(x); V(x) += beta delta;
-// w[x][a] += alpha delta. Entering the target gives r = 1 and its value counts as 0; every other step
-// costs the step cost. Dyna-Q instead: Q(x,a) += alpha (r + gamma max_b Q(y,b) - Q(x,a)).
+// w[x][a] += alpha delta. Entering the target gives r = 1 and its value counts as 0; every other
+// step costs the step cost. Dyna-Q instead: Q(x,a) += alpha (r + gamma max_b Q(y,b) - Q(x,a)).
 float DynaAgent::update(int x, Action a, int y, int target) {
     const bool reached = y == target;
     const float reward = reached ? 1.0f : -static_cast<float>(params_.stepCost);
@@ -131,9 +135,15 @@ float DynaAgent::tdError(int x, Action a, int target) const {
 
 void DynaAgent::plan(Random& rng, int steps) {
     switch (params_.planner) {
-    case PlannerKind::DynaPi: planUniform(rng, steps); break;
-    case PlannerKind::DynaQ: planQ(rng, steps); break;
-    case PlannerKind::Prioritized: planPrioritized(rng, steps); break;
+    case PlannerKind::DynaPi:
+        planUniform(rng, steps);
+        break;
+    case PlannerKind::DynaQ:
+        planQ(rng, steps);
+        break;
+    case PlannerKind::Prioritized:
+        planPrioritized(rng, steps);
+        break;
     }
 }
 
@@ -178,7 +188,8 @@ void DynaAgent::queuePredecessors(int x, int target) {
         if (m < 0 || m == target || model_.knowledge(m) != CellKnowledge::Free) continue;
         const Action into = opposite(b);
         const auto pi = policy_.probabilities(m);
-        const float p = static_cast<float>(pi[coopdyna::index(into)]) * std::abs(tdError(m, into, target));
+        const float p =
+            static_cast<float>(pi[coopdyna::index(into)]) * std::abs(tdError(m, into, target));
         if (p > threshold) sweep_.push(m, p);
     }
 }
@@ -257,7 +268,8 @@ void DynaAgent::turnRound() {
         for (const auto& [slot, p] : pending_) {
             const Action a = static_cast<Action>(slot % kActionCount);
             const int x = slot / kActionCount;
-            const double w = std::ldexp(static_cast<double>(policy_.value(x, a)), -std::min(p.count, 1000));
+            const double w =
+                std::ldexp(static_cast<double>(policy_.value(x, a)), -std::min(p.count, 1000));
             policy_.set(x, a, std::clamp(static_cast<float>(w + p.offset), -limit, limit));
         }
         pending_.clear();
@@ -281,7 +293,8 @@ const std::vector<char>& DynaAgent::deadEnds() {
 
 std::size_t DynaAgent::pendingPolicyValues() const {
     std::size_t n = 0;
-    for (const auto& [slot, p] : pending_) n += static_cast<std::size_t>(p.count);
+    for (const auto& [slot, p] : pending_)
+        n += static_cast<std::size_t>(p.count);
     return n;
 }
 
@@ -298,10 +311,9 @@ void DynaAgent::receivePolicyValue(const SharedPolicyValue& shared) {
     model_.markFree(shared.entry.cell);
     if (!symmetric_ || leg_ == Leg::Forward)
         average(shared);
-    else
-    {
+    else {
         PendingAverage& p = pending_[shape_.indexOf(shared.entry.cell) * kActionCount +
-                                    coopdyna::index(shared.entry.action)];
+                                     coopdyna::index(shared.entry.action)];
         p.offset = p.offset / 2 + shared.value / 2.0;
         ++p.count;
     }

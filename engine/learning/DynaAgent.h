@@ -32,8 +32,8 @@ struct SharedPolicyValue {
 };
 
 struct RealStepReport {
-    Leg leg;                 // the leg the step belonged to
-    bool legEnded = false;   // the step entered the leg's target
+    Leg leg;               // the leg the step belonged to
+    bool legEnded = false; // the step entered the leg's target
     std::optional<Cell> discoveredObstacle;
     std::optional<Cell> discoveredGoal;
     std::optional<SharedPolicyValue> shared; // set when the step updated the policy
@@ -71,9 +71,9 @@ public:
     // Real decisions taken at `c` so far in the current leg.
     int decisionsHere(Cell c) const;
 
-    // Applies the outcome of a real decision, then runs the K hypothetical steps. `learn` is false for
-    // a move the robot did not choose from its policy (deadlock rules): it then updates neither its
-    // policy nor its evaluation for that transition (section 2.4), but its map still learns.
+    // Applies the outcome of a real decision, then runs the K hypothetical steps. `learn` is false
+    // for a move the robot did not choose from its policy (deadlock rules): it then updates neither
+    // its policy nor its evaluation for that transition (section 2.4), but its map still learns.
     // `enteredGoal` tells the robot that the cell it moved into is the goal (it recognises the goal
     // by entering it).
     RealStepReport realStep(Action action, StepOutcome outcome, bool enteredGoal, bool learn,
@@ -138,7 +138,7 @@ private:
     Cell position_;
     Leg leg_ = Leg::Forward;
     PendingAverages pending_;
-    SweepQueue sweep_; // prioritized planner only
+    SweepQueue sweep_;           // prioritized planner only
     std::vector<char> deadEnds_; // knownDeadEnds() of the map at revision deadEndsRevision_
     std::uint64_t deadEndsRevision_ = ~0ull;
     std::vector<std::uint32_t> decisionLeg_;   // which leg the count below belongs to

@@ -18,12 +18,12 @@ std::optional<PlannerKind> plannerFromName(const std::string& name);
 
 struct DynaParameters {
     PlannerKind planner = PlannerKind::DynaPi;
-    double epsilon = 0.1;              // dyna-q: exploration rate
-    double priorityThreshold = 1e-4;   // prioritized: smallest |TD error| worth queueing
-    double alpha = 4.0;       // policy step size: w[x][a] += alpha * delta
-    double beta = 0.1;        // evaluation step size: V(x) += beta * delta
-    double gamma = 0.9;       // discount
-    int planningSteps = 100;  // K hypothetical steps after every real step
+    double epsilon = 0.1;            // dyna-q: exploration rate
+    double priorityThreshold = 1e-4; // prioritized: smallest |TD error| worth queueing
+    double alpha = 4.0;              // policy step size: w[x][a] += alpha * delta
+    double beta = 0.1;               // evaluation step size: V(x) += beta * delta
+    double gamma = 0.9;              // discount
+    int planningSteps = 100;         // K hypothetical steps after every real step
     double stepCost = 0.01;   // reward -stepCost for every step that does not reach the target
     double policyLimit = 8.0; // |w[x][a]| <= policyLimit (docs/learning-rules.md, "traps")
     // Real decisions in a cell already decided in n times this leg use eq. (1) at temperature
@@ -37,6 +37,8 @@ struct DynaParameters {
 // The two directions of the symmetric algorithm (section 2.2): each has its own evaluation.
 enum class Leg { Forward = 0, Back = 1 };
 
-constexpr const char* legName(Leg leg) { return leg == Leg::Forward ? "forward" : "back"; }
+constexpr const char* legName(Leg leg) {
+    return leg == Leg::Forward ? "forward" : "back";
+}
 
 } // namespace coopdyna

@@ -16,7 +16,8 @@ class PolicyTable {
 public:
     PolicyTable() = default;
     explicit PolicyTable(GridShape shape)
-        : shape_(shape), w_(shape.cellCount()), weight_(shape.cellCount(), {1.0f, 1.0f, 1.0f, 1.0f}) {}
+        : shape_(shape), w_(shape.cellCount()),
+          weight_(shape.cellCount(), {1.0f, 1.0f, 1.0f, 1.0f}) {}
 
     const GridShape& shape() const { return shape_; }
     float value(Cell x, Action a) const { return w_[shape_.indexOf(x)][index(a)]; }
@@ -37,8 +38,10 @@ public:
         const float top = *std::max_element(w.begin(), w.end());
         std::array<double, kActionCount> p{};
         double sum = 0;
-        for (int a = 0; a < kActionCount; ++a) sum += p[a] = std::exp(static_cast<double>(w[a] - top));
-        for (double& v : p) v /= sum;
+        for (int a = 0; a < kActionCount; ++a)
+            sum += p[a] = std::exp(static_cast<double>(w[a] - top));
+        for (double& v : p)
+            v /= sum;
         return p;
     }
 

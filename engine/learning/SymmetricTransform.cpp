@@ -20,7 +20,9 @@ std::vector<char> knownDeadEnds(const WorldModel& model, Cell home, Cell goal) {
         return open(j) ? j : -1;
     };
     // The edge k of i seen from its other end (to skip only the edge a DFS came in by).
-    auto reverse = [](int k) { return k == kActionCount ? k : index(opposite(static_cast<Action>(k))); };
+    auto reverse = [](int k) {
+        return k == kActionCount ? k : index(opposite(static_cast<Action>(k)));
+    };
 
     // Iterative Tarjan (Hopcroft-Tarjan) with an edge stack, from s.
     std::vector<int> disc(n, -1), low(n, 0);
@@ -73,10 +75,12 @@ std::vector<char> knownDeadEnds(const WorldModel& model, Cell home, Cell goal) {
                 if (e.from == p && e.to == u) break;
             }
             if (hasST)
-                for (int c : cells) onPath[c] = 1;
+                for (int c : cells)
+                    onPath[c] = 1;
         }
     }
-    for (int i = 0; i < n; ++i) deadEnd[i] = open(i) && !onPath[i] && disc[i] >= 0;
+    for (int i = 0; i < n; ++i)
+        deadEnd[i] = open(i) && !onPath[i] && disc[i] >= 0;
     return deadEnd;
 }
 
@@ -91,7 +95,8 @@ std::optional<PolicyEntry> transformPartner(const WorldModel& model, PolicyEntry
     return PolicyEntry{n, opposite(entry.action)};
 }
 
-void transformPolicy(PolicyTable& policy, const WorldModel& model, const std::vector<char>& deadEnds) {
+void transformPolicy(PolicyTable& policy, const WorldModel& model,
+                     const std::vector<char>& deadEnds) {
     const GridShape shape = policy.shape();
     const PolicyTable old = policy; // the paper's auxiliary table policy(i, j)
     for (int i = 0; i < shape.cellCount(); ++i) {

@@ -16,8 +16,8 @@ namespace coopdyna {
 std::vector<char> knownDeadEnds(const WorldModel& model, Cell home, Cell goal);
 
 // For every cell x that the model does not know to be an obstacle and every action a: the new
-// w[x][a] is the old w[neighbour(x,a)][opposite(a)] where that neighbour is inside the grid and not a
-// known obstacle; otherwise w[x][a] is unchanged. Away from obstacles it is its own inverse.
+// w[x][a] is the old w[neighbour(x,a)][opposite(a)] where that neighbour is inside the grid and not
+// a known obstacle; otherwise w[x][a] is unchanged. Away from obstacles it is its own inverse.
 // `deadEnds` (from knownDeadEnds; empty: none) are treated like obstacles: their cells keep their
 // values and moves into them keep theirs (docs/learning-rules.md, "dead ends").
 void transformPolicy(PolicyTable& policy, const WorldModel& model,

@@ -26,7 +26,8 @@ public:
 
     // Uniform integer in [0, n) for n > 0 (Lemire's multiply-shift; bias below 2^-32 for our n).
     std::uint32_t below(std::uint32_t n) {
-        return static_cast<std::uint32_t>(((engine_() >> 32) * static_cast<std::uint64_t>(n)) >> 32);
+        return static_cast<std::uint32_t>(((engine_() >> 32) * static_cast<std::uint64_t>(n)) >>
+                                          32);
     }
 
     // 64 raw random bits, for callers that split one draw into two (the planner's inner loop).

@@ -1,4 +1,5 @@
-// The robots' shared channel (paper, section 2.3): what one robot broadcasts and the others receive.
+// The robots' shared channel (paper, section 2.3): what one robot broadcasts and the others
+// receive.
 #pragma once
 
 #include "grid/GridTypes.h"
@@ -24,8 +25,8 @@ struct TeamMessage {
     TeamPayload payload;
 };
 
-// Messages in, messages out: the executor broadcasts, each receiver takes what reaches it. A network
-// transport (robots learning on board) implements the same interface.
+// Messages in, messages out: the executor broadcasts, each receiver takes what reaches it. A
+// network transport (robots learning on board) implements the same interface.
 class TeamChannel {
 public:
     virtual ~TeamChannel() = default;
@@ -63,17 +64,20 @@ private:
 // Applies what a robot received to its learner.
 void receive(DynaAgent& agent, const TeamPayload& payload);
 
-// Section 2.3 for one real step of robot `sender`: it broadcasts a new obstacle, the goal and its new
-// policy value, then every one of the `robots` robots takes in what has reached it. `agentOf(i)`
-// gives robot i's learner (the grid executor and the rig supervisor keep them differently).
+// Section 2.3 for one real step of robot `sender`: it broadcasts a new obstacle, the goal and its
+// new policy value, then every one of the `robots` robots takes in what has reached it.
+// `agentOf(i)` gives robot i's learner (the grid executor and the rig supervisor keep them
+// differently).
 template <typename AgentOf>
 void shareRealStep(TeamChannel& channel, int sender, const RealStepReport& report, int robots,
                    AgentOf&& agentOf) {
-    if (report.discoveredObstacle) channel.broadcast({sender, ObstacleMessage{*report.discoveredObstacle}});
+    if (report.discoveredObstacle)
+        channel.broadcast({sender, ObstacleMessage{*report.discoveredObstacle}});
     if (report.discoveredGoal) channel.broadcast({sender, GoalMessage{*report.discoveredGoal}});
     if (report.shared) channel.broadcast({sender, *report.shared});
     for (int other = 0; other < robots; ++other)
-        for (const TeamPayload& p : channel.take(other)) receive(agentOf(other), p);
+        for (const TeamPayload& p : channel.take(other))
+            receive(agentOf(other), p);
 }
 
 } // namespace coopdyna

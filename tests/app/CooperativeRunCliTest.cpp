@@ -1,10 +1,11 @@
 // `coopdyna-cli experiment` in its default cooperative mode: the CSV and the trace of a team run.
+#include "support/CliProcess.h"
+
 #include <QFile>
 #include <QMap>
 #include <QProcess>
 #include <QSet>
 #include <QTemporaryDir>
-#include "support/CliProcess.h"
 #include <gtest/gtest.h>
 
 namespace {
@@ -13,8 +14,12 @@ using Result = coopdyna::testing::CliResult;
 using coopdyna::testing::fileLines;
 using coopdyna::testing::runCli;
 
-QString maze(const char* name) { return coopdyna::testing::mazePath(name); }
-QStringList lines(const QString& path) { return fileLines(path); }
+QString maze(const char* name) {
+    return coopdyna::testing::mazePath(name);
+}
+QStringList lines(const QString& path) {
+    return fileLines(path);
+}
 
 struct TraceRow {
     int run, tick, robot, row, col, nextRow, nextCol;
@@ -36,7 +41,7 @@ TEST(CooperativeCli, CsvHasEveryRobotsLegsInOrder) {
     const QString csv = dir.filePath("legs.csv");
     // No --mode: cooperative with 2 robots is the default.
     const Result r = runCli({"experiment", "--maze", maze("corridor-goal.maze"), "--trials", "3",
-                          "--runs", "2", "--csv", csv});
+                             "--runs", "2", "--csv", csv});
     ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
     const QStringList rows = lines(csv);
     ASSERT_EQ(rows.size(), 1 + 2 * 2 * 3 * 2); // runs x robots x trials x legs
@@ -66,8 +71,8 @@ TEST(CooperativeCli, TraceShowsLegalMovesAndTheDeadlockSteps) {
     QTemporaryDir dir;
     const QString trace = dir.filePath("trace.csv");
     for (const char* rule : {"yield", "random"}) {
-        const Result r = runCli({"experiment", "--maze", maze("corridor-goal.maze"), "--robots", "3",
-                              "--trials", "2", "--deadlock", rule, "--trace", trace});
+        const Result r = runCli({"experiment", "--maze", maze("corridor-goal.maze"), "--robots",
+                                 "3", "--trials", "2", "--deadlock", rule, "--trace", trace});
         ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
         const QStringList rows = lines(trace);
         ASSERT_GT(rows.size(), 1);

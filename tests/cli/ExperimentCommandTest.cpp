@@ -1,9 +1,9 @@
+#include "support/CliProcess.h"
+
 #include <QDir>
 #include <QFile>
 #include <QProcess>
 #include <QTemporaryDir>
-
-#include "support/CliProcess.h"
 #include <gtest/gtest.h>
 
 namespace {
@@ -12,8 +12,12 @@ using Result = coopdyna::testing::CliResult;
 using coopdyna::testing::fileLines;
 using coopdyna::testing::runCli;
 
-QString maze(const char* name) { return coopdyna::testing::mazePath(name); }
-QStringList lines(const QString& path) { return fileLines(path); }
+QString maze(const char* name) {
+    return coopdyna::testing::mazePath(name);
+}
+QStringList lines(const QString& path) {
+    return fileLines(path);
+}
 
 } // namespace
 
@@ -21,7 +25,7 @@ TEST(ExperimentCli, CsvHasOneRowPerLegWithTheExactHeader) {
     QTemporaryDir dir;
     const QString csv = dir.filePath("legs.csv");
     const Result r = runCli({"experiment", "--maze", maze("dyna-maze.maze"), "--mode", "symmetric",
-                          "--trials", "3", "--runs", "2", "--csv", csv});
+                             "--trials", "3", "--runs", "2", "--csv", csv});
     ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
     const QStringList rows = lines(csv);
     ASSERT_EQ(rows.size(), 1 + 2 * 3 * 2);
@@ -29,16 +33,19 @@ TEST(ExperimentCli, CsvHasOneRowPerLegWithTheExactHeader) {
     EXPECT_EQ(rows[1].section(',', 0, 3), "1,1,1,forward");
     EXPECT_EQ(rows[2].section(',', 0, 3), "1,1,1,back");
     EXPECT_EQ(rows[12].section(',', 0, 3), "2,1,3,back");
-    for (int i = 1; i < rows.size(); ++i) EXPECT_GE(rows[i].section(',', 4, 4).toInt(), 14);
+    for (int i = 1; i < rows.size(); ++i)
+        EXPECT_GE(rows[i].section(',', 4, 4).toInt(), 14);
     EXPECT_TRUE(r.out.contains("shortest path: robot 1 14"));
 }
 
 TEST(ExperimentCli, SameArgumentsSameOutputByteForByte) {
     QTemporaryDir dir;
     const QStringList base{"experiment", "--maze", maze("paper-two-robots.maze"), "--runs", "3",
-                           "--trials", "2"};
-    const Result a = runCli(base + QStringList{"--csv", dir.filePath("a.csv"), "--trace", dir.filePath("a.trace")});
-    const Result b = runCli(base + QStringList{"--csv", dir.filePath("b.csv"), "--trace", dir.filePath("b.trace")});
+                           "--trials",   "2"};
+    const Result a = runCli(
+        base + QStringList{"--csv", dir.filePath("a.csv"), "--trace", dir.filePath("a.trace")});
+    const Result b = runCli(
+        base + QStringList{"--csv", dir.filePath("b.csv"), "--trace", dir.filePath("b.trace")});
     ASSERT_EQ(a.exitCode, 0) << a.err.toStdString();
     EXPECT_EQ(a.out, b.out);
     EXPECT_EQ(lines(dir.filePath("a.csv")), lines(dir.filePath("b.csv")));
@@ -50,8 +57,8 @@ TEST(ExperimentCli, SameArgumentsSameOutputByteForByte) {
 TEST(ExperimentCli, TraceHasOneRowPerRobotPerTick) {
     QTemporaryDir dir;
     const QString trace = dir.filePath("t.csv");
-    const Result r = runCli({"experiment", "--maze", maze("figure1-4x4.maze"), "--mode", "symmetric",
-                          "--trials", "1", "--trace", trace});
+    const Result r = runCli({"experiment", "--maze", maze("figure1-4x4.maze"), "--mode",
+                             "symmetric", "--trials", "1", "--trace", trace});
     ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
     const QStringList rows = lines(trace);
     ASSERT_GT(rows.size(), 6);
@@ -63,7 +70,8 @@ TEST(ExperimentCli, TraceHasOneRowPerRobotPerTick) {
         EXPECT_EQ(cur[1].toInt(), prev[1].toInt() + 1);
         EXPECT_EQ(cur[3], prev[6]);
         EXPECT_EQ(cur[4], prev[7]);
-        const int d = std::abs(cur[3].toInt() - cur[6].toInt()) + std::abs(cur[4].toInt() - cur[7].toInt());
+        const int d =
+            std::abs(cur[3].toInt() - cur[6].toInt()) + std::abs(cur[4].toInt() - cur[7].toInt());
         EXPECT_LE(d, 1);
         EXPECT_TRUE(QStringList({"left", "right", "up", "down", "wait"}).contains(cur[5]));
     }
@@ -107,7 +115,7 @@ TEST(ExperimentCli, MaxStepsIsReportedAndTheRunStillEnds) {
     QTemporaryDir dir;
     const QString csv = dir.filePath("capped.csv");
     const Result r = runCli({"experiment", "--maze", maze("dyna-maze.maze"), "--mode", "symmetric",
-                          "--max-steps", "10", "--csv", csv});
+                             "--max-steps", "10", "--csv", csv});
     EXPECT_EQ(r.exitCode, 0);
     EXPECT_TRUE(r.err.contains("reached --max-steps 10")) << r.err.toStdString();
     const QStringList rows = lines(csv);

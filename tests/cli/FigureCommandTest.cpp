@@ -7,13 +7,13 @@
 #include "cli/StudyFigures.h"
 #include "files/MazeFile.h"
 #include "learning/SymmetricTransform.h"
+#include "support/CliProcess.h"
 
 #include <QApplication>
 #include <QFile>
 #include <QImage>
 #include <QProcess>
 #include <QTemporaryDir>
-#include "support/CliProcess.h"
 #include <gtest/gtest.h>
 #include <set>
 

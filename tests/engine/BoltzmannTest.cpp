@@ -1,21 +1,23 @@
 #include "learning/PolicyTable.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 
 using namespace coopdyna;
 
 TEST(Boltzmann, FrequenciesMatchEquationOne) {
     PolicyTable table(GridShape(1, 1));
     const float w[4] = {0.5f, -1.0f, 1.5f, 0.0f};
-    for (Action a : kAllActions) table.set(0, a, w[index(a)]);
+    for (Action a : kAllActions)
+        table.set(0, a, w[index(a)]);
     double sum = 0;
-    for (float v : w) sum += std::exp(static_cast<double>(v));
+    for (float v : w)
+        sum += std::exp(static_cast<double>(v));
     Random rng(42);
     const int draws = 400000;
     int counts[4] = {};
-    for (int i = 0; i < draws; ++i) ++counts[index(table.choose(0, rng))];
+    for (int i = 0; i < draws; ++i)
+        ++counts[index(table.choose(0, rng))];
     const auto p = table.probabilities(0);
     for (int a = 0; a < 4; ++a) {
         const double expected = std::exp(static_cast<double>(w[a])) / sum;
@@ -36,7 +38,8 @@ TEST(Boltzmann, LargeValuesDoNotOverflow) {
     EXPECT_NEAR(p[0], 1 / (1 + std::exp(-1.0)), 1e-9);
     Random rng(1);
     int left = 0;
-    for (int i = 0; i < 10000; ++i) left += table.choose(0, rng) == Action::Left;
+    for (int i = 0; i < 10000; ++i)
+        left += table.choose(0, rng) == Action::Left;
     EXPECT_GT(left, 6800);
     EXPECT_LT(left, 7800);
 }

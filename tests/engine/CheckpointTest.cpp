@@ -1,9 +1,9 @@
 #include "experiment/Checkpoint.h"
+
 #include "grid/MazeFormat.h"
 
-#include <gtest/gtest.h>
-
 #include <fstream>
+#include <gtest/gtest.h>
 #include <sstream>
 
 using namespace coopdyna;
@@ -20,8 +20,8 @@ Maze mazeFile(const std::string& name) {
 std::vector<std::string> finish(GridExecutor& ex) {
     std::vector<std::string> legs;
     ex.onLegEnded = [&](const LegRecord& l) {
-        legs.push_back(std::to_string(l.robot) + "/" + std::to_string(l.trial) + legName(l.leg) + ":" +
-                       std::to_string(l.steps) + "," + std::to_string(l.deadlocks));
+        legs.push_back(std::to_string(l.robot) + "/" + std::to_string(l.trial) + legName(l.leg) +
+                       ":" + std::to_string(l.steps) + "," + std::to_string(l.deadlocks));
     };
     ex.runToEnd();
     return legs;
@@ -37,7 +37,8 @@ TEST(Checkpoint, RestoredRunContinuesExactlyAsTheUninterruptedOne) {
         c.noise = 0.2;
         const Maze maze = mazeFile("paper-two-robots.maze");
         GridExecutor original(maze, c, 3);
-        for (int i = 0; i < 150; ++i) original.tick();
+        for (int i = 0; i < 150; ++i)
+            original.tick();
         const std::string saved = writeCheckpoint(original);
 
         GridExecutor restored(maze, c, 3);
@@ -54,8 +55,10 @@ TEST(Checkpoint, SymmetricRobotMidLegWithPendingValues) {
     c.robots = 1;
     const Maze maze = mazeFile("dyna-maze.maze");
     GridExecutor original(maze, c, 1);
-    while (original.robots()[0].agent.leg() == Leg::Forward) original.tick();
-    for (int i = 0; i < 5; ++i) original.tick();
+    while (original.robots()[0].agent.leg() == Leg::Forward)
+        original.tick();
+    for (int i = 0; i < 5; ++i)
+        original.tick();
     const std::string saved = writeCheckpoint(original);
     GridExecutor restored(maze, c, 1);
     restoreCheckpoint(restored, saved, "s");
@@ -71,7 +74,8 @@ TEST(Checkpoint, BadTextIsRefusedWithItsPositionAndChangesNothing) {
     c.robots = 1;
     const Maze maze = mazeFile("dyna-maze.maze");
     GridExecutor ex(maze, c, 1);
-    for (int i = 0; i < 30; ++i) ex.tick();
+    for (int i = 0; i < 30; ++i)
+        ex.tick();
     const std::string good = writeCheckpoint(ex);
     GridExecutor target(maze, c, 1);
     const std::string before = writeCheckpoint(target);

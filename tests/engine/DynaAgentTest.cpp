@@ -1,5 +1,6 @@
-#include "grid/MazeFormat.h"
 #include "learning/DynaAgent.h"
+
+#include "grid/MazeFormat.h"
 
 #include <gtest/gtest.h>
 
@@ -45,7 +46,8 @@ TEST(DynaAgent, BlockedStepRecordsTheObstacleAndCostsAStep) {
         p.stepCost = cost;
         DynaAgent agent(GridShape(2, 2), {0, 0}, p, true);
         Random rng(1);
-        const RealStepReport r = agent.realStep(Action::Down, StepOutcome::BlockedByObstacle, false, true, rng);
+        const RealStepReport r =
+            agent.realStep(Action::Down, StepOutcome::BlockedByObstacle, false, true, rng);
         EXPECT_EQ(r.discoveredObstacle, (Cell{1, 0}));
         EXPECT_EQ(agent.model().knowledge(Cell{1, 0}), CellKnowledge::Obstacle);
         EXPECT_EQ(agent.position(), (Cell{0, 0}));
@@ -53,7 +55,8 @@ TEST(DynaAgent, BlockedStepRecordsTheObstacleAndCostsAStep) {
         EXPECT_NEAR(agent.policy().value(Cell{0, 0}, Action::Down), -4 * cost, 1e-6);
         EXPECT_NEAR(agent.evaluation(Leg::Forward)[0], -0.1 * cost, 1e-7);
         // The arena's edge is sensed too, but is no cell of the map.
-        const RealStepReport edge = agent.realStep(Action::Up, StepOutcome::BlockedByObstacle, false, true, rng);
+        const RealStepReport edge =
+            agent.realStep(Action::Up, StepOutcome::BlockedByObstacle, false, true, rng);
         EXPECT_FALSE(edge.discoveredObstacle);
     }
 }
@@ -74,7 +77,8 @@ TEST(DynaAgent, PlanningPropagatesTheGoalThroughTheModel) {
     p.planningSteps = 0;
     DynaAgent agent(GridShape(1, 5), {0, 0}, p, true);
     Random rng(3);
-    for (int c = 1; c <= 3; ++c) agent.mutableModel().markFree({0, c});
+    for (int c = 1; c <= 3; ++c)
+        agent.mutableModel().markFree({0, c});
     agent.receiveGoal({0, 4});
     agent.plan(rng, 20000);
     const auto& v = agent.evaluation(Leg::Forward);
@@ -107,7 +111,8 @@ TEST(DynaAgent, RevisitRuleRaisesTheTemperatureOnlyAfterRepeatedDecisions) {
     DynaAgent agent(GridShape(1, 3), {0, 0}, noPlanning(), true);
     Random rng(1);
     EXPECT_FLOAT_EQ(agent.decisionTemperature(), 1.0f);
-    for (int i = 0; i < 12; ++i) agent.realStep(Action::Left, StepOutcome::BlockedByObstacle, false, true, rng);
+    for (int i = 0; i < 12; ++i)
+        agent.realStep(Action::Left, StepOutcome::BlockedByObstacle, false, true, rng);
     EXPECT_EQ(agent.decisionsHere({0, 0}), 12);
     EXPECT_FLOAT_EQ(agent.decisionTemperature(), 3.0f); // 12 / revisitScale 4
 }
@@ -120,7 +125,8 @@ TEST(DynaAgent, ValuesReceivedOnABackLegAreFoldedExactly) {
     agent.setLeg(Leg::Back);
     agent.setPosition({0, 1});
     const float v[3] = {6.0f, -2.0f, 3.5f};
-    for (float value : v) agent.receivePolicyValue({{Cell{0, 2}, Action::Left}, value});
+    for (float value : v)
+        agent.receivePolicyValue({{Cell{0, 2}, Action::Left}, value});
     agent.receivePolicyValue({{Cell{0, 1}, Action::Right}, 1.0f});
     EXPECT_EQ(agent.pendingPolicyValues(), 4u);
     EXPECT_EQ(agent.pendingValues().size(), 2u); // bounded by the entries, not the messages
@@ -129,7 +135,8 @@ TEST(DynaAgent, ValuesReceivedOnABackLegAreFoldedExactly) {
     ASSERT_EQ(agent.leg(), Leg::Forward);
     // The transformed value of (0,2) left before the averagings was w[(0,1)][right] = 0.
     float expected = 0.0f;
-    for (float value : v) expected = (expected + value) / 2;
+    for (float value : v)
+        expected = (expected + value) / 2;
     EXPECT_FLOAT_EQ(agent.policy().value(Cell{0, 2}, Action::Left), expected);
     EXPECT_EQ(agent.pendingPolicyValues(), 0u);
 }

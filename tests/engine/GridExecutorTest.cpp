@@ -1,10 +1,10 @@
 #include "experiment/GridExecutor.h"
+
 #include "experiment/TrialStatistics.h"
 #include "grid/MazeFormat.h"
 
-#include <gtest/gtest.h>
-
 #include <fstream>
+#include <gtest/gtest.h>
 #include <sstream>
 
 using namespace coopdyna;
@@ -52,7 +52,8 @@ TEST(GridExecutor, DynaModePutsTheRobotBackHome) {
     c.mode = ExperimentMode::Dyna;
     const std::vector<LegRecord> legs = runLegs(mazeFile("dyna-maze.maze"), c);
     ASSERT_EQ(legs.size(), 5u);
-    for (const LegRecord& l : legs) EXPECT_EQ(l.leg, Leg::Forward);
+    for (const LegRecord& l : legs)
+        EXPECT_EQ(l.leg, Leg::Forward);
 }
 
 TEST(GridExecutor, SameSeedSameRunDifferentRunDifferentSeed) {
@@ -61,7 +62,8 @@ TEST(GridExecutor, SameSeedSameRunDifferentRunDifferentSeed) {
         ExperimentConfig c = symmetricConfig();
         c.seed = seed;
         std::vector<int> s;
-        for (const LegRecord& l : runLegs(maze, c, run)) s.push_back(l.steps);
+        for (const LegRecord& l : runLegs(maze, c, run))
+            s.push_back(l.steps);
         return s;
     };
     EXPECT_EQ(steps(1, 1), steps(1, 1));
@@ -83,7 +85,8 @@ TEST(GridExecutor, LearningShortensTheTrips) {
     const Maze maze = mazeFile("dyna-maze.maze");
     TrialStatistics stats;
     for (int run = 1; run <= 20; ++run)
-        for (const LegRecord& l : runLegs(maze, symmetricConfig(), run)) stats.add(l);
+        for (const LegRecord& l : runLegs(maze, symmetricConfig(), run))
+            stats.add(l);
     EXPECT_GT(stats.summary(1, 1).meanSteps, 40);
     EXPECT_LT(stats.summary(1, 5).meanSteps, 20);
     EXPECT_LT(stats.summary(1, 5).meanSteps * 3, stats.summary(1, 1).meanSteps);
@@ -96,15 +99,18 @@ TEST(GridExecutor, TwoRobotsNeverShareACellOrSwap) {
         c.deadlock = DeadlockRule::Random;
         GridExecutor ex(maze, c, run);
         std::vector<Cell> before;
-        for (const RobotRun& r : ex.robots()) before.push_back(r.agent.position());
+        for (const RobotRun& r : ex.robots())
+            before.push_back(r.agent.position());
         while (!ex.finished()) {
             ex.tick();
             std::vector<Cell> after;
-            for (const RobotRun& r : ex.robots()) after.push_back(r.agent.position());
+            for (const RobotRun& r : ex.robots())
+                after.push_back(r.agent.position());
             const auto& rs = ex.robots();
             if (!rs[0].finished && !rs[1].finished) {
                 ASSERT_NE(after[0], after[1]);
-                ASSERT_FALSE(after[0] == before[1] && after[1] == before[0] && after[0] != before[0]);
+                ASSERT_FALSE(after[0] == before[1] && after[1] == before[0] &&
+                             after[0] != before[0]);
             }
             before = after;
         }

@@ -19,7 +19,8 @@ TEST(GridTypes, OppositeUndoesNeighbour) {
 
 TEST(GridTypes, ShapeIndexRoundTrip) {
     const GridShape s(4, 7);
-    for (int i = 0; i < s.cellCount(); ++i) EXPECT_EQ(s.indexOf(s.cellAt(i)), i);
+    for (int i = 0; i < s.cellCount(); ++i)
+        EXPECT_EQ(s.indexOf(s.cellAt(i)), i);
     EXPECT_FALSE(s.contains({-1, 0}));
     EXPECT_FALSE(s.contains({0, 7}));
     EXPECT_TRUE(s.contains({3, 6}));

@@ -1,8 +1,7 @@
 #include "grid/MazeFormat.h"
 
-#include <gtest/gtest.h>
-
 #include <fstream>
+#include <gtest/gtest.h>
 #include <sstream>
 
 using namespace coopdyna;
@@ -57,7 +56,8 @@ TEST(MazeFormat, MetadataAndComments) {
 }
 
 TEST(MazeFormat, ErrorsNameLineAndColumn) {
-    EXPECT_EQ(errorOf("S.G\n.x.\n"), "m.maze:2:2: unexpected character 'x' (cells are . # G S or 2-9)");
+    EXPECT_EQ(errorOf("S.G\n.x.\n"),
+              "m.maze:2:2: unexpected character 'x' (cells are . # G S or 2-9)");
     EXPECT_EQ(errorOf("; c\nS.G\n..\n"), "m.maze:3:3: row has 2 cells, expected 3 like line 2");
     EXPECT_EQ(errorOf("S.G\n..G\n"), "m.maze:2:3: second goal 'G' (the first is at 1:3)");
     EXPECT_EQ(errorOf("S..\n...\n"), "m.maze:2:1: no goal 'G' in the maze");
@@ -71,9 +71,11 @@ TEST(MazeFormat, ErrorsNameLineAndColumn) {
               "m.maze:1:9: cell side must be a positive number of metres, got 'abc'");
     EXPECT_EQ(errorOf("; only comments\n"), "m.maze:1:1: no grid rows");
     EXPECT_EQ(errorOf(""), "m.maze:1:1: no grid rows");
-    EXPECT_EQ(errorOf("S" + std::string(1000, '.') + "G\n"), "m.maze:1:1001: more than 1000 columns");
+    EXPECT_EQ(errorOf("S" + std::string(1000, '.') + "G\n"),
+              "m.maze:1:1001: more than 1000 columns");
     std::string tall = "S\nG\n";
-    for (int i = 0; i < 999; ++i) tall += ".\n";
+    for (int i = 0; i < 999; ++i)
+        tall += ".\n";
     EXPECT_EQ(errorOf(tall), "m.maze:1001:1: more than 1000 rows");
 }
 

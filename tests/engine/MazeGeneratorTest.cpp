@@ -1,5 +1,6 @@
-#include "grid/MazeFormat.h"
 #include "grid/MazeGenerator.h"
+
+#include "grid/MazeFormat.h"
 
 #include <gtest/gtest.h>
 
@@ -43,7 +44,8 @@ TEST(MazeGenerator, RandomDensityIsRoughlyTheRequestedOne) {
     const Maze m = generateMaze(s);
     int obstacles = 0;
     for (int r = 0; r < m.rows(); ++r)
-        for (int c = 0; c < m.cols(); ++c) obstacles += m.isObstacle({r, c});
+        for (int c = 0; c < m.cols(); ++c)
+            obstacles += m.isObstacle({r, c});
     // Unreachable pockets become obstacles too, so a little above the density.
     EXPECT_GT(obstacles, 1900);
     EXPECT_LT(obstacles, 2600);

@@ -4,9 +4,8 @@
 #include "grid/MazeGenerator.h"
 #include "learning/PriorityQueue.h"
 
-#include <gtest/gtest.h>
-
 #include <fstream>
+#include <gtest/gtest.h>
 #include <sstream>
 
 using namespace coopdyna;

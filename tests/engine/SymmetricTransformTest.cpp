@@ -1,5 +1,6 @@
-#include "grid/MazeFormat.h"
 #include "learning/SymmetricTransform.h"
+
+#include "grid/MazeFormat.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +12,8 @@ PolicyTable randomTable(GridShape shape, std::uint64_t seed) {
     PolicyTable t(shape);
     Random rng(seed);
     for (int i = 0; i < shape.cellCount(); ++i)
-        for (Action a : kAllActions) t.set(i, a, static_cast<float>(rng.uniform() * 10 - 5));
+        for (Action a : kAllActions)
+            t.set(i, a, static_cast<float>(rng.uniform() * 10 - 5));
     return t;
 }
 
@@ -49,19 +51,22 @@ TEST(SymmetricTransform, FollowsThePapersScheme) {
     EXPECT_EQ(t.value(x, Action::Right), w.value(x, Action::Right));
     EXPECT_EQ(t.value(Cell{0, 0}, Action::Up), w.value(Cell{0, 0}, Action::Up));
     // The obstacle cell itself is not transformed.
-    for (Action a : kAllActions) EXPECT_EQ(t.value(Cell{1, 2}, a), w.value(Cell{1, 2}, a));
+    for (Action a : kAllActions)
+        EXPECT_EQ(t.value(Cell{1, 2}, a), w.value(Cell{1, 2}, a));
 }
 
 TEST(SymmetricTransform, ReproducesFigureOne) {
     // Figure 1: initial state (0,0), goal (3,3). A policy whose arrows lead from (0,0) to (3,3)
-    // along the top row and the right column becomes one whose arrows lead back along the same path.
+    // along the top row and the right column becomes one whose arrows lead back along the same
+    // path.
     const GridShape shape(4, 4);
     WorldModel model(shape, {0, 0});
     PolicyTable w(shape);
     const std::vector<std::pair<Cell, Action>> path{
         {{0, 0}, Action::Right}, {{0, 1}, Action::Right}, {{0, 2}, Action::Right},
         {{0, 3}, Action::Down},  {{1, 3}, Action::Down},  {{2, 3}, Action::Down}};
-    for (const auto& [c, a] : path) w.set(c, a, 3.0f);
+    for (const auto& [c, a] : path)
+        w.set(c, a, 3.0f);
     transformPolicy(w, model);
     EXPECT_EQ(w.arrow(shape.indexOf({3, 3})), Action::Up);
     EXPECT_EQ(w.arrow(shape.indexOf({2, 3})), Action::Up);
@@ -81,8 +86,10 @@ WorldModel knownMap(const std::vector<std::string>& text, Cell home) {
     WorldModel m(shape, home);
     for (int r = 0; r < shape.rows(); ++r)
         for (int c = 0; c < shape.cols(); ++c) {
-            if (text[r][c] == '#') m.markObstacle({r, c});
-            else if (text[r][c] != '?') m.markFree({r, c});
+            if (text[r][c] == '#')
+                m.markObstacle({r, c});
+            else if (text[r][c] != '?')
+                m.markFree({r, c});
         }
     return m;
 }
@@ -101,40 +108,38 @@ std::string flags(const std::vector<char>& f, GridShape shape) {
 TEST(DeadEnds, PocketsAndRegionsHangingOffTheWayAtOneCell) {
     // Home (0,0), goal (0,6). A pocket below (0,2); a loop hanging off (0,4) below it.
     const std::vector<std::string> text{
-        "S.....G",
-        "##.#.##",
-        "##.#...",
-        "####.#.",
-        "####...",
+        "S.....G", "##.#.##", "##.#...", "####.#.", "####...",
     };
     const WorldModel m = knownMap(text, {0, 0});
-    EXPECT_EQ(flags(knownDeadEnds(m, {0, 0}, {0, 6}), m.shape()),
-              "......./"
-              "..D.D../"
-              "..D.DDD/"
-              "....D.D/"
-              "....DDD/");
+    EXPECT_EQ(flags(knownDeadEnds(m, {0, 0}, {0, 6}), m.shape()), "......./"
+                                                                  "..D.D../"
+                                                                  "..D.DDD/"
+                                                                  "....D.D/"
+                                                                  "....DDD/");
 }
 
 TEST(DeadEnds, AWayRoundIsNoDeadEndAndUnknownCellsKeepARegionOpen) {
     // Two ways from home to goal: nothing is a dead end.
     const WorldModel ring = knownMap({"S..G", ".##.", "...."}, {0, 0});
-    for (char f : knownDeadEnds(ring, {0, 0}, {0, 3})) EXPECT_EQ(f, 0);
+    for (char f : knownDeadEnds(ring, {0, 0}, {0, 3}))
+        EXPECT_EQ(f, 0);
     // A branch that may lead round through a cell the robot has not seen: not a dead end; once
     // that cell is known to be an obstacle, the whole branch is one.
     const WorldModel open = knownMap({"S..G", "#.#?", "#..."}, {0, 0});
     const auto f = knownDeadEnds(open, {0, 0}, {0, 3});
-    for (Cell c : {Cell{1, 1}, Cell{2, 2}, Cell{2, 3}}) EXPECT_EQ(f[open.shape().indexOf(c)], 0);
+    for (Cell c : {Cell{1, 1}, Cell{2, 2}, Cell{2, 3}})
+        EXPECT_EQ(f[open.shape().indexOf(c)], 0);
     const WorldModel closed = knownMap({"S..G", "#.##", "#..."}, {0, 0});
     const auto g = knownDeadEnds(closed, {0, 0}, {0, 3});
-    for (Cell c : {Cell{1, 1}, Cell{2, 2}, Cell{2, 3}}) EXPECT_EQ(g[closed.shape().indexOf(c)], 1);
+    for (Cell c : {Cell{1, 1}, Cell{2, 2}, Cell{2, 3}})
+        EXPECT_EQ(g[closed.shape().indexOf(c)], 1);
 }
 
 TEST(DeadEnds, TheTransformLeavesThemAsTheyAre) {
     const WorldModel m = knownMap({"S..G", "#.##", "####"}, {0, 0});
     const auto dead = knownDeadEnds(m, {0, 0}, {0, 3});
     PolicyTable w(m.shape());
-    w.set(Cell{1, 1}, Action::Up, 5.0f);   // the way out of the pocket, learned going forward
+    w.set(Cell{1, 1}, Action::Up, 5.0f);    // the way out of the pocket, learned going forward
     w.set(Cell{0, 1}, Action::Down, -2.0f); // going in was a mistake
     w.set(Cell{0, 1}, Action::Right, 3.0f);
     PolicyTable literal = w, kept = w;

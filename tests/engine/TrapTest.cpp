@@ -1,4 +1,5 @@
-// No robot may be trapped: a policy loop over cells whose evaluation is zero is left in bounded time.
+// No robot may be trapped: a policy loop over cells whose evaluation is zero is left in bounded
+// time.
 #include "learning/DynaAgent.h"
 
 #include <gtest/gtest.h>
@@ -13,12 +14,14 @@ namespace {
 int stepsToLeaveLoop(const DynaParameters& params, std::uint64_t seed, int limit) {
     const GridShape shape(3, 4);
     DynaAgent agent(shape, {1, 1}, params, true);
-    for (int i = 0; i < shape.cellCount(); ++i) agent.mutableModel().markFree(shape.cellAt(i));
+    for (int i = 0; i < shape.cellCount(); ++i)
+        agent.mutableModel().markFree(shape.cellAt(i));
     agent.receiveGoal({0, 3});
     const Cell a{1, 1}, b{1, 2};
     const float top = static_cast<float>(params.policyLimit);
     for (Cell c : {a, b})
-        for (Action act : kAllActions) agent.mutablePolicy().set(c, act, -top);
+        for (Action act : kAllActions)
+            agent.mutablePolicy().set(c, act, -top);
     agent.mutablePolicy().set(a, Action::Right, top);
     agent.mutablePolicy().set(b, Action::Left, top);
     Random rng(seed);
@@ -50,7 +53,8 @@ TEST(Traps, WithoutTheRevisitRuleTheLoopHoldsFarLonger) {
     DynaParameters literal;
     literal.revisitScale = 0;
     long total = 0;
-    for (std::uint64_t seed = 1; seed <= 10; ++seed) total += stepsToLeaveLoop(literal, seed, 20000);
+    for (std::uint64_t seed = 1; seed <= 10; ++seed)
+        total += stepsToLeaveLoop(literal, seed, 20000);
     EXPECT_GT(total / 10, 1000);
     literal.planningSteps = 0;
     EXPECT_EQ(stepsToLeaveLoop(literal, 1, 5000), 5000);

@@ -25,6 +25,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (b.imageWidth != c.imageWidth || b.imageHeight != c.imageHeight) std::abort();
     if (b.pairs.size() != c.pairs.size()) std::abort();
     for (std::size_t i = 0; i < b.pairs.size(); ++i)
-        if (b.pairs[i].image != c.pairs[i].image || b.pairs[i].ground != c.pairs[i].ground) std::abort();
+        if (b.pairs[i].image != c.pairs[i].image || b.pairs[i].ground != c.pairs[i].ground)
+            std::abort();
     return 0;
 }

@@ -16,7 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         points = parseCalibrationPoints(text, "fuzz");
     } catch (const PointsFormatError& e) {
         const long lines = std::count(text.begin(), text.end(), '\n') + 1;
-        const std::string prefix = "fuzz:" + std::to_string(e.line()) + ":" + std::to_string(e.column()) + ": ";
+        const std::string prefix =
+            "fuzz:" + std::to_string(e.line()) + ":" + std::to_string(e.column()) + ": ";
         if (e.line() < 1 || e.line() > lines || e.column() < 1) std::abort();
         if (std::string_view(e.what()).substr(0, prefix.size()) != prefix) std::abort();
         return 0;
@@ -24,8 +25,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::string again;
     char buf[128];
     for (const PointPair& p : points) {
-        std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g %.17g\n", p.image.x(), p.image.y(), p.ground.x(),
-                      p.ground.y());
+        std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g %.17g\n", p.image.x(), p.image.y(),
+                      p.ground.x(), p.ground.y());
         again += buf;
     }
     const std::vector<PointPair> back = parseCalibrationPoints(again, "again");

@@ -14,15 +14,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     GridExecutor executor(maze, config, 1);
     const std::string before = writeCheckpoint(executor);
     try {
-        restoreCheckpoint(executor, std::string_view(reinterpret_cast<const char*>(data), size), "fuzz");
+        restoreCheckpoint(executor, std::string_view(reinterpret_cast<const char*>(data), size),
+                          "fuzz");
     } catch (const CheckpointError&) {
-        if (writeCheckpoint(executor) != before) std::abort(); // a refused checkpoint changes nothing
+        if (writeCheckpoint(executor) != before)
+            std::abort(); // a refused checkpoint changes nothing
         return 0;
     }
     const std::string again = writeCheckpoint(executor);
     GridExecutor other(maze, config, 1);
     restoreCheckpoint(other, again, "again");
     if (writeCheckpoint(other) != again) std::abort();
-    for (int i = 0; i < 3 && !executor.finished(); ++i) executor.tick(); // a restored run can go on
+    for (int i = 0; i < 3 && !executor.finished(); ++i)
+        executor.tick(); // a restored run can go on
     return 0;
 }

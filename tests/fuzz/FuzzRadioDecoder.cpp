@@ -1,8 +1,8 @@
-// libFuzzer target: the robots' radio decoder on an arbitrary byte stream. Properties: the frames do
-// not depend on how the stream is cut into reads; every accepted frame is well formed (group 0..3,
-// 1..16 commands) and re-encodes to bytes that occur in the stream in that order; every byte is
-// either in an accepted frame, discarded, or still buffered; a robot's receiver reports exactly the
-// command of the last accepted frame that addresses it.
+// libFuzzer target: the robots' radio decoder on an arbitrary byte stream. Properties: the frames
+// do not depend on how the stream is cut into reads; every accepted frame is well formed (group
+// 0..3, 1..16 commands) and re-encodes to bytes that occur in the stream in that order; every byte
+// is either in an accepted frame, discarded, or still buffered; a robot's receiver reports exactly
+// the command of the last accepted frame that addresses it.
 #include "radio/RadioFrameCodec.h"
 
 #include <algorithm>
@@ -36,17 +36,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             f.commands.size() > static_cast<std::size_t>(kRobotsPerFrame))
             std::abort();
         const std::vector<std::uint8_t> bytes = encodeFrame(f.group, f.commands);
-        const auto at = std::search(stream.begin() + static_cast<std::ptrdiff_t>(searchFrom), stream.end(),
-                                    bytes.begin(), bytes.end());
+        const auto at = std::search(stream.begin() + static_cast<std::ptrdiff_t>(searchFrom),
+                                    stream.end(), bytes.begin(), bytes.end());
         if (at == stream.end()) std::abort();
         searchFrom = static_cast<std::size_t>(at - stream.begin()) + bytes.size();
         frameBytes += bytes.size();
         const int slot = robot - f.group * kRobotsPerFrame;
-        if (slot >= 0 && slot < static_cast<int>(f.commands.size())) expected = f.commands[static_cast<std::size_t>(slot)];
+        if (slot >= 0 && slot < static_cast<int>(f.commands.size()))
+            expected = f.commands[static_cast<std::size_t>(slot)];
     }
     if (whole.framesAccepted() != static_cast<long>(frames.size())) std::abort();
     const auto accounted = frameBytes + static_cast<std::size_t>(whole.bytesDiscarded());
-    if (accounted > stream.size() || stream.size() - accounted > static_cast<std::size_t>(frameSize(kRobotsPerFrame)))
+    if (accounted > stream.size() ||
+        stream.size() - accounted > static_cast<std::size_t>(frameSize(kRobotsPerFrame)))
         std::abort(); // at most one partial frame stays buffered
 
     RobotRadioReceiver receiver(robot);

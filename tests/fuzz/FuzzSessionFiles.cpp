@@ -1,13 +1,13 @@
-// libFuzzer target: a session folder's crash-safety files, read as a resume reads them. The input is
-// a checkpoint file, then optionally "\n%%\n" and a legs CSV. Each reader either accepts or refuses
-// with an error that names the file; a refusal changes no file; what is accepted round-trips.
+// libFuzzer target: a session folder's crash-safety files, read as a resume reads them. The input
+// is a checkpoint file, then optionally "\n%%\n" and a legs CSV. Each reader either accepts or
+// refuses with an error that names the file; a refusal changes no file; what is accepted
+// round-trips.
 #include "FuzzRefusal.h"
 #include "files/ExperimentCheckpointFile.h"
 
 #include <QDir>
 #include <QFile>
 #include <QTemporaryDir>
-
 #include <cstdlib>
 
 using namespace coopdyna;
@@ -16,7 +16,8 @@ namespace {
 
 void writeFile(const QString& path, const QByteArray& bytes) {
     QFile f(path);
-    if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate) || f.write(bytes) != bytes.size()) std::abort();
+    if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate) || f.write(bytes) != bytes.size())
+        std::abort();
 }
 
 QByteArray readFile(const QString& path) {
@@ -28,8 +29,8 @@ QByteArray readFile(const QString& path) {
 bool sameLegs(const std::vector<LegRecord>& a, const std::vector<LegRecord>& b) {
     if (a.size() != b.size()) return false;
     for (std::size_t i = 0; i < a.size(); ++i)
-        if (a[i].run != b[i].run || a[i].robot != b[i].robot || a[i].trial != b[i].trial || a[i].leg != b[i].leg ||
-            a[i].steps != b[i].steps || a[i].deadlocks != b[i].deadlocks)
+        if (a[i].run != b[i].run || a[i].robot != b[i].robot || a[i].trial != b[i].trial ||
+            a[i].leg != b[i].leg || a[i].steps != b[i].steps || a[i].deadlocks != b[i].deadlocks)
             return false;
     return true;
 }
@@ -48,7 +49,8 @@ void checkLegs(const QDir& dir, const QByteArray& legsText, long rows) {
         return;
     }
     if (static_cast<long>(prefix.legs.size()) != rows) std::abort();
-    if (prefix.bytes < 1 || prefix.bytes > legsText.size() || legsText[prefix.bytes - 1] != '\n') std::abort();
+    if (prefix.bytes < 1 || prefix.bytes > legsText.size() || legsText[prefix.bytes - 1] != '\n')
+        std::abort();
     if (readFile(legs) != legsText) std::abort(); // reading changes nothing
     const QString copy = dir.filePath(QStringLiteral("legs-copy.csv"));
     writeFile(copy, legsText);
@@ -78,7 +80,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     try {
         checkpoint = loadExperimentCheckpoint(checkpointPath);
     } catch (const ExperimentCheckpointError& e) {
-        if (!fuzz::namesTheSource(e.what(), checkpointPath.toStdString(), checkpointText)) std::abort();
+        if (!fuzz::namesTheSource(e.what(), checkpointPath.toStdString(), checkpointText))
+            std::abort();
         if (readFile(checkpointPath) != checkpointText) std::abort();
         return 0;
     }
@@ -86,8 +89,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const QString again = dir.filePath(QStringLiteral("again.txt"));
     saveExperimentCheckpoint(again, checkpoint);
     const ExperimentCheckpoint back = loadExperimentCheckpoint(again);
-    if (back.options != checkpoint.options || back.run != checkpoint.run || back.csvRows != checkpoint.csvRows ||
-        back.executor != checkpoint.executor)
+    if (back.options != checkpoint.options || back.run != checkpoint.run ||
+        back.csvRows != checkpoint.csvRows || back.executor != checkpoint.executor)
         std::abort();
     if (split >= 0) checkLegs(dir, legsText, std::min<long>(checkpoint.csvRows, 10000));
     return 0;

@@ -1,4 +1,5 @@
 #include "radio/RadioLink.h"
+#include "support/CliProcess.h"
 
 #include <QElapsedTimer>
 #include <QFile>
@@ -6,18 +7,15 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
-#include "support/CliProcess.h"
+#include <csignal>
 #include <gtest/gtest.h>
 #include <iostream>
 #include <optional>
-
-#include <csignal>
 #include <sys/types.h>
 
 using namespace coopdyna;
 
 namespace {
-
 
 struct PoseLine {
     double time = 0;
@@ -29,7 +27,10 @@ struct PoseLine {
 class RobotSim {
 public:
     explicit RobotSim(const QStringList& extra) {
-        process_.start(COOPDYNA_ROBOTSIM, QStringList{"--maze", coopdyna::testing::paperTwoRobotsMaze(), "--exit-with-parent"} + extra);
+        process_.start(
+            COOPDYNA_ROBOTSIM,
+            QStringList{"--maze", coopdyna::testing::paperTwoRobotsMaze(), "--exit-with-parent"} +
+                extra);
     }
     ~RobotSim() {
         process_.terminate();
@@ -90,9 +91,9 @@ bool startRobotsimWithCamera(const QTemporaryDir& dir, QProcess& sim, QString& m
         f.write("; name: corridor\n; cell: 0.25\nS..G\n");
     }
     calibration = dir.filePath("calibration.json");
-    sim.start(COOPDYNA_ROBOTSIM, {"--maze", maze, "--robots", "1", "--time-scale", "5",
-                                  "--http-port", "0", "--write-calibration", calibration,
-                                  "--exit-with-parent"});
+    sim.start(COOPDYNA_ROBOTSIM,
+              {"--maze", maze, "--robots", "1", "--time-scale", "5", "--http-port", "0",
+               "--write-calibration", calibration, "--exit-with-parent"});
     return QTest::qWaitFor(
         [&] {
             while (sim.canReadLine()) {
@@ -147,7 +148,8 @@ TEST(RobotSimProcess, TheRobotDrivesOnCommandsThroughThePtyAndStopsWhenTheLinkCl
 
 TEST(RobotSimProcess, BadArgumentsAreNamed) {
     QProcess p;
-    p.start(COOPDYNA_ROBOTSIM, {"--maze", coopdyna::testing::paperTwoRobotsMaze(), "--robots", "0"});
+    p.start(COOPDYNA_ROBOTSIM,
+            {"--maze", coopdyna::testing::paperTwoRobotsMaze(), "--robots", "0"});
     ASSERT_TRUE(p.waitForFinished(5000));
     EXPECT_EQ(p.exitCode(), 2);
     EXPECT_TRUE(p.readAllStandardError().contains("--robots"));
@@ -216,10 +218,10 @@ TEST(RobotSimProcess, TheCliExitsInBoundedTimeWhenRobotsimFreezesMidTrial) {
     QProcess cli;
     QElapsedTimer sinceStart;
     sinceStart.start();
-    cli.start(COOPDYNA_CLI, {"run", "--rig", "hardware", "--maze", maze, "--robots", "1", "--mode",
-                             "symmetric", "--trials", "1", "--camera", camera, "--calibration",
-                             calibration, "--serial", serial, "--max-seconds",
-                             QString::number(maxSeconds)});
+    cli.start(COOPDYNA_CLI,
+              {"run", "--rig", "hardware", "--maze", maze, "--robots", "1", "--mode", "symmetric",
+               "--trials", "1", "--camera", camera, "--calibration", calibration, "--serial",
+               serial, "--max-seconds", QString::number(maxSeconds)});
     QByteArray err;
     // Running: the camera has opened and the first poses ended the start-up pause.
     const bool running = QTest::qWaitFor(
@@ -268,9 +270,11 @@ TEST(RobotSimProcess, WithExitWithParentItEndsWhenItsParentIsKilled) {
     // A parent that starts robotsim and prints its pid, then is SIGKILLed (as ctest kills a test
     // that hangs): robotsim must not stay behind holding its pty and port.
     QProcess parent;
-    parent.start(QStringLiteral("/bin/sh"),
-                 {"-c", QStringLiteral("\"$0\" --maze \"$1\" --no-camera --exit-with-parent & echo $!; wait"),
-                  QStringLiteral(COOPDYNA_ROBOTSIM), coopdyna::testing::paperTwoRobotsMaze()});
+    parent.start(
+        QStringLiteral("/bin/sh"),
+        {"-c",
+         QStringLiteral("\"$0\" --maze \"$1\" --no-camera --exit-with-parent & echo $!; wait"),
+         QStringLiteral(COOPDYNA_ROBOTSIM), coopdyna::testing::paperTwoRobotsMaze()});
     ASSERT_TRUE(parent.waitForReadyRead(10000));
     bool ok = false;
     const qint64 sim = parent.readLine().trimmed().toLongLong(&ok);
@@ -279,6 +283,7 @@ TEST(RobotSimProcess, WithExitWithParentItEndsWhenItsParentIsKilled) {
     ASSERT_TRUE(processRuns(sim));
     parent.kill();
     ASSERT_TRUE(parent.waitForFinished(5000));
-    EXPECT_TRUE(QTest::qWaitFor([&] { return !processRuns(sim); }, 5000)) << "robotsim " << sim << " outlived its parent";
+    EXPECT_TRUE(QTest::qWaitFor([&] { return !processRuns(sim); }, 5000))
+        << "robotsim " << sim << " outlived its parent";
     if (processRuns(sim)) ::kill(static_cast<pid_t>(sim), SIGKILL);
 }

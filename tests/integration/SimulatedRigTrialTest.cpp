@@ -1,21 +1,20 @@
 #include "files/MazeFile.h"
 #include "rig/RigTrialSupervisor.h"
 #include "rig/SimulatedRig.h"
+#include "support/CliProcess.h"
 
 #include <QFile>
 #include <QProcess>
 #include <QTemporaryDir>
 #include <chrono>
+#include <gtest/gtest.h>
 #include <stdexcept>
 #include <utility>
-#include "support/CliProcess.h"
-#include <gtest/gtest.h>
 
 using namespace coopdyna;
 using namespace coopdyna::rig;
 
 namespace {
-
 
 Maze loadMaze() {
     const MazeLoad load = loadMazeFile(coopdyna::testing::paperTwoRobotsMaze());
@@ -74,9 +73,10 @@ TEST(SimulatedRigTrial, CliRunWritesTheExperimentCsv) {
     ASSERT_TRUE(dir.isValid());
     const QString csv = dir.filePath("legs.csv");
     QProcess cli;
-    cli.start(COOPDYNA_CLI, {"run", "--rig", "sim", "--maze", coopdyna::testing::paperTwoRobotsMaze(), "--robots", "2", "--trials",
-                             "1", "--planning-steps", "30", "--time-scale", "0", "--seed", "5",
-                             "--poses", "truth", "--csv", csv});
+    cli.start(COOPDYNA_CLI,
+              {"run", "--rig", "sim", "--maze", coopdyna::testing::paperTwoRobotsMaze(), "--robots",
+               "2", "--trials", "1", "--planning-steps", "30", "--time-scale", "0", "--seed", "5",
+               "--poses", "truth", "--csv", csv});
     ASSERT_TRUE(cli.waitForFinished(60000));
     ASSERT_EQ(cli.exitCode(), 0) << cli.readAllStandardError().toStdString();
     QFile file(csv);
@@ -123,9 +123,9 @@ std::pair<QString, QByteArray> runRig(const QString& planner, const QString& see
     QTemporaryDir dir;
     const QString csv = dir.filePath("legs.csv");
     QProcess cli;
-    cli.start(COOPDYNA_CLI, {"run", "--maze", coopdyna::testing::paperTwoRobotsMaze(), "--trials", "1", "--planning-steps", "30",
-                             "--time-scale", "0", "--poses", "truth", "--seed", seed, "--planner",
-                             planner, "--csv", csv});
+    cli.start(COOPDYNA_CLI, {"run", "--maze", coopdyna::testing::paperTwoRobotsMaze(), "--trials",
+                             "1", "--planning-steps", "30", "--time-scale", "0", "--poses", "truth",
+                             "--seed", seed, "--planner", planner, "--csv", csv});
     if (!cli.waitForFinished(60000) || cli.exitCode() != 0)
         throw std::runtime_error("run failed: " + cli.readAllStandardError().toStdString());
     QFile file(csv);
@@ -151,7 +151,8 @@ TEST(SimulatedRigTrial, CliRunTakesThePlanner) {
         EXPECT_EQ(csv.count('\n'), 5) << csv.toStdString(); // header + 2 robots x 2 legs
 
     QProcess bad;
-    bad.start(COOPDYNA_CLI, {"run", "--maze", coopdyna::testing::paperTwoRobotsMaze(), "--planner", "sarsa", "--time-scale", "0"});
+    bad.start(COOPDYNA_CLI, {"run", "--maze", coopdyna::testing::paperTwoRobotsMaze(), "--planner",
+                             "sarsa", "--time-scale", "0"});
     ASSERT_TRUE(bad.waitForFinished(20000));
     EXPECT_EQ(bad.exitCode(), 2);
     EXPECT_TRUE(bad.readAllStandardError().contains("--planner: 'sarsa'"));
@@ -159,7 +160,8 @@ TEST(SimulatedRigTrial, CliRunTakesThePlanner) {
 
 TEST(SimulatedRigTrial, CliRefusesClassicDynaAndBadRigs) {
     QProcess cli;
-    cli.start(COOPDYNA_CLI, {"run", "--maze", coopdyna::testing::paperTwoRobotsMaze(), "--mode", "dyna", "--time-scale", "0"});
+    cli.start(COOPDYNA_CLI, {"run", "--maze", coopdyna::testing::paperTwoRobotsMaze(), "--mode",
+                             "dyna", "--time-scale", "0"});
     ASSERT_TRUE(cli.waitForFinished(20000));
     EXPECT_EQ(cli.exitCode(), 2);
     EXPECT_TRUE(cli.readAllStandardError().contains("--mode"));

@@ -1,12 +1,11 @@
-// Crash safety of `coopdyna-cli experiment` (issue 7): SIGKILL mid-run leaves a CSV of whole rows and
-// a checkpoint that parses; `--resume` finishes the run with the same CSV and summary as a run that
-// was never interrupted. Also: a resume with other options is refused and changes nothing.
+// Crash safety of `coopdyna-cli experiment` (issue 7): SIGKILL mid-run leaves a CSV of whole rows
+// and a checkpoint that parses; `--resume` finishes the run with the same CSV and summary as a run
+// that was never interrupted. Also: a resume with other options is refused and changes nothing.
 #include <QDir>
 #include <QFile>
 #include <QProcess>
 #include <QTemporaryDir>
 #include <QTest>
-
 #include <gtest/gtest.h>
 
 using namespace std::chrono_literals;
@@ -16,8 +15,8 @@ namespace {
 const QString kMaze = QStringLiteral(COOPDYNA_MAZE_DIR "/dyna-maze.maze");
 
 QStringList experimentArgs(const QString& csv) {
-    return {"experiment", "--maze", kMaze, "--robots", "2", "--trials", "30", "--runs", "3",
-            "--seed", "11", "--csv", csv};
+    return {"experiment", "--maze", kMaze,    "--robots", "2",     "--trials", "30",
+            "--runs",     "3",      "--seed", "11",       "--csv", csv};
 }
 
 struct Result {
@@ -38,14 +37,17 @@ QByteArray readAll(const QString& path) {
     return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
 }
 
-long completeLines(const QByteArray& text) { return text.count('\n'); }
+long completeLines(const QByteArray& text) {
+    return text.count('\n');
+}
 
 } // namespace
 
 TEST(ExperimentCrash, AKilledRunResumesFromItsCheckpointToTheUninterruptedResult) {
     QTemporaryDir dir;
     ASSERT_TRUE(dir.isValid());
-    const QString refCsv = dir.filePath("ref.csv"), csv = dir.filePath("legs.csv"), ck = dir.filePath("run.ckpt");
+    const QString refCsv = dir.filePath("ref.csv"), csv = dir.filePath("legs.csv"),
+                  ck = dir.filePath("run.ckpt");
     const Result ref = runCli(experimentArgs(refCsv));
     ASSERT_EQ(ref.exitCode, 0) << ref.err.toStdString();
     const QByteArray expected = readAll(refCsv);
@@ -68,8 +70,10 @@ TEST(ExperimentCrash, AKilledRunResumesFromItsCheckpointToTheUninterruptedResult
     EXPECT_LT(completeLines(partial) - 1, totalRows);
     EXPECT_TRUE(expected.startsWith(partial));
     const QByteArray checkpoint = readAll(ck);
-    ASSERT_TRUE(checkpoint.startsWith("coopdyna experiment checkpoint 1\noptions ")) << checkpoint.left(80).toStdString();
-    EXPECT_TRUE(QDir(dir.path()).entryList(QDir::Files).filter(".ckpt.").isEmpty()) << "no stray temporary file";
+    ASSERT_TRUE(checkpoint.startsWith("coopdyna experiment checkpoint 1\noptions "))
+        << checkpoint.left(80).toStdString();
+    EXPECT_TRUE(QDir(dir.path()).entryList(QDir::Files).filter(".ckpt.").isEmpty())
+        << "no stray temporary file";
 
     // A torn row on top (as a kill during a write could leave): the resume cuts it off.
     {
@@ -79,7 +83,9 @@ TEST(ExperimentCrash, AKilledRunResumesFromItsCheckpointToTheUninterruptedResult
     }
     // Resuming with other options is refused and changes nothing.
     const QByteArray before = readAll(csv);
-    const Result wrong = runCli(QStringList(experimentArgs(csv)) << "--seed" << "12" << "--resume" << ck);
+    const Result wrong = runCli(QStringList(experimentArgs(csv)) << "--seed"
+                                                                 << "12"
+                                                                 << "--resume" << ck);
     EXPECT_EQ(wrong.exitCode, 2);
     EXPECT_TRUE(wrong.err.contains("other options")) << wrong.err.toStdString();
     EXPECT_EQ(readAll(csv), before);

@@ -1,5 +1,6 @@
 // The size limits of docs/reliability.md: every reader refuses an input file over 16 MiB before it
-// parses it, naming the file and the limit, and the CLI refuses more than 64 robots; nothing is written.
+// parses it, naming the file and the limit, and the CLI refuses more than 64 robots; nothing is
+// written.
 #include "files/ExperimentCheckpointFile.h"
 #include "files/MazeFile.h"
 #include "files/TextFileReader.h"
@@ -10,9 +11,8 @@
 
 #include <QFile>
 #include <QTemporaryDir>
-#include <gtest/gtest.h>
-
 #include <functional>
+#include <gtest/gtest.h>
 
 using namespace coopdyna;
 
@@ -25,7 +25,8 @@ QString fileOfSize(const QTemporaryDir& dir, const QString& name, qint64 bytes) 
     QFile f(path);
     EXPECT_TRUE(f.open(QIODevice::WriteOnly));
     const QByteArray row = QByteArray(1023, '.') + '\n';
-    for (qint64 left = bytes; left > 0; left -= row.size()) f.write(row.left(static_cast<qsizetype>(std::min<qint64>(left, row.size()))));
+    for (qint64 left = bytes; left > 0; left -= row.size())
+        f.write(row.left(static_cast<qsizetype>(std::min<qint64>(left, row.size()))));
     f.close();
     EXPECT_EQ(QFileInfo(path).size(), bytes);
     return path;
@@ -33,21 +34,23 @@ QString fileOfSize(const QTemporaryDir& dir, const QString& name, qint64 bytes) 
 
 // Each reader of a user's file, as the error it gives for `path` (empty when it accepts the file).
 const std::vector<std::pair<const char*, std::function<std::string(const QString&)>>>& readers() {
-    static const std::vector<std::pair<const char*, std::function<std::string(const QString&)>>> all = {
-        {"maze", [](const QString& p) { return loadMazeFile(p).error; }},
-        {"calibration", [](const QString& p) { return loadCalibrationFile(p).error; }},
-        {"robot markers", [](const QString& p) { return loadRobotMarkerConfig(p).error; }},
-        {"rig config", [](const QString& p) { return loadRobotsConfig(p).error.toStdString(); }},
-        {"checkpoint",
-         [](const QString& p) {
-             try {
-                 loadExperimentCheckpoint(p);
-             } catch (const ExperimentCheckpointError& e) {
-                 return std::string(e.what());
-             }
-             return std::string();
-         }},
-    };
+    static const std::vector<std::pair<const char*, std::function<std::string(const QString&)>>>
+        all = {
+            {"maze", [](const QString& p) { return loadMazeFile(p).error; }},
+            {"calibration", [](const QString& p) { return loadCalibrationFile(p).error; }},
+            {"robot markers", [](const QString& p) { return loadRobotMarkerConfig(p).error; }},
+            {"rig config",
+             [](const QString& p) { return loadRobotsConfig(p).error.toStdString(); }},
+            {"checkpoint",
+             [](const QString& p) {
+                 try {
+                     loadExperimentCheckpoint(p);
+                 } catch (const ExperimentCheckpointError& e) {
+                     return std::string(e.what());
+                 }
+                 return std::string();
+             }},
+        };
     return all;
 }
 
@@ -63,7 +66,8 @@ TEST(InputLimits, EveryReaderRefusesAFileOverSixteenMiBNamingItAndTheLimit) {
         // One byte less is parsed (and refused for what it holds, not for its size).
         const std::string atLimit = read(at);
         EXPECT_FALSE(atLimit.empty()) << what;
-        EXPECT_EQ(atLimit.find("larger than the limit"), std::string::npos) << what << ": " << atLimit;
+        EXPECT_EQ(atLimit.find("larger than the limit"), std::string::npos)
+            << what << ": " << atLimit;
         EXPECT_EQ(atLimit.rfind(at.toStdString(), 0), 0u) << what << ": " << atLimit;
     }
 }
@@ -79,9 +83,11 @@ TEST(InputLimits, TheCliRefusesAnOverSizedMazeAndMoreThanSixtyFourRobotsWritingN
 
     const QString maze = coopdyna::testing::mazePath("dyna-maze.maze");
     for (const char* robots : {"65", "0", "1000"}) {
-        r = coopdyna::testing::runCli({"experiment", "--maze", maze, "--robots", robots, "--csv", csv});
+        r = coopdyna::testing::runCli(
+            {"experiment", "--maze", maze, "--robots", robots, "--csv", csv});
         EXPECT_EQ(r.exitCode, 2) << robots;
-        EXPECT_TRUE(r.err.contains("robots") && r.err.contains("1..64")) << robots << ": " << r.err.toStdString();
+        EXPECT_TRUE(r.err.contains("robots") && r.err.contains("1..64"))
+            << robots << ": " << r.err.toStdString();
         EXPECT_FALSE(QFile::exists(csv));
     }
     r = coopdyna::testing::runCli({"run", "--maze", maze, "--robots", "65", "--time-scale", "0"});

@@ -1,17 +1,18 @@
-// Faults on the rig (issue 7): the radio's pty disappears and returns, a robot is lost by the tracker,
-// the camera stalls, E-STOP. Real RadioLink (QSerialPort on its thread) on real ptys, the real trial
-// runner on its engine thread; the pose source is fed by the test, standing in for the tracker. An
-// event-loop probe on the test's (UI) thread checks that nothing blocks it for more than 50 ms.
+// Faults on the rig (issue 7): the radio's pty disappears and returns, a robot is lost by the
+// tracker, the camera stalls, E-STOP. Real RadioLink (QSerialPort on its thread) on real ptys, the
+// real trial runner on its engine thread; the pose source is fed by the test, standing in for the
+// tracker. An event-loop probe on the test's (UI) thread checks that nothing blocks it for more
+// than 50 ms.
 #include "radio/PseudoTerminal.h"
 #include "radio/RadioFrameCodec.h"
 #include "radio/RadioLink.h"
 #include "rig/LatestPoses.h"
 #include "rig/MjpegServer.h"
 #include "rig/RigTrialRunner.h"
+#include "support/EventLoopProbe.h"
 #include "vision/MarkerTracker.h"
 #include "vision/SimulatedCamera.h"
 #include "vision/VideoCaptureSource.h"
-#include "support/EventLoopProbe.h"
 
 #include <QElapsedTimer>
 #include <QFile>
@@ -20,21 +21,18 @@
 #include <QTest>
 #include <QThread>
 #include <QTimer>
-
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <chrono>
-#include <mutex>
-#include <span>
-#include <thread>
-#include <utility>
-
-#include <poll.h>
-#include <unistd.h>
+#include <gtest/gtest.h>
 #include <iostream>
 #include <memory>
+#include <mutex>
+#include <poll.h>
 #include <set>
+#include <span>
+#include <thread>
+#include <unistd.h>
+#include <utility>
 
 using namespace coopdyna;
 using namespace coopdyna::rig;
@@ -135,9 +133,11 @@ private:
             const ssize_t n = ::read(fd, buf, sizeof buf); // poll said readable: this read has data
             const auto at = std::chrono::steady_clock::now();
             if (n <= 0) continue;
-            const auto frames = decoder.feed(std::span<const std::uint8_t>(buf, static_cast<std::size_t>(n)));
+            const auto frames =
+                decoder.feed(std::span<const std::uint8_t>(buf, static_cast<std::size_t>(n)));
             const std::lock_guard lock(mutex_);
-            for (const auto& f : frames) frames_.push_back({f, at});
+            for (const auto& f : frames)
+                frames_.push_back({f, at});
         }
     }
     std::mutex mutex_;
@@ -150,7 +150,8 @@ template <typename Done>
 bool collect(PtyReader& reader, std::vector<radio::RadioFrame>& frames, int ms, Done done) {
     return waitInEventLoop(
         [&] {
-            for (auto& s : reader.take()) frames.push_back(s.frame);
+            for (auto& s : reader.take())
+                frames.push_back(s.frame);
             return done(frames);
         },
         ms);
@@ -163,23 +164,29 @@ constexpr int kDeliveryMs = 3000;
 
 // Driving or turning on the spot: anything but stop.
 bool anyDrive(const radio::RadioFrame& f) {
-    return std::any_of(f.commands.begin(), f.commands.end(), [](const DriveCommand& c) { return !(c == DriveCommand::stop()); });
+    return std::any_of(f.commands.begin(), f.commands.end(),
+                       [](const DriveCommand& c) { return !(c == DriveCommand::stop()); });
 }
 
 bool allStop(const radio::RadioFrame& f) {
-    return std::all_of(f.commands.begin(), f.commands.end(), [](const DriveCommand& c) { return c == DriveCommand::stop(); });
+    return std::all_of(f.commands.begin(), f.commands.end(),
+                       [](const DriveCommand& c) { return c == DriveCommand::stop(); });
 }
 
 // What the runner reported, in order (its signals arrive queued on this thread).
 struct PauseLog {
     explicit PauseLog(RigTrialRunner& runner) {
-        QObject::connect(&runner, &RigTrialRunner::pauseChanged, &context, [this](PauseCause c) { causes.push_back(c); });
-        QObject::connect(&runner, &RigTrialRunner::pauseReported, &context, [this](const QString& r) { reasons << r; });
+        QObject::connect(&runner, &RigTrialRunner::pauseChanged, &context,
+                         [this](PauseCause c) { causes.push_back(c); });
+        QObject::connect(&runner, &RigTrialRunner::pauseReported, &context,
+                         [this](const QString& r) { reasons << r; });
     }
     QObject context; // disconnects when the log goes
     // n changes, each with its reason: the two signals arrive as two queued events, and a wait
     // that looks between them must not see half of a change.
-    bool has(std::size_t n) const { return causes.size() == n && static_cast<std::size_t>(reasons.size()) == n; }
+    bool has(std::size_t n) const {
+        return causes.size() == n && static_cast<std::size_t>(reasons.size()) == n;
+    }
     void clear() {
         causes.clear();
         reasons.clear();
@@ -213,14 +220,17 @@ TEST(RigFault, ThePortDisappearingPausesTheTrialOnceAndItResumesWhenThePortRetur
     link.connectToPort();
     ASSERT_TRUE(connected.wait(3000));
 
-    RigTrialRunner runner(std::move(supervisor), poses, link, RigTrialRunnerSettings{.controlRate = 50.0, .onCycle = {}});
+    RigTrialRunner runner(std::move(supervisor), poses, link,
+                          RigTrialRunnerSettings{.controlRate = 50.0, .onCycle = {}});
     PauseLog log(runner);
     const std::vector<PauseCause>& pauses = log.causes;
     runner.start();
     auto reader = std::make_unique<PtyReader>(*pty);
     std::vector<radio::RadioFrame> frames;
-    ASSERT_TRUE(collect(*reader, frames, 3000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
-    log.clear(); // from here on: what the fault causes (a slow start, e.g. under TSan, may pause briefly)
+    ASSERT_TRUE(collect(*reader, frames, 3000,
+                        [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
+    log.clear(); // from here on: what the fault causes (a slow start, e.g. under TSan, may pause
+                 // briefly)
 
     // Unplugged mid-trial: the device and its name go away together, as udev removes the node and
     // its symlinks. The name goes first: a link left pointing at the dead /dev/pts/N made the
@@ -235,7 +245,8 @@ TEST(RigFault, ThePortDisappearingPausesTheTrialOnceAndItResumesWhenThePortRetur
     EXPECT_EQ(count(pauses, PauseCause::LinkLost), 1);
     EXPECT_EQ(static_cast<int>(pauses.size()), 1);
     ASSERT_EQ(errors.count(), 1);
-    EXPECT_TRUE(errors.at(0).at(0).toString().startsWith("radio: " + alias + ": the port went away"))
+    EXPECT_TRUE(
+        errors.at(0).at(0).toString().startsWith("radio: " + alias + ": the port went away"))
         << errors.at(0).at(0).toString().toStdString();
     EXPECT_EQ(log.reasons.join(" | ").toStdString(), QString("radio link lost").toStdString());
 
@@ -248,8 +259,9 @@ TEST(RigFault, ThePortDisappearingPausesTheTrialOnceAndItResumesWhenThePortRetur
     EXPECT_EQ(connected.count(), 2);
     PtyReader reader2(*again);
     frames.clear();
-    EXPECT_TRUE(collect(reader2, frames, 3000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }))
-        << "the trial drives again on the new port";
+    EXPECT_TRUE(collect(reader2, frames, 3000, [](const auto& f) {
+        return !f.empty() && anyDrive(f.back());
+    })) << "the trial drives again on the new port";
     EXPECT_EQ(errors.count(), 1);
     std::cout << "[ measure  ] " << probe.summary() << "\n";
     EXPECT_LT(probe.maxHeldMs(), coopdyna::testing::kUiHeldLimitMs) << probe.summary();
@@ -267,13 +279,15 @@ TEST(RigFault, ARobotLostForHalfASecondStopsTheRobotsAndPausesTheTrialNamingIt) 
     QSignalSpy connected(&link, &radio::RadioLink::connected);
     link.connectToPort();
     ASSERT_TRUE(connected.wait(3000));
-    RigTrialRunner runner(std::move(supervisor), poses, link, RigTrialRunnerSettings{.controlRate = 50.0, .onCycle = {}});
+    RigTrialRunner runner(std::move(supervisor), poses, link,
+                          RigTrialRunnerSettings{.controlRate = 50.0, .onCycle = {}});
     PauseLog log(runner);
     const std::vector<PauseCause>& pauses = log.causes;
     runner.start();
     PtyReader reader(pty);
     std::vector<radio::RadioFrame> frames;
-    ASSERT_TRUE(collect(reader, frames, 3000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
+    ASSERT_TRUE(collect(reader, frames, 3000,
+                        [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
     log.clear();
 
     QElapsedTimer lost;
@@ -284,10 +298,12 @@ TEST(RigFault, ARobotLostForHalfASecondStopsTheRobotsAndPausesTheTrialNamingIt) 
     EXPECT_EQ(pauses.at(0), PauseCause::TrackingLost);
     EXPECT_GE(pausedAfterMs, 450); // not before the 0.5 s of grace...
     EXPECT_LE(pausedAfterMs, 800); // ...and soon after (one 20 ms control cycle plus the queues)
-    EXPECT_EQ(log.reasons.join(" | ").toStdString(), QString("tracking lost: robot 2").toStdString());
+    EXPECT_EQ(log.reasons.join(" | ").toStdString(),
+              QString("tracking lost: robot 2").toStdString());
     frames.clear();
-    EXPECT_TRUE(collect(reader, frames, kDeliveryMs, [](const auto& f) { return f.size() >= 3 && allStop(f.back()); }))
-        << "every robot gets stop while the trial is paused";
+    EXPECT_TRUE(collect(reader, frames, kDeliveryMs, [](const auto& f) {
+        return f.size() >= 3 && allStop(f.back());
+    })) << "every robot gets stop while the trial is paused";
     waitMs(300);
     EXPECT_EQ(static_cast<int>(pauses.size()), 1) << "reported once";
 
@@ -310,27 +326,33 @@ TEST(RigFault, ACameraStreamThatStallsPausesTheTrialNamingTheCameraAndEveryRobot
     QSignalSpy connected(&link, &radio::RadioLink::connected);
     link.connectToPort();
     ASSERT_TRUE(connected.wait(3000));
-    RigTrialRunner runner(std::move(supervisor), poses, link, RigTrialRunnerSettings{.controlRate = 50.0, .onCycle = {}});
+    RigTrialRunner runner(std::move(supervisor), poses, link,
+                          RigTrialRunnerSettings{.controlRate = 50.0, .onCycle = {}});
     PauseLog log(runner);
     const std::vector<PauseCause>& pauses = log.causes;
     runner.start();
     PtyReader reader(pty);
     std::vector<radio::RadioFrame> frames;
-    ASSERT_TRUE(collect(reader, frames, 3000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
+    ASSERT_TRUE(collect(reader, frames, 3000,
+                        [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
     log.clear();
 
     tracker.stall();
     ASSERT_TRUE(waitInEventLoop([&] { return log.has(1); }, 3000));
     EXPECT_EQ(pauses.at(0), PauseCause::TrackingLost);
     // No frame at all: the camera is named, not only the robots (LatestPoses::fault()).
-    EXPECT_EQ(log.reasons.join(" | ").toStdString(), QString("tracking lost: robots 1, 2 (camera: no frame for more than 0.5 s)").toStdString());
+    EXPECT_EQ(
+        log.reasons.join(" | ").toStdString(),
+        QString("tracking lost: robots 1, 2 (camera: no frame for more than 0.5 s)").toStdString());
     frames.clear();
-    EXPECT_TRUE(collect(reader, frames, kDeliveryMs, [](const auto& f) { return f.size() >= 3 && allStop(f.back()); }));
+    EXPECT_TRUE(collect(reader, frames, kDeliveryMs,
+                        [](const auto& f) { return f.size() >= 3 && allStop(f.back()); }));
     tracker.resume();
     ASSERT_TRUE(waitInEventLoop([&] { return log.has(2); }, 3000));
     EXPECT_EQ(pauses.at(1), PauseCause::None);
     frames.clear();
-    EXPECT_TRUE(collect(reader, frames, 3000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
+    EXPECT_TRUE(collect(reader, frames, 3000,
+                        [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
     std::cout << "[ measure  ] " << probe.summary() << "\n";
     EXPECT_LT(probe.maxHeldMs(), coopdyna::testing::kUiHeldLimitMs) << probe.summary();
 }
@@ -390,14 +412,16 @@ TEST(RigFault, AnMjpegStreamThatStallsOrEndsPausesTheTrialNamingTheCameraAndItRe
     link.connectToPort();
     ASSERT_TRUE(connected.wait(3000));
     PtyReader reader(pty);
-    RigTrialRunner runner(std::move(supervisor), poses, link, RigTrialRunnerSettings{.controlRate = 50.0, .onCycle = {}});
+    RigTrialRunner runner(std::move(supervisor), poses, link,
+                          RigTrialRunnerSettings{.controlRate = 50.0, .onCycle = {}});
     PauseLog log(runner);
     camera.start();
     runner.start();
     std::vector<radio::RadioFrame> frames;
     const auto driving = [](const auto& f) { return !f.empty() && anyDrive(f.back()); };
     const auto stopped = [](const auto& f) { return f.size() >= 3 && allStop(f.back()); };
-    ASSERT_TRUE(collect(reader, frames, 8000, driving)) << "the robot is tracked through the stream and driven";
+    ASSERT_TRUE(collect(reader, frames, 8000, driving))
+        << "the robot is tracked through the stream and driven";
     log.clear(); // the start-up pause (no frame yet) is not the fault
 
     // (a) Stall.
@@ -407,17 +431,20 @@ TEST(RigFault, AnMjpegStreamThatStallsOrEndsPausesTheTrialNamingTheCameraAndItRe
     ASSERT_TRUE(waitInEventLoop([&] { return log.has(1); }, 3000));
     EXPECT_GE(stall.elapsed(), 450);
     EXPECT_EQ(log.causes.at(0), PauseCause::TrackingLost);
-    EXPECT_EQ(log.reasons.join(" | ").toStdString(), QString("tracking lost: robot 1 (camera: no frame for more than 0.5 s)").toStdString());
+    EXPECT_EQ(
+        log.reasons.join(" | ").toStdString(),
+        QString("tracking lost: robot 1 (camera: no frame for more than 0.5 s)").toStdString());
     frames.clear();
-    waitMs(static_cast<int>(std::max<qint64>(0, 1200 - stall.elapsed()))); // 1.2 s: < the 3 s read timeout
+    waitMs(static_cast<int>(
+        std::max<qint64>(0, 1200 - stall.elapsed()))); // 1.2 s: < the 3 s read timeout
     frames25Hz.start(40);
     EXPECT_TRUE(collect(reader, frames, kDeliveryMs, [](const auto& f) {
         return std::count_if(f.begin(), f.end(), [](const auto& x) { return allStop(x); }) >= 3;
     })) << "stop frames while the stream stalled";
     ASSERT_TRUE(waitInEventLoop([&] { return log.has(2); }, 3000));
     EXPECT_EQ(log.causes.at(1), PauseCause::None);
-    EXPECT_TRUE(cameraErrors.isEmpty()) << "a short stall is not a lost connection: "
-                                        << cameraErrors.join("; ").toStdString();
+    EXPECT_TRUE(cameraErrors.isEmpty())
+        << "a short stall is not a lost connection: " << cameraErrors.join("; ").toStdString();
     frames.clear();
     EXPECT_TRUE(collect(reader, frames, 3000, driving)) << "driven again after the stall";
     log.clear();
@@ -427,16 +454,20 @@ TEST(RigFault, AnMjpegStreamThatStallsOrEndsPausesTheTrialNamingTheCameraAndItRe
     ASSERT_TRUE(waitInEventLoop([&] { return log.has(1); }, 4000));
     EXPECT_EQ(log.causes.at(0), PauseCause::TrackingLost);
     ASSERT_FALSE(cameraErrors.isEmpty());
-    EXPECT_TRUE(cameraErrors.front().contains("the stream stopped")) << cameraErrors.front().toStdString();
-    EXPECT_EQ(log.reasons.join(" | ").toStdString(), QString("tracking lost: robot 1 (camera: " + cameraErrors.front() + ")").toStdString());
+    EXPECT_TRUE(cameraErrors.front().contains("the stream stopped"))
+        << cameraErrors.front().toStdString();
+    EXPECT_EQ(
+        log.reasons.join(" | ").toStdString(),
+        QString("tracking lost: robot 1 (camera: " + cameraErrors.front() + ")").toStdString());
     frames.clear();
-    EXPECT_TRUE(collect(reader, frames, kDeliveryMs, stopped)) << "stop frames while the stream is gone";
+    EXPECT_TRUE(collect(reader, frames, kDeliveryMs, stopped))
+        << "stop frames while the stream is gone";
     waitMs(600); // a few reopen attempts are refused meanwhile: still one report
     EXPECT_EQ(cameraErrors.size(), 1) << cameraErrors.join("; ").toStdString();
     EXPECT_EQ(log.causes.size(), 1u);
     server = std::make_unique<MjpegServer>();
-    ASSERT_TRUE(server->listen(port)) << "the camera comes back on its address: "
-                                      << server->errorString().toStdString();
+    ASSERT_TRUE(server->listen(port))
+        << "the camera comes back on its address: " << server->errorString().toStdString();
     ASSERT_TRUE(waitInEventLoop([&] { return log.has(2); }, 8000));
     EXPECT_EQ(log.causes.at(1), PauseCause::None);
     frames.clear();
@@ -474,7 +505,9 @@ TEST(RigFault, EmergencyStopIsOnTheWireWithinOneFrameTime) {
     ASSERT_TRUE(connected.wait(3000));
     PtyReader reader(pty);
     const std::optional<pid_t> radioThread = coopdyna::testing::threadIdNamed("radio");
-    const auto radioWaitNs = [&] { return radioThread ? threadRunQueueWaitNs(*radioThread).value_or(0) : 0; };
+    const auto radioWaitNs = [&] {
+        return radioThread ? threadRunQueueWaitNs(*radioThread).value_or(0) : 0;
+    };
     const double frameMs = radio::frameSize(1) * 10.0 * 1000.0 / baud;
     const auto msSince = [](Clock::time_point from, Clock::time_point to) {
         return std::chrono::duration<double, std::milli>(to - from).count();
@@ -485,8 +518,9 @@ TEST(RigFault, EmergencyStopIsOnTheWireWithinOneFrameTime) {
         link.setEmergencyStop(false);
         link.setCommands({{true, 0.1}});
         std::vector<radio::RadioFrame> frames;
-        ASSERT_TRUE(collect(reader, frames, 2000, [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
-        waitMs(3 + 7 * i % 23); // a different phase of the pacer each time
+        ASSERT_TRUE(collect(reader, frames, 2000,
+                            [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
+        waitMs(3 + 7 * i % 23);           // a different phase of the pacer each time
         static_cast<void>(reader.take()); // frames read before the stop do not count
         const long long radioBefore = radioWaitNs();
         const Clock::time_point engaged = Clock::now();
@@ -495,8 +529,10 @@ TEST(RigFault, EmergencyStopIsOnTheWireWithinOneFrameTime) {
         while ((!writtenAt || !arrivedAt) && Clock::now() - engaged < std::chrono::seconds(2)) {
             if (const auto at = link.emergencyStopWrittenAt(); !writtenAt && at && *at >= engaged) {
                 writtenAt = at;
-                largestWaitMs = std::max(largestWaitMs, static_cast<double>(radioWaitNs() - radioBefore) / 1e6);
-                netMs.push_back(msSince(engaged, *at) - static_cast<double>(radioWaitNs() - radioBefore) / 1e6);
+                largestWaitMs =
+                    std::max(largestWaitMs, static_cast<double>(radioWaitNs() - radioBefore) / 1e6);
+                netMs.push_back(msSince(engaged, *at) -
+                                static_cast<double>(radioWaitNs() - radioBefore) / 1e6);
             }
             for (const auto& s : reader.take())
                 if (!arrivedAt && allStop(s.frame)) arrivedAt = s.at;
@@ -510,11 +546,12 @@ TEST(RigFault, EmergencyStopIsOnTheWireWithinOneFrameTime) {
     const auto raw = coopdyna::testing::SampleStats::of(rawMs);
     const auto net = coopdyna::testing::SampleStats::of(netMs);
     const auto arrival = coopdyna::testing::SampleStats::of(arrivalMs);
-    std::cout << "[ measure  ] E-STOP to stop frame written, " << baud << " bps, frame " << frameMs << " ms, "
-              << rawMs.size() << " engagements: median " << raw.median << " ms, max " << raw.max
-              << " ms; net of the radio thread's wait for a CPU: median " << net.median << " ms, max " << net.max
-              << " ms (largest wait " << largestWaitMs << " ms); read at the pty master: median " << arrival.median
-              << " ms, max " << arrival.max << " ms\n";
+    std::cout << "[ measure  ] E-STOP to stop frame written, " << baud << " bps, frame " << frameMs
+              << " ms, " << rawMs.size() << " engagements: median " << raw.median << " ms, max "
+              << raw.max << " ms; net of the radio thread's wait for a CPU: median " << net.median
+              << " ms, max " << net.max << " ms (largest wait " << largestWaitMs
+              << " ms); read at the pty master: median " << arrival.median << " ms, max "
+              << arrival.max << " ms\n";
     EXPECT_TRUE(radioThread) << "the radio worker's thread is named 'radio'";
     EXPECT_LE(raw.median, frameMs);
     EXPECT_LE(net.max, frameMs + 10.0);

@@ -5,7 +5,6 @@
 #include <QNetworkInterface>
 #include <QTcpSocket>
 #include <QTest>
-
 #include <gtest/gtest.h>
 
 using namespace coopdyna::rig;

@@ -1,4 +1,5 @@
-// Runs the built coopdyna-cli as a child process, for the tests of the commands as a user runs them.
+// Runs the built coopdyna-cli as a child process, for the tests of the commands as a user runs
+// them.
 #pragma once
 
 #include <QFile>
@@ -31,9 +32,13 @@ inline CliResult runCli(const QStringList& args, int timeoutMs = 120000) {
 
 #ifdef COOPDYNA_MAZE_DIR
 // A maze shipped in resources/mazes.
-inline QString mazePath(const char* name) { return QStringLiteral(COOPDYNA_MAZE_DIR "/") + name; }
+inline QString mazePath(const char* name) {
+    return QStringLiteral(COOPDYNA_MAZE_DIR "/") + name;
+}
 // The two-robot maze of the paper, the arena of the integration tests.
-inline QString paperTwoRobotsMaze() { return mazePath("paper-two-robots.maze"); }
+inline QString paperTwoRobotsMaze() {
+    return mazePath("paper-two-robots.maze");
+}
 #endif
 
 // The non-empty lines of a text file (none if it cannot be read).

@@ -5,24 +5,22 @@
 #include <QElapsedTimer>
 #include <QEventLoop>
 #include <QTimer>
-
 #include <algorithm>
 #include <atomic>
-#include <mutex>
-#include <thread>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <set>
+#include <mutex>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
-#include <vector>
-
 #include <sys/syscall.h>
 #include <sys/types.h>
+#include <thread>
 #include <unistd.h>
+#include <vector>
 
 namespace coopdyna::testing {
 
@@ -134,14 +132,16 @@ public:
         gapWhat_.clear();
         heldWhat_.clear();
     }
-    double maxGapMs() const { return maxGapNs_ / 1e6; }   // raw: wall time between two ticks
-    double maxHeldMs() const { return maxHeldNs_ / 1e6; } // on a CPU + asleep outside the event loop
+    double maxGapMs() const { return maxGapNs_ / 1e6; } // raw: wall time between two ticks
+    double maxHeldMs() const {
+        return maxHeldNs_ / 1e6;
+    } // on a CPU + asleep outside the event loop
     long ticks() const { return ticks_; }
     std::string summary() const {
         std::ostringstream out;
-        out << "UI probe: " << ticks_ << " ticks, longest held " << maxHeldMs() << " ms (" << heldWhat_
-            << "); longest raw gap " << maxGapMs() << " ms (" << gapWhat_ << "); " << totalWaitNs_ / 1e6
-            << " ms waiting for a CPU in all"
+        out << "UI probe: " << ticks_ << " ticks, longest held " << maxHeldMs() << " ms ("
+            << heldWhat_ << "); longest raw gap " << maxGapMs() << " ms (" << gapWhat_ << "); "
+            << totalWaitNs_ / 1e6 << " ms waiting for a CPU in all"
             << (kernelAccounting() ? "" : " (no kernel accounting: held = raw)");
         return out.str();
     }
@@ -194,9 +194,11 @@ private:
         const bool asleepIdle = both && sleeping > 0 && idle == sleeping;
         const long long held = both ? onCpu + (asleepIdle ? 0 : asleep) : gap;
         std::ostringstream what;
-        what << onCpu / 1e6 << " ms on a CPU, " << waited / 1e6 << " ms waiting for one, " << asleep / 1e6
-             << " ms asleep" << (asleepIdle ? " in the event loop" : "") << "; syscalls seen:";
-        for (const std::string& s : seen) what << ' ' << s;
+        what << onCpu / 1e6 << " ms on a CPU, " << waited / 1e6 << " ms waiting for one, "
+             << asleep / 1e6 << " ms asleep" << (asleepIdle ? " in the event loop" : "")
+             << "; syscalls seen:";
+        for (const std::string& s : seen)
+            what << ' ' << s;
         if (gap > maxGapNs_) {
             maxGapNs_ = gap;
             gapWhat_ = what.str();

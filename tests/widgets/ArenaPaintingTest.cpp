@@ -6,9 +6,8 @@
 
 #include <QFontMetrics>
 #include <QPainter>
-
-#include <cmath>
 #include <QTest>
+#include <cmath>
 
 using namespace coopdyna;
 
@@ -16,15 +15,19 @@ namespace {
 
 constexpr int kPx = 80; // pixels per cell in the test renders
 
-bool dark(QRgb p) { return qRed(p) < 110 && qGreen(p) < 110 && qBlue(p) < 110; }
+bool dark(QRgb p) {
+    return qRed(p) < 110 && qGreen(p) < 110 && qBlue(p) < 110;
+}
 
 // Dark pixels inside the rectangle [x0, x1) x [y0, y1), in cell-relative units (0..1) of cell c.
-int darkPixels(const QImage& image, QTransform t, double side, Cell c, double x0, double y0, double x1, double y1) {
+int darkPixels(const QImage& image, QTransform t, double side, Cell c, double x0, double y0,
+               double x1, double y1) {
     const QPointF a = t.map(QPointF((c.col + x0) * side, (c.row + y0) * side));
     const QPointF b = t.map(QPointF((c.col + x1) * side, (c.row + y1) * side));
     int n = 0;
     for (int y = int(a.y()); y < int(b.y()); ++y)
-        for (int x = int(a.x()); x < int(b.x()); ++x) n += dark(image.pixel(x, y)) ? 1 : 0;
+        for (int x = int(a.x()); x < int(b.x()); ++x)
+            n += dark(image.pixel(x, y)) ? 1 : 0;
     return n;
 }
 
@@ -36,8 +39,10 @@ std::shared_ptr<TeamSnapshot> teamWithArrows(const Maze& maze) {
     r.position = {3, 0};
     r.home = {3, 0};
     r.arrows.assign(static_cast<std::size_t>(maze.shape().cellCount()), kNoArrow);
-    r.arrows[static_cast<std::size_t>(maze.shape().indexOf({1, 2}))] = static_cast<std::int8_t>(Action::Right);
-    r.arrows[static_cast<std::size_t>(maze.shape().indexOf({2, 1}))] = static_cast<std::int8_t>(Action::Up);
+    r.arrows[static_cast<std::size_t>(maze.shape().indexOf({1, 2}))] =
+        static_cast<std::int8_t>(Action::Right);
+    r.arrows[static_cast<std::size_t>(maze.shape().indexOf({2, 1}))] =
+        static_cast<std::int8_t>(Action::Up);
     team->robots.push_back(r);
     return team;
 }
@@ -70,9 +75,11 @@ private slots:
                 const bool expected = (r == 1 && c == 2) || (r == 2 && c == 1);
                 const int n = darkPixels(image, t, s, {r, c}, 0.1, 0.1, 0.9, 0.9);
                 if (expected)
-                    QVERIFY2(n > 20, qPrintable(QStringLiteral("no arrow in (%1,%2)").arg(r).arg(c)));
+                    QVERIFY2(n > 20,
+                             qPrintable(QStringLiteral("no arrow in (%1,%2)").arg(r).arg(c)));
                 else
-                    QVERIFY2(n == 0, qPrintable(QStringLiteral("an arrow in (%1,%2)").arg(r).arg(c)));
+                    QVERIFY2(n == 0,
+                             qPrintable(QStringLiteral("an arrow in (%1,%2)").arg(r).arg(c)));
             }
         // Direction: the right arrow's head is on the right; the up arrow's head at the top.
         QVERIFY(darkPixels(image, t, s, {1, 2}, 0.62, 0.30, 0.82, 0.45) > 0);
@@ -108,8 +115,9 @@ private slots:
         team->rig = true;
         RobotSnapshot r;
         r.id = 2;
-        r.position = {0, 0};                              // the decision cell ...
-        r.groundPose = GroundPose{0.60, 0.40, M_PI / 2}; // ... but tracked in cell (1, 2), off its centre
+        r.position = {0, 0}; // the decision cell ...
+        r.groundPose =
+            GroundPose{0.60, 0.40, M_PI / 2}; // ... but tracked in cell (1, 2), off its centre
         r.tracked = true;
         team->robots.push_back(r);
         QImage image(4 * kPx, 4 * kPx, QImage::Format_RGB32);
@@ -123,14 +131,17 @@ private slots:
             scene.layers = ArenaLayer::Robots;
             ArenaPainter::paint(p, t, scene);
         }
-        // The disc's colour a little off the pose (the label sits on the centre), none at cell (0, 0).
+        // The disc's colour a little off the pose (the label sits on the centre), none at cell (0,
+        // 0).
         const QPoint at = t.map(QPointF(0.60 - 0.05, 0.40)).toPoint();
         QCOMPARE(image.pixelColor(at).rgb(), robotColour(2).rgb());
-        QVERIFY(image.pixelColor(t.map(QPointF(0.125, 0.125)).toPoint()).rgb() != robotColour(2).rgb());
+        QVERIFY(image.pixelColor(t.map(QPointF(0.125, 0.125)).toPoint()).rgb() !=
+                robotColour(2).rgb());
         // Heading +y (down the rows): the yellow wedge is below the centre, not above.
         const QColor below = image.pixelColor(t.map(QPointF(0.60, 0.40 + 0.055)).toPoint());
         const QColor above = image.pixelColor(t.map(QPointF(0.60, 0.40 - 0.055)).toPoint());
-        QVERIFY2(below.red() > 200 && below.green() > 180 && below.blue() < 120, qPrintable(below.name()));
+        QVERIFY2(below.red() > 200 && below.green() > 180 && below.blue() < 120,
+                 qPrintable(below.name()));
         QCOMPARE(above.rgb(), robotColour(2).rgb());
     }
 
@@ -149,8 +160,8 @@ private slots:
         font.setBold(true);
         const QString label = QStringLiteral("1  123.45 px");
         const int expectedWidth = QFontMetrics(font).horizontalAdvance(label) + 10;
-        const QList<QPointF> points{{200, 150}, {2, 2},     {200, 2},  {398, 2},  {2, 150},
-                                    {398, 150}, {2, 298},   {200, 298}, {398, 298}, {385, 20}};
+        const QList<QPointF> points{{200, 150}, {2, 2},   {200, 2},   {398, 2},   {2, 150},
+                                    {398, 150}, {2, 298}, {200, 298}, {398, 298}, {385, 20}};
         for (const QPointF& at : points) {
             CalibrationOverlay overlay;
             overlay.points = {at};
@@ -168,17 +179,29 @@ private slots:
                         y1 = std::max(y1, y);
                     }
             const QString where = QStringLiteral("point (%1, %2): label [%3..%4] x [%5..%6]")
-                                      .arg(at.x()).arg(at.y()).arg(x0).arg(x1).arg(y0).arg(y1);
+                                      .arg(at.x())
+                                      .arg(at.y())
+                                      .arg(x0)
+                                      .arg(x1)
+                                      .arg(y0)
+                                      .arg(y1);
             QVERIFY2(x1 >= 0, qPrintable(where + " not drawn"));
-            QVERIFY2(x1 - x0 + 1 >= expectedWidth - 1, qPrintable(where + QStringLiteral(" narrower than %1").arg(expectedWidth)));
+            QVERIFY2(x1 - x0 + 1 >= expectedWidth - 1,
+                     qPrintable(where + QStringLiteral(" narrower than %1").arg(expectedWidth)));
             QVERIFY2(y1 - y0 + 1 >= 17, qPrintable(where + " cut vertically"));
-            QVERIFY2(x0 > 0 && y0 > 0 && x1 < image.width() - 1 && y1 < image.height() - 1, qPrintable(where + " touches the edge"));
-            const QRectF placed = ArenaView::calibrationLabelRect(at, QSizeF(expectedWidth, 18), QRectF(view.rect()));
+            QVERIFY2(x0 > 0 && y0 > 0 && x1 < image.width() - 1 && y1 < image.height() - 1,
+                     qPrintable(where + " touches the edge"));
+            const QRectF placed =
+                ArenaView::calibrationLabelRect(at, QSizeF(expectedWidth, 18), QRectF(view.rect()));
             QVERIFY2(QRectF(view.rect()).contains(placed), qPrintable(where));
         }
         // Away from the edges the label keeps its place up and to the right of the point.
-        QVERIFY(ArenaView::calibrationLabelRect({200, 150}, QSizeF(expectedWidth, 18), QRectF(view.rect())).left() > 200);
-        QVERIFY(ArenaView::calibrationLabelRect({200, 150}, QSizeF(expectedWidth, 18), QRectF(view.rect())).bottom() < 150);
+        QVERIFY(ArenaView::calibrationLabelRect({200, 150}, QSizeF(expectedWidth, 18),
+                                                QRectF(view.rect()))
+                    .left() > 200);
+        QVERIFY(ArenaView::calibrationLabelRect({200, 150}, QSizeF(expectedWidth, 18),
+                                                QRectF(view.rect()))
+                    .bottom() < 150);
     }
 
     void cameraModeProjectsTheOverlayThroughTheHomography() {

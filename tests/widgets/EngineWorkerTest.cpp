@@ -19,7 +19,8 @@ using namespace coopdyna;
 namespace {
 
 Maze loadMaze(const char* name) {
-    const MazeLoad load = loadMazeFile(QStringLiteral(COOPDYNA_MAZE_DIR "/") + QString::fromLatin1(name));
+    const MazeLoad load =
+        loadMazeFile(QStringLiteral(COOPDYNA_MAZE_DIR "/") + QString::fromLatin1(name));
     if (!load.maze) qFatal("%s", load.error.c_str());
     return *load.maze;
 }
@@ -109,7 +110,8 @@ private slots:
         const long tick = snapshots.last().at(0).value<TeamSnapshotPtr>()->tick;
         QTest::qWait(200);
         QCOMPARE(snapshots.last().at(0).value<TeamSnapshotPtr>()->tick, tick);
-        QCOMPARE(snapshots.last().at(0).value<TeamSnapshotPtr>()->state, EngineState::EmergencyStopped);
+        QCOMPARE(snapshots.last().at(0).value<TeamSnapshotPtr>()->state,
+                 EngineState::EmergencyStopped);
     }
 
     void snapshotsComeAtMostThirtyTimesASecond() {
@@ -208,7 +210,8 @@ private slots:
         QSignalSpy errors(&engine, &TrialEngine::errorOccurred);
         QSignalSpy legs(&engine, &TrialEngine::legEnded);
         engine.setTicksPerSecond(0);
-        TrialSetup setup = paperSetup(blocker + QStringLiteral("/session")); // a folder inside a file
+        TrialSetup setup =
+            paperSetup(blocker + QStringLiteral("/session")); // a folder inside a file
         setup.config.trials = 2;
         engine.setSetup(setup);
         engine.start();

@@ -1,5 +1,6 @@
 // The GUI's command line: good options pass, bad ones are refused with a message naming them.
 #include "GuiOptions.h"
+
 #include "NoticeBanner.h"
 
 #include <QTemporaryDir>
@@ -28,10 +29,10 @@ private slots:
             QVERIFY(file.open(QIODevice::WriteOnly));
             file.write("{}");
         }
-        const GuiOptionsParse p = parseGuiOptions({"coopdyna", "--rig", "hardware", "--camera", "0", "--serial",
-                                                   "/dev/ttyUSB0", "--calibration", cal, "--robots-config", robots,
-                                                   "--record-dir", tmp.filePath("s"), "--autostart", "--speed", "max",
-                                                   "--screenshot", tmp.filePath("shot.png")});
+        const GuiOptionsParse p = parseGuiOptions(
+            {"coopdyna", "--rig", "hardware", "--camera", "0", "--serial", "/dev/ttyUSB0",
+             "--calibration", cal, "--robots-config", robots, "--record-dir", tmp.filePath("s"),
+             "--autostart", "--speed", "max", "--screenshot", tmp.filePath("shot.png")});
         QVERIFY2(p.options.has_value(), qPrintable(p.error));
         QCOMPARE(p.options->rig, QStringLiteral("hardware"));
         QCOMPARE(p.options->camera, QStringLiteral("0"));
@@ -43,16 +44,18 @@ private slots:
         QTest::addColumn<QStringList>("args");
         QTest::addColumn<QString>("mentions");
         QTest::newRow("rig") << QStringList{"coopdyna", "--rig", "robots"} << "--rig robots";
-        QTest::newRow("calibration") << QStringList{"coopdyna", "--calibration", "/nonexistent/cal.json"}
-                                     << "/nonexistent/cal.json";
+        QTest::newRow("calibration")
+            << QStringList{"coopdyna", "--calibration", "/nonexistent/cal.json"}
+            << "/nonexistent/cal.json";
         QTest::newRow("maze") << QStringList{"coopdyna", "--maze", "/nonexistent.maze"} << "--maze";
-        QTest::newRow("camera file") << QStringList{"coopdyna", "--camera", "/nonexistent/video.avi"} << "--camera";
+        QTest::newRow("camera file")
+            << QStringList{"coopdyna", "--camera", "/nonexistent/video.avi"} << "--camera";
         QTest::newRow("speed") << QStringList{"coopdyna", "--speed", "-3"} << "--speed";
         QTest::newRow("unknown") << QStringList{"coopdyna", "--frobnicate"} << "frobnicate";
         QTest::newRow("resume") << QStringList{"coopdyna", "--resume", "/nonexistent/session"}
                                 << "--resume /nonexistent/session: not a session folder";
-        QTest::newRow("screenshot dir") << QStringList{"coopdyna", "--screenshot", "/nonexistent/dir/a.png"}
-                                        << "--screenshot";
+        QTest::newRow("screenshot dir")
+            << QStringList{"coopdyna", "--screenshot", "/nonexistent/dir/a.png"} << "--screenshot";
     }
 
     void refusesBadOptionsNamingThem() {
@@ -70,7 +73,8 @@ private slots:
         QVERIFY2(ok.options.has_value(), qPrintable(ok.error));
         QCOMPARE(ok.options->resume, tmp.path());
         QCOMPARE(ok.options->recordDir, tmp.path());
-        const GuiOptionsParse other = parseGuiOptions({"coopdyna", "--resume", tmp.path(), "--record-dir", tmp.filePath("x")});
+        const GuiOptionsParse other = parseGuiOptions(
+            {"coopdyna", "--resume", tmp.path(), "--record-dir", tmp.filePath("x")});
         QVERIFY(!other.options.has_value());
         QVERIFY2(other.error.contains("--record-dir"), qPrintable(other.error));
     }

@@ -1,29 +1,28 @@
 // The operator station on the hardware path with no hardware: coopdyna-robotsim's pty (the serial
-// radio) and MJPEG camera, its calibration file; frames, tracked robots and E-STOP to the radio. And
-// a real MJPEG stream (read by cv::VideoCapture over HTTP) that ends mid-trial and comes back.
+// radio) and MJPEG camera, its calibration file; frames, tracked robots and E-STOP to the radio.
+// And a real MJPEG stream (read by cv::VideoCapture over HTTP) that ends mid-trial and comes back.
 #include "ArenaView.h"
-#include "support/EventLoopProbe.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
 #include "TrialControlsPanel.h"
 #include "files/MazeFile.h"
 #include "rig/MjpegServer.h"
 #include "rig/PtyRobotSimulator.h"
+#include "support/EventLoopProbe.h"
+#include "support/TestSettings.h"
 #include "vision/CalibrationFile.h"
 #include "vision/HomographyCalibration.h"
 #include "vision/SimulatedCamera.h"
 
-#include "support/TestSettings.h"
 #include <QApplication>
 #include <QDialog>
 #include <QProcess>
-#include <QThread>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
-
+#include <QThread>
 #include <algorithm>
 #include <cmath>
 #include <mutex>
@@ -36,14 +35,15 @@ namespace {
 const QString kMaze = QStringLiteral(COOPDYNA_MAZE_DIR "/paper-two-robots.maze");
 
 std::optional<QString> nextLine(QProcess& p, int ms) {
-    if (!QTest::qWaitFor([&] { return p.canReadLine() || p.waitForReadyRead(10); }, ms)) return std::nullopt;
+    if (!QTest::qWaitFor([&] { return p.canReadLine() || p.waitForReadyRead(10); }, ms))
+        return std::nullopt;
     return QString::fromUtf8(p.readLine()).trimmed();
 }
 
 // The far side of the hardware path, on its own thread (so that rendering and JPEG encoding do not
-// load the UI thread the probe measures): simulated robots behind a pty (rig::PtyRobotSimulator) and
-// their camera served as MJPEG over HTTP by a rig::MjpegServer that the test closes and reopens on
-// the same port.
+// load the UI thread the probe measures): simulated robots behind a pty (rig::PtyRobotSimulator)
+// and their camera served as MJPEG over HTTP by a rig::MjpegServer that the test closes and reopens
+// on the same port.
 class StreamRig {
 public:
     explicit StreamRig(const Maze& maze) {
@@ -52,7 +52,8 @@ public:
         onThread([this, maze] {
             const std::vector<Cell> homes = robotHomes(maze, 1);
             rig::PtyRobotSimulatorSettings settings;
-            sim_ = std::make_unique<rig::PtyRobotSimulator>(maze, homes, sim::RobotPhysics{}, settings, 5);
+            sim_ = std::make_unique<rig::PtyRobotSimulator>(maze, homes, sim::RobotPhysics{},
+                                                            settings, 5);
             RobotMarkerConfig markers = defaultRobotMarkerConfig();
             markers.robots.resize(1);
             SimulatedCameraOptions options;
@@ -64,7 +65,8 @@ public:
             timer_->setInterval(66); // 15 frames per second, as a cheap webcam
             QObject::connect(timer_.get(), &QTimer::timeout, [this] {
                 std::vector<GroundPose> poses;
-                for (int r = 0; r < sim_->arena().robotCount(); ++r) poses.push_back(sim_->arena().robot(r).pose());
+                for (int r = 0; r < sim_->arena().robotCount(); ++r)
+                    poses.push_back(sim_->arena().robot(r).pose());
                 {
                     const std::lock_guard lock(poseMutex_);
                     pose_ = poses.front();
@@ -90,14 +92,18 @@ public:
     QString serialPath() { return QString::fromStdString(sim_->serialPath()); }
     QString url() const { return QStringLiteral("http://127.0.0.1:%1/stream.mjpg").arg(port_); }
     quint16 port() const { return port_; }
-    // The perfect calibration of the camera (its four outer maze corners), as coopdyna-robotsim writes it.
+    // The perfect calibration of the camera (its four outer maze corners), as coopdyna-robotsim
+    // writes it.
     bool writeCalibration(const QString& path, const Maze& maze) {
         std::vector<PointPair> pairs;
-        for (const Eigen::Vector2d& g : mazeOuterCornersGround(maze)) pairs.push_back({*camera_->homography().toImage(g), g});
+        for (const Eigen::Vector2d& g : mazeOuterCornersGround(maze))
+            pairs.push_back({*camera_->homography().toImage(g), g});
         return saveCalibrationFile(fitCalibration(pairs, {}, 640, 480), path).empty();
     }
     // The stream ends: the server and every client connection close.
-    void closeStream() { onThread([this] { server_.reset(); }); }
+    void closeStream() {
+        onThread([this] { server_.reset(); });
+    }
     bool reopenStream() {
         bool ok = false;
         onThread([this, &ok] {
@@ -107,14 +113,17 @@ public:
         return ok;
     }
     // The robot's true pose (the simulation's, not the tracker's), as of the last camera tick; read
-    // without waiting for the rig's thread, so that the test does not block the UI thread it measures.
+    // without waiting for the rig's thread, so that the test does not block the UI thread it
+    // measures.
     GroundPose truePose() {
         const std::lock_guard lock(poseMutex_);
         return pose_;
     }
 
 private:
-    template <typename F> void onThread(F f) { QMetaObject::invokeMethod(&host_, f, Qt::BlockingQueuedConnection); }
+    template <typename F> void onThread(F f) {
+        QMetaObject::invokeMethod(&host_, f, Qt::BlockingQueuedConnection);
+    }
 
     QThread thread_;
     QObject host_;
@@ -129,7 +138,8 @@ private:
 
 int visibleDialogs() {
     int n = 0;
-    for (QWidget* w : QApplication::topLevelWidgets()) n += qobject_cast<QDialog*>(w) && w->isVisible() ? 1 : 0;
+    for (QWidget* w : QApplication::topLevelWidgets())
+        n += qobject_cast<QDialog*>(w) && w->isVisible() ? 1 : 0;
     return n;
 }
 
@@ -150,8 +160,8 @@ private slots:
         const QString calibration = tmp_.filePath(QStringLiteral("cal.json"));
         QProcess sim;
         sim.start(QStringLiteral(COOPDYNA_ROBOTSIM),
-                  {"--maze", kMaze, "--robots", "1", "--http-port", "0", "--write-calibration", calibration,
-                   "--exit-with-parent"});
+                  {"--maze", kMaze, "--robots", "1", "--http-port", "0", "--write-calibration",
+                   calibration, "--exit-with-parent"});
         const auto serial = nextLine(sim, 5000);
         QVERIFY2(serial && serial->startsWith("serial: "), qPrintable(sim.readAllStandardError()));
         const auto camera = nextLine(sim, 5000);
@@ -183,7 +193,8 @@ private slots:
             window.startOrResume();
             QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Running, 5000);
             // The tracker sees the robot through the camera, and the radio link is up.
-            QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team() && window.arenaView()->team()->rig &&
+            QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team() &&
+                                         window.arenaView()->team()->rig &&
                                          window.arenaView()->team()->robots.size() == 1 &&
                                          *window.arenaView()->team()->robots[0].tracked &&
                                          *window.arenaView()->team()->robots[0].linkUp,
@@ -192,19 +203,21 @@ private slots:
             window.emergencyStop();
             QCOMPARE(estop.count(), 1);
             QCOMPARE(window.rig().state(), EngineState::EmergencyStopped);
-            QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->state == EngineState::EmergencyStopped &&
-                                         window.arenaView()->team()->robots[0].lastCommand == "stop",
-                                     5000);
+            QTRY_VERIFY_WITH_TIMEOUT(
+                window.arenaView()->team()->state == EngineState::EmergencyStopped &&
+                    window.arenaView()->team()->robots[0].lastCommand == "stop",
+                5000);
         }
         sim.terminate();
         if (!sim.waitForFinished(3000)) sim.kill();
         sim.waitForFinished(3000);
     }
 
-    // A real camera stream ends mid-trial: the MJPEG server closes (cv::VideoCapture reading it over
-    // HTTP gets end of stream). The operator sees it once in the banner and no dialog; the robot is
-    // stopped and the trial pauses (tracking lost); the UI thread is never blocked 50 ms. When the
-    // stream is back, the capture reconnects (its backoff), the banner clears and the trial resumes.
+    // A real camera stream ends mid-trial: the MJPEG server closes (cv::VideoCapture reading it
+    // over HTTP gets end of stream). The operator sees it once in the banner and no dialog; the
+    // robot is stopped and the trial pauses (tracking lost); the UI thread is never blocked 50 ms.
+    // When the stream is back, the capture reconnects (its backoff), the banner clears and the
+    // trial resumes.
     void aRealStreamEndingMidTrialStopsTheRobotsOnceAndRecovers() {
         const MazeLoad maze = loadMazeFile(kMaze);
         QVERIFY(maze.maze);
@@ -230,28 +243,36 @@ private slots:
         window.startOrResume();
         QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Running, 5000);
         const auto team = [&window] { return window.arenaView()->team(); };
-        QTRY_VERIFY_WITH_TIMEOUT(team() && team()->rig && team()->robots.size() == 1 && *team()->robots[0].tracked &&
-                                     *team()->robots[0].linkUp && team()->robots[0].lastCommand != "stop",
+        QTRY_VERIFY_WITH_TIMEOUT(team() && team()->rig && team()->robots.size() == 1 &&
+                                     *team()->robots[0].tracked && *team()->robots[0].linkUp &&
+                                     team()->robots[0].lastCommand != "stop",
                                  15000);
         const int reportsBefore = window.banner()->reportCount();
 
         // 1. The stream ends. (The probe starts after the call, which waits for the rig's thread.)
         rig.closeStream();
         coopdyna::testing::EventLoopProbe probe;
-        QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("Camera gone")), 8000);
-        QTRY_VERIFY_WITH_TIMEOUT(team()->pauseCause == "tracking lost" && team()->robots[0].lastCommand == "stop", 5000);
-        QTRY_COMPARE_WITH_TIMEOUT(*team()->robots[0].posesPerSecond, 0.0, 3000); // no frames, no poses
-        QCOMPARE(window.rig().state(), EngineState::Running); // paused by the supervisor, not stopped
+        QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("Camera gone")),
+                                 8000);
+        QTRY_VERIFY_WITH_TIMEOUT(
+            team()->pauseCause == "tracking lost" && team()->robots[0].lastCommand == "stop", 5000);
+        QTRY_COMPARE_WITH_TIMEOUT(*team()->robots[0].posesPerSecond, 0.0,
+                                  3000); // no frames, no poses
+        QCOMPARE(window.rig().state(),
+                 EngineState::Running); // paused by the supervisor, not stopped
         // The robot has come to rest: it no longer moves on the floor.
         coopdyna::testing::waitMs(1000);
         const GroundPose a = rig.truePose();
         coopdyna::testing::waitMs(400);
         const GroundPose b = rig.truePose();
-        QVERIFY2(std::hypot(a.x - b.x, a.y - b.y) < 0.002, qPrintable(QString::number(std::hypot(a.x - b.x, a.y - b.y))));
-        // The capture retries (250 ms, 500 ms, 1 s, ...) while the stream is away: still one notice.
+        QVERIFY2(std::hypot(a.x - b.x, a.y - b.y) < 0.002,
+                 qPrintable(QString::number(std::hypot(a.x - b.x, a.y - b.y))));
+        // The capture retries (250 ms, 500 ms, 1 s, ...) while the stream is away: still one
+        // notice.
         coopdyna::testing::waitMs(2000);
         QCOMPARE(window.banner()->reportCount(), reportsBefore + 1);
-        QVERIFY(window.banner()->isVisible() && window.banner()->text().contains(QStringLiteral("Camera gone")));
+        QVERIFY(window.banner()->isVisible() &&
+                window.banner()->text().contains(QStringLiteral("Camera gone")));
         QCOMPARE(visibleDialogs(), 0);
         const double outage = probe.maxHeldMs();
         const std::string outageWhy = probe.summary();
@@ -267,7 +288,8 @@ private slots:
         const std::string recoveryWhy = probe.summary();
         QCOMPARE(window.banner()->reportCount(), reportsBefore + 1);
         QCOMPARE(visibleDialogs(), 0);
-        qInfo("UI event loop, longest held: stream gone %.1f ms, stream back %.1f ms", outage, recovery);
+        qInfo("UI event loop, longest held: stream gone %.1f ms, stream back %.1f ms", outage,
+              recovery);
         QVERIFY2(outage < coopdyna::testing::kUiHeldLimitMs, outageWhy.c_str());
         QVERIFY2(recovery < coopdyna::testing::kUiHeldLimitMs, recoveryWhy.c_str());
         window.stop();

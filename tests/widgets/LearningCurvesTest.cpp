@@ -1,5 +1,5 @@
-// The learning curves' numbers: steps per trial are the mean of the trial's legs (paper, section 4),
-// averaged over runs; the CSV export and the PNG export hold them.
+// The learning curves' numbers: steps per trial are the mean of the trial's legs (paper, section
+// 4), averaged over runs; the CSV export and the PNG export hold them.
 #include "LearningCurvesView.h"
 
 #include <QFile>
@@ -44,7 +44,9 @@ private slots:
         QVERIFY(file.open(QIODevice::ReadOnly | QIODevice::Text));
         const QStringList lines = QString::fromUtf8(file.readAll()).split('\n', Qt::SkipEmptyParts);
         QCOMPARE(lines.size(), 3);
-        QCOMPARE(lines[0], QStringLiteral("trial,robot1_steps,robot1_deadlocks,robot2_steps,robot2_deadlocks"));
+        QCOMPARE(
+            lines[0],
+            QStringLiteral("trial,robot1_steps,robot1_deadlocks,robot2_steps,robot2_deadlocks"));
         const QStringList t1 = lines[1].split(',');
         QCOMPARE(t1[0], QStringLiteral("1"));
         QCOMPARE(t1[1].toDouble(), 25.0);

@@ -1,20 +1,20 @@
 // The main window as the operator uses it: E-STOP by button and by Esc, editing locked while a run
 // goes, a refused setup reported once in the banner.
-#include "ArenaView.h"
 #include "MainWindow.h"
+
+#include "ArenaView.h"
 #include "NoticeBanner.h"
 #include "StatusRateText.h"
 #include "TrialControlsPanel.h"
 #include "files/MazeFile.h"
-
 #include "support/TestSettings.h"
+
 #include <QPushButton>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
-
 #include <cmath>
 
 using namespace coopdyna;
@@ -42,7 +42,8 @@ class MainWindowTest : public QObject {
     GuiOptions options() const {
         GuiOptions o;
         o.recordDir = tmp_.filePath(QStringLiteral("session"));
-        o.screenshot = tmp_.filePath(QStringLiteral("unused.png")); // no settings written, no dialogs
+        o.screenshot =
+            tmp_.filePath(QStringLiteral("unused.png")); // no settings written, no dialogs
         o.grid = true; // these tests drive the grid executor; RigStationTest drives the rig
         return o;
     }

@@ -1,11 +1,12 @@
-// Maze editing through the arena view: a drag paints cells as one undo step; goal, homes and size too.
+// Maze editing through the arena view: a drag paints cells as one undo step; goal, homes and size
+// too.
 #include "ArenaView.h"
 #include "MazeDocument.h"
 
 #include <QApplication>
 #include <QSignalSpy>
-#include <QWheelEvent>
 #include <QTest>
+#include <QWheelEvent>
 
 using namespace coopdyna;
 
@@ -39,7 +40,8 @@ private slots:
         connect(view_.get(), &ArenaView::cellPainted, &document_, &MazeDocument::paintCell);
         connect(view_.get(), &ArenaView::strokeFinished, &document_, &MazeDocument::endStroke);
         connect(view_.get(), &ArenaView::goalPicked, &document_, &MazeDocument::setGoal);
-        connect(&document_, &MazeDocument::mazeChanged, view_.get(), [this] { view_->setMaze(document_.maze()); });
+        connect(&document_, &MazeDocument::mazeChanged, view_.get(),
+                [this] { view_->setMaze(document_.maze()); });
     }
 
     void cleanup() { view_.reset(); }
@@ -51,7 +53,8 @@ private slots:
         QTest::mouseMove(view_.get(), centreOf(*view_, {2, 2}));
         QTest::mouseMove(view_.get(), centreOf(*view_, {2, 3}));
         QTest::mouseRelease(view_.get(), Qt::LeftButton, {}, centreOf(*view_, {2, 3}));
-        for (int c = 1; c <= 3; ++c) QVERIFY(document_.maze().isObstacle({2, c}));
+        for (int c = 1; c <= 3; ++c)
+            QVERIFY(document_.maze().isObstacle({2, c}));
         QVERIFY(!document_.maze().isObstacle({2, 0}));
         QVERIFY(!document_.maze().isObstacle({2, 4}));
         QCOMPARE(document_.undoStack()->count(), 1); // one stroke, one undo step
@@ -111,11 +114,13 @@ private slots:
     void wheelZoomsAboutTheCursorAndMiddleDragPans() {
         const QPoint cursor = centreOf(*view_, {1, 4});
         const QPoint elsewhere = centreOf(*view_, {4, 0});
-        QWheelEvent zoomIn(QPointF(cursor), QPointF(view_->mapToGlobal(cursor)), QPoint(), QPoint(0, 480),
-                           Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+        QWheelEvent zoomIn(QPointF(cursor), QPointF(view_->mapToGlobal(cursor)), QPoint(),
+                           QPoint(0, 480), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
         QApplication::sendEvent(view_.get(), &zoomIn);
-        QCOMPARE(*view_->cellAt(QPointF(cursor)), (Cell{1, 4})); // the cell under the cursor stays put
-        QVERIFY(view_->cellAt(QPointF(elsewhere)) != std::optional<Cell>(Cell{4, 0})); // the rest grew
+        QCOMPARE(*view_->cellAt(QPointF(cursor)),
+                 (Cell{1, 4})); // the cell under the cursor stays put
+        QVERIFY(view_->cellAt(QPointF(elsewhere)) !=
+                std::optional<Cell>(Cell{4, 0})); // the rest grew
         const std::optional<Cell> before = view_->cellAt(QPointF(300, 250));
         QTest::mousePress(view_.get(), Qt::MiddleButton, {}, QPoint(300, 250));
         QTest::mouseMove(view_.get(), QPoint(300 + 2 * 200, 250));

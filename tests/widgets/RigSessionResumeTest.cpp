@@ -13,8 +13,8 @@
 #include "experiment/Checkpoint.h"
 #include "files/ExperimentCheckpointFile.h"
 #include "files/MazeFile.h"
-
 #include "support/TestSettings.h"
+
 #include <QDir>
 #include <QFile>
 #include <QJsonDocument>
@@ -24,7 +24,6 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
-
 #include <map>
 #include <set>
 #include <tuple>
@@ -55,10 +54,13 @@ QByteArray fileBytes(const QString& path) {
     return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
 }
 
-long csvRowsIn(const QByteArray& text) { return text.count('\n') - 1; }
+long csvRowsIn(const QByteArray& text) {
+    return text.count('\n') - 1;
+}
 
 std::optional<QString> robotsimLine(QProcess& p, int ms) {
-    if (!QTest::qWaitFor([&] { return p.canReadLine() || p.waitForReadyRead(10); }, ms)) return std::nullopt;
+    if (!QTest::qWaitFor([&] { return p.canReadLine() || p.waitForReadyRead(10); }, ms))
+        return std::nullopt;
     return QString::fromUtf8(p.readLine()).trimmed();
 }
 
@@ -72,7 +74,8 @@ class RigSessionResumeTest : public QObject {
     GuiOptions windowOptions(const QString& recordDir) const {
         GuiOptions o;
         o.recordDir = recordDir;
-        o.screenshot = tmp_.filePath(QStringLiteral("unused.png")); // no settings written, no dialogs
+        o.screenshot =
+            tmp_.filePath(QStringLiteral("unused.png")); // no settings written, no dialogs
         o.timeScale = 50.0;
         return o;
     }
@@ -88,7 +91,8 @@ private slots:
         // The child is the sanitizer-built GUI running a real-time simulated trial; under ASan its
         // simulated camera renders too slowly for the trial to reach 4 legs in the test's time (the
         // first CI run with this test: none in 30 s). The in-process cases below run under ASan.
-        QSKIP("a real-time trial in a sanitizer-built child process (docs/reliability.md, Sanitizers)");
+        QSKIP("a real-time trial in a sanitizer-built child process (docs/reliability.md, "
+              "Sanitizers)");
 #endif
         const QString dir = tmp_.filePath(QStringLiteral("killed"));
         const QString legs = QDir(dir).filePath(QStringLiteral("legs.csv"));
@@ -100,7 +104,8 @@ private slots:
         {
             QSettings s(config + QStringLiteral("/coopdyna/coopdyna.conf"), QSettings::IniFormat);
             s.setValue(QStringLiteral("trial/config"),
-                       QString::fromUtf8(QJsonDocument(experimentConfigJson(rigResumeConfig())).toJson(QJsonDocument::Compact)));
+                       QString::fromUtf8(QJsonDocument(experimentConfigJson(rigResumeConfig()))
+                                             .toJson(QJsonDocument::Compact)));
         }
         QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
         env.insert(QStringLiteral("XDG_CONFIG_HOME"), config);
@@ -110,9 +115,11 @@ private slots:
         victim.setProcessEnvironment(env);
         victim.setProcessChannelMode(QProcess::MergedChannels);
         victim.start(QStringLiteral(COOPDYNA_GUI_BINARY),
-                     {QStringLiteral("--maze"), QStringLiteral(COOPDYNA_MAZE_DIR "/figure1-4x4.maze"), QStringLiteral("--rig"),
-                      QStringLiteral("sim"), QStringLiteral("--time-scale"), QStringLiteral("50"), QStringLiteral("--record-dir"),
-                      dir, QStringLiteral("--autostart")});
+                     {QStringLiteral("--maze"),
+                      QStringLiteral(COOPDYNA_MAZE_DIR "/figure1-4x4.maze"),
+                      QStringLiteral("--rig"), QStringLiteral("sim"),
+                      QStringLiteral("--time-scale"), QStringLiteral("50"),
+                      QStringLiteral("--record-dir"), dir, QStringLiteral("--autostart")});
         QVERIFY(victim.waitForStarted(10000));
         const auto checkpointedRows = [&] {
             try {
@@ -121,8 +128,10 @@ private slots:
                 return -1L;
             }
         };
-        QVERIFY2(QTest::qWaitFor([&] { return checkpointedRows() >= 4; }, 30000), victim.readAll().constData());
-        QVERIFY2(victim.state() == QProcess::Running, "the trial must still be going when it is killed");
+        QVERIFY2(QTest::qWaitFor([&] { return checkpointedRows() >= 4; }, 30000),
+                 victim.readAll().constData());
+        QVERIFY2(victim.state() == QProcess::Running,
+                 "the trial must still be going when it is killed");
         victim.kill(); // SIGKILL
         QVERIFY(victim.waitForFinished(10000));
         QCOMPARE(victim.exitStatus(), QProcess::CrashExit);
@@ -132,12 +141,15 @@ private slots:
         QVERIFY2(files.size() == 5, qPrintable(files.join(' ')));
         QVERIFY(loadMazeFile(QDir(dir).filePath(QStringLiteral("run-1.maze"))).maze.has_value());
         QJsonParseError parse{};
-        QVERIFY(QJsonDocument::fromJson(fileBytes(QDir(dir).filePath(QStringLiteral("run-1-parameters.json"))), &parse).isObject());
+        QVERIFY(QJsonDocument::fromJson(
+                    fileBytes(QDir(dir).filePath(QStringLiteral("run-1-parameters.json"))), &parse)
+                    .isObject());
         const QByteArray events = fileBytes(QDir(dir).filePath(QStringLiteral("events.log")));
         QVERIFY(events.endsWith('\n'));
         const QByteArray killedCsv = fileBytes(legs);
         QVERIFY(killedCsv.endsWith('\n')); // whole rows only: each is written and flushed at once
-        QCOMPARE(long(readLegsCsvPrefix(legs, csvRowsIn(killedCsv)).legs.size()), csvRowsIn(killedCsv));
+        QCOMPARE(long(readLegsCsvPrefix(legs, csvRowsIn(killedCsv)).legs.size()),
+                 csvRowsIn(killedCsv));
         const ExperimentCheckpoint checkpoint = loadExperimentCheckpoint(checkpointPath);
         QVERIFY(checkpoint.options.rfind("rig-session ", 0) == 0);
         QCOMPARE(checkpoint.run, 1);
@@ -152,7 +164,8 @@ private slots:
             QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Append));
             f.write("1,2,3,for");
         }
-        const QByteArray keptPrefix = fileBytes(legs).left(readLegsCsvPrefix(legs, checkpoint.csvRows).bytes);
+        const QByteArray keptPrefix =
+            fileBytes(legs).left(readLegsCsvPrefix(legs, checkpoint.csvRows).bytes);
         QCOMPARE(csvRowsIn(keptPrefix), checkpoint.csvRows);
 
         // The checkpoint's tables, restored independently of the window.
@@ -193,31 +206,37 @@ private slots:
             QCOMPARE(shown.evaluation[1], run.agent.evaluation(Leg::Back));
             for (int i = 0; i < cells; ++i) {
                 const std::optional<Action> a = run.agent.policy().arrow(i);
-                QCOMPARE(shown.arrows[static_cast<std::size_t>(i)], a ? static_cast<std::int8_t>(index(*a)) : kNoArrow);
+                QCOMPARE(shown.arrows[static_cast<std::size_t>(i)],
+                         a ? static_cast<std::int8_t>(index(*a)) : kNoArrow);
             }
             // The simulated robot stands at the centre of its checkpoint cell.
             QVERIFY(shown.groundPose.has_value());
             const GroundPose centre = cellCentre(run.agent.position(), reference.maze().cellSide());
-            QVERIFY(std::abs(shown.groundPose->x - centre.x) < 1e-9 && std::abs(shown.groundPose->y - centre.y) < 1e-9);
+            QVERIFY(std::abs(shown.groundPose->x - centre.x) < 1e-9 &&
+                    std::abs(shown.groundPose->y - centre.y) < 1e-9);
         }
         QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Finished, 60000);
 
-        // 4. legs.csv: the kept rows byte for byte, the torn tail gone, every row parses, no leg twice,
-        // the new rows continue each robot's trials, and every trial's every leg is there once.
+        // 4. legs.csv: the kept rows byte for byte, the torn tail gone, every row parses, no leg
+        // twice, the new rows continue each robot's trials, and every trial's every leg is there
+        // once.
         const QByteArray resumedCsv = fileBytes(legs);
         QVERIFY(resumedCsv.startsWith(keptPrefix));
         QVERIFY(!resumedCsv.contains("for\n") && resumedCsv.endsWith('\n'));
-        const LegsCsvPrefix all = readLegsCsvPrefix(legs, csvRowsIn(resumedCsv)); // throws on a bad row
+        const LegsCsvPrefix all =
+            readLegsCsvPrefix(legs, csvRowsIn(resumedCsv)); // throws on a bad row
         std::set<std::tuple<int, int, int>> seen;
         for (std::size_t i = 0; i < all.legs.size(); ++i) {
             const LegRecord& leg = all.legs[i];
             QCOMPARE(leg.run, 1);
-            QVERIFY2(seen.insert({leg.robot, leg.trial, int(leg.leg)}).second, "a leg recorded twice");
+            QVERIFY2(seen.insert({leg.robot, leg.trial, int(leg.leg)}).second,
+                     "a leg recorded twice");
             if (long(i) >= checkpoint.csvRows) QVERIFY(leg.trial >= checkpointTrial[leg.robot]);
         }
         QVERIFY(long(all.legs.size()) > checkpoint.csvRows);
         QCOMPARE(int(seen.size()), rigResumeConfig().robots * rigResumeConfig().trials * 2);
-        QVERIFY(fileBytes(QDir(dir).filePath(QStringLiteral("events.log"))).contains("resumed on the simulated rig"));
+        QVERIFY(fileBytes(QDir(dir).filePath(QStringLiteral("events.log")))
+                    .contains("resumed on the simulated rig"));
         // The end of the run is a consistency point: the last checkpoint counts every row.
         QCOMPARE(loadExperimentCheckpoint(checkpointPath).csvRows, csvRowsIn(resumedCsv));
     }
@@ -248,18 +267,21 @@ private slots:
 
         const auto snapshotOf = [](const QString& d) {
             QStringList out;
-            for (const QString& f : QDir(d).entryList(QDir::Files)) out << f + '\n' + QString::fromUtf8(fileBytes(QDir(d).filePath(f)));
+            for (const QString& f : QDir(d).entryList(QDir::Files))
+                out << f + '\n' + QString::fromUtf8(fileBytes(QDir(d).filePath(f)));
             return out;
         };
         const QStringList rigBefore = snapshotOf(rigDir), gridBefore = snapshotOf(gridDir);
-        MainWindow window(windowOptions(tmp_.filePath(QStringLiteral("elsewhere"))), rigResumeMaze(), QString());
+        MainWindow window(windowOptions(tmp_.filePath(QStringLiteral("elsewhere"))),
+                          rigResumeMaze(), QString());
         // The rig's resume, offered the grid session.
         QSignalSpy rigErrors(&window.rig(), &RigEngine::errorOccurred);
         QSignalSpy rigResumed(&window.rig(), &RigEngine::sessionResumed);
         window.rig().resumeSession(gridDir);
         QTRY_VERIFY_WITH_TIMEOUT(!rigErrors.isEmpty(), 5000);
         const QString rigMessage = rigErrors.last().at(1).toString();
-        QVERIFY2(rigMessage.contains(sessionCheckpointPath(gridDir) + ":2:9: the checkpoint of a grid-executor session"),
+        QVERIFY2(rigMessage.contains(sessionCheckpointPath(gridDir) +
+                                     ":2:9: the checkpoint of a grid-executor session"),
                  qPrintable(rigMessage));
         // The grid's resume, offered the rig session.
         QSignalSpy gridErrors(&window.engine(), &TrialEngine::errorOccurred);
@@ -267,7 +289,8 @@ private slots:
         window.engine().resumeSession(rigDir);
         QTRY_VERIFY_WITH_TIMEOUT(!gridErrors.isEmpty(), 5000);
         const QString gridMessage = gridErrors.last().at(1).toString();
-        QVERIFY2(gridMessage.contains(sessionCheckpointPath(rigDir) + ":2:9: the checkpoint of a rig session"),
+        QVERIFY2(gridMessage.contains(sessionCheckpointPath(rigDir) +
+                                      ":2:9: the checkpoint of a rig session"),
                  qPrintable(gridMessage));
         QTest::qWait(100);
         QCOMPARE(rigResumed.count(), 0);
@@ -282,15 +305,16 @@ private slots:
         window.stop();
     }
 
-    // The hardware path (coopdyna-robotsim's pty radio and MJPEG camera): a robot that is not in its
-    // checkpoint cell when a session resumes is never driven; the banner says where it must go.
+    // The hardware path (coopdyna-robotsim's pty radio and MJPEG camera): a robot that is not in
+    // its checkpoint cell when a session resumes is never driven; the banner says where it must go.
     void aHardwareResumeHoldsTheRobotsUntilTheyStandInTheirCheckpointCells() {
         const QString maze = QStringLiteral(COOPDYNA_MAZE_DIR "/paper-two-robots.maze");
         const QString calibration = tmp_.filePath(QStringLiteral("hw-cal.json"));
         const QString dir = tmp_.filePath(QStringLiteral("hardware-session"));
         QProcess sim;
-        sim.start(QStringLiteral(COOPDYNA_ROBOTSIM), {"--maze", maze, "--robots", "1", "--http-port", "0",
-                                                      "--write-calibration", calibration, "--exit-with-parent"});
+        sim.start(QStringLiteral(COOPDYNA_ROBOTSIM),
+                  {"--maze", maze, "--robots", "1", "--http-port", "0", "--write-calibration",
+                   calibration, "--exit-with-parent"});
         const auto serial = robotsimLine(sim, 5000);
         QVERIFY2(serial && serial->startsWith("serial: "), qPrintable(sim.readAllStandardError()));
         const auto camera = robotsimLine(sim, 5000);
@@ -306,7 +330,8 @@ private slots:
         const double side = load.maze->cellSide();
         const auto trackedCell = [](MainWindow& w, double cellSide) -> std::optional<Cell> {
             const TeamSnapshotPtr t = w.arenaView()->team();
-            if (!t || !t->rig || t->robots.size() != 1 || !t->robots[0].groundPose) return std::nullopt;
+            if (!t || !t->rig || t->robots.size() != 1 || !t->robots[0].groundPose)
+                return std::nullopt;
             return cellAtGround(t->robots[0].groundPose->x, t->robots[0].groundPose->y, cellSide);
         };
         Cell home;
@@ -318,13 +343,16 @@ private slots:
             window.controls()->setConfig(c);
             window.startOrResume();
             QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Running, 5000);
-            // The run's first checkpoint has the robot at home; stopped once it has driven out of it.
+            // The run's first checkpoint has the robot at home; stopped once it has driven out of
+            // it.
             QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(sessionCheckpointPath(dir)), 5000);
             home = GridExecutor(*load.maze, c, 1).robots()[0].agent.position();
-            QTRY_VERIFY_WITH_TIMEOUT(trackedCell(window, side) && *trackedCell(window, side) != home, 30000);
+            QTRY_VERIFY_WITH_TIMEOUT(
+                trackedCell(window, side) && *trackedCell(window, side) != home, 30000);
             window.emergencyStop();
         }
-        const ExperimentCheckpoint checkpoint = loadExperimentCheckpoint(sessionCheckpointPath(dir));
+        const ExperimentCheckpoint checkpoint =
+            loadExperimentCheckpoint(sessionCheckpointPath(dir));
         QCOMPARE(checkpoint.csvRows, 0L); // the start's: no leg ended yet, the robot at home
         QCOMPARE(sessionCheckpointKind(dir), std::optional<SessionKind>(SessionKind::Rig));
         const QByteArray checkpointBytes = fileBytes(sessionCheckpointPath(dir));
@@ -339,8 +367,12 @@ private slots:
         const Cell where = *trackedCell(window, side);
         QVERIFY(where != home);
         const QString expected = QStringLiteral("robot 1 is in (%1,%2); place it in (%3,%4)")
-                                     .arg(where.row).arg(where.col).arg(home.row).arg(home.col);
-        QTRY_VERIFY2_WITH_TIMEOUT(window.banner()->text().contains(expected), qPrintable(window.banner()->text()), 10000);
+                                     .arg(where.row)
+                                     .arg(where.col)
+                                     .arg(home.row)
+                                     .arg(home.col);
+        QTRY_VERIFY2_WITH_TIMEOUT(window.banner()->text().contains(expected),
+                                  qPrintable(window.banner()->text()), 10000);
         // Held: a second of control cycles, only stop; no decision; the checkpoint stands.
         for (int i = 0; i < 10; ++i) {
             QTest::qWait(100);

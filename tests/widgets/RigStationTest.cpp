@@ -1,16 +1,17 @@
-// The operator station on the simulated rig: camera mode with the overlay, click-to-calibrate, E-STOP
-// to the rig, faults in the banner, and an event-loop latency probe on the UI thread throughout.
+// The operator station on the simulated rig: camera mode with the overlay, click-to-calibrate,
+// E-STOP to the rig, faults in the banner, and an event-loop latency probe on the UI thread
+// throughout.
 #include "ArenaView.h"
-#include "support/EventLoopProbe.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
 #include "RobotsTableModel.h"
 #include "StationCameraPoseSource.h"
 #include "TrialControlsPanel.h"
 #include "files/MazeFile.h"
+#include "support/EventLoopProbe.h"
+#include "support/TestSettings.h"
 #include "vision/CalibrationFile.h"
 
-#include "support/TestSettings.h"
 #include <QDir>
 #include <QElapsedTimer>
 #include <QSettings>
@@ -19,7 +20,6 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTimer>
-
 #include <algorithm>
 
 using namespace coopdyna;
@@ -47,7 +47,8 @@ class RigStationTest : public QObject {
     GuiOptions options() {
         GuiOptions o;
         o.recordDir = tmp_.filePath(QStringLiteral("session-%1").arg(++session_));
-        o.screenshot = tmp_.filePath(QStringLiteral("unused.png")); // no settings written, no dialogs
+        o.screenshot =
+            tmp_.filePath(QStringLiteral("unused.png")); // no settings written, no dialogs
         o.timeScale = 4.0;
         return o;
     }
@@ -63,20 +64,23 @@ private slots:
         window.show();
         QVERIFY(QTest::qWaitForWindowExposed(&window));
         QVERIFY(window.onRig());
-        // The camera shows the arena before a run, with the overlay through the camera's calibration.
+        // The camera shows the arena before a run, with the overlay through the camera's
+        // calibration.
         QTRY_VERIFY_WITH_TIMEOUT(!window.arenaView()->cameraFrame().isNull(), 10000);
         QVERIFY(window.arenaView()->cameraMode());
         QCOMPARE(window.arenaView()->cameraFrame().width(), kStationCameraWidth);
 
         window.startOrResume();
         QVERIFY(waitForState(window.rig(), EngineState::Running));
-        // Tracked poses arrive: every robot is seen, on the floor near its home cell's centre at first.
-        QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team() && window.arenaView()->team()->rig &&
-                                     window.arenaView()->team()->robots.size() == 2 &&
-                                     std::all_of(window.arenaView()->team()->robots.begin(),
-                                                 window.arenaView()->team()->robots.end(),
-                                                 [](const RobotSnapshot& r) { return r.tracked && *r.tracked; }),
-                                 10000);
+        // Tracked poses arrive: every robot is seen, on the floor near its home cell's centre at
+        // first.
+        QTRY_VERIFY_WITH_TIMEOUT(
+            window.arenaView()->team() && window.arenaView()->team()->rig &&
+                window.arenaView()->team()->robots.size() == 2 &&
+                std::all_of(window.arenaView()->team()->robots.begin(),
+                            window.arenaView()->team()->robots.end(),
+                            [](const RobotSnapshot& r) { return r.tracked && *r.tracked; }),
+            10000);
         const TeamSnapshotPtr team = window.arenaView()->team();
         for (const RobotSnapshot& r : team->robots) {
             QVERIFY(r.groundPose.has_value());
@@ -86,10 +90,11 @@ private slots:
             QVERIFY(r.groundPose->y > 0 && r.groundPose->y < team->maze.rows() * s);
         }
         // Robots move: some command other than stop is sent within a few seconds.
-        QTRY_VERIFY_WITH_TIMEOUT(std::any_of(window.arenaView()->team()->robots.begin(),
-                                             window.arenaView()->team()->robots.end(),
-                                             [](const RobotSnapshot& r) { return r.lastCommand != "stop"; }),
-                                 10000);
+        QTRY_VERIFY_WITH_TIMEOUT(
+            std::any_of(window.arenaView()->team()->robots.begin(),
+                        window.arenaView()->team()->robots.end(),
+                        [](const RobotSnapshot& r) { return r.lastCommand != "stop"; }),
+            10000);
         QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->cameraFps > 1.0, 5000);
     }
 
@@ -108,7 +113,8 @@ private slots:
         const auto corners = mazeOuterCornersGround(maze);
         for (int i = 0; i < 4; ++i) {
             QCOMPARE(window.calibrationSession()->cornersClicked(), i);
-            QVERIFY(window.calibrationSession()->prompt().contains(QStringLiteral("corner %1 of 4").arg(i + 1)));
+            QVERIFY(window.calibrationSession()->prompt().contains(
+                QStringLiteral("corner %1 of 4").arg(i + 1)));
             const auto image = truth.toImage(corners[static_cast<std::size_t>(i)]);
             QVERIFY(image);
             const QPointF widget = arena->imageToWidget().map(QPointF(image->x(), image->y()));
@@ -127,7 +133,10 @@ private slots:
                 const auto back = fit->homography.toGround(*px);
                 QVERIFY(back);
                 QVERIFY2((*back - ground).norm() < 0.006,
-                         qPrintable(QStringLiteral("corner (%1,%2) off by %3 m").arg(r).arg(c).arg((*back - ground).norm())));
+                         qPrintable(QStringLiteral("corner (%1,%2) off by %3 m")
+                                        .arg(r)
+                                        .arg(c)
+                                        .arg((*back - ground).norm())));
             }
         }
         // An extra click snaps to the nearest grid corner and keeps the fit.
@@ -135,7 +144,9 @@ private slots:
         QTest::mouseClick(arena, Qt::LeftButton, Qt::NoModifier,
                           arena->imageToWidget().map(QPointF(extra->x(), extra->y())).toPoint());
         QCOMPARE(window.calibrationSession()->pairs().size(), std::size_t(5));
-        QVERIFY((window.calibrationSession()->pairs().back().ground - Eigen::Vector2d(2 * side, 3 * side)).norm() < 1e-9);
+        QVERIFY((window.calibrationSession()->pairs().back().ground -
+                 Eigen::Vector2d(2 * side, 3 * side))
+                    .norm() < 1e-9);
         QVERIFY(window.calibrationSession()->fit()->rmsPx < 2.0);
 
         QVERIFY(window.acceptCalibration());
@@ -143,9 +154,12 @@ private slots:
         QVERIFY(window.calibration().has_value());
         // Saved with the session, and the saved file gives the same map.
         const CalibrationLoad saved =
-            loadCalibrationFile(QDir(tmp_.filePath(QStringLiteral("session-%1").arg(session_))).filePath("calibration.json"));
+            loadCalibrationFile(QDir(tmp_.filePath(QStringLiteral("session-%1").arg(session_)))
+                                    .filePath("calibration.json"));
         QVERIFY2(saved.calibration.has_value(), saved.error.c_str());
-        QVERIFY((saved.calibration->homography.imageToGround() - window.calibration()->homography.imageToGround()).norm() < 1e-9);
+        QVERIFY((saved.calibration->homography.imageToGround() -
+                 window.calibration()->homography.imageToGround())
+                    .norm() < 1e-9);
         QVERIFY(arena->cameraMode());
     }
 
@@ -184,8 +198,10 @@ private slots:
         // 2. The camera dies: the banner names it and the trial pauses (tracking lost).
         probe.reset();
         window.rig().setCameraGone(true);
-        QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("Camera gone")), 5000);
-        QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team() && window.arenaView()->team()->pauseCause == "tracking lost" &&
+        QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("Camera gone")),
+                                 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team() &&
+                                     window.arenaView()->team()->pauseCause == "tracking lost" &&
                                      !*window.arenaView()->team()->robots.front().tracked,
                                  5000);
         const double cameraGone = probe.maxHeldMs();
@@ -198,23 +214,24 @@ private slots:
         QTest::keyClick(&window, Qt::Key_Escape);
         QCOMPARE(estop.count(), 1); // synchronous, on the UI thread
         QVERIFY(waitForState(window.rig(), EngineState::EmergencyStopped));
-        QTRY_VERIFY_WITH_TIMEOUT(std::all_of(window.arenaView()->team()->robots.begin(),
-                                             window.arenaView()->team()->robots.end(),
-                                             [](const RobotSnapshot& r) { return r.lastCommand == "stop"; }),
-                                 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(
+            std::all_of(window.arenaView()->team()->robots.begin(),
+                        window.arenaView()->team()->robots.end(),
+                        [](const RobotSnapshot& r) { return r.lastCommand == "stop"; }),
+            5000);
         coopdyna::testing::waitMs(300);
         const double emergency = probe.maxHeldMs();
         const std::string emergencyWhy = probe.summary();
 
-        qInfo("UI event loop, longest held: running %.1f ms, camera gone %.1f ms, E-STOP %.1f ms", running,
-              cameraGone, emergency);
+        qInfo("UI event loop, longest held: running %.1f ms, camera gone %.1f ms, E-STOP %.1f ms",
+              running, cameraGone, emergency);
         QVERIFY2(running < coopdyna::testing::kUiHeldLimitMs, runningWhy.c_str());
         QVERIFY2(cameraGone < coopdyna::testing::kUiHeldLimitMs, cameraGoneWhy.c_str());
         QVERIFY2(emergency < coopdyna::testing::kUiHeldLimitMs, emergencyWhy.c_str());
     }
 
-    // The rate column is each robot's own fresh-pose (closed-loop control) rate: a robot whose marker
-    // is found in only one frame of three shows about a third of the other's rate.
+    // The rate column is each robot's own fresh-pose (closed-loop control) rate: a robot whose
+    // marker is found in only one frame of three shows about a third of the other's rate.
     void rateColumnShowsEachRobotsOwnRate() {
         MainWindow window(options(), paperMaze(), QString());
         window.show();
@@ -222,11 +239,15 @@ private slots:
         window.rig().setTrackingDropout(2, 3);
         const auto rates = [&window]() -> std::pair<double, double> {
             const TeamSnapshotPtr t = window.arenaView()->team();
-            if (!t || t->robots.size() != 2 || !t->robots[0].posesPerSecond || !t->robots[1].posesPerSecond) return {0, 0};
+            if (!t || t->robots.size() != 2 || !t->robots[0].posesPerSecond ||
+                !t->robots[1].posesPerSecond)
+                return {0, 0};
             return {*t->robots[0].posesPerSecond, *t->robots[1].posesPerSecond};
         };
         // The idle preview tracks about 15 frames per second.
-        QTRY_VERIFY_WITH_TIMEOUT(rates().first > 8 && rates().second > 0 && rates().second < 0.55 * rates().first, 10000);
+        QTRY_VERIFY_WITH_TIMEOUT(rates().first > 8 && rates().second > 0 &&
+                                     rates().second < 0.55 * rates().first,
+                                 10000);
         // The table shows the two rates, as numbers that differ the same way.
         RobotsTableModel* model = window.robotsModel();
         QCOMPARE(model->rowCount(), 2);
@@ -239,7 +260,9 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(shown(0) > 8 && shown(1) > 0 && shown(1) < 0.55 * shown(0), 3000);
         // Restored, the rates come together again.
         window.rig().setTrackingDropout(2, 1);
-        QTRY_VERIFY_WITH_TIMEOUT(rates().first > 8 && std::abs(rates().second - rates().first) < 0.2 * rates().first, 10000);
+        QTRY_VERIFY_WITH_TIMEOUT(rates().first > 8 &&
+                                     std::abs(rates().second - rates().first) < 0.2 * rates().first,
+                                 10000);
     }
 
     void lostLinkIsShownAndPausesTheTrial() {
@@ -249,8 +272,10 @@ private slots:
         window.startOrResume();
         QVERIFY(waitForState(window.rig(), EngineState::Running));
         window.rig().setLinkCut(true);
-        QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("Radio link lost")), 5000);
-        QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team() && window.arenaView()->team()->robots.front().linkUp &&
+        QTRY_VERIFY_WITH_TIMEOUT(
+            window.banner()->text().contains(QStringLiteral("Radio link lost")), 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team() &&
+                                     window.arenaView()->team()->robots.front().linkUp &&
                                      !*window.arenaView()->team()->robots.front().linkUp,
                                  5000);
         QCOMPARE(window.arenaView()->team()->pauseCause, std::string("radio link lost"));
@@ -264,7 +289,8 @@ private slots:
         QCOMPARE(window.controls()->config().params.planner, PlannerKind::Prioritized);
         window.startOrResume();
         QVERIFY(waitForState(window.rig(), EngineState::Running));
-        QFile params(QDir(tmp_.filePath(QStringLiteral("session-%1").arg(session_))).filePath("run-1-parameters.json"));
+        QFile params(QDir(tmp_.filePath(QStringLiteral("session-%1").arg(session_)))
+                         .filePath("run-1-parameters.json"));
         QTRY_VERIFY_WITH_TIMEOUT(params.exists(), 5000);
         QVERIFY(params.open(QIODevice::ReadOnly));
         QVERIFY(params.readAll().contains("\"planner\": \"prioritized\""));

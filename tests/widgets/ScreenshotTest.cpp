@@ -26,8 +26,15 @@ Shot takeScreenshot(const QString& platform, const QString& xvfbRun, QTemporaryD
     env.insert(QStringLiteral("XDG_CONFIG_HOME"), tmp.filePath(QStringLiteral("config")));
     env.insert(QStringLiteral("QT_QPA_PLATFORM"), platform);
     app.setProcessEnvironment(env);
-    QStringList args{"--autostart", "--speed", "50", "--record-dir", tmp.filePath(QStringLiteral("session")),
-                     "--screenshot", png, "--screenshot-after", "1500"};
+    QStringList args{"--autostart",
+                     "--speed",
+                     "50",
+                     "--record-dir",
+                     tmp.filePath(QStringLiteral("session")),
+                     "--screenshot",
+                     png,
+                     "--screenshot-after",
+                     "1500"};
     if (xvfbRun.isEmpty()) {
         app.start(QStringLiteral(COOPDYNA_GUI_BINARY), args);
     } else {
@@ -36,18 +43,22 @@ Shot takeScreenshot(const QString& platform, const QString& xvfbRun, QTemporaryD
         app.start(xvfbRun, args);
     }
     Shot shot;
-    if (!app.waitForFinished(60000) || app.exitStatus() != QProcess::NormalExit || app.exitCode() != 0) {
-        shot.error = QStringLiteral("the app failed: ") + QString::fromUtf8(app.readAllStandardError());
+    if (!app.waitForFinished(60000) || app.exitStatus() != QProcess::NormalExit ||
+        app.exitCode() != 0) {
+        shot.error =
+            QStringLiteral("the app failed: ") + QString::fromUtf8(app.readAllStandardError());
         return shot;
     }
     const QString out = QString::fromUtf8(app.readAllStandardOutput());
-    const QRegularExpression line(QStringLiteral(R"(screenshot \S+ (\d+)x(\d+), camera view (\d+),(\d+) (\d+)x(\d+))"));
+    const QRegularExpression line(
+        QStringLiteral(R"(screenshot \S+ (\d+)x(\d+), camera view (\d+),(\d+) (\d+)x(\d+))"));
     const auto m = line.match(out);
     if (!m.hasMatch()) {
         shot.error = QStringLiteral("no camera view line in: ") + out;
         return shot;
     }
-    shot.camera = QRect(m.captured(3).toInt(), m.captured(4).toInt(), m.captured(5).toInt(), m.captured(6).toInt());
+    shot.camera = QRect(m.captured(3).toInt(), m.captured(4).toInt(), m.captured(5).toInt(),
+                        m.captured(6).toInt());
     shot.image = QImage(png);
     if (shot.image.size() != QSize(m.captured(1).toInt(), m.captured(2).toInt()))
         shot.error = QStringLiteral("the PNG's size is not the reported one");
@@ -61,17 +72,20 @@ void checkCameraArea(const Shot& shot) {
     QVERIFY(!shot.image.isNull());
     QVERIFY(shot.image.width() >= 800 && shot.image.height() >= 600);
     QVERIFY2(shot.image.rect().contains(shot.camera), "the camera view is outside the picture");
-    QVERIFY(shot.camera.width() >= shot.image.width() / 3 && shot.camera.height() >= shot.image.height() / 3);
+    QVERIFY(shot.camera.width() >= shot.image.width() / 3 &&
+            shot.camera.height() >= shot.image.height() / 3);
     QHash<QRgb, int> colours;
     int samples = 0;
     for (int y = shot.camera.top(); y < shot.camera.bottom(); y += 3)
         for (int x = shot.camera.left(); x < shot.camera.right(); x += 3, ++samples)
             ++colours[shot.image.pixel(x, y)];
     int largest = 0;
-    for (const int n : colours) largest = std::max(largest, n);
+    for (const int n : colours)
+        largest = std::max(largest, n);
     QVERIFY2(colours.size() > 50, qPrintable(QStringLiteral("%1 colours").arg(colours.size())));
-    QVERIFY2(largest < samples * 6 / 10,
-             qPrintable(QStringLiteral("one colour covers %1 of %2 samples").arg(largest).arg(samples)));
+    QVERIFY2(
+        largest < samples * 6 / 10,
+        qPrintable(QStringLiteral("one colour covers %1 of %2 samples").arg(largest).arg(samples)));
 }
 
 } // namespace

@@ -1,17 +1,18 @@
 // `coopdyna --resume SESSION`: a session recorded by the window (grid executor) is interrupted, its
 // legs.csv gets a later row and a torn one, and a new window resumes it from the checkpoint: the
-// tables and the trial counter are the checkpoint's, legs.csv is cut exactly like the CLI's --resume
-// and ends byte-identical to an uninterrupted run's. A bad session folder is refused, naming the
-// file, and changes nothing.
+// tables and the trial counter are the checkpoint's, legs.csv is cut exactly like the CLI's
+// --resume and ends byte-identical to an uninterrupted run's. A bad session folder is refused,
+// naming the file, and changes nothing.
+#include "SessionResume.h"
+
 #include "MainWindow.h"
 #include "NoticeBanner.h"
-#include "SessionResume.h"
 #include "TrialControlsPanel.h"
 #include "experiment/Checkpoint.h"
 #include "files/ExperimentCheckpointFile.h"
 #include "files/MazeFile.h"
-
 #include "support/TestSettings.h"
+
 #include <QDir>
 #include <QFile>
 #include <QSettings>
@@ -19,7 +20,6 @@
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
-
 #include <set>
 #include <tuple>
 
@@ -62,7 +62,8 @@ class SessionResumeTest : public QObject {
     GuiOptions options(const QString& session) const {
         GuiOptions o;
         o.recordDir = tmp_.filePath(session);
-        o.screenshot = tmp_.filePath(QStringLiteral("unused.png")); // no settings written, no dialogs
+        o.screenshot =
+            tmp_.filePath(QStringLiteral("unused.png")); // no settings written, no dialogs
         o.grid = true;
         return o;
     }
@@ -97,13 +98,15 @@ private slots:
             window.pause();
             QTRY_COMPARE_WITH_TIMEOUT(window.engine().state(), EngineState::Paused, 5000);
         }
-        const ExperimentCheckpoint checkpoint = loadExperimentCheckpoint(sessionCheckpointPath(dir));
+        const ExperimentCheckpoint checkpoint =
+            loadExperimentCheckpoint(sessionCheckpointPath(dir));
         QCOMPARE(checkpoint.run, 1);
         QVERIFY(checkpoint.csvRows >= 6);
         QCOMPARE(long(readAll(legs).count('\n')) - 1, checkpoint.csvRows); // pausing checkpoints
         // What a crash can leave: a row the checkpoint does not count and a torn last line.
         append(legs, "1,2,99,back,5,0\n1,1,99,for");
-        const QByteArray keptPrefix = readAll(legs).left(readLegsCsvPrefix(legs, checkpoint.csvRows).bytes);
+        const QByteArray keptPrefix =
+            readAll(legs).left(readLegsCsvPrefix(legs, checkpoint.csvRows).bytes);
 
         // The checkpoint's tables, restored independently of the window.
         GridExecutor reference(paperMaze(), testConfig(), 1);
@@ -125,8 +128,8 @@ private slots:
         QCOMPARE(window.sessionDirectory(), dir);
         QCOMPARE(window.controls()->config().seed, testConfig().seed);
         QCOMPARE(window.controls()->config().trials, testConfig().trials);
-        // The first picture of the resumed run is the checkpoint's: same tick, cells, trials, arrows
-        // and both evaluation functions, for every robot.
+        // The first picture of the resumed run is the checkpoint's: same tick, cells, trials,
+        // arrows and both evaluation functions, for every robot.
         QTRY_VERIFY_WITH_TIMEOUT(!snapshots.isEmpty(), 5000);
         const TeamSnapshotPtr first = snapshots.first().at(0).value<TeamSnapshotPtr>();
         QCOMPARE(first->tick, reference.ticks());
@@ -143,27 +146,31 @@ private slots:
             QCOMPARE(shown.evaluation[1], run.agent.evaluation(Leg::Back));
             for (int i = 0; i < cells; ++i) {
                 const std::optional<Action> a = run.agent.policy().arrow(i);
-                QCOMPARE(shown.arrows[static_cast<std::size_t>(i)], a ? static_cast<std::int8_t>(index(*a)) : kNoArrow);
+                QCOMPARE(shown.arrows[static_cast<std::size_t>(i)],
+                         a ? static_cast<std::int8_t>(index(*a)) : kNoArrow);
             }
         }
         QVERIFY(someTrialPastOne); // the trial counter continues, it does not start again
         QTRY_COMPARE_WITH_TIMEOUT(window.engine().state(), EngineState::Finished, 60000);
 
-        // 3. legs.csv: the kept rows first, the uncounted and torn rows gone, every row parses, no leg
-        // twice, every robot's every trial and leg once.
+        // 3. legs.csv: the kept rows first, the uncounted and torn rows gone, every row parses, no
+        // leg twice, every robot's every trial and leg once.
         const QByteArray resumedCsv = readAll(legs);
         QVERIFY(resumedCsv.startsWith(keptPrefix));
         QVERIFY(!resumedCsv.contains(",99,"));
         const long rows = long(resumedCsv.count('\n')) - 1;
-        const LegsCsvPrefix all = readLegsCsvPrefix(legs, rows); // throws on a row that does not parse
+        const LegsCsvPrefix all =
+            readLegsCsvPrefix(legs, rows); // throws on a row that does not parse
         QVERIFY(resumedCsv.endsWith('\n'));
         std::set<std::tuple<int, int, int, int>> seen;
         for (const LegRecord& leg : all.legs) {
             QCOMPARE(leg.run, 1);
-            QVERIFY2(seen.insert({leg.run, leg.robot, leg.trial, int(leg.leg)}).second, "a leg recorded twice");
+            QVERIFY2(seen.insert({leg.run, leg.robot, leg.trial, int(leg.leg)}).second,
+                     "a leg recorded twice");
         }
         QCOMPARE(int(seen.size()), testConfig().robots * testConfig().trials * 2);
-        QVERIFY(readAll(QDir(dir).filePath(QStringLiteral("events.log"))).contains("resumed from its checkpoint"));
+        QVERIFY(readAll(QDir(dir).filePath(QStringLiteral("events.log")))
+                    .contains("resumed from its checkpoint"));
 
         // 4. The same run without the interruption records the same legs, byte for byte.
         recordWholeRun(QStringLiteral("uninterrupted"));
@@ -178,7 +185,8 @@ private slots:
         const QString checkpointPath = sessionCheckpointPath(dir);
         const QByteArray goodCheckpoint = readAll(checkpointPath);
         const auto refused = [&](const QString& folder, const QString& names) {
-            const QByteArray legsBefore = readAll(legs), eventsBefore = readAll(events), cpBefore = readAll(checkpointPath);
+            const QByteArray legsBefore = readAll(legs), eventsBefore = readAll(events),
+                             cpBefore = readAll(checkpointPath);
             MainWindow window(options(QStringLiteral("elsewhere")), paperMaze(), QString());
             QSignalSpy errors(&window.engine(), &TrialEngine::errorOccurred);
             QSignalSpy resumed(&window.engine(), &TrialEngine::sessionResumed);
@@ -196,9 +204,11 @@ private slots:
             QCOMPARE(readAll(checkpointPath), cpBefore);
         };
         // No such folder; no checkpoint in it.
-        refused(tmp_.filePath(QStringLiteral("no-such-session")), QStringLiteral("no-such-session"));
+        refused(tmp_.filePath(QStringLiteral("no-such-session")),
+                QStringLiteral("no-such-session"));
         QVERIFY(QDir().mkpath(tmp_.filePath(QStringLiteral("empty"))));
-        refused(tmp_.filePath(QStringLiteral("empty")), QStringLiteral("empty/checkpoint.txt: no checkpoint"));
+        refused(tmp_.filePath(QStringLiteral("empty")),
+                QStringLiteral("empty/checkpoint.txt: no checkpoint"));
         // A checkpoint that is not one, with its position.
         {
             QFile f(checkpointPath);

@@ -1,10 +1,11 @@
-// The trial controls: settings round-trip, mode and team size stay consistent, buttons follow the state.
+// The trial controls: settings round-trip, mode and team size stay consistent, buttons follow the
+// state.
 #include "TrialControlsPanel.h"
 
-#include <QPushButton>
-#include <QSignalSpy>
 #include <QDoubleSpinBox>
 #include <QLineEdit>
+#include <QPushButton>
+#include <QSignalSpy>
 #include <QSpinBox>
 #include <QTest>
 
@@ -66,9 +67,11 @@ private slots:
             }
             const ExperimentConfig c = panel.config();
             const auto problem = validate(c);
-            QVERIFY2(!problem.has_value(), (std::string("after typing ") + typed + ": " + problem.value_or("")).c_str());
+            QVERIFY2(!problem.has_value(),
+                     (std::string("after typing ") + typed + ": " + problem.value_or("")).c_str());
             QVERIFY(c.robots >= 1 && c.robots <= 64);
-            if (QByteArray(typed) == "65") QCOMPARE(c.seed, std::uint64_t(65)); // the keys did arrive
+            if (QByteArray(typed) == "65")
+                QCOMPARE(c.seed, std::uint64_t(65)); // the keys did arrive
         }
     }
 

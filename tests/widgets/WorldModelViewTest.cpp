@@ -1,5 +1,6 @@
 // A robot's world-model panel shows what that robot knows, not the true maze (paper, Figure 5).
 #include "WorldModelView.h"
+
 #include "learning/WorldModel.h"
 
 #include <QTest>
@@ -8,7 +9,8 @@ using namespace coopdyna;
 
 namespace {
 
-QColor pixelIn(const QImage& image, const WorldModelView& view, double side, Cell c, double fx = 0.5, double fy = 0.5) {
+QColor pixelIn(const QImage& image, const WorldModelView& view, double side, Cell c,
+               double fx = 0.5, double fy = 0.5) {
     const QPointF p = view.groundToWidget().map(QPointF((c.col + fx) * side, (c.row + fy) * side));
     return image.pixelColor(p.toPoint());
 }
@@ -31,8 +33,10 @@ private slots:
         r.home = {0, 0};
         const int cells = maze.shape().cellCount();
         r.arrows.assign(static_cast<std::size_t>(cells), kNoArrow);
-        r.knowledge.assign(static_cast<std::size_t>(cells), static_cast<std::uint8_t>(CellKnowledge::Unknown));
-        r.knowledge[static_cast<std::size_t>(maze.shape().indexOf({0, 1}))] = static_cast<std::uint8_t>(CellKnowledge::Free);
+        r.knowledge.assign(static_cast<std::size_t>(cells),
+                           static_cast<std::uint8_t>(CellKnowledge::Unknown));
+        r.knowledge[static_cast<std::size_t>(maze.shape().indexOf({0, 1}))] =
+            static_cast<std::uint8_t>(CellKnowledge::Free);
         r.knowledge[static_cast<std::size_t>(maze.shape().indexOf({1, 1}))] =
             static_cast<std::uint8_t>(CellKnowledge::Obstacle);
         team->robots.push_back(r);
@@ -46,10 +50,10 @@ private slots:
         const QColor known = pixelIn(image, view, s, {0, 1});
         const QColor unknown = pixelIn(image, view, s, {0, 3});
         const QColor obstacle = pixelIn(image, view, s, {1, 1});
-        QVERIFY(known.lightness() > 240);                         // known free: white
+        QVERIFY(known.lightness() > 240);                                // known free: white
         QVERIFY(unknown.lightness() > 170 && unknown.lightness() < 225); // unknown: grey
-        QVERIFY(obstacle.lightness() < 50);                       // a known obstacle: black
-        QCOMPARE(pixelIn(image, view, s, {2, 2}), unknown);        // the unfound obstacle is unknown
+        QVERIFY(obstacle.lightness() < 50);                              // a known obstacle: black
+        QCOMPARE(pixelIn(image, view, s, {2, 2}), unknown); // the unfound obstacle is unknown
         QCOMPARE(pixelIn(image, view, s, {3, 4}, 0.2, 0.2), unknown); // the goal is not known yet
 
         auto later = std::make_shared<TeamSnapshot>(*team);
@@ -57,7 +61,8 @@ private slots:
         view.setTeam(later);
         image = view.grab().toImage();
         const QColor goal = pixelIn(image, view, s, {3, 4}, 0.2, 0.2);
-        QVERIFY2(goal.green() > goal.red() + 60 && goal.green() > goal.blue() + 40, qPrintable(goal.name()));
+        QVERIFY2(goal.green() > goal.red() + 60 && goal.green() > goal.blue() + 40,
+                 qPrintable(goal.name()));
     }
 };
 

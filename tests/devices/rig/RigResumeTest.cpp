@@ -5,9 +5,8 @@
 #include "rig/RigTrialSupervisor.h"
 #include "rig/SimulatedRig.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
+#include <gtest/gtest.h>
 #include <tuple>
 
 using namespace coopdyna;
@@ -33,7 +32,8 @@ ExperimentConfig resumeTestConfig() {
 
 std::vector<std::optional<GroundPose>> posesIn(const std::vector<Cell>& cells, double side) {
     std::vector<std::optional<GroundPose>> poses;
-    for (const Cell c : cells) poses.emplace_back(cellCentre(c, side));
+    for (const Cell c : cells)
+        poses.emplace_back(cellCentre(c, side));
     return poses;
 }
 
@@ -53,7 +53,8 @@ std::string checkpointAfterLegs(const Maze& maze, int legs) {
     std::string text;
     SimulatedRigLoop loop(rig, supervisor);
     loop.runUntil(3600, [&](const SimulatedRig&) {
-        if (text.empty() && ended >= legs && supervisor.betweenSteps()) text = writeCheckpoint(supervisor.team());
+        if (text.empty() && ended >= legs && supervisor.betweenSteps())
+            text = writeCheckpoint(supervisor.team());
     });
     return text;
 }
@@ -69,9 +70,11 @@ TEST(RigResume, ACheckpointBetweenStepsRestoresIntoAFreshSupervisorExactly) {
     const double side = maze.cellSide();
     bool drove = false;
     for (int i = 0; i < 50 && !drove; ++i)
-        drove = anyDrives(supervisor.update(
-            i * 0.05, posesIn({supervisor.robots()[0].agent.position(), supervisor.robots()[1].agent.position()}, side),
-            true));
+        drove = anyDrives(supervisor.update(i * 0.05,
+                                            posesIn({supervisor.robots()[0].agent.position(),
+                                                     supervisor.robots()[1].agent.position()},
+                                                    side),
+                                            true));
     ASSERT_TRUE(drove);
     EXPECT_FALSE(supervisor.betweenSteps());
 
@@ -109,7 +112,8 @@ TEST(RigResume, HardwareResumeDrivesNoRobotUntilEveryRobotIsInItsCheckpointCell)
     Cell wrong = want1;
     for (int r = 0; r < maze.rows() && wrong == want1; ++r)
         for (int c = 0; c < maze.cols() && wrong == want1; ++c)
-            if (Cell{r, c} != want1 && Cell{r, c} != want0 && !maze.isObstacle({r, c})) wrong = {r, c};
+            if (Cell{r, c} != want1 && Cell{r, c} != want0 && !maze.isObstacle({r, c}))
+                wrong = {r, c};
     for (int i = 0; i < 20; ++i) {
         const auto commands = supervisor.update(i * 0.05, posesIn({want0, wrong}, side), true);
         EXPECT_FALSE(anyDrives(commands));
@@ -117,8 +121,11 @@ TEST(RigResume, HardwareResumeDrivesNoRobotUntilEveryRobotIsInItsCheckpointCell)
     EXPECT_EQ(supervisor.pause(), PauseCause::Placement);
     EXPECT_EQ(supervisor.ticks(), ticks); // no decision either
     ASSERT_EQ(supervisor.misplaced().size(), 1u);
-    const auto cell = [](Cell c) { return "(" + std::to_string(c.row) + "," + std::to_string(c.col) + ")"; };
-    EXPECT_EQ(supervisor.misplaced()[0], "robot 2 is in " + cell(wrong) + "; place it in " + cell(want1));
+    const auto cell = [](Cell c) {
+        return "(" + std::to_string(c.row) + "," + std::to_string(c.col) + ")";
+    };
+    EXPECT_EQ(supervisor.misplaced()[0],
+              "robot 2 is in " + cell(wrong) + "; place it in " + cell(want1));
     EXPECT_NE(supervisor.pauseReason().find("robot 2 is in"), std::string::npos);
 
     // An unseen robot is out of place too.
@@ -136,10 +143,13 @@ TEST(RigResume, HardwareResumeDrivesNoRobotUntilEveryRobotIsInItsCheckpointCell)
 }
 
 // The point of checkpointing only between steps: a trial resumed from such a checkpoint, its robots
-// put at the centres of their checkpoint cells, ends each later leg as the uninterrupted trial does.
+// put at the centres of their checkpoint cells, ends each later leg as the uninterrupted trial
+// does.
 TEST(RigResume, ATrialResumedFromACheckpointEndsItsLegsAsTheUninterruptedTrial) {
     const Maze maze = resumeTestMaze();
-    const auto key = [](const LegRecord& l) { return std::make_tuple(l.robot, l.trial, int(l.leg), l.steps, l.deadlocks); };
+    const auto key = [](const LegRecord& l) {
+        return std::make_tuple(l.robot, l.trial, int(l.leg), l.steps, l.deadlocks);
+    };
     std::vector<std::tuple<int, int, int, int, int>> whole, resumed;
     {
         RigTrialSupervisor supervisor(maze, resumeTestConfig(), {}, 1);
@@ -157,7 +167,8 @@ TEST(RigResume, ATrialResumedFromACheckpointEndsItsLegsAsTheUninterruptedTrial) 
         };
         SimulatedRigLoop loop(rig, supervisor);
         loop.runUntil(3600, [&](const SimulatedRig&) {
-            if (text.empty() && resumed.size() >= 3 && supervisor.betweenSteps()) text = writeCheckpoint(supervisor.team());
+            if (text.empty() && resumed.size() >= 3 && supervisor.betweenSteps())
+                text = writeCheckpoint(supervisor.team());
         });
     }
     ASSERT_FALSE(text.empty());
@@ -165,7 +176,8 @@ TEST(RigResume, ATrialResumedFromACheckpointEndsItsLegsAsTheUninterruptedTrial) 
     RigTrialSupervisor supervisor(maze, resumeTestConfig(), {}, 1);
     supervisor.restore(text, "checkpoint", false);
     std::vector<Cell> cells;
-    for (const RobotRun& r : supervisor.robots()) cells.push_back(r.agent.position());
+    for (const RobotRun& r : supervisor.robots())
+        cells.push_back(r.agent.position());
     SimulatedRigSettings other;
     other.seed = 99; // other headings: the arrivals come in another order
     SimulatedRig rig(maze, cells, other);

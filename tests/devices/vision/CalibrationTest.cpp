@@ -1,17 +1,16 @@
-// Calibration: the homography fit on real chessboard photos, degenerate input, the points format, JSON.
+// Calibration: the homography fit on real chessboard photos, degenerate input, the points format,
+// JSON.
 #include "vision/CalibrationFile.h"
 #include "vision/CalibrationPointsFormat.h"
 #include "vision/HomographyCalibration.h"
 
 #include <QFile>
 #include <QTemporaryDir>
-
+#include <cmath>
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-
-#include <cmath>
 
 namespace coopdyna {
 namespace {
@@ -53,8 +52,8 @@ std::vector<PointPair> boardPairs(const std::string& file, bool undistort = fals
 
 std::vector<PointPair> outerCorners(const std::vector<PointPair>& all) {
     const int last = kBoardCols - 1, bottom = (kBoardRows - 1) * kBoardCols;
-    return {all[0], all[static_cast<std::size_t>(last)], all[static_cast<std::size_t>(bottom + last)],
-            all[static_cast<std::size_t>(bottom)]};
+    return {all[0], all[static_cast<std::size_t>(last)],
+            all[static_cast<std::size_t>(bottom + last)], all[static_cast<std::size_t>(bottom)]};
 }
 
 class ChessboardPhoto : public ::testing::TestWithParam<const char*> {};
@@ -86,9 +85,11 @@ FourCornerPrediction predictFromOuterCorners(const std::vector<PointPair>& pairs
 TEST_P(ChessboardPhoto, UndistortedCornersFitEquationTwoToSubPixelAccuracy) {
     // left02 is the view that opencv-doc's own calibration fits worst (1.18 px, against 0.16..0.38
     // for the others): its corners are not good enough to test sub-pixel claims with.
-    if (std::string(GetParam()) == "left02.jpg") GTEST_SKIP() << "the shipped intrinsics do not fit this view";
+    if (std::string(GetParam()) == "left02.jpg")
+        GTEST_SKIP() << "the shipped intrinsics do not fit this view";
     const auto pairs = boardPairs(GetParam(), true);
-    ASSERT_EQ(pairs.size(), std::size_t(kBoardCols * kBoardRows)) << "corners not found in " << GetParam();
+    ASSERT_EQ(pairs.size(), std::size_t(kBoardCols * kBoardRows))
+        << "corners not found in " << GetParam();
     const Calibration all = fitCalibration(pairs, {}, 640, 480);
     EXPECT_LT(all.rmsPx, 0.6);
     ASSERT_EQ(all.residualsPx.size(), pairs.size());
@@ -118,13 +119,18 @@ TEST_P(ChessboardPhoto, RawPhotosFitWithinTheLensDistortion) {
     EXPECT_LT(p.worst, 8.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(OpenCvSamples, ChessboardPhoto, ::testing::Values("left01.jpg", "left02.jpg", "left03.jpg", "left04.jpg", "left05.jpg", "left06.jpg", "left07.jpg", "left08.jpg", "left09.jpg", "left11.jpg", "left12.jpg", "left13.jpg", "left14.jpg"));
+INSTANTIATE_TEST_SUITE_P(OpenCvSamples, ChessboardPhoto,
+                         ::testing::Values("left01.jpg", "left02.jpg", "left03.jpg", "left04.jpg",
+                                           "left05.jpg", "left06.jpg", "left07.jpg", "left08.jpg",
+                                           "left09.jpg", "left11.jpg", "left12.jpg", "left13.jpg",
+                                           "left14.jpg"));
 
 TEST(HomographyCalibration, RansacRejectsGrossOutliersThatSpoilLeastSquares) {
     auto pairs = boardPairs("left01.jpg", true);
     ASSERT_FALSE(pairs.empty());
     const std::vector<std::size_t> spoiled{3, 17, 30, 44};
-    for (const std::size_t i : spoiled) pairs[i].image += Eigen::Vector2d(35, -28); // mis-clicks
+    for (const std::size_t i : spoiled)
+        pairs[i].image += Eigen::Vector2d(35, -28); // mis-clicks
     const Calibration plain = fitCalibration(pairs);
     CalibrationOptions ransac;
     ransac.method = FitMethod::Ransac;
@@ -142,7 +148,8 @@ TEST(HomographyCalibration, RansacRejectsGrossOutliersThatSpoilLeastSquares) {
 }
 
 std::vector<PointPair> square() {
-    return {{{100, 100}, {0, 0}}, {{500, 110}, {2, 0}}, {{520, 400}, {2, 1.5}}, {{90, 390}, {0, 1.5}}};
+    return {
+        {{100, 100}, {0, 0}}, {{500, 110}, {2, 0}}, {{520, 400}, {2, 1.5}}, {{90, 390}, {0, 1.5}}};
 }
 
 std::string refusal(const std::vector<PointPair>& pairs) {
@@ -166,7 +173,8 @@ TEST(HomographyCalibration, RefusesDegenerateInputNamingTheProblem) {
 
     auto collinearGround = square();
     collinearGround[3].ground = {1, 0};
-    EXPECT_NE(refusal(collinearGround).find("ground points"), std::string::npos) << refusal(collinearGround);
+    EXPECT_NE(refusal(collinearGround).find("ground points"), std::string::npos)
+        << refusal(collinearGround);
     EXPECT_NE(refusal(collinearGround).find("collinear"), std::string::npos);
 
     auto duplicate = square();
@@ -184,9 +192,11 @@ TEST(HomographyCalibration, RefusesDegenerateInputNamingTheProblem) {
 
     // More than four points, all but one on a line: still no four in general position.
     std::vector<PointPair> nearPencil;
-    for (int i = 0; i < 5; ++i) nearPencil.push_back({{100.0 + 80 * i, 100.0 + 20 * i}, {0.5 * i, 0}});
+    for (int i = 0; i < 5; ++i)
+        nearPencil.push_back({{100.0 + 80 * i, 100.0 + 20 * i}, {0.5 * i, 0}});
     nearPencil.push_back({{300, 400}, {1, 1}});
-    EXPECT_NE(refusal(nearPencil).find("5 of 6 lie on one line"), std::string::npos) << refusal(nearPencil);
+    EXPECT_NE(refusal(nearPencil).find("5 of 6 lie on one line"), std::string::npos)
+        << refusal(nearPencil);
 
     EXPECT_EQ(refusal(square()), "(accepted)");
 }
@@ -200,9 +210,10 @@ TEST(HomographyCalibration, MazeCornersFollowFromSizeAndCellSide) {
 }
 
 TEST(CalibrationPointsFormat, ParsesPairsAndComments) {
-    const auto pairs = parseCalibrationPoints("# u v x y\n  100 100 0 0  # corner (0,0)\n\n500.5 110 2 0\n"
-                                              "520 400 2 1.5\r\n90 390 0 1.5",
-                                              "p.txt");
+    const auto pairs =
+        parseCalibrationPoints("# u v x y\n  100 100 0 0  # corner (0,0)\n\n500.5 110 2 0\n"
+                               "520 400 2 1.5\r\n90 390 0 1.5",
+                               "p.txt");
     ASSERT_EQ(pairs.size(), 4u);
     EXPECT_EQ(pairs[1].image, Eigen::Vector2d(500.5, 110));
     EXPECT_EQ(pairs[3].ground, Eigen::Vector2d(0, 1.5));
@@ -232,7 +243,8 @@ TEST(CalibrationFile, SavesAndLoadsTheSameMatrix) {
     ASSERT_TRUE(loaded.calibration) << loaded.error;
     EXPECT_EQ(loaded.calibration->imageWidth, 640);
     EXPECT_EQ(loaded.calibration->imageHeight, 480);
-    EXPECT_TRUE(loaded.calibration->homography.imageToGround().isApprox(c.homography.imageToGround(), 1e-12));
+    EXPECT_TRUE(loaded.calibration->homography.imageToGround().isApprox(
+        c.homography.imageToGround(), 1e-12));
     ASSERT_EQ(loaded.calibration->pairs.size(), 4u);
     EXPECT_EQ(loaded.calibration->pairs[2].image, c.pairs[2].image);
     EXPECT_DOUBLE_EQ(loaded.calibration->rmsPx, c.rmsPx);
@@ -247,16 +259,20 @@ TEST(CalibrationFile, SavesAndLoadsTheSameMatrix) {
 
 TEST(CalibrationFile, ErrorsNameTheFileAndTheProblem) {
     const auto error = [](const char* json) { return calibrationFromJson(json, "c.json").error; };
-    EXPECT_EQ(error(R"({"image_size":[1,1],"points":[],"rms_px":0})"), "c.json: H must be an array");
+    EXPECT_EQ(error(R"({"image_size":[1,1],"points":[],"rms_px":0})"),
+              "c.json: H must be an array");
     EXPECT_EQ(error(R"({"image_size":[1,1],"points":[],"rms_px":0,"H":[[1,0,0],[0,1,0]]})"),
               "c.json: H must have 3 elements, not 2");
-    EXPECT_EQ(error(R"({"image_size":[1,1],"points":[],"rms_px":0,"H":[[1,0,0],[0,1,0],[0,"a",1]]})"),
-              "c.json: H[2][1] must be a number");
+    EXPECT_EQ(
+        error(R"({"image_size":[1,1],"points":[],"rms_px":0,"H":[[1,0,0],[0,1,0],[0,"a",1]]})"),
+        "c.json: H[2][1] must be a number");
     EXPECT_EQ(error(R"({"image_size":[1,1],"points":[],"rms_px":0,"H":[[1,0,0],[2,0,0],[0,0,1]]})"),
               "c.json: H is singular");
     EXPECT_EQ(error("{"), "c.json:1:2: unterminated object");
-    EXPECT_EQ(error("{\n  \"image_size\": [640, 480],\n  \"H\": [1, 2,, 3]\n}"), "c.json:3:15: illegal value"); // Qt points just past the bad token
-    EXPECT_EQ(loadCalibrationFile("/nonexistent/c.json").error, "/nonexistent/c.json: no such file");
+    EXPECT_EQ(error("{\n  \"image_size\": [640, 480],\n  \"H\": [1, 2,, 3]\n}"),
+              "c.json:3:15: illegal value"); // Qt points just past the bad token
+    EXPECT_EQ(loadCalibrationFile("/nonexistent/c.json").error,
+              "/nonexistent/c.json: no such file");
 }
 
 } // namespace

@@ -1,16 +1,15 @@
-// Capture on real threads: a real video file through cv::VideoCapture, the simulated camera as a live
-// source with a slow consumer (stale frames dropped), and failing sources reported once.
+// Capture on real threads: a real video file through cv::VideoCapture, the simulated camera as a
+// live source with a slow consumer (stale frames dropped), and failing sources reported once.
 #include "files/MazeFile.h"
 #include "vision/MarkerTracker.h"
 #include "vision/SimulatedCameraSource.h"
 #include "vision/VideoCaptureSource.h"
 
-#include <QSignalSpy>
 #include <QEventLoop>
+#include <QSignalSpy>
 #include <QTest>
-#include <QTimer>
 #include <QThread>
-
+#include <QTimer>
 #include <gtest/gtest.h>
 
 namespace coopdyna {
@@ -52,7 +51,8 @@ TEST(VideoCaptureSource, ReadsEveryFrameOfAFileOnItsThreadAndReportsFps) {
     EXPECT_EQ(size, cv::Size(768, 576));
     EXPECT_EQ(source.droppedFrames(), 0);
     ASSERT_GE(fps.count(), 1);
-    for (const auto& args : fps) EXPECT_GT(args.at(0).toDouble(), 0.0);
+    for (const auto& args : fps)
+        EXPECT_GT(args.at(0).toDouble(), 0.0);
     EXPECT_EQ(errors.count(), 0);
     EXPECT_EQ(ends.count(), 1);
 }
@@ -110,7 +110,8 @@ TEST(VideoCaptureSource, AMissingFileIsReportedOnce) {
     ASSERT_TRUE(errors.wait(10000));
     QTest::qWait(300);
     EXPECT_EQ(errors.count(), 1);
-    EXPECT_TRUE(errors.at(0).at(0).toString().contains("/nonexistent/arena.avi")) << errors.at(0).at(0).toString().toStdString();
+    EXPECT_TRUE(errors.at(0).at(0).toString().contains("/nonexistent/arena.avi"))
+        << errors.at(0).at(0).toString().toStdString();
     EXPECT_EQ(frames.count(), 0);
 }
 
@@ -123,7 +124,8 @@ TEST(VideoCaptureSource, ADeadLiveSourceIsRetriedWithBackoffAndReportedOnce) {
     QSignalSpy errors(&source, &FrameSource::error);
     QSignalSpy reopen(&source, &VideoCaptureSource::reopenScheduled);
     source.start();
-    for (int i = 0; i < 300 && reopen.count() < 4; ++i) reopen.wait(200); // a sanitizer build opens slowly
+    for (int i = 0; i < 300 && reopen.count() < 4; ++i)
+        reopen.wait(200); // a sanitizer build opens slowly
     ASSERT_GE(reopen.count(), 4);
     EXPECT_EQ(errors.count(), 1); // one report for the whole outage
     EXPECT_EQ(reopen.at(0).at(0).toInt(), 50);
@@ -133,7 +135,8 @@ TEST(VideoCaptureSource, ADeadLiveSourceIsRetriedWithBackoffAndReportedOnce) {
 }
 
 TEST(SimulatedCameraSource, DeliversOnlyTheNewestFrameToASlowConsumer) {
-    const MazeLoad maze = loadMazeFile(QString(COOPDYNA_RESOURCE_DIR) + "/mazes/paper-two-robots.maze");
+    const MazeLoad maze =
+        loadMazeFile(QString(COOPDYNA_RESOURCE_DIR) + "/mazes/paper-two-robots.maze");
     ASSERT_TRUE(maze.maze);
     SimulatedCameraOptions options;
     options.width = 320;
@@ -152,7 +155,8 @@ TEST(SimulatedCameraSource, DeliversOnlyTheNewestFrameToASlowConsumer) {
     QTest::qWait(1500);
     source.stop();
     ASSERT_GE(indices.size(), 5u);
-    for (std::size_t i = 1; i < indices.size(); ++i) EXPECT_GT(indices[i], indices[i - 1]);
+    for (std::size_t i = 1; i < indices.size(); ++i)
+        EXPECT_GT(indices[i], indices[i - 1]);
     // Frames arrive about every 40 ms while the camera makes one every 10 ms: most were dropped,
     // none was queued (a queue would deliver consecutive indices, late).
     const qint64 span = indices.back() - indices.front();
@@ -165,7 +169,8 @@ TEST(SimulatedCameraSource, DeliversOnlyTheNewestFrameToASlowConsumer) {
 // The tracker behind the frame-source interface: the simulated camera shows the poses it is given,
 // and new poses show up in later frames.
 TEST(SimulatedCameraSource, FeedsTheTrackerThePosesItIsGiven) {
-    const MazeLoad maze = loadMazeFile(QString(COOPDYNA_RESOURCE_DIR) + "/mazes/paper-two-robots.maze");
+    const MazeLoad maze =
+        loadMazeFile(QString(COOPDYNA_RESOURCE_DIR) + "/mazes/paper-two-robots.maze");
     ASSERT_TRUE(maze.maze);
     SimulatedCameraOptions options;
     options.frameRate = 30;

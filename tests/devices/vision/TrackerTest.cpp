@@ -5,16 +5,16 @@
 #include "vision/RobotMarkerConfig.h"
 #include "vision/SimulatedCamera.h"
 
+#include <cmath>
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
-
-#include <cmath>
 
 namespace coopdyna {
 namespace {
 
 Maze paperMaze() {
-    const MazeLoad load = loadMazeFile(QString(COOPDYNA_RESOURCE_DIR) + "/mazes/paper-two-robots.maze");
+    const MazeLoad load =
+        loadMazeFile(QString(COOPDYNA_RESOURCE_DIR) + "/mazes/paper-two-robots.maze");
     return load.maze ? *load.maze : Maze(6, 8, 0.25);
 }
 
@@ -28,10 +28,13 @@ SimulatedCameraOptions noisyOptions() {
     return o;
 }
 
-double headingError(double a, double b) { return std::abs(wrapAngle(a - b)); }
+double headingError(double a, double b) {
+    return std::abs(wrapAngle(a - b));
+}
 
 TEST(RobotMarkerConfig, TheShippedRobotsJsonIsTheDefault) {
-    const RobotConfigLoad load = loadRobotMarkerConfig(QString(COOPDYNA_RESOURCE_DIR) + "/robots.json");
+    const RobotConfigLoad load =
+        loadRobotMarkerConfig(QString(COOPDYNA_RESOURCE_DIR) + "/robots.json");
     ASSERT_TRUE(load.config) << load.error;
     const RobotMarkerConfig d = defaultRobotMarkerConfig();
     ASSERT_EQ(load.config->robots.size(), 2u);
@@ -40,28 +43,37 @@ TEST(RobotMarkerConfig, TheShippedRobotsJsonIsTheDefault) {
     EXPECT_EQ(load.config->robots[1].frontRgb, d.robots[1].frontRgb);
     EXPECT_DOUBLE_EQ(load.config->marker.frontOffset, 0.03);
     // Round trip through the writer.
-    const RobotConfigLoad again = robotMarkerConfigFromJson(robotMarkerConfigToJson(*load.config), "again");
+    const RobotConfigLoad again =
+        robotMarkerConfigFromJson(robotMarkerConfigToJson(*load.config), "again");
     ASSERT_TRUE(again.config) << again.error;
     EXPECT_EQ(again.config->robots[0].bodyRgb, load.config->robots[0].bodyRgb);
 }
 
 TEST(RobotMarkerConfig, RefusesBadConfigurationsNamingTheProblem) {
-    const auto error = [](const std::string& robots, const std::string& marker =
-                                                         R"({"body_diameter_m":0.1,"front_diameter_m":0.035,"front_offset_m":0.03})") {
-        return robotMarkerConfigFromJson(QByteArray::fromStdString(R"({"marker":)" + marker + R"(,"robots":)" + robots + "}"),
-                                         "r.json")
-            .error;
-    };
-    const std::string blue = R"({"id":1,"name":"blue","body_rgb":[40,80,220],"front_rgb":[240,220,30]})";
+    const auto error =
+        [](const std::string& robots,
+           const std::string& marker =
+               R"({"body_diameter_m":0.1,"front_diameter_m":0.035,"front_offset_m":0.03})") {
+            return robotMarkerConfigFromJson(QByteArray::fromStdString(R"({"marker":)" + marker +
+                                                                       R"(,"robots":)" + robots +
+                                                                       "}"),
+                                             "r.json")
+                .error;
+        };
+    const std::string blue =
+        R"({"id":1,"name":"blue","body_rgb":[40,80,220],"front_rgb":[240,220,30]})";
     EXPECT_EQ(error("[" + blue + "]"), "");
     EXPECT_EQ(error("[" + blue + "," + blue + "]"), "r.json: robots[1]: duplicate id 1");
     EXPECT_EQ(error(R"([{"id":1,"name":"blue","body_rgb":[40,80],"front_rgb":[240,220,30]}])"),
               "r.json: robots[0].body_rgb must be [r, g, b]");
-    EXPECT_EQ(error(R"([{"id":1,"name":"grey","body_rgb":[120,120,130],"front_rgb":[240,220,30]}])"),
-              "r.json: robots[0].body_rgb [120, 120, 130] is too grey or dark to segment by colour");
-    EXPECT_EQ(error("[" + blue + "]", R"({"body_diameter_m":0.1,"front_diameter_m":0.05,"front_offset_m":0.04})"),
+    EXPECT_EQ(
+        error(R"([{"id":1,"name":"grey","body_rgb":[120,120,130],"front_rgb":[240,220,30]}])"),
+        "r.json: robots[0].body_rgb [120, 120, 130] is too grey or dark to segment by colour");
+    EXPECT_EQ(error("[" + blue + "]",
+                    R"({"body_diameter_m":0.1,"front_diameter_m":0.05,"front_offset_m":0.04})"),
               "r.json: marker: the front dot (offset + diameter/2) must lie inside the body disc");
-    EXPECT_EQ(error("[" + blue + "]", R"({"body_diameter_m":"big","front_diameter_m":0.05,"front_offset_m":0.04})"),
+    EXPECT_EQ(error("[" + blue + "]",
+                    R"({"body_diameter_m":"big","front_diameter_m":0.05,"front_offset_m":0.04})"),
               "r.json: marker.body_diameter_m must be a number (metres)");
 }
 
@@ -152,7 +164,8 @@ TEST(MarkerTracker, ReportsARobotThatLeavesTheViewAsLostAndFindsItAgain) {
         EXPECT_TRUE(seen[0].found) << "blue stays in view, frame " << k;
         const auto pixel = camera.homography().toImage({red.x, red.y});
         const double radiusPx = 30; // generous: the whole disc and some noise
-        const bool wellInside = pixel->x() > radiusPx && pixel->x() < camera.options().width - radiusPx;
+        const bool wellInside =
+            pixel->x() > radiusPx && pixel->x() < camera.options().width - radiusPx;
         const bool gone = pixel->x() < -radiusPx;
         if (wellInside) {
             EXPECT_TRUE(seen[1].found) << "frame " << k;
@@ -190,7 +203,8 @@ TEST(MarkerTracker, MeasuresHeadingOnTheFloorUnderStrongPerspectiveAndARotatedCa
     const cv::Mat m = cv::getPerspectiveTransform(ground, image);
     SimulatedCameraOptions o = noisyOptions();
     for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) o.groundToImage(r, c) = m.at<double>(r, c);
+        for (int c = 0; c < 3; ++c)
+            o.groundToImage(r, c) = m.at<double>(r, c);
     const SimulatedCamera camera(maze, defaultRobotMarkerConfig(), o);
     MarkerTracker tracker(camera.markers(), camera.homography());
     double sumHeading = 0, worstPixelAngle = 0;
@@ -198,7 +212,8 @@ TEST(MarkerTracker, MeasuresHeadingOnTheFloorUnderStrongPerspectiveAndARotatedCa
     for (int k = 0; k < 24; ++k) {
         const double t = k / 30.0;
         const double heading = wrapAngle(k * M_PI / 12);
-        const std::vector<GroundPose> truth{{0.6, 0.5, heading}, {1.4, 1.1, wrapAngle(heading + 1)}};
+        const std::vector<GroundPose> truth{{0.6, 0.5, heading},
+                                            {1.4, 1.1, wrapAngle(heading + 1)}};
         const auto seen = tracker.track(camera.render(truth, t), t);
         for (std::size_t i = 0; i < 2; ++i) {
             ASSERT_TRUE(seen[i].found) << "robot " << i << " frame " << k;
@@ -209,7 +224,8 @@ TEST(MarkerTracker, MeasuresHeadingOnTheFloorUnderStrongPerspectiveAndARotatedCa
             // How wrong a heading measured in pixels would be (rotation removed): the test only
             // means something if that error is large.
             const Eigen::Vector2d d = seen[i].imageFront - seen[i].imageBody;
-            worstPixelAngle = std::max(worstPixelAngle, headingError(std::atan2(d.y(), d.x()) + M_PI, truth[i].heading));
+            worstPixelAngle = std::max(
+                worstPixelAngle, headingError(std::atan2(d.y(), d.x()) + M_PI, truth[i].heading));
         }
     }
     EXPECT_LT(std::sqrt(sumHeading / n), 2.0 * M_PI / 180);

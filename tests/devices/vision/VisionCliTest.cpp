@@ -1,17 +1,15 @@
 // The `calibrate` and `track` commands, run as the built coopdyna-cli binary on real files.
 #include "files/MazeFile.h"
+#include "support/CliProcess.h"
 #include "vision/CalibrationFile.h"
 #include "vision/SimulatedCamera.h"
 
 #include <QFile>
 #include <QProcess>
 #include <QTemporaryDir>
-
-#include "support/CliProcess.h"
+#include <cmath>
 #include <gtest/gtest.h>
 #include <opencv2/videoio.hpp>
-
-#include <cmath>
 
 namespace coopdyna {
 namespace {
@@ -27,7 +25,9 @@ QString write(const QTemporaryDir& dir, const QString& name, const QByteArray& t
     return path;
 }
 
-QString lastLine(const QString& text) { return text.trimmed().split('\n').last(); }
+QString lastLine(const QString& text) {
+    return text.trimmed().split('\n').last();
+}
 
 TEST(CalibrateCommand, PrintsTheMatrixAndEndsWithTheRms) {
     QTemporaryDir dir;
@@ -64,7 +64,8 @@ TEST(CalibrateCommand, RansacMarksAMisClickAsOutlier) {
                                  "100 50 0 0\n1100 50 2 0\n1100 800 2 1.5\n100 800 0 1.5\n"
                                  "640 425 1.0 0.75\n350 237.5 0.5 0.375\n850 612.5 1.5 1.125\n");
     const CliRun plain = runCli({"calibrate", "--points", points});
-    const CliRun robust = runCli({"calibrate", "--points", points, "--ransac", "--ransac-threshold", "2"});
+    const CliRun robust =
+        runCli({"calibrate", "--points", points, "--ransac", "--ransac-threshold", "2"});
     ASSERT_EQ(plain.exitCode, 0) << plain.err.toStdString();
     ASSERT_EQ(robust.exitCode, 0) << robust.err.toStdString();
     EXPECT_TRUE(robust.out.contains("5: 40.0000 (outlier)")) << robust.out.toStdString();
@@ -78,14 +79,16 @@ TEST(CalibrateCommand, BadInputExitsWithTwoAndNamesTheProblem) {
     const QString bad = write(dir, "bad.txt", "1 2 3 4\n5 6 seven 8\n");
     CliRun r = runCli({"calibrate", "--points", bad});
     EXPECT_EQ(r.exitCode, 2);
-    EXPECT_TRUE(r.err.contains(bad + ":2:5: x (metres): 'seven' is not a number")) << r.err.toStdString();
+    EXPECT_TRUE(r.err.contains(bad + ":2:5: x (metres): 'seven' is not a number"))
+        << r.err.toStdString();
 
     const QString three = write(dir, "three.txt", "0 0 0 0\n10 0 1 0\n10 10 1 1\n");
     r = runCli({"calibrate", "--points", three});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_TRUE(r.err.contains("need at least 4 point pairs, got 3")) << r.err.toStdString();
 
-    const QString folded = write(dir, "folded.txt", "100 100 0 0\n500 110 2 0\n90 390 2 1.5\n520 400 0 1.5\n");
+    const QString folded =
+        write(dir, "folded.txt", "100 100 0 0\n500 110 2 0\n90 390 2 1.5\n520 400 0 1.5\n");
     r = runCli({"calibrate", "--points", folded});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_TRUE(r.err.contains("folds the floor")) << r.err.toStdString();
@@ -98,7 +101,8 @@ TEST(CalibrateCommand, BadInputExitsWithTwoAndNamesTheProblem) {
 // A short video from the simulated camera, written with a real codec, tracked by the real binary.
 TEST(TrackCommand, TracksASimulatedVideoAndWritesTheCsv) {
     QTemporaryDir dir;
-    const MazeLoad maze = loadMazeFile(QString(COOPDYNA_RESOURCE_DIR) + "/mazes/paper-two-robots.maze");
+    const MazeLoad maze =
+        loadMazeFile(QString(COOPDYNA_RESOURCE_DIR) + "/mazes/paper-two-robots.maze");
     ASSERT_TRUE(maze.maze) << maze.error;
     SimulatedCameraOptions options;
     options.width = 640;
@@ -111,20 +115,26 @@ TEST(TrackCommand, TracksASimulatedVideoAndWritesTheCsv) {
     ASSERT_TRUE(writer.isOpened());
     const int frames = 12;
     const auto truth = [](int k) {
-        return std::vector<GroundPose>{{0.5 + 0.05 * k, 0.6, 0.3}, {1.5, 1.0 - 0.03 * k, -M_PI / 2}};
+        return std::vector<GroundPose>{{0.5 + 0.05 * k, 0.6, 0.3},
+                                       {1.5, 1.0 - 0.03 * k, -M_PI / 2}};
     };
-    for (int k = 0; k < frames; ++k) writer.write(camera.render(truth(k), k / 10.0));
+    for (int k = 0; k < frames; ++k)
+        writer.write(camera.render(truth(k), k / 10.0));
     writer.release();
 
     // The calibration an operator would click: the maze's outer corners, here taken exactly.
     std::vector<PointPair> pairs;
-    for (const auto& g : mazeOuterCornersGround(*maze.maze)) pairs.push_back({*camera.homography().toImage(g), g});
+    for (const auto& g : mazeOuterCornersGround(*maze.maze))
+        pairs.push_back({*camera.homography().toImage(g), g});
     const QString calibration = dir.filePath("cal.json");
-    ASSERT_EQ(saveCalibrationFile(fitCalibration(pairs, {}, options.width, options.height), calibration), "");
+    ASSERT_EQ(
+        saveCalibrationFile(fitCalibration(pairs, {}, options.width, options.height), calibration),
+        "");
 
     const QString csv = dir.filePath("poses.csv");
     const QString robots = QString(COOPDYNA_RESOURCE_DIR) + "/robots.json";
-    CliRun r = runCli({"track", "--video", video, "--calibration", calibration, "--robots", robots, "--out", csv});
+    CliRun r = runCli({"track", "--video", video, "--calibration", calibration, "--robots", robots,
+                       "--out", csv});
     ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
     EXPECT_EQ(lastLine(r.out), QString("frames: %1").arg(frames));
     QFile f(csv);
@@ -147,7 +157,8 @@ TEST(TrackCommand, TracksASimulatedVideoAndWritesTheCsv) {
             EXPECT_LT(std::abs(wrapAngle(cells[5].toDouble() - t.heading)), 0.15);
         }
 
-    r = runCli({"track", "--video", video, "--calibration", calibration, "--robots", robots, "--max-frames", "5"});
+    r = runCli({"track", "--video", video, "--calibration", calibration, "--robots", robots,
+                "--max-frames", "5"});
     ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
     EXPECT_EQ(lastLine(r.out), "frames: 5");
     EXPECT_TRUE(r.out.startsWith("frame,time_s,robot,x_m,y_m,heading_rad,found\n"));

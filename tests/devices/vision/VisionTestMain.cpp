@@ -1,6 +1,5 @@
 // The vision tests' main: a QCoreApplication for the threaded capture tests, then GoogleTest.
 #include <QCoreApplication>
-
 #include <gtest/gtest.h>
 
 int main(int argc, char** argv) {
