@@ -8,6 +8,7 @@ add_library(coopdyna_cli_commands STATIC
   cli/MazeCommand.cpp
   cli/SweepPlan.cpp
   cli/SweepCommand.cpp
+  cli/SweepCluster.cpp
   cli/CalibrateCommand.cpp
   cli/TrackCommand.cpp
 )

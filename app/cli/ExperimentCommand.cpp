@@ -11,10 +11,16 @@
 
 #include <QFile>
 #include <QUrl>
+#include <algorithm>
+#include <condition_variable>
 #include <cstdio>
+#include <exception>
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 namespace coopdyna::cli {
@@ -37,6 +43,11 @@ public:
     void row(const std::string& line) {
         file_.write(line.data(), static_cast<qint64>(line.size()));
         file_.write("\n", 1);
+        if (flushRows_) file_.flush();
+    }
+    // Rows already joined, each ending in a newline (one run's, with --jobs).
+    void rows(const std::string& text) {
+        file_.write(text.data(), static_cast<qint64>(text.size()));
         if (flushRows_) file_.flush();
     }
 
@@ -70,6 +81,100 @@ std::vector<LegRecord> keepCsvRows(const QString& path, long rows) {
     }
 }
 
+// The rows of --csv and --trace, and the note on a capped leg (stderr).
+std::string legCsvRow(const LegRecord& leg) {
+    return std::to_string(leg.run) + "," + std::to_string(leg.robot) + "," +
+           std::to_string(leg.trial) + "," + legName(leg.leg) + "," + std::to_string(leg.steps) +
+           "," + std::to_string(leg.deadlocks);
+}
+
+std::string traceCsvRow(const TraceRecord& t) {
+    return std::to_string(t.run) + "," + std::to_string(t.tick) + "," + std::to_string(t.robot) +
+           "," + std::to_string(t.from.row) + "," + std::to_string(t.from.col) + "," +
+           std::string(t.action ? actionName(*t.action) : "wait") + "," + std::to_string(t.to.row) +
+           "," + std::to_string(t.to.col) + "," + (t.deadlock ? "deadlock" : "policy");
+}
+
+std::string cappedLegNote(const LegRecord& leg, int maxSteps) {
+    return "run " + std::to_string(leg.run) + " robot " + std::to_string(leg.robot) + " trial " +
+           std::to_string(leg.trial) + " " + legName(leg.leg) + " leg: reached --max-steps " +
+           std::to_string(maxSteps) + "; the robot's run ends here\n";
+}
+
+// One run's output, held until the runs before it are written (--jobs N).
+struct RunOutput {
+    std::vector<LegRecord> legs;
+    std::string csv, trace, notes;
+};
+
+RunOutput runBuffered(const Maze& maze, const ExperimentConfig& config, int run, bool csv,
+                      bool trace) {
+    RunOutput o;
+    GridExecutor executor(maze, config, run);
+    executor.onLegEnded = [&](const LegRecord& leg) {
+        o.legs.push_back(leg);
+        if (csv) o.csv += legCsvRow(leg) + "\n";
+        if (leg.capped) o.notes += cappedLegNote(leg, config.maxSteps);
+    };
+    if (trace) executor.onTrace = [&](const TraceRecord& t) { o.trace += traceCsvRow(t) + "\n"; };
+    executor.runToEnd();
+    return o;
+}
+
+// --jobs N: runs 1..R on N threads (each run is independent: its own executor and seed); `commit`
+// gets each run's output on this thread in run order, so every file and stream gets the bytes
+// that --jobs 1 writes.
+void runInParallel(const Maze& maze, const ExperimentConfig& config, int threads, bool csv,
+                   bool trace, const std::function<void(RunOutput&)>& commit) {
+    std::vector<std::optional<RunOutput>> finished(config.runs);
+    std::mutex mutex;
+    std::condition_variable ready;
+    int next = 0;
+    bool stop = false;
+    std::exception_ptr failure;
+    const auto work = [&] {
+        for (;;) {
+            int run = 0;
+            {
+                const std::lock_guard lock(mutex);
+                if (stop || next == config.runs) return;
+                run = next++;
+            }
+            try {
+                RunOutput o = runBuffered(maze, config, run + 1, csv, trace);
+                const std::lock_guard lock(mutex);
+                finished[run] = std::move(o);
+            } catch (...) {
+                const std::lock_guard lock(mutex);
+                if (!failure) failure = std::current_exception();
+                stop = true;
+            }
+            ready.notify_all();
+        }
+    };
+    std::vector<std::thread> pool;
+    for (int i = 0; i < std::min(threads, config.runs); ++i)
+        pool.emplace_back(work);
+    try {
+        for (int run = 0; run < config.runs; ++run) {
+            std::unique_lock lock(mutex);
+            ready.wait(lock, [&] { return finished[run].has_value() || failure; });
+            if (!finished[run]) break;
+            RunOutput o = std::move(*finished[run]);
+            finished[run].reset();
+            lock.unlock();
+            commit(o);
+        }
+    } catch (...) {
+        const std::lock_guard lock(mutex);
+        if (!failure) failure = std::current_exception();
+        stop = true;
+    }
+    for (std::thread& t : pool)
+        t.join();
+    if (failure) std::rethrow_exception(failure);
+}
+
 std::string formatFixed(double v, int decimals) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
@@ -96,6 +201,9 @@ int runExperimentCommand(const QStringList& args) {
         {"deadlock", "Deadlock rule: yield or random (default yield).", "RULE", "yield"},
         {"max-steps", "Steps after which a leg ends the robot's run (default 100000).", "M",
          "100000"},
+        {"jobs",
+         "Runs at the same time, one a thread (default 1); the output is the same whatever N.", "N",
+         "1"},
         {"csv", "Write one row per leg to FILE.", "FILE"},
         {"trace", "Write one row per robot per tick to FILE.", "FILE"},
         {"checkpoint",
@@ -137,6 +245,9 @@ int runExperimentCommand(const QStringList& args) {
                        "' is not yield or random");
     config.deadlock = *rule;
     config.maxSteps = static_cast<int>(integerOption(p, "max-steps", 1, 1000000000));
+    const int jobs = static_cast<int>(integerOption(p, "jobs", 1, 256));
+    if (jobs > 1 && (p.isSet("checkpoint") || p.isSet("resume")))
+        throw BadInput("--checkpoint and --resume save one run at a time: leave out --jobs");
     if (auto problem = validate(config)) throw BadInput(*problem);
 
     const MazeLoad load = loadMazeFile(p.value("maze"));
@@ -154,7 +265,7 @@ int runExperimentCommand(const QStringList& args) {
     names.sort();
     names.removeDuplicates();
     for (const QString& name : names)
-        if (name != "checkpoint" && name != "resume")
+        if (name != "checkpoint" && name != "resume" && name != "jobs")
             options +=
                 QUrl::toPercentEncoding(name + "=" + p.values(name).join(',')).toStdString() + ";";
     if (p.isSet("checkpoint") && p.isSet("resume") && p.value("checkpoint") != p.value("resume"))
@@ -190,8 +301,20 @@ int runExperimentCommand(const QStringList& args) {
     for (const LegRecord& leg : keptLegs)
         stats.add(leg);
     ProgressBar progress("experiment");
-    int cappedLegs = 0;
-    for (int run = resumeFrom ? resumeFrom->run : 1; run <= config.runs; ++run) {
+    int firstRun = resumeFrom ? resumeFrom->run : 1;
+    if (jobs > 1) {
+        int committed = 0;
+        runInParallel(maze, config, jobs, csv != nullptr, trace != nullptr, [&](RunOutput& o) {
+            for (const LegRecord& leg : o.legs)
+                stats.add(leg);
+            if (csv) csv->rows(o.csv);
+            if (trace) trace->rows(o.trace);
+            std::fputs(o.notes.c_str(), stderr);
+            progress.update(static_cast<double>(++committed) / config.runs);
+        });
+        firstRun = config.runs + 1; // done
+    }
+    for (int run = firstRun; run <= config.runs; ++run) {
         GridExecutor executor(maze, config, run);
         if (resumeFrom && run == resumeFrom->run) {
             try {
@@ -211,31 +334,14 @@ int runExperimentCommand(const QStringList& args) {
             stats.add(leg);
             legEnded = true;
             if (csv) ++csvRows;
-            if (csv)
-                csv->row(std::to_string(leg.run) + "," + std::to_string(leg.robot) + "," +
-                         std::to_string(leg.trial) + "," + legName(leg.leg) + "," +
-                         std::to_string(leg.steps) + "," + std::to_string(leg.deadlocks));
-            if (leg.capped) {
-                ++cappedLegs;
-                std::fprintf(stderr,
-                             "run %d robot %d trial %d %s leg: reached --max-steps %d; the robot's "
-                             "run ends here\n",
-                             leg.run, leg.robot, leg.trial, legName(leg.leg), config.maxSteps);
-            }
+            if (csv) csv->row(legCsvRow(leg));
+            if (leg.capped) std::fputs(cappedLegNote(leg, config.maxSteps).c_str(), stderr);
             double done = 0;
             for (const RobotRun& r : executor.robots())
                 done += std::min(1.0, (r.trial - 1.0) / config.trials);
             progress.update((run - 1 + done / config.robots) / config.runs);
         };
-        if (trace)
-            executor.onTrace = [&](const TraceRecord& t) {
-                trace->row(std::to_string(t.run) + "," + std::to_string(t.tick) + "," +
-                           std::to_string(t.robot) + "," + std::to_string(t.from.row) + "," +
-                           std::to_string(t.from.col) + "," +
-                           std::string(t.action ? actionName(*t.action) : "wait") + "," +
-                           std::to_string(t.to.row) + "," + std::to_string(t.to.col) + "," +
-                           (t.deadlock ? "deadlock" : "policy"));
-            };
+        if (trace) executor.onTrace = [&](const TraceRecord& t) { trace->row(traceCsvRow(t)); };
         checkpoint();
         while (!executor.finished()) {
             legEnded = false;

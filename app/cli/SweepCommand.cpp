@@ -1,10 +1,12 @@
 #include "cli/SweepCommand.h"
 
 #include "cli/CliSupport.h"
+#include "cli/SweepCluster.h"
 #include "cli/SweepPlan.h"
 #include "experiment/GridExecutor.h"
 
 #include <QFile>
+#include <QFileInfo>
 #include <QMutex>
 #include <QSaveFile>
 #include <QSet>
@@ -62,15 +64,24 @@ void rewrite(const QString& path, const QSet<int>& keep) {
 } // namespace
 
 int runSweepCommand(const QStringList& args) {
+    if (args.size() > 1 && args[1] == "merge") return runSweepMergeCommand(args.mid(1));
+    if (args.size() > 1 && args[1] == "slurm") return runSweepSlurmCommand(args.mid(1));
     QCommandLineParser p;
     p.setApplicationDescription(
-        "Runs the cross product of a sweep config on all cores into one CSV.");
+        "Runs the cross product of a sweep config on all cores into one CSV.\n"
+        "Also: sweep merge --out FILE SHARD.csv... (the shards of --shard into one CSV) and\n"
+        "sweep slurm --config FILE --shards N --out-dir DIR (a Slurm job array); see --help of "
+        "each.");
     p.addHelpOption();
     p.addOptions({
         {"config", "The sweep's JSON file (docs/sweeps.md).", "FILE"},
         {"out", "The CSV to write (resumed if an unfinished sweep of the same config).", "FILE"},
         {"jobs", "Worker threads (default: all cores).", "N",
          QString::number(QThread::idealThreadCount())},
+        {"shard",
+         "Run only shard I of N (1-based): the jobs whose index j has j mod N = I - 1; writes "
+         "OUT.shard, for `sweep merge`.",
+         "I/N"},
     });
     parseOrThrow(p, args);
     if (p.isSet("help")) {
@@ -83,15 +94,27 @@ int runSweepCommand(const QStringList& args) {
     const SweepPlan plan = loadSweepPlan(p.value("config"));
     const QString out = p.value("out");
     const QString progressPath = out + ".progress";
+    const int planJobs = static_cast<int>(plan.jobs.size());
+    SweepShard shard; // 1/1: the whole plan
+    if (p.isSet("shard")) {
+        shard = parseSweepShard(p.value("shard"), "shard");
+        if (shard.count > planJobs)
+            throw BadInput("--shard " + shard.text().toStdString() + ": the plan has only " +
+                           std::to_string(planJobs) + " jobs, so at most " +
+                           std::to_string(planJobs) + " shards");
+    }
+    // A shard's progress names its shard too: another shard's file is not resumed.
+    const QByteArray planLine = "fingerprint " + plan.fingerprint +
+                                (p.isSet("shard") ? " shard " + shard.text().toUtf8() : "");
 
     // Resume: the progress file names the plan and the jobs whose rows are complete in `out`.
     QSet<int> done;
     if (QFile::exists(progressPath)) {
         const QList<QByteArray> lines = readAll(progressPath).split('\n');
-        if (lines.isEmpty() || lines[0] != "fingerprint " + plan.fingerprint)
-            throw BadInput(
-                progressPath.toStdString() +
-                ": belongs to a different sweep config; remove it or choose another --out");
+        if (lines.isEmpty() || lines[0] != planLine)
+            throw BadInput(progressPath.toStdString() +
+                           ": belongs to a different sweep config or shard; remove it or choose "
+                           "another --out");
         for (int i = 1; i < lines.size(); ++i)
             if (!lines[i].isEmpty() && lines[i].endsWith(';'))
                 done.insert(lines[i].chopped(1).toInt());
@@ -101,18 +124,31 @@ int runSweepCommand(const QStringList& args) {
             out.toStdString() +
             ": exists and is not an unfinished sweep; remove it or choose another --out");
     } else {
-        rewrite(out, {});
-        QFile progress(progressPath);
+        // The progress file first: a kill before the CSV exists leaves a sweep that resumes.
+        QSaveFile progress(progressPath);
         if (!progress.open(QIODevice::WriteOnly))
             throw BadInput(progressPath.toStdString() + ": cannot write");
-        progress.write("fingerprint " + plan.fingerprint + "\n");
+        progress.write(planLine + "\n");
+        if (!progress.commit()) throw BadInput(progressPath.toStdString() + ": cannot write");
+        rewrite(out, {});
+    }
+    // The shard's identity, for `sweep merge` (docs/cluster.md); the whole plan has none.
+    if (p.isSet("shard")) {
+        QSaveFile id(shardIdentityPath(out));
+        if (!id.open(QIODevice::WriteOnly) ||
+            id.write(shardIdentityText({plan.fingerprint, shard, planJobs,
+                                        QFileInfo(p.value("config")).absoluteFilePath()})) < 0 ||
+            !id.commit())
+            throw BadInput(shardIdentityPath(out).toStdString() + ": cannot write");
+    } else {
+        QFile::remove(shardIdentityPath(out));
     }
 
     QFile csv(out);
     QFile progress(progressPath);
     if (!csv.open(QIODevice::Append) || !progress.open(QIODevice::Append))
         throw BadInput(out.toStdString() + ": cannot write");
-    const int total = static_cast<int>(plan.jobs.size());
+    const int total = shard.jobsOf(planJobs);
     const int skipped = static_cast<int>(done.size());
     std::atomic<int> finished = skipped;
     QMutex mutex;
@@ -121,7 +157,7 @@ int runSweepCommand(const QStringList& args) {
     QThreadPool pool;
     pool.setMaxThreadCount(threads);
     for (const SweepJob& job : plan.jobs) {
-        if (done.contains(job.id)) continue;
+        if (!shard.contains(job.id) || done.contains(job.id)) continue;
         pool.start([&, job] {
             const std::string rows = runJob(plan, job);
             QMutexLocker lock(&mutex);
@@ -138,11 +174,14 @@ int runSweepCommand(const QStringList& args) {
     progress.close();
     QSet<int> all;
     for (const SweepJob& job : plan.jobs)
-        all.insert(job.id);
+        if (shard.contains(job.id)) all.insert(job.id);
     rewrite(out, all); // tidy: sorted by job, so the same config gives the same file
     QFile::remove(progressPath);
-    std::printf("sweep: %d jobs (%d run now, %d resumed), %zu mazes, into %s\n", total,
-                total - skipped, skipped, plan.mazes.size(), qPrintable(out));
+    const QString of = p.isSet("shard")
+                           ? QString(" (shard %1 of %2 jobs)").arg(shard.text()).arg(planJobs)
+                           : QString();
+    std::printf("sweep: %d jobs%s (%d run now, %d resumed), %zu mazes, into %s\n", total,
+                qPrintable(of), total - skipped, skipped, plan.mazes.size(), qPrintable(out));
     return kExitOk;
 }
 
