@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages that coopdyna builds, tests and runs with (needs root or sudo).
-# Usage: scripts/setup-debian.sh [--checks]   (--checks adds clang's libFuzzer for scripts/fuzz.sh)
+# Usage: scripts/setup-debian.sh [--checks] [--cluster]
+#   --cluster  Slurm and munge, for scripts/slurm-local.sh and scripts/test-slurm.sh (docs/cluster.md)
+#   --checks   what CI's checks need: clang's libFuzzer for scripts/fuzz.sh, clang-format, and --cluster
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
@@ -8,11 +10,15 @@ packages=(
   libopencv-dev libeigen3-dev libgtest-dev libbenchmark-dev
   opencv-doc xvfb xauth
 )
-case ${1:-} in
-  --checks) packages+=(clang libclang-rt-14-dev clang-format-14) ;;
-  "") ;;
-  *) echo "usage: $0 [--checks]" >&2; exit 2 ;;
-esac
+cluster=(slurm-wlm munge)
+for option in "$@"; do
+  case $option in
+    --checks) packages+=(clang libclang-rt-14-dev clang-format-14 "${cluster[@]}") ;;
+    --cluster) packages+=("${cluster[@]}") ;;
+    *) echo "usage: $0 [--checks] [--cluster]" >&2; exit 2 ;;
+  esac
+done
+mapfile -t packages < <(printf '%s\n' "${packages[@]}" | sort -u)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -177,11 +177,12 @@ int runSweepCommand(const QStringList& args) {
         if (shard.contains(job.id)) all.insert(job.id);
     rewrite(out, all); // tidy: sorted by job, so the same config gives the same file
     QFile::remove(progressPath);
-    const QString of = p.isSet("shard")
-                           ? QString(" (shard %1 of %2 jobs)").arg(shard.text()).arg(planJobs)
-                           : QString();
-    std::printf("sweep: %d jobs%s (%d run now, %d resumed), %zu mazes, into %s\n", total,
-                qPrintable(of), total - skipped, skipped, plan.mazes.size(), qPrintable(out));
+    const QString which =
+        p.isSet("shard")
+            ? QString("shard %1: %2 of %3 jobs").arg(shard.text()).arg(total).arg(planJobs)
+            : QString("%1 jobs").arg(total);
+    std::printf("sweep: %s (%d run now, %d resumed), %zu mazes, into %s\n", qPrintable(which),
+                total - skipped, skipped, plan.mazes.size(), qPrintable(out));
     return kExitOk;
 }
 

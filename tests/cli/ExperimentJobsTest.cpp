@@ -24,13 +24,13 @@ TEST(ExperimentJobs, SameBytesAsOneThread) {
                            "--robots",   "3",        "--runs",
                            "7",          "--trials", "3",
                            "--seed",     "5",        "--max-steps",
-                           "40"};
+                           "100"};
     CliResult one, many[2];
     one = runCli(base + QStringList{"--jobs", "1", "--csv", dir.filePath("1.csv"), "--trace",
                                     dir.filePath("1.trace")});
     ASSERT_EQ(one.exitCode, 0) << one.err.toStdString();
     // Some legs reach --max-steps (a note each on stderr), some do not: both orders are tested.
-    ASSERT_TRUE(one.err.contains("reached --max-steps 40")) << one.err.toStdString();
+    ASSERT_TRUE(one.err.contains("reached --max-steps 100")) << one.err.toStdString();
     const QByteArray csv = readAll(dir.filePath("1.csv"));
     ASSERT_GT(csv.count('\n'), 1 + 7 * 3);
     const QStringList jobs{"2", "4"};
