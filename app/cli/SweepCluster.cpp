@@ -280,7 +280,7 @@ int runSweepSlurmCommand(const QStringList& args) {
         " = I - 1) into shard-I.csv.\n"
         "# Submitted again, a task that was cut off (time limit, node failure, scancel) resumes\n"
         "# where it stopped and a finished one exits at once; some tasks only:\n"
-        "#   sbatch --array=2,5 " +
+        "#   sbatch --array=I,J,... " +
         dir + "/sweep.sbatch\n" + "# Sweep: " + config + " (" + QString::number(planJobs) +
         " jobs). When every task has finished: " + dir + "/merge.sh\n" +
         directives("coopdyna-sweep") + "#SBATCH --array=1-" + n +
