@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The sweep on a real Slurm cluster (docs/cluster.md): starts the single-node cluster of
 # scripts/slurm-local.sh, runs a small sweep (3 mazes x 2 team sizes x 2 loss rates x 3 runs = 36
-# jobs) on this machine, writes its job array with `sweep slurm`, submits it with the merge as a
-# dependent job (afterok), waits for both (bounded), and checks that the merged file is the
-# one-machine file byte for byte and that `sweep merge` refuses a missing shard. Needs root and the
-# packages of scripts/setup-debian.sh --cluster. CI stage `slurm`.
+# jobs) on this machine, writes its job array with `sweep slurm`, runs shard 3 beforehand (its
+# task must skip it), submits the array with the merge as a dependent job (afterok), waits
+# (bounded), and checks that the merged file is the one-machine file byte for byte and that
+# `sweep merge` refuses a missing shard. Needs root and the packages of
+# scripts/setup-debian.sh --cluster. CI stage `slurm`.
 # Usage: scripts/test-slurm.sh [COOPDYNA_CLI]   (default build/app/coopdyna-cli)
 # Environment: TEST_SLURM_TIMEOUT (seconds to wait for the array, default 600).
 set -euo pipefail
@@ -48,6 +49,9 @@ jobs=$(tail -n 1 one-machine.csv | cut -d, -f1)
 grep -qx "sbatch $work/array/sweep.sbatch" slurm.txt || fail "no sbatch command printed: $(cat slurm.txt)"
 grep -q -- "--array=1-$shards" array/sweep.sbatch || fail "no --array=1-$shards in sweep.sbatch"
 
+# Shard 3 done beforehand (as after a first submission): its task must find it complete.
+"$cli" sweep --config study.json --shard "3/$shards" --out array/shard-3.csv --jobs 1 >/dev/null
+
 start=$EPOCHREALTIME
 array=$(sbatch --parsable "$work/array/sweep.sbatch")
 merge=$(sbatch --parsable --dependency="afterok:$array" "$work/array/merge.sh")
@@ -67,6 +71,8 @@ tasks=$(grep -c 'JobState=COMPLETED.* ExitCode=0:0' <<<"$states" || true)
 [ "$tasks" = $((shards + 1)) ] ||
   fail "$tasks of $shards tasks and the merge completed: $(grep -o 'JobId=[^ ]*\|ArrayTaskId=[^ ]*\|JobState=[^ ]*\|ExitCode=[^ ]*' <<<"$states" | paste -sd' ')"
 
+grep -q "shard 3/$shards: $work/array/shard-3.csv is complete" array/slurm-"${array}"_3.out ||
+  fail "task 3 did not skip its finished shard"
 cmp one-machine.csv array/sweep.csv || fail "the merged shards differ from the one-machine sweep"
 echo "test-slurm: merged $shards shards = one-machine sweep, byte for byte ($rows rows, 36 jobs)"
 
