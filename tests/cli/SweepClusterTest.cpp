@@ -187,6 +187,11 @@ TEST(SweepShards, MergeRefusesWhatIsNotOneWholePlanAndWritesNothing) {
     write(dir.filePath("torn-2.csv"), readAll(a2).chopped(3));
     expectRefused(dir, {a1, dir.filePath("torn-2.csv"), a3}, "cut off");
 
+    copyShard(a2, dir.filePath("cols-2.csv"));
+    write(dir.filePath("cols-2.csv"),
+          "job,other\n" + readAll(a2).mid(readAll(a2).indexOf('\n') + 1));
+    expectRefused(dir, {a1, dir.filePath("cols-2.csv"), a3}, "cols-2.csv:1:1: its columns differ");
+
     // An unfinished shard (its progress file is still there).
     copyShard(a2, dir.filePath("busy-2.csv"));
     write(dir.filePath("busy-2.csv.progress"), "fingerprint x shard 2/3\n");
