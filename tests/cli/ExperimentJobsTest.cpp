@@ -9,7 +9,7 @@ namespace {
 using coopdyna::testing::CliResult;
 using coopdyna::testing::runCli;
 
-QByteArray readAll(const QString& path) {
+QByteArray contentsOf(const QString& path) {
     QFile f(path);
     return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
 }
@@ -31,7 +31,7 @@ TEST(ExperimentJobs, SameBytesAsOneThread) {
     ASSERT_EQ(one.exitCode, 0) << one.err.toStdString();
     // Some legs reach --max-steps (a note each on stderr), some do not: both orders are tested.
     ASSERT_TRUE(one.err.contains("reached --max-steps 100")) << one.err.toStdString();
-    const QByteArray csv = readAll(dir.filePath("1.csv"));
+    const QByteArray csv = contentsOf(dir.filePath("1.csv"));
     ASSERT_GT(csv.count('\n'), 1 + 7 * 3);
     const QStringList jobs{"2", "4"};
     for (int i = 0; i < 2; ++i) {
@@ -39,8 +39,9 @@ TEST(ExperimentJobs, SameBytesAsOneThread) {
         many[i] = runCli(base + QStringList{"--jobs", jobs[i], "--csv", dir.filePath(tag + ".csv"),
                                             "--trace", dir.filePath(tag + ".trace")});
         ASSERT_EQ(many[i].exitCode, 0) << many[i].err.toStdString();
-        EXPECT_EQ(readAll(dir.filePath(tag + ".csv")), csv) << "--jobs " << jobs[i].toStdString();
-        EXPECT_EQ(readAll(dir.filePath(tag + ".trace")), readAll(dir.filePath("1.trace")));
+        EXPECT_EQ(contentsOf(dir.filePath(tag + ".csv")), csv)
+            << "--jobs " << jobs[i].toStdString();
+        EXPECT_EQ(contentsOf(dir.filePath(tag + ".trace")), contentsOf(dir.filePath("1.trace")));
         EXPECT_EQ(many[i].out, one.out);
         EXPECT_EQ(many[i].err, one.err);
     }
