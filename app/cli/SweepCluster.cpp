@@ -258,6 +258,19 @@ int runSweepSlurmCommand(const QStringList& args) {
         throw BadInput("--out-dir: '" + str(dir) +
                        "' holds a space, quote, backslash, $, ` or %, which #SBATCH lines cannot "
                        "carry; choose another folder");
+    // Shards already there must be of this plan and partition: a task would take a finished
+    // shard of another plan for its own (and skip it).
+    const QStringList existing =
+        QDir(dir).entryList({"shard-*.csv", "shard-*.csv.shard"}, QDir::Files, QDir::Name);
+    for (const QString& name : existing) {
+        if (!name.endsWith(".csv")) continue;
+        const QString csv = dir + "/" + name;
+        const ShardIdentity id = readShardIdentity(csv);
+        if (id.fingerprint != plan.fingerprint || id.shard.count != shards)
+            throw BadInput(str(csv) + ": shard " + str(id.shard.text()) + " of " + str(id.config) +
+                           ", not of this plan in " + std::to_string(shards) +
+                           " shards; choose another --out-dir or remove the old shards");
+    }
     if (!QDir().mkpath(dir)) throw BadInput(str(dir) + ": cannot create the folder");
 
     const QString cli = QCoreApplication::applicationFilePath();

@@ -317,4 +317,19 @@ TEST(SweepSlurm, BadOptionsAreRefused) {
                                 dir.filePath("my study")});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_TRUE(r.err.contains("#SBATCH")) << r.err.toStdString();
+
+    // A folder that holds shards of another plan or partition is refused; of this one, reused.
+    const QString used = dir.filePath("used");
+    ASSERT_EQ(
+        runCli({"sweep", "slurm", "--config", cfg, "--shards", "2", "--out-dir", used}).exitCode,
+        0);
+    runSweep(cfg, used + "/shard-1.csv", {"--shard", "1/2"});
+    EXPECT_EQ(
+        runCli({"sweep", "slurm", "--config", cfg, "--shards", "2", "--out-dir", used}).exitCode,
+        0);
+    const CliResult other =
+        runCli({"sweep", "slurm", "--config", cfg, "--shards", "3", "--out-dir", used});
+    EXPECT_EQ(other.exitCode, 2);
+    EXPECT_TRUE(other.err.contains("shard-1.csv: shard 1/2 of " + cfg + ", not of this plan in 3"))
+        << other.err.toStdString();
 }
