@@ -9,6 +9,7 @@ add_library(coopdyna_cli_commands STATIC
   cli/SweepPlan.cpp
   cli/SweepCommand.cpp
   cli/CalibrateCommand.cpp
+  cli/CalibrateCameraCommand.cpp
   cli/TrackCommand.cpp
 )
 target_include_directories(coopdyna_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

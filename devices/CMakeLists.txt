@@ -43,6 +43,8 @@ add_library(coopdyna_vision STATIC
   vision/HomographyCalibration.cpp
   vision/CalibrationPointsFormat.cpp
   vision/CalibrationFile.cpp
+  vision/CameraIntrinsics.cpp
+  vision/LensCalibration.cpp
   vision/RobotMarkerConfig.cpp
   vision/SimulatedCamera.cpp
   vision/MarkerTracker.cpp
@@ -56,4 +58,4 @@ add_library(coopdyna_vision STATIC
 )
 target_include_directories(coopdyna_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_vision PUBLIC coopdyna_devices coopdyna_engine Qt6::Core
-  opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d)
+  opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d opencv_aruco)

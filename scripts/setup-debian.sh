@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   qt6-base-dev qt6-serialport-dev qt6-charts-dev libqt6opengl6-dev
-  libopencv-dev libeigen3-dev libgtest-dev libbenchmark-dev
+  libopencv-dev libopencv-contrib-dev libeigen3-dev libgtest-dev libbenchmark-dev
   opencv-doc xvfb xauth
 )
 case ${1:-} in

@@ -86,7 +86,7 @@ bool runHardware(const QCommandLineParser& p, const Maze& maze, const Experiment
     used.robots.resize(static_cast<std::size_t>(config.robots));
     std::unique_ptr<MarkerTracker> tracker;
     try {
-        tracker = std::make_unique<MarkerTracker>(used, calibration.calibration->homography);
+        tracker = std::make_unique<MarkerTracker>(used, calibration.calibration->groundMap());
     } catch (const std::invalid_argument& e) {
         throw BadInput(std::string("markers: ") + e.what());
     }

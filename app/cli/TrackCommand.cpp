@@ -43,7 +43,7 @@ private:
 int runTrackCommand(const QStringList& args) {
     QCommandLineParser p;
     p.setApplicationDescription(
-        "Tracks the robots' two-colour markers in a video (paper, section 3.3)\n"
+        "Tracks the robots' markers (two-colour discs, paper section 3.3, or ArUco) in a video\n"
         "and writes one CSV row per robot per frame: "
         "frame,time_s,robot,x_m,y_m,heading_rad,found");
     p.addHelpOption();
@@ -71,7 +71,7 @@ int runTrackCommand(const QStringList& args) {
     std::unique_ptr<MarkerTracker> tracker;
     try {
         tracker =
-            std::make_unique<MarkerTracker>(*robots.config, calibration.calibration->homography);
+            std::make_unique<MarkerTracker>(*robots.config, calibration.calibration->groundMap());
     } catch (const std::invalid_argument& e) {
         throw BadInput(p.value("robots").toStdString() + ": " + e.what());
     }

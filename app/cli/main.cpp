@@ -1,5 +1,6 @@
 // coopdyna-cli: the headless front end (experiments and, as they land, the rig's tools).
 #include "cli/BenchCommand.h"
+#include "cli/CalibrateCameraCommand.h"
 #include "cli/CalibrateCommand.h"
 #include "cli/CliSupport.h"
 #include "cli/ExperimentCommand.h"
@@ -36,6 +37,9 @@ const std::map<QString, std::pair<Command, const char*>>& commands() {
         {"calibrate",
          {coopdyna::cli::runCalibrateCommand,
           "fit the image -> ground homography from point pairs"}},
+        {"calibrate-camera",
+         {coopdyna::cli::runCalibrateCameraCommand,
+          "fit the lens intrinsics (camera matrix, distortion) to chessboard photos"}},
         {"track", {coopdyna::cli::runTrackCommand, "track the robots' colour markers in a video"}},
 #ifdef COOPDYNA_WITH_FIGURES
         {"figure",

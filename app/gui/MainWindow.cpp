@@ -354,7 +354,7 @@ void MainWindow::prepareRig() {
         config.mode = ExperimentMode::Symmetric; // preview only
     if (!checkTrialSetup(document_.maze(), config).isEmpty()) return;
     RigSetup setup{TrialSetup{document_.maze(), config, sessionDirectory_},
-                   calibration_ ? std::optional<PlaneHomography>(calibration_->homography)
+                   calibration_ ? std::optional<CameraGroundMap>(calibration_->groundMap())
                                 : std::nullopt,
                    {}};
     rig_->prepare(setup);
@@ -370,7 +370,7 @@ void MainWindow::applyCalibration() {
         arena_->setHomography(overlayHomography());
     else
         arena_->clearHomography();
-    if (calibration_) rig_->setCalibration(calibration_->homography);
+    if (calibration_) rig_->setCalibration(calibration_->groundMap());
     cameraLabel_->setToolTip(
         calibration_
             ? tr("Camera frame rate; calibration RMS %1 px").arg(calibration_->rmsPx, 0, 'f', 2)
@@ -818,7 +818,7 @@ void MainWindow::startOrResume() {
             if (calibrating_) cancelCalibration();
             rig_->prepare(RigSetup{setup,
                                    calibration_
-                                       ? std::optional<PlaneHomography>(calibration_->homography)
+                                       ? std::optional<CameraGroundMap>(calibration_->groundMap())
                                        : std::nullopt,
                                    calibration_ ? calibrationToJson(*calibration_) : QByteArray()});
         } else {

@@ -123,7 +123,7 @@ public:
         : framePending_(std::move(framePending)) {
         clock_.start();
     }
-    void configure(const RobotMarkerConfig& markers, const PlaneHomography& h,
+    void configure(const RobotMarkerConfig& markers, const CameraGroundMap& h,
                    rig::LatestPoses* poses) {
         markers_ = markers;
         tracker_ = std::make_unique<MarkerTracker>(markers, h);
@@ -134,7 +134,7 @@ public:
         poses_ = nullptr;
         found_.clear();
     }
-    void setCalibration(const PlaneHomography& h) {
+    void setCalibration(const CameraGroundMap& h) {
         if (tracker_) tracker_ = std::make_unique<MarkerTracker>(markers_, h);
     }
     void track(const VideoFrame& frame) {
@@ -237,7 +237,7 @@ bool RigWorker::buildRig(bool forRun, const SessionResume* resume) {
         s.seed = t.config.seed;
         s.trackingRate = settings_.trackingRate;
         auto rig = std::make_unique<rig::SimulatedRig>(t.maze, starts, s);
-        const PlaneHomography h =
+        const CameraGroundMap h =
             setup_->calibration ? *setup_->calibration : stationCameraHomography(t.maze);
         auto camera = std::make_unique<StationCameraPoseSource>(
             rig->arena(), settings_.markers, stationCameraOptions(t.maze, t.config.seed), h);
@@ -481,7 +481,7 @@ void RigWorker::setTimeScale(double timeScale) {
     settings_.timeScale = std::clamp(timeScale, 0.01, 100.0);
 }
 
-void RigWorker::setCalibration(const PlaneHomography& h) {
+void RigWorker::setCalibration(const CameraGroundMap& h) {
     if (setup_) setup_->calibration = h;
     if (camera_) camera_->setCalibration(h);
 }
@@ -781,7 +781,7 @@ void RigEngine::setTimeScale(double timeScale) {
         worker_, [w = worker_, timeScale] { w->setTimeScale(timeScale); }, Qt::QueuedConnection);
 }
 
-void RigEngine::setCalibration(const PlaneHomography& h) {
+void RigEngine::setCalibration(const CameraGroundMap& h) {
     if (setup_) setup_->calibration = h;
     if (tracker_)
         QMetaObject::invokeMethod(
@@ -809,7 +809,7 @@ void RigEngine::resumeSession(const QString& directory) {
         emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume: %1").arg(error));
         return;
     }
-    const std::optional<PlaneHomography> calibration = setup_ ? setup_->calibration : std::nullopt;
+    const std::optional<CameraGroundMap> calibration = setup_ ? setup_->calibration : std::nullopt;
     const QByteArray calibrationJson = setup_ ? setup_->calibrationJson : QByteArray();
     setup_ =
         RigSetup{TrialSetup{resume->maze, resume->config, directory}, calibration, calibrationJson};

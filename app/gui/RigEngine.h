@@ -8,6 +8,7 @@
 #include "geometry/PlaneHomography.h"
 #include "rig/RigConfigFile.h"
 #include "rig/RigTrialSupervisor.h"
+#include "vision/CameraGroundMap.h"
 #include "vision/RobotMarkerConfig.h"
 
 #include <QElapsedTimer>
@@ -51,7 +52,8 @@ struct RigEngineSettings {
 // What the rig runs: the trial's maze and parameters plus the calibration in use (image -> ground).
 struct RigSetup {
     TrialSetup trial;
-    std::optional<PlaneHomography> calibration; // sim: nullopt = the simulated camera's own
+    // raw pixels -> floor (with the lens undistortion when the calibration has intrinsics)
+    std::optional<CameraGroundMap> calibration; // sim: nullopt = the simulated camera's own
     QByteArray calibrationJson;                 // written to the session folder when a run starts
 };
 
@@ -70,7 +72,7 @@ public:
     void stop();
     void emergencyStop();
     void setTimeScale(double timeScale);
-    void setCalibration(const coopdyna::PlaneHomography& imageToGround);
+    void setCalibration(const coopdyna::CameraGroundMap& imageToGround);
     void shutdown();
     // Continues the rig session recorded in `directory` from its checkpoint (docs/rig.md,
     // "Resuming a rig session"): every robot placed at the centre of its checkpoint cell, legs.csv
@@ -158,7 +160,7 @@ public:
     void stop();
     void emergencyStop();
     void setTimeScale(double timeScale);
-    void setCalibration(const PlaneHomography& imageToGround);
+    void setCalibration(const CameraGroundMap& imageToGround);
     void setCameraGone(bool gone);
     void setLinkCut(bool cut);
     void setTrackingDropout(int robot, int keepOneIn); // simulated rig only (drill)

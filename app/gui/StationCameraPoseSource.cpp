@@ -37,7 +37,7 @@ PlaneHomography stationCameraHomography(const Maze& maze) {
 StationCameraPoseSource::StationCameraPoseSource(const sim::SimulatedArena& arena,
                                                  const RobotMarkerConfig& markers,
                                                  SimulatedCameraOptions options,
-                                                 const PlaneHomography& imageToGround)
+                                                 const CameraGroundMap& imageToGround)
     : arena_(arena), camera_(arena.maze(), firstMarkers(markers, arena.robotCount()), options),
       tracker_(std::make_unique<MarkerTracker>(camera_.markers(), imageToGround)),
       last_(static_cast<std::size_t>(arena.robotCount())), tracked_(last_.size(), 0),
@@ -48,7 +48,7 @@ void StationCameraPoseSource::setTrackingDropout(int robot, int keepOneIn) {
         keepOneIn_[static_cast<std::size_t>(robot - 1)] = std::max(1, keepOneIn);
 }
 
-void StationCameraPoseSource::setCalibration(const PlaneHomography& imageToGround) {
+void StationCameraPoseSource::setCalibration(const CameraGroundMap& imageToGround) {
     tracker_ = std::make_unique<MarkerTracker>(camera_.markers(), imageToGround);
 }
 

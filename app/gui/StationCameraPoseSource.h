@@ -27,12 +27,12 @@ public:
     // `imageToGround` is the calibration the tracker uses (the operator's, or the camera's own).
     // Throws std::invalid_argument if there are fewer markers than robots.
     StationCameraPoseSource(const sim::SimulatedArena& arena, const RobotMarkerConfig& markers,
-                            SimulatedCameraOptions options, const PlaneHomography& imageToGround);
+                            SimulatedCameraOptions options, const CameraGroundMap& imageToGround);
 
     // Renders the arena's true poses and tracks them; all lost while the camera is "gone".
     std::vector<std::optional<GroundPose>> poses(double now) override;
 
-    void setCalibration(const PlaneHomography& imageToGround);
+    void setCalibration(const CameraGroundMap& imageToGround);
     // Tests and fault drills: the camera delivers nothing (unplugged) until restored.
     void setCameraGone(bool gone) { gone_ = gone; }
     bool cameraGone() const { return gone_; }

@@ -50,6 +50,7 @@ QByteArray calibrationToJson(const Calibration& c) {
         residuals.append(r);
     root["residuals_px"] = residuals;
     root["rms_px"] = c.rmsPx;
+    if (c.camera) root["camera"] = intrinsicsToJsonObject(*c.camera);
     return QJsonDocument(root).toJson(QJsonDocument::Indented);
 }
 
@@ -98,7 +99,13 @@ CalibrationLoad calibrationFromJson(const QByteArray& json, const std::string& s
         }
         if (!root.contains("rms_px")) throw JsonFieldError("rms_px is missing");
         c.rmsPx = number(root["rms_px"], "rms_px");
-        c.residualsPx = reprojectionResidualsPx(c.homography, c.pairs);
+        // Files written before lens calibration have no "camera": raw pixels then.
+        if (root.contains("camera")) {
+            if (!root["camera"].isObject())
+                throw JsonFieldError("camera must be an object (the lens intrinsics)");
+            c.camera = intrinsicsFromJsonObject(root["camera"].toObject(), "camera.");
+        }
+        c.residualsPx = reprojectionResidualsPx(c.homography, c.pairs, c.camera);
         c.inliers.assign(c.pairs.size(), true);
         out.calibration = std::move(c);
     } catch (const JsonFieldError& e) {

@@ -14,6 +14,8 @@ namespace coopdyna {
 // {"image_size": [w, h], "points": [{"u":..,"v":..,"x":..,"y":..}, ...],
 //  "H": [[h00,h01,h02],[h10,h11,h12],[h20,h21,h22]], "residuals_px": [...], "rms_px": r}
 // `image_size` is [0, 0] when unknown. `H` maps homogeneous image pixels to ground metres.
+// Optional "camera": the lens intrinsics (CameraIntrinsics.h); then `H` maps undistorted pixels,
+// the points hold the raw clicked pixels and the residuals are in undistorted pixels.
 QByteArray calibrationToJson(const Calibration& calibration);
 
 struct CalibrationLoad {

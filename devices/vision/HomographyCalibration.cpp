@@ -95,18 +95,26 @@ std::vector<cv::Point2d> toCv(const Points& p) {
 } // namespace
 
 std::vector<double> reprojectionResidualsPx(const PlaneHomography& h,
-                                            const std::vector<PointPair>& pairs) {
+                                            const std::vector<PointPair>& pairs,
+                                            const std::optional<CameraIntrinsics>& camera) {
+    std::vector<Eigen::Vector2d> pixels;
+    pixels.reserve(pairs.size());
+    for (const auto& pr : pairs)
+        pixels.push_back(pr.image);
+    if (camera) pixels = camera->undistort(pixels);
     std::vector<double> out;
     out.reserve(pairs.size());
-    for (const auto& pr : pairs) {
-        const auto image = h.toImage(pr.ground);
-        out.push_back(image ? (*image - pr.image).norm() : std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+        const auto image = h.toImage(pairs[i].ground);
+        out.push_back(image ? (*image - pixels[i]).norm()
+                            : std::numeric_limits<double>::infinity());
     }
     return out;
 }
 
 Calibration fitCalibration(const std::vector<PointPair>& pairs, const CalibrationOptions& options,
-                           int imageWidth, int imageHeight) {
+                           int imageWidth, int imageHeight,
+                           const std::optional<CameraIntrinsics>& camera) {
     const std::size_t n = pairs.size();
     if (n < 4) throw CalibrationError("need at least 4 point pairs, got " + std::to_string(n));
     if (n > static_cast<std::size_t>(kMaxCalibrationPoints))
@@ -119,6 +127,8 @@ Calibration fitCalibration(const std::vector<PointPair>& pairs, const Calibratio
         image.push_back(pairs[i].image);
         ground.push_back(pairs[i].ground);
     }
+    // The homography holds between the floor and the undistorted image.
+    if (camera) image = camera->undistort(image);
     requireDistinct(image, kDuplicateImagePx, "image");
     requireDistinct(ground, kDuplicateGroundM, "ground");
     requireGeneralPosition(image, "image");
@@ -155,7 +165,8 @@ Calibration fitCalibration(const std::vector<PointPair>& pairs, const Calibratio
     Calibration out;
     out.homography = PlaneHomography(h);
     out.pairs = pairs;
-    out.residualsPx = reprojectionResidualsPx(out.homography, pairs);
+    out.camera = camera;
+    out.residualsPx = reprojectionResidualsPx(out.homography, pairs, camera);
     out.inliers.assign(n, true);
     if (ransac && !mask.empty())
         for (std::size_t i = 0; i < n; ++i)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <opencv2/aruco.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
@@ -15,11 +16,42 @@ constexpr int kSpeckleArea = 6;
 constexpr double kFrontMinArea = 0.3;
 constexpr double kFrontMaxArea = 2.5;
 
+// RobotMarkerConfig names the dictionaries without including the aruco module; the numbers must
+// be OpenCV's.
+static_assert(cv::aruco::DICT_4X4_50 == 0 && cv::aruco::DICT_5X5_50 == 4 &&
+              cv::aruco::DICT_ARUCO_ORIGINAL == 16 && cv::aruco::DICT_APRILTAG_36h11 == 20);
+
 } // namespace
 
-MarkerTracker::MarkerTracker(RobotMarkerConfig config, PlaneHomography imageToGround,
+MarkerTracker::~MarkerTracker() = default;
+MarkerTracker::MarkerTracker(MarkerTracker&&) noexcept = default;
+MarkerTracker& MarkerTracker::operator=(MarkerTracker&&) noexcept = default;
+
+MarkerTracker::MarkerTracker(RobotMarkerConfig config, CameraGroundMap imageToGround,
                              TrackerOptions options)
     : config_(std::move(config)), h_(std::move(imageToGround)), options_(options) {
+    tracks_.resize(config_.robots.size());
+    if (config_.usesAruco()) {
+        const auto info = arucoDictionaryByName(config_.marker.arucoDictionary);
+        if (!info)
+            throw std::invalid_argument("tracker: unknown ArUco dictionary '" +
+                                        config_.marker.arucoDictionary + "'");
+        dictionary_ = cv::aruco::getPredefinedDictionary(info->cvId);
+        arucoParameters_ = cv::aruco::DetectorParameters::create();
+        arucoParameters_->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
+        arucoParameters_->cornerRefinementWinSize = 4;
+        for (std::size_t i = 0; i < config_.robots.size(); ++i) {
+            const int marker = config_.robots[i].arucoId;
+            if (marker < 0 || marker >= info->markers)
+                throw std::invalid_argument("robot '" + config_.robots[i].name +
+                                            "': ArUco ID outside the dictionary");
+            if (!robotOfMarker_.emplace(marker, i).second)
+                throw std::invalid_argument("robot '" + config_.robots[i].name +
+                                            "': ArUco ID used twice");
+        }
+        arucoSizePx_.assign(config_.robots.size(), 0);
+        return;
+    }
     if (!(options_.hueToleranceDeg > 0 && options_.hueToleranceDeg < 90))
         throw std::invalid_argument("tracker: hue tolerance must be in (0, 90) degrees");
     const double separation = 2 * options_.hueToleranceDeg;
@@ -49,11 +81,102 @@ MarkerTracker::MarkerTracker(RobotMarkerConfig config, PlaneHomography imageToGr
         bodyBands_.push_back(band(r.bodyRgb));
         frontBands_.push_back(band(r.frontRgb));
     }
-    tracks_.resize(config_.robots.size());
 }
 
 void MarkerTracker::reset() {
     tracks_.assign(config_.robots.size(), Track{});
+}
+
+std::vector<RobotObservation> MarkerTracker::trackAruco(const cv::Mat& bgr, double t) {
+    const cv::Rect frameRect(0, 0, bgr.cols, bgr.rows);
+    cv::Mat grey;
+    cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+    // Per robot: the marker's four corners (frame pixels), when seen.
+    std::vector<std::optional<std::array<Eigen::Vector2d, 4>>> seen(config_.robots.size());
+    const auto detect = [&](const cv::Rect& roi, std::optional<std::size_t> only) {
+        std::vector<std::vector<cv::Point2f>> corners;
+        std::vector<int> ids;
+        cv::aruco::detectMarkers(grey(roi), dictionary_, corners, ids, arucoParameters_);
+        for (std::size_t k = 0; k < ids.size(); ++k) {
+            const auto robot = robotOfMarker_.find(ids[k]); // unknown IDs are ignored
+            if (robot == robotOfMarker_.end() || (only && robot->second != *only) ||
+                seen[robot->second])
+                continue;
+            std::array<Eigen::Vector2d, 4> c;
+            for (std::size_t j = 0; j < 4; ++j)
+                c[j] = Eigen::Vector2d(corners[k][j].x + roi.x, corners[k][j].y + roi.y);
+            seen[robot->second] = c;
+        }
+    };
+    // Paper, section 3.3: a robot found in the last frame is looked for near its prediction
+    // only; the whole frame is searched once if anyone is missing.
+    bool anyLost = false;
+    for (std::size_t i = 0; i < config_.robots.size(); ++i) {
+        const Track& track = tracks_[i];
+        if (!track.found || !(arucoSizePx_[i] > 0)) {
+            anyLost = true;
+            continue;
+        }
+        const Eigen::Vector2d predicted =
+            track.pixel + track.velocity * std::max(0.0, t - track.time);
+        const double half = arucoSizePx_[i] * (0.75 + options_.searchRadiusBodies);
+        const cv::Rect roi = cv::Rect(static_cast<int>(std::floor(predicted.x() - half)),
+                                      static_cast<int>(std::floor(predicted.y() - half)),
+                                      static_cast<int>(std::ceil(2 * half)) + 1,
+                                      static_cast<int>(std::ceil(2 * half)) + 1) &
+                             frameRect;
+        if (roi.width < 16 || roi.height < 16 || !predicted.allFinite()) {
+            anyLost = true;
+            continue;
+        }
+        detect(roi, i);
+        ++localSearches_;
+        if (!seen[i]) anyLost = true;
+    }
+    if (anyLost) {
+        detect(frameRect, std::nullopt);
+        ++wholeFrameSearches_;
+    }
+
+    std::vector<RobotObservation> out;
+    out.reserve(config_.robots.size());
+    for (std::size_t i = 0; i < config_.robots.size(); ++i) {
+        Track& track = tracks_[i];
+        RobotObservation obs;
+        obs.id = config_.robots[i].id;
+        obs.name = config_.robots[i].name;
+        std::optional<std::array<Eigen::Vector2d, 4>> floor;
+        if (seen[i]) {
+            const auto g =
+                h_.toGround(std::vector<Eigen::Vector2d>(seen[i]->begin(), seen[i]->end()));
+            if (g[0] && g[1] && g[2] && g[3]) floor = std::array{*g[0], *g[1], *g[2], *g[3]};
+        }
+        if (!floor) {
+            track = Track{};
+            out.push_back(std::move(obs));
+            continue;
+        }
+        const auto& c = *seen[i];
+        const auto& f = *floor;
+        // On the floor the marker is a square: its centre is the mean of its corners there (not
+        // in the image, where perspective moves the centre), and the heading runs from the
+        // midpoint of the left edge (corners 0, 3) to that of the right edge (corners 1, 2).
+        const Eigen::Vector2d centre = (f[0] + f[1] + f[2] + f[3]) / 4;
+        const Eigen::Vector2d dir = (f[1] + f[2]) / 2 - (f[0] + f[3]) / 2;
+        obs.found = true;
+        obs.pose = {centre.x(), centre.y(), std::atan2(dir.y(), dir.x())};
+        obs.imageBody = (c[0] + c[1] + c[2] + c[3]) / 4;
+        obs.imageFront = (c[1] + c[2]) / 2;
+        const double dt = t - track.time;
+        track.velocity = track.found && dt > 0 ? Eigen::Vector2d((obs.imageBody - track.pixel) / dt)
+                                               : Eigen::Vector2d::Zero();
+        track.pixel = obs.imageBody;
+        track.time = t;
+        track.found = true;
+        arucoSizePx_[i] = std::max((c[1] - c[0]).norm(), (c[3] - c[0]).norm());
+        out.push_back(std::move(obs));
+    }
+    return out;
 }
 
 cv::Mat MarkerTracker::mask(const cv::Mat& hsv, const ColourBand& band) const {
@@ -208,6 +331,7 @@ MarkerTracker::searchWholeFrame(const cv::Mat& hsv, const std::vector<cv::Rect>&
 std::vector<RobotObservation> MarkerTracker::track(const cv::Mat& bgr, double t) {
     if (bgr.empty() || bgr.type() != CV_8UC3)
         throw std::invalid_argument("tracker: frames must be 8-bit BGR");
+    if (config_.usesAruco()) return trackAruco(bgr, t);
     const cv::Rect frameRect(0, 0, bgr.cols, bgr.rows);
     const MarkerGeometry& geometry = config_.marker;
     const double bodyArea = M_PI * geometry.bodyDiameter * geometry.bodyDiameter / 4;

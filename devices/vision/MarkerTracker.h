@@ -1,16 +1,23 @@
-// Finds each robot's two-colour marker in a frame and maps it to a ground pose (paper,
-// section 3.3).
+// Finds each robot's marker (two-colour disc, paper section 3.3, or ArUco fiducial) in a frame and
+// maps it to a ground pose.
 #pragma once
 
 #include "geometry/GroundPose.h"
 #include "geometry/PlaneHomography.h"
+#include "vision/CameraGroundMap.h"
 #include "vision/RobotMarkerConfig.h"
 
 #include <Eigen/Dense>
+#include <map>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
+
+namespace cv::aruco {
+class Dictionary;
+struct DetectorParameters;
+} // namespace cv::aruco
 
 namespace coopdyna {
 
@@ -33,16 +40,24 @@ struct RobotObservation {
     std::string name;
     bool found = false;
     GroundPose pose;                  // valid when found
-    Eigen::Vector2d imageBody{0, 0};  // pixel centroid of the whole disc (body + front pixels)
-    Eigen::Vector2d imageFront{0, 0}; // pixel centroid of the front dot
+    Eigen::Vector2d imageBody{0, 0};  // pixel centroid of the whole disc (body + front pixels);
+                                      // ArUco: the mean of the marker's corners
+    Eigen::Vector2d imageFront{0, 0}; // pixel centroid of the front dot; ArUco: the midpoint of
+                                      // the marker's right edge (corners 1, 2)
 };
 
 class MarkerTracker {
 public:
     // Throws std::invalid_argument when two body hues, or a body and a front hue, are closer than
     // twice the hue tolerance: their colour classes would overlap and identities could swap.
-    MarkerTracker(RobotMarkerConfig config, PlaneHomography imageToGround,
+    // `imageToGround` maps raw camera pixels to the floor: a homography, or a homography after the
+    // lens undistortion (Calibration::groundMap()); only found points are undistorted, never the
+    // image. ArUco markers (config.usesAruco()) need no colour checks.
+    MarkerTracker(RobotMarkerConfig config, CameraGroundMap imageToGround,
                   TrackerOptions options = {});
+    ~MarkerTracker();
+    MarkerTracker(MarkerTracker&&) noexcept;
+    MarkerTracker& operator=(MarkerTracker&&) noexcept;
 
     // One observation per configured robot, in the configuration's order.
     std::vector<RobotObservation> track(const cv::Mat& bgr, double timeSeconds);
@@ -80,9 +95,15 @@ private:
     std::vector<cv::Rect> colourfulRegions(const cv::Mat& hsv) const;
     cv::Mat mask(const cv::Mat& hsv, const ColourBand& band) const;
     double groundAreaPerPixel(const Eigen::Vector2d& pixel) const;
+    std::vector<RobotObservation> trackAruco(const cv::Mat& bgr, double timeSeconds);
 
     RobotMarkerConfig config_;
-    PlaneHomography h_;
+    CameraGroundMap h_;
+    // ArUco: the dictionary, detector settings, marker ID -> robot index.
+    cv::Ptr<cv::aruco::Dictionary> dictionary_;
+    cv::Ptr<cv::aruco::DetectorParameters> arucoParameters_;
+    std::map<int, std::size_t> robotOfMarker_;
+    std::vector<double> arucoSizePx_; // per robot: the marker's side in pixels when last found
     TrackerOptions options_;
     std::vector<ColourBand> bodyBands_, frontBands_;
     std::vector<Track> tracks_;

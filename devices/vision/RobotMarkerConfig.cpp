@@ -43,8 +43,53 @@ std::string rgbText(const Rgb& c) {
            "]";
 }
 
+const std::vector<std::pair<const char*, ArucoDictionaryInfo>>& arucoDictionaries() {
+    // cv::aruco::PREDEFINED_DICTIONARY_NAME, in its order (OpenCV 4.6).
+    static const std::vector<std::pair<const char*, ArucoDictionaryInfo>> table{
+        {"DICT_4X4_50", {0, 50}},
+        {"DICT_4X4_100", {1, 100}},
+        {"DICT_4X4_250", {2, 250}},
+        {"DICT_4X4_1000", {3, 1000}},
+        {"DICT_5X5_50", {4, 50}},
+        {"DICT_5X5_100", {5, 100}},
+        {"DICT_5X5_250", {6, 250}},
+        {"DICT_5X5_1000", {7, 1000}},
+        {"DICT_6X6_50", {8, 50}},
+        {"DICT_6X6_100", {9, 100}},
+        {"DICT_6X6_250", {10, 250}},
+        {"DICT_6X6_1000", {11, 1000}},
+        {"DICT_7X7_50", {12, 50}},
+        {"DICT_7X7_100", {13, 100}},
+        {"DICT_7X7_250", {14, 250}},
+        {"DICT_7X7_1000", {15, 1000}},
+        {"DICT_ARUCO_ORIGINAL", {16, 1024}},
+        {"DICT_APRILTAG_16h5", {17, 30}},
+        {"DICT_APRILTAG_25h9", {18, 35}},
+        {"DICT_APRILTAG_36h10", {19, 2320}},
+        {"DICT_APRILTAG_36h11", {20, 587}},
+    };
+    return table;
+}
+
 void validate(const RobotMarkerConfig& config) {
     const MarkerGeometry& m = config.marker;
+    if (config.usesAruco()) {
+        if (config.robots.empty()) throw JsonFieldError("robots: at least one robot is needed");
+        std::set<int> ids, markers;
+        std::set<std::string> names;
+        for (std::size_t i = 0; i < config.robots.size(); ++i) {
+            const RobotMarker& r = config.robots[i];
+            const std::string where = "robots[" + std::to_string(i) + "]";
+            if (!ids.insert(r.id).second)
+                throw JsonFieldError(where + ": duplicate id " + std::to_string(r.id));
+            if (!names.insert(r.name).second)
+                throw JsonFieldError(where + ": duplicate name '" + r.name + "'");
+            if (!markers.insert(r.arucoId).second)
+                throw JsonFieldError(where + ".aruco_id " + std::to_string(r.arucoId) +
+                                     " is already another robot's");
+        }
+        return;
+    }
     if (m.frontOffset + m.frontDiameter / 2 >= m.bodyDiameter / 2)
         throw JsonFieldError(
             "marker: the front dot (offset + diameter/2) must lie inside the body disc");
@@ -95,6 +140,19 @@ double hueDistanceDeg(double a, double b) {
     return std::min(d, 360.0 - d);
 }
 
+std::optional<ArucoDictionaryInfo> arucoDictionaryByName(const std::string& name) {
+    for (const auto& [n, info] : arucoDictionaries())
+        if (name == n) return info;
+    return std::nullopt;
+}
+
+std::string arucoDictionaryNames() {
+    std::string out;
+    for (const auto& entry : arucoDictionaries())
+        out += (out.empty() ? "" : ", ") + std::string(entry.first);
+    return out;
+}
+
 RobotConfigLoad robotMarkerConfigFromJson(const QByteArray& json, const std::string& source) {
     RobotConfigLoad out;
     const JsonObjectParse parse = parseJsonObject(json, source);
@@ -107,9 +165,27 @@ RobotConfigLoad robotMarkerConfigFromJson(const QByteArray& json, const std::str
         RobotMarkerConfig c;
         if (!root["marker"].isObject()) throw JsonFieldError("marker must be an object");
         const QJsonObject m = root["marker"].toObject();
-        c.marker.bodyDiameter = positive(m, "body_diameter_m", "marker");
-        c.marker.frontDiameter = positive(m, "front_diameter_m", "marker");
-        c.marker.frontOffset = positive(m, "front_offset_m", "marker");
+        std::optional<ArucoDictionaryInfo> aruco;
+        if (m.contains("aruco_dictionary")) {
+            if (!m["aruco_dictionary"].isString())
+                throw JsonFieldError(
+                    "marker.aruco_dictionary must be a string (e.g. \"DICT_4X4_50\")");
+            c.marker.arucoDictionary = m["aruco_dictionary"].toString().toStdString();
+            aruco = arucoDictionaryByName(c.marker.arucoDictionary);
+            if (!aruco)
+                throw JsonFieldError("marker.aruco_dictionary: unknown dictionary '" +
+                                     c.marker.arucoDictionary +
+                                     "' (known: " + arucoDictionaryNames() + ")");
+            if (!m.contains("aruco_side_m"))
+                throw JsonFieldError("marker.aruco_side_m is missing (the marker's side, metres)");
+            c.marker.arucoSide = positive(m, "aruco_side_m", "marker");
+        } else {
+            if (m.contains("aruco_side_m"))
+                throw JsonFieldError("marker.aruco_side_m needs marker.aruco_dictionary");
+            c.marker.bodyDiameter = positive(m, "body_diameter_m", "marker");
+            c.marker.frontDiameter = positive(m, "front_diameter_m", "marker");
+            c.marker.frontOffset = positive(m, "front_offset_m", "marker");
+        }
         if (!root["robots"].isArray()) throw JsonFieldError("robots must be an array");
         const QJsonArray robots = root["robots"].toArray();
         for (qsizetype i = 0; i < robots.size(); ++i) {
@@ -124,8 +200,23 @@ RobotConfigLoad robotMarkerConfigFromJson(const QByteArray& json, const std::str
             if (!r["name"].isString() || r["name"].toString().isEmpty())
                 throw JsonFieldError(where + ".name must be a non-empty string");
             robot.name = r["name"].toString().toStdString();
-            robot.bodyRgb = rgb(r["body_rgb"], where + ".body_rgb");
-            robot.frontRgb = rgb(r["front_rgb"], where + ".front_rgb");
+            if (aruco) {
+                const double marker = r["aruco_id"].toDouble(-1);
+                if (!r.contains("aruco_id"))
+                    throw JsonFieldError(where +
+                                         ".aruco_id is missing (marker.aruco_dictionary is set)");
+                if (!r["aruco_id"].isDouble() || marker < 0 || marker >= aruco->markers ||
+                    marker != std::floor(marker))
+                    throw JsonFieldError(where + ".aruco_id must be a whole number 0.." +
+                                         std::to_string(aruco->markers - 1) + " (" +
+                                         c.marker.arucoDictionary + ")");
+                robot.arucoId = static_cast<int>(marker);
+            } else {
+                if (r.contains("aruco_id"))
+                    throw JsonFieldError(where + ".aruco_id needs marker.aruco_dictionary");
+                robot.bodyRgb = rgb(r["body_rgb"], where + ".body_rgb");
+                robot.frontRgb = rgb(r["front_rgb"], where + ".front_rgb");
+            }
             c.robots.push_back(std::move(robot));
         }
         validate(c);
@@ -146,13 +237,21 @@ QByteArray robotMarkerConfigToJson(const RobotMarkerConfig& c) {
     const auto arr = [](const Rgb& x) { return QJsonArray{x[0], x[1], x[2]}; };
     QJsonArray robots;
     for (const auto& r : c.robots)
-        robots.append(QJsonObject{{"id", r.id},
-                                  {"name", QString::fromStdString(r.name)},
-                                  {"body_rgb", arr(r.bodyRgb)},
-                                  {"front_rgb", arr(r.frontRgb)}});
-    const QJsonObject marker{{"body_diameter_m", c.marker.bodyDiameter},
-                             {"front_diameter_m", c.marker.frontDiameter},
-                             {"front_offset_m", c.marker.frontOffset}};
+        if (c.usesAruco())
+            robots.append(QJsonObject{
+                {"id", r.id}, {"name", QString::fromStdString(r.name)}, {"aruco_id", r.arucoId}});
+        else
+            robots.append(QJsonObject{{"id", r.id},
+                                      {"name", QString::fromStdString(r.name)},
+                                      {"body_rgb", arr(r.bodyRgb)},
+                                      {"front_rgb", arr(r.frontRgb)}});
+    const QJsonObject marker =
+        c.usesAruco()
+            ? QJsonObject{{"aruco_dictionary", QString::fromStdString(c.marker.arucoDictionary)},
+                          {"aruco_side_m", c.marker.arucoSide}}
+            : QJsonObject{{"body_diameter_m", c.marker.bodyDiameter},
+                          {"front_diameter_m", c.marker.frontDiameter},
+                          {"front_offset_m", c.marker.frontOffset}};
     return QJsonDocument(QJsonObject{{"marker", marker}, {"robots", robots}})
         .toJson(QJsonDocument::Indented);
 }

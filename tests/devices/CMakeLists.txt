@@ -6,6 +6,8 @@ add_executable(vision_tests
   vision/TrackerTest.cpp
   vision/VisionCliTest.cpp
   vision/CaptureTest.cpp
+  vision/LensTest.cpp
+  vision/ArucoTest.cpp
 )
 target_link_libraries(vision_tests PRIVATE coopdyna_vision coopdyna_test_support Qt6::Test GTest::gtest)
 target_compile_definitions(vision_tests PRIVATE

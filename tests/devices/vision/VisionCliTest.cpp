@@ -2,13 +2,18 @@
 #include "files/MazeFile.h"
 #include "support/CliProcess.h"
 #include "vision/CalibrationFile.h"
+#include "vision/CameraIntrinsics.h"
 #include "vision/SimulatedCamera.h"
 
 #include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QProcess>
 #include <QTemporaryDir>
 #include <cmath>
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
 namespace coopdyna {
@@ -163,6 +168,197 @@ TEST(TrackCommand, TracksASimulatedVideoAndWritesTheCsv) {
     EXPECT_EQ(lastLine(r.out), "frames: 5");
     EXPECT_TRUE(r.out.startsWith("frame,time_s,robot,x_m,y_m,heading_rad,found\n"));
     EXPECT_EQ(r.out.trimmed().split('\n').size(), 1 + 2 * 5 + 1);
+}
+
+QStringList docChessboardPaths() {
+    QStringList out;
+    for (int i = 1; i <= 14; ++i) {
+        const QString path = QString(COOPDYNA_OPENCV_DATA "/left%1.jpg").arg(i, 2, 10, QChar('0'));
+        if (QFile::exists(path)) out << path;
+    }
+    return out;
+}
+
+TEST(CalibrateCameraCommand, FitsTheDocPhotosAndNamesTheViewsItSkips) {
+    QTemporaryDir dir;
+    // A photo of the same camera without the board: named and skipped, not fatal.
+    const QString blank = dir.filePath("blank.png");
+    ASSERT_TRUE(cv::imwrite(blank.toStdString(), cv::Mat(480, 640, CV_8UC1, cv::Scalar(128))));
+    const QStringList photos = docChessboardPaths();
+    ASSERT_GE(photos.size(), 10);
+    const QString out = dir.filePath("camera.json");
+    const CliRun r =
+        runCli(QStringList{"calibrate-camera", "--images"} + photos +
+               QStringList{blank, "--board", "9x6", "--square", "0.025", "--out", out});
+    ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
+    EXPECT_TRUE(r.out.contains("skipped: " + blank + " (no 9x6 board found)"))
+        << r.out.toStdString();
+    EXPECT_TRUE(
+        r.out.contains(QString("views: %1 of %2 used").arg(photos.size()).arg(photos.size() + 1)))
+        << r.out.toStdString();
+    const QString last = lastLine(r.out);
+    ASSERT_TRUE(last.startsWith("rms_px: ")) << last.toStdString();
+    const double rms = last.mid(8).toDouble();
+    EXPECT_GT(rms, 0.01);
+    EXPECT_LT(rms, 1.0);
+    QFile f(out);
+    ASSERT_TRUE(f.open(QIODevice::ReadOnly));
+    const QJsonObject json = QJsonDocument::fromJson(f.readAll()).object();
+    EXPECT_EQ(json["camera_matrix"].toArray().size(), 9);
+    EXPECT_EQ(json["dist_coeffs"].toArray().size(), 5);
+    EXPECT_EQ(json["image_size"].toArray(), (QJsonArray{640, 480}));
+    EXPECT_NEAR(json["rms_px"].toDouble(), rms, 1e-5);
+    const IntrinsicsLoad load = loadIntrinsicsFile(out);
+    ASSERT_TRUE(load.intrinsics) << load.error;
+    EXPECT_GT(load.intrinsics->fx(), 400); // these 640x480 photos: fx about 530 px
+    EXPECT_LT(load.intrinsics->fx(), 700);
+}
+
+TEST(CalibrateCameraCommand, BadInputExitsWithTwo) {
+    QTemporaryDir dir;
+    const QStringList photos = docChessboardPaths();
+    ASSERT_GE(photos.size(), 2);
+    CliRun r = runCli({"calibrate-camera", "--images", photos[0], photos[1], "--board", "9x6",
+                       "--square", "0.025"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_TRUE(r.err.contains("need at least 3 views with the whole board, got 2"))
+        << r.err.toStdString();
+    r = runCli({"calibrate-camera", "--images", photos[0], "--board", "9by6", "--square", "0.025"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_TRUE(r.err.contains("--board: '9by6' is not COLSxROWS")) << r.err.toStdString();
+    r = runCli({"calibrate-camera", "--images", dir.filePath("none.jpg"), "--board", "9x6",
+                "--square", "0.025"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_TRUE(r.err.contains(dir.filePath("none.jpg") + ": no such file")) << r.err.toStdString();
+    const QString other = dir.filePath("other.png");
+    ASSERT_TRUE(cv::imwrite(other.toStdString(), cv::Mat(100, 100, CV_8UC1, cv::Scalar(0))));
+    r = runCli(
+        {"calibrate-camera", "--images", photos[0], other, "--board", "9x6", "--square", "0.025"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_TRUE(r.err.contains(other + ": 100x100, but")) << r.err.toStdString();
+    r = runCli({"calibrate-camera", "--board", "9x6", "--square", "0.025"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_TRUE(r.err.contains("--images FILE... is required"));
+}
+
+// The whole path through a wide-angle lens: a video from the simulated camera with k1 = -0.2, the
+// lens file, `calibrate --camera` from clicked points, `track` undistorting the markers.
+TEST(TrackCommand, UndistortsMarkersWhenTheCalibrationHasALens) {
+    QTemporaryDir dir;
+    const Maze maze(6, 9, 0.25);
+    SimulatedCameraOptions options;
+    options.noiseSigma = 2;
+    options.lensK1 = -0.2;
+    const SimulatedCamera camera(maze, defaultRobotMarkerConfig(), options);
+    const QString video = dir.filePath("lens.avi");
+    cv::VideoWriter writer(video.toStdString(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10,
+                           cv::Size(options.width, options.height));
+    ASSERT_TRUE(writer.isOpened());
+    // Near two corners of the arena, where the lens bends most.
+    const std::vector<GroundPose> truth{{0.15, 0.15, 0.5}, {2.1, 1.35, -2.0}};
+    for (int k = 0; k < 4; ++k)
+        writer.write(camera.render(truth, k / 10.0));
+    writer.release();
+
+    const QString cameraFile = dir.filePath("camera.json");
+    ASSERT_EQ(saveIntrinsicsFile(*camera.lens(), cameraFile), "");
+    QByteArray points;
+    const double w = 2.25, h = 1.5;
+    for (const auto& [x, y] : std::vector<std::pair<double, double>>{
+             {0, 0}, {w, 0}, {w, h}, {0, h}, {w / 2, 0}, {w / 2, h}}) {
+        const Eigen::Vector2d p = *camera.groundMap().toImage({x, y});
+        points += QByteArray::number(p.x(), 'f', 3) + " " + QByteArray::number(p.y(), 'f', 3) +
+                  " " + QByteArray::number(x) + " " + QByteArray::number(y) + "\n";
+    }
+    const QString pointsFile = write(dir, "points.txt", points);
+    const QString withLens = dir.filePath("cal-lens.json"), plain = dir.filePath("cal.json");
+    CliRun r =
+        runCli({"calibrate", "--points", pointsFile, "--camera", cameraFile, "--out", withLens});
+    ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
+    EXPECT_LT(lastLine(r.out).mid(8).toDouble(), 0.05);
+    EXPECT_TRUE(r.out.contains("points undistorted before the fit"));
+    r = runCli({"calibrate", "--points", pointsFile, "--out", plain});
+    ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
+    EXPECT_GT(lastLine(r.out).mid(8).toDouble(), 2.0); // a homography cannot bend the lines
+    const CalibrationLoad stored = loadCalibrationFile(withLens);
+    ASSERT_TRUE(stored.calibration) << stored.error;
+    ASSERT_TRUE(stored.calibration->camera);
+    EXPECT_EQ(stored.calibration->imageWidth, 1280); // taken from the camera file
+
+    const QString robots = QString(COOPDYNA_RESOURCE_DIR) + "/robots.json";
+    const auto worst = [&](const QString& calibration) {
+        const CliRun t =
+            runCli({"track", "--video", video, "--calibration", calibration, "--robots", robots});
+        EXPECT_EQ(t.exitCode, 0) << t.err.toStdString();
+        double e = 0;
+        const QStringList lines = t.out.trimmed().split('\n');
+        for (qsizetype i = 1; i + 1 < lines.size(); ++i) {
+            const QStringList cells = lines[i].split(',');
+            if (cells.size() != 7 || cells[6] != "1") return 1e9;
+            const GroundPose g = truth[static_cast<std::size_t>(cells[2].toInt() - 1)];
+            e = std::max(e, std::hypot(cells[3].toDouble() - g.x, cells[4].toDouble() - g.y));
+        }
+        return e;
+    };
+    EXPECT_LT(worst(withLens), 0.006);
+    EXPECT_GT(worst(plain), 0.015);
+
+    r = runCli(
+        {"calibrate", "--points", pointsFile, "--camera", cameraFile, "--image-size", "640x480"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_TRUE(r.err.contains("differs from")) << r.err.toStdString();
+    const QString badCamera = write(dir, "bad-camera.json", R"({"camera_matrix":[1,2]})");
+    r = runCli({"calibrate", "--points", pointsFile, "--camera", badCamera});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_TRUE(r.err.contains(badCamera + ": camera_matrix must have 9 elements, not 2"))
+        << r.err.toStdString();
+}
+
+TEST(TrackCommand, TracksArucoRobotsWithTheSameCsv) {
+    QTemporaryDir dir;
+    const Maze maze(6, 9, 0.25);
+    const QString robots = write(dir, "robots.json", R"({
+        "marker": {"aruco_dictionary": "DICT_4X4_50", "aruco_side_m": 0.09},
+        "robots": [{"id": 1, "name": "a", "aruco_id": 5}, {"id": 2, "name": "b", "aruco_id": 9}]})");
+    const RobotConfigLoad markers = loadRobotMarkerConfig(robots);
+    ASSERT_TRUE(markers.config) << markers.error;
+    SimulatedCameraOptions options;
+    options.noiseSigma = 2;
+    const SimulatedCamera camera(maze, *markers.config, options);
+    const QString video = dir.filePath("aruco.avi");
+    cv::VideoWriter writer(video.toStdString(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10,
+                           cv::Size(options.width, options.height));
+    ASSERT_TRUE(writer.isOpened());
+    const std::vector<GroundPose> truth{{0.6, 0.5, 0.4}, {1.7, 1.1, 2.5}};
+    for (int k = 0; k < 3; ++k)
+        writer.write(camera.render(truth, k / 10.0));
+    writer.release();
+    std::vector<PointPair> pairs;
+    for (const auto& g : mazeOuterCornersGround(maze))
+        pairs.push_back({*camera.homography().toImage(g), g});
+    const QString calibration = dir.filePath("cal.json");
+    ASSERT_EQ(saveCalibrationFile(fitCalibration(pairs, {}, 1280, 720), calibration), "");
+    const CliRun r =
+        runCli({"track", "--video", video, "--calibration", calibration, "--robots", robots});
+    ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
+    const QStringList lines = r.out.trimmed().split('\n');
+    ASSERT_EQ(lines.size(), 1 + 2 * 3 + 1);
+    EXPECT_EQ(lines[0], "frame,time_s,robot,x_m,y_m,heading_rad,found");
+    for (int i = 1; i <= 6; ++i) {
+        const QStringList cells = lines[i].split(',');
+        ASSERT_EQ(cells.size(), 7);
+        ASSERT_EQ(cells[6], "1") << lines[i].toStdString();
+        const GroundPose g = truth[static_cast<std::size_t>(cells[2].toInt() - 1)];
+        EXPECT_NEAR(cells[3].toDouble(), g.x, 0.005);
+        EXPECT_NEAR(cells[4].toDouble(), g.y, 0.005);
+        EXPECT_LT(std::abs(wrapAngle(cells[5].toDouble() - g.heading)), 0.05);
+    }
+    const QString bad = write(dir, "bad.json", R"({"marker": {"aruco_dictionary": "DICT_4X4_50",
+        "aruco_side_m": 0.09}, "robots": [{"id": 1, "name": "a"}]})");
+    const CliRun b =
+        runCli({"track", "--video", video, "--calibration", calibration, "--robots", bad});
+    EXPECT_EQ(b.exitCode, 2);
+    EXPECT_TRUE(b.err.contains(bad + ": robots[0].aruco_id is missing")) << b.err.toStdString();
 }
 
 TEST(TrackCommand, BadInputExitsWithTwo) {
