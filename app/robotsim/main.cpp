@@ -4,11 +4,14 @@
 #include "rig/PtyRobotSimulator.h"
 #include "rig/RigConfigFile.h"
 #include "vision/CalibrationFile.h"
+#include "vision/CameraIntrinsics.h"
 #include "vision/HomographyCalibration.h"
 #include "vision/RobotMarkerConfig.h"
+#include "vision/SimulatedCamera.h"
 
 #include <QCommandLineParser>
 #include <QCoreApplication>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <sys/prctl.h>
@@ -49,6 +52,12 @@ int main(int argc, char** argv) {
         {"camera-rate", "Camera frames per wall second (default 30).", "FPS", "30"},
         {"camera-size", "The camera image WIDTHxHEIGHT (default 640x480).", "WxH", "640x480"},
         {"write-calibration", "Write the camera's calibration (calibrate's JSON) to FILE.", "FILE"},
+        {"lens-k1",
+         "The camera's lens: radial distortion k1 (e.g. -0.2, a wide-angle webcam; default 0). "
+         "--write-calibration then includes the lens.",
+         "K1", "0"},
+        {"write-camera", "Write the camera's lens intrinsics (calibrate-camera's JSON) to FILE.",
+         "FILE"},
         {"exit-with-parent",
          "Exit when the process that started this one ends (for tests and scripts that may be "
          "killed: no simulator is left behind)."},
@@ -108,6 +117,9 @@ int main(int argc, char** argv) {
     if (width < 64 || height < 64 || width > 4096 || height > 4096)
         return fail("--camera-size: '" + p.value("camera-size") +
                     "' is not WIDTHxHEIGHT in 64..4096");
+    const double lensK1 = p.value("lens-k1").toDouble(&ok);
+    if (!ok || !(std::abs(lensK1) <= 1))
+        return fail("--lens-k1: '" + p.value("lens-k1") + "' is not in [-1, 1]");
     RobotMarkerConfig markers = defaultRobotMarkerConfig();
     if (p.isSet("robots-config")) {
         const RobotConfigLoad m = loadRobotMarkerConfig(p.value("robots-config"));
@@ -128,14 +140,23 @@ int main(int argc, char** argv) {
             options.width = width;
             options.height = height;
             options.seed = seed;
+            options.lensK1 = lensK1;
             auto camera = std::make_unique<SimulatedCamera>(*load.maze, markers, options);
             if (p.isSet("write-calibration")) {
-                // The four outer corners of the maze through the camera's own map: a perfect click.
+                // The four outer corners of the maze through the camera's own map: a perfect click
+                // (with the lens: raw pixels, undistorted by the exact intrinsics).
                 std::vector<PointPair> pairs;
                 for (const Eigen::Vector2d& g : mazeOuterCornersGround(*load.maze))
-                    pairs.push_back({*camera->homography().toImage(g), g});
-                const std::string error = saveCalibrationFile(
-                    fitCalibration(pairs, {}, width, height), p.value("write-calibration"));
+                    pairs.push_back({*camera->groundMap().toImage(g), g});
+                const std::string error =
+                    saveCalibrationFile(fitCalibration(pairs, {}, width, height, camera->lens()),
+                                        p.value("write-calibration"));
+                if (!error.empty()) return fail(QString::fromStdString(error));
+            }
+            if (p.isSet("write-camera")) {
+                if (!camera->lens()) return fail("--write-camera needs --lens-k1");
+                const std::string error =
+                    saveIntrinsicsFile(*camera->lens(), p.value("write-camera"));
                 if (!error.empty()) return fail(QString::fromStdString(error));
             }
             QString error;

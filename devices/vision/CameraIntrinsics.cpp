@@ -99,8 +99,8 @@ CameraIntrinsics intrinsicsFromJsonObject(const QJsonObject& o, const std::strin
         c.cameraMatrix(i / 3, i % 3) =
             number(k[i], where + "camera_matrix[" + std::to_string(i) + "]");
     const Eigen::Matrix3d& m = c.cameraMatrix;
-    if (!(m(0, 0) > 0 && m(1, 1) > 0) || m(0, 0) > 1e6 || m(1, 1) > 1e6)
-        throw JsonFieldError(where + "camera_matrix: fx and fy (elements 0 and 4) must be in (0, "
+    if (!(m(0, 0) >= 1 && m(1, 1) >= 1) || m(0, 0) > 1e6 || m(1, 1) > 1e6)
+        throw JsonFieldError(where + "camera_matrix: fx and fy (elements 0 and 4) must be in [1, "
                                      "1e6] pixels");
     if (m(1, 0) != 0 || m(2, 0) != 0 || m(2, 1) != 0 || m(2, 2) != 1)
         throw JsonFieldError(where + "camera_matrix must be [fx s cx, 0 fy cy, 0 0 1]");

@@ -39,7 +39,7 @@ QJsonObject intrinsicsToJsonObject(const CameraIntrinsics& c);
 QByteArray intrinsicsToJson(const CameraIntrinsics& c);
 
 // Reads and checks an intrinsics object; throws JsonFieldError naming the field (prefixed with
-// `where`, e.g. "camera."): fx, fy > 0, the matrix's last row 0 0 1 and a zero below the
+// `where`, e.g. "camera."): fx, fy in [1, 1e6], the matrix's last row 0 0 1 and a zero below the
 // diagonal, finite coefficients within +-1000, image_size two positive whole numbers.
 CameraIntrinsics intrinsicsFromJsonObject(const QJsonObject& o, const std::string& where);
 

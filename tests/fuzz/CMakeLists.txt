@@ -20,8 +20,12 @@ target_sources(fuzz_calibration_points PRIVATE ${devices}/vision/CalibrationPoin
 
 coopdyna_fuzzer(fuzz_calibration_json FuzzCalibrationJson.cpp coopdyna_engine Qt6::Core opencv_core opencv_calib3d)
 target_sources(fuzz_calibration_json PRIVATE ${devices}/vision/CalibrationFile.cpp
-  ${devices}/vision/HomographyCalibration.cpp ${devices}/files/TextFileReader.cpp
-  ${devices}/files/JsonObjectText.cpp)
+  ${devices}/vision/HomographyCalibration.cpp ${devices}/vision/CameraIntrinsics.cpp
+  ${devices}/files/TextFileReader.cpp ${devices}/files/JsonObjectText.cpp)
+
+coopdyna_fuzzer(fuzz_camera_intrinsics FuzzCameraIntrinsics.cpp coopdyna_engine Qt6::Core opencv_core opencv_calib3d)
+target_sources(fuzz_camera_intrinsics PRIVATE ${devices}/vision/CameraIntrinsics.cpp
+  ${devices}/files/TextFileReader.cpp ${devices}/files/JsonObjectText.cpp)
 
 coopdyna_fuzzer(fuzz_robots_json FuzzRobotsJson.cpp coopdyna_engine Qt6::Core)
 target_sources(fuzz_robots_json PRIVATE ${devices}/vision/RobotMarkerConfig.cpp ${devices}/rig/RigConfigFile.cpp
@@ -35,6 +39,6 @@ coopdyna_fuzzer(fuzz_session_files FuzzSessionFiles.cpp coopdyna_engine Qt6::Cor
 target_sources(fuzz_session_files PRIVATE ${devices}/files/ExperimentCheckpointFile.cpp
   ${devices}/files/TextFileReader.cpp)
 
-foreach(t fuzz_calibration_points fuzz_calibration_json fuzz_robots_json fuzz_radio_decoder fuzz_session_files)
+foreach(t fuzz_calibration_points fuzz_calibration_json fuzz_camera_intrinsics fuzz_robots_json fuzz_radio_decoder fuzz_session_files)
   target_include_directories(${t} PRIVATE ${devices})
 endforeach()

@@ -1,5 +1,6 @@
 // libFuzzer target: a calibration JSON either loads (and then saves to JSON that loads to the same
-// homography, points and image size) or is refused with an error that starts with the source name
+// homography, points, image size and lens) or is refused with an error that starts with the source
+// name
 // (`fuzz:LINE:COL:` for a JSON syntax error).
 #include "FuzzRefusal.h"
 #include "vision/CalibrationFile.h"
@@ -27,5 +28,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (std::size_t i = 0; i < b.pairs.size(); ++i)
         if (b.pairs[i].image != c.pairs[i].image || b.pairs[i].ground != c.pairs[i].ground)
             std::abort();
+    // The lens (optional "camera") survives the round trip too.
+    if (b.camera.has_value() != c.camera.has_value()) std::abort();
+    if (c.camera && (b.camera->cameraMatrix != c.camera->cameraMatrix ||
+                     b.camera->distCoeffs != c.camera->distCoeffs ||
+                     b.camera->imageWidth != c.camera->imageWidth))
+        std::abort();
     return 0;
 }

@@ -26,13 +26,23 @@ void checkMarkers(const QByteArray& json) {
     const RobotMarkerConfig& b = *back.config;
     if (b.marker.bodyDiameter != c.marker.bodyDiameter ||
         b.marker.frontDiameter != c.marker.frontDiameter ||
-        b.marker.frontOffset != c.marker.frontOffset || b.robots.size() != c.robots.size())
+        b.marker.frontOffset != c.marker.frontOffset || b.robots.size() != c.robots.size() ||
+        b.marker.arucoDictionary != c.marker.arucoDictionary ||
+        (c.usesAruco() && b.marker.arucoSide != c.marker.arucoSide))
         std::abort();
     for (std::size_t i = 0; i < b.robots.size(); ++i)
         if (b.robots[i].id != c.robots[i].id || b.robots[i].name != c.robots[i].name ||
             b.robots[i].bodyRgb != c.robots[i].bodyRgb ||
-            b.robots[i].frontRgb != c.robots[i].frontRgb)
+            b.robots[i].frontRgb != c.robots[i].frontRgb ||
+            b.robots[i].arucoId != c.robots[i].arucoId)
             std::abort();
+    // ArUco robots carry distinct IDs inside the dictionary.
+    if (c.usesAruco()) {
+        const auto info = arucoDictionaryByName(c.marker.arucoDictionary);
+        if (!info) std::abort();
+        for (const auto& r : c.robots)
+            if (r.arucoId < 0 || r.arucoId >= info->markers) std::abort();
+    }
 }
 
 QByteArray rigToJson(const rig::RobotsConfig& c) {

@@ -159,7 +159,7 @@ TEST(CameraIntrinsics, FileRoundTripsAndBadFieldsAreNamed) {
     EXPECT_EQ(error(("{\"camera_matrix\":[500,0,320,0,500,240,0,0]," + good + "}").c_str()),
               "cam.json: camera_matrix must have 9 elements, not 8");
     EXPECT_EQ(error(("{\"camera_matrix\":[-5,0,320,0,500,240,0,0,1]," + good + "}").c_str()),
-              "cam.json: camera_matrix: fx and fy (elements 0 and 4) must be in (0, 1e6] pixels");
+              "cam.json: camera_matrix: fx and fy (elements 0 and 4) must be in [1, 1e6] pixels");
     EXPECT_EQ(error(("{\"camera_matrix\":[500,0,320,0,500,240,0,0,\"x\"]," + good + "}").c_str()),
               "cam.json: camera_matrix[8] must be a number");
     EXPECT_EQ(error(R"({"camera_matrix":[500,0,320,0,500,240,0,0,1],"dist_coeffs":[0,0,0,0],
