@@ -40,6 +40,8 @@ MarkerTracker::MarkerTracker(RobotMarkerConfig config, CameraGroundMap imageToGr
         arucoParameters_ = cv::aruco::DetectorParameters::create();
         arucoParameters_->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
         arucoParameters_->cornerRefinementWinSize = 4;
+        localParameters_ = cv::aruco::DetectorParameters::create();
+        *localParameters_ = *arucoParameters_;
         for (std::size_t i = 0; i < config_.robots.size(); ++i) {
             const int marker = config_.robots[i].arucoId;
             if (marker < 0 || marker >= info->markers)
@@ -89,14 +91,24 @@ void MarkerTracker::reset() {
 
 std::vector<RobotObservation> MarkerTracker::trackAruco(const cv::Mat& bgr, double t) {
     const cv::Rect frameRect(0, 0, bgr.cols, bgr.rows);
-    cv::Mat grey;
-    cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
     // Per robot: the marker's four corners (frame pixels), when seen.
     std::vector<std::optional<std::array<Eigen::Vector2d, 4>>> seen(config_.robots.size());
     const auto detect = [&](const cv::Rect& roi, std::optional<std::size_t> only) {
         std::vector<std::vector<cv::Point2f>> corners;
         std::vector<int> ids;
-        cv::aruco::detectMarkers(grey(roi), dictionary_, corners, ids, arucoParameters_);
+        cv::Mat grey;
+        cv::cvtColor(bgr(roi), grey, cv::COLOR_BGR2GRAY);
+        if (only) {
+            // Near a known marker its size is known: one adaptive-threshold window of about two
+            // cells instead of OpenCV's three (3, 13, 23 pixels), the main cost of a detection.
+            const int cells = dictionary_->markerSize + 2;
+            const int window =
+                std::clamp(static_cast<int>(2.5 * arucoSizePx_[*only] / cells) | 1, 5, 41);
+            localParameters_->adaptiveThreshWinSizeMin = window;
+            localParameters_->adaptiveThreshWinSizeMax = window;
+        }
+        cv::aruco::detectMarkers(grey, dictionary_, corners, ids,
+                                 only ? localParameters_ : arucoParameters_);
         for (std::size_t k = 0; k < ids.size(); ++k) {
             const auto robot = robotOfMarker_.find(ids[k]); // unknown IDs are ignored
             if (robot == robotOfMarker_.end() || (only && robot->second != *only) ||
@@ -119,7 +131,9 @@ std::vector<RobotObservation> MarkerTracker::trackAruco(const cv::Mat& bgr, doub
         }
         const Eigen::Vector2d predicted =
             track.pixel + track.velocity * std::max(0.0, t - track.time);
-        const double half = arucoSizePx_[i] * (0.75 + options_.searchRadiusBodies);
+        // The marker's half diagonal (any rotation) plus 0.3 sides of slack beyond the prediction
+        // (about 3 cm for a 9 cm marker: many frames of a robot's motion).
+        const double half = arucoSizePx_[i] * (0.71 + 0.3) + 4;
         const cv::Rect roi = cv::Rect(static_cast<int>(std::floor(predicted.x() - half)),
                                       static_cast<int>(std::floor(predicted.y() - half)),
                                       static_cast<int>(std::ceil(2 * half)) + 1,

@@ -101,7 +101,8 @@ private:
     CameraGroundMap h_;
     // ArUco: the dictionary, detector settings, marker ID -> robot index.
     cv::Ptr<cv::aruco::Dictionary> dictionary_;
-    cv::Ptr<cv::aruco::DetectorParameters> arucoParameters_;
+    cv::Ptr<cv::aruco::DetectorParameters> arucoParameters_; // whole frame: OpenCV's defaults
+    cv::Ptr<cv::aruco::DetectorParameters> localParameters_; // one threshold window, per marker
     std::map<int, std::size_t> robotOfMarker_;
     std::vector<double> arucoSizePx_; // per robot: the marker's side in pixels when last found
     TrackerOptions options_;
