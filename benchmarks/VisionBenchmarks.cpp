@@ -360,7 +360,8 @@ static void BM_ArucoAccuracyNoLens(benchmark::State& state) {
 BENCHMARK(BM_ArucoAccuracyNoLens)->Iterations(120)->Unit(benchmark::kMillisecond);
 
 // Colour markers through the same lens: robot 1 visits every cell centre and the four outer
-// corners' cells' outer quarters, robot 2 stays mid-arena. Arg as for ArUco.
+// corners (7 cm from both edges); robot 2 waits on a grid corner, clear of every spot. Arg as
+// for ArUco.
 static void BM_ColourAccuracyThroughLens(benchmark::State& state) {
     cv::setNumThreads(1);
     const RobotMarkerConfig robots = defaultRobotMarkerConfig();
@@ -383,20 +384,23 @@ static void BM_ColourAccuracyThroughLens(benchmark::State& state) {
         spots.push_back(corner);
     Errors e;
     int frame = 0;
+    double missed = -1;
     for (auto _ : state) {
         state.PauseTiming();
         const Eigen::Vector2d& p = spots[static_cast<std::size_t>(frame) % spots.size()];
         const std::vector<GroundPose> truth{{p.x(), p.y(), wrapAngle(0.4 * frame)},
-                                            {1.125 + 0.02 * std::sin(0.1 * frame), 0.875, 0}};
+                                            {1.0 + 0.02 * std::sin(0.1 * frame), 0.75, 0}};
         const double t = frame++ / 30.0;
         const cv::Mat image = camera.render(truth, t);
         state.ResumeTiming();
         const auto seen = tracker.track(image, t);
         state.PauseTiming();
         e.add(seen[0], truth[0]);
+        if (!seen[0].found) missed = static_cast<double>((frame - 1) % spots.size());
         state.ResumeTiming();
     }
     e.report(state);
+    state.counters["last_missed_spot"] = missed; // -1: none; 54..57 are the corner spots
 }
 BENCHMARK(BM_ColourAccuracyThroughLens)
     ->Arg(kCalibratedLens)
