@@ -14,6 +14,7 @@ add_library(coopdyna_widgets STATIC
   RobotsTableModel.cpp
   NoticeBanner.cpp
   CalibrationSession.cpp
+  LensCalibrationDialog.cpp
 )
 target_include_directories(coopdyna_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_widgets PUBLIC coopdyna_engine Qt6::Widgets Qt6::Charts)

@@ -2,6 +2,7 @@
 
 #include "ArenaView.h"
 #include "LearningCurvesView.h"
+#include "LensCalibrationDialog.h"
 #include "NoticeBanner.h"
 #include "RobotColours.h"
 #include "RobotsTableModel.h"
@@ -591,6 +592,12 @@ void MainWindow::buildActions() {
         if (!path.isEmpty()) loadCalibration(path);
     });
     camera->addAction(tr("&Save calibration as…"), this, &MainWindow::saveCalibrationAs);
+    camera->addAction(tr("Calibrate &lens…"), this, [this] {
+        auto* dialog = new LensCalibrationDialog(
+            [this] { return lastFrame_; }, QDir(sessionDirectory_).filePath("camera.json"), this);
+        dialog->setAttribute(Qt::WA_DeleteOnClose);
+        dialog->show();
+    });
 
     viewMenu_ = menuBar()->addMenu(tr("&View"));
     const struct {

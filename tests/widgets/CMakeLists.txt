@@ -1,6 +1,6 @@
 # GUI tests (QtTest), run offscreen.
 foreach(test MazeEditingTest ArenaPaintingTest EngineWorkerTest GuiOptionsTest MainWindowTest LearningCurvesTest RigStationTest
-             WorldModelViewTest TrialControlsTest
+             WorldModelViewTest TrialControlsTest LensCalibrationDialogTest
              ScreenshotTest SessionResumeTest)
   add_executable(${test} ${test}.cpp)
   target_link_libraries(${test} PRIVATE coopdyna_gui coopdyna_test_support Qt6::Test)

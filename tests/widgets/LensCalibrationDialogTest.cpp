@@ -1,0 +1,100 @@
+// Camera > Calibrate lens: frames grabbed from a (simulated, wide-angle) camera and photos loaded
+// from files become views; the running fit recovers the lens; Save writes intrinsics that load.
+#include "LensCalibrationDialog.h"
+
+#include "grid/Maze.h"
+#include "vision/SimulatedCamera.h"
+
+#include <QDoubleSpinBox>
+#include <QLabel>
+#include <QListWidget>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QTest>
+#include <opencv2/imgproc.hpp>
+
+using namespace coopdyna;
+
+namespace {
+
+QImage toQImage(const cv::Mat& bgr) {
+    cv::Mat rgb;
+    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    return QImage(rgb.data, rgb.cols, rgb.rows, static_cast<qsizetype>(rgb.step),
+                  QImage::Format_RGB888)
+        .copy();
+}
+
+} // namespace
+
+class LensCalibrationDialogTest : public QObject {
+    Q_OBJECT
+
+private slots:
+    void grabbedChessboardViewsRecoverTheLensAndSave() {
+        SimulatedCameraOptions o;
+        o.lensK1 = -0.2;
+        o.noiseSigma = 3;
+        const SimulatedCamera camera(Maze(6, 9, 0.25), defaultRobotMarkerConfig(), o);
+        const ChessboardSpec board{9, 6, 0.04};
+        const auto poses =
+            chessboardCalibrationPoses(board, o.width, o.height, camera.lens()->fx(), 8);
+        std::size_t next = 0;
+        // The "live camera": the next board pose each time a frame is grabbed, then an empty
+        // arena (no board).
+        const auto grab = [&] {
+            if (next < poses.size()) {
+                const auto& p = poses[next++];
+                return toQImage(camera.renderChessboard(board, p.first, p.second, 0.1));
+            }
+            return toQImage(camera.render({}, 0));
+        };
+        QTemporaryDir dir;
+        LensCalibrationDialog dialog(grab, dir.filePath("camera.json"));
+        // The dialog's board is in millimetres.
+        dialog.findChild<QDoubleSpinBox*>()->setValue(40);
+        QCOMPARE(dialog.board().cols, 9);
+        int found = 0;
+        for (std::size_t i = 0; i < poses.size(); ++i)
+            found += dialog.grabView() ? 1 : 0;
+        QVERIFY(found >= 6);
+        QCOMPARE(dialog.foundViews(), found);
+        QVERIFY(!dialog.grabView()); // the arena without a board: listed as skipped
+        auto* list = dialog.findChild<QListWidget*>();
+        QCOMPARE(list->count(), static_cast<int>(poses.size()) + 1);
+        QVERIFY(list->item(list->count() - 1)->text().contains(QStringLiteral("skipped")));
+        QVERIFY2(list->item(0)->text().contains(QStringLiteral("rms")),
+                 qPrintable(list->item(0)->text()));
+        QVERIFY(dialog.calibration().has_value());
+        const CameraIntrinsics& c = dialog.calibration()->intrinsics;
+        QVERIFY2(std::abs(c.fx() - camera.lens()->fx()) < 0.03 * camera.lens()->fx(),
+                 qPrintable(QString::number(c.fx())));
+        QVERIFY2(std::abs(c.distCoeffs[0] + 0.2) < 0.04,
+                 qPrintable(QString::number(c.distCoeffs[0])));
+        QVERIFY(dialog.findChild<QLabel*>(QStringLiteral("lens-rms"))->text().contains("rms"));
+
+        QSignalSpy saved(&dialog, &LensCalibrationDialog::intrinsicsSaved);
+        QCOMPARE(dialog.save(dir.filePath("camera.json")), QString());
+        QCOMPARE(saved.count(), 1);
+        const IntrinsicsLoad load = loadIntrinsicsFile(dir.filePath("camera.json"));
+        QVERIFY2(load.intrinsics.has_value(), load.error.c_str());
+        QCOMPARE(load.intrinsics->imageWidth, 1280);
+        QCOMPARE(dialog.save(dir.filePath("missing/camera.json")).contains("cannot write"), true);
+    }
+
+    void tooFewViewsCannotBeSavedAndMissingImagesAreListed() {
+        LensCalibrationDialog dialog({}, QString());
+        QVERIFY(!dialog.grabView()); // no camera
+        QImage image(640, 480, QImage::Format_RGB888);
+        image.fill(Qt::gray);
+        QVERIFY(!dialog.addView(image, "grey"));
+        QVERIFY(!dialog.calibration());
+        QVERIFY(dialog.save("x.json").contains("at least 3 views"));
+        dialog.loadImages({QStringLiteral("/nonexistent.png")});
+        auto* list = dialog.findChild<QListWidget*>();
+        QVERIFY(list->item(list->count() - 1)->text().contains("no image"));
+    }
+};
+
+QTEST_MAIN(LensCalibrationDialogTest)
+#include "LensCalibrationDialogTest.moc"
