@@ -48,7 +48,7 @@ bool CalibrationSession::addClick(QPointF imagePixel) {
         // Extra points snap to the nearest cell corner under the current fit: the operator clicks
         // a grid crossing and need not type its coordinates.
         if (!fit_) return false;
-        const auto g = fit_->homography.toGround(image);
+        const auto g = fit_->groundMap().toGround(image);
         if (!g) return false;
         const double s = maze_.cellSide();
         const Eigen::Vector2d snapped(
@@ -76,10 +76,15 @@ void CalibrationSession::refit() {
     fitError_.clear();
     if (pairs_.size() < 4) return;
     try {
-        fit_ = fitCalibration(pairs_, CalibrationOptions{}, width_, height_);
+        fit_ = fitCalibration(pairs_, CalibrationOptions{}, width_, height_, lens_);
     } catch (const CalibrationError& e) {
         fitError_ = QString::fromUtf8(e.what());
     }
+}
+
+void CalibrationSession::setLens(std::optional<CameraIntrinsics> lens) {
+    lens_ = std::move(lens);
+    refit();
 }
 
 } // namespace coopdyna

@@ -40,6 +40,12 @@ public:
 
     static QString cornerName(int index);
 
+    // The lens in use (Camera > Calibrate lens, or the loaded calibration's): the clicks are then
+    // undistorted before the fit, the residuals are in undistorted pixels, and the accepted
+    // calibration keeps the lens. Refits at once.
+    void setLens(std::optional<CameraIntrinsics> lens);
+    const std::optional<CameraIntrinsics>& lens() const { return lens_; }
+
 private:
     void refit();
 
@@ -50,6 +56,7 @@ private:
     std::vector<PointPair> pairs_;
     std::optional<Calibration> fit_;
     QString fitError_;
+    std::optional<CameraIntrinsics> lens_;
 };
 
 } // namespace coopdyna

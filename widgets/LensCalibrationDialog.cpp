@@ -228,6 +228,7 @@ QString LensCalibrationDialog::save(const QString& path) {
     rms_->setText(tr("Saved %1 (rms %2 px). Use it with calibrate --camera.")
                       .arg(path)
                       .arg(fit_->intrinsics.rmsPx, 0, 'f', 3));
+    saved_ = fit_->intrinsics;
     emit intrinsicsSaved(path, fit_->intrinsics);
     return {};
 }

@@ -38,6 +38,8 @@ public:
 
     int foundViews() const { return static_cast<int>(corners_.size()); }
     const std::optional<LensCalibration>& calibration() const { return fit_; }
+    // The intrinsics last saved from this dialog (the lens the station should use).
+    const std::optional<CameraIntrinsics>& savedIntrinsics() const { return saved_; }
     // Writes the intrinsics to `path`; returns an empty string or the error naming the file.
     QString save(const QString& path);
     ChessboardSpec board() const;
@@ -69,6 +71,7 @@ private:
     cv::Size size_;
     std::optional<LensCalibration> fit_;
     int grabbed_ = 0;
+    std::optional<CameraIntrinsics> saved_;
 };
 
 } // namespace coopdyna

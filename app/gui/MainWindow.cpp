@@ -407,6 +407,12 @@ void MainWindow::beginCalibration() {
     if (calibration_ || !rig_->hardware()) previous = overlayHomography();
     calibrating_ = std::make_unique<CalibrationSession>(document_.maze(), lastFrame_.width(),
                                                         lastFrame_.height(), previous);
+    // Clicks are undistorted with the lens saved from Camera > Calibrate lens, else the loaded one.
+    const auto* lensDialog = findChild<LensCalibrationDialog*>();
+    calibrating_->setLens(lensDialog && lensDialog->savedIntrinsics()
+                              ? lensDialog->savedIntrinsics()
+                          : calibration_ ? calibration_->camera
+                                         : std::nullopt);
     arena_->setCameraFrame(lastFrame_);
     calibrationBar_->show();
     updateCalibrationOverlay();
@@ -593,9 +599,12 @@ void MainWindow::buildActions() {
     });
     camera->addAction(tr("&Save calibration as…"), this, &MainWindow::saveCalibrationAs);
     camera->addAction(tr("Calibrate &lens…"), this, [this] {
-        auto* dialog = new LensCalibrationDialog(
-            [this] { return lastFrame_; }, QDir(sessionDirectory_).filePath("camera.json"), this);
-        dialog->setAttribute(Qt::WA_DeleteOnClose);
+        // One dialog per window: the lens it saves is the one click-to-calibrate uses.
+        auto* dialog = findChild<LensCalibrationDialog*>();
+        if (!dialog)
+            dialog =
+                new LensCalibrationDialog([this] { return lastFrame_; },
+                                          QDir(sessionDirectory_).filePath("camera.json"), this);
         dialog->show();
     });
 

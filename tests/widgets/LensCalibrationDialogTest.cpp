@@ -2,6 +2,7 @@
 // from files become views; the running fit recovers the lens; Save writes intrinsics that load.
 #include "LensCalibrationDialog.h"
 
+#include "CalibrationSession.h"
 #include "grid/Maze.h"
 #include "vision/SimulatedCamera.h"
 
@@ -80,6 +81,34 @@ private slots:
         QVERIFY2(load.intrinsics.has_value(), load.error.c_str());
         QCOMPARE(load.intrinsics->imageWidth, 1280);
         QCOMPARE(dialog.save(dir.filePath("missing/camera.json")).contains("cannot write"), true);
+    }
+
+    // Click-to-calibrate with the lens: the residuals of clicks on the bent image are those of the
+    // undistorted points (near zero for exact clicks), and the accepted fit keeps the lens.
+    void clickCalibrationUndistortsWithTheLens() {
+        const Maze maze(6, 9, 0.25);
+        SimulatedCameraOptions o;
+        o.lensK1 = -0.2;
+        const SimulatedCamera camera(maze, defaultRobotMarkerConfig(), o);
+        const CameraGroundMap truth = camera.groundMap();
+        const auto click = [&](CalibrationSession& s, double x, double y) {
+            const Eigen::Vector2d p = *truth.toImage({x, y});
+            return s.addClick(QPointF(p.x(), p.y()));
+        };
+        CalibrationSession plain(maze, 1280, 720), lens(maze, 1280, 720);
+        lens.setLens(camera.lens());
+        for (CalibrationSession* s : {&plain, &lens}) {
+            for (const auto& g : mazeOuterCornersGround(maze))
+                QVERIFY(click(*s, g.x(), g.y()));
+            QVERIFY(click(*s, 1.0, 0.75)); // grid intersections inside the arena
+            QVERIFY(click(*s, 0.25, 1.25));
+            QVERIFY(s->fit().has_value());
+        }
+        QVERIFY2(lens.fit()->rmsPx < 0.05, qPrintable(QString::number(lens.fit()->rmsPx)));
+        QVERIFY2(plain.fit()->rmsPx > 1.0, qPrintable(QString::number(plain.fit()->rmsPx)));
+        QVERIFY(lens.fit()->camera.has_value());
+        QVERIFY(!plain.fit()->camera.has_value());
+        QCOMPARE(lens.pairs().back().ground, Eigen::Vector2d(0.25, 1.25));
     }
 
     void tooFewViewsCannotBeSavedAndMissingImagesAreListed() {
