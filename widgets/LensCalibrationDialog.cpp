@@ -1,5 +1,6 @@
 #include "LensCalibrationDialog.h"
 
+#include <QCheckBox>
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
@@ -87,6 +88,10 @@ LensCalibrationDialog::LensCalibrationDialog(std::function<QImage()> grabFrame,
     rms_->setObjectName(QStringLiteral("lens-rms"));
     rms_->setWordWrap(true);
     layout->addWidget(rms_);
+    undistorted_ = new QCheckBox(tr("Show the &undistorted image"));
+    undistorted_->setObjectName(QStringLiteral("lens-undistorted"));
+    layout->addWidget(undistorted_);
+    connect(undistorted_, &QCheckBox::toggled, this, [this] { showView(list_->currentRow()); });
     auto* box = new QDialogButtonBox(QDialogButtonBox::Close);
     save_ = box->addButton(tr("&Save intrinsics…"), QDialogButtonBox::ActionRole);
     save_->setEnabled(false);
@@ -135,6 +140,7 @@ bool LensCalibrationDialog::addView(const QImage& image, const QString& name) {
         return false;
     }
     cv::Mat bgr = toBgr(image);
+    view.raw = bgr.clone();
     if (size_.width > 0 && bgr.size() != size_) {
         list_->addItem(tr("%1: skipped (%2x%3, the first view is %4x%5)")
                            .arg(name)
@@ -210,15 +216,37 @@ void LensCalibrationDialog::refit() {
     }
 }
 
-void LensCalibrationDialog::showView(int row) {
-    if (row < 0 || row >= static_cast<int>(views_.size()) ||
-        views_[static_cast<std::size_t>(row)].image.isNull()) {
+void LensCalibrationDialog::setShowUndistorted(bool on) {
+    undistorted_->setChecked(on);
+    showView(list_->currentRow());
+}
+
+QImage LensCalibrationDialog::previewImage() const {
+    const int row = list_->currentRow();
+    if (row < 0 || row >= static_cast<int>(views_.size())) return {};
+    const View& v = views_[static_cast<std::size_t>(row)];
+    if (!undistorted_->isChecked() || !fit_ || v.raw.empty() || v.raw.size() != size_)
+        return v.image;
+    const CameraIntrinsics& c = fit_->intrinsics;
+    cv::Matx33d k;
+    for (int r = 0; r < 3; ++r)
+        for (int col = 0; col < 3; ++col)
+            k(r, col) = c.cameraMatrix(r, col);
+    const cv::Matx<double, 1, 5> d(c.distCoeffs[0], c.distCoeffs[1], c.distCoeffs[2],
+                                   c.distCoeffs[3], c.distCoeffs[4]);
+    cv::Mat flat;
+    cv::undistort(v.raw, flat, k, d);
+    return toImage(flat);
+}
+
+void LensCalibrationDialog::showView(int) {
+    const QImage image = previewImage();
+    if (image.isNull()) {
         preview_->clear();
         return;
     }
-    preview_->setPixmap(
-        QPixmap::fromImage(views_[static_cast<std::size_t>(row)].image)
-            .scaled(preview_->size(), Qt::KeepAspectRatio, Qt::SmoothTransformation));
+    preview_->setPixmap(QPixmap::fromImage(image).scaled(preview_->size(), Qt::KeepAspectRatio,
+                                                         Qt::SmoothTransformation));
 }
 
 QString LensCalibrationDialog::save(const QString& path) {

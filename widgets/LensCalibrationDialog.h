@@ -13,6 +13,7 @@
 #include <optional>
 #include <vector>
 
+class QCheckBox;
 class QDoubleSpinBox;
 class QLabel;
 class QListWidget;
@@ -33,7 +34,11 @@ public:
     // three views were found. Returns whether the board was found. Views of another size than the
     // first are refused (listed as skipped with the reason).
     bool addView(const QImage& image, const QString& name);
-    bool grabView();                           // addView(grabFrame(), "frame N")
+    bool grabView(); // addView(grabFrame(), "frame N")
+    // Preview the selected view through the current fit's undistortion (cv::undistort): straight
+    // edges of the board and the arena must come out straight.
+    void setShowUndistorted(bool on);
+    QImage previewImage() const;               // what the preview shows for the selected view
     void loadImages(const QStringList& paths); // addView for each readable image
 
     int foundViews() const { return static_cast<int>(corners_.size()); }
@@ -60,10 +65,12 @@ private:
     QListWidget* list_ = nullptr;
     QLabel* preview_ = nullptr;
     QLabel* rms_ = nullptr;
+    QCheckBox* undistorted_ = nullptr;
     QPushButton* save_ = nullptr;
     struct View {
         QString name;
         QImage image; // with the corners drawn when found
+        cv::Mat raw;  // BGR as grabbed, for the undistorted preview
         int cornersIndex = -1;
     };
     std::vector<View> views_;

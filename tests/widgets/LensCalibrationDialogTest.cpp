@@ -12,6 +12,7 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
 
 using namespace coopdyna;
@@ -73,6 +74,30 @@ private slots:
         QVERIFY2(std::abs(c.distCoeffs[0] + 0.2) < 0.04,
                  qPrintable(QString::number(c.distCoeffs[0])));
         QVERIFY(dialog.findChild<QLabel*>(QStringLiteral("lens-rms"))->text().contains("rms"));
+
+        // The undistorted preview straightens the lens: in the first view, re-found there, the
+        // middle corner of the board's top row lies on the line through the row's ends to within
+        // a pixel; in the bent view it does not.
+        const auto bow = [&](const QImage& image) -> double {
+            const QImage rgb = image.convertToFormat(QImage::Format_RGB888);
+            cv::Mat bgr(rgb.height(), rgb.width(), CV_8UC3);
+            for (int y = 0; y < rgb.height(); ++y)
+                std::memcpy(bgr.ptr(y), rgb.constScanLine(y),
+                            static_cast<std::size_t>(rgb.width() * 3));
+            const auto c = findChessboard(bgr, board);
+            if (!c) return -1.0;
+            const cv::Point2f a = (*c)[0], b = (*c)[8], m = (*c)[4];
+            const cv::Point2f d = b - a;
+            return std::abs(d.x * (m.y - a.y) - d.y * (m.x - a.x)) / std::hypot(d.x, d.y);
+        };
+        list->setCurrentRow(0);
+        // (the plain preview has the corners drawn in: measure the grabbed frame itself)
+        const double bent =
+            bow(toQImage(camera.renderChessboard(board, poses[0].first, poses[0].second, 0.1)));
+        dialog.setShowUndistorted(true);
+        const double straight = bow(dialog.previewImage());
+        QVERIFY2(straight >= 0 && straight < 1.0, qPrintable(QString::number(straight)));
+        QVERIFY2(bent > straight + 1.0, qPrintable(QString("%1 vs %2").arg(bent).arg(straight)));
 
         QSignalSpy saved(&dialog, &LensCalibrationDialog::intrinsicsSaved);
         QCOMPARE(dialog.save(dir.filePath("camera.json")), QString());
