@@ -22,7 +22,7 @@ SimulatedCameraPoseSource::SimulatedCameraPoseSource(const sim::SimulatedArena& 
                                                      const RobotMarkerConfig& markers,
                                                      SimulatedCameraOptions options)
     : arena_(arena), camera_(arena.maze(), firstMarkers(markers, arena.robotCount()), options),
-      tracker_(camera_.markers(), camera_.homography()) {}
+      tracker_(camera_.markers(), camera_.groundMap()) {}
 
 std::vector<std::optional<GroundPose>> SimulatedCameraPoseSource::poses(double now) {
     std::vector<GroundPose> truth;
