@@ -2,6 +2,7 @@
 
 #include "ArenaView.h"
 #include "LearningCurvesView.h"
+#include "LensCalibrationDialog.h"
 #include "NoticeBanner.h"
 #include "RobotColours.h"
 #include "RobotsTableModel.h"
@@ -354,7 +355,7 @@ void MainWindow::prepareRig() {
         config.mode = ExperimentMode::Symmetric; // preview only
     if (!checkTrialSetup(document_.maze(), config).isEmpty()) return;
     RigSetup setup{TrialSetup{document_.maze(), config, sessionDirectory_},
-                   calibration_ ? std::optional<PlaneHomography>(calibration_->homography)
+                   calibration_ ? std::optional<CameraGroundMap>(calibration_->groundMap())
                                 : std::nullopt,
                    {}};
     rig_->prepare(setup);
@@ -370,7 +371,7 @@ void MainWindow::applyCalibration() {
         arena_->setHomography(overlayHomography());
     else
         arena_->clearHomography();
-    if (calibration_) rig_->setCalibration(calibration_->homography);
+    if (calibration_) rig_->setCalibration(calibration_->groundMap());
     cameraLabel_->setToolTip(
         calibration_
             ? tr("Camera frame rate; calibration RMS %1 px").arg(calibration_->rmsPx, 0, 'f', 2)
@@ -406,6 +407,12 @@ void MainWindow::beginCalibration() {
     if (calibration_ || !rig_->hardware()) previous = overlayHomography();
     calibrating_ = std::make_unique<CalibrationSession>(document_.maze(), lastFrame_.width(),
                                                         lastFrame_.height(), previous);
+    // Clicks are undistorted with the lens saved from Camera > Calibrate lens, else the loaded one.
+    const auto* lensDialog = findChild<LensCalibrationDialog*>();
+    calibrating_->setLens(lensDialog && lensDialog->savedIntrinsics()
+                              ? lensDialog->savedIntrinsics()
+                          : calibration_ ? calibration_->camera
+                                         : std::nullopt);
     arena_->setCameraFrame(lastFrame_);
     calibrationBar_->show();
     updateCalibrationOverlay();
@@ -591,6 +598,15 @@ void MainWindow::buildActions() {
         if (!path.isEmpty()) loadCalibration(path);
     });
     camera->addAction(tr("&Save calibration as…"), this, &MainWindow::saveCalibrationAs);
+    camera->addAction(tr("Calibrate &lens…"), this, [this] {
+        // One dialog per window: the lens it saves is the one click-to-calibrate uses.
+        auto* dialog = findChild<LensCalibrationDialog*>();
+        if (!dialog)
+            dialog =
+                new LensCalibrationDialog([this] { return lastFrame_; },
+                                          QDir(sessionDirectory_).filePath("camera.json"), this);
+        dialog->show();
+    });
 
     viewMenu_ = menuBar()->addMenu(tr("&View"));
     const struct {
@@ -818,7 +834,7 @@ void MainWindow::startOrResume() {
             if (calibrating_) cancelCalibration();
             rig_->prepare(RigSetup{setup,
                                    calibration_
-                                       ? std::optional<PlaneHomography>(calibration_->homography)
+                                       ? std::optional<CameraGroundMap>(calibration_->groundMap())
                                        : std::nullopt,
                                    calibration_ ? calibrationToJson(*calibration_) : QByteArray()});
         } else {
