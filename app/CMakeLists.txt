@@ -22,7 +22,10 @@ target_link_libraries(coopdyna-cli PRIVATE coopdyna_cli_commands)
 install(TARGETS coopdyna-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # coopdyna-robotsim: the simulated rig behind a pty (and, with the vision code, an MJPEG camera).
-add_executable(coopdyna-robotsim robotsim/main.cpp)
+# The paper's arena is built in (resources/coopdyna.qrc): without --maze it opens that.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/resources/coopdyna.qrc PROPERTIES SKIP_AUTORCC OFF)
+add_executable(coopdyna-robotsim robotsim/main.cpp ${PROJECT_SOURCE_DIR}/resources/coopdyna.qrc)
+set_target_properties(coopdyna-robotsim PROPERTIES AUTORCC ON)
 target_include_directories(coopdyna-robotsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna-robotsim PRIVATE coopdyna_rig coopdyna_vision Qt6::Core)
 install(TARGETS coopdyna-robotsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -51,6 +54,8 @@ if(COOPDYNA_BUILD_GUI)
     gui/SessionRecorder.cpp
     gui/SessionResume.cpp
     gui/StatusRateText.cpp
+    gui/StatusFields.cpp
+    gui/EmergencyStopKey.cpp
     gui/GuiOptions.cpp
     gui/MainWindow.cpp
     gui/StationCameraPoseSource.cpp

@@ -275,10 +275,22 @@ void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& sce
                 appendArrow(lines, centre(maze.shape().cellAt(i), s), static_cast<Action>(a), s,
                             offset);
             }
+            // A contrasting outline under each arrow, so that it reads on a bright floor and on a
+            // dark one alike: white arrows with a dark edge over the camera, dark ones with a light
+            // edge on the top-down view.
             QPen pen(n > 1 ? robotColour(r->id).darker(120) : QColor(30, 34, 44));
             if (scene.overCamera) pen.setColor(QColor(255, 255, 255));
             pen.setCosmetic(true);
-            pen.setWidthF(cellPx >= 20 ? 1.6 : 1.0);
+            const double width = cellPx >= 20 ? 1.6 : 1.0;
+            QPen outline(scene.overCamera ? QColor(0, 0, 0, 220) : QColor(255, 255, 255, 230));
+            outline.setCosmetic(true);
+            outline.setWidthF(width + 2.4);
+            outline.setCapStyle(Qt::RoundCap);
+            outline.setJoinStyle(Qt::RoundJoin);
+            p.setPen(outline);
+            QVector<QLineF> under = lines; // drawGroundLines maps its lines in place
+            drawGroundLines(p, under);
+            pen.setWidthF(width);
             p.setPen(pen);
             drawGroundLines(p, lines);
         }

@@ -296,7 +296,12 @@ void ArenaView::mousePressEvent(QMouseEvent* event) {
         }
         return;
     }
-    if (!editingEnabled_ || tool_ == MazeTool::None) return;
+    if (tool_ == MazeTool::None) return;
+    if (!editingEnabled_) {
+        if (event->button() == Qt::LeftButton || event->button() == Qt::RightButton)
+            emit editRefused();
+        return;
+    }
     const std::optional<Cell> c = cellAt(event->position());
     if (!c) return;
     if (tool_ == MazeTool::Goal && event->button() == Qt::LeftButton) {

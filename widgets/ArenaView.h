@@ -82,6 +82,8 @@ signals:
     void homePicked(int robot, coopdyna::Cell cell);
     void hoveredCell(std::optional<coopdyna::Cell> cell);
     void imagePointClicked(QPointF imagePixel);
+    // A click with an editing tool while editing is locked (a run is going): the window says why.
+    void editRefused();
 
 protected:
     void paintEvent(QPaintEvent* event) override;

@@ -13,6 +13,7 @@ add_library(coopdyna_widgets STATIC
   LearningCurvesView.cpp
   RobotsTableModel.cpp
   NoticeBanner.cpp
+  RunCause.cpp
   CalibrationSession.cpp
 )
 target_include_directories(coopdyna_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -4,10 +4,12 @@
 
 #include <QFile>
 #include <QHBoxLayout>
+#include <QLabel>
 #include <QPainter>
 #include <QPixmap>
 #include <QSaveFile>
 #include <QTimer>
+#include <QVBoxLayout>
 #include <QtCharts/QChart>
 #include <QtCharts/QChartView>
 #include <QtCharts/QLineSeries>
@@ -23,17 +25,27 @@ namespace {
 QChart* makeChart(const QString& title, const QString& yTitle) {
     auto* chart = new QChart;
     chart->setTitle(title);
-    chart->legend()->setAlignment(Qt::AlignBottom);
-    chart->setMargins(QMargins(4, 4, 4, 4));
+    // The robots' legend is shared, under both charts (LearningCurvesView::legend).
+    chart->legend()->hide();
+    chart->setMargins(QMargins(0, 0, 0, 0));
     chart->setBackgroundRoundness(0);
-    QFont titleFont = chart->titleFont();
+    QFont small = chart->titleFont();
+    small.setBold(false);
+    small.setPointSizeF(std::max(7.0, small.pointSizeF() * 0.85));
+    QFont titleFont = small;
     titleFont.setBold(true);
     chart->setTitleFont(titleFont);
     chart->setToolTip(yTitle);
     auto* x = new QValueAxis;
     x->setLabelFormat(QStringLiteral("%i"));
+    x->setTitleText(QObject::tr("trial"));
+    x->setTitleFont(small);
+    x->setLabelsFont(small);
     auto* y = new QValueAxis;
     y->setLabelFormat(QStringLiteral("%i"));
+    // The chart's title names the quantity: a rotated y title would need more height than the
+    // dock has, and be elided.
+    y->setLabelsFont(small);
     chart->addAxis(x, Qt::AlignBottom);
     chart->addAxis(y, Qt::AlignLeft);
     return chart;
@@ -70,16 +82,39 @@ void fill(QChart* chart, const TrialStatistics& stats, bool deadlocks) {
     }
     if (!ys.isEmpty()) {
         auto* y = static_cast<QValueAxis*>(ys.front());
-        y->setRange(0, std::max(4.0, std::ceil(top * 1.1)));
-        y->applyNiceNumbers(); // whole, evenly spaced labels
+        // Three whole, evenly spaced labels (0, half, top): they fit the dock at its smallest
+        // (applyNiceNumbers picked more ticks than the height holds, and Qt elided them all).
+        const double want = std::max(2.0, top * 1.05) / 2;
+        const double magnitude = std::pow(10.0, std::floor(std::log10(want)));
+        double step = magnitude;
+        for (const double m : {1.0, 2.0, 2.5, 5.0, 10.0})
+            if (m * magnitude >= want - 1e-9) {
+                step = m * magnitude;
+                break;
+            }
+        step = std::max(1.0, std::ceil(step));
+        y->setRange(0, 2 * step);
+        y->setTickCount(3);
     }
 }
 
 } // namespace
 
 LearningCurvesView::LearningCurvesView(QWidget* parent) : QWidget(parent) {
-    auto* layout = new QHBoxLayout(this);
-    layout->setContentsMargins(2, 2, 2, 2);
+    auto* outer = new QVBoxLayout(this);
+    outer->setContentsMargins(2, 2, 2, 2);
+    outer->setSpacing(2);
+    auto* layout = new QHBoxLayout;
+    outer->addLayout(layout, 1);
+    legend_ = new QLabel;
+    legend_->setObjectName(QStringLiteral("curves-legend"));
+    legend_->setTextFormat(Qt::RichText);
+    legend_->setWordWrap(true);
+    legend_->setAlignment(Qt::AlignCenter);
+    legend_->setToolTip(tr("The robots' colours in both charts"));
+    outer->addWidget(legend_);
+    // The smallest the dock may make it: the charts' labels, titles and the legend still fit.
+    setMinimumHeight(175);
     steps_ = makeChart(
         tr("Steps per trial (mean of its legs)"),
         tr("steps per trial: the mean of the trial's legs (paper, section 4), averaged over runs"));
@@ -89,7 +124,7 @@ LearningCurvesView::LearningCurvesView(QWidget* parent) : QWidget(parent) {
     deadlocksView_ = new QChartView(deadlocks_);
     for (QChartView* v : {stepsView_, deadlocksView_}) {
         v->setRenderHint(QPainter::Antialiasing);
-        v->setMinimumHeight(160);
+        v->setMinimumHeight(120);
         layout->addWidget(v);
     }
     rebuildTimer_ = new QTimer(this);
@@ -116,6 +151,14 @@ void LearningCurvesView::clear() {
 void LearningCurvesView::rebuild() {
     fill(steps_, stats_, false);
     fill(deadlocks_, stats_, true);
+    QStringList entries;
+    for (int r = 1; r <= stats_.robots(); ++r)
+        entries << QStringLiteral("<span style=\"color:%1\">&#9632;</span>&nbsp;%2")
+                       .arg(robotColour(r).name())
+                       .arg(r);
+    legend_->setText(entries.isEmpty() ? QString()
+                                       : tr("robot ") + entries.join(QStringLiteral(" &nbsp; ")));
+    legend_->setVisible(!entries.isEmpty());
 }
 
 QString LearningCurvesView::exportCsv(const QString& path) const {

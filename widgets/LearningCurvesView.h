@@ -13,6 +13,7 @@ class QChartView;
 class QLineSeries;
 class QValueAxis;
 class QTimer;
+class QLabel;
 
 namespace coopdyna {
 
@@ -24,6 +25,11 @@ public:
     void addLeg(const LegRecord& leg);
     void clear();
     const TrialStatistics& statistics() const { return stats_; }
+    // One legend for both charts under them (a swatch and the robot's number each, wrapped): 16
+    // robots fit at the dock's default size, where two legends of "robot N (colour)" did not.
+    QLabel* legend() const { return legend_; }
+    QChart* stepsChart() const { return steps_; }
+    QChart* deadlocksChart() const { return deadlocks_; }
 
     // The curves as a table: `trial,robot1_steps,robot1_deadlocks,...`. Returns an error or "".
     QString exportCsv(const QString& path) const;
@@ -38,6 +44,7 @@ private:
     QChart* deadlocks_;
     QChartView* stepsView_;
     QChartView* deadlocksView_;
+    QLabel* legend_;
     QTimer* rebuildTimer_; // legs can end thousands of times a second: redraw at most 5 times
 };
 

@@ -15,10 +15,11 @@ NoticeBanner::NoticeBanner(QWidget* parent) : QWidget(parent) {
     label_ = new QLabel;
     label_->setWordWrap(true);
     label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    label_->setTextFormat(Qt::PlainText);
     auto* close = new QToolButton;
     close->setText(QStringLiteral("✕"));
     close->setAutoRaise(true);
-    close->setToolTip(tr("Dismiss"));
+    close->setToolTip(tr("Dismiss (the causes stay listed until they clear)"));
     layout->addWidget(label_, 1);
     layout->addWidget(close);
     connect(close, &QToolButton::clicked, this, &QWidget::hide);
@@ -26,27 +27,44 @@ NoticeBanner::NoticeBanner(QWidget* parent) : QWidget(parent) {
 }
 
 bool NoticeBanner::report(const QString& cause, const QString& message) {
-    if (reported_.contains(cause)) return false;
-    reported_.insert(cause);
-    shownCause_ = cause;
-    ++reports_;
-    label_->setText(message);
+    const qsizetype i = causes_.indexOf(cause);
+    if (i >= 0 && messages_[i] == message) return false;
+    if (i >= 0) {
+        messages_[i] = message;
+    } else {
+        causes_ << cause;
+        messages_ << message;
+        ++reports_;
+    }
+    last_ = message;
+    refresh();
     show();
     return true;
 }
 
 void NoticeBanner::clearCause(const QString& cause) {
-    reported_.remove(cause);
-    // The message on show is resolved: the banner goes (its text stays readable for tests and
-    // logs).
-    if (cause == shownCause_) {
-        shownCause_.clear();
+    const qsizetype i = causes_.indexOf(cause);
+    if (i < 0) return;
+    causes_.removeAt(i);
+    messages_.removeAt(i);
+    refresh();
+}
+
+void NoticeBanner::clearCausesStartingWith(const QString& prefix) {
+    for (const QString& c : QStringList(causes_))
+        if (c.startsWith(prefix)) clearCause(c);
+}
+
+void NoticeBanner::refresh() {
+    if (messages_.isEmpty()) {
         hide();
+        return;
     }
+    label_->setText(messages_.join('\n'));
 }
 
 QString NoticeBanner::text() const {
-    return label_->text();
+    return messages_.isEmpty() ? last_ : messages_.join('\n');
 }
 
 } // namespace coopdyna

@@ -1,7 +1,8 @@
-// A non-modal banner over the main view for problems the operator must see: each cause once.
+// A non-modal banner over the main view for problems the operator must see: one line per active
+// cause, every one listed until it is cleared (the camera gone and the radio lost together).
 #pragma once
 
-#include <QSet>
+#include <QStringList>
 #include <QWidget>
 
 class QLabel;
@@ -13,19 +14,31 @@ class NoticeBanner : public QWidget {
 public:
     explicit NoticeBanner(QWidget* parent = nullptr);
 
-    // Shows `message` unless `cause` was reported before and not cleared since. Returns true if
-    // shown.
+    // Shows `message` as the line of `cause`. A cause already listed with the same message is a
+    // repeat: nothing changes and false is returned (the window flashes it in the status bar). A
+    // listed cause with a new message has its line replaced (a second bad maze replaces the
+    // first's error). Returns true if the banner shows something new.
     bool report(const QString& cause, const QString& message);
-    // The cause is resolved: a new occurrence is reported again.
+    // The cause is resolved: its line goes (the banner with it when it was the last), and a new
+    // occurrence is reported again.
     void clearCause(const QString& cause);
+    // Clears every listed cause whose key starts with `prefix` ("refused-": stale refusals).
+    void clearCausesStartingWith(const QString& prefix);
+    bool isActive(const QString& cause) const { return causes_.contains(cause); }
+    QStringList causes() const { return causes_; }
     int reportCount() const { return reports_; }
+    // The lines shown, one per active cause, in the order they came; when none is active, the
+    // last line that was shown (readable for tests and logs).
     QString text() const;
 
 private:
+    void refresh();
+
     QLabel* label_;
-    QSet<QString> reported_;
+    QStringList causes_;
+    QStringList messages_;
+    QString last_;
     int reports_ = 0;
-    QString shownCause_;
 };
 
 } // namespace coopdyna

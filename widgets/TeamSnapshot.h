@@ -2,6 +2,7 @@
 // (copy-on-publish).
 #pragma once
 
+#include "RunCause.h"
 #include "experiment/ExperimentConfig.h"
 #include "geometry/GroundPose.h"
 #include "grid/Maze.h"
@@ -73,7 +74,15 @@ struct TeamSnapshot {
     double cameraFps = 0;
     double trackingMsPerFrame = 0;
     double controlRate = 0;
-    std::string pauseCause;
+    std::string pauseCause; // the supervisor's first cause, by name ("radio link lost")
+    // Every fault of the rig that holds now (RunCause.h: LinkLost, CameraGone, TrackingLost,
+    // Placement) with its detail, most urgent first: all of them are shown until each clears.
+    std::vector<RunCauseNotice> faults;
+    // Rig time (simulated rig): rig seconds per wall second; rates per rig second beside the wall
+    // ones when it is not 1.
+    double timeScale = 1.0;
+    double rigCameraFps = 0;   // camera frames per rig second
+    double rigControlRate = 0; // control cycles per rig second
 };
 
 using TeamSnapshotPtr = std::shared_ptr<const TeamSnapshot>;

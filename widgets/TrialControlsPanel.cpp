@@ -247,6 +247,10 @@ void TrialControlsPanel::setEngineState(EngineState state) {
     const bool active = state == EngineState::Running || state == EngineState::Paused;
     parameters_->setEnabled(!active);
     runner_->setEnabled(!active);
+    // Greyed, and saying why (a disabled widget still shows its tooltip).
+    const QString locked = tr("Locked while a run is going: stop it (F8) to change this");
+    parameters_->setToolTip(active ? locked : QString());
+    runner_->setToolTip(active ? locked : tr("Where the trials run"));
     start_->setEnabled(state != EngineState::Running);
     start_->setText(state == EngineState::Paused ? tr("Resume") : tr("Start"));
     pause_->setEnabled(state == EngineState::Running);

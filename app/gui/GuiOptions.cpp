@@ -22,7 +22,9 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
     QCommandLineParser p;
     p.setApplicationDescription(QStringLiteral(
         "coopdyna: operator station for cooperative multi-robot Dyna learning.\n"
-        "With no options it opens on the paper's two-robot setup in the grid executor."));
+        "With no options it opens on the paper's two-robot setup on the simulated rig (simulated "
+        "robots, radio and overhead camera); --grid runs trials on the fast grid executor, --rig "
+        "hardware on a real camera and radio."));
     const QCommandLineOption help = p.addHelpOption();
     const QCommandLineOption version = p.addVersionOption();
     p.addOptions({
@@ -31,7 +33,10 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
         {"camera", "Camera source: a device index, a video file or a URL (hardware rig).", "SRC"},
         {"serial", "Serial port of the robots' radio (hardware rig).", "PORT"},
         {"calibration", "Calibration JSON (image -> ground homography).", "FILE"},
-        {"robots-config", "Robot markers JSON (robots.json).", "FILE"},
+        {"robots-config",
+         "Robots JSON (rig/RigConfigFile.h): physics and controller, and the markers if it has a "
+         "'robots' section.",
+         "FILE"},
         {"record-dir", "Record the session into DIR (created if needed).", "DIR"},
         {"resume",
          "Resume the session recorded in DIR from its last checkpoint (grid executor or rig) and "

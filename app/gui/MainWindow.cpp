@@ -1,6 +1,7 @@
 #include "MainWindow.h"
 
 #include "ArenaView.h"
+#include "EmergencyStopKey.h"
 #include "LearningCurvesView.h"
 #include "NoticeBanner.h"
 #include "RobotColours.h"
@@ -8,7 +9,7 @@
 #include "SessionRecorder.h"
 #include "SessionResume.h"
 #include "StationCameraPoseSource.h"
-#include "StatusRateText.h"
+#include "StatusFields.h"
 #include "TrialControlsPanel.h"
 #include "WorldModelsPanel.h"
 #include "files/MazeFile.h"
@@ -38,8 +39,8 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QSettings>
-#include <QShortcut>
 #include <QSpinBox>
 #include <QStatusBar>
 #include <QTableView>
@@ -48,19 +49,13 @@
 #include <QUndoStack>
 #include <QUrl>
 #include <QVBoxLayout>
+#include <algorithm>
 
 Q_LOGGING_CATEGORY(lcGui, "coopdyna.gui")
 
 namespace coopdyna {
 
 namespace {
-
-QLabel* statusField(const QString& text, const QString& tip) {
-    auto* l = new QLabel(text);
-    l->setToolTip(tip);
-    l->setContentsMargins(6, 0, 6, 0);
-    return l;
-}
 
 // The trial settings saved by saveSettings(); what is missing or out of range keeps its default.
 ExperimentConfig configFromJson(const QJsonObject& json) {
@@ -181,7 +176,11 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     connect(arena_, &ArenaView::goalPicked, &document_, &MazeDocument::setGoal);
     connect(arena_, &ArenaView::homePicked, &document_, &MazeDocument::setHome);
     connect(arena_, &ArenaView::hoveredCell, this, [this](std::optional<Cell> c) {
-        cellLabel_->setText(c ? tr("cell (%1, %2)").arg(c->row).arg(c->col) : QString());
+        status_->setCell(c ? tr("cell (%1, %2)").arg(c->row).arg(c->col) : QString());
+    });
+    connect(arena_, &ArenaView::editRefused, this, [this] {
+        refuse(QStringLiteral("edit"),
+               tr("Cannot edit the maze while a run is going: stop it (F8) first"));
     });
 
     connect(controls_, &TrialControlsPanel::startClicked, this, &MainWindow::startOrResume);
@@ -213,6 +212,7 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     connect(&engine_, &TrialEngine::errorOccurred, this, &MainWindow::reportError);
     auto started = [this](int run, const QString& dir) {
         banner_->clearCause(QStringLiteral("setup"));
+        stopCause_.reset();
         statusBar()->showMessage(dir.isEmpty()
                                      ? tr("Run %1 started").arg(run)
                                      : tr("Run %1 started; recording into %2").arg(run).arg(dir),
@@ -249,6 +249,7 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     });
     connect(rig, &RigEngine::frameReady, this, [this](const QImage& frame) {
         lastFrame_ = frame;
+        if (onRig()) status_->frameArrived();
         if (onRig() || calibrating_) arena_->setCameraFrame(frame);
     });
     connect(rig, &RigEngine::legEnded, this, [this](const LegRecord& leg) {
@@ -272,18 +273,22 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
         arena_->setCameraFrame(onRig() ? lastFrame_ : QImage());
         arena_->setTeam(nullptr);
         robotsModel_->setTeam(nullptr);
+        showFaults({});
+        updateRunnerLabel();
         dispatchState(onRig() ? rig_->state() : engine_.state(), onRig());
+        prepareRig();
     });
 
-    // E-STOP: Esc anywhere in the application, and the button.
-    auto* esc = new QShortcut(QKeySequence(Qt::Key_Escape), this);
-    esc->setContext(Qt::ApplicationShortcut);
-    connect(esc, &QShortcut::activated, this, &MainWindow::emergencyStop);
+    // E-STOP: Esc wherever the focus is (an application-wide event filter: an open menu or a
+    // dialog cannot swallow it), and the button.
+    escape_ = new EmergencyStopKey(this);
+    connect(escape_, &EmergencyStopKey::triggered, this, &MainWindow::emergencyStop);
 
     restoreSettings();
     controls_->setRigLabel(rig_->hardware() ? tr("rig (hardware)") : tr("rig (simulated)"));
     controls_->setRunner(options_.grid ? TrialControlsPanel::Runner::Grid
                                        : TrialControlsPanel::Runner::Rig);
+    adjustRestoredSettings();
     if (options_.timeScale) controls_->setRigTimeScale(*options_.timeScale);
     rig_->setTimeScale(controls_->rigTimeScale());
     if (!options_.calibration.isEmpty()) loadCalibration(options_.calibration);
@@ -294,10 +299,7 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     updateTitle();
 
     models_->setTeam(nullptr);
-    rigLabel_->setText(
-        rig_->hardware()
-            ? tr("hardware rig: camera %1, radio %2").arg(options_.camera, options_.serial)
-            : tr("simulated rig"));
+    updateRunnerLabel();
     for (const QString& problem : setupProblems)
         reportError(QStringLiteral("robots-config"), problem);
     applyCalibration();
@@ -332,6 +334,12 @@ void MainWindow::dispatchState(EngineState state, bool fromRig) {
 }
 
 void MainWindow::pause() {
+    const EngineState s = onRig() ? rig_->state() : engine_.state();
+    if (s != EngineState::Running) {
+        refuse(QStringLiteral("pause"), tr("Nothing to pause: no trial is running"));
+        return;
+    }
+    if (onRig() && rig_->hardware()) stopCause_ = RunCause::HardwarePause;
     if (onRig())
         rig_->pause();
     else
@@ -339,10 +347,80 @@ void MainWindow::pause() {
 }
 
 void MainWindow::stop() {
+    const EngineState s = onRig() ? rig_->state() : engine_.state();
+    if (s != EngineState::Running && s != EngineState::Paused) {
+        refuse(QStringLiteral("stop"), tr("Nothing to stop: no trial is running"));
+        return;
+    }
+    stopCause_ = RunCause::OperatorStop;
     if (onRig())
         rig_->stop();
     else
         engine_.stop();
+}
+
+void MainWindow::refuse(const QString& what, const QString& message) {
+    reportError(QStringLiteral("refused-") + what, message);
+}
+
+void MainWindow::updateRunnerLabel() {
+    status_->setRunner(onRig(),
+                       !onRig()           ? tr("grid executor")
+                       : rig_->hardware() ? tr("hardware rig")
+                                          : tr("simulated rig"),
+                       onRig() && rig_->hardware()
+                           ? tr("camera %1, radio %2").arg(options_.camera, options_.serial)
+                           : QString());
+}
+
+void MainWindow::updateStateLabel() {
+    status_->setState(runStateText(state_, stopCause_, faults_));
+}
+
+// The rig's faults from the snapshots: one banner line per fault while it holds (each is cleared
+// when it does not), the state label names them all. The camera's own line comes from the camera
+// (it matters before a run too) and is not cleared here.
+void MainWindow::showFaults(const std::vector<RunCauseNotice>& faults) {
+    faults_ = faults;
+    for (const RunCause c : {RunCause::LinkLost, RunCause::TrackingLost, RunCause::Placement}) {
+        const auto it = std::find_if(faults.begin(), faults.end(),
+                                     [c](const RunCauseNotice& f) { return f.cause == c; });
+        if (it == faults.end())
+            banner_->clearCause(runCauseKey(c));
+        else
+            banner_->report(runCauseKey(c), runCauseMessage(*it));
+    }
+    updateStateLabel();
+}
+
+QString MainWindow::rigMarkersProblem(int robots) const {
+    return tr("The rig's markers describe %1 robots, not %2: choose at most %1 robots on the rig, "
+              "give --robots-config with markers for %2, or run on the fast (grid) executor")
+        .arg(rigRobotLimit())
+        .arg(robots);
+}
+
+int MainWindow::rigRobotLimit() const {
+    return static_cast<int>(rig_->settings().markers.robots.size());
+}
+
+// An earlier session may have left settings the rig cannot run (an 8-robot grid run, and the rig's
+// markers describe 2): the rig gets what it can run, and the operator is told what changed.
+void MainWindow::adjustRestoredSettings() {
+    if (!onRig()) return;
+    ExperimentConfig c = controls_->config();
+    const int limit = rigRobotLimit();
+    if (c.robots <= limit) return;
+    const int saved = c.robots;
+    c.robots = limit;
+    if (c.robots > 1 && c.mode != ExperimentMode::Cooperative) c.mode = ExperimentMode::Cooperative;
+    controls_->setConfig(c);
+    reportError(QStringLiteral("settings"),
+                tr("The saved settings had %1 robots; the rig's markers describe %2, so robots is "
+                   "now %2 (the grid executor runs any number; --robots-config gives markers for "
+                   "more)")
+                    .arg(saved)
+                    .arg(limit));
 }
 
 // The camera shows the arena before a run: the robots stand at the homes of the maze being edited.
@@ -350,6 +428,15 @@ void MainWindow::prepareRig() {
     if (!rig_ || rig_->state() == EngineState::Running || rig_->state() == EngineState::Paused)
         return;
     ExperimentConfig config = controls_->config();
+    // More robots than the rig has markers for: the rig cannot show or run them (the grid can).
+    if (config.robots > rigRobotLimit()) {
+        if (onRig())
+            reportError(QStringLiteral("rig-markers"), rigMarkersProblem(config.robots));
+        else
+            banner_->clearCause(QStringLiteral("rig-markers"));
+        return;
+    }
+    banner_->clearCause(QStringLiteral("rig-markers"));
     if (config.mode == ExperimentMode::Dyna)
         config.mode = ExperimentMode::Symmetric; // preview only
     if (!checkTrialSetup(document_.maze(), config).isEmpty()) return;
@@ -371,10 +458,11 @@ void MainWindow::applyCalibration() {
     else
         arena_->clearHomography();
     if (calibration_) rig_->setCalibration(calibration_->homography);
-    cameraLabel_->setToolTip(
-        calibration_
-            ? tr("Camera frame rate; calibration RMS %1 px").arg(calibration_->rmsPx, 0, 'f', 2)
-            : tr("Camera frame rate; calibration: the simulated camera's own"));
+    status_->setCameraTip(
+        calibration_ ? tr("Camera frames shown per wall second; calibration RMS %1 px")
+                           .arg(calibration_->rmsPx, 0, 'f', 2)
+                     : tr("Camera frames shown per wall second; calibration: the simulated "
+                          "camera's own"));
 }
 
 void MainWindow::loadCalibration(const QString& path) {
@@ -392,16 +480,16 @@ void MainWindow::loadCalibration(const QString& path) {
 
 void MainWindow::beginCalibration() {
     if (lastFrame_.isNull()) {
-        reportError(QStringLiteral("calibration"), tr("Cannot calibrate: no camera image yet"));
+        refuse(QStringLiteral("calibrate"), tr("Cannot calibrate: no camera image yet"));
         return;
     }
     const EngineState s = rig_->state();
     if (s == EngineState::Running || s == EngineState::Paused) {
-        reportError(QStringLiteral("calibration"),
-                    tr("Cannot calibrate while a trial runs on the rig: stop it first"));
+        refuse(QStringLiteral("calibrate"),
+               tr("Cannot calibrate while a trial runs on the rig: stop it (F8) first"));
         return;
     }
-    banner_->clearCause(QStringLiteral("calibration"));
+    banner_->clearCause(QStringLiteral("refused-calibrate"));
     std::optional<PlaneHomography> previous;
     if (calibration_ || !rig_->hardware()) previous = overlayHomography();
     calibrating_ = std::make_unique<CalibrationSession>(document_.maze(), lastFrame_.width(),
@@ -536,7 +624,11 @@ void MainWindow::buildActions() {
     undo->setShortcut(QKeySequence::Undo);
     undo->setIcon(QIcon::fromTheme("edit-undo"));
     QAction* redo = document_.undoStack()->createRedoAction(this, tr("&Redo"));
-    redo->setShortcut(QKeySequence::Redo);
+    // Ctrl+Y too, whatever the platform's own binding (Ctrl+Shift+Z here).
+    QList<QKeySequence> redoKeys = QKeySequence::keyBindings(QKeySequence::Redo);
+    if (!redoKeys.contains(QKeySequence(QStringLiteral("Ctrl+Y"))))
+        redoKeys << QKeySequence(QStringLiteral("Ctrl+Y"));
+    redo->setShortcuts(redoKeys);
     redo->setIcon(QIcon::fromTheme("edit-redo"));
     edit->addAction(undo);
     edit->addAction(redo);
@@ -561,6 +653,7 @@ void MainWindow::buildActions() {
     for (const auto& t : tools) {
         QAction* a = edit->addAction(t.text);
         a->setToolTip(t.tip);
+        a->setStatusTip(t.tip);
         a->setCheckable(true);
         a->setData(static_cast<int>(t.tool));
         tools_->addAction(a);
@@ -580,7 +673,8 @@ void MainWindow::buildActions() {
     step->setShortcut(Qt::Key_F7);
     run->addAction(tr("St&op"), this, &MainWindow::stop)->setShortcut(Qt::Key_F8);
     run->addSeparator();
-    run->addAction(tr("&E-STOP (Esc)"), this, &MainWindow::emergencyStop);
+    // The label shows Esc; the key itself is the application-wide filter (EmergencyStopKey).
+    run->addAction(tr("&E-STOP\tEsc"), this, &MainWindow::emergencyStop);
 
     QMenu* camera = menuBar()->addMenu(tr("&Camera"));
     camera->addAction(tr("&Calibrate: click the maze corners"), this,
@@ -622,6 +716,9 @@ void MainWindow::buildActions() {
 
 void MainWindow::buildDocks() {
     setDockOptions(AnimatedDocks | AllowTabbedDocks | AllowNestedDocks);
+    // The trial settings (with their E-STOP button) take the whole left side; the curves and the
+    // robots table sit under the arena and the world models.
+    setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
     auto dock = [this](QWidget* w, const QString& title, const QString& name,
                        Qt::DockWidgetArea area) {
         auto* d = new QDockWidget(title, this);
@@ -631,7 +728,15 @@ void MainWindow::buildDocks() {
         viewMenu_->addAction(d->toggleViewAction());
         return d;
     };
-    dock(controls_, tr("Trial"), QStringLiteral("dock-trial"), Qt::LeftDockWidgetArea);
+    // The settings scroll when the window is short, so that their height does not squeeze the
+    // learning curves below the size at which their labels fit.
+    auto* trialScroll = new QScrollArea;
+    trialScroll->setWidget(controls_);
+    trialScroll->setWidgetResizable(true);
+    trialScroll->setFrameShape(QFrame::NoFrame);
+    trialScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    trialScroll->setMinimumWidth(controls_->sizeHint().width() + 16);
+    dock(trialScroll, tr("Trial"), QStringLiteral("dock-trial"), Qt::LeftDockWidgetArea);
     QDockWidget* models =
         dock(models_, tr("World models"), QStringLiteral("dock-models"), Qt::RightDockWidgetArea);
     QDockWidget* curves = dock(curves_, tr("Learning curves"), QStringLiteral("dock-curves"),
@@ -647,7 +752,7 @@ void MainWindow::buildDocks() {
         dock(table, tr("Robots"), QStringLiteral("dock-robots"), Qt::BottomDockWidgetArea);
     splitDockWidget(curves, robots, Qt::Horizontal);
     resizeDocks({models}, {300}, Qt::Horizontal);
-    resizeDocks({curves}, {250}, Qt::Vertical);
+    resizeDocks({curves}, {curves_->minimumHeight()}, Qt::Vertical);
     resizeDocks({curves, robots}, {620, 520}, Qt::Horizontal);
 }
 
@@ -714,20 +819,7 @@ void MainWindow::buildToolBars() {
 }
 
 void MainWindow::buildStatusBar() {
-    stateLabel_ = statusField(tr("ready"), tr("Engine state"));
-    tickLabel_ = statusField(QString(), tr("Run and tick"));
-    rateLabel_ = statusField(tr("0 ticks/s"), tr("Real decisions of the team per second"));
-    planningLabel_ =
-        statusField(tr("0 planning steps/s"), tr("Hypothetical Dyna steps per second, all robots"));
-    cameraLabel_ = statusField(tr("camera: n/a"), tr("Camera frame rate (rig only)"));
-    trackingLabel_ = statusField(tr("tracking: n/a"), tr("Tracking time per frame (rig only)"));
-    controlLabel_ = statusField(tr("control: n/a"), tr("Radio control rate per robot (rig only)"));
-    rigLabel_ = statusField(tr("grid executor"), tr("What runs the trials"));
-    cellLabel_ = statusField(QString(), tr("Cell under the mouse"));
-    statusBar()->addWidget(cellLabel_);
-    for (QLabel* l : {stateLabel_, tickLabel_, rateLabel_, planningLabel_, cameraLabel_,
-                      trackingLabel_, controlLabel_, rigLabel_})
-        statusBar()->addPermanentWidget(l);
+    status_ = new StatusFields(statusBar());
 }
 
 void MainWindow::updateFocusChoices(int robots) {
@@ -814,6 +906,10 @@ void MainWindow::startOrResume() {
         const QString key = runSignature(setup);
         if (key != lastRunSignature_) curves_->clear();
         lastRunSignature_ = key;
+        if (onRig() && setup.config.robots > rigRobotLimit()) {
+            reportError(QStringLiteral("rig-markers"), rigMarkersProblem(setup.config.robots));
+            return;
+        }
         if (onRig()) {
             if (calibrating_) cancelCalibration();
             rig_->prepare(RigSetup{setup,
@@ -882,32 +978,24 @@ void MainWindow::onStateChanged(EngineState state) {
     for (QWidget* w : editWidgets_)
         w->setEnabled(!active);
     controls_->setEngineState(state);
-    stateLabel_->setText(QString::fromLatin1(engineStateName(state)));
-    stateLabel_->setStyleSheet(
-        state == EngineState::EmergencyStopped
-            ? QStringLiteral("color:white;background:#c62828;font-weight:bold;")
-        : state == EngineState::Running ? QStringLiteral("color:#1b5e20;font-weight:bold;")
-                                        : QString());
+    for (QAction* a : tools_->actions())
+        a->setToolTip(
+            a->data().toInt() == int(MazeTool::None) || !active
+                ? a->statusTip()
+                : tr("%1 — locked while a run is going: stop it (F8) first").arg(a->statusTip()));
+    // A refusal is about the state it was made in; E-STOP and operator pauses/stops say why in the
+    // state label.
+    banner_->clearCausesStartingWith(QStringLiteral("refused-"));
+    if (state != EngineState::Running) showFaults({});
+    if (state == EngineState::Running) stopCause_.reset();
+    updateStateLabel();
     if (!active) onMazeChanged();
 }
 
 void MainWindow::onSnapshot(TeamSnapshotPtr snapshot) {
     if (!snapshot) return;
-    tickLabel_->setText(tr("run %1 · tick %2").arg(snapshot->run).arg(snapshot->tick));
-    rateLabel_->setText(tr("%1ticks/s").arg(statusRateText(snapshot->ticksPerSecond)));
-    planningLabel_->setText(
-        tr("%1planning steps/s").arg(statusRateText(snapshot->planningStepsPerSecond)));
-    if (snapshot->rig) {
-        rateLabel_->setText(tr("%1decisions/s").arg(statusRateText(snapshot->ticksPerSecond)));
-        cameraLabel_->setText(tr("camera %1 fps").arg(snapshot->cameraFps, 0, 'f', 1));
-        trackingLabel_->setText(
-            tr("tracking %1 ms/frame").arg(snapshot->trackingMsPerFrame, 0, 'f', 1));
-        controlLabel_->setText(tr("control %1 Hz").arg(snapshot->controlRate, 0, 'f', 1));
-    } else {
-        cameraLabel_->setText(tr("camera: n/a"));
-        trackingLabel_->setText(tr("tracking: n/a"));
-        controlLabel_->setText(tr("control: n/a"));
-    }
+    status_->showSnapshot(*snapshot);
+    if (snapshot->rig && state_ == EngineState::Running) showFaults(snapshot->faults);
     const bool n = !arena_->team() || arena_->team()->robots.size() != snapshot->robots.size();
     arena_->setTeam(snapshot);
     if (n) applyFocus();
@@ -922,14 +1010,24 @@ void MainWindow::openMaze() {
     const QString path = QFileDialog::getOpenFileName(this, tr("Open maze"), start,
                                                       tr("Mazes (*.maze);;All files (*)"));
     if (path.isEmpty()) return;
+    if (openMazeFile(path)) settings.setValue(QStringLiteral("maze/last"), path);
+}
+
+bool MainWindow::openMazeFile(const QString& path) {
+    if (state_ == EngineState::Running || state_ == EngineState::Paused) {
+        refuse(QStringLiteral("open"),
+               tr("Cannot open a maze while a run is going: stop it first"));
+        return false;
+    }
     const MazeLoad load = loadMazeFile(path);
     if (!load.maze) {
+        // One line for the maze file: a second bad file replaces the first one's error.
         reportError(QStringLiteral("maze-file"), QString::fromStdString(load.error));
-        return;
+        return false;
     }
     banner_->clearCause(QStringLiteral("maze-file"));
     document_.reset(*load.maze, path);
-    settings.setValue(QStringLiteral("maze/last"), path);
+    return true;
 }
 
 bool MainWindow::saveMaze(bool askPath) {

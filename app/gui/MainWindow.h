@@ -6,6 +6,7 @@
 #include "GuiOptions.h"
 #include "MazeDocument.h"
 #include "RigEngine.h"
+#include "RunCause.h"
 #include "TeamSnapshot.h"
 #include "TrialEngine.h"
 #include "vision/HomographyCalibration.h"
@@ -25,6 +26,8 @@ class ArenaView;
 class LearningCurvesView;
 class NoticeBanner;
 class RobotsTableModel;
+class StatusFields;
+class EmergencyStopKey;
 class TrialControlsPanel;
 class WorldModelsPanel;
 
@@ -49,6 +52,10 @@ public:
     NoticeBanner* banner() const { return banner_; }
     RobotsTableModel* robotsModel() const { return robotsModel_; }
     const QString& sessionDirectory() const { return sessionDirectory_; }
+    StatusFields* statusFields() const { return status_; }
+    EmergencyStopKey* emergencyStopKey() const { return escape_; }
+    // The rig's faults that hold now (from the newest snapshot of the runner in use).
+    const std::vector<RunCauseNotice>& faults() const { return faults_; }
 
 public slots:
     void startOrResume();
@@ -64,6 +71,9 @@ public slots:
     // recording on into it (`--resume SESSION`, File ▸ Resume session…). A bad folder: the banner
     // names the file and nothing changes.
     void resumeSession(const QString& directory);
+    // Opens a .maze file (File ▸ Open after its dialog): a bad file is named in the banner and
+    // nothing changes. False if it was not opened.
+    bool openMazeFile(const QString& path);
 
 protected:
     void closeEvent(QCloseEvent* event) override;
@@ -75,6 +85,18 @@ private:
     void buildStatusBar();
     void onStateChanged(EngineState state);
     void onSnapshot(TeamSnapshotPtr snapshot);
+    // The banner lists every fault of the rig that holds; the state label says what and why.
+    void showFaults(const std::vector<RunCauseNotice>& faults);
+    void updateStateLabel();
+    void updateRunnerLabel();
+    // An action refused, with the reason, in the banner (cause "refused-…"); refusals are stale
+    // once the run's state changes and are cleared then.
+    void refuse(const QString& what, const QString& message);
+    // Settings restored from an earlier session that the rig cannot run are adjusted, with a
+    // notice saying what changed.
+    void adjustRestoredSettings();
+    int rigRobotLimit() const;
+    QString rigMarkersProblem(int robots) const;
     void onMazeChanged();
     void updateTitle();
     QString runSignature(const TrialSetup& setup) const;
@@ -130,15 +152,10 @@ private:
     QList<QWidget*> editWidgets_;
     QMenu* viewMenu_ = nullptr;
 
-    QLabel* stateLabel_ = nullptr;
-    QLabel* tickLabel_ = nullptr;
-    QLabel* rateLabel_ = nullptr;
-    QLabel* planningLabel_ = nullptr;
-    QLabel* cameraLabel_ = nullptr;
-    QLabel* trackingLabel_ = nullptr;
-    QLabel* controlLabel_ = nullptr;
-    QLabel* rigLabel_ = nullptr;
-    QLabel* cellLabel_ = nullptr;
+    StatusFields* status_ = nullptr;
+    EmergencyStopKey* escape_ = nullptr;
+    std::vector<RunCauseNotice> faults_;
+    std::optional<RunCause> stopCause_; // why the run in the window stopped (Stop, hardware Pause)
 };
 
 } // namespace coopdyna

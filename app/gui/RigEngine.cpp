@@ -31,6 +31,7 @@ constexpr qint64 kPublishIntervalMs = 33; // at most 30 snapshots and frames per
 constexpr qint64 kPreviewIntervalMs = 66; // the idle camera preview
 // A rig checkpoint after legs end, at most once a second (as the grid session's, EngineWorker).
 constexpr qint64 kRigCheckpointIntervalMs = 1000;
+constexpr const char* kSimCameraGone = "the simulated camera delivers no frames";
 
 QImage toImage(const cv::Mat& bgr) {
     if (bgr.empty() || bgr.type() != CV_8UC3) return {};
@@ -49,21 +50,45 @@ std::string commandText(const DriveCommand& c) {
     return text;
 }
 
-QString pauseMessage(rig::PauseCause cause) {
-    switch (cause) {
-    case rig::PauseCause::EmergencyStop:
-        return QObject::tr("E-STOP: every robot is stopped");
-    case rig::PauseCause::LinkLost:
-        return QObject::tr("Radio link lost: the robots are stopped and the trial is paused");
-    case rig::PauseCause::TrackingLost:
-        return QObject::tr("Tracking lost: a robot is not seen by the camera; the robots are "
-                           "stopped and the trial is paused");
-    case rig::PauseCause::Placement:
-        return QObject::tr("Resumed: waiting until every robot stands in its checkpoint cell");
-    case rig::PauseCause::None:
-        break;
+// The supervisor's causes that hold, as the window's typed faults (the E-STOP is a state, not a
+// fault): tracking names the lost robots, placement names each robot and the cell it belongs in.
+std::vector<RunCauseNotice> rigFaults(const rig::RigTrialSupervisor& s) {
+    std::vector<RunCauseNotice> faults;
+    for (const rig::PauseCause c : s.causes()) {
+        switch (c) {
+        case rig::PauseCause::LinkLost:
+            faults.push_back({RunCause::LinkLost, {}});
+            break;
+        case rig::PauseCause::TrackingLost: {
+            std::string who = s.lostRobots().size() == 1 ? "robot " : "robots ";
+            for (std::size_t i = 0; i < s.lostRobots().size(); ++i)
+                who += (i ? ", " : "") + std::to_string(s.lostRobots()[i] + 1);
+            faults.push_back({RunCause::TrackingLost, s.lostRobots().empty() ? "" : who});
+            break;
+        }
+        case rig::PauseCause::Placement: {
+            std::string lines = s.placementAfterOutage()
+                                    ? "Before the trial goes on, put each robot back where its "
+                                      "agent believes it is: "
+                                    : "Resumed: ";
+            for (std::size_t i = 0; i < s.misplaced().size(); ++i)
+                lines += (i ? "; " : "") + s.misplaced()[i];
+            faults.push_back({RunCause::Placement, lines});
+            break;
+        }
+        default:
+            break;
+        }
     }
-    return {};
+    return faults;
+}
+
+// Drops "tracking lost" when the camera is gone (the same cause: nothing to track) and lists the
+// camera instead, first.
+void markCameraGone(TeamSnapshot& snap, const std::string& detail) {
+    std::erase_if(snap.faults,
+                  [](const RunCauseNotice& f) { return f.cause == RunCause::TrackingLost; });
+    snap.faults.insert(snap.faults.begin(), RunCauseNotice{RunCause::CameraGone, detail});
 }
 
 // A picture of the rig's team for the views (copy-on-publish, as the grid engine's).
@@ -81,6 +106,7 @@ std::shared_ptr<TeamSnapshot> rigSnapshot(const RigSetup& setup, const rig::RigT
     snap->rig = true;
     snap->pauseCause =
         s.pause() == rig::PauseCause::None ? std::string() : rig::pauseCauseName(s.pause());
+    snap->faults = rigFaults(s);
     int id = 0;
     for (const RobotRun& robot : s.robots()) {
         RobotSnapshot r;
@@ -353,24 +379,10 @@ void RigWorker::resumeSession(const QString& directory) {
     publish(true);
 }
 
+// Recorded here; shown by the window from the snapshots' typed faults (every one that holds).
 void RigWorker::onPauseCause(rig::PauseCause cause) {
     record(cause == rig::PauseCause::None ? tr("rig resumed")
                                           : tr("rig paused: %1").arg(rig::pauseCauseName(cause)));
-    if (cause == rig::PauseCause::None) {
-        for (const QString& c :
-             {QStringLiteral("rig-LinkLost"), QStringLiteral("rig-TrackingLost")}) {
-            reported_.removeAll(c);
-            emit causeCleared(c);
-        }
-        return;
-    }
-    if (cause == rig::PauseCause::EmergencyStop) return; // shown by the window itself
-    const QString key = cause == rig::PauseCause::LinkLost ? QStringLiteral("rig-LinkLost")
-                                                           : QStringLiteral("rig-TrackingLost");
-    QString message = pauseMessage(cause);
-    if (cause == rig::PauseCause::TrackingLost && cameraGone_)
-        message = tr("Camera gone: no frames; the robots are stopped and the trial is paused");
-    reportOnce(key, message);
 }
 
 void RigWorker::prepare(const RigSetup& setup) {
@@ -490,8 +502,8 @@ void RigWorker::setCameraGone(bool gone) {
     cameraGone_ = gone;
     if (camera_) camera_->setCameraGone(gone);
     if (gone)
-        reportOnce(QStringLiteral("camera"),
-                   tr("Camera gone: the simulated camera delivers no frames"));
+        reportOnce(runCauseKey(RunCause::CameraGone),
+                   runCauseMessage({RunCause::CameraGone, kSimCameraGone}));
     else {
         reported_.removeAll(QStringLiteral("camera"));
         emit causeCleared(QStringLiteral("camera"));
@@ -569,8 +581,8 @@ void RigWorker::publish(bool force) {
         const double s = windowMs / 1000.0;
         cameraFps_ = (camera_->frameCount() - windowFrames_) / s;
         decisionsPerSecond_ = (supervisor_->ticks() - windowTicks0_) / s;
-        controlRate_ =
-            state_ == EngineState::Running ? cameraFps_ : 0.0; // a control cycle per tracked frame
+        // A control cycle per tracked frame; none reach the robots while the link is cut.
+        controlRate_ = state_ == EngineState::Running && !linkCut_ ? cameraFps_ : 0.0;
         const std::vector<long>& tracked = camera_->trackedFrames();
         windowTracked0_.resize(tracked.size(), 0);
         posesPerSecond_.resize(tracked.size(), 0.0);
@@ -593,6 +605,11 @@ void RigWorker::publish(bool force) {
     snap->cameraFps = cameraGone_ ? 0.0 : cameraFps_;
     snap->trackingMsPerFrame = camera_->lastTrackingMs();
     snap->controlRate = controlRate_;
+    snap->timeScale = settings_.timeScale;
+    snap->rigCameraFps = snap->cameraFps / settings_.timeScale;
+    snap->rigControlRate = controlRate_ / settings_.timeScale;
+    if (state_ != EngineState::Running) snap->faults.clear(); // a stopped trial waits for nothing
+    if (cameraGone_) markCameraGone(*snap, kSimCameraGone);
     snap->ticksPerSecond = state_ == EngineState::Running ? decisionsPerSecond_ : 0.0;
     int active = 0;
     for (const RobotRun& r : supervisor_->robots())
@@ -685,19 +702,19 @@ RigEngine::RigEngine(RigEngineSettings settings, QObject* parent)
         // with backoff; while it is down, the supervisor's "tracking lost" pause is the same cause.
         connect(capture_.get(), &FrameSource::error, this, [this](const QString& message) {
             cameraDown_ = true;
+            cameraMessage_ = message;
             framesAgain_.invalidate();
             if (recorder_) recorder_->recordEvent(tr("camera: %1").arg(message));
-            reportOnce(QStringLiteral("camera"),
-                       runner_ ? tr("Camera gone: %1; the robots are stopped and the trial is "
-                                    "paused until frames return")
-                                     .arg(message)
+            reportOnce(runCauseKey(RunCause::CameraGone),
+                       runner_ ? runCauseMessage({RunCause::CameraGone, message.toStdString()})
                                : tr("Camera gone: %1").arg(message));
         });
         connect(capture_.get(), &FrameSource::endOfStream, this, [this] {
             cameraDown_ = true;
+            cameraMessage_ = tr("the stream %1 ended").arg(settings_.camera);
             framesAgain_.invalidate();
-            reportOnce(QStringLiteral("camera"),
-                       tr("Camera gone: the stream %1 ended").arg(settings_.camera));
+            reportOnce(runCauseKey(RunCause::CameraGone),
+                       tr("Camera gone: %1").arg(cameraMessage_));
         });
         capture_->start();
     }
@@ -902,11 +919,14 @@ void RigEngine::startHardware(const SessionResume* resume) {
     radio.baud = settings_.baud;
     radio.robots = t.config.robots;
     link_ = std::make_unique<radio::RadioLink>(radio);
+    // The port's own words ("cannot open /dev/ttyUSB0: No such file or directory", "the port went
+    // away") are the detail of the link-lost line, not a line of their own: one cause, one line.
+    radioMessage_.clear();
     connect(link_.get(), &radio::RadioLink::errorOccurred, this, [this](const QString& message) {
-        emit errorOccurred(QStringLiteral("radio"), tr("Radio: %1").arg(message));
+        radioMessage_ = message.startsWith(QLatin1String("radio: ")) ? message.mid(7) : message;
+        if (recorder_) recorder_->recordEvent(tr("radio: %1").arg(radioMessage_));
     });
-    connect(link_.get(), &radio::RadioLink::connected, this,
-            [this] { emit causeCleared(QStringLiteral("radio")); });
+    connect(link_.get(), &radio::RadioLink::connected, this, [this] { radioMessage_.clear(); });
 
     if (t.recordDirectory.isEmpty())
         recorder_.reset();
@@ -971,7 +991,9 @@ void RigEngine::startHardware(const SessionResume* resume) {
                               sink](const rig::RigTrialSupervisor& s,
                                     const std::vector<std::optional<GroundPose>>& seen,
                                     const std::vector<DriveCommand>& commands) {
-        ++gate->cycles;
+        // The control rate counts the cycles whose commands can reach the robots: none while the
+        // link is down.
+        if (link->isConnected()) ++gate->cycles;
         // An E-STOP (or a finished run) between steps is a consistency point too.
         const bool stopped = s.emergencyStop() || s.finished();
         const bool stopping = stopped && !gate->wasStopped;
@@ -1020,7 +1042,10 @@ void RigEngine::startHardware(const SessionResume* resume) {
             this,
             [this, snap] {
                 // The camera's rates are known on this (the UI) thread.
-                snap->cameraFps = cameraFps_;
+                snap->cameraFps = cameraDown_ ? 0.0 : cameraFps_;
+                if (cameraDown_) markCameraGone(*snap, cameraMessage_.toStdString());
+                for (RunCauseNotice& f : snap->faults)
+                    if (f.cause == RunCause::LinkLost) f.detail = radioMessage_.toStdString();
                 snap->trackingMsPerFrame = trackingMs_;
                 // No frame for a second: the tracker has nothing to count, so no robot has fresh
                 // poses.
@@ -1046,46 +1071,21 @@ void RigEngine::startHardware(const SessionResume* resume) {
         checkpointDue_->store(true);
         emit legEnded(leg);
     });
-    // A resumed trial waits for the operator to place the robots: each change of what is still out
-    // of place is shown (the supervisor's reason names each robot and its cell).
-    connect(runner_.get(), &rig::RigTrialRunner::pauseReported, this,
-            [this](const QString& reason) {
-                if (!reason.startsWith(
-                        QString::fromLatin1(rig::pauseCauseName(rig::PauseCause::Placement))))
-                    return;
-                // The banner shows one message per cause: clear it so that the new one replaces it.
-                reported_.removeAll(QStringLiteral("rig-Placement"));
-                emit causeCleared(QStringLiteral("rig-Placement"));
-                reportOnce(QStringLiteral("rig-Placement"), tr("Resumed: %1").arg(reason));
-            });
+    // Recorded here; the window lists every fault from the snapshots. The camera is inferred: a
+    // "tracking lost" while no frame has reached the UI for as long as the poses have been stale
+    // is the camera's, whichever of this pause and the capture's own report comes first.
     connect(runner_.get(), &rig::RigTrialRunner::pauseChanged, this, [this](rig::PauseCause cause) {
         if (recorder_)
             recorder_->recordEvent(cause == rig::PauseCause::None
                                        ? tr("rig resumed")
                                        : tr("rig paused: %1").arg(rig::pauseCauseName(cause)));
-        if (cause == rig::PauseCause::None) {
-            for (const QString& c :
-                 {QStringLiteral("rig-LinkLost"), QStringLiteral("rig-TrackingLost"),
-                  QStringLiteral("rig-Placement")}) {
-                reported_.removeAll(c);
-                emit causeCleared(c);
-            }
-        } else if (cause == rig::PauseCause::Placement) {
-            // Shown by pauseReported, robot by robot.
-        } else if (cause == rig::PauseCause::TrackingLost &&
-                   (cameraDown_ || !lastFrameClock_.isValid() || lastFrameClock_.elapsed() > 400)) {
-            // No frame for as long as the poses have been stale: the camera is the cause, whichever
-            // of this pause and the capture's own report comes first. One notice for both.
+        if (cause == rig::PauseCause::TrackingLost &&
+            (cameraDown_ || !lastFrameClock_.isValid() || lastFrameClock_.elapsed() > 400)) {
+            if (!cameraDown_) cameraMessage_ = tr("no frames from %1").arg(settings_.camera);
             cameraDown_ = true;
             framesAgain_.invalidate();
-            reportOnce(QStringLiteral("camera"), tr("Camera gone: no frames from %1; the robots "
-                                                    "are stopped and the trial is paused until "
-                                                    "frames return")
-                                                     .arg(settings_.camera));
-        } else if (cause != rig::PauseCause::EmergencyStop) {
-            reportOnce(cause == rig::PauseCause::LinkLost ? QStringLiteral("rig-LinkLost")
-                                                          : QStringLiteral("rig-TrackingLost"),
-                       pauseMessage(cause));
+            reportOnce(runCauseKey(RunCause::CameraGone),
+                       runCauseMessage({RunCause::CameraGone, cameraMessage_.toStdString()}));
         }
     });
     connect(runner_.get(), &rig::RigTrialRunner::finished, this, [this] {

@@ -211,6 +211,8 @@ private:
     double trackingMs_ = 0;        // hardware: the tracker's time for the newest frame
     QList<double> posesPerSecond_; // hardware: per robot, as the tracker counts them
     bool cameraDown_ = false;      // hardware: the capture lost its stream and no frame came since
+    QString cameraMessage_;        // hardware: why the camera is down (the capture's words)
+    QString radioMessage_;         // hardware: why the radio is down (the port's words)
     QElapsedTimer lastFrameClock_; // hardware: since the tracker's last frame reached the UI
     QElapsedTimer framesAgain_;    // hardware: since the first frame after the camera went down
 };

@@ -9,6 +9,8 @@
 
 #include <QCommandLineParser>
 #include <QCoreApplication>
+#include <QFile>
+#include <QFileInfo>
 #include <csignal>
 #include <cstdio>
 #include <sys/prctl.h>
@@ -30,11 +32,12 @@ int main(int argc, char** argv) {
     QCommandLineParser p;
     p.setApplicationDescription(
         "Simulated robots behind a pseudo-terminal: point the rig's --serial at "
-        "the printed path. The robots start at their homes.");
+        "the printed path. The robots start at their homes. Without --maze: the paper's two-robot "
+        "arena with 2 robots.");
     p.addHelpOption();
     p.addOptions({
-        {"maze", "The .maze file.", "FILE"},
-        {"robots", "Number of robots (default 1).", "N", "1"},
+        {"maze", "The .maze file (default: the paper's two-robot arena).", "FILE"},
+        {"robots", "Number of robots (default 2 without --maze, else 1).", "N"},
         {"baud", "Radio link speed, 8N1 (default 1200).", "B", "1200"},
         {"time-scale", "Rig seconds per wall second (default 1).", "X", "1"},
         {"seed", "Seed of the robots' noise and start headings (default 1).", "S", "1"},
@@ -49,6 +52,11 @@ int main(int argc, char** argv) {
         {"camera-rate", "Camera frames per wall second (default 30).", "FPS", "30"},
         {"camera-size", "The camera image WIDTHxHEIGHT (default 640x480).", "WxH", "640x480"},
         {"write-calibration", "Write the camera's calibration (calibrate's JSON) to FILE.", "FILE"},
+        {"serial-link",
+         "Also reach the pty through a symbolic link at PATH (replaced if it is a link; removed at "
+         "a "
+         "clean exit): a restarted simulator keeps the station's --serial.",
+         "PATH"},
         {"exit-with-parent",
          "Exit when the process that started this one ends (for tests and scripts that may be "
          "killed: no simulator is left behind)."},
@@ -60,7 +68,6 @@ int main(int argc, char** argv) {
     }
     if (!p.positionalArguments().isEmpty())
         return fail("unexpected argument '" + p.positionalArguments().front() + "'");
-    if (!p.isSet("maze")) return fail("--maze FILE is required");
     if (p.isSet("exit-with-parent")) {
         // The kernel sends SIGTERM when the parent thread ends; a parent already gone is checked
         // after the request, so there is no window in which the end is missed.
@@ -69,9 +76,14 @@ int main(int argc, char** argv) {
         if (getppid() != parent) return fail("--exit-with-parent: the parent has already ended");
     }
     bool ok = false;
-    const int robots = p.value("robots").toInt(&ok);
+    const QString mazePath = p.isSet("maze")
+                                 ? p.value("maze")
+                                 : QStringLiteral(":/coopdyna/mazes/paper-two-robots.maze");
+    const QString robotsText =
+        p.isSet("robots") ? p.value("robots") : QString(p.isSet("maze") ? "1" : "2");
+    const int robots = robotsText.toInt(&ok);
     if (!ok || robots < 1 || robots > 64)
-        return fail("--robots: '" + p.value("robots") + "' is not 1..64");
+        return fail("--robots: '" + robotsText + "' is not 1..64");
     rig::PtyRobotSimulatorSettings settings;
     settings.baud = p.value("baud").toInt(&ok);
     if (!ok || settings.baud < 50)
@@ -90,11 +102,11 @@ int main(int argc, char** argv) {
         if (!load.config) return fail(load.error);
         robotsConfig = *load.config;
     }
-    const MazeLoad load = loadMazeFile(p.value("maze"));
+    const MazeLoad load = loadMazeFile(mazePath);
     if (!load.maze) return fail(QString::fromStdString(load.error));
     const std::vector<Cell> homes = robotHomes(*load.maze, robots);
     if (static_cast<int>(homes.size()) != robots)
-        return fail(p.value("maze") + ": no room for the robots");
+        return fail(mazePath + ": no room for the robots");
 
     settings.cameraRate = p.value("camera-rate").toDouble(&ok);
     if (!ok || !(settings.cameraRate >= 1) || settings.cameraRate > 120)
@@ -123,6 +135,17 @@ int main(int argc, char** argv) {
     try {
         rig::PtyRobotSimulator simulator(*load.maze, homes, robotsConfig.physics, settings, seed);
         std::printf("serial: %s\n", simulator.serialPath().c_str());
+        QString link;
+        if (p.isSet("serial-link")) {
+            link = p.value("serial-link");
+            const QFileInfo old(link);
+            if (old.exists() && !old.isSymLink())
+                return fail("--serial-link " + link + ": exists and is not a symbolic link");
+            QFile::remove(link);
+            if (!QFile::link(QString::fromStdString(simulator.serialPath()), link))
+                return fail("--serial-link " + link + ": cannot create the link");
+            QObject::connect(&app, &QCoreApplication::aboutToQuit, [link] { QFile::remove(link); });
+        }
         if (withCamera) {
             SimulatedCameraOptions options;
             options.width = width;

@@ -82,7 +82,16 @@ void RigTrialSupervisor::restore(std::string_view checkpoint, const std::string&
     for (auto& c : controllers_)
         c.reset();
     awaitPlacement_ = holdUntilPlaced;
+    placementAfterOutage_ = false;
+    outage_ = false;
     misplaced_.clear();
+}
+
+bool RigTrialSupervisor::inPlace(int r, const std::optional<Cell>& seenCell) const {
+    if (!seenCell) return false;
+    const std::size_t i = static_cast<std::size_t>(r);
+    if (*seenCell == team_.robots()[i].agent.position()) return true;
+    return drives_[i].active && *seenCell == drives_[i].target;
 }
 
 void RigTrialSupervisor::setPause(PauseCause cause) {
@@ -113,6 +122,22 @@ RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPos
                                 ? poses[static_cast<std::size_t>(r)]
                                 : std::nullopt)
             cells[static_cast<std::size_t>(r)] = cellAtGround(p->x, p->y, side);
+    const auto seenCell = [&](int r) -> std::optional<Cell> {
+        if (static_cast<std::size_t>(r) < poses.size() && poses[static_cast<std::size_t>(r)])
+            return cells[static_cast<std::size_t>(r)];
+        return std::nullopt;
+    };
+    // The end of an outage (the link and every robot back): while the trial waited, a robot may
+    // have been moved (carried off, or a restarted simulator put it at its home). Before anything
+    // drives on, every robot must stand where its agent believes it is (as after a resume).
+    if (outage_ && linkUp && tracked && !emergencyStop_ && !awaitPlacement_ && !finished()) {
+        for (int r = 0; r < n; ++r)
+            if (!inPlace(r, seenCell(r))) {
+                awaitPlacement_ = true;
+                placementAfterOutage_ = true;
+                break;
+            }
+    }
     // A resumed trial: the learned tables say where each robot stands; a real robot elsewhere
     // would make every later step wrong, so none drives until all are in place.
     if (awaitPlacement_) {
@@ -124,19 +149,25 @@ RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPos
             const Cell want = team_.robots()[static_cast<std::size_t>(r)].agent.position();
             const bool seen =
                 static_cast<std::size_t>(r) < poses.size() && poses[static_cast<std::size_t>(r)];
-            if (seen && cells[static_cast<std::size_t>(r)] == want) continue;
+            if (inPlace(r, seenCell(r))) continue;
             misplaced_.push_back("robot " + std::to_string(r + 1) +
                                  (seen ? " is in " + text(cells[static_cast<std::size_t>(r)])
                                        : std::string(" is not seen")) +
                                  "; place it in " + text(want));
         }
-        if (misplaced_.empty()) awaitPlacement_ = false;
+        if (misplaced_.empty()) {
+            awaitPlacement_ = false;
+            placementAfterOutage_ = false;
+        }
     }
-    setPause(emergencyStop_    ? PauseCause::EmergencyStop
-             : !linkUp         ? PauseCause::LinkLost
-             : awaitPlacement_ ? PauseCause::Placement
-             : !tracked        ? PauseCause::TrackingLost
-                               : PauseCause::None);
+    causes_.clear();
+    if (emergencyStop_) causes_.push_back(PauseCause::EmergencyStop);
+    if (!linkUp) causes_.push_back(PauseCause::LinkLost);
+    if (awaitPlacement_) causes_.push_back(PauseCause::Placement);
+    if (!tracked) causes_.push_back(PauseCause::TrackingLost);
+    setPause(causes_.empty() ? PauseCause::None : causes_.front());
+    outage_ = pause_ == PauseCause::LinkLost || pause_ == PauseCause::TrackingLost ||
+              (outage_ && pause_ != PauseCause::None && pause_ != PauseCause::Placement);
     if (pause_ != PauseCause::None || finished()) return commands;
 
     const bool driving =

@@ -66,6 +66,13 @@ public:
     // hardware rig: the operator places them; pause cause Placement).
     void restore(std::string_view checkpoint, const std::string& source, bool holdUntilPlaced);
     bool awaitingPlacement() const { return awaitPlacement_; }
+    // True when the placement hold began after an outage (link or tracking lost) rather than on
+    // restore: the trial was paused, a robot was moved meanwhile (carried, or a restarted
+    // simulator put it back home), and it must stand where its agent believes before it drives on.
+    bool placementAfterOutage() const { return placementAfterOutage_; }
+    // Every cause that holds at the last update, most urgent first (pause() is the first): the
+    // camera gone and the radio lost together are both listed.
+    const std::vector<PauseCause>& causes() const { return causes_; }
     // While awaiting placement, from the last update: one line per robot out of its cell (or
     // unseen), "robot 2 is in (3,4); place it in (5,6)" with cells as (row,col).
     const std::vector<std::string>& misplaced() const { return misplaced_; }
@@ -93,7 +100,13 @@ private:
     PauseCause pause_ = PauseCause::None;
     bool emergencyStop_ = false;
     std::vector<int> lost_;
+    // Where robot r may stand without a placement hold: its agent's cell, or, mid-drive, the
+    // drive's target.
+    bool inPlace(int r, const std::optional<Cell>& seenCell) const;
     bool awaitPlacement_ = false;
+    bool placementAfterOutage_ = false;
+    bool outage_ = false; // the last update paused for a lost link or lost tracking
+    std::vector<PauseCause> causes_;
     std::vector<std::string> misplaced_;
     double lastUpdate_ = -1.0;
 };

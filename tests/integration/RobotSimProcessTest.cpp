@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <iostream>
 #include <optional>
+#include <set>
 #include <sys/types.h>
 
 using namespace coopdyna;
@@ -153,6 +154,55 @@ TEST(RobotSimProcess, BadArgumentsAreNamed) {
     ASSERT_TRUE(p.waitForFinished(5000));
     EXPECT_EQ(p.exitCode(), 2);
     EXPECT_TRUE(p.readAllStandardError().contains("--robots"));
+}
+
+// Without --maze it opens the paper's two-robot arena (built in) with 2 robots: both print poses
+// at the paper maze's homes, and the calibration it writes frames that maze (its cell side).
+TEST(RobotSimProcess, WithoutAMazeItOpensThePapersTwoRobotArena) {
+    QTemporaryDir dir;
+    const QString calibration = dir.filePath("cal.json");
+    QProcess p;
+    p.start(COOPDYNA_ROBOTSIM, {"--print-poses", "0.1", "--http-port", "0", "--write-calibration",
+                                calibration, "--exit-with-parent"});
+    std::set<int> robots;
+    bool serial = false, camera = false;
+    ASSERT_TRUE(QTest::qWaitFor(
+        [&] {
+            while (p.canReadLine()) {
+                const QString line = QString::fromUtf8(p.readLine()).trimmed();
+                serial |= line.startsWith("serial: /dev/");
+                camera |= line.startsWith("camera: http://127.0.0.1:");
+                const QStringList f = line.split(' ', Qt::SkipEmptyParts);
+                if (f.size() == 6 && f[0] == "pose") robots.insert(f[2].toInt());
+            }
+            if (p.state() == QProcess::NotRunning) return true;
+            p.waitForReadyRead(20);
+            return serial && camera && robots.size() >= 2;
+        },
+        8000))
+        << p.readAllStandardError().toStdString();
+    EXPECT_TRUE(serial && camera);
+    EXPECT_EQ(robots, (std::set<int>{1, 2}));
+    EXPECT_TRUE(QFile::exists(calibration));
+    p.terminate();
+    p.waitForFinished(3000);
+    // --robots still counts without --maze.
+    QProcess q;
+    q.start(COOPDYNA_ROBOTSIM, {"--robots", "1", "--no-camera", "--exit-with-parent"});
+    ASSERT_TRUE(q.waitForStarted(3000));
+    std::optional<QString> first;
+    ASSERT_TRUE(QTest::qWaitFor(
+        [&] {
+            if (q.canReadLine())
+                first = QString::fromUtf8(q.readLine()).trimmed();
+            else
+                q.waitForReadyRead(20);
+            return first.has_value() || q.state() == QProcess::NotRunning;
+        },
+        5000));
+    ASSERT_TRUE(first && first->startsWith("serial: ")) << q.readAllStandardError().toStdString();
+    q.terminate();
+    q.waitForFinished(3000);
 }
 
 // The app's real serial and capture code against coopdyna-robotsim: pty + MJPEG, no hardware.

@@ -88,6 +88,47 @@ private slots:
         QCOMPARE(darkPixels(image, t, s, {2, 1}, 0.30, 0.62, 0.45, 0.82), 0);
     }
 
+    // Over the camera the arrows are white with a dark outline: on a white floor the outline shows
+    // the arrow, on a black one the arrow itself does; the top-down view's dark arrows get a light
+    // outline, visible on black cells.
+    void policyArrowsHaveAContrastingOutline() {
+        Maze maze(4, 4, 0.25);
+        maze.setGoal({3, 3});
+        const auto team = teamWithArrows(maze);
+        const QTransform t = QTransform::fromScale(kPx / 0.25, kPx / 0.25);
+        const auto render = [&](QColor floor, bool overCamera) {
+            QImage image(4 * kPx, 4 * kPx, QImage::Format_RGB32);
+            image.fill(floor);
+            QPainter p(&image);
+            ArenaScene scene;
+            scene.maze = &maze;
+            scene.team = team.get();
+            scene.focusRobots = {1};
+            scene.layers = ArenaLayer::PolicyArrows;
+            scene.overCamera = overCamera;
+            ArenaPainter::paint(p, t, scene);
+            return image;
+        };
+        const auto count = [&](const QImage& image, bool light) {
+            const double s = maze.cellSide();
+            const QPointF a = t.map(QPointF((2 + 0.1) * s, (1 + 0.1) * s));
+            const QPointF b = t.map(QPointF((2 + 0.9) * s, (1 + 0.9) * s));
+            int n = 0;
+            for (int y = int(a.y()); y < int(b.y()); ++y)
+                for (int x = int(a.x()); x < int(b.x()); ++x) {
+                    const QRgb px = image.pixel(x, y);
+                    n += light ? (qGray(px) > 200 ? 1 : 0) : (dark(px) ? 1 : 0);
+                }
+            return n;
+        };
+        // Camera mode on a white floor: dark outline pixels; on a black floor: white arrow pixels.
+        QVERIFY(count(render(Qt::white, true), false) > 20);
+        QVERIFY(count(render(Qt::black, true), true) > 20);
+        // Top-down on a black cell: the light outline shows the dark arrow.
+        QVERIFY(count(render(Qt::black, false), true) > 20);
+        QVERIFY(count(render(Qt::white, false), false) > 20);
+    }
+
     void noArrowsWhenTheLayerIsOff() {
         Maze maze(4, 4, 0.25);
         maze.setGoal({3, 3});

@@ -32,3 +32,14 @@ add_dependencies(RigSessionResumeTest coopdyna coopdyna-robotsim)
 add_test(NAME widgets.RigSessionResumeTest COMMAND RigSessionResumeTest)
 set_tests_properties(widgets.RigSessionResumeTest PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120
                      RUN_SERIAL TRUE)
+# The operator's walkthrough against coopdyna-robotsim (kill it mid-trial, restart it, E-STOP with a
+# menu open): offscreen here; on a real X server (Xvfb, xcb) in CI's walkthrough stage, which also
+# saves its screenshots (scripts/walkthrough.sh).
+add_executable(OperatorWalkthroughTest OperatorWalkthroughTest.cpp)
+target_link_libraries(OperatorWalkthroughTest PRIVATE coopdyna_gui coopdyna_test_support Qt6::Test)
+target_compile_definitions(OperatorWalkthroughTest PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes"
+  COOPDYNA_ROBOTSIM="$<TARGET_FILE:coopdyna-robotsim>")
+add_dependencies(OperatorWalkthroughTest coopdyna-robotsim)
+add_test(NAME widgets.OperatorWalkthroughTest COMMAND OperatorWalkthroughTest)
+set_tests_properties(widgets.OperatorWalkthroughTest PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                     TIMEOUT 180 RUN_SERIAL TRUE)

@@ -213,6 +213,41 @@ private slots:
         sim.waitForFinished(3000);
     }
 
+    // Start errors appear in the window, not only on the console: a serial port that cannot be
+    // opened and a camera that cannot be reached are both named in the banner, at the same time.
+    void startErrorsOfTheSerialPortAndTheCameraAreShownInTheWindow() {
+        const QString calibration = tmp_.filePath(QStringLiteral("start-cal.json"));
+        QProcess sim; // only for its calibration file
+        sim.start(QStringLiteral(COOPDYNA_ROBOTSIM),
+                  {"--maze", kMaze, "--http-port", "0", "--write-calibration", calibration,
+                   "--exit-with-parent"});
+        QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(calibration), 5000);
+        sim.terminate();
+        sim.waitForFinished(3000);
+        GuiOptions o;
+        o.rig = QStringLiteral("hardware");
+        o.serial = tmp_.filePath(QStringLiteral("no-such-tty"));
+        o.camera = QStringLiteral("http://127.0.0.1:9/none.mjpg"); // the discard port: refused
+        o.calibration = calibration;
+        o.recordDir = tmp_.filePath(QStringLiteral("start-session"));
+        o.screenshot = tmp_.filePath(QStringLiteral("unused.png"));
+        const MazeLoad maze = loadMazeFile(kMaze);
+        QVERIFY(maze.maze);
+        MainWindow window(o, *maze.maze, kMaze);
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("Camera gone")),
+                                 15000);
+        QVERIFY(window.banner()->text().contains(QStringLiteral("127.0.0.1:9")));
+        window.startOrResume();
+        QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("no-such-tty")),
+                                 10000);
+        QVERIFY2(window.banner()->text().contains(QStringLiteral("Camera gone")),
+                 qPrintable(window.banner()->text()));
+        QVERIFY(window.banner()->isVisible());
+        window.stop();
+    }
+
     // A real camera stream ends mid-trial: the MJPEG server closes (cv::VideoCapture reading it
     // over HTTP gets end of stream). The operator sees it once in the banner and no dialog; the
     // robot is stopped and the trial pauses (tracking lost); the UI thread is never blocked 50 ms.

@@ -3,9 +3,14 @@
 #include "LearningCurvesView.h"
 
 #include <QFile>
+#include <QGraphicsScene>
+#include <QGraphicsTextItem>
 #include <QImage>
+#include <QLabel>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QtCharts/QChart>
+#include <QtCharts/QValueAxis>
 
 using namespace coopdyna;
 
@@ -54,6 +59,47 @@ private slots:
         const QStringList t2 = lines[2].split(',');
         QCOMPARE(t2[3].toDouble(), 8.0);
         QCOMPARE(view.statistics().robots(), 2);
+    }
+
+    // At the smallest height the dock can give it (and the dock's default width, 620) with 16
+    // robots and four-digit step counts: every axis label and title is drawn whole (Qt Charts
+    // elides what does not fit with "..."), the chart names its quantity and the x axis is titled,
+    // and the one legend shows all 16 robots within its height.
+    void chartsAreReadableAtTheDefaultSizeWith16Robots() {
+        LearningCurvesView view;
+        for (int robot = 1; robot <= 16; ++robot)
+            for (int trial = 1; trial <= 12; ++trial) {
+                view.addLeg(leg(1, robot, trial, Leg::Forward, 1500 / trial + robot, robot % 3));
+                view.addLeg(leg(1, robot, trial, Leg::Back, 1400 / trial + robot, 0));
+            }
+        view.resize(620, view.minimumHeight());
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        QTRY_VERIFY(view.legend()->text().count(QStringLiteral("&#9632;")) == 16);
+        QTest::qWait(300); // the rebuild timer and the chart's layout
+        QCoreApplication::processEvents();
+        for (QChart* chart : {view.stepsChart(), view.deadlocksChart()}) {
+            QVERIFY(!chart->legend()->isVisible());
+            QVERIFY(!chart->title().isEmpty()); // the quantity
+            for (QAbstractAxis* axis : chart->axes(Qt::Horizontal))
+                QCOMPARE(axis->titleText(), QStringLiteral("trial"));
+            int labels = 0;
+            for (QGraphicsItem* item : chart->scene()->items()) {
+                const auto* text = dynamic_cast<QGraphicsTextItem*>(item);
+                if (!text || !text->isVisible()) continue;
+                const QString t = text->toPlainText();
+                QVERIFY2(!t.contains(QStringLiteral("...")) && !t.contains(QChar(0x2026)),
+                         qPrintable(QStringLiteral("elided: '%1'").arg(t)));
+                labels += t.isEmpty() ? 0 : 1;
+            }
+            QVERIFY2(labels >= 8, qPrintable(QString::number(labels))); // ticks and titles
+        }
+        QLabel* legend = view.legend();
+        QVERIFY(legend->isVisible());
+        QVERIFY2(legend->height() >= legend->heightForWidth(legend->width()),
+                 qPrintable(QStringLiteral("%1 < %2")
+                                .arg(legend->height())
+                                .arg(legend->heightForWidth(legend->width()))));
     }
 
     void pngExportWritesAPicture() {

@@ -3,12 +3,17 @@
 #include "MainWindow.h"
 
 #include "ArenaView.h"
+#include "EmergencyStopKey.h"
 #include "NoticeBanner.h"
+#include "StatusFields.h"
 #include "StatusRateText.h"
 #include "TrialControlsPanel.h"
 #include "files/MazeFile.h"
 #include "support/TestSettings.h"
 
+#include <QFile>
+#include <QMenu>
+#include <QMenuBar>
 #include <QPushButton>
 #include <QSettings>
 #include <QSignalSpy>
@@ -155,6 +160,139 @@ private slots:
         QCOMPARE(statusRateText(0), QStringLiteral("0 "));
         QCOMPARE(statusRateText(-1), QStringLiteral("0 "));
         QCOMPARE(statusRateText(std::nan("")), QStringLiteral("0 "));
+    }
+
+    // The state label says what the run does and why; grid mode never claims a rig; a refused
+    // action says why in the banner, and the refusal goes once the state changes.
+    void theStateLabelSaysWhyAndRefusalsSayWhyUntilTheStateChanges() {
+        MainWindow window(options(), paperMaze(), QString());
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        StatusFields* status = window.statusFields();
+        QCOMPARE(status->stateText(), QStringLiteral("ready"));
+        QCOMPARE(status->runnerText(), QStringLiteral("grid executor"));
+        QVERIFY(!status->runnerText().contains(QStringLiteral("rig")));
+        QCOMPARE(status->cameraText(), QStringLiteral("camera: n/a"));
+        window.stop(); // nothing to stop
+        QVERIFY(window.banner()->text().contains(QStringLiteral("Nothing to stop")));
+        QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
+        window.startOrResume();
+        QVERIFY(waitForState(states, EngineState::Running));
+        QCOMPARE(status->stateText(), QStringLiteral("running"));
+        QVERIFY(!window.banner()->isActive(QStringLiteral("refused-stop"))); // stale: cleared
+        window.pause();
+        QVERIFY(waitForState(states, EngineState::Paused));
+        QCOMPARE(status->stateText(), QStringLiteral("paused by the operator"));
+        // A click with the obstacle tool on the locked maze: refused, with the reason.
+        const Maze before = window.document().maze();
+        QTest::mouseClick(window.arenaView(), Qt::LeftButton, {},
+                          window.arenaView()->rect().center());
+        QVERIFY(window.document().maze() == before);
+        QVERIFY(window.banner()->isVisible());
+        QVERIFY2(window.banner()->text().contains(
+                     QStringLiteral("Cannot edit the maze while a run is going")),
+                 qPrintable(window.banner()->text()));
+        window.stop();
+        QVERIFY(waitForState(states, EngineState::Stopped));
+        QCOMPARE(status->stateText(), QStringLiteral("stopped by the operator"));
+        QVERIFY(!window.banner()->isActive(QStringLiteral("refused-edit")));
+        QVERIFY(!window.banner()->isVisible() ||
+                !window.banner()->text().contains(QStringLiteral("Cannot edit")));
+        window.startOrResume();
+        QVERIFY(waitForState(states, EngineState::Running));
+        window.emergencyStop();
+        QVERIFY(waitForState(states, EngineState::EmergencyStopped));
+        QVERIFY2(status->stateText().startsWith(QStringLiteral("E-STOP")),
+                 qPrintable(status->stateText()));
+    }
+
+    // File ▸ Open of a bad maze names it; a second bad one replaces that line (not stacked, not
+    // kept); a good one clears it.
+    void aSecondBadMazeReplacesTheFirstError() {
+        MainWindow window(options(), paperMaze(), QString());
+        window.show();
+        const auto write = [&](const QString& name, const QByteArray& text) {
+            QFile f(tmp_.filePath(name));
+            if (!f.open(QIODevice::WriteOnly)) qFatal("cannot write");
+            f.write(text);
+            return f.fileName();
+        };
+        const QString first = write(QStringLiteral("first.maze"), "; cell: 0.25\nS..X\n");
+        const QString second = write(QStringLiteral("second.maze"), "; cell: zero\nS..G\n");
+        const Maze before = window.document().maze();
+        QVERIFY(!window.openMazeFile(first));
+        QVERIFY(window.banner()->text().contains(QStringLiteral("first.maze")));
+        QVERIFY(!window.openMazeFile(second));
+        QVERIFY2(window.banner()->text().contains(QStringLiteral("second.maze")) &&
+                     !window.banner()->text().contains(QStringLiteral("first.maze")),
+                 qPrintable(window.banner()->text()));
+        QVERIFY(window.document().maze() == before);
+        QVERIFY(window.openMazeFile(QStringLiteral(COOPDYNA_MAZE_DIR "/figure1-4x4.maze")));
+        QVERIFY(!window.banner()->isActive(QStringLiteral("maze-file")));
+        QVERIFY(!window.banner()->isVisible());
+    }
+
+    void redoIsOnCtrlYToo() {
+        MainWindow window(options(), paperMaze(), QString());
+        window.show();
+        window.activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(&window));
+        const Cell goal = window.document().maze().goal();
+        window.document().setGoal({0, 7});
+        QTest::keyClick(window.arenaView(), Qt::Key_Z, Qt::ControlModifier);
+        QCOMPARE(window.document().maze().goal(), goal);
+        QTest::keyClick(window.arenaView(), Qt::Key_Y, Qt::ControlModifier);
+        QCOMPARE(window.document().maze().goal(), (Cell{0, 7}));
+        QTest::keyClick(window.arenaView(), Qt::Key_Z, Qt::ControlModifier);
+        QTest::keyClick(window.arenaView(), Qt::Key_Z,
+                        Qt::ControlModifier | Qt::ShiftModifier); // the platform's own
+        QCOMPARE(window.document().maze().goal(), (Cell{0, 7}));
+    }
+
+    // Esc while a menu is open: the E-STOP is engaged (an application-wide filter sees the key
+    // before the menu eats it), once, and the menu closes as usual.
+    void escapeIsEmergencyStopWithAMenuOpen() {
+        MainWindow window(options(), paperMaze(), QString());
+        window.show();
+        window.activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(&window));
+        QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
+        QSignalSpy radio(&window.engine(), &TrialEngine::emergencyStopRequested);
+        window.startOrResume();
+        QVERIFY(waitForState(states, EngineState::Running));
+        QMenu* run = nullptr;
+        for (QAction* a : window.menuBar()->actions())
+            if (a->text().remove('&') == QStringLiteral("Run")) run = a->menu();
+        QVERIFY(run);
+        run->popup(window.mapToGlobal(QPoint(40, 40)));
+        QTRY_VERIFY(run->isVisible());
+        QTest::keyClick(run, Qt::Key_Escape);
+        QVERIFY(waitForState(states, EngineState::EmergencyStopped));
+        QCOMPARE(radio.count(), 1);
+        QCOMPARE(window.emergencyStopKey()->count(), 1);
+        QTRY_VERIFY(!run->isVisible());
+    }
+
+    // An earlier 8-robot grid run left trial/config with 8 robots; the rig's markers describe 2:
+    // the rig opens with 2 robots and a notice that says what changed (not an error about markers),
+    // and no error about the marker configuration.
+    void oldSettingsThatDoNotFitTheRigAreAdjustedWithANotice() {
+        {
+            QSettings s;
+            s.setValue(QStringLiteral("trial/config"),
+                       QByteArray(R"({"mode":"cooperative","robots":8,"trials":5})"));
+        }
+        GuiOptions o = options();
+        o.grid = false;
+        MainWindow window(o, paperMaze(), QString());
+        window.show();
+        QCOMPARE(window.controls()->config().robots, 2);
+        QVERIFY2(window.banner()->text().contains(QStringLiteral("had 8 robots")),
+                 qPrintable(window.banner()->text()));
+        QVERIFY(window.banner()->text().contains(QStringLiteral("now 2")));
+        QTest::qWait(300);
+        QVERIFY(!window.banner()->text().contains(QStringLiteral("marker configuration")));
+        QSettings().remove(QStringLiteral("trial/config"));
     }
 
     void cleanupTestCase() { QSettings().clear(); }

@@ -6,6 +6,7 @@
 #include "NoticeBanner.h"
 #include "RobotsTableModel.h"
 #include "StationCameraPoseSource.h"
+#include "StatusFields.h"
 #include "TrialControlsPanel.h"
 #include "files/MazeFile.h"
 #include "support/EventLoopProbe.h"
@@ -14,6 +15,7 @@
 
 #include <QDir>
 #include <QElapsedTimer>
+#include <QLabel>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QStandardPaths>
@@ -279,6 +281,75 @@ private slots:
                                      !*window.arenaView()->team()->robots.front().linkUp,
                                  5000);
         QCOMPARE(window.arenaView()->team()->pauseCause, std::string("radio link lost"));
+    }
+
+    // The camera gone and the radio lost together: the banner lists both, the state label names
+    // both, the camera and control rates show none; each line goes when its cause clears, and the
+    // label says running again once both have.
+    void everyActiveFaultIsListedUntilItClears() {
+        MainWindow window(options(), paperMaze(), QString());
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        StatusFields* status = window.statusFields();
+        window.startOrResume();
+        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QTRY_VERIFY_WITH_TIMEOUT(status->stateText() == QStringLiteral("running") &&
+                                     status->cameraText().endsWith(QStringLiteral("fps")),
+                                 5000);
+        window.rig().setCameraGone(true);
+        window.rig().setLinkCut(true);
+        QTRY_VERIFY_WITH_TIMEOUT(
+            window.banner()->text().contains(QStringLiteral("Camera gone")) &&
+                window.banner()->text().contains(QStringLiteral("Radio link lost")),
+            5000);
+        QTRY_VERIFY_WITH_TIMEOUT(
+            status->stateText().contains(QStringLiteral("camera gone")) &&
+                status->stateText().contains(QStringLiteral("radio link lost")),
+            5000);
+        QVERIFY(status->stateText().startsWith(QStringLiteral("paused: ")));
+        QVERIFY(!window.banner()->text().contains(QStringLiteral("Tracking lost"))); // same cause
+        QTRY_VERIFY_WITH_TIMEOUT(status->cameraText() == QStringLiteral("camera —") &&
+                                     status->controlText() == QStringLiteral("control —"),
+                                 5000);
+        window.rig().setLinkCut(false);
+        QTRY_VERIFY_WITH_TIMEOUT(!window.banner()->text().contains(QStringLiteral("Radio link")),
+                                 5000);
+        QVERIFY(window.banner()->isVisible());
+        QVERIFY(window.banner()->text().contains(QStringLiteral("Camera gone")));
+        QCOMPARE(status->stateText(), QStringLiteral("paused: camera gone"));
+        window.rig().setCameraGone(false);
+        QTRY_VERIFY_WITH_TIMEOUT(!window.banner()->isVisible(), 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(status->stateText() == QStringLiteral("running"), 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(status->cameraText().endsWith(QStringLiteral("fps")), 5000);
+    }
+
+    // At time scale 20 the camera field counts the frames the window shows per wall second (at most
+    // 30), not the rig's 300 a wall second; the rig's own rates are in a separate field, which goes
+    // at time scale 1. Fields keep their width whatever the numbers.
+    void ratesAreWallTimeAndRigTimeIsShownApart() {
+        GuiOptions o = options();
+        o.timeScale = 20.0;
+        MainWindow window(o, paperMaze(), QString());
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        StatusFields* status = window.statusFields();
+        window.startOrResume();
+        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QTRY_VERIFY_WITH_TIMEOUT(status->rigTimeVisible() &&
+                                     status->rigTimeText().startsWith(QStringLiteral("rig ×20")),
+                                 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(status->cameraText().endsWith(QStringLiteral(" fps")), 5000);
+        for (int i = 0; i < 10; ++i) {
+            const double fps = status->cameraText().section(' ', 1, 1).toDouble();
+            QVERIFY2(fps > 0 && fps <= 35, qPrintable(status->cameraText()));
+            coopdyna::testing::waitMs(100);
+        }
+        auto* camera = window.findChild<QLabel*>(QStringLiteral("status-camera"));
+        QVERIFY(camera);
+        QVERIFY(camera->minimumWidth() >=
+                camera->fontMetrics().horizontalAdvance(QStringLiteral("camera 99.9 fps")));
+        window.controls()->setRigTimeScale(1.0);
+        QTRY_VERIFY_WITH_TIMEOUT(!status->rigTimeVisible(), 5000);
     }
 
     void plannerChoiceReachesTheRun() {

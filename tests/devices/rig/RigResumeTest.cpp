@@ -188,3 +188,64 @@ TEST(RigResume, ATrialResumedFromACheckpointEndsItsLegsAsTheUninterruptedTrial) 
     std::sort(resumed.begin(), resumed.end());
     EXPECT_EQ(resumed, whole);
 }
+
+// A live pause is a resume too: while the link was down, robot 2 was carried to another cell (or a
+// restarted simulator put it back home). When the link comes back, no robot drives and no decision
+// is taken until it stands where its agent believes; both causes are listed while they hold.
+TEST(RigResume, AfterALinkOutageARobotOutOfItsCellIsHeldUntilPlacedBack) {
+    const Maze maze = resumeTestMaze();
+    RigTrialSupervisor supervisor(maze, resumeTestConfig(), {}, 1);
+    const double side = maze.cellSide();
+    const Cell want0 = supervisor.robots()[0].agent.position();
+    const Cell want1 = supervisor.robots()[1].agent.position();
+    // Running, then the link goes: only stop commands, the link named.
+    EXPECT_FALSE(anyDrives(supervisor.update(0.0, posesIn({want0, want1}, side), false)));
+    EXPECT_EQ(supervisor.pause(), PauseCause::LinkLost);
+    ASSERT_EQ(supervisor.causes(), std::vector<PauseCause>{PauseCause::LinkLost});
+    // Link lost and robot 1 unseen together: both listed, the link first.
+    supervisor.update(0.05, {std::nullopt, cellCentre(want1, side)}, false);
+    EXPECT_EQ(supervisor.causes(),
+              (std::vector<PauseCause>{PauseCause::LinkLost, PauseCause::TrackingLost}));
+    Cell wrong = want1;
+    for (int r = 0; r < maze.rows() && wrong == want1; ++r)
+        for (int c = 0; c < maze.cols() && wrong == want1; ++c)
+            if (Cell{r, c} != want1 && Cell{r, c} != want0 && !maze.isObstacle({r, c}))
+                wrong = {r, c};
+    const long ticks = supervisor.ticks();
+    for (int i = 0; i < 10; ++i)
+        EXPECT_FALSE(
+            anyDrives(supervisor.update(0.1 + i * 0.05, posesIn({want0, wrong}, side), true)));
+    EXPECT_EQ(supervisor.pause(), PauseCause::Placement);
+    EXPECT_TRUE(supervisor.placementAfterOutage());
+    EXPECT_EQ(supervisor.ticks(), ticks);
+    ASSERT_EQ(supervisor.misplaced().size(), 1u);
+    EXPECT_NE(supervisor.misplaced()[0].find("robot 2 is in"), std::string::npos);
+    bool drove = false;
+    for (int i = 0; i < 20 && !drove; ++i)
+        drove = anyDrives(supervisor.update(1 + i * 0.05, posesIn({want0, want1}, side), true));
+    EXPECT_TRUE(drove);
+    EXPECT_FALSE(supervisor.awaitingPlacement());
+    EXPECT_TRUE(supervisor.causes().empty());
+}
+
+// An outage that ends with every robot where its agent believes (or mid-drive, in its target cell)
+// needs no placement: the trial goes straight on.
+TEST(RigResume, AfterAnOutageRobotsInTheirCellsOrTargetsDriveOnAtOnce) {
+    const Maze maze = resumeTestMaze();
+    RigTrialSupervisor supervisor(maze, resumeTestConfig(), {}, 1);
+    const double side = maze.cellSide();
+    std::vector<Cell> at{supervisor.robots()[0].agent.position(),
+                         supervisor.robots()[1].agent.position()};
+    bool drove = false;
+    for (int i = 0; i < 20 && !drove; ++i)
+        drove = anyDrives(supervisor.update(i * 0.05, posesIn(at, side), true));
+    ASSERT_TRUE(drove);
+    ASSERT_FALSE(supervisor.betweenSteps());
+    // Tracking lost mid-drive; the robots come back seen in the cells their agents believe (a
+    // drive's agent moves on arrival, so mid-drive that is the cell the robot left).
+    supervisor.update(2.0, {std::nullopt, std::nullopt}, true);
+    EXPECT_EQ(supervisor.pause(), PauseCause::TrackingLost);
+    supervisor.update(2.05, posesIn(at, side), true);
+    EXPECT_EQ(supervisor.pause(), PauseCause::None);
+    EXPECT_FALSE(supervisor.awaitingPlacement());
+}
