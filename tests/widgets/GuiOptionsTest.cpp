@@ -79,15 +79,42 @@ private slots:
         QVERIFY2(other.error.contains("--record-dir"), qPrintable(other.error));
     }
 
-    void theBannerReportsEachCauseOnce() {
+    // --help tells the truth: with no options the window opens the simulated rig; the grid
+    // executor is an option.
+    void helpSaysItOpensTheSimulatedRig() {
+        const GuiOptionsParse help = parseGuiOptions({"coopdyna", "--help"}, "1.0");
+        QVERIFY(!help.output.isEmpty());
+        QVERIFY2(help.output.contains("on the simulated rig"), qPrintable(help.output));
+        QVERIFY(!help.output.contains("in the grid executor"));
+        QVERIFY(help.output.contains("--grid"));
+    }
+
+    // One line per active cause, all listed: a repeat with the same text changes nothing (false),
+    // a new text for a listed cause replaces its line (counted once), a cleared cause's line goes.
+    void theBannerListsEachActiveCauseOnce() {
         NoticeBanner banner;
         QVERIFY(banner.report("serial", "port gone"));
-        QVERIFY(!banner.report("serial", "port gone again"));
+        QVERIFY(!banner.report("serial", "port gone"));
         QVERIFY(banner.report("camera", "camera gone"));
         QCOMPARE(banner.reportCount(), 2);
+        QCOMPARE(banner.text(), QStringLiteral("port gone\ncamera gone"));
+        QVERIFY(banner.report("serial", "port gone again")); // replaced, not stacked
+        QCOMPARE(banner.reportCount(), 2);
+        QCOMPARE(banner.text(), QStringLiteral("port gone again\ncamera gone"));
         banner.clearCause("serial");
+        QCOMPARE(banner.causes(), QStringList{"camera"});
+        QCOMPARE(banner.text(), QStringLiteral("camera gone"));
         QVERIFY(banner.report("serial", "port gone a second time"));
-        QCOMPARE(banner.text(), QStringLiteral("port gone a second time"));
+        QCOMPARE(banner.reportCount(), 3);
+        QCOMPARE(banner.text(), QStringLiteral("camera gone\nport gone a second time"));
+        banner.clearCause("camera");
+        banner.clearCause("serial");
+        QVERIFY(banner.isHidden());
+        banner.report("refused-edit", "cannot edit");
+        banner.report("refused-stop", "nothing to stop");
+        banner.report("camera", "camera gone");
+        banner.clearCausesStartingWith("refused-");
+        QCOMPARE(banner.causes(), QStringList{"camera"});
     }
 };
 
