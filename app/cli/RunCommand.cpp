@@ -224,17 +224,12 @@ int runRigCommand(const QStringList& args) {
     rig::RobotsConfig robotsConfig;
     RobotMarkerConfig markers = defaultRobotMarkerConfig();
     if (p.isSet("robots-config")) {
-        const rig::RobotsConfigLoad load = rig::loadRobotsConfig(p.value("robots-config"));
+        // One read of the file (the input limit applies): physics, controller and, when the same
+        // robots.json carries them, the markers (the vision helper's format).
+        const rig::RobotsFileLoad load = rig::loadRobotsFile(p.value("robots-config"));
         if (!load.config) throw BadInput(load.error.toStdString());
         robotsConfig = *load.config;
-        // The same robots.json may carry the markers (the vision helper's format).
-        QFile file(p.value("robots-config"));
-        if (file.open(QIODevice::ReadOnly) &&
-            QJsonDocument::fromJson(file.readAll()).object().contains("robots")) {
-            const RobotConfigLoad m = loadRobotMarkerConfig(p.value("robots-config"));
-            if (!m.config) throw BadInput(m.error);
-            markers = *m.config;
-        }
+        if (load.markers) markers = *load.markers;
     }
     if (rigName == "sim" && poseSource == "camera" &&
         static_cast<int>(markers.robots.size()) < config.robots)

@@ -100,20 +100,10 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     rigSettings.serial = options_.serial;
     if (options_.timeScale) rigSettings.timeScale = *options_.timeScale;
     if (!options_.robotsConfig.isEmpty()) {
-        const rig::RobotsConfigLoad load = rig::loadRobotsConfig(options_.robotsConfig);
-        if (load.config)
-            rigSettings.robots = *load.config;
-        else
-            setupProblems << load.error;
-        QFile file(options_.robotsConfig);
-        if (file.open(QIODevice::ReadOnly) &&
-            QJsonDocument::fromJson(file.readAll()).object().contains("robots")) {
-            const RobotConfigLoad m = loadRobotMarkerConfig(options_.robotsConfig);
-            if (m.config)
-                rigSettings.markers = *m.config;
-            else
-                setupProblems << QString::fromStdString(m.error);
-        }
+        const rig::RobotsFileLoad load = rig::loadRobotsFile(options_.robotsConfig);
+        if (load.config) rigSettings.robots = *load.config;
+        if (load.markers) rigSettings.markers = *load.markers;
+        if (!load.error.isEmpty()) setupProblems << load.error;
     }
     rig_ = std::make_unique<RigEngine>(rigSettings);
 

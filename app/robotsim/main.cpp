@@ -97,10 +97,12 @@ int main(int argc, char** argv) {
     const qulonglong seed = p.value("seed").toULongLong(&ok);
     if (!ok) return fail("--seed: '" + p.value("seed") + "' is not a non-negative whole number");
     rig::RobotsConfig robotsConfig;
+    RobotMarkerConfig markers = defaultRobotMarkerConfig();
     if (p.isSet("robots-config")) {
-        const rig::RobotsConfigLoad load = rig::loadRobotsConfig(p.value("robots-config"));
+        const rig::RobotsFileLoad load = rig::loadRobotsFile(p.value("robots-config"));
         if (!load.config) return fail(load.error);
         robotsConfig = *load.config;
+        if (load.markers) markers = *load.markers; // a physics-only file keeps the defaults
     }
     const MazeLoad load = loadMazeFile(mazePath);
     if (!load.maze) return fail(QString::fromStdString(load.error));
@@ -120,11 +122,6 @@ int main(int argc, char** argv) {
     if (width < 64 || height < 64 || width > 4096 || height > 4096)
         return fail("--camera-size: '" + p.value("camera-size") +
                     "' is not WIDTHxHEIGHT in 64..4096");
-    RobotMarkerConfig markers = defaultRobotMarkerConfig();
-    if (p.isSet("robots-config")) {
-        const RobotConfigLoad m = loadRobotMarkerConfig(p.value("robots-config"));
-        if (m.config) markers = *m.config; // a physics-only file keeps the default markers
-    }
     const bool withCamera = !p.isSet("no-camera");
     if (withCamera && static_cast<int>(markers.robots.size()) < robots)
         return fail(QStringLiteral("--robots %1: the markers describe only %2 robots")

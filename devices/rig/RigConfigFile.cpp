@@ -75,6 +75,23 @@ RobotsConfigLoad parseRobotsConfig(const QByteArray& json, const QString& name) 
     return {c, {}};
 }
 
+RobotsFileLoad loadRobotsFile(const QString& path) {
+    const TextFile file = readTextFile(path);
+    if (!file.error.empty())
+        return {std::nullopt, std::nullopt, QString::fromStdString(file.error)};
+    const QByteArray json = QByteArray::fromStdString(file.text);
+    RobotsConfigLoad physics = parseRobotsConfig(json, path);
+    if (!physics.config) return {std::nullopt, std::nullopt, physics.error};
+    RobotsFileLoad out{physics.config, std::nullopt, {}};
+    // Well-formed JSON by now (parseRobotsConfig checked it): the markers only if it has them.
+    if (QJsonDocument::fromJson(json).object().contains(QStringLiteral("robots"))) {
+        RobotConfigLoad m = robotMarkerConfigFromJson(json, path.toStdString());
+        if (!m.config) return {std::nullopt, std::nullopt, QString::fromStdString(m.error)};
+        out.markers = std::move(m.config);
+    }
+    return out;
+}
+
 RobotsConfigLoad loadRobotsConfig(const QString& path) {
     const TextFile file = readTextFile(path);
     if (!file.error.empty()) return {std::nullopt, QString::fromStdString(file.error)};

@@ -4,6 +4,7 @@
 
 #include "control/ControllerParameters.h"
 #include "simulation/DifferentialDriveRobot.h"
+#include "vision/RobotMarkerConfig.h"
 
 #include <QString>
 #include <optional>
@@ -28,5 +29,16 @@ struct RobotsConfigLoad {
 // left to the marker configuration's reader.
 RobotsConfigLoad loadRobotsConfig(const QString& path);
 RobotsConfigLoad parseRobotsConfig(const QByteArray& json, const QString& nameForErrors);
+
+// The whole robots file (`--robots-config`) in one read, within the input limit of
+// files/TextFileReader.h: physics and controller (above), and the markers when it has a "robots"
+// section (vision's format; without one, `markers` is empty and the caller keeps its defaults).
+// The one loader of the GUI, the CLI and coopdyna-robotsim.
+struct RobotsFileLoad {
+    std::optional<RobotsConfig> config;
+    std::optional<RobotMarkerConfig> markers;
+    QString error; // "FILE: what is wrong" (the first problem) when config is empty
+};
+RobotsFileLoad loadRobotsFile(const QString& path);
 
 } // namespace coopdyna::rig
