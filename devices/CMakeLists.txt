@@ -4,6 +4,7 @@ add_library(coopdyna_devices STATIC
   files/MazeFile.cpp
   files/JsonObjectText.cpp
   files/ExperimentCheckpointFile.cpp
+  files/ExperimentConfigJson.cpp
 )
 target_include_directories(coopdyna_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_devices PUBLIC coopdyna_engine Qt6::Core)

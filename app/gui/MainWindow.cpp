@@ -12,6 +12,7 @@
 #include "StatusFields.h"
 #include "TrialControlsPanel.h"
 #include "WorldModelsPanel.h"
+#include "files/ExperimentConfigJson.h"
 #include "files/MazeFile.h"
 #include "grid/MazeFormat.h"
 #include "rig/RigConfigFile.h"
@@ -54,35 +55,6 @@
 Q_LOGGING_CATEGORY(lcGui, "coopdyna.gui")
 
 namespace coopdyna {
-
-namespace {
-
-// The trial settings saved by saveSettings(); what is missing or out of range keeps its default.
-ExperimentConfig configFromJson(const QJsonObject& json) {
-    ExperimentConfig c;
-    if (const auto mode = modeFromName(json.value("mode").toString().toStdString())) c.mode = *mode;
-    if (const auto rule = deadlockRuleFromName(json.value("deadlock").toString().toStdString()))
-        c.deadlock = *rule;
-    c.robots = json.value("robots").toInt(c.robots);
-    c.trials = json.value("trials").toInt(c.trials);
-    if (const auto planner = plannerFromName(json.value("planner").toString().toStdString()))
-        c.params.planner = *planner;
-    c.params.alpha = json.value("alpha").toDouble(c.params.alpha);
-    c.params.beta = json.value("beta").toDouble(c.params.beta);
-    c.params.gamma = json.value("gamma").toDouble(c.params.gamma);
-    c.params.planningSteps = json.value("planning_steps").toInt(c.params.planningSteps);
-    c.params.stepCost = json.value("step_cost").toDouble(c.params.stepCost);
-    c.loss = json.value("loss").toDouble(c.loss);
-    c.noise = json.value("noise").toDouble(c.noise);
-    c.seed = json.value("seed").toString().toULongLong(nullptr);
-    if (c.seed == 0 && json.value("seed").toString() != QLatin1String("0"))
-        c.seed = ExperimentConfig{}.seed;
-    c.maxSteps = json.value("max_steps").toInt(c.maxSteps);
-    if (validate(c)) return ExperimentConfig{};
-    return c;
-}
-
-} // namespace
 
 MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QString& mazePath,
                        QWidget* parent)
@@ -1072,7 +1044,7 @@ void MainWindow::restoreSettings() {
     if (s.contains(QStringLiteral("trial/speed")))
         controls_->setTicksPerSecond(s.value(QStringLiteral("trial/speed")).toDouble());
     if (s.contains(QStringLiteral("trial/config")))
-        controls_->setConfig(configFromJson(
+        controls_->setConfig(experimentConfigFromJsonOrDefaults(
             QJsonDocument::fromJson(s.value(QStringLiteral("trial/config")).toByteArray())
                 .object()));
 }

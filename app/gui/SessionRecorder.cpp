@@ -3,6 +3,7 @@
 #include "SessionResume.h"
 #include "experiment/Checkpoint.h"
 #include "files/ExperimentCheckpointFile.h"
+#include "files/ExperimentConfigJson.h"
 #include "files/MazeFile.h"
 
 #include <QDateTime>
@@ -15,24 +16,7 @@
 namespace coopdyna {
 
 QJsonObject experimentConfigJson(const ExperimentConfig& c) {
-    return QJsonObject{
-        {"mode", QString::fromLatin1(modeName(c.mode))},
-        {"robots", c.robots},
-        {"trials", c.trials},
-        {"planner", QString::fromLatin1(plannerName(c.params.planner))},
-        {"alpha", c.params.alpha},
-        {"beta", c.params.beta},
-        {"gamma", c.params.gamma},
-        {"planning_steps", c.params.planningSteps},
-        {"step_cost", c.params.stepCost},
-        {"policy_limit", c.params.policyLimit},
-        {"revisit_scale", c.params.revisitScale},
-        {"seed", QString::number(c.seed)}, // a string: JSON numbers lose 64-bit seeds
-        {"loss", c.loss},
-        {"noise", c.noise},
-        {"deadlock", QString::fromLatin1(deadlockRuleName(c.deadlock))},
-        {"max_steps", c.maxSteps},
-    };
+    return experimentConfigToJson(c, ConfigJsonKeys::Parameters);
 }
 
 SessionRecorder::SessionRecorder(QString directory) : directory_(std::move(directory)) {}

@@ -3,6 +3,7 @@
 #include "SessionRecorder.h"
 #include "experiment/Checkpoint.h"
 #include "files/ExperimentCheckpointFile.h"
+#include "files/ExperimentConfigJson.h"
 #include "files/MazeFile.h"
 
 #include <QDir>
@@ -29,12 +30,7 @@ QString sessionCheckpointPath(const QString& sessionDirectory) {
 }
 
 QJsonObject sessionConfigJson(const ExperimentConfig& c) {
-    QJsonObject json = experimentConfigJson(c);
-    json.insert("runs", c.runs);
-    json.insert("epsilon", c.params.epsilon);
-    json.insert("priority_threshold", c.params.priorityThreshold);
-    json.insert("keep_dead_ends", c.params.keepDeadEnds);
-    return json;
+    return experimentConfigToJson(c, ConfigJsonKeys::Session);
 }
 
 std::string sessionCheckpointOptions(const ExperimentConfig& config, SessionKind kind) {
@@ -46,66 +42,7 @@ std::string sessionCheckpointOptions(const ExperimentConfig& config, SessionKind
 }
 
 std::optional<ExperimentConfig> sessionConfigFromJson(const QJsonObject& json, QString& error) {
-    ExperimentConfig c;
-    QString bad;
-    const auto number = [&](const char* key, double& out) {
-        if (!json.value(key).isDouble())
-            bad = bad.isEmpty() ? QString::fromLatin1(key) : bad;
-        else
-            out = json.value(key).toDouble();
-    };
-    const auto whole = [&](const char* key, int& out) {
-        double v = 0;
-        number(key, v);
-        if (v != static_cast<int>(v)) bad = bad.isEmpty() ? QString::fromLatin1(key) : bad;
-        out = static_cast<int>(v);
-    };
-    const auto name = [&](const char* key) {
-        if (!json.value(key).isString()) bad = bad.isEmpty() ? QString::fromLatin1(key) : bad;
-        return json.value(key).toString().toStdString();
-    };
-    if (const auto mode = modeFromName(name("mode")))
-        c.mode = *mode;
-    else if (bad.isEmpty())
-        bad = QStringLiteral("mode");
-    if (const auto planner = plannerFromName(name("planner")))
-        c.params.planner = *planner;
-    else if (bad.isEmpty())
-        bad = QStringLiteral("planner");
-    if (const auto rule = deadlockRuleFromName(name("deadlock")))
-        c.deadlock = *rule;
-    else if (bad.isEmpty())
-        bad = QStringLiteral("deadlock");
-    whole("robots", c.robots);
-    whole("trials", c.trials);
-    whole("runs", c.runs);
-    number("alpha", c.params.alpha);
-    number("beta", c.params.beta);
-    number("gamma", c.params.gamma);
-    whole("planning_steps", c.params.planningSteps);
-    number("step_cost", c.params.stepCost);
-    number("policy_limit", c.params.policyLimit);
-    number("revisit_scale", c.params.revisitScale);
-    number("epsilon", c.params.epsilon);
-    number("priority_threshold", c.params.priorityThreshold);
-    if (!json.value("keep_dead_ends").isBool() && bad.isEmpty())
-        bad = QStringLiteral("keep_dead_ends");
-    c.params.keepDeadEnds = json.value("keep_dead_ends").toBool();
-    number("loss", c.loss);
-    number("noise", c.noise);
-    whole("max_steps", c.maxSteps);
-    bool seedOk = false;
-    c.seed = QString::fromStdString(name("seed")).toULongLong(&seedOk);
-    if (!seedOk && bad.isEmpty()) bad = QStringLiteral("seed");
-    if (!bad.isEmpty()) {
-        error = QStringLiteral("'%1' is missing or invalid").arg(bad);
-        return std::nullopt;
-    }
-    if (const auto problem = validate(c)) {
-        error = QString::fromStdString(*problem);
-        return std::nullopt;
-    }
-    return c;
+    return experimentConfigFromJson(json, ConfigJsonKeys::Session, error);
 }
 
 // Only the first two lines: the window asks on its own thread, and a big team's checkpoint is

@@ -1,0 +1,157 @@
+#include "files/ExperimentConfigJson.h"
+
+#include <functional>
+#include <vector>
+
+namespace coopdyna {
+
+namespace {
+
+// One key of the schema: how it is written and how it is read (false: missing or invalid).
+struct Field {
+    const char* key;
+    bool sessionOnly;
+    std::function<QJsonValue(const ExperimentConfig&)> write;
+    std::function<bool(ExperimentConfig&, const QJsonValue&)> read;
+};
+
+Field number(const char* key, bool sessionOnly, double ExperimentConfig::*member) {
+    return {key, sessionOnly, [member](const ExperimentConfig& c) { return c.*member; },
+            [member](ExperimentConfig& c, const QJsonValue& v) {
+                if (!v.isDouble()) return false;
+                c.*member = v.toDouble();
+                return true;
+            }};
+}
+
+Field parameter(const char* key, bool sessionOnly, double DynaParameters::*member) {
+    return {key, sessionOnly, [member](const ExperimentConfig& c) { return c.params.*member; },
+            [member](ExperimentConfig& c, const QJsonValue& v) {
+                if (!v.isDouble()) return false;
+                c.params.*member = v.toDouble();
+                return true;
+            }};
+}
+
+bool readWhole(const QJsonValue& v, int& out) {
+    if (!v.isDouble()) return false;
+    const double d = v.toDouble();
+    if (d != static_cast<int>(d)) return false;
+    out = static_cast<int>(d);
+    return true;
+}
+
+Field whole(const char* key, bool sessionOnly, int ExperimentConfig::*member) {
+    return {key, sessionOnly, [member](const ExperimentConfig& c) { return c.*member; },
+            [member](ExperimentConfig& c, const QJsonValue& v) { return readWhole(v, c.*member); }};
+}
+
+// In the order in which a bad key is named (the first one).
+const std::vector<Field>& fields() {
+    static const std::vector<Field> table = {
+        {"mode", false,
+         [](const ExperimentConfig& c) { return QString::fromLatin1(modeName(c.mode)); },
+         [](ExperimentConfig& c, const QJsonValue& v) {
+             const auto m = modeFromName(v.toString().toStdString());
+             if (!v.isString() || !m) return false;
+             c.mode = *m;
+             return true;
+         }},
+        {"planner", false,
+         [](const ExperimentConfig& c) {
+             return QString::fromLatin1(plannerName(c.params.planner));
+         },
+         [](ExperimentConfig& c, const QJsonValue& v) {
+             const auto p = plannerFromName(v.toString().toStdString());
+             if (!v.isString() || !p) return false;
+             c.params.planner = *p;
+             return true;
+         }},
+        {"deadlock", false,
+         [](const ExperimentConfig& c) {
+             return QString::fromLatin1(deadlockRuleName(c.deadlock));
+         },
+         [](ExperimentConfig& c, const QJsonValue& v) {
+             const auto r = deadlockRuleFromName(v.toString().toStdString());
+             if (!v.isString() || !r) return false;
+             c.deadlock = *r;
+             return true;
+         }},
+        whole("robots", false, &ExperimentConfig::robots),
+        whole("trials", false, &ExperimentConfig::trials),
+        whole("runs", true, &ExperimentConfig::runs),
+        parameter("alpha", false, &DynaParameters::alpha),
+        parameter("beta", false, &DynaParameters::beta),
+        parameter("gamma", false, &DynaParameters::gamma),
+        {"planning_steps", false, [](const ExperimentConfig& c) { return c.params.planningSteps; },
+         [](ExperimentConfig& c, const QJsonValue& v) {
+             return readWhole(v, c.params.planningSteps);
+         }},
+        parameter("step_cost", false, &DynaParameters::stepCost),
+        parameter("policy_limit", false, &DynaParameters::policyLimit),
+        parameter("revisit_scale", false, &DynaParameters::revisitScale),
+        parameter("epsilon", true, &DynaParameters::epsilon),
+        parameter("priority_threshold", true, &DynaParameters::priorityThreshold),
+        {"keep_dead_ends", true, [](const ExperimentConfig& c) { return c.params.keepDeadEnds; },
+         [](ExperimentConfig& c, const QJsonValue& v) {
+             if (!v.isBool()) return false;
+             c.params.keepDeadEnds = v.toBool();
+             return true;
+         }},
+        number("loss", false, &ExperimentConfig::loss),
+        number("noise", false, &ExperimentConfig::noise),
+        whole("max_steps", false, &ExperimentConfig::maxSteps),
+        // A string: JSON numbers lose 64-bit seeds.
+        {"seed", false, [](const ExperimentConfig& c) { return QString::number(c.seed); },
+         [](ExperimentConfig& c, const QJsonValue& v) {
+             bool ok = false;
+             const std::uint64_t seed = v.toString().toULongLong(&ok);
+             if (!v.isString() || !ok) return false;
+             c.seed = seed;
+             return true;
+         }},
+    };
+    return table;
+}
+
+bool included(const Field& f, ConfigJsonKeys keys) {
+    return keys == ConfigJsonKeys::Session || !f.sessionOnly;
+}
+
+} // namespace
+
+QJsonObject experimentConfigToJson(const ExperimentConfig& config, ConfigJsonKeys keys) {
+    QJsonObject json;
+    for (const Field& f : fields())
+        if (included(f, keys)) json.insert(QString::fromLatin1(f.key), f.write(config));
+    return json;
+}
+
+std::optional<ExperimentConfig> experimentConfigFromJson(const QJsonObject& json,
+                                                         ConfigJsonKeys keys, QString& error) {
+    ExperimentConfig c;
+    for (const Field& f : fields()) {
+        if (!included(f, keys)) continue;
+        if (!f.read(c, json.value(QString::fromLatin1(f.key)))) {
+            error = QStringLiteral("'%1' is missing or invalid").arg(QString::fromLatin1(f.key));
+            return std::nullopt;
+        }
+    }
+    if (const auto problem = validate(c)) {
+        error = QString::fromStdString(*problem);
+        return std::nullopt;
+    }
+    return c;
+}
+
+ExperimentConfig experimentConfigFromJsonOrDefaults(const QJsonObject& json) {
+    ExperimentConfig c;
+    for (const Field& f : fields()) {
+        ExperimentConfig attempt = c;
+        if (f.read(attempt, json.value(QString::fromLatin1(f.key)))) c = attempt;
+    }
+    if (validate(c)) return ExperimentConfig{};
+    return c;
+}
+
+} // namespace coopdyna

@@ -1,0 +1,95 @@
+// The one JSON schema of ExperimentConfig (devices/files/ExperimentConfigJson.h): what the session
+// writes reads back equal, every missing or bad key is named, and the saved settings fall back to
+// the defaults key by key.
+#include "files/ExperimentConfigJson.h"
+
+#include <gtest/gtest.h>
+
+using namespace coopdyna;
+
+namespace {
+
+ExperimentConfig unusual() {
+    ExperimentConfig c;
+    c.mode = ExperimentMode::Cooperative;
+    c.robots = 5;
+    c.trials = 7;
+    c.runs = 3;
+    c.seed = 18446744073709551557ull; // a 64-bit seed survives (a string in the JSON)
+    c.loss = 0.25;
+    c.noise = 0.125;
+    c.maxSteps = 4321;
+    c.deadlock = DeadlockRule::Random;
+    c.params.planner = PlannerKind::Prioritized;
+    c.params.alpha = 2.5;
+    c.params.beta = 0.2;
+    c.params.gamma = 0.8;
+    c.params.planningSteps = 17;
+    c.params.stepCost = 0.02;
+    c.params.policyLimit = 6.0;
+    c.params.revisitScale = 2.0;
+    c.params.epsilon = 0.3;
+    c.params.priorityThreshold = 0.01;
+    c.params.keepDeadEnds = false;
+    return c;
+}
+
+} // namespace
+
+TEST(ExperimentConfigJson, ASessionRoundTripKeepsEverySetting) {
+    const ExperimentConfig c = unusual();
+    QString error;
+    const auto back = experimentConfigFromJson(experimentConfigToJson(c, ConfigJsonKeys::Session),
+                                               ConfigJsonKeys::Session, error);
+    ASSERT_TRUE(back) << error.toStdString();
+    EXPECT_EQ(experimentConfigToJson(*back, ConfigJsonKeys::Session),
+              experimentConfigToJson(c, ConfigJsonKeys::Session));
+    EXPECT_EQ(back->seed, c.seed);
+    EXPECT_EQ(back->params.planner, PlannerKind::Prioritized);
+    EXPECT_FALSE(back->params.keepDeadEnds);
+    EXPECT_EQ(back->runs, 3);
+}
+
+TEST(ExperimentConfigJson, TheParametersKeysAreASubsetAndTheSessionNeedsTheRest) {
+    const QJsonObject params = experimentConfigToJson(unusual(), ConfigJsonKeys::Parameters);
+    EXPECT_TRUE(params.contains("planner") && params.contains("seed") &&
+                params.contains("max_steps"));
+    EXPECT_FALSE(params.contains("runs") || params.contains("epsilon") ||
+                 params.contains("keep_dead_ends") || params.contains("priority_threshold"));
+    QString error;
+    EXPECT_TRUE(experimentConfigFromJson(params, ConfigJsonKeys::Parameters, error));
+    EXPECT_FALSE(experimentConfigFromJson(params, ConfigJsonKeys::Session, error));
+    EXPECT_EQ(error, "'runs' is missing or invalid");
+}
+
+TEST(ExperimentConfigJson, TheFirstBadKeyIsNamedAndValidateHasTheLastWord) {
+    QJsonObject json = experimentConfigToJson(unusual(), ConfigJsonKeys::Session);
+    QString error;
+    json["trials"] = 2.5;
+    EXPECT_FALSE(experimentConfigFromJson(json, ConfigJsonKeys::Session, error));
+    EXPECT_EQ(error, "'trials' is missing or invalid");
+    json["trials"] = 4;
+    json["seed"] = 12; // a number, not the string the schema writes
+    EXPECT_FALSE(experimentConfigFromJson(json, ConfigJsonKeys::Session, error));
+    EXPECT_EQ(error, "'seed' is missing or invalid");
+    json["seed"] = "12";
+    json["planner"] = "fastest";
+    EXPECT_FALSE(experimentConfigFromJson(json, ConfigJsonKeys::Session, error));
+    EXPECT_EQ(error, "'planner' is missing or invalid");
+    json["planner"] = "dyna-pi";
+    json["gamma"] = 3.0; // well-formed, but not a discount
+    EXPECT_FALSE(experimentConfigFromJson(json, ConfigJsonKeys::Session, error));
+    EXPECT_FALSE(error.contains("missing")) << error.toStdString();
+}
+
+TEST(ExperimentConfigJson, SavedSettingsKeepTheDefaultsOfWhatIsMissingOrBad) {
+    const ExperimentConfig d;
+    const ExperimentConfig a =
+        experimentConfigFromJsonOrDefaults(QJsonObject{{"trials", 9}, {"alpha", "x"}});
+    EXPECT_EQ(a.trials, 9);
+    EXPECT_EQ(a.params.alpha, d.params.alpha);
+    EXPECT_EQ(a.robots, d.robots);
+    // A whole that validate() refuses gives the defaults.
+    const ExperimentConfig b = experimentConfigFromJsonOrDefaults(QJsonObject{{"trials", -3}});
+    EXPECT_EQ(b.trials, d.trials);
+}
