@@ -58,6 +58,9 @@ if(COOPDYNA_BUILD_GUI)
     gui/EmergencyStopKey.cpp
     gui/GuiOptions.cpp
     gui/MainWindow.cpp
+    gui/MainWindowBuild.cpp
+    gui/MainWindowCalibration.cpp
+    gui/MainWindowSettings.cpp
     gui/StationCameraPoseSource.cpp
     gui/RigEngine.cpp
   )

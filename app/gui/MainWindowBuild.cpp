@@ -1,0 +1,303 @@
+// The main window's menus, docks, toolbars and status bar.
+#include "ArenaView.h"
+#include "EmergencyStopKey.h"
+#include "LearningCurvesView.h"
+#include "MainWindow.h"
+#include "NoticeBanner.h"
+#include "RobotColours.h"
+#include "RobotsTableModel.h"
+#include "SessionRecorder.h"
+#include "SessionResume.h"
+#include "StationCameraPoseSource.h"
+#include "StatusFields.h"
+#include "TrialControlsPanel.h"
+#include "WorldModelsPanel.h"
+#include "files/ExperimentConfigJson.h"
+#include "files/MazeFile.h"
+#include "grid/MazeFormat.h"
+#include "rig/RigConfigFile.h"
+#include "vision/CalibrationFile.h"
+#include "vision/RobotMarkerConfig.h"
+
+#include <QAction>
+#include <QActionGroup>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDesktopServices>
+#include <QDir>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QFile>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QLabel>
+#include <QLoggingCategory>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QSettings>
+#include <QSpinBox>
+#include <QStatusBar>
+#include <QTableView>
+#include <QTimer>
+#include <QToolBar>
+#include <QUndoStack>
+#include <QUrl>
+#include <QVBoxLayout>
+#include <algorithm>
+
+namespace coopdyna {
+
+void MainWindow::buildActions() {
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    QAction* open = file->addAction(QIcon::fromTheme("document-open"), tr("&Open maze…"), this,
+                                    &MainWindow::openMaze);
+    open->setShortcut(QKeySequence::Open);
+    QAction* save = file->addAction(QIcon::fromTheme("document-save"), tr("&Save maze"), this,
+                                    [this] { saveMaze(false); });
+    save->setShortcut(QKeySequence::Save);
+    QAction* saveAs = file->addAction(tr("Save maze &as…"), this, [this] { saveMaze(true); });
+    saveAs->setShortcut(QKeySequence::SaveAs);
+    QAction* builtIn = file->addAction(tr("Open the paper's two-robot setup"), this, [this] {
+        if (!confirmDiscard()) return;
+        const MazeLoad load =
+            loadMazeFile(QStringLiteral(":/coopdyna/mazes/paper-two-robots.maze"));
+        if (load.maze) document_.reset(*load.maze, QString());
+    });
+    editActions_ << open << builtIn;
+    file->addSeparator();
+    file->addAction(tr("Open the session &folder"), this, [this] {
+        if (!QFileInfo(sessionDirectory_).isDir()) {
+            statusBar()->showMessage(
+                tr("Nothing recorded yet: the session folder %1 is made when a run starts")
+                    .arg(sessionDirectory_),
+                6000);
+            return;
+        }
+        QDesktopServices::openUrl(QUrl::fromLocalFile(sessionDirectory_));
+    });
+    QAction* resume = file->addAction(tr("&Resume session…"), this, [this] {
+        if (!confirmDiscard()) return;
+        const QString dir = QFileDialog::getExistingDirectory(
+            this, tr("Resume a recorded session"), QFileInfo(sessionDirectory_).absolutePath());
+        if (!dir.isEmpty()) resumeSession(dir);
+    });
+    resume->setToolTip(
+        tr("Continue a recorded session from its last checkpoint (grid executor or rig)"));
+    editActions_ << resume;
+    file->addAction(tr("Export learning curves as &CSV…"), this, [this] { exportCurves(false); });
+    file->addAction(tr("Export learning curves as &PNG…"), this, [this] { exportCurves(true); });
+    file->addSeparator();
+    QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
+    quit->setShortcut(QKeySequence::Quit);
+
+    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+    QAction* undo = document_.undoStack()->createUndoAction(this, tr("&Undo"));
+    undo->setShortcut(QKeySequence::Undo);
+    undo->setIcon(QIcon::fromTheme("edit-undo"));
+    QAction* redo = document_.undoStack()->createRedoAction(this, tr("&Redo"));
+    // Ctrl+Y too, whatever the platform's own binding (Ctrl+Shift+Z here).
+    QList<QKeySequence> redoKeys = QKeySequence::keyBindings(QKeySequence::Redo);
+    if (!redoKeys.contains(QKeySequence(QStringLiteral("Ctrl+Y"))))
+        redoKeys << QKeySequence(QStringLiteral("Ctrl+Y"));
+    redo->setShortcuts(redoKeys);
+    redo->setIcon(QIcon::fromTheme("edit-redo"));
+    edit->addAction(undo);
+    edit->addAction(redo);
+    edit->addSeparator();
+    undoAction_ = undo;
+    redoAction_ = redo;
+
+    tools_ = new QActionGroup(this);
+    const struct {
+        MazeTool tool;
+        QString text;
+        QString tip;
+    } tools[] = {
+        {MazeTool::Obstacle, tr("Obstacles"),
+         tr("Paint obstacle cells (drag); right button erases")},
+        {MazeTool::Erase, tr("Erase"), tr("Erase obstacle cells (drag)")},
+        {MazeTool::Goal, tr("Goal"), tr("Click the goal cell")},
+        {MazeTool::Home, tr("Home"), tr("Click the home of the robot chosen beside")},
+        {MazeTool::None, tr("Look"),
+         tr("No editing: clicks do nothing (middle button or Ctrl+drag pans)")},
+    };
+    for (const auto& t : tools) {
+        QAction* a = edit->addAction(t.text);
+        a->setToolTip(t.tip);
+        a->setStatusTip(t.tip);
+        a->setCheckable(true);
+        a->setData(static_cast<int>(t.tool));
+        tools_->addAction(a);
+        if (t.tool == MazeTool::Obstacle) a->setChecked(true);
+        if (t.tool != MazeTool::None) editActions_ << a;
+    }
+    connect(tools_, &QActionGroup::triggered, this, [this](QAction* a) {
+        arena_->setTool(static_cast<MazeTool>(a->data().toInt()));
+        arena_->setEditingEnabled(arena_->editingEnabled());
+    });
+
+    QMenu* run = menuBar()->addMenu(tr("&Run"));
+    QAction* start = run->addAction(tr("&Start / resume"), this, &MainWindow::startOrResume);
+    start->setShortcut(Qt::Key_F5);
+    run->addAction(tr("&Pause"), this, &MainWindow::pause)->setShortcut(Qt::Key_F6);
+    QAction* step = run->addAction(tr("S&tep"), controls_, &TrialControlsPanel::stepClicked);
+    step->setShortcut(Qt::Key_F7);
+    run->addAction(tr("St&op"), this, &MainWindow::stop)->setShortcut(Qt::Key_F8);
+    run->addSeparator();
+    // The label shows Esc; the key itself is the application-wide filter (EmergencyStopKey).
+    run->addAction(tr("&E-STOP\tEsc"), this, &MainWindow::emergencyStop);
+
+    QMenu* camera = menuBar()->addMenu(tr("&Camera"));
+    camera->addAction(tr("&Calibrate: click the maze corners"), this,
+                      &MainWindow::beginCalibration);
+    camera->addAction(tr("&Load calibration…"), this, [this] {
+        const QString path = QFileDialog::getOpenFileName(this, tr("Load calibration"), QString(),
+                                                          tr("Calibration (*.json)"));
+        if (!path.isEmpty()) loadCalibration(path);
+    });
+    camera->addAction(tr("&Save calibration as…"), this, &MainWindow::saveCalibrationAs);
+
+    viewMenu_ = menuBar()->addMenu(tr("&View"));
+    const struct {
+        ArenaLayer layer;
+        QString text;
+    } layers[] = {
+        {ArenaLayer::Grid, tr("Grid")},
+        {ArenaLayer::Obstacles, tr("Obstacles")},
+        {ArenaLayer::GoalAndHomes, tr("Goal and homes")},
+        {ArenaLayer::Robots, tr("Robots")},
+        {ArenaLayer::Targets, tr("Targets")},
+        {ArenaLayer::PolicyArrows, tr("Policy arrows")},
+        {ArenaLayer::EvaluationHeatMap, tr("Evaluation heat map")},
+    };
+    for (const auto& l : layers) {
+        QAction* a = viewMenu_->addAction(l.text);
+        a->setCheckable(true);
+        a->setChecked(arena_->layers().testFlag(l.layer));
+        a->setObjectName(QStringLiteral("layer-%1").arg(static_cast<unsigned>(l.layer)));
+        const ArenaLayer layer = l.layer;
+        connect(a, &QAction::toggled, this,
+                [this, layer](bool on) { arena_->setLayerVisible(layer, on); });
+    }
+    viewMenu_->addSeparator();
+    viewMenu_->addAction(tr("Reset zoom"), arena_, &ArenaView::resetZoom)
+        ->setShortcut(QKeySequence(QStringLiteral("Ctrl+0")));
+    viewMenu_->addSeparator();
+}
+
+void MainWindow::buildDocks() {
+    setDockOptions(AnimatedDocks | AllowTabbedDocks | AllowNestedDocks);
+    // The trial settings (with their E-STOP button) take the whole left side; the curves and the
+    // robots table sit under the arena and the world models.
+    setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
+    auto dock = [this](QWidget* w, const QString& title, const QString& name,
+                       Qt::DockWidgetArea area) {
+        auto* d = new QDockWidget(title, this);
+        d->setObjectName(name);
+        d->setWidget(w);
+        addDockWidget(area, d);
+        viewMenu_->addAction(d->toggleViewAction());
+        return d;
+    };
+    // The settings scroll when the window is short, so that their height does not squeeze the
+    // learning curves below the size at which their labels fit.
+    auto* trialScroll = new QScrollArea;
+    trialScroll->setWidget(controls_);
+    trialScroll->setWidgetResizable(true);
+    trialScroll->setFrameShape(QFrame::NoFrame);
+    trialScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    trialScroll->setMinimumWidth(controls_->sizeHint().width() + 16);
+    dock(trialScroll, tr("Trial"), QStringLiteral("dock-trial"), Qt::LeftDockWidgetArea);
+    QDockWidget* models =
+        dock(models_, tr("World models"), QStringLiteral("dock-models"), Qt::RightDockWidgetArea);
+    QDockWidget* curves = dock(curves_, tr("Learning curves"), QStringLiteral("dock-curves"),
+                               Qt::BottomDockWidgetArea);
+    auto* table = new QTableView;
+    table->setModel(robotsModel_);
+    table->verticalHeader()->hide();
+    table->setSelectionBehavior(QAbstractItemView::SelectRows);
+    table->horizontalHeader()->setStretchLastSection(true);
+    table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    table->setAlternatingRowColors(true);
+    QDockWidget* robots =
+        dock(table, tr("Robots"), QStringLiteral("dock-robots"), Qt::BottomDockWidgetArea);
+    splitDockWidget(curves, robots, Qt::Horizontal);
+    resizeDocks({models}, {300}, Qt::Horizontal);
+    resizeDocks({curves}, {curves_->minimumHeight()}, Qt::Vertical);
+    resizeDocks({curves, robots}, {620, 520}, Qt::Horizontal);
+}
+
+void MainWindow::buildToolBars() {
+    QToolBar* run = addToolBar(tr("Run"));
+    run->setObjectName(QStringLiteral("toolbar-run"));
+    auto* estop = new QAction(tr("E-STOP"), this);
+    estop->setToolTip(tr("Emergency stop (Esc)"));
+    connect(estop, &QAction::triggered, this, &MainWindow::emergencyStop);
+    run->addAction(estop);
+    if (QWidget* w = run->widgetForAction(estop))
+        w->setStyleSheet(QStringLiteral(
+            "background:#c62828;color:white;font-weight:bold;padding:3px 10px;border-radius:4px;"));
+
+    QToolBar* edit = addToolBar(tr("Maze"));
+    edit->setObjectName(QStringLiteral("toolbar-maze"));
+    for (QAction* a : tools_->actions())
+        edit->addAction(a);
+    homeRobot_ = new QSpinBox;
+    homeRobot_->setRange(1, kMaxMarkedHome);
+    homeRobot_->setPrefix(tr("robot "));
+    homeRobot_->setToolTip(tr("Whose home the Home tool sets"));
+    connect(homeRobot_, &QSpinBox::valueChanged, arena_, &ArenaView::setHomeRobot);
+    edit->addWidget(homeRobot_);
+    edit->addSeparator();
+    rows_ = new QSpinBox;
+    rows_->setRange(1, kMaxMazeSide);
+    rows_->setPrefix(tr("rows "));
+    cols_ = new QSpinBox;
+    cols_->setRange(1, kMaxMazeSide);
+    cols_->setPrefix(tr("cols "));
+    cellSide_ = new QDoubleSpinBox;
+    cellSide_->setRange(0.01, 10);
+    cellSide_->setDecimals(3);
+    cellSide_->setSingleStep(0.05);
+    cellSide_->setSuffix(tr(" m/cell"));
+    for (QAbstractSpinBox* box :
+         {static_cast<QAbstractSpinBox*>(rows_), static_cast<QAbstractSpinBox*>(cols_),
+          static_cast<QAbstractSpinBox*>(cellSide_)}) {
+        box->setKeyboardTracking(false);
+        edit->addWidget(box);
+    }
+    connect(rows_, &QSpinBox::valueChanged, this,
+            [this](int r) { document_.resize(r, document_.maze().cols()); });
+    connect(cols_, &QSpinBox::valueChanged, this,
+            [this](int c) { document_.resize(document_.maze().rows(), c); });
+    connect(cellSide_, &QDoubleSpinBox::valueChanged, &document_, &MazeDocument::setCellSide);
+    editWidgets_ << homeRobot_ << rows_ << cols_ << cellSide_;
+
+    QToolBar* view = addToolBar(tr("View"));
+    view->setObjectName(QStringLiteral("toolbar-view"));
+    view->addWidget(new QLabel(tr(" Arrows of ")));
+    focus_ = new QComboBox;
+    focus_->setToolTip(tr("Whose policy arrows (and heat map) the arena shows"));
+    view->addWidget(focus_);
+    view->addWidget(new QLabel(tr(" heat map ")));
+    heatLeg_ = new QComboBox;
+    heatLeg_->addItem(tr("forward V"));
+    heatLeg_->addItem(tr("back V"));
+    view->addWidget(heatLeg_);
+    connect(focus_, &QComboBox::currentIndexChanged, this, &MainWindow::applyFocus);
+    connect(heatLeg_, &QComboBox::currentIndexChanged, this,
+            [this](int i) { arena_->setHeatMapLeg(i == 0 ? Leg::Forward : Leg::Back); });
+}
+
+void MainWindow::buildStatusBar() {
+    status_ = new StatusFields(statusBar());
+}
+
+} // namespace coopdyna
