@@ -52,6 +52,7 @@ if(COOPDYNA_BUILD_GUI)
     gui/EngineWorker.cpp
     gui/TrialEngine.cpp
     gui/SessionRecorder.cpp
+    gui/RecorderThread.cpp
     gui/SessionResume.cpp
     gui/StatusRateText.cpp
     gui/StatusFields.cpp

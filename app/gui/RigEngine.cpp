@@ -1,5 +1,6 @@
 #include "RigEngine.h"
 
+#include "RecorderThread.h"
 #include "SessionRecorder.h"
 #include "SessionResume.h"
 #include "StationCameraPoseSource.h"
@@ -678,7 +679,7 @@ RigEngine::RigEngine(RigEngineSettings settings, QObject* parent)
                 if (cameraDown_ && framesAgain_.elapsed() >= 200) {
                     cameraDown_ = false;
                     reported_.removeAll(QStringLiteral("camera"));
-                    if (recorder_) recorder_->recordEvent(tr("camera: frames again"));
+                    record(tr("camera: frames again"));
                     emit causeCleared(QStringLiteral("camera"));
                 }
                 emit frameReady(image);
@@ -704,7 +705,7 @@ RigEngine::RigEngine(RigEngineSettings settings, QObject* parent)
             cameraDown_ = true;
             cameraMessage_ = message;
             framesAgain_.invalidate();
-            if (recorder_) recorder_->recordEvent(tr("camera: %1").arg(message));
+            record(tr("camera: %1").arg(message));
             reportOnce(runCauseKey(RunCause::CameraGone),
                        runner_ ? runCauseMessage({RunCause::CameraGone, message.toStdString()})
                                : tr("Camera gone: %1").arg(message));
@@ -741,6 +742,14 @@ void RigEngine::reportOnce(const QString& cause, const QString& message) {
     if (reported_.contains(cause)) return;
     reported_ << cause;
     emit errorOccurred(cause, message);
+}
+
+void RigEngine::record(const QString& event) {
+    if (recorder_) recorder_->post([event](SessionRecorder& r) { return r.recordEvent(event); });
+}
+
+void RigEngine::flushRecording() {
+    if (recorder_) recorder_->flush();
 }
 
 void RigEngine::prepare(const RigSetup& setup) {
@@ -786,7 +795,7 @@ void RigEngine::emergencyStop() {
         // Straight to the radio (stop frames to all robots) and to the supervisor.
         if (link_) link_->setEmergencyStop(true);
         if (runner_) runner_->setEmergencyStop(true);
-        if (recorder_) recorder_->recordEvent(tr("E-STOP"));
+        record(tr("E-STOP"));
         setState(EngineState::EmergencyStopped);
         return;
     }
@@ -924,47 +933,50 @@ void RigEngine::startHardware(const SessionResume* resume) {
     radioMessage_.clear();
     connect(link_.get(), &radio::RadioLink::errorOccurred, this, [this](const QString& message) {
         radioMessage_ = message.startsWith(QLatin1String("radio: ")) ? message.mid(7) : message;
-        if (recorder_) recorder_->recordEvent(tr("radio: %1").arg(radioMessage_));
+        record(tr("radio: %1").arg(radioMessage_));
     });
     connect(link_.get(), &radio::RadioLink::connected, this, [this] { radioMessage_.clear(); });
 
-    if (t.recordDirectory.isEmpty())
+    // The recorder writes on its own thread, in the order of the posts: the legs, events and
+    // checkpoints of this run, none on the UI thread.
+    if (t.recordDirectory.isEmpty()) {
         recorder_.reset();
-    else if (!recorder_ || recorder_->directory() != t.recordDirectory)
-        recorder_ = std::make_unique<SessionRecorder>(t.recordDirectory);
+    } else if (!recorder_ || recorder_->directory() != t.recordDirectory) {
+        recorder_ = std::make_unique<RecorderThread>(t.recordDirectory);
+        connect(recorder_.get(), &RecorderThread::failed, this, [this](const QString& e) {
+            reportOnce(QStringLiteral("recording"),
+                       tr("Recording failed (the run goes on): %1").arg(e));
+        });
+    }
     if (recorder_ && resume) {
-        const QString e =
-            recorder_->recordEvent(tr("run %1 resumed on the hardware rig from its checkpoint at "
-                                      "decision %2 (legs.csv keeps %3 rows); "
-                                      "waiting until every robot is in its checkpoint cell")
-                                       .arg(run_)
-                                       .arg(supervisor->ticks())
-                                       .arg(resume->csvRows));
-        if (!e.isEmpty())
-            reportOnce(QStringLiteral("recording"),
-                       tr("Recording failed (the run goes on): %1").arg(e));
+        record(tr("run %1 resumed on the hardware rig from its checkpoint at decision %2 (legs.csv "
+                  "keeps %3 rows); waiting until every robot is in its checkpoint cell")
+                   .arg(run_)
+                   .arg(supervisor->ticks())
+                   .arg(resume->csvRows));
     } else if (recorder_) {
-        QString e = recorder_->beginRun(run_, t.maze, t.config);
-        if (e.isEmpty())
-            e = writeCalibration(recorder_->directory(), run_, setup_->calibrationJson);
-        if (e.isEmpty())
-            e = recorder_->recordEvent(
-                tr("rig: hardware, camera %1, radio %2").arg(settings_.camera, settings_.serial));
-        if (!e.isEmpty())
-            reportOnce(QStringLiteral("recording"),
-                       tr("Recording failed (the run goes on): %1").arg(e));
+        recorder_->post(
+            [run = run_, maze = t.maze, config = t.config, calibration = setup_->calibrationJson,
+             event =
+                 tr("rig: hardware, camera %1, radio %2").arg(settings_.camera, settings_.serial)](
+                SessionRecorder& r) {
+                QString e = r.beginRun(run, maze, config);
+                if (e.isEmpty()) e = writeCalibration(r.directory(), run, calibration);
+                if (e.isEmpty()) e = r.recordEvent(event);
+                return e;
+            });
     }
     // The start of the run is a consistency point (no drive yet); then, after legs end, the first
     // control cycle with no drive active, at most once a second (the cycle is on the engine thread;
-    // the recorder is this thread's, so the text comes here queued behind the legs it counts).
+    // its text comes to this thread queued behind the legs it counts, and is posted to the
+    // recorder after them).
     checkpointDue_->store(false);
-    if (recorder_ && !resume) {
-        const QString e =
-            recorder_->writeCheckpoint(run_, t.config, supervisor->team(), SessionKind::Rig);
-        if (!e.isEmpty())
-            reportOnce(QStringLiteral("recording"),
-                       tr("Recording failed (the run goes on): %1").arg(e));
-    }
+    if (recorder_ && !resume)
+        recorder_->post([run = run_, config = t.config,
+                         text = std::make_shared<const std::string>(
+                             writeCheckpoint(supervisor->team()))](SessionRecorder& r) {
+            return r.writeCheckpoint(run, config, *text, SessionKind::Rig);
+        });
 
     rig::RigTrialRunnerSettings runnerSettings;
     // Snapshots from the engine thread: the cycle observer copies at most 30 times a second.
@@ -1005,13 +1017,12 @@ void RigEngine::startHardware(const SessionResume* resume) {
             due->store(false);
             QMetaObject::invokeMethod(
                 sink,
-                [this, run, config = setup.trial.config, text = writeCheckpoint(s.team())] {
+                [this, run, config = setup.trial.config,
+                 text = std::make_shared<const std::string>(writeCheckpoint(s.team()))] {
                     if (!recorder_ || run != run_) return;
-                    const QString e =
-                        recorder_->writeCheckpoint(run, config, text, SessionKind::Rig);
-                    if (!e.isEmpty())
-                        reportOnce(QStringLiteral("recording"),
-                                   tr("Recording failed (the run goes on): %1").arg(e));
+                    recorder_->post([run, config, text](SessionRecorder& r) {
+                        return r.writeCheckpoint(run, config, *text, SessionKind::Rig);
+                    });
                 },
                 Qt::QueuedConnection);
         }
@@ -1062,12 +1073,7 @@ void RigEngine::startHardware(const SessionResume* resume) {
     runner_ = std::make_unique<rig::RigTrialRunner>(std::move(supervisor), *poses_, *link_,
                                                     runnerSettings);
     connect(runner_.get(), &rig::RigTrialRunner::legEnded, this, [this](const LegRecord& leg) {
-        if (recorder_) {
-            const QString e = recorder_->recordLeg(leg);
-            if (!e.isEmpty())
-                reportOnce(QStringLiteral("recording"),
-                           tr("Recording failed (the run goes on): %1").arg(e));
-        }
+        if (recorder_) recorder_->post([leg](SessionRecorder& r) { return r.recordLeg(leg); });
         checkpointDue_->store(true);
         emit legEnded(leg);
     });
@@ -1075,10 +1081,9 @@ void RigEngine::startHardware(const SessionResume* resume) {
     // "tracking lost" while no frame has reached the UI for as long as the poses have been stale
     // is the camera's, whichever of this pause and the capture's own report comes first.
     connect(runner_.get(), &rig::RigTrialRunner::pauseChanged, this, [this](rig::PauseCause cause) {
-        if (recorder_)
-            recorder_->recordEvent(cause == rig::PauseCause::None
-                                       ? tr("rig resumed")
-                                       : tr("rig paused: %1").arg(rig::pauseCauseName(cause)));
+        record(cause == rig::PauseCause::None
+                   ? tr("rig resumed")
+                   : tr("rig paused: %1").arg(rig::pauseCauseName(cause)));
         if (cause == rig::PauseCause::TrackingLost &&
             (cameraDown_ || !lastFrameClock_.isValid() || lastFrameClock_.elapsed() > 400)) {
             if (!cameraDown_) cameraMessage_ = tr("no frames from %1").arg(settings_.camera);
@@ -1089,7 +1094,7 @@ void RigEngine::startHardware(const SessionResume* resume) {
         }
     });
     connect(runner_.get(), &rig::RigTrialRunner::finished, this, [this] {
-        if (recorder_) recorder_->recordEvent(tr("run %1 finished").arg(run_));
+        record(tr("run %1 finished").arg(run_));
         setState(EngineState::Finished);
     });
     link_->connectToPort();

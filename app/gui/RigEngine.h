@@ -32,6 +32,7 @@ namespace radio {
 class RadioLink;
 }
 class SessionRecorder;
+class RecorderThread;
 struct SessionResume;
 class StationCameraPoseSource;
 class VideoCaptureSource;
@@ -165,6 +166,8 @@ public:
     // Continues a recorded rig session from its checkpoint (simulated: on the rig thread; hardware:
     // no robot drives until every one is in its checkpoint cell). sessionResumed, or an error.
     void resumeSession(const QString& directory);
+    // Hardware: blocks until the recorder has written everything posted so far (tests, shutdown).
+    void flushRecording();
 
 signals:
     void emergencyStopRequested(); // synchronous, on the UI thread
@@ -182,6 +185,7 @@ private:
     void stopHardware();
     void setState(EngineState state);
     void reportOnce(const QString& cause, const QString& message);
+    void record(const QString& event); // hardware: an events.log line, on the recorder's thread
 
     RigEngineSettings settings_;
     EngineState state_ = EngineState::Idle;
@@ -197,7 +201,7 @@ private:
     HardwareTracker* tracker_ = nullptr; // deleted on its thread
     std::unique_ptr<radio::RadioLink> link_;
     std::unique_ptr<rig::RigTrialRunner> runner_;
-    std::unique_ptr<SessionRecorder> recorder_;
+    std::unique_ptr<RecorderThread> recorder_; // hardware: writes on its own thread
     // Set on this thread when a leg ended; the engine thread's cycle then checkpoints between
     // steps.
     std::shared_ptr<std::atomic<bool>> checkpointDue_ = std::make_shared<std::atomic<bool>>(false);

@@ -16,6 +16,7 @@
 
 #include <QApplication>
 #include <QDialog>
+#include <QDir>
 #include <QProcess>
 #include <QSettings>
 #include <QSignalSpy>
@@ -207,6 +208,20 @@ private slots:
                 window.arenaView()->team()->state == EngineState::EmergencyStopped &&
                     window.arenaView()->team()->robots[0].lastCommand == "stop",
                 5000);
+            // The recording, written on the recorder's thread in the order it was posted: the
+            // run's files, its start checkpoint, and the E-STOP after the start in events.log.
+            window.rig().flushRecording();
+            const QDir session(o.recordDir);
+            for (const char* name :
+                 {"run-1.maze", "run-1-parameters.json", "run-1-calibration.json", "legs.csv",
+                  "checkpoint.txt", "events.log"})
+                QVERIFY2(session.exists(QString::fromLatin1(name)), name);
+            QFile events(session.filePath(QStringLiteral("events.log")));
+            QVERIFY(events.open(QIODevice::ReadOnly));
+            const QString log = QString::fromUtf8(events.readAll());
+            const qsizetype started = log.indexOf(QStringLiteral("rig: hardware"));
+            QVERIFY2(started >= 0, qPrintable(log));
+            QVERIFY2(log.indexOf(QStringLiteral("E-STOP"), started) > started, qPrintable(log));
         }
         sim.terminate();
         if (!sim.waitForFinished(3000)) sim.kill();
