@@ -13,6 +13,7 @@ add_library(coopdyna_widgets STATIC
   LearningCurvesView.cpp
   RobotsTableModel.cpp
   NoticeBanner.cpp
+  RunCause.cpp
   CalibrationSession.cpp
   LensCalibrationDialog.cpp
 )

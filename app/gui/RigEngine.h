@@ -33,6 +33,7 @@ namespace radio {
 class RadioLink;
 }
 class SessionRecorder;
+class RecorderThread;
 struct SessionResume;
 class StationCameraPoseSource;
 class VideoCaptureSource;
@@ -167,6 +168,8 @@ public:
     // Continues a recorded rig session from its checkpoint (simulated: on the rig thread; hardware:
     // no robot drives until every one is in its checkpoint cell). sessionResumed, or an error.
     void resumeSession(const QString& directory);
+    // Hardware: blocks until the recorder has written everything posted so far (tests, shutdown).
+    void flushRecording();
 
 signals:
     void emergencyStopRequested(); // synchronous, on the UI thread
@@ -184,6 +187,7 @@ private:
     void stopHardware();
     void setState(EngineState state);
     void reportOnce(const QString& cause, const QString& message);
+    void record(const QString& event); // hardware: an events.log line, on the recorder's thread
 
     RigEngineSettings settings_;
     EngineState state_ = EngineState::Idle;
@@ -199,7 +203,7 @@ private:
     HardwareTracker* tracker_ = nullptr; // deleted on its thread
     std::unique_ptr<radio::RadioLink> link_;
     std::unique_ptr<rig::RigTrialRunner> runner_;
-    std::unique_ptr<SessionRecorder> recorder_;
+    std::unique_ptr<RecorderThread> recorder_; // hardware: writes on its own thread
     // Set on this thread when a leg ended; the engine thread's cycle then checkpoints between
     // steps.
     std::shared_ptr<std::atomic<bool>> checkpointDue_ = std::make_shared<std::atomic<bool>>(false);
@@ -213,6 +217,8 @@ private:
     double trackingMs_ = 0;        // hardware: the tracker's time for the newest frame
     QList<double> posesPerSecond_; // hardware: per robot, as the tracker counts them
     bool cameraDown_ = false;      // hardware: the capture lost its stream and no frame came since
+    QString cameraMessage_;        // hardware: why the camera is down (the capture's words)
+    QString radioMessage_;         // hardware: why the radio is down (the port's words)
     QElapsedTimer lastFrameClock_; // hardware: since the tracker's last frame reached the UI
     QElapsedTimer framesAgain_;    // hardware: since the first frame after the camera went down
 };

@@ -11,6 +11,8 @@
 
 #include <QCommandLineParser>
 #include <QCoreApplication>
+#include <QFile>
+#include <QFileInfo>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -33,11 +35,12 @@ int main(int argc, char** argv) {
     QCommandLineParser p;
     p.setApplicationDescription(
         "Simulated robots behind a pseudo-terminal: point the rig's --serial at "
-        "the printed path. The robots start at their homes.");
+        "the printed path. The robots start at their homes. Without --maze: the paper's two-robot "
+        "arena with 2 robots.");
     p.addHelpOption();
     p.addOptions({
-        {"maze", "The .maze file.", "FILE"},
-        {"robots", "Number of robots (default 1).", "N", "1"},
+        {"maze", "The .maze file (default: the paper's two-robot arena).", "FILE"},
+        {"robots", "Number of robots (default 2 without --maze, else 1).", "N"},
         {"baud", "Radio link speed, 8N1 (default 1200).", "B", "1200"},
         {"time-scale", "Rig seconds per wall second (default 1).", "X", "1"},
         {"seed", "Seed of the robots' noise and start headings (default 1).", "S", "1"},
@@ -58,6 +61,11 @@ int main(int argc, char** argv) {
          "K1", "0"},
         {"write-camera", "Write the camera's lens intrinsics (calibrate-camera's JSON) to FILE.",
          "FILE"},
+        {"serial-link",
+         "Also reach the pty through a symbolic link at PATH (replaced if it is a link; removed at "
+         "a "
+         "clean exit): a restarted simulator keeps the station's --serial.",
+         "PATH"},
         {"exit-with-parent",
          "Exit when the process that started this one ends (for tests and scripts that may be "
          "killed: no simulator is left behind)."},
@@ -69,7 +77,6 @@ int main(int argc, char** argv) {
     }
     if (!p.positionalArguments().isEmpty())
         return fail("unexpected argument '" + p.positionalArguments().front() + "'");
-    if (!p.isSet("maze")) return fail("--maze FILE is required");
     if (p.isSet("exit-with-parent")) {
         // The kernel sends SIGTERM when the parent thread ends; a parent already gone is checked
         // after the request, so there is no window in which the end is missed.
@@ -78,9 +85,14 @@ int main(int argc, char** argv) {
         if (getppid() != parent) return fail("--exit-with-parent: the parent has already ended");
     }
     bool ok = false;
-    const int robots = p.value("robots").toInt(&ok);
+    const QString mazePath = p.isSet("maze")
+                                 ? p.value("maze")
+                                 : QStringLiteral(":/coopdyna/mazes/paper-two-robots.maze");
+    const QString robotsText =
+        p.isSet("robots") ? p.value("robots") : QString(p.isSet("maze") ? "1" : "2");
+    const int robots = robotsText.toInt(&ok);
     if (!ok || robots < 1 || robots > 64)
-        return fail("--robots: '" + p.value("robots") + "' is not 1..64");
+        return fail("--robots: '" + robotsText + "' is not 1..64");
     rig::PtyRobotSimulatorSettings settings;
     settings.baud = p.value("baud").toInt(&ok);
     if (!ok || settings.baud < 50)
@@ -94,16 +106,18 @@ int main(int argc, char** argv) {
     const qulonglong seed = p.value("seed").toULongLong(&ok);
     if (!ok) return fail("--seed: '" + p.value("seed") + "' is not a non-negative whole number");
     rig::RobotsConfig robotsConfig;
+    RobotMarkerConfig markers = defaultRobotMarkerConfig();
     if (p.isSet("robots-config")) {
-        const rig::RobotsConfigLoad load = rig::loadRobotsConfig(p.value("robots-config"));
+        const rig::RobotsFileLoad load = rig::loadRobotsFile(p.value("robots-config"));
         if (!load.config) return fail(load.error);
         robotsConfig = *load.config;
+        if (load.markers) markers = *load.markers; // a physics-only file keeps the defaults
     }
-    const MazeLoad load = loadMazeFile(p.value("maze"));
+    const MazeLoad load = loadMazeFile(mazePath);
     if (!load.maze) return fail(QString::fromStdString(load.error));
     const std::vector<Cell> homes = robotHomes(*load.maze, robots);
     if (static_cast<int>(homes.size()) != robots)
-        return fail(p.value("maze") + ": no room for the robots");
+        return fail(mazePath + ": no room for the robots");
 
     settings.cameraRate = p.value("camera-rate").toDouble(&ok);
     if (!ok || !(settings.cameraRate >= 1) || settings.cameraRate > 120)
@@ -120,11 +134,6 @@ int main(int argc, char** argv) {
     const double lensK1 = p.value("lens-k1").toDouble(&ok);
     if (!ok || !(std::abs(lensK1) <= 1))
         return fail("--lens-k1: '" + p.value("lens-k1") + "' is not in [-1, 1]");
-    RobotMarkerConfig markers = defaultRobotMarkerConfig();
-    if (p.isSet("robots-config")) {
-        const RobotConfigLoad m = loadRobotMarkerConfig(p.value("robots-config"));
-        if (m.config) markers = *m.config; // a physics-only file keeps the default markers
-    }
     const bool withCamera = !p.isSet("no-camera");
     if (withCamera && static_cast<int>(markers.robots.size()) < robots)
         return fail(QStringLiteral("--robots %1: the markers describe only %2 robots")
@@ -135,6 +144,17 @@ int main(int argc, char** argv) {
     try {
         rig::PtyRobotSimulator simulator(*load.maze, homes, robotsConfig.physics, settings, seed);
         std::printf("serial: %s\n", simulator.serialPath().c_str());
+        QString link;
+        if (p.isSet("serial-link")) {
+            link = p.value("serial-link");
+            const QFileInfo old(link);
+            if (old.exists() && !old.isSymLink())
+                return fail("--serial-link " + link + ": exists and is not a symbolic link");
+            QFile::remove(link);
+            if (!QFile::link(QString::fromStdString(simulator.serialPath()), link))
+                return fail("--serial-link " + link + ": cannot create the link");
+            QObject::connect(&app, &QCoreApplication::aboutToQuit, [link] { QFile::remove(link); });
+        }
         if (withCamera) {
             SimulatedCameraOptions options;
             options.width = width;

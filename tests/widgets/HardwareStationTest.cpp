@@ -16,6 +16,7 @@
 
 #include <QApplication>
 #include <QDialog>
+#include <QDir>
 #include <QProcess>
 #include <QSettings>
 #include <QSignalSpy>
@@ -207,10 +208,59 @@ private slots:
                 window.arenaView()->team()->state == EngineState::EmergencyStopped &&
                     window.arenaView()->team()->robots[0].lastCommand == "stop",
                 5000);
+            // The recording, written on the recorder's thread in the order it was posted: the
+            // run's files, its start checkpoint, and the E-STOP after the start in events.log.
+            window.rig().flushRecording();
+            const QDir session(o.recordDir);
+            for (const char* name :
+                 {"run-1.maze", "run-1-parameters.json", "run-1-calibration.json", "legs.csv",
+                  "checkpoint.txt", "events.log"})
+                QVERIFY2(session.exists(QString::fromLatin1(name)), name);
+            QFile events(session.filePath(QStringLiteral("events.log")));
+            QVERIFY(events.open(QIODevice::ReadOnly));
+            const QString log = QString::fromUtf8(events.readAll());
+            const qsizetype started = log.indexOf(QStringLiteral("rig: hardware"));
+            QVERIFY2(started >= 0, qPrintable(log));
+            QVERIFY2(log.indexOf(QStringLiteral("E-STOP"), started) > started, qPrintable(log));
         }
         sim.terminate();
         if (!sim.waitForFinished(3000)) sim.kill();
         sim.waitForFinished(3000);
+    }
+
+    // Start errors appear in the window, not only on the console: a serial port that cannot be
+    // opened and a camera that cannot be reached are both named in the banner, at the same time.
+    void startErrorsOfTheSerialPortAndTheCameraAreShownInTheWindow() {
+        const QString calibration = tmp_.filePath(QStringLiteral("start-cal.json"));
+        QProcess sim; // only for its calibration file
+        sim.start(QStringLiteral(COOPDYNA_ROBOTSIM),
+                  {"--maze", kMaze, "--http-port", "0", "--write-calibration", calibration,
+                   "--exit-with-parent"});
+        QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(calibration), 5000);
+        sim.terminate();
+        sim.waitForFinished(3000);
+        GuiOptions o;
+        o.rig = QStringLiteral("hardware");
+        o.serial = tmp_.filePath(QStringLiteral("no-such-tty"));
+        o.camera = QStringLiteral("http://127.0.0.1:9/none.mjpg"); // the discard port: refused
+        o.calibration = calibration;
+        o.recordDir = tmp_.filePath(QStringLiteral("start-session"));
+        o.screenshot = tmp_.filePath(QStringLiteral("unused.png"));
+        const MazeLoad maze = loadMazeFile(kMaze);
+        QVERIFY(maze.maze);
+        MainWindow window(o, *maze.maze, kMaze);
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("Camera gone")),
+                                 15000);
+        QVERIFY(window.banner()->text().contains(QStringLiteral("127.0.0.1:9")));
+        window.startOrResume();
+        QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("no-such-tty")),
+                                 10000);
+        QVERIFY2(window.banner()->text().contains(QStringLiteral("Camera gone")),
+                 qPrintable(window.banner()->text()));
+        QVERIFY(window.banner()->isVisible());
+        window.stop();
     }
 
     // A real camera stream ends mid-trial: the MJPEG server closes (cv::VideoCapture reading it
