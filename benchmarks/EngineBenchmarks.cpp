@@ -2,13 +2,25 @@
 #include "learning/DynaAgent.h"
 
 #include <benchmark/benchmark.h>
+#include <limits>
 
 using namespace coopdyna;
 
 // K hypothetical steps on a 100x100 maze the robot has fully explored, with the goal known.
+// Argument 0: the project's rules (|w| <= 8, step cost 0.01: every row on eq. (1)'s cached fast
+// path); 1: the paper's (no bound, no step cost: rows wider than the fast spread take the exact
+// draw). docs/performance.md.
 static void BM_DynaPiPlanningSteps(benchmark::State& state) {
     const GridShape shape(100, 100);
-    DynaAgent agent(shape, {0, 0}, DynaParameters{}, true);
+    DynaParameters params;
+    if (state.range(0) == 1) {
+        params.policyLimit = std::numeric_limits<double>::infinity();
+        params.stepCost = 0;
+        params.revisitScale = 0;
+        params.keepDeadEnds = false;
+    }
+    state.SetLabel(state.range(0) == 1 ? "rules paper" : "rules project");
+    DynaAgent agent(shape, {0, 0}, params, true);
     Random maze(9);
     for (int i = 0; i < shape.cellCount(); ++i) {
         const Cell c = shape.cellAt(i);
@@ -26,6 +38,6 @@ static void BM_DynaPiPlanningSteps(benchmark::State& state) {
     state.counters["steps_per_second"] = benchmark::Counter(
         static_cast<double>(state.iterations()) * batch, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_DynaPiPlanningSteps)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DynaPiPlanningSteps)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -60,6 +60,23 @@ void fill(QChart* chart, const TrialStatistics& stats, bool deadlocks) {
         chart->addSeries(line);
         for (QAbstractAxis* axis : chart->axes())
             line->attachAxis(axis);
+        if (!deadlocks) continue;
+        // Dashed beside it: the steps a deadlock rule forced on the robot (not from its policy).
+        auto* forced = new QLineSeries;
+        forced->setName(QObject::tr("robot %1 forced steps").arg(r));
+        QPen dashed(robotColour(r));
+        dashed.setWidthF(1.6);
+        dashed.setStyle(Qt::DashLine);
+        forced->setPen(dashed);
+        for (int t = 1; t <= stats.trials(); ++t) {
+            const TrialSummary s = stats.summary(r, t);
+            if (s.runs == 0) continue;
+            forced->append(t, s.meanForced);
+            top = std::max(top, s.meanForced);
+        }
+        chart->addSeries(forced);
+        for (QAbstractAxis* axis : chart->axes())
+            forced->attachAxis(axis);
     }
     const auto xs = chart->axes(Qt::Horizontal);
     const auto ys = chart->axes(Qt::Vertical);
@@ -84,7 +101,8 @@ LearningCurvesView::LearningCurvesView(QWidget* parent) : QWidget(parent) {
         tr("Steps per trial (mean of its legs)"),
         tr("steps per trial: the mean of the trial's legs (paper, section 4), averaged over runs"));
     deadlocks_ = makeChart(tr("Deadlocks per trial"),
-                           tr("deadlocks in the trial's legs, averaged over runs"));
+                           tr("the paper's deadlocks (solid) and the steps a deadlock rule forced "
+                              "(dashed) in the trial's legs, averaged over runs"));
     stepsView_ = new QChartView(steps_); // the view owns its chart
     deadlocksView_ = new QChartView(deadlocks_);
     for (QChartView* v : {stepsView_, deadlocksView_}) {
@@ -124,18 +142,19 @@ QString LearningCurvesView::exportCsv(const QString& path) const {
         return tr("%1: cannot write: %2").arg(path, file.errorString());
     QString text = QStringLiteral("trial");
     for (int r = 1; r <= stats_.robots(); ++r)
-        text += QStringLiteral(",robot%1_steps,robot%1_deadlocks").arg(r);
+        text += QStringLiteral(",robot%1_steps,robot%1_deadlocks,robot%1_forced").arg(r);
     text += '\n';
     for (int t = 1; t <= stats_.trials(); ++t) {
         text += QString::number(t);
         for (int r = 1; r <= stats_.robots(); ++r) {
             const TrialSummary s = stats_.summary(r, t);
             if (s.runs == 0)
-                text += QStringLiteral(",,");
+                text += QStringLiteral(",,,");
             else
-                text += QStringLiteral(",%1,%2")
+                text += QStringLiteral(",%1,%2,%3")
                             .arg(s.meanSteps, 0, 'f', 2)
-                            .arg(s.meanDeadlocks, 0, 'f', 2);
+                            .arg(s.meanDeadlocks, 0, 'f', 2)
+                            .arg(s.meanForced, 0, 'f', 2);
         }
         text += '\n';
     }

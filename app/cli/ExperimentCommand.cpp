@@ -93,7 +93,6 @@ int runExperimentCommand(const QStringList& args) {
         {"seed", "Seed of run 1; run i uses a seed derived from it (default 1).", "S", "1"},
         {"loss", "Probability that a message is lost (default 0).", "P", "0"},
         {"noise", "Std. deviation of the noise on shared policy values (default 0).", "SIGMA", "0"},
-        {"deadlock", "Deadlock rule: yield or random (default yield).", "RULE", "yield"},
         {"max-steps", "Steps after which a leg ends the robot's run (default 100000).", "M",
          "100000"},
         {"csv", "Write one row per leg to FILE.", "FILE"},
@@ -125,17 +124,12 @@ int runExperimentCommand(const QStringList& args) {
     config.robots = static_cast<int>(integerOption(p, "robots", 1, kMaxRobots));
     if (config.mode != ExperimentMode::Cooperative && !p.isSet("robots")) config.robots = 1;
     config.trials = static_cast<int>(integerOption(p, "trials", 1, 1000000));
+    applyLearnerOptions(p, config);
     config.params.planningSteps = static_cast<int>(integerOption(p, "planning-steps", 0, 1000000));
-    applyLearnerOptions(p, config.params);
     config.runs = static_cast<int>(integerOption(p, "runs", 1, 1000000));
     config.seed = unsignedOption(p, "seed");
     config.loss = doubleOption(p, "loss");
     config.noise = doubleOption(p, "noise");
-    const auto rule = deadlockRuleFromName(p.value("deadlock").toStdString());
-    if (!rule)
-        throw BadInput("--deadlock: '" + p.value("deadlock").toStdString() +
-                       "' is not yield or random");
-    config.deadlock = *rule;
     config.maxSteps = static_cast<int>(integerOption(p, "max-steps", 1, 1000000000));
     if (auto problem = validate(config)) throw BadInput(*problem);
 
@@ -178,8 +172,9 @@ int runExperimentCommand(const QStringList& args) {
 
     std::unique_ptr<CsvWriter> csv;
     if (p.isSet("csv"))
-        csv = std::make_unique<CsvWriter>(p.value("csv"), "run,robot,trial,leg,steps,deadlocks",
-                                          true, resumeFrom.has_value());
+        csv = std::make_unique<CsvWriter>(p.value("csv"),
+                                          "run,robot,trial,leg,steps,deadlocks,forced", true,
+                                          resumeFrom.has_value());
     long csvRows = resumeFrom ? resumeFrom->csvRows : 0;
     std::unique_ptr<CsvWriter> trace;
     if (p.isSet("trace"))
@@ -191,8 +186,14 @@ int runExperimentCommand(const QStringList& args) {
         stats.add(leg);
     ProgressBar progress("experiment");
     int cappedLegs = 0;
+    std::string engineRules; // the rules as the first run's engine holds them
     for (int run = resumeFrom ? resumeFrom->run : 1; run <= config.runs; ++run) {
         GridExecutor executor(maze, config, run);
+        if (engineRules.empty()) {
+            ExperimentConfig held = executor.config();
+            held.params = executor.robots().front().agent.parameters();
+            engineRules = describeRules(held);
+        }
         if (resumeFrom && run == resumeFrom->run) {
             try {
                 restoreCheckpoint(executor, resumeFrom->executor,
@@ -214,7 +215,8 @@ int runExperimentCommand(const QStringList& args) {
             if (csv)
                 csv->row(std::to_string(leg.run) + "," + std::to_string(leg.robot) + "," +
                          std::to_string(leg.trial) + "," + legName(leg.leg) + "," +
-                         std::to_string(leg.steps) + "," + std::to_string(leg.deadlocks));
+                         std::to_string(leg.steps) + "," + std::to_string(leg.deadlocks) + "," +
+                         std::to_string(leg.forced));
             if (leg.capped) {
                 ++cappedLegs;
                 std::fprintf(stderr,
@@ -251,6 +253,10 @@ int runExperimentCommand(const QStringList& args) {
         plannerName(config.params.planner), config.robots, config.robots == 1 ? "" : "s",
         config.trials, config.runs, config.runs == 1 ? "" : "s",
         static_cast<unsigned long long>(config.seed));
+    std::printf("rules: %s\n", engineRules.c_str());
+    if (cappedLegs > 0)
+        std::printf("capped legs: %d (reached --max-steps %d; counted with %d steps)\n", cappedLegs,
+                    config.maxSteps, config.maxSteps);
     std::printf("shortest path:");
     for (int r = 0; r < config.robots; ++r)
         std::printf(" robot %d %d", r + 1,

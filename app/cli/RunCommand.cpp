@@ -36,12 +36,12 @@ public:
         if (!file_.open(QIODevice::WriteOnly | QIODevice::Truncate | QIODevice::Text))
             throw BadInput(path.toStdString() +
                            ": cannot write: " + file_.errorString().toStdString());
-        write("run,robot,trial,leg,steps,deadlocks");
+        write("run,robot,trial,leg,steps,deadlocks,forced");
     }
     void add(const LegRecord& l) {
         write(std::to_string(l.run) + "," + std::to_string(l.robot) + "," +
               std::to_string(l.trial) + "," + legName(l.leg) + "," + std::to_string(l.steps) + "," +
-              std::to_string(l.deadlocks));
+              std::to_string(l.deadlocks) + "," + std::to_string(l.forced));
     }
 
 private:
@@ -162,7 +162,6 @@ int runRigCommand(const QStringList& args) {
         {"seed", "Seed of the learners and of the simulated rig (default 1).", "S", "1"},
         {"max-steps", "Steps after which a leg ends the robot's run (default 100000).", "M",
          "100000"},
-        {"deadlock", "Deadlock rule: yield or random (default yield).", "RULE", "yield"},
         {"camera", "hardware: the camera (device number, file or URL).", "SRC"},
         {"calibration", "hardware: the camera calibration file.", "FILE"},
         {"robots-config",
@@ -202,15 +201,10 @@ int runRigCommand(const QStringList& args) {
     config.robots = static_cast<int>(integerOption(p, "robots", 1, 64));
     if (config.mode != ExperimentMode::Cooperative && !p.isSet("robots")) config.robots = 1;
     config.trials = static_cast<int>(integerOption(p, "trials", 1, 1000000));
+    applyLearnerOptions(p, config);
     config.params.planningSteps = static_cast<int>(integerOption(p, "planning-steps", 0, 1000000));
-    applyLearnerOptions(p, config.params);
     config.seed = unsignedOption(p, "seed");
     config.maxSteps = static_cast<int>(integerOption(p, "max-steps", 1, 1000000000));
-    const auto rule = deadlockRuleFromName(p.value("deadlock").toStdString());
-    if (!rule)
-        throw BadInput("--deadlock: '" + p.value("deadlock").toStdString() +
-                       "' is not yield or random");
-    config.deadlock = *rule;
     if (auto problem = validate(config)) throw BadInput(*problem);
     const int baud = static_cast<int>(integerOption(p, "baud", 50, 4000000));
     const double timeScale = doubleOption(p, "time-scale");
@@ -275,6 +269,7 @@ int runRigCommand(const QStringList& args) {
                     qPrintable(p.value("maze")), modeName(config.mode),
                     plannerName(config.params.planner), config.robots,
                     config.robots == 1 ? "" : "s", config.trials, config.trials == 1 ? "" : "s");
+        std::printf("rules: %s\n", describeRules(config).c_str());
         printTable(stats, config.robots, config.trials);
         if (!done) {
             std::fprintf(stderr, "rig: the trials did not finish within --max-seconds %.0f\n",
@@ -326,6 +321,7 @@ int runRigCommand(const QStringList& args) {
                 static_cast<unsigned long long>(config.seed), baud);
     std::printf("rig time %.1f s, %ld decisions, %zu contacts\n", rig.time(), supervisor.ticks(),
                 rig.arena().contacts().size());
+    std::printf("rules: %s\n", describeRules(config).c_str());
     printTable(stats, config.robots, config.trials);
     if (!done) {
         std::fprintf(stderr, "rig: the trials did not finish within --max-seconds %.0f\n",

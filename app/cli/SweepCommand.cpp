@@ -26,7 +26,7 @@ std::string runJob(const SweepPlan& plan, const SweepJob& job) {
     executor.onLegEnded = [&](const LegRecord& leg) {
         rows += prefix + "," + std::to_string(leg.robot) + "," + std::to_string(leg.trial) + "," +
                 legName(leg.leg) + "," + std::to_string(leg.steps) + "," +
-                std::to_string(leg.deadlocks) + "\n";
+                std::to_string(leg.deadlocks) + "," + std::to_string(leg.forced) + "\n";
     };
     executor.runToEnd();
     return rows;

@@ -11,11 +11,26 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <cmath>
 #include <functional>
+#include <limits>
 
 namespace coopdyna::cli {
 
 namespace {
+
+const QStringList kKnownKeys{"mazes",          "modes",
+                             "robots",         "planners",
+                             "trials",         "runs",
+                             "seed",           "planning-steps",
+                             "alpha",          "beta",
+                             "gamma",          "step-cost",
+                             "loss",           "noise",
+                             "deadlock",       "max-steps",
+                             "rules",          "policy-limit",
+                             "revisit-scale",  "dead-ends",
+                             "sharing",        "mark-free-on-receipt",
+                             "deadlock-events"};
 
 [[noreturn]] void fail(const QString& file, const std::string& what) {
     throw BadInput(file.toStdString() + ": " + what);
@@ -64,24 +79,19 @@ int wholeNumber(const QString& file, const std::string& what, double v, int min,
     return static_cast<int>(v);
 }
 
-} // namespace
+// Adds `maze` to the plan unless a maze of the same label is there; returns its index.
+int addMaze(SweepPlan& plan, SweepMaze maze) {
+    for (int i = 0; i < static_cast<int>(plan.mazes.size()); ++i)
+        if (plan.mazes[i].label == maze.label) return i;
+    plan.mazes.push_back(std::move(maze));
+    return static_cast<int>(plan.mazes.size()) - 1;
+}
 
-SweepPlan loadSweepPlan(const QString& path) {
-    const TextFile file = readTextFile(path);
-    if (!file.error.empty()) throw BadInput(file.error);
-    const QByteArray bytes = QByteArray::fromStdString(file.text);
-    const JsonObjectParse parse = parseJsonObject(bytes, path.toStdString());
-    if (!parse.object) throw BadInput(parse.error);
-    const QJsonObject& o = *parse.object;
-    static const QStringList known{
-        "mazes", "modes", "robots", "planners",  "trials", "runs",  "seed",     "planning-steps",
-        "alpha", "beta",  "gamma",  "step-cost", "loss",   "noise", "deadlock", "max-steps"};
-    for (const QString& key : o.keys())
-        if (!known.contains(key)) fail(path, "unknown key '" + key.toStdString() + "'");
-
-    SweepPlan plan;
-    const QString base = QFileInfo(path).absolutePath();
+// The jobs of one (merged) configuration object, appended to `plan`.
+void expandInto(SweepPlan& plan, QCryptographicHash& hash, const QString& path, const QString& base,
+                const QJsonObject& o, const std::string& variantLabel) {
     if (!o.contains("mazes")) fail(path, "'mazes' is required");
+    std::vector<int> mazeIndices;
     const QJsonArray mazes = listOf(o.value("mazes"));
     for (int i = 0; i < mazes.size(); ++i) {
         const std::string where = "mazes[" + std::to_string(i) + "]";
@@ -90,7 +100,7 @@ SweepPlan loadSweepPlan(const QString& path) {
             if (QFileInfo(file).isRelative() && !QFileInfo::exists(file)) file = base + "/" + file;
             const MazeLoad load = loadMazeFile(file);
             if (!load.maze) fail(path, where + ": " + load.error);
-            plan.mazes.push_back({mazes[i].toString().toStdString(), *load.maze});
+            mazeIndices.push_back(addMaze(plan, {mazes[i].toString().toStdString(), *load.maze}));
         } else if (mazes[i].isObject()) {
             const QJsonObject g = mazes[i].toObject();
             MazeGeneratorSettings s;
@@ -108,7 +118,7 @@ SweepPlan loadSweepPlan(const QString& path) {
             if (auto problem = validate(s)) fail(path, where + ": " + *problem);
             try {
                 Maze m = generateMaze(s);
-                plan.mazes.push_back({m.name(), std::move(m)});
+                mazeIndices.push_back(addMaze(plan, {m.name(), std::move(m)}));
             } catch (const std::invalid_argument& e) {
                 fail(path, where + ": " + e.what());
             }
@@ -116,17 +126,70 @@ SweepPlan loadSweepPlan(const QString& path) {
             fail(path, where + ": a .maze path or a generator object");
         }
     }
-    if (plan.mazes.empty()) fail(path, "'mazes' is empty");
+    if (mazeIndices.empty()) fail(path, "'mazes' is empty");
 
+    // The rules preset first (project unless "rules" says paper); the keys given override it.
+    ExperimentConfig preset;
+    {
+        const std::string rulesText = o.value("rules").toString("project").toStdString();
+        const auto rules = rulesPresetFromName(rulesText);
+        if (!rules || (o.contains("rules") && !o.value("rules").isString()))
+            fail(path, "rules: '" + rulesText + "' is not paper or project");
+        applyRulesPreset(*rules, preset);
+    }
+    const DynaParameters& pp = preset.params;
     const auto modes = strings(path, o, "modes", {"cooperative"});
     const auto robots = numbers(path, o, "robots", {2});
     const auto planners = strings(path, o, "planners", {"dyna-pi"});
-    const auto rules = strings(path, o, "deadlock", {"yield"});
+    const auto rules = strings(path, o, "deadlock", {deadlockRuleName(preset.deadlock)});
     const auto ks = numbers(path, o, "planning-steps", {100});
     const auto alphas = numbers(path, o, "alpha", {4});
     const auto betas = numbers(path, o, "beta", {0.1});
-    const auto gammas = numbers(path, o, "gamma", {0.9});
-    const auto costs = numbers(path, o, "step-cost", {0.01});
+    const auto gammas = numbers(path, o, "gamma", {pp.gamma});
+    const auto costs = numbers(path, o, "step-cost", {pp.stepCost});
+    // The other rules take one value each (variants sweep them).
+    auto one = [&](const char* key, const char* allowed, auto parse, auto& out) {
+        if (!o.contains(key)) return;
+        const QJsonValue v = o.value(key);
+        const std::string text = v.isString() ? v.toString().toStdString()
+                                              : (v.isBool() ? (v.toBool() ? "on" : "off") : "");
+        const auto parsed = parse(text);
+        if (!parsed) fail(path, std::string(key) + ": not " + allowed);
+        out = *parsed;
+    };
+    DynaParameters rulesOf = pp;
+    DeadlockEvents events = preset.deadlockEvents;
+    if (o.contains("policy-limit")) {
+        const QJsonValue v = o.value("policy-limit");
+        if (v.isString() && v.toString() == "none")
+            rulesOf.policyLimit = std::numeric_limits<double>::infinity();
+        else if (v.isDouble() && v.toDouble() > 0)
+            rulesOf.policyLimit = v.toDouble();
+        else
+            fail(path, "policy-limit: not a positive number or \"none\"");
+    }
+    if (o.contains("revisit-scale")) {
+        if (!o.value("revisit-scale").isDouble()) fail(path, "revisit-scale: not a number");
+        rulesOf.revisitScale = o.value("revisit-scale").toDouble();
+    }
+    one(
+        "dead-ends", "keep or transform",
+        [](const std::string& t) -> std::optional<bool> {
+            if (t == "keep") return true;
+            if (t == "transform") return false;
+            return std::nullopt;
+        },
+        rulesOf.keepDeadEnds);
+    one("sharing", "oriented or paper", sharingRuleFromName, rulesOf.sharing);
+    one(
+        "mark-free-on-receipt", "on or off",
+        [](const std::string& t) -> std::optional<bool> {
+            if (t == "on") return true;
+            if (t == "off") return false;
+            return std::nullopt;
+        },
+        rulesOf.markFreeOnReceipt);
+    one("deadlock-events", "extended or paper", deadlockEventsFromName, events);
     const auto losses = numbers(path, o, "loss", {0});
     const auto noises = numbers(path, o, "noise", {0});
     const int trials = wholeNumber(path, "trials", o.value("trials").toDouble(5), 1, 100000);
@@ -135,8 +198,7 @@ SweepPlan loadSweepPlan(const QString& path) {
     const int maxSteps =
         wholeNumber(path, "max-steps", o.value("max-steps").toDouble(100000), 1, 1000000000);
 
-    QCryptographicHash hash(QCryptographicHash::Sha256);
-    for (int m = 0; m < static_cast<int>(plan.mazes.size()); ++m)
+    for (int m : mazeIndices)
         for (const auto& modeText : modes)
             for (double r : robots)
                 for (const auto& plannerText : planners)
@@ -148,7 +210,9 @@ SweepPlan loadSweepPlan(const QString& path) {
                                         for (double c : costs)
                                             for (double l : losses)
                                                 for (double n : noises) {
-                                                    ExperimentConfig cfg;
+                                                    ExperimentConfig cfg = preset;
+                                                    cfg.params = rulesOf;
+                                                    cfg.deadlockEvents = events;
                                                     const auto mode = modeFromName(modeText);
                                                     if (!mode)
                                                         fail(path, "modes: '" + modeText +
@@ -199,12 +263,72 @@ SweepPlan loadSweepPlan(const QString& path) {
                                                     for (int run = 1; run <= runs; ++run) {
                                                         SweepJob job{
                                                             static_cast<int>(plan.jobs.size()), m,
-                                                            cfg, run};
+                                                            cfg, run, variantLabel};
                                                         plan.jobs.push_back(job);
                                                         hash.addData(QByteArray::fromStdString(
                                                             sweepRowPrefix(plan, job)));
                                                     }
                                                 }
+}
+
+} // namespace
+
+SweepPlan loadSweepPlan(const QString& path) {
+    const TextFile file = readTextFile(path);
+    if (!file.error.empty()) throw BadInput(file.error);
+    const QByteArray bytes = QByteArray::fromStdString(file.text);
+    const JsonObjectParse parse = parseJsonObject(bytes, path.toStdString());
+    if (!parse.object) throw BadInput(parse.error);
+    const QJsonObject& o = *parse.object;
+    for (const QString& key : o.keys())
+        if (!kKnownKeys.contains(key) && key != "variants")
+            fail(path, "unknown key '" + key.toStdString() + "'");
+
+    // Variants (docs/sweeps.md): a list of objects, each replacing some keys of the top level, or a
+    // list of such lists, crossed. Each object may carry a "label"; a job's variant is the labels
+    // of its objects joined by " / ".
+    std::vector<std::pair<std::string, QJsonObject>> variants{{"", o}};
+    if (o.contains("variants")) {
+        const QJsonArray axes = o.value("variants").toArray();
+        if (!o.value("variants").isArray() || axes.isEmpty())
+            fail(path, "variants: a non-empty list of objects, or of lists of objects");
+        const bool crossed = axes[0].isArray();
+        std::vector<QJsonArray> lists;
+        if (crossed)
+            for (int a = 0; a < axes.size(); ++a)
+                lists.push_back(axes[a].toArray());
+        else
+            lists.push_back(axes);
+        for (int a = 0; a < static_cast<int>(lists.size()); ++a) {
+            if (lists[a].isEmpty()) fail(path, "variants[" + std::to_string(a) + "]: empty list");
+            std::vector<std::pair<std::string, QJsonObject>> next;
+            for (const auto& [label, merged] : variants)
+                for (int v = 0; v < lists[a].size(); ++v) {
+                    const std::string where =
+                        crossed ? "variants[" + std::to_string(a) + "][" + std::to_string(v) + "]"
+                                : "variants[" + std::to_string(v) + "]";
+                    if (!lists[a][v].isObject()) fail(path, where + ": not an object");
+                    const QJsonObject variant = lists[a][v].toObject();
+                    QJsonObject m = merged;
+                    for (const QString& key : variant.keys()) {
+                        if (key == "label") continue;
+                        if (!kKnownKeys.contains(key))
+                            fail(path, where + ": unknown key '" + key.toStdString() + "'");
+                        m.insert(key, variant.value(key));
+                    }
+                    std::string name = variant.value("label").toString().toStdString();
+                    if (name.empty()) name = std::to_string(v + 1);
+                    next.emplace_back(label.empty() ? name : label + " / " + name, m);
+                }
+            variants = std::move(next);
+        }
+    }
+
+    SweepPlan plan;
+    const QString base = QFileInfo(path).absolutePath();
+    QCryptographicHash hash(QCryptographicHash::Sha256);
+    for (const auto& [variantLabel, merged] : variants)
+        expandInto(plan, hash, path, base, merged, variantLabel);
     if (plan.jobs.empty()) fail(path, "the sweep has no valid combination");
     plan.fingerprint = hash.result().toHex();
     return plan;
@@ -212,8 +336,8 @@ SweepPlan loadSweepPlan(const QString& path) {
 
 std::string sweepCsvHeader() {
     return "job,maze,rows,cols,mode,planner,robots,trials,planning_steps,alpha,beta,gamma,step_"
-           "cost,"
-           "loss,noise,deadlock,seed,run,robot,trial,leg,steps,deadlocks";
+           "cost,loss,noise,deadlock,deadlock_events,policy_limit,revisit_scale,dead_ends,sharing,"
+           "mark_free_on_receipt,max_steps,variant,seed,run,robot,trial,leg,steps,deadlocks,forced";
 }
 
 std::string sweepRowPrefix(const SweepPlan& plan, const SweepJob& job) {
@@ -224,17 +348,24 @@ std::string sweepRowPrefix(const SweepPlan& plan, const SweepJob& job) {
         std::snprintf(buf, sizeof buf, "%g", v);
         return std::string(buf);
     };
-    std::string label = plan.mazes[job.mazeIndex].label;
-    for (char& ch : label)
-        if (ch == ',' || ch == '"') ch = ' ';
+    auto clean = [](std::string label) {
+        for (char& ch : label)
+            if (ch == ',' || ch == '"' || ch == '\n') ch = ' ';
+        return label;
+    };
+    const std::string label = clean(plan.mazes[job.mazeIndex].label);
     return std::to_string(job.id) + "," + label + "," + std::to_string(maze.rows()) + "," +
            std::to_string(maze.cols()) + "," + modeName(c.mode) + "," +
            plannerName(c.params.planner) + "," + std::to_string(c.robots) + "," +
            std::to_string(c.trials) + "," + std::to_string(c.params.planningSteps) + "," +
            num(c.params.alpha) + "," + num(c.params.beta) + "," + num(c.params.gamma) + "," +
            num(c.params.stepCost) + "," + num(c.loss) + "," + num(c.noise) + "," +
-           deadlockRuleName(c.deadlock) + "," + std::to_string(c.seed) + "," +
-           std::to_string(job.run);
+           deadlockRuleName(c.deadlock) + "," + deadlockEventsName(c.deadlockEvents) + "," +
+           (std::isinf(c.params.policyLimit) ? std::string("none") : num(c.params.policyLimit)) +
+           "," + num(c.params.revisitScale) + "," + (c.params.keepDeadEnds ? "keep" : "transform") +
+           "," + sharingRuleName(c.params.sharing) + "," +
+           (c.params.markFreeOnReceipt ? "on" : "off") + "," + std::to_string(c.maxSteps) + "," +
+           clean(job.variant) + "," + std::to_string(c.seed) + "," + std::to_string(job.run);
 }
 
 } // namespace coopdyna::cli

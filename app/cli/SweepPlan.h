@@ -21,6 +21,7 @@ struct SweepJob {
     int mazeIndex = 0;
     ExperimentConfig config; // runs == 1; `run` below is the run index passed to the executor
     int run = 1;
+    std::string variant; // the labels of its variants (docs/sweeps.md), "" without variants
 };
 
 struct SweepPlan {

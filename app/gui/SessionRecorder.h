@@ -29,7 +29,7 @@ public:
     static QString defaultDirectory();
 
     const QString& directory() const { return directory_; }
-    static constexpr const char* kLegsHeader = "run,robot,trial,leg,steps,deadlocks";
+    static constexpr const char* kLegsHeader = "run,robot,trial,leg,steps,deadlocks,forced";
 
     // Each returns an empty string on success, else what went wrong (naming the file).
     QString beginRun(int run, const Maze& maze, const ExperimentConfig& config);

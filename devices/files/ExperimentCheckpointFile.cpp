@@ -87,16 +87,17 @@ LegsCsvPrefix readLegsCsvPrefix(const QString& path, long rows) {
                                             std::to_string(rows));
         const QList<QByteArray> f = text.mid(pos, end - pos).split(',');
         LegRecord leg;
-        bool ok = f.size() == 6;
+        bool ok = f.size() == 7;
         if (ok) {
-            bool a = false, b = false, c = false, d = false, e = false;
+            bool a = false, b = false, c = false, d = false, e = false, g = false;
             leg.run = f[0].toInt(&a);
             leg.robot = f[1].toInt(&b);
             leg.trial = f[2].toInt(&c);
             leg.leg = f[3] == "back" ? Leg::Back : Leg::Forward;
             leg.steps = f[4].toInt(&d);
             leg.deadlocks = f[5].toInt(&e);
-            ok = a && b && c && d && e && (f[3] == "back" || f[3] == "forward");
+            leg.forced = f[6].toInt(&g);
+            ok = a && b && c && d && e && g && (f[3] == "back" || f[3] == "forward");
         }
         if (!ok)
             throw ExperimentCheckpointError(name + ":" + std::to_string(r + 2) +

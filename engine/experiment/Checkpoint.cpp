@@ -139,9 +139,9 @@ std::string writeCheckpoint(const GridExecutor& ex) {
         const DynaAgent& a = robot.agent;
         out += "\nrobot " + std::to_string(r + 1) + " trial " + std::to_string(robot.trial) +
                " steps " + std::to_string(robot.legSteps) + " deadlocks " +
-               std::to_string(robot.legDeadlocks) + " finished " + (robot.finished ? "1" : "0") +
-               " leg " + legName(a.leg()) + " at " + std::to_string(a.position().row) + " " +
-               std::to_string(a.position().col);
+               std::to_string(robot.legDeadlocks) + " forced " + std::to_string(robot.legForced) +
+               " finished " + (robot.finished ? "1" : "0") + " leg " + legName(a.leg()) + " at " +
+               std::to_string(a.position().row) + " " + std::to_string(a.position().col);
         out += "\nrng " + robot.rng.state();
         out += "\npolicy";
         for (int i = 0; i < shape.cellCount(); ++i)
@@ -216,6 +216,8 @@ void restoreCheckpoint(GridExecutor& ex, std::string_view text, const std::strin
         robot.legSteps = static_cast<int>(in.integer("steps", 0, 1L << 30));
         in.expect("deadlocks");
         robot.legDeadlocks = static_cast<int>(in.integer("deadlocks", 0, 1L << 30));
+        in.expect("forced");
+        robot.legForced = static_cast<int>(in.integer("forced", 0, 1L << 30));
         in.expect("finished");
         robot.finished = in.integer("finished", 0, 1) == 1;
         in.expect("leg");

@@ -4,6 +4,7 @@
 #include "random/Random.h"
 
 #include <cmath>
+#include <limits>
 
 namespace coopdyna {
 
@@ -35,6 +36,44 @@ std::optional<DeadlockRule> deadlockRuleFromName(const std::string& name) {
     return std::nullopt;
 }
 
+const char* deadlockEventsName(DeadlockEvents events) {
+    return events == DeadlockEvents::Paper ? "paper" : "extended";
+}
+
+std::optional<DeadlockEvents> deadlockEventsFromName(const std::string& name) {
+    if (name == "paper") return DeadlockEvents::Paper;
+    if (name == "extended") return DeadlockEvents::Extended;
+    return std::nullopt;
+}
+
+const char* rulesPresetName(RulesPreset rules) {
+    return rules == RulesPreset::Paper ? "paper" : "project";
+}
+
+std::optional<RulesPreset> rulesPresetFromName(const std::string& name) {
+    if (name == "paper") return RulesPreset::Paper;
+    if (name == "project") return RulesPreset::Project;
+    return std::nullopt;
+}
+
+void applyRulesPreset(RulesPreset rules, ExperimentConfig& c) {
+    const bool paper = rules == RulesPreset::Paper;
+    DynaParameters& p = c.params;
+    p.planner = PlannerKind::DynaPi;
+    p.alpha = 4.0; // section 4: alpha 4, beta 0.1, gamma 0.9, 100 hypothetical steps
+    p.beta = 0.1;
+    p.gamma = 0.9;
+    p.planningSteps = 100;
+    p.stepCost = paper ? 0.0 : 0.01;
+    p.policyLimit = paper ? std::numeric_limits<double>::infinity() : 8.0;
+    p.revisitScale = paper ? 0.0 : 4.0;
+    p.keepDeadEnds = !paper;
+    p.sharing = paper ? SharingRule::Paper : SharingRule::Oriented;
+    p.markFreeOnReceipt = !paper;
+    c.deadlockEvents = paper ? DeadlockEvents::Paper : DeadlockEvents::Extended;
+    c.deadlock = paper ? DeadlockRule::Random : DeadlockRule::Yield;
+}
+
 std::optional<std::string> validate(const ExperimentConfig& c) {
     auto finite = [](double v) { return std::isfinite(v); };
     if (c.robots < 1 || c.robots > kMaxRobots) return "robots must be 1..64";
@@ -52,8 +91,8 @@ std::optional<std::string> validate(const ExperimentConfig& c) {
         return "gamma must be in [0, 1]";
     if (!finite(c.params.stepCost) || c.params.stepCost < 0 || c.params.stepCost >= 1)
         return "step cost must be in [0, 1)";
-    if (!finite(c.params.policyLimit) || c.params.policyLimit <= 0 || c.params.policyLimit > 80)
-        return "policy limit must be in (0, 80]";
+    if (std::isnan(c.params.policyLimit) || c.params.policyLimit <= 0)
+        return "policy limit must be positive (or none)";
     if (!finite(c.params.revisitScale) || c.params.revisitScale < 0)
         return "revisit scale must be 0 (off) or positive";
     if (!finite(c.params.epsilon) || c.params.epsilon < 0 || c.params.epsilon > 1)

@@ -11,6 +11,14 @@ namespace coopdyna {
 
 enum class ExperimentMode { Dyna, Symmetric, Cooperative };
 enum class DeadlockRule { Yield, Random };
+// Which situations among the robots' draws are deadlocks that call the deadlock rule (section
+// 2.4). Paper: two or more robots stepping into one cell, two face to face planning to swap.
+// Extended (project): also a step into a cell whose robot stays, and closed rings of robots each
+// stepping into the next one's cell. Under Paper those robots simply stay (each senses the robot
+// ahead, section 3.2) and try again next step, learning nothing from the wait.
+enum class DeadlockEvents { Extended, Paper };
+// The two presets of every rule where the project departs from the paper (docs/paper-fidelity.md).
+enum class RulesPreset { Project, Paper };
 
 struct ExperimentConfig {
     ExperimentMode mode = ExperimentMode::Cooperative;
@@ -22,6 +30,7 @@ struct ExperimentConfig {
     double loss = 0.0;
     double noise = 0.0;
     DeadlockRule deadlock = DeadlockRule::Yield;
+    DeadlockEvents deadlockEvents = DeadlockEvents::Extended;
     int maxSteps = 100000; // per leg
 
     bool symmetric() const { return mode != ExperimentMode::Dyna; }
@@ -31,6 +40,19 @@ const char* modeName(ExperimentMode mode);
 std::optional<ExperimentMode> modeFromName(const std::string& name);
 const char* deadlockRuleName(DeadlockRule rule);
 std::optional<DeadlockRule> deadlockRuleFromName(const std::string& name);
+
+const char* deadlockEventsName(DeadlockEvents events);
+std::optional<DeadlockEvents> deadlockEventsFromName(const std::string& name);
+const char* rulesPresetName(RulesPreset rules);
+std::optional<RulesPreset> rulesPresetFromName(const std::string& name);
+
+// Sets every rule of the preset in `config` (the rest is left as it is). Project: step cost 0.01,
+// |w| <= 8, revisit scale 4, dead ends kept, oriented sharing, received values mark their cells
+// free, extended deadlock events, the yield rule. Paper: step cost 0, no bound on w, no revisit
+// rule, the transformation everywhere, the paper's sharing, no marking, the paper's deadlock events
+// and its random-action rule. Both pin the paper's alpha 4, beta 0.1, gamma 0.9 and K = 100, and
+// the planner dyna-pi.
+void applyRulesPreset(RulesPreset rules, ExperimentConfig& config);
 
 // A description of what is wrong with the configuration, or nullopt if it is valid.
 std::optional<std::string> validate(const ExperimentConfig& config);

@@ -6,7 +6,8 @@
 namespace coopdyna {
 
 GridExecutor::GridExecutor(const Maze& maze, const ExperimentConfig& config, int run)
-    : maze_(maze), config_(config), run_(run), resolver_(makeDeadlockResolver(config.deadlock)) {
+    : maze_(maze), config_(config), run_(run),
+      resolver_(makeDeadlockResolver(config.deadlock, config.deadlockEvents)) {
     const std::vector<Cell> homes = robotHomes(maze_, config_.robots);
     if (static_cast<int>(homes.size()) != config_.robots)
         throw std::invalid_argument("the maze has no room for " + std::to_string(config_.robots) +
@@ -51,7 +52,12 @@ std::vector<TeamMove> GridExecutor::decide(const Maze& scene) {
         const Action choice = robot.agent.chooseAction(robot.rng);
         situations[r] = situationOf(robot.agent, choice, robot.legSteps, robot.rng);
     }
-    return resolver_->resolve(situations, scene);
+    std::vector<TeamMove> moves = resolver_->resolve(situations, scene);
+    // Counted the same under every rule: the paper's two kinds of deadlock among the draws.
+    const std::vector<bool> paper = findPaperDeadlocks(situations, scene);
+    for (int r = 0; r < n; ++r)
+        moves[r].deadlock = paper[r];
+    return moves;
 }
 
 void GridExecutor::apply(int r, const TeamMove& d) {
@@ -60,6 +66,7 @@ void GridExecutor::apply(int r, const TeamMove& d) {
     const Leg leg = robot.agent.leg();
     ++robot.legSteps;
     if (d.deadlock) ++robot.legDeadlocks;
+    if (d.forced) ++robot.legForced;
     RealStepReport report;
     if (d.action) {
         const Cell to = neighbour(from, *d.action);
@@ -86,10 +93,11 @@ void GridExecutor::apply(int r, const TeamMove& d) {
 void GridExecutor::endLeg(int r, Leg leg, bool capped) {
     RobotRun& robot = robots_[r];
     if (onLegEnded)
-        onLegEnded(
-            LegRecord{run_, r + 1, robot.trial, leg, robot.legSteps, robot.legDeadlocks, capped});
+        onLegEnded(LegRecord{run_, r + 1, robot.trial, leg, robot.legSteps, robot.legDeadlocks,
+                             robot.legForced, capped});
     robot.legSteps = 0;
     robot.legDeadlocks = 0;
+    robot.legForced = 0;
     const bool trialDone = !config_.symmetric() || leg == Leg::Back;
     if (trialDone) ++robot.trial;
     if (capped || robot.trial > config_.trials) robot.finished = true; // it leaves the arena

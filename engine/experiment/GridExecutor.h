@@ -23,7 +23,8 @@ struct LegRecord {
     int trial = 1; // 1-based
     Leg leg = Leg::Forward;
     int steps = 0;
-    int deadlocks = 0;
+    int deadlocks = 0;   // the paper's deadlock events the robot was part of (findPaperDeadlocks)
+    int forced = 0;      // steps not from its policy because of a deadlock rule (TeamMove::forced)
     bool capped = false; // the leg reached --max-steps and ended the robot's run
 };
 
@@ -43,6 +44,7 @@ struct RobotRun {
     int trial = 1;
     int legSteps = 0;
     int legDeadlocks = 0;
+    int legForced = 0;
     bool finished = false;
 };
 
@@ -65,6 +67,7 @@ public:
     long ticks() const { return ticks_; }
 
     const Maze& maze() const { return maze_; }
+    const ExperimentConfig& config() const { return config_; }
     const std::vector<RobotRun>& robots() const { return robots_; }
     const DeadlockResolver& deadlockResolver() const { return *resolver_; }
 

@@ -9,6 +9,7 @@ void TrialStatistics::fold(std::map<Key, Sums>& sums, const std::map<Key, TrialO
         Sums& s = sums[key];
         s.steps += static_cast<double>(t.steps) / t.legs;
         s.deadlocks += static_cast<double>(t.deadlocks);
+        s.forced += static_cast<double>(t.forced);
         ++s.runs;
     }
 }
@@ -22,6 +23,7 @@ void TrialStatistics::add(const LegRecord& leg) {
     TrialOfRun& t = current_[{leg.robot, leg.trial}];
     t.steps += leg.steps;
     t.deadlocks += leg.deadlocks;
+    t.forced += leg.forced;
     ++t.legs;
 }
 
@@ -36,6 +38,7 @@ TrialSummary TrialStatistics::summary(int robot, int trial) const {
     s.runs = it->second.runs;
     s.meanSteps = it->second.steps / s.runs;
     s.meanDeadlocks = it->second.deadlocks / s.runs;
+    s.meanForced = it->second.forced / s.runs;
     return s;
 }
 

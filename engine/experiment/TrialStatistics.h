@@ -11,6 +11,7 @@ namespace coopdyna {
 struct TrialSummary {
     double meanSteps = 0;     // mean over runs of the trial's steps (mean of its legs, section 4)
     double meanDeadlocks = 0; // mean over runs of the deadlocks in the trial's legs
+    double meanForced = 0;    // mean over runs of the forced steps in the trial's legs
     int runs = 0;             // how many runs completed at least one leg of this trial
 };
 
@@ -29,10 +30,12 @@ private:
         long steps = 0;
         int legs = 0;
         long deadlocks = 0;
+        long forced = 0;
     };
     struct Sums {
         double steps = 0;
         double deadlocks = 0;
+        double forced = 0;
         int runs = 0;
     };
     using Key = std::pair<int, int>; // (robot, trial)

@@ -22,6 +22,16 @@ std::optional<PlannerKind> plannerFromName(const std::string& name) {
     return std::nullopt;
 }
 
+const char* sharingRuleName(SharingRule rule) {
+    return rule == SharingRule::Paper ? "paper" : "oriented";
+}
+
+std::optional<SharingRule> sharingRuleFromName(const std::string& name) {
+    if (name == "paper") return SharingRule::Paper;
+    if (name == "oriented") return SharingRule::Oriented;
+    return std::nullopt;
+}
+
 std::shared_ptr<const DynaAgent::NeighbourTable> DynaAgent::neighbourTable(GridShape shape) {
     auto table = std::make_shared<NeighbourTable>(shape.cellCount());
     for (int i = 0; i < shape.cellCount(); ++i)
@@ -152,12 +162,24 @@ void DynaAgent::planUniform(Random& rng, int steps) {
     const auto n = static_cast<std::uint32_t>(known.size());
     const auto& next = *neighbours_;
     const int target = targetIndex();
+    // One 64-bit draw b picks the state, i = floor(b n / 2^64). Given i, the fraction of b n / 2^64
+    // is uniform on a grid of spacing n 2^-64 (b n mod 2^64 steps by n over the b that give i), so
+    // with n <= 2^16 it serves as eq. (1)'s uniform number on a fast row: an error of at most
+    // 2^-47 per boundary, 5e-7 relative to the rarest action of a fast row (PolicyTable). Larger
+    // maps, and rows that are not fast, draw their own number (docs/learning-rules.md, "eq. (1)").
+    __extension__ using Wide = unsigned __int128;
+    const bool shareDraw = n <= (1u << 16);
     for (int k = 0; k < steps; ++k) {
-        // One 64-bit draw: the high half picks the state, the low half the action (eq. (1)).
         const std::uint64_t bits = rng.bits();
-        const int x = known[((bits >> 32) * n) >> 32];
+        const Wide scaled = static_cast<Wide>(bits) * n;
+        const int x = known[static_cast<std::size_t>(scaled >> 64)];
         if (x == target) continue; // the target is terminal: nothing to learn from it
-        const Action a = policy_.choose(x, static_cast<float>(bits & 0xFFFFFFFFu) * 0x1.0p-32f);
+        Action a;
+        if (shareDraw && policy_.fastRow(x))
+            a = policy_.chooseFast(
+                x, static_cast<double>(static_cast<std::uint64_t>(scaled) >> 11) * 0x1.0p-53);
+        else
+            a = policy_.choose(x, rng);
         int y = next[x][coopdyna::index(a)];
         if (y < 0 || model_.knownObstacle(y)) y = x; // the model predicts: blocked, stay
         update(x, a, y, target);
@@ -241,7 +263,7 @@ RealStepReport DynaAgent::realStep(Action action, StepOutcome outcome, bool ente
         report.shared = SharedPolicyValue{{shape_.cellAt(x), action}, policy_.value(x, action)};
         // Only goal-directed values mean the same to every robot: a back-leg value travels as the
         // entry the transformation pairs it with (docs/learning-rules.md, "orientation").
-        if (leg_ == Leg::Back)
+        if (leg_ == Leg::Back && params_.sharing == SharingRule::Oriented)
             if (auto partner = transformPartner(model_, report.shared->entry, deadEnds()))
                 report.shared->entry = *partner;
     }
@@ -308,8 +330,8 @@ void DynaAgent::average(const SharedPolicyValue& shared) {
 void DynaAgent::receivePolicyValue(const SharedPolicyValue& shared) {
     if (!shape_.contains(shared.entry.cell)) return;
     // The sender stood there: the cell is free, and a hypothetical step may start from it.
-    model_.markFree(shared.entry.cell);
-    if (!symmetric_ || leg_ == Leg::Forward)
+    if (params_.markFreeOnReceipt) model_.markFree(shared.entry.cell);
+    if (!symmetric_ || leg_ == Leg::Forward || params_.sharing == SharingRule::Paper)
         average(shared);
     else {
         PendingAverage& p = pending_[shape_.indexOf(shared.entry.cell) * kActionCount +

@@ -16,6 +16,10 @@ enum class PlannerKind {
 const char* plannerName(PlannerKind kind);
 std::optional<PlannerKind> plannerFromName(const std::string& name);
 
+enum class SharingRule { Oriented, Paper };
+const char* sharingRuleName(SharingRule rule);
+std::optional<SharingRule> sharingRuleFromName(const std::string& name);
+
 struct DynaParameters {
     PlannerKind planner = PlannerKind::DynaPi;
     double epsilon = 0.1;            // dyna-q: exploration rate
@@ -24,14 +28,24 @@ struct DynaParameters {
     double beta = 0.1;               // evaluation step size: V(x) += beta * delta
     double gamma = 0.9;              // discount
     int planningSteps = 100;         // K hypothetical steps after every real step
-    double stepCost = 0.01;   // reward -stepCost for every step that does not reach the target
-    double policyLimit = 8.0; // |w[x][a]| <= policyLimit (docs/learning-rules.md, "traps")
+    double stepCost = 0.01; // reward -stepCost for every step that does not reach the target
+    // |w[x][a]| <= policyLimit (docs/learning-rules.md, "traps"); infinity: no bound (the paper).
+    double policyLimit = 8.0;
     // Real decisions in a cell already decided in n times this leg use eq. (1) at temperature
     // max(1, n / revisitScale); 0 turns the rule off (docs/learning-rules.md, "traps").
     double revisitScale = 4.0;
     // The transformation leaves the dead-end branches the map knows completely as they are (a way
     // out of a dead end is right in both directions); false: the paper's scheme everywhere.
     bool keepDeadEnds = true;
+    // Section 2.3's sharing (docs/team-rules.md, "orientation"). Oriented (project): a back-leg
+    // value travels as its transformation partner, and a receiver on its back leg keeps what it
+    // gets until it turns round at home. Paper: the sender sends w[x][a] as it is after every real
+    // step, and the receiver averages it into its table at once, whatever its leg.
+    SharingRule sharing = SharingRule::Oriented;
+    // A received policy value marks its cell free in the receiver's map (the sender stood there),
+    // so hypothetical steps may start there (project); false: the map learns only the obstacles
+    // and goals the paper's messages name.
+    bool markFreeOnReceipt = true;
 };
 
 // The two directions of the symmetric algorithm (section 2.2): each has its own evaluation.

@@ -1,6 +1,7 @@
 // Seeded pseudo-random source: the only randomness in the engine, so a seed fixes a whole run.
 #pragma once
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -23,6 +24,26 @@ public:
 
     // Uniform in [0, 1), 53 random bits: identical on every platform (std::mt19937_64 is exact).
     double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+
+    // Uniform in [0, 1) with full precision near 0: u = k 2^-e with a 53-bit k and the binade e
+    // drawn geometrically, so P(u < r) = r to a relative 2^-52 for every r down to ~1e-300 (the
+    // exact draw of eq. (1) places its rarest actions there). Never 1.0.
+    double uniformFine() {
+        int exponent = -64;
+        std::uint64_t x = engine_();
+        while (x == 0) { // probability 2^-64 per word
+            exponent -= 64;
+            if (exponent < -1024) return 0.0;
+            x = engine_();
+        }
+        const int zeros = std::countl_zero(x);
+        if (zeros > 11) { // fewer than 53 significant bits left: refill from a fresh word
+            x = (x << zeros) | (engine_() >> (64 - zeros));
+            return std::ldexp(static_cast<double>(x >> 11), exponent - zeros + 11);
+        }
+        const int drop = 11 - zeros; // keep the 53 leading significant bits
+        return std::ldexp(static_cast<double>(x >> drop), exponent + drop);
+    }
 
     // Uniform integer in [0, n) for n > 0 (Lemire's multiply-shift; bias below 2^-32 for our n).
     std::uint32_t below(std::uint32_t n) {

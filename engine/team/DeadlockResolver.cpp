@@ -87,11 +87,89 @@ std::vector<bool> findDeadlocks(const std::vector<RobotSituation>& robots, const
     return flagged;
 }
 
+std::vector<bool> findPaperDeadlocks(const std::vector<RobotSituation>& robots, const Maze& arena) {
+    const int n = static_cast<int>(robots.size());
+    const std::vector<TeamMove> d = chosenMoves(robots, arena);
+    std::vector<bool> flagged(n, false);
+    auto prepares = [&](int r) { return robots[r].present && d[r].outcome == StepOutcome::Moved; };
+    for (int i = 0; i < n; ++i) {
+        if (!prepares(i)) continue;
+        const Cell di = neighbour(robots[i].position, robots[i].choice);
+        for (int j = i + 1; j < n; ++j) {
+            if (!prepares(j)) continue;
+            const Cell dj = neighbour(robots[j].position, robots[j].choice);
+            if (di == dj || (di == robots[j].position && dj == robots[i].position))
+                flagged[i] = flagged[j] = true;
+        }
+    }
+    return flagged;
+}
+
+std::vector<TeamMove> blockedByRobots(const std::vector<RobotSituation>& robots, const Maze& arena,
+                                      const std::vector<bool>& ruled) {
+    const int n = static_cast<int>(robots.size());
+    std::vector<TeamMove> d = chosenMoves(robots, arena);
+    std::vector<bool> moving(n, false);
+    for (int r = 0; r < n; ++r) {
+        if (r < static_cast<int>(ruled.size()) && ruled[r])
+            d[r] = TeamMove{std::nullopt, StepOutcome::Stayed, true, true};
+        moving[r] = robots[r].present && d[r].outcome == StepOutcome::Moved && d[r].action;
+    }
+    auto dest = [&](int r) { return neighbour(robots[r].position, robots[r].choice); };
+    auto stop = [&](int r) {
+        d[r].outcome = StepOutcome::Stayed; // its own choice, sensed blocked: not forced
+        moving[r] = false;
+    };
+    bool changed = true;
+    while (changed) {
+        changed = false;
+        for (int i = 0; i < n; ++i) {
+            if (!moving[i]) continue;
+            for (int j = 0; j < n; ++j)
+                if (j != i && robots[j].present && !moving[j] && robots[j].position == dest(i)) {
+                    stop(i);
+                    changed = true;
+                    break;
+                }
+        }
+        // Rings: every robot steps into the cell of the next, which has not left yet.
+        for (int i = 0; i < n && !changed; ++i) {
+            if (!moving[i]) continue;
+            int k = i;
+            for (int hops = 0; hops < n; ++hops) {
+                int next = -1;
+                for (int j = 0; j < n; ++j)
+                    if (j != k && moving[j] && robots[j].position == dest(k)) next = j;
+                if (next < 0) break;
+                if (next == i) {
+                    std::vector<int> ring{i};
+                    for (int m = i;;) {
+                        int following = -1;
+                        for (int j = 0; j < n; ++j)
+                            if (j != m && moving[j] && robots[j].position == dest(m)) following = j;
+                        if (following < 0 || following == i) break;
+                        ring.push_back(following);
+                        m = following;
+                    }
+                    for (int m : ring)
+                        stop(m);
+                    changed = true;
+                    break;
+                }
+                k = next;
+            }
+        }
+    }
+    return d;
+}
+
 std::vector<TeamMove> RandomDeadlockRule::resolve(const std::vector<RobotSituation>& robots,
                                                   const Maze& arena) {
     const int n = static_cast<int>(robots.size());
-    std::vector<TeamMove> d = chosenMoves(robots, arena);
-    const std::vector<bool> flagged = findDeadlocks(robots, arena);
+    const std::vector<bool> flagged =
+        paperEvents_ ? findPaperDeadlocks(robots, arena) : findDeadlocks(robots, arena);
+    std::vector<TeamMove> d =
+        paperEvents_ ? blockedByRobots(robots, arena, flagged) : chosenMoves(robots, arena);
     for (int r = 0; r < n; ++r) {
         if (!flagged[r]) continue;
         d[r] = TeamMove{std::nullopt, StepOutcome::Stayed, true, true};
@@ -132,9 +210,12 @@ std::vector<TeamMove> RandomDeadlockRule::resolve(const std::vector<RobotSituati
     return d; // a forced robot whose draw was not executable keeps it as its attempt (Stayed)
 }
 
-std::unique_ptr<DeadlockResolver> makeDeadlockResolver(DeadlockRule rule) {
-    if (rule == DeadlockRule::Random) return std::make_unique<RandomDeadlockRule>();
-    return std::make_unique<YieldDeadlockRule>();
+std::unique_ptr<DeadlockResolver> makeDeadlockResolver(DeadlockRule rule, DeadlockEvents events) {
+    const bool paperEvents = events == DeadlockEvents::Paper;
+    if (rule == DeadlockRule::Random) return std::make_unique<RandomDeadlockRule>(paperEvents);
+    YieldSettings settings;
+    settings.paperEvents = paperEvents;
+    return std::make_unique<YieldDeadlockRule>(settings);
 }
 
 } // namespace coopdyna

@@ -15,7 +15,8 @@
 
 namespace coopdyna {
 
-enum class DeadlockRule; // experiment/ExperimentConfig.h
+enum class DeadlockRule;   // experiment/ExperimentConfig.h
+enum class DeadlockEvents; // experiment/ExperimentConfig.h
 
 // What one robot brings to a step: where it is, what it chose, and what it knows. Pointers are
 // non-owning, must be set for a present robot, and are only read during resolve().
@@ -47,6 +48,19 @@ RobotSituation situationOf(const DynaAgent& agent, Action choice, long sinceTarg
 // Returns one flag per robot.
 std::vector<bool> findDeadlocks(const std::vector<RobotSituation>& robots, const Maze& arena);
 
+// The paper's deadlocks only (section 2.4, its words: "two or more agents prepare a step in the
+// real world to the same state", "two or more agents are face to face and plan to swap
+// positions"), among the robots' draws into cells the arena does not block. What the CSV's
+// `deadlocks` column counts under every rule. One flag per robot.
+std::vector<bool> findPaperDeadlocks(const std::vector<RobotSituation>& robots, const Maze& arena);
+
+// The robots' own moves where no rule acts: the robots in `ruled` stay (a rule moves them later),
+// and every other robot whose draw leads into the cell of a robot that stays, or that closes a ring
+// of robots each stepping into the next one's cell, stays too: it senses the robot ahead
+// (section 3.2). Such a robot waits by its own choice (not forced) and learns nothing from it.
+std::vector<TeamMove> blockedByRobots(const std::vector<RobotSituation>& robots, const Maze& arena,
+                                      const std::vector<bool>& ruled);
+
 // A rule that decides every robot's move for one step. Implementations may keep state between
 // steps (priorities, a plan being played), so use one resolver per team and call it every step.
 class DeadlockResolver {
@@ -60,13 +74,19 @@ public:
 
 // The paper's rule (section 2.4): each robot in a deadlock draws an action uniformly from those
 // its map allows and takes it if it is executable, learning nothing from it.
+// `paperEvents`: the rule acts on findPaperDeadlocks() only (blockedByRobots() for the rest);
+// otherwise on findDeadlocks().
 class RandomDeadlockRule final : public DeadlockResolver {
 public:
+    explicit RandomDeadlockRule(bool paperEvents = false) : paperEvents_(paperEvents) {}
     std::vector<TeamMove> resolve(const std::vector<RobotSituation>& robots,
                                   const Maze& arena) override;
+
+private:
+    bool paperEvents_;
 };
 
-std::unique_ptr<DeadlockResolver> makeDeadlockResolver(DeadlockRule rule);
+std::unique_ptr<DeadlockResolver> makeDeadlockResolver(DeadlockRule rule, DeadlockEvents events);
 
 // The moves every robot would make with no rule at all: its own choice, sensed.
 std::vector<TeamMove> chosenMoves(const std::vector<RobotSituation>& robots, const Maze& arena);

@@ -301,13 +301,14 @@ std::vector<TeamMove> YieldDeadlockRule::resolve(const std::vector<RobotSituatio
         }
     }
 
-    const std::vector<bool> flagged = findDeadlocks(robots, arena);
+    const std::vector<bool> flagged =
+        settings_.paperEvents ? findPaperDeadlocks(robots, arena) : findDeadlocks(robots, arena);
     std::vector<TeamMove> moves = chosenMoves(robots, arena);
     const bool anyFlagged = std::find(flagged.begin(), flagged.end(), true) != flagged.end();
     if (!plan_ && !anyFlagged) {
         for (int r = 0; r < n; ++r)
             keptHistory_[r] <<= 1;
-        return moves;
+        return settings_.paperEvents ? blockedByRobots(robots, arena, flagged) : moves;
     }
 
     const GridShape shape = arena.shape();

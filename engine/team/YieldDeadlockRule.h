@@ -25,6 +25,9 @@ struct YieldSettings {
     int retryAfter = 16;     // steps before a robot that searched may search again, doubled
     int maxRetryAfter = 512; // after each search up to this, reset when it reaches a target
     int maxPlanWaits = 3;    // a plan blocked by another robot this often is dropped
+    // PIBT starts only on findPaperDeadlocks() (or a plan); a robot stepping into one that stays
+    // then waits (blockedByRobots). False: on findDeadlocks().
+    bool paperEvents = false;
 };
 
 class YieldDeadlockRule final : public DeadlockResolver {

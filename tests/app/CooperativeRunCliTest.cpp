@@ -45,12 +45,12 @@ TEST(CooperativeCli, CsvHasEveryRobotsLegsInOrder) {
     ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
     const QStringList rows = lines(csv);
     ASSERT_EQ(rows.size(), 1 + 2 * 2 * 3 * 2); // runs x robots x trials x legs
-    EXPECT_EQ(rows[0], "run,robot,trial,leg,steps,deadlocks");
+    EXPECT_EQ(rows[0], "run,robot,trial,leg,steps,deadlocks,forced");
     QMap<QString, QStringList> perRobot; // "run,robot" -> "trial,leg" in the order written
     long deadlocks = 0;
     for (int i = 1; i < rows.size(); ++i) {
         const QStringList f = rows[i].split(',');
-        ASSERT_EQ(f.size(), 6);
+        ASSERT_EQ(f.size(), 7);
         perRobot[f[0] + "," + f[1]].append(f[2] + "," + f[3]);
         const int steps = f[4].toInt(), dl = f[5].toInt();
         EXPECT_GE(steps, 12); // the shortest path
@@ -65,6 +65,60 @@ TEST(CooperativeCli, CsvHasEveryRobotsLegsInOrder) {
     EXPECT_TRUE(r.out.contains("robot2_steps\trobot2_deadlocks"));
     EXPECT_TRUE(r.out.contains("mode cooperative,")) << r.out.toStdString();
     EXPECT_TRUE(r.out.contains(" 2 robots,")) << r.out.toStdString();
+}
+
+// The CSV's last column through the real binary: `forced` counts the steps a deadlock rule took
+// for a robot, `deadlocks` the paper's events only. Under --rules paper (the random-action rule on
+// the paper's events) the two are the same step for step; under the project's yield rule the rule
+// also forces steps that are no paper deadlock (pushes, planned moves); a robot alone has neither.
+TEST(CooperativeCli, ForcedColumnCountsTheStepsOfTheDeadlockRule) {
+    QTemporaryDir dir;
+    const QString csv = dir.filePath("legs.csv");
+    struct Sums {
+        long steps = 0, deadlocks = 0, forced = 0, rowsDiffering = 0;
+    };
+    auto run = [&](QStringList extra) {
+        QStringList args{"experiment",
+                         "--maze",
+                         maze("corridor-goal.maze"),
+                         "--trials",
+                         "2",
+                         "--runs",
+                         "2",
+                         "--max-steps",
+                         "20000",
+                         "--csv",
+                         csv};
+        args += extra;
+        const Result r = runCli(args);
+        EXPECT_EQ(r.exitCode, 0) << r.err.toStdString();
+        const QStringList rows = lines(csv);
+        EXPECT_EQ(rows.value(0), "run,robot,trial,leg,steps,deadlocks,forced");
+        Sums s;
+        for (int i = 1; i < rows.size(); ++i) {
+            const QStringList f = rows[i].split(',');
+            EXPECT_EQ(f.size(), 7) << rows[i].toStdString();
+            if (f.size() != 7) continue;
+            const long steps = f[4].toLong(), dl = f[5].toLong(), forced = f[6].toLong();
+            EXPECT_LE(dl, steps);
+            EXPECT_LE(forced, steps);
+            s.steps += steps;
+            s.deadlocks += dl;
+            s.forced += forced;
+            s.rowsDiffering += dl != forced;
+        }
+        return s;
+    };
+    const Sums paper = run({"--robots", "3", "--rules", "paper"});
+    EXPECT_GT(paper.deadlocks, 0);
+    EXPECT_EQ(paper.rowsDiffering, 0); // forced == deadlocks on every row
+    const Sums project = run({"--robots", "3"});
+    EXPECT_GT(project.forced, 0);
+    EXPECT_GT(project.rowsDiffering, 0);
+    const Sums alone = run({"--mode", "symmetric"});
+    EXPECT_GT(alone.steps, 0);
+    EXPECT_EQ(alone.deadlocks, 0);
+    EXPECT_EQ(alone.forced, 0);
 }
 
 TEST(CooperativeCli, TraceShowsLegalMovesAndTheDeadlockSteps) {

@@ -29,7 +29,7 @@ TEST(ExperimentCli, CsvHasOneRowPerLegWithTheExactHeader) {
     ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
     const QStringList rows = lines(csv);
     ASSERT_EQ(rows.size(), 1 + 2 * 3 * 2);
-    EXPECT_EQ(rows[0], "run,robot,trial,leg,steps,deadlocks");
+    EXPECT_EQ(rows[0], "run,robot,trial,leg,steps,deadlocks,forced");
     EXPECT_EQ(rows[1].section(',', 0, 3), "1,1,1,forward");
     EXPECT_EQ(rows[2].section(',', 0, 3), "1,1,1,back");
     EXPECT_EQ(rows[12].section(',', 0, 3), "2,1,3,back");
@@ -120,5 +120,83 @@ TEST(ExperimentCli, MaxStepsIsReportedAndTheRunStillEnds) {
     EXPECT_TRUE(r.err.contains("reached --max-steps 10")) << r.err.toStdString();
     const QStringList rows = lines(csv);
     ASSERT_EQ(rows.size(), 2);
-    EXPECT_EQ(rows[1], "1,1,1,forward,10,0");
+    EXPECT_EQ(rows[1], "1,1,1,forward,10,0,0");
+    EXPECT_TRUE(r.out.contains("capped legs: 1 (reached --max-steps 10; counted with 10 steps)"))
+        << r.out.toStdString();
+}
+
+namespace {
+
+// The `rules:` line `experiment` prints: the rules as the first run's engine holds them (read
+// back from its agent's parameters and the executor's config).
+QString rulesLine(const QStringList& extra) {
+    QStringList args{"experiment", "--maze", maze("dyna-maze.maze"), "--mode", "symmetric",
+                     "--trials",   "1",      "--planning-steps",     "5"};
+    args += extra;
+    const Result r = runCli(args);
+    EXPECT_EQ(r.exitCode, 0) << r.err.toStdString();
+    for (const QString& line : r.out.split('\n'))
+        if (line.startsWith("rules: ")) return line.mid(7);
+    ADD_FAILURE() << "no rules line in " << r.out.toStdString();
+    return {};
+}
+
+const QString kProject = "planner dyna-pi alpha 4 beta 0.1 gamma 0.9 planning-steps 5 step-cost "
+                         "0.01 policy-limit 8 revisit-scale 4 dead-ends keep sharing oriented "
+                         "mark-free-on-receipt on deadlock yield deadlock-events extended";
+const QString kPaper = "planner dyna-pi alpha 4 beta 0.1 gamma 0.9 planning-steps 5 step-cost 0 "
+                       "policy-limit none revisit-scale 0 dead-ends transform sharing paper "
+                       "mark-free-on-receipt off deadlock random deadlock-events paper";
+
+} // namespace
+
+TEST(ExperimentCli, RulesPresetsReachTheEngine) {
+    EXPECT_EQ(rulesLine({}), kProject);
+    EXPECT_EQ(rulesLine({"--rules", "project"}), kProject);
+    EXPECT_EQ(rulesLine({"--rules", "paper"}), kPaper);
+}
+
+// Every switch, set the other way from each preset, reaches the engine: from the paper, the
+// project's value of each rule gives the project; from the project, the paper's gives the paper.
+TEST(ExperimentCli, EveryRuleOptionOverridesThePreset) {
+    const QStringList toProject{
+        "--step-cost", "0.01",  "--policy-limit",    "8",        "--revisit-scale",        "4",
+        "--dead-ends", "keep",  "--sharing",         "oriented", "--mark-free-on-receipt", "on",
+        "--deadlock",  "yield", "--deadlock-events", "extended"};
+    const QStringList toPaper{
+        "--step-cost", "0",         "--policy-limit",    "none",  "--revisit-scale",        "0",
+        "--dead-ends", "transform", "--sharing",         "paper", "--mark-free-on-receipt", "off",
+        "--deadlock",  "random",    "--deadlock-events", "paper"};
+    EXPECT_EQ(rulesLine(QStringList{"--rules", "paper"} + toProject), kProject);
+    EXPECT_EQ(rulesLine(QStringList{"--rules", "project"} + toPaper), kPaper);
+    // One at a time: the paper plus a step cost is the paper with only the step cost changed.
+    QString paperWithCost = kPaper;
+    paperWithCost.replace("step-cost 0 ", "step-cost 0.01 ");
+    EXPECT_EQ(rulesLine({"--rules", "paper", "--step-cost", "0.01"}), paperWithCost);
+    // The old flag still works, and the parameters the preset pins can be changed too.
+    QString transformed = kProject;
+    transformed.replace("dead-ends keep", "dead-ends transform");
+    EXPECT_EQ(rulesLine({"--transform-dead-ends"}), transformed);
+    QString gamma = kPaper;
+    gamma.replace("gamma 0.9", "gamma 0.95");
+    EXPECT_EQ(rulesLine({"--rules", "paper", "--gamma", "0.95"}), gamma);
+}
+
+TEST(ExperimentCli, BadRuleValuesExitTwoNamingTheOption) {
+    const QStringList base{"experiment", "--maze", maze("dyna-maze.maze"), "--mode", "symmetric"};
+    const QList<QPair<QStringList, QString>> cases{
+        {{"--rules", "literal"}, "--rules: 'literal' is not paper or project"},
+        {{"--sharing", "phase"}, "--sharing: 'phase' is not oriented or paper"},
+        {{"--mark-free-on-receipt", "yes"}, "--mark-free-on-receipt: 'yes' is not on or off"},
+        {{"--dead-ends", "some"}, "--dead-ends: 'some' is not keep or transform"},
+        {{"--deadlock-events", "all"}, "--deadlock-events: 'all' is not extended or paper"},
+        {{"--policy-limit", "-1"}, "--policy-limit: must be positive, or none for no bound"},
+        {{"--dead-ends", "keep", "--transform-dead-ends"},
+         "--transform-dead-ends contradicts --dead-ends keep"},
+    };
+    for (const auto& [extra, message] : cases) {
+        const Result r = runCli(base + extra);
+        EXPECT_EQ(r.exitCode, 2) << extra.join(' ').toStdString();
+        EXPECT_TRUE(r.err.contains(message)) << r.err.toStdString();
+    }
 }

@@ -2,6 +2,7 @@
 
 #include <QDir>
 #include <QFile>
+#include <QMap>
 #include <QProcess>
 #include <QTemporaryDir>
 #include <QThread>
@@ -109,4 +110,53 @@ TEST(SweepCli, BadConfigsNameTheProblem) {
               2);
     EXPECT_TRUE(err.contains("'astar'")) << err.toStdString();
     EXPECT_FALSE(QFile::exists(dir.filePath("o.csv")));
+}
+
+// A sweep config's "rules" key and its variants: the preset reaches every job (its rule columns),
+// keys given override it, variants replace keys and are crossed, and the rows end with `forced`.
+TEST(SweepCli, RulesPresetAndVariantsReachTheJobs) {
+    QTemporaryDir dir;
+    write(dir.filePath("r.json"),
+          QByteArray("{ \"mazes\": [\"") + COOPDYNA_MAZE_DIR +
+              "/dyna-maze.maze\"], \"modes\": \"symmetric\", \"robots\": 1, \"trials\": 1,\n"
+              "  \"runs\": 2, \"planning-steps\": 5, \"max-steps\": 3000,\n"
+              "  \"variants\": [[{\"label\": \"paper\", \"rules\": \"paper\"},\n"
+              "                 {\"label\": \"project\", \"rules\": \"project\"}],\n"
+              "                [{\"label\": \"as is\"},\n"
+              "                 {\"label\": \"cost\", \"step-cost\": 0.05, \"sharing\": "
+              "\"oriented\",\n"
+              "                  \"policy-limit\": 5, \"mark-free-on-receipt\": \"on\"}]] }\n");
+    ASSERT_EQ(runSweepCli({"sweep", "--config", dir.filePath("r.json"), "--out",
+                           dir.filePath("r.csv"), "--jobs", "1"}),
+              0);
+    const QList<QByteArray> rows = readAll(dir.filePath("r.csv")).trimmed().split('\n');
+    const QList<QByteArray> header = rows[0].split(',');
+    EXPECT_EQ(header.last(), "forced");
+    auto column = [&](const QList<QByteArray>& row, const char* name) {
+        return row.value(static_cast<int>(header.indexOf(name)));
+    };
+    ASSERT_EQ(rows.size(), 1 + 4 * 2 * 2); // 4 variants x 2 runs x 2 legs
+    QMap<QByteArray, QByteArray> seen;     // variant -> its rule columns
+    for (int i = 1; i < rows.size(); ++i) {
+        const QList<QByteArray> r = rows[i].split(',');
+        ASSERT_EQ(r.size(), header.size());
+        seen[column(r, "variant")] = column(r, "step_cost") + " " + column(r, "policy_limit") +
+                                     " " + column(r, "revisit_scale") + " " +
+                                     column(r, "dead_ends") + " " + column(r, "sharing") + " " +
+                                     column(r, "mark_free_on_receipt") + " " +
+                                     column(r, "deadlock") + " " + column(r, "deadlock_events");
+    }
+    EXPECT_EQ(seen.value("paper / as is"), "0 none 0 transform paper off random paper");
+    EXPECT_EQ(seen.value("paper / cost"), "0.05 5 0 transform oriented on random paper");
+    EXPECT_EQ(seen.value("project / as is"), "0.01 8 4 keep oriented on yield extended");
+    EXPECT_EQ(seen.value("project / cost"), "0.05 5 4 keep oriented on yield extended");
+    // Bad rules are refused, naming the key.
+    write(dir.filePath("bad.json"), QByteArray("{ \"mazes\": [\"") + COOPDYNA_MAZE_DIR +
+                                        "/dyna-maze.maze\"], \"rules\": \"literal\" }\n");
+    QString err;
+    EXPECT_EQ(runSweepCli(
+                  {"sweep", "--config", dir.filePath("bad.json"), "--out", dir.filePath("bad.csv")},
+                  &err),
+              2);
+    EXPECT_TRUE(err.contains("rules: 'literal' is not paper or project")) << err.toStdString();
 }

@@ -9,6 +9,7 @@ add_executable(engine_tests
   TrapTest.cpp
   MazeGeneratorTest.cpp
   PlannerTest.cpp
+  PaperRulesTest.cpp
   CheckpointTest.cpp
 )
 target_link_libraries(engine_tests PRIVATE coopdyna_engine GTest::gtest_main)

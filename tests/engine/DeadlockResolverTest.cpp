@@ -206,7 +206,8 @@ TEST(YieldRule, ARobotThatLeftTheArenaBlocksNoOne) {
                                   standing(gone, Cell{0, 1}, Action::Left, 3)};
     s[1].present = false;
     for (auto rule : {DeadlockRule::Yield, DeadlockRule::Random}) {
-        const std::vector<TeamMove> moves = makeDeadlockResolver(rule)->resolve(s, m);
+        const std::vector<TeamMove> moves =
+            makeDeadlockResolver(rule, DeadlockEvents::Extended)->resolve(s, m);
         EXPECT_EQ(moves[0].outcome, StepOutcome::Moved);
         EXPECT_FALSE(moves[0].forced);
     }

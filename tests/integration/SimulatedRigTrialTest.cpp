@@ -83,11 +83,11 @@ TEST(SimulatedRigTrial, CliRunWritesTheExperimentCsv) {
     ASSERT_TRUE(file.open(QIODevice::ReadOnly | QIODevice::Text));
     const QStringList lines = QString::fromUtf8(file.readAll()).split('\n', Qt::SkipEmptyParts);
     ASSERT_EQ(lines.size(), 5);
-    EXPECT_EQ(lines[0], "run,robot,trial,leg,steps,deadlocks");
+    EXPECT_EQ(lines[0], "run,robot,trial,leg,steps,deadlocks,forced");
     int forward = 0, back = 0;
     for (int i = 1; i < lines.size(); ++i) {
         const QStringList f = lines[i].split(',');
-        ASSERT_EQ(f.size(), 6) << lines[i].toStdString();
+        ASSERT_EQ(f.size(), 7) << lines[i].toStdString();
         EXPECT_EQ(f[0], "1");
         EXPECT_TRUE(f[1] == "1" || f[1] == "2");
         EXPECT_EQ(f[2], "1");

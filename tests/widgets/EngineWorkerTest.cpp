@@ -173,13 +173,14 @@ private slots:
         QCOMPARE(lines.size(), 1 + legs.count());
         for (int i = 0; i < legs.count(); ++i) {
             const LegRecord leg = legs.at(i).at(0).value<LegRecord>();
-            const QString expected = QStringLiteral("%1,%2,%3,%4,%5,%6")
+            const QString expected = QStringLiteral("%1,%2,%3,%4,%5,%6,%7")
                                          .arg(leg.run)
                                          .arg(leg.robot)
                                          .arg(leg.trial)
                                          .arg(QString::fromLatin1(legName(leg.leg)))
                                          .arg(leg.steps)
-                                         .arg(leg.deadlocks);
+                                         .arg(leg.deadlocks)
+                                         .arg(leg.forced);
             QCOMPARE(lines.at(i + 1), expected);
             QVERIFY(leg.steps > 0);
         }
