@@ -6,6 +6,7 @@
 #include <QGridLayout>
 #include <QGroupBox>
 #include <QPushButton>
+#include <QSignalBlocker>
 #include <QSpinBox>
 #include <QStyle>
 #include <QVBoxLayout>
@@ -44,6 +45,15 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     parameters_ = new QGroupBox(tr("Experiment"));
     auto* form = new QFormLayout(parameters_);
     form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+    rules_ = new QComboBox;
+    rules_->addItem(tr("Project"), int(RulesPreset::Project));
+    rules_->addItem(tr("Paper (literal)"), int(RulesPreset::Paper));
+    rules_->addItem(tr("Custom"), -1);
+    rules_->setObjectName(QStringLiteral("rulesPreset"));
+    rules_->setToolTip(tr("Project: the project's rules (step cost, bounded policy, revisit rule, "
+                          "dead ends kept, oriented sharing, yield). Paper (literal): the paper as "
+                          "written, the same as --rules paper. Changing a field makes it Custom "
+                          "(docs/paper-fidelity.md)."));
     mode_ = new QComboBox;
     mode_->addItem(tr("Dyna (classic)"), int(ExperimentMode::Dyna));
     mode_->addItem(tr("Symmetric"), int(ExperimentMode::Symmetric));
@@ -71,6 +81,7 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     deadlock_->addItem(tr("Yield"), int(DeadlockRule::Yield));
     seed_ = intBox(0, 2147483647, tr("Seed: the same seed gives the same run"));
     maxSteps_ = intBox(1, 100000000, tr("A leg that reaches this many steps ends the robot's run"));
+    form->addRow(tr("Rules"), rules_);
     form->addRow(tr("Mode"), mode_);
     form->addRow(tr("Planner"), planner_);
     form->addRow(tr("Robots"), robots_);
@@ -152,8 +163,53 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
         emit robotsChanged(n);
     });
 
+    connect(rules_, &QComboBox::currentIndexChanged, this,
+            [this] { applyPreset(rules_->currentData().toInt()); });
+    for (QDoubleSpinBox* box : {alpha_, beta_, gamma_, stepCost_})
+        connect(box, &QDoubleSpinBox::valueChanged, this, &TrialControlsPanel::updatePresetLabel);
+    connect(planning_, &QSpinBox::valueChanged, this, &TrialControlsPanel::updatePresetLabel);
+    for (QComboBox* box : {planner_, deadlock_})
+        connect(box, &QComboBox::currentIndexChanged, this, &TrialControlsPanel::updatePresetLabel);
+
     setConfig(ExperimentConfig{});
     setEngineState(EngineState::Idle);
+}
+
+void TrialControlsPanel::applyPreset(int preset) {
+    if (preset < 0) return; // Custom: the settings stay as they are
+    ExperimentConfig c = config();
+    applyRulesPreset(static_cast<RulesPreset>(preset), c);
+    setConfig(c);
+}
+
+namespace {
+
+bool sameRules(const ExperimentConfig& a, const ExperimentConfig& b) {
+    const DynaParameters &p = a.params, &q = b.params;
+    return p.planner == q.planner && p.alpha == q.alpha && p.beta == q.beta && p.gamma == q.gamma &&
+           p.planningSteps == q.planningSteps && p.stepCost == q.stepCost &&
+           p.policyLimit == q.policyLimit && p.revisitScale == q.revisitScale &&
+           p.keepDeadEnds == q.keepDeadEnds && p.sharing == q.sharing &&
+           p.markFreeOnReceipt == q.markFreeOnReceipt && a.deadlock == b.deadlock &&
+           a.deadlockEvents == b.deadlockEvents;
+}
+
+} // namespace
+
+void TrialControlsPanel::updatePresetLabel() {
+    const ExperimentConfig c = config();
+    int match = -1;
+    for (RulesPreset preset : {RulesPreset::Project, RulesPreset::Paper}) {
+        ExperimentConfig p = c;
+        applyRulesPreset(preset, p);
+        if (sameRules(c, p)) match = int(preset);
+    }
+    const QSignalBlocker block(rules_); // a label, not a choice: nothing is applied
+    rules_->setCurrentIndex(rules_->findData(match));
+}
+
+QString TrialControlsPanel::rulesPreset() const {
+    return rules_->currentText();
 }
 
 void TrialControlsPanel::updateModeDependents() {
@@ -206,10 +262,20 @@ ExperimentConfig TrialControlsPanel::config() const {
     c.deadlock = static_cast<DeadlockRule>(deadlock_->currentData().toInt());
     c.seed = static_cast<std::uint64_t>(seed_->value());
     c.maxSteps = maxSteps_->value();
+    c.params.policyLimit = hidden_.params.policyLimit;
+    c.params.revisitScale = hidden_.params.revisitScale;
+    c.params.keepDeadEnds = hidden_.params.keepDeadEnds;
+    c.params.sharing = hidden_.params.sharing;
+    c.params.markFreeOnReceipt = hidden_.params.markFreeOnReceipt;
+    c.params.epsilon = hidden_.params.epsilon;
+    c.params.priorityThreshold = hidden_.params.priorityThreshold;
+    c.deadlockEvents = hidden_.deadlockEvents;
     return c;
 }
 
 void TrialControlsPanel::setConfig(const ExperimentConfig& c) {
+    hidden_ = c;
+    const QSignalBlocker block(rules_);
     mode_->setCurrentIndex(mode_->findData(int(c.mode)));
     robots_->setValue(c.robots);
     trials_->setValue(c.trials);
@@ -225,6 +291,7 @@ void TrialControlsPanel::setConfig(const ExperimentConfig& c) {
     seed_->setValue(static_cast<int>(std::min<std::uint64_t>(c.seed, 2147483647)));
     maxSteps_->setValue(c.maxSteps);
     updateModeDependents();
+    updatePresetLabel();
 }
 
 double TrialControlsPanel::ticksPerSecond() const {

@@ -29,6 +29,10 @@ public:
 
     QPushButton* emergencyStopButton() const { return estop_; }
 
+    // The rules preset the settings match: "Project", "Paper (literal)" or "Custom" (the
+    // combo's text; docs/paper-fidelity.md).
+    QString rulesPreset() const;
+
     // What runs the trial: the closed-loop rig (simulated or hardware) or the fast grid executor.
     enum class Runner { Rig, Grid };
     Runner runner() const;
@@ -52,8 +56,14 @@ signals:
 
 private:
     void updateModeDependents();
+    void applyPreset(int preset);
+    void updatePresetLabel();
 
     QGroupBox* parameters_;
+    QComboBox* rules_;
+    // The rules the panel has no field for (policy limit, revisit rule, dead ends, sharing,
+    // marking on receipt, deadlock events): the preset's or setConfig()'s.
+    ExperimentConfig hidden_;
     QComboBox* mode_;
     QSpinBox* robots_;
     QSpinBox* trials_;

@@ -11,6 +11,7 @@
 #include <QSaveFile>
 #include <QStandardPaths>
 #include <algorithm>
+#include <cmath>
 
 namespace coopdyna {
 
@@ -25,13 +26,18 @@ QJsonObject experimentConfigJson(const ExperimentConfig& c) {
         {"gamma", c.params.gamma},
         {"planning_steps", c.params.planningSteps},
         {"step_cost", c.params.stepCost},
-        {"policy_limit", c.params.policyLimit},
+        // No bound (the paper's rules) is "none": JSON has no infinity.
+        {"policy_limit", std::isinf(c.params.policyLimit) ? QJsonValue(QStringLiteral("none"))
+                                                          : QJsonValue(c.params.policyLimit)},
         {"revisit_scale", c.params.revisitScale},
         {"seed", QString::number(c.seed)}, // a string: JSON numbers lose 64-bit seeds
         {"loss", c.loss},
         {"noise", c.noise},
         {"deadlock", QString::fromLatin1(deadlockRuleName(c.deadlock))},
         {"max_steps", c.maxSteps},
+        {"sharing", QString::fromLatin1(sharingRuleName(c.params.sharing))},
+        {"mark_free_on_receipt", c.params.markFreeOnReceipt},
+        {"deadlock_events", QString::fromLatin1(deadlockEventsName(c.deadlockEvents))},
     };
 }
 

@@ -10,6 +10,7 @@
 #include <QFileInfo>
 #include <QJsonDocument>
 #include <QUrl>
+#include <limits>
 
 namespace coopdyna {
 
@@ -84,13 +85,34 @@ std::optional<ExperimentConfig> sessionConfigFromJson(const QJsonObject& json, Q
     number("gamma", c.params.gamma);
     whole("planning_steps", c.params.planningSteps);
     number("step_cost", c.params.stepCost);
-    number("policy_limit", c.params.policyLimit);
+    if (json.value("policy_limit").toString() == QLatin1String("none"))
+        c.params.policyLimit = std::numeric_limits<double>::infinity();
+    else
+        number("policy_limit", c.params.policyLimit);
     number("revisit_scale", c.params.revisitScale);
     number("epsilon", c.params.epsilon);
     number("priority_threshold", c.params.priorityThreshold);
     if (!json.value("keep_dead_ends").isBool() && bad.isEmpty())
         bad = QStringLiteral("keep_dead_ends");
     c.params.keepDeadEnds = json.value("keep_dead_ends").toBool();
+    // Written since the rules presets (docs/paper-fidelity.md); older sessions had the project's.
+    if (json.contains("sharing")) {
+        if (const auto rule = sharingRuleFromName(name("sharing")))
+            c.params.sharing = *rule;
+        else if (bad.isEmpty())
+            bad = QStringLiteral("sharing");
+    }
+    if (json.contains("mark_free_on_receipt")) {
+        if (!json.value("mark_free_on_receipt").isBool() && bad.isEmpty())
+            bad = QStringLiteral("mark_free_on_receipt");
+        c.params.markFreeOnReceipt = json.value("mark_free_on_receipt").toBool();
+    }
+    if (json.contains("deadlock_events")) {
+        if (const auto events = deadlockEventsFromName(name("deadlock_events")))
+            c.deadlockEvents = *events;
+        else if (bad.isEmpty())
+            bad = QStringLiteral("deadlock_events");
+    }
     number("loss", c.loss);
     number("noise", c.noise);
     whole("max_steps", c.maxSteps);

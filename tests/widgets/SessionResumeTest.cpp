@@ -104,7 +104,7 @@ private slots:
         QVERIFY(checkpoint.csvRows >= 6);
         QCOMPARE(long(readAll(legs).count('\n')) - 1, checkpoint.csvRows); // pausing checkpoints
         // What a crash can leave: a row the checkpoint does not count and a torn last line.
-        append(legs, "1,2,99,back,5,0\n1,1,99,for");
+        append(legs, "1,2,99,back,5,0,0\n1,1,99,for");
         const QByteArray keptPrefix =
             readAll(legs).left(readLegsCsvPrefix(legs, checkpoint.csvRows).bytes);
 
@@ -157,7 +157,8 @@ private slots:
         // leg twice, every robot's every trial and leg once.
         const QByteArray resumedCsv = readAll(legs);
         QVERIFY(resumedCsv.startsWith(keptPrefix));
-        QVERIFY(!resumedCsv.contains(",99,"));
+        // (trial 99 is the appended row; a leg may well take 99 steps)
+        QVERIFY(!resumedCsv.contains(",99,back") && !resumedCsv.contains(",99,for"));
         const long rows = long(resumedCsv.count('\n')) - 1;
         const LegsCsvPrefix all =
             readLegsCsvPrefix(legs, rows); // throws on a row that does not parse
@@ -236,7 +237,7 @@ private slots:
         {
             QFile f(legs);
             QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
-            f.write(fullLegs.left(fullLegs.indexOf('\n') + 1) + "1,1,1,forward,12,0\n");
+            f.write(fullLegs.left(fullLegs.indexOf('\n') + 1) + "1,1,1,forward,12,0,0\n");
         }
         refused(dir, QStringLiteral("legs.csv: has 1 complete rows"));
         // The run's maze is missing.

@@ -2,12 +2,14 @@
 // state.
 #include "TrialControlsPanel.h"
 
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QSpinBox>
 #include <QTest>
+#include <cmath>
 
 using namespace coopdyna;
 
@@ -42,6 +44,62 @@ private slots:
         QCOMPARE(back.seed, std::uint64_t(99));
         QCOMPARE(back.maxSteps, 5000);
         QVERIFY(!validate(back).has_value());
+    }
+
+    // The rules preset: "Paper (literal)" gives what --rules paper gives, the fields show it, a
+    // changed field makes the settings Custom (the other rules stay), "Project" goes back.
+    void rulesPresetSetsEveryRuleAndFollowsEdits() {
+        TrialControlsPanel panel;
+        ExperimentConfig team;
+        team.robots = 3;
+        panel.setConfig(team);
+        auto* rules = panel.findChild<QComboBox*>(QStringLiteral("rulesPreset"));
+        QVERIFY(rules);
+        QCOMPARE(panel.rulesPreset(), QStringLiteral("Project"));
+        rules->setCurrentIndex(rules->findText(QStringLiteral("Paper (literal)")));
+        ExperimentConfig expected = team;
+        applyRulesPreset(RulesPreset::Paper, expected);
+        ExperimentConfig c = panel.config();
+        QCOMPARE(c.params.stepCost, 0.0);
+        QVERIFY(std::isinf(c.params.policyLimit));
+        QCOMPARE(c.params.revisitScale, 0.0);
+        QCOMPARE(c.params.keepDeadEnds, false);
+        QCOMPARE(c.params.sharing, SharingRule::Paper);
+        QCOMPARE(c.params.markFreeOnReceipt, false);
+        QCOMPARE(c.deadlock, DeadlockRule::Random);
+        QCOMPARE(c.deadlockEvents, DeadlockEvents::Paper);
+        QCOMPARE(c.params.gamma, 0.9);
+        QCOMPARE(c.robots, 3); // the team is not a rule
+        QVERIFY(!validate(c).has_value());
+        // The visible field shows the preset's value; editing it makes the settings Custom.
+        const auto boxes = panel.findChildren<QDoubleSpinBox*>();
+        QDoubleSpinBox* cost = nullptr;
+        for (QDoubleSpinBox* b : boxes)
+            if (b->toolTip().startsWith(QStringLiteral("Reward -cost"))) cost = b;
+        QVERIFY(cost);
+        QCOMPARE(cost->value(), 0.0);
+        cost->setValue(0.01);
+        QCOMPARE(panel.rulesPreset(), QStringLiteral("Custom"));
+        c = panel.config();
+        QCOMPARE(c.params.stepCost, 0.01);
+        QVERIFY(std::isinf(c.params.policyLimit)); // the paper's other rules stay
+        QCOMPARE(c.params.sharing, SharingRule::Paper);
+        // Back to the paper's value: it is the paper again.
+        cost->setValue(0.0);
+        QCOMPARE(panel.rulesPreset(), QStringLiteral("Paper (literal)"));
+        rules->setCurrentIndex(rules->findText(QStringLiteral("Project")));
+        c = panel.config();
+        QCOMPARE(c.params.stepCost, 0.01);
+        QCOMPARE(c.params.policyLimit, 8.0);
+        QCOMPARE(c.params.sharing, SharingRule::Oriented);
+        QCOMPARE(c.deadlock, DeadlockRule::Yield);
+        QCOMPARE(c.deadlockEvents, DeadlockEvents::Extended);
+        // A config given to the panel shows its preset.
+        ExperimentConfig paper;
+        applyRulesPreset(RulesPreset::Paper, paper);
+        panel.setConfig(paper);
+        QCOMPARE(panel.rulesPreset(), QStringLiteral("Paper (literal)"));
+        QVERIFY(std::isinf(panel.config().params.policyLimit));
     }
 
     // Every number field refuses what is out of its range or not a number as it is typed: whatever
