@@ -33,6 +33,7 @@ if(COOPDYNA_BUILD_GUI)
   set_source_files_properties(${PROJECT_SOURCE_DIR}/resources/coopdyna.qrc PROPERTIES SKIP_AUTORCC OFF)
   add_library(coopdyna_figure_commands STATIC
     cli/FigureCommand.cpp
+    cli/AblationFigure.cpp
     cli/PlotCharts.cpp
     cli/StudyFigures.cpp
     ${PROJECT_SOURCE_DIR}/resources/coopdyna.qrc

@@ -2,6 +2,7 @@
 
 #include "ArenaPainter.h"
 #include "TeamSnapshot.h"
+#include "cli/AblationFigure.h"
 #include "cli/CliSupport.h"
 #include "cli/PlotCharts.h"
 #include "cli/StudyFigures.h"
@@ -27,6 +28,8 @@ static void initFigureResources() {
 namespace coopdyna::cli {
 
 namespace {
+
+constexpr int kFigure4PaperMaxSteps = 20000;
 
 constexpr ArenaLayers kPolicyLayers =
     ArenaLayer::Grid | ArenaLayer::Obstacles | ArenaLayer::GoalAndHomes | ArenaLayer::PolicyArrows;
@@ -135,8 +138,10 @@ ExperimentConfig figure4Config(ExperimentMode mode, bool paperLiteral, int runs,
     c.runs = runs;
     c.seed = seed;
     if (paperLiteral) {
-        c.params.stepCost = 0.0;
-        c.deadlock = DeadlockRule::Random;
+        // The paper as written (--rules paper): its legs can wander for long, so they are capped
+        // at kFigure4PaperMaxSteps (a capped leg counts that many steps and ends the robot's run).
+        applyRulesPreset(RulesPreset::Paper, c);
+        c.maxSteps = kFigure4PaperMaxSteps;
     }
     return c;
 }
@@ -160,8 +165,9 @@ QImage figure4(const Maze& maze, int runs, std::uint64_t seed) {
         const TrialStatistics s = runTrials(maze, single);
         const TrialStatistics c = runTrials(maze, team);
         const QString setting =
-            literal ? QStringLiteral("paper's settings (step cost 0, random deadlock rule)")
-                    : QStringLiteral("defaults (step cost 0.01, yield rule)");
+            literal ? QStringLiteral("paper (literal), --rules paper, legs capped at %1")
+                          .arg(kFigure4PaperMaxSteps)
+                    : QStringLiteral("project rules (defaults)");
         const QString runsText = QStringLiteral(", mean of %1 runs").arg(runs);
         PlotSpec steps{QStringLiteral("Steps per trial: ") + setting,
                        QStringLiteral("trial"),
@@ -288,13 +294,13 @@ int runFigureCommand(const QStringList& args) {
         "a "
         "sweep CSV (docs/study.md).");
     p.addHelpOption();
-    p.addPositionalArgument("figure", "1, 4, 5 or study");
+    p.addPositionalArgument("figure", "1, 4, 5, study or ablation");
     p.addOptions({
         {"out", "The PNG to write (default figure-N.png).", "FILE"},
         {"maze", "The maze (default: the figure's own, built in).", "FILE"},
         {"runs", "Figure 4: runs to average over (default 30).", "R", "30"},
         {"seed", "Seed (default 1).", "S", "1"},
-        {"csv", "study: the sweep CSV to read (repeatable).", "FILE"},
+        {"csv", "study, ablation: the sweep CSV to read (repeatable).", "FILE"},
         {"out-dir", "study: the folder for the PNGs (default .).", "DIR", "."},
         {"prefix", "study: file name prefix (default study-).", "TEXT", "study-"},
     });
@@ -306,9 +312,17 @@ int runFigureCommand(const QStringList& args) {
     if (!qobject_cast<QApplication*>(QCoreApplication::instance()))
         throw std::logic_error("the figure command needs a QApplication (makeFigureApplication)");
     const QStringList positional = p.positionalArguments();
-    if (positional.size() != 1) throw BadInput("give one figure: 1, 4, 5 or study");
+    if (positional.size() != 1) throw BadInput("give one figure: 1, 4, 5, study or ablation");
     const QString which = positional.front();
     const std::uint64_t seed = unsignedOption(p, "seed");
+    if (which == "ablation") {
+        if (!p.isSet("csv")) throw BadInput("ablation: --csv FILE is required");
+        const std::vector<AblationCell> cells = readAblation(p.values("csv"));
+        const QString out = p.isSet("out") ? p.value("out") : QStringLiteral("ablation.png");
+        renderAblationFigure(cells, out);
+        std::printf("%s\nwrote %s\n", ablationTable(cells).c_str(), qPrintable(out));
+        return kExitOk;
+    }
     if (which == "study") {
         if (!p.isSet("csv")) throw BadInput("study: --csv FILE is required");
         const QStringList written =
@@ -323,7 +337,8 @@ int runFigureCommand(const QStringList& args) {
     else if (which == "4" || which == "5")
         defaultMaze = QStringLiteral(":/coopdyna/mazes/paper-two-robots.maze");
     else
-        throw BadInput("'" + which.toStdString() + "' is not a figure: give 1, 4, 5 or study");
+        throw BadInput("'" + which.toStdString() +
+                       "' is not a figure: give 1, 4, 5, study or ablation");
     const int runs = static_cast<int>(integerOption(p, "runs", 1, 100000));
     const Maze maze = loadMaze(p.isSet("maze") ? p.value("maze") : defaultMaze);
     if (robotHomes(maze, which == "1" ? 1 : 2).empty())

@@ -2,6 +2,7 @@
 // arrows drawn where the tables say), the study's averaging, and the PNGs the real command writes.
 #include "cli/FigureCommand.h"
 
+#include "cli/AblationFigure.h"
 #include "cli/CliSupport.h"
 #include "cli/PlotCharts.h"
 #include "cli/StudyFigures.h"
@@ -14,6 +15,7 @@
 #include <QImage>
 #include <QProcess>
 #include <QTemporaryDir>
+#include <cmath>
 #include <gtest/gtest.h>
 #include <set>
 
@@ -194,6 +196,63 @@ TEST(StudyData, MeansOverRunsRobotsAndLegsAndFirstTrips) {
     const QImage speed(dir.filePath("out/s-speedup.png"));
     EXPECT_EQ(speed.size(), QSize(1280, 480));
     EXPECT_TRUE(hasColourNear(speed, cli::seriesColour(0)));
+}
+
+// The ablation's numbers (docs/paper-fidelity.md): first trip and trial 5 per run (mean over the
+// robots), their mean and 95 % t-interval over runs, capped legs = legs at max_steps.
+TEST(AblationData, MeansIntervalsAndCappedLegs) {
+    QTemporaryDir dir;
+    const QString csv = dir.filePath("ablation.csv");
+    QFile f(csv);
+    ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+    f.write("job,variant,max_steps,run,robot,trial,leg,steps\n"
+            "0,arena / paper,300,1,1,1,forward,100\n"
+            "0,arena / paper,300,1,1,5,forward,10\n"
+            "0,arena / paper,300,1,1,5,back,20\n"
+            "1,arena / paper,300,2,1,1,forward,200\n"
+            "1,arena / paper,300,2,1,5,forward,30\n"
+            "1,arena / paper,300,2,1,5,back,10\n"
+            "2,arena / paper,300,3,1,1,forward,300\n" // capped: the run ends
+            "3,arena / project,300,1,1,1,forward,50\n"
+            "4,other / project,300,1,1,1,forward,40\n"
+            "4,other / project,300,1,2,1,forward,60\n");
+    f.close();
+    const std::vector<cli::AblationCell> cells = cli::readAblation({csv});
+    ASSERT_EQ(cells.size(), 3u);
+    EXPECT_EQ(cells[0].arena, "arena");
+    EXPECT_EQ(cells[0].variant, "paper");
+    EXPECT_DOUBLE_EQ(cells[0].firstTrip.mean, 200);
+    EXPECT_EQ(cells[0].firstTrip.runs, 3);
+    EXPECT_NEAR(cells[0].firstTrip.half, 4.303 * 100 / std::sqrt(3.0), 1e-9); // t(2), sd 100
+    EXPECT_DOUBLE_EQ(cells[0].trial5.mean, 17.5); // runs: (10+20)/2 and (30+10)/2
+    EXPECT_EQ(cells[0].trial5.runs, 2);
+    EXPECT_NEAR(cells[0].trial5.half, 12.706 * std::sqrt(12.5) / std::sqrt(2.0), 1e-9);
+    EXPECT_EQ(cells[0].cappedLegs, 1);
+    EXPECT_EQ(cells[0].legs, 7);
+    EXPECT_EQ(cells[1].variant, "project");
+    EXPECT_EQ(cells[1].trial5.runs, 0);
+    EXPECT_EQ(cells[2].arena, "other");
+    EXPECT_DOUBLE_EQ(cells[2].firstTrip.mean, 50); // one run: the mean of its two robots
+    const std::string table = cli::ablationTable(cells);
+    EXPECT_NE(table.find("| 1 | paper | 200 ± 248 (n 3) | 17.5 ± 31.8 (n 2) | 1 / 7 |"),
+              std::string::npos)
+        << table;
+    cli::renderAblationFigure(cells, dir.filePath("a.png"));
+    const QImage image(dir.filePath("a.png"));
+    EXPECT_EQ(image.size(), QSize(1440, 420));
+    EXPECT_TRUE(hasColourNear(image, cli::seriesColour(0)));
+    // A CSV without the variant column is refused, naming it.
+    QFile g(dir.filePath("plain.csv"));
+    ASSERT_TRUE(g.open(QIODevice::WriteOnly));
+    g.write("job,maze,steps\n0,m,5\n");
+    g.close();
+    try {
+        cli::readAblation({dir.filePath("plain.csv")});
+        ADD_FAILURE() << "no error";
+    } catch (const cli::BadInput& e) {
+        EXPECT_NE(std::string(e.what()).find("plain.csv:1: no column 'variant'"), std::string::npos)
+            << e.what();
+    }
 }
 
 TEST(StudyData, MalformedRowNamesFileAndLine) {
