@@ -40,7 +40,7 @@ const std::vector<std::pair<const char*, std::function<std::string(const QString
             {"calibration", [](const QString& p) { return loadCalibrationFile(p).error; }},
             {"robot markers", [](const QString& p) { return loadRobotMarkerConfig(p).error; }},
             {"rig config",
-             [](const QString& p) { return loadRobotsConfig(p).error.toStdString(); }},
+             [](const QString& p) { return rig::loadRobotsConfig(p).error.toStdString(); }},
             {"checkpoint",
              [](const QString& p) {
                  try {

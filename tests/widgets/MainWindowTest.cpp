@@ -136,13 +136,14 @@ private slots:
             c.seed = 4242;
             c.params.planningSteps = 37;
             window.controls()->setConfig(c);
-            window.resize(1301, 951); // above the docks' minimum size
+            window.resize(1301,
+                          1001); // above the docks' minimum size (the trial panel has a Rules row)
             QVERIFY(window.close());
         }
         MainWindow again(o, paperMaze(), QString());
         QCOMPARE(again.controls()->config().seed, std::uint64_t(4242));
         QCOMPARE(again.controls()->config().params.planningSteps, 37);
-        QCOMPARE(again.size(), QSize(1301, 951));
+        QCOMPARE(again.size(), QSize(1301, 1001));
     }
 
     void statusRatesBelowOneASecondAreNotShownAsZero() {
