@@ -200,3 +200,18 @@ TEST(ExperimentCli, BadRuleValuesExitTwoNamingTheOption) {
         EXPECT_TRUE(r.err.contains(message)) << r.err.toStdString();
     }
 }
+
+// `run` (the simulated rig) takes the same rules options: the preset and an override reach it.
+TEST(RunCli, RulesPresetAndOverridesReachTheRig) {
+    QTemporaryDir dir;
+    const QString csv = dir.filePath("rig.csv");
+    const Result r = runCli({"run", "--maze", maze("figure1-4x4.maze"), "--mode", "symmetric",
+                             "--trials", "1", "--poses", "truth", "--time-scale", "0", "--rules",
+                             "paper", "--step-cost", "0.01", "--csv", csv});
+    ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
+    QString expected = kPaper;
+    expected.replace("planning-steps 5", "planning-steps 100")
+        .replace("step-cost 0 ", "step-cost 0.01 ");
+    EXPECT_TRUE(r.out.contains("rules: " + expected + "\n")) << r.out.toStdString();
+    EXPECT_EQ(lines(csv).value(0), "run,robot,trial,leg,steps,deadlocks,forced");
+}
