@@ -85,7 +85,7 @@ std::vector<LegRecord> keepCsvRows(const QString& path, long rows) {
 std::string legCsvRow(const LegRecord& leg) {
     return std::to_string(leg.run) + "," + std::to_string(leg.robot) + "," +
            std::to_string(leg.trial) + "," + legName(leg.leg) + "," + std::to_string(leg.steps) +
-           "," + std::to_string(leg.deadlocks);
+           "," + std::to_string(leg.deadlocks) + "," + std::to_string(leg.forced);
 }
 
 std::string traceCsvRow(const TraceRecord& t) {
@@ -198,7 +198,6 @@ int runExperimentCommand(const QStringList& args) {
         {"seed", "Seed of run 1; run i uses a seed derived from it (default 1).", "S", "1"},
         {"loss", "Probability that a message is lost (default 0).", "P", "0"},
         {"noise", "Std. deviation of the noise on shared policy values (default 0).", "SIGMA", "0"},
-        {"deadlock", "Deadlock rule: yield or random (default yield).", "RULE", "yield"},
         {"max-steps", "Steps after which a leg ends the robot's run (default 100000).", "M",
          "100000"},
         {"jobs",
@@ -233,17 +232,12 @@ int runExperimentCommand(const QStringList& args) {
     config.robots = static_cast<int>(integerOption(p, "robots", 1, kMaxRobots));
     if (config.mode != ExperimentMode::Cooperative && !p.isSet("robots")) config.robots = 1;
     config.trials = static_cast<int>(integerOption(p, "trials", 1, 1000000));
+    applyLearnerOptions(p, config);
     config.params.planningSteps = static_cast<int>(integerOption(p, "planning-steps", 0, 1000000));
-    applyLearnerOptions(p, config.params);
     config.runs = static_cast<int>(integerOption(p, "runs", 1, 1000000));
     config.seed = unsignedOption(p, "seed");
     config.loss = doubleOption(p, "loss");
     config.noise = doubleOption(p, "noise");
-    const auto rule = deadlockRuleFromName(p.value("deadlock").toStdString());
-    if (!rule)
-        throw BadInput("--deadlock: '" + p.value("deadlock").toStdString() +
-                       "' is not yield or random");
-    config.deadlock = *rule;
     config.maxSteps = static_cast<int>(integerOption(p, "max-steps", 1, 1000000000));
     const int jobs = static_cast<int>(integerOption(p, "jobs", 1, 256));
     if (jobs > 1 && (p.isSet("checkpoint") || p.isSet("resume")))
@@ -289,8 +283,9 @@ int runExperimentCommand(const QStringList& args) {
 
     std::unique_ptr<CsvWriter> csv;
     if (p.isSet("csv"))
-        csv = std::make_unique<CsvWriter>(p.value("csv"), "run,robot,trial,leg,steps,deadlocks",
-                                          true, resumeFrom.has_value());
+        csv = std::make_unique<CsvWriter>(p.value("csv"),
+                                          "run,robot,trial,leg,steps,deadlocks,forced", true,
+                                          resumeFrom.has_value());
     long csvRows = resumeFrom ? resumeFrom->csvRows : 0;
     std::unique_ptr<CsvWriter> trace;
     if (p.isSet("trace"))
@@ -301,12 +296,22 @@ int runExperimentCommand(const QStringList& args) {
     for (const LegRecord& leg : keptLegs)
         stats.add(leg);
     ProgressBar progress("experiment");
+    int cappedLegs = 0;
+    std::string engineRules; // the rules as the first run's engine holds them
+    {
+        const GridExecutor probe(maze, config, 1);
+        ExperimentConfig held = probe.config();
+        held.params = probe.robots().front().agent.parameters();
+        engineRules = describeRules(held);
+    }
     int firstRun = resumeFrom ? resumeFrom->run : 1;
     if (jobs > 1) {
         int committed = 0;
         runInParallel(maze, config, jobs, csv != nullptr, trace != nullptr, [&](RunOutput& o) {
-            for (const LegRecord& leg : o.legs)
+            for (const LegRecord& leg : o.legs) {
                 stats.add(leg);
+                if (leg.capped) ++cappedLegs;
+            }
             if (csv) csv->rows(o.csv);
             if (trace) trace->rows(o.trace);
             std::fputs(o.notes.c_str(), stderr);
@@ -335,7 +340,10 @@ int runExperimentCommand(const QStringList& args) {
             legEnded = true;
             if (csv) ++csvRows;
             if (csv) csv->row(legCsvRow(leg));
-            if (leg.capped) std::fputs(cappedLegNote(leg, config.maxSteps).c_str(), stderr);
+            if (leg.capped) {
+                ++cappedLegs;
+                std::fputs(cappedLegNote(leg, config.maxSteps).c_str(), stderr);
+            }
             double done = 0;
             for (const RobotRun& r : executor.robots())
                 done += std::min(1.0, (r.trial - 1.0) / config.trials);
@@ -357,6 +365,10 @@ int runExperimentCommand(const QStringList& args) {
         plannerName(config.params.planner), config.robots, config.robots == 1 ? "" : "s",
         config.trials, config.runs, config.runs == 1 ? "" : "s",
         static_cast<unsigned long long>(config.seed));
+    std::printf("rules: %s\n", engineRules.c_str());
+    if (cappedLegs > 0)
+        std::printf("capped legs: %d (reached --max-steps %d; counted with %d steps)\n", cappedLegs,
+                    config.maxSteps, config.maxSteps);
     std::printf("shortest path:");
     for (int r = 0; r < config.robots; ++r)
         std::printf(" robot %d %d", r + 1,

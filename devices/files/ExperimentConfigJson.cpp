@@ -1,6 +1,8 @@
 #include "files/ExperimentConfigJson.h"
 
+#include <cmath>
 #include <functional>
+#include <limits>
 #include <vector>
 
 namespace coopdyna {
@@ -88,7 +90,21 @@ const std::vector<Field>& fields() {
              return readWhole(v, c.params.planningSteps);
          }},
         parameter("step_cost", false, &DynaParameters::stepCost),
-        parameter("policy_limit", false, &DynaParameters::policyLimit),
+        // No bound (the paper's rules) is "none": JSON has no infinity.
+        {"policy_limit", false,
+         [](const ExperimentConfig& c) {
+             return std::isinf(c.params.policyLimit) ? QJsonValue(QStringLiteral("none"))
+                                                     : QJsonValue(c.params.policyLimit);
+         },
+         [](ExperimentConfig& c, const QJsonValue& v) {
+             if (v.toString() == QLatin1String("none")) {
+                 c.params.policyLimit = std::numeric_limits<double>::infinity();
+                 return true;
+             }
+             if (!v.isDouble()) return false;
+             c.params.policyLimit = v.toDouble();
+             return true;
+         }},
         parameter("revisit_scale", false, &DynaParameters::revisitScale),
         parameter("epsilon", true, &DynaParameters::epsilon),
         parameter("priority_threshold", true, &DynaParameters::priorityThreshold),
@@ -96,6 +112,38 @@ const std::vector<Field>& fields() {
          [](ExperimentConfig& c, const QJsonValue& v) {
              if (!v.isBool()) return false;
              c.params.keepDeadEnds = v.toBool();
+             return true;
+         }},
+        // The next three are written since the rules presets (docs/paper-fidelity.md); a file
+        // without them had the project's rules, which are the defaults.
+        {"sharing", false,
+         [](const ExperimentConfig& c) {
+             return QString::fromLatin1(sharingRuleName(c.params.sharing));
+         },
+         [](ExperimentConfig& c, const QJsonValue& v) {
+             if (v.isUndefined()) return true;
+             const auto r = sharingRuleFromName(v.toString().toStdString());
+             if (!v.isString() || !r) return false;
+             c.params.sharing = *r;
+             return true;
+         }},
+        {"mark_free_on_receipt", false,
+         [](const ExperimentConfig& c) { return c.params.markFreeOnReceipt; },
+         [](ExperimentConfig& c, const QJsonValue& v) {
+             if (v.isUndefined()) return true;
+             if (!v.isBool()) return false;
+             c.params.markFreeOnReceipt = v.toBool();
+             return true;
+         }},
+        {"deadlock_events", false,
+         [](const ExperimentConfig& c) {
+             return QString::fromLatin1(deadlockEventsName(c.deadlockEvents));
+         },
+         [](ExperimentConfig& c, const QJsonValue& v) {
+             if (v.isUndefined()) return true;
+             const auto e = deadlockEventsFromName(v.toString().toStdString());
+             if (!v.isString() || !e) return false;
+             c.deadlockEvents = *e;
              return true;
          }},
         number("loss", false, &ExperimentConfig::loss),
