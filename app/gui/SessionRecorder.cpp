@@ -96,13 +96,14 @@ QString SessionRecorder::beginRun(int run, const Maze& maze, const ExperimentCon
 
 QString SessionRecorder::recordLeg(const LegRecord& leg) {
     if (QString e = open(); !e.isEmpty()) return e;
-    const QByteArray row = QStringLiteral("%1,%2,%3,%4,%5,%6\n")
+    const QByteArray row = QStringLiteral("%1,%2,%3,%4,%5,%6,%7\n")
                                .arg(leg.run)
                                .arg(leg.robot)
                                .arg(leg.trial)
                                .arg(QString::fromLatin1(legName(leg.leg)))
                                .arg(leg.steps)
                                .arg(leg.deadlocks)
+                               .arg(leg.forced)
                                .toUtf8();
     if (legs_->write(row) != row.size() || !legs_->flush())
         return QStringLiteral("%1: cannot write: %2").arg(legs_->fileName(), legs_->errorString());
