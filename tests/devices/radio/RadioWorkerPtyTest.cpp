@@ -143,15 +143,18 @@ TEST(RadioWorkerPty, ALostPortIsReportedOnceAndTheLinkReconnects) {
     QSignalSpy errors(&link, &RadioLink::errorOccurred);
     link.connectToPort();
     ASSERT_TRUE(connected.wait(2000));
-    pty->close(); // unplugged
+    // Unplugged: the device goes and so does its name (as udev removes the symlink). Keeping the
+    // alias on the closed pty's path was a race: another test running at the same time could be
+    // given the same /dev/pts number, and the link then connected to that test's terminal.
+    pty->close();
+    ASSERT_TRUE(QFile::remove(alias));
     ASSERT_TRUE(QTest::qWaitFor([&] { return disconnected.count() == 1; }, 3000));
     EXPECT_FALSE(link.isConnected());
-    // Several reconnect attempts fail meanwhile (the alias points at a dead pty): one report only.
+    // Several reconnect attempts fail meanwhile (the alias is gone): one report only.
     QTest::qWait(600);
     EXPECT_EQ(errors.count(), 1);
     // Plugged back in under the same name.
     auto again = std::make_unique<PseudoTerminal>();
-    ASSERT_TRUE(QFile::remove(alias));
     ASSERT_TRUE(QFile::link(QString::fromStdString(again->slavePath()), alias));
     ASSERT_TRUE(QTest::qWaitFor([&] { return connected.count() == 2; }, 3000));
     EXPECT_TRUE(link.isConnected());
