@@ -34,11 +34,31 @@ public:
             out.push_back(h_.toGround(p));
         return out;
     }
-    // Floor metres -> raw camera pixels.
+    // Floor metres -> raw camera pixels: the homography's inverse gives the undistorted pixel,
+    // then the lens (when known) bends it where the camera sees it (cv::projectPoints of the
+    // normalised ray K^-1 p with zero pose and the distortion coefficients). Without a lens, the
+    // plain homography. nullopt on the horizon. This is the one floor -> image map the GUI
+    // overlay draws through; a straight floor line comes out curved, so callers sample it.
     std::optional<Eigen::Vector2d> toImage(const Eigen::Vector2d& ground) const {
-        const auto ideal = h_.toImage(ground);
-        if (!ideal || !lens_) return ideal;
-        return lens_->distort(*ideal);
+        return toImage(std::vector<Eigen::Vector2d>{ground}).front();
+    }
+    // Many points at once (one cv::projectPoints call).
+    std::vector<std::optional<Eigen::Vector2d>>
+    toImage(const std::vector<Eigen::Vector2d>& ground) const {
+        std::vector<std::optional<Eigen::Vector2d>> out;
+        out.reserve(ground.size());
+        std::vector<Eigen::Vector2d> ideal;
+        ideal.reserve(ground.size());
+        for (const auto& g : ground) {
+            out.push_back(h_.toImage(g));
+            if (out.back()) ideal.push_back(*out.back());
+        }
+        if (!lens_ || ideal.empty()) return out;
+        const std::vector<Eigen::Vector2d> raw = lens_->distort(ideal);
+        std::size_t k = 0;
+        for (auto& p : out)
+            if (p) p = raw[k++];
+        return out;
     }
 
     const PlaneHomography& homography() const { return h_; }

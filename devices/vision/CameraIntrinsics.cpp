@@ -65,13 +65,28 @@ Eigen::Vector2d CameraIntrinsics::undistort(const Eigen::Vector2d& raw) const {
     return undistort(std::vector<Eigen::Vector2d>{raw}).front();
 }
 
-Eigen::Vector2d CameraIntrinsics::distort(const Eigen::Vector2d& ideal) const {
-    const Eigen::Vector3d ray = cameraMatrix.inverse() * ideal.homogeneous();
-    const std::vector<cv::Point3d> in{{ray.x() / ray.z(), ray.y() / ray.z(), 1.0}};
+std::vector<Eigen::Vector2d>
+CameraIntrinsics::distort(const std::vector<Eigen::Vector2d>& ideal) const {
+    if (ideal.empty()) return {};
+    const Eigen::Matrix3d kInv = cameraMatrix.inverse();
+    std::vector<cv::Point3d> in;
+    in.reserve(ideal.size());
+    for (const auto& p : ideal) {
+        const Eigen::Vector3d ray = kInv * p.homogeneous();
+        in.emplace_back(ray.x() / ray.z(), ray.y() / ray.z(), 1.0);
+    }
     std::vector<cv::Point2d> out;
     cv::projectPoints(in, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), toCv(cameraMatrix), coeffs(*this),
                       out);
-    return {out[0].x, out[0].y};
+    std::vector<Eigen::Vector2d> result;
+    result.reserve(out.size());
+    for (const auto& p : out)
+        result.emplace_back(p.x, p.y);
+    return result;
+}
+
+Eigen::Vector2d CameraIntrinsics::distort(const Eigen::Vector2d& ideal) const {
+    return distort(std::vector<Eigen::Vector2d>{ideal}).front();
 }
 
 QJsonObject intrinsicsToJsonObject(const CameraIntrinsics& c) {

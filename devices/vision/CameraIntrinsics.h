@@ -31,6 +31,7 @@ struct CameraIntrinsics {
     std::vector<Eigen::Vector2d> undistort(const std::vector<Eigen::Vector2d>& raw) const;
     // Ideal pixels -> raw pixels (cv::projectPoints of the normalised ray).
     Eigen::Vector2d distort(const Eigen::Vector2d& ideal) const;
+    std::vector<Eigen::Vector2d> distort(const std::vector<Eigen::Vector2d>& ideal) const;
 };
 
 // {"camera_matrix": [9 numbers, row-major], "dist_coeffs": [k1, k2, p1, p2, k3],

@@ -3,6 +3,7 @@
 // lens recovered from rendered chessboards, and tracking through it.
 #include "files/MazeFile.h"
 #include "vision/CalibrationFile.h"
+#include "vision/CameraGroundMap.h"
 #include "vision/CameraIntrinsics.h"
 #include "vision/LensCalibration.h"
 #include "vision/MarkerTracker.h"
@@ -138,6 +139,88 @@ TEST(CameraIntrinsics, UndistortInvertsTheLensEvenInTheCorners) {
     // Barrel distortion pulls the corners in by tens of pixels.
     EXPECT_GT((c.distort({0, 0}) - Eigen::Vector2d(0, 0)).norm(), 40);
     EXPECT_LT((c.distort({639.5, 359.5}) - Eigen::Vector2d(639.5, 359.5)).norm(), 1e-9);
+}
+
+// A camera 1.6 m above the floor looking down, slightly tilted, with a k1 = -0.2 lens: its floor ->
+// ideal-pixel homography is K [r1 r2 t], and cv::projectPoints of the floor points in 3-D is the
+// independent reference for where the lens puts them.
+struct TiltedWideAngle {
+    CameraIntrinsics lens;
+    cv::Vec3d rvec{3.1, 0.05, 0.0};
+    cv::Vec3d tvec{-1.0, 0.6, 1.6};
+    CameraGroundMap map() const {
+        cv::Matx33d r;
+        cv::Rodrigues(rvec, r);
+        Eigen::Matrix3d groundToIdeal;
+        for (int i = 0; i < 3; ++i)
+            groundToIdeal.row(i) << r(i, 0), r(i, 1), tvec[i];
+        groundToIdeal = lens.cameraMatrix * groundToIdeal;
+        return CameraGroundMap(PlaneHomography(groundToIdeal.inverse()), lens);
+    }
+    Eigen::Vector2d project(const Eigen::Vector2d& ground) const {
+        cv::Matx33d k;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+                k(i, j) = lens.cameraMatrix(i, j);
+        std::vector<cv::Point2d> out;
+        cv::projectPoints(std::vector<cv::Point3d>{{ground.x(), ground.y(), 0}}, rvec, tvec, k,
+                          std::vector<double>(lens.distCoeffs.begin(), lens.distCoeffs.end()), out);
+        return {out[0].x, out[0].y};
+    }
+};
+
+TEST(CameraGroundMap, FloorToImageBendsThroughTheLensAndRoundTripsInTheCorners) {
+    TiltedWideAngle cam;
+    cam.lens = wideAngle();
+    cam.lens.distCoeffs = {-0.2, 0, 0, 0, 0};
+    const CameraGroundMap map = cam.map();
+    // The floor points the camera sees in its four image corners (and the centre).
+    for (const Eigen::Vector2d& corner :
+         {Eigen::Vector2d(0, 0), Eigen::Vector2d(1279, 0), Eigen::Vector2d(1279, 719),
+          Eigen::Vector2d(0, 719), Eigen::Vector2d(640, 360)}) {
+        const auto ground = map.toGround(corner);
+        ASSERT_TRUE(ground) << corner.transpose();
+        const auto image = map.toImage(*ground);
+        ASSERT_TRUE(image);
+        // Where a real camera of that pose and lens sees the floor point.
+        EXPECT_LT((*image - cam.project(*ground)).norm(), 1e-6) << corner.transpose();
+        EXPECT_LT((*image - corner).norm(), 0.01) << corner.transpose();
+        const auto back = map.toGround(*image);
+        ASSERT_TRUE(back);
+        EXPECT_LT((*back - *ground).norm(), 1e-3) << corner.transpose(); // 1 mm
+    }
+    // The lens matters there: the homography alone is tens of pixels off in the corners.
+    const Eigen::Vector2d cornerGround = *map.toGround(Eigen::Vector2d(0, 0));
+    EXPECT_GT((*map.homography().toImage(cornerGround) - Eigen::Vector2d(0, 0)).norm(), 40);
+    // Many floor points at once give the same as one by one, and as the 3-D projection.
+    std::vector<Eigen::Vector2d> grid;
+    for (double x = 0; x <= 2.0; x += 0.25)
+        for (double y = 0; y <= 1.2; y += 0.2)
+            grid.emplace_back(x, y);
+    const auto batch = map.toImage(grid);
+    ASSERT_EQ(batch.size(), grid.size());
+    for (std::size_t i = 0; i < grid.size(); ++i) {
+        ASSERT_TRUE(batch[i]);
+        EXPECT_LT((*batch[i] - cam.project(grid[i])).norm(), 1e-6) << grid[i].transpose();
+        EXPECT_EQ(*batch[i], *map.toImage(grid[i]));
+    }
+}
+
+TEST(CameraGroundMap, WithoutALensFloorToImageIsThePlainHomography) {
+    TiltedWideAngle cam;
+    cam.lens = wideAngle();
+    const CameraGroundMap withLens = cam.map();
+    const CameraGroundMap plain(withLens.homography());
+    CameraIntrinsics straight = cam.lens;
+    straight.distCoeffs = {0, 0, 0, 0, 0};
+    const CameraGroundMap straightLens(withLens.homography(), straight);
+    for (const Eigen::Vector2d& g : {Eigen::Vector2d(0, 0), Eigen::Vector2d(2.0, 1.2),
+                                     Eigen::Vector2d(0.3, 1.1), Eigen::Vector2d(1, 0.6)}) {
+        const auto h = withLens.homography().toImage(g);
+        ASSERT_TRUE(h);
+        EXPECT_EQ(*plain.toImage(g), *h);
+        EXPECT_LT((*straightLens.toImage(g) - *h).norm(), 1e-9);
+    }
 }
 
 TEST(CameraIntrinsics, FileRoundTripsAndBadFieldsAreNamed) {
