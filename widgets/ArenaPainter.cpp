@@ -30,7 +30,7 @@ const RobotSnapshot* robotById(const TeamSnapshot* team, int id) {
 }
 
 // Device pixels per metre around ground point p (the mapping may be projective).
-double pixelsPerMetre(const QTransform& t, QPointF p, double side) {
+double pixelsPerMetre(const GroundToDevice& t, QPointF p, double side) {
     const QPointF a = t.map(p);
     const QPointF b = t.map(p + QPointF(side, 0));
     const QPointF c = t.map(p + QPointF(0, side));
@@ -94,14 +94,52 @@ QImage cellLayersImage(const Maze& maze, const RobotSnapshot* focus, const Arena
 }
 
 // One pixel per cell, stretched over the arena (textured through the mapping, projective or not).
-void drawCellImage(QPainter& p, const Maze& maze, const QImage& image) {
+// Through a lens, each cell is a quad between its mapped corners instead.
+void drawCellImage(QPainter& p, const GroundToDevice& device, const Maze& maze,
+                   const QImage& image) {
     const double s = maze.cellSide();
-    p.drawImage(QRectF(0, 0, maze.cols() * s, maze.rows() * s), image);
+    if (!device.curved()) {
+        p.drawImage(QRectF(0, 0, maze.cols() * s, maze.rows() * s), image);
+        return;
+    }
+    QVector<QPointF> corners;
+    corners.reserve((maze.rows() + 1) * (maze.cols() + 1));
+    for (int r = 0; r <= maze.rows(); ++r)
+        for (int c = 0; c <= maze.cols(); ++c)
+            corners.append(QPointF(c * s, r * s));
+    corners = device.map(corners);
+    const auto at = [&](int r, int c) { return corners[r * (maze.cols() + 1) + c]; };
+    p.save();
+    p.resetTransform();
+    p.setPen(Qt::NoPen);
+    for (int r = 0; r < maze.rows(); ++r)
+        for (int c = 0; c < maze.cols(); ++c) {
+            const QColor colour = image.pixelColor(c, r);
+            if (colour.alpha() == 0) continue;
+            p.setBrush(colour);
+            p.drawPolygon(QPolygonF{at(r, c), at(r, c + 1), at(r + 1, c + 1), at(r + 1, c)});
+        }
+    p.restore();
+}
+
+// Through a lens, fills and ellipses inside one cell are drawn through the projective map that
+// puts that cell's corners where the lens does.
+void useCell(QPainter& p, const GroundToDevice& device, const QRectF& cell) {
+    if (device.curved()) p.setTransform(device.localTransform(cell));
 }
 
 // Straight lines stay straight under a homography: map the end points and draw in device space,
-// which spares the painter its projective path handling for thousands of short lines.
-void drawGroundLines(QPainter& p, QVector<QLineF>& lines) {
+// which spares the painter its projective path handling for thousands of short lines. Through a
+// lens they bend: each is drawn as a polyline sampled through the map.
+void drawGroundLines(QPainter& p, const GroundToDevice& device, QVector<QLineF>& lines) {
+    if (device.curved()) {
+        p.save();
+        p.resetTransform();
+        for (const QLineF& l : lines)
+            p.drawPolyline(device.polyline(l));
+        p.restore();
+        return;
+    }
     const QTransform t = p.transform();
     if (t.type() != QTransform::TxProject) {
         p.drawLines(lines);
@@ -116,8 +154,8 @@ void drawGroundLines(QPainter& p, QVector<QLineF>& lines) {
 }
 
 // A label centred on a ground point, drawn in device space so that it stays upright and legible.
-void drawLabel(QPainter& p, const QTransform& t, QPointF ground, double cellPx, const QString& text,
-               const QColor& colour, bool bold) {
+void drawLabel(QPainter& p, const GroundToDevice& t, QPointF ground, double cellPx,
+               const QString& text, const QColor& colour, bool bold) {
     if (cellPx < 11) return;
     QFont font = p.font();
     font.setPixelSize(std::clamp(static_cast<int>(cellPx * 0.42), 7, 28));
@@ -170,7 +208,7 @@ QTransform ArenaPainter::fitTopDown(const Maze& maze, const QRectF& rect, double
     return t;
 }
 
-void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& scene) {
+void ArenaPainter::paint(QPainter& p, const GroundToDevice& t, const ArenaScene& scene) {
     if (!scene.maze || scene.maze->rows() <= 0 || scene.maze->cols() <= 0) return;
     const Maze& maze = *scene.maze;
     const double s = maze.cellSide();
@@ -183,10 +221,10 @@ void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& sce
     p.save();
     p.setRenderHint(QPainter::Antialiasing, false);
     p.setRenderHint(QPainter::SmoothPixmapTransform, false);
-    p.setTransform(t, true);
-    const QTransform device = p.transform(); // ground -> device, including the painter's own
+    const GroundToDevice device = t.then(p.transform()); // ground -> device, with the painter's own
+    p.setTransform(t.projective(), true);
 
-    drawCellImage(p, maze, cellLayersImage(maze, focus, scene));
+    drawCellImage(p, device, maze, cellLayersImage(maze, focus, scene));
 
     if (layers & ArenaLayer::Grid && cellPx >= 4) {
         QVector<QLineF> lines;
@@ -199,13 +237,21 @@ void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& sce
         pen.setCosmetic(true);
         pen.setWidthF(cellPx >= 24 ? 1.0 : 0.6);
         p.setPen(pen);
-        drawGroundLines(p, lines);
+        drawGroundLines(p, device, lines);
         QPen frame(scene.overCamera ? QColor(255, 255, 255, 220) : QColor(60, 64, 72));
         frame.setCosmetic(true);
         frame.setWidthF(2.0);
         p.setPen(frame);
         p.setBrush(Qt::NoBrush);
-        p.drawRect(arena);
+        if (device.curved()) {
+            QVector<QLineF> border{QLineF(arena.topLeft(), arena.topRight()),
+                                   QLineF(arena.topRight(), arena.bottomRight()),
+                                   QLineF(arena.bottomRight(), arena.bottomLeft()),
+                                   QLineF(arena.bottomLeft(), arena.topLeft())};
+            drawGroundLines(p, device, border);
+        } else {
+            p.drawRect(arena);
+        }
     }
 
     // The goal: the true one on the arena, the known one (if any) in a world model.
@@ -217,6 +263,7 @@ void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& sce
             goal = maze.goal();
     }
     if (goal && maze.contains(*goal)) {
+        useCell(p, device, cellRect(*goal, s));
         p.fillRect(cellRect(*goal, s), QColor(34, 160, 90, scene.overCamera ? 150 : 220));
     }
 
@@ -233,6 +280,7 @@ void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& sce
     if (layers & ArenaLayer::GoalAndHomes) {
         for (const auto& [id, home] : homes) {
             if (!maze.contains(home)) continue;
+            useCell(p, device, cellRect(home, s));
             QColor fill = robotColour(id);
             fill.setAlpha(40);
             p.fillRect(cellRect(home, s), fill);
@@ -280,7 +328,7 @@ void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& sce
             pen.setCosmetic(true);
             pen.setWidthF(cellPx >= 20 ? 1.6 : 1.0);
             p.setPen(pen);
-            drawGroundLines(p, lines);
+            drawGroundLines(p, device, lines);
         }
     }
 
@@ -294,6 +342,7 @@ void ArenaPainter::paint(QPainter& p, const QTransform& t, const ArenaScene& sce
             p.setPen(pen);
             p.setBrush(Qt::NoBrush);
             const QPointF c = centre(*r.target, s);
+            useCell(p, device, cellRect(*r.target, s));
             const double radius = (0.22 + 0.05 * ((r.id - 1) % 3)) * s;
             p.drawEllipse(c, radius, radius);
         }

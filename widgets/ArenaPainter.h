@@ -2,6 +2,7 @@
 // projection or a camera homography (paper, eq. 2), so one painter serves both views.
 #pragma once
 
+#include "GroundToDevice.h"
 #include "TeamSnapshot.h"
 
 #include <QFlags>
@@ -43,8 +44,10 @@ struct ArenaScene {
 
 class ArenaPainter {
 public:
-    // `groundToDevice` maps ground metres to device pixels; it may be projective.
-    static void paint(QPainter& painter, const QTransform& groundToDevice, const ArenaScene& scene);
+    // `groundToDevice` maps ground metres to device pixels; it may be projective, or curved by a
+    // camera's lens (then lines are drawn as sampled polylines and cells as mapped quads).
+    static void paint(QPainter& painter, const GroundToDevice& groundToDevice,
+                      const ArenaScene& scene);
 
     // A top-down mapping that fits the maze into `rect` with a margin, keeping cells square.
     static QTransform fitTopDown(const Maze& maze, const QRectF& rect, double marginPx = 12);

@@ -76,13 +76,17 @@ void ArenaView::setCameraFrame(const QImage& frame) {
     update();
 }
 
-void ArenaView::setHomography(const PlaneHomography& imageToGround) {
-    homography_ = imageToGround;
+void ArenaView::setGroundMap(const CameraGroundMap& imageToGround) {
+    groundMap_ = imageToGround;
     update();
 }
 
+void ArenaView::setHomography(const PlaneHomography& imageToGround) {
+    setGroundMap(CameraGroundMap(imageToGround));
+}
+
 void ArenaView::clearHomography() {
-    homography_.reset();
+    groundMap_.reset();
     update();
 }
 
@@ -118,13 +122,18 @@ QTransform ArenaView::imageToWidget() const {
 QTransform ArenaView::baseTransform() const {
     if (cameraMode()) {
         // Fit the camera image, then map ground -> image through the inverse of H (eq. 2).
-        return toQTransform(homography_->groundToImage()) * frameFit();
+        return toQTransform(groundMap_->homography().groundToImage()) * frameFit();
     }
     return ArenaPainter::fitTopDown(maze_, QRectF(rect()));
 }
 
 QTransform ArenaView::groundToWidget() const {
     return baseTransform() * userTransform();
+}
+
+GroundToDevice ArenaView::groundToDevice() const {
+    if (cameraMode()) return GroundToDevice(*groundMap_, imageToWidget());
+    return groundToWidget();
 }
 
 void ArenaView::setCalibrationOverlay(std::optional<CalibrationOverlay> overlay) {
@@ -244,9 +253,20 @@ void ArenaView::paintFrame(QPainter& p) {
 
 std::optional<Cell> ArenaView::cellAt(QPointF widgetPos) const {
     bool invertible = false;
-    const QTransform inverse = groundToWidget().inverted(&invertible);
-    if (!invertible || maze_.cellSide() <= 0) return std::nullopt;
-    const QPointF g = inverse.map(widgetPos);
+    if (maze_.cellSide() <= 0) return std::nullopt;
+    QPointF g;
+    if (cameraMode()) {
+        // Widget -> raw camera pixel -> floor (the lens undone, then H).
+        const QPointF img = imageToWidget().inverted(&invertible).map(widgetPos);
+        const auto ground =
+            invertible ? groundMap_->toGround(Eigen::Vector2d(img.x(), img.y())) : std::nullopt;
+        if (!ground) return std::nullopt;
+        g = QPointF(ground->x(), ground->y());
+    } else {
+        const QTransform inverse = groundToWidget().inverted(&invertible);
+        if (!invertible) return std::nullopt;
+        g = inverse.map(widgetPos);
+    }
     const Cell c{static_cast<int>(std::floor(g.y() / maze_.cellSide())),
                  static_cast<int>(std::floor(g.x() / maze_.cellSide()))};
     if (!maze_.contains(c)) return std::nullopt;
@@ -269,7 +289,7 @@ void ArenaView::paintEvent(QPaintEvent*) {
     scene.heatMapLeg = heatMapLeg_;
     scene.layers = layers_;
     scene.overCamera = cameraMode();
-    ArenaPainter::paint(p, groundToWidget(), scene);
+    ArenaPainter::paint(p, groundToDevice(), scene);
 }
 
 void ArenaView::paintAt(QPointF pos) {

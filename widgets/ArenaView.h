@@ -1,9 +1,11 @@
 // The arena view: the maze and the team top-down, or over a camera image through the ground->image
-// homography; zoom, pan, toggleable layers and maze painting with the mouse.
+// camera's ground map (homography and lens); zoom, pan, toggleable layers and maze painting with
+// the mouse.
 #pragma once
 
 #include "ArenaPainter.h"
 #include "geometry/PlaneHomography.h"
+#include "vision/CameraGroundMap.h"
 
 #include <QImage>
 #include <QWidget>
@@ -45,10 +47,12 @@ public:
     bool editingEnabled() const { return editingEnabled_; }
 
     // Ground metres -> widget pixels as currently drawn (the camera image's mapping in camera
-    // mode).
+    // mode), through the homography alone: exact unless the camera has a lens.
     QTransform groundToWidget() const;
+    // The same with the camera's lens: what the overlay is drawn through.
+    GroundToDevice groundToDevice() const;
     std::optional<Cell> cellAt(QPointF widgetPos) const;
-    bool cameraMode() const { return !frame_.isNull() && homography_.has_value(); }
+    bool cameraMode() const { return !frame_.isNull() && groundMap_.has_value(); }
     // Camera image pixels -> widget pixels (fit and the user's zoom and pan); identity without a
     // frame.
     QTransform imageToWidget() const;
@@ -66,9 +70,10 @@ public:
     QSize sizeHint() const override { return {720, 560}; }
 
 public slots:
-    // Camera mode starts once both a frame and a homography are set; an empty image returns to
-    // top-down.
+    // Camera mode starts once both a frame and a ground map are set; an empty image returns to
+    // top-down. A ground map with a lens bends the overlay the way the lens bends the floor.
     void setCameraFrame(const QImage& frame);
+    void setGroundMap(const coopdyna::CameraGroundMap& imageToGround);
     void setHomography(const coopdyna::PlaneHomography& imageToGround);
     void clearHomography();
     void resetZoom();
@@ -108,7 +113,7 @@ private:
     QImage frame_;
     QImage scaledFrame_; // frame_ smoothly scaled to its size on screen
     qint64 scaledFrameKey_ = 0;
-    std::optional<PlaneHomography> homography_;
+    std::optional<CameraGroundMap> groundMap_;
     std::optional<CalibrationOverlay> calibration_;
 
     double zoom_ = 1.0;

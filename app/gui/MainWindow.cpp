@@ -368,7 +368,8 @@ PlaneHomography MainWindow::overlayHomography() const {
 
 void MainWindow::applyCalibration() {
     if (calibration_ || !rig_->hardware())
-        arena_->setHomography(overlayHomography());
+        arena_->setGroundMap(calibration_ ? calibration_->groundMap()
+                                          : CameraGroundMap(overlayHomography()));
     else
         arena_->clearHomography();
     if (calibration_) rig_->setCalibration(calibration_->groundMap());

@@ -1,12 +1,16 @@
 // What the arena painter draws: policy arrows exactly where the tables have one, and the overlay
-// through a camera homography.
+// through a camera homography, or through a wide-angle camera's homography and lens.
 #include "ArenaPainter.h"
 #include "ArenaView.h"
 #include "RobotColours.h"
+#include "vision/SimulatedCamera.h"
 
 #include <QFontMetrics>
+#include <QLineF>
 #include <QPainter>
 #include <QTest>
+#include <array>
+#include <climits>
 #include <cmath>
 
 using namespace coopdyna;
@@ -227,6 +231,7 @@ private slots:
         view.setCameraFrame(frame);
         view.setHomography(PlaneHomography(groundToImage.inverse()));
         QVERIFY(view.cameraMode());
+        QVERIFY(!view.groundToDevice().curved());
         const QImage shot = view.grab().toImage();
         QCOMPARE(shot.pixelColor(328, 200).rgb(), robotColour(2).rgb()); // left of its number
         // Outside the maze the camera image shows through.
@@ -234,6 +239,92 @@ private slots:
         const std::optional<Cell> c = view.cellAt(QPointF(350, 200));
         QVERIFY(c.has_value());
         QCOMPARE(*c, (Cell{1, 2}));
+    }
+
+    // The simulated camera renders the arena through a k1 = -0.2 lens; the overlay's outer frame
+    // must land on the rendered arena's corners, which the homography alone misses by tens of
+    // pixels.
+    void cameraModeBendsTheOverlayThroughTheLens() {
+        Maze maze(8, 14, 0.2); // 8 rows, 14 columns: the arena reaches into the image's corners
+        SimulatedCameraOptions options;
+        options.width = 640;
+        options.height = 360;
+        options.noiseSigma = 0;
+        options.lightingAmplitude = 0;
+        options.gradientAmplitude = 0;
+        options.lensK1 = -0.2;
+        const SimulatedCamera camera(maze, defaultRobotMarkerConfig(), options);
+        QVERIFY(camera.lens().has_value());
+        const cv::Mat bgr = camera.render({}, 0);
+        const QImage frame =
+            QImage(bgr.data, bgr.cols, bgr.rows, int(bgr.step), QImage::Format_BGR888)
+                .convertToFormat(QImage::Format_RGB32);
+
+        // The extreme pixels of a set, towards each image corner: top-left, top-right,
+        // bottom-right, bottom-left.
+        const auto corners = [](const QImage& image, auto&& inSet) {
+            std::array<QPointF, 4> best;
+            std::array<int, 4> score{INT_MIN, INT_MIN, INT_MIN, INT_MIN};
+            for (int y = 0; y < image.height(); ++y)
+                for (int x = 0; x < image.width(); ++x) {
+                    if (!inSet(x, y)) continue;
+                    const std::array<int, 4> s{-x - y, x - y, x + y, -x + y};
+                    for (int k = 0; k < 4; ++k)
+                        if (s[k] > score[k]) {
+                            score[k] = s[k];
+                            best[k] = QPointF(x, y);
+                        }
+                }
+            return best;
+        };
+        const auto differs = [](QRgb a, QRgb b, int by) {
+            return std::abs(qRed(a) - qRed(b)) + std::abs(qGreen(a) - qGreen(b)) +
+                       std::abs(qBlue(a) - qBlue(b)) >
+                   by;
+        };
+        const QRgb surround = frame.pixel(0, 0);
+        const auto rendered =
+            corners(frame, [&](int x, int y) { return differs(frame.pixel(x, y), surround, 40); });
+
+        ArenaView view;
+        view.resize(640, 360); // the frame at 1:1
+        view.setMaze(maze);
+        view.setCameraFrame(frame);
+        const auto overlayCorners = [&](const CameraGroundMap& map) {
+            view.setGroundMap(map);
+            view.setLayers(ArenaLayers());
+            const QImage plain = view.grab().toImage();
+            view.setLayers(ArenaLayer::Grid);
+            const QImage shot = view.grab().toImage();
+            return corners(shot, [&](int x, int y) {
+                return differs(shot.pixel(x, y), plain.pixel(x, y), 30);
+            });
+        };
+        const auto withLens = overlayCorners(camera.groundMap());
+        QVERIFY(view.groundToDevice().curved());
+        const auto homographyOnly = overlayCorners(CameraGroundMap(camera.homography()));
+        for (int k = 0; k < 4; ++k) {
+            const double lensError = QLineF(withLens[size_t(k)], rendered[size_t(k)]).length();
+            const double plainError =
+                QLineF(homographyOnly[size_t(k)], rendered[size_t(k)]).length();
+            const QString where = QStringLiteral("corner %1: rendered (%2, %3), overlay (%4, %5), "
+                                                 "homography only (%6, %7)")
+                                      .arg(k)
+                                      .arg(rendered[size_t(k)].x())
+                                      .arg(rendered[size_t(k)].y())
+                                      .arg(withLens[size_t(k)].x())
+                                      .arg(withLens[size_t(k)].y())
+                                      .arg(homographyOnly[size_t(k)].x())
+                                      .arg(homographyOnly[size_t(k)].y());
+            qInfo("%s", qPrintable(where));
+            QVERIFY2(lensError <= 3.0, qPrintable(where));
+            QVERIFY2(plainError >= 10.0, qPrintable(where));
+        }
+        // A click on the rendered arena's corner cell finds that cell through the lens.
+        view.setGroundMap(camera.groundMap());
+        const std::optional<Cell> c = view.cellAt(rendered[0] + QPointF(6, 6));
+        QVERIFY(c.has_value());
+        QCOMPARE(*c, (Cell{0, 0}));
     }
 };
 
