@@ -337,7 +337,7 @@ void ArenaPainter::paint(QPainter& p, const GroundToDevice& t, const ArenaScene&
             outline.setJoinStyle(Qt::RoundJoin);
             p.setPen(outline);
             QVector<QLineF> under = lines; // drawGroundLines maps its lines in place
-            drawGroundLines(p, under);
+            drawGroundLines(p, device, under);
             pen.setWidthF(width);
             p.setPen(pen);
             drawGroundLines(p, device, lines);
