@@ -4,6 +4,7 @@ add_library(coopdyna_engine STATIC
   grid/Maze.cpp
   grid/MazeFormat.cpp
   grid/MazeGenerator.cpp
+  grid/MovingAiMap.cpp
   learning/WorldModel.cpp
   learning/SymmetricTransform.cpp
   learning/DynaAgent.cpp

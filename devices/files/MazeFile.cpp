@@ -3,11 +3,29 @@
 #include "files/TextFileReader.h"
 #include "grid/MazeFormat.h"
 
+#include <QFileInfo>
 #include <QSaveFile>
 
 namespace coopdyna {
 
+MazeLoad loadMovingAiMapFile(const QString& path, const MapEndpoints& endpoints) {
+    MazeLoad out;
+    const TextFile file = readTextFile(path);
+    if (!file.error.empty()) {
+        out.error = file.error;
+        return out;
+    }
+    try {
+        out.maze = parseMovingAiMap(file.text, path.toStdString(),
+                                    QFileInfo(path).completeBaseName().toStdString(), endpoints);
+    } catch (const MapFormatError& e) {
+        out.error = e.what();
+    }
+    return out;
+}
+
 MazeLoad loadMazeFile(const QString& path) {
+    if (path.endsWith(QLatin1String(".map"), Qt::CaseInsensitive)) return loadMovingAiMapFile(path);
     MazeLoad out;
     const TextFile file = readTextFile(path);
     if (!file.error.empty()) {

@@ -2,6 +2,7 @@
 add_executable(engine_tests
   GridTypesTest.cpp
   MazeFormatTest.cpp
+  MovingAiMapTest.cpp
   BoltzmannTest.cpp
   DynaAgentTest.cpp
   SymmetricTransformTest.cpp

@@ -8,6 +8,7 @@ function(coopdyna_fuzzer name source)
 endfunction()
 
 coopdyna_fuzzer(fuzz_maze_parser FuzzMazeParser.cpp coopdyna_engine)
+coopdyna_fuzzer(fuzz_movingai_map FuzzMovingAiMap.cpp coopdyna_engine)
 coopdyna_fuzzer(fuzz_checkpoint FuzzCheckpoint.cpp coopdyna_engine)
 
 # Device readers: their sources are compiled into the target itself, so that libFuzzer's coverage
