@@ -12,7 +12,7 @@ namespace coopdyna {
 namespace {
 
 // QTransform uses row vectors (p' = p * M); Eigen's homography column vectors (p' = H * p).
-QTransform toQTransform(const Eigen::Matrix3d& h) {
+QTransform arenaQTransform(const Eigen::Matrix3d& h) {
     return QTransform(h(0, 0), h(1, 0), h(2, 0), h(0, 1), h(1, 1), h(2, 1), h(0, 2), h(1, 2),
                       h(2, 2));
 }
@@ -122,7 +122,7 @@ QTransform ArenaView::imageToWidget() const {
 QTransform ArenaView::baseTransform() const {
     if (cameraMode()) {
         // Fit the camera image, then map ground -> image through the inverse of H (eq. 2).
-        return toQTransform(groundMap_->homography().groundToImage()) * frameFit();
+        return arenaQTransform(groundMap_->homography().groundToImage()) * frameFit();
     }
     return ArenaPainter::fitTopDown(maze_, QRectF(rect()));
 }
@@ -168,7 +168,7 @@ void ArenaView::paintCalibration(QPainter& p) {
     if (c.candidate && maze_.cellSide() > 0) {
         // The reprojected grid through the candidate fit, in cyan: where the maze would be drawn if
         // accepted. A projective map keeps lines straight, so mapping the end points is exact.
-        const QTransform g = toQTransform(c.candidate->groundToImage()) * toWidget;
+        const QTransform g = arenaQTransform(c.candidate->groundToImage()) * toWidget;
         const double side = maze_.cellSide();
         p.save();
         p.setRenderHint(QPainter::Antialiasing);

@@ -25,14 +25,14 @@ cv::Matx<double, 1, 5> coeffs(const CameraIntrinsics& c) {
     return {c.distCoeffs[0], c.distCoeffs[1], c.distCoeffs[2], c.distCoeffs[3], c.distCoeffs[4]};
 }
 
-double number(const QJsonValue& v, const std::string& where) {
+double lensNumber(const QJsonValue& v, const std::string& where) {
     if (!v.isDouble()) throw JsonFieldError(where + " must be a number");
     const double d = v.toDouble();
     if (!std::isfinite(d)) throw JsonFieldError(where + " is not finite");
     return d;
 }
 
-QJsonArray array(const QJsonValue& v, const std::string& where, qsizetype size) {
+QJsonArray lensArray(const QJsonValue& v, const std::string& where, qsizetype size) {
     if (!v.isArray()) throw JsonFieldError(where + " must be an array");
     const QJsonArray a = v.toArray();
     if (a.size() != size)
@@ -109,10 +109,10 @@ QByteArray intrinsicsToJson(const CameraIntrinsics& c) {
 
 CameraIntrinsics intrinsicsFromJsonObject(const QJsonObject& o, const std::string& where) {
     CameraIntrinsics c;
-    const QJsonArray k = array(o["camera_matrix"], where + "camera_matrix", 9);
+    const QJsonArray k = lensArray(o["camera_matrix"], where + "camera_matrix", 9);
     for (int i = 0; i < 9; ++i)
         c.cameraMatrix(i / 3, i % 3) =
-            number(k[i], where + "camera_matrix[" + std::to_string(i) + "]");
+            lensNumber(k[i], where + "camera_matrix[" + std::to_string(i) + "]");
     const Eigen::Matrix3d& m = c.cameraMatrix;
     if (!(m(0, 0) >= 1 && m(1, 1) >= 1) || m(0, 0) > 1e6 || m(1, 1) > 1e6)
         throw JsonFieldError(where + "camera_matrix: fx and fy (elements 0 and 4) must be in [1, "
@@ -121,27 +121,27 @@ CameraIntrinsics intrinsicsFromJsonObject(const QJsonObject& o, const std::strin
         throw JsonFieldError(where + "camera_matrix must be [fx s cx, 0 fy cy, 0 0 1]");
     if (std::abs(m(0, 1)) > 1e6 || std::abs(m(0, 2)) > 1e6 || std::abs(m(1, 2)) > 1e6)
         throw JsonFieldError(where + "camera_matrix: skew and principal point must be within 1e6");
-    const QJsonArray d = array(o["dist_coeffs"], where + "dist_coeffs", 5);
+    const QJsonArray d = lensArray(o["dist_coeffs"], where + "dist_coeffs", 5);
     for (int i = 0; i < 5; ++i) {
         c.distCoeffs[static_cast<std::size_t>(i)] =
-            number(d[i], where + "dist_coeffs[" + std::to_string(i) + "]");
+            lensNumber(d[i], where + "dist_coeffs[" + std::to_string(i) + "]");
         if (std::abs(c.distCoeffs[static_cast<std::size_t>(i)]) > 1000)
             throw JsonFieldError(where + "dist_coeffs[" + std::to_string(i) +
                                  "] is outside [-1000, 1000]");
     }
-    const QJsonArray size = array(o["image_size"], where + "image_size", 2);
-    const double w = number(size[0], where + "image_size[0]");
-    const double h = number(size[1], where + "image_size[1]");
+    const QJsonArray size = lensArray(o["image_size"], where + "image_size", 2);
+    const double w = lensNumber(size[0], where + "image_size[0]");
+    const double h = lensNumber(size[1], where + "image_size[1]");
     if (w < 1 || h < 1 || w != std::floor(w) || h != std::floor(h) || w > 1e5 || h > 1e5)
         throw JsonFieldError(where + "image_size must hold two positive whole numbers (pixels)");
     c.imageWidth = static_cast<int>(w);
     c.imageHeight = static_cast<int>(h);
     if (o.contains("rms_px")) {
-        c.rmsPx = number(o["rms_px"], where + "rms_px");
+        c.rmsPx = lensNumber(o["rms_px"], where + "rms_px");
         if (c.rmsPx < 0) throw JsonFieldError(where + "rms_px must not be negative");
     }
     if (o.contains("views")) {
-        const double v = number(o["views"], where + "views");
+        const double v = lensNumber(o["views"], where + "views");
         if (v < 0 || v > 1e6 || v != std::floor(v))
             throw JsonFieldError(where + "views must be a whole number 0..1000000");
         c.views = static_cast<int>(v);

@@ -10,7 +10,7 @@ using namespace coopdyna;
 
 namespace {
 
-std::string readFile(const std::string& path) {
+std::string readMapFile(const std::string& path) {
     std::ifstream in(path);
     std::stringstream s;
     s << in.rdbuf();
@@ -23,7 +23,7 @@ std::string header(int height, int width) {
 }
 
 // The error text for `text`, or "" if it parses.
-std::string errorOf(const std::string& text, const MapEndpoints& endpoints = {}) {
+std::string mapErrorOf(const std::string& text, const MapEndpoints& endpoints = {}) {
     try {
         parseMovingAiMap(text, "m.map", "m", endpoints);
     } catch (const MapFormatError& e) {
@@ -43,7 +43,7 @@ int freeCells(const Maze& m) {
 } // namespace
 
 TEST(MovingAiMap, TheShippedRandomMapHasTheIssuesShortestPath) {
-    const Maze m = parseMovingAiMap(readFile(COOPDYNA_MAZE_DIR "/movingai/random-32-32-10.map"),
+    const Maze m = parseMovingAiMap(readMapFile(COOPDYNA_MAZE_DIR "/movingai/random-32-32-10.map"),
                                     "random-32-32-10.map", "random-32-32-10");
     EXPECT_EQ(m.rows(), 32);
     EXPECT_EQ(m.cols(), 32);
@@ -62,12 +62,12 @@ TEST(MovingAiMap, TheShippedRandomMapHasTheIssuesShortestPath) {
 
 TEST(MovingAiMap, RingAndEmptyMaps) {
     const Maze ring =
-        parseMovingAiMap(readFile(COOPDYNA_MAZE_DIR "/movingai/loop.map"), "loop.map", "loop");
+        parseMovingAiMap(readMapFile(COOPDYNA_MAZE_DIR "/movingai/loop.map"), "loop.map", "loop");
     EXPECT_EQ(ring.markedHome(1), (Cell{0, 0}));
     EXPECT_EQ(ring.goal(), (Cell{3, 3}));
     EXPECT_TRUE(ring.isObstacle({1, 1}));
     EXPECT_EQ(freeCells(ring), 12);
-    const Maze empty = parseMovingAiMap(readFile(COOPDYNA_MAZE_DIR "/movingai/empty-8-8.map"),
+    const Maze empty = parseMovingAiMap(readMapFile(COOPDYNA_MAZE_DIR "/movingai/empty-8-8.map"),
                                         "empty-8-8.map", "empty");
     EXPECT_EQ(empty.markedHome(1), (Cell{0, 0}));
     EXPECT_EQ(empty.goal(), (Cell{7, 7}));
@@ -104,11 +104,11 @@ TEST(MovingAiMap, GivenEndpointsAreUsedAndChecked) {
     const Maze m = parseMovingAiMap(text, "m.map", "m", {Cell{2, 3}, Cell{0, 1}});
     EXPECT_EQ(m.markedHome(1), (Cell{2, 3}));
     EXPECT_EQ(m.goal(), (Cell{0, 1}));
-    EXPECT_EQ(errorOf(text, {Cell{1, 1}, std::nullopt}),
+    EXPECT_EQ(mapErrorOf(text, {Cell{1, 1}, std::nullopt}),
               "m.map:4: home 1,1 is not a cell of the map's largest free region");
-    EXPECT_EQ(errorOf(text, {std::nullopt, Cell{9, 0}}),
+    EXPECT_EQ(mapErrorOf(text, {std::nullopt, Cell{9, 0}}),
               "m.map:4: goal 9,0 is not a cell of the map's largest free region");
-    EXPECT_EQ(errorOf(text, {Cell{0, 0}, Cell{0, 0}}),
+    EXPECT_EQ(mapErrorOf(text, {Cell{0, 0}, Cell{0, 0}}),
               "m.map:4: the home and the goal are the same cell 0,0");
 }
 
@@ -121,26 +121,27 @@ TEST(MovingAiMap, WindowsLineEndsAndHeaderOrderAreAccepted) {
 }
 
 TEST(MovingAiMap, BadFilesNameTheLineAndTheProblem) {
-    EXPECT_EQ(errorOf(""), "m.map:1: the file ends before the 'type' line");
-    EXPECT_EQ(errorOf("kind octile\n"), "m.map:1: expected 'type ...', got 'kind octile'");
-    EXPECT_EQ(errorOf("type octile\nheight x\n"),
+    EXPECT_EQ(mapErrorOf(""), "m.map:1: the file ends before the 'type' line");
+    EXPECT_EQ(mapErrorOf("kind octile\n"), "m.map:1: expected 'type ...', got 'kind octile'");
+    EXPECT_EQ(mapErrorOf("type octile\nheight x\n"),
               "m.map:2: height must be a whole number, got 'x'");
-    EXPECT_EQ(errorOf("type octile\nheight 2000\n"),
+    EXPECT_EQ(mapErrorOf("type octile\nheight 2000\n"),
               "m.map:2: height 2000 is out of range 1..1000");
-    EXPECT_EQ(errorOf("type octile\nheight 2\nrows 3\n"),
+    EXPECT_EQ(mapErrorOf("type octile\nheight 2\nrows 3\n"),
               "m.map:3: expected 'width N', got 'rows 3'");
-    EXPECT_EQ(errorOf("type octile\nheight 2\nwidth 2\nmop\n"),
+    EXPECT_EQ(mapErrorOf("type octile\nheight 2\nwidth 2\nmop\n"),
               "m.map:4: expected 'map', got 'mop'");
-    EXPECT_EQ(errorOf(header(2, 3) + "...\n.?.\n"),
+    EXPECT_EQ(mapErrorOf(header(2, 3) + "...\n.?.\n"),
               "m.map:6: unexpected character '?' in column 2 (cells are . G S free, @ T O W not)");
-    EXPECT_EQ(errorOf(header(2, 3) + "...\n....\n"),
+    EXPECT_EQ(mapErrorOf(header(2, 3) + "...\n....\n"),
               "m.map:6: row has 4 cells, the header says width 3");
-    EXPECT_EQ(errorOf(header(3, 3) + "...\n...\n"),
+    EXPECT_EQ(mapErrorOf(header(3, 3) + "...\n...\n"),
               "m.map:6: the map has 2 rows, its header says height 3");
-    EXPECT_EQ(errorOf(header(1, 3) + "...\n\nmore\n"), "m.map:7: text after the map's 1 rows");
-    EXPECT_EQ(errorOf(header(1, 3) + "@@@\n"), "m.map:4: the map has no free cell");
-    EXPECT_EQ(errorOf(header(1, 3) + ".@.\n"), "m.map:4: the map has no two connected free cells");
+    EXPECT_EQ(mapErrorOf(header(1, 3) + "...\n\nmore\n"), "m.map:7: text after the map's 1 rows");
+    EXPECT_EQ(mapErrorOf(header(1, 3) + "@@@\n"), "m.map:4: the map has no free cell");
+    EXPECT_EQ(mapErrorOf(header(1, 3) + ".@.\n"),
+              "m.map:4: the map has no two connected free cells");
     EXPECT_EQ(
-        errorOf(header(1, 2) + ".\x01\n"),
+        mapErrorOf(header(1, 2) + ".\x01\n"),
         "m.map:5: unexpected character '\\x01' in column 2 (cells are . G S free, @ T O W not)");
 }
