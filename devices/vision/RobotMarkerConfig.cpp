@@ -73,28 +73,12 @@ const std::vector<std::pair<const char*, ArucoDictionaryInfo>>& arucoDictionarie
 
 void validate(const RobotMarkerConfig& config) {
     const MarkerGeometry& m = config.marker;
-    if (config.usesAruco()) {
-        if (config.robots.empty()) throw JsonFieldError("robots: at least one robot is needed");
-        std::set<int> ids, markers;
-        std::set<std::string> names;
-        for (std::size_t i = 0; i < config.robots.size(); ++i) {
-            const RobotMarker& r = config.robots[i];
-            const std::string where = "robots[" + std::to_string(i) + "]";
-            if (!ids.insert(r.id).second)
-                throw JsonFieldError(where + ": duplicate id " + std::to_string(r.id));
-            if (!names.insert(r.name).second)
-                throw JsonFieldError(where + ": duplicate name '" + r.name + "'");
-            if (!markers.insert(r.arucoId).second)
-                throw JsonFieldError(where + ".aruco_id " + std::to_string(r.arucoId) +
-                                     " is already another robot's");
-        }
-        return;
-    }
-    if (m.frontOffset + m.frontDiameter / 2 >= m.bodyDiameter / 2)
+    const bool aruco = config.usesAruco();
+    if (!aruco && m.frontOffset + m.frontDiameter / 2 >= m.bodyDiameter / 2)
         throw JsonFieldError(
             "marker: the front dot (offset + diameter/2) must lie inside the body disc");
     if (config.robots.empty()) throw JsonFieldError("robots: at least one robot is needed");
-    std::set<int> ids;
+    std::set<int> ids, markers;
     std::set<std::string> names;
     for (std::size_t i = 0; i < config.robots.size(); ++i) {
         const RobotMarker& r = config.robots[i];
@@ -103,6 +87,13 @@ void validate(const RobotMarkerConfig& config) {
             throw JsonFieldError(where + ": duplicate id " + std::to_string(r.id));
         if (!names.insert(r.name).second)
             throw JsonFieldError(where + ": duplicate name '" + r.name + "'");
+        if (aruco) {
+            // An ArUco robot is told by its marker's ID: no colours to check.
+            if (!markers.insert(r.arucoId).second)
+                throw JsonFieldError(where + ".aruco_id " + std::to_string(r.arucoId) +
+                                     " is already another robot's");
+            continue;
+        }
         for (const auto& [colour, label] :
              {std::pair{r.bodyRgb, "body_rgb"}, std::pair{r.frontRgb, "front_rgb"}}) {
             const Hsv hsv = rgbToHsv(colour);
