@@ -71,7 +71,8 @@ std::string RigTrialSupervisor::pauseReason() const {
 }
 
 bool RigTrialSupervisor::betweenSteps() const {
-    return std::none_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.active; });
+    return std::none_of(drives_.begin(), drives_.end(),
+                        [](const Drive& d) { return d.active || d.done; });
 }
 
 void RigTrialSupervisor::restore(std::string_view checkpoint, const std::string& source,
@@ -91,7 +92,7 @@ bool RigTrialSupervisor::inPlace(int r, const std::optional<Cell>& seenCell) con
     if (!seenCell) return false;
     const std::size_t i = static_cast<std::size_t>(r);
     if (*seenCell == team_.robots()[i].agent.position()) return true;
-    return drives_[i].active && *seenCell == drives_[i].target;
+    return (drives_[i].active || drives_[i].done) && *seenCell == drives_[i].target;
 }
 
 void RigTrialSupervisor::setPause(PauseCause cause) {
@@ -183,8 +184,8 @@ RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPos
         if (controller.arrived(pose, target)) {
             // Arrival within the radius is the end of the real step (section 3.4).
             drive.active = false;
+            drive.done = true;
             controller.reset();
-            team_.apply(r, drive.move);
             continue;
         }
         // The cell must be clear first: a robot that moved on in the same tick may still be in it.
@@ -196,13 +197,28 @@ RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPos
         else
             controller.reset();
     }
+    if (std::none_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.active; }))
+        learnSteps();
     return commands;
+}
+
+// The steps are learned together once the last drive has arrived, in robot order: the order in
+// which the robots arrive (their speeds, the floor, the camera's timing) must not change what they
+// learn, or a run would depend on more than its seed (docs/rig.md, "Synchronous decisions").
+void RigTrialSupervisor::learnSteps() {
+    for (int r = 0; r < static_cast<int>(drives_.size()); ++r) {
+        Drive& drive = drives_[static_cast<std::size_t>(r)];
+        if (!drive.done) continue;
+        drive.done = false;
+        team_.apply(r, drive.move);
+    }
 }
 
 // One synchronous decision for every robot still learning, as in GridExecutor::tick(): each draws
 // from eq. (1) and looks only at the cell ahead (section 3.2); the team's deadlock resolver settles
 // clashes. A parked robot is part of the scene: its cell counts as an obstacle (docs/rig.md,
-// "parking"). Robots that do not move finish their step at once, the others start a drive.
+// "parking"). Robots that do not move have ended their step, the others start a drive; all learn
+// their steps together when the last drive arrives (learnSteps).
 void RigTrialSupervisor::decide() {
     const std::vector<RobotRun>& robots = team_.robots();
     Maze scene = maze_;
@@ -214,11 +230,13 @@ void RigTrialSupervisor::decide() {
         const TeamMove& m = moves[static_cast<std::size_t>(r)];
         if (m.outcome == StepOutcome::Moved && m.action) {
             drives_[static_cast<std::size_t>(r)] = {
-                true, m,
+                true, false, m,
                 neighbour(robots[static_cast<std::size_t>(r)].agent.position(), *m.action)};
             controllers_[static_cast<std::size_t>(r)].reset();
         } else {
-            team_.apply(r, m); // a robot that does not move finishes its step at once
+            // A robot that does not move has ended its step; it learns it with the others.
+            drives_[static_cast<std::size_t>(r)] = {
+                false, true, m, robots[static_cast<std::size_t>(r)].agent.position()};
         }
     }
 }

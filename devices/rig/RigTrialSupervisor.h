@@ -83,13 +83,17 @@ public:
 
 private:
     struct Drive {
-        bool active = false;
+        bool active = false; // driving to `target`
+        bool done = false;   // its step is over (arrived, or no drive): `move` waits to be learned
         TeamMove move;
         Cell target;
     };
 
     // The decision step: every robot's move from the team's deadlock resolver (section 2.4).
     void decide();
+    // Once every drive has arrived: each robot learns its step, in robot order (as a grid
+    // executor tick), whatever order the drives arrived in.
+    void learnSteps();
     void setPause(PauseCause cause);
 
     Maze maze_;

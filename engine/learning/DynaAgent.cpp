@@ -246,7 +246,7 @@ RealStepReport DynaAgent::realStep(Action action, StepOutcome outcome, bool ente
     const Cell ahead = neighbour(position_, action);
     int y = x;
     if (outcome == StepOutcome::BlockedByObstacle) {
-        if (model_.markObstacle(ahead)) report.discoveredObstacle = ahead;
+        if (model_.markBlocked(ahead)) report.discoveredObstacle = ahead;
     } else if (outcome == StepOutcome::Moved) {
         model_.markFree(ahead);
         if (enteredGoal && model_.markGoal(ahead)) report.discoveredGoal = ahead;
@@ -329,8 +329,10 @@ void DynaAgent::average(const SharedPolicyValue& shared) {
 
 void DynaAgent::receivePolicyValue(const SharedPolicyValue& shared) {
     if (!shape_.contains(shared.entry.cell)) return;
-    // The sender stood there: the cell is free, and a hypothetical step may start from it.
-    if (params_.markFreeOnReceipt) model_.markFree(shared.entry.cell);
+    // The sender stood there: the cell is free, and a hypothetical step may start from it. What
+    // this robot has sensed itself (a robot parked there on the rig) outweighs the message.
+    if (params_.markFreeOnReceipt && model_.knowledge(shared.entry.cell) == CellKnowledge::Unknown)
+        model_.markFree(shared.entry.cell);
     if (!symmetric_ || leg_ == Leg::Forward || params_.sharing == SharingRule::Paper)
         average(shared);
     else {

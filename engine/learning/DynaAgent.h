@@ -83,7 +83,11 @@ public:
     void plan(Random& rng, int steps);
 
     // Cooperation, receiving side (section 2.3).
-    void receiveObstacle(Cell c) { model_.markObstacle(c); }
+    // A team-mate found `c` blocked (a robot parked there on the rig, or a wall): an obstacle even
+    // if it was known free, unless this robot stands there.
+    void receiveObstacle(Cell c) {
+        if (c != position_) model_.markBlocked(c);
+    }
     void receiveGoal(Cell c) { model_.markGoal(c); }
     // w = (w + value) / 2 for a goal-directed value: at once on a forward leg, on a back leg right
     // after the robot turns round at home.

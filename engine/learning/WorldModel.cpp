@@ -1,5 +1,7 @@
 #include "learning/WorldModel.h"
 
+#include <vector>
+
 namespace coopdyna {
 
 WorldModel::WorldModel(GridShape shape, Cell home)
@@ -22,6 +24,17 @@ bool WorldModel::markObstacle(Cell c) {
     const int i = shape_.indexOf(c);
     if (cells_[i] != CellKnowledge::Unknown) return false;
     cells_[i] = CellKnowledge::Obstacle;
+    ++revision_;
+    return true;
+}
+
+bool WorldModel::markBlocked(Cell c) {
+    if (!shape_.contains(c)) return false;
+    const int i = shape_.indexOf(c);
+    if (cells_[i] != CellKnowledge::Free) return markObstacle(c);
+    if (c == home_ || c == goal_) return false;
+    cells_[i] = CellKnowledge::Obstacle;
+    std::erase(knownFree_, i); // hypothetical steps no longer start there
     ++revision_;
     return true;
 }

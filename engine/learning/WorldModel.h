@@ -30,6 +30,12 @@ public:
     bool markFree(Cell c);
     // Returns true if this is news. A cell once known free stays free (obstacles do not move).
     bool markObstacle(Cell c);
+    // A step into `c` was blocked: `c` is an obstacle from now on even if it was known free (on
+    // the rig a robot that has finished its trials parks in a free cell and stays there for the
+    // rest of the run; docs/rig.md, "Parking"). The maze of the grid executor never changes, so
+    // there a blocked cell is never known free and this is markObstacle(). Home and goal stay
+    // free. Returns true if this is news.
+    bool markBlocked(Cell c);
     bool markGoal(Cell c);
 
     std::optional<Cell> goal() const { return goal_; }

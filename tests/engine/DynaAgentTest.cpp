@@ -61,6 +61,59 @@ TEST(DynaAgent, BlockedStepRecordsTheObstacleAndCostsAStep) {
     }
 }
 
+// On the rig a robot that has finished parks in a cell the others know free (docs/rig.md,
+// "Parking"): a step blocked there makes the cell an obstacle of the map (not a step into a wall
+// that the map says is open, which planning would undo at once), no hypothetical step starts there
+// any more, and a received policy value naming that cell does not open it again.
+TEST(DynaAgent, AStepBlockedByACellKnownFreeMakesItAnObstacleThatAMessageDoesNotReopen) {
+    DynaParameters p = noPlanning();
+    ASSERT_TRUE(p.markFreeOnReceipt);
+    DynaAgent agent(GridShape(1, 3), {0, 0}, p, true);
+    Random rng(1);
+    agent.realStep(Action::Right, StepOutcome::Moved, false, true, rng); // (0,1) is free
+    agent.realStep(Action::Left, StepOutcome::Moved, false, true, rng);  // back home
+    ASSERT_EQ(agent.model().knowledge(Cell{0, 1}), CellKnowledge::Free);
+    ASSERT_EQ(agent.model().knownFree().size(), 2u);
+    const RealStepReport r =
+        agent.realStep(Action::Right, StepOutcome::BlockedByObstacle, false, true, rng);
+    EXPECT_EQ(r.discoveredObstacle, (Cell{0, 1})); // news for the team as well
+    EXPECT_EQ(agent.model().knowledge(Cell{0, 1}), CellKnowledge::Obstacle);
+    EXPECT_EQ(agent.model().knownFree(), std::vector<int>{0});
+    agent.receivePolicyValue({{Cell{0, 1}, Action::Right}, 0.5f});
+    EXPECT_EQ(agent.model().knowledge(Cell{0, 1}), CellKnowledge::Obstacle);
+    // An unknown cell named by a message still becomes free (the sender stood there).
+    agent.receivePolicyValue({{Cell{0, 2}, Action::Left}, 0.5f});
+    EXPECT_EQ(agent.model().knowledge(Cell{0, 2}), CellKnowledge::Free);
+    // A team-mate's report of the blocked cell does the same for a robot that knew it free.
+    DynaAgent other(GridShape(1, 3), {0, 0}, p, true);
+    other.realStep(Action::Right, StepOutcome::Moved, false, true, rng);
+    other.receiveObstacle(Cell{0, 2});
+    EXPECT_EQ(other.model().knowledge(Cell{0, 2}), CellKnowledge::Obstacle);
+    other.receiveObstacle(Cell{0, 1}); // it stands there: the cell under a robot stays free
+    EXPECT_EQ(other.model().knowledge(Cell{0, 1}), CellKnowledge::Free);
+    other.realStep(Action::Left, StepOutcome::Moved, false, true, rng);
+    other.receiveObstacle(Cell{0, 1});
+    EXPECT_EQ(other.model().knowledge(Cell{0, 1}), CellKnowledge::Obstacle);
+}
+
+TEST(WorldModel, ABlockedCellKnownFreeBecomesAnObstacleExceptHomeAndGoal) {
+    WorldModel m(GridShape(2, 2), {0, 0});
+    m.markFree({0, 1});
+    m.markFree({1, 1});
+    m.markGoal({1, 1});
+    const auto revision = m.revision();
+    EXPECT_FALSE(m.markBlocked({0, 0})); // home
+    EXPECT_FALSE(m.markBlocked({1, 1})); // goal
+    EXPECT_EQ(m.revision(), revision);
+    EXPECT_TRUE(m.markBlocked({0, 1}));
+    EXPECT_FALSE(m.markBlocked({0, 1})); // no news the second time
+    EXPECT_TRUE(m.markBlocked({1, 0}));  // unknown: as markObstacle
+    EXPECT_TRUE(m.blocks({0, 1}));
+    EXPECT_TRUE(m.blocks({1, 0}));
+    EXPECT_EQ(m.knownFree(), (std::vector<int>{0, 3}));
+    EXPECT_GT(m.revision(), revision);
+}
+
 TEST(DynaAgent, ForcedMovesDoNotLearn) {
     DynaAgent agent(GridShape(1, 3), {0, 0}, noPlanning(), true);
     Random rng(1);

@@ -30,7 +30,7 @@ target_compile_definitions(RigSessionResumeTest PRIVATE COOPDYNA_MAZE_DIR="${PRO
   COOPDYNA_GUI_BINARY="$<TARGET_FILE:coopdyna>" COOPDYNA_ROBOTSIM="$<TARGET_FILE:coopdyna-robotsim>")
 add_dependencies(RigSessionResumeTest coopdyna coopdyna-robotsim)
 add_test(NAME widgets.RigSessionResumeTest COMMAND RigSessionResumeTest)
-set_tests_properties(widgets.RigSessionResumeTest PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 400
+set_tests_properties(widgets.RigSessionResumeTest PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 240
                      RUN_SERIAL TRUE)
 # The operator's walkthrough against coopdyna-robotsim (kill it mid-trial, restart it, E-STOP with a
 # menu open): offscreen here; on a real X server (Xvfb, xcb) in CI's walkthrough stage, which also

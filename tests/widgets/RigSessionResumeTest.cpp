@@ -215,7 +215,7 @@ private slots:
             QVERIFY(std::abs(shown.groundPose->x - centre.x) < 1e-9 &&
                     std::abs(shown.groundPose->y - centre.y) < 1e-9);
         }
-        QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Finished, 240000);
+        QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Finished, 120000);
 
         // 4. legs.csv: the kept rows byte for byte, the torn tail gone, every row parses, no leg
         // twice, the new rows continue each robot's trials, and every trial's every leg is there

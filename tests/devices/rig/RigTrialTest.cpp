@@ -165,3 +165,69 @@ TEST(RigTrialSupervisor, OneRobotCompletesATrialWithPosesFromTheSimulatedCamera)
     EXPECT_TRUE(rig.arena().contacts().empty());
     EXPECT_EQ(supervisor.pause(), PauseCause::None);
 }
+
+// The rig learns each step when the last drive has arrived, in robot order, as a grid executor
+// tick does: so a rig run and a grid run of one seed end the same legs until a robot parks (from
+// then on the parked robot is an obstacle on the rig and gone from the grid), whatever order the
+// drives arrive in (other physics seeds: other headings, other arrival orders).
+TEST(RigTrialSupervisor, TheRigLearnsWhatTheGridExecutorLearnsWhateverOrderTheDrivesArriveIn) {
+    const Maze maze = loadMaze("figure1-4x4.maze");
+    ExperimentConfig c = cooperative(3, 3);
+    c.params.planningSteps = 10;
+    c.seed = 12;
+    const auto key = [](const LegRecord& l) {
+        return std::make_tuple(l.robot, l.trial, int(l.leg), l.steps, l.deadlocks, l.forced);
+    };
+    std::vector<std::tuple<int, int, int, int, int, int>> grid;
+    std::size_t beforeParking = 0;
+    {
+        GridExecutor executor(maze, c, 1);
+        executor.onLegEnded = [&](const LegRecord& l) {
+            grid.push_back(key(l));
+            if (beforeParking == 0 && l.trial == c.trials && l.leg == Leg::Back)
+                beforeParking = grid.size(); // this robot parks now
+        };
+        executor.runToEnd();
+    }
+    ASSERT_GT(beforeParking, 6u);
+    for (std::uint64_t physicsSeed : {1u, 99u, 7u}) {
+        RigTrialSupervisor supervisor(maze, c, {}, 1);
+        SimulatedRigSettings settings;
+        settings.seed = physicsSeed;
+        SimulatedRig rig(maze, supervisor.homes(), settings);
+        std::vector<std::tuple<int, int, int, int, int, int>> legs;
+        supervisor.onLegEnded = [&](const LegRecord& l) { legs.push_back(key(l)); };
+        ASSERT_TRUE(runOnSimulatedRig(rig, supervisor, 0, 3600));
+        ASSERT_GE(legs.size(), beforeParking);
+        legs.resize(beforeParking);
+        EXPECT_EQ(legs, std::vector(grid.begin(), grid.begin() + long(beforeParking)))
+            << "physics seed " << physicsSeed;
+    }
+}
+
+// A parked robot in a cell the others know free (here robot 2 at its home (0,1), the way to robot
+// 1's home (0,0)) is learned as the obstacle it is: robot 1 finds the way round. Before, its map
+// kept the cell free, planning undid every bump, and without the revisit rule the leg never ended
+// (figure1-4x4, 2 robots, seed 12, K = 10: the last back leg ran into the 100000-step cap).
+TEST(RigTrialSupervisor, ARobotWhoseWayHomeAParkedRobotBlocksFindsTheWayRound) {
+    const Maze maze = loadMaze("figure1-4x4.maze");
+    ExperimentConfig c = cooperative(2, 3);
+    c.params.planningSteps = 10;
+    c.params.revisitScale = 0; // no help from the revisit rule
+    c.seed = 12;
+    c.maxSteps = 2000;
+    RigTrialSupervisor supervisor(maze, c, {}, 1);
+    ASSERT_EQ(supervisor.homes()[1], (Cell{0, 1}));
+    SimulatedRig rig(maze, supervisor.homes(), {});
+    std::vector<LegRecord> legs;
+    supervisor.onLegEnded = [&](const LegRecord& l) { legs.push_back(l); };
+    ASSERT_TRUE(runOnSimulatedRig(rig, supervisor, 0, 36000));
+    ASSERT_EQ(legs.size(), 12u);
+    // Robot 2 parked first, robot 1's last back leg had it in the way.
+    EXPECT_EQ(legs.back().robot, 1);
+    EXPECT_EQ(legs.back().leg, Leg::Back);
+    for (const LegRecord& l : legs)
+        EXPECT_FALSE(l.capped) << "robot " << l.robot << " trial " << l.trial;
+    EXPECT_EQ(supervisor.team().robots()[0].agent.model().knowledge(Cell{0, 1}),
+              CellKnowledge::Obstacle);
+}
