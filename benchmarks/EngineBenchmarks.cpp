@@ -1,4 +1,6 @@
 // Speed of the learning core: hypothetical Dyna-PI steps per second (docs/performance.md).
+#include "experiment/GridExecutor.h"
+#include "grid/MazeGenerator.h"
 #include "learning/DynaAgent.h"
 
 #include <benchmark/benchmark.h>
@@ -27,5 +29,37 @@ static void BM_DynaPiPlanningSteps(benchmark::State& state) {
         static_cast<double>(state.iterations()) * batch, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_DynaPiPlanningSteps)->Unit(benchmark::kMillisecond);
+
+// CPU per real step of a whole learning run (planning included): one symmetric robot, K = 100,
+// 10 trials on a random 32x32 maze (density 0.1, seed 101), the defaults (gamma auto). Argument:
+// 0 dyna-pi, 2 prioritized. The issue-14 target: prioritized at most 2x dyna-pi per real step.
+static void BM_CpuPerRealStep(benchmark::State& state) {
+    MazeGeneratorSettings s;
+    s.kind = MazeKind::Random;
+    s.rows = 32;
+    s.cols = 32;
+    s.density = 0.1;
+    s.seed = 101;
+    const Maze maze = generateMaze(s);
+    ExperimentConfig c;
+    c.mode = ExperimentMode::Symmetric;
+    c.robots = 1;
+    c.trials = 10;
+    c.params.planner = static_cast<PlannerKind>(state.range(0));
+    c.params.autoGamma = true;
+    long steps = 0;
+    int run = 0;
+    for (auto _ : state) {
+        GridExecutor ex(maze, c, ++run);
+        ex.onLegEnded = [&](const LegRecord& l) { steps += l.steps; };
+        ex.runToEnd();
+    }
+    state.counters["real_steps"] =
+        benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kAvgIterations);
+    state.counters["us_per_real_step"] =
+        benchmark::Counter(static_cast<double>(steps) * 1e-6,
+                           benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_CpuPerRealStep)->Arg(0)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 BENCHMARK_MAIN();

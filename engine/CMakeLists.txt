@@ -8,6 +8,7 @@ add_library(coopdyna_engine STATIC
   learning/WorldModel.cpp
   learning/SymmetricTransform.cpp
   learning/DynaAgent.cpp
+  learning/PrioritizedSweeping.cpp
   team/TeamChannel.cpp
   team/DeadlockResolver.cpp
   team/YieldDeadlockRule.cpp

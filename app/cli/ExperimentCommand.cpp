@@ -251,6 +251,10 @@ int runExperimentCommand(const QStringList& args) {
         plannerName(config.params.planner), config.robots, config.robots == 1 ? "" : "s",
         config.trials, config.runs, config.runs == 1 ? "" : "s",
         static_cast<unsigned long long>(config.seed));
+    std::printf("gamma %.4g%s\n",
+                config.params.autoGamma ? autoDiscount(maze.rows(), maze.cols())
+                                        : config.params.gamma,
+                config.params.autoGamma ? " (auto: 1 - 1/(rows + cols))" : "");
     std::printf("shortest path:");
     for (int r = 0; r < config.robots; ++r)
         std::printf(" robot %d %d", r + 1,

@@ -12,7 +12,10 @@ QList<QCommandLineOption> learnerOptions() {
         {"epsilon", "dyna-q: exploration rate (default 0.1).", "E", "0.1"},
         {"alpha", "Policy step size (default 4; dyna-q 0.1).", "A", "4"},
         {"beta", "Evaluation step size (default 0.1).", "B", "0.1"},
-        {"gamma", "Discount (default 0.9; dyna-q 0.95).", "G", "0.9"},
+        {"gamma",
+         "Discount, or auto: 1 - 1/(rows + cols) of the maze, at least 0.9 (default auto; "
+         "dyna-q 0.95).",
+         "G", "auto"},
         {"step-cost", "Cost of a step that does not reach the target (default 0.01; dyna-q 0).",
          "C", "0.01"},
         {"policy-limit", "Bound on |w[x][a]| (default 8).", "W", "8"},
@@ -34,12 +37,16 @@ void applyLearnerOptions(const QCommandLineParser& p, DynaParameters& params) {
     params.epsilon = doubleOption(p, "epsilon");
     params.alpha = doubleOption(p, "alpha");
     params.beta = doubleOption(p, "beta");
-    params.gamma = doubleOption(p, "gamma");
+    params.autoGamma = p.value("gamma") == "auto";
+    if (!params.autoGamma) params.gamma = doubleOption(p, "gamma");
     params.stepCost = doubleOption(p, "step-cost");
     if (*planner == PlannerKind::DynaQ) {
         // The textbook's settings unless given: alpha 0.1, gamma 0.95, reward only at the goal.
         if (!p.isSet("alpha")) params.alpha = 0.1;
-        if (!p.isSet("gamma")) params.gamma = 0.95;
+        if (!p.isSet("gamma")) {
+            params.gamma = 0.95;
+            params.autoGamma = false;
+        }
         if (!p.isSet("step-cost")) params.stepCost = 0.0;
     }
     params.policyLimit = doubleOption(p, "policy-limit");

@@ -7,6 +7,7 @@ namespace coopdyna {
 
 GridExecutor::GridExecutor(const Maze& maze, const ExperimentConfig& config, int run)
     : maze_(maze), config_(config), run_(run), resolver_(makeDeadlockResolver(config.deadlock)) {
+    if (config_.params.autoGamma) config_.params.gamma = autoDiscount(maze_.rows(), maze_.cols());
     const std::vector<Cell> homes = robotHomes(maze_, config_.robots);
     if (static_cast<int>(homes.size()) != config_.robots)
         throw std::invalid_argument("the maze has no room for " + std::to_string(config_.robots) +

@@ -41,7 +41,7 @@ DynaAgent::DynaAgent(GridShape shape, Cell home, DynaParameters params, bool sym
       model_(shape, home), policy_(shape), values_{std::vector<float>(shape.cellCount(), 0.0f),
                                                    std::vector<float>(shape.cellCount(), 0.0f)},
       position_(home), decisionLeg_(shape.cellCount(), 0), decisionCount_(shape.cellCount(), 0) {
-    if (params_.planner == PlannerKind::Prioritized) sweep_ = SweepQueue(shape.cellCount());
+    if (params_.planner == PlannerKind::Prioritized) initPrioritized();
 }
 
 Action DynaAgent::chooseAction(Random& rng) const {
@@ -179,38 +179,6 @@ void DynaAgent::planQ(Random& rng, int steps) {
     }
 }
 
-// Queues the states whose TD error the last change of V(x) has moved: every m from which the map
-// says an action leads into x, with the expected size of its next update, p{into|m} |delta|.
-void DynaAgent::queuePredecessors(int x, int target) {
-    const float threshold = static_cast<float>(params_.priorityThreshold);
-    for (Action b : kAllActions) {
-        const int m = (*neighbours_)[x][coopdyna::index(b)];
-        if (m < 0 || m == target || model_.knowledge(m) != CellKnowledge::Free) continue;
-        const Action into = opposite(b);
-        const auto pi = policy_.probabilities(m);
-        const float p =
-            static_cast<float>(pi[coopdyna::index(into)]) * std::abs(tdError(m, into, target));
-        if (p > threshold) sweep_.push(m, p);
-    }
-}
-
-// Prioritized sweeping applied to Dyna-PI: the K hypothetical steps start from the states whose
-// evaluation is most out of date (the action still comes from eq. (1), so V stays the policy's
-// evaluation); what the queue does not use goes to uniform Dyna-PI steps, so the budget is K.
-void DynaAgent::planPrioritized(Random& rng, int steps) {
-    const int target = targetIndex();
-    int k = 0;
-    for (; k < steps; ++k) {
-        int x = 0;
-        if (!sweep_.pop(x)) break;
-        if (x == target) continue;
-        const Action a = policy_.choose(x, rng);
-        update(x, a, predict(x, a), target);
-        queuePredecessors(x, target);
-    }
-    if (k < steps) planUniform(rng, steps - k);
-}
-
 RealStepReport DynaAgent::realStep(Action action, StepOutcome outcome, bool enteredGoal, bool learn,
                                    Random& rng) {
     RealStepReport report;
@@ -227,17 +195,17 @@ RealStepReport DynaAgent::realStep(Action action, StepOutcome outcome, bool ente
         if (model_.markObstacle(ahead)) report.discoveredObstacle = ahead;
     } else if (outcome == StepOutcome::Moved) {
         model_.markFree(ahead);
-        if (enteredGoal && model_.markGoal(ahead)) report.discoveredGoal = ahead;
+        if (enteredGoal && model_.markGoal(ahead)) {
+            report.discoveredGoal = ahead;
+            sweepGoalKnown();
+        }
         position_ = ahead;
         y = index(ahead);
     }
     const int target = targetIndex();
     if (learn && outcome != StepOutcome::Stayed) {
-        update(x, action, y, target);
-        if (params_.planner == PlannerKind::Prioritized) {
-            queuePredecessors(x, target);
-            if (x != target) sweep_.push(x, std::abs(tdError(x, action, target)));
-        }
+        const float delta = update(x, action, y, target);
+        if (params_.planner == PlannerKind::Prioritized) sweepAfterRealStep(x, delta, target);
         report.shared = SharedPolicyValue{{shape_.cellAt(x), action}, policy_.value(x, action)};
         // Only goal-directed values mean the same to every robot: a back-leg value travels as the
         // entry the transformation pairs it with (docs/learning-rules.md, "orientation").
@@ -261,7 +229,6 @@ RealStepReport DynaAgent::realStep(Action action, StepOutcome outcome, bool ente
 // Section 2.2: transform the policy, move the reward to the other end, switch evaluations.
 void DynaAgent::turnRound() {
     transformPolicy(policy_, model_, deadEnds());
-    sweep_.clear(); // its priorities belonged to the other evaluation
     leg_ = leg_ == Leg::Forward ? Leg::Back : Leg::Forward;
     if (leg_ == Leg::Forward) {
         const float limit = static_cast<float>(params_.policyLimit);
@@ -274,6 +241,9 @@ void DynaAgent::turnRound() {
         }
         pending_.clear();
     }
+    // The old priorities belonged to the other evaluation; the transformed policy and the new
+    // reward make every backup of this leg's evaluation stale.
+    if (params_.planner == PlannerKind::Prioritized) seedSweepEverywhere();
 }
 
 const std::vector<char>& DynaAgent::deadEnds() {
@@ -309,9 +279,11 @@ void DynaAgent::receivePolicyValue(const SharedPolicyValue& shared) {
     if (!shape_.contains(shared.entry.cell)) return;
     // The sender stood there: the cell is free, and a hypothetical step may start from it.
     model_.markFree(shared.entry.cell);
-    if (!symmetric_ || leg_ == Leg::Forward)
+    if (!symmetric_ || leg_ == Leg::Forward) {
         average(shared);
-    else {
+        if (params_.planner == PlannerKind::Prioritized)
+            seedSweepAt(shape_.indexOf(shared.entry.cell), shared.entry.action);
+    } else {
         PendingAverage& p = pending_[shape_.indexOf(shared.entry.cell) * kActionCount +
                                      coopdyna::index(shared.entry.action)];
         p.offset = p.offset / 2 + shared.value / 2.0;

@@ -83,8 +83,14 @@ public:
     void plan(Random& rng, int steps);
 
     // Cooperation, receiving side (section 2.3).
-    void receiveObstacle(Cell c) { model_.markObstacle(c); }
-    void receiveGoal(Cell c) { model_.markGoal(c); }
+    void receiveObstacle(Cell c) {
+        if (model_.markObstacle(c)) seedSweepAround(c);
+    }
+    void receiveGoal(Cell c) {
+        if (model_.markGoal(c) && params_.planner == PlannerKind::Prioritized &&
+            leg_ == Leg::Forward)
+            seedSweepEverywhere(); // the unknown cells join the model (PrioritizedSweeping.cpp)
+    }
     // w = (w + value) / 2 for a goal-directed value: at once on a forward leg, on a back leg right
     // after the robot turns round at home.
     void receivePolicyValue(const SharedPolicyValue& value);
@@ -120,10 +126,18 @@ private:
     float update(int x, Action a, int y, int target); // returns the TD error
     int predict(int x, Action a) const;
     float tdError(int x, Action a, int target) const;
-    void queuePredecessors(int x, int target);
     void planUniform(Random& rng, int steps);
     void planQ(Random& rng, int steps);
+    // Prioritized sweeping (engine/learning/PrioritizedSweeping.cpp).
+    void initPrioritized();
     void planPrioritized(Random& rng, int steps);
+    float sweepState(int x, int target); // a full backup of x; returns the change of V(x)
+    void queuePredecessors(int x, float change, int target);
+    void sweepAfterRealStep(int x, float delta, int target);
+    void seedSweepAround(Cell c);
+    void seedSweepEverywhere();
+    void sweepGoalKnown();
+    void seedSweepAt(int x, Action a);
     void turnRound();
     void average(const SharedPolicyValue& value);
     const std::vector<char>& deadEnds();

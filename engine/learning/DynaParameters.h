@@ -23,7 +23,9 @@ struct DynaParameters {
     double alpha = 4.0;              // policy step size: w[x][a] += alpha * delta
     double beta = 0.1;               // evaluation step size: V(x) += beta * delta
     double gamma = 0.9;              // discount
-    int planningSteps = 100;         // K hypothetical steps after every real step
+    // The front ends' default (`--gamma auto`): the executor sets gamma = autoDiscount(maze).
+    bool autoGamma = false;
+    int planningSteps = 100;  // K hypothetical steps after every real step
     double stepCost = 0.01;   // reward -stepCost for every step that does not reach the target
     double policyLimit = 8.0; // |w[x][a]| <= policyLimit (docs/learning-rules.md, "traps")
     // Real decisions in a cell already decided in n times this leg use eq. (1) at temperature
@@ -33,6 +35,14 @@ struct DynaParameters {
     // out of a dead end is right in both directions); false: the paper's scheme everywhere.
     bool keepDeadEnds = true;
 };
+
+// The discount chosen from the maze's size: 1 - 1 / (rows + cols), at least 0.9 (the paper's).
+// Its horizon 1 / (1 - gamma) is then the maze's Manhattan extent, so the goal's reward is still
+// above the step cost's plateau at the far end of the maze (docs/planners.md).
+inline double autoDiscount(int rows, int cols) {
+    const double g = 1.0 - 1.0 / static_cast<double>(rows + cols);
+    return g > 0.9 ? g : 0.9;
+}
 
 // The two directions of the symmetric algorithm (section 2.2): each has its own evaluation.
 enum class Leg { Forward = 0, Back = 1 };

@@ -23,6 +23,10 @@ public:
     float value(Cell x, Action a) const { return w_[shape_.indexOf(x)][index(a)]; }
     float value(int cellIndex, Action a) const { return w_[cellIndex][index(a)]; }
     const std::array<float, kActionCount>& row(int cellIndex) const { return w_[cellIndex]; }
+    // The Boltzmann weights e^w of a row (kept in step with it): eq. (1) without an exponential.
+    const std::array<float, kActionCount>& weights(int cellIndex) const {
+        return weight_[cellIndex];
+    }
     void set(Cell x, Action a, float v) { set(shape_.indexOf(x), a, v); }
     // Values are kept with their Boltzmann weights e^w, so that a draw needs no exponential; the
     // caller keeps |w| within the policy limit (<= 80), where e^w cannot overflow a float.
