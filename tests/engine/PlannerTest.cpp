@@ -2,6 +2,7 @@
 #include "experiment/TrialStatistics.h"
 #include "grid/MazeFormat.h"
 #include "grid/MazeGenerator.h"
+#include "grid/MovingAiMap.h"
 #include "learning/PriorityQueue.h"
 
 #include <fstream>
@@ -94,4 +95,105 @@ TEST(Planners, EveryPlannerWorksSymmetricallyAndInATeam) {
         ex.runToEnd();
         EXPECT_EQ(legs, 2 * 2 * 3) << plannerName(kind); // 2 robots, 3 trials of 2 legs
     }
+}
+
+TEST(SweepQueue, HoldsEachStateOnceAndPopsInPriorityOrder) {
+    SweepQueue q(6);
+    for (int x : {4, 1, 5, 0, 2})
+        q.push(x, 0.1f * static_cast<float>(x + 1));
+    q.push(0, 2.0f); // raised to the top
+    q.push(5, 0.2f); // lower than queued: unchanged
+    q.push(3, 0.3f); // ties with 2 (0.3): the smaller index first
+    EXPECT_EQ(q.size(), 6);
+    std::vector<int> order;
+    int x = -1;
+    while (q.pop(x))
+        order.push_back(x);
+    EXPECT_EQ(order, (std::vector<int>{0, 5, 4, 2, 3, 1}));
+    q.push(2, 1.0f);
+    q.clear();
+    EXPECT_TRUE(q.empty());
+    EXPECT_FALSE(q.contains(2));
+}
+
+namespace {
+
+Maze shippedRandomMap() {
+    std::ifstream in(COOPDYNA_MAZE_DIR "/movingai/random-32-32-10.map");
+    std::stringstream s;
+    s << in.rdbuf();
+    return parseMovingAiMap(s.str(), "random-32-32-10.map", "random-32-32-10");
+}
+
+} // namespace
+
+TEST(Planners, PrioritizedSweepingConvergesOnTheBenchmarkMap) {
+    // One symmetric robot, K = 100, the defaults (gamma auto): trials 6-10 close to the shortest
+    // path, and far fewer real steps than uniform Dyna-PI (docs/planners.md has the curves).
+    const Maze maze = shippedRandomMap();
+    const int shortest = *shortestPathLength(maze, *maze.markedHome(1), maze.goal());
+    auto run = [&](PlannerKind kind, TrialStatistics& stats) {
+        ExperimentConfig c;
+        c.mode = ExperimentMode::Symmetric;
+        c.robots = 1;
+        c.trials = 10;
+        c.params.planner = kind;
+        c.params.autoGamma = true;
+        long total = 0;
+        for (int r = 1; r <= 3; ++r) {
+            GridExecutor ex(maze, c, r);
+            ex.onLegEnded = [&](const LegRecord& l) {
+                EXPECT_FALSE(l.capped);
+                total += l.steps;
+                stats.add(l);
+            };
+            ex.runToEnd();
+        }
+        return total;
+    };
+    TrialStatistics ps, uniform;
+    const long psSteps = run(PlannerKind::Prioritized, ps);
+    const long uniformSteps = run(PlannerKind::DynaPi, uniform);
+    EXPECT_LE(ps.summary(1, 10).meanSteps, 1.5 * shortest) << ps.summary(1, 10).meanSteps;
+    EXPECT_LT(psSteps, uniformSteps / 2) << psSteps << " vs " << uniformSteps;
+}
+
+TEST(Planners, AReceivedGoalSeedsTheSweep) {
+    // A robot that knows the whole Dyna maze but not the goal is told where it is: the sweeps of
+    // its next planning alone make its policy lead home -> goal by a shortest path.
+    const Maze maze = dynaMaze();
+    DynaParameters p;
+    p.planner = PlannerKind::Prioritized;
+    p.gamma = 0.95;
+    DynaAgent agent(maze.shape(), *maze.markedHome(1), p, true);
+    for (int r = 0; r < maze.rows(); ++r)
+        for (int c = 0; c < maze.cols(); ++c) {
+            if (maze.isObstacle({r, c}))
+                agent.mutableModel().markObstacle({r, c});
+            else
+                agent.mutableModel().markFree({r, c});
+        }
+    agent.receiveGoal(maze.goal());
+    Random rng(1);
+    agent.plan(rng, 4 * 54 * 20); // 20 backups per cell
+    Cell at = *maze.markedHome(1);
+    int steps = 0;
+    while (!(at == maze.goal()) && steps < 100) {
+        const auto arrow = agent.policy().arrow(maze.shape().indexOf(at));
+        ASSERT_TRUE(arrow.has_value()) << at.row << "," << at.col;
+        at = neighbour(at, *arrow);
+        ASSERT_TRUE(maze.isFree(at));
+        ++steps;
+    }
+    EXPECT_EQ(steps, 14);
+}
+
+TEST(Planners, AutoGammaFollowsTheMazeSize) {
+    EXPECT_DOUBLE_EQ(autoDiscount(32, 32), 1.0 - 1.0 / 64);
+    EXPECT_DOUBLE_EQ(autoDiscount(3, 3), 0.9); // never below the paper's
+    ExperimentConfig c;
+    c.params.autoGamma = true;
+    c.robots = 1;
+    const GridExecutor ex(shippedRandomMap(), c, 1);
+    EXPECT_DOUBLE_EQ(ex.robots()[0].agent.parameters().gamma, 1.0 - 1.0 / 64);
 }
