@@ -1,10 +1,12 @@
 #include "TrialControlsPanel.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QGroupBox>
+#include <QHBoxLayout>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QStyle>
@@ -53,7 +55,7 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     trials_ = intBox(1, 1000, tr("Trials per robot; a trial is one trip to the goal and one back"));
     alpha_ = doubleBox(0.01, 100, 0.5, 2, tr("Policy step size"));
     beta_ = doubleBox(0.001, 1, 0.05, 3, tr("Evaluation step size"));
-    gamma_ = doubleBox(0.0, 1.0, 0.05, 3, tr("Discount"));
+    gamma_ = doubleBox(0.0, 1.0, 0.05, 4, tr("Discount"));
     planning_ = intBox(0, 100000, tr("Hypothetical steps K per real step"));
     stepCost_ = doubleBox(0, 0.99, 0.01, 3,
                           tr("Reward -cost for each step that does not reach the target"));
@@ -77,7 +79,18 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     form->addRow(tr("Trials"), trials_);
     form->addRow(tr("α (policy)"), alpha_);
     form->addRow(tr("β (evaluation)"), beta_);
-    form->addRow(tr("γ (discount)"), gamma_);
+    autoGamma_ = new QCheckBox(tr("auto"));
+    autoGamma_->setToolTip(tr("From the maze's size: γ = 1 − 1/(rows + columns), at least 0.9; "
+                              "the box shows the value the trial uses"));
+    autoGamma_->setChecked(true);
+    auto* gammaRow = new QWidget;
+    auto* gammaLayout = new QHBoxLayout(gammaRow);
+    gammaLayout->setContentsMargins(0, 0, 0, 0);
+    gammaLayout->addWidget(gamma_, 1);
+    gammaLayout->addWidget(autoGamma_);
+    connect(autoGamma_, &QCheckBox::toggled, this, [this] { updateGamma(); });
+    updateGamma();
+    form->addRow(tr("γ (discount)"), gammaRow);
     form->addRow(tr("K (planning)"), planning_);
     form->addRow(tr("Step cost"), stepCost_);
     form->addRow(tr("Message loss"), loss_);
@@ -156,6 +169,18 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     setEngineState(EngineState::Idle);
 }
 
+void TrialControlsPanel::setMazeShape(int rows, int cols) {
+    mazeRows_ = rows;
+    mazeCols_ = cols;
+    updateGamma();
+}
+
+void TrialControlsPanel::updateGamma() {
+    gamma_->setEnabled(!autoGamma_->isChecked());
+    if (autoGamma_->isChecked() && mazeRows_ > 0)
+        gamma_->setValue(autoDiscount(mazeRows_, mazeCols_));
+}
+
 void TrialControlsPanel::updateModeDependents() {
     // Only the cooperative mode has a team channel; classic and symmetric Dyna run one robot.
     const bool cooperative = mode_->currentData().toInt() == int(ExperimentMode::Cooperative);
@@ -198,7 +223,8 @@ ExperimentConfig TrialControlsPanel::config() const {
     c.params.planner = static_cast<PlannerKind>(planner_->currentData().toInt());
     c.params.alpha = alpha_->value();
     c.params.beta = beta_->value();
-    c.params.gamma = gamma_->value();
+    c.params.gamma = gamma_->value(); // with auto: the effective value for the maze shown
+    c.params.autoGamma = autoGamma_->isChecked();
     c.params.planningSteps = planning_->value();
     c.params.stepCost = stepCost_->value();
     c.loss = loss_->value();
@@ -217,6 +243,8 @@ void TrialControlsPanel::setConfig(const ExperimentConfig& c) {
     alpha_->setValue(c.params.alpha);
     beta_->setValue(c.params.beta);
     gamma_->setValue(c.params.gamma);
+    autoGamma_->setChecked(c.params.autoGamma);
+    updateGamma();
     planning_->setValue(c.params.planningSteps);
     stepCost_->setValue(c.params.stepCost);
     loss_->setValue(c.loss);

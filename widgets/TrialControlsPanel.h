@@ -50,8 +50,12 @@ signals:
     void runnerChanged(coopdyna::TrialControlsPanel::Runner runner);
     void rigTimeScaleChanged(double scale);
 
+    // The maze's size, for the effective value of `γ auto` (1 - 1/(rows + cols), at least 0.9).
+    void setMazeShape(int rows, int cols);
+
 private:
     void updateModeDependents();
+    void updateGamma();
 
     QGroupBox* parameters_;
     QComboBox* mode_;
@@ -60,6 +64,9 @@ private:
     QDoubleSpinBox* alpha_;
     QDoubleSpinBox* beta_;
     QDoubleSpinBox* gamma_;
+    class QCheckBox* autoGamma_;
+    int mazeRows_ = 0;
+    int mazeCols_ = 0;
     QSpinBox* planning_;
     QDoubleSpinBox* stepCost_;
     QDoubleSpinBox* loss_;

@@ -75,6 +75,7 @@ ExperimentConfig configFromJson(const QJsonObject& json) {
     c.params.alpha = json.value("alpha").toDouble(c.params.alpha);
     c.params.beta = json.value("beta").toDouble(c.params.beta);
     c.params.gamma = json.value("gamma").toDouble(c.params.gamma);
+    c.params.autoGamma = json.value("gamma_auto").toBool(false);
     c.params.planningSteps = json.value("planning_steps").toInt(c.params.planningSteps);
     c.params.stepCost = json.value("step_cost").toDouble(c.params.stepCost);
     c.loss = json.value("loss").toDouble(c.loss);
@@ -757,6 +758,7 @@ void MainWindow::applyFocus() {
 void MainWindow::onMazeChanged() {
     const Maze& m = document_.maze();
     arena_->setMaze(m);
+    controls_->setMazeShape(m.rows(), m.cols());
     if (state_ != EngineState::Running && state_ != EngineState::Paused) {
         // An edited maze makes the last run's picture stale: show where the robots will start.
         if (arena_->team() &&

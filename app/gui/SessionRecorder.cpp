@@ -23,6 +23,7 @@ QJsonObject experimentConfigJson(const ExperimentConfig& c) {
         {"alpha", c.params.alpha},
         {"beta", c.params.beta},
         {"gamma", c.params.gamma},
+        {"gamma_auto", c.params.autoGamma},
         {"planning_steps", c.params.planningSteps},
         {"step_cost", c.params.stepCost},
         {"policy_limit", c.params.policyLimit},

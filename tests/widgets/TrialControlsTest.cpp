@@ -44,6 +44,28 @@ private slots:
         QVERIFY(!validate(back).has_value());
     }
 
+    // γ auto (the default) shows the value for the maze's size and is not editable; unticked, the
+    // typed value is used.
+    void autoGammaShowsTheEffectiveValue() {
+        TrialControlsPanel panel;
+        QVERIFY(panel.config().params.autoGamma);
+        panel.setMazeShape(32, 32);
+        QDoubleSpinBox* gamma = nullptr;
+        for (auto* box : panel.findChildren<QDoubleSpinBox*>())
+            if (box->toolTip() == QStringLiteral("Discount")) gamma = box;
+        QVERIFY(gamma != nullptr);
+        QCOMPARE(gamma->value(), 0.9844);
+        QVERIFY(!gamma->isEnabled());
+        panel.setMazeShape(6, 9);
+        QCOMPARE(gamma->value(), 0.9333);
+        ExperimentConfig c;
+        c.params.gamma = 0.8;
+        panel.setConfig(c); // autoGamma false
+        QVERIFY(gamma->isEnabled());
+        QCOMPARE(panel.config().params.gamma, 0.8);
+        QVERIFY(!panel.config().params.autoGamma);
+    }
+
     // Every number field refuses what is out of its range or not a number as it is typed: whatever
     // the operator types, the settings the panel gives are valid (validate() finds nothing).
     void typedOutOfRangeOrGarbageValuesNeverMakeInvalidSettings() {
