@@ -165,7 +165,9 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
         emit robotsChanged(n);
     });
 
-    setConfig(ExperimentConfig{});
+    ExperimentConfig defaults;
+    defaults.params.autoGamma = true; // the project's default discount (docs/planners.md)
+    setConfig(defaults);
     setEngineState(EngineState::Idle);
 }
 

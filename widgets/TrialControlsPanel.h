@@ -7,6 +7,7 @@
 
 #include <QWidget>
 
+class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QPushButton;
@@ -26,6 +27,8 @@ public:
     double ticksPerSecond() const;
     void setTicksPerSecond(double tps);
     void setEngineState(EngineState state);
+    // The maze's size, for the effective value of `γ auto` (1 - 1/(rows + cols), at least 0.9).
+    void setMazeShape(int rows, int cols);
 
     QPushButton* emergencyStopButton() const { return estop_; }
 
@@ -50,8 +53,6 @@ signals:
     void runnerChanged(coopdyna::TrialControlsPanel::Runner runner);
     void rigTimeScaleChanged(double scale);
 
-    // The maze's size, for the effective value of `γ auto` (1 - 1/(rows + cols), at least 0.9).
-    void setMazeShape(int rows, int cols);
 
 private:
     void updateModeDependents();
@@ -64,7 +65,7 @@ private:
     QDoubleSpinBox* alpha_;
     QDoubleSpinBox* beta_;
     QDoubleSpinBox* gamma_;
-    class QCheckBox* autoGamma_;
+    QCheckBox* autoGamma_;
     int mazeRows_ = 0;
     int mazeCols_ = 0;
     QSpinBox* planning_;

@@ -75,7 +75,7 @@ ExperimentConfig configFromJson(const QJsonObject& json) {
     c.params.alpha = json.value("alpha").toDouble(c.params.alpha);
     c.params.beta = json.value("beta").toDouble(c.params.beta);
     c.params.gamma = json.value("gamma").toDouble(c.params.gamma);
-    c.params.autoGamma = json.value("gamma_auto").toBool(false);
+    c.params.autoGamma = json.value("gamma_auto").toBool(!json.contains("gamma"));
     c.params.planningSteps = json.value("planning_steps").toInt(c.params.planningSteps);
     c.params.stepCost = json.value("step_cost").toDouble(c.params.stepCost);
     c.loss = json.value("loss").toDouble(c.loss);
