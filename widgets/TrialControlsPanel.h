@@ -53,7 +53,6 @@ signals:
     void runnerChanged(coopdyna::TrialControlsPanel::Runner runner);
     void rigTimeScaleChanged(double scale);
 
-
 private:
     void updateModeDependents();
     void updateGamma();
