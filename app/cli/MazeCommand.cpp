@@ -39,7 +39,7 @@ int runMazeImport(const QStringList& args) {
         {"goal", "The goal G (0-based row,column; default as above).", "R,C"},
     });
     QStringList rest = args;
-    rest.removeAt(1); // "import"
+    rest.removeAt(1);                                                // "import"
     if (!p.parse(rest)) throw BadInput(p.errorText().toStdString()); // one positional argument
     if (p.isSet("help")) {
         std::fputs(qPrintable(p.helpText()), stdout);
