@@ -12,7 +12,7 @@ namespace coopdyna {
 namespace {
 
 // QTransform uses row vectors (p' = p * M); Eigen's homography column vectors (p' = H * p).
-QTransform toQTransform(const Eigen::Matrix3d& h) {
+QTransform arenaQTransform(const Eigen::Matrix3d& h) {
     return QTransform(h(0, 0), h(1, 0), h(2, 0), h(0, 1), h(1, 1), h(2, 1), h(0, 2), h(1, 2),
                       h(2, 2));
 }
@@ -76,13 +76,17 @@ void ArenaView::setCameraFrame(const QImage& frame) {
     update();
 }
 
-void ArenaView::setHomography(const PlaneHomography& imageToGround) {
-    homography_ = imageToGround;
+void ArenaView::setGroundMap(const CameraGroundMap& imageToGround) {
+    groundMap_ = imageToGround;
     update();
 }
 
+void ArenaView::setHomography(const PlaneHomography& imageToGround) {
+    setGroundMap(CameraGroundMap(imageToGround));
+}
+
 void ArenaView::clearHomography() {
-    homography_.reset();
+    groundMap_.reset();
     update();
 }
 
@@ -118,13 +122,18 @@ QTransform ArenaView::imageToWidget() const {
 QTransform ArenaView::baseTransform() const {
     if (cameraMode()) {
         // Fit the camera image, then map ground -> image through the inverse of H (eq. 2).
-        return toQTransform(homography_->groundToImage()) * frameFit();
+        return arenaQTransform(groundMap_->homography().groundToImage()) * frameFit();
     }
     return ArenaPainter::fitTopDown(maze_, QRectF(rect()));
 }
 
 QTransform ArenaView::groundToWidget() const {
     return baseTransform() * userTransform();
+}
+
+GroundToDevice ArenaView::groundToDevice() const {
+    if (cameraMode()) return GroundToDevice(*groundMap_, imageToWidget());
+    return groundToWidget();
 }
 
 void ArenaView::setCalibrationOverlay(std::optional<CalibrationOverlay> overlay) {
@@ -159,7 +168,7 @@ void ArenaView::paintCalibration(QPainter& p) {
     if (c.candidate && maze_.cellSide() > 0) {
         // The reprojected grid through the candidate fit, in cyan: where the maze would be drawn if
         // accepted. A projective map keeps lines straight, so mapping the end points is exact.
-        const QTransform g = toQTransform(c.candidate->groundToImage()) * toWidget;
+        const QTransform g = arenaQTransform(c.candidate->groundToImage()) * toWidget;
         const double side = maze_.cellSide();
         p.save();
         p.setRenderHint(QPainter::Antialiasing);
@@ -244,9 +253,20 @@ void ArenaView::paintFrame(QPainter& p) {
 
 std::optional<Cell> ArenaView::cellAt(QPointF widgetPos) const {
     bool invertible = false;
-    const QTransform inverse = groundToWidget().inverted(&invertible);
-    if (!invertible || maze_.cellSide() <= 0) return std::nullopt;
-    const QPointF g = inverse.map(widgetPos);
+    if (maze_.cellSide() <= 0) return std::nullopt;
+    QPointF g;
+    if (cameraMode()) {
+        // Widget -> raw camera pixel -> floor (the lens undone, then H).
+        const QPointF img = imageToWidget().inverted(&invertible).map(widgetPos);
+        const auto ground =
+            invertible ? groundMap_->toGround(Eigen::Vector2d(img.x(), img.y())) : std::nullopt;
+        if (!ground) return std::nullopt;
+        g = QPointF(ground->x(), ground->y());
+    } else {
+        const QTransform inverse = groundToWidget().inverted(&invertible);
+        if (!invertible) return std::nullopt;
+        g = inverse.map(widgetPos);
+    }
     const Cell c{static_cast<int>(std::floor(g.y() / maze_.cellSide())),
                  static_cast<int>(std::floor(g.x() / maze_.cellSide()))};
     if (!maze_.contains(c)) return std::nullopt;
@@ -269,7 +289,7 @@ void ArenaView::paintEvent(QPaintEvent*) {
     scene.heatMapLeg = heatMapLeg_;
     scene.layers = layers_;
     scene.overCamera = cameraMode();
-    ArenaPainter::paint(p, groundToWidget(), scene);
+    ArenaPainter::paint(p, groundToDevice(), scene);
 }
 
 void ArenaView::paintAt(QPointF pos) {
@@ -296,7 +316,12 @@ void ArenaView::mousePressEvent(QMouseEvent* event) {
         }
         return;
     }
-    if (!editingEnabled_ || tool_ == MazeTool::None) return;
+    if (tool_ == MazeTool::None) return;
+    if (!editingEnabled_) {
+        if (event->button() == Qt::LeftButton || event->button() == Qt::RightButton)
+            emit editRefused();
+        return;
+    }
     const std::optional<Cell> c = cellAt(event->position());
     if (!c) return;
     if (tool_ == MazeTool::Goal && event->button() == Qt::LeftButton) {

@@ -3,6 +3,7 @@
 add_library(coopdyna_widgets STATIC
   TeamSnapshot.cpp
   RobotColours.cpp
+  GroundToDevice.cpp
   ArenaPainter.cpp
   ArenaView.cpp
   MazeDocument.cpp
@@ -13,7 +14,9 @@ add_library(coopdyna_widgets STATIC
   LearningCurvesView.cpp
   RobotsTableModel.cpp
   NoticeBanner.cpp
+  RunCause.cpp
   CalibrationSession.cpp
+  LensCalibrationDialog.cpp
 )
 target_include_directories(coopdyna_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_widgets PUBLIC coopdyna_engine Qt6::Widgets Qt6::Charts)

@@ -8,6 +8,7 @@
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QPushButton>
+#include <QSignalBlocker>
 #include <QSpinBox>
 #include <QStyle>
 #include <QVBoxLayout>
@@ -46,6 +47,15 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     parameters_ = new QGroupBox(tr("Experiment"));
     auto* form = new QFormLayout(parameters_);
     form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+    rules_ = new QComboBox;
+    rules_->addItem(tr("Project"), int(RulesPreset::Project));
+    rules_->addItem(tr("Paper (literal)"), int(RulesPreset::Paper));
+    rules_->addItem(tr("Custom"), -1);
+    rules_->setObjectName(QStringLiteral("rulesPreset"));
+    rules_->setToolTip(tr("Project: the project's rules (step cost, bounded policy, revisit rule, "
+                          "dead ends kept, oriented sharing, yield). Paper (literal): the paper as "
+                          "written, the same as --rules paper. Changing a field makes it Custom "
+                          "(docs/paper-fidelity.md)."));
     mode_ = new QComboBox;
     mode_->addItem(tr("Dyna (classic)"), int(ExperimentMode::Dyna));
     mode_->addItem(tr("Symmetric"), int(ExperimentMode::Symmetric));
@@ -73,6 +83,7 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     deadlock_->addItem(tr("Yield"), int(DeadlockRule::Yield));
     seed_ = intBox(0, 2147483647, tr("Seed: the same seed gives the same run"));
     maxSteps_ = intBox(1, 100000000, tr("A leg that reaches this many steps ends the robot's run"));
+    form->addRow(tr("Rules"), rules_);
     form->addRow(tr("Mode"), mode_);
     form->addRow(tr("Planner"), planner_);
     form->addRow(tr("Robots"), robots_);
@@ -80,6 +91,7 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     form->addRow(tr("α (policy)"), alpha_);
     form->addRow(tr("β (evaluation)"), beta_);
     autoGamma_ = new QCheckBox(tr("auto"));
+    autoGamma_->setObjectName(QStringLiteral("gammaAuto"));
     autoGamma_->setToolTip(tr("From the maze's size: γ = 1 − 1/(rows + columns), at least 0.9; "
                               "the box shows the value the trial uses"));
     autoGamma_->setChecked(true);
@@ -165,6 +177,16 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
         emit robotsChanged(n);
     });
 
+    connect(rules_, &QComboBox::currentIndexChanged, this,
+            [this] { applyPreset(rules_->currentData().toInt()); });
+    for (QDoubleSpinBox* box : {alpha_, beta_, gamma_, stepCost_})
+        connect(box, &QDoubleSpinBox::valueChanged, this, &TrialControlsPanel::updatePresetLabel);
+    connect(planning_, &QSpinBox::valueChanged, this, &TrialControlsPanel::updatePresetLabel);
+    for (QComboBox* box : {planner_, deadlock_})
+        connect(box, &QComboBox::currentIndexChanged, this, &TrialControlsPanel::updatePresetLabel);
+
+    connect(autoGamma_, &QCheckBox::toggled, this, &TrialControlsPanel::updatePresetLabel);
+
     ExperimentConfig defaults;
     defaults.params.autoGamma = true; // the project's default discount (docs/planners.md)
     setConfig(defaults);
@@ -181,6 +203,45 @@ void TrialControlsPanel::updateGamma() {
     gamma_->setEnabled(!autoGamma_->isChecked());
     if (autoGamma_->isChecked() && mazeRows_ > 0)
         gamma_->setValue(autoDiscount(mazeRows_, mazeCols_));
+}
+
+void TrialControlsPanel::applyPreset(int preset) {
+    if (preset < 0) return; // Custom: the settings stay as they are
+    ExperimentConfig c = config();
+    applyRulesPreset(static_cast<RulesPreset>(preset), c);
+    setConfig(c);
+}
+
+namespace {
+
+bool sameRules(const ExperimentConfig& a, const ExperimentConfig& b) {
+    const DynaParameters &p = a.params, &q = b.params;
+    // With auto, the field shows the maze's value: only the choice of auto is compared.
+    const bool sameGamma = p.autoGamma == q.autoGamma && (p.autoGamma || p.gamma == q.gamma);
+    return p.planner == q.planner && p.alpha == q.alpha && p.beta == q.beta && sameGamma &&
+           p.planningSteps == q.planningSteps && p.stepCost == q.stepCost &&
+           p.policyLimit == q.policyLimit && p.revisitScale == q.revisitScale &&
+           p.keepDeadEnds == q.keepDeadEnds && p.sharing == q.sharing &&
+           p.markFreeOnReceipt == q.markFreeOnReceipt && a.deadlock == b.deadlock &&
+           a.deadlockEvents == b.deadlockEvents;
+}
+
+} // namespace
+
+void TrialControlsPanel::updatePresetLabel() {
+    const ExperimentConfig c = config();
+    int match = -1;
+    for (RulesPreset preset : {RulesPreset::Project, RulesPreset::Paper}) {
+        ExperimentConfig p = c;
+        applyRulesPreset(preset, p);
+        if (sameRules(c, p)) match = int(preset);
+    }
+    const QSignalBlocker block(rules_); // a label, not a choice: nothing is applied
+    rules_->setCurrentIndex(rules_->findData(match));
+}
+
+QString TrialControlsPanel::rulesPreset() const {
+    return rules_->currentText();
 }
 
 void TrialControlsPanel::updateModeDependents() {
@@ -234,10 +295,20 @@ ExperimentConfig TrialControlsPanel::config() const {
     c.deadlock = static_cast<DeadlockRule>(deadlock_->currentData().toInt());
     c.seed = static_cast<std::uint64_t>(seed_->value());
     c.maxSteps = maxSteps_->value();
+    c.params.policyLimit = hidden_.params.policyLimit;
+    c.params.revisitScale = hidden_.params.revisitScale;
+    c.params.keepDeadEnds = hidden_.params.keepDeadEnds;
+    c.params.sharing = hidden_.params.sharing;
+    c.params.markFreeOnReceipt = hidden_.params.markFreeOnReceipt;
+    c.params.epsilon = hidden_.params.epsilon;
+    c.params.priorityThreshold = hidden_.params.priorityThreshold;
+    c.deadlockEvents = hidden_.deadlockEvents;
     return c;
 }
 
 void TrialControlsPanel::setConfig(const ExperimentConfig& c) {
+    hidden_ = c;
+    const QSignalBlocker block(rules_);
     mode_->setCurrentIndex(mode_->findData(int(c.mode)));
     robots_->setValue(c.robots);
     trials_->setValue(c.trials);
@@ -255,6 +326,7 @@ void TrialControlsPanel::setConfig(const ExperimentConfig& c) {
     seed_->setValue(static_cast<int>(std::min<std::uint64_t>(c.seed, 2147483647)));
     maxSteps_->setValue(c.maxSteps);
     updateModeDependents();
+    updatePresetLabel();
 }
 
 double TrialControlsPanel::ticksPerSecond() const {
@@ -277,6 +349,10 @@ void TrialControlsPanel::setEngineState(EngineState state) {
     const bool active = state == EngineState::Running || state == EngineState::Paused;
     parameters_->setEnabled(!active);
     runner_->setEnabled(!active);
+    // Greyed, and saying why (a disabled widget still shows its tooltip).
+    const QString locked = tr("Locked while a run is going: stop it (F8) to change this");
+    parameters_->setToolTip(active ? locked : QString());
+    runner_->setToolTip(active ? locked : tr("Where the trials run"));
     start_->setEnabled(state != EngineState::Running);
     start_->setText(state == EngineState::Paused ? tr("Resume") : tr("Start"));
     pause_->setEnabled(state == EngineState::Running);

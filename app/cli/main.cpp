@@ -1,5 +1,6 @@
 // coopdyna-cli: the headless front end (experiments and, as they land, the rig's tools).
 #include "cli/BenchCommand.h"
+#include "cli/CalibrateCameraCommand.h"
 #include "cli/CalibrateCommand.h"
 #include "cli/CliSupport.h"
 #include "cli/ExperimentCommand.h"
@@ -34,10 +35,14 @@ const std::map<QString, std::pair<Command, const char*>>& commands() {
          {coopdyna::cli::runMazeCommand,
           "maze generate: write a seeded maze; maze import: read a MovingAI .map"}},
         {"sweep",
-         {coopdyna::cli::runSweepCommand, "run a parameter sweep on all cores into one CSV"}},
+         {coopdyna::cli::runSweepCommand,
+          "run a parameter sweep on all cores into one CSV (or shards: merge, slurm)"}},
         {"calibrate",
          {coopdyna::cli::runCalibrateCommand,
           "fit the image -> ground homography from point pairs"}},
+        {"calibrate-camera",
+         {coopdyna::cli::runCalibrateCameraCommand,
+          "fit the lens intrinsics (camera matrix, distortion) to chessboard photos"}},
         {"track", {coopdyna::cli::runTrackCommand, "track the robots' colour markers in a video"}},
 #ifdef COOPDYNA_WITH_FIGURES
         {"figure",

@@ -8,6 +8,7 @@
 #include "geometry/PlaneHomography.h"
 #include "rig/RigConfigFile.h"
 #include "rig/RigTrialSupervisor.h"
+#include "vision/CameraGroundMap.h"
 #include "vision/RobotMarkerConfig.h"
 
 #include <QElapsedTimer>
@@ -32,6 +33,7 @@ namespace radio {
 class RadioLink;
 }
 class SessionRecorder;
+class RecorderThread;
 struct SessionResume;
 class StationCameraPoseSource;
 class VideoCaptureSource;
@@ -51,7 +53,8 @@ struct RigEngineSettings {
 // What the rig runs: the trial's maze and parameters plus the calibration in use (image -> ground).
 struct RigSetup {
     TrialSetup trial;
-    std::optional<PlaneHomography> calibration; // sim: nullopt = the simulated camera's own
+    // raw pixels -> floor (with the lens undistortion when the calibration has intrinsics)
+    std::optional<CameraGroundMap> calibration; // sim: nullopt = the simulated camera's own
     QByteArray calibrationJson;                 // written to the session folder when a run starts
 };
 
@@ -70,7 +73,7 @@ public:
     void stop();
     void emergencyStop();
     void setTimeScale(double timeScale);
-    void setCalibration(const coopdyna::PlaneHomography& imageToGround);
+    void setCalibration(const coopdyna::CameraGroundMap& imageToGround);
     void shutdown();
     // Continues the rig session recorded in `directory` from its checkpoint (docs/rig.md,
     // "Resuming a rig session"): every robot placed at the centre of its checkpoint cell, legs.csv
@@ -158,13 +161,15 @@ public:
     void stop();
     void emergencyStop();
     void setTimeScale(double timeScale);
-    void setCalibration(const PlaneHomography& imageToGround);
+    void setCalibration(const CameraGroundMap& imageToGround);
     void setCameraGone(bool gone);
     void setLinkCut(bool cut);
     void setTrackingDropout(int robot, int keepOneIn); // simulated rig only (drill)
     // Continues a recorded rig session from its checkpoint (simulated: on the rig thread; hardware:
     // no robot drives until every one is in its checkpoint cell). sessionResumed, or an error.
     void resumeSession(const QString& directory);
+    // Hardware: blocks until the recorder has written everything posted so far (tests, shutdown).
+    void flushRecording();
 
 signals:
     void emergencyStopRequested(); // synchronous, on the UI thread
@@ -182,6 +187,7 @@ private:
     void stopHardware();
     void setState(EngineState state);
     void reportOnce(const QString& cause, const QString& message);
+    void record(const QString& event); // hardware: an events.log line, on the recorder's thread
 
     RigEngineSettings settings_;
     EngineState state_ = EngineState::Idle;
@@ -197,7 +203,7 @@ private:
     HardwareTracker* tracker_ = nullptr; // deleted on its thread
     std::unique_ptr<radio::RadioLink> link_;
     std::unique_ptr<rig::RigTrialRunner> runner_;
-    std::unique_ptr<SessionRecorder> recorder_;
+    std::unique_ptr<RecorderThread> recorder_; // hardware: writes on its own thread
     // Set on this thread when a leg ended; the engine thread's cycle then checkpoints between
     // steps.
     std::shared_ptr<std::atomic<bool>> checkpointDue_ = std::make_shared<std::atomic<bool>>(false);
@@ -211,6 +217,8 @@ private:
     double trackingMs_ = 0;        // hardware: the tracker's time for the newest frame
     QList<double> posesPerSecond_; // hardware: per robot, as the tracker counts them
     bool cameraDown_ = false;      // hardware: the capture lost its stream and no frame came since
+    QString cameraMessage_;        // hardware: why the camera is down (the capture's words)
+    QString radioMessage_;         // hardware: why the radio is down (the port's words)
     QElapsedTimer lastFrameClock_; // hardware: since the tracker's last frame reached the UI
     QElapsedTimer framesAgain_;    // hardware: since the first frame after the camera went down
 };

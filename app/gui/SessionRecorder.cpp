@@ -3,6 +3,7 @@
 #include "SessionResume.h"
 #include "experiment/Checkpoint.h"
 #include "files/ExperimentCheckpointFile.h"
+#include "files/ExperimentConfigJson.h"
 #include "files/MazeFile.h"
 
 #include <QDateTime>
@@ -15,25 +16,7 @@
 namespace coopdyna {
 
 QJsonObject experimentConfigJson(const ExperimentConfig& c) {
-    return QJsonObject{
-        {"mode", QString::fromLatin1(modeName(c.mode))},
-        {"robots", c.robots},
-        {"trials", c.trials},
-        {"planner", QString::fromLatin1(plannerName(c.params.planner))},
-        {"alpha", c.params.alpha},
-        {"beta", c.params.beta},
-        {"gamma", c.params.gamma},
-        {"gamma_auto", c.params.autoGamma},
-        {"planning_steps", c.params.planningSteps},
-        {"step_cost", c.params.stepCost},
-        {"policy_limit", c.params.policyLimit},
-        {"revisit_scale", c.params.revisitScale},
-        {"seed", QString::number(c.seed)}, // a string: JSON numbers lose 64-bit seeds
-        {"loss", c.loss},
-        {"noise", c.noise},
-        {"deadlock", QString::fromLatin1(deadlockRuleName(c.deadlock))},
-        {"max_steps", c.maxSteps},
-    };
+    return experimentConfigToJson(c, ConfigJsonKeys::Parameters);
 }
 
 SessionRecorder::SessionRecorder(QString directory) : directory_(std::move(directory)) {}
@@ -113,13 +96,14 @@ QString SessionRecorder::beginRun(int run, const Maze& maze, const ExperimentCon
 
 QString SessionRecorder::recordLeg(const LegRecord& leg) {
     if (QString e = open(); !e.isEmpty()) return e;
-    const QByteArray row = QStringLiteral("%1,%2,%3,%4,%5,%6\n")
+    const QByteArray row = QStringLiteral("%1,%2,%3,%4,%5,%6,%7\n")
                                .arg(leg.run)
                                .arg(leg.robot)
                                .arg(leg.trial)
                                .arg(QString::fromLatin1(legName(leg.leg)))
                                .arg(leg.steps)
                                .arg(leg.deadlocks)
+                               .arg(leg.forced)
                                .toUtf8();
     if (legs_->write(row) != row.size() || !legs_->flush())
         return QStringLiteral("%1: cannot write: %2").arg(legs_->fileName(), legs_->errorString());
