@@ -98,6 +98,15 @@ public:
         return out;
     }
 
+    // Whether the next line starts with `keyword` (an optional line); nothing is consumed.
+    bool nextLineIs(std::string_view keyword) const {
+        if (pos_ > text_.size()) return false;
+        const std::string_view rest = text_.substr(pos_);
+        return rest.substr(0, keyword.size()) == keyword &&
+               (rest.size() == keyword.size() || rest[keyword.size()] == ' ' ||
+                rest[keyword.size()] == '\n');
+    }
+
     // Nothing but white space may follow the last line.
     void endOfText() {
         for (std::size_t i = pos_; i < text_.size(); ++i)
@@ -174,6 +183,13 @@ std::string writeCheckpoint(const GridExecutor& ex) {
         out += "\ndecisions " + std::to_string(counts.size());
         for (const auto& [cell, n] : counts)
             out += " " + std::to_string(cell) + " " + std::to_string(n);
+        // The prioritized planner's queue (since issue 14; a checkpoint without it has none).
+        const auto sweep = a.sweepEntries();
+        out += "\nsweep " + std::to_string(sweep.size());
+        for (const auto& [cell, priority] : sweep) {
+            out += " " + std::to_string(cell);
+            putFloat(out, priority);
+        }
     }
     out += "\nend\n";
     return out;
@@ -306,6 +322,20 @@ void restoreCheckpoint(GridExecutor& ex, std::string_view text, const std::strin
         }
         in.endOfLine();
         a.setDecisionCounts(counts);
+        if (in.nextLineIs("sweep")) {
+            in.line("sweep");
+            const bool prioritized = a.parameters().planner == PlannerKind::Prioritized;
+            const long sweepCount = in.integer("count", 0, prioritized ? shape.cellCount() : 0);
+            std::vector<std::pair<int, float>> sweep;
+            for (long k = 0; k < sweepCount; ++k) {
+                const int cell = static_cast<int>(in.integer("cell", 0, shape.cellCount() - 1));
+                const float priority = in.number("priority");
+                if (!(priority >= 0)) in.fail("a queued priority must not be negative");
+                sweep.emplace_back(cell, priority);
+            }
+            if (!a.setSweepEntries(sweep)) in.fail("a cell queued twice");
+            in.endOfLine();
+        }
     }
     in.line("end");
     in.endOfLine();

@@ -119,6 +119,11 @@ public:
     // (cell index, decisions) for the cells decided in during the current leg.
     std::vector<std::pair<int, int>> decisionCounts() const;
     void setDecisionCounts(const std::vector<std::pair<int, int>>& counts);
+    // The prioritized planner's queue: (cell index, priority) in cell order; empty for the other
+    // planners. Restoring it (states in range, each once, finite priorities >= 0; else false
+    // and nothing changes) continues the sweeps exactly as they were.
+    std::vector<std::pair<int, float>> sweepEntries() const;
+    bool setSweepEntries(const std::vector<std::pair<int, float>>& entries);
 
 private:
     int index(Cell c) const { return shape_.indexOf(c); }

@@ -27,6 +27,28 @@ float valueOf(const WorldModel& model, const std::vector<float>& v, int y, int t
 
 } // namespace
 
+std::vector<std::pair<int, float>> DynaAgent::sweepEntries() const {
+    std::vector<std::pair<int, float>> out;
+    out.reserve(sweep_.queued().size());
+    for (int x : sweep_.queued())
+        out.emplace_back(x, sweep_.priority(x));
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+bool DynaAgent::setSweepEntries(const std::vector<std::pair<int, float>>& entries) {
+    std::vector<char> seen(static_cast<std::size_t>(sweep_.capacity()), 0);
+    for (const auto& [x, p] : entries) {
+        if (x < 0 || x >= sweep_.capacity() || seen[x] || !std::isfinite(p) || !(p >= 0))
+            return false;
+        seen[x] = 1;
+    }
+    sweep_.clear();
+    for (const auto& [x, p] : entries)
+        sweep_.push(x, p);
+    return true;
+}
+
 // The evaluations start at the step cost's plateau -c / (1 - gamma), the value of never reaching
 // the target: every change the sweeps then make is a rise, which prioritized sweeping carries
 // across the map in one ordered pass. From 0, every state would have to be lowered by about c

@@ -56,6 +56,10 @@ public:
         return true;
     }
 
+    // The queued states, in heap order (a checkpoint writes them with their priorities; the pop
+    // order depends only on that set, not on the heap's layout).
+    const std::vector<int>& queued() const { return heap_; }
+
     void clear() {
         for (int x : heap_)
             position_[x] = -1;

@@ -100,3 +100,87 @@ TEST(Checkpoint, BadTextIsRefusedWithItsPositionAndChangesNothing) {
     EXPECT_EQ(errorOf(good), "");
     EXPECT_EQ(writeCheckpoint(target), good);
 }
+
+// The prioritized planner's queue (states and priorities) is part of the checkpoint: a restored
+// team continues sweeping exactly as the uninterrupted one, mid-leg, with the queue non-empty.
+TEST(Checkpoint, PrioritizedSweepingQueueIsSavedAndRestored) {
+    ExperimentConfig c;
+    c.mode = ExperimentMode::Cooperative;
+    c.robots = 3;
+    c.trials = 3;
+    c.params.planner = PlannerKind::Prioritized;
+    c.params.planningSteps = 20; // 5 backups a step: the queue keeps a backlog
+    c.params.autoGamma = true;
+    const Maze maze = mazeFile("corridors.maze");
+    GridExecutor original(maze, c, 2);
+    for (int i = 0; i < 60; ++i)
+        original.tick();
+    std::size_t queued = 0;
+    for (const RobotRun& r : original.robots())
+        queued += r.agent.sweepEntries().size();
+    ASSERT_GT(queued, 0u); // there is a queue to lose
+    const std::string saved = writeCheckpoint(original);
+    ASSERT_NE(saved.find("\nsweep "), std::string::npos);
+
+    GridExecutor restored(maze, c, 2);
+    restoreCheckpoint(restored, saved, "saved.checkpoint");
+    for (std::size_t r = 0; r < original.robots().size(); ++r)
+        EXPECT_EQ(restored.robots()[r].agent.sweepEntries(),
+                  original.robots()[r].agent.sweepEntries());
+    EXPECT_EQ(writeCheckpoint(restored), saved);
+    EXPECT_EQ(finish(restored), finish(original));
+
+    // Without its queue the restored run is another run: the line matters.
+    std::string emptied = saved;
+    for (std::size_t at = emptied.find("\nsweep "); at != std::string::npos;
+         at = emptied.find("\nsweep ", at + 1))
+        emptied.replace(at, emptied.find('\n', at + 1) - at, "\nsweep 0");
+    GridExecutor withoutQueue(maze, c, 2);
+    restoreCheckpoint(withoutQueue, emptied, "emptied");
+    GridExecutor again(maze, c, 2);
+    restoreCheckpoint(again, saved, "saved.checkpoint");
+    EXPECT_NE(finish(withoutQueue), finish(again));
+}
+
+TEST(Checkpoint, ABadSweepQueueIsRefused) {
+    ExperimentConfig c;
+    c.mode = ExperimentMode::Symmetric;
+    c.robots = 1;
+    c.params.planner = PlannerKind::Prioritized;
+    const Maze maze = mazeFile("dyna-maze.maze");
+    GridExecutor ex(maze, c, 1);
+    for (int i = 0; i < 10; ++i)
+        ex.tick();
+    const std::string good = writeCheckpoint(ex);
+    const std::size_t at = good.find("\nsweep ");
+    ASSERT_NE(at, std::string::npos);
+    auto withSweep = [&](const std::string& line) {
+        std::string t = good;
+        t.replace(at + 1, t.find('\n', at + 1) - at - 1, line);
+        return t;
+    };
+    auto errorOf = [&](const std::string& text) -> std::string {
+        GridExecutor target(maze, c, 1);
+        try {
+            restoreCheckpoint(target, text, "cp");
+        } catch (const CheckpointError& e) {
+            return e.what();
+        }
+        return "";
+    };
+    EXPECT_NE(errorOf(withSweep("sweep 2 3 0.5 3 0.25")).find("a cell queued twice"),
+              std::string::npos);
+    EXPECT_NE(errorOf(withSweep("sweep 1 3 -1")).find("a queued priority must not be negative"),
+              std::string::npos);
+    EXPECT_NE(errorOf(withSweep("sweep 1 54 0.5")).find("cell: 54 is outside 0..53"),
+              std::string::npos);
+    EXPECT_EQ(errorOf(withSweep("sweep 2 3 0.5 4 0.25")), "");
+    // A checkpoint written before the queue was saved (no sweep line) still restores.
+    std::string old = good;
+    old.erase(at, good.find('\n', at + 1) - at);
+    EXPECT_EQ(errorOf(old), "");
+    // A planner without a queue has no entries.
+    c.params.planner = PlannerKind::DynaPi;
+    EXPECT_NE(errorOf(withSweep("sweep 1 3 0.5")).find("count: 1 is outside 0..0"),
+              std::string::npos);
+}
