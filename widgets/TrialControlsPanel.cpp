@@ -1,10 +1,12 @@
 #include "TrialControlsPanel.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QGroupBox>
+#include <QHBoxLayout>
 #include <QPushButton>
 #include <QSignalBlocker>
 #include <QSpinBox>
@@ -63,7 +65,7 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     trials_ = intBox(1, 1000, tr("Trials per robot; a trial is one trip to the goal and one back"));
     alpha_ = doubleBox(0.01, 100, 0.5, 2, tr("Policy step size"));
     beta_ = doubleBox(0.001, 1, 0.05, 3, tr("Evaluation step size"));
-    gamma_ = doubleBox(0.0, 1.0, 0.05, 3, tr("Discount"));
+    gamma_ = doubleBox(0.0, 1.0, 0.05, 4, tr("Discount"));
     planning_ = intBox(0, 100000, tr("Hypothetical steps K per real step"));
     stepCost_ = doubleBox(0, 0.99, 0.01, 3,
                           tr("Reward -cost for each step that does not reach the target"));
@@ -88,7 +90,19 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     form->addRow(tr("Trials"), trials_);
     form->addRow(tr("α (policy)"), alpha_);
     form->addRow(tr("β (evaluation)"), beta_);
-    form->addRow(tr("γ (discount)"), gamma_);
+    autoGamma_ = new QCheckBox(tr("auto"));
+    autoGamma_->setObjectName(QStringLiteral("gammaAuto"));
+    autoGamma_->setToolTip(tr("From the maze's size: γ = 1 − 1/(rows + columns), at least 0.9; "
+                              "the box shows the value the trial uses"));
+    autoGamma_->setChecked(true);
+    auto* gammaRow = new QWidget;
+    auto* gammaLayout = new QHBoxLayout(gammaRow);
+    gammaLayout->setContentsMargins(0, 0, 0, 0);
+    gammaLayout->addWidget(gamma_, 1);
+    gammaLayout->addWidget(autoGamma_);
+    connect(autoGamma_, &QCheckBox::toggled, this, [this] { updateGamma(); });
+    updateGamma();
+    form->addRow(tr("γ (discount)"), gammaRow);
     form->addRow(tr("K (planning)"), planning_);
     form->addRow(tr("Step cost"), stepCost_);
     form->addRow(tr("Message loss"), loss_);
@@ -171,8 +185,24 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     for (QComboBox* box : {planner_, deadlock_})
         connect(box, &QComboBox::currentIndexChanged, this, &TrialControlsPanel::updatePresetLabel);
 
-    setConfig(ExperimentConfig{});
+    connect(autoGamma_, &QCheckBox::toggled, this, &TrialControlsPanel::updatePresetLabel);
+
+    ExperimentConfig defaults;
+    defaults.params.autoGamma = true; // the project's default discount (docs/planners.md)
+    setConfig(defaults);
     setEngineState(EngineState::Idle);
+}
+
+void TrialControlsPanel::setMazeShape(int rows, int cols) {
+    mazeRows_ = rows;
+    mazeCols_ = cols;
+    updateGamma();
+}
+
+void TrialControlsPanel::updateGamma() {
+    gamma_->setEnabled(!autoGamma_->isChecked());
+    if (autoGamma_->isChecked() && mazeRows_ > 0)
+        gamma_->setValue(autoDiscount(mazeRows_, mazeCols_));
 }
 
 void TrialControlsPanel::applyPreset(int preset) {
@@ -186,7 +216,9 @@ namespace {
 
 bool sameRules(const ExperimentConfig& a, const ExperimentConfig& b) {
     const DynaParameters &p = a.params, &q = b.params;
-    return p.planner == q.planner && p.alpha == q.alpha && p.beta == q.beta && p.gamma == q.gamma &&
+    // With auto, the field shows the maze's value: only the choice of auto is compared.
+    const bool sameGamma = p.autoGamma == q.autoGamma && (p.autoGamma || p.gamma == q.gamma);
+    return p.planner == q.planner && p.alpha == q.alpha && p.beta == q.beta && sameGamma &&
            p.planningSteps == q.planningSteps && p.stepCost == q.stepCost &&
            p.policyLimit == q.policyLimit && p.revisitScale == q.revisitScale &&
            p.keepDeadEnds == q.keepDeadEnds && p.sharing == q.sharing &&
@@ -254,7 +286,8 @@ ExperimentConfig TrialControlsPanel::config() const {
     c.params.planner = static_cast<PlannerKind>(planner_->currentData().toInt());
     c.params.alpha = alpha_->value();
     c.params.beta = beta_->value();
-    c.params.gamma = gamma_->value();
+    c.params.gamma = gamma_->value(); // with auto: the effective value for the maze shown
+    c.params.autoGamma = autoGamma_->isChecked();
     c.params.planningSteps = planning_->value();
     c.params.stepCost = stepCost_->value();
     c.loss = loss_->value();
@@ -283,6 +316,8 @@ void TrialControlsPanel::setConfig(const ExperimentConfig& c) {
     alpha_->setValue(c.params.alpha);
     beta_->setValue(c.params.beta);
     gamma_->setValue(c.params.gamma);
+    autoGamma_->setChecked(c.params.autoGamma);
+    updateGamma();
     planning_->setValue(c.params.planningSteps);
     stepCost_->setValue(c.params.stepCost);
     loss_->setValue(c.loss);

@@ -20,7 +20,10 @@ QList<QCommandLineOption> learnerOptions() {
         {"epsilon", "dyna-q: exploration rate (default 0.1).", "E"},
         {"alpha", "Policy step size (default 4; dyna-q 0.1).", "A"},
         {"beta", "Evaluation step size (default 0.1).", "B"},
-        {"gamma", "Discount (default 0.9, both presets; dyna-q 0.95).", "G"},
+        {"gamma",
+         "Discount, or auto: 1 - 1/(rows + cols) of the maze, at least 0.9 (project auto, paper "
+         "0.9; dyna-q 0.95).",
+         "G"},
         {"step-cost",
          "Cost of a step that does not reach the target (project 0.01, paper 0; dyna-q 0).", "C"},
         {"policy-limit", "Bound on |w[x][a]|, or none (project 8, paper none).", "W"},
@@ -90,12 +93,18 @@ void applyLearnerOptions(const QCommandLineParser& p, ExperimentConfig& config) 
     real("epsilon", params.epsilon);
     real("alpha", params.alpha);
     real("beta", params.beta);
-    real("gamma", params.gamma);
+    if (p.isSet("gamma")) {
+        params.autoGamma = p.value("gamma") == "auto";
+        if (!params.autoGamma) params.gamma = doubleOption(p, "gamma");
+    }
     real("step-cost", params.stepCost);
     if (params.planner == PlannerKind::DynaQ) {
         // The textbook's settings unless given: alpha 0.1, gamma 0.95, reward only at the goal.
         if (!p.isSet("alpha")) params.alpha = 0.1;
-        if (!p.isSet("gamma")) params.gamma = 0.95;
+        if (!p.isSet("gamma")) {
+            params.gamma = 0.95;
+            params.autoGamma = false;
+        }
         if (!p.isSet("step-cost")) params.stepCost = 0.0;
     }
     if (p.isSet("policy-limit")) {
@@ -124,12 +133,18 @@ void applyLearnerOptions(const QCommandLineParser& p, ExperimentConfig& config) 
            config.deadlockEvents);
 }
 
+ExperimentConfig resolvedRules(ExperimentConfig config, const Maze& maze) {
+    if (config.params.autoGamma) config.params.gamma = autoDiscount(maze.rows(), maze.cols());
+    return config;
+}
+
 std::string describeRules(const ExperimentConfig& c) {
     const DynaParameters& p = c.params;
     return std::string("planner ") + plannerName(p.planner) + " alpha " + number(p.alpha) +
-           " beta " + number(p.beta) + " gamma " + number(p.gamma) + " planning-steps " +
-           std::to_string(p.planningSteps) + " step-cost " + number(p.stepCost) + " policy-limit " +
-           number(p.policyLimit) + " revisit-scale " + number(p.revisitScale) + " dead-ends " +
+           " beta " + number(p.beta) + " gamma " + number(p.gamma) +
+           (p.autoGamma ? " (auto)" : "") + " planning-steps " + std::to_string(p.planningSteps) +
+           " step-cost " + number(p.stepCost) + " policy-limit " + number(p.policyLimit) +
+           " revisit-scale " + number(p.revisitScale) + " dead-ends " +
            (p.keepDeadEnds ? "keep" : "transform") + " sharing " + sharingRuleName(p.sharing) +
            " mark-free-on-receipt " + (p.markFreeOnReceipt ? "on" : "off") + " deadlock " +
            deadlockRuleName(c.deadlock) + " deadlock-events " +

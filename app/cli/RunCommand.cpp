@@ -264,7 +264,7 @@ int runRigCommand(const QStringList& args) {
                     qPrintable(p.value("maze")), modeName(config.mode),
                     plannerName(config.params.planner), config.robots,
                     config.robots == 1 ? "" : "s", config.trials, config.trials == 1 ? "" : "s");
-        std::printf("rules: %s\n", describeRules(config).c_str());
+        std::printf("rules: %s\n", describeRules(resolvedRules(config, maze)).c_str());
         printTable(stats, config.robots, config.trials);
         if (!done) {
             std::fprintf(stderr, "rig: the trials did not finish within --max-seconds %.0f\n",
@@ -316,7 +316,7 @@ int runRigCommand(const QStringList& args) {
                 static_cast<unsigned long long>(config.seed), baud);
     std::printf("rig time %.1f s, %ld decisions, %zu contacts\n", rig.time(), supervisor.ticks(),
                 rig.arena().contacts().size());
-    std::printf("rules: %s\n", describeRules(config).c_str());
+    std::printf("rules: %s\n", describeRules(resolvedRules(config, maze)).c_str());
     printTable(stats, config.robots, config.trials);
     if (!done) {
         std::fprintf(stderr, "rig: the trials did not finish within --max-seconds %.0f\n",

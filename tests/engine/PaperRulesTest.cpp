@@ -29,7 +29,9 @@ RobotSituation at(Cell position, Action choice, const DynaAgent& agent, Random& 
 TEST(RulesPreset, PaperIsThePaperAndProjectTheDefaults) {
     ExperimentConfig paper;
     paper.params.gamma = 0.97; // another default (issue 14's gamma from the maze size) is pinned
+    paper.params.autoGamma = true;
     applyRulesPreset(RulesPreset::Paper, paper);
+    EXPECT_FALSE(paper.params.autoGamma);
     EXPECT_EQ(paper.params.stepCost, 0.0);
     EXPECT_TRUE(std::isinf(paper.params.policyLimit));
     EXPECT_EQ(paper.params.revisitScale, 0.0);
@@ -55,6 +57,7 @@ TEST(RulesPreset, PaperIsThePaperAndProjectTheDefaults) {
     EXPECT_EQ(project.params.markFreeOnReceipt, defaults.params.markFreeOnReceipt);
     EXPECT_EQ(project.deadlock, defaults.deadlock);
     EXPECT_EQ(project.deadlockEvents, defaults.deadlockEvents);
+    EXPECT_TRUE(project.params.autoGamma); // the front ends' default, `--gamma auto`
 }
 
 // The paper's sharing: a back-leg value is sent as it is (not re-keyed), and a receiver on its

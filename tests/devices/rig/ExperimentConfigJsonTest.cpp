@@ -93,3 +93,23 @@ TEST(ExperimentConfigJson, SavedSettingsKeepTheDefaultsOfWhatIsMissingOrBad) {
     const ExperimentConfig b = experimentConfigFromJsonOrDefaults(QJsonObject{{"trials", -3}});
     EXPECT_EQ(b.trials, d.trials);
 }
+
+// `--gamma auto` travels as gamma_auto; a file written before it had its gamma as given.
+TEST(ExperimentConfigJson, GammaAutoIsKeptAndOlderFilesHaveTheirGamma) {
+    ExperimentConfig c = unusual();
+    c.params.autoGamma = true;
+    QJsonObject json = experimentConfigToJson(c, ConfigJsonKeys::Session);
+    EXPECT_EQ(json.value("gamma_auto"), QJsonValue(true));
+    QString error;
+    auto back = experimentConfigFromJson(json, ConfigJsonKeys::Session, error);
+    ASSERT_TRUE(back) << error.toStdString();
+    EXPECT_TRUE(back->params.autoGamma);
+    json.remove("gamma_auto");
+    back = experimentConfigFromJson(json, ConfigJsonKeys::Session, error);
+    ASSERT_TRUE(back) << error.toStdString();
+    EXPECT_FALSE(back->params.autoGamma);
+    EXPECT_EQ(back->params.gamma, 0.8);
+    json["gamma_auto"] = "yes";
+    EXPECT_FALSE(experimentConfigFromJson(json, ConfigJsonKeys::Session, error));
+    EXPECT_EQ(error, "'gamma_auto' is missing or invalid");
+}
