@@ -4,17 +4,13 @@
 #include "cli/LearnerOptions.h"
 #include "experiment/TrialStatistics.h"
 #include "files/MazeFile.h"
-#include "radio/RadioLink.h"
 #include "rig/CameraPoseSource.h"
-#include "rig/LatestPoses.h"
+#include "rig/HardwareRig.h"
 #include "rig/RigConfigFile.h"
-#include "rig/RigTrialRunner.h"
 #include "rig/RigTrialSupervisor.h"
 #include "rig/SimulatedRig.h"
 #include "vision/CalibrationFile.h"
-#include "vision/MarkerTracker.h"
 #include "vision/RobotMarkerConfig.h"
-#include "vision/VideoCaptureSource.h"
 
 #include <QEventLoop>
 #include <QFile>
@@ -71,8 +67,9 @@ void printTable(const TrialStatistics& stats, int robots, int trials) {
     }
 }
 
-// The hardware rig: a real camera (or coopdyna-robotsim's MJPEG) tracked on this thread, the
-// supervisor on the engine thread, the radio worker on its own thread.
+// The hardware rig (rig::HardwareRig, as the GUI's): a real camera (or coopdyna-robotsim's MJPEG)
+// tracked on the rig's tracking thread, the supervisor on its engine thread, the radio worker on
+// its own; this (main) thread only prints and waits.
 bool runHardware(const QCommandLineParser& p, const Maze& maze, const ExperimentConfig& config,
                  const rig::RobotsConfig& robotsConfig, const RobotMarkerConfig& markers, int baud,
                  double maxSeconds, const std::function<void(const LegRecord&)>& onLeg) {
@@ -82,65 +79,42 @@ bool runHardware(const QCommandLineParser& p, const Maze& maze, const Experiment
         throw BadInput("--robots " + std::to_string(config.robots) +
                        ": the markers describe only " + std::to_string(markers.robots.size()) +
                        " robots");
-    RobotMarkerConfig used = markers;
-    used.robots.resize(static_cast<std::size_t>(config.robots));
-    std::unique_ptr<MarkerTracker> tracker;
-    try {
-        tracker = std::make_unique<MarkerTracker>(used, calibration.calibration->groundMap());
-    } catch (const std::invalid_argument& e) {
-        throw BadInput(std::string("markers: ") + e.what());
-    }
-    auto supervisor =
-        std::make_unique<rig::RigTrialSupervisor>(maze, config, robotsConfig.controller, 1);
-
+    rig::HardwareRigSettings settings;
+    settings.camera = p.value("camera");
+    settings.serial = p.value("serial");
+    settings.baud = baud;
+    settings.markers = markers;
+    settings.displayFps = 0; // nothing to show
     // A pose older than half a second is lost: the trial pauses (section 3.3 ran at about 5 Hz).
-    rig::LatestPoses poses(config.robots, 0.5);
-    CaptureSettings capture;
-    capture.source = parseVideoSource(p.value("camera"));
-    capture.realTimeFiles = true;
-    VideoCaptureSource camera(capture);
-    QObject::connect(&camera, &FrameSource::frameReady, &camera, [&](const VideoFrame& frame) {
-        std::vector<std::optional<GroundPose>> seen;
-        for (const RobotObservation& o : tracker->track(frame.image, frame.timeS))
-            seen.push_back(o.found ? std::optional<GroundPose>(o.pose) : std::nullopt);
-        poses.publish(seen);
-    });
-    QObject::connect(&camera, &FrameSource::error, &camera, [&poses](const QString& message) {
-        std::fprintf(stderr, "rig: camera: %s\n", qPrintable(message));
-        poses.reportCameraError(message.toStdString()); // named in the pause it causes
-    });
-
-    radio::RadioLinkSettings radio;
-    radio.portName = p.value("serial");
-    radio.baud = baud;
-    radio.robots = config.robots;
-    radio::RadioLink link(radio);
-    QObject::connect(&link, &radio::RadioLink::errorOccurred, &link, [](const QString& message) {
-        std::fprintf(stderr, "rig: %s\n", qPrintable(message));
-    });
-
+    settings.staleAfter = 0.5;
+    rig::HardwareRig hardware(settings);
+    QObject::connect(&hardware, &rig::HardwareRig::cameraError, &hardware,
+                     [](const QString& message) {
+                         std::fprintf(stderr, "rig: camera: %s\n", qPrintable(message));
+                     });
+    QObject::connect(
+        &hardware, &rig::HardwareRig::radioError, &hardware,
+        [](const QString& message) { std::fprintf(stderr, "rig: %s\n", qPrintable(message)); });
     QEventLoop loop;
     bool finished = false;
-    rig::RigTrialRunner runner(std::move(supervisor), poses, link);
-    QObject::connect(&runner, &rig::RigTrialRunner::legEnded, &loop,
+    QObject::connect(&hardware, &rig::HardwareRig::legEnded, &loop,
                      [&](const LegRecord& leg) { onLeg(leg); });
-    QObject::connect(
-        &runner, &rig::RigTrialRunner::pauseReported, &loop, [](const QString& reason) {
-            // "running" when the pause ends; else the cause, naming lost robots or the camera.
-            std::fprintf(stderr, "rig: %s\n",
-                         reason == QLatin1String("running") ? "resumed" : qPrintable(reason));
-        });
-    QObject::connect(&runner, &rig::RigTrialRunner::finished, &loop, [&] {
+    QObject::connect(&hardware, &rig::HardwareRig::pauseReported, &loop, [](const QString& reason) {
+        // "running" when the pause ends; else the cause, naming lost robots or the camera.
+        std::fprintf(stderr, "rig: %s\n",
+                     reason == QLatin1String("running") ? "resumed" : qPrintable(reason));
+    });
+    QObject::connect(&hardware, &rig::HardwareRig::finished, &loop, [&] {
         finished = true;
         loop.quit();
     });
+    const QString problem = hardware.startTrial(
+        std::make_unique<rig::RigTrialSupervisor>(maze, config, robotsConfig.controller, 1),
+        calibration.calibration->groundMap());
+    if (!problem.isEmpty()) throw BadInput(problem.toStdString());
     QTimer::singleShot(static_cast<int>(std::min(maxSeconds * 1000.0, 2.0e9)), &loop,
                        &QEventLoop::quit);
-    link.connectToPort();
-    camera.start();
-    runner.start();
     loop.exec();
-    camera.stop();
     return finished;
 }
 

@@ -43,9 +43,18 @@ void RadioLink::disconnectFromPort() {
     QMetaObject::invokeMethod(worker_, &RadioWorker::disconnectFromPort, Qt::QueuedConnection);
 }
 
-void RadioLink::setCommands(const std::vector<DriveCommand>& commands) {
+void RadioLink::setCommands(const std::vector<DriveCommand>& commands, long long sourceNs) {
     QMetaObject::invokeMethod(
-        worker_, [w = worker_, commands] { w->setCommands(commands); }, Qt::QueuedConnection);
+        worker_, [w = worker_, commands, sourceNs] { w->setCommands(commands, sourceNs); },
+        Qt::QueuedConnection);
+}
+
+void RadioLink::runOnRadioThread(std::function<void()> f) {
+    QMetaObject::invokeMethod(worker_, std::move(f), Qt::QueuedConnection);
+}
+
+std::vector<double> RadioLink::takeLatencySamples() {
+    return worker_->takeLatencySamples();
 }
 
 void RadioLink::setEmergencyStop(bool engaged) {

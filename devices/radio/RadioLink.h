@@ -8,6 +8,7 @@
 #include <QObject>
 #include <QThread>
 #include <chrono>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -28,11 +29,19 @@ public:
     // When the first stop frame after the last setEmergencyStop(true) was written to the port
     // (steady clock), or nullopt while it has not been.
     std::optional<std::chrono::steady_clock::time_point> emergencyStopWrittenAt() const;
+    // From a frame's capture to the first radio frame written to the port whose commands were
+    // computed from it (ms), for every sample since the last call; thread-safe.
+    std::vector<double> takeLatencySamples();
 
     void connectToPort();
     void disconnectFromPort();
-    void setCommands(const std::vector<DriveCommand>& commands);
+    // `sourceNs`: when the camera frame behind the commands was captured (steady clock ns; 0: not
+    // known); see takeLatencySamples().
+    void setCommands(const std::vector<DriveCommand>& commands, long long sourceNs = 0);
     void setEmergencyStop(bool engaged);
+    // Runs `f` on the radio thread, queued after the calls made so far (drills and tests: a radio
+    // thread kept busy).
+    void runOnRadioThread(std::function<void()> f);
 
 signals:
     void connected();

@@ -63,7 +63,8 @@ void RadioWorker::connectToPort() {
     emit connected();
 }
 
-void RadioWorker::setCommands(const std::vector<DriveCommand>& commands) {
+void RadioWorker::setCommands(const std::vector<DriveCommand>& commands, long long sourceNs) {
+    if (sourceNs > pendingSourceNs_) pendingSourceNs_ = sourceNs;
     latest_ = commands;
     latest_.resize(static_cast<std::size_t>(settings_.robots));
     if (!emergencyStop_) scheduler_.setCommands(latest_);
@@ -98,12 +99,28 @@ void RadioWorker::pace() {
     }
     bytesWritten_ += n;
     port_->flush(); // to the OS now: QSerialPort would otherwise write at the next event-loop pass
+    const long long nowNs = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                std::chrono::steady_clock::now().time_since_epoch())
+                                .count();
     if (stopPending_) {
         stopPending_ = false;
-        stopWrittenNs_ = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                             std::chrono::steady_clock::now().time_since_epoch())
-                             .count();
+        stopWrittenNs_ = nowNs;
     }
+    // The first frame on the wire that carries commands computed from a newer camera frame.
+    if (!emergencyStop_ && pendingSourceNs_ > measuredSourceNs_) {
+        measuredSourceNs_ = pendingSourceNs_;
+        constexpr std::size_t kMaxSamples = 1 << 20;
+        const std::lock_guard lock(samplesMutex_);
+        if (samples_.size() < kMaxSamples)
+            samples_.push_back(static_cast<double>(nowNs - pendingSourceNs_) / 1e6);
+    }
+}
+
+std::vector<double> RadioWorker::takeLatencySamples() {
+    const std::lock_guard lock(samplesMutex_);
+    std::vector<double> out;
+    out.swap(samples_);
+    return out;
 }
 
 void RadioWorker::onPortError(QSerialPort::SerialPortError error) {

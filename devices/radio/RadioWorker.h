@@ -12,6 +12,7 @@
 #include <QTimer>
 #include <atomic>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 namespace coopdyna::radio {
@@ -28,11 +29,15 @@ public:
     // Steady-clock nanoseconds when the first frame after the last E-STOP engagement (all stops)
     // was handed to the port; 0 until then. For measuring E-STOP latency.
     long long emergencyStopWrittenNs() const { return stopWrittenNs_.load(); }
+    // Thread-safe: the capture-to-wire latencies (ms) measured since the last call, oldest first.
+    std::vector<double> takeLatencySamples();
 
     // Slots; call them on the worker's thread (the facade queues them).
     void connectToPort();
     void disconnectFromPort(); // stops all robots first
-    void setCommands(const std::vector<DriveCommand>& commands);
+    // `sourceNs`: steady-clock ns when the camera frame the commands were computed from was
+    // captured (0: not known); the first frame written after them is a latency sample.
+    void setCommands(const std::vector<DriveCommand>& commands, long long sourceNs = 0);
     void setEmergencyStop(bool engaged); // engaged: every robot gets stop until released
     void shutdown();                     // stops all robots, closes the port, stops the timers
 
@@ -65,7 +70,11 @@ private:
     std::atomic<bool> connected_{false};
     std::atomic<long long> bytesWritten_{0};
     std::atomic<long long> stopWrittenNs_{0};
-    bool stopPending_ = false; // engaged, its first stop frame not written yet
+    bool stopPending_ = false;       // engaged, its first stop frame not written yet
+    long long pendingSourceNs_ = 0;  // the capture time behind the newest commands
+    long long measuredSourceNs_ = 0; // the capture time of the last latency sample
+    std::mutex samplesMutex_;
+    std::vector<double> samples_; // capture-to-wire latencies, ms (at most kMaxSamples)
 };
 
 } // namespace coopdyna::radio

@@ -8,10 +8,12 @@ LatestPoses::LatestPoses(int robots, double staleAfter)
     : staleAfter_(staleAfter), poses_(static_cast<std::size_t>(robots)),
       seenAt_(static_cast<std::size_t>(robots)) {}
 
-void LatestPoses::publish(const std::vector<std::optional<GroundPose>>& poses) {
+void LatestPoses::publish(const std::vector<std::optional<GroundPose>>& poses,
+                          long long capturedNs) {
     const auto time = std::chrono::steady_clock::now();
     const std::lock_guard lock(mutex_);
     frameAt_ = time;
+    capturedNs_ = capturedNs;
     cameraError_.clear();
     for (std::size_t r = 0; r < poses.size() && r < poses_.size(); ++r)
         if (poses[r]) {
@@ -23,6 +25,7 @@ void LatestPoses::publish(const std::vector<std::optional<GroundPose>>& poses) {
 std::vector<std::optional<GroundPose>> LatestPoses::poses(double) {
     const auto now = std::chrono::steady_clock::now();
     const std::lock_guard lock(mutex_);
+    readNs_ = capturedNs_;
     std::vector<std::optional<GroundPose>> out(poses_.size());
     for (std::size_t r = 0; r < poses_.size(); ++r)
         if (poses_[r] && std::chrono::duration<double>(now - seenAt_[r]).count() <= staleAfter_)
@@ -45,6 +48,11 @@ std::vector<std::optional<GroundPose>> LatestPoses::poses(double) {
 void LatestPoses::reportCameraError(const std::string& message) {
     const std::lock_guard lock(mutex_);
     cameraError_ = message;
+}
+
+long long LatestPoses::newestFrameNs() const {
+    const std::lock_guard lock(mutex_);
+    return readNs_;
 }
 
 std::string LatestPoses::fault() const {

@@ -18,7 +18,8 @@ public:
 
     // From the tracker's thread, once per camera frame: the poses seen in it (nullopt where a robot
     // was not found). A frame also clears a reported camera error.
-    void publish(const std::vector<std::optional<GroundPose>>& poses);
+    // `capturedNs`: when the frame was captured (steady clock ns; 0 = not known).
+    void publish(const std::vector<std::optional<GroundPose>>& poses, long long capturedNs = 0);
     // From the capture side: the camera failed (stream ended, cannot open); kept until a frame
     // comes again.
     void reportCameraError(const std::string& message);
@@ -28,6 +29,7 @@ public:
     // At the last poses() call: "camera: MESSAGE" after a reported error, "camera: no frame for
     // more than S s" when frames stopped (stalled stream), "camera: no frame yet"; else empty.
     std::string fault() const override;
+    long long newestFrameNs() const override;
 
 private:
     mutable std::mutex mutex_;
@@ -37,6 +39,8 @@ private:
     std::optional<std::chrono::steady_clock::time_point> frameAt_;
     std::string cameraError_;
     std::string fault_;
+    long long capturedNs_ = 0; // of the newest frame published
+    long long readNs_ = 0;     // of the newest frame at the last poses() call
 };
 
 } // namespace coopdyna::rig

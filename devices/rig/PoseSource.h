@@ -18,6 +18,9 @@ public:
     // Why the source itself failed at the last poses() call (its camera stalled or gone), for the
     // operator; empty while it works (then a missing pose means the tracker missed that robot).
     virtual std::string fault() const { return {}; }
+    // Steady-clock nanoseconds when the newest frame behind the last poses() was captured (0: not
+    // known); the radio stamps the commands computed from it (latency, docs/performance-rig.md).
+    virtual long long newestFrameNs() const { return 0; }
 };
 
 } // namespace coopdyna::rig

@@ -41,7 +41,7 @@ void RigTrialWorker::cycle() {
     const double now = clock_.elapsed() / 1000.0;
     const auto seen = poses_.poses(now);
     const auto commands = supervisor_->update(now, seen, link_.isConnected());
-    link_.setCommands(commands);
+    link_.setCommands(commands, poses_.newestFrameNs());
     if (settings_.onCycle) settings_.onCycle(*supervisor_, seen, commands);
     // While a resumed trial waits for placement the operator follows the robots into their cells:
     // each change of what is still out of place is reported again.

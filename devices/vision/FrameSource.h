@@ -14,6 +14,9 @@ struct VideoFrame {
     cv::Mat image;    // BGR, CV_8UC3; never written again once published (each frame is fresh)
     double timeS = 0; // the source's clock: file time, simulated time, or seconds since connect
     qint64 index = 0; // frame number since start (gaps mean dropped frames)
+    // Steady-clock nanoseconds when the capture had the frame (0: not known). The start of the
+    // control loop's latency (docs/performance-rig.md).
+    qint64 capturedNs = 0;
 };
 
 class FrameSource : public QObject {

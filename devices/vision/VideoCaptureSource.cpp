@@ -103,6 +103,9 @@ void VideoCaptureWorker::readNext() {
         emit endOfStream();
         return;
     }
+    frame.capturedNs = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                           std::chrono::steady_clock::now().time_since_epoch())
+                           .count();
     if (settings_.source.isLive()) {
         errorReported_ = false; // frames flow: the next failure is news again
         backoffMs_ = settings_.reopenInitialMs;

@@ -5,6 +5,7 @@ add_executable(integration_tests
   RobotSimProcessTest.cpp
   PtyRigTrialTest.cpp
   MjpegServerTest.cpp
+  HardwareRigTest.cpp
   ${PROJECT_SOURCE_DIR}/tests/devices/radio/QtTestMain.cpp
 )
 target_link_libraries(integration_tests PRIVATE coopdyna_rig coopdyna_test_support Qt6::Test GTest::gtest)

@@ -1,0 +1,250 @@
+#include "rig/HardwareRig.h"
+
+#include "radio/RadioLink.h"
+#include "rig/LatestPoses.h"
+#include "vision/MarkerTracker.h"
+#include "vision/VideoCaptureSource.h"
+
+#include <QElapsedTimer>
+#include <QLoggingCategory>
+#include <chrono>
+#include <stdexcept>
+
+Q_LOGGING_CATEGORY(lcHardwareRig, "coopdyna.rig.hardware")
+
+namespace coopdyna::rig {
+
+// Lives on the tracking thread, where the capture delivers its frames: each frame is tracked into
+// the trial's LatestPoses; a copy of the newest goes to the owner for display, one in flight.
+class RigTracker : public QObject {
+    Q_OBJECT
+public:
+    RigTracker(double displayFps, std::shared_ptr<std::atomic<bool>> displayPending)
+        : displayIntervalMs_(displayFps > 0 ? static_cast<qint64>(1000.0 / displayFps) : -1),
+          displayPending_(std::move(displayPending)) {
+        clock_.start();
+    }
+
+    void configure(std::shared_ptr<MarkerTracker> tracker, RobotMarkerConfig markers,
+                   std::shared_ptr<LatestPoses> poses) {
+        tracker_ = std::move(tracker);
+        markers_ = std::move(markers);
+        poses_ = std::move(poses);
+        found_.clear();
+        if (!cameraError_.empty()) poses_->reportCameraError(cameraError_);
+    }
+    void detach() {
+        tracker_.reset();
+        poses_.reset();
+        found_.clear();
+        trackingMs_ = 0;
+    }
+    void setCalibration(const CameraGroundMap& h) {
+        if (tracker_) tracker_ = std::make_shared<MarkerTracker>(markers_, h);
+    }
+    void cameraFailed(const QString& message) {
+        cameraError_ = message.toStdString();
+        if (poses_) poses_->reportCameraError(cameraError_); // named in the pause it causes
+    }
+
+    void track(const VideoFrame& frame) {
+        cameraError_.clear();
+        if (tracker_ && poses_) {
+            const auto t0 = std::chrono::steady_clock::now();
+            std::vector<std::optional<GroundPose>> seen;
+            for (const RobotObservation& o : tracker_->track(frame.image, frame.timeS))
+                seen.push_back(o.found ? std::optional<GroundPose>(o.pose) : std::nullopt);
+            poses_->publish(seen, frame.capturedNs);
+            trackingMs_ =
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                    .count();
+            found_.resize(seen.size(), 0);
+            for (std::size_t i = 0; i < seen.size(); ++i)
+                found_[i] += seen[i] ? 1 : 0;
+        }
+        if (const qint64 ms = clock_.elapsed() - windowStartMs_; ms >= 500) {
+            QList<double> rates;
+            for (const long n : found_)
+                rates << n / (ms / 1000.0);
+            found_.assign(found_.size(), 0);
+            windowStartMs_ = clock_.elapsed();
+            emit posesPerSecond(rates);
+        }
+        if (displayIntervalMs_ >= 0 && clock_.elapsed() - lastDisplayMs_ >= displayIntervalMs_ &&
+            !displayPending_->exchange(true)) {
+            lastDisplayMs_ = clock_.elapsed();
+            emit displayFrame(frame, trackingMs_);
+        }
+    }
+
+signals:
+    void displayFrame(const coopdyna::VideoFrame& frame, double trackingMs);
+    void posesPerSecond(const QList<double>& rates);
+
+private:
+    qint64 displayIntervalMs_;
+    std::shared_ptr<std::atomic<bool>> displayPending_;
+    std::shared_ptr<MarkerTracker> tracker_;
+    RobotMarkerConfig markers_;
+    std::shared_ptr<LatestPoses> poses_;
+    std::string cameraError_; // until a frame comes again
+    QElapsedTimer clock_;
+    qint64 lastDisplayMs_ = -1000;
+    qint64 windowStartMs_ = 0;
+    double trackingMs_ = 0;
+    std::vector<long> found_;
+};
+
+// What a stopped trial leaves to the teardown thread, ended in this order: the runner (every robot
+// gets stop, the engine thread ends), the link (a round of stop frames, the port closes, the radio
+// thread ends), then the poses (unless the tracker still holds them until its queued detach).
+struct HardwareTrialParts {
+    std::unique_ptr<RigTrialRunner> runner;
+    std::unique_ptr<radio::RadioLink> link;
+    std::shared_ptr<LatestPoses> poses;
+    ~HardwareTrialParts() {
+        runner.reset();
+        link.reset();
+    }
+};
+
+HardwareRig::HardwareRig(HardwareRigSettings settings, QObject* parent)
+    : QObject(parent), settings_(std::move(settings)) {
+    qRegisterMetaType<VideoFrame>();
+    qRegisterMetaType<LegRecord>();
+    qRegisterMetaType<coopdyna::rig::PauseCause>();
+    tracker_ = new RigTracker(settings_.displayFps, displayPending_);
+    CaptureSettings capture;
+    capture.source = parseVideoSource(settings_.camera);
+    capture.realTimeFiles = true;
+    capture_ = new VideoCaptureSource(capture);
+    tracker_->moveToThread(&trackingThread_);
+    capture_->moveToThread(&trackingThread_);
+    // On the tracking thread: frames never pass through the owner's thread.
+    connect(capture_, &FrameSource::frameReady, tracker_, &RigTracker::track, Qt::DirectConnection);
+    connect(capture_, &FrameSource::error, tracker_, &RigTracker::cameraFailed,
+            Qt::DirectConnection);
+    // To the owner, queued.
+    connect(tracker_, &RigTracker::displayFrame, this, &HardwareRig::displayFrame,
+            Qt::QueuedConnection);
+    connect(tracker_, &RigTracker::posesPerSecond, this, &HardwareRig::posesPerSecond,
+            Qt::QueuedConnection);
+    connect(capture_, &FrameSource::fpsMeasured, this, &HardwareRig::cameraFps,
+            Qt::QueuedConnection);
+    connect(capture_, &FrameSource::error, this, &HardwareRig::cameraError, Qt::QueuedConnection);
+    connect(capture_, &FrameSource::endOfStream, this, &HardwareRig::cameraEnded,
+            Qt::QueuedConnection);
+    trackingThread_.setObjectName(QStringLiteral("tracking"));
+    trackingThread_.start();
+    QMetaObject::invokeMethod(
+        capture_, [c = capture_] { c->start(); }, Qt::QueuedConnection);
+}
+
+HardwareRig::~HardwareRig() {
+    stopTrial();
+    waitForTeardown();
+    // The capture (its reader gives up within its FFmpeg timeouts) and the tracker end on their
+    // own thread; never terminate().
+    QMetaObject::invokeMethod(
+        tracker_,
+        [c = capture_, t = tracker_] {
+            delete c;
+            delete t;
+        },
+        Qt::BlockingQueuedConnection);
+    trackingThread_.quit();
+    trackingThread_.wait();
+}
+
+QString HardwareRig::startTrial(std::unique_ptr<RigTrialSupervisor> supervisor,
+                                const CameraGroundMap& calibration, RigTrialRunnerSettings runner) {
+    const int robots = static_cast<int>(supervisor->robots().size());
+    if (static_cast<int>(settings_.markers.robots.size()) < robots)
+        return QStringLiteral("the markers describe only %1 robots; the trial needs %2")
+            .arg(settings_.markers.robots.size())
+            .arg(robots);
+    RobotMarkerConfig used = settings_.markers;
+    used.robots.resize(static_cast<std::size_t>(robots));
+    std::shared_ptr<MarkerTracker> tracker;
+    try {
+        tracker = std::make_shared<MarkerTracker>(used, calibration);
+    } catch (const std::invalid_argument& e) {
+        return QStringLiteral("markers: %1").arg(QString::fromUtf8(e.what()));
+    }
+    stopTrial();
+    waitForTeardown(); // the port must be closed before it is opened again
+    poses_ = std::make_shared<LatestPoses>(robots, settings_.staleAfter);
+    QMetaObject::invokeMethod(
+        tracker_,
+        [t = tracker_, tracker, used, poses = poses_] { t->configure(tracker, used, poses); },
+        Qt::QueuedConnection);
+
+    radio::RadioLinkSettings radio;
+    radio.portName = settings_.serial;
+    radio.baud = settings_.baud;
+    radio.robots = robots;
+    link_ = std::make_unique<radio::RadioLink>(radio);
+    connect(link_.get(), &radio::RadioLink::errorOccurred, this, &HardwareRig::radioError);
+    connect(link_.get(), &radio::RadioLink::connected, this, &HardwareRig::radioConnected);
+
+    runner.controlRate = settings_.controlRate;
+    runner_ =
+        std::make_unique<RigTrialRunner>(std::move(supervisor), *poses_, *link_, std::move(runner));
+    connect(runner_.get(), &RigTrialRunner::legEnded, this, &HardwareRig::legEnded);
+    connect(runner_.get(), &RigTrialRunner::pauseChanged, this, &HardwareRig::pauseChanged);
+    connect(runner_.get(), &RigTrialRunner::pauseReported, this, &HardwareRig::pauseReported);
+    connect(runner_.get(), &RigTrialRunner::finished, this, &HardwareRig::finished);
+    link_->connectToPort();
+    runner_->start();
+    return {};
+}
+
+void HardwareRig::stopTrial() {
+    if (!runner_) return;
+    QObject::disconnect(runner_.get(), nullptr, this, nullptr);
+    QObject::disconnect(link_.get(), nullptr, this, nullptr);
+    QMetaObject::invokeMethod(
+        tracker_, [t = tracker_] { t->detach(); }, Qt::QueuedConnection);
+    waitForTeardown(); // none is left: startTrial() waited for the previous one
+    auto* parts = new HardwareTrialParts{std::move(runner_), std::move(link_), std::move(poses_)};
+    teardown_.reset(QThread::create([parts] { delete parts; }));
+    teardown_->setObjectName(QStringLiteral("teardown"));
+    // Ended on the teardown thread, so they must live there (their queued events go with them).
+    parts->runner->moveToThread(teardown_.get());
+    parts->link->moveToThread(teardown_.get());
+    teardown_->start();
+    qCInfo(lcHardwareRig) << "trial stopped; runner and link end on the teardown thread";
+}
+
+void HardwareRig::setEmergencyStop(bool engaged) {
+    if (link_) link_->setEmergencyStop(engaged);
+    if (runner_) runner_->setEmergencyStop(engaged);
+}
+
+void HardwareRig::setCalibration(const CameraGroundMap& calibration) {
+    QMetaObject::invokeMethod(
+        tracker_, [t = tracker_, calibration] { t->setCalibration(calibration); },
+        Qt::QueuedConnection);
+}
+
+void HardwareRig::displayFrameTaken() {
+    displayPending_->store(false);
+}
+
+std::vector<double> HardwareRig::takeLatencySamples() {
+    return link_ ? link_->takeLatencySamples() : std::vector<double>{};
+}
+
+bool HardwareRig::tearingDown() const {
+    return teardown_ && !teardown_->isFinished();
+}
+
+void HardwareRig::waitForTeardown() {
+    if (!teardown_) return;
+    teardown_->wait();
+    teardown_.reset();
+}
+
+} // namespace coopdyna::rig
+
+#include "HardwareRig.moc"

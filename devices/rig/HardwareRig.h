@@ -1,0 +1,117 @@
+// The hardware rig as one composition: capture -> tracking thread -> latest poses -> trial
+// supervisor (engine thread) -> radio link (radio thread); it owns every one of its threads.
+#pragma once
+
+#include "experiment/GridExecutor.h"
+#include "rig/RigTrialRunner.h"
+#include "rig/RigTrialSupervisor.h"
+#include "vision/CameraGroundMap.h"
+#include "vision/FrameSource.h"
+#include "vision/RobotMarkerConfig.h"
+
+#include <QList>
+#include <QObject>
+#include <QString>
+#include <QThread>
+#include <atomic>
+#include <memory>
+#include <vector>
+
+namespace coopdyna {
+class VideoCaptureSource;
+}
+namespace coopdyna::radio {
+class RadioLink;
+}
+
+namespace coopdyna::rig {
+
+class LatestPoses;
+class RigTracker;
+struct HardwareTrialParts;
+
+struct HardwareRigSettings {
+    QString camera; // device number, /dev/video*, file or URL
+    QString serial; // the radio's serial port
+    int baud = 1200;
+    RobotMarkerConfig markers = defaultRobotMarkerConfig();
+    double staleAfter = 0.5;   // a pose older than this (wall s) is lost: the trial pauses
+    double controlRate = 20.0; // control cycles per wall second
+    // The display copy (displayFrame): at most this many per second, and only when the owner has
+    // taken the previous one (displayFrameTaken); 0 = no display copies (the CLI).
+    double displayFps = 30.0;
+};
+
+// Threads: "capture" (the VideoCaptureSource's reader), "tracking" (the capture's frames are
+// delivered here, not to the owner's thread: MarkerTracker -> LatestPoses), "engine" (the
+// RigTrialRunner's supervisor, a control cycle at controlRate), "radio" (the paced serial worker),
+// and "teardown" (stopTrial() ends the runner and the link there). The owner's thread (the UI)
+// only receives signals and a copy of the newest frame; nothing the robots wait for runs on it.
+class HardwareRig : public QObject {
+    Q_OBJECT
+public:
+    // Starts the camera at once (the operator sees it, and can calibrate, before a trial).
+    explicit HardwareRig(HardwareRigSettings settings, QObject* parent = nullptr);
+    // Ends the trial (robots get stop), waits for the teardown, stops the camera and the threads.
+    ~HardwareRig() override;
+
+    const HardwareRigSettings& settings() const { return settings_; }
+
+    // A trial of `supervisor` with poses through `calibration` (raw pixels -> floor); the radio
+    // link opens now. Returns what is wrong (fewer markers than robots, a bad tracker setup) or
+    // empty. A trial still running is stopped first. Waits (bounded: one radio stop round + 100 ms)
+    // only for the previous trial's teardown if one is still going, never for the robots.
+    QString startTrial(std::unique_ptr<RigTrialSupervisor> supervisor,
+                       const CameraGroundMap& calibration, RigTrialRunnerSettings runner = {});
+    // Never waits: the trial's signals stop at once; the runner (stop to every robot) and the link
+    // (a round of stop frames, then the port closes) are ended on the teardown thread.
+    void stopTrial();
+    bool trialRunning() const { return runner_ != nullptr; }
+    // Straight to the radio thread (stop frames within one radio frame) and to the supervisor;
+    // queued, never waits.
+    void setEmergencyStop(bool engaged);
+    // The tracker of the running trial and of the next ones.
+    void setCalibration(const CameraGroundMap& calibration);
+    // The owner has shown the last displayFrame(): the next may come.
+    void displayFrameTaken();
+
+    // The running trial's link (tests, benchmarks: E-STOP timing, latency samples), or nullptr.
+    radio::RadioLink* link() const { return link_.get(); }
+    // Latencies (ms) from a frame's capture to the first radio frame written with commands
+    // computed from it, since the last call (the running trial's link; empty without one).
+    std::vector<double> takeLatencySamples();
+    // True while a stopped trial's runner and link are still being ended (tests).
+    bool tearingDown() const;
+    // Blocks until the last stopTrial()'s teardown has finished (tests, shutdown).
+    void waitForTeardown();
+
+signals:
+    // A copy of the newest frame for display (BGR cv::Mat in a VideoFrame) and the tracker's time
+    // for it (ms; 0 when no trial tracks).
+    void displayFrame(const coopdyna::VideoFrame& frame, double trackingMs);
+    // Per robot, the fresh poses per second, over windows of at least half a second.
+    void posesPerSecond(const QList<double>& rates);
+    void cameraFps(double fps);
+    void cameraError(const QString& message); // once per cause and connection
+    void cameraEnded();
+    void radioError(const QString& message); // the port's own words ("radio: cannot open ...")
+    void radioConnected();
+    // The running trial (as rig::RigTrialRunner's).
+    void legEnded(const coopdyna::LegRecord& leg);
+    void pauseChanged(coopdyna::rig::PauseCause cause);
+    void pauseReported(const QString& reason);
+    void finished();
+
+private:
+    HardwareRigSettings settings_;
+    QThread trackingThread_;
+    RigTracker* tracker_ = nullptr;         // lives on trackingThread_
+    VideoCaptureSource* capture_ = nullptr; // lives on trackingThread_
+    std::shared_ptr<LatestPoses> poses_;
+    std::unique_ptr<radio::RadioLink> link_;
+    std::unique_ptr<RigTrialRunner> runner_;
+    std::unique_ptr<QThread> teardown_;
+    std::shared_ptr<std::atomic<bool>> displayPending_ = std::make_shared<std::atomic<bool>>(false);
+};
+
+} // namespace coopdyna::rig
