@@ -67,6 +67,9 @@ if(COOPDYNA_BUILD_GUI)
     gui/MainWindowSettings.cpp
     gui/StationCameraPoseSource.cpp
     gui/RigEngine.cpp
+    gui/RigSnapshot.cpp
+    gui/SimulatedRigWorker.cpp
+    gui/HardwareRigSession.cpp
   )
   target_include_directories(coopdyna_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gui)
   target_link_libraries(coopdyna_gui PUBLIC coopdyna_widgets coopdyna_devices Qt6::Widgets)

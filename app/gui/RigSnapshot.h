@@ -1,0 +1,42 @@
+// The rig's team as the window sees it (snapshots, typed faults, frames), shared by the simulated
+// and the hardware rig.
+#pragma once
+
+#include "RigSetup.h"
+#include "TeamSnapshot.h"
+#include "rig/RigTrialSupervisor.h"
+
+#include <QImage>
+#include <QString>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace coopdyna {
+
+inline constexpr qint64 kPublishIntervalMs = 33; // at most 30 snapshots and frames per second
+inline constexpr qint64 kPreviewIntervalMs = 66; // the idle camera preview
+// A rig checkpoint after legs end, at most once a second (as the grid session's, EngineWorker).
+inline constexpr qint64 kRigCheckpointIntervalMs = 1000;
+
+// A deep copy of a BGR frame (null for anything else).
+QImage toImage(const cv::Mat& bgr);
+// "stop", "drive, turn +0.10", "turn -0.30".
+std::string commandText(const DriveCommand& c);
+// The supervisor's causes that hold, as the window's typed faults (the E-STOP is a state, not a
+// fault): tracking names the lost robots, placement names each robot and the cell it belongs in.
+std::vector<RunCauseNotice> rigFaults(const rig::RigTrialSupervisor& s);
+// Drops "tracking lost" when the camera is gone (the same cause: nothing to track) and lists the
+// camera instead, first.
+void markCameraGone(TeamSnapshot& snap, const std::string& detail);
+// A picture of the rig's team for the views (copy-on-publish, as the grid engine's).
+std::shared_ptr<TeamSnapshot> rigSnapshot(const RigSetup& setup, const rig::RigTrialSupervisor& s,
+                                          EngineState state, int run,
+                                          const std::vector<std::optional<GroundPose>>& lastSeen,
+                                          const std::vector<std::optional<GroundPose>>& seenNow,
+                                          const std::vector<DriveCommand>& commands, bool linkUp);
+// <dir>/run-N-calibration.json (nothing when `json` or `dir` is empty); what went wrong or empty.
+QString writeCalibration(const QString& dir, int run, const QByteArray& json);
+
+} // namespace coopdyna
