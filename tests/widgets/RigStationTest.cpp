@@ -339,11 +339,23 @@ private slots:
                                      status->rigTimeText().startsWith(QStringLiteral("rig ×20")),
                                  5000);
         QTRY_VERIFY_WITH_TIMEOUT(status->cameraText().endsWith(QStringLiteral(" fps")), 5000);
+        // Each reading is a wall-time rate of at most 30 (a little over while the meter settles),
+        // or "—" for a second without a frame (a slow machine, a sanitizer build): never the
+        // rig's 300.
+        int rates = 0;
         for (int i = 0; i < 10; ++i) {
-            const double fps = status->cameraText().section(' ', 1, 1).toDouble();
-            QVERIFY2(fps > 0 && fps <= 35, qPrintable(status->cameraText()));
+            const QString text = status->cameraText();
+            if (text == QStringLiteral("camera —")) {
+                coopdyna::testing::waitMs(100);
+                continue;
+            }
+            const double fps = text.section(' ', 1, 1).toDouble();
+            QVERIFY2(text.endsWith(QStringLiteral(" fps")) && fps > 0 && fps <= 35,
+                     qPrintable(text));
+            ++rates;
             coopdyna::testing::waitMs(100);
         }
+        QVERIFY(rates > 0);
         auto* camera = window.findChild<QLabel*>(QStringLiteral("status-camera"));
         QVERIFY(camera);
         QVERIFY(camera->minimumWidth() >=
