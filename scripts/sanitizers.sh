@@ -35,7 +35,7 @@ run_tsan() {
   TSAN_OPTIONS=suppressions=$supp/tsan.supp:halt_on_error=1:second_deadlock_stack=1:ignore_noninstrumented_modules=1 \
   QT_QPA_PLATFORM=offscreen \
     ctest --preset tsan -j "$jobs" --timeout 900 \
-      -E '^RigFault\.EmergencyStop' -R '^(VideoCaptureSource|SimulatedCameraSource|RadioWorkerPty|RadioPacing|PtyRigTrial|SimulatedRigRunner|SimulatedRigTrial|RobotSimProcess|MjpegServer|RigFault|widgets\.EngineWorkerTest)'
+      -E '^RigFault\.EmergencyStop' -R '^(VideoCaptureSource|SimulatedCameraSource|RadioWorkerPty|RadioPacing|PtyRigTrial|SimulatedRigRunner|SimulatedRigTrial|RobotSimProcess|MjpegServer|RigFault|HardwareRig|widgets\.EngineWorkerTest)'
   echo "sanitizers: tsan passed in $((SECONDS - start)) s"
 }
 

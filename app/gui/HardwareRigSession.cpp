@@ -177,10 +177,9 @@ void HardwareRigSession::resumeSession(const QString& directory) {
         emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume: %1").arg(error));
         return;
     }
-    const std::optional<CameraGroundMap> calibration = setup_ ? setup_->calibration : std::nullopt;
-    const QByteArray calibrationJson = setup_ ? setup_->calibrationJson : QByteArray();
-    setup_ =
-        RigSetup{TrialSetup{resume->maze, resume->config, directory}, calibration, calibrationJson};
+    // The calibration stays the one the rig was set up with; the trial is the session's.
+    if (!setup_) setup_.emplace();
+    setup_->trial = TrialSetup{resume->maze, resume->config, directory};
     startTrial(&*resume);
 }
 

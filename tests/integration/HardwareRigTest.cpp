@@ -6,6 +6,7 @@
 #include "radio/RadioCommandScheduler.h"
 #include "radio/RadioFrameCodec.h"
 #include "radio/RadioLink.h"
+#include "support/CorridorMaze.h"
 
 #include <QSemaphore>
 #include <QSignalSpy>
@@ -22,19 +23,13 @@ using namespace coopdyna::rig;
 
 namespace {
 
-Maze corridor() {
-    Maze m(1, 4, 0.25);
-    m.setMarkedHome(1, Cell{0, 0});
-    m.setGoal({0, 3});
-    return m;
-}
-
 std::unique_ptr<RigTrialSupervisor> oneRobotTrial() {
     ExperimentConfig config;
     config.mode = ExperimentMode::Symmetric;
     config.robots = 1;
     config.trials = 1;
-    return std::make_unique<RigTrialSupervisor>(corridor(), config, ControllerParameters{}, 1);
+    return std::make_unique<RigTrialSupervisor>(coopdyna::testing::corridorMaze(), config,
+                                                ControllerParameters{}, 1);
 }
 
 HardwareRigSettings settingsFor(const radio::PseudoTerminal& pty) {

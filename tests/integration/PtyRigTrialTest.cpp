@@ -3,6 +3,7 @@
 #include "rig/PtyRobotSimulator.h"
 #include "rig/RigTrialRunner.h"
 #include "rig/SimulatedRigRunner.h"
+#include "support/CorridorMaze.h"
 
 #include <QSignalSpy>
 #include <QTest>
@@ -12,22 +13,10 @@
 using namespace coopdyna;
 using namespace coopdyna::rig;
 
-namespace {
-
-// A corridor S . . G: short trials, still a real maze for the learner (walls all round).
-Maze corridor() {
-    Maze m(1, 4, 0.25);
-    m.setMarkedHome(1, Cell{0, 0});
-    m.setGoal({0, 3});
-    return m;
-}
-
-} // namespace
-
 // The whole hardware path but the camera: supervisor on the engine thread, the real serial worker
 // on the radio thread writing to a pty, simulated robots on the far side decoding the bytes.
 TEST(PtyRigTrial, ARobotCompletesATrialThroughTheSerialWorkerAndAPty) {
-    const Maze maze = corridor();
+    const Maze maze = coopdyna::testing::corridorMaze();
     ExperimentConfig config;
     config.mode = ExperimentMode::Symmetric;
     config.robots = 1;
@@ -88,7 +77,7 @@ TEST(PtyRigTrial, LatestPosesGoStale) {
 }
 
 TEST(SimulatedRigRunner, RunsATrialOnTheEngineThreadAndPublishesSnapshots) {
-    const Maze maze = corridor();
+    const Maze maze = coopdyna::testing::corridorMaze();
     ExperimentConfig config;
     config.mode = ExperimentMode::Symmetric;
     config.robots = 1;
