@@ -5,6 +5,7 @@ add_library(coopdyna_cli_commands STATIC
   cli/ExperimentCommand.cpp
   cli/RunCommand.cpp
   cli/BenchCommand.cpp
+  cli/LatencyBench.cpp
   cli/MazeCommand.cpp
   cli/SweepPlan.cpp
   cli/SweepCommand.cpp

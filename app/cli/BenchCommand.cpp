@@ -1,6 +1,7 @@
 #include "cli/BenchCommand.h"
 
 #include "cli/CliSupport.h"
+#include "cli/LatencyBench.h"
 #include "radio/PseudoTerminal.h"
 #include "radio/RadioCommandScheduler.h"
 #include "radio/RadioFrameCodec.h"
@@ -107,9 +108,12 @@ int runBenchCommand(const QStringList& args) {
     QCommandLineParser p;
     p.setApplicationDescription(
         "Measures parts of the rig. bench radio: the command rate each simulated "
-        "robot decodes through the frame codec and the paced link.");
+        "robot decodes through the frame codec and the paced link. bench latency: the control "
+        "loop on coopdyna-robotsim (rig::HardwareRig), from a camera frame's capture to the first "
+        "radio frame written with commands computed from it, idle and with this (the owner's) "
+        "thread blocked.");
     p.addHelpOption();
-    p.addPositionalArgument("what", "radio");
+    p.addPositionalArgument("what", "radio or latency");
     p.addOptions({
         {"robots", "Robots on the radio (1..64, default 1).", "N", "1"},
         {"baud", "Link speed, 8N1 (default 1200).", "B", "1200"},
@@ -118,14 +122,17 @@ int runBenchCommand(const QStringList& args) {
         {"pty",
          "Measure the real serial worker writing to a pty pair instead of the simulated link."},
     });
+    p.addOptions(latencyBenchOptions());
     if (!p.parse(args)) throw BadInput(p.errorText().toStdString());
     if (p.isSet("help")) {
         std::fputs(qPrintable(p.helpText()), stdout);
         return kExitOk;
     }
     const QStringList what = p.positionalArguments();
+    if (what.size() == 1 && what[0] == "latency") return runLatencyBench(p);
     if (what.size() != 1 || what[0] != "radio")
-        throw BadInput("say what to measure: bench radio [--robots N] [--baud B] [--seconds S]");
+        throw BadInput("say what to measure: bench radio [--robots N] [--baud B] [--seconds S], "
+                       "or bench latency [--seconds S] [--block-ms MS]");
     const int robots = static_cast<int>(integerOption(p, "robots", 1, radio::kMaxRobots));
     const int baud = static_cast<int>(integerOption(p, "baud", 50, 4000000));
     const double seconds = doubleOption(p, "seconds");

@@ -19,9 +19,10 @@ namespace coopdyna::rig {
 class RigTracker : public QObject {
     Q_OBJECT
 public:
-    RigTracker(double displayFps, std::shared_ptr<std::atomic<bool>> displayPending)
+    RigTracker(double displayFps, std::shared_ptr<std::atomic<bool>> displayPending,
+               std::shared_ptr<std::atomic<long>> tracked)
         : displayIntervalMs_(displayFps > 0 ? static_cast<qint64>(1000.0 / displayFps) : -1),
-          displayPending_(std::move(displayPending)) {
+          displayPending_(std::move(displayPending)), tracked_(std::move(tracked)) {
         clock_.start();
     }
 
@@ -55,6 +56,7 @@ public:
             for (const RobotObservation& o : tracker_->track(frame.image, frame.timeS))
                 seen.push_back(o.found ? std::optional<GroundPose>(o.pose) : std::nullopt);
             poses_->publish(seen, frame.capturedNs);
+            ++*tracked_;
             trackingMs_ =
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                     .count();
@@ -84,6 +86,7 @@ signals:
 private:
     qint64 displayIntervalMs_;
     std::shared_ptr<std::atomic<bool>> displayPending_;
+    std::shared_ptr<std::atomic<long>> tracked_;
     std::shared_ptr<MarkerTracker> tracker_;
     RobotMarkerConfig markers_;
     std::shared_ptr<LatestPoses> poses_;
@@ -113,7 +116,7 @@ HardwareRig::HardwareRig(HardwareRigSettings settings, QObject* parent)
     qRegisterMetaType<VideoFrame>();
     qRegisterMetaType<LegRecord>();
     qRegisterMetaType<coopdyna::rig::PauseCause>();
-    tracker_ = new RigTracker(settings_.displayFps, displayPending_);
+    tracker_ = new RigTracker(settings_.displayFps, displayPending_, framesTracked_);
     CaptureSettings capture;
     capture.source = parseVideoSource(settings_.camera);
     capture.realTimeFiles = true;

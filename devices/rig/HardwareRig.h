@@ -80,6 +80,8 @@ public:
     // Latencies (ms) from a frame's capture to the first radio frame written with commands
     // computed from it, since the last call (the running trial's link; empty without one).
     std::vector<double> takeLatencySamples();
+    // Camera frames tracked into a trial's poses since the rig started (any thread).
+    long framesTracked() const { return framesTracked_->load(); }
     // True while a stopped trial's runner and link are still being ended (tests).
     bool tearingDown() const;
     // Blocks until the last stopTrial()'s teardown has finished (tests, shutdown).
@@ -112,6 +114,7 @@ private:
     std::unique_ptr<RigTrialRunner> runner_;
     std::unique_ptr<QThread> teardown_;
     std::shared_ptr<std::atomic<bool>> displayPending_ = std::make_shared<std::atomic<bool>>(false);
+    std::shared_ptr<std::atomic<long>> framesTracked_ = std::make_shared<std::atomic<long>>(0);
 };
 
 } // namespace coopdyna::rig

@@ -6,6 +6,10 @@
 #include "NoticeBanner.h"
 #include "TrialControlsPanel.h"
 #include "files/MazeFile.h"
+#include "radio/RadioCommandScheduler.h"
+#include "radio/RadioFrameCodec.h"
+#include "radio/RadioLink.h"
+#include "rig/HardwareRig.h"
 #include "rig/MjpegServer.h"
 #include "rig/PtyRobotSimulator.h"
 #include "support/EventLoopProbe.h"
@@ -17,6 +21,7 @@
 #include <QApplication>
 #include <QDialog>
 #include <QDir>
+#include <QElapsedTimer>
 #include <QProcess>
 #include <QSettings>
 #include <QSignalSpy>
@@ -222,6 +227,102 @@ private slots:
             const qsizetype started = log.indexOf(QStringLiteral("rig: hardware"));
             QVERIFY2(started >= 0, qPrintable(log));
             QVERIFY2(log.indexOf(QStringLiteral("E-STOP"), started) > started, qPrintable(log));
+        }
+        sim.terminate();
+        if (!sim.waitForFinished(3000)) sim.kill();
+        sim.waitForFinished(3000);
+    }
+
+    // The UI thread is blocked for a second mid-trial on coopdyna-robotsim (as a long repaint or a
+    // stalled dialog would): the capture hands its frames to the tracker on the rig's own threads,
+    // so the trial does not pause, the radio keeps writing a frame per airtime, the tracker keeps
+    // its rate, and commands computed from the frames captured meanwhile reach the wire.
+    void blockingTheUiThreadForASecondPausesNeitherTheTrialNorTheRadioNorTheTracker() {
+        const QString calibration = tmp_.filePath(QStringLiteral("stall-cal.json"));
+        QProcess sim;
+        sim.start(QStringLiteral(COOPDYNA_ROBOTSIM),
+                  {"--maze", kMaze, "--robots", "1", "--http-port", "0", "--write-calibration",
+                   calibration, "--exit-with-parent"});
+        const auto serial = nextLine(sim, 5000);
+        QVERIFY2(serial && serial->startsWith("serial: "), qPrintable(sim.readAllStandardError()));
+        const auto camera = nextLine(sim, 5000);
+        QVERIFY2(camera && camera->startsWith("camera: "), qPrintable(sim.readAllStandardError()));
+        QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(calibration), 5000);
+        {
+            GuiOptions o;
+            o.rig = QStringLiteral("hardware");
+            o.serial = serial->mid(8);
+            o.camera = camera->mid(8);
+            o.calibration = calibration;
+            o.screenshot = tmp_.filePath(QStringLiteral("unused.png"));
+            const MazeLoad maze = loadMazeFile(kMaze);
+            QVERIFY(maze.maze);
+            MainWindow window(o, *maze.maze, kMaze);
+            window.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&window));
+            ExperimentConfig c = window.controls()->config();
+            c.mode = ExperimentMode::Symmetric;
+            c.robots = 1;
+            window.controls()->setConfig(c);
+            window.startOrResume();
+            QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Running, 5000);
+            const auto team = [&window] { return window.arenaView()->team(); };
+            QTRY_VERIFY_WITH_TIMEOUT(team() && team()->rig && team()->robots.size() == 1 &&
+                                         *team()->robots[0].tracked && *team()->robots[0].linkUp &&
+                                         team()->faults.empty() &&
+                                         team()->robots[0].lastCommand != "stop",
+                                     15000);
+            rig::HardwareRig* hardware = window.rig().hardwareRig();
+            QVERIFY(hardware && hardware->link());
+            QSignalSpy pauses(hardware, &rig::HardwareRig::pauseChanged);
+
+            // A second of normal running: the rates to keep.
+            QElapsedTimer clock;
+            clock.start();
+            const long frames0 = hardware->framesTracked();
+            const long long bytes0 = hardware->link()->bytesWritten();
+            coopdyna::testing::waitMs(1000);
+            const double freeS = clock.restart() / 1000.0;
+            const long frames1 = hardware->framesTracked();
+            const long long bytes1 = hardware->link()->bytesWritten();
+            hardware->takeLatencySamples();
+            // The UI thread does nothing for a second.
+            QThread::msleep(1000);
+            const double blockedS = clock.elapsed() / 1000.0;
+            const long frames2 = hardware->framesTracked();
+            const long long bytes2 = hardware->link()->bytesWritten();
+            std::vector<double> latency = hardware->takeLatencySamples();
+            // Whatever the rig's threads queued for this thread meanwhile arrives now.
+            QCoreApplication::sendPostedEvents();
+            QCoreApplication::processEvents();
+
+            const double trackedFree = (frames1 - frames0) / freeS;
+            const double trackedBlocked = (frames2 - frames1) / blockedS;
+            const double radioFrame = radio::airtime(radio::frameSize(1), 1200);
+            const double framesBlocked =
+                static_cast<double>(bytes2 - bytes1) / radio::frameSize(1) / blockedS;
+            const double framesFree =
+                static_cast<double>(bytes1 - bytes0) / radio::frameSize(1) / freeS;
+            std::sort(latency.begin(), latency.end());
+            const double median = latency.empty() ? -1 : latency[latency.size() / 2];
+            qInfo(
+                "UI blocked %.2f s: tracked %.1f fps (free %.1f), radio %.1f frames/s (free %.1f, "
+                "airtime allows %.1f), %zu commands from frames captured meanwhile reached the "
+                "wire, median %.1f ms after capture",
+                blockedS, trackedBlocked, trackedFree, framesBlocked, framesFree, 1 / radioFrame,
+                latency.size(), median);
+            QCOMPARE(pauses.count(), 0); // no cause paused the trial, before, during or after
+            QVERIFY(team()->faults.empty());
+            QCOMPARE(window.rig().state(), EngineState::Running);
+            QVERIFY2(trackedFree > 5, "the camera delivers frames");
+            QVERIFY2(trackedBlocked >= 0.8 * trackedFree, "tracking kept its rate");
+            // A frame per airtime, as in the free second (the windows' edges cut a frame or two
+            // either way; a UI-bound link would lose the whole second).
+            QVERIFY2(framesBlocked * blockedS >= framesFree * freeS - 3 &&
+                         framesBlocked >= 0.85 / radioFrame,
+                     "the radio kept its frame rate");
+            QVERIFY2(latency.size() >= 5, "commands from new frames reached the wire");
+            window.stop();
         }
         sim.terminate();
         if (!sim.waitForFinished(3000)) sim.kill();
