@@ -4,6 +4,7 @@
 #pragma once
 
 #include "experiment/ExperimentConfig.h"
+#include "grid/Maze.h"
 
 #include <QCommandLineOption>
 #include <QCommandLineParser>
@@ -25,7 +26,11 @@ QList<QCommandLineOption> learnerOptions();
 void applyLearnerOptions(const QCommandLineParser& parser, ExperimentConfig& config);
 
 // The rules as the engine holds them, one `name value` pair per option, in the options' names:
-// "step-cost 0 policy-limit none ..." (printed by `experiment` and `run`).
+// "step-cost 0 policy-limit none ..." (printed by `experiment` and `run`); a discount chosen by
+// `--gamma auto` reads "gamma 0.984375 (auto)".
 std::string describeRules(const ExperimentConfig& config);
+
+// The configuration with `--gamma auto` resolved for the maze (what the executor will use).
+ExperimentConfig resolvedRules(ExperimentConfig config, const Maze& maze);
 
 } // namespace coopdyna::cli

@@ -63,6 +63,7 @@ void applyRulesPreset(RulesPreset rules, ExperimentConfig& c) {
     p.alpha = 4.0; // section 4: alpha 4, beta 0.1, gamma 0.9, 100 hypothetical steps
     p.beta = 0.1;
     p.gamma = 0.9;
+    p.autoGamma = !paper; // project: gamma from the maze's size (docs/planners.md)
     p.planningSteps = 100;
     p.stepCost = paper ? 0.0 : 0.01;
     p.policyLimit = paper ? std::numeric_limits<double>::infinity() : 8.0;

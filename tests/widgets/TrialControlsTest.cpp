@@ -2,6 +2,7 @@
 // state.
 #include "TrialControlsPanel.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLineEdit>
@@ -46,12 +47,35 @@ private slots:
         QVERIFY(!validate(back).has_value());
     }
 
+    // γ auto (the default) shows the value for the maze's size and is not editable; unticked, the
+    // typed value is used.
+    void autoGammaShowsTheEffectiveValue() {
+        TrialControlsPanel panel;
+        QVERIFY(panel.config().params.autoGamma);
+        panel.setMazeShape(32, 32);
+        QDoubleSpinBox* gamma = nullptr;
+        for (auto* box : panel.findChildren<QDoubleSpinBox*>())
+            if (box->toolTip() == QStringLiteral("Discount")) gamma = box;
+        QVERIFY(gamma != nullptr);
+        QCOMPARE(gamma->value(), 0.9844);
+        QVERIFY(!gamma->isEnabled());
+        panel.setMazeShape(6, 9);
+        QCOMPARE(gamma->value(), 0.9333);
+        ExperimentConfig c;
+        c.params.gamma = 0.8;
+        panel.setConfig(c); // autoGamma false
+        QVERIFY(gamma->isEnabled());
+        QCOMPARE(panel.config().params.gamma, 0.8);
+        QVERIFY(!panel.config().params.autoGamma);
+    }
+
     // The rules preset: "Paper (literal)" gives what --rules paper gives, the fields show it, a
     // changed field makes the settings Custom (the other rules stay), "Project" goes back.
     void rulesPresetSetsEveryRuleAndFollowsEdits() {
         TrialControlsPanel panel;
         ExperimentConfig team;
         team.robots = 3;
+        team.params.autoGamma = true; // the project's discount
         panel.setConfig(team);
         auto* rules = panel.findChild<QComboBox*>(QStringLiteral("rulesPreset"));
         QVERIFY(rules);
@@ -69,6 +93,10 @@ private slots:
         QCOMPARE(c.deadlock, DeadlockRule::Random);
         QCOMPARE(c.deadlockEvents, DeadlockEvents::Paper);
         QCOMPARE(c.params.gamma, 0.9);
+        QVERIFY(!c.params.autoGamma); // the paper's 0.9, whatever the maze
+        auto* autoBox = panel.findChild<QCheckBox*>(QStringLiteral("gammaAuto"));
+        QVERIFY(autoBox);
+        QVERIFY(!autoBox->isChecked());
         QCOMPARE(c.robots, 3); // the team is not a rule
         QVERIFY(!validate(c).has_value());
         // The visible field shows the preset's value; editing it makes the settings Custom.
@@ -89,6 +117,8 @@ private slots:
         QCOMPARE(panel.rulesPreset(), QStringLiteral("Paper (literal)"));
         rules->setCurrentIndex(rules->findText(QStringLiteral("Project")));
         c = panel.config();
+        QVERIFY(c.params.autoGamma);
+        QVERIFY(autoBox->isChecked());
         QCOMPARE(c.params.stepCost, 0.01);
         QCOMPARE(c.params.policyLimit, 8.0);
         QCOMPARE(c.params.sharing, SharingRule::Oriented);
