@@ -13,6 +13,7 @@
 #include <QUrl>
 #include <algorithm>
 #include <condition_variable>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <functional>
@@ -214,6 +215,11 @@ int runExperimentCommand(const QStringList& args) {
          "and "
          "appends to --csv after the rows the checkpoint counts.",
          "FILE"},
+        {"kill-at-tick",
+         "Test hook (docs/reliability.md): after tick TICK of run RUN, write the checkpoint and "
+         "end "
+         "the process with SIGKILL, as a kill -9 right then would; needs --checkpoint or --resume.",
+         "RUN:TICK"},
     });
     p.addOptions(learnerOptions());
     parseOrThrow(p, args);
@@ -243,6 +249,21 @@ int runExperimentCommand(const QStringList& args) {
     if (jobs > 1 && (p.isSet("checkpoint") || p.isSet("resume")))
         throw BadInput("--checkpoint and --resume save one run at a time: leave out --jobs");
     if (auto problem = validate(config)) throw BadInput(*problem);
+    // --kill-at-tick RUN:TICK (tests of the resume): the run and the tick after which to die.
+    std::optional<std::pair<int, long>> killAt;
+    if (p.isSet("kill-at-tick")) {
+        const QStringList parts = p.value("kill-at-tick").split(':');
+        bool runOk = false, tickOk = false;
+        const int run = parts.size() == 2 ? parts[0].toInt(&runOk) : 0;
+        const long tick = parts.size() == 2 ? parts[1].toLong(&tickOk) : 0;
+        if (!runOk || !tickOk || run < 1 || tick < 1)
+            throw BadInput("--kill-at-tick: '" + p.value("kill-at-tick").toStdString() +
+                           "' is not RUN:TICK (whole numbers, both at least 1)");
+        if (!p.isSet("checkpoint") && !p.isSet("resume"))
+            throw BadInput("--kill-at-tick writes the checkpoint it dies after: give --checkpoint "
+                           "FILE or --resume FILE");
+        killAt = std::pair{run, tick};
+    }
 
     const MazeLoad load = loadMazeFile(p.value("maze"));
     if (!load.maze) throw BadInput(load.error);
@@ -259,7 +280,7 @@ int runExperimentCommand(const QStringList& args) {
     names.sort();
     names.removeDuplicates();
     for (const QString& name : names)
-        if (name != "checkpoint" && name != "resume" && name != "jobs")
+        if (name != "checkpoint" && name != "resume" && name != "jobs" && name != "kill-at-tick")
             options +=
                 QUrl::toPercentEncoding(name + "=" + p.values(name).join(',')).toStdString() + ";";
     if (p.isSet("checkpoint") && p.isSet("resume") && p.value("checkpoint") != p.value("resume"))
@@ -296,7 +317,8 @@ int runExperimentCommand(const QStringList& args) {
     for (const LegRecord& leg : keptLegs)
         stats.add(leg);
     ProgressBar progress("experiment");
-    int cappedLegs = 0;
+    // Capped legs among the rows the checkpoint counts: the CSV does not tell them apart.
+    long cappedLegs = resumeFrom ? resumeFrom->cappedLegs : 0;
     std::string engineRules; // the rules as the first run's engine holds them
     {
         const GridExecutor probe(maze, config, 1);
@@ -324,7 +346,8 @@ int runExperimentCommand(const QStringList& args) {
         if (resumeFrom && run == resumeFrom->run) {
             try {
                 restoreCheckpoint(executor, resumeFrom->executor,
-                                  checkpointPath.toStdString() + " (from line 5)");
+                                  checkpointPath.toStdString() + " (from line " +
+                                      std::to_string(kExperimentCheckpointEngineLine) + ")");
             } catch (const CheckpointError& e) {
                 throw BadInput(e.what());
             }
@@ -332,8 +355,8 @@ int runExperimentCommand(const QStringList& args) {
         bool legEnded = false;
         const auto checkpoint = [&] {
             if (!checkpointPath.isEmpty())
-                saveExperimentCheckpoint(checkpointPath,
-                                         {options, run, csvRows, writeCheckpoint(executor)});
+                saveExperimentCheckpoint(
+                    checkpointPath, {options, run, csvRows, writeCheckpoint(executor), cappedLegs});
         };
         executor.onLegEnded = [&](const LegRecord& leg) {
             stats.add(leg);
@@ -354,7 +377,10 @@ int runExperimentCommand(const QStringList& args) {
         while (!executor.finished()) {
             legEnded = false;
             executor.tick();
-            if (legEnded) checkpoint(); // whole ticks only: a leg's callback comes mid-tick
+            const bool kill = killAt && *killAt == std::pair{run, executor.ticks()};
+            // Whole ticks only: a leg's callback comes mid-tick.
+            if (legEnded || kill) checkpoint();
+            if (kill) std::raise(SIGKILL); // no clean-up: files are as a kill -9 leaves them
         }
     }
     progress.update(1.0);
@@ -367,8 +393,8 @@ int runExperimentCommand(const QStringList& args) {
         static_cast<unsigned long long>(config.seed));
     std::printf("rules: %s\n", engineRules.c_str());
     if (cappedLegs > 0)
-        std::printf("capped legs: %d (reached --max-steps %d; counted with %d steps)\n", cappedLegs,
-                    config.maxSteps, config.maxSteps);
+        std::printf("capped legs: %ld (reached --max-steps %d; counted with %d steps)\n",
+                    cappedLegs, config.maxSteps, config.maxSteps);
     std::printf("shortest path:");
     for (int r = 0; r < config.robots; ++r)
         std::printf(" robot %d %d", r + 1,

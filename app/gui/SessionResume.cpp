@@ -111,7 +111,8 @@ std::optional<SessionResume> loadSessionResume(const QString& directory, QString
         r.run = checkpoint.run;
         r.csvRows = checkpoint.csvRows;
         r.kind = *kind;
-        r.checkpointSource = cp + " (from line 5)";
+        r.checkpointSource =
+            cp + " (from line " + std::to_string(kExperimentCheckpointEngineLine) + ")";
         r.executor = std::make_unique<GridExecutor>(r.maze, r.config, r.run);
         try {
             restoreCheckpoint(*r.executor, checkpoint.executor, r.checkpointSource);

@@ -11,7 +11,8 @@ void saveExperimentCheckpoint(const QString& path, const ExperimentCheckpoint& c
     QSaveFile file(path);
     const std::string text = std::string(kExperimentCheckpointMagic) + "\noptions " + c.options +
                              "\nrun " + std::to_string(c.run) + "\ncsv_rows " +
-                             std::to_string(c.csvRows) + "\n" + c.executor;
+                             std::to_string(c.csvRows) + "\ncapped_legs " +
+                             std::to_string(c.cappedLegs) + "\n" + c.executor;
     if (!file.open(QIODevice::WriteOnly) ||
         file.write(text.data(), static_cast<qint64>(text.size())) < 0 || !file.commit())
         throw std::runtime_error(path.toStdString() + ": cannot write the checkpoint: " +
@@ -38,7 +39,14 @@ ExperimentCheckpoint loadExperimentCheckpoint(const QString& path) {
                                             key + " ...'");
         return l.substr(key.size() + 1);
     };
-    if (line(1, "") != kExperimentCheckpointMagic)
+    const std::string magic = line(1, "");
+    if (magic == "coopdyna experiment checkpoint 1")
+        throw ExperimentCheckpointError(
+            name +
+            ":1:32: format 1, written by an older coopdyna, holds neither the deadlock rule's "
+            "state nor the prioritized planner's queue, so the run cannot go on exactly as it "
+            "would have; this coopdyna reads format 2: start the run again");
+    if (magic != kExperimentCheckpointMagic)
         throw ExperimentCheckpointError(name + ":1:1: not an experiment checkpoint ('" +
                                         kExperimentCheckpointMagic + "')");
     c.options = line(2, "options");
@@ -59,6 +67,7 @@ ExperimentCheckpoint loadExperimentCheckpoint(const QString& path) {
     };
     c.run = static_cast<int>(number(3, "run", 1, 1000000));
     c.csvRows = number(4, "csv_rows", 0, 1L << 40);
+    c.cappedLegs = number(5, "capped_legs", 0, 1L << 40);
     c.executor = t.substr(pos);
     return c;
 }

@@ -12,7 +12,10 @@
 
 namespace coopdyna {
 
-inline constexpr const char* kExperimentCheckpointMagic = "coopdyna experiment checkpoint 1";
+// Format 2 adds `capped_legs` (and holds the engine's checkpoint format 2); format 1 is refused.
+inline constexpr const char* kExperimentCheckpointMagic = "coopdyna experiment checkpoint 2";
+// The line the engine's text starts on (for naming positions in it).
+inline constexpr int kExperimentCheckpointEngineLine = 6;
 
 // Bad input in a checkpoint or legs CSV; the message names the file (and FILE:LINE:COL where it
 // can).
@@ -21,12 +24,16 @@ public:
     using std::runtime_error::runtime_error;
 };
 
-// Four header lines (magic, `options ...`, `run N`, `csv_rows N`), then writeCheckpoint()'s text.
+// Five header lines (magic, `options ...`, `run N`, `csv_rows N`, `capped_legs N`), then
+// writeCheckpoint()'s text.
 struct ExperimentCheckpoint {
     std::string options; // what decides the run's output (percent-encoded): a resume must match it
     int run = 1;
     long csvRows = 0;     // the legs CSV rows written when the checkpoint was taken
     std::string executor; // writeCheckpoint()
+    // How many of those rows are legs capped at --max-steps (the CSV does not say; the CLI's
+    // summary counts them). The GUI does not count them and writes 0.
+    long cappedLegs = 0;
 };
 
 // Written atomically (QSaveFile): a kill leaves the previous checkpoint or the new one, never half.

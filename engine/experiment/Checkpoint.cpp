@@ -1,5 +1,8 @@
 #include "experiment/Checkpoint.h"
 
+#include "team/YieldDeadlockRule.h"
+
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -14,7 +17,10 @@ CheckpointError::CheckpointError(const std::string& source, int line, int column
 
 namespace {
 
-constexpr std::string_view kMagic = "coopdyna-checkpoint 1";
+// Format 2 adds the deadlock rule's state and the prioritized planner's queue; format 1 (without
+// them) is refused: a run resumed from it could not go on as it would have.
+constexpr int kFormat = 2;
+constexpr std::string_view kMagic = "coopdyna-checkpoint 2";
 
 void putFloat(std::string& out, float v) {
     char buf[32];
@@ -125,6 +131,122 @@ private:
     int column_ = 1;
 };
 
+void putCells(std::string& out, const std::vector<Cell>& cells) {
+    for (const Cell c : cells)
+        out += " " + std::to_string(c.row) + " " + std::to_string(c.col);
+}
+
+// The yield rule's memory of each robot, then the plan it is playing (docs/team-rules.md).
+void putYieldState(std::string& out, const YieldDeadlockRule::State& s) {
+    out += " plans " + std::to_string(s.plansStarted) + " completed " +
+           std::to_string(s.plansCompleted);
+    for (std::size_t r = 0; r < s.robots.size(); ++r) {
+        const auto& m = s.robots[r];
+        out += "\nyield " + std::to_string(r + 1) + " kept " + std::to_string(m.kept) + " since " +
+               std::to_string(m.lastSinceTarget) + " cooldown " + std::to_string(m.cooldown) +
+               " backoff " + std::to_string(m.backoff);
+    }
+    if (!s.plan) {
+        out += "\nplan none";
+        return;
+    }
+    const auto& p = *s.plan;
+    out += "\nplan robots " + std::to_string(p.robots.size());
+    for (const int r : p.robots)
+        out += " " + std::to_string(r + 1);
+    out += " next " + std::to_string(p.next) + " waits " + std::to_string(p.waits) + " steps " +
+           std::to_string(p.steps.size());
+    out += "\nstart";
+    putCells(out, p.start);
+    for (const auto& step : p.steps) {
+        out += "\nstep";
+        putCells(out, step);
+    }
+}
+
+// Reads what putYieldState() wrote (after 'deadlock yield events ...'), checking every index and
+// cell against `maze` and the rule's settings.
+YieldDeadlockRule::State readYieldState(Reader& in, const Maze& maze, int robots,
+                                        const YieldSettings& settings) {
+    YieldDeadlockRule::State s;
+    in.expect("plans");
+    s.plansStarted = in.integer("plans", 0, 1L << 60);
+    in.expect("completed");
+    s.plansCompleted = in.integer("completed", 0, s.plansStarted);
+    in.endOfLine();
+    for (int r = 0; r < robots; ++r) {
+        in.line("yield");
+        if (in.integer("robot", 1, kMaxRobots) != r + 1) in.fail("robots out of order");
+        YieldDeadlockRule::RobotMemory m;
+        in.expect("kept");
+        m.kept = static_cast<std::uint32_t>(in.integer("kept", 0, 0xFFFFFFFFL));
+        in.expect("since");
+        m.lastSinceTarget = in.integer("since", 0, 1L << 30);
+        in.expect("cooldown");
+        m.cooldown = static_cast<int>(in.integer("cooldown", 0, settings.maxRetryAfter));
+        in.expect("backoff");
+        m.backoff = static_cast<int>(
+            in.integer("backoff", std::min(settings.retryAfter, settings.maxRetryAfter),
+                       std::max(settings.retryAfter, settings.maxRetryAfter)));
+        in.endOfLine();
+        s.robots.push_back(m);
+    }
+    in.line("plan");
+    const std::string_view kind = in.token("'none' or 'robots'");
+    if (kind == "none") {
+        in.endOfLine();
+        return s;
+    }
+    if (kind != "robots") in.fail("expected 'none' or 'robots', found '" + std::string(kind) + "'");
+    YieldDeadlockRule::Plan p;
+    const long k = in.integer("robots", 1, robots);
+    for (long i = 0; i < k; ++i) {
+        const int r = static_cast<int>(in.integer("robot", 1, robots)) - 1;
+        if (std::find(p.robots.begin(), p.robots.end(), r) != p.robots.end())
+            in.fail("robot " + std::to_string(r + 1) + " twice in the plan");
+        p.robots.push_back(r);
+    }
+    in.expect("next");
+    const long next = in.integer("next", 0, 1L << 20);
+    in.expect("waits");
+    p.waits = static_cast<int>(in.integer("waits", 0, settings.maxPlanWaits));
+    in.expect("steps");
+    const long steps = in.integer("steps", next + 1, 1L << 20);
+    p.next = static_cast<std::size_t>(next);
+    in.endOfLine();
+    const GridShape shape = maze.shape();
+    const auto cells = [&](std::vector<Cell>& out) {
+        for (long i = 0; i < k; ++i) {
+            const Cell c{static_cast<int>(in.integer("row", 0, shape.rows() - 1)),
+                         static_cast<int>(in.integer("column", 0, shape.cols() - 1))};
+            if (maze.isObstacle(c)) in.fail("a plan cell on an obstacle");
+            if (std::find(out.begin(), out.end(), c) != out.end())
+                in.fail("two robots of the plan in one cell");
+            out.push_back(c);
+        }
+        in.endOfLine();
+    };
+    in.line("start");
+    cells(p.start);
+    for (long t = 0; t < steps; ++t) {
+        in.line("step");
+        std::vector<Cell> step;
+        cells(step);
+        const std::vector<Cell>& before = t == 0 ? p.start : p.steps.back();
+        for (long i = 0; i < k; ++i) {
+            const Cell a = before[i], b = step[i];
+            if (std::abs(a.row - b.row) + std::abs(a.col - b.col) > 1)
+                in.fail("a plan step that is not a move to a neighbour or a wait");
+            for (long j = 0; j < k; ++j)
+                if (j != i && b == before[j] && step[j] == a)
+                    in.fail("two robots of the plan swap");
+        }
+        p.steps.push_back(std::move(step));
+    }
+    s.plan = std::move(p);
+    return s;
+}
+
 } // namespace
 
 std::string writeCheckpoint(const GridExecutor& ex) {
@@ -134,6 +256,10 @@ std::string writeCheckpoint(const GridExecutor& ex) {
     out += "\nrun " + std::to_string(ex.run_) + " tick " + std::to_string(ex.ticks_) + " robots " +
            std::to_string(ex.robots_.size());
     out += "\nchannel " + ex.channel_->state();
+    out += std::string("\ndeadlock ") + deadlockRuleName(ex.config_.deadlock) + " events " +
+           deadlockEventsName(ex.config_.deadlockEvents);
+    if (const auto* yield = dynamic_cast<const YieldDeadlockRule*>(ex.resolver_.get()))
+        putYieldState(out, yield->state(static_cast<int>(ex.robots_.size())));
     for (std::size_t r = 0; r < ex.robots_.size(); ++r) {
         const RobotRun& robot = ex.robots_[r];
         const DynaAgent& a = robot.agent;
@@ -174,6 +300,12 @@ std::string writeCheckpoint(const GridExecutor& ex) {
         out += "\ndecisions " + std::to_string(counts.size());
         for (const auto& [cell, n] : counts)
             out += " " + std::to_string(cell) + " " + std::to_string(n);
+        const auto sweep = a.sweepEntries();
+        out += "\nsweep " + std::to_string(sweep.size());
+        for (const auto& [cell, priority] : sweep) {
+            out += " " + std::to_string(cell);
+            putFloat(out, priority);
+        }
     }
     out += "\nend\n";
     return out;
@@ -182,7 +314,14 @@ std::string writeCheckpoint(const GridExecutor& ex) {
 void restoreCheckpoint(GridExecutor& ex, std::string_view text, const std::string& source) {
     Reader in(text, source);
     in.line("coopdyna-checkpoint");
-    in.expect("1");
+    const std::string_view format = in.token("the format");
+    if (format == "1")
+        in.fail("format 1, written by an older coopdyna, holds neither the deadlock rule's state "
+                "nor the prioritized planner's queue, so the run cannot go on exactly as it would "
+                "have; this coopdyna reads format " +
+                std::to_string(kFormat) + ": start the run again");
+    if (format != std::to_string(kFormat))
+        in.fail("format '" + std::string(format) + "' is not " + std::to_string(kFormat));
     in.endOfLine();
     const GridShape& shape = ex.maze_.shape();
     in.line("maze");
@@ -203,6 +342,23 @@ void restoreCheckpoint(GridExecutor& ex, std::string_view text, const std::strin
         LossyTeamChannel probe(1, 0, 0, 1);
         if (!channelState.empty() && !probe.setState(channelState)) in.fail("not a channel state");
     }
+    in.line("deadlock");
+    const std::string_view rule = in.token("the deadlock rule");
+    if (rule != deadlockRuleName(ex.config_.deadlock))
+        in.fail("the checkpoint is of the " + std::string(rule) + " deadlock rule; this run has " +
+                deadlockRuleName(ex.config_.deadlock));
+    in.expect("events");
+    const std::string_view events = in.token("the deadlock events");
+    if (events != deadlockEventsName(ex.config_.deadlockEvents))
+        in.fail("the checkpoint is of the " + std::string(events) +
+                " deadlock events; this run has " + deadlockEventsName(ex.config_.deadlockEvents));
+    auto* yield = dynamic_cast<YieldDeadlockRule*>(ex.resolver_.get());
+    std::optional<YieldDeadlockRule::State> yieldState;
+    if (yield)
+        yieldState =
+            readYieldState(in, ex.maze_, static_cast<int>(ex.robots_.size()), yield->settings());
+    else
+        in.endOfLine();
     std::vector<RobotRun> robots = ex.robots_;
     for (std::size_t r = 0; r < robots.size(); ++r) {
         RobotRun& robot = robots[r];
@@ -306,6 +462,22 @@ void restoreCheckpoint(GridExecutor& ex, std::string_view text, const std::strin
         }
         in.endOfLine();
         a.setDecisionCounts(counts);
+        in.line("sweep");
+        const long sweepCount = in.integer("count", 0, shape.cellCount());
+        if (sweepCount > 0 && a.parameters().planner != PlannerKind::Prioritized)
+            in.fail("a sweep queue for the " + std::string(plannerName(a.parameters().planner)) +
+                    " planner, which has none");
+        std::vector<std::pair<int, float>> sweep;
+        for (long k = 0; k < sweepCount; ++k) {
+            const int cell = static_cast<int>(in.integer("cell", 0, shape.cellCount() - 1));
+            if (!sweep.empty() && cell <= sweep.back().first)
+                in.fail("sweep queue cells out of order or twice");
+            const float priority = in.number("priority");
+            if (!(priority > 0.0f)) in.fail("priority: must be positive");
+            sweep.emplace_back(cell, priority);
+        }
+        in.endOfLine();
+        a.setSweepEntries(sweep);
     }
     in.line("end");
     in.endOfLine();
@@ -315,6 +487,7 @@ void restoreCheckpoint(GridExecutor& ex, std::string_view text, const std::strin
     ex.run_ = static_cast<int>(run);
     ex.ticks_ = tick;
     ex.channel_->setState(channelState);
+    if (yield && yieldState) yield->setState(*yieldState);
 }
 
 } // namespace coopdyna

@@ -15,13 +15,15 @@ public:
     CheckpointError(const std::string& source, int line, int column, const std::string& what);
 };
 
-// The text of the executor's state. Restoring it continues the run exactly where it was, with the
-// same random streams; only the deadlock rule's short-lived state (a joint plan being played)
-// starts afresh.
+// The text of the executor's state (format 2): everything that decides the rest of the run, so
+// restoring it continues the run exactly where it was: the robots' learners (with the prioritized
+// planner's queue) and random streams, the channel's stream, the deadlock rule's memory and the
+// joint plan it is playing, the run and tick (docs/reliability.md, "Crash safety").
 std::string writeCheckpoint(const GridExecutor& executor);
 
 // Restores `text` into `executor`, which must be built for the same maze size and robot count.
-// Throws CheckpointError (with line and column) and leaves `executor` unchanged on any problem.
+// Throws CheckpointError (with line and column) and leaves `executor` unchanged on any problem; a
+// checkpoint of format 1 (older, without the deadlock rule's and the queue's state) is refused.
 void restoreCheckpoint(GridExecutor& executor, std::string_view text, const std::string& source);
 
 } // namespace coopdyna

@@ -89,6 +89,12 @@ void DynaAgent::setDecisionCounts(const std::vector<std::pair<int, int>>& counts
     }
 }
 
+void DynaAgent::setSweepEntries(const std::vector<std::pair<int, float>>& entries) {
+    sweep_.clear();
+    for (const auto& [x, p] : entries)
+        if (x >= 0 && x < sweep_.capacity() && p > 0.0f) sweep_.push(x, p);
+}
+
 float DynaAgent::decisionTemperature() const {
     if (params_.revisitScale <= 0) return 1.0f;
     return std::max(1.0f, static_cast<float>(decisionsHere(position_) / params_.revisitScale));

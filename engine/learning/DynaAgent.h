@@ -110,6 +110,11 @@ public:
     using PendingAverages = std::map<int, PendingAverage>; // key: cell index * 4 + action
     const PendingAverages& pendingValues() const { return pending_; }
     void setPendingValues(PendingAverages values) { pending_ = std::move(values); }
+    // The prioritized planner's queue: (cell index, priority), by cell; empty for other planners.
+    std::vector<std::pair<int, float>> sweepEntries() const { return sweep_.entries(); }
+    // Replaces the queue (cells outside the grid, priorities <= 0, and any entry for a planner
+    // without a queue are ignored).
+    void setSweepEntries(const std::vector<std::pair<int, float>>& entries);
     // (cell index, decisions) for the cells decided in during the current leg.
     std::vector<std::pair<int, int>> decisionCounts() const;
     void setDecisionCounts(const std::vector<std::pair<int, int>>& counts);

@@ -4,6 +4,7 @@
 #include "grid/GridTypes.h"
 
 #include <queue>
+#include <utility>
 #include <vector>
 
 namespace coopdyna {
@@ -36,6 +37,16 @@ public:
         }
         return false;
     }
+
+    // The queued states and their priorities, by state. The order in which pop() takes them is a
+    // function of these alone (ties by position), so pushing them into an empty queue restores it.
+    std::vector<std::pair<int, float>> entries() const {
+        std::vector<std::pair<int, float>> out;
+        for (std::size_t x = 0; x < queued_.size(); ++x)
+            if (queued_[x] > 0.0f) out.emplace_back(static_cast<int>(x), queued_[x]);
+        return out;
+    }
+    int capacity() const { return static_cast<int>(queued_.size()); }
 
     void clear() {
         heap_ = {};

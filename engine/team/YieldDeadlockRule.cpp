@@ -126,6 +126,40 @@ std::vector<int> distancesTo(const Maze& arena, Cell target) {
 
 } // namespace
 
+YieldDeadlockRule::State YieldDeadlockRule::state(int robots) const {
+    State s;
+    for (std::size_t r = 0; r < static_cast<std::size_t>(std::max(0, robots)); ++r) {
+        // A robot the rule has not met yet: what updateHistory() gives it on the first step.
+        RobotMemory m;
+        m.backoff = settings_.retryAfter;
+        if (r < keptHistory_.size()) m.kept = keptHistory_[r];
+        if (r < lastSinceTarget_.size()) m.lastSinceTarget = lastSinceTarget_[r];
+        if (r < searchCooldown_.size()) m.cooldown = searchCooldown_[r];
+        if (r < searchBackoff_.size()) m.backoff = searchBackoff_[r];
+        s.robots.push_back(m);
+    }
+    s.plan = plan_;
+    s.plansStarted = plansStarted_;
+    s.plansCompleted = plansCompleted_;
+    return s;
+}
+
+void YieldDeadlockRule::setState(const State& s) {
+    keptHistory_.clear();
+    lastSinceTarget_.clear();
+    searchCooldown_.clear();
+    searchBackoff_.clear();
+    for (const RobotMemory& m : s.robots) {
+        keptHistory_.push_back(m.kept);
+        lastSinceTarget_.push_back(m.lastSinceTarget);
+        searchCooldown_.push_back(m.cooldown);
+        searchBackoff_.push_back(m.backoff);
+    }
+    plan_ = s.plan;
+    plansStarted_ = s.plansStarted;
+    plansCompleted_ = s.plansCompleted;
+}
+
 std::vector<bool> YieldDeadlockRule::updateHistory(const std::vector<RobotSituation>& robots) {
     keptHistory_.resize(robots.size(), 0);
     lastSinceTarget_.resize(robots.size(), 0);

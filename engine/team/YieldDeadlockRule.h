@@ -42,14 +42,37 @@ public:
     long plansCompleted() const { return plansCompleted_; }
     bool playingPlan() const { return plan_.has_value(); }
 
-private:
+    // A joint plan being played by a group of robots.
     struct Plan {
         std::vector<int> robots;              // the robots that play it
         std::vector<Cell> start;              // their positions when it was found
         std::vector<std::vector<Cell>> steps; // their joint positions after each step
         std::size_t next = 0;                 // the step to play now
         int waits = 0;
+        bool operator==(const Plan&) const = default;
     };
+    // What the rule remembers of one robot between steps.
+    struct RobotMemory {
+        std::uint32_t kept = 0;   // bit i: kept from its choice i steps ago
+        long lastSinceTarget = 0; // its steps since its target, as of the last step
+        int cooldown = 0;         // steps until it may search again
+        int backoff = 0;          // the cooldown after its next search
+        bool operator==(const RobotMemory&) const = default;
+    };
+    // The rule's whole state between two steps, as plain data (checkpoints): what it remembers of
+    // each of `robots` robots, the plan being played and its counts. setState() takes it back.
+    struct State {
+        std::vector<RobotMemory> robots;
+        std::optional<Plan> plan;
+        long plansStarted = 0;
+        long plansCompleted = 0;
+        bool operator==(const State&) const = default;
+    };
+    State state(int robots) const;
+    void setState(const State& state);
+    const YieldSettings& settings() const { return settings_; }
+
+private:
     // Returns, per robot, whether it reached a target (or left) since the last step.
     std::vector<bool> updateHistory(const std::vector<RobotSituation>& robots);
     void validatePlan(const std::vector<RobotSituation>& robots,

@@ -1,6 +1,7 @@
 #include "experiment/Checkpoint.h"
 
 #include "grid/MazeFormat.h"
+#include "team/YieldDeadlockRule.h"
 
 #include <fstream>
 #include <gtest/gtest.h>
@@ -30,7 +31,7 @@ std::vector<std::string> finish(GridExecutor& ex) {
 } // namespace
 
 TEST(Checkpoint, RestoredRunContinuesExactlyAsTheUninterruptedOne) {
-    for (DeadlockRule rule : {DeadlockRule::Random}) {
+    for (DeadlockRule rule : {DeadlockRule::Random, DeadlockRule::Yield}) {
         ExperimentConfig c;
         c.deadlock = rule;
         c.loss = 0.3;
@@ -47,6 +48,152 @@ TEST(Checkpoint, RestoredRunContinuesExactlyAsTheUninterruptedOne) {
         EXPECT_EQ(restored.ticks(), 150);
         EXPECT_EQ(finish(restored), finish(original));
     }
+}
+
+// Issue 15: every piece of state that decides the future is in the text. For each planner, deadlock
+// rule and events, a three-robot run in a one-cell corridor is checkpointed at many ticks (inside
+// the yield rule's joint plans, with the prioritized planner's queue full), restored into a new
+// executor, and both are run to the end: same legs, same final text.
+TEST(Checkpoint, EveryPlannerAndDeadlockRuleRestoredAtAnyTickContinuesExactly) {
+    const Maze maze = mazeFile("corridor-pocket.maze");
+    int plansSaved = 0, queuesSaved = 0;
+    for (PlannerKind planner : {PlannerKind::DynaPi, PlannerKind::DynaQ, PlannerKind::Prioritized})
+        for (DeadlockRule rule : {DeadlockRule::Yield, DeadlockRule::Random})
+            for (DeadlockEvents events : {DeadlockEvents::Extended, DeadlockEvents::Paper}) {
+                ExperimentConfig c;
+                c.robots = 3;
+                c.trials = 2;
+                c.maxSteps = 300;
+                c.params.planner = planner;
+                c.deadlock = rule;
+                c.deadlockEvents = events;
+                c.loss = 0.2;
+                c.noise = 0.1;
+                const std::string name = std::string(plannerName(planner)) + " " +
+                                         deadlockRuleName(rule) + " " + deadlockEventsName(events);
+                GridExecutor whole(maze, c, 2);
+                const std::vector<std::string> legs = finish(whole);
+                const std::string end = writeCheckpoint(whole);
+                for (long at = 1; at < whole.ticks(); at += 23) {
+                    GridExecutor original(maze, c, 2);
+                    std::vector<std::string> before;
+                    original.onLegEnded = [&](const LegRecord& l) {
+                        before.push_back(std::to_string(l.robot) + "/" + std::to_string(l.trial) +
+                                         legName(l.leg) + ":" + std::to_string(l.steps) + "," +
+                                         std::to_string(l.deadlocks));
+                    };
+                    while (original.ticks() < at)
+                        original.tick();
+                    const std::string saved = writeCheckpoint(original);
+                    plansSaved += saved.find("\nplan robots") != std::string::npos;
+                    queuesSaved += saved.find("\nsweep 0") == std::string::npos &&
+                                   saved.find("\nsweep ") != std::string::npos;
+                    GridExecutor restored(maze, c, 2);
+                    restoreCheckpoint(restored, saved, "saved");
+                    ASSERT_EQ(writeCheckpoint(restored), saved) << name << " tick " << at;
+                    std::vector<std::string> after = finish(restored);
+                    before.insert(before.end(), after.begin(), after.end());
+                    ASSERT_EQ(before, legs) << name << " restored at tick " << at;
+                    ASSERT_EQ(writeCheckpoint(restored), end) << name << " restored at tick " << at;
+                }
+            }
+    // The yield rule's plans and the prioritized planner's queues were among what was saved.
+    EXPECT_GT(plansSaved, 3);
+    EXPECT_GT(queuesSaved, 10);
+}
+
+TEST(Checkpoint, TheYieldRulesMemoryAndPlanComeBackAsTheyWere) {
+    const Maze maze = mazeFile("corridor-pocket.maze");
+    ExperimentConfig c;
+    c.robots = 3;
+    GridExecutor ex(maze, c, 1);
+    const auto& rule = dynamic_cast<const YieldDeadlockRule&>(ex.deadlockResolver());
+    while (!rule.playingPlan() && !ex.finished())
+        ex.tick();
+    ASSERT_TRUE(rule.playingPlan());
+    const std::string saved = writeCheckpoint(ex);
+    GridExecutor restored(maze, c, 1);
+    restoreCheckpoint(restored, saved, "s");
+    const auto& back = dynamic_cast<const YieldDeadlockRule&>(restored.deadlockResolver());
+    EXPECT_EQ(back.state(3), rule.state(3));
+    EXPECT_EQ(back.plansStarted(), rule.plansStarted());
+    EXPECT_TRUE(back.playingPlan());
+}
+
+TEST(Checkpoint, FormatOneAndBadRuleStateAreRefusedNamingThem) {
+    const Maze maze = mazeFile("corridor-pocket.maze");
+    ExperimentConfig c;
+    c.robots = 3;
+    c.params.planner = PlannerKind::Prioritized;
+    GridExecutor ex(maze, c, 1);
+    const auto& rule = dynamic_cast<const YieldDeadlockRule&>(ex.deadlockResolver());
+    while (!rule.playingPlan() && !ex.finished())
+        ex.tick();
+    ASSERT_TRUE(rule.playingPlan());
+    const std::string good = writeCheckpoint(ex);
+    GridExecutor target(maze, c, 1);
+    const std::string before = writeCheckpoint(target);
+    auto errorOf = [&](std::string text, const std::string& from, const std::string& to) {
+        const std::size_t at = text.find(from);
+        if (at == std::string::npos) return std::string("'" + from + "' not in the text");
+        text.replace(at, from.size(), to);
+        try {
+            restoreCheckpoint(target, text, "cp");
+        } catch (const CheckpointError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    const std::string v1 = errorOf(good, "coopdyna-checkpoint 2", "coopdyna-checkpoint 1");
+    EXPECT_EQ(v1.substr(0, 28), "cp:1:21: format 1, written b") << v1;
+    EXPECT_NE(v1.find("start the run again"), std::string::npos);
+    EXPECT_EQ(errorOf(good, "deadlock yield", "deadlock random"),
+              "cp:5:10: the checkpoint is of the random deadlock rule; this run has yield");
+    EXPECT_NE(errorOf(good, "\nyield 2 ", "\nyield 3 ").find("robots out of order"),
+              std::string::npos);
+    // The plan: a robot twice, a jump over a cell, a step onto an obstacle.
+    const std::size_t planAt = good.find("\nplan robots ");
+    ASSERT_NE(planAt, std::string::npos);
+    const std::string planLine = good.substr(planAt + 1, good.find('\n', planAt + 1) - planAt - 1);
+    std::istringstream words(planLine);
+    std::string w1, w2;
+    int k = 0, first = 0;
+    words >> w1 >> w2 >> k >> first;
+    {
+        std::ostringstream same;
+        same << "plan robots " << k;
+        for (int i = 0; i < k; ++i)
+            same << " " << first;
+        std::string text = planLine.substr(planLine.find(" next"));
+        EXPECT_NE(errorOf(good, planLine, same.str() + text).find("twice in the plan"),
+                  std::string::npos);
+    }
+    const std::size_t stepAt = good.find("\nstep ", planAt);
+    ASSERT_NE(stepAt, std::string::npos);
+    const std::string stepLine = good.substr(stepAt + 1, good.find('\n', stepAt + 1) - stepAt - 1);
+    std::string far = "step";
+    for (int i = 0; i < k; ++i)
+        far += " 0 " + std::to_string(10 + i); // row 0, far along: not a neighbour of the start
+    EXPECT_NE(errorOf(good, stepLine, far).find("plan"), std::string::npos);
+    std::string wall = "step 0 1";
+    for (int i = 1; i < k; ++i)
+        wall += " 1 " + std::to_string(i);
+    EXPECT_NE(errorOf(good, stepLine, wall).find("obstacle"), std::string::npos);
+    // A sweep queue for a planner without one, and a queue out of order.
+    ExperimentConfig q = c;
+    q.params.planner = PlannerKind::DynaPi;
+    GridExecutor uniform(maze, q, 1);
+    const std::size_t sweepAt = good.find("\nsweep ");
+    ASSERT_NE(good.substr(sweepAt, 9), "\nsweep 0\n");
+    try {
+        restoreCheckpoint(uniform, good, "cp");
+        ADD_FAILURE() << "a dyna-pi run took a prioritized planner's queue";
+    } catch (const CheckpointError& e) {
+        EXPECT_NE(std::string(e.what()).find("which has none"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(writeCheckpoint(target), before); // nothing changed
+    EXPECT_EQ(errorOf(good, "coopdyna", "coopdyna"), "");
+    EXPECT_EQ(writeCheckpoint(target), good);
 }
 
 TEST(Checkpoint, SymmetricRobotMidLegWithPendingValues) {

@@ -70,7 +70,7 @@ TEST(ExperimentCrash, AKilledRunResumesFromItsCheckpointToTheUninterruptedResult
     EXPECT_LT(completeLines(partial) - 1, totalRows);
     EXPECT_TRUE(expected.startsWith(partial));
     const QByteArray checkpoint = readAll(ck);
-    ASSERT_TRUE(checkpoint.startsWith("coopdyna experiment checkpoint 1\noptions "))
+    ASSERT_TRUE(checkpoint.startsWith("coopdyna experiment checkpoint 2\noptions "))
         << checkpoint.left(80).toStdString();
     EXPECT_TRUE(QDir(dir.path()).entryList(QDir::Files).filter(".ckpt.").isEmpty())
         << "no stray temporary file";
@@ -103,7 +103,7 @@ TEST(ExperimentCrash, ABadCheckpointIsRefusedWithItsPosition) {
     const QString ck = dir.filePath("bad.ckpt");
     QFile f(ck);
     ASSERT_TRUE(f.open(QIODevice::WriteOnly));
-    f.write("coopdyna experiment checkpoint 1\noptions x\nrun zero\n");
+    f.write("coopdyna experiment checkpoint 2\noptions x\nrun zero\n");
     f.close();
     const Result r = runCli(QStringList{"experiment", "--maze", kMaze, "--resume", ck});
     EXPECT_EQ(r.exitCode, 2);
