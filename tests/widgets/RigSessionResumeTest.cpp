@@ -250,6 +250,9 @@ private slots:
             window.controls()->setConfig(rigResumeConfig());
             window.startOrResume();
             QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(sessionCheckpointPath(rigDir)), 10000);
+            // The start's checkpoint is written before the worker says it runs: a stop before the
+            // window knows is refused ("Nothing to stop"), so wait for the state (1 in 3 failed).
+            QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Running, 10000);
             window.stop();
             QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Stopped, 5000);
         }
