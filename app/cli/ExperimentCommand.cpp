@@ -248,6 +248,10 @@ int runExperimentCommand(const QStringList& args) {
     const int jobs = static_cast<int>(integerOption(p, "jobs", 1, 256));
     if (jobs > 1 && (p.isSet("checkpoint") || p.isSet("resume")))
         throw BadInput("--checkpoint and --resume save one run at a time: leave out --jobs");
+    // The summary of a resumed run counts the legs before the checkpoint from the CSV's rows.
+    if ((p.isSet("checkpoint") || p.isSet("resume")) && !p.isSet("csv"))
+        throw BadInput("--checkpoint and --resume need --csv FILE: a resumed run's summary counts "
+                       "the legs before the checkpoint from its rows");
     if (auto problem = validate(config)) throw BadInput(*problem);
     // --kill-at-tick RUN:TICK (tests of the resume): the run and the tick after which to die.
     std::optional<std::pair<int, long>> killAt;

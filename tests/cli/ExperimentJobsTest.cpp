@@ -64,9 +64,14 @@ TEST(ExperimentJobs, CheckpointsAndBadCountsAreRefused) {
     EXPECT_TRUE(r.err.contains("--jobs")) << r.err.toStdString();
     // --jobs is not one of the options a checkpoint must match: --jobs 1 resumes without it.
     r = runCli({"experiment", "--maze", maze, "--runs", "2", "--trials", "2", "--jobs", "1",
-                "--checkpoint", dir.filePath("d.ckpt")});
+                "--checkpoint", dir.filePath("d.ckpt"), "--csv", dir.filePath("d.csv")});
     ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
     r = runCli({"experiment", "--maze", maze, "--runs", "2", "--trials", "2", "--resume",
-                dir.filePath("d.ckpt")});
+                dir.filePath("d.ckpt"), "--csv", dir.filePath("d.csv")});
     EXPECT_EQ(r.exitCode, 0) << r.err.toStdString();
+    // Without the CSV a resumed summary would miss the legs before the checkpoint: refused.
+    r = runCli({"experiment", "--maze", maze, "--checkpoint", dir.filePath("e.ckpt")});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_TRUE(r.err.contains("need --csv FILE")) << r.err.toStdString();
+    EXPECT_FALSE(QFile::exists(dir.filePath("e.ckpt")));
 }

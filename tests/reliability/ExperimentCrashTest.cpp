@@ -105,7 +105,26 @@ TEST(ExperimentCrash, ABadCheckpointIsRefusedWithItsPosition) {
     ASSERT_TRUE(f.open(QIODevice::WriteOnly));
     f.write("coopdyna experiment checkpoint 2\noptions x\nrun zero\n");
     f.close();
-    const Result r = runCli(QStringList{"experiment", "--maze", kMaze, "--resume", ck});
+    const Result r = runCli(
+        QStringList{"experiment", "--maze", kMaze, "--resume", ck, "--csv", dir.filePath("c.csv")});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_TRUE(r.err.contains(ck.toUtf8() + ":")) << r.err.toStdString();
+    // A checkpoint of format 1 (an older coopdyna: no deadlock-rule state, no planner queue) is
+    // refused, naming the file, and the CSV is not touched.
+    const QString old = dir.filePath("old.ckpt"), csv = dir.filePath("old.csv");
+    {
+        QFile o(old), c(csv);
+        ASSERT_TRUE(o.open(QIODevice::WriteOnly) && c.open(QIODevice::WriteOnly));
+        o.write("coopdyna experiment checkpoint 1\noptions x\nrun 1\ncsv_rows 0\n"
+                "coopdyna-checkpoint 1\n");
+        c.write("run,robot,trial,leg,steps,deadlocks,forced\n1,1,1,forward,3");
+    }
+    const QByteArray csvBefore = readAll(csv);
+    const Result v1 =
+        runCli(QStringList{"experiment", "--maze", kMaze, "--resume", old, "--csv", csv});
+    EXPECT_EQ(v1.exitCode, 2);
+    EXPECT_TRUE(v1.err.contains(old.toUtf8() + ":1:32: format 1, written by an older coopdyna"))
+        << v1.err.toStdString();
+    EXPECT_TRUE(v1.err.contains("start the run again")) << v1.err.toStdString();
+    EXPECT_EQ(readAll(csv), csvBefore);
 }
