@@ -136,6 +136,9 @@ void expandInto(SweepPlan& plan, QCryptographicHash& hash, const QString& path, 
         if (!rules || (o.contains("rules") && !o.value("rules").isString()))
             fail(path, "rules: '" + rulesText + "' is not paper or project");
         applyRulesPreset(*rules, preset);
+        // A sweep's discount is always its "gamma" values (0.9 unless given), in both presets, so
+        // the committed studies keep their meaning.
+        preset.params.autoGamma = false;
     }
     const DynaParameters& pp = preset.params;
     const auto modes = strings(path, o, "modes", {"cooperative"});

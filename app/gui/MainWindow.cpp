@@ -411,6 +411,7 @@ void MainWindow::applyFocus() {
 void MainWindow::onMazeChanged() {
     const Maze& m = document_.maze();
     arena_->setMaze(m);
+    controls_->setMazeShape(m.rows(), m.cols());
     if (state_ != EngineState::Running && state_ != EngineState::Paused) {
         // An edited maze makes the last run's picture stale: show where the robots will start.
         if (arena_->team() &&

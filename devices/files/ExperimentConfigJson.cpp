@@ -85,6 +85,18 @@ const std::vector<Field>& fields() {
         parameter("alpha", false, &DynaParameters::alpha),
         parameter("beta", false, &DynaParameters::beta),
         parameter("gamma", false, &DynaParameters::gamma),
+        // `--gamma auto` / the trial panel's auto box: the executor sets gamma from the maze's
+        // size (docs/planners.md). Files written before it had their gamma as given: false.
+        {"gamma_auto", false, [](const ExperimentConfig& c) { return c.params.autoGamma; },
+         [](ExperimentConfig& c, const QJsonValue& v) {
+             if (v.isUndefined()) {
+                 c.params.autoGamma = false;
+                 return true;
+             }
+             if (!v.isBool()) return false;
+             c.params.autoGamma = v.toBool();
+             return true;
+         }},
         {"planning_steps", false, [](const ExperimentConfig& c) { return c.params.planningSteps; },
          [](ExperimentConfig& c, const QJsonValue& v) {
              return readWhole(v, c.params.planningSteps);

@@ -300,6 +300,7 @@ std::string writeCheckpoint(const GridExecutor& ex) {
         out += "\ndecisions " + std::to_string(counts.size());
         for (const auto& [cell, n] : counts)
             out += " " + std::to_string(cell) + " " + std::to_string(n);
+        // The prioritized planner's queue (issue 14): (cell, priority) in cell order.
         const auto sweep = a.sweepEntries();
         out += "\nsweep " + std::to_string(sweep.size());
         for (const auto& [cell, priority] : sweep) {
@@ -462,6 +463,7 @@ void restoreCheckpoint(GridExecutor& ex, std::string_view text, const std::strin
         }
         in.endOfLine();
         a.setDecisionCounts(counts);
+        // The prioritized planner's queue (issue 14; required since format 2).
         in.line("sweep");
         const long sweepCount = in.integer("count", 0, shape.cellCount());
         if (sweepCount > 0 && a.parameters().planner != PlannerKind::Prioritized)
@@ -470,14 +472,12 @@ void restoreCheckpoint(GridExecutor& ex, std::string_view text, const std::strin
         std::vector<std::pair<int, float>> sweep;
         for (long k = 0; k < sweepCount; ++k) {
             const int cell = static_cast<int>(in.integer("cell", 0, shape.cellCount() - 1));
-            if (!sweep.empty() && cell <= sweep.back().first)
-                in.fail("sweep queue cells out of order or twice");
             const float priority = in.number("priority");
-            if (!(priority > 0.0f)) in.fail("priority: must be positive");
+            if (!(priority >= 0)) in.fail("a queued priority must not be negative");
             sweep.emplace_back(cell, priority);
         }
+        if (!a.setSweepEntries(sweep)) in.fail("a cell queued twice");
         in.endOfLine();
-        a.setSweepEntries(sweep);
     }
     in.line("end");
     in.endOfLine();

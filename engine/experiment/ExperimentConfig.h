@@ -50,8 +50,9 @@ std::optional<RulesPreset> rulesPresetFromName(const std::string& name);
 // |w| <= 8, revisit scale 4, dead ends kept, oriented sharing, received values mark their cells
 // free, extended deadlock events, the yield rule. Paper: step cost 0, no bound on w, no revisit
 // rule, the transformation everywhere, the paper's sharing, no marking, the paper's deadlock events
-// and its random-action rule. Both pin the paper's alpha 4, beta 0.1, gamma 0.9 and K = 100, and
-// the planner dyna-pi.
+// and its random-action rule. Both pin the paper's alpha 4, beta 0.1 and K = 100, and the planner
+// dyna-pi; the discount is the paper's 0.9 in the paper preset and chosen from the maze's size
+// (autoGamma, `--gamma auto`) in the project's.
 void applyRulesPreset(RulesPreset rules, ExperimentConfig& config);
 
 // A description of what is wrong with the configuration, or nullopt if it is valid.

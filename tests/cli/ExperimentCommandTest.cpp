@@ -141,7 +141,9 @@ QString rulesLine(const QStringList& extra) {
     return {};
 }
 
-const QString kProject = "planner dyna-pi alpha 4 beta 0.1 gamma 0.9 planning-steps 5 step-cost "
+// The project's discount is chosen from the maze's size (6x9: 1 - 1/15).
+const QString kProject = "planner dyna-pi alpha 4 beta 0.1 gamma 0.933333 (auto) planning-steps 5 "
+                         "step-cost "
                          "0.01 policy-limit 8 revisit-scale 4 dead-ends keep sharing oriented "
                          "mark-free-on-receipt on deadlock yield deadlock-events extended";
 const QString kPaper = "planner dyna-pi alpha 4 beta 0.1 gamma 0.9 planning-steps 5 step-cost 0 "
@@ -159,14 +161,42 @@ TEST(ExperimentCli, RulesPresetsReachTheEngine) {
 // Every switch, set the other way from each preset, reaches the engine: from the paper, the
 // project's value of each rule gives the project; from the project, the paper's gives the paper.
 TEST(ExperimentCli, EveryRuleOptionOverridesThePreset) {
-    const QStringList toProject{
-        "--step-cost", "0.01",  "--policy-limit",    "8",        "--revisit-scale",        "4",
-        "--dead-ends", "keep",  "--sharing",         "oriented", "--mark-free-on-receipt", "on",
-        "--deadlock",  "yield", "--deadlock-events", "extended"};
-    const QStringList toPaper{
-        "--step-cost", "0",         "--policy-limit",    "none",  "--revisit-scale",        "0",
-        "--dead-ends", "transform", "--sharing",         "paper", "--mark-free-on-receipt", "off",
-        "--deadlock",  "random",    "--deadlock-events", "paper"};
+    const QStringList toProject{"--gamma",
+                                "auto",
+                                "--step-cost",
+                                "0.01",
+                                "--policy-limit",
+                                "8",
+                                "--revisit-scale",
+                                "4",
+                                "--dead-ends",
+                                "keep",
+                                "--sharing",
+                                "oriented",
+                                "--mark-free-on-receipt",
+                                "on",
+                                "--deadlock",
+                                "yield",
+                                "--deadlock-events",
+                                "extended"};
+    const QStringList toPaper{"--gamma",
+                              "0.9",
+                              "--step-cost",
+                              "0",
+                              "--policy-limit",
+                              "none",
+                              "--revisit-scale",
+                              "0",
+                              "--dead-ends",
+                              "transform",
+                              "--sharing",
+                              "paper",
+                              "--mark-free-on-receipt",
+                              "off",
+                              "--deadlock",
+                              "random",
+                              "--deadlock-events",
+                              "paper"};
     EXPECT_EQ(rulesLine(QStringList{"--rules", "paper"} + toProject), kProject);
     EXPECT_EQ(rulesLine(QStringList{"--rules", "project"} + toPaper), kPaper);
     // One at a time: the paper plus a step cost is the paper with only the step cost changed.
@@ -180,6 +210,13 @@ TEST(ExperimentCli, EveryRuleOptionOverridesThePreset) {
     QString gamma = kPaper;
     gamma.replace("gamma 0.9", "gamma 0.95");
     EXPECT_EQ(rulesLine({"--rules", "paper", "--gamma", "0.95"}), gamma);
+    // An explicit discount overrides the project's auto, and auto the paper's 0.9.
+    QString fixed = kProject;
+    fixed.replace("gamma 0.933333 (auto)", "gamma 0.95");
+    EXPECT_EQ(rulesLine({"--gamma", "0.95"}), fixed);
+    QString paperAuto = kPaper;
+    paperAuto.replace("gamma 0.9", "gamma 0.933333 (auto)");
+    EXPECT_EQ(rulesLine({"--rules", "paper", "--gamma", "auto"}), paperAuto);
 }
 
 TEST(ExperimentCli, BadRuleValuesExitTwoNamingTheOption) {
