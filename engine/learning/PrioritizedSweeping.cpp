@@ -89,13 +89,25 @@ float DynaAgent::sweepState(int x, int target) {
         const float next = std::clamp(w + alpha * (q[coopdyna::index(a)] - old), -limit, limit);
         if (next != w) policy_.set(x, a, next);
     }
-    const auto& e = policy_.weights(x); // e^w, |w| <= the policy limit: no overflow
-    float sum = 0, backup = 0;
-    for (int a = 0; a < kActionCount; ++a) {
-        sum += e[a];
-        backup += e[a] * q[a];
+    if (policy_.fastRow(x)) {
+        const auto& e = policy_.weights(x); // e^w of a fast row: no overflow
+        float sum = 0, backup = 0;
+        for (int a = 0; a < kActionCount; ++a) {
+            sum += e[a];
+            backup += e[a] * q[a];
+        }
+        v[x] = backup / sum;
+    } else {
+        // A slow row (values far apart, or beyond +-80 without a policy limit) keeps no weights
+        // (its first is the -1 mark, the others are left from before): eq. (1) in double
+        // precision. Using them made V depend on the row's history, not its values, so a run
+        // restored from a checkpoint went another way (issue 15, the resume matrix).
+        const auto pi = policy_.probabilities(x);
+        double backup = 0;
+        for (int a = 0; a < kActionCount; ++a)
+            backup += pi[a] * q[a];
+        v[x] = static_cast<float>(backup);
     }
-    v[x] = backup / sum;
     return v[x] - old;
 }
 
