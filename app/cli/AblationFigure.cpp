@@ -61,6 +61,9 @@ std::vector<AblationCell> readAblation(const QStringList& csvFiles) {
         std::map<int, std::pair<double, int>> first;  // run -> (sum, robots)
         std::map<int, std::pair<double, int>> trial5; // run -> (sum of robot means, robots)
         std::map<std::pair<int, int>, std::pair<double, int>> t5legs; // (run, robot) -> legs
+        std::map<int, double> total, deadlocks; // run -> sum over every leg and robot
+        std::map<std::pair<int, int>, std::map<int, std::pair<double, int>>>
+            trialLegs; // (run, robot) -> trial -> (steps, legs)
         int capped = 0, legs = 0, maxSteps = 0;
         std::size_t order = 0;
     };
@@ -80,6 +83,7 @@ std::vector<AblationCell> readAblation(const QStringList& csvFiles) {
         const int cVariant = col("variant"), cMax = col("max_steps"), cRun = col("run"),
                   cRobot = col("robot"), cTrial = col("trial"), cLeg = col("leg"),
                   cSteps = col("steps");
+        const int cDeadlocks = static_cast<int>(header.indexOf("deadlocks")); // optional
         int line = 1;
         while (!file.atEnd()) {
             ++line;
@@ -89,11 +93,13 @@ std::vector<AblationCell> readAblation(const QStringList& csvFiles) {
             if (f.size() != header.size())
                 throw BadInput(path.toStdString() + ":" + std::to_string(line) +
                                ": not a row of this CSV");
-            bool ok1 = false, ok2 = false, ok3 = false, ok4 = false, ok5 = false;
+            bool ok1 = false, ok2 = false, ok3 = false, ok4 = false, ok5 = false, ok6 = false;
             const int run = f[cRun].toInt(&ok1), robot = f[cRobot].toInt(&ok2),
                       trial = f[cTrial].toInt(&ok3), steps = f[cSteps].toInt(&ok4),
                       maxSteps = f[cMax].toInt(&ok5);
-            if (!(ok1 && ok2 && ok3 && ok4 && ok5))
+            ok6 = cDeadlocks < 0;
+            const int deadlocks = ok6 ? 0 : f[cDeadlocks].toInt(&ok6);
+            if (!(ok1 && ok2 && ok3 && ok4 && ok5 && ok6))
                 throw BadInput(path.toStdString() + ":" + std::to_string(line) +
                                ": not a number where one belongs");
             const std::string variant = f[cVariant].toStdString();
@@ -103,6 +109,11 @@ std::vector<AblationCell> readAblation(const QStringList& csvFiles) {
             a.maxSteps = maxSteps;
             ++a.legs;
             if (steps >= maxSteps) ++a.capped;
+            a.total[run] += steps;
+            a.deadlocks[run] += deadlocks;
+            auto& t = a.trialLegs[{run, robot}][trial];
+            t.first += steps;
+            ++t.second;
             const bool forward = f[cLeg] == "forward";
             if (trial == 1 && forward) {
                 a.first[run].first += steps;
@@ -138,6 +149,25 @@ std::vector<AblationCell> readAblation(const QStringList& csvFiles) {
         }
         for (const auto& [run, s] : perRun)
             t5.push_back(s.first / s.second);
+        std::vector<double> total, deadlocks, last;
+        for (const auto& [run, v] : a.total)
+            total.push_back(v);
+        for (const auto& [run, v] : a.deadlocks)
+            deadlocks.push_back(v);
+        for (const auto& [key, trials] : a.trialLegs)
+            c.lastTrialNumber = std::max(c.lastTrialNumber, trials.rbegin()->first);
+        std::map<int, std::pair<double, int>> lastPerRun;
+        for (const auto& [key, trials] : a.trialLegs) {
+            const auto it = trials.find(c.lastTrialNumber);
+            if (it == trials.end()) continue;
+            lastPerRun[key.first].first += it->second.first / it->second.second;
+            ++lastPerRun[key.first].second;
+        }
+        for (const auto& [run, s] : lastPerRun)
+            last.push_back(s.first / s.second);
+        c.total = estimate(total);
+        c.deadlocks = estimate(deadlocks);
+        c.lastTrial = estimate(last);
         c.firstTrip = estimate(first);
         c.trial5 = estimate(t5);
         c.cappedLegs = a.capped;
@@ -205,6 +235,91 @@ void renderAblationFigure(const std::vector<AblationCell>& cells, const QString&
     }
     if (plots.empty()) throw BadInput("figure ablation: the CSV has no rows");
     savePng(renderPlots(plots, 2, QSize(720, 420)), out);
+}
+
+namespace {
+
+// The arenas in the order of the CSV, and each arena's reference variant (or nullptr).
+std::vector<std::string> arenasOf(const std::vector<AblationCell>& cells) {
+    std::vector<std::string> arenas;
+    for (const AblationCell& c : cells)
+        if (std::find(arenas.begin(), arenas.end(), c.arena) == arenas.end())
+            arenas.push_back(c.arena);
+    return arenas;
+}
+
+const AblationCell* referenceOf(const std::vector<AblationCell>& cells, const std::string& arena,
+                                const std::string& reference) {
+    for (const AblationCell& c : cells)
+        if (c.arena == arena && c.variant.rfind(reference, 0) == 0) return &c;
+    return nullptr;
+}
+
+} // namespace
+
+std::string deadlockRulesTable(const std::vector<AblationCell>& cells,
+                               const std::string& reference) {
+    std::string out = "| arena | rule | total steps per run | last trial | deadlock events per "
+                      "run | capped legs | total × " +
+                      reference + " |\n|---|---|---|---|---|---|---|\n";
+    for (const std::string& arena : arenasOf(cells)) {
+        const AblationCell* ref = referenceOf(cells, arena, reference);
+        for (const AblationCell& c : cells) {
+            if (c.arena != arena) continue;
+            const std::string ratio =
+                ref && ref->total.mean > 0 ? fixed(c.total.mean / ref->total.mean, 3) : "–";
+            out += "| " + arena + " | " + c.variant + " | " + shown(c.total) + " | " +
+                   (c.lastTrial.runs ? "(" + std::to_string(c.lastTrialNumber) + ") " : "") +
+                   shown(c.lastTrial) + " | " + shown(c.deadlocks) + " | " +
+                   std::to_string(c.cappedLegs) + " / " + std::to_string(c.legs) + " | " + ratio +
+                   " |\n";
+        }
+    }
+    return out;
+}
+
+void renderDeadlockRulesFigure(const std::vector<AblationCell>& cells, const std::string& reference,
+                               const QString& out) {
+    const std::vector<std::string> arenas = arenasOf(cells);
+    if (arenas.empty()) throw BadInput("figure deadlock-rules: the CSV has no rows");
+    std::vector<std::string> rules;
+    for (const AblationCell& c : cells)
+        if (std::find(rules.begin(), rules.end(), c.variant) == rules.end())
+            rules.push_back(c.variant);
+    PlotSpec totals;
+    totals.title = QStringLiteral("Total steps per run (95 % intervals dotted)");
+    totals.xLabel = QStringLiteral("arena (# in docs/team-rules.md)");
+    totals.yLabel = QStringLiteral("steps (log)");
+    totals.logY = true;
+    PlotSpec ratios;
+    ratios.title = QStringLiteral("Total steps as a multiple of the ") +
+                   QString::fromStdString(reference) + QStringLiteral(" rule's");
+    ratios.xLabel = totals.xLabel;
+    ratios.yLabel = QStringLiteral("× ") + QString::fromStdString(reference);
+    for (std::size_t r = 0; r < rules.size(); ++r) {
+        const QColor colour = seriesColour(static_cast<int>(r));
+        PlotSeries mean{QString::fromStdString(rules[r]), {}, colour};
+        PlotSeries lo{QString(), {}, colour, Qt::DotLine};
+        PlotSeries hi{QString(), {}, colour, Qt::DotLine};
+        PlotSeries ratio{QString::fromStdString(rules[r]), {}, colour};
+        for (std::size_t a = 0; a < arenas.size(); ++a)
+            for (const AblationCell& c : cells) {
+                if (c.arena != arenas[a] || c.variant != rules[r] || !c.total.runs) continue;
+                const double x = static_cast<double>(a + 1);
+                mean.points.emplace_back(x, c.total.mean);
+                lo.points.emplace_back(x, std::max(1.0, c.total.mean - c.total.half));
+                hi.points.emplace_back(x, c.total.mean + c.total.half);
+                if (const AblationCell* ref = referenceOf(cells, arenas[a], reference))
+                    if (ref->total.mean > 0)
+                        ratio.points.emplace_back(x, c.total.mean / ref->total.mean);
+            }
+        totals.series.push_back(mean);
+        totals.series.push_back(lo);
+        totals.series.push_back(hi);
+        ratios.series.push_back(ratio);
+    }
+    ratios.yMin = 0.0;
+    savePng(renderPlots({totals, ratios}, 2, QSize(720, 420)), out);
 }
 
 } // namespace coopdyna::cli

@@ -294,13 +294,13 @@ int runFigureCommand(const QStringList& args) {
         "a "
         "sweep CSV (docs/study.md).");
     p.addHelpOption();
-    p.addPositionalArgument("figure", "1, 4, 5, study or ablation");
+    p.addPositionalArgument("figure", "1, 4, 5, study, ablation or deadlock-rules");
     p.addOptions({
         {"out", "The PNG to write (default figure-N.png).", "FILE"},
         {"maze", "The maze (default: the figure's own, built in).", "FILE"},
         {"runs", "Figure 4: runs to average over (default 30).", "R", "30"},
         {"seed", "Seed (default 1).", "S", "1"},
-        {"csv", "study, ablation: the sweep CSV to read (repeatable).", "FILE"},
+        {"csv", "study, ablation, deadlock-rules: the sweep CSV to read (repeatable).", "FILE"},
         {"out-dir", "study: the folder for the PNGs (default .).", "DIR", "."},
         {"prefix", "study: file name prefix (default study-).", "TEXT", "study-"},
     });
@@ -312,7 +312,8 @@ int runFigureCommand(const QStringList& args) {
     if (!qobject_cast<QApplication*>(QCoreApplication::instance()))
         throw std::logic_error("the figure command needs a QApplication (makeFigureApplication)");
     const QStringList positional = p.positionalArguments();
-    if (positional.size() != 1) throw BadInput("give one figure: 1, 4, 5, study or ablation");
+    if (positional.size() != 1)
+        throw BadInput("give one figure: 1, 4, 5, study, ablation or deadlock-rules");
     const QString which = positional.front();
     const std::uint64_t seed = unsignedOption(p, "seed");
     if (which == "ablation") {
@@ -321,6 +322,14 @@ int runFigureCommand(const QStringList& args) {
         const QString out = p.isSet("out") ? p.value("out") : QStringLiteral("ablation.png");
         renderAblationFigure(cells, out);
         std::printf("%s\nwrote %s\n", ablationTable(cells).c_str(), qPrintable(out));
+        return kExitOk;
+    }
+    if (which == "deadlock-rules") {
+        if (!p.isSet("csv")) throw BadInput("deadlock-rules: --csv FILE is required");
+        const std::vector<AblationCell> cells = readAblation(p.values("csv"));
+        const QString out = p.isSet("out") ? p.value("out") : QStringLiteral("deadlock-rules.png");
+        renderDeadlockRulesFigure(cells, "random", out);
+        std::printf("%s\nwrote %s\n", deadlockRulesTable(cells, "random").c_str(), qPrintable(out));
         return kExitOk;
     }
     if (which == "study") {
@@ -338,7 +347,7 @@ int runFigureCommand(const QStringList& args) {
         defaultMaze = QStringLiteral(":/coopdyna/mazes/paper-two-robots.maze");
     else
         throw BadInput("'" + which.toStdString() +
-                       "' is not a figure: give 1, 4, 5, study or ablation");
+                       "' is not a figure: give 1, 4, 5, study, ablation or deadlock-rules");
     const int runs = static_cast<int>(integerOption(p, "runs", 1, 100000));
     const Maze maze = loadMaze(p.isSet("maze") ? p.value("maze") : defaultMaze);
     if (robotHomes(maze, which == "1" ? 1 : 2).empty())

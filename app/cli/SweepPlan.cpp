@@ -148,7 +148,22 @@ void expandInto(SweepPlan& plan, QCryptographicHash& hash, const QString& path, 
     const auto ks = numbers(path, o, "planning-steps", {100});
     const auto alphas = numbers(path, o, "alpha", {4});
     const auto betas = numbers(path, o, "beta", {0.1});
-    const auto gammas = numbers(path, o, "gamma", {pp.gamma});
+    // "auto" (alone or in the list): the discount from the maze's size, as `--gamma auto`; kept as
+    // a negative marker here and resolved per maze below (the CSV's gamma column shows the value).
+    std::vector<double> gammas{pp.gamma};
+    if (o.contains("gamma")) {
+        QJsonArray list = listOf(o.value("gamma"));
+        bool withAuto = false;
+        for (int i = list.size() - 1; i >= 0; --i)
+            if (list[i].toString() == QLatin1String("auto")) {
+                withAuto = true;
+                list.removeAt(i);
+            }
+        QJsonObject numeric;
+        if (!list.isEmpty()) numeric.insert("gamma", list);
+        gammas = list.isEmpty() ? std::vector<double>{} : numbers(path, numeric, "gamma", {});
+        if (withAuto) gammas.insert(gammas.begin(), -1.0);
+    }
     const auto costs = numbers(path, o, "step-cost", {pp.stepCost});
     // The other rules take one value each (variants sweep them).
     auto one = [&](const char* key, const char* allowed, auto parse, auto& out) {
@@ -246,7 +261,11 @@ void expandInto(SweepPlan& plan, QCryptographicHash& hash, const QString& path, 
                                                         path, "planning-steps", k, 0, 1000000);
                                                     cfg.params.alpha = a;
                                                     cfg.params.beta = b;
-                                                    cfg.params.gamma = g;
+                                                    cfg.params.gamma =
+                                                        g >= 0 ? g
+                                                               : autoDiscount(
+                                                                     plan.mazes[m].maze.rows(),
+                                                                     plan.mazes[m].maze.cols());
                                                     cfg.params.stepCost = c;
                                                     cfg.loss = l;
                                                     cfg.noise = n;

@@ -379,3 +379,48 @@ int main(int argc, char** argv) {
     ::testing::InitGoogleTest(&argc, argv);
     return RUN_ALL_TESTS();
 }
+
+// The deadlock-rule study's numbers (docs/team-rules.md): per arena and rule the total steps per
+// run, the last trial, the deadlock events, the capped legs, and the total as a multiple of the
+// random rule's; the figure charts both.
+TEST(DeadlockRulesData, TotalsLastTrialAndTheRatioToTheRandomRule) {
+    QTemporaryDir dir;
+    const QString csv = dir.filePath("deadlock-rules.csv");
+    QFile f(csv);
+    ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+    f.write("job,variant,max_steps,run,robot,trial,leg,steps,deadlocks\n"
+            "0,maze / yield,100,1,1,1,forward,40,2\n"
+            "0,maze / yield,100,1,1,2,forward,10,0\n"
+            "0,maze / yield,100,1,2,1,forward,30,1\n"
+            "0,maze / yield,100,1,2,2,forward,20,1\n"
+            "1,maze / yield,100,2,1,1,forward,60,3\n"
+            "1,maze / yield,100,2,1,2,forward,20,0\n"
+            "2,maze / random,100,1,1,1,forward,100,9\n" // capped: robot 1's run ends
+            "2,maze / random,100,1,2,1,forward,50,4\n"
+            "2,maze / random,100,1,2,2,forward,50,2\n");
+    f.close();
+    const std::vector<cli::AblationCell> cells = cli::readAblation({csv});
+    ASSERT_EQ(cells.size(), 2u);
+    EXPECT_DOUBLE_EQ(cells[0].total.mean, 90); // runs: 100 and 80
+    EXPECT_EQ(cells[0].total.runs, 2);
+    EXPECT_DOUBLE_EQ(cells[0].deadlocks.mean, 3.5); // runs: 4 and 3
+    EXPECT_EQ(cells[0].lastTrialNumber, 2);
+    EXPECT_DOUBLE_EQ(cells[0].lastTrial.mean, 17.5); // run 1: (10 + 20) / 2, run 2: 20
+    EXPECT_DOUBLE_EQ(cells[1].total.mean, 200);
+    EXPECT_EQ(cells[1].cappedLegs, 1);
+    EXPECT_DOUBLE_EQ(cells[1].lastTrial.mean, 50); // only robot 2 had trial 2
+    const std::string table = cli::deadlockRulesTable(cells, "random");
+    EXPECT_NE(table.find("| maze | yield | 90.0 ± 127.1 (n 2) | (2) 17.5 ± 31.8 (n 2) | 3.5 ± "
+                         "6.4 (n 2) | 0 / 6 | 0.450 |"),
+              std::string::npos)
+        << table;
+    EXPECT_NE(table.find("| maze | random | 200 ± 0 (n 1) | (2) 50.0 ± 0.0 (n 1) | 15.0 ± 0.0 "
+                         "(n 1) | 1 / 3 | 1.000 |"),
+              std::string::npos)
+        << table;
+    cli::renderDeadlockRulesFigure(cells, "random", dir.filePath("d.png"));
+    const QImage image(dir.filePath("d.png"));
+    EXPECT_EQ(image.size(), QSize(1440, 420));
+    EXPECT_TRUE(hasColourNear(image, cli::seriesColour(0)));
+    EXPECT_TRUE(hasColourNear(image, cli::seriesColour(1)));
+}

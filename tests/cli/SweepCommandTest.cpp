@@ -160,3 +160,38 @@ TEST(SweepCli, RulesPresetAndVariantsReachTheJobs) {
               2);
     EXPECT_TRUE(err.contains("rules: 'literal' is not paper or project")) << err.toStdString();
 }
+
+// "gamma": "auto" is `--gamma auto`, resolved per maze (6x9: 1 - 1/15; 14x14: 1 - 1/28); without
+// the key a sweep keeps 0.9 under the project preset too.
+TEST(SweepCli, GammaAutoIsResolvedPerMaze) {
+    QTemporaryDir dir;
+    const QByteArray mazes = QByteArray("{ \"mazes\": [\"") + COOPDYNA_MAZE_DIR +
+                             "/dyna-maze.maze\", {\"kind\": \"rooms\", \"rows\": 14, \"cols\": "
+                             "14, \"seed\": 2}], \"modes\": \"symmetric\", \"robots\": 1, "
+                             "\"trials\": 1, \"planning-steps\": 5";
+    write(dir.filePath("g.json"), mazes + ", \"gamma\": [\"auto\", 0.95] }\n");
+    write(dir.filePath("d.json"), mazes + " }\n");
+    ASSERT_EQ(runSweepCli({"sweep", "--config", dir.filePath("g.json"), "--out",
+                           dir.filePath("g.csv"), "--jobs", "1"}),
+              0);
+    ASSERT_EQ(runSweepCli({"sweep", "--config", dir.filePath("d.json"), "--out",
+                           dir.filePath("d.csv"), "--jobs", "1"}),
+              0);
+    auto gammas = [&](const QString& csv) {
+        const QList<QByteArray> rows = readAll(csv).trimmed().split('\n');
+        const int g = static_cast<int>(rows[0].split(',').indexOf("gamma"));
+        const int rows_ = static_cast<int>(rows[0].split(',').indexOf("rows"));
+        QMap<QByteArray, QList<QByteArray>> seen; // maze rows -> gammas in job order
+        for (int i = 1; i < rows.size(); ++i) {
+            const QList<QByteArray> r = rows[i].split(',');
+            if (!seen[r[rows_]].contains(r[g])) seen[r[rows_]].append(r[g]);
+        }
+        return seen;
+    };
+    const auto withAuto = gammas(dir.filePath("g.csv"));
+    EXPECT_EQ(withAuto.value("6"), (QList<QByteArray>{"0.933333", "0.95"}));
+    EXPECT_EQ(withAuto.value("14"), (QList<QByteArray>{"0.964286", "0.95"}));
+    const auto plain = gammas(dir.filePath("d.csv"));
+    EXPECT_EQ(plain.value("6"), (QList<QByteArray>{"0.9"}));
+    EXPECT_EQ(plain.value("14"), (QList<QByteArray>{"0.9"}));
+}
