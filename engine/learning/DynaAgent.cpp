@@ -273,12 +273,14 @@ const std::vector<char>& DynaAgent::deadEnds() {
         deadEnds_.clear(); // the paper's scheme everywhere
         return deadEnds_;
     }
-    if (deadEndsRevision_ != model_.revision()) {
+    // The dead ends depend on the known obstacles, the home and the goal only (unknown cells count
+    // as open): a newly known free cell does not change them.
+    if (deadEndsRevision_ != model_.obstacleRevision()) {
         if (model_.goal())
             deadEnds_ = knownDeadEnds(model_, model_.home(), *model_.goal());
         else
             deadEnds_.clear(); // without the goal nothing is known to be off the way
-        deadEndsRevision_ = model_.revision();
+        deadEndsRevision_ = model_.obstacleRevision();
     }
     return deadEnds_;
 }

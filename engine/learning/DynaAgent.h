@@ -157,8 +157,9 @@ private:
     Cell position_;
     Leg leg_ = Leg::Forward;
     PendingAverages pending_;
-    SweepQueue sweep_;           // prioritized planner only
-    std::vector<char> deadEnds_; // knownDeadEnds() of the map at revision deadEndsRevision_
+    SweepQueue sweep_; // prioritized planner only
+    std::vector<char>
+        deadEnds_; // knownDeadEnds() of the map at obstacleRevision() deadEndsRevision_
     std::uint64_t deadEndsRevision_ = ~0ull;
     std::vector<std::uint32_t> decisionLeg_;   // which leg the count below belongs to
     std::vector<std::uint16_t> decisionCount_; // real decisions per cell in that leg

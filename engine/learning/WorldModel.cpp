@@ -23,6 +23,7 @@ bool WorldModel::markObstacle(Cell c) {
     if (cells_[i] != CellKnowledge::Unknown) return false;
     cells_[i] = CellKnowledge::Obstacle;
     ++revision_;
+    ++obstacleRevision_;
     return true;
 }
 
@@ -30,6 +31,7 @@ bool WorldModel::markGoal(Cell c) {
     if (!shape_.contains(c) || goal_ == c) return false;
     goal_ = c;
     ++revision_;
+    ++obstacleRevision_;
     markFree(c);
     return true;
 }

@@ -40,6 +40,9 @@ public:
     const std::vector<int>& knownFree() const { return knownFree_; }
     // Grows with every change of the map (for caches of what is derived from it).
     std::uint64_t revision() const { return revision_; }
+    // Grows with every new obstacle or goal only: what does not depend on which cells are known
+    // free (the dead ends, where unknown cells count as open) is cached against it.
+    std::uint64_t obstacleRevision() const { return obstacleRevision_; }
     bool operator==(const WorldModel& o) const {
         return shape_ == o.shape_ && home_ == o.home_ && cells_ == o.cells_ &&
                knownFree_ == o.knownFree_ && goal_ == o.goal_;
@@ -52,6 +55,7 @@ private:
     std::vector<int> knownFree_;
     std::optional<Cell> goal_;
     std::uint64_t revision_ = 0;
+    std::uint64_t obstacleRevision_ = 0;
 };
 
 } // namespace coopdyna
