@@ -83,8 +83,10 @@ public:
     void plan(Random& rng, int steps);
 
     // Cooperation, receiving side (section 2.3).
+    // A team-mate found `c` blocked (a robot parked there on the rig, or a wall): an obstacle even
+    // if it was known free, unless this robot stands there.
     void receiveObstacle(Cell c) {
-        if (model_.markObstacle(c)) seedSweepAround(c);
+        if (c != position_ && model_.markBlocked(c)) seedSweepAround(c);
     }
     void receiveGoal(Cell c) {
         if (model_.markGoal(c) && params_.planner == PlannerKind::Prioritized &&
