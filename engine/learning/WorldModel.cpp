@@ -37,6 +37,7 @@ bool WorldModel::markBlocked(Cell c) {
     cells_[i] = CellKnowledge::Obstacle;
     std::erase(knownFree_, i); // hypothetical steps no longer start there
     ++revision_;
+    ++obstacleRevision_;
     return true;
 }
 

@@ -114,6 +114,23 @@ TEST(WorldModel, ABlockedCellKnownFreeBecomesAnObstacleExceptHomeAndGoal) {
     EXPECT_GT(m.revision(), revision);
 }
 
+// The dead ends are cached against obstacleRevision(): it moves with every new obstacle (a blocked
+// free cell included) and the goal, and not with a newly known free cell.
+TEST(WorldModel, TheObstacleRevisionMovesWithObstaclesAndTheGoalOnly) {
+    WorldModel m(GridShape(3, 3), {0, 0});
+    auto r = m.obstacleRevision();
+    EXPECT_TRUE(m.markFree({0, 1}));
+    EXPECT_EQ(m.obstacleRevision(), r);
+    EXPECT_TRUE(m.markObstacle({1, 1}));
+    EXPECT_GT(m.obstacleRevision(), r);
+    r = m.obstacleRevision();
+    EXPECT_TRUE(m.markGoal({2, 2}));
+    EXPECT_GT(m.obstacleRevision(), r);
+    r = m.obstacleRevision();
+    EXPECT_TRUE(m.markBlocked({0, 1})); // known free, now blocked
+    EXPECT_GT(m.obstacleRevision(), r);
+}
+
 TEST(DynaAgent, ForcedMovesDoNotLearn) {
     DynaAgent agent(GridShape(1, 3), {0, 0}, noPlanning(), true);
     Random rng(1);
