@@ -1,4 +1,5 @@
 #include "support/CliProcess.h"
+#include "support/FileBytes.h"
 
 #include <QFile>
 #include <QTemporaryDir>
@@ -8,11 +9,6 @@ namespace {
 
 using coopdyna::testing::CliResult;
 using coopdyna::testing::runCli;
-
-QByteArray contentsOf(const QString& path) {
-    QFile f(path);
-    return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
-}
 
 } // namespace
 
@@ -31,7 +27,7 @@ TEST(ExperimentJobs, SameBytesAsOneThread) {
     ASSERT_EQ(one.exitCode, 0) << one.err.toStdString();
     // Some legs reach --max-steps (a note each on stderr), some do not: both orders are tested.
     ASSERT_TRUE(one.err.contains("reached --max-steps 100")) << one.err.toStdString();
-    const QByteArray csv = contentsOf(dir.filePath("1.csv"));
+    const QByteArray csv = coopdyna::testing::fileBytes(dir.filePath("1.csv"));
     ASSERT_GT(csv.count('\n'), 1 + 7 * 3);
     const QStringList jobs{"2", "4"};
     for (int i = 0; i < 2; ++i) {
@@ -39,9 +35,10 @@ TEST(ExperimentJobs, SameBytesAsOneThread) {
         many[i] = runCli(base + QStringList{"--jobs", jobs[i], "--csv", dir.filePath(tag + ".csv"),
                                             "--trace", dir.filePath(tag + ".trace")});
         ASSERT_EQ(many[i].exitCode, 0) << many[i].err.toStdString();
-        EXPECT_EQ(contentsOf(dir.filePath(tag + ".csv")), csv)
+        EXPECT_EQ(coopdyna::testing::fileBytes(dir.filePath(tag + ".csv")), csv)
             << "--jobs " << jobs[i].toStdString();
-        EXPECT_EQ(contentsOf(dir.filePath(tag + ".trace")), contentsOf(dir.filePath("1.trace")));
+        EXPECT_EQ(coopdyna::testing::fileBytes(dir.filePath(tag + ".trace")),
+                  coopdyna::testing::fileBytes(dir.filePath("1.trace")));
         EXPECT_EQ(many[i].out, one.out);
         EXPECT_EQ(many[i].err, one.err);
     }

@@ -2,6 +2,7 @@
 // `coopdyna-cli experiment` killed (SIGKILL) at several ticks and resumed each time ends with the
 // CSV, the summary and the final checkpoint of the run that was never interrupted, byte for byte.
 #include "support/CliProcess.h"
+#include "support/FileBytes.h"
 
 #include <QDir>
 #include <QFile>
@@ -40,11 +41,6 @@ Outcome runIn(const QString& dir, const QStringList& args) {
     o.out = p.readAllStandardOutput();
     o.err = p.readAllStandardError();
     return o;
-}
-
-QByteArray contentsOf(const QString& path) {
-    QFile f(path);
-    return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
 }
 
 // A checkpoint file without its second line (`options ...`, which names the reference's --trace).
@@ -153,25 +149,26 @@ TEST_P(ResumeMatrix, AKilledRunResumedAgainAndAgainEndsAsTheUninterruptedRun) {
         ASSERT_TRUE(o.crashed) << "kill " << kills[k].text().toStdString()
                                << " was not reached: " << o.err.toStdString();
         EXPECT_EQ(o.code, SIGKILL);
-        const QByteArray checkpoint = contentsOf(killed + "/run.ckpt");
+        const QByteArray checkpoint = coopdyna::testing::fileBytes(killed + "/run.ckpt");
         ASSERT_TRUE(checkpoint.contains("\nrun " + QByteArray::number(kills[k].run) + " tick " +
                                         QByteArray::number(static_cast<qlonglong>(kills[k].tick)) +
                                         " "))
             << "the checkpoint of tick " << kills[k].text().toStdString();
         // The rows written so far are the uninterrupted run's first rows.
-        EXPECT_TRUE(contentsOf(ref + "/legs.csv").startsWith(contentsOf(killed + "/legs.csv")))
+        EXPECT_TRUE(coopdyna::testing::fileBytes(ref + "/legs.csv")
+                        .startsWith(coopdyna::testing::fileBytes(killed + "/legs.csv")))
             << "after the kill at " << kills[k].text().toStdString();
     }
     const Outcome resumed = runIn(killed, base + QStringList{"--resume", "run.ckpt"});
     ASSERT_FALSE(resumed.crashed);
     ASSERT_EQ(resumed.code, 0) << resumed.err.toStdString();
 
-    const QByteArray csv = contentsOf(ref + "/legs.csv");
+    const QByteArray csv = coopdyna::testing::fileBytes(ref + "/legs.csv");
     ASSERT_GT(csv.count('\n'), 1 + 2 * 3);
-    EXPECT_EQ(contentsOf(killed + "/legs.csv"), csv) << "the legs CSV";
+    EXPECT_EQ(coopdyna::testing::fileBytes(killed + "/legs.csv"), csv) << "the legs CSV";
     EXPECT_EQ(resumed.out, whole.out) << "the summary";
-    EXPECT_EQ(withoutOptionsLine(contentsOf(killed + "/run.ckpt")),
-              withoutOptionsLine(contentsOf(ref + "/run.ckpt")))
+    EXPECT_EQ(withoutOptionsLine(coopdyna::testing::fileBytes(killed + "/run.ckpt")),
+              withoutOptionsLine(coopdyna::testing::fileBytes(ref + "/run.ckpt")))
         << "the final checkpoint (every robot's tables, map, queues and random streams, the "
            "deadlock rule's state)";
 }
