@@ -238,6 +238,12 @@ private slots:
     // so the trial does not pause, the radio keeps writing a frame per airtime, the tracker keeps
     // its rate, and commands computed from the frames captured meanwhile reach the wire.
     void blockingTheUiThreadForASecondPausesNeitherTheTrialNorTheRadioNorTheTracker() {
+#ifdef COOPDYNA_SANITIZER_BUILD
+        // A measurement of real-time rates (tracking, radio frames) of a sanitizer-built station
+        // against a sanitizer-built robotsim, both several times slower: what it would measure is
+        // the sanitizer (docs/reliability.md, "Sanitizers"). The default build runs it in CI.
+        QSKIP("real-time rates in a sanitizer build (docs/reliability.md, Sanitizers)");
+#endif
         const QString calibration = tmp_.filePath(QStringLiteral("stall-cal.json"));
         QProcess sim;
         sim.start(QStringLiteral(COOPDYNA_ROBOTSIM),
