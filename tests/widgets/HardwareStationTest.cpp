@@ -46,6 +46,28 @@ std::optional<QString> nextLine(QProcess& p, int ms) {
     return QString::fromUtf8(p.readLine()).trimmed();
 }
 
+// coopdyna-robotsim with one robot on the paper's arena, writing its calibration to
+// `calibration`; the station's options for the hardware rig on its pty and camera, or an empty
+// optional (and `error` says why) when robotsim did not come up.
+std::optional<GuiOptions> startRobotsim(QProcess& sim, const QString& calibration, QString& error) {
+    sim.start(QStringLiteral(COOPDYNA_ROBOTSIM),
+              {"--maze", kMaze, "--robots", "1", "--http-port", "0", "--write-calibration",
+               calibration, "--exit-with-parent"});
+    const auto serial = nextLine(sim, 5000);
+    const auto camera = serial ? nextLine(sim, 5000) : std::nullopt;
+    if (!serial || !serial->startsWith("serial: ") || !camera || !camera->startsWith("camera: ") ||
+        !QTest::qWaitFor([&] { return QFile::exists(calibration); }, 5000)) {
+        error = QString::fromUtf8(sim.readAllStandardError());
+        return std::nullopt;
+    }
+    GuiOptions o;
+    o.rig = QStringLiteral("hardware");
+    o.serial = serial->mid(8);
+    o.camera = camera->mid(8);
+    o.calibration = calibration;
+    return o;
+}
+
 // The far side of the hardware path, on its own thread (so that rendering and JPEG encoding do not
 // load the UI thread the probe measures): simulated robots behind a pty (rig::PtyRobotSimulator)
 // and their camera served as MJPEG over HTTP by a rig::MjpegServer that the test closes and reopens
@@ -163,23 +185,13 @@ private slots:
     }
 
     void robotsimCameraAndRadioDriveTheStationAndEstopReachesTheRadio() {
-        const QString calibration = tmp_.filePath(QStringLiteral("cal.json"));
         QProcess sim;
-        sim.start(QStringLiteral(COOPDYNA_ROBOTSIM),
-                  {"--maze", kMaze, "--robots", "1", "--http-port", "0", "--write-calibration",
-                   calibration, "--exit-with-parent"});
-        const auto serial = nextLine(sim, 5000);
-        QVERIFY2(serial && serial->startsWith("serial: "), qPrintable(sim.readAllStandardError()));
-        const auto camera = nextLine(sim, 5000);
-        QVERIFY2(camera && camera->startsWith("camera: "), qPrintable(sim.readAllStandardError()));
-        QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(calibration), 5000);
-
+        QString error;
+        const std::optional<GuiOptions> started =
+            startRobotsim(sim, tmp_.filePath(QStringLiteral("cal.json")), error);
+        QVERIFY2(started, qPrintable(error));
         {
-            GuiOptions o;
-            o.rig = QStringLiteral("hardware");
-            o.serial = serial->mid(8);
-            o.camera = camera->mid(8);
-            o.calibration = calibration;
+            GuiOptions o = *started;
             o.recordDir = tmp_.filePath(QStringLiteral("session"));
             o.screenshot = tmp_.filePath(QStringLiteral("unused.png"));
             const MazeLoad maze = loadMazeFile(kMaze);
@@ -244,22 +256,13 @@ private slots:
         // the sanitizer (docs/reliability.md, "Sanitizers"). The default build runs it in CI.
         QSKIP("real-time rates in a sanitizer build (docs/reliability.md, Sanitizers)");
 #endif
-        const QString calibration = tmp_.filePath(QStringLiteral("stall-cal.json"));
         QProcess sim;
-        sim.start(QStringLiteral(COOPDYNA_ROBOTSIM),
-                  {"--maze", kMaze, "--robots", "1", "--http-port", "0", "--write-calibration",
-                   calibration, "--exit-with-parent"});
-        const auto serial = nextLine(sim, 5000);
-        QVERIFY2(serial && serial->startsWith("serial: "), qPrintable(sim.readAllStandardError()));
-        const auto camera = nextLine(sim, 5000);
-        QVERIFY2(camera && camera->startsWith("camera: "), qPrintable(sim.readAllStandardError()));
-        QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(calibration), 5000);
+        QString error;
+        const std::optional<GuiOptions> started =
+            startRobotsim(sim, tmp_.filePath(QStringLiteral("stall-cal.json")), error);
+        QVERIFY2(started, qPrintable(error));
         {
-            GuiOptions o;
-            o.rig = QStringLiteral("hardware");
-            o.serial = serial->mid(8);
-            o.camera = camera->mid(8);
-            o.calibration = calibration;
+            GuiOptions o = *started;
             o.screenshot = tmp_.filePath(QStringLiteral("unused.png"));
             const MazeLoad maze = loadMazeFile(kMaze);
             QVERIFY(maze.maze);
