@@ -69,8 +69,8 @@ if(COOPDYNA_BUILD_GUI)
     gui/StationCameraPoseSource.cpp
     gui/RigEngine.cpp
     gui/RigSnapshot.cpp
-    gui/SimulatedRigWorker.cpp
-    gui/HardwareRigSession.cpp
+    gui/SimulatedStationRig.cpp
+    gui/RigCycleObserver.cpp
   )
   target_include_directories(coopdyna_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gui)
   target_link_libraries(coopdyna_gui PUBLIC coopdyna_widgets coopdyna_devices Qt6::Widgets)

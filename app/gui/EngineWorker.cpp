@@ -203,6 +203,7 @@ void EngineWorker::resumeSession(const QString& sessionDirectory) {
     run_ = resume->run;
     attachExecutor();
     recorder_ = std::make_unique<SessionRecorder>(sessionDirectory);
+    recorder_->setCappedLegs(resume->cappedLegs);
     recorderDirectory_ = sessionDirectory;
     recordingFailed_ = false;
     record(tr("run %1 resumed from its checkpoint at tick %2 (legs.csv keeps %3 rows)")

@@ -1,132 +1,380 @@
 #include "RigEngine.h"
 
-#include "HardwareRigSession.h"
-#include "SimulatedRigWorker.h"
-#include "vision/FrameSource.h"
+#include "RecorderThread.h"
+#include "RigSnapshot.h"
+#include "SessionRecorder.h"
+#include "SessionResume.h"
+#include "SimulatedStationRig.h"
+#include "experiment/Checkpoint.h"
+#include "files/ExperimentCheckpointFile.h"
+#include "rig/HardwareRig.h"
+
+#include <QCoreApplication>
+#include <QDir>
+#include <QLoggingCategory>
+
+Q_LOGGING_CATEGORY(lcRigSession, "coopdyna.gui.rig")
 
 namespace coopdyna {
 
 RigEngine::RigEngine(RigEngineSettings settings, QObject* parent)
-    : QObject(parent), settings_(std::move(settings)) {
+    : QObject(parent), settings_(std::move(settings)), timeScale_(settings_.timeScale) {
     qRegisterMetaType<RigSetup>();
     qRegisterMetaType<EngineState>();
     qRegisterMetaType<TeamSnapshotPtr>();
     qRegisterMetaType<LegRecord>();
     qRegisterMetaType<VideoFrame>();
     if (settings_.hardware) {
-        // Same thread: the session's signals are this facade's.
-        hardware_ = std::make_unique<HardwareRigSession>(settings_);
-        HardwareRigSession* h = hardware_.get();
-        connect(h, &HardwareRigSession::stateChanged, this, &RigEngine::setState);
-        connect(h, &HardwareRigSession::snapshotReady, this, &RigEngine::snapshotReady);
-        connect(h, &HardwareRigSession::frameReady, this, &RigEngine::frameReady);
-        connect(h, &HardwareRigSession::legEnded, this, &RigEngine::legEnded);
-        connect(h, &HardwareRigSession::runStarted, this, &RigEngine::runStarted);
-        connect(h, &HardwareRigSession::sessionResumed, this, &RigEngine::sessionResumed);
-        connect(h, &HardwareRigSession::errorOccurred, this, &RigEngine::errorOccurred);
-        connect(h, &HardwareRigSession::causeCleared, this, &RigEngine::causeCleared);
-        return;
+        rig::HardwareRigSettings h;
+        h.camera = settings_.camera;
+        h.serial = settings_.serial;
+        h.baud = settings_.baud;
+        h.markers = settings_.markers;
+        h.staleAfter = 0.5; // a pose older than half a second is lost: the trial pauses
+        rig_ = std::make_unique<rig::HardwareRig>(h);
+        timeScale_ = 1.0;
+    } else {
+        SimulatedStationRigSettings s;
+        s.robots = settings_.robots;
+        s.markers = settings_.markers;
+        s.baud = settings_.baud;
+        s.timeScale = settings_.timeScale;
+        s.trackingRate = settings_.trackingRate;
+        auto sim = std::make_unique<SimulatedStationRig>(s);
+        sim_ = sim.get();
+        rig_ = std::move(sim);
     }
-    constexpr auto queued = Qt::QueuedConnection;
-    worker_ = new RigWorker(settings_, framePending_);
-    worker_->moveToThread(&thread_);
-    connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
-    connect(worker_, &RigWorker::stateChanged, this, &RigEngine::setState, queued);
-    connect(worker_, &RigWorker::snapshotReady, this, &RigEngine::snapshotReady, queued);
-    connect(
-        worker_, &RigWorker::frameReady, this,
-        [this](const QImage& image) {
-            framePending_->store(false);
-            emit frameReady(image);
-        },
-        queued);
-    connect(worker_, &RigWorker::legEnded, this, &RigEngine::legEnded, queued);
-    connect(worker_, &RigWorker::runStarted, this, &RigEngine::runStarted, queued);
-    connect(worker_, &RigWorker::sessionResumed, this, &RigEngine::sessionResumed, queued);
-    connect(worker_, &RigWorker::errorOccurred, this, &RigEngine::errorOccurred, queued);
-    connect(worker_, &RigWorker::causeCleared, this, &RigEngine::causeCleared, queued);
-    thread_.setObjectName(QStringLiteral("rig"));
-    thread_.start();
+    connectRig();
 }
 
 RigEngine::~RigEngine() {
-    hardware_.reset();
-    if (!worker_) return;
-    QMetaObject::invokeMethod(worker_, &RigWorker::shutdown, Qt::BlockingQueuedConnection);
-    thread_.quit();
-    thread_.wait();
+    blockSignals(true); // the window that listens is being destroyed
+    if (resumeReader_) resumeReader_->wait();
+    if (state_ == EngineState::Running || state_ == EngineState::Paused) stop();
+    rig_.reset(); // the robots get stop; every rig thread ends (the last look included)
+    // The stop's last look (its events.log line and checkpoint) was queued here: recorded now.
+    QCoreApplication::sendPostedEvents(this, QEvent::MetaCall);
+    recorder_.reset();
 }
 
-template <typename F> void RigEngine::toWorker(F f) {
-    if (worker_)
-        QMetaObject::invokeMethod(
-            worker_, [w = worker_, f] { f(*w); }, Qt::QueuedConnection);
+rig::HardwareRig* RigEngine::hardwareRig() const {
+    return settings_.hardware ? static_cast<rig::HardwareRig*>(rig_.get()) : nullptr;
 }
 
 void RigEngine::setState(EngineState state) {
     if (state == state_) return;
     state_ = state;
+    shownState_->store(state);
+    qCInfo(lcRigSession) << "state" << engineStateName(state);
     emit stateChanged(state);
 }
 
-rig::HardwareRig* RigEngine::hardwareRig() const {
-    return hardware_ ? &hardware_->rig() : nullptr;
+void RigEngine::reportOnce(const QString& cause, const QString& message) {
+    if (reported_.contains(cause)) return;
+    reported_ << cause;
+    qCWarning(lcRigSession).noquote() << cause << message;
+    emit errorOccurred(cause, message);
+}
+
+void RigEngine::record(const QString& event) {
+    if (recorder_) recorder_->post([event](SessionRecorder& r) { return r.recordEvent(event); });
 }
 
 void RigEngine::flushRecording() {
-    if (hardware_) hardware_->flushRecording();
+    if (recorder_) recorder_->flush();
+}
+
+void RigEngine::postCheckpoint(int run, long trial, std::shared_ptr<const std::string> text,
+                               bool last) {
+    if (!recorder_ || run != run_ || (trial != trial_ && !last) || !setup_) return;
+    recorder_->post([run, config = setup_->trial.config, text](SessionRecorder& r) {
+        return r.writeCheckpoint(run, config, *text, SessionKind::Rig);
+    });
 }
 
 void RigEngine::prepare(const RigSetup& setup) {
-    if (hardware_) return hardware_->prepare(setup);
-    toWorker([setup](RigWorker& w) { w.prepare(setup); });
+    if (state_ == EngineState::Running || state_ == EngineState::Paused) return;
+    const bool same = setup_ && setup_->trial.maze == setup.trial.maze &&
+                      setup_->trial.config.robots == setup.trial.config.robots;
+    setup_ = setup;
+    if (!sim_ || (same && state_ != EngineState::Idle)) return;
+    const TrialSetup& t = setup.trial;
+    try {
+        auto shown = std::make_unique<rig::RigTrialSupervisor>(
+            t.maze, t.config, settings_.robots.controller, std::max(run_, 1));
+        const CameraGroundMap h =
+            setup.calibration ? *setup.calibration : *sim_->ownCalibration(t.maze);
+        if (const QString e = sim_->show(std::move(shown), h, observer(false)); !e.isEmpty())
+            emit errorOccurred(QStringLiteral("setup"), tr("Cannot run on the rig: %1").arg(e));
+    } catch (const std::exception& e) {
+        emit errorOccurred(QStringLiteral("setup"),
+                           tr("Cannot run on the rig: %1").arg(QString::fromUtf8(e.what())));
+    }
 }
 
 void RigEngine::start() {
-    if (hardware_) return hardware_->start();
-    toWorker([](RigWorker& w) { w.start(); });
+    if (state_ == EngineState::Running) return;
+    if (state_ == EngineState::Paused && rig_->canPause()) {
+        rig_->setPaused(false);
+        record(tr("resumed"));
+        setState(EngineState::Running);
+        return;
+    }
+    startTrial(nullptr);
 }
 
 void RigEngine::pause() {
-    if (hardware_) return hardware_->pause();
-    toWorker([](RigWorker& w) { w.pause(); });
+    if (state_ != EngineState::Running) return;
+    if (!rig_->canPause()) return stop();
+    rig_->setPaused(true, lastLook(QStringLiteral("paused")));
+    setState(EngineState::Paused);
 }
 
 void RigEngine::stop() {
-    if (hardware_) return hardware_->stop();
-    toWorker([](RigWorker& w) { w.stop(); });
+    if (state_ != EngineState::Running && state_ != EngineState::Paused) return;
+    stopTrial(QStringLiteral("stopped"));
+    setState(EngineState::Stopped);
 }
 
 void RigEngine::emergencyStop() {
     emit emergencyStopRequested();
-    if (hardware_) return hardware_->emergencyStop();
-    toWorker([](RigWorker& w) { w.emergencyStop(); });
+    // Straight to the radio thread (stop frames to all robots) and to the supervisor.
+    rig_->setEmergencyStop(true);
+    qCWarning(lcRigSession) << "E-STOP";
+    record(tr("E-STOP"));
+    setState(EngineState::EmergencyStopped);
 }
 
 void RigEngine::setTimeScale(double timeScale) {
-    toWorker([timeScale](RigWorker& w) { w.setTimeScale(timeScale); });
+    if (!sim_) return;
+    timeScale_ = std::clamp(timeScale, 0.01, 100.0);
+    rig_->setTimeScale(timeScale_);
 }
 
 void RigEngine::setCalibration(const CameraGroundMap& h) {
-    if (hardware_) return hardware_->setCalibration(h);
-    toWorker([h](RigWorker& w) { w.setCalibration(h); });
-}
-
-void RigEngine::resumeSession(const QString& directory) {
-    if (hardware_) return hardware_->resumeSession(directory);
-    toWorker([directory](RigWorker& w) { w.resumeSession(directory); });
+    if (setup_) setup_->calibration = h;
+    rig_->setCalibration(h);
 }
 
 void RigEngine::setCameraGone(bool gone) {
-    toWorker([gone](RigWorker& w) { w.setCameraGone(gone); });
-}
-
-void RigEngine::setTrackingDropout(int robot, int keepOneIn) {
-    toWorker([robot, keepOneIn](RigWorker& w) { w.setTrackingDropout(robot, keepOneIn); });
+    if (sim_) sim_->setCameraGone(gone);
 }
 
 void RigEngine::setLinkCut(bool cut) {
-    toWorker([cut](RigWorker& w) { w.setLinkCut(cut); });
+    if (sim_) sim_->setLinkCut(cut);
+}
+
+void RigEngine::setTrackingDropout(int robot, int keepOneIn) {
+    if (sim_) sim_->setTrackingDropout(robot, keepOneIn);
+}
+
+// On the rig's thread once the robots have stop: the decision the trial ended at, and a checkpoint
+// when no drive is active (mid-drive the previous checkpoint stands).
+std::function<void(const rig::RigTrialSupervisor&)> RigEngine::lastLook(const QString& verb) {
+    return [this, verb, run = run_, trial = trial_,
+            recording = recorder_ != nullptr](const rig::RigTrialSupervisor& s) {
+        std::shared_ptr<const std::string> text;
+        if (recording && s.betweenSteps() && !s.awaitingPlacement())
+            text = std::make_shared<const std::string>(writeCheckpoint(s.team()));
+        QMetaObject::invokeMethod(
+            this,
+            [this, verb, run, trial, text, ticks = s.ticks()] {
+                if (run != run_) return;
+                record(tr("%1 at decision %2").arg(verb).arg(ticks));
+                if (text) postCheckpoint(run, trial, text, true);
+            },
+            Qt::QueuedConnection);
+    };
+}
+
+// Ends the trial without waiting: the rig stops the robots on its own threads. What the rig thread
+// still queues for it is dropped (snapshots, checkpoints: trial_ moves on), but its last look.
+void RigEngine::stopTrial(const QString& verb) {
+    trialActive_ = false;
+    rig_->stopTrial(verb.isEmpty() ? std::function<void(const rig::RigTrialSupervisor&)>{}
+                                   : lastLook(verb));
+    ++trial_;
+}
+
+void RigEngine::resumeSession(const QString& directory) {
+    if (state_ == EngineState::Running || state_ == EngineState::Paused) {
+        emit errorOccurred(QStringLiteral("resume"),
+                           tr("Cannot resume %1: a run is going; stop it first").arg(directory));
+        return;
+    }
+    if (resumeReader_ && !resumeReader_->isFinished()) {
+        emit errorOccurred(QStringLiteral("resume"),
+                           tr("Cannot resume %1: a resume is being read").arg(directory));
+        return;
+    }
+    if (resumeReader_) resumeReader_->wait();
+    // A checkpoint is a few kilobytes to a few megabytes: read and checked on a reader thread;
+    // nothing moves until it is back here.
+    resumeReader_.reset(QThread::create([this, directory] {
+        QString error;
+        std::optional<SessionResume> loaded = loadSessionResume(directory, error, SessionKind::Rig);
+        auto resume = loaded ? std::make_shared<SessionResume>(std::move(*loaded)) : nullptr;
+        const QString reader = QThread::currentThread()->objectName();
+        QMetaObject::invokeMethod(
+            this,
+            [this, directory, resume, error, reader] {
+                resumeReadThread_ = reader;
+                finishResume(directory, resume, error);
+            },
+            Qt::QueuedConnection);
+    }));
+    resumeReader_->setObjectName(QStringLiteral("resume-reader"));
+    resumeReader_->start();
+}
+
+void RigEngine::finishResume(const QString& directory, std::shared_ptr<SessionResume> resume,
+                             const QString& error) {
+    if (!resume) {
+        emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume: %1").arg(error));
+        return;
+    }
+    if (state_ == EngineState::Running || state_ == EngineState::Paused) {
+        emit errorOccurred(QStringLiteral("resume"),
+                           tr("Cannot resume %1: a run is going; stop it first").arg(directory));
+        return;
+    }
+    const std::optional<RigSetup> previous = setup_;
+    if (!setup_) setup_.emplace();
+    setup_->trial = TrialSetup{resume->maze, resume->config, directory};
+    // A camera with its own calibration (the simulated one) frames the session's maze itself (an
+    // operator's calibration was of another); the hardware rig keeps the one it was set up with.
+    if (rig_->ownCalibration(resume->maze)) setup_->calibration.reset();
+    startTrial(resume.get());
+    if (state_ != EngineState::Running && state_ != EngineState::Finished) setup_ = previous;
+}
+
+// The supervisor on the rig's thread; its cycle observer publishes snapshots at most 30 times a
+// second and checkpoints between steps.
+void RigEngine::startTrial(const SessionResume* resume) {
+    if (state_ == EngineState::Running) return;
+    if (!setup_) {
+        emit errorOccurred(QStringLiteral("setup"),
+                           tr("Nothing to run: no maze and parameters were given"));
+        return;
+    }
+    const TrialSetup& t = setup_->trial;
+    if (const QString problem = checkTrialSetup(t.maze, t.config); !problem.isEmpty()) {
+        emit errorOccurred(QStringLiteral("setup"), tr("Cannot start: %1").arg(problem));
+        return;
+    }
+    const std::optional<CameraGroundMap> calibration =
+        setup_->calibration ? setup_->calibration : rig_->ownCalibration(t.maze);
+    if (!calibration) {
+        emit errorOccurred(QStringLiteral("setup"),
+                           tr("Cannot start on the hardware rig: no calibration (give "
+                              "--calibration FILE or calibrate)"));
+        return;
+    }
+    if (static_cast<int>(settings_.markers.robots.size()) < t.config.robots) {
+        emit errorOccurred(QStringLiteral("setup"),
+                           tr("Cannot start: the markers describe only %1 robots")
+                               .arg(settings_.markers.robots.size()));
+        return;
+    }
+    // A stopped trial's last look was taken at its stop; an E-stopped or finished one has none.
+    stopTrial(QString());
+    std::unique_ptr<rig::RigTrialSupervisor> supervisor;
+    try {
+        supervisor = std::make_unique<rig::RigTrialSupervisor>(
+            t.maze, t.config, settings_.robots.controller, resume ? resume->run : run_ + 1);
+        // Resumed: the simulated rig puts every robot in its checkpoint cell; on the hardware rig
+        // no robot drives until every one stands there (docs/rig.md).
+        if (resume)
+            supervisor->restore(resume->checkpointText, resume->checkpointSource,
+                                !rig_->placesRobots());
+    } catch (const std::exception& e) {
+        emit errorOccurred(resume ? QStringLiteral("resume") : QStringLiteral("setup"),
+                           tr("Cannot run on the rig: %1").arg(QString::fromUtf8(e.what())));
+        return;
+    }
+    if (resume) {
+        try {
+            cutLegsCsv(QDir(resume->directory).filePath(QStringLiteral("legs.csv")),
+                       resume->legsBytes);
+        } catch (const std::exception& e) {
+            emit errorOccurred(QStringLiteral("resume"),
+                               tr("Cannot resume: %1").arg(QString::fromStdString(e.what())));
+            return;
+        }
+        run_ = resume->run;
+        recorder_.reset(); // reopened below on the cut legs.csv
+    } else {
+        ++run_;
+    }
+    reported_.clear();
+    radioMessage_.clear();
+
+    // The recorder writes on its own thread, in the order of the posts: the legs, events and
+    // checkpoints of this run, none on the UI thread.
+    if (t.recordDirectory.isEmpty()) {
+        recorder_.reset();
+    } else if (!recorder_ || recorder_->directory() != t.recordDirectory) {
+        recorder_ = std::make_unique<RecorderThread>(t.recordDirectory);
+        connect(recorder_.get(), &RecorderThread::failed, this, [this](const QString& e) {
+            reportOnce(QStringLiteral("recording"),
+                       tr("Recording failed (the run goes on): %1").arg(e));
+        });
+    }
+    const QString rigName = sim_ ? tr("simulated rig") : tr("hardware rig");
+    if (recorder_ && resume) {
+        recorder_->post([capped = resume->cappedLegs](SessionRecorder& r) {
+            r.setCappedLegs(capped);
+            return QString();
+        });
+        record(tr("run %1 resumed on the %2 from its checkpoint at decision %3 (legs.csv keeps %4 "
+                  "rows)%5")
+                   .arg(run_)
+                   .arg(rigName)
+                   .arg(supervisor->ticks())
+                   .arg(resume->csvRows)
+                   .arg(rig_->placesRobots()
+                            ? QString()
+                            : tr("; waiting until every robot is in its checkpoint cell")));
+    } else if (recorder_) {
+        recorder_->post([run = run_, maze = t.maze, config = t.config,
+                         calibration = setup_->calibrationJson,
+                         event = tr("rig: %1").arg(rig_->describe())](SessionRecorder& r) {
+            QString e = r.beginRun(run, maze, config);
+            if (e.isEmpty()) e = writeCalibration(r.directory(), run, calibration);
+            if (e.isEmpty()) e = r.recordEvent(event);
+            return e;
+        });
+    }
+    checkpointDue_->store(false);
+    const long decisions = supervisor->ticks();
+    if (resume && supervisor->finished()) {
+        emit sessionResumed(setup_->trial, run_, decisions);
+        for (const LegRecord& leg : resume->keptLegs)
+            if (leg.run == run_) emit legEnded(leg);
+        emit runStarted(run_, recorder_ ? recorder_->directory() : QString());
+        record(tr("run %1 had finished: nothing to continue").arg(run_));
+        setState(EngineState::Finished);
+        return;
+    }
+    // The start of the run is a consistency point (no drive yet).
+    if (recorder_ && !resume)
+        postCheckpoint(run_, trial_,
+                       std::make_shared<const std::string>(writeCheckpoint(supervisor->team())),
+                       false);
+    const QString problem =
+        rig_->startTrial(std::move(supervisor), *calibration, observer(recorder_ != nullptr));
+    if (!problem.isEmpty()) {
+        emit errorOccurred(QStringLiteral("setup"), tr("Cannot start: %1").arg(problem));
+        return;
+    }
+    trialActive_ = true;
+    setState(EngineState::Running);
+    if (resume) {
+        emit sessionResumed(setup_->trial, run_, decisions);
+        for (const LegRecord& leg : resume->keptLegs)
+            if (leg.run == run_) emit legEnded(leg); // the learning curves start where the run was
+    }
+    emit runStarted(run_, recorder_ ? recorder_->directory() : QString());
 }
 
 } // namespace coopdyna

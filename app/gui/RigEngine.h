@@ -1,29 +1,36 @@
-// The UI thread's handle on the closed-loop rig (paper, sections 3.2-3.4): the in-process simulated
-// rig on its own thread (the default), or the hardware rig (camera, tracker, serial radio) by
-// options. A thin facade: the simulated rig is SimulatedRigWorker, the hardware rig
-// HardwareRigSession around rig::HardwareRig.
+// The UI thread's session on the closed-loop rig (paper, sections 3.2-3.4): one rig::Rig, the
+// in-process simulated rig (the default) or the hardware rig (camera, tracker, serial radio) by
+// options, with one run lifecycle for both: start, pause, stop, E-STOP, resume from a checkpoint,
+// the session recording and its checkpoints (on the recorder thread), each cause reported once.
 #pragma once
 
 #include "RigSetup.h"
 #include "TeamSnapshot.h"
+#include "rig/Rig.h"
 
+#include <QElapsedTimer>
 #include <QImage>
+#include <QList>
 #include <QObject>
+#include <QStringList>
 #include <QThread>
 #include <atomic>
 #include <memory>
+#include <optional>
 
 namespace coopdyna {
 
 namespace rig {
 class HardwareRig;
 }
-class RigWorker;
-class HardwareRigSession;
+class RecorderThread;
+class SimulatedStationRig;
+struct SessionResume;
 
 class RigEngine : public QObject {
     Q_OBJECT
 public:
+    // Hardware: the camera starts at once (the operator sees it, and can calibrate, before a run).
     explicit RigEngine(RigEngineSettings settings, QObject* parent = nullptr);
     ~RigEngine() override; // stops the robots and waits for the threads; never terminate()
 
@@ -31,11 +38,15 @@ public:
     bool hardware() const { return settings_.hardware; }
     EngineState state() const { return state_; }
 
+    // The simulated rig shows the arena with the robots at their homes (after a run they stay
+    // where they stopped until the arena or the team changes).
     void prepare(const RigSetup& setup);
     void start();
+    // The simulated rig freezes with the trial; a real robot cannot be frozen mid-drive: pausing
+    // the hardware rig stops the run.
     void pause();
     // Returns at once on either rig (hardware: the runner and the radio link end on the rig's
-    // teardown thread).
+    // teardown thread). Checkpointed when every robot stands in its cell, so Resume goes on there.
     void stop();
     void emergencyStop();
     void setTimeScale(double timeScale);
@@ -43,13 +54,16 @@ public:
     void setCameraGone(bool gone);                     // simulated rig only (drill)
     void setLinkCut(bool cut);                         // simulated rig only (drill)
     void setTrackingDropout(int robot, int keepOneIn); // simulated rig only (drill)
-    // Continues a recorded rig session from its checkpoint (simulated: on the rig thread; hardware:
-    // no robot drives until every one is in its checkpoint cell). sessionResumed, or an error.
+    // Continues a recorded rig session from its checkpoint (the files are read on a worker thread;
+    // simulated: every robot placed in its checkpoint cell; hardware: no robot drives until every
+    // one is in it). sessionResumed, or an error.
     void resumeSession(const QString& directory);
-    // Hardware: blocks until the recorder has written everything posted so far (tests, shutdown).
+    // Blocks until the recorder has written everything posted so far (tests, shutdown).
     void flushRecording();
     // The hardware rig's devices (tests, benchmarks), or nullptr on the simulated rig.
     rig::HardwareRig* hardwareRig() const;
+    // The thread that read the last resumed session's files (tests).
+    QString resumeReadThread() const { return resumeReadThread_; }
 
 signals:
     void emergencyStopRequested(); // synchronous, on the UI thread
@@ -63,17 +77,55 @@ signals:
     void causeCleared(QString cause);
 
 private:
+    void connectRig();
+    void startTrial(const SessionResume* resume);
+    void finishResume(const QString& directory, std::shared_ptr<SessionResume> resume,
+                      const QString& error);
+    // Ends the trial; `verb` ("stopped", "paused"): recorded with the decision it ended at, and a
+    // checkpoint when every robot stands in its cell.
+    std::function<void(const rig::RigTrialSupervisor&)> lastLook(const QString& verb);
+    void stopTrial(const QString& verb);
     void setState(EngineState state);
-    template <typename F> void toWorker(F f);
+    void reportOnce(const QString& cause, const QString& message);
+    void record(const QString& event); // an events.log line, on the recorder's thread
+    // A checkpoint text the rig thread wrote for run `run` of trial `trial`, to the recorder after
+    // the legs it counts (`last`: also after that trial was stopped).
+    void postCheckpoint(int run, long trial, std::shared_ptr<const std::string> text, bool last);
+    void onFrame(const VideoFrame& frame, double trackingMs);
+    void onPause(rig::PauseCause cause);
+    // The cycle observer (on the rig's thread): snapshots at most 30 times a second, and the
+    // checkpoints between steps after legs end (RigCycleObserver.cpp).
+    rig::RigTrialRunnerSettings observer(bool recording);
+    void publish(const std::shared_ptr<TeamSnapshot>& snap, long trial);
 
     RigEngineSettings settings_;
+    std::unique_ptr<rig::Rig> rig_;
+    SimulatedStationRig* sim_ = nullptr; // rig_, when it is the simulated rig
     EngineState state_ = EngineState::Idle;
-    // Simulated rig (only when not hardware).
-    std::shared_ptr<std::atomic<bool>> framePending_ = std::make_shared<std::atomic<bool>>(false);
-    QThread thread_;
-    RigWorker* worker_ = nullptr; // deleted on its thread when the thread finishes
-    // Hardware rig.
-    std::unique_ptr<HardwareRigSession> hardware_;
+    // The state the snapshots show, read by the observer on the rig's thread.
+    std::shared_ptr<std::atomic<EngineState>> shownState_ =
+        std::make_shared<std::atomic<EngineState>>(EngineState::Idle);
+    std::optional<RigSetup> setup_;
+    std::unique_ptr<RecorderThread> recorder_;
+    std::unique_ptr<QThread> resumeReader_;
+    QString resumeReadThread_;
+    // Set on this thread when a leg ended; the rig thread's cycle then checkpoints between steps.
+    std::shared_ptr<std::atomic<bool>> checkpointDue_ = std::make_shared<std::atomic<bool>>(false);
+    // Which trial this is: what the rig thread queued for an earlier (stopped) trial is dropped
+    // (a checkpoint still queued goes with the leg rows queued before it).
+    long trial_ = 0;
+    bool trialActive_ = false;
+    int run_ = 0;
+    QStringList reported_;
+    double cameraFps_ = 0;         // as the camera measures it
+    double trackingMs_ = 0;        // the tracker's time for the newest frame
+    QList<double> posesPerSecond_; // per robot, as the tracker counts them
+    bool cameraDown_ = false;      // the camera lost its stream and no frame came since
+    QString cameraMessage_;        // why the camera is down (the camera's words)
+    QString radioMessage_;         // why the radio is down (the port's words)
+    QElapsedTimer lastFrameClock_; // since the tracker's last frame reached the UI
+    QElapsedTimer framesAgain_;    // since the first frame after the camera went down
+    double timeScale_ = 1.0;
 };
 
 } // namespace coopdyna

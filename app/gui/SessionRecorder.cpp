@@ -108,6 +108,7 @@ QString SessionRecorder::recordLeg(const LegRecord& leg) {
     if (legs_->write(row) != row.size() || !legs_->flush())
         return QStringLiteral("%1: cannot write: %2").arg(legs_->fileName(), legs_->errorString());
     ++legRows_;
+    if (leg.capped) ++cappedLegs_;
     return {};
 }
 
@@ -122,7 +123,7 @@ QString SessionRecorder::writeCheckpoint(int run, const ExperimentConfig& config
     try {
         saveExperimentCheckpoint(
             sessionCheckpointPath(directory_),
-            {sessionCheckpointOptions(config, kind), run, legRows_, executorText});
+            {sessionCheckpointOptions(config, kind), run, legRows_, executorText, cappedLegs_});
     } catch (const std::exception& e) {
         return QString::fromStdString(e.what());
     }

@@ -45,12 +45,17 @@ public:
                             const std::string& executorText, SessionKind kind);
     // The complete rows of legs.csv (those of earlier app sessions included), once it is open.
     long legRows() const { return legRows_; }
+    // Legs capped at the step limit among those rows (written in checkpoints as `capped_legs`):
+    // counted as they are recorded, from `n` (a resumed session's checkpoint says how many).
+    long cappedLegs() const { return cappedLegs_; }
+    void setCappedLegs(long n) { cappedLegs_ = n; }
 
 private:
     QString open();
 
     QString directory_;
     long legRows_ = 0;
+    long cappedLegs_ = 0;
     std::unique_ptr<QFile> legs_;
     std::unique_ptr<QFile> events_;
 };

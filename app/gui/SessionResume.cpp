@@ -110,6 +110,7 @@ std::optional<SessionResume> loadSessionResume(const QString& directory, QString
         r.config = *config;
         r.run = checkpoint.run;
         r.csvRows = checkpoint.csvRows;
+        r.cappedLegs = checkpoint.cappedLegs;
         r.kind = *kind;
         r.checkpointSource =
             cp + " (from line " + std::to_string(kExperimentCheckpointEngineLine) + ")";

@@ -38,6 +38,7 @@ struct SessionResume {
     ExperimentConfig config; // from the checkpoint
     int run = 1;
     long csvRows = 0;     // legs.csv keeps its header and this many rows ...
+    long cappedLegs = 0;  // ... of which this many were capped at the step limit
     qint64 legsBytes = 0; // ... which end here
     std::vector<LegRecord> keptLegs;
     std::unique_ptr<GridExecutor> executor; // restored from the checkpoint

@@ -32,7 +32,7 @@ struct ExperimentCheckpoint {
     long csvRows = 0;     // the legs CSV rows written when the checkpoint was taken
     std::string executor; // writeCheckpoint()
     // How many of those rows are legs capped at --max-steps (the CSV does not say; the CLI's
-    // summary counts them). The GUI does not count them and writes 0.
+    // summary counts them; the GUI's session recorder counts them as it records the legs).
     long cappedLegs = 0;
 };
 

@@ -112,7 +112,7 @@ struct HardwareTrialParts {
 };
 
 HardwareRig::HardwareRig(HardwareRigSettings settings, QObject* parent)
-    : QObject(parent), settings_(std::move(settings)) {
+    : Rig(parent), settings_(std::move(settings)) {
     qRegisterMetaType<VideoFrame>();
     qRegisterMetaType<LegRecord>();
     qRegisterMetaType<coopdyna::rig::PauseCause>();
@@ -198,12 +198,15 @@ QString HardwareRig::startTrial(std::unique_ptr<RigTrialSupervisor> supervisor,
     connect(runner_.get(), &RigTrialRunner::pauseReported, this, &HardwareRig::pauseReported);
     connect(runner_.get(), &RigTrialRunner::finished, this, &HardwareRig::finished);
     link_->connectToPort();
+    liveLink_.store(link_.get());
     runner_->start();
     return {};
 }
 
-void HardwareRig::stopTrial() {
+void HardwareRig::stopTrial(std::function<void(const RigTrialSupervisor&)> last) {
     if (!runner_) return;
+    liveLink_.store(nullptr);
+    runner_->stopThen(std::move(last)); // queued before the teardown's own stop
     QObject::disconnect(runner_.get(), nullptr, this, nullptr);
     QObject::disconnect(link_.get(), nullptr, this, nullptr);
     QMetaObject::invokeMethod(
@@ -228,6 +231,15 @@ void HardwareRig::setCalibration(const CameraGroundMap& calibration) {
     QMetaObject::invokeMethod(
         tracker_, [t = tracker_, calibration] { t->setCalibration(calibration); },
         Qt::QueuedConnection);
+}
+
+bool HardwareRig::linkUp() const {
+    const radio::RadioLink* link = liveLink_.load();
+    return link && link->isConnected();
+}
+
+QString HardwareRig::describe() const {
+    return QStringLiteral("hardware, camera %1, radio %2").arg(settings_.camera, settings_.serial);
 }
 
 void HardwareRig::displayFrameTaken() {

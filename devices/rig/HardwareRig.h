@@ -2,16 +2,9 @@
 // supervisor (engine thread) -> radio link (radio thread); it owns every one of its threads.
 #pragma once
 
-#include "experiment/GridExecutor.h"
-#include "rig/RigTrialRunner.h"
-#include "rig/RigTrialSupervisor.h"
-#include "vision/CameraGroundMap.h"
-#include "vision/FrameSource.h"
+#include "rig/Rig.h"
 #include "vision/RobotMarkerConfig.h"
 
-#include <QList>
-#include <QObject>
-#include <QString>
 #include <QThread>
 #include <atomic>
 #include <memory>
@@ -47,7 +40,7 @@ struct HardwareRigSettings {
 // RigTrialRunner's supervisor, a control cycle at controlRate), "radio" (the paced serial worker),
 // and "teardown" (stopTrial() ends the runner and the link there). The owner's thread (the UI)
 // only receives signals and a copy of the newest frame; nothing the robots wait for runs on it.
-class HardwareRig : public QObject {
+class HardwareRig : public Rig {
     Q_OBJECT
 public:
     // Starts the camera at once (the operator sees it, and can calibrate, before a trial).
@@ -62,18 +55,20 @@ public:
     // empty. A trial still running is stopped first. Waits (bounded: one radio stop round + 100 ms)
     // only for the previous trial's teardown if one is still going, never for the robots.
     QString startTrial(std::unique_ptr<RigTrialSupervisor> supervisor,
-                       const CameraGroundMap& calibration, RigTrialRunnerSettings runner = {});
-    // Never waits: the trial's signals stop at once; the runner (stop to every robot) and the link
-    // (a round of stop frames, then the port closes) are ended on the teardown thread.
-    void stopTrial();
-    bool trialRunning() const { return runner_ != nullptr; }
+                       const CameraGroundMap& calibration,
+                       RigTrialRunnerSettings runner = {}) override;
+    // Never waits: the trial's signals stop at once; every robot gets stop on the engine thread,
+    // which then runs `last`; the runner and the link (a round of stop frames, then the port
+    // closes) are ended on the teardown thread.
+    void stopTrial(std::function<void(const RigTrialSupervisor&)> last = {}) override;
+    bool trialRunning() const override { return runner_ != nullptr; }
     // Straight to the radio thread (stop frames within one radio frame) and to the supervisor;
     // queued, never waits.
-    void setEmergencyStop(bool engaged);
-    // The tracker of the running trial and of the next ones.
-    void setCalibration(const CameraGroundMap& calibration);
-    // The owner has shown the last displayFrame(): the next may come.
-    void displayFrameTaken();
+    void setEmergencyStop(bool engaged) override;
+    void setCalibration(const CameraGroundMap& calibration) override;
+    void displayFrameTaken() override;
+    bool linkUp() const override;
+    QString describe() const override;
 
     // The running trial's link (tests, benchmarks: E-STOP timing, latency samples), or nullptr.
     radio::RadioLink* link() const { return link_.get(); }
@@ -87,23 +82,6 @@ public:
     // Blocks until the last stopTrial()'s teardown has finished (tests, shutdown).
     void waitForTeardown();
 
-signals:
-    // A copy of the newest frame for display (BGR cv::Mat in a VideoFrame) and the tracker's time
-    // for it (ms; 0 when no trial tracks).
-    void displayFrame(const coopdyna::VideoFrame& frame, double trackingMs);
-    // Per robot, the fresh poses per second, over windows of at least half a second.
-    void posesPerSecond(const QList<double>& rates);
-    void cameraFps(double fps);
-    void cameraError(const QString& message); // once per cause and connection
-    void cameraEnded();
-    void radioError(const QString& message); // the port's own words ("radio: cannot open ...")
-    void radioConnected();
-    // The running trial (as rig::RigTrialRunner's).
-    void legEnded(const coopdyna::LegRecord& leg);
-    void pauseChanged(coopdyna::rig::PauseCause cause);
-    void pauseReported(const QString& reason);
-    void finished();
-
 private:
     HardwareRigSettings settings_;
     QThread trackingThread_;
@@ -111,6 +89,9 @@ private:
     VideoCaptureSource* capture_ = nullptr; // lives on trackingThread_
     std::shared_ptr<LatestPoses> poses_;
     std::unique_ptr<radio::RadioLink> link_;
+    // The running trial's link for linkUp() on the engine thread (it outlives every cycle: the
+    // teardown ends the runner first).
+    std::atomic<radio::RadioLink*> liveLink_{nullptr};
     std::unique_ptr<RigTrialRunner> runner_;
     std::unique_ptr<QThread> teardown_;
     std::shared_ptr<std::atomic<bool>> displayPending_ = std::make_shared<std::atomic<bool>>(false);

@@ -99,6 +99,16 @@ void RigTrialRunner::setEmergencyStop(bool engaged) {
         worker_, [w = worker_, engaged] { w->setEmergencyStop(engaged); }, Qt::QueuedConnection);
 }
 
+void RigTrialRunner::stopThen(std::function<void(const RigTrialSupervisor&)> then) {
+    QMetaObject::invokeMethod(
+        worker_,
+        [w = worker_, then = std::move(then)] {
+            w->stop();
+            if (then) then(w->supervisor());
+        },
+        Qt::QueuedConnection);
+}
+
 void RigTrialRunner::start() {
     QMetaObject::invokeMethod(worker_, &RigTrialWorker::start, Qt::QueuedConnection);
 }

@@ -41,6 +41,7 @@ public:
     void start();
     void stop(); // stops all robots and the timer
     void setEmergencyStop(bool engaged);
+    const RigTrialSupervisor& supervisor() const { return *supervisor_; }
 
 signals:
     void legEnded(const coopdyna::LegRecord& leg);
@@ -75,6 +76,9 @@ public:
     void start();
     // Stops every robot at once on the radio (stop frames) and pauses the trial until released.
     void setEmergencyStop(bool engaged);
+    // Queued: every robot gets stop and the cycles end, then `then` (optional) sees the supervisor
+    // on the engine thread (e.g. for a last checkpoint).
+    void stopThen(std::function<void(const RigTrialSupervisor&)> then);
 
 signals:
     void legEnded(const coopdyna::LegRecord& leg);

@@ -98,6 +98,7 @@ bool SimulatedRigLoop::runUntil(double until,
     while (!supervisor_.finished() && rig_.time() < until) {
         if (rig_.time() + 1e-9 >= nextControl_) {
             nextControl_ += period;
+            ++cycles_;
             commands_ = supervisor_.update(rig_.time(), rig_.poseSource().poses(rig_.time()),
                                            rig_.linkUp());
             rig_.setCommands(commands_);

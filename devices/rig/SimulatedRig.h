@@ -89,11 +89,14 @@ public:
     // Runs until rig time `until` or until the supervisor has finished; true if it has finished.
     bool runUntil(double until, const std::function<void(const SimulatedRig&)>& afterStep = {});
     const std::vector<DriveCommand>& lastCommands() const { return commands_; }
+    // Control cycles run so far.
+    long cycles() const { return cycles_; }
 
 private:
     SimulatedRig& rig_;
     RigTrialSupervisor& supervisor_;
     double nextControl_;
+    long cycles_ = 0;
     std::vector<DriveCommand> commands_;
 };
 

@@ -1,0 +1,208 @@
+// RigEngine's side of the rig's reports, for either rig: camera and radio causes (each reported
+// once), legs to the recorder, and the cycle observer that makes snapshots and checkpoints on the
+// rig's thread.
+#include "RecorderThread.h"
+#include "RigEngine.h"
+#include "RigSnapshot.h"
+#include "SessionRecorder.h"
+#include "experiment/Checkpoint.h"
+
+namespace coopdyna {
+
+void RigEngine::connectRig() {
+    rig::Rig* rig = rig_.get();
+    connect(rig, &rig::Rig::displayFrame, this, &RigEngine::onFrame);
+    connect(rig, &rig::Rig::posesPerSecond, this,
+            [this](const QList<double>& rates) { posesPerSecond_ = rates; });
+    connect(rig, &rig::Rig::cameraFps, this, [this](double fps) { cameraFps_ = fps; });
+    // One notice per outage: the camera reports a lost stream once per connection and retries;
+    // while it is down, the supervisor's "tracking lost" pause is the same cause.
+    connect(rig, &rig::Rig::cameraError, this, [this](const QString& message) {
+        cameraDown_ = true;
+        cameraMessage_ = message;
+        framesAgain_.invalidate();
+        record(tr("camera: %1").arg(message));
+        reportOnce(runCauseKey(RunCause::CameraGone),
+                   trialActive_ || sim_
+                       ? runCauseMessage({RunCause::CameraGone, message.toStdString()})
+                       : tr("Camera gone: %1").arg(message));
+    });
+    connect(rig, &rig::Rig::cameraEnded, this, [this] {
+        cameraDown_ = true;
+        cameraMessage_ = tr("the stream %1 ended").arg(settings_.camera);
+        framesAgain_.invalidate();
+        reportOnce(runCauseKey(RunCause::CameraGone), tr("Camera gone: %1").arg(cameraMessage_));
+    });
+    // The port's own words ("cannot open /dev/ttyUSB0: No such file or directory", "the port went
+    // away") are the detail of the link-lost line, not a line of their own: one cause, one line.
+    connect(rig, &rig::Rig::radioError, this, [this](const QString& message) {
+        radioMessage_ = message.startsWith(QLatin1String("radio: ")) ? message.mid(7) : message;
+        record(tr("radio: %1").arg(radioMessage_));
+    });
+    connect(rig, &rig::Rig::radioConnected, this, [this] { radioMessage_.clear(); });
+    connect(rig, &rig::Rig::legEnded, this, [this](const LegRecord& leg) {
+        if (leg.run != run_) return; // an earlier run's, queued before its stop
+        if (recorder_) recorder_->post([leg](SessionRecorder& r) { return r.recordLeg(leg); });
+        checkpointDue_->store(true);
+        emit legEnded(leg);
+    });
+    connect(rig, &rig::Rig::pauseChanged, this, &RigEngine::onPause);
+    connect(rig, &rig::Rig::trialRefused, this, [this](const QString& message) {
+        emit errorOccurred(QStringLiteral("setup"), tr("Cannot run on the rig: %1").arg(message));
+        if (!trialActive_) return; // the preview's
+        trialActive_ = false;
+        ++trial_;
+        setState(EngineState::Stopped);
+    });
+    connect(rig, &rig::Rig::finished, this, [this] {
+        if (!trialActive_) return;
+        record(tr("run %1 finished").arg(run_));
+        if (!recorder_) return setState(EngineState::Finished);
+        // Finished once the session's files are: the end's checkpoint (queued before this) counts
+        // every row.
+        recorder_->post([this, trial = trial_](SessionRecorder&) {
+            QMetaObject::invokeMethod(
+                this,
+                [this, trial] {
+                    if (trial == trial_) setState(EngineState::Finished);
+                },
+                Qt::QueuedConnection);
+            return QString();
+        });
+    });
+}
+
+// A copy of the newest frame, for display only (the tracker has it already on the rig's thread).
+void RigEngine::onFrame(const VideoFrame& frame, double trackingMs) {
+    rig_->displayFrameTaken();
+    trackingMs_ = trackingMs;
+    lastFrameClock_.start();
+    // Frames flow again (the camera reconnected): the cause is resolved. One frame is not enough:
+    // it may have been in flight when the stream stopped.
+    if (cameraDown_ && !framesAgain_.isValid()) framesAgain_.start();
+    if (cameraDown_ && framesAgain_.elapsed() >= 200) {
+        cameraDown_ = false;
+        reported_.removeAll(QStringLiteral("camera"));
+        record(tr("camera: frames again"));
+        emit causeCleared(QStringLiteral("camera"));
+    }
+    emit frameReady(toImage(frame.image));
+}
+
+// Recorded here; the window lists every fault from the snapshots. The camera is inferred: a
+// "tracking lost" while no frame has reached the UI for as long as the poses have been stale is
+// the camera's, whichever of this pause and the camera's own report comes first.
+void RigEngine::onPause(rig::PauseCause cause) {
+    if (!trialActive_) return;
+    record(cause == rig::PauseCause::None ? tr("rig resumed")
+                                          : tr("rig paused: %1").arg(rig::pauseCauseName(cause)));
+    if (cause == rig::PauseCause::TrackingLost && !sim_ &&
+        (cameraDown_ || !lastFrameClock_.isValid() || lastFrameClock_.elapsed() > 400)) {
+        if (!cameraDown_) cameraMessage_ = tr("no frames from %1").arg(settings_.camera);
+        cameraDown_ = true;
+        framesAgain_.invalidate();
+        reportOnce(runCauseKey(RunCause::CameraGone),
+                   runCauseMessage({RunCause::CameraGone, cameraMessage_.toStdString()}));
+    }
+}
+
+void RigEngine::publish(const std::shared_ptr<TeamSnapshot>& snap, long trial) {
+    if (trial != trial_) return; // an earlier trial's, queued before its stop
+    // The camera's rates are known on this (the UI) thread.
+    snap->cameraFps = cameraDown_ ? 0.0 : cameraFps_;
+    if (cameraDown_) markCameraGone(*snap, cameraMessage_.toStdString());
+    for (RunCauseNotice& f : snap->faults)
+        if (f.cause == RunCause::LinkLost) f.detail = radioMessage_.toStdString();
+    snap->trackingMsPerFrame = trackingMs_;
+    snap->timeScale = timeScale_;
+    snap->rigCameraFps = snap->cameraFps / timeScale_;
+    snap->rigControlRate = snap->controlRate / timeScale_;
+    // No frame for a second: the tracker has nothing to count, so no robot has fresh poses.
+    const bool frames = lastFrameClock_.isValid() && lastFrameClock_.elapsed() < 1000;
+    for (std::size_t i = 0; i < snap->robots.size(); ++i)
+        snap->robots[i].posesPerSecond =
+            frames && static_cast<qsizetype>(i) < posesPerSecond_.size()
+                ? posesPerSecond_[static_cast<qsizetype>(i)]
+                : 0.0;
+    emit snapshotReady(TeamSnapshotPtr(snap));
+}
+
+// On the rig's thread after every control cycle (and, on the simulated rig, every preview frame).
+rig::RigTrialRunnerSettings RigEngine::observer(bool recording) {
+    struct Gate {
+        QElapsedTimer clock;
+        qint64 last = -1000;
+        std::vector<std::optional<GroundPose>> lastSeen;
+        qint64 windowStart = 0;
+        long cycles = 0, ticks0 = 0;
+        double rate = 0, decisions = 0;
+        qint64 lastCheckpoint = -kRigCheckpointIntervalMs;
+        bool wasStopped = false;
+    };
+    auto gate = std::make_shared<Gate>();
+    gate->clock.start();
+    rig::RigTrialRunnerSettings settings;
+    settings.onCycle = [this, gate, setup = *setup_, run = run_, trial = trial_, recording,
+                        due = checkpointDue_, shown = shownState_,
+                        rig = rig_.get()](const rig::RigTrialSupervisor& s,
+                                          const std::vector<std::optional<GroundPose>>& seen,
+                                          const std::vector<DriveCommand>& commands) {
+        const EngineState state = shown->load();
+        const bool linkUp = rig->linkUp();
+        // The control rate counts the cycles whose commands can reach the robots: none while the
+        // link is down, none outside a running trial.
+        if (linkUp && state == EngineState::Running) ++gate->cycles;
+        // An E-STOP (or a finished run) between steps is a consistency point too; otherwise after
+        // legs end, the first cycle with no drive active, at most once a second (its text comes to
+        // the UI thread queued behind the legs it counts, and is posted to the recorder after
+        // them).
+        const bool stopped = s.emergencyStop() || s.finished();
+        const bool stopping = stopped && !gate->wasStopped;
+        gate->wasStopped = stopped;
+        if (recording && s.betweenSteps() && !s.awaitingPlacement() &&
+            (stopping || (due->load() && gate->clock.elapsed() - gate->lastCheckpoint >=
+                                             kRigCheckpointIntervalMs))) {
+            gate->lastCheckpoint = gate->clock.elapsed();
+            due->store(false);
+            QMetaObject::invokeMethod(
+                this,
+                [this, run, trial,
+                 text = std::make_shared<const std::string>(writeCheckpoint(s.team()))] {
+                    postCheckpoint(run, trial, text, false);
+                },
+                Qt::QueuedConnection);
+        }
+        gate->lastSeen.resize(seen.size());
+        for (std::size_t i = 0; i < seen.size(); ++i)
+            if (seen[i]) gate->lastSeen[i] = seen[i];
+        const qint64 now = gate->clock.elapsed();
+        if (now - gate->windowStart >= 500) {
+            const double sec = (now - gate->windowStart) / 1000.0;
+            gate->rate = gate->cycles / sec;
+            gate->decisions = (s.ticks() - gate->ticks0) / sec;
+            gate->cycles = 0;
+            gate->ticks0 = s.ticks();
+            gate->windowStart = now;
+        }
+        if (now - gate->last < kPublishIntervalMs && !s.finished()) return;
+        gate->last = now;
+        auto snap = rigSnapshot(setup, s, state, run, gate->lastSeen, seen, commands, linkUp);
+        const bool running = state == EngineState::Running;
+        // A stopped trial waits for nothing.
+        if (!running && state != EngineState::EmergencyStopped) snap->faults.clear();
+        snap->controlRate = running ? gate->rate : 0.0;
+        snap->ticksPerSecond = running ? gate->decisions : 0.0;
+        int active = 0;
+        for (const RobotRun& r : s.robots())
+            active += r.finished ? 0 : 1;
+        snap->planningStepsPerSecond =
+            snap->ticksPerSecond * active * setup.trial.config.params.planningSteps;
+        for (RobotSnapshot& r : snap->robots)
+            r.stepsPerSecond = snap->controlRate;
+        QMetaObject::invokeMethod(
+            this, [this, snap, trial] { publish(snap, trial); }, Qt::QueuedConnection);
+    };
+    return settings;
+}
+
+} // namespace coopdyna
