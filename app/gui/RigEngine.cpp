@@ -47,6 +47,15 @@ RigEngine::RigEngine(RigEngineSettings settings, QObject* parent)
     connectRig();
 }
 
+RigEngine::RigEngine(RigEngineSettings settings, std::unique_ptr<rig::Rig> rig, QObject* parent)
+    : QObject(parent), settings_(std::move(settings)), rig_(std::move(rig)) {
+    qRegisterMetaType<EngineState>();
+    qRegisterMetaType<TeamSnapshotPtr>();
+    qRegisterMetaType<LegRecord>();
+    settings_.hardware = false;
+    connectRig();
+}
+
 RigEngine::~RigEngine() {
     blockSignals(true); // the window that listens is being destroyed
     if (resumeReader_) resumeReader_->wait();
@@ -58,7 +67,7 @@ RigEngine::~RigEngine() {
 }
 
 rig::HardwareRig* RigEngine::hardwareRig() const {
-    return settings_.hardware ? static_cast<rig::HardwareRig*>(rig_.get()) : nullptr;
+    return qobject_cast<rig::HardwareRig*>(rig_.get());
 }
 
 void RigEngine::setState(EngineState state) {

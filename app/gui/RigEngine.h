@@ -32,6 +32,8 @@ class RigEngine : public QObject {
 public:
     // Hardware: the camera starts at once (the operator sees it, and can calibrate, before a run).
     explicit RigEngine(RigEngineSettings settings, QObject* parent = nullptr);
+    // On a rig of the caller's (tests: a scripted rig); `settings` for the rest.
+    RigEngine(RigEngineSettings settings, std::unique_ptr<rig::Rig> rig, QObject* parent = nullptr);
     ~RigEngine() override; // stops the robots and waits for the threads; never terminate()
 
     const RigEngineSettings& settings() const { return settings_; }

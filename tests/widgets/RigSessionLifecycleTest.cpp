@@ -1,0 +1,174 @@
+// The rig session's lifecycle (RigEngine) on a scripted rig behind rig::Rig: a Stop with every
+// robot in its cell is checkpointed where the run stopped and resumes there, the checkpoint counts
+// the capped legs, and a resume's files are read off the UI thread.
+#include "RigEngine.h"
+#include "SessionResume.h"
+#include "StationCameraPoseSource.h"
+#include "experiment/Checkpoint.h"
+#include "files/ExperimentCheckpointFile.h"
+#include "files/MazeFile.h"
+#include "support/FileBytes.h"
+#include "support/TestSettings.h"
+
+#include <QDir>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QTest>
+
+using namespace coopdyna;
+using coopdyna::testing::fileBytes;
+
+namespace {
+
+Maze corridorMaze() {
+    const MazeLoad load = loadMazeFile(QStringLiteral(COOPDYNA_MAZE_DIR "/figure1-4x4.maze"));
+    if (!load.maze) qFatal("%s", load.error.c_str());
+    return *load.maze;
+}
+
+// Legs end after a few decisions, and some reach the step limit (capped).
+ExperimentConfig shortLegs() {
+    ExperimentConfig c;
+    c.mode = ExperimentMode::Cooperative;
+    c.robots = 3;
+    c.trials = 40;
+    c.maxSteps = 50;
+    c.params.planningSteps = 2;
+    c.seed = 5;
+    return c;
+}
+
+// A rig whose trial decides when the test says so, every robot in its cell after each decision
+// (the team's own ticks: the supervisor's drives never start).
+class ScriptedRig : public rig::Rig {
+    Q_OBJECT
+public:
+    std::unique_ptr<rig::RigTrialSupervisor> supervisor;
+    long startedAt = -1; // the decision the last trial started at
+
+    QString startTrial(std::unique_ptr<rig::RigTrialSupervisor> s, const CameraGroundMap&,
+                       rig::RigTrialRunnerSettings) override {
+        supervisor = std::move(s);
+        startedAt = supervisor->ticks();
+        supervisor->onLegEnded = [this](const LegRecord& leg) { emit legEnded(leg); };
+        return {};
+    }
+    void stopTrial(std::function<void(const rig::RigTrialSupervisor&)> last) override {
+        if (supervisor && last) last(*supervisor);
+    }
+    bool trialRunning() const override { return supervisor != nullptr; }
+    void setEmergencyStop(bool) override {}
+    void setCalibration(const CameraGroundMap&) override {}
+    void displayFrameTaken() override {}
+    bool linkUp() const override { return true; }
+    QString describe() const override { return QStringLiteral("scripted"); }
+    bool placesRobots() const override { return true; }
+    std::optional<CameraGroundMap> ownCalibration(const Maze& maze) const override {
+        return CameraGroundMap(stationCameraHomography(maze));
+    }
+    void decide(int decisions) {
+        for (int i = 0; i < decisions && !supervisor->finished(); ++i)
+            supervisor->team().tick();
+    }
+};
+
+// The scripted rig tracks nothing: three robots need only three marker entries.
+RigEngineSettings threeRobots() {
+    RigEngineSettings s;
+    while (s.markers.robots.size() < 3)
+        s.markers.robots.push_back(s.markers.robots.front());
+    return s;
+}
+
+} // namespace
+
+class RigSessionLifecycleTest : public QObject {
+    Q_OBJECT
+    QTemporaryDir tmp_;
+
+private slots:
+    void initTestCase() {
+        QVERIFY(tmp_.isValid());
+        coopdyna::testing::useTestSettings();
+    }
+
+    void aStopIsCheckpointedWhereTheRunStoppedAndResumesThere() {
+        const QString dir = tmp_.filePath(QStringLiteral("stopped"));
+        long cappedBefore = 0;
+        int legsBefore = 0;
+        long stoppedAt = 0;
+        {
+            auto owned = std::make_unique<ScriptedRig>();
+            ScriptedRig* rig = owned.get();
+            RigEngine engine(threeRobots(), std::move(owned));
+            QSignalSpy legs(&engine, &RigEngine::legEnded);
+            engine.prepare(RigSetup{TrialSetup{corridorMaze(), shortLegs(), dir}, {}, {}});
+            engine.start();
+            QCOMPARE(engine.state(), EngineState::Running);
+            // Until a leg has been capped (that robot's run ends there; the others go on).
+            const auto capped = [&legs] {
+                long n = 0;
+                for (const QList<QVariant>& l : legs)
+                    n += l.at(0).value<LegRecord>().capped ? 1 : 0;
+                return n;
+            };
+            while (capped() == 0 && !rig->supervisor->finished() && rig->supervisor->ticks() < 500)
+                rig->decide(1);
+            rig->decide(3);
+            stoppedAt = rig->supervisor->ticks();
+            qInfo("stopped at %ld, capped %ld, legs %lld", stoppedAt, capped(), legs.count());
+            QVERIFY(!rig->supervisor->finished());
+            cappedBefore = capped();
+            QVERIFY2(cappedBefore > 0, "the test needs capped legs");
+            legsBefore = int(legs.count());
+            engine.stop();
+            QCOMPARE(engine.state(), EngineState::Stopped);
+            // The last look's checkpoint comes through the UI thread to the recorder.
+            QTRY_VERIFY(
+                QDir(dir).exists(QStringLiteral("events.log")) &&
+                fileBytes(QDir(dir).filePath(QStringLiteral("events.log")))
+                    .contains(QByteArray("stopped at decision ") + QByteArray::number(stoppedAt)));
+            engine.flushRecording();
+        }
+        const ExperimentCheckpoint checkpoint =
+            loadExperimentCheckpoint(sessionCheckpointPath(dir));
+        GridExecutor restored(corridorMaze(), shortLegs(), 1);
+        restoreCheckpoint(restored, checkpoint.executor, "checkpoint");
+        QCOMPARE(restored.ticks(), stoppedAt); // where the run stopped, not an earlier point
+        QCOMPARE(checkpoint.csvRows, long(legsBefore));
+        QCOMPARE(checkpoint.cappedLegs, cappedBefore); // the true count, not 0
+
+        // Resumed: the run goes on where it stopped; the checkpoint was read off the UI thread, and
+        // the next checkpoint counts the earlier capped legs too.
+        auto owned = std::make_unique<ScriptedRig>();
+        ScriptedRig* rig = owned.get();
+        RigEngine engine(threeRobots(), std::move(owned));
+        QSignalSpy resumed(&engine, &RigEngine::sessionResumed);
+        QSignalSpy errors(&engine, &RigEngine::errorOccurred);
+        engine.resumeSession(dir);
+        QVERIFY(resumed.isEmpty()); // not read on this thread
+        QTRY_COMPARE(resumed.count(), 1);
+        QVERIFY2(errors.isEmpty(),
+                 errors.isEmpty() ? "" : qPrintable(errors.first().at(1).toString()));
+        QCOMPARE(engine.resumeReadThread(), QStringLiteral("resume-reader"));
+        QCOMPARE(resumed.first().at(2).value<long>(), stoppedAt);
+        QCOMPARE(rig->startedAt, stoppedAt);
+        QSignalSpy legs(&engine, &RigEngine::legEnded);
+        rig->decide(20);
+        const long stoppedAgain = rig->supervisor->ticks();
+        long cappedAfter = 0;
+        for (const QList<QVariant>& l : legs)
+            cappedAfter += l.at(0).value<LegRecord>().capped ? 1 : 0;
+        engine.stop();
+        QTRY_VERIFY(
+            fileBytes(QDir(dir).filePath(QStringLiteral("events.log")))
+                .contains(QByteArray("stopped at decision ") + QByteArray::number(stoppedAgain)));
+        engine.flushRecording();
+        const ExperimentCheckpoint again = loadExperimentCheckpoint(sessionCheckpointPath(dir));
+        QCOMPARE(again.cappedLegs, cappedBefore + cappedAfter);
+        QCOMPARE(again.csvRows, long(legsBefore + legs.count()));
+    }
+};
+
+QTEST_MAIN(RigSessionLifecycleTest)
+#include "RigSessionLifecycleTest.moc"
