@@ -44,6 +44,11 @@ QList<QCommandLineOption> learnerOptions() {
          "on (a received policy value marks its cell free in the receiver's map; project) or off "
          "(paper).",
          "ON|OFF"},
+        {"sweep-policy",
+         "prioritized: values (a backup sets the policy row from the action values, a bumped "
+         "obstacle seeds its neighbours; project) or td (Dyna-PI's accumulated policy step; "
+         "paper).",
+         "RULE"},
         {"deadlock", "Deadlock rule: yield (project) or random (the paper's).", "RULE"},
         {"deadlock-events",
          "Which clashes call the rule: extended (also a step into a robot that stays, and rings; "
@@ -128,6 +133,7 @@ void applyLearnerOptions(const QCommandLineParser& p, ExperimentConfig& config) 
     }
     choice(p, "sharing", "oriented or paper", sharingRuleFromName, params.sharing);
     choice(p, "mark-free-on-receipt", "on or off", onOff, params.markFreeOnReceipt);
+    choice(p, "sweep-policy", "values or td", sweepPolicyFromName, params.sweepPolicy);
     choice(p, "deadlock", "yield or random", deadlockRuleFromName, config.deadlock);
     choice(p, "deadlock-events", "extended or paper", deadlockEventsFromName,
            config.deadlockEvents);
@@ -148,7 +154,10 @@ std::string describeRules(const ExperimentConfig& c) {
            (p.keepDeadEnds ? "keep" : "transform") + " sharing " + sharingRuleName(p.sharing) +
            " mark-free-on-receipt " + (p.markFreeOnReceipt ? "on" : "off") + " deadlock " +
            deadlockRuleName(c.deadlock) + " deadlock-events " +
-           deadlockEventsName(c.deadlockEvents);
+           deadlockEventsName(c.deadlockEvents) +
+           (p.planner == PlannerKind::Prioritized
+                ? std::string(" sweep-policy ") + sweepPolicyName(p.sweepPolicy)
+                : std::string());
 }
 
 } // namespace coopdyna::cli

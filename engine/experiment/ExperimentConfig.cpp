@@ -71,6 +71,7 @@ void applyRulesPreset(RulesPreset rules, ExperimentConfig& c) {
     p.keepDeadEnds = !paper;
     p.sharing = paper ? SharingRule::Paper : SharingRule::Oriented;
     p.markFreeOnReceipt = !paper;
+    p.sweepPolicy = paper ? SweepPolicy::Td : SweepPolicy::Values;
     c.deadlockEvents = paper ? DeadlockEvents::Paper : DeadlockEvents::Extended;
     c.deadlock = paper ? DeadlockRule::Random : DeadlockRule::Yield;
 }

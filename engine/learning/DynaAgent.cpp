@@ -22,6 +22,16 @@ std::optional<PlannerKind> plannerFromName(const std::string& name) {
     return std::nullopt;
 }
 
+const char* sweepPolicyName(SweepPolicy rule) {
+    return rule == SweepPolicy::Td ? "td" : "values";
+}
+
+std::optional<SweepPolicy> sweepPolicyFromName(const std::string& name) {
+    if (name == "values") return SweepPolicy::Values;
+    if (name == "td") return SweepPolicy::Td;
+    return std::nullopt;
+}
+
 const char* sharingRuleName(SharingRule rule) {
     return rule == SharingRule::Paper ? "paper" : "oriented";
 }
@@ -214,7 +224,11 @@ RealStepReport DynaAgent::realStep(Action action, StepOutcome outcome, bool ente
     const Cell ahead = neighbour(position_, action);
     int y = x;
     if (outcome == StepOutcome::BlockedByObstacle) {
-        if (model_.markBlocked(ahead)) report.discoveredObstacle = ahead;
+        if (model_.markBlocked(ahead)) {
+            report.discoveredObstacle = ahead;
+            // Its other known neighbours valued it as open (a frontier): their backups are stale.
+            if (params_.sweepPolicy == SweepPolicy::Values) seedSweepAround(ahead);
+        }
     } else if (outcome == StepOutcome::Moved) {
         model_.markFree(ahead);
         if (enteredGoal && model_.markGoal(ahead)) {

@@ -16,6 +16,20 @@ enum class PlannerKind {
 const char* plannerName(PlannerKind kind);
 std::optional<PlannerKind> plannerFromName(const std::string& name);
 
+// How a full backup of prioritized sweeping moves the policy row (docs/planners.md, "Exploring
+// before the goal is known").
+enum class SweepPolicy {
+    // Project: the row is set from the action values, w_a = max(0, limit + (alpha / c) (q_a -
+    // max_b q_b)) (eq. (1) over the action values measured in step costs), and an obstacle the
+    // robot bumps into seeds the sweep at its neighbours, as a received one does.
+    Values,
+    // Dyna-PI's policy step for every action, w_a += (alpha / c) (q_a - V(x)), clamped to the
+    // limit (the rule of the paper's TD update); a bumped obstacle queues only the robot's cell.
+    Td,
+};
+const char* sweepPolicyName(SweepPolicy rule);
+std::optional<SweepPolicy> sweepPolicyFromName(const std::string& name);
+
 enum class SharingRule { Oriented, Paper };
 const char* sharingRuleName(SharingRule rule);
 std::optional<SharingRule> sharingRuleFromName(const std::string& name);
@@ -48,6 +62,8 @@ struct DynaParameters {
     // so hypothetical steps may start there (project); false: the map learns only the obstacles
     // and goals the paper's messages name.
     bool markFreeOnReceipt = true;
+    // Prioritized planner only: how a full backup sets the policy (above).
+    SweepPolicy sweepPolicy = SweepPolicy::Values;
 };
 
 // The discount chosen from the maze's size: 1 - 1 / (rows + cols), at least 0.9 (the paper's).

@@ -84,10 +84,25 @@ float DynaAgent::sweepState(int x, int target) {
         const int y = predict(x, a);
         q[coopdyna::index(a)] = y == target ? 1.0f : cost + gamma * valueOf(model_, v, y, target);
     }
-    for (Action a : kAllActions) {
-        const float w = policy_.value(x, a);
-        const float next = std::clamp(w + alpha * (q[coopdyna::index(a)] - old), -limit, limit);
-        if (next != w) policy_.set(x, a, next);
+    if (params_.sweepPolicy == SweepPolicy::Values) {
+        // The row from the action values: the best action at the limit, each other one alpha / c
+        // times how much worse it is, at least 0 (eq. (1) over the action values in step costs,
+        // within a spread of the limit; 8 and no floor without a limit). Accumulating TD steps of
+        // that size saturates every action whose q is above the stale V(x) at +limit, and the row
+        // forgets which of them is best (docs/planners.md).
+        const float best = *std::max_element(q.begin(), q.end());
+        const float top = std::isfinite(limit) ? limit : 8.0f;
+        for (Action a : kAllActions) {
+            const float w = policy_.value(x, a);
+            const float next = std::max(top - limit, top + alpha * (q[coopdyna::index(a)] - best));
+            if (next != w) policy_.set(x, a, next);
+        }
+    } else {
+        for (Action a : kAllActions) {
+            const float w = policy_.value(x, a);
+            const float next = std::clamp(w + alpha * (q[coopdyna::index(a)] - old), -limit, limit);
+            if (next != w) policy_.set(x, a, next);
+        }
     }
     if (policy_.fastRow(x)) {
         const auto& e = policy_.weights(x); // e^w of a fast row: no overflow

@@ -219,6 +219,17 @@ TEST(ExperimentCli, EveryRuleOptionOverridesThePreset) {
     EXPECT_EQ(rulesLine({"--rules", "paper", "--gamma", "auto"}), paperAuto);
 }
 
+// The prioritized planner's policy rule: the project's sets the row from the action values, the
+// paper preset keeps Dyna-PI's accumulated step, and the option overrides either.
+TEST(ExperimentCli, SweepPolicyFollowsThePresetAndTheOption) {
+    const QStringList ps{"--planner", "prioritized"};
+    EXPECT_TRUE(rulesLine(ps).endsWith(" sweep-policy values"));
+    EXPECT_TRUE(rulesLine(ps + QStringList{"--rules", "paper"}).endsWith(" sweep-policy td"));
+    EXPECT_TRUE(rulesLine(ps + QStringList{"--sweep-policy", "td"}).endsWith(" sweep-policy td"));
+    EXPECT_TRUE(rulesLine(ps + QStringList{"--rules", "paper", "--sweep-policy", "values"})
+                    .endsWith(" sweep-policy values"));
+}
+
 TEST(ExperimentCli, BadRuleValuesExitTwoNamingTheOption) {
     const QStringList base{"experiment", "--maze", maze("dyna-maze.maze"), "--mode", "symmetric"};
     const QList<QPair<QStringList, QString>> cases{
@@ -226,6 +237,7 @@ TEST(ExperimentCli, BadRuleValuesExitTwoNamingTheOption) {
         {{"--sharing", "phase"}, "--sharing: 'phase' is not oriented or paper"},
         {{"--mark-free-on-receipt", "yes"}, "--mark-free-on-receipt: 'yes' is not on or off"},
         {{"--dead-ends", "some"}, "--dead-ends: 'some' is not keep or transform"},
+        {{"--sweep-policy", "max"}, "--sweep-policy: 'max' is not values or td"},
         {{"--deadlock-events", "all"}, "--deadlock-events: 'all' is not extended or paper"},
         {{"--policy-limit", "-1"}, "--policy-limit: must be positive, or none for no bound"},
         {{"--dead-ends", "keep", "--transform-dead-ends"},

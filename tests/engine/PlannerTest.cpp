@@ -197,3 +197,65 @@ TEST(Planners, AutoGammaFollowsTheMazeSize) {
     const GridExecutor ex(shippedRandomMap(), c, 1);
     EXPECT_DOUBLE_EQ(ex.robots()[0].agent.parameters().gamma, 1.0 - 1.0 / 64);
 }
+
+namespace {
+
+// A fresh prioritized robot at the top-left corner of an open 3x3 arena, with the goal unknown.
+DynaAgent cornerRobot(SweepPolicy rule) {
+    DynaParameters p;
+    p.planner = PlannerKind::Prioritized;
+    p.gamma = 0.99;
+    p.sweepPolicy = rule;
+    return DynaAgent(GridShape{3, 3}, Cell{0, 0}, p, true);
+}
+
+} // namespace
+
+TEST(Planners, ABackupRanksTheActionsByTheirValues) {
+    // The robot at (0,0) knows (0,1) free with a value of -0.2; (1,0) is unknown, worth 0 while
+    // the goal is unknown (the pull outwards); left and up are the edge. One backup of the cell:
+    // both moves are better than the plateau value the cell starts from. The accumulated TD step
+    // (td) lifts both to the limit and the robot cannot tell the unknown cell from the known one;
+    // the row from the action values (values) prefers the unknown cell by (0.2 gamma) / c step
+    // costs, within the limit.
+    for (SweepPolicy rule : {SweepPolicy::Values, SweepPolicy::Td}) {
+        DynaAgent agent = cornerRobot(rule);
+        agent.mutableModel().markFree({0, 1});
+        agent.mutableEvaluation(Leg::Forward)[GridShape{3, 3}.indexOf({0, 1})] = -0.2f;
+        Random rng(1);
+        agent.plan(rng, kActionCount); // one full backup: the robot's own cell
+        const auto pi = agent.policy().probabilities(0);
+        const double down = pi[index(Action::Down)], right = pi[index(Action::Right)];
+        if (rule == SweepPolicy::Td) {
+            EXPECT_FLOAT_EQ(agent.policy().value(0, Action::Down), 8.0f);
+            EXPECT_FLOAT_EQ(agent.policy().value(0, Action::Right), 8.0f);
+            EXPECT_NEAR(down, right, 1e-9);
+        } else {
+            EXPECT_FLOAT_EQ(agent.policy().value(0, Action::Down), 8.0f);
+            EXPECT_FLOAT_EQ(agent.policy().value(0, Action::Right), 0.0f); // 8 - 0.198 * 400
+            EXPECT_GT(down, 0.99);
+        }
+    }
+}
+
+TEST(Planners, ABumpedObstacleSeedsTheSweepAtItsNeighbours) {
+    // The robot at (0,0) bumps into (0,1); its known neighbour (1,1) valued that cell as open, so
+    // its backup is stale: the values rule queues it (as for a received obstacle), td does not.
+    // No planning after the step (K = 0), so the queue is seen as the step left it.
+    const GridShape shape{3, 3};
+    for (SweepPolicy rule : {SweepPolicy::Values, SweepPolicy::Td}) {
+        DynaParameters p = cornerRobot(rule).parameters();
+        p.planningSteps = 0;
+        DynaAgent agent(shape, Cell{0, 0}, p, true);
+        agent.mutableModel().markFree({1, 0});
+        agent.mutableModel().markFree({1, 1});
+        Random rng(1);
+        const RealStepReport r =
+            agent.realStep(Action::Right, StepOutcome::BlockedByObstacle, false, true, rng);
+        ASSERT_TRUE(r.discoveredObstacle.has_value());
+        bool queued = false;
+        for (const auto& [cell, priority] : agent.sweepEntries())
+            if (cell == shape.indexOf({1, 1})) queued = true;
+        EXPECT_EQ(queued, rule == SweepPolicy::Values) << sweepPolicyName(rule);
+    }
+}
