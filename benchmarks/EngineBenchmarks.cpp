@@ -59,6 +59,8 @@ static void BM_CpuPerRealStep(benchmark::State& state) {
     c.trials = 10;
     c.params.planner = static_cast<PlannerKind>(state.range(0));
     c.params.autoGamma = true;
+    // Second argument: prioritized's policy rule, 0 values (the default), 1 td (docs/planners.md).
+    c.params.sweepPolicy = state.range(1) ? SweepPolicy::Td : SweepPolicy::Values;
     long steps = 0;
     int run = 0;
     for (auto _ : state) {
@@ -72,6 +74,11 @@ static void BM_CpuPerRealStep(benchmark::State& state) {
         benchmark::Counter(static_cast<double>(steps) * 1e-6,
                            benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_CpuPerRealStep)->Arg(0)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_CpuPerRealStep)
+    ->Args({0, 0})
+    ->Args({2, 0})
+    ->Args({2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
 
 BENCHMARK_MAIN();
