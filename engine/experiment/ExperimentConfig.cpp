@@ -99,6 +99,13 @@ std::optional<std::string> validate(const ExperimentConfig& c) {
         return "revisit scale must be 0 (off) or positive";
     if (!finite(c.params.epsilon) || c.params.epsilon < 0 || c.params.epsilon > 1)
         return "epsilon must be in [0, 1]";
+    // Q-learning's step Q = (1 - alpha) Q + alpha (r + gamma max Q') is a convex combination only
+    // for alpha <= 1; above it each update overshoots (alpha 4: the error times -3) and without a
+    // bound the values reach infinity, then NaN, within a few hundred steps (docs/planners.md).
+    if (c.params.planner == PlannerKind::DynaQ && c.params.alpha > 1 &&
+        !finite(c.params.policyLimit))
+        return "dyna-q with alpha above 1 needs a policy limit: without one its Q values grow "
+               "to infinity (give --policy-limit W or --alpha at most 1)";
     if (!finite(c.loss) || c.loss < 0 || c.loss > 1) return "loss must be a probability in [0, 1]";
     if (!finite(c.noise) || c.noise < 0) return "noise must be a non-negative standard deviation";
     if (c.maxSteps < 1) return "max steps must be at least 1";

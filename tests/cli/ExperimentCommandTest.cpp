@@ -238,6 +238,8 @@ TEST(ExperimentCli, BadRuleValuesExitTwoNamingTheOption) {
         {{"--mark-free-on-receipt", "yes"}, "--mark-free-on-receipt: 'yes' is not on or off"},
         {{"--dead-ends", "some"}, "--dead-ends: 'some' is not keep or transform"},
         {{"--sweep-policy", "max"}, "--sweep-policy: 'max' is not values or td"},
+        {{"--planner", "dyna-q", "--alpha", "4", "--policy-limit", "none"},
+         "dyna-q with alpha above 1 needs a policy limit"},
         {{"--deadlock-events", "all"}, "--deadlock-events: 'all' is not extended or paper"},
         {{"--policy-limit", "-1"}, "--policy-limit: must be positive, or none for no bound"},
         {{"--dead-ends", "keep", "--transform-dead-ends"},

@@ -1,6 +1,7 @@
 // The rules presets (`--rules paper|project`) and the switches the paper's reading adds: the
 // paper's sharing, marking cells free on receipt, the paper's deadlock events, the unbounded
 // policy.
+#include "experiment/Checkpoint.h"
 #include "experiment/ExperimentConfig.h"
 #include "experiment/GridExecutor.h"
 #include "grid/MazeFormat.h"
@@ -131,6 +132,40 @@ TEST(PolicyLimit, NoneLetsValuesGrowBeyondAnyBound) {
         bounded.realStep(Action::Right, StepOutcome::Moved, true, true, rng);
     }
     EXPECT_LE(bounded.policy().value(Cell{0, 1}, Action::Right), 8.0f);
+}
+
+// Dyna-Q with the Dyna-PI step alpha 4 and no bound: each Q-learning update multiplies the error by
+// 1 - alpha = -3, the values overflow to inf and NaN, and a checkpoint of them cannot be read. The
+// configuration is refused; with alpha <= 1 (a convex combination) the values stay finite without a
+// bound, and the run, with a lossy and noisy channel, is checkpointed and restored.
+TEST(PolicyLimit, DynaQWithoutABoundNeedsAStepOfAtMostOne) {
+    const Maze m = maze("S...#\n.#.#.\n...#.\n.#...\n...#G\n");
+    ExperimentConfig c;
+    c.robots = 3;
+    c.trials = 3;
+    c.loss = 0.2;
+    c.noise = 0.1;
+    c.params.planner = PlannerKind::DynaQ;
+    c.params.policyLimit = std::numeric_limits<double>::infinity();
+    c.params.alpha = 4;
+    ASSERT_TRUE(validate(c).has_value());
+    EXPECT_NE(validate(c)->find("policy limit"), std::string::npos) << *validate(c);
+    c.params.policyLimit = 8;
+    EXPECT_FALSE(validate(c).has_value()); // bounded: finite whatever the step
+    c.params.policyLimit = std::numeric_limits<double>::infinity();
+    c.params.alpha = 1;
+    ASSERT_FALSE(validate(c).has_value());
+    GridExecutor ex(m, c, 1);
+    for (int i = 0; i < 400; ++i)
+        ex.tick();
+    for (const auto& robot : ex.robots())
+        for (int x = 0; x < m.shape().cellCount(); ++x)
+            for (Action a : kAllActions)
+                ASSERT_TRUE(std::isfinite(robot.agent.policy().value(x, a)));
+    const std::string saved = writeCheckpoint(ex);
+    GridExecutor restored(m, c, 1);
+    restoreCheckpoint(restored, saved, "saved");
+    EXPECT_EQ(writeCheckpoint(restored), saved);
 }
 
 // Section 2.4's two events only: same cell and swap. A robot stepping into one that stays is not
