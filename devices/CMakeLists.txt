@@ -26,6 +26,7 @@ add_library(coopdyna_rig STATIC
   simulation/SimulatedArena.cpp
   simulation/SimulatedRadioLink.cpp
   rig/RigTrialSupervisor.cpp
+  rig/PlanningThread.cpp
   rig/SimulatedRig.cpp
   rig/RigConfigFile.cpp
   rig/LatestPoses.cpp

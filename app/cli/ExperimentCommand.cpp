@@ -239,6 +239,10 @@ int runExperimentCommand(const QStringList& args) {
     if (config.mode != ExperimentMode::Cooperative && !p.isSet("robots")) config.robots = 1;
     config.trials = static_cast<int>(integerOption(p, "trials", 1, 1000000));
     applyLearnerOptions(p, config);
+    if (config.planning == PlanningMode::Auto)
+        throw BadInput("--planning auto: only on the rig (coopdyna-cli run --rig sim|hardware): "
+                       "the grid executor's steps take no time, so there is no drive time to "
+                       "plan in; use --planning-steps K");
     config.params.planningSteps = static_cast<int>(integerOption(p, "planning-steps", 0, 1000000));
     config.runs = static_cast<int>(integerOption(p, "runs", 1, 1000000));
     config.seed = unsignedOption(p, "seed");

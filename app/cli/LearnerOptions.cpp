@@ -44,6 +44,15 @@ QList<QCommandLineOption> learnerOptions() {
          "on (a received policy value marks its cell free in the receiver's map; project) or off "
          "(paper).",
          "ON|OFF"},
+        {"planning",
+         "fixed (exactly K hypothetical steps per real step; both presets) or auto (the rig "
+         "only: each robot plans on the planning thread until its next decision is due, at "
+         "least K, at most --planning-cap).",
+         "MODE"},
+        {"planning-cap",
+         "planning auto: most hypothetical steps per robot between two decisions (default "
+         "1000000).",
+         "N"},
         {"deadlock", "Deadlock rule: yield (project) or random (the paper's).", "RULE"},
         {"deadlock-events",
          "Which clashes call the rule: extended (also a step into a robot that stays, and rings; "
@@ -128,6 +137,12 @@ void applyLearnerOptions(const QCommandLineParser& p, ExperimentConfig& config) 
     }
     choice(p, "sharing", "oriented or paper", sharingRuleFromName, params.sharing);
     choice(p, "mark-free-on-receipt", "on or off", onOff, params.markFreeOnReceipt);
+    choice(p, "planning", "fixed or auto", planningModeFromName, config.planning);
+    if (p.isSet("planning-cap")) {
+        if (config.planning != PlanningMode::Auto)
+            throw BadInput("--planning-cap: only with --planning auto");
+        config.planningCap = integerOption(p, "planning-cap", 1, 1000000000);
+    }
     choice(p, "deadlock", "yield or random", deadlockRuleFromName, config.deadlock);
     choice(p, "deadlock-events", "extended or paper", deadlockEventsFromName,
            config.deadlockEvents);
@@ -148,7 +163,10 @@ std::string describeRules(const ExperimentConfig& c) {
            (p.keepDeadEnds ? "keep" : "transform") + " sharing " + sharingRuleName(p.sharing) +
            " mark-free-on-receipt " + (p.markFreeOnReceipt ? "on" : "off") + " deadlock " +
            deadlockRuleName(c.deadlock) + " deadlock-events " +
-           deadlockEventsName(c.deadlockEvents);
+           deadlockEventsName(c.deadlockEvents) +
+           (c.planning == PlanningMode::Auto
+                ? " planning auto planning-cap " + std::to_string(c.planningCap)
+                : std::string());
 }
 
 } // namespace coopdyna::cli

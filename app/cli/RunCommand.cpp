@@ -17,6 +17,8 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QTimer>
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <memory>
@@ -118,6 +120,38 @@ bool runHardware(const QCommandLineParser& p, const Maze& maze, const Experiment
     return finished;
 }
 
+double percentile(std::vector<double> v, double q) {
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+    return v[std::min(v.size() - 1, i == 0 ? 0 : i - 1)];
+}
+
+std::string millis(const std::vector<double>& v) {
+    char text[96];
+    std::snprintf(text, sizeof text, "median %.3f p99 %.3f max %.3f ms", 1e3 * percentile(v, 0.5),
+                  1e3 * percentile(v, 0.99), 1e3 * percentile(v, 1.0));
+    return text;
+}
+
+// `--timing` (and every `--planning auto` run): how long the decisions waited, in wall time
+// (docs/rig.md, "Planning that fills the drive time"), and each robot's planning.
+void printTiming(const rig::RigTrialSupervisor& supervisor) {
+    const rig::DecisionTiming& t = supervisor.decisionTiming();
+    std::printf("decisions timed: %zu (wall time from due to issued)\n", t.dueToIssued.size());
+    std::printf("decision due->issued: %s\n", millis(t.dueToIssued).c_str());
+    std::printf("decision work: %s\n", millis(t.work).c_str());
+    std::printf("planning stop wait: %s\n", millis(t.stopWait).c_str());
+    for (std::size_t r = 0; r < t.stepsPerDecision.size(); ++r) {
+        std::vector<double> steps(t.stepsPerDecision[r].begin(), t.stepsPerDecision[r].end());
+        std::printf("robot %zu planning: %.0f steps/s, per decision min %.0f median %.0f max "
+                    "%.0f\n",
+                    r + 1, supervisor.planningRate(static_cast<int>(r)),
+                    steps.empty() ? 0.0 : *std::min_element(steps.begin(), steps.end()),
+                    percentile(steps, 0.5), percentile(steps, 1.0));
+    }
+}
+
 } // namespace
 
 int runRigCommand(const QStringList& args) {
@@ -153,6 +187,9 @@ int runRigCommand(const QStringList& args) {
         {"max-seconds", "Give up after this much rig time (hardware: wall time; default 36000).",
          "SECONDS", "36000"},
         {"csv", "Write one row per leg to FILE (the columns of `experiment`).", "FILE"},
+        {"timing",
+         "sim: print the decisions' timing (due to issued, in wall time) and each robot's "
+         "planning rate (always with --planning auto)."},
     });
     p.addOptions(learnerOptions());
     parseOrThrow(p, args);
@@ -292,6 +329,7 @@ int runRigCommand(const QStringList& args) {
                 rig.arena().contacts().size());
     std::printf("rules: %s\n", describeRules(resolvedRules(config, maze)).c_str());
     printTable(stats, config.robots, config.trials);
+    if (p.isSet("timing") || config.planning == PlanningMode::Auto) printTiming(supervisor);
     if (!done) {
         std::fprintf(stderr, "rig: the trials did not finish within --max-seconds %.0f\n",
                      maxSeconds);

@@ -42,7 +42,10 @@ void RigTrialWorker::cycle() {
     const auto seen = poses_.poses(now);
     const auto commands = supervisor_->update(now, seen, link_.isConnected());
     link_.setCommands(commands, poses_.newestFrameNs());
-    if (settings_.onCycle) settings_.onCycle(*supervisor_, seen, commands);
+    if (settings_.onCycle) {
+        settings_.onCycle(*supervisor_, seen, commands);
+        supervisor_->resumePlanning(); // the snapshot read the agents: planning goes on
+    }
     // While a resumed trial waits for placement the operator follows the robots into their cells:
     // each change of what is still out of place is reported again.
     if (supervisor_->pause() == PauseCause::Placement) {

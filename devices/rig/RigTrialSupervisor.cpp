@@ -1,6 +1,7 @@
 #include "rig/RigTrialSupervisor.h"
 
 #include "experiment/Checkpoint.h"
+#include "rig/PlanningThread.h"
 
 #include <algorithm>
 #include <stdexcept>
@@ -54,6 +55,57 @@ RigTrialSupervisor::RigTrialSupervisor(const Maze& maze, const ExperimentConfig&
     controllers_.assign(static_cast<std::size_t>(config.robots),
                         PositionHeadingController(control));
     drives_.resize(static_cast<std::size_t>(config.robots));
+    timing_.stepsPerDecision.resize(static_cast<std::size_t>(config.robots));
+    if (config.planning == PlanningMode::Auto)
+        planner_ = std::make_unique<PlanningThread>(
+            config.robots, [this](int r, const std::atomic<bool>& stop, long max) {
+                return team_.plan(r, stop, 0, max);
+            });
+}
+
+RigTrialSupervisor::~RigTrialSupervisor() = default; // the planning thread stops and joins first
+
+void RigTrialSupervisor::holdPlanning() const {
+    if (!planner_ || !planner_->planning()) return;
+    const auto began = Clock::now();
+    planner_->stop();
+    stopWait_ += std::chrono::duration<double>(Clock::now() - began).count();
+}
+
+void RigTrialSupervisor::resumePlanning() {
+    if (!planner_) return;
+    holdPlanning();
+    if (team_.finished()) return;
+    std::vector<char> open(team_.robots().size(), 0);
+    for (std::size_t r = 0; r < open.size(); ++r)
+        open[r] = !team_.robots()[r].finished;
+    planner_->start(open, team_.config().planningCap);
+}
+
+bool RigTrialSupervisor::planningNow() const {
+    return planner_ && planner_->planning();
+}
+
+double RigTrialSupervisor::planningRate(int r) const {
+    const std::size_t i = static_cast<std::size_t>(r);
+    if (!firstUpdate_ || i >= plannedAtDue_.size()) return 0;
+    const double seconds = std::chrono::duration<double>(lastDue_ - *firstUpdate_).count();
+    return seconds > 0 ? static_cast<double>(plannedAtDue_[i] - plannedAtStart_[i]) / seconds : 0;
+}
+
+// The decision is due (every drive of the tick has arrived, the planning thread is stopped): a
+// robot whose thread did fewer than K steps in this interval makes up the rest here, so every
+// decision has at least K (a drive shorter than K steps' planning is the only case).
+void RigTrialSupervisor::closePlanningInterval() {
+    if (!planner_) return;
+    const long k = team_.config().params.planningSteps;
+    const std::atomic<bool> stopAtOnce{true};
+    for (int r = 0; r < static_cast<int>(drives_.size()); ++r) {
+        if (!drives_[static_cast<std::size_t>(r)].done) continue;
+        const long missing = k - planner_->planned(r);
+        if (missing > 0) team_.plan(r, stopAtOnce, missing, missing);
+    }
+    planner_->resetCounts();
 }
 
 std::string RigTrialSupervisor::pauseReason() const {
@@ -77,6 +129,7 @@ bool RigTrialSupervisor::betweenSteps() const {
 
 void RigTrialSupervisor::restore(std::string_view checkpoint, const std::string& source,
                                  bool holdUntilPlaced) {
+    holdPlanning();
     restoreCheckpoint(team_, checkpoint, source); // throws before changing anything
     for (auto& d : drives_)
         d = Drive{};
@@ -103,9 +156,46 @@ void RigTrialSupervisor::setPause(PauseCause cause) {
     if (onPauseChanged) onPauseChanged(cause);
 }
 
+// Every update stops the planning thread first (it reads and writes the agents, and so may this
+// cycle) and starts it again at the end: planning goes on between the control cycles.
 std::vector<DriveCommand>
 RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPose>>& poses,
                            bool linkUp) {
+    const auto began = Clock::now();
+    stopWait_ = 0;
+    holdPlanning();
+    if (!firstUpdate_) {
+        firstUpdate_ = began;
+        lastDue_ = began;
+        for (const RobotRun& robot : team_.robots()) {
+            plannedAtStart_.push_back(robot.agent.plannedSteps());
+            plannedAtDue_.push_back(robot.agent.plannedSteps());
+        }
+    }
+    const long ticksBefore = team_.ticks();
+    const bool dueBefore = due_.has_value();
+    std::vector<DriveCommand> commands = updateHeld(now, poses, linkUp);
+    const auto ended = Clock::now();
+    const double work = std::chrono::duration<double>(ended - began).count();
+    if (team_.ticks() != ticksBefore && dueBefore) { // the decision that was due is issued
+        timing_.dueToIssued.push_back(std::chrono::duration<double>(ended - *due_).count());
+        timing_.work.push_back(workBeforeDecision_ + work);
+        timing_.stopWait.push_back(stopWaitBeforeDecision_ + stopWait_);
+        due_.reset();
+    }
+    if (dueThisCycle_) { // this cycle saw the last drive arrive (or every robot stayed)
+        dueThisCycle_ = false;
+        due_ = began;
+        workBeforeDecision_ = work;
+        stopWaitBeforeDecision_ = stopWait_;
+    }
+    resumePlanning();
+    return commands;
+}
+
+std::vector<DriveCommand>
+RigTrialSupervisor::updateHeld(double now, const std::vector<std::optional<GroundPose>>& poses,
+                               bool linkUp) {
     const int n = static_cast<int>(team_.robots().size());
     std::vector<DriveCommand> commands(static_cast<std::size_t>(n), DriveCommand::stop());
     const double dt = lastUpdate_ < 0 ? 0.0 : now - lastUpdate_;
@@ -197,8 +287,20 @@ RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPos
         else
             controller.reset();
     }
-    if (std::none_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.active; }))
+    if (std::none_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.active; })) {
+        dueThisCycle_ = true; // update() keeps the cycle's start as the moment
+        std::vector<char> learns(drives_.size());
+        for (std::size_t r = 0; r < drives_.size(); ++r)
+            learns[r] = drives_[r].done;
+        closePlanningInterval();
         learnSteps();
+        lastDue_ = Clock::now();
+        for (std::size_t r = 0; r < plannedAtDue_.size(); ++r) {
+            const long planned = team_.robots()[r].agent.plannedSteps();
+            if (learns[r]) timing_.stepsPerDecision[r].push_back(planned - plannedAtDue_[r]);
+            plannedAtDue_[r] = planned;
+        }
+    }
     return commands;
 }
 

@@ -7,6 +7,7 @@
 #include "experiment/GridExecutor.h"
 #include "grid/Maze.h"
 
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -22,6 +23,23 @@ namespace coopdyna::rig {
 enum class PauseCause { None, EmergencyStop, LinkLost, TrackingLost, Placement };
 const char* pauseCauseName(PauseCause cause);
 
+class PlanningThread;
+
+// How quickly the decisions follow the drives, in wall seconds, one entry per decision after the
+// first (docs/rig.md, "Planning that fills the drive time"). A decision is due when the control
+// cycle that sees the last drive of the tick arrive begins; it is issued when decide() returns
+// in the next cycle (a drive's first command goes out with that cycle's poses).
+struct DecisionTiming {
+    std::vector<double> dueToIssued; // includes the wait for the next control cycle
+    // The supervisor's own work between the two moments: learning the steps, the top-up to K,
+    // deciding, and waiting for the planning thread to stop (planning's only share of the delay).
+    std::vector<double> work;
+    std::vector<double> stopWait; // of `work`: waiting for the planning thread to stop
+    // Hypothetical steps each robot made for each decision (auto: on the planning thread plus the
+    // top-up to K; fixed: K), per robot, in decision order.
+    std::vector<std::vector<long>> stepsPerDecision;
+};
+
 class RigTrialSupervisor {
 public:
     // Throws std::invalid_argument for a configuration the rig cannot run (classic Dyna puts a
@@ -30,14 +48,42 @@ public:
                        ControllerParameters control, int run);
     RigTrialSupervisor(const RigTrialSupervisor&) = delete; // the executor's callbacks hold `this`
     RigTrialSupervisor& operator=(const RigTrialSupervisor&) = delete;
+    ~RigTrialSupervisor();
 
     const Maze& maze() const { return maze_; }
     const std::vector<Cell>& homes() const { return homes_; }
-    const std::vector<RobotRun>& robots() const { return team_.robots(); }
+    // The robots and the team stop the planning thread (`--planning auto`) first: what they return
+    // may be read until the next update() or resumePlanning(), and no other thread touches it.
+    const std::vector<RobotRun>& robots() const {
+        holdPlanning();
+        return team_.robots();
+    }
     // The team's learning: the same agents, channel and deadlock rule as a grid run, stepped by
     // the drives (its checkpoints work as for a grid run).
-    const GridExecutor& team() const { return team_; }
-    GridExecutor& team() { return team_; }
+    const GridExecutor& team() const {
+        holdPlanning();
+        return team_;
+    }
+    GridExecutor& team() {
+        holdPlanning();
+        return team_;
+    }
+
+    // `--planning auto` (PlanningMode::Auto): between two decisions every robot plans on the
+    // planning thread (never the caller's): at least K steps per decision (what the thread has not
+    // done by the time the decision is due is done then, on the caller's thread), at most the
+    // config's planningCap, and no more once the decision is due. update() stops the thread when
+    // it begins and starts it again when it returns; robots() and team() stop it; a caller that
+    // has read them and wants the thread to go on (the app after a snapshot) calls
+    // resumePlanning(). Fixed K: no thread, nothing changes.
+    bool autoPlanning() const { return planner_ != nullptr; }
+    void resumePlanning();
+    // The planning thread is planning now (false once every robot has reached the cap).
+    bool planningNow() const;
+    // The decisions' timing so far, and robot r's hypothetical steps per wall second since the
+    // first update (both planning modes).
+    const DecisionTiming& decisionTiming() const { return timing_; }
+    double planningRate(int r) const;
     bool finished() const { return team_.finished(); }
     PauseCause pause() const { return pause_; }
     long ticks() const { return team_.ticks(); }
@@ -89,6 +135,12 @@ private:
         Cell target;
     };
 
+    using Clock = std::chrono::steady_clock;
+    std::vector<DriveCommand>
+    updateHeld(double now, const std::vector<std::optional<GroundPose>>& poses, bool linkUp);
+    void holdPlanning() const; // stops the planning thread (and counts the wait)
+    // The decision that is due: the top-up to K and the count of each robot's steps.
+    void closePlanningInterval();
     // The decision step: every robot's move from the team's deadlock resolver (section 2.4).
     void decide();
     // Once every drive has arrived: each robot learns its step, in robot order (as a grid
@@ -113,6 +165,18 @@ private:
     std::vector<PauseCause> causes_;
     std::vector<std::string> misplaced_;
     double lastUpdate_ = -1.0;
+
+    std::unique_ptr<PlanningThread> planner_; // auto planning only
+    mutable double stopWait_ = 0;             // this update's wait for the planning thread
+    DecisionTiming timing_;
+    std::optional<Clock::time_point> due_; // the decision due, from this cycle's start
+    bool dueThisCycle_ = false;
+    double workBeforeDecision_ = 0; // the work of the cycle that saw the last arrival
+    double stopWaitBeforeDecision_ = 0;
+    std::optional<Clock::time_point> firstUpdate_;
+    Clock::time_point lastDue_;
+    std::vector<long> plannedAtStart_; // each agent's plannedSteps() at the first update
+    std::vector<long> plannedAtDue_;   // ... and at the last decision due
 };
 
 } // namespace coopdyna::rig

@@ -46,6 +46,16 @@ std::optional<DeadlockEvents> deadlockEventsFromName(const std::string& name) {
     return std::nullopt;
 }
 
+const char* planningModeName(PlanningMode mode) {
+    return mode == PlanningMode::Auto ? "auto" : "fixed";
+}
+
+std::optional<PlanningMode> planningModeFromName(const std::string& name) {
+    if (name == "auto") return PlanningMode::Auto;
+    if (name == "fixed") return PlanningMode::Fixed;
+    return std::nullopt;
+}
+
 const char* rulesPresetName(RulesPreset rules) {
     return rules == RulesPreset::Paper ? "paper" : "project";
 }
@@ -73,6 +83,7 @@ void applyRulesPreset(RulesPreset rules, ExperimentConfig& c) {
     p.markFreeOnReceipt = !paper;
     c.deadlockEvents = paper ? DeadlockEvents::Paper : DeadlockEvents::Extended;
     c.deadlock = paper ? DeadlockRule::Random : DeadlockRule::Yield;
+    c.planning = PlanningMode::Fixed;
 }
 
 std::optional<std::string> validate(const ExperimentConfig& c) {
@@ -101,6 +112,9 @@ std::optional<std::string> validate(const ExperimentConfig& c) {
     if (!finite(c.loss) || c.loss < 0 || c.loss > 1) return "loss must be a probability in [0, 1]";
     if (!finite(c.noise) || c.noise < 0) return "noise must be a non-negative standard deviation";
     if (c.maxSteps < 1) return "max steps must be at least 1";
+    if (c.planning == PlanningMode::Auto &&
+        (c.planningCap < c.params.planningSteps || c.planningCap > 1000000000L))
+        return "the planning cap must be at least the planning steps K and at most 1000000000";
     return std::nullopt;
 }
 

@@ -17,6 +17,11 @@ enum class DeadlockRule { Yield, Random };
 // stepping into the next one's cell. Under Paper those robots simply stay (each senses the robot
 // ahead, section 3.2) and try again next step, learning nothing from the wait.
 enum class DeadlockEvents { Extended, Paper };
+// How many hypothetical steps a robot makes per real decision. Fixed: exactly K after every real
+// step (the paper; reproducible). Auto (the rig only): each robot plans on the rig's planning
+// thread between its decisions until the next one is due: at least K, at most planningCap per
+// decision (docs/planners.md, "Planning that fills the drive time").
+enum class PlanningMode { Fixed, Auto };
 // The two presets of every rule where the project departs from the paper (docs/paper-fidelity.md).
 enum class RulesPreset { Project, Paper };
 
@@ -32,6 +37,8 @@ struct ExperimentConfig {
     DeadlockRule deadlock = DeadlockRule::Yield;
     DeadlockEvents deadlockEvents = DeadlockEvents::Extended;
     int maxSteps = 100000; // per leg
+    PlanningMode planning = PlanningMode::Fixed;
+    long planningCap = 1000000; // auto: most hypothetical steps per robot between two decisions
 
     bool symmetric() const { return mode != ExperimentMode::Dyna; }
 };
@@ -43,6 +50,8 @@ std::optional<DeadlockRule> deadlockRuleFromName(const std::string& name);
 
 const char* deadlockEventsName(DeadlockEvents events);
 std::optional<DeadlockEvents> deadlockEventsFromName(const std::string& name);
+const char* planningModeName(PlanningMode mode);
+std::optional<PlanningMode> planningModeFromName(const std::string& name);
 const char* rulesPresetName(RulesPreset rules);
 std::optional<RulesPreset> rulesPresetFromName(const std::string& name);
 
@@ -52,7 +61,8 @@ std::optional<RulesPreset> rulesPresetFromName(const std::string& name);
 // rule, the transformation everywhere, the paper's sharing, no marking, the paper's deadlock events
 // and its random-action rule. Both pin the paper's alpha 4, beta 0.1 and K = 100, and the planner
 // dyna-pi; the discount is the paper's 0.9 in the paper preset and chosen from the maze's size
-// (autoGamma, `--gamma auto`) in the project's.
+// (autoGamma, `--gamma auto`) in the project's. Both keep K fixed (PlanningMode::Fixed): auto
+// planning is a departure a run asks for (`--planning auto`).
 void applyRulesPreset(RulesPreset rules, ExperimentConfig& config);
 
 // A description of what is wrong with the configuration, or nullopt if it is valid.

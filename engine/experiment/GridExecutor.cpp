@@ -34,6 +34,9 @@ void GridExecutor::runToEnd() {
 }
 
 void GridExecutor::tick() {
+    if (config_.planning == PlanningMode::Auto)
+        throw std::logic_error("planning auto needs the rig: the grid executor's ticks take no "
+                               "time to plan in");
     // A finished robot has left the arena: the scene is the maze itself.
     const std::vector<TeamMove> moves = decide(maze_);
     for (int r = 0; r < static_cast<int>(robots_.size()); ++r)
@@ -69,12 +72,15 @@ void GridExecutor::apply(int r, const TeamMove& d) {
     if (d.deadlock) ++robot.legDeadlocks;
     if (d.forced) ++robot.legForced;
     RealStepReport report;
+    const int planningSteps =
+        config_.planning == PlanningMode::Auto ? 0 : config_.params.planningSteps;
     if (d.action) {
         const Cell to = neighbour(from, *d.action);
         const bool enteredGoal = d.outcome == StepOutcome::Moved && to == maze_.goal();
-        report = robot.agent.realStep(*d.action, d.outcome, enteredGoal, !d.forced, robot.rng);
+        report = robot.agent.realStep(*d.action, d.outcome, enteredGoal, !d.forced, robot.rng,
+                                      planningSteps);
     } else {
-        robot.agent.plan(robot.rng, config_.params.planningSteps); // waiting: planning goes on
+        robot.agent.plan(robot.rng, planningSteps); // waiting: planning goes on
         report.leg = leg;
     }
     if (onTrace) {
@@ -89,6 +95,11 @@ void GridExecutor::apply(int r, const TeamMove& d) {
         endLeg(r, leg, false);
     else if (robot.legSteps >= config_.maxSteps)
         endLeg(r, leg, true);
+}
+
+long GridExecutor::plan(int r, const std::atomic<bool>& stop, long minSteps, long maxSteps) {
+    RobotRun& robot = robots_[static_cast<std::size_t>(r)];
+    return robot.agent.planUntil(robot.rng, stop, minSteps, maxSteps);
 }
 
 void GridExecutor::endLeg(int r, Leg leg, bool capped) {

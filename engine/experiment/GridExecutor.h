@@ -8,6 +8,7 @@
 #include "team/DeadlockResolver.h"
 #include "team/TeamChannel.h"
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -53,7 +54,8 @@ public:
     GridExecutor(const Maze& maze, const ExperimentConfig& config, int run);
 
     bool finished() const;
-    // One synchronous tick: every robot that has not finished makes one real decision.
+    // One synchronous tick: every robot that has not finished makes one real decision. Throws
+    // std::logic_error under PlanningMode::Auto (there is no drive time to fill).
     void tick();
     // The two halves of a tick, for a caller whose real steps take time (the rig supervisor).
     // decide(): every robot that has not finished draws its action from eq. (1) and the team's
@@ -61,8 +63,13 @@ public:
     // obstacles); finished robots get no move. Counts a tick.
     std::vector<TeamMove> decide(const Maze& scene);
     // The end of robot r's real step `move`: learning (a forced move learns nothing), sharing
-    // with the team, and the leg's book-keeping.
+    // with the team, and the leg's book-keeping. With PlanningMode::Auto the step plans nothing:
+    // the caller plans between decisions (plan()).
     void apply(int r, const TeamMove& move);
+    // Robot r's hypothetical steps between decisions (PlanningMode::Auto: the rig's planning
+    // thread): DynaAgent::planUntil with the robot's own random stream. The caller makes sure
+    // nothing else touches the team meanwhile.
+    long plan(int r, const std::atomic<bool>& stop, long minSteps, long maxSteps);
     void runToEnd();
     long ticks() const { return ticks_; }
 

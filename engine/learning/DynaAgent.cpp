@@ -144,6 +144,7 @@ float DynaAgent::tdError(int x, Action a, int target) const {
 }
 
 void DynaAgent::plan(Random& rng, int steps) {
+    if (steps > 0) plannedSteps_ += steps;
     switch (params_.planner) {
     case PlannerKind::DynaPi:
         planUniform(rng, steps);
@@ -155,6 +156,20 @@ void DynaAgent::plan(Random& rng, int steps) {
         planPrioritized(rng, steps);
         break;
     }
+}
+
+long DynaAgent::planUntil(Random& rng, const std::atomic<bool>& stop, long minSteps,
+                          long maxSteps) {
+    maxSteps = std::max(0L, maxSteps);
+    long done = std::clamp(minSteps, 0L, maxSteps);
+    if (done > 0) plan(rng, static_cast<int>(std::min<long>(done, 1000000000L)));
+    while (done < maxSteps && !stop.load(std::memory_order_acquire)) {
+        if (params_.planner == PlannerKind::Prioritized && sweep_.empty()) break;
+        const long n = std::min(kStopCheckSteps, maxSteps - done);
+        plan(rng, static_cast<int>(n));
+        done += n;
+    }
+    return done;
 }
 
 void DynaAgent::planUniform(Random& rng, int steps) {
@@ -202,7 +217,7 @@ void DynaAgent::planQ(Random& rng, int steps) {
 }
 
 RealStepReport DynaAgent::realStep(Action action, StepOutcome outcome, bool enteredGoal, bool learn,
-                                   Random& rng) {
+                                   Random& rng, int planningSteps) {
     RealStepReport report;
     report.leg = leg_;
     const int x = index(position_);
@@ -236,7 +251,7 @@ RealStepReport DynaAgent::realStep(Action action, StepOutcome outcome, bool ente
                 report.shared->entry = *partner;
     }
     report.legEnded = y == target && target >= 0 && outcome == StepOutcome::Moved;
-    plan(rng, params_.planningSteps);
+    plan(rng, planningSteps);
     if (report.legEnded) {
         ++legSerial_;
         if (symmetric_) {

@@ -11,6 +11,7 @@
 #include "random/Random.h"
 
 #include <array>
+#include <atomic>
 #include <map>
 #include <memory>
 #include <optional>
@@ -77,10 +78,26 @@ public:
     // `enteredGoal` tells the robot that the cell it moved into is the goal (it recognises the goal
     // by entering it).
     RealStepReport realStep(Action action, StepOutcome outcome, bool enteredGoal, bool learn,
-                            Random& rng);
+                            Random& rng) {
+        return realStep(action, outcome, enteredGoal, learn, rng, params_.planningSteps);
+    }
+    // The same with `planningSteps` hypothetical steps instead of K (0 for a caller that plans
+    // itself between decisions: the rig's `--planning auto`).
+    RealStepReport realStep(Action action, StepOutcome outcome, bool enteredGoal, bool learn,
+                            Random& rng, int planningSteps);
 
     // `steps` hypothetical Dyna-PI steps over the model (the planner's inner loop).
     void plan(Random& rng, int steps);
+    // Planning that fills the time until a decision is due (the rig's `--planning auto`): at least
+    // `minSteps` hypothetical steps whatever `stop` says, then more until `stop` is set or
+    // `maxSteps` are done; returns how many it did. `stop` is read every kStopCheckSteps steps, so
+    // the call returns within that many steps of the flag. The steps are plan()'s (with `stop`
+    // set before the call, planUntil(rng, stop, K, K) is plan(rng, K)); the prioritized planner
+    // also returns when its queue is empty (nothing left worth a backup). No allocation.
+    static constexpr long kStopCheckSteps = 64;
+    long planUntil(Random& rng, const std::atomic<bool>& stop, long minSteps, long maxSteps);
+    // Hypothetical steps done so far (plan() and planUntil() together).
+    long plannedSteps() const { return plannedSteps_; }
 
     // Cooperation, receiving side (section 2.3).
     // A team-mate found `c` blocked (a robot parked there on the rig, or a wall): an obstacle even
@@ -166,6 +183,7 @@ private:
     std::vector<std::uint32_t> decisionLeg_;   // which leg the count below belongs to
     std::vector<std::uint16_t> decisionCount_; // real decisions per cell in that leg
     std::uint32_t legSerial_ = 1;
+    long plannedSteps_ = 0;
 };
 
 } // namespace coopdyna

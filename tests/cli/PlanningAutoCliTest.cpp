@@ -1,0 +1,57 @@
+// `--planning auto` as a user meets it: the rig takes it, the grid executor refuses it.
+#include "support/CliProcess.h"
+
+#include <QRegularExpression>
+#include <gtest/gtest.h>
+
+using coopdyna::testing::CliResult;
+using coopdyna::testing::mazePath;
+using coopdyna::testing::runCli;
+
+TEST(PlanningAutoCli, TheGridExecutorRefusesItWithExitTwoAndSaysWhy) {
+    const CliResult r = runCli({"experiment", "--maze", mazePath("figure1-4x4.maze"), "--mode",
+                                "symmetric", "--planning", "auto"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_TRUE(r.err.contains("--planning auto: only on the rig")) << r.err.toStdString();
+    EXPECT_TRUE(r.out.isEmpty());
+}
+
+TEST(PlanningAutoCli, BadPlanningOptionsExitTwoNamingTheOption) {
+    const QString maze = mazePath("figure1-4x4.maze");
+    CliResult r = runCli({"run", "--maze", maze, "--mode", "symmetric", "--planning", "sometimes",
+                          "--time-scale", "0", "--poses", "truth"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_TRUE(r.err.contains("--planning: 'sometimes' is not fixed or auto"))
+        << r.err.toStdString();
+    r = runCli({"run", "--maze", maze, "--mode", "symmetric", "--planning-cap", "500",
+                "--time-scale", "0", "--poses", "truth"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_TRUE(r.err.contains("--planning-cap: only with --planning auto")) << r.err.toStdString();
+    // The cap may not undercut the minimum K.
+    r = runCli({"run", "--maze", maze, "--mode", "symmetric", "--planning", "auto",
+                "--planning-cap", "50", "--planning-steps", "100", "--time-scale", "0", "--poses",
+                "truth"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_TRUE(r.err.contains("planning cap must be at least the planning steps K"))
+        << r.err.toStdString();
+}
+
+// On the simulated rig the run finishes, says it planned automatically and reports each robot's
+// planning: every decision had at least K = 20 steps.
+TEST(PlanningAutoCli, TheSimulatedRigRunsItAndReportsTheDecisionsTimingAndPlanning) {
+    const CliResult r =
+        runCli({"run", "--maze", mazePath("figure1-4x4.maze"), "--robots", "2", "--trials", "1",
+                "--planning", "auto", "--planning-steps", "20", "--planning-cap", "5000",
+                "--time-scale", "0", "--poses", "truth", "--seed", "4"});
+    ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
+    EXPECT_TRUE(r.out.contains(" planning auto planning-cap 5000\n")) << r.out.toStdString();
+    EXPECT_TRUE(r.out.contains("decision due->issued: median ")) << r.out.toStdString();
+    for (const char* robot : {"robot 1 planning: ", "robot 2 planning: "}) {
+        const QRegularExpression line(
+            QString(robot) + R"(\d+ steps/s, per decision min (\d+) median \d+ max (\d+))");
+        const auto m = line.match(r.out);
+        ASSERT_TRUE(m.hasMatch()) << robot << r.out.toStdString();
+        EXPECT_GE(m.captured(1).toLong(), 20) << robot;
+        EXPECT_LE(m.captured(2).toLong(), 5000) << robot;
+    }
+}
