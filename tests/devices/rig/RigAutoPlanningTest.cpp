@@ -40,7 +40,7 @@ ExperimentConfig autoPlanningConfig(int robots, int trials, int k, long cap) {
 struct AutoLoopResult {
     bool finished = false;
     std::vector<int> realSteps; // per robot, over its legs
-    long evaluationsRead = 0;
+    long evaluationsRead = 0;   // values read that planning had set
 };
 
 AutoLoopResult runAutoLoop(const Maze& maze, RigTrialSupervisor& supervisor, bool waitForCap,
@@ -62,8 +62,8 @@ AutoLoopResult runAutoLoop(const Maze& maze, RigTrialSupervisor& supervisor, boo
             rig.setCommands(
                 supervisor.update(rig.time(), rig.poseSource().poses(rig.time()), rig.linkUp()));
             for (const RobotRun& robot : supervisor.robots()) // a snapshot: the thread is stopped
-                result.evaluationsRead +=
-                    static_cast<long>(robot.agent.evaluation(robot.agent.leg()).size());
+                for (float v : robot.agent.evaluation(robot.agent.leg()))
+                    result.evaluationsRead += v != 0.0f ? 1 : 0; // reads what planning writes
             supervisor.resumePlanning();
         }
         rig.step();
