@@ -42,7 +42,8 @@ QVariant RobotsTableModel::data(const QModelIndex& index, int role) const {
     if (role == Qt::ForegroundRole && ((index.column() == Tracking && r.tracked && !*r.tracked) ||
                                        (index.column() == Link && r.linkUp && !*r.linkUp)))
         return QColor(198, 40, 40);
-    if (role == Qt::TextAlignmentRole && (index.column() == Rate || index.column() == Trial))
+    if (role == Qt::TextAlignmentRole &&
+        (index.column() == Rate || index.column() == Trial || index.column() == Planning))
         return int(Qt::AlignRight | Qt::AlignVCenter);
     if (role != Qt::DisplayRole) return {};
     switch (index.column()) {
@@ -73,6 +74,14 @@ QVariant RobotsTableModel::data(const QModelIndex& index, int role) const {
         if (team_->rig)
             return r.posesPerSecond ? tr("%1 poses/s").arg(*r.posesPerSecond, 0, 'f', 1) : tr("—");
         return tr("%1 steps/s").arg(r.stepsPerSecond, 0, 'f', r.stepsPerSecond < 10 ? 1 : 0);
+    case Planning:
+        // Hypothetical steps per wall second (the rig; with --planning auto the drive time's).
+        if (!r.planningPerSecond) return tr("—");
+        if (*r.planningPerSecond >= 1e6)
+            return tr("%1 M steps/s").arg(*r.planningPerSecond / 1e6, 0, 'f', 1);
+        if (*r.planningPerSecond >= 1e4)
+            return tr("%1 k steps/s").arg(*r.planningPerSecond / 1e3, 0, 'f', 0);
+        return tr("%1 steps/s").arg(*r.planningPerSecond, 0, 'f', 0);
     }
     return {};
 }
@@ -100,6 +109,8 @@ QVariant RobotsTableModel::headerData(int section, Qt::Orientation orientation, 
         return tr("Last command");
     case Rate:
         return tr("Rate");
+    case Planning:
+        return tr("Planning");
     }
     return {};
 }

@@ -1,5 +1,5 @@
-// The robots table: one row per robot with its colour, leg, target, tracking and link state, and
-// rate.
+// The robots table: one row per robot with its colour, leg, target, tracking and link state, rate
+// and planning rate.
 #pragma once
 
 #include "TeamSnapshot.h"
@@ -22,6 +22,7 @@ public:
         Link,
         Command,
         Rate,
+        Planning,
         ColumnCount
     };
 

@@ -52,6 +52,9 @@ struct RobotSnapshot {
     // The rate at which the tracker delivers a fresh pose of this robot (per wall second): its
     // command is recomputed on each, so this is the robot's own closed-loop control rate.
     std::optional<double> posesPerSecond;
+    // The robot's hypothetical steps per wall second since the run began (the rig, either
+    // planning mode: RigTrialSupervisor::planningRate).
+    std::optional<double> planningPerSecond;
 };
 
 class DynaAgent;

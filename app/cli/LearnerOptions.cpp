@@ -51,7 +51,7 @@ QList<QCommandLineOption> learnerOptions() {
          "MODE"},
         {"planning-cap",
          "planning auto: most hypothetical steps per robot between two decisions (default "
-         "1000000).",
+         "100000).",
          "N"},
         {"deadlock", "Deadlock rule: yield (project) or random (the paper's).", "RULE"},
         {"deadlock-events",

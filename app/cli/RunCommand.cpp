@@ -214,6 +214,8 @@ int runRigCommand(const QStringList& args) {
     config.trials = static_cast<int>(integerOption(p, "trials", 1, 1000000));
     applyLearnerOptions(p, config);
     config.params.planningSteps = static_cast<int>(integerOption(p, "planning-steps", 0, 1000000));
+    if (!p.isSet("planning-cap")) // the default cap never undercuts a large K
+        config.planningCap = std::max<long>(config.planningCap, config.params.planningSteps);
     config.seed = unsignedOption(p, "seed");
     config.maxSteps = static_cast<int>(integerOption(p, "max-steps", 1, 1000000000));
     if (auto problem = validate(config)) throw BadInput(*problem);

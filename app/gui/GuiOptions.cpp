@@ -47,6 +47,10 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
         {"speed", "Ticks per second of the grid executor, or 'max'.", "TPS"},
         {"time-scale", "Simulated rig: rig seconds per wall second (0.1..50, default 1).", "X"},
         {"grid", "Run trials on the fast grid executor instead of the rig."},
+        {"planning",
+         "fixed (K hypothetical steps per real step, default) or auto (the rig only: each "
+         "robot plans on the rig's planning thread until its next decision is due, at least K).",
+         "MODE"},
         {"calibrate", "Open in click-to-calibrate mode once the camera shows a frame."},
         {"calibrate-demo",
          "With --calibrate on the simulated rig: click the first N (0..4) corners where "
@@ -150,6 +154,18 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
         o.timeScale = v;
     }
     o.grid = p.isSet("grid");
+    if (p.isSet("planning")) {
+        const QString mode = p.value("planning");
+        if (mode != QLatin1String("fixed") && mode != QLatin1String("auto"))
+            return {
+                std::nullopt, QStringLiteral("--planning %1: must be fixed or auto").arg(mode), {}};
+        o.planningAuto = mode == QLatin1String("auto");
+        if (o.planningAuto && o.grid)
+            return {std::nullopt,
+                    QStringLiteral("--planning auto: only on the rig: the grid executor's steps "
+                                   "take no time to plan in (leave out --grid)"),
+                    {}};
+    }
     o.calibrate = p.isSet("calibrate");
     if (p.isSet("calibrate-demo")) {
         bool okN = false;

@@ -22,6 +22,7 @@ struct GuiOptions {
     std::optional<double> speed;     // ticks per second; 0: as fast as possible
     std::optional<double> timeScale; // simulated rig: rig seconds per wall second
     bool grid = false;               // start with the grid executor chosen instead of the rig
+    bool planningAuto = false;       // the rig's `--planning auto` (RigTrialSupervisor)
     bool calibrate = false;          // open in click-to-calibrate mode
     int calibrateDemoClicks = 0;     // sim: corners clicked for the operator (screenshots)
 };

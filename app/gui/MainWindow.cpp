@@ -462,7 +462,9 @@ void MainWindow::startOrResume() {
     // state_ may lag the worker by a queued signal; the worker itself ignores a start while running
     // and resumes a paused run whatever setup comes with the request (a setup is for new runs).
     if (state_ != EngineState::Paused && state_ != EngineState::Running) {
-        const TrialSetup setup{document_.maze(), controls_->config(), sessionDirectory_};
+        TrialSetup setup{document_.maze(), controls_->config(), sessionDirectory_};
+        // `--planning auto` is the rig's: the grid executor keeps K fixed.
+        if (options_.planningAuto && onRig()) setup.config.planning = PlanningMode::Auto;
         if (const QString problem = checkTrialSetup(setup.maze, setup.config); !problem.isEmpty()) {
             reportError(QStringLiteral("setup"), tr("Cannot start: %1").arg(problem));
             return;

@@ -101,6 +101,7 @@ std::shared_ptr<TeamSnapshot> rigSnapshot(const RigSetup& setup, const rig::RigT
         r.tracked = i < seenNow.size() && seenNow[i].has_value();
         r.linkUp = linkUp;
         r.lastCommand = i < commands.size() ? commandText(commands[i]) : std::string("stop");
+        r.planningPerSecond = s.planningRate(id - 1);
         snap->robots.push_back(std::move(r));
     }
     return snap;

@@ -376,6 +376,9 @@ void RigWorker::tick() {
         camera_->poses(rig_->time());
     }
     if (nowMs - lastPublishMs_ >= kPublishIntervalMs) publish(false);
+    // The snapshot and the checkpoint stopped `--planning auto`'s thread: it plans on till the
+    // next cycle.
+    if (state_ == EngineState::Running) supervisor_->resumePlanning();
 }
 
 void RigWorker::publish(bool force) {

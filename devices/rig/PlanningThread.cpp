@@ -21,6 +21,10 @@ PlanningThread::~PlanningThread() {
 
 void PlanningThread::start(const std::vector<char>& open, long cap) {
     stop();
+    bool work = false; // the thread is stopped: planned_ is ours to read
+    for (std::size_t r = 0; r < planned_.size() && r < open.size(); ++r)
+        work = work || (open[r] && planned_[r] < cap);
+    if (!work) return; // every robot has its cap for this interval: no need to wake the thread
     {
         std::lock_guard lock(mutex_);
         open_.assign(planned_.size(), 0);

@@ -26,7 +26,8 @@ public:
     PlanningThread& operator=(const PlanningThread&) = delete;
 
     // Plans robot r (for every r with open[r]) until it has done `cap` steps since resetCounts(),
-    // or until stop(). Returns at once; a running planning is stopped first.
+    // or until stop(). Returns at once; a running planning is stopped first. Wakes the thread only
+    // if some open robot is below the cap.
     void start(const std::vector<char>& open, long cap);
     // Sets the stop flag and waits until the thread plans no more: it returns within one
     // DynaAgent::kStopCheckSteps chunk of one robot. Then, and until the next start(), nothing on

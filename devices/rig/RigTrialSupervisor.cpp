@@ -73,9 +73,7 @@ void RigTrialSupervisor::holdPlanning() const {
 }
 
 void RigTrialSupervisor::resumePlanning() {
-    if (!planner_) return;
-    holdPlanning();
-    if (team_.finished()) return;
+    if (!planner_ || planner_->planning() || team_.finished()) return; // planning goes on as it is
     std::vector<char> open(team_.robots().size(), 0);
     for (std::size_t r = 0; r < open.size(); ++r)
         open[r] = !team_.robots()[r].finished;
@@ -98,6 +96,7 @@ double RigTrialSupervisor::planningRate(int r) const {
 // decision has at least K (a drive shorter than K steps' planning is the only case).
 void RigTrialSupervisor::closePlanningInterval() {
     if (!planner_) return;
+    holdPlanning();
     const long k = team_.config().params.planningSteps;
     const std::atomic<bool> stopAtOnce{true};
     for (int r = 0; r < static_cast<int>(drives_.size()); ++r) {
@@ -143,6 +142,7 @@ void RigTrialSupervisor::restore(std::string_view checkpoint, const std::string&
 
 bool RigTrialSupervisor::inPlace(int r, const std::optional<Cell>& seenCell) const {
     if (!seenCell) return false;
+    holdPlanning(); // reads the agent
     const std::size_t i = static_cast<std::size_t>(r);
     if (*seenCell == team_.robots()[i].agent.position()) return true;
     return (drives_[i].active || drives_[i].done) && *seenCell == drives_[i].target;
@@ -156,15 +156,15 @@ void RigTrialSupervisor::setPause(PauseCause cause) {
     if (onPauseChanged) onPauseChanged(cause);
 }
 
-// Every update stops the planning thread first (it reads and writes the agents, and so may this
-// cycle) and starts it again at the end: planning goes on between the control cycles.
+// An update stops the planning thread before it first reads an agent (holdPlanning: the
+// placement checks, the decision, the learning); a cycle in the middle of the drives touches no
+// agent and leaves the thread planning. At the end the thread plans on (resumePlanning).
 std::vector<DriveCommand>
 RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPose>>& poses,
                            bool linkUp) {
     const auto began = Clock::now();
     stopWait_ = 0;
-    holdPlanning();
-    if (!firstUpdate_) {
+    if (!firstUpdate_) { // the planning thread has not started yet
         firstUpdate_ = began;
         lastDue_ = began;
         for (const RobotRun& robot : team_.robots()) {
@@ -236,6 +236,7 @@ RigTrialSupervisor::updateHeld(double now, const std::vector<std::optional<Groun
         const auto text = [](Cell c) {
             return "(" + std::to_string(c.row) + "," + std::to_string(c.col) + ")";
         };
+        holdPlanning();
         for (int r = 0; r < n; ++r) {
             const Cell want = team_.robots()[static_cast<std::size_t>(r)].agent.position();
             const bool seen =
@@ -322,6 +323,7 @@ void RigTrialSupervisor::learnSteps() {
 // "parking"). Robots that do not move have ended their step, the others start a drive; all learn
 // their steps together when the last drive arrives (learnSteps).
 void RigTrialSupervisor::decide() {
+    holdPlanning();
     const std::vector<RobotRun>& robots = team_.robots();
     Maze scene = maze_;
     for (const RobotRun& robot : robots)

@@ -72,10 +72,11 @@ public:
     // `--planning auto` (PlanningMode::Auto): between two decisions every robot plans on the
     // planning thread (never the caller's): at least K steps per decision (what the thread has not
     // done by the time the decision is due is done then, on the caller's thread), at most the
-    // config's planningCap, and no more once the decision is due. update() stops the thread when
-    // it begins and starts it again when it returns; robots() and team() stop it; a caller that
-    // has read them and wants the thread to go on (the app after a snapshot) calls
-    // resumePlanning(). Fixed K: no thread, nothing changes.
+    // config's planningCap, and no more once the decision is due. update() stops the thread before
+    // it reads an agent (a cycle in the middle of the drives reads none) and lets it plan on when
+    // it returns; robots() and team() stop it; a caller that has read them and wants the thread
+    // to go on (the app after a snapshot) calls resumePlanning(). Fixed K: no thread, nothing
+    // changes.
     bool autoPlanning() const { return planner_ != nullptr; }
     void resumePlanning();
     // The planning thread is planning now (false once every robot has reached the cap).

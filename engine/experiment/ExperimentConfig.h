@@ -38,7 +38,7 @@ struct ExperimentConfig {
     DeadlockEvents deadlockEvents = DeadlockEvents::Extended;
     int maxSteps = 100000; // per leg
     PlanningMode planning = PlanningMode::Fixed;
-    long planningCap = 1000000; // auto: most hypothetical steps per robot between two decisions
+    long planningCap = 100000; // auto: most hypothetical steps per robot between two decisions
 
     bool symmetric() const { return mode != ExperimentMode::Dyna; }
 };

@@ -20,6 +20,15 @@ private slots:
         QVERIFY(!p.options->autostart);
     }
 
+    // `--planning auto` is the rig's (fixed K is the default); the grid refuses it (above).
+    void planningAutoIsTakenForTheRig() {
+        QVERIFY(!parseGuiOptions({"coopdyna"}).options->planningAuto);
+        QVERIFY(!parseGuiOptions({"coopdyna", "--planning", "fixed"}).options->planningAuto);
+        const GuiOptionsParse p = parseGuiOptions({"coopdyna", "--planning", "auto"});
+        QVERIFY2(p.options.has_value(), qPrintable(p.error));
+        QVERIFY(p.options->planningAuto);
+    }
+
     void acceptsTheFullCommandLine() {
         QTemporaryDir tmp;
         const QString cal = tmp.filePath("cal.json");
@@ -56,6 +65,11 @@ private slots:
                                 << "--resume /nonexistent/session: not a session folder";
         QTest::newRow("screenshot dir")
             << QStringList{"coopdyna", "--screenshot", "/nonexistent/dir/a.png"} << "--screenshot";
+        QTest::newRow("planning") << QStringList{"coopdyna", "--planning", "often"}
+                                  << "--planning often: must be fixed or auto";
+        QTest::newRow("planning auto on the grid")
+            << QStringList{"coopdyna", "--grid", "--planning", "auto"}
+            << "--planning auto: only on the rig";
     }
 
     void refusesBadOptionsNamingThem() {

@@ -267,6 +267,33 @@ private slots:
                                  10000);
     }
 
+    // With `--planning auto` each robot plans through the drive time: the planning column shows
+    // its hypothetical steps per second, far more than K = 100 per decision would give (about
+    // 100 x 7 decisions per wall second at time scale 20).
+    void planningColumnShowsEachRobotsPlanningRateWithPlanningAuto() {
+        GuiOptions o = options();
+        o.timeScale = 20.0;
+        o.planningAuto = true;
+        MainWindow window(o, paperMaze(), QString());
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        RobotsTableModel* model = window.robotsModel();
+        QCOMPARE(model->headerData(RobotsTableModel::Planning, Qt::Horizontal).toString(),
+                 QStringLiteral("Planning"));
+        window.startOrResume();
+        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        const auto rate = [&window](int robot) {
+            const TeamSnapshotPtr t = window.arenaView()->team();
+            if (!t || t->robots.size() != 2 || !t->robots[robot].planningPerSecond) return 0.0;
+            return *t->robots[robot].planningPerSecond;
+        };
+        QTRY_VERIFY_WITH_TIMEOUT(rate(0) > 1e4 && rate(1) > 1e4, 20000);
+        for (int row = 0; row < 2; ++row) {
+            const QString text = model->index(row, RobotsTableModel::Planning).data().toString();
+            QVERIFY2(text.endsWith(QStringLiteral("steps/s")), qPrintable(text));
+        }
+    }
+
     void lostLinkIsShownAndPausesTheTrial() {
         MainWindow window(options(), paperMaze(), QString());
         window.show();
