@@ -197,6 +197,11 @@ rig::RigTrialRunnerSettings RigEngine::observer(bool recording) {
             active += r.finished ? 0 : 1;
         snap->planningStepsPerSecond =
             snap->ticksPerSecond * active * setup.trial.config.params.planningSteps;
+        if (s.autoPlanning()) { // `--planning auto`: what the planning thread did, all robots
+            snap->planningStepsPerSecond = 0;
+            for (const RobotSnapshot& r : snap->robots)
+                snap->planningStepsPerSecond += running ? r.planningPerSecond.value_or(0) : 0;
+        }
         for (RobotSnapshot& r : snap->robots)
             r.stepsPerSecond = snap->controlRate;
         QMetaObject::invokeMethod(
