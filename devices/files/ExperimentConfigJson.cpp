@@ -158,6 +158,27 @@ const std::vector<Field>& fields() {
              c.deadlockEvents = *e;
              return true;
          }},
+        // The rig's `--planning auto` and its cap (docs/rig.md); files written before them planned
+        // K fixed.
+        {"planning", false,
+         [](const ExperimentConfig& c) {
+             return QString::fromLatin1(planningModeName(c.planning));
+         },
+         [](ExperimentConfig& c, const QJsonValue& v) {
+             if (v.isUndefined()) return true;
+             const auto m = planningModeFromName(v.toString().toStdString());
+             if (!v.isString() || !m) return false;
+             c.planning = *m;
+             return true;
+         }},
+        {"planning_cap", false,
+         [](const ExperimentConfig& c) { return static_cast<double>(c.planningCap); },
+         [](ExperimentConfig& c, const QJsonValue& v) {
+             if (v.isUndefined()) return true;
+             if (!v.isDouble() || v.toDouble() != std::floor(v.toDouble())) return false;
+             c.planningCap = static_cast<long>(v.toDouble());
+             return true;
+         }},
         number("loss", false, &ExperimentConfig::loss),
         number("noise", false, &ExperimentConfig::noise),
         whole("max_steps", false, &ExperimentConfig::maxSteps),

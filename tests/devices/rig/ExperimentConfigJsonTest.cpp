@@ -113,3 +113,27 @@ TEST(ExperimentConfigJson, GammaAutoIsKeptAndOlderFilesHaveTheirGamma) {
     EXPECT_FALSE(experimentConfigFromJson(json, ConfigJsonKeys::Session, error));
     EXPECT_EQ(error, "'gamma_auto' is missing or invalid");
 }
+
+// `--planning auto` and its cap survive a session; a file written before them planned K fixed, and
+// a bad mode is named.
+TEST(ExperimentConfigJson, PlanningAutoIsKeptAndOlderFilesPlanKFixed) {
+    ExperimentConfig c = unusual();
+    c.planning = PlanningMode::Auto;
+    c.planningCap = 25000;
+    QString error;
+    QJsonObject json = experimentConfigToJson(c, ConfigJsonKeys::Session);
+    EXPECT_EQ(json.value("planning").toString(), "auto");
+    auto back = experimentConfigFromJson(json, ConfigJsonKeys::Session, error);
+    ASSERT_TRUE(back) << error.toStdString();
+    EXPECT_EQ(back->planning, PlanningMode::Auto);
+    EXPECT_EQ(back->planningCap, 25000);
+    json.remove("planning");
+    json.remove("planning_cap");
+    back = experimentConfigFromJson(json, ConfigJsonKeys::Session, error);
+    ASSERT_TRUE(back) << error.toStdString();
+    EXPECT_EQ(back->planning, PlanningMode::Fixed);
+    EXPECT_EQ(back->planningCap, ExperimentConfig{}.planningCap);
+    json.insert("planning", "sometimes");
+    EXPECT_FALSE(experimentConfigFromJson(json, ConfigJsonKeys::Session, error));
+    EXPECT_EQ(error, "'planning' is missing or invalid");
+}
