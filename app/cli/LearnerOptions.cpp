@@ -49,6 +49,15 @@ QList<QCommandLineOption> learnerOptions() {
          "obstacle seeds its neighbours; project) or td (Dyna-PI's accumulated policy step; "
          "paper).",
          "RULE"},
+        {"planning",
+         "fixed (exactly K hypothetical steps per real step; both presets) or auto (the rig "
+         "only: each robot plans on the planning thread until its next decision is due, at "
+         "least K, at most --planning-cap).",
+         "MODE"},
+        {"planning-cap",
+         "planning auto: most hypothetical steps per robot between two decisions (default "
+         "100000).",
+         "N"},
         {"deadlock", "Deadlock rule: yield (project) or random (the paper's).", "RULE"},
         {"deadlock-events",
          "Which clashes call the rule: extended (also a step into a robot that stays, and rings; "
@@ -134,6 +143,12 @@ void applyLearnerOptions(const QCommandLineParser& p, ExperimentConfig& config) 
     choice(p, "sharing", "oriented or paper", sharingRuleFromName, params.sharing);
     choice(p, "mark-free-on-receipt", "on or off", onOff, params.markFreeOnReceipt);
     choice(p, "sweep-policy", "values or td", sweepPolicyFromName, params.sweepPolicy);
+    choice(p, "planning", "fixed or auto", planningModeFromName, config.planning);
+    if (p.isSet("planning-cap")) {
+        if (config.planning != PlanningMode::Auto)
+            throw BadInput("--planning-cap: only with --planning auto");
+        config.planningCap = integerOption(p, "planning-cap", 1, 1000000000);
+    }
     choice(p, "deadlock", "yield or random", deadlockRuleFromName, config.deadlock);
     choice(p, "deadlock-events", "extended or paper", deadlockEventsFromName,
            config.deadlockEvents);
@@ -157,6 +172,9 @@ std::string describeRules(const ExperimentConfig& c) {
            deadlockEventsName(c.deadlockEvents) +
            (p.planner == PlannerKind::Prioritized
                 ? std::string(" sweep-policy ") + sweepPolicyName(p.sweepPolicy)
+                : std::string()) +
+           (c.planning == PlanningMode::Auto
+                ? " planning auto planning-cap " + std::to_string(c.planningCap)
                 : std::string());
 }
 
