@@ -38,6 +38,12 @@ QString runCauseKey(RunCause cause) {
         return QStringLiteral("rig-TrackingLost");
     case RunCause::Placement:
         return QStringLiteral("rig-Placement");
+    case RunCause::Setup:
+        return QStringLiteral("setup");
+    case RunCause::Resume:
+        return QStringLiteral("resume");
+    case RunCause::Recording:
+        return QStringLiteral("recording");
     }
     return QStringLiteral("?");
 }
@@ -62,6 +68,12 @@ QString runCauseTitle(RunCause cause) {
         return QObject::tr("tracking lost");
     case RunCause::Placement:
         return QObject::tr("place the robots");
+    case RunCause::Setup:
+        return QObject::tr("cannot start");
+    case RunCause::Resume:
+        return QObject::tr("cannot resume");
+    case RunCause::Recording:
+        return QObject::tr("recording failed");
     }
     return QStringLiteral("?");
 }

@@ -24,6 +24,11 @@ enum class RunCause {
     CameraGone,   // no frames from the camera
     TrackingLost, // a robot is not seen by the tracker
     Placement,    // a robot must be put back where its agent believes it is
+    // Reports of the engines (the grid's and the rig session): the run did not start or resume,
+    // or goes on without its recording.
+    Setup,     // the maze, the settings or the rig refuse to start
+    Resume,    // a recorded session cannot be resumed
+    Recording, // the session's files cannot be written (the run goes on)
 };
 
 // An active cause and what the operator needs to know about it ("robot 2", the placement lines,
@@ -36,7 +41,7 @@ struct RunCauseNotice {
 
 // A fault holds the robots while it lasts; the others end or pause the run by a decision.
 bool isRigFault(RunCause cause);
-// The banner's key of the cause (one banner line per key).
+// The banner's key of the cause (one banner line per key; the engines report each cause once).
 QString runCauseKey(RunCause cause);
 // Short, for the state label: "radio link lost".
 QString runCauseTitle(RunCause cause);

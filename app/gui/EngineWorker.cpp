@@ -79,7 +79,7 @@ void EngineWorker::reportRecordingError(const QString& error) {
     if (error.isEmpty() || recordingFailed_) return;
     recordingFailed_ = true;
     qCWarning(lcEngine).noquote() << "recording:" << error;
-    emit errorOccurred(QStringLiteral("recording"),
+    emit errorOccurred(RunCause::Recording,
                        tr("Recording failed (the run goes on): %1").arg(error));
 }
 
@@ -98,19 +98,19 @@ void EngineWorker::setTicksPerSecond(double ticksPerSecond) {
 
 bool EngineWorker::beginRun() {
     if (!setup_) {
-        emit errorOccurred(QStringLiteral("setup"),
+        emit errorOccurred(RunCause::Setup,
                            tr("Nothing to run: no maze and parameters were given"));
         return false;
     }
     if (const QString problem = checkTrialSetup(setup_->maze, setup_->config); !problem.isEmpty()) {
-        emit errorOccurred(QStringLiteral("setup"), tr("Cannot start: %1").arg(problem));
+        emit errorOccurred(RunCause::Setup, tr("Cannot start: %1").arg(problem));
         return false;
     }
     try {
         auto executor = std::make_unique<GridExecutor>(setup_->maze, setup_->config, run_ + 1);
         executor_ = std::move(executor);
     } catch (const std::exception& e) {
-        emit errorOccurred(QStringLiteral("setup"),
+        emit errorOccurred(RunCause::Setup,
                            tr("Cannot start: %1").arg(QString::fromUtf8(e.what())));
         return false;
     }
@@ -178,7 +178,7 @@ void EngineWorker::beginRunning() {
 void EngineWorker::resumeSession(const QString& sessionDirectory) {
     if (active()) {
         emit errorOccurred(
-            QStringLiteral("resume"),
+            RunCause::Resume,
             tr("Cannot resume %1: a run is going; stop it first").arg(sessionDirectory));
         return;
     }
@@ -187,14 +187,14 @@ void EngineWorker::resumeSession(const QString& sessionDirectory) {
     std::optional<SessionResume> resume = loadSessionResume(sessionDirectory, error);
     if (!resume) {
         qCWarning(lcEngine).noquote() << "resume:" << error;
-        emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume: %1").arg(error));
+        emit errorOccurred(RunCause::Resume, tr("Cannot resume: %1").arg(error));
         return;
     }
     const QString legsPath = QDir(sessionDirectory).filePath(QStringLiteral("legs.csv"));
     try {
         cutLegsCsv(legsPath, resume->legsBytes);
     } catch (const std::exception& e) {
-        emit errorOccurred(QStringLiteral("resume"),
+        emit errorOccurred(RunCause::Resume,
                            tr("Cannot resume: %1").arg(QString::fromStdString(e.what())));
         return;
     }

@@ -2,6 +2,7 @@
 // immutable snapshots for the UI at most 30 times a second, and the session recording.
 #pragma once
 
+#include "RunCause.h"
 #include "SessionRecorder.h"
 #include "TeamSnapshot.h"
 #include "TrialSetup.h"
@@ -37,7 +38,7 @@ public slots:
     // Ticks per second; <= 0: as fast as possible.
     void setTicksPerSecond(double ticksPerSecond);
     // Continues the run recorded in `sessionDirectory` from its checkpoint (SessionResume.h) and
-    // records on into that folder. A bad folder is reported (errorOccurred, cause "resume") and
+    // records on into that folder. A bad folder is reported (errorOccurred, RunCause::Resume) and
     // changes nothing, on disk or here.
     void resumeSession(const QString& sessionDirectory);
 
@@ -50,7 +51,7 @@ signals:
     // A session was resumed: its maze and settings (the recording folder in `setup`), and the run.
     void sessionResumed(coopdyna::TrialSetup setup, int run, long tick);
     // `cause` groups repeats so the UI reports each cause once.
-    void errorOccurred(QString cause, QString message);
+    void errorOccurred(coopdyna::RunCause cause, QString message);
 
 private:
     bool beginRun();

@@ -176,9 +176,9 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     connect(&engine_, &TrialEngine::legEnded, this, [this](const LegRecord& leg) {
         if (!onRig()) curves_->addLeg(leg);
     });
-    connect(&engine_, &TrialEngine::errorOccurred, this, &MainWindow::reportError);
+    connect(&engine_, &TrialEngine::errorOccurred, this, &MainWindow::reportCause);
     auto started = [this](int run, const QString& dir) {
-        banner_->clearCause(QStringLiteral("setup"));
+        clearCause(RunCause::Setup);
         stopCause_.reset();
         statusBar()->showMessage(dir.isEmpty()
                                      ? tr("Run %1 started").arg(run)
@@ -196,7 +196,7 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
         sessionDirectory_ = setup.recordDirectory;
         curves_->clear();
         lastRunSignature_ = runSignature(setup);
-        banner_->clearCause(QStringLiteral("resume"));
+        clearCause(RunCause::Resume);
         statusBar()->showMessage(message, 8000);
         updateTitle();
     };
@@ -222,8 +222,8 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     connect(rig, &RigEngine::legEnded, this, [this](const LegRecord& leg) {
         if (onRig()) curves_->addLeg(leg);
     });
-    connect(rig, &RigEngine::errorOccurred, this, &MainWindow::reportError);
-    connect(rig, &RigEngine::causeCleared, banner_, &NoticeBanner::clearCause);
+    connect(rig, &RigEngine::errorOccurred, this, &MainWindow::reportCause);
+    connect(rig, &RigEngine::causeCleared, this, &MainWindow::clearCause);
     connect(rig, &RigEngine::runStarted, this, started);
     // A rig session resumes on the rig (docs/rig.md, "Resuming a rig session").
     connect(rig, &RigEngine::sessionResumed, this,
@@ -353,7 +353,7 @@ void MainWindow::showFaults(const std::vector<RunCauseNotice>& faults) {
         const auto it = std::find_if(faults.begin(), faults.end(),
                                      [c](const RunCauseNotice& f) { return f.cause == c; });
         if (it == faults.end())
-            banner_->clearCause(runCauseKey(c));
+            clearCause(c);
         else
             banner_->report(runCauseKey(c), runCauseMessage(*it));
     }
@@ -431,7 +431,7 @@ void MainWindow::onMazeChanged() {
     const QSignalBlocker block(cellSide_);
     cellSide_->setValue(m.cellSide());
     const QString problem = checkTrialSetup(m, controls_->config());
-    if (problem.isEmpty()) banner_->clearCause(QStringLiteral("setup"));
+    if (problem.isEmpty()) clearCause(RunCause::Setup);
     // The simulated camera frames the maze it is given: a new shape or cell side moves the picture,
     // so an operator's calibration of the old one no longer holds there (a real camera stays put).
     if (rig_ && !rig_->hardware()) {
@@ -464,7 +464,7 @@ void MainWindow::startOrResume() {
     if (state_ != EngineState::Paused && state_ != EngineState::Running) {
         const TrialSetup setup{document_.maze(), controls_->config(), sessionDirectory_};
         if (const QString problem = checkTrialSetup(setup.maze, setup.config); !problem.isEmpty()) {
-            reportError(QStringLiteral("setup"), tr("Cannot start: %1").arg(problem));
+            reportCause(RunCause::Setup, tr("Cannot start: %1").arg(problem));
             return;
         }
         // Curves average runs of one experiment: a different maze or setting starts them afresh.
@@ -502,7 +502,7 @@ QString MainWindow::runSignature(const TrialSetup& setup) const {
 void MainWindow::resumeSession(const QString& directory) {
     if (rig_->state() == EngineState::Running || rig_->state() == EngineState::Paused ||
         engine_.state() == EngineState::Running || engine_.state() == EngineState::Paused) {
-        reportError(QStringLiteral("resume"),
+        reportCause(RunCause::Resume,
                     tr("Cannot resume %1: a run is going; stop it first").arg(directory));
         return;
     }
@@ -527,6 +527,14 @@ void MainWindow::emergencyStop() {
 void MainWindow::reportError(const QString& cause, const QString& message) {
     qCWarning(lcGui).noquote() << cause << message;
     if (!banner_->report(cause, message)) statusBar()->showMessage(message, 6000);
+}
+
+void MainWindow::reportCause(RunCause cause, const QString& message) {
+    reportError(runCauseKey(cause), message);
+}
+
+void MainWindow::clearCause(RunCause cause) {
+    banner_->clearCause(runCauseKey(cause));
 }
 
 void MainWindow::onStateChanged(EngineState state) {

@@ -60,7 +60,11 @@ public:
 public slots:
     void startOrResume();
     void emergencyStop();
+    // A banner line per key (window-local keys: "maze-file", "refused-start", ...); the engines'
+    // causes are typed (RunCause.h) and go through reportCause/clearCause.
     void reportError(const QString& cause, const QString& message);
+    void reportCause(coopdyna::RunCause cause, const QString& message);
+    void clearCause(coopdyna::RunCause cause);
     // Click-to-calibrate: begin (needs a camera frame), accept the fit, or cancel.
     void beginCalibration();
     bool acceptCalibration();

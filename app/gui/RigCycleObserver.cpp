@@ -22,7 +22,7 @@ void RigEngine::connectRig() {
         cameraMessage_ = message;
         framesAgain_.invalidate();
         record(tr("camera: %1").arg(message));
-        reportOnce(runCauseKey(RunCause::CameraGone),
+        reportOnce(RunCause::CameraGone,
                    trialActive_ || sim_
                        ? runCauseMessage({RunCause::CameraGone, message.toStdString()})
                        : tr("Camera gone: %1").arg(message));
@@ -31,7 +31,7 @@ void RigEngine::connectRig() {
         cameraDown_ = true;
         cameraMessage_ = tr("the stream %1 ended").arg(settings_.camera);
         framesAgain_.invalidate();
-        reportOnce(runCauseKey(RunCause::CameraGone), tr("Camera gone: %1").arg(cameraMessage_));
+        reportOnce(RunCause::CameraGone, tr("Camera gone: %1").arg(cameraMessage_));
     });
     // The port's own words ("cannot open /dev/ttyUSB0: No such file or directory", "the port went
     // away") are the detail of the link-lost line, not a line of their own: one cause, one line.
@@ -48,7 +48,7 @@ void RigEngine::connectRig() {
     });
     connect(rig, &rig::Rig::pauseChanged, this, &RigEngine::onPause);
     connect(rig, &rig::Rig::trialRefused, this, [this](const QString& message) {
-        emit errorOccurred(QStringLiteral("setup"), tr("Cannot run on the rig: %1").arg(message));
+        emit errorOccurred(RunCause::Setup, tr("Cannot run on the rig: %1").arg(message));
         if (!trialActive_) return; // the preview's
         trialActive_ = false;
         ++trial_;
@@ -82,9 +82,9 @@ void RigEngine::onFrame(const VideoFrame& frame, double trackingMs) {
     if (cameraDown_ && !framesAgain_.isValid()) framesAgain_.start();
     if (cameraDown_ && framesAgain_.elapsed() >= 200) {
         cameraDown_ = false;
-        reported_.removeAll(QStringLiteral("camera"));
+        reported_.removeAll(RunCause::CameraGone);
         record(tr("camera: frames again"));
-        emit causeCleared(QStringLiteral("camera"));
+        emit causeCleared(RunCause::CameraGone);
     }
     emit frameReady(toImage(frame.image));
 }
@@ -101,7 +101,7 @@ void RigEngine::onPause(rig::PauseCause cause) {
         if (!cameraDown_) cameraMessage_ = tr("no frames from %1").arg(settings_.camera);
         cameraDown_ = true;
         framesAgain_.invalidate();
-        reportOnce(runCauseKey(RunCause::CameraGone),
+        reportOnce(RunCause::CameraGone,
                    runCauseMessage({RunCause::CameraGone, cameraMessage_.toStdString()}));
     }
 }

@@ -78,10 +78,10 @@ void RigEngine::setState(EngineState state) {
     emit stateChanged(state);
 }
 
-void RigEngine::reportOnce(const QString& cause, const QString& message) {
+void RigEngine::reportOnce(RunCause cause, const QString& message) {
     if (reported_.contains(cause)) return;
     reported_ << cause;
-    qCWarning(lcRigSession).noquote() << cause << message;
+    qCWarning(lcRigSession).noquote() << runCauseKey(cause) << message;
     emit errorOccurred(cause, message);
 }
 
@@ -114,9 +114,9 @@ void RigEngine::prepare(const RigSetup& setup) {
         const CameraGroundMap h =
             setup.calibration ? *setup.calibration : *sim_->ownCalibration(t.maze);
         if (const QString e = sim_->show(std::move(shown), h, observer(false)); !e.isEmpty())
-            emit errorOccurred(QStringLiteral("setup"), tr("Cannot run on the rig: %1").arg(e));
+            emit errorOccurred(RunCause::Setup, tr("Cannot run on the rig: %1").arg(e));
     } catch (const std::exception& e) {
-        emit errorOccurred(QStringLiteral("setup"),
+        emit errorOccurred(RunCause::Setup,
                            tr("Cannot run on the rig: %1").arg(QString::fromUtf8(e.what())));
     }
 }
@@ -207,12 +207,12 @@ void RigEngine::stopTrial(const QString& verb) {
 
 void RigEngine::resumeSession(const QString& directory) {
     if (state_ == EngineState::Running || state_ == EngineState::Paused) {
-        emit errorOccurred(QStringLiteral("resume"),
+        emit errorOccurred(RunCause::Resume,
                            tr("Cannot resume %1: a run is going; stop it first").arg(directory));
         return;
     }
     if (resumeReader_ && !resumeReader_->isFinished()) {
-        emit errorOccurred(QStringLiteral("resume"),
+        emit errorOccurred(RunCause::Resume,
                            tr("Cannot resume %1: a resume is being read").arg(directory));
         return;
     }
@@ -239,11 +239,11 @@ void RigEngine::resumeSession(const QString& directory) {
 void RigEngine::finishResume(const QString& directory, std::shared_ptr<SessionResume> resume,
                              const QString& error) {
     if (!resume) {
-        emit errorOccurred(QStringLiteral("resume"), tr("Cannot resume: %1").arg(error));
+        emit errorOccurred(RunCause::Resume, tr("Cannot resume: %1").arg(error));
         return;
     }
     if (state_ == EngineState::Running || state_ == EngineState::Paused) {
-        emit errorOccurred(QStringLiteral("resume"),
+        emit errorOccurred(RunCause::Resume,
                            tr("Cannot resume %1: a run is going; stop it first").arg(directory));
         return;
     }
@@ -262,27 +262,26 @@ void RigEngine::finishResume(const QString& directory, std::shared_ptr<SessionRe
 void RigEngine::startTrial(const SessionResume* resume) {
     if (state_ == EngineState::Running) return;
     if (!setup_) {
-        emit errorOccurred(QStringLiteral("setup"),
+        emit errorOccurred(RunCause::Setup,
                            tr("Nothing to run: no maze and parameters were given"));
         return;
     }
     const TrialSetup& t = setup_->trial;
     if (const QString problem = checkTrialSetup(t.maze, t.config); !problem.isEmpty()) {
-        emit errorOccurred(QStringLiteral("setup"), tr("Cannot start: %1").arg(problem));
+        emit errorOccurred(RunCause::Setup, tr("Cannot start: %1").arg(problem));
         return;
     }
     const std::optional<CameraGroundMap> calibration =
         setup_->calibration ? setup_->calibration : rig_->ownCalibration(t.maze);
     if (!calibration) {
-        emit errorOccurred(QStringLiteral("setup"),
+        emit errorOccurred(RunCause::Setup,
                            tr("Cannot start on the hardware rig: no calibration (give "
                               "--calibration FILE or calibrate)"));
         return;
     }
     if (static_cast<int>(settings_.markers.robots.size()) < t.config.robots) {
-        emit errorOccurred(QStringLiteral("setup"),
-                           tr("Cannot start: the markers describe only %1 robots")
-                               .arg(settings_.markers.robots.size()));
+        emit errorOccurred(RunCause::Setup, tr("Cannot start: the markers describe only %1 robots")
+                                                .arg(settings_.markers.robots.size()));
         return;
     }
     // A stopped trial's last look was taken at its stop; an E-stopped or finished one has none.
@@ -297,7 +296,7 @@ void RigEngine::startTrial(const SessionResume* resume) {
             supervisor->restore(resume->checkpointText, resume->checkpointSource,
                                 !rig_->placesRobots());
     } catch (const std::exception& e) {
-        emit errorOccurred(resume ? QStringLiteral("resume") : QStringLiteral("setup"),
+        emit errorOccurred(resume ? RunCause::Resume : RunCause::Setup,
                            tr("Cannot run on the rig: %1").arg(QString::fromUtf8(e.what())));
         return;
     }
@@ -306,7 +305,7 @@ void RigEngine::startTrial(const SessionResume* resume) {
             cutLegsCsv(QDir(resume->directory).filePath(QStringLiteral("legs.csv")),
                        resume->legsBytes);
         } catch (const std::exception& e) {
-            emit errorOccurred(QStringLiteral("resume"),
+            emit errorOccurred(RunCause::Resume,
                                tr("Cannot resume: %1").arg(QString::fromStdString(e.what())));
             return;
         }
@@ -325,8 +324,7 @@ void RigEngine::startTrial(const SessionResume* resume) {
     } else if (!recorder_ || recorder_->directory() != t.recordDirectory) {
         recorder_ = std::make_unique<RecorderThread>(t.recordDirectory);
         connect(recorder_.get(), &RecorderThread::failed, this, [this](const QString& e) {
-            reportOnce(QStringLiteral("recording"),
-                       tr("Recording failed (the run goes on): %1").arg(e));
+            reportOnce(RunCause::Recording, tr("Recording failed (the run goes on): %1").arg(e));
         });
     }
     const QString rigName = sim_ ? tr("simulated rig") : tr("hardware rig");
@@ -373,7 +371,7 @@ void RigEngine::startTrial(const SessionResume* resume) {
     const QString problem =
         rig_->startTrial(std::move(supervisor), *calibration, observer(recorder_ != nullptr));
     if (!problem.isEmpty()) {
-        emit errorOccurred(QStringLiteral("setup"), tr("Cannot start: %1").arg(problem));
+        emit errorOccurred(RunCause::Setup, tr("Cannot start: %1").arg(problem));
         return;
     }
     trialActive_ = true;

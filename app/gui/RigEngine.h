@@ -5,6 +5,7 @@
 #pragma once
 
 #include "RigSetup.h"
+#include "RunCause.h"
 #include "TeamSnapshot.h"
 #include "rig/Rig.h"
 
@@ -75,8 +76,8 @@ signals:
     void legEnded(coopdyna::LegRecord leg);
     void runStarted(int run, QString sessionDirectory);
     void sessionResumed(coopdyna::TrialSetup setup, int run, long tick);
-    void errorOccurred(QString cause, QString message);
-    void causeCleared(QString cause);
+    void errorOccurred(coopdyna::RunCause cause, QString message);
+    void causeCleared(coopdyna::RunCause cause);
 
 private:
     void connectRig();
@@ -88,7 +89,7 @@ private:
     std::function<void(const rig::RigTrialSupervisor&)> lastLook(const QString& verb);
     void stopTrial(const QString& verb);
     void setState(EngineState state);
-    void reportOnce(const QString& cause, const QString& message);
+    void reportOnce(RunCause cause, const QString& message);
     void record(const QString& event); // an events.log line, on the recorder's thread
     // A checkpoint text the rig thread wrote for run `run` of trial `trial`, to the recorder after
     // the legs it counts (`last`: also after that trial was stopped).
@@ -118,7 +119,7 @@ private:
     long trial_ = 0;
     bool trialActive_ = false;
     int run_ = 0;
-    QStringList reported_;
+    QList<RunCause> reported_;
     double cameraFps_ = 0;         // as the camera measures it
     double trackingMs_ = 0;        // the tracker's time for the newest frame
     QList<double> posesPerSecond_; // per robot, as the tracker counts them

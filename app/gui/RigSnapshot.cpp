@@ -26,33 +26,49 @@ std::string commandText(const DriveCommand& c) {
     return text;
 }
 
+std::optional<RunCause> runCauseOf(rig::PauseCause cause) {
+    switch (cause) {
+    case rig::PauseCause::None:
+        return std::nullopt;
+    case rig::PauseCause::EmergencyStop:
+        return RunCause::EmergencyStop;
+    case rig::PauseCause::LinkLost:
+        return RunCause::LinkLost;
+    case rig::PauseCause::TrackingLost:
+        return RunCause::TrackingLost;
+    case rig::PauseCause::Placement:
+        return RunCause::Placement;
+    }
+    return std::nullopt;
+}
+
 // The supervisor's causes that hold, as the window's typed faults (the E-STOP is a state, not a
 // fault): tracking names the lost robots, placement names each robot and the cell it belongs in.
 std::vector<RunCauseNotice> rigFaults(const rig::RigTrialSupervisor& s) {
     std::vector<RunCauseNotice> faults;
     for (const rig::PauseCause c : s.causes()) {
-        switch (c) {
-        case rig::PauseCause::LinkLost:
-            faults.push_back({RunCause::LinkLost, {}});
-            break;
-        case rig::PauseCause::TrackingLost: {
+        const std::optional<RunCause> cause = runCauseOf(c);
+        if (!cause || !isRigFault(*cause)) continue;
+        switch (*cause) {
+        case RunCause::TrackingLost: {
             std::string who = s.lostRobots().size() == 1 ? "robot " : "robots ";
             for (std::size_t i = 0; i < s.lostRobots().size(); ++i)
                 who += (i ? ", " : "") + std::to_string(s.lostRobots()[i] + 1);
-            faults.push_back({RunCause::TrackingLost, s.lostRobots().empty() ? "" : who});
+            faults.push_back({*cause, s.lostRobots().empty() ? "" : who});
             break;
         }
-        case rig::PauseCause::Placement: {
+        case RunCause::Placement: {
             std::string lines = s.placementAfterOutage()
                                     ? "Before the trial goes on, put each robot back where its "
                                       "agent believes it is: "
                                     : "Resumed: ";
             for (std::size_t i = 0; i < s.misplaced().size(); ++i)
                 lines += (i ? "; " : "") + s.misplaced()[i];
-            faults.push_back({RunCause::Placement, lines});
+            faults.push_back({*cause, lines});
             break;
         }
         default:
+            faults.push_back({*cause, {}});
             break;
         }
     }

@@ -8,6 +8,7 @@ TrialEngine::TrialEngine(QObject* parent)
     qRegisterMetaType<LegRecord>();
     qRegisterMetaType<EngineState>();
     qRegisterMetaType<TeamSnapshotPtr>();
+    qRegisterMetaType<RunCause>();
     thread_.setObjectName(QStringLiteral("engine"));
     worker_->moveToThread(&thread_);
     EngineWorker* w = worker_.get();

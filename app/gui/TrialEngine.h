@@ -39,7 +39,7 @@ signals:
     void snapshotReady(coopdyna::TeamSnapshotPtr snapshot);
     void legEnded(coopdyna::LegRecord leg);
     void runStarted(int run, QString sessionDirectory);
-    void errorOccurred(QString cause, QString message);
+    void errorOccurred(coopdyna::RunCause cause, QString message);
     void sessionResumed(coopdyna::TrialSetup setup, int run, long tick);
 
     // To the worker (queued).

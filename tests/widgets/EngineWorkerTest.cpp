@@ -144,7 +144,7 @@ private slots:
         engine.setSetup(setup);
         engine.start();
         QVERIFY(errors.wait(5000));
-        QCOMPARE(errors.last().at(0).toString(), QStringLiteral("setup"));
+        QVERIFY(errors.last().at(0).value<RunCause>() == RunCause::Setup);
         QVERIFY(errors.last().at(1).toString().contains(QStringLiteral("cannot reach the goal")));
         QTest::qWait(50);
         QVERIFY(states.isEmpty());
@@ -219,7 +219,7 @@ private slots:
         QVERIFY(waitForState(states, EngineState::Finished, 20000));
         QTRY_COMPARE(legs.count(), 8);
         QCOMPARE(errors.count(), 1);
-        QCOMPARE(errors.at(0).at(0).toString(), QStringLiteral("recording"));
+        QVERIFY(errors.at(0).at(0).value<RunCause>() == RunCause::Recording);
         QVERIFY(errors.at(0).at(1).toString().contains(blocker));
     }
 };
