@@ -40,6 +40,7 @@ if(COOPDYNA_BUILD_GUI)
   add_library(coopdyna_figure_commands STATIC
     cli/FigureCommand.cpp
     cli/AblationFigure.cpp
+    cli/CurvesFigure.cpp
     cli/PlotCharts.cpp
     cli/StudyFigures.cpp
     ${PROJECT_SOURCE_DIR}/resources/coopdyna.qrc

@@ -4,6 +4,7 @@
 #include "TeamSnapshot.h"
 #include "cli/AblationFigure.h"
 #include "cli/CliSupport.h"
+#include "cli/CurvesFigure.h"
 #include "cli/PlotCharts.h"
 #include "cli/StudyFigures.h"
 #include "experiment/GridExecutor.h"
@@ -294,7 +295,7 @@ int runFigureCommand(const QStringList& args) {
         "a "
         "sweep CSV (docs/study.md).");
     p.addHelpOption();
-    p.addPositionalArgument("figure", "1, 4, 5, study, ablation or deadlock-rules");
+    p.addPositionalArgument("figure", "1, 4, 5, study, ablation, deadlock-rules or curves");
     p.addOptions({
         {"out", "The PNG to write (default figure-N.png).", "FILE"},
         {"maze", "The maze (default: the figure's own, built in).", "FILE"},
@@ -303,6 +304,10 @@ int runFigureCommand(const QStringList& args) {
         {"csv", "study, ablation, deadlock-rules: the sweep CSV to read (repeatable).", "FILE"},
         {"out-dir", "study: the folder for the PNGs (default .).", "DIR", "."},
         {"prefix", "study: file name prefix (default study-).", "TEXT", "study-"},
+        {"label", "curves: the legend of each --csv, in order (default: the file name).", "TEXT"},
+        {"shortest", "curves: the shortest path, drawn dashed (and the table's multiples).",
+         "STEPS"},
+        {"title", "curves: the chart's title.", "TEXT"},
     });
     if (!p.parse(args)) throw BadInput(p.errorText().toStdString()); // takes the positional figure
     if (p.isSet("help")) {
@@ -313,7 +318,7 @@ int runFigureCommand(const QStringList& args) {
         throw std::logic_error("the figure command needs a QApplication (makeFigureApplication)");
     const QStringList positional = p.positionalArguments();
     if (positional.size() != 1)
-        throw BadInput("give one figure: 1, 4, 5, study, ablation or deadlock-rules");
+        throw BadInput("give one figure: 1, 4, 5, study, ablation, deadlock-rules or curves");
     const QString which = positional.front();
     const std::uint64_t seed = unsignedOption(p, "seed");
     if (which == "ablation") {
@@ -332,6 +337,23 @@ int runFigureCommand(const QStringList& args) {
         std::printf("%s\nwrote %s\n", deadlockRulesTable(cells, "random").c_str(), qPrintable(out));
         return kExitOk;
     }
+    if (which == "curves") {
+        if (!p.isSet("csv")) throw BadInput("curves: --csv FILE is required");
+        const QStringList files = p.values("csv"), labels = p.values("label");
+        if (!labels.isEmpty() && labels.size() != files.size())
+            throw BadInput("curves: give one --label per --csv (or none)");
+        std::vector<Curve> curves;
+        for (int i = 0; i < files.size(); ++i)
+            curves.push_back(readCurve(files[i], labels.isEmpty() ? files[i] : labels[i]));
+        std::optional<double> shortest;
+        if (p.isSet("shortest")) shortest = doubleOption(p, "shortest");
+        const QString out = p.isSet("out") ? p.value("out") : QStringLiteral("curves.png");
+        renderCurvesFigure(curves, shortest,
+                           p.isSet("title") ? p.value("title") : QStringLiteral("Steps per trial"),
+                           out);
+        std::printf("%s\nwrote %s\n", curvesTable(curves, shortest).c_str(), qPrintable(out));
+        return kExitOk;
+    }
     if (which == "study") {
         if (!p.isSet("csv")) throw BadInput("study: --csv FILE is required");
         const QStringList written =
@@ -346,8 +368,9 @@ int runFigureCommand(const QStringList& args) {
     else if (which == "4" || which == "5")
         defaultMaze = QStringLiteral(":/coopdyna/mazes/paper-two-robots.maze");
     else
-        throw BadInput("'" + which.toStdString() +
-                       "' is not a figure: give 1, 4, 5, study, ablation or deadlock-rules");
+        throw BadInput(
+            "'" + which.toStdString() +
+            "' is not a figure: give 1, 4, 5, study, ablation, deadlock-rules or curves");
     const int runs = static_cast<int>(integerOption(p, "runs", 1, 100000));
     const Maze maze = loadMaze(p.isSet("maze") ? p.value("maze") : defaultMaze);
     if (robotHomes(maze, which == "1" ? 1 : 2).empty())

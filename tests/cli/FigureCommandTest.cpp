@@ -4,6 +4,7 @@
 
 #include "cli/AblationFigure.h"
 #include "cli/CliSupport.h"
+#include "cli/CurvesFigure.h"
 #include "cli/PlotCharts.h"
 #include "cli/StudyFigures.h"
 #include "files/MazeFile.h"
@@ -423,4 +424,45 @@ TEST(DeadlockRulesData, TotalsLastTrialAndTheRatioToTheRandomRule) {
     EXPECT_EQ(image.size(), QSize(1440, 420));
     EXPECT_TRUE(hasColourNear(image, cli::seriesColour(0)));
     EXPECT_TRUE(hasColourNear(image, cli::seriesColour(1)));
+}
+
+TEST(CurvesData, MeanLegPerTrialOverRunsRobotsAndLegsAndOnePanelPerPrefix) {
+    QTemporaryDir dir;
+    auto write = [&](const QString& name, const QByteArray& text) {
+        QFile f(dir.filePath(name));
+        EXPECT_TRUE(f.open(QIODevice::WriteOnly));
+        f.write(text);
+        return dir.filePath(name);
+    };
+    const QString a = write("a.csv", "run,robot,trial,leg,steps,deadlocks,forced\n"
+                                     "1,1,1,forward,100,0,0\n"
+                                     "1,1,1,back,50,0,0\n"
+                                     "1,2,1,forward,30,0,0\n"
+                                     "2,1,1,forward,20,0,0\n"
+                                     "1,1,2,forward,12,0,0\n"
+                                     "2,1,2,back,8,0,0\n");
+    const cli::Curve c = cli::readCurve(a, "map: rule");
+    ASSERT_EQ(c.meanSteps.size(), 2u);
+    EXPECT_DOUBLE_EQ(c.meanSteps[0], 50); // (100 + 50 + 30 + 20) / 4 legs
+    EXPECT_DOUBLE_EQ(c.meanSteps[1], 10);
+    EXPECT_EQ(c.runs, 2);
+    const std::string table = cli::curvesTable({c}, 10.0);
+    EXPECT_NE(table.find("1\t50.0 (5.00x)"), std::string::npos) << table;
+    EXPECT_NE(table.find("2\t10.0 (1.00x)"), std::string::npos) << table;
+    // Two panels (the label's prefix), side by side, each with its own colours.
+    cli::Curve other = c;
+    other.label = "other map: rule";
+    cli::renderCurvesFigure({c, other}, 10.0, "t", dir.filePath("c.png"));
+    const QImage image(dir.filePath("c.png"));
+    EXPECT_EQ(image.size(), QSize(1440, 440));
+    EXPECT_TRUE(hasColourNear(image, cli::seriesColour(0)));
+    // A malformed row names the file and the line.
+    const QString bad =
+        write("bad.csv", "run,robot,trial,leg,steps\n1,1,1,forward,9\n1,1,x,back,3\n");
+    try {
+        cli::readCurve(bad, "bad");
+        ADD_FAILURE() << "accepted a bad row";
+    } catch (const cli::BadInput& e) {
+        EXPECT_NE(std::string(e.what()).find("bad.csv:3:"), std::string::npos) << e.what();
+    }
 }
