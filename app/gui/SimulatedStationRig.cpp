@@ -192,6 +192,9 @@ private:
         }
         measure();
         showFrame(nowMs);
+        // The observer's snapshots stopped `--planning auto`'s thread: it plans on until the next
+        // tick's cycles.
+        if (mode_ == Mode::Decide) supervisor_->resumePlanning();
     }
 
     // Rates over windows of at least half a second of wall time.
