@@ -164,7 +164,10 @@ RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPos
                            bool linkUp) {
     const auto began = Clock::now();
     stopWait_ = 0;
-    if (!firstUpdate_) { // the planning thread has not started yet
+    if (!firstUpdate_) {
+        // The planning thread may already run (a snapshot's resumePlanning() before this first
+        // update): stop it before the counters are read.
+        holdPlanning();
         firstUpdate_ = began;
         lastDue_ = began;
         for (const RobotRun& robot : team_.robots()) {
