@@ -1,6 +1,7 @@
 #include "cli/AblationFigure.h"
 
 #include "cli/CliSupport.h"
+#include "cli/CsvHeader.h"
 #include "cli/PlotCharts.h"
 
 #include <QFile>
@@ -70,20 +71,12 @@ std::vector<AblationCell> readAblation(const QStringList& csvFiles) {
     std::map<std::string, Acc> acc;
     for (const QString& path : csvFiles) {
         QFile file(path);
-        if (!file.open(QIODevice::ReadOnly | QIODevice::Text))
-            throw BadInput(path.toStdString() + ": cannot read");
-        const QList<QByteArray> header = file.readLine().trimmed().split(',');
-        auto col = [&](const char* name) {
-            const int i = static_cast<int>(header.indexOf(name));
-            if (i < 0)
-                throw BadInput(path.toStdString() + ":1: no column '" + name +
-                               "' (a sweep CSV of studies/ablation.json?)");
-            return i;
-        };
+        const CsvHeader header(file, path, "a sweep CSV of studies/ablation.json?");
+        auto col = [&](const char* name) { return header.column(name); };
         const int cVariant = col("variant"), cMax = col("max_steps"), cRun = col("run"),
                   cRobot = col("robot"), cTrial = col("trial"), cLeg = col("leg"),
                   cSteps = col("steps");
-        const int cDeadlocks = static_cast<int>(header.indexOf("deadlocks")); // optional
+        const int cDeadlocks = header.optionalColumn("deadlocks"); // optional
         int line = 1;
         while (!file.atEnd()) {
             ++line;

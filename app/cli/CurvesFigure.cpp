@@ -1,6 +1,7 @@
 #include "cli/CurvesFigure.h"
 
 #include "cli/CliSupport.h"
+#include "cli/CsvHeader.h"
 #include "cli/PlotCharts.h"
 
 #include <QFile>
@@ -12,16 +13,8 @@ namespace coopdyna::cli {
 
 Curve readCurve(const QString& csvPath, const QString& label) {
     QFile file(csvPath);
-    if (!file.open(QIODevice::ReadOnly | QIODevice::Text))
-        throw BadInput(csvPath.toStdString() + ": cannot read");
-    const QList<QByteArray> header = file.readLine().trimmed().split(',');
-    auto col = [&](const char* name) {
-        const int i = static_cast<int>(header.indexOf(name));
-        if (i < 0)
-            throw BadInput(csvPath.toStdString() + ":1: no column '" + name +
-                           "' (an `experiment --csv` file?)");
-        return i;
-    };
+    const CsvHeader header(file, csvPath, "an `experiment --csv` file?");
+    auto col = [&](const char* name) { return header.column(name); };
     const int cRun = col("run"), cTrial = col("trial"), cSteps = col("steps");
     std::map<int, std::pair<double, int>> trials; // trial -> (steps, legs)
     std::map<int, bool> runs;
