@@ -14,10 +14,11 @@ add_library(coopdyna_widgets STATIC
   LearningCurvesView.cpp
   RobotsTableModel.cpp
   NoticeBanner.cpp
+  NoticeKey.cpp
   RunCause.cpp
   CalibrationSession.cpp
   LensCalibrationDialog.cpp
 )
 target_include_directories(coopdyna_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(coopdyna_widgets PUBLIC coopdyna_engine Qt6::Widgets Qt6::Charts)
+target_link_libraries(coopdyna_widgets PUBLIC coopdyna_engine coopdyna_devices Qt6::Widgets Qt6::Charts)
 target_link_libraries(coopdyna_widgets PUBLIC coopdyna_vision)

@@ -3,6 +3,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QToolButton>
+#include <algorithm>
 
 namespace coopdyna {
 
@@ -26,13 +27,14 @@ NoticeBanner::NoticeBanner(QWidget* parent) : QWidget(parent) {
     hide();
 }
 
-bool NoticeBanner::report(const QString& cause, const QString& message) {
-    const qsizetype i = causes_.indexOf(cause);
+bool NoticeBanner::report(const NoticeKey& cause, const QString& message) {
+    const auto it = std::find(causes_.begin(), causes_.end(), cause);
+    const qsizetype i = it == causes_.end() ? -1 : it - causes_.begin();
     if (i >= 0 && messages_[i] == message) return false;
     if (i >= 0) {
         messages_[i] = message;
     } else {
-        causes_ << cause;
+        causes_.push_back(cause);
         messages_ << message;
         ++reports_;
     }
@@ -42,17 +44,21 @@ bool NoticeBanner::report(const QString& cause, const QString& message) {
     return true;
 }
 
-void NoticeBanner::clearCause(const QString& cause) {
-    const qsizetype i = causes_.indexOf(cause);
-    if (i < 0) return;
-    causes_.removeAt(i);
-    messages_.removeAt(i);
+bool NoticeBanner::isActive(const NoticeKey& cause) const {
+    return std::find(causes_.begin(), causes_.end(), cause) != causes_.end();
+}
+
+void NoticeBanner::clearCause(const NoticeKey& cause) {
+    const auto it = std::find(causes_.begin(), causes_.end(), cause);
+    if (it == causes_.end()) return;
+    messages_.removeAt(it - causes_.begin());
+    causes_.erase(it);
     refresh();
 }
 
-void NoticeBanner::clearCausesStartingWith(const QString& prefix) {
-    for (const QString& c : QStringList(causes_))
-        if (c.startsWith(prefix)) clearCause(c);
+void NoticeBanner::clearRefusals() {
+    for (const NoticeKey& c : std::vector<NoticeKey>(causes_))
+        if (isRefusal(c)) clearCause(c);
 }
 
 void NoticeBanner::refresh() {

@@ -7,47 +7,6 @@
 
 namespace coopdyna {
 
-bool isRigFault(RunCause cause) {
-    switch (cause) {
-    case RunCause::LinkLost:
-    case RunCause::CameraGone:
-    case RunCause::TrackingLost:
-    case RunCause::Placement:
-        return true;
-    default:
-        return false;
-    }
-}
-
-QString runCauseKey(RunCause cause) {
-    switch (cause) {
-    case RunCause::OperatorPause:
-        return QStringLiteral("paused");
-    case RunCause::OperatorStop:
-    case RunCause::HardwarePause:
-        return QStringLiteral("stopped");
-    case RunCause::EmergencyStop:
-        return QStringLiteral("estop");
-    case RunCause::Finished:
-        return QStringLiteral("finished");
-    case RunCause::LinkLost:
-        return QStringLiteral("rig-LinkLost");
-    case RunCause::CameraGone:
-        return QStringLiteral("camera");
-    case RunCause::TrackingLost:
-        return QStringLiteral("rig-TrackingLost");
-    case RunCause::Placement:
-        return QStringLiteral("rig-Placement");
-    case RunCause::Setup:
-        return QStringLiteral("setup");
-    case RunCause::Resume:
-        return QStringLiteral("resume");
-    case RunCause::Recording:
-        return QStringLiteral("recording");
-    }
-    return QStringLiteral("?");
-}
-
 QString runCauseTitle(RunCause cause) {
     switch (cause) {
     case RunCause::OperatorPause:

@@ -3,6 +3,8 @@
 #include "learning/DynaAgent.h"
 #include "learning/WorldModel.h"
 
+#include <algorithm>
+
 namespace coopdyna {
 
 const char* engineStateName(EngineState state) {
@@ -21,6 +23,11 @@ const char* engineStateName(EngineState state) {
         return "E-STOP";
     }
     return "?";
+}
+
+bool TeamSnapshot::holds(RunCause cause) const {
+    return std::any_of(faults.begin(), faults.end(),
+                       [cause](const RunCauseNotice& f) { return f.cause == cause; });
 }
 
 void copyAgentTables(RobotSnapshot& r, const DynaAgent& agent) {

@@ -72,15 +72,16 @@ struct TeamSnapshot {
     std::vector<RobotSnapshot> robots;
 
     // The rig's rates (rig only): camera frames per second, tracking milliseconds per frame,
-    // control cycles per second; and why the trial is paused, if it is (empty otherwise).
+    // control cycles per second.
     bool rig = false;
     double cameraFps = 0;
     double trackingMsPerFrame = 0;
     double controlRate = 0;
-    std::string pauseCause; // the supervisor's first cause, by name ("radio link lost")
-    // Every fault of the rig that holds now (RunCause.h: LinkLost, CameraGone, TrackingLost,
-    // Placement) with its detail, most urgent first: all of them are shown until each clears.
+    // Why the trial is held: every fault of the rig that holds now (files/RunCause.h: LinkLost,
+    // CameraGone, TrackingLost, Placement) with its detail, most urgent first; all of them are
+    // shown until each clears (the E-STOP is the state, EngineState::EmergencyStopped).
     std::vector<RunCauseNotice> faults;
+    bool holds(RunCause cause) const;
     // Rig time (simulated rig): rig seconds per wall second; rates per rig second beside the wall
     // ones when it is not 1.
     double timeScale = 1.0;

@@ -4,6 +4,7 @@
 #include "cli/LearnerOptions.h"
 #include "experiment/TrialStatistics.h"
 #include "files/MazeFile.h"
+#include "files/SessionEventLog.h"
 #include "rig/CameraPoseSource.h"
 #include "rig/HardwareRig.h"
 #include "rig/RigConfigFile.h"
@@ -69,6 +70,11 @@ void printTable(const TrialStatistics& stats, int robots, int trials) {
     }
 }
 
+// "rig: paused cause=link-lost t=3.2 | radio link lost": an event as events.log has it, on stderr.
+void logRigEvent(const SessionEvent& event) {
+    std::fprintf(stderr, "rig: %s\n", qPrintable(formatSessionEvent(event)));
+}
+
 // The hardware rig (rig::HardwareRig, as the GUI's): a real camera (or coopdyna-robotsim's MJPEG)
 // tracked on the rig's tracking thread, the supervisor on its engine thread, the radio worker on
 // its own; this (main) thread only prints and waits.
@@ -90,22 +96,32 @@ bool runHardware(const QCommandLineParser& p, const Maze& maze, const Experiment
     // A pose older than half a second is lost: the trial pauses (section 3.3 ran at about 5 Hz).
     settings.staleAfter = 0.5;
     rig::HardwareRig hardware(settings);
+    // The keys of the session's events.log (files/SessionEventLog.h), as the window records them.
     QObject::connect(&hardware, &rig::HardwareRig::cameraError, &hardware,
                      [](const QString& message) {
-                         std::fprintf(stderr, "rig: camera: %s\n", qPrintable(message));
+                         logRigEvent(sessionEvent(SessionEventType::Fault, RunCause::CameraGone,
+                                                  QStringLiteral("camera: ") + message));
                      });
     QObject::connect(
-        &hardware, &rig::HardwareRig::radioError, &hardware,
-        [](const QString& message) { std::fprintf(stderr, "rig: %s\n", qPrintable(message)); });
+        &hardware, &rig::HardwareRig::radioError, &hardware, [](const QString& message) {
+            logRigEvent(sessionEvent(SessionEventType::Fault, RunCause::LinkLost, message));
+        });
     QEventLoop loop;
     bool finished = false;
     QObject::connect(&hardware, &rig::HardwareRig::legEnded, &loop,
                      [&](const LegRecord& leg) { onLeg(leg); });
-    QObject::connect(&hardware, &rig::HardwareRig::pauseReported, &loop, [](const QString& reason) {
-        // "running" when the pause ends; else the cause, naming lost robots or the camera.
-        std::fprintf(stderr, "rig: %s\n",
-                     reason == QLatin1String("running") ? "resumed" : qPrintable(reason));
-    });
+    // The cause comes first, then its text ("running" when the pause ends; else the cause, naming
+    // lost robots or the camera, or the robots still to be placed).
+    rig::PauseCause pause = rig::PauseCause::None;
+    std::optional<RunCause> held;
+    QObject::connect(&hardware, &rig::HardwareRig::pauseChanged, &loop,
+                     [&](rig::PauseCause cause) { pause = cause; });
+    QObject::connect(&hardware, &rig::HardwareRig::pauseReported, &loop,
+                     [&](const QString& reason) {
+                         logRigEvent(pauseChangeEvent(
+                             rig::runCauseOf(pause), held,
+                             pause == rig::PauseCause::None ? QStringLiteral("resumed") : reason));
+                     });
     QObject::connect(&hardware, &rig::HardwareRig::finished, &loop, [&] {
         finished = true;
         loop.quit();
@@ -304,10 +320,13 @@ int runRigCommand(const QStringList& args) {
     }
 
     supervisor.onLegEnded = onLeg;
+    std::optional<RunCause> held;
     supervisor.onPauseChanged = [&](rig::PauseCause cause) {
-        std::fprintf(stderr, "rig: %s at t=%.1f s\n",
-                     cause == rig::PauseCause::None ? "resumed" : rig::pauseCauseName(cause),
-                     rig.time());
+        const QString text = cause == rig::PauseCause::None
+                                 ? QStringLiteral("resumed")
+                                 : QString::fromStdString(supervisor.pauseReason());
+        logRigEvent(pauseChangeEvent(rig::runCauseOf(cause), held, text)
+                        .with("t", QString::number(rig.time(), 'f', 1)));
     };
     std::size_t contactsShown = 0;
     const bool done = rig::runOnSimulatedRig(

@@ -69,9 +69,16 @@ void EngineWorker::setState(EngineState state) {
     emit stateChanged(state);
 }
 
-void EngineWorker::record(const QString& event) {
+void EngineWorker::record(const SessionEvent& event) {
     if (!recorder_) return;
     reportRecordingError(recorder_->recordEvent(event));
+}
+
+void EngineWorker::recordFinished() {
+    record(sessionEvent(SessionEventType::Finished, RunCause::Finished,
+                        tr("run %1 finished after %2 ticks").arg(run_).arg(executor_->ticks()))
+               .with("run", run_)
+               .with("tick", executor_->ticks()));
 }
 
 // Once per run: a full disk would otherwise fail every leg and flood the UI's queue.
@@ -160,7 +167,8 @@ void EngineWorker::checkpoint(bool force) {
 void EngineWorker::start() {
     if (state_ == EngineState::Running) return;
     if (state_ == EngineState::Paused) {
-        record(tr("resumed"));
+        record(sessionEvent(SessionEventType::Resumed, RunCause::OperatorPause, tr("resumed"))
+                   .with("tick", executor_->ticks()));
     } else if (!beginRun()) {
         return;
     }
@@ -206,10 +214,15 @@ void EngineWorker::resumeSession(const QString& sessionDirectory) {
     recorder_->setCappedLegs(resume->cappedLegs);
     recorderDirectory_ = sessionDirectory;
     recordingFailed_ = false;
-    record(tr("run %1 resumed from its checkpoint at tick %2 (legs.csv keeps %3 rows)")
-               .arg(run_)
-               .arg(executor_->ticks())
-               .arg(resume->csvRows));
+    record(sessionEvent(SessionEventType::SessionResumed, std::nullopt,
+                        tr("run %1 resumed from its checkpoint at tick %2 (legs.csv keeps %3 rows)")
+                            .arg(run_)
+                            .arg(executor_->ticks())
+                            .arg(resume->csvRows))
+               .with("run", run_)
+               .with("tick", executor_->ticks())
+               .with("rows", resume->csvRows)
+               .with("runner", "grid"));
     windowTicks_ = 0;
     windowPlanningSteps_ = 0;
     publishClock_.start();
@@ -218,7 +231,9 @@ void EngineWorker::resumeSession(const QString& sessionDirectory) {
         if (leg.run == run_) emit legEnded(leg); // the learning curves start where the run was
     emit runStarted(run_, sessionDirectory);
     if (executor_->finished()) {
-        record(tr("run %1 had finished: nothing to continue").arg(run_));
+        record(sessionEvent(SessionEventType::Finished, RunCause::Finished,
+                            tr("run %1 had finished: nothing to continue").arg(run_))
+                   .with("run", run_));
         setState(EngineState::Finished);
         publish();
         return;
@@ -230,7 +245,9 @@ void EngineWorker::pause() {
     if (state_ != EngineState::Running) return;
     timer_->stop();
     checkpoint(true);
-    record(tr("paused at tick %1").arg(executor_->ticks()));
+    record(sessionEvent(SessionEventType::Paused, RunCause::OperatorPause,
+                        tr("paused at tick %1").arg(executor_->ticks()))
+               .with("tick", executor_->ticks()));
     setState(EngineState::Paused);
     publish();
 }
@@ -244,7 +261,7 @@ void EngineWorker::step() {
     tickOnce();
     if (executor_->finished()) {
         checkpoint(true);
-        record(tr("run %1 finished after %2 ticks").arg(run_).arg(executor_->ticks()));
+        recordFinished();
         setState(EngineState::Finished);
     }
     publish();
@@ -254,7 +271,9 @@ void EngineWorker::stop() {
     if (!active()) return;
     timer_->stop();
     checkpoint(true);
-    record(tr("stopped at tick %1").arg(executor_->ticks()));
+    record(sessionEvent(SessionEventType::Stopped, RunCause::OperatorStop,
+                        tr("stopped at tick %1").arg(executor_->ticks()))
+               .with("tick", executor_->ticks()));
     setState(EngineState::Stopped);
     publish();
 }
@@ -264,7 +283,10 @@ void EngineWorker::emergencyStop() {
     abort_->store(false);
     qCWarning(lcEngine) << "E-STOP";
     const bool wasActive = active();
-    record(executor_ ? tr("E-STOP at tick %1").arg(executor_->ticks()) : tr("E-STOP"));
+    SessionEvent estop =
+        sessionEvent(SessionEventType::Stopped, RunCause::EmergencyStop,
+                     executor_ ? tr("E-STOP at tick %1").arg(executor_->ticks()) : tr("E-STOP"));
+    record(executor_ ? estop.with("tick", executor_->ticks()) : estop);
     setState(EngineState::EmergencyStopped);
     emit emergencyStopped();
     if (wasActive) checkpoint(true); // after the stop is announced: a big checkpoint takes a while
@@ -300,7 +322,7 @@ void EngineWorker::onTimer() {
     if (executor_->finished()) {
         timer_->stop();
         checkpoint(true);
-        record(tr("run %1 finished after %2 ticks").arg(run_).arg(executor_->ticks()));
+        recordFinished();
         setState(EngineState::Finished);
         publish();
         return;

@@ -63,7 +63,8 @@ private:
     void setState(EngineState state);
     void publish();
     void restartClock();
-    void record(const QString& event);
+    void record(const SessionEvent& event);
+    void recordFinished();
     void reportRecordingError(const QString& error);
     bool active() const { return state_ == EngineState::Running || state_ == EngineState::Paused; }
 

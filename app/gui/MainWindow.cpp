@@ -146,7 +146,7 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
         status_->setCell(c ? tr("cell (%1, %2)").arg(c->row).arg(c->col) : QString());
     });
     connect(arena_, &ArenaView::editRefused, this, [this] {
-        refuse(QStringLiteral("edit"),
+        refuse(WindowCause::RefusedEdit,
                tr("Cannot edit the maze while a run is going: stop it (F8) first"));
     });
 
@@ -268,7 +268,7 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     models_->setTeam(nullptr);
     updateRunnerLabel();
     for (const QString& problem : setupProblems)
-        reportError(QStringLiteral("robots-config"), problem);
+        reportError(WindowCause::RobotsConfig, problem);
     applyCalibration();
     prepareRig();
     if (!options_.resume.isEmpty())
@@ -303,7 +303,7 @@ void MainWindow::dispatchState(EngineState state, bool fromRig) {
 void MainWindow::pause() {
     const EngineState s = onRig() ? rig_->state() : engine_.state();
     if (s != EngineState::Running) {
-        refuse(QStringLiteral("pause"), tr("Nothing to pause: no trial is running"));
+        refuse(WindowCause::RefusedPause, tr("Nothing to pause: no trial is running"));
         return;
     }
     if (onRig() && rig_->hardware()) stopCause_ = RunCause::HardwarePause;
@@ -316,7 +316,7 @@ void MainWindow::pause() {
 void MainWindow::stop() {
     const EngineState s = onRig() ? rig_->state() : engine_.state();
     if (s != EngineState::Running && s != EngineState::Paused) {
-        refuse(QStringLiteral("stop"), tr("Nothing to stop: no trial is running"));
+        refuse(WindowCause::RefusedStop, tr("Nothing to stop: no trial is running"));
         return;
     }
     stopCause_ = RunCause::OperatorStop;
@@ -326,8 +326,8 @@ void MainWindow::stop() {
         engine_.stop();
 }
 
-void MainWindow::refuse(const QString& what, const QString& message) {
-    reportError(QStringLiteral("refused-") + what, message);
+void MainWindow::refuse(WindowCause what, const QString& message) {
+    reportError(what, message);
 }
 
 void MainWindow::updateRunnerLabel() {
@@ -355,7 +355,7 @@ void MainWindow::showFaults(const std::vector<RunCauseNotice>& faults) {
         if (it == faults.end())
             clearCause(c);
         else
-            banner_->report(runCauseKey(c), runCauseMessage(*it));
+            banner_->report(c, runCauseMessage(*it));
     }
     updateStateLabel();
 }
@@ -368,12 +368,12 @@ void MainWindow::prepareRig() {
     // More robots than the rig has markers for: the rig cannot show or run them (the grid can).
     if (config.robots > rigRobotLimit()) {
         if (onRig())
-            reportError(QStringLiteral("rig-markers"), rigMarkersProblem(config.robots));
+            reportError(WindowCause::RigMarkers, rigMarkersProblem(config.robots));
         else
-            banner_->clearCause(QStringLiteral("rig-markers"));
+            banner_->clearCause(WindowCause::RigMarkers);
         return;
     }
-    banner_->clearCause(QStringLiteral("rig-markers"));
+    banner_->clearCause(WindowCause::RigMarkers);
     if (config.mode == ExperimentMode::Dyna)
         config.mode = ExperimentMode::Symmetric; // preview only
     if (!checkTrialSetup(document_.maze(), config).isEmpty()) return;
@@ -474,7 +474,7 @@ void MainWindow::startOrResume() {
         if (key != lastRunSignature_) curves_->clear();
         lastRunSignature_ = key;
         if (onRig() && setup.config.robots > rigRobotLimit()) {
-            reportError(QStringLiteral("rig-markers"), rigMarkersProblem(setup.config.robots));
+            reportError(WindowCause::RigMarkers, rigMarkersProblem(setup.config.robots));
             return;
         }
         if (onRig()) {
@@ -526,17 +526,17 @@ void MainWindow::emergencyStop() {
     statusBar()->showMessage(tr("E-STOP: all robots stopped"), 10000);
 }
 
-void MainWindow::reportError(const QString& cause, const QString& message) {
-    qCWarning(lcGui).noquote() << cause << message;
+void MainWindow::reportError(const NoticeKey& cause, const QString& message) {
+    qCWarning(lcGui).noquote() << noticeKeyName(cause) << message;
     if (!banner_->report(cause, message)) statusBar()->showMessage(message, 6000);
 }
 
 void MainWindow::reportCause(RunCause cause, const QString& message) {
-    reportError(runCauseKey(cause), message);
+    reportError(cause, message);
 }
 
 void MainWindow::clearCause(RunCause cause) {
-    banner_->clearCause(runCauseKey(cause));
+    banner_->clearCause(cause);
 }
 
 void MainWindow::onStateChanged(EngineState state) {
@@ -560,7 +560,7 @@ void MainWindow::onStateChanged(EngineState state) {
                 : tr("%1 — locked while a run is going: stop it (F8) first").arg(a->statusTip()));
     // A refusal is about the state it was made in; E-STOP and operator pauses/stops say why in the
     // state label.
-    banner_->clearCausesStartingWith(QStringLiteral("refused-"));
+    banner_->clearRefusals();
     if (state != EngineState::Running) showFaults({});
     if (state == EngineState::Running) stopCause_.reset();
     updateStateLabel();
@@ -590,17 +590,17 @@ void MainWindow::openMaze() {
 
 bool MainWindow::openMazeFile(const QString& path) {
     if (state_ == EngineState::Running || state_ == EngineState::Paused) {
-        refuse(QStringLiteral("open"),
+        refuse(WindowCause::RefusedOpen,
                tr("Cannot open a maze while a run is going: stop it first"));
         return false;
     }
     const MazeLoad load = loadMazeFile(path);
     if (!load.maze) {
         // One line for the maze file: a second bad file replaces the first one's error.
-        reportError(QStringLiteral("maze-file"), QString::fromStdString(load.error));
+        reportError(WindowCause::MazeFile, QString::fromStdString(load.error));
         return false;
     }
-    banner_->clearCause(QStringLiteral("maze-file"));
+    banner_->clearCause(WindowCause::MazeFile);
     document_.reset(*load.maze, path);
     return true;
 }
@@ -616,10 +616,10 @@ bool MainWindow::saveMaze(bool askPath) {
         if (!path.endsWith(QLatin1String(".maze"))) path += QStringLiteral(".maze");
     }
     if (const std::string e = saveMazeFile(document_.maze(), path); !e.empty()) {
-        reportError(QStringLiteral("maze-save"), QString::fromStdString(e));
+        reportError(WindowCause::MazeSave, QString::fromStdString(e));
         return false;
     }
-    banner_->clearCause(QStringLiteral("maze-save"));
+    banner_->clearCause(WindowCause::MazeSave);
     document_.setPath(path);
     document_.markSaved();
     QSettings().setValue(QStringLiteral("maze/last"), path);
@@ -644,7 +644,7 @@ void MainWindow::exportCurves(bool png) {
     if (path.isEmpty()) return;
     const QString e = png ? curves_->exportPng(path) : curves_->exportCsv(path);
     if (!e.isEmpty())
-        reportError(QStringLiteral("export"), e);
+        reportError(WindowCause::Export, e);
     else
         statusBar()->showMessage(tr("Exported %1").arg(path), 5000);
 }

@@ -5,6 +5,7 @@
 #include "CalibrationSession.h"
 #include "GuiOptions.h"
 #include "MazeDocument.h"
+#include "NoticeKey.h"
 #include "RigEngine.h"
 #include "RunCause.h"
 #include "TeamSnapshot.h"
@@ -60,9 +61,9 @@ public:
 public slots:
     void startOrResume();
     void emergencyStop();
-    // A banner line per key (window-local keys: "maze-file", "refused-start", ...); the engines'
-    // causes are typed (RunCause.h) and go through reportCause/clearCause.
-    void reportError(const QString& cause, const QString& message);
+    // A banner line per typed key (NoticeKey.h): the engines' causes (RunCause, through
+    // reportCause/clearCause too) and the window's own (WindowCause: files, refusals).
+    void reportError(const coopdyna::NoticeKey& cause, const QString& message);
     void reportCause(coopdyna::RunCause cause, const QString& message);
     void clearCause(coopdyna::RunCause cause);
     // Click-to-calibrate: begin (needs a camera frame), accept the fit, or cancel.
@@ -93,9 +94,9 @@ private:
     void showFaults(const std::vector<RunCauseNotice>& faults);
     void updateStateLabel();
     void updateRunnerLabel();
-    // An action refused, with the reason, in the banner (cause "refused-…"); refusals are stale
-    // once the run's state changes and are cleared then.
-    void refuse(const QString& what, const QString& message);
+    // An action refused, with the reason, in the banner (a WindowCause::Refused…); refusals are
+    // stale once the run's state changes and are cleared then.
+    void refuse(WindowCause what, const QString& message);
     // Settings restored from an earlier session that the rig cannot run are adjusted, with a
     // notice saying what changed.
     void adjustRestoredSettings();

@@ -78,10 +78,10 @@ void MainWindow::applyCalibration() {
 void MainWindow::loadCalibration(const QString& path) {
     const CalibrationLoad load = loadCalibrationFile(path);
     if (!load.calibration) {
-        reportError(QStringLiteral("calibration-file"), QString::fromStdString(load.error));
+        reportError(WindowCause::CalibrationFile, QString::fromStdString(load.error));
         return;
     }
-    banner_->clearCause(QStringLiteral("calibration-file"));
+    banner_->clearCause(WindowCause::CalibrationFile);
     calibration_ = *load.calibration;
     calibratedShape_ = document_.maze().shape();
     calibratedCellSide_ = document_.maze().cellSide();
@@ -90,16 +90,16 @@ void MainWindow::loadCalibration(const QString& path) {
 
 void MainWindow::beginCalibration() {
     if (lastFrame_.isNull()) {
-        refuse(QStringLiteral("calibrate"), tr("Cannot calibrate: no camera image yet"));
+        refuse(WindowCause::RefusedCalibrate, tr("Cannot calibrate: no camera image yet"));
         return;
     }
     const EngineState s = rig_->state();
     if (s == EngineState::Running || s == EngineState::Paused) {
-        refuse(QStringLiteral("calibrate"),
+        refuse(WindowCause::RefusedCalibrate,
                tr("Cannot calibrate while a trial runs on the rig: stop it (F8) first"));
         return;
     }
-    banner_->clearCause(QStringLiteral("refused-calibrate"));
+    banner_->clearCause(WindowCause::RefusedCalibrate);
     std::optional<PlaneHomography> previous;
     if (calibration_ || !rig_->hardware()) previous = overlayHomography();
     calibrating_ = std::make_unique<CalibrationSession>(document_.maze(), lastFrame_.width(),
@@ -158,7 +158,7 @@ bool MainWindow::acceptCalibration() {
     QDir().mkpath(sessionDirectory_);
     const QString path = QDir(sessionDirectory_).filePath(QStringLiteral("calibration.json"));
     if (const std::string e = saveCalibrationFile(*calibration_, path); !e.empty())
-        reportError(QStringLiteral("calibration-save"), QString::fromStdString(e));
+        reportError(WindowCause::CalibrationSave, QString::fromStdString(e));
     else
         statusBar()->showMessage(tr("Calibration accepted (RMS %1 px), saved as %2")
                                      .arg(calibration_->rmsPx, 0, 'f', 2)
@@ -177,7 +177,7 @@ void MainWindow::cancelCalibration() {
 
 void MainWindow::saveCalibrationAs() {
     if (!calibration_) {
-        reportError(QStringLiteral("calibration-save"),
+        reportError(WindowCause::CalibrationSave,
                     tr("No calibration to save: calibrate or load one first"));
         return;
     }
@@ -185,7 +185,7 @@ void MainWindow::saveCalibrationAs() {
                                                       tr("Calibration (*.json)"));
     if (path.isEmpty()) return;
     if (const std::string e = saveCalibrationFile(*calibration_, path); !e.empty())
-        reportError(QStringLiteral("calibration-save"), QString::fromStdString(e));
+        reportError(WindowCause::CalibrationSave, QString::fromStdString(e));
     else
         statusBar()->showMessage(tr("Saved %1").arg(path), 5000);
 }

@@ -77,7 +77,7 @@ void MainWindow::adjustRestoredSettings() {
     c.robots = limit;
     if (c.robots > 1 && c.mode != ExperimentMode::Cooperative) c.mode = ExperimentMode::Cooperative;
     controls_->setConfig(c);
-    reportError(QStringLiteral("settings"),
+    reportError(WindowCause::Settings,
                 tr("The saved settings had %1 robots; the rig's markers describe %2, so robots is "
                    "now %2 (the grid executor runs any number; --robots-config gives markers for "
                    "more)")

@@ -21,7 +21,8 @@ void RigEngine::connectRig() {
         cameraDown_ = true;
         cameraMessage_ = message;
         framesAgain_.invalidate();
-        record(tr("camera: %1").arg(message));
+        record(sessionEvent(SessionEventType::Fault, RunCause::CameraGone,
+                            tr("camera: %1").arg(message)));
         reportOnce(RunCause::CameraGone,
                    trialActive_ || sim_
                        ? runCauseMessage({RunCause::CameraGone, message.toStdString()})
@@ -37,7 +38,8 @@ void RigEngine::connectRig() {
     // away") are the detail of the link-lost line, not a line of their own: one cause, one line.
     connect(rig, &rig::Rig::radioError, this, [this](const QString& message) {
         radioMessage_ = message.startsWith(QLatin1String("radio: ")) ? message.mid(7) : message;
-        record(tr("radio: %1").arg(radioMessage_));
+        record(sessionEvent(SessionEventType::Fault, RunCause::LinkLost,
+                            tr("radio: %1").arg(radioMessage_)));
     });
     connect(rig, &rig::Rig::radioConnected, this, [this] { radioMessage_.clear(); });
     connect(rig, &rig::Rig::legEnded, this, [this](const LegRecord& leg) {
@@ -50,13 +52,17 @@ void RigEngine::connectRig() {
     connect(rig, &rig::Rig::trialRefused, this, [this](const QString& message) {
         emit errorOccurred(RunCause::Setup, tr("Cannot run on the rig: %1").arg(message));
         if (!trialActive_) return; // the preview's
+        record(sessionEvent(SessionEventType::Stopped, RunCause::Setup,
+                            tr("Cannot run on the rig: %1").arg(message)));
         trialActive_ = false;
         ++trial_;
         setState(EngineState::Stopped);
     });
     connect(rig, &rig::Rig::finished, this, [this] {
         if (!trialActive_) return;
-        record(tr("run %1 finished").arg(run_));
+        record(sessionEvent(SessionEventType::Finished, RunCause::Finished,
+                            tr("run %1 finished").arg(run_))
+                   .with("run", run_));
         if (!recorder_) return setState(EngineState::Finished);
         // Finished once the session's files are: the end's checkpoint (queued before this) counts
         // every row.
@@ -83,7 +89,8 @@ void RigEngine::onFrame(const VideoFrame& frame, double trackingMs) {
     if (cameraDown_ && framesAgain_.elapsed() >= 200) {
         cameraDown_ = false;
         reported_.removeAll(RunCause::CameraGone);
-        record(tr("camera: frames again"));
+        record(sessionEvent(SessionEventType::Cleared, RunCause::CameraGone,
+                            tr("camera: frames again")));
         emit causeCleared(RunCause::CameraGone);
     }
     emit frameReady(toImage(frame.image));
@@ -94,8 +101,6 @@ void RigEngine::onFrame(const VideoFrame& frame, double trackingMs) {
 // the camera's, whichever of this pause and the camera's own report comes first.
 void RigEngine::onPause(rig::PauseCause cause) {
     if (!trialActive_) return;
-    record(cause == rig::PauseCause::None ? tr("rig resumed")
-                                          : tr("rig paused: %1").arg(rig::pauseCauseName(cause)));
     if (cause == rig::PauseCause::TrackingLost && !sim_ &&
         (cameraDown_ || !lastFrameClock_.isValid() || lastFrameClock_.elapsed() > 400)) {
         if (!cameraDown_) cameraMessage_ = tr("no frames from %1").arg(settings_.camera);
@@ -104,6 +109,16 @@ void RigEngine::onPause(rig::PauseCause cause) {
         reportOnce(RunCause::CameraGone,
                    runCauseMessage({RunCause::CameraGone, cameraMessage_.toStdString()}));
     }
+    // In events.log a "tracking lost" while the camera is down is the camera's, as in the banner.
+    std::optional<RunCause> now = rig::runCauseOf(cause);
+    if (now == RunCause::TrackingLost && cameraDown_) now = RunCause::CameraGone;
+    if (now == RunCause::EmergencyStop) return; // recorded as the stop it is
+    record(pauseChangeEvent(now, rigPause_,
+                            now ? tr("rig paused: %1")
+                                      .arg(now == RunCause::CameraGone
+                                               ? runCauseTitle(*now)
+                                               : QString::fromLatin1(rig::pauseCauseName(cause)))
+                                : tr("rig resumed")));
 }
 
 void RigEngine::publish(const std::shared_ptr<TeamSnapshot>& snap, long trial) {

@@ -85,7 +85,7 @@ void RigEngine::reportOnce(RunCause cause, const QString& message) {
     emit errorOccurred(cause, message);
 }
 
-void RigEngine::record(const QString& event) {
+void RigEngine::record(const SessionEvent& event) {
     if (recorder_) recorder_->post([event](SessionRecorder& r) { return r.recordEvent(event); });
 }
 
@@ -125,7 +125,7 @@ void RigEngine::start() {
     if (state_ == EngineState::Running) return;
     if (state_ == EngineState::Paused && rig_->canPause()) {
         rig_->setPaused(false);
-        record(tr("resumed"));
+        record(sessionEvent(SessionEventType::Resumed, RunCause::OperatorPause, tr("resumed")));
         setState(EngineState::Running);
         return;
     }
@@ -134,14 +134,17 @@ void RigEngine::start() {
 
 void RigEngine::pause() {
     if (state_ != EngineState::Running) return;
-    if (!rig_->canPause()) return stop();
-    rig_->setPaused(true, lastLook(QStringLiteral("paused")));
+    if (!rig_->canPause()) { // the hardware rig: Pause stops the run
+        stopTrial(RunCause::HardwarePause);
+        return setState(EngineState::Stopped);
+    }
+    rig_->setPaused(true, lastLook(SessionEventType::Paused, RunCause::OperatorPause));
     setState(EngineState::Paused);
 }
 
 void RigEngine::stop() {
     if (state_ != EngineState::Running && state_ != EngineState::Paused) return;
-    stopTrial(QStringLiteral("stopped"));
+    stopTrial(RunCause::OperatorStop);
     setState(EngineState::Stopped);
 }
 
@@ -150,7 +153,7 @@ void RigEngine::emergencyStop() {
     // Straight to the radio thread (stop frames to all robots) and to the supervisor.
     rig_->setEmergencyStop(true);
     qCWarning(lcRigSession) << "E-STOP";
-    record(tr("E-STOP"));
+    record(sessionEvent(SessionEventType::Stopped, RunCause::EmergencyStop, tr("E-STOP")));
     setState(EngineState::EmergencyStopped);
 }
 
@@ -179,17 +182,21 @@ void RigEngine::setTrackingDropout(int robot, int keepOneIn) {
 
 // On the rig's thread once the robots have stop: the decision the trial ended at, and a checkpoint
 // when no drive is active (mid-drive the previous checkpoint stands).
-std::function<void(const rig::RigTrialSupervisor&)> RigEngine::lastLook(const QString& verb) {
-    return [this, verb, run = run_, trial = trial_,
+std::function<void(const rig::RigTrialSupervisor&)> RigEngine::lastLook(SessionEventType type,
+                                                                        RunCause cause) {
+    return [this, type, cause, run = run_, trial = trial_,
             recording = recorder_ != nullptr](const rig::RigTrialSupervisor& s) {
         std::shared_ptr<const std::string> text;
         if (recording && s.betweenSteps() && !s.awaitingPlacement())
             text = std::make_shared<const std::string>(writeCheckpoint(s.team()));
         QMetaObject::invokeMethod(
             this,
-            [this, verb, run, trial, text, ticks = s.ticks()] {
+            [this, type, cause, run, trial, text, ticks = s.ticks()] {
                 if (run != run_) return;
-                record(tr("%1 at decision %2").arg(verb).arg(ticks));
+                const QString verb =
+                    type == SessionEventType::Paused ? tr("paused") : tr("stopped");
+                record(sessionEvent(type, cause, tr("%1 at decision %2").arg(verb).arg(ticks))
+                           .with("decision", ticks));
                 if (text) postCheckpoint(run, trial, text, true);
             },
             Qt::QueuedConnection);
@@ -198,10 +205,10 @@ std::function<void(const rig::RigTrialSupervisor&)> RigEngine::lastLook(const QS
 
 // Ends the trial without waiting: the rig stops the robots on its own threads. What the rig thread
 // still queues for it is dropped (snapshots, checkpoints: trial_ moves on), but its last look.
-void RigEngine::stopTrial(const QString& verb) {
+void RigEngine::stopTrial(std::optional<RunCause> cause) {
     trialActive_ = false;
-    rig_->stopTrial(verb.isEmpty() ? std::function<void(const rig::RigTrialSupervisor&)>{}
-                                   : lastLook(verb));
+    rig_->stopTrial(cause ? lastLook(SessionEventType::Stopped, *cause)
+                          : std::function<void(const rig::RigTrialSupervisor&)>{});
     ++trial_;
 }
 
@@ -285,7 +292,7 @@ void RigEngine::startTrial(const SessionResume* resume) {
         return;
     }
     // A stopped trial's last look was taken at its stop; an E-stopped or finished one has none.
-    stopTrial(QString());
+    stopTrial(std::nullopt);
     std::unique_ptr<rig::RigTrialSupervisor> supervisor;
     try {
         supervisor = std::make_unique<rig::RigTrialSupervisor>(
@@ -315,6 +322,7 @@ void RigEngine::startTrial(const SessionResume* resume) {
         ++run_;
     }
     reported_.clear();
+    rigPause_.reset();
     radioMessage_.clear();
 
     // The recorder writes on its own thread, in the order of the posts: the legs, events and
@@ -333,24 +341,32 @@ void RigEngine::startTrial(const SessionResume* resume) {
             r.setCappedLegs(capped);
             return QString();
         });
-        record(tr("run %1 resumed on the %2 from its checkpoint at decision %3 (legs.csv keeps %4 "
-                  "rows)%5")
-                   .arg(run_)
-                   .arg(rigName)
-                   .arg(supervisor->ticks())
-                   .arg(resume->csvRows)
-                   .arg(rig_->placesRobots()
-                            ? QString()
-                            : tr("; waiting until every robot is in its checkpoint cell")));
+        record(sessionEvent(SessionEventType::SessionResumed, std::nullopt,
+                            tr("run %1 resumed on the %2 from its checkpoint at decision %3 "
+                               "(legs.csv keeps %4 rows)%5")
+                                .arg(run_)
+                                .arg(rigName)
+                                .arg(supervisor->ticks())
+                                .arg(resume->csvRows)
+                                .arg(rig_->placesRobots()
+                                         ? QString()
+                                         : tr("; waiting until every robot is in its checkpoint "
+                                              "cell")))
+                   .with("run", run_)
+                   .with("decision", supervisor->ticks())
+                   .with("rows", resume->csvRows)
+                   .with("runner", sim_ ? "sim" : "hardware"));
     } else if (recorder_) {
-        recorder_->post([run = run_, maze = t.maze, config = t.config,
-                         calibration = setup_->calibrationJson,
-                         event = tr("rig: %1").arg(rig_->describe())](SessionRecorder& r) {
-            QString e = r.beginRun(run, maze, config);
-            if (e.isEmpty()) e = writeCalibration(r.directory(), run, calibration);
-            if (e.isEmpty()) e = r.recordEvent(event);
-            return e;
-        });
+        recorder_->post(
+            [run = run_, maze = t.maze, config = t.config, calibration = setup_->calibrationJson,
+             event = sessionEvent(SessionEventType::Rig, std::nullopt,
+                                  tr("rig: %1").arg(rig_->describe()))
+                         .with("runner", sim_ ? "sim" : "hardware")](SessionRecorder& r) {
+                QString e = r.beginRun(run, maze, config);
+                if (e.isEmpty()) e = writeCalibration(r.directory(), run, calibration);
+                if (e.isEmpty()) e = r.recordEvent(event);
+                return e;
+            });
     }
     checkpointDue_->store(false);
     const long decisions = supervisor->ticks();
@@ -359,7 +375,9 @@ void RigEngine::startTrial(const SessionResume* resume) {
         for (const LegRecord& leg : resume->keptLegs)
             if (leg.run == run_) emit legEnded(leg);
         emit runStarted(run_, recorder_ ? recorder_->directory() : QString());
-        record(tr("run %1 had finished: nothing to continue").arg(run_));
+        record(sessionEvent(SessionEventType::Finished, RunCause::Finished,
+                            tr("run %1 had finished: nothing to continue").arg(run_))
+                   .with("run", run_));
         setState(EngineState::Finished);
         return;
     }

@@ -7,6 +7,7 @@
 #include "RigSetup.h"
 #include "RunCause.h"
 #include "TeamSnapshot.h"
+#include "files/SessionEventLog.h"
 #include "rig/Rig.h"
 
 #include <QElapsedTimer>
@@ -84,13 +85,15 @@ private:
     void startTrial(const SessionResume* resume);
     void finishResume(const QString& directory, std::shared_ptr<SessionResume> resume,
                       const QString& error);
-    // Ends the trial; `verb` ("stopped", "paused"): recorded with the decision it ended at, and a
-    // checkpoint when every robot stands in its cell.
-    std::function<void(const rig::RigTrialSupervisor&)> lastLook(const QString& verb);
-    void stopTrial(const QString& verb);
+    // Ends the trial (`type` Paused or Stopped, for `cause`): recorded with the decision it ended
+    // at, and a checkpoint when every robot stands in its cell.
+    std::function<void(const rig::RigTrialSupervisor&)> lastLook(SessionEventType type,
+                                                                 RunCause cause);
+    // Ends the trial; with a cause, it takes the last look (none: a trial that ended itself).
+    void stopTrial(std::optional<RunCause> cause);
     void setState(EngineState state);
     void reportOnce(RunCause cause, const QString& message);
-    void record(const QString& event); // an events.log line, on the recorder's thread
+    void record(const SessionEvent& event); // an events.log line, on the recorder's thread
     // A checkpoint text the rig thread wrote for run `run` of trial `trial`, to the recorder after
     // the legs it counts (`last`: also after that trial was stopped).
     void postCheckpoint(int run, long trial, std::shared_ptr<const std::string> text, bool last);
@@ -120,14 +123,15 @@ private:
     bool trialActive_ = false;
     int run_ = 0;
     QList<RunCause> reported_;
-    double cameraFps_ = 0;         // as the camera measures it
-    double trackingMs_ = 0;        // the tracker's time for the newest frame
-    QList<double> posesPerSecond_; // per robot, as the tracker counts them
-    bool cameraDown_ = false;      // the camera lost its stream and no frame came since
-    QString cameraMessage_;        // why the camera is down (the camera's words)
-    QString radioMessage_;         // why the radio is down (the port's words)
-    QElapsedTimer lastFrameClock_; // since the tracker's last frame reached the UI
-    QElapsedTimer framesAgain_;    // since the first frame after the camera went down
+    std::optional<RunCause> rigPause_; // what holds the robots, as events.log last said
+    double cameraFps_ = 0;             // as the camera measures it
+    double trackingMs_ = 0;            // the tracker's time for the newest frame
+    QList<double> posesPerSecond_;     // per robot, as the tracker counts them
+    bool cameraDown_ = false;          // the camera lost its stream and no frame came since
+    QString cameraMessage_;            // why the camera is down (the camera's words)
+    QString radioMessage_;             // why the radio is down (the port's words)
+    QElapsedTimer lastFrameClock_;     // since the tracker's last frame reached the UI
+    QElapsedTimer framesAgain_;        // since the first frame after the camera went down
     double timeScale_ = 1.0;
 };
 

@@ -26,22 +26,6 @@ std::string commandText(const DriveCommand& c) {
     return text;
 }
 
-std::optional<RunCause> runCauseOf(rig::PauseCause cause) {
-    switch (cause) {
-    case rig::PauseCause::None:
-        return std::nullopt;
-    case rig::PauseCause::EmergencyStop:
-        return RunCause::EmergencyStop;
-    case rig::PauseCause::LinkLost:
-        return RunCause::LinkLost;
-    case rig::PauseCause::TrackingLost:
-        return RunCause::TrackingLost;
-    case rig::PauseCause::Placement:
-        return RunCause::Placement;
-    }
-    return std::nullopt;
-}
-
 // The supervisor's causes that hold, as the window's typed faults (the E-STOP is a state, not a
 // fault): tracking names the lost robots, placement names each robot and the cell it belongs in.
 std::vector<RunCauseNotice> rigFaults(const rig::RigTrialSupervisor& s) {
@@ -96,8 +80,6 @@ std::shared_ptr<TeamSnapshot> rigSnapshot(const RigSetup& setup, const rig::RigT
     snap->run = run;
     snap->tick = s.ticks();
     snap->rig = true;
-    snap->pauseCause =
-        s.pause() == rig::PauseCause::None ? std::string() : rig::pauseCauseName(s.pause());
     snap->faults = rigFaults(s);
     int id = 0;
     for (const RobotRun& robot : s.robots()) {

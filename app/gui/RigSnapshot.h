@@ -24,8 +24,6 @@ inline constexpr qint64 kRigCheckpointIntervalMs = 1000;
 QImage toImage(const cv::Mat& bgr);
 // "stop", "drive, turn +0.10", "turn -0.30".
 std::string commandText(const DriveCommand& c);
-// The one mapping of the supervisor's pause causes onto the window's: None -> nothing.
-std::optional<RunCause> runCauseOf(rig::PauseCause cause);
 // The supervisor's causes that hold, as the window's typed faults (the E-STOP is a state, not a
 // fault): tracking names the lost robots, placement names each robot and the cell it belongs in.
 std::vector<RunCauseNotice> rigFaults(const rig::RigTrialSupervisor& s);

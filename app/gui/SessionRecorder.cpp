@@ -87,11 +87,16 @@ QString SessionRecorder::beginRun(int run, const Maze& maze, const ExperimentCon
     file.write(QJsonDocument(json).toJson());
     if (!file.commit())
         return QStringLiteral("%1: cannot write: %2").arg(file.fileName(), file.errorString());
-    return recordEvent(QStringLiteral("run %1 started (%2, %3 robot(s), seed %4)")
-                           .arg(run)
-                           .arg(QString::fromLatin1(modeName(config.mode)))
-                           .arg(config.robots)
-                           .arg(config.seed));
+    return recordEvent(sessionEvent(SessionEventType::Started, std::nullopt,
+                                    QStringLiteral("run %1 started (%2, %3 robot(s), seed %4)")
+                                        .arg(run)
+                                        .arg(QString::fromLatin1(modeName(config.mode)))
+                                        .arg(config.robots)
+                                        .arg(config.seed))
+                           .with("run", run)
+                           .with("mode", QString::fromLatin1(modeName(config.mode)))
+                           .with("robots", config.robots)
+                           .with("seed", QString::number(config.seed)));
 }
 
 QString SessionRecorder::recordLeg(const LegRecord& leg) {
@@ -130,10 +135,11 @@ QString SessionRecorder::writeCheckpoint(int run, const ExperimentConfig& config
     return {};
 }
 
-QString SessionRecorder::recordEvent(const QString& text) {
+QString SessionRecorder::recordEvent(const SessionEvent& event) {
     if (QString e = open(); !e.isEmpty()) return e;
-    const QByteArray line =
-        (QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs) + ' ' + text + '\n').toUtf8();
+    const QByteArray line = (QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs) + ' ' +
+                             formatSessionEvent(event) + '\n')
+                                .toUtf8();
     if (events_->write(line) != line.size() || !events_->flush())
         return QStringLiteral("%1: cannot write: %2")
             .arg(events_->fileName(), events_->errorString());

@@ -4,6 +4,7 @@
 
 #include "experiment/ExperimentConfig.h"
 #include "experiment/GridExecutor.h"
+#include "files/SessionEventLog.h"
 #include "grid/Maze.h"
 
 #include <QFile>
@@ -34,7 +35,8 @@ public:
     // Each returns an empty string on success, else what went wrong (naming the file).
     QString beginRun(int run, const Maze& maze, const ExperimentConfig& config);
     QString recordLeg(const LegRecord& leg);
-    QString recordEvent(const QString& text);
+    // One events.log line: the time, then the event (files/SessionEventLog.h).
+    QString recordEvent(const SessionEvent& event);
     // <session>/checkpoint.txt (SessionResume.h), atomically: run `run`'s executor and the number
     // of legs.csv rows written so far, for `coopdyna --resume SESSION`. A rig run's team is
     // checkpointed only between two decision steps (RigTrialSupervisor::betweenSteps).

@@ -24,6 +24,22 @@ const char* pauseCauseName(PauseCause cause) {
     return "?";
 }
 
+std::optional<RunCause> runCauseOf(PauseCause cause) {
+    switch (cause) {
+    case PauseCause::None:
+        return std::nullopt;
+    case PauseCause::EmergencyStop:
+        return RunCause::EmergencyStop;
+    case PauseCause::LinkLost:
+        return RunCause::LinkLost;
+    case PauseCause::TrackingLost:
+        return RunCause::TrackingLost;
+    case PauseCause::Placement:
+        return RunCause::Placement;
+    }
+    return std::nullopt;
+}
+
 namespace {
 
 // The configuration checked before the team is built from it.

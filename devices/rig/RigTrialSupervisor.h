@@ -5,6 +5,7 @@
 #include "control/PositionHeadingController.h"
 #include "experiment/ExperimentConfig.h"
 #include "experiment/GridExecutor.h"
+#include "files/RunCause.h"
 #include "grid/Maze.h"
 
 #include <chrono>
@@ -22,6 +23,9 @@ namespace coopdyna::rig {
 // "Resuming a rig session").
 enum class PauseCause { None, EmergencyStop, LinkLost, TrackingLost, Placement };
 const char* pauseCauseName(PauseCause cause);
+// The one mapping onto the run's typed causes (files/RunCause.h), for the window's faults,
+// events.log and coopdyna-cli run's log: None -> nothing.
+std::optional<RunCause> runCauseOf(PauseCause cause);
 
 class PlanningThread;
 

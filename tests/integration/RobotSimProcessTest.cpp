@@ -1,3 +1,4 @@
+#include "files/SessionEventLog.h"
 #include "radio/RadioLink.h"
 #include "support/CliProcess.h"
 
@@ -7,6 +8,7 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
+#include <algorithm>
 #include <csignal>
 #include <gtest/gtest.h>
 #include <iostream>
@@ -17,6 +19,17 @@
 using namespace coopdyna;
 
 namespace {
+
+// The events coopdyna-cli run logged ("rig: paused cause=tracking-lost | ..."), as
+// files/SessionEventLog.h parses events.log's; other "rig: " lines are not events.
+std::vector<SessionEvent> rigEvents(const QByteArray& err) {
+    std::vector<SessionEvent> events;
+    for (const QByteArray& line : err.split('\n'))
+        if (line.startsWith("rig: "))
+            if (std::optional<SessionEvent> e = parseSessionEvent(QString::fromUtf8(line.mid(5))))
+                events.push_back(std::move(*e));
+    return events;
+}
 
 struct PoseLine {
     double time = 0;
@@ -278,7 +291,7 @@ TEST(RobotSimProcess, TheCliExitsInBoundedTimeWhenRobotsimFreezesMidTrial) {
         [&] {
             cli.waitForReadyRead(10);
             err += cli.readAllStandardError();
-            return err.contains("rig: resumed") || cli.state() == QProcess::NotRunning;
+            return err.contains("rig: resumed cause=") || cli.state() == QProcess::NotRunning;
         },
         10000);
     const auto simPid = static_cast<pid_t>(sim.processId());
@@ -297,8 +310,16 @@ TEST(RobotSimProcess, TheCliExitsInBoundedTimeWhenRobotsimFreezesMidTrial) {
               << " ms after its start (--max-seconds " << maxSeconds << ")\n";
     EXPECT_EQ(cli.exitCode(), 1) << err.toStdString();
     EXPECT_TRUE(err.contains("did not finish within --max-seconds")) << err.toStdString();
-    EXPECT_TRUE(err.contains("rig: tracking lost: robot 1 (camera: no frame for more than 0.5 s)"))
-        << err.toStdString();
+    // The pause is logged with its typed cause (the keys of events.log) and the camera's words.
+    const std::vector<SessionEvent> events = rigEvents(err);
+    EXPECT_TRUE(std::any_of(events.begin(), events.end(), [](const SessionEvent& e) {
+        return e.type == SessionEventType::Paused && e.cause == RunCause::TrackingLost &&
+               e.text ==
+                   QLatin1String("tracking lost: robot 1 (camera: no frame for more than 0.5 s)");
+    })) << err.toStdString();
+    EXPECT_TRUE(std::any_of(events.begin(), events.end(), [](const SessionEvent& e) {
+        return e.type == SessionEventType::Resumed && e.cause == RunCause::TrackingLost;
+    })) << err.toStdString(); // the start-up pause ended
     EXPECT_GE(exitMs, maxSeconds * 1000);
     EXPECT_LT(exitMs, maxSeconds * 1000 + 6000) << err.toStdString();
 }

@@ -3,6 +3,7 @@
 #include "SessionRecorder.h"
 #include "TrialEngine.h"
 #include "files/MazeFile.h"
+#include "files/SessionEventLog.h"
 #include "grid/MazeFormat.h"
 
 #include <QDir>
@@ -198,6 +199,69 @@ private slots:
         const QString log = QString::fromUtf8(events.readAll());
         QVERIFY(log.contains(QStringLiteral("run 1 started")));
         QVERIFY(log.contains(QStringLiteral("run 1 finished")));
+    }
+
+    // events.log names every pause, resume and stop by its typed cause (files/SessionEventLog.h):
+    // the recorded file parses line by line into the run's history, with the tick of each.
+    void theEventLogNamesEachPauseResumeAndStopByItsCause() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const QString dir = tmp.filePath(QStringLiteral("session"));
+        TrialEngine engine;
+        QSignalSpy states(&engine, &TrialEngine::stateChanged);
+        engine.setTicksPerSecond(300);
+        TrialSetup setup = paperSetup(dir);
+        setup.config.trials = 2;
+        engine.setSetup(setup);
+        engine.start();
+        QVERIFY(waitForState(states, EngineState::Running));
+        engine.pause();
+        QVERIFY(waitForState(states, EngineState::Paused));
+        engine.start();
+        QVERIFY(waitForState(states, EngineState::Running));
+        engine.stop();
+        QVERIFY(waitForState(states, EngineState::Stopped));
+        engine.start(); // run 2
+        QVERIFY(waitForState(states, EngineState::Running));
+        engine.emergencyStop();
+        QVERIFY(waitForState(states, EngineState::EmergencyStopped));
+        engine.setTicksPerSecond(0);
+        engine.start(); // run 3, to its end
+        QVERIFY(waitForState(states, EngineState::Finished, 20000));
+
+        const std::vector<SessionEventLine> lines =
+            loadSessionEvents(QDir(dir).filePath(QStringLiteral("events.log")));
+        using T = SessionEventType;
+        const std::vector<std::pair<T, std::optional<RunCause>>> expected = {
+            {T::Started, std::nullopt},
+            {T::Paused, RunCause::OperatorPause},
+            {T::Resumed, RunCause::OperatorPause},
+            {T::Stopped, RunCause::OperatorStop},
+            {T::Started, std::nullopt},
+            {T::Stopped, RunCause::EmergencyStop},
+            {T::Started, std::nullopt},
+            {T::Finished, RunCause::Finished}};
+        QCOMPARE(lines.size(), expected.size());
+        for (std::size_t i = 0; i < lines.size(); ++i) {
+            const SessionEvent& e = lines[i].event;
+            QVERIFY2(
+                e.type == expected[i].first && e.cause == expected[i].second,
+                qPrintable(QStringLiteral("line %1: %2").arg(i + 1).arg(formatSessionEvent(e))));
+            if (i > 0) QVERIFY(lines[i].time >= lines[i - 1].time);
+        }
+        QCOMPARE(lines[0].event.field("run"), QStringLiteral("1"));
+        QCOMPARE(lines[0].event.field("robots"), QStringLiteral("2"));
+        QCOMPARE(lines[0].event.field("seed"), QStringLiteral("7"));
+        QCOMPARE(lines[4].event.field("run"), QStringLiteral("2"));
+        QCOMPARE(lines[7].event.field("run"), QStringLiteral("3"));
+        // The pause and its resume at the same tick; the stop later; each says it in words too.
+        bool ok = false;
+        const long paused = lines[1].event.field("tick").toLong(&ok);
+        QVERIFY(ok && paused > 0);
+        QCOMPARE(lines[2].event.field("tick").toLong(), paused);
+        QVERIFY(lines[3].event.field("tick").toLong() >= paused);
+        QCOMPARE(lines[1].event.text, QStringLiteral("paused at tick %1").arg(paused));
+        QVERIFY(lines[5].event.text.startsWith(QStringLiteral("E-STOP at tick ")));
     }
 
     void aRecordingFailureIsReportedOnceAndTheRunGoesOn() {

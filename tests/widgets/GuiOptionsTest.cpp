@@ -107,28 +107,28 @@ private slots:
     // a new text for a listed cause replaces its line (counted once), a cleared cause's line goes.
     void theBannerListsEachActiveCauseOnce() {
         NoticeBanner banner;
-        QVERIFY(banner.report("serial", "port gone"));
-        QVERIFY(!banner.report("serial", "port gone"));
-        QVERIFY(banner.report("camera", "camera gone"));
+        QVERIFY(banner.report(RunCause::LinkLost, "port gone"));
+        QVERIFY(!banner.report(RunCause::LinkLost, "port gone"));
+        QVERIFY(banner.report(RunCause::CameraGone, "camera gone"));
         QCOMPARE(banner.reportCount(), 2);
         QCOMPARE(banner.text(), QStringLiteral("port gone\ncamera gone"));
-        QVERIFY(banner.report("serial", "port gone again")); // replaced, not stacked
+        QVERIFY(banner.report(RunCause::LinkLost, "port gone again")); // replaced, not stacked
         QCOMPARE(banner.reportCount(), 2);
         QCOMPARE(banner.text(), QStringLiteral("port gone again\ncamera gone"));
-        banner.clearCause("serial");
-        QCOMPARE(banner.causes(), QStringList{"camera"});
+        banner.clearCause(RunCause::LinkLost);
+        QVERIFY(banner.causes() == std::vector<NoticeKey>{RunCause::CameraGone});
         QCOMPARE(banner.text(), QStringLiteral("camera gone"));
-        QVERIFY(banner.report("serial", "port gone a second time"));
+        QVERIFY(banner.report(RunCause::LinkLost, "port gone a second time"));
         QCOMPARE(banner.reportCount(), 3);
         QCOMPARE(banner.text(), QStringLiteral("camera gone\nport gone a second time"));
-        banner.clearCause("camera");
-        banner.clearCause("serial");
+        banner.clearCause(RunCause::CameraGone);
+        banner.clearCause(RunCause::LinkLost);
         QVERIFY(banner.isHidden());
-        banner.report("refused-edit", "cannot edit");
-        banner.report("refused-stop", "nothing to stop");
-        banner.report("camera", "camera gone");
-        banner.clearCausesStartingWith("refused-");
-        QCOMPARE(banner.causes(), QStringList{"camera"});
+        banner.report(WindowCause::RefusedEdit, "cannot edit");
+        banner.report(WindowCause::RefusedStop, "nothing to stop");
+        banner.report(RunCause::CameraGone, "camera gone");
+        banner.clearRefusals();
+        QVERIFY(banner.causes() == std::vector<NoticeKey>{RunCause::CameraGone});
     }
 };
 

@@ -415,7 +415,7 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("Camera gone")),
                                  8000);
         QTRY_VERIFY_WITH_TIMEOUT(
-            team()->pauseCause == "tracking lost" && team()->robots[0].lastCommand == "stop", 5000);
+            team()->holds(RunCause::CameraGone) && team()->robots[0].lastCommand == "stop", 5000);
         QTRY_COMPARE_WITH_TIMEOUT(*team()->robots[0].posesPerSecond, 0.0,
                                   3000); // no frames, no poses
         QCOMPARE(window.rig().state(),
@@ -440,7 +440,7 @@ private slots:
         // 2. The stream is back on the same URL.
         QVERIFY(rig.reopenStream());
         probe.reset();
-        QTRY_VERIFY_WITH_TIMEOUT(team()->pauseCause.empty() && *team()->robots[0].tracked, 15000);
+        QTRY_VERIFY_WITH_TIMEOUT(team()->faults.empty() && *team()->robots[0].tracked, 15000);
         QTRY_VERIFY_WITH_TIMEOUT(!window.banner()->isVisible(), 5000); // the cause is resolved
         QTRY_VERIFY_WITH_TIMEOUT(team()->robots[0].lastCommand != "stop", 10000);
         QTRY_VERIFY_WITH_TIMEOUT(*team()->robots[0].posesPerSecond > 3, 5000); // 15 fps camera

@@ -180,7 +180,7 @@ private slots:
         window.startOrResume();
         QVERIFY(waitForState(states, EngineState::Running));
         QCOMPARE(status->stateText(), QStringLiteral("running"));
-        QVERIFY(!window.banner()->isActive(QStringLiteral("refused-stop"))); // stale: cleared
+        QVERIFY(!window.banner()->isActive(WindowCause::RefusedStop)); // stale: cleared
         window.pause();
         QVERIFY(waitForState(states, EngineState::Paused));
         QCOMPARE(status->stateText(), QStringLiteral("paused by the operator"));
@@ -196,7 +196,7 @@ private slots:
         window.stop();
         QVERIFY(waitForState(states, EngineState::Stopped));
         QCOMPARE(status->stateText(), QStringLiteral("stopped by the operator"));
-        QVERIFY(!window.banner()->isActive(QStringLiteral("refused-edit")));
+        QVERIFY(!window.banner()->isActive(WindowCause::RefusedEdit));
         QVERIFY(!window.banner()->isVisible() ||
                 !window.banner()->text().contains(QStringLiteral("Cannot edit")));
         window.startOrResume();
@@ -229,7 +229,7 @@ private slots:
                  qPrintable(window.banner()->text()));
         QVERIFY(window.document().maze() == before);
         QVERIFY(window.openMazeFile(QStringLiteral(COOPDYNA_MAZE_DIR "/figure1-4x4.maze")));
-        QVERIFY(!window.banner()->isActive(QStringLiteral("maze-file")));
+        QVERIFY(!window.banner()->isActive(WindowCause::MazeFile));
         QVERIFY(!window.banner()->isVisible());
     }
 

@@ -382,7 +382,7 @@ private slots:
             const TeamSnapshotPtr t = window.arenaView()->team();
             QVERIFY(t && t->robots.size() == 1);
             QCOMPARE(t->robots[0].lastCommand, std::string("stop"));
-            QCOMPARE(t->pauseCause, std::string("waiting for the robots to be placed"));
+            QVERIFY(t->holds(RunCause::Placement));
             QCOMPARE(t->tick, 0L);
         }
         QCOMPARE(fileBytes(sessionCheckpointPath(dir)), checkpointBytes);

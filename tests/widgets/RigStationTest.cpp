@@ -9,6 +9,7 @@
 #include "StatusFields.h"
 #include "TrialControlsPanel.h"
 #include "files/MazeFile.h"
+#include "files/SessionEventLog.h"
 #include "support/EventLoopProbe.h"
 #include "support/TestSettings.h"
 #include "vision/CalibrationFile.h"
@@ -203,13 +204,13 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("Camera gone")),
                                  5000);
         QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team() &&
-                                     window.arenaView()->team()->pauseCause == "tracking lost" &&
+                                     window.arenaView()->team()->holds(RunCause::CameraGone) &&
                                      !*window.arenaView()->team()->robots.front().tracked,
                                  5000);
         const double cameraGone = probe.maxHeldMs();
         const std::string cameraGoneWhy = probe.summary();
         window.rig().setCameraGone(false);
-        QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->pauseCause.empty(), 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->faults.empty(), 5000);
 
         // 3. E-STOP (Esc): the rig stops every robot at once.
         probe.reset();
@@ -307,7 +308,7 @@ private slots:
                                      window.arenaView()->team()->robots.front().linkUp &&
                                      !*window.arenaView()->team()->robots.front().linkUp,
                                  5000);
-        QCOMPARE(window.arenaView()->team()->pauseCause, std::string("radio link lost"));
+        QVERIFY(window.arenaView()->team()->holds(RunCause::LinkLost));
     }
 
     // The camera gone and the radio lost together: the banner lists both, the state label names
@@ -348,6 +349,46 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(!window.banner()->isVisible(), 5000);
         QTRY_VERIFY_WITH_TIMEOUT(status->stateText() == QStringLiteral("running"), 5000);
         QTRY_VERIFY_WITH_TIMEOUT(status->cameraText().endsWith(QStringLiteral("fps")), 5000);
+
+        // events.log says the same by the typed causes' keys: each change of what holds the robots
+        // (the most urgent first), the camera's fault and its end, then the operator's stop.
+        window.stop();
+        const QString log = QDir(window.sessionDirectory()).filePath(QStringLiteral("events.log"));
+        using T = SessionEventType;
+        const auto has = [](const std::vector<SessionEventLine>& lines, T type, RunCause cause) {
+            return std::any_of(lines.begin(), lines.end(), [&](const SessionEventLine& l) {
+                return l.event.type == type && l.event.cause == cause;
+            });
+        };
+        QTRY_VERIFY_WITH_TIMEOUT(has(loadSessionEvents(log), T::Stopped, RunCause::OperatorStop),
+                                 5000);
+        const std::vector<SessionEventLine> lines = loadSessionEvents(log);
+        std::vector<std::pair<T, std::optional<RunCause>>> seen;
+        for (const SessionEventLine& l : lines)
+            if (l.event.type == T::Paused || l.event.type == T::Resumed)
+                if (l.event.cause != RunCause::TrackingLost) // the start's, before the first frame
+                    seen.emplace_back(l.event.type, l.event.cause);
+        const std::vector<std::pair<T, std::optional<RunCause>>> held = {
+            {T::Paused, RunCause::LinkLost},
+            {T::Paused, RunCause::CameraGone},
+            {T::Resumed, RunCause::CameraGone}};
+        QString got;
+        for (const auto& [type, cause] : seen)
+            got += QString::fromLatin1(sessionEventKey(type)) + ' ' +
+                   QString::fromLatin1(runCauseKey(*cause)) + QStringLiteral("; ");
+        // The camera may hold the robots before the link is cut, or the link first.
+        QVERIFY2(seen == held ||
+                     (seen.size() == 4 &&
+                      seen.front() == std::pair{T::Paused, std::optional{RunCause::CameraGone}} &&
+                      std::equal(held.begin(), held.end(), seen.begin() + 1)),
+                 qPrintable(got));
+        QVERIFY(has(lines, T::Fault, RunCause::CameraGone));
+        QVERIFY(has(lines, T::Cleared, RunCause::CameraGone));
+        QVERIFY(lines.front().event.type == T::Started);
+        const SessionEventLine& stop = lines.back();
+        QCOMPARE(stop.event.type, T::Stopped);
+        QVERIFY(stop.event.text.startsWith(QStringLiteral("stopped at decision ")));
+        QVERIFY(!stop.event.field(QStringLiteral("decision")).isEmpty());
     }
 
     // At time scale 20 the camera field counts the frames the window shows per wall second (at most

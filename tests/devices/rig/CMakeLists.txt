@@ -6,6 +6,7 @@ add_executable(rig_tests
   RigResumeTest.cpp
   RigConfigFileTest.cpp
   ExperimentConfigJsonTest.cpp
+  SessionEventLogTest.cpp
   RigAutoPlanningTest.cpp
 )
 target_link_libraries(rig_tests PRIVATE coopdyna_rig GTest::gtest_main)
