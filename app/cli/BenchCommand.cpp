@@ -125,7 +125,7 @@ int runBenchCommand(const QStringList& args) {
     p.addOptions(latencyBenchOptions());
     if (!p.parse(args)) throw BadInput(p.errorText().toStdString());
     if (p.isSet("help")) {
-        std::fputs(qPrintable(p.helpText()), stdout);
+        printHelp(p, "bench");
         return kExitOk;
     }
     const QStringList what = p.positionalArguments();

@@ -45,7 +45,7 @@ int runCalibrateCameraCommand(const QStringList& argsIn) {
     });
     parseOrThrow(p, args);
     if (p.isSet("help")) {
-        std::fputs(qPrintable(p.helpText()), stdout);
+        printHelp(p, "calibrate-camera");
         std::puts("  --images FILE...             The chessboard photos (at least 3 with the "
                   "whole board).");
         return kExitOk;

@@ -31,7 +31,7 @@ int runCalibrateCommand(const QStringList& args) {
     });
     parseOrThrow(p, args);
     if (p.isSet("help")) {
-        std::fputs(qPrintable(p.helpText()), stdout);
+        printHelp(p, "calibrate");
         return kExitOk;
     }
     if (!p.isSet("points")) throw BadInput("--points FILE is required");

@@ -1,5 +1,6 @@
 #include "cli/CliSupport.h"
 
+#include <QCoreApplication>
 #include <cmath>
 #include <cstdio>
 #include <unistd.h>
@@ -11,6 +12,15 @@ void parseOrThrow(QCommandLineParser& parser, const QStringList& args) {
     if (!parser.positionalArguments().isEmpty())
         throw BadInput("unexpected argument '" +
                        parser.positionalArguments().front().toStdString() + "'");
+}
+
+void printHelp(const QCommandLineParser& parser, const QString& command) {
+    QString help = parser.helpText();
+    const QString program = QCoreApplication::arguments().value(0);
+    const qsizetype at = program.isEmpty() ? -1 : help.indexOf(program);
+    if (at >= 0 && at < help.indexOf('\n'))
+        help.replace(at, program.size(), QStringLiteral("coopdyna-cli ") + command);
+    std::fputs(qPrintable(help), stdout);
 }
 
 double doubleOption(const QCommandLineParser& parser, const QString& name) {

@@ -20,6 +20,9 @@ public:
 
 // Parses `args` (the subcommand name first) or throws BadInput naming the problem.
 void parseOrThrow(QCommandLineParser& parser, const QStringList& args);
+// The command's --help on stdout, its usage line naming it as it is typed: "Usage: coopdyna-cli
+// run [options]" (Qt's own names only the program's path).
+void printHelp(const QCommandLineParser& parser, const QString& command);
 
 double doubleOption(const QCommandLineParser& parser, const QString& name);
 long long integerOption(const QCommandLineParser& parser, const QString& name, long long min,

@@ -224,7 +224,7 @@ int runExperimentCommand(const QStringList& args) {
     p.addOptions(learnerOptions());
     parseOrThrow(p, args);
     if (p.isSet("help")) {
-        std::fputs(qPrintable(p.helpText()), stdout);
+        printHelp(p, "experiment");
         return kExitOk;
     }
     if (!p.isSet("maze")) throw BadInput("--maze FILE is required");

@@ -311,7 +311,7 @@ int runFigureCommand(const QStringList& args) {
     });
     if (!p.parse(args)) throw BadInput(p.errorText().toStdString()); // takes the positional figure
     if (p.isSet("help")) {
-        std::fputs(qPrintable(p.helpText()), stdout);
+        printHelp(p, "figure");
         return kExitOk;
     }
     if (!qobject_cast<QApplication*>(QCoreApplication::instance()))

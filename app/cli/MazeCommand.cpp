@@ -42,7 +42,7 @@ int runMazeImport(const QStringList& args) {
     rest.removeAt(1);                                                // "import"
     if (!p.parse(rest)) throw BadInput(p.errorText().toStdString()); // one positional argument
     if (p.isSet("help")) {
-        std::fputs(qPrintable(p.helpText()), stdout);
+        printHelp(p, "maze import");
         return kExitOk;
     }
     if (p.positionalArguments().size() != 1)
@@ -95,7 +95,7 @@ int runMazeCommand(const QStringList& args) {
     rest.removeAt(1); // "generate"
     parseOrThrow(p, rest);
     if (p.isSet("help")) {
-        std::fputs(qPrintable(p.helpText()), stdout);
+        printHelp(p, "maze generate");
         return kExitOk;
     }
     for (const char* required : {"kind", "rows", "cols", "seed", "out"})

@@ -210,7 +210,7 @@ int runRigCommand(const QStringList& args) {
     p.addOptions(learnerOptions());
     parseOrThrow(p, args);
     if (p.isSet("help")) {
-        std::fputs(qPrintable(p.helpText()), stdout);
+        printHelp(p, "run");
         return kExitOk;
     }
     const QString rigName = p.value("rig");

@@ -119,7 +119,7 @@ int runSweepMergeCommand(const QStringList& args) {
     p.addPositionalArgument("SHARD.csv", "Every shard of the plan, in any order.", "SHARD.csv...");
     if (!p.parse(args)) throw BadInput(str(p.errorText()));
     if (p.isSet("help")) {
-        std::fputs(qPrintable(p.helpText()), stdout);
+        printHelp(p, "sweep merge");
         return kExitOk;
     }
     if (!p.isSet("out")) throw BadInput("--out FILE is required");
@@ -231,7 +231,7 @@ int runSweepSlurmCommand(const QStringList& args) {
     });
     parseOrThrow(p, args);
     if (p.isSet("help")) {
-        std::fputs(qPrintable(p.helpText()), stdout);
+        printHelp(p, "sweep slurm");
         return kExitOk;
     }
     for (const char* required : {"config", "shards", "out-dir"})

@@ -85,7 +85,7 @@ int runSweepCommand(const QStringList& args) {
     });
     parseOrThrow(p, args);
     if (p.isSet("help")) {
-        std::fputs(qPrintable(p.helpText()), stdout);
+        printHelp(p, "sweep");
         return kExitOk;
     }
     if (!p.isSet("config")) throw BadInput("--config FILE is required");

@@ -56,7 +56,7 @@ int runTrackCommand(const QStringList& args) {
     });
     parseOrThrow(p, args);
     if (p.isSet("help")) {
-        std::fputs(qPrintable(p.helpText()), stdout);
+        printHelp(p, "track");
         return kExitOk;
     }
     for (const char* required : {"video", "calibration", "robots"})

@@ -113,6 +113,7 @@ void RigEngine::onPause(rig::PauseCause cause) {
     std::optional<RunCause> now = rig::runCauseOf(cause);
     if (now == RunCause::TrackingLost && cameraDown_) now = RunCause::CameraGone;
     if (now == RunCause::EmergencyStop) return; // recorded as the stop it is
+    if (!now && !rigPause_) return;             // nothing held the robots
     record(pauseChangeEvent(now, rigPause_,
                             now ? tr("rig paused: %1")
                                       .arg(now == RunCause::CameraGone

@@ -266,3 +266,24 @@ TEST(RunCli, RulesPresetAndOverridesReachTheRig) {
     EXPECT_TRUE(r.out.contains("rules: " + expected + "\n")) << r.out.toStdString();
     EXPECT_EQ(lines(csv).value(0), "run,robot,trial,leg,steps,deadlocks,forced");
 }
+
+// Every command's --help names it as it is typed (Qt's usage line names only the program, and
+// `coopdyna-cli [options]` is no command); the top-level --help lists the commands.
+TEST(ExperimentCli, EachCommandsHelpNamesTheCommand) {
+    for (const QStringList& command :
+         {QStringList{"run"}, QStringList{"experiment"}, QStringList{"bench"},
+          QStringList{"calibrate"}, QStringList{"calibrate-camera"}, QStringList{"track"},
+          QStringList{"sweep"}, QStringList{"sweep", "merge"}, QStringList{"sweep", "slurm"},
+          QStringList{"maze", "import"}, QStringList{"maze", "generate"}}) {
+        const coopdyna::testing::CliResult r =
+            coopdyna::testing::runCli(command + QStringList{"--help"});
+        EXPECT_EQ(r.exitCode, 0) << command.join(' ').toStdString() << ": " << r.err.toStdString();
+        const QString usage =
+            QStringLiteral("Usage: coopdyna-cli %1 [options]").arg(command.join(' '));
+        EXPECT_TRUE(r.out.startsWith(usage)) << r.out.left(200).toStdString();
+    }
+    const coopdyna::testing::CliResult top = coopdyna::testing::runCli({"--help"});
+    EXPECT_EQ(top.exitCode, 0);
+    EXPECT_TRUE(top.out.contains("usage: coopdyna-cli COMMAND")) << top.out.toStdString();
+    EXPECT_TRUE(top.out.contains("  run ")) << top.out.toStdString();
+}

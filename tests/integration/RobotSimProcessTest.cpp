@@ -169,6 +169,22 @@ TEST(RobotSimProcess, BadArgumentsAreNamed) {
     EXPECT_TRUE(p.readAllStandardError().contains("--robots"));
 }
 
+// --help tells what it does without options (WithoutAMazeItOpensThePapersTwoRobotArena checks it
+// does): the paper's two-robot arena, 2 robots.
+TEST(RobotSimProcess, HelpSaysItOpensThePapersArenaWithoutAMaze) {
+    QProcess p;
+    p.start(COOPDYNA_ROBOTSIM, {"--help"});
+    ASSERT_TRUE(p.waitForFinished(5000));
+    EXPECT_EQ(p.exitCode(), 0);
+    const QString help = QString::fromUtf8(p.readAllStandardOutput()).simplified();
+    EXPECT_TRUE(
+        help.contains("--maze <FILE> The .maze file (default: the paper's two-robot arena)"))
+        << help.toStdString();
+    EXPECT_TRUE(help.contains("Number of robots (default 2 without --maze, else 1)"))
+        << help.toStdString();
+    EXPECT_FALSE(help.contains("required")) << help.toStdString();
+}
+
 // Without --maze it opens the paper's two-robot arena (built in) with 2 robots: both print poses
 // at the paper maze's homes, and the calibration it writes frames that maze (its cell side).
 TEST(RobotSimProcess, WithoutAMazeItOpensThePapersTwoRobotArena) {

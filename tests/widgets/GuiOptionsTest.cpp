@@ -2,7 +2,10 @@
 #include "GuiOptions.h"
 
 #include "NoticeBanner.h"
+#include "RunCause.h"
+#include "TeamSnapshot.h"
 
+#include <QSet>
 #include <QTemporaryDir>
 #include <QTest>
 
@@ -101,6 +104,37 @@ private slots:
         QVERIFY2(help.output.contains("on the simulated rig"), qPrintable(help.output));
         QVERIFY(!help.output.contains("in the grid executor"));
         QVERIFY(help.output.contains("--grid"));
+    }
+
+    // The state label's words come from the typed cause, one text per state and cause: the
+    // hardware rig's Pause says it stopped the run, the rig's faults are named together.
+    void theStateLabelIsWrittenFromTheTypedCause() {
+        QCOMPARE(runStateText(EngineState::Stopped, RunCause::HardwarePause, {}).text,
+                 QStringLiteral("stopped: Pause stops a run on the hardware rig"));
+        QCOMPARE(runStateText(EngineState::Stopped, std::nullopt, {}).text,
+                 QStringLiteral("stopped by the operator"));
+        QCOMPARE(runStateText(EngineState::Paused, std::nullopt, {}).text,
+                 QStringLiteral("paused by the operator"));
+        QCOMPARE(runStateText(EngineState::EmergencyStopped, std::nullopt, {}).text,
+                 QStringLiteral("E-STOP: robots stopped"));
+        const RunStateText held =
+            runStateText(EngineState::Running, std::nullopt,
+                         {{RunCause::CameraGone, "no frames from cam0"}, {RunCause::LinkLost, {}}});
+        QCOMPARE(held.text, QStringLiteral("paused: camera gone + radio link lost"));
+        QVERIFY(held.tip.contains(QStringLiteral("Camera gone: no frames from cam0")) &&
+                held.tip.contains(QStringLiteral("Radio link lost")));
+        QCOMPARE(runStateText(EngineState::Running, std::nullopt, {}).text,
+                 QStringLiteral("running"));
+        // Every cause has its words and every banner key its own name.
+        QSet<QString> names;
+        for (const RunCause c : kAllRunCauses) {
+            QVERIFY(!runCauseTitle(c).isEmpty() && runCauseTitle(c) != QStringLiteral("?"));
+            names.insert(noticeKeyName(c));
+        }
+        for (const WindowCause c : kAllWindowCauses)
+            names.insert(noticeKeyName(c));
+        QCOMPARE(names.size(), qsizetype(std::size(kAllRunCauses) + std::size(kAllWindowCauses)));
+        QVERIFY(!names.contains(QStringLiteral("?")));
     }
 
     // One line per active cause, all listed: a repeat with the same text changes nothing (false),

@@ -11,6 +11,7 @@
 #include "files/MazeFile.h"
 #include "support/TestSettings.h"
 
+#include <QAction>
 #include <QFile>
 #include <QMenu>
 #include <QMenuBar>
@@ -294,6 +295,90 @@ private slots:
         QTest::qWait(300);
         QVERIFY(!window.banner()->text().contains(QStringLiteral("marker configuration")));
         QSettings().remove(QStringLiteral("trial/config"));
+    }
+
+    // Every action the state refuses says why in the banner (Pause with nothing running, opening a
+    // maze during a run; the greyed tools say it in their tooltips), and each refusal goes when the
+    // state changes (it was about the state it was made in).
+    void everyRefusedActionSaysWhyUntilTheStateChanges() {
+        MainWindow window(options(), paperMaze(), QString());
+        window.show();
+        window.pause(); // nothing to pause
+        QVERIFY(window.banner()->isActive(WindowCause::RefusedPause));
+        QVERIFY2(window.banner()->text().contains(
+                     QStringLiteral("Nothing to pause: no trial is running")),
+                 qPrintable(window.banner()->text()));
+        QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
+        window.startOrResume();
+        QVERIFY(waitForState(states, EngineState::Running));
+        QVERIFY(!window.banner()->isActive(WindowCause::RefusedPause));
+        const Maze before = window.document().maze();
+        QVERIFY(!window.openMazeFile(QStringLiteral(COOPDYNA_MAZE_DIR "/figure1-4x4.maze")));
+        QVERIFY(window.document().maze() == before);
+        QVERIFY2(window.banner()->text().contains(
+                     QStringLiteral("Cannot open a maze while a run is going: stop it first")),
+                 qPrintable(window.banner()->text()));
+        const auto lockedTools = [&window] {
+            int n = 0;
+            for (const QAction* a : window.findChildren<QAction*>())
+                n += a->toolTip().contains(QStringLiteral("locked while a run is going: stop it"))
+                         ? 1
+                         : 0;
+            return n;
+        };
+        QCOMPARE(lockedTools(), 4); // obstacles, erase, goal, home
+        window.stop();
+        QVERIFY(waitForState(states, EngineState::Stopped));
+        QVERIFY(!window.banner()->isActive(WindowCause::RefusedOpen));
+        QCOMPARE(lockedTools(), 0);
+        QVERIFY(window.openMazeFile(QStringLiteral(COOPDYNA_MAZE_DIR "/figure1-4x4.maze")));
+    }
+
+    // More robots than the rig has markers for: the banner names the limit and the remedies, Start
+    // is refused the same way, and the line goes on the grid executor, where it does not apply.
+    void moreRobotsThanTheRigsMarkersNameTheRemediesButNotOnTheGrid() {
+        GuiOptions o = options();
+        o.grid = false;
+        MainWindow window(o, paperMaze(), QString());
+        window.show();
+        QVERIFY(window.onRig());
+        ExperimentConfig c = window.controls()->config();
+        c.robots = 3;
+        window.controls()->setConfig(c);
+        QTRY_VERIFY(window.banner()->isActive(WindowCause::RigMarkers));
+        const QString text = window.banner()->text();
+        QVERIFY2(text.contains(QStringLiteral("markers describe 2 robots, not 3")) &&
+                     text.contains(QStringLiteral("--robots-config")) &&
+                     text.contains(QStringLiteral("fast (grid)")),
+                 qPrintable(text));
+        window.startOrResume();
+        QCOMPARE(window.rig().state(), EngineState::Idle);
+        window.controls()->setRunner(TrialControlsPanel::Runner::Grid);
+        QVERIFY(!window.banner()->isActive(WindowCause::RigMarkers));
+        QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
+        window.startOrResume(); // the grid has no markers
+        QVERIFY(waitForState(states, EngineState::Running));
+        window.stop();
+        QVERIFY(waitForState(states, EngineState::Stopped));
+        window.controls()->setRunner(TrialControlsPanel::Runner::Rig);
+        QVERIFY(window.banner()->isActive(WindowCause::RigMarkers));
+    }
+
+    // A robots file that cannot be read is a start error: it is shown in the window (not only on
+    // the console), naming the file.
+    void aBadRobotsFileIsShownInTheWindow() {
+        QFile f(tmp_.filePath(QStringLiteral("bad-robots.json")));
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write("{ \"physics\": ");
+        f.close();
+        GuiOptions o = options();
+        o.robotsConfig = f.fileName();
+        MainWindow window(o, paperMaze(), QString());
+        window.show();
+        QVERIFY(window.banner()->isActive(WindowCause::RobotsConfig));
+        QVERIFY2(window.banner()->isVisible() &&
+                     window.banner()->text().contains(QStringLiteral("bad-robots.json")),
+                 qPrintable(window.banner()->text()));
     }
 
     void cleanupTestCase() { QSettings().clear(); }

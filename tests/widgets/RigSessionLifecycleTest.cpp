@@ -7,6 +7,7 @@
 #include "experiment/Checkpoint.h"
 #include "files/ExperimentCheckpointFile.h"
 #include "files/MazeFile.h"
+#include "files/SessionEventLog.h"
 #include "support/FileBytes.h"
 #include "support/TestSettings.h"
 
@@ -167,6 +168,58 @@ private slots:
         const ExperimentCheckpoint again = loadExperimentCheckpoint(sessionCheckpointPath(dir));
         QCOMPARE(again.cappedLegs, cappedBefore + cappedAfter);
         QCOMPARE(again.csvRows, long(legsBefore + legs.count()));
+    }
+
+    // events.log on the rig names each cause by its key: the rig's pauses (each change of what
+    // holds the robots, and what held them when they go on) and a Pause on a rig that cannot
+    // freeze its robots, which stops the run (hardware-pause, at the decision it stopped at).
+    void theEventLogNamesTheRigsPausesAndAPauseThatStops() {
+        const QString dir = tmp_.filePath(QStringLiteral("events"));
+        auto owned = std::make_unique<ScriptedRig>();
+        ScriptedRig* rig = owned.get();
+        RigEngine engine(threeRobots(), std::move(owned));
+        engine.prepare(RigSetup{TrialSetup{corridorMaze(), shortLegs(), dir}, {}, {}});
+        engine.start();
+        QCOMPARE(engine.state(), EngineState::Running);
+        rig->decide(3);
+        emit rig->pauseChanged(rig::PauseCause::TrackingLost);
+        emit rig->pauseChanged(rig::PauseCause::LinkLost);
+        emit rig->pauseChanged(rig::PauseCause::None);
+        emit rig->pauseChanged(rig::PauseCause::EmergencyStop); // recorded as the stop it is
+        emit rig->pauseChanged(rig::PauseCause::None);          // nothing held them: no line
+        QVERIFY(!rig->canPause());
+        engine.pause();
+        QCOMPARE(engine.state(), EngineState::Stopped);
+        const QString log = QDir(dir).filePath(QStringLiteral("events.log"));
+        // The stop's line comes from its last look, queued to the session.
+        const auto stopped = [&log] {
+            try {
+                const std::vector<SessionEventLine> l = loadSessionEvents(log);
+                return !l.empty() && l.back().event.type == SessionEventType::Stopped;
+            } catch (const std::exception&) {
+                return false; // not there yet
+            }
+        };
+        QTRY_VERIFY(stopped());
+        engine.flushRecording();
+        using T = SessionEventType;
+        std::vector<std::pair<T, std::optional<RunCause>>> seen;
+        for (const SessionEventLine& l : loadSessionEvents(log))
+            seen.emplace_back(l.event.type, l.event.cause);
+        const std::vector<std::pair<T, std::optional<RunCause>>> expected = {
+            {T::Started, std::nullopt},
+            {T::Rig, std::nullopt},
+            // No frame has come from this rig: its tracking lost is the camera's, as in the banner.
+            {T::Paused, RunCause::CameraGone},
+            {T::Paused, RunCause::LinkLost},
+            {T::Resumed, RunCause::LinkLost},
+            {T::Stopped, RunCause::HardwarePause}};
+        QCOMPARE(seen.size(), expected.size());
+        for (std::size_t i = 0; i < seen.size(); ++i)
+            QVERIFY2(seen[i] == expected[i], qPrintable(QString::number(i)));
+        const SessionEvent stop = loadSessionEvents(log).back().event;
+        QCOMPARE(stop.field(QStringLiteral("decision")).toLong(), rig->supervisor->ticks());
+        QCOMPARE(stop.text, QStringLiteral("stopped at decision %1").arg(rig->supervisor->ticks()));
     }
 };
 

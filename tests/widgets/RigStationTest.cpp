@@ -311,6 +311,38 @@ private slots:
         QVERIFY(window.arenaView()->team()->holds(RunCause::LinkLost));
     }
 
+    // On the rig, actions the state refuses say why: calibrating while a trial runs (the refusal
+    // goes with the stop, it was about the running trial), and classic Dyna, which would put a
+    // robot back home by hand.
+    void refusalsOnTheRigSayWhyAndGoWithTheState() {
+        MainWindow window(options(), paperMaze(), QString());
+        window.show();
+        QTRY_VERIFY_WITH_TIMEOUT(!window.arenaView()->cameraFrame().isNull(), 10000);
+        window.startOrResume();
+        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        window.beginCalibration();
+        QVERIFY(!window.calibrationSession());
+        QVERIFY2(window.banner()->text().contains(QStringLiteral(
+                     "Cannot calibrate while a trial runs on the rig: stop it (F8) first")),
+                 qPrintable(window.banner()->text()));
+        window.stop();
+        QVERIFY(waitForState(window.rig(), EngineState::Stopped));
+        QVERIFY(!window.banner()->isActive(WindowCause::RefusedCalibrate));
+        window.beginCalibration(); // now it opens
+        QVERIFY(window.calibrationSession());
+        window.cancelCalibration();
+
+        ExperimentConfig c = window.controls()->config();
+        c.mode = ExperimentMode::Dyna;
+        c.robots = 1;
+        window.controls()->setConfig(c);
+        window.startOrResume();
+        QTRY_VERIFY_WITH_TIMEOUT(window.banner()->isActive(RunCause::Setup), 5000);
+        QVERIFY2(window.banner()->text().contains(QStringLiteral("classic Dyna")),
+                 qPrintable(window.banner()->text()));
+        QVERIFY(window.rig().state() != EngineState::Running);
+    }
+
     // The camera gone and the radio lost together: the banner lists both, the state label names
     // both, the camera and control rates show none; each line goes when its cause clears, and the
     // label says running again once both have.
