@@ -58,6 +58,7 @@ if(COOPDYNA_BUILD_GUI)
     gui/TrialEngine.cpp
     gui/SessionRecorder.cpp
     gui/RecorderThread.cpp
+    gui/RunSession.cpp
     gui/SessionResume.cpp
     gui/StatusRateText.cpp
     gui/StatusFields.cpp

@@ -1,10 +1,8 @@
 #include "EngineWorker.h"
 
 #include "SessionResume.h"
-#include "files/ExperimentCheckpointFile.h"
 #include "learning/WorldModel.h"
 
-#include <QDir>
 #include <QLoggingCategory>
 #include <QTimer>
 #include <algorithm>
@@ -51,36 +49,29 @@ QString checkTrialSetup(const Maze& maze, const ExperimentConfig& config) {
 }
 
 EngineWorker::EngineWorker(std::shared_ptr<std::atomic<bool>> abort, QObject* parent)
-    : QObject(parent), abort_(std::move(abort)), timer_(new QTimer(this)) {
+    : QObject(parent), abort_(std::move(abort)), timer_(new QTimer(this)),
+      session_(new RunSession(SessionKind::Grid, this)) {
     timer_->setTimerType(Qt::PreciseTimer);
     connect(timer_, &QTimer::timeout, this, &EngineWorker::onTimer);
+    connect(session_, &RunSession::errorOccurred, this, &EngineWorker::errorOccurred);
 }
 
-EngineWorker::~EngineWorker() = default;
+EngineWorker::~EngineWorker() {
+    session_->close(); // what is posted is written while this worker is whole
+}
 
 void EngineWorker::setSetup(const TrialSetup& setup) {
     setup_ = setup;
 }
 
+// Announced once the session's files hold what was posted before (a paused, stopped or finished
+// run's checkpoint and events are on disk when the window hears of it), in the order of the
+// changes.
 void EngineWorker::setState(EngineState state) {
     if (state == state_) return;
     state_ = state;
     qCInfo(lcEngine) << "state" << engineStateName(state);
-    emit stateChanged(state);
-}
-
-void EngineWorker::record(const QString& event) {
-    if (!recorder_) return;
-    reportRecordingError(recorder_->recordEvent(event));
-}
-
-// Once per run: a full disk would otherwise fail every leg and flood the UI's queue.
-void EngineWorker::reportRecordingError(const QString& error) {
-    if (error.isEmpty() || recordingFailed_) return;
-    recordingFailed_ = true;
-    qCWarning(lcEngine).noquote() << "recording:" << error;
-    emit errorOccurred(RunCause::Recording,
-                       tr("Recording failed (the run goes on): %1").arg(error));
+    session_->afterWrites([this, state] { emit stateChanged(state); });
 }
 
 void EngineWorker::restartClock() {
@@ -107,35 +98,29 @@ bool EngineWorker::beginRun() {
         return false;
     }
     try {
-        auto executor = std::make_unique<GridExecutor>(setup_->maze, setup_->config, run_ + 1);
+        auto executor =
+            std::make_unique<GridExecutor>(setup_->maze, setup_->config, session_->run() + 1);
         executor_ = std::move(executor);
     } catch (const std::exception& e) {
         emit errorOccurred(RunCause::Setup,
                            tr("Cannot start: %1").arg(QString::fromUtf8(e.what())));
         return false;
     }
-    ++run_;
+    // The run's files and its start's checkpoint (of the same fresh executor) on the recorder.
+    session_->beginRun(*setup_);
+    checkpointClock_.start();
     attachExecutor();
-    if (setup_->recordDirectory.isEmpty()) {
-        recorder_.reset();
-    } else if (!recorder_ || recorderDirectory_ != setup_->recordDirectory) {
-        recorder_ = std::make_unique<SessionRecorder>(setup_->recordDirectory);
-        recorderDirectory_ = setup_->recordDirectory;
-    }
-    recordingFailed_ = false;
-    if (recorder_) reportRecordingError(recorder_->beginRun(run_, setup_->maze, setup_->config));
-    checkpoint(true);
     windowTicks_ = 0;
     windowPlanningSteps_ = 0;
     publishClock_.start();
-    emit runStarted(run_, recorder_ ? recorder_->directory() : QString());
+    emit runStarted(session_->run(), session_->directory());
     return true;
 }
 
 void EngineWorker::attachExecutor() {
     headings_.assign(static_cast<std::size_t>(setup_->config.robots), 0.0);
     executor_->onLegEnded = [this](const LegRecord& leg) {
-        if (recorder_) reportRecordingError(recorder_->recordLeg(leg));
+        session_->recordLeg(leg);
         legEndedInTick_ = true;
         emit legEnded(leg);
     };
@@ -145,16 +130,17 @@ void EngineWorker::attachExecutor() {
 }
 
 // As `coopdyna-cli experiment --checkpoint`, after whole ticks only (a leg's callback comes
-// mid-tick), counting the legs.csv rows written so far; but after a tick in which a leg ended at
+// mid-tick), counting the legs.csv rows posted before it; but after a tick in which a leg ended at
 // most once a second: a big team's checkpoint is megabytes (64x64, 16 robots: 4.3 MB, ~43 ms), and
-// a leg ends every few ticks. Always at the start of a run, on pause, stop, E-STOP and at the end.
+// a leg ends every few ticks. Always at the start of a run (RunSession::beginRun), on pause, stop,
+// E-STOP and at the end. The text is made here, between ticks; the recorder thread writes it.
 // Rows after the checkpoint are cut on --resume and written again (the run is deterministic).
 void EngineWorker::checkpoint(bool force) {
-    if (!recorder_ || !executor_ || !setup_) return;
+    if (!session_->recording() || !executor_ || !setup_) return;
     if (!force && checkpointClock_.isValid() && checkpointClock_.elapsed() < kCheckpointIntervalMs)
         return;
     checkpointClock_.start();
-    reportRecordingError(recorder_->writeCheckpoint(run_, setup_->config, *executor_));
+    session_->postCheckpoint(session_->run(), session_->trial(), checkpointText(*executor_));
 }
 
 void EngineWorker::start() {
@@ -182,43 +168,53 @@ void EngineWorker::resumeSession(const QString& sessionDirectory) {
             tr("Cannot resume %1: a run is going; stop it first").arg(sessionDirectory));
         return;
     }
-    // Everything is read and checked first; only then is legs.csv cut and the recording continued.
-    QString error;
-    std::optional<SessionResume> resume = loadSessionResume(sessionDirectory, error);
+    // Everything is read and checked first (on the resume-reader thread); only then is legs.csv
+    // cut and the recording continued.
+    const bool reading = session_->readResume(
+        sessionDirectory,
+        [this, sessionDirectory](std::shared_ptr<SessionResume> resume, const QString& error) {
+            finishResume(sessionDirectory, std::move(resume), error);
+        });
+    if (!reading)
+        emit errorOccurred(RunCause::Resume,
+                           tr("Cannot resume %1: a resume is being read").arg(sessionDirectory));
+}
+
+void EngineWorker::finishResume(const QString& sessionDirectory,
+                                std::shared_ptr<SessionResume> resume, const QString& error) {
     if (!resume) {
-        qCWarning(lcEngine).noquote() << "resume:" << error;
         emit errorOccurred(RunCause::Resume, tr("Cannot resume: %1").arg(error));
         return;
     }
-    const QString legsPath = QDir(sessionDirectory).filePath(QStringLiteral("legs.csv"));
-    try {
-        cutLegsCsv(legsPath, resume->legsBytes);
-    } catch (const std::exception& e) {
-        emit errorOccurred(RunCause::Resume,
-                           tr("Cannot resume: %1").arg(QString::fromStdString(e.what())));
+    if (active()) {
+        emit errorOccurred(
+            RunCause::Resume,
+            tr("Cannot resume %1: a run is going; stop it first").arg(sessionDirectory));
+        return;
+    }
+    const QString problem = session_->continueRun(
+        *resume, tr("run %1 resumed from its checkpoint at tick %2 (legs.csv keeps %3 rows)")
+                     .arg(resume->run)
+                     .arg(resume->executor->ticks())
+                     .arg(resume->csvRows));
+    if (!problem.isEmpty()) {
+        emit errorOccurred(RunCause::Resume, problem);
         return;
     }
     setup_ = TrialSetup{resume->maze, resume->config, sessionDirectory};
     executor_ = std::move(resume->executor);
-    run_ = resume->run;
+    const int run = session_->run();
     attachExecutor();
-    recorder_ = std::make_unique<SessionRecorder>(sessionDirectory);
-    recorder_->setCappedLegs(resume->cappedLegs);
-    recorderDirectory_ = sessionDirectory;
-    recordingFailed_ = false;
-    record(tr("run %1 resumed from its checkpoint at tick %2 (legs.csv keeps %3 rows)")
-               .arg(run_)
-               .arg(executor_->ticks())
-               .arg(resume->csvRows));
+    checkpointClock_.start();
     windowTicks_ = 0;
     windowPlanningSteps_ = 0;
     publishClock_.start();
-    emit sessionResumed(*setup_, run_, executor_->ticks());
+    emit sessionResumed(*setup_, run, executor_->ticks());
     for (const LegRecord& leg : resume->keptLegs)
-        if (leg.run == run_) emit legEnded(leg); // the learning curves start where the run was
-    emit runStarted(run_, sessionDirectory);
+        if (leg.run == run) emit legEnded(leg); // the learning curves start where the run was
+    emit runStarted(run, sessionDirectory);
     if (executor_->finished()) {
-        record(tr("run %1 had finished: nothing to continue").arg(run_));
+        record(tr("run %1 had finished: nothing to continue").arg(run));
         setState(EngineState::Finished);
         publish();
         return;
@@ -244,7 +240,7 @@ void EngineWorker::step() {
     tickOnce();
     if (executor_->finished()) {
         checkpoint(true);
-        record(tr("run %1 finished after %2 ticks").arg(run_).arg(executor_->ticks()));
+        record(tr("run %1 finished after %2 ticks").arg(session_->run()).arg(executor_->ticks()));
         setState(EngineState::Finished);
     }
     publish();
@@ -300,7 +296,7 @@ void EngineWorker::onTimer() {
     if (executor_->finished()) {
         timer_->stop();
         checkpoint(true);
-        record(tr("run %1 finished after %2 ticks").arg(run_).arg(executor_->ticks()));
+        record(tr("run %1 finished after %2 ticks").arg(session_->run()).arg(executor_->ticks()));
         setState(EngineState::Finished);
         publish();
         return;
@@ -325,7 +321,7 @@ void EngineWorker::publish() {
     snap->maze = executor_->maze();
     snap->mode = setup_ ? setup_->config.mode : ExperimentMode::Cooperative;
     snap->state = state_;
-    snap->run = run_;
+    snap->run = session_->run();
     snap->tick = executor_->ticks();
     snap->ticksPerSecond = ticksPerSecondMeasured_;
     snap->planningStepsPerSecond = planningPerSecondMeasured_;

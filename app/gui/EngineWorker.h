@@ -1,9 +1,10 @@
 // Runs the grid executor on the engine thread: start / pause / step / stop / E-STOP, a tick rate,
-// immutable snapshots for the UI at most 30 times a second, and the session recording.
+// immutable snapshots for the UI at most 30 times a second; the session (run numbers, recording on
+// the recorder thread, checkpoints, resume, causes reported once) is a RunSession, as the rig's.
 #pragma once
 
 #include "RunCause.h"
-#include "SessionRecorder.h"
+#include "RunSession.h"
 #include "TeamSnapshot.h"
 #include "TrialSetup.h"
 
@@ -42,6 +43,10 @@ public slots:
     // changes nothing, on disk or here.
     void resumeSession(const QString& sessionDirectory);
 
+public:
+    // Tests, from any thread once the engine is idle: the session's recording threads.
+    RunSession& session() { return *session_; }
+
 signals:
     void stateChanged(coopdyna::EngineState state);
     void snapshotReady(coopdyna::TeamSnapshotPtr snapshot);
@@ -55,6 +60,8 @@ signals:
 
 private:
     bool beginRun();
+    void finishResume(const QString& sessionDirectory, std::shared_ptr<SessionResume> resume,
+                      const QString& error);
     void attachExecutor();
     void checkpoint(bool force = false);
     void beginRunning();
@@ -63,22 +70,18 @@ private:
     void setState(EngineState state);
     void publish();
     void restartClock();
-    void record(const QString& event);
-    void reportRecordingError(const QString& error);
+    template <typename Event> void record(const Event& event) { session_->record(event); }
     bool active() const { return state_ == EngineState::Running || state_ == EngineState::Paused; }
 
     std::shared_ptr<std::atomic<bool>> abort_;
     QTimer* timer_; // a child: it moves to the engine thread with the worker
     std::optional<TrialSetup> setup_;
     std::unique_ptr<GridExecutor> executor_;
-    std::unique_ptr<SessionRecorder> recorder_;
-    QString recorderDirectory_;
-    bool recordingFailed_ = false;
+    RunSession* session_;         // a child: it moves to the engine thread with the worker
     bool legEndedInTick_ = false; // a checkpoint may follow a tick in which a leg ended
     QElapsedTimer checkpointClock_;
     std::vector<double> headings_;
     EngineState state_ = EngineState::Idle;
-    int run_ = 0;
     double ticksPerSecond_ = 20;
 
     QElapsedTimer clock_; // since the last start / resume / speed change

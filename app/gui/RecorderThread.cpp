@@ -34,4 +34,12 @@ void RecorderThread::flush() {
         host_, [] {}, Qt::BlockingQueuedConnection);
 }
 
+QStringList RecorderThread::writerThreads() {
+    QStringList threads;
+    QMetaObject::invokeMethod(
+        host_, [&threads, recorder = recorder_] { threads = recorder->writerThreads(); },
+        Qt::BlockingQueuedConnection);
+    return threads;
+}
+
 } // namespace coopdyna

@@ -1,11 +1,12 @@
-// The session recorder on its own thread (the hardware rig): leg rows, events and checkpoints are
-// written in the order they are posted, none on the UI thread (a big team's checkpoint is
-// megabytes).
+// The session recorder on its own `recorder` thread (the grid executor and both rigs): leg rows,
+// events and checkpoints are written in the order they are posted, none on the UI or engine thread
+// (a big team's checkpoint is megabytes).
 #pragma once
 
 #include "SessionRecorder.h"
 
 #include <QObject>
+#include <QStringList>
 #include <QThread>
 #include <functional>
 #include <memory>
@@ -25,6 +26,8 @@ public:
     void post(std::function<QString(SessionRecorder&)> write);
     // Blocks until everything posted so far is written (tests; shutdown).
     void flush();
+    // The threads the recorder has written on (tests: only `recorder`).
+    QStringList writerThreads();
 
 signals:
     void failed(QString error);

@@ -1,11 +1,8 @@
 // RigEngine's side of the rig's reports, for either rig: camera and radio causes (each reported
 // once), legs to the recorder, and the cycle observer that makes snapshots and checkpoints on the
 // rig's thread.
-#include "RecorderThread.h"
 #include "RigEngine.h"
 #include "RigSnapshot.h"
-#include "SessionRecorder.h"
-#include "experiment/Checkpoint.h"
 
 namespace coopdyna {
 
@@ -41,8 +38,8 @@ void RigEngine::connectRig() {
     });
     connect(rig, &rig::Rig::radioConnected, this, [this] { radioMessage_.clear(); });
     connect(rig, &rig::Rig::legEnded, this, [this](const LegRecord& leg) {
-        if (leg.run != run_) return; // an earlier run's, queued before its stop
-        if (recorder_) recorder_->post([leg](SessionRecorder& r) { return r.recordLeg(leg); });
+        if (leg.run != session_->run()) return; // an earlier run's, queued before its stop
+        session_->recordLeg(leg);
         checkpointDue_->store(true);
         emit legEnded(leg);
     });
@@ -51,23 +48,17 @@ void RigEngine::connectRig() {
         emit errorOccurred(RunCause::Setup, tr("Cannot run on the rig: %1").arg(message));
         if (!trialActive_) return; // the preview's
         trialActive_ = false;
-        ++trial_;
+        session_->nextTrial();
         setState(EngineState::Stopped);
     });
     connect(rig, &rig::Rig::finished, this, [this] {
         if (!trialActive_) return;
-        record(tr("run %1 finished").arg(run_));
-        if (!recorder_) return setState(EngineState::Finished);
+        record(tr("run %1 finished").arg(session_->run()));
+        if (!session_->recording()) return setState(EngineState::Finished);
         // Finished once the session's files are: the end's checkpoint (queued before this) counts
         // every row.
-        recorder_->post([this, trial = trial_](SessionRecorder&) {
-            QMetaObject::invokeMethod(
-                this,
-                [this, trial] {
-                    if (trial == trial_) setState(EngineState::Finished);
-                },
-                Qt::QueuedConnection);
-            return QString();
+        session_->afterWrites([this, trial = session_->trial()] {
+            if (trial == session_->trial()) setState(EngineState::Finished);
         });
     });
 }
@@ -82,7 +73,7 @@ void RigEngine::onFrame(const VideoFrame& frame, double trackingMs) {
     if (cameraDown_ && !framesAgain_.isValid()) framesAgain_.start();
     if (cameraDown_ && framesAgain_.elapsed() >= 200) {
         cameraDown_ = false;
-        reported_.removeAll(RunCause::CameraGone);
+        session_->clearReported(RunCause::CameraGone);
         record(tr("camera: frames again"));
         emit causeCleared(RunCause::CameraGone);
     }
@@ -107,7 +98,7 @@ void RigEngine::onPause(rig::PauseCause cause) {
 }
 
 void RigEngine::publish(const std::shared_ptr<TeamSnapshot>& snap, long trial) {
-    if (trial != trial_) return; // an earlier trial's, queued before its stop
+    if (trial != session_->trial()) return; // an earlier trial's, queued before its stop
     // The camera's rates are known on this (the UI) thread.
     snap->cameraFps = cameraDown_ ? 0.0 : cameraFps_;
     if (cameraDown_) markCameraGone(*snap, cameraMessage_.toStdString());
@@ -142,8 +133,9 @@ rig::RigTrialRunnerSettings RigEngine::observer(bool recording) {
     auto gate = std::make_shared<Gate>();
     gate->clock.start();
     rig::RigTrialRunnerSettings settings;
-    settings.onCycle = [this, gate, setup = *setup_, run = run_, trial = trial_, recording,
-                        due = checkpointDue_, shown = shownState_,
+    settings.onCycle = [this, gate, setup = *setup_, run = session_->run(),
+                        trial = session_->trial(), recording, due = checkpointDue_,
+                        shown = shownState_,
                         rig = rig_.get()](const rig::RigTrialSupervisor& s,
                                           const std::vector<std::optional<GroundPose>>& seen,
                                           const std::vector<DriveCommand>& commands) {
@@ -166,9 +158,8 @@ rig::RigTrialRunnerSettings RigEngine::observer(bool recording) {
             due->store(false);
             QMetaObject::invokeMethod(
                 this,
-                [this, run, trial,
-                 text = std::make_shared<const std::string>(writeCheckpoint(s.team()))] {
-                    postCheckpoint(run, trial, text, false);
+                [this, run, trial, text = checkpointText(s.team())] {
+                    session_->postCheckpoint(run, trial, text);
                 },
                 Qt::QueuedConnection);
         }

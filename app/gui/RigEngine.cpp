@@ -1,16 +1,12 @@
 #include "RigEngine.h"
 
-#include "RecorderThread.h"
 #include "RigSnapshot.h"
 #include "SessionRecorder.h"
 #include "SessionResume.h"
 #include "SimulatedStationRig.h"
-#include "experiment/Checkpoint.h"
-#include "files/ExperimentCheckpointFile.h"
 #include "rig/HardwareRig.h"
 
 #include <QCoreApplication>
-#include <QDir>
 #include <QLoggingCategory>
 
 Q_LOGGING_CATEGORY(lcRigSession, "coopdyna.gui.rig")
@@ -18,7 +14,9 @@ Q_LOGGING_CATEGORY(lcRigSession, "coopdyna.gui.rig")
 namespace coopdyna {
 
 RigEngine::RigEngine(RigEngineSettings settings, QObject* parent)
-    : QObject(parent), settings_(std::move(settings)), timeScale_(settings_.timeScale) {
+    : QObject(parent), settings_(std::move(settings)),
+      session_(new RunSession(SessionKind::Rig, this)), timeScale_(settings_.timeScale) {
+    connect(session_, &RunSession::errorOccurred, this, &RigEngine::errorOccurred);
     qRegisterMetaType<RigSetup>();
     qRegisterMetaType<EngineState>();
     qRegisterMetaType<TeamSnapshotPtr>();
@@ -48,7 +46,9 @@ RigEngine::RigEngine(RigEngineSettings settings, QObject* parent)
 }
 
 RigEngine::RigEngine(RigEngineSettings settings, std::unique_ptr<rig::Rig> rig, QObject* parent)
-    : QObject(parent), settings_(std::move(settings)), rig_(std::move(rig)) {
+    : QObject(parent), settings_(std::move(settings)), rig_(std::move(rig)),
+      session_(new RunSession(SessionKind::Rig, this)) {
+    connect(session_, &RunSession::errorOccurred, this, &RigEngine::errorOccurred);
     qRegisterMetaType<EngineState>();
     qRegisterMetaType<TeamSnapshotPtr>();
     qRegisterMetaType<LegRecord>();
@@ -58,12 +58,15 @@ RigEngine::RigEngine(RigEngineSettings settings, std::unique_ptr<rig::Rig> rig, 
 
 RigEngine::~RigEngine() {
     blockSignals(true); // the window that listens is being destroyed
-    if (resumeReader_) resumeReader_->wait();
+    session_->blockSignals(true);
     if (state_ == EngineState::Running || state_ == EngineState::Paused) stop();
-    rig_.reset(); // the robots get stop; every rig thread ends (the last look included)
-    // The stop's last look (its events.log line and checkpoint) was queued here: recorded now.
+    // The stop's last look runs on the rig's thread: the legs that ended before it (queued to the
+    // rig), then its events.log line and checkpoint (queued here) are recorded now, in that order.
+    rig_->waitForStop();
+    QCoreApplication::sendPostedEvents(rig_.get(), QEvent::MetaCall);
     QCoreApplication::sendPostedEvents(this, QEvent::MetaCall);
-    recorder_.reset();
+    rig_.reset(); // the robots get stop; every rig thread ends
+    session_->close();
 }
 
 rig::HardwareRig* RigEngine::hardwareRig() const {
@@ -78,27 +81,8 @@ void RigEngine::setState(EngineState state) {
     emit stateChanged(state);
 }
 
-void RigEngine::reportOnce(RunCause cause, const QString& message) {
-    if (reported_.contains(cause)) return;
-    reported_ << cause;
-    qCWarning(lcRigSession).noquote() << runCauseKey(cause) << message;
-    emit errorOccurred(cause, message);
-}
-
-void RigEngine::record(const QString& event) {
-    if (recorder_) recorder_->post([event](SessionRecorder& r) { return r.recordEvent(event); });
-}
-
 void RigEngine::flushRecording() {
-    if (recorder_) recorder_->flush();
-}
-
-void RigEngine::postCheckpoint(int run, long trial, std::shared_ptr<const std::string> text,
-                               bool last) {
-    if (!recorder_ || run != run_ || (trial != trial_ && !last) || !setup_) return;
-    recorder_->post([run, config = setup_->trial.config, text](SessionRecorder& r) {
-        return r.writeCheckpoint(run, config, *text, SessionKind::Rig);
-    });
+    session_->flush();
 }
 
 void RigEngine::prepare(const RigSetup& setup) {
@@ -110,7 +94,7 @@ void RigEngine::prepare(const RigSetup& setup) {
     const TrialSetup& t = setup.trial;
     try {
         auto shown = std::make_unique<rig::RigTrialSupervisor>(
-            t.maze, t.config, settings_.robots.controller, std::max(run_, 1));
+            t.maze, t.config, settings_.robots.controller, std::max(session_->run(), 1));
         const CameraGroundMap h =
             setup.calibration ? *setup.calibration : *sim_->ownCalibration(t.maze);
         if (const QString e = sim_->show(std::move(shown), h, observer(false)); !e.isEmpty())
@@ -180,29 +164,29 @@ void RigEngine::setTrackingDropout(int robot, int keepOneIn) {
 // On the rig's thread once the robots have stop: the decision the trial ended at, and a checkpoint
 // when no drive is active (mid-drive the previous checkpoint stands).
 std::function<void(const rig::RigTrialSupervisor&)> RigEngine::lastLook(const QString& verb) {
-    return [this, verb, run = run_, trial = trial_,
-            recording = recorder_ != nullptr](const rig::RigTrialSupervisor& s) {
-        std::shared_ptr<const std::string> text;
+    return [this, verb, run = session_->run(), trial = session_->trial(),
+            recording = session_->recording()](const rig::RigTrialSupervisor& s) {
+        CheckpointTextPtr text;
         if (recording && s.betweenSteps() && !s.awaitingPlacement())
-            text = std::make_shared<const std::string>(writeCheckpoint(s.team()));
+            text = checkpointText(s.team());
         QMetaObject::invokeMethod(
             this,
             [this, verb, run, trial, text, ticks = s.ticks()] {
-                if (run != run_) return;
+                if (run != session_->run()) return;
                 record(tr("%1 at decision %2").arg(verb).arg(ticks));
-                if (text) postCheckpoint(run, trial, text, true);
+                session_->postCheckpoint(run, trial, text, true);
             },
             Qt::QueuedConnection);
     };
 }
 
 // Ends the trial without waiting: the rig stops the robots on its own threads. What the rig thread
-// still queues for it is dropped (snapshots, checkpoints: trial_ moves on), but its last look.
+// still queues for it is dropped (snapshots, checkpoints: the trial moves on), but its last look.
 void RigEngine::stopTrial(const QString& verb) {
     trialActive_ = false;
     rig_->stopTrial(verb.isEmpty() ? std::function<void(const rig::RigTrialSupervisor&)>{}
                                    : lastLook(verb));
-    ++trial_;
+    session_->nextTrial();
 }
 
 void RigEngine::resumeSession(const QString& directory) {
@@ -211,29 +195,14 @@ void RigEngine::resumeSession(const QString& directory) {
                            tr("Cannot resume %1: a run is going; stop it first").arg(directory));
         return;
     }
-    if (resumeReader_ && !resumeReader_->isFinished()) {
+    // Read and checked on the resume-reader thread; nothing moves until it is back here.
+    const bool reading = session_->readResume(
+        directory, [this, directory](std::shared_ptr<SessionResume> resume, const QString& error) {
+            finishResume(directory, std::move(resume), error);
+        });
+    if (!reading)
         emit errorOccurred(RunCause::Resume,
                            tr("Cannot resume %1: a resume is being read").arg(directory));
-        return;
-    }
-    if (resumeReader_) resumeReader_->wait();
-    // A checkpoint is a few kilobytes to a few megabytes: read and checked on a reader thread;
-    // nothing moves until it is back here.
-    resumeReader_.reset(QThread::create([this, directory] {
-        QString error;
-        std::optional<SessionResume> loaded = loadSessionResume(directory, error, SessionKind::Rig);
-        auto resume = loaded ? std::make_shared<SessionResume>(std::move(*loaded)) : nullptr;
-        const QString reader = QThread::currentThread()->objectName();
-        QMetaObject::invokeMethod(
-            this,
-            [this, directory, resume, error, reader] {
-                resumeReadThread_ = reader;
-                finishResume(directory, resume, error);
-            },
-            Qt::QueuedConnection);
-    }));
-    resumeReader_->setObjectName(QStringLiteral("resume-reader"));
-    resumeReader_->start();
 }
 
 void RigEngine::finishResume(const QString& directory, std::shared_ptr<SessionResume> resume,
@@ -288,8 +257,9 @@ void RigEngine::startTrial(const SessionResume* resume) {
     stopTrial(QString());
     std::unique_ptr<rig::RigTrialSupervisor> supervisor;
     try {
-        supervisor = std::make_unique<rig::RigTrialSupervisor>(
-            t.maze, t.config, settings_.robots.controller, resume ? resume->run : run_ + 1);
+        supervisor =
+            std::make_unique<rig::RigTrialSupervisor>(t.maze, t.config, settings_.robots.controller,
+                                                      resume ? resume->run : session_->run() + 1);
         // Resumed: the simulated rig puts every robot in its checkpoint cell; on the hardware rig
         // no robot drives until every one stands there (docs/rig.md).
         if (resume)
@@ -300,76 +270,50 @@ void RigEngine::startTrial(const SessionResume* resume) {
                            tr("Cannot run on the rig: %1").arg(QString::fromUtf8(e.what())));
         return;
     }
-    if (resume) {
-        try {
-            cutLegsCsv(QDir(resume->directory).filePath(QStringLiteral("legs.csv")),
-                       resume->legsBytes);
-        } catch (const std::exception& e) {
-            emit errorOccurred(RunCause::Resume,
-                               tr("Cannot resume: %1").arg(QString::fromStdString(e.what())));
-            return;
-        }
-        run_ = resume->run;
-        recorder_.reset(); // reopened below on the cut legs.csv
-    } else {
-        ++run_;
-    }
-    reported_.clear();
     radioMessage_.clear();
-
     // The recorder writes on its own thread, in the order of the posts: the legs, events and
     // checkpoints of this run, none on the UI thread.
-    if (t.recordDirectory.isEmpty()) {
-        recorder_.reset();
-    } else if (!recorder_ || recorder_->directory() != t.recordDirectory) {
-        recorder_ = std::make_unique<RecorderThread>(t.recordDirectory);
-        connect(recorder_.get(), &RecorderThread::failed, this, [this](const QString& e) {
-            reportOnce(RunCause::Recording, tr("Recording failed (the run goes on): %1").arg(e));
-        });
-    }
     const QString rigName = sim_ ? tr("simulated rig") : tr("hardware rig");
-    if (recorder_ && resume) {
-        recorder_->post([capped = resume->cappedLegs](SessionRecorder& r) {
-            r.setCappedLegs(capped);
-            return QString();
-        });
-        record(tr("run %1 resumed on the %2 from its checkpoint at decision %3 (legs.csv keeps %4 "
-                  "rows)%5")
-                   .arg(run_)
-                   .arg(rigName)
-                   .arg(supervisor->ticks())
-                   .arg(resume->csvRows)
-                   .arg(rig_->placesRobots()
-                            ? QString()
-                            : tr("; waiting until every robot is in its checkpoint cell")));
-    } else if (recorder_) {
-        recorder_->post([run = run_, maze = t.maze, config = t.config,
-                         calibration = setup_->calibrationJson,
-                         event = tr("rig: %1").arg(rig_->describe())](SessionRecorder& r) {
-            QString e = r.beginRun(run, maze, config);
-            if (e.isEmpty()) e = writeCalibration(r.directory(), run, calibration);
+    if (resume) {
+        const QString problem = session_->continueRun(
+            *resume,
+            tr("run %1 resumed on the %2 from its checkpoint at decision %3 (legs.csv keeps %4 "
+               "rows)%5")
+                .arg(resume->run)
+                .arg(rigName)
+                .arg(supervisor->ticks())
+                .arg(resume->csvRows)
+                .arg(rig_->placesRobots()
+                         ? QString()
+                         : tr("; waiting until every robot is in its checkpoint cell")));
+        if (!problem.isEmpty()) {
+            emit errorOccurred(RunCause::Resume, problem);
+            return;
+        }
+    } else {
+        // The start of the run is a consistency point (no drive yet): its checkpoint, of the same
+        // fresh team, is made on the recorder thread (megabytes for a big team).
+        session_->beginRun(t, [run = session_->run() + 1, calibration = setup_->calibrationJson,
+                               event = tr("rig: %1").arg(rig_->describe())](SessionRecorder& r) {
+            QString e = writeCalibration(r.directory(), run, calibration);
             if (e.isEmpty()) e = r.recordEvent(event);
             return e;
         });
     }
+    const int run = session_->run();
     checkpointDue_->store(false);
     const long decisions = supervisor->ticks();
     if (resume && supervisor->finished()) {
-        emit sessionResumed(setup_->trial, run_, decisions);
+        emit sessionResumed(setup_->trial, run, decisions);
         for (const LegRecord& leg : resume->keptLegs)
-            if (leg.run == run_) emit legEnded(leg);
-        emit runStarted(run_, recorder_ ? recorder_->directory() : QString());
-        record(tr("run %1 had finished: nothing to continue").arg(run_));
+            if (leg.run == run) emit legEnded(leg);
+        emit runStarted(run, session_->directory());
+        record(tr("run %1 had finished: nothing to continue").arg(run));
         setState(EngineState::Finished);
         return;
     }
-    // The start of the run is a consistency point (no drive yet).
-    if (recorder_ && !resume)
-        postCheckpoint(run_, trial_,
-                       std::make_shared<const std::string>(writeCheckpoint(supervisor->team())),
-                       false);
     const QString problem =
-        rig_->startTrial(std::move(supervisor), *calibration, observer(recorder_ != nullptr));
+        rig_->startTrial(std::move(supervisor), *calibration, observer(session_->recording()));
     if (!problem.isEmpty()) {
         emit errorOccurred(RunCause::Setup, tr("Cannot start: %1").arg(problem));
         return;
@@ -377,11 +321,11 @@ void RigEngine::startTrial(const SessionResume* resume) {
     trialActive_ = true;
     setState(EngineState::Running);
     if (resume) {
-        emit sessionResumed(setup_->trial, run_, decisions);
+        emit sessionResumed(setup_->trial, run, decisions);
         for (const LegRecord& leg : resume->keptLegs)
-            if (leg.run == run_) emit legEnded(leg); // the learning curves start where the run was
+            if (leg.run == run) emit legEnded(leg); // the learning curves start where the run was
     }
-    emit runStarted(run_, recorder_ ? recorder_->directory() : QString());
+    emit runStarted(run, session_->directory());
 }
 
 } // namespace coopdyna

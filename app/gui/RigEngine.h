@@ -1,11 +1,13 @@
 // The UI thread's session on the closed-loop rig (paper, sections 3.2-3.4): one rig::Rig, the
 // in-process simulated rig (the default) or the hardware rig (camera, tracker, serial radio) by
 // options, with one run lifecycle for both: start, pause, stop, E-STOP, resume from a checkpoint,
-// the session recording and its checkpoints (on the recorder thread), each cause reported once.
+// the session recording and its checkpoints (on the recorder thread), each cause reported once
+// (the session's bookkeeping is a RunSession, as the grid executor's).
 #pragma once
 
 #include "RigSetup.h"
 #include "RunCause.h"
+#include "RunSession.h"
 #include "TeamSnapshot.h"
 #include "rig/Rig.h"
 
@@ -24,7 +26,6 @@ namespace coopdyna {
 namespace rig {
 class HardwareRig;
 }
-class RecorderThread;
 class SimulatedStationRig;
 struct SessionResume;
 
@@ -66,7 +67,9 @@ public:
     // The hardware rig's devices (tests, benchmarks), or nullptr on the simulated rig.
     rig::HardwareRig* hardwareRig() const;
     // The thread that read the last resumed session's files (tests).
-    QString resumeReadThread() const { return resumeReadThread_; }
+    QString resumeReadThread() const { return session_->resumeReadThread(); }
+    // The session's bookkeeping (tests: which threads wrote, and made the checkpoint texts).
+    RunSession& session() { return *session_; }
 
 signals:
     void emergencyStopRequested(); // synchronous, on the UI thread
@@ -89,11 +92,11 @@ private:
     std::function<void(const rig::RigTrialSupervisor&)> lastLook(const QString& verb);
     void stopTrial(const QString& verb);
     void setState(EngineState state);
-    void reportOnce(RunCause cause, const QString& message);
-    void record(const QString& event); // an events.log line, on the recorder's thread
-    // A checkpoint text the rig thread wrote for run `run` of trial `trial`, to the recorder after
-    // the legs it counts (`last`: also after that trial was stopped).
-    void postCheckpoint(int run, long trial, std::shared_ptr<const std::string> text, bool last);
+    void reportOnce(RunCause cause, const QString& message) {
+        session_->reportOnce(cause, message);
+    }
+    // An events.log line, written on the recorder's thread.
+    template <typename Event> void record(const Event& event) { session_->record(event); }
     void onFrame(const VideoFrame& frame, double trackingMs);
     void onPause(rig::PauseCause cause);
     // The cycle observer (on the rig's thread): snapshots at most 30 times a second, and the
@@ -109,17 +112,13 @@ private:
     std::shared_ptr<std::atomic<EngineState>> shownState_ =
         std::make_shared<std::atomic<EngineState>>(EngineState::Idle);
     std::optional<RigSetup> setup_;
-    std::unique_ptr<RecorderThread> recorder_;
-    std::unique_ptr<QThread> resumeReader_;
-    QString resumeReadThread_;
+    // The run and trial numbers, the recorder thread, the resume reader, the causes reported.
+    // Which trial: what the rig thread queued for an earlier (stopped) trial is dropped (a
+    // checkpoint still queued goes with the leg rows queued before it).
+    RunSession* session_; // a child
     // Set on this thread when a leg ended; the rig thread's cycle then checkpoints between steps.
     std::shared_ptr<std::atomic<bool>> checkpointDue_ = std::make_shared<std::atomic<bool>>(false);
-    // Which trial this is: what the rig thread queued for an earlier (stopped) trial is dropped
-    // (a checkpoint still queued goes with the leg rows queued before it).
-    long trial_ = 0;
     bool trialActive_ = false;
-    int run_ = 0;
-    QList<RunCause> reported_;
     double cameraFps_ = 0;         // as the camera measures it
     double trackingMs_ = 0;        // the tracker's time for the newest frame
     QList<double> posesPerSecond_; // per robot, as the tracker counts them

@@ -11,6 +11,7 @@
 #include <QJsonDocument>
 #include <QSaveFile>
 #include <QStandardPaths>
+#include <QThread>
 #include <algorithm>
 
 namespace coopdyna {
@@ -33,6 +34,9 @@ QString SessionRecorder::defaultDirectory() {
 }
 
 QString SessionRecorder::open() {
+    if (const QString thread = QThread::currentThread()->objectName();
+        !writerThreads_.contains(thread))
+        writerThreads_ << thread;
     if (legs_ && events_) return {};
     if (!QDir().mkpath(directory_))
         return QStringLiteral("%1: cannot create the session folder").arg(directory_);

@@ -9,6 +9,7 @@
 #include <QFile>
 #include <QJsonObject>
 #include <QString>
+#include <QStringList>
 #include <memory>
 
 namespace coopdyna {
@@ -49,6 +50,8 @@ public:
     // counted as they are recorded, from `n` (a resumed session's checkpoint says how many).
     long cappedLegs() const { return cappedLegs_; }
     void setCappedLegs(long n) { cappedLegs_ = n; }
+    // The names of the threads it has written on, in order of first use (tests).
+    const QStringList& writerThreads() const { return writerThreads_; }
 
 private:
     QString open();
@@ -58,6 +61,7 @@ private:
     long cappedLegs_ = 0;
     std::unique_ptr<QFile> legs_;
     std::unique_ptr<QFile> events_;
+    QStringList writerThreads_;
 };
 
 } // namespace coopdyna

@@ -335,6 +335,11 @@ void SimulatedStationRig::stopTrial(std::function<void(const rig::RigTrialSuperv
     toWorker([last = std::move(last)](SimulatedStationWorker& w) { w.stop(last); });
 }
 
+void SimulatedStationRig::waitForStop() {
+    QMetaObject::invokeMethod(
+        worker_, [] {}, Qt::BlockingQueuedConnection);
+}
+
 void SimulatedStationRig::setPaused(bool paused,
                                     std::function<void(const rig::RigTrialSupervisor&)> then) {
     toWorker(

@@ -43,6 +43,7 @@ public:
                        rig::RigTrialRunnerSettings runner = {}) override;
     void stopTrial(std::function<void(const rig::RigTrialSupervisor&)> last = {}) override;
     bool trialRunning() const override { return trialRunning_; }
+    void waitForStop() override; // the rig thread has served everything queued before
     void setEmergencyStop(bool engaged) override;
     void setCalibration(const CameraGroundMap& calibration) override;
     void displayFrameTaken() override { displayPending_->store(false); }

@@ -76,4 +76,20 @@ void TrialEngine::emergencyStop() {
     emit workerEmergencyStopRequested();
 }
 
+QStringList TrialEngine::recordingThreads() {
+    QStringList threads;
+    QMetaObject::invokeMethod(
+        worker_.get(), [&] { threads = worker_->session().writerThreads(); },
+        Qt::BlockingQueuedConnection);
+    return threads;
+}
+
+QStringList TrialEngine::checkpointTextThreads() {
+    QStringList threads;
+    QMetaObject::invokeMethod(
+        worker_.get(), [&] { threads = worker_->session().checkpointTextThreads(); },
+        Qt::BlockingQueuedConnection);
+    return threads;
+}
+
 } // namespace coopdyna

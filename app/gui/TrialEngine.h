@@ -19,6 +19,10 @@ public:
     ~TrialEngine() override; // stops the run and waits for the thread; never terminate()
 
     EngineState state() const { return state_; }
+    // Tests: the threads that wrote the session's files (the recorder's), and those the checkpoint
+    // texts were made on, in order (asked on the engine thread).
+    QStringList recordingThreads();
+    QStringList checkpointTextThreads();
 
 public slots:
     void setSetup(const coopdyna::TrialSetup& setup);

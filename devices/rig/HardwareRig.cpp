@@ -193,7 +193,9 @@ QString HardwareRig::startTrial(std::unique_ptr<RigTrialSupervisor> supervisor,
     runner.controlRate = settings_.controlRate;
     runner_ =
         std::make_unique<RigTrialRunner>(std::move(supervisor), *poses_, *link_, std::move(runner));
-    connect(runner_.get(), &RigTrialRunner::legEnded, this, &HardwareRig::legEnded);
+    // Not through the runner: a leg that ended before the stop's last look is recorded even when
+    // its event was still queued as the runner went to the teardown thread.
+    runner_->forwardLegs(this, [this](const LegRecord& leg) { emit legEnded(leg); });
     connect(runner_.get(), &RigTrialRunner::pauseChanged, this, &HardwareRig::pauseChanged);
     connect(runner_.get(), &RigTrialRunner::pauseReported, this, &HardwareRig::pauseReported);
     connect(runner_.get(), &RigTrialRunner::finished, this, &HardwareRig::finished);

@@ -57,11 +57,13 @@ public:
     QString startTrial(std::unique_ptr<RigTrialSupervisor> supervisor,
                        const CameraGroundMap& calibration,
                        RigTrialRunnerSettings runner = {}) override;
-    // Never waits: the trial's signals stop at once; every robot gets stop on the engine thread,
+    // Never waits: the trial's signals stop at once, but for the legs that ended before `last`
+    // (they arrive, ahead of what `last` posts); every robot gets stop on the engine thread,
     // which then runs `last`; the runner and the link (a round of stop frames, then the port
     // closes) are ended on the teardown thread.
     void stopTrial(std::function<void(const RigTrialSupervisor&)> last = {}) override;
     bool trialRunning() const override { return runner_ != nullptr; }
+    void waitForStop() override { waitForTeardown(); }
     // Straight to the radio thread (stop frames within one radio frame) and to the supervisor;
     // queued, never waits.
     void setEmergencyStop(bool engaged) override;
@@ -72,6 +74,8 @@ public:
 
     // The running trial's link (tests, benchmarks: E-STOP timing, latency samples), or nullptr.
     radio::RadioLink* link() const { return link_.get(); }
+    // The running trial's poses (tests: a stand-in for the camera publishes into them), or null.
+    std::shared_ptr<LatestPoses> trialPoses() const { return poses_; }
     // Latencies (ms) from a frame's capture to the first radio frame written with commands
     // computed from it, since the last call (the running trial's link; empty without one).
     std::vector<double> takeLatencySamples();

@@ -33,9 +33,13 @@ public:
                                const CameraGroundMap& calibration,
                                RigTrialRunnerSettings runner = {}) = 0;
     // Never waits: the trial's signals stop at once and every robot gets stop; then `last`
-    // (optional) sees the supervisor once more on the trial's thread (e.g. a checkpoint).
+    // (optional) sees the supervisor once more on the trial's thread (e.g. a checkpoint). Every
+    // leg that ended before `last` still arrives (legEnded), ahead of what `last` posts.
     virtual void stopTrial(std::function<void(const RigTrialSupervisor&)> last = {}) = 0;
     virtual bool trialRunning() const = 0;
+    // Blocks until the last stopped trial's `last` has run on the trial's thread (shutdown: what
+    // it queued to the owner, legs first, can then be delivered before the rig goes).
+    virtual void waitForStop() {}
     // Stop frames to every robot at once (within one radio frame) and the trial pauses; queued.
     virtual void setEmergencyStop(bool engaged) = 0;
     // The tracker of the running trial and of the next ones.

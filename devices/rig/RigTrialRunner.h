@@ -79,6 +79,12 @@ public:
     // Queued: every robot gets stop and the cycles end, then `then` (optional) sees the supervisor
     // on the engine thread (e.g. for a last checkpoint).
     void stopThen(std::function<void(const RigTrialSupervisor&)> then);
+    // The trial's legs straight from the engine thread to `receiver`'s thread (queued), not
+    // through this runner: they still arrive when the runner is ended on another thread (its
+    // queued events go with it), and ahead of what stopThen's `then` posts after them.
+    template <typename F> void forwardLegs(QObject* receiver, F f) {
+        connect(worker_, &RigTrialWorker::legEnded, receiver, std::move(f), Qt::QueuedConnection);
+    }
 
 signals:
     void legEnded(const coopdyna::LegRecord& leg);

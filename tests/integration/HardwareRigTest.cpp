@@ -1,11 +1,13 @@
-// rig::HardwareRig on a pty: stopping a trial never waits for the radio thread, and E-STOP reaches
-// the wire without the owner's (UI) thread.
+// rig::HardwareRig on a pty: stopping a trial never waits for the radio thread, E-STOP reaches the
+// wire without the owner's (UI) thread, and a leg that ended just before a stop is not lost.
 #include "rig/HardwareRig.h"
 
 #include "radio/PseudoTerminal.h"
 #include "radio/RadioCommandScheduler.h"
 #include "radio/RadioFrameCodec.h"
 #include "radio/RadioLink.h"
+#include "rig/LatestPoses.h"
+#include "rig/PtyRobotSimulator.h"
 #include "support/CorridorMaze.h"
 
 #include <QSemaphore>
@@ -16,7 +18,9 @@
 #include <chrono>
 #include <gtest/gtest.h>
 #include <iostream>
+#include <mutex>
 #include <thread>
+#include <tuple>
 
 using namespace coopdyna;
 using namespace coopdyna::rig;
@@ -113,4 +117,92 @@ TEST(HardwareRig, EmergencyStopReachesTheWireWhileTheOwnerThreadIsBlocked) {
     const auto frames = decoder.feed(pty.readAvailable());
     ASSERT_FALSE(frames.empty());
     EXPECT_EQ(frames.back().commands, std::vector<DriveCommand>{DriveCommand::stop()});
+}
+
+// A leg that ends just before Stop is not lost: the owner's thread does not run its event loop
+// between the start and the stop (as when the UI is busy), so the leg's queued signal is still
+// pending when stopTrial() hands the runner to the teardown thread; it arrives all the same, before
+// what the stop's last look posts. (Robots behind a pty on their own thread, the camera's stand-in
+// publishing their true poses; the engine's observer says when a leg has ended.)
+TEST(HardwareRig, ALegThatEndedJustBeforeTheStopArrives) {
+    const Maze maze = coopdyna::testing::corridorMaze();
+    auto supervisor = oneRobotTrial();
+    const std::vector<Cell> homes = supervisor->homes();
+    PtyRobotSimulatorSettings simSettings;
+    simSettings.timeScale = 20; // rig seconds per wall second
+    simSettings.baud = 9600;
+    simSettings.tickMs = 2;
+    QThread simThread;
+    simThread.setObjectName(QStringLiteral("robots"));
+    QObject host; // the robots are made, stepped and ended on simThread
+    host.moveToThread(&simThread);
+    simThread.start();
+    std::unique_ptr<PtyRobotSimulator> robots;
+    std::mutex posesMutex;
+    std::shared_ptr<LatestPoses> poses; // the running trial's, once it has started
+    QMetaObject::invokeMethod(
+        &host,
+        [&] {
+            robots = std::make_unique<PtyRobotSimulator>(maze, homes, sim::RobotPhysics{},
+                                                         simSettings, 4);
+            QObject::connect(robots.get(), &PtyRobotSimulator::stepped, robots.get(), [&] {
+                const std::lock_guard lock(posesMutex);
+                if (poses) poses->publish(robots->truePoses());
+            });
+            robots->start();
+        },
+        Qt::BlockingQueuedConnection);
+    // Whatever the outcome: the robots end on their thread, which then ends.
+    const std::shared_ptr<void> ending(nullptr, [&](void*) {
+        QMetaObject::invokeMethod(
+            &host, [&] { robots.reset(); }, Qt::BlockingQueuedConnection);
+        simThread.quit();
+        simThread.wait();
+    });
+    HardwareRigSettings s;
+    s.camera = QStringLiteral("http://127.0.0.1:9/none.mjpg");
+    s.serial = QString::fromStdString(robots->serialPath());
+    s.baud = simSettings.baud;
+    s.displayFps = 0;
+    s.controlRate = 200; // 10 Hz in rig time
+    s.staleAfter = 0.25;
+
+    HardwareRig rig(s);
+    QSignalSpy legs(&rig, &HardwareRig::legEnded);
+    std::atomic<int> legsOnEngine{0};
+    QSemaphore legEnded;
+    RigTrialRunnerSettings observer;
+    // A leg has ended when the robot's trial, leg or end changes (after the cycle's update, which
+    // emitted the leg).
+    observer.onCycle = [&, was = std::tuple<int, Leg, bool>{1, Leg::Forward, false}](
+                           const RigTrialSupervisor& sv, const auto&, const auto&) mutable {
+        const RobotRun& r = sv.robots().front();
+        const std::tuple<int, Leg, bool> now{r.trial, r.agent.leg(), r.finished};
+        if (now == was) return;
+        was = now;
+        if (legsOnEngine.fetch_add(1) == 0) legEnded.release();
+    };
+    ASSERT_TRUE(rig.startTrial(std::move(supervisor), CameraGroundMap{}, observer).isEmpty());
+    {
+        const std::lock_guard lock(posesMutex);
+        poses = rig.trialPoses();
+    }
+    // No event loop here until the stop: whatever the engine thread queues for this thread waits.
+    ASSERT_TRUE(legEnded.tryAcquire(1, 60000)) << "no leg ended within a minute";
+    std::atomic<int> legsAtLastLook{-1};
+    QSignalSpy lookedLast(&rig, &QObject::objectNameChanged);
+    rig.stopTrial([&](const RigTrialSupervisor&) {
+        legsAtLastLook = legsOnEngine.load();
+        QMetaObject::invokeMethod(
+            &rig, [&rig] { rig.setObjectName(QStringLiteral("looked")); }, Qt::QueuedConnection);
+    });
+    {
+        const std::lock_guard lock(posesMutex);
+        poses.reset();
+    }
+    // The last look's post comes after every leg signal queued before it.
+    ASSERT_TRUE(lookedLast.wait(10000));
+    EXPECT_GE(legsAtLastLook.load(), 1);
+    EXPECT_EQ(legs.count(), legsAtLastLook.load()) << "a leg that ended before the stop was lost";
+    rig.waitForTeardown();
 }

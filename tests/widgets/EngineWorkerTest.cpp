@@ -1,9 +1,13 @@
 // The engine on its own thread: commands reach it, snapshots come back, E-STOP reaches the path a
-// radio connects to, and a finished trial is in the session folder.
+// radio connects to, a finished trial is in the session folder (written on the recorder thread),
+// and a stopped run resumes to the uninterrupted run's bytes.
 #include "SessionRecorder.h"
+#include "SessionResume.h"
 #include "TrialEngine.h"
+#include "files/ExperimentCheckpointFile.h"
 #include "files/MazeFile.h"
 #include "grid/MazeFormat.h"
+#include "support/FileBytes.h"
 
 #include <QDir>
 #include <QFile>
@@ -15,6 +19,7 @@
 #include <QTest>
 
 using namespace coopdyna;
+using coopdyna::testing::fileBytes;
 
 namespace {
 
@@ -41,6 +46,11 @@ TrialSetup paperSetup(const QString& recordDir = {}) {
 bool waitForState(QSignalSpy& spy, EngineState state, int timeoutMs = 10000) {
     auto last = [&] { return !spy.isEmpty() && spy.last().at(0).value<EngineState>() == state; };
     return last() || QTest::qWaitFor(last, timeoutMs);
+}
+
+void appendBytes(const QString& path, const QByteArray& bytes) {
+    QFile f(path);
+    if (f.open(QIODevice::WriteOnly | QIODevice::Append)) f.write(bytes);
 }
 
 // Stands in for the radio facade of the rig: it counts the stop requests it receives.
@@ -221,6 +231,63 @@ private slots:
         QCOMPARE(errors.count(), 1);
         QVERIFY(errors.at(0).at(0).value<RunCause>() == RunCause::Recording);
         QVERIFY(errors.at(0).at(1).toString().contains(blocker));
+    }
+
+    // The grid's session files are written on the recorder thread, the checkpoint texts made on the
+    // engine thread (the start's on the recorder, from a fresh executor); a run stopped, left with
+    // what a kill leaves (a torn row) and resumed by a new engine ends byte-identical to the
+    // uninterrupted run.
+    void gridRecordingIsOnTheRecorderThreadAndAStoppedRunResumesByteIdentical() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        TrialSetup setup = paperSetup(tmp.filePath(QStringLiteral("whole")));
+        setup.config.trials = 6;
+        const auto legsOf = [&tmp](const char* session) {
+            return fileBytes(QDir(tmp.filePath(QString::fromLatin1(session)))
+                                 .filePath(QStringLiteral("legs.csv")));
+        };
+        {
+            TrialEngine engine;
+            QSignalSpy states(&engine, &TrialEngine::stateChanged);
+            engine.setTicksPerSecond(0);
+            engine.setSetup(setup);
+            engine.start();
+            QVERIFY(waitForState(states, EngineState::Finished, 30000));
+        }
+        const QString dir = tmp.filePath(QStringLiteral("stopped"));
+        setup.recordDirectory = dir;
+        {
+            TrialEngine engine;
+            QSignalSpy states(&engine, &TrialEngine::stateChanged);
+            QSignalSpy legs(&engine, &TrialEngine::legEnded);
+            engine.setTicksPerSecond(400);
+            engine.setSetup(setup);
+            engine.start();
+            QVERIFY(QTest::qWaitFor([&] { return legs.count() >= 5; }, 20000));
+            engine.stop();
+            QVERIFY(waitForState(states, EngineState::Stopped));
+            QCOMPARE(engine.recordingThreads(), QStringList{QStringLiteral("recorder")});
+            const QStringList made = engine.checkpointTextThreads();
+            QVERIFY2(made.size() >= 2, qPrintable(made.join(',')));
+            QCOMPARE(made.front(), QStringLiteral("recorder")); // the start's
+            for (qsizetype i = 1; i < made.size(); ++i)
+                QCOMPARE(made.at(i), QStringLiteral("engine"));
+            // Stopped means written: the stop's checkpoint counts every row in legs.csv.
+            const ExperimentCheckpoint cp = loadExperimentCheckpoint(sessionCheckpointPath(dir));
+            QCOMPARE(cp.csvRows, long(legsOf("stopped").count('\n')) - 1);
+            QVERIFY(cp.csvRows >= 5);
+        }
+        appendBytes(QDir(dir).filePath(QStringLiteral("legs.csv")),
+                    "1,2,3,forw"); // a kill's torn row
+        TrialEngine engine;
+        QSignalSpy states(&engine, &TrialEngine::stateChanged);
+        QSignalSpy resumed(&engine, &TrialEngine::sessionResumed);
+        engine.setTicksPerSecond(0);
+        engine.resumeSession(dir);
+        QVERIFY(waitForState(states, EngineState::Finished, 30000));
+        QCOMPARE(resumed.count(), 1);
+        QCOMPARE(legsOf("stopped"), legsOf("whole"));
+        QCOMPARE(engine.recordingThreads(), QStringList{QStringLiteral("recorder")});
     }
 };
 

@@ -1,6 +1,7 @@
 // The rig session's lifecycle (RigEngine) on a scripted rig behind rig::Rig: a Stop with every
 // robot in its cell is checkpointed where the run stopped and resumes there, the checkpoint counts
-// the capped legs, and a resume's files are read off the UI thread.
+// the capped legs, a resume's files are read off the UI thread, the start's checkpoint is made off
+// it too, and the legs that end between Stop and the stop's last look are recorded.
 #include "RigEngine.h"
 #include "SessionResume.h"
 #include "StationCameraPoseSource.h"
@@ -45,6 +46,8 @@ class ScriptedRig : public rig::Rig {
 public:
     std::unique_ptr<rig::RigTrialSupervisor> supervisor;
     long startedAt = -1; // the decision the last trial started at
+    // As the hardware rig: the stop's last look comes later (queued), as from the engine thread.
+    bool lastLookLater = false;
 
     QString startTrial(std::unique_ptr<rig::RigTrialSupervisor> s, const CameraGroundMap&,
                        rig::RigTrialRunnerSettings) override {
@@ -54,7 +57,10 @@ public:
         return {};
     }
     void stopTrial(std::function<void(const rig::RigTrialSupervisor&)> last) override {
-        if (supervisor && last) last(*supervisor);
+        if (!supervisor || !last) return;
+        if (!lastLookLater) return last(*supervisor);
+        QMetaObject::invokeMethod(
+            this, [this, last] { last(*supervisor); }, Qt::QueuedConnection);
     }
     bool trialRunning() const override { return supervisor != nullptr; }
     void setEmergencyStop(bool) override {}
@@ -167,6 +173,58 @@ private slots:
         const ExperimentCheckpoint again = loadExperimentCheckpoint(sessionCheckpointPath(dir));
         QCOMPARE(again.cappedLegs, cappedBefore + cappedAfter);
         QCOMPARE(again.csvRows, long(legsBefore + legs.count()));
+    }
+
+    // The start of a run is checkpointed from a fresh team made on the recorder thread: the same
+    // text as the supervisor's own team (which the UI thread no longer writes out).
+    void theStartsCheckpointIsMadeOnTheRecorderThread() {
+        const QString dir = tmp_.filePath(QStringLiteral("start"));
+        auto owned = std::make_unique<ScriptedRig>();
+        ScriptedRig* rig = owned.get();
+        RigEngine engine(threeRobots(), std::move(owned));
+        engine.prepare(RigSetup{TrialSetup{corridorMaze(), shortLegs(), dir}, {}, {}});
+        engine.start();
+        QCOMPARE(engine.state(), EngineState::Running);
+        engine.flushRecording();
+        QCOMPARE(engine.session().checkpointTextThreads(), QStringList{QStringLiteral("recorder")});
+        QCOMPARE(engine.session().writerThreads(), QStringList{QStringLiteral("recorder")});
+        const ExperimentCheckpoint checkpoint =
+            loadExperimentCheckpoint(sessionCheckpointPath(dir));
+        QCOMPARE(checkpoint.run, 1);
+        QCOMPARE(checkpoint.csvRows, 0L);
+        QVERIFY(checkpoint.executor == writeCheckpoint(rig->supervisor->team()));
+        engine.stop();
+    }
+
+    // Legs that end after Stop was pressed but before the stop's last look (the rig's thread was
+    // mid-cycle) are recorded, and the last look's checkpoint counts them.
+    void legsEndingBetweenStopAndTheLastLookAreRecorded() {
+        const QString dir = tmp_.filePath(QStringLiteral("late-legs"));
+        auto owned = std::make_unique<ScriptedRig>();
+        ScriptedRig* rig = owned.get();
+        rig->lastLookLater = true;
+        RigEngine engine(threeRobots(), std::move(owned));
+        QSignalSpy legs(&engine, &RigEngine::legEnded);
+        engine.prepare(RigSetup{TrialSetup{corridorMaze(), shortLegs(), dir}, {}, {}});
+        engine.start();
+        rig->decide(6);
+        const qsizetype before = legs.count();
+        engine.stop();
+        QCOMPARE(engine.state(), EngineState::Stopped);
+        // The rig's thread still decides before it sees the stop: legs end.
+        while (legs.count() == before && !rig->supervisor->finished())
+            rig->decide(1);
+        QVERIFY(legs.count() > before);
+        const long stoppedAt = rig->supervisor->ticks();
+        const QString events = QDir(dir).filePath(QStringLiteral("events.log"));
+        QTRY_VERIFY(fileBytes(events).contains(QByteArray("stopped at decision ") +
+                                               QByteArray::number(stoppedAt)));
+        engine.flushRecording();
+        const QByteArray csv = fileBytes(QDir(dir).filePath(QStringLiteral("legs.csv")));
+        QCOMPARE(long(csv.count('\n')) - 1, long(legs.count()));
+        const ExperimentCheckpoint checkpoint =
+            loadExperimentCheckpoint(sessionCheckpointPath(dir));
+        QCOMPARE(checkpoint.csvRows, long(legs.count()));
     }
 };
 
