@@ -140,6 +140,7 @@ TEST(HardwareRig, ALegThatEndedJustBeforeTheStopArrives) {
     std::unique_ptr<PtyRobotSimulator> robots;
     std::mutex posesMutex;
     std::shared_ptr<LatestPoses> poses; // the running trial's, once it has started
+    std::string serialPath; // under posesMutex: ThreadSanitizer does not see Qt's blocking call
     QMetaObject::invokeMethod(
         &host,
         [&] {
@@ -150,6 +151,8 @@ TEST(HardwareRig, ALegThatEndedJustBeforeTheStopArrives) {
                 if (poses) poses->publish(robots->truePoses());
             });
             robots->start();
+            const std::lock_guard lock(posesMutex);
+            serialPath = robots->serialPath();
         },
         Qt::BlockingQueuedConnection);
     // Whatever the outcome: the robots end on their thread, which then ends.
@@ -161,7 +164,10 @@ TEST(HardwareRig, ALegThatEndedJustBeforeTheStopArrives) {
     });
     HardwareRigSettings s;
     s.camera = QStringLiteral("http://127.0.0.1:9/none.mjpg");
-    s.serial = QString::fromStdString(robots->serialPath());
+    {
+        const std::lock_guard lock(posesMutex);
+        s.serial = QString::fromStdString(serialPath);
+    }
     s.baud = simSettings.baud;
     s.displayFps = 0;
     s.controlRate = 200; // 10 Hz in rig time
