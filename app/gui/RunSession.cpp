@@ -88,8 +88,20 @@ QString RunSession::continueRun(const SessionResume& resume, const QString& even
 
 bool RunSession::readResume(const QString& directory,
                             std::function<void(std::shared_ptr<SessionResume>, QString)> done) {
-    if (resumeReader_ && !resumeReader_->isFinished()) return false;
+    if (resumeQueued_ || (resumeReader_ && !resumeReader_->isFinished())) return false;
     if (resumeReader_) resumeReader_->wait();
+    // Read once this session's writes posted so far are on disk (a stop's checkpoint and rows may
+    // be of that very folder).
+    resumeQueued_ = true;
+    afterWrites([this, directory, done = std::move(done)] {
+        resumeQueued_ = false;
+        startReader(directory, done);
+    });
+    return true;
+}
+
+void RunSession::startReader(const QString& directory,
+                             std::function<void(std::shared_ptr<SessionResume>, QString)> done) {
     // A checkpoint is a few kilobytes to a few megabytes: read and checked on a reader thread;
     // nothing changes until it is back here.
     resumeReader_.reset(QThread::create([this, directory, kind = kind_, done = std::move(done)] {
@@ -108,7 +120,6 @@ bool RunSession::readResume(const QString& directory,
     }));
     resumeReader_->setObjectName(QStringLiteral("resume-reader"));
     resumeReader_->start();
-    return true;
 }
 
 void RunSession::recordLeg(const LegRecord& leg) {

@@ -56,8 +56,8 @@ public:
     // wrong (nothing changed then).
     QString continueRun(const SessionResume& resume, const QString& event);
     // Reads and checks `directory`'s checkpoint, maze and legs on the `resume-reader` thread;
-    // `done` gets the result (or nullptr and the error) on this object's thread. Returns false
-    // (nothing started) while another resume is being read.
+    // `done` gets the result (or nullptr and the error) on this object's thread. Read after the
+    // writes posted so far. Returns false (nothing started) while another resume is being read.
     bool readResume(const QString& directory,
                     std::function<void(std::shared_ptr<SessionResume>, QString)> done);
     // The thread that read the last resume's files (tests).
@@ -97,6 +97,8 @@ signals:
 
 private:
     void openRecorder(const QString& directory);
+    void startReader(const QString& directory,
+                     std::function<void(std::shared_ptr<SessionResume>, QString)> done);
 
     SessionKind kind_;
     int run_ = 0;
@@ -104,6 +106,7 @@ private:
     ExperimentConfig config_; // the run's, for the checkpoints' options line
     std::unique_ptr<RecorderThread> recorder_;
     std::unique_ptr<QThread> resumeReader_;
+    bool resumeQueued_ = false; // a resume waits for the writes before it
     QString resumeReadThread_;
     QList<RunCause> reported_;
     mutable std::mutex threadsMutex_;
