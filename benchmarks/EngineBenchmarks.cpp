@@ -1,4 +1,6 @@
-// Speed of the learning core: hypothetical Dyna-PI steps per second (docs/performance.md).
+// Speed of the learning core: hypothetical Dyna-PI steps per second (docs/performance.md), and
+// the size and time of a start-of-run checkpoint.
+#include "experiment/Checkpoint.h"
 #include "experiment/GridExecutor.h"
 #include "grid/MazeGenerator.h"
 #include "learning/DynaAgent.h"
@@ -80,5 +82,36 @@ BENCHMARK(BM_CpuPerRealStep)
     ->Args({2, 1})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0);
+
+// The checkpoint text of a run's fresh team (experiment/Checkpoint.h): 16 robots on a random 64x64
+// maze. The rig session wrote it on the UI thread at every start before RunSession made it on the
+// recorder thread (docs/architecture.md); the text's size is reported as `bytes`.
+static void BM_StartCheckpointOfSixteenRobotsOn64x64(benchmark::State& state) {
+    MazeGeneratorSettings s;
+    s.kind = MazeKind::Random;
+    s.rows = 64;
+    s.cols = 64;
+    s.density = 0.2;
+    s.robots = 16;
+    s.seed = 1;
+    const Maze maze = generateMaze(s);
+    ExperimentConfig c;
+    c.mode = ExperimentMode::Cooperative;
+    c.robots = 16;
+    const GridExecutor fresh(maze, c, 1);
+    const std::size_t bytes = writeCheckpoint(fresh).size();
+    state.SetLabel(state.range(0) == 0 ? "text" : "team");
+    for (auto _ : state) {
+        if (state.range(0) == 0) { // the text (what moved off the UI thread)
+            const std::string text = writeCheckpoint(fresh);
+            benchmark::DoNotOptimize(text.data());
+        } else { // building the team (the rig's supervisor still does, on the UI thread)
+            GridExecutor team(maze, c, 1);
+            benchmark::DoNotOptimize(&team);
+        }
+    }
+    state.counters["bytes"] = static_cast<double>(bytes);
+}
+BENCHMARK(BM_StartCheckpointOfSixteenRobotsOn64x64)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
