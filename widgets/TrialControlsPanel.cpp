@@ -78,6 +78,14 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     planner_->addItem(tr("Prioritized sweeping"), int(PlannerKind::Prioritized));
     planner_->setToolTip(
         tr("How each robot learns and spends its K hypothetical steps (docs/planners.md)"));
+    sweepPolicy_ = new QComboBox;
+    sweepPolicy_->setObjectName(QStringLiteral("sweepPolicy"));
+    sweepPolicy_->addItem(tr("Rows from the action values (project)"), int(SweepPolicy::Values));
+    sweepPolicy_->addItem(tr("TD policy step (paper)"), int(SweepPolicy::Td));
+    sweepPolicy_->setToolTip(
+        tr("Prioritized sweeping: how a full backup sets a state's policy row — from its action "
+           "values (the best action at the limit), or Dyna-PI's accumulated TD step "
+           "(--sweep-policy, docs/planners.md)"));
     deadlock_ = new QComboBox;
     deadlock_->addItem(tr("Random action (paper, 2.4)"), int(DeadlockRule::Random));
     deadlock_->addItem(tr("Yield"), int(DeadlockRule::Yield));
@@ -86,6 +94,7 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     form->addRow(tr("Rules"), rules_);
     form->addRow(tr("Mode"), mode_);
     form->addRow(tr("Planner"), planner_);
+    form->addRow(tr("Sweep policy"), sweepPolicy_);
     form->addRow(tr("Robots"), robots_);
     form->addRow(tr("Trials"), trials_);
     form->addRow(tr("α (policy)"), alpha_);
@@ -182,8 +191,10 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     for (QDoubleSpinBox* box : {alpha_, beta_, gamma_, stepCost_})
         connect(box, &QDoubleSpinBox::valueChanged, this, &TrialControlsPanel::updatePresetLabel);
     connect(planning_, &QSpinBox::valueChanged, this, &TrialControlsPanel::updatePresetLabel);
-    for (QComboBox* box : {planner_, deadlock_})
+    for (QComboBox* box : {planner_, sweepPolicy_, deadlock_})
         connect(box, &QComboBox::currentIndexChanged, this, &TrialControlsPanel::updatePresetLabel);
+    connect(planner_, &QComboBox::currentIndexChanged, this,
+            &TrialControlsPanel::updateModeDependents);
 
     connect(autoGamma_, &QCheckBox::toggled, this, &TrialControlsPanel::updatePresetLabel);
 
@@ -222,8 +233,9 @@ bool sameRules(const ExperimentConfig& a, const ExperimentConfig& b) {
            p.planningSteps == q.planningSteps && p.stepCost == q.stepCost &&
            p.policyLimit == q.policyLimit && p.revisitScale == q.revisitScale &&
            p.keepDeadEnds == q.keepDeadEnds && p.sharing == q.sharing &&
-           p.markFreeOnReceipt == q.markFreeOnReceipt && a.deadlock == b.deadlock &&
-           a.deadlockEvents == b.deadlockEvents;
+           p.markFreeOnReceipt == q.markFreeOnReceipt && p.sweepPolicy == q.sweepPolicy &&
+           a.deadlock == b.deadlock && a.deadlockEvents == b.deadlockEvents &&
+           a.freeSpace == b.freeSpace;
 }
 
 } // namespace
@@ -251,6 +263,8 @@ void TrialControlsPanel::updateModeDependents() {
     loss_->setEnabled(cooperative && parameters_->isEnabled());
     noise_->setEnabled(cooperative && parameters_->isEnabled());
     deadlock_->setEnabled(cooperative);
+    sweepPolicy_->setEnabled(planner_->currentData().toInt() == int(PlannerKind::Prioritized) &&
+                             parameters_->isEnabled());
     // The rig has no Step (a real step is a drive) and runs at its own clock.
     const bool rig = runner() == Runner::Rig;
     speed_->setVisible(!rig);
@@ -284,6 +298,7 @@ ExperimentConfig TrialControlsPanel::config() const {
     c.robots = robots_->value();
     c.trials = trials_->value();
     c.params.planner = static_cast<PlannerKind>(planner_->currentData().toInt());
+    c.params.sweepPolicy = static_cast<SweepPolicy>(sweepPolicy_->currentData().toInt());
     c.params.alpha = alpha_->value();
     c.params.beta = beta_->value();
     c.params.gamma = gamma_->value(); // with auto: the effective value for the maze shown
@@ -303,6 +318,7 @@ ExperimentConfig TrialControlsPanel::config() const {
     c.params.epsilon = hidden_.params.epsilon;
     c.params.priorityThreshold = hidden_.params.priorityThreshold;
     c.deadlockEvents = hidden_.deadlockEvents;
+    c.freeSpace = hidden_.freeSpace;
     return c;
 }
 
@@ -313,6 +329,7 @@ void TrialControlsPanel::setConfig(const ExperimentConfig& c) {
     robots_->setValue(c.robots);
     trials_->setValue(c.trials);
     planner_->setCurrentIndex(planner_->findData(int(c.params.planner)));
+    sweepPolicy_->setCurrentIndex(sweepPolicy_->findData(int(c.params.sweepPolicy)));
     alpha_->setValue(c.params.alpha);
     beta_->setValue(c.params.beta);
     gamma_->setValue(c.params.gamma);

@@ -66,7 +66,7 @@ private:
     QGroupBox* parameters_;
     QComboBox* rules_;
     // The rules the panel has no field for (policy limit, revisit rule, dead ends, sharing,
-    // marking on receipt, deadlock events): the preset's or setConfig()'s.
+    // marking on receipt, deadlock events, free space): the preset's or setConfig()'s.
     ExperimentConfig hidden_;
     QComboBox* mode_;
     QSpinBox* robots_;
@@ -86,6 +86,7 @@ private:
     QSpinBox* maxSteps_;
     QComboBox* speed_;
     QComboBox* planner_;
+    QComboBox* sweepPolicy_; // prioritized planner only
     QComboBox* runner_;
     QDoubleSpinBox* timeScale_;
     QPushButton* start_;

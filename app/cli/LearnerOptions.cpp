@@ -54,6 +54,10 @@ QList<QCommandLineOption> learnerOptions() {
          "only: each robot plans on the planning thread until its next decision is due, at "
          "least K, at most --planning-cap).",
          "MODE"},
+        {"free-space",
+         "dyna-pi: once a leg's target is known, plan the unseen cells like free ones (the "
+         "free-space assumption): auto (with --planning auto only; project), on, or off (paper).",
+         "RULE"},
         {"planning-cap",
          "planning auto: most hypothetical steps per robot between two decisions (default "
          "100000).",
@@ -149,6 +153,7 @@ void applyLearnerOptions(const QCommandLineParser& p, ExperimentConfig& config) 
             throw BadInput("--planning-cap: only with --planning auto");
         config.planningCap = integerOption(p, "planning-cap", 1, 1000000000);
     }
+    choice(p, "free-space", "auto, on or off", freeSpaceRuleFromName, config.freeSpace);
     choice(p, "deadlock", "yield or random", deadlockRuleFromName, config.deadlock);
     choice(p, "deadlock-events", "extended or paper", deadlockEventsFromName,
            config.deadlockEvents);
@@ -175,6 +180,13 @@ std::string describeRules(const ExperimentConfig& c) {
                 : std::string()) +
            (c.planning == PlanningMode::Auto
                 ? " planning auto planning-cap " + std::to_string(c.planningCap)
+                : std::string()) +
+           (p.planner == PlannerKind::DynaPi && c.freeSpace != FreeSpaceRule::Auto
+                ? std::string(" free-space ") + freeSpaceRuleName(c.freeSpace)
+                : std::string()) +
+           (p.planner == PlannerKind::DynaPi && c.freeSpace == FreeSpaceRule::Auto &&
+                    c.planning == PlanningMode::Auto
+                ? std::string(" free-space auto (on)")
                 : std::string());
 }
 

@@ -208,6 +208,9 @@ void expandInto(SweepPlan& plan, QCryptographicHash& hash, const QString& path, 
         },
         rulesOf.markFreeOnReceipt);
     one("deadlock-events", "extended or paper", deadlockEventsFromName, events);
+    one("sweep-policy", "values or td", sweepPolicyFromName, rulesOf.sweepPolicy);
+    FreeSpaceRule freeSpace = preset.freeSpace;
+    one("free-space", "auto, on or off", freeSpaceRuleFromName, freeSpace);
     const auto losses = numbers(path, o, "loss", {0});
     const auto noises = numbers(path, o, "noise", {0});
     const int trials = wholeNumber(path, "trials", o.value("trials").toDouble(5), 1, 100000);
@@ -231,6 +234,7 @@ void expandInto(SweepPlan& plan, QCryptographicHash& hash, const QString& path, 
                                                     ExperimentConfig cfg = preset;
                                                     cfg.params = rulesOf;
                                                     cfg.deadlockEvents = events;
+                                                    cfg.freeSpace = freeSpace;
                                                     const auto mode = modeFromName(modeText);
                                                     if (!mode)
                                                         fail(path, "modes: '" + modeText +
@@ -359,7 +363,8 @@ SweepPlan loadSweepPlan(const QString& path) {
 std::string sweepCsvHeader() {
     return "job,maze,rows,cols,mode,planner,robots,trials,planning_steps,alpha,beta,gamma,step_"
            "cost,loss,noise,deadlock,deadlock_events,policy_limit,revisit_scale,dead_ends,sharing,"
-           "mark_free_on_receipt,max_steps,variant,seed,run,robot,trial,leg,steps,deadlocks,forced";
+           "mark_free_on_receipt,sweep_policy,free_space,max_steps,variant,seed,run,robot,trial,"
+           "leg,steps,deadlocks,forced";
 }
 
 std::string sweepRowPrefix(const SweepPlan& plan, const SweepJob& job) {
@@ -386,8 +391,10 @@ std::string sweepRowPrefix(const SweepPlan& plan, const SweepJob& job) {
            (std::isinf(c.params.policyLimit) ? std::string("none") : num(c.params.policyLimit)) +
            "," + num(c.params.revisitScale) + "," + (c.params.keepDeadEnds ? "keep" : "transform") +
            "," + sharingRuleName(c.params.sharing) + "," +
-           (c.params.markFreeOnReceipt ? "on" : "off") + "," + std::to_string(c.maxSteps) + "," +
-           clean(job.variant) + "," + std::to_string(c.seed) + "," + std::to_string(job.run);
+           (c.params.markFreeOnReceipt ? "on" : "off") + "," +
+           sweepPolicyName(c.params.sweepPolicy) + "," + freeSpaceRuleName(c.freeSpace) + "," +
+           std::to_string(c.maxSteps) + "," + clean(job.variant) + "," + std::to_string(c.seed) +
+           "," + std::to_string(job.run);
 }
 
 } // namespace coopdyna::cli

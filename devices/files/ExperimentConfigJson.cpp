@@ -179,6 +179,40 @@ const std::vector<Field>& fields() {
              c.planningCap = static_cast<long>(v.toDouble());
              return true;
          }},
+        // Prioritized sweeping's policy rule (docs/planners.md, "Exploring before the goal is
+        // known"). A file written before the key gets the rule of the preset its other rules
+        // belong to: td with the paper's sharing (read above), else values, the project's.
+        {"sweep_policy", false,
+         [](const ExperimentConfig& c) {
+             return QString::fromLatin1(sweepPolicyName(c.params.sweepPolicy));
+         },
+         [](ExperimentConfig& c, const QJsonValue& v) {
+             if (v.isUndefined()) {
+                 c.params.sweepPolicy =
+                     c.params.sharing == SharingRule::Paper ? SweepPolicy::Td : SweepPolicy::Values;
+                 return true;
+             }
+             const auto r = sweepPolicyFromName(v.toString().toStdString());
+             if (!v.isString() || !r) return false;
+             c.params.sweepPolicy = *r;
+             return true;
+         }},
+        // Dyna-PI's free-space assumption (docs/planners.md, "Planning that fills the drive
+        // time"); a file without it had no such rule: auto, which changes nothing with fixed K.
+        {"free_space", false,
+         [](const ExperimentConfig& c) {
+             return QString::fromLatin1(freeSpaceRuleName(c.freeSpace));
+         },
+         [](ExperimentConfig& c, const QJsonValue& v) {
+             if (v.isUndefined()) {
+                 c.freeSpace = FreeSpaceRule::Auto;
+                 return true;
+             }
+             const auto r = freeSpaceRuleFromName(v.toString().toStdString());
+             if (!v.isString() || !r) return false;
+             c.freeSpace = *r;
+             return true;
+         }},
         number("loss", false, &ExperimentConfig::loss),
         number("noise", false, &ExperimentConfig::noise),
         whole("max_steps", false, &ExperimentConfig::maxSteps),

@@ -56,6 +56,29 @@ std::optional<PlanningMode> planningModeFromName(const std::string& name) {
     return std::nullopt;
 }
 
+const char* freeSpaceRuleName(FreeSpaceRule rule) {
+    switch (rule) {
+    case FreeSpaceRule::Auto:
+        return "auto";
+    case FreeSpaceRule::On:
+        return "on";
+    case FreeSpaceRule::Off:
+        return "off";
+    }
+    return "?";
+}
+
+std::optional<FreeSpaceRule> freeSpaceRuleFromName(const std::string& name) {
+    for (auto r : {FreeSpaceRule::Auto, FreeSpaceRule::On, FreeSpaceRule::Off})
+        if (name == freeSpaceRuleName(r)) return r;
+    return std::nullopt;
+}
+
+bool freeSpaceFor(const ExperimentConfig& c) {
+    return c.freeSpace == FreeSpaceRule::On ||
+           (c.freeSpace == FreeSpaceRule::Auto && c.planning == PlanningMode::Auto);
+}
+
 const char* rulesPresetName(RulesPreset rules) {
     return rules == RulesPreset::Paper ? "paper" : "project";
 }
@@ -85,6 +108,7 @@ void applyRulesPreset(RulesPreset rules, ExperimentConfig& c) {
     c.deadlockEvents = paper ? DeadlockEvents::Paper : DeadlockEvents::Extended;
     c.deadlock = paper ? DeadlockRule::Random : DeadlockRule::Yield;
     c.planning = PlanningMode::Fixed;
+    c.freeSpace = paper ? FreeSpaceRule::Off : FreeSpaceRule::Auto;
 }
 
 std::optional<std::string> validate(const ExperimentConfig& c) {

@@ -22,6 +22,11 @@ enum class DeadlockEvents { Extended, Paper };
 // thread between its decisions until the next one is due: at least K, at most planningCap per
 // decision (docs/planners.md, "Planning that fills the drive time").
 enum class PlanningMode { Fixed, Auto };
+// Whether dyna-pi's planning makes the free-space assumption (DynaParameters::freeSpace). Auto
+// (project): with `--planning auto` only, where planning to convergence on the map as known would
+// otherwise lock the robots onto the first route they found (docs/planners.md); fixed K keeps the
+// paper's rule and its results. On, Off: always, never (Off: the paper).
+enum class FreeSpaceRule { Auto, On, Off };
 // The two presets of every rule where the project departs from the paper (docs/paper-fidelity.md).
 enum class RulesPreset { Project, Paper };
 
@@ -39,6 +44,7 @@ struct ExperimentConfig {
     int maxSteps = 100000; // per leg
     PlanningMode planning = PlanningMode::Fixed;
     long planningCap = 100000; // auto: most hypothetical steps per robot between two decisions
+    FreeSpaceRule freeSpace = FreeSpaceRule::Auto;
 
     bool symmetric() const { return mode != ExperimentMode::Dyna; }
 };
@@ -52,6 +58,10 @@ const char* deadlockEventsName(DeadlockEvents events);
 std::optional<DeadlockEvents> deadlockEventsFromName(const std::string& name);
 const char* planningModeName(PlanningMode mode);
 std::optional<PlanningMode> planningModeFromName(const std::string& name);
+const char* freeSpaceRuleName(FreeSpaceRule rule);
+std::optional<FreeSpaceRule> freeSpaceRuleFromName(const std::string& name);
+// DynaParameters::freeSpace as the rule gives it for the config's planning mode.
+bool freeSpaceFor(const ExperimentConfig& config);
 const char* rulesPresetName(RulesPreset rules);
 std::optional<RulesPreset> rulesPresetFromName(const std::string& name);
 

@@ -9,6 +9,7 @@ GridExecutor::GridExecutor(const Maze& maze, const ExperimentConfig& config, int
     : maze_(maze), config_(config), run_(run),
       resolver_(makeDeadlockResolver(config.deadlock, config.deadlockEvents)) {
     if (config_.params.autoGamma) config_.params.gamma = autoDiscount(maze_.rows(), maze_.cols());
+    config_.params.freeSpace = freeSpaceFor(config_);
     const std::vector<Cell> homes = robotHomes(maze_, config_.robots);
     if (static_cast<int>(homes.size()) != config_.robots)
         throw std::invalid_argument("the maze has no room for " + std::to_string(config_.robots) +

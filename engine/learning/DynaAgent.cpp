@@ -182,11 +182,26 @@ long DynaAgent::planUntil(Random& rng, const std::atomic<bool>& stop, long minSt
     return done;
 }
 
+const std::vector<int>& DynaAgent::planningStates(int target) {
+    if (!params_.freeSpace || target < 0) return model_.knownFree();
+    // An unknown cell is planned like a free one: a hypothetical step into it is not blocked (as
+    // always), and now its own value is learned too, so a route through cells nobody has seen is
+    // worth what it would be worth if they were open. Rebuilt when the map changes (at most once
+    // per real step), in cell order.
+    if (openCellsRevision_ != model_.revision()) {
+        openCells_.clear();
+        for (int i = 0; i < shape_.cellCount(); ++i)
+            if (!model_.knownObstacle(i)) openCells_.push_back(i);
+        openCellsRevision_ = model_.revision();
+    }
+    return openCells_;
+}
+
 void DynaAgent::planUniform(Random& rng, int steps) {
-    const std::vector<int>& known = model_.knownFree();
-    const auto n = static_cast<std::uint32_t>(known.size());
     const auto& next = *neighbours_;
     const int target = targetIndex();
+    const std::vector<int>& known = planningStates(target);
+    const auto n = static_cast<std::uint32_t>(known.size());
     // One 64-bit draw b picks the state, i = floor(b n / 2^64). Given i, the fraction of b n / 2^64
     // is uniform on a grid of spacing n 2^-64 (b n mod 2^64 steps by n over the b that give i), so
     // with n <= 2^16 it serves as eq. (1)'s uniform number on a fast row: an error of at most

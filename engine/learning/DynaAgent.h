@@ -121,6 +121,7 @@ public:
     std::vector<float>& mutableEvaluation(Leg leg) { return values_[static_cast<int>(leg)]; }
     WorldModel& mutableModel() {
         deadEndsRevision_ = ~0ull; // the caller may replace the whole map
+        openCellsRevision_ = ~0ull;
         return model_;
     }
     void setPosition(Cell c) { position_ = c; }
@@ -151,6 +152,10 @@ private:
     int predict(int x, Action a) const;
     float tdError(int x, Action a, int target) const;
     void planUniform(Random& rng, int steps);
+    // The states uniform planning starts from: the known free cells, and with the free-space
+    // assumption (DynaParameters::freeSpace) once the target is known every cell not known to be
+    // an obstacle.
+    const std::vector<int>& planningStates(int target);
     void planQ(Random& rng, int steps);
     // Prioritized sweeping (engine/learning/PrioritizedSweeping.cpp).
     void initPrioritized();
@@ -180,6 +185,8 @@ private:
     std::vector<char>
         deadEnds_; // knownDeadEnds() of the map at obstacleRevision() deadEndsRevision_
     std::uint64_t deadEndsRevision_ = ~0ull;
+    std::vector<int> openCells_; // planningStates() under the free-space assumption, at:
+    std::uint64_t openCellsRevision_ = ~0ull;
     std::vector<std::uint32_t> decisionLeg_;   // which leg the count below belongs to
     std::vector<std::uint16_t> decisionCount_; // real decisions per cell in that leg
     std::uint32_t legSerial_ = 1;

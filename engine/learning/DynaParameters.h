@@ -64,6 +64,12 @@ struct DynaParameters {
     bool markFreeOnReceipt = true;
     // Prioritized planner only: how a full backup sets the policy (above).
     SweepPolicy sweepPolicy = SweepPolicy::Values;
+    // Dyna-PI's uniform planning: once the leg's target is known, the cells the robot has not seen
+    // are planned from like known free ones (the free-space assumption, which the prioritized
+    // planner always makes), so a route through them is valued as if it were open; false: they
+    // are never planned from and stay worth 0 (the paper). The executor sets it from
+    // ExperimentConfig::freeSpace (docs/planners.md, "Planning that fills the drive time").
+    bool freeSpace = false;
 };
 
 // The discount chosen from the maze's size: 1 - 1 / (rows + cols), at least 0.9 (the paper's).

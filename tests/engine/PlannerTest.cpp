@@ -259,3 +259,61 @@ TEST(Planners, ABumpedObstacleSeedsTheSweepAtItsNeighbours) {
         EXPECT_EQ(queued, rule == SweepPolicy::Values) << sweepPolicyName(rule);
     }
 }
+
+// Dyna-PI's free-space assumption: a robot at home in a 1x6 corridor knows only home and the goal
+// at the far end. Without it the unknown cells between are never planned from and stay worth 0,
+// so no known state sees the goal's reward: home sinks towards the step cost's plateau. With it
+// the unknown cells are planned like free ones once the goal is known, the reward reaches home
+// through them, and the policy at home points along the corridor. While the goal is unknown the
+// rule changes nothing (the same draws, the same tables).
+TEST(Planners, FreeSpaceLetsDynaPiValueARouteThroughUnseenCells) {
+    const GridShape shape{1, 6};
+    DynaParameters p;
+    p.gamma = 0.9;
+    for (bool freeSpace : {false, true}) {
+        p.freeSpace = freeSpace;
+        DynaAgent agent(shape, Cell{0, 0}, p, true);
+        agent.receiveGoal({0, 5});
+        Random rng(7);
+        agent.plan(rng, 20000);
+        const auto& v = agent.evaluation(Leg::Forward);
+        if (freeSpace) {
+            EXPECT_GT(v[shape.indexOf({0, 1})], 0.5f);
+            EXPECT_GT(v[0], 0.5f); // about gamma^4 - the step costs: the goal is 5 steps away
+            EXPECT_GT(agent.policy().probabilities(0)[index(Action::Right)], 0.99);
+        } else {
+            for (int c = 1; c <= 4; ++c)
+                EXPECT_EQ(v[shape.indexOf({0, c})], 0.0f);
+            EXPECT_LT(v[0], 0.0f);
+        }
+    }
+    p.freeSpace = false;
+    DynaAgent off(shape, Cell{0, 0}, p, true);
+    p.freeSpace = true;
+    DynaAgent on(shape, Cell{0, 0}, p, true);
+    Random a(3), b(3);
+    off.plan(a, 5000);
+    on.plan(b, 5000);
+    EXPECT_EQ(off.evaluation(Leg::Forward), on.evaluation(Leg::Forward));
+    EXPECT_EQ(a.bits(), b.bits());
+}
+
+// Where the rule applies: auto (the project's) only with --planning auto, so fixed-K runs are those
+// of the paper's rule; on and off whatever the planning; the paper preset is off.
+TEST(Planners, FreeSpaceAutoFollowsThePlanningMode) {
+    ExperimentConfig c;
+    applyRulesPreset(RulesPreset::Project, c);
+    EXPECT_EQ(c.freeSpace, FreeSpaceRule::Auto);
+    EXPECT_FALSE(freeSpaceFor(c));
+    c.planning = PlanningMode::Auto;
+    EXPECT_TRUE(freeSpaceFor(c));
+    c.freeSpace = FreeSpaceRule::Off;
+    EXPECT_FALSE(freeSpaceFor(c));
+    c.planning = PlanningMode::Fixed;
+    c.freeSpace = FreeSpaceRule::On;
+    EXPECT_TRUE(freeSpaceFor(c));
+    applyRulesPreset(RulesPreset::Paper, c);
+    EXPECT_EQ(c.freeSpace, FreeSpaceRule::Off);
+    c.planning = PlanningMode::Auto;
+    EXPECT_FALSE(freeSpaceFor(c));
+}

@@ -132,6 +132,37 @@ private slots:
         QVERIFY(std::isinf(panel.config().params.policyLimit));
     }
 
+    // The sweep policy (prioritized sweeping's rule) is a field: it round-trips, follows the rules
+    // preset (paper: td, project: values), is only editable with the prioritized planner, and a
+    // change makes the settings Custom.
+    void sweepPolicyIsAFieldThatFollowsThePreset() {
+        TrialControlsPanel panel;
+        auto* sweep = panel.findChild<QComboBox*>(QStringLiteral("sweepPolicy"));
+        QVERIFY(sweep);
+        QCOMPARE(panel.config().params.sweepPolicy, SweepPolicy::Values);
+        QVERIFY(!sweep->isEnabled()); // dyna-pi: the rule does not apply
+        ExperimentConfig c;
+        c.params.autoGamma = true;
+        c.params.planner = PlannerKind::Prioritized;
+        c.params.sweepPolicy = SweepPolicy::Td;
+        c.freeSpace = FreeSpaceRule::On;
+        panel.setConfig(c);
+        QVERIFY(sweep->isEnabled());
+        QCOMPARE(panel.config().params.sweepPolicy, SweepPolicy::Td);
+        QCOMPARE(panel.config().freeSpace, FreeSpaceRule::On); // kept, though not a field
+        QCOMPARE(panel.rulesPreset(), QStringLiteral("Custom"));
+        auto* rules = panel.findChild<QComboBox*>(QStringLiteral("rulesPreset"));
+        rules->setCurrentIndex(rules->findText(QStringLiteral("Paper (literal)")));
+        QCOMPARE(panel.config().params.sweepPolicy, SweepPolicy::Td);
+        rules->setCurrentIndex(rules->findText(QStringLiteral("Project")));
+        QCOMPARE(panel.config().params.sweepPolicy, SweepPolicy::Values);
+        QCOMPARE(panel.config().freeSpace, FreeSpaceRule::Auto);
+        QCOMPARE(panel.rulesPreset(), QStringLiteral("Project"));
+        sweep->setCurrentIndex(sweep->findData(int(SweepPolicy::Td)));
+        QCOMPARE(panel.config().params.sweepPolicy, SweepPolicy::Td);
+        QCOMPARE(panel.rulesPreset(), QStringLiteral("Custom"));
+    }
+
     // Every number field refuses what is out of its range or not a number as it is typed: whatever
     // the operator types, the settings the panel gives are valid (validate() finds nothing).
     void typedOutOfRangeOrGarbageValuesNeverMakeInvalidSettings() {

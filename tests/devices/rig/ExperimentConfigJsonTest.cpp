@@ -137,3 +137,46 @@ TEST(ExperimentConfigJson, PlanningAutoIsKeptAndOlderFilesPlanKFixed) {
     EXPECT_FALSE(experimentConfigFromJson(json, ConfigJsonKeys::Session, error));
     EXPECT_EQ(error, "'planning' is missing or invalid");
 }
+
+// Prioritized sweeping's policy rule and dyna-pi's free-space rule survive a session and the
+// parameters; a file written before the keys gets the sweep rule of the preset its other rules
+// belong to (td with the paper's sharing, else values) and free space auto (nothing changes with
+// fixed K), and a bad value is named.
+TEST(ExperimentConfigJson, SweepPolicyAndFreeSpaceAreKeptAndOlderFilesFollowTheirPreset) {
+    ExperimentConfig c = unusual();
+    c.params.sweepPolicy = SweepPolicy::Td;
+    c.freeSpace = FreeSpaceRule::On;
+    QString error;
+    for (ConfigJsonKeys keys : {ConfigJsonKeys::Session, ConfigJsonKeys::Parameters}) {
+        const QJsonObject json = experimentConfigToJson(c, keys);
+        EXPECT_EQ(json.value("sweep_policy").toString(), "td");
+        EXPECT_EQ(json.value("free_space").toString(), "on");
+        const auto back = experimentConfigFromJson(json, keys, error);
+        ASSERT_TRUE(back) << error.toStdString();
+        EXPECT_EQ(back->params.sweepPolicy, SweepPolicy::Td);
+        EXPECT_EQ(back->freeSpace, FreeSpaceRule::On);
+    }
+    QJsonObject older = experimentConfigToJson(c, ConfigJsonKeys::Session);
+    older.remove("sweep_policy");
+    older.remove("free_space");
+    auto back = experimentConfigFromJson(older, ConfigJsonKeys::Session, error);
+    ASSERT_TRUE(back) << error.toStdString();
+    EXPECT_EQ(back->params.sweepPolicy, SweepPolicy::Values); // the project's sharing
+    EXPECT_EQ(back->freeSpace, FreeSpaceRule::Auto);
+    ExperimentConfig paper = unusual();
+    applyRulesPreset(RulesPreset::Paper, paper);
+    QJsonObject olderPaper = experimentConfigToJson(paper, ConfigJsonKeys::Session);
+    olderPaper.remove("sweep_policy");
+    olderPaper.remove("free_space");
+    back = experimentConfigFromJson(olderPaper, ConfigJsonKeys::Session, error);
+    ASSERT_TRUE(back) << error.toStdString();
+    EXPECT_EQ(back->params.sweepPolicy, SweepPolicy::Td);
+    EXPECT_EQ(back->freeSpace, FreeSpaceRule::Auto);
+    older.insert("sweep_policy", "greedy");
+    EXPECT_FALSE(experimentConfigFromJson(older, ConfigJsonKeys::Session, error));
+    EXPECT_EQ(error, "'sweep_policy' is missing or invalid");
+    older.insert("sweep_policy", "values");
+    older.insert("free_space", true);
+    EXPECT_FALSE(experimentConfigFromJson(older, ConfigJsonKeys::Session, error));
+    EXPECT_EQ(error, "'free_space' is missing or invalid");
+}
