@@ -181,12 +181,11 @@ std::string describeRules(const ExperimentConfig& c) {
            (c.planning == PlanningMode::Auto
                 ? " planning auto planning-cap " + std::to_string(c.planningCap)
                 : std::string()) +
-           (p.planner == PlannerKind::DynaPi && c.freeSpace != FreeSpaceRule::Auto
-                ? std::string(" free-space ") + freeSpaceRuleName(c.freeSpace)
-                : std::string()) +
-           (p.planner == PlannerKind::DynaPi && c.freeSpace == FreeSpaceRule::Auto &&
-                    c.planning == PlanningMode::Auto
-                ? std::string(" free-space auto (on)")
+           // Only where it acts or was asked for: a fixed-K run's line is as before the rule.
+           (p.planner == PlannerKind::DynaPi &&
+                    (c.planning == PlanningMode::Auto || c.freeSpace == FreeSpaceRule::On)
+                ? std::string(" free-space ") + freeSpaceRuleName(c.freeSpace) +
+                      (c.freeSpace == FreeSpaceRule::Auto ? " (on)" : "")
                 : std::string());
 }
 

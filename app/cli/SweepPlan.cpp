@@ -19,18 +19,31 @@ namespace coopdyna::cli {
 
 namespace {
 
-const QStringList kKnownKeys{"mazes",          "modes",
-                             "robots",         "planners",
-                             "trials",         "runs",
-                             "seed",           "planning-steps",
-                             "alpha",          "beta",
-                             "gamma",          "step-cost",
-                             "loss",           "noise",
-                             "deadlock",       "max-steps",
-                             "rules",          "policy-limit",
-                             "revisit-scale",  "dead-ends",
-                             "sharing",        "mark-free-on-receipt",
-                             "deadlock-events"};
+const QStringList kKnownKeys{"mazes",
+                             "modes",
+                             "robots",
+                             "planners",
+                             "trials",
+                             "runs",
+                             "seed",
+                             "planning-steps",
+                             "alpha",
+                             "beta",
+                             "gamma",
+                             "step-cost",
+                             "loss",
+                             "noise",
+                             "deadlock",
+                             "max-steps",
+                             "rules",
+                             "policy-limit",
+                             "revisit-scale",
+                             "dead-ends",
+                             "sharing",
+                             "mark-free-on-receipt",
+                             "deadlock-events",
+                             "sweep-policy",
+                             "free-space"};
 
 [[noreturn]] void fail(const QString& file, const std::string& what) {
     throw BadInput(file.toStdString() + ": " + what);

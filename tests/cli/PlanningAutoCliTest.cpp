@@ -44,7 +44,8 @@ TEST(PlanningAutoCli, TheSimulatedRigRunsItAndReportsTheDecisionsTimingAndPlanni
                 "--planning", "auto", "--planning-steps", "20", "--planning-cap", "5000",
                 "--time-scale", "0", "--poses", "truth", "--seed", "4"});
     ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
-    EXPECT_TRUE(r.out.contains(" planning auto planning-cap 5000\n")) << r.out.toStdString();
+    EXPECT_TRUE(r.out.contains(" planning auto planning-cap 5000 free-space auto (on)\n"))
+        << r.out.toStdString();
     EXPECT_TRUE(r.out.contains("decision due->issued: median ")) << r.out.toStdString();
     for (const char* robot : {"robot 1 planning: ", "robot 2 planning: "}) {
         const QRegularExpression line(

@@ -125,7 +125,8 @@ TEST(SweepCli, RulesPresetAndVariantsReachTheJobs) {
               "                [{\"label\": \"as is\"},\n"
               "                 {\"label\": \"cost\", \"step-cost\": 0.05, \"sharing\": "
               "\"oriented\",\n"
-              "                  \"policy-limit\": 5, \"mark-free-on-receipt\": \"on\"}]] }\n");
+              "                  \"policy-limit\": 5, \"mark-free-on-receipt\": \"on\",\n"
+              "                  \"sweep-policy\": \"td\", \"free-space\": \"on\"}]] }\n");
     ASSERT_EQ(runSweepCli({"sweep", "--config", dir.filePath("r.json"), "--out",
                            dir.filePath("r.csv"), "--jobs", "1"}),
               0);
@@ -140,16 +141,18 @@ TEST(SweepCli, RulesPresetAndVariantsReachTheJobs) {
     for (int i = 1; i < rows.size(); ++i) {
         const QList<QByteArray> r = rows[i].split(',');
         ASSERT_EQ(r.size(), header.size());
-        seen[column(r, "variant")] = column(r, "step_cost") + " " + column(r, "policy_limit") +
-                                     " " + column(r, "revisit_scale") + " " +
-                                     column(r, "dead_ends") + " " + column(r, "sharing") + " " +
-                                     column(r, "mark_free_on_receipt") + " " +
-                                     column(r, "deadlock") + " " + column(r, "deadlock_events");
+        seen[column(r, "variant")] =
+            column(r, "step_cost") + " " + column(r, "policy_limit") + " " +
+            column(r, "revisit_scale") + " " + column(r, "dead_ends") + " " + column(r, "sharing") +
+            " " + column(r, "mark_free_on_receipt") + " " + column(r, "deadlock") + " " +
+            column(r, "deadlock_events") + " " + column(r, "sweep_policy") + " " +
+            column(r, "free_space");
     }
-    EXPECT_EQ(seen.value("paper / as is"), "0 none 0 transform paper off random paper");
-    EXPECT_EQ(seen.value("paper / cost"), "0.05 5 0 transform oriented on random paper");
-    EXPECT_EQ(seen.value("project / as is"), "0.01 8 4 keep oriented on yield extended");
-    EXPECT_EQ(seen.value("project / cost"), "0.05 5 4 keep oriented on yield extended");
+    EXPECT_EQ(seen.value("paper / as is"), "0 none 0 transform paper off random paper td off");
+    EXPECT_EQ(seen.value("paper / cost"), "0.05 5 0 transform oriented on random paper td on");
+    EXPECT_EQ(seen.value("project / as is"),
+              "0.01 8 4 keep oriented on yield extended values auto");
+    EXPECT_EQ(seen.value("project / cost"), "0.05 5 4 keep oriented on yield extended td on");
     // Bad rules are refused, naming the key.
     write(dir.filePath("bad.json"), QByteArray("{ \"mazes\": [\"") + COOPDYNA_MAZE_DIR +
                                         "/dyna-maze.maze\"], \"rules\": \"literal\" }\n");
