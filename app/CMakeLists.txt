@@ -56,10 +56,8 @@ if(COOPDYNA_BUILD_GUI)
   add_library(coopdyna_gui STATIC
     gui/EngineWorker.cpp
     gui/TrialEngine.cpp
-    gui/SessionRecorder.cpp
     gui/RecorderThread.cpp
     gui/RunSession.cpp
-    gui/SessionResume.cpp
     gui/StatusRateText.cpp
     gui/StatusFields.cpp
     gui/EmergencyStopKey.cpp

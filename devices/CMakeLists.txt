@@ -7,6 +7,8 @@ add_library(coopdyna_devices STATIC
   files/ExperimentConfigJson.cpp
   files/RunCause.cpp
   files/SessionEventLog.cpp
+  files/SessionRecorder.cpp
+  files/SessionResume.cpp
 )
 target_include_directories(coopdyna_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_devices PUBLIC coopdyna_engine Qt6::Core)

@@ -1,6 +1,6 @@
 #include "EngineWorker.h"
 
-#include "SessionResume.h"
+#include "files/SessionResume.h"
 #include "learning/WorldModel.h"
 
 #include <QLoggingCategory>

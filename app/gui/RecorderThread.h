@@ -3,7 +3,7 @@
 // (a big team's checkpoint is megabytes).
 #pragma once
 
-#include "SessionRecorder.h"
+#include "files/SessionRecorder.h"
 
 #include <QObject>
 #include <QStringList>

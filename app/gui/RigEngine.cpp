@@ -1,9 +1,9 @@
 #include "RigEngine.h"
 
 #include "RigSnapshot.h"
-#include "SessionRecorder.h"
-#include "SessionResume.h"
 #include "SimulatedStationRig.h"
+#include "files/SessionRecorder.h"
+#include "files/SessionResume.h"
 #include "rig/HardwareRig.h"
 
 #include <QCoreApplication>

@@ -1,9 +1,9 @@
 #include "RunSession.h"
 
 #include "RecorderThread.h"
-#include "SessionResume.h"
 #include "experiment/Checkpoint.h"
 #include "files/ExperimentCheckpointFile.h"
+#include "files/SessionResume.h"
 
 #include <QDir>
 #include <QLoggingCategory>

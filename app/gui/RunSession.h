@@ -6,8 +6,8 @@
 
 #include "RecorderThread.h"
 #include "RunCause.h"
-#include "SessionRecorder.h"
 #include "TrialSetup.h"
+#include "files/SessionRecorder.h"
 
 #include <QObject>
 #include <QStringList>

@@ -1,12 +1,12 @@
 // The engine on its own thread: commands reach it, snapshots come back, E-STOP reaches the path a
 // radio connects to, a finished trial is in the session folder (written on the recorder thread),
 // and a stopped run resumes to the uninterrupted run's bytes.
-#include "SessionRecorder.h"
-#include "SessionResume.h"
 #include "TrialEngine.h"
 #include "files/ExperimentCheckpointFile.h"
 #include "files/MazeFile.h"
 #include "files/SessionEventLog.h"
+#include "files/SessionRecorder.h"
+#include "files/SessionResume.h"
 #include "grid/MazeFormat.h"
 #include "support/FileBytes.h"
 

@@ -3,12 +3,12 @@
 // the capped legs, a resume's files are read off the UI thread, the start's checkpoint is made off
 // it too, and the legs that end between Stop and the stop's last look are recorded.
 #include "RigEngine.h"
-#include "SessionResume.h"
 #include "StationCameraPoseSource.h"
 #include "experiment/Checkpoint.h"
 #include "files/ExperimentCheckpointFile.h"
 #include "files/MazeFile.h"
 #include "files/SessionEventLog.h"
+#include "files/SessionResume.h"
 #include "support/FileBytes.h"
 #include "support/TestSettings.h"
 

@@ -8,11 +8,11 @@
 #include "ArenaView.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
-#include "SessionResume.h"
 #include "TrialControlsPanel.h"
 #include "experiment/Checkpoint.h"
 #include "files/ExperimentCheckpointFile.h"
 #include "files/MazeFile.h"
+#include "files/SessionResume.h"
 #include "support/TestSettings.h"
 
 #include <QDir>

@@ -3,7 +3,7 @@
 // tables and the trial counter are the checkpoint's, legs.csv is cut exactly like the CLI's
 // --resume and ends byte-identical to an uninterrupted run's. A bad session folder is refused,
 // naming the file, and changes nothing.
-#include "SessionResume.h"
+#include "files/SessionResume.h"
 
 #include "MainWindow.h"
 #include "NoticeBanner.h"

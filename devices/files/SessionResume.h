@@ -3,9 +3,9 @@
 // file.
 #pragma once
 
-#include "SessionRecorder.h"
 #include "experiment/ExperimentConfig.h"
 #include "experiment/GridExecutor.h"
+#include "files/SessionRecorder.h"
 #include "grid/Maze.h"
 
 #include <QJsonObject>

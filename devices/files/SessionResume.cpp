@@ -1,10 +1,10 @@
-#include "SessionResume.h"
+#include "files/SessionResume.h"
 
-#include "SessionRecorder.h"
 #include "experiment/Checkpoint.h"
 #include "files/ExperimentCheckpointFile.h"
 #include "files/ExperimentConfigJson.h"
 #include "files/MazeFile.h"
+#include "files/SessionRecorder.h"
 
 #include <QDir>
 #include <QFile>
