@@ -12,6 +12,7 @@ add_library(coopdyna_engine STATIC
   team/TeamChannel.cpp
   team/DeadlockResolver.cpp
   team/YieldDeadlockRule.cpp
+  team/ConfigurationSearch.cpp
   team/JointPathSearch.cpp
   experiment/ExperimentConfig.cpp
   experiment/GridExecutor.cpp

@@ -156,6 +156,7 @@ void putYieldState(std::string& out, const YieldDeadlockRule::State& s) {
         out += " " + std::to_string(r + 1);
     out += " next " + std::to_string(p.next) + " waits " + std::to_string(p.waits) + " steps " +
            std::to_string(p.steps.size());
+    if (p.complete) out += " complete"; // found by the complete search (LaCAM)
     out += "\nstart";
     putCells(out, p.start);
     for (const auto& step : p.steps) {
@@ -213,7 +214,9 @@ YieldDeadlockRule::State readYieldState(Reader& in, const Maze& maze, int robots
     in.expect("steps");
     const long steps = in.integer("steps", next + 1, 1L << 20);
     p.next = static_cast<std::size_t>(next);
-    in.endOfLine();
+    const std::string kindOfPlan = in.rest();
+    if (kindOfPlan == "complete") p.complete = true;
+    else if (!kindOfPlan.empty()) in.fail("unexpected '" + kindOfPlan + "'");
     const GridShape shape = maze.shape();
     const auto cells = [&](std::vector<Cell>& out) {
         for (long i = 0; i < k; ++i) {

@@ -1,5 +1,6 @@
 #include "team/YieldDeadlockRule.h"
 
+#include "team/ConfigurationSearch.h"
 #include "team/JointPathSearch.h"
 
 #include <algorithm>
@@ -189,7 +190,9 @@ void YieldDeadlockRule::validatePlan(const std::vector<RobotSituation>& robots,
         const int r = p.robots[i];
         const Cell expected = p.next == 0 ? p.start[i] : p.steps[p.next - 1][i];
         // Gone, turned round at a target, or not where the plan left it: the plan no longer holds.
-        if (r >= static_cast<int>(robots.size()) || !robots[r].present || restarted[r] ||
+        // A complete plan's goal is its first robot on its target: the others may pass theirs.
+        const bool turned = restarted[r] && (!p.complete || i == 0);
+        if (r >= static_cast<int>(robots.size()) || !robots[r].present || turned ||
             robots[r].position != expected) {
             plan_.reset();
             return;
@@ -199,7 +202,7 @@ void YieldDeadlockRule::validatePlan(const std::vector<RobotSituation>& robots,
 
 std::optional<YieldDeadlockRule::Plan>
 YieldDeadlockRule::findPlan(int stuck, const std::vector<RobotSituation>& robots,
-                            const Maze& arena) const {
+                            const Maze& arena) {
     const int n = static_cast<int>(robots.size());
     auto manhattan = [](Cell a, Cell b) {
         return std::abs(a.row - b.row) + std::abs(a.col - b.col);
@@ -223,7 +226,7 @@ YieldDeadlockRule::findPlan(int stuck, const std::vector<RobotSituation>& robots
         if (best < 0) break;
         group.push_back(best);
     }
-    if (group.size() < 2) return std::nullopt;
+    if (group.size() < 2) return findCompletePlan(stuck, robots, arena);
 
     const GridShape shape = arena.shape();
     JointSearchProblem problem;
@@ -259,7 +262,7 @@ YieldDeadlockRule::findPlan(int stuck, const std::vector<RobotSituation>& robots
         }
         accepts.push_back(std::move(accept));
     }
-    if (accepts.front().empty()) return std::nullopt;
+    if (accepts.front().empty()) return findCompletePlan(stuck, robots, arena);
 
     // First over the cells each robot knows to be free (its own map), then over every free cell
     // of the arena; last, only the stuck robot's goal counts.
@@ -298,6 +301,88 @@ YieldDeadlockRule::findPlan(int stuck, const std::vector<RobotSituation>& robots
         for (const int r : group)
             plan.start.push_back(robots[r].position);
         plan.steps = std::move(steps);
+        return plan;
+    }
+    return findCompletePlan(stuck, robots, arena);
+}
+
+std::optional<YieldDeadlockRule::Plan>
+YieldDeadlockRule::findCompletePlan(int stuck, const std::vector<RobotSituation>& robots,
+                                    const Maze& arena) {
+    if (settings_.completeNodeLimit <= 0) return std::nullopt;
+    const int n = static_cast<int>(robots.size());
+    const RobotSituation& s = robots[stuck];
+    // The goal: the stuck robot on its target (a leg is sure to end), or, while it does not know
+    // its target, on the cell it drew. The others go anywhere, away from their targets if need be.
+    std::optional<Cell> goal = s.target;
+    if (!goal && !arena.isObstacle(neighbour(s.position, s.choice)))
+        goal = neighbour(s.position, s.choice);
+    if (!goal || *goal == s.position || arena.isObstacle(*goal)) return std::nullopt;
+    auto manhattan = [](Cell a, Cell b) {
+        return std::abs(a.row - b.row) + std::abs(a.col - b.col);
+    };
+    // The group: the connected jam, every robot linked to the stuck one by a chain of robots
+    // within the radius (the nearest first), up to the limit; the others stand still.
+    std::vector<int> group{stuck};
+    while (static_cast<int>(group.size()) < settings_.completeMaxGroup) {
+        int best = -1, bestDistance = settings_.completeRadius + 1;
+        for (int r = 0; r < n; ++r) {
+            if (!robots[r].present || std::find(group.begin(), group.end(), r) != group.end())
+                continue;
+            for (const int g : group) {
+                const int d = manhattan(robots[r].position, robots[g].position);
+                if (d < bestDistance) {
+                    bestDistance = d;
+                    best = r;
+                }
+            }
+        }
+        if (best < 0) break;
+        group.push_back(best);
+    }
+    if (group.size() < 2) return std::nullopt; // nobody near: no jam to resolve
+    std::sort(group.begin() + 1, group.end()); // the search's ties go by robot number
+    const GridShape shape = arena.shape();
+    ConfigurationProblem problem;
+    problem.shape = shape;
+    problem.nodeLimit = settings_.completeNodeLimit;
+    for (int r = 0; r < n; ++r)
+        if (robots[r].present && std::find(group.begin(), group.end(), r) == group.end())
+            problem.fixed.push_back(robots[r].position);
+    // Over the cells each robot knows to be free, then over every free cell of the arena.
+    std::vector<std::vector<std::uint8_t>> previous;
+    for (int attempt = 0; attempt < 2; ++attempt) {
+        problem.robots.clear();
+        bool same = attempt > 0;
+        for (std::size_t i = 0; i < group.size(); ++i) {
+            const RobotSituation& g = robots[group[i]];
+            ConfigurationRobot cr;
+            cr.start = g.position;
+            cr.passable.assign(shape.cellCount(), 0);
+            for (int c = 0; c < shape.cellCount(); ++c) {
+                const Cell cc = shape.cellAt(c);
+                const bool free = !arena.isObstacle(cc) && !g.model->blocks(cc);
+                cr.passable[c] =
+                    free && (attempt > 0 || g.model->knowledge(c) == CellKnowledge::Free);
+            }
+            cr.passable[shape.indexOf(g.position)] = 1;
+            cr.target = i == 0 ? goal : g.target;
+            cr.mustReach = i == 0;
+            if (attempt == 0) previous.push_back(cr.passable);
+            else same = same && cr.passable == previous[i];
+            problem.robots.push_back(std::move(cr));
+        }
+        if (same) break; // the robots already know every free cell around
+        ++completeSearches_;
+        ConfigurationPath path = findConfigurationPath(problem);
+        if (!path.found || path.steps.empty()) continue;
+        ++completePlans_;
+        Plan plan;
+        plan.robots = group;
+        for (const int r : group)
+            plan.start.push_back(robots[r].position);
+        plan.steps = std::move(path.steps);
+        plan.complete = true;
         return plan;
     }
     return std::nullopt;

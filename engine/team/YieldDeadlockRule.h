@@ -25,6 +25,11 @@ struct YieldSettings {
     int retryAfter = 16;     // steps before a robot that searched may search again, doubled
     int maxRetryAfter = 512; // after each search up to this, reset when it reaches a target
     int maxPlanWaits = 3;    // a plan blocked by another robot this often is dropped
+    // The complete fallback (LaCAM) when the local step finds nothing: the stuck robot and every
+    // robot linked to it by a chain of robots this close (Manhattan), up to this many in all...
+    int completeRadius = 2;
+    int completeMaxGroup = 12;
+    int completeNodeLimit = 20000; // ...expanding at most this many low-level nodes; 0: no fallback
     // PIBT starts only on findPaperDeadlocks() (or a plan); a robot stepping into one that stays
     // then waits (blockedByRobots). False: on findDeadlocks().
     bool paperEvents = false;
@@ -40,6 +45,8 @@ public:
     // What the rule has done so far (for tests and the docs).
     long plansStarted() const { return plansStarted_; }
     long plansCompleted() const { return plansCompleted_; }
+    long completeSearches() const { return completeSearches_; } // LaCAM fallbacks run
+    long completePlans() const { return completePlans_; }       // ...that found a plan
     bool playingPlan() const { return plan_.has_value(); }
 
     // A joint plan being played by a group of robots.
@@ -49,6 +56,9 @@ public:
         std::vector<std::vector<Cell>> steps; // their joint positions after each step
         std::size_t next = 0;                 // the step to play now
         int waits = 0;
+        // Found by the complete search: its goal is robots[0] on its target, and it is not dropped
+        // when another of its robots reaches a target on the way.
+        bool complete = false;
         bool operator==(const Plan&) const = default;
     };
     // What the rule remembers of one robot between steps.
@@ -78,7 +88,9 @@ private:
     void validatePlan(const std::vector<RobotSituation>& robots,
                       const std::vector<bool>& restarted);
     std::optional<Plan> findPlan(int stuck, const std::vector<RobotSituation>& robots,
-                                 const Maze& arena) const;
+                                 const Maze& arena);
+    std::optional<Plan> findCompletePlan(int stuck, const std::vector<RobotSituation>& robots,
+                                         const Maze& arena);
 
     YieldSettings settings_;
     std::optional<Plan> plan_;
@@ -88,6 +100,8 @@ private:
     std::vector<int> searchBackoff_;  // the cooldown after its next search
     long plansStarted_ = 0;
     long plansCompleted_ = 0;
+    long completeSearches_ = 0;
+    long completePlans_ = 0;
 };
 
 } // namespace coopdyna
