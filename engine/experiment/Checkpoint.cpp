@@ -215,8 +215,10 @@ YieldDeadlockRule::State readYieldState(Reader& in, const Maze& maze, int robots
     const long steps = in.integer("steps", next + 1, 1L << 20);
     p.next = static_cast<std::size_t>(next);
     const std::string kindOfPlan = in.rest();
-    if (kindOfPlan == "complete") p.complete = true;
-    else if (!kindOfPlan.empty()) in.fail("unexpected '" + kindOfPlan + "'");
+    if (kindOfPlan == "complete")
+        p.complete = true;
+    else if (!kindOfPlan.empty())
+        in.fail("unexpected '" + kindOfPlan + "'");
     const GridShape shape = maze.shape();
     const auto cells = [&](std::vector<Cell>& out) {
         for (long i = 0; i < k; ++i) {

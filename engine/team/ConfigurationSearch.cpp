@@ -263,14 +263,14 @@ private:
                          [&](int a, int b) { return d[a] < d[b]; });
         for (int c = 0; c < count; ++c) {
             const int u = candidates[c];
-            if (occupiedNext_[u] >= 0) continue;                 // taken
-            if (parent >= 0 && u == now[parent]) continue;       // a swap with the robot pushing
+            if (occupiedNext_[u] >= 0) continue;           // taken
+            if (parent >= 0 && u == now[parent]) continue; // a swap with the robot pushing
             const int q = occupiedNow_[u];
-            if (q >= 0 && q != i && next_[q] == v) continue;     // a swap with a decided robot
-            if (u != v && closesRing(i, u)) continue;            // a ring cannot start moving
+            if (q >= 0 && q != i && next_[q] == v) continue; // a swap with a decided robot
+            if (u != v && closesRing(i, u)) continue;        // a ring cannot start moving
             reserve(i, u);
             if (q < 0 || u == v) return true;
-            if (next_[q] < 0 && !pibt(q, i)) continue;           // q stays on u: the next cell
+            if (next_[q] < 0 && !pibt(q, i)) continue; // q stays on u: the next cell
             return true;
         }
         reserve(i, v);
@@ -281,7 +281,7 @@ private:
     GridShape shape_;
     int k_;
     std::vector<std::vector<std::uint8_t>> passable_;
-    std::vector<int> goal_;                   // per robot: the cell it must reach, or -1
+    std::vector<int> goal_;                  // per robot: the cell it must reach, or -1
     std::vector<std::vector<int>> distance_; // per robot and cell: steps to its target
     std::vector<Constraint> constraints_;
     std::vector<SearchNode> nodes_;

@@ -368,8 +368,10 @@ YieldDeadlockRule::findCompletePlan(int stuck, const std::vector<RobotSituation>
             cr.passable[shape.indexOf(g.position)] = 1;
             cr.target = i == 0 ? goal : g.target;
             cr.mustReach = i == 0;
-            if (attempt == 0) previous.push_back(cr.passable);
-            else same = same && cr.passable == previous[i];
+            if (attempt == 0)
+                previous.push_back(cr.passable);
+            else
+                same = same && cr.passable == previous[i];
             problem.robots.push_back(std::move(cr));
         }
         if (same) break; // the robots already know every free cell around

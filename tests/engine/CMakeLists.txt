@@ -24,6 +24,7 @@ add_executable(team_tests
   CooperationOrientationTest.cpp
   CooperationSpeedupTest.cpp
   DeadlockResolverTest.cpp
+  ConfigurationSearchTest.cpp
 )
 target_link_libraries(team_tests PRIVATE coopdyna_engine GTest::gtest_main)
 target_compile_definitions(team_tests PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
