@@ -1,6 +1,7 @@
 # Speed targets live here, never in unit tests (docs/performance.md).
 add_executable(engine_benchmarks EngineBenchmarks.cpp)
 target_link_libraries(engine_benchmarks PRIVATE coopdyna_engine benchmark::benchmark)
+target_compile_definitions(engine_benchmarks PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
 add_executable(scale_benchmarks ScaleBenchmarks.cpp)
 target_link_libraries(scale_benchmarks PRIVATE coopdyna_engine benchmark::benchmark)
 

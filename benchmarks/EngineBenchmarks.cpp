@@ -1,12 +1,16 @@
-// Speed of the learning core: hypothetical Dyna-PI steps per second (docs/performance.md), and
-// the size and time of a start-of-run checkpoint.
+// Speed of the learning core: hypothetical Dyna-PI steps per second (docs/performance.md), the
+// size and time of a start-of-run checkpoint, and the rig's planning shadow (copy and swap).
 #include "experiment/Checkpoint.h"
 #include "experiment/GridExecutor.h"
+#include "grid/MazeFormat.h"
 #include "grid/MazeGenerator.h"
 #include "learning/DynaAgent.h"
 
 #include <benchmark/benchmark.h>
+#include <fstream>
 #include <limits>
+#include <sstream>
+#include <utility>
 
 using namespace coopdyna;
 
@@ -113,5 +117,73 @@ static void BM_StartCheckpointOfSixteenRobotsOn64x64(benchmark::State& state) {
     state.counters["bytes"] = static_cast<double>(bytes);
 }
 BENCHMARK(BM_StartCheckpointOfSixteenRobotsOn64x64)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The rig's planning shadow (`--planning auto`, docs/planners.md, "The shadow"): what the start
+// of a planning interval costs the supervisor's thread (copying a robot's learner into its
+// shadow, whose buffers are reused) and what the decision's swap costs (GridExecutor::
+// exchangeAgent). First argument, the map: 0 the paper's two-robot arena (robot 1 of 2
+// cooperative robots after 300 ticks), 1 a random 64x64 maze (density 0.2, seed 1, one symmetric
+// robot after 3,000 ticks), 2 the same at 128x128. Second: 0 copy, 1 swap. Third: the planner
+// (0 dyna-pi, 2 prioritized: its sweep queue is copied too). K = 100, fixed, to walk the robot.
+static void BM_PlanningShadow(benchmark::State& state) {
+    Maze maze;
+    ExperimentConfig c;
+    c.params.planningSteps = 100;
+    c.params.planner = static_cast<PlannerKind>(state.range(2));
+    int ticks = 3000;
+    if (state.range(0) == 0) {
+        std::ifstream in(COOPDYNA_MAZE_DIR "/paper-two-robots.maze");
+        std::stringstream text;
+        text << in.rdbuf();
+        maze = parseMaze(text.str(), "paper-two-robots.maze");
+        c.mode = ExperimentMode::Cooperative;
+        c.robots = 2;
+        ticks = 300;
+    } else {
+        MazeGeneratorSettings s;
+        s.kind = MazeKind::Random;
+        s.rows = s.cols = state.range(0) == 1 ? 64 : 128;
+        s.density = 0.2;
+        s.seed = 1;
+        maze = generateMaze(s);
+        c.mode = ExperimentMode::Symmetric;
+        c.robots = 1;
+    }
+    c.trials = 1000; // the walk never ends the run
+    GridExecutor team(maze, c, 1);
+    for (int t = 0; t < ticks && !team.finished(); ++t)
+        team.tick();
+    DynaAgent shadow = team.robots()[0].agent;
+    const bool swap = state.range(1) == 1;
+    state.SetLabel(std::string(state.range(0) == 0   ? "paper arena"
+                               : state.range(0) == 1 ? "64x64"
+                                                     : "128x128") +
+                   (swap ? " swap " : " copy ") + plannerName(c.params.planner));
+    for (auto _ : state) {
+        if (swap)
+            team.exchangeAgent(0, shadow);
+        else
+            shadow = team.robots()[0].agent;
+        benchmark::DoNotOptimize(&shadow);
+    }
+    const DynaAgent& a = team.robots()[0].agent;
+    const std::size_t cells = static_cast<std::size_t>(maze.rows() * maze.cols());
+    // What a copy moves: the policy and its weights, two evaluations, the map, the decision
+    // counts, the queue (prioritized) and the caches, in bytes (approximately).
+    state.counters["bytes"] = static_cast<double>(
+        cells * (2 * 4 * sizeof(float) + 2 * sizeof(float) + 1 + 4 + 2) +
+        a.model().knownFree().size() * sizeof(int) +
+        (c.params.planner == PlannerKind::Prioritized ? cells * (2 * 4 + 4) : 0));
+}
+BENCHMARK(BM_PlanningShadow)
+    ->Args({0, 0, 0})
+    ->Args({0, 1, 0})
+    ->Args({0, 0, 2})
+    ->Args({1, 0, 0})
+    ->Args({1, 0, 2})
+    ->Args({1, 1, 0})
+    ->Args({2, 0, 0})
+    ->Args({2, 0, 2})
+    ->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -19,6 +19,7 @@
 #include <QJsonObject>
 #include <QTimer>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -158,6 +159,14 @@ void printTiming(const rig::RigTrialSupervisor& supervisor) {
     std::printf("decision due->issued: %s\n", millis(t.dueToIssued).c_str());
     std::printf("decision work: %s\n", millis(t.work).c_str());
     std::printf("planning stop wait: %s\n", millis(t.stopWait).c_str());
+    if (supervisor.autoPlanning()) {
+        std::printf("planning shadow copy: %s\n", millis(t.copy).c_str());
+        std::printf(
+            "planning intervals: %ld, swapped in %ld, discarded %ld (%ld steps; the "
+            "thread not parked within %.3f ms)\n",
+            t.intervals, t.swapped, t.discarded, t.discardedSteps,
+            std::chrono::duration<double, std::milli>(supervisor.planningSwapBound()).count());
+    }
     for (std::size_t r = 0; r < t.stepsPerDecision.size(); ++r) {
         std::vector<double> steps(t.stepsPerDecision[r].begin(), t.stepsPerDecision[r].end());
         std::printf("robot %zu planning: %.0f steps/s, per decision min %.0f median %.0f max "

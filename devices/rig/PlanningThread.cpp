@@ -1,7 +1,6 @@
 #include "rig/PlanningThread.h"
 
 #include <algorithm>
-#include <chrono>
 
 namespace coopdyna::rig {
 
@@ -19,12 +18,14 @@ PlanningThread::~PlanningThread() {
     thread_.join();
 }
 
-void PlanningThread::start(const std::vector<char>& open, long cap) {
-    stop();
-    bool work = false; // the thread is stopped: planned_ is ours to read
+bool PlanningThread::start(const std::vector<char>& open, long cap) {
+    if (!parked()) return false;
+    // Parked: planned_ and the rest are ours until requested_ is set again.
+    std::fill(planned_.begin(), planned_.end(), 0);
+    bool work = false;
     for (std::size_t r = 0; r < planned_.size() && r < open.size(); ++r)
-        work = work || (open[r] && planned_[r] < cap);
-    if (!work) return; // every robot has its cap for this interval: no need to wake the thread
+        work = work || (open[r] && cap > 0);
+    if (!work) return true; // nothing to plan in this interval: no need to wake the thread
     {
         std::lock_guard lock(mutex_);
         open_.assign(planned_.size(), 0);
@@ -34,30 +35,26 @@ void PlanningThread::start(const std::vector<char>& open, long cap) {
         requested_.store(true, std::memory_order_release);
     }
     wake_.notify_all();
+    return true;
 }
 
-// The thread notices the flag within one chunk of steps (microseconds); sleeping on the condition
-// at once would add the scheduler's wake-up (tens of microseconds) to the decision, so the caller
-// first spins a little.
-void PlanningThread::stop() {
-    if (!requested_.load(std::memory_order_acquire)) return;
+// The thread notices the flag within one DynaAgent::kStopCheckSteps chunk (microseconds) when it
+// runs; the caller spins for at most `bound` and then goes on without it. No sleep, no lock: a
+// descheduled planning thread costs the caller the bound, never more.
+bool PlanningThread::stopWithin(std::chrono::nanoseconds bound) {
+    if (parked()) return true;
     stop_.store(true, std::memory_order_release);
-    for (int spin = 0; spin < 20000 && requested_.load(std::memory_order_acquire); ++spin)
-        if (spin > 200) std::this_thread::yield();
-    std::unique_lock lock(mutex_);
-    if (requested_.load(std::memory_order_acquire)) {
-        wake_.wait(lock, [this] { return !requested_.load(std::memory_order_acquire); });
-    }
     ++interruptions_;
+    const auto until = std::chrono::steady_clock::now() + bound;
+    while (!parked())
+        if (std::chrono::steady_clock::now() >= until) return false;
+    return true;
 }
 
-bool PlanningThread::planning() const {
-    return requested_.load(std::memory_order_acquire);
-}
-
-void PlanningThread::resetCounts() {
-    std::lock_guard lock(mutex_); // the thread is stopped: this only orders the writes
-    std::fill(planned_.begin(), planned_.end(), 0);
+void PlanningThread::stop() {
+    if (stopWithin(std::chrono::microseconds(200))) return;
+    std::unique_lock lock(mutex_);
+    wake_.wait(lock, [this] { return parked(); });
 }
 
 double PlanningThread::busySeconds() const {

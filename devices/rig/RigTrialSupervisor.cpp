@@ -72,28 +72,73 @@ RigTrialSupervisor::RigTrialSupervisor(const Maze& maze, const ExperimentConfig&
                         PositionHeadingController(control));
     drives_.resize(static_cast<std::size_t>(config.robots));
     timing_.stepsPerDecision.resize(static_cast<std::size_t>(config.robots));
-    if (config.planning == PlanningMode::Auto)
+    if (config.planning == PlanningMode::Auto) {
+        // Each shadow starts as a copy of its robot's learner (same grid, same parameters: the
+        // buffers every later copy reuses) and plans with its own random stream.
+        const std::uint64_t seed = runSeed(config.seed, run);
+        for (int r = 0; r < config.robots; ++r)
+            shadows_.push_back({team_.robots()[static_cast<std::size_t>(r)].agent,
+                                Random(mixSeed(seed, 300 + static_cast<std::uint64_t>(r)))});
+        open_.assign(static_cast<std::size_t>(config.robots), 0);
+        plannedThisInterval_.assign(static_cast<std::size_t>(config.robots), 0);
         planner_ = std::make_unique<PlanningThread>(
             config.robots, [this](int r, const std::atomic<bool>& stop, long max) {
-                return team_.plan(r, stop, 0, max);
+                if (planningGate_) planningGate_(r);
+                PlanningShadow& shadow = shadows_[static_cast<std::size_t>(r)];
+                return shadow.agent.planUntil(shadow.rng, stop, 0, max);
             });
+    }
 }
 
 RigTrialSupervisor::~RigTrialSupervisor() = default; // the planning thread stops and joins first
 
-void RigTrialSupervisor::holdPlanning() const {
-    if (!planner_ || !planner_->planning()) return;
+// A new interval once the last one is over and the thread has parked (at once after a swap; after
+// a discard, when the thread next runs and sees its stop flag): the live agents are copied to the
+// shadows here, on the caller's thread, and do not change until the next decision is due (a cycle
+// in the middle of the drives writes no agent). Never waits: a thread not parked yet is tried
+// again at the next cycle.
+void RigTrialSupervisor::resumePlanning() {
+    if (!planner_ || intervalOpen_ || team_.finished() || !planner_->parked()) return;
+    if (lastDiscarded_) { // the thread has parked: its counts of the discarded interval are final
+        for (std::size_t r = 0; r < open_.size(); ++r)
+            if (open_[r]) timing_.discardedSteps += planner_->planned(static_cast<int>(r));
+        lastDiscarded_ = false;
+    }
     const auto began = Clock::now();
-    planner_->stop();
-    stopWait_ += std::chrono::duration<double>(Clock::now() - began).count();
+    for (std::size_t r = 0; r < shadows_.size(); ++r) {
+        open_[r] = !team_.robots()[r].finished;
+        if (open_[r]) shadows_[r].agent = team_.robots()[r].agent; // reuses the shadow's buffers
+    }
+    timing_.copy.push_back(std::chrono::duration<double>(Clock::now() - began).count());
+    planner_->start(open_, team_.config().planningCap);
+    intervalOpen_ = true;
+    ++timing_.intervals;
 }
 
-void RigTrialSupervisor::resumePlanning() {
-    if (!planner_ || planner_->planning() || team_.finished()) return; // planning goes on as it is
-    std::vector<char> open(team_.robots().size(), 0);
-    for (std::size_t r = 0; r < open.size(); ++r)
-        open[r] = !team_.robots()[r].finished;
-    planner_->start(open, team_.config().planningCap);
+GridExecutor& RigTrialSupervisor::mutableTeam() {
+    if (planner_) endInterval(false, plannedThisInterval_);
+    return team_;
+}
+
+bool RigTrialSupervisor::endInterval(bool swap, std::vector<long>& planned) {
+    std::fill(planned.begin(), planned.end(), 0);
+    if (!intervalOpen_) return false;
+    intervalOpen_ = false;
+    const auto began = Clock::now();
+    const bool parked = planner_->stopWithin(swapBound_);
+    stopWait_ += std::chrono::duration<double>(Clock::now() - began).count();
+    if (!parked || !swap) {
+        ++timing_.discarded;
+        lastDiscarded_ = true; // its steps are counted once the thread has parked
+        return false;
+    }
+    for (std::size_t r = 0; r < shadows_.size(); ++r) {
+        if (!open_[r]) continue;
+        team_.exchangeAgent(static_cast<int>(r), shadows_[r].agent);
+        planned[r] = planner_->planned(static_cast<int>(r));
+    }
+    ++timing_.swapped;
+    return true;
 }
 
 bool RigTrialSupervisor::planningNow() const {
@@ -107,20 +152,21 @@ double RigTrialSupervisor::planningRate(int r) const {
     return seconds > 0 ? static_cast<double>(plannedAtDue_[i] - plannedAtStart_[i]) / seconds : 0;
 }
 
-// The decision is due (every drive of the tick has arrived, the planning thread is stopped): a
-// robot whose thread did fewer than K steps in this interval makes up the rest here, so every
-// decision has at least K (a drive shorter than K steps' planning is the only case).
+// The decision is due (every drive of the tick has arrived): the interval's shadows are swapped
+// in if the thread parks within the bound, else its planning is dropped. A robot that got fewer
+// than K steps from the thread (a drive shorter than K steps' planning, or a discarded interval)
+// makes up the rest here, on the live agent with its own random stream, so every decision has at
+// least K.
 void RigTrialSupervisor::closePlanningInterval() {
     if (!planner_) return;
-    holdPlanning();
+    endInterval(true, plannedThisInterval_);
     const long k = team_.config().params.planningSteps;
     const std::atomic<bool> stopAtOnce{true};
     for (int r = 0; r < static_cast<int>(drives_.size()); ++r) {
         if (!drives_[static_cast<std::size_t>(r)].done) continue;
-        const long missing = k - planner_->planned(r);
+        const long missing = k - plannedThisInterval_[static_cast<std::size_t>(r)];
         if (missing > 0) team_.plan(r, stopAtOnce, missing, missing);
     }
-    planner_->resetCounts();
 }
 
 std::string RigTrialSupervisor::pauseReason() const {
@@ -144,7 +190,8 @@ bool RigTrialSupervisor::betweenSteps() const {
 
 void RigTrialSupervisor::restore(std::string_view checkpoint, const std::string& source,
                                  bool holdUntilPlaced) {
-    holdPlanning();
+    // The shadows copy agents that are about to be replaced: their interval is dropped.
+    if (planner_) endInterval(false, plannedThisInterval_);
     restoreCheckpoint(team_, checkpoint, source); // throws before changing anything
     for (auto& d : drives_)
         d = Drive{};
@@ -158,7 +205,6 @@ void RigTrialSupervisor::restore(std::string_view checkpoint, const std::string&
 
 bool RigTrialSupervisor::inPlace(int r, const std::optional<Cell>& seenCell) const {
     if (!seenCell) return false;
-    holdPlanning(); // reads the agent
     const std::size_t i = static_cast<std::size_t>(r);
     if (*seenCell == team_.robots()[i].agent.position()) return true;
     return (drives_[i].active || drives_[i].done) && *seenCell == drives_[i].target;
@@ -172,18 +218,15 @@ void RigTrialSupervisor::setPause(PauseCause cause) {
     if (onPauseChanged) onPauseChanged(cause);
 }
 
-// An update stops the planning thread before it first reads an agent (holdPlanning: the
-// placement checks, the decision, the learning); a cycle in the middle of the drives touches no
-// agent and leaves the thread planning. At the end the thread plans on (resumePlanning).
+// The planning thread plans on the shadows only, so an update reads the agents at once; the
+// cycle that sees the last drive arrive ends the planning interval (closePlanningInterval) before
+// it learns the steps, and a new interval starts at the end of the update (resumePlanning).
 std::vector<DriveCommand>
 RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPose>>& poses,
                            bool linkUp) {
     const auto began = Clock::now();
     stopWait_ = 0;
     if (!firstUpdate_) {
-        // The planning thread may already run (a snapshot's resumePlanning() before this first
-        // update): stop it before the counters are read.
-        holdPlanning();
         firstUpdate_ = began;
         lastDue_ = began;
         for (const RobotRun& robot : team_.robots()) {
@@ -194,6 +237,7 @@ RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPos
     const long ticksBefore = team_.ticks();
     const bool dueBefore = due_.has_value();
     std::vector<DriveCommand> commands = updateHeld(now, poses, linkUp);
+    resumePlanning(); // after the learning: the copy is part of this cycle's work
     const auto ended = Clock::now();
     const double work = std::chrono::duration<double>(ended - began).count();
     if (team_.ticks() != ticksBefore && dueBefore) { // the decision that was due is issued
@@ -208,7 +252,6 @@ RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPos
         workBeforeDecision_ = work;
         stopWaitBeforeDecision_ = stopWait_;
     }
-    resumePlanning();
     return commands;
 }
 
@@ -255,7 +298,6 @@ RigTrialSupervisor::updateHeld(double now, const std::vector<std::optional<Groun
         const auto text = [](Cell c) {
             return "(" + std::to_string(c.row) + "," + std::to_string(c.col) + ")";
         };
-        holdPlanning();
         for (int r = 0; r < n; ++r) {
             const Cell want = team_.robots()[static_cast<std::size_t>(r)].agent.position();
             const bool seen =
@@ -342,7 +384,6 @@ void RigTrialSupervisor::learnSteps() {
 // "parking"). Robots that do not move have ended their step, the others start a drive; all learn
 // their steps together when the last drive arrives (learnSteps).
 void RigTrialSupervisor::decide() {
-    holdPlanning();
     const std::vector<RobotRun>& robots = team_.robots();
     Maze scene = maze_;
     for (const RobotRun& robot : robots)

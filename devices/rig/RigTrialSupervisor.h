@@ -36,9 +36,18 @@ class PlanningThread;
 struct DecisionTiming {
     std::vector<double> dueToIssued; // includes the wait for the next control cycle
     // The supervisor's own work between the two moments: learning the steps, the top-up to K,
-    // deciding, and waiting for the planning thread to stop (planning's only share of the delay).
+    // deciding, copying the agents to the planning shadows, and the bounded wait for the
+    // planning thread to park (planning's only share of the delay).
     std::vector<double> work;
-    std::vector<double> stopWait; // of `work`: waiting for the planning thread to stop
+    std::vector<double> stopWait; // of `work`: waiting for the planning thread (at most the bound)
+    std::vector<double> copy; // per planning interval started: copying the agents to the shadows
+    // Planning intervals (`--planning auto`): started; swapped in at the decision; discarded
+    // because the thread had not parked within the bound at the decision (or the live agents were
+    // replaced meanwhile: a restore); and the hypothetical steps the discarded ones had made.
+    long intervals = 0;
+    long swapped = 0;
+    long discarded = 0;
+    long discardedSteps = 0;
     // Hypothetical steps each robot made for each decision (auto: on the planning thread plus the
     // top-up to K; fixed: K), per robot, in decision order.
     std::vector<std::vector<long>> stepsPerDecision;
@@ -56,33 +65,39 @@ public:
 
     const Maze& maze() const { return maze_; }
     const std::vector<Cell>& homes() const { return homes_; }
-    // The robots and the team stop the planning thread (`--planning auto`) first: what they return
-    // may be read until the next update() or resumePlanning(), and no other thread touches it.
-    const std::vector<RobotRun>& robots() const {
-        holdPlanning();
-        return team_.robots();
-    }
+    // The robots and the team: the planning thread (`--planning auto`) never touches them (it
+    // plans on shadow copies), so the caller's thread reads them without waiting, until the next
+    // update() or restore().
+    const std::vector<RobotRun>& robots() const { return team_.robots(); }
     // The team's learning: the same agents, channel and deadlock rule as a grid run, stepped by
     // the drives (its checkpoints work as for a grid run).
-    const GridExecutor& team() const {
-        holdPlanning();
-        return team_;
-    }
-    GridExecutor& team() {
-        holdPlanning();
-        return team_;
-    }
+    const GridExecutor& team() const { return team_; }
+    // For a caller that steps or changes the team itself (tests): a running planning interval is
+    // dropped first, since the live agents may change under its shadows.
+    GridExecutor& mutableTeam();
 
     // `--planning auto` (PlanningMode::Auto): between two decisions every robot plans on the
-    // planning thread (never the caller's): at least K steps per decision (what the thread has not
-    // done by the time the decision is due is done then, on the caller's thread), at most the
-    // config's planningCap, and no more once the decision is due. update() stops the thread before
-    // it reads an agent (a cycle in the middle of the drives reads none) and lets it plan on when
-    // it returns; robots() and team() stop it; a caller that has read them and wants the thread
-    // to go on (the app after a snapshot) calls resumePlanning(). Fixed K: no thread, nothing
-    // changes.
+    // planning thread (never the caller's), on a shadow copy of its learner taken when the
+    // interval starts (the live agents do not change until the next decision is due): at least K
+    // steps per decision, at most the config's planningCap, and no more once the decision is due.
+    // At the decision the shadows are swapped in if the thread parks within planningSwapBound();
+    // otherwise that interval's planning is discarded and the decision is taken on the live
+    // agents, with the K steps made up on the caller's thread. The caller never waits for the
+    // planning thread longer than the bound (docs/planners.md, "The shadow"). Fixed K: no thread,
+    // nothing changes.
     bool autoPlanning() const { return planner_ != nullptr; }
+    // Starts the next planning interval if none runs (update() does so itself at its end; the
+    // thread may still be parking from a discarded interval, then a later call starts it).
     void resumePlanning();
+    // How long a decision may wait for the planning thread to park before it discards the
+    // interval (default kPlanningSwapBound). Zero: never wait.
+    static constexpr std::chrono::microseconds kPlanningSwapBound{200};
+    std::chrono::nanoseconds planningSwapBound() const { return swapBound_; }
+    void setPlanningSwapBound(std::chrono::nanoseconds bound) { swapBound_ = bound; }
+    // For tests: called on the planning thread before each slice of robot r's planning (a test
+    // holds the thread there, as a scheduler that deschedules it would). Set before the first
+    // update().
+    void setPlanningGate(std::function<void(int robot)> gate) { planningGate_ = std::move(gate); }
     // The planning thread is planning now (false once every robot has reached the cap).
     bool planningNow() const;
     // The decisions' timing so far, and robot r's hypothetical steps per wall second since the
@@ -143,9 +158,14 @@ private:
     using Clock = std::chrono::steady_clock;
     std::vector<DriveCommand>
     updateHeld(double now, const std::vector<std::optional<GroundPose>>& poses, bool linkUp);
-    void holdPlanning() const; // stops the planning thread (and counts the wait)
-    // The decision that is due: the top-up to K and the count of each robot's steps.
+    // The decision that is due: the shadows swapped in (or the interval discarded), then the
+    // top-up to K.
     void closePlanningInterval();
+    // Ends the running interval: swaps the shadows in if `swap` and the thread parks within the
+    // bound, else discards it (`swap` false: the live agents are about to be written, a restore).
+    // Returns whether it swapped; `planned` gets each robot's steps from the thread (0 when
+    // discarded).
+    bool endInterval(bool swap, std::vector<long>& planned);
     // The decision step: every robot's move from the team's deadlock resolver (section 2.4).
     void decide();
     // Once every drive has arrived: each robot learns its step, in robot order (as a grid
@@ -171,8 +191,22 @@ private:
     std::vector<std::string> misplaced_;
     double lastUpdate_ = -1.0;
 
-    std::unique_ptr<PlanningThread> planner_; // auto planning only
-    mutable double stopWait_ = 0;             // this update's wait for the planning thread
+    // A robot's planning shadow: a copy of its learner, planned on by the planning thread with
+    // its own random stream between start() and the thread's park, and otherwise the
+    // supervisor's. Swapped with the live learner at the decision (GridExecutor::exchangeAgent).
+    struct PlanningShadow {
+        DynaAgent agent;
+        Random rng;
+    };
+    std::vector<PlanningShadow> shadows_; // auto planning only; never resized after construction
+    std::vector<char> open_;              // the robots planned in the running interval
+    bool intervalOpen_ = false;  // the shadows were copied from the live agents and given out
+    bool lastDiscarded_ = false; // the thread's counts of the last interval were not swapped
+    std::chrono::nanoseconds swapBound_ = kPlanningSwapBound;
+    std::function<void(int)> planningGate_;
+    std::vector<long> plannedThisInterval_;   // reused at each decision
+    std::unique_ptr<PlanningThread> planner_; // auto planning only; last: it uses the above
+    double stopWait_ = 0;                     // this update's wait for the planning thread
     DecisionTiming timing_;
     std::optional<Clock::time_point> due_; // the decision due, from this cycle's start
     bool dueThisCycle_ = false;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 namespace coopdyna {
 
@@ -101,6 +102,10 @@ void GridExecutor::apply(int r, const TeamMove& d) {
 long GridExecutor::plan(int r, const std::atomic<bool>& stop, long minSteps, long maxSteps) {
     RobotRun& robot = robots_[static_cast<std::size_t>(r)];
     return robot.agent.planUntil(robot.rng, stop, minSteps, maxSteps);
+}
+
+void GridExecutor::exchangeAgent(int r, DynaAgent& other) {
+    std::swap(robots_[static_cast<std::size_t>(r)].agent, other);
 }
 
 void GridExecutor::endLeg(int r, Leg leg, bool capped) {

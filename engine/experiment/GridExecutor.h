@@ -70,6 +70,10 @@ public:
     // thread): DynaAgent::planUntil with the robot's own random stream. The caller makes sure
     // nothing else touches the team meanwhile.
     long plan(int r, const std::atomic<bool>& stop, long minSteps, long maxSteps);
+    // Exchanges robot r's learner with `other`, an agent of the same grid and parameters (the
+    // rig's planning shadow: a copy of this robot's learner that was planned on while nothing
+    // else changed it). Swaps, copies nothing; the robot's random stream stays.
+    void exchangeAgent(int r, DynaAgent& other);
     void runToEnd();
     long ticks() const { return ticks_; }
 

@@ -116,6 +116,11 @@ public:
     // How many received values wait for the turn at home.
     std::size_t pendingPolicyValues() const;
 
+    // An agent is plain data (the neighbour table is shared and immutable), copied and moved as a
+    // whole. Copy-assigning one agent of a grid to another of the same grid reuses the target's
+    // buffers (no allocation once they have grown to the map), and std::swap exchanges two agents
+    // without copying: the rig's planning shadows (docs/planners.md, "The shadow").
+
     // For restoring a checkpoint and for tests: the learner's whole state is plain data.
     PolicyTable& mutablePolicy() { return policy_; }
     std::vector<float>& mutableEvaluation(Leg leg) { return values_[static_cast<int>(leg)]; }

@@ -19,6 +19,24 @@ public:
           priority_(static_cast<std::size_t>(cellCount), 0.0f) {
         heap_.reserve(static_cast<std::size_t>(cellCount));
     }
+    // A copy keeps the reserve of the heap (a plain vector copy would hold only the queued
+    // states), so a copy's push() never allocates either; an assignment into a queue of the same
+    // capacity reuses its buffers (the rig's planning shadows, docs/planners.md).
+    SweepQueue(const SweepQueue& o) : position_(o.position_), priority_(o.priority_) {
+        heap_.reserve(o.position_.size());
+        heap_ = o.heap_;
+    }
+    SweepQueue& operator=(const SweepQueue& o) {
+        if (this == &o) return *this;
+        heap_.reserve(o.position_.size());
+        heap_ = o.heap_;
+        position_ = o.position_;
+        priority_ = o.priority_;
+        return *this;
+    }
+    SweepQueue(SweepQueue&&) noexcept = default;
+    SweepQueue& operator=(SweepQueue&&) noexcept = default;
+    ~SweepQueue() = default;
 
     int capacity() const { return static_cast<int>(position_.size()); }
     int size() const { return static_cast<int>(heap_.size()); }

@@ -55,4 +55,14 @@ TEST(PlanningAutoCli, TheSimulatedRigRunsItAndReportsTheDecisionsTimingAndPlanni
         EXPECT_GE(m.captured(1).toLong(), 20) << robot;
         EXPECT_LE(m.captured(2).toLong(), 5000) << robot;
     }
+    // The shadows: how long the copies took, and what became of each planning interval (swapped
+    // in, or discarded because the thread had not parked within the bound).
+    EXPECT_TRUE(r.out.contains("planning shadow copy: median ")) << r.out.toStdString();
+    const QRegularExpression intervals(
+        R"(planning intervals: (\d+), swapped in (\d+), discarded (\d+) \((\d+) steps; the )"
+        R"(thread not parked within 0\.200 ms\))");
+    const auto m = intervals.match(r.out);
+    ASSERT_TRUE(m.hasMatch()) << r.out.toStdString();
+    EXPECT_GT(m.captured(1).toLong(), 0);
+    EXPECT_LE(m.captured(2).toLong() + m.captured(3).toLong(), m.captured(1).toLong());
 }

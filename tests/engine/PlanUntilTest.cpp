@@ -85,3 +85,71 @@ TEST(PlanUntil, SettingTheStopFlagEndsPlanningOnAnotherThread) {
     EXPECT_LT(done, huge);
     EXPECT_EQ((done - 1000) % DynaAgent::kStopCheckSteps, 0);
 }
+
+// The rig's planning shadow (docs/planners.md, "The shadow"): planning a copy of an agent and
+// swapping it in is planning the agent itself, whatever the planner: the same tables, queue, map
+// and counts, and the next real step learns and reports the same. An assignment into an agent
+// that has planned elsewhere (a reused shadow) copies everything too.
+TEST(PlanUntil, PlanningACopyAndSwappingItInIsPlanningTheAgentItself) {
+    for (PlannerKind planner : {PlannerKind::DynaPi, PlannerKind::Prioritized}) {
+        RobotRun live = walkedRobot(planner);
+        RobotRun inPlace = live;
+        DynaAgent shadow = walkedRobot(planner).agent;
+        Random other(99);
+        shadow.plan(other, 777); // the shadow's own earlier interval: overwritten by the copy
+        shadow = live.agent;
+        Random streamA(7), streamB(7);
+        const std::atomic<bool> never{false};
+        EXPECT_EQ(shadow.planUntil(streamA, never, 0, 3000),
+                  inPlace.agent.planUntil(streamB, never, 0, 3000));
+        std::swap(live.agent, shadow);
+        EXPECT_TRUE(sameTables(live.agent, inPlace.agent)) << plannerName(planner);
+        EXPECT_EQ(live.agent.plannedSteps(), inPlace.agent.plannedSteps());
+        EXPECT_EQ(live.agent.sweepEntries(), inPlace.agent.sweepEntries());
+        EXPECT_TRUE(live.agent.model() == inPlace.agent.model());
+        EXPECT_EQ(live.agent.position(), inPlace.agent.position());
+        EXPECT_EQ(live.agent.decisionCounts(), inPlace.agent.decisionCounts());
+        const Action a = live.agent.chooseAction(live.rng);
+        EXPECT_EQ(inPlace.agent.chooseAction(inPlace.rng), a);
+        const RealStepReport x = live.agent.realStep(a, StepOutcome::Moved, false, true, live.rng);
+        const RealStepReport y =
+            inPlace.agent.realStep(a, StepOutcome::Moved, false, true, inPlace.rng);
+        EXPECT_EQ(x.shared.has_value(), y.shared.has_value());
+        if (x.shared && y.shared) {
+            EXPECT_EQ(x.shared->value, y.shared->value);
+        }
+        EXPECT_TRUE(sameTables(live.agent, inPlace.agent)) << plannerName(planner);
+        // The agent swapped out holds the tables from before this interval's planning.
+        EXPECT_FALSE(sameTables(shadow, live.agent)) << plannerName(planner);
+    }
+}
+
+// Through the team: GridExecutor::exchangeAgent swaps one robot's learner and leaves its random
+// stream and the other robots alone.
+TEST(PlanUntil, ExchangeAgentSwapsOneRobotsLearnerOnly) {
+    std::ifstream in(COOPDYNA_MAZE_DIR "/paper-two-robots.maze");
+    std::stringstream text;
+    text << in.rdbuf();
+    const Maze maze = parseMaze(text.str(), "paper-two-robots.maze");
+    ExperimentConfig c;
+    c.mode = ExperimentMode::Cooperative;
+    c.robots = 2;
+    c.trials = 2;
+    c.params.planningSteps = 10;
+    GridExecutor team(maze, c, 1);
+    for (int t = 0; t < 20 && !team.finished(); ++t)
+        team.tick();
+    DynaAgent shadow = team.robots()[1].agent;
+    Random rng(5);
+    shadow.plan(rng, 500);
+    const DynaAgent planned = shadow;
+    const DynaAgent before0 = team.robots()[0].agent;
+    const DynaAgent before1 = team.robots()[1].agent;
+    Random stream1 = team.robots()[1].rng;
+    team.exchangeAgent(1, shadow);
+    EXPECT_TRUE(sameTables(team.robots()[1].agent, planned));
+    EXPECT_EQ(team.robots()[1].agent.plannedSteps(), before1.plannedSteps() + 500);
+    EXPECT_TRUE(sameTables(shadow, before1));
+    EXPECT_TRUE(sameTables(team.robots()[0].agent, before0));
+    EXPECT_EQ(Random(team.robots()[1].rng).bits(), stream1.bits());
+}

@@ -75,7 +75,7 @@ public:
     }
     void decide(int decisions) {
         for (int i = 0; i < decisions && !supervisor->finished(); ++i)
-            supervisor->team().tick();
+            supervisor->mutableTeam().tick();
     }
 };
 

@@ -2,10 +2,14 @@
 // each decision has at least K hypothetical steps and at most the cap, and planning never holds a
 // decision up.
 #include "files/MazeFile.h"
+#include "rig/PlanningThread.h"
 #include "rig/RigTrialSupervisor.h"
 #include "rig/SimulatedRig.h"
 
+#include <chrono>
+#include <condition_variable>
 #include <gtest/gtest.h>
+#include <mutex>
 #include <numeric>
 #include <thread>
 
@@ -33,10 +37,11 @@ ExperimentConfig autoPlanningConfig(int robots, int trials, int k, long cap) {
 }
 
 // The simulated rig's closed loop, one control cycle at each pose update (as SimulatedRigLoop),
-// with what the app does after a cycle: a snapshot's read of every agent's tables, then
-// resumePlanning(). `waitForCap`: before the next cycle the test waits until the planning thread
-// has stopped by itself (every robot has reached the cap): a rig with time to spare. Otherwise
-// the cycles follow each other at once (the planning thread gets whatever time is left).
+// with what the app does after a cycle: a snapshot's read of every agent's tables (the thread
+// plans on the shadows meanwhile), then resumePlanning(). `waitForCap`: before the next cycle the
+// test waits until the planning thread has stopped by itself (every robot has reached the cap): a
+// rig with time to spare. Otherwise the cycles follow each other at once (the planning thread
+// gets whatever time is left). `afterCycle`: the test's own step after each cycle.
 struct AutoLoopResult {
     bool finished = false;
     std::vector<int> realSteps; // per robot, over its legs
@@ -44,7 +49,8 @@ struct AutoLoopResult {
 };
 
 AutoLoopResult runAutoLoop(const Maze& maze, RigTrialSupervisor& supervisor, bool waitForCap,
-                           double maxSeconds = 3600) {
+                           double maxSeconds = 3600,
+                           const std::function<void()>& afterCycle = nullptr) {
     SimulatedRig rig(maze, supervisor.homes(), {});
     AutoLoopResult result;
     result.realSteps.assign(supervisor.homes().size(), 0);
@@ -61,16 +67,58 @@ AutoLoopResult runAutoLoop(const Maze& maze, RigTrialSupervisor& supervisor, boo
                     std::this_thread::yield();
             rig.setCommands(
                 supervisor.update(rig.time(), rig.poseSource().poses(rig.time()), rig.linkUp()));
-            for (const RobotRun& robot : supervisor.robots()) // a snapshot: the thread is stopped
+            for (const RobotRun& robot : supervisor.robots()) // a snapshot, while it plans on
                 for (float v : robot.agent.evaluation(robot.agent.leg()))
                     result.evaluationsRead += v != 0.0f ? 1 : 0; // reads what planning writes
             supervisor.resumePlanning();
+            if (afterCycle) afterCycle();
         }
         rig.step();
     }
     result.finished = supervisor.finished();
     return result;
 }
+
+// A gate the test closes on the planning thread: standing for a scheduler that has descheduled
+// it for as long as the test likes. Each wait has a generous failsafe so a broken build fails
+// instead of hanging.
+class PlanningLatch {
+public:
+    void close() {
+        std::lock_guard lock(mutex_);
+        closed_ = true;
+    }
+    void open() {
+        {
+            std::lock_guard lock(mutex_);
+            closed_ = false;
+        }
+        changed_.notify_all();
+    }
+    // On the planning thread: blocks while closed.
+    void pass() {
+        std::unique_lock lock(mutex_);
+        if (!closed_) return;
+        ++held_;
+        changed_.notify_all();
+        changed_.wait(lock, [this] { return !closed_; });
+        --held_;
+    }
+    bool waitUntilHeld() {
+        std::unique_lock lock(mutex_);
+        return changed_.wait_for(lock, std::chrono::seconds(60), [this] { return held_ > 0; });
+    }
+    bool held() const {
+        std::lock_guard lock(mutex_);
+        return held_ > 0;
+    }
+
+private:
+    mutable std::mutex mutex_;
+    std::condition_variable changed_;
+    bool closed_ = false;
+    int held_ = 0;
+};
 
 } // namespace
 
@@ -128,4 +176,110 @@ TEST(RigAutoPlanning, AnAutoRunNeedsFewerStepsThanNoPlanningOnTheSameSeed) {
     EXPECT_LT(b.realSteps[0], a.realSteps[0]);
     EXPECT_LT(b.realSteps[0] * 2, a.realSteps[0])
         << "auto " << b.realSteps[0] << ", K = 0 " << a.realSteps[0];
+}
+
+// The thread's bounded stop: while the plan function is held, stopWithin(0) returns false at once
+// and start() refuses a new interval; once released the thread sees the flag and parks.
+TEST(PlanningThread, StopWithinDoesNotWaitForAHeldPlanFunction) {
+    PlanningLatch latch;
+    latch.close();
+    std::atomic<long> calls{0};
+    PlanningThread thread(1, [&](int, const std::atomic<bool>&, long max) {
+        ++calls;
+        latch.pass();
+        return max;
+    });
+    ASSERT_TRUE(thread.parked());
+    ASSERT_TRUE(thread.start({1}, 1000000));
+    ASSERT_TRUE(latch.waitUntilHeld());
+    EXPECT_FALSE(thread.stopWithin(std::chrono::nanoseconds(0)));
+    EXPECT_FALSE(thread.stopWithin(std::chrono::microseconds(200)));
+    EXPECT_FALSE(thread.parked());
+    EXPECT_FALSE(thread.start({1}, 1000000)); // still inside the earlier interval
+    EXPECT_TRUE(latch.held());
+    latch.open();
+    thread.stop(); // waits: the thread runs again, sees the flag after this slice and parks
+    EXPECT_TRUE(thread.parked());
+    EXPECT_EQ(calls.load(), 1);
+    EXPECT_EQ(thread.planned(0), PlanningThread::kSliceSteps);
+    EXPECT_TRUE(thread.stopWithin(std::chrono::nanoseconds(0)));
+    ASSERT_TRUE(thread.start({1}, 10)); // a new interval, counted from 0
+    thread.stop();
+    EXPECT_LE(thread.planned(0), 10);
+}
+
+// "No decision delayed by planning": with the planning thread held inside its plan function (a
+// descheduled thread, for as long as the test likes) the decisions go on: update() returns, the
+// robots drive, and every decision taken meanwhile has exactly the K steps made up on the
+// supervisor's thread, i.e. nothing of the held interval's shadows reached the live agents.
+// Released, the thread parks, its interval counts as discarded with the steps it had made, and
+// planning resumes: later intervals are swapped in again, and the run ends.
+TEST(RigAutoPlanning, DecisionsGoOnWhileThePlanningThreadIsHeldAndItsWorkIsDropped) {
+    const Maze maze = autoPlanningMaze("paper-two-robots.maze");
+    PlanningLatch latch; // outlives the supervisor, whose thread may wait in it
+    RigTrialSupervisor supervisor(maze, autoPlanningConfig(2, 3, 40, 5000), {}, 1);
+    struct OpenAtExit {
+        PlanningLatch& latch;
+        ~OpenAtExit() { latch.open(); } // before the supervisor joins its thread
+    } openAtExit{latch};
+    // Robot 1's slices pass the gate: robot 0 has planned in the interval the thread is held in.
+    supervisor.setPlanningGate([&](int r) {
+        if (r == 1) latch.pass();
+    });
+    const DecisionTiming& timing = supervisor.decisionTiming();
+    enum class Phase { Before, Closing, Held, After } phase = Phase::Before;
+    std::size_t heldFrom[2] = {0, 0}, heldTo[2] = {0, 0};
+    long swappedWhenHeld = 0, swappedAtRelease = 0, mark = 0, decisionsWhileHeld = 0;
+    bool heldThroughout = true;
+    const auto decisions = [&] { return static_cast<long>(timing.dueToIssued.size()); };
+    const AutoLoopResult result = runAutoLoop(maze, supervisor, false, 3600, [&] {
+        switch (phase) {
+        case Phase::Before:
+            if (decisions() >= 5) {
+                latch.close(); // the thread stops at robot 1's next slice, whenever that is
+                phase = Phase::Closing;
+            }
+            break;
+        case Phase::Closing:
+            if (latch.held()) { // the thread is inside the plan function, held
+                phase = Phase::Held;
+                mark = decisions();
+                swappedWhenHeld = timing.swapped;
+                for (std::size_t r = 0; r < 2; ++r)
+                    heldFrom[r] = timing.stepsPerDecision[r].size();
+            }
+            break;
+        case Phase::Held:
+            heldThroughout = heldThroughout && latch.held();
+            if (decisions() >= mark + 20) {
+                decisionsWhileHeld = decisions() - mark;
+                swappedAtRelease = timing.swapped;
+                for (std::size_t r = 0; r < 2; ++r)
+                    heldTo[r] = timing.stepsPerDecision[r].size();
+                latch.open();
+                phase = Phase::After;
+            }
+            break;
+        case Phase::After:
+            break;
+        }
+    });
+    ASSERT_TRUE(result.finished);
+    ASSERT_EQ(phase, Phase::After);
+    EXPECT_TRUE(heldThroughout);
+    EXPECT_GE(decisionsWhileHeld, 20);
+    EXPECT_EQ(swappedAtRelease, swappedWhenHeld); // nothing swapped in while the thread was held
+    for (std::size_t r = 0; r < 2; ++r) {
+        const auto& steps = timing.stepsPerDecision[r];
+        ASSERT_GE(heldTo[r], heldFrom[r] + 19) << "robot " << r + 1;
+        for (std::size_t i = heldFrom[r]; i < heldTo[r]; ++i)
+            EXPECT_EQ(steps[i], 40) << "robot " << r + 1 << ", decision " << i;
+        for (long n : steps)
+            EXPECT_GE(n, 40);
+    }
+    EXPECT_GE(timing.discarded, 1);
+    EXPECT_GT(timing.discardedSteps, 0);         // robot 0 had planned before the gate
+    EXPECT_GT(timing.swapped, swappedAtRelease); // planning came back after the release
+    EXPECT_LE(timing.swapped + timing.discarded, timing.intervals);
+    EXPECT_GE(timing.swapped + timing.discarded + 1, timing.intervals);
 }
