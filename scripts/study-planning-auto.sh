@@ -3,7 +3,8 @@
 # time"): on the simulated rig (the paper's two-robot arena, 2 cooperative robots), K = 100 fixed
 # against --planning auto (at least K = 100), one run per seed, both with the decisions' timing.
 # Prints per run the first trial at or below 1.2x the shortest path (and the trial from which every
-# later trial stays there), the decisions' timing and each robot's planning rate. The rig runs
+# later trial stays there), the decisions' timing, each robot's planning rate and (auto) the
+# planning shadows: the longest copy and how many intervals were swapped in or discarded. The rig runs
 # TIME_SCALE rig seconds per wall second (--poses truth), so a drive of ~3 rig s leaves
 # 3/TIME_SCALE wall seconds to plan. Run it on an otherwise idle machine (on the shared
 # development machine: under `locked`); the fixed-K results do not depend on the machine.
@@ -59,15 +60,19 @@ def timing(path):
     text = open(path).read()
     get = lambda name: re.search(name + r": median ([\d.]+) p99 ([\d.]+) max ([\d.]+) ms", text).groups()
     rates = re.findall(r"robot \d planning: (\d+) steps/s, per decision min (\d+) median (\d+)", text)
-    return get("decision due->issued"), get("decision work"), get("planning stop wait"), rates
+    copy = re.search(r"planning shadow copy: median [\d.]+ p99 [\d.]+ max ([\d.]+) ms", text)
+    shadows = re.search(r"planning intervals: (\d+), swapped in (\d+), discarded (\d+) \((\d+) steps", text)
+    shadow = f"copy max {copy.group(1)} ms, intervals {'/'.join(shadows.groups())}" if copy and shadows else "-"
+    return get("decision due->issued"), get("decision work"), get("planning stop wait"), rates, shadow
 print("seed planning first<=1.2x settled<=1.2x | due->issued ms (median p99 max) | work ms "
-      "(median p99 max) | stop wait ms max | per robot: steps/s, min and median per decision")
+      "(median p99 max) | stop wait ms max | per robot: steps/s, min and median per decision | "
+      "shadows: copy max, intervals started/swapped/discarded/discarded steps")
 for seed in seeds:
     for planning in ("fixed", "auto"):
         first, settled, ratio = trials_to(f"{out}/{planning}-{seed}.csv")
-        due, work, stop, rates = timing(f"{out}/{planning}-{seed}.txt")
+        due, work, stop, rates, shadow = timing(f"{out}/{planning}-{seed}.txt")
         print(f"{seed} {planning} {first} {settled} | {' '.join(due)} | {' '.join(work)} | "
-              f"{stop[2]} | " + "; ".join(" ".join(r) for r in rates) +
+              f"{stop[2]} | " + "; ".join(" ".join(r) for r in rates) + f" | {shadow}" +
               " | ratios " + " ".join(f"{x:.2f}" for x in ratio))
 PY
 echo "study: outputs in $out"
