@@ -65,6 +65,19 @@ public:
             passable[shape_.indexOf(r.start)] = 1;
             passable_.push_back(std::move(passable));
         }
+        // The graph of the swap operation: the cells some robot of the group may be in.
+        neighbours_.assign(shape_.cellCount(), {-1, -1, -1, -1});
+        degree_.assign(shape_.cellCount(), 0);
+        for (int c = 0; c < shape_.cellCount(); ++c)
+            for (Action a : kAllActions) {
+                const Cell n = neighbour(shape_.cellAt(c), a);
+                if (!shape_.contains(n)) continue;
+                const int ni = shape_.indexOf(n);
+                bool open = false;
+                for (const auto& passable : passable_)
+                    open = open || passable[ni];
+                if (open) neighbours_[c][degree_[c]++] = ni;
+            }
         for (int i = 0; i < k_; ++i) {
             const ConfigurationRobot& r = p.robots[i];
             goal_.push_back(r.mustReach && r.target ? shape_.indexOf(*r.target) : -1);
@@ -261,6 +274,10 @@ private:
         const std::vector<int>& d = distance_[i];
         std::stable_sort(candidates.begin(), candidates.begin() + count,
                          [&](int a, int b) { return d[a] < d[b]; });
+        // LaCAM*'s swap operation (Okumura, IJCAI 2023): facing a robot in a passage too narrow to
+        // pass, move away from the target and pull it along until the passage widens.
+        const int swapper = swapPossibleAndRequired(i, candidates[0]);
+        if (swapper >= 0) std::reverse(candidates.begin(), candidates.begin() + count);
         for (int c = 0; c < count; ++c) {
             const int u = candidates[c];
             if (occupiedNext_[u] >= 0) continue;           // taken
@@ -269,18 +286,88 @@ private:
             if (q >= 0 && q != i && next_[q] == v) continue; // a swap with a decided robot
             if (u != v && closesRing(i, u)) continue;        // a ring cannot start moving
             reserve(i, u);
-            if (q < 0 || u == v) return true;
-            if (next_[q] < 0 && !pibt(q, i)) continue; // q stays on u: the next cell
+            if (q >= 0 && u != v && next_[q] < 0 && !pibt(q, i)) continue; // q stays on u
+            if (c == 0 && swapper >= 0 && next_[swapper] < 0 && occupiedNext_[v] < 0 &&
+                !closesRing(swapper, v))
+                reserve(swapper, v); // pulled into the cell i leaves
             return true;
         }
         reserve(i, v);
         return false;
     }
 
+    // A cell no robot needs to leave for a swap: a dead end with a robot on its goal there.
+    bool settled(int cell) const {
+        const int a = occupiedNow_[cell];
+        return degree_[cell] == 1 && a >= 0 && goal_[a] == cell;
+    }
+
+    // The robot i would swap with (the one on its best cell, or a neighbour that must pass it),
+    // or -1.
+    int swapPossibleAndRequired(int i, int best) const {
+        const int v = (*now_)[i];
+        if (best == v) return -1;
+        const int j = occupiedNow_[best];
+        if (j >= 0 && next_[j] < 0 && swapRequired(i, j, v, best) && swapPossible(best, v))
+            return j;
+        for (int n = 0; n < degree_[v]; ++n) { // clearing the way (case c)
+            const int u = neighbours_[v][n];
+            const int q = occupiedNow_[u];
+            if (q < 0 || u == best) continue;
+            if (swapRequired(q, i, v, best) && swapPossible(best, v)) return q;
+        }
+        return -1;
+    }
+
+    // Walking from the pusher through the puller towards the pusher's target: does the passage
+    // stay one cell wide (no cell to step aside) while the two want to pass each other?
+    bool swapRequired(int pusher, int puller, int atPusher, int atPuller) const {
+        const std::vector<int>& dp = distance_[pusher];
+        for (int hops = 0; dp[atPuller] < dp[atPusher] && hops < shape_.cellCount(); ++hops) {
+            int ways = degree_[atPuller], onward = -1;
+            for (int n = 0; n < degree_[atPuller]; ++n) {
+                const int u = neighbours_[atPuller][n];
+                if (u == atPusher || settled(u))
+                    --ways;
+                else
+                    onward = u;
+            }
+            if (ways >= 2) return false; // room to step aside
+            if (ways <= 0) break;
+            atPusher = atPuller;
+            atPuller = onward;
+        }
+        const std::vector<int>& dq = distance_[puller];
+        return dq[atPusher] < dq[atPuller] && (dp[atPusher] == 0 || dp[atPuller] < dp[atPusher]);
+    }
+
+    // Pulling the other robot back along the passage, is there a cell where it can widen?
+    bool swapPossible(int atPusherStart, int atPullerStart) const {
+        int atPusher = atPusherStart, atPuller = atPullerStart;
+        for (int hops = 0; atPuller != atPusherStart && hops < shape_.cellCount(); ++hops) {
+            int ways = degree_[atPuller], onward = -1;
+            for (int n = 0; n < degree_[atPuller]; ++n) {
+                const int u = neighbours_[atPuller][n];
+                if (u == atPusher || settled(u))
+                    --ways;
+                else
+                    onward = u;
+            }
+            if (ways >= 2) return true;
+            if (ways <= 0) return false;
+            atPusher = atPuller;
+            atPuller = onward;
+        }
+        return false;
+    }
+
     const ConfigurationProblem& p_;
+
     GridShape shape_;
     int k_;
     std::vector<std::vector<std::uint8_t>> passable_;
+    std::vector<std::array<int, 4>> neighbours_; // per cell: the cells some robot may be in
+    std::vector<int> degree_;
     std::vector<int> goal_;                  // per robot: the cell it must reach, or -1
     std::vector<std::vector<int>> distance_; // per robot and cell: steps to its target
     std::vector<Constraint> constraints_;
