@@ -1,6 +1,6 @@
 // The default deadlock rule: priority inheritance with backtracking (PIBT) plus an exact local
-// search for robots that stay stuck, so that robots pass each other in one-cell corridors
-// (docs/team-rules.md).
+// search for robots that stay stuck, and LaCAM where that finds nothing, so that robots pass each
+// other in one-cell corridors (docs/team-rules.md).
 #pragma once
 
 #include "team/DeadlockResolver.h"
