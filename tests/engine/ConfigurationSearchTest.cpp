@@ -4,6 +4,7 @@
 #include "team/ConfigurationSearch.h"
 
 #include "TeamTestSupport.h"
+#include "experiment/Checkpoint.h"
 #include "grid/MazeGenerator.h"
 #include "team/JointPathSearch.h"
 #include "team/YieldDeadlockRule.h"
@@ -139,19 +140,34 @@ TEST(ConfigurationSearch, ARobotGetsBehindAQueueThroughAFarJunction) {
     }
 }
 
-TEST(ConfigurationSearch, InvertsTheOrderOfThreeRobotsInADeadEnd) {
-    // Every robot must reach its own cell: the order of the three at the dead end reversed.
-    const Maze m = deadEndCorridor(8);
+TEST(ConfigurationSearch, InvertsTheOrderOfFourRobotsInADeadEnd) {
+    // Every robot must reach its own cell: the order of the four at the dead end reversed, through
+    // the junction 19 cells away (the swap operation backs the queue out).
+    const Maze m = deadEndCorridor(20);
     ConfigurationProblem p;
     p.shape = m.shape();
-    p.nodeLimit = 200000;
-    for (int i = 0; i < 3; ++i)
-        p.robots.push_back(robotAt(m, Cell{2, i}, Cell{2, 2 - i}, true));
+    for (int i = 0; i < 4; ++i)
+        p.robots.push_back(robotAt(m, Cell{2, i}, Cell{2, 3 - i}, true));
     const ConfigurationPath path = findConfigurationPath(p);
     ASSERT_TRUE(path.found);
     expectLegal(p, path.steps);
-    for (int i = 0; i < 3; ++i)
-        EXPECT_EQ(path.steps.back()[i], (Cell{2, 2 - i}));
+    for (int i = 0; i < 4; ++i)
+        EXPECT_EQ(path.steps.back()[i], (Cell{2, 3 - i}));
+
+    // The exact local step with the same goal, within its bounds: nothing.
+    JointSearchProblem old;
+    old.shape = m.shape();
+    old.nodeLimit = YieldSettings{}.nodeLimitQuad;
+    old.maxCells = YieldSettings{}.maxCellsQuad;
+    for (const ConfigurationRobot& r : p.robots) {
+        JointSearchRobot jr;
+        jr.start = r.start;
+        jr.passable = r.passable;
+        jr.accept.assign(m.shape().cellCount(), 0);
+        jr.accept[m.shape().indexOf(*r.target)] = 1;
+        old.robots.push_back(std::move(jr));
+    }
+    EXPECT_TRUE(findJointPath(old).empty());
 }
 
 TEST(ConfigurationSearch, TheSameProblemGivesTheSamePlan) {
@@ -237,4 +253,34 @@ TEST(ConfigurationSearch, NoCappedLegOnThePerfectMazeWithALongCorridorOfHomes) {
         EXPECT_EQ(cappedLegsOnThePerfectMaze(robots, 3, completePlans), 0) << robots << " robots";
         EXPECT_GT(completePlans, 0) << robots << " robots"; // the fallback was needed
     }
+}
+
+TEST(ConfigurationSearch, ACompletePlanComesBackFromACheckpoint) {
+    MazeGeneratorSettings g;
+    g.kind = MazeKind::Perfect;
+    g.rows = 15;
+    g.cols = 15;
+    g.seed = 1;
+    const Maze maze = generateMaze(g);
+    ExperimentConfig c;
+    applyRulesPreset(RulesPreset::Project, c);
+    c.robots = 4;
+    c.trials = 10;
+    c.maxSteps = 10000;
+    GridExecutor ex(maze, c, 1);
+    const auto& rule = dynamic_cast<const YieldDeadlockRule&>(ex.deadlockResolver());
+    auto playingComplete = [&] {
+        const auto s = rule.state(4);
+        return s.plan && s.plan->complete && s.plan->next > 0;
+    };
+    while (!playingComplete() && !ex.finished())
+        ex.tick();
+    ASSERT_TRUE(playingComplete());
+    const std::string saved = writeCheckpoint(ex);
+    EXPECT_NE(saved.find(" complete\n"), std::string::npos);
+    GridExecutor restored(maze, c, 1);
+    restoreCheckpoint(restored, saved, "saved");
+    const auto& back = dynamic_cast<const YieldDeadlockRule&>(restored.deadlockResolver());
+    EXPECT_EQ(back.state(4), rule.state(4));
+    EXPECT_EQ(writeCheckpoint(restored), saved);
 }
