@@ -6,7 +6,7 @@ namespace coopdyna::rig {
 
 PlanningThread::PlanningThread(int robots, PlanFunction plan)
     : plan_(std::move(plan)), planned_(static_cast<std::size_t>(robots), 0),
-      open_(static_cast<std::size_t>(robots), 0), thread_([this] { loop(); }) {}
+      budget_(static_cast<std::size_t>(robots), 0), thread_([this] { loop(); }) {}
 
 PlanningThread::~PlanningThread() {
     stop_.store(true, std::memory_order_release);
@@ -18,19 +18,18 @@ PlanningThread::~PlanningThread() {
     thread_.join();
 }
 
-bool PlanningThread::start(const std::vector<char>& open, long cap) {
+bool PlanningThread::start(const std::vector<long>& budget) {
     if (!parked()) return false;
     // Parked: planned_ and the rest are ours until requested_ is set again.
     std::fill(planned_.begin(), planned_.end(), 0);
     bool work = false;
-    for (std::size_t r = 0; r < planned_.size() && r < open.size(); ++r)
-        work = work || (open[r] && cap > 0);
+    for (std::size_t r = 0; r < planned_.size() && r < budget.size(); ++r)
+        work = work || budget[r] > 0;
     if (!work) return true; // nothing to plan in this interval: no need to wake the thread
     {
         std::lock_guard lock(mutex_);
-        open_.assign(planned_.size(), 0);
-        std::copy_n(open.begin(), std::min(open.size(), open_.size()), open_.begin());
-        cap_ = cap;
+        std::fill(budget_.begin(), budget_.end(), 0);
+        std::copy_n(budget.begin(), std::min(budget.size(), budget_.size()), budget_.begin());
         stop_.store(false, std::memory_order_release);
         requested_.store(true, std::memory_order_release);
     }
@@ -62,16 +61,15 @@ double PlanningThread::busySeconds() const {
     return busySeconds_;
 }
 
-// Parked until start(); then round robin over the open robots, kSliceSteps at a time, until the
-// stop flag or every open robot has reached the cap (a prioritized robot whose queue is empty
-// plans nothing: it is done too). Parks again and tells stop() so.
+// Parked until start(); then round robin over the robots with a budget, kSliceSteps at a time,
+// until the stop flag or every robot has done its budget (a prioritized robot whose queue is
+// empty plans nothing: it is done too). Parks again and tells stop() so.
 void PlanningThread::loop() {
     std::unique_lock lock(mutex_);
     for (;;) {
         wake_.wait(lock, [this] { return quit_ || requested_.load(std::memory_order_acquire); });
         if (quit_) return;
-        const long cap = cap_;
-        const std::vector<char> open = open_; // once per start(), not per step
+        const std::vector<long> budget = budget_; // once per start(), not per step
         lock.unlock();
         const auto began = std::chrono::steady_clock::now();
         bool more = true;
@@ -79,9 +77,9 @@ void PlanningThread::loop() {
             more = false;
             for (std::size_t r = 0; r < planned_.size(); ++r) {
                 if (stop_.load(std::memory_order_acquire)) break;
-                if (!open[r] || planned_[r] >= cap) continue;
-                const long n =
-                    plan_(static_cast<int>(r), stop_, std::min(kSliceSteps, cap - planned_[r]));
+                if (planned_[r] >= budget[r]) continue;
+                const long n = plan_(static_cast<int>(r), stop_,
+                                     std::min(kSliceSteps, budget[r] - planned_[r]));
                 planned_[r] += n;
                 if (n > 0) more = true;
             }

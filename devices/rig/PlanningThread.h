@@ -27,10 +27,10 @@ public:
     PlanningThread(const PlanningThread&) = delete;
     PlanningThread& operator=(const PlanningThread&) = delete;
 
-    // One planning interval: plans robot r (for every r with open[r]) until it has done `cap`
-    // steps in this interval, or until stop. Only when parked (returns false and does nothing
-    // while the thread still runs an earlier interval); resets the counts first. Returns at once.
-    bool start(const std::vector<char>& open, long cap);
+    // One planning interval: plans robot r until it has done budget[r] steps in this interval (0:
+    // not at all), or until stop. Only when parked (returns false and does nothing while the
+    // thread still runs an earlier interval); resets the counts first. Returns at once.
+    bool start(const std::vector<long>& budget);
     // Asks the thread to stop and waits at most `bound` (spinning, never sleeping) for it to
     // park. True if it has parked: then nothing runs the plan function until the next start(),
     // and planned() may be read. False: the thread is still inside the plan function (for
@@ -55,8 +55,7 @@ private:
 
     PlanFunction plan_;
     std::vector<long> planned_;
-    std::vector<char> open_;
-    long cap_ = 0;
+    std::vector<long> budget_;
     std::atomic<bool> stop_{false};
     mutable std::mutex mutex_;
     std::condition_variable wake_;

@@ -80,6 +80,8 @@ RigTrialSupervisor::RigTrialSupervisor(const Maze& maze, const ExperimentConfig&
             shadows_.push_back({team_.robots()[static_cast<std::size_t>(r)].agent,
                                 Random(mixSeed(seed, 300 + static_cast<std::uint64_t>(r)))});
         open_.assign(static_cast<std::size_t>(config.robots), 0);
+        budget_.assign(static_cast<std::size_t>(config.robots), 0);
+        plannedSinceDue_.assign(static_cast<std::size_t>(config.robots), 0);
         plannedThisInterval_.assign(static_cast<std::size_t>(config.robots), 0);
         planner_ = std::make_unique<PlanningThread>(
             config.robots, [this](int r, const std::atomic<bool>& stop, long max) {
@@ -94,8 +96,9 @@ RigTrialSupervisor::~RigTrialSupervisor() = default; // the planning thread stop
 
 // A new interval once the last one is over and the thread has parked (at once after a swap; after
 // a discard, when the thread next runs and sees its stop flag): the live agents are copied to the
-// shadows here, on the caller's thread, and do not change until the next decision is due (a cycle
-// in the middle of the drives writes no agent). Never waits: a thread not parked yet is tried
+// shadows here, on the caller's thread, and do not change until the interval ends (a cycle in the
+// middle of the drives writes no agent; the decision reads them). Each robot may plan what the
+// cap leaves it since the last decision was due. Never waits: a thread not parked yet is tried
 // again at the next cycle.
 void RigTrialSupervisor::resumePlanning() {
     if (!planner_ || intervalOpen_ || team_.finished() || !planner_->parked()) return;
@@ -104,13 +107,19 @@ void RigTrialSupervisor::resumePlanning() {
             if (open_[r]) timing_.discardedSteps += planner_->planned(static_cast<int>(r));
         lastDiscarded_ = false;
     }
-    const auto began = Clock::now();
+    const long cap = team_.config().planningCap;
+    bool any = false;
     for (std::size_t r = 0; r < shadows_.size(); ++r) {
-        open_[r] = !team_.robots()[r].finished;
-        if (open_[r]) shadows_[r].agent = team_.robots()[r].agent; // reuses the shadow's buffers
+        budget_[r] = team_.robots()[r].finished ? 0 : std::max(0L, cap - plannedSinceDue_[r]);
+        open_[r] = budget_[r] > 0;
+        any = any || open_[r];
     }
+    if (!any) return; // every robot has its cap until the next decision is due
+    const auto began = Clock::now();
+    for (std::size_t r = 0; r < shadows_.size(); ++r)
+        if (open_[r]) shadows_[r].agent = team_.robots()[r].agent; // reuses the shadow's buffers
     timing_.copy.push_back(std::chrono::duration<double>(Clock::now() - began).count());
-    planner_->start(open_, team_.config().planningCap);
+    planner_->start(budget_);
     intervalOpen_ = true;
     ++timing_.intervals;
 }
@@ -152,21 +161,28 @@ double RigTrialSupervisor::planningRate(int r) const {
     return seconds > 0 ? static_cast<double>(plannedAtDue_[i] - plannedAtStart_[i]) / seconds : 0;
 }
 
+void RigTrialSupervisor::takePlanning() {
+    endInterval(true, plannedThisInterval_);
+    for (std::size_t r = 0; r < plannedSinceDue_.size(); ++r)
+        plannedSinceDue_[r] += plannedThisInterval_[r];
+}
+
 // The decision is due (every drive of the tick has arrived): the interval's shadows are swapped
 // in if the thread parks within the bound, else its planning is dropped. A robot that got fewer
-// than K steps from the thread (a drive shorter than K steps' planning, or a discarded interval)
-// makes up the rest here, on the live agent with its own random stream, so every decision has at
-// least K.
+// than K steps from the thread since the last decision was due (a drive shorter than K steps'
+// planning, or discarded intervals) makes up the rest here, on the live agent with its own random
+// stream, so every real step has at least K.
 void RigTrialSupervisor::closePlanningInterval() {
     if (!planner_) return;
-    endInterval(true, plannedThisInterval_);
+    takePlanning();
     const long k = team_.config().params.planningSteps;
     const std::atomic<bool> stopAtOnce{true};
     for (int r = 0; r < static_cast<int>(drives_.size()); ++r) {
         if (!drives_[static_cast<std::size_t>(r)].done) continue;
-        const long missing = k - plannedThisInterval_[static_cast<std::size_t>(r)];
+        const long missing = k - plannedSinceDue_[static_cast<std::size_t>(r)];
         if (missing > 0) team_.plan(r, stopAtOnce, missing, missing);
     }
+    std::fill(plannedSinceDue_.begin(), plannedSinceDue_.end(), 0);
 }
 
 std::string RigTrialSupervisor::pauseReason() const {
@@ -191,7 +207,10 @@ bool RigTrialSupervisor::betweenSteps() const {
 void RigTrialSupervisor::restore(std::string_view checkpoint, const std::string& source,
                                  bool holdUntilPlaced) {
     // The shadows copy agents that are about to be replaced: their interval is dropped.
-    if (planner_) endInterval(false, plannedThisInterval_);
+    if (planner_) {
+        endInterval(false, plannedThisInterval_);
+        std::fill(plannedSinceDue_.begin(), plannedSinceDue_.end(), 0);
+    }
     restoreCheckpoint(team_, checkpoint, source); // throws before changing anything
     for (auto& d : drives_)
         d = Drive{};
@@ -218,9 +237,11 @@ void RigTrialSupervisor::setPause(PauseCause cause) {
     if (onPauseChanged) onPauseChanged(cause);
 }
 
-// The planning thread plans on the shadows only, so an update reads the agents at once; the
-// cycle that sees the last drive arrive ends the planning interval (closePlanningInterval) before
-// it learns the steps, and a new interval starts at the end of the update (resumePlanning).
+// The planning thread plans on the shadows only, so an update reads the agents at once. Two
+// planning intervals per real step: from the learning to the decision (the cycle that decides
+// swaps it in first, Dyna's order), and the drive (swapped in by the cycle that sees the last
+// drive arrive, before it learns the steps: closePlanningInterval); each starts at the end of an
+// update (resumePlanning).
 std::vector<DriveCommand>
 RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPose>>& poses,
                            bool linkUp) {
@@ -384,6 +405,7 @@ void RigTrialSupervisor::learnSteps() {
 // "parking"). Robots that do not move have ended their step, the others start a drive; all learn
 // their steps together when the last drive arrives (learnSteps).
 void RigTrialSupervisor::decide() {
+    if (planner_) takePlanning(); // what was planned since the learning, before the draws
     const std::vector<RobotRun>& robots = team_.robots();
     Maze scene = maze_;
     for (const RobotRun& robot : robots)

@@ -161,6 +161,8 @@ private:
     // The decision that is due: the shadows swapped in (or the interval discarded), then the
     // top-up to K.
     void closePlanningInterval();
+    // Ends the running interval (endInterval) and counts what was swapped in.
+    void takePlanning();
     // Ends the running interval: swaps the shadows in if `swap` and the thread parks within the
     // bound, else discards it (`swap` false: the live agents are about to be written, a restore).
     // Returns whether it swapped; `planned` gets each robot's steps from the thread (0 when
@@ -200,6 +202,9 @@ private:
     };
     std::vector<PlanningShadow> shadows_; // auto planning only; never resized after construction
     std::vector<char> open_;              // the robots planned in the running interval
+    std::vector<long> budget_;            // ... and their steps still allowed by the cap
+    // Steps swapped in since the last decision was due (both of its intervals), per robot.
+    std::vector<long> plannedSinceDue_;
     bool intervalOpen_ = false;  // the shadows were copied from the live agents and given out
     bool lastDiscarded_ = false; // the thread's counts of the last interval were not swapped
     std::chrono::nanoseconds swapBound_ = kPlanningSwapBound;

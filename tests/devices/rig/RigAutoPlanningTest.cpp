@@ -190,12 +190,12 @@ TEST(PlanningThread, StopWithinDoesNotWaitForAHeldPlanFunction) {
         return max;
     });
     ASSERT_TRUE(thread.parked());
-    ASSERT_TRUE(thread.start({1}, 1000000));
+    ASSERT_TRUE(thread.start({1000000}));
     ASSERT_TRUE(latch.waitUntilHeld());
     EXPECT_FALSE(thread.stopWithin(std::chrono::nanoseconds(0)));
     EXPECT_FALSE(thread.stopWithin(std::chrono::microseconds(200)));
     EXPECT_FALSE(thread.parked());
-    EXPECT_FALSE(thread.start({1}, 1000000)); // still inside the earlier interval
+    EXPECT_FALSE(thread.start({1000000})); // still inside the earlier interval
     EXPECT_TRUE(latch.held());
     latch.open();
     thread.stop(); // waits: the thread runs again, sees the flag after this slice and parks
@@ -203,7 +203,7 @@ TEST(PlanningThread, StopWithinDoesNotWaitForAHeldPlanFunction) {
     EXPECT_EQ(calls.load(), 1);
     EXPECT_EQ(thread.planned(0), PlanningThread::kSliceSteps);
     EXPECT_TRUE(thread.stopWithin(std::chrono::nanoseconds(0)));
-    ASSERT_TRUE(thread.start({1}, 10)); // a new interval, counted from 0
+    ASSERT_TRUE(thread.start({10})); // a new interval, counted from 0
     thread.stop();
     EXPECT_LE(thread.planned(0), 10);
 }
