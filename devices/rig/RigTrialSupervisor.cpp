@@ -98,7 +98,7 @@ RigTrialSupervisor::~RigTrialSupervisor() = default; // the planning thread stop
 // a discard, when the thread next runs and sees its stop flag): the live agents are copied to the
 // shadows here, on the caller's thread, and do not change until the interval ends (a cycle in the
 // middle of the drives writes no agent; the decision reads them). Each robot may plan what the
-// cap leaves it since the last decision was due. Never waits: a thread not parked yet is tried
+// cap leaves it besides the K after the learning. Never waits: a thread not parked yet is tried
 // again at the next cycle.
 void RigTrialSupervisor::resumePlanning() {
     if (!planner_ || intervalOpen_ || team_.finished() || !planner_->parked()) return;
@@ -108,9 +108,10 @@ void RigTrialSupervisor::resumePlanning() {
         lastDiscarded_ = false;
     }
     const long cap = team_.config().planningCap;
+    const long k = team_.config().params.planningSteps;
     bool any = false;
     for (std::size_t r = 0; r < shadows_.size(); ++r) {
-        budget_[r] = team_.robots()[r].finished ? 0 : std::max(0L, cap - plannedSinceDue_[r]);
+        budget_[r] = team_.robots()[r].finished ? 0 : std::max(0L, cap - k - plannedSinceDue_[r]);
         open_[r] = budget_[r] > 0;
         any = any || open_[r];
     }
@@ -167,22 +168,24 @@ void RigTrialSupervisor::takePlanning() {
         plannedSinceDue_[r] += plannedThisInterval_[r];
 }
 
-// The decision is due (every drive of the tick has arrived): the interval's shadows are swapped
-// in if the thread parks within the bound, else its planning is dropped. A robot that got fewer
-// than K steps from the thread since the last decision was due (a drive shorter than K steps'
-// planning, or discarded intervals) makes up the rest here, on the live agent with its own random
-// stream, so every real step has at least K.
+// The decision is due (every drive of the tick has arrived): the drive's interval is swapped in if
+// the thread parks within the bound, else its planning is dropped; then the steps are learned.
 void RigTrialSupervisor::closePlanningInterval() {
     if (!planner_) return;
     takePlanning();
+    std::fill(plannedSinceDue_.begin(), plannedSinceDue_.end(), 0);
+}
+
+// Dyna's order for the minimum: right after a robot has learned its real step it makes its K
+// hypothetical steps here, on the live learner with its own random stream (what fixed K does
+// inside realStep; tens of microseconds for K = 100), before the next decision. So every real step
+// has at least K whatever the planning thread did, and the planning of the drive comes on top.
+void RigTrialSupervisor::planAfterLearning(const std::vector<char>& learned) {
+    if (!planner_) return;
     const long k = team_.config().params.planningSteps;
     const std::atomic<bool> stopAtOnce{true};
-    for (int r = 0; r < static_cast<int>(drives_.size()); ++r) {
-        if (!drives_[static_cast<std::size_t>(r)].done) continue;
-        const long missing = k - plannedSinceDue_[static_cast<std::size_t>(r)];
-        if (missing > 0) team_.plan(r, stopAtOnce, missing, missing);
-    }
-    std::fill(plannedSinceDue_.begin(), plannedSinceDue_.end(), 0);
+    for (int r = 0; r < static_cast<int>(learned.size()); ++r)
+        if (learned[static_cast<std::size_t>(r)] && k > 0) team_.plan(r, stopAtOnce, k, k);
 }
 
 std::string RigTrialSupervisor::pauseReason() const {
@@ -237,11 +240,11 @@ void RigTrialSupervisor::setPause(PauseCause cause) {
     if (onPauseChanged) onPauseChanged(cause);
 }
 
-// The planning thread plans on the shadows only, so an update reads the agents at once. Two
-// planning intervals per real step: from the learning to the decision (the cycle that decides
-// swaps it in first, Dyna's order), and the drive (swapped in by the cycle that sees the last
-// drive arrive, before it learns the steps: closePlanningInterval); each starts at the end of an
-// update (resumePlanning).
+// The planning thread plans on the shadows only, so an update reads the agents at once. One
+// planning interval per real step: it starts at the end of the update that learned the steps (and
+// made the K after them), or of the first update (resumePlanning), runs through the decision and
+// the drive, and is swapped in by the cycle that sees the last drive arrive, before it learns the
+// steps (closePlanningInterval).
 std::vector<DriveCommand>
 RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPose>>& poses,
                            bool linkUp) {
@@ -377,6 +380,7 @@ RigTrialSupervisor::updateHeld(double now, const std::vector<std::optional<Groun
             learns[r] = drives_[r].done;
         closePlanningInterval();
         learnSteps();
+        planAfterLearning(learns);
         lastDue_ = Clock::now();
         for (std::size_t r = 0; r < plannedAtDue_.size(); ++r) {
             const long planned = team_.robots()[r].agent.plannedSteps();
@@ -405,7 +409,6 @@ void RigTrialSupervisor::learnSteps() {
 // "parking"). Robots that do not move have ended their step, the others start a drive; all learn
 // their steps together when the last drive arrives (learnSteps).
 void RigTrialSupervisor::decide() {
-    if (planner_) takePlanning(); // what was planned since the learning, before the draws
     const std::vector<RobotRun>& robots = team_.robots();
     Maze scene = maze_;
     for (const RobotRun& robot : robots)

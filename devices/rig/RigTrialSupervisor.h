@@ -76,15 +76,14 @@ public:
     // dropped first, since the live agents may change under its shadows.
     GridExecutor& mutableTeam();
 
-    // `--planning auto` (PlanningMode::Auto): between two decisions every robot plans on the
-    // planning thread (never the caller's), on a shadow copy of its learner taken when the
-    // interval starts (the live agents do not change until the next decision is due): at least K
-    // steps per decision, at most the config's planningCap, and no more once the decision is due.
-    // At the decision the shadows are swapped in if the thread parks within planningSwapBound();
-    // otherwise that interval's planning is discarded and the decision is taken on the live
-    // agents, with the K steps made up on the caller's thread. The caller never waits for the
-    // planning thread longer than the bound (docs/planners.md, "The shadow"). Fixed K: no thread,
-    // nothing changes.
+    // `--planning auto` (PlanningMode::Auto): each robot makes K hypothetical steps right after
+    // learning its real step (on the caller's thread, as fixed K does), then plans on the planning
+    // thread (never the caller's) until its next real step ends, on a shadow copy of its learner
+    // taken when the interval starts (the live agents do not change meanwhile), at most the
+    // config's planningCap per real step in all. When the last drive arrives the shadows are
+    // swapped in if the thread parks within planningSwapBound(); otherwise that interval's
+    // planning is discarded. The caller never waits for the planning thread longer than the bound
+    // (docs/planners.md, "The shadow"). Fixed K: no thread, nothing changes.
     bool autoPlanning() const { return planner_ != nullptr; }
     // Starts the next planning interval if none runs (update() does so itself at its end; the
     // thread may still be parking from a discarded interval, then a later call starts it).
@@ -158,9 +157,10 @@ private:
     using Clock = std::chrono::steady_clock;
     std::vector<DriveCommand>
     updateHeld(double now, const std::vector<std::optional<GroundPose>>& poses, bool linkUp);
-    // The decision that is due: the shadows swapped in (or the interval discarded), then the
-    // top-up to K.
+    // The decision that is due: the shadows swapped in (or the interval discarded).
     void closePlanningInterval();
+    // After the learning of the real steps: K hypothetical steps for each robot that learned.
+    void planAfterLearning(const std::vector<char>& learned);
     // Ends the running interval (endInterval) and counts what was swapped in.
     void takePlanning();
     // Ends the running interval: swaps the shadows in if `swap` and the thread parks within the
@@ -203,7 +203,8 @@ private:
     std::vector<PlanningShadow> shadows_; // auto planning only; never resized after construction
     std::vector<char> open_;              // the robots planned in the running interval
     std::vector<long> budget_;            // ... and their steps still allowed by the cap
-    // Steps swapped in since the last decision was due (both of its intervals), per robot.
+    // Steps swapped in since the last decision was due, per robot (more than one interval when a
+    // discarded one was followed by another within the same drive).
     std::vector<long> plannedSinceDue_;
     bool intervalOpen_ = false;  // the shadows were copied from the live agents and given out
     bool lastDiscarded_ = false; // the thread's counts of the last interval were not swapped

@@ -145,8 +145,8 @@ TEST(RigAutoPlanning, EveryDecisionHasAtLeastKStepsAndPlanningStopsWhenItIsDue) 
     EXPECT_GT(timing.dueToIssued.size(), 10u);
 }
 
-// With time to spare between the cycles each robot plans exactly the cap for each decision, on
-// the planning thread (the top-up to K never runs).
+// With time to spare between the cycles each robot plans exactly the cap for each decision: K
+// after the learning on the supervisor's thread, the rest on the planning thread.
 TEST(RigAutoPlanning, WithTimeToSpareEachRobotPlansTheCapPerDecision) {
     const Maze maze = autoPlanningMaze("paper-two-robots.maze");
     RigTrialSupervisor supervisor(maze, autoPlanningConfig(2, 1, 100, 3000), {}, 1);
@@ -210,8 +210,8 @@ TEST(PlanningThread, StopWithinDoesNotWaitForAHeldPlanFunction) {
 
 // "No decision delayed by planning": with the planning thread held inside its plan function (a
 // descheduled thread, for as long as the test likes) the decisions go on: update() returns, the
-// robots drive, and every decision taken meanwhile has exactly the K steps made up on the
-// supervisor's thread, i.e. nothing of the held interval's shadows reached the live agents.
+// robots drive, and every decision taken meanwhile has exactly the K steps the supervisor's thread
+// makes after the learning, i.e. nothing of the held interval's shadows reached the live agents.
 // Released, the thread parks, its interval counts as discarded with the steps it had made, and
 // planning resumes: later intervals are swapped in again, and the run ends.
 TEST(RigAutoPlanning, DecisionsGoOnWhileThePlanningThreadIsHeldAndItsWorkIsDropped) {
@@ -272,7 +272,9 @@ TEST(RigAutoPlanning, DecisionsGoOnWhileThePlanningThreadIsHeldAndItsWorkIsDropp
     for (std::size_t r = 0; r < 2; ++r) {
         const auto& steps = timing.stepsPerDecision[r];
         ASSERT_GE(heldTo[r], heldFrom[r] + 19) << "robot " << r + 1;
-        for (std::size_t i = heldFrom[r]; i < heldTo[r]; ++i)
+        // Conservatively from the second real step learned in the hold: it was planned for wholly
+        // within it.
+        for (std::size_t i = heldFrom[r] + 1; i < heldTo[r]; ++i)
             EXPECT_EQ(steps[i], 40) << "robot " << r + 1 << ", decision " << i;
         for (long n : steps)
             EXPECT_GE(n, 40);
