@@ -80,6 +80,8 @@ RigTrialSupervisor::RigTrialSupervisor(const Maze& maze, const ExperimentConfig&
             shadows_.push_back({team_.robots()[static_cast<std::size_t>(r)].agent,
                                 Random(mixSeed(seed, 300 + static_cast<std::uint64_t>(r)))});
         open_.assign(static_cast<std::size_t>(config.robots), 0);
+        budget_.assign(static_cast<std::size_t>(config.robots), 0);
+        plannedSinceDue_.assign(static_cast<std::size_t>(config.robots), 0);
         plannedThisInterval_.assign(static_cast<std::size_t>(config.robots), 0);
         planner_ = std::make_unique<PlanningThread>(
             config.robots, [this](int r, const std::atomic<bool>& stop, long max) {
@@ -94,8 +96,9 @@ RigTrialSupervisor::~RigTrialSupervisor() = default; // the planning thread stop
 
 // A new interval once the last one is over and the thread has parked (at once after a swap; after
 // a discard, when the thread next runs and sees its stop flag): the live agents are copied to the
-// shadows here, on the caller's thread, and do not change until the next decision is due (a cycle
-// in the middle of the drives writes no agent). Never waits: a thread not parked yet is tried
+// shadows here, on the caller's thread, and do not change until the interval ends (a cycle in the
+// middle of the drives writes no agent; the decision reads them). Each robot may plan what the
+// cap leaves it besides the K after the learning. Never waits: a thread not parked yet is tried
 // again at the next cycle.
 void RigTrialSupervisor::resumePlanning() {
     if (!planner_ || intervalOpen_ || team_.finished() || !planner_->parked()) return;
@@ -104,13 +107,20 @@ void RigTrialSupervisor::resumePlanning() {
             if (open_[r]) timing_.discardedSteps += planner_->planned(static_cast<int>(r));
         lastDiscarded_ = false;
     }
-    const auto began = Clock::now();
+    const long cap = team_.config().planningCap;
+    const long k = team_.config().params.planningSteps;
+    bool any = false;
     for (std::size_t r = 0; r < shadows_.size(); ++r) {
-        open_[r] = !team_.robots()[r].finished;
-        if (open_[r]) shadows_[r].agent = team_.robots()[r].agent; // reuses the shadow's buffers
+        budget_[r] = team_.robots()[r].finished ? 0 : std::max(0L, cap - k - plannedSinceDue_[r]);
+        open_[r] = budget_[r] > 0;
+        any = any || open_[r];
     }
+    if (!any) return; // every robot has its cap until the next decision is due
+    const auto began = Clock::now();
+    for (std::size_t r = 0; r < shadows_.size(); ++r)
+        if (open_[r]) shadows_[r].agent = team_.robots()[r].agent; // reuses the shadow's buffers
     timing_.copy.push_back(std::chrono::duration<double>(Clock::now() - began).count());
-    planner_->start(open_, team_.config().planningCap);
+    planner_->start(budget_);
     intervalOpen_ = true;
     ++timing_.intervals;
 }
@@ -152,21 +162,30 @@ double RigTrialSupervisor::planningRate(int r) const {
     return seconds > 0 ? static_cast<double>(plannedAtDue_[i] - plannedAtStart_[i]) / seconds : 0;
 }
 
-// The decision is due (every drive of the tick has arrived): the interval's shadows are swapped
-// in if the thread parks within the bound, else its planning is dropped. A robot that got fewer
-// than K steps from the thread (a drive shorter than K steps' planning, or a discarded interval)
-// makes up the rest here, on the live agent with its own random stream, so every decision has at
-// least K.
+void RigTrialSupervisor::takePlanning() {
+    endInterval(true, plannedThisInterval_);
+    for (std::size_t r = 0; r < plannedSinceDue_.size(); ++r)
+        plannedSinceDue_[r] += plannedThisInterval_[r];
+}
+
+// The decision is due (every drive of the tick has arrived): the drive's interval is swapped in if
+// the thread parks within the bound, else its planning is dropped; then the steps are learned.
 void RigTrialSupervisor::closePlanningInterval() {
     if (!planner_) return;
-    endInterval(true, plannedThisInterval_);
+    takePlanning();
+    std::fill(plannedSinceDue_.begin(), plannedSinceDue_.end(), 0);
+}
+
+// Dyna's order for the minimum: right after a robot has learned its real step it makes its K
+// hypothetical steps here, on the live learner with its own random stream (what fixed K does
+// inside realStep; tens of microseconds for K = 100), before the next decision. So every real step
+// has at least K whatever the planning thread did, and the planning of the drive comes on top.
+void RigTrialSupervisor::planAfterLearning(const std::vector<char>& learned) {
+    if (!planner_) return;
     const long k = team_.config().params.planningSteps;
     const std::atomic<bool> stopAtOnce{true};
-    for (int r = 0; r < static_cast<int>(drives_.size()); ++r) {
-        if (!drives_[static_cast<std::size_t>(r)].done) continue;
-        const long missing = k - plannedThisInterval_[static_cast<std::size_t>(r)];
-        if (missing > 0) team_.plan(r, stopAtOnce, missing, missing);
-    }
+    for (int r = 0; r < static_cast<int>(learned.size()); ++r)
+        if (learned[static_cast<std::size_t>(r)] && k > 0) team_.plan(r, stopAtOnce, k, k);
 }
 
 std::string RigTrialSupervisor::pauseReason() const {
@@ -191,7 +210,10 @@ bool RigTrialSupervisor::betweenSteps() const {
 void RigTrialSupervisor::restore(std::string_view checkpoint, const std::string& source,
                                  bool holdUntilPlaced) {
     // The shadows copy agents that are about to be replaced: their interval is dropped.
-    if (planner_) endInterval(false, plannedThisInterval_);
+    if (planner_) {
+        endInterval(false, plannedThisInterval_);
+        std::fill(plannedSinceDue_.begin(), plannedSinceDue_.end(), 0);
+    }
     restoreCheckpoint(team_, checkpoint, source); // throws before changing anything
     for (auto& d : drives_)
         d = Drive{};
@@ -218,9 +240,11 @@ void RigTrialSupervisor::setPause(PauseCause cause) {
     if (onPauseChanged) onPauseChanged(cause);
 }
 
-// The planning thread plans on the shadows only, so an update reads the agents at once; the
-// cycle that sees the last drive arrive ends the planning interval (closePlanningInterval) before
-// it learns the steps, and a new interval starts at the end of the update (resumePlanning).
+// The planning thread plans on the shadows only, so an update reads the agents at once. One
+// planning interval per real step: it starts at the end of the update that learned the steps (and
+// made the K after them), or of the first update (resumePlanning), runs through the decision and
+// the drive, and is swapped in by the cycle that sees the last drive arrive, before it learns the
+// steps (closePlanningInterval).
 std::vector<DriveCommand>
 RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPose>>& poses,
                            bool linkUp) {
@@ -356,6 +380,7 @@ RigTrialSupervisor::updateHeld(double now, const std::vector<std::optional<Groun
             learns[r] = drives_[r].done;
         closePlanningInterval();
         learnSteps();
+        planAfterLearning(learns);
         lastDue_ = Clock::now();
         for (std::size_t r = 0; r < plannedAtDue_.size(); ++r) {
             const long planned = team_.robots()[r].agent.plannedSteps();
