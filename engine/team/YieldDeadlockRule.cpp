@@ -125,6 +125,35 @@ std::vector<int> distancesTo(const Maze& arena, Cell target) {
     return d;
 }
 
+// The stuck robot, then again and again the present robot nearest to the group, while one is
+// within `radius` (Manhattan) of a member and the group has fewer than `maxSize`: the robots of a
+// jam, joined robot by robot (a queue in a corridor is a chain).
+std::vector<int> groupAround(int stuck, const std::vector<RobotSituation>& robots, int radius,
+                             int maxSize) {
+    const int n = static_cast<int>(robots.size());
+    auto manhattan = [](Cell a, Cell b) {
+        return std::abs(a.row - b.row) + std::abs(a.col - b.col);
+    };
+    std::vector<int> group{stuck};
+    while (static_cast<int>(group.size()) < maxSize) {
+        int best = -1, bestDistance = radius + 1;
+        for (int r = 0; r < n; ++r) {
+            if (!robots[r].present || std::find(group.begin(), group.end(), r) != group.end())
+                continue;
+            for (const int g : group) {
+                const int d = manhattan(robots[r].position, robots[g].position);
+                if (d < bestDistance) {
+                    bestDistance = d;
+                    best = r;
+                }
+            }
+        }
+        if (best < 0) break;
+        group.push_back(best);
+    }
+    return group;
+}
+
 } // namespace
 
 YieldDeadlockRule::State YieldDeadlockRule::state(int robots) const {
@@ -204,28 +233,9 @@ std::optional<YieldDeadlockRule::Plan>
 YieldDeadlockRule::findPlan(int stuck, const std::vector<RobotSituation>& robots,
                             const Maze& arena) {
     const int n = static_cast<int>(robots.size());
-    auto manhattan = [](Cell a, Cell b) {
-        return std::abs(a.row - b.row) + std::abs(a.col - b.col);
-    };
     // The group: the stuck robot, then again and again the robot nearest to the group (within the
     // radius), so that a queue in a corridor joins robot by robot.
-    std::vector<int> group{stuck};
-    while (static_cast<int>(group.size()) < settings_.maxGroup) {
-        int best = -1, bestDistance = settings_.groupRadius + 1;
-        for (int r = 0; r < n; ++r) {
-            if (!robots[r].present || std::find(group.begin(), group.end(), r) != group.end())
-                continue;
-            for (const int g : group) {
-                const int d = manhattan(robots[r].position, robots[g].position);
-                if (d < bestDistance) {
-                    bestDistance = d;
-                    best = r;
-                }
-            }
-        }
-        if (best < 0) break;
-        group.push_back(best);
-    }
+    std::vector<int> group = groupAround(stuck, robots, settings_.groupRadius, settings_.maxGroup);
     if (group.size() < 2) return findCompletePlan(stuck, robots, arena);
 
     const GridShape shape = arena.shape();
@@ -318,28 +328,10 @@ YieldDeadlockRule::findCompletePlan(int stuck, const std::vector<RobotSituation>
     if (!goal && !arena.isObstacle(neighbour(s.position, s.choice)))
         goal = neighbour(s.position, s.choice);
     if (!goal || *goal == s.position || arena.isObstacle(*goal)) return std::nullopt;
-    auto manhattan = [](Cell a, Cell b) {
-        return std::abs(a.row - b.row) + std::abs(a.col - b.col);
-    };
     // The group: the connected jam, every robot linked to the stuck one by a chain of robots
     // within the radius (the nearest first), up to the limit; the others stand still.
-    std::vector<int> group{stuck};
-    while (static_cast<int>(group.size()) < settings_.completeMaxGroup) {
-        int best = -1, bestDistance = settings_.completeRadius + 1;
-        for (int r = 0; r < n; ++r) {
-            if (!robots[r].present || std::find(group.begin(), group.end(), r) != group.end())
-                continue;
-            for (const int g : group) {
-                const int d = manhattan(robots[r].position, robots[g].position);
-                if (d < bestDistance) {
-                    bestDistance = d;
-                    best = r;
-                }
-            }
-        }
-        if (best < 0) break;
-        group.push_back(best);
-    }
+    std::vector<int> group =
+        groupAround(stuck, robots, settings_.completeRadius, settings_.completeMaxGroup);
     if (group.size() < 2) return std::nullopt; // nobody near: no jam to resolve
     std::sort(group.begin() + 1, group.end()); // the search's ties go by robot number
     const GridShape shape = arena.shape();
