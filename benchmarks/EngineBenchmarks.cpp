@@ -7,12 +7,25 @@
 #include "learning/DynaAgent.h"
 
 #include <benchmark/benchmark.h>
+#include <cstdint>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <utility>
 
 using namespace coopdyna;
+
+// A random square maze of `side` cells a side (maze generate --kind random) with room for `robots`.
+static Maze randomMaze(int side, double density, std::uint64_t seed, int robots = 1) {
+    MazeGeneratorSettings s;
+    s.kind = MazeKind::Random;
+    s.rows = side;
+    s.cols = side;
+    s.density = density;
+    s.robots = robots;
+    s.seed = seed;
+    return generateMaze(s);
+}
 
 // K hypothetical steps on a 100x100 maze the robot has fully explored, with the goal known.
 // Argument 0: the project's rules (|w| <= 8, step cost 0.01: every row on eq. (1)'s cached fast
@@ -52,13 +65,7 @@ BENCHMARK(BM_DynaPiPlanningSteps)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)
 // 10 trials on a random 32x32 maze (density 0.1, seed 101), the defaults (gamma auto). Argument:
 // 0 dyna-pi, 2 prioritized. The issue-14 target: prioritized at most 2x dyna-pi per real step.
 static void BM_CpuPerRealStep(benchmark::State& state) {
-    MazeGeneratorSettings s;
-    s.kind = MazeKind::Random;
-    s.rows = 32;
-    s.cols = 32;
-    s.density = 0.1;
-    s.seed = 101;
-    const Maze maze = generateMaze(s);
+    const Maze maze = randomMaze(32, 0.1, 101);
     ExperimentConfig c;
     c.mode = ExperimentMode::Symmetric;
     c.robots = 1;
@@ -91,14 +98,7 @@ BENCHMARK(BM_CpuPerRealStep)
 // maze. The rig session wrote it on the UI thread at every start before RunSession made it on the
 // recorder thread (docs/architecture.md); the text's size is reported as `bytes`.
 static void BM_StartCheckpointOfSixteenRobotsOn64x64(benchmark::State& state) {
-    MazeGeneratorSettings s;
-    s.kind = MazeKind::Random;
-    s.rows = 64;
-    s.cols = 64;
-    s.density = 0.2;
-    s.robots = 16;
-    s.seed = 1;
-    const Maze maze = generateMaze(s);
+    const Maze maze = randomMaze(64, 0.2, 1, 16);
     ExperimentConfig c;
     c.mode = ExperimentMode::Cooperative;
     c.robots = 16;
@@ -140,12 +140,7 @@ static void BM_PlanningShadow(benchmark::State& state) {
         c.robots = 2;
         ticks = 300;
     } else {
-        MazeGeneratorSettings s;
-        s.kind = MazeKind::Random;
-        s.rows = s.cols = state.range(0) == 1 ? 64 : 128;
-        s.density = 0.2;
-        s.seed = 1;
-        maze = generateMaze(s);
+        maze = randomMaze(state.range(0) == 1 ? 64 : 128, 0.2, 1);
         c.mode = ExperimentMode::Symmetric;
         c.robots = 1;
     }

@@ -125,6 +125,21 @@ std::vector<int> distancesTo(const Maze& arena, Cell target) {
     return d;
 }
 
+// Per cell index, may robot `s` be there in a joint search: free in the arena and not blocked in
+// its own map (`knownOnly`: only the cells its map knows to be free); its own cell always.
+std::vector<std::uint8_t> passableCells(const RobotSituation& s, const Maze& arena,
+                                        bool knownOnly) {
+    const GridShape shape = arena.shape();
+    std::vector<std::uint8_t> passable(static_cast<std::size_t>(shape.cellCount()), 0);
+    for (int c = 0; c < shape.cellCount(); ++c) {
+        const Cell cell = shape.cellAt(c);
+        const bool free = !arena.isObstacle(cell) && !s.model->blocks(cell);
+        passable[static_cast<std::size_t>(c)] =
+            free && (!knownOnly || s.model->knowledge(c) == CellKnowledge::Free);
+    }
+    passable[static_cast<std::size_t>(shape.indexOf(s.position))] = 1;
+    return passable;
+}
 // The stuck robot, then again and again the present robot nearest to the group, while one is
 // within `radius` (Manhattan) of a member and the group has fewer than `maxSize`: the robots of a
 // jam, joined robot by robot (a queue in a corridor is a chain).
@@ -286,14 +301,7 @@ YieldDeadlockRule::findPlan(int stuck, const std::vector<RobotSituation>& robots
             const RobotSituation& s = robots[group[i]];
             JointSearchRobot jr;
             jr.start = s.position;
-            jr.passable.assign(shape.cellCount(), 0);
-            for (int c = 0; c < shape.cellCount(); ++c) {
-                const Cell cc = shape.cellAt(c);
-                const bool free = !arena.isObstacle(cc) && !s.model->blocks(cc);
-                jr.passable[c] =
-                    free && (attempt > 0 || s.model->knowledge(c) == CellKnowledge::Free);
-            }
-            jr.passable[shape.indexOf(s.position)] = 1;
+            jr.passable = passableCells(s, arena, attempt == 0);
             if (attempt < 2 || i == 0) jr.accept = accepts[i];
             problem.robots.push_back(std::move(jr));
         }
@@ -350,14 +358,7 @@ YieldDeadlockRule::findCompletePlan(int stuck, const std::vector<RobotSituation>
             const RobotSituation& g = robots[group[i]];
             ConfigurationRobot cr;
             cr.start = g.position;
-            cr.passable.assign(shape.cellCount(), 0);
-            for (int c = 0; c < shape.cellCount(); ++c) {
-                const Cell cc = shape.cellAt(c);
-                const bool free = !arena.isObstacle(cc) && !g.model->blocks(cc);
-                cr.passable[c] =
-                    free && (attempt > 0 || g.model->knowledge(c) == CellKnowledge::Free);
-            }
-            cr.passable[shape.indexOf(g.position)] = 1;
+            cr.passable = passableCells(g, arena, attempt == 0);
             cr.target = i == 0 ? goal : g.target;
             cr.mustReach = i == 0;
             if (attempt == 0)
