@@ -167,13 +167,18 @@ void printTiming(const rig::RigTrialSupervisor& supervisor) {
             t.intervals, t.swapped, t.discarded, t.discardedSteps,
             std::chrono::duration<double, std::milli>(supervisor.planningSwapBound()).count());
     }
-    for (std::size_t r = 0; r < t.stepsPerDecision.size(); ++r) {
-        std::vector<double> steps(t.stepsPerDecision[r].begin(), t.stepsPerDecision[r].end());
-        std::printf("robot %zu planning: %.0f steps/s, per decision min %.0f median %.0f max "
-                    "%.0f\n",
+    const auto asDoubles = [](const std::vector<long>& v) {
+        return std::vector<double>(v.begin(), v.end());
+    };
+    for (std::size_t r = 0; r < t.stepsPerRealStep.size(); ++r) {
+        const std::vector<double> steps = asDoubles(t.stepsPerRealStep[r]);
+        const std::vector<double> after = asDoubles(t.stepsAfterLearning[r]);
+        std::printf("robot %zu planning: %.0f steps/s, per real step min %.0f median %.0f max "
+                    "%.0f, of which after the learning median %.0f max %.0f\n",
                     r + 1, supervisor.planningRate(static_cast<int>(r)),
                     steps.empty() ? 0.0 : *std::min_element(steps.begin(), steps.end()),
-                    percentile(steps, 0.5), percentile(steps, 1.0));
+                    percentile(steps, 0.5), percentile(steps, 1.0), percentile(after, 0.5),
+                    percentile(after, 1.0));
     }
 }
 

@@ -70,6 +70,7 @@ public:
             emit pauseReported(QString::fromStdString(supervisor_->pauseReason()));
         };
         loop_ = std::make_unique<rig::SimulatedRigLoop>(*rig_, *supervisor_);
+        loop_->setTimeScale(timeScale_);
         mode_ = decide ? Mode::Decide : Mode::Show;
         lastCycle_ = -1;
         lastFrameIndex_ = -1;
@@ -125,7 +126,10 @@ public:
     void setCalibration(const CameraGroundMap& h) {
         if (camera_) camera_->setCalibration(h);
     }
-    void setTimeScale(double scale) { timeScale_ = scale; }
+    void setTimeScale(double scale) {
+        timeScale_ = scale;
+        if (loop_) loop_->setTimeScale(scale);
+    }
     void setCameraGone(bool gone) {
         cameraGone_ = gone;
         if (camera_) camera_->setCameraGone(gone);

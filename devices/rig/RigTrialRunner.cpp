@@ -30,6 +30,8 @@ RigTrialWorker::~RigTrialWorker() = default;
 
 void RigTrialWorker::start() {
     clock_.start();
+    supervisor_->setControlPeriod(std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(1.0 / settings_.controlRate)));
     timer_ = std::make_unique<QTimer>();
     timer_->setTimerType(Qt::PreciseTimer);
     timer_->setInterval(static_cast<int>(1000.0 / settings_.controlRate));

@@ -71,7 +71,11 @@ RigTrialSupervisor::RigTrialSupervisor(const Maze& maze, const ExperimentConfig&
     controllers_.assign(static_cast<std::size_t>(config.robots),
                         PositionHeadingController(control));
     drives_.resize(static_cast<std::size_t>(config.robots));
-    timing_.stepsPerDecision.resize(static_cast<std::size_t>(config.robots));
+    timing_.stepsPerRealStep.resize(static_cast<std::size_t>(config.robots));
+    timing_.stepsAfterLearning.resize(static_cast<std::size_t>(config.robots));
+    windowStart_.assign(static_cast<std::size_t>(config.robots), 0);
+    windowOpen_.assign(static_cast<std::size_t>(config.robots), 0);
+    afterLearning_.assign(static_cast<std::size_t>(config.robots), 0);
     if (config.planning == PlanningMode::Auto) {
         // Each shadow starts as a copy of its robot's learner (same grid, same parameters: the
         // buffers every later copy reuses) and plans with its own random stream.
@@ -179,13 +183,40 @@ void RigTrialSupervisor::closePlanningInterval() {
 // Dyna's order for the minimum: right after a robot has learned its real step it makes its K
 // hypothetical steps here, on the live learner with its own random stream (what fixed K does
 // inside realStep; tens of microseconds for K = 100), before the next decision. So every real step
-// has at least K whatever the planning thread did, and the planning of the drive comes on top.
+// has at least K whatever the planning thread did. The decision is issued only in the next control
+// cycle, so the robots that learned go on planning here, in turns of kStopCheckSteps, until
+// kAfterLearningShare of the control period has passed since this cycle began: the
+// planning that reads the step just learned, before the decision, with no other thread to wait
+// for. The thread's planning of the drive comes on top, within what the cap leaves.
 void RigTrialSupervisor::planAfterLearning(const std::vector<char>& learned) {
     if (!planner_) return;
     const long k = team_.config().params.planningSteps;
+    const long cap = team_.config().planningCap;
     const std::atomic<bool> stopAtOnce{true};
+    const auto& robots = team_.robots();
+    const auto planned = [&](std::size_t r) { return robots[r].agent.plannedSteps(); };
     for (int r = 0; r < static_cast<int>(learned.size()); ++r)
         if (learned[static_cast<std::size_t>(r)] && k > 0) team_.plan(r, stopAtOnce, k, k);
+    const auto deadline = cycleBegan_ + std::chrono::duration_cast<Clock::duration>(
+                                            controlPeriod_ * kAfterLearningShare);
+    const long chunk = DynaAgent::kStopCheckSteps;
+    for (bool more = true; more && Clock::now() < deadline;) {
+        more = false;
+        for (std::size_t r = 0; r < learned.size() && Clock::now() < deadline; ++r) {
+            if (!learned[r] || robots[r].finished) continue;
+            if (planned(r) - windowStart_[r] + chunk > cap) continue;
+            more = team_.plan(static_cast<int>(r), stopAtOnce, chunk, chunk) > 0 || more;
+        }
+    }
+    // The thread's budget for the drive is the cap less all this (resumePlanning: cap - K - ...).
+    for (std::size_t r = 0; r < learned.size(); ++r)
+        if (learned[r]) plannedSinceDue_[r] += std::max(0L, planned(r) - windowStart_[r] - k);
+}
+
+void RigTrialSupervisor::recordRealStep(std::size_t r, long plannedNow) {
+    timing_.stepsPerRealStep[r].push_back(plannedNow - windowStart_[r]);
+    timing_.stepsAfterLearning[r].push_back(afterLearning_[r]);
+    windowOpen_[r] = 0;
 }
 
 std::string RigTrialSupervisor::pauseReason() const {
@@ -214,7 +245,8 @@ void RigTrialSupervisor::restore(std::string_view checkpoint, const std::string&
         endInterval(false, plannedThisInterval_);
         std::fill(plannedSinceDue_.begin(), plannedSinceDue_.end(), 0);
     }
-    restoreCheckpoint(team_, checkpoint, source); // throws before changing anything
+    std::fill(windowOpen_.begin(), windowOpen_.end(), 0); // the steps' windows end here
+    restoreCheckpoint(team_, checkpoint, source);         // throws before changing anything
     for (auto& d : drives_)
         d = Drive{};
     for (auto& c : controllers_)
@@ -250,6 +282,7 @@ RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPos
                            bool linkUp) {
     const auto began = Clock::now();
     stopWait_ = 0;
+    cycleBegan_ = began;
     if (!firstUpdate_) {
         firstUpdate_ = began;
         lastDue_ = began;
@@ -379,13 +412,24 @@ RigTrialSupervisor::updateHeld(double now, const std::vector<std::optional<Groun
         for (std::size_t r = 0; r < drives_.size(); ++r)
             learns[r] = drives_[r].done;
         closePlanningInterval();
+        const auto planned = [this](std::size_t r) {
+            return team_.robots()[r].agent.plannedSteps();
+        };
+        for (std::size_t r = 0; r < drives_.size(); ++r) {
+            if (!learns[r]) continue;
+            if (windowOpen_[r]) recordRealStep(r, planned(r)); // the last step's window ends
+            windowStart_[r] = planned(r);
+        }
         learnSteps();
         planAfterLearning(learns);
         lastDue_ = Clock::now();
-        for (std::size_t r = 0; r < plannedAtDue_.size(); ++r) {
-            const long planned = team_.robots()[r].agent.plannedSteps();
-            if (learns[r]) timing_.stepsPerDecision[r].push_back(planned - plannedAtDue_[r]);
-            plannedAtDue_[r] = planned;
+        for (std::size_t r = 0; r < drives_.size(); ++r) {
+            if (learns[r]) {
+                afterLearning_[r] = planned(r) - windowStart_[r];
+                windowOpen_[r] = 1;
+                if (team_.robots()[r].finished) recordRealStep(r, planned(r)); // nothing follows
+            }
+            plannedAtDue_[r] = planned(r);
         }
     }
     return commands;

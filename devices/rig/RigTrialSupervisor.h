@@ -48,9 +48,15 @@ struct DecisionTiming {
     long swapped = 0;
     long discarded = 0;
     long discardedSteps = 0;
-    // Hypothetical steps each robot made for each decision (auto: on the planning thread plus the
-    // top-up to K; fixed: K), per robot, in decision order.
-    std::vector<std::vector<long>> stepsPerDecision;
+    // Hypothetical steps each robot's learner got per real step, in step order: from the learning
+    // of the step to the learning of the next (or, for a robot's last step, to the end of the
+    // supervisor's planning after it). Fixed: K. Auto: the K and the rest made on the supervisor's
+    // thread right after the learning, plus the planning thread's steps of the drive that
+    // followed (swapped in); at most the cap.
+    std::vector<std::vector<long>> stepsPerRealStep;
+    // ... of which made right after the learning on the supervisor's thread (fixed: K, inside the
+    // learning; auto: K plus what the control cycle's spare time allowed).
+    std::vector<std::vector<long>> stepsAfterLearning;
 };
 
 class RigTrialSupervisor {
@@ -91,6 +97,16 @@ public:
     // How long a decision may wait for the planning thread to park before it discards the
     // interval (default kPlanningSwapBound). Zero: never wait.
     static constexpr std::chrono::microseconds kPlanningSwapBound{200};
+    // Auto: the share of a control period, counted from the start of the cycle that learns the
+    // real steps, up to which the supervisor's thread plans the robots that learned (beyond K).
+    static constexpr double kAfterLearningShare = 0.5;
+    // The wall time between two control cycles of the loop that calls update() (its timer's
+    // interval; a simulated rig's tracking period over its time scale). Auto planning plans after
+    // the learning for up to kAfterLearningShare of it, since the decision waits for the next
+    // cycle anyway. Zero (the default: a loop with no fixed rate): K only. Set on the thread that
+    // calls update().
+    void setControlPeriod(std::chrono::nanoseconds period) { controlPeriod_ = period; }
+    std::chrono::nanoseconds controlPeriod() const { return controlPeriod_; }
     std::chrono::nanoseconds planningSwapBound() const { return swapBound_; }
     void setPlanningSwapBound(std::chrono::nanoseconds bound) { swapBound_ = bound; }
     // For tests: called on the planning thread before each slice of robot r's planning (a test
@@ -159,8 +175,13 @@ private:
     updateHeld(double now, const std::vector<std::optional<GroundPose>>& poses, bool linkUp);
     // The decision that is due: the shadows swapped in (or the interval discarded).
     void closePlanningInterval();
-    // After the learning of the real steps: K hypothetical steps for each robot that learned.
+    // After the learning of the real steps: K hypothetical steps for each robot that learned, and
+    // more, in turns, until kAfterLearningShare of the control period has passed since the cycle
+    // began (the decision is issued only in the next cycle, so that time delays nothing;
+    // docs/planners.md, "Planning right after the learning"). Counted against the cap.
     void planAfterLearning(const std::vector<char>& learned);
+    // One entry per real step of robot r in decisionTiming(): the window since its learning.
+    void recordRealStep(std::size_t r, long plannedNow);
     // Ends the running interval (endInterval) and counts what was swapped in.
     void takePlanning();
     // Ends the running interval: swaps the shadows in if `swap` and the thread parks within the
@@ -222,6 +243,14 @@ private:
     Clock::time_point lastDue_;
     std::vector<long> plannedAtStart_; // each agent's plannedSteps() at the first update
     std::vector<long> plannedAtDue_;   // ... and at the last decision due
+    // Per robot, its plannedSteps() just before it learned its last real step, whether that step's
+    // window is still open (it gets its entry at the next learning), and what the supervisor
+    // planned right after that learning.
+    std::vector<long> windowStart_;
+    std::vector<char> windowOpen_;
+    std::vector<long> afterLearning_;
+    Clock::time_point cycleBegan_;              // the start of the running update()
+    std::chrono::nanoseconds controlPeriod_{0}; // setControlPeriod
 };
 
 } // namespace coopdyna::rig

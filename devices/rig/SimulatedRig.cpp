@@ -110,10 +110,17 @@ bool SimulatedRigLoop::runUntil(double until,
     return supervisor_.finished();
 }
 
+void SimulatedRigLoop::setTimeScale(double timeScale) {
+    const double period = timeScale > 0 ? 1.0 / rig_.settings().trackingRate / timeScale : 0.0;
+    supervisor_.setControlPeriod(std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(period)));
+}
+
 bool runOnSimulatedRig(SimulatedRig& rig, RigTrialSupervisor& supervisor, double timeScale,
                        double maxSeconds,
                        const std::function<void(const SimulatedRig&)>& afterStep) {
     SimulatedRigLoop loop(rig, supervisor);
+    loop.setTimeScale(timeScale);
     const double period = 1.0 / rig.settings().trackingRate;
     const auto wallStart = std::chrono::steady_clock::now();
     const double rigStart = rig.time();

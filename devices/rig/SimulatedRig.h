@@ -91,6 +91,10 @@ public:
     const std::vector<DriveCommand>& lastCommands() const { return commands_; }
     // Control cycles run so far.
     long cycles() const { return cycles_; }
+    // The caller runs the rig `timeScale` times faster than real time (0: as fast as it can):
+    // tells the supervisor the wall time of a control cycle (RigTrialSupervisor::setControlPeriod),
+    // the spare time `--planning auto` plans in after the learning. On the caller's thread.
+    void setTimeScale(double timeScale);
 
 private:
     SimulatedRig& rig_;

@@ -13,6 +13,7 @@ SimulatedRigWorker::SimulatedRigWorker(std::unique_ptr<RigTrialSupervisor> super
       snapshotPeriodMs_(1000.0 / snapshotRate) {
     supervisor_->onLegEnded = [this](const LegRecord& leg) { emit legEnded(leg); };
     supervisor_->onPauseChanged = [this](PauseCause cause) { emit pauseChanged(cause); };
+    loop_->setTimeScale(timeScale_);
 }
 
 SimulatedRigWorker::~SimulatedRigWorker() = default;
@@ -32,6 +33,7 @@ void SimulatedRigWorker::stop() {
 
 void SimulatedRigWorker::setTimeScale(double timeScale) {
     timeScale_ = std::max(0.0, timeScale);
+    loop_->setTimeScale(timeScale_);
 }
 
 // Rig time follows the wall clock times the scale; a tick never runs more than 50 ms of wall time's

@@ -37,7 +37,7 @@ TEST(PlanningAutoCli, BadPlanningOptionsExitTwoNamingTheOption) {
 }
 
 // On the simulated rig the run finishes, says it planned automatically and reports each robot's
-// planning: every decision had at least K = 20 steps.
+// planning: every real step had at least K = 20 steps, all of them right after its learning.
 TEST(PlanningAutoCli, TheSimulatedRigRunsItAndReportsTheDecisionsTimingAndPlanning) {
     const CliResult r =
         runCli({"run", "--maze", mazePath("figure1-4x4.maze"), "--robots", "2", "--trials", "1",
@@ -49,11 +49,14 @@ TEST(PlanningAutoCli, TheSimulatedRigRunsItAndReportsTheDecisionsTimingAndPlanni
     EXPECT_TRUE(r.out.contains("decision due->issued: median ")) << r.out.toStdString();
     for (const char* robot : {"robot 1 planning: ", "robot 2 planning: "}) {
         const QRegularExpression line(
-            QString(robot) + R"(\d+ steps/s, per decision min (\d+) median \d+ max (\d+))");
+            QString(robot) + R"(\d+ steps/s, per real step min (\d+) median \d+ max (\d+), )"
+                             R"(of which after the learning median (\d+) max (\d+))");
         const auto m = line.match(r.out);
         ASSERT_TRUE(m.hasMatch()) << robot << r.out.toStdString();
         EXPECT_GE(m.captured(1).toLong(), 20) << robot;
         EXPECT_LE(m.captured(2).toLong(), 5000) << robot;
+        EXPECT_GE(m.captured(3).toLong(), 20) << robot;
+        EXPECT_LE(m.captured(4).toLong(), m.captured(2).toLong()) << robot;
     }
     // The shadows: how long the copies took, and what became of each planning interval (swapped
     // in, or discarded because the thread had not parked within the bound).

@@ -6,6 +6,7 @@
 #include "rig/RigTrialSupervisor.h"
 #include "rig/SimulatedRig.h"
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <gtest/gtest.h>
@@ -133,31 +134,82 @@ TEST(RigAutoPlanning, EveryDecisionHasAtLeastKStepsAndPlanningStopsWhenItIsDue) 
     ASSERT_TRUE(result.finished);
     EXPECT_GT(result.evaluationsRead, 0);
     const DecisionTiming& timing = supervisor.decisionTiming();
-    ASSERT_EQ(timing.stepsPerDecision.size(), 2u);
+    ASSERT_EQ(timing.stepsPerRealStep.size(), 2u);
     for (std::size_t r = 0; r < 2; ++r) {
-        const auto& steps = timing.stepsPerDecision[r];
+        const auto& steps = timing.stepsPerRealStep[r];
+        const auto& after = timing.stepsAfterLearning[r];
         EXPECT_EQ(static_cast<int>(steps.size()), result.realSteps[r]) << "robot " << r + 1;
-        for (long n : steps)
-            ASSERT_GE(n, 40) << "robot " << r + 1;
+        ASSERT_EQ(after.size(), steps.size());
+        for (std::size_t i = 0; i < steps.size(); ++i) {
+            ASSERT_GE(after[i], 40) << "robot " << r + 1; // K right after each learning
+            ASSERT_GE(steps[i], after[i]) << "robot " << r + 1;
+        }
         EXPECT_GT(supervisor.planningRate(static_cast<int>(r)), 0);
     }
     EXPECT_EQ(timing.dueToIssued.size(), timing.work.size());
     EXPECT_GT(timing.dueToIssued.size(), 10u);
 }
 
-// With time to spare between the cycles each robot plans exactly the cap for each decision: K
-// after the learning on the supervisor's thread, the rest on the planning thread.
-TEST(RigAutoPlanning, WithTimeToSpareEachRobotPlansTheCapPerDecision) {
+// With time to spare between the cycles each robot plans exactly the cap for each real step: K
+// and whatever the cycle's spare time allowed after the learning on the supervisor's thread, the
+// rest on the planning thread (a robot's last step has no drive after it: only the first part).
+// No control period is set here, so the first part is K.
+TEST(RigAutoPlanning, WithTimeToSpareEachRobotPlansTheCapPerRealStep) {
     const Maze maze = autoPlanningMaze("paper-two-robots.maze");
     RigTrialSupervisor supervisor(maze, autoPlanningConfig(2, 1, 100, 3000), {}, 1);
     const AutoLoopResult result = runAutoLoop(maze, supervisor, true);
     ASSERT_TRUE(result.finished);
     for (std::size_t r = 0; r < 2; ++r) {
-        const auto& steps = supervisor.decisionTiming().stepsPerDecision[r];
+        const auto& steps = supervisor.decisionTiming().stepsPerRealStep[r];
+        const auto& after = supervisor.decisionTiming().stepsAfterLearning[r];
         ASSERT_EQ(static_cast<int>(steps.size()), result.realSteps[r]);
-        for (long n : steps)
-            ASSERT_EQ(n, 3000) << "robot " << r + 1;
+        ASSERT_EQ(after.size(), steps.size());
+        for (std::size_t i = 0; i + 1 < steps.size(); ++i) {
+            ASSERT_EQ(steps[i], 3000) << "robot " << r + 1 << ", step " << i;
+            ASSERT_GE(after[i], 100) << "robot " << r + 1 << ", step " << i;
+            ASSERT_LE(after[i], 3000) << "robot " << r + 1 << ", step " << i;
+        }
+        EXPECT_EQ(steps.back(), after.back()) << "robot " << r + 1;
+        EXPECT_GE(steps.back(), 100);
     }
+}
+
+// The decision is issued one control cycle after the learning, so the supervisor's thread plans
+// the robots that learned for up to half the control period it was told (the loop's rate) — and
+// only then: without a period every real step gets exactly K there. The cap still holds for the
+// whole window of a real step. The cycles here follow each other at once, the thread given no
+// time to spare, so what a step gets beyond K after its learning is the supervisor's.
+TEST(RigAutoPlanning, AfterTheLearningTheSupervisorPlansInTheControlPeriodsSpareTime) {
+    const Maze maze = autoPlanningMaze("paper-two-robots.maze");
+    const auto afterLearning = [&](std::chrono::nanoseconds period, long cap) {
+        RigTrialSupervisor supervisor(maze, autoPlanningConfig(2, 1, 40, cap), {}, 1);
+        supervisor.setControlPeriod(period);
+        EXPECT_EQ(supervisor.controlPeriod(), period);
+        const AutoLoopResult result = runAutoLoop(maze, supervisor, false);
+        EXPECT_TRUE(result.finished);
+        return supervisor.decisionTiming();
+    };
+    const DecisionTiming none = afterLearning(std::chrono::nanoseconds(0), 1000000000L);
+    for (std::size_t r = 0; r < 2; ++r) {
+        ASSERT_FALSE(none.stepsAfterLearning[r].empty());
+        for (long n : none.stepsAfterLearning[r])
+            ASSERT_EQ(n, 40) << "robot " << r + 1;
+    }
+    const DecisionTiming spare = afterLearning(std::chrono::milliseconds(4), 1000000000L);
+    for (std::size_t r = 0; r < 2; ++r) {
+        const auto& after = spare.stepsAfterLearning[r];
+        const auto more = std::count_if(after.begin(), after.end(), [](long n) { return n > 40; });
+        EXPECT_GE(more * 4, static_cast<long>(after.size())) << "robot " << r + 1;
+        for (long n : after)
+            ASSERT_GE(n, 40);
+    }
+    const DecisionTiming capped = afterLearning(std::chrono::milliseconds(4), 200);
+    for (std::size_t r = 0; r < 2; ++r)
+        for (std::size_t i = 0; i < capped.stepsPerRealStep[r].size(); ++i) {
+            ASSERT_LE(capped.stepsPerRealStep[r][i], 200) << "robot " << r + 1;
+            ASSERT_LE(capped.stepsAfterLearning[r][i], 200) << "robot " << r + 1;
+            ASSERT_GE(capped.stepsAfterLearning[r][i], 40) << "robot " << r + 1;
+        }
 }
 
 // An auto run learns: one robot with K = 0 (auto plans up to the cap between decisions) needs
@@ -210,8 +262,9 @@ TEST(PlanningThread, StopWithinDoesNotWaitForAHeldPlanFunction) {
 
 // "No decision delayed by planning": with the planning thread held inside its plan function (a
 // descheduled thread, for as long as the test likes) the decisions go on: update() returns, the
-// robots drive, and every decision taken meanwhile has exactly the K steps the supervisor's thread
-// makes after the learning, i.e. nothing of the held interval's shadows reached the live agents.
+// robots drive, and every real step learned meanwhile got only what the supervisor's thread makes
+// after the learning (K, and more if the cycle has spare time), i.e. nothing of the held
+// interval's shadows reached the live agents.
 // Released, the thread parks, its interval counts as discarded with the steps it had made, and
 // planning resumes: later intervals are swapped in again, and the run ends.
 TEST(RigAutoPlanning, DecisionsGoOnWhileThePlanningThreadIsHeldAndItsWorkIsDropped) {
@@ -246,7 +299,7 @@ TEST(RigAutoPlanning, DecisionsGoOnWhileThePlanningThreadIsHeldAndItsWorkIsDropp
                 mark = decisions();
                 swappedWhenHeld = timing.swapped;
                 for (std::size_t r = 0; r < 2; ++r)
-                    heldFrom[r] = timing.stepsPerDecision[r].size();
+                    heldFrom[r] = timing.stepsPerRealStep[r].size();
             }
             break;
         case Phase::Held:
@@ -255,7 +308,7 @@ TEST(RigAutoPlanning, DecisionsGoOnWhileThePlanningThreadIsHeldAndItsWorkIsDropp
                 decisionsWhileHeld = decisions() - mark;
                 swappedAtRelease = timing.swapped;
                 for (std::size_t r = 0; r < 2; ++r)
-                    heldTo[r] = timing.stepsPerDecision[r].size();
+                    heldTo[r] = timing.stepsPerRealStep[r].size();
                 latch.open();
                 phase = Phase::After;
             }
@@ -270,12 +323,15 @@ TEST(RigAutoPlanning, DecisionsGoOnWhileThePlanningThreadIsHeldAndItsWorkIsDropp
     EXPECT_GE(decisionsWhileHeld, 20);
     EXPECT_EQ(swappedAtRelease, swappedWhenHeld); // nothing swapped in while the thread was held
     for (std::size_t r = 0; r < 2; ++r) {
-        const auto& steps = timing.stepsPerDecision[r];
+        const auto& steps = timing.stepsPerRealStep[r];
+        const auto& after = timing.stepsAfterLearning[r];
         ASSERT_GE(heldTo[r], heldFrom[r] + 19) << "robot " << r + 1;
-        // Conservatively from the second real step learned in the hold: it was planned for wholly
-        // within it.
-        for (std::size_t i = heldFrom[r] + 1; i < heldTo[r]; ++i)
-            EXPECT_EQ(steps[i], 40) << "robot " << r + 1 << ", decision " << i;
+        // Conservatively from the second real step recorded in the hold: its window lay wholly
+        // within it, and all it got is what the supervisor's thread made after the learning.
+        for (std::size_t i = heldFrom[r] + 1; i < heldTo[r]; ++i) {
+            EXPECT_EQ(steps[i], after[i]) << "robot " << r + 1 << ", step " << i;
+            EXPECT_GE(after[i], 40) << "robot " << r + 1 << ", step " << i;
+        }
         for (long n : steps)
             EXPECT_GE(n, 40);
     }
