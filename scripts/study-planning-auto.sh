@@ -8,8 +8,10 @@
 # TIME_SCALE rig seconds per wall second (--poses truth), so a drive of ~3 rig s leaves
 # 3/TIME_SCALE wall seconds to plan. Run it on an otherwise idle machine (on the shared
 # development machine: under `locked`); the fixed-K results do not depend on the machine.
+# An auto run is not reproducible (how much a step gets depends on the machine), so each seed's
+# auto run is repeated REPEATS times (fixed K is deterministic: run once) and the mean is printed.
 # Usage: scripts/study-planning-auto.sh [COOPDYNA_CLI] [SEEDS] [TIME_SCALE] [TRIALS] [OUT_DIR]
-#        (defaults: build/app/coopdyna-cli, "1 2 3 4 5", 50, 10, a temporary directory)
+#        [REPEATS] (defaults: build/app/coopdyna-cli, "1 2 3 4 5", 50, 10, a temporary directory, 1)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cli=$(realpath "${1:-build/app/coopdyna-cli}")
@@ -17,18 +19,19 @@ seeds=${2:-1 2 3 4 5}
 scale=${3:-50}
 trials=${4:-10}
 out=${5:-$(mktemp -d)}
+repeats=${6:-1}
 mkdir -p "$out"
 maze=resources/mazes/paper-two-robots.maze
 for seed in $seeds; do
-  for planning in fixed auto; do
+  for planning in fixed $(for i in $(seq 1 "$repeats"); do echo "auto$i"; done); do
     "$cli" run --rig sim --maze "$maze" --robots 2 --trials "$trials" --poses truth \
-      --time-scale "$scale" --seed "$seed" --planning "$planning" --timing \
+      --time-scale "$scale" --seed "$seed" --planning "${planning%%[0-9]*}" --timing \
       --csv "$out/$planning-$seed.csv" >"$out/$planning-$seed.txt"
   done
 done
-python3 - "$maze" "$out" "$seeds" <<'PY'
+python3 - "$maze" "$out" "$seeds" "$repeats" <<'PY'
 import collections, csv, re, sys
-maze_path, out, seeds = sys.argv[1], sys.argv[2], sys.argv[3].split()
+maze_path, out, seeds, repeats = sys.argv[1], sys.argv[2], sys.argv[3].split(), int(sys.argv[4])
 rows = [l.rstrip("\n") for l in open(maze_path) if not l.startswith(";")]
 rows = [r for r in rows if r]
 free = lambda r, c: 0 <= r < len(rows) and 0 <= c < len(rows[0]) and rows[r][c] != "#"
@@ -59,20 +62,35 @@ def trials_to(path):
 def timing(path):
     text = open(path).read()
     get = lambda name: re.search(name + r": median ([\d.]+) p99 ([\d.]+) max ([\d.]+) ms", text).groups()
-    rates = re.findall(r"robot \d planning: (\d+) steps/s, per decision min (\d+) median (\d+)", text)
+    rates = re.findall(r"robot \d planning: (\d+) steps/s, per (?:real step|decision) min (\d+) median "
+                       r"(\d+)(?: max \d+, of which after the learning median (\d+) max (\d+))?", text)
     copy = re.search(r"planning shadow copy: median [\d.]+ p99 [\d.]+ max ([\d.]+) ms", text)
     shadows = re.search(r"planning intervals: (\d+), swapped in (\d+), discarded (\d+) \((\d+) steps", text)
     shadow = f"copy max {copy.group(1)} ms, intervals {'/'.join(shadows.groups())}" if copy and shadows else "-"
     return get("decision due->issued"), get("decision work"), get("planning stop wait"), rates, shadow
 print("seed planning first<=1.2x settled<=1.2x | due->issued ms (median p99 max) | work ms "
-      "(median p99 max) | stop wait ms max | per robot: steps/s, min and median per decision | "
+      "(median p99 max) | stop wait ms max | per robot: steps/s, min and median per real step, median "
+      "and max after the learning | "
       "shadows: copy max, intervals started/swapped/discarded/discarded steps")
+firsts = collections.defaultdict(list)
 for seed in seeds:
-    for planning in ("fixed", "auto"):
+    for planning in ["fixed"] + [f"auto{i}" for i in range(1, repeats + 1)]:
         first, settled, ratio = trials_to(f"{out}/{planning}-{seed}.csv")
+        firsts[(seed, planning.rstrip("0123456789"))].append(first if first else len(ratio) + 1)
         due, work, stop, rates, shadow = timing(f"{out}/{planning}-{seed}.txt")
         print(f"{seed} {planning} {first} {settled} | {' '.join(due)} | {' '.join(work)} | "
               f"{stop[2]} | " + "; ".join(" ".join(r) for r in rates) + f" | {shadow}" +
               " | ratios " + " ".join(f"{x:.2f}" for x in ratio))
+print("first trial <= 1.2x per seed (a run that never reached it counts as TRIALS + 1): "
+      "fixed K | auto runs, mean")
+for seed in seeds:
+    auto = firsts[(seed, "auto")]
+    print(f"seed {seed}: {firsts[(seed, 'fixed')][0]} | {' '.join(map(str, auto))}, "
+          f"mean {sum(auto) / len(auto):.2f}")
+fixed = [firsts[(s, "fixed")][0] for s in seeds]
+auto = [sum(firsts[(s, "auto")]) / repeats for s in seeds]
+print(f"all seeds: fixed K mean {sum(fixed) / len(fixed):.3f}, auto mean {sum(auto) / len(auto):.3f}; "
+      f"auto fewer on {sum(a < f for a, f in zip(auto, fixed))}, equal on "
+      f"{sum(a == f for a, f in zip(auto, fixed))}, more on {sum(a > f for a, f in zip(auto, fixed))} seeds")
 PY
 echo "study: outputs in $out"

@@ -292,22 +292,25 @@ RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPos
         }
     }
     const long ticksBefore = team_.ticks();
-    const bool dueBefore = due_.has_value();
+    decidedAt_.reset();
     std::vector<DriveCommand> commands = updateHeld(now, poses, linkUp);
     resumePlanning(); // after the learning: the copy is part of this cycle's work
     const auto ended = Clock::now();
-    const double work = std::chrono::duration<double>(ended - began).count();
-    if (team_.ticks() != ticksBefore && dueBefore) { // the decision that was due is issued
-        timing_.dueToIssued.push_back(std::chrono::duration<double>(ended - *due_).count());
-        timing_.work.push_back(workBeforeDecision_ + work);
-        timing_.stopWait.push_back(stopWaitBeforeDecision_ + stopWait_);
+    const auto seconds = [](Clock::duration d) { return std::chrono::duration<double>(d).count(); };
+    // The decision that was due is issued when decide() returns (the drives' first commands go
+    // out with this cycle's). What this cycle does after it — every robot stayed, so the steps
+    // are learned and planned on at once — belongs to the next decision.
+    if (team_.ticks() != ticksBefore && due_ && decidedAt_) {
+        timing_.dueToIssued.push_back(seconds(*decidedAt_ - *due_));
+        timing_.work.push_back(workBeforeDecision_ + seconds(*decidedAt_ - began));
+        timing_.stopWait.push_back(stopWaitBeforeDecision_ + stopWaitAtDecision_);
         due_.reset();
     }
     if (dueThisCycle_) { // this cycle saw the last drive arrive (or every robot stayed)
         dueThisCycle_ = false;
-        due_ = began;
-        workBeforeDecision_ = work;
-        stopWaitBeforeDecision_ = stopWait_;
+        due_ = decidedAt_.value_or(began);
+        workBeforeDecision_ = seconds(ended - *due_);
+        stopWaitBeforeDecision_ = stopWait_ - (decidedAt_ ? stopWaitAtDecision_ : 0);
     }
     return commands;
 }
@@ -382,7 +385,11 @@ RigTrialSupervisor::updateHeld(double now, const std::vector<std::optional<Groun
 
     const bool driving =
         std::any_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.active; });
-    if (!driving) decide();
+    if (!driving) {
+        decide();
+        decidedAt_ = Clock::now();
+        stopWaitAtDecision_ = stopWait_;
+    }
 
     for (int r = 0; r < n; ++r) {
         Drive& drive = drives_[static_cast<std::size_t>(r)];
@@ -407,7 +414,8 @@ RigTrialSupervisor::updateHeld(double now, const std::vector<std::optional<Groun
             controller.reset();
     }
     if (std::none_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.active; })) {
-        dueThisCycle_ = true; // update() keeps the cycle's start as the moment
+        dueThisCycle_ =
+            true; // update() keeps the cycle's start (or the decision's end) as the moment
         std::vector<char> learns(drives_.size());
         for (std::size_t r = 0; r < drives_.size(); ++r)
             learns[r] = drives_[r].done;

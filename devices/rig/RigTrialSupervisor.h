@@ -31,13 +31,15 @@ class PlanningThread;
 
 // How quickly the decisions follow the drives, in wall seconds, one entry per decision after the
 // first (docs/rig.md, "Planning that fills the drive time"). A decision is due when the control
-// cycle that sees the last drive of the tick arrive begins; it is issued when decide() returns
-// in the next cycle (a drive's first command goes out with that cycle's poses).
+// cycle that sees the last drive of the tick arrive begins (when every robot stayed: when the
+// decision that kept them returned); it is issued when decide() returns in the next cycle (a
+// drive's first command goes out with that cycle's poses).
 struct DecisionTiming {
     std::vector<double> dueToIssued; // includes the wait for the next control cycle
-    // The supervisor's own work between the two moments: learning the steps, the top-up to K,
-    // deciding, copying the agents to the planning shadows, and the bounded wait for the
-    // planning thread to park (planning's only share of the delay).
+    // The supervisor's own work between the two moments: learning the steps, the K steps and
+    // (auto) the planning in the cycle's spare time after them, copying the agents to the
+    // planning shadows, the bounded wait for the planning thread to park, and deciding. Only
+    // the wait and what runs past the next cycle's start can delay the decision.
     std::vector<double> work;
     std::vector<double> stopWait; // of `work`: waiting for the planning thread (at most the bound)
     std::vector<double> copy; // per planning interval started: copying the agents to the shadows
@@ -235,9 +237,13 @@ private:
     std::unique_ptr<PlanningThread> planner_; // auto planning only; last: it uses the above
     double stopWait_ = 0;                     // this update's wait for the planning thread
     DecisionTiming timing_;
-    std::optional<Clock::time_point> due_; // the decision due, from this cycle's start
+    // The decision due: from the start of the cycle that saw the last drive arrive, or from the
+    // end of the decision in whose cycle every robot stayed.
+    std::optional<Clock::time_point> due_;
     bool dueThisCycle_ = false;
-    double workBeforeDecision_ = 0; // the work of the cycle that saw the last arrival
+    std::optional<Clock::time_point> decidedAt_; // this cycle's decide() returned then
+    double stopWaitAtDecision_ = 0;              // ... and this cycle's stop wait until then
+    double workBeforeDecision_ = 0; // the work from the moment it was due to its cycle's end
     double stopWaitBeforeDecision_ = 0;
     std::optional<Clock::time_point> firstUpdate_;
     Clock::time_point lastDue_;
