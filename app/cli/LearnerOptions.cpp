@@ -49,6 +49,10 @@ QList<QCommandLineOption> learnerOptions() {
          "obstacle seeds its neighbours; project) or td (Dyna-PI's accumulated policy step; "
          "paper).",
          "RULE"},
+        {"sweep-focus",
+         "prioritized: none (the highest priority anywhere; both presets) or robot (while the "
+         "goal is unknown, a priority is divided by 1 + d / 4, d the distance to the robot).",
+         "RULE"},
         {"planning",
          "fixed (exactly K hypothetical steps per real step; both presets) or auto (the rig "
          "only: each robot plans on the planning thread until its next decision is due, at "
@@ -147,6 +151,7 @@ void applyLearnerOptions(const QCommandLineParser& p, ExperimentConfig& config) 
     choice(p, "sharing", "oriented or paper", sharingRuleFromName, params.sharing);
     choice(p, "mark-free-on-receipt", "on or off", onOff, params.markFreeOnReceipt);
     choice(p, "sweep-policy", "values or td", sweepPolicyFromName, params.sweepPolicy);
+    choice(p, "sweep-focus", "none or robot", sweepFocusFromName, params.sweepFocus);
     choice(p, "planning", "fixed or auto", planningModeFromName, config.planning);
     if (p.isSet("planning-cap")) {
         if (config.planning != PlanningMode::Auto)
@@ -177,6 +182,10 @@ std::string describeRules(const ExperimentConfig& c) {
            deadlockEventsName(c.deadlockEvents) +
            (p.planner == PlannerKind::Prioritized
                 ? std::string(" sweep-policy ") + sweepPolicyName(p.sweepPolicy)
+                : std::string()) +
+           // Only where it was asked for: the presets' line is as before the option.
+           (p.planner == PlannerKind::Prioritized && p.sweepFocus != SweepFocus::None
+                ? std::string(" sweep-focus ") + sweepFocusName(p.sweepFocus)
                 : std::string()) +
            (c.planning == PlanningMode::Auto
                 ? " planning auto planning-cap " + std::to_string(c.planningCap)

@@ -105,6 +105,7 @@ void applyRulesPreset(RulesPreset rules, ExperimentConfig& c) {
     p.sharing = paper ? SharingRule::Paper : SharingRule::Oriented;
     p.markFreeOnReceipt = !paper;
     p.sweepPolicy = paper ? SweepPolicy::Td : SweepPolicy::Values;
+    p.sweepFocus = SweepFocus::None; // both presets (docs/planners.md)
     c.deadlockEvents = paper ? DeadlockEvents::Paper : DeadlockEvents::Extended;
     c.deadlock = paper ? DeadlockRule::Random : DeadlockRule::Yield;
     c.planning = PlanningMode::Fixed;

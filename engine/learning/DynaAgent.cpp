@@ -26,6 +26,16 @@ const char* sweepPolicyName(SweepPolicy rule) {
     return rule == SweepPolicy::Td ? "td" : "values";
 }
 
+const char* sweepFocusName(SweepFocus rule) {
+    return rule == SweepFocus::Robot ? "robot" : "none";
+}
+
+std::optional<SweepFocus> sweepFocusFromName(const std::string& name) {
+    if (name == "none") return SweepFocus::None;
+    if (name == "robot") return SweepFocus::Robot;
+    return std::nullopt;
+}
+
 std::optional<SweepPolicy> sweepPolicyFromName(const std::string& name) {
     if (name == "values") return SweepPolicy::Values;
     if (name == "td") return SweepPolicy::Td;

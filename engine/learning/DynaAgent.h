@@ -167,6 +167,7 @@ private:
     void planPrioritized(Random& rng, int steps);
     float sweepState(int x, int target); // a full backup of x; returns the change of V(x)
     void queuePredecessors(int x, float change, int target);
+    float focus(int x, int target) const; // the weight of a priority for state x (SweepFocus)
     void sweepAfterRealStep(int x, float delta, int target);
     void seedSweepAround(Cell c);
     void seedSweepEverywhere();

@@ -30,6 +30,19 @@ enum class SweepPolicy {
 const char* sweepPolicyName(SweepPolicy rule);
 std::optional<SweepPolicy> sweepPolicyFromName(const std::string& name);
 
+// Which queued states the prioritized planner backs up first while the leg's target is unknown
+// (docs/planners.md, "Where the budget goes while exploring").
+enum class SweepFocus {
+    // Both presets: the highest priority anywhere (Moore & Atkeson 1993).
+    None,
+    // While the target is unknown a priority is divided by 1 + d / 4, d the Manhattan distance
+    // from the queued state to the robot when it is queued: the budget goes to the states the
+    // robot's next decisions read.
+    Robot,
+};
+const char* sweepFocusName(SweepFocus rule);
+std::optional<SweepFocus> sweepFocusFromName(const std::string& name);
+
 enum class SharingRule { Oriented, Paper };
 const char* sharingRuleName(SharingRule rule);
 std::optional<SharingRule> sharingRuleFromName(const std::string& name);
@@ -64,6 +77,8 @@ struct DynaParameters {
     bool markFreeOnReceipt = true;
     // Prioritized planner only: how a full backup sets the policy (above).
     SweepPolicy sweepPolicy = SweepPolicy::Values;
+    // Prioritized planner only: which states a sweep backs up first while exploring (above).
+    SweepFocus sweepFocus = SweepFocus::None;
     // Dyna-PI's uniform planning: once the leg's target is known, the cells the robot has not seen
     // are planned from like known free ones (the free-space assumption, which the prioritized
     // planner always makes), so a route through them is valued as if it were open; false: they

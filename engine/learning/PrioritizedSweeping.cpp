@@ -27,6 +27,18 @@ float valueOf(const WorldModel& model, const std::vector<float>& v, int y, int t
 
 } // namespace
 
+// --sweep-focus robot: while the target is unknown, a state d cells (Manhattan) from the robot is
+// queued with its priority divided by 1 + d / 4. Exploring, every frontier the robot uses up lowers
+// the values of the whole region that led to it, and the unfocused queue spends the budget on that
+// wave wherever it is largest, while the robot's next decisions read only the states around it
+// (docs/planners.md).
+float DynaAgent::focus(int x, int target) const {
+    if (params_.sweepFocus == SweepFocus::None || target >= 0) return 1.0f;
+    const Cell c = shape_.cellAt(x);
+    const int d = std::abs(c.row - position_.row) + std::abs(c.col - position_.col);
+    return 1.0f / (1.0f + 0.25f * static_cast<float>(d));
+}
+
 std::vector<std::pair<int, float>> DynaAgent::sweepEntries() const {
     std::vector<std::pair<int, float>> out;
     out.reserve(sweep_.queued().size());
@@ -139,9 +151,9 @@ void DynaAgent::queuePredecessors(int x, float change, int target) {
             blocked = true; // x's own move that way stays in x: x depends on itself
             continue;
         }
-        if (plannable(model_, m, target)) sweep_.push(m, p);
+        if (plannable(model_, m, target)) sweep_.push(m, p * focus(m, target));
     }
-    if (blocked && x != target) sweep_.push(x, p);
+    if (blocked && x != target) sweep_.push(x, p * focus(x, target));
 }
 
 // The real step's own update (paper's TD rule) has moved V(x); the robot's next decision is taken
@@ -158,7 +170,7 @@ void DynaAgent::seedSweepAround(Cell c) {
     for (Action b : kAllActions) {
         const int m = (*neighbours_)[x][coopdyna::index(b)];
         if (m >= 0 && plannable(model_, m, target))
-            sweep_.push(m, 1.0f); // a new goal or wall changes their backup outright
+            sweep_.push(m, focus(m, target)); // a new goal or wall changes their backup outright
     }
 }
 

@@ -230,6 +230,15 @@ TEST(ExperimentCli, SweepPolicyFollowsThePresetAndTheOption) {
                     .endsWith(" sweep-policy values"));
 }
 
+// --sweep-focus: off in both presets (the rules line as before), shown when asked for.
+TEST(ExperimentCli, SweepFocusIsShownWhenAskedFor) {
+    const QStringList ps{"--planner", "prioritized"};
+    EXPECT_FALSE(rulesLine(ps).contains("sweep-focus"));
+    EXPECT_FALSE(rulesLine(ps + QStringList{"--rules", "paper"}).contains("sweep-focus"));
+    EXPECT_TRUE(rulesLine(ps + QStringList{"--sweep-focus", "robot"})
+                    .endsWith(" sweep-policy values sweep-focus robot"));
+}
+
 TEST(ExperimentCli, BadRuleValuesExitTwoNamingTheOption) {
     const QStringList base{"experiment", "--maze", maze("dyna-maze.maze"), "--mode", "symmetric"};
     const QList<QPair<QStringList, QString>> cases{
@@ -238,6 +247,7 @@ TEST(ExperimentCli, BadRuleValuesExitTwoNamingTheOption) {
         {{"--mark-free-on-receipt", "yes"}, "--mark-free-on-receipt: 'yes' is not on or off"},
         {{"--dead-ends", "some"}, "--dead-ends: 'some' is not keep or transform"},
         {{"--sweep-policy", "max"}, "--sweep-policy: 'max' is not values or td"},
+        {{"--sweep-focus", "near"}, "--sweep-focus: 'near' is not none or robot"},
         {{"--planner", "dyna-q", "--alpha", "4", "--policy-limit", "none"},
          "dyna-q with alpha above 1 needs a policy limit"},
         {{"--deadlock-events", "all"}, "--deadlock-events: 'all' is not extended or paper"},

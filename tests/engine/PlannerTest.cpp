@@ -260,6 +260,42 @@ TEST(Planners, ABumpedObstacleSeedsTheSweepAtItsNeighbours) {
     }
 }
 
+TEST(Planners, TheRobotFocusWeighsAPriorityByTheDistanceToTheRobotWhileExploring) {
+    // The robot at (0,0) bumps into (0,1); its known neighbour (1,1), two cells from the robot, is
+    // seeded with priority 1 (a new wall changes its backup outright). --sweep-focus robot divides
+    // that by 1 + 2 / 4 while the goal is unknown; once a goal is known the focus is off.
+    const GridShape shape{3, 3};
+    struct Case {
+        SweepFocus focus;
+        bool goalKnown;
+        float expected;
+    };
+    for (const Case& k :
+         {Case{SweepFocus::None, false, 1.0f}, Case{SweepFocus::Robot, false, 1.0f / 1.5f},
+          Case{SweepFocus::Robot, true, 1.0f}}) {
+        DynaParameters p = cornerRobot(SweepPolicy::Values).parameters();
+        p.planningSteps = 0;
+        p.sweepFocus = k.focus;
+        DynaAgent agent(shape, Cell{0, 0}, p, true);
+        agent.mutableModel().markFree({1, 0});
+        agent.mutableModel().markFree({1, 1});
+        if (k.goalKnown) agent.mutableModel().markGoal({2, 2});
+        Random rng(1);
+        agent.realStep(Action::Right, StepOutcome::BlockedByObstacle, false, true, rng);
+        float priority = -1;
+        for (const auto& [cell, pr] : agent.sweepEntries())
+            if (cell == shape.indexOf({1, 1})) priority = pr;
+        EXPECT_FLOAT_EQ(priority, k.expected)
+            << sweepFocusName(k.focus) << (k.goalKnown ? ", goal known" : "");
+    }
+}
+
+TEST(Planners, SweepFocusNamesRoundTrip) {
+    for (SweepFocus f : {SweepFocus::None, SweepFocus::Robot})
+        EXPECT_EQ(sweepFocusFromName(sweepFocusName(f)), f);
+    EXPECT_FALSE(sweepFocusFromName("near").has_value());
+}
+
 // Dyna-PI's free-space assumption: a robot at home in a 1x6 corridor knows only home and the goal
 // at the far end. Without it the unknown cells between are never planned from and stay worth 0,
 // so no known state sees the goal's reward: home sinks towards the step cost's plateau. With it
