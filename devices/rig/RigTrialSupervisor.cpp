@@ -414,8 +414,8 @@ RigTrialSupervisor::updateHeld(double now, const std::vector<std::optional<Groun
             controller.reset();
     }
     if (std::none_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.active; })) {
-        dueThisCycle_ =
-            true; // update() keeps the cycle's start (or the decision's end) as the moment
+        // update() keeps the cycle's start (or the decision's end) as the moment.
+        dueThisCycle_ = true;
         std::vector<char> learns(drives_.size());
         for (std::size_t r = 0; r < drives_.size(); ++r)
             learns[r] = drives_[r].done;
