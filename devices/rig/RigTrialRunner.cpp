@@ -14,16 +14,20 @@ RigTrialWorker::RigTrialWorker(std::unique_ptr<RigTrialSupervisor> supervisor, P
     : supervisor_(std::move(supervisor)), poses_(poses), link_(link), settings_(settings) {
     supervisor_->onLegEnded = [this](const LegRecord& leg) { emit legEnded(leg); };
     supervisor_->onPauseChanged = [this](PauseCause cause) {
-        // A lost robot may be the tracker's miss or the camera's failure: name the camera then.
-        std::string text = supervisor_->pauseReason();
-        if (cause == PauseCause::TrackingLost)
-            if (const std::string fault = poses_.fault(); !fault.empty())
-                text += " (" + fault + ")";
-        const QString reason = QString::fromStdString(text);
+        lastReported_ = pauseText(cause);
+        const QString reason = QString::fromStdString(lastReported_);
         qCInfo(lcRig) << "trial" << reason;
         emit pauseChanged(cause);
         emit pauseReported(reason);
     };
+}
+
+// A lost robot may be the tracker's miss or the camera's failure: name the camera then.
+std::string RigTrialWorker::pauseText(PauseCause cause) const {
+    std::string text = supervisor_->pauseReason();
+    if (cause == PauseCause::TrackingLost)
+        if (const std::string fault = poses_.fault(); !fault.empty()) text += " (" + fault + ")";
+    return text;
 }
 
 RigTrialWorker::~RigTrialWorker() = default;
@@ -48,15 +52,19 @@ void RigTrialWorker::cycle() {
         settings_.onCycle(*supervisor_, seen, commands);
         supervisor_->resumePlanning(); // the snapshot read the agents: planning goes on
     }
-    // While a resumed trial waits for placement the operator follows the robots into their cells:
-    // each change of what is still out of place is reported again.
-    if (supervisor_->pause() == PauseCause::Placement) {
-        if (std::string reason = supervisor_->pauseReason(); reason != lastPlacement_) {
-            lastPlacement_ = std::move(reason);
-            emit pauseReported(QString::fromStdString(lastPlacement_));
+    // While the pause lasts, each change of its text is reported again: a resumed trial waiting
+    // for placement (the operator follows the robots into their cells), and lost robots, whose
+    // list grows or shrinks, and whose camera may stop after the tracker first missed a robot
+    // (its frames still came then, so the pause did not name it).
+    if (const PauseCause cause = supervisor_->pause();
+        cause == PauseCause::Placement || cause == PauseCause::TrackingLost) {
+        if (std::string reason = pauseText(cause); reason != lastReported_) {
+            lastReported_ = std::move(reason);
+            qCInfo(lcRig) << "trial" << QString::fromStdString(lastReported_);
+            emit pauseReported(QString::fromStdString(lastReported_));
         }
     } else {
-        lastPlacement_.clear();
+        lastReported_.clear();
     }
     if (supervisor_->finished()) {
         stop();

@@ -59,7 +59,10 @@ private:
     RigTrialRunnerSettings settings_;
     std::unique_ptr<QTimer> timer_;
     QElapsedTimer clock_;
-    std::string lastPlacement_; // the placement notice last reported
+    // The operator's text for a pause: the supervisor's reason, and for lost robots the camera's
+    // fault when there is one.
+    std::string pauseText(PauseCause cause) const;
+    std::string lastReported_; // the pause text last reported
 };
 
 // The facade: owns the engine thread and the worker; every signal arrives queued on the owner's

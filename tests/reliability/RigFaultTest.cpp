@@ -314,6 +314,48 @@ TEST(RigFault, ARobotLostForHalfASecondStopsTheRobotsAndPausesTheTrialNamingIt) 
     EXPECT_LT(probe.maxHeldMs(), coopdyna::testing::kUiHeldLimitMs) << probe.summary();
 }
 
+// The pause's text follows the fault while it lasts: robot 2 is lost while the frames still come
+// (the pause names it alone), then the camera stops too. The pause does not change (one
+// TrackingLost), but its text is reported again, naming both robots and the camera, so the
+// operator (and events.log) learns that the camera is gone, not only that a robot was missed.
+TEST(RigFault, ALostRobotsPauseIsReportedAgainNamingTheCameraWhenItsFramesStop) {
+    const Maze maze = floor2x4();
+    auto supervisor = supervisorFor(maze, 2);
+    const std::vector<Cell> homes = supervisor->homes();
+    LatestPoses poses(2, 0.5);
+    PosePublisher tracker(poses, homes, maze.cellSide());
+    radio::PseudoTerminal pty;
+    radio::RadioLink link(linkSettings(QString::fromStdString(pty.slavePath()), 2, 9600));
+    QSignalSpy connected(&link, &radio::RadioLink::connected);
+    link.connectToPort();
+    ASSERT_TRUE(connected.wait(3000));
+    RigTrialRunner runner(std::move(supervisor), poses, link,
+                          RigTrialRunnerSettings{.controlRate = 50.0, .onCycle = {}});
+    PauseLog log(runner);
+    runner.start();
+    PtyReader reader(pty);
+    std::vector<radio::RadioFrame> frames;
+    ASSERT_TRUE(collect(reader, frames, 3000,
+                        [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
+    log.clear();
+
+    tracker.hide(1);
+    ASSERT_TRUE(waitInEventLoop([&] { return log.has(1); }, 3000));
+    EXPECT_EQ(log.causes.at(0), PauseCause::TrackingLost);
+    EXPECT_EQ(log.reasons.join(" | ").toStdString(), "tracking lost: robot 2");
+    tracker.stall();
+    ASSERT_TRUE(waitInEventLoop([&] { return log.reasons.size() >= 2; }, 3000))
+        << log.reasons.join(" | ").toStdString();
+    EXPECT_EQ(log.causes.size(), 1u) << "still the one pause";
+    EXPECT_EQ(log.reasons.last().toStdString(),
+              "tracking lost: robots 1, 2 (camera: no frame for more than 0.5 s)")
+        << log.reasons.join(" | ").toStdString();
+    tracker.show(1);
+    tracker.resume();
+    ASSERT_TRUE(waitInEventLoop([&] { return log.causes.size() == 2; }, 3000));
+    EXPECT_EQ(log.causes.at(1), PauseCause::None);
+}
+
 TEST(RigFault, ACameraStreamThatStallsPausesTheTrialNamingTheCameraAndEveryRobotAndResumes) {
     EventLoopProbe probe;
     const Maze maze = floor2x4();
