@@ -199,6 +199,39 @@ long count(const std::vector<PauseCause>& causes, PauseCause cause) {
     return std::count(causes.begin(), causes.end(), cause);
 }
 
+// The 2x4 floor with two robots, the tracker's stand-in publishing them at home, and a real
+// RigTrialRunner and RadioLink on a pty: the set-up of the tests of lost robots and stalled frames.
+struct DrivingRig {
+    // Connects the link, starts the runner and waits until the robots drive; the pause log is
+    // empty then (the start-up pause is not the fault).
+    bool startDriving() {
+        QSignalSpy connected(&link, &radio::RadioLink::connected);
+        link.connectToPort();
+        if (!connected.wait(3000)) return false;
+        runner = std::make_unique<RigTrialRunner>(
+            supervisorFor(maze, 2), poses, link,
+            RigTrialRunnerSettings{.controlRate = 50.0, .onCycle = {}});
+        log = std::make_unique<PauseLog>(*runner);
+        runner->start();
+        reader = std::make_unique<PtyReader>(pty);
+        std::vector<radio::RadioFrame> frames;
+        if (!collect(*reader, frames, 3000,
+                     [](const auto& f) { return !f.empty() && anyDrive(f.back()); }))
+            return false;
+        log->clear();
+        return true;
+    }
+
+    const Maze maze = floor2x4();
+    LatestPoses poses{2, 0.5};
+    PosePublisher tracker{poses, robotHomes(maze, 2), maze.cellSide()};
+    radio::PseudoTerminal pty;
+    radio::RadioLink link{linkSettings(QString::fromStdString(pty.slavePath()), 2, 9600)};
+    std::unique_ptr<RigTrialRunner> runner;
+    std::unique_ptr<PauseLog> log;
+    std::unique_ptr<PtyReader> reader; // last: it reads until the end of the test
+};
+
 } // namespace
 
 TEST(RigFault, ThePortDisappearingPausesTheTrialOnceAndItResumesWhenThePortReturns) {
@@ -269,26 +302,13 @@ TEST(RigFault, ThePortDisappearingPausesTheTrialOnceAndItResumesWhenThePortRetur
 
 TEST(RigFault, ARobotLostForHalfASecondStopsTheRobotsAndPausesTheTrialNamingIt) {
     EventLoopProbe probe;
-    const Maze maze = floor2x4();
-    auto supervisor = supervisorFor(maze, 2);
-    const std::vector<Cell> homes = supervisor->homes();
-    LatestPoses poses(2, 0.5);
-    PosePublisher tracker(poses, homes, maze.cellSide());
-    radio::PseudoTerminal pty;
-    radio::RadioLink link(linkSettings(QString::fromStdString(pty.slavePath()), 2, 9600));
-    QSignalSpy connected(&link, &radio::RadioLink::connected);
-    link.connectToPort();
-    ASSERT_TRUE(connected.wait(3000));
-    RigTrialRunner runner(std::move(supervisor), poses, link,
-                          RigTrialRunnerSettings{.controlRate = 50.0, .onCycle = {}});
-    PauseLog log(runner);
-    const std::vector<PauseCause>& pauses = log.causes;
-    runner.start();
-    PtyReader reader(pty);
+    DrivingRig rig;
+    ASSERT_TRUE(rig.startDriving());
+    PosePublisher& tracker = rig.tracker;
+    PauseLog& log = *rig.log;
+    PtyReader& reader = *rig.reader;
     std::vector<radio::RadioFrame> frames;
-    ASSERT_TRUE(collect(reader, frames, 3000,
-                        [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
-    log.clear();
+    const std::vector<PauseCause>& pauses = log.causes;
 
     QElapsedTimer lost;
     tracker.hide(1);
@@ -319,25 +339,10 @@ TEST(RigFault, ARobotLostForHalfASecondStopsTheRobotsAndPausesTheTrialNamingIt) 
 // TrackingLost), but its text is reported again, naming both robots and the camera, so the
 // operator (and events.log) learns that the camera is gone, not only that a robot was missed.
 TEST(RigFault, ALostRobotsPauseIsReportedAgainNamingTheCameraWhenItsFramesStop) {
-    const Maze maze = floor2x4();
-    auto supervisor = supervisorFor(maze, 2);
-    const std::vector<Cell> homes = supervisor->homes();
-    LatestPoses poses(2, 0.5);
-    PosePublisher tracker(poses, homes, maze.cellSide());
-    radio::PseudoTerminal pty;
-    radio::RadioLink link(linkSettings(QString::fromStdString(pty.slavePath()), 2, 9600));
-    QSignalSpy connected(&link, &radio::RadioLink::connected);
-    link.connectToPort();
-    ASSERT_TRUE(connected.wait(3000));
-    RigTrialRunner runner(std::move(supervisor), poses, link,
-                          RigTrialRunnerSettings{.controlRate = 50.0, .onCycle = {}});
-    PauseLog log(runner);
-    runner.start();
-    PtyReader reader(pty);
-    std::vector<radio::RadioFrame> frames;
-    ASSERT_TRUE(collect(reader, frames, 3000,
-                        [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
-    log.clear();
+    DrivingRig rig;
+    ASSERT_TRUE(rig.startDriving());
+    PosePublisher& tracker = rig.tracker;
+    PauseLog& log = *rig.log;
 
     tracker.hide(1);
     ASSERT_TRUE(waitInEventLoop([&] { return log.has(1); }, 3000));
@@ -358,26 +363,13 @@ TEST(RigFault, ALostRobotsPauseIsReportedAgainNamingTheCameraWhenItsFramesStop) 
 
 TEST(RigFault, ACameraStreamThatStallsPausesTheTrialNamingTheCameraAndEveryRobotAndResumes) {
     EventLoopProbe probe;
-    const Maze maze = floor2x4();
-    auto supervisor = supervisorFor(maze, 2);
-    const std::vector<Cell> homes = supervisor->homes();
-    LatestPoses poses(2, 0.5);
-    PosePublisher tracker(poses, homes, maze.cellSide());
-    radio::PseudoTerminal pty;
-    radio::RadioLink link(linkSettings(QString::fromStdString(pty.slavePath()), 2, 9600));
-    QSignalSpy connected(&link, &radio::RadioLink::connected);
-    link.connectToPort();
-    ASSERT_TRUE(connected.wait(3000));
-    RigTrialRunner runner(std::move(supervisor), poses, link,
-                          RigTrialRunnerSettings{.controlRate = 50.0, .onCycle = {}});
-    PauseLog log(runner);
-    const std::vector<PauseCause>& pauses = log.causes;
-    runner.start();
-    PtyReader reader(pty);
+    DrivingRig rig;
+    ASSERT_TRUE(rig.startDriving());
+    PosePublisher& tracker = rig.tracker;
+    PauseLog& log = *rig.log;
+    PtyReader& reader = *rig.reader;
     std::vector<radio::RadioFrame> frames;
-    ASSERT_TRUE(collect(reader, frames, 3000,
-                        [](const auto& f) { return !f.empty() && anyDrive(f.back()); }));
-    log.clear();
+    const std::vector<PauseCause>& pauses = log.causes;
 
     tracker.stall();
     ASSERT_TRUE(waitInEventLoop([&] { return log.has(1); }, 3000));
