@@ -33,11 +33,11 @@ run_tsan() {
   # Threaded tests only: capture (vision), radio worker, rig runner, the rig's planning thread
   # (RigAutoPlanning), engine worker, the simulated station
   # rig's thread (widgets.RigStationTest, widgets.RigSessionLifecycleTest), UI signals.
-  # The E-STOP latency measurement is left out: TSan slows the threads by 5-15x.
+  # The E-STOP test asserts the frames' order only (its latency is `bench estop`'s), so it runs too.
   TSAN_OPTIONS=suppressions=$supp/tsan.supp:halt_on_error=1:second_deadlock_stack=1:ignore_noninstrumented_modules=1 \
   QT_QPA_PLATFORM=offscreen \
     ctest --preset tsan -j "$jobs" --timeout 900 \
-      -E '^RigFault\.EmergencyStop' -R '^(VideoCaptureSource|SimulatedCameraSource|RadioWorkerPty|RadioPacing|PtyRigTrial|SimulatedRigRunner|SimulatedRigTrial|RigAutoPlanning|RobotSimProcess|MjpegServer|RigFault|HardwareRig|widgets\.(EngineWorkerTest|RigStationTest|RigSessionLifecycleTest))'
+      -R '^(VideoCaptureSource|SimulatedCameraSource|RadioWorkerPty|RadioPacing|PtyRigTrial|SimulatedRigRunner|SimulatedRigTrial|RigAutoPlanning|RobotSimProcess|MjpegServer|RigFault|HardwareRig|widgets\.(EngineWorkerTest|RigStationTest|RigSessionLifecycleTest))'
   echo "sanitizers: tsan passed in $((SECONDS - start)) s"
 }
 

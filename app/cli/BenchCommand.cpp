@@ -111,9 +111,10 @@ int runBenchCommand(const QStringList& args) {
         "robot decodes through the frame codec and the paced link. bench latency: the control "
         "loop on coopdyna-robotsim (rig::HardwareRig), from a camera frame's capture to the first "
         "radio frame written with commands computed from it, idle and with this (the owner's) "
-        "thread blocked.");
+        "thread blocked. bench estop: the real serial worker on a pty pair, from each E-STOP to "
+        "its stop frame on the wire.");
     p.addHelpOption();
-    p.addPositionalArgument("what", "radio or latency");
+    p.addPositionalArgument("what", "radio, latency or estop");
     p.addOptions({
         {"robots", "Robots on the radio (1..64, default 1).", "N", "1"},
         {"baud", "Link speed, 8N1 (default 1200).", "B", "1200"},
@@ -130,9 +131,11 @@ int runBenchCommand(const QStringList& args) {
     }
     const QStringList what = p.positionalArguments();
     if (what.size() == 1 && what[0] == "latency") return runLatencyBench(p);
+    if (what.size() == 1 && what[0] == "estop") return runEmergencyStopBench(p);
     if (what.size() != 1 || what[0] != "radio")
         throw BadInput("say what to measure: bench radio [--robots N] [--baud B] [--seconds S], "
-                       "or bench latency [--seconds S] [--block-ms MS]");
+                       "or bench latency [--seconds S] [--block-ms MS], or bench estop "
+                       "[--engagements N] [--baud B] [--robots N]");
     const int robots = static_cast<int>(integerOption(p, "robots", 1, radio::kMaxRobots));
     const int baud = static_cast<int>(integerOption(p, "baud", 50, 4000000));
     const double seconds = doubleOption(p, "seconds");

@@ -2,6 +2,7 @@
 
 #include "cli/CliSupport.h"
 #include "files/MazeFile.h"
+#include "radio/PseudoTerminal.h"
 #include "radio/RadioCommandScheduler.h"
 #include "radio/RadioFrameCodec.h"
 #include "radio/RadioLink.h"
@@ -69,6 +70,7 @@ QList<QCommandLineOption> latencyBenchOptions() {
          "phase).",
          "MS", "1000"},
         {"warmup", "latency: seconds before measuring (default 3).", "S", "3"},
+        {"engagements", "estop: how many E-STOPs to measure (default 100).", "N", "100"},
     };
 }
 
@@ -176,6 +178,64 @@ int runLatencyBench(const QCommandLineParser& p) {
     sim.terminate();
     sim.waitForFinished(3000);
     return idle.n > 0 ? kExitOk : kExitFailure;
+}
+
+int runEmergencyStopBench(const QCommandLineParser& p) {
+    const int baud = static_cast<int>(integerOption(p, "baud", 50, 4000000));
+    const int robots = static_cast<int>(integerOption(p, "robots", 1, radio::kMaxRobots));
+    const int engagements = static_cast<int>(integerOption(p, "engagements", 1, 100000));
+    radio::PseudoTerminal pty;
+    radio::RadioLinkSettings settings;
+    settings.portName = QString::fromStdString(pty.slavePath());
+    settings.baud = baud;
+    settings.robots = robots;
+    radio::RadioLink link(settings);
+    link.connectToPort();
+    QElapsedTimer clock;
+    clock.start();
+    while (!link.isConnected() && clock.elapsed() < 5000)
+        QThread::msleep(1);
+    if (!link.isConnected()) throw std::runtime_error("the radio did not open the pty");
+    using Clock = std::chrono::steady_clock;
+    const std::vector<DriveCommand> drive(static_cast<std::size_t>(robots), {true, 0.1});
+    std::size_t round = 0; // bytes of one round of frames
+    for (int first = 0; first < robots; first += radio::kRobotsPerFrame)
+        round += radio::frameSize(std::min(radio::kRobotsPerFrame, robots - first));
+    const double frameMs =
+        radio::airtime(radio::frameSize(std::min(robots, radio::kRobotsPerFrame)), baud) * 1000.0;
+    std::vector<double> written;
+    for (int i = 0; i < engagements; ++i) {
+        link.setEmergencyStop(false);
+        link.setCommands(drive);
+        // Two rounds of drive frames on the air, then a different phase of the pacer each time.
+        const double settleMs =
+            2.0 * radio::airtime(round, baud) * 1000.0 + 3.0 + (7 * i) % 23 * frameMs / 23.0;
+        const Clock::time_point until =
+            Clock::now() + std::chrono::microseconds(static_cast<long long>(settleMs * 1000));
+        while (Clock::now() < until) {
+            static_cast<void>(pty.readAvailable()); // the robots' side keeps reading
+            QThread::usleep(500);
+        }
+        const Clock::time_point engaged = Clock::now();
+        link.setEmergencyStop(true);
+        std::optional<Clock::time_point> at;
+        while (!(at = link.emergencyStopWrittenAt()) || *at < engaged) {
+            if (Clock::now() - engaged > std::chrono::seconds(5))
+                throw std::runtime_error("the stop frame was not written within 5 s");
+            QThread::usleep(100);
+        }
+        written.push_back(std::chrono::duration<double, std::milli>(*at - engaged).count());
+    }
+    const Percentiles r = percentiles(written);
+    std::printf("E-STOP on the serial worker, pty pair: %d baud 8N1, %d robot%s, frame %.1f ms of "
+                "airtime, %d engagements at different phases of the pacer\n",
+                baud, robots, robots == 1 ? "" : "s", frameMs, engagements);
+    std::printf("from setEmergencyStop(true) to its first stop frame handed to the port "
+                "(write(2) on the radio thread)\n");
+    std::printf("goal: median <= one frame time = %.1f ms\n", frameMs);
+    std::printf("estop_median_ms: %.2f\nestop_p99_ms: %.2f\nestop_max_ms: %.2f\n", r.median, r.p99,
+                r.max);
+    return kExitOk;
 }
 
 } // namespace coopdyna::cli

@@ -35,6 +35,12 @@ std::optional<std::chrono::steady_clock::time_point> RadioLink::emergencyStopWri
     return std::chrono::steady_clock::time_point(std::chrono::nanoseconds(ns));
 }
 
+std::optional<long long> RadioLink::emergencyStopEngagedAtByte() const {
+    const long long at = worker_->emergencyStopEngagedAtByte();
+    if (at < 0) return std::nullopt;
+    return at;
+}
+
 void RadioLink::connectToPort() {
     QMetaObject::invokeMethod(worker_, &RadioWorker::connectToPort, Qt::QueuedConnection);
 }

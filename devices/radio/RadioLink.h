@@ -29,6 +29,9 @@ public:
     // When the first stop frame after the last setEmergencyStop(true) was written to the port
     // (steady clock), or nullopt while it has not been.
     std::optional<std::chrono::steady_clock::time_point> emergencyStopWrittenAt() const;
+    // The byte of the written stream at which the last engagement's first stop frame starts: what
+    // bytesWritten() was when the engagement reached the radio thread; nullopt before the first.
+    std::optional<long long> emergencyStopEngagedAtByte() const;
     // From a frame's capture to the first radio frame written to the port whose commands were
     // computed from it (ms), for every sample since the last call; thread-safe.
     std::vector<double> takeLatencySamples();

@@ -75,6 +75,7 @@ void RadioWorker::setEmergencyStop(bool engaged) {
     if (engaged) {
         stopPending_ = true;
         stopWrittenNs_ = 0;
+        stopEngagedAtByte_ = bytesWritten_.load();
         scheduler_.stopAll();
         pace(); // now, not at the next poll, if the link is free (on the wire within a frame time)
         qCWarning(lcRadio) << "emergency stop engaged";

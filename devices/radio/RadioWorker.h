@@ -29,6 +29,9 @@ public:
     // Steady-clock nanoseconds when the first frame after the last E-STOP engagement (all stops)
     // was handed to the port; 0 until then. For measuring E-STOP latency.
     long long emergencyStopWrittenNs() const { return stopWrittenNs_.load(); }
+    // bytesWritten() when the last E-STOP engagement reached this thread (-1: never engaged): the
+    // stream offset at which its first stop frame starts, as the pacer writes whole frames.
+    long long emergencyStopEngagedAtByte() const { return stopEngagedAtByte_.load(); }
     // Thread-safe: the capture-to-wire latencies (ms) measured since the last call, oldest first.
     std::vector<double> takeLatencySamples();
 
@@ -70,6 +73,7 @@ private:
     std::atomic<bool> connected_{false};
     std::atomic<long long> bytesWritten_{0};
     std::atomic<long long> stopWrittenNs_{0};
+    std::atomic<long long> stopEngagedAtByte_{-1};
     bool stopPending_ = false;       // engaged, its first stop frame not written yet
     long long pendingSourceNs_ = 0;  // the capture time behind the newest commands
     long long measuredSourceNs_ = 0; // the capture time of the last latency sample

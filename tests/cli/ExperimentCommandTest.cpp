@@ -297,3 +297,15 @@ TEST(ExperimentCli, EachCommandsHelpNamesTheCommand) {
     EXPECT_TRUE(top.out.contains("usage: coopdyna-cli COMMAND")) << top.out.toStdString();
     EXPECT_TRUE(top.out.contains("  run ")) << top.out.toStdString();
 }
+
+// `bench estop` measures on a real pty (docs/performance-rig.md); bad counts are refused by name
+// before any port is opened, and a bad `what` lists every bench.
+TEST(ExperimentCli, BenchRefusesBadInputNamingTheProblem) {
+    const coopdyna::testing::CliResult zero =
+        coopdyna::testing::runCli({"bench", "estop", "--engagements", "0"});
+    EXPECT_EQ(zero.exitCode, 2);
+    EXPECT_TRUE(zero.err.contains("--engagements")) << zero.err.toStdString();
+    const coopdyna::testing::CliResult what = coopdyna::testing::runCli({"bench", "nothing"});
+    EXPECT_EQ(what.exitCode, 2);
+    EXPECT_TRUE(what.err.contains("bench estop")) << what.err.toStdString();
+}

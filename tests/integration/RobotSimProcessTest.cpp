@@ -286,6 +286,13 @@ TEST(RobotSimProcess, OneRobotCompletesATrialThroughRobotsimWithTheHardwareRig) 
 // the MJPEG connection stays open with no frame on it and nobody reads the pty. The CLI pauses
 // the trial, gives up at --max-seconds and must then exit within the longest blocking call of
 // a device thread: the capture's FFmpeg read (3 s timeout) or reopen (5 s open timeout).
+//
+// --max-seconds counts from the trial's start, the camera's opening included, and the pause comes
+// 0.5 s after the freeze: the deadline must leave room for both. With 2 s the start-up (FFmpeg
+// opening the stream, the first poses) had 1.5 s, and on a loaded machine (the whole suite, two
+// jobs) the CLI gave up before the pause once (session 9). 6 s leaves the start-up 5.5 s, more than
+// FFmpeg's own 5 s open timeout; the start-up's time is asserted below that room, so a slow start
+// names itself instead of failing the events' check.
 TEST(RobotSimProcess, TheCliExitsInBoundedTimeWhenRobotsimFreezesMidTrial) {
     QTemporaryDir dir;
     ASSERT_TRUE(dir.isValid());
@@ -293,7 +300,8 @@ TEST(RobotSimProcess, TheCliExitsInBoundedTimeWhenRobotsimFreezesMidTrial) {
     QString maze, calibration, serial, camera;
     ASSERT_TRUE(startRobotsimWithCamera(dir, sim, maze, calibration, serial, camera))
         << sim.readAllStandardError().toStdString();
-    constexpr int maxSeconds = 2;
+    constexpr int maxSeconds = 6;
+    constexpr int staleMs = 500; // the run's --stale-after for the hardware rig (0.5 s)
     QProcess cli;
     QElapsedTimer sinceStart;
     sinceStart.start();
@@ -310,6 +318,7 @@ TEST(RobotSimProcess, TheCliExitsInBoundedTimeWhenRobotsimFreezesMidTrial) {
             return err.contains("rig: resumed cause=") || cli.state() == QProcess::NotRunning;
         },
         10000);
+    const qint64 runningMs = sinceStart.elapsed();
     const auto simPid = static_cast<pid_t>(sim.processId());
     ASSERT_GT(simPid, 0); // kill(0, ...) would signal the whole process group
     ASSERT_EQ(::kill(simPid, SIGSTOP), 0);
@@ -322,8 +331,12 @@ TEST(RobotSimProcess, TheCliExitsInBoundedTimeWhenRobotsimFreezesMidTrial) {
     err += cli.readAllStandardError();
     ASSERT_TRUE(running) << err.toStdString();
     ASSERT_TRUE(done) << err.toStdString();
-    std::cout << "[ measure  ] robotsim frozen: coopdyna-cli exited " << exitMs
+    std::cout << "[ measure  ] robotsim frozen: running " << runningMs
+              << " ms after the CLI's start, coopdyna-cli exited " << exitMs
               << " ms after its start (--max-seconds " << maxSeconds << ")\n";
+    ASSERT_LT(runningMs + staleMs, maxSeconds * 1000)
+        << "the start-up left no room for the pause before --max-seconds\n"
+        << err.toStdString();
     EXPECT_EQ(cli.exitCode(), 1) << err.toStdString();
     EXPECT_TRUE(err.contains("did not finish within --max-seconds")) << err.toStdString();
     // The pause is logged with its typed cause (the keys of events.log) and the camera's words.
