@@ -9,6 +9,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <gtest/gtest.h>
 #include <iostream>
@@ -97,7 +98,8 @@ int lineCount(const QString& path) {
 // Writes a 1x4 corridor maze into `dir` and starts coopdyna-robotsim on it with its camera and
 // calibration; false if it did not print its serial and camera lines within 5 s.
 bool startRobotsimWithCamera(const QTemporaryDir& dir, QProcess& sim, QString& maze,
-                             QString& calibration, QString& serial, QString& camera) {
+                             QString& calibration, QString& serial, QString& camera,
+                             const QStringList& extra = {}) {
     maze = dir.filePath("corridor.maze");
     {
         QFile f(maze);
@@ -106,8 +108,9 @@ bool startRobotsimWithCamera(const QTemporaryDir& dir, QProcess& sim, QString& m
     }
     calibration = dir.filePath("calibration.json");
     sim.start(COOPDYNA_ROBOTSIM,
-              {"--maze", maze, "--robots", "1", "--time-scale", "5", "--http-port", "0",
-               "--write-calibration", calibration, "--exit-with-parent"});
+              QStringList{"--maze", maze, "--robots", "1", "--time-scale", "5", "--http-port", "0",
+                          "--write-calibration", calibration, "--exit-with-parent"} +
+                  extra);
     return QTest::qWaitFor(
         [&] {
             while (sim.canReadLine()) {
@@ -288,17 +291,15 @@ TEST(RobotSimProcess, OneRobotCompletesATrialThroughRobotsimWithTheHardwareRig) 
 // a device thread: the capture's FFmpeg read (3 s timeout) or reopen (5 s open timeout).
 //
 // --max-seconds counts from the trial's start, the camera's opening included, and the pause comes
-// 0.5 s after the freeze: the deadline must leave room for both. With 2 s the start-up (FFmpeg
-// opening the stream, the first poses) had 1.5 s, and on a loaded machine (the whole suite, two
-// jobs) the CLI gave up before the pause once (session 9). 6 s leaves the start-up 5.5 s, more than
-// FFmpeg's own 5 s open timeout; the start-up's time is asserted below that room, so a slow start
-// names itself instead of failing the events' check.
+// 0.5 s after the freeze: 6 s leaves the start-up 5.5 s, more than FFmpeg's own 5 s open timeout,
+// and the start-up's time is asserted below that room, so a slow start names itself.
 TEST(RobotSimProcess, TheCliExitsInBoundedTimeWhenRobotsimFreezesMidTrial) {
     QTemporaryDir dir;
     ASSERT_TRUE(dir.isValid());
     QProcess sim;
     QString maze, calibration, serial, camera;
-    ASSERT_TRUE(startRobotsimWithCamera(dir, sim, maze, calibration, serial, camera))
+    ASSERT_TRUE(startRobotsimWithCamera(dir, sim, maze, calibration, serial, camera,
+                                        {"--print-poses", "0.05"}))
         << sim.readAllStandardError().toStdString();
     constexpr int maxSeconds = 6;
     constexpr int staleMs = 500; // the run's --stale-after for the hardware rig (0.5 s)
@@ -310,12 +311,25 @@ TEST(RobotSimProcess, TheCliExitsInBoundedTimeWhenRobotsimFreezesMidTrial) {
                "--trials", "1", "--camera", camera, "--calibration", calibration, "--serial",
                serial, "--max-seconds", QString::number(maxSeconds)});
     QByteArray err;
-    // Running: the camera has opened and the first poses ended the start-up pause.
+    // Running: the robot has left its home, so the camera tracks it and the trial drives it. Not
+    // "the start-up pause ended": there is no such pause when the first poses are tracked before
+    // the first control cycle, and waiting for it let the trial finish unfrozen (session 10).
+    std::optional<std::pair<double, double>> home;
+    bool moved = false;
     const bool running = QTest::qWaitFor(
         [&] {
-            cli.waitForReadyRead(10);
+            cli.waitForReadyRead(5);
             err += cli.readAllStandardError();
-            return err.contains("rig: resumed cause=") || cli.state() == QProcess::NotRunning;
+            sim.waitForReadyRead(5);
+            while (sim.canReadLine()) {
+                const QStringList f =
+                    QString::fromUtf8(sim.readLine()).split(' ', Qt::SkipEmptyParts);
+                if (f.size() != 6 || f[0] != "pose" || f[2].toInt() != 1) continue;
+                const std::pair<double, double> at{f[3].toDouble(), f[4].toDouble()};
+                if (!home) home = at;
+                moved |= std::hypot(at.first - home->first, at.second - home->second) > 0.02;
+            }
+            return moved || cli.state() == QProcess::NotRunning;
         },
         10000);
     const qint64 runningMs = sinceStart.elapsed();
@@ -329,7 +343,7 @@ TEST(RobotSimProcess, TheCliExitsInBoundedTimeWhenRobotsimFreezesMidTrial) {
     sim.waitForFinished(3000);
     if (!done) cli.kill();
     err += cli.readAllStandardError();
-    ASSERT_TRUE(running) << err.toStdString();
+    ASSERT_TRUE(running && moved) << "the robot is driven before the freeze\n" << err.toStdString();
     ASSERT_TRUE(done) << err.toStdString();
     std::cout << "[ measure  ] robotsim frozen: running " << runningMs
               << " ms after the CLI's start, coopdyna-cli exited " << exitMs
@@ -346,9 +360,11 @@ TEST(RobotSimProcess, TheCliExitsInBoundedTimeWhenRobotsimFreezesMidTrial) {
                e.text ==
                    QLatin1String("tracking lost: robot 1 (camera: no frame for more than 0.5 s)");
     })) << err.toStdString();
-    EXPECT_TRUE(std::any_of(events.begin(), events.end(), [](const SessionEvent& e) {
-        return e.type == SessionEventType::Resumed && e.cause == RunCause::TrackingLost;
-    })) << err.toStdString(); // the start-up pause ended
+    // A start-up pause (no pose yet at the first control cycle) may or may not have come; if it
+    // did, its end carries its typed cause.
+    EXPECT_TRUE(std::all_of(events.begin(), events.end(), [](const SessionEvent& e) {
+        return e.type != SessionEventType::Resumed || e.cause == RunCause::TrackingLost;
+    })) << err.toStdString();
     EXPECT_GE(exitMs, maxSeconds * 1000);
     EXPECT_LT(exitMs, maxSeconds * 1000 + 6000) << err.toStdString();
 }
