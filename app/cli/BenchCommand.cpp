@@ -63,11 +63,8 @@ RateResult benchSimulated(int robots, int baud, double seconds, double bitErrorR
 // The real worker on its own thread writing to a real pty, decoded at the master in wall time.
 RateResult benchPty(int robots, int baud, double seconds) {
     radio::PseudoTerminal pty;
-    radio::RadioLinkSettings settings;
-    settings.portName = QString::fromStdString(pty.slavePath());
-    settings.baud = baud;
-    settings.robots = robots;
-    radio::RadioLink link(settings);
+    radio::RadioLink link(radio::RadioLinkSettings{
+        .portName = QString::fromStdString(pty.slavePath()), .baud = baud, .robots = robots});
     std::vector<radio::RobotRadioReceiver> receivers;
     for (int r = 0; r < robots; ++r)
         receivers.emplace_back(r);

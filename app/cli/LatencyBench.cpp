@@ -185,11 +185,8 @@ int runEmergencyStopBench(const QCommandLineParser& p) {
     const int robots = static_cast<int>(integerOption(p, "robots", 1, radio::kMaxRobots));
     const int engagements = static_cast<int>(integerOption(p, "engagements", 1, 100000));
     radio::PseudoTerminal pty;
-    radio::RadioLinkSettings settings;
-    settings.portName = QString::fromStdString(pty.slavePath());
-    settings.baud = baud;
-    settings.robots = robots;
-    radio::RadioLink link(settings);
+    radio::RadioLink link(radio::RadioLinkSettings{
+        .portName = QString::fromStdString(pty.slavePath()), .baud = baud, .robots = robots});
     link.connectToPort();
     QElapsedTimer clock;
     clock.start();
