@@ -14,12 +14,16 @@ RigTrialWorker::RigTrialWorker(std::unique_ptr<RigTrialSupervisor> supervisor, P
     : supervisor_(std::move(supervisor)), poses_(poses), link_(link), settings_(settings) {
     supervisor_->onLegEnded = [this](const LegRecord& leg) { emit legEnded(leg); };
     supervisor_->onPauseChanged = [this](PauseCause cause) {
-        lastReported_ = pauseText(cause);
-        const QString reason = QString::fromStdString(lastReported_);
-        qCInfo(lcRig) << "trial" << reason;
-        emit pauseChanged(cause);
-        emit pauseReported(reason);
+        emit pauseChanged(cause); // the cause first, then its text (the owner pairs them)
+        reportPause(pauseText(cause));
     };
+}
+
+void RigTrialWorker::reportPause(std::string text) {
+    lastReported_ = std::move(text);
+    const QString reason = QString::fromStdString(lastReported_);
+    qCInfo(lcRig) << "trial" << reason;
+    emit pauseReported(reason);
 }
 
 // A lost robot may be the tracker's miss or the camera's failure: name the camera then.
@@ -58,11 +62,8 @@ void RigTrialWorker::cycle() {
     // (its frames still came then, so the pause did not name it).
     if (const PauseCause cause = supervisor_->pause();
         cause == PauseCause::Placement || cause == PauseCause::TrackingLost) {
-        if (std::string reason = pauseText(cause); reason != lastReported_) {
-            lastReported_ = std::move(reason);
-            qCInfo(lcRig) << "trial" << QString::fromStdString(lastReported_);
-            emit pauseReported(QString::fromStdString(lastReported_));
-        }
+        if (std::string reason = pauseText(cause); reason != lastReported_)
+            reportPause(std::move(reason));
     } else {
         lastReported_.clear();
     }

@@ -62,7 +62,8 @@ private:
     // The operator's text for a pause: the supervisor's reason, and for lost robots the camera's
     // fault when there is one.
     std::string pauseText(PauseCause cause) const;
-    std::string lastReported_; // the pause text last reported
+    void reportPause(std::string text); // logs it, keeps it as the last reported, emits it
+    std::string lastReported_;          // the pause text last reported
 };
 
 // The facade: owns the engine thread and the worker; every signal arrives queued on the owner's
