@@ -8,6 +8,7 @@ add_library(coopdyna_engine STATIC
   learning/WorldModel.cpp
   learning/SymmetricTransform.cpp
   learning/DynaAgent.cpp
+  learning/StaleCells.cpp
   plugins/PluginParameter.cpp
   plugins/StateText.cpp
   planners/Planner.cpp

@@ -23,6 +23,16 @@ std::string writeCheckpoint(const GridExecutor& ex) {
     const GridShape& shape = ex.maze_.shape();
     std::string out(kMagic);
     out += "\nmaze " + std::to_string(shape.rows()) + " " + std::to_string(shape.cols());
+    // The world as it is now and the clock of the scripted changes and the step budget: only for
+    // a run that has them (or whose world was changed), so other checkpoints read as before.
+    if (!ex.config_.changes.empty() || ex.config_.stepBudget > 0 || ex.mazeChanged_) {
+        out += "\nworld steps " + std::to_string(ex.realSteps_) + " changes " +
+               std::to_string(ex.changesApplied_) + " changed " + (ex.mazeChanged_ ? "1" : "0") +
+               " goal " + std::to_string(ex.maze_.goal().row) + " " +
+               std::to_string(ex.maze_.goal().col) + " cells ";
+        for (int i = 0; i < shape.cellCount(); ++i)
+            out += ex.maze_.isObstacle(shape.cellAt(i)) ? '#' : '.';
+    }
     out += "\nrun " + std::to_string(ex.run_) + " tick " + std::to_string(ex.ticks_) + " robots " +
            std::to_string(ex.robots_.size());
     out += "\nchannel " + ex.channel_->state();
@@ -95,6 +105,38 @@ void restoreCheckpoint(GridExecutor& ex, std::string_view text, const std::strin
     if (in.integer("rows", 1, kMaxMazeSide) != shape.rows() ||
         in.integer("columns", 1, kMaxMazeSide) != shape.cols())
         in.fail("the checkpoint is of a maze of another size");
+    // The optional world line (a run with scripted changes, a step budget or a changed world).
+    Maze world = ex.maze_;
+    long realSteps = 0;
+    std::size_t changesApplied = 0;
+    bool changed = false;
+    if (in.nextLineIs("world")) {
+        in.line("world");
+        in.expect("steps");
+        realSteps = in.integer("steps", 0, 1L << 60);
+        in.expect("changes");
+        changesApplied = static_cast<std::size_t>(in.integer("changes", 0, 1L << 30));
+        if (changesApplied > ex.config_.changes.size())
+            in.fail("the checkpoint has applied " + std::to_string(changesApplied) +
+                    " scripted changes; this run has " + std::to_string(ex.config_.changes.size()));
+        in.expect("changed");
+        changed = in.integer("changed", 0, 1) == 1;
+        in.expect("goal");
+        const Cell goal{static_cast<int>(in.integer("goal row", 0, shape.rows() - 1)),
+                        static_cast<int>(in.integer("goal column", 0, shape.cols() - 1))};
+        in.expect("cells");
+        const std::string cells(in.token("the cells"));
+        if (static_cast<int>(cells.size()) != shape.cellCount())
+            in.fail("the world has the wrong size");
+        for (int i = 0; i < shape.cellCount(); ++i) {
+            if (cells[i] != '.' && cells[i] != '#')
+                in.fail(std::string("unexpected world cell '") + cells[i] + "'");
+            world.setObstacle(shape.cellAt(i), cells[i] == '#');
+        }
+        if (world.isObstacle(goal)) in.fail("the world's goal is an obstacle");
+        world.setGoal(goal);
+        in.endOfLine();
+    }
     in.line("run");
     const long run = in.integer("run", 1, 1L << 40);
     in.expect("tick");
@@ -121,7 +163,7 @@ void restoreCheckpoint(GridExecutor& ex, std::string_view text, const std::strin
                 " deadlock events; this run has " + deadlockEventsName(ex.config_.deadlockEvents));
     // The rule's own state, read into a copy: the executor changes only once all is read.
     std::unique_ptr<DeadlockResolver> resolver = ex.resolver_->clone();
-    resolver->readState(in, ex.maze_, static_cast<int>(ex.robots_.size()));
+    resolver->readState(in, world, static_cast<int>(ex.robots_.size()));
     std::vector<RobotRun> robots = ex.robots_;
     for (std::size_t r = 0; r < robots.size(); ++r) {
         RobotRun& robot = robots[r];
@@ -146,7 +188,7 @@ void restoreCheckpoint(GridExecutor& ex, std::string_view text, const std::strin
         in.expect("at");
         const Cell at{static_cast<int>(in.integer("row", 0, shape.rows() - 1)),
                       static_cast<int>(in.integer("column", 0, shape.cols() - 1))};
-        if (ex.maze_.isObstacle(at)) in.fail("the robot stands on an obstacle");
+        if (world.isObstacle(at)) in.fail("the robot stands on an obstacle");
         a.setPosition(at);
         in.endOfLine();
         in.line("rng");
@@ -235,6 +277,10 @@ void restoreCheckpoint(GridExecutor& ex, std::string_view text, const std::strin
     in.endOfText();
     // Everything parsed: only now does the executor change.
     ex.robots_ = std::move(robots);
+    ex.maze_ = std::move(world);
+    ex.realSteps_ = realSteps;
+    ex.changesApplied_ = changesApplied;
+    ex.mazeChanged_ = changed;
     ex.run_ = static_cast<int>(run);
     ex.ticks_ = tick;
     ex.channel_->setState(channelState);

@@ -13,7 +13,10 @@ namespace coopdyna {
 // The text of the executor's state (format 2): everything that decides the rest of the run, so
 // restoring it continues the run exactly where it was: the robots' learners (with the prioritized
 // planner's queue) and random streams, the channel's stream, the deadlock rule's memory and the
-// joint plan it is playing, the run and tick (docs/reliability.md, "Crash safety").
+// joint plan it is playing, the run and tick (docs/reliability.md, "Crash safety"). A run with
+// scripted changes or a step budget, or whose world was changed (GridExecutor::changeMaze), also
+// keeps the world as it is and the team's real steps (an optional `world` line: checkpoints of
+// other runs are as before, and those written before it read as they did).
 std::string writeCheckpoint(const GridExecutor& executor);
 
 // Restores `text` into `executor`, which must be built for the same maze size and robot count.

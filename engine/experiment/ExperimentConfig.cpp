@@ -131,6 +131,14 @@ std::optional<std::string> validate(const ExperimentConfig& c) {
     if (c.planning == PlanningMode::Auto &&
         (c.planningCap < c.params.planningSteps || c.planningCap > 1000000000L))
         return "the planning cap must be at least the planning steps K and at most 1000000000";
+    if (c.stepBudget < 0) return "the step budget must be 0 (none) or positive";
+    for (std::size_t i = 0; i < c.changes.size(); ++i) {
+        if (c.changes[i].step < 0) return "a change's step must not be negative";
+        if (i > 0 && c.changes[i].step < c.changes[i - 1].step)
+            return "changes must be given in order of their steps (" +
+                   std::to_string(c.changes[i].step) + " after " +
+                   std::to_string(c.changes[i - 1].step) + ")";
+    }
     return std::nullopt;
 }
 

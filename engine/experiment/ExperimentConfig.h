@@ -1,12 +1,14 @@
 // Everything that defines a headless experiment: mode, team, trials, learning and channel settings.
 #pragma once
 
+#include "grid/Maze.h"
 #include "learning/DynaParameters.h"
 #include "team/DeadlockRuleRegistry.h"
 
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace coopdyna {
 
@@ -23,6 +25,15 @@ enum class PlanningMode { Fixed, Auto };
 enum class FreeSpaceRule { Auto, On, Off };
 // The two presets of every rule where the project departs from the paper (docs/paper-fidelity.md).
 enum class RulesPreset { Project, Paper };
+
+// A scripted change of the world (`experiment --change STEP:FILE.maze`): once the team has made
+// `step` real steps, `maze` replaces the world at the next decision at which it can (no robot
+// stands on a cell it makes an obstacle: GridExecutor::changeProblem). The robots are not told.
+struct WorldChange {
+    long step = 0;
+    Maze maze;
+    std::string source; // where it came from (a file name), for messages
+};
 
 struct ExperimentConfig {
     ExperimentMode mode = ExperimentMode::Cooperative;
@@ -41,6 +52,11 @@ struct ExperimentConfig {
     PlanningMode planning = PlanningMode::Fixed;
     long planningCap = 100000; // auto: most hypothetical steps per robot between two decisions
     FreeSpaceRule freeSpace = FreeSpaceRule::Auto;
+    // Scripted changes of the world, in order of step (validate() checks the order).
+    std::vector<WorldChange> changes;
+    // The run ends once the team has made this many real steps (0: no budget; the book's
+    // experiments, episodic with a fixed number of steps). The tick that reaches it is completed.
+    long stepBudget = 0;
 
     bool symmetric() const { return mode != ExperimentMode::Dyna; }
 };

@@ -23,11 +23,81 @@ GridExecutor::GridExecutor(const Maze& maze, const ExperimentConfig& config, int
             Random(mixSeed(seed, 100 + r))});
     channel_ = std::make_unique<LossyTeamChannel>(config_.robots, config_.loss, config_.noise,
                                                   mixSeed(seed, 1));
+    for (std::size_t i = 0; i < config_.changes.size(); ++i)
+        if (auto problem = fixedProblem(config_.changes[i].maze))
+            throw std::invalid_argument("change " + std::to_string(i + 1) + " (step " +
+                                        std::to_string(config_.changes[i].step) +
+                                        (config_.changes[i].source.empty()
+                                             ? std::string()
+                                             : ", " + config_.changes[i].source) +
+                                        "): " + *problem);
 }
 
 bool GridExecutor::finished() const {
+    if (config_.stepBudget > 0 && realSteps_ >= config_.stepBudget) return true;
     return std::all_of(robots_.begin(), robots_.end(),
                        [](const RobotRun& r) { return r.finished; });
+}
+
+namespace {
+
+std::string cellText(Cell c) {
+    return "(" + std::to_string(c.row) + ", " + std::to_string(c.col) + ")";
+}
+
+} // namespace
+
+std::optional<std::string> GridExecutor::fixedProblem(const Maze& next) const {
+    if (next.rows() != maze_.rows() || next.cols() != maze_.cols())
+        return "the new maze is " + std::to_string(next.rows()) + " x " +
+               std::to_string(next.cols()) + ", this run's is " + std::to_string(maze_.rows()) +
+               " x " + std::to_string(maze_.cols());
+    if (next.isObstacle(next.goal()))
+        return "the goal " + cellText(next.goal()) + " is an obstacle in the new maze";
+    for (std::size_t r = 0; r < robots_.size(); ++r) {
+        const Cell home = robots_[r].agent.home();
+        if (next.isObstacle(home))
+            return "robot " + std::to_string(r + 1) + "'s home " + cellText(home) +
+                   " would be an obstacle";
+        if (next.goal() == home)
+            return "the goal " + cellText(home) + " would be robot " + std::to_string(r + 1) +
+                   "'s home";
+    }
+    if (next.goal() != maze_.goal() && next.isObstacle(maze_.goal()))
+        return "the goal moves from " + cellText(maze_.goal()) +
+               ", which cannot become an obstacle in the same change (the robots hold it for the "
+               "goal until they find it gone): move the goal first, then add the obstacle";
+    return std::nullopt;
+}
+
+std::optional<std::string> GridExecutor::changeProblem(const Maze& next) const {
+    if (auto problem = fixedProblem(next)) return problem;
+    for (std::size_t r = 0; r < robots_.size(); ++r) {
+        if (robots_[r].finished) continue; // it has left the arena
+        const Cell at = robots_[r].agent.position();
+        if (next.isObstacle(at))
+            return "robot " + std::to_string(r + 1) + " stands on " + cellText(at) +
+                   ", which the new maze makes an obstacle";
+    }
+    return std::nullopt;
+}
+
+void GridExecutor::changeMaze(const Maze& next) {
+    if (auto problem = changeProblem(next)) throw std::invalid_argument(*problem);
+    maze_ = next;
+    mazeChanged_ = true;
+}
+
+// A due change waits for a decision at which no robot stands where it puts an obstacle.
+void GridExecutor::applyDueChanges() {
+    while (changesApplied_ < config_.changes.size() &&
+           config_.changes[changesApplied_].step <= realSteps_) {
+        const WorldChange& change = config_.changes[changesApplied_];
+        if (changeProblem(change.maze)) return;
+        changeMaze(change.maze);
+        ++changesApplied_;
+        if (onChange) onChange(changesApplied_ - 1, realSteps_);
+    }
 }
 
 void GridExecutor::runToEnd() {
@@ -46,6 +116,7 @@ void GridExecutor::tick() {
 }
 
 std::vector<TeamMove> GridExecutor::decide(const Maze& scene) {
+    applyDueChanges();
     ++ticks_;
     const int n = static_cast<int>(robots_.size());
     std::vector<RobotSituation> situations(n);
@@ -70,6 +141,7 @@ void GridExecutor::apply(int r, const TeamMove& d) {
     RobotRun& robot = robots_[r];
     const Cell from = robot.agent.position();
     const Leg leg = robot.agent.leg();
+    ++realSteps_;
     ++robot.legSteps;
     if (d.deadlock) ++robot.legDeadlocks;
     if (d.forced) ++robot.legForced;

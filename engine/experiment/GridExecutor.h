@@ -76,6 +76,26 @@ public:
     void exchangeAgent(int r, DynaAgent& other);
     void runToEnd();
     long ticks() const { return ticks_; }
+    // Real steps the team has made (every robot's apply() counted once): the clock of scripted
+    // changes and of the step budget (ExperimentConfig::changes, stepBudget).
+    long realSteps() const { return realSteps_; }
+
+    // Why `next` cannot replace the world now, or nullopt when it can: another size, the goal on
+    // an obstacle or on a robot's home, a robot's home made an obstacle, a robot that has not
+    // finished standing on a cell `next` makes an obstacle, or the cell that was the goal made an
+    // obstacle while the goal moves (the robots keep it free until they find the goal gone).
+    // Cells are named as (row, column), robots from 1.
+    std::optional<std::string> changeProblem(const Maze& next) const;
+    // Replaces the world with `next` from the next decision on. The robots are not told: they
+    // find the change by sensing (DynaAgent::realStep) and share it as any other discovery. The
+    // robots keep their homes. Throws std::invalid_argument with changeProblem()'s text, and
+    // changes nothing then.
+    void changeMaze(const Maze& next);
+    // Scripted changes applied so far (ExperimentConfig::changes; a due one waits while a robot
+    // stands where it puts an obstacle).
+    std::size_t changesApplied() const { return changesApplied_; }
+    // Whether the world is no longer the maze the executor was made with (changeMaze).
+    bool mazeChanged() const { return mazeChanged_; }
 
     const Maze& maze() const { return maze_; }
     const ExperimentConfig& config() const { return config_; }
@@ -84,11 +104,16 @@ public:
 
     std::function<void(const LegRecord&)> onLegEnded;
     std::function<void(const TraceRecord&)> onTrace;
+    // A scripted change (0-based index in ExperimentConfig::changes) took effect at `realSteps`.
+    std::function<void(std::size_t change, long realSteps)> onChange;
 
 private:
     friend void restoreCheckpoint(GridExecutor&, std::string_view, const std::string&);
     friend std::string writeCheckpoint(const GridExecutor&);
     void endLeg(int r, Leg leg, bool capped);
+    // What makes `next` unfit whatever the robots do (its size, goal and homes).
+    std::optional<std::string> fixedProblem(const Maze& next) const;
+    void applyDueChanges();
 
     Maze maze_;
     ExperimentConfig config_;
@@ -97,6 +122,9 @@ private:
     std::unique_ptr<TeamChannel> channel_;
     std::unique_ptr<DeadlockResolver> resolver_;
     long ticks_ = 0;
+    long realSteps_ = 0;
+    std::size_t changesApplied_ = 0;
+    bool mazeChanged_ = false;
 };
 
 } // namespace coopdyna

@@ -165,7 +165,17 @@ RealStepReport DynaAgent::realStep(Action action, StepOutcome outcome, bool ente
             planner_->obstacleSensed(*this, ahead);
         }
     } else if (outcome == StepOutcome::Moved) {
+        // A known obstacle the robot could enter has gone (the world changed): free from now on.
+        const bool wasObstacle = model_.knowledge(ahead) == CellKnowledge::Obstacle;
         model_.markFree(ahead);
+        if (wasObstacle) {
+            report.discoveredFree = ahead;
+            planner_->obstacleCleared(*this, ahead);
+        }
+        if (!enteredGoal && model_.goal() == ahead && model_.forgetGoal()) {
+            report.goalGone = ahead; // the goal was moved away from here
+            planner_->goalLost(*this);
+        }
         if (enteredGoal && model_.markGoal(ahead)) {
             report.discoveredGoal = ahead;
             planner_->goalSensed(*this);
@@ -252,6 +262,16 @@ void DynaAgent::receiveObstacle(Cell c) {
 
 void DynaAgent::receiveGoal(Cell c) {
     if (model_.markGoal(c)) planner_->goalReceived(*this);
+}
+
+void DynaAgent::receiveFree(Cell c) {
+    if (!shape_.contains(c)) return;
+    const bool wasObstacle = model_.knowledge(c) == CellKnowledge::Obstacle;
+    if (model_.markFree(c) && wasObstacle) planner_->obstacleCleared(*this, c);
+}
+
+void DynaAgent::receiveGoalGone(Cell c) {
+    if (model_.goal() == c && model_.forgetGoal()) planner_->goalLost(*this);
 }
 
 void DynaAgent::receivePolicyValue(const SharedPolicyValue& shared) {

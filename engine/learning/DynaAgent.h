@@ -37,6 +37,10 @@ struct RealStepReport {
     bool legEnded = false; // the step entered the leg's target
     std::optional<Cell> discoveredObstacle;
     std::optional<Cell> discoveredGoal;
+    // The world changed under the robot's map (GridExecutor::changeMaze): it entered a cell its
+    // map held for an obstacle, or the cell it held for the goal was not the goal.
+    std::optional<Cell> discoveredFree;
+    std::optional<Cell> goalGone;
     std::optional<SharedPolicyValue> shared; // set when the step updated the policy
 };
 
@@ -126,6 +130,11 @@ public:
     // if it was known free, unless this robot stands there.
     void receiveObstacle(Cell c);
     void receiveGoal(Cell c);
+    // A team-mate entered `c`, which its map held for an obstacle: free now (the world changed).
+    void receiveFree(Cell c);
+    // A team-mate entered `c`, held for the goal, and it was not the goal: the goal is unknown
+    // again unless this robot's map already has it elsewhere.
+    void receiveGoalGone(Cell c);
     // w = (w + value) / 2 for a goal-directed value: at once on a forward leg, on a back leg right
     // after the robot turns round at home.
     void receivePolicyValue(const SharedPolicyValue& value);

@@ -13,6 +13,7 @@ bool WorldModel::markFree(Cell c) {
     if (!shape_.contains(c)) return false;
     const int i = shape_.indexOf(c);
     if (cells_[i] == CellKnowledge::Free) return false;
+    if (cells_[i] == CellKnowledge::Obstacle) ++obstacleRevision_; // an obstacle went away
     cells_[i] = CellKnowledge::Free;
     knownFree_.push_back(i);
     ++revision_;
@@ -47,6 +48,14 @@ bool WorldModel::markGoal(Cell c) {
     ++revision_;
     ++obstacleRevision_;
     markFree(c);
+    return true;
+}
+
+bool WorldModel::forgetGoal() {
+    if (!goal_) return false;
+    goal_.reset();
+    ++revision_;
+    ++obstacleRevision_;
     return true;
 }
 

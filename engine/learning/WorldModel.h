@@ -26,17 +26,23 @@ public:
         return !shape_.contains(c) || cells_[shape_.indexOf(c)] == CellKnowledge::Obstacle;
     }
 
-    // Returns true if this is news (the cell was not known free before).
+    // Returns true if this is news (the cell was not known free before). A known obstacle that
+    // the robot has just entered is free from now on: the world changed (GridExecutor::changeMaze)
+    // and the map follows what the robot senses, the other way as well (markBlocked).
     bool markFree(Cell c);
-    // Returns true if this is news. A cell once known free stays free (obstacles do not move).
+    // Marks an unknown cell an obstacle (a checkpoint's map, a test's set-up); a cell known free
+    // is left as it is: a free cell that turns out blocked goes through markBlocked(). Returns
+    // true if this is news.
     bool markObstacle(Cell c);
     // A step into `c` was blocked: `c` is an obstacle from now on even if it was known free (on
     // the rig a robot that has finished its trials parks in a free cell and stays there for the
-    // rest of the run; docs/rig.md, "Parking"). The maze of the grid executor never changes, so
-    // there a blocked cell is never known free and this is markObstacle(). Home and goal stay
-    // free. Returns true if this is news.
+    // rest of the run, docs/rig.md, "Parking"; anywhere, the operator or a scripted change may
+    // have made it an obstacle). Home and goal stay free. Returns true if this is news.
     bool markBlocked(Cell c);
     bool markGoal(Cell c);
+    // The robot entered the cell its map held for the goal and it was not the goal (the goal was
+    // moved): the goal is unknown again. Returns true if a goal was known.
+    bool forgetGoal();
 
     std::optional<Cell> goal() const { return goal_; }
     Cell home() const { return home_; }

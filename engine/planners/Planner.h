@@ -49,6 +49,11 @@ public:
     virtual void goalSensed(DynaAgent& /*agent*/) {}
     // A team-mate reported the goal, which the map did not know.
     virtual void goalReceived(DynaAgent& /*agent*/) {}
+    // A cell the map held for an obstacle is free (the world changed): the robot entered it, or a
+    // team-mate reported that it did. The map already shows it free.
+    virtual void obstacleCleared(DynaAgent& /*agent*/, Cell /*c*/) {}
+    // The cell the map held for the goal was not the goal (it was moved): the map has no goal now.
+    virtual void goalLost(DynaAgent& /*agent*/) {}
     // A received policy value was averaged into w[x][a].
     virtual void policyValueReceived(DynaAgent& /*agent*/, int /*x*/, Action /*a*/) {}
     // The robot turned round at the goal or at home (section 2.2), its policy transformed.

@@ -265,6 +265,15 @@ void PrioritizedPlanner::seedAround(DynaAgent& agent, Cell c) {
     }
 }
 
+// A known obstacle has gone (the world changed): the cell is a state to back up now, and its
+// neighbours' backups predicted a wall there.
+void PrioritizedPlanner::obstacleCleared(DynaAgent& agent, Cell c) {
+    const int x = agent.shape().indexOf(c);
+    const int target = agent.targetIndex();
+    if (plannable(agent.model(), x, target)) sweep_.push(x, focus(agent, x, target));
+    seedAround(agent, c);
+}
+
 // A received policy value changed p{.|x}: V(x)'s backup is stale by about the action's TD error.
 void PrioritizedPlanner::policyValueReceived(DynaAgent& agent, int x, Action a) {
     const int target = agent.targetIndex();

@@ -37,6 +37,8 @@ public:
     void obstacleReceived(DynaAgent& agent, Cell c) override { seedAround(agent, c); }
     void goalSensed(DynaAgent& agent) override;
     void goalReceived(DynaAgent& agent) override;
+    void obstacleCleared(DynaAgent& agent, Cell c) override;
+    void goalLost(DynaAgent& agent) override { seedEverywhere(agent); }
     void policyValueReceived(DynaAgent& agent, int x, Action a) override;
     void turnedRound(DynaAgent& agent) override { seedEverywhere(agent); }
     void writeState(std::string& out) const override;

@@ -51,6 +51,15 @@ public:
             fail("expected '" + std::string(keyword) + "', found '" + std::string(k) + "'");
     }
 
+    // Whether the next line starts with the word `keyword` (an optional line), without moving on.
+    bool nextLineIs(std::string_view keyword) const {
+        if (pos_ >= text_.size()) return false;
+        const std::string_view next = text_.substr(pos_);
+        return next.substr(0, keyword.size()) == keyword &&
+               (next.size() == keyword.size() || next[keyword.size()] == ' ' ||
+                next[keyword.size()] == '\n');
+    }
+
     std::string_view token(const std::string& what) {
         while (at_ < current_.size() && current_[at_] == ' ')
             ++at_;

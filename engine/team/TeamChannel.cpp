@@ -36,6 +36,10 @@ void receive(DynaAgent& agent, const TeamPayload& payload) {
         agent.receiveObstacle(o->cell);
     else if (const auto* g = std::get_if<GoalMessage>(&payload))
         agent.receiveGoal(g->cell);
+    else if (const auto* f = std::get_if<FreeMessage>(&payload))
+        agent.receiveFree(f->cell);
+    else if (const auto* gone = std::get_if<GoalGoneMessage>(&payload))
+        agent.receiveGoalGone(gone->cell);
     else
         agent.receivePolicyValue(std::get<SharedPolicyValue>(payload));
 }

@@ -18,7 +18,16 @@ struct ObstacleMessage {
 struct GoalMessage {
     Cell cell;
 };
-using TeamPayload = std::variant<ObstacleMessage, GoalMessage, SharedPolicyValue>;
+// A known obstacle is free now (the world changed; GridExecutor::changeMaze).
+struct FreeMessage {
+    Cell cell;
+};
+// The cell held for the goal is not the goal any more.
+struct GoalGoneMessage {
+    Cell cell;
+};
+using TeamPayload =
+    std::variant<ObstacleMessage, GoalMessage, SharedPolicyValue, FreeMessage, GoalGoneMessage>;
 
 struct TeamMessage {
     int sender = 0; // robot index, 0-based
@@ -64,15 +73,17 @@ private:
 // Applies what a robot received to its learner.
 void receive(DynaAgent& agent, const TeamPayload& payload);
 
-// Section 2.3 for one real step of robot `sender`: it broadcasts a new obstacle, the goal and its
-// new policy value, then every one of the `robots` robots takes in what has reached it.
-// `agentOf(i)` gives robot i's learner (the grid executor and the rig supervisor keep them
-// differently).
+// Section 2.3 for one real step of robot `sender`: it broadcasts a new obstacle, an obstacle that
+// has gone, a goal that has gone, the goal and its new policy value, then every one of the `robots`
+// robots takes in what has reached it. `agentOf(i)` gives robot i's learner (the grid executor and
+// the rig supervisor keep them differently).
 template <typename AgentOf>
 void shareRealStep(TeamChannel& channel, int sender, const RealStepReport& report, int robots,
                    AgentOf&& agentOf) {
     if (report.discoveredObstacle)
         channel.broadcast({sender, ObstacleMessage{*report.discoveredObstacle}});
+    if (report.discoveredFree) channel.broadcast({sender, FreeMessage{*report.discoveredFree}});
+    if (report.goalGone) channel.broadcast({sender, GoalGoneMessage{*report.goalGone}});
     if (report.discoveredGoal) channel.broadcast({sender, GoalMessage{*report.discoveredGoal}});
     if (report.shared) channel.broadcast({sender, *report.shared});
     for (int other = 0; other < robots; ++other)

@@ -13,6 +13,7 @@ add_executable(engine_tests
   PaperRulesTest.cpp
   CheckpointTest.cpp
   PlanUntilTest.cpp
+  WorldChangeTest.cpp
 )
 target_link_libraries(engine_tests PRIVATE coopdyna_engine GTest::gtest_main)
 target_compile_definitions(engine_tests PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
