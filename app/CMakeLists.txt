@@ -86,6 +86,7 @@ endif()
 if(COOPDYNA_BUILD_GUI)
   add_library(coopdyna_gui STATIC
     gui/EngineWorker.cpp
+    gui/MazeChangeSchedule.cpp
     gui/TrialEngine.cpp
     gui/RecorderThread.cpp
     gui/RunSession.cpp

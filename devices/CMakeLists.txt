@@ -8,6 +8,7 @@ add_library(coopdyna_devices STATIC
   files/ExperimentConfigJson.cpp
   files/RunCause.cpp
   files/SessionEventLog.cpp
+  files/MazeChangeEvent.cpp
   files/SessionRecorder.cpp
   files/SessionResume.cpp
 )

@@ -2,6 +2,7 @@
 add_library(coopdyna_engine STATIC
   grid/GridTypes.cpp
   grid/Maze.cpp
+  grid/MazeChange.cpp
   grid/MazeFormat.cpp
   grid/MazeGenerator.cpp
   grid/MovingAiMap.cpp

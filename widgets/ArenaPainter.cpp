@@ -122,6 +122,25 @@ void drawCellImage(QPainter& p, const GroundToDevice& device, const Maze& maze,
     p.restore();
 }
 
+void useCell(QPainter& p, const GroundToDevice& device, const QRectF& cell);
+
+// A frame inside each of `cells` (a change of the world, issue 29).
+void drawCellOutlines(QPainter& p, const GroundToDevice& device, double side,
+                      const std::vector<Cell>& cells, const QColor& colour, Qt::PenStyle style) {
+    if (cells.empty()) return;
+    QPen pen(colour);
+    pen.setCosmetic(true);
+    pen.setWidthF(2.5);
+    pen.setStyle(style);
+    p.setPen(pen);
+    p.setBrush(Qt::NoBrush);
+    for (Cell c : cells) {
+        const QRectF r = cellRect(c, side);
+        useCell(p, device, r);
+        p.drawRect(r.adjusted(side * 0.12, side * 0.12, -side * 0.12, -side * 0.12));
+    }
+}
+
 // Through a lens, fills and ellipses inside one cell are drawn through the projective map that
 // puts that cell's corners where the lens does.
 void useCell(QPainter& p, const GroundToDevice& device, const QRectF& cell) {
@@ -252,6 +271,25 @@ void ArenaPainter::paint(QPainter& p, const GroundToDevice& t, const ArenaScene&
         } else {
             p.drawRect(arena);
         }
+    }
+
+    // Cells that differ from the world the run has (issue 29). In a world model: what the robot
+    // believes that is no longer so (green: it believes blocked a cell that is free; red: it
+    // believes free a cell that is blocked). On the arena: the operator's edit that has not taken
+    // effect yet (amber, dashed).
+    if (layers & ArenaLayer::Knowledge && focus && scene.team) {
+        const StaleKnowledge stale = staleKnowledge(*focus, scene.team->maze);
+        drawCellOutlines(p, device, s, stale.believedBlocked, QColor(20, 170, 80), Qt::SolidLine);
+        drawCellOutlines(p, device, s, stale.believedFree, QColor(210, 40, 40), Qt::SolidLine);
+    } else if (scene.team && scene.team->maze.shape() == maze.shape() &&
+               !(scene.team->maze == maze)) {
+        std::vector<Cell> pending;
+        for (int i = 0; i < maze.shape().cellCount(); ++i) {
+            const Cell c = maze.shape().cellAt(i);
+            if (maze.isObstacle(c) != scene.team->maze.isObstacle(c)) pending.push_back(c);
+        }
+        if (maze.goal() != scene.team->maze.goal()) pending.push_back(maze.goal());
+        drawCellOutlines(p, device, s, pending, QColor(230, 150, 20), Qt::DashLine);
     }
 
     // The goal: the true one on the arena, the known one (if any) in a world model.

@@ -1,6 +1,7 @@
 #include "MazeDocument.h"
 
 #include "MazeEditCommand.h"
+#include "grid/MazeChange.h"
 
 #include <algorithm>
 
@@ -28,8 +29,60 @@ void MazeDocument::apply(const Maze& maze) {
     emit mazeChanged();
 }
 
+void MazeDocument::setRunGoing(bool going, std::function<QString(const Maze&)> check) {
+    runGoing_ = going;
+    runCheck_ = going ? std::move(check) : nullptr;
+}
+
+QString MazeDocument::runRefusal(const Maze& after) const {
+    if (!runGoing_) return {};
+    if (!mazeChange(maze_, after))
+        return tr("Only obstacles and the goal can change while a run is going: stop it (F8) to "
+                  "change the size, the cell side, the name or the homes");
+    return runCheck_ ? runCheck_(after) : QString();
+}
+
+void MazeDocument::undo() {
+    if (!undo_.canUndo()) return;
+    const auto* command = static_cast<const MazeEditCommand*>(undo_.command(undo_.index() - 1));
+    if (const QString why = runRefusal(command->before()); !why.isEmpty()) {
+        emit editRefused(why);
+        return;
+    }
+    undo_.undo();
+}
+
+void MazeDocument::redo() {
+    if (!undo_.canRedo()) return;
+    const auto* command = static_cast<const MazeEditCommand*>(undo_.command(undo_.index()));
+    if (const QString why = runRefusal(command->after()); !why.isEmpty()) {
+        emit editRefused(why);
+        return;
+    }
+    undo_.redo();
+}
+
+void MazeDocument::takeBack(const Maze& running) {
+    strokeBefore_.reset();
+    if (maze_ == running) return;
+    const bool going = runGoing_;
+    runGoing_ = false; // what the run has needs no asking
+    if (undo_.canUndo() &&
+        static_cast<const MazeEditCommand*>(undo_.command(undo_.index() - 1))->before() ==
+            running) {
+        undo_.undo();
+    } else {
+        undo_.push(new MazeEditCommand(*this, maze_, running, tr("Back to the run's maze")));
+    }
+    runGoing_ = going;
+}
+
 void MazeDocument::edit(const Maze& after, const QString& text) {
     if (locked_ || after == maze_) return;
+    if (const QString why = runRefusal(after); !why.isEmpty()) {
+        emit editRefused(why);
+        return;
+    }
     undo_.push(new MazeEditCommand(*this, maze_, after, text)); // QUndoStack owns its commands
 }
 
@@ -119,6 +172,16 @@ void MazeDocument::endStroke() {
     const Maze before = std::move(*strokeBefore_);
     strokeBefore_.reset();
     if (before == maze_) return;
+    if (runGoing_) {
+        const Maze painted = maze_;
+        maze_ = before; // the check sees the maze the run has
+        if (const QString why = runRefusal(painted); !why.isEmpty()) {
+            emit mazeChanged(); // the stroke's cells are taken back
+            emit editRefused(why);
+            return;
+        }
+        maze_ = painted;
+    }
     // The cells are already painted; the command's first redo() sets the same maze (a no-op).
     undo_.push(new MazeEditCommand(*this, before, maze_, tr("Paint cells")));
 }

@@ -15,6 +15,8 @@ public:
     MazeEditCommand(MazeDocument& document, Maze before, Maze after, const QString& text);
     void undo() override;
     void redo() override;
+    const Maze& before() const { return before_; }
+    const Maze& after() const { return after_; }
 
 private:
     MazeDocument& document_;

@@ -82,6 +82,14 @@ QVariant RobotsTableModel::data(const QModelIndex& index, int role) const {
         if (*r.planningPerSecond >= 1e4)
             return tr("%1 k steps/s").arg(*r.planningPerSecond / 1e3, 0, 'f', 0);
         return tr("%1 steps/s").arg(*r.planningPerSecond, 0, 'f', 0);
+    case Stale: {
+        const StaleKnowledge stale = staleKnowledge(r, team_->maze);
+        if (stale.count() == 0) return QStringLiteral("0");
+        return tr("%1 (%2 blocked, %3 free)")
+            .arg(stale.count())
+            .arg(stale.believedBlocked.size())
+            .arg(stale.believedFree.size());
+    }
     }
     return {};
 }
@@ -111,6 +119,8 @@ QVariant RobotsTableModel::headerData(int section, Qt::Orientation orientation, 
         return tr("Rate");
     case Planning:
         return tr("Planning");
+    case Stale:
+        return tr("Map wrong");
     }
     return {};
 }

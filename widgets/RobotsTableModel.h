@@ -1,5 +1,5 @@
 // The robots table: one row per robot with its colour, leg, target, tracking and link state, rate
-// and planning rate.
+// and planning rate, and how many cells its map has wrong since the world changed.
 #pragma once
 
 #include "TeamSnapshot.h"
@@ -23,6 +23,7 @@ public:
         Command,
         Rate,
         Planning,
+        Stale, // cells its world model has wrong since the maze changed during the run (issue 29)
         ColumnCount
     };
 

@@ -30,6 +30,19 @@ bool TeamSnapshot::holds(RunCause cause) const {
                        [cause](const RunCauseNotice& f) { return f.cause == cause; });
 }
 
+StaleKnowledge staleKnowledge(const RobotSnapshot& robot, const Maze& world) {
+    StaleKnowledge stale;
+    const int cells = world.shape().cellCount();
+    if (static_cast<int>(robot.knowledge.size()) != cells) return stale;
+    for (int i = 0; i < cells; ++i) {
+        const auto k = static_cast<CellKnowledge>(robot.knowledge[static_cast<std::size_t>(i)]);
+        const Cell c = world.shape().cellAt(i);
+        if (k == CellKnowledge::Obstacle && world.isFree(c)) stale.believedBlocked.push_back(c);
+        if (k == CellKnowledge::Free && world.isObstacle(c)) stale.believedFree.push_back(c);
+    }
+    return stale;
+}
+
 void copyAgentTables(RobotSnapshot& r, const DynaAgent& agent) {
     r.position = agent.position();
     r.home = agent.home();

@@ -49,6 +49,8 @@ struct RobotSnapshot {
     std::optional<bool> tracked;
     std::optional<bool> linkUp;
     std::string lastCommand;
+    // The cell it is driving into (a rig robot mid-step), if any.
+    std::optional<Cell> drivingTo;
     // The rate at which the tracker delivers a fresh pose of this robot (per wall second): its
     // command is recomputed on each, so this is the robot's own closed-loop control rate.
     std::optional<double> posesPerSecond;
@@ -56,6 +58,15 @@ struct RobotSnapshot {
     // planning mode: RigTrialSupervisor::planningRate).
     std::optional<double> planningPerSecond;
 };
+
+// Where a robot's world model no longer matches the world (issue 29: the maze changed during the
+// run): cells it believes blocked that are free, and cells it believes free that are blocked.
+struct StaleKnowledge {
+    std::vector<Cell> believedBlocked;
+    std::vector<Cell> believedFree;
+    int count() const { return static_cast<int>(believedBlocked.size() + believedFree.size()); }
+};
+StaleKnowledge staleKnowledge(const RobotSnapshot& robot, const Maze& world);
 
 class DynaAgent;
 // Copies an agent's position, leg, target, arrows, world-model knowledge and both evaluations.

@@ -48,6 +48,34 @@ QString checkTrialSetup(const Maze& maze, const ExperimentConfig& config) {
     return {};
 }
 
+QString checkRunChange(const Maze& current, const Maze& next, const std::vector<RobotCell>& robots) {
+    const std::optional<MazeChange> change = mazeChange(current, next);
+    if (!change)
+        return QStringLiteral("only obstacles and the goal can change while a run is going");
+    if (next.isObstacle(next.goal())) return QStringLiteral("the goal cannot be an obstacle");
+    for (const RobotCell& r : robots)
+        if (next.isObstacle(r.cell))
+            return QStringLiteral("cannot make %1 an obstacle: robot %2 %3")
+                .arg(QString::fromStdString(cellText(r.cell)))
+                .arg(r.robot)
+                .arg(r.driving ? QStringLiteral("is driving into it")
+                               : QStringLiteral("stands on it"));
+    for (const RobotCell& r : robots) {
+        if (!r.active) continue;
+        if (!shortestPathLength(next, r.cell, next.goal()))
+            return QStringLiteral("the change would leave robot %1 no way from %2 to the goal %3")
+                .arg(r.robot)
+                .arg(QString::fromStdString(cellText(r.cell)),
+                     QString::fromStdString(cellText(next.goal())));
+        if (!shortestPathLength(next, r.cell, r.home))
+            return QStringLiteral("the change would leave robot %1 no way from %2 to its home %3")
+                .arg(r.robot)
+                .arg(QString::fromStdString(cellText(r.cell)),
+                     QString::fromStdString(cellText(r.home)));
+    }
+    return {};
+}
+
 EngineWorker::EngineWorker(std::shared_ptr<std::atomic<bool>> abort, QObject* parent)
     : QObject(parent), abort_(std::move(abort)), timer_(new QTimer(this)),
       session_(new RunSession(SessionKind::Grid, this)) {
@@ -114,6 +142,7 @@ bool EngineWorker::beginRun() {
                            tr("Cannot start: %1").arg(QString::fromUtf8(e.what())));
         return false;
     }
+    changes_.clear();
     // The run's files and its start's checkpoint (of the same fresh executor) on the recorder.
     session_->beginRun(*setup_);
     checkpointClock_.start();
@@ -216,8 +245,11 @@ void EngineWorker::finishResume(const QString& sessionDirectory,
         emit errorOccurred(RunCause::Resume, problem);
         return;
     }
-    setup_ = TrialSetup{resume->maze, resume->config, sessionDirectory};
     executor_ = std::move(resume->executor);
+    changes_.clear();
+    changes_.setReplay(resume->mazeChanges);
+    // The world as the run has it (with the changes up to its checkpoint).
+    setup_ = TrialSetup{executor_->maze(), resume->config, sessionDirectory};
     const int run = session_->run();
     attachExecutor();
     checkpointClock_.start();
@@ -291,7 +323,33 @@ void EngineWorker::emergencyStop() {
     if (executor_) publish();
 }
 
+void EngineWorker::changeMaze(const MazeChangeRequest& request) {
+    if (!active() || !executor_) {
+        emit mazeChangeRefused(tr("no run is going"), request.maze);
+        return;
+    }
+    if (const QString why =
+            checkRunChange(executor_->maze(), request.maze, robotCellsOf(*executor_, false));
+        !why.isEmpty()) {
+        emit mazeChangeRefused(why, executor_->maze());
+        return;
+    }
+    changes_.request(request, slowestTrial(*executor_));
+}
+
+void EngineWorker::applyDueChanges() {
+    const MazeChangeSchedule::Outcome done = changes_.applyDue(
+        *executor_, false, [this](const Maze& next) { executor_->changeMaze(next); });
+    if (!done.replayError.isEmpty()) emit errorOccurred(RunCause::Resume, done.replayError);
+    if (!done.refused.isEmpty()) emit mazeChangeRefused(done.refused, executor_->maze());
+    if (!done.applied) return;
+    record(mazeChangedEvent(*done.applied, done.timing, QStringLiteral("tick"),
+                            executor_->ticks()));
+    emit mazeChangeApplied(executor_->ticks(), mazeChangeText(*done.applied));
+}
+
 void EngineWorker::tickOnce() {
+    applyDueChanges();
     int active = 0;
     for (const RobotRun& r : executor_->robots())
         active += r.finished ? 0 : 1;

@@ -3,6 +3,7 @@
 // the recorder thread, checkpoints, resume, causes reported once) is a RunSession, as the rig's.
 #pragma once
 
+#include "MazeChangeSchedule.h"
 #include "RunCause.h"
 #include "RunSession.h"
 #include "TeamSnapshot.h"
@@ -42,6 +43,11 @@ public slots:
     // records on into that folder. A bad folder is reported (errorOccurred, RunCause::Resume) and
     // changes nothing, on disk or here.
     void resumeSession(const QString& sessionDirectory);
+    // The operator's edit of the world during a run (issue 29): applied before the next tick, or
+    // once the team's slowest robot begins its next trial; a later request replaces one still
+    // waiting (the maze is the whole world). Checked against the team where it then stands
+    // (checkRunChange): mazeChangeRefused, or mazeChangeApplied and an events.log line.
+    void changeMaze(const coopdyna::MazeChangeRequest& request);
 
 public:
     // Tests, from any thread once the engine is idle: the session's recording threads.
@@ -57,6 +63,10 @@ signals:
     void sessionResumed(coopdyna::TrialSetup setup, int run, long tick);
     // `cause` groups repeats so the UI reports each cause once.
     void errorOccurred(coopdyna::RunCause cause, QString message);
+    // The edit did not take effect (why); `running` is the world the run goes on in.
+    void mazeChangeRefused(QString why, coopdyna::Maze running);
+    // An edit took effect before tick `tick` + 1 (`text`: its cells, for the operator).
+    void mazeChangeApplied(long tick, QString text);
 
 private:
     bool beginRun();
@@ -67,6 +77,9 @@ private:
     void beginRunning();
     void onTimer();
     void tickOnce();
+    // Before a tick: the recorded changes due now (a resumed session's), then the operator's.
+    void applyDueChanges();
+
     void setState(EngineState state);
     void publish();
     void restartClock();
@@ -78,6 +91,8 @@ private:
     QTimer* timer_; // a child: it moves to the engine thread with the worker
     std::optional<TrialSetup> setup_;
     std::unique_ptr<GridExecutor> executor_;
+    // The operator's edit waiting for its point, and a resumed session's recorded changes.
+    MazeChangeSchedule changes_;
     RunSession* session_;         // a child: it moves to the engine thread with the worker
     bool legEndedInTick_ = false; // a checkpoint may follow a tick in which a leg ended
     QElapsedTimer checkpointClock_;

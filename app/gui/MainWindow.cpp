@@ -155,6 +155,16 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     connect(arena_, &ArenaView::hoveredCell, this, [this](std::optional<Cell> c) {
         status_->setCell(c ? tr("cell (%1, %2)").arg(c->row).arg(c->col) : QString());
     });
+    connect(&document_, &MazeDocument::editRefused, this,
+            [this](const QString& why) { refuse(WindowCause::RefusedEdit, why); });
+    // A whole edit (a stroke's end, a goal, an undo or redo) during a run goes to the runner.
+    connect(document_.undoStack(), &QUndoStack::indexChanged, this, [this] {
+        if (document_.runGoing()) sendMazeChange();
+    });
+    connect(&engine_, &TrialEngine::mazeChangeRefused, this, &MainWindow::onMazeChangeRefused);
+    connect(&engine_, &TrialEngine::mazeChangeApplied, this, [this](long tick, const QString& t) {
+        onMazeChangeApplied(tr("tick %1").arg(tick), t);
+    });
     connect(arena_, &ArenaView::editRefused, this, [this] {
         refuse(WindowCause::RefusedEdit,
                tr("Cannot edit the maze while a run is going: stop it (F8) first"));
@@ -242,6 +252,10 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
         noteLeg(leg);
     });
     connect(rig, &RigEngine::errorOccurred, this, &MainWindow::reportCause);
+    connect(rig, &RigEngine::mazeChangeRefused, this, &MainWindow::onMazeChangeRefused);
+    connect(rig, &RigEngine::mazeChangeApplied, this, [this](long decision, const QString& t) {
+        onMazeChangeApplied(tr("decision %1").arg(decision), t);
+    });
     connect(rig, &RigEngine::causeCleared, this, &MainWindow::clearCause);
     connect(rig, &RigEngine::runStarted, this, started);
     // A rig session resumes on the rig (docs/rig.md, "Resuming a rig session").
@@ -501,22 +515,33 @@ void MainWindow::clearCause(RunCause cause) {
 void MainWindow::onStateChanged(EngineState state) {
     state_ = state;
     const bool active = state == EngineState::Running || state == EngineState::Paused;
-    document_.setLocked(active);
-    arena_->setEditingEnabled(!active);
-    for (QAction* a : editActions_)
-        a->setEnabled(!active);
-    // Undo and redo are edits too. While locked the stack cannot change, so its own enabling of
-    // these actions cannot undo this.
-    undoAction_->setEnabled(!active && document_.undoStack()->canUndo());
-    redoAction_->setEnabled(!active && document_.undoStack()->canRedo());
+    // While a run goes the operator may still change the world (issue 29): obstacles and the
+    // goal, each edit (and its undo or redo) checked where the team stands, then sent to the
+    // runner; the size, cell side, name and homes wait for the run to stop.
+    document_.setRunGoing(active, [this](const Maze& after) { return runChangeRefusal(after); });
+    arena_->setEditingEnabled(true);
+    for (QAction* a : editActions_) {
+        // The obstacle, erase and goal tools stay: the world may change during a run.
+        const bool runTool = tools_->actions().contains(a) && MazeTool(a->data().toInt()) !=
+                                                                  MazeTool::Home;
+        a->setEnabled(!active || runTool);
+    }
     for (QWidget* w : editWidgets_)
         w->setEnabled(!active);
     controls_->setEngineState(state);
-    for (QAction* a : tools_->actions())
-        a->setToolTip(
-            a->data().toInt() == int(MazeTool::None) || !active
-                ? a->statusTip()
-                : tr("%1 — locked while a run is going: stop it (F8) first").arg(a->statusTip()));
+    for (QAction* a : tools_->actions()) {
+        const auto tool = MazeTool(a->data().toInt());
+        const bool runEdit = tool != MazeTool::Home; // obstacles, erasing, the goal
+        a->setToolTip(!active || tool == MazeTool::None ? a->statusTip()
+                      : runEdit
+                          ? tr("%1 — during a run: takes effect %2")
+                                .arg(a->statusTip(),
+                                     changeTiming_ == MazeChangeTiming::NextDecision
+                                         ? tr("at the next decision")
+                                         : tr("when the team begins its next trial"))
+                          : tr("%1 — locked while a run is going: stop it (F8) first")
+                                .arg(a->statusTip()));
+    }
     // A refusal is about the state it was made in; E-STOP and operator pauses/stops say why in the
     // state label.
     banner_->clearRefusals();

@@ -73,6 +73,9 @@ public:
     // which have no operator); tests inject their own.
     using Confirm = std::function<bool(const QString& title, const QString& text)>;
     void setConfirm(Confirm confirm) { confirm_ = std::move(confirm); }
+    // When the operator's maze edits during a run take effect (Edit ▸ Maze edits in a run).
+    MazeChangeTiming mazeChangeTiming() const { return changeTiming_; }
+    void setMazeChangeTiming(MazeChangeTiming timing);
     // The last run's learned picture that a maze edit hides (kept, not lost), if any.
     const TeamSnapshotPtr& hiddenLearnedState() const { return learned_; }
 
@@ -132,6 +135,12 @@ private:
     int rigRobotLimit() const;
     QString rigMarkersProblem(int robots) const;
     void onMazeChanged();
+    // Issue 29: an edit of the world during a run goes to the runner in use; why one cannot be
+    // taken where the team stands (the newest snapshot), or empty.
+    void sendMazeChange();
+    QString runChangeRefusal(const Maze& after) const;
+    void onMazeChangeRefused(const QString& why, const Maze& running);
+    void onMazeChangeApplied(const QString& at, const QString& text);
     // A maze that marks homes beyond S (`2`..`9`) sets the number of robots to its highest home.
     void followMazeHomes();
     void updateTitle();
@@ -188,6 +197,8 @@ private:
     QActionGroup* tools_ = nullptr;
     QList<QAction*> editActions_;
     QAction* undoAction_ = nullptr;
+    MazeChangeTiming changeTiming_ = MazeChangeTiming::NextDecision;
+    QActionGroup* changeTimingGroup_ = nullptr;
     QAction* redoAction_ = nullptr;
     QList<QWidget*> editWidgets_;
     QMenu* viewMenu_ = nullptr;

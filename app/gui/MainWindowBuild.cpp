@@ -91,10 +91,26 @@ void MainWindow::buildActions() {
     quit->setShortcut(QKeySequence::Quit);
 
     QMenu* edit = menuBar()->addMenu(tr("&Edit"));
-    QAction* undo = document_.undoStack()->createUndoAction(this, tr("&Undo"));
+    // Undo and redo go through the document, which asks a run going whether it can take them.
+    QUndoStack* stack = document_.undoStack();
+    QAction* undo = new QAction(tr("&Undo"), this);
+    undo->setObjectName(QStringLiteral("edit-undo"));
+    undo->setEnabled(stack->canUndo());
+    connect(undo, &QAction::triggered, &document_, &MazeDocument::undo);
+    connect(stack, &QUndoStack::canUndoChanged, undo, &QAction::setEnabled);
+    connect(stack, &QUndoStack::undoTextChanged, undo, [undo](const QString& text) {
+        undo->setText(text.isEmpty() ? tr("&Undo") : tr("&Undo %1").arg(text));
+    });
     undo->setShortcut(QKeySequence::Undo);
     undo->setIcon(QIcon::fromTheme("edit-undo"));
-    QAction* redo = document_.undoStack()->createRedoAction(this, tr("&Redo"));
+    QAction* redo = new QAction(tr("&Redo"), this);
+    redo->setObjectName(QStringLiteral("edit-redo"));
+    redo->setEnabled(stack->canRedo());
+    connect(redo, &QAction::triggered, &document_, &MazeDocument::redo);
+    connect(stack, &QUndoStack::canRedoChanged, redo, &QAction::setEnabled);
+    connect(stack, &QUndoStack::redoTextChanged, redo, [redo](const QString& text) {
+        redo->setText(text.isEmpty() ? tr("&Redo") : tr("&Redo %1").arg(text));
+    });
     // Ctrl+Y too, whatever the platform's own binding (Ctrl+Shift+Z here).
     QList<QKeySequence> redoKeys = QKeySequence::keyBindings(QKeySequence::Redo);
     if (!redoKeys.contains(QKeySequence(QStringLiteral("Ctrl+Y"))))
@@ -106,6 +122,22 @@ void MainWindow::buildActions() {
     edit->addSeparator();
     undoAction_ = undo;
     redoAction_ = redo;
+    // When an edit during a run takes effect (issue 29).
+    QMenu* timing = edit->addMenu(tr("Maze edits in a &run take effect"));
+    changeTimingGroup_ = new QActionGroup(this);
+    for (const auto& [t, text] :
+         {std::pair{MazeChangeTiming::NextDecision, tr("At the next &decision")},
+          std::pair{MazeChangeTiming::BetweenTrials, tr("&Between trials (when the team begins "
+                                                        "its next trial)")}}) {
+        QAction* a = timing->addAction(text);
+        a->setCheckable(true);
+        a->setChecked(t == changeTiming_);
+        a->setData(int(t));
+        a->setObjectName(QStringLiteral("maze-change-") + mazeChangeTimingKey(t));
+        changeTimingGroup_->addAction(a);
+        connect(a, &QAction::triggered, this, [this, t = t] { setMazeChangeTiming(t); });
+    }
+    edit->addSeparator();
 
     tools_ = new QActionGroup(this);
     const struct {

@@ -308,4 +308,50 @@ void MainWindow::closeEvent(QCloseEvent* event) {
     event->accept();
 }
 
+void MainWindow::setMazeChangeTiming(MazeChangeTiming timing) {
+    changeTiming_ = timing;
+    if (changeTimingGroup_)
+        for (QAction* a : changeTimingGroup_->actions())
+            a->setChecked(a->data().toInt() == int(timing));
+    onStateChanged(state_); // the tools' tooltips say when an edit takes effect
+}
+
+QString MainWindow::runChangeRefusal(const Maze& after) const {
+    const TeamSnapshotPtr& team = arena_->team();
+    if (!team) return {}; // the runner checks it where the team stands
+    std::vector<RobotCell> robots;
+    for (const RobotSnapshot& r : team->robots) {
+        if (r.finished && !team->rig) continue; // on the grid a finished robot leaves the arena
+        robots.push_back(RobotCell{r.id, r.position, false, r.home, !r.finished});
+        if (r.drivingTo && *r.drivingTo != r.position)
+            robots.push_back(RobotCell{r.id, *r.drivingTo, true, r.home, !r.finished});
+    }
+    const QString why = checkRunChange(document_.maze(), after, robots);
+    return why.isEmpty() ? QString() : tr("Cannot change the maze now: %1").arg(why);
+}
+
+void MainWindow::sendMazeChange() {
+    const MazeChangeRequest request{document_.maze(), changeTiming_};
+    if (onRig())
+        rig_->changeMaze(request);
+    else
+        engine_.changeMaze(request);
+    statusBar()->showMessage(changeTiming_ == MazeChangeTiming::NextDecision
+                                 ? tr("Maze edit sent: it takes effect at the next decision")
+                                 : tr("Maze edit sent: it takes effect when the team begins its "
+                                      "next trial"),
+                             6000);
+}
+
+void MainWindow::onMazeChangeRefused(const QString& why, const Maze& running) {
+    refuse(WindowCause::RefusedEdit, tr("The run did not take the maze edit: %1").arg(why));
+    if (document_.runGoing()) document_.takeBack(running);
+}
+
+void MainWindow::onMazeChangeApplied(const QString& at, const QString& text) {
+    const QString message = tr("Maze changed after %1: %2").arg(at, text);
+    statusBar()->showMessage(message, 8000);
+    logMessage(message);
+}
+
 } // namespace coopdyna

@@ -196,6 +196,48 @@ void RigEngine::stopTrial(std::optional<RunCause> cause) {
     session_->nextTrial();
 }
 
+void RigEngine::changeMaze(const MazeChangeRequest& request) {
+    if (!trialActive_) {
+        emit mazeChangeRefused(tr("no run is going"), request.maze);
+        return;
+    }
+    const std::lock_guard lock(changes_->mutex);
+    changes_->schedule.request(request, std::nullopt);
+}
+
+void RigEngine::attachMazeChanges(rig::RigTrialSupervisor& supervisor,
+                                  const SessionResume* resume) {
+    {
+        const std::lock_guard lock(changes_->mutex);
+        changes_->schedule.clear();
+        if (resume) changes_->schedule.setReplay(resume->mazeChanges);
+    }
+    supervisor.beforeDecision = [this, changes = changes_, run = resume ? resume->run
+                                                                          : session_->run() + 1](
+                                    rig::RigTrialSupervisor& s) {
+        MazeChangeSchedule::Outcome done;
+        {
+            const std::lock_guard lock(changes->mutex);
+            done = changes->schedule.applyDue(s.team(), true,
+                                              [&s](const Maze& next) { s.changeMaze(next); });
+        }
+        if (!done.applied && done.refused.isEmpty() && done.replayError.isEmpty()) return;
+        QMetaObject::invokeMethod(
+            this,
+            [this, done, run, decision = s.ticks(), world = s.maze()] {
+                if (run != session_->run()) return; // an earlier run's
+                if (!done.replayError.isEmpty())
+                    emit errorOccurred(RunCause::Resume, done.replayError);
+                if (!done.refused.isEmpty()) emit mazeChangeRefused(done.refused, world);
+                if (!done.applied) return;
+                record(mazeChangedEvent(*done.applied, done.timing, QStringLiteral("decision"),
+                                        decision));
+                emit mazeChangeApplied(decision, mazeChangeText(*done.applied));
+            },
+            Qt::QueuedConnection);
+    };
+}
+
 void RigEngine::resumeSession(const QString& directory) {
     if (state_ == EngineState::Running || state_ == EngineState::Paused) {
         emit errorOccurred(RunCause::Resume,
@@ -269,9 +311,12 @@ void RigEngine::startTrial(const SessionResume* resume) {
                                                       resume ? resume->run : session_->run() + 1);
         // Resumed: the simulated rig puts every robot in its checkpoint cell; on the hardware rig
         // no robot drives until every one stands there (docs/rig.md).
-        if (resume)
+        if (resume) {
             supervisor->restore(resume->checkpointText, resume->checkpointSource,
                                 !rig_->placesRobots());
+            setup_->trial.maze = supervisor->maze(); // with the changes up to the checkpoint
+        }
+        attachMazeChanges(*supervisor, resume);
     } catch (const std::exception& e) {
         emit errorOccurred(resume ? RunCause::Resume : RunCause::Setup,
                            tr("Cannot run on the rig: %1").arg(QString::fromUtf8(e.what())));

@@ -5,6 +5,7 @@
 // (the session's bookkeeping is a RunSession, as the grid executor's).
 #pragma once
 
+#include "MazeChangeSchedule.h"
 #include "RigSetup.h"
 #include "RunCause.h"
 #include "RunSession.h"
@@ -20,6 +21,7 @@
 #include <QThread>
 #include <atomic>
 #include <memory>
+#include <mutex>
 #include <optional>
 
 namespace coopdyna {
@@ -55,6 +57,10 @@ public:
     void stop();
     void emergencyStop();
     void setTimeScale(double timeScale);
+    // The operator's edit of the world during a run (issue 29): applied on the rig's thread right
+    // before a decision, when every robot stands in its cell (MazeChangeSchedule, checkRunChange
+    // against the team there); mazeChangeApplied and an events.log line, or mazeChangeRefused.
+    void changeMaze(const MazeChangeRequest& request);
     void setCalibration(const CameraGroundMap& imageToGround);
     void setCameraGone(bool gone);                     // simulated rig only (drill)
     void setLinkCut(bool cut);                         // simulated rig only (drill)
@@ -82,6 +88,8 @@ signals:
     void sessionResumed(coopdyna::TrialSetup setup, int run, long tick);
     void errorOccurred(coopdyna::RunCause cause, QString message);
     void causeCleared(coopdyna::RunCause cause);
+    void mazeChangeRefused(QString why, coopdyna::Maze running);
+    void mazeChangeApplied(long decision, QString text);
 
 private:
     void connectRig();
@@ -107,7 +115,16 @@ private:
     rig::RigTrialRunnerSettings observer(bool recording);
     void publish(const std::shared_ptr<TeamSnapshot>& snap, long trial);
 
+    // The supervisor's hook before each decision (on the rig's thread): the changes due.
+    void attachMazeChanges(rig::RigTrialSupervisor& supervisor, const SessionResume* resume);
+
     RigEngineSettings settings_;
+    // The edits waiting for their decision, shared with the rig's thread.
+    struct LockedMazeChanges {
+        std::mutex mutex;
+        MazeChangeSchedule schedule;
+    };
+    std::shared_ptr<LockedMazeChanges> changes_ = std::make_shared<LockedMazeChanges>();
     std::unique_ptr<rig::Rig> rig_;
     SimulatedStationRig* sim_ = nullptr; // rig_, when it is the simulated rig
     EngineState state_ = EngineState::Idle;

@@ -100,6 +100,7 @@ std::shared_ptr<TeamSnapshot> rigSnapshot(const RigSetup& setup, const rig::RigT
         r.linkUp = linkUp;
         r.lastCommand = i < commands.size() ? commandText(commands[i]) : std::string("stop");
         r.planningPerSecond = s.planningRate(id - 1);
+        r.drivingTo = s.drivingTo(id - 1);
         snap->robots.push_back(std::move(r));
     }
     return snap;

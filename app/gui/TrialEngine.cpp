@@ -9,6 +9,8 @@ TrialEngine::TrialEngine(QObject* parent)
     qRegisterMetaType<EngineState>();
     qRegisterMetaType<TeamSnapshotPtr>();
     qRegisterMetaType<RunCause>();
+    qRegisterMetaType<MazeChangeRequest>();
+    qRegisterMetaType<Maze>();
     thread_.setObjectName(QStringLiteral("engine"));
     worker_->moveToThread(&thread_);
     EngineWorker* w = worker_.get();
@@ -22,6 +24,9 @@ TrialEngine::TrialEngine(QObject* parent)
     connect(this, &TrialEngine::workerEmergencyStopRequested, w, &EngineWorker::emergencyStop,
             queued);
     connect(this, &TrialEngine::resumeRequested, w, &EngineWorker::resumeSession, queued);
+    connect(this, &TrialEngine::mazeChangeRequested, w, &EngineWorker::changeMaze, queued);
+    connect(w, &EngineWorker::mazeChangeRefused, this, &TrialEngine::mazeChangeRefused, queued);
+    connect(w, &EngineWorker::mazeChangeApplied, this, &TrialEngine::mazeChangeApplied, queued);
     connect(
         w, &EngineWorker::stateChanged, this,
         [this](EngineState s) {
@@ -51,6 +56,9 @@ TrialEngine::~TrialEngine() {
 void TrialEngine::setSetup(const TrialSetup& setup) {
     emit setupRequested(setup);
 }
+void TrialEngine::changeMaze(const MazeChangeRequest& request) {
+    emit mazeChangeRequested(request);
+}
 void TrialEngine::start() {
     emit startRequested();
 }
@@ -74,6 +82,11 @@ void TrialEngine::emergencyStop() {
     abort_->store(true);
     emit emergencyStopRequested();
     emit workerEmergencyStopRequested();
+}
+
+void TrialEngine::flushRecording() {
+    QMetaObject::invokeMethod(
+        worker_.get(), [this] { worker_->session().flush(); }, Qt::BlockingQueuedConnection);
 }
 
 QStringList TrialEngine::recordingThreads() {

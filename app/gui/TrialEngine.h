@@ -23,6 +23,8 @@ public:
     // texts were made on, in order (asked on the engine thread).
     QStringList recordingThreads();
     QStringList checkpointTextThreads();
+    // Blocks until the recorder has written everything the engine posted so far (tests).
+    void flushRecording();
 
 public slots:
     void setSetup(const coopdyna::TrialSetup& setup);
@@ -33,6 +35,8 @@ public slots:
     void setTicksPerSecond(double ticksPerSecond);
     // Continues a recorded session from its checkpoint (EngineWorker::resumeSession).
     void resumeSession(const QString& sessionDirectory);
+    // The operator's edit of the world during a run (EngineWorker::changeMaze).
+    void changeMaze(const coopdyna::MazeChangeRequest& request);
     // Emits emergencyStopRequested() synchronously (a radio facade connected to it sends its stop
     // frames without waiting for the engine), aborts the current batch of ticks and stops the run.
     void emergencyStop();
@@ -45,6 +49,8 @@ signals:
     void runStarted(int run, QString sessionDirectory);
     void errorOccurred(coopdyna::RunCause cause, QString message);
     void sessionResumed(coopdyna::TrialSetup setup, int run, long tick);
+    void mazeChangeRefused(QString why, coopdyna::Maze running);
+    void mazeChangeApplied(long tick, QString text);
 
     // To the worker (queued).
     void setupRequested(coopdyna::TrialSetup setup);
@@ -55,6 +61,7 @@ signals:
     void speedRequested(double ticksPerSecond);
     void workerEmergencyStopRequested();
     void resumeRequested(QString sessionDirectory);
+    void mazeChangeRequested(coopdyna::MazeChangeRequest request);
 
 private:
     std::shared_ptr<std::atomic<bool>> abort_ = std::make_shared<std::atomic<bool>>(false);

@@ -26,6 +26,8 @@ const char* sessionEventKey(SessionEventType type) {
         return "fault";
     case SessionEventType::Cleared:
         return "cleared";
+    case SessionEventType::MazeChanged:
+        return "maze-changed";
     }
     return "?";
 }

@@ -25,15 +25,17 @@ enum class SessionEventType {
     SessionResumed, // a recorded run goes on from its checkpoint: run, tick or decision, rows
     Fault,          // a device reports a fault (cause camera-gone or link-lost) in its own words
     Cleared,        // the device's fault is resolved (cause)
+    MazeChanged,    // the operator's edit of the world took effect: its cells (MazeChangeEvent.h)
 };
 
 inline constexpr SessionEventType kAllSessionEventTypes[] = {
     SessionEventType::Started,        SessionEventType::Rig,     SessionEventType::Paused,
     SessionEventType::Resumed,        SessionEventType::Stopped, SessionEventType::Finished,
-    SessionEventType::SessionResumed, SessionEventType::Fault,   SessionEventType::Cleared};
+    SessionEventType::SessionResumed, SessionEventType::Fault,   SessionEventType::Cleared,
+    SessionEventType::MazeChanged};
 
 // "started", "rig", "paused", "resumed", "stopped", "finished", "session-resumed", "fault",
-// "cleared": stable, never translated.
+// "cleared", "maze-changed": stable, never translated.
 const char* sessionEventKey(SessionEventType type);
 std::optional<SessionEventType> sessionEventFromKey(std::string_view key);
 

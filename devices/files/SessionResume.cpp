@@ -7,6 +7,7 @@
 #include "files/SessionRecorder.h"
 
 #include <QDir>
+#include <algorithm>
 #include <QFile>
 #include <QFileInfo>
 #include <QJsonDocument>
@@ -17,6 +18,45 @@ namespace coopdyna {
 namespace {
 constexpr const char* kOptionsPrefix = "gui-session ";
 constexpr const char* kRigOptionsPrefix = "rig-session ";
+
+// The maze-changed events of run `run` in events.log at or after `from` (a torn last line, as a
+// kill leaves it, is not read); throws ExperimentCheckpointError "FILE:LINE: ..." otherwise.
+std::vector<RecordedMazeChange> recordedMazeChanges(const QString& path, int run,
+                                                    const char* atKey, long from) {
+    std::vector<RecordedMazeChange> changes;
+    QFile file(path);
+    if (!file.exists()) return changes;
+    if (!file.open(QIODevice::ReadOnly))
+        throw ExperimentCheckpointError(path.toStdString() + ": " +
+                                        file.errorString().toStdString());
+    const QByteArray bytes = file.readAll();
+    const QList<QByteArray> lines = bytes.split('\n');
+    int lineRun = 0;
+    // The last element is what follows the last newline: empty, or a torn line.
+    for (qsizetype i = 0; i + 1 < lines.size(); ++i) {
+        QString problem;
+        const std::optional<SessionEventLine> line =
+            parseSessionEventLine(QString::fromUtf8(lines[i]), &problem);
+        if (!line)
+            throw ExperimentCheckpointError(path.toStdString() + ":" + std::to_string(i + 1) +
+                                            ": " + problem.toStdString());
+        const SessionEvent& e = line->event;
+        if (e.type == SessionEventType::Started || e.type == SessionEventType::SessionResumed)
+            lineRun = e.field(QStringLiteral("run")).toInt();
+        if (e.type != SessionEventType::MazeChanged || lineRun != run) continue;
+        const std::optional<RecordedMazeChange> change =
+            recordedMazeChange(e, QLatin1String(atKey), &problem);
+        if (!change)
+            throw ExperimentCheckpointError(path.toStdString() + ":" + std::to_string(i + 1) +
+                                            ": " + problem.toStdString());
+        if (change->at >= from) changes.push_back(*change);
+    }
+    std::stable_sort(changes.begin(), changes.end(),
+                     [](const RecordedMazeChange& a, const RecordedMazeChange& b) {
+                         return a.at < b.at;
+                     });
+    return changes;
+}
 
 std::optional<SessionKind> kindOfOptions(const std::string& options) {
     if (options.rfind(kOptionsPrefix, 0) == 0) return SessionKind::Grid;
@@ -125,6 +165,9 @@ std::optional<SessionResume> loadSessionResume(const QString& directory, QString
         r.legsBytes = legs.bytes;
         r.keptLegs = std::move(legs.legs);
         r.checkpointText = checkpoint.executor;
+        r.mazeChanges = recordedMazeChanges(dir.filePath(QStringLiteral("events.log")), r.run,
+                                            r.kind == SessionKind::Rig ? "decision" : "tick",
+                                            r.executor->ticks());
         return r;
     } catch (const std::exception& e) {
         // ExperimentCheckpointError, and the executor's own refusal of a maze or config.

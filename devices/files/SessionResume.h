@@ -5,6 +5,7 @@
 
 #include "experiment/ExperimentConfig.h"
 #include "experiment/GridExecutor.h"
+#include "files/MazeChangeEvent.h"
 #include "files/SessionRecorder.h"
 #include "grid/Maze.h"
 
@@ -46,6 +47,9 @@ struct SessionResume {
     std::string
         checkpointText; // the executor's checkpoint (a rig run restores its supervisor from it)
     std::string checkpointSource; // how its errors name it
+    // The run's maze changes that events.log records at or after the checkpoint's tick (grid) or
+    // decision (rig), in order: the resumed run applies them again at the same points.
+    std::vector<RecordedMazeChange> mazeChanges;
 };
 
 // Loads and checks `<dir>/checkpoint.txt`, `<dir>/run-N.maze` and `<dir>/legs.csv` (which must hold

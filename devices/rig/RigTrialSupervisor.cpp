@@ -247,6 +247,7 @@ void RigTrialSupervisor::restore(std::string_view checkpoint, const std::string&
     }
     std::fill(windowOpen_.begin(), windowOpen_.end(), 0); // the steps' windows end here
     restoreCheckpoint(team_, checkpoint, source);         // throws before changing anything
+    maze_ = team_.maze(); // the world as the checkpoint has it (with the changes up to it)
     for (auto& d : drives_)
         d = Drive{};
     for (auto& c : controllers_)
@@ -255,6 +256,17 @@ void RigTrialSupervisor::restore(std::string_view checkpoint, const std::string&
     placementAfterOutage_ = false;
     outage_ = false;
     misplaced_.clear();
+}
+
+void RigTrialSupervisor::changeMaze(const Maze& next) {
+    team_.changeMaze(next); // throws before changing anything
+    maze_ = team_.maze();
+}
+
+std::optional<Cell> RigTrialSupervisor::drivingTo(int r) const {
+    const Drive& drive = drives_[static_cast<std::size_t>(r)];
+    if (!drive.active) return std::nullopt;
+    return drive.target;
 }
 
 bool RigTrialSupervisor::inPlace(int r, const std::optional<Cell>& seenCell) const {
@@ -386,6 +398,7 @@ RigTrialSupervisor::updateHeld(double now, const std::vector<std::optional<Groun
     const bool driving =
         std::any_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.active; });
     if (!driving) {
+        if (beforeDecision) beforeDecision(*this);
         decide();
         decidedAt_ = Clock::now();
         stopWaitAtDecision_ = stopWait_;

@@ -160,6 +160,15 @@ public:
     // unseen), "robot 2 is in (3,4); place it in (5,6)" with cells as (row,col).
     const std::vector<std::string>& misplaced() const { return misplaced_; }
 
+    // Called on the caller's thread right before each decision (every robot stands in its
+    // cell): where the app changes the world (issue 29, changeMaze).
+    std::function<void(RigTrialSupervisor&)> beforeDecision;
+    // The world changes under the team (GridExecutor::changeMaze: the agents find out by
+    // sensing); the scene of the next decision is the new maze. Throws std::invalid_argument
+    // (nothing changes) where the executor refuses it.
+    void changeMaze(const Maze& next);
+    // The cell robot r (0-based) is driving into, if it is mid-step.
+    std::optional<Cell> drivingTo(int r) const;
     std::function<void(const LegRecord&)> onLegEnded;
     std::function<void(const TraceRecord&)> onTrace;
     std::function<void(PauseCause)> onPauseChanged;

@@ -1,5 +1,7 @@
 #include "experiment/GridExecutor.h"
 
+#include "grid/MazeChange.h"
+
 #include <algorithm>
 #include <stdexcept>
 #include <utility>
@@ -39,13 +41,6 @@ bool GridExecutor::finished() const {
                        [](const RobotRun& r) { return r.finished; });
 }
 
-namespace {
-
-std::string cellText(Cell c) {
-    return "(" + std::to_string(c.row) + ", " + std::to_string(c.col) + ")";
-}
-
-} // namespace
 
 std::optional<std::string> GridExecutor::fixedProblem(const Maze& next) const {
     if (next.rows() != maze_.rows() || next.cols() != maze_.cols())

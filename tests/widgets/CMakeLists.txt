@@ -1,5 +1,5 @@
 # GUI tests (QtTest), run offscreen.
-foreach(test MazeEditingTest ArenaPaintingTest EngineWorkerTest GuiOptionsTest MainWindowTest LearningCurvesTest RigStationTest
+foreach(test MazeEditingTest ArenaPaintingTest EngineWorkerTest MazeChangeDuringRunTest GuiOptionsTest MainWindowTest LearningCurvesTest RigStationTest
              WorldModelViewTest TrialControlsTest LensCalibrationDialogTest
              ScreenshotTest SessionResumeTest RigSessionLifecycleTest)
   add_executable(${test} ${test}.cpp)

@@ -96,36 +96,32 @@ private slots:
         QVERIFY(waitForState(states, EngineState::EmergencyStopped));
     }
 
-    void editingIsLockedWhileARunGoes() {
+    // While a run goes only obstacles and the goal may change (issue 29): the size, the homes and
+    // the undo of an edit of the size are refused with the reason, and allowed once it stops.
+    void onlyObstaclesAndTheGoalChangeWhileARunGoes() {
         MainWindow window(options(), paperMaze(), QString());
         window.show();
         QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
+        window.document().resize(7, 8); // before the run
         window.startOrResume();
         QVERIFY(waitForState(states, EngineState::Running));
-        QVERIFY(!window.arenaView()->editingEnabled());
+        QVERIFY(window.arenaView()->editingEnabled());
         const Maze before = window.document().maze();
-        window.document().beginStroke();
-        window.document().paintCell({1, 0}, true);
-        window.document().endStroke();
         window.document().resize(3, 3);
         QVERIFY(window.document().maze() == before);
-        window.engine().stop();
-        QVERIFY(waitForState(states, EngineState::Stopped));
-        // An edit made before the next run cannot be undone while that run goes.
-        window.document().setGoal({0, 7});
-        QCOMPARE(window.document().undoStack()->count(), 1);
-        window.startOrResume();
-        QVERIFY(waitForState(states, EngineState::Running));
+        QVERIFY2(window.banner()->text().contains(
+                     QStringLiteral("Only obstacles and the goal can change while a run is going")),
+                 qPrintable(window.banner()->text()));
+        window.document().setHome(1, {6, 0});
+        QVERIFY(window.document().maze() == before);
         window.activateWindow();
         QVERIFY(QTest::qWaitForWindowActive(&window));
         QTest::keyClick(window.arenaView(), Qt::Key_Z, Qt::ControlModifier);
-        QCOMPARE(window.document().maze().goal(), (Cell{0, 7}));
+        QCOMPARE(window.document().maze().rows(), 7); // the resize is not undone
         window.engine().stop();
         QVERIFY(waitForState(states, EngineState::Stopped));
         QTest::keyClick(window.arenaView(), Qt::Key_Z, Qt::ControlModifier); // now it undoes
-        QVERIFY(window.document().maze().goal() != (Cell{0, 7}));
-        QVERIFY(waitForState(states, EngineState::Stopped));
-        QVERIFY(window.arenaView()->editingEnabled());
+        QCOMPARE(window.document().maze().rows(), 6);
         window.document().resize(3, 3);
         QCOMPARE(window.document().maze().rows(), 3);
     }
@@ -190,9 +186,9 @@ private slots:
         QCOMPARE(status->runnerText(), QStringLiteral("grid executor"));
         QVERIFY(!status->runnerText().contains(QStringLiteral("rig")));
         QCOMPARE(status->cameraText(), QStringLiteral("camera: n/a"));
-        // The obstacle tool, chosen before the run (the tools are locked while it goes).
-        window.findChild<QAction*>(QStringLiteral("tool-obstacles"))->trigger();
-        QCOMPARE(window.arenaView()->tool(), MazeTool::Obstacle);
+        // The home tool, chosen before the run (homes are locked while it goes).
+        window.findChild<QAction*>(QStringLiteral("tool-home"))->trigger();
+        QCOMPARE(window.arenaView()->tool(), MazeTool::Home);
         window.stop(); // nothing to stop
         QVERIFY(window.banner()->text().contains(QStringLiteral("Nothing to stop")));
         QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
@@ -203,27 +199,105 @@ private slots:
         window.pause();
         QVERIFY(waitForState(states, EngineState::Paused));
         QCOMPARE(status->stateText(), QStringLiteral("paused by the operator"));
-        // A click with the obstacle tool on the locked maze: refused, with the reason.
+        // A click with the home tool while the run goes: refused, with the reason.
         const Maze before = window.document().maze();
         QTest::mouseClick(window.arenaView(), Qt::LeftButton, {},
                           window.arenaView()->rect().center());
         QVERIFY(window.document().maze() == before);
         QVERIFY(window.banner()->isVisible());
         QVERIFY2(window.banner()->text().contains(
-                     QStringLiteral("Cannot edit the maze while a run is going")),
+                     QStringLiteral("Only obstacles and the goal can change while a run is going")),
                  qPrintable(window.banner()->text()));
         window.stop();
         QVERIFY(waitForState(states, EngineState::Stopped));
         QCOMPARE(status->stateText(), QStringLiteral("stopped by the operator"));
         QVERIFY(!window.banner()->isActive(WindowCause::RefusedEdit));
         QVERIFY(!window.banner()->isVisible() ||
-                !window.banner()->text().contains(QStringLiteral("Cannot edit")));
+                !window.banner()->text().contains(QStringLiteral("Only obstacles")));
         window.startOrResume();
         QVERIFY(waitForState(states, EngineState::Running));
         window.emergencyStop();
         QVERIFY(waitForState(states, EngineState::EmergencyStopped));
         QVERIFY2(status->stateText().startsWith(QStringLiteral("E-STOP")),
                  qPrintable(status->stateText()));
+    }
+
+    // Issue 29: during a run the operator paints an obstacle; the run takes it at the next tick
+    // (the arena's team has it, events.log has it); an obstacle on a robot is refused naming the
+    // robot and the document stays; Undo takes the edit back in the run too.
+    void theMazeChangesDuringARunAndUndoChangesItBack() {
+        MainWindow window(options(), paperMaze(), QString());
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        window.findChild<QAction*>(QStringLiteral("tool-obstacles"))->trigger();
+        QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
+        QSignalSpy applied(&window.engine(), &TrialEngine::mazeChangeApplied);
+        window.startOrResume();
+        QVERIFY(waitForState(states, EngineState::Running));
+        window.pause();
+        QVERIFY(waitForState(states, EngineState::Paused));
+        const auto team = [&] { return window.arenaView()->team(); };
+        QVERIFY(QTest::qWaitFor(
+            [&] { return team() && team()->state == EngineState::Paused; }, 5000));
+        QVERIFY(window.findChild<QAction*>(QStringLiteral("tool-obstacles"))->isEnabled());
+        QVERIFY(!window.findChild<QAction*>(QStringLiteral("tool-home"))->isEnabled());
+        const auto occupied = [&](Cell c) {
+            for (const RobotSnapshot& r : team()->robots)
+                if (r.position == c) return true;
+            return false;
+        };
+        // A dead-end corner: blocking it closes no robot's way.
+        const Cell corner = occupied(Cell{0, 7}) ? Cell{5, 0} : Cell{0, 7};
+        const auto centreOf = [&](Cell c) {
+            const double s = window.arenaView()->maze().cellSide();
+            return window.arenaView()
+                ->groundToWidget()
+                .map(QPointF((c.col + 0.5) * s, (c.row + 0.5) * s))
+                .toPoint();
+        };
+        QTest::mouseClick(window.arenaView(), Qt::LeftButton, {}, centreOf(corner));
+        QVERIFY(window.document().maze().isObstacle(corner));
+        QVERIFY(!team()->maze.isObstacle(corner)); // not yet: at the next tick
+        const long tick = team()->tick;
+        window.engine().step();
+        QVERIFY(applied.wait(5000));
+        QCOMPARE(applied.at(0).at(0).toLongLong(), tick);
+        QVERIFY(QTest::qWaitFor([&] { return team()->maze.isObstacle(corner); }, 5000));
+        QVERIFY(team()->maze == window.document().maze());
+
+        // On a robot away from the homes and the goal (which are never painted): refused, naming
+        // it; the document is as it was.
+        const auto awayRobot = [&]() -> std::optional<RobotSnapshot> {
+            const Maze& m = window.document().maze();
+            for (const RobotSnapshot& r : team()->robots) {
+                bool marked = r.position == m.goal();
+                for (int h = 1; h <= kMaxMarkedHome; ++h)
+                    marked = marked || m.markedHome(h) == r.position;
+                if (!marked) return r;
+            }
+            return std::nullopt;
+        };
+        while (!awayRobot()) {
+            const long at = team()->tick;
+            window.engine().step();
+            QVERIFY(QTest::qWaitFor([&] { return team()->tick > at; }, 5000));
+        }
+        const Maze before = window.document().maze();
+        const RobotSnapshot robot = *awayRobot();
+        QTest::mouseClick(window.arenaView(), Qt::LeftButton, {}, centreOf(robot.position));
+        QVERIFY(window.document().maze() == before);
+        QVERIFY2(window.banner()->text().contains(
+                     QStringLiteral("robot %1 stands on it").arg(robot.id)),
+                 qPrintable(window.banner()->text()));
+
+        // Undo during the run: the corner is free again, in the document and then in the run.
+        window.findChild<QAction*>(QStringLiteral("edit-undo"))->trigger();
+        QVERIFY(!window.document().maze().isObstacle(corner));
+        window.engine().step();
+        QVERIFY(applied.wait(5000));
+        QVERIFY(QTest::qWaitFor([&] { return !team()->maze.isObstacle(corner); }, 5000));
+        window.stop();
+        QVERIFY(waitForState(states, EngineState::Stopped));
     }
 
     // File ▸ Open of a bad maze names it; a second bad one replaces that line (not stacked, not
@@ -733,7 +807,14 @@ private slots:
                          : 0;
             return n;
         };
-        QCOMPARE(lockedTools(), 4); // obstacles, erase, goal, home
+        QCOMPARE(lockedTools(), 1); // the home tool (obstacles, erase and goal stay, issue 29)
+        int runTools = 0;
+        for (const QAction* a : window.findChildren<QAction*>())
+            runTools += a->toolTip().contains(QStringLiteral("during a run: takes effect at the "
+                                                             "next decision"))
+                            ? 1
+                            : 0;
+        QCOMPARE(runTools, 3);
         window.stop();
         QVERIFY(waitForState(states, EngineState::Stopped));
         QVERIFY(!window.banner()->isActive(WindowCause::RefusedOpen));
