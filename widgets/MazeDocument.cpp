@@ -78,7 +78,7 @@ void MazeDocument::takeBack(const Maze& running) {
 }
 
 void MazeDocument::edit(const Maze& after, const QString& text) {
-    if (locked_ || after == maze_) return;
+    if (after == maze_) return;
     if (const QString why = runRefusal(after); !why.isEmpty()) {
         emit editRefused(why);
         return;
@@ -152,12 +152,11 @@ void MazeDocument::setName(const QString& name) {
 }
 
 void MazeDocument::beginStroke() {
-    if (locked_) return;
     strokeBefore_ = maze_;
 }
 
 void MazeDocument::paintCell(Cell cell, bool obstacle) {
-    if (locked_ || !strokeBefore_ || !maze_.contains(cell)) return;
+    if (!strokeBefore_ || !maze_.contains(cell)) return;
     // The goal and the homes stay free: paint around them.
     if (obstacle && cell == maze_.goal()) return;
     for (int r = 1; r <= kMaxMarkedHome; ++r)

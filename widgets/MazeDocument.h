@@ -26,7 +26,7 @@ public:
     void setPath(const QString& path);
     void markSaved() { undo_.setClean(); }
 
-    // Edits; each is one undo step. They do nothing while the document is locked (a trial runs).
+    // Edits; each is one undo step. While a run goes they are asked first (setRunGoing).
     void setGoal(Cell cell);
     void setHome(int robot, Cell cell);
     void resize(int rows, int cols);
@@ -38,9 +38,6 @@ public:
     void beginStroke();
     void paintCell(Cell cell, bool obstacle);
     void endStroke();
-
-    void setLocked(bool locked) { locked_ = locked; }
-    bool locked() const { return locked_; }
 
     // While a run is going only obstacles and the goal may change (issue 29), and each edit, undo
     // or redo is first asked of `check` (the maze it would give; a non-empty answer refuses it:
@@ -72,7 +69,6 @@ private:
     Maze maze_;
     QUndoStack undo_;
     QString path_;
-    bool locked_ = false;
     bool runGoing_ = false;
     std::function<QString(const Maze&)> runCheck_;
     std::optional<Maze> strokeBefore_;

@@ -48,7 +48,8 @@ QString checkTrialSetup(const Maze& maze, const ExperimentConfig& config) {
     return {};
 }
 
-QString checkRunChange(const Maze& current, const Maze& next, const std::vector<RobotCell>& robots) {
+QString checkRunChange(const Maze& current, const Maze& next,
+                       const std::vector<RobotCell>& robots) {
     const std::optional<MazeChange> change = mazeChange(current, next);
     if (!change)
         return QStringLiteral("only obstacles and the goal can change while a run is going");
@@ -343,8 +344,8 @@ void EngineWorker::applyDueChanges() {
     if (!done.replayError.isEmpty()) emit errorOccurred(RunCause::Resume, done.replayError);
     if (!done.refused.isEmpty()) emit mazeChangeRefused(done.refused, executor_->maze());
     if (!done.applied) return;
-    record(mazeChangedEvent(*done.applied, done.timing, QStringLiteral("tick"),
-                            executor_->ticks()));
+    record(
+        mazeChangedEvent(*done.applied, done.timing, QStringLiteral("tick"), executor_->ticks()));
     emit mazeChangeApplied(executor_->ticks(), mazeChangeText(*done.applied));
 }
 

@@ -425,7 +425,12 @@ void MainWindow::prepareRig() {
     rig_->prepare(setup);
 }
 
-MainWindow::~MainWindow() = default;
+MainWindow::~MainWindow() {
+    // The document's undo stack clears itself as it goes (indexChanged): not a maze edit to send
+    // to a run from a window half gone.
+    document_.undoStack()->disconnect(this);
+    document_.disconnect(this);
+}
 
 void MainWindow::startOrResume() {
     // state_ may lag the worker by a queued signal; the worker itself ignores a start while running
@@ -522,8 +527,8 @@ void MainWindow::onStateChanged(EngineState state) {
     arena_->setEditingEnabled(true);
     for (QAction* a : editActions_) {
         // The obstacle, erase and goal tools stay: the world may change during a run.
-        const bool runTool = tools_->actions().contains(a) && MazeTool(a->data().toInt()) !=
-                                                                  MazeTool::Home;
+        const bool runTool =
+            tools_->actions().contains(a) && MazeTool(a->data().toInt()) != MazeTool::Home;
         a->setEnabled(!active || runTool);
     }
     for (QWidget* w : editWidgets_)
@@ -532,15 +537,14 @@ void MainWindow::onStateChanged(EngineState state) {
     for (QAction* a : tools_->actions()) {
         const auto tool = MazeTool(a->data().toInt());
         const bool runEdit = tool != MazeTool::Home; // obstacles, erasing, the goal
-        a->setToolTip(!active || tool == MazeTool::None ? a->statusTip()
-                      : runEdit
-                          ? tr("%1 — during a run: takes effect %2")
-                                .arg(a->statusTip(),
-                                     changeTiming_ == MazeChangeTiming::NextDecision
-                                         ? tr("at the next decision")
-                                         : tr("when the team begins its next trial"))
-                          : tr("%1 — locked while a run is going: stop it (F8) first")
-                                .arg(a->statusTip()));
+        a->setToolTip(
+            !active || tool == MazeTool::None ? a->statusTip()
+            : runEdit
+                ? tr("%1 — during a run: takes effect %2")
+                      .arg(a->statusTip(), changeTiming_ == MazeChangeTiming::NextDecision
+                                               ? tr("at the next decision")
+                                               : tr("when the team begins its next trial"))
+                : tr("%1 — locked while a run is going: stop it (F8) first").arg(a->statusTip()));
     }
     // A refusal is about the state it was made in; E-STOP and operator pauses/stops say why in the
     // state label.

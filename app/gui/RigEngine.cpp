@@ -212,9 +212,9 @@ void RigEngine::attachMazeChanges(rig::RigTrialSupervisor& supervisor,
         changes_->schedule.clear();
         if (resume) changes_->schedule.setReplay(resume->mazeChanges);
     }
-    supervisor.beforeDecision = [this, changes = changes_, run = resume ? resume->run
-                                                                          : session_->run() + 1](
-                                    rig::RigTrialSupervisor& s) {
+    supervisor.beforeDecision = [this, changes = changes_,
+                                 run = resume ? resume->run
+                                              : session_->run() + 1](rig::RigTrialSupervisor& s) {
         MazeChangeSchedule::Outcome done;
         {
             const std::lock_guard lock(changes->mutex);

@@ -32,7 +32,8 @@ QString mazeChangeText(const MazeChange& change) {
     if (!change.blocked.empty()) parts << cellList(change.blocked) + QStringLiteral(" blocked");
     if (!change.freed.empty()) parts << cellList(change.freed) + QStringLiteral(" freed");
     if (change.goal)
-        parts << QStringLiteral("the goal moved to ") + QString::fromStdString(cellText(*change.goal));
+        parts << QStringLiteral("the goal moved to ") +
+                     QString::fromStdString(cellText(*change.goal));
     return parts.isEmpty() ? QStringLiteral("nothing changed") : parts.join(QStringLiteral(", "));
 }
 
@@ -58,7 +59,8 @@ std::optional<RecordedMazeChange> recordedMazeChange(const SessionEvent& event,
         if (error) *error = what;
         return std::nullopt;
     };
-    if (event.type != SessionEventType::MazeChanged) return fail(QStringLiteral("not maze-changed"));
+    if (event.type != SessionEventType::MazeChanged)
+        return fail(QStringLiteral("not maze-changed"));
     RecordedMazeChange recorded;
     bool ok = false;
     recorded.at = event.field(atKey).toLong(&ok);
@@ -73,9 +75,10 @@ std::optional<RecordedMazeChange> recordedMazeChange(const SessionEvent& event,
         if (key == std::string_view("blocked")) recorded.change.blocked = *cells;
         if (key == std::string_view("freed")) recorded.change.freed = *cells;
         if (key == std::string_view("goal")) {
-            if (cells->size() > 1) return fail(QStringLiteral("maze-changed goal=%1 names more "
-                                                              "than one cell")
-                                                   .arg(word));
+            if (cells->size() > 1)
+                return fail(QStringLiteral("maze-changed goal=%1 names more "
+                                           "than one cell")
+                                .arg(word));
             if (!cells->empty()) recorded.change.goal = cells->front();
         }
     }

@@ -7,11 +7,11 @@
 #include "files/SessionRecorder.h"
 
 #include <QDir>
-#include <algorithm>
 #include <QFile>
 #include <QFileInfo>
 #include <QJsonDocument>
 #include <QUrl>
+#include <algorithm>
 
 namespace coopdyna {
 
@@ -21,8 +21,8 @@ constexpr const char* kRigOptionsPrefix = "rig-session ";
 
 // The maze-changed events of run `run` in events.log at or after `from` (a torn last line, as a
 // kill leaves it, is not read); throws ExperimentCheckpointError "FILE:LINE: ..." otherwise.
-std::vector<RecordedMazeChange> recordedMazeChanges(const QString& path, int run,
-                                                    const char* atKey, long from) {
+std::vector<RecordedMazeChange> recordedMazeChanges(const QString& path, int run, const char* atKey,
+                                                    long from) {
     std::vector<RecordedMazeChange> changes;
     QFile file(path);
     if (!file.exists()) return changes;
@@ -51,10 +51,9 @@ std::vector<RecordedMazeChange> recordedMazeChanges(const QString& path, int run
                                             ": " + problem.toStdString());
         if (change->at >= from) changes.push_back(*change);
     }
-    std::stable_sort(changes.begin(), changes.end(),
-                     [](const RecordedMazeChange& a, const RecordedMazeChange& b) {
-                         return a.at < b.at;
-                     });
+    std::stable_sort(
+        changes.begin(), changes.end(),
+        [](const RecordedMazeChange& a, const RecordedMazeChange& b) { return a.at < b.at; });
     return changes;
 }
 

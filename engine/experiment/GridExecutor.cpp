@@ -41,7 +41,6 @@ bool GridExecutor::finished() const {
                        [](const RobotRun& r) { return r.finished; });
 }
 
-
 std::optional<std::string> GridExecutor::fixedProblem(const Maze& next) const {
     if (next.rows() != maze_.rows() || next.cols() != maze_.cols())
         return "the new maze is " + std::to_string(next.rows()) + " x " +

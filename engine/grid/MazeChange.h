@@ -11,9 +11,9 @@
 namespace coopdyna {
 
 struct MazeChange {
-    std::vector<Cell> blocked;  // free before, obstacles after (row-major)
-    std::vector<Cell> freed;    // obstacles before, free after (row-major)
-    std::optional<Cell> goal;   // the goal moved here
+    std::vector<Cell> blocked; // free before, obstacles after (row-major)
+    std::vector<Cell> freed;   // obstacles before, free after (row-major)
+    std::optional<Cell> goal;  // the goal moved here
     bool empty() const { return blocked.empty() && freed.empty() && !goal; }
     friend bool operator==(const MazeChange&, const MazeChange&) = default;
 };

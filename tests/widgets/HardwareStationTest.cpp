@@ -217,6 +217,21 @@ private slots:
                                          *window.arenaView()->team()->robots[0].tracked &&
                                          *window.arenaView()->team()->robots[0].linkUp,
                                      15000);
+            // Issue 29 on the hardware rig: an obstacle painted in the virtual maze while the
+            // robot drives takes effect at its next decision.
+            QSignalSpy applied(&window.rig(), &RigEngine::mazeChangeApplied);
+            window.findChild<QAction*>(QStringLiteral("tool-obstacles"))->trigger();
+            const TeamSnapshotPtr now = window.arenaView()->team();
+            const RobotSnapshot& robot = now->robots[0];
+            const Cell corner = robot.position == Cell{0, 7} || robot.drivingTo == Cell{0, 7}
+                                    ? Cell{5, 0}
+                                    : Cell{0, 7};
+            window.document().beginStroke();
+            window.document().paintCell(corner, true);
+            window.document().endStroke();
+            QVERIFY(window.document().maze().isObstacle(corner));
+            QVERIFY(applied.wait(15000));
+            QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->maze.isObstacle(corner), 5000);
             QSignalSpy estop(&window.rig(), &RigEngine::emergencyStopRequested);
             window.emergencyStop();
             QCOMPARE(estop.count(), 1);
@@ -239,6 +254,8 @@ private slots:
             const qsizetype started = log.indexOf(QStringLiteral("rig: hardware"));
             QVERIFY2(started >= 0, qPrintable(log));
             QVERIFY2(log.indexOf(QStringLiteral("E-STOP"), started) > started, qPrintable(log));
+            QVERIFY2(log.indexOf(QStringLiteral("maze-changed decision="), started) > started,
+                     qPrintable(log));
         }
         sim.terminate();
         if (!sim.waitForFinished(3000)) sim.kill();

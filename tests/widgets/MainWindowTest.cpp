@@ -237,8 +237,8 @@ private slots:
         window.pause();
         QVERIFY(waitForState(states, EngineState::Paused));
         const auto team = [&] { return window.arenaView()->team(); };
-        QVERIFY(QTest::qWaitFor(
-            [&] { return team() && team()->state == EngineState::Paused; }, 5000));
+        QVERIFY(
+            QTest::qWaitFor([&] { return team() && team()->state == EngineState::Paused; }, 5000));
         QVERIFY(window.findChild<QAction*>(QStringLiteral("tool-obstacles"))->isEnabled());
         QVERIFY(!window.findChild<QAction*>(QStringLiteral("tool-home"))->isEnabled());
         const auto occupied = [&](Cell c) {
@@ -286,9 +286,9 @@ private slots:
         const RobotSnapshot robot = *awayRobot();
         QTest::mouseClick(window.arenaView(), Qt::LeftButton, {}, centreOf(robot.position));
         QVERIFY(window.document().maze() == before);
-        QVERIFY2(window.banner()->text().contains(
-                     QStringLiteral("robot %1 stands on it").arg(robot.id)),
-                 qPrintable(window.banner()->text()));
+        QVERIFY2(
+            window.banner()->text().contains(QStringLiteral("robot %1 stands on it").arg(robot.id)),
+            qPrintable(window.banner()->text()));
 
         // Undo during the run: the corner is free again, in the document and then in the run.
         window.findChild<QAction*>(QStringLiteral("edit-undo"))->trigger();

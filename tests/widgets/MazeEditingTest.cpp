@@ -31,7 +31,7 @@ private slots:
         Maze m(5, 6, 0.25);
         m.setGoal({4, 5});
         m.setMarkedHome(1, Cell{0, 0});
-        document_.setLocked(false);
+        document_.setRunGoing(false);
         document_.reset(m, QString());
         view_ = std::make_unique<ArenaView>();
         view_->resize(600, 500);
@@ -83,16 +83,52 @@ private slots:
         QCOMPARE(document_.maze().goal(), (Cell{4, 5}));
     }
 
-    void editingIsLockedWhileATrialRuns() {
+    // While a run goes (issue 29): obstacles and the goal change, each edit asked of the run's
+    // check first; the size and the homes are refused with the reason; an undo or redo the run
+    // cannot take is refused too; takeBack returns the document to the run's world.
+    void whileARunGoesOnlyWhatTheRunTakesChanges() {
+        QStringList asked;
+        QString answer;
+        document_.setRunGoing(true, [&](const Maze& after) {
+            asked << QString::number(after.isObstacle({1, 1}));
+            return answer;
+        });
+        QSignalSpy refused(&document_, &MazeDocument::editRefused);
         const Maze before = document_.maze();
-        document_.setLocked(true);
-        view_->setEditingEnabled(false);
+        document_.resize(9, 9);
+        document_.setHome(1, {2, 2});
+        QVERIFY(document_.maze() == before);
+        QCOMPARE(refused.count(), 2);
+        QVERIFY(refused.at(0).at(0).toString().startsWith("Only obstacles and the goal"));
+        QVERIFY(asked.isEmpty()); // refused before the run is asked
+        // A stroke the run refuses: its painted cells are taken back, nothing to undo.
+        answer = QStringLiteral("robot 1 stands on it");
         view_->setTool(MazeTool::Obstacle);
         QTest::mouseClick(view_.get(), Qt::LeftButton, {}, centreOf(*view_, {1, 1}));
-        document_.resize(9, 9);
-        document_.setGoal({0, 3});
         QVERIFY(document_.maze() == before);
         QCOMPARE(document_.undoStack()->count(), 0);
+        QCOMPARE(refused.last().at(0).toString(), answer);
+        // One it takes: one undo step; its undo is asked too.
+        answer.clear();
+        QTest::mouseClick(view_.get(), Qt::LeftButton, {}, centreOf(*view_, {1, 1}));
+        QVERIFY(document_.maze().isObstacle({1, 1}));
+        QCOMPARE(document_.undoStack()->count(), 1);
+        answer = QStringLiteral("not now");
+        document_.undo();
+        QVERIFY(document_.maze().isObstacle({1, 1}));
+        QCOMPARE(refused.last().at(0).toString(), answer);
+        answer.clear();
+        document_.undo();
+        QVERIFY(!document_.maze().isObstacle({1, 1}));
+        document_.redo();
+        QVERIFY(document_.maze().isObstacle({1, 1}));
+        // The run refused it after all (the team moved): back to the run's world, by its undo.
+        document_.takeBack(before);
+        QVERIFY(document_.maze() == before);
+        QCOMPARE(document_.undoStack()->index(), 0);
+        document_.setRunGoing(false);
+        document_.resize(9, 9);
+        QCOMPARE(document_.maze().rows(), 9);
     }
 
     void resizeKeepsWhatFitsAndUndoes() {

@@ -6,6 +6,7 @@
 #include "StationCameraPoseSource.h"
 #include "experiment/Checkpoint.h"
 #include "files/ExperimentCheckpointFile.h"
+#include "files/MazeChangeEvent.h"
 #include "files/MazeFile.h"
 #include "files/SessionEventLog.h"
 #include "files/SessionResume.h"
@@ -73,9 +74,12 @@ public:
     std::optional<CameraGroundMap> ownCalibration(const Maze& maze) const override {
         return CameraGroundMap(stationCameraHomography(maze));
     }
+    // As update() does: the app's hook right before each decision, then the decision.
     void decide(int decisions) {
-        for (int i = 0; i < decisions && !supervisor->finished(); ++i)
+        for (int i = 0; i < decisions && !supervisor->finished(); ++i) {
+            if (supervisor->beforeDecision) supervisor->beforeDecision(*supervisor);
             supervisor->mutableTeam().tick();
+        }
     }
 };
 
@@ -174,6 +178,65 @@ private slots:
         const ExperimentCheckpoint again = loadExperimentCheckpoint(sessionCheckpointPath(dir));
         QCOMPARE(again.cappedLegs, cappedBefore + cappedAfter);
         QCOMPARE(again.csvRows, long(legsBefore + legs.count()));
+    }
+
+    // Issue 29 on a rig session: the operator's edit takes effect right before the next decision
+    // (every robot in its cell), is recorded with that decision, and a session killed with only
+    // the start's checkpoint resumes with the change applied again at the same decision: the
+    // legs are the uninterrupted session's, byte for byte, and the change is not recorded twice.
+    void aMazeChangeTakesEffectBeforeADecisionAndIsReplayedOnResume() {
+        const QString dir = tmp_.filePath(QStringLiteral("changed"));
+        const QString killed = tmp_.filePath(QStringLiteral("changed-killed"));
+        Maze opened = corridorMaze();
+        opened.setObstacle({1, 1}, false);
+        opened.setObstacle({2, 2}, false);
+        constexpr int kTotal = 40;
+        {
+            auto owned = std::make_unique<ScriptedRig>();
+            ScriptedRig* rig = owned.get();
+            RigEngine engine(threeRobots(), std::move(owned));
+            QSignalSpy applied(&engine, &RigEngine::mazeChangeApplied);
+            engine.prepare(RigSetup{TrialSetup{corridorMaze(), shortLegs(), dir}, {}, {}});
+            engine.start();
+            rig->decide(3);
+            engine.changeMaze({opened, MazeChangeTiming::NextDecision});
+            QVERIFY(rig->supervisor->maze() == corridorMaze()); // not before the decision
+            rig->decide(1);
+            QVERIFY(rig->supervisor->maze() == opened);
+            QVERIFY(rig->supervisor->team().maze() == opened);
+            QTRY_COMPARE(applied.count(), 1);
+            QCOMPARE(applied.at(0).at(0).toLongLong(), 3LL);
+            engine.flushRecording();
+            QVERIFY(fileBytes(QDir(dir).filePath(QStringLiteral("events.log")))
+                        .contains("maze-changed decision=3 when=next-decision blocked=_ "
+                                  "freed=1,1;2,2 goal=_"));
+            // What a kill leaves now: the start's checkpoint and the change after it.
+            QDir().mkpath(killed);
+            for (const QString& f : QDir(dir).entryList(QDir::Files))
+                QFile::copy(QDir(dir).filePath(f), QDir(killed).filePath(f));
+            rig->decide(kTotal - 4);
+            engine.flushRecording();
+        }
+        auto owned = std::make_unique<ScriptedRig>();
+        ScriptedRig* rig = owned.get();
+        RigEngine engine(threeRobots(), std::move(owned));
+        QSignalSpy resumed(&engine, &RigEngine::sessionResumed);
+        engine.resumeSession(killed);
+        QTRY_COMPARE(resumed.count(), 1);
+        QCOMPARE(rig->startedAt, 0L);
+        QVERIFY(resumed.first().at(0).value<TrialSetup>().maze == corridorMaze());
+        rig->decide(3);
+        QVERIFY(rig->supervisor->maze() == corridorMaze());
+        rig->decide(1);
+        QVERIFY(rig->supervisor->maze() == opened); // replayed at decision 3
+        rig->decide(kTotal - 4);
+        engine.flushRecording();
+        QCOMPARE(fileBytes(QDir(killed).filePath(QStringLiteral("legs.csv"))),
+                 fileBytes(QDir(dir).filePath(QStringLiteral("legs.csv"))));
+        QCOMPARE(
+            fileBytes(QDir(killed).filePath(QStringLiteral("events.log"))).count("maze-changed"),
+            1);
+        engine.stop();
     }
 
     // The start of a run is checkpointed from a fresh team made on the recorder thread: the same

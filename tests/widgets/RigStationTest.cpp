@@ -11,6 +11,7 @@
 #include "files/MazeFile.h"
 #include "files/SessionEventLog.h"
 #include "support/EventLoopProbe.h"
+#include "support/FileBytes.h"
 #include "support/TestSettings.h"
 #include "vision/CalibrationFile.h"
 
@@ -29,6 +30,7 @@
 #include <vector>
 
 using namespace coopdyna;
+using coopdyna::testing::fileBytes;
 
 namespace {
 
@@ -296,6 +298,43 @@ private slots:
 
     // The rate column is each robot's own fresh-pose (closed-loop control) rate: a robot whose
     // marker is found in only one frame of three shows about a third of the other's rate.
+    // Issue 29 on the simulated rig: an obstacle painted while the team drives takes effect at a
+    // decision (RigEngine's hook on the rig's thread), and the arena's team has it.
+    void theMazeChangesOnTheSimulatedRigWhileTheTeamDrives() {
+        MainWindow window(options(), paperMaze(), QString());
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        window.findChild<QAction*>(QStringLiteral("tool-obstacles"))->trigger();
+        QSignalSpy applied(&window.rig(), &RigEngine::mazeChangeApplied);
+        window.startOrResume();
+        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        const auto team = [&] { return window.arenaView()->team(); };
+        QTRY_VERIFY_WITH_TIMEOUT(team() && team()->state == EngineState::Running, 10000);
+        const auto claimed = [&](Cell c) {
+            for (const RobotSnapshot& r : team()->robots)
+                if (r.position == c || r.drivingTo == c) return true;
+            return false;
+        };
+        const Cell corner = claimed(Cell{0, 7}) ? Cell{5, 0} : Cell{0, 7};
+        const double side = window.arenaView()->maze().cellSide();
+        const QPoint at = window.arenaView()
+                              ->groundToWidget()
+                              .map(QPointF((corner.col + 0.5) * side, (corner.row + 0.5) * side))
+                              .toPoint();
+        QTest::mouseClick(window.arenaView(), Qt::LeftButton, {}, at);
+        QVERIFY(window.document().maze().isObstacle(corner));
+        QVERIFY(applied.wait(10000));
+        QTRY_VERIFY_WITH_TIMEOUT(team()->maze.isObstacle(corner), 5000);
+        QVERIFY(team()->maze == window.document().maze());
+        window.rig().flushRecording();
+        const QByteArray events =
+            fileBytes(QDir(window.sessionDirectory()).filePath(QStringLiteral("events.log")));
+        QVERIFY2(events.contains(QByteArray("blocked=") + QByteArray::number(corner.row) + ',' +
+                                 QByteArray::number(corner.col)),
+                 events.constData());
+        window.stop();
+    }
+
     void rateColumnShowsEachRobotsOwnRate() {
         MainWindow window(options(), paperMaze(), QString());
         window.show();

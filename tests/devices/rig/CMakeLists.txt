@@ -7,6 +7,7 @@ add_executable(rig_tests
   RigConfigFileTest.cpp
   ExperimentConfigJsonTest.cpp
   SessionEventLogTest.cpp
+  MazeChangeEventTest.cpp
   RigAutoPlanningTest.cpp
 )
 target_link_libraries(rig_tests PRIVATE coopdyna_rig GTest::gtest_main)
