@@ -9,6 +9,7 @@ bool isRefusal(WindowCause cause) {
     case WindowCause::RefusedPause:
     case WindowCause::RefusedStop:
     case WindowCause::RefusedCalibrate:
+    case WindowCause::RefusedStart:
         return true;
     default:
         return false;
@@ -47,6 +48,8 @@ const char* windowCauseKey(WindowCause cause) {
         return "refused-stop";
     case WindowCause::RefusedCalibrate:
         return "refused-calibrate";
+    case WindowCause::RefusedStart:
+        return "refused-start";
     }
     return "?";
 }

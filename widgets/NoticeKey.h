@@ -28,6 +28,7 @@ enum class WindowCause {
     RefusedPause,
     RefusedStop,
     RefusedCalibrate,
+    RefusedStart, // Start while a latched E-STOP holds the run (release it, or Stop)
 };
 
 inline constexpr WindowCause kAllWindowCauses[] = {
@@ -35,7 +36,8 @@ inline constexpr WindowCause kAllWindowCauses[] = {
     WindowCause::MazeFile,         WindowCause::MazeSave,        WindowCause::Export,
     WindowCause::CalibrationFile,  WindowCause::CalibrationSave, WindowCause::RefusedEdit,
     WindowCause::RefusedOpen,      WindowCause::RefusedPause,    WindowCause::RefusedStop,
-    WindowCause::RefusedCalibrate, WindowCause::LearnedKept,     WindowCause::RunSummary};
+    WindowCause::RefusedCalibrate, WindowCause::LearnedKept,     WindowCause::RunSummary,
+    WindowCause::RefusedStart};
 
 bool isRefusal(WindowCause cause);
 // For the log: "maze-file", "refused-stop" (stable, like runCauseKey's).

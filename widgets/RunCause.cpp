@@ -56,7 +56,8 @@ QString runCauseMessage(const RunCauseNotice& notice) {
         return detail.isEmpty() ? QObject::tr("Waiting until every robot stands in its cell")
                                 : detail;
     case RunCause::EmergencyStop:
-        return QObject::tr("E-STOP: every robot is stopped; Start begins a new run");
+        return QObject::tr("E-STOP: every robot is stopped and the run is held; Release E-STOP… "
+                           "continues it from where it stood, Stop (F8) ends it");
     default:
         return runCauseTitle(notice.cause);
     }

@@ -160,6 +160,11 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     grid->addWidget(step_, 4, 0);
     grid->addWidget(stop_, 4, 1);
     grid->addWidget(estop_, 5, 0, 1, 2);
+    release_ = new QPushButton(tr("Release E-STOP…"));
+    release_->setObjectName(QStringLiteral("release-estop"));
+    release_->setToolTip(tr("The E-STOP holds the run: release it (asks first) and the run goes on "
+                            "from where it stood; Stop (F8) ends it instead"));
+    grid->addWidget(release_, 6, 0, 1, 2);
     layout->addWidget(run);
     layout->addStretch(1);
 
@@ -168,6 +173,7 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     connect(step_, &QPushButton::clicked, this, &TrialControlsPanel::stepClicked);
     connect(stop_, &QPushButton::clicked, this, &TrialControlsPanel::stopClicked);
     connect(estop_, &QPushButton::clicked, this, &TrialControlsPanel::emergencyStopClicked);
+    connect(release_, &QPushButton::clicked, this, &TrialControlsPanel::releaseClicked);
     connect(speed_, &QComboBox::currentIndexChanged, this,
             [this] { emit speedChanged(ticksPerSecond()); });
     connect(mode_, &QComboBox::currentIndexChanged, this,
@@ -456,19 +462,21 @@ void TrialControlsPanel::setTicksPerSecond(double tps) {
     speed_->setCurrentIndex(best);
 }
 
-void TrialControlsPanel::setEngineState(EngineState state) {
-    const bool active = state == EngineState::Running || state == EngineState::Paused;
+void TrialControlsPanel::setEngineState(EngineState state, bool held) {
+    const bool active = state == EngineState::Running || state == EngineState::Paused || held;
     parameters_->setEnabled(!active);
     runner_->setEnabled(!active);
     // Greyed, and saying why (a disabled widget still shows its tooltip).
     const QString locked = tr("Locked while a run is going: stop it (F8) to change this");
     parameters_->setToolTip(active ? locked : QString());
     runner_->setToolTip(active ? locked : tr("Where the trials run"));
-    start_->setEnabled(state != EngineState::Running);
+    start_->setEnabled(state != EngineState::Running && !held);
     start_->setText(state == EngineState::Paused ? tr("Resume") : tr("Start"));
     pause_->setEnabled(state == EngineState::Running);
-    step_->setEnabled(state != EngineState::Running);
+    step_->setEnabled(state != EngineState::Running && !held);
     stop_->setEnabled(active);
+    release_->setVisible(held);
+    release_->setEnabled(held);
     updateModeDependents();
 }
 

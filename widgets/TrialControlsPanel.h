@@ -30,11 +30,14 @@ public:
     // Ticks per second; 0 means as fast as possible.
     double ticksPerSecond() const;
     void setTicksPerSecond(double tps);
-    void setEngineState(EngineState state);
+    // `held`: a latched E-STOP holds the run (Release continues it, Stop ends it, Start waits).
+    void setEngineState(EngineState state, bool held = false);
     // The maze's size, for the effective value of `γ auto` (1 - 1/(rows + cols), at least 0.9).
     void setMazeShape(int rows, int cols);
 
     QPushButton* emergencyStopButton() const { return estop_; }
+    QPushButton* releaseButton() const { return release_; }
+    QPushButton* startButton() const { return start_; }
 
     // The rules preset the settings match: "Project", "Paper (literal)" or "Custom" (the
     // combo's text; docs/paper-fidelity.md).
@@ -56,6 +59,7 @@ signals:
     void stepClicked();
     void stopClicked();
     void emergencyStopClicked();
+    void releaseClicked();
     void speedChanged(double ticksPerSecond);
     void robotsChanged(int robots);
     void runnerChanged(coopdyna::TrialControlsPanel::Runner runner);
@@ -107,6 +111,7 @@ private:
     QPushButton* step_;
     QPushButton* stop_;
     QPushButton* estop_;
+    QPushButton* release_;
 };
 
 } // namespace coopdyna

@@ -182,7 +182,7 @@ void EngineWorker::checkpoint(bool force) {
 }
 
 void EngineWorker::start() {
-    if (state_ == EngineState::Running) return;
+    if (state_ == EngineState::Running || latched_) return; // a latched E-STOP is released only
     if (state_ == EngineState::Paused) {
         record(sessionEvent(SessionEventType::Resumed, RunCause::OperatorPause, tr("resumed"))
                    .with("tick", executor_->ticks()));
@@ -284,7 +284,7 @@ void EngineWorker::pause() {
 }
 
 void EngineWorker::step() {
-    if (state_ == EngineState::Running) return;
+    if (state_ == EngineState::Running || latched_) return;
     if (state_ != EngineState::Paused) {
         if (!beginRun()) return;
         setState(EngineState::Paused);
@@ -300,6 +300,7 @@ void EngineWorker::step() {
 
 void EngineWorker::stop() {
     if (!active()) return;
+    latched_ = false;
     timer_->stop();
     checkpoint(true);
     record(sessionEvent(SessionEventType::Stopped, RunCause::OperatorStop,
@@ -309,19 +310,48 @@ void EngineWorker::stop() {
     publish();
 }
 
+// The E-STOP latches (issue 27): a run going or paused is held, with its executor, until the
+// operator releases it (releaseEmergencyStop: the run goes on from the tick it stood at) or stops
+// it. Without a run it only says so.
 void EngineWorker::emergencyStop() {
     timer_->stop();
     abort_->store(false);
     qCWarning(lcEngine) << "E-STOP";
-    const bool wasActive = active();
-    SessionEvent estop =
-        sessionEvent(SessionEventType::Stopped, RunCause::EmergencyStop,
-                     executor_ ? tr("E-STOP at tick %1").arg(executor_->ticks()) : tr("E-STOP"));
-    record(executor_ ? estop.with("tick", executor_->ticks()) : estop);
+    if (state_ == EngineState::EmergencyStopped) return; // latched already
+    const bool holds = active();
+    latched_ = holds;
+    stateBeforeStop_ = state_;
+    if (holds) {
+        record(sessionEvent(SessionEventType::Paused, RunCause::EmergencyStop,
+                            tr("E-STOP at tick %1: the run is held until the E-STOP is released")
+                                .arg(executor_->ticks()))
+                   .with("tick", executor_->ticks()));
+    } else {
+        record(sessionEvent(SessionEventType::Stopped, RunCause::EmergencyStop, tr("E-STOP")));
+    }
     setState(EngineState::EmergencyStopped);
     emit emergencyStopped();
-    if (wasActive) checkpoint(true); // after the stop is announced: a big checkpoint takes a while
+    if (holds) checkpoint(true); // after the stop is announced: a big checkpoint takes a while
     if (executor_) publish();
+}
+
+void EngineWorker::releaseEmergencyStop() {
+    if (state_ != EngineState::EmergencyStopped) return;
+    if (!latched_) { // nothing was held: back to what the window showed
+        setState(stateBeforeStop_);
+        if (executor_) publish();
+        return;
+    }
+    latched_ = false;
+    record(sessionEvent(SessionEventType::Resumed, RunCause::EmergencyStop,
+                        tr("E-STOP released at tick %1: the run goes on").arg(executor_->ticks()))
+               .with("tick", executor_->ticks()));
+    if (executor_->finished()) {
+        setState(EngineState::Finished);
+        publish();
+        return;
+    }
+    beginRunning();
 }
 
 void EngineWorker::changeMaze(const MazeChangeRequest& request) {

@@ -37,6 +37,9 @@ public slots:
     void step();
     void stop();
     void emergencyStop();
+    // Releases a latched E-STOP: the held run goes on from the tick it stood at ("resumed
+    // cause=estop" in events.log); Start and Step do nothing while it is latched.
+    void releaseEmergencyStop();
     // Ticks per second; <= 0: as fast as possible.
     void setTicksPerSecond(double ticksPerSecond);
     // Continues the run recorded in `sessionDirectory` from its checkpoint (SessionResume.h) and
@@ -85,7 +88,10 @@ private:
     void restartClock();
     void record(const SessionEvent& event) { session_->record(event); }
     void recordFinished();
-    bool active() const { return state_ == EngineState::Running || state_ == EngineState::Paused; }
+    // A run is going, paused, or held by a latched E-STOP.
+    bool active() const {
+        return state_ == EngineState::Running || state_ == EngineState::Paused || latched_;
+    }
 
     std::shared_ptr<std::atomic<bool>> abort_;
     QTimer* timer_; // a child: it moves to the engine thread with the worker
@@ -98,6 +104,8 @@ private:
     QElapsedTimer checkpointClock_;
     std::vector<double> headings_;
     EngineState state_ = EngineState::Idle;
+    bool latched_ = false; // the E-STOP holds a run (releaseEmergencyStop continues it)
+    EngineState stateBeforeStop_ = EngineState::Idle;
     double ticksPerSecond_ = 20;
 
     QElapsedTimer clock_; // since the last start / resume / speed change

@@ -174,6 +174,8 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     connect(controls_, &TrialControlsPanel::pauseClicked, this, &MainWindow::pause);
     connect(controls_, &TrialControlsPanel::stopClicked, this, &MainWindow::stop);
     connect(controls_, &TrialControlsPanel::emergencyStopClicked, this, &MainWindow::emergencyStop);
+    connect(controls_, &TrialControlsPanel::releaseClicked, this,
+            &MainWindow::releaseEmergencyStop);
     connect(controls_, &TrialControlsPanel::stepClicked, this, [this] {
         if (state_ != EngineState::Paused) {
             if (state_ != EngineState::Running && !confirmRunLoss(RunLoss::NewStart)) return;
@@ -355,7 +357,7 @@ void MainWindow::pause() {
 
 void MainWindow::stop() {
     const EngineState s = onRig() ? rig_->state() : engine_.state();
-    if (s != EngineState::Running && s != EngineState::Paused) {
+    if (s != EngineState::Running && s != EngineState::Paused && !latched_) {
         refuse(WindowCause::RefusedStop, tr("Nothing to stop: no trial is running"));
         return;
     }
@@ -432,7 +434,32 @@ MainWindow::~MainWindow() {
     document_.disconnect(this);
 }
 
+void MainWindow::releaseEmergencyStop() {
+    if (!latched_) {
+        refuse(WindowCause::RefusedStart, tr("Nothing to release: no E-STOP holds a run"));
+        return;
+    }
+    if (!ask(tr("Release the E-STOP"),
+             tr("The robots will drive again: run %1 goes on from where it stood. Is the arena "
+                "clear?")
+                 .arg(runNumber_),
+             tr("Release and go on")))
+        return;
+    if (onRig())
+        rig_->releaseEmergencyStop();
+    else
+        engine_.releaseEmergencyStop();
+    statusBar()->showMessage(tr("E-STOP released: run %1 goes on").arg(runNumber_), 8000);
+}
+
 void MainWindow::startOrResume() {
+    if (latched_) {
+        refuse(WindowCause::RefusedStart,
+               tr("The E-STOP holds run %1: release it (Release E-STOP…) to go on, or Stop it (F8) "
+                  "to end it")
+                   .arg(runNumber_));
+        return;
+    }
     // state_ may lag the worker by a queued signal; the worker itself ignores a start while running
     // and resumes a paused run whatever setup comes with the request (a setup is for new runs).
     if (state_ != EngineState::Paused && state_ != EngineState::Running) {
@@ -499,7 +526,9 @@ void MainWindow::emergencyStop() {
     // Both: the rig's radio and supervisor at once, and the grid executor.
     rig_->emergencyStop();
     engine_.emergencyStop();
-    statusBar()->showMessage(tr("E-STOP: all robots stopped"), 10000);
+    statusBar()->showMessage(tr("E-STOP: all robots stopped; the run is held until you release "
+                                "it (Release E-STOP…) or stop it (F8)"),
+                             10000);
 }
 
 void MainWindow::reportError(const NoticeKey& cause, const QString& message) {
@@ -519,7 +548,10 @@ void MainWindow::clearCause(RunCause cause) {
 
 void MainWindow::onStateChanged(EngineState state) {
     state_ = state;
-    const bool active = state == EngineState::Running || state == EngineState::Paused;
+    latched_ = state == EngineState::EmergencyStopped &&
+               (onRig() ? rig_->emergencyStopLatched() : engine_.emergencyStopLatched());
+    // A run held by a latched E-STOP is a run: its settings stay locked, Stop ends it.
+    const bool active = state == EngineState::Running || state == EngineState::Paused || latched_;
     // While a run goes the operator may still change the world (issue 29): obstacles and the
     // goal, each edit (and its undo or redo) checked where the team stands, then sent to the
     // runner; the size, cell side, name and homes wait for the run to stop.
@@ -533,7 +565,8 @@ void MainWindow::onStateChanged(EngineState state) {
     }
     for (QWidget* w : editWidgets_)
         w->setEnabled(!active);
-    controls_->setEngineState(state);
+    controls_->setEngineState(state, latched_);
+    if (releaseAction_) releaseAction_->setEnabled(latched_);
     for (QAction* a : tools_->actions()) {
         const auto tool = MazeTool(a->data().toInt());
         const bool runEdit = tool != MazeTool::Home; // obstacles, erasing, the goal

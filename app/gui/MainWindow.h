@@ -82,6 +82,10 @@ public:
 public slots:
     void startOrResume();
     void emergencyStop();
+    // A latched E-STOP's deliberate release (asks first): the held run goes on where it stood.
+    void releaseEmergencyStop();
+    // A latched E-STOP holds the run in the window (Release continues it, Stop ends it).
+    bool emergencyStopLatched() const { return latched_; }
     // A banner line per typed key (NoticeKey.h): the engines' causes (RunCause, through
     // reportCause/clearCause too) and the window's own (WindowCause: files, refusals).
     void reportError(const coopdyna::NoticeKey& cause, const QString& message);
@@ -179,6 +183,7 @@ private:
     QImage lastFrame_;
     QString sessionDirectory_;
     EngineState state_ = EngineState::Idle;
+    bool latched_ = false; // the E-STOP holds the run of the runner in use
     QString lastRunSignature_;
 
     ArenaView* arena_ = nullptr;
@@ -197,6 +202,7 @@ private:
     QActionGroup* tools_ = nullptr;
     QList<QAction*> editActions_;
     QAction* undoAction_ = nullptr;
+    QAction* releaseAction_ = nullptr;
     MazeChangeTiming changeTiming_ = MazeChangeTiming::NextDecision;
     QActionGroup* changeTimingGroup_ = nullptr;
     QAction* redoAction_ = nullptr;

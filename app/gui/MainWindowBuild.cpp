@@ -182,6 +182,10 @@ void MainWindow::buildActions() {
     // (EmergencyStopKey): F12 always, Esc when no menu, dialog or editor takes it.
     run->addAction(tr("&E-STOP\tF12, Esc"), this, &MainWindow::emergencyStop)
         ->setObjectName(QStringLiteral("action-estop"));
+    releaseAction_ =
+        run->addAction(tr("&Release E-STOP…"), this, &MainWindow::releaseEmergencyStop);
+    releaseAction_->setObjectName(QStringLiteral("action-release-estop"));
+    releaseAction_->setEnabled(false);
 
     QMenu* camera = menuBar()->addMenu(tr("&Camera"));
     camera->addAction(tr("&Calibrate: click the maze corners"), this,

@@ -254,7 +254,8 @@ bool MainWindow::ask(const QString& title, const QString& text, const QString& y
 // without asking, while maze edits did ask). E-STOP never asks.
 bool MainWindow::confirmRunLoss(RunLoss what) {
     const EngineState s = onRig() ? rig_->state() : engine_.state();
-    const bool going = s == EngineState::Running || s == EngineState::Paused;
+    // A run held by a latched E-STOP is going too: Quit and Stop would end it.
+    const bool going = s == EngineState::Running || s == EngineState::Paused || latched_;
     const bool interrupted = s == EngineState::Stopped || s == EngineState::EmergencyStopped;
     const QString where =
         status_->progressText().isEmpty() ? QString() : tr(" at %1").arg(status_->progressText());

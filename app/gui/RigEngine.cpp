@@ -106,7 +106,7 @@ void RigEngine::prepare(const RigSetup& setup) {
 }
 
 void RigEngine::start() {
-    if (state_ == EngineState::Running) return;
+    if (state_ == EngineState::Running || latched_) return; // a latched E-STOP is released only
     if (state_ == EngineState::Paused && rig_->canPause()) {
         rig_->setPaused(false);
         record(sessionEvent(SessionEventType::Resumed, RunCause::OperatorPause, tr("resumed")));
@@ -127,7 +127,8 @@ void RigEngine::pause() {
 }
 
 void RigEngine::stop() {
-    if (state_ != EngineState::Running && state_ != EngineState::Paused) return;
+    if (state_ != EngineState::Running && state_ != EngineState::Paused && !latched_) return;
+    latched_ = false;
     stopTrial(RunCause::OperatorStop);
     setState(EngineState::Stopped);
 }
@@ -137,8 +138,27 @@ void RigEngine::emergencyStop() {
     // Straight to the radio thread (stop frames to all robots) and to the supervisor.
     rig_->setEmergencyStop(true);
     qCWarning(lcRigSession) << "E-STOP";
-    record(sessionEvent(SessionEventType::Stopped, RunCause::EmergencyStop, tr("E-STOP")));
+    if (state_ == EngineState::EmergencyStopped) return; // latched already
+    // The E-STOP latches (issue 27): a trial going or paused is held (the robots stopped, the
+    // radio sending stops, the supervisor paused with the cause) until released or stopped.
+    latched_ = trialActive_;
+    stateBeforeStop_ = state_;
+    if (latched_)
+        record(sessionEvent(SessionEventType::Paused, RunCause::EmergencyStop,
+                            tr("E-STOP: the run is held until the E-STOP is released")));
+    else
+        record(sessionEvent(SessionEventType::Stopped, RunCause::EmergencyStop, tr("E-STOP")));
     setState(EngineState::EmergencyStopped);
+}
+
+void RigEngine::releaseEmergencyStop() {
+    if (state_ != EngineState::EmergencyStopped) return;
+    rig_->setEmergencyStop(false); // the radio sends commands again, the supervisor goes on
+    if (!latched_) return setState(stateBeforeStop_);
+    latched_ = false;
+    record(sessionEvent(SessionEventType::Resumed, RunCause::EmergencyStop,
+                        tr("E-STOP released: the run goes on")));
+    setState(EngineState::Running);
 }
 
 void RigEngine::setTimeScale(double timeScale) {
@@ -304,6 +324,8 @@ void RigEngine::startTrial(const SessionResume* resume) {
     }
     // A stopped trial's last look was taken at its stop; an E-stopped or finished one has none.
     stopTrial(std::nullopt);
+    // A new run is the operator's deliberate start: an E-STOP of a stopped run is over with it.
+    rig_->setEmergencyStop(false);
     std::unique_ptr<rig::RigTrialSupervisor> supervisor;
     try {
         supervisor =

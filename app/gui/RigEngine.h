@@ -55,7 +55,11 @@ public:
     // Returns at once on either rig (hardware: the runner and the radio link end on the rig's
     // teardown thread). Checkpointed when every robot stands in its cell, so Resume goes on there.
     void stop();
+    // Latches while a trial goes (the run is held); releaseEmergencyStop continues that run,
+    // Stop ends it.
     void emergencyStop();
+    void releaseEmergencyStop();
+    bool emergencyStopLatched() const { return latched_; }
     void setTimeScale(double timeScale);
     // The operator's edit of the world during a run (issue 29): applied on the rig's thread right
     // before a decision, when every robot stands in its cell (MazeChangeSchedule, checkRunChange
@@ -139,6 +143,8 @@ private:
     // Set on this thread when a leg ended; the rig thread's cycle then checkpoints between steps.
     std::shared_ptr<std::atomic<bool>> checkpointDue_ = std::make_shared<std::atomic<bool>>(false);
     bool trialActive_ = false;
+    bool latched_ = false; // the E-STOP holds the trial (releaseEmergencyStop continues it)
+    EngineState stateBeforeStop_ = EngineState::Idle;
     std::optional<RunCause> rigPause_; // what holds the robots, as events.log last said
     double cameraFps_ = 0;             // as the camera measures it
     double trackingMs_ = 0;            // the tracker's time for the newest frame

@@ -24,12 +24,16 @@ TrialEngine::TrialEngine(QObject* parent)
     connect(this, &TrialEngine::workerEmergencyStopRequested, w, &EngineWorker::emergencyStop,
             queued);
     connect(this, &TrialEngine::resumeRequested, w, &EngineWorker::resumeSession, queued);
+    connect(this, &TrialEngine::releaseRequested, w, &EngineWorker::releaseEmergencyStop, queued);
     connect(this, &TrialEngine::mazeChangeRequested, w, &EngineWorker::changeMaze, queued);
     connect(w, &EngineWorker::mazeChangeRefused, this, &TrialEngine::mazeChangeRefused, queued);
     connect(w, &EngineWorker::mazeChangeApplied, this, &TrialEngine::mazeChangeApplied, queued);
     connect(
         w, &EngineWorker::stateChanged, this,
         [this](EngineState s) {
+            latched_ =
+                s == EngineState::EmergencyStopped &&
+                (latched_ || state_ == EngineState::Running || state_ == EngineState::Paused);
             state_ = s;
             emit stateChanged(s);
         },
@@ -55,6 +59,9 @@ TrialEngine::~TrialEngine() {
 
 void TrialEngine::setSetup(const TrialSetup& setup) {
     emit setupRequested(setup);
+}
+void TrialEngine::releaseEmergencyStop() {
+    emit releaseRequested();
 }
 void TrialEngine::changeMaze(const MazeChangeRequest& request) {
     emit mazeChangeRequested(request);

@@ -19,6 +19,8 @@ public:
     ~TrialEngine() override; // stops the run and waits for the thread; never terminate()
 
     EngineState state() const { return state_; }
+    // The last E-STOP holds a run (EngineWorker latches it when a run was going or paused).
+    bool emergencyStopLatched() const { return latched_; }
     // Tests: the threads that wrote the session's files (the recorder's), and those the checkpoint
     // texts were made on, in order (asked on the engine thread).
     QStringList recordingThreads();
@@ -40,6 +42,8 @@ public slots:
     // Emits emergencyStopRequested() synchronously (a radio facade connected to it sends its stop
     // frames without waiting for the engine), aborts the current batch of ticks and stops the run.
     void emergencyStop();
+    // A latched E-STOP's deliberate release: the held run goes on (EngineWorker).
+    void releaseEmergencyStop();
 
 signals:
     void emergencyStopRequested();
@@ -60,6 +64,7 @@ signals:
     void stopRequested();
     void speedRequested(double ticksPerSecond);
     void workerEmergencyStopRequested();
+    void releaseRequested();
     void resumeRequested(QString sessionDirectory);
     void mazeChangeRequested(coopdyna::MazeChangeRequest request);
 
@@ -68,6 +73,7 @@ private:
     QThread thread_;
     std::unique_ptr<EngineWorker> worker_;
     EngineState state_ = EngineState::Idle;
+    bool latched_ = false;
 };
 
 } // namespace coopdyna

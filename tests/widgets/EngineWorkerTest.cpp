@@ -233,10 +233,11 @@ private slots:
         QVERIFY(waitForState(states, EngineState::Stopped));
         engine.start(); // run 2
         QVERIFY(waitForState(states, EngineState::Running));
-        engine.emergencyStop();
+        engine.emergencyStop(); // latched: run 2 is held
         QVERIFY(waitForState(states, EngineState::EmergencyStopped));
+        engine.start(); // nothing: a latched E-STOP is released only
         engine.setTicksPerSecond(0);
-        engine.start(); // run 3, to its end
+        engine.releaseEmergencyStop(); // run 2 goes on, to its end
         QVERIFY(waitForState(states, EngineState::Finished, 20000));
 
         const std::vector<SessionEventLine> lines =
@@ -248,8 +249,8 @@ private slots:
             {T::Resumed, RunCause::OperatorPause},
             {T::Stopped, RunCause::OperatorStop},
             {T::Started, std::nullopt},
-            {T::Stopped, RunCause::EmergencyStop},
-            {T::Started, std::nullopt},
+            {T::Paused, RunCause::EmergencyStop},
+            {T::Resumed, RunCause::EmergencyStop},
             {T::Finished, RunCause::Finished}};
         QCOMPARE(lines.size(), expected.size());
         for (std::size_t i = 0; i < lines.size(); ++i) {
@@ -263,7 +264,8 @@ private slots:
         QCOMPARE(lines[0].event.field("robots"), QStringLiteral("2"));
         QCOMPARE(lines[0].event.field("seed"), QStringLiteral("7"));
         QCOMPARE(lines[4].event.field("run"), QStringLiteral("2"));
-        QCOMPARE(lines[7].event.field("run"), QStringLiteral("3"));
+        QCOMPARE(lines[7].event.field("run"), QStringLiteral("2")); // the run the E-STOP held
+        QCOMPARE(lines[6].event.field("tick"), lines[5].event.field("tick"));
         // The pause and its resume at the same tick; the stop later; each says it in words too.
         bool ok = false;
         const long paused = lines[1].event.field("tick").toLong(&ok);

@@ -240,6 +240,15 @@ private slots:
                 window.arenaView()->team()->state == EngineState::EmergencyStopped &&
                     window.arenaView()->team()->robots[0].lastCommand == "stop",
                 5000);
+            // The E-STOP latches (issue 27): held, then released, the same run drives on.
+            QVERIFY(window.emergencyStopLatched());
+            const long heldAt = window.arenaView()->team()->tick;
+            window.releaseEmergencyStop(); // a --screenshot run has no operator to ask: yes
+            QCOMPARE(window.rig().state(), EngineState::Running);
+            QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->tick > heldAt &&
+                                         window.arenaView()->team()->run == 1,
+                                     15000);
+            window.emergencyStop();
             // The recording, written on the recorder's thread in the order it was posted: the
             // run's files, its start checkpoint, and the E-STOP after the start in events.log.
             window.rig().flushRecording();
@@ -255,6 +264,8 @@ private slots:
             QVERIFY2(started >= 0, qPrintable(log));
             QVERIFY2(log.indexOf(QStringLiteral("E-STOP"), started) > started, qPrintable(log));
             QVERIFY2(log.indexOf(QStringLiteral("maze-changed decision="), started) > started,
+                     qPrintable(log));
+            QVERIFY2(log.indexOf(QStringLiteral("resumed cause=estop"), started) > started,
                      qPrintable(log));
         }
         sim.terminate();

@@ -83,12 +83,43 @@ private slots:
         QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
         window.startOrResume();
         QVERIFY(waitForState(states, EngineState::Running));
+        QSignalSpy runs(&window.engine(), &TrialEngine::runStarted);
+        QTRY_VERIFY(window.arenaView()->team() && window.arenaView()->team()->tick > 0);
         QTest::mouseClick(window.controls()->emergencyStopButton(), Qt::LeftButton);
         QCOMPARE(radio.count(), 1);
         QVERIFY(waitForState(states, EngineState::EmergencyStopped));
 
+        // Issue 27: the E-STOP latches. The run is held where it stood; Start is refused, saying
+        // how to go on; only the release (asked first) continues the same run.
+        QVERIFY(window.emergencyStopLatched());
+        QVERIFY(window.controls()->releaseButton()->isVisible());
+        QTRY_VERIFY(window.arenaView()->team()->state == EngineState::EmergencyStopped);
+        const long heldAt = window.arenaView()->team()->tick;
         window.startOrResume();
+        QVERIFY2(window.banner()->text().contains(QStringLiteral("The E-STOP holds run 1")),
+                 qPrintable(window.banner()->text()));
+        QTest::qWait(100); // nothing is sent: the run stays held
+        QCOMPARE(window.engine().state(), EngineState::EmergencyStopped);
+        QCOMPARE(window.arenaView()->team()->tick, heldAt);
+        QStringList asked;
+        bool answer = false;
+        window.setConfirm([&](const QString& title, const QString& text) {
+            asked << title + QStringLiteral(" | ") + text;
+            return answer;
+        });
+        QTest::mouseClick(window.controls()->releaseButton(), Qt::LeftButton);
+        QCOMPARE(asked.size(), 1); // asked; "no" keeps it held
+        QVERIFY(asked.first().contains(QStringLiteral("run 1 goes on")));
+        QTest::qWait(50);
+        QCOMPARE(window.engine().state(), EngineState::EmergencyStopped);
+        answer = true;
+        QTest::mouseClick(window.controls()->releaseButton(), Qt::LeftButton);
         QVERIFY(waitForState(states, EngineState::Running));
+        QVERIFY(!window.emergencyStopLatched());
+        QVERIFY(!window.controls()->releaseButton()->isVisible());
+        QTRY_VERIFY(window.arenaView()->team()->tick > heldAt); // the same run goes on from there
+        QCOMPARE(runs.count(), 0);                              // no new run was started
+        QCOMPARE(window.arenaView()->team()->run, 1);
         window.activateWindow();
         QVERIFY(QTest::qWaitForWindowActive(&window));
         QTest::keyClick(window.arenaView(), Qt::Key_Escape);
@@ -390,7 +421,7 @@ private slots:
         QTRY_VERIFY(!run->isVisible());
 
         // No popup, no editor: Esc is E-STOP.
-        window.startOrResume();
+        window.releaseEmergencyStop(); // the held run goes on
         QVERIFY(waitForState(states, EngineState::Running));
         window.activateWindow();
         QVERIFY(QTest::qWaitForWindowActive(&window));
@@ -402,7 +433,7 @@ private slots:
         QVERIFY(waitForState(states, EngineState::EmergencyStopped));
 
         // An editor with the keyboard: Esc is the editor's; F12 still stops.
-        window.startOrResume();
+        window.releaseEmergencyStop(); // the held run goes on
         QVERIFY(waitForState(states, EngineState::Running));
         auto* editor = new QLineEdit(&window);
         editor->show();
@@ -417,7 +448,7 @@ private slots:
         delete editor;
 
         // A dialog (non-modal, its own window) with the keyboard: Esc cancels it only.
-        window.startOrResume();
+        window.releaseEmergencyStop();
         QVERIFY(waitForState(states, EngineState::Running));
         QDialog dialog(&window);
         dialog.show();
@@ -432,7 +463,7 @@ private slots:
         // The controls say which keys are E-STOP.
         QVERIFY(
             window.controls()->emergencyStopButton()->toolTip().contains(QStringLiteral("F12")));
-        window.engine().stop();
+        window.stop();
         QVERIFY(waitForState(states, EngineState::Stopped));
     }
 
@@ -699,21 +730,25 @@ private slots:
         QVERIFY(waitForState(states, EngineState::Running));
         QTRY_COMPARE(runs.count(), 2);
 
-        // E-STOP never asks.
+        // E-STOP never asks; it holds run 2, which Stop ends (a held run is a run: asked, yes).
         window.emergencyStop();
         QVERIFY(waitForState(states, EngineState::EmergencyStopped));
         QCOMPARE(asked.size(), 5);
+        QVERIFY(window.emergencyStopLatched());
+        window.stop();
+        QCOMPARE(asked.size(), 6);
+        QVERIFY(waitForState(states, EngineState::Stopped));
 
         // After a finished run a new Start does not ask, nor does Quit.
         ExperimentConfig c = window.controls()->config();
         c.trials = 1;
         window.controls()->setConfig(c);
-        window.startOrResume(); // after an E-STOP: asked (yes)
-        QCOMPARE(asked.size(), 6);
+        window.startOrResume(); // after a stopped run: asked (yes)
+        QCOMPARE(asked.size(), 7);
         window.engine().setTicksPerSecond(0);
         QTRY_COMPARE_WITH_TIMEOUT(window.engine().state(), EngineState::Finished, 30000);
         window.startOrResume();
-        QCOMPARE(asked.size(), 6);
+        QCOMPARE(asked.size(), 7);
         QCOMPARE(starts.count(), 4);
         QTRY_COMPARE_WITH_TIMEOUT(runs.count(), 4, 30000);
         const auto finishedRuns = [&] {
@@ -723,7 +758,7 @@ private slots:
         };
         QTRY_COMPARE_WITH_TIMEOUT(finishedRuns(), 2, 30000); // run 4 finished too
         QVERIFY(window.close());
-        QCOMPARE(asked.size(), 6);
+        QCOMPARE(asked.size(), 7);
     }
 
     // The default confirmation is a question box (an operator is asked): its Cancel keeps the run.

@@ -21,6 +21,7 @@
 #include <QMenuBar>
 #include <QPixmap>
 #include <QProcess>
+#include <QPushButton>
 #include <QScreen>
 #include <QTemporaryDir>
 #include <QTest>
@@ -221,6 +222,31 @@ private slots:
                                      team()->robots[1].lastCommand == "stop",
                                  5000);
         shoot(window, QStringLiteral("walkthrough-5-estop.png"));
+
+        // 6. The E-STOP latches (issue 27): Start is refused naming the release; the Release
+        // button (asked first) continues the same run, which the placement still holds: the
+        // release never drives a robot that a fault holds (HardwareStationTest shows the robots
+        // driving again after a release).
+        QVERIFY(window.emergencyStopLatched());
+        QVERIFY(window.controls()->releaseButton()->isVisible());
+        const long heldAt = team()->tick;
+        QVERIFY(!window.controls()->startButton()->isEnabled());
+        window.startOrResume(); // F5
+        QVERIFY(window.banner()->text().contains(QStringLiteral("release it")));
+        QCOMPARE(window.rig().state(), EngineState::EmergencyStopped);
+        QStringList asked;
+        window.setConfirm([&](const QString& title, const QString&) {
+            asked << title;
+            return true;
+        });
+        QTest::mouseClick(window.controls()->releaseButton(), Qt::LeftButton);
+        QCOMPARE(asked, QStringList{QStringLiteral("Release the E-STOP")});
+        QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Running, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(status->stateText() == QStringLiteral("paused: place the robots"),
+                                 5000);
+        QCOMPARE(team()->run, 1);
+        QCOMPARE(team()->tick, heldAt);
+        shoot(window, QStringLiteral("walkthrough-6-estop-released.png"));
     }
 };
 

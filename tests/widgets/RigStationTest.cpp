@@ -294,6 +294,24 @@ private slots:
         QVERIFY2(running < coopdyna::testing::kUiHeldLimitMs, runningWhy.c_str());
         QVERIFY2(cameraGone < coopdyna::testing::kUiHeldLimitMs, cameraGoneWhy.c_str());
         QVERIFY2(emergency < coopdyna::testing::kUiHeldLimitMs, emergencyWhy.c_str());
+
+        // 4. The E-STOP latches (issue 27): the run is held, no decision is made; its release
+        // continues the same run from the decision it stood at.
+        QVERIFY(window.emergencyStopLatched());
+        QTRY_VERIFY(window.arenaView()->team()->state == EngineState::EmergencyStopped);
+        const long heldAt = window.arenaView()->team()->tick;
+        coopdyna::testing::waitMs(400);
+        QCOMPARE(window.arenaView()->team()->tick, heldAt);
+        window.releaseEmergencyStop(); // asks; a --screenshot run has no operator: yes
+        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->tick > heldAt, 10000);
+        QCOMPARE(window.arenaView()->team()->run, 1);
+        window.rig().flushRecording();
+        const QByteArray events =
+            fileBytes(QDir(window.sessionDirectory()).filePath(QStringLiteral("events.log")));
+        QVERIFY2(events.contains("paused cause=estop") && events.contains("resumed cause=estop"),
+                 events.constData());
+        window.stop();
     }
 
     // The rate column is each robot's own fresh-pose (closed-loop control) rate: a robot whose

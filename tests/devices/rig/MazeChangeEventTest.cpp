@@ -1,6 +1,7 @@
 // A change of the world during a run (issue 29): what differs between two mazes, its events.log
 // line read back, and a bad line refused naming the field.
 #include "files/MazeChangeEvent.h"
+
 #include "grid/MazeChange.h"
 
 #include <gtest/gtest.h>
@@ -78,8 +79,8 @@ TEST(MazeChangeEvent, TheLineReadsBackAsTheChangeAtItsDecision) {
 }
 
 TEST(MazeChangeEvent, ABadCellListIsRefusedNamingTheField) {
-    SessionEvent e = mazeChangedEvent(MazeChange{}, MazeChangeTiming::NextDecision,
-                                      QStringLiteral("tick"), 3);
+    SessionEvent e =
+        mazeChangedEvent(MazeChange{}, MazeChangeTiming::NextDecision, QStringLiteral("tick"), 3);
     for (auto& [k, v] : e.fields)
         if (k == "freed") v = QStringLiteral("3;3");
     QString error;
