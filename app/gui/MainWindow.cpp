@@ -348,7 +348,6 @@ void MainWindow::pause() {
         refuse(WindowCause::RefusedPause, tr("Nothing to pause: no trial is running"));
         return;
     }
-    if (onRig() && rig_->hardware()) stopCause_ = RunCause::HardwarePause;
     if (onRig())
         rig_->pause();
     else

@@ -103,8 +103,9 @@ void RigEngine::onPause(rig::PauseCause cause) {
     // In events.log a "tracking lost" while the camera is down is the camera's, as in the banner.
     std::optional<RunCause> now = rig::runCauseOf(cause);
     if (now == RunCause::TrackingLost && cameraDown_) now = RunCause::CameraGone;
-    if (now == RunCause::EmergencyStop) return; // recorded as the stop it is
-    if (!now && !rigPause_) return;             // nothing held the robots
+    // Recorded as what they are by the session (the E-STOP's hold, the operator's pause).
+    if (now == RunCause::EmergencyStop || now == RunCause::OperatorPause) return;
+    if (!now && !rigPause_) return; // nothing held the robots
     record(pauseChangeEvent(now, rigPause_,
                             now ? tr("rig paused: %1")
                                       .arg(now == RunCause::CameraGone

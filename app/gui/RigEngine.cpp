@@ -118,7 +118,7 @@ void RigEngine::start() {
 
 void RigEngine::pause() {
     if (state_ != EngineState::Running) return;
-    if (!rig_->canPause()) { // the hardware rig: Pause stops the run
+    if (!rig_->canPause()) { // a rig that can neither freeze nor hold its robots: Pause stops
         stopTrial(RunCause::HardwarePause);
         return setState(EngineState::Stopped);
     }

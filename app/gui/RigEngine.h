@@ -49,8 +49,9 @@ public:
     // where they stopped until the arena or the team changes).
     void prepare(const RigSetup& setup);
     void start();
-    // The simulated rig freezes with the trial; a real robot cannot be frozen mid-drive: pausing
-    // the hardware rig stops the run.
+    // The simulated rig freezes with the trial; the hardware rig holds every robot where it
+    // stands (stop frames) and goes on from there on Start (issue 27). A rig that can do neither
+    // (Rig::canPause false) stops the run.
     void pause();
     // Returns at once on either rig (hardware: the runner and the radio link end on the rig's
     // teardown thread). Checkpointed when every robot stands in its cell, so Resume goes on there.

@@ -11,7 +11,7 @@ namespace coopdyna {
 enum class RunCause {
     OperatorPause, // Pause (F6): the run waits, Start resumes it
     OperatorStop,  // Stop (F8)
-    HardwarePause, // Pause on the hardware rig stops the run (a real robot cannot be frozen)
+    HardwarePause, // Pause stopped the run on a rig that cannot pause (before issue 27: hardware)
     EmergencyStop, // E-STOP (Esc, button, menu)
     Finished,      // every robot has done its trials
     // Faults of the rig: the robots are stopped and the trial waits until each clears.

@@ -229,6 +229,10 @@ void HardwareRig::setEmergencyStop(bool engaged) {
     if (runner_) runner_->setEmergencyStop(engaged);
 }
 
+void HardwareRig::setPaused(bool paused, std::function<void(const RigTrialSupervisor&)> then) {
+    if (runner_) runner_->setOperatorPause(paused, std::move(then));
+}
+
 void HardwareRig::setCalibration(const CameraGroundMap& calibration) {
     QMetaObject::invokeMethod(
         tracker_, [t = tracker_, calibration] { t->setCalibration(calibration); },

@@ -67,6 +67,11 @@ public:
     // Straight to the radio thread (stop frames within one radio frame) and to the supervisor;
     // queued, never waits.
     void setEmergencyStop(bool engaged) override;
+    // A real robot cannot be frozen mid-drive, but it can be held (issue 27): paused, every robot
+    // gets stop where it stands and the trial waits (the camera and the radio go on); resumed,
+    // each drive goes on to its cell. `then` as stopTrial's `last`, on the engine thread.
+    bool canPause() const override { return true; }
+    void setPaused(bool paused, std::function<void(const RigTrialSupervisor&)> then = {}) override;
     void setCalibration(const CameraGroundMap& calibration) override;
     void displayFrameTaken() override;
     bool linkUp() const override;

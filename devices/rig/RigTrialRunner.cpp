@@ -78,6 +78,15 @@ void RigTrialWorker::setEmergencyStop(bool engaged) {
     link_.setEmergencyStop(engaged);
 }
 
+void RigTrialWorker::setOperatorPause(bool paused,
+                                      const std::function<void(const RigTrialSupervisor&)>& then) {
+    supervisor_->setOperatorPause(paused);
+    if (paused)
+        link_.setCommands(
+            std::vector<DriveCommand>(supervisor_->robots().size(), DriveCommand::stop()));
+    if (then) then(*supervisor_);
+}
+
 void RigTrialWorker::stop() {
     timer_.reset();
     link_.setCommands(
@@ -111,6 +120,14 @@ RigTrialRunner::~RigTrialRunner() {
 void RigTrialRunner::setEmergencyStop(bool engaged) {
     QMetaObject::invokeMethod(
         worker_, [w = worker_, engaged] { w->setEmergencyStop(engaged); }, Qt::QueuedConnection);
+}
+
+void RigTrialRunner::setOperatorPause(bool paused,
+                                      std::function<void(const RigTrialSupervisor&)> then) {
+    QMetaObject::invokeMethod(
+        worker_,
+        [w = worker_, paused, then = std::move(then)] { w->setOperatorPause(paused, then); },
+        Qt::QueuedConnection);
 }
 
 void RigTrialRunner::stopThen(std::function<void(const RigTrialSupervisor&)> then) {

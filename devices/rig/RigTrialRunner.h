@@ -41,6 +41,8 @@ public:
     void start();
     void stop(); // stops all robots and the timer
     void setEmergencyStop(bool engaged);
+    // The operator's pause (RigTrialSupervisor::setOperatorPause), then `then` on this thread.
+    void setOperatorPause(bool paused, const std::function<void(const RigTrialSupervisor&)>& then);
     const RigTrialSupervisor& supervisor() const { return *supervisor_; }
 
 signals:
@@ -80,6 +82,9 @@ public:
     void start();
     // Stops every robot at once on the radio (stop frames) and pauses the trial until released.
     void setEmergencyStop(bool engaged);
+    // Queued: holds every robot where it stands (stop frames) until released; `then` (optional)
+    // sees the supervisor on the engine thread right after (e.g. for a checkpoint).
+    void setOperatorPause(bool paused, std::function<void(const RigTrialSupervisor&)> then = {});
     // Queued: every robot gets stop and the cycles end, then `then` (optional) sees the supervisor
     // on the engine thread (e.g. for a last checkpoint).
     void stopThen(std::function<void(const RigTrialSupervisor&)> then);

@@ -14,6 +14,8 @@ const char* pauseCauseName(PauseCause cause) {
         return "running";
     case PauseCause::EmergencyStop:
         return "emergency stop";
+    case PauseCause::OperatorPause:
+        return "paused by the operator";
     case PauseCause::LinkLost:
         return "radio link lost";
     case PauseCause::TrackingLost:
@@ -30,6 +32,8 @@ std::optional<RunCause> runCauseOf(PauseCause cause) {
         return std::nullopt;
     case PauseCause::EmergencyStop:
         return RunCause::EmergencyStop;
+    case PauseCause::OperatorPause:
+        return RunCause::OperatorPause;
     case PauseCause::LinkLost:
         return RunCause::LinkLost;
     case PauseCause::TrackingLost:
@@ -387,6 +391,7 @@ RigTrialSupervisor::updateHeld(double now, const std::vector<std::optional<Groun
     }
     causes_.clear();
     if (emergencyStop_) causes_.push_back(PauseCause::EmergencyStop);
+    if (operatorPause_) causes_.push_back(PauseCause::OperatorPause);
     if (!linkUp) causes_.push_back(PauseCause::LinkLost);
     if (awaitPlacement_) causes_.push_back(PauseCause::Placement);
     if (!tracked) causes_.push_back(PauseCause::TrackingLost);

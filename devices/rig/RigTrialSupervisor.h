@@ -21,7 +21,7 @@ namespace coopdyna::rig {
 // Why the robots are stopped and the trial waits.
 // Placement: a resumed trial waits until every robot stands in its checkpoint cell (docs/rig.md,
 // "Resuming a rig session").
-enum class PauseCause { None, EmergencyStop, LinkLost, TrackingLost, Placement };
+enum class PauseCause { None, EmergencyStop, OperatorPause, LinkLost, TrackingLost, Placement };
 const char* pauseCauseName(PauseCause cause);
 // The one mapping onto the run's typed causes (files/RunCause.h), for the window's faults,
 // events.log and coopdyna-cli run's log: None -> nothing.
@@ -134,6 +134,11 @@ public:
     // released.
     void setEmergencyStop(bool engaged) { emergencyStop_ = engaged; }
     bool emergencyStop() const { return emergencyStop_; }
+    // The operator's Pause on a rig whose robots cannot be frozen (the hardware rig, issue 27):
+    // every robot gets stop and is held where it stands, as for a fault; released, each drive
+    // goes on to its cell and the run continues.
+    void setOperatorPause(bool paused) { operatorPause_ = paused; }
+    bool operatorPause() const { return operatorPause_; }
     // The robots (0-based) without a fresh pose at the last update: the ones a TrackingLost names.
     const std::vector<int>& lostRobots() const { return lost_; }
     // The pause cause for the operator, naming the lost robots ("tracking lost: robot 2") or the
@@ -214,6 +219,7 @@ private:
     std::vector<Drive> drives_;
     PauseCause pause_ = PauseCause::None;
     bool emergencyStop_ = false;
+    bool operatorPause_ = false;
     std::vector<int> lost_;
     // Where robot r may stand without a placement hold: its agent's cell, or, mid-drive, the
     // drive's target.

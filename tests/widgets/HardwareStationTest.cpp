@@ -4,6 +4,7 @@
 #include "ArenaView.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
+#include "StatusFields.h"
 #include "TrialControlsPanel.h"
 #include "files/MazeFile.h"
 #include "radio/RadioCommandScheduler.h"
@@ -217,6 +218,22 @@ private slots:
                                          *window.arenaView()->team()->robots[0].tracked &&
                                          *window.arenaView()->team()->robots[0].linkUp,
                                      15000);
+            // Issue 27: Pause holds the robot where it stands (stop frames), the run waits;
+            // Resume continues the same run.
+            window.pause();
+            QCOMPARE(window.rig().state(), EngineState::Paused);
+            QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->robots[0].lastCommand == "stop",
+                                     5000);
+            const long pausedAt = window.arenaView()->team()->tick;
+            QTest::qWait(500);
+            QCOMPARE(window.arenaView()->team()->tick, pausedAt);
+            QCOMPARE(window.statusFields()->stateText(), QStringLiteral("paused by the operator"));
+            window.startOrResume();
+            QCOMPARE(window.rig().state(), EngineState::Running);
+            QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->tick > pausedAt &&
+                                         window.arenaView()->team()->run == 1,
+                                     15000);
+
             // Issue 29 on the hardware rig: an obstacle painted in the virtual maze while the
             // robot drives takes effect at its next decision.
             QSignalSpy applied(&window.rig(), &RigEngine::mazeChangeApplied);
@@ -266,6 +283,11 @@ private slots:
             QVERIFY2(log.indexOf(QStringLiteral("maze-changed decision="), started) > started,
                      qPrintable(log));
             QVERIFY2(log.indexOf(QStringLiteral("resumed cause=estop"), started) > started,
+                     qPrintable(log));
+            QVERIFY2(log.indexOf(QStringLiteral("paused cause=operator-pause decision="), started) >
+                             started &&
+                         log.indexOf(QStringLiteral("resumed cause=operator-pause"), started) >
+                             started,
                      qPrintable(log));
         }
         sim.terminate();
