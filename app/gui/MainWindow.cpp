@@ -505,7 +505,8 @@ QString MainWindow::runSignature(const TrialSetup& setup) const {
 
 void MainWindow::resumeSession(const QString& directory) {
     if (rig_->state() == EngineState::Running || rig_->state() == EngineState::Paused ||
-        engine_.state() == EngineState::Running || engine_.state() == EngineState::Paused) {
+        engine_.state() == EngineState::Running || engine_.state() == EngineState::Paused ||
+        latched_) {
         reportCause(RunCause::Resume,
                     tr("Cannot resume %1: a run is going; stop it first").arg(directory));
         return;

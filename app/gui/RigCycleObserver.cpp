@@ -145,6 +145,7 @@ rig::RigTrialRunnerSettings RigEngine::observer(bool recording) {
         long cycles = 0, ticks0 = 0;
         double rate = 0, decisions = 0;
         qint64 lastCheckpoint = -kRigCheckpointIntervalMs;
+        long checkpointTicks = -1; // the decisions the last checkpoint counted
         bool wasStopped = false;
     };
     auto gate = std::make_shared<Gate>();
@@ -161,17 +162,20 @@ rig::RigTrialRunnerSettings RigEngine::observer(bool recording) {
         // The control rate counts the cycles whose commands can reach the robots: none while the
         // link is down, none outside a running trial.
         if (linkUp && state == EngineState::Running) ++gate->cycles;
-        // An E-STOP (or a finished run) between steps is a consistency point too; otherwise after
-        // legs end, the first cycle with no drive active, at most once a second (its text comes to
-        // the UI thread queued behind the legs it counts, and is posted to the recorder after
+        // An E-STOP (or a finished run) between steps is a consistency point too; otherwise the
+        // first cycle with no drive active after a leg ended or any decision was made, at most
+        // once a second (issue 27: after legs only, a long first leg kept nothing; its text comes
+        // to the UI thread queued behind the legs it counts, and is posted to the recorder after
         // them).
         const bool stopped = s.emergencyStop() || s.finished();
         const bool stopping = stopped && !gate->wasStopped;
         gate->wasStopped = stopped;
+        const bool moved = due->load() || s.ticks() != gate->checkpointTicks;
         if (recording && s.betweenSteps() && !s.awaitingPlacement() &&
-            (stopping || (due->load() && gate->clock.elapsed() - gate->lastCheckpoint >=
-                                             kRigCheckpointIntervalMs))) {
+            (stopping ||
+             (moved && gate->clock.elapsed() - gate->lastCheckpoint >= kRigCheckpointIntervalMs))) {
             gate->lastCheckpoint = gate->clock.elapsed();
+            gate->checkpointTicks = s.ticks();
             due->store(false);
             QMetaObject::invokeMethod(
                 this,

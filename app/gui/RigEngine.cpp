@@ -189,10 +189,17 @@ void RigEngine::setTrackingDropout(int robot, int keepOneIn) {
 std::function<void(const rig::RigTrialSupervisor&)> RigEngine::lastLook(SessionEventType type,
                                                                         RunCause cause) {
     return [this, type, cause, run = session_->run(), trial = session_->trial(),
-            recording = session_->recording()](const rig::RigTrialSupervisor& s) {
+            recording = session_->recording(),
+            boundary = boundary_](const rig::RigTrialSupervisor& s) {
         CheckpointTextPtr text;
-        if (recording && s.betweenSteps() && !s.awaitingPlacement())
+        if (recording && s.betweenSteps() && !s.awaitingPlacement()) {
             text = checkpointText(s.team());
+        } else if (recording && !s.awaitingPlacement()) {
+            // Mid-drive: the team right before the decision being driven (no leg ends between
+            // it and now: the steps are learned when the last drive arrives).
+            const std::lock_guard lock(boundary->mutex);
+            if (boundary->text && boundary->ticks == s.ticks() - 1) text = boundary->text;
+        }
         QMetaObject::invokeMethod(
             this,
             [this, type, cause, run, trial, text, ticks = s.ticks()] {
@@ -225,16 +232,30 @@ void RigEngine::changeMaze(const MazeChangeRequest& request) {
     changes_->schedule.request(request, std::nullopt);
 }
 
-void RigEngine::attachMazeChanges(rig::RigTrialSupervisor& supervisor,
-                                  const SessionResume* resume) {
+void RigEngine::attachBeforeDecision(rig::RigTrialSupervisor& supervisor,
+                                     const SessionResume* resume) {
     {
         const std::lock_guard lock(changes_->mutex);
         changes_->schedule.clear();
         if (resume) changes_->schedule.setReplay(resume->mazeChanges);
     }
-    supervisor.beforeDecision = [this, changes = changes_,
+    boundary_ = std::make_shared<BoundaryCheckpoint>(); // none of an earlier trial's
+    const bool recording = resume || !setup_->trial.recordDirectory.isEmpty();
+    supervisor.beforeDecision = [this, changes = changes_, boundary = boundary_, recording,
                                  run = resume ? resume->run
                                               : session_->run() + 1](rig::RigTrialSupervisor& s) {
+        // Every robot stands in its cell: the team's state before this decision, kept so that a
+        // stop mid-drive is checkpointed here (small teams: a few kB, tens of microseconds).
+        if (recording && !s.awaitingPlacement()) {
+            const std::lock_guard lock(boundary->mutex);
+            if (boundary->lastBytes <= kRigBoundaryCheckpointBytes) {
+                boundary->text = checkpointText(s.team());
+                boundary->ticks = s.ticks();
+                boundary->lastBytes = boundary->text->text.size();
+            } else {
+                boundary->text.reset();
+            }
+        }
         MazeChangeSchedule::Outcome done;
         {
             const std::lock_guard lock(changes->mutex);
@@ -338,7 +359,7 @@ void RigEngine::startTrial(const SessionResume* resume) {
                                 !rig_->placesRobots());
             setup_->trial.maze = supervisor->maze(); // with the changes up to the checkpoint
         }
-        attachMazeChanges(*supervisor, resume);
+        attachBeforeDecision(*supervisor, resume);
     } catch (const std::exception& e) {
         emit errorOccurred(resume ? RunCause::Resume : RunCause::Setup,
                            tr("Cannot run on the rig: %1").arg(QString::fromUtf8(e.what())));

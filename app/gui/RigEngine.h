@@ -120,8 +120,9 @@ private:
     rig::RigTrialRunnerSettings observer(bool recording);
     void publish(const std::shared_ptr<TeamSnapshot>& snap, long trial);
 
-    // The supervisor's hook before each decision (on the rig's thread): the changes due.
-    void attachMazeChanges(rig::RigTrialSupervisor& supervisor, const SessionResume* resume);
+    // The supervisor's hook before each decision (on the rig's thread): the maze changes due, and
+    // the team's checkpoint text kept as the last decision boundary (BoundaryCheckpoint).
+    void attachBeforeDecision(rig::RigTrialSupervisor& supervisor, const SessionResume* resume);
 
     RigEngineSettings settings_;
     // The edits waiting for their decision, shared with the rig's thread.
@@ -130,6 +131,15 @@ private:
         MazeChangeSchedule schedule;
     };
     std::shared_ptr<LockedMazeChanges> changes_ = std::make_shared<LockedMazeChanges>();
+    // The team right before the decision being driven (written and read on the rig's thread:
+    // the hook and a stop's last look); empty while the texts are too big to keep each decision.
+    struct BoundaryCheckpoint {
+        std::mutex mutex;
+        CheckpointTextPtr text;
+        long ticks = -1;
+        std::size_t lastBytes = 0;
+    };
+    std::shared_ptr<BoundaryCheckpoint> boundary_ = std::make_shared<BoundaryCheckpoint>();
     std::unique_ptr<rig::Rig> rig_;
     SimulatedStationRig* sim_ = nullptr; // rig_, when it is the simulated rig
     EngineState state_ = EngineState::Idle;

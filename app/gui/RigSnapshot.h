@@ -17,8 +17,13 @@ namespace coopdyna {
 
 inline constexpr qint64 kPublishIntervalMs = 33; // at most 30 snapshots and frames per second
 inline constexpr qint64 kPreviewIntervalMs = 66; // the idle camera preview
-// A rig checkpoint after legs end, at most once a second (as the grid session's, EngineWorker).
+// A rig checkpoint between steps after any decision, at most once a second (issue 27: before,
+// only after a leg ended, so a long first leg kept nothing).
 inline constexpr qint64 kRigCheckpointIntervalMs = 1000;
+// Right before each decision the team's checkpoint text is kept (not written) while it is at most
+// this big, so that a Stop or Pause mid-drive is checkpointed right before the decision being
+// driven (the robots are put back where they stood when it was made, and it is made again).
+inline constexpr std::size_t kRigBoundaryCheckpointBytes = 512 * 1024;
 
 // A deep copy of a BGR frame (null for anything else).
 QImage toImage(const cv::Mat& bgr);

@@ -353,6 +353,47 @@ private slots:
         window.stop();
     }
 
+    // Issue 27, nothing lost: a simulated-rig run stopped at decision D (long before its first
+    // leg ends, mid-drive as a Stop usually is) resumes right before decision D: the checkpoint
+    // of the decision being driven, not the run's start.
+    void aRigRunStoppedMidDriveResumesAtTheDecisionItStoppedAt() {
+        QString dir;
+        long stoppedAt = 0;
+        {
+            MainWindow window(options(), paperMaze(), QString());
+            window.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&window));
+            window.startOrResume();
+            QVERIFY(waitForState(window.rig(), EngineState::Running));
+            QTRY_VERIFY_WITH_TIMEOUT(
+                window.arenaView()->team() && window.arenaView()->team()->tick >= 4, 20000);
+            dir = window.sessionDirectory();
+            window.stop();
+            QVERIFY(waitForState(window.rig(), EngineState::Stopped));
+            QTRY_VERIFY_WITH_TIMEOUT(fileBytes(QDir(dir).filePath(QStringLiteral("events.log")))
+                                         .contains("stopped cause=operator-stop decision="),
+                                     5000);
+            window.rig().flushRecording();
+            for (const SessionEventLine& l :
+                 loadSessionEvents(QDir(dir).filePath(QStringLiteral("events.log"))))
+                if (l.event.type == SessionEventType::Stopped)
+                    stoppedAt = l.event.field(QStringLiteral("decision")).toLong();
+            QVERIFY(stoppedAt >= 4);
+        }
+        MainWindow window(options(), paperMaze(), QString());
+        window.show();
+        QSignalSpy resumed(&window.rig(), &RigEngine::sessionResumed);
+        window.resumeSession(dir);
+        QTRY_COMPARE_WITH_TIMEOUT(resumed.count(), 1, 10000);
+        const long at = resumed.first().at(2).value<long>();
+        QVERIFY2(at == stoppedAt || at == stoppedAt - 1,
+                 qPrintable(QStringLiteral("stopped at %1, resumed at %2").arg(stoppedAt).arg(at)));
+        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QTRY_VERIFY_WITH_TIMEOUT(
+            window.arenaView()->team() && window.arenaView()->team()->tick > stoppedAt, 20000);
+        window.stop();
+    }
+
     void rateColumnShowsEachRobotsOwnRate() {
         MainWindow window(options(), paperMaze(), QString());
         window.show();
