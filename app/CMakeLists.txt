@@ -9,6 +9,7 @@ add_library(coopdyna_cli_commands STATIC
   cli/ExperimentCommand.cpp
   cli/MazeCommand.cpp
   cli/SweepPlan.cpp
+  cli/WorldChangeOption.cpp
   cli/SweepCommand.cpp
   cli/SweepCluster.cpp
 )

@@ -15,6 +15,7 @@ add_library(coopdyna_engine STATIC
   planners/PlannerRegistry.cpp
   planners/DynaPiPlanner.cpp
   planners/DynaQPlanner.cpp
+  planners/DynaQPlusPlanner.cpp
   planners/PrioritizedPlanner.cpp
   team/TeamChannel.cpp
   team/DeadlockResolver.cpp

@@ -3,6 +3,7 @@
 #include "cli/CliSupport.h"
 #include "cli/LearnerOptions.h"
 #include "cli/RunCheckpoint.h"
+#include "cli/WorldChangeOption.h"
 #include "experiment/Checkpoint.h"
 #include "experiment/GridExecutor.h"
 #include "experiment/TrialStatistics.h"
@@ -84,18 +85,41 @@ std::string cappedLegNote(const LegRecord& leg, int maxSteps) {
 // One run's output, held until the runs before it are written (--jobs N).
 struct RunOutput {
     std::vector<LegRecord> legs;
-    std::string csv, trace, notes;
+    std::string csv, trace, notes, reward;
+    std::vector<long> changedAt; // the team's real steps at which each scripted change applied
+    std::vector<long> arrivals;  // the team's real steps at each goal arrival (reward 1)
 };
+
+// --reward-csv: one row per reward (a forward leg that reached the goal), with the team's real
+// steps then and the robot's and the team's cumulative reward.
+constexpr const char* kRewardCsvHeader = "run,step,robot,trial,team_reward";
+
+std::string rewardCsvRow(const LegRecord& leg, long step, long total) {
+    return std::to_string(leg.run) + "," + std::to_string(step) + "," + std::to_string(leg.robot) +
+           "," + std::to_string(leg.trial) + "," + std::to_string(total);
+}
+
+bool rewarded(const LegRecord& leg) {
+    return leg.leg == Leg::Forward && !leg.capped;
+}
 
 RunOutput runBuffered(const Maze& maze, const ExperimentConfig& config, int run, bool csv,
                       bool trace) {
+    // (--reward-csv rows are always collected: a few per leg.)
     RunOutput o;
     GridExecutor executor(maze, config, run);
     executor.onLegEnded = [&](const LegRecord& leg) {
         o.legs.push_back(leg);
         if (csv) o.csv += legsCsvRow(leg) + "\n";
         if (leg.capped) o.notes += cappedLegNote(leg, config.maxSteps);
+        if (rewarded(leg)) {
+            o.arrivals.push_back(executor.realSteps());
+            o.reward +=
+                rewardCsvRow(leg, executor.realSteps(), static_cast<long>(o.arrivals.size())) +
+                "\n";
+        }
     };
+    executor.onChange = [&](std::size_t, long steps) { o.changedAt.push_back(steps); };
     if (trace) executor.onTrace = [&](const TraceRecord& t) { o.trace += traceCsvRow(t) + "\n"; };
     executor.runToEnd();
     return o;
@@ -194,6 +218,19 @@ int runExperimentCommand(const QStringList& args) {
          "and "
          "appends to --csv after the rows the checkpoint counts.",
          "FILE"},
+        {"change",
+         "At STEP real steps of the team, FILE.maze replaces the world (repeatable; at the first "
+         "decision from then on at which no robot stands on a cell it makes an obstacle). The "
+         "robots are not told: they find the change by sensing it.",
+         "STEP:FILE"},
+        {"step-budget",
+         "End each run once the team has made N real steps (the book's experiments; default 0: "
+         "no budget, --trials then ends the run). Without --trials, the trials are unlimited.",
+         "N", "0"},
+        {"reward-csv",
+         "Write one row per reward (a forward leg that reached the goal) to FILE: run, the team's "
+         "real steps, robot, trial and the team's cumulative reward.",
+         "FILE"},
         {"kill-at-tick",
          "Test hook (docs/reliability.md): after tick TICK of run RUN, write the checkpoint and "
          "end "
@@ -228,6 +265,12 @@ int runExperimentCommand(const QStringList& args) {
     config.loss = doubleOption(p, "loss");
     config.noise = doubleOption(p, "noise");
     config.maxSteps = static_cast<int>(integerOption(p, "max-steps", 1, 1000000000));
+    config.stepBudget = integerOption(p, "step-budget", 0, 1L << 50);
+    if (config.stepBudget > 0 && !p.isSet("trials")) config.trials = 1000000;
+    std::vector<std::string> changeTexts;
+    for (const QString& c : p.values("change"))
+        changeTexts.push_back(c.toStdString());
+    config.changes = parseWorldChanges(changeTexts, "--change");
     const int jobs = static_cast<int>(integerOption(p, "jobs", 1, 256));
     if (jobs > 1 && (p.isSet("checkpoint") || p.isSet("resume")))
         throw BadInput("--checkpoint and --resume save one run at a time: leave out --jobs");
@@ -291,12 +334,21 @@ int runExperimentCommand(const QStringList& args) {
     // Capped legs among the rows the checkpoint counts: the CSV does not tell them apart.
     long cappedLegs = resumeFrom ? resumeFrom->cappedLegs : 0;
     std::string engineRules; // the rules as the first run's engine holds them
-    {
+    try {
         const GridExecutor probe(maze, config, 1);
         ExperimentConfig held = probe.config();
         held.params = probe.robots().front().agent.parameters();
         engineRules = describeRules(held);
+    } catch (const std::invalid_argument& e) {
+        throw BadInput(std::string("--change ") + e.what()); // a change that can never apply
     }
+    if (p.isSet("resume") && p.isSet("reward-csv"))
+        throw BadInput("--reward-csv cannot be resumed; leave it out with --resume");
+    std::unique_ptr<CsvWriter> reward;
+    if (p.isSet("reward-csv"))
+        reward = std::make_unique<CsvWriter>(p.value("reward-csv"), kRewardCsvHeader, false);
+    std::vector<std::vector<long>> changedAt(config.changes.size());
+    std::vector<std::vector<long>> arrivals; // per run, for the cumulative reward summary
     int firstRun = resumeFrom ? resumeFrom->run : 1;
     if (jobs > 1) {
         int committed = 0;
@@ -307,6 +359,10 @@ int runExperimentCommand(const QStringList& args) {
             }
             if (csv) csv->rows(o.csv);
             if (trace) trace->rows(o.trace);
+            if (reward) reward->rows(o.reward);
+            for (std::size_t i = 0; i < o.changedAt.size(); ++i)
+                changedAt[i].push_back(o.changedAt[i]);
+            arrivals.push_back(o.arrivals);
             std::fputs(o.notes.c_str(), stderr);
             progress.update(static_cast<double>(++committed) / config.runs);
         });
@@ -332,6 +388,12 @@ int runExperimentCommand(const QStringList& args) {
         executor.onLegEnded = [&](const LegRecord& leg) {
             stats.add(leg);
             legEnded = true;
+            if (rewarded(leg)) {
+                arrivals.back().push_back(executor.realSteps());
+                if (reward)
+                    reward->row(rewardCsvRow(leg, executor.realSteps(),
+                                             static_cast<long>(arrivals.back().size())));
+            }
             if (csv) ++csvRows;
             if (csv) csv->row(legsCsvRow(leg));
             if (leg.capped) {
@@ -344,6 +406,8 @@ int runExperimentCommand(const QStringList& args) {
             progress.update((run - 1 + done / config.robots) / config.runs);
         };
         if (trace) executor.onTrace = [&](const TraceRecord& t) { trace->row(traceCsvRow(t)); };
+        arrivals.emplace_back();
+        executor.onChange = [&](std::size_t i, long steps) { changedAt[i].push_back(steps); };
         checkpoint();
         while (!executor.finished()) {
             legEnded = false;
@@ -365,6 +429,36 @@ int runExperimentCommand(const QStringList& args) {
     if (cappedLegs > 0)
         std::printf("capped legs: %ld (reached --max-steps %d; counted with %d steps)\n",
                     cappedLegs, config.maxSteps, config.maxSteps);
+    for (std::size_t i = 0; i < config.changes.size(); ++i) {
+        const std::vector<long>& at = changedAt[i];
+        std::printf("change %zu (%s, step %ld): ", i + 1, config.changes[i].source.c_str(),
+                    config.changes[i].step);
+        if (at.empty()) {
+            std::printf("never applied\n");
+        } else {
+            double mean = 0;
+            for (long a : at)
+                mean += static_cast<double>(a) / static_cast<double>(at.size());
+            std::printf("applied in %zu of %d run%s%s, at step %s on average (%ld..%ld)\n",
+                        at.size(), config.runs, config.runs == 1 ? "" : "s",
+                        resumeFrom ? " resumed here" : "", formatFixed(mean, 1).c_str(),
+                        *std::min_element(at.begin(), at.end()),
+                        *std::max_element(at.begin(), at.end()));
+        }
+    }
+    if (config.stepBudget > 0 && !resumeFrom) {
+        // The book's measure: cumulative reward at a third, two thirds and the end of the budget.
+        std::printf("cumulative reward (mean over %d runs) at step", config.runs);
+        for (long k : {1L, 2L, 3L}) {
+            const long step = config.stepBudget * k / 3;
+            double sum = 0;
+            for (const std::vector<long>& run : arrivals)
+                sum += static_cast<double>(std::upper_bound(run.begin(), run.end(), step) -
+                                           run.begin());
+            std::printf(" %ld: %s", step, formatFixed(sum / config.runs, 2).c_str());
+        }
+        std::printf("\n");
+    }
     std::printf("shortest path:");
     for (int r = 0; r < config.robots; ++r)
         std::printf(" robot %d %d", r + 1,
@@ -376,7 +470,14 @@ int runExperimentCommand(const QStringList& args) {
         header +=
             "\trobot" + std::to_string(r) + "_steps\trobot" + std::to_string(r) + "_deadlocks";
     std::printf("%s\n", header.c_str());
-    for (int t = 1; t <= config.trials; ++t) {
+    int lastTrial = config.trials;
+    if (config.stepBudget > 0) { // the budget ends the runs: only the trials that happened
+        lastTrial = 0;
+        for (int t = 1; t <= config.trials; ++t)
+            for (int r = 1; r <= config.robots; ++r)
+                if (stats.summary(r, t).runs > 0) lastTrial = t;
+    }
+    for (int t = 1; t <= lastTrial; ++t) {
         std::string line = std::to_string(t);
         for (int r = 1; r <= config.robots; ++r) {
             const TrialSummary s = stats.summary(r, t);

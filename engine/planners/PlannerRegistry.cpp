@@ -3,6 +3,7 @@
 #include "names/NameTable.h"
 #include "planners/DynaPiPlanner.h"
 #include "planners/DynaQPlanner.h"
+#include "planners/DynaQPlusPlanner.h"
 #include "planners/PrioritizedPlanner.h"
 
 #include <algorithm>
@@ -16,6 +17,7 @@ const std::vector<PlannerInfo>& registeredPlanners() {
         dynaPiPlannerInfo(),
         dynaQPlannerInfo(),
         prioritizedPlannerInfo(),
+        dynaQPlusPlannerInfo(),
     };
     return planners;
 }

@@ -298,10 +298,10 @@ TEST(Planners, APlannerParameterOutsideItsDeclarationIsRefusedNamingIt) {
     c.params.plannerOptions.set("epsilon", "1.5");
     EXPECT_EQ(validate(c), "epsilon: '1.5' is not in [0, 1]");
     c.params.plannerOptions.set("epsilon", "0.2");
-    c.params.plannerOptions.set("kappa", "0.001");
-    EXPECT_EQ(validate(c), "no planner has a parameter 'kappa'");
+    c.params.plannerOptions.set("zeta", "0.001");
+    EXPECT_EQ(validate(c), "no planner has a parameter 'zeta'");
     c.params.planner = "dyna-x";
-    EXPECT_EQ(validate(c), "planner 'dyna-x' is not dyna-pi, dyna-q or prioritized");
+    EXPECT_EQ(validate(c), "planner 'dyna-x' is not dyna-pi, dyna-q, prioritized or dyna-q-plus");
 }
 
 // Dyna-PI's free-space assumption: a robot at home in a 1x6 corridor knows only home and the goal

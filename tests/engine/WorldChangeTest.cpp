@@ -303,10 +303,16 @@ TEST(WorldChange, AChangeThatCanNeverApplyIsRefusedWhenTheRunIsMade) {
 TEST(WorldChange, ARunWithScriptedChangesResumesExactlyFromAnyTick) {
     const Maze before = worldFile("blocking-maze.maze");
     const Maze after = worldFile("blocking-maze-after.maze");
-    for (const char* planner : {"dyna-pi", "dyna-q", "prioritized"}) {
+    const std::vector<std::pair<std::string, std::pair<std::string, std::string>>> planners{
+        {"dyna-pi", {"", ""}},     {"dyna-pi", {"pi-bonus", "0.001"}},
+        {"dyna-q", {"", ""}},      {"dyna-q", {"q-model", "tried"}},
+        {"dyna-q-plus", {"", ""}}, {"dyna-q-plus", {"q-model", "tried"}},
+        {"prioritized", {"", ""}}};
+    for (const auto& [planner, option] : planners) {
         for (int robots : {1, 2}) {
-            SCOPED_TRACE(std::string(planner) + " " + std::to_string(robots));
+            SCOPED_TRACE(planner + " " + option.first + " " + std::to_string(robots));
             ExperimentConfig c = classicConfig(planner);
+            if (!option.first.empty()) c.params.plannerOptions.set(option.first, option.second);
             if (robots > 1) {
                 c.mode = ExperimentMode::Cooperative;
                 c.robots = robots;
@@ -364,4 +370,51 @@ TEST(WorldChange, ACheckpointOfAnotherWorldIsReadIntoTheRun) {
     GridExecutor untouched(before, c, 1);
     EXPECT_THROW(restoreCheckpoint(untouched, bad, "bad"), CheckpointError);
     EXPECT_EQ(untouched.maze(), before);
+}
+
+namespace {
+
+// The book's experiment (Sutton & Barto, Examples 8.2 and 8.3): one robot, classic Dyna, a step
+// budget, the change at `at`; the mean over `runs` of the rewards (goal arrivals) after it.
+double rewardsAfterChange(const std::string& maze, const std::string& planner, int n, double kappa,
+                          long at, long budget, int runs) {
+    ExperimentConfig c = classicConfig(planner);
+    c.params.alpha = 1;
+    c.params.gamma = 0.95;
+    c.params.stepCost = 0;
+    c.params.planningSteps = n;
+    c.params.plannerOptions.set("kappa", numberText(kappa));
+    c.stepBudget = budget;
+    c.changes = {WorldChange{at, worldFile(maze + "-after.maze"), "after"}};
+    long total = 0;
+    for (int run = 1; run <= runs; ++run) {
+        GridExecutor ex(worldFile(maze + ".maze"), c, run);
+        ex.onLegEnded = [&](const LegRecord&) {
+            if (ex.realSteps() > at) ++total;
+        };
+        ex.runToEnd();
+    }
+    return static_cast<double>(total) / runs;
+}
+
+} // namespace
+
+// Figure 8.5: after the shortcut opens Dyna-Q+ takes it (about 10 steps an episode with epsilon
+// 0.1: more than 3000 / 14 rewards in the last 3000 steps) and Dyna-Q keeps the long way (16).
+TEST(DynaQPlus, FindsTheShortcutThatDynaQMisses) {
+    const double q = rewardsAfterChange("shortcut-maze", "dyna-q", 50, 0, 3000, 6000, 10);
+    const double plus =
+        rewardsAfterChange("shortcut-maze", "dyna-q-plus", 50, 1e-3, 3000, 6000, 10);
+    EXPECT_LT(q, 3000.0 / 15);    // the long way: 16 steps and more
+    EXPECT_GT(plus, 3000.0 / 14); // the shortcut: 10 steps, more with exploring
+    EXPECT_GT(plus, 1.1 * q);
+}
+
+// Figure 8.4: after the wall blocks the short way both find the new one; Dyna-Q+ sooner.
+TEST(DynaQPlus, BothRecoverFromTheBlockingMazeDynaQPlusSooner) {
+    const double q = rewardsAfterChange("blocking-maze", "dyna-q", 10, 0, 1000, 3000, 10);
+    const double plus =
+        rewardsAfterChange("blocking-maze", "dyna-q-plus", 10, 1e-4, 1000, 3000, 10);
+    EXPECT_GT(q, 2000.0 / 16 / 3); // it recovers: a third of the rewards the new way allows
+    EXPECT_GT(plus, q);
 }

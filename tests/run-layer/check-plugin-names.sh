@@ -12,6 +12,7 @@ cd "$root"
 declare -A OWN=(
   [dyna-pi]="engine/planners/DynaPiPlannerName.h engine/planners/DynaPiPlanner.h engine/planners/DynaPiPlanner.cpp"
   [dyna-q]="engine/planners/DynaQPlanner.h engine/planners/DynaQPlanner.cpp"
+  [dyna-q-plus]="engine/planners/DynaQPlusPlanner.h engine/planners/DynaQPlusPlanner.cpp"
   [prioritized]="engine/planners/PrioritizedPlanner.h engine/planners/PrioritizedPlanner.cpp"
   [yield]="engine/team/YieldDeadlockRule.h engine/team/YieldDeadlockRule.cpp"
   [random]="engine/team/RandomDeadlockRule.h engine/team/RandomDeadlockRule.cpp"
