@@ -70,6 +70,7 @@ if(COOPDYNA_BUILD_GUI)
     cli/FigureCommand.cpp
     cli/AblationFigure.cpp
     cli/CurvesFigure.cpp
+    cli/ChangingWorldFigure.cpp
     cli/PlotCharts.cpp
     cli/StudyFigures.cpp
     ${PROJECT_SOURCE_DIR}/resources/coopdyna.qrc

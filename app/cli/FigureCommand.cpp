@@ -3,6 +3,7 @@
 #include "ArenaPainter.h"
 #include "TeamSnapshot.h"
 #include "cli/AblationFigure.h"
+#include "cli/ChangingWorldFigure.h"
 #include "cli/CliSupport.h"
 #include "cli/CurvesFigure.h"
 #include "cli/PlotCharts.h"
@@ -293,13 +294,16 @@ int runFigureCommand(const QStringList& args) {
         "world "
         "model and policy when it first enters the goal); `study` renders the study's charts from "
         "a "
-        "sweep CSV (docs/study.md).");
+        "sweep CSV (docs/study.md); `blocking` and `shortcut` are Sutton & Barto's Figures 8.4 and "
+        "8.5 "
+        "(cumulative reward in a maze that changes; docs/study.md, \"Worlds that change\").");
     p.addHelpOption();
-    p.addPositionalArgument("figure", "1, 4, 5, study, ablation, deadlock-rules or curves");
+    p.addPositionalArgument(
+        "figure", "1, 4, 5, blocking, shortcut, study, ablation, deadlock-rules or curves");
     p.addOptions({
         {"out", "The PNG to write (default figure-N.png).", "FILE"},
         {"maze", "The maze (default: the figure's own, built in).", "FILE"},
-        {"runs", "Figure 4: runs to average over (default 30).", "R", "30"},
+        {"runs", "Figure 4, blocking, shortcut: runs to average over (default 30).", "R", "30"},
         {"seed", "Seed (default 1).", "S", "1"},
         {"csv", "study, ablation, deadlock-rules: the sweep CSV to read (repeatable).", "FILE"},
         {"out-dir", "study: the folder for the PNGs (default .).", "DIR", "."},
@@ -308,6 +312,14 @@ int runFigureCommand(const QStringList& args) {
         {"shortest", "curves: the shortest path, drawn dashed (and the table's multiples).",
          "STEPS"},
         {"title", "curves: the chart's title.", "TEXT"},
+        {"q-model",
+         "blocking, shortcut: the Q planners' model, map (the project's) or tried (the book's; "
+         "default map).",
+         "MODEL", "map"},
+        {"reference",
+         "blocking, shortcut: draw the book reference's curves from DIR "
+         "(studies/book-dyna-reference.py --curves DIR), dashed.",
+         "DIR"},
     });
     if (!p.parse(args)) throw BadInput(p.errorText().toStdString()); // takes the positional figure
     if (p.isSet("help")) {
@@ -318,7 +330,8 @@ int runFigureCommand(const QStringList& args) {
         throw std::logic_error("the figure command needs a QApplication (makeFigureApplication)");
     const QStringList positional = p.positionalArguments();
     if (positional.size() != 1)
-        throw BadInput("give one figure: 1, 4, 5, study, ablation, deadlock-rules or curves");
+        throw BadInput("give one figure: 1, 4, 5, blocking, shortcut, study, ablation, "
+                       "deadlock-rules or curves");
     const QString which = positional.front();
     const std::uint64_t seed = unsignedOption(p, "seed");
     if (which == "ablation") {
@@ -357,6 +370,20 @@ int runFigureCommand(const QStringList& args) {
         std::printf("%s\nwrote %s\n", curvesTable(curves, shortest).c_str(), qPrintable(out));
         return kExitOk;
     }
+    if (which == "blocking" || which == "shortcut") {
+        const BookExperiment e = bookExperiment(which);
+        const int runs = static_cast<int>(integerOption(p, "runs", 1, 100000));
+        const QString qModel = p.value("q-model");
+        if (qModel != "map" && qModel != "tried")
+            throw BadInput("--q-model: '" + qModel.toStdString() + "' is not map or tried");
+        const QString out =
+            p.isSet("out") ? p.value("out") : QStringLiteral("figure-%1.png").arg(which);
+        std::printf("%s",
+                    renderBookFigure(e, runs, seed, qModel.toStdString(), p.value("reference"), out)
+                        .c_str());
+        std::printf("wrote %s\n", qPrintable(out));
+        return kExitOk;
+    }
     if (which == "study") {
         if (!p.isSet("csv")) throw BadInput("study: --csv FILE is required");
         const QStringList written =
@@ -371,9 +398,9 @@ int runFigureCommand(const QStringList& args) {
     else if (which == "4" || which == "5")
         defaultMaze = QStringLiteral(":/coopdyna/mazes/paper-two-robots.maze");
     else
-        throw BadInput(
-            "'" + which.toStdString() +
-            "' is not a figure: give 1, 4, 5, study, ablation, deadlock-rules or curves");
+        throw BadInput("'" + which.toStdString() +
+                       "' is not a figure: give 1, 4, 5, blocking, shortcut, study, ablation, "
+                       "deadlock-rules or curves");
     const int runs = static_cast<int>(integerOption(p, "runs", 1, 100000));
     const Maze maze = loadMaze(p.isSet("maze") ? p.value("maze") : defaultMaze);
     if (robotHomes(maze, which == "1" ? 1 : 2).empty())
