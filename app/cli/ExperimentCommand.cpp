@@ -429,7 +429,8 @@ int runExperimentCommand(const QStringList& args) {
     if (cappedLegs > 0)
         std::printf("capped legs: %ld (reached --max-steps %d; counted with %d steps)\n",
                     cappedLegs, config.maxSteps, config.maxSteps);
-    for (std::size_t i = 0; i < config.changes.size(); ++i) {
+    // A resumed run summarises neither (the steps before the checkpoint are not in its CSV).
+    for (std::size_t i = 0; i < config.changes.size() && !resumeFrom; ++i) {
         const std::vector<long>& at = changedAt[i];
         std::printf("change %zu (%s, step %ld): ", i + 1, config.changes[i].source.c_str(),
                     config.changes[i].step);
@@ -439,9 +440,8 @@ int runExperimentCommand(const QStringList& args) {
             double mean = 0;
             for (long a : at)
                 mean += static_cast<double>(a) / static_cast<double>(at.size());
-            std::printf("applied in %zu of %d run%s%s, at step %s on average (%ld..%ld)\n",
-                        at.size(), config.runs, config.runs == 1 ? "" : "s",
-                        resumeFrom ? " resumed here" : "", formatFixed(mean, 1).c_str(),
+            std::printf("applied in %zu of %d run%s, at step %s on average (%ld..%ld)\n", at.size(),
+                        config.runs, config.runs == 1 ? "" : "s", formatFixed(mean, 1).c_str(),
                         *std::min_element(at.begin(), at.end()),
                         *std::max_element(at.begin(), at.end()));
         }

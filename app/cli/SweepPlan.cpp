@@ -1,6 +1,8 @@
 #include "cli/SweepPlan.h"
 
 #include "cli/CliSupport.h"
+#include "cli/WorldChangeOption.h"
+#include "experiment/GridExecutor.h"
 #include "files/JsonObjectText.h"
 #include "files/LegsCsv.h"
 #include "files/MazeFile.h"
@@ -44,7 +46,9 @@ const QStringList kCoreKeys{"mazes",
                             "sharing",
                             "mark-free-on-receipt",
                             "deadlock-events",
-                            "free-space"};
+                            "free-space",
+                            "changes",
+                            "step-budget"};
 
 // The keys a sweep config knows: its own and every planner parameter's (PlannerRegistry).
 const QStringList& knownKeys() {
@@ -259,6 +263,32 @@ void expandInto(SweepPlan& plan, QCryptographicHash& hash, const QString& path, 
     const int seed = wholeNumber(path, "seed", o.value("seed").toDouble(1), 0, 1 << 30);
     const int maxSteps =
         wholeNumber(path, "max-steps", o.value("max-steps").toDouble(100000), 1, 1000000000);
+    // Scripted changes of the world ("STEP:FILE", the file found as the mazes are) and the step
+    // budget: the same for every job of this object (docs/sweeps.md).
+    std::vector<std::string> changeTexts;
+    for (const std::string& text : strings(path, o, "changes", {})) {
+        const std::size_t colon = text.find(':');
+        QString file = QString::fromStdString(colon == std::string::npos ? std::string()
+                                                                         : text.substr(colon + 1));
+        if (!file.isEmpty() && QFileInfo(file).isRelative() && !QFileInfo::exists(file))
+            file = base + "/" + file;
+        changeTexts.push_back(text.substr(0, colon == std::string::npos ? text.size() : colon) +
+                              ":" + file.toStdString());
+    }
+    std::vector<WorldChange> changes;
+    try {
+        changes = parseWorldChanges(changeTexts, "changes");
+    } catch (const BadInput& e) {
+        fail(path, e.what());
+    }
+    const long stepBudget =
+        wholeNumber(path, "step-budget", o.value("step-budget").toDouble(0), 0, 1000000000);
+    if (!changes.empty() || stepBudget > 0) {
+        std::string key = "world " + std::to_string(stepBudget);
+        for (const std::string& t : changeTexts)
+            key += " " + t;
+        hash.addData(QByteArray::fromStdString(key));
+    }
 
     for (int m : mazeIndices)
         for (const auto& modeText : modes)
@@ -315,8 +345,22 @@ void expandInto(SweepPlan& plan, QCryptographicHash& hash, const QString& path, 
                                                     cfg.trials = trials;
                                                     cfg.seed = static_cast<std::uint64_t>(seed);
                                                     cfg.maxSteps = maxSteps;
+                                                    cfg.changes = changes;
+                                                    cfg.stepBudget = stepBudget;
+                                                    if (stepBudget > 0 && !o.contains("trials"))
+                                                        cfg.trials = 1000000; // the budget ends it
                                                     if (auto problem = validate(cfg))
                                                         fail(path, *problem);
+                                                    if (!changes.empty()) {
+                                                        try { // a change that cannot ever apply
+                                                            const GridExecutor probe(
+                                                                plan.mazes[m].maze, cfg, 1);
+                                                        } catch (const std::invalid_argument& e) {
+                                                            fail(path,
+                                                                 plan.mazes[m].label +
+                                                                     ": changes: " + e.what());
+                                                        }
+                                                    }
                                                     if (static_cast<int>(
                                                             robotHomes(plan.mazes[m].maze,
                                                                        cfg.robots)

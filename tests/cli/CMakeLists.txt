@@ -1,7 +1,7 @@
 # Tests of coopdyna-cli's experiment command as a user runs it: a real process, real files.
 add_executable(cli_experiment_tests ExperimentCommandTest.cpp SweepCommandTest.cpp
   ExperimentJobsTest.cpp SweepClusterTest.cpp MazeImportTest.cpp ResumeMatrixTest.cpp
-  PlanningAutoCliTest.cpp CliLinkingTest.cpp)
+  PlanningAutoCliTest.cpp CliLinkingTest.cpp WorldChangeCliTest.cpp)
 target_link_libraries(cli_experiment_tests PRIVATE coopdyna_test_support Qt6::Core GTest::gtest_main)
 target_compile_definitions(cli_experiment_tests PRIVATE
   COOPDYNA_CLI="$<TARGET_FILE:coopdyna-cli>"
