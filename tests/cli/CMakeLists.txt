@@ -11,7 +11,7 @@ gtest_discover_tests(cli_experiment_tests DISCOVERY_TIMEOUT 60)
 
 # Tests of `coopdyna-cli figure` (the paper's figures and the study's charts): offscreen Qt.
 if(COOPDYNA_BUILD_GUI)
-  add_executable(cli_figure_tests FigureCommandTest.cpp)
+  add_executable(cli_figure_tests FigureCommandTest.cpp ChangingWorldFigureTest.cpp)
   target_link_libraries(cli_figure_tests PRIVATE coopdyna_test_support coopdyna_figure_commands GTest::gtest)
   target_compile_definitions(cli_figure_tests PRIVATE
     COOPDYNA_CLI="$<TARGET_FILE:coopdyna-cli>"
