@@ -24,7 +24,7 @@ on (3,8) then).
 
 Usage: studies/book-dyna-reference.py [--runs R] [--seed S] [--curves DIR]
 Prints, for each maze and method, the mean cumulative reward over the runs at 1/3, 2/3 and the
-end of the budget; --curves DIR writes DIR/book-MAZE-METHOD.csv (step, mean cumulative reward).
+end of the budget (+- its standard error); --curves DIR writes DIR/book-MAZE-METHOD.csv (step, mean cumulative reward).
 """
 
 import argparse
@@ -111,17 +111,25 @@ def main():
         for plus in (False, True):
             method = "dyna-q-plus" if plus else "dyna-q"
             curve = [0.0] * (budget + 1)
+            points = [budget // 3, 2 * budget // 3, budget]
+            at = {p: [] for p in points}  # each run's cumulative reward there
             for i in range(args.runs):
-                count = 0
                 arrivals = run(maze, plus, args.seed + i)
                 k = 0
                 for t in range(budget + 1):
                     while k < len(arrivals) and arrivals[k] <= t:
                         k += 1
                     curve[t] += k / args.runs
-            points = [budget // 3, 2 * budget // 3, budget]
+                    if t in at:
+                        at[t].append(k)
+
+            def stderr(values):
+                mean = sum(values) / len(values)
+                var = sum((v - mean) ** 2 for v in values) / max(1, len(values) - 1)
+                return math.sqrt(var / len(values))
+
             print(f"{maze} {method} n={n} kappa={kappa if plus else 0}: " +
-                  " ".join(f"{p}: {curve[p]:.2f}" for p in points))
+                  " ".join(f"{p}: {curve[p]:.2f} +- {stderr(at[p]):.2f}" for p in points))
             if args.curves:
                 os.makedirs(args.curves, exist_ok=True)
                 with open(os.path.join(args.curves, f"book-{maze}-{method}.csv"), "w") as f:

@@ -313,9 +313,9 @@ int runFigureCommand(const QStringList& args) {
          "STEPS"},
         {"title", "curves: the chart's title.", "TEXT"},
         {"q-model",
-         "blocking, shortcut: the Q planners' model, map (the project's) or tried (the book's; "
-         "default map).",
-         "MODEL", "map"},
+         "blocking, shortcut: the Q planners' model, tried (the book's: only the state-actions "
+         "tried; the default) or map (the project's: any known state and action through the map).",
+         "MODEL", "tried"},
         {"reference",
          "blocking, shortcut: draw the book reference's curves from DIR "
          "(studies/book-dyna-reference.py --curves DIR), dashed.",

@@ -59,7 +59,7 @@ TEST(Checkpoint, RestoredRunContinuesExactlyAsTheUninterruptedOne) {
 TEST(Checkpoint, EveryPlannerAndDeadlockRuleRestoredAtAnyTickContinuesExactly) {
     const Maze maze = mazeFile("corridor-pocket.maze");
     int plansSaved = 0, queuesSaved = 0;
-    for (const char* planner : {"dyna-pi", "dyna-q", "prioritized"})
+    for (const char* planner : {"dyna-pi", "dyna-q", "prioritized", "dyna-q-plus"})
         for (const char* rule : {"yield", "random"})
             for (DeadlockEvents events : {DeadlockEvents::Extended, DeadlockEvents::Paper}) {
                 ExperimentConfig c;
