@@ -418,3 +418,31 @@ TEST(DynaQPlus, BothRecoverFromTheBlockingMazeDynaQPlusSooner) {
     EXPECT_GT(q, 2000.0 / 16 / 3); // it recovers: a third of the rewards the new way allows
     EXPECT_GT(plus, q);
 }
+
+// The bonus itself: a robot that has walked up and down a corridor for a while has never tried
+// (0, 0) -> left; with kappa, planning values that action above 0 (Dyna-Q+: r = 0 + kappa sqrt(tau)
+// back to the same state; Dyna-PI: its w rises over the untried action's start), without it not.
+TEST(ExplorationBonus, PlanningValuesLongUntriedActionsOnlyWithKappa) {
+    const GridShape shape(1, 6);
+    for (const char* planner : {"dyna-q-plus", "dyna-pi"}) {
+        for (double kappa : {0.0, 0.01}) {
+            SCOPED_TRACE(std::string(planner) + " kappa " + std::to_string(kappa));
+            DynaParameters p = paramsFor(planner);
+            p.gamma = 0.9;
+            p.plannerOptions.set(std::string(planner) == "dyna-pi" ? "pi-bonus" : "kappa",
+                                 numberText(kappa));
+            DynaAgent agent(shape, {0, 0}, p, false);
+            Random rng(9);
+            for (int k = 0; k < 200; ++k) // right and back between (0, 0) and (0, 2)
+                agent.realStep(k % 4 < 2 ? Action::Right : Action::Left, StepOutcome::Moved, false,
+                               true, rng, 0);
+            const float before = agent.policy().value(0, Action::Up);
+            agent.plan(rng, 4000);
+            const float after = agent.policy().value(0, Action::Up); // never tried: off the grid
+            if (kappa > 0)
+                EXPECT_GT(after, before + 0.05f);
+            else
+                EXPECT_LE(after, before + 1e-6f);
+        }
+    }
+}
