@@ -34,7 +34,7 @@ ExperimentConfig classicConfig(const std::string& planner) {
 DynaParameters paramsFor(const std::string& planner) {
     DynaParameters p;
     p.planner = planner;
-    if (planner == "dyna-q") {
+    if (planner == "dyna-q" || planner == "dyna-q-plus") {
         p.alpha = 1;
         p.gamma = 0.95;
         p.stepCost = 0;
