@@ -84,7 +84,13 @@ std::optional<std::string> GridExecutor::changeProblem(const Maze& next) const {
 
 void GridExecutor::changeMaze(const Maze& next) {
     if (auto problem = changeProblem(next)) throw std::invalid_argument(*problem);
-    maze_ = next;
+    // Only what an edit during a run changes: the obstacles and the goal (the name, the cell side
+    // and the marked homes stay the session's, as a checkpoint's world line restores them).
+    for (int i = 0; i < maze_.shape().cellCount(); ++i) {
+        const Cell c = maze_.shape().cellAt(i);
+        maze_.setObstacle(c, next.isObstacle(c));
+    }
+    maze_.setGoal(next.goal());
     mazeChanged_ = true;
 }
 

@@ -86,10 +86,10 @@ public:
     // obstacle while the goal moves (the robots keep it free until they find the goal gone).
     // Cells are named as (row, column), robots from 1.
     std::optional<std::string> changeProblem(const Maze& next) const;
-    // Replaces the world with `next` from the next decision on. The robots are not told: they
-    // find the change by sensing (DynaAgent::realStep) and share it as any other discovery. The
-    // robots keep their homes. Throws std::invalid_argument with changeProblem()'s text, and
-    // changes nothing then.
+    // Replaces the world's obstacles and goal with `next`'s from the next decision on (its name,
+    // cell side and marked homes stay; the robots keep their homes). The robots are not told:
+    // they find the change by sensing (DynaAgent::realStep) and share it as any other discovery.
+    // Throws std::invalid_argument with changeProblem()'s text, and changes nothing then.
     void changeMaze(const Maze& next);
     // Scripted changes applied so far (ExperimentConfig::changes; a due one waits while a robot
     // stands where it puts an obstacle).

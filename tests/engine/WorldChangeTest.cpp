@@ -114,7 +114,8 @@ TEST(WorldChange, ChangeProblemNamesWhatIsWrongAndAFailedChangeChangesNothing) {
 
     EXPECT_EQ(ex.changeProblem(after), std::nullopt);
     ex.changeMaze(after);
-    EXPECT_EQ(ex.maze(), after);
+    EXPECT_EQ(layout(ex.maze()), layout(after));
+    EXPECT_EQ(ex.maze().name(), before.name()); // the session's maze, edited
     EXPECT_TRUE(ex.mazeChanged());
 }
 
@@ -273,7 +274,7 @@ TEST(WorldChange, AScriptedChangeWaitsWhileARobotStandsOnItsNewObstacle) {
     ex.runToEnd();
     EXPECT_EQ(ex.changesApplied(), 1u);
     EXPECT_GT(appliedAt, 200);
-    EXPECT_EQ(ex.maze(), blocked);
+    EXPECT_EQ(ex.maze(), blocked); // the same name: made from the run's maze
     EXPECT_EQ(ex.realSteps(), 400);
     EXPECT_TRUE(ex.finished());
 }
@@ -338,7 +339,7 @@ TEST(WorldChange, ARunWithScriptedChangesResumesExactlyFromAnyTick) {
                 GridExecutor resumed(before, c, 1);
                 restoreCheckpoint(resumed, saved, "saved");
                 EXPECT_EQ(writeCheckpoint(resumed), saved);
-                EXPECT_EQ(layout(resumed.maze()), layout(part.maze()));
+                EXPECT_EQ(resumed.maze(), part.maze()); // name, cell side and homes too
                 const std::vector<std::string> rest = finishWithSteps(resumed);
                 legs.insert(legs.end(), rest.begin(), rest.end());
                 EXPECT_EQ(legs, expected);
