@@ -9,6 +9,7 @@ add_library(coopdyna_cli_commands STATIC
   cli/ExperimentCommand.cpp
   cli/MazeCommand.cpp
   cli/SweepPlan.cpp
+  cli/WorldChangeOption.cpp
   cli/SweepCommand.cpp
   cli/SweepCluster.cpp
 )
@@ -69,6 +70,7 @@ if(COOPDYNA_BUILD_GUI)
     cli/FigureCommand.cpp
     cli/AblationFigure.cpp
     cli/CurvesFigure.cpp
+    cli/ChangingWorldFigure.cpp
     cli/PlotCharts.cpp
     cli/StudyFigures.cpp
     ${PROJECT_SOURCE_DIR}/resources/coopdyna.qrc
