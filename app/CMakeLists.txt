@@ -101,6 +101,7 @@ if(COOPDYNA_BUILD_GUI)
     gui/MainWindowCalibration.cpp
     gui/MainWindowSettings.cpp
     gui/MainWindowHelp.cpp
+    gui/MainWindowRunControls.cpp
     gui/MainWindowMaze.cpp
     gui/StationCameraPoseSource.cpp
     gui/RigEngine.cpp

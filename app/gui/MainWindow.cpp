@@ -342,32 +342,6 @@ void MainWindow::dispatchState(EngineState state, bool fromRig) {
     if (fromRig == onRig()) onStateChanged(state);
 }
 
-void MainWindow::pause() {
-    const EngineState s = onRig() ? rig_->state() : engine_.state();
-    if (s != EngineState::Running) {
-        refuse(WindowCause::RefusedPause, tr("Nothing to pause: no trial is running"));
-        return;
-    }
-    if (onRig())
-        rig_->pause();
-    else
-        engine_.pause();
-}
-
-void MainWindow::stop() {
-    const EngineState s = onRig() ? rig_->state() : engine_.state();
-    if (s != EngineState::Running && s != EngineState::Paused && !latched_) {
-        refuse(WindowCause::RefusedStop, tr("Nothing to stop: no trial is running"));
-        return;
-    }
-    if (!confirmRunLoss(RunLoss::Stop)) return;
-    stopCause_ = RunCause::OperatorStop;
-    if (onRig())
-        rig_->stop();
-    else
-        engine_.stop();
-}
-
 void MainWindow::refuse(WindowCause what, const QString& message) {
     reportError(what, message);
 }
@@ -433,102 +407,11 @@ MainWindow::~MainWindow() {
     document_.disconnect(this);
 }
 
-void MainWindow::releaseEmergencyStop() {
-    if (!latched_) {
-        refuse(WindowCause::RefusedStart, tr("Nothing to release: no E-STOP holds a run"));
-        return;
-    }
-    if (!ask(tr("Release the E-STOP"),
-             tr("The robots will drive again: run %1 goes on from where it stood. Is the arena "
-                "clear?")
-                 .arg(runNumber_),
-             tr("Release and go on")))
-        return;
-    if (onRig())
-        rig_->releaseEmergencyStop();
-    else
-        engine_.releaseEmergencyStop();
-    statusBar()->showMessage(tr("E-STOP released: run %1 goes on").arg(runNumber_), 8000);
-}
-
-void MainWindow::startOrResume() {
-    if (latched_) {
-        refuse(WindowCause::RefusedStart,
-               tr("The E-STOP holds run %1: release it (Release E-STOP…) to go on, or Stop it (F8) "
-                  "to end it")
-                   .arg(runNumber_));
-        return;
-    }
-    // state_ may lag the worker by a queued signal; the worker itself ignores a start while running
-    // and resumes a paused run whatever setup comes with the request (a setup is for new runs).
-    if (state_ != EngineState::Paused && state_ != EngineState::Running) {
-        if (!confirmRunLoss(RunLoss::NewStart)) return;
-        recordingFailed_ = false; // the new run's own recording
-        TrialSetup setup{document_.maze(), controls_->config(), sessionDirectory_};
-        // `--planning auto` is the rig's: the grid executor keeps K fixed.
-        if (options_.planningAuto && onRig()) setup.config.planning = PlanningMode::Auto;
-        if (const QString problem = checkTrialSetup(setup.maze, setup.config); !problem.isEmpty()) {
-            reportCause(RunCause::Setup, tr("Cannot start: %1").arg(problem));
-            return;
-        }
-        // Curves average runs of one experiment: a different maze or setting starts them afresh.
-        const QString key = runSignature(setup);
-        if (key != lastRunSignature_) curves_->clear();
-        lastRunSignature_ = key;
-        if (onRig() && setup.config.robots > rigRobotLimit()) {
-            reportError(WindowCause::RigMarkers, rigMarkersProblem(setup.config.robots));
-            return;
-        }
-        if (onRig()) {
-            if (calibrating_) cancelCalibration();
-            rig_->prepare(RigSetup{setup,
-                                   calibration_
-                                       ? std::optional<CameraGroundMap>(calibration_->groundMap())
-                                       : std::nullopt,
-                                   calibration_ ? calibrationToJson(*calibration_) : QByteArray()});
-        } else {
-            engine_.setSetup(setup);
-        }
-    }
-    if (onRig())
-        rig_->start();
-    else
-        engine_.start();
-}
-
 QString MainWindow::runSignature(const TrialSetup& setup) const {
     QJsonObject signature = experimentConfigJson(setup.config);
     signature.remove("seed");
     return QString::fromUtf8(QJsonDocument(signature).toJson(QJsonDocument::Compact)) +
            QString::fromStdString(formatMaze(setup.maze));
-}
-
-void MainWindow::resumeSession(const QString& directory) {
-    if (rig_->state() == EngineState::Running || rig_->state() == EngineState::Paused ||
-        engine_.state() == EngineState::Running || engine_.state() == EngineState::Paused ||
-        latched_) {
-        reportCause(RunCause::Resume,
-                    tr("Cannot resume %1: a run is going; stop it first").arg(directory));
-        return;
-    }
-    if (calibrating_) cancelCalibration();
-    // The worker checks the folder and answers with sessionResumed (then the window takes the
-    // session's maze and settings) or with an error naming the file. The checkpoint's options line
-    // says which runner recorded it; an unreadable one goes to the grid worker, which names the
-    // problem.
-    if (sessionCheckpointKind(directory) == SessionKind::Rig)
-        rig_->resumeSession(directory);
-    else
-        engine_.resumeSession(directory);
-}
-
-void MainWindow::emergencyStop() {
-    // Both: the rig's radio and supervisor at once, and the grid executor.
-    rig_->emergencyStop();
-    engine_.emergencyStop();
-    statusBar()->showMessage(tr("E-STOP: all robots stopped; the run is held until you release "
-                                "it (Release E-STOP…) or stop it (F8)"),
-                             10000);
 }
 
 void MainWindow::reportError(const NoticeKey& cause, const QString& message) {

@@ -1,5 +1,5 @@
 # GUI tests (QtTest), run offscreen.
-foreach(test MazeEditingTest ArenaPaintingTest EngineWorkerTest MazeChangeDuringRunTest GuiOptionsTest MainWindowTest LearningCurvesTest RigStationTest
+foreach(test MazeEditingTest ArenaPaintingTest EngineWorkerTest MazeChangeDuringRunTest GuiOptionsTest MainWindowTest LearningCurvesTest RigStationTest RigRunContinuityTest
              WorldModelViewTest TrialControlsTest LensCalibrationDialogTest
              ScreenshotTest SessionResumeTest RigSessionLifecycleTest)
   add_executable(${test} ${test}.cpp)
@@ -21,7 +21,7 @@ add_test(NAME widgets.HardwareStationTest COMMAND HardwareStationTest)
 set_tests_properties(widgets.HardwareStationTest PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120)
 # Tests that measure UI latency or drive real ptys and processes run alone: on a 2-core CI machine a
 # parallel test steals the cores they measure.
-set_tests_properties(widgets.RigStationTest widgets.HardwareStationTest widgets.EngineWorkerTest
+set_tests_properties(widgets.RigStationTest widgets.RigRunContinuityTest widgets.HardwareStationTest widgets.EngineWorkerTest
                      PROPERTIES RUN_SERIAL TRUE)
 # Rig sessions killed with SIGKILL and resumed: runs the real application binary, then a window.
 add_executable(RigSessionResumeTest RigSessionResumeTest.cpp)

@@ -315,19 +315,25 @@ private slots:
         const QString calibration = tmp_.filePath(QStringLiteral("hw-cal.json"));
         const QString dir = tmp_.filePath(QStringLiteral("hardware-session"));
         QProcess sim;
-        sim.start(QStringLiteral(COOPDYNA_ROBOTSIM),
-                  {"--maze", maze, "--robots", "1", "--http-port", "0", "--write-calibration",
-                   calibration, "--exit-with-parent"});
-        const auto serial = robotsimLine(sim, 5000);
-        QVERIFY2(serial && serial->startsWith("serial: "), qPrintable(sim.readAllStandardError()));
-        const auto camera = robotsimLine(sim, 5000);
-        QVERIFY2(camera && camera->startsWith("camera: "), qPrintable(sim.readAllStandardError()));
-        QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(calibration), 5000);
         GuiOptions o = windowOptions(dir);
         o.rig = QStringLiteral("hardware");
-        o.serial = serial->mid(8);
-        o.camera = camera->mid(8);
         o.calibration = calibration;
+        // robotsim with its robot at home; its pty and camera URL are new each time.
+        const auto startSim = [&]() -> bool {
+            sim.start(QStringLiteral(COOPDYNA_ROBOTSIM),
+                      {"--maze", maze, "--robots", "1", "--http-port", "0", "--write-calibration",
+                       calibration, "--exit-with-parent"});
+            const auto serial = robotsimLine(sim, 5000);
+            const auto camera = robotsimLine(sim, 5000);
+            if (!serial || !serial->startsWith("serial: ") || !camera ||
+                !camera->startsWith("camera: "))
+                return false;
+            o.serial = serial->mid(8);
+            o.camera = camera->mid(8);
+            return true;
+        };
+        QVERIFY2(startSim(), qPrintable(sim.readAllStandardError()));
+        QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(calibration), 5000);
         const MazeLoad load = loadMazeFile(maze);
         QVERIFY(load.maze);
         const double side = load.maze->cellSide();
@@ -338,27 +344,43 @@ private slots:
             return cellAtGround(t->robots[0].groundPose->x, t->robots[0].groundPose->y, cellSide);
         };
         Cell home;
+        ExperimentConfig c;
+        // The robot's cell and the decisions in the session's checkpoint, once there is one.
+        const auto checkpointed = [&]() -> std::optional<std::pair<Cell, long>> {
+            try {
+                const ExperimentCheckpoint cp =
+                    loadExperimentCheckpoint(sessionCheckpointPath(dir));
+                GridExecutor team(*load.maze, c, 1);
+                restoreCheckpoint(team, cp.executor, "checkpoint");
+                return std::pair{team.robots()[0].agent.position(), team.ticks()};
+            } catch (const std::exception&) {
+                return std::nullopt;
+            }
+        };
         {
             MainWindow window(o, *load.maze, maze);
-            ExperimentConfig c = window.controls()->config();
+            c = window.controls()->config();
             c.mode = ExperimentMode::Symmetric;
             c.robots = 1;
             window.controls()->setConfig(c);
             window.startOrResume();
             QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Running, 5000);
-            // The run's first checkpoint has the robot at home; stopped once it has driven out of
-            // it.
-            QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(sessionCheckpointPath(dir)), 5000);
+            // Checkpoints follow the decisions (issue 27): E-STOPped once one has the robot out
+            // of its home.
             home = GridExecutor(*load.maze, c, 1).robots()[0].agent.position();
-            QTRY_VERIFY_WITH_TIMEOUT(
-                trackedCell(window, side) && *trackedCell(window, side) != home, 30000);
+            QTRY_VERIFY_WITH_TIMEOUT(checkpointed() && checkpointed()->first != home, 30000);
             window.emergencyStop();
         }
-        const ExperimentCheckpoint checkpoint =
-            loadExperimentCheckpoint(sessionCheckpointPath(dir));
-        QCOMPARE(checkpoint.csvRows, 0L); // the start's: no leg ended yet, the robot at home
+        QVERIFY(checkpointed());
+        const auto [checkpointCell, checkpointTicks] = *checkpointed();
+        QVERIFY(checkpointCell != home);
         QCOMPARE(sessionCheckpointKind(dir), std::optional<SessionKind>(SessionKind::Rig));
         const QByteArray checkpointBytes = fileBytes(sessionCheckpointPath(dir));
+        // robotsim starts again with its robot at home: not where the checkpoint has it.
+        sim.terminate();
+        if (!sim.waitForFinished(3000)) sim.kill();
+        sim.waitForFinished(3000);
+        QVERIFY2(startSim(), qPrintable(sim.readAllStandardError()));
 
         o.resume = dir;
         MainWindow window(o, *load.maze, maze);
@@ -368,12 +390,12 @@ private slots:
         QVERIFY(window.onRig());
         QTRY_VERIFY_WITH_TIMEOUT(trackedCell(window, side).has_value(), 15000);
         const Cell where = *trackedCell(window, side);
-        QVERIFY(where != home);
+        QVERIFY(where != checkpointCell);
         const QString expected = QStringLiteral("robot 1 is in (%1,%2); place it in (%3,%4)")
                                      .arg(where.row)
                                      .arg(where.col)
-                                     .arg(home.row)
-                                     .arg(home.col);
+                                     .arg(checkpointCell.row)
+                                     .arg(checkpointCell.col);
         QTRY_VERIFY2_WITH_TIMEOUT(window.banner()->text().contains(expected),
                                   qPrintable(window.banner()->text()), 10000);
         // Held: a second of control cycles, only stop; no decision; the checkpoint stands.
@@ -383,7 +405,7 @@ private slots:
             QVERIFY(t && t->robots.size() == 1);
             QCOMPARE(t->robots[0].lastCommand, std::string("stop"));
             QVERIFY(t->holds(RunCause::Placement));
-            QCOMPARE(t->tick, 0L);
+            QCOMPARE(t->tick, checkpointTicks);
         }
         QCOMPARE(fileBytes(sessionCheckpointPath(dir)), checkpointBytes);
         window.stop();
