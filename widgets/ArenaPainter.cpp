@@ -292,6 +292,14 @@ void ArenaPainter::paint(QPainter& p, const GroundToDevice& t, const ArenaScene&
         drawCellOutlines(p, device, s, pending, QColor(230, 150, 20), Qt::DashLine);
     }
 
+    // A placement hold (issue 27): each robot's cell as its agent believes it, where the operator
+    // must put it, ringed in the robot's colour (the banner names them as (row, column)).
+    if (scene.team && scene.team->holds(RunCause::Placement) && !(layers & ArenaLayer::Knowledge))
+        for (const RobotSnapshot& r : scene.team->robots) {
+            if (!maze.contains(r.position)) continue;
+            drawCellOutlines(p, device, s, {r.position}, robotColour(r.id), Qt::DashDotLine);
+        }
+
     // The goal: the true one on the arena, the known one (if any) in a world model.
     std::optional<Cell> goal;
     if (layers & ArenaLayer::GoalAndHomes) {

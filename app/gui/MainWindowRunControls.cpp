@@ -1,7 +1,6 @@
 // The main window's run controls: Start / Resume, Pause, Stop, E-STOP and its release, and the
 // resume of a recorded session, for whichever runner is in use.
 #include "MainWindow.h"
-
 #include "TrialControlsPanel.h"
 
 #include <QStatusBar>

@@ -44,8 +44,10 @@ std::vector<RunCauseNotice> rigFaults(const rig::RigTrialSupervisor& s) {
         case RunCause::Placement: {
             std::string lines = s.placementAfterOutage()
                                     ? "Before the trial goes on, put each robot back where its "
-                                      "agent believes it is: "
-                                    : "Resumed: ";
+                                      "agent believes it is (the cells ringed on the arena, as "
+                                      "(row, column) from the top left): "
+                                    : "Resumed: put each robot in the cell ringed on the arena "
+                                      "(row, column from the top left): ";
             for (std::size_t i = 0; i < s.misplaced().size(); ++i)
                 lines += (i ? "; " : "") + s.misplaced()[i];
             faults.push_back({*cause, lines});

@@ -1,6 +1,7 @@
 #include "rig/RigTrialSupervisor.h"
 
 #include "experiment/Checkpoint.h"
+#include "grid/MazeChange.h"
 #include "rig/PlanningThread.h"
 
 #include <algorithm>
@@ -371,9 +372,7 @@ RigTrialSupervisor::updateHeld(double now, const std::vector<std::optional<Groun
     // would make every later step wrong, so none drives until all are in place.
     if (awaitPlacement_) {
         misplaced_.clear();
-        const auto text = [](Cell c) {
-            return "(" + std::to_string(c.row) + "," + std::to_string(c.col) + ")";
-        };
+        const auto text = [](Cell c) { return cellText(c); }; // "(row, column)"
         for (int r = 0; r < n; ++r) {
             const Cell want = team_.robots()[static_cast<std::size_t>(r)].agent.position();
             const bool seen =

@@ -57,6 +57,50 @@ class ArenaPaintingTest : public QObject {
     Q_OBJECT
 
 private slots:
+    // A placement hold (issue 27): the cell each robot must be put back in is ringed in its colour
+    // on the arena; an edit not yet in the run is framed amber (issue 29); neither without cause.
+    void placementCellsAndWaitingEditsAreMarkedOnTheArena() {
+        Maze maze(4, 4, 0.25);
+        maze.setGoal({3, 3});
+        auto team = teamWithArrows(maze); // robot 1 believes it is in (3, 0)
+        Maze edited = maze;
+        edited.setObstacle({0, 3}, true); // the document's; the run has not taken it yet
+        const QTransform t = QTransform::fromScale(kPx / 0.25, kPx / 0.25);
+        const auto render = [&](const TeamSnapshot& snap) {
+            QImage image(4 * kPx, 4 * kPx, QImage::Format_RGB32);
+            image.fill(Qt::white);
+            QPainter p(&image);
+            ArenaScene scene;
+            scene.maze = &edited;
+            scene.team = &snap;
+            scene.layers = ArenaLayer::Grid;
+            ArenaPainter::paint(p, t, scene);
+            return image;
+        };
+        // Along the left side of the frame, 12 % inside the cell's edge.
+        const auto framed = [&](const QImage& image, Cell c, auto isIt) {
+            for (double fx = 0.09; fx <= 0.151; fx += 0.01)
+                for (double fy : {0.4, 0.5, 0.6}) {
+                    const QPointF q = t.map(QPointF((c.col + fx) * 0.25, (c.row + fy) * 0.25));
+                    if (isIt(QColor(image.pixel(q.toPoint())))) return true;
+                }
+            return false;
+        };
+        const QColor mine = robotColour(1);
+        const auto isMine = [&](QColor q) {
+            return std::abs(q.red() - mine.red()) + std::abs(q.green() - mine.green()) +
+                       std::abs(q.blue() - mine.blue()) <
+                   60;
+        };
+        const auto isAmber = [](QColor q) { return q.red() > 200 && q.blue() < 80; };
+        QVERIFY(!framed(render(*team), {3, 0}, isMine)); // no hold, no ring
+        QVERIFY(framed(render(*team), {0, 3}, isAmber));
+        team->faults.push_back({RunCause::Placement, "robot 1 is not seen"});
+        QVERIFY(framed(render(*team), {3, 0}, isMine));
+        team->maze = edited; // the run has the edit: nothing waits
+        QVERIFY(!framed(render(*team), {0, 3}, isAmber));
+    }
+
     void policyArrowsAreDrawnWhereTheTablesSay() {
         Maze maze(4, 4, 0.25);
         maze.setGoal({3, 3});

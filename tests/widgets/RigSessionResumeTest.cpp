@@ -391,7 +391,7 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(trackedCell(window, side).has_value(), 15000);
         const Cell where = *trackedCell(window, side);
         QVERIFY(where != checkpointCell);
-        const QString expected = QStringLiteral("robot 1 is in (%1,%2); place it in (%3,%4)")
+        const QString expected = QStringLiteral("robot 1 is in (%1, %2); place it in (%3, %4)")
                                      .arg(where.row)
                                      .arg(where.col)
                                      .arg(checkpointCell.row)

@@ -121,8 +121,8 @@ TEST(RigResume, HardwareResumeDrivesNoRobotUntilEveryRobotIsInItsCheckpointCell)
     EXPECT_EQ(supervisor.pause(), PauseCause::Placement);
     EXPECT_EQ(supervisor.ticks(), ticks); // no decision either
     ASSERT_EQ(supervisor.misplaced().size(), 1u);
-    const auto cell = [](Cell c) {
-        return "(" + std::to_string(c.row) + "," + std::to_string(c.col) + ")";
+    const auto cell = [](Cell c) { // (row, column)
+        return "(" + std::to_string(c.row) + ", " + std::to_string(c.col) + ")";
     };
     EXPECT_EQ(supervisor.misplaced()[0],
               "robot 2 is in " + cell(wrong) + "; place it in " + cell(want1));
