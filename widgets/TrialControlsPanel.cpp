@@ -165,6 +165,13 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     release_->setToolTip(tr("The E-STOP holds the run: release it (asks first) and the run goes on "
                             "from where it stood; Stop (F8) ends it instead"));
     grid->addWidget(release_, 6, 0, 1, 2);
+    acceptTracked_ = new QPushButton(tr("Go on from where they are"));
+    acceptTracked_->setObjectName(QStringLiteral("accept-tracked"));
+    acceptTracked_->setToolTip(
+        tr("The trial waits for the robots to be put back in the ringed cells: instead, each "
+           "agent goes on from the cell the camera sees its robot in"));
+    acceptTracked_->setVisible(false);
+    grid->addWidget(acceptTracked_, 7, 0, 1, 2);
     layout->addWidget(run);
     layout->addStretch(1);
 
@@ -174,6 +181,7 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     connect(stop_, &QPushButton::clicked, this, &TrialControlsPanel::stopClicked);
     connect(estop_, &QPushButton::clicked, this, &TrialControlsPanel::emergencyStopClicked);
     connect(release_, &QPushButton::clicked, this, &TrialControlsPanel::releaseClicked);
+    connect(acceptTracked_, &QPushButton::clicked, this, &TrialControlsPanel::acceptTrackedClicked);
     connect(speed_, &QComboBox::currentIndexChanged, this,
             [this] { emit speedChanged(ticksPerSecond()); });
     connect(mode_, &QComboBox::currentIndexChanged, this,
@@ -460,6 +468,11 @@ void TrialControlsPanel::setTicksPerSecond(double tps) {
             best = i;
     }
     speed_->setCurrentIndex(best);
+}
+
+void TrialControlsPanel::setPlacementHeld(bool held) {
+    acceptTracked_->setVisible(held);
+    acceptTracked_->setEnabled(held);
 }
 
 void TrialControlsPanel::setEngineState(EngineState state, bool held) {

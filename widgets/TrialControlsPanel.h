@@ -38,6 +38,9 @@ public:
     QPushButton* emergencyStopButton() const { return estop_; }
     QPushButton* releaseButton() const { return release_; }
     QPushButton* startButton() const { return start_; }
+    QPushButton* acceptTrackedButton() const { return acceptTracked_; }
+    // A rig trial waits for its robots to be placed: the button that accepts where they are.
+    void setPlacementHeld(bool held);
 
     // The rules preset the settings match: "Project", "Paper (literal)" or "Custom" (the
     // combo's text; docs/paper-fidelity.md).
@@ -60,6 +63,7 @@ signals:
     void stopClicked();
     void emergencyStopClicked();
     void releaseClicked();
+    void acceptTrackedClicked();
     void speedChanged(double ticksPerSecond);
     void robotsChanged(int robots);
     void runnerChanged(coopdyna::TrialControlsPanel::Runner runner);
@@ -112,6 +116,7 @@ private:
     QPushButton* stop_;
     QPushButton* estop_;
     QPushButton* release_;
+    QPushButton* acceptTracked_;
 };
 
 } // namespace coopdyna

@@ -255,6 +255,15 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     });
     connect(rig, &RigEngine::errorOccurred, this, &MainWindow::reportCause);
     connect(rig, &RigEngine::mazeChangeRefused, this, &MainWindow::onMazeChangeRefused);
+    connect(controls_, &TrialControlsPanel::acceptTrackedClicked, this,
+            &MainWindow::acceptTrackedCells);
+    connect(rig, &RigEngine::placementAccepted, this, [this](const QStringList& moved) {
+        const QString message =
+            tr("The agents go on from where the camera sees the robots%1")
+                .arg(moved.isEmpty() ? QString() : QStringLiteral(": ") + moved.join("; "));
+        statusBar()->showMessage(message, 8000);
+        logMessage(message);
+    });
     connect(rig, &RigEngine::mazeChangeApplied, this, [this](long decision, const QString& t) {
         onMazeChangeApplied(tr("decision %1").arg(decision), t);
     });
@@ -492,6 +501,8 @@ void MainWindow::onSnapshot(TeamSnapshotPtr snapshot) {
     if (n) applyFocus();
     models_->setTeam(snapshot);
     robotsModel_->setTeam(snapshot);
+    controls_->setPlacementHeld(snapshot->rig && state_ == EngineState::Running &&
+                                snapshot->holds(RunCause::Placement));
 }
 
 } // namespace coopdyna

@@ -84,6 +84,8 @@ public slots:
     void emergencyStop();
     // A latched E-STOP's deliberate release (asks first): the held run goes on where it stood.
     void releaseEmergencyStop();
+    // Recovery in place: the rig's agents go on from where the camera sees the robots.
+    void acceptTrackedCells();
     // A latched E-STOP holds the run in the window (Release continues it, Stop ends it).
     bool emergencyStopLatched() const { return latched_; }
     // A banner line per typed key (NoticeKey.h): the engines' causes (RunCause, through

@@ -51,6 +51,11 @@ void MainWindow::releaseEmergencyStop() {
     statusBar()->showMessage(tr("E-STOP released: run %1 goes on").arg(runNumber_), 8000);
 }
 
+void MainWindow::acceptTrackedCells() {
+    if (!onRig()) return;
+    rig_->acceptTrackedCells();
+}
+
 void MainWindow::startOrResume() {
     if (latched_) {
         refuse(WindowCause::RefusedStart,

@@ -232,6 +232,42 @@ void RigEngine::changeMaze(const MazeChangeRequest& request) {
     changes_->schedule.request(request, std::nullopt);
 }
 
+void RigEngine::acceptTrackedCells() {
+    if (!trialActive_) {
+        emit errorOccurred(RunCause::Placement, tr("No trial waits for its robots"));
+        return;
+    }
+    rig_->withSupervisor([this, run = session_->run()](rig::RigTrialSupervisor& s) {
+        QStringList moved;
+        QString error;
+        try {
+            for (const std::string& m : s.acceptTrackedCells())
+                moved << QString::fromStdString(m);
+        } catch (const std::invalid_argument& e) {
+            error = QString::fromUtf8(e.what());
+        }
+        QMetaObject::invokeMethod(
+            this,
+            [this, run, moved, error, decision = s.ticks()] {
+                if (run != session_->run()) return;
+                if (!error.isEmpty()) {
+                    emit errorOccurred(RunCause::Placement,
+                                       tr("Cannot go on from where the robots are: %1").arg(error));
+                    return;
+                }
+                record(sessionEvent(SessionEventType::PlacementAccepted, RunCause::Placement,
+                                    tr("the agents go on from where the camera sees the robots: "
+                                       "%1")
+                                        .arg(moved.isEmpty() ? tr("none moved")
+                                                             : moved.join(QStringLiteral("; "))))
+                           .with("decision", decision)
+                           .with("moved", static_cast<long long>(moved.size())));
+                emit placementAccepted(moved);
+            },
+            Qt::QueuedConnection);
+    });
+}
+
 void RigEngine::attachBeforeDecision(rig::RigTrialSupervisor& supervisor,
                                      const SessionResume* resume) {
     {

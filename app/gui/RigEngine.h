@@ -66,6 +66,10 @@ public:
     // before a decision, when every robot stands in its cell (MazeChangeSchedule, checkRunChange
     // against the team there); mazeChangeApplied and an events.log line, or mazeChangeRefused.
     void changeMaze(const MazeChangeRequest& request);
+    // Recovery in place (issue 27): while the trial waits for the robots to be placed, the agents
+    // go on from where the camera sees them (RigTrialSupervisor::acceptTrackedCells): an
+    // events.log line and placementAccepted, or errorOccurred(Placement, why).
+    void acceptTrackedCells();
     void setCalibration(const CameraGroundMap& imageToGround);
     void setCameraGone(bool gone);                     // simulated rig only (drill)
     void setLinkCut(bool cut);                         // simulated rig only (drill)
@@ -95,6 +99,7 @@ signals:
     void causeCleared(coopdyna::RunCause cause);
     void mazeChangeRefused(QString why, coopdyna::Maze running);
     void mazeChangeApplied(long decision, QString text);
+    void placementAccepted(QStringList moved);
 
 private:
     void connectRig();

@@ -118,6 +118,9 @@ public:
         }
     }
 
+    void withSupervisor(const std::function<void(rig::RigTrialSupervisor&)>& f) {
+        if (supervisor_) f(*supervisor_);
+    }
     void setEmergencyStop(bool engaged) {
         if (supervisor_) supervisor_->setEmergencyStop(engaged);
         if (rig_ && engaged) rig_->stopAll();
@@ -348,6 +351,10 @@ void SimulatedStationRig::setPaused(bool paused,
                                     std::function<void(const rig::RigTrialSupervisor&)> then) {
     toWorker(
         [paused, then = std::move(then)](SimulatedStationWorker& w) { w.setPaused(paused, then); });
+}
+
+void SimulatedStationRig::withSupervisor(std::function<void(rig::RigTrialSupervisor&)> f) {
+    toWorker([f = std::move(f)](SimulatedStationWorker& w) { w.withSupervisor(f); });
 }
 
 void SimulatedStationRig::setEmergencyStop(bool engaged) {

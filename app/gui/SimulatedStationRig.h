@@ -45,6 +45,7 @@ public:
     bool trialRunning() const override { return trialRunning_; }
     void waitForStop() override; // the rig thread has served everything queued before
     void setEmergencyStop(bool engaged) override;
+    void withSupervisor(std::function<void(rig::RigTrialSupervisor&)> f) override;
     void setCalibration(const CameraGroundMap& calibration) override;
     void displayFrameTaken() override { displayPending_->store(false); }
     bool linkUp() const override { return !linkCut_->load(); }

@@ -28,6 +28,8 @@ const char* sessionEventKey(SessionEventType type) {
         return "cleared";
     case SessionEventType::MazeChanged:
         return "maze-changed";
+    case SessionEventType::PlacementAccepted:
+        return "placement-accepted";
     }
     return "?";
 }

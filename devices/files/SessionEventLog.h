@@ -26,16 +26,19 @@ enum class SessionEventType {
     Fault,          // a device reports a fault (cause camera-gone or link-lost) in its own words
     Cleared,        // the device's fault is resolved (cause)
     MazeChanged,    // the operator's edit of the world took effect: its cells (MazeChangeEvent.h)
+    PlacementAccepted, // the agents go on from where the camera sees the robots (decision, moved)
 };
 
 inline constexpr SessionEventType kAllSessionEventTypes[] = {
-    SessionEventType::Started,        SessionEventType::Rig,     SessionEventType::Paused,
-    SessionEventType::Resumed,        SessionEventType::Stopped, SessionEventType::Finished,
-    SessionEventType::SessionResumed, SessionEventType::Fault,   SessionEventType::Cleared,
-    SessionEventType::MazeChanged};
+    SessionEventType::Started,          SessionEventType::Rig,
+    SessionEventType::Paused,           SessionEventType::Resumed,
+    SessionEventType::Stopped,          SessionEventType::Finished,
+    SessionEventType::SessionResumed,   SessionEventType::Fault,
+    SessionEventType::Cleared,          SessionEventType::MazeChanged,
+    SessionEventType::PlacementAccepted};
 
 // "started", "rig", "paused", "resumed", "stopped", "finished", "session-resumed", "fault",
-// "cleared", "maze-changed": stable, never translated.
+// "cleared", "maze-changed", "placement-accepted": stable, never translated.
 const char* sessionEventKey(SessionEventType type);
 std::optional<SessionEventType> sessionEventFromKey(std::string_view key);
 

@@ -229,6 +229,10 @@ void HardwareRig::setEmergencyStop(bool engaged) {
     if (runner_) runner_->setEmergencyStop(engaged);
 }
 
+void HardwareRig::withSupervisor(std::function<void(RigTrialSupervisor&)> f) {
+    if (runner_) runner_->withSupervisor(std::move(f));
+}
+
 void HardwareRig::setPaused(bool paused, std::function<void(const RigTrialSupervisor&)> then) {
     if (runner_) runner_->setOperatorPause(paused, std::move(then));
 }

@@ -67,6 +67,7 @@ public:
     // Straight to the radio thread (stop frames within one radio frame) and to the supervisor;
     // queued, never waits.
     void setEmergencyStop(bool engaged) override;
+    void withSupervisor(std::function<void(RigTrialSupervisor&)> f) override;
     // A real robot cannot be frozen mid-drive, but it can be held (issue 27): paused, every robot
     // gets stop where it stands and the trial waits (the camera and the radio go on); resumed,
     // each drive goes on to its cell. `then` as stopTrial's `last`, on the engine thread.

@@ -42,6 +42,9 @@ public:
     virtual void waitForStop() {}
     // Stop frames to every robot at once (within one radio frame) and the trial pauses; queued.
     virtual void setEmergencyStop(bool engaged) = 0;
+    // `f` with the running trial's supervisor on the trial's thread (queued; not run without a
+    // trial): what the owner asks of the team in place (issue 27: accepting tracked cells).
+    virtual void withSupervisor(std::function<void(RigTrialSupervisor&)> f) { (void)f; }
     // The tracker of the running trial and of the next ones.
     virtual void setCalibration(const CameraGroundMap& calibration) = 0;
     // The owner has shown the last displayFrame(): the next may come.

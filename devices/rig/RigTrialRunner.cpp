@@ -122,6 +122,11 @@ void RigTrialRunner::setEmergencyStop(bool engaged) {
         worker_, [w = worker_, engaged] { w->setEmergencyStop(engaged); }, Qt::QueuedConnection);
 }
 
+void RigTrialRunner::withSupervisor(std::function<void(RigTrialSupervisor&)> f) {
+    QMetaObject::invokeMethod(
+        worker_, [w = worker_, f = std::move(f)] { w->withSupervisor(f); }, Qt::QueuedConnection);
+}
+
 void RigTrialRunner::setOperatorPause(bool paused,
                                       std::function<void(const RigTrialSupervisor&)> then) {
     QMetaObject::invokeMethod(

@@ -41,6 +41,7 @@ public:
     void start();
     void stop(); // stops all robots and the timer
     void setEmergencyStop(bool engaged);
+    void withSupervisor(const std::function<void(RigTrialSupervisor&)>& f) { f(*supervisor_); }
     // The operator's pause (RigTrialSupervisor::setOperatorPause), then `then` on this thread.
     void setOperatorPause(bool paused, const std::function<void(const RigTrialSupervisor&)>& then);
     const RigTrialSupervisor& supervisor() const { return *supervisor_; }
@@ -85,6 +86,8 @@ public:
     // Queued: holds every robot where it stands (stop frames) until released; `then` (optional)
     // sees the supervisor on the engine thread right after (e.g. for a checkpoint).
     void setOperatorPause(bool paused, std::function<void(const RigTrialSupervisor&)> then = {});
+    // Queued: `f` with the supervisor on the engine thread.
+    void withSupervisor(std::function<void(RigTrialSupervisor&)> f);
     // Queued: every robot gets stop and the cycles end, then `then` (optional) sees the supervisor
     // on the engine thread (e.g. for a last checkpoint).
     void stopThen(std::function<void(const RigTrialSupervisor&)> then);

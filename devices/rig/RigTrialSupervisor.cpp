@@ -263,6 +263,41 @@ void RigTrialSupervisor::restore(std::string_view checkpoint, const std::string&
     misplaced_.clear();
 }
 
+std::vector<std::string> RigTrialSupervisor::acceptTrackedCells() {
+    if (!awaitPlacement_)
+        throw std::invalid_argument("no robot is waiting to be placed: nothing to accept");
+    const int n = static_cast<int>(team_.robots().size());
+    std::vector<Cell> to(static_cast<std::size_t>(n));
+    for (int r = 0; r < n; ++r) {
+        const std::optional<Cell> seen = static_cast<std::size_t>(r) < seenCells_.size()
+                                             ? seenCells_[static_cast<std::size_t>(r)]
+                                             : std::nullopt;
+        if (!seen)
+            throw std::invalid_argument("robot " + std::to_string(r + 1) +
+                                        " is not seen: it cannot go on from where it is");
+        to[static_cast<std::size_t>(r)] = *seen;
+    }
+    std::vector<Cell> from(static_cast<std::size_t>(n));
+    for (int r = 0; r < n; ++r)
+        from[static_cast<std::size_t>(r)] =
+            team_.robots()[static_cast<std::size_t>(r)].agent.position();
+    mutableTeam().relocate(to); // throws before changing anything
+    std::vector<std::string> moved;
+    for (int r = 0; r < n; ++r)
+        if (from[static_cast<std::size_t>(r)] != to[static_cast<std::size_t>(r)])
+            moved.push_back("robot " + std::to_string(r + 1) + ": " +
+                            cellText(from[static_cast<std::size_t>(r)]) + " -> " +
+                            cellText(to[static_cast<std::size_t>(r)]));
+    for (auto& d : drives_)
+        d = Drive{};
+    for (auto& c : controllers_)
+        c.reset();
+    awaitPlacement_ = false;
+    placementAfterOutage_ = false;
+    misplaced_.clear();
+    return moved;
+}
+
 void RigTrialSupervisor::changeMaze(const Maze& next) {
     team_.changeMaze(next); // throws before changing anything
     maze_ = team_.maze();
@@ -357,6 +392,9 @@ RigTrialSupervisor::updateHeld(double now, const std::vector<std::optional<Groun
             return cells[static_cast<std::size_t>(r)];
         return std::nullopt;
     };
+    seenCells_.resize(static_cast<std::size_t>(n));
+    for (int r = 0; r < n; ++r)
+        seenCells_[static_cast<std::size_t>(r)] = seenCell(r);
     // The end of an outage (the link and every robot back): while the trial waited, a robot may
     // have been moved (carried off, or a restarted simulator put it at its home). Before anything
     // drives on, every robot must stand where its agent believes it is (as after a resume).

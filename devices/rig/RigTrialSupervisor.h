@@ -172,6 +172,13 @@ public:
     // sensing); the scene of the next decision is the new maze. Throws std::invalid_argument
     // (nothing changes) where the executor refuses it.
     void changeMaze(const Maze& next);
+    // Recovery in place (issue 27): during a placement hold the operator accepts where the camera
+    // sees the robots instead of carrying them back; each agent goes on from its robot's tracked
+    // cell (GridExecutor::relocate) and the hold ends. A drive of the decision in progress ends
+    // where the robot stands, unlearned. Returns what moved ("robot 1: (0, 0) -> (1, 1)"); throws
+    // std::invalid_argument naming the robot (not seen, on an obstacle, two in one cell), nothing
+    // changed then.
+    std::vector<std::string> acceptTrackedCells();
     // The cell robot r (0-based) is driving into, if it is mid-step.
     std::optional<Cell> drivingTo(int r) const;
     std::function<void(const LegRecord&)> onLegEnded;
@@ -229,6 +236,7 @@ private:
     bool outage_ = false; // the last update paused for a lost link or lost tracking
     std::vector<PauseCause> causes_;
     std::vector<std::string> misplaced_;
+    std::vector<std::optional<Cell>> seenCells_; // where the last update's poses put each robot
     double lastUpdate_ = -1.0;
 
     // A robot's planning shadow: a copy of its learner, planned on by the planning thread with

@@ -176,6 +176,25 @@ long GridExecutor::plan(int r, const std::atomic<bool>& stop, long minSteps, lon
     return robot.agent.planUntil(robot.rng, stop, minSteps, maxSteps);
 }
 
+void GridExecutor::relocate(const std::vector<Cell>& cells) {
+    if (cells.size() != robots_.size()) throw std::invalid_argument("relocate: one cell per robot");
+    for (std::size_t r = 0; r < cells.size(); ++r) {
+        const std::string who = "robot " + std::to_string(r + 1);
+        if (!maze_.contains(cells[r]) || maze_.isObstacle(cells[r]))
+            throw std::invalid_argument(who + " is seen in " + cellText(cells[r]) +
+                                        ", which is not a free cell of the maze");
+        for (std::size_t o = 0; o < r; ++o)
+            if (cells[o] == cells[r])
+                throw std::invalid_argument("robots " + std::to_string(o + 1) + " and " +
+                                            std::to_string(r + 1) + " are both seen in " +
+                                            cellText(cells[r]));
+    }
+    for (std::size_t r = 0; r < cells.size(); ++r) {
+        robots_[r].agent.setPosition(cells[r]);
+        robots_[r].agent.mutableModel().markFree(cells[r]);
+    }
+}
+
 void GridExecutor::exchangeAgent(int r, DynaAgent& other) {
     std::swap(robots_[static_cast<std::size_t>(r)].agent, other);
 }

@@ -74,6 +74,11 @@ public:
     // rig's planning shadow: a copy of this robot's learner that was planned on while nothing
     // else changed it). Swaps, copies nothing; the robot's random stream stays.
     void exchangeAgent(int r, DynaAgent& other);
+    // The robots stand elsewhere than their agents believe and the operator accepts where they
+    // are (rig robots carried off, issue 27): each agent goes on from its cell in `cells` (one
+    // per robot), which its map marks free. Throws std::invalid_argument (nothing changes) if a
+    // cell is outside the maze, an obstacle, or two robots share one.
+    void relocate(const std::vector<Cell>& cells);
     void runToEnd();
     long ticks() const { return ticks_; }
     // Real steps the team has made (every robot's apply() counted once): the clock of scripted

@@ -247,6 +247,16 @@ private slots:
         QCOMPARE(team()->run, 1);
         QCOMPARE(team()->tick, heldAt);
         shoot(window, QStringLiteral("walkthrough-6-estop-released.png"));
+
+        // 7. Recovery in place (issue 27): instead of carrying the robots back, the operator
+        // accepts where the camera sees them; each agent goes on from there and the run drives on.
+        QTRY_VERIFY(window.controls()->acceptTrackedButton()->isVisible());
+        QTest::mouseClick(window.controls()->acceptTrackedButton(), Qt::LeftButton);
+        QTRY_VERIFY_WITH_TIMEOUT(!team()->holds(RunCause::Placement), 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(team()->tick > heldAt, 20000);
+        QCOMPARE(team()->run, 1);
+        QTRY_VERIFY(!window.controls()->acceptTrackedButton()->isVisible());
+        shoot(window, QStringLiteral("walkthrough-7-going-on-from-where-they-are.png"));
     }
 };
 

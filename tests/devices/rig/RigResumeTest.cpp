@@ -2,6 +2,7 @@
 // hardware rule that nothing drives until every robot stands in its checkpoint cell.
 #include "experiment/Checkpoint.h"
 #include "files/MazeFile.h"
+#include "grid/MazeChange.h"
 #include "rig/RigTrialSupervisor.h"
 #include "rig/SimulatedRig.h"
 
@@ -248,4 +249,49 @@ TEST(RigResume, AfterAnOutageRobotsInTheirCellsOrTargetsDriveOnAtOnce) {
     supervisor.update(2.05, posesIn(at, side), true);
     EXPECT_EQ(supervisor.pause(), PauseCause::None);
     EXPECT_FALSE(supervisor.awaitingPlacement());
+}
+
+// Recovery in place (issue 27): during a placement hold the operator accepts where the camera sees
+// the robots; each agent goes on from its tracked cell, the hold ends; an unseen robot, or one
+// seen on an obstacle, is refused naming it and nothing changes.
+TEST(RigResume, AcceptingTrackedCellsLetsEachAgentGoOnFromWhereItsRobotIs) {
+    const Maze maze = resumeTestMaze();
+    const std::string text = checkpointAfterLegs(maze, 1);
+    ASSERT_FALSE(text.empty());
+    RigTrialSupervisor supervisor(maze, resumeTestConfig(), {}, 1);
+    supervisor.restore(text, "checkpoint.txt", true);
+    ASSERT_TRUE(supervisor.awaitingPlacement());
+    const double side = maze.cellSide();
+    const Cell want0 = supervisor.robots()[0].agent.position();
+    const Cell want1 = supervisor.robots()[1].agent.position();
+    // Robot 2 stands in another free cell.
+    Cell elsewhere = want1;
+    for (int r = 0; r < maze.rows() && elsewhere == want1; ++r)
+        for (int c = 0; c < maze.cols() && elsewhere == want1; ++c)
+            if (Cell{r, c} != want1 && Cell{r, c} != want0 && !maze.isObstacle({r, c}))
+                elsewhere = {r, c};
+    ASSERT_NE(elsewhere, want1);
+    EXPECT_THROW(supervisor.acceptTrackedCells(), std::invalid_argument); // nothing seen yet
+    supervisor.update(1.0, {cellCentre(want0, side), std::nullopt}, true);
+    try {
+        supervisor.acceptTrackedCells();
+        ADD_FAILURE() << "an unseen robot was accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("robot 2 is not seen"), std::string::npos);
+    }
+    EXPECT_TRUE(supervisor.awaitingPlacement());
+    EXPECT_EQ(supervisor.robots()[1].agent.position(), want1);
+    supervisor.update(1.1, posesIn({want0, elsewhere}, side), true);
+    ASSERT_EQ(supervisor.pause(), PauseCause::Placement);
+    const std::vector<std::string> moved = supervisor.acceptTrackedCells();
+    ASSERT_EQ(moved.size(), 1u);
+    EXPECT_EQ(moved[0], "robot 2: " + cellText(want1) + " -> " + cellText(elsewhere));
+    EXPECT_FALSE(supervisor.awaitingPlacement());
+    EXPECT_EQ(supervisor.robots()[1].agent.position(), elsewhere);
+    EXPECT_EQ(supervisor.robots()[1].agent.model().knowledge(elsewhere), CellKnowledge::Free);
+    // The next cycle decides again: the hold is over.
+    const long ticks = supervisor.ticks();
+    supervisor.update(1.2, posesIn({want0, elsewhere}, side), true);
+    EXPECT_EQ(supervisor.pause(), PauseCause::None);
+    EXPECT_EQ(supervisor.ticks(), ticks + 1);
 }
