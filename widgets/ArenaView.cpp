@@ -229,6 +229,29 @@ void ArenaView::paintCalibration(QPainter& p) {
 // snapshots repaint the view up to 30 times a second, and smooth scaling is the expensive part of
 // a paint (Qt spreads it over its thread pool, which a loaded machine makes the UI thread wait
 // for).
+void ArenaView::setCameraLive(bool live, const QString& why) {
+    if (live == cameraLive_ && why == notLiveWhy_) return;
+    cameraLive_ = live;
+    notLiveWhy_ = live ? QString() : why;
+    update();
+}
+
+void ArenaView::paintNotLive(QPainter& p) {
+    p.save();
+    p.fillRect(rect(), QColor(60, 60, 60, 140));
+    QFont f = font();
+    f.setBold(true);
+    f.setPointSizeF(f.pointSizeF() * 1.6);
+    p.setFont(f);
+    p.setPen(QColor(255, 220, 220));
+    const QString text = notLiveWhy_.isEmpty()
+                             ? tr("NOT LIVE: the camera's last frame")
+                             : tr("NOT LIVE: the camera's last frame (%1)").arg(notLiveWhy_);
+    p.drawText(rect().adjusted(12, 12, -12, -12),
+               Qt::AlignTop | Qt::AlignHCenter | Qt::TextWordWrap, text);
+    p.restore();
+}
+
 void ArenaView::paintFrame(QPainter& p) {
     const QTransform t =
         imageToWidget(); // the fit and the user's zoom and pan: scale and translation
@@ -276,7 +299,10 @@ std::optional<Cell> ArenaView::cellAt(QPointF widgetPos) const {
 void ArenaView::paintEvent(QPaintEvent*) {
     QPainter p(this);
     p.fillRect(rect(), QColor(228, 231, 236));
-    if (cameraMode() || (calibration_ && !frame_.isNull())) paintFrame(p);
+    if (cameraMode() || (calibration_ && !frame_.isNull())) {
+        paintFrame(p);
+        if (!cameraLive_) paintNotLive(p);
+    }
     if (calibration_) {
         paintCalibration(p);
         return;

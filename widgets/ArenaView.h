@@ -75,6 +75,10 @@ public slots:
     // Camera mode starts once both a frame and a ground map are set; an empty image returns to
     // top-down. A ground map with a lens bends the overlay the way the lens bends the floor.
     void setCameraFrame(const QImage& frame);
+    // The camera has stopped delivering (issue 27): its last frame stays, washed grey and marked
+    // NOT LIVE with `why`, so that it is not taken for the arena as it is now.
+    void setCameraLive(bool live, const QString& why = {});
+    bool cameraLive() const { return cameraLive_; }
     void setGroundMap(const coopdyna::CameraGroundMap& imageToGround);
     void setHomography(const coopdyna::PlaneHomography& imageToGround);
     void clearHomography();
@@ -106,6 +110,7 @@ private:
     QTransform frameFit() const;
     void paintCalibration(QPainter& p);
     void paintFrame(QPainter& p);
+    void paintNotLive(QPainter& p);
     void paintAt(QPointF pos);
 
     Maze maze_;
@@ -115,6 +120,8 @@ private:
     Leg heatMapLeg_ = Leg::Forward;
     ArenaLayers layers_ = kAllArenaLayers & ~ArenaLayers(ArenaLayer::EvaluationHeatMap);
     QImage frame_;
+    bool cameraLive_ = true;
+    QString notLiveWhy_;
     QImage scaledFrame_; // frame_ smoothly scaled to its size on screen
     qint64 scaledFrameKey_ = 0;
     std::optional<CameraGroundMap> groundMap_;

@@ -375,7 +375,7 @@ void TrialControlsPanel::updateModeDependents() {
     // The rig has no Step (a real step is a drive) and runs at its own clock.
     const bool rig = runner() == Runner::Rig;
     speed_->setVisible(!rig);
-    timeScale_->setVisible(rig);
+    timeScale_->setVisible(rig && !rigRealTime_);
     step_->setVisible(!rig);
 }
 
@@ -389,6 +389,11 @@ void TrialControlsPanel::setRunner(Runner runner) {
 
 void TrialControlsPanel::setRigLabel(const QString& label) {
     runner_->setItemText(runner_->findData(int(Runner::Rig)), label);
+}
+
+void TrialControlsPanel::setRigRealTime(bool realTime) {
+    rigRealTime_ = realTime;
+    updateModeDependents();
 }
 
 double TrialControlsPanel::rigTimeScale() const {

@@ -38,6 +38,7 @@ public:
     QPushButton* emergencyStopButton() const { return estop_; }
     QPushButton* releaseButton() const { return release_; }
     QPushButton* startButton() const { return start_; }
+    QDoubleSpinBox* rigTimeScaleBox() const { return timeScale_; }
     QPushButton* acceptTrackedButton() const { return acceptTracked_; }
     // A rig trial waits for its robots to be placed: the button that accepts where they are.
     void setPlacementHeld(bool held);
@@ -52,6 +53,8 @@ public:
     void setRunner(Runner runner);
     // The label of the rig choice ("rig (simulated)" or "rig (hardware)").
     void setRigLabel(const QString& label);
+    // The hardware rig runs in real time: no time-scale box (issue 27: it was editable there).
+    void setRigRealTime(bool realTime);
     // Rig seconds per wall second on the simulated rig.
     double rigTimeScale() const;
     void setRigTimeScale(double scale);
@@ -117,6 +120,7 @@ private:
     QPushButton* estop_;
     QPushButton* release_;
     QPushButton* acceptTracked_;
+    bool rigRealTime_ = false;
 };
 
 } // namespace coopdyna

@@ -299,6 +299,7 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
 
     restoreSettings();
     controls_->setRigLabel(rig_->hardware() ? tr("rig (hardware)") : tr("rig (simulated)"));
+    controls_->setRigRealTime(rig_->hardware());
     controls_->setRunner(options_.grid ? TrialControlsPanel::Runner::Grid
                                        : TrialControlsPanel::Runner::Rig);
     adjustRestoredSettings();
@@ -431,10 +432,12 @@ void MainWindow::reportError(const NoticeKey& cause, const QString& message) {
 
 void MainWindow::reportCause(RunCause cause, const QString& message) {
     if (cause == RunCause::Recording) recordingFailed_ = true;
+    if (cause == RunCause::CameraGone) arena_->setCameraLive(false, message);
     reportError(cause, message);
 }
 
 void MainWindow::clearCause(RunCause cause) {
+    if (cause == RunCause::CameraGone) arena_->setCameraLive(true);
     banner_->clearCause(cause);
 }
 

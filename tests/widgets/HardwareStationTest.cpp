@@ -22,6 +22,7 @@
 #include <QApplication>
 #include <QDialog>
 #include <QDir>
+#include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QProcess>
 #include <QSettings>
@@ -201,6 +202,8 @@ private slots:
             window.show();
             QVERIFY(QTest::qWaitForWindowExposed(&window));
             QVERIFY(window.calibration().has_value());
+            // Real robots run in real time: no time-scale box (issue 27).
+            QVERIFY(!window.controls()->rigTimeScaleBox()->isVisibleTo(window.controls()));
             // The MJPEG frames arrive and are drawn in camera mode through the file's calibration.
             QTRY_VERIFY_WITH_TIMEOUT(!window.arenaView()->cameraFrame().isNull(), 10000);
             QVERIFY(window.arenaView()->cameraMode());

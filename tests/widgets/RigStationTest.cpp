@@ -16,6 +16,7 @@
 #include "vision/CalibrationFile.h"
 
 #include <QDir>
+#include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QLabel>
 #include <QLayout>
@@ -70,6 +71,8 @@ private slots:
     void opensOnTheSimulatedRigInCameraMode() {
         MainWindow window(options(), paperMaze(), QString());
         window.show();
+        // The simulated rig's clock can be scaled (the hardware rig's cannot).
+        QVERIFY(window.controls()->rigTimeScaleBox()->isVisibleTo(window.controls()));
         QVERIFY(QTest::qWaitForWindowExposed(&window));
         QVERIFY(window.onRig());
         // The camera shows the arena before a run, with the overlay through the camera's
@@ -272,8 +275,11 @@ private slots:
                                  5000);
         const double cameraGone = probe.maxHeldMs();
         const std::string cameraGoneWhy = probe.summary();
+        // The last frame stays, marked not live (issue 27), until frames come again.
+        QVERIFY(!window.arenaView()->cameraLive());
         window.rig().setCameraGone(false);
         QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->faults.empty(), 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->cameraLive(), 5000);
 
         // 3. E-STOP (Esc): the rig stops every robot at once.
         probe.reset();
