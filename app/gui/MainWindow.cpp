@@ -491,6 +491,24 @@ void MainWindow::onStateChanged(EngineState state) {
         banner_->report(WindowCause::RunSummary, summary);
         logMessage(summary);
     }
+    // A stopped rig run's robots are stopped (issue 27: the table kept the last drive command and
+    // pose rate for good): its last picture, with every robot at stop and no rates.
+    if ((state == EngineState::Stopped || state == EngineState::Finished) && arena_->team() &&
+        arena_->team()->rig && arena_->team()->state != state) {
+        auto stopped = std::make_shared<TeamSnapshot>(*arena_->team());
+        stopped->state = state;
+        stopped->controlRate = stopped->ticksPerSecond = stopped->planningStepsPerSecond = 0;
+        for (RobotSnapshot& r : stopped->robots) {
+            r.lastCommand = "stop";
+            r.posesPerSecond.reset();
+            r.planningPerSecond.reset();
+            r.stepsPerSecond = 0;
+            r.drivingTo.reset();
+        }
+        arena_->setTeam(stopped);
+        robotsModel_->setTeam(stopped);
+        models_->setTeam(stopped);
+    }
     if (!active) onMazeChanged();
 }
 

@@ -73,6 +73,22 @@ private slots:
         window.show();
         // The simulated rig's clock can be scaled (the hardware rig's cannot).
         QVERIFY(window.controls()->rigTimeScaleBox()->isVisibleTo(window.controls()));
+        // Stopped, the robots table shows stopped robots (issue 27: it kept the last drive).
+        window.startOrResume();
+        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team() &&
+                                     window.arenaView()->team()->state == EngineState::Running &&
+                                     window.arenaView()->team()->robots[0].posesPerSecond,
+                                 10000);
+        window.stop();
+        QVERIFY(waitForState(window.rig(), EngineState::Stopped));
+        QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->state == EngineState::Stopped, 5000);
+        for (int row = 0; row < window.robotsModel()->rowCount(); ++row) {
+            QCOMPARE(window.robotsModel()->index(row, RobotsTableModel::Command).data().toString(),
+                     QStringLiteral("stop"));
+            QCOMPARE(window.robotsModel()->index(row, RobotsTableModel::Rate).data().toString(),
+                     QStringLiteral("—"));
+        }
         QVERIFY(QTest::qWaitForWindowExposed(&window));
         QVERIFY(window.onRig());
         // The camera shows the arena before a run, with the overlay through the camera's
