@@ -79,6 +79,9 @@ struct TeamSnapshot {
     int run = 0;
     long tick = 0;
     double ticksPerSecond = 0;
+    // The rig: the seconds ticksPerSecond (decisions per wall second) is averaged over (issue 27:
+    // over half a second, 0.4 decisions/s read as 0 or 2).
+    double rateWindowSeconds = 0;
     double planningStepsPerSecond = 0;
     std::vector<RobotSnapshot> robots;
 

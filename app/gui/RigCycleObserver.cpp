@@ -4,6 +4,9 @@
 #include "RigEngine.h"
 #include "RigSnapshot.h"
 
+#include <algorithm>
+#include <deque>
+
 namespace coopdyna {
 
 void RigEngine::connectRig() {
@@ -143,9 +146,12 @@ rig::RigTrialRunnerSettings RigEngine::observer(bool recording) {
         std::vector<std::optional<GroundPose>> lastSeen;
         qint64 windowStart = 0;
         long cycles = 0, ticks0 = 0;
-        double rate = 0, decisions = 0;
+        double rate = 0, decisions = 0, windowSeconds = 0;
         qint64 lastCheckpoint = -kRigCheckpointIntervalMs;
-        long checkpointTicks = -1; // the decisions the last checkpoint counted
+        long checkpointTicks = -1;        // the decisions the last checkpoint counted
+        std::deque<qint64> decisionTimes; // when each decision of the rate's window was seen
+        long ticksSeen = -1;
+        qint64 firstCycle = -1;
         bool wasStopped = false;
     };
     auto gate = std::make_shared<Gate>();
@@ -188,10 +194,21 @@ rig::RigTrialRunnerSettings RigEngine::observer(bool recording) {
         for (std::size_t i = 0; i < seen.size(); ++i)
             if (seen[i]) gate->lastSeen[i] = seen[i];
         const qint64 now = gate->clock.elapsed();
+        if (gate->firstCycle < 0) gate->firstCycle = now;
+        if (gate->ticksSeen >= 0)
+            for (long t = gate->ticksSeen; t < s.ticks(); ++t)
+                gate->decisionTimes.push_back(now);
+        gate->ticksSeen = s.ticks();
+        while (!gate->decisionTimes.empty() &&
+               now - gate->decisionTimes.front() > kRigDecisionRateWindowMs)
+            gate->decisionTimes.pop_front();
         if (now - gate->windowStart >= 500) {
             const double sec = (now - gate->windowStart) / 1000.0;
             gate->rate = gate->cycles / sec;
-            gate->decisions = (s.ticks() - gate->ticks0) / sec;
+            // Decisions come a few a second or fewer: counted over a long window, not 0.5 s.
+            const qint64 window = std::min(kRigDecisionRateWindowMs, now - gate->firstCycle);
+            gate->windowSeconds = window / 1000.0;
+            gate->decisions = window > 0 ? gate->decisionTimes.size() / gate->windowSeconds : 0.0;
             gate->cycles = 0;
             gate->ticks0 = s.ticks();
             gate->windowStart = now;
@@ -204,6 +221,7 @@ rig::RigTrialRunnerSettings RigEngine::observer(bool recording) {
         if (!running && state != EngineState::EmergencyStopped) snap->faults.clear();
         snap->controlRate = running ? gate->rate : 0.0;
         snap->ticksPerSecond = running ? gate->decisions : 0.0;
+        snap->rateWindowSeconds = gate->windowSeconds;
         int active = 0;
         for (const RobotRun& r : s.robots())
             active += r.finished ? 0 : 1;

@@ -20,6 +20,9 @@ inline constexpr qint64 kPreviewIntervalMs = 66; // the idle camera preview
 // A rig checkpoint between steps after any decision, at most once a second (issue 27: before,
 // only after a leg ended, so a long first leg kept nothing).
 inline constexpr qint64 kRigCheckpointIntervalMs = 1000;
+// The decisions per second shown are counted over the last this many milliseconds of the trial
+// (less at its start): at 0.4 decisions/s, eight decisions in 20 s.
+inline constexpr qint64 kRigDecisionRateWindowMs = 20000;
 // Right before each decision the team's checkpoint text is kept (not written) while it is at most
 // this big, so that a Stop or Pause mid-drive is checkpointed right before the decision being
 // driven (the robots are put back where they stood when it was made, and it is made again).

@@ -125,6 +125,7 @@ void StatusFields::showSnapshot(const TeamSnapshot& s) {
     last_.rig = s.rig;
     last_.state = s.state;
     last_.ticksPerSecond = s.ticksPerSecond;
+    last_.rateWindowSeconds = s.rateWindowSeconds;
     last_.planningStepsPerSecond = s.planningStepsPerSecond;
     last_.trackingMsPerFrame = s.trackingMsPerFrame;
     last_.controlRate = s.controlRate;
@@ -157,6 +158,9 @@ void StatusFields::refreshRates() {
     const QString unit = rig_ ? tr("decisions/s") : tr("ticks/s");
     rate_->setText(running ? statusRateText(last_.ticksPerSecond) + unit
                            : QStringLiteral("%1 %2").arg(kNone, unit));
+    if (rig_ && last_.rateWindowSeconds > 0)
+        rate_->setToolTip(tr("Real decisions of the team per wall second, over the last %1 s")
+                              .arg(last_.rateWindowSeconds, 0, 'f', 0));
     planning_->setText(running
                            ? statusRateText(last_.planningStepsPerSecond) + tr("planning steps/s")
                            : QStringLiteral("%1 %2").arg(kNone, tr("planning steps/s")));

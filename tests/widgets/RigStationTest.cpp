@@ -338,6 +338,34 @@ private slots:
 
     // The rate column is each robot's own fresh-pose (closed-loop control) rate: a robot whose
     // marker is found in only one frame of three shows about a third of the other's rate.
+    // Decisions come a few a second or fewer on a rig: their rate is counted over a long window
+    // (issue 27: over half a second, 0.4 decisions/s read as 0 or 2), which the status says.
+    void theDecisionRateIsCountedOverAWindowThatSaysItsLength() {
+        GuiOptions o = options();
+        o.timeScale = 1.0; // a decision every second or so
+        MainWindow window(o, paperMaze(), QString());
+        window.show();
+        window.startOrResume();
+        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        const auto team = [&] { return window.arenaView()->team(); };
+        QTRY_VERIFY_WITH_TIMEOUT(team() && team()->state == EngineState::Running &&
+                                     team()->tick >= 3 && team()->rateWindowSeconds >= 2,
+                                 30000);
+        const TeamSnapshotPtr t = team();
+        // Within the window (the whole trial so far, under 20 s): the rate times the window is
+        // the decisions made, to within the one a snapshot may lag.
+        QVERIFY(t->rateWindowSeconds <= 20.0);
+        QVERIFY2(std::abs(t->ticksPerSecond * t->rateWindowSeconds - double(t->tick)) <= 1.5,
+                 qPrintable(QStringLiteral("%1 decisions/s over %2 s, %3 decisions")
+                                .arg(t->ticksPerSecond)
+                                .arg(t->rateWindowSeconds)
+                                .arg(t->tick)));
+        const auto* rate = window.findChild<QLabel*>(QStringLiteral("status-rate"));
+        QVERIFY(rate);
+        QTRY_VERIFY(rate->toolTip().contains(QStringLiteral("over the last")));
+        window.stop();
+    }
+
     void rateColumnShowsEachRobotsOwnRate() {
         MainWindow window(options(), paperMaze(), QString());
         window.show();
