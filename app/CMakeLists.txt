@@ -71,10 +71,12 @@ if(COOPDYNA_BUILD_GUI)
     cli/CurvesFigure.cpp
     cli/PlotCharts.cpp
     cli/StudyFigures.cpp
+    cli/ReplayCommand.cpp
     ${PROJECT_SOURCE_DIR}/resources/coopdyna.qrc
   )
   set_target_properties(coopdyna_figure_commands PROPERTIES AUTORCC ON)
-  target_link_libraries(coopdyna_figure_commands PUBLIC coopdyna_cli_commands coopdyna_widgets Qt6::Widgets Qt6::Charts)
+  target_link_libraries(coopdyna_figure_commands PUBLIC coopdyna_cli_commands coopdyna_widgets Qt6::Widgets Qt6::Charts
+    opencv_core opencv_imgproc opencv_videoio) # replay --video: cv::VideoWriter
   add_executable(coopdyna-cli-figure cli/FigureMain.cpp)
   target_compile_definitions(coopdyna-cli-figure PRIVATE COOPDYNA_VERSION="${PROJECT_VERSION}")
   target_link_libraries(coopdyna-cli-figure PRIVATE coopdyna_figure_commands coopdyna_cli_dispatch)

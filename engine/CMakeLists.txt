@@ -27,6 +27,10 @@ add_library(coopdyna_engine STATIC
   experiment/GridExecutor.cpp
   experiment/TrialStatistics.cpp
   experiment/Checkpoint.cpp
+  replay/DecisionLog.cpp
+  replay/TeamReplay.cpp
+  replay/RunRecording.cpp
+  replay/RunReplay.cpp
   control/PositionHeadingController.cpp
 )
 target_include_directories(coopdyna_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -36,6 +36,10 @@ constexpr CommandInfo kCommands[] = {
     {"figure", "render the paper's figures 1, 4, 5 (or the study's) as PNG", kFigureProgram},
 #endif
     {"maze", "maze generate: write a seeded maze; maze import: read a MovingAI .map", kCliProgram},
+#ifdef COOPDYNA_WITH_FIGURES
+    {"replay", "play back a recorded session: verify it, the team at any moment, a video",
+     kFigureProgram},
+#endif
     {"run", "run trials on the closed-loop rig (simulated or hardware)", kDevicesProgram},
     {"sweep", "run a parameter sweep on all cores into one CSV (or shards: merge, slurm)",
      kCliProgram},

@@ -1,6 +1,7 @@
 // coopdyna-cli-figure: runs `coopdyna-cli figure` (the widgets and Qt Charts, painted offscreen).
 #include "cli/CliDispatch.h"
 #include "cli/FigureCommand.h"
+#include "cli/ReplayCommand.h"
 
 #include <QCoreApplication>
 #include <memory>
@@ -13,6 +14,7 @@ int main(int argc, char** argv) {
     QCoreApplication::setApplicationVersion(COOPDYNA_VERSION);
     static constexpr coopdyna::cli::LocalCommand here[] = {
         {"figure", coopdyna::cli::runFigureCommand},
+        {"replay", coopdyna::cli::runReplayCommand},
     };
     return coopdyna::cli::dispatch(coopdyna::cli::kFigureProgram, here, argc, argv);
 }

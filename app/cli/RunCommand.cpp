@@ -7,8 +7,11 @@
 #include "experiment/TrialStatistics.h"
 #include "files/LegsCsv.h"
 #include "files/MazeFile.h"
+#include "files/RecordingFile.h"
 #include "files/SessionEventLog.h"
+#include "files/SessionRecorder.h"
 #include "radio/RadioFrameCodec.h"
+#include "replay/RunRecording.h"
 #include "rig/CameraPoseSource.h"
 #include "rig/HardwareRig.h"
 #include "rig/RigConfigFile.h"
@@ -234,6 +237,11 @@ int runRigCommand(const QStringList& args) {
          "Test hook: once decision N is done and no robot drives, write the checkpoint and end "
          "the process with SIGKILL, as a kill -9 then would.",
          "N"},
+        {"record",
+         "sim: record the session into folder DIR as the window does (run-1.maze, its "
+         "parameters, legs.csv, events.log, recording.log with every decision, the poses and "
+         "checkpoints; docs/recording.md), for `replay`.",
+         "DIR"},
         {"timing",
          "sim: print the decisions' timing (due to issued, in wall time) and each robot's "
          "planning rate (always with --planning auto)."},
@@ -308,8 +316,12 @@ int runRigCommand(const QStringList& args) {
     if (checkpointing && !p.isSet("csv"))
         throw BadInput("--checkpoint and --resume need --csv (a resumed run keeps its rows)");
     const QString checkpointPath = checkpointFile(p);
-    const std::string options = decidingOptions(
-        p, {"checkpoint", "resume", "kill-at-decision", "time-scale", "max-seconds", "timing"});
+    const std::string options =
+        decidingOptions(p, {"checkpoint", "resume", "kill-at-decision", "time-scale", "max-seconds",
+                            "timing", "record"});
+    if (p.isSet("record") && rigName != "sim")
+        throw BadInput("--record: on the simulated rig only (the window records hardware "
+                       "sessions)");
     std::optional<long> killAt;
     if (p.isSet("kill-at-decision")) {
         if (!checkpointing) throw BadInput("--kill-at-decision needs --checkpoint or --resume");
@@ -385,6 +397,24 @@ int runRigCommand(const QStringList& args) {
                         .with("decision", static_cast<long long>(supervisor.ticks()))
                         .with("rows", static_cast<long long>(resumeFrom->csvRows)));
     }
+    // --record: the session folder, and the recording fed by the team as it runs.
+    std::unique_ptr<SessionRecorder> recorder;
+    std::shared_ptr<replay::RunRecording> recording;
+    const auto recorded = [](const QString& error) {
+        if (!error.isEmpty()) throw BadInput(error.toStdString());
+    };
+    if (p.isSet("record")) {
+        recorder = std::make_unique<SessionRecorder>(p.value("record"));
+        if (!resumeFrom) recorded(recorder->beginRun(1, maze, config));
+        recording = std::make_shared<replay::RunRecording>(1, true, recordingConfigJson(config));
+        if (resumeFrom) recording->restored(supervisor.team(), resumeFrom->executor);
+        supervisor.setObserver(
+            std::shared_ptr<DecisionObserver>(recording, &recording->observer()));
+    }
+    auto flushRecording = [&] {
+        if (recording && !recording->empty())
+            recorded(recorder->appendRecording(recording->take()));
+    };
     long checkpointTicks = -1;
     long checkpointRows = -1;
     auto saveCheckpoint = [&] {
@@ -409,7 +439,10 @@ int runRigCommand(const QStringList& args) {
             std::make_unique<rig::SimulatedCameraPoseSource>(rig.arena(), markers, camera));
     }
 
-    supervisor.onLegEnded = onLeg;
+    supervisor.onLegEnded = [&](const LegRecord& leg) {
+        onLeg(leg);
+        if (recorder) recorded(recorder->recordLeg(leg));
+    };
     std::optional<RunCause> held;
     supervisor.onPauseChanged = [&](rig::PauseCause cause) {
         const QString text = cause == rig::PauseCause::None
@@ -419,6 +452,7 @@ int runRigCommand(const QStringList& args) {
                         .with("t", QString::number(rig.time(), 'f', 1)));
     };
     std::size_t contactsShown = 0;
+    double nextPoses = 0;
     const bool done = rig::runOnSimulatedRig(
         rig, supervisor, timeScale, maxSeconds, [&](const rig::SimulatedRig& r) {
             // Every leg, and every kCheckpointDecisions decisions, once no robot drives.
@@ -430,8 +464,21 @@ int runRigCommand(const QStringList& args) {
             }
             if (killAt && supervisor.ticks() >= *killAt && supervisor.betweenSteps()) {
                 saveCheckpoint();
+                flushRecording();
                 std::fflush(nullptr);
                 std::raise(SIGKILL);
+            }
+            if (recording) {
+                if (supervisor.betweenSteps()) recording->betweenDecisions(supervisor.team());
+                // The robots' poses ten times a rig second.
+                if (r.time() >= nextPoses) {
+                    nextPoses = r.time() + 0.1;
+                    std::vector<std::optional<GroundPose>> poses;
+                    for (int i = 0; i < r.arena().robotCount(); ++i)
+                        poses.emplace_back(r.arena().robot(i).pose());
+                    recording->poses(r.time(), poses);
+                }
+                if (recording->encoder().text().size() > 64 * 1024) flushRecording();
             }
             const auto& contacts = r.arena().contacts();
             for (; contactsShown < contacts.size(); ++contactsShown) {
@@ -442,6 +489,18 @@ int runRigCommand(const QStringList& args) {
         });
 
     if (checkpointing && supervisor.betweenSteps()) saveCheckpoint(); // where the run stopped
+    if (recording) {
+        if (supervisor.betweenSteps()) recording->checkpointNow(supervisor.team());
+        flushRecording();
+        if (supervisor.betweenSteps())
+            recorded(recorder->writeCheckpoint(1, config, writeCheckpoint(supervisor.team()),
+                                               SessionKind::Rig));
+        recorded(recorder->recordEvent(
+            done ? sessionEvent(SessionEventType::Finished, RunCause::Finished,
+                                QStringLiteral("run 1 finished"))
+                 : sessionEvent(SessionEventType::Stopped, std::nullopt,
+                                QStringLiteral("stopped at decision %1").arg(supervisor.ticks()))));
+    }
     std::printf("rig sim (poses: %s), maze %s (%dx%d), mode %s, planner %s, %d robot%s, %d "
                 "trial%s, seed %llu, "
                 "%d baud\n",

@@ -1,5 +1,6 @@
 #include "EngineWorker.h"
 
+#include "files/RecordingFile.h"
 #include "files/SessionResume.h"
 #include "learning/WorldModel.h"
 
@@ -57,6 +58,7 @@ EngineWorker::EngineWorker(std::shared_ptr<std::atomic<bool>> abort, QObject* pa
 }
 
 EngineWorker::~EngineWorker() {
+    flushRecording();
     session_->close(); // what is posted is written while this worker is whole
 }
 
@@ -118,6 +120,7 @@ bool EngineWorker::beginRun() {
     session_->beginRun(*setup_);
     checkpointClock_.start();
     attachExecutor();
+    attachRecording(nullptr);
     windowTicks_ = 0;
     windowPlanningSteps_ = 0;
     publishClock_.start();
@@ -144,6 +147,7 @@ void EngineWorker::attachExecutor() {
 // E-STOP and at the end. The text is made here, between ticks; the recorder thread writes it.
 // Rows after the checkpoint are cut on --resume and written again (the run is deterministic).
 void EngineWorker::checkpoint(bool force) {
+    flushRecording(); // recording.log holds every decision the checkpoint counts
     if (!session_->recording() || !executor_ || !setup_) return;
     if (!force && checkpointClock_.isValid() && checkpointClock_.elapsed() < kCheckpointIntervalMs)
         return;
@@ -220,6 +224,7 @@ void EngineWorker::finishResume(const QString& sessionDirectory,
     executor_ = std::move(resume->executor);
     const int run = session_->run();
     attachExecutor();
+    attachRecording(&resume->checkpointText);
     checkpointClock_.start();
     windowTicks_ = 0;
     windowPlanningSteps_ = 0;
@@ -297,6 +302,7 @@ void EngineWorker::tickOnce() {
         active += r.finished ? 0 : 1;
     legEndedInTick_ = false;
     executor_->tick();
+    if (recording_) recording_->betweenDecisions(*executor_);
     if (legEndedInTick_) checkpoint();
     ++ticksSinceClock_;
     ++windowTicks_;
@@ -328,8 +334,24 @@ void EngineWorker::onTimer() {
     if (publishClock_.elapsed() >= kPublishIntervalMs) publish();
 }
 
+void EngineWorker::attachRecording(const std::string* restored) {
+    flushRecording(); // an earlier run's last records
+    if (executor_) executor_->setObserver(nullptr);
+    recording_.reset();
+    if (!session_->recording() || !executor_ || !setup_) return;
+    recording_ = std::make_unique<replay::RunRecording>(session_->run(), false,
+                                                        recordingConfigJson(setup_->config));
+    if (restored) recording_->restored(*executor_, *restored);
+    executor_->setObserver(&recording_->observer());
+}
+
+void EngineWorker::flushRecording() {
+    if (recording_ && !recording_->empty()) session_->recordDecisions(recording_->take());
+}
+
 void EngineWorker::publish() {
     if (!executor_) return;
+    flushRecording();
     const double seconds = publishClock_.isValid() ? publishClock_.elapsed() / 1000.0 : 0.0;
     if (seconds > 0.2 || (seconds > 0 && state_ == EngineState::Running)) {
         ticksPerSecondMeasured_ = windowTicks_ / seconds;

@@ -7,6 +7,7 @@
 #include "RunSession.h"
 #include "TeamSnapshot.h"
 #include "TrialSetup.h"
+#include "replay/RunRecording.h"
 
 #include <QElapsedTimer>
 #include <QObject>
@@ -73,11 +74,16 @@ private:
     void record(const SessionEvent& event) { session_->record(event); }
     void recordFinished();
     bool active() const { return state_ == EngineState::Running || state_ == EngineState::Paused; }
+    // The run's recording.log (docs/recording.md): attached to the executor when the session is
+    // recorded (`restored`: a resume's checkpoint), its records posted at each publish.
+    void attachRecording(const std::string* restored);
+    void flushRecording();
 
     std::shared_ptr<std::atomic<bool>> abort_;
     QTimer* timer_; // a child: it moves to the engine thread with the worker
     std::optional<TrialSetup> setup_;
     std::unique_ptr<GridExecutor> executor_;
+    std::unique_ptr<replay::RunRecording> recording_; // executor_'s observer while recorded
     RunSession* session_;         // a child: it moves to the engine thread with the worker
     bool legEndedInTick_ = false; // a checkpoint may follow a tick in which a leg ended
     QElapsedTimer checkpointClock_;

@@ -126,6 +126,12 @@ void RunSession::recordLeg(const LegRecord& leg) {
     if (recorder_) recorder_->post([leg](SessionRecorder& r) { return r.recordLeg(leg); });
 }
 
+void RunSession::recordDecisions(std::string records) {
+    if (!recorder_ || records.empty()) return;
+    recorder_->post(
+        [records = std::move(records)](SessionRecorder& r) { return r.appendRecording(records); });
+}
+
 void RunSession::postCheckpoint(int run, long trial, CheckpointTextPtr text, bool last) {
     if (!recorder_ || !text || run != run_ || (trial != trial_ && !last)) return;
     recorder_->post([this, run, config = config_, kind = kind_, text](SessionRecorder& r) {

@@ -69,6 +69,8 @@ public:
             recorder_->post([event](SessionRecorder& r) { return r.recordEvent(event); });
     }
     void recordLeg(const LegRecord& leg);
+    // Whole records for recording.log (docs/recording.md), after what was posted before.
+    void recordDecisions(std::string records);
     // The checkpoint of run `run`'s trial `trial` to the recorder, after what was posted before
     // (the legs it counts); dropped for another run, or for an earlier trial unless `last` (a
     // stopped trial's last look).

@@ -131,6 +131,12 @@ QString SessionRecorder::writeCheckpoint(int run, const ExperimentConfig& config
     return {};
 }
 
+QString SessionRecorder::appendRecording(const std::string& records) {
+    if (QString e = open(); !e.isEmpty()) return e;
+    if (!recording_) recording_ = std::make_unique<RecordingLogWriter>(recordingPath(directory_));
+    return recording_->append(records);
+}
+
 QString SessionRecorder::recordEvent(const SessionEvent& event) {
     if (QString e = open(); !e.isEmpty()) return e;
     const QByteArray line = (QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs) + ' ' +

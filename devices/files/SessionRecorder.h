@@ -5,6 +5,7 @@
 #include "experiment/ExperimentConfig.h"
 #include "experiment/GridExecutor.h"
 #include "files/LegsCsv.h"
+#include "files/RecordingFile.h"
 #include "files/SessionEventLog.h"
 #include "grid/Maze.h"
 
@@ -47,6 +48,8 @@ public:
     // The same with the executor's checkpoint text already written (on another thread).
     QString writeCheckpoint(int run, const ExperimentConfig& config,
                             const std::string& executorText, SessionKind kind);
+    // Appends whole records to <session>/recording.log (files/RecordingFile.h, docs/recording.md).
+    QString appendRecording(const std::string& records);
     // The complete rows of legs.csv (those of earlier app sessions included), once it is open.
     long legRows() const { return legRows_; }
     // Legs capped at the step limit among those rows (written in checkpoints as `capped_legs`):
@@ -64,6 +67,7 @@ private:
     long cappedLegs_ = 0;
     std::unique_ptr<QFile> legs_;
     std::unique_ptr<QFile> events_;
+    std::unique_ptr<RecordingLogWriter> recording_;
     QStringList writerThreads_;
 };
 

@@ -163,6 +163,12 @@ public:
     std::function<void(const LegRecord&)> onLegEnded;
     std::function<void(const TraceRecord&)> onTrace;
     std::function<void(PauseCause)> onPauseChanged;
+    // The recording's hook on the team's decisions, learning and planning (GridExecutor::
+    // setObserver), kept alive with the supervisor (nullptr: none).
+    void setObserver(std::shared_ptr<DecisionObserver> observer) {
+        observer_ = std::move(observer);
+        team_.setObserver(observer_.get());
+    }
 
 private:
     struct Drive {
@@ -200,6 +206,7 @@ private:
 
     Maze maze_;
     std::vector<Cell> homes_;
+    std::shared_ptr<DecisionObserver> observer_; // before team_: the team reports to it
     GridExecutor team_;
     std::vector<PositionHeadingController> controllers_;
     std::vector<Drive> drives_;

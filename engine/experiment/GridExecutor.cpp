@@ -63,6 +63,7 @@ std::vector<TeamMove> GridExecutor::decide(const Maze& scene) {
     const std::vector<bool> paper = findPaperDeadlocks(situations, scene);
     for (int r = 0; r < n; ++r)
         moves[r].deadlock = paper[r];
+    if (observer_) observer_->decided(*this, moves);
     return moves;
 }
 
@@ -89,10 +90,20 @@ void GridExecutor::apply(int r, const TeamMove& d) {
         const Cell to = d.outcome == StepOutcome::Moved ? neighbour(from, *d.action) : from;
         onTrace(TraceRecord{run_, ticks_, r + 1, from, d.action, to, d.forced});
     }
-    if (config_.mode == ExperimentMode::Cooperative)
-        shareRealStep(
-            *channel_, r, report, static_cast<int>(robots_.size()),
-            [this](int i) -> DynaAgent& { return robots_[static_cast<std::size_t>(i)].agent; });
+    delivered_.clear();
+    const auto agentOf = [this](int i) -> DynaAgent& {
+        return robots_[static_cast<std::size_t>(i)].agent;
+    };
+    if (config_.mode == ExperimentMode::Cooperative) {
+        if (observer_)
+            shareRealStep(*channel_, r, report, static_cast<int>(robots_.size()), agentOf,
+                          [this](int receiver, const TeamPayload& p) {
+                              delivered_.push_back({receiver, p});
+                          });
+        else
+            shareRealStep(*channel_, r, report, static_cast<int>(robots_.size()), agentOf);
+    }
+    if (observer_) observer_->learned(*this, r, d, report, delivered_);
     if (report.legEnded)
         endLeg(r, leg, false);
     else if (robot.legSteps >= config_.maxSteps)
@@ -101,7 +112,9 @@ void GridExecutor::apply(int r, const TeamMove& d) {
 
 long GridExecutor::plan(int r, const std::atomic<bool>& stop, long minSteps, long maxSteps) {
     RobotRun& robot = robots_[static_cast<std::size_t>(r)];
-    return robot.agent.planUntil(robot.rng, stop, minSteps, maxSteps);
+    const long steps = robot.agent.planUntil(robot.rng, stop, minSteps, maxSteps);
+    if (observer_) observer_->planned(*this, r, minSteps, maxSteps, steps);
+    return steps;
 }
 
 void GridExecutor::exchangeAgent(int r, DynaAgent& other) {

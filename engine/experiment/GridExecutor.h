@@ -39,6 +39,34 @@ struct TraceRecord {
     bool deadlock = false; // the move came from a deadlock rule, not from the policy
 };
 
+class GridExecutor;
+
+// What a recording hears from a team as it runs (the replay's input, docs/recording.md): each
+// decision, each real step's learning with what the team received, and the planning whose amount
+// depends on time (the rig's `--planning auto`). Called on the executor's thread, inside tick(),
+// decide(), apply() and plan(); an observer only copies what it is told.
+class DecisionObserver {
+public:
+    struct Delivery {
+        int receiver = 0; // 0-based
+        TeamPayload payload;
+    };
+    virtual ~DecisionObserver() = default;
+    // decide() has drawn decision executor.ticks(); `moves` are every robot's (a finished robot's
+    // is none), the robots still where they were.
+    virtual void decided(const GridExecutor& executor, const std::vector<TeamMove>& moves) = 0;
+    // apply() has learned robot r's real step `move`: its report, and what the channel delivered
+    // to the others meanwhile (in order of sending).
+    virtual void learned(const GridExecutor& executor, int r, const TeamMove& move,
+                         const RealStepReport& report, const std::vector<Delivery>& delivered) = 0;
+    // plan() made `steps` hypothetical steps for robot r with its own stream (minSteps, maxSteps
+    // as asked).
+    virtual void planned(const GridExecutor& executor, int r, long minSteps, long maxSteps,
+                         long steps) {
+        (void)executor, (void)r, (void)minSteps, (void)maxSteps, (void)steps;
+    }
+};
+
 struct RobotRun {
     DynaAgent agent;
     Random rng;
@@ -84,6 +112,9 @@ public:
 
     std::function<void(const LegRecord&)> onLegEnded;
     std::function<void(const TraceRecord&)> onTrace;
+    // The recording's hook (nullptr: none); not owned, outlives the calls.
+    void setObserver(DecisionObserver* observer) { observer_ = observer; }
+    DecisionObserver* observer() const { return observer_; }
 
 private:
     friend void restoreCheckpoint(GridExecutor&, std::string_view, const std::string&);
@@ -97,6 +128,8 @@ private:
     std::unique_ptr<TeamChannel> channel_;
     std::unique_ptr<DeadlockResolver> resolver_;
     long ticks_ = 0;
+    DecisionObserver* observer_ = nullptr;
+    std::vector<DecisionObserver::Delivery> delivered_; // reused by apply() for the observer
 };
 
 } // namespace coopdyna

@@ -68,16 +68,23 @@ void receive(DynaAgent& agent, const TeamPayload& payload);
 // new policy value, then every one of the `robots` robots takes in what has reached it.
 // `agentOf(i)` gives robot i's learner (the grid executor and the rig supervisor keep them
 // differently).
-template <typename AgentOf>
+template <typename AgentOf, typename OnReceived>
 void shareRealStep(TeamChannel& channel, int sender, const RealStepReport& report, int robots,
-                   AgentOf&& agentOf) {
+                   AgentOf&& agentOf, OnReceived&& onReceived) {
     if (report.discoveredObstacle)
         channel.broadcast({sender, ObstacleMessage{*report.discoveredObstacle}});
     if (report.discoveredGoal) channel.broadcast({sender, GoalMessage{*report.discoveredGoal}});
     if (report.shared) channel.broadcast({sender, *report.shared});
     for (int other = 0; other < robots; ++other)
-        for (const TeamPayload& p : channel.take(other))
+        for (const TeamPayload& p : channel.take(other)) {
             receive(agentOf(other), p);
+            onReceived(other, p); // a recording's copy of what reached robot `other`
+        }
+}
+template <typename AgentOf>
+void shareRealStep(TeamChannel& channel, int sender, const RealStepReport& report, int robots,
+                   AgentOf&& agentOf) {
+    shareRealStep(channel, sender, report, robots, agentOf, [](int, const TeamPayload&) {});
 }
 
 } // namespace coopdyna

@@ -1,0 +1,356 @@
+#include "replay/DecisionLog.h"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <variant>
+
+namespace coopdyna::replay {
+
+RecordingError::RecordingError(const std::string& source, long line, int column,
+                               const std::string& what)
+    : std::runtime_error(source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
+                         what),
+      line_(line) {}
+
+namespace {
+
+void appendInt(std::string& out, long v) {
+    char buf[24];
+    const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+    out.append(buf, end);
+}
+
+void appendCell(std::string& out, Cell c) {
+    appendInt(out, c.row);
+    out += '.';
+    appendInt(out, c.col);
+}
+
+char actionLetter(const std::optional<Action>& a) {
+    if (!a) return '-';
+    switch (*a) {
+    case Action::Up:
+        return 'U';
+    case Action::Right:
+        return 'R';
+    case Action::Down:
+        return 'D';
+    case Action::Left:
+        return 'L';
+    }
+    return '?';
+}
+
+char outcomeLetter(StepOutcome o) {
+    switch (o) {
+    case StepOutcome::Moved:
+        return 'm';
+    case StepOutcome::BlockedByObstacle:
+        return 'o';
+    case StepOutcome::Stayed:
+        return 's';
+    }
+    return '?';
+}
+
+void appendPayload(std::string& out, const TeamPayload& p) {
+    if (const auto* o = std::get_if<ObstacleMessage>(&p)) {
+        out += 'o';
+        appendCell(out, o->cell);
+    } else if (const auto* g = std::get_if<GoalMessage>(&p)) {
+        out += 'g';
+        appendCell(out, g->cell);
+    } else {
+        const auto& v = std::get<SharedPolicyValue>(p);
+        out += 'v';
+        appendCell(out, v.entry.cell);
+        out += '.';
+        out += actionLetter(v.entry.action);
+        out += '=';
+        char buf[32];
+        const auto end = std::to_chars(buf, buf + sizeof buf, v.value).ptr;
+        out.append(buf, end);
+    }
+}
+
+void appendSeconds(std::string& out, double s) {
+    char buf[32];
+    const int n = std::snprintf(buf, sizeof buf, "%.3f", s);
+    out.append(buf, static_cast<std::size_t>(std::max(0, n)));
+}
+
+} // namespace
+
+DecisionLogEncoder::DecisionLogEncoder(std::function<double()> clock) : clock_(std::move(clock)) {
+    if (!clock_) {
+        const auto start = std::chrono::steady_clock::now();
+        clock_ = [start] {
+            return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        };
+    }
+}
+
+std::string DecisionLogEncoder::take() {
+    std::string text;
+    text.swap(out_);
+    return text;
+}
+
+void DecisionLogEncoder::header() {
+    out_ += kRecordingMagic;
+    out_ += '\n';
+}
+
+void DecisionLogEncoder::runBegins(int run, bool rig) {
+    out_ += "run ";
+    appendInt(out_, run);
+    out_ += rig ? " rig\n" : " grid\n";
+    leadingTrial_ = 0;
+}
+
+void DecisionLogEncoder::decided(const GridExecutor& ex, const std::vector<TeamMove>& moves) {
+    const auto& robots = ex.robots();
+    int leading = 0;
+    for (const RobotRun& r : robots)
+        if (!r.finished) leading = std::max(leading, r.trial);
+    if (leading != leadingTrial_) {
+        leadingTrial_ = leading;
+        out_ += "t ";
+        appendInt(out_, leading);
+        out_ += '\n';
+    }
+    ++decisions_;
+    out_ += "d ";
+    appendInt(out_, ex.ticks());
+    out_ += ' ';
+    appendSeconds(out_, fixedTime_ ? *fixedTime_ : clock_());
+    fixedTime_.reset();
+    for (std::size_t r = 0; r < robots.size() && r < moves.size(); ++r) {
+        if (robots[r].finished) continue;
+        const TeamMove& m = moves[r];
+        const Cell from = robots[r].agent.position();
+        out_ += ' ';
+        appendInt(out_, static_cast<long>(r + 1));
+        out_ += ':';
+        appendCell(out_, from);
+        out_ += ':';
+        out_ += actionLetter(m.action);
+        out_ += ':';
+        out_ += outcomeLetter(m.outcome);
+        if (m.forced) out_ += 'f';
+        if (m.deadlock) out_ += 'k';
+        if (m.action && m.outcome == StepOutcome::Moved &&
+            neighbour(from, *m.action) == ex.maze().goal())
+            out_ += 'g';
+    }
+    out_ += '\n';
+}
+
+void DecisionLogEncoder::learned(const GridExecutor&, int r, const TeamMove&,
+                                 const RealStepReport& report,
+                                 const std::vector<Delivery>& delivered) {
+    out_ += "l ";
+    appendInt(out_, r + 1);
+    if (report.legEnded) out_ += " e";
+    if (report.discoveredObstacle) {
+        out_ += " +";
+        appendPayload(out_, ObstacleMessage{*report.discoveredObstacle});
+    }
+    if (report.discoveredGoal) {
+        out_ += " +";
+        appendPayload(out_, GoalMessage{*report.discoveredGoal});
+    }
+    if (report.shared) {
+        out_ += " +";
+        appendPayload(out_, *report.shared);
+    }
+    for (const Delivery& d : delivered) {
+        out_ += " >";
+        appendInt(out_, d.receiver + 1);
+        out_ += ':';
+        appendPayload(out_, d.payload);
+    }
+    out_ += '\n';
+}
+
+void DecisionLogEncoder::planned(const GridExecutor&, int r, long minSteps, long maxSteps,
+                                 long steps) {
+    planned_ += steps;
+    out_ += "p ";
+    appendInt(out_, r + 1);
+    out_ += ' ';
+    appendInt(out_, minSteps);
+    out_ += ' ';
+    appendInt(out_, maxSteps);
+    out_ += ' ';
+    appendInt(out_, steps);
+    out_ += '\n';
+}
+
+void DecisionLogEncoder::checkpoint(char kind, long tick, std::string_view text) {
+    out_ += kind;
+    out_ += ' ';
+    appendInt(out_, tick);
+    out_ += ' ';
+    appendInt(out_, static_cast<long>(text.size()));
+    out_ += '\n';
+    out_ += text;
+    out_ += '\n';
+}
+
+void DecisionLogEncoder::poses(double seconds,
+                               const std::vector<std::optional<GroundPose>>& poses) {
+    out_ += "q ";
+    appendSeconds(out_, seconds);
+    char buf[64];
+    for (const auto& p : poses) {
+        if (!p) {
+            out_ += " -";
+            continue;
+        }
+        const int n = std::snprintf(buf, sizeof buf, " %.4f,%.4f,%.3f", p->x, p->y, p->heading);
+        out_.append(buf, static_cast<std::size_t>(std::max(0, n)));
+    }
+    out_ += '\n';
+}
+
+long RecordingIndex::decisionCount() const {
+    long n = 0;
+    for (const RunIndex& r : runs)
+        n += static_cast<long>(r.decisions.size());
+    return n;
+}
+
+namespace {
+
+// The first token of `line` and the rest.
+std::string_view firstToken(std::string_view line) {
+    return line.substr(0, std::min(line.find(' '), line.size()));
+}
+
+bool parseLong(std::string_view s, long& v) {
+    const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    return ec == std::errc() && p == s.data() + s.size();
+}
+
+// The `i`-th space-separated token of `line` (0-based) and its column, or false.
+bool tokenAt(std::string_view line, int i, std::string_view& token, int& column) {
+    std::size_t at = 0;
+    for (int k = 0;; ++k) {
+        while (at < line.size() && line[at] == ' ')
+            ++at;
+        if (at >= line.size()) return false;
+        const std::size_t end = std::min(line.find(' ', at), line.size());
+        if (k == i) {
+            token = line.substr(at, end - at);
+            column = static_cast<int>(at) + 1;
+            return true;
+        }
+        at = end;
+    }
+}
+
+} // namespace
+
+namespace {
+
+// Scans `text`: a torn tail ends it, a malformed complete record throws.
+RecordingIndex scan(std::string_view text, const std::string& source) {
+    RecordingIndex index;
+    std::size_t pos = 0;
+    long line = 0;
+    const auto fail = [&](long l, int col, const std::string& what) -> void {
+        throw RecordingError(source, l, col, what);
+    };
+    while (pos < text.size()) {
+        const std::size_t nl = text.find('\n', pos);
+        if (nl == std::string_view::npos) break; // torn: a line without its end
+        ++line;
+        const std::string_view l = text.substr(pos, nl - pos);
+        std::size_t next = nl + 1;
+        if (line == 1) {
+            if (l != kRecordingMagic)
+                fail(1, 1, "not a recording (expected '" + std::string(kRecordingMagic) + "')");
+            index.wholeBytes = next;
+            pos = next;
+            continue;
+        }
+        RecordEntry e;
+        e.line = line;
+        e.text = l;
+        const std::string_view key = firstToken(l);
+        std::string_view tok;
+        int col = 1;
+        const auto number = [&](int i, const char* what) {
+            long v = 0;
+            if (!tokenAt(l, i, tok, col))
+                fail(line, static_cast<int>(l.size()) + 1, std::string("missing ") + what);
+            if (!parseLong(tok, v))
+                fail(line, col, std::string("bad ") + what + " '" + std::string(tok) + "'");
+            return v;
+        };
+        if (key == "run") {
+            e.kind = 'R';
+            e.tick = number(1, "run number");
+            if (!tokenAt(l, 2, tok, col) || (tok != "grid" && tok != "rig"))
+                fail(line, col, "expected grid or rig after the run number");
+            RunIndex run;
+            run.run = static_cast<int>(e.tick);
+            run.rig = tok == "rig";
+            const std::size_t after = static_cast<std::size_t>(col - 1) + tok.size();
+            run.config = after < l.size() ? l.substr(after + 1) : std::string_view();
+            run.first = index.entries.size();
+            if (!index.runs.empty()) index.runs.back().end = index.entries.size();
+            index.runs.push_back(run);
+        } else if (key == "c" || key == "r") {
+            e.kind = key[0];
+            e.tick = number(1, "decision");
+            const long bytes = number(2, "size");
+            if (bytes < 0) fail(line, col, "bad size");
+            if (next + static_cast<std::size_t>(bytes) + 1 > text.size()) break; // torn block
+            e.block = text.substr(next, static_cast<std::size_t>(bytes));
+            if (text[next + static_cast<std::size_t>(bytes)] != '\n')
+                fail(line + 1, 1,
+                     "the checkpoint block is not " + std::to_string(bytes) + " bytes long");
+            const long blockLines =
+                static_cast<long>(std::count(e.block.begin(), e.block.end(), '\n')) + 1;
+            next += static_cast<std::size_t>(bytes) + 1;
+            line += blockLines;
+        } else if (key == "d" || key == "t") {
+            e.kind = key[0];
+            e.tick = number(1, key == "d" ? "decision" : "trial");
+        } else if (key == "l" || key == "p") {
+            e.kind = key[0];
+            e.tick = number(1, "robot");
+        } else if (key == "q") {
+            e.kind = 'q';
+        } else {
+            fail(line, 1, "unknown record '" + std::string(key) + "'");
+        }
+        if (e.kind != 'R' && index.runs.empty())
+            fail(line, 1, "a record before the first run line");
+        if (e.kind == 'd') index.runs.back().decisions.push_back(index.entries.size());
+        if (e.kind == 'c' || e.kind == 'r')
+            index.runs.back().checkpoints.push_back(index.entries.size());
+        index.entries.push_back(e);
+        pos = next;
+        index.wholeBytes = next;
+    }
+    if (!index.runs.empty()) index.runs.back().end = index.entries.size();
+    return index;
+}
+
+} // namespace
+
+RecordingIndex indexRecording(std::string_view text, const std::string& source) {
+    if (text.empty()) throw RecordingError(source, 1, 1, "the recording is empty");
+    return scan(text, source);
+}
+
+std::size_t wholeRecordBytes(std::string_view text) {
+    return text.empty() ? 0 : scan(text, "recording.log").wholeBytes;
+}
+
+} // namespace coopdyna::replay
