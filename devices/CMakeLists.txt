@@ -43,6 +43,7 @@ add_library(coopdyna_rig STATIC
   rig/CameraPoseSource.cpp
   rig/HardwareRig.cpp
   rig/Rig.cpp
+  rig/RigRecording.cpp
 )
 target_include_directories(coopdyna_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_rig PUBLIC coopdyna_radio coopdyna_devices coopdyna_vision Qt6::Network

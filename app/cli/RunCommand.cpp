@@ -11,10 +11,10 @@
 #include "files/SessionEventLog.h"
 #include "files/SessionRecorder.h"
 #include "radio/RadioFrameCodec.h"
-#include "replay/RunRecording.h"
 #include "rig/CameraPoseSource.h"
 #include "rig/HardwareRig.h"
 #include "rig/RigConfigFile.h"
+#include "rig/RigRecording.h"
 #include "rig/RigTrialSupervisor.h"
 #include "rig/SimulatedRig.h"
 #include "vision/CalibrationFile.h"
@@ -399,17 +399,18 @@ int runRigCommand(const QStringList& args) {
     }
     // --record: the session folder, and the recording fed by the team as it runs.
     std::unique_ptr<SessionRecorder> recorder;
-    std::shared_ptr<replay::RunRecording> recording;
+    double rigTime = 0;
+    std::shared_ptr<rig::RigRecording> recording;
     const auto recorded = [](const QString& error) {
         if (!error.isEmpty()) throw BadInput(error.toStdString());
     };
     if (p.isSet("record")) {
         recorder = std::make_unique<SessionRecorder>(p.value("record"));
         if (!resumeFrom) recorded(recorder->beginRun(1, maze, config));
-        recording = std::make_shared<replay::RunRecording>(1, true, recordingConfigJson(config));
-        if (resumeFrom) recording->restored(supervisor.team(), resumeFrom->executor);
-        supervisor.setObserver(
-            std::shared_ptr<DecisionObserver>(recording, &recording->observer()));
+        // Decisions and poses are stamped with the rig's time (the simulated rig is made below).
+        recording = rig::RigRecording::attach(supervisor, 1, recordingConfigJson(config),
+                                              resumeFrom ? &resumeFrom->executor : nullptr,
+                                              [&rigTime] { return rigTime; });
     }
     auto flushRecording = [&] {
         if (recording && !recording->empty())
@@ -452,7 +453,6 @@ int runRigCommand(const QStringList& args) {
                         .with("t", QString::number(rig.time(), 'f', 1)));
     };
     std::size_t contactsShown = 0;
-    double nextPoses = 0;
     const bool done = rig::runOnSimulatedRig(
         rig, supervisor, timeScale, maxSeconds, [&](const rig::SimulatedRig& r) {
             // Every leg, and every kCheckpointDecisions decisions, once no robot drives.
@@ -468,17 +468,15 @@ int runRigCommand(const QStringList& args) {
                 std::fflush(nullptr);
                 std::raise(SIGKILL);
             }
+            rigTime = r.time();
             if (recording) {
-                if (supervisor.betweenSteps()) recording->betweenDecisions(supervisor.team());
-                // The robots' poses ten times a rig second.
-                if (r.time() >= nextPoses) {
-                    nextPoses = r.time() + 0.1;
+                recording->afterCycle(supervisor, [&r] {
                     std::vector<std::optional<GroundPose>> poses;
                     for (int i = 0; i < r.arena().robotCount(); ++i)
                         poses.emplace_back(r.arena().robot(i).pose());
-                    recording->poses(r.time(), poses);
-                }
-                if (recording->encoder().text().size() > 64 * 1024) flushRecording();
+                    return poses;
+                });
+                if (recording->recording().encoder().text().size() > 64 * 1024) flushRecording();
             }
             const auto& contacts = r.arena().contacts();
             for (; contactsShown < contacts.size(); ++contactsShown) {
@@ -490,7 +488,7 @@ int runRigCommand(const QStringList& args) {
 
     if (checkpointing && supervisor.betweenSteps()) saveCheckpoint(); // where the run stopped
     if (recording) {
-        if (supervisor.betweenSteps()) recording->checkpointNow(supervisor.team());
+        recording->atEnd(supervisor);
         flushRecording();
         if (supervisor.betweenSteps())
             recorded(recorder->writeCheckpoint(1, config, writeCheckpoint(supervisor.team()),

@@ -3,6 +3,7 @@
 // rig's thread.
 #include "RigEngine.h"
 #include "RigSnapshot.h"
+#include "rig/RigRecording.h"
 
 namespace coopdyna {
 
@@ -178,6 +179,15 @@ rig::RigTrialRunnerSettings RigEngine::observer(bool recording) {
                     session_->postCheckpoint(run, trial, text);
                 },
                 Qt::QueuedConnection);
+        }
+        // recording.log (docs/recording.md): the decisions, poses and checkpoints, in batches.
+        if (rig::RigRecording* tap = rig::RigRecording::of(s)) {
+            tap->afterCycle(s, seen);
+            if (s.finished()) tap->atEnd(s);
+            if (std::string text = tap->takeDue(s.finished()); !text.empty())
+                QMetaObject::invokeMethod(
+                    this, [this, text = std::move(text)] { session_->recordDecisions(text); },
+                    Qt::QueuedConnection);
         }
         gate->lastSeen.resize(seen.size());
         for (std::size_t i = 0; i < seen.size(); ++i)

@@ -2,9 +2,11 @@
 
 #include "RigSnapshot.h"
 #include "SimulatedStationRig.h"
+#include "files/RecordingFile.h"
 #include "files/SessionRecorder.h"
 #include "files/SessionResume.h"
 #include "rig/HardwareRig.h"
+#include "rig/RigRecording.h"
 
 #include <QCoreApplication>
 #include <QLoggingCategory>
@@ -173,9 +175,15 @@ std::function<void(const rig::RigTrialSupervisor&)> RigEngine::lastLook(SessionE
         CheckpointTextPtr text;
         if (recording && s.betweenSteps() && !s.awaitingPlacement())
             text = checkpointText(s.team());
+        std::string records; // recording.log's last records of the trial
+        if (rig::RigRecording* tap = rig::RigRecording::of(s)) {
+            tap->atEnd(s);
+            records = tap->take();
+        }
         QMetaObject::invokeMethod(
             this,
-            [this, type, cause, run, trial, text, ticks = s.ticks()] {
+            [this, type, cause, run, trial, text, ticks = s.ticks(), records] {
+                session_->recordDecisions(records);
                 if (run != session_->run()) return;
                 const QString verb =
                     type == SessionEventType::Paused ? tr("paused") : tr("stopped");
@@ -331,6 +339,9 @@ void RigEngine::startTrial(const SessionResume* resume) {
         setState(EngineState::Finished);
         return;
     }
+    if (session_->recording()) // recording.log, fed on the rig's thread (docs/recording.md)
+        rig::RigRecording::attach(*supervisor, run, recordingConfigJson(t.config),
+                                  resume ? &resume->checkpointText : nullptr);
     const QString problem =
         rig_->startTrial(std::move(supervisor), *calibration, observer(session_->recording()));
     if (!problem.isEmpty()) {

@@ -1,6 +1,7 @@
 #include "rig/RigTrialSupervisor.h"
 
 #include "experiment/Checkpoint.h"
+#include "replay/TeamReplay.h"
 #include "rig/PlanningThread.h"
 
 #include <algorithm>
@@ -96,7 +97,17 @@ RigTrialSupervisor::RigTrialSupervisor(const Maze& maze, const ExperimentConfig&
     }
 }
 
-RigTrialSupervisor::~RigTrialSupervisor() = default; // the planning thread stops and joins first
+RigTrialSupervisor::~RigTrialSupervisor() = default;
+
+// A recording replays the thread's slices (replay/TeamReplay.h).
+static_assert(PlanningThread::kSliceSteps == replay::kShadowSliceSteps);
+
+std::vector<std::string> RigTrialSupervisor::shadowStreams() const {
+    std::vector<std::string> states;
+    for (const PlanningShadow& s : shadows_)
+        states.push_back(s.rng.state());
+    return states;
+} // the planning thread stops and joins first
 
 // A new interval once the last one is over and the thread has parked (at once after a swap; after
 // a discard, when the thread next runs and sees its stop flag): the live agents are copied to the
@@ -107,9 +118,13 @@ RigTrialSupervisor::~RigTrialSupervisor() = default; // the planning thread stop
 void RigTrialSupervisor::resumePlanning() {
     if (!planner_ || intervalOpen_ || team_.finished() || !planner_->parked()) return;
     if (lastDiscarded_) { // the thread has parked: its counts of the discarded interval are final
+        std::vector<long> discarded(open_.size(), 0);
         for (std::size_t r = 0; r < open_.size(); ++r)
-            if (open_[r]) timing_.discardedSteps += planner_->planned(static_cast<int>(r));
+            if (open_[r]) discarded[r] = planner_->planned(static_cast<int>(r));
+        for (long n : discarded)
+            timing_.discardedSteps += n;
         lastDiscarded_ = false;
+        if (team_.observer()) team_.observer()->discardedPlanned(discarded);
     }
     const long cap = team_.config().planningCap;
     const long k = team_.config().params.planningSteps;
@@ -126,6 +141,7 @@ void RigTrialSupervisor::resumePlanning() {
     timing_.copy.push_back(std::chrono::duration<double>(Clock::now() - began).count());
     planner_->start(budget_);
     intervalOpen_ = true;
+    if (team_.observer()) team_.observer()->shadowsStarted(budget_);
     ++timing_.intervals;
 }
 
@@ -144,6 +160,7 @@ bool RigTrialSupervisor::endInterval(bool swap, std::vector<long>& planned) {
     if (!parked || !swap) {
         ++timing_.discarded;
         lastDiscarded_ = true; // its steps are counted once the thread has parked
+        if (team_.observer()) team_.observer()->shadowsDiscarded();
         return false;
     }
     for (std::size_t r = 0; r < shadows_.size(); ++r) {
@@ -152,6 +169,7 @@ bool RigTrialSupervisor::endInterval(bool swap, std::vector<long>& planned) {
         planned[r] = planner_->planned(static_cast<int>(r));
     }
     ++timing_.swapped;
+    if (team_.observer()) team_.observer()->shadowsSwapped(planned);
     return true;
 }
 

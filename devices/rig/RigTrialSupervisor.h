@@ -163,12 +163,18 @@ public:
     std::function<void(const LegRecord&)> onLegEnded;
     std::function<void(const TraceRecord&)> onTrace;
     std::function<void(PauseCause)> onPauseChanged;
+    // The planning shadows' random streams (auto planning; empty otherwise) and whether a discarded
+    // interval's steps are still unknown (the thread has not parked since): what a recording's
+    // checkpoint needs besides the team's (it waits while one is pending).
+    std::vector<std::string> shadowStreams() const;
+    bool discardPending() const { return lastDiscarded_; }
     // The recording's hook on the team's decisions, learning and planning (GridExecutor::
     // setObserver), kept alive with the supervisor (nullptr: none).
     void setObserver(std::shared_ptr<DecisionObserver> observer) {
         observer_ = std::move(observer);
         team_.setObserver(observer_.get());
     }
+    const std::shared_ptr<DecisionObserver>& observer() const { return observer_; }
 
 private:
     struct Drive {

@@ -65,6 +65,13 @@ public:
                          long steps) {
         (void)executor, (void)r, (void)minSteps, (void)maxSteps, (void)steps;
     }
+    // The rig's planning shadows (`--planning auto`, rig/RigTrialSupervisor.h), one entry per
+    // robot: an interval began on copies of the robots with budget[r] > 0; it ended swapped in
+    // (planned[r] steps each) or discarded; a discarded interval's steps, once the thread parked.
+    virtual void shadowsStarted(const std::vector<long>& budget) { (void)budget; }
+    virtual void shadowsSwapped(const std::vector<long>& planned) { (void)planned; }
+    virtual void shadowsDiscarded() {}
+    virtual void discardedPlanned(const std::vector<long>& planned) { (void)planned; }
 };
 
 struct RobotRun {

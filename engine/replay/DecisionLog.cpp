@@ -93,17 +93,20 @@ DecisionLogEncoder::DecisionLogEncoder(std::function<double()> clock) : clock_(s
 }
 
 std::string DecisionLogEncoder::take() {
+    flushPlanning();
     std::string text;
     text.swap(out_);
     return text;
 }
 
 void DecisionLogEncoder::header() {
+    flushPlanning();
     out_ += kRecordingMagic;
     out_ += '\n';
 }
 
 void DecisionLogEncoder::runBegins(int run, bool rig) {
+    flushPlanning();
     out_ += "run ";
     appendInt(out_, run);
     out_ += rig ? " rig\n" : " grid\n";
@@ -111,6 +114,7 @@ void DecisionLogEncoder::runBegins(int run, bool rig) {
 }
 
 void DecisionLogEncoder::decided(const GridExecutor& ex, const std::vector<TeamMove>& moves) {
+    flushPlanning();
     const auto& robots = ex.robots();
     int leading = 0;
     for (const RobotRun& r : robots)
@@ -151,6 +155,7 @@ void DecisionLogEncoder::decided(const GridExecutor& ex, const std::vector<TeamM
 void DecisionLogEncoder::learned(const GridExecutor&, int r, const TeamMove&,
                                  const RealStepReport& report,
                                  const std::vector<Delivery>& delivered) {
+    flushPlanning();
     out_ += "l ";
     appendInt(out_, r + 1);
     if (report.legEnded) out_ += " e";
@@ -178,18 +183,97 @@ void DecisionLogEncoder::learned(const GridExecutor&, int r, const TeamMove&,
 void DecisionLogEncoder::planned(const GridExecutor&, int r, long minSteps, long maxSteps,
                                  long steps) {
     planned_ += steps;
-    out_ += "p ";
-    appendInt(out_, r + 1);
-    out_ += ' ';
-    appendInt(out_, minSteps);
-    out_ += ' ';
-    appendInt(out_, maxSteps);
-    out_ += ' ';
-    appendInt(out_, steps);
-    out_ += '\n';
+    if (r < 0) return;
+    if (planning_.size() <= static_cast<std::size_t>(r))
+        planning_.resize(static_cast<std::size_t>(r) + 1);
+    std::vector<PlanningRun>& runs = planning_[static_cast<std::size_t>(r)];
+    if (!runs.empty() && runs.back().minSteps == minSteps && runs.back().maxSteps == maxSteps &&
+        runs.back().steps == steps)
+        ++runs.back().count;
+    else
+        runs.push_back({minSteps, maxSteps, steps, 1});
+    planningHeld_ = true;
+}
+
+void DecisionLogEncoder::flushPlanning() {
+    if (!planningHeld_) return;
+    planningHeld_ = false;
+    for (std::size_t r = 0; r < planning_.size(); ++r) {
+        for (const PlanningRun& run : planning_[r]) {
+            out_ += "p ";
+            appendInt(out_, static_cast<long>(r + 1));
+            out_ += ' ';
+            appendInt(out_, run.minSteps);
+            out_ += ' ';
+            appendInt(out_, run.maxSteps);
+            out_ += ' ';
+            appendInt(out_, run.steps);
+            if (run.count > 1) {
+                out_ += " x";
+                appendInt(out_, run.count);
+            }
+            out_ += '\n';
+        }
+        planning_[r].clear();
+    }
+}
+
+namespace {
+
+// " R:N" for every robot with a non-zero count.
+void appendCounts(std::string& out, const std::vector<long>& counts) {
+    for (std::size_t r = 0; r < counts.size(); ++r) {
+        if (counts[r] == 0) continue;
+        out += ' ';
+        appendInt(out, static_cast<long>(r + 1));
+        out += ':';
+        appendInt(out, counts[r]);
+    }
+    out += '\n';
+}
+
+} // namespace
+
+void DecisionLogEncoder::shadowsStarted(const std::vector<long>& budget) {
+    flushPlanning();
+    out_ += 'i';
+    appendCounts(out_, budget);
+}
+
+void DecisionLogEncoder::shadowsSwapped(const std::vector<long>& planned) {
+    flushPlanning();
+    for (long n : planned)
+        planned_ += n;
+    out_ += 's';
+    appendCounts(out_, planned);
+}
+
+void DecisionLogEncoder::shadowsDiscarded() {
+    flushPlanning();
+    out_ += "z\n";
+}
+
+void DecisionLogEncoder::discardedPlanned(const std::vector<long>& planned) {
+    flushPlanning();
+    for (long n : planned)
+        planned_ += n;
+    out_ += 'x';
+    appendCounts(out_, planned);
+}
+
+void DecisionLogEncoder::shadowStreams(const std::vector<std::string>& states) {
+    flushPlanning();
+    for (std::size_t r = 0; r < states.size(); ++r) {
+        out_ += "h ";
+        appendInt(out_, static_cast<long>(r + 1));
+        out_ += ' ';
+        out_ += states[r];
+        out_ += '\n';
+    }
 }
 
 void DecisionLogEncoder::checkpoint(char kind, long tick, std::string_view text) {
+    flushPlanning();
     out_ += kind;
     out_ += ' ';
     appendInt(out_, tick);
@@ -202,6 +286,7 @@ void DecisionLogEncoder::checkpoint(char kind, long tick, std::string_view text)
 
 void DecisionLogEncoder::poses(double seconds,
                                const std::vector<std::optional<GroundPose>>& poses) {
+    flushPlanning();
     out_ += "q ";
     appendSeconds(out_, seconds);
     char buf[64];
@@ -321,9 +406,11 @@ RecordingIndex scan(std::string_view text, const std::string& source) {
         } else if (key == "d" || key == "t") {
             e.kind = key[0];
             e.tick = number(1, key == "d" ? "decision" : "trial");
-        } else if (key == "l" || key == "p") {
+        } else if (key == "l" || key == "p" || key == "h") {
             e.kind = key[0];
             e.tick = number(1, "robot");
+        } else if (key == "i" || key == "s" || key == "z" || key == "x") {
+            e.kind = key[0];
         } else if (key == "q") {
             e.kind = 'q';
         } else {

@@ -41,6 +41,13 @@ public:
                  const RealStepReport& report, const std::vector<Delivery>& delivered) override;
     void planned(const GridExecutor& executor, int r, long minSteps, long maxSteps,
                  long steps) override;
+    void shadowsStarted(const std::vector<long>& budget) override;
+    void shadowsSwapped(const std::vector<long>& planned) override;
+    void shadowsDiscarded() override;
+    void discardedPlanned(const std::vector<long>& planned) override;
+    // The planning shadows' random streams (`--planning auto`), after a checkpoint block: one 'h'
+    // line per robot.
+    void shadowStreams(const std::vector<std::string>& states);
 
     // "coopdyna-recording 1" (a new file), "run N grid|rig".
     void header();
@@ -52,12 +59,27 @@ public:
     // The seconds the next decision is stamped with, instead of the clock's (replay).
     void setTime(double seconds) { fixedTime_ = seconds; }
 
-    std::string& text() { return out_; }
+    // The text so far (planning runs still held are written first).
+    std::string& text() {
+        flushPlanning();
+        return out_;
+    }
     std::string take();
     long decisions() const { return decisions_; }
     long plannedSteps() const { return planned_; } // hypothetical steps recorded with `p` lines
 
 private:
+    // Planning calls are held per robot and written as runs ("p R MIN MAX STEPS xCOUNT") before
+    // the next record of another kind: each robot plans on its own learner and stream, so the
+    // order among robots does not matter, and the rig's after-learning planning is thousands of
+    // calls of 64 steps per decision.
+    struct PlanningRun {
+        long minSteps, maxSteps, steps, count;
+    };
+    void flushPlanning();
+    std::vector<std::vector<PlanningRun>> planning_;
+    bool planningHeld_ = false;
+
     std::function<double()> clock_;
     std::optional<double> fixedTime_;
     std::string out_;
@@ -69,7 +91,9 @@ private:
 // One record of a recording: a line, or a checkpoint block (its header line and its text).
 struct RecordEntry {
     char kind = 0;         // 'd' decision, 'l' learned, 'p' planned, 't' trial, 'c'/'r' checkpoint,
-                           // 'q' poses, 'R' run line
+                           // 'q' poses, 'R' run line; the rig's planning shadows: 'i' started,
+                           // 's' swapped in, 'z' discarded, 'x' a discarded one's steps, 'h' a
+                           // shadow's random stream
     long line = 0;         // 1-based line of the record's (header) line
     std::string_view text; // the line without '\n'
     std::string_view block; // 'c'/'r': the checkpoint's text

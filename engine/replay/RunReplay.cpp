@@ -40,6 +40,7 @@ std::string RunReplay::replayEntries(std::size_t from, std::size_t to, long* che
     for (std::size_t e = from; e < to; ++e) {
         const RecordEntry& entry = index_.entries[e];
         if (entry.kind == 'd') ++decision_;
+        if (entry.kind == 'c' && !checkpoints) continue; // a seek checks the decisions only
         if (entry.kind == 'r') {
             // A resume: the run went on from this checkpoint (decisions after it may repeat).
             try {
@@ -85,6 +86,17 @@ std::string RunReplay::seek(long k) {
                 return err.what();
             }
             from = *checkpoint + 1;
+            // A planning interval that was running at the checkpoint: its shadows were copies
+            // of the learners as the checkpoint has them.
+            for (std::size_t e = *checkpoint; e-- > ri.first;) {
+                const char kind = index_.entries[e].kind;
+                if (kind == 'd' || kind == 's' || kind == 'z' || kind == 'x') break;
+                if (kind == 'i') {
+                    if (std::string d = replay_->step(index_.entries[e], source_); !d.empty())
+                        return d;
+                    break;
+                }
+            }
             // The decision records up to the checkpoint.
             decision_ = 0;
             for (std::size_t d : ri.decisions)
@@ -93,17 +105,19 @@ std::string RunReplay::seek(long k) {
         } else {
             fresh();
         }
+        replay_->setVerifying(false);
     } else {
         from = next_;
     }
     const long start = forward ? before : decision_;
-    std::string difference = replayEntries(from, stop);
+    std::string difference = replayEntries(from, stop, nullptr);
     lastReplayed_ = decision_ - start;
     return difference;
 }
 
 std::string RunReplay::verify(long* checkpointsChecked, long* decisionsChecked) {
     fresh();
+    replay_->setVerifying(true);
     long checked = 0;
     std::string difference = replayEntries(next_, runIndex().end, &checked);
     if (checkpointsChecked) *checkpointsChecked = checked;

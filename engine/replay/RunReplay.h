@@ -46,8 +46,9 @@ public:
 
 private:
     const RunIndex& runIndex() const { return index_.runs[run_]; }
-    // Replays entries [from, to) from the current state.
-    std::string replayEntries(std::size_t from, std::size_t to, long* checkpoints = nullptr);
+    // Replays entries [from, to) from the current state; with `checkpoints` (verify) each recorded
+    // checkpoint is compared too, and counted there.
+    std::string replayEntries(std::size_t from, std::size_t to, long* checkpoints);
     void fresh();
 
     const RecordingIndex& index_;

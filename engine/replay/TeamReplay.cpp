@@ -69,15 +69,86 @@ std::string checkpointDifference(std::string_view recorded, std::string_view rep
 }
 
 TeamReplay::TeamReplay(const Maze& maze, const ExperimentConfig& config, int run, bool rig)
-    : executor_(maze, config, run), encoder_([] { return 0.0; }), rig_(rig) {
+    : executor_(maze, config, run), shadowSeed_(runSeed(config.seed, run)),
+      encoder_([] { return 0.0; }), rig_(rig) {
     executor_.setObserver(&encoder_);
     moves_.resize(static_cast<std::size_t>(config.robots));
+    if (rig && config.planning == PlanningMode::Auto) resetShadows();
 }
 
-void TeamReplay::restore(std::string_view checkpoint, const std::string& source) {
+// As RigTrialSupervisor's constructor: each shadow a copy of its learner, its stream seeded.
+void TeamReplay::resetShadows() {
+    shadows_.clear();
+    for (std::size_t r = 0; r < executor_.robots().size(); ++r)
+        shadows_.push_back({executor_.robots()[r].agent,
+                            Random(mixSeed(shadowSeed_, 300 + static_cast<std::uint64_t>(r)))});
+    budget_.assign(shadows_.size(), 0);
+}
+
+void TeamReplay::restore(std::string_view checkpoint, const std::string& source, bool resumed) {
     restoreCheckpoint(executor_, checkpoint, source);
     pendingLearning_ = 0;
     encoder_.take();
+    if (!shadows_.empty()) {
+        if (resumed)
+            resetShadows(); // a resumed run's supervisor is new
+        else
+            std::fill(budget_.begin(), budget_.end(), 0);
+    }
+}
+
+// The planning thread's calls for one robot (rig/PlanningThread.cpp): slices of at most
+// kShadowSliceSteps within the interval's budget, each planned in chunks until `steps` are done.
+void TeamReplay::planShadow(std::size_t r, long steps) {
+    const std::atomic<bool> never{false};
+    long done = 0;
+    while (done < steps) {
+        const long slice = std::min(kShadowSliceSteps, budget_[r] - done);
+        if (slice <= 0) break;
+        const long want = std::min(slice, steps - done);
+        const long got = shadows_[r].agent.planUntil(shadows_[r].rng, never, 0, want);
+        done += got;
+        if (got < want) break; // the planner had nothing left worth planning
+    }
+}
+
+std::string TeamReplay::shadowRecord(const RecordEntry& e, const std::string& where) {
+    if (shadows_.empty())
+        return where + ": a planning-shadow record in a run without `--planning auto`";
+    std::vector<long> counts(shadows_.size(), 0);
+    for (int i = 1;; ++i) {
+        const std::string_view t = token(e.text, i);
+        if (t.empty()) break;
+        const std::size_t colon = t.find(':');
+        const long r = number(t.substr(0, colon)) - 1;
+        if (colon == std::string_view::npos || r < 0 || r >= static_cast<long>(counts.size()))
+            return where + ": bad planning-shadow entry '" + std::string(t) + "'";
+        counts[static_cast<std::size_t>(r)] = number(t.substr(colon + 1));
+    }
+    switch (e.kind) {
+    case 'i': // copies of the live learners, as resumePlanning makes them
+        for (std::size_t r = 0; r < shadows_.size(); ++r) {
+            budget_[r] = counts[r];
+            if (counts[r] > 0) shadows_[r].agent = executor_.robots()[r].agent;
+        }
+        break;
+    case 's':
+        for (std::size_t r = 0; r < shadows_.size(); ++r) {
+            if (budget_[r] <= 0) continue;
+            planShadow(r, counts[r]);
+            executor_.exchangeAgent(static_cast<int>(r), shadows_[r].agent);
+        }
+        std::fill(budget_.begin(), budget_.end(), 0);
+        break;
+    case 'z': // the steps come with the 'x' record, once the thread has parked
+        break;
+    case 'x':
+        for (std::size_t r = 0; r < shadows_.size(); ++r)
+            if (budget_[r] > 0) planShadow(r, counts[r]); // on the copy, then dropped
+        std::fill(budget_.begin(), budget_.end(), 0);
+        break;
+    }
+    return {};
 }
 
 std::string TeamReplay::step(const RecordEntry& e, const std::string& source) {
@@ -130,19 +201,23 @@ std::string TeamReplay::step(const RecordEntry& e, const std::string& source) {
         const long minSteps = number(token(e.text, 2));
         const long maxSteps = number(token(e.text, 3));
         const long steps = number(token(e.text, 4));
-        if (r < 0 || r >= static_cast<long>(executor_.robots().size()) || steps < minSteps ||
-            steps > maxSteps)
+        const std::string_view repeat = token(e.text, 5);
+        const long count = repeat.starts_with('x') ? number(repeat.substr(1)) : 1;
+        if (count < 1 || r < 0 || r >= static_cast<long>(executor_.robots().size()) ||
+            steps < minSteps || steps > maxSteps)
             return where + ": a planning record that cannot be";
         // Planning that stopped at its minimum is asked again as such; planning that the clock
         // stopped later is asked for exactly the steps it made (the same chunks: min, then 64s).
         const std::atomic<bool> stop{steps == minSteps};
-        const long done = executor_.plan(static_cast<int>(r), stop, minSteps,
-                                         steps == minSteps ? maxSteps : steps);
+        for (long i = 0; i < count; ++i) {
+            const long done = executor_.plan(static_cast<int>(r), stop, minSteps,
+                                             steps == minSteps ? maxSteps : steps);
+            if (done != steps)
+                return "decision " + std::to_string(executor_.ticks()) + " (" + where +
+                       "): robot " + std::to_string(e.tick) + " planned " + std::to_string(done) +
+                       " steps, recorded " + std::to_string(steps);
+        }
         encoder_.take();
-        if (done != steps)
-            return "decision " + std::to_string(executor_.ticks()) + " (" + where + "): robot " +
-                   std::to_string(e.tick) + " planned " + std::to_string(done) +
-                   " steps, recorded " + std::to_string(steps);
         return {};
     }
     case 'c': {
@@ -153,8 +228,29 @@ std::string TeamReplay::step(const RecordEntry& e, const std::string& source) {
         return {};
     }
     case 'r':
-        restore(e.block, where);
+        restore(e.block, where, true);
         return {};
+    case 'i':
+    case 's':
+    case 'z':
+    case 'x':
+        return shadowRecord(e, where);
+    case 'h': {
+        const std::size_t r = static_cast<std::size_t>(e.tick - 1);
+        const std::string_view text =
+            e.text.substr(std::min(e.text.size(), token(e.text, 1).size() + 3));
+        if (shadows_.empty() || e.tick < 1 || r >= shadows_.size())
+            return where + ": not a planning shadow's random stream";
+        if (verifying_) {
+            if (shadows_[r].rng.state() != text)
+                return "decision " + std::to_string(executor_.ticks()) + " (" + where +
+                       "): robot " + std::to_string(e.tick) +
+                       "'s planning shadow drew otherwise (its random stream differs)";
+        } else if (!shadows_[r].rng.setState(std::string(text))) {
+            return where + ": not a planning shadow's random stream";
+        }
+        return {};
+    }
     default:
         return {};
     }
