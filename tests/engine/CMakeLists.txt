@@ -29,3 +29,9 @@ add_executable(team_tests
 target_link_libraries(team_tests PRIVATE coopdyna_engine GTest::gtest_main)
 target_compile_definitions(team_tests PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
 gtest_discover_tests(team_tests DISCOVERY_TIMEOUT 60)
+
+# The recording and the replay (engine/replay, issue 30).
+add_executable(replay_tests ReplayTest.cpp)
+target_link_libraries(replay_tests PRIVATE coopdyna_engine GTest::gtest_main)
+target_compile_definitions(replay_tests PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
+gtest_discover_tests(replay_tests DISCOVERY_TIMEOUT 60)
