@@ -85,6 +85,8 @@ RigTrialSupervisor::RigTrialSupervisor(const Maze& maze, const ExperimentConfig&
             shadows_.push_back({team_.robots()[static_cast<std::size_t>(r)].agent,
                                 Random(mixSeed(seed, 300 + static_cast<std::uint64_t>(r)))});
         open_.assign(static_cast<std::size_t>(config.robots), 0);
+        for (const PlanningShadow& shadow : shadows_)
+            streamsAtStart_.push_back(shadow.rng);
         budget_.assign(static_cast<std::size_t>(config.robots), 0);
         plannedSinceDue_.assign(static_cast<std::size_t>(config.robots), 0);
         plannedThisInterval_.assign(static_cast<std::size_t>(config.robots), 0);
@@ -102,10 +104,11 @@ RigTrialSupervisor::~RigTrialSupervisor() = default;
 // A recording replays the thread's slices (replay/TeamReplay.h).
 static_assert(PlanningThread::kSliceSteps == replay::kShadowSliceSteps);
 
+// While an interval runs the thread draws from the shadows' streams: theirs as it began.
 std::vector<std::string> RigTrialSupervisor::shadowStreams() const {
     std::vector<std::string> states;
-    for (const PlanningShadow& s : shadows_)
-        states.push_back(s.rng.state());
+    for (std::size_t r = 0; r < shadows_.size(); ++r)
+        states.push_back(intervalOpen_ ? streamsAtStart_[r].state() : shadows_[r].rng.state());
     return states;
 } // the planning thread stops and joins first
 
@@ -139,6 +142,8 @@ void RigTrialSupervisor::resumePlanning() {
     for (std::size_t r = 0; r < shadows_.size(); ++r)
         if (open_[r]) shadows_[r].agent = team_.robots()[r].agent; // reuses the shadow's buffers
     timing_.copy.push_back(std::chrono::duration<double>(Clock::now() - began).count());
+    for (std::size_t r = 0; r < shadows_.size(); ++r)
+        streamsAtStart_[r] = shadows_[r].rng; // a copy of 2.5 kB each, for a recording
     planner_->start(budget_);
     intervalOpen_ = true;
     if (team_.observer()) team_.observer()->shadowsStarted(budget_);

@@ -163,9 +163,10 @@ public:
     std::function<void(const LegRecord&)> onLegEnded;
     std::function<void(const TraceRecord&)> onTrace;
     std::function<void(PauseCause)> onPauseChanged;
-    // The planning shadows' random streams (auto planning; empty otherwise) and whether a discarded
-    // interval's steps are still unknown (the thread has not parked since): what a recording's
-    // checkpoint needs besides the team's (it waits while one is pending).
+    // The planning shadows' random streams (auto planning; empty otherwise; while an interval runs,
+    // as it began) and whether a discarded interval's steps are still unknown (the thread has not
+    // parked since): what a recording's checkpoint needs besides the team's (it waits while one
+    // is pending).
     std::vector<std::string> shadowStreams() const;
     bool discardPending() const { return lastDiscarded_; }
     // The recording's hook on the team's decisions, learning and planning (GridExecutor::
@@ -237,6 +238,7 @@ private:
         Random rng;
     };
     std::vector<PlanningShadow> shadows_; // auto planning only; never resized after construction
+    std::vector<Random> streamsAtStart_;  // the shadows' streams as the running interval began
     std::vector<char> open_;              // the robots planned in the running interval
     std::vector<long> budget_;            // ... and their steps still allowed by the cap
     // Steps swapped in since the last decision was due, per robot (more than one interval when a

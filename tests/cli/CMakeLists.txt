@@ -19,4 +19,14 @@ if(COOPDYNA_BUILD_GUI)
   add_dependencies(cli_figure_tests coopdyna-cli)
   gtest_discover_tests(cli_figure_tests DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+
+  # `coopdyna-cli replay` on sessions `run --record` made (issue 30).
+  add_executable(cli_replay_tests ReplayCommandTest.cpp)
+  target_link_libraries(cli_replay_tests PRIVATE coopdyna_test_support Qt6::Gui GTest::gtest_main)
+  target_compile_definitions(cli_replay_tests PRIVATE
+    COOPDYNA_CLI="$<TARGET_FILE:coopdyna-cli>"
+    COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
+  add_dependencies(cli_replay_tests coopdyna-cli coopdyna-cli-figure)
+  gtest_discover_tests(cli_replay_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen)
 endif()
