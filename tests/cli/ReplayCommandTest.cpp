@@ -30,9 +30,10 @@ void writeAll(const QString& path, const QByteArray& bytes) {
 // the run reported.
 QString recordSession(const QTemporaryDir& dir, const QStringList& extra, long* decisions) {
     const QString session = dir.filePath("session");
-    QStringList args = {"run",    "--rig",   "sim",     "--maze",   mazePath("corridor-goal.maze"),
-                        "--robots", "2",     "--trials", "2",       "--time-scale",
-                        "0",      "--poses", "truth",   "--record", session};
+    QStringList args = {
+        "run",      "--rig",   "sim",      "--maze",   mazePath("corridor-goal.maze"),
+        "--robots", "2",       "--trials", "2",        "--time-scale",
+        "0",        "--poses", "truth",    "--record", session};
     args << extra;
     const CliResult r = runCli(args);
     EXPECT_EQ(r.exitCode, 0) << r.err.toStdString();
@@ -51,7 +52,8 @@ TEST(ReplayCommand, ASimulatedRigSessionVerifiesEveryDecisionAndCheckpoint) {
     ASSERT_FALSE(session.isEmpty());
     const CliResult r = runCli({"replay", session, "--verify"});
     EXPECT_EQ(r.exitCode, 0) << r.err.toStdString();
-    EXPECT_TRUE(r.out.contains(QStringLiteral("run 1 (rig): %1 decisions re-derived, ").arg(decisions)))
+    EXPECT_TRUE(
+        r.out.contains(QStringLiteral("run 1 (rig): %1 decisions re-derived, ").arg(decisions)))
         << r.out.toStdString();
     const auto m = QRegularExpression(R"((\d+) checkpoints reproduced byte for byte)").match(r.out);
     ASSERT_TRUE(m.hasMatch()) << r.out.toStdString();
@@ -64,7 +66,8 @@ TEST(ReplayCommand, AnAutoPlanningSessionVerifiesThePlanningThatTimeDecided) {
     QTemporaryDir dir;
     long decisions = 0;
     const QString session = recordSession(
-        dir, {"--planning", "auto", "--planning-steps", "20", "--planning-cap", "3000"}, &decisions);
+        dir, {"--planning", "auto", "--planning-steps", "20", "--planning-cap", "3000"},
+        &decisions);
     ASSERT_FALSE(session.isEmpty());
     const QByteArray log = readAll(QDir(session).filePath("recording.log"));
     EXPECT_TRUE(log.contains("\ni ")) << "no planning interval recorded";
@@ -116,9 +119,10 @@ TEST(ReplayCommand, AMalformedRecordingIsRefusedNamingFileLineAndColumn) {
     writeAll(log, bytes);
     const CliResult r = runCli({"replay", session, "--verify"});
     EXPECT_EQ(r.exitCode, 2);
-    EXPECT_TRUE(QRegularExpression(QRegularExpression::escape(log) + R"(:\d+:3: bad decision 'three')")
-                    .match(r.err)
-                    .hasMatch())
+    EXPECT_TRUE(
+        QRegularExpression(QRegularExpression::escape(log) + R"(:\d+:3: bad decision 'three')")
+            .match(r.err)
+            .hasMatch())
         << r.err.toStdString();
 }
 
@@ -148,7 +152,8 @@ TEST(ReplayCommand, TablesAndSnapshotAtAMomentAreTheTeamsThere) {
     ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
     const QByteArray log = readAll(QDir(session).filePath("recording.log"));
     const qsizetype block = log.lastIndexOf("\nc ");
-    const QList<QByteArray> header = log.mid(block + 1, log.indexOf('\n', block + 1) - block - 1).split(' ');
+    const QList<QByteArray> header =
+        log.mid(block + 1, log.indexOf('\n', block + 1) - block - 1).split(' ');
     ASSERT_EQ(header.size(), 3);
     const QByteArray last = log.mid(log.indexOf('\n', block + 1) + 1, header[2].toLongLong());
     EXPECT_EQ(readAll(tables + "/team-checkpoint.txt"), last);

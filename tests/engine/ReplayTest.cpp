@@ -129,8 +129,8 @@ TEST(Replay, ALearningRecordAlteredFailsNamingItsDecisionAndRobot) {
     ASSERT_GT(lineStart, 0u);
     std::string altered = r.text;
     altered.erase(altered.find(" e ", lineStart), 2);
-    const std::string robot = altered.substr(lineStart + 2, altered.find(' ', lineStart + 2) -
-                                                                  lineStart - 2);
+    const std::string robot =
+        altered.substr(lineStart + 2, altered.find(' ', lineStart + 2) - lineStart - 2);
     const RecordingIndex index = indexRecording(altered, "recording.log");
     RunReplay replay(index, 0, maze, teamConfig(), "recording.log");
     const std::string difference = replay.verify();
@@ -175,14 +175,14 @@ TEST(Replay, ATornTailIsLeftOutAndAMalformedRecordNamesItsLineAndColumn) {
     std::string bad = r.text;
     const std::size_t line = bad.find("\nd 7 ");
     bad.replace(line + 3, 1, "x");
-    const long lineNumber = static_cast<long>(std::count(bad.begin(), bad.begin() + line, '\n')) + 2;
+    const long lineNumber =
+        static_cast<long>(std::count(bad.begin(), bad.begin() + line, '\n')) + 2;
     try {
         indexRecording(bad, "recording.log");
         FAIL() << "a malformed decision was read";
     } catch (const RecordingError& e) {
-        EXPECT_EQ(std::string(e.what()).rfind("recording.log:" + std::to_string(lineNumber) +
-                                                  ":3: bad decision 'x'",
-                                              0),
+        EXPECT_EQ(std::string(e.what()).rfind(
+                      "recording.log:" + std::to_string(lineNumber) + ":3: bad decision 'x'", 0),
                   0u)
             << e.what();
     }

@@ -9,6 +9,7 @@
 #include "files/SessionResume.h"
 #include "grid/MazeFormat.h"
 #include "support/FileBytes.h"
+#include "support/RecordingVerify.h"
 
 #include <QDir>
 #include <QFile>
@@ -352,6 +353,17 @@ private slots:
         QCOMPARE(resumed.count(), 1);
         QCOMPARE(legsOf("stopped"), legsOf("whole"));
         QCOMPARE(engine.recordingThreads(), QStringList{QStringLiteral("recorder")});
+        // recording.log (issue 30): both sessions re-derived decision by decision, the resumed
+        // one from the checkpoint it was resumed at; the same decisions in both.
+        const testing::RecordingCheck whole = testing::verifySession(tmp.filePath("whole"));
+        QVERIFY2(whole.problem.isEmpty(), qPrintable(whole.problem));
+        QCOMPARE(whole.runs, 1);
+        QVERIFY(whole.decisions > 100);
+        QVERIFY(whole.checkpoints >= 1);
+        const testing::RecordingCheck resumedRun = testing::verifySession(dir);
+        QVERIFY2(resumedRun.problem.isEmpty(), qPrintable(resumedRun.problem));
+        QCOMPARE(resumedRun.runs, 2); // the stopped run and its resumed continuation
+        QVERIFY(resumedRun.decisions >= whole.decisions);
     }
 };
 

@@ -13,6 +13,7 @@
 #include "rig/MjpegServer.h"
 #include "rig/PtyRobotSimulator.h"
 #include "support/EventLoopProbe.h"
+#include "support/RecordingVerify.h"
 #include "support/TestSettings.h"
 #include "vision/CalibrationFile.h"
 #include "vision/HomographyCalibration.h"
@@ -217,6 +218,8 @@ private slots:
                                          *window.arenaView()->team()->robots[0].tracked &&
                                          *window.arenaView()->team()->robots[0].linkUp,
                                      15000);
+            // A few decisions on the robot before the stop, for the recording (below).
+            QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->tick >= 3, 30000);
             QSignalSpy estop(&window.rig(), &RigEngine::emergencyStopRequested);
             window.emergencyStop();
             QCOMPARE(estop.count(), 1);
@@ -239,6 +242,14 @@ private slots:
             const qsizetype started = log.indexOf(QStringLiteral("rig: hardware"));
             QVERIFY2(started >= 0, qPrintable(log));
             QVERIFY2(log.indexOf(QStringLiteral("E-STOP"), started) > started, qPrintable(log));
+            // recording.log (issue 30): the decisions made on coopdyna-robotsim's robot re-derived
+            // from what was recorded (the rig's thread hands its records over within 0.1 s).
+            testing::RecordingCheck check;
+            QTRY_VERIFY_WITH_TIMEOUT((window.rig().flushRecording(),
+                                      check = testing::verifySession(o.recordDir),
+                                      check.problem.isEmpty() && check.decisions >= 3),
+                                     5000);
+            QCOMPARE(check.runs, 1);
         }
         sim.terminate();
         if (!sim.waitForFinished(3000)) sim.kill();

@@ -8,6 +8,7 @@ add_executable(rig_tests
   ExperimentConfigJsonTest.cpp
   SessionEventLogTest.cpp
   RigAutoPlanningTest.cpp
+  RigRecordingTest.cpp
 )
 target_link_libraries(rig_tests PRIVATE coopdyna_rig GTest::gtest_main)
 target_compile_definitions(rig_tests PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
