@@ -17,3 +17,8 @@ if(COOPDYNA_ROBOT_EMULATOR) # the robot firmware on simavr (firmware/, docs/robo
   target_link_libraries(firmware_benchmarks PRIVATE coopdyna_robot_emulator coopdyna_radio benchmark::benchmark)
   target_compile_definitions(firmware_benchmarks PRIVATE COOPDYNA_FIRMWARE_ELF="${COOPDYNA_FIRMWARE_ELF}")
 endif()
+
+# Replay (issue 30): scrubbing a one-hour, 16-robot simulated-rig session; the recording's cost.
+add_executable(replay_benchmarks ReplayBenchmarks.cpp)
+target_link_libraries(replay_benchmarks PRIVATE coopdyna_rig benchmark::benchmark)
+target_compile_definitions(replay_benchmarks PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")

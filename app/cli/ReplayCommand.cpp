@@ -65,30 +65,42 @@ double headingOf(Action a) {
     return 0.0;
 }
 
-// The poses of the last pose record before decision record k + 1 (the rig's).
+// The poses as of the last pose record before decision record k + 1 (the rig's): "=" is the
+// robot's pose in the record before.
 std::vector<std::optional<GroundPose>> posesAt(const replay::RecordingIndex& index,
                                                const replay::RunIndex& run, long k) {
     const std::size_t stop = k < static_cast<long>(run.decisions.size())
                                  ? run.decisions[static_cast<std::size_t>(k)]
                                  : run.end;
+    std::vector<std::optional<GroundPose>> poses;
+    std::vector<char> known;
     for (std::size_t e = stop; e-- > run.first;) {
         const replay::RecordEntry& entry = index.entries[e];
         if (entry.kind != 'q') continue;
-        std::vector<std::optional<GroundPose>> poses;
-        const QStringList tokens =
-            QString::fromUtf8(entry.text.data(), static_cast<qsizetype>(entry.text.size()))
-                .split(' ', Qt::SkipEmptyParts);
-        for (qsizetype i = 2; i < tokens.size(); ++i) {
-            const QStringList xyz = tokens[i].split(',');
-            if (xyz.size() != 3) {
-                poses.emplace_back();
+        const QStringList tokens = QString::fromUtf8(entry.text.data(),
+                                                     static_cast<qsizetype>(entry.text.size()))
+                                       .split(' ', Qt::SkipEmptyParts);
+        const std::size_t robots = static_cast<std::size_t>(std::max<qsizetype>(0, tokens.size() - 2));
+        if (poses.empty()) {
+            poses.resize(robots);
+            known.assign(robots, 0);
+        }
+        bool all = true;
+        for (std::size_t r = 0; r < robots && r < poses.size(); ++r) {
+            if (known[r]) continue;
+            const QString& t = tokens[static_cast<qsizetype>(r + 2)];
+            if (t == "=") {
+                all = false;
                 continue;
             }
-            poses.push_back(GroundPose{xyz[0].toDouble(), xyz[1].toDouble(), xyz[2].toDouble()});
+            known[r] = 1;
+            const QStringList xyz = t.split(',');
+            if (xyz.size() == 3)
+                poses[r] = GroundPose{xyz[0].toDouble(), xyz[1].toDouble(), xyz[2].toDouble()};
         }
-        return poses;
+        if (all) break;
     }
-    return {};
+    return poses;
 }
 
 TeamSnapshot snapshotOf(const replay::RunReplay& run, const replay::RecordingIndex& index,

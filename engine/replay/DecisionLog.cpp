@@ -152,6 +152,22 @@ void DecisionLogEncoder::decided(const GridExecutor& ex, const std::vector<TeamM
     out_ += '\n';
 }
 
+namespace {
+
+bool samePayload(const TeamPayload& a, const TeamPayload& b) {
+    if (a.index() != b.index()) return false;
+    if (const auto* o = std::get_if<ObstacleMessage>(&a))
+        return o->cell == std::get<ObstacleMessage>(b).cell;
+    if (const auto* g = std::get_if<GoalMessage>(&a)) return g->cell == std::get<GoalMessage>(b).cell;
+    const auto& v = std::get<SharedPolicyValue>(a);
+    const auto& w = std::get<SharedPolicyValue>(b);
+    return v.entry == w.entry && v.value == w.value;
+}
+
+} // namespace
+
+// "l R [e] +SENT>RCV,RCV ... >RCV:PAYLOAD": what robot R sent, each followed by the robots it
+// reached as sent; a delivery that differs from what was sent (the channel's noise) on its own.
 void DecisionLogEncoder::learned(const GridExecutor&, int r, const TeamMove&,
                                  const RealStepReport& report,
                                  const std::vector<Delivery>& delivered) {
@@ -159,23 +175,29 @@ void DecisionLogEncoder::learned(const GridExecutor&, int r, const TeamMove&,
     out_ += "l ";
     appendInt(out_, r + 1);
     if (report.legEnded) out_ += " e";
-    if (report.discoveredObstacle) {
+    std::vector<TeamPayload> sent;
+    if (report.discoveredObstacle) sent.emplace_back(ObstacleMessage{*report.discoveredObstacle});
+    if (report.discoveredGoal) sent.emplace_back(GoalMessage{*report.discoveredGoal});
+    if (report.shared) sent.emplace_back(*report.shared);
+    std::vector<char> told(delivered.size(), 0);
+    for (const TeamPayload& p : sent) {
         out_ += " +";
-        appendPayload(out_, ObstacleMessage{*report.discoveredObstacle});
+        appendPayload(out_, p);
+        char sep = '>';
+        for (std::size_t i = 0; i < delivered.size(); ++i) {
+            if (told[i] || !samePayload(delivered[i].payload, p)) continue;
+            told[i] = 1;
+            out_ += sep;
+            sep = ',';
+            appendInt(out_, delivered[i].receiver + 1);
+        }
     }
-    if (report.discoveredGoal) {
-        out_ += " +";
-        appendPayload(out_, GoalMessage{*report.discoveredGoal});
-    }
-    if (report.shared) {
-        out_ += " +";
-        appendPayload(out_, *report.shared);
-    }
-    for (const Delivery& d : delivered) {
+    for (std::size_t i = 0; i < delivered.size(); ++i) {
+        if (told[i]) continue;
         out_ += " >";
-        appendInt(out_, d.receiver + 1);
+        appendInt(out_, delivered[i].receiver + 1);
         out_ += ':';
-        appendPayload(out_, d.payload);
+        appendPayload(out_, delivered[i].payload);
     }
     out_ += '\n';
 }
@@ -290,13 +312,24 @@ void DecisionLogEncoder::poses(double seconds,
     out_ += "q ";
     appendSeconds(out_, seconds);
     char buf[64];
-    for (const auto& p : poses) {
+    lastPoses_.resize(poses.size());
+    for (std::size_t r = 0; r < poses.size(); ++r) {
+        const auto& p = poses[r];
         if (!p) {
             out_ += " -";
+            lastPoses_[r].clear();
             continue;
         }
-        const int n = std::snprintf(buf, sizeof buf, " %.4f,%.4f,%.3f", p->x, p->y, p->heading);
-        out_.append(buf, static_cast<std::size_t>(std::max(0, n)));
+        // Millimetres and centiradians; "=" where the robot stands as in the last pose record.
+        const int n = std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.2f", p->x, p->y, p->heading);
+        const std::string_view text(buf, static_cast<std::size_t>(std::max(0, n)));
+        out_ += ' ';
+        if (text == lastPoses_[r]) {
+            out_ += '=';
+            continue;
+        }
+        out_ += text;
+        lastPoses_[r].assign(text);
     }
     out_ += '\n';
 }

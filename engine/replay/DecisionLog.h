@@ -54,7 +54,8 @@ public:
     void runBegins(int run, bool rig);
     // A checkpoint block of decision `tick`: 'c' (the state here) or 'r' (a resume restored it).
     void checkpoint(char kind, long tick, std::string_view text);
-    // The robots' tracked poses at `seconds` (rig time); nullopt: not seen.
+    // The robots' tracked poses at `seconds` (rig time); nullopt: not seen; "=" where a robot's is
+    // the same as in the last pose record (at the recorded precision: mm, centiradians).
     void poses(double seconds, const std::vector<std::optional<GroundPose>>& poses);
     // The seconds the next decision is stamped with, instead of the clock's (replay).
     void setTime(double seconds) { fixedTime_ = seconds; }
@@ -84,6 +85,7 @@ private:
     std::optional<double> fixedTime_;
     std::string out_;
     int leadingTrial_ = 0;
+    std::vector<std::string> lastPoses_; // each robot's in the last pose record ("": none)
     long decisions_ = 0;
     long planned_ = 0;
 };

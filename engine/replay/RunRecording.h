@@ -19,8 +19,8 @@ struct CheckpointPolicy {
     // hypothetical steps (what a scrub replays stays bounded) ...
     long everyPlannedSteps = 4'000'000;
     // ... but never before the time since the last is this many times what making the last one
-    // took: checkpoints take at most 1/(1+ratio) of the run's time (19: 5 %).
-    double timeRatio = 19;
+    // took: checkpoints take at most 1/(1+ratio) of the run's time (39: 2.5 %).
+    double timeRatio = 39;
 };
 
 class RunRecording {
