@@ -11,6 +11,7 @@
 #include "files/MazeFile.h"
 #include "files/SessionEventLog.h"
 #include "support/EventLoopProbe.h"
+#include "support/RecordingVerify.h"
 #include "support/TestSettings.h"
 #include "vision/CalibrationFile.h"
 
@@ -102,6 +103,35 @@ private slots:
                         [](const RobotSnapshot& r) { return r.lastCommand != "stop"; }),
             10000);
         QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->cameraFps > 1.0, 5000);
+    }
+
+    // recording.log (issue 30): a run on the simulated rig, paused and stopped from the window, is
+    // re-derived decision by decision from what was recorded (with the poses the tracker saw).
+    void aSimulatedRigSessionIsRecordedForReplay() {
+        GuiOptions o = options();
+        MainWindow window(o, paperMaze(), QString());
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        window.startOrResume();
+        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QTRY_VERIFY_WITH_TIMEOUT(
+            window.arenaView()->team() && window.arenaView()->team()->tick >= 4, 30000);
+        window.pause();
+        QVERIFY(waitForState(window.rig(), EngineState::Paused));
+        window.stop();
+        QVERIFY(waitForState(window.rig(), EngineState::Stopped));
+        coopdyna::testing::RecordingCheck check;
+        QTRY_VERIFY_WITH_TIMEOUT((window.rig().flushRecording(),
+                                  check = coopdyna::testing::verifySession(o.recordDir),
+                                  check.problem.isEmpty() && check.decisions >= 4),
+                                 5000);
+        QVERIFY2(check.problem.isEmpty(), qPrintable(check.problem));
+        QCOMPARE(check.runs, 1);
+        QFile log(QDir(o.recordDir).filePath(QStringLiteral("recording.log")));
+        QVERIFY(log.open(QIODevice::ReadOnly));
+        const QByteArray text = log.readAll();
+        QVERIFY(text.startsWith("coopdyna-recording 1\nrun 1 rig {"));
+        QVERIFY(text.contains("\nq ")); // the tracked poses
     }
 
     void fourClicksAtTheProjectedCornersGiveTheCamerasHomography() {
