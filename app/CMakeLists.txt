@@ -91,6 +91,7 @@ if(COOPDYNA_BUILD_GUI)
     gui/TrialEngine.cpp
     gui/RecorderThread.cpp
     gui/RunSession.cpp
+    gui/ReplayWindow.cpp
     gui/StatusRateText.cpp
     gui/StatusFields.cpp
     gui/EmergencyStopKey.cpp

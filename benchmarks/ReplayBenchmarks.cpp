@@ -47,8 +47,8 @@ const Session& oneHourSession() {
         Session s;
         rig::RigTrialSupervisor supervisor(s.maze, s.config, ControllerParameters{}, 1);
         double now = 0;
-        auto recording = rig::RigRecording::attach(supervisor, 1, "{}", nullptr,
-                                                   [&now] { return now; });
+        auto recording =
+            rig::RigRecording::attach(supervisor, 1, "{}", nullptr, [&now] { return now; });
         rig::SimulatedRigSettings settings;
         settings.seed = s.config.seed;
         rig::SimulatedRig rig(s.maze, supervisor.homes(), settings);

@@ -2,6 +2,7 @@
 # They read immutable snapshots and never block on the engine.
 add_library(coopdyna_widgets STATIC
   TeamSnapshot.cpp
+  ReplaySnapshot.cpp
   RobotColours.cpp
   GroundToDevice.cpp
   ArenaPainter.cpp

@@ -43,6 +43,10 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
          "record on "
          "into it.",
          "SESSION"},
+        {"replay",
+         "Play back the session recorded in DIR (docs/recording.md): its replay window, read "
+         "only.",
+         "SESSION"},
         {"autostart", "Start a run as soon as the window is up."},
         {"speed", "Ticks per second of the grid executor, or 'max'.", "TPS"},
         {"time-scale", "Simulated rig: rig seconds per wall second (0.1..50, default 1).", "X"},
@@ -115,6 +119,12 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
     if (p.isSet("record-dir") && QFileInfo(o.recordDir).exists() && !QFileInfo(o.recordDir).isDir())
         return {
             std::nullopt, QStringLiteral("--record-dir %1: not a directory").arg(o.recordDir), {}};
+    o.replay = p.value("replay");
+    if (p.isSet("replay") && !QFileInfo(o.replay).isDir())
+        return {
+            std::nullopt,
+            QStringLiteral("--replay %1: not a session folder (no such directory)").arg(o.replay),
+            {}};
     o.resume = p.value("resume");
     if (p.isSet("resume")) {
         // The folder's contents are checked when the window resumes it (the banner names the file).

@@ -16,6 +16,7 @@ struct GuiOptions {
     QString robotsConfig;
     QString recordDir; // the session folder; empty: a new one under the app's data location
     QString resume;    // a session folder to resume from its checkpoint (then also recordDir)
+    QString replay;    // a session folder to play back (the replay window only)
     bool autostart = false;
     QString screenshot; // save a PNG of the window after `screenshotAfterMs` and quit
     int screenshotAfterMs = 3000;

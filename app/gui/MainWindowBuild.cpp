@@ -5,6 +5,7 @@
 #include "LensCalibrationDialog.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
+#include "ReplayWindow.h"
 #include "RobotColours.h"
 #include "RobotsTableModel.h"
 #include "StationCameraPoseSource.h"
@@ -84,6 +85,17 @@ void MainWindow::buildActions() {
     resume->setToolTip(
         tr("Continue a recorded session from its last checkpoint (grid executor or rig)"));
     editActions_ << resume;
+    // Playback in a window of its own (docs/recording.md): nothing in it changes a run.
+    file->addAction(tr("Open &recording…"), this, [this] {
+        const QString dir = QFileDialog::getExistingDirectory(
+            this, tr("Open a recorded session"), QFileInfo(sessionDirectory_).absolutePath());
+        if (dir.isEmpty()) return;
+        QString error;
+        std::unique_ptr<ReplayWindow> replay = ReplayWindow::open(dir, error);
+        if (!replay) return QMessageBox::warning(this, tr("Open recording"), error), void();
+        replay->setAttribute(Qt::WA_DeleteOnClose);
+        replay.release()->show();
+    });
     file->addAction(tr("Export learning curves as &CSV…"), this, [this] { exportCurves(false); });
     file->addAction(tr("Export learning curves as &PNG…"), this, [this] { exportCurves(true); });
     file->addSeparator();

@@ -2,6 +2,7 @@
 #include "ArenaView.h"
 #include "GuiOptions.h"
 #include "MainWindow.h"
+#include "ReplayWindow.h"
 #include "files/MazeFile.h"
 
 #include <QApplication>
@@ -43,6 +44,24 @@ int main(int argc, char** argv) {
     QApplication::setApplicationVersion(QStringLiteral(COOPDYNA_VERSION));
     QApplication::setDesktopFileName(QStringLiteral("coopdyna"));
 
+    if (!options.replay.isEmpty()) { // playback only (docs/recording.md)
+        QString error;
+        const std::unique_ptr<coopdyna::ReplayWindow> replay =
+            coopdyna::ReplayWindow::open(options.replay, error);
+        if (!replay) {
+            std::fprintf(stderr, "coopdyna: %s\n", qPrintable(error));
+            return 2;
+        }
+        replay->show();
+        if (!options.screenshot.isEmpty()) // a PNG of the window, then quit (as below)
+            QTimer::singleShot(options.screenshotAfterMs, replay.get(), [&replay, &options] {
+                if (!replay->grab().save(options.screenshot, "PNG"))
+                    std::fprintf(stderr, "coopdyna: %s: cannot write the screenshot\n",
+                                 qPrintable(options.screenshot));
+                QCoreApplication::quit();
+            });
+        return app.exec();
+    }
     coopdyna::MainWindow window(options, *load.maze, options.maze);
     window.show();
     if (options.autostart && options.resume.isEmpty()) // a resumed run continues by itself

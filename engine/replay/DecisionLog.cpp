@@ -158,7 +158,8 @@ bool samePayload(const TeamPayload& a, const TeamPayload& b) {
     if (a.index() != b.index()) return false;
     if (const auto* o = std::get_if<ObstacleMessage>(&a))
         return o->cell == std::get<ObstacleMessage>(b).cell;
-    if (const auto* g = std::get_if<GoalMessage>(&a)) return g->cell == std::get<GoalMessage>(b).cell;
+    if (const auto* g = std::get_if<GoalMessage>(&a))
+        return g->cell == std::get<GoalMessage>(b).cell;
     const auto& v = std::get<SharedPolicyValue>(a);
     const auto& w = std::get<SharedPolicyValue>(b);
     return v.entry == w.entry && v.value == w.value;
