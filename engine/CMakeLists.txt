@@ -2,12 +2,14 @@
 add_library(coopdyna_engine STATIC
   grid/GridTypes.cpp
   grid/Maze.cpp
+  grid/MazeChange.cpp
   grid/MazeFormat.cpp
   grid/MazeGenerator.cpp
   grid/MovingAiMap.cpp
   learning/WorldModel.cpp
   learning/SymmetricTransform.cpp
   learning/DynaAgent.cpp
+  learning/StaleCells.cpp
   plugins/PluginParameter.cpp
   plugins/StateText.cpp
   planners/Planner.cpp

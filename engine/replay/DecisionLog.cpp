@@ -1,5 +1,7 @@
 #include "replay/DecisionLog.h"
 
+#include "grid/MazeFormat.h"
+
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -62,6 +64,12 @@ void appendPayload(std::string& out, const TeamPayload& p) {
     } else if (const auto* g = std::get_if<GoalMessage>(&p)) {
         out += 'g';
         appendCell(out, g->cell);
+    } else if (const auto* f = std::get_if<FreeMessage>(&p)) {
+        out += 'f';
+        appendCell(out, f->cell);
+    } else if (const auto* n = std::get_if<GoalGoneMessage>(&p)) {
+        out += 'n';
+        appendCell(out, n->cell);
     } else {
         const auto& v = std::get<SharedPolicyValue>(p);
         out += 'v';
@@ -177,7 +185,10 @@ void DecisionLogEncoder::learned(const GridExecutor&, int r, const TeamMove&,
     appendInt(out_, r + 1);
     if (report.legEnded) out_ += " e";
     std::vector<TeamPayload> sent;
+    // In the order shareRealStep broadcasts them.
     if (report.discoveredObstacle) sent.emplace_back(ObstacleMessage{*report.discoveredObstacle});
+    if (report.discoveredFree) sent.emplace_back(FreeMessage{*report.discoveredFree});
+    if (report.goalGone) sent.emplace_back(GoalGoneMessage{*report.goalGone});
     if (report.discoveredGoal) sent.emplace_back(GoalMessage{*report.discoveredGoal});
     if (report.shared) sent.emplace_back(*report.shared);
     std::vector<char> told(delivered.size(), 0);
@@ -256,6 +267,18 @@ void appendCounts(std::string& out, const std::vector<long>& counts) {
 }
 
 } // namespace
+
+void DecisionLogEncoder::mazeChanged(const GridExecutor& executor) {
+    flushPlanning();
+    const std::string text = formatMaze(executor.maze());
+    out_ += "m ";
+    appendInt(out_, executor.ticks());
+    out_ += ' ';
+    appendInt(out_, static_cast<long>(text.size()));
+    out_ += '\n';
+    out_ += text;
+    out_ += '\n';
+}
 
 void DecisionLogEncoder::shadowsStarted(const std::vector<long>& budget) {
     flushPlanning();
@@ -423,7 +446,7 @@ RecordingIndex scan(std::string_view text, const std::string& source) {
             run.first = index.entries.size();
             if (!index.runs.empty()) index.runs.back().end = index.entries.size();
             index.runs.push_back(run);
-        } else if (key == "c" || key == "r") {
+        } else if (key == "c" || key == "r" || key == "m") {
             e.kind = key[0];
             e.tick = number(1, "decision");
             const long bytes = number(2, "size");

@@ -41,6 +41,7 @@ public:
                  const RealStepReport& report, const std::vector<Delivery>& delivered) override;
     void planned(const GridExecutor& executor, int r, long minSteps, long maxSteps,
                  long steps) override;
+    void mazeChanged(const GridExecutor& executor) override;
     void shadowsStarted(const std::vector<long>& budget) override;
     void shadowsSwapped(const std::vector<long>& planned) override;
     void shadowsDiscarded() override;
@@ -93,6 +94,7 @@ private:
 // One record of a recording: a line, or a checkpoint block (its header line and its text).
 struct RecordEntry {
     char kind = 0;         // 'd' decision, 'l' learned, 'p' planned, 't' trial, 'c'/'r' checkpoint,
+                           // 'm' the maze changed (its text in the block),
                            // 'q' poses, 'R' run line; the rig's planning shadows: 'i' started,
                            // 's' swapped in, 'z' discarded, 'x' a discarded one's steps, 'h' a
                            // shadow's random stream

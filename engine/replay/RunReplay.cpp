@@ -86,6 +86,17 @@ std::string RunReplay::seek(long k) {
                 return err.what();
             }
             from = *checkpoint + 1;
+            // A checkpoint of an unchanged world does not carry the team's real steps (issue
+            // 29's clock): they are the learning records since the run (or its resume) began.
+            if (c.block.find("\nworld ") == std::string_view::npos) {
+                long steps = 0;
+                for (std::size_t e = *checkpoint; e-- > ri.first;) {
+                    const char kind = index_.entries[e].kind;
+                    if (kind == 'r') break;
+                    if (kind == 'l') ++steps;
+                }
+                replay_->setRealSteps(steps);
+            }
             // A planning interval that was running at the checkpoint: its shadows were copies
             // of the learners as the checkpoint has them.
             for (std::size_t e = *checkpoint; e-- > ri.first;) {

@@ -1,6 +1,7 @@
 #include "replay/TeamReplay.h"
 
 #include "experiment/Checkpoint.h"
+#include "grid/MazeFormat.h"
 
 #include <algorithm>
 #include <atomic>
@@ -229,6 +230,15 @@ std::string TeamReplay::step(const RecordEntry& e, const std::string& source) {
     }
     case 'r':
         restore(e.block, where, true);
+        return {};
+    case 'm': // an operator's edit of the world, from the next decision on
+        try {
+            executor_.changeMaze(parseMaze(e.block, where));
+        } catch (const std::exception& err) {
+            return "decision " + std::to_string(executor_.ticks()) + " (" + where +
+                   "): the recorded maze change cannot be made: " + err.what();
+        }
+        encoder_.take();
         return {};
     case 'i':
     case 's':

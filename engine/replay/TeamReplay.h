@@ -33,6 +33,7 @@ public:
     // restored a checkpoint) it is taken.
     void setVerifying(bool verifying) { verifying_ = verifying; }
     const GridExecutor& executor() const { return executor_; }
+    void setRealSteps(long steps) { executor_.setRealSteps(steps); }
     // The last decision replayed (its learning may still be under way) and whether every robot
     // has learned it.
     long decision() const { return executor_.ticks(); }

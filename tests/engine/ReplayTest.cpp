@@ -191,6 +191,61 @@ TEST(Replay, ATornTailIsLeftOutAndAMalformedRecordNamesItsLineAndColumn) {
                  RecordingError); // a decision before any run record
 }
 
+// Issue 29's worlds that change: an operator's edit is recorded ('m', the new maze) and made again
+// by the replay at the same point; a scripted change is the config's and re-derived.
+TEST(Replay, AMazeChangedDuringTheRunIsMadeAgainAtItsDecision) {
+    const Maze maze = loadMaze("paper-two-robots.maze");
+    ExperimentConfig config = teamConfig();
+    Maze scripted = maze;
+    GridExecutor ex(maze, config, 1);
+    RunRecording rec(1, false, "{}", CheckpointPolicy{15, 1L << 40, 0}, [] { return 0.0; });
+    ex.setObserver(&rec.observer());
+    std::string text = std::string(kRecordingMagic) + "\n";
+    std::vector<std::string> states{writeCheckpoint(ex)};
+    bool changed = false;
+    while (!ex.finished()) {
+        if (ex.ticks() >= 20 && !changed) {
+            // Walls on the first free cells nobody stands on and no home or goal is.
+            Maze next = ex.maze();
+            int walls = 0;
+            for (int i = 0; i < next.shape().cellCount() && walls < 3; ++i) {
+                Maze trial = next;
+                trial.setObstacle(next.shape().cellAt(i), true);
+                if (!next.isObstacle(next.shape().cellAt(i)) && !ex.changeProblem(trial)) {
+                    next = trial;
+                    ++walls;
+                }
+            }
+            ASSERT_EQ(walls, 3);
+            ex.changeMaze(next);
+            changed = true;
+        }
+        ex.tick();
+        rec.betweenDecisions(ex);
+        states.push_back(writeCheckpoint(ex));
+    }
+    text += rec.take();
+    ASSERT_NE(text.find("\nm 20 "), std::string::npos);
+    const RecordingIndex index = indexRecording(text, "recording.log");
+    RunReplay replay(index, 0, maze, config, "recording.log");
+    ASSERT_EQ(replay.verify(), "");
+    for (long k : {19L, 21L, 40L, 5L, static_cast<long>(states.size()) - 1, 22L}) {
+        ASSERT_EQ(replay.seek(k), "") << k;
+        EXPECT_EQ(writeCheckpoint(replay.executor()), states[static_cast<std::size_t>(k)]) << k;
+    }
+    // Without the change record the replay is the unchanged world's, and says where it parts.
+    std::string without = text;
+    const std::size_t m = without.find("\nm 20 ");
+    const std::size_t header = without.find('\n', m + 1);
+    const std::size_t bytes =
+        std::stoul(without.substr(m + 6, header - m - 6)
+                       .substr(without.substr(m + 6, header - m - 6).find(' ') + 1));
+    without.erase(m + 1, header - m + bytes + 1);
+    const RecordingIndex cut = indexRecording(without, "recording.log");
+    RunReplay unchanged(cut, 0, maze, config, "recording.log");
+    EXPECT_NE(unchanged.verify().find("decision "), std::string::npos);
+}
+
 TEST(Replay, CheckpointsWaitUntilTheirTimeShareAllowsThem) {
     const Maze maze = loadMaze("paper-two-robots.maze");
     GridExecutor ex(maze, teamConfig(), 1);

@@ -7,6 +7,7 @@ add_executable(rig_tests
   RigConfigFileTest.cpp
   ExperimentConfigJsonTest.cpp
   SessionEventLogTest.cpp
+  MazeChangeEventTest.cpp
   RigAutoPlanningTest.cpp
   RigRecordingTest.cpp
 )
