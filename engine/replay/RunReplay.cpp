@@ -81,14 +81,15 @@ std::string RunReplay::seek(long k) {
         if (checkpoint) {
             const RecordEntry& c = index_.entries[*checkpoint];
             try {
-                replay_->restore(c.block, source_ + ":" + std::to_string(c.line + 1));
+                replay_->restore(c.block, source_ + ":" + std::to_string(c.line + 1),
+                                 c.kind == 'r');
             } catch (const CheckpointError& err) {
                 return err.what();
             }
             from = *checkpoint + 1;
             // A checkpoint of an unchanged world does not carry the team's real steps (issue
             // 29's clock): they are the learning records since the run (or its resume) began.
-            if (c.block.find("\nworld ") == std::string_view::npos) {
+            if (c.kind == 'c' && c.block.find("\nworld ") == std::string_view::npos) {
                 long steps = 0;
                 for (std::size_t e = *checkpoint; e-- > ri.first;) {
                     const char kind = index_.entries[e].kind;
@@ -99,9 +100,9 @@ std::string RunReplay::seek(long k) {
             }
             // A planning interval that was running at the checkpoint: its shadows were copies
             // of the learners as the checkpoint has them.
-            for (std::size_t e = *checkpoint; e-- > ri.first;) {
+            for (std::size_t e = *checkpoint; c.kind == 'c' && e-- > ri.first;) {
                 const char kind = index_.entries[e].kind;
-                if (kind == 'd' || kind == 's' || kind == 'z' || kind == 'x') break;
+                if (kind == 'd' || kind == 's' || kind == 'z' || kind == 'x' || kind == 'r') break;
                 if (kind == 'i') {
                     if (std::string d = replay_->step(index_.entries[e], source_); !d.empty())
                         return d;
