@@ -250,14 +250,14 @@ std::string TeamReplay::step(const RecordEntry& e, const std::string& source) {
         const std::string_view text =
             e.text.substr(std::min(e.text.size(), token(e.text, 1).size() + 3));
         if (shadows_.empty() || e.tick < 1 || r >= shadows_.size())
-            return where + ": not a planning shadow's random stream";
+            return where + ": not a planning shadow's stream";
         if (verifying_) {
             if (shadows_[r].rng.state() != text)
                 return "decision " + std::to_string(executor_.ticks()) + " (" + where +
                        "): robot " + std::to_string(e.tick) +
-                       "'s planning shadow drew otherwise (its random stream differs)";
+                       "'s planning shadow drew otherwise (its stream differs)";
         } else if (!shadows_[r].rng.setState(std::string(text))) {
-            return where + ": not a planning shadow's random stream";
+            return where + ": not a planning shadow's stream";
         }
         return {};
     }

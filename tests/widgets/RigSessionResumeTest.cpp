@@ -13,6 +13,7 @@
 #include "files/ExperimentCheckpointFile.h"
 #include "files/MazeFile.h"
 #include "files/SessionResume.h"
+#include "support/RecordingVerify.h"
 #include "support/TestSettings.h"
 
 #include <QDir>
@@ -138,7 +139,11 @@ private slots:
 
         // 2. Every file of the folder parses.
         const QStringList files = QDir(dir).entryList(QDir::Files);
-        QVERIFY2(files.size() == 5, qPrintable(files.join(' ')));
+        QVERIFY2(files.size() == 6, qPrintable(files.join(' ')));
+        // recording.log (issue 30): what the kill left verifies up to its last whole record.
+        const testing::RecordingCheck killed = testing::verifySession(dir);
+        QVERIFY2(killed.problem.isEmpty(), qPrintable(killed.problem));
+        QVERIFY(killed.decisions > 0);
         QVERIFY(loadMazeFile(QDir(dir).filePath(QStringLiteral("run-1.maze"))).maze.has_value());
         QJsonParseError parse{};
         QVERIFY(QJsonDocument::fromJson(
@@ -239,6 +244,13 @@ private slots:
                     .contains("resumed on the simulated rig"));
         // The end of the run is a consistency point: the last checkpoint counts every row.
         QCOMPARE(loadExperimentCheckpoint(checkpointPath).csvRows, csvRowsIn(resumedCsv));
+        // recording.log: the killed run and its resumed continuation (from its restore point)
+        // re-derived decision by decision, the resumed one to the end.
+        window.rig().flushRecording();
+        const testing::RecordingCheck whole = testing::verifySession(dir);
+        QVERIFY2(whole.problem.isEmpty(), qPrintable(whole.problem));
+        QCOMPARE(whole.runs, 2);
+        QVERIFY(whole.decisions > killed.decisions);
     }
 
     void aGridSessionIsRefusedByTheRigAndARigSessionByTheGridNamingTheFile() {
