@@ -2,8 +2,7 @@
 // E-STOP to the rig, faults in the banner, and an event-loop latency probe on the UI thread
 // throughout.
 // Over 600 lines because every slot drives the same window fixture on the simulated rig (camera,
-// calibration, faults, rates, maze edits, the recording for replay); split, each file would repeat
-// it.
+// calibration, faults, rates, maze edits, the recording for replay).
 #include "ArenaView.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
