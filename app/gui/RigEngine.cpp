@@ -108,7 +108,7 @@ void RigEngine::prepare(const RigSetup& setup) {
 }
 
 void RigEngine::start() {
-    if (state_ == EngineState::Running) return;
+    if (state_ == EngineState::Running || latched_) return; // a latched E-STOP is released only
     if (state_ == EngineState::Paused && rig_->canPause()) {
         rig_->setPaused(false);
         record(sessionEvent(SessionEventType::Resumed, RunCause::OperatorPause, tr("resumed")));
@@ -120,7 +120,7 @@ void RigEngine::start() {
 
 void RigEngine::pause() {
     if (state_ != EngineState::Running) return;
-    if (!rig_->canPause()) { // the hardware rig: Pause stops the run
+    if (!rig_->canPause()) { // a rig that can neither freeze nor hold its robots: Pause stops
         stopTrial(RunCause::HardwarePause);
         return setState(EngineState::Stopped);
     }
@@ -129,7 +129,8 @@ void RigEngine::pause() {
 }
 
 void RigEngine::stop() {
-    if (state_ != EngineState::Running && state_ != EngineState::Paused) return;
+    if (state_ != EngineState::Running && state_ != EngineState::Paused && !latched_) return;
+    latched_ = false;
     stopTrial(RunCause::OperatorStop);
     setState(EngineState::Stopped);
 }
@@ -139,8 +140,27 @@ void RigEngine::emergencyStop() {
     // Straight to the radio thread (stop frames to all robots) and to the supervisor.
     rig_->setEmergencyStop(true);
     qCWarning(lcRigSession) << "E-STOP";
-    record(sessionEvent(SessionEventType::Stopped, RunCause::EmergencyStop, tr("E-STOP")));
+    if (state_ == EngineState::EmergencyStopped) return; // latched already
+    // The E-STOP latches (issue 27): a trial going or paused is held (the robots stopped, the
+    // radio sending stops, the supervisor paused with the cause) until released or stopped.
+    latched_ = trialActive_;
+    stateBeforeStop_ = state_;
+    if (latched_)
+        record(sessionEvent(SessionEventType::Paused, RunCause::EmergencyStop,
+                            tr("E-STOP: the run is held until the E-STOP is released")));
+    else
+        record(sessionEvent(SessionEventType::Stopped, RunCause::EmergencyStop, tr("E-STOP")));
     setState(EngineState::EmergencyStopped);
+}
+
+void RigEngine::releaseEmergencyStop() {
+    if (state_ != EngineState::EmergencyStopped) return;
+    rig_->setEmergencyStop(false); // the radio sends commands again, the supervisor goes on
+    if (!latched_) return setState(stateBeforeStop_);
+    latched_ = false;
+    record(sessionEvent(SessionEventType::Resumed, RunCause::EmergencyStop,
+                        tr("E-STOP released: the run goes on")));
+    setState(EngineState::Running);
 }
 
 void RigEngine::setTimeScale(double timeScale) {
@@ -171,11 +191,18 @@ void RigEngine::setTrackingDropout(int robot, int keepOneIn) {
 std::function<void(const rig::RigTrialSupervisor&)> RigEngine::lastLook(SessionEventType type,
                                                                         RunCause cause) {
     return [this, type, cause, run = session_->run(), trial = session_->trial(),
-            recording = session_->recording()](const rig::RigTrialSupervisor& s) {
+            recording = session_->recording(),
+            boundary = boundary_](const rig::RigTrialSupervisor& s) {
         CheckpointTextPtr text;
-        if (recording && s.betweenSteps() && !s.awaitingPlacement())
+        if (recording && s.betweenSteps() && !s.awaitingPlacement()) {
             text = checkpointText(s.team());
-        std::string records; // recording.log's last records of the trial
+        } else if (recording && !s.awaitingPlacement()) {
+            // Mid-drive: the team right before the decision being driven (no leg ends between
+            // it and now: the steps are learned when the last drive arrives).
+            const std::lock_guard lock(boundary->mutex);
+            if (boundary->text && boundary->ticks == s.ticks() - 1) text = boundary->text;
+        }
+        std::string records; // recording.log's records so far (a pause: the run goes on after)
         if (rig::RigRecording* tap = rig::RigRecording::of(s)) {
             tap->atEnd(s);
             records = tap->take();
@@ -213,16 +240,30 @@ void RigEngine::changeMaze(const MazeChangeRequest& request) {
     changes_->schedule.request(request, std::nullopt);
 }
 
-void RigEngine::attachMazeChanges(rig::RigTrialSupervisor& supervisor,
-                                  const SessionResume* resume) {
+void RigEngine::attachBeforeDecision(rig::RigTrialSupervisor& supervisor,
+                                     const SessionResume* resume) {
     {
         const std::lock_guard lock(changes_->mutex);
         changes_->schedule.clear();
         if (resume) changes_->schedule.setReplay(resume->mazeChanges);
     }
-    supervisor.beforeDecision = [this, changes = changes_,
+    boundary_ = std::make_shared<BoundaryCheckpoint>(); // none of an earlier trial's
+    const bool recording = resume || !setup_->trial.recordDirectory.isEmpty();
+    supervisor.beforeDecision = [this, changes = changes_, boundary = boundary_, recording,
                                  run = resume ? resume->run
                                               : session_->run() + 1](rig::RigTrialSupervisor& s) {
+        // Every robot stands in its cell: the team's state before this decision, kept so that a
+        // stop mid-drive is checkpointed here (small teams: a few kB, tens of microseconds).
+        if (recording && !s.awaitingPlacement()) {
+            const std::lock_guard lock(boundary->mutex);
+            if (boundary->lastBytes <= kRigBoundaryCheckpointBytes) {
+                boundary->text = checkpointText(s.team());
+                boundary->ticks = s.ticks();
+                boundary->lastBytes = boundary->text->text.size();
+            } else {
+                boundary->text.reset();
+            }
+        }
         MazeChangeSchedule::Outcome done;
         {
             const std::lock_guard lock(changes->mutex);
@@ -312,6 +353,8 @@ void RigEngine::startTrial(const SessionResume* resume) {
     }
     // A stopped trial's last look was taken at its stop; an E-stopped or finished one has none.
     stopTrial(std::nullopt);
+    // A new run is the operator's deliberate start: an E-STOP of a stopped run is over with it.
+    rig_->setEmergencyStop(false);
     std::unique_ptr<rig::RigTrialSupervisor> supervisor;
     try {
         supervisor =
@@ -324,7 +367,7 @@ void RigEngine::startTrial(const SessionResume* resume) {
                                 !rig_->placesRobots());
             setup_->trial.maze = supervisor->maze(); // with the changes up to the checkpoint
         }
-        attachMazeChanges(*supervisor, resume);
+        attachBeforeDecision(*supervisor, resume);
     } catch (const std::exception& e) {
         emit errorOccurred(resume ? RunCause::Resume : RunCause::Setup,
                            tr("Cannot run on the rig: %1").arg(QString::fromUtf8(e.what())));

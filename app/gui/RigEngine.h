@@ -49,13 +49,18 @@ public:
     // where they stopped until the arena or the team changes).
     void prepare(const RigSetup& setup);
     void start();
-    // The simulated rig freezes with the trial; a real robot cannot be frozen mid-drive: pausing
-    // the hardware rig stops the run.
+    // The simulated rig freezes with the trial; the hardware rig holds every robot where it
+    // stands (stop frames) and goes on from there on Start (issue 27). A rig that can do neither
+    // (Rig::canPause false) stops the run.
     void pause();
     // Returns at once on either rig (hardware: the runner and the radio link end on the rig's
     // teardown thread). Checkpointed when every robot stands in its cell, so Resume goes on there.
     void stop();
+    // Latches while a trial goes (the run is held); releaseEmergencyStop continues that run,
+    // Stop ends it.
     void emergencyStop();
+    void releaseEmergencyStop();
+    bool emergencyStopLatched() const { return latched_; }
     void setTimeScale(double timeScale);
     // The operator's edit of the world during a run (issue 29): applied on the rig's thread right
     // before a decision, when every robot stands in its cell (MazeChangeSchedule, checkRunChange
@@ -115,8 +120,9 @@ private:
     rig::RigTrialRunnerSettings observer(bool recording);
     void publish(const std::shared_ptr<TeamSnapshot>& snap, long trial);
 
-    // The supervisor's hook before each decision (on the rig's thread): the changes due.
-    void attachMazeChanges(rig::RigTrialSupervisor& supervisor, const SessionResume* resume);
+    // The supervisor's hook before each decision (on the rig's thread): the maze changes due, and
+    // the team's checkpoint text kept as the last decision boundary (BoundaryCheckpoint).
+    void attachBeforeDecision(rig::RigTrialSupervisor& supervisor, const SessionResume* resume);
 
     RigEngineSettings settings_;
     // The edits waiting for their decision, shared with the rig's thread.
@@ -125,6 +131,15 @@ private:
         MazeChangeSchedule schedule;
     };
     std::shared_ptr<LockedMazeChanges> changes_ = std::make_shared<LockedMazeChanges>();
+    // The team right before the decision being driven (written and read on the rig's thread:
+    // the hook and a stop's last look); empty while the texts are too big to keep each decision.
+    struct BoundaryCheckpoint {
+        std::mutex mutex;
+        CheckpointTextPtr text;
+        long ticks = -1;
+        std::size_t lastBytes = 0;
+    };
+    std::shared_ptr<BoundaryCheckpoint> boundary_ = std::make_shared<BoundaryCheckpoint>();
     std::unique_ptr<rig::Rig> rig_;
     SimulatedStationRig* sim_ = nullptr; // rig_, when it is the simulated rig
     EngineState state_ = EngineState::Idle;
@@ -139,6 +154,8 @@ private:
     // Set on this thread when a leg ended; the rig thread's cycle then checkpoints between steps.
     std::shared_ptr<std::atomic<bool>> checkpointDue_ = std::make_shared<std::atomic<bool>>(false);
     bool trialActive_ = false;
+    bool latched_ = false; // the E-STOP holds the trial (releaseEmergencyStop continues it)
+    EngineState stateBeforeStop_ = EngineState::Idle;
     std::optional<RunCause> rigPause_; // what holds the robots, as events.log last said
     double cameraFps_ = 0;             // as the camera measures it
     double trackingMs_ = 0;            // the tracker's time for the newest frame

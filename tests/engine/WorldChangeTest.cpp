@@ -34,7 +34,7 @@ ExperimentConfig classicConfig(const std::string& planner) {
 DynaParameters paramsFor(const std::string& planner) {
     DynaParameters p;
     p.planner = planner;
-    if (planner == "dyna-q") {
+    if (planner == "dyna-q" || planner == "dyna-q-plus") {
         p.alpha = 1;
         p.gamma = 0.95;
         p.stepCost = 0;
@@ -114,7 +114,8 @@ TEST(WorldChange, ChangeProblemNamesWhatIsWrongAndAFailedChangeChangesNothing) {
 
     EXPECT_EQ(ex.changeProblem(after), std::nullopt);
     ex.changeMaze(after);
-    EXPECT_EQ(ex.maze(), after);
+    EXPECT_EQ(layout(ex.maze()), layout(after));
+    EXPECT_EQ(ex.maze().name(), before.name()); // the session's maze, edited
     EXPECT_TRUE(ex.mazeChanged());
 }
 
@@ -273,7 +274,7 @@ TEST(WorldChange, AScriptedChangeWaitsWhileARobotStandsOnItsNewObstacle) {
     ex.runToEnd();
     EXPECT_EQ(ex.changesApplied(), 1u);
     EXPECT_GT(appliedAt, 200);
-    EXPECT_EQ(ex.maze(), blocked);
+    EXPECT_EQ(ex.maze(), blocked); // the same name: made from the run's maze
     EXPECT_EQ(ex.realSteps(), 400);
     EXPECT_TRUE(ex.finished());
 }
@@ -303,10 +304,16 @@ TEST(WorldChange, AChangeThatCanNeverApplyIsRefusedWhenTheRunIsMade) {
 TEST(WorldChange, ARunWithScriptedChangesResumesExactlyFromAnyTick) {
     const Maze before = worldFile("blocking-maze.maze");
     const Maze after = worldFile("blocking-maze-after.maze");
-    for (const char* planner : {"dyna-pi", "dyna-q", "prioritized"}) {
+    const std::vector<std::pair<std::string, std::pair<std::string, std::string>>> planners{
+        {"dyna-pi", {"", ""}},     {"dyna-pi", {"pi-bonus", "0.001"}},
+        {"dyna-q", {"", ""}},      {"dyna-q", {"q-model", "tried"}},
+        {"dyna-q-plus", {"", ""}}, {"dyna-q-plus", {"q-model", "tried"}},
+        {"prioritized", {"", ""}}};
+    for (const auto& [planner, option] : planners) {
         for (int robots : {1, 2}) {
-            SCOPED_TRACE(std::string(planner) + " " + std::to_string(robots));
+            SCOPED_TRACE(planner + " " + option.first + " " + std::to_string(robots));
             ExperimentConfig c = classicConfig(planner);
+            if (!option.first.empty()) c.params.plannerOptions.set(option.first, option.second);
             if (robots > 1) {
                 c.mode = ExperimentMode::Cooperative;
                 c.robots = robots;
@@ -332,7 +339,7 @@ TEST(WorldChange, ARunWithScriptedChangesResumesExactlyFromAnyTick) {
                 GridExecutor resumed(before, c, 1);
                 restoreCheckpoint(resumed, saved, "saved");
                 EXPECT_EQ(writeCheckpoint(resumed), saved);
-                EXPECT_EQ(layout(resumed.maze()), layout(part.maze()));
+                EXPECT_EQ(resumed.maze(), part.maze()); // name, cell side and homes too
                 const std::vector<std::string> rest = finishWithSteps(resumed);
                 legs.insert(legs.end(), rest.begin(), rest.end());
                 EXPECT_EQ(legs, expected);
@@ -364,4 +371,79 @@ TEST(WorldChange, ACheckpointOfAnotherWorldIsReadIntoTheRun) {
     GridExecutor untouched(before, c, 1);
     EXPECT_THROW(restoreCheckpoint(untouched, bad, "bad"), CheckpointError);
     EXPECT_EQ(untouched.maze(), before);
+}
+
+namespace {
+
+// The book's experiment (Sutton & Barto, Examples 8.2 and 8.3): one robot, classic Dyna, a step
+// budget, the change at `at`; the mean over `runs` of the rewards (goal arrivals) after it.
+double rewardsAfterChange(const std::string& maze, const std::string& planner, int n, double kappa,
+                          long at, long budget, int runs) {
+    ExperimentConfig c = classicConfig(planner);
+    c.params.alpha = 1;
+    c.params.gamma = 0.95;
+    c.params.stepCost = 0;
+    c.params.planningSteps = n;
+    c.params.plannerOptions.set("kappa", numberText(kappa));
+    c.stepBudget = budget;
+    c.changes = {WorldChange{at, worldFile(maze + "-after.maze"), "after"}};
+    long total = 0;
+    for (int run = 1; run <= runs; ++run) {
+        GridExecutor ex(worldFile(maze + ".maze"), c, run);
+        ex.onLegEnded = [&](const LegRecord&) {
+            if (ex.realSteps() > at) ++total;
+        };
+        ex.runToEnd();
+    }
+    return static_cast<double>(total) / runs;
+}
+
+} // namespace
+
+// Figure 8.5: after the shortcut opens Dyna-Q+ takes it (about 10 steps an episode with epsilon
+// 0.1: more than 3000 / 14 rewards in the last 3000 steps) and Dyna-Q keeps the long way (16).
+TEST(DynaQPlus, FindsTheShortcutThatDynaQMisses) {
+    const double q = rewardsAfterChange("shortcut-maze", "dyna-q", 50, 0, 3000, 6000, 10);
+    const double plus =
+        rewardsAfterChange("shortcut-maze", "dyna-q-plus", 50, 1e-3, 3000, 6000, 10);
+    EXPECT_LT(q, 3000.0 / 15);    // the long way: 16 steps and more
+    EXPECT_GT(plus, 3000.0 / 14); // the shortcut: 10 steps, more with exploring
+    EXPECT_GT(plus, 1.1 * q);
+}
+
+// Figure 8.4: after the wall blocks the short way both find the new one; Dyna-Q+ sooner.
+TEST(DynaQPlus, BothRecoverFromTheBlockingMazeDynaQPlusSooner) {
+    const double q = rewardsAfterChange("blocking-maze", "dyna-q", 10, 0, 1000, 3000, 10);
+    const double plus =
+        rewardsAfterChange("blocking-maze", "dyna-q-plus", 10, 1e-4, 1000, 3000, 10);
+    EXPECT_GT(q, 2000.0 / 16 / 3); // it recovers: a third of the rewards the new way allows
+    EXPECT_GT(plus, q);
+}
+
+// The bonus itself: a robot that has walked up and down a corridor for a while has never tried
+// (0, 0) -> left; with kappa, planning values that action above 0 (Dyna-Q+: r = 0 + kappa sqrt(tau)
+// back to the same state; Dyna-PI: its w rises over the untried action's start), without it not.
+TEST(ExplorationBonus, PlanningValuesLongUntriedActionsOnlyWithKappa) {
+    const GridShape shape(1, 6);
+    for (const char* planner : {"dyna-q-plus", "dyna-pi"}) {
+        for (double kappa : {0.0, 0.01}) {
+            SCOPED_TRACE(std::string(planner) + " kappa " + std::to_string(kappa));
+            DynaParameters p = paramsFor(planner);
+            p.gamma = 0.9;
+            p.plannerOptions.set(std::string(planner) == "dyna-pi" ? "pi-bonus" : "kappa",
+                                 numberText(kappa));
+            DynaAgent agent(shape, {0, 0}, p, false);
+            Random rng(9);
+            for (int k = 0; k < 200; ++k) // right and back between (0, 0) and (0, 2)
+                agent.realStep(k % 4 < 2 ? Action::Right : Action::Left, StepOutcome::Moved, false,
+                               true, rng, 0);
+            const float before = agent.policy().value(0, Action::Up);
+            agent.plan(rng, 4000);
+            const float after = agent.policy().value(0, Action::Up); // never tried: off the grid
+            if (kappa > 0)
+                EXPECT_GT(after, before + 0.05f);
+            else
+                EXPECT_LE(after, before + 1e-6f);
+        }
+    }
 }

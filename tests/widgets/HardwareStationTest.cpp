@@ -4,6 +4,7 @@
 #include "ArenaView.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
+#include "StatusFields.h"
 #include "TrialControlsPanel.h"
 #include "files/MazeFile.h"
 #include "radio/RadioCommandScheduler.h"
@@ -220,6 +221,22 @@ private slots:
                                      15000);
             // A few decisions on the robot before the stop, for the recording (below).
             QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->tick >= 3, 30000);
+            // Issue 27: Pause holds the robot where it stands (stop frames), the run waits;
+            // Resume continues the same run.
+            window.pause();
+            QCOMPARE(window.rig().state(), EngineState::Paused);
+            QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->robots[0].lastCommand == "stop",
+                                     5000);
+            const long pausedAt = window.arenaView()->team()->tick;
+            QTest::qWait(500);
+            QCOMPARE(window.arenaView()->team()->tick, pausedAt);
+            QCOMPARE(window.statusFields()->stateText(), QStringLiteral("paused by the operator"));
+            window.startOrResume();
+            QCOMPARE(window.rig().state(), EngineState::Running);
+            QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->tick > pausedAt &&
+                                         window.arenaView()->team()->run == 1,
+                                     15000);
+
             // Issue 29 on the hardware rig: an obstacle painted in the virtual maze while the
             // robot drives takes effect at its next decision.
             QSignalSpy applied(&window.rig(), &RigEngine::mazeChangeApplied);
@@ -243,6 +260,15 @@ private slots:
                 window.arenaView()->team()->state == EngineState::EmergencyStopped &&
                     window.arenaView()->team()->robots[0].lastCommand == "stop",
                 5000);
+            // The E-STOP latches (issue 27): held, then released, the same run drives on.
+            QVERIFY(window.emergencyStopLatched());
+            const long heldAt = window.arenaView()->team()->tick;
+            window.releaseEmergencyStop(); // a --screenshot run has no operator to ask: yes
+            QCOMPARE(window.rig().state(), EngineState::Running);
+            QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->tick > heldAt &&
+                                         window.arenaView()->team()->run == 1,
+                                     15000);
+            window.emergencyStop();
             // The recording, written on the recorder's thread in the order it was posted: the
             // run's files, its start checkpoint, and the E-STOP after the start in events.log.
             window.rig().flushRecording();
@@ -258,6 +284,13 @@ private slots:
             QVERIFY2(started >= 0, qPrintable(log));
             QVERIFY2(log.indexOf(QStringLiteral("E-STOP"), started) > started, qPrintable(log));
             QVERIFY2(log.indexOf(QStringLiteral("maze-changed decision="), started) > started,
+                     qPrintable(log));
+            QVERIFY2(log.indexOf(QStringLiteral("resumed cause=estop"), started) > started,
+                     qPrintable(log));
+            QVERIFY2(log.indexOf(QStringLiteral("paused cause=operator-pause decision="), started) >
+                             started &&
+                         log.indexOf(QStringLiteral("resumed cause=operator-pause"), started) >
+                             started,
                      qPrintable(log));
             // recording.log (issue 30): the decisions made on coopdyna-robotsim's robot re-derived
             // from what was recorded (the rig's thread hands its records over within 0.1 s).

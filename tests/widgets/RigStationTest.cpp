@@ -326,6 +326,24 @@ private slots:
         QVERIFY2(running < coopdyna::testing::kUiHeldLimitMs, runningWhy.c_str());
         QVERIFY2(cameraGone < coopdyna::testing::kUiHeldLimitMs, cameraGoneWhy.c_str());
         QVERIFY2(emergency < coopdyna::testing::kUiHeldLimitMs, emergencyWhy.c_str());
+
+        // 4. The E-STOP latches (issue 27): the run is held, no decision is made; its release
+        // continues the same run from the decision it stood at.
+        QVERIFY(window.emergencyStopLatched());
+        QTRY_VERIFY(window.arenaView()->team()->state == EngineState::EmergencyStopped);
+        const long heldAt = window.arenaView()->team()->tick;
+        coopdyna::testing::waitMs(400);
+        QCOMPARE(window.arenaView()->team()->tick, heldAt);
+        window.releaseEmergencyStop(); // asks; a --screenshot run has no operator: yes
+        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->tick > heldAt, 10000);
+        QCOMPARE(window.arenaView()->team()->run, 1);
+        window.rig().flushRecording();
+        const QByteArray events =
+            fileBytes(QDir(window.sessionDirectory()).filePath(QStringLiteral("events.log")));
+        QVERIFY2(events.contains("paused cause=estop") && events.contains("resumed cause=estop"),
+                 events.constData());
+        window.stop();
     }
 
     // The rate column is each robot's own fresh-pose (closed-loop control) rate: a robot whose
@@ -364,6 +382,47 @@ private slots:
         QVERIFY2(events.contains(QByteArray("blocked=") + QByteArray::number(corner.row) + ',' +
                                  QByteArray::number(corner.col)),
                  events.constData());
+        window.stop();
+    }
+
+    // Issue 27, nothing lost: a simulated-rig run stopped at decision D (long before its first
+    // leg ends, mid-drive as a Stop usually is) resumes right before decision D: the checkpoint
+    // of the decision being driven, not the run's start.
+    void aRigRunStoppedMidDriveResumesAtTheDecisionItStoppedAt() {
+        QString dir;
+        long stoppedAt = 0;
+        {
+            MainWindow window(options(), paperMaze(), QString());
+            window.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&window));
+            window.startOrResume();
+            QVERIFY(waitForState(window.rig(), EngineState::Running));
+            QTRY_VERIFY_WITH_TIMEOUT(
+                window.arenaView()->team() && window.arenaView()->team()->tick >= 4, 20000);
+            dir = window.sessionDirectory();
+            window.stop();
+            QVERIFY(waitForState(window.rig(), EngineState::Stopped));
+            QTRY_VERIFY_WITH_TIMEOUT(fileBytes(QDir(dir).filePath(QStringLiteral("events.log")))
+                                         .contains("stopped cause=operator-stop decision="),
+                                     5000);
+            window.rig().flushRecording();
+            for (const SessionEventLine& l :
+                 loadSessionEvents(QDir(dir).filePath(QStringLiteral("events.log"))))
+                if (l.event.type == SessionEventType::Stopped)
+                    stoppedAt = l.event.field(QStringLiteral("decision")).toLong();
+            QVERIFY(stoppedAt >= 4);
+        }
+        MainWindow window(options(), paperMaze(), QString());
+        window.show();
+        QSignalSpy resumed(&window.rig(), &RigEngine::sessionResumed);
+        window.resumeSession(dir);
+        QTRY_COMPARE_WITH_TIMEOUT(resumed.count(), 1, 10000);
+        const long at = resumed.first().at(2).value<long>();
+        QVERIFY2(at == stoppedAt || at == stoppedAt - 1,
+                 qPrintable(QStringLiteral("stopped at %1, resumed at %2").arg(stoppedAt).arg(at)));
+        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QTRY_VERIFY_WITH_TIMEOUT(
+            window.arenaView()->team() && window.arenaView()->team()->tick > stoppedAt, 20000);
         window.stop();
     }
 
