@@ -7,11 +7,14 @@
 #include "experiment/TrialStatistics.h"
 #include "files/LegsCsv.h"
 #include "files/MazeFile.h"
+#include "files/RecordingFile.h"
 #include "files/SessionEventLog.h"
+#include "files/SessionRecorder.h"
 #include "radio/RadioFrameCodec.h"
 #include "rig/CameraPoseSource.h"
 #include "rig/HardwareRig.h"
 #include "rig/RigConfigFile.h"
+#include "rig/RigRecording.h"
 #include "rig/RigTrialSupervisor.h"
 #include "rig/SimulatedRig.h"
 #include "vision/CalibrationFile.h"
@@ -234,6 +237,11 @@ int runRigCommand(const QStringList& args) {
          "Test hook: once decision N is done and no robot drives, write the checkpoint and end "
          "the process with SIGKILL, as a kill -9 then would.",
          "N"},
+        {"record",
+         "sim: record the session into folder DIR as the window does (run-1.maze, its "
+         "parameters, legs.csv, events.log, recording.log with every decision, the poses and "
+         "checkpoints; docs/recording.md), for `replay`.",
+         "DIR"},
         {"timing",
          "sim: print the decisions' timing (due to issued, in wall time) and each robot's "
          "planning rate (always with --planning auto)."},
@@ -308,8 +316,12 @@ int runRigCommand(const QStringList& args) {
     if (checkpointing && !p.isSet("csv"))
         throw BadInput("--checkpoint and --resume need --csv (a resumed run keeps its rows)");
     const QString checkpointPath = checkpointFile(p);
-    const std::string options = decidingOptions(
-        p, {"checkpoint", "resume", "kill-at-decision", "time-scale", "max-seconds", "timing"});
+    const std::string options =
+        decidingOptions(p, {"checkpoint", "resume", "kill-at-decision", "time-scale", "max-seconds",
+                            "timing", "record"});
+    if (p.isSet("record") && rigName != "sim")
+        throw BadInput("--record: on the simulated rig only (the window records hardware "
+                       "sessions)");
     std::optional<long> killAt;
     if (p.isSet("kill-at-decision")) {
         if (!checkpointing) throw BadInput("--kill-at-decision needs --checkpoint or --resume");
@@ -385,6 +397,25 @@ int runRigCommand(const QStringList& args) {
                         .with("decision", static_cast<long long>(supervisor.ticks()))
                         .with("rows", static_cast<long long>(resumeFrom->csvRows)));
     }
+    // --record: the session folder, and the recording fed by the team as it runs.
+    std::unique_ptr<SessionRecorder> recorder;
+    double rigTime = 0;
+    std::shared_ptr<rig::RigRecording> recording;
+    const auto recorded = [](const QString& error) {
+        if (!error.isEmpty()) throw BadInput(error.toStdString());
+    };
+    if (p.isSet("record")) {
+        recorder = std::make_unique<SessionRecorder>(p.value("record"));
+        if (!resumeFrom) recorded(recorder->beginRun(1, maze, config));
+        // Decisions and poses are stamped with the rig's time (the simulated rig is made below).
+        recording = rig::RigRecording::attach(supervisor, 1, recordingConfigJson(config),
+                                              resumeFrom ? &resumeFrom->executor : nullptr,
+                                              [&rigTime] { return rigTime; });
+    }
+    auto flushRecording = [&] {
+        if (recording && !recording->empty())
+            recorded(recorder->appendRecording(recording->take()));
+    };
     long checkpointTicks = -1;
     long checkpointRows = -1;
     auto saveCheckpoint = [&] {
@@ -409,7 +440,10 @@ int runRigCommand(const QStringList& args) {
             std::make_unique<rig::SimulatedCameraPoseSource>(rig.arena(), markers, camera));
     }
 
-    supervisor.onLegEnded = onLeg;
+    supervisor.onLegEnded = [&](const LegRecord& leg) {
+        onLeg(leg);
+        if (recorder) recorded(recorder->recordLeg(leg));
+    };
     std::optional<RunCause> held;
     supervisor.onPauseChanged = [&](rig::PauseCause cause) {
         const QString text = cause == rig::PauseCause::None
@@ -430,8 +464,19 @@ int runRigCommand(const QStringList& args) {
             }
             if (killAt && supervisor.ticks() >= *killAt && supervisor.betweenSteps()) {
                 saveCheckpoint();
+                flushRecording();
                 std::fflush(nullptr);
                 std::raise(SIGKILL);
+            }
+            rigTime = r.time();
+            if (recording) {
+                recording->afterCycle(supervisor, [&r] {
+                    std::vector<std::optional<GroundPose>> poses;
+                    for (int i = 0; i < r.arena().robotCount(); ++i)
+                        poses.emplace_back(r.arena().robot(i).pose());
+                    return poses;
+                });
+                if (recording->recording().encoder().text().size() > 64 * 1024) flushRecording();
             }
             const auto& contacts = r.arena().contacts();
             for (; contactsShown < contacts.size(); ++contactsShown) {
@@ -442,6 +487,18 @@ int runRigCommand(const QStringList& args) {
         });
 
     if (checkpointing && supervisor.betweenSteps()) saveCheckpoint(); // where the run stopped
+    if (recording) {
+        recording->atEnd(supervisor);
+        flushRecording();
+        if (supervisor.betweenSteps())
+            recorded(recorder->writeCheckpoint(1, config, writeCheckpoint(supervisor.team()),
+                                               SessionKind::Rig));
+        recorded(recorder->recordEvent(
+            done ? sessionEvent(SessionEventType::Finished, RunCause::Finished,
+                                QStringLiteral("run 1 finished"))
+                 : sessionEvent(SessionEventType::Stopped, std::nullopt,
+                                QStringLiteral("stopped at decision %1").arg(supervisor.ticks()))));
+    }
     std::printf("rig sim (poses: %s), maze %s (%dx%d), mode %s, planner %s, %d robot%s, %d "
                 "trial%s, seed %llu, "
                 "%d baud\n",

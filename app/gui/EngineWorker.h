@@ -8,6 +8,7 @@
 #include "RunSession.h"
 #include "TeamSnapshot.h"
 #include "TrialSetup.h"
+#include "replay/RunRecording.h"
 
 #include <QElapsedTimer>
 #include <QObject>
@@ -92,11 +93,16 @@ private:
     bool active() const {
         return state_ == EngineState::Running || state_ == EngineState::Paused || latched_;
     }
+    // The run's recording.log (docs/recording.md): attached to the executor when the session is
+    // recorded (`restored`: a resume's checkpoint), its records posted at each publish.
+    void attachRecording(const std::string* restored);
+    void flushRecording();
 
     std::shared_ptr<std::atomic<bool>> abort_;
     QTimer* timer_; // a child: it moves to the engine thread with the worker
     std::optional<TrialSetup> setup_;
     std::unique_ptr<GridExecutor> executor_;
+    std::unique_ptr<replay::RunRecording> recording_; // executor_'s observer while recorded
     // The operator's edit waiting for its point, and a resumed session's recorded changes.
     MazeChangeSchedule changes_;
     RunSession* session_;         // a child: it moves to the engine thread with the worker

@@ -2,9 +2,11 @@
 
 #include "RigSnapshot.h"
 #include "SimulatedStationRig.h"
+#include "files/RecordingFile.h"
 #include "files/SessionRecorder.h"
 #include "files/SessionResume.h"
 #include "rig/HardwareRig.h"
+#include "rig/RigRecording.h"
 
 #include <QCoreApplication>
 #include <QLoggingCategory>
@@ -200,9 +202,15 @@ std::function<void(const rig::RigTrialSupervisor&)> RigEngine::lastLook(SessionE
             const std::lock_guard lock(boundary->mutex);
             if (boundary->text && boundary->ticks == s.ticks() - 1) text = boundary->text;
         }
+        std::string records; // recording.log's records so far (a pause: the run goes on after)
+        if (rig::RigRecording* tap = rig::RigRecording::of(s)) {
+            tap->atEnd(s);
+            records = tap->take();
+        }
         QMetaObject::invokeMethod(
             this,
-            [this, type, cause, run, trial, text, ticks = s.ticks()] {
+            [this, type, cause, run, trial, text, ticks = s.ticks(), records] {
+                session_->recordDecisions(records);
                 if (run != session_->run()) return;
                 const QString verb =
                     type == SessionEventType::Paused ? tr("paused") : tr("stopped");
@@ -455,6 +463,9 @@ void RigEngine::startTrial(const SessionResume* resume) {
         setState(EngineState::Finished);
         return;
     }
+    if (session_->recording()) // recording.log, fed on the rig's thread (docs/recording.md)
+        rig::RigRecording::attach(*supervisor, run, recordingConfigJson(t.config),
+                                  resume ? &resume->checkpointText : nullptr);
     const QString problem =
         rig_->startTrial(std::move(supervisor), *calibration, observer(session_->recording()));
     if (!problem.isEmpty()) {

@@ -2,6 +2,7 @@
 
 #include "experiment/Checkpoint.h"
 #include "grid/MazeChange.h"
+#include "replay/TeamReplay.h"
 #include "rig/PlanningThread.h"
 
 #include <algorithm>
@@ -89,6 +90,8 @@ RigTrialSupervisor::RigTrialSupervisor(const Maze& maze, const ExperimentConfig&
             shadows_.push_back({team_.robots()[static_cast<std::size_t>(r)].agent,
                                 Random(mixSeed(seed, 300 + static_cast<std::uint64_t>(r)))});
         open_.assign(static_cast<std::size_t>(config.robots), 0);
+        for (const PlanningShadow& shadow : shadows_)
+            streamsAtStart_.push_back(shadow.rng);
         budget_.assign(static_cast<std::size_t>(config.robots), 0);
         plannedSinceDue_.assign(static_cast<std::size_t>(config.robots), 0);
         plannedThisInterval_.assign(static_cast<std::size_t>(config.robots), 0);
@@ -101,7 +104,18 @@ RigTrialSupervisor::RigTrialSupervisor(const Maze& maze, const ExperimentConfig&
     }
 }
 
-RigTrialSupervisor::~RigTrialSupervisor() = default; // the planning thread stops and joins first
+RigTrialSupervisor::~RigTrialSupervisor() = default;
+
+// A recording replays the thread's slices (replay/TeamReplay.h).
+static_assert(PlanningThread::kSliceSteps == replay::kShadowSliceSteps);
+
+// While an interval runs the thread draws from the shadows' streams: theirs as it began.
+std::vector<std::string> RigTrialSupervisor::shadowStreams() const {
+    std::vector<std::string> states;
+    for (std::size_t r = 0; r < shadows_.size(); ++r)
+        states.push_back(intervalOpen_ ? streamsAtStart_[r].state() : shadows_[r].rng.state());
+    return states;
+} // the planning thread stops and joins first
 
 // A new interval once the last one is over and the thread has parked (at once after a swap; after
 // a discard, when the thread next runs and sees its stop flag): the live agents are copied to the
@@ -112,9 +126,13 @@ RigTrialSupervisor::~RigTrialSupervisor() = default; // the planning thread stop
 void RigTrialSupervisor::resumePlanning() {
     if (!planner_ || intervalOpen_ || team_.finished() || !planner_->parked()) return;
     if (lastDiscarded_) { // the thread has parked: its counts of the discarded interval are final
+        std::vector<long> discarded(open_.size(), 0);
         for (std::size_t r = 0; r < open_.size(); ++r)
-            if (open_[r]) timing_.discardedSteps += planner_->planned(static_cast<int>(r));
+            if (open_[r]) discarded[r] = planner_->planned(static_cast<int>(r));
+        for (long n : discarded)
+            timing_.discardedSteps += n;
         lastDiscarded_ = false;
+        if (team_.observer()) team_.observer()->discardedPlanned(discarded);
     }
     const long cap = team_.config().planningCap;
     const long k = team_.config().params.planningSteps;
@@ -129,8 +147,11 @@ void RigTrialSupervisor::resumePlanning() {
     for (std::size_t r = 0; r < shadows_.size(); ++r)
         if (open_[r]) shadows_[r].agent = team_.robots()[r].agent; // reuses the shadow's buffers
     timing_.copy.push_back(std::chrono::duration<double>(Clock::now() - began).count());
+    for (std::size_t r = 0; r < shadows_.size(); ++r)
+        streamsAtStart_[r] = shadows_[r].rng; // a copy of 2.5 kB each, for a recording
     planner_->start(budget_);
     intervalOpen_ = true;
+    if (team_.observer()) team_.observer()->shadowsStarted(budget_);
     ++timing_.intervals;
 }
 
@@ -149,6 +170,7 @@ bool RigTrialSupervisor::endInterval(bool swap, std::vector<long>& planned) {
     if (!parked || !swap) {
         ++timing_.discarded;
         lastDiscarded_ = true; // its steps are counted once the thread has parked
+        if (team_.observer()) team_.observer()->shadowsDiscarded();
         return false;
     }
     for (std::size_t r = 0; r < shadows_.size(); ++r) {
@@ -157,6 +179,7 @@ bool RigTrialSupervisor::endInterval(bool swap, std::vector<long>& planned) {
         planned[r] = planner_->planned(static_cast<int>(r));
     }
     ++timing_.swapped;
+    if (team_.observer()) team_.observer()->shadowsSwapped(planned);
     return true;
 }
 

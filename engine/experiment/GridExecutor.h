@@ -39,6 +39,44 @@ struct TraceRecord {
     bool deadlock = false; // the move came from a deadlock rule, not from the policy
 };
 
+class GridExecutor;
+
+// What a recording hears from a team as it runs (the replay's input, docs/recording.md): each
+// decision, each real step's learning with what the team received, and the planning whose amount
+// depends on time (the rig's `--planning auto`). Called on the executor's thread, inside tick(),
+// decide(), apply() and plan(); an observer only copies what it is told.
+class DecisionObserver {
+public:
+    struct Delivery {
+        int receiver = 0; // 0-based
+        TeamPayload payload;
+    };
+    virtual ~DecisionObserver() = default;
+    // decide() has drawn decision executor.ticks(); `moves` are every robot's (a finished robot's
+    // is none), the robots still where they were.
+    virtual void decided(const GridExecutor& executor, const std::vector<TeamMove>& moves) = 0;
+    // apply() has learned robot r's real step `move`: its report, and what the channel delivered
+    // to the others meanwhile (in order of sending).
+    virtual void learned(const GridExecutor& executor, int r, const TeamMove& move,
+                         const RealStepReport& report, const std::vector<Delivery>& delivered) = 0;
+    // plan() made `steps` hypothetical steps for robot r with its own stream (minSteps, maxSteps
+    // as asked).
+    virtual void planned(const GridExecutor& executor, int r, long minSteps, long maxSteps,
+                         long steps) {
+        (void)executor, (void)r, (void)minSteps, (void)maxSteps, (void)steps;
+    }
+    // The rig's planning shadows (`--planning auto`, rig/RigTrialSupervisor.h), one entry per
+    // robot: an interval began on copies of the robots with budget[r] > 0; it ended swapped in
+    // (planned[r] steps each) or discarded; a discarded interval's steps, once the thread parked.
+    // changeMaze() replaced the world (an operator's edit; a scripted change is the config's and
+    // not reported): executor.maze() is the new one.
+    virtual void mazeChanged(const GridExecutor& executor) { (void)executor; }
+    virtual void shadowsStarted(const std::vector<long>& budget) { (void)budget; }
+    virtual void shadowsSwapped(const std::vector<long>& planned) { (void)planned; }
+    virtual void shadowsDiscarded() {}
+    virtual void discardedPlanned(const std::vector<long>& planned) { (void)planned; }
+};
+
 struct RobotRun {
     DynaAgent agent;
     Random rng;
@@ -84,6 +122,9 @@ public:
     // Real steps the team has made (every robot's apply() counted once): the clock of scripted
     // changes and of the step budget (ExperimentConfig::changes, stepBudget).
     long realSteps() const { return realSteps_; }
+    // For a replay (replay/RunReplay.h) that restores a checkpoint written while the world was
+    // unchanged: such a checkpoint has no 'world' line, so it does not carry the count.
+    void setRealSteps(long steps) { realSteps_ = steps; }
 
     // Why `next` cannot replace the world now, or nullopt when it can: another size, the goal on
     // an obstacle or on a robot's home, a robot's home made an obstacle, a robot that has not
@@ -109,6 +150,9 @@ public:
 
     std::function<void(const LegRecord&)> onLegEnded;
     std::function<void(const TraceRecord&)> onTrace;
+    // The recording's hook (nullptr: none); not owned, outlives the calls.
+    void setObserver(DecisionObserver* observer) { observer_ = observer; }
+    DecisionObserver* observer() const { return observer_; }
     // A scripted change (0-based index in ExperimentConfig::changes) took effect at `realSteps`.
     std::function<void(std::size_t change, long realSteps)> onChange;
 
@@ -127,9 +171,12 @@ private:
     std::unique_ptr<TeamChannel> channel_;
     std::unique_ptr<DeadlockResolver> resolver_;
     long ticks_ = 0;
+    DecisionObserver* observer_ = nullptr;
+    std::vector<DecisionObserver::Delivery> delivered_; // reused by apply() for the observer
     long realSteps_ = 0;
     std::size_t changesApplied_ = 0;
     bool mazeChanged_ = false;
+    bool applyingScripted_ = false; // changeMaze() called by applyDueChanges()
 };
 
 } // namespace coopdyna

@@ -14,6 +14,7 @@
 #include "rig/MjpegServer.h"
 #include "rig/PtyRobotSimulator.h"
 #include "support/EventLoopProbe.h"
+#include "support/RecordingVerify.h"
 #include "support/TestSettings.h"
 #include "vision/CalibrationFile.h"
 #include "vision/HomographyCalibration.h"
@@ -221,6 +222,8 @@ private slots:
                                          *window.arenaView()->team()->robots[0].tracked &&
                                          *window.arenaView()->team()->robots[0].linkUp,
                                      15000);
+            // A few decisions on the robot before the stop, for the recording (below).
+            QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->tick >= 3, 30000);
             // Issue 27: Pause holds the robot where it stands (stop frames), the run waits;
             // Resume continues the same run.
             window.pause();
@@ -292,6 +295,14 @@ private slots:
                          log.indexOf(QStringLiteral("resumed cause=operator-pause"), started) >
                              started,
                      qPrintable(log));
+            // recording.log (issue 30): the decisions made on coopdyna-robotsim's robot re-derived
+            // from what was recorded (the rig's thread hands its records over within 0.1 s).
+            testing::RecordingCheck check;
+            QTRY_VERIFY_WITH_TIMEOUT((window.rig().flushRecording(),
+                                      check = testing::verifySession(o.recordDir),
+                                      check.problem.isEmpty() && check.decisions >= 3),
+                                     5000);
+            QCOMPARE(check.runs, 1);
         }
         sim.terminate();
         if (!sim.waitForFinished(3000)) sim.kill();
