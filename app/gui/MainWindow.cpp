@@ -484,8 +484,9 @@ void MainWindow::onStateChanged(EngineState state) {
     if (state == EngineState::Running && EmergencyStopKey::editorHasFocus()) arena_->setFocus();
     updateStateLabel();
     // The end of a run: what it did, in the banner (until the next run), the log and the bar.
+    // A latched E-STOP holds the run: it has not ended (Stop after it does).
     if (!runSummarized_ && (state == EngineState::Finished || state == EngineState::Stopped ||
-                            state == EngineState::EmergencyStopped)) {
+                            (state == EngineState::EmergencyStopped && !latched_))) {
         runSummarized_ = true;
         const QString summary = runSummary(state);
         banner_->report(WindowCause::RunSummary, summary);

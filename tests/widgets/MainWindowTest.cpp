@@ -93,6 +93,7 @@ private slots:
         // how to go on; only the release (asked first) continues the same run.
         QVERIFY(window.emergencyStopLatched());
         QVERIFY(window.controls()->releaseButton()->isVisible());
+        QVERIFY(!window.banner()->isActive(WindowCause::RunSummary)); // held, not ended
         QTRY_VERIFY(window.arenaView()->team()->state == EngineState::EmergencyStopped);
         const long heldAt = window.arenaView()->team()->tick;
         window.startOrResume();
