@@ -6,24 +6,6 @@
 
 namespace coopdyna {
 
-namespace {
-
-double headingOf(Action a) {
-    switch (a) {
-    case Action::Right:
-        return 0.0;
-    case Action::Down:
-        return M_PI / 2;
-    case Action::Left:
-        return M_PI;
-    case Action::Up:
-        return -M_PI / 2;
-    }
-    return 0.0;
-}
-
-} // namespace
-
 std::vector<std::optional<GroundPose>> recordedPosesAt(const replay::RecordingIndex& index,
                                                        const replay::RunIndex& run, long k) {
     const std::size_t stop = k < static_cast<long>(run.decisions.size())

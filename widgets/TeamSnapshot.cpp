@@ -4,6 +4,7 @@
 #include "learning/WorldModel.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace coopdyna {
 
@@ -28,6 +29,20 @@ const char* engineStateName(EngineState state) {
 bool TeamSnapshot::holds(RunCause cause) const {
     return std::any_of(faults.begin(), faults.end(),
                        [cause](const RunCauseNotice& f) { return f.cause == cause; });
+}
+
+double headingOf(Action a) {
+    switch (a) {
+    case Action::Right:
+        return 0.0;
+    case Action::Down:
+        return M_PI / 2; // +y is down the rows
+    case Action::Left:
+        return M_PI;
+    case Action::Up:
+        return -M_PI / 2;
+    }
+    return 0.0;
 }
 
 StaleKnowledge staleKnowledge(const RobotSnapshot& robot, const Maze& world) {

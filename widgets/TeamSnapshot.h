@@ -68,6 +68,10 @@ struct StaleKnowledge {
 };
 StaleKnowledge staleKnowledge(const RobotSnapshot& robot, const Maze& world);
 
+// The heading of a move in `a`'s direction (RobotSnapshot::heading: radians from +x towards +y,
+// +y down the rows).
+double headingOf(Action a);
+
 class DynaAgent;
 // Copies an agent's position, leg, target, arrows, world-model knowledge and both evaluations.
 void copyAgentTables(RobotSnapshot& r, const DynaAgent& agent);

@@ -15,24 +15,6 @@ Q_LOGGING_CATEGORY(lcEngine, "coopdyna.gui.engine")
 
 namespace coopdyna {
 
-namespace {
-
-double headingOf(Action a) {
-    switch (a) {
-    case Action::Right:
-        return 0.0;
-    case Action::Down:
-        return M_PI / 2; // +y is down the rows
-    case Action::Left:
-        return M_PI;
-    case Action::Up:
-        return -M_PI / 2;
-    }
-    return 0.0;
-}
-
-} // namespace
-
 QString checkTrialSetup(const Maze& maze, const ExperimentConfig& config) {
     if (const auto e = validate(config)) return QString::fromStdString(*e);
     if (maze.rows() < 1 || maze.cols() < 1) return QStringLiteral("the maze is empty");

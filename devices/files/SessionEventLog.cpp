@@ -127,7 +127,7 @@ std::optional<SessionEventLine> parseSessionEventLine(const QString& line, QStri
     return parsed;
 }
 
-std::vector<SessionEventLine> loadSessionEvents(const QString& path) {
+std::vector<SessionEventLine> loadSessionEvents(const QString& path, TornTail torn) {
     QFile file(path);
     if (!file.open(QIODevice::ReadOnly))
         throw std::runtime_error(path.toStdString() +
@@ -144,7 +144,7 @@ std::vector<SessionEventLine> loadSessionEvents(const QString& path) {
                                      error.toStdString());
         lines.push_back(std::move(*line));
     }
-    if (!raw.back().isEmpty())
+    if (!raw.back().isEmpty() && torn == TornTail::Refuse)
         throw std::runtime_error(path.toStdString() + ':' + std::to_string(raw.size()) +
                                  ": a torn line (no newline at its end)");
     return lines;

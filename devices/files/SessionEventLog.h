@@ -77,7 +77,10 @@ std::optional<SessionEvent> parseSessionEvent(const QString& text, QString* erro
 std::optional<SessionEventLine> parseSessionEventLine(const QString& line,
                                                       QString* error = nullptr);
 // Every line of an events.log; throws std::runtime_error "FILE:LINE: <problem>" at the first
-// line that is not an event (a torn last line too: the recorder writes whole lines).
-std::vector<SessionEventLine> loadSessionEvents(const QString& path);
+// line that is not an event. A torn last line (the recorder writes whole lines, so only a kill
+// leaves one) is refused too, or left unread with TornTail::Skip (a resume after a kill).
+enum class TornTail { Refuse, Skip };
+std::vector<SessionEventLine> loadSessionEvents(const QString& path,
+                                                TornTail torn = TornTail::Refuse);
 
 } // namespace coopdyna

@@ -24,26 +24,20 @@ constexpr const char* kRigOptionsPrefix = "rig-session ";
 std::vector<RecordedMazeChange> recordedMazeChanges(const QString& path, int run, const char* atKey,
                                                     long from) {
     std::vector<RecordedMazeChange> changes;
-    QFile file(path);
-    if (!file.exists()) return changes;
-    if (!file.open(QIODevice::ReadOnly))
-        throw ExperimentCheckpointError(path.toStdString() + ": " +
-                                        file.errorString().toStdString());
-    const QByteArray bytes = file.readAll();
-    const QList<QByteArray> lines = bytes.split('\n');
+    if (!QFile::exists(path)) return changes;
+    std::vector<SessionEventLine> lines;
+    try {
+        lines = loadSessionEvents(path, TornTail::Skip);
+    } catch (const std::runtime_error& e) {
+        throw ExperimentCheckpointError(e.what());
+    }
     int lineRun = 0;
-    // The last element is what follows the last newline: empty, or a torn line.
-    for (qsizetype i = 0; i + 1 < lines.size(); ++i) {
-        QString problem;
-        const std::optional<SessionEventLine> line =
-            parseSessionEventLine(QString::fromUtf8(lines[i]), &problem);
-        if (!line)
-            throw ExperimentCheckpointError(path.toStdString() + ":" + std::to_string(i + 1) +
-                                            ": " + problem.toStdString());
-        const SessionEvent& e = line->event;
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+        const SessionEvent& e = lines[i].event;
         if (e.type == SessionEventType::Started || e.type == SessionEventType::SessionResumed)
             lineRun = e.field(QStringLiteral("run")).toInt();
         if (e.type != SessionEventType::MazeChanged || lineRun != run) continue;
+        QString problem;
         const std::optional<RecordedMazeChange> change =
             recordedMazeChange(e, QLatin1String(atKey), &problem);
         if (!change)

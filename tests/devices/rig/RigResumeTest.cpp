@@ -38,6 +38,14 @@ std::vector<std::optional<GroundPose>> posesIn(const std::vector<Cell>& cells, d
     return poses;
 }
 
+// The first free cell (row-major) that is neither `a` nor `b` (`b` if there is none).
+Cell freeCellOtherThan(const Maze& maze, Cell a, Cell b) {
+    for (int r = 0; r < maze.rows(); ++r)
+        for (int c = 0; c < maze.cols(); ++c)
+            if (Cell{r, c} != a && Cell{r, c} != b && !maze.isObstacle({r, c})) return {r, c};
+    return b;
+}
+
 bool anyDrives(const std::vector<DriveCommand>& commands) {
     for (const DriveCommand& c : commands)
         if (!(c == DriveCommand::stop())) return true;
@@ -110,11 +118,7 @@ TEST(RigResume, HardwareResumeDrivesNoRobotUntilEveryRobotIsInItsCheckpointCell)
     const long ticks = supervisor.ticks();
 
     // Robot 2 stands one cell off (any free cell other than its own); robot 1 is right.
-    Cell wrong = want1;
-    for (int r = 0; r < maze.rows() && wrong == want1; ++r)
-        for (int c = 0; c < maze.cols() && wrong == want1; ++c)
-            if (Cell{r, c} != want1 && Cell{r, c} != want0 && !maze.isObstacle({r, c}))
-                wrong = {r, c};
+    const Cell wrong = freeCellOtherThan(maze, want0, want1);
     for (int i = 0; i < 20; ++i) {
         const auto commands = supervisor.update(i * 0.05, posesIn({want0, wrong}, side), true);
         EXPECT_FALSE(anyDrives(commands));
@@ -265,11 +269,7 @@ TEST(RigResume, AcceptingTrackedCellsLetsEachAgentGoOnFromWhereItsRobotIs) {
     const Cell want0 = supervisor.robots()[0].agent.position();
     const Cell want1 = supervisor.robots()[1].agent.position();
     // Robot 2 stands in another free cell.
-    Cell elsewhere = want1;
-    for (int r = 0; r < maze.rows() && elsewhere == want1; ++r)
-        for (int c = 0; c < maze.cols() && elsewhere == want1; ++c)
-            if (Cell{r, c} != want1 && Cell{r, c} != want0 && !maze.isObstacle({r, c}))
-                elsewhere = {r, c};
+    const Cell elsewhere = freeCellOtherThan(maze, want0, want1);
     ASSERT_NE(elsewhere, want1);
     EXPECT_THROW(supervisor.acceptTrackedCells(), std::invalid_argument); // nothing seen yet
     supervisor.update(1.0, {cellCentre(want0, side), std::nullopt}, true);
