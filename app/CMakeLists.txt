@@ -86,14 +86,33 @@ if(COOPDYNA_BUILD_GUI)
   add_dependencies(coopdyna-cli coopdyna-cli-figure)
 endif()
 
-# The operator GUI: the engine worker and its thread, the session recorder, the main window.
+# The run layer (docs/architecture.md): one RunSession over pluggable backends (the grid executor,
+# the rig: simulated or hardware), the session's bookkeeping and recording thread, the snapshots
+# the views read. Qt Core and Gui (images), the engine, the devices; no widgets.
 if(COOPDYNA_BUILD_GUI)
+  add_library(coopdyna_run STATIC
+    run/RunState.cpp
+    run/RunBackend.cpp
+    run/RunCauseText.cpp
+    run/TeamSnapshot.cpp
+    run/RecorderThread.cpp
+    run/RunLedger.cpp
+    run/MazeChangeSchedule.cpp
+    run/EngineWorker.cpp
+    run/GridBackend.cpp
+    run/StationCameraPoseSource.cpp
+    run/SimulatedStationRig.cpp
+    run/RigSnapshot.cpp
+    run/RigCycleObserver.cpp
+    run/RigBackend.cpp
+    run/RunSession.cpp
+  )
+  target_include_directories(coopdyna_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/run)
+  target_link_libraries(coopdyna_run PUBLIC coopdyna_engine coopdyna_devices coopdyna_rig
+    coopdyna_vision Qt6::Core Qt6::Gui)
+
+# The operator GUI: the main window and its parts over one RunSession.
   add_library(coopdyna_gui STATIC
-    gui/EngineWorker.cpp
-    gui/MazeChangeSchedule.cpp
-    gui/TrialEngine.cpp
-    gui/RecorderThread.cpp
-    gui/RunSession.cpp
     gui/ReplayWindow.cpp
     gui/StatusRateText.cpp
     gui/StatusFields.cpp
@@ -106,14 +125,9 @@ if(COOPDYNA_BUILD_GUI)
     gui/MainWindowHelp.cpp
     gui/MainWindowRunControls.cpp
     gui/MainWindowMaze.cpp
-    gui/StationCameraPoseSource.cpp
-    gui/RigEngine.cpp
-    gui/RigSnapshot.cpp
-    gui/SimulatedStationRig.cpp
-    gui/RigCycleObserver.cpp
   )
   target_include_directories(coopdyna_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gui)
-  target_link_libraries(coopdyna_gui PUBLIC coopdyna_widgets coopdyna_devices Qt6::Widgets)
+  target_link_libraries(coopdyna_gui PUBLIC coopdyna_run coopdyna_widgets coopdyna_devices Qt6::Widgets)
   target_link_libraries(coopdyna_gui PUBLIC coopdyna_rig coopdyna_vision)
 
   set_source_files_properties(${PROJECT_SOURCE_DIR}/resources/coopdyna.qrc PROPERTIES SKIP_AUTORCC OFF)

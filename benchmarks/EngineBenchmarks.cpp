@@ -97,7 +97,7 @@ BENCHMARK(BM_CpuPerRealStep)
     ->MinTime(2.0);
 
 // The checkpoint text of a run's fresh team (experiment/Checkpoint.h): 16 robots on a random 64x64
-// maze. The rig session wrote it on the UI thread at every start before RunSession made it on the
+// maze. The rig session wrote it on the UI thread at every start before RunLedger made it on the
 // recorder thread (docs/architecture.md); the text's size is reported as `bytes`.
 static void BM_StartCheckpointOfSixteenRobotsOn64x64(benchmark::State& state) {
     const Maze maze = randomMaze(64, 0.2, 1, 16);

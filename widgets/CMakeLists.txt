@@ -1,7 +1,6 @@
-# Qt Widgets views over engine snapshots: arena, maze editing, world models, controls, charts, table.
+# Qt Widgets views over the run layer's snapshots (app/run/TeamSnapshot.h): arena, maze editing, world models, controls, charts, table.
 # They read immutable snapshots and never block on the engine.
 add_library(coopdyna_widgets STATIC
-  TeamSnapshot.cpp
   ReplaySnapshot.cpp
   RobotColours.cpp
   GroundToDevice.cpp
@@ -16,10 +15,9 @@ add_library(coopdyna_widgets STATIC
   RobotsTableModel.cpp
   NoticeBanner.cpp
   NoticeKey.cpp
-  RunCause.cpp
   CalibrationSession.cpp
   LensCalibrationDialog.cpp
 )
 target_include_directories(coopdyna_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(coopdyna_widgets PUBLIC coopdyna_engine coopdyna_devices Qt6::Widgets Qt6::Charts)
+target_link_libraries(coopdyna_widgets PUBLIC coopdyna_run coopdyna_engine coopdyna_devices Qt6::Widgets Qt6::Charts)
 target_link_libraries(coopdyna_widgets PUBLIC coopdyna_vision)

@@ -1,12 +1,13 @@
-// The main window: its wiring to the engines, the run commands and the operator view (state,
-// faults, refusals). Menus, docks and toolbars: MainWindowBuild.cpp; click-to-calibrate:
-// MainWindowCalibration.cpp; saved settings: MainWindowSettings.cpp; the Messages dock, Help,
-// progress and the end-of-run summary: MainWindowHelp.cpp; the maze, its files and the
-// questions before something is lost: MainWindowMaze.cpp.
+// The main window: its wiring to the run session (app/run/RunSession.h), the run commands and the
+// operator view (state, faults, refusals). Menus, docks and toolbars: MainWindowBuild.cpp;
+// click-to-calibrate: MainWindowCalibration.cpp; saved settings: MainWindowSettings.cpp; the
+// Messages dock, Help, progress and the end-of-run summary: MainWindowHelp.cpp; the maze, its files
+// and the questions before something is lost: MainWindowMaze.cpp.
 #include "MainWindow.h"
 
 #include "ArenaView.h"
 #include "EmergencyStopKey.h"
+#include "GridBackend.h"
 #include "LearningCurvesView.h"
 #include "NoticeBanner.h"
 #include "RobotColours.h"
@@ -71,7 +72,7 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
 
     // The rig: simulated by default, the camera and the serial radio with --rig hardware.
     QStringList setupProblems;
-    RigEngineSettings rigSettings;
+    RigBackendSettings rigSettings;
     rigSettings.hardware = options_.rig == QLatin1String("hardware");
     rigSettings.camera = options_.camera;
     rigSettings.serial = options_.serial;
@@ -82,7 +83,7 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
         if (load.markers) rigSettings.markers = *load.markers;
         if (!load.error.isEmpty()) setupProblems << load.error;
     }
-    rig_ = std::make_unique<RigEngine>(rigSettings);
+    session_ = RunSession::forStation(rigSettings);
 
     auto* central = new QWidget;
     auto* layout = new QVBoxLayout(central);
@@ -161,10 +162,12 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     connect(document_.undoStack(), &QUndoStack::indexChanged, this, [this] {
         if (document_.runGoing()) sendMazeChange();
     });
-    connect(&engine_, &TrialEngine::mazeChangeRefused, this, &MainWindow::onMazeChangeRefused);
-    connect(&engine_, &TrialEngine::mazeChangeApplied, this, [this](long tick, const QString& t) {
-        onMazeChangeApplied(tr("tick %1").arg(tick), t);
-    });
+    RunSession* session = session_.get();
+    connect(session, &RunSession::mazeChangeRefused, this, &MainWindow::onMazeChangeRefused);
+    connect(session, &RunSession::mazeChangeApplied, this,
+            [this](long point, const QString& t, const QString& pointName) {
+                onMazeChangeApplied(QStringLiteral("%1 %2").arg(pointName).arg(point), t);
+            });
     connect(arena_, &ArenaView::editRefused, this, [this] {
         refuse(WindowCause::RefusedEdit,
                tr("Cannot edit the maze while a run is going: stop it (F8) first"));
@@ -179,29 +182,28 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     connect(controls_, &TrialControlsPanel::stepClicked, this, [this] {
         if (state_ != EngineState::Paused) {
             if (state_ != EngineState::Running && !confirmRunLoss(RunLoss::NewStart)) return;
-            const TrialSetup setup{document_.maze(), controls_->config(), sessionDirectory_};
-            engine_.setSetup(setup);
+            session_->prepare(RigSetup{
+                TrialSetup{document_.maze(), controls_->config(), sessionDirectory_}, {}, {}});
         }
-        engine_.step();
+        session_->step();
     });
-    connect(controls_, &TrialControlsPanel::speedChanged, &engine_,
-            &TrialEngine::setTicksPerSecond);
+    connect(controls_, &TrialControlsPanel::speedChanged, this, [this](double ticksPerSecond) {
+        if (session_->traits().speed == BackendTraits::Speed::TicksPerSecond)
+            session_->setSpeed(ticksPerSecond);
+    });
     connect(controls_, &TrialControlsPanel::robotsChanged, this, [this](int n) {
         updateFocusChoices(n);
         onMazeChanged();
     });
 
-    connect(&engine_, &TrialEngine::stateChanged, this,
-            [this](EngineState s) { dispatchState(s, false); });
-    connect(&engine_, &TrialEngine::snapshotReady, this, [this](TeamSnapshotPtr s) {
-        if (!onRig()) onSnapshot(std::move(s));
-    });
-    connect(&engine_, &TrialEngine::legEnded, this, [this](const LegRecord& leg) {
-        if (onRig()) return;
+    connect(session, &RunSession::stateChanged, this, &MainWindow::onStateChanged);
+    connect(session, &RunSession::snapshotReady, this, &MainWindow::onSnapshot);
+    connect(session, &RunSession::legEnded, this, [this](const LegRecord& leg) {
         curves_->addLeg(leg);
         noteLeg(leg);
     });
-    connect(&engine_, &TrialEngine::errorOccurred, this, &MainWindow::reportCause);
+    connect(session, &RunSession::errorOccurred, this, &MainWindow::reportCause);
+    connect(session, &RunSession::causeCleared, this, &MainWindow::clearCause);
     auto started = [this](int run, const QString& dir) {
         clearCause(RunCause::Setup);
         learned_.reset(); // a new run: the old picture is the session folder's now
@@ -213,81 +215,54 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
                                      : tr("Run %1 started; recording into %2").arg(run).arg(dir),
                                  8000);
     };
-    connect(&engine_, &TrialEngine::runStarted, this, started);
-    // A resumed run (docs/gui.md): the window shows the runner that recorded it, the session's maze
-    // and settings, and records later runs into the same folder.
-    auto adoptResumed = [this](const TrialSetup& setup, TrialControlsPanel::Runner runner,
-                               const QString& message) {
-        controls_->setRunner(runner);
-        document_.reset(setup.maze, QString());
-        controls_->setConfig(setup.config);
-        setSessionDirectory(setup.recordDirectory);
-        curves_->clear();
-        lastRunSignature_ = runSignature(setup);
-        clearCause(RunCause::Resume);
-        statusBar()->showMessage(message, 8000);
-        updateTitle();
-    };
-    connect(&engine_, &TrialEngine::sessionResumed, this,
-            [this, adoptResumed](const TrialSetup& setup, int run, long tick) {
+    connect(session, &RunSession::runStarted, this, started);
+    // A resumed run (docs/gui.md): the window shows the runner that recorded it (the session
+    // selected it), the session's maze and settings, and records later runs into the same folder.
+    connect(session, &RunSession::sessionResumed, this,
+            [this](const TrialSetup& setup, int run, long point, int backend) {
                 beginRunRecord(run, setup.config);
-                adoptResumed(setup, TrialControlsPanel::Runner::Grid,
-                             tr("Resumed run %1 of %2 at tick %3")
-                                 .arg(run)
-                                 .arg(setup.recordDirectory)
-                                 .arg(tick));
+                const BackendTraits traits = session_->backend(backend).traits();
+                controls_->setRunner(TrialControlsPanel::Runner(backend));
+                document_.reset(setup.maze, QString());
+                controls_->setConfig(setup.config);
+                setSessionDirectory(setup.recordDirectory);
+                curves_->clear();
+                lastRunSignature_ = runSignature(setup);
+                clearCause(RunCause::Resume);
+                statusBar()->showMessage(
+                    tr("Resumed run %1 of %2 on the %3 at %4 %5")
+                        .arg(run)
+                        .arg(setup.recordDirectory, traits.title, traits.pointName)
+                        .arg(point),
+                    8000);
+                updateTitle();
             });
-
-    RigEngine* rig = rig_.get();
-    connect(rig, &RigEngine::stateChanged, this, [this](EngineState s) { dispatchState(s, true); });
-    connect(rig, &RigEngine::snapshotReady, this, [this](TeamSnapshotPtr s) {
-        if (onRig()) onSnapshot(std::move(s));
-    });
-    connect(rig, &RigEngine::frameReady, this, [this](const QImage& frame) {
+    connect(session, &RunSession::frameReady, this, [this](const QImage& frame, bool shown) {
         lastFrame_ = frame;
-        if (onRig()) status_->frameArrived();
-        if (onRig() || calibrating_) arena_->setCameraFrame(frame);
+        if (shown) status_->frameArrived();
+        if (shown || calibrating_) arena_->setCameraFrame(frame);
     });
-    connect(rig, &RigEngine::legEnded, this, [this](const LegRecord& leg) {
-        if (!onRig()) return;
-        curves_->addLeg(leg);
-        noteLeg(leg);
-    });
-    connect(rig, &RigEngine::errorOccurred, this, &MainWindow::reportCause);
-    connect(rig, &RigEngine::mazeChangeRefused, this, &MainWindow::onMazeChangeRefused);
     connect(controls_, &TrialControlsPanel::acceptTrackedClicked, this,
             &MainWindow::acceptTrackedCells);
-    connect(rig, &RigEngine::placementAccepted, this, [this](const QStringList& moved) {
+    connect(session, &RunSession::placementAccepted, this, [this](const QStringList& moved) {
         const QString message =
             tr("The agents go on from where the camera sees the robots%1")
                 .arg(moved.isEmpty() ? QString() : QStringLiteral(": ") + moved.join("; "));
         statusBar()->showMessage(message, 8000);
         logMessage(message);
     });
-    connect(rig, &RigEngine::mazeChangeApplied, this, [this](long decision, const QString& t) {
-        onMazeChangeApplied(tr("decision %1").arg(decision), t);
-    });
-    connect(rig, &RigEngine::causeCleared, this, &MainWindow::clearCause);
-    connect(rig, &RigEngine::runStarted, this, started);
-    // A rig session resumes on the rig (docs/rig.md, "Resuming a rig session").
-    connect(rig, &RigEngine::sessionResumed, this,
-            [this, adoptResumed](const TrialSetup& setup, int run, long tick) {
-                beginRunRecord(run, setup.config);
-                adoptResumed(setup, TrialControlsPanel::Runner::Rig,
-                             tr("Resumed run %1 of %2 on the rig at decision %3")
-                                 .arg(run)
-                                 .arg(setup.recordDirectory)
-                                 .arg(tick));
-            });
     connect(arena_, &ArenaView::imagePointClicked, this, &MainWindow::onCalibrationClick);
-    connect(controls_, &TrialControlsPanel::rigTimeScaleChanged, rig, &RigEngine::setTimeScale);
+    connect(controls_, &TrialControlsPanel::rigTimeScaleChanged, this, [this](double scale) {
+        if (session_->traits().speed == BackendTraits::Speed::TimeScale) session_->setSpeed(scale);
+    });
     connect(controls_, &TrialControlsPanel::runnerChanged, this, [this] {
-        arena_->setCameraFrame(onRig() ? lastFrame_ : QImage());
+        session_->select(static_cast<int>(controls_->runner())); // says its state
+        arena_->setCameraFrame(session_->traits().camera ? lastFrame_ : QImage());
         arena_->setTeam(nullptr);
         robotsModel_->setTeam(nullptr);
         showFaults({});
         updateRunnerLabel();
-        dispatchState(onRig() ? rig_->state() : engine_.state(), onRig());
+        applySpeed();
         prepareRig();
     });
 
@@ -298,18 +273,26 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     connect(escape_, &EmergencyStopKey::triggered, this, &MainWindow::emergencyStop);
 
     restoreSettings();
-    controls_->setRigLabel(rig_->hardware() ? tr("rig (hardware)") : tr("rig (simulated)"));
-    controls_->setRigRealTime(rig_->hardware());
+    {
+        const BackendTraits rig = session_->backend(int(TrialControlsPanel::Runner::Rig)).traits();
+        controls_->setRigLabel(tr("rig (%1)").arg(rig.title.section(' ', 0, 0)));
+        controls_->setRigRealTime(rig.speed == BackendTraits::Speed::RealTime);
+    }
     controls_->setRunner(options_.grid ? TrialControlsPanel::Runner::Grid
                                        : TrialControlsPanel::Runner::Rig);
+    session_->select(static_cast<int>(controls_->runner()));
     adjustRestoredSettings();
     // A maze given on the command line is opened: its homes set the number of robots.
     if (!options_.maze.isEmpty() && options_.resume.isEmpty()) followMazeHomes();
     if (options_.timeScale) controls_->setRigTimeScale(*options_.timeScale);
-    rig_->setTimeScale(controls_->rigTimeScale());
+    for (int b = 0; b < session_->backendCount(); ++b)
+        if (session_->backend(b).traits().speed == BackendTraits::Speed::TimeScale)
+            session_->backend(b).setSpeed(controls_->rigTimeScale());
     if (!options_.calibration.isEmpty()) loadCalibration(options_.calibration);
     if (options_.speed) controls_->setTicksPerSecond(*options_.speed);
-    engine_.setTicksPerSecond(controls_->ticksPerSecond());
+    for (int b = 0; b < session_->backendCount(); ++b)
+        if (session_->backend(b).traits().speed == BackendTraits::Speed::TicksPerSecond)
+            session_->backend(b).setSpeed(controls_->ticksPerSecond());
     updateFocusChoices(controls_->config().robots);
     onMazeChanged();
     updateTitle();
@@ -344,12 +327,30 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     }
 }
 
-bool MainWindow::onRig() const {
-    return controls_->runner() == TrialControlsPanel::Runner::Rig;
+// The speed box of the backend that runs (ticks per second, or its clock's time scale).
+void MainWindow::applySpeed() {
+    switch (session_->traits().speed) {
+    case BackendTraits::Speed::TicksPerSecond:
+        session_->setSpeed(controls_->ticksPerSecond());
+        break;
+    case BackendTraits::Speed::TimeScale:
+        session_->setSpeed(controls_->rigTimeScale());
+        break;
+    case BackendTraits::Speed::RealTime:
+        break;
+    }
 }
 
-void MainWindow::dispatchState(EngineState state, bool fromRig) {
-    if (fromRig == onRig()) onStateChanged(state);
+GridBackend& MainWindow::engine() {
+    for (int b = 0; b < session_->backendCount(); ++b)
+        if (auto* grid = qobject_cast<GridBackend*>(&session_->backend(b))) return *grid;
+    throw std::logic_error("no grid backend");
+}
+
+RigBackend& MainWindow::rig() {
+    for (int b = 0; b < session_->backendCount(); ++b)
+        if (auto* rig = qobject_cast<RigBackend*>(&session_->backend(b))) return *rig;
+    throw std::logic_error("no rig backend");
 }
 
 void MainWindow::refuse(WindowCause what, const QString& message) {
@@ -357,13 +358,8 @@ void MainWindow::refuse(WindowCause what, const QString& message) {
 }
 
 void MainWindow::updateRunnerLabel() {
-    status_->setRunner(onRig(),
-                       !onRig()           ? tr("grid executor")
-                       : rig_->hardware() ? tr("hardware rig")
-                                          : tr("simulated rig"),
-                       onRig() && rig_->hardware()
-                           ? tr("camera %1, radio %2").arg(options_.camera, options_.serial)
-                           : QString());
+    const BackendTraits traits = session_->traits();
+    status_->setRunner(traits.camera, traits.title, traits.devices);
 }
 
 void MainWindow::updateStateLabel() {
@@ -388,12 +384,12 @@ void MainWindow::showFaults(const std::vector<RunCauseNotice>& faults) {
 
 // The camera shows the arena before a run: the robots stand at the homes of the maze being edited.
 void MainWindow::prepareRig() {
-    if (!rig_ || rig_->state() == EngineState::Running || rig_->state() == EngineState::Paused)
-        return;
+    const RunBackend* camera = session_ ? session_->camera() : nullptr;
+    if (!camera || camera->runGoing()) return;
     ExperimentConfig config = controls_->config();
     // More robots than the rig has markers for: the rig cannot show or run them (the grid can).
-    if (config.robots > rigRobotLimit()) {
-        if (onRig())
+    if (config.robots > camera->traits().maxRobots) {
+        if (config.robots > session_->traits().maxRobots)
             reportError(WindowCause::RigMarkers, rigMarkersProblem(config.robots));
         else
             banner_->clearCause(WindowCause::RigMarkers);
@@ -407,7 +403,7 @@ void MainWindow::prepareRig() {
                    calibration_ ? std::optional<CameraGroundMap>(calibration_->groundMap())
                                 : std::nullopt,
                    {}};
-    rig_->prepare(setup);
+    session_->preview(setup);
 }
 
 MainWindow::~MainWindow() {
@@ -443,8 +439,7 @@ void MainWindow::clearCause(RunCause cause) {
 
 void MainWindow::onStateChanged(EngineState state) {
     state_ = state;
-    latched_ = state == EngineState::EmergencyStopped &&
-               (onRig() ? rig_->emergencyStopLatched() : engine_.emergencyStopLatched());
+    latched_ = state == EngineState::EmergencyStopped && session_->emergencyStopLatched();
     // A run held by a latched E-STOP is a run: its settings stay locked, Stop ends it.
     const bool active = state == EngineState::Running || state == EngineState::Paused || latched_;
     // While a run goes the operator may still change the world (issue 29): obstacles and the

@@ -1,15 +1,15 @@
 // The operator's main window: arena view in the middle, docks for trial controls, world models,
-// learning curves and robots; maze editing; the engine on its own thread; settings; the session.
+// learning curves and robots; maze editing; one RunSession (app/run) over the grid executor and the
+// rig, asked by its traits, never by a backend's type; settings; the session folder.
 #pragma once
 
 #include "CalibrationSession.h"
 #include "GuiOptions.h"
 #include "MazeDocument.h"
 #include "NoticeKey.h"
-#include "RigEngine.h"
-#include "RunCause.h"
+#include "RunCauseText.h"
+#include "RunSession.h"
 #include "TeamSnapshot.h"
-#include "TrialEngine.h"
 #include "vision/HomographyCalibration.h"
 
 #include <QElapsedTimer>
@@ -30,6 +30,7 @@ class QSpinBox;
 namespace coopdyna {
 
 class ArenaView;
+class GridBackend;
 class LearningCurvesView;
 class NoticeBanner;
 class RobotsTableModel;
@@ -46,10 +47,10 @@ public:
     ~MainWindow() override;
 
     // For tests and the screenshot: the parts the operator sees.
-    TrialEngine& engine() { return engine_; }
-    RigEngine& rig() { return *rig_; }
-    // True when trials run on the rig (the default), false on the fast grid executor.
-    bool onRig() const;
+    RunSession& session() { return *session_; }
+    // Tests: the session's grid executor and rig backends.
+    GridBackend& engine();
+    RigBackend& rig();
     // The calibration in use (image -> ground): the operator's, the file's, or none.
     const std::optional<Calibration>& calibration() const { return calibration_; }
     CalibrationSession* calibrationSession() const { return calibrating_.get(); }
@@ -139,6 +140,8 @@ private:
     // notice saying what changed.
     void adjustRestoredSettings();
     int rigRobotLimit() const;
+    // The camera frames the maze it is given (the simulated rig's): it has its own calibration.
+    bool simulatedCamera() const;
     QString rigMarkersProblem(int robots) const;
     void onMazeChanged();
     // Issue 29: an edit of the world during a run goes to the runner in use; why one cannot be
@@ -163,7 +166,7 @@ private:
     void exportCurves(bool png);
     void restoreSettings();
     void saveSettings();
-    void dispatchState(EngineState state, bool fromRig);
+    void applySpeed();
     void prepareRig();
     void applyCalibration();
     void updateCalibrationOverlay();
@@ -174,8 +177,7 @@ private:
 
     GuiOptions options_;
     MazeDocument document_;
-    TrialEngine engine_;
-    std::unique_ptr<RigEngine> rig_;
+    std::unique_ptr<RunSession> session_;
     std::optional<Calibration> calibration_;
     GridShape calibratedShape_{0, 0}; // the maze the calibration was made for
     double calibratedCellSide_ = 0;

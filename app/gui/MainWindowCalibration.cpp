@@ -63,18 +63,23 @@ static QString calibrationQuality(const Calibration& c) {
     return QObject::tr("RMS %1 px over %2 points").arg(c.rmsPx, 0, 'f', 2).arg(c.pairs.size());
 }
 
+bool MainWindow::simulatedCamera() const {
+    const RunBackend* camera = session_->camera();
+    return camera && camera->traits().simulatedCamera;
+}
+
 PlaneHomography MainWindow::overlayHomography() const {
     if (calibration_) return calibration_->homography;
     return stationCameraHomography(document_.maze());
 }
 
 void MainWindow::applyCalibration() {
-    if (calibration_ || !rig_->hardware())
+    if (calibration_ || simulatedCamera())
         arena_->setGroundMap(calibration_ ? calibration_->groundMap()
                                           : CameraGroundMap(overlayHomography()));
     else
         arena_->clearHomography();
-    if (calibration_) rig_->setCalibration(calibration_->groundMap());
+    if (calibration_) session_->setCalibration(calibration_->groundMap());
     status_->setCameraTip(
         calibration_ ? tr("Camera frames shown per wall second; calibration: %1")
                            .arg(calibrationQuality(*calibration_))
@@ -100,15 +105,14 @@ void MainWindow::beginCalibration() {
         refuse(WindowCause::RefusedCalibrate, tr("Cannot calibrate: no camera image yet"));
         return;
     }
-    const EngineState s = rig_->state();
-    if (s == EngineState::Running || s == EngineState::Paused) {
+    if (const RunBackend* camera = session_->camera(); camera && camera->runGoing()) {
         refuse(WindowCause::RefusedCalibrate,
                tr("Cannot calibrate while a trial runs on the rig: stop it (F8) first"));
         return;
     }
     banner_->clearCause(WindowCause::RefusedCalibrate);
     std::optional<PlaneHomography> previous;
-    if (calibration_ || !rig_->hardware()) previous = overlayHomography();
+    if (calibration_ || simulatedCamera()) previous = overlayHomography();
     calibrating_ = std::make_unique<CalibrationSession>(document_.maze(), lastFrame_.width(),
                                                         lastFrame_.height(), previous);
     // Clicks are undistorted with the lens saved from Camera > Calibrate lens, else the loaded one.
@@ -182,7 +186,7 @@ void MainWindow::cancelCalibration() {
     calibrating_.reset();
     arena_->setCalibrationOverlay(std::nullopt);
     calibrationBar_->hide();
-    if (!onRig()) arena_->setCameraFrame(QImage());
+    if (!session_->traits().camera) arena_->setCameraFrame(QImage());
 }
 
 void MainWindow::saveCalibrationAs() {

@@ -141,7 +141,7 @@ void MainWindow::onMazeChanged() {
     if (problem.isEmpty()) clearCause(RunCause::Setup);
     // The simulated camera frames the maze it is given: a new shape or cell side moves the picture,
     // so an operator's calibration of the old one no longer holds there (a real camera stays put).
-    if (rig_ && !rig_->hardware()) {
+    if (session_ && simulatedCamera()) {
         if (calibration_ &&
             (m.shape() != calibratedShape_ || m.cellSide() != calibratedCellSide_)) {
             calibration_.reset();
@@ -253,7 +253,7 @@ bool MainWindow::ask(const QString& title, const QString& text, const QString& y
 // whose recording failed), ask first (issue 27: Ctrl+Q quit at once, Stop and Start discarded a run
 // without asking, while maze edits did ask). E-STOP never asks.
 bool MainWindow::confirmRunLoss(RunLoss what) {
-    const EngineState s = onRig() ? rig_->state() : engine_.state();
+    const EngineState s = session_->state();
     // A run held by a latched E-STOP is going too: Quit and Stop would end it.
     const bool going = s == EngineState::Running || s == EngineState::Paused || latched_;
     const bool interrupted = s == EngineState::Stopped || s == EngineState::EmergencyStopped;
@@ -303,8 +303,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
         event->ignore();
         return;
     }
-    engine_.stop();
-    rig_->stop();
+    session_->stopAll();
     if (options_.screenshot.isEmpty()) saveSettings();
     event->accept();
 }
@@ -333,10 +332,7 @@ QString MainWindow::runChangeRefusal(const Maze& after) const {
 
 void MainWindow::sendMazeChange() {
     const MazeChangeRequest request{document_.maze(), changeTiming_};
-    if (onRig())
-        rig_->changeMaze(request);
-    else
-        engine_.changeMaze(request);
+    session_->changeMaze(request);
     statusBar()->showMessage(changeTiming_ == MazeChangeTiming::NextDecision
                                  ? tr("Maze edit sent: it takes effect at the next decision")
                                  : tr("Maze edit sent: it takes effect when the team begins its "

@@ -1,5 +1,6 @@
 // The main window's run controls: Start / Resume, Pause, Stop, E-STOP and its release, and the
-// resume of a recorded session, for whichever runner is in use.
+// resume of a recorded session: each goes to the session (app/run/RunSession.h), which sends it to
+// the backend that runs.
 #include "MainWindow.h"
 #include "TrialControlsPanel.h"
 
@@ -8,29 +9,21 @@
 namespace coopdyna {
 
 void MainWindow::pause() {
-    const EngineState s = onRig() ? rig_->state() : engine_.state();
-    if (s != EngineState::Running) {
+    if (session_->state() != EngineState::Running) {
         refuse(WindowCause::RefusedPause, tr("Nothing to pause: no trial is running"));
         return;
     }
-    if (onRig())
-        rig_->pause();
-    else
-        engine_.pause();
+    session_->pause();
 }
 
 void MainWindow::stop() {
-    const EngineState s = onRig() ? rig_->state() : engine_.state();
-    if (s != EngineState::Running && s != EngineState::Paused && !latched_) {
+    if (!session_->current().runGoing() && !latched_) {
         refuse(WindowCause::RefusedStop, tr("Nothing to stop: no trial is running"));
         return;
     }
     if (!confirmRunLoss(RunLoss::Stop)) return;
     stopCause_ = RunCause::OperatorStop;
-    if (onRig())
-        rig_->stop();
-    else
-        engine_.stop();
+    session_->stop();
 }
 
 void MainWindow::releaseEmergencyStop() {
@@ -44,16 +37,13 @@ void MainWindow::releaseEmergencyStop() {
                  .arg(runNumber_),
              tr("Release and go on")))
         return;
-    if (onRig())
-        rig_->releaseEmergencyStop();
-    else
-        engine_.releaseEmergencyStop();
+    session_->releaseEmergencyStop();
     statusBar()->showMessage(tr("E-STOP released: run %1 goes on").arg(runNumber_), 8000);
 }
 
 void MainWindow::acceptTrackedCells() {
-    if (!onRig()) return;
-    rig_->acceptTrackedCells();
+    if (!session_->traits().acceptsTrackedCells) return;
+    session_->acceptTrackedCells();
 }
 
 void MainWindow::startOrResume() {
@@ -71,7 +61,9 @@ void MainWindow::startOrResume() {
         recordingFailed_ = false; // the new run's own recording
         TrialSetup setup{document_.maze(), controls_->config(), sessionDirectory_};
         // `--planning auto` is the rig's: the grid executor keeps K fixed.
-        if (options_.planningAuto && onRig()) setup.config.planning = PlanningMode::Auto;
+        const BackendTraits traits = session_->traits();
+        if (options_.planningAuto && traits.planningAuto)
+            setup.config.planning = PlanningMode::Auto;
         if (const QString problem = checkTrialSetup(setup.maze, setup.config); !problem.isEmpty()) {
             reportCause(RunCause::Setup, tr("Cannot start: %1").arg(problem));
             return;
@@ -80,50 +72,35 @@ void MainWindow::startOrResume() {
         const QString key = runSignature(setup);
         if (key != lastRunSignature_) curves_->clear();
         lastRunSignature_ = key;
-        if (onRig() && setup.config.robots > rigRobotLimit()) {
+        if (setup.config.robots > traits.maxRobots) {
             reportError(WindowCause::RigMarkers, rigMarkersProblem(setup.config.robots));
             return;
         }
-        if (onRig()) {
-            if (calibrating_) cancelCalibration();
-            rig_->prepare(RigSetup{setup,
-                                   calibration_
-                                       ? std::optional<CameraGroundMap>(calibration_->groundMap())
-                                       : std::nullopt,
-                                   calibration_ ? calibrationToJson(*calibration_) : QByteArray()});
-        } else {
-            engine_.setSetup(setup);
-        }
+        if (traits.camera && calibrating_) cancelCalibration();
+        session_->prepare(RigSetup{
+            setup,
+            calibration_ ? std::optional<CameraGroundMap>(calibration_->groundMap()) : std::nullopt,
+            calibration_ ? calibrationToJson(*calibration_) : QByteArray()});
     }
-    if (onRig())
-        rig_->start();
-    else
-        engine_.start();
+    session_->start();
 }
 
 void MainWindow::resumeSession(const QString& directory) {
-    if (rig_->state() == EngineState::Running || rig_->state() == EngineState::Paused ||
-        engine_.state() == EngineState::Running || engine_.state() == EngineState::Paused ||
-        latched_) {
+    if (session_->anyRunGoing() || latched_) {
         reportCause(RunCause::Resume,
                     tr("Cannot resume %1: a run is going; stop it first").arg(directory));
         return;
     }
     if (calibrating_) cancelCalibration();
-    // The worker checks the folder and answers with sessionResumed (then the window takes the
+    // The backend checks the folder and answers with sessionResumed (then the window takes the
     // session's maze and settings) or with an error naming the file. The checkpoint's options line
-    // says which runner recorded it; an unreadable one goes to the grid worker, which names the
-    // problem.
-    if (sessionCheckpointKind(directory) == SessionKind::Rig)
-        rig_->resumeSession(directory);
-    else
-        engine_.resumeSession(directory);
+    // says which kind of run recorded it (RunSession::resumeSession).
+    session_->resumeSession(directory);
 }
 
 void MainWindow::emergencyStop() {
-    // Both: the rig's radio and supervisor at once, and the grid executor.
-    rig_->emergencyStop();
-    engine_.emergencyStop();
+    // Every backend: the rig's radio and supervisor at once, and the grid executor.
+    session_->emergencyStop();
     statusBar()->showMessage(tr("E-STOP: all robots stopped; the run is held until you release "
                                 "it (Release E-STOP…) or stop it (F8)"),
                              10000);

@@ -52,6 +52,7 @@
 #include <QUrl>
 #include <QVBoxLayout>
 #include <algorithm>
+#include <limits>
 
 namespace coopdyna {
 
@@ -63,15 +64,15 @@ QString MainWindow::rigMarkersProblem(int robots) const {
 }
 
 int MainWindow::rigRobotLimit() const {
-    return static_cast<int>(rig_->settings().markers.robots.size());
+    const RunBackend* camera = session_->camera();
+    return camera ? camera->traits().maxRobots : std::numeric_limits<int>::max();
 }
 
 // An earlier session may have left settings the rig cannot run (an 8-robot grid run, and the rig's
 // markers describe 2): the rig gets what it can run, and the operator is told what changed.
 void MainWindow::adjustRestoredSettings() {
-    if (!onRig()) return;
     ExperimentConfig c = controls_->config();
-    const int limit = rigRobotLimit();
+    const int limit = session_->traits().maxRobots;
     if (c.robots <= limit) return;
     const int saved = c.robots;
     c.robots = limit;

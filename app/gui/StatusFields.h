@@ -3,7 +3,7 @@
 // simulated rig's time scale is not 1; every field has a fixed width so that nothing jumps.
 #pragma once
 
-#include "RunCause.h"
+#include "RunCauseText.h"
 #include "TeamSnapshot.h"
 
 #include <QElapsedTimer>

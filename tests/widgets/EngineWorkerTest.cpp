@@ -1,7 +1,7 @@
 // The engine on its own thread: commands reach it, snapshots come back, E-STOP reaches the path a
 // radio connects to, a finished trial is in the session folder (written on the recorder thread),
 // and a stopped run resumes to the uninterrupted run's bytes.
-#include "TrialEngine.h"
+#include "GridBackend.h"
 #include "files/ExperimentCheckpointFile.h"
 #include "files/MazeFile.h"
 #include "files/SessionEventLog.h"
@@ -71,9 +71,9 @@ private slots:
     void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
 
     void startPauseStepStopReachTheEngine() {
-        TrialEngine engine;
-        QSignalSpy states(&engine, &TrialEngine::stateChanged);
-        QSignalSpy snapshots(&engine, &TrialEngine::snapshotReady);
+        GridBackend engine;
+        QSignalSpy states(&engine, &GridBackend::stateChanged);
+        QSignalSpy snapshots(&engine, &GridBackend::snapshotReady);
         engine.setTicksPerSecond(200);
         engine.setSetup(paperSetup());
         engine.start();
@@ -102,11 +102,11 @@ private slots:
     }
 
     void emergencyStopReachesTheRadioPathAndStopsTheRun() {
-        TrialEngine engine;
+        GridBackend engine;
         RadioStopProbe radio;
-        connect(&engine, &TrialEngine::emergencyStopRequested, &radio, &RadioStopProbe::stopAll);
-        QSignalSpy states(&engine, &TrialEngine::stateChanged);
-        QSignalSpy snapshots(&engine, &TrialEngine::snapshotReady);
+        connect(&engine, &GridBackend::emergencyStopRequested, &radio, &RadioStopProbe::stopAll);
+        QSignalSpy states(&engine, &GridBackend::stateChanged);
+        QSignalSpy snapshots(&engine, &GridBackend::snapshotReady);
         engine.setTicksPerSecond(0); // as fast as possible: the worker is busy when E-STOP comes
         TrialSetup setup = paperSetup();
         setup.config.trials = 1000;
@@ -127,9 +127,9 @@ private slots:
     }
 
     void snapshotsComeAtMostThirtyTimesASecond() {
-        TrialEngine engine;
-        QSignalSpy states(&engine, &TrialEngine::stateChanged);
-        QSignalSpy snapshots(&engine, &TrialEngine::snapshotReady);
+        GridBackend engine;
+        QSignalSpy states(&engine, &GridBackend::stateChanged);
+        QSignalSpy snapshots(&engine, &GridBackend::snapshotReady);
         engine.setTicksPerSecond(0);
         TrialSetup setup = paperSetup();
         setup.config.trials = 1000000;
@@ -145,9 +145,9 @@ private slots:
     }
 
     void aSetupThatCannotRunIsRefusedWithItsReason() {
-        TrialEngine engine;
-        QSignalSpy states(&engine, &TrialEngine::stateChanged);
-        QSignalSpy errors(&engine, &TrialEngine::errorOccurred);
+        GridBackend engine;
+        QSignalSpy states(&engine, &GridBackend::stateChanged);
+        QSignalSpy errors(&engine, &GridBackend::errorOccurred);
         TrialSetup setup = paperSetup();
         // Wall the goal in.
         const Cell g = setup.maze.goal();
@@ -167,9 +167,9 @@ private slots:
         QTemporaryDir tmp;
         QVERIFY(tmp.isValid());
         const QString dir = tmp.filePath(QStringLiteral("session"));
-        TrialEngine engine;
-        QSignalSpy states(&engine, &TrialEngine::stateChanged);
-        QSignalSpy legs(&engine, &TrialEngine::legEnded);
+        GridBackend engine;
+        QSignalSpy states(&engine, &GridBackend::stateChanged);
+        QSignalSpy legs(&engine, &GridBackend::legEnded);
         engine.setTicksPerSecond(0);
         TrialSetup setup = paperSetup(dir);
         setup.config.trials = 2;
@@ -218,8 +218,8 @@ private slots:
         QTemporaryDir tmp;
         QVERIFY(tmp.isValid());
         const QString dir = tmp.filePath(QStringLiteral("session"));
-        TrialEngine engine;
-        QSignalSpy states(&engine, &TrialEngine::stateChanged);
+        GridBackend engine;
+        QSignalSpy states(&engine, &GridBackend::stateChanged);
         engine.setTicksPerSecond(300);
         TrialSetup setup = paperSetup(dir);
         setup.config.trials = 2;
@@ -283,10 +283,10 @@ private slots:
         QFile file(blocker);
         QVERIFY(file.open(QIODevice::WriteOnly));
         file.close();
-        TrialEngine engine;
-        QSignalSpy states(&engine, &TrialEngine::stateChanged);
-        QSignalSpy errors(&engine, &TrialEngine::errorOccurred);
-        QSignalSpy legs(&engine, &TrialEngine::legEnded);
+        GridBackend engine;
+        QSignalSpy states(&engine, &GridBackend::stateChanged);
+        QSignalSpy errors(&engine, &GridBackend::errorOccurred);
+        QSignalSpy legs(&engine, &GridBackend::legEnded);
         engine.setTicksPerSecond(0);
         TrialSetup setup =
             paperSetup(blocker + QStringLiteral("/session")); // a folder inside a file
@@ -314,8 +314,8 @@ private slots:
                                  .filePath(QStringLiteral("legs.csv")));
         };
         {
-            TrialEngine engine;
-            QSignalSpy states(&engine, &TrialEngine::stateChanged);
+            GridBackend engine;
+            QSignalSpy states(&engine, &GridBackend::stateChanged);
             engine.setTicksPerSecond(0);
             engine.setSetup(setup);
             engine.start();
@@ -324,9 +324,9 @@ private slots:
         const QString dir = tmp.filePath(QStringLiteral("stopped"));
         setup.recordDirectory = dir;
         {
-            TrialEngine engine;
-            QSignalSpy states(&engine, &TrialEngine::stateChanged);
-            QSignalSpy legs(&engine, &TrialEngine::legEnded);
+            GridBackend engine;
+            QSignalSpy states(&engine, &GridBackend::stateChanged);
+            QSignalSpy legs(&engine, &GridBackend::legEnded);
             engine.setTicksPerSecond(400);
             engine.setSetup(setup);
             engine.start();
@@ -346,9 +346,9 @@ private slots:
         }
         appendBytes(QDir(dir).filePath(QStringLiteral("legs.csv")),
                     "1,2,3,forw"); // a kill's torn row
-        TrialEngine engine;
-        QSignalSpy states(&engine, &TrialEngine::stateChanged);
-        QSignalSpy resumed(&engine, &TrialEngine::sessionResumed);
+        GridBackend engine;
+        QSignalSpy states(&engine, &GridBackend::stateChanged);
+        QSignalSpy resumed(&engine, &GridBackend::sessionResumed);
         engine.setTicksPerSecond(0);
         engine.resumeSession(dir);
         QVERIFY(waitForState(states, EngineState::Finished, 30000));

@@ -2,7 +2,7 @@
 #include "GuiOptions.h"
 
 #include "NoticeBanner.h"
-#include "RunCause.h"
+#include "RunCauseText.h"
 #include "TeamSnapshot.h"
 
 #include <QSet>

@@ -2,6 +2,7 @@
 // radio) and MJPEG camera, its calibration file; frames, tracked robots and E-STOP to the radio.
 // And a real MJPEG stream (read by cv::VideoCapture over HTTP) that ends mid-trial and comes back.
 #include "ArenaView.h"
+#include "GridBackend.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
 #include "StatusFields.h"
@@ -242,7 +243,7 @@ private slots:
 
             // Issue 29 on the hardware rig: an obstacle painted in the virtual maze while the
             // robot drives takes effect at its next decision.
-            QSignalSpy applied(&window.rig(), &RigEngine::mazeChangeApplied);
+            QSignalSpy applied(&window.rig(), &RigBackend::mazeChangeApplied);
             window.findChild<QAction*>(QStringLiteral("tool-obstacles"))->trigger();
             const TeamSnapshotPtr now = window.arenaView()->team();
             const RobotSnapshot& robot = now->robots[0];
@@ -255,7 +256,7 @@ private slots:
             QVERIFY(window.document().maze().isObstacle(corner));
             QVERIFY(applied.wait(15000));
             QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->maze.isObstacle(corner), 5000);
-            QSignalSpy estop(&window.rig(), &RigEngine::emergencyStopRequested);
+            QSignalSpy estop(&window.rig(), &RigBackend::emergencyStopRequested);
             window.emergencyStop();
             QCOMPARE(estop.count(), 1);
             QCOMPARE(window.rig().state(), EngineState::EmergencyStopped);

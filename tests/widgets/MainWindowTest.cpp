@@ -6,6 +6,7 @@
 
 #include "ArenaView.h"
 #include "EmergencyStopKey.h"
+#include "GridBackend.h"
 #include "NoticeBanner.h"
 #include "StatusFields.h"
 #include "StatusRateText.h"
@@ -79,11 +80,11 @@ private slots:
         MainWindow window(options(), paperMaze(), QString());
         window.show();
         QVERIFY(QTest::qWaitForWindowExposed(&window));
-        QSignalSpy radio(&window.engine(), &TrialEngine::emergencyStopRequested);
-        QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
+        QSignalSpy radio(&window.engine(), &GridBackend::emergencyStopRequested);
+        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
         window.startOrResume();
         QVERIFY(waitForState(states, EngineState::Running));
-        QSignalSpy runs(&window.engine(), &TrialEngine::runStarted);
+        QSignalSpy runs(&window.engine(), &GridBackend::runStarted);
         QTRY_VERIFY(window.arenaView()->team() && window.arenaView()->team()->tick > 0);
         QTest::mouseClick(window.controls()->emergencyStopButton(), Qt::LeftButton);
         QCOMPARE(radio.count(), 1);
@@ -133,7 +134,7 @@ private slots:
     void onlyObstaclesAndTheGoalChangeWhileARunGoes() {
         MainWindow window(options(), paperMaze(), QString());
         window.show();
-        QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
+        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
         window.document().resize(7, 8); // before the run
         window.startOrResume();
         QVERIFY(waitForState(states, EngineState::Running));
@@ -165,7 +166,7 @@ private slots:
             if (maze.contains(neighbour(g, a))) maze.setObstacle(neighbour(g, a), true);
         MainWindow window(options(), maze, QString());
         window.show();
-        QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
+        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
         window.startOrResume();
         window.startOrResume();
         QTest::qWait(100);
@@ -223,7 +224,7 @@ private slots:
         QCOMPARE(window.arenaView()->tool(), MazeTool::Home);
         window.stop(); // nothing to stop
         QVERIFY(window.banner()->text().contains(QStringLiteral("Nothing to stop")));
-        QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
+        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
         window.startOrResume();
         QVERIFY(waitForState(states, EngineState::Running));
         QCOMPARE(status->stateText(), QStringLiteral("running"));
@@ -262,8 +263,8 @@ private slots:
         window.show();
         QVERIFY(QTest::qWaitForWindowExposed(&window));
         window.findChild<QAction*>(QStringLiteral("tool-obstacles"))->trigger();
-        QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
-        QSignalSpy applied(&window.engine(), &TrialEngine::mazeChangeApplied);
+        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
+        QSignalSpy applied(&window.engine(), &GridBackend::mazeChangeApplied);
         window.startOrResume();
         QVERIFY(waitForState(states, EngineState::Running));
         window.pause();
@@ -383,8 +384,8 @@ private slots:
         window.show();
         window.activateWindow();
         QVERIFY(QTest::qWaitForWindowActive(&window));
-        QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
-        QSignalSpy radio(&window.engine(), &TrialEngine::emergencyStopRequested);
+        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
+        QSignalSpy radio(&window.engine(), &GridBackend::emergencyStopRequested);
         // A settings editor with the keyboard when the run starts: the keyboard goes to the arena,
         // so that Esc is E-STOP in the run.
         QSpinBox* rows = nullptr;
@@ -550,7 +551,7 @@ private slots:
         ExperimentConfig c = window.controls()->config();
         c.trials = 2;
         window.controls()->setConfig(c);
-        QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
+        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
         window.startOrResume();
         // The start message names the whole folder: cut in the bar, whole in its tooltip and log.
         const QString started = QStringLiteral("Run 1 started; recording into %1").arg(o.recordDir);
@@ -685,11 +686,11 @@ private slots:
             asked << title + QStringLiteral(" | ") + text;
             return answer;
         });
-        QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
-        QSignalSpy runs(&window.engine(), &TrialEngine::runStarted);
+        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
+        QSignalSpy runs(&window.engine(), &GridBackend::runStarted);
         // The commands the window sends to the worker, counted as they are sent (synchronously).
-        QSignalSpy starts(&window.engine(), &TrialEngine::startRequested);
-        QSignalSpy stops(&window.engine(), &TrialEngine::stopRequested);
+        QSignalSpy starts(&window.engine(), &GridBackend::startRequested);
+        QSignalSpy stops(&window.engine(), &GridBackend::stopRequested);
         window.startOrResume(); // nothing to lose yet: no question
         QVERIFY(waitForState(states, EngineState::Running));
         QCOMPARE(asked.size(), 0);
@@ -770,7 +771,7 @@ private slots:
         MainWindow window(o, paperMaze(), QString());
         window.show();
         QVERIFY(QTest::qWaitForWindowExposed(&window));
-        QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
+        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
         window.startOrResume();
         QVERIFY(waitForState(states, EngineState::Running));
         QString shown;
@@ -781,7 +782,7 @@ private slots:
             shown = box->text();
             box->button(QMessageBox::Cancel)->click();
         });
-        QSignalSpy stops(&window.engine(), &TrialEngine::stopRequested);
+        QSignalSpy stops(&window.engine(), &GridBackend::stopRequested);
         window.stop();
         QVERIFY2(shown.contains(QStringLiteral("Stop run 1")), qPrintable(shown));
         QCOMPARE(stops.count(), 0);
@@ -825,7 +826,7 @@ private slots:
         QVERIFY2(window.banner()->text().contains(
                      QStringLiteral("Nothing to pause: no trial is running")),
                  qPrintable(window.banner()->text()));
-        QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
+        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
         window.startOrResume();
         QVERIFY(waitForState(states, EngineState::Running));
         QVERIFY(!window.banner()->isActive(WindowCause::RefusedPause));
@@ -865,7 +866,7 @@ private slots:
         o.grid = false;
         MainWindow window(o, paperMaze(), QString());
         window.show();
-        QVERIFY(window.onRig());
+        QVERIFY(window.session().traits().sessionKind == coopdyna::SessionKind::Rig);
         ExperimentConfig c = window.controls()->config();
         c.robots = 3;
         window.controls()->setConfig(c);
@@ -879,7 +880,7 @@ private slots:
         QCOMPARE(window.rig().state(), EngineState::Idle);
         window.controls()->setRunner(TrialControlsPanel::Runner::Grid);
         QVERIFY(!window.banner()->isActive(WindowCause::RigMarkers));
-        QSignalSpy states(&window.engine(), &TrialEngine::stateChanged);
+        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
         window.startOrResume(); // the grid has no markers
         QVERIFY(waitForState(states, EngineState::Running));
         window.stop();

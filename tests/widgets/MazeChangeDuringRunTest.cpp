@@ -3,7 +3,7 @@
 // stands (naming it, changing nothing), is one events.log line with its cells, and a session
 // killed after it resumes to the uninterrupted run's legs.csv, byte for byte, whether the change
 // is in the checkpoint or after it (replayed from events.log).
-#include "TrialEngine.h"
+#include "GridBackend.h"
 #include "files/ExperimentCheckpointFile.h"
 #include "files/MazeChangeEvent.h"
 #include "files/MazeFile.h"
@@ -59,7 +59,7 @@ bool waitForState(QSignalSpy& spy, EngineState state, int timeoutMs = 30000) {
 }
 
 // Steps the paused engine until the newest snapshot's tick is `tick`.
-bool stepTo(TrialEngine& engine, QSignalSpy& snapshots, long tick) {
+bool stepTo(GridBackend& engine, QSignalSpy& snapshots, long tick) {
     const auto now = [&] {
         return snapshots.isEmpty() ? -1L : snapshots.last().at(0).value<TeamSnapshotPtr>()->tick;
     };
@@ -95,9 +95,9 @@ private slots:
     void anEditTakesEffectAtTheNextTickAndIsRecordedWithItsCells() {
         QTemporaryDir tmp;
         const QString dir = tmp.filePath("s");
-        TrialEngine engine;
-        QSignalSpy snapshots(&engine, &TrialEngine::snapshotReady);
-        QSignalSpy applied(&engine, &TrialEngine::mazeChangeApplied);
+        GridBackend engine;
+        QSignalSpy snapshots(&engine, &GridBackend::snapshotReady);
+        QSignalSpy applied(&engine, &GridBackend::mazeChangeApplied);
         engine.setSetup(setupIn(dir));
         QVERIFY(stepTo(engine, snapshots, kChangeTick));
         engine.changeMaze({changedPaperMaze(), MazeChangeTiming::NextDecision});
@@ -119,10 +119,10 @@ private slots:
     }
 
     void anEditOnARobotsCellIsRefusedNamingTheRobotAndChangesNothing() {
-        TrialEngine engine;
-        QSignalSpy snapshots(&engine, &TrialEngine::snapshotReady);
-        QSignalSpy refused(&engine, &TrialEngine::mazeChangeRefused);
-        QSignalSpy applied(&engine, &TrialEngine::mazeChangeApplied);
+        GridBackend engine;
+        QSignalSpy snapshots(&engine, &GridBackend::snapshotReady);
+        QSignalSpy refused(&engine, &GridBackend::mazeChangeRefused);
+        QSignalSpy applied(&engine, &GridBackend::mazeChangeApplied);
         engine.setSetup(setupIn({}));
         QVERIFY(stepTo(engine, snapshots, 2));
         const TeamSnapshotPtr before = snapshots.last().at(0).value<TeamSnapshotPtr>();
@@ -147,16 +147,16 @@ private slots:
     }
 
     void aBetweenTrialsEditWaitsUntilEveryRobotHasEndedItsTrial() {
-        TrialEngine engine;
-        QSignalSpy snapshots(&engine, &TrialEngine::snapshotReady);
-        QSignalSpy states(&engine, &TrialEngine::stateChanged);
+        GridBackend engine;
+        QSignalSpy snapshots(&engine, &GridBackend::snapshotReady);
+        QSignalSpy states(&engine, &GridBackend::stateChanged);
         std::vector<LegRecord> legsBefore;
         bool appliedSeen = false;
         long appliedTick = -1;
-        connect(&engine, &TrialEngine::legEnded, this, [&](const LegRecord& l) {
+        connect(&engine, &GridBackend::legEnded, this, [&](const LegRecord& l) {
             if (!appliedSeen) legsBefore.push_back(l);
         });
-        connect(&engine, &TrialEngine::mazeChangeApplied, this, [&](long tick, const QString&) {
+        connect(&engine, &GridBackend::mazeChangeApplied, this, [&](long tick, const QString&) {
             appliedSeen = true;
             appliedTick = tick;
         });
@@ -187,8 +187,8 @@ private slots:
         const QString live = tmp.filePath("live");
         const QString killed = tmp.filePath("killed");
         {
-            TrialEngine engine;
-            QSignalSpy snapshots(&engine, &TrialEngine::snapshotReady);
+            GridBackend engine;
+            QSignalSpy snapshots(&engine, &GridBackend::snapshotReady);
             engine.setSetup(setupIn(live));
             QVERIFY(stepTo(engine, snapshots, kChangeTick));
             engine.changeMaze({changedPaperMaze(), MazeChangeTiming::NextDecision});
@@ -218,10 +218,10 @@ private slots:
         const QString live = tmp.filePath("live");
         const QString killed = tmp.filePath("killed");
         {
-            TrialEngine engine;
-            QSignalSpy snapshots(&engine, &TrialEngine::snapshotReady);
-            QSignalSpy states(&engine, &TrialEngine::stateChanged);
-            QSignalSpy legs(&engine, &TrialEngine::legEnded);
+            GridBackend engine;
+            QSignalSpy snapshots(&engine, &GridBackend::snapshotReady);
+            QSignalSpy states(&engine, &GridBackend::stateChanged);
+            QSignalSpy legs(&engine, &GridBackend::legEnded);
             engine.setTicksPerSecond(300); // slow enough to pause mid-run
             engine.setSetup(setupIn(live));
             QVERIFY(stepTo(engine, snapshots, kChangeTick));
@@ -247,9 +247,9 @@ private slots:
 private:
     // The uninterrupted run: the same change at the same tick.
     void runWhole(const QString& dir) {
-        TrialEngine engine;
-        QSignalSpy snapshots(&engine, &TrialEngine::snapshotReady);
-        QSignalSpy states(&engine, &TrialEngine::stateChanged);
+        GridBackend engine;
+        QSignalSpy snapshots(&engine, &GridBackend::snapshotReady);
+        QSignalSpy states(&engine, &GridBackend::stateChanged);
         engine.setTicksPerSecond(0);
         engine.setSetup(setupIn(dir));
         QVERIFY(stepTo(engine, snapshots, kChangeTick));
@@ -260,9 +260,9 @@ private:
     }
 
     void resumeToEnd(const QString& dir) {
-        TrialEngine engine;
-        QSignalSpy states(&engine, &TrialEngine::stateChanged);
-        QSignalSpy errors(&engine, &TrialEngine::errorOccurred);
+        GridBackend engine;
+        QSignalSpy states(&engine, &GridBackend::stateChanged);
+        QSignalSpy errors(&engine, &GridBackend::errorOccurred);
         engine.setTicksPerSecond(0);
         engine.resumeSession(dir);
         QVERIFY(waitForState(states, EngineState::Finished));

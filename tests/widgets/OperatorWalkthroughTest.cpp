@@ -8,6 +8,7 @@
 // screenshots into $COOPDYNA_SHOTS_DIR (docs/images when refreshing them).
 #include "ArenaView.h"
 #include "EmergencyStopKey.h"
+#include "GridBackend.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
 #include "StatusFields.h"

@@ -2,6 +2,7 @@
 // the team drives (issue 29), and a Stop mid-drive resumed at the decision it stopped at (issue
 // 27).
 #include "ArenaView.h"
+#include "GridBackend.h"
 #include "MainWindow.h"
 #include "files/MazeFile.h"
 #include "files/SessionEventLog.h"
@@ -25,7 +26,7 @@ Maze paperMaze() {
     return *load.maze;
 }
 
-bool waitForState(RigEngine& rig, EngineState state, int timeoutMs = 10000) {
+bool waitForState(RigBackend& rig, EngineState state, int timeoutMs = 10000) {
     return rig.state() == state || QTest::qWaitFor([&] { return rig.state() == state; }, timeoutMs);
 }
 
@@ -53,13 +54,13 @@ private slots:
     }
 
     // Issue 29 on the simulated rig: an obstacle painted while the team drives takes effect at a
-    // decision (RigEngine's hook on the rig's thread), and the arena's team has it.
+    // decision (RigBackend's hook on the rig's thread), and the arena's team has it.
     void theMazeChangesOnTheSimulatedRigWhileTheTeamDrives() {
         MainWindow window(options(), paperMaze(), QString());
         window.show();
         QVERIFY(QTest::qWaitForWindowExposed(&window));
         window.findChild<QAction*>(QStringLiteral("tool-obstacles"))->trigger();
-        QSignalSpy applied(&window.rig(), &RigEngine::mazeChangeApplied);
+        QSignalSpy applied(&window.rig(), &RigBackend::mazeChangeApplied);
         window.startOrResume();
         QVERIFY(waitForState(window.rig(), EngineState::Running));
         const auto team = [&] { return window.arenaView()->team(); };
@@ -118,7 +119,7 @@ private slots:
         }
         MainWindow window(options(), paperMaze(), QString());
         window.show();
-        QSignalSpy resumed(&window.rig(), &RigEngine::sessionResumed);
+        QSignalSpy resumed(&window.rig(), &RigBackend::sessionResumed);
         window.resumeSession(dir);
         QTRY_COMPARE_WITH_TIMEOUT(resumed.count(), 1, 10000);
         const long at = resumed.first().at(2).value<long>();

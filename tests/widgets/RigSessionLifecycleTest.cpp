@@ -1,8 +1,8 @@
-// The rig session's lifecycle (RigEngine) on a scripted rig behind rig::Rig: a Stop with every
+// The rig session's lifecycle (RigBackend) on a scripted rig behind rig::Rig: a Stop with every
 // robot in its cell is checkpointed where the run stopped and resumes there, the checkpoint counts
 // the capped legs, a resume's files are read off the UI thread, the start's checkpoint is made off
 // it too, and the legs that end between Stop and the stop's last look are recorded.
-#include "RigEngine.h"
+#include "RigBackend.h"
 #include "StationCameraPoseSource.h"
 #include "experiment/Checkpoint.h"
 #include "files/ExperimentCheckpointFile.h"
@@ -84,8 +84,8 @@ public:
 };
 
 // The scripted rig tracks nothing: three robots need only three marker entries.
-RigEngineSettings threeRobots() {
-    RigEngineSettings s;
+RigBackendSettings threeRobots() {
+    RigBackendSettings s;
     while (s.markers.robots.size() < 3)
         s.markers.robots.push_back(s.markers.robots.front());
     return s;
@@ -111,8 +111,8 @@ private slots:
         {
             auto owned = std::make_unique<ScriptedRig>();
             ScriptedRig* rig = owned.get();
-            RigEngine engine(threeRobots(), std::move(owned));
-            QSignalSpy legs(&engine, &RigEngine::legEnded);
+            RigBackend engine(threeRobots(), std::move(owned));
+            QSignalSpy legs(&engine, &RigBackend::legEnded);
             engine.prepare(RigSetup{TrialSetup{corridorMaze(), shortLegs(), dir}, {}, {}});
             engine.start();
             QCOMPARE(engine.state(), EngineState::Running);
@@ -153,9 +153,9 @@ private slots:
         // the next checkpoint counts the earlier capped legs too.
         auto owned = std::make_unique<ScriptedRig>();
         ScriptedRig* rig = owned.get();
-        RigEngine engine(threeRobots(), std::move(owned));
-        QSignalSpy resumed(&engine, &RigEngine::sessionResumed);
-        QSignalSpy errors(&engine, &RigEngine::errorOccurred);
+        RigBackend engine(threeRobots(), std::move(owned));
+        QSignalSpy resumed(&engine, &RigBackend::sessionResumed);
+        QSignalSpy errors(&engine, &RigBackend::errorOccurred);
         engine.resumeSession(dir);
         QVERIFY(resumed.isEmpty()); // not read on this thread
         QTRY_COMPARE(resumed.count(), 1);
@@ -164,7 +164,7 @@ private slots:
         QCOMPARE(engine.resumeReadThread(), QStringLiteral("resume-reader"));
         QCOMPARE(resumed.first().at(2).value<long>(), stoppedAt);
         QCOMPARE(rig->startedAt, stoppedAt);
-        QSignalSpy legs(&engine, &RigEngine::legEnded);
+        QSignalSpy legs(&engine, &RigBackend::legEnded);
         rig->decide(20);
         const long stoppedAgain = rig->supervisor->ticks();
         long cappedAfter = 0;
@@ -194,8 +194,8 @@ private slots:
         {
             auto owned = std::make_unique<ScriptedRig>();
             ScriptedRig* rig = owned.get();
-            RigEngine engine(threeRobots(), std::move(owned));
-            QSignalSpy applied(&engine, &RigEngine::mazeChangeApplied);
+            RigBackend engine(threeRobots(), std::move(owned));
+            QSignalSpy applied(&engine, &RigBackend::mazeChangeApplied);
             engine.prepare(RigSetup{TrialSetup{corridorMaze(), shortLegs(), dir}, {}, {}});
             engine.start();
             rig->decide(3);
@@ -219,8 +219,8 @@ private slots:
         }
         auto owned = std::make_unique<ScriptedRig>();
         ScriptedRig* rig = owned.get();
-        RigEngine engine(threeRobots(), std::move(owned));
-        QSignalSpy resumed(&engine, &RigEngine::sessionResumed);
+        RigBackend engine(threeRobots(), std::move(owned));
+        QSignalSpy resumed(&engine, &RigBackend::sessionResumed);
         engine.resumeSession(killed);
         QTRY_COMPARE(resumed.count(), 1);
         QCOMPARE(rig->startedAt, 0L);
@@ -245,7 +245,7 @@ private slots:
         const QString dir = tmp_.filePath(QStringLiteral("start"));
         auto owned = std::make_unique<ScriptedRig>();
         ScriptedRig* rig = owned.get();
-        RigEngine engine(threeRobots(), std::move(owned));
+        RigBackend engine(threeRobots(), std::move(owned));
         engine.prepare(RigSetup{TrialSetup{corridorMaze(), shortLegs(), dir}, {}, {}});
         engine.start();
         QCOMPARE(engine.state(), EngineState::Running);
@@ -267,8 +267,8 @@ private slots:
         auto owned = std::make_unique<ScriptedRig>();
         ScriptedRig* rig = owned.get();
         rig->lastLookLater = true;
-        RigEngine engine(threeRobots(), std::move(owned));
-        QSignalSpy legs(&engine, &RigEngine::legEnded);
+        RigBackend engine(threeRobots(), std::move(owned));
+        QSignalSpy legs(&engine, &RigBackend::legEnded);
         engine.prepare(RigSetup{TrialSetup{corridorMaze(), shortLegs(), dir}, {}, {}});
         engine.start();
         rig->decide(6);
@@ -298,7 +298,7 @@ private slots:
         const QString dir = tmp_.filePath(QStringLiteral("events"));
         auto owned = std::make_unique<ScriptedRig>();
         ScriptedRig* rig = owned.get();
-        RigEngine engine(threeRobots(), std::move(owned));
+        RigBackend engine(threeRobots(), std::move(owned));
         engine.prepare(RigSetup{TrialSetup{corridorMaze(), shortLegs(), dir}, {}, {}});
         engine.start();
         QCOMPARE(engine.state(), EngineState::Running);

@@ -6,6 +6,7 @@
 // the file. On the hardware path (coopdyna-robotsim), a resumed session drives no robot that is not
 // in its checkpoint cell, and says where it must go.
 #include "ArenaView.h"
+#include "GridBackend.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
 #include "TrialControlsPanel.h"
@@ -184,15 +185,15 @@ private slots:
         GuiOptions o = windowOptions(dir);
         o.resume = dir;
         MainWindow window(o, rigResumeMaze(), QString());
-        QSignalSpy resumed(&window.rig(), &RigEngine::sessionResumed);
+        QSignalSpy resumed(&window.rig(), &RigBackend::sessionResumed);
         TeamSnapshotPtr first;
-        connect(&window.rig(), &RigEngine::snapshotReady, this, [&](TeamSnapshotPtr s) {
+        connect(&window.rig(), &RigBackend::snapshotReady, this, [&](TeamSnapshotPtr s) {
             if (!resumed.isEmpty() && !first) first = std::move(s);
         });
         QTRY_COMPARE_WITH_TIMEOUT(resumed.count(), 1, 10000);
         QCOMPARE(resumed.first().at(1).toInt(), 1);
         QCOMPARE(resumed.first().at(2).value<long>(), reference.ticks());
-        QVERIFY(window.onRig());
+        QVERIFY(window.session().traits().sessionKind == coopdyna::SessionKind::Rig);
         QCOMPARE(window.sessionDirectory(), dir);
         QCOMPARE(window.controls()->config().seed, rigResumeConfig().seed);
         QTRY_VERIFY_WITH_TIMEOUT(first != nullptr, 5000);
@@ -290,8 +291,8 @@ private slots:
         MainWindow window(windowOptions(tmp_.filePath(QStringLiteral("elsewhere"))),
                           rigResumeMaze(), QString());
         // The rig's resume, offered the grid session.
-        QSignalSpy rigErrors(&window.rig(), &RigEngine::errorOccurred);
-        QSignalSpy rigResumed(&window.rig(), &RigEngine::sessionResumed);
+        QSignalSpy rigErrors(&window.rig(), &RigBackend::errorOccurred);
+        QSignalSpy rigResumed(&window.rig(), &RigBackend::sessionResumed);
         window.rig().resumeSession(gridDir);
         QTRY_VERIFY_WITH_TIMEOUT(!rigErrors.isEmpty(), 5000);
         const QString rigMessage = rigErrors.last().at(1).toString();
@@ -299,8 +300,8 @@ private slots:
                                      ":2:9: the checkpoint of a grid-executor session"),
                  qPrintable(rigMessage));
         // The grid's resume, offered the rig session.
-        QSignalSpy gridErrors(&window.engine(), &TrialEngine::errorOccurred);
-        QSignalSpy gridResumed(&window.engine(), &TrialEngine::sessionResumed);
+        QSignalSpy gridErrors(&window.engine(), &GridBackend::errorOccurred);
+        QSignalSpy gridResumed(&window.engine(), &GridBackend::sessionResumed);
         window.engine().resumeSession(rigDir);
         QTRY_VERIFY_WITH_TIMEOUT(!gridErrors.isEmpty(), 5000);
         const QString gridMessage = gridErrors.last().at(1).toString();
@@ -313,10 +314,10 @@ private slots:
         QCOMPARE(snapshotOf(rigDir), rigBefore);
         QCOMPARE(snapshotOf(gridDir), gridBefore);
         // The window itself routes each to its own runner: the rig session resumes on the rig.
-        QSignalSpy resumedOnRig(&window.rig(), &RigEngine::sessionResumed);
+        QSignalSpy resumedOnRig(&window.rig(), &RigBackend::sessionResumed);
         window.resumeSession(rigDir);
         QTRY_COMPARE_WITH_TIMEOUT(resumedOnRig.count(), 1, 5000);
-        QVERIFY(window.onRig());
+        QVERIFY(window.session().traits().sessionKind == coopdyna::SessionKind::Rig);
         window.stop();
     }
 
@@ -396,10 +397,10 @@ private slots:
 
         o.resume = dir;
         MainWindow window(o, *load.maze, maze);
-        QSignalSpy resumed(&window.rig(), &RigEngine::sessionResumed);
+        QSignalSpy resumed(&window.rig(), &RigBackend::sessionResumed);
         QTRY_COMPARE_WITH_TIMEOUT(resumed.count(), 1, 10000);
         QCOMPARE(window.rig().state(), EngineState::Running);
-        QVERIFY(window.onRig());
+        QVERIFY(window.session().traits().sessionKind == coopdyna::SessionKind::Rig);
         QTRY_VERIFY_WITH_TIMEOUT(trackedCell(window, side).has_value(), 15000);
         const Cell where = *trackedCell(window, side);
         QVERIFY(where != checkpointCell);

@@ -4,6 +4,7 @@
 // Over 600 lines because every slot drives the same window fixture on the simulated rig (camera,
 // calibration, faults, rates, maze edits, the recording for replay).
 #include "ArenaView.h"
+#include "GridBackend.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
 #include "RobotsTableModel.h"
@@ -44,7 +45,7 @@ Maze paperMaze() {
     return *load.maze;
 }
 
-bool waitForState(RigEngine& rig, EngineState state, int timeoutMs = 10000) {
+bool waitForState(RigBackend& rig, EngineState state, int timeoutMs = 10000) {
     return rig.state() == state || QTest::qWaitFor([&] { return rig.state() == state; }, timeoutMs);
 }
 
@@ -93,7 +94,7 @@ private slots:
                      QStringLiteral("—"));
         }
         QVERIFY(QTest::qWaitForWindowExposed(&window));
-        QVERIFY(window.onRig());
+        QVERIFY(window.session().traits().sessionKind == coopdyna::SessionKind::Rig);
         // The camera shows the arena before a run, with the overlay through the camera's
         // calibration.
         QTRY_VERIFY_WITH_TIMEOUT(!window.arenaView()->cameraFrame().isNull(), 10000);
@@ -302,7 +303,7 @@ private slots:
         window.show();
         QVERIFY(QTest::qWaitForWindowExposed(&window));
         coopdyna::testing::EventLoopProbe probe;
-        QSignalSpy estop(&window.rig(), &RigEngine::emergencyStopRequested);
+        QSignalSpy estop(&window.rig(), &RigBackend::emergencyStopRequested);
 
         // 1. The sim rig runs.
         window.startOrResume();

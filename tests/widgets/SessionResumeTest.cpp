@@ -5,6 +5,7 @@
 // naming the file, and changes nothing.
 #include "files/SessionResume.h"
 
+#include "GridBackend.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
 #include "TrialControlsPanel.h"
@@ -119,12 +120,12 @@ private slots:
         o.resume = dir;
         o.speed = 0;
         MainWindow window(o, paperMaze(), QString());
-        QSignalSpy resumed(&window.engine(), &TrialEngine::sessionResumed);
-        QSignalSpy snapshots(&window.engine(), &TrialEngine::snapshotReady);
+        QSignalSpy resumed(&window.engine(), &GridBackend::sessionResumed);
+        QSignalSpy snapshots(&window.engine(), &GridBackend::snapshotReady);
         QTRY_COMPARE_WITH_TIMEOUT(resumed.count(), 1, 10000);
         QCOMPARE(resumed.first().at(1).toInt(), 1);
         QCOMPARE(resumed.first().at(2).value<long>(), reference.ticks());
-        QVERIFY(!window.onRig());
+        QVERIFY(window.session().traits().sessionKind == coopdyna::SessionKind::Grid);
         QCOMPARE(window.sessionDirectory(), dir);
         QCOMPARE(window.controls()->config().seed, testConfig().seed);
         QCOMPARE(window.controls()->config().trials, testConfig().trials);
@@ -189,8 +190,8 @@ private slots:
             const QByteArray legsBefore = readAll(legs), eventsBefore = readAll(events),
                              cpBefore = readAll(checkpointPath);
             MainWindow window(options(QStringLiteral("elsewhere")), paperMaze(), QString());
-            QSignalSpy errors(&window.engine(), &TrialEngine::errorOccurred);
-            QSignalSpy resumed(&window.engine(), &TrialEngine::sessionResumed);
+            QSignalSpy errors(&window.engine(), &GridBackend::errorOccurred);
+            QSignalSpy resumed(&window.engine(), &GridBackend::sessionResumed);
             window.resumeSession(folder);
             QTRY_COMPARE_WITH_TIMEOUT(errors.count(), 1, 5000);
             const QString message = errors.first().at(1).toString();

@@ -13,7 +13,7 @@
 
 namespace coopdyna {
 
-enum class EngineState; // TeamSnapshot.h
+enum class EngineState; // RunState.h
 
 // An active cause and what the operator needs to know about it ("robot 2", the placement lines,
 // the camera's error): empty when the cause says it all.

@@ -1,11 +1,11 @@
 // One session's run lifecycle bookkeeping, shared by the grid executor (EngineWorker) and the rig
-// session (RigEngine): the run and trial numbers, the recorder on its own thread (legs, events,
+// session (RigBackend): the run and trial numbers, the recorder on its own thread (legs, events,
 // checkpoints written in post order), a resume read on its own thread and continued on the cut
 // legs.csv, and each cause reported once.
 #pragma once
 
 #include "RecorderThread.h"
-#include "RunCause.h"
+#include "RunCauseText.h"
 #include "TrialSetup.h"
 #include "files/SessionRecorder.h"
 
@@ -30,13 +30,13 @@ using CheckpointTextPtr = std::shared_ptr<const CheckpointText>;
 // writeCheckpoint(executor) on the calling thread.
 CheckpointTextPtr checkpointText(const GridExecutor& executor);
 
-class RunSession : public QObject {
+class RunLedger : public QObject {
     Q_OBJECT
 public:
     // Lives on the thread of its owner (the UI thread for the rig, the engine thread for the
     // grid); every call comes from there.
-    explicit RunSession(SessionKind kind, QObject* parent = nullptr);
-    ~RunSession() override; // waits for a resume being read; writes what is posted
+    explicit RunLedger(SessionKind kind, QObject* parent = nullptr);
+    ~RunLedger() override; // waits for a resume being read; writes what is posted
 
     int run() const { return run_; }
     // Which trial of the run this is (each stop moves it on): what an engine's thread queued for

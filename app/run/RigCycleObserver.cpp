@@ -1,7 +1,7 @@
-// RigEngine's side of the rig's reports, for either rig: camera and radio causes (each reported
+// RigBackend's side of the rig's reports, for either rig: camera and radio causes (each reported
 // once), legs to the recorder, and the cycle observer that makes snapshots and checkpoints on the
 // rig's thread.
-#include "RigEngine.h"
+#include "RigBackend.h"
 #include "RigSnapshot.h"
 #include "rig/RigRecording.h"
 
@@ -10,9 +10,9 @@
 
 namespace coopdyna {
 
-void RigEngine::connectRig() {
+void RigBackend::connectRig() {
     rig::Rig* rig = rig_.get();
-    connect(rig, &rig::Rig::displayFrame, this, &RigEngine::onFrame);
+    connect(rig, &rig::Rig::displayFrame, this, &RigBackend::onFrame);
     connect(rig, &rig::Rig::posesPerSecond, this,
             [this](const QList<double>& rates) { posesPerSecond_ = rates; });
     connect(rig, &rig::Rig::cameraFps, this, [this](double fps) { cameraFps_ = fps; });
@@ -49,7 +49,7 @@ void RigEngine::connectRig() {
         checkpointDue_->store(true);
         emit legEnded(leg);
     });
-    connect(rig, &rig::Rig::pauseChanged, this, &RigEngine::onPause);
+    connect(rig, &rig::Rig::pauseChanged, this, &RigBackend::onPause);
     connect(rig, &rig::Rig::trialRefused, this, [this](const QString& message) {
         emit errorOccurred(RunCause::Setup, tr("Cannot run on the rig: %1").arg(message));
         if (!trialActive_) return; // the preview's
@@ -74,7 +74,7 @@ void RigEngine::connectRig() {
 }
 
 // A copy of the newest frame, for display only (the tracker has it already on the rig's thread).
-void RigEngine::onFrame(const VideoFrame& frame, double trackingMs) {
+void RigBackend::onFrame(const VideoFrame& frame, double trackingMs) {
     rig_->displayFrameTaken();
     trackingMs_ = trackingMs;
     lastFrameClock_.start();
@@ -94,7 +94,7 @@ void RigEngine::onFrame(const VideoFrame& frame, double trackingMs) {
 // Recorded here; the window lists every fault from the snapshots. The camera is inferred: a
 // "tracking lost" while no frame has reached the UI for as long as the poses have been stale is
 // the camera's, whichever of this pause and the camera's own report comes first.
-void RigEngine::onPause(rig::PauseCause cause) {
+void RigBackend::onPause(rig::PauseCause cause) {
     if (!trialActive_) return;
     if (cause == rig::PauseCause::TrackingLost && !sim_ &&
         (cameraDown_ || !lastFrameClock_.isValid() || lastFrameClock_.elapsed() > 400)) {
@@ -118,7 +118,7 @@ void RigEngine::onPause(rig::PauseCause cause) {
                                 : tr("rig resumed")));
 }
 
-void RigEngine::publish(const std::shared_ptr<TeamSnapshot>& snap, long trial) {
+void RigBackend::publish(const std::shared_ptr<TeamSnapshot>& snap, long trial) {
     if (trial != session_->trial()) return; // an earlier trial's, queued before its stop
     // The camera's rates are known on this (the UI) thread.
     snap->cameraFps = cameraDown_ ? 0.0 : cameraFps_;
@@ -140,7 +140,7 @@ void RigEngine::publish(const std::shared_ptr<TeamSnapshot>& snap, long trial) {
 }
 
 // On the rig's thread after every control cycle (and, on the simulated rig, every preview frame).
-rig::RigTrialRunnerSettings RigEngine::observer(bool recording) {
+rig::RigTrialRunnerSettings RigBackend::observer(bool recording) {
     struct Gate {
         QElapsedTimer clock;
         qint64 last = -1000;

@@ -62,10 +62,10 @@ QString checkRunChange(const Maze& current, const Maze& next,
 
 EngineWorker::EngineWorker(std::shared_ptr<std::atomic<bool>> abort, QObject* parent)
     : QObject(parent), abort_(std::move(abort)), timer_(new QTimer(this)),
-      session_(new RunSession(SessionKind::Grid, this)) {
+      session_(new RunLedger(SessionKind::Grid, this)) {
     timer_->setTimerType(Qt::PreciseTimer);
     connect(timer_, &QTimer::timeout, this, &EngineWorker::onTimer);
-    connect(session_, &RunSession::errorOccurred, this, &EngineWorker::errorOccurred);
+    connect(session_, &RunLedger::errorOccurred, this, &EngineWorker::errorOccurred);
 }
 
 EngineWorker::~EngineWorker() {
@@ -155,7 +155,7 @@ void EngineWorker::attachExecutor() {
 // As `coopdyna-cli experiment --checkpoint`, after whole ticks only (a leg's callback comes
 // mid-tick), counting the legs.csv rows posted before it; but after a tick in which a leg ended at
 // most once a second: a big team's checkpoint is megabytes (64x64, 16 robots: 4.3 MB, ~43 ms), and
-// a leg ends every few ticks. Always at the start of a run (RunSession::beginRun), on pause, stop,
+// a leg ends every few ticks. Always at the start of a run (RunLedger::beginRun), on pause, stop,
 // E-STOP and at the end. The text is made here, between ticks; the recorder thread writes it.
 // Rows after the checkpoint are cut on --resume and written again (the run is deterministic).
 void EngineWorker::checkpoint(bool force) {

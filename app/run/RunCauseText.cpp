@@ -1,4 +1,4 @@
-#include "RunCause.h"
+#include "RunCauseText.h"
 
 #include "TeamSnapshot.h"
 

@@ -14,7 +14,7 @@
 
 namespace coopdyna {
 
-struct RigEngineSettings {
+struct RigBackendSettings {
     bool hardware = false;
     QString camera; // hardware: device number, /dev/video*, file or URL
     QString serial; // hardware: the radio's serial port

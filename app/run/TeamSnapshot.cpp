@@ -8,24 +8,6 @@
 
 namespace coopdyna {
 
-const char* engineStateName(EngineState state) {
-    switch (state) {
-    case EngineState::Idle:
-        return "ready";
-    case EngineState::Running:
-        return "running";
-    case EngineState::Paused:
-        return "paused";
-    case EngineState::Finished:
-        return "finished";
-    case EngineState::Stopped:
-        return "stopped";
-    case EngineState::EmergencyStopped:
-        return "E-STOP";
-    }
-    return "?";
-}
-
 bool TeamSnapshot::holds(RunCause cause) const {
     return std::any_of(faults.begin(), faults.end(),
                        [cause](const RunCauseNotice& f) { return f.cause == cause; });

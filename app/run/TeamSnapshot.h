@@ -2,7 +2,8 @@
 // (copy-on-publish).
 #pragma once
 
-#include "RunCause.h"
+#include "RunCauseText.h"
+#include "RunState.h"
 #include "experiment/ExperimentConfig.h"
 #include "geometry/GroundPose.h"
 #include "grid/Maze.h"
@@ -16,11 +17,6 @@
 #include <vector>
 
 namespace coopdyna {
-
-// What the engine worker is doing.
-enum class EngineState { Idle, Running, Paused, Finished, Stopped, EmergencyStopped };
-
-const char* engineStateName(EngineState state);
 
 // No arrow in a cell: all four policy values are <= 0 (paper, Figure 1).
 inline constexpr std::int8_t kNoArrow = -1;
@@ -111,5 +107,4 @@ using TeamSnapshotPtr = std::shared_ptr<const TeamSnapshot>;
 
 } // namespace coopdyna
 
-Q_DECLARE_METATYPE(coopdyna::EngineState)
 Q_DECLARE_METATYPE(coopdyna::TeamSnapshotPtr)

@@ -2,13 +2,14 @@
 // in-process simulated rig (the default) or the hardware rig (camera, tracker, serial radio) by
 // options, with one run lifecycle for both: start, pause, stop, E-STOP, resume from a checkpoint,
 // the session recording and its checkpoints (on the recorder thread), each cause reported once
-// (the session's bookkeeping is a RunSession, as the grid executor's).
+// (the session's bookkeeping is a RunLedger, as the grid executor's).
 #pragma once
 
 #include "MazeChangeSchedule.h"
 #include "RigSetup.h"
-#include "RunCause.h"
-#include "RunSession.h"
+#include "RunBackend.h"
+#include "RunCauseText.h"
+#include "RunLedger.h"
 #include "TeamSnapshot.h"
 #include "files/SessionEventLog.h"
 #include "rig/Rig.h"
@@ -32,52 +33,58 @@ class HardwareRig;
 class SimulatedStationRig;
 struct SessionResume;
 
-class RigEngine : public QObject {
+class RigBackend : public RunBackend {
     Q_OBJECT
 public:
     // Hardware: the camera starts at once (the operator sees it, and can calibrate, before a run).
-    explicit RigEngine(RigEngineSettings settings, QObject* parent = nullptr);
+    explicit RigBackend(RigBackendSettings settings, QObject* parent = nullptr);
     // On a rig of the caller's (tests: a scripted rig); `settings` for the rest.
-    RigEngine(RigEngineSettings settings, std::unique_ptr<rig::Rig> rig, QObject* parent = nullptr);
-    ~RigEngine() override; // stops the robots and waits for the threads; never terminate()
+    RigBackend(RigBackendSettings settings, std::unique_ptr<rig::Rig> rig,
+               QObject* parent = nullptr);
+    ~RigBackend() override; // stops the robots and waits for the threads; never terminate()
 
-    const RigEngineSettings& settings() const { return settings_; }
+    const RigBackendSettings& settings() const { return settings_; }
     bool hardware() const { return settings_.hardware; }
-    EngineState state() const { return state_; }
+    EngineState state() const override { return state_; }
+    BackendTraits traits() const override;
 
     // The simulated rig shows the arena with the robots at their homes (after a run they stay
     // where they stopped until the arena or the team changes).
-    void prepare(const RigSetup& setup);
-    void start();
+    void prepare(const RigSetup& setup) override;
+    // The same as prepare: the simulated rig shows the arena before a run.
+    void preview(const RigSetup& setup) override { prepare(setup); }
+    void start() override;
     // The simulated rig freezes with the trial; the hardware rig holds every robot where it
     // stands (stop frames) and goes on from there on Start (issue 27). A rig that can do neither
     // (Rig::canPause false) stops the run.
-    void pause();
+    void pause() override;
     // Returns at once on either rig (hardware: the runner and the radio link end on the rig's
     // teardown thread). Checkpointed when every robot stands in its cell, so Resume goes on there.
-    void stop();
+    void stop() override;
     // Latches while a trial goes (the run is held); releaseEmergencyStop continues that run,
     // Stop ends it.
-    void emergencyStop();
-    void releaseEmergencyStop();
-    bool emergencyStopLatched() const { return latched_; }
+    void emergencyStop() override;
+    void releaseEmergencyStop() override;
+    bool emergencyStopLatched() const override { return latched_; }
     void setTimeScale(double timeScale);
+    // The time scale (the hardware rig runs in real time: ignored there).
+    void setSpeed(double timeScale) override { setTimeScale(timeScale); }
     // The operator's edit of the world during a run (issue 29): applied on the rig's thread right
     // before a decision, when every robot stands in its cell (MazeChangeSchedule, checkRunChange
     // against the team there); mazeChangeApplied and an events.log line, or mazeChangeRefused.
-    void changeMaze(const MazeChangeRequest& request);
+    void changeMaze(const MazeChangeRequest& request) override;
     // Recovery in place (issue 27): while the trial waits for the robots to be placed, the agents
     // go on from where the camera sees them (RigTrialSupervisor::acceptTrackedCells): an
     // events.log line and placementAccepted, or errorOccurred(Placement, why).
-    void acceptTrackedCells();
-    void setCalibration(const CameraGroundMap& imageToGround);
+    void acceptTrackedCells() override;
+    void setCalibration(const CameraGroundMap& imageToGround) override;
     void setCameraGone(bool gone);                     // simulated rig only (drill)
     void setLinkCut(bool cut);                         // simulated rig only (drill)
     void setTrackingDropout(int robot, int keepOneIn); // simulated rig only (drill)
     // Continues a recorded rig session from its checkpoint (the files are read on a worker thread;
     // simulated: every robot placed in its checkpoint cell; hardware: no robot drives until every
     // one is in it). sessionResumed, or an error.
-    void resumeSession(const QString& directory);
+    void resumeSession(const QString& directory) override;
     // Blocks until the recorder has written everything posted so far (tests, shutdown).
     void flushRecording();
     // The hardware rig's devices (tests, benchmarks), or nullptr on the simulated rig.
@@ -85,21 +92,7 @@ public:
     // The thread that read the last resumed session's files (tests).
     QString resumeReadThread() const { return session_->resumeReadThread(); }
     // The session's bookkeeping (tests: which threads wrote, and made the checkpoint texts).
-    RunSession& session() { return *session_; }
-
-signals:
-    void emergencyStopRequested(); // synchronous, on the UI thread
-    void stateChanged(coopdyna::EngineState state);
-    void snapshotReady(coopdyna::TeamSnapshotPtr snapshot);
-    void frameReady(const QImage& frame);
-    void legEnded(coopdyna::LegRecord leg);
-    void runStarted(int run, QString sessionDirectory);
-    void sessionResumed(coopdyna::TrialSetup setup, int run, long tick);
-    void errorOccurred(coopdyna::RunCause cause, QString message);
-    void causeCleared(coopdyna::RunCause cause);
-    void mazeChangeRefused(QString why, coopdyna::Maze running);
-    void mazeChangeApplied(long decision, QString text);
-    void placementAccepted(QStringList moved);
+    RunLedger& session() { return *session_; }
 
 private:
     void connectRig();
@@ -129,7 +122,7 @@ private:
     // the team's checkpoint text kept as the last decision boundary (BoundaryCheckpoint).
     void attachBeforeDecision(rig::RigTrialSupervisor& supervisor, const SessionResume* resume);
 
-    RigEngineSettings settings_;
+    RigBackendSettings settings_;
     // The edits waiting for their decision, shared with the rig's thread.
     struct LockedMazeChanges {
         std::mutex mutex;
@@ -155,7 +148,7 @@ private:
     // The run and trial numbers, the recorder thread, the resume reader, the causes reported.
     // Which trial: what the rig thread queued for an earlier (stopped) trial is dropped (a
     // checkpoint still queued goes with the leg rows queued before it).
-    RunSession* session_; // a child
+    RunLedger* session_; // a child
     // Set on this thread when a leg ended; the rig thread's cycle then checkpoints between steps.
     std::shared_ptr<std::atomic<bool>> checkpointDue_ = std::make_shared<std::atomic<bool>>(false);
     bool trialActive_ = false;

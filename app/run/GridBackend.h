@@ -1,9 +1,10 @@
-// The UI thread's handle on the engine: owns the engine thread and its worker, forwards commands
-// queued, and routes E-STOP at once to everything connected to `emergencyStopRequested` (the
-// radio).
+// The grid executor as a run backend: owns the engine thread and its worker (EngineWorker),
+// forwards commands queued, and routes E-STOP at once to everything connected to
+// `emergencyStopRequested`.
 #pragma once
 
 #include "EngineWorker.h"
+#include "RunBackend.h"
 
 #include <QObject>
 #include <QThread>
@@ -12,15 +13,19 @@
 
 namespace coopdyna {
 
-class TrialEngine : public QObject {
+class GridBackend : public RunBackend {
     Q_OBJECT
 public:
-    explicit TrialEngine(QObject* parent = nullptr);
-    ~TrialEngine() override; // stops the run and waits for the thread; never terminate()
+    explicit GridBackend(QObject* parent = nullptr);
+    ~GridBackend() override; // stops the run and waits for the thread; never terminate()
 
-    EngineState state() const { return state_; }
+    BackendTraits traits() const override;
+    EngineState state() const override { return state_; }
     // The last E-STOP holds a run (EngineWorker latches it when a run was going or paused).
-    bool emergencyStopLatched() const { return latched_; }
+    bool emergencyStopLatched() const override { return latched_; }
+    // The trial part of `setup` (setSetup); a grid run has no camera.
+    void prepare(const RigSetup& setup) override { setSetup(setup.trial); }
+    void setSpeed(double ticksPerSecond) override { setTicksPerSecond(ticksPerSecond); }
     // Tests: the threads that wrote the session's files (the recorder's), and those the checkpoint
     // texts were made on, in order (asked on the engine thread).
     QStringList recordingThreads();
@@ -30,32 +35,22 @@ public:
 
 public slots:
     void setSetup(const coopdyna::TrialSetup& setup);
-    void start();
-    void pause();
-    void step();
-    void stop();
+    void start() override;
+    void pause() override;
+    void step() override;
+    void stop() override;
     void setTicksPerSecond(double ticksPerSecond);
     // Continues a recorded session from its checkpoint (EngineWorker::resumeSession).
-    void resumeSession(const QString& sessionDirectory);
+    void resumeSession(const QString& sessionDirectory) override;
     // The operator's edit of the world during a run (EngineWorker::changeMaze).
-    void changeMaze(const coopdyna::MazeChangeRequest& request);
+    void changeMaze(const coopdyna::MazeChangeRequest& request) override;
     // Emits emergencyStopRequested() synchronously (a radio facade connected to it sends its stop
     // frames without waiting for the engine), aborts the current batch of ticks and stops the run.
-    void emergencyStop();
+    void emergencyStop() override;
     // A latched E-STOP's deliberate release: the held run goes on (EngineWorker).
-    void releaseEmergencyStop();
+    void releaseEmergencyStop() override;
 
 signals:
-    void emergencyStopRequested();
-    void stateChanged(coopdyna::EngineState state);
-    void snapshotReady(coopdyna::TeamSnapshotPtr snapshot);
-    void legEnded(coopdyna::LegRecord leg);
-    void runStarted(int run, QString sessionDirectory);
-    void errorOccurred(coopdyna::RunCause cause, QString message);
-    void sessionResumed(coopdyna::TrialSetup setup, int run, long tick);
-    void mazeChangeRefused(QString why, coopdyna::Maze running);
-    void mazeChangeApplied(long tick, QString text);
-
     // To the worker (queued).
     void setupRequested(coopdyna::TrialSetup setup);
     void startRequested();

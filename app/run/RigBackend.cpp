@@ -1,4 +1,4 @@
-#include "RigEngine.h"
+#include "RigBackend.h"
 
 #include "RigSnapshot.h"
 #include "SimulatedStationRig.h"
@@ -15,10 +15,10 @@ Q_LOGGING_CATEGORY(lcRigSession, "coopdyna.gui.rig")
 
 namespace coopdyna {
 
-RigEngine::RigEngine(RigEngineSettings settings, QObject* parent)
-    : QObject(parent), settings_(std::move(settings)),
-      session_(new RunSession(SessionKind::Rig, this)), timeScale_(settings_.timeScale) {
-    connect(session_, &RunSession::errorOccurred, this, &RigEngine::errorOccurred);
+RigBackend::RigBackend(RigBackendSettings settings, QObject* parent)
+    : RunBackend(parent), settings_(std::move(settings)),
+      session_(new RunLedger(SessionKind::Rig, this)), timeScale_(settings_.timeScale) {
+    connect(session_, &RunLedger::errorOccurred, this, &RigBackend::errorOccurred);
     qRegisterMetaType<RigSetup>();
     qRegisterMetaType<EngineState>();
     qRegisterMetaType<TeamSnapshotPtr>();
@@ -47,10 +47,10 @@ RigEngine::RigEngine(RigEngineSettings settings, QObject* parent)
     connectRig();
 }
 
-RigEngine::RigEngine(RigEngineSettings settings, std::unique_ptr<rig::Rig> rig, QObject* parent)
-    : QObject(parent), settings_(std::move(settings)), rig_(std::move(rig)),
-      session_(new RunSession(SessionKind::Rig, this)) {
-    connect(session_, &RunSession::errorOccurred, this, &RigEngine::errorOccurred);
+RigBackend::RigBackend(RigBackendSettings settings, std::unique_ptr<rig::Rig> rig, QObject* parent)
+    : RunBackend(parent), settings_(std::move(settings)), rig_(std::move(rig)),
+      session_(new RunLedger(SessionKind::Rig, this)) {
+    connect(session_, &RunLedger::errorOccurred, this, &RigBackend::errorOccurred);
     qRegisterMetaType<EngineState>();
     qRegisterMetaType<TeamSnapshotPtr>();
     qRegisterMetaType<LegRecord>();
@@ -58,7 +58,7 @@ RigEngine::RigEngine(RigEngineSettings settings, std::unique_ptr<rig::Rig> rig, 
     connectRig();
 }
 
-RigEngine::~RigEngine() {
+RigBackend::~RigBackend() {
     blockSignals(true); // the window that listens is being destroyed
     session_->blockSignals(true);
     if (state_ == EngineState::Running || state_ == EngineState::Paused) stop();
@@ -71,11 +71,27 @@ RigEngine::~RigEngine() {
     session_->close();
 }
 
-rig::HardwareRig* RigEngine::hardwareRig() const {
+BackendTraits RigBackend::traits() const {
+    BackendTraits t;
+    t.title = settings_.hardware ? tr("hardware rig") : tr("simulated rig");
+    if (settings_.hardware)
+        t.devices = tr("camera %1, radio %2").arg(settings_.camera, settings_.serial);
+    t.sessionKind = SessionKind::Rig;
+    t.pointName = QStringLiteral("decision");
+    t.speed = settings_.hardware ? BackendTraits::Speed::RealTime : BackendTraits::Speed::TimeScale;
+    t.camera = true;
+    t.simulatedCamera = !settings_.hardware;
+    t.acceptsTrackedCells = true;
+    t.planningAuto = true;
+    t.maxRobots = static_cast<int>(settings_.markers.robots.size());
+    return t;
+}
+
+rig::HardwareRig* RigBackend::hardwareRig() const {
     return qobject_cast<rig::HardwareRig*>(rig_.get());
 }
 
-void RigEngine::setState(EngineState state) {
+void RigBackend::setState(EngineState state) {
     if (state == state_) return;
     state_ = state;
     shownState_->store(state);
@@ -83,11 +99,11 @@ void RigEngine::setState(EngineState state) {
     emit stateChanged(state);
 }
 
-void RigEngine::flushRecording() {
+void RigBackend::flushRecording() {
     session_->flush();
 }
 
-void RigEngine::prepare(const RigSetup& setup) {
+void RigBackend::prepare(const RigSetup& setup) {
     if (state_ == EngineState::Running || state_ == EngineState::Paused) return;
     const bool same = setup_ && setup_->trial.maze == setup.trial.maze &&
                       setup_->trial.config.robots == setup.trial.config.robots;
@@ -107,7 +123,7 @@ void RigEngine::prepare(const RigSetup& setup) {
     }
 }
 
-void RigEngine::start() {
+void RigBackend::start() {
     if (state_ == EngineState::Running || latched_) return; // a latched E-STOP is released only
     if (state_ == EngineState::Paused && rig_->canPause()) {
         rig_->setPaused(false);
@@ -118,7 +134,7 @@ void RigEngine::start() {
     startTrial(nullptr);
 }
 
-void RigEngine::pause() {
+void RigBackend::pause() {
     if (state_ != EngineState::Running) return;
     if (!rig_->canPause()) { // a rig that can neither freeze nor hold its robots: Pause stops
         stopTrial(RunCause::HardwarePause);
@@ -128,14 +144,14 @@ void RigEngine::pause() {
     setState(EngineState::Paused);
 }
 
-void RigEngine::stop() {
+void RigBackend::stop() {
     if (state_ != EngineState::Running && state_ != EngineState::Paused && !latched_) return;
     latched_ = false;
     stopTrial(RunCause::OperatorStop);
     setState(EngineState::Stopped);
 }
 
-void RigEngine::emergencyStop() {
+void RigBackend::emergencyStop() {
     emit emergencyStopRequested();
     // Straight to the radio thread (stop frames to all robots) and to the supervisor.
     rig_->setEmergencyStop(true);
@@ -153,7 +169,7 @@ void RigEngine::emergencyStop() {
     setState(EngineState::EmergencyStopped);
 }
 
-void RigEngine::releaseEmergencyStop() {
+void RigBackend::releaseEmergencyStop() {
     if (state_ != EngineState::EmergencyStopped) return;
     rig_->setEmergencyStop(false); // the radio sends commands again, the supervisor goes on
     if (!latched_) return setState(stateBeforeStop_);
@@ -163,33 +179,33 @@ void RigEngine::releaseEmergencyStop() {
     setState(EngineState::Running);
 }
 
-void RigEngine::setTimeScale(double timeScale) {
+void RigBackend::setTimeScale(double timeScale) {
     if (!sim_) return;
     timeScale_ = std::clamp(timeScale, 0.01, 100.0);
     rig_->setTimeScale(timeScale_);
 }
 
-void RigEngine::setCalibration(const CameraGroundMap& h) {
+void RigBackend::setCalibration(const CameraGroundMap& h) {
     if (setup_) setup_->calibration = h;
     rig_->setCalibration(h);
 }
 
-void RigEngine::setCameraGone(bool gone) {
+void RigBackend::setCameraGone(bool gone) {
     if (sim_) sim_->setCameraGone(gone);
 }
 
-void RigEngine::setLinkCut(bool cut) {
+void RigBackend::setLinkCut(bool cut) {
     if (sim_) sim_->setLinkCut(cut);
 }
 
-void RigEngine::setTrackingDropout(int robot, int keepOneIn) {
+void RigBackend::setTrackingDropout(int robot, int keepOneIn) {
     if (sim_) sim_->setTrackingDropout(robot, keepOneIn);
 }
 
 // On the rig's thread once the robots have stop: the decision the trial ended at, and a checkpoint
 // when no drive is active (mid-drive the previous checkpoint stands).
-std::function<void(const rig::RigTrialSupervisor&)> RigEngine::lastLook(SessionEventType type,
-                                                                        RunCause cause) {
+std::function<void(const rig::RigTrialSupervisor&)> RigBackend::lastLook(SessionEventType type,
+                                                                         RunCause cause) {
     return [this, type, cause, run = session_->run(), trial = session_->trial(),
             recording = session_->recording(),
             boundary = boundary_](const rig::RigTrialSupervisor& s) {
@@ -224,14 +240,14 @@ std::function<void(const rig::RigTrialSupervisor&)> RigEngine::lastLook(SessionE
 
 // Ends the trial without waiting: the rig stops the robots on its own threads. What the rig thread
 // still queues for it is dropped (snapshots, checkpoints: the trial moves on), but its last look.
-void RigEngine::stopTrial(std::optional<RunCause> cause) {
+void RigBackend::stopTrial(std::optional<RunCause> cause) {
     trialActive_ = false;
     rig_->stopTrial(cause ? lastLook(SessionEventType::Stopped, *cause)
                           : std::function<void(const rig::RigTrialSupervisor&)>{});
     session_->nextTrial();
 }
 
-void RigEngine::changeMaze(const MazeChangeRequest& request) {
+void RigBackend::changeMaze(const MazeChangeRequest& request) {
     if (!trialActive_) {
         emit mazeChangeRefused(tr("no run is going"), request.maze);
         return;
@@ -240,7 +256,7 @@ void RigEngine::changeMaze(const MazeChangeRequest& request) {
     changes_->schedule.request(request, std::nullopt);
 }
 
-void RigEngine::acceptTrackedCells() {
+void RigBackend::acceptTrackedCells() {
     if (!trialActive_) {
         emit errorOccurred(RunCause::Placement, tr("No trial waits for its robots"));
         return;
@@ -276,8 +292,8 @@ void RigEngine::acceptTrackedCells() {
     });
 }
 
-void RigEngine::attachBeforeDecision(rig::RigTrialSupervisor& supervisor,
-                                     const SessionResume* resume) {
+void RigBackend::attachBeforeDecision(rig::RigTrialSupervisor& supervisor,
+                                      const SessionResume* resume) {
     {
         const std::lock_guard lock(changes_->mutex);
         changes_->schedule.clear();
@@ -323,7 +339,7 @@ void RigEngine::attachBeforeDecision(rig::RigTrialSupervisor& supervisor,
     };
 }
 
-void RigEngine::resumeSession(const QString& directory) {
+void RigBackend::resumeSession(const QString& directory) {
     if (state_ == EngineState::Running || state_ == EngineState::Paused) {
         emit errorOccurred(RunCause::Resume,
                            tr("Cannot resume %1: a run is going; stop it first").arg(directory));
@@ -339,8 +355,8 @@ void RigEngine::resumeSession(const QString& directory) {
                            tr("Cannot resume %1: a resume is being read").arg(directory));
 }
 
-void RigEngine::finishResume(const QString& directory, std::shared_ptr<SessionResume> resume,
-                             const QString& error) {
+void RigBackend::finishResume(const QString& directory, std::shared_ptr<SessionResume> resume,
+                              const QString& error) {
     if (!resume) {
         emit errorOccurred(RunCause::Resume, tr("Cannot resume: %1").arg(error));
         return;
@@ -362,7 +378,7 @@ void RigEngine::finishResume(const QString& directory, std::shared_ptr<SessionRe
 
 // The supervisor on the rig's thread; its cycle observer publishes snapshots at most 30 times a
 // second and checkpoints between steps.
-void RigEngine::startTrial(const SessionResume* resume) {
+void RigBackend::startTrial(const SessionResume* resume) {
     if (state_ == EngineState::Running) return;
     if (!setup_) {
         emit errorOccurred(RunCause::Setup,

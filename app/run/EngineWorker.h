@@ -1,11 +1,11 @@
 // Runs the grid executor on the engine thread: start / pause / step / stop / E-STOP, a tick rate,
 // immutable snapshots for the UI at most 30 times a second; the session (run numbers, recording on
-// the recorder thread, checkpoints, resume, causes reported once) is a RunSession, as the rig's.
+// the recorder thread, checkpoints, resume, causes reported once) is a RunLedger, as the rig's.
 #pragma once
 
 #include "MazeChangeSchedule.h"
-#include "RunCause.h"
-#include "RunSession.h"
+#include "RunCauseText.h"
+#include "RunLedger.h"
 #include "TeamSnapshot.h"
 #include "TrialSetup.h"
 #include "replay/RunRecording.h"
@@ -55,7 +55,7 @@ public slots:
 
 public:
     // Tests, from any thread once the engine is idle: the session's recording threads.
-    RunSession& session() { return *session_; }
+    RunLedger& session() { return *session_; }
 
 signals:
     void stateChanged(coopdyna::EngineState state);
@@ -105,7 +105,7 @@ private:
     std::unique_ptr<replay::RunRecording> recording_; // executor_'s observer while recorded
     // The operator's edit waiting for its point, and a resumed session's recorded changes.
     MazeChangeSchedule changes_;
-    RunSession* session_;         // a child: it moves to the engine thread with the worker
+    RunLedger* session_;          // a child: it moves to the engine thread with the worker
     bool legEndedInTick_ = false; // a checkpoint may follow a tick in which a leg ended
     QElapsedTimer checkpointClock_;
     std::vector<double> headings_;

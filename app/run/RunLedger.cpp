@@ -1,4 +1,4 @@
-#include "RunSession.h"
+#include "RunLedger.h"
 
 #include "RecorderThread.h"
 #include "experiment/Checkpoint.h"
@@ -17,22 +17,22 @@ CheckpointTextPtr checkpointText(const GridExecutor& executor) {
         CheckpointText{writeCheckpoint(executor), QThread::currentThread()->objectName()});
 }
 
-RunSession::RunSession(SessionKind kind, QObject* parent) : QObject(parent), kind_(kind) {}
+RunLedger::RunLedger(SessionKind kind, QObject* parent) : QObject(parent), kind_(kind) {}
 
-RunSession::~RunSession() {
+RunLedger::~RunLedger() {
     if (resumeReader_) resumeReader_->wait();
     close();
 }
 
-QString RunSession::directory() const {
+QString RunLedger::directory() const {
     return recorder_ ? recorder_->directory() : QString();
 }
 
-void RunSession::close() {
+void RunLedger::close() {
     recorder_.reset(); // RecorderThread's destructor writes what is queued
 }
 
-void RunSession::openRecorder(const QString& directory) {
+void RunLedger::openRecorder(const QString& directory) {
     if (directory.isEmpty()) {
         recorder_.reset();
         return;
@@ -44,7 +44,7 @@ void RunSession::openRecorder(const QString& directory) {
     });
 }
 
-void RunSession::beginRun(const TrialSetup& setup, std::function<QString(SessionRecorder&)> more) {
+void RunLedger::beginRun(const TrialSetup& setup, std::function<QString(SessionRecorder&)> more) {
     ++run_;
     reported_.clear();
     config_ = setup.config;
@@ -66,7 +66,7 @@ void RunSession::beginRun(const TrialSetup& setup, std::function<QString(Session
     });
 }
 
-QString RunSession::continueRun(const SessionResume& resume, const SessionEvent& event) {
+QString RunLedger::continueRun(const SessionResume& resume, const SessionEvent& event) {
     // The recorder of this folder writes what it still has before legs.csv is cut under it.
     if (recorder_ && recorder_->directory() == resume.directory) recorder_.reset();
     try {
@@ -86,8 +86,8 @@ QString RunSession::continueRun(const SessionResume& resume, const SessionEvent&
     return {};
 }
 
-bool RunSession::readResume(const QString& directory,
-                            std::function<void(std::shared_ptr<SessionResume>, QString)> done) {
+bool RunLedger::readResume(const QString& directory,
+                           std::function<void(std::shared_ptr<SessionResume>, QString)> done) {
     if (resumeQueued_ || (resumeReader_ && !resumeReader_->isFinished())) return false;
     if (resumeReader_) resumeReader_->wait();
     // Read once this session's writes posted so far are on disk (a stop's checkpoint and rows may
@@ -100,8 +100,8 @@ bool RunSession::readResume(const QString& directory,
     return true;
 }
 
-void RunSession::startReader(const QString& directory,
-                             std::function<void(std::shared_ptr<SessionResume>, QString)> done) {
+void RunLedger::startReader(const QString& directory,
+                            std::function<void(std::shared_ptr<SessionResume>, QString)> done) {
     // A checkpoint is a few kilobytes to a few megabytes: read and checked on a reader thread;
     // nothing changes until it is back here.
     resumeReader_.reset(QThread::create([this, directory, kind = kind_, done = std::move(done)] {
@@ -122,17 +122,17 @@ void RunSession::startReader(const QString& directory,
     resumeReader_->start();
 }
 
-void RunSession::recordLeg(const LegRecord& leg) {
+void RunLedger::recordLeg(const LegRecord& leg) {
     if (recorder_) recorder_->post([leg](SessionRecorder& r) { return r.recordLeg(leg); });
 }
 
-void RunSession::recordDecisions(std::string records) {
+void RunLedger::recordDecisions(std::string records) {
     if (!recorder_ || records.empty()) return;
     recorder_->post(
         [records = std::move(records)](SessionRecorder& r) { return r.appendRecording(records); });
 }
 
-void RunSession::postCheckpoint(int run, long trial, CheckpointTextPtr text, bool last) {
+void RunLedger::postCheckpoint(int run, long trial, CheckpointTextPtr text, bool last) {
     if (!recorder_ || !text || run != run_ || (trial != trial_ && !last)) return;
     recorder_->post([this, run, config = config_, kind = kind_, text](SessionRecorder& r) {
         {
@@ -143,7 +143,7 @@ void RunSession::postCheckpoint(int run, long trial, CheckpointTextPtr text, boo
     });
 }
 
-void RunSession::afterWrites(std::function<void()> then) {
+void RunLedger::afterWrites(std::function<void()> then) {
     if (!recorder_) {
         QMetaObject::invokeMethod(this, std::move(then), Qt::QueuedConnection);
         return;
@@ -155,26 +155,26 @@ void RunSession::afterWrites(std::function<void()> then) {
     });
 }
 
-void RunSession::flush() {
+void RunLedger::flush() {
     if (recorder_) recorder_->flush();
 }
 
-void RunSession::reportOnce(RunCause cause, const QString& message) {
+void RunLedger::reportOnce(RunCause cause, const QString& message) {
     if (reported_.contains(cause)) return;
     reported_ << cause;
     qCWarning(lcRunSession).noquote() << runCauseKey(cause) << message;
     emit errorOccurred(cause, message);
 }
 
-void RunSession::clearReported(RunCause cause) {
+void RunLedger::clearReported(RunCause cause) {
     reported_.removeAll(cause);
 }
 
-QStringList RunSession::writerThreads() {
+QStringList RunLedger::writerThreads() {
     return recorder_ ? recorder_->writerThreads() : QStringList();
 }
 
-QStringList RunSession::checkpointTextThreads() const {
+QStringList RunLedger::checkpointTextThreads() const {
     const std::lock_guard lock(threadsMutex_);
     return checkpointThreads_;
 }
