@@ -16,5 +16,7 @@ add_test(NAME RunLayerFixtures
 # Planners and deadlock rules are plug-ins (issue 26): outside tests and docs, each name only in
 # its own files and its registration line.
 add_test(NAME PluginNames COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run-layer/check-plugin-names.sh)
+# The window holds one RunSession and has no grid/rig branch (issue 26).
+add_test(NAME WindowBackends COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run-layer/check-window-backends.sh)
 # No source over 600 lines without its reason at the top (issue 26).
 add_test(NAME SourceSizes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run-layer/check-source-sizes.sh)

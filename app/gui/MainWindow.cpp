@@ -7,7 +7,6 @@
 
 #include "ArenaView.h"
 #include "EmergencyStopKey.h"
-#include "GridBackend.h"
 #include "LearningCurvesView.h"
 #include "NoticeBanner.h"
 #include "RobotColours.h"
@@ -339,18 +338,6 @@ void MainWindow::applySpeed() {
     case BackendTraits::Speed::RealTime:
         break;
     }
-}
-
-GridBackend& MainWindow::engine() {
-    for (int b = 0; b < session_->backendCount(); ++b)
-        if (auto* grid = qobject_cast<GridBackend*>(&session_->backend(b))) return *grid;
-    throw std::logic_error("no grid backend");
-}
-
-RigBackend& MainWindow::rig() {
-    for (int b = 0; b < session_->backendCount(); ++b)
-        if (auto* rig = qobject_cast<RigBackend*>(&session_->backend(b))) return *rig;
-    throw std::logic_error("no rig backend");
 }
 
 void MainWindow::refuse(WindowCause what, const QString& message) {

@@ -30,7 +30,6 @@ class QSpinBox;
 namespace coopdyna {
 
 class ArenaView;
-class GridBackend;
 class LearningCurvesView;
 class NoticeBanner;
 class RobotsTableModel;
@@ -48,9 +47,6 @@ public:
 
     // For tests and the screenshot: the parts the operator sees.
     RunSession& session() { return *session_; }
-    // Tests: the session's grid executor and rig backends.
-    GridBackend& engine();
-    RigBackend& rig();
     // The calibration in use (image -> ground): the operator's, the file's, or none.
     const std::optional<Calibration>& calibration() const { return calibration_; }
     CalibrationSession* calibrationSession() const { return calibrating_.get(); }

@@ -51,13 +51,11 @@ Field whole(const char* key, bool sessionOnly, int ExperimentConfig::*member) {
             [member](ExperimentConfig& c, const QJsonValue& v) { return readWhole(v, c.*member); }};
 }
 
-// A planner's parameter (PlannerRegistry), under its key with '_' for '-' as the file's other keys
-// (sweep-policy: "sweep_policy"), written as text, or as a number for a numeric one. A file
-// written before the key gets the value of the preset its other rules belong to: the paper's with
-// the paper's sharing (read before), else the project's.
+// A planner's parameter (PlannerRegistry), under its own key (sweep-policy), written as text, or as
+// a number for a numeric one. A file written before the key gets the value of the preset its other
+// rules belong to: the paper's with the paper's sharing (read before), else the project's.
 Field plannerField(const PluginParameter& p) {
-    std::string key = p.key;
-    std::replace(key.begin(), key.end(), '-', '_');
+    const std::string key = p.key;
     const bool numeric = p.type != PluginParameter::Type::Choice;
     return {key, false,
             [p, numeric](const ExperimentConfig& c) -> QJsonValue {
@@ -237,8 +235,12 @@ const std::vector<Field>& fields() {
              return true;
          }},
     };
+    // One spelling of each key everywhere (issue 26): the command line's, with '-' (the table
+    // above lists them as the files before it did, with '_', which are still read).
     static const std::vector<Field> withPlanners = [] {
         std::vector<Field> out = table;
+        for (Field& f : out)
+            std::replace(f.key.begin(), f.key.end(), '_', '-');
         for (const PluginParameter& p : plannerParameters())
             out.push_back(plannerField(p));
         return out;
@@ -248,6 +250,13 @@ const std::vector<Field>& fields() {
 
 bool included(const Field& f, ConfigJsonKeys keys) {
     return keys == ConfigJsonKeys::Session || !f.sessionOnly;
+}
+
+// The value under the field's key, or under its spelling before issue 26 ('_' for '-').
+QJsonValue valueOf(const QJsonObject& json, const Field& f) {
+    const QString key = QString::fromStdString(f.key);
+    if (json.contains(key)) return json.value(key);
+    return json.value(QString(key).replace('-', '_'));
 }
 
 } // namespace
@@ -264,7 +273,7 @@ std::optional<ExperimentConfig> experimentConfigFromJson(const QJsonObject& json
     ExperimentConfig c;
     for (const Field& f : fields()) {
         if (!included(f, keys)) continue;
-        if (!f.read(c, json.value(QString::fromStdString(f.key)))) {
+        if (!f.read(c, valueOf(json, f))) {
             error = QStringLiteral("'%1' is missing or invalid").arg(QString::fromStdString(f.key));
             return std::nullopt;
         }
@@ -280,7 +289,7 @@ ExperimentConfig experimentConfigFromJsonOrDefaults(const QJsonObject& json) {
     ExperimentConfig c;
     for (const Field& f : fields()) {
         ExperimentConfig attempt = c;
-        if (f.read(attempt, json.value(QString::fromStdString(f.key)))) c = attempt;
+        if (f.read(attempt, valueOf(json, f))) c = attempt;
     }
     if (validate(c)) return ExperimentConfig{};
     return c;

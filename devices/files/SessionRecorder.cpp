@@ -84,7 +84,7 @@ QString SessionRecorder::beginRun(int run, const Maze& maze, const ExperimentCon
     QJsonObject json = experimentConfigJson(config);
     json.insert("run", run);
     json.insert("maze", QStringLiteral("run-%1.maze").arg(run));
-    json.insert("started_utc", QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs));
+    json.insert("started-utc", QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs));
     QSaveFile file(dir.filePath(QStringLiteral("run-%1-parameters.json").arg(run)));
     if (!file.open(QIODevice::WriteOnly))
         return QStringLiteral("%1: cannot write").arg(file.fileName());

@@ -204,7 +204,7 @@ private slots:
         const QJsonObject json = QJsonDocument::fromJson(params.readAll()).object();
         QCOMPARE(json.value("robots").toInt(), 2);
         QCOMPARE(json.value("seed").toString(), QStringLiteral("7"));
-        QCOMPARE(json.value("planning_steps").toInt(), 20);
+        QCOMPARE(json.value("planning-steps").toInt(), 20);
         QFile events(QDir(dir).filePath(QStringLiteral("events.log")));
         QVERIFY(events.open(QIODevice::ReadOnly));
         const QString log = QString::fromUtf8(events.readAll());

@@ -2,11 +2,11 @@
 // radio) and MJPEG camera, its calibration file; frames, tracked robots and E-STOP to the radio.
 // And a real MJPEG stream (read by cv::VideoCapture over HTTP) that ends mid-trial and comes back.
 #include "ArenaView.h"
-#include "GridBackend.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
 #include "StatusFields.h"
 #include "TrialControlsPanel.h"
+#include "WindowBackends.h"
 #include "files/MazeFile.h"
 #include "radio/RadioCommandScheduler.h"
 #include "radio/RadioFrameCodec.h"
@@ -215,7 +215,7 @@ private slots:
             c.robots = 1;
             window.controls()->setConfig(c);
             window.startOrResume();
-            QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Running, 5000);
+            QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Running, 5000);
             // The tracker sees the robot through the camera, and the radio link is up.
             QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team() &&
                                          window.arenaView()->team()->rig &&
@@ -228,7 +228,7 @@ private slots:
             // Issue 27: Pause holds the robot where it stands (stop frames), the run waits;
             // Resume continues the same run.
             window.pause();
-            QCOMPARE(window.rig().state(), EngineState::Paused);
+            QCOMPARE(rigOf(window).state(), EngineState::Paused);
             QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->robots[0].lastCommand == "stop",
                                      5000);
             const long pausedAt = window.arenaView()->team()->tick;
@@ -236,14 +236,14 @@ private slots:
             QCOMPARE(window.arenaView()->team()->tick, pausedAt);
             QCOMPARE(window.statusFields()->stateText(), QStringLiteral("paused by the operator"));
             window.startOrResume();
-            QCOMPARE(window.rig().state(), EngineState::Running);
+            QCOMPARE(rigOf(window).state(), EngineState::Running);
             QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->tick > pausedAt &&
                                          window.arenaView()->team()->run == 1,
                                      15000);
 
             // Issue 29 on the hardware rig: an obstacle painted in the virtual maze while the
             // robot drives takes effect at its next decision.
-            QSignalSpy applied(&window.rig(), &RigBackend::mazeChangeApplied);
+            QSignalSpy applied(&rigOf(window), &RigBackend::mazeChangeApplied);
             window.findChild<QAction*>(QStringLiteral("tool-obstacles"))->trigger();
             const TeamSnapshotPtr now = window.arenaView()->team();
             const RobotSnapshot& robot = now->robots[0];
@@ -256,10 +256,10 @@ private slots:
             QVERIFY(window.document().maze().isObstacle(corner));
             QVERIFY(applied.wait(15000));
             QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->maze.isObstacle(corner), 5000);
-            QSignalSpy estop(&window.rig(), &RigBackend::emergencyStopRequested);
+            QSignalSpy estop(&rigOf(window), &RigBackend::emergencyStopRequested);
             window.emergencyStop();
             QCOMPARE(estop.count(), 1);
-            QCOMPARE(window.rig().state(), EngineState::EmergencyStopped);
+            QCOMPARE(rigOf(window).state(), EngineState::EmergencyStopped);
             QTRY_VERIFY_WITH_TIMEOUT(
                 window.arenaView()->team()->state == EngineState::EmergencyStopped &&
                     window.arenaView()->team()->robots[0].lastCommand == "stop",
@@ -268,14 +268,14 @@ private slots:
             QVERIFY(window.emergencyStopLatched());
             const long heldAt = window.arenaView()->team()->tick;
             window.releaseEmergencyStop(); // a --screenshot run has no operator to ask: yes
-            QCOMPARE(window.rig().state(), EngineState::Running);
+            QCOMPARE(rigOf(window).state(), EngineState::Running);
             QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->tick > heldAt &&
                                          window.arenaView()->team()->run == 1,
                                      15000);
             window.emergencyStop();
             // The recording, written on the recorder's thread in the order it was posted: the
             // run's files, its start checkpoint, and the E-STOP after the start in events.log.
-            window.rig().flushRecording();
+            rigOf(window).flushRecording();
             const QDir session(o.recordDir);
             for (const char* name :
                  {"run-1.maze", "run-1-parameters.json", "run-1-calibration.json", "legs.csv",
@@ -299,7 +299,7 @@ private slots:
             // recording.log (issue 30): the decisions made on coopdyna-robotsim's robot re-derived
             // from what was recorded (the rig's thread hands its records over within 0.1 s).
             testing::RecordingCheck check;
-            QTRY_VERIFY_WITH_TIMEOUT((window.rig().flushRecording(),
+            QTRY_VERIFY_WITH_TIMEOUT((rigOf(window).flushRecording(),
                                       check = testing::verifySession(o.recordDir),
                                       check.problem.isEmpty() && check.decisions >= 3),
                                      5000);
@@ -339,14 +339,14 @@ private slots:
             c.robots = 1;
             window.controls()->setConfig(c);
             window.startOrResume();
-            QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Running, 5000);
+            QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Running, 5000);
             const auto team = [&window] { return window.arenaView()->team(); };
             QTRY_VERIFY_WITH_TIMEOUT(team() && team()->rig && team()->robots.size() == 1 &&
                                          *team()->robots[0].tracked && *team()->robots[0].linkUp &&
                                          team()->faults.empty() &&
                                          team()->robots[0].lastCommand != "stop",
                                      15000);
-            rig::HardwareRig* hardware = window.rig().hardwareRig();
+            rig::HardwareRig* hardware = rigOf(window).hardwareRig();
             QVERIFY(hardware && hardware->link());
             QSignalSpy pauses(hardware, &rig::HardwareRig::pauseChanged);
 
@@ -387,7 +387,7 @@ private slots:
                 latency.size(), median);
             QCOMPARE(pauses.count(), 0); // no cause paused the trial, before, during or after
             QVERIFY(team()->faults.empty());
-            QCOMPARE(window.rig().state(), EngineState::Running);
+            QCOMPARE(rigOf(window).state(), EngineState::Running);
             QVERIFY2(trackedFree > 5, "the camera delivers frames");
             QVERIFY2(trackedBlocked >= 0.8 * trackedFree, "tracking kept its rate");
             // A frame per airtime, as in the free second (the windows' edges cut a frame or two
@@ -466,7 +466,7 @@ private slots:
         c.robots = 1;
         window.controls()->setConfig(c);
         window.startOrResume();
-        QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Running, 5000);
+        QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Running, 5000);
         const auto team = [&window] { return window.arenaView()->team(); };
         QTRY_VERIFY_WITH_TIMEOUT(team() && team()->rig && team()->robots.size() == 1 &&
                                      *team()->robots[0].tracked && *team()->robots[0].linkUp &&
@@ -483,7 +483,7 @@ private slots:
             team()->holds(RunCause::CameraGone) && team()->robots[0].lastCommand == "stop", 5000);
         QTRY_COMPARE_WITH_TIMEOUT(*team()->robots[0].posesPerSecond, 0.0,
                                   3000); // no frames, no poses
-        QCOMPARE(window.rig().state(),
+        QCOMPARE(rigOf(window).state(),
                  EngineState::Running); // paused by the supervisor, not stopped
         // The robot has come to rest: it no longer moves on the floor.
         coopdyna::testing::waitMs(1000);

@@ -11,6 +11,7 @@
 #include "StatusFields.h"
 #include "StatusRateText.h"
 #include "TrialControlsPanel.h"
+#include "WindowBackends.h"
 #include "WorldModelsPanel.h"
 #include "files/MazeFile.h"
 #include "support/TestSettings.h"
@@ -80,11 +81,11 @@ private slots:
         MainWindow window(options(), paperMaze(), QString());
         window.show();
         QVERIFY(QTest::qWaitForWindowExposed(&window));
-        QSignalSpy radio(&window.engine(), &GridBackend::emergencyStopRequested);
-        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
+        QSignalSpy radio(&gridOf(window), &GridBackend::emergencyStopRequested);
+        QSignalSpy states(&gridOf(window), &GridBackend::stateChanged);
         window.startOrResume();
         QVERIFY(waitForState(states, EngineState::Running));
-        QSignalSpy runs(&window.engine(), &GridBackend::runStarted);
+        QSignalSpy runs(&gridOf(window), &GridBackend::runStarted);
         QTRY_VERIFY(window.arenaView()->team() && window.arenaView()->team()->tick > 0);
         QTest::mouseClick(window.controls()->emergencyStopButton(), Qt::LeftButton);
         QCOMPARE(radio.count(), 1);
@@ -101,7 +102,7 @@ private slots:
         QVERIFY2(window.banner()->text().contains(QStringLiteral("The E-STOP holds run 1")),
                  qPrintable(window.banner()->text()));
         QTest::qWait(100); // nothing is sent: the run stays held
-        QCOMPARE(window.engine().state(), EngineState::EmergencyStopped);
+        QCOMPARE(gridOf(window).state(), EngineState::EmergencyStopped);
         QCOMPARE(window.arenaView()->team()->tick, heldAt);
         QStringList asked;
         bool answer = false;
@@ -113,7 +114,7 @@ private slots:
         QCOMPARE(asked.size(), 1); // asked; "no" keeps it held
         QVERIFY(asked.first().contains(QStringLiteral("run 1 goes on")));
         QTest::qWait(50);
-        QCOMPARE(window.engine().state(), EngineState::EmergencyStopped);
+        QCOMPARE(gridOf(window).state(), EngineState::EmergencyStopped);
         answer = true;
         QTest::mouseClick(window.controls()->releaseButton(), Qt::LeftButton);
         QVERIFY(waitForState(states, EngineState::Running));
@@ -134,7 +135,7 @@ private slots:
     void onlyObstaclesAndTheGoalChangeWhileARunGoes() {
         MainWindow window(options(), paperMaze(), QString());
         window.show();
-        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
+        QSignalSpy states(&gridOf(window), &GridBackend::stateChanged);
         window.document().resize(7, 8); // before the run
         window.startOrResume();
         QVERIFY(waitForState(states, EngineState::Running));
@@ -151,7 +152,7 @@ private slots:
         QVERIFY(QTest::qWaitForWindowActive(&window));
         QTest::keyClick(window.arenaView(), Qt::Key_Z, Qt::ControlModifier);
         QCOMPARE(window.document().maze().rows(), 7); // the resize is not undone
-        window.engine().stop();
+        gridOf(window).stop();
         QVERIFY(waitForState(states, EngineState::Stopped));
         QTest::keyClick(window.arenaView(), Qt::Key_Z, Qt::ControlModifier); // now it undoes
         QCOMPARE(window.document().maze().rows(), 6);
@@ -166,7 +167,7 @@ private slots:
             if (maze.contains(neighbour(g, a))) maze.setObstacle(neighbour(g, a), true);
         MainWindow window(options(), maze, QString());
         window.show();
-        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
+        QSignalSpy states(&gridOf(window), &GridBackend::stateChanged);
         window.startOrResume();
         window.startOrResume();
         QTest::qWait(100);
@@ -224,7 +225,7 @@ private slots:
         QCOMPARE(window.arenaView()->tool(), MazeTool::Home);
         window.stop(); // nothing to stop
         QVERIFY(window.banner()->text().contains(QStringLiteral("Nothing to stop")));
-        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
+        QSignalSpy states(&gridOf(window), &GridBackend::stateChanged);
         window.startOrResume();
         QVERIFY(waitForState(states, EngineState::Running));
         QCOMPARE(status->stateText(), QStringLiteral("running"));
@@ -263,8 +264,8 @@ private slots:
         window.show();
         QVERIFY(QTest::qWaitForWindowExposed(&window));
         window.findChild<QAction*>(QStringLiteral("tool-obstacles"))->trigger();
-        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
-        QSignalSpy applied(&window.engine(), &GridBackend::mazeChangeApplied);
+        QSignalSpy states(&gridOf(window), &GridBackend::stateChanged);
+        QSignalSpy applied(&gridOf(window), &GridBackend::mazeChangeApplied);
         window.startOrResume();
         QVERIFY(waitForState(states, EngineState::Running));
         window.pause();
@@ -292,7 +293,7 @@ private slots:
         QVERIFY(window.document().maze().isObstacle(corner));
         QVERIFY(!team()->maze.isObstacle(corner)); // not yet: at the next tick
         const long tick = team()->tick;
-        window.engine().step();
+        gridOf(window).step();
         QVERIFY(applied.wait(5000));
         QCOMPARE(applied.at(0).at(0).toLongLong(), tick);
         QVERIFY(QTest::qWaitFor([&] { return team()->maze.isObstacle(corner); }, 5000));
@@ -312,7 +313,7 @@ private slots:
         };
         while (!awayRobot()) {
             const long at = team()->tick;
-            window.engine().step();
+            gridOf(window).step();
             QVERIFY(QTest::qWaitFor([&] { return team()->tick > at; }, 5000));
         }
         const Maze before = window.document().maze();
@@ -326,7 +327,7 @@ private slots:
         // Undo during the run: the corner is free again, in the document and then in the run.
         window.findChild<QAction*>(QStringLiteral("edit-undo"))->trigger();
         QVERIFY(!window.document().maze().isObstacle(corner));
-        window.engine().step();
+        gridOf(window).step();
         QVERIFY(applied.wait(5000));
         QVERIFY(QTest::qWaitFor([&] { return !team()->maze.isObstacle(corner); }, 5000));
         window.stop();
@@ -384,8 +385,8 @@ private slots:
         window.show();
         window.activateWindow();
         QVERIFY(QTest::qWaitForWindowActive(&window));
-        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
-        QSignalSpy radio(&window.engine(), &GridBackend::emergencyStopRequested);
+        QSignalSpy states(&gridOf(window), &GridBackend::stateChanged);
+        QSignalSpy radio(&gridOf(window), &GridBackend::emergencyStopRequested);
         // A settings editor with the keyboard when the run starts: the keyboard goes to the arena,
         // so that Esc is E-STOP in the run.
         QSpinBox* rows = nullptr;
@@ -410,7 +411,7 @@ private slots:
         QTRY_VERIFY(!run->isVisible());
         QCOMPARE(window.emergencyStopKey()->count(), 0);
         QCOMPARE(radio.count(), 0);
-        QCOMPARE(window.engine().state(), EngineState::Running);
+        QCOMPARE(gridOf(window).state(), EngineState::Running);
 
         // A menu open + F12: E-STOP, once.
         run->popup(window.mapToGlobal(QPoint(40, 40)));
@@ -443,7 +444,7 @@ private slots:
         QTRY_COMPARE(QApplication::focusWidget(), editor);
         QTest::keyClick(editor, Qt::Key_Escape);
         QCOMPARE(radio.count(), 2);
-        QCOMPARE(window.engine().state(), EngineState::Running);
+        QCOMPARE(gridOf(window).state(), EngineState::Running);
         QTest::keyClick(editor, Qt::Key_F12);
         QCOMPARE(radio.count(), 3);
         QVERIFY(waitForState(states, EngineState::EmergencyStopped));
@@ -460,7 +461,7 @@ private slots:
         QTest::keyClick(&dialog, Qt::Key_Escape);
         QTRY_VERIFY(!dialog.isVisible());
         QCOMPARE(radio.count(), 3);
-        QCOMPARE(window.engine().state(), EngineState::Running);
+        QCOMPARE(gridOf(window).state(), EngineState::Running);
         QCOMPARE(window.emergencyStopKey()->count(), 3);
         // The controls say which keys are E-STOP.
         QVERIFY(
@@ -487,7 +488,7 @@ private slots:
         c.trials = 1;
         window.controls()->setConfig(c);
         window.startOrResume();
-        QTRY_COMPARE_WITH_TIMEOUT(window.engine().state(), EngineState::Finished, 30000);
+        QTRY_COMPARE_WITH_TIMEOUT(gridOf(window).state(), EngineState::Finished, 30000);
         QTRY_VERIFY(window.arenaView()->team() &&
                     window.arenaView()->team()->state == EngineState::Finished);
         const TeamSnapshotPtr learned = window.arenaView()->team();
@@ -551,14 +552,14 @@ private slots:
         ExperimentConfig c = window.controls()->config();
         c.trials = 2;
         window.controls()->setConfig(c);
-        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
+        QSignalSpy states(&gridOf(window), &GridBackend::stateChanged);
         window.startOrResume();
         // The start message names the whole folder: cut in the bar, whole in its tooltip and log.
         const QString started = QStringLiteral("Run 1 started; recording into %1").arg(o.recordDir);
         QTRY_VERIFY2(window.statusBar()->toolTip().contains(started),
                      qPrintable(window.statusBar()->toolTip()));
         QVERIFY2(window.messagesLog().contains(started), qPrintable(window.messagesLog()));
-        QTRY_COMPARE_WITH_TIMEOUT(window.engine().state(), EngineState::Finished, 30000);
+        QTRY_COMPARE_WITH_TIMEOUT(gridOf(window).state(), EngineState::Finished, 30000);
         QTRY_COMPARE(window.statusFields()->progressText(), QStringLiteral("all 2 trials done"));
         QVERIFY(window.banner()->isActive(WindowCause::RunSummary));
         const QString summary = window.banner()->text();
@@ -573,13 +574,13 @@ private slots:
         c.trials = 50;
         window.controls()->setConfig(c);
         window.controls()->setTicksPerSecond(20);
-        window.engine().setTicksPerSecond(20); // slow: the run is still going when it is stopped
+        gridOf(window).setTicksPerSecond(20); // slow: the run is still going when it is stopped
         window.startOrResume();
         QVERIFY(waitForState(states, EngineState::Running));
         QVERIFY(!window.banner()->isActive(WindowCause::RunSummary));
         QTRY_VERIFY(window.statusFields()->progressText().startsWith(QStringLiteral("trial ")) &&
                     window.statusFields()->progressText().endsWith(QStringLiteral(" of 50")));
-        window.engine().stop();
+        gridOf(window).stop();
         QVERIFY(waitForState(states, EngineState::Stopped));
         QTRY_VERIFY(window.banner()->text().contains(QStringLiteral("Run 2 stopped")));
 
@@ -686,11 +687,11 @@ private slots:
             asked << title + QStringLiteral(" | ") + text;
             return answer;
         });
-        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
-        QSignalSpy runs(&window.engine(), &GridBackend::runStarted);
+        QSignalSpy states(&gridOf(window), &GridBackend::stateChanged);
+        QSignalSpy runs(&gridOf(window), &GridBackend::runStarted);
         // The commands the window sends to the worker, counted as they are sent (synchronously).
-        QSignalSpy starts(&window.engine(), &GridBackend::startRequested);
-        QSignalSpy stops(&window.engine(), &GridBackend::stopRequested);
+        QSignalSpy starts(&gridOf(window), &GridBackend::startRequested);
+        QSignalSpy stops(&gridOf(window), &GridBackend::stopRequested);
         window.startOrResume(); // nothing to lose yet: no question
         QVERIFY(waitForState(states, EngineState::Running));
         QCOMPARE(asked.size(), 0);
@@ -701,7 +702,7 @@ private slots:
         QVERIFY2(asked.last().contains(QStringLiteral("Stop run 1")), qPrintable(asked.last()));
         QVERIFY(asked.last().contains(QStringLiteral("Resume session")));
         QCOMPARE(stops.count(), 0); // no stop was sent
-        QCOMPARE(window.engine().state(), EngineState::Running);
+        QCOMPARE(gridOf(window).state(), EngineState::Running);
         // Quit: asked; "no" keeps the window and the run.
         QVERIFY(!window.close());
         QCOMPARE(asked.size(), 2);
@@ -709,7 +710,7 @@ private slots:
                  qPrintable(asked.last()));
         QVERIFY(window.isVisible());
         QCOMPARE(stops.count(), 0);
-        QCOMPARE(window.engine().state(), EngineState::Running);
+        QCOMPARE(gridOf(window).state(), EngineState::Running);
         // Stop: "yes" stops it.
         answer = true;
         window.stop();
@@ -724,7 +725,7 @@ private slots:
         QVERIFY2(asked.last().contains(QStringLiteral("Run 1 ended before its last trial")),
                  qPrintable(asked.last()));
         QCOMPARE(starts.count(), 1); // no start was sent
-        QCOMPARE(window.engine().state(), EngineState::Stopped);
+        QCOMPARE(gridOf(window).state(), EngineState::Stopped);
         answer = true;
         window.startOrResume();
         QCOMPARE(asked.size(), 5);
@@ -747,8 +748,8 @@ private slots:
         window.controls()->setConfig(c);
         window.startOrResume(); // after a stopped run: asked (yes)
         QCOMPARE(asked.size(), 7);
-        window.engine().setTicksPerSecond(0);
-        QTRY_COMPARE_WITH_TIMEOUT(window.engine().state(), EngineState::Finished, 30000);
+        gridOf(window).setTicksPerSecond(0);
+        QTRY_COMPARE_WITH_TIMEOUT(gridOf(window).state(), EngineState::Finished, 30000);
         window.startOrResume();
         QCOMPARE(asked.size(), 7);
         QCOMPARE(starts.count(), 4);
@@ -771,7 +772,7 @@ private slots:
         MainWindow window(o, paperMaze(), QString());
         window.show();
         QVERIFY(QTest::qWaitForWindowExposed(&window));
-        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
+        QSignalSpy states(&gridOf(window), &GridBackend::stateChanged);
         window.startOrResume();
         QVERIFY(waitForState(states, EngineState::Running));
         QString shown;
@@ -782,11 +783,11 @@ private slots:
             shown = box->text();
             box->button(QMessageBox::Cancel)->click();
         });
-        QSignalSpy stops(&window.engine(), &GridBackend::stopRequested);
+        QSignalSpy stops(&gridOf(window), &GridBackend::stopRequested);
         window.stop();
         QVERIFY2(shown.contains(QStringLiteral("Stop run 1")), qPrintable(shown));
         QCOMPARE(stops.count(), 0);
-        QCOMPARE(window.engine().state(), EngineState::Running);
+        QCOMPARE(gridOf(window).state(), EngineState::Running);
         window.setConfirm([](const QString&, const QString&) { return true; });
         window.stop();
         QVERIFY(waitForState(states, EngineState::Stopped));
@@ -826,7 +827,7 @@ private slots:
         QVERIFY2(window.banner()->text().contains(
                      QStringLiteral("Nothing to pause: no trial is running")),
                  qPrintable(window.banner()->text()));
-        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
+        QSignalSpy states(&gridOf(window), &GridBackend::stateChanged);
         window.startOrResume();
         QVERIFY(waitForState(states, EngineState::Running));
         QVERIFY(!window.banner()->isActive(WindowCause::RefusedPause));
@@ -877,10 +878,10 @@ private slots:
                      text.contains(QStringLiteral("fast (grid)")),
                  qPrintable(text));
         window.startOrResume();
-        QCOMPARE(window.rig().state(), EngineState::Idle);
+        QCOMPARE(rigOf(window).state(), EngineState::Idle);
         window.controls()->setRunner(TrialControlsPanel::Runner::Grid);
         QVERIFY(!window.banner()->isActive(WindowCause::RigMarkers));
-        QSignalSpy states(&window.engine(), &GridBackend::stateChanged);
+        QSignalSpy states(&gridOf(window), &GridBackend::stateChanged);
         window.startOrResume(); // the grid has no markers
         QVERIFY(waitForState(states, EngineState::Running));
         window.stop();

@@ -8,11 +8,11 @@
 // screenshots into $COOPDYNA_SHOTS_DIR (docs/images when refreshing them).
 #include "ArenaView.h"
 #include "EmergencyStopKey.h"
-#include "GridBackend.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
 #include "StatusFields.h"
 #include "TrialControlsPanel.h"
+#include "WindowBackends.h"
 #include "files/MazeFile.h"
 #include "support/TestSettings.h"
 
@@ -139,7 +139,7 @@ private slots:
 
         // 1. A trial on robotsim: both robots tracked, the link up, the robots drive.
         window.startOrResume();
-        QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Running, 5000);
+        QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Running, 5000);
         QTRY_VERIFY_WITH_TIMEOUT(team() && team()->rig && team()->robots.size() == 2 &&
                                      *team()->robots[0].tracked && *team()->robots[1].tracked &&
                                      *team()->robots[0].linkUp,
@@ -177,7 +177,7 @@ private slots:
                                      status->controlText() == QStringLiteral("control —"),
                                  5000);
         QVERIFY(away()); // the agents still believe where they were
-        QCOMPARE(window.rig().state(), EngineState::Running); // paused by the rig, not stopped
+        QCOMPARE(rigOf(window).state(), EngineState::Running); // paused by the rig, not stopped
         shoot(window, QStringLiteral("walkthrough-2-robotsim-killed.png"));
 
         // 3. robotsim is back (same link, same port), the robots at their homes: before anything
@@ -209,13 +209,13 @@ private slots:
         QTest::keyClick(run, Qt::Key_Escape);
         QTRY_VERIFY(!run->isVisible());
         QCOMPARE(window.emergencyStopKey()->count(), 0);
-        QCOMPARE(window.rig().state(), EngineState::Running);
+        QCOMPARE(rigOf(window).state(), EngineState::Running);
         run->popup(window.mapToGlobal(QPoint(60, 30)));
         QTRY_VERIFY(run->isVisible());
         shoot(window, QStringLiteral("walkthrough-4-menu-open.png"));
         QTest::keyClick(run, Qt::Key_F12);
         QCOMPARE(window.emergencyStopKey()->count(), 1);
-        QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::EmergencyStopped, 5000);
+        QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::EmergencyStopped, 5000);
         run->close();
         QTRY_VERIFY(!run->isVisible());
         QVERIFY(status->stateText().startsWith(QStringLiteral("E-STOP")));
@@ -234,7 +234,7 @@ private slots:
         QVERIFY(!window.controls()->startButton()->isEnabled());
         window.startOrResume(); // F5
         QVERIFY(window.banner()->text().contains(QStringLiteral("release it")));
-        QCOMPARE(window.rig().state(), EngineState::EmergencyStopped);
+        QCOMPARE(rigOf(window).state(), EngineState::EmergencyStopped);
         QStringList asked;
         window.setConfirm([&](const QString& title, const QString&) {
             asked << title;
@@ -242,7 +242,7 @@ private slots:
         });
         QTest::mouseClick(window.controls()->releaseButton(), Qt::LeftButton);
         QCOMPARE(asked, QStringList{QStringLiteral("Release the E-STOP")});
-        QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Running, 5000);
+        QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Running, 5000);
         QTRY_VERIFY_WITH_TIMEOUT(status->stateText() == QStringLiteral("paused: place the robots"),
                                  5000);
         QCOMPARE(team()->run, 1);

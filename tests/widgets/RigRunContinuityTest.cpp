@@ -2,8 +2,8 @@
 // the team drives (issue 29), and a Stop mid-drive resumed at the decision it stopped at (issue
 // 27).
 #include "ArenaView.h"
-#include "GridBackend.h"
 #include "MainWindow.h"
+#include "WindowBackends.h"
 #include "files/MazeFile.h"
 #include "files/SessionEventLog.h"
 #include "support/FileBytes.h"
@@ -60,9 +60,9 @@ private slots:
         window.show();
         QVERIFY(QTest::qWaitForWindowExposed(&window));
         window.findChild<QAction*>(QStringLiteral("tool-obstacles"))->trigger();
-        QSignalSpy applied(&window.rig(), &RigBackend::mazeChangeApplied);
+        QSignalSpy applied(&rigOf(window), &RigBackend::mazeChangeApplied);
         window.startOrResume();
-        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QVERIFY(waitForState(rigOf(window), EngineState::Running));
         const auto team = [&] { return window.arenaView()->team(); };
         QTRY_VERIFY_WITH_TIMEOUT(team() && team()->state == EngineState::Running, 10000);
         const auto claimed = [&](Cell c) {
@@ -81,7 +81,7 @@ private slots:
         QVERIFY(applied.wait(10000));
         QTRY_VERIFY_WITH_TIMEOUT(team()->maze.isObstacle(corner), 5000);
         QVERIFY(team()->maze == window.document().maze());
-        window.rig().flushRecording();
+        rigOf(window).flushRecording();
         const QByteArray events =
             fileBytes(QDir(window.sessionDirectory()).filePath(QStringLiteral("events.log")));
         QVERIFY2(events.contains(QByteArray("blocked=") + QByteArray::number(corner.row) + ',' +
@@ -101,16 +101,16 @@ private slots:
             window.show();
             QVERIFY(QTest::qWaitForWindowExposed(&window));
             window.startOrResume();
-            QVERIFY(waitForState(window.rig(), EngineState::Running));
+            QVERIFY(waitForState(rigOf(window), EngineState::Running));
             QTRY_VERIFY_WITH_TIMEOUT(
                 window.arenaView()->team() && window.arenaView()->team()->tick >= 4, 20000);
             dir = window.sessionDirectory();
             window.stop();
-            QVERIFY(waitForState(window.rig(), EngineState::Stopped));
+            QVERIFY(waitForState(rigOf(window), EngineState::Stopped));
             QTRY_VERIFY_WITH_TIMEOUT(fileBytes(QDir(dir).filePath(QStringLiteral("events.log")))
                                          .contains("stopped cause=operator-stop decision="),
                                      5000);
-            window.rig().flushRecording();
+            rigOf(window).flushRecording();
             for (const SessionEventLine& l :
                  loadSessionEvents(QDir(dir).filePath(QStringLiteral("events.log"))))
                 if (l.event.type == SessionEventType::Stopped)
@@ -119,13 +119,13 @@ private slots:
         }
         MainWindow window(options(), paperMaze(), QString());
         window.show();
-        QSignalSpy resumed(&window.rig(), &RigBackend::sessionResumed);
+        QSignalSpy resumed(&rigOf(window), &RigBackend::sessionResumed);
         window.resumeSession(dir);
         QTRY_COMPARE_WITH_TIMEOUT(resumed.count(), 1, 10000);
         const long at = resumed.first().at(2).value<long>();
         QVERIFY2(at == stoppedAt || at == stoppedAt - 1,
                  qPrintable(QStringLiteral("stopped at %1, resumed at %2").arg(stoppedAt).arg(at)));
-        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QVERIFY(waitForState(rigOf(window), EngineState::Running));
         QTRY_VERIFY_WITH_TIMEOUT(
             window.arenaView()->team() && window.arenaView()->team()->tick > stoppedAt, 20000);
         window.stop();

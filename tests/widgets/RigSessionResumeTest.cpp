@@ -6,10 +6,10 @@
 // the file. On the hardware path (coopdyna-robotsim), a resumed session drives no robot that is not
 // in its checkpoint cell, and says where it must go.
 #include "ArenaView.h"
-#include "GridBackend.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
 #include "TrialControlsPanel.h"
+#include "WindowBackends.h"
 #include "experiment/Checkpoint.h"
 #include "files/ExperimentCheckpointFile.h"
 #include "files/MazeFile.h"
@@ -185,9 +185,9 @@ private slots:
         GuiOptions o = windowOptions(dir);
         o.resume = dir;
         MainWindow window(o, rigResumeMaze(), QString());
-        QSignalSpy resumed(&window.rig(), &RigBackend::sessionResumed);
+        QSignalSpy resumed(&rigOf(window), &RigBackend::sessionResumed);
         TeamSnapshotPtr first;
-        connect(&window.rig(), &RigBackend::snapshotReady, this, [&](TeamSnapshotPtr s) {
+        connect(&rigOf(window), &RigBackend::snapshotReady, this, [&](TeamSnapshotPtr s) {
             if (!resumed.isEmpty() && !first) first = std::move(s);
         });
         QTRY_COMPARE_WITH_TIMEOUT(resumed.count(), 1, 10000);
@@ -221,7 +221,7 @@ private slots:
             QVERIFY(std::abs(shown.groundPose->x - centre.x) < 1e-9 &&
                     std::abs(shown.groundPose->y - centre.y) < 1e-9);
         }
-        QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Finished, 120000);
+        QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Finished, 120000);
 
         // 4. legs.csv: the kept rows byte for byte, the torn tail gone, every row parses, no leg
         // twice, the new rows continue each robot's trials, and every trial's every leg is there
@@ -247,7 +247,7 @@ private slots:
         QCOMPARE(loadExperimentCheckpoint(checkpointPath).csvRows, csvRowsIn(resumedCsv));
         // recording.log: the killed run and its resumed continuation (from its restore point)
         // re-derived decision by decision, the resumed one to the end.
-        window.rig().flushRecording();
+        rigOf(window).flushRecording();
         const testing::RecordingCheck whole = testing::verifySession(dir);
         QVERIFY2(whole.problem.isEmpty(), qPrintable(whole.problem));
         QCOMPARE(whole.runs, 2);
@@ -265,9 +265,9 @@ private slots:
             QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(sessionCheckpointPath(rigDir)), 10000);
             // The start's checkpoint is written before the worker says it runs: a stop before the
             // window knows is refused ("Nothing to stop"), so wait for the state (1 in 3 failed).
-            QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Running, 10000);
+            QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Running, 10000);
             window.stop();
-            QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Stopped, 5000);
+            QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Stopped, 5000);
         }
         {
             GuiOptions o = windowOptions(gridDir);
@@ -276,7 +276,7 @@ private slots:
             MainWindow window(o, rigResumeMaze(), QString());
             window.controls()->setConfig(rigResumeConfig());
             window.startOrResume();
-            QTRY_COMPARE_WITH_TIMEOUT(window.engine().state(), EngineState::Finished, 20000);
+            QTRY_COMPARE_WITH_TIMEOUT(gridOf(window).state(), EngineState::Finished, 20000);
         }
         QCOMPARE(sessionCheckpointKind(rigDir), std::optional<SessionKind>(SessionKind::Rig));
         QCOMPARE(sessionCheckpointKind(gridDir), std::optional<SessionKind>(SessionKind::Grid));
@@ -291,18 +291,18 @@ private slots:
         MainWindow window(windowOptions(tmp_.filePath(QStringLiteral("elsewhere"))),
                           rigResumeMaze(), QString());
         // The rig's resume, offered the grid session.
-        QSignalSpy rigErrors(&window.rig(), &RigBackend::errorOccurred);
-        QSignalSpy rigResumed(&window.rig(), &RigBackend::sessionResumed);
-        window.rig().resumeSession(gridDir);
+        QSignalSpy rigErrors(&rigOf(window), &RigBackend::errorOccurred);
+        QSignalSpy rigResumed(&rigOf(window), &RigBackend::sessionResumed);
+        rigOf(window).resumeSession(gridDir);
         QTRY_VERIFY_WITH_TIMEOUT(!rigErrors.isEmpty(), 5000);
         const QString rigMessage = rigErrors.last().at(1).toString();
         QVERIFY2(rigMessage.contains(sessionCheckpointPath(gridDir) +
                                      ":2:9: the checkpoint of a grid-executor session"),
                  qPrintable(rigMessage));
         // The grid's resume, offered the rig session.
-        QSignalSpy gridErrors(&window.engine(), &GridBackend::errorOccurred);
-        QSignalSpy gridResumed(&window.engine(), &GridBackend::sessionResumed);
-        window.engine().resumeSession(rigDir);
+        QSignalSpy gridErrors(&gridOf(window), &GridBackend::errorOccurred);
+        QSignalSpy gridResumed(&gridOf(window), &GridBackend::sessionResumed);
+        gridOf(window).resumeSession(rigDir);
         QTRY_VERIFY_WITH_TIMEOUT(!gridErrors.isEmpty(), 5000);
         const QString gridMessage = gridErrors.last().at(1).toString();
         QVERIFY2(gridMessage.contains(sessionCheckpointPath(rigDir) +
@@ -314,7 +314,7 @@ private slots:
         QCOMPARE(snapshotOf(rigDir), rigBefore);
         QCOMPARE(snapshotOf(gridDir), gridBefore);
         // The window itself routes each to its own runner: the rig session resumes on the rig.
-        QSignalSpy resumedOnRig(&window.rig(), &RigBackend::sessionResumed);
+        QSignalSpy resumedOnRig(&rigOf(window), &RigBackend::sessionResumed);
         window.resumeSession(rigDir);
         QTRY_COMPARE_WITH_TIMEOUT(resumedOnRig.count(), 1, 5000);
         QVERIFY(window.session().traits().sessionKind == coopdyna::SessionKind::Rig);
@@ -377,7 +377,7 @@ private slots:
             c.robots = 1;
             window.controls()->setConfig(c);
             window.startOrResume();
-            QTRY_COMPARE_WITH_TIMEOUT(window.rig().state(), EngineState::Running, 5000);
+            QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Running, 5000);
             // Checkpoints follow the decisions (issue 27): E-STOPped once one has the robot out
             // of its home.
             home = GridExecutor(*load.maze, c, 1).robots()[0].agent.position();
@@ -397,9 +397,9 @@ private slots:
 
         o.resume = dir;
         MainWindow window(o, *load.maze, maze);
-        QSignalSpy resumed(&window.rig(), &RigBackend::sessionResumed);
+        QSignalSpy resumed(&rigOf(window), &RigBackend::sessionResumed);
         QTRY_COMPARE_WITH_TIMEOUT(resumed.count(), 1, 10000);
-        QCOMPARE(window.rig().state(), EngineState::Running);
+        QCOMPARE(rigOf(window).state(), EngineState::Running);
         QVERIFY(window.session().traits().sessionKind == coopdyna::SessionKind::Rig);
         QTRY_VERIFY_WITH_TIMEOUT(trackedCell(window, side).has_value(), 15000);
         const Cell where = *trackedCell(window, side);

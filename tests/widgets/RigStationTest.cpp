@@ -4,13 +4,13 @@
 // Over 600 lines because every slot drives the same window fixture on the simulated rig (camera,
 // calibration, faults, rates, maze edits, the recording for replay).
 #include "ArenaView.h"
-#include "GridBackend.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
 #include "RobotsTableModel.h"
 #include "StationCameraPoseSource.h"
 #include "StatusFields.h"
 #include "TrialControlsPanel.h"
+#include "WindowBackends.h"
 #include "files/MazeFile.h"
 #include "files/SessionEventLog.h"
 #include "support/EventLoopProbe.h"
@@ -79,13 +79,13 @@ private slots:
         QVERIFY(window.controls()->rigTimeScaleBox()->isVisibleTo(window.controls()));
         // Stopped, the robots table shows stopped robots (issue 27: it kept the last drive).
         window.startOrResume();
-        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QVERIFY(waitForState(rigOf(window), EngineState::Running));
         QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team() &&
                                      window.arenaView()->team()->state == EngineState::Running &&
                                      window.arenaView()->team()->robots[0].posesPerSecond,
                                  10000);
         window.stop();
-        QVERIFY(waitForState(window.rig(), EngineState::Stopped));
+        QVERIFY(waitForState(rigOf(window), EngineState::Stopped));
         QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->state == EngineState::Stopped, 5000);
         for (int row = 0; row < window.robotsModel()->rowCount(); ++row) {
             QCOMPARE(window.robotsModel()->index(row, RobotsTableModel::Command).data().toString(),
@@ -102,7 +102,7 @@ private slots:
         QCOMPARE(window.arenaView()->cameraFrame().width(), kStationCameraWidth);
 
         window.startOrResume();
-        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QVERIFY(waitForState(rigOf(window), EngineState::Running));
         // Tracked poses arrive: every robot is seen, on the floor near its home cell's centre at
         // first.
         QTRY_VERIFY_WITH_TIMEOUT(
@@ -137,15 +137,15 @@ private slots:
         window.show();
         QVERIFY(QTest::qWaitForWindowExposed(&window));
         window.startOrResume();
-        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QVERIFY(waitForState(rigOf(window), EngineState::Running));
         QTRY_VERIFY_WITH_TIMEOUT(
             window.arenaView()->team() && window.arenaView()->team()->tick >= 4, 30000);
         window.pause();
-        QVERIFY(waitForState(window.rig(), EngineState::Paused));
+        QVERIFY(waitForState(rigOf(window), EngineState::Paused));
         window.stop();
-        QVERIFY(waitForState(window.rig(), EngineState::Stopped));
+        QVERIFY(waitForState(rigOf(window), EngineState::Stopped));
         coopdyna::testing::RecordingCheck check;
-        QTRY_VERIFY_WITH_TIMEOUT((window.rig().flushRecording(),
+        QTRY_VERIFY_WITH_TIMEOUT((rigOf(window).flushRecording(),
                                   check = coopdyna::testing::verifySession(o.recordDir),
                                   check.problem.isEmpty() && check.decisions >= 4),
                                  5000);
@@ -303,11 +303,11 @@ private slots:
         window.show();
         QVERIFY(QTest::qWaitForWindowExposed(&window));
         coopdyna::testing::EventLoopProbe probe;
-        QSignalSpy estop(&window.rig(), &RigBackend::emergencyStopRequested);
+        QSignalSpy estop(&rigOf(window), &RigBackend::emergencyStopRequested);
 
         // 1. The sim rig runs.
         window.startOrResume();
-        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QVERIFY(waitForState(rigOf(window), EngineState::Running));
         probe.reset();
         coopdyna::testing::waitMs(1500);
         const double running = probe.maxHeldMs();
@@ -315,7 +315,7 @@ private slots:
 
         // 2. The camera dies: the banner names it and the trial pauses (tracking lost).
         probe.reset();
-        window.rig().setCameraGone(true);
+        rigOf(window).setCameraGone(true);
         QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("Camera gone")),
                                  5000);
         QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team() &&
@@ -326,7 +326,7 @@ private slots:
         const std::string cameraGoneWhy = probe.summary();
         // The last frame stays, marked not live (issue 27), until frames come again.
         QVERIFY(!window.arenaView()->cameraLive());
-        window.rig().setCameraGone(false);
+        rigOf(window).setCameraGone(false);
         QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->faults.empty(), 5000);
         QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->cameraLive(), 5000);
 
@@ -334,7 +334,7 @@ private slots:
         probe.reset();
         QTest::keyClick(&window, Qt::Key_Escape);
         QCOMPARE(estop.count(), 1); // synchronous, on the UI thread
-        QVERIFY(waitForState(window.rig(), EngineState::EmergencyStopped));
+        QVERIFY(waitForState(rigOf(window), EngineState::EmergencyStopped));
         QTRY_VERIFY_WITH_TIMEOUT(
             std::all_of(window.arenaView()->team()->robots.begin(),
                         window.arenaView()->team()->robots.end(),
@@ -358,10 +358,10 @@ private slots:
         coopdyna::testing::waitMs(400);
         QCOMPARE(window.arenaView()->team()->tick, heldAt);
         window.releaseEmergencyStop(); // asks; a --screenshot run has no operator: yes
-        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QVERIFY(waitForState(rigOf(window), EngineState::Running));
         QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team()->tick > heldAt, 10000);
         QCOMPARE(window.arenaView()->team()->run, 1);
-        window.rig().flushRecording();
+        rigOf(window).flushRecording();
         const QByteArray events =
             fileBytes(QDir(window.sessionDirectory()).filePath(QStringLiteral("events.log")));
         QVERIFY2(events.contains("paused cause=estop") && events.contains("resumed cause=estop"),
@@ -379,7 +379,7 @@ private slots:
         MainWindow window(o, paperMaze(), QString());
         window.show();
         window.startOrResume();
-        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QVERIFY(waitForState(rigOf(window), EngineState::Running));
         const auto team = [&] { return window.arenaView()->team(); };
         QTRY_VERIFY_WITH_TIMEOUT(team() && team()->state == EngineState::Running &&
                                      team()->tick >= 3 && team()->rateWindowSeconds >= 2,
@@ -403,7 +403,7 @@ private slots:
         MainWindow window(options(), paperMaze(), QString());
         window.show();
         QVERIFY(QTest::qWaitForWindowExposed(&window));
-        window.rig().setTrackingDropout(2, 3);
+        rigOf(window).setTrackingDropout(2, 3);
         const auto rates = [&window]() -> std::pair<double, double> {
             const TeamSnapshotPtr t = window.arenaView()->team();
             if (!t || t->robots.size() != 2 || !t->robots[0].posesPerSecond ||
@@ -426,7 +426,7 @@ private slots:
         };
         QTRY_VERIFY_WITH_TIMEOUT(shown(0) > 8 && shown(1) > 0 && shown(1) < 0.55 * shown(0), 3000);
         // Restored, the rates come together again.
-        window.rig().setTrackingDropout(2, 1);
+        rigOf(window).setTrackingDropout(2, 1);
         QTRY_VERIFY_WITH_TIMEOUT(rates().first > 8 &&
                                      std::abs(rates().second - rates().first) < 0.2 * rates().first,
                                  10000);
@@ -446,7 +446,7 @@ private slots:
         QCOMPARE(model->headerData(RobotsTableModel::Planning, Qt::Horizontal).toString(),
                  QStringLiteral("Planning"));
         window.startOrResume();
-        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QVERIFY(waitForState(rigOf(window), EngineState::Running));
         const auto rate = [&window](int robot) {
             const TeamSnapshotPtr t = window.arenaView()->team();
             if (!t || t->robots.size() != 2 || !t->robots[robot].planningPerSecond) return 0.0;
@@ -464,8 +464,8 @@ private slots:
         window.show();
         QVERIFY(QTest::qWaitForWindowExposed(&window));
         window.startOrResume();
-        QVERIFY(waitForState(window.rig(), EngineState::Running));
-        window.rig().setLinkCut(true);
+        QVERIFY(waitForState(rigOf(window), EngineState::Running));
+        rigOf(window).setLinkCut(true);
         QTRY_VERIFY_WITH_TIMEOUT(
             window.banner()->text().contains(QStringLiteral("Radio link lost")), 5000);
         QTRY_VERIFY_WITH_TIMEOUT(window.arenaView()->team() &&
@@ -483,14 +483,14 @@ private slots:
         window.show();
         QTRY_VERIFY_WITH_TIMEOUT(!window.arenaView()->cameraFrame().isNull(), 10000);
         window.startOrResume();
-        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QVERIFY(waitForState(rigOf(window), EngineState::Running));
         window.beginCalibration();
         QVERIFY(!window.calibrationSession());
         QVERIFY2(window.banner()->text().contains(QStringLiteral(
                      "Cannot calibrate while a trial runs on the rig: stop it (F8) first")),
                  qPrintable(window.banner()->text()));
         window.stop();
-        QVERIFY(waitForState(window.rig(), EngineState::Stopped));
+        QVERIFY(waitForState(rigOf(window), EngineState::Stopped));
         QVERIFY(!window.banner()->isActive(WindowCause::RefusedCalibrate));
         window.beginCalibration(); // now it opens
         QVERIFY(window.calibrationSession());
@@ -504,7 +504,7 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(window.banner()->isActive(RunCause::Setup), 5000);
         QVERIFY2(window.banner()->text().contains(QStringLiteral("classic Dyna")),
                  qPrintable(window.banner()->text()));
-        QVERIFY(window.rig().state() != EngineState::Running);
+        QVERIFY(rigOf(window).state() != EngineState::Running);
     }
 
     // The camera gone and the radio lost together: the banner lists both, the state label names
@@ -516,12 +516,12 @@ private slots:
         QVERIFY(QTest::qWaitForWindowExposed(&window));
         StatusFields* status = window.statusFields();
         window.startOrResume();
-        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QVERIFY(waitForState(rigOf(window), EngineState::Running));
         QTRY_VERIFY_WITH_TIMEOUT(status->stateText() == QStringLiteral("running") &&
                                      status->cameraText().endsWith(QStringLiteral("fps")),
                                  5000);
-        window.rig().setCameraGone(true);
-        window.rig().setLinkCut(true);
+        rigOf(window).setCameraGone(true);
+        rigOf(window).setLinkCut(true);
         QTRY_VERIFY_WITH_TIMEOUT(
             window.banner()->text().contains(QStringLiteral("Camera gone")) &&
                 window.banner()->text().contains(QStringLiteral("Radio link lost")),
@@ -535,13 +535,13 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(status->cameraText() == QStringLiteral("camera —") &&
                                      status->controlText() == QStringLiteral("control —"),
                                  5000);
-        window.rig().setLinkCut(false);
+        rigOf(window).setLinkCut(false);
         QTRY_VERIFY_WITH_TIMEOUT(!window.banner()->text().contains(QStringLiteral("Radio link")),
                                  5000);
         QVERIFY(window.banner()->isVisible());
         QVERIFY(window.banner()->text().contains(QStringLiteral("Camera gone")));
         QCOMPARE(status->stateText(), QStringLiteral("paused: camera gone"));
-        window.rig().setCameraGone(false);
+        rigOf(window).setCameraGone(false);
         QTRY_VERIFY_WITH_TIMEOUT(!window.banner()->isVisible(), 5000);
         QTRY_VERIFY_WITH_TIMEOUT(status->stateText() == QStringLiteral("running"), 5000);
         QTRY_VERIFY_WITH_TIMEOUT(status->cameraText().endsWith(QStringLiteral("fps")), 5000);
@@ -598,7 +598,7 @@ private slots:
         QVERIFY(QTest::qWaitForWindowExposed(&window));
         StatusFields* status = window.statusFields();
         window.startOrResume();
-        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QVERIFY(waitForState(rigOf(window), EngineState::Running));
         QTRY_VERIFY_WITH_TIMEOUT(status->rigTimeVisible() &&
                                      status->rigTimeText().startsWith(QStringLiteral("rig ×20")),
                                  5000);
@@ -641,7 +641,7 @@ private slots:
         window.controls()->setConfig(c);
         QCOMPARE(window.controls()->config().params.planner, "prioritized");
         window.startOrResume();
-        QVERIFY(waitForState(window.rig(), EngineState::Running));
+        QVERIFY(waitForState(rigOf(window), EngineState::Running));
         QFile params(QDir(tmp_.filePath(QStringLiteral("session-%1").arg(session_)))
                          .filePath("run-1-parameters.json"));
         QTRY_VERIFY_WITH_TIMEOUT(params.exists(), 5000);

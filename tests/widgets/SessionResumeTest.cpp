@@ -5,10 +5,10 @@
 // naming the file, and changes nothing.
 #include "files/SessionResume.h"
 
-#include "GridBackend.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
 #include "TrialControlsPanel.h"
+#include "WindowBackends.h"
 #include "experiment/Checkpoint.h"
 #include "files/ExperimentCheckpointFile.h"
 #include "files/MazeFile.h"
@@ -76,7 +76,7 @@ class SessionResumeTest : public QObject {
         MainWindow window(o, paperMaze(), QString());
         window.controls()->setConfig(testConfig());
         window.startOrResume();
-        QTRY_COMPARE_WITH_TIMEOUT(window.engine().state(), EngineState::Finished, 60000);
+        QTRY_COMPARE_WITH_TIMEOUT(gridOf(window).state(), EngineState::Finished, 60000);
     }
 
 private slots:
@@ -97,7 +97,7 @@ private slots:
             window.startOrResume();
             QTRY_VERIFY_WITH_TIMEOUT(readAll(legs).count('\n') >= 7, 30000); // header + 6 legs
             window.pause();
-            QTRY_COMPARE_WITH_TIMEOUT(window.engine().state(), EngineState::Paused, 5000);
+            QTRY_COMPARE_WITH_TIMEOUT(gridOf(window).state(), EngineState::Paused, 5000);
         }
         const ExperimentCheckpoint checkpoint =
             loadExperimentCheckpoint(sessionCheckpointPath(dir));
@@ -120,8 +120,8 @@ private slots:
         o.resume = dir;
         o.speed = 0;
         MainWindow window(o, paperMaze(), QString());
-        QSignalSpy resumed(&window.engine(), &GridBackend::sessionResumed);
-        QSignalSpy snapshots(&window.engine(), &GridBackend::snapshotReady);
+        QSignalSpy resumed(&gridOf(window), &GridBackend::sessionResumed);
+        QSignalSpy snapshots(&gridOf(window), &GridBackend::snapshotReady);
         QTRY_COMPARE_WITH_TIMEOUT(resumed.count(), 1, 10000);
         QCOMPARE(resumed.first().at(1).toInt(), 1);
         QCOMPARE(resumed.first().at(2).value<long>(), reference.ticks());
@@ -152,7 +152,7 @@ private slots:
             }
         }
         QVERIFY(someTrialPastOne); // the trial counter continues, it does not start again
-        QTRY_COMPARE_WITH_TIMEOUT(window.engine().state(), EngineState::Finished, 60000);
+        QTRY_COMPARE_WITH_TIMEOUT(gridOf(window).state(), EngineState::Finished, 60000);
 
         // 3. legs.csv: the kept rows first, the uncounted and torn rows gone, every row parses, no
         // leg twice, every robot's every trial and leg once.
@@ -190,8 +190,8 @@ private slots:
             const QByteArray legsBefore = readAll(legs), eventsBefore = readAll(events),
                              cpBefore = readAll(checkpointPath);
             MainWindow window(options(QStringLiteral("elsewhere")), paperMaze(), QString());
-            QSignalSpy errors(&window.engine(), &GridBackend::errorOccurred);
-            QSignalSpy resumed(&window.engine(), &GridBackend::sessionResumed);
+            QSignalSpy errors(&gridOf(window), &GridBackend::errorOccurred);
+            QSignalSpy resumed(&gridOf(window), &GridBackend::sessionResumed);
             window.resumeSession(folder);
             QTRY_COMPARE_WITH_TIMEOUT(errors.count(), 1, 5000);
             const QString message = errors.first().at(1).toString();
@@ -199,7 +199,7 @@ private slots:
             QVERIFY2(window.banner()->text().contains(names), qPrintable(window.banner()->text()));
             QTest::qWait(100);
             QCOMPARE(resumed.count(), 0);
-            QCOMPARE(window.engine().state(), EngineState::Idle);
+            QCOMPARE(gridOf(window).state(), EngineState::Idle);
             QCOMPARE(window.sessionDirectory(), tmp_.filePath(QStringLiteral("elsewhere")));
             QCOMPARE(readAll(legs), legsBefore);
             QCOMPARE(readAll(events), eventsBefore);

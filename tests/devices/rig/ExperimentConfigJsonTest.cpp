@@ -53,11 +53,11 @@ TEST(ExperimentConfigJson, ASessionRoundTripKeepsEverySetting) {
 TEST(ExperimentConfigJson, TheParametersKeysAreASubsetAndTheSessionNeedsTheRest) {
     const QJsonObject params = experimentConfigToJson(unusual(), ConfigJsonKeys::Parameters);
     EXPECT_TRUE(params.contains("planner") && params.contains("seed") &&
-                params.contains("max_steps"));
-    EXPECT_FALSE(params.contains("runs") || params.contains("keep_dead_ends"));
+                params.contains("max-steps"));
+    EXPECT_FALSE(params.contains("runs") || params.contains("keep-dead-ends"));
     // Every planner's parameters are in both (PlannerRegistry), under the file's spelling.
     EXPECT_EQ(params.value("epsilon").toDouble(), 0.3);
-    EXPECT_EQ(params.value("priority_threshold").toDouble(), 0.01);
+    EXPECT_EQ(params.value("priority-threshold").toDouble(), 0.01);
     QString error;
     EXPECT_TRUE(experimentConfigFromJson(params, ConfigJsonKeys::Parameters, error));
     EXPECT_FALSE(experimentConfigFromJson(params, ConfigJsonKeys::Session, error));
@@ -101,19 +101,19 @@ TEST(ExperimentConfigJson, GammaAutoIsKeptAndOlderFilesHaveTheirGamma) {
     ExperimentConfig c = unusual();
     c.params.autoGamma = true;
     QJsonObject json = experimentConfigToJson(c, ConfigJsonKeys::Session);
-    EXPECT_EQ(json.value("gamma_auto"), QJsonValue(true));
+    EXPECT_EQ(json.value("gamma-auto"), QJsonValue(true));
     QString error;
     auto back = experimentConfigFromJson(json, ConfigJsonKeys::Session, error);
     ASSERT_TRUE(back) << error.toStdString();
     EXPECT_TRUE(back->params.autoGamma);
-    json.remove("gamma_auto");
+    json.remove("gamma-auto");
     back = experimentConfigFromJson(json, ConfigJsonKeys::Session, error);
     ASSERT_TRUE(back) << error.toStdString();
     EXPECT_FALSE(back->params.autoGamma);
     EXPECT_EQ(back->params.gamma, 0.8);
-    json["gamma_auto"] = "yes";
+    json["gamma-auto"] = "yes";
     EXPECT_FALSE(experimentConfigFromJson(json, ConfigJsonKeys::Session, error));
-    EXPECT_EQ(error, "'gamma_auto' is missing or invalid");
+    EXPECT_EQ(error, "'gamma-auto' is missing or invalid");
 }
 
 // `--planning auto` and its cap survive a session; a file written before them planned K fixed, and
@@ -130,7 +130,7 @@ TEST(ExperimentConfigJson, PlanningAutoIsKeptAndOlderFilesPlanKFixed) {
     EXPECT_EQ(back->planning, PlanningMode::Auto);
     EXPECT_EQ(back->planningCap, 25000);
     json.remove("planning");
-    json.remove("planning_cap");
+    json.remove("planning-cap");
     back = experimentConfigFromJson(json, ConfigJsonKeys::Session, error);
     ASSERT_TRUE(back) << error.toStdString();
     EXPECT_EQ(back->planning, PlanningMode::Fixed);
@@ -151,16 +151,16 @@ TEST(ExperimentConfigJson, SweepPolicyAndFreeSpaceAreKeptAndOlderFilesFollowThei
     QString error;
     for (ConfigJsonKeys keys : {ConfigJsonKeys::Session, ConfigJsonKeys::Parameters}) {
         const QJsonObject json = experimentConfigToJson(c, keys);
-        EXPECT_EQ(json.value("sweep_policy").toString(), "td");
-        EXPECT_EQ(json.value("free_space").toString(), "on");
+        EXPECT_EQ(json.value("sweep-policy").toString(), "td");
+        EXPECT_EQ(json.value("free-space").toString(), "on");
         const auto back = experimentConfigFromJson(json, keys, error);
         ASSERT_TRUE(back) << error.toStdString();
         EXPECT_EQ(*back->params.plannerOptions.find("sweep-policy"), "td");
         EXPECT_EQ(back->freeSpace, FreeSpaceRule::On);
     }
     QJsonObject older = experimentConfigToJson(c, ConfigJsonKeys::Session);
-    older.remove("sweep_policy");
-    older.remove("free_space");
+    older.remove("sweep-policy");
+    older.remove("free-space");
     auto back = experimentConfigFromJson(older, ConfigJsonKeys::Session, error);
     ASSERT_TRUE(back) << error.toStdString();
     EXPECT_EQ(*back->params.plannerOptions.find("sweep-policy"), "values"); // project sharing
@@ -168,17 +168,40 @@ TEST(ExperimentConfigJson, SweepPolicyAndFreeSpaceAreKeptAndOlderFilesFollowThei
     ExperimentConfig paper = unusual();
     applyRulesPreset(RulesPreset::Paper, paper);
     QJsonObject olderPaper = experimentConfigToJson(paper, ConfigJsonKeys::Session);
-    olderPaper.remove("sweep_policy");
-    olderPaper.remove("free_space");
+    olderPaper.remove("sweep-policy");
+    olderPaper.remove("free-space");
     back = experimentConfigFromJson(olderPaper, ConfigJsonKeys::Session, error);
     ASSERT_TRUE(back) << error.toStdString();
     EXPECT_EQ(*back->params.plannerOptions.find("sweep-policy"), "td");
     EXPECT_EQ(back->freeSpace, FreeSpaceRule::Auto);
-    older.insert("sweep_policy", "greedy");
+    older.insert("sweep-policy", "greedy");
     EXPECT_FALSE(experimentConfigFromJson(older, ConfigJsonKeys::Session, error));
-    EXPECT_EQ(error, "'sweep_policy' is missing or invalid");
-    older.insert("sweep_policy", "values");
-    older.insert("free_space", true);
+    EXPECT_EQ(error, "'sweep-policy' is missing or invalid");
+    older.insert("sweep-policy", "values");
+    older.insert("free-space", true);
     EXPECT_FALSE(experimentConfigFromJson(older, ConfigJsonKeys::Session, error));
-    EXPECT_EQ(error, "'free_space' is missing or invalid");
+    EXPECT_EQ(error, "'free-space' is missing or invalid");
+}
+
+// One spelling of each key everywhere (issue 26): the files' keys are the command line's and the
+// sweep JSON's ("planning-steps"), and a file written before, with '_', reads back the same.
+TEST(ExperimentConfigJson, KeysAreSpelledAsOnTheCommandLineAndOldUnderscoreFilesStillLoad) {
+    const ExperimentConfig c = unusual();
+    const QJsonObject json = experimentConfigToJson(c, ConfigJsonKeys::Session);
+    for (const QString& key : json.keys())
+        EXPECT_FALSE(key.contains('_')) << key.toStdString();
+    EXPECT_EQ(json.value("planning-steps").toInt(), 17);
+    EXPECT_EQ(json.value("step-cost").toDouble(), 0.02);
+    QJsonObject old;
+    for (auto it = json.begin(); it != json.end(); ++it)
+        old.insert(QString(it.key()).replace('-', '_'), it.value());
+    ASSERT_TRUE(old.contains("planning_steps") && old.contains("priority_threshold"));
+    QString error;
+    const auto back = experimentConfigFromJson(old, ConfigJsonKeys::Session, error);
+    ASSERT_TRUE(back) << error.toStdString();
+    EXPECT_EQ(experimentConfigToJson(*back, ConfigJsonKeys::Session), json);
+    // A bad value under the old spelling is named by the key as it is spelled now.
+    old["planning_steps"] = "many";
+    EXPECT_FALSE(experimentConfigFromJson(old, ConfigJsonKeys::Session, error));
+    EXPECT_EQ(error, "'planning-steps' is missing or invalid");
 }
