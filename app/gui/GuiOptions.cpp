@@ -48,6 +48,9 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
          "only.",
          "SESSION"},
         {"autostart", "Start a run as soon as the window is up."},
+        {"quit-when-finished",
+         "Quit once the run (started or resumed) has finished and its files are written "
+         "(scripted runs)."},
         {"speed", "Ticks per second of the grid executor, or 'max'.", "TPS"},
         {"time-scale", "Simulated rig: rig seconds per wall second (0.1..50, default 1).", "X"},
         {"grid", "Run trials on the fast grid executor instead of the rig."},
@@ -142,6 +145,7 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
         o.recordDir = o.resume;
     }
     o.autostart = p.isSet("autostart");
+    o.quitWhenFinished = p.isSet("quit-when-finished");
     if (p.isSet("speed")) {
         const QString s = p.value("speed");
         bool ok = false;

@@ -18,7 +18,8 @@ struct GuiOptions {
     QString resume;    // a session folder to resume from its checkpoint (then also recordDir)
     QString replay;    // a session folder to play back (the replay window only)
     bool autostart = false;
-    QString screenshot; // save a PNG of the window after `screenshotAfterMs` and quit
+    bool quitWhenFinished = false; // quit once the run has finished (scripts, kill tests)
+    QString screenshot;            // save a PNG of the window after `screenshotAfterMs` and quit
     int screenshotAfterMs = 3000;
     std::optional<double> speed;     // ticks per second; 0: as fast as possible
     std::optional<double> timeScale; // simulated rig: rig seconds per wall second

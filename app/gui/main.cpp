@@ -66,6 +66,15 @@ int main(int argc, char** argv) {
     window.show();
     if (options.autostart && options.resume.isEmpty()) // a resumed run continues by itself
         QTimer::singleShot(0, &window, &coopdyna::MainWindow::startOrResume);
+    if (options.quitWhenFinished) // the window's end writes what the recorder still holds
+        QObject::connect(&window.session(), &coopdyna::RunSession::stateChanged, &window,
+                         [&window](coopdyna::EngineState s) {
+                             if (s != coopdyna::EngineState::Finished) return;
+                             QTimer::singleShot(0, &window, [&window] {
+                                 window.close();
+                                 QApplication::exit(0);
+                             });
+                         });
     if (!options.screenshot.isEmpty()) {
         QTimer::singleShot(options.screenshotAfterMs, &window, [&window, &options] {
             // On a real window system (X11, also under xvfb) the picture is what the display shows;

@@ -43,3 +43,13 @@ add_dependencies(OperatorWalkthroughTest coopdyna-robotsim)
 add_test(NAME widgets.OperatorWalkthroughTest COMMAND OperatorWalkthroughTest)
 set_tests_properties(widgets.OperatorWalkthroughTest PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
                      TIMEOUT 180 RUN_SERIAL TRUE)
+# Kill -9 and resume through the one run session, for every planner and deadlock rule (issue 26):
+# the real application binary on the grid (legs.csv byte for byte) and on the simulated rig.
+add_executable(GuiKillResumeTest GuiKillResumeTest.cpp)
+target_link_libraries(GuiKillResumeTest PRIVATE coopdyna_gui coopdyna_test_support Qt6::Test)
+target_compile_definitions(GuiKillResumeTest PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes"
+  COOPDYNA_GUI_BINARY="$<TARGET_FILE:coopdyna>")
+add_dependencies(GuiKillResumeTest coopdyna)
+add_test(NAME widgets.GuiKillResumeTest COMMAND GuiKillResumeTest)
+set_tests_properties(widgets.GuiKillResumeTest PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600
+                     RUN_SERIAL TRUE)

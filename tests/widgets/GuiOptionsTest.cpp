@@ -21,6 +21,7 @@ private slots:
         QCOMPARE(p.options->rig, QStringLiteral("sim"));
         QVERIFY(p.options->maze.isEmpty());
         QVERIFY(!p.options->autostart);
+        QVERIFY(!p.options->quitWhenFinished);
     }
 
     // `--planning auto` is the rig's (fixed K is the default); the grid refuses it (above).
@@ -44,12 +45,14 @@ private slots:
         const GuiOptionsParse p = parseGuiOptions(
             {"coopdyna", "--rig", "hardware", "--camera", "0", "--serial", "/dev/ttyUSB0",
              "--calibration", cal, "--robots-config", robots, "--record-dir", tmp.filePath("s"),
-             "--autostart", "--speed", "max", "--screenshot", tmp.filePath("shot.png")});
+             "--autostart", "--quit-when-finished", "--speed", "max", "--screenshot",
+             tmp.filePath("shot.png")});
         QVERIFY2(p.options.has_value(), qPrintable(p.error));
         QCOMPARE(p.options->rig, QStringLiteral("hardware"));
         QCOMPARE(p.options->camera, QStringLiteral("0"));
         QCOMPARE(*p.options->speed, 0.0);
         QVERIFY(p.options->autostart);
+        QVERIFY(p.options->quitWhenFinished);
     }
 
     void refusesBadOptionsNamingThem_data() {
