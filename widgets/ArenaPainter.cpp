@@ -411,9 +411,30 @@ void ArenaPainter::paint(QPainter& p, const GroundToDevice& t, const ArenaScene&
     // Labels and robots in device space: upright, round and of a legible size whatever the mapping.
     p.save();
     p.setRenderHint(QPainter::Antialiasing, true);
+    // Cells drawn smaller than the minimum marker (a large maze in a small view): the goal and the
+    // homes get a marker of that size centred on their cell, so that they are not lost as a pixel.
+    const double marker = scene.minMarkerPx;
+    const bool markers = cellPx < marker;
+    if (markers && layers & ArenaLayer::GoalAndHomes) {
+        for (const auto& [id, home] : homes) {
+            if (!maze.contains(home)) continue;
+            QPen pen(robotColour(id), 2.0, Qt::DashLine);
+            p.setPen(pen);
+            p.setBrush(Qt::NoBrush);
+            const QPointF at = device.map(centre(home, s));
+            p.drawRect(QRectF(at.x() - marker / 2, at.y() - marker / 2, marker, marker));
+        }
+    }
+    if (markers && goal && maze.contains(*goal)) {
+        const QPointF at = device.map(centre(*goal, s));
+        p.setPen(QPen(Qt::white, 1.5));
+        p.setBrush(QColor(34, 160, 90));
+        p.drawRect(QRectF(at.x() - marker / 2, at.y() - marker / 2, marker, marker));
+    }
     if (goal && maze.contains(*goal))
-        drawLabel(p, device, centre(*goal, s), cellPx, QStringLiteral("G"), Qt::white, true);
-    if (layers & ArenaLayer::GoalAndHomes) {
+        drawLabel(p, device, centre(*goal, s), std::max(cellPx, markers ? marker : 0.0),
+                  QStringLiteral("G"), Qt::white, true);
+    if (layers & ArenaLayer::GoalAndHomes && !markers) {
         for (const auto& [id, home] : homes)
             if (maze.contains(home))
                 drawLabel(p, device, centre(home, s) + QPointF(0.3 * s, 0.3 * s), cellPx * 0.55,
@@ -429,7 +450,8 @@ void ArenaPainter::paint(QPainter& p, const GroundToDevice& t, const ArenaScene&
                 r.groundPose ? QPointF(r.groundPose->x, r.groundPose->y) : centre(r.position, s);
             const double heading = r.groundPose ? r.groundPose->heading : r.heading;
             const QPointF at = device.map(g);
-            const double radius = std::max(3.0, 0.34 * pixelsPerMetre(device, g, s) * s);
+            const double radius =
+                std::max(scene.minRobotRadiusPx, 0.34 * pixelsPerMetre(device, g, s) * s);
             const QColor colour = robotColour(r.id);
             p.setPen(QPen(Qt::white, std::max(1.0, radius * 0.12)));
             p.setBrush(r.finished ? colour.lighter(150) : colour);

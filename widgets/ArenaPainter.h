@@ -40,6 +40,10 @@ struct ArenaScene {
     Leg heatMapLeg = Leg::Forward;
     ArenaLayers layers = kAllArenaLayers;
     bool overCamera = false; // lighter fills so that the camera image stays visible
+    // Readable at every size (issue 27): a robot's disc is at least this radius on the device
+    // however small its cell is drawn, and the goal and the homes are marked at least this size.
+    double minRobotRadiusPx = 3;
+    double minMarkerPx = 0;
 };
 
 class ArenaPainter {

@@ -3,7 +3,7 @@
 #include <QFontMetrics>
 #include <QMouseEvent>
 #include <QPainter>
-#include <QWheelEvent>
+#include <QToolBar>
 #include <algorithm>
 #include <cmath>
 
@@ -24,6 +24,7 @@ ArenaView::ArenaView(QWidget* parent) : QWidget(parent) {
     setAttribute(Qt::WA_OpaquePaintEvent);
     setFocusPolicy(Qt::StrongFocus);
     setMinimumSize(240, 200);
+    buildViewBar();
 }
 
 void ArenaView::setMaze(const Maze& maze) {
@@ -90,12 +91,6 @@ void ArenaView::clearHomography() {
     update();
 }
 
-void ArenaView::resetZoom() {
-    zoom_ = 1.0;
-    pan_ = {};
-    update();
-}
-
 QTransform ArenaView::frameFit() const {
     QTransform fit;
     if (frame_.isNull()) return fit;
@@ -108,7 +103,8 @@ QTransform ArenaView::frameFit() const {
 
 QTransform ArenaView::userTransform() const {
     QTransform user;
-    user.translate(pan_.x(), pan_.y());
+    const QPointF pan = effectivePan();
+    user.translate(pan.x(), pan.y());
     user.translate(width() / 2.0, height() / 2.0);
     user.scale(zoom_, zoom_);
     user.translate(-width() / 2.0, -height() / 2.0);
@@ -138,6 +134,7 @@ GroundToDevice ArenaView::groundToDevice() const {
 
 void ArenaView::setCalibrationOverlay(std::optional<CalibrationOverlay> overlay) {
     calibration_ = std::move(overlay);
+    bar_->setVisible(!calibration_); // the image is the operator's to click
     setCursor(calibration_ ? Qt::CrossCursor
                            : (editingEnabled_ && tool_ != MazeTool::None ? Qt::CrossCursor
                                                                          : Qt::ArrowCursor));
@@ -315,6 +312,8 @@ void ArenaView::paintEvent(QPaintEvent*) {
     scene.heatMapLeg = heatMapLeg_;
     scene.layers = layers_;
     scene.overCamera = cameraMode();
+    scene.minRobotRadiusPx = kMinRobotRadiusPx;
+    scene.minMarkerPx = 12;
     ArenaPainter::paint(p, groundToDevice(), scene);
 }
 
@@ -328,6 +327,7 @@ void ArenaView::paintAt(QPointF pos) {
 void ArenaView::mousePressEvent(QMouseEvent* event) {
     if (event->button() == Qt::MiddleButton ||
         (event->button() == Qt::LeftButton && event->modifiers() & Qt::ControlModifier)) {
+        stopFollowing(); // the operator takes the view
         panFrom_ = event->position();
         setCursor(Qt::ClosedHandCursor);
         return;
@@ -385,19 +385,6 @@ void ArenaView::mouseReleaseEvent(QMouseEvent*) {
         stroking_ = false;
         emit strokeFinished();
     }
-}
-
-void ArenaView::wheelEvent(QWheelEvent* event) {
-    // Zoom about the cursor: the ground point under it stays put.
-    const double factor = std::pow(1.0015, event->angleDelta().y());
-    const double newZoom = std::clamp(zoom_ * factor, 0.25, 40.0);
-    const QPointF c(width() / 2.0, height() / 2.0);
-    const QPointF cursor = event->position();
-    // widget = c + pan + zoom * (base - c): keep `cursor` fixed.
-    const QPointF base = (cursor - c - pan_) / zoom_ + c;
-    zoom_ = newZoom;
-    pan_ = cursor - c - zoom_ * (base - c);
-    update();
 }
 
 void ArenaView::leaveEvent(QEvent*) {

@@ -1,6 +1,6 @@
 // The arena view: the maze and the team top-down, or over a camera image through the ground->image
-// camera's ground map (homography and lens); zoom, pan, toggleable layers and maze painting with
-// the mouse.
+// camera's ground map (homography and lens); zoom, pan, follow a robot, toggleable layers and maze
+// painting with the mouse.
 #pragma once
 
 #include "ArenaPainter.h"
@@ -10,6 +10,10 @@
 #include <QImage>
 #include <QWidget>
 #include <optional>
+
+class QMenu;
+class QToolBar;
+class QToolButton;
 
 namespace coopdyna {
 
@@ -71,6 +75,24 @@ public:
 
     QSize sizeHint() const override { return {720, 560}; }
 
+    // Zoom (issue 27: on a 64x64 maze robots were 5 px dots). 1 is the whole maze (or camera
+    // image) fitted to the view; the wheel zooms about the cursor, zoomBy and +/- about the centre.
+    double zoom() const { return zoom_; }
+    void zoomBy(double factor);
+    static constexpr double kMinZoom = 0.25, kMaxZoom = 40.0;
+    // Follow a robot: its drawn position stays at the view's centre (before a run, its planned
+    // home), at a zoom where a cell is at least kFollowCellPx wide; the wheel and +/- still zoom,
+    // a pan (middle button or Ctrl+drag) or resetZoom ends it.
+    void setFollowRobot(std::optional<int> robot);
+    std::optional<int> followRobot() const { return follow_; }
+    static constexpr double kFollowCellPx = 28;
+    // A robot's disc is drawn at least this radius whatever the cell size.
+    static constexpr double kMinRobotRadiusPx = 8;
+    // The small toolbar the view owns (top right): zoom out, zoom in, fit, follow.
+    QToolBar* viewBar() const { return bar_; }
+    // The same actions as a menu (also the context menu of the Look tool).
+    QMenu* viewMenu();
+
 public slots:
     // Camera mode starts once both a frame and a ground map are set; an empty image returns to
     // top-down. A ground map with a lens bends the overlay the way the lens bends the floor.
@@ -103,10 +125,21 @@ protected:
     void mouseReleaseEvent(QMouseEvent* event) override;
     void wheelEvent(QWheelEvent* event) override;
     void leaveEvent(QEvent* event) override;
+    void keyPressEvent(QKeyEvent* event) override;
+    void contextMenuEvent(QContextMenuEvent* event) override;
+    void resizeEvent(QResizeEvent* event) override;
 
 private:
     QTransform baseTransform() const; // before the user's zoom and pan
     QTransform userTransform() const;
+    // The pan in use: the user's, or the one that puts the followed robot at the centre.
+    QPointF effectivePan() const;
+    // The followed robot's ground point and where the unzoomed view draws it, if it is known.
+    std::optional<QPointF> followedGround() const;
+    std::optional<QPointF> followedBase() const;
+    void buildViewBar();
+    void fillFollowMenu(QMenu* menu);
+    void stopFollowing();
     QTransform frameFit() const;
     void paintCalibration(QPainter& p);
     void paintFrame(QPainter& p);
@@ -129,6 +162,10 @@ private:
 
     double zoom_ = 1.0;
     QPointF pan_;
+    std::optional<int> follow_;
+    QToolBar* bar_ = nullptr;
+    QToolButton* followButton_ = nullptr;
+    QMenu* viewMenu_ = nullptr;
     std::optional<QPointF> panFrom_;
 
     MazeTool tool_ = MazeTool::None; // "Look": a stray click edits nothing

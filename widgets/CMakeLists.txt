@@ -7,6 +7,7 @@ add_library(coopdyna_widgets STATIC
   GroundToDevice.cpp
   ArenaPainter.cpp
   ArenaView.cpp
+  ArenaViewNavigation.cpp
   MazeDocument.cpp
   MazeEditCommand.cpp
   WorldModelView.cpp
@@ -14,6 +15,7 @@ add_library(coopdyna_widgets STATIC
   TrialControlsPanel.cpp
   LearningCurvesView.cpp
   RobotsTableModel.cpp
+  RobotsTableView.cpp
   NoticeBanner.cpp
   NoticeKey.cpp
   RunCause.cpp

@@ -37,6 +37,8 @@ public:
                         int role = Qt::DisplayRole) const override;
 
 private:
+    QString toolTip(const QModelIndex& index) const;
+
     TeamSnapshotPtr team_;
 };
 

@@ -3,21 +3,24 @@
 #include "ArenaPainter.h"
 #include "RobotColours.h"
 
+#include <QFontMetrics>
+#include <QMouseEvent>
 #include <QPainter>
 
 namespace coopdyna {
 
 namespace {
-constexpr int kTitleHeight = 22;
+constexpr int kTitleHeight = 36; // two lines
 }
 
 WorldModelView::WorldModelView(int robot, QWidget* parent) : QWidget(parent), robot_(robot) {
-    setMinimumSize(110, 100);
+    setMinimumSize(110, 110);
     setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Preferred);
 }
 
 void WorldModelView::setTeam(TeamSnapshotPtr team) {
     team_ = std::move(team);
+    setToolTip(headerText() + tr("\nDouble-click to see it large"));
     update();
 }
 
@@ -36,32 +39,69 @@ QTransform WorldModelView::groundToWidget() const {
     return ArenaPainter::fitTopDown(team_->maze, QRectF(rect()).adjusted(0, kTitleHeight, 0, 0), 6);
 }
 
+const RobotSnapshot* WorldModelView::robotSnapshot() const {
+    if (team_)
+        for (const RobotSnapshot& r : team_->robots)
+            if (r.id == robot_) return &r;
+    return nullptr;
+}
+
+QString WorldModelView::headerText() const {
+    QString text = tr("Robot %1 (%2)").arg(robot_).arg(robotColourName(robot_));
+    if (const RobotSnapshot* r = robotSnapshot())
+        text += tr(": trial %1, %2 leg%3")
+                    .arg(r->trial)
+                    .arg(QString::fromLatin1(legName(r->leg)))
+                    .arg(r->finished ? tr(", done") : QString());
+    return text;
+}
+
+QStringList WorldModelView::headerLines() const {
+    QFont bold = font();
+    bold.setBold(true);
+    const int w = width() - 12;
+    // The colour's name only where it fits: the bar beside the header shows the colour.
+    const QString full = tr("Robot %1 (%2)").arg(robot_).arg(robotColourName(robot_));
+    const QFontMetrics boldMetrics(bold);
+    QString first = boldMetrics.horizontalAdvance(full) <= w ? full : tr("Robot %1").arg(robot_);
+    first = boldMetrics.elidedText(first, Qt::ElideRight, w);
+    QString second;
+    if (const RobotSnapshot* r = robotSnapshot()) {
+        const QFontMetrics metrics(font());
+        second = tr("trial %1, %2 leg%3")
+                     .arg(r->trial)
+                     .arg(QString::fromLatin1(legName(r->leg)))
+                     .arg(r->finished ? tr(", done") : QString());
+        if (metrics.horizontalAdvance(second) > w) // "trial 5, forward, done"
+            second = tr("trial %1, %2%3")
+                         .arg(r->trial)
+                         .arg(QString::fromLatin1(legName(r->leg)))
+                         .arg(r->finished ? tr(", done") : QString());
+        second = metrics.elidedText(second, Qt::ElideRight, w);
+    }
+    return {first, second};
+}
+
+void WorldModelView::mouseDoubleClickEvent(QMouseEvent* event) {
+    if (event->button() == Qt::LeftButton) emit enlargeRequested(robot_);
+}
+
 void WorldModelView::paintEvent(QPaintEvent*) {
     QPainter p(this);
     p.fillRect(rect(), palette().window());
     const QColor colour = robotColour(robot_);
-    p.fillRect(QRect(0, 0, 5, kTitleHeight), colour);
+    p.fillRect(QRect(0, 0, 5, kTitleHeight - 2), colour);
+    const QStringList lines = headerLines();
     QFont bold = font();
     bold.setBold(true);
     p.setFont(bold);
     p.setPen(palette().windowText().color());
-    const RobotSnapshot* robot = nullptr;
-    if (team_)
-        for (const RobotSnapshot& r : team_->robots)
-            if (r.id == robot_) robot = &r;
-    QString title = width() < 240 ? tr("Robot %1").arg(robot_)
-                                  : tr("Robot %1 (%2)").arg(robot_).arg(robotColourName(robot_));
-    if (robot)
-        title += tr("  ·  trial %1, %2 leg%3")
-                     .arg(robot->trial)
-                     .arg(QString::fromLatin1(legName(robot->leg)))
-                     .arg(robot->finished ? tr(", done") : QString());
-    const QRect titleRect(10, 0, width() - 12, kTitleHeight);
-    p.drawText(titleRect, Qt::AlignVCenter | Qt::AlignLeft,
-               p.fontMetrics().elidedText(title, Qt::ElideRight, titleRect.width()));
-    setToolTip(title);
-    if (!team_ || !robot) {
-        p.setFont(font());
+    p.drawText(QRect(10, 0, width() - 12, kTitleHeight / 2), Qt::AlignVCenter | Qt::AlignLeft,
+               lines.value(0));
+    p.setFont(font());
+    p.drawText(QRect(10, kTitleHeight / 2, width() - 12, kTitleHeight / 2),
+               Qt::AlignVCenter | Qt::AlignLeft, lines.value(1));
+    if (!team_ || !robotSnapshot()) {
         p.drawText(rect().adjusted(0, kTitleHeight, 0, 0), Qt::AlignCenter, tr("no run yet"));
         return;
     }
@@ -71,6 +111,8 @@ void WorldModelView::paintEvent(QPaintEvent*) {
     scene.focusRobots = {robot_};
     scene.layers = ArenaLayer::Grid | ArenaLayer::Knowledge | ArenaLayer::GoalAndHomes |
                    ArenaLayer::PolicyArrows | ArenaLayer::Robots | ArenaLayer::Targets;
+    scene.minRobotRadiusPx = kMinRobotRadiusPx;
+    scene.minMarkerPx = kMinMarkerPx;
     if (heatMap_) {
         scene.layers |= ArenaLayer::EvaluationHeatMap;
         scene.heatMapLeg = *heatMap_;

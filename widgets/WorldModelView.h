@@ -4,6 +4,7 @@
 
 #include "TeamSnapshot.h"
 
+#include <QStringList>
 #include <QTransform>
 #include <QWidget>
 #include <optional>
@@ -19,18 +20,36 @@ public:
     void setTeam(TeamSnapshotPtr team);
     // nullopt: no heat map.
     void setHeatMap(std::optional<Leg> leg);
+    std::optional<Leg> heatMap() const { return heatMap_; }
 
     // Ground metres -> widget pixels as drawn (for picking and tests).
     QTransform groundToWidget() const;
+    // The header as drawn at the current width (issue 27: one line was cut to "Robot 1 · trial
+    // 5, …"): the robot on the first line, its trial and leg on the second, each elided only if it
+    // does not fit even so; the tooltip has both in full.
+    QStringList headerLines() const;
+    QString headerText() const;
 
-    QSize sizeHint() const override { return {260, 210}; }
+    // However small a cell is drawn, the robot's disc and the goal and home markers are at least
+    // this size (px).
+    static constexpr double kMinRobotRadiusPx = 4;
+    static constexpr double kMinMarkerPx = 9;
+
+    QSize sizeHint() const override { return {260, 220}; }
     bool hasHeightForWidth() const override { return true; }
     int heightForWidth(int w) const override;
 
+signals:
+    // A double click: the panel shows this robot's model large.
+    void enlargeRequested(int robot);
+
 protected:
     void paintEvent(QPaintEvent* event) override;
+    void mouseDoubleClickEvent(QMouseEvent* event) override;
 
 private:
+    const RobotSnapshot* robotSnapshot() const;
+
     int robot_;
     TeamSnapshotPtr team_;
     std::optional<Leg> heatMap_ = Leg::Forward;

@@ -2,6 +2,7 @@
 
 #include "WorldModelView.h"
 
+#include <QDialog>
 #include <QGridLayout>
 #include <QLabel>
 #include <QScrollArea>
@@ -37,6 +38,40 @@ void WorldModelsPanel::setHeatMap(std::optional<Leg> leg) {
 void WorldModelsPanel::applyHeatMap() {
     for (WorldModelView* v : views_)
         v->setHeatMap(heatMap_);
+    for (const auto& [robot, v] : large_)
+        if (v) v->setHeatMap(heatMap_);
+}
+
+WorldModelView* WorldModelsPanel::view(int robot) const {
+    for (WorldModelView* v : views_)
+        if (v->robot() == robot) return v;
+    return nullptr;
+}
+
+WorldModelView* WorldModelsPanel::enlarged(int robot) const {
+    const auto it = large_.find(robot);
+    return it == large_.end() ? nullptr : it->second.data();
+}
+
+void WorldModelsPanel::enlarge(int robot) {
+    WorldModelView* v = enlarged(robot);
+    if (!v) {
+        auto* dialog = new QDialog(this);
+        dialog->setAttribute(Qt::WA_DeleteOnClose);
+        dialog->setWindowTitle(tr("Robot %1's world model").arg(robot));
+        dialog->setObjectName(QStringLiteral("world-model-large-%1").arg(robot));
+        auto* layout = new QVBoxLayout(dialog);
+        v = new WorldModelView(robot);
+        layout->addWidget(v);
+        v->setHeatMap(heatMap_);
+        v->setTeam(team_);
+        dialog->resize(720, 680);
+        large_[robot] = v;
+    }
+    QWidget* dialog = v->window();
+    dialog->show();
+    dialog->raise();
+    dialog->activateWindow();
 }
 
 void WorldModelsPanel::setTeam(TeamSnapshotPtr team) {
@@ -48,6 +83,7 @@ void WorldModelsPanel::setTeam(TeamSnapshotPtr team) {
         const int columns = n <= 2 ? 1 : 2;
         for (int r = 0; r < n; ++r) {
             auto* v = new WorldModelView(r + 1);
+            connect(v, &WorldModelView::enlargeRequested, this, &WorldModelsPanel::enlarge);
             grid_->addWidget(v, r / columns, r % columns);
             views_.push_back(v);
         }
@@ -55,8 +91,11 @@ void WorldModelsPanel::setTeam(TeamSnapshotPtr team) {
         applyHeatMap();
     }
     empty_->setVisible(views_.empty());
+    team_ = team;
     for (WorldModelView* v : views_)
         v->setTeam(team);
+    for (const auto& [robot, v] : large_)
+        if (v) v->setTeam(team);
 }
 
 } // namespace coopdyna

@@ -223,6 +223,7 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
         controls_->setConfig(setup.config);
         setSessionDirectory(setup.recordDirectory);
         curves_->clear();
+        curves_->setReferenceMaze(setup.maze, setup.config.robots);
         lastRunSignature_ = runSignature(setup);
         clearCause(RunCause::Resume);
         statusBar()->showMessage(message, 8000);

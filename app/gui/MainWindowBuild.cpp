@@ -8,6 +8,7 @@
 #include "ReplayWindow.h"
 #include "RobotColours.h"
 #include "RobotsTableModel.h"
+#include "RobotsTableView.h"
 #include "StationCameraPoseSource.h"
 #include "StatusFields.h"
 #include "TrialControlsPanel.h"
@@ -274,13 +275,7 @@ void MainWindow::buildDocks() {
         dock(models_, tr("World models"), QStringLiteral("dock-models"), Qt::RightDockWidgetArea);
     QDockWidget* curves = dock(curves_, tr("Learning curves"), QStringLiteral("dock-curves"),
                                Qt::BottomDockWidgetArea);
-    auto* table = new QTableView;
-    table->setModel(robotsModel_);
-    table->verticalHeader()->hide();
-    table->setSelectionBehavior(QAbstractItemView::SelectRows);
-    table->horizontalHeader()->setStretchLastSection(true);
-    table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-    table->setAlternatingRowColors(true);
+    auto* table = new RobotsTableView(robotsModel_); // its columns: widgets/RobotsTableView.h
     QDockWidget* robots =
         dock(table, tr("Robots"), QStringLiteral("dock-robots"), Qt::BottomDockWidgetArea);
     splitDockWidget(curves, robots, Qt::Horizontal);

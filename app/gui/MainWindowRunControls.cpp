@@ -79,6 +79,7 @@ void MainWindow::startOrResume() {
         // Curves average runs of one experiment: a different maze or setting starts them afresh.
         const QString key = runSignature(setup);
         if (key != lastRunSignature_) curves_->clear();
+        curves_->setReferenceMaze(setup.maze, setup.config.robots);
         lastRunSignature_ = key;
         if (onRig() && setup.config.robots > rigRobotLimit()) {
             reportError(WindowCause::RigMarkers, rigMarkersProblem(setup.config.robots));
