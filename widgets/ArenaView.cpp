@@ -120,7 +120,14 @@ QTransform ArenaView::baseTransform() const {
         // Fit the camera image, then map ground -> image through the inverse of H (eq. 2).
         return arenaQTransform(groundMap_->homography().groundToImage()) * frameFit();
     }
-    return ArenaPainter::fitTopDown(maze_, QRectF(rect()));
+    // Top-down, the maze keeps clear of the view's toolbar: it moves down under the bar when the
+    // whole-view fit would put a corner of it there.
+    const QRectF full(rect());
+    const QTransform fit = ArenaPainter::fitTopDown(maze_, full);
+    if (bar_->isHidden()) return fit;
+    const QRectF mazeRect(0, 0, maze_.cols() * maze_.cellSide(), maze_.rows() * maze_.cellSide());
+    if (!fit.mapRect(mazeRect).intersects(QRectF(bar_->geometry()))) return fit;
+    return ArenaPainter::fitTopDown(maze_, full.adjusted(0, bar_->geometry().bottom() + 1, 0, 0));
 }
 
 QTransform ArenaView::groundToWidget() const {

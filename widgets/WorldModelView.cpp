@@ -68,15 +68,13 @@ QStringList WorldModelView::headerLines() const {
     QString second;
     if (const RobotSnapshot* r = robotSnapshot()) {
         const QFontMetrics metrics(font());
-        second = tr("trial %1, %2 leg%3")
-                     .arg(r->trial)
-                     .arg(QString::fromLatin1(legName(r->leg)))
-                     .arg(r->finished ? tr(", done") : QString());
-        if (metrics.horizontalAdvance(second) > w) // "trial 5, forward, done"
-            second = tr("trial %1, %2%3")
-                         .arg(r->trial)
-                         .arg(QString::fromLatin1(legName(r->leg)))
-                         .arg(r->finished ? tr(", done") : QString());
+        // Done, its leg no longer matters.
+        second =
+            r->finished
+                ? tr("trial %1, done").arg(r->trial)
+                : tr("trial %1, %2 leg").arg(r->trial).arg(QString::fromLatin1(legName(r->leg)));
+        if (!r->finished && metrics.horizontalAdvance(second) > w) // "trial 5, forward"
+            second = tr("trial %1, %2").arg(r->trial).arg(QString::fromLatin1(legName(r->leg)));
         second = metrics.elidedText(second, Qt::ElideRight, w);
     }
     return {first, second};

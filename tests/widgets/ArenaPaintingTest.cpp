@@ -512,6 +512,22 @@ private slots:
         problem = centred(QStringLiteral("zoomed in"));
         QVERIFY2(problem.isEmpty(), qPrintable(problem));
 
+        // The view's menu (its context menu with the Look tool) offers the same: Nobody ends it.
+        QMenu* menu = view.viewMenu();
+        QVERIFY(
+            menu->findChild<QAction*>(QStringLiteral("arena-zoom-in")) ||
+            menu->actions().contains(view.findChild<QAction*>(QStringLiteral("arena-zoom-in"))));
+        QMenu* followMenu = nullptr;
+        for (QAction* a : menu->actions())
+            if (a->menu()) followMenu = a->menu();
+        QVERIFY(followMenu);
+        emit followMenu->aboutToShow();
+        QVERIFY(followMenu->findChild<QAction*>(QStringLiteral("follow-robot-1")));
+        followMenu->actions().front()->trigger(); // Nobody
+        QVERIFY(!view.followRobot());
+        robot2->trigger(); // the toolbar's entry again
+        QVERIFY(view.followRobot());
+
         // A pan (middle button) ends following, and the view does not jump.
         const QPointF at = view.groundToWidget().map(QPointF(30.3 * side, 47.8 * side));
         QTest::mousePress(&view, Qt::MiddleButton, {}, QPoint(300, 300));

@@ -186,9 +186,19 @@ private slots:
             QVERIFY2(lines[1].startsWith(QStringLiteral("trial 5, forward")) &&
                          !lines[1].contains(QChar(0x2026)),
                      qPrintable(lines[1]));
+            QVERIFY(!view->toolTip().contains(QStringLiteral("done")));
             QVERIFY(view->toolTip().contains(QStringLiteral("Robot %1 (%2): trial 5, forward leg")
                                                  .arg(id)
                                                  .arg(robotColourName(id))));
+        }
+        // Finished: "trial 5, done", whole (its leg no longer matters).
+        auto done = std::make_shared<TeamSnapshot>(*largeTeam(8));
+        for (RobotSnapshot& r : done->robots)
+            r.finished = true;
+        panel.setTeam(done);
+        for (int id = 1; id <= 8; ++id) {
+            QCOMPARE(panel.view(id)->headerLines().value(1), QStringLiteral("trial 5, done"));
+            QVERIFY(panel.view(id)->toolTip().contains(QStringLiteral("forward leg, done")));
         }
     }
 
