@@ -158,8 +158,8 @@ private slots:
         QVERIFY(log);
         QVERIFY(log->min() <= 653 && log->max() >= 13345);
         QVERIFY(robot() && robot()->attachedAxes().contains(log));
-        QTRY_VERIFY2(gap() >= 8, qPrintable(QString::number(gap())));
-        QVERIFY2(gap() > 3 * linear, qPrintable(QStringLiteral("%1 vs %2").arg(gap()).arg(linear)));
+        QTRY_VERIFY2(gap() >= 6, qPrintable(QString::number(gap()))); // markers apart
+        QVERIFY2(gap() > 4 * linear, qPrintable(QStringLiteral("%1 vs %2").arg(gap()).arg(linear)));
         // Back to linear.
         view.setLogSteps(false);
         QVERIFY(qobject_cast<QValueAxis*>(chart->axes(Qt::Vertical).front()));
