@@ -88,21 +88,28 @@ private slots:
         QTRY_VERIFY(view.legend()->text().count(QStringLiteral("&#9632;")) == 16);
         QTest::qWait(300); // the rebuild timer and the chart's layout
         QCoreApplication::processEvents();
-        for (QChart* chart : {view.stepsChart(), view.deadlocksChart()}) {
-            QVERIFY(!chart->legend()->isVisible());
-            QVERIFY(!chart->title().isEmpty()); // the quantity
-            for (QAbstractAxis* axis : chart->axes(Qt::Horizontal))
-                QCOMPARE(axis->titleText(), QStringLiteral("trial"));
-            int labels = 0;
-            for (QGraphicsItem* item : chart->scene()->items()) {
-                const auto* text = dynamic_cast<QGraphicsTextItem*>(item);
-                if (!text || !text->isVisible()) continue;
-                const QString t = text->toPlainText();
-                QVERIFY2(!t.contains(QStringLiteral("...")) && !t.contains(QChar(0x2026)),
-                         qPrintable(QStringLiteral("elided: '%1'").arg(t)));
-                labels += t.isEmpty() ? 0 : 1;
+        // Both with the linear steps axis and with the logarithmic one.
+        for (const bool log : {false, true}) {
+            view.setLogSteps(log);
+            // The swapped axis' labels go with its deferred deletion.
+            QCoreApplication::sendPostedEvents(nullptr, QEvent::DeferredDelete);
+            QCoreApplication::processEvents();
+            for (QChart* chart : {view.stepsChart(), view.deadlocksChart()}) {
+                QVERIFY(!chart->legend()->isVisible());
+                QVERIFY(!chart->title().isEmpty()); // the quantity
+                for (QAbstractAxis* axis : chart->axes(Qt::Horizontal))
+                    QCOMPARE(axis->titleText(), QStringLiteral("trial"));
+                int labels = 0;
+                for (QGraphicsItem* item : chart->scene()->items()) {
+                    const auto* text = dynamic_cast<QGraphicsTextItem*>(item);
+                    if (!text || !text->isVisible()) continue;
+                    const QString t = text->toPlainText();
+                    QVERIFY2(!t.contains(QStringLiteral("...")) && !t.contains(QChar(0x2026)),
+                             qPrintable(QStringLiteral("elided: '%1'").arg(t)));
+                    labels += t.isEmpty() ? 0 : 1;
+                }
+                QVERIFY2(labels >= 8, qPrintable(QString::number(labels))); // ticks and titles
             }
-            QVERIFY2(labels >= 8, qPrintable(QString::number(labels))); // ticks and titles
         }
         QLabel* legend = view.legend();
         QVERIFY(legend->isVisible());
