@@ -541,6 +541,60 @@ private slots:
         view.setTeam(away); // no longer followed: it leaves the centre
         QVERIFY(!centred(QStringLiteral("unfollowed")).isEmpty());
     }
+
+    // Over the camera image (the rig), through a wide-angle lens: the followed robot's tracked pose
+    // is drawn at the view's centre, zoomed in to a readable cell, and stays there as it moves.
+    void followingARobotOverTheCameraImageKeepsItsTrackedPoseCentred() {
+        Maze maze(16, 24, 0.2);
+        SimulatedCameraOptions options;
+        options.width = 640;
+        options.height = 360;
+        options.noiseSigma = 0;
+        options.lensK1 = -0.2;
+        const SimulatedCamera camera(maze, defaultRobotMarkerConfig(), options);
+        const cv::Mat bgr = camera.render({}, 0);
+        const QImage frame =
+            QImage(bgr.data, bgr.cols, bgr.rows, int(bgr.step), QImage::Format_BGR888)
+                .convertToFormat(QImage::Format_RGB32);
+        ArenaView view;
+        view.resize(640, 360);
+        view.setMaze(maze);
+        view.setCameraFrame(frame);
+        view.setGroundMap(camera.groundMap());
+        QVERIFY(view.cameraMode() && view.groundToDevice().curved());
+        auto team = std::make_shared<TeamSnapshot>();
+        team->maze = maze;
+        team->rig = true;
+        for (int id = 1; id <= 2; ++id) {
+            RobotSnapshot r;
+            r.id = id;
+            r.position = {2, 2 + 18 * (id - 1)};
+            r.groundPose =
+                GroundPose{(r.position.col + 0.3) * 0.2, (r.position.row + 0.6) * 0.2, 0};
+            team->robots.push_back(r);
+        }
+        view.setTeam(team);
+        view.setFollowRobot(2);
+        const QPointF centre(view.width() / 2.0, view.height() / 2.0);
+        const auto at = [&](const TeamSnapshot& t) {
+            const GroundPose& g = *t.robots[1].groundPose;
+            return view.groundToDevice().map(QPointF(g.x, g.y));
+        };
+        QVERIFY2(QLineF(at(*team), centre).length() < 0.5,
+                 qPrintable(QStringLiteral("(%1, %2)").arg(at(*team).x()).arg(at(*team).y())));
+        const GroundToDevice device = view.groundToDevice();
+        const QPointF g(team->robots[1].groundPose->x, team->robots[1].groundPose->y);
+        QVERIFY(QLineF(device.map(g), device.map(g + QPointF(0.2, 0))).length() >=
+                ArenaView::kFollowCellPx - 1);
+        QRect disc = colourBox(view.grab().toImage(), robotColour(2));
+        QVERIFY(QLineF(QRectF(disc).center(), centre).length() <= 2.5);
+        auto moved = std::make_shared<TeamSnapshot>(*team);
+        moved->robots[1].groundPose = GroundPose{1.1, 2.9, 1.0}; // towards the image's corner
+        view.setTeam(moved);
+        QVERIFY(QLineF(at(*moved), centre).length() < 0.5);
+        disc = colourBox(view.grab().toImage(), robotColour(2));
+        QVERIFY(QLineF(QRectF(disc).center(), centre).length() <= 2.5);
+    }
 };
 
 QTEST_MAIN(ArenaPaintingTest)
