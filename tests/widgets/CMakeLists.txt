@@ -1,7 +1,7 @@
 # GUI tests (QtTest), run offscreen.
 foreach(test MazeEditingTest ArenaPaintingTest EngineWorkerTest MazeChangeDuringRunTest GuiOptionsTest MainWindowTest LearningCurvesTest RigStationTest RigRunContinuityTest
              WorldModelViewTest TrialControlsTest LensCalibrationDialogTest
-             ScreenshotTest SessionResumeTest RigSessionLifecycleTest ReplayWindowTest RobotsTableTest)
+             ScreenshotTest SessionResumeTest RigSessionLifecycleTest ReplayWindowTest RobotsTableTest ArenaFollowTest)
   add_executable(${test} ${test}.cpp)
   target_link_libraries(${test} PRIVATE coopdyna_gui coopdyna_test_support Qt6::Test)
   target_compile_definitions(${test} PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
