@@ -6,6 +6,7 @@ add_library(coopdyna_widgets STATIC
   GroundToDevice.cpp
   ArenaPainter.cpp
   ArenaView.cpp
+  ArenaViewNavigation.cpp
   MazeDocument.cpp
   MazeEditCommand.cpp
   WorldModelView.cpp
@@ -13,6 +14,7 @@ add_library(coopdyna_widgets STATIC
   TrialControlsPanel.cpp
   LearningCurvesView.cpp
   RobotsTableModel.cpp
+  RobotsTableView.cpp
   NoticeBanner.cpp
   NoticeKey.cpp
   CalibrationSession.cpp
