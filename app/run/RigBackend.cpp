@@ -61,7 +61,7 @@ RigBackend::RigBackend(RigBackendSettings settings, std::unique_ptr<rig::Rig> ri
 RigBackend::~RigBackend() {
     blockSignals(true); // the window that listens is being destroyed
     session_->blockSignals(true);
-    if (state_ == EngineState::Running || state_ == EngineState::Paused) stop();
+    if (state_ == EngineState::Running || state_ == EngineState::Paused) stopNow();
     // The stop's last look runs on the rig's thread: the legs that ended before it (queued to the
     // rig), then its events.log line and checkpoint (queued here) are recorded now, in that order.
     rig_->waitForStop();
@@ -135,7 +135,7 @@ void RigBackend::start() {
 }
 
 void RigBackend::pause() {
-    if (state_ != EngineState::Running) return;
+    if (state_ != EngineState::Running || stopPending_) return; // a stopping run only ends
     if (!rig_->canPause()) { // a rig that can neither freeze nor hold its robots: Pause stops
         stopTrial(RunCause::HardwarePause);
         return setState(EngineState::Stopped);
@@ -146,9 +146,31 @@ void RigBackend::pause() {
 
 void RigBackend::stop() {
     if (state_ != EngineState::Running && state_ != EngineState::Paused && !latched_) return;
+    // Stop ends the run once the drives under way have arrived and been learned (issue 27: a run
+    // stopped at decision N resumes at N, with every robot in its cell); the cycle observer sees
+    // the team held there, or held by anything else, and finishStop ends the trial. A second Stop,
+    // a paused or latched run, or a rig that cannot hold ends it at once.
+    if (state_ == EngineState::Running && !latched_ && trialActive_ && !stopPending_ &&
+        rig_->stopsAtStepEnd()) {
+        stopPending_ = true;
+        stopAtStep_->store(session_->trial());
+        rig_->withSupervisor([](rig::RigTrialSupervisor& s) { s.setHoldBeforeDecision(true); });
+        return;
+    }
+    stopNow();
+}
+
+void RigBackend::stopNow() {
+    stopPending_ = false;
+    stopAtStep_->store(-1);
     latched_ = false;
     stopTrial(RunCause::OperatorStop);
     setState(EngineState::Stopped);
+}
+
+void RigBackend::finishStop(long trial) {
+    if (!stopPending_ || trial != session_->trial() || !trialActive_) return;
+    stopNow();
 }
 
 void RigBackend::emergencyStop() {

@@ -105,6 +105,10 @@ private:
                                                                  RunCause cause);
     // Ends the trial; with a cause, it takes the last look (none: a trial that ended itself).
     void stopTrial(std::optional<RunCause> cause);
+    // The operator's Stop, now (stop() waits for the drives under way), and its end once the
+    // cycle observer saw trial `trial`'s team held in its cells.
+    void stopNow();
+    void finishStop(long trial);
     void setState(EngineState state);
     void reportOnce(RunCause cause, const QString& message) {
         session_->reportOnce(cause, message);
@@ -152,7 +156,10 @@ private:
     // Set on this thread when a leg ended; the rig thread's cycle then checkpoints between steps.
     std::shared_ptr<std::atomic<bool>> checkpointDue_ = std::make_shared<std::atomic<bool>>(false);
     bool trialActive_ = false;
-    bool latched_ = false; // the E-STOP holds the trial (releaseEmergencyStop continues it)
+    bool latched_ = false;     // the E-STOP holds the trial (releaseEmergencyStop continues it)
+    bool stopPending_ = false; // Stop waits for the drives under way (finishStop)
+    // The trial whose Stop waits (read by the cycle observer on the rig's thread), or -1.
+    std::shared_ptr<std::atomic<long>> stopAtStep_ = std::make_shared<std::atomic<long>>(-1);
     EngineState stateBeforeStop_ = EngineState::Idle;
     std::optional<RunCause> rigPause_; // what holds the robots, as events.log last said
     double cameraFps_ = 0;             // as the camera measures it

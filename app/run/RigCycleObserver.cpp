@@ -61,6 +61,8 @@ void RigBackend::connectRig() {
     });
     connect(rig, &rig::Rig::finished, this, [this] {
         if (!trialActive_) return;
+        stopPending_ = false; // it ended by itself first
+        stopAtStep_->store(-1);
         record(sessionEvent(SessionEventType::Finished, RunCause::Finished,
                             tr("run %1 finished").arg(session_->run()))
                    .with("run", session_->run()));
@@ -160,12 +162,20 @@ rig::RigTrialRunnerSettings RigBackend::observer(bool recording) {
     rig::RigTrialRunnerSettings settings;
     settings.onCycle = [this, gate, setup = *setup_, run = session_->run(),
                         trial = session_->trial(), recording, due = checkpointDue_,
-                        shown = shownState_,
+                        stopAt = stopAtStep_, shown = shownState_,
                         rig = rig_.get()](const rig::RigTrialSupervisor& s,
                                           const std::vector<std::optional<GroundPose>>& seen,
                                           const std::vector<DriveCommand>& commands) {
         const EngineState state = shown->load();
         const bool linkUp = rig->linkUp();
+        // The operator's Stop waits for the team to stand in its cells (or for anything that
+        // holds it there: a fault, an E-STOP, the end).
+        if (long pending = trial;
+            stopAt->load() == trial &&
+            (s.heldBeforeDecision() || s.pause() != rig::PauseCause::None || s.finished()) &&
+            stopAt->compare_exchange_strong(pending, -1))
+            QMetaObject::invokeMethod(
+                this, [this, trial] { finishStop(trial); }, Qt::QueuedConnection);
         // The control rate counts the cycles whose commands can reach the robots: none while the
         // link is down, none outside a running trial.
         if (linkUp && state == EngineState::Running) ++gate->cycles;

@@ -46,6 +46,7 @@ public:
     void waitForStop() override; // the rig thread has served everything queued before
     void setEmergencyStop(bool engaged) override;
     void withSupervisor(std::function<void(rig::RigTrialSupervisor&)> f) override;
+    bool stopsAtStepEnd() const override { return true; }
     void setCalibration(const CameraGroundMap& calibration) override;
     void displayFrameTaken() override { displayPending_->store(false); }
     bool linkUp() const override { return !linkCut_->load(); }

@@ -23,8 +23,8 @@ QJsonObject experimentConfigJson(const ExperimentConfig& c) {
 SessionRecorder::SessionRecorder(QString directory) : directory_(std::move(directory)) {}
 
 QString SessionRecorder::defaultDirectory() {
-    const QString base = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) +
-                         QStringLiteral("/sessions/");
+    const QString base = QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation) +
+                         QStringLiteral("/coopdyna/sessions/");
     const QString stamp =
         QDateTime::currentDateTimeUtc().toString(QStringLiteral("yyyyMMdd-HHmmss"));
     QString dir = base + stamp;

@@ -29,7 +29,9 @@ public:
     // `directory` is the session folder itself; it is created on first use.
     explicit SessionRecorder(QString directory);
 
-    // <AppDataLocation>/sessions/<yyyyMMdd-HHmmss>, with a suffix if that folder exists already.
+    // <GenericDataLocation>/coopdyna/sessions/<yyyyMMdd-HHmmss> (~/.local/share/coopdyna/sessions:
+    // one folder name, not the organisation's and the application's both), with a suffix if that
+    // folder exists already.
     static QString defaultDirectory();
 
     const QString& directory() const { return directory_; }

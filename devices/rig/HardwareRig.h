@@ -72,6 +72,7 @@ public:
     // gets stop where it stands and the trial waits (the camera and the radio go on); resumed,
     // each drive goes on to its cell. `then` as stopTrial's `last`, on the engine thread.
     bool canPause() const override { return true; }
+    bool stopsAtStepEnd() const override { return true; }
     void setPaused(bool paused, std::function<void(const RigTrialSupervisor&)> then = {}) override;
     void setCalibration(const CameraGroundMap& calibration) override;
     void displayFrameTaken() override;

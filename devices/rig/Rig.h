@@ -57,6 +57,10 @@ public:
     // What only some rigs can do. A real robot cannot be frozen mid-drive: the hardware rig has no
     // pause (the session stops instead).
     virtual bool canPause() const { return false; }
+    // Its trials reach their supervisor (withSupervisor) and report every control cycle, so a Stop
+    // can end the run once the drives under way have arrived (RigTrialSupervisor::
+    // setHoldBeforeDecision); false: Stop ends it at once.
+    virtual bool stopsAtStepEnd() const { return false; }
     // Frozen (the world waits with the trial) or going on; `then` as stopTrial's `last`.
     virtual void setPaused(bool paused, std::function<void(const RigTrialSupervisor&)> then = {}) {
         (void)paused;

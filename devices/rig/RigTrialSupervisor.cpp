@@ -462,6 +462,7 @@ RigTrialSupervisor::updateHeld(double now, const std::vector<std::optional<Groun
 
     const bool driving =
         std::any_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.active; });
+    if (!driving && holdBeforeDecision_ && betweenSteps()) return commands; // Stop's end
     if (!driving) {
         if (beforeDecision) beforeDecision(*this);
         decide();

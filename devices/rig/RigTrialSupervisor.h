@@ -138,6 +138,12 @@ public:
     // every robot gets stop and is held where it stands, as for a fault; released, each drive
     // goes on to its cell and the run continues.
     void setOperatorPause(bool paused) { operatorPause_ = paused; }
+    // The operator's Stop (issue 27): the drives under way go on to their cells and are learned,
+    // then no further decision is made (the robots stand in their cells: a consistency point at
+    // the decision the run was stopped at).
+    void setHoldBeforeDecision(bool hold) { holdBeforeDecision_ = hold; }
+    // Held there: the steps driven are learned and no decision is made.
+    bool heldBeforeDecision() const { return holdBeforeDecision_ && betweenSteps(); }
     bool operatorPause() const { return operatorPause_; }
     // The robots (0-based) without a fresh pose at the last update: the ones a TrackingLost names.
     const std::vector<int>& lostRobots() const { return lost_; }
@@ -241,6 +247,7 @@ private:
     PauseCause pause_ = PauseCause::None;
     bool emergencyStop_ = false;
     bool operatorPause_ = false;
+    bool holdBeforeDecision_ = false;
     std::vector<int> lost_;
     // Where robot r may stand without a placement hold: its agent's cell, or, mid-drive, the
     // drive's target.

@@ -70,6 +70,19 @@ class EngineWorkerTest : public QObject {
 private slots:
     void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
 
+    // Issue 27: sessions live under one folder name (~/.local/share/coopdyna/sessions), not under
+    // the organisation's and the application's both (coopdyna/coopdyna), one folder per session.
+    void sessionsLiveUnderOneFolderName() {
+        const QString first = SessionRecorder::defaultDirectory();
+        const QString data = QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation);
+        QVERIFY2(first.startsWith(data + QStringLiteral("/coopdyna/sessions/")), qPrintable(first));
+        QVERIFY(!first.contains(QStringLiteral("coopdyna/coopdyna")));
+        QVERIFY(QDir().mkpath(first));
+        const QString second = SessionRecorder::defaultDirectory(); // the same second: a suffix
+        QVERIFY(second != first && second.startsWith(first.left(first.lastIndexOf('/'))));
+        QDir(first).removeRecursively();
+    }
+
     void startPauseStepStopReachTheEngine() {
         GridBackend engine;
         QSignalSpy states(&engine, &GridBackend::stateChanged);

@@ -105,6 +105,9 @@ private slots:
             QTRY_VERIFY_WITH_TIMEOUT(
                 window.arenaView()->team() && window.arenaView()->team()->tick >= 4, 20000);
             dir = window.sessionDirectory();
+            // Stop ends the run once the drive under way has arrived (issue 27): at the decision
+            // shown when it was pressed, or the next one if it was made after the picture.
+            const long pressedAt = window.arenaView()->team()->tick;
             window.stop();
             QVERIFY(waitForState(rigOf(window), EngineState::Stopped));
             QTRY_VERIFY_WITH_TIMEOUT(fileBytes(QDir(dir).filePath(QStringLiteral("events.log")))
@@ -115,7 +118,7 @@ private slots:
                  loadSessionEvents(QDir(dir).filePath(QStringLiteral("events.log"))))
                 if (l.event.type == SessionEventType::Stopped)
                     stoppedAt = l.event.field(QStringLiteral("decision")).toLong();
-            QVERIFY(stoppedAt >= 4);
+            QVERIFY(stoppedAt >= pressedAt && stoppedAt <= pressedAt + 2); // + the picture's lag
         }
         MainWindow window(options(), paperMaze(), QString());
         window.show();
@@ -123,7 +126,9 @@ private slots:
         window.resumeSession(dir);
         QTRY_COMPARE_WITH_TIMEOUT(resumed.count(), 1, 10000);
         const long at = resumed.first().at(2).value<long>();
-        QVERIFY2(at == stoppedAt || at == stoppedAt - 1,
+        // Resumed at the decision it stopped at: the checkpoint is the stop's own, every robot in
+        // its cell (a run stopped at decision N resumes at N).
+        QVERIFY2(at == stoppedAt,
                  qPrintable(QStringLiteral("stopped at %1, resumed at %2").arg(stoppedAt).arg(at)));
         QVERIFY(waitForState(rigOf(window), EngineState::Running));
         QTRY_VERIFY_WITH_TIMEOUT(
