@@ -12,6 +12,7 @@ add_library(coopdyna_devices STATIC
   files/SessionRecorder.cpp
   files/SessionResume.cpp
   files/RecordingFile.cpp
+  files/RecordingMarks.cpp
 )
 target_include_directories(coopdyna_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopdyna_devices PUBLIC coopdyna_engine Qt6::Core)

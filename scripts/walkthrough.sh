@@ -2,6 +2,7 @@
 # The operator walkthrough on a real X server: Xvfb and the xcb platform (not offscreen), against
 # coopdyna-robotsim (tests/widgets/OperatorWalkthroughTest.cpp: a trial, robotsim killed, the state
 # label and the banner, robotsim restarted, the placement step, E-STOP with a menu open).
+# Then the replay window driven by mouse and keyboard (tests/widgets/ReplayWalkthroughTest.cpp).
 # Saves its screenshots into SHOTS_DIR (default build/walkthrough); with --refresh-docs into
 # docs/images, which holds the ones the docs show.
 #   scripts/walkthrough.sh [--build-dir DIR] [--refresh-docs]
@@ -19,8 +20,11 @@ done
 shots=${shots:-$build/walkthrough}
 mkdir -p "$shots"
 test_binary=$build/tests/widgets/OperatorWalkthroughTest
-cmake --build "$build" --target OperatorWalkthroughTest coopdyna-robotsim -j "$(nproc)"
+replay_binary=$build/tests/widgets/ReplayWalkthroughTest
+cmake --build "$build" --target OperatorWalkthroughTest ReplayWalkthroughTest coopdyna-robotsim -j "$(nproc)"
 command -v xvfb-run >/dev/null || { echo "walkthrough.sh: xvfb-run is missing (scripts/setup-debian.sh)" >&2; exit 2; }
 COOPDYNA_SHOTS_DIR=$(realpath "$shots") QT_QPA_PLATFORM=xcb \
   xvfb-run -a -s "-screen 0 1600x1000x24" "$test_binary"
-ls -l "$shots"/walkthrough-*.png
+COOPDYNA_SHOTS_DIR=$(realpath "$shots") QT_QPA_PLATFORM=xcb \
+  xvfb-run -a -s "-screen 0 1600x1000x24" "$replay_binary"
+ls -l "$shots"/walkthrough-*.png "$shots"/replay-*.png

@@ -3,6 +3,7 @@
 add_library(coopdyna_widgets STATIC
   TeamSnapshot.cpp
   ReplaySnapshot.cpp
+  ReplayTimeline.cpp
   RobotColours.cpp
   GroundToDevice.cpp
   ArenaPainter.cpp

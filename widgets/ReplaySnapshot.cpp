@@ -3,6 +3,7 @@
 #include <QString>
 #include <QStringList>
 #include <cmath>
+#include <limits>
 
 namespace coopdyna {
 
@@ -78,6 +79,27 @@ TeamSnapshot replaySnapshot(const replay::RunReplay& run, const replay::Recordin
         snap.robots.push_back(std::move(s));
     }
     return snap;
+}
+
+std::vector<LegRecord> legsEndedAt(const TeamSnapshot& team, const std::vector<LegRecord>& runLegs,
+                                   bool symmetric) {
+    std::vector<long> ended(team.robots.size(), 0);
+    for (std::size_t r = 0; r < team.robots.size(); ++r) {
+        const RobotSnapshot& robot = team.robots[r];
+        const long trialsDone = robot.trial - 1;
+        ended[r] = robot.finished ? std::numeric_limits<long>::max()
+                   : symmetric    ? 2 * trialsDone + (robot.leg == Leg::Back ? 1 : 0)
+                                  : trialsDone;
+    }
+    std::vector<LegRecord> legs;
+    std::vector<long> taken(team.robots.size(), 0);
+    for (const LegRecord& leg : runLegs) {
+        const auto r = static_cast<std::size_t>(leg.robot - 1);
+        if (leg.robot < 1 || r >= ended.size() || taken[r] >= ended[r]) continue;
+        ++taken[r];
+        legs.push_back(leg);
+    }
+    return legs;
 }
 
 } // namespace coopdyna

@@ -21,4 +21,10 @@ std::vector<std::optional<GroundPose>> recordedPosesAt(const replay::RecordingIn
 TeamSnapshot replaySnapshot(const replay::RunReplay& replay, const replay::RecordingIndex& index,
                             const replay::RunIndex& run, long k, std::vector<double>& headings);
 
+// Of `runLegs` (the run's rows of legs.csv, in order), those that had ended when `team` was
+// replayed: per robot as many of its rows as its trial and leg say it had finished (symmetric
+// modes two a trial, dyna one), all of them once it is done.
+std::vector<LegRecord> legsEndedAt(const TeamSnapshot& team, const std::vector<LegRecord>& runLegs,
+                                   bool symmetric);
+
 } // namespace coopdyna

@@ -17,6 +17,7 @@ public:
 
     int robot() const { return robot_; }
     void setTeam(TeamSnapshotPtr team);
+    const TeamSnapshotPtr& team() const { return team_; }
     // nullopt: no heat map.
     void setHeatMap(std::optional<Leg> leg);
 

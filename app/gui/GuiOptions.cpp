@@ -47,6 +47,7 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
          "Play back the session recorded in DIR (docs/recording.md): its replay window, read "
          "only.",
          "SESSION"},
+        {"run", "With --replay: the run of the session to play back (default its last).", "N"},
         {"autostart", "Start a run as soon as the window is up."},
         {"speed", "Ticks per second of the grid executor, or 'max'.", "TPS"},
         {"time-scale", "Simulated rig: rig seconds per wall second (0.1..50, default 1).", "X"},
@@ -125,6 +126,20 @@ GuiOptionsParse parseGuiOptions(const QStringList& arguments, const QString& ver
             std::nullopt,
             QStringLiteral("--replay %1: not a session folder (no such directory)").arg(o.replay),
             {}};
+    if (p.isSet("run")) {
+        bool okRun = false;
+        const int run = p.value("run").toInt(&okRun);
+        if (!okRun || run < 1)
+            return {
+                std::nullopt,
+                QStringLiteral("--run %1: must be a run number (1, 2, ...)").arg(p.value("run")),
+                {}};
+        if (!p.isSet("replay"))
+            return {std::nullopt,
+                    QStringLiteral("--run N picks the run to play back: it needs --replay SESSION"),
+                    {}};
+        o.replayRun = run;
+    }
     o.resume = p.value("resume");
     if (p.isSet("resume")) {
         // The folder's contents are checked when the window resumes it (the banner names the file).

@@ -17,6 +17,7 @@ struct GuiOptions {
     QString recordDir; // the session folder; empty: a new one under the app's data location
     QString resume;    // a session folder to resume from its checkpoint (then also recordDir)
     QString replay;    // a session folder to play back (the replay window only)
+    std::optional<int> replayRun; // --run N: which of its runs (default the last)
     bool autostart = false;
     QString screenshot; // save a PNG of the window after `screenshotAfterMs` and quit
     int screenshotAfterMs = 3000;

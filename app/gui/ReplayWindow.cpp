@@ -1,16 +1,26 @@
 #include "ReplayWindow.h"
 
 #include "ArenaView.h"
+#include "LearningCurvesView.h"
 #include "ReplaySnapshot.h"
+#include "ReplayTimeline.h"
+#include "RobotColours.h"
+#include "RobotsTableModel.h"
+#include "WorldModelsPanel.h"
 
+#include <QAction>
 #include <QComboBox>
 #include <QHBoxLayout>
+#include <QHeaderView>
+#include <QKeySequence>
 #include <QLabel>
 #include <QPushButton>
-#include <QSlider>
+#include <QScrollArea>
+#include <QSplitter>
+#include <QTableView>
 #include <QTimer>
 #include <QVBoxLayout>
-#include <charconv>
+#include <algorithm>
 
 namespace coopdyna {
 
@@ -30,7 +40,7 @@ void ReplayWorker::serve(long k) {
 }
 
 std::unique_ptr<ReplayWindow> ReplayWindow::open(const QString& directory, QString& error,
-                                                 QWidget* parent) {
+                                                 QWidget* parent, std::optional<int> run) {
     std::optional<Recording> rec = openRecording(directory, error);
     if (!rec) return nullptr;
     if (rec->path.isEmpty() || rec->runs.empty()) {
@@ -38,89 +48,239 @@ std::unique_ptr<ReplayWindow> ReplayWindow::open(const QString& directory, QStri
                                        : rec->notices.join(QStringLiteral("; "));
         return nullptr;
     }
+    std::size_t chosen = rec->runs.size() - 1;
+    if (run) {
+        QStringList have;
+        std::optional<std::size_t> found;
+        for (std::size_t i = 0; i < rec->runs.size(); ++i) {
+            have << QString::number(rec->runs[i].run);
+            if (rec->runs[i].run == *run) found = i; // a resumed run: its last part
+        }
+        have.removeDuplicates();
+        if (!found) {
+            error = QStringLiteral("--run %1: %2 has no run %1 (its runs: %3)")
+                        .arg(*run)
+                        .arg(recordingPath(directory), have.join(QStringLiteral(", ")));
+            return nullptr;
+        }
+        chosen = *found;
+    }
     auto shared = std::make_shared<const Recording>(std::move(*rec));
-    const std::size_t last = shared->runs.size() - 1;
-    return std::make_unique<ReplayWindow>(shared, last, parent);
+    return std::make_unique<ReplayWindow>(shared, chosen, parent);
 }
+
+namespace {
+
+// A mark's lane and colour on the timeline.
+TimelineMark timelineMark(const RecordingMark& m) {
+    TimelineMark t;
+    t.value = m.decision;
+    t.text = m.text;
+    switch (m.kind) {
+    case RecordingMarkKind::Trial:
+        t.colour = QColor(60, 60, 60);
+        break;
+    case RecordingMarkKind::LegEnd:
+        t.lane = 1;
+        t.colour = robotColour(m.robot);
+        break;
+    case RecordingMarkKind::Deadlock:
+        t.lane = 1;
+        t.colour = QColor(120, 0, 160);
+        break;
+    case RecordingMarkKind::MazeChange:
+        t.colour = QColor(0, 110, 220);
+        break;
+    case RecordingMarkKind::Pause:
+        t.colour = QColor(230, 150, 0);
+        break;
+    case RecordingMarkKind::Stop:
+        t.colour = QColor(120, 120, 120);
+        break;
+    case RecordingMarkKind::Fault:
+        t.colour = QColor(220, 40, 40);
+        break;
+    case RecordingMarkKind::EmergencyStop:
+        t.colour = QColor(170, 0, 0);
+        break;
+    case RecordingMarkKind::Placement:
+        t.colour = QColor(0, 150, 80);
+        break;
+    }
+    return t;
+}
+
+} // namespace
 
 ReplayWindow::ReplayWindow(std::shared_ptr<const Recording> recording, std::size_t run,
                            QWidget* parent)
-    : QMainWindow(parent), recording_(std::move(recording)), run_(run),
-      worker_(new ReplayWorker(recording_, run)), arena_(new ArenaView),
-      timeline_(new QSlider(Qt::Horizontal)), playButton_(new QPushButton(tr("Play"))),
-      speedBox_(new QComboBox), trialBox_(new QComboBox), label_(new QLabel),
-      timer_(new QTimer(this)) {
-    const RecordedRun& rr = recording_->runs[run_];
-    const replay::RunIndex& ri = recording_->index.runs[rr.indexRun];
-    decisions_ = static_cast<long>(ri.decisions.size());
-    int leading = 0;
-    long k = 0;
-    for (std::size_t e = ri.first; e < ri.end; ++e) {
-        const replay::RecordEntry& entry = recording_->index.entries[e];
-        if (entry.kind == 't') leading = static_cast<int>(entry.tick);
-        if (entry.kind != 'd') continue;
-        ++k;
-        if (trials_.empty() || trials_.back().first != leading) trials_.emplace_back(leading, k);
-        // "d TICK SECONDS ...": the recorded time of the decision.
-        const std::string_view t = entry.text;
-        const std::size_t a = t.find(' ', 2) + 1;
-        const std::size_t b = std::min(t.find(' ', a), t.size());
-        double s = 0;
-        std::from_chars(t.data() + a, t.data() + b, s);
-        seconds_.push_back(s);
-    }
-    setWindowTitle(
-        tr("coopdyna replay: %1 (run %2, read only)").arg(recording_->directory).arg(rr.run));
-    arena_->setMaze(rr.maze);
+    : QMainWindow(parent), recording_(std::move(recording)), run_(run), arena_(new ArenaView),
+      models_(new WorldModelsPanel), curves_(new LearningCurvesView),
+      robotsModel_(new RobotsTableModel(this)), robotsTable_(new QTableView),
+      timeline_(new ReplayTimeline), runBox_(new QComboBox),
+      playButton_(new QPushButton(tr("Play"))), backButton_(new QPushButton(tr("Step back"))),
+      forwardButton_(new QPushButton(tr("Step"))), speedBox_(new QComboBox),
+      trialBox_(new QComboBox), label_(new QLabel), notices_(new QLabel), timer_(new QTimer(this)) {
     arena_->setEditingEnabled(false);
     arena_->setFocusRobots({1});
-    timeline_->setRange(0, static_cast<int>(decisions_));
+    robotsTable_->setModel(robotsModel_);
+    robotsTable_->verticalHeader()->hide();
+    robotsTable_->setSelectionBehavior(QAbstractItemView::SelectRows);
+    robotsTable_->horizontalHeader()->setStretchLastSection(true);
+    robotsTable_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    robotsTable_->setAlternatingRowColors(true);
+    auto* modelsScroll = new QScrollArea;
+    modelsScroll->setWidget(models_);
+    modelsScroll->setWidgetResizable(true);
+    modelsScroll->setFrameShape(QFrame::NoFrame);
+    // The arena and the world models above, the learning curves and the robots table below, as in
+    // the station's window.
+    auto* top = new QSplitter(Qt::Horizontal);
+    top->addWidget(arena_);
+    top->addWidget(modelsScroll);
+    top->setStretchFactor(0, 3);
+    top->setStretchFactor(1, 2);
+    auto* bottom = new QSplitter(Qt::Horizontal);
+    bottom->addWidget(curves_);
+    bottom->addWidget(robotsTable_);
+    auto* panes = new QSplitter(Qt::Vertical);
+    panes->addWidget(top);
+    panes->addWidget(bottom);
+    panes->setStretchFactor(0, 3);
+    panes->setStretchFactor(1, 2);
+
+    for (std::size_t i = 0; i < recording_->runs.size(); ++i) {
+        const RecordedRun& r = recording_->runs[i];
+        bool resumed = false;
+        for (std::size_t j = 0; j < i; ++j)
+            resumed = resumed || recording_->runs[j].run == r.run;
+        runBox_->addItem(resumed ? tr("run %1 (resumed)").arg(r.run) : tr("run %1").arg(r.run),
+                         static_cast<qulonglong>(i));
+    }
+    runBox_->setEnabled(recording_->runs.size() > 1);
+    runBox_->setToolTip(tr("The session's recorded runs"));
     for (double s : {0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0})
         speedBox_->addItem(QStringLiteral("%1x").arg(s), s);
     speedBox_->setCurrentIndex(2);
-    for (const auto& [trial, first] : trials_)
-        trialBox_->addItem(tr("trial %1").arg(trial), trial);
-    auto* back = new QPushButton(tr("Step back"));
-    auto* forward = new QPushButton(tr("Step"));
+    playButton_->setToolTip(tr("Play or pause (Space)"));
+    backButton_->setToolTip(tr("One decision back (Left)"));
+    forwardButton_->setToolTip(tr("One decision on (Right)"));
+    timeline_->setToolTip(QString()); // its own, per mark
     auto* controls = new QHBoxLayout;
+    controls->addWidget(runBox_);
     controls->addWidget(playButton_);
-    controls->addWidget(back);
-    controls->addWidget(forward);
+    controls->addWidget(backButton_);
+    controls->addWidget(forwardButton_);
     controls->addWidget(new QLabel(tr("Speed")));
     controls->addWidget(speedBox_);
     controls->addWidget(new QLabel(tr("Jump to")));
     controls->addWidget(trialBox_);
     controls->addWidget(label_, 1);
+    notices_->setWordWrap(true);
+    notices_->setStyleSheet(QStringLiteral("color: #8a5a00"));
     auto* central = new QWidget;
     auto* layout = new QVBoxLayout(central);
-    layout->addWidget(arena_, 1);
+    layout->addWidget(panes, 1);
     layout->addWidget(timeline_);
     layout->addLayout(controls);
+    layout->addWidget(notices_);
     setCentralWidget(central);
-    resize(900, 700);
+    resize(1200, 860);
 
-    worker_->moveToThread(&thread_);
     thread_.setObjectName(QStringLiteral("replay"));
-    connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
-    connect(this, &ReplayWindow::requested, worker_, &ReplayWorker::serve, Qt::QueuedConnection);
-    connect(worker_, &ReplayWorker::ready, this, &ReplayWindow::onReady, Qt::QueuedConnection);
     thread_.start();
 
     connect(timeline_, &QSlider::valueChanged, this, [this](int v) {
         if (v != target_) seekTo(v);
     });
     connect(playButton_, &QPushButton::clicked, this, [this] { playing() ? pause() : play(); });
-    connect(back, &QPushButton::clicked, this, [this] { step(-1); });
-    connect(forward, &QPushButton::clicked, this, [this] { step(1); });
+    connect(backButton_, &QPushButton::clicked, this, [this] { step(-1); });
+    connect(forwardButton_, &QPushButton::clicked, this, [this] { step(1); });
     connect(speedBox_, &QComboBox::currentIndexChanged, this,
             [this](int i) { setSpeed(speedBox_->itemData(i).toDouble()); });
     connect(trialBox_, &QComboBox::activated, this,
             [this](int i) { jumpToTrial(trialBox_->itemData(i).toInt()); });
+    connect(runBox_, &QComboBox::activated, this,
+            [this](int i) { setRun(runBox_->itemData(i).toULongLong()); });
+    // The keys of a player: Space plays or pauses, Left and Right step.
+    const auto key = [this](const QKeySequence& keys, auto slot) {
+        auto* a = new QAction(this);
+        a->setShortcut(keys);
+        a->setShortcutContext(Qt::WindowShortcut);
+        connect(a, &QAction::triggered, this, slot);
+        addAction(a);
+    };
+    key(QKeySequence(Qt::Key_Space), [this] { playing() ? pause() : play(); });
+    key(QKeySequence(Qt::Key_Left), [this] { step(-1); });
+    key(QKeySequence(Qt::Key_Right), [this] { step(1); });
     timer_->setInterval(40);
     connect(timer_, &QTimer::timeout, this, &ReplayWindow::onTick);
-    seekTo(decisions_); // the run as it ended
+    setRun(run_);
 }
 
+void ReplayWindow::startWorker() {
+    if (worker_) { // its queued seeks are skipped, its snapshots no longer shown
+        disconnect(this, &ReplayWindow::requested, worker_, nullptr);
+        worker_->request(-1);
+        worker_->deleteLater();
+    }
+    ++generation_;
+    worker_ = new ReplayWorker(recording_, run_);
+    worker_->moveToThread(&thread_);
+    connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
+    connect(this, &ReplayWindow::requested, worker_, &ReplayWorker::serve, Qt::QueuedConnection);
+    connect(
+        worker_, &ReplayWorker::ready, this,
+        [this, generation = generation_](long k, const TeamSnapshotPtr& snap, const QString& p) {
+            if (generation == generation_) onReady(k, snap, p);
+        },
+        Qt::QueuedConnection);
+}
+
+void ReplayWindow::setRun(std::size_t run) {
+    if (run >= recording_->runs.size()) return;
+    pause();
+    run_ = run;
+    const RecordedRun& rr = recording_->runs[run_];
+    timelineData_ = coopdyna::runTimeline(*recording_, run_);
+    seconds_ = timelineData_.seconds;
+    trials_ = timelineData_.trials;
+    decisions_ = static_cast<long>(seconds_.size());
+    setWindowTitle(
+        tr("coopdyna replay: %1 (run %2, read only)").arg(recording_->directory).arg(rr.run));
+    if (runBox_->currentIndex() != static_cast<int>(run_)) {
+        const QSignalBlocker block(runBox_);
+        runBox_->setCurrentIndex(static_cast<int>(run_));
+    }
+    arena_->setMaze(rr.maze);
+    arena_->setTeam(nullptr);
+    models_->setTeam(nullptr);
+    robotsModel_->setTeam(nullptr);
+    curves_->clear();
+    curveLegs_.clear();
+    std::vector<TimelineMark> marks;
+    marks.reserve(timelineData_.marks.size());
+    for (const RecordingMark& m : timelineData_.marks)
+        marks.push_back(timelineMark(m));
+    {
+        const QSignalBlocker block(timeline_);
+        timeline_->setRange(0, static_cast<int>(decisions_));
+    }
+    timeline_->setMarks(std::move(marks));
+    trialBox_->clear();
+    for (const auto& [trial, first] : trials_)
+        trialBox_->addItem(tr("trial %1").arg(trial), trial);
+    QStringList notices = recording_->notices;
+    notices << timelineData_.notices;
+    notices_->setText(notices.join(QLatin1Char('\n')));
+    notices_->setVisible(!notices.isEmpty());
+    shown_ = -1;
+    inFlight_ = -1;
+    target_ = -1;
+    problem_.clear();
+    startWorker();
+    seekTo(decisions_); // the run as it ended
+}
 ReplayWindow::~ReplayWindow() {
     thread_.quit();
     thread_.wait();
@@ -153,9 +313,28 @@ void ReplayWindow::onReady(long k, const TeamSnapshotPtr& snapshot, const QStrin
     shown_ = k;
     problem_ = problem;
     arena_->setTeam(snapshot);
+    models_->setTeam(snapshot);
+    robotsModel_->setTeam(snapshot);
+    if (snapshot) updateCurves(*snapshot);
     updateLabel();
     emit shownChanged(k);
     if (k != target_) seekTo(target_);
+}
+
+// The curves of the legs that had ended at the decision shown (rebuilt only when that set changes).
+void ReplayWindow::updateCurves(const TeamSnapshot& team) {
+    const RecordedRun& rr = recording_->runs[run_];
+    std::vector<LegRecord> legs = legsEndedAt(team, timelineData_.legs, rr.config.symmetric());
+    const auto same = [](const LegRecord& a, const LegRecord& b) {
+        return a.robot == b.robot && a.trial == b.trial && a.leg == b.leg && a.steps == b.steps;
+    };
+    if (legs.size() == curveLegs_.size() &&
+        std::equal(legs.begin(), legs.end(), curveLegs_.begin(), same))
+        return;
+    curveLegs_ = std::move(legs);
+    curves_->clear();
+    for (const LegRecord& leg : curveLegs_)
+        curves_->addLeg(leg);
 }
 
 void ReplayWindow::updateLabel() {

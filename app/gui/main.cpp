@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
     if (!options.replay.isEmpty()) { // playback only (docs/recording.md)
         QString error;
         const std::unique_ptr<coopdyna::ReplayWindow> replay =
-            coopdyna::ReplayWindow::open(options.replay, error);
+            coopdyna::ReplayWindow::open(options.replay, error, nullptr, options.replayRun);
         if (!replay) {
             std::fprintf(stderr, "coopdyna: %s\n", qPrintable(error));
             return 2;

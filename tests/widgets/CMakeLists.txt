@@ -43,3 +43,18 @@ add_dependencies(OperatorWalkthroughTest coopdyna-robotsim)
 add_test(NAME widgets.OperatorWalkthroughTest COMMAND OperatorWalkthroughTest)
 set_tests_properties(widgets.OperatorWalkthroughTest PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
                      TIMEOUT 180 RUN_SERIAL TRUE)
+# The replay window driven by mouse and keyboard (open, play, scrub, step back, a trial's mark, the
+# other run), held against the recording: offscreen like the others, and on a real X server (Xvfb,
+# the xcb platform) when xvfb-run is installed (scripts/setup-debian.sh installs it); CI's
+# walkthrough stage runs it on Xvfb too and keeps its screenshots (scripts/walkthrough.sh).
+add_executable(ReplayWalkthroughTest ReplayWalkthroughTest.cpp)
+target_link_libraries(ReplayWalkthroughTest PRIVATE coopdyna_gui coopdyna_test_support Qt6::Test)
+target_compile_definitions(ReplayWalkthroughTest PRIVATE COOPDYNA_MAZE_DIR="${PROJECT_SOURCE_DIR}/resources/mazes")
+add_test(NAME widgets.ReplayWalkthroughTest COMMAND ReplayWalkthroughTest)
+set_tests_properties(widgets.ReplayWalkthroughTest PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120)
+find_program(COOPDYNA_XVFB_RUN xvfb-run)
+if(COOPDYNA_XVFB_RUN)
+  add_test(NAME widgets.ReplayWalkthroughTestXvfb
+           COMMAND ${COOPDYNA_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:ReplayWalkthroughTest>)
+  set_tests_properties(widgets.ReplayWalkthroughTestXvfb PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 120)
+endif()

@@ -70,6 +70,13 @@ private slots:
             << QStringList{"coopdyna", "--screenshot", "/nonexistent/dir/a.png"} << "--screenshot";
         QTest::newRow("planning") << QStringList{"coopdyna", "--planning", "often"}
                                   << "--planning often: must be fixed or auto";
+        QTest::newRow("run without replay")
+            << QStringList{"coopdyna", "--run", "2"} << "--run N picks the run to play back";
+        QTest::newRow("run not a number")
+            << QStringList{"coopdyna", "--replay", "/tmp", "--run", "two"}
+            << "--run two: must be a run number";
+        QTest::newRow("run zero") << QStringList{"coopdyna", "--replay", "/tmp", "--run", "0"}
+                                  << "--run 0: must be a run number";
         QTest::newRow("planning auto on the grid")
             << QStringList{"coopdyna", "--grid", "--planning", "auto"}
             << "--planning auto: only on the rig";
@@ -94,6 +101,19 @@ private slots:
             {"coopdyna", "--resume", tmp.path(), "--record-dir", tmp.filePath("x")});
         QVERIFY(!other.options.has_value());
         QVERIFY2(other.error.contains("--record-dir"), qPrintable(other.error));
+    }
+
+    // --replay SESSION --run N plays back run N; without --run the window takes the last.
+    void replayTakesTheRunToPlayBack() {
+        QTemporaryDir tmp;
+        const GuiOptionsParse last = parseGuiOptions({"coopdyna", "--replay", tmp.path()});
+        QVERIFY2(last.options.has_value(), qPrintable(last.error));
+        QCOMPARE(last.options->replay, tmp.path());
+        QVERIFY(!last.options->replayRun.has_value());
+        const GuiOptionsParse second =
+            parseGuiOptions({"coopdyna", "--replay", tmp.path(), "--run", "2"});
+        QVERIFY2(second.options.has_value(), qPrintable(second.error));
+        QCOMPARE(second.options->replayRun, std::optional<int>(2));
     }
 
     // --help tells the truth: with no options the window opens the simulated rig; the grid
