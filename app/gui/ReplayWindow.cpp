@@ -345,6 +345,11 @@ void ReplayWindow::updateLabel() {
         for (const RobotSnapshot& r : team->robots)
             trial = std::max(trial, r.trial);
         text += tr(", tick %1, trial %2").arg(team->tick).arg(trial);
+        // Jump to follows the trial shown.
+        if (const int i = trialBox_->findData(trial); i >= 0 && i != trialBox_->currentIndex()) {
+            const QSignalBlocker block(trialBox_);
+            trialBox_->setCurrentIndex(i);
+        }
     }
     if (shown_ > 0 && shown_ <= static_cast<long>(seconds_.size()))
         text += tr(", %1 s").arg(seconds_[static_cast<std::size_t>(shown_ - 1)], 0, 'f', 1);

@@ -7,16 +7,20 @@
 // (widgets.ReplayWalkthroughTestXvfb, when xvfb-run is installed) and offscreen
 // (widgets.ReplayWalkthroughTest), and by CI's walkthrough stage (scripts/walkthrough.sh).
 #include "ArenaView.h"
+#include "LearningCurvesView.h"
 #include "ReplayTimeline.h"
 #include "ReplayWindow.h"
 #include "RobotsTableModel.h"
 #include "WorldModelView.h"
 #include "WorldModelsPanel.h"
+#include "experiment/TrialStatistics.h"
 #include "support/ReplaySession.h"
 
+#include <QChart>
 #include <QComboBox>
 #include <QDir>
 #include <QGuiApplication>
+#include <QLineSeries>
 #include <QPixmap>
 #include <QPushButton>
 #include <QScreen>
@@ -25,6 +29,7 @@
 #include <QTest>
 #include <QToolTip>
 #include <cstdlib>
+#include <map>
 
 using namespace coopdyna;
 using namespace coopdyna::testing;
@@ -86,6 +91,30 @@ QString differenceFromRecording(ReplayWindow& w, const RecordedReplayRun& record
     return {};
 }
 
+// Whether the learning curves draw, for each robot, a point per trial with a leg ended by the
+// decision shown, at the mean steps of those legs as the run recorded them (the charts redraw a
+// moment after the legs change).
+bool curvesDrawnToTheMoment(ReplayWindow& w, const RecordedReplayRun& recorded) {
+    TrialStatistics expected;
+    std::map<std::pair<int, int>, double> want;
+    for (const RecordedLeg& leg : recorded.legs)
+        if (leg.decision <= w.shown()) expected.add(leg.leg);
+    for (const RecordedLeg& leg : recorded.legs)
+        if (leg.decision <= w.shown())
+            want[{leg.leg.robot, leg.leg.trial}] =
+                expected.summary(leg.leg.robot, leg.leg.trial).meanSteps;
+    std::map<std::pair<int, int>, double> drawn;
+    const QList<QAbstractSeries*> series = w.curves()->stepsChart()->series();
+    for (QAbstractSeries* s : series) {
+        const auto* line = qobject_cast<QLineSeries*>(s);
+        if (!line) continue;
+        const int robot = static_cast<int>(series.indexOf(s)) + 1;
+        for (const QPointF& p : line->points())
+            drawn[{robot, static_cast<int>(p.x())}] = p.y();
+    }
+    return drawn == want;
+}
+
 // The window's picture as the display shows it (xcb) or as it renders itself (offscreen), into
 // $COOPDYNA_SHOTS_DIR when set.
 void shoot(QWidget& w, const QString& name) {
@@ -145,6 +174,7 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(w->shown() == w->timeline()->value(), 5000);
         const long stopped = w->shown();
         QCOMPARE(differenceFromRecording(*w, two), QString());
+        QTRY_VERIFY_WITH_TIMEOUT(curvesDrawnToTheMoment(*w, two), 5000);
         shoot(*w, QStringLiteral("replay-1-played-and-paused.png"));
 
         // Step back, by the button and by the Left key.
@@ -166,6 +196,8 @@ private slots:
         QTest::mouseClick(line, Qt::LeftButton, {}, mark);
         QTRY_COMPARE_WITH_TIMEOUT(w->shown(), trial2, 5000);
         QCOMPARE(differenceFromRecording(*w, two), QString());
+        QTRY_VERIFY_WITH_TIMEOUT(curvesDrawnToTheMoment(*w, two), 5000);
+        QCOMPARE(w->trialBox()->currentData().toInt(), 2); // the list follows the trial shown
         shoot(*w, QStringLiteral("replay-2-trial-2.png"));
 
         // Space plays from there; Space again pauses.
@@ -190,6 +222,7 @@ private slots:
         QTest::mouseClick(line, Qt::LeftButton, {}, pause);
         QTRY_COMPARE_WITH_TIMEOUT(w->shown(), 12L, 5000);
         QCOMPARE(differenceFromRecording(*w, one), QString());
+        QTRY_VERIFY_WITH_TIMEOUT(curvesDrawnToTheMoment(*w, one), 5000);
         shoot(*w, QStringLiteral("replay-3-run-1-pause.png"));
     }
 };
