@@ -3,7 +3,7 @@
 #include <QFontMetrics>
 #include <QMouseEvent>
 #include <QPainter>
-#include <QWheelEvent>
+#include <QToolBar>
 #include <algorithm>
 #include <cmath>
 
@@ -24,6 +24,7 @@ ArenaView::ArenaView(QWidget* parent) : QWidget(parent) {
     setAttribute(Qt::WA_OpaquePaintEvent);
     setFocusPolicy(Qt::StrongFocus);
     setMinimumSize(240, 200);
+    buildViewBar();
 }
 
 void ArenaView::setMaze(const Maze& maze) {
@@ -90,12 +91,6 @@ void ArenaView::clearHomography() {
     update();
 }
 
-void ArenaView::resetZoom() {
-    zoom_ = 1.0;
-    pan_ = {};
-    update();
-}
-
 QTransform ArenaView::frameFit() const {
     QTransform fit;
     if (frame_.isNull()) return fit;
@@ -108,7 +103,8 @@ QTransform ArenaView::frameFit() const {
 
 QTransform ArenaView::userTransform() const {
     QTransform user;
-    user.translate(pan_.x(), pan_.y());
+    const QPointF pan = effectivePan();
+    user.translate(pan.x(), pan.y());
     user.translate(width() / 2.0, height() / 2.0);
     user.scale(zoom_, zoom_);
     user.translate(-width() / 2.0, -height() / 2.0);
@@ -124,7 +120,14 @@ QTransform ArenaView::baseTransform() const {
         // Fit the camera image, then map ground -> image through the inverse of H (eq. 2).
         return arenaQTransform(groundMap_->homography().groundToImage()) * frameFit();
     }
-    return ArenaPainter::fitTopDown(maze_, QRectF(rect()));
+    // Top-down, the maze keeps clear of the view's toolbar: it moves down under the bar when the
+    // whole-view fit would put a corner of it there.
+    const QRectF full(rect());
+    const QTransform fit = ArenaPainter::fitTopDown(maze_, full);
+    if (bar_->isHidden()) return fit;
+    const QRectF mazeRect(0, 0, maze_.cols() * maze_.cellSide(), maze_.rows() * maze_.cellSide());
+    if (!fit.mapRect(mazeRect).intersects(QRectF(bar_->geometry()))) return fit;
+    return ArenaPainter::fitTopDown(maze_, full.adjusted(0, bar_->geometry().bottom() + 1, 0, 0));
 }
 
 QTransform ArenaView::groundToWidget() const {
@@ -138,6 +141,7 @@ GroundToDevice ArenaView::groundToDevice() const {
 
 void ArenaView::setCalibrationOverlay(std::optional<CalibrationOverlay> overlay) {
     calibration_ = std::move(overlay);
+    bar_->setVisible(!calibration_); // the image is the operator's to click
     setCursor(calibration_ ? Qt::CrossCursor
                            : (editingEnabled_ && tool_ != MazeTool::None ? Qt::CrossCursor
                                                                          : Qt::ArrowCursor));
@@ -315,6 +319,8 @@ void ArenaView::paintEvent(QPaintEvent*) {
     scene.heatMapLeg = heatMapLeg_;
     scene.layers = layers_;
     scene.overCamera = cameraMode();
+    scene.minRobotRadiusPx = kMinRobotRadiusPx;
+    scene.minMarkerPx = 12;
     ArenaPainter::paint(p, groundToDevice(), scene);
 }
 
@@ -328,6 +334,7 @@ void ArenaView::paintAt(QPointF pos) {
 void ArenaView::mousePressEvent(QMouseEvent* event) {
     if (event->button() == Qt::MiddleButton ||
         (event->button() == Qt::LeftButton && event->modifiers() & Qt::ControlModifier)) {
+        stopFollowing(); // the operator takes the view
         panFrom_ = event->position();
         setCursor(Qt::ClosedHandCursor);
         return;
@@ -385,19 +392,6 @@ void ArenaView::mouseReleaseEvent(QMouseEvent*) {
         stroking_ = false;
         emit strokeFinished();
     }
-}
-
-void ArenaView::wheelEvent(QWheelEvent* event) {
-    // Zoom about the cursor: the ground point under it stays put.
-    const double factor = std::pow(1.0015, event->angleDelta().y());
-    const double newZoom = std::clamp(zoom_ * factor, 0.25, 40.0);
-    const QPointF c(width() / 2.0, height() / 2.0);
-    const QPointF cursor = event->position();
-    // widget = c + pan + zoom * (base - c): keep `cursor` fixed.
-    const QPointF base = (cursor - c - pan_) / zoom_ + c;
-    zoom_ = newZoom;
-    pan_ = cursor - c - zoom_ * (base - c);
-    update();
 }
 
 void ArenaView::leaveEvent(QEvent*) {

@@ -19,7 +19,8 @@ struct GuiOptions {
     QString replay;    // a session folder to play back (the replay window only)
     std::optional<int> replayRun; // --run N: which of its runs (default the last)
     bool autostart = false;
-    QString screenshot; // save a PNG of the window after `screenshotAfterMs` and quit
+    bool quitWhenFinished = false; // quit once the run has finished (scripts, kill tests)
+    QString screenshot;            // save a PNG of the window after `screenshotAfterMs` and quit
     int screenshotAfterMs = 3000;
     std::optional<double> speed;     // ticks per second; 0: as fast as possible
     std::optional<double> timeScale; // simulated rig: rig seconds per wall second
