@@ -2,6 +2,7 @@
 # They read immutable snapshots and never block on the engine.
 add_library(coopdyna_widgets STATIC
   ReplaySnapshot.cpp
+  ReplayTimeline.cpp
   RobotColours.cpp
   GroundToDevice.cpp
   ArenaPainter.cpp

@@ -18,6 +18,7 @@ public:
 
     int robot() const { return robot_; }
     void setTeam(TeamSnapshotPtr team);
+    const TeamSnapshotPtr& team() const { return team_; }
     // nullopt: no heat map.
     void setHeatMap(std::optional<Leg> leg);
     std::optional<Leg> heatMap() const { return heatMap_; }
