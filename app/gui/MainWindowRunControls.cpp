@@ -1,8 +1,10 @@
 // The main window's run controls: Start / Resume, Pause, Stop, E-STOP and its release, and the
 // resume of a recorded session: each goes to the session (app/run/RunSession.h), which sends it to
 // the backend that runs.
+#include "LearningCurvesView.h"
 #include "MainWindow.h"
 #include "TrialControlsPanel.h"
+#include "vision/CalibrationFile.h"
 
 #include <QStatusBar>
 
