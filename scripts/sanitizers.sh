@@ -28,7 +28,7 @@ run_tsan() {
   local start=$SECONDS
   cmake --preset tsan >/dev/null
   local targets=(vision_tests radio_tests rig_tests integration_tests reliability_tests)
-  [ -f tests/widgets/EngineWorkerTest.cpp ] && targets+=(EngineWorkerTest RigStationTest RigSessionLifecycleTest MazeChangeDuringRunTest RigRunContinuityTest)
+  [ -f tests/widgets/EngineWorkerTest.cpp ] && targets+=(EngineWorkerTest RigStationTest RigSessionLifecycleTest MazeChangeDuringRunTest RigRunContinuityTest RunSessionTest)
   cmake --build --preset tsan -j "$jobs" --target "${targets[@]}"
   # Threaded tests only: capture (vision), radio worker, rig runner, the rig's planning thread
   # (RigAutoPlanning), engine worker, the simulated station
@@ -37,7 +37,7 @@ run_tsan() {
   TSAN_OPTIONS=suppressions=$supp/tsan.supp:halt_on_error=1:second_deadlock_stack=1:ignore_noninstrumented_modules=1 \
   QT_QPA_PLATFORM=offscreen \
     ctest --preset tsan -j "$jobs" --timeout 900 \
-      -R '^(VideoCaptureSource|SimulatedCameraSource|RadioWorkerPty|RadioPacing|PtyRigTrial|SimulatedRigRunner|SimulatedRigTrial|RigAutoPlanning|RobotSimProcess|MjpegServer|RigFault|HardwareRig|widgets\.(EngineWorkerTest|RigStationTest|RigSessionLifecycleTest|MazeChangeDuringRunTest|RigRunContinuityTest))'
+      -R '^(VideoCaptureSource|SimulatedCameraSource|RadioWorkerPty|RadioPacing|PtyRigTrial|SimulatedRigRunner|SimulatedRigTrial|RigAutoPlanning|RobotSimProcess|MjpegServer|RigFault|HardwareRig|widgets\.(EngineWorkerTest|RigStationTest|RigSessionLifecycleTest|MazeChangeDuringRunTest|RigRunContinuityTest|RunSessionTest))'
   echo "sanitizers: tsan passed in $((SECONDS - start)) s"
 }
 
