@@ -141,6 +141,11 @@ TEST(HardwareRig, ALegThatEndedJustBeforeTheStopArrives) {
     std::mutex posesMutex;
     std::shared_ptr<LatestPoses> poses; // the running trial's, once it has started
     std::string serialPath; // under posesMutex: ThreadSanitizer does not see Qt's blocking call
+    // Released once before the robots' thread first takes the mutex: ThreadSanitizer then sees
+    // `poses`' construction happen before the robots' thread reads it (it does not see the
+    // hand-over of Qt's blocking queued call; without this, a robot step that came before this
+    // thread's first lock was reported as a race in the test).
+    { const std::lock_guard lock(posesMutex); }
     QMetaObject::invokeMethod(
         &host,
         [&] {
