@@ -90,11 +90,17 @@ endif()
 # the rig: simulated or hardware), the session's bookkeeping and recording thread, the snapshots
 # the views read. Qt Core and Gui (images), the engine, the devices; no widgets.
 if(COOPDYNA_BUILD_GUI)
-  add_library(coopdyna_run STATIC
+  # What the views read (the snapshots, the states, the causes' words): its own library, so that a
+  # program that paints (coopdyna-cli-figure) links no backend, radio or camera.
+  add_library(coopdyna_run_model STATIC
     run/RunState.cpp
-    run/RunBackend.cpp
     run/RunCauseText.cpp
     run/TeamSnapshot.cpp
+  )
+  target_include_directories(coopdyna_run_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/run)
+  target_link_libraries(coopdyna_run_model PUBLIC coopdyna_engine coopdyna_devices Qt6::Core)
+  add_library(coopdyna_run STATIC
+    run/RunBackend.cpp
     run/RecorderThread.cpp
     run/RunLedger.cpp
     run/MazeChangeSchedule.cpp
@@ -108,8 +114,8 @@ if(COOPDYNA_BUILD_GUI)
     run/RunSession.cpp
   )
   target_include_directories(coopdyna_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/run)
-  target_link_libraries(coopdyna_run PUBLIC coopdyna_engine coopdyna_devices coopdyna_rig
-    coopdyna_vision Qt6::Core Qt6::Gui)
+  target_link_libraries(coopdyna_run PUBLIC coopdyna_run_model coopdyna_engine coopdyna_devices
+    coopdyna_rig coopdyna_vision Qt6::Core Qt6::Gui)
 
 # The operator GUI: the main window and its parts over one RunSession.
   add_library(coopdyna_gui STATIC

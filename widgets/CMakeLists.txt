@@ -22,5 +22,5 @@ add_library(coopdyna_widgets STATIC
   LensCalibrationDialog.cpp
 )
 target_include_directories(coopdyna_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(coopdyna_widgets PUBLIC coopdyna_run coopdyna_engine coopdyna_devices Qt6::Widgets Qt6::Charts)
+target_link_libraries(coopdyna_widgets PUBLIC coopdyna_run_model coopdyna_engine coopdyna_devices Qt6::Widgets Qt6::Charts)
 target_link_libraries(coopdyna_widgets PUBLIC coopdyna_vision)

@@ -120,14 +120,15 @@ private slots:
         run.setProcessEnvironment(env);
         run.start(kGui, {"--grid", "--autostart", "--speed", "150", "--record-dir", killed});
         QVERIFY(run.waitForStarted(10000));
-        QVERIFY2(QTest::qWaitFor([&] { return checkpointLegs(killed) >= 1; }, 60000),
-                 "no checkpoint counted a leg");
+        QVERIFY2(QTest::qWaitFor([&] { return checkpointLegs(killed) >= 2; }, 60000),
+                 "no checkpoint counted two legs");
         QVERIFY2(run.state() == QProcess::Running, "the run ended before it could be killed");
         run.kill(); // SIGKILL: no destructor, no flush
         QVERIFY(run.waitForFinished(10000));
         QCOMPARE(run.exitStatus(), QProcess::CrashExit);
         const long kept = checkpointLegs(killed);
-        QVERIFY(kept >= 2 && kept < long(config.robots * config.trials * 2));
+        QVERIFY2(kept >= 2 && kept < long(config.robots * config.trials * 2),
+                 qPrintable(QStringLiteral("the checkpoint counts %1 legs").arg(kept)));
 
         // 3. Resumed by a new process, to the end.
         const testing::CliResult r = testing::runProgram(
