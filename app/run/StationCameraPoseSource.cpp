@@ -1,24 +1,12 @@
 #include "StationCameraPoseSource.h"
 
+#include "rig/CameraPoseSource.h"
+
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
 namespace coopdyna {
-
-namespace {
-
-RobotMarkerConfig firstMarkers(const RobotMarkerConfig& markers, int robots) {
-    if (static_cast<int>(markers.robots.size()) < robots)
-        throw std::invalid_argument("the marker configuration has " +
-                                    std::to_string(markers.robots.size()) +
-                                    " robots; the rig needs " + std::to_string(robots));
-    RobotMarkerConfig out = markers;
-    out.robots.resize(static_cast<std::size_t>(robots));
-    return out;
-}
-
-} // namespace
 
 SimulatedCameraOptions stationCameraOptions(const Maze& maze, std::uint64_t seed) {
     SimulatedCameraOptions o;
@@ -38,7 +26,7 @@ StationCameraPoseSource::StationCameraPoseSource(const sim::SimulatedArena& aren
                                                  const RobotMarkerConfig& markers,
                                                  SimulatedCameraOptions options,
                                                  const CameraGroundMap& imageToGround)
-    : arena_(arena), camera_(arena.maze(), firstMarkers(markers, arena.robotCount()), options),
+    : arena_(arena), camera_(arena.maze(), rig::firstMarkers(markers, arena.robotCount()), options),
       tracker_(std::make_unique<MarkerTracker>(camera_.markers(), imageToGround)),
       last_(static_cast<std::size_t>(arena.robotCount())), tracked_(last_.size(), 0),
       keepOneIn_(last_.size(), 1) {}

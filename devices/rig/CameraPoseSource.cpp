@@ -4,8 +4,6 @@
 
 namespace coopdyna::rig {
 
-namespace {
-
 RobotMarkerConfig firstMarkers(const RobotMarkerConfig& markers, int robots) {
     if (static_cast<int>(markers.robots.size()) < robots)
         throw std::invalid_argument("the marker configuration has " +
@@ -15,8 +13,6 @@ RobotMarkerConfig firstMarkers(const RobotMarkerConfig& markers, int robots) {
     out.robots.resize(static_cast<std::size_t>(robots));
     return out;
 }
-
-} // namespace
 
 SimulatedCameraPoseSource::SimulatedCameraPoseSource(const sim::SimulatedArena& arena,
                                                      const RobotMarkerConfig& markers,

@@ -11,6 +11,10 @@
 
 namespace coopdyna::rig {
 
+// The first `robots` robots of `markers` (a camera tracks those); std::invalid_argument when it
+// describes fewer.
+RobotMarkerConfig firstMarkers(const RobotMarkerConfig& markers, int robots);
+
 // Robot r of the arena wears markers.robots[r]. Each call renders the arena's true poses with the
 // vision helper's SimulatedCamera and runs the MarkerTracker on the frame (through the camera's own
 // homography, as a perfect calibration would give): a robot the tracker does not find is nullopt.

@@ -9,6 +9,7 @@
 #include "files/RecordingFile.h"
 #include "files/SessionRecorder.h"
 #include "replay/RunRecording.h"
+#include "support/ShippedMaze.h"
 
 #include <QString>
 #include <QtGlobal>
@@ -55,12 +56,11 @@ inline ExperimentConfig replayTestConfig(const ReplayRunSpec& spec) {
 // recording's clock), appending to what the folder holds.
 inline RecordedReplayRun recordReplayRun(const QString& dir, const QString& mazeFile,
                                          const ReplayRunSpec& spec) {
-    const MazeLoad load = loadMazeFile(mazeFile);
-    if (!load.maze) qFatal("%s", load.error.c_str());
+    const Maze maze = mazeOrFail(mazeFile);
     const ExperimentConfig config = replayTestConfig(spec);
     SessionRecorder recorder(dir);
-    if (!recorder.beginRun(spec.run, *load.maze, config).isEmpty()) qFatal("cannot record");
-    GridExecutor ex(*load.maze, config, spec.run);
+    if (!recorder.beginRun(spec.run, maze, config).isEmpty()) qFatal("cannot record");
+    GridExecutor ex(maze, config, spec.run);
     double t = 0;
     replay::RunRecording recording(spec.run, false, recordingConfigJson(config),
                                    replay::CheckpointPolicy{20, 1L << 40, 0}, [&t] { return t; });

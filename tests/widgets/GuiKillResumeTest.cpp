@@ -14,6 +14,7 @@
 #include "support/CliProcess.h"
 #include "support/FileBytes.h"
 #include "support/RecordingVerify.h"
+#include "support/ShippedMaze.h"
 #include "team/DeadlockRuleRegistry.h"
 
 #include <QDir>
@@ -72,9 +73,7 @@ long checkpointLegs(const QString& session) {
 const QString kGui = QStringLiteral(COOPDYNA_GUI_BINARY);
 
 Maze rigMaze() {
-    const MazeLoad load = loadMazeFile(QStringLiteral(COOPDYNA_MAZE_DIR "/figure1-4x4.maze"));
-    if (!load.maze) qFatal("%s", load.error.c_str());
-    return *load.maze;
+    return testing::mazeOrFail(QStringLiteral(COOPDYNA_MAZE_DIR "/figure1-4x4.maze"));
 }
 
 void everyPlannerAndRule() {

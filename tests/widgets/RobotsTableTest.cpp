@@ -7,6 +7,7 @@
 #include "RobotsTableView.h"
 #include "files/MazeFile.h"
 #include "learning/WorldModel.h"
+#include "support/ShippedMaze.h"
 #include "support/TestSettings.h"
 
 #include <QAction>
@@ -22,9 +23,7 @@ using namespace coopdyna;
 namespace {
 
 Maze paperMaze() {
-    const MazeLoad load = loadMazeFile(QStringLiteral(COOPDYNA_MAZE_DIR "/paper-two-robots.maze"));
-    if (!load.maze) qFatal("%s", load.error.c_str());
-    return *load.maze;
+    return testing::mazeOrFail(QStringLiteral(COOPDYNA_MAZE_DIR "/paper-two-robots.maze"));
 }
 
 // The widest row texts of a rig run: lost, link down, a turning drive, a fast tracker, fast

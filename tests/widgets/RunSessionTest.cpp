@@ -8,6 +8,7 @@
 #include "GridBackend.h"
 #include "files/MazeFile.h"
 #include "files/SessionResume.h"
+#include "support/ShippedMaze.h"
 
 #include <QDir>
 #include <QFile>
@@ -74,10 +75,7 @@ private:
 };
 
 Maze paperMaze() {
-    const MazeLoad load = loadMazeFile(QStringLiteral(COOPDYNA_MAZE_DIR "/") +
-                                       QStringLiteral("paper-two-robots.maze"));
-    if (!load.maze) qFatal("%s", load.error.c_str());
-    return *load.maze;
+    return testing::mazeOrFail(QStringLiteral(COOPDYNA_MAZE_DIR "/paper-two-robots.maze"));
 }
 
 // A session folder whose checkpoint says it was recorded by a run of `kind` (what
