@@ -229,7 +229,7 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     connect(autoGamma_, &QCheckBox::toggled, this, &TrialControlsPanel::updatePresetLabel);
 
     ExperimentConfig defaults;
-    defaults.params.autoGamma = true; // the project's default discount (docs/planners.md)
+    applyRulesPreset(RulesPreset::Project, defaults); // the project's best (docs/planners.md)
     setConfig(defaults);
     setEngineState(EngineState::Idle);
 }

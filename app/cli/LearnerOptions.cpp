@@ -15,7 +15,8 @@ namespace {
 // --planner and every registered planner's own parameters (PlannerRegistry): their names, keys,
 // defaults and help come from the planners' declarations.
 QList<QCommandLineOption> plannerOptions() {
-    QString help = QString::fromStdString(plannerNames() + " (default " + kDynaPiPlannerName + ")");
+    QString help = QString::fromStdString(plannerNames() + " (default " + presetPlanner(false) +
+                                          "; --rules paper: " + presetPlanner(true) + ")");
     for (const PlannerInfo& info : registeredPlanners()) {
         help += QString::fromStdString("; " + info.name + ": " + info.help);
         if (!info.learningDefaults.empty()) {

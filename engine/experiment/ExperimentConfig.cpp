@@ -74,7 +74,7 @@ bool freeSpaceFor(const ExperimentConfig& c) {
 void applyRulesPreset(RulesPreset rules, ExperimentConfig& c) {
     const bool paper = rules == RulesPreset::Paper;
     DynaParameters& p = c.params;
-    p.planner = kDynaPiPlannerName; // both presets: the paper's planner
+    p.planner = presetPlanner(paper); // paper: Dyna-PI; project: prioritized (docs/planners.md)
     p.alpha = 4.0; // section 4: alpha 4, beta 0.1, gamma 0.9, 100 hypothetical steps
     p.beta = 0.1;
     p.gamma = 0.9;

@@ -77,10 +77,10 @@ std::optional<RulesPreset> rulesPresetFromName(const std::string& name);
 
 // Sets every rule of the preset in `config` (the rest is left as it is). Project: step cost 0.01,
 // |w| <= 8, revisit scale 4, dead ends kept, oriented sharing, received values mark their cells
-// free, extended deadlock events, the yield rule. Paper: step cost 0, no bound on w, no revisit
-// rule, the transformation everywhere, the paper's sharing, no marking, the paper's deadlock events
-// and its random-action rule. Both pin the paper's alpha 4, beta 0.1 and K = 100, and the planner
-// dyna-pi; the discount is the paper's 0.9 in the paper preset and chosen from the maze's size
+// free, extended deadlock events, the yield rule, and the planner registered as the project's
+// (prioritized sweeping). Paper: step cost 0, no bound on w, no revisit rule, the transformation
+// everywhere, the paper's sharing, no marking, the paper's deadlock events, its random-action rule
+// and its planner (Dyna-PI). Both pin the paper's alpha 4, beta 0.1 and K = 100; the discount is the paper's 0.9 in the paper preset and chosen from the maze's size
 // (autoGamma, `--gamma auto`) in the project's. Both keep K fixed (PlanningMode::Fixed): auto
 // planning is a departure a run asks for (`--planning auto`).
 void applyRulesPreset(RulesPreset rules, ExperimentConfig& config);

@@ -137,6 +137,7 @@ PlannerInfo dynaPiPlannerInfo() {
             optionNumber(params.plannerOptions, bonusParameter()));
     };
     info.plansFreeSpace = true;
+    info.paperPreset = true;
     return info;
 }
 

@@ -63,6 +63,13 @@ void applyPlannerDefaults(DynaParameters& params, const std::vector<std::string>
     }
 }
 
+const std::string& presetPlanner(bool paper) {
+    for (const PlannerInfo& p : registeredPlanners())
+        if (paper ? p.paperPreset : p.projectPreset) return p.name;
+    throw std::logic_error(std::string("no planner is registered for the ") +
+                           (paper ? "paper" : "project") + " preset");
+}
+
 void applyPlannerPreset(DynaParameters& params, bool paper) {
     for (const PluginParameter& p : plannerParameters())
         params.plannerOptions.set(p.key, paper ? p.paperValue : p.projectValue);

@@ -28,6 +28,8 @@ struct PlannerInfo {
     std::vector<std::pair<std::string, double>> learningDefaults;
     // Whether it plans with DynaParameters::freeSpace (the free-space rule acts on it).
     bool plansFreeSpace = false;
+    bool paperPreset = false;   // the planner of the paper preset (`--rules paper`)
+    bool projectPreset = false; // the planner of the project preset (`--rules project`, the default)
     std::unique_ptr<Planner> (*make)(const DynaParameters& params) = nullptr;
     // What is wrong with `params` for this planner, or nullopt (ExperimentConfig's validate()).
     std::optional<std::string> (*check)(const DynaParameters& params) = nullptr;
@@ -44,5 +46,7 @@ const std::vector<PluginParameter>& plannerParameters();
 void applyPlannerDefaults(DynaParameters& params, const std::vector<std::string>& given);
 // The planner parameters of `params` set to their value in the paper (or project) preset.
 void applyPlannerPreset(DynaParameters& params, bool paper);
+// The name of the planner the paper (or project) preset runs.
+const std::string& presetPlanner(bool paper);
 
 } // namespace coopdyna

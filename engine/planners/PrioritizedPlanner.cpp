@@ -351,6 +351,7 @@ PlannerInfo prioritizedPlannerInfo() {
     info.title = "Prioritized sweeping";
     info.help = "Dyna-PI with prioritized sweeping (Moore & Atkeson 1993) for the K updates";
     info.parameters = {policyParameter(), focusParameter(), thresholdParameter()};
+    info.projectPreset = true; // the project's best (docs/planners.md, "The project's default")
     info.make = [](const DynaParameters& params) -> std::unique_ptr<Planner> {
         const PluginOptions& o = params.plannerOptions;
         return std::make_unique<PrioritizedPlanner>(

@@ -53,7 +53,7 @@ TEST(CooperativeCli, CsvHasEveryRobotsLegsInOrder) {
         ASSERT_EQ(f.size(), 7);
         perRobot[f[0] + "," + f[1]].append(f[2] + "," + f[3]);
         const int steps = f[4].toInt(), dl = f[5].toInt();
-        EXPECT_GE(steps, 12); // the shortest path
+        EXPECT_GE(steps, f[1] == "1" ? 12 : 11); // the shortest path from the robot's home
         EXPECT_LE(dl, steps);
         deadlocks += dl;
     }

@@ -141,11 +141,12 @@ QString rulesLine(const QStringList& extra) {
     return {};
 }
 
-// The project's discount is chosen from the maze's size (6x9: 1 - 1/15).
-const QString kProject = "planner dyna-pi alpha 4 beta 0.1 gamma 0.933333 (auto) planning-steps 5 "
+// The project's discount is chosen from the maze's size (6x9: 1 - 1/15); its planner is
+// prioritized sweeping (with its own parameter), the paper's Dyna-PI.
+const QString kProject = "planner prioritized alpha 4 beta 0.1 gamma 0.933333 (auto) planning-steps 5 "
                          "step-cost "
                          "0.01 policy-limit 8 revisit-scale 4 dead-ends keep sharing oriented "
-                         "mark-free-on-receipt on deadlock yield deadlock-events extended";
+                         "mark-free-on-receipt on deadlock yield deadlock-events extended sweep-policy values";
 const QString kPaper = "planner dyna-pi alpha 4 beta 0.1 gamma 0.9 planning-steps 5 step-cost 0 "
                        "policy-limit none revisit-scale 0 dead-ends transform sharing paper "
                        "mark-free-on-receipt off deadlock random deadlock-events paper";
@@ -161,7 +162,11 @@ TEST(ExperimentCli, RulesPresetsReachTheEngine) {
 // Every switch, set the other way from each preset, reaches the engine: from the paper, the
 // project's value of each rule gives the project; from the project, the paper's gives the paper.
 TEST(ExperimentCli, EveryRuleOptionOverridesThePreset) {
-    const QStringList toProject{"--gamma",
+    const QStringList toProject{"--planner",
+                                "prioritized",
+                                "--sweep-policy",
+                                "values",
+                                "--gamma",
                                 "auto",
                                 "--step-cost",
                                 "0.01",
@@ -179,7 +184,9 @@ TEST(ExperimentCli, EveryRuleOptionOverridesThePreset) {
                                 "yield",
                                 "--deadlock-events",
                                 "extended"};
-    const QStringList toPaper{"--gamma",
+    const QStringList toPaper{"--planner",
+                              "dyna-pi",
+                              "--gamma",
                               "0.9",
                               "--step-cost",
                               "0",

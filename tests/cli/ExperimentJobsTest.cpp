@@ -20,7 +20,8 @@ TEST(ExperimentJobs, SameBytesAsOneThread) {
                            "--robots",   "3",        "--runs",
                            "7",          "--trials", "3",
                            "--seed",     "5",        "--max-steps",
-                           "100"};
+                           "100",        "--planner",
+                           "dyna-pi"}; // some of Dyna-PI's legs reach the cap
     CliResult one, many[2];
     one = runCli(base + QStringList{"--jobs", "1", "--csv", dir.filePath("1.csv"), "--trace",
                                     dir.filePath("1.trace")});

@@ -74,8 +74,8 @@ private slots:
     void rulesPresetSetsEveryRuleAndFollowsEdits() {
         TrialControlsPanel panel;
         ExperimentConfig team;
+        applyRulesPreset(RulesPreset::Project, team);
         team.robots = 3;
-        team.params.autoGamma = true; // the project's discount
         panel.setConfig(team);
         auto* rules = panel.findChild<QComboBox*>(QStringLiteral("rulesPreset"));
         QVERIFY(rules);
@@ -124,6 +124,7 @@ private slots:
         QCOMPARE(c.params.sharing, SharingRule::Oriented);
         QCOMPARE(c.deadlock, "yield");
         QCOMPARE(c.deadlockEvents, DeadlockEvents::Extended);
+        QCOMPARE(c.params.planner, std::string("prioritized")); // the project's best
         // A config given to the panel shows its preset.
         ExperimentConfig paper;
         applyRulesPreset(RulesPreset::Paper, paper);
@@ -137,12 +138,12 @@ private slots:
     // change makes the settings Custom.
     // Choosing a planner gives its own learning parameters, as on the command line and in sweeps
     // (PlannerInfo::learningDefaults): Dyna-Q the textbook's alpha 0.1, gamma 0.95 and no step
-    // cost; back to Dyna-PI, the project preset's alpha 4, gamma auto and step cost 0.01.
+    // cost; back to prioritized sweeping (the project's), the project preset's alpha 4, gamma auto
+    // and step cost 0.01, and the settings are the project's again.
     void choosingAPlannerGivesItsOwnLearningParameters() {
         TrialControlsPanel panel;
-        ExperimentConfig c;
-        c.params.autoGamma = true;
-        panel.setConfig(c);
+        QCOMPARE(panel.rulesPreset(), QStringLiteral("Project")); // the panel's default
+        QCOMPARE(panel.config().params.planner, std::string("prioritized"));
         auto* planner = panel.findChildren<QComboBox*>().value(0);
         for (QComboBox* box : panel.findChildren<QComboBox*>())
             if (box->findData(QStringLiteral("dyna-q")) >= 0) planner = box;
@@ -156,14 +157,20 @@ private slots:
         QCOMPARE(got.params.gamma, 0.95);
         QVERIFY(!got.params.autoGamma);
         QCOMPARE(got.params.stepCost, 0.0);
-        const int dynaPi = planner->findData(QStringLiteral("dyna-pi"));
-        planner->setCurrentIndex(dynaPi);
-        emit planner->activated(dynaPi);
+        const int prioritized = planner->findData(QStringLiteral("prioritized"));
+        planner->setCurrentIndex(prioritized);
+        emit planner->activated(prioritized);
         got = panel.config();
         QCOMPARE(got.params.alpha, 4.0);
         QVERIFY(got.params.autoGamma);
         QCOMPARE(got.params.stepCost, 0.01);
         QCOMPARE(panel.rulesPreset(), QStringLiteral("Project"));
+        // Dyna-PI with the project's other rules is not the project's preset.
+        const int dynaPi = planner->findData(QStringLiteral("dyna-pi"));
+        planner->setCurrentIndex(dynaPi);
+        emit planner->activated(dynaPi);
+        QCOMPARE(panel.config().params.alpha, 4.0);
+        QCOMPARE(panel.rulesPreset(), QStringLiteral("Custom"));
     }
 
     void sweepPolicyIsAFieldThatFollowsThePreset() {
@@ -171,6 +178,10 @@ private slots:
         auto* sweep = panel.findChild<QComboBox*>(QStringLiteral("sweepPolicy"));
         QVERIFY(sweep);
         QCOMPARE(*panel.config().params.plannerOptions.find("sweep-policy"), "values");
+        QVERIFY(sweep->isEnabled()); // the default planner is prioritized sweeping
+        ExperimentConfig dynaPi;
+        dynaPi.params.planner = "dyna-pi";
+        panel.setConfig(dynaPi);
         QVERIFY(!sweep->isEnabled()); // dyna-pi: the rule does not apply
         ExperimentConfig c;
         c.params.autoGamma = true;
