@@ -42,8 +42,9 @@ target_compile_definitions(OperatorWalkthroughTest PRIVATE COOPDYNA_MAZE_DIR="${
   COOPDYNA_ROBOTSIM="$<TARGET_FILE:coopdyna-robotsim>")
 add_dependencies(OperatorWalkthroughTest coopdyna-robotsim)
 add_test(NAME widgets.OperatorWalkthroughTest COMMAND OperatorWalkthroughTest)
+# About 100 s: after the recovery it waits for the trial to finish in robotsim's time.
 set_tests_properties(widgets.OperatorWalkthroughTest PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
-                     TIMEOUT 180 RUN_SERIAL TRUE)
+                     TIMEOUT 600 RUN_SERIAL TRUE)
 # Kill -9 and resume through the one run session, for every planner and deadlock rule (issue 26):
 # the real application binary on the grid (legs.csv byte for byte) and on the simulated rig.
 add_executable(GuiKillResumeTest GuiKillResumeTest.cpp)

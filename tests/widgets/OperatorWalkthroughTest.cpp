@@ -2,10 +2,12 @@
 // coopdyna-robotsim as the rig (its pty as the radio, reached through a stable link, and its MJPEG
 // camera), a trial, robotsim killed mid-trial (the state label and the banner must say camera gone
 // and radio lost, the rates none), robotsim restarted (the placement step: no robot drives until
-// each stands where its agent believes), and E-STOP by F12 with a menu open (Esc there only closes
-// it). Run offscreen by ctest (widgets.OperatorWalkthroughTest) and on a real X server by CI's
-// walkthrough stage (scripts/walkthrough.sh: xvfb-run, the xcb platform), which saves the
-// screenshots into $COOPDYNA_SHOTS_DIR (docs/images when refreshing them).
+// each stands where its agent believes), E-STOP by F12 with a menu open (Esc there only closes
+// it) and its release, then *Go on from where they are* and the trial finishing from there (with
+// the default planner, prioritized sweeping, about 90 s of robotsim at time scale 2). Run offscreen
+// by ctest (widgets.OperatorWalkthroughTest) and on a real X server by CI's walkthrough stage
+// (scripts/walkthrough.sh: xvfb-run, the xcb platform), which saves the screenshots into
+// $COOPDYNA_SHOTS_DIR (docs/images when refreshing them).
 #include "ArenaView.h"
 #include "EmergencyStopKey.h"
 #include "MainWindow.h"
@@ -24,6 +26,8 @@
 #include <QProcess>
 #include <QPushButton>
 #include <QScreen>
+#include <QSet>
+#include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QUrl>
@@ -252,12 +256,30 @@ private slots:
         // 7. Recovery in place (issue 27): instead of carrying the robots back, the operator
         // accepts where the camera sees them; each agent goes on from there and the run drives on.
         QTRY_VERIFY(window.controls()->acceptTrackedButton()->isVisible());
+        QSignalSpy legs(&rigOf(window), &RunBackend::legEnded);
         QTest::mouseClick(window.controls()->acceptTrackedButton(), Qt::LeftButton);
         QTRY_VERIFY_WITH_TIMEOUT(!team()->holds(RunCause::Placement), 5000);
         QTRY_VERIFY_WITH_TIMEOUT(team()->tick > heldAt, 20000);
         QCOMPARE(team()->run, 1);
         QTRY_VERIFY(!window.controls()->acceptTrackedButton()->isVisible());
         shoot(window, QStringLiteral("walkthrough-7-going-on-from-where-they-are.png"));
+        // 8. ... and the trial finishes: both robots end trial 1's back leg at home (issue 27's
+        // "accept tracked positions, finishes the trial"). About 90 s at robotsim's time scale 2.
+        const auto backLegsOfTrial1 = [&] {
+            QSet<int> robots;
+            for (const QList<QVariant>& args : legs) {
+                const auto leg = args.at(0).value<LegRecord>();
+                if (leg.run == 1 && leg.trial == 1 && leg.leg == Leg::Back)
+                    robots.insert(leg.robot);
+            }
+            return robots.size();
+        };
+        QTRY_VERIFY_WITH_TIMEOUT(backLegsOfTrial1() == 2, 360000);
+        QCOMPARE(team()->run, 1);
+        for (const RobotSnapshot& r : team()->robots) {
+            QVERIFY2(r.trial >= 2 || r.finished, qPrintable(QString::number(r.id)));
+        }
+        shoot(window, QStringLiteral("walkthrough-8-trial-finished.png"));
     }
 };
 
