@@ -80,9 +80,10 @@ std::optional<RulesPreset> rulesPresetFromName(const std::string& name);
 // free, extended deadlock events, the yield rule, and the planner registered as the project's
 // (prioritized sweeping). Paper: step cost 0, no bound on w, no revisit rule, the transformation
 // everywhere, the paper's sharing, no marking, the paper's deadlock events, its random-action rule
-// and its planner (Dyna-PI). Both pin the paper's alpha 4, beta 0.1 and K = 100; the discount is the paper's 0.9 in the paper preset and chosen from the maze's size
-// (autoGamma, `--gamma auto`) in the project's. Both keep K fixed (PlanningMode::Fixed): auto
-// planning is a departure a run asks for (`--planning auto`).
+// and its planner (Dyna-PI). Both pin the paper's alpha 4, beta 0.1 and K = 100; the discount is
+// the paper's 0.9 in the paper preset and chosen from the maze's size (autoGamma, `--gamma auto`)
+// in the project's. Both keep K fixed (PlanningMode::Fixed): auto planning is a departure a run
+// asks for (`--planning auto`).
 void applyRulesPreset(RulesPreset rules, ExperimentConfig& config);
 
 // A description of what is wrong with the configuration, or nullopt if it is valid.

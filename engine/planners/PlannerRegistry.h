@@ -28,8 +28,9 @@ struct PlannerInfo {
     std::vector<std::pair<std::string, double>> learningDefaults;
     // Whether it plans with DynaParameters::freeSpace (the free-space rule acts on it).
     bool plansFreeSpace = false;
-    bool paperPreset = false;   // the planner of the paper preset (`--rules paper`)
-    bool projectPreset = false; // the planner of the project preset (`--rules project`, the default)
+    bool paperPreset = false; // the planner of the paper preset (`--rules paper`)
+    bool projectPreset =
+        false; // the planner of the project preset (`--rules project`, the default)
     std::unique_ptr<Planner> (*make)(const DynaParameters& params) = nullptr;
     // What is wrong with `params` for this planner, or nullopt (ExperimentConfig's validate()).
     std::optional<std::string> (*check)(const DynaParameters& params) = nullptr;

@@ -143,10 +143,11 @@ QString rulesLine(const QStringList& extra) {
 
 // The project's discount is chosen from the maze's size (6x9: 1 - 1/15); its planner is
 // prioritized sweeping (with its own parameter), the paper's Dyna-PI.
-const QString kProject = "planner prioritized alpha 4 beta 0.1 gamma 0.933333 (auto) planning-steps 5 "
-                         "step-cost "
-                         "0.01 policy-limit 8 revisit-scale 4 dead-ends keep sharing oriented "
-                         "mark-free-on-receipt on deadlock yield deadlock-events extended sweep-policy values";
+const QString kProject =
+    "planner prioritized alpha 4 beta 0.1 gamma 0.933333 (auto) planning-steps 5 "
+    "step-cost "
+    "0.01 policy-limit 8 revisit-scale 4 dead-ends keep sharing oriented "
+    "mark-free-on-receipt on deadlock yield deadlock-events extended sweep-policy values";
 const QString kPaper = "planner dyna-pi alpha 4 beta 0.1 gamma 0.9 planning-steps 5 step-cost 0 "
                        "policy-limit none revisit-scale 0 dead-ends transform sharing paper "
                        "mark-free-on-receipt off deadlock random deadlock-events paper";

@@ -16,12 +16,12 @@ using coopdyna::testing::runCli;
 // --jobs 1: the CSV, the trace, the summary on stdout and the capped-leg notes on stderr.
 TEST(ExperimentJobs, SameBytesAsOneThread) {
     QTemporaryDir dir;
-    const QStringList base{"experiment", "--maze",   coopdyna::testing::mazePath("dyna-maze.maze"),
-                           "--robots",   "3",        "--runs",
-                           "7",          "--trials", "3",
-                           "--seed",     "5",        "--max-steps",
-                           "100",        "--planner",
-                           "dyna-pi"}; // some of Dyna-PI's legs reach the cap
+    const QStringList base{
+        "experiment", "--maze",    coopdyna::testing::mazePath("dyna-maze.maze"),
+        "--robots",   "3",         "--runs",
+        "7",          "--trials",  "3",
+        "--seed",     "5",         "--max-steps",
+        "100",        "--planner", "dyna-pi"}; // some of Dyna-PI's legs reach the cap
     CliResult one, many[2];
     one = runCli(base + QStringList{"--jobs", "1", "--csv", dir.filePath("1.csv"), "--trace",
                                     dir.filePath("1.trace")});

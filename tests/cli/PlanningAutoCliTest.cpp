@@ -39,10 +39,27 @@ TEST(PlanningAutoCli, BadPlanningOptionsExitTwoNamingTheOption) {
 // On the simulated rig the run finishes, says it planned automatically and reports each robot's
 // planning: every real step had at least K = 20 steps, all of them right after its learning.
 TEST(PlanningAutoCli, TheSimulatedRigRunsItAndReportsTheDecisionsTimingAndPlanning) {
-    const CliResult r =
-        runCli({"run", "--maze", mazePath("figure1-4x4.maze"), "--robots", "2", "--trials", "1",
-                "--planning", "auto", "--planning-steps", "20", "--planning-cap", "5000",
-                "--time-scale", "0", "--poses", "truth", "--seed", "4", "--planner", "dyna-pi"});
+    const CliResult r = runCli({"run",
+                                "--maze",
+                                mazePath("figure1-4x4.maze"),
+                                "--robots",
+                                "2",
+                                "--trials",
+                                "1",
+                                "--planning",
+                                "auto",
+                                "--planning-steps",
+                                "20",
+                                "--planning-cap",
+                                "5000",
+                                "--time-scale",
+                                "0",
+                                "--poses",
+                                "truth",
+                                "--seed",
+                                "4",
+                                "--planner",
+                                "dyna-pi"});
     ASSERT_EQ(r.exitCode, 0) << r.err.toStdString();
     // Dyna-PI's free-space rule (the prioritized planner always plans free space).
     EXPECT_TRUE(r.out.contains(" planning auto planning-cap 5000 free-space auto (on)\n"))
