@@ -1,11 +1,14 @@
 #include "files/MazeFile.h"
+#include "planners/PlannerRegistry.h"
 #include "rig/RigTrialSupervisor.h"
 #include "rig/SimulatedRig.h"
 #include "support/CliProcess.h"
+#include "team/DeadlockRuleRegistry.h"
 
 #include <QFile>
 #include <QProcess>
 #include <QTemporaryDir>
+#include <cctype>
 #include <chrono>
 #include <gtest/gtest.h>
 #include <stdexcept>
@@ -233,6 +236,68 @@ TEST(SimulatedRigTrial, CliRunKilledAtADecisionResumesThereWithTheCheckpointsAge
     EXPECT_GT(rigTime(resumed.out), 0);
     EXPECT_LT(rigTime(resumed.out), rigTime(whole.out));
 }
+
+// The same for every registered planner and deadlock rule (issue 26's matrix; the names come from
+// the registries, so a new plug-in is covered without a change here): killed at decision 20 with
+// the planner's and rule's own state in the checkpoint, the resumed run ends with the uninterrupted
+// run's legs, bytes and table.
+class CliRunKillMatrix : public ::testing::TestWithParam<std::pair<std::string, std::string>> {};
+
+TEST_P(CliRunKillMatrix, KilledAtADecisionResumesThereWithTheUninterruptedRunsLegs) {
+    const auto& [planner, rule] = GetParam();
+    QTemporaryDir dir;
+    const QString csv = dir.filePath("legs.csv"), checkpoint = dir.filePath("run.checkpoint");
+    const QStringList args{"run",
+                           "--maze",
+                           coopdyna::testing::paperTwoRobotsMaze(),
+                           "--trials",
+                           "2",
+                           "--time-scale",
+                           "0",
+                           "--poses",
+                           "truth",
+                           "--seed",
+                           "5",
+                           "--planner",
+                           QString::fromStdString(planner),
+                           "--deadlock",
+                           QString::fromStdString(rule),
+                           "--csv",
+                           csv};
+    const auto whole = coopdyna::testing::runCli(args);
+    ASSERT_EQ(whole.exitCode, 0) << whole.err.toStdString();
+    const QByteArray wholeCsv = readFile(csv);
+    ASSERT_EQ(wholeCsv.count('\n'), 9) << wholeCsv.toStdString();
+
+    const auto killed = coopdyna::testing::runCli(
+        args + QStringList{"--checkpoint", checkpoint, "--kill-at-decision", "20"});
+    ASSERT_EQ(killed.exitCode, -1) << "not killed: " << killed.err.toStdString();
+    ASSERT_TRUE(readFile(checkpoint).contains("\nrun 1 tick 20 robots 2\n"));
+    EXPECT_TRUE(wholeCsv.startsWith(readFile(csv)));
+
+    const auto resumed = coopdyna::testing::runCli(args + QStringList{"--resume", checkpoint});
+    ASSERT_EQ(resumed.exitCode, 0) << resumed.err.toStdString();
+    EXPECT_TRUE(resumed.err.contains("session-resumed decision=20")) << resumed.err.toStdString();
+    EXPECT_EQ(readFile(csv), wholeCsv);
+    EXPECT_EQ(legsTable(resumed.out), legsTable(whole.out));
+    EXPECT_LT(rigTime(resumed.out), rigTime(whole.out));
+}
+
+std::vector<std::pair<std::string, std::string>> everyPlannerAndRule() {
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const coopdyna::PlannerInfo& p : coopdyna::registeredPlanners())
+        for (const coopdyna::DeadlockRuleInfo& r : coopdyna::registeredDeadlockRules())
+            out.emplace_back(p.name, r.name);
+    return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryPlannerAndRule, CliRunKillMatrix,
+                         ::testing::ValuesIn(everyPlannerAndRule()), [](const auto& info) {
+                             std::string name = info.param.first + "_" + info.param.second;
+                             for (char& c : name)
+                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                             return name;
+                         });
 
 TEST(SimulatedRigTrial, CliRunCheckpointsNeedTheCsvAndTheSimulatedRig) {
     QTemporaryDir dir;
