@@ -35,6 +35,8 @@ add_library(coopdyna_rig STATIC
   simulation/SimulatedRadioLink.cpp
   rig/RigTrialSupervisor.cpp
   rig/PlanningThread.cpp
+  rig/RigShadowPlanner.cpp
+  rig/RigHolds.cpp
   rig/SimulatedRig.cpp
   rig/RigConfigFile.cpp
   rig/LatestPoses.cpp

@@ -2,49 +2,11 @@
 
 #include "experiment/Checkpoint.h"
 #include "grid/MazeChange.h"
-#include "replay/TeamReplay.h"
-#include "rig/PlanningThread.h"
 
 #include <algorithm>
 #include <stdexcept>
 
 namespace coopdyna::rig {
-
-const char* pauseCauseName(PauseCause cause) {
-    switch (cause) {
-    case PauseCause::None:
-        return "running";
-    case PauseCause::EmergencyStop:
-        return "emergency stop";
-    case PauseCause::OperatorPause:
-        return "paused by the operator";
-    case PauseCause::LinkLost:
-        return "radio link lost";
-    case PauseCause::TrackingLost:
-        return "tracking lost";
-    case PauseCause::Placement:
-        return "waiting for the robots to be placed";
-    }
-    return "?";
-}
-
-std::optional<RunCause> runCauseOf(PauseCause cause) {
-    switch (cause) {
-    case PauseCause::None:
-        return std::nullopt;
-    case PauseCause::EmergencyStop:
-        return RunCause::EmergencyStop;
-    case PauseCause::OperatorPause:
-        return RunCause::OperatorPause;
-    case PauseCause::LinkLost:
-        return RunCause::LinkLost;
-    case PauseCause::TrackingLost:
-        return RunCause::TrackingLost;
-    case PauseCause::Placement:
-        return RunCause::Placement;
-    }
-    return std::nullopt;
-}
 
 namespace {
 
@@ -82,109 +44,15 @@ RigTrialSupervisor::RigTrialSupervisor(const Maze& maze, const ExperimentConfig&
     windowStart_.assign(static_cast<std::size_t>(config.robots), 0);
     windowOpen_.assign(static_cast<std::size_t>(config.robots), 0);
     afterLearning_.assign(static_cast<std::size_t>(config.robots), 0);
-    if (config.planning == PlanningMode::Auto) {
-        // Each shadow starts as a copy of its robot's learner (same grid, same parameters: the
-        // buffers every later copy reuses) and plans with its own random stream.
-        const std::uint64_t seed = runSeed(config.seed, run);
-        for (int r = 0; r < config.robots; ++r)
-            shadows_.push_back({team_.robots()[static_cast<std::size_t>(r)].agent,
-                                Random(mixSeed(seed, 300 + static_cast<std::uint64_t>(r)))});
-        open_.assign(static_cast<std::size_t>(config.robots), 0);
-        for (const PlanningShadow& shadow : shadows_)
-            streamsAtStart_.push_back(shadow.rng);
-        budget_.assign(static_cast<std::size_t>(config.robots), 0);
-        plannedSinceDue_.assign(static_cast<std::size_t>(config.robots), 0);
-        plannedThisInterval_.assign(static_cast<std::size_t>(config.robots), 0);
-        planner_ = std::make_unique<PlanningThread>(
-            config.robots, [this](int r, const std::atomic<bool>& stop, long max) {
-                if (planningGate_) planningGate_(r);
-                PlanningShadow& shadow = shadows_[static_cast<std::size_t>(r)];
-                return shadow.agent.planUntil(shadow.rng, stop, 0, max);
-            });
-    }
+    if (config.planning == PlanningMode::Auto)
+        shadow_ = std::make_unique<RigShadowPlanner>(team_, config, run, timing_);
 }
 
 RigTrialSupervisor::~RigTrialSupervisor() = default;
 
-// A recording replays the thread's slices (replay/TeamReplay.h).
-static_assert(PlanningThread::kSliceSteps == replay::kShadowSliceSteps);
-
-// While an interval runs the thread draws from the shadows' streams: theirs as it began.
-std::vector<std::string> RigTrialSupervisor::shadowStreams() const {
-    std::vector<std::string> states;
-    for (std::size_t r = 0; r < shadows_.size(); ++r)
-        states.push_back(intervalOpen_ ? streamsAtStart_[r].state() : shadows_[r].rng.state());
-    return states;
-} // the planning thread stops and joins first
-
-// A new interval once the last one is over and the thread has parked (at once after a swap; after
-// a discard, when the thread next runs and sees its stop flag): the live agents are copied to the
-// shadows here, on the caller's thread, and do not change until the interval ends (a cycle in the
-// middle of the drives writes no agent; the decision reads them). Each robot may plan what the
-// cap leaves it besides the K after the learning. Never waits: a thread not parked yet is tried
-// again at the next cycle.
-void RigTrialSupervisor::resumePlanning() {
-    if (!planner_ || intervalOpen_ || team_.finished() || !planner_->parked()) return;
-    if (lastDiscarded_) { // the thread has parked: its counts of the discarded interval are final
-        std::vector<long> discarded(open_.size(), 0);
-        for (std::size_t r = 0; r < open_.size(); ++r)
-            if (open_[r]) discarded[r] = planner_->planned(static_cast<int>(r));
-        for (long n : discarded)
-            timing_.discardedSteps += n;
-        lastDiscarded_ = false;
-        if (team_.observer()) team_.observer()->discardedPlanned(discarded);
-    }
-    const long cap = team_.config().planningCap;
-    const long k = team_.config().params.planningSteps;
-    bool any = false;
-    for (std::size_t r = 0; r < shadows_.size(); ++r) {
-        budget_[r] = team_.robots()[r].finished ? 0 : std::max(0L, cap - k - plannedSinceDue_[r]);
-        open_[r] = budget_[r] > 0;
-        any = any || open_[r];
-    }
-    if (!any) return; // every robot has its cap until the next decision is due
-    const auto began = Clock::now();
-    for (std::size_t r = 0; r < shadows_.size(); ++r)
-        if (open_[r]) shadows_[r].agent = team_.robots()[r].agent; // reuses the shadow's buffers
-    timing_.copy.push_back(std::chrono::duration<double>(Clock::now() - began).count());
-    for (std::size_t r = 0; r < shadows_.size(); ++r)
-        streamsAtStart_[r] = shadows_[r].rng; // a copy of 2.5 kB each, for a recording
-    planner_->start(budget_);
-    intervalOpen_ = true;
-    if (team_.observer()) team_.observer()->shadowsStarted(budget_);
-    ++timing_.intervals;
-}
-
 GridExecutor& RigTrialSupervisor::mutableTeam() {
-    if (planner_) endInterval(false, plannedThisInterval_);
+    if (shadow_) shadow_->drop(false);
     return team_;
-}
-
-bool RigTrialSupervisor::endInterval(bool swap, std::vector<long>& planned) {
-    std::fill(planned.begin(), planned.end(), 0);
-    if (!intervalOpen_) return false;
-    intervalOpen_ = false;
-    const auto began = Clock::now();
-    const bool parked = planner_->stopWithin(swapBound_);
-    stopWait_ += std::chrono::duration<double>(Clock::now() - began).count();
-    if (!parked || !swap) {
-        ++timing_.discarded;
-        lastDiscarded_ = true; // its steps are counted once the thread has parked
-        if (team_.observer()) team_.observer()->shadowsDiscarded();
-        return false;
-    }
-    for (std::size_t r = 0; r < shadows_.size(); ++r) {
-        if (!open_[r]) continue;
-        team_.exchangeAgent(static_cast<int>(r), shadows_[r].agent);
-        planned[r] = planner_->planned(static_cast<int>(r));
-    }
-    ++timing_.swapped;
-    if (team_.observer()) team_.observer()->shadowsSwapped(planned);
-    return true;
-}
-
-bool RigTrialSupervisor::planningNow() const {
-    return planner_ && planner_->planning();
 }
 
 double RigTrialSupervisor::planningRate(int r) const {
@@ -192,20 +60,6 @@ double RigTrialSupervisor::planningRate(int r) const {
     if (!firstUpdate_ || i >= plannedAtDue_.size()) return 0;
     const double seconds = std::chrono::duration<double>(lastDue_ - *firstUpdate_).count();
     return seconds > 0 ? static_cast<double>(plannedAtDue_[i] - plannedAtStart_[i]) / seconds : 0;
-}
-
-void RigTrialSupervisor::takePlanning() {
-    endInterval(true, plannedThisInterval_);
-    for (std::size_t r = 0; r < plannedSinceDue_.size(); ++r)
-        plannedSinceDue_[r] += plannedThisInterval_[r];
-}
-
-// The decision is due (every drive of the tick has arrived): the drive's interval is swapped in if
-// the thread parks within the bound, else its planning is dropped; then the steps are learned.
-void RigTrialSupervisor::closePlanningInterval() {
-    if (!planner_) return;
-    takePlanning();
-    std::fill(plannedSinceDue_.begin(), plannedSinceDue_.end(), 0);
 }
 
 // Dyna's order for the minimum: right after a robot has learned its real step it makes its K
@@ -217,7 +71,7 @@ void RigTrialSupervisor::closePlanningInterval() {
 // planning that reads the step just learned, before the decision, with no other thread to wait
 // for. The thread's planning of the drive comes on top, within what the cap leaves.
 void RigTrialSupervisor::planAfterLearning(const std::vector<char>& learned) {
-    if (!planner_) return;
+    if (!shadow_) return;
     const long k = team_.config().params.planningSteps;
     const long cap = team_.config().planningCap;
     const std::atomic<bool> stopAtOnce{true};
@@ -238,27 +92,14 @@ void RigTrialSupervisor::planAfterLearning(const std::vector<char>& learned) {
     }
     // The thread's budget for the drive is the cap less all this (resumePlanning: cap - K - ...).
     for (std::size_t r = 0; r < learned.size(); ++r)
-        if (learned[r]) plannedSinceDue_[r] += std::max(0L, planned(r) - windowStart_[r] - k);
+        if (learned[r])
+            shadow_->plannedAfterLearning(r, std::max(0L, planned(r) - windowStart_[r] - k));
 }
 
 void RigTrialSupervisor::recordRealStep(std::size_t r, long plannedNow) {
     timing_.stepsPerRealStep[r].push_back(plannedNow - windowStart_[r]);
     timing_.stepsAfterLearning[r].push_back(afterLearning_[r]);
     windowOpen_[r] = 0;
-}
-
-std::string RigTrialSupervisor::pauseReason() const {
-    std::string reason = pauseCauseName(pause_);
-    if (pause_ == PauseCause::Placement) {
-        for (const std::string& line : misplaced_)
-            reason += "; " + line;
-        return reason;
-    }
-    if (pause_ != PauseCause::TrackingLost || lost_.empty()) return reason;
-    reason += lost_.size() == 1 ? ": robot " : ": robots ";
-    for (std::size_t i = 0; i < lost_.size(); ++i)
-        reason += (i ? ", " : "") + std::to_string(lost_[i] + 1);
-    return reason;
 }
 
 bool RigTrialSupervisor::betweenSteps() const {
@@ -269,10 +110,7 @@ bool RigTrialSupervisor::betweenSteps() const {
 void RigTrialSupervisor::restore(std::string_view checkpoint, const std::string& source,
                                  bool holdUntilPlaced) {
     // The shadows copy agents that are about to be replaced: their interval is dropped.
-    if (planner_) {
-        endInterval(false, plannedThisInterval_);
-        std::fill(plannedSinceDue_.begin(), plannedSinceDue_.end(), 0);
-    }
+    if (shadow_) shadow_->drop(true);
     std::fill(windowOpen_.begin(), windowOpen_.end(), 0); // the steps' windows end here
     restoreCheckpoint(team_, checkpoint, source);         // throws before changing anything
     maze_ = team_.maze(); // the world as the checkpoint has it (with the changes up to it)
@@ -280,20 +118,17 @@ void RigTrialSupervisor::restore(std::string_view checkpoint, const std::string&
         d = Drive{};
     for (auto& c : controllers_)
         c.reset();
-    awaitPlacement_ = holdUntilPlaced;
-    placementAfterOutage_ = false;
-    outage_ = false;
-    misplaced_.clear();
+    holds_.restart(holdUntilPlaced);
 }
 
 std::vector<std::string> RigTrialSupervisor::acceptTrackedCells() {
-    if (!awaitPlacement_)
+    if (!holds_.awaitingPlacement())
         throw std::invalid_argument("no robot is waiting to be placed: nothing to accept");
     const int n = static_cast<int>(team_.robots().size());
     std::vector<Cell> to(static_cast<std::size_t>(n));
     for (int r = 0; r < n; ++r) {
-        const std::optional<Cell> seen = static_cast<std::size_t>(r) < seenCells_.size()
-                                             ? seenCells_[static_cast<std::size_t>(r)]
+        const std::optional<Cell> seen = static_cast<std::size_t>(r) < holds_.seen().size()
+                                             ? holds_.seen()[static_cast<std::size_t>(r)]
                                              : std::nullopt;
         if (!seen)
             throw std::invalid_argument("robot " + std::to_string(r + 1) +
@@ -315,9 +150,7 @@ std::vector<std::string> RigTrialSupervisor::acceptTrackedCells() {
         d = Drive{};
     for (auto& c : controllers_)
         c.reset();
-    awaitPlacement_ = false;
-    placementAfterOutage_ = false;
-    misplaced_.clear();
+    holds_.placed();
     return moved;
 }
 
@@ -339,14 +172,6 @@ bool RigTrialSupervisor::inPlace(int r, const std::optional<Cell>& seenCell) con
     return (drives_[i].active || drives_[i].done) && *seenCell == drives_[i].target;
 }
 
-void RigTrialSupervisor::setPause(PauseCause cause) {
-    if (cause == pause_) return;
-    pause_ = cause;
-    for (auto& c : controllers_)
-        c.reset();
-    if (onPauseChanged) onPauseChanged(cause);
-}
-
 // The planning thread plans on the shadows only, so an update reads the agents at once. One
 // planning interval per real step: it starts at the end of the update that learned the steps (and
 // made the K after them), or of the first update (resumePlanning), runs through the decision and
@@ -356,7 +181,7 @@ std::vector<DriveCommand>
 RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPose>>& poses,
                            bool linkUp) {
     const auto began = Clock::now();
-    stopWait_ = 0;
+    if (shadow_) shadow_->resetStopWait();
     cycleBegan_ = began;
     if (!firstUpdate_) {
         firstUpdate_ = began;
@@ -385,7 +210,7 @@ RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPos
         dueThisCycle_ = false;
         due_ = decidedAt_.value_or(began);
         workBeforeDecision_ = seconds(ended - *due_);
-        stopWaitBeforeDecision_ = stopWait_ - (decidedAt_ ? stopWaitAtDecision_ : 0);
+        stopWaitBeforeDecision_ = stopWait() - (decidedAt_ ? stopWaitAtDecision_ : 0);
     }
     return commands;
 }
@@ -397,68 +222,25 @@ RigTrialSupervisor::updateHeld(double now, const std::vector<std::optional<Groun
     std::vector<DriveCommand> commands(static_cast<std::size_t>(n), DriveCommand::stop());
     const double dt = lastUpdate_ < 0 ? 0.0 : now - lastUpdate_;
     lastUpdate_ = now;
-    // Every robot must be seen, parked ones too: an unseen robot may be anywhere.
-    lost_.clear();
-    for (int r = 0; r < n; ++r)
-        if (static_cast<std::size_t>(r) >= poses.size() || !poses[static_cast<std::size_t>(r)])
-            lost_.push_back(r);
-    const bool tracked = lost_.empty();
     const double side = maze_.cellSide();
     std::vector<Cell> cells(static_cast<std::size_t>(n));
+    std::vector<std::optional<Cell>> seen(static_cast<std::size_t>(n));
     for (int r = 0; r < n; ++r)
-        if (const auto& p = poses.size() > static_cast<std::size_t>(r)
-                                ? poses[static_cast<std::size_t>(r)]
-                                : std::nullopt)
-            cells[static_cast<std::size_t>(r)] = cellAtGround(p->x, p->y, side);
-    const auto seenCell = [&](int r) -> std::optional<Cell> {
-        if (static_cast<std::size_t>(r) < poses.size() && poses[static_cast<std::size_t>(r)])
-            return cells[static_cast<std::size_t>(r)];
-        return std::nullopt;
-    };
-    seenCells_.resize(static_cast<std::size_t>(n));
-    for (int r = 0; r < n; ++r)
-        seenCells_[static_cast<std::size_t>(r)] = seenCell(r);
-    // The end of an outage (the link and every robot back): while the trial waited, a robot may
-    // have been moved (carried off, or a restarted simulator put it at its home). Before anything
-    // drives on, every robot must stand where its agent believes it is (as after a resume).
-    if (outage_ && linkUp && tracked && !emergencyStop_ && !awaitPlacement_ && !finished()) {
-        for (int r = 0; r < n; ++r)
-            if (!inPlace(r, seenCell(r))) {
-                awaitPlacement_ = true;
-                placementAfterOutage_ = true;
-                break;
-            }
-    }
-    // A resumed trial: the learned tables say where each robot stands; a real robot elsewhere
-    // would make every later step wrong, so none drives until all are in place.
-    if (awaitPlacement_) {
-        misplaced_.clear();
-        const auto text = [](Cell c) { return cellText(c); }; // "(row, column)"
-        for (int r = 0; r < n; ++r) {
-            const Cell want = team_.robots()[static_cast<std::size_t>(r)].agent.position();
-            const bool seen =
-                static_cast<std::size_t>(r) < poses.size() && poses[static_cast<std::size_t>(r)];
-            if (inPlace(r, seenCell(r))) continue;
-            misplaced_.push_back("robot " + std::to_string(r + 1) +
-                                 (seen ? " is in " + text(cells[static_cast<std::size_t>(r)])
-                                       : std::string(" is not seen")) +
-                                 "; place it in " + text(want));
+        if (static_cast<std::size_t>(r) < poses.size() && poses[static_cast<std::size_t>(r)]) {
+            const GroundPose& p = *poses[static_cast<std::size_t>(r)];
+            cells[static_cast<std::size_t>(r)] = cellAtGround(p.x, p.y, side);
+            seen[static_cast<std::size_t>(r)] = cells[static_cast<std::size_t>(r)];
         }
-        if (misplaced_.empty()) {
-            awaitPlacement_ = false;
-            placementAfterOutage_ = false;
-        }
+    const bool changed = holds_.update(
+        seen, linkUp, finished(),
+        [this](int r, const std::optional<Cell>& at) { return inPlace(r, at); },
+        [this](int r) { return team_.robots()[static_cast<std::size_t>(r)].agent.position(); });
+    if (changed) {
+        for (auto& c : controllers_)
+            c.reset();
+        if (onPauseChanged) onPauseChanged(holds_.pause());
     }
-    causes_.clear();
-    if (emergencyStop_) causes_.push_back(PauseCause::EmergencyStop);
-    if (operatorPause_) causes_.push_back(PauseCause::OperatorPause);
-    if (!linkUp) causes_.push_back(PauseCause::LinkLost);
-    if (awaitPlacement_) causes_.push_back(PauseCause::Placement);
-    if (!tracked) causes_.push_back(PauseCause::TrackingLost);
-    setPause(causes_.empty() ? PauseCause::None : causes_.front());
-    outage_ = pause_ == PauseCause::LinkLost || pause_ == PauseCause::TrackingLost ||
-              (outage_ && pause_ != PauseCause::None && pause_ != PauseCause::Placement);
-    if (pause_ != PauseCause::None || finished()) return commands;
+    if (holds_.pause() != PauseCause::None || finished()) return commands;
 
     const bool driving =
         std::any_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.active; });
@@ -467,7 +249,7 @@ RigTrialSupervisor::updateHeld(double now, const std::vector<std::optional<Groun
         if (beforeDecision) beforeDecision(*this);
         decide();
         decidedAt_ = Clock::now();
-        stopWaitAtDecision_ = stopWait_;
+        stopWaitAtDecision_ = stopWait();
     }
 
     for (int r = 0; r < n; ++r) {
@@ -498,7 +280,7 @@ RigTrialSupervisor::updateHeld(double now, const std::vector<std::optional<Groun
         std::vector<char> learns(drives_.size());
         for (std::size_t r = 0; r < drives_.size(); ++r)
             learns[r] = drives_[r].done;
-        closePlanningInterval();
+        if (shadow_) shadow_->closeAtDecision();
         const auto planned = [this](std::size_t r) {
             return team_.robots()[r].agent.plannedSteps();
         };

@@ -7,6 +7,9 @@
 #include "experiment/GridExecutor.h"
 #include "files/RunCause.h"
 #include "grid/Maze.h"
+#include "rig/RigDecisionTiming.h"
+#include "rig/RigHolds.h"
+#include "rig/RigShadowPlanner.h"
 
 #include <chrono>
 #include <functional>
@@ -17,49 +20,6 @@
 #include <vector>
 
 namespace coopdyna::rig {
-
-// Why the robots are stopped and the trial waits.
-// Placement: a resumed trial waits until every robot stands in its checkpoint cell (docs/rig.md,
-// "Resuming a rig session").
-enum class PauseCause { None, EmergencyStop, OperatorPause, LinkLost, TrackingLost, Placement };
-const char* pauseCauseName(PauseCause cause);
-// The one mapping onto the run's typed causes (files/RunCause.h), for the window's faults,
-// events.log and coopdyna-cli run's log: None -> nothing.
-std::optional<RunCause> runCauseOf(PauseCause cause);
-
-class PlanningThread;
-
-// How quickly the decisions follow the drives, in wall seconds, one entry per decision after the
-// first (docs/rig.md, "Planning that fills the drive time"). A decision is due when the control
-// cycle that sees the last drive of the tick arrive begins (when every robot stayed: when the
-// decision that kept them returned); it is issued when decide() returns in the next cycle (a
-// drive's first command goes out with that cycle's poses).
-struct DecisionTiming {
-    std::vector<double> dueToIssued; // includes the wait for the next control cycle
-    // The supervisor's own work between the two moments: learning the steps, the K steps and
-    // (auto) the planning in the cycle's spare time after them, copying the agents to the
-    // planning shadows, the bounded wait for the planning thread to park, and deciding. Only
-    // the wait and what runs past the next cycle's start can delay the decision.
-    std::vector<double> work;
-    std::vector<double> stopWait; // of `work`: waiting for the planning thread (at most the bound)
-    std::vector<double> copy; // per planning interval started: copying the agents to the shadows
-    // Planning intervals (`--planning auto`): started; swapped in at the decision; discarded
-    // because the thread had not parked within the bound at the decision (or the live agents were
-    // replaced meanwhile: a restore); and the hypothetical steps the discarded ones had made.
-    long intervals = 0;
-    long swapped = 0;
-    long discarded = 0;
-    long discardedSteps = 0;
-    // Hypothetical steps each robot's learner got per real step, in step order: from the learning
-    // of the step to the learning of the next (or, for a robot's last step, to the end of the
-    // supervisor's planning after it). Fixed: K. Auto: the K and the rest made on the supervisor's
-    // thread right after the learning, plus the planning thread's steps of the drive that
-    // followed (swapped in); at most the cap.
-    std::vector<std::vector<long>> stepsPerRealStep;
-    // ... of which made right after the learning on the supervisor's thread (fixed: K, inside the
-    // learning; auto: K plus what the control cycle's spare time allowed).
-    std::vector<std::vector<long>> stepsAfterLearning;
-};
 
 class RigTrialSupervisor {
 public:
@@ -92,13 +52,15 @@ public:
     // swapped in if the thread parks within planningSwapBound(); otherwise that interval's
     // planning is discarded. The caller never waits for the planning thread longer than the bound
     // (docs/planners.md, "The shadow"). Fixed K: no thread, nothing changes.
-    bool autoPlanning() const { return planner_ != nullptr; }
+    bool autoPlanning() const { return shadow_ != nullptr; }
     // Starts the next planning interval if none runs (update() does so itself at its end; the
     // thread may still be parking from a discarded interval, then a later call starts it).
-    void resumePlanning();
+    void resumePlanning() {
+        if (shadow_) shadow_->resume();
+    }
     // How long a decision may wait for the planning thread to park before it discards the
-    // interval (default kPlanningSwapBound). Zero: never wait.
-    static constexpr std::chrono::microseconds kPlanningSwapBound{200};
+    // interval.
+    static constexpr std::chrono::microseconds kPlanningSwapBound = RigShadowPlanner::kSwapBound;
     // Auto: the share of a control period, counted from the start of the cycle that learns the
     // real steps, up to which the supervisor's thread plans the robots that learned (beyond K).
     static constexpr double kAfterLearningShare = 0.5;
@@ -109,20 +71,17 @@ public:
     // calls update().
     void setControlPeriod(std::chrono::nanoseconds period) { controlPeriod_ = period; }
     std::chrono::nanoseconds controlPeriod() const { return controlPeriod_; }
-    std::chrono::nanoseconds planningSwapBound() const { return swapBound_; }
-    void setPlanningSwapBound(std::chrono::nanoseconds bound) { swapBound_ = bound; }
-    // For tests: called on the planning thread before each slice of robot r's planning (a test
-    // holds the thread there, as a scheduler that deschedules it would). Set before the first
-    // update().
-    void setPlanningGate(std::function<void(int robot)> gate) { planningGate_ = std::move(gate); }
+    std::chrono::nanoseconds planningSwapBound() const { return kPlanningSwapBound; }
+    // The auto planning's shadows and thread (nullptr with fixed K); tests hold its thread there.
+    RigShadowPlanner* shadowPlanner() { return shadow_.get(); }
     // The planning thread is planning now (false once every robot has reached the cap).
-    bool planningNow() const;
+    bool planningNow() const { return shadow_ && shadow_->planning(); }
     // The decisions' timing so far, and robot r's hypothetical steps per wall second since the
     // first update (both planning modes).
     const DecisionTiming& decisionTiming() const { return timing_; }
     double planningRate(int r) const;
     bool finished() const { return team_.finished(); }
-    PauseCause pause() const { return pause_; }
+    PauseCause pause() const { return holds_.pause(); }
     long ticks() const { return team_.ticks(); }
 
     // One control cycle at time `now` (s) from the tracked poses (one per robot) and the link's
@@ -132,24 +91,24 @@ public:
 
     // The operator's emergency stop: every robot gets stop and the trial waits until it is
     // released.
-    void setEmergencyStop(bool engaged) { emergencyStop_ = engaged; }
-    bool emergencyStop() const { return emergencyStop_; }
+    void setEmergencyStop(bool engaged) { holds_.setEmergencyStop(engaged); }
+    bool emergencyStop() const { return holds_.emergencyStop(); }
     // The operator's Pause on a rig whose robots cannot be frozen (the hardware rig, issue 27):
     // every robot gets stop and is held where it stands, as for a fault; released, each drive
     // goes on to its cell and the run continues.
-    void setOperatorPause(bool paused) { operatorPause_ = paused; }
+    void setOperatorPause(bool paused) { holds_.setOperatorPause(paused); }
     // The operator's Stop (issue 27): the drives under way go on to their cells and are learned,
     // then no further decision is made (the robots stand in their cells: a consistency point at
     // the decision the run was stopped at).
     void setHoldBeforeDecision(bool hold) { holdBeforeDecision_ = hold; }
     // Held there: the steps driven are learned and no decision is made.
     bool heldBeforeDecision() const { return holdBeforeDecision_ && betweenSteps(); }
-    bool operatorPause() const { return operatorPause_; }
+    bool operatorPause() const { return holds_.operatorPause(); }
     // The robots (0-based) without a fresh pose at the last update: the ones a TrackingLost names.
-    const std::vector<int>& lostRobots() const { return lost_; }
+    const std::vector<int>& lostRobots() const { return holds_.lost(); }
     // The pause cause for the operator, naming the lost robots ("tracking lost: robot 2") or the
     // robots to place ("robot 2 is in (3,4); place it in (5,6)").
-    std::string pauseReason() const;
+    std::string pauseReason() const { return holds_.reason(); }
 
     // No robot is driving: every robot has ended its last real step, so the team's checkpoint
     // (experiment/Checkpoint.h) is the state of the arena. Checkpoints are written only then.
@@ -159,17 +118,17 @@ public:
     // `holdUntilPlaced`, no robot drives until every robot is seen in its checkpoint cell (the
     // hardware rig: the operator places them; pause cause Placement).
     void restore(std::string_view checkpoint, const std::string& source, bool holdUntilPlaced);
-    bool awaitingPlacement() const { return awaitPlacement_; }
+    bool awaitingPlacement() const { return holds_.awaitingPlacement(); }
     // True when the placement hold began after an outage (link or tracking lost) rather than on
     // restore: the trial was paused, a robot was moved meanwhile (carried, or a restarted
     // simulator put it back home), and it must stand where its agent believes before it drives on.
-    bool placementAfterOutage() const { return placementAfterOutage_; }
+    bool placementAfterOutage() const { return holds_.placementAfterOutage(); }
     // Every cause that holds at the last update, most urgent first (pause() is the first): the
     // camera gone and the radio lost together are both listed.
-    const std::vector<PauseCause>& causes() const { return causes_; }
+    const std::vector<PauseCause>& causes() const { return holds_.causes(); }
     // While awaiting placement, from the last update: one line per robot out of its cell (or
     // unseen), "robot 2 is in (3,4); place it in (5,6)" with cells as (row,col).
-    const std::vector<std::string>& misplaced() const { return misplaced_; }
+    const std::vector<std::string>& misplaced() const { return holds_.misplaced(); }
 
     // Called on the caller's thread right before each decision (every robot stands in its
     // cell): where the app changes the world (issue 29, changeMaze).
@@ -194,8 +153,10 @@ public:
     // as it began) and whether a discarded interval's steps are still unknown (the thread has not
     // parked since): what a recording's checkpoint needs besides the team's (it waits while one
     // is pending).
-    std::vector<std::string> shadowStreams() const;
-    bool discardPending() const { return lastDiscarded_; }
+    std::vector<std::string> shadowStreams() const {
+        return shadow_ ? shadow_->streams() : std::vector<std::string>{};
+    }
+    bool discardPending() const { return shadow_ && shadow_->discardPending(); }
     // The recording's hook on the team's decisions, learning and planning (GridExecutor::
     // setObserver), kept alive with the supervisor (nullptr: none).
     void setObserver(std::shared_ptr<DecisionObserver> observer) {
@@ -215,8 +176,6 @@ private:
     using Clock = std::chrono::steady_clock;
     std::vector<DriveCommand>
     updateHeld(double now, const std::vector<std::optional<GroundPose>>& poses, bool linkUp);
-    // The decision that is due: the shadows swapped in (or the interval discarded).
-    void closePlanningInterval();
     // After the learning of the real steps: K hypothetical steps for each robot that learned, and
     // more, in turns, until kAfterLearningShare of the control period has passed since the cycle
     // began (the decision is issued only in the next cycle, so that time delays nothing;
@@ -224,19 +183,13 @@ private:
     void planAfterLearning(const std::vector<char>& learned);
     // One entry per real step of robot r in decisionTiming(): the window since its learning.
     void recordRealStep(std::size_t r, long plannedNow);
-    // Ends the running interval (endInterval) and counts what was swapped in.
-    void takePlanning();
-    // Ends the running interval: swaps the shadows in if `swap` and the thread parks within the
-    // bound, else discards it (`swap` false: the live agents are about to be written, a restore).
-    // Returns whether it swapped; `planned` gets each robot's steps from the thread (0 when
-    // discarded).
-    bool endInterval(bool swap, std::vector<long>& planned);
     // The decision step: every robot's move from the team's deadlock resolver (section 2.4).
     void decide();
     // Once every drive has arrived: each robot learns its step, in robot order (as a grid
     // executor tick), whatever order the drives arrived in.
     void learnSteps();
-    void setPause(PauseCause cause);
+    // This update's wait for the planning thread so far (auto planning; 0 otherwise).
+    double stopWait() const { return shadow_ ? shadow_->stopWait() : 0; }
 
     Maze maze_;
     std::vector<Cell> homes_;
@@ -244,43 +197,13 @@ private:
     GridExecutor team_;
     std::vector<PositionHeadingController> controllers_;
     std::vector<Drive> drives_;
-    PauseCause pause_ = PauseCause::None;
-    bool emergencyStop_ = false;
-    bool operatorPause_ = false;
+    RigHolds holds_;
     bool holdBeforeDecision_ = false;
-    std::vector<int> lost_;
     // Where robot r may stand without a placement hold: its agent's cell, or, mid-drive, the
     // drive's target.
     bool inPlace(int r, const std::optional<Cell>& seenCell) const;
-    bool awaitPlacement_ = false;
-    bool placementAfterOutage_ = false;
-    bool outage_ = false; // the last update paused for a lost link or lost tracking
-    std::vector<PauseCause> causes_;
-    std::vector<std::string> misplaced_;
-    std::vector<std::optional<Cell>> seenCells_; // where the last update's poses put each robot
     double lastUpdate_ = -1.0;
 
-    // A robot's planning shadow: a copy of its learner, planned on by the planning thread with
-    // its own random stream between start() and the thread's park, and otherwise the
-    // supervisor's. Swapped with the live learner at the decision (GridExecutor::exchangeAgent).
-    struct PlanningShadow {
-        DynaAgent agent;
-        Random rng;
-    };
-    std::vector<PlanningShadow> shadows_; // auto planning only; never resized after construction
-    std::vector<Random> streamsAtStart_;  // the shadows' streams as the running interval began
-    std::vector<char> open_;              // the robots planned in the running interval
-    std::vector<long> budget_;            // ... and their steps still allowed by the cap
-    // Steps swapped in since the last decision was due, per robot (more than one interval when a
-    // discarded one was followed by another within the same drive).
-    std::vector<long> plannedSinceDue_;
-    bool intervalOpen_ = false;  // the shadows were copied from the live agents and given out
-    bool lastDiscarded_ = false; // the thread's counts of the last interval were not swapped
-    std::chrono::nanoseconds swapBound_ = kPlanningSwapBound;
-    std::function<void(int)> planningGate_;
-    std::vector<long> plannedThisInterval_;   // reused at each decision
-    std::unique_ptr<PlanningThread> planner_; // auto planning only; last: it uses the above
-    double stopWait_ = 0;                     // this update's wait for the planning thread
     DecisionTiming timing_;
     // The decision due: from the start of the cycle that saw the last drive arrive, or from the
     // end of the decision in whose cycle every robot stayed.
@@ -302,6 +225,7 @@ private:
     std::vector<long> afterLearning_;
     Clock::time_point cycleBegan_;              // the start of the running update()
     std::chrono::nanoseconds controlPeriod_{0}; // setControlPeriod
+    std::unique_ptr<RigShadowPlanner> shadow_;  // auto planning only; last: it uses team_, timing_
 };
 
 } // namespace coopdyna::rig

@@ -276,7 +276,7 @@ TEST(RigAutoPlanning, DecisionsGoOnWhileThePlanningThreadIsHeldAndItsWorkIsDropp
         ~OpenAtExit() { latch.open(); } // before the supervisor joins its thread
     } openAtExit{latch};
     // Robot 1's slices pass the gate: robot 0 has planned in the interval the thread is held in.
-    supervisor.setPlanningGate([&](int r) {
+    supervisor.shadowPlanner()->setGate([&](int r) {
         if (r == 1) latch.pass();
     });
     const DecisionTiming& timing = supervisor.decisionTiming();
