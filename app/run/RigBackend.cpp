@@ -97,6 +97,11 @@ void RigBackend::setState(EngineState state) {
     shownState_->store(state);
     qCInfo(lcRigSession) << "state" << engineStateName(state);
     emit stateChanged(state);
+    // Out of a running trial its snapshots no longer name a link that is down: said again here.
+    if (state != EngineState::Running && !radioMessage_.isEmpty()) {
+        session_->clearReported(RunCause::LinkLost);
+        reportLinkDown();
+    }
 }
 
 void RigBackend::flushRecording() {
@@ -108,14 +113,19 @@ void RigBackend::prepare(const RigSetup& setup) {
     const bool same = setup_ && setup_->trial.maze == setup.trial.maze &&
                       setup_->trial.config.robots == setup.trial.config.robots;
     setup_ = setup;
-    if (!sim_ || (same && state_ != EngineState::Idle)) return;
+    if (same && state_ != EngineState::Idle) return;
     const TrialSetup& t = setup.trial;
+    // The hardware rig needs the operator's calibration to know where a marker stands on the
+    // floor: until there is one, nothing is shown (a calibration's preview shows it).
+    const std::optional<CameraGroundMap> h =
+        setup.calibration ? setup.calibration : rig_->ownCalibration(t.maze);
+    if (!h) return;
     try {
         auto shown = std::make_unique<rig::RigTrialSupervisor>(
             t.maze, t.config, settings_.robots.controller, std::max(session_->run(), 1));
-        const CameraGroundMap h =
-            setup.calibration ? *setup.calibration : *sim_->ownCalibration(t.maze);
-        if (const QString e = sim_->show(std::move(shown), h, observer(false)); !e.isEmpty())
+        // Either rig: the robots as it sees them, before Start (issue 27: the hardware rig showed
+        // none until a trial ran); the snapshots come from the same cycle observer as a trial's.
+        if (const QString e = rig_->show(std::move(shown), *h, observer(false)); !e.isEmpty())
             emit errorOccurred(RunCause::Setup, tr("Cannot run on the rig: %1").arg(e));
     } catch (const std::exception& e) {
         emit errorOccurred(RunCause::Setup,
@@ -448,7 +458,6 @@ void RigBackend::startTrial(const SessionResume* resume) {
         return;
     }
     rigPause_.reset();
-    radioMessage_.clear();
     // The recorder writes on its own thread, in the order of the posts: the legs, events and
     // checkpoints of this run, none on the UI thread.
     const QString rigName = sim_ ? tr("simulated rig") : tr("hardware rig");

@@ -48,10 +48,12 @@ public:
     EngineState state() const override { return state_; }
     BackendTraits traits() const override;
 
-    // The simulated rig shows the arena with the robots at their homes (after a run they stay
-    // where they stopped until the arena or the team changes).
+    // The rig shows the team's robots before a run (rig::Rig::show): the simulated rig at their
+    // homes, the hardware rig where its camera sees them (once calibrated), with its radio link
+    // open (issue 27). After a run the table keeps the stopped robots until the arena or the team
+    // changes.
     void prepare(const RigSetup& setup) override;
-    // The same as prepare: the simulated rig shows the arena before a run.
+    // The same as prepare: the rig shows the robots before a run.
     void preview(const RigSetup& setup) override { prepare(setup); }
     void start() override;
     // The simulated rig freezes with the trial; the hardware rig holds every robot where it
@@ -110,6 +112,8 @@ private:
     void stopNow();
     void finishStop(long trial);
     void setState(EngineState state);
+    // The radio link is down while no trial names it (radioMessage_ says why), once per cause.
+    void reportLinkDown();
     void reportOnce(RunCause cause, const QString& message) {
         session_->reportOnce(cause, message);
     }
@@ -167,7 +171,7 @@ private:
     QList<double> posesPerSecond_;     // per robot, as the tracker counts them
     bool cameraDown_ = false;          // the camera lost its stream and no frame came since
     QString cameraMessage_;            // why the camera is down (the camera's words)
-    QString radioMessage_;             // why the radio is down (the port's words)
+    QString radioMessage_;             // why the radio is down (the port's words), until it is up
     QElapsedTimer lastFrameClock_;     // since the tracker's last frame reached the UI
     QElapsedTimer framesAgain_;        // since the first frame after the camera went down
     double timeScale_ = 1.0;

@@ -41,8 +41,16 @@ void RigBackend::connectRig() {
         radioMessage_ = message.startsWith(QLatin1String("radio: ")) ? message.mid(7) : message;
         record(sessionEvent(SessionEventType::Fault, RunCause::LinkLost,
                             tr("radio: %1").arg(radioMessage_)));
+        // A trial names it in its snapshots' faults; before Start (the hardware rig opens its link
+        // once the robots are shown) and after a run, this is the line that says it.
+        if (!trialActive_) reportLinkDown();
     });
-    connect(rig, &rig::Rig::radioConnected, this, [this] { radioMessage_.clear(); });
+    connect(rig, &rig::Rig::radioConnected, this, [this] {
+        if (radioMessage_.isEmpty()) return;
+        radioMessage_.clear();
+        session_->clearReported(RunCause::LinkLost);
+        emit causeCleared(RunCause::LinkLost);
+    });
     connect(rig, &rig::Rig::legEnded, this, [this](const LegRecord& leg) {
         if (leg.run != session_->run()) return; // an earlier run's, queued before its stop
         session_->recordLeg(leg);
@@ -73,6 +81,12 @@ void RigBackend::connectRig() {
             if (trial == session_->trial()) setState(EngineState::Finished);
         });
     });
+}
+
+void RigBackend::reportLinkDown() {
+    reportOnce(RunCause::LinkLost,
+               tr("Radio link down (%1): no robot can be reached; the port is tried again")
+                   .arg(radioMessage_));
 }
 
 // A copy of the newest frame, for display only (the tracker has it already on the rig's thread).

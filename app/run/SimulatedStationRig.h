@@ -36,7 +36,7 @@ public:
     // supervisor only shows (no decisions), `observer.onCycle` sees it at every preview frame.
     // Returns what is wrong, or empty.
     QString show(std::unique_ptr<rig::RigTrialSupervisor> supervisor,
-                 const CameraGroundMap& calibration, rig::RigTrialRunnerSettings observer);
+                 const CameraGroundMap& calibration, rig::RigTrialRunnerSettings observer) override;
 
     QString startTrial(std::unique_ptr<rig::RigTrialSupervisor> supervisor,
                        const CameraGroundMap& calibration,

@@ -7,6 +7,7 @@
 
 #include <QElapsedTimer>
 #include <QLoggingCategory>
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
@@ -15,7 +16,8 @@ Q_LOGGING_CATEGORY(lcHardwareRig, "coopdyna.rig.hardware")
 namespace coopdyna::rig {
 
 // Lives on the tracking thread, where the capture delivers its frames: each frame is tracked into
-// the trial's LatestPoses; a copy of the newest goes to the owner for display, one in flight.
+// the rig's LatestPoses (once a show or a trial has configured it); a copy of the newest goes to
+// the owner for display, one in flight.
 class RigTracker : public QObject {
     Q_OBJECT
 public:
@@ -98,9 +100,10 @@ private:
     std::vector<long> found_;
 };
 
-// What a stopped trial leaves to the teardown thread, ended in this order: the runner (every robot
-// gets stop, the engine thread ends), the link (a round of stop frames, the port closes, the radio
-// thread ends), then the poses (unless the tracker still holds them until its queued detach).
+// What a stopped or replaced runner leaves to the teardown thread, ended in this order: the runner
+// (a trial's: every robot gets stop; the engine thread ends), the link, when it goes too (a round
+// of stop frames, the port closes, the radio thread ends), then the poses (unless the tracker still
+// holds them until its queued configure).
 struct HardwareTrialParts {
     std::unique_ptr<RigTrialRunner> runner;
     std::unique_ptr<radio::RadioLink> link;
@@ -110,6 +113,11 @@ struct HardwareTrialParts {
         link.reset();
     }
 };
+
+namespace {
+// The shown trial's cycles per second (each makes a snapshot of the team; the display needs few).
+constexpr double kShowRate = 15.0;
+} // namespace
 
 HardwareRig::HardwareRig(HardwareRigSettings settings, QObject* parent)
     : Rig(parent), settings_(std::move(settings)) {
@@ -145,6 +153,7 @@ HardwareRig::HardwareRig(HardwareRigSettings settings, QObject* parent)
 
 HardwareRig::~HardwareRig() {
     stopTrial();
+    retire(true); // the shown trial's runner, then the link: stop frames, the port closed
     waitForTeardown();
     // The capture (its reader gives up within its FFmpeg timeouts) and the tracker end on their
     // own thread; never terminate().
@@ -159,82 +168,140 @@ HardwareRig::~HardwareRig() {
     trackingThread_.wait();
 }
 
-QString HardwareRig::startTrial(std::unique_ptr<RigTrialSupervisor> supervisor,
-                                const CameraGroundMap& calibration, RigTrialRunnerSettings runner) {
-    const int robots = static_cast<int>(supervisor->robots().size());
+QString HardwareRig::trackerFor(int robots, const CameraGroundMap& calibration,
+                                std::shared_ptr<MarkerTracker>& tracker,
+                                RobotMarkerConfig& used) const {
     if (static_cast<int>(settings_.markers.robots.size()) < robots)
         return QStringLiteral("the markers describe only %1 robots; the trial needs %2")
             .arg(settings_.markers.robots.size())
             .arg(robots);
-    RobotMarkerConfig used = settings_.markers;
+    used = settings_.markers;
     used.robots.resize(static_cast<std::size_t>(robots));
-    std::shared_ptr<MarkerTracker> tracker;
     try {
         tracker = std::make_shared<MarkerTracker>(used, calibration);
     } catch (const std::invalid_argument& e) {
         return QStringLiteral("markers: %1").arg(QString::fromUtf8(e.what()));
     }
-    stopTrial();
-    waitForTeardown(); // the port must be closed before it is opened again
-    poses_ = std::make_shared<LatestPoses>(robots, settings_.staleAfter);
-    QMetaObject::invokeMethod(
-        tracker_,
-        [t = tracker_, tracker, used, poses = poses_] { t->configure(tracker, used, poses); },
-        Qt::QueuedConnection);
-
-    radio::RadioLinkSettings radio;
-    radio.portName = settings_.serial;
-    radio.baud = settings_.baud;
-    radio.robots = robots;
-    link_ = std::make_unique<radio::RadioLink>(radio);
-    connect(link_.get(), &radio::RadioLink::errorOccurred, this, &HardwareRig::radioError);
-    connect(link_.get(), &radio::RadioLink::connected, this, &HardwareRig::radioConnected);
-
-    runner.controlRate = settings_.controlRate;
-    runner_ =
-        std::make_unique<RigTrialRunner>(std::move(supervisor), *poses_, *link_, std::move(runner));
-    // Not through the runner: a leg that ended before the stop's last look is recorded even when
-    // its event was still queued as the runner went to the teardown thread.
-    runner_->forwardLegs(this, [this](const LegRecord& leg) { emit legEnded(leg); });
-    connect(runner_.get(), &RigTrialRunner::pauseChanged, this, &HardwareRig::pauseChanged);
-    connect(runner_.get(), &RigTrialRunner::pauseReported, this, &HardwareRig::pauseReported);
-    connect(runner_.get(), &RigTrialRunner::finished, this, &HardwareRig::finished);
-    link_->connectToPort();
-    liveLink_.store(link_.get());
-    runner_->start();
     return {};
 }
 
-void HardwareRig::stopTrial(std::function<void(const RigTrialSupervisor&)> last) {
-    if (!runner_) return;
-    liveLink_.store(nullptr);
-    runner_->stopThen(std::move(last)); // queued before the teardown's own stop
-    QObject::disconnect(runner_.get(), nullptr, this, nullptr);
-    QObject::disconnect(link_.get(), nullptr, this, nullptr);
+QString HardwareRig::startTrial(std::unique_ptr<RigTrialSupervisor> supervisor,
+                                const CameraGroundMap& calibration, RigTrialRunnerSettings runner) {
+    const int robots = static_cast<int>(supervisor->robots().size());
+    std::shared_ptr<MarkerTracker> tracker;
+    RobotMarkerConfig used;
+    if (QString e = trackerFor(robots, calibration, tracker, used); !e.isEmpty()) return e;
+    stopTrial();
+    install(std::move(supervisor), robots, std::move(tracker), std::move(used), std::move(runner),
+            true);
+    return {};
+}
+
+QString HardwareRig::show(std::unique_ptr<RigTrialSupervisor> supervisor,
+                          const CameraGroundMap& calibration, RigTrialRunnerSettings observer) {
+    if (trialRunning()) return QStringLiteral("a trial runs");
+    const int robots = static_cast<int>(supervisor->robots().size());
+    std::shared_ptr<MarkerTracker> tracker;
+    RobotMarkerConfig used;
+    if (QString e = trackerFor(robots, calibration, tracker, used); !e.isEmpty()) return e;
+    install(std::move(supervisor), robots, std::move(tracker), std::move(used), std::move(observer),
+            false);
+    return {};
+}
+
+void HardwareRig::install(std::unique_ptr<RigTrialSupervisor> supervisor, int robots,
+                          std::shared_ptr<MarkerTracker> tracker, RobotMarkerConfig used,
+                          RigTrialRunnerSettings runner, bool trial) {
+    const bool devices = !link_ || robots_ != robots;
+    retire(devices);
+    if (devices) {
+        waitForTeardown(); // the port must be closed before it is opened again
+        robots_ = robots;
+        poses_ = std::make_shared<LatestPoses>(robots, settings_.staleAfter);
+        radio::RadioLinkSettings radio;
+        radio.portName = settings_.serial;
+        radio.baud = settings_.baud;
+        radio.robots = robots;
+        link_ = std::make_unique<radio::RadioLink>(radio);
+        connect(link_.get(), &radio::RadioLink::errorOccurred, this, &HardwareRig::radioError);
+        connect(link_.get(), &radio::RadioLink::connected, this, &HardwareRig::radioConnected);
+        if (emergencyStop_) link_->setEmergencyStop(true);
+        link_->connectToPort();
+        liveLink_.store(link_.get());
+        qCInfo(lcHardwareRig) << "tracking" << robots << "robots; radio link to"
+                              << settings_.serial;
+    }
     QMetaObject::invokeMethod(
-        tracker_, [t = tracker_] { t->detach(); }, Qt::QueuedConnection);
-    waitForTeardown(); // none is left: startTrial() waited for the previous one
-    auto* parts = new HardwareTrialParts{std::move(runner_), std::move(link_), std::move(poses_)};
-    teardown_.reset(QThread::create([parts] { delete parts; }));
+        tracker_,
+        [t = tracker_, tracker = std::move(tracker), used = std::move(used), poses = poses_] {
+            t->configure(tracker, used, poses);
+        },
+        Qt::QueuedConnection);
+
+    runner.controlRate = trial ? settings_.controlRate : std::min(settings_.controlRate, kShowRate);
+    runner.decide = trial;
+    runner_ =
+        std::make_unique<RigTrialRunner>(std::move(supervisor), *poses_, *link_, std::move(runner));
+    trial_ = trial;
+    finished_ = false;
+    if (trial) {
+        // Not through the runner: a leg that ended before the stop's last look is recorded even
+        // when its event was still queued as the runner went to the teardown thread.
+        runner_->forwardLegs(this, [this](const LegRecord& leg) { emit legEnded(leg); });
+        connect(runner_.get(), &RigTrialRunner::pauseChanged, this, &HardwareRig::pauseChanged);
+        connect(runner_.get(), &RigTrialRunner::pauseReported, this, &HardwareRig::pauseReported);
+        connect(runner_.get(), &RigTrialRunner::finished, this, [this] {
+            finished_ = true;
+            emit finished();
+        });
+    }
+    runner_->start();
+}
+
+void HardwareRig::retire(bool devices) {
+    waitForTeardown(); // one at a time: a stopped trial's stop frames come before what follows
+    auto parts = std::make_unique<HardwareTrialParts>();
+    if (runner_) QObject::disconnect(runner_.get(), nullptr, this, nullptr);
+    parts->runner = std::move(runner_);
+    trial_ = finished_ = false;
+    if (devices && link_) {
+        liveLink_.store(nullptr);
+        QObject::disconnect(link_.get(), nullptr, this, nullptr);
+        parts->link = std::move(link_);
+        parts->poses = std::move(poses_);
+        robots_ = 0;
+        QMetaObject::invokeMethod(
+            tracker_, [t = tracker_] { t->detach(); }, Qt::QueuedConnection);
+    }
+    if (!parts->runner && !parts->link) return;
+    HardwareTrialParts* ending = parts.release();
+    teardown_.reset(QThread::create([ending] { delete ending; }));
     teardown_->setObjectName(QStringLiteral("teardown"));
     // Ended on the teardown thread, so they must live there (their queued events go with them).
-    parts->runner->moveToThread(teardown_.get());
-    parts->link->moveToThread(teardown_.get());
+    if (ending->runner) ending->runner->moveToThread(teardown_.get());
+    if (ending->link) ending->link->moveToThread(teardown_.get());
     teardown_->start();
-    qCInfo(lcHardwareRig) << "trial stopped; runner and link end on the teardown thread";
+}
+
+void HardwareRig::stopTrial(std::function<void(const RigTrialSupervisor&)> last) {
+    if (!runner_ || !trial_) return;
+    runner_->stopThen(std::move(last)); // queued before the teardown's own stop
+    retire(false);
+    qCInfo(lcHardwareRig) << "trial stopped; its runner ends on the teardown thread";
 }
 
 void HardwareRig::setEmergencyStop(bool engaged) {
+    emergencyStop_ = engaged;
     if (link_) link_->setEmergencyStop(engaged);
-    if (runner_) runner_->setEmergencyStop(engaged);
+    if (runner_ && trial_) runner_->setEmergencyStop(engaged);
 }
 
 void HardwareRig::withSupervisor(std::function<void(RigTrialSupervisor&)> f) {
-    if (runner_) runner_->withSupervisor(std::move(f));
+    if (runner_ && trial_) runner_->withSupervisor(std::move(f));
 }
 
 void HardwareRig::setPaused(bool paused, std::function<void(const RigTrialSupervisor&)> then) {
-    if (runner_) runner_->setOperatorPause(paused, std::move(then));
+    if (runner_ && trial_) runner_->setOperatorPause(paused, std::move(then));
 }
 
 void HardwareRig::setCalibration(const CameraGroundMap& calibration) {

@@ -32,6 +32,19 @@ public:
     virtual QString startTrial(std::unique_ptr<RigTrialSupervisor> supervisor,
                                const CameraGroundMap& calibration,
                                RigTrialRunnerSettings runner = {}) = 0;
+    // Before Start (issue 27): the robots of `supervisor` as the rig sees them, through
+    // `calibration`; the supervisor only shows (no decisions, no commands), `observer.onCycle`
+    // sees it on the rig's thread with the poses tracked now, every robot at stop, a few times a
+    // second. The rig's devices (tracking, the radio link) are those the next trial uses. Returns
+    // what is wrong (a trial runs, fewer markers than robots), or empty; a rig with nothing to
+    // show shows nothing.
+    virtual QString show(std::unique_ptr<RigTrialSupervisor> supervisor,
+                         const CameraGroundMap& calibration, RigTrialRunnerSettings observer) {
+        (void)supervisor;
+        (void)calibration;
+        (void)observer;
+        return {};
+    }
     // Never waits: the trial's signals stop at once and every robot gets stop; then `last`
     // (optional) sees the supervisor once more on the trial's thread (e.g. a checkpoint). Every
     // leg that ended before `last` still arrives (legEnded), ahead of what `last` posts.

@@ -50,6 +50,13 @@ void RigTrialWorker::start() {
 void RigTrialWorker::cycle() {
     const double now = clock_.elapsed() / 1000.0;
     const auto seen = poses_.poses(now);
+    if (!settings_.decide) { // shown only: what the camera sees, every robot at stop
+        if (settings_.onCycle)
+            settings_.onCycle(
+                *supervisor_, seen,
+                std::vector<DriveCommand>(supervisor_->robots().size(), DriveCommand::stop()));
+        return;
+    }
     const auto commands = supervisor_->update(now, seen, link_.isConnected());
     link_.setCommands(commands, poses_.newestFrameNs());
     if (settings_.onCycle) {
@@ -89,6 +96,7 @@ void RigTrialWorker::setOperatorPause(bool paused,
 
 void RigTrialWorker::stop() {
     timer_.reset();
+    if (!settings_.decide) return; // it sent nothing
     link_.setCommands(
         std::vector<DriveCommand>(supervisor_->robots().size(), DriveCommand::stop()));
 }

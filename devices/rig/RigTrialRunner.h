@@ -28,6 +28,10 @@ struct RigTrialRunnerSettings {
     std::function<void(const RigTrialSupervisor&, const std::vector<std::optional<GroundPose>>&,
                        const std::vector<DriveCommand>&)>
         onCycle;
+    // False: the trial is only shown (the hardware rig before Start, issue 27): each cycle reads
+    // the poses and calls onCycle with stop commands; no decision is made, nothing is sent to the
+    // link, and stopping sends nothing either (the link may carry the next trial's commands).
+    bool decide = true;
 };
 
 // Lives on the engine thread: a timer runs a control cycle, reading poses (thread-safe source) and

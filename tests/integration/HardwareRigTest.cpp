@@ -1,5 +1,6 @@
 // rig::HardwareRig on a pty: stopping a trial never waits for the radio thread, E-STOP reaches the
-// wire without the owner's (UI) thread, and a leg that ended just before a stop is not lost.
+// wire without the owner's (UI) thread, a leg that ended just before a stop is not lost, and the
+// robots are tracked and linked before any trial and after one (issue 27).
 #include "rig/HardwareRig.h"
 
 #include "radio/PseudoTerminal.h"
@@ -19,6 +20,7 @@
 #include <gtest/gtest.h>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <tuple>
 
@@ -47,9 +49,9 @@ HardwareRigSettings settingsFor(const radio::PseudoTerminal& pty) {
 
 } // namespace
 
-// stop() hands the runner and the link to the teardown thread and returns: with the radio thread
-// held busy (as by a slow port), it returns all the same, and the teardown finishes (a round of
-// stop frames on the pty) once the radio thread is free.
+// stop() hands the runner to the teardown thread and returns: with the radio thread held busy (as
+// by a slow port), it returns all the same; the link stays open and, once the radio thread is
+// free, writes the stop frames.
 TEST(HardwareRig, StopReturnsWhileTheRadioThreadIsBusy) {
     radio::PseudoTerminal pty;
     HardwareRig rig(settingsFor(pty));
@@ -78,15 +80,22 @@ TEST(HardwareRig, StopReturnsWhileTheRadioThreadIsBusy) {
     watchdog.join();
     EXPECT_FALSE(watchdogFired) << "stopTrial() waited for the radio thread";
     EXPECT_FALSE(rig.trialRunning());
-    EXPECT_TRUE(rig.tearingDown() || watchdogFired);
     pty.readAvailable(); // what was written before the stop
     if (!watchdogFired) release.release();
     rig.waitForTeardown();
     EXPECT_FALSE(rig.tearingDown());
-    // The teardown's round of stop frames reached the robots.
+    // The link stays open after the trial (issue 27: the robots are still reached and shown) and
+    // carries the stop the trial's end queued for the radio thread once it is free.
+    ASSERT_NE(rig.link(), nullptr);
     radio::RadioFrameDecoder decoder;
-    const auto frames = decoder.feed(pty.readAvailable());
-    ASSERT_FALSE(frames.empty());
+    std::vector<radio::RadioFrame> frames;
+    ASSERT_TRUE(QTest::qWaitFor(
+        [&] {
+            for (radio::RadioFrame& f : decoder.feed(pty.readAvailable()))
+                frames.push_back(std::move(f));
+            return !frames.empty();
+        },
+        3000));
     EXPECT_EQ(frames.back().commands, std::vector<DriveCommand>{DriveCommand::stop()});
 }
 
@@ -215,5 +224,212 @@ TEST(HardwareRig, ALegThatEndedJustBeforeTheStopArrives) {
     ASSERT_TRUE(lookedLast.wait(10000));
     EXPECT_GE(legsAtLastLook.load(), 1);
     EXPECT_EQ(legs.count(), legsAtLastLook.load()) << "a leg that ended before the stop was lost";
+    rig.waitForTeardown();
+}
+
+namespace {
+
+// Simulated robots behind a pty, made, stepped and ended on their own thread; while `poses` is set
+// (under the mutex) each step publishes their true poses into it, standing in for the camera.
+class PtyRobotsOnAThread {
+public:
+    PtyRobotsOnAThread(const Maze& maze, const std::vector<Cell>& homes,
+                       PtyRobotSimulatorSettings settings) {
+        thread_.setObjectName(QStringLiteral("robots"));
+        host_.moveToThread(&thread_);
+        thread_.start();
+        { const std::lock_guard lock(mutex_); } // see ALegThatEndedJustBeforeTheStopArrives
+        QMetaObject::invokeMethod(
+            &host_,
+            [&] {
+                robots_ = std::make_unique<PtyRobotSimulator>(maze, homes, sim::RobotPhysics{},
+                                                              settings, 4);
+                QObject::connect(robots_.get(), &PtyRobotSimulator::stepped, robots_.get(), [&] {
+                    const std::lock_guard lock(mutex_);
+                    if (poses_) poses_->publish(robots_->truePoses());
+                });
+                robots_->start();
+                const std::lock_guard lock(mutex_);
+                serialPath_ = robots_->serialPath();
+            },
+            Qt::BlockingQueuedConnection);
+    }
+    ~PtyRobotsOnAThread() {
+        publishInto(nullptr);
+        QMetaObject::invokeMethod(
+            &host_, [&] { robots_.reset(); }, Qt::BlockingQueuedConnection);
+        thread_.quit();
+        thread_.wait();
+    }
+    QString serialPath() {
+        const std::lock_guard lock(mutex_);
+        return QString::fromStdString(serialPath_);
+    }
+    void publishInto(std::shared_ptr<LatestPoses> poses) {
+        const std::lock_guard lock(mutex_);
+        poses_ = std::move(poses);
+    }
+
+private:
+    QThread thread_;
+    QObject host_;
+    std::unique_ptr<PtyRobotSimulator> robots_;
+    std::mutex mutex_;
+    std::shared_ptr<LatestPoses> poses_;
+    std::string serialPath_;
+};
+
+// What a rig's cycle observer saw last (written on the engine thread, read by the test).
+struct SeenByObserver {
+    std::mutex mutex;
+    long cycles = 0;
+    std::optional<GroundPose> pose; // robot 1's, tracked in the last cycle
+    bool linkUp = false;
+    bool allStop = true;  // every command of every cycle so far was stop
+    bool drove = false;   // a cycle sent a drive or a turn
+    bool decided = false; // a decision was made (ticks > 0)
+
+    RigTrialRunnerSettings observer(const HardwareRig& rig) {
+        RigTrialRunnerSettings s;
+        s.onCycle = [this, &rig](const RigTrialSupervisor& sv,
+                                 const std::vector<std::optional<GroundPose>>& seen,
+                                 const std::vector<DriveCommand>& commands) {
+            const std::lock_guard lock(mutex);
+            ++cycles;
+            pose = seen.empty() ? std::nullopt : seen.front();
+            linkUp = rig.linkUp();
+            for (const DriveCommand& c : commands) {
+                allStop = allStop && c == DriveCommand::stop();
+                drove = drove || !(c == DriveCommand::stop());
+            }
+            decided = decided || sv.ticks() > 0;
+        };
+        return s;
+    }
+    void reset() {
+        const std::lock_guard lock(mutex);
+        cycles = 0;
+        pose.reset();
+        linkUp = false;
+        allStop = true;
+        drove = decided = false;
+    }
+};
+
+} // namespace
+
+// Issue 27: before any trial the hardware rig tracks the robots and opens its link once it is
+// configured (show: maze, calibration, robots); its observer sees each robot's tracked pose in its
+// home cell and the link up, with no decision and only stop commands. A trial then takes over the
+// same poses and link (the port is opened once), and after the trial is stopped the robots are
+// still tracked and reached: the next show sees them at once, on the same link.
+TEST(HardwareRig, ShowTracksAndLinksTheRobotsBeforeAnyTrialAndTheTrialTakesThemOver) {
+    const Maze maze = coopdyna::testing::corridorMaze();
+    const std::vector<Cell> homes = oneRobotTrial()->homes();
+    PtyRobotSimulatorSettings simSettings;
+    simSettings.timeScale = 20; // rig seconds per wall second
+    simSettings.baud = 9600;
+    simSettings.tickMs = 2;
+    PtyRobotsOnAThread robots(maze, homes, simSettings);
+    HardwareRigSettings s;
+    s.camera = QStringLiteral("http://127.0.0.1:9/none.mjpg");
+    s.serial = robots.serialPath();
+    s.baud = simSettings.baud;
+    s.displayFps = 0;
+    s.controlRate = 200; // 10 Hz in rig time
+    s.staleAfter = 0.25;
+    HardwareRig rig(s);
+    QSignalSpy connected(&rig, &HardwareRig::radioConnected);
+    QSignalSpy radioErrors(&rig, &HardwareRig::radioError);
+    EXPECT_EQ(rig.link(), nullptr);
+    EXPECT_EQ(rig.trialPoses(), nullptr);
+
+    SeenByObserver shown;
+    ASSERT_TRUE(rig.show(oneRobotTrial(), CameraGroundMap{}, shown.observer(rig)).isEmpty());
+    EXPECT_FALSE(rig.trialRunning());
+    const std::shared_ptr<LatestPoses> poses = rig.trialPoses();
+    radio::RadioLink* const link = rig.link();
+    ASSERT_TRUE(poses && link) << "show() made no poses or no link";
+    robots.publishInto(poses);
+    ASSERT_TRUE(QTest::qWaitFor(
+        [&] {
+            const std::lock_guard lock(shown.mutex);
+            return shown.pose && shown.linkUp;
+        },
+        10000))
+        << "before Start the observer never saw the robot tracked with the link up";
+    {
+        const std::lock_guard lock(shown.mutex);
+        EXPECT_EQ(cellAtGround(shown.pose->x, shown.pose->y, maze.cellSide()), homes.front());
+        EXPECT_TRUE(shown.allStop) << "a shown trial sent something other than stop";
+        EXPECT_FALSE(shown.decided) << "a shown trial decided";
+    }
+    EXPECT_EQ(connected.count(), 1);
+
+    // The trial takes over the poses and the link: the same objects, the port not opened again.
+    SeenByObserver trial;
+    ASSERT_TRUE(rig.startTrial(oneRobotTrial(), CameraGroundMap{}, trial.observer(rig)).isEmpty());
+    EXPECT_TRUE(rig.trialRunning());
+    EXPECT_EQ(rig.trialPoses(), poses);
+    EXPECT_EQ(rig.link(), link);
+    ASSERT_TRUE(QTest::qWaitFor(
+        [&] {
+            const std::lock_guard lock(trial.mutex);
+            return trial.drove && trial.decided;
+        },
+        60000))
+        << "the trial on the shown devices never drove";
+    rig.stopTrial();
+    EXPECT_FALSE(rig.trialRunning());
+    EXPECT_EQ(rig.link(), link); // the link stays open after the trial
+
+    // After the trial: still tracked and linked, so the next show sees it at once.
+    shown.reset();
+    ASSERT_TRUE(rig.show(oneRobotTrial(), CameraGroundMap{}, shown.observer(rig)).isEmpty());
+    ASSERT_TRUE(QTest::qWaitFor(
+        [&] {
+            const std::lock_guard lock(shown.mutex);
+            return shown.pose && shown.linkUp;
+        },
+        10000))
+        << "after the trial the robot was no longer tracked and linked";
+    EXPECT_EQ(rig.link(), link);
+    EXPECT_EQ(rig.trialPoses(), poses);
+    EXPECT_EQ(connected.count(), 1) << "the serial port was opened again";
+    EXPECT_EQ(radioErrors.count(), 0);
+    robots.publishInto(nullptr);
+}
+
+// Before Start a port that cannot be opened is reported (radioError, the port's own words), the
+// shown robots' link is down, and nothing crashes; a trial on it still starts (and waits, paused,
+// for the link) and stops.
+TEST(HardwareRig, APortThatCannotOpenBeforeStartIsReportedAndShownDown) {
+    HardwareRigSettings s;
+    s.camera = QStringLiteral("http://127.0.0.1:9/none.mjpg");
+    s.serial = QStringLiteral("/nonexistent/no-such-tty");
+    s.displayFps = 0;
+    HardwareRig rig(s);
+    QSignalSpy radioErrors(&rig, &HardwareRig::radioError);
+    SeenByObserver shown;
+    ASSERT_TRUE(rig.show(oneRobotTrial(), CameraGroundMap{}, shown.observer(rig)).isEmpty());
+    ASSERT_TRUE(radioErrors.count() > 0 || radioErrors.wait(5000));
+    EXPECT_TRUE(radioErrors.front().front().toString().contains(QStringLiteral("no-such-tty")))
+        << radioErrors.front().front().toString().toStdString();
+    ASSERT_TRUE(QTest::qWaitFor(
+        [&] {
+            const std::lock_guard lock(shown.mutex);
+            return shown.cycles >= 2;
+        },
+        5000));
+    {
+        const std::lock_guard lock(shown.mutex);
+        EXPECT_FALSE(shown.linkUp);
+        EXPECT_FALSE(shown.pose); // no camera: nothing tracked
+    }
+    EXPECT_FALSE(rig.linkUp());
+    QSignalSpy pauses(&rig, &HardwareRig::pauseChanged);
+    ASSERT_TRUE(rig.startTrial(oneRobotTrial(), CameraGroundMap{}).isEmpty());
+    ASSERT_TRUE(pauses.wait(5000)); // held: no link, nothing tracked
+    rig.stopTrial();
     rig.waitForTeardown();
 }

@@ -1,9 +1,13 @@
 // The operator station on the hardware path with no hardware: coopdyna-robotsim's pty (the serial
 // radio) and MJPEG camera, its calibration file; frames, tracked robots and E-STOP to the radio.
 // And a real MJPEG stream (read by cv::VideoCapture over HTTP) that ends mid-trial and comes back.
+// Over 600 lines: every case shares this file's robotsim and stream helpers (startRobotsim,
+// StreamRig) and one test binary, which runs alone (RUN_SERIAL); split them into tests/support
+// before adding another case.
 #include "ArenaView.h"
 #include "MainWindow.h"
 #include "NoticeBanner.h"
+#include "RobotsTableModel.h"
 #include "StatusFields.h"
 #include "TrialControlsPanel.h"
 #include "WindowBackends.h"
@@ -310,6 +314,83 @@ private slots:
         sim.waitForFinished(3000);
     }
 
+    // Issue 27, the truth before, during and after a run on the hardware rig: before Start (the
+    // maze, the calibration and the robots known) the robot is tracked through the camera and its
+    // link is up: the arena has its tracked disc in its home cell, the robots table says tracked
+    // and up, and nothing drives. Start takes over the same link (the port is not opened again);
+    // after Stop the table shows the robot tracked, linked and at stop, and the rig still tracks.
+    void theRobotsAreTrackedAndLinkedBeforeStartAndShownStoppedAfterTheRun() {
+        QProcess sim;
+        QString error;
+        const std::optional<GuiOptions> started =
+            startRobotsim(sim, tmp_.filePath(QStringLiteral("before-cal.json")), error);
+        QVERIFY2(started, qPrintable(error));
+        {
+            GuiOptions o = *started;
+            o.screenshot = tmp_.filePath(QStringLiteral("unused.png"));
+            const MazeLoad maze = loadMazeFile(kMaze);
+            QVERIFY(maze.maze);
+            MainWindow window(o, *maze.maze, kMaze);
+            window.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&window));
+            ExperimentConfig c = window.controls()->config();
+            c.mode = ExperimentMode::Symmetric;
+            c.robots = 1; // robotsim has one robot
+            window.controls()->setConfig(c);
+            const auto team = [&window] { return window.arenaView()->team(); };
+            const auto cell = [&window](int column) {
+                return window.robotsModel()->index(0, column).data().toString();
+            };
+            QTRY_VERIFY_WITH_TIMEOUT(team() && team()->rig && team()->robots.size() == 1 &&
+                                         team()->robots[0].tracked && *team()->robots[0].tracked &&
+                                         team()->robots[0].groundPose && team()->robots[0].linkUp &&
+                                         *team()->robots[0].linkUp,
+                                     15000);
+            QCOMPARE(rigOf(window).state(), EngineState::Idle);
+            QCOMPARE(team()->state, EngineState::Idle);
+            // The tracked disc stands in the robot's home cell (robotsim puts it there).
+            const RobotSnapshot& before = team()->robots[0];
+            QCOMPARE(
+                cellAtGround(before.groundPose->x, before.groundPose->y, maze.maze->cellSide()),
+                robotHomes(*maze.maze, 1).front());
+            QCOMPARE(before.position, robotHomes(*maze.maze, 1).front());
+            QCOMPARE(before.lastCommand, std::string("stop"));
+            QTRY_COMPARE_WITH_TIMEOUT(cell(RobotsTableModel::Tracking), QStringLiteral("tracked"),
+                                      5000);
+            QCOMPARE(cell(RobotsTableModel::Link), QStringLiteral("up"));
+            QCOMPARE(cell(RobotsTableModel::Position),
+                     QStringLiteral("(%1, %2)").arg(before.position.row).arg(before.position.col));
+            rig::HardwareRig* hardware = rigOf(window).hardwareRig();
+            QVERIFY(hardware && hardware->link() && hardware->linkUp());
+            QVERIFY(!hardware->trialRunning());
+            radio::RadioLink* const link = hardware->link();
+            QSignalSpy reconnected(hardware, &rig::HardwareRig::radioConnected);
+
+            // The run: on the same link.
+            window.startOrResume();
+            QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Running, 5000);
+            QCOMPARE(hardware->link(), link);
+            QTRY_VERIFY_WITH_TIMEOUT(team()->state == EngineState::Running && team()->tick >= 1,
+                                     30000);
+
+            // After the run: stopped, still tracked and linked.
+            window.stop();
+            QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Stopped, 15000);
+            QTRY_VERIFY_WITH_TIMEOUT(team()->state == EngineState::Stopped, 5000);
+            QCOMPARE(cell(RobotsTableModel::Command), QStringLiteral("stop"));
+            QCOMPARE(cell(RobotsTableModel::Tracking), QStringLiteral("tracked"));
+            QCOMPARE(cell(RobotsTableModel::Link), QStringLiteral("up"));
+            QCOMPARE(hardware->link(), link);
+            QVERIFY(hardware->linkUp());
+            const long tracked = hardware->framesTracked();
+            QTRY_VERIFY_WITH_TIMEOUT(hardware->framesTracked() > tracked + 5, 5000);
+            QCOMPARE(reconnected.count(), 0); // the serial port was opened once
+        }
+        sim.terminate();
+        if (!sim.waitForFinished(3000)) sim.kill();
+        sim.waitForFinished(3000);
+    }
+
     // The UI thread is blocked for a second mid-trial on coopdyna-robotsim (as a long repaint or a
     // stalled dialog would): the capture hands its frames to the tracker on the rig's own threads,
     // so the trial does not pause, the radio keeps writing a frame per airtime, the tracker keeps
@@ -404,7 +485,8 @@ private slots:
     }
 
     // Start errors appear in the window, not only on the console: a serial port that cannot be
-    // opened and a camera that cannot be reached are both named in the banner, at the same time.
+    // opened and a camera that cannot be reached are both named in the banner, at the same time,
+    // before Start (issue 27) and after it.
     void startErrorsOfTheSerialPortAndTheCameraAreShownInTheWindow() {
         const QString calibration = tmp_.filePath(QStringLiteral("start-cal.json"));
         QProcess sim; // only for its calibration file
@@ -429,6 +511,18 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("Camera gone")),
                                  15000);
         QVERIFY(window.banner()->text().contains(QStringLiteral("127.0.0.1:9")));
+        // Issue 27: before Start the link is opened for the robots shown, so a port that cannot be
+        // opened is named too, and the robots table says the link is down and nothing is tracked.
+        QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("no-such-tty")),
+                                 10000);
+        QTRY_VERIFY_WITH_TIMEOUT(
+            window.robotsModel()->rowCount() > 0 &&
+                window.robotsModel()->index(0, RobotsTableModel::Link).data().toString() ==
+                    QStringLiteral("DOWN") &&
+                window.robotsModel()->index(0, RobotsTableModel::Tracking).data().toString() ==
+                    QStringLiteral("LOST"),
+            10000);
+        QCOMPARE(rigOf(window).state(), EngineState::Idle);
         window.startOrResume();
         QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("no-such-tty")),
                                  10000);
