@@ -41,15 +41,17 @@ void RigBackend::connectRig() {
         radioMessage_ = message.startsWith(QLatin1String("radio: ")) ? message.mid(7) : message;
         record(sessionEvent(SessionEventType::Fault, RunCause::LinkLost,
                             tr("radio: %1").arg(radioMessage_)));
-        // A trial names it in its snapshots' faults; before Start (the hardware rig opens its link
-        // once the robots are shown) and after a run, this is the line that says it.
-        if (!trialActive_) reportLinkDown();
+        // A running trial names it in its snapshots' faults (the window shows them while it
+        // runs); before Start (the hardware rig opens its link once the robots are shown), after
+        // a run and while it is held, this is the line that says it.
+        if (state_ != EngineState::Running) reportLinkDown();
     });
     connect(rig, &rig::Rig::radioConnected, this, [this] {
         if (radioMessage_.isEmpty()) return;
         radioMessage_.clear();
         session_->clearReported(RunCause::LinkLost);
-        emit causeCleared(RunCause::LinkLost);
+        // While a trial runs its snapshots clear the line, with the state label.
+        if (state_ != EngineState::Running) emit causeCleared(RunCause::LinkLost);
     });
     connect(rig, &rig::Rig::legEnded, this, [this](const LegRecord& leg) {
         if (leg.run != session_->run()) return; // an earlier run's, queued before its stop
