@@ -58,7 +58,7 @@ public:
     // `f` with the running trial's supervisor on the trial's thread (queued; not run without a
     // trial): what the owner asks of the team in place (issue 27: accepting tracked cells).
     virtual void withSupervisor(std::function<void(RigTrialSupervisor&)> f) { (void)f; }
-    // The tracker of the running trial and of the next ones.
+    // The tracker of the shown or running trial and of the next ones.
     virtual void setCalibration(const CameraGroundMap& calibration) = 0;
     // The owner has shown the last displayFrame(): the next may come.
     virtual void displayFrameTaken() = 0;
