@@ -370,7 +370,9 @@ private slots:
             window.startOrResume();
             QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Running, 5000);
             QCOMPARE(hardware->link(), link);
-            QTRY_VERIFY_WITH_TIMEOUT(team()->state == EngineState::Running && team()->tick >= 1,
+            // It drives: the stop after it is a change the table must show.
+            QTRY_VERIFY_WITH_TIMEOUT(team()->state == EngineState::Running && team()->tick >= 1 &&
+                                         team()->robots[0].lastCommand != "stop",
                                      30000);
 
             // After the run: stopped, still tracked and linked.
