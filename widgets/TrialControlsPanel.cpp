@@ -125,7 +125,10 @@ TrialControlsPanel::TrialControlsPanel(QWidget* parent) : QWidget(parent) {
     auto* grid = new QGridLayout(run);
     speed_ = new QComboBox;
     for (double s : kSpeeds)
-        speed_->addItem(s > 0 ? tr("%1 ticks/s").arg(s) : tr("As fast as possible"), s);
+        speed_->addItem(s == 1  ? tr("1 tick/s")
+                        : s > 0 ? tr("%1 ticks/s").arg(s)
+                                : tr("As fast as possible"),
+                        s);
     speed_->setCurrentIndex(4);
     speed_->setToolTip(tr("Ticks per second of the grid executor"));
     runner_ = new QComboBox;

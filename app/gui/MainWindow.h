@@ -70,6 +70,10 @@ public:
     // which have no operator); tests inject their own.
     using Confirm = std::function<bool(const QString& title, const QString& text)>;
     void setConfirm(Confirm confirm) { confirm_ = std::move(confirm); }
+    // Opens a folder in the desktop's file manager (File ▸ Open the session folder): returns false
+    // where there is none. The default is QDesktopServices::openUrl; tests inject their own.
+    using OpenFolder = std::function<bool(const QString& folder)>;
+    void setOpenFolder(OpenFolder open) { openFolder_ = std::move(open); }
     // When the operator's maze edits during a run take effect (Edit ▸ Maze edits in a run).
     MazeChangeTiming mazeChangeTiming() const { return changeTiming_; }
     void setMazeChangeTiming(MazeChangeTiming timing);
@@ -228,6 +232,7 @@ private:
     bool runSummarized_ = true;
     bool recordingFailed_ = false; // the run's files could not all be written
     Confirm confirm_;
+    OpenFolder openFolder_;
 };
 
 } // namespace coopdyna

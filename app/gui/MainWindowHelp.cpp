@@ -96,7 +96,10 @@ void MainWindow::openSessionFolder() {
         return;
     }
     // Without a file manager nothing would happen: say where the folder is, and copy it.
-    if (!QDesktopServices::openUrl(QUrl::fromLocalFile(sessionDirectory_))) {
+    const bool opened = openFolder_
+                            ? openFolder_(sessionDirectory_)
+                            : QDesktopServices::openUrl(QUrl::fromLocalFile(sessionDirectory_));
+    if (!opened) {
         QApplication::clipboard()->setText(sessionDirectory_);
         statusBar()->showMessage(
             tr("No file manager to open it: the session folder is %1 (copied to the clipboard)")

@@ -103,7 +103,9 @@ void MainWindow::onMazeChanged() {
     const Maze& m = document_.maze();
     arena_->setMaze(m);
     controls_->setMazeShape(m.rows(), m.cols());
-    if (state_ != EngineState::Running && state_ != EngineState::Paused) {
+    // A run going, paused or held by a latched E-STOP takes the edit as a change of its world
+    // (sent to it: sendMazeChange); its picture stays.
+    if (!document_.runGoing()) {
         // An edited maze makes the last run's picture stale: show where the robots will start. The
         // picture is kept, not thrown away (issue 27: one stray click wiped every arrow, and Undo
         // brought the maze back but not the arrows): Undo back to the run's maze shows it again.

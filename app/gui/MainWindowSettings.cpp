@@ -93,6 +93,10 @@ void MainWindow::restoreSettings() {
     restoreState(s.value(QStringLiteral("window/state")).toByteArray());
     if (s.contains(QStringLiteral("trial/speed")))
         controls_->setTicksPerSecond(s.value(QStringLiteral("trial/speed")).toDouble());
+    // The simulated rig's time scale is the operator's, like the grid's speed: a session resumed
+    // after a restart runs at the scale last chosen (--time-scale overrides it).
+    if (s.contains(QStringLiteral("rig/time-scale")))
+        controls_->setRigTimeScale(s.value(QStringLiteral("rig/time-scale")).toDouble());
     if (s.contains(QStringLiteral("trial/config")))
         controls_->setConfig(experimentConfigFromJsonOrDefaults(
             QJsonDocument::fromJson(s.value(QStringLiteral("trial/config")).toByteArray())
@@ -104,6 +108,7 @@ void MainWindow::saveSettings() {
     s.setValue(QStringLiteral("window/geometry"), saveGeometry());
     s.setValue(QStringLiteral("window/state"), saveState());
     s.setValue(QStringLiteral("trial/speed"), controls_->ticksPerSecond());
+    s.setValue(QStringLiteral("rig/time-scale"), controls_->rigTimeScale());
     s.setValue(
         QStringLiteral("trial/config"),
         QJsonDocument(experimentConfigJson(controls_->config())).toJson(QJsonDocument::Compact));

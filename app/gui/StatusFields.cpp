@@ -199,6 +199,12 @@ QString StatusFields::stateText() const {
 QString StatusFields::cameraText() const {
     return camera_->text();
 }
+QString StatusFields::rateText() const {
+    return rate_->text();
+}
+QString StatusFields::planningText() const {
+    return planning_->text();
+}
 QString StatusFields::controlText() const {
     return control_->text();
 }

@@ -47,6 +47,8 @@ public:
     QString stateText() const;
     QString progressText() const;
     QString cameraText() const;
+    QString rateText() const;     // "7.4 ticks/s", "0.40 decisions/s"
+    QString planningText() const; // "1.2k planning steps/s"
     QString controlText() const;
     QString rigTimeText() const;
     QString runnerText() const;

@@ -69,6 +69,7 @@ public:
     void releaseEmergencyStop() override;
     bool emergencyStopLatched() const override { return latched_; }
     void setTimeScale(double timeScale);
+    double timeScale() const { return timeScale_; }
     // The time scale (the hardware rig runs in real time: ignored there).
     void setSpeed(double timeScale) override { setTimeScale(timeScale); }
     // The operator's edit of the world during a run (issue 29): applied on the rig's thread right

@@ -130,6 +130,50 @@ private slots:
         QVERIFY(waitForState(states, EngineState::EmergencyStopped));
     }
 
+    // Issue 27: a maze edit while the E-STOP holds a run is a change of the held run's world
+    // (applied once it goes on), not a new maze: the run's picture stays, no "no longer matches
+    // run 1" notice, no "a trial runs" refusal, and the change applies after the release.
+    void aMazeEditWhileTheEstopHoldsARunKeepsItsPictureAndAppliesOnRelease() {
+        MainWindow window(options(), paperMaze(), QString());
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        window.findChild<QAction*>(QStringLiteral("tool-obstacles"))->trigger();
+        QSignalSpy states(&gridOf(window), &GridBackend::stateChanged);
+        QSignalSpy applied(&gridOf(window), &GridBackend::mazeChangeApplied);
+        window.startOrResume();
+        QVERIFY(waitForState(states, EngineState::Running));
+        const auto team = [&] { return window.arenaView()->team(); };
+        QTRY_VERIFY(team() && team()->tick > 0);
+        QTest::mouseClick(window.controls()->emergencyStopButton(), Qt::LeftButton);
+        QVERIFY(waitForState(states, EngineState::EmergencyStopped));
+        QVERIFY(window.emergencyStopLatched());
+        QTRY_VERIFY(team()->state == EngineState::EmergencyStopped);
+        const auto occupied = [&](Cell c) {
+            for (const RobotSnapshot& r : team()->robots)
+                if (r.position == c) return true;
+            return false;
+        };
+        const Cell corner = occupied(Cell{0, 7}) ? Cell{5, 0} : Cell{0, 7}; // a dead-end corner
+        const double side = window.arenaView()->maze().cellSide();
+        const QPoint at = window.arenaView()
+                              ->groundToWidget()
+                              .map(QPointF((corner.col + 0.5) * side, (corner.row + 0.5) * side))
+                              .toPoint();
+        QTest::mouseClick(window.arenaView(), Qt::LeftButton, {}, at);
+        QVERIFY(window.document().maze().isObstacle(corner));
+        QVERIFY(team()); // the held run's picture stays
+        QVERIFY(!window.banner()->isActive(WindowCause::LearnedKept));
+        QVERIFY2(!window.banner()->text().contains(QStringLiteral("a trial runs")),
+                 qPrintable(window.banner()->text()));
+        QVERIFY(applied.isEmpty()); // held: the run has not gone on
+        window.setConfirm([](const QString&, const QString&) { return true; });
+        QTest::mouseClick(window.controls()->releaseButton(), Qt::LeftButton);
+        QVERIFY(waitForState(states, EngineState::Running));
+        QTRY_VERIFY(!applied.isEmpty());
+        QTRY_VERIFY(team()->maze.isObstacle(corner));
+        QCOMPARE(team()->run, 1);
+    }
+
     // While a run goes only obstacles and the goal may change (issue 29): the size, the homes and
     // the undo of an edit of the size are refused with the reason, and allowed once it stops.
     void onlyObstaclesAndTheGoalChangeWhileARunGoes() {
@@ -187,6 +231,7 @@ private slots:
             c.seed = 4242;
             c.params.planningSteps = 37;
             window.controls()->setConfig(c);
+            window.controls()->rigTimeScaleBox()->setValue(5.0); // a session resumed later keeps it
             window.resize(1301,
                           1001); // above the docks' minimum size (the trial panel has a Rules row)
             QVERIFY(window.close());
@@ -195,6 +240,8 @@ private slots:
         QCOMPARE(again.controls()->config().seed, std::uint64_t(4242));
         QCOMPARE(again.controls()->config().params.planningSteps, 37);
         QCOMPARE(again.size(), QSize(1301, 1001));
+        QCOMPARE(again.controls()->rigTimeScale(), 5.0);
+        QCOMPARE(rigOf(again).timeScale(), 5.0); // and the simulated rig runs at it
     }
 
     void statusRatesBelowOneASecondAreNotShownAsZero() {
@@ -202,11 +249,22 @@ private slots:
         QCOMPARE(statusRateText(0.04), QStringLiteral("0.04 "));
         QCOMPARE(statusRateText(7.4), QStringLiteral("7.4 "));
         QCOMPARE(statusRateText(250.2), QStringLiteral("250 "));
-        QCOMPARE(statusRateText(12345), QStringLiteral("12.3 k"));
-        QCOMPARE(statusRateText(2.5e6), QStringLiteral("2.50 M"));
+        QCOMPARE(statusRateText(12345), QStringLiteral("12.3k "));
+        QCOMPARE(statusRateText(2.5e6), QStringLiteral("2.50M "));
         QCOMPARE(statusRateText(0), QStringLiteral("0 "));
         QCOMPARE(statusRateText(-1), QStringLiteral("0 "));
         QCOMPARE(statusRateText(std::nan("")), QStringLiteral("0 "));
+        // In the status bar: the prefix stays with the number, the unit is a word of its own.
+        QStatusBar bar;
+        StatusFields fields(&bar);
+        fields.setRunner(false, QStringLiteral("grid"));
+        TeamSnapshot s;
+        s.state = EngineState::Running;
+        s.ticksPerSecond = 1234;
+        s.planningStepsPerSecond = 1.2e6;
+        fields.showSnapshot(s);
+        QCOMPARE(fields.rateText(), QStringLiteral("1.2k ticks/s"));
+        QCOMPARE(fields.planningText(), QStringLiteral("1.20M planning steps/s"));
     }
 
     // The state label says what the run does and why; grid mode never claims a rig; a refused
@@ -529,6 +587,46 @@ private slots:
         QCOMPARE(window.arenaView()->team(), learned);
         QVERIFY(!window.hiddenLearnedState());
         QVERIFY(!window.banner()->isActive(WindowCause::LearnedKept));
+    }
+
+    // File ▸ Open the session folder (issue 27: "does nothing visible without a file manager"):
+    // before a run it says nothing is recorded yet; where nothing can open a folder it says where
+    // the folder is and copies it; with a file manager it only opens it.
+    void openingTheSessionFolderSaysWhereItIsWhereNothingCanOpenIt() {
+        GuiOptions o = options();
+        o.recordDir = tmp_.filePath(QStringLiteral("open-folder-session"));
+        MainWindow window(o, paperMaze(), QString());
+        QStringList opened;
+        bool canOpen = false;
+        window.setOpenFolder([&](const QString& folder) {
+            opened << folder;
+            return canOpen;
+        });
+        QAction* open = nullptr;
+        for (QAction* a : window.findChildren<QAction*>())
+            if (a->text() == QStringLiteral("Open the session &folder")) open = a;
+        QVERIFY(open);
+        open->trigger();
+        QVERIFY(opened.isEmpty()); // nothing recorded yet: nothing to open
+        QVERIFY2(
+            window.statusBar()->currentMessage().startsWith(QStringLiteral("Nothing recorded yet")),
+            qPrintable(window.statusBar()->currentMessage()));
+        QVERIFY(QDir().mkpath(o.recordDir));
+        QApplication::clipboard()->clear();
+        open->trigger();
+        QCOMPARE(opened, QStringList{o.recordDir});
+        QCOMPARE(QApplication::clipboard()->text(), o.recordDir);
+        QVERIFY2(window.statusBar()->currentMessage().contains(
+                     QStringLiteral("No file manager to open it: the session folder is %1")
+                         .arg(o.recordDir)),
+                 qPrintable(window.statusBar()->currentMessage()));
+        canOpen = true;
+        QApplication::clipboard()->clear();
+        window.statusBar()->clearMessage();
+        open->trigger();
+        QCOMPARE(opened.size(), 2);
+        QVERIFY(QApplication::clipboard()->text().isEmpty());
+        QVERIFY(window.statusBar()->currentMessage().isEmpty());
     }
 
     // Readable (issue 27): a status message in full in the bar's tooltip and in the Messages log;

@@ -173,6 +173,18 @@ private slots:
         QCOMPARE(panel.rulesPreset(), QStringLiteral("Custom"));
     }
 
+    // The speed list reads as English: "1 tick/s", then "2 ticks/s" ... "As fast as possible".
+    void theSpeedsAreWordedForTheirNumber() {
+        TrialControlsPanel panel;
+        QComboBox* speed = nullptr;
+        for (QComboBox* box : panel.findChildren<QComboBox*>())
+            if (box->findText(QStringLiteral("As fast as possible")) >= 0) speed = box;
+        QVERIFY(speed);
+        QCOMPARE(speed->itemText(0), QStringLiteral("1 tick/s"));
+        QCOMPARE(speed->itemText(1), QStringLiteral("2 ticks/s"));
+        QCOMPARE(speed->itemText(speed->count() - 1), QStringLiteral("As fast as possible"));
+    }
+
     void sweepPolicyIsAFieldThatFollowsThePreset() {
         TrialControlsPanel panel;
         auto* sweep = panel.findChild<QComboBox*>(QStringLiteral("sweepPolicy"));
