@@ -209,6 +209,8 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
         banner_->clearCause(WindowCause::LearnedKept);
         beginRunRecord(run, controls_->config());
         stopCause_.reset();
+        // A resumed run starts too: the resume's message (below) says more, and stays.
+        if (std::exchange(resumedRun_, std::nullopt) == run) return;
         statusBar()->showMessage(dir.isEmpty()
                                      ? tr("Run %1 started").arg(run)
                                      : tr("Run %1 started; recording into %2").arg(run).arg(dir),
@@ -220,6 +222,7 @@ MainWindow::MainWindow(const GuiOptions& options, const Maze& maze, const QStrin
     connect(session, &RunSession::sessionResumed, this,
             [this](const TrialSetup& setup, int run, long point, int backend) {
                 beginRunRecord(run, setup.config);
+                resumedRun_ = run;
                 const BackendTraits traits = session_->backend(backend).traits();
                 controls_->setRunner(TrialControlsPanel::Runner(backend));
                 document_.reset(setup.maze, QString());

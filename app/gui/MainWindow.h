@@ -15,6 +15,7 @@
 #include <QElapsedTimer>
 #include <QMainWindow>
 #include <functional>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -227,6 +228,9 @@ private:
     QElapsedTimer runClock_;
     bool runSummarized_ = true;
     bool recordingFailed_ = false; // the run's files could not all be written
+    // The run a resume continues, until its runStarted (which then keeps the status bar's
+    // "Resumed run N … at decision D" rather than replacing it with "Run N started").
+    std::optional<int> resumedRun_;
     Confirm confirm_;
 };
 
