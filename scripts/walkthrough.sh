@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The operator walkthrough on a real X server: Xvfb and the xcb platform (not offscreen), against
-# coopdyna-robotsim (tests/widgets/OperatorWalkthroughTest.cpp: a trial, robotsim killed, the state
-# label and the banner, robotsim restarted, the placement step, E-STOP with a menu open).
+# coopdyna-robotsim (tests/widgets/OperatorWalkthroughTest.cpp: a trial, Pause and Resume, robotsim
+# killed, the state label and the banner, robotsim restarted, the placement step, E-STOP with a menu
+# open, the trial finished, Stop and the session resumed at the decision it stopped at).
 # Then the replay window driven by mouse and keyboard (tests/widgets/ReplayWalkthroughTest.cpp).
 # Saves its screenshots into SHOTS_DIR (default build/walkthrough); with --refresh-docs into
 # docs/images, which holds the ones the docs show.

@@ -4,7 +4,9 @@
 // and radio lost, the rates none), robotsim restarted (the placement step: no robot drives until
 // each stands where its agent believes), E-STOP by F12 with a menu open (Esc there only closes
 // it) and its release, then *Go on from where they are* and the trial finishing from there (with
-// the default planner, prioritized sweeping, about 90 s of robotsim at time scale 2). Run offscreen
+// the default planner, prioritized sweeping, about 90 s of robotsim at time scale 2). Before the
+// kill, Pause and Resume by their buttons; at the end, Stop and the session resumed at the
+// decision it stopped at (issue 27). Run offscreen
 // by ctest (widgets.OperatorWalkthroughTest) and on a real X server by CI's walkthrough stage
 // (scripts/walkthrough.sh: xvfb-run, the xcb platform), which saves the screenshots into
 // $COOPDYNA_SHOTS_DIR (docs/images when refreshing them).
@@ -16,6 +18,8 @@
 #include "TrialControlsPanel.h"
 #include "WindowBackends.h"
 #include "files/MazeFile.h"
+#include "files/SessionEventLog.h"
+#include "support/FileBytes.h"
 #include "support/TestSettings.h"
 
 #include <QDir>
@@ -25,15 +29,18 @@
 #include <QPixmap>
 #include <QProcess>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QScreen>
 #include <QSet>
 #include <QSignalSpy>
+#include <QStatusBar>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QUrl>
 #include <optional>
 
 using namespace coopdyna;
+using coopdyna::testing::fileBytes;
 
 namespace {
 
@@ -86,6 +93,13 @@ private:
     std::unique_ptr<QProcess> process_;
     QString serial_, url_;
 };
+
+// A button of the trial controls by its text (Pause and Stop have no accessor of their own).
+QPushButton* controlButton(MainWindow& window, const QString& text) {
+    for (QPushButton* b : window.controls()->findChildren<QPushButton*>())
+        if (b->text() == text) return b;
+    return nullptr;
+}
 
 } // namespace
 
@@ -162,6 +176,53 @@ private slots:
                                      status->controlText().endsWith(QStringLiteral(" Hz")),
                                  30000);
         shoot(window, QStringLiteral("walkthrough-1-running.png"));
+        const QString events = QDir(o.recordDir).filePath(QStringLiteral("events.log"));
+        // The decision of events.log's last `type` line with `cause` ("paused cause=operator-pause
+        // decision=N"), -1 for none.
+        const auto loggedDecision = [&](SessionEventType type, RunCause cause) {
+            rigOf(window).flushRecording();
+            long decision = -1;
+            for (const SessionEventLine& l : loadSessionEvents(events))
+                if (l.event.type == type && l.event.cause == cause)
+                    decision = l.event.field(QStringLiteral("decision")).toLong();
+            return decision;
+        };
+        const auto allStopped = [&] {
+            for (const RobotSnapshot& r : team()->robots)
+                if (r.lastCommand != "stop") return false;
+            return true;
+        };
+
+        // 1b. Pause on the hardware rig pauses (issue 27): every robot gets stop where it stands,
+        // no decision is made while paused; Resume (the Start button) continues the same run. The
+        // pause reaches the rig's thread queued, so a decision made meanwhile may still come: the
+        // decision it paused at is the one events.log names, from the rig's thread.
+        QPushButton* const pauseButton = controlButton(window, QStringLiteral("Pause"));
+        QVERIFY(pauseButton && pauseButton->isEnabled());
+        QTest::mouseClick(pauseButton, Qt::LeftButton);
+        QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Paused, 5000);
+        long pausedAt = -1;
+        QTRY_VERIFY_WITH_TIMEOUT(
+            (pausedAt = loggedDecision(SessionEventType::Paused, RunCause::OperatorPause)) >= 0,
+            5000);
+        QTRY_VERIFY_WITH_TIMEOUT(team()->tick == pausedAt && allStopped(), 5000);
+        QTRY_COMPARE_WITH_TIMEOUT(status->stateText(), QStringLiteral("paused by the operator"),
+                                  5000);
+        QTest::qWait(500); // only to see that nothing happens meanwhile
+        QCOMPARE(team()->tick, pausedAt);
+        QCOMPARE(team()->run, 1);
+        QVERIFY(allStopped());
+        QCOMPARE(rigOf(window).state(), EngineState::Paused);
+        QTRY_COMPARE(window.controls()->startButton()->text(), QStringLiteral("Resume"));
+        shoot(window, QStringLiteral("walkthrough-1b-paused.png"));
+        QTest::mouseClick(window.controls()->startButton(), Qt::LeftButton);
+        QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Running, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(team()->tick > pausedAt, 20000);
+        QCOMPARE(team()->run, 1);
+        QTRY_VERIFY_WITH_TIMEOUT((rigOf(window).flushRecording(),
+                                  fileBytes(events).contains("resumed cause=operator-pause")),
+                                 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(status->stateText() == QStringLiteral("running") && away(), 30000);
 
         // 2. robotsim is killed: the camera and the radio are gone together.
         const quint16 port = sim.port();
@@ -190,6 +251,9 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(window.banner()->text().contains(QStringLiteral("place it in")),
                                  40000);
         QVERIFY2(window.banner()->text().contains(QStringLiteral("Before the trial goes on")),
+                 qPrintable(window.banner()->text()));
+        // The cells are named as the arena's rings are read (RigSnapshot's placement text).
+        QVERIFY2(window.banner()->text().contains(QStringLiteral("(row, column)")),
                  qPrintable(window.banner()->text()));
         QTRY_VERIFY_WITH_TIMEOUT(
             !window.banner()->text().contains(QStringLiteral("Camera gone")) &&
@@ -280,6 +344,54 @@ private slots:
             QVERIFY2(r.trial >= 2 || r.finished, qPrintable(QString::number(r.id)));
         }
         shoot(window, QStringLiteral("walkthrough-8-trial-finished.png"));
+        // The recovery in place is recorded: events.log has the accepted placement.
+        rigOf(window).flushRecording();
+        const QString log = QString::fromUtf8(fileBytes(events));
+        static const QRegularExpression accepted(
+            QStringLiteral("^\\S+ placement-accepted cause=placement decision=\\d+"),
+            QRegularExpression::MultilineOption);
+        QVERIFY2(log.contains(accepted), qPrintable(log));
+
+        // 9. Stop (asked first), then the session resumed (issue 27: a hardware run stopped at
+        // decision N resumes at N): the same run 1, at decision N exactly, and on past it. robotsim
+        // keeps each robot where it stood, so no placement holds it.
+        asked.clear();
+        QPushButton* const stopButton = controlButton(window, QStringLiteral("Stop"));
+        QVERIFY(stopButton && stopButton->isEnabled());
+        QTest::mouseClick(stopButton, Qt::LeftButton);
+        QCOMPARE(asked, QStringList{QStringLiteral("Stop the run?")});
+        QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Stopped, 15000);
+        long stoppedAt = -1;
+        QTRY_VERIFY_WITH_TIMEOUT(
+            (stoppedAt = loggedDecision(SessionEventType::Stopped, RunCause::OperatorStop)) > 0,
+            5000);
+        QSignalSpy resumed(&rigOf(window), &RigBackend::sessionResumed);
+        QSignalSpy messages(window.statusBar(), &QStatusBar::messageChanged);
+        const auto messagesText = [&] {
+            QStringList all;
+            for (const QList<QVariant>& m : messages)
+                all << m.at(0).toString();
+            return all.join(QStringLiteral(" / "));
+        };
+        window.resumeSession(o.recordDir);
+        QTRY_COMPARE_WITH_TIMEOUT(resumed.count(), 1, 10000);
+        QCOMPARE(resumed.first().at(1).toInt(), 1);
+        QVERIFY2(resumed.first().at(2).value<long>() == stoppedAt,
+                 qPrintable(QStringLiteral("stopped at %1, resumed at %2")
+                                .arg(stoppedAt)
+                                .arg(resumed.first().at(2).value<long>())));
+        // The status bar says so: "Resumed run 1 of <folder> on the rig (hardware) at decision N".
+        const QString resumedText = QStringLiteral(" at decision %1").arg(stoppedAt);
+        QTRY_VERIFY2(
+            window.statusBar()->currentMessage().startsWith(QStringLiteral("Resumed run 1 ")) &&
+                window.statusBar()->currentMessage().endsWith(resumedText),
+            qPrintable(messagesText()));
+        QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Running, 10000);
+        QTRY_VERIFY_WITH_TIMEOUT(team()->run == 1 && team()->tick > stoppedAt, 30000);
+        QVERIFY(!team()->holds(RunCause::Placement));
+        shoot(window, QStringLiteral("walkthrough-9-resumed-after-stop.png"));
+        window.stop(); // asked: yes
+        QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Stopped, 15000);
     }
 };
 
