@@ -1,7 +1,7 @@
 // The operator station on the hardware path with no hardware: coopdyna-robotsim's pty (the serial
 // radio) and MJPEG camera, its calibration file; frames, tracked robots and E-STOP to the radio.
 // And a real MJPEG stream (read by cv::VideoCapture over HTTP) that ends mid-trial and comes back.
-// Over 600 lines: every case shares this file's robotsim and stream helpers (startRobotsim,
+// Over 600 lines because every case shares this file's robotsim and stream helpers (startRobotsim,
 // StreamRig) and one test binary, which runs alone (RUN_SERIAL); split them into tests/support
 // before adding another case.
 #include "ArenaView.h"
