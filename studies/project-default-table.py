@@ -8,7 +8,6 @@ by=collections.defaultdict(list)
 for r in rows: by[r['variant']].append(r)
 print("| arena | rules (planner) | trial 1 | 2 | 3 | 4 | 5 | total steps per run | capped legs |")
 print("|---|---|---|---|---|---|---|---|---|")
-order={'p':0,'w':1,'d':2}
 for v in sorted(by, key=lambda v:(v.split(' / ')[0], (0 if 'default)' in v else 1 if 'with dyna' in v else 2))):
     rs=by[v]; arena,rule=v.split(' / ')
     cap=int(rs[0]['max_steps'])

@@ -286,12 +286,14 @@ std::optional<ExperimentConfig> experimentConfigFromJson(const QJsonObject& json
 }
 
 ExperimentConfig experimentConfigFromJsonOrDefaults(const QJsonObject& json) {
-    ExperimentConfig c;
+    ExperimentConfig defaults;
+    applyRulesPreset(RulesPreset::Project, defaults); // the front ends' defaults
+    ExperimentConfig c = defaults;
     for (const Field& f : fields()) {
         ExperimentConfig attempt = c;
         if (f.read(attempt, valueOf(json, f))) c = attempt;
     }
-    if (validate(c)) return ExperimentConfig{};
+    if (validate(c)) return defaults;
     return c;
 }
 

@@ -24,8 +24,8 @@ QJsonObject experimentConfigToJson(const ExperimentConfig& config, ConfigJsonKey
 std::optional<ExperimentConfig> experimentConfigFromJson(const QJsonObject& json,
                                                          ConfigJsonKeys keys, QString& error);
 
-// The saved settings: a key missing or invalid keeps its default; settings that validate() refuses
-// as a whole give the defaults.
+// The saved settings: a key missing or invalid keeps its default (the project preset's, as every
+// front end starts from); settings that validate() refuses as a whole give the defaults.
 ExperimentConfig experimentConfigFromJsonOrDefaults(const QJsonObject& json);
 
 } // namespace coopdyna

@@ -103,7 +103,7 @@ private:
 // What a stopped or replaced runner leaves to the teardown thread, ended in this order: the runner
 // (a trial's: every robot gets stop; the engine thread ends), the link, when it goes too (a round
 // of stop frames, the port closes, the radio thread ends), then the poses (unless the tracker still
-// holds them until its queued configure).
+// holds them until its queued detach or configure).
 struct HardwareTrialParts {
     std::unique_ptr<RigTrialRunner> runner;
     std::unique_ptr<radio::RadioLink> link;

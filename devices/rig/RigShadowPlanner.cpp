@@ -29,7 +29,6 @@ RigShadowPlanner::RigShadowPlanner(GridExecutor& team, const ExperimentConfig& c
         streamsAtStart_.push_back(shadow.rng);
     budget_.assign(n, 0);
     plannedSinceDue_.assign(n, 0);
-    plannedThisInterval_.assign(n, 0);
     thread_ = std::make_unique<PlanningThread>(
         config.robots, [this](int r, const std::atomic<bool>& stop, long max) {
             if (gate_) gate_(r);
@@ -85,8 +84,7 @@ void RigShadowPlanner::resume() {
     ++timing_.intervals;
 }
 
-bool RigShadowPlanner::endInterval(bool swap, std::vector<long>& planned) {
-    std::fill(planned.begin(), planned.end(), 0);
+bool RigShadowPlanner::endInterval(bool swap) {
     if (!intervalOpen_) return false;
     intervalOpen_ = false;
     const auto began = Clock::now();
@@ -98,6 +96,7 @@ bool RigShadowPlanner::endInterval(bool swap, std::vector<long>& planned) {
         if (team_.observer()) team_.observer()->shadowsDiscarded();
         return false;
     }
+    std::vector<long> planned(shadows_.size(), 0);
     for (std::size_t r = 0; r < shadows_.size(); ++r) {
         if (!open_[r]) continue;
         team_.exchangeAgent(static_cast<int>(r), shadows_[r].agent);
@@ -108,14 +107,14 @@ bool RigShadowPlanner::endInterval(bool swap, std::vector<long>& planned) {
     return true;
 }
 
-// Swapped in (counted against nothing more: the decision starts a new window), then forgotten.
+// Swapped in; the after-learning steps are forgotten (the decision starts a new window).
 void RigShadowPlanner::closeAtDecision() {
-    endInterval(true, plannedThisInterval_);
+    endInterval(true);
     std::fill(plannedSinceDue_.begin(), plannedSinceDue_.end(), 0);
 }
 
 void RigShadowPlanner::drop(bool forgetPlanned) {
-    endInterval(false, plannedThisInterval_);
+    endInterval(false);
     if (forgetPlanned) std::fill(plannedSinceDue_.begin(), plannedSinceDue_.end(), 0);
 }
 

@@ -64,9 +64,8 @@ public:
 
 private:
     // Ends the running interval: swaps the shadows in if `swap` and the thread parks within the
-    // bound, else discards it. `planned` gets each robot's steps from the thread (0 when
-    // discarded). Returns whether it swapped.
-    bool endInterval(bool swap, std::vector<long>& planned);
+    // bound, else discards it. Returns whether it swapped.
+    bool endInterval(bool swap);
 
     struct Shadow {
         DynaAgent agent;
@@ -78,9 +77,9 @@ private:
     std::vector<Random> streamsAtStart_; // the shadows' streams as the running interval began
     std::vector<char> open_;             // the robots planned in the running interval
     std::vector<long> budget_;           // ... and their steps still allowed by the cap
-    // Steps swapped in (or planned after the learning) since the last decision was due.
+    // Steps planned after the learning beyond K since the last decision (the thread's budget is
+    // the cap less them).
     std::vector<long> plannedSinceDue_;
-    std::vector<long> plannedThisInterval_; // reused at each decision
     bool intervalOpen_ = false;  // the shadows were copied from the live agents and given out
     bool lastDiscarded_ = false; // the thread's counts of the last interval were not swapped
     double stopWait_ = 0;

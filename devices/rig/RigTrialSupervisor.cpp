@@ -90,7 +90,8 @@ void RigTrialSupervisor::planAfterLearning(const std::vector<char>& learned) {
             more = team_.plan(static_cast<int>(r), stopAtOnce, chunk, chunk) > 0 || more;
         }
     }
-    // The thread's budget for the drive is the cap less all this (resumePlanning: cap - K - ...).
+    // The thread's budget for the drive is the cap less all this (RigShadowPlanner::resume: cap - K
+    // - ...).
     for (std::size_t r = 0; r < learned.size(); ++r)
         if (learned[r])
             shadow_->plannedAfterLearning(r, std::max(0L, planned(r) - windowStart_[r] - k));
@@ -174,9 +175,9 @@ bool RigTrialSupervisor::inPlace(int r, const std::optional<Cell>& seenCell) con
 
 // The planning thread plans on the shadows only, so an update reads the agents at once. One
 // planning interval per real step: it starts at the end of the update that learned the steps (and
-// made the K after them), or of the first update (resumePlanning), runs through the decision and
-// the drive, and is swapped in by the cycle that sees the last drive arrive, before it learns the
-// steps (closePlanningInterval).
+// made the K after them), or of the first update (RigShadowPlanner::resume), runs through the
+// decision and the drive, and is swapped in by the cycle that sees the last drive arrive, before it
+// learns the steps (RigShadowPlanner::closeAtDecision).
 std::vector<DriveCommand>
 RigTrialSupervisor::update(double now, const std::vector<std::optional<GroundPose>>& poses,
                            bool linkUp) {

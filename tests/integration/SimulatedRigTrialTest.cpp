@@ -280,6 +280,7 @@ TEST_P(CliRunKillMatrix, KilledAtADecisionResumesThereWithTheUninterruptedRunsLe
     EXPECT_TRUE(resumed.err.contains("session-resumed decision=20")) << resumed.err.toStdString();
     EXPECT_EQ(readFile(csv), wholeCsv);
     EXPECT_EQ(legsTable(resumed.out), legsTable(whole.out));
+    EXPECT_GT(rigTime(resumed.out), 0);
     EXPECT_LT(rigTime(resumed.out), rigTime(whole.out));
 }
 

@@ -165,6 +165,7 @@ private slots:
         QVERIFY(!window.banner()->isActive(WindowCause::LearnedKept));
         QVERIFY2(!window.banner()->text().contains(QStringLiteral("a trial runs")),
                  qPrintable(window.banner()->text()));
+        QTest::qWait(200); // at the default 20 ticks/s a run going on would apply it meanwhile
         QVERIFY(applied.isEmpty()); // held: the run has not gone on
         window.setConfirm([](const QString&, const QString&) { return true; });
         QTest::mouseClick(window.controls()->releaseButton(), Qt::LeftButton);

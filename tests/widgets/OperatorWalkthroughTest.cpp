@@ -37,6 +37,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QUrl>
+#include <algorithm>
 #include <optional>
 
 using namespace coopdyna;
@@ -208,7 +209,9 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(team()->tick == pausedAt && allStopped(), 5000);
         QTRY_COMPARE_WITH_TIMEOUT(status->stateText(), QStringLiteral("paused by the operator"),
                                   5000);
-        QTest::qWait(500); // only to see that nothing happens meanwhile
+        // Only to see that nothing happens meanwhile: longer than one drive (about 1.5 s of wall
+        // time per cell at robotsim's time scale 2), so a decision made while paused would show.
+        QTest::qWait(2000);
         QCOMPARE(team()->tick, pausedAt);
         QCOMPARE(team()->run, 1);
         QVERIFY(allStopped());
@@ -340,9 +343,12 @@ private slots:
         };
         QTRY_VERIFY_WITH_TIMEOUT(backLegsOfTrial1() == 2, 360000);
         QCOMPARE(team()->run, 1);
-        for (const RobotSnapshot& r : team()->robots) {
-            QVERIFY2(r.trial >= 2 || r.finished, qPrintable(QString::number(r.id)));
-        }
+        // The snapshots come at most 30 a second, after the legs' signals: wait for the picture.
+        const auto inTrial2 = [&] {
+            return std::all_of(team()->robots.begin(), team()->robots.end(),
+                               [](const RobotSnapshot& r) { return r.trial >= 2 || r.finished; });
+        };
+        QTRY_VERIFY_WITH_TIMEOUT(inTrial2(), 10000);
         shoot(window, QStringLiteral("walkthrough-8-trial-finished.png"));
         // The recovery in place is recorded: events.log has the accepted placement.
         rigOf(window).flushRecording();

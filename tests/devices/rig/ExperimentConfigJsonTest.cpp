@@ -85,15 +85,19 @@ TEST(ExperimentConfigJson, TheFirstBadKeyIsNamedAndValidateHasTheLastWord) {
 }
 
 TEST(ExperimentConfigJson, SavedSettingsKeepTheDefaultsOfWhatIsMissingOrBad) {
-    const ExperimentConfig d;
+    ExperimentConfig d;
+    applyRulesPreset(RulesPreset::Project, d); // the front ends' defaults
     const ExperimentConfig a =
         experimentConfigFromJsonOrDefaults(QJsonObject{{"trials", 9}, {"alpha", "x"}});
     EXPECT_EQ(a.trials, 9);
     EXPECT_EQ(a.params.alpha, d.params.alpha);
     EXPECT_EQ(a.robots, d.robots);
+    // Missing: the project's planner (a missing gamma_auto is an older file's fixed gamma, below).
+    EXPECT_EQ(a.params.planner, d.params.planner);
     // A whole that validate() refuses gives the defaults.
     const ExperimentConfig b = experimentConfigFromJsonOrDefaults(QJsonObject{{"trials", -3}});
     EXPECT_EQ(b.trials, d.trials);
+    EXPECT_EQ(b.params.planner, d.params.planner);
 }
 
 // `--gamma auto` travels as gamma_auto; a file written before it had its gamma as given.
