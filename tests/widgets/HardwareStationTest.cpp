@@ -54,6 +54,14 @@ std::optional<QString> nextLine(QProcess& p, int ms) {
     return QString::fromUtf8(p.readLine()).trimmed();
 }
 
+// The trial settings for robotsim's one robot: symmetric mode (a lone robot has no team).
+void useRobotsimsOneRobot(MainWindow& window) {
+    ExperimentConfig c = window.controls()->config();
+    c.mode = ExperimentMode::Symmetric;
+    c.robots = 1;
+    window.controls()->setConfig(c);
+}
+
 // coopdyna-robotsim with one robot on the paper's arena, writing its calibration to
 // `calibration`; the station's options for the hardware rig on its pty and camera, or an empty
 // optional (and `error` says why) when robotsim did not come up.
@@ -214,10 +222,7 @@ private slots:
             QTRY_VERIFY_WITH_TIMEOUT(!window.arenaView()->cameraFrame().isNull(), 10000);
             QVERIFY(window.arenaView()->cameraMode());
 
-            ExperimentConfig c = window.controls()->config();
-            c.mode = ExperimentMode::Symmetric;
-            c.robots = 1;
-            window.controls()->setConfig(c);
+            useRobotsimsOneRobot(window);
             window.startOrResume();
             QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Running, 5000);
             // The tracker sees the robot through the camera, and the radio link is up.
@@ -333,10 +338,7 @@ private slots:
             MainWindow window(o, *maze.maze, kMaze);
             window.show();
             QVERIFY(QTest::qWaitForWindowExposed(&window));
-            ExperimentConfig c = window.controls()->config();
-            c.mode = ExperimentMode::Symmetric;
-            c.robots = 1; // robotsim has one robot
-            window.controls()->setConfig(c);
+            useRobotsimsOneRobot(window);
             const auto team = [&window] { return window.arenaView()->team(); };
             const auto cell = [&window](int column) {
                 return window.robotsModel()->index(0, column).data().toString();
@@ -417,10 +419,7 @@ private slots:
             MainWindow window(o, *maze.maze, kMaze);
             window.show();
             QVERIFY(QTest::qWaitForWindowExposed(&window));
-            ExperimentConfig c = window.controls()->config();
-            c.mode = ExperimentMode::Symmetric;
-            c.robots = 1;
-            window.controls()->setConfig(c);
+            useRobotsimsOneRobot(window);
             window.startOrResume();
             QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Running, 5000);
             const auto team = [&window] { return window.arenaView()->team(); };
@@ -557,10 +556,7 @@ private slots:
         window.show();
         QVERIFY(QTest::qWaitForWindowExposed(&window));
         QTRY_VERIFY_WITH_TIMEOUT(!window.arenaView()->cameraFrame().isNull(), 10000);
-        ExperimentConfig c = window.controls()->config();
-        c.mode = ExperimentMode::Symmetric;
-        c.robots = 1;
-        window.controls()->setConfig(c);
+        useRobotsimsOneRobot(window);
         window.startOrResume();
         QTRY_COMPARE_WITH_TIMEOUT(rigOf(window).state(), EngineState::Running, 5000);
         const auto team = [&window] { return window.arenaView()->team(); };

@@ -62,6 +62,22 @@ class MainWindowTest : public QObject {
 
     QTemporaryDir tmp_;
 
+    // Where a click lands in cell `c` of the window's arena.
+    static QPoint cellCentre(MainWindow& window, Cell c) {
+        const double side = window.arenaView()->maze().cellSide();
+        return window.arenaView()
+            ->groundToWidget()
+            .map(QPointF((c.col + 0.5) * side, (c.row + 0.5) * side))
+            .toPoint();
+    }
+    // A dead-end corner of the paper maze no robot of `team` stands on: blocking it closes no
+    // robot's way.
+    static Cell freeDeadEndCorner(const TeamSnapshot& team) {
+        for (const RobotSnapshot& r : team.robots)
+            if (r.position == Cell{0, 7}) return Cell{5, 0};
+        return Cell{0, 7};
+    }
+
     GuiOptions options() const {
         GuiOptions o;
         o.recordDir = tmp_.filePath(QStringLiteral("session"));
@@ -148,18 +164,8 @@ private slots:
         QVERIFY(waitForState(states, EngineState::EmergencyStopped));
         QVERIFY(window.emergencyStopLatched());
         QTRY_VERIFY(team()->state == EngineState::EmergencyStopped);
-        const auto occupied = [&](Cell c) {
-            for (const RobotSnapshot& r : team()->robots)
-                if (r.position == c) return true;
-            return false;
-        };
-        const Cell corner = occupied(Cell{0, 7}) ? Cell{5, 0} : Cell{0, 7}; // a dead-end corner
-        const double side = window.arenaView()->maze().cellSide();
-        const QPoint at = window.arenaView()
-                              ->groundToWidget()
-                              .map(QPointF((corner.col + 0.5) * side, (corner.row + 0.5) * side))
-                              .toPoint();
-        QTest::mouseClick(window.arenaView(), Qt::LeftButton, {}, at);
+        const Cell corner = freeDeadEndCorner(*team());
+        QTest::mouseClick(window.arenaView(), Qt::LeftButton, {}, cellCentre(window, corner));
         QVERIFY(window.document().maze().isObstacle(corner));
         QVERIFY(team()); // the held run's picture stays
         QVERIFY(!window.banner()->isActive(WindowCause::LearnedKept));
@@ -334,20 +340,8 @@ private slots:
             QTest::qWaitFor([&] { return team() && team()->state == EngineState::Paused; }, 5000));
         QVERIFY(window.findChild<QAction*>(QStringLiteral("tool-obstacles"))->isEnabled());
         QVERIFY(!window.findChild<QAction*>(QStringLiteral("tool-home"))->isEnabled());
-        const auto occupied = [&](Cell c) {
-            for (const RobotSnapshot& r : team()->robots)
-                if (r.position == c) return true;
-            return false;
-        };
-        // A dead-end corner: blocking it closes no robot's way.
-        const Cell corner = occupied(Cell{0, 7}) ? Cell{5, 0} : Cell{0, 7};
-        const auto centreOf = [&](Cell c) {
-            const double s = window.arenaView()->maze().cellSide();
-            return window.arenaView()
-                ->groundToWidget()
-                .map(QPointF((c.col + 0.5) * s, (c.row + 0.5) * s))
-                .toPoint();
-        };
+        const Cell corner = freeDeadEndCorner(*team());
+        const auto centreOf = [&](Cell c) { return cellCentre(window, c); };
         QTest::mouseClick(window.arenaView(), Qt::LeftButton, {}, centreOf(corner));
         QVERIFY(window.document().maze().isObstacle(corner));
         QVERIFY(!team()->maze.isObstacle(corner)); // not yet: at the next tick
@@ -560,13 +554,7 @@ private slots:
         const Maze before = window.document().maze();
         const Cell free{1, 1};
         QVERIFY(!before.isObstacle(free) && before.goal() != free);
-        const auto centre = [&](Cell cell) {
-            return window.arenaView()
-                ->groundToWidget()
-                .map(QPointF((cell.col + 0.5) * before.cellSide(),
-                             (cell.row + 0.5) * before.cellSide()))
-                .toPoint();
-        };
+        const auto centre = [&](Cell cell) { return cellCentre(window, cell); };
         QTest::mouseClick(window.arenaView(), Qt::LeftButton, {}, centre(free));
         QVERIFY(window.document().maze() == before);
         QCOMPARE(window.arenaView()->team(), learned);
